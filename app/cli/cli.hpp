@@ -1,0 +1,64 @@
+#pragma once
+// The command-line framework: a registry of subcommands and a small argument parser that reports misuse
+// clearly ("recolab-cli simulate: --seconds: expected a number, got 'abc'").
+
+#include <functional>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace recolab::cli {
+
+/// Thrown for misuse of a command (bad or missing arguments): printed with the command's usage, exit 2.
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Parsed arguments of one subcommand. Declare what you accept, then read values.
+class Args {
+ public:
+  Args(std::string command, std::vector<std::string> argv);
+
+  /// Declares and reads "--name VALUE" (also "--name=VALUE"). `shortName` like "-o" is optional.
+  std::optional<std::string> option(const std::string& name, const std::string& shortName = "");
+  /// Declares and reads a boolean "--name".
+  bool flag(const std::string& name, const std::string& shortName = "");
+  /// Typed options with defaults; a value that does not parse is a UsageError naming the option.
+  double number(const std::string& name, double fallback);
+  long long integer(const std::string& name, long long fallback);
+  std::string string(const std::string& name, const std::string& fallback);
+  /// Positional arguments (after all options are declared and read).
+  std::vector<std::string> positionals();
+  /// Call after reading everything: unknown options are a UsageError.
+  void finish();
+
+  const std::string& command() const { return command_; }
+
+ private:
+  std::string command_;
+  std::vector<std::string> argv_;
+  std::vector<bool> used_;
+};
+
+struct Command {
+  std::string name;
+  std::string summary;  ///< one line for the overview
+  std::string usage;    ///< full --help text
+  std::function<int(Args&)> run;
+};
+
+/// Registers a command (called from a static initialiser in each cmd_*.cpp).
+bool registerCommand(Command command);
+const std::map<std::string, Command>& commands();
+
+/// Parses "a,b" as two numbers; UsageError on failure.
+std::pair<double, double> parsePair(const std::string& option, const std::string& text);
+/// Parses "MIN:MAX" integers.
+std::pair<int, int> parseRange(const std::string& option, const std::string& text);
+
+/// True if stdout is a terminal (progress bars) — false in tests and pipes.
+bool stdoutIsTerminal();
+
+}  // namespace recolab::cli

@@ -1,0 +1,198 @@
+// recolab-cli: entry point; dispatches to the registered subcommands.
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <iostream>
+
+#include "cli.hpp"
+#include "recolab/common/error.hpp"
+#include "recolab/common/paths.hpp"
+
+namespace recolab::cli {
+
+namespace {
+
+std::map<std::string, Command>& registry() {
+  static std::map<std::string, Command> r;
+  return r;
+}
+
+bool startsWith(const std::string& s, const std::string& p) { return s.rfind(p, 0) == 0; }
+
+void printOverview(std::ostream& out) {
+  out << "usage: recolab-cli <command> [options]\n\n"
+         "ReCoLab " << version() << ": co-evolution of modular robot bodies and brains.\n\ncommands:\n";
+  for (const auto& [name, c] : registry()) {
+    out << "  " << name << std::string(name.size() < 10 ? 10 - name.size() : 1, ' ') << c.summary << "\n";
+  }
+  out << "\n'recolab-cli <command> --help' describes one command. 'recolab-cli --version' prints the version.\n";
+}
+
+}  // namespace
+
+bool registerCommand(Command command) {
+  registry()[command.name] = std::move(command);
+  return true;
+}
+
+const std::map<std::string, Command>& commands() { return registry(); }
+
+Args::Args(std::string command, std::vector<std::string> argv)
+    : command_(std::move(command)), argv_(std::move(argv)), used_(argv_.size(), false) {}
+
+std::optional<std::string> Args::option(const std::string& name, const std::string& shortName) {
+  std::optional<std::string> value;
+  for (std::size_t i = 0; i < argv_.size(); ++i) {
+    if (used_[i]) continue;
+    const std::string& a = argv_[i];
+    if (a == name || (!shortName.empty() && a == shortName)) {
+      if (i + 1 >= argv_.size()) throw UsageError(name + ": needs a value");
+      used_[i] = used_[i + 1] = true;
+      value = argv_[i + 1];
+      ++i;
+    } else if (startsWith(a, name + "=")) {
+      used_[i] = true;
+      value = a.substr(name.size() + 1);
+    }
+  }
+  return value;
+}
+
+bool Args::flag(const std::string& name, const std::string& shortName) {
+  bool found = false;
+  for (std::size_t i = 0; i < argv_.size(); ++i) {
+    if (!used_[i] && (argv_[i] == name || (!shortName.empty() && argv_[i] == shortName))) {
+      used_[i] = true;
+      found = true;
+    }
+  }
+  return found;
+}
+
+double Args::number(const std::string& name, double fallback) {
+  auto v = option(name);
+  if (!v) return fallback;
+  try {
+    std::size_t n = 0;
+    double d = std::stod(*v, &n);
+    if (n != v->size()) throw std::invalid_argument("trailing");
+    return d;
+  } catch (const std::exception&) {
+    throw UsageError(name + ": expected a number, got '" + *v + "'");
+  }
+}
+
+long long Args::integer(const std::string& name, long long fallback) {
+  auto v = option(name);
+  if (!v) return fallback;
+  try {
+    std::size_t n = 0;
+    long long d = std::stoll(*v, &n);
+    if (n != v->size()) throw std::invalid_argument("trailing");
+    return d;
+  } catch (const std::exception&) {
+    throw UsageError(name + ": expected an integer, got '" + *v + "'");
+  }
+}
+
+std::string Args::string(const std::string& name, const std::string& fallback) {
+  auto v = option(name);
+  return v ? *v : fallback;
+}
+
+std::vector<std::string> Args::positionals() {
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < argv_.size(); ++i) {
+    if (used_[i]) continue;
+    if (startsWith(argv_[i], "-") && argv_[i] != "-") continue;  // left for finish() to report
+    used_[i] = true;
+    out.push_back(argv_[i]);
+  }
+  return out;
+}
+
+void Args::finish() {
+  for (std::size_t i = 0; i < argv_.size(); ++i) {
+    if (!used_[i]) {
+      throw UsageError(startsWith(argv_[i], "-") ? "unknown option '" + argv_[i] + "'"
+                                                 : "unexpected argument '" + argv_[i] + "'");
+    }
+  }
+}
+
+std::pair<double, double> parsePair(const std::string& option, const std::string& text) {
+  auto comma = text.find(',');
+  if (comma == std::string::npos) throw UsageError(option + ": expected X,Y, got '" + text + "'");
+  try {
+    return {std::stod(text.substr(0, comma)), std::stod(text.substr(comma + 1))};
+  } catch (const std::exception&) {
+    throw UsageError(option + ": expected two numbers X,Y, got '" + text + "'");
+  }
+}
+
+std::pair<int, int> parseRange(const std::string& option, const std::string& text) {
+  auto colon = text.find(':');
+  try {
+    if (colon == std::string::npos) {
+      int v = std::stoi(text);
+      return {v, v};
+    }
+    int lo = std::stoi(text.substr(0, colon)), hi = std::stoi(text.substr(colon + 1));
+    if (lo > hi) throw UsageError(option + ": MIN must not exceed MAX in '" + text + "'");
+    return {lo, hi};
+  } catch (const UsageError&) {
+    throw;
+  } catch (const std::exception&) {
+    throw UsageError(option + ": expected MIN:MAX, got '" + text + "'");
+  }
+}
+
+bool stdoutIsTerminal() { return isatty(STDOUT_FILENO) != 0; }
+
+}  // namespace recolab::cli
+
+int main(int argc, char** argv) {
+  using namespace recolab::cli;
+  std::vector<std::string> args(argv + 1, argv + argc);
+  if (args.empty()) {
+    printOverview(std::cerr);
+    return 2;
+  }
+  const std::string name = args.front();
+  if (name == "--help" || name == "-h" || name == "help") {
+    printOverview(std::cout);
+    return 0;
+  }
+  if (name == "--version" || name == "version") {
+    std::cout << "recolab-cli " << recolab::version() << "\n";
+    return 0;
+  }
+  auto it = commands().find(name);
+  if (it == commands().end()) {
+    std::cerr << "recolab-cli: unknown command '" << name << "'\n\n";
+    printOverview(std::cerr);
+    return 2;
+  }
+  const Command& cmd = it->second;
+  args.erase(args.begin());
+  for (const auto& a : args) {
+    if (a == "--help" || a == "-h") {
+      std::cout << cmd.usage;
+      return 0;
+    }
+  }
+  Args parsed(name, args);
+  try {
+    return cmd.run(parsed);
+  } catch (const UsageError& e) {
+    std::cerr << "recolab-cli " << name << ": " << e.what() << "\n\n" << cmd.usage;
+    return 2;
+  } catch (const recolab::Error& e) {
+    std::cerr << "recolab-cli " << name << ": error: " << e.what() << "\n";
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << "recolab-cli " << name << ": internal error: " << e.what() << "\n";
+    return 3;
+  }
+}

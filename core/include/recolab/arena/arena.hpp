@@ -1,0 +1,70 @@
+#pragma once
+/// @file Arenas: the flat world a robot is judged in (SPEC §7 schema). Metres and degrees in files;
+/// metres and radians in memory. The arena is centred at (0,0); walls stand just outside `size`.
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "recolab/common/json.hpp"
+
+namespace recolab::arena {
+
+struct Pose2 {
+  double x = 0.0, y = 0.0;  ///< m
+  double yaw = 0.0;         ///< rad
+  bool operator==(const Pose2&) const = default;
+};
+
+struct Goal {
+  std::string name;
+  double x = 0.0, y = 0.0;  ///< m
+  double radius = 0.1;      ///< m: reached when the core is within this distance
+  bool operator==(const Goal&) const = default;
+};
+
+/// A box obstacle standing on the floor.
+struct Obstacle {
+  double x = 0.0, y = 0.0;                  ///< centre, m
+  double sizeX = 0.1, sizeY = 0.1, sizeZ = 0.2;  ///< full extents before yaw, m
+  double yaw = 0.0;                          ///< rad
+  bool operator==(const Obstacle&) const = default;
+};
+
+struct Light {
+  double x = 0.0, y = 0.0, z = 0.3;  ///< m
+  double intensity = 1.0;
+  bool operator==(const Light&) const = default;
+};
+
+struct Arena {
+  std::string name = "arena";
+  double sizeX = 4.0, sizeY = 4.0;  ///< m
+  double wallHeight = 0.15, wallThickness = 0.05;  ///< m; height 0 = no walls
+  double friction = 1.0;
+  std::vector<Pose2> starts{Pose2{}};  ///< first is the default start
+  std::vector<Goal> goals;
+  std::vector<Obstacle> obstacles;
+  std::vector<Light> lights;
+  Json extra = Json::object();  ///< unknown top-level fields, kept on save
+  bool operator==(const Arena&) const = default;
+
+  const Pose2& start() const { return starts.front(); }
+  const Goal* findGoal(const std::string& name) const;
+};
+
+/// Decodes/encodes the SPEC §7 schema; errors name the field. Validates sizes (> 0), radius (> 0),
+/// and that goals and starts lie inside the arena.
+Arena arenaFromJson(const JsonCursor& cursor);
+Json toJson(const Arena& arena);
+Arena loadArena(const std::filesystem::path& file);
+void saveArena(const std::filesystem::path& file, const Arena& arena);
+
+/// A goal given by name ("A") or as "X,Y" (radius 0.1); throws Error if neither.
+Goal parseGoal(const std::string& text, const Arena& arena);
+
+/// True if (x, y) lies inside obstacle `o` grown by `margin` (m).
+bool insideObstacle(const Obstacle& o, double x, double y, double margin = 0.0);
+
+}  // namespace recolab::arena

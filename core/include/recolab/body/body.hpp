@@ -1,0 +1,74 @@
+#pragma once
+/// @file The body genotype: a tree of parts rooted at the core, its constraints, and its I/O layout.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "recolab/body/parts.hpp"
+#include "recolab/common/json.hpp"
+
+namespace recolab::body {
+
+/// One part in the tree. Children are attached to the child slots of this part; each child records which.
+struct BodyNode {
+  std::string id;               ///< unique within the robot ("Core", "P7"); neurons refer to it
+  PartType type = PartType::Core;
+  int orientation = 0;          ///< rotation about the parent slot axis, in quarter turns 0..3
+  int parentSlot = 0;           ///< index of the parent's child slot this node sits in (0 for the root)
+  std::vector<double> params;   ///< evolvable parameters normalised to [0,1]; size = partSpec(type).paramCount
+  std::vector<BodyNode> children;
+
+  bool operator==(const BodyNode&) const = default;
+};
+
+/// The whole body. A default-constructed Body is a lone core.
+struct Body {
+  BodyNode root{"Core", PartType::Core, 0, 0, {}, {}};
+  bool operator==(const Body&) const = default;
+};
+
+/// Limits checked on every body (SPEC §1). Defaults are the Arduino Leonardo's I/O.
+struct BodyConstraints {
+  int maxSensors = 3;
+  int maxMotors = 8;
+  int maxParts = 0;          ///< 0 = no limit
+  bool checkOverlap = true;  ///< reject bodies whose parts intersect
+  bool operator==(const BodyConstraints&) const = default;
+};
+
+/// Counts of a body.
+struct BodyStats {
+  int parts = 0, motors = 0, sensors = 0, cores = 0;
+};
+BodyStats stats(const Body& body);
+
+/// Why a body is not acceptable, or nullopt if it is (structure, counts and overlap).
+std::optional<std::string> checkBody(const Body& body, const BodyConstraints& constraints);
+
+/// Pre-order (depth-first, children in slot order) list of nodes: the canonical part order.
+std::vector<const BodyNode*> preorder(const Body& body);
+
+/// What one brain input or output is attached to.
+struct IoChannel {
+  std::string partId;
+  int ioId = 0;       ///< index within the part (IMU: 0..5 = ax, ay, az, wx, wy, wz)
+  PartType partType;  ///< Core for the IMU channels
+};
+/// Inputs: 6 IMU channels of the core, then one per sensor in pre-order. Outputs: one per active hinge in
+/// pre-order. The simulator's sensor vector and the brain's input neurons both follow this order.
+struct IoLayout {
+  std::vector<IoChannel> inputs;
+  std::vector<IoChannel> outputs;
+};
+inline constexpr int kImuInputs = 6;
+IoLayout ioLayout(const Body& body);
+
+/// JSON (ReCoLab's own format: nested "children"); fromJson throws FieldError naming the bad field.
+Json toJson(const Body& body);
+Body bodyFromJson(const JsonCursor& cursor);
+
+/// A fresh node id not used in `body` ("P<n>").
+std::string freshPartId(const Body& body);
+
+}  // namespace recolab::body

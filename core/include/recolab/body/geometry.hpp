@@ -1,0 +1,89 @@
+#pragma once
+/// @file Geometry of parts and of an assembled body, from the parts table. Shared by the overlap check,
+/// the simulator, the CAD export and the 3D view, so all of them see the same robot.
+///
+/// Frames: a part's frame has its origin at the centre of the face that touches its parent, +x pointing
+/// away from the parent, +z up (for orientation 0). The core's frame is at its centre. A child slot frame
+/// has its origin on the slot face and +x pointing out of the part; the child's frame coincides with it
+/// after rotation by the child's orientation about +x.
+
+#include <Eigen/Geometry>
+#include <span>
+#include <vector>
+
+#include "recolab/body/body.hpp"
+
+namespace recolab::body {
+
+/// An axis-aligned box in a link's frame (a part is a union of boxes; cylinders are boxed).
+struct Box {
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();
+  Eigen::Vector3d halfExtents = Eigen::Vector3d::Zero();
+  double mass = 0.0;  ///< kg
+};
+
+/// A rigid piece of a part: one rigid body in simulation. Its frame coincides with the part frame at
+/// joint angle zero.
+struct Link {
+  std::vector<Box> boxes;
+  double mass() const;
+};
+
+/// The geometry of one part with its parameters applied.
+struct PartGeometry {
+  std::vector<Link> links;  ///< 1 link, or 2 for hinges (link 0 on the parent side)
+  bool hasJoint = false;    ///< links[0] and links[1] are joined by a hinge
+  Eigen::Vector3d jointPivot = Eigen::Vector3d::Zero();  ///< in the part frame
+  Eigen::Vector3d jointAxis = Eigen::Vector3d::UnitY();  ///< unit, in the part frame
+  std::vector<Eigen::Isometry3d> childSlots;             ///< child slot frames in the part frame
+  std::vector<int> childSlotLink;                        ///< which link carries each child slot
+  Eigen::Isometry3d sensorFrame = Eigen::Isometry3d::Identity();  ///< sensors: +x is the look direction
+};
+
+/// Geometry of a part type with normalised parameters (size partSpec(type).paramCount).
+PartGeometry partGeometry(PartType type, std::span<const double> params);
+
+/// The physical parameters a parametric joint's normalised values stand for.
+struct BarParams {
+  double length;   ///< m
+  double tiltRad;  ///< rad
+};
+BarParams barParams(std::span<const double> params);
+
+/// One part placed in the robot frame (core at the origin, all joints at zero).
+struct PlacedPart {
+  const BodyNode* node = nullptr;
+  int index = 0;         ///< position in pre-order
+  int parentIndex = -1;  ///< -1 for the core
+  int parentLink = 0;    ///< link of the parent this part hangs from
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  ///< part frame in the robot frame
+  PartGeometry geometry;
+};
+
+/// The assembled body in pre-order. Holds pointers into `body`: keep the Body alive.
+struct Assembly {
+  std::vector<PlacedPart> parts;
+  /// Lowest z of any box in the robot frame (to place the robot on the floor).
+  double minZ() const;
+  /// Total mass, kg.
+  double mass() const;
+  /// Radius of the smallest circle about the core (in the x-y plane) containing every box: the robot's
+  /// footprint radius used to inflate obstacles for A*.
+  double footprintRadius() const;
+};
+Assembly assemble(const Body& body);
+
+/// World-frame corners-free representation of a box for overlap tests.
+struct OrientedBox {
+  Eigen::Vector3d center;
+  Eigen::Matrix3d axes;  ///< columns are the box axes
+  Eigen::Vector3d halfExtents;
+};
+/// Separating-axis test; boxes that only touch (within `tolerance`, m) do not count as overlapping.
+bool overlaps(const OrientedBox& a, const OrientedBox& b, double tolerance = 1e-4);
+
+/// The first pair of parts that intersect (other than a part and its parent at their shared slot), as a
+/// human-readable reason, or nullopt.
+std::optional<std::string> findOverlap(const Assembly& assembly);
+
+}  // namespace recolab::body

@@ -1,0 +1,50 @@
+#pragma once
+/// @file Simulation settings (SPEC §3, §9). Defaults are RoboGen's.
+
+#include "recolab/common/json.hpp"
+
+namespace recolab::sim {
+
+/// Hobby-servo model: proportional velocity control v = −gain·(angle − target)/dt, clamped.
+struct ServoConfig {
+  double maxVelocity = 5.24;    ///< rad/s (50 rpm)
+  double maxTorque = 0.177;     ///< N·m
+  double proportionalGain = 0.5;
+  double rangeDeg = 45.0;       ///< network output [0,1] maps to [−range, +range], degrees
+  bool operator==(const ServoConfig&) const = default;
+};
+
+/// The reality gap: Gaussian sensor noise (sigma, in sensor units) and uniform motor noise proportional to
+/// the signal (fraction). Drawn from the evaluation's seeded stream.
+struct NoiseConfig {
+  double sensorSigma = 0.0;
+  double motorFraction = 0.0;
+  bool operator==(const NoiseConfig&) const = default;
+};
+
+struct SimConfig {
+  double timeStep = 0.005;      ///< physics step, s
+  double actuationHz = 25.0;    ///< brain and servo-target update rate, Hz (every 8 steps by default)
+  double seconds = 8.0;         ///< evaluation length, s
+  double gravity = 9.81;        ///< m/s²
+  int solverIterations = 10;
+  /// Divergence guards: any body faster than these, or a part further than `maxSeparation` (m) from its
+  /// joint partner, ends the evaluation as invalid.
+  double maxLinearVelocity = 20.0;   ///< m/s
+  double maxAngularVelocity = 200.0; ///< rad/s
+  double maxSeparation = 0.02;       ///< m
+  ServoConfig servo;
+  NoiseConfig noise;
+  bool operator==(const SimConfig&) const = default;
+
+  /// Physics steps per control step (round(1 / (actuationHz · timeStep)), at least 1).
+  int stepsPerControl() const;
+  /// Control steps in an evaluation of `seconds`.
+  int controlSteps() const;
+};
+
+Json toJson(const SimConfig& c);
+/// Throws FieldError for impossible values (timeStep ≤ 0, actuationHz ≤ 0, seconds ≤ 0, ...).
+SimConfig simConfigFromJson(const JsonCursor& c);
+
+}  // namespace recolab::sim

@@ -1,0 +1,120 @@
+#pragma once
+/// @file The simulator (Bullet, hidden behind this interface). Model/state split: construction builds the
+/// world once (collision shapes, bodies, joints); reset() restores the start state cheaply, so lifetime
+/// learning can run thousands of episodes without rebuilding anything.
+///
+/// Thread safety: one Simulation per thread; different Simulation objects never share state.
+
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "recolab/arena/arena.hpp"
+#include "recolab/robot/robot.hpp"
+#include "recolab/sim/config.hpp"
+
+namespace recolab::sim {
+
+/// The core's pose in the world, m and rad.
+struct CorePose {
+  double x = 0.0, y = 0.0, z = 0.0;
+  double yaw = 0.0;
+};
+
+/// One control step of a recorded evaluation.
+struct Sample {
+  double t = 0.0;  ///< s
+  CorePose core;
+  std::vector<double> inputs;   ///< sensor vector (IoLayout order)
+  std::vector<double> outputs;  ///< motor outputs in [0,1]
+};
+
+/// Per-part world poses at one control step (for 3D replay): one entry per link of every part, in
+/// assembly order (part index, link index).
+struct LinkPose {
+  float px, py, pz;      ///< m
+  float qw, qx, qy, qz;  ///< unit quaternion
+};
+
+class Simulation {
+ public:
+  /// Builds the world. Throws Error if the robot cannot be built (e.g. empty, NaN parameters).
+  Simulation(const robot::Robot& robot, const arena::Arena& arena, const SimConfig& config,
+             const arena::Pose2* start = nullptr);
+  ~Simulation();
+  Simulation(const Simulation&) = delete;
+  Simulation& operator=(const Simulation&) = delete;
+
+  /// Restores the start state; `seed` seeds the noise stream. No allocation of Bullet objects.
+  void reset(std::uint64_t seed);
+
+  int inputCount() const;
+  int motorCount() const;
+  const SimConfig& config() const;
+
+  /// Latest sensor readings (IoLayout order): 6 IMU values then one per sensor part. Updated every step.
+  std::span<const double> sensors() const;
+  /// Sets servo targets from network outputs in [0,1] (size motorCount()).
+  void setMotorTargets(std::span<const double> outputs);
+
+  /// Advances one control period (config().stepsPerControl() physics steps). Returns false if the
+  /// simulation diverged; then invalidReason() says why and the state must not be stepped further.
+  bool stepControl();
+  /// Advances a single physics step.
+  bool stepPhysics();
+
+  double time() const;
+  CorePose corePose() const;
+  bool valid() const;
+  const std::string& invalidReason() const;
+
+  /// Current angle of each active hinge (rad), in motor order.
+  std::vector<double> jointAngles() const;
+  /// World poses of every link (see LinkPose), appended to `out`.
+  void linkPoses(std::vector<LinkPose>& out) const;
+  /// Physics steps since construction (for benchmarks).
+  std::uint64_t physicsSteps() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// What an evaluation produces (beyond what a fitness function computes).
+struct Recording {
+  std::vector<Sample> samples;                 ///< one per control step, if recorded
+  std::vector<std::vector<LinkPose>> frames;   ///< one per control step, if recordFrames
+};
+
+/// Observer of an evaluation, called once per control step after the physics advanced.
+/// (Called per control step, not per body: virtual dispatch here is off the hot path.)
+class StepObserver {
+ public:
+  virtual ~StepObserver() = default;
+  virtual void begin(const Simulation& sim) {}
+  /// Return false to stop the evaluation early (e.g. goal reached).
+  virtual bool observe(const Simulation& sim) = 0;
+};
+
+struct EvaluateOptions {
+  double seconds = -1.0;        ///< < 0: config().seconds
+  bool recordSamples = false;
+  bool recordFrames = false;
+  std::uint64_t seed = 1;
+};
+
+struct EvaluationOutcome {
+  bool valid = true;
+  std::string invalidReason;
+  CorePose start, end;
+  double seconds = 0.0;  ///< simulated time
+  Recording recording;
+};
+
+/// Runs the robot's brain in `sim` from reset for the given time, calling `observer` each control step.
+EvaluationOutcome runEpisode(Simulation& sim, const brain::BrainGenome& brain, const EvaluateOptions& options,
+                             StepObserver* observer = nullptr);
+
+}  // namespace recolab::sim

@@ -1,0 +1,73 @@
+# Tests mirror the sources: tests/core/<area>/*_test.cpp -> test_<area> (GoogleTest), one ctest entry per
+# test case. Each core test binary is also built against the ASan+UBSan variant of the core (test_<area>_asan,
+# ctest names prefixed "asan."). tests/widgets/*_test.cpp are Qt Test programs (one ctest entry each, run under
+# Xvfb by the test command). tests/cli/*.sh are end-to-end checks of the command-line tools.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+set(RECOLAB_TEST_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR})
+
+file(GLOB area_dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/core/*)
+foreach(dir IN LISTS area_dirs)
+  if(NOT IS_DIRECTORY ${dir})
+    continue()
+  endif()
+  get_filename_component(area ${dir} NAME)
+  file(GLOB_RECURSE tests CONFIGURE_DEPENDS ${dir}/*_test.cpp)
+  if(NOT tests)
+    continue()
+  endif()
+  set(variants plain)
+  if(RECOLAB_SANITIZER_TESTS)
+    list(APPEND variants asan)
+  endif()
+  foreach(variant IN LISTS variants)
+    if(variant STREQUAL "asan")
+      set(suffix "_asan")
+    else()
+      set(suffix "")
+    endif()
+    set(exe test_${area}${suffix})
+    add_executable(${exe} ${tests})
+    target_include_directories(${exe} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/core/src)
+    target_link_libraries(${exe} PRIVATE recolab_${area}${suffix} GTest::gtest GTest::gtest_main)
+    target_compile_definitions(${exe} PRIVATE RECOLAB_TEST_DATA_DIR="${RECOLAB_TEST_DATA_DIR}"
+                                              RECOLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    recolab_warnings(${exe})
+    if(suffix STREQUAL "_asan")
+      set(prefix "asan.")
+    else()
+      set(prefix "")
+    endif()
+    gtest_discover_tests(${exe} TEST_PREFIX "${prefix}" DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
+                         PROPERTIES LABELS "core;${area}${suffix}" TIMEOUT 600)
+  endforeach()
+endforeach()
+
+# Extra per-area test dependencies (an area's tests may use another area, e.g. sim tests use random robots).
+if(TARGET test_evolution AND RECOLAB_WITH_MPI AND TARGET recolab_mpi)
+  target_link_libraries(test_evolution PRIVATE recolab_mpi)
+endif()
+
+# Command-line end-to-end tests: each script gets the CLI path and a scratch directory.
+file(GLOB cli_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.sh)
+foreach(script IN LISTS cli_tests)
+  get_filename_component(name ${script} NAME_WE)
+  add_test(NAME cli.${name} COMMAND bash ${script})
+  set_tests_properties(cli.${name} PROPERTIES LABELS "cli" TIMEOUT 900
+    ENVIRONMENT "RECOLAB_CLI=$<TARGET_FILE:recolab-cli>;RECOLAB_SOURCE_DIR=${PROJECT_SOURCE_DIR};RECOLAB_BUILD_DIR=${PROJECT_BINARY_DIR};RECOLAB_GUI=$<$<TARGET_EXISTS:recolab>:$<TARGET_FILE_DIR:recolab-cli>/recolab>")
+endforeach()
+
+if(RECOLAB_BUILD_GUI)
+  file(GLOB widget_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/widgets/*_test.cpp)
+  foreach(src IN LISTS widget_tests)
+    get_filename_component(name ${src} NAME_WE)
+    add_executable(${name} ${src})
+    target_link_libraries(${name} PRIVATE recolab_widgets Qt6::Test)
+    target_compile_definitions(${name} PRIVATE RECOLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    set_target_properties(${name} PROPERTIES AUTOMOC ON)
+    recolab_warnings(${name})
+    add_test(NAME widgets.${name} COMMAND ${name})
+    set_tests_properties(widgets.${name} PROPERTIES LABELS "gui" TIMEOUT 600)
+  endforeach()
+endif()

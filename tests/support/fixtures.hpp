@@ -1,0 +1,33 @@
+#pragma once
+// Shared test helpers: tolerances, inline scenes, scratch directories. Header-only so every test binary
+// (normal and sanitizer) can use it.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <string>
+
+#include "recolab/common/json.hpp"
+
+namespace recolab::test {
+
+/// Tolerances used across the suite, in one place.
+inline constexpr double kExact = 1e-12;     ///< same arithmetic done twice
+inline constexpr double kTight = 1e-9;      ///< closed-form values
+inline constexpr double kPhysics = 1e-3;    ///< simulated vs analytic physics (relative)
+
+/// A fresh empty directory for one test, removed at the start of the next run.
+inline std::filesystem::path scratchDir(const std::string& name) {
+  auto dir = std::filesystem::temp_directory_path() / "recolab-tests" / name;
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+/// The source tree (for shipped arenas, presets, examples).
+inline std::filesystem::path sourceDir() { return RECOLAB_SOURCE_DIR; }
+
+inline Json json(const char* text) { return Json::parse(text); }
+
+}  // namespace recolab::test

@@ -15,11 +15,14 @@
 
 namespace recolab::body {
 
-/// An axis-aligned box in a link's frame (a part is a union of boxes; cylinders are boxed).
+/// A box in a link's frame (a part is a union of boxes; cylinders are boxed). Boxes are axis-aligned in the
+/// link frame except the tilted bar of a parametric joint: `axes` holds the box axes as columns (identity
+/// for axis-aligned boxes), so consumers must apply it (world rotation = linkRotation * axes).
 struct Box {
   Eigen::Vector3d center = Eigen::Vector3d::Zero();
   Eigen::Vector3d halfExtents = Eigen::Vector3d::Zero();
   double mass = 0.0;  ///< kg
+  Eigen::Matrix3d axes = Eigen::Matrix3d::Identity();  ///< box axes (columns) in the link frame
 };
 
 /// A rigid piece of a part: one rigid body in simulation. Its frame coincides with the part frame at
@@ -73,12 +76,21 @@ struct Assembly {
 };
 Assembly assemble(const Body& body);
 
+/// Frame of child slot `slot` of a part with geometry `g`, and the frame of a child placed there with
+/// `orientation` quarter turns about the slot's +x (both in the parent part's frame).
+Eigen::Isometry3d childFrame(const PartGeometry& g, int slot, int orientation);
+
 /// World-frame corners-free representation of a box for overlap tests.
 struct OrientedBox {
   Eigen::Vector3d center;
   Eigen::Matrix3d axes;  ///< columns are the box axes
   Eigen::Vector3d halfExtents;
 };
+/// `box` of `part` in the robot frame (all joints at zero).
+OrientedBox placedBox(const PlacedPart& part, const Box& box);
+/// Every box of `part` in the robot frame, link by link.
+std::vector<OrientedBox> placedBoxes(const PlacedPart& part);
+
 /// Separating-axis test; boxes that only touch (within `tolerance`, m) do not count as overlapping.
 bool overlaps(const OrientedBox& a, const OrientedBox& b, double tolerance = 1e-4);
 

@@ -1,0 +1,78 @@
+#pragma once
+/// @file An experiment: every parameter of a run in one value type, stored as JSON (experiment files,
+/// presets, the run database). One source of truth for each parameter's default.
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "recolab/arena/arena.hpp"
+#include "recolab/body/body.hpp"
+#include "recolab/body/mutation.hpp"
+#include "recolab/brain/brain.hpp"
+#include "recolab/fitness/fitness.hpp"
+#include "recolab/learning/learning.hpp"
+#include "recolab/sim/config.hpp"
+
+namespace recolab::evolution {
+
+/// Evolutionary algorithm settings (SPEC §4; defaults = chapter 3, Table XI).
+struct EaConfig {
+  int mu = 20;                  ///< population size
+  int lambda = 20;              ///< children per generation
+  bool plus = true;             ///< (μ+λ) if true, (μ,λ) if false (then λ ≥ μ)
+  int generations = 100;
+  double crossoverProbability = 0.0;
+  bool evolveBody = true;       ///< false: brain only (bodies fixed)
+  bool operator==(const EaConfig&) const = default;
+};
+
+struct BodyConfig {
+  int minParts = 2, maxParts = 10;  ///< random initial bodies
+  body::BodyConstraints constraints;
+  body::BodyMutationConfig mutation;
+  bool operator==(const BodyConfig&) const = default;
+};
+
+struct BrainConfig {
+  brain::BrainKind kind = brain::BrainKind::Recurrent;
+  brain::BrainMutationConfig mutation;
+  bool operator==(const BrainConfig&) const = default;
+};
+
+struct Experiment {
+  std::string name = "experiment";
+  std::uint64_t seed = 1;
+  EaConfig ea;
+  BodyConfig body;
+  BrainConfig brain;
+  sim::SimConfig sim;
+  std::string arenaFile = "open";  ///< shipped name or path; resolved by resolve()
+  arena::Arena arena;              ///< the arena itself (stored inline so a run is self-contained)
+  std::string goal;                ///< goal name in the arena or "X,Y"; empty for distance fitness
+  fitness::FitnessConfig fitness;
+  learning::LearningConfig learning;
+  std::vector<std::string> seedRobots;  ///< robot files put into the first population
+  bool operator==(const Experiment&) const = default;
+
+  /// The goal as a point (throws Error if the fitness needs one and there is none).
+  arena::Goal resolvedGoal() const;
+};
+
+Json toJson(const Experiment& e);
+/// Decodes and validates (μ ≥ 1, λ ≥ 1, probabilities in [0,1], minParts ≤ maxParts, ...): FieldError names
+/// the field. `baseDir` resolves relative arena/robot paths.
+Experiment experimentFromJson(const JsonCursor& c, const std::filesystem::path& baseDir = {});
+Experiment loadExperiment(const std::filesystem::path& file);
+void saveExperiment(const std::filesystem::path& file, const Experiment& e);
+
+/// Checks everything that can be checked before work starts: goal exists and is not inside an obstacle, the
+/// goal is reachable by A* (for goal-based fitness), seed robots load and fit the constraints. Throws Error.
+void validateExperiment(const Experiment& e);
+
+/// Shipped presets ("ch3", "ch4", "ch5", "default"): presets/<name>.json.
+Experiment loadPreset(const std::string& name);
+std::vector<std::string> presetNames();
+
+}  // namespace recolab::evolution

@@ -1,0 +1,84 @@
+#pragma once
+/// @file The run database: one SQLite file per run (WAL mode), holding the experiment, every robot with its
+/// genome, parents, operators, fitness and terms, per-generation statistics and populations, and the RNG
+/// state. Each generation commits in one transaction, so a run killed at any moment resumes from the last
+/// complete generation. No SQLite type appears here.
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "recolab/evolution/evaluate.hpp"
+#include "recolab/evolution/experiment.hpp"
+#include "recolab/robot/robot.hpp"
+
+namespace recolab::evolution {
+
+/// Statistics of the population after one generation.
+struct GenerationStats {
+  int generation = 0;
+  double best = 0, mean = 0, stddev = 0, worst = 0;
+  double diversity = 0;   ///< measured from the genomes/genealogy (documented in docs/formats.md)
+  double inbreeding = 0;  ///< ΔF = 1 − (1 − 1/(2N))^t (Eq. 6.1)
+  int evaluations = 0;    ///< robots evaluated in this generation
+  int invalid = 0;        ///< of which invalid
+  double seconds = 0;     ///< wall-clock time of this generation (informational)
+  bool operator==(const GenerationStats& o) const;  ///< all but `seconds`
+};
+
+/// One robot as stored.
+struct StoredRobot {
+  robot::Robot robot;        ///< genome (after learning write-back, if Lamarckian)
+  EvaluationResult result;
+};
+
+/// Everything needed to continue a run exactly.
+struct RunState {
+  int generation = -1;                 ///< last complete generation (-1: none yet)
+  std::vector<std::uint64_t> population;  ///< ids, ranked best first
+  std::string rngState;                ///< evolver RNG (Rng::stateString)
+  std::uint64_t nextRobotId = 1;
+};
+
+class RunStore {
+ public:
+  /// Creates a new run database (fails if `file` exists and `overwrite` is false).
+  static RunStore create(const std::filesystem::path& file, const Experiment& experiment, bool overwrite = false);
+  /// Opens an existing run database (read-write, or read-only for viewers).
+  static RunStore open(const std::filesystem::path& file, bool readOnly = false);
+
+  RunStore(RunStore&&) noexcept;
+  RunStore& operator=(RunStore&&) noexcept;
+  ~RunStore();
+
+  const std::filesystem::path& file() const;
+  Experiment experiment() const;
+  RunState state() const;
+
+  /// Atomically stores a generation: the new robots with their results, the population, stats and state.
+  void commitGeneration(const std::vector<StoredRobot>& newRobots, const GenerationStats& stats,
+                        const RunState& state);
+
+  std::optional<StoredRobot> robot(std::uint64_t id) const;
+  std::vector<StoredRobot> population(int generation) const;  ///< ranked, best first
+  std::vector<GenerationStats> stats() const;
+  /// Ancestors of `id` (breadth-first, each once), with the robot itself first.
+  std::vector<StoredRobot> lineage(std::uint64_t id) const;
+  /// Ids of robots that have `id` as a parent.
+  std::vector<std::uint64_t> children(std::uint64_t id) const;
+  /// All robots (id order) — for genealogy views and comparison tests. Genomes included.
+  std::vector<StoredRobot> allRobots() const;
+  /// Free-form key/value metadata (e.g. "status": running/finished, "executor").
+  void setMeta(const std::string& key, const std::string& value);
+  std::optional<std::string> meta(const std::string& key) const;
+
+ private:
+  struct Impl;
+  explicit RunStore(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace recolab::evolution

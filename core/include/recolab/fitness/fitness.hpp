@@ -1,0 +1,79 @@
+#pragma once
+/// @file Fitness functions: small observers of an evaluation, chosen by name from a registry (SPEC §5).
+/// Adding one is one file in core/src/fitness plus its test.
+
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "recolab/arena/arena.hpp"
+#include "recolab/body/body.hpp"
+#include "recolab/sim/simulation.hpp"
+
+namespace recolab::fitness {
+
+/// Fitness settings, part of the experiment file ("fitness": {...}).
+struct FitnessConfig {
+  std::string name = "distance";  ///< distance | goal | astar | astar-replan | nsga2
+  int trials = 1;                 ///< TR: trials per robot (different noise seeds); the best counts
+  double cellSize = 0.05;         ///< A* grid cell, m
+  int maxParts = 15;              ///< astar: robots with more parts score 0 (astar-replan: no limit)
+  double stationarySpeed = 0.01;  ///< m/s: slower than this in a control step counts as stationary
+  double trackingWeight = 1.0;    ///< weight of the path-tracking term (astar-replan default 2.0)
+  double replanInterval = 1.0;    ///< s between A* replans (astar-replan)
+  /// nsga2: which terms to maximise (names as in Score::terms), e.g. {"f_a","f_d","f_t"}.
+  std::vector<std::string> objectives{"f_a", "f_d", "f_t"};
+  /// nsga2: which scalar fitness is reported for plots ("astar" terms are computed underneath).
+  std::string base = "astar";
+  bool operator==(const FitnessConfig&) const = default;
+};
+Json toJson(const FitnessConfig& c);
+/// Throws FieldError on unknown names, trials < 1, cellSize <= 0, unknown objectives.
+FitnessConfig fitnessConfigFromJson(const JsonCursor& c);
+
+/// What a fitness function knows about the evaluation it observes.
+struct FitnessContext {
+  const arena::Arena* arena = nullptr;
+  arena::Goal goal;           ///< unused by "distance"
+  arena::Pose2 start;         ///< the start pose of this evaluation
+  int parts = 0;              ///< body part count
+  double footprintRadius = 0; ///< m, for obstacle inflation
+  double seconds = 0;         ///< evaluation length T, s
+  double controlPeriod = 0;   ///< s between observe() calls
+};
+
+/// The result of one evaluation: the scalar fitness, its named terms (for plots and NSGA-II), and whether
+/// the goal was reached (and when).
+struct Score {
+  double fitness = 0.0;
+  std::vector<std::pair<std::string, double>> terms;
+  bool reachedGoal = false;
+  double reachTime = -1.0;  ///< s, or -1
+  bool operator==(const Score&) const = default;
+  /// The value of a term, or `fallback`.
+  double term(const std::string& name, double fallback = 0.0) const;
+};
+
+/// One evaluation's fitness observer. begin() is called after reset, observe() after every control step;
+/// returning false from observe() ends the evaluation early (e.g. goal reached).
+class FitnessFunction : public sim::StepObserver {
+ public:
+  /// Score computed before simulating, if the function can decide without it (e.g. A*: too many parts or no
+  /// path → 0). Then the evaluation is skipped.
+  virtual std::optional<Score> precheck() const { return std::nullopt; }
+  /// Score after the evaluation (or after it ended early).
+  virtual Score score() const = 0;
+};
+
+/// Creates the fitness function named in `config` for one evaluation; throws Error for unknown names or a
+/// context it cannot use (e.g. a goal-based fitness without a goal).
+std::unique_ptr<FitnessFunction> makeFitness(const FitnessConfig& config, const FitnessContext& context);
+
+/// Names of all registered fitness functions.
+std::vector<std::string> fitnessNames();
+
+/// True if this fitness selects with NSGA-II (multi-objective) rather than by the scalar fitness.
+bool isMultiObjective(const FitnessConfig& config);
+
+}  // namespace recolab::fitness

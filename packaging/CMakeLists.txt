@@ -1,3 +1,48 @@
-# Installation of shipped data and the Debian package (CPack).
+# Installation of shipped data, desktop integration, man pages, and the Debian package (cpack -G DEB).
+
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/arenas ${PROJECT_SOURCE_DIR}/presets ${PROJECT_SOURCE_DIR}/examples
-        DESTINATION ${RECOLAB_DATA_INSTALL_DIR} OPTIONAL)
+        DESTINATION ${RECOLAB_DATA_INSTALL_DIR})
+install(FILES ${CMAKE_CURRENT_SOURCE_DIR}/recolab.desktop DESTINATION ${CMAKE_INSTALL_DATADIR}/applications)
+install(FILES ${PROJECT_SOURCE_DIR}/resources/recolab.svg
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/icons/hicolor/scalable/apps)
+install(FILES ${CMAKE_CURRENT_SOURCE_DIR}/slurm/recolab.sbatch DESTINATION ${RECOLAB_DATA_INSTALL_DIR}/slurm OPTIONAL)
+
+# Man pages generated from each program's --help (help2man), so they never drift from the code.
+find_program(HELP2MAN help2man)
+if(HELP2MAN)
+  set(man_dir ${CMAKE_CURRENT_BINARY_DIR}/man)
+  set(man_pages "")
+  foreach(prog recolab-cli recolab)
+    if(NOT TARGET ${prog})
+      continue()
+    endif()
+    add_custom_command(OUTPUT ${man_dir}/${prog}.1.gz
+      COMMAND ${CMAKE_COMMAND} -E make_directory ${man_dir}
+      COMMAND ${CMAKE_COMMAND} -E env QT_QPA_PLATFORM=offscreen
+              ${HELP2MAN} --no-info --no-discard-stderr --section=1 --name=${prog}
+              --output=${man_dir}/${prog}.1 $<TARGET_FILE:${prog}>
+      COMMAND gzip -9nf ${man_dir}/${prog}.1
+      DEPENDS ${prog} VERBATIM)
+    list(APPEND man_pages ${man_dir}/${prog}.1.gz)
+  endforeach()
+  add_custom_target(recolab_man ALL DEPENDS ${man_pages})
+  install(FILES ${man_pages} DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+endif()
+
+set(CPACK_GENERATOR "DEB")
+set(CPACK_PACKAGE_NAME "recolab")
+set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "Workbench for co-evolving modular robot bodies and brains")
+set(CPACK_PACKAGE_DESCRIPTION "ReCoLab co-evolves the body and neural controller of RoboGen-style modular robots in a
+ deterministic Bullet simulation, with optional lifetime reinforcement learning (ReCoAl). It includes a Qt workbench
+ (arena editor, live plots, genealogy, 3D replay) and a command line, and exports STL parts and Arduino code.")
+set(CPACK_PACKAGE_CONTACT "ReCoLab developers <recolab@localhost>")
+set(CPACK_PACKAGING_INSTALL_PREFIX "/usr")
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_ARCHITECTURE amd64)
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+# Runtime tools the package uses but does not link: Mesa for the 3D view, admesh for mesh checks is optional.
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "libgl1-mesa-dri, admesh, arduino-mk, openmpi-bin")
+set(CPACK_STRIP_FILES ON)
+include(CPack)

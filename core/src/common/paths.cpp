@@ -23,7 +23,9 @@ std::vector<fs::path> dataDirectories() {
   if (const char* env = std::getenv("RECOLAB_DATA_DIR"); env && *env) dirs.emplace_back(env);
   if (auto exe = executableDirectory(); !exe.empty()) dirs.push_back(exe.parent_path() / "share" / "recolab");
   dirs.emplace_back(RECOLAB_INSTALL_DATA_DIR);
-  dirs.emplace_back(RECOLAB_SOURCE_DATA_DIR);
+  // RECOLAB_NO_SOURCE_DATA=1 hides the source tree, so tests can prove an installed copy is self-contained.
+  const char* noSource = std::getenv("RECOLAB_NO_SOURCE_DATA");
+  if (!(noSource && *noSource == '1')) dirs.emplace_back(RECOLAB_SOURCE_DATA_DIR);
   return dirs;
 }
 

@@ -8,7 +8,8 @@
 namespace recolab {
 
 /// Directories searched for shipped data, in order: $RECOLAB_DATA_DIR, the installed share directory
-/// relative to the executable (../share/recolab), the configured install prefix, the source tree.
+/// relative to the executable (../share/recolab), the configured install prefix, the source tree (unless
+/// $RECOLAB_NO_SOURCE_DATA=1).
 std::vector<std::filesystem::path> dataDirectories();
 
 /// Finds a shipped data file, e.g. dataFile("arenas/open.json"); throws Error listing the places searched.

@@ -1,0 +1,77 @@
+// Simulation settings: derived step counts and the JSON form (every field optional, defaults are RoboGen's).
+
+#include "recolab/sim/config.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace recolab::sim {
+
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// A strictly positive, finite field (a time step or a limit of 0 would make the simulation meaningless).
+double positive(const JsonCursor& c, std::string_view key, double fallback) {
+  auto f = c.optional(key);
+  if (!f) return fallback;
+  const double v = f->getDouble();
+  if (!(v > 0.0) || !std::isfinite(v)) f->fail("must be a positive number, got " + f->value().dump());
+  return v;
+}
+}  // namespace
+
+int SimConfig::stepsPerControl() const {
+  const double steps = std::round(1.0 / (actuationHz * timeStep));
+  return std::max(1, static_cast<int>(steps));
+}
+
+int SimConfig::controlSteps() const {
+  const double period = stepsPerControl() * timeStep;
+  return std::max(0, static_cast<int>(std::round(seconds / period)));
+}
+
+Json toJson(const SimConfig& c) {
+  return Json{{"timeStep", c.timeStep},
+              {"actuationHz", c.actuationHz},
+              {"seconds", c.seconds},
+              {"gravity", c.gravity},
+              {"solverIterations", c.solverIterations},
+              {"maxLinearVelocity", c.maxLinearVelocity},
+              {"maxAngularVelocity", c.maxAngularVelocity},
+              {"maxSeparation", c.maxSeparation},
+              {"servo",
+               {{"maxVelocity", c.servo.maxVelocity},
+                {"maxTorque", c.servo.maxTorque},
+                {"proportionalGain", c.servo.proportionalGain},
+                {"rangeDeg", c.servo.rangeDeg}}},
+              {"noise", {{"sensorSigma", c.noise.sensorSigma}, {"motorFraction", c.noise.motorFraction}}}};
+}
+
+SimConfig simConfigFromJson(const JsonCursor& c) {
+  c.requireObject();
+  SimConfig s;
+  s.timeStep = positive(c, "timeStep", s.timeStep);
+  s.actuationHz = positive(c, "actuationHz", s.actuationHz);
+  s.seconds = positive(c, "seconds", s.seconds);
+  s.gravity = c.getDoubleIn("gravity", s.gravity, 0.0, 1e3);
+  s.solverIterations = static_cast<int>(c.getIntIn("solverIterations", s.solverIterations, 1, 1000));
+  s.maxLinearVelocity = positive(c, "maxLinearVelocity", s.maxLinearVelocity);
+  s.maxAngularVelocity = positive(c, "maxAngularVelocity", s.maxAngularVelocity);
+  s.maxSeparation = positive(c, "maxSeparation", s.maxSeparation);
+  if (auto servo = c.optional("servo")) {
+    servo->requireObject();
+    s.servo.maxVelocity = servo->getDoubleIn("maxVelocity", s.servo.maxVelocity, 0.0, kInf);
+    s.servo.maxTorque = servo->getDoubleIn("maxTorque", s.servo.maxTorque, 0.0, kInf);
+    s.servo.proportionalGain = servo->getDoubleIn("proportionalGain", s.servo.proportionalGain, 0.0, kInf);
+    s.servo.rangeDeg = servo->getDoubleIn("rangeDeg", s.servo.rangeDeg, 0.0, 180.0);
+  }
+  if (auto noise = c.optional("noise")) {
+    noise->requireObject();
+    s.noise.sensorSigma = noise->getDoubleIn("sensorSigma", s.noise.sensorSigma, 0.0, kInf);
+    s.noise.motorFraction = noise->getDoubleIn("motorFraction", s.noise.motorFraction, 0.0, 1.0);
+  }
+  return s;
+}
+
+}  // namespace recolab::sim

@@ -1,0 +1,462 @@
+// The Bullet world behind Simulation. Layout of one step (stepPhysics):
+//   servo commands -> btDiscreteDynamicsWorld::stepSimulation (one fixed step) -> sensors -> divergence check.
+// Design choices (measured, see docs/performance-sim.md):
+// - one btRigidBody per group of rigidly connected links (btCompoundShape of boxes, no dynamic AABB tree:
+//   the tree's traversal allocates a stack on every query and our compounds have few children);
+// - hinges are btHingeConstraints, servos their angular motors;
+// - btSimpleBroadphase: with a handful of objects its O(n²) pair scan beats a tree, and its state is just
+//   the pair cache, which reset() empties, so an episode after reset is bit-identical to a fresh one;
+// - floor is a static plane, walls and obstacles static boxes, all in the static collision group so IR
+//   rays can select them with a filter mask.
+// No Bullet type leaves this file.
+
+#include "recolab/sim/simulation.hpp"
+
+#include <btBulletDynamicsCommon.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+#include "recolab/body/parts.hpp"
+#include "recolab/common/error.hpp"
+#include "recolab/common/rng.hpp"
+#include "robot_model.hpp"
+
+namespace recolab::sim {
+
+namespace {
+
+using Eigen::Isometry3d;
+using Eigen::Vector3d;
+using detail::RobotModel;
+
+constexpr double kDegToRad = std::numbers::pi / 180.0;
+constexpr double kRadToDeg = 180.0 / std::numbers::pi;
+
+// Sensor models (SPEC §9, RoboGen's src/model/sensors).
+constexpr double kIrRange = 0.255;                 // m
+constexpr double kLightSlope = 0.26530016;         // 1/deg, angular factor 1/(1+exp(slope·deg − offset))
+constexpr double kLightOffset = 4.80599073;
+constexpr double kLightDistanceScale = 0.15634027;  // m², distance factor min(1, scale/d²)
+// RoboGen declares a 15° half-aperture but its update() accepts any light within 42° of the sensor axis and
+// lets the angular factor (0.0023 at 42°) do the rest; we follow the code, not the constant.
+constexpr double kLightCutoffDeg = 42.0;
+
+// Surfaces: Bullet multiplies the two frictions of a contact, so robot parts carry 1 and the arena's
+// floor/walls carry arena.friction; the contact then uses exactly the arena's value.
+constexpr double kRobotFriction = 1.0;
+// Collision pools sized for one small robot (Bullet's defaults of 4096 cost megabytes per Simulation).
+constexpr int kPoolSize = 256;
+
+btVector3 bt(const Vector3d& v) {
+  return {static_cast<btScalar>(v.x()), static_cast<btScalar>(v.y()), static_cast<btScalar>(v.z())};
+}
+btTransform bt(const Isometry3d& t) {
+  const Eigen::Matrix3d& r = t.linear();
+  btMatrix3x3 m(static_cast<btScalar>(r(0, 0)), static_cast<btScalar>(r(0, 1)), static_cast<btScalar>(r(0, 2)),
+                static_cast<btScalar>(r(1, 0)), static_cast<btScalar>(r(1, 1)), static_cast<btScalar>(r(1, 2)),
+                static_cast<btScalar>(r(2, 0)), static_cast<btScalar>(r(2, 1)), static_cast<btScalar>(r(2, 2)));
+  return btTransform(m, bt(Vector3d(t.translation())));
+}
+
+bool finite(const btVector3& v) { return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z()); }
+
+// Closest hit along a ray, skipping one collision object (a light sensor's own body).
+struct RayIgnoring : btCollisionWorld::ClosestRayResultCallback {
+  RayIgnoring(const btVector3& from, const btVector3& to, const btCollisionObject* ignore)
+      : ClosestRayResultCallback(from, to), ignore_(ignore) {}
+  bool needsCollision(btBroadphaseProxy* proxy) const override {
+    if (static_cast<const btCollisionObject*>(proxy->m_clientObject) == ignore_) return false;
+    return ClosestRayResultCallback::needsCollision(proxy);
+  }
+  const btCollisionObject* ignore_;
+};
+
+}  // namespace
+
+struct Simulation::Impl {
+  SimConfig config;
+  RobotModel model;
+  arena::Arena arena;
+  Isometry3d startFrame = Isometry3d::Identity();  // robot frame in the world at the start
+
+  // Bullet objects, in construction order. ~Impl takes bodies and constraints out of the world first, then
+  // members die in reverse order (constraints, bodies, shapes, world, solver, broadphase, dispatcher).
+  std::unique_ptr<btDefaultCollisionConfiguration> collisionConfig;
+  std::unique_ptr<btCollisionDispatcher> dispatcher;
+  std::unique_ptr<btSimpleBroadphase> broadphase;
+  std::unique_ptr<btSequentialImpulseConstraintSolver> solver;
+  std::unique_ptr<btDiscreteDynamicsWorld> world;
+  std::vector<std::unique_ptr<btCollisionShape>> shapes;
+  std::vector<std::unique_ptr<btRigidBody>> statics;
+  std::vector<std::unique_ptr<btRigidBody>> bodies;  // robot bodies, model order
+  std::vector<std::unique_ptr<btHingeConstraint>> hinges;  // model joint order
+  std::vector<btTransform> startTransforms;
+
+  // Per-episode state.
+  Rng rng{1};
+  std::vector<double> targets;     // rad, per motor
+  std::vector<double> sensors;     // IoLayout order
+  btVector3 prevCoreVelocity{0, 0, 0};
+  std::uint64_t episodeSteps = 0;
+  std::uint64_t totalSteps = 0;
+  bool valid = true;
+  std::string invalidReason;
+
+  // Derived constants.
+  double dt = 0.005;
+  double rangeRad = 0.0;
+  btScalar maxImpulse = 0;
+
+  ~Impl() {
+    if (!world) return;
+    for (auto& h : hinges) world->removeConstraint(h.get());
+    for (auto& b : bodies) world->removeRigidBody(b.get());
+    for (auto& b : statics) world->removeRigidBody(b.get());
+  }
+
+  btBoxShape* box(const Vector3d& halfExtents) {
+    auto s = std::make_unique<btBoxShape>(bt(halfExtents));
+    auto* raw = s.get();
+    shapes.push_back(std::move(s));
+    return raw;
+  }
+
+  void addStatic(btCollisionShape* shape, const btTransform& t) {
+    btRigidBody::btRigidBodyConstructionInfo info(0, nullptr, shape);
+    info.m_startWorldTransform = t;
+    info.m_friction = static_cast<btScalar>(arena.friction);
+    auto b = std::make_unique<btRigidBody>(info);
+    world->addRigidBody(b.get(), btBroadphaseProxy::StaticFilter,
+                        btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::StaticFilter);
+    statics.push_back(std::move(b));
+  }
+
+  void buildArena() {
+    auto plane = std::make_unique<btStaticPlaneShape>(btVector3(0, 0, 1), 0);
+    addStatic(plane.get(), btTransform::getIdentity());
+    shapes.push_back(std::move(plane));
+    if (arena.wallHeight > 0) {
+      const double h = arena.wallHeight, t = arena.wallThickness;
+      const double hx = arena.sizeX / 2, hy = arena.sizeY / 2;
+      // Walls stand just outside the arena and overlap at the corners so nothing slips out diagonally.
+      auto* xWall = box({t / 2, hy + t, h / 2});
+      auto* yWall = box({hx + t, t / 2, h / 2});
+      for (double s : {-1.0, 1.0}) {
+        addStatic(xWall, btTransform(btQuaternion::getIdentity(), bt(Vector3d(s * (hx + t / 2), 0, h / 2))));
+        addStatic(yWall, btTransform(btQuaternion::getIdentity(), bt(Vector3d(0, s * (hy + t / 2), h / 2))));
+      }
+    }
+    for (const auto& o : arena.obstacles) {
+      auto* shape = box({o.sizeX / 2, o.sizeY / 2, o.sizeZ / 2});
+      addStatic(shape, btTransform(btQuaternion(btVector3(0, 0, 1), static_cast<btScalar>(o.yaw)),
+                                   bt(Vector3d(o.x, o.y, o.sizeZ / 2))));
+    }
+  }
+
+  void buildRobot() {
+    for (const auto& mb : model.bodies) {
+      // No dynamic AABB tree (see the file comment).
+      auto compound = std::make_unique<btCompoundShape>(false, static_cast<int>(mb.boxes.size()));
+      for (const auto& b : mb.boxes) compound->addChildShape(bt(b.pose), box(b.halfExtents));
+      btRigidBody::btRigidBodyConstructionInfo info(static_cast<btScalar>(mb.mass), nullptr, compound.get(),
+                                                    bt(mb.inertia));
+      info.m_startWorldTransform = bt(startFrame * mb.pose);
+      info.m_friction = static_cast<btScalar>(kRobotFriction);
+      auto body = std::make_unique<btRigidBody>(info);
+      body->setActivationState(DISABLE_DEACTIVATION);
+      body->setUserIndex(static_cast<int>(bodies.size()));
+      world->addRigidBody(body.get(), btBroadphaseProxy::DefaultFilter, btBroadphaseProxy::AllFilter);
+      startTransforms.push_back(body->getWorldTransform());
+      bodies.push_back(std::move(body));
+      shapes.push_back(std::move(compound));
+    }
+    for (const auto& j : model.joints) {
+      auto hinge = std::make_unique<btHingeConstraint>(*bodies[static_cast<std::size_t>(j.bodyA)],
+                                                       *bodies[static_cast<std::size_t>(j.bodyB)], bt(j.frameA),
+                                                       bt(j.frameB), false);
+      world->addConstraint(hinge.get(), /*disableCollisionsBetweenLinkedBodies=*/true);
+      hinges.push_back(std::move(hinge));
+    }
+  }
+
+  void fail(const std::string& what) {
+    valid = false;
+    std::ostringstream s;
+    s << "t=" << static_cast<double>(episodeSteps) * dt << " s (step " << episodeSteps << "): " << what;
+    invalidReason = s.str();
+  }
+
+  // World pose of a frame attached to a robot body.
+  btTransform framePose(const detail::ModelFrame& f, const btTransform& inBody) const {
+    return bodies[static_cast<std::size_t>(f.body)]->getWorldTransform() * inBody;
+  }
+
+  double readIr(const btTransform& frame) const {
+    const btVector3 from = frame.getOrigin();
+    const btVector3 to = from + frame.getBasis().getColumn(0) * static_cast<btScalar>(kIrRange);
+    btCollisionWorld::ClosestRayResultCallback ray(from, to);
+    ray.m_collisionFilterMask = btBroadphaseProxy::StaticFilter;  // the arena only: the robot is transparent
+    world->rayTest(from, to, ray);
+    if (!ray.hasHit()) return 0.0;
+    return 1.0 - static_cast<double>(ray.m_closestHitFraction);
+  }
+
+  double readLight(const btTransform& frame, const btCollisionObject* own) const {
+    double total = 0.0;
+    const btVector3 from = frame.getOrigin();
+    const btVector3 axis = frame.getBasis().getColumn(0);
+    for (const auto& light : arena.lights) {
+      const btVector3 to(static_cast<btScalar>(light.x), static_cast<btScalar>(light.y), static_cast<btScalar>(light.z));
+      const btVector3 d = to - from;
+      const double dist = d.length();
+      if (!(dist > 0.0)) continue;
+      const double cosAngle = std::clamp(static_cast<double>(axis.dot(d)) / dist, -1.0, 1.0);
+      const double deg = std::acos(cosAngle) * kRadToDeg;
+      if (deg >= kLightCutoffDeg) continue;
+      RayIgnoring ray(from, to, own);
+      world->rayTest(from, to, ray);
+      if (ray.hasHit()) continue;  // occluded
+      const double angular = 1.0 / (1.0 + std::exp(kLightSlope * deg - kLightOffset));
+      const double distance = std::min(1.0, kLightDistanceScale / (dist * dist));
+      total += light.intensity * angular * distance;
+    }
+    return std::clamp(total, 0.0, 1.0);
+  }
+
+  // Reads every sensor into `sensors`. `accelerate` is false at reset (the robot is at rest by definition).
+  void updateSensors(bool measure) {
+    btRigidBody& core = *bodies[static_cast<std::size_t>(model.core.body)];
+    const btTransform coreWorld = core.getWorldTransform() * coreInBody;
+    const btVector3 rel = core.getWorldTransform().getBasis() * coreInBody.getOrigin();
+    const btVector3 v = core.getVelocityInLocalPoint(rel);
+    const btVector3 accel = measure ? (v - prevCoreVelocity) / static_cast<btScalar>(dt) : btVector3(0, 0, 0);
+    prevCoreVelocity = v;
+    // Specific force: what an accelerometer feels (acceleration minus gravity), in the core's frame.
+    const btVector3 f = coreWorld.getBasis().transpose() * (accel + btVector3(0, 0, static_cast<btScalar>(config.gravity)));
+    const btVector3 w = coreWorld.getBasis().transpose() * core.getAngularVelocity();
+    sensors[0] = f.x();
+    sensors[1] = f.y();
+    sensors[2] = f.z();
+    sensors[3] = w.x();
+    sensors[4] = w.y();
+    sensors[5] = w.z();
+    for (std::size_t i = 0; i < model.sensors.size(); ++i) {
+      const auto& s = model.sensors[i];
+      const btTransform frame = framePose(s.frame, sensorInBody[i]);
+      sensors[body::kImuInputs + i] = s.type == body::PartType::IrSensor
+                                          ? readIr(frame)
+                                          : readLight(frame, bodies[static_cast<std::size_t>(s.frame.body)].get());
+    }
+    if (config.noise.sensorSigma > 0) {
+      for (double& x : sensors) x += rng.normal(0.0, config.noise.sensorSigma);
+    }
+  }
+
+  void checkDivergence() {
+    const double maxV2 = config.maxLinearVelocity * config.maxLinearVelocity;
+    const double maxW2 = config.maxAngularVelocity * config.maxAngularVelocity;
+    for (std::size_t i = 0; i < bodies.size(); ++i) {
+      const btRigidBody& b = *bodies[i];
+      const btVector3& p = b.getWorldTransform().getOrigin();
+      const btVector3& v = b.getLinearVelocity();
+      const btVector3& w = b.getAngularVelocity();
+      const std::string& label = model.bodies[i].label;
+      if (!finite(p) || !finite(v) || !finite(w)) {
+        fail("part '" + label + "': position or velocity is not finite");
+        return;
+      }
+      if (v.length2() > maxV2) {
+        fail("part '" + label + "': linear velocity " + std::to_string(v.length()) + " m/s exceeds " +
+             std::to_string(config.maxLinearVelocity) + " m/s");
+        return;
+      }
+      if (w.length2() > maxW2) {
+        fail("part '" + label + "': angular velocity " + std::to_string(w.length()) + " rad/s exceeds " +
+             std::to_string(config.maxAngularVelocity) + " rad/s");
+        return;
+      }
+    }
+    const double maxSep2 = config.maxSeparation * config.maxSeparation;
+    for (std::size_t j = 0; j < hinges.size(); ++j) {
+      const btHingeConstraint& h = *hinges[j];
+      const btVector3 a = h.getRigidBodyA().getWorldTransform() * h.getAFrame().getOrigin();
+      const btVector3 b = h.getRigidBodyB().getWorldTransform() * h.getBFrame().getOrigin();
+      const double sep2 = (a - b).length2();
+      if (!(sep2 <= maxSep2)) {
+        fail("hinge '" + model.joints[j].partId + "': its two sides separated by " + std::to_string(std::sqrt(sep2)) +
+             " m (limit " + std::to_string(config.maxSeparation) + " m)");
+        return;
+      }
+    }
+  }
+
+  // Cached Bullet forms of the model's frames (converted once, not every step).
+  std::vector<btTransform> sensorInBody;
+  std::vector<btTransform> linkInBody;
+  btTransform coreInBody = btTransform::getIdentity();
+};
+
+Simulation::Simulation(const robot::Robot& robot, const arena::Arena& arena, const SimConfig& config,
+                       const arena::Pose2* start)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& s = *impl_;
+  s.config = config;
+  s.arena = arena;
+  if (!(config.timeStep > 0) || !(config.actuationHz > 0) || !std::isfinite(config.timeStep))
+    throw Error("simulation config: timeStep and actuationHz must be positive");
+  if (!(config.solverIterations >= 1)) throw Error("simulation config: solverIterations must be at least 1");
+  s.model = detail::buildRobotModel(robot.body);
+  s.dt = config.timeStep;
+  s.rangeRad = config.servo.rangeDeg * kDegToRad;
+  s.maxImpulse = static_cast<btScalar>(config.servo.maxTorque * config.timeStep);
+
+  const arena::Pose2 pose = start ? *start : arena.start();
+  s.startFrame = Isometry3d::Identity();
+  s.startFrame.translate(Vector3d(pose.x, pose.y, -s.model.minZ));
+  s.startFrame.rotate(Eigen::AngleAxisd(pose.yaw, Vector3d::UnitZ()));
+
+  btDefaultCollisionConstructionInfo cci;
+  cci.m_defaultMaxPersistentManifoldPoolSize = kPoolSize;
+  cci.m_defaultMaxCollisionAlgorithmPoolSize = kPoolSize;
+  s.collisionConfig = std::make_unique<btDefaultCollisionConfiguration>(cci);
+  s.dispatcher = std::make_unique<btCollisionDispatcher>(s.collisionConfig.get());
+  const int objects = static_cast<int>(s.model.bodies.size() + arena.obstacles.size()) + 8;
+  s.broadphase = std::make_unique<btSimpleBroadphase>(objects);
+  s.solver = std::make_unique<btSequentialImpulseConstraintSolver>();
+  s.world = std::make_unique<btDiscreteDynamicsWorld>(s.dispatcher.get(), s.broadphase.get(), s.solver.get(),
+                                                      s.collisionConfig.get());
+  s.world->setGravity(btVector3(0, 0, static_cast<btScalar>(-config.gravity)));
+  s.world->getSolverInfo().m_numIterations = config.solverIterations;
+
+  s.buildArena();
+  s.buildRobot();
+  for (const auto& sensor : s.model.sensors) s.sensorInBody.push_back(bt(sensor.frame.inBody));
+  for (const auto& link : s.model.links) s.linkInBody.push_back(bt(link.inBody));
+  s.coreInBody = bt(s.model.core.inBody);
+  s.targets.assign(s.model.motorJoints.size(), 0.0);
+  s.sensors.assign(static_cast<std::size_t>(body::kImuInputs) + s.model.sensors.size(), 0.0);
+  reset(1);
+}
+
+Simulation::~Simulation() = default;
+
+void Simulation::reset(std::uint64_t seed) {
+  Impl& s = *impl_;
+  btOverlappingPairCache* pairs = s.broadphase->getOverlappingPairCache();
+  for (std::size_t i = 0; i < s.bodies.size(); ++i) {
+    btRigidBody& b = *s.bodies[i];
+    // Drop every contact pair (and its manifold and warm-start impulses) involving this body.
+    pairs->removeOverlappingPairsContainingProxy(b.getBroadphaseHandle(), s.dispatcher.get());
+    b.setWorldTransform(s.startTransforms[i]);
+    b.setInterpolationWorldTransform(s.startTransforms[i]);
+    b.setLinearVelocity(btVector3(0, 0, 0));
+    b.setAngularVelocity(btVector3(0, 0, 0));
+    b.setInterpolationLinearVelocity(btVector3(0, 0, 0));
+    b.setInterpolationAngularVelocity(btVector3(0, 0, 0));
+    b.clearForces();
+    b.updateInertiaTensor();
+    b.setHitFraction(1);
+    b.setDeactivationTime(0);
+    b.forceActivationState(DISABLE_DEACTIVATION);
+    s.world->updateSingleAabb(&b);
+  }
+  for (std::size_t j = 0; j < s.hinges.size(); ++j) {
+    btHingeConstraint& h = *s.hinges[j];
+    h.internalSetAppliedImpulse(0);
+    h.enableAngularMotor(s.model.joints[j].active, 0, s.maxImpulse);
+  }
+  s.solver->reset();
+  s.solver->setRandSeed(0);
+  s.rng.seedWith(seed);
+  std::fill(s.targets.begin(), s.targets.end(), 0.0);
+  s.episodeSteps = 0;
+  s.valid = true;
+  s.invalidReason.clear();
+  s.prevCoreVelocity.setZero();
+  s.updateSensors(false);
+}
+
+int Simulation::inputCount() const { return static_cast<int>(impl_->sensors.size()); }
+int Simulation::motorCount() const { return static_cast<int>(impl_->targets.size()); }
+const SimConfig& Simulation::config() const { return impl_->config; }
+std::span<const double> Simulation::sensors() const { return impl_->sensors; }
+
+void Simulation::setMotorTargets(std::span<const double> outputs) {
+  Impl& s = *impl_;
+  if (outputs.size() != s.targets.size())
+    throw Error("setMotorTargets: expected " + std::to_string(s.targets.size()) + " outputs, got " +
+                std::to_string(outputs.size()));
+  const double noise = s.config.noise.motorFraction;
+  for (std::size_t i = 0; i < outputs.size(); ++i) {
+    double out = outputs[i];
+    if (noise > 0) out += s.rng.uniform(-noise, noise) * out;
+    out = std::clamp(out, 0.0, 1.0);
+    s.targets[i] = (out * 2.0 - 1.0) * s.rangeRad;
+  }
+}
+
+bool Simulation::stepPhysics() {
+  Impl& s = *impl_;
+  if (!s.valid) return false;
+  const ServoConfig& servo = s.config.servo;
+  // RoboGen's servo: proportional velocity control, the motor impulse capped by the servo torque.
+  for (std::size_t m = 0; m < s.targets.size(); ++m) {
+    btHingeConstraint& h = *s.hinges[static_cast<std::size_t>(s.model.motorJoints[m])];
+    const double angle = h.getHingeAngle();
+    const double v = std::clamp(-servo.proportionalGain * (angle - s.targets[m]) / s.dt, -servo.maxVelocity,
+                                servo.maxVelocity);
+    h.enableAngularMotor(true, static_cast<btScalar>(v), s.maxImpulse);
+  }
+  s.world->stepSimulation(static_cast<btScalar>(s.dt), 0, static_cast<btScalar>(s.dt));
+  ++s.episodeSteps;
+  ++s.totalSteps;
+  s.checkDivergence();
+  if (!s.valid) return false;
+  s.updateSensors(true);
+  return true;
+}
+
+bool Simulation::stepControl() {
+  const int n = impl_->config.stepsPerControl();
+  for (int i = 0; i < n; ++i) {
+    if (!stepPhysics()) return false;
+  }
+  return true;
+}
+
+double Simulation::time() const { return static_cast<double>(impl_->episodeSteps) * impl_->dt; }
+
+CorePose Simulation::corePose() const {
+  const Impl& s = *impl_;
+  const btTransform t = s.framePose(s.model.core, s.coreInBody);
+  const btMatrix3x3& r = t.getBasis();
+  return {t.getOrigin().x(), t.getOrigin().y(), t.getOrigin().z(), std::atan2(r[1][0], r[0][0])};
+}
+
+bool Simulation::valid() const { return impl_->valid; }
+const std::string& Simulation::invalidReason() const { return impl_->invalidReason; }
+
+std::vector<double> Simulation::jointAngles() const {
+  std::vector<double> out;
+  out.reserve(impl_->targets.size());
+  for (int j : impl_->model.motorJoints) out.push_back(impl_->hinges[static_cast<std::size_t>(j)]->getHingeAngle());
+  return out;
+}
+
+void Simulation::linkPoses(std::vector<LinkPose>& out) const {
+  const Impl& s = *impl_;
+  for (std::size_t i = 0; i < s.model.links.size(); ++i) {
+    const btTransform t = s.framePose(s.model.links[i], s.linkInBody[i]);
+    const btQuaternion q = t.getRotation();
+    out.push_back({static_cast<float>(t.getOrigin().x()), static_cast<float>(t.getOrigin().y()),
+                   static_cast<float>(t.getOrigin().z()), static_cast<float>(q.w()), static_cast<float>(q.x()),
+                   static_cast<float>(q.y()), static_cast<float>(q.z())});
+  }
+}
+
+std::uint64_t Simulation::physicsSteps() const { return impl_->totalSteps; }
+
+}  // namespace recolab::sim

@@ -2,6 +2,17 @@
 /// @file Body variation: random bodies, the six mutation operators and subtree crossover (SPEC §1).
 /// Every operator returns a valid tree; an operator whose result violates the constraints is retried up
 /// to `maxAttempts` times, after which the parent is returned unchanged (a clone).
+///
+/// The brain is not touched here: whenever an operator changed the body, the caller must call
+/// brain::adaptToBody(brain, body, rng, config) so input/output neurons follow the new sensors and motors.
+///
+/// Operators: node insertion adds a random part at a random slot; if the slot is taken, the new part goes
+/// between the parent and that child (which moves to a slot of the new part). Subtree removal drops a
+/// random non-core subtree. Subtree duplication copies a random subtree (fresh ids) to a random free slot.
+/// Subtree swap exchanges the positions of two disjoint subtrees. Node removal removes one part and moves its
+/// children up to its parent (first child into the freed slot, others into free slots). Parameter
+/// modification perturbs the parameters of one random part (Gaussian, clamped to [0,1]), or, for a part
+/// without parameters, turns it to a different orientation.
 
 #include <string>
 #include <vector>

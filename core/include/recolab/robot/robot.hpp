@@ -20,6 +20,9 @@ struct Provenance {
   bool operator==(const Provenance&) const = default;
 };
 
+Json provenanceToJson(const Provenance& p);
+Provenance provenanceFromJson(const JsonCursor& c);
+
 struct Robot {
   std::string name = "robot";
   body::Body body;
@@ -45,7 +48,14 @@ std::optional<std::string> checkRobot(const Robot& robot, const body::BodyConstr
 Json toJson(const Robot& robot);
 Robot robotFromJson(const JsonCursor& cursor);
 
-/// RoboGen's robot JSON (protobuf schema as JSON, SPEC §9).
+/// RoboGen's robot JSON (protobuf schema as JSON, SPEC §9). Slot numbers are mapped geometrically: RoboGen's
+/// core faces RIGHT(1), TOP(2), LEFT(0), BOTTOM(3) are ReCoLab's core slots 0..3 (+x, +y, -x, -y); its FRONT
+/// and BACK faces (4, 5) are out of the plane and rejected. A fixed brick's RoboGen slots 1..3 are its
+/// slots 0..2; a hinge's or parametric joint's child slot is RoboGen slot 1; every part hangs from its
+/// RoboGen slot 0. The parametric joint's third RoboGen parameter (rotation, fixed at 0 in planar builds)
+/// is written as 0. Neurons are reordered into ReCoLab's canonical order on import. ReCoLab-only data
+/// (name, brain kind, provenance) travel in an extra top-level "recolab" object so round trips are
+/// lossless; RoboGen import without it gives a recurrent brain.
 Json toRobogenJson(const Robot& robot);
 Robot robotFromRobogenJson(const JsonCursor& cursor);
 /// True if `j` looks like RoboGen's format (has body.part).

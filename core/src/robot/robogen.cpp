@@ -1,0 +1,313 @@
+// RoboGen's robot JSON (the protobuf message as JSON): import and export. See robot.hpp for the slot
+// mapping; the facts (face numbering, hinge slots, parameter ranges) come from RoboGen's PartList and
+// component models.
+
+#include <algorithm>
+#include <array>
+#include <map>
+#include <set>
+#include <variant>
+
+#include "recolab/robot/robot.hpp"
+
+namespace recolab::robot {
+
+namespace {
+
+using body::BodyNode;
+using body::PartType;
+
+// RoboGen core faces: LEFT 0 (-x), RIGHT 1 (+x), TOP 2, BOTTOM 3, FRONT 4, BACK 5.
+constexpr std::array<int, 4> kCoreToRobogen{1, 2, 0, 3};  // ReCoLab core slot -> RoboGen face
+constexpr int kRobogenCoreFaces = 6;
+// A RoboGen fixed brick hangs from face 0 (LEFT); its children use faces 1..3 (ReCoLab slots 0..2).
+constexpr int kBrickFirstChildFace = 1;
+// Hinges and the parametric joint: slot 0 toward the parent, slot 1 toward the child.
+constexpr int kTwoSidedChildSlot = 1;
+// The parametric joint's RoboGen parameters: length, tilt, rotation (rotation is 0 in planar builds).
+constexpr int kRobogenBarParams = 3;
+
+int toRobogenSlot(PartType parentType, int slot) {
+  switch (parentType) {
+    case PartType::Core: return kCoreToRobogen[static_cast<std::size_t>(slot)];
+    case PartType::FixedBrick: return slot + kBrickFirstChildFace;
+    default: return kTwoSidedChildSlot;
+  }
+}
+
+// ReCoLab slot for a RoboGen source slot, or a reason it cannot be mapped.
+std::variant<int, std::string> fromRobogenSlot(PartType parentType, long long s) {
+  if (parentType == PartType::Core) {
+    for (int i = 0; i < 4; ++i)
+      if (kCoreToRobogen[static_cast<std::size_t>(i)] == s) return i;
+    if (s >= 4 && s < kRobogenCoreFaces)
+      return std::string("core slot ") + std::to_string(s) + " (" + (s == 4 ? "front" : "back") +
+             " face) is out of the plane; ReCoLab bodies are planar (core slots 0-3)";
+    return "core slot " + std::to_string(s) + " out of range (0-3)";
+  }
+  if (parentType == PartType::FixedBrick) {
+    if (s >= kBrickFirstChildFace && s < kBrickFirstChildFace + 3) return static_cast<int>(s - kBrickFirstChildFace);
+    if (s == 4 || s == 5) return "fixed brick slot " + std::to_string(s) + " is out of the plane (use slots 1-3)";
+    return "fixed brick slot " + std::to_string(s) + " out of range (children use slots 1-3; 0 faces the parent)";
+  }
+  if (body::partSpec(parentType).childSlots == 0)
+    return std::string(body::partSpec(parentType).robogenType) + " is a leaf and takes no children";
+  if (s == kTwoSidedChildSlot) return 0;
+  return std::string(body::partSpec(parentType).robogenType) + " slot " + std::to_string(s) +
+         " out of range (its child slot is 1)";
+}
+
+const char* robogenNeuronType(brain::NeuronType t) {
+  switch (t) {
+    case brain::NeuronType::Linear: return "simple";
+    case brain::NeuronType::Sigmoid: return "sigmoid";
+    case brain::NeuronType::Oscillator: return "oscillator";
+  }
+  return "sigmoid";
+}
+
+void exportNode(const BodyNode& n, Json& parts, Json& connections) {
+  Json p = {{"id", n.id},
+            {"type", std::string(body::partSpec(n.type).robogenType)},
+            {"root", n.type == PartType::Core},
+            {"orientation", n.orientation}};
+  if (n.type == PartType::ParametricJoint) {
+    Json ev = Json::array();
+    for (double v : n.params) ev.push_back({{"paramValue", v}});
+    while (static_cast<int>(ev.size()) < kRobogenBarParams) ev.push_back({{"paramValue", 0.0}});
+    p["evolvableParam"] = std::move(ev);
+  }
+  parts.push_back(std::move(p));
+  for (const auto& c : n.children) {
+    connections.push_back(
+        {{"src", n.id}, {"dest", c.id}, {"srcSlot", toRobogenSlot(n.type, c.parentSlot)}, {"destSlot", 0}});
+    exportNode(c, parts, connections);
+  }
+}
+
+struct ImportedPart {
+  BodyNode node;
+  JsonCursor cursor;
+  std::vector<std::size_t> children;  // indices into the part list, in connection order
+  bool hasParent = false;
+};
+
+BodyNode buildTree(std::vector<ImportedPart>& parts, std::size_t i) {
+  BodyNode n = parts[i].node;
+  for (std::size_t c : parts[i].children) n.children.push_back(buildTree(parts, c));
+  return n;
+}
+
+}  // namespace
+
+Json toRobogenJson(const Robot& robot) {
+  Json parts = Json::array(), bodyConnections = Json::array();
+  exportNode(robot.body.root, parts, bodyConnections);
+  Json neurons = Json::array();
+  for (const auto& n : robot.brain.neurons) {
+    Json j = {{"id", n.id},
+              {"layer", n.layer == brain::Layer::Input    ? "input"
+                        : n.layer == brain::Layer::Hidden ? "hidden"
+                                                          : "output"},
+              {"type", robogenNeuronType(n.type)}};
+    if (!n.bodyPartId.empty()) j["bodyPartId"] = n.bodyPartId;
+    j["ioId"] = n.ioId;
+    j["bias"] = n.bias;
+    j["gain"] = n.gain;
+    j["period"] = n.period;
+    j["phaseOffset"] = n.phaseOffset;
+    neurons.push_back(std::move(j));
+  }
+  Json brainConnections = Json::array();
+  for (const auto& k : robot.brain.connections)
+    brainConnections.push_back({{"src", k.src}, {"dest", k.dest}, {"weight", k.weight}});
+  Json out = {{"id", robot.provenance.id},
+              {"body", {{"part", std::move(parts)}, {"connection", std::move(bodyConnections)}}},
+              {"brain", {{"neuron", std::move(neurons)}, {"connection", std::move(brainConnections)}}}};
+  // ReCoLab-only information (RoboGen ignores or strips it).
+  out["recolab"] = {{"name", robot.name},
+                    {"brainKind", brain::kindName(robot.brain.kind)},
+                    {"provenance", provenanceToJson(robot.provenance)}};
+  return out;
+}
+
+Robot robotFromRobogenJson(const JsonCursor& cursor) {
+  cursor.requireObject();
+  Robot robot;
+  const JsonCursor bodyC = cursor["body"];
+  const JsonCursor partsC = bodyC["part"];
+  partsC.requireArray();
+  if (partsC.size() == 0) partsC.fail("a robot needs at least the core part");
+  std::vector<ImportedPart> parts;
+  std::map<std::string, std::size_t> index;
+  std::optional<std::size_t> root;
+  for (std::size_t i = 0; i < partsC.size(); ++i) {
+    const JsonCursor pc = partsC.at(i);
+    pc.requireObject();
+    ImportedPart ip{BodyNode{}, pc, {}, false};
+    BodyNode& n = ip.node;
+    n.id = pc["id"].getString();
+    if (n.id.empty()) pc["id"].fail("part id must not be empty");
+    if (index.count(n.id)) pc["id"].fail("duplicate part id '" + n.id + "'");
+    const std::string typeName = pc["type"].getString();
+    auto type = body::partTypeFromRobogen(typeName);
+    if (!type) pc["type"].fail("unknown or unsupported RoboGen part type '" + typeName + "'");
+    n.type = *type;
+    n.orientation = static_cast<int>(pc.getIntIn("orientation", 0, 0, 3));
+    const bool isRoot = pc.getBool("root", false);
+    if (n.type == PartType::Core) {
+      if (root) pc["type"].fail("second core '" + n.id + "': a body has exactly one core");
+      if (pc.has("root") && !isRoot) pc["root"].fail("the core must be the root");
+      root = i;
+    } else if (isRoot) {
+      pc["root"].fail("only the CoreComponent can be the root, not " + typeName);
+    }
+    const int want = body::partSpec(n.type).paramCount;
+    if (auto ev = pc.optional("evolvableParam")) {
+      ev->requireArray();
+      const std::size_t expected = n.type == PartType::ParametricJoint ? kRobogenBarParams : 0;
+      if (ev->size() != expected && !(n.type == PartType::ParametricJoint && ev->size() == static_cast<std::size_t>(want)))
+        ev->fail(typeName + " takes " + std::to_string(expected) + " evolvable parameters, got " +
+                 std::to_string(ev->size()));
+      for (std::size_t k = 0; k < static_cast<std::size_t>(want); ++k) {
+        const JsonCursor vc = ev->at(k)["paramValue"];
+        const double v = vc.getDouble();
+        if (v < 0.0 || v > 1.0) vc.fail("normalised parameter must be in [0, 1], got " + std::to_string(v));
+        n.params.push_back(v);
+      }
+    } else if (want > 0) {
+      pc.fail("missing field 'evolvableParam' (" + typeName + " has " + std::to_string(kRobogenBarParams) +
+              " parameters)");
+    }
+    index[n.id] = i;
+    parts.push_back(std::move(ip));
+  }
+  if (!root) partsC.fail("no CoreComponent: a body has exactly one core");
+  if (auto cs = bodyC.optional("connection")) {
+    cs->requireArray();
+    for (std::size_t i = 0; i < cs->size(); ++i) {
+      const JsonCursor cc = cs->at(i);
+      cc.requireObject();
+      const std::string src = cc["src"].getString(), dest = cc["dest"].getString();
+      auto s = index.find(src);
+      if (s == index.end()) cc["src"].fail("no part '" + src + "' (dangling connection)");
+      auto d = index.find(dest);
+      if (d == index.end()) cc["dest"].fail("no part '" + dest + "' (dangling connection)");
+      if (d->second == *root) cc["dest"].fail("the core '" + dest + "' cannot be a child (cycle)");
+      if (s->second == d->second) cc.fail("part '" + src + "' connected to itself (cycle)");
+      ImportedPart& child = parts[d->second];
+      if (child.hasParent) cc["dest"].fail("part '" + dest + "' has two parents (cycle or duplicate connection)");
+      const long long destSlot = cc.getInt("destSlot", 0);
+      if (destSlot != 0) cc["destSlot"].fail("a part hangs from its slot 0, got destSlot " + std::to_string(destSlot));
+      const long long srcSlot = cc["srcSlot"].getInt();
+      auto mapped = fromRobogenSlot(parts[s->second].node.type, srcSlot);
+      if (auto* why = std::get_if<std::string>(&mapped)) cc["srcSlot"].fail(*why);
+      const int slot = std::get<int>(mapped);
+      for (std::size_t other : parts[s->second].children) {
+        if (parts[other].node.parentSlot == slot)
+          cc["srcSlot"].fail("slot " + std::to_string(srcSlot) + " of '" + src + "' is already taken by '" +
+                             parts[other].node.id + "'");
+      }
+      child.node.parentSlot = slot;
+      child.hasParent = true;
+      parts[s->second].children.push_back(d->second);
+    }
+  }
+  // Every part must hang from the core: a part without a parent, or a loop of parts, is not reachable.
+  std::vector<bool> reached(parts.size(), false);
+  std::vector<std::size_t> stack{*root};
+  while (!stack.empty()) {
+    const std::size_t i = stack.back();
+    stack.pop_back();
+    reached[i] = true;
+    for (std::size_t c : parts[i].children) stack.push_back(c);
+  }
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    if (!reached[i])
+      parts[i].cursor.fail("part '" + parts[i].node.id + "' is not connected to the core (missing connection or cycle)");
+  }
+  robot.body.root = buildTree(parts, *root);
+
+  // Brain.
+  robot.brain.kind = brain::BrainKind::Recurrent;
+  std::optional<JsonCursor> extra = cursor.optional("recolab");
+  if (extra) {
+    extra->requireObject();
+    robot.name = extra->getString("name", robot.name);
+    const std::string kind = extra->getString("brainKind", "recurrent");
+    auto k = brain::brainKindFromName(kind);
+    if (!k) (*extra)["brainKind"].fail("unknown brain kind '" + kind + "'");
+    robot.brain.kind = *k;
+    if (auto p = extra->optional("provenance")) robot.provenance = provenanceFromJson(*p);
+  } else {
+    robot.provenance.origin = "robogen";
+  }
+  if (auto idc = cursor.optional("id")) {
+    const long long id = idc->getInt();
+    if (id < 0) idc->fail("robot id must not be negative");
+    robot.provenance.id = static_cast<std::uint64_t>(id);
+  }
+  const body::IoLayout io = body::ioLayout(robot.body);
+  std::vector<brain::Neuron> inputs, hidden, outputs;
+  std::set<std::string> ids;
+  if (auto brainC = cursor.optional("brain")) {
+    brainC->requireObject();
+    if (auto ns = brainC->optional("neuron")) {
+      ns->requireArray();
+      for (std::size_t i = 0; i < ns->size(); ++i) {
+        const JsonCursor nc = ns->at(i);
+        nc.requireObject();
+        brain::Neuron n;
+        n.id = nc["id"].getString();
+        if (!ids.insert(n.id).second) nc["id"].fail("duplicate neuron id '" + n.id + "'");
+        const std::string layer = nc["layer"].getString();
+        if (layer == "input") n.layer = brain::Layer::Input;
+        else if (layer == "hidden") n.layer = brain::Layer::Hidden;
+        else if (layer == "output") n.layer = brain::Layer::Output;
+        else nc["layer"].fail("unknown layer '" + layer + "'");
+        const std::string type = nc.getString("type", n.layer == brain::Layer::Input ? "simple" : "sigmoid");
+        if (type == "simple") n.type = brain::NeuronType::Linear;
+        else if (type == "sigmoid") n.type = brain::NeuronType::Sigmoid;
+        else if (type == "oscillator") n.type = brain::NeuronType::Oscillator;
+        else if (type == "ctrnn_sigmoid") nc["type"].fail("CTRNN neurons are not supported (only simple, sigmoid, oscillator)");
+        else nc["type"].fail("unknown neuron type '" + type + "'");
+        n.bodyPartId = nc.getString("bodyPartId", "");
+        n.ioId = static_cast<int>(nc.getIntIn("ioId", 0, 0, 1000));
+        n.bias = nc.getDouble("bias", 0.0);
+        n.gain = nc.getDouble("gain", 1.0);
+        n.period = nc.getDouble("period", n.period);
+        n.phaseOffset = nc.getDouble("phaseOffset", 0.0);
+        if (n.layer != brain::Layer::Hidden && !index.count(n.bodyPartId))
+          nc["bodyPartId"].fail("neuron '" + n.id + "' refers to no part '" + n.bodyPartId + "'");
+        (n.layer == brain::Layer::Input ? inputs : n.layer == brain::Layer::Hidden ? hidden : outputs).push_back(n);
+      }
+    }
+    // Canonical order: inputs and outputs in the body's I/O order.
+    auto order = [](std::vector<brain::Neuron>& v, const std::vector<body::IoChannel>& chans) {
+      auto rank = [&](const brain::Neuron& n) {
+        for (std::size_t i = 0; i < chans.size(); ++i)
+          if (chans[i].partId == n.bodyPartId && chans[i].ioId == n.ioId) return i;
+        return chans.size();
+      };
+      std::stable_sort(v.begin(), v.end(), [&](const auto& a, const auto& b) { return rank(a) < rank(b); });
+    };
+    order(inputs, io.inputs);
+    order(outputs, io.outputs);
+    for (auto* v : {&inputs, &hidden, &outputs}) robot.brain.neurons.insert(robot.brain.neurons.end(), v->begin(), v->end());
+    if (auto cs = brainC->optional("connection")) {
+      cs->requireArray();
+      for (std::size_t i = 0; i < cs->size(); ++i) {
+        const JsonCursor cc = cs->at(i);
+        cc.requireObject();
+        brain::Connection k{cc["src"].getString(), cc["dest"].getString(), cc.getDouble("weight", 0.0)};
+        if (!ids.count(k.src)) cc["src"].fail("no neuron '" + k.src + "' (dangling connection)");
+        if (!ids.count(k.dest)) cc["dest"].fail("no neuron '" + k.dest + "' (dangling connection)");
+        robot.brain.connections.push_back(std::move(k));
+      }
+    }
+  }
+  if (auto r = brain::checkBrain(robot.brain)) cursor.optional("brain") ? (*cursor.optional("brain")).fail(*r) : cursor.fail(*r);
+  return robot;
+}
+
+}  // namespace recolab::robot

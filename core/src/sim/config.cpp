@@ -37,6 +37,7 @@ Json toJson(const SimConfig& c) {
               {"seconds", c.seconds},
               {"gravity", c.gravity},
               {"solverIterations", c.solverIterations},
+              {"startHeight", c.startHeight},
               {"maxLinearVelocity", c.maxLinearVelocity},
               {"maxAngularVelocity", c.maxAngularVelocity},
               {"maxSeparation", c.maxSeparation},
@@ -56,6 +57,7 @@ SimConfig simConfigFromJson(const JsonCursor& c) {
   s.seconds = positive(c, "seconds", s.seconds);
   s.gravity = c.getDoubleIn("gravity", s.gravity, 0.0, 1e3);
   s.solverIterations = static_cast<int>(c.getIntIn("solverIterations", s.solverIterations, 1, 1000));
+  s.startHeight = c.getDoubleIn("startHeight", s.startHeight, 0.0, 1e3);
   s.maxLinearVelocity = positive(c, "maxLinearVelocity", s.maxLinearVelocity);
   s.maxAngularVelocity = positive(c, "maxAngularVelocity", s.maxAngularVelocity);
   s.maxSeparation = positive(c, "maxSeparation", s.maxSeparation);

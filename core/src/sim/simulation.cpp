@@ -315,7 +315,7 @@ Simulation::Simulation(const robot::Robot& robot, const arena::Arena& arena, con
 
   const arena::Pose2 pose = start ? *start : arena.start();
   s.startFrame = Isometry3d::Identity();
-  s.startFrame.translate(Vector3d(pose.x, pose.y, -s.model.minZ));
+  s.startFrame.translate(Vector3d(pose.x, pose.y, config.startHeight - s.model.minZ));
   s.startFrame.rotate(Eigen::AngleAxisd(pose.yaw, Vector3d::UnitZ()));
 
   btDefaultCollisionConstructionInfo cci;

@@ -27,7 +27,12 @@ struct SimConfig {
   double actuationHz = 25.0;    ///< brain and servo-target update rate, Hz (every 8 steps by default)
   double seconds = 8.0;         ///< evaluation length, s
   double gravity = 9.81;        ///< m/s²
+  /// Sequential-impulse iterations per step. 10 keeps a resting robot's drift well under a millimetre over
+  /// 10 s; fewer trade accuracy for speed (docs/performance-sim.md).
   int solverIterations = 10;
+  /// Gap between the robot's lowest point and the floor at the start, m (0 = resting on the floor; > 0
+  /// drops it, which the free-fall tests use).
+  double startHeight = 0.0;
   /// Divergence guards: any body faster than these, or a part further than `maxSeparation` (m) from its
   /// joint partner, ends the evaluation as invalid.
   double maxLinearVelocity = 20.0;   ///< m/s

@@ -1,0 +1,47 @@
+// SimConfig: derived step counts and the JSON form.
+
+#include "recolab/sim/config.hpp"
+
+#include <gtest/gtest.h>
+
+#include "support/fixtures.hpp"
+
+namespace recolab::sim {
+namespace {
+
+TEST(SimConfig, DefaultsAreRoboGensRates) {
+  const SimConfig c;
+  EXPECT_EQ(c.stepsPerControl(), 8);  // 25 Hz at 5 ms
+  EXPECT_EQ(c.controlSteps(), 200);   // 8 s
+}
+
+TEST(SimConfig, JsonRoundTrip) {
+  SimConfig c;
+  c.timeStep = 0.002;
+  c.actuationHz = 50;
+  c.seconds = 12.5;
+  c.solverIterations = 7;
+  c.startHeight = 0.25;
+  c.servo.maxTorque = 0.3;
+  c.noise.sensorSigma = 0.02;
+  c.noise.motorFraction = 0.1;
+  const Json j = toJson(c);
+  EXPECT_EQ(simConfigFromJson(JsonCursor(j, "test")), c);
+  EXPECT_EQ(c.stepsPerControl(), 10);
+}
+
+TEST(SimConfig, BadFieldsNameTheField) {
+  const Json j = test::json(R"({"servo": {"maxTorque": -1}})");
+  try {
+    simConfigFromJson(JsonCursor(j, "exp.json"));
+    FAIL() << "expected a FieldError";
+  } catch (const FieldError& e) {
+    EXPECT_EQ(e.path(), "/servo/maxTorque");
+    EXPECT_EQ(e.source(), "exp.json");
+  }
+  EXPECT_THROW(simConfigFromJson(JsonCursor(test::json(R"({"timeStep": 0})"), "x")), FieldError);
+  EXPECT_THROW(simConfigFromJson(JsonCursor(test::json(R"({"solverIterations": 0})"), "x")), FieldError);
+}
+
+}  // namespace
+}  // namespace recolab::sim

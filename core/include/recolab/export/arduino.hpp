@@ -1,0 +1,75 @@
+#pragma once
+/// @file The controller for the physical robot: an Arduino Leonardo sketch directory generated from a
+/// robot (SPEC §8). The sketch is `<name>.ino` (fixed firmware: servo pulse generator on Timer1, MPU-6050
+/// over I2C, analog sensors, a fixed-rate control loop), `recolab_robot.h` (generated: network tables in
+/// PROGMEM and the pin map), `recolab_net.h` (the network step in plain C, the same mathematics as
+/// brain::Network::step, in float) and a `Makefile` for Debian's arduino-mk.
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "recolab/body/parts.hpp"
+#include "recolab/robot/robot.hpp"
+
+namespace recolab::exporter {
+
+/// Which Leonardo pins the robot's servos and sensors use. Defaults avoid D0/D1 (serial) and D2/D3
+/// (I2C SDA/SCL, taken by the IMU).
+struct PinMap {
+  std::vector<int> servoPins{4, 5, 6, 7, 8, 9, 10, 11};  ///< digital pins, one per active hinge (pre-order)
+  std::vector<int> sensorChannels{0, 1, 2};             ///< analog inputs A0.., one per sensor (pre-order)
+  bool operator==(const PinMap&) const = default;
+};
+
+/// Leonardo pins the firmware itself uses; a PinMap that names them is rejected.
+inline constexpr int kSerialRxPin = 0, kSerialTxPin = 1, kI2cSdaPin = 2, kI2cSclPin = 3;
+inline constexpr int kLeonardoDigitalPins = 24;   ///< D0..D23 (A0..A5 are D18..D23)
+inline constexpr int kLeonardoAnalogChannels = 12; ///< A0..A11
+
+struct ArduinoOptions {
+  double actuationHz = 25.0;    ///< control (brain + servo target) rate, Hz: pass the SimConfig's
+  double servoRangeDeg = 45.0;  ///< network output [0,1] maps to [−range, +range] degrees (SimConfig servo)
+  PinMap pins;
+  bool operator==(const ArduinoOptions&) const = default;
+};
+
+/// The pins given to each motor and sensor part, in IoLayout order.
+struct PinAssignment {
+  struct Servo {
+    std::string partId;
+    int pin = 0;
+  };
+  struct Sensor {
+    std::string partId;
+    body::PartType type = body::PartType::LightSensor;
+    int channel = 0;  ///< analog channel (A<channel>)
+  };
+  std::vector<Servo> servos;
+  std::vector<Sensor> sensors;
+};
+
+/// Assigns pins in IoLayout order. Throws Error naming the robot and the first part that gets no pin (more
+/// servos or sensors than the map has pins), or the bad pin of an invalid map (duplicate, out of range,
+/// or one the firmware needs).
+PinAssignment assignPins(const robot::Robot& robot, const PinMap& pins);
+
+/// One generated file of the sketch directory.
+struct SketchFile {
+  std::string name;  ///< file name inside the sketch directory
+  std::string text;
+};
+
+/// The sketch files for `robot`, named after `name` (a file-name-safe robot name). Throws Error if the
+/// brain does not match the body, a parameter is not finite, or pins cannot be assigned.
+std::vector<SketchFile> generateSketch(const robot::Robot& robot, const std::string& name,
+                                       const ArduinoOptions& options);
+
+/// Writes generateSketch() into `dir` (created). Returns the files written.
+std::vector<std::filesystem::path> writeSketch(const std::filesystem::path& dir, const robot::Robot& robot,
+                                               const std::string& name, const ArduinoOptions& options);
+
+/// The fixed plain-C network step (`recolab_net.h`), also compiled by the host tests.
+const char* networkStepHeader();
+
+}  // namespace recolab::exporter

@@ -1,0 +1,122 @@
+// Bill of materials: counted from the body, masses from the simulated geometry, volumes from the meshes.
+
+#include "recolab/export/bom.hpp"
+
+#include <iomanip>
+#include <map>
+#include <sstream>
+
+#include "recolab/body/geometry.hpp"
+
+namespace recolab::exporter {
+
+namespace {
+
+using body::PartType;
+
+std::string fixed(double v, int digits) {
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(digits) << v;
+  return s.str();
+}
+
+// RFC 4180 quoting where needed.
+std::string csvField(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
+std::string mdCell(const std::string& s) {
+  std::string out;
+  for (char c : s) out += c == '|' ? std::string("\\|") : std::string(1, c);
+  return out;
+}
+
+}  // namespace
+
+BillOfMaterials billOfMaterials(const robot::Robot& robot, const std::string& robotName,
+                                const std::vector<PrintedPiece>& pieces) {
+  BillOfMaterials bom;
+  bom.robotName = robotName;
+  const body::Assembly assembly = body::assemble(robot.body);
+  std::map<PartType, std::pair<int, double>> perType;  // count, mass kg
+  for (const auto& p : assembly.parts) {
+    double m = 0.0;
+    for (const auto& l : p.geometry.links) m += l.mass();
+    auto& e = perType[p.node->type];
+    ++e.first;
+    e.second += m;
+    bom.totalMassG += m * kGramsPerKg;
+    ++bom.parts;
+    if (body::isMotor(p.node->type)) ++bom.servos;
+    if (body::isSensor(p.node->type)) ++bom.sensors;
+  }
+  for (const auto& [type, e] : perType) {
+    const auto& spec = body::partSpec(type);
+    bom.lines.push_back({"part", std::string(spec.name), e.first, e.second * kGramsPerKg, 0.0,
+                         std::string(spec.robogenType) + (spec.printable ? ", printed" : ", bought/assembled")});
+  }
+  if (bom.servos > 0) {
+    bom.lines.push_back({"servo", "hobby servo 27.5 x 36.5 x 16.25 mm (>= 0.177 N m, 50 rpm)", bom.servos, 0.0, 0.0,
+                         "one per active hinge; mass counted in active_hinge"});
+  }
+  for (PartType t : {PartType::LightSensor, PartType::IrSensor}) {
+    const auto it = perType.find(t);
+    if (it == perType.end()) continue;
+    bom.lines.push_back({"sensor", t == PartType::LightSensor ? "light sensor (photo-transistor, analog)"
+                                                              : "IR distance sensor (analog, ~0.25 m range)",
+                         it->second.first, 0.0, 0.0, "mass counted in its part"});
+  }
+  bom.lines.push_back({"electronics", "Arduino Leonardo (ATmega32U4)", 1, 0.0, 0.0, "in the core; mass counted in core"});
+  bom.lines.push_back({"electronics", "MPU-6050 IMU breakout (I2C)", 1, 0.0, 0.0, "in the core"});
+  bom.lines.push_back({"electronics", "battery pack", 1, 0.0, 0.0, "in the core; size for the servos' stall current"});
+  for (const auto& p : pieces) {
+    const double cm3 = p.volume / kCubicMmPerCm3;
+    bom.printVolumeCm3 += cm3;
+    ++bom.printedPieces;
+    bom.lines.push_back({"print", p.fileName(robotName), 1, cm3 * kPlaDensity, cm3,
+                         "part " + p.partId + (p.piece.empty() ? "" : ", " + p.piece + " piece")});
+  }
+  bom.filamentG = bom.printVolumeCm3 * kPlaDensity;
+  return bom;
+}
+
+std::string bomCsv(const BillOfMaterials& bom) {
+  std::ostringstream s;
+  s << "category,item,quantity,mass_g,volume_cm3,notes\n";
+  for (const auto& l : bom.lines) {
+    s << csvField(l.category) << ',' << csvField(l.item) << ',' << l.quantity << ',' << fixed(l.massG, 3) << ','
+      << fixed(l.volumeCm3, 3) << ',' << csvField(l.notes) << '\n';
+  }
+  s << "total,parts," << bom.parts << ',' << fixed(bom.totalMassG, 3) << ",0.000,mass of all parts as simulated\n";
+  s << "total,printed pieces," << bom.printedPieces << ',' << fixed(bom.filamentG, 3) << ','
+    << fixed(bom.printVolumeCm3, 3) << ",PLA at " << kPlaDensity << " g/cm3; solid infill\n";
+  return s.str();
+}
+
+std::string bomMarkdown(const BillOfMaterials& bom) {
+  std::ostringstream s;
+  s << "# Bill of materials: " << mdCell(bom.robotName) << "\n\n"
+    << "- parts: " << bom.parts << " (servos: " << bom.servos << ", sensors: " << bom.sensors << ")\n"
+    << "- total mass: " << fixed(bom.totalMassG, 1) << " g (parts table, as simulated)\n"
+    << "- printed pieces: " << bom.printedPieces << ", print volume " << fixed(bom.printVolumeCm3, 2)
+    << " cm³ (≈ " << fixed(bom.filamentG, 1) << " g of PLA at solid infill)\n";
+  const std::pair<const char*, const char*> sections[] = {
+      {"part", "Parts"}, {"servo", "Servos"}, {"sensor", "Sensors"}, {"electronics", "Electronics"}, {"print", "Printed pieces"}};
+  for (const auto& [category, title] : sections) {
+    bool any = false;
+    for (const auto& l : bom.lines) any = any || l.category == category;
+    if (!any) continue;
+    s << "\n## " << title << "\n\n| item | quantity | mass (g) | volume (cm³) | notes |\n|---|---:|---:|---:|---|\n";
+    for (const auto& l : bom.lines) {
+      if (l.category != category) continue;
+      s << "| " << mdCell(l.item) << " | " << l.quantity << " | " << fixed(l.massG, 2) << " | " << fixed(l.volumeCm3, 2)
+        << " | " << mdCell(l.notes) << " |\n";
+    }
+  }
+  return s.str();
+}
+
+}  // namespace recolab::exporter

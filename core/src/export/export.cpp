@@ -1,0 +1,60 @@
+// exportRobot: CAD, sketch and bill of materials in one call.
+
+#include "recolab/export/export.hpp"
+
+#include <cctype>
+#include <climits>
+
+#include "recolab/common/error.hpp"
+#include "recolab/common/json.hpp"
+
+namespace recolab::exporter {
+
+std::string safeName(const std::string& name) {
+  std::string s;
+  for (unsigned char c : name) s += (std::isalnum(c) || c == '_' || c == '-') ? static_cast<char>(c) : '_';
+  if (s.empty()) return "robot";
+  if (std::isdigit(static_cast<unsigned char>(s.front())) || s.front() == '-') s = "robot_" + s;
+  return s;
+}
+
+ExportResult exportRobot(const robot::Robot& robot, const ExportOptions& options) {
+  if (!options.stlDir && !options.arduinoDir && !options.bomFile) {
+    throw Error("export: nothing to do (ask for STL files, an Arduino sketch or a bill of materials)");
+  }
+  ExportResult result;
+  result.name = safeName(options.name.empty() ? robot.name : options.name);
+  // Structure only: limits are reported by the pin assignment, naming the part that does not fit.
+  body::BodyConstraints structural;
+  structural.maxMotors = INT_MAX;
+  structural.maxSensors = INT_MAX;
+  structural.checkOverlap = false;
+  if (auto why = body::checkBody(robot.body, structural)) {
+    throw Error("robot '" + robot.name + "': invalid body: " + *why);
+  }
+  // The sketch first: it fails fastest on a robot that cannot be built.
+  if (options.arduinoDir) {
+    for (auto& f : writeSketch(*options.arduinoDir, robot, result.name, options.arduino)) result.files.push_back(f);
+  }
+  std::vector<PrintedPiece> pieces;
+  if (options.stlDir || options.bomFile) pieces = printedPieces(robot.body, options.cad);
+  if (options.stlDir) {
+    const CadFiles cad = writeCad(*options.stlDir, robot.body, result.name, pieces, options.cad);
+    for (const auto& f : cad.pieces) result.files.push_back(f);
+    result.files.push_back(cad.assemblyStl);
+    result.files.push_back(cad.assemblyObj);
+  }
+  if (options.bomFile) {
+    result.bom = billOfMaterials(robot, result.name, pieces);
+    auto csv = *options.bomFile, md = *options.bomFile;
+    csv.replace_extension(".csv");
+    md.replace_extension(".md");
+    writeTextFile(csv, bomCsv(result.bom));
+    writeTextFile(md, bomMarkdown(result.bom));
+    result.files.push_back(csv);
+    result.files.push_back(md);
+  }
+  return result;
+}
+
+}  // namespace recolab::exporter

@@ -16,7 +16,8 @@
 //   5 mm) centred at k = (t + r, 0, 0), then the bar (boxed cylinder, length L from param 0 in
 //   [0.02, 0.10] m) starting at k and turned by the tilt (param 1 in [-90, 90] deg) about +y
 //   (right-handed: positive tilt points the bar down), then a child slot plate; the child slot is at
-//   k + R_y(tilt) (L + t, 0, 0). Starting the bar at the knuckle keeps a fully tilted bar outside the parent.
+//   k + R_y(tilt) (L + t, 0, 0). Starting the bar at the (untilted) knuckle keeps a fully tilted bar
+//   outside the parent.
 // - Light sensor: boxed cylinder r 4 mm, h 6 mm along +x; IR sensor: box 5.5 x 23.3 x 23 mm. Both look
 //   along +x of the part frame; the sensor frame sits on the outer face.
 // Masses come from the dims table and are split over the boxes as listed.
@@ -125,7 +126,7 @@ PartGeometry parametricGeometry(std::span<const double> params) {
   PartGeometry g;
   Link link;
   link.boxes.push_back(box({t / 2, 0, 0}, slotPlateSize(), kBarSlotMass));
-  link.boxes.push_back(box(knuckle, {2 * r, 2 * r, 2 * r}, kBarMassPerMetre * 2 * r, rot));
+  link.boxes.push_back(box(knuckle, {2 * r, 2 * r, 2 * r}, kBarMassPerMetre * 2 * r));  // not tilted: stays clear of the parent
   link.boxes.push_back(box(knuckle + rot * Vector3d(bp.length / 2, 0, 0), {bp.length, 2 * r, 2 * r},
                            kBarMassPerMetre * bp.length, rot));
   link.boxes.push_back(box(knuckle + rot * Vector3d(bp.length + t / 2, 0, 0), slotPlateSize(), kBarSlotMass, rot));

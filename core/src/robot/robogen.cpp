@@ -306,7 +306,14 @@ Robot robotFromRobogenJson(const JsonCursor& cursor) {
       }
     }
   }
-  if (auto r = brain::checkBrain(robot.brain)) cursor.optional("brain") ? (*cursor.optional("brain")).fail(*r) : cursor.fail(*r);
+  if (!cursor.optional("brain")) {
+    // A body-only file gets a brain with all-zero weights (valid, and recognisably untrained).
+    Rng rng(1);
+    robot.brain = brain::randomBrain(robot.brain.kind, robot.body, rng, {});
+    for (auto& k : robot.brain.connections) k.weight = 0.0;
+  } else if (auto r = brain::checkBrain(robot.brain)) {
+    cursor["brain"].fail(*r);
+  }
   return robot;
 }
 

@@ -3,6 +3,7 @@
 /// Adding one is one file in core/src/fitness plus its test.
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -29,8 +30,19 @@ struct FitnessConfig {
   bool operator==(const FitnessConfig&) const = default;
 };
 Json toJson(const FitnessConfig& c);
-/// Throws FieldError on unknown names, trials < 1, cellSize <= 0, unknown objectives.
+/// Throws FieldError on unknown names, trials < 1, cellSize <= 0, unknown objectives, unknown fields.
+/// Absent fields take the defaults of defaultFitnessConfig(name) (so astar-replan gets trackingWeight 2).
 FitnessConfig fitnessConfigFromJson(const JsonCursor& c);
+
+/// The defaults for one fitness: FitnessConfig{} with `name`, and for "astar-replan" (or "nsga2" over it)
+/// trackingWeight kReplanTrackingWeight.
+FitnessConfig defaultFitnessConfig(const std::string& name);
+/// Tracking weight of the improved A* fitness (thesis §4.4: "a larger weight on path tracking").
+inline constexpr double kReplanTrackingWeight = 2.0;
+
+/// Names of the terms a fitness reports in Score::terms ("astar": f_a, f_g, f_gt, f_d, f_t; "distance":
+/// distance; "goal": goal; "nsga2": those of its base). Empty for unknown names.
+std::vector<std::string> termNames(const std::string& fitnessName);
 
 /// What a fitness function knows about the evaluation it observes.
 struct FitnessContext {
@@ -57,11 +69,25 @@ struct Score {
 
 /// One evaluation's fitness observer. begin() is called after reset, observe() after every control step;
 /// returning false from observe() ends the evaluation early (e.g. goal reached).
+///
+/// The scoring logic only needs the core's planar position over time, so it lives in beginAt() and
+/// observePose(), which begin()/observe() feed from Simulation::time() and corePose(). Tests and replays
+/// drive those two directly with scripted (t, x, y) samples. begin()/beginAt() reset all state, so one
+/// object can score several trials in turn.
 class FitnessFunction : public sim::StepObserver {
  public:
+  void begin(const sim::Simulation& sim) override;
+  bool observe(const sim::Simulation& sim) override;
+  /// Starts an evaluation at time `t` (s) with the core at (x, y) (m).
+  virtual void beginAt(double t, double x, double y) = 0;
+  /// One control step: the core is at (x, y) at time `t`. Returns false to end the evaluation early.
+  virtual bool observePose(double t, double x, double y) = 0;
+
   /// Score computed before simulating, if the function can decide without it (e.g. A*: too many parts or no
   /// path → 0). Then the evaluation is skipped.
   virtual std::optional<Score> precheck() const { return std::nullopt; }
+  /// Why precheck() decided (e.g. "more than 15 parts", "no A* path: ..."); empty if it did not.
+  virtual std::string precheckReason() const { return {}; }
   /// Score after the evaluation (or after it ended early).
   virtual Score score() const = 0;
 };
@@ -75,5 +101,8 @@ std::vector<std::string> fitnessNames();
 
 /// True if this fitness selects with NSGA-II (multi-objective) rather than by the scalar fitness.
 bool isMultiObjective(const FitnessConfig& config);
+
+/// The NSGA-II objective vector of a score: config.objectives looked up in score.terms (0 if missing).
+std::vector<double> objectiveValues(const FitnessConfig& config, const Score& score);
 
 }  // namespace recolab::fitness

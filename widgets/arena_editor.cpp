@@ -1,0 +1,640 @@
+#include "arena_editor.hpp"
+
+#include <QAction>
+#include <QActionGroup>
+#include <QDoubleSpinBox>
+#include <QFileDialog>
+#include <QFormLayout>
+#include <QGraphicsView>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QLineEdit>
+#include <QMouseEvent>
+#include <QStackedWidget>
+#include <QToolBar>
+#include <QUndoCommand>
+#include <QVBoxLayout>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "path_planner.hpp"
+
+namespace recolab::widgets {
+
+namespace {
+
+constexpr double kDefaultObstacleSize = 0.2;    // m, a box placed by a plain click
+constexpr double kDefaultObstacleHeight = 0.2;  // m
+constexpr double kMinObstacleSize = 0.02;       // m, when snapping is off
+constexpr double kDefaultGoalRadius = 0.1;      // m (SPEC §5)
+constexpr double kRotateStepDeg = 15.0;         // toolbar rotate buttons
+constexpr double kPickPixels = 8.0;             // how near (px) a click must be to pick a marker
+constexpr double kPlanCellSize = 0.05;          // m, the fitness function's default A* grid
+constexpr double kMaxArenaSize = 50.0;          // m, spin box limit
+constexpr double kDegPerRad = 180.0 / std::numbers::pi;
+
+QDoubleSpinBox* metreBox(double lo, double hi, double step, const QString& suffix = QStringLiteral(" m")) {
+  auto* box = new QDoubleSpinBox;
+  box->setRange(lo, hi);
+  box->setDecimals(3);
+  box->setSingleStep(step);
+  box->setSuffix(suffix);
+  box->setKeyboardTracking(false);
+  return box;
+}
+
+// A point's coordinates in an obstacle's own frame (centre at 0, axes along its sides).
+QPointF toLocal(const arena::Obstacle& o, const QPointF& m) {
+  const double c = std::cos(o.yaw), s = std::sin(o.yaw);
+  const double dx = m.x() - o.x, dy = m.y() - o.y;
+  return {c * dx + s * dy, -s * dx + c * dy};
+}
+
+}  // namespace
+
+// One edit: the arena before and after. The first redo() (on push) applies it.
+class ArenaEditor::Command : public QUndoCommand {
+ public:
+  Command(ArenaEditor& editor, arena::Arena before, arena::Arena after, const QString& text)
+      : QUndoCommand(text), editor_(editor), before_(std::move(before)), after_(std::move(after)) {}
+  void undo() override { editor_.setArenaFromCommand(before_); }
+  void redo() override { editor_.setArenaFromCommand(after_); }
+
+ private:
+  ArenaEditor& editor_;
+  arena::Arena before_, after_;
+};
+
+ArenaEditor::ArenaEditor(QWidget* parent) : QWidget(parent) {
+  scene_ = new ArenaScene(this);
+  view_ = new QGraphicsView(scene_, this);
+  view_->setRenderHint(QPainter::Antialiasing);
+  view_->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+  view_->setVerticalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+  view_->setMouseTracking(true);
+  view_->viewport()->installEventFilter(this);
+  view_->setMinimumSize(320, 320);
+
+  planner_ = new PathPlanner(this);
+  connect(planner_, &PathPlanner::pathsReady, this, [this](const std::vector<GoalPath>& paths, double ms) {
+    paths_ = paths;
+    planMs_ = ms;
+    scene_->render(shown(), selection_, paths_, snap_);
+    updatePathReport();
+    emit pathsReady();
+  });
+
+  auto* layout = new QVBoxLayout(this);
+  layout->setContentsMargins(0, 0, 0, 0);
+  buildToolbar();
+  auto* body = new QHBoxLayout;
+  body->addWidget(view_, 1);
+  buildSidePanel();
+  layout->addLayout(body, 1);
+  body->addWidget(itemPanel_->parentWidget());
+  status_ = new QLabel(this);
+  status_->setWordWrap(true);
+  layout->addWidget(status_);
+
+  setArena(arena::Arena{});
+}
+
+ArenaEditor::~ArenaEditor() = default;
+
+void ArenaEditor::buildToolbar() {
+  auto* bar = new QToolBar(this);
+  layout()->addWidget(bar);
+  bar->addAction(tr("Open…"), this, [this] {
+    const QString f = QFileDialog::getOpenFileName(this, tr("Open arena"), {}, tr("Arena (*.json)"));
+    if (!f.isEmpty()) loadFile(f.toStdString());
+  });
+  bar->addAction(tr("Save…"), this, [this] {
+    const QString f = QFileDialog::getSaveFileName(this, tr("Save arena"), {}, tr("Arena (*.json)"));
+    if (!f.isEmpty()) saveFile(f.toStdString());
+  });
+  bar->addSeparator();
+  QAction* undo = undo_.createUndoAction(this, tr("Undo"));
+  undo->setShortcut(QKeySequence::Undo);
+  QAction* redo = undo_.createRedoAction(this, tr("Redo"));
+  redo->setShortcut(QKeySequence::Redo);
+  bar->addAction(undo);
+  bar->addAction(redo);
+  bar->addSeparator();
+
+  tools_ = new QActionGroup(this);
+  const std::pair<Tool, QString> tools[] = {{Tool::Select, tr("Select/move")}, {Tool::Obstacle, tr("Obstacle")},
+                                            {Tool::Start, tr("Start")},        {Tool::Goal, tr("Goal")},
+                                            {Tool::Light, tr("Light")}};
+  for (const auto& [tool, name] : tools) {
+    QAction* a = bar->addAction(name);
+    a->setCheckable(true);
+    a->setData(static_cast<int>(tool));
+    a->setChecked(tool == Tool::Select);
+    tools_->addAction(a);
+  }
+  connect(tools_, &QActionGroup::triggered, this, [this](QAction* a) { setTool(static_cast<Tool>(a->data().toInt())); });
+  bar->addSeparator();
+  bar->addAction(tr("Rotate −15°"), this, [this] { rotateSelected(-kRotateStepDeg); });
+  bar->addAction(tr("Rotate +15°"), this, [this] { rotateSelected(kRotateStepDeg); });
+  QAction* del = bar->addAction(tr("Delete"), this, [this] { deleteSelected(); });
+  del->setShortcut(QKeySequence::Delete);
+  del->setShortcutContext(Qt::WidgetWithChildrenShortcut);
+  addAction(del);
+}
+
+void ArenaEditor::buildSidePanel() {
+  auto* side = new QWidget(this);
+  side->setMinimumWidth(240);
+  auto* form = new QFormLayout(side);
+  sizeX_ = metreBox(0.1, kMaxArenaSize, 0.1);
+  sizeY_ = metreBox(0.1, kMaxArenaSize, 0.1);
+  snapBox_ = metreBox(0.0, 1.0, 0.01);
+  snapBox_->setSpecialValueText(tr("off"));
+  auto* radius = metreBox(0.0, 1.0, 0.01);
+  radius->setValue(robotRadius_);
+  form->addRow(tr("Arena width (x)"), sizeX_);
+  form->addRow(tr("Arena depth (y)"), sizeY_);
+  form->addRow(tr("Grid / snap"), snapBox_);
+  form->addRow(tr("Robot radius (A*)"), radius);
+  const auto sizeEdited = [this] {
+    if (!updatingPanel_) setArenaSize(sizeX_->value(), sizeY_->value());
+  };
+  connect(sizeX_, &QDoubleSpinBox::editingFinished, this, sizeEdited);
+  connect(sizeY_, &QDoubleSpinBox::editingFinished, this, sizeEdited);
+  connect(snapBox_, &QDoubleSpinBox::valueChanged, this, [this](double v) {
+    if (!updatingPanel_) setSnapStep(v);
+  });
+  connect(radius, &QDoubleSpinBox::valueChanged, this, [this](double v) { setRobotRadius(v); });
+
+  // Per-selection fields.
+  itemPanel_ = new QStackedWidget(side);
+  itemPanel_->addWidget(new QLabel(tr("Click an item to edit it.\nObstacle tool: click or drag a box.\n"
+                                      "Drag a selected box's corner to resize it.")));
+  auto* obstaclePage = new QWidget;
+  auto* of = new QFormLayout(obstaclePage);
+  obX_ = metreBox(-kMaxArenaSize, kMaxArenaSize, 0.05);
+  obY_ = metreBox(-kMaxArenaSize, kMaxArenaSize, 0.05);
+  obSizeX_ = metreBox(kMinObstacleSize, kMaxArenaSize, 0.05);
+  obSizeY_ = metreBox(kMinObstacleSize, kMaxArenaSize, 0.05);
+  obYaw_ = metreBox(-360.0, 360.0, kRotateStepDeg, QStringLiteral(" °"));
+  of->addRow(tr("Centre x"), obX_);
+  of->addRow(tr("Centre y"), obY_);
+  of->addRow(tr("Size x"), obSizeX_);
+  of->addRow(tr("Size y"), obSizeY_);
+  of->addRow(tr("Yaw"), obYaw_);
+  for (QDoubleSpinBox* box : {obX_, obY_, obSizeX_, obSizeY_, obYaw_}) {
+    connect(box, &QDoubleSpinBox::editingFinished, this, [this] {
+      if (updatingPanel_ || selection_.kind != ArenaSelection::Kind::Obstacle) return;
+      arena::Arena after = arena_;
+      arena::Obstacle& o = after.obstacles[static_cast<std::size_t>(selection_.index)];
+      o.x = obX_->value();
+      o.y = obY_->value();
+      o.sizeX = obSizeX_->value();
+      o.sizeY = obSizeY_->value();
+      o.yaw = obYaw_->value() / kDegPerRad;
+      if (after != arena_) applyEdit(after, tr("Edit obstacle"));
+    });
+  }
+  itemPanel_->addWidget(obstaclePage);
+  auto* goalPage = new QWidget;
+  auto* gf = new QFormLayout(goalPage);
+  goalName_ = new QLineEdit;
+  goalRadius_ = metreBox(0.01, 1.0, 0.01);
+  gf->addRow(tr("Name"), goalName_);
+  gf->addRow(tr("Radius"), goalRadius_);
+  const auto goalEdited = [this] {
+    if (updatingPanel_ || selection_.kind != ArenaSelection::Kind::Goal) return;
+    arena::Arena after = arena_;
+    arena::Goal& g = after.goals[static_cast<std::size_t>(selection_.index)];
+    g.name = goalName_->text().trimmed().toStdString();
+    g.radius = goalRadius_->value();
+    if (after != arena_) applyEdit(after, tr("Edit goal"));
+  };
+  connect(goalName_, &QLineEdit::editingFinished, this, goalEdited);
+  connect(goalRadius_, &QDoubleSpinBox::editingFinished, this, goalEdited);
+  itemPanel_->addWidget(goalPage);
+  auto* startPage = new QWidget;
+  auto* sf = new QFormLayout(startPage);
+  startYaw_ = metreBox(-360.0, 360.0, kRotateStepDeg, QStringLiteral(" °"));
+  sf->addRow(tr("Start heading"), startYaw_);
+  connect(startYaw_, &QDoubleSpinBox::editingFinished, this, [this] {
+    if (updatingPanel_) return;
+    arena::Arena after = arena_;
+    after.starts.front().yaw = startYaw_->value() / kDegPerRad;
+    if (after != arena_) applyEdit(after, tr("Turn start"));
+  });
+  itemPanel_->addWidget(startPage);
+  itemPanel_->addWidget(new QLabel(tr("Light source (drag to move).")));
+  form->addRow(itemPanel_);
+
+  pathReport_ = new QLabel(side);
+  pathReport_->setWordWrap(true);
+  pathReport_->setTextFormat(Qt::RichText);
+  form->addRow(tr("A* paths"), pathReport_);
+}
+
+// --- state changes ---------------------------------------------------------------------------------------
+
+void ArenaEditor::setArena(const arena::Arena& arena) {
+  undo_.clear();
+  arena_ = arena;
+  selection_ = {};
+  dragging_ = false;
+  paths_.clear();
+  refresh();
+  fitView();
+  emit arenaChanged(arena_);
+}
+
+void ArenaEditor::applyEdit(const arena::Arena& after, const QString& text) {
+  // The same checks as loading a file, so the editor can never produce an arena the core rejects.
+  try {
+    (void)arena::arenaFromJson(JsonCursor(arena::toJson(after), "arena"));
+  } catch (const Error& e) {
+    status_->setText(tr("Not applied: %1").arg(QString::fromStdString(e.what())));
+    clampSelection();
+    refresh();
+    return;
+  }
+  status_->clear();
+  undo_.push(new Command(*this, arena_, after, text));
+}
+
+void ArenaEditor::setArenaFromCommand(const arena::Arena& arena) {
+  const bool resized = arena.sizeX != arena_.sizeX || arena.sizeY != arena_.sizeY;
+  arena_ = arena;
+  clampSelection();
+  refresh();
+  if (resized) fitView();
+  emit arenaChanged(arena_);
+}
+
+void ArenaEditor::clampSelection() {
+  // Keep the selection only if it still points at something.
+  const auto count = [&](ArenaSelection::Kind k) -> int {
+    switch (k) {
+      case ArenaSelection::Kind::Obstacle: return static_cast<int>(arena_.obstacles.size());
+      case ArenaSelection::Kind::Goal: return static_cast<int>(arena_.goals.size());
+      case ArenaSelection::Kind::Light: return static_cast<int>(arena_.lights.size());
+      case ArenaSelection::Kind::Start: return 1;
+      case ArenaSelection::Kind::None: return 0;
+    }
+    return 0;
+  };
+  if (selection_.index >= count(selection_.kind)) selection_ = {};
+}
+
+void ArenaEditor::select(const ArenaSelection& selection) {
+  selection_ = selection;
+  scene_->render(shown(), selection_, paths_, snap_);
+  updateSidePanel();
+}
+
+void ArenaEditor::setTool(Tool tool) {
+  tool_ = tool;
+  for (QAction* a : tools_->actions()) a->setChecked(static_cast<Tool>(a->data().toInt()) == tool);
+}
+
+void ArenaEditor::setSnapStep(double metres) {
+  snap_ = std::max(0.0, metres);
+  refresh();
+}
+
+void ArenaEditor::setRobotRadius(double metres) {
+  robotRadius_ = metres;
+  requestPaths();
+}
+
+void ArenaEditor::rotateSelected(double degrees) {
+  if (selection_.kind != ArenaSelection::Kind::Obstacle) return;
+  arena::Arena after = arena_;
+  arena::Obstacle& o = after.obstacles[static_cast<std::size_t>(selection_.index)];
+  o.yaw = std::remainder(o.yaw + degrees / kDegPerRad, 2 * std::numbers::pi);
+  applyEdit(after, tr("Rotate obstacle"));
+}
+
+void ArenaEditor::resizeSelected(double sizeX, double sizeY) {
+  if (selection_.kind != ArenaSelection::Kind::Obstacle) return;
+  arena::Arena after = arena_;
+  arena::Obstacle& o = after.obstacles[static_cast<std::size_t>(selection_.index)];
+  o.sizeX = sizeX;
+  o.sizeY = sizeY;
+  applyEdit(after, tr("Resize obstacle"));
+}
+
+void ArenaEditor::deleteSelected() {
+  arena::Arena after = arena_;
+  const auto i = static_cast<std::size_t>(selection_.index);
+  switch (selection_.kind) {
+    case ArenaSelection::Kind::Obstacle: after.obstacles.erase(after.obstacles.begin() + static_cast<long>(i)); break;
+    case ArenaSelection::Kind::Goal: after.goals.erase(after.goals.begin() + static_cast<long>(i)); break;
+    case ArenaSelection::Kind::Light: after.lights.erase(after.lights.begin() + static_cast<long>(i)); break;
+    case ArenaSelection::Kind::Start:  // the arena always has a start
+    case ArenaSelection::Kind::None: return;
+  }
+  selection_ = {};
+  applyEdit(after, tr("Delete"));
+}
+
+void ArenaEditor::setArenaSize(double sizeX, double sizeY) {
+  arena::Arena after = arena_;
+  after.sizeX = sizeX;
+  after.sizeY = sizeY;
+  if (after != arena_) applyEdit(after, tr("Resize arena"));
+}
+
+bool ArenaEditor::loadFile(const std::filesystem::path& file) {
+  try {
+    setArena(arena::loadArena(file));
+    status_->setText(tr("Loaded %1").arg(QString::fromStdString(file.string())));
+    return true;
+  } catch (const Error& e) {
+    status_->setText(tr("Cannot load: %1").arg(QString::fromStdString(e.what())));
+    return false;
+  }
+}
+
+bool ArenaEditor::saveFile(const std::filesystem::path& file) {
+  try {
+    arena::saveArena(file, arena_);
+    undo_.setClean();
+    status_->setText(tr("Saved %1").arg(QString::fromStdString(file.string())));
+    return true;
+  } catch (const Error& e) {
+    status_->setText(tr("Cannot save: %1").arg(QString::fromStdString(e.what())));
+    return false;
+  }
+}
+
+bool ArenaEditor::planning() const { return planner_->busy(); }
+
+// --- drawing ---------------------------------------------------------------------------------------------
+
+void ArenaEditor::refresh() {
+  scene_->render(shown(), selection_, paths_, snap_);
+  updateSidePanel();
+  requestPaths();
+}
+
+void ArenaEditor::requestPaths() { planner_->request(shown(), robotRadius_, kPlanCellSize); }
+
+void ArenaEditor::fitView() { view_->fitInView(ArenaScene::arenaRect(arena_), Qt::KeepAspectRatio); }
+
+void ArenaEditor::resizeEvent(QResizeEvent* event) {
+  QWidget::resizeEvent(event);
+  fitView();
+}
+
+void ArenaEditor::showEvent(QShowEvent* event) {
+  QWidget::showEvent(event);
+  fitView();
+}
+
+void ArenaEditor::updateSidePanel() {
+  updatingPanel_ = true;
+  sizeX_->setValue(arena_.sizeX);
+  sizeY_->setValue(arena_.sizeY);
+  snapBox_->setValue(snap_);
+  const arena::Arena& a = shown();
+  switch (selection_.kind) {
+    case ArenaSelection::Kind::Obstacle: {
+      const arena::Obstacle& o = a.obstacles[static_cast<std::size_t>(selection_.index)];
+      obX_->setValue(o.x);
+      obY_->setValue(o.y);
+      obSizeX_->setValue(o.sizeX);
+      obSizeY_->setValue(o.sizeY);
+      obYaw_->setValue(o.yaw * kDegPerRad);
+      itemPanel_->setCurrentIndex(1);
+      break;
+    }
+    case ArenaSelection::Kind::Goal: {
+      const arena::Goal& g = a.goals[static_cast<std::size_t>(selection_.index)];
+      goalName_->setText(QString::fromStdString(g.name));
+      goalRadius_->setValue(g.radius);
+      itemPanel_->setCurrentIndex(2);
+      break;
+    }
+    case ArenaSelection::Kind::Start:
+      startYaw_->setValue(a.start().yaw * kDegPerRad);
+      itemPanel_->setCurrentIndex(3);
+      break;
+    case ArenaSelection::Kind::Light: itemPanel_->setCurrentIndex(4); break;
+    case ArenaSelection::Kind::None: itemPanel_->setCurrentIndex(0); break;
+  }
+  updatingPanel_ = false;
+}
+
+void ArenaEditor::updatePathReport() {
+  if (paths_.empty()) {
+    pathReport_->setText(tr("<i>no goals</i>"));
+    return;
+  }
+  QStringList lines;
+  for (const GoalPath& p : paths_) {
+    const QString name = p.goal.empty() ? tr("(unnamed)") : QString::fromStdString(p.goal).toHtmlEscaped();
+    if (p.reachable)
+      lines << tr("%1: %2 m").arg(name).arg(p.length, 0, 'f', 2);
+    else
+      lines << tr("<span style='color:#c82828'>%1: unreachable%2</span>")
+                   .arg(name, p.reason.isEmpty() ? QString() : QStringLiteral(" — ") + p.reason.toHtmlEscaped());
+  }
+  lines << tr("<small>planned in %1 ms on a worker</small>").arg(planMs_, 0, 'f', 1);
+  pathReport_->setText(lines.join(QStringLiteral("<br>")));
+}
+
+// --- mouse -----------------------------------------------------------------------------------------------
+
+double ArenaEditor::pickTolerance() const {
+  const double scale = std::abs(view_->transform().m11());
+  return scale > 0 ? kPickPixels / scale : 0.05;
+}
+
+double ArenaEditor::snapped(double v) const { return snap_ > 0 ? std::round(v / snap_) * snap_ : v; }
+
+ArenaSelection ArenaEditor::hitTest(const QPointF& m) const {
+  const arena::Arena& a = arena_;
+  const double tol = pickTolerance();
+  const auto near = [&](double x, double y, double r) { return std::hypot(m.x() - x, m.y() - y) <= r + tol; };
+  if (near(a.start().x, a.start().y, 0.0)) return {ArenaSelection::Kind::Start, 0};
+  for (int i = static_cast<int>(a.goals.size()) - 1; i >= 0; --i)
+    if (near(a.goals[static_cast<std::size_t>(i)].x, a.goals[static_cast<std::size_t>(i)].y,
+             a.goals[static_cast<std::size_t>(i)].radius))
+      return {ArenaSelection::Kind::Goal, i};
+  for (int i = static_cast<int>(a.lights.size()) - 1; i >= 0; --i)
+    if (near(a.lights[static_cast<std::size_t>(i)].x, a.lights[static_cast<std::size_t>(i)].y, 0.0))
+      return {ArenaSelection::Kind::Light, i};
+  for (int i = static_cast<int>(a.obstacles.size()) - 1; i >= 0; --i)
+    if (arena::insideObstacle(a.obstacles[static_cast<std::size_t>(i)], m.x(), m.y()))
+      return {ArenaSelection::Kind::Obstacle, i};
+  return {};
+}
+
+int ArenaEditor::hitCorner(const QPointF& m) const {
+  if (selection_.kind != ArenaSelection::Kind::Obstacle) return -1;
+  const auto corners = obstacleCorners(arena_.obstacles[static_cast<std::size_t>(selection_.index)]);
+  for (int k = 0; k < 4; ++k)
+    if (std::hypot(m.x() - corners[static_cast<std::size_t>(k)].x(), m.y() - corners[static_cast<std::size_t>(k)].y()) <=
+        pickTolerance())
+      return k;
+  return -1;
+}
+
+QString ArenaEditor::nextGoalName() const {
+  for (char c = 'A'; c <= 'Z'; ++c)
+    if (!arena_.findGoal(std::string(1, c))) return QString(QChar(c));
+  return QStringLiteral("G%1").arg(arena_.goals.size() + 1);
+}
+
+bool ArenaEditor::eventFilter(QObject* watched, QEvent* event) {
+  if (watched != view_->viewport()) return QWidget::eventFilter(watched, event);
+  const auto metres = [this](QEvent* e) {
+    return fromScene(view_->mapToScene(static_cast<QMouseEvent*>(e)->position().toPoint()));
+  };
+  switch (event->type()) {
+    case QEvent::MouseButtonPress:
+      if (static_cast<QMouseEvent*>(event)->button() != Qt::LeftButton) return false;
+      view_->setFocus();
+      press(metres(event));
+      return true;
+    case QEvent::MouseMove:
+      if (!dragging_) return false;
+      move(metres(event));
+      return true;
+    case QEvent::MouseButtonRelease:
+      if (static_cast<QMouseEvent*>(event)->button() != Qt::LeftButton || !dragging_) return false;
+      release(metres(event));
+      return true;
+    default: return false;
+  }
+}
+
+void ArenaEditor::press(const QPointF& m) {
+  const QPointF s = snapped(m);
+  arena::Arena after = arena_;
+  switch (tool_) {
+    case Tool::Obstacle:
+      drag_ = Drag::Create;
+      dragStart_ = s;
+      dragging_ = true;
+      move(m);
+      return;
+    case Tool::Start:
+      after.starts.front().x = s.x();
+      after.starts.front().y = s.y();
+      selection_ = {ArenaSelection::Kind::Start, 0};
+      applyEdit(after, tr("Place start"));
+      return;
+    case Tool::Goal:
+      after.goals.push_back(arena::Goal{nextGoalName().toStdString(), s.x(), s.y(), kDefaultGoalRadius});
+      selection_ = {ArenaSelection::Kind::Goal, static_cast<int>(after.goals.size()) - 1};
+      applyEdit(after, tr("Add goal"));
+      return;
+    case Tool::Light: {
+      arena::Light light;
+      light.x = s.x();
+      light.y = s.y();
+      after.lights.push_back(light);
+      selection_ = {ArenaSelection::Kind::Light, static_cast<int>(after.lights.size()) - 1};
+      applyEdit(after, tr("Add light"));
+      return;
+    }
+    case Tool::Select: break;
+  }
+  dragCorner_ = hitCorner(m);
+  if (dragCorner_ >= 0) {
+    drag_ = Drag::Resize;
+  } else {
+    select(hitTest(m));
+    if (selection_.kind == ArenaSelection::Kind::None) return;
+    drag_ = Drag::Move;
+    const auto i = static_cast<std::size_t>(selection_.index);
+    switch (selection_.kind) {
+      case ArenaSelection::Kind::Obstacle: itemStart_ = {arena_.obstacles[i].x, arena_.obstacles[i].y}; break;
+      case ArenaSelection::Kind::Goal: itemStart_ = {arena_.goals[i].x, arena_.goals[i].y}; break;
+      case ArenaSelection::Kind::Light: itemStart_ = {arena_.lights[i].x, arena_.lights[i].y}; break;
+      case ArenaSelection::Kind::Start: itemStart_ = {arena_.start().x, arena_.start().y}; break;
+      case ArenaSelection::Kind::None: break;
+    }
+  }
+  dragStart_ = m;
+  preview_ = arena_;
+  dragging_ = true;
+}
+
+void ArenaEditor::move(const QPointF& m) {
+  preview_ = arena_;
+  const auto i = static_cast<std::size_t>(selection_.index);
+  switch (drag_) {
+    case Drag::Create: {
+      // A click gives a default box centred on the snapped point; a drag spans the box corner to corner.
+      const QPointF end = snapped(m);
+      const double minSize = snap_ > 0 ? snap_ : kMinObstacleSize;
+      arena::Obstacle o;
+      o.sizeZ = kDefaultObstacleHeight;
+      const double w = std::abs(end.x() - dragStart_.x()), h = std::abs(end.y() - dragStart_.y());
+      if (w < minSize && h < minSize) {
+        o.x = dragStart_.x();
+        o.y = dragStart_.y();
+        o.sizeX = o.sizeY = kDefaultObstacleSize;
+      } else {
+        o.sizeX = std::max(w, minSize);
+        o.sizeY = std::max(h, minSize);
+        o.x = (end.x() + dragStart_.x()) / 2;
+        o.y = (end.y() + dragStart_.y()) / 2;
+      }
+      preview_.obstacles.push_back(o);
+      selection_ = {ArenaSelection::Kind::Obstacle, static_cast<int>(preview_.obstacles.size()) - 1};
+      break;
+    }
+    case Drag::Move: {
+      const QPointF to = snapped(itemStart_ + (m - dragStart_));
+      switch (selection_.kind) {
+        case ArenaSelection::Kind::Obstacle: preview_.obstacles[i].x = to.x(), preview_.obstacles[i].y = to.y(); break;
+        case ArenaSelection::Kind::Goal: preview_.goals[i].x = to.x(), preview_.goals[i].y = to.y(); break;
+        case ArenaSelection::Kind::Light: preview_.lights[i].x = to.x(), preview_.lights[i].y = to.y(); break;
+        case ArenaSelection::Kind::Start: preview_.starts.front().x = to.x(), preview_.starts.front().y = to.y(); break;
+        case ArenaSelection::Kind::None: break;
+      }
+      break;
+    }
+    case Drag::Resize: {
+      // The opposite corner stays put; sizes snap to the grid step, measured in the box's own frame.
+      arena::Obstacle& o = preview_.obstacles[i];
+      const QPointF corner = toLocal(o, obstacleCorners(o)[static_cast<std::size_t>(dragCorner_)]);
+      const QPointF opposite = -corner;
+      const QPointF p = toLocal(o, m);
+      const double minSize = snap_ > 0 ? snap_ : kMinObstacleSize;
+      const double sx = std::max(minSize, snapped(std::abs(p.x() - opposite.x())));
+      const double sy = std::max(minSize, snapped(std::abs(p.y() - opposite.y())));
+      const double cx = opposite.x() + (corner.x() > 0 ? sx : -sx) / 2;
+      const double cy = opposite.y() + (corner.y() > 0 ? sy : -sy) / 2;
+      const double c = std::cos(o.yaw), s = std::sin(o.yaw);
+      o.x += c * cx - s * cy;
+      o.y += s * cx + c * cy;
+      o.sizeX = sx;
+      o.sizeY = sy;
+      break;
+    }
+    case Drag::None: break;
+  }
+  scene_->render(preview_, selection_, paths_, snap_);
+  updateSidePanel();
+  requestPaths();
+}
+
+void ArenaEditor::release(const QPointF& m) {
+  move(m);
+  dragging_ = false;
+  const Drag drag = drag_;
+  drag_ = Drag::None;
+  if (preview_ == arena_) {
+    refresh();
+    return;
+  }
+  applyEdit(preview_, drag == Drag::Create ? tr("Add obstacle") : drag == Drag::Resize ? tr("Resize obstacle")
+                                                                                      : tr("Move"));
+}
+
+}  // namespace recolab::widgets

@@ -27,6 +27,15 @@ struct EvaluationResult {
 Json toJson(const EvaluationResult& r);
 EvaluationResult evaluationResultFromJson(const JsonCursor& c);
 
+/// JSON of the parts of a result (also used by the run database). Terms keep their order:
+/// [["f_a", 3.1], ["f_g", 0], ...].
+Json scoreToJson(const fitness::Score& s);
+fitness::Score scoreFromJson(const JsonCursor& c);
+Json termsToJson(const std::vector<std::pair<std::string, double>>& terms);
+std::vector<std::pair<std::string, double>> termsFromJson(const JsonCursor& c);
+Json learningResultToJson(const learning::LearningResult& l);
+learning::LearningResult learningResultFromJson(const JsonCursor& c);
+
 /// Learning (if enabled) then fitness. Never throws for a bad robot: an unbuildable or diverging robot is
 /// returned invalid with fitness 0 and the reason.
 EvaluationResult evaluateRobot(const Experiment& experiment, const robot::Robot& robot, std::uint64_t runSeed);

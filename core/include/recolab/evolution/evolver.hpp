@@ -13,11 +13,7 @@
 
 namespace recolab::evolution {
 
-/// Shared between a running evolver and whoever steers it (CLI signal handler, GUI). Thread-safe.
-struct RunControl {
-  std::atomic<bool> pause{false};  ///< executors finish the evaluations in progress, then wait
-  std::atomic<bool> stop{false};   ///< no new evaluations; the unfinished generation is discarded
-};
+/// RunControl (pause/stop) is declared in executor.hpp: executors honour it between evaluations.
 
 /// Callbacks from the run (called on the evolver's thread).
 struct RunCallbacks {
@@ -34,6 +30,12 @@ std::vector<int> binaryTournament(const std::vector<double>& fitness, int count,
 /// Survivor selection: indices of the best `mu` of `fitness` (stable for ties: lower index first).
 std::vector<int> bestIndices(const std::vector<double>& fitness, int mu);
 
+/// Variation producing child `id` of generation `generation` from parent `a` (and crossover partner `b`, may be
+/// null): optional body crossover, body mutation, brain::adaptToBody after any body change, brain mutation.
+/// Uses only Rng(deriveSeed(runSeed, id, Purpose::Variation)), so a child is the same whoever makes it.
+robot::Robot makeChild(const Experiment& experiment, std::uint64_t runSeed, std::uint64_t id, int generation,
+                       const robot::Robot& a, const robot::Robot* b);
+
 class Evolver {
  public:
   /// A new run on `store` (already created with the experiment).
@@ -41,6 +43,9 @@ class Evolver {
 
   /// Runs until `untilGeneration` is complete (generation 0 = the initial population), or until stopped.
   /// Resumes from the store's last complete generation. Returns the last complete generation.
+  /// Each generation is computed only from what the store holds (population, RNG state, next id), so a run
+  /// resumed after a crash continues exactly as an uninterrupted one. `control` is handed to the executor for
+  /// the duration of the call.
   int run(int untilGeneration, RunControl* control = nullptr, const RunCallbacks& callbacks = {});
 
  private:

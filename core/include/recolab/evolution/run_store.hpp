@@ -21,7 +21,7 @@ namespace recolab::evolution {
 struct GenerationStats {
   int generation = 0;
   double best = 0, mean = 0, stddev = 0, worst = 0;
-  double diversity = 0;   ///< measured from the genomes/genealogy (documented in docs/formats.md)
+  double diversity = 0;   ///< measured from the genomes/genealogy (fraction of distinct body shapes, see population_stats.hpp and docs/formats-rundb.md)
   double inbreeding = 0;  ///< ΔF = 1 − (1 − 1/(2N))^t (Eq. 6.1)
   int evaluations = 0;    ///< robots evaluated in this generation
   int invalid = 0;        ///< of which invalid

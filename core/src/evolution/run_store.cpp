@@ -1,0 +1,444 @@
+#include "recolab/evolution/run_store.hpp"
+
+#include <sqlite3.h>
+
+#include <cstring>
+#include <deque>
+#include <set>
+
+namespace recolab::evolution {
+
+namespace {
+
+constexpr const char* kFormat = "recolab-run";
+constexpr int kSchemaVersion = 1;
+constexpr int kBusyTimeoutMs = 10000;  // a viewer and the evolver may touch the file at the same time
+
+// The schema; documented column by column in docs/formats-rundb.md.
+constexpr const char* kSchema = R"sql(
+CREATE TABLE meta(key TEXT PRIMARY KEY, value TEXT NOT NULL);
+CREATE TABLE robots(
+  id INTEGER PRIMARY KEY,
+  generation INTEGER NOT NULL,
+  parents TEXT NOT NULL,
+  operators TEXT NOT NULL,
+  origin TEXT NOT NULL,
+  genome TEXT NOT NULL,
+  fitness REAL NOT NULL,
+  terms TEXT NOT NULL,
+  reached_goal INTEGER NOT NULL,
+  reach_time REAL NOT NULL,
+  valid INTEGER NOT NULL,
+  reason TEXT NOT NULL,
+  fitness_before REAL,
+  fitness_after REAL,
+  learning INTEGER NOT NULL,
+  learning_skipped INTEGER,
+  learning_skip_reason TEXT,
+  learning_valid INTEGER,
+  learning_reason TEXT,
+  episode_rewards BLOB,
+  motors INTEGER,
+  first_motors BLOB,
+  last_motors BLOB,
+  learned_brain TEXT,
+  seconds REAL NOT NULL
+);
+CREATE TABLE robot_parents(child INTEGER NOT NULL, position INTEGER NOT NULL, parent INTEGER NOT NULL,
+                           PRIMARY KEY(child, position));
+CREATE INDEX robot_parents_by_parent ON robot_parents(parent);
+CREATE TABLE populations(generation INTEGER NOT NULL, rank INTEGER NOT NULL, robot_id INTEGER NOT NULL,
+                         PRIMARY KEY(generation, rank));
+CREATE TABLE generations(generation INTEGER PRIMARY KEY, best REAL NOT NULL, mean REAL NOT NULL,
+                         stddev REAL NOT NULL, worst REAL NOT NULL, diversity REAL NOT NULL,
+                         inbreeding REAL NOT NULL, evaluations INTEGER NOT NULL, invalid INTEGER NOT NULL,
+                         seconds REAL NOT NULL);
+CREATE TABLE run_state(id INTEGER PRIMARY KEY CHECK (id = 1), generation INTEGER NOT NULL, rng TEXT NOT NULL,
+                       next_robot_id INTEGER NOT NULL);
+)sql";
+
+constexpr const char* kRobotColumns =
+    "r.id, r.genome, r.fitness, r.terms, r.reached_goal, r.reach_time, r.valid, r.reason, r.fitness_before, "
+    "r.learning, r.learning_skipped, r.learning_skip_reason, r.learning_valid, r.learning_reason, "
+    "r.episode_rewards, r.motors, r.first_motors, r.last_motors, r.learned_brain, r.seconds";
+
+class Statement {
+ public:
+  Statement(sqlite3* db, const std::string& sql, const std::filesystem::path& file) : db_(db), file_(file) {
+    if (sqlite3_prepare_v2(db, sql.c_str(), -1, &stmt_, nullptr) != SQLITE_OK) fail("prepare");
+  }
+  ~Statement() { sqlite3_finalize(stmt_); }
+  Statement(const Statement&) = delete;
+  Statement& operator=(const Statement&) = delete;
+
+  Statement& bind(int i, std::int64_t v) { return check(sqlite3_bind_int64(stmt_, i, v)); }
+  Statement& bind(int i, int v) { return check(sqlite3_bind_int64(stmt_, i, v)); }
+  Statement& bind(int i, std::uint64_t v) { return check(sqlite3_bind_int64(stmt_, i, static_cast<std::int64_t>(v))); }
+  Statement& bind(int i, double v) { return check(sqlite3_bind_double(stmt_, i, v)); }
+  Statement& bind(int i, bool v) { return check(sqlite3_bind_int(stmt_, i, v ? 1 : 0)); }
+  Statement& bind(int i, const std::string& v) {
+    return check(sqlite3_bind_text(stmt_, i, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT));
+  }
+  Statement& bindNull(int i) { return check(sqlite3_bind_null(stmt_, i)); }
+  // float32 arrays are stored as raw little-endian IEEE-754 (x86/ARM are little-endian).
+  Statement& bindFloats(int i, const std::vector<float>& v) {
+    return check(sqlite3_bind_blob(stmt_, i, v.data(), static_cast<int>(v.size() * sizeof(float)), SQLITE_TRANSIENT));
+  }
+
+  /// Steps; true while a row is available.
+  bool step() {
+    const int rc = sqlite3_step(stmt_);
+    if (rc == SQLITE_ROW) return true;
+    if (rc == SQLITE_DONE) return false;
+    fail("step");
+  }
+  void run() {
+    while (step()) {
+    }
+    sqlite3_reset(stmt_);
+    sqlite3_clear_bindings(stmt_);
+  }
+
+  bool isNull(int c) const { return sqlite3_column_type(stmt_, c) == SQLITE_NULL; }
+  std::int64_t integer(int c) const { return sqlite3_column_int64(stmt_, c); }
+  double real(int c) const { return sqlite3_column_double(stmt_, c); }
+  std::string text(int c) const {
+    const auto* p = sqlite3_column_text(stmt_, c);
+    return p ? std::string(reinterpret_cast<const char*>(p), static_cast<std::size_t>(sqlite3_column_bytes(stmt_, c)))
+             : std::string();
+  }
+  std::vector<float> floats(int c) const {
+    const int n = sqlite3_column_bytes(stmt_, c);
+    std::vector<float> v(static_cast<std::size_t>(n) / sizeof(float));
+    if (!v.empty()) std::memcpy(v.data(), sqlite3_column_blob(stmt_, c), v.size() * sizeof(float));
+    return v;
+  }
+
+ private:
+  Statement& check(int rc) {
+    if (rc != SQLITE_OK) fail("bind");
+    return *this;
+  }
+  [[noreturn]] void fail(const char* what) const {
+    throw Error(file_.string() + ": run database " + what + " failed: " + sqlite3_errmsg(db_));
+  }
+  sqlite3* db_;
+  sqlite3_stmt* stmt_ = nullptr;
+  std::filesystem::path file_;
+};
+
+Json idsToJson(const std::vector<std::uint64_t>& ids) {
+  Json a = Json::array();
+  for (auto id : ids) a.push_back(id);
+  return a;
+}
+
+}  // namespace
+
+bool GenerationStats::operator==(const GenerationStats& o) const {
+  return generation == o.generation && best == o.best && mean == o.mean && stddev == o.stddev && worst == o.worst &&
+         diversity == o.diversity && inbreeding == o.inbreeding && evaluations == o.evaluations &&
+         invalid == o.invalid;
+}
+
+struct RunStore::Impl {
+  sqlite3* db = nullptr;
+  std::filesystem::path file;
+  bool readOnly = false;
+
+  ~Impl() {
+    if (db) sqlite3_close_v2(db);
+  }
+
+  [[noreturn]] void fail(const std::string& what) const {
+    throw Error(file.string() + ": " + what + (db ? std::string(": ") + sqlite3_errmsg(db) : std::string()));
+  }
+
+  void exec(const char* sql) {
+    char* err = nullptr;
+    if (sqlite3_exec(db, sql, nullptr, nullptr, &err) != SQLITE_OK) {
+      std::string msg = err ? err : "unknown error";
+      sqlite3_free(err);
+      throw Error(file.string() + ": run database: " + msg);
+    }
+  }
+
+  void openDb(int flags) {
+    if (sqlite3_open_v2(file.string().c_str(), &db, flags, nullptr) != SQLITE_OK) fail("cannot open run database");
+    sqlite3_busy_timeout(db, kBusyTimeoutMs);
+  }
+
+  StoredRobot readRobot(const Statement& s, int c0) const {
+    StoredRobot r;
+    const std::string genome = s.text(c0 + 1);
+    const Json j = parseJson(genome, file.string() + ": robot " + std::to_string(s.integer(c0)));
+    r.robot = robot::robotFromJson(JsonCursor(j, file.string() + ": robot " + std::to_string(s.integer(c0))));
+    auto& e = r.result;
+    e.robotId = static_cast<std::uint64_t>(s.integer(c0));
+    e.score.fitness = s.real(c0 + 2);
+    const Json terms = parseJson(s.text(c0 + 3), file.string() + ": terms");
+    e.score.terms = termsFromJson(JsonCursor(terms, file.string() + ": terms"));
+    e.score.reachedGoal = s.integer(c0 + 4) != 0;
+    e.score.reachTime = s.real(c0 + 5);
+    e.valid = s.integer(c0 + 6) != 0;
+    e.invalidReason = s.text(c0 + 7);
+    if (!s.isNull(c0 + 8)) e.fitnessBeforeLearning = s.real(c0 + 8);
+    if (s.integer(c0 + 9) != 0) {
+      learning::LearningResult l;
+      l.skipped = s.integer(c0 + 10) != 0;
+      l.skipReason = s.text(c0 + 11);
+      l.valid = s.integer(c0 + 12) != 0;
+      l.invalidReason = s.text(c0 + 13);
+      l.episodeRewards = s.floats(c0 + 14);
+      l.motors = static_cast<int>(s.integer(c0 + 15));
+      l.firstEpisodeMotors = s.floats(c0 + 16);
+      l.lastEpisodeMotors = s.floats(c0 + 17);
+      const Json b = parseJson(s.text(c0 + 18), file.string() + ": learned brain");
+      l.learned = brain::brainFromJson(JsonCursor(b, file.string() + ": learned brain"));
+      e.learning = std::move(l);
+    }
+    e.seconds = s.real(c0 + 19);
+    return r;
+  }
+
+  std::vector<StoredRobot> robotsWhere(const std::string& clause, std::int64_t arg, bool bindArg) const {
+    Statement s(db, std::string("SELECT ") + kRobotColumns + " FROM " + clause, file);
+    if (bindArg) s.bind(1, arg);
+    std::vector<StoredRobot> out;
+    while (s.step()) out.push_back(readRobot(s, 0));
+    return out;
+  }
+};
+
+RunStore::RunStore(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+RunStore::RunStore(RunStore&&) noexcept = default;
+RunStore& RunStore::operator=(RunStore&&) noexcept = default;
+RunStore::~RunStore() = default;
+
+RunStore RunStore::create(const std::filesystem::path& file, const Experiment& experiment, bool overwrite) {
+  std::error_code ec;
+  if (std::filesystem::exists(file, ec)) {
+    if (!overwrite) throw Error(file.string() + ": already exists (choose another file or allow overwriting)");
+    for (const char* suffix : {"", "-wal", "-shm", "-journal"}) std::filesystem::remove(file.string() + suffix, ec);
+  }
+  if (file.has_parent_path()) std::filesystem::create_directories(file.parent_path(), ec);
+  auto impl = std::make_unique<Impl>();
+  impl->file = file;
+  impl->openDb(SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
+  impl->exec("PRAGMA journal_mode=WAL");
+  // NORMAL is durable against process crashes (SIGKILL) in WAL mode; only a power loss may drop the last
+  // generation, which resume then recomputes identically.
+  impl->exec("PRAGMA synchronous=NORMAL");
+  impl->exec("BEGIN");
+  impl->exec(kSchema);
+  RunStore store(std::move(impl));
+  store.setMeta("format", kFormat);
+  store.setMeta("schema_version", std::to_string(kSchemaVersion));
+  store.setMeta("experiment", toJson(experiment).dump());
+  store.setMeta("status", "created");
+  {
+    Statement s(store.impl_->db, "INSERT INTO run_state(id, generation, rng, next_robot_id) VALUES (1, -1, '', 1)", file);
+    s.run();
+  }
+  store.impl_->exec("COMMIT");
+  return store;
+}
+
+RunStore RunStore::open(const std::filesystem::path& file, bool readOnly) {
+  std::error_code ec;
+  if (!std::filesystem::exists(file, ec)) throw Error(file.string() + ": no such run database");
+  auto impl = std::make_unique<Impl>();
+  impl->file = file;
+  impl->readOnly = readOnly;
+  impl->openDb(readOnly ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE);
+  RunStore store(std::move(impl));
+  std::optional<std::string> format;
+  try {
+    format = store.meta("format");
+  } catch (const Error&) {
+    throw Error(file.string() + ": not a ReCoLab run database");
+  }
+  if (format != kFormat) throw Error(file.string() + ": not a ReCoLab run database");
+  const auto version = store.meta("schema_version");
+  if (version != std::to_string(kSchemaVersion))
+    throw Error(file.string() + ": run database schema version " + version.value_or("?") + " is not supported (this build reads " +
+                std::to_string(kSchemaVersion) + ")");
+  return store;
+}
+
+const std::filesystem::path& RunStore::file() const { return impl_->file; }
+
+Experiment RunStore::experiment() const {
+  const auto text = meta("experiment");
+  if (!text) throw Error(impl_->file.string() + ": the run database holds no experiment");
+  const Json j = parseJson(*text, impl_->file.string() + ": experiment");
+  return experimentFromJson(JsonCursor(j, impl_->file.string() + ": experiment"));
+}
+
+RunState RunStore::state() const {
+  RunState st;
+  {
+    Statement s(impl_->db, "SELECT generation, rng, next_robot_id FROM run_state WHERE id = 1", impl_->file);
+    if (!s.step()) impl_->fail("run state missing");
+    st.generation = static_cast<int>(s.integer(0));
+    st.rngState = s.text(1);
+    st.nextRobotId = static_cast<std::uint64_t>(s.integer(2));
+  }
+  if (st.generation >= 0) {
+    Statement s(impl_->db, "SELECT robot_id FROM populations WHERE generation = ? ORDER BY rank", impl_->file);
+    s.bind(1, st.generation);
+    while (s.step()) st.population.push_back(static_cast<std::uint64_t>(s.integer(0)));
+  }
+  return st;
+}
+
+void RunStore::commitGeneration(const std::vector<StoredRobot>& newRobots, const GenerationStats& stats,
+                                const RunState& state) {
+  if (impl_->readOnly) throw Error(impl_->file.string() + ": opened read-only");
+  const RunState previous = this->state();
+  if (state.generation != previous.generation + 1 || stats.generation != state.generation)
+    throw Error(impl_->file.string() + ": generation " + std::to_string(state.generation) +
+                " does not follow the last committed generation " + std::to_string(previous.generation));
+  sqlite3* db = impl_->db;
+  const auto& file = impl_->file;
+  impl_->exec("BEGIN IMMEDIATE");
+  try {
+    Statement ins(db,
+                  "INSERT INTO robots(id, generation, parents, operators, origin, genome, fitness, terms, reached_goal, "
+                  "reach_time, valid, reason, fitness_before, fitness_after, learning, learning_skipped, "
+                  "learning_skip_reason, learning_valid, learning_reason, episode_rewards, motors, first_motors, "
+                  "last_motors, learned_brain, seconds) VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)",
+                  file);
+    Statement par(db, "INSERT INTO robot_parents(child, position, parent) VALUES (?,?,?)", file);
+    for (const auto& sr : newRobots) {
+      const auto& p = sr.robot.provenance;
+      const auto& r = sr.result;
+      Json ops = Json::array();
+      for (const auto& o : p.operators) ops.push_back(o);
+      ins.bind(1, p.id).bind(2, p.generation).bind(3, idsToJson(p.parents).dump()).bind(4, ops.dump());
+      ins.bind(5, p.origin).bind(6, robot::toJson(sr.robot).dump()).bind(7, r.score.fitness);
+      ins.bind(8, termsToJson(r.score.terms).dump()).bind(9, r.score.reachedGoal).bind(10, r.score.reachTime);
+      ins.bind(11, r.valid).bind(12, r.invalidReason);
+      if (r.fitnessBeforeLearning) {
+        ins.bind(13, *r.fitnessBeforeLearning).bind(14, r.score.fitness);
+      } else {
+        ins.bindNull(13).bindNull(14);
+      }
+      if (r.learning) {
+        const auto& l = *r.learning;
+        ins.bind(15, 1).bind(16, l.skipped).bind(17, l.skipReason).bind(18, l.valid).bind(19, l.invalidReason);
+        ins.bindFloats(20, l.episodeRewards).bind(21, l.motors).bindFloats(22, l.firstEpisodeMotors);
+        ins.bindFloats(23, l.lastEpisodeMotors).bind(24, brain::toJson(l.learned).dump());
+      } else {
+        ins.bind(15, 0);
+        for (int c = 16; c <= 24; ++c) ins.bindNull(c);
+      }
+      ins.bind(25, r.seconds);
+      ins.run();
+      for (std::size_t k = 0; k < p.parents.size(); ++k) {
+        par.bind(1, p.id).bind(2, static_cast<int>(k)).bind(3, p.parents[k]);
+        par.run();
+      }
+    }
+    Statement pop(db, "INSERT INTO populations(generation, rank, robot_id) VALUES (?,?,?)", file);
+    for (std::size_t k = 0; k < state.population.size(); ++k) {
+      pop.bind(1, state.generation).bind(2, static_cast<int>(k)).bind(3, state.population[k]);
+      pop.run();
+    }
+    Statement gen(db,
+                  "INSERT INTO generations(generation, best, mean, stddev, worst, diversity, inbreeding, evaluations, "
+                  "invalid, seconds) VALUES (?,?,?,?,?,?,?,?,?,?)",
+                  file);
+    gen.bind(1, stats.generation).bind(2, stats.best).bind(3, stats.mean).bind(4, stats.stddev).bind(5, stats.worst);
+    gen.bind(6, stats.diversity).bind(7, stats.inbreeding).bind(8, stats.evaluations).bind(9, stats.invalid);
+    gen.bind(10, stats.seconds);
+    gen.run();
+    Statement st(db, "UPDATE run_state SET generation = ?, rng = ?, next_robot_id = ? WHERE id = 1", file);
+    st.bind(1, state.generation).bind(2, state.rngState).bind(3, state.nextRobotId);
+    st.run();
+    impl_->exec("COMMIT");
+  } catch (...) {
+    sqlite3_exec(db, "ROLLBACK", nullptr, nullptr, nullptr);
+    throw;
+  }
+}
+
+std::optional<StoredRobot> RunStore::robot(std::uint64_t id) const {
+  auto v = impl_->robotsWhere("robots r WHERE r.id = ?", static_cast<std::int64_t>(id), true);
+  if (v.empty()) return std::nullopt;
+  return std::move(v.front());
+}
+
+std::vector<StoredRobot> RunStore::population(int generation) const {
+  return impl_->robotsWhere(
+      "populations p JOIN robots r ON r.id = p.robot_id WHERE p.generation = ? ORDER BY p.rank", generation, true);
+}
+
+std::vector<GenerationStats> RunStore::stats() const {
+  Statement s(impl_->db,
+              "SELECT generation, best, mean, stddev, worst, diversity, inbreeding, evaluations, invalid, seconds "
+              "FROM generations ORDER BY generation",
+              impl_->file);
+  std::vector<GenerationStats> out;
+  while (s.step()) {
+    GenerationStats g;
+    g.generation = static_cast<int>(s.integer(0));
+    g.best = s.real(1);
+    g.mean = s.real(2);
+    g.stddev = s.real(3);
+    g.worst = s.real(4);
+    g.diversity = s.real(5);
+    g.inbreeding = s.real(6);
+    g.evaluations = static_cast<int>(s.integer(7));
+    g.invalid = static_cast<int>(s.integer(8));
+    g.seconds = s.real(9);
+    out.push_back(g);
+  }
+  return out;
+}
+
+std::vector<StoredRobot> RunStore::lineage(std::uint64_t id) const {
+  std::vector<StoredRobot> out;
+  std::set<std::uint64_t> seen{id};
+  std::deque<std::uint64_t> queue{id};
+  while (!queue.empty()) {
+    const std::uint64_t next = queue.front();
+    queue.pop_front();
+    auto r = robot(next);
+    if (!r) {
+      if (out.empty()) throw Error(impl_->file.string() + ": no robot with id " + std::to_string(id));
+      continue;
+    }
+    for (auto p : r->robot.provenance.parents)
+      if (seen.insert(p).second) queue.push_back(p);
+    out.push_back(std::move(*r));
+  }
+  return out;
+}
+
+std::vector<std::uint64_t> RunStore::children(std::uint64_t id) const {
+  Statement s(impl_->db, "SELECT DISTINCT child FROM robot_parents WHERE parent = ? ORDER BY child", impl_->file);
+  s.bind(1, id);
+  std::vector<std::uint64_t> out;
+  while (s.step()) out.push_back(static_cast<std::uint64_t>(s.integer(0)));
+  return out;
+}
+
+std::vector<StoredRobot> RunStore::allRobots() const { return impl_->robotsWhere("robots r ORDER BY r.id", 0, false); }
+
+void RunStore::setMeta(const std::string& key, const std::string& value) {
+  if (impl_->readOnly) throw Error(impl_->file.string() + ": opened read-only");
+  Statement s(impl_->db, "INSERT INTO meta(key, value) VALUES (?, ?) ON CONFLICT(key) DO UPDATE SET value = excluded.value",
+              impl_->file);
+  s.bind(1, key).bind(2, value);
+  s.run();
+}
+
+std::optional<std::string> RunStore::meta(const std::string& key) const {
+  Statement s(impl_->db, "SELECT value FROM meta WHERE key = ?", impl_->file);
+  s.bind(1, key);
+  if (!s.step()) return std::nullopt;
+  return s.text(0);
+}
+
+}  // namespace recolab::evolution

@@ -1,0 +1,267 @@
+// Robot files: ReCoLab JSON round trips, RoboGen import/export (both directions lossless), format detection
+// and malformed files with the expected messages.
+
+#include "recolab/robot/robot.hpp"
+
+#include <gtest/gtest.h>
+
+#include <set>
+#include <tuple>
+
+#include "support/fixtures.hpp"
+
+namespace recolab::robot {
+namespace {
+
+// A small RoboGen robot written in RoboGen's format (neurons deliberately not in ReCoLab's order).
+constexpr const char* kRobogen = R"({
+ "id": 7,
+ "body": {
+  "part": [
+   {"id": "Core", "type": "CoreComponent", "root": true, "orientation": 0},
+   {"id": "Hip1", "type": "ActiveHinge", "root": false, "orientation": 1},
+   {"id": "Leg1", "type": "FixedBrick", "root": false, "orientation": 0},
+   {"id": "Hip2", "type": "ActiveHinge", "root": false, "orientation": 3},
+   {"id": "Bar", "type": "ParametricJoint", "root": false, "orientation": 0,
+    "evolvableParam": [{"paramValue": 0.25}, {"paramValue": 0.5}, {"paramValue": 0.0}]},
+   {"id": "Eye", "type": "IrSensor", "root": false, "orientation": 0}
+  ],
+  "connection": [
+   {"src": "Core", "dest": "Hip1", "srcSlot": 0, "destSlot": 0},
+   {"src": "Hip1", "dest": "Leg1", "srcSlot": 1, "destSlot": 0},
+   {"src": "Core", "dest": "Hip2", "srcSlot": 1, "destSlot": 0},
+   {"src": "Core", "dest": "Bar", "srcSlot": 2, "destSlot": 0},
+   {"src": "Bar", "dest": "Eye", "srcSlot": 1, "destSlot": 0}
+  ]
+ },
+ "brain": {
+  "neuron": [
+   {"id": "Hip2-0", "layer": "output", "type": "oscillator", "bodyPartId": "Hip2", "ioId": 0,
+    "phaseOffset": 0.35, "period": 1.0, "gain": 0.99},
+   {"id": "Core-0", "layer": "input", "type": "simple", "bodyPartId": "Core", "ioId": 0, "gain": 1.0},
+   {"id": "Core-1", "layer": "input", "type": "simple", "bodyPartId": "Core", "ioId": 1, "gain": 1.0},
+   {"id": "Core-2", "layer": "input", "type": "simple", "bodyPartId": "Core", "ioId": 2, "gain": 1.0},
+   {"id": "Core-3", "layer": "input", "type": "simple", "bodyPartId": "Core", "ioId": 3, "gain": 1.0},
+   {"id": "Core-4", "layer": "input", "type": "simple", "bodyPartId": "Core", "ioId": 4, "gain": 1.0},
+   {"id": "Core-5", "layer": "input", "type": "simple", "bodyPartId": "Core", "ioId": 5, "gain": 1.0},
+   {"id": "Eye-0", "layer": "input", "type": "simple", "bodyPartId": "Eye", "ioId": 0, "gain": 1.0},
+   {"id": "hid", "layer": "hidden", "type": "sigmoid", "bodyPartId": "Core", "ioId": 3, "bias": 0.1, "gain": 1.0},
+   {"id": "Hip1-0", "layer": "output", "type": "sigmoid", "bodyPartId": "Hip1", "ioId": 0, "bias": -0.4, "gain": 1.0}
+  ],
+  "connection": [
+   {"src": "Core-0", "dest": "Hip1-0", "weight": 0.5},
+   {"src": "Eye-0", "dest": "hid", "weight": -1.25},
+   {"src": "hid", "dest": "Hip1-0", "weight": 2.0},
+   {"src": "Hip1-0", "dest": "Hip1-0", "weight": -0.75}
+  ]
+ }
+})";
+
+Robot fromRobogen(const std::string& text, const char* source = "rg.json") {
+  const Json j = parseJson(text, source);
+  return robotFromRobogenJson(JsonCursor(j, source));
+}
+
+std::string robogenError(const std::string& text) {
+  try {
+    fromRobogen(text);
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// kRobogen with `from` replaced by `to` (exactly once).
+std::string edited(const std::string& from, const std::string& to) {
+  std::string s = kRobogen;
+  const auto pos = s.find(from);
+  EXPECT_NE(pos, std::string::npos) << from;
+  return s.replace(pos, from.size(), to);
+}
+
+TEST(Robot, JsonRoundTrip) {
+  for (auto kind : {brain::BrainKind::Recurrent, brain::BrainKind::FeedForward}) {
+    for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+      Rng rng(seed);
+      RandomRobotConfig cfg;
+      cfg.brain = kind;
+      cfg.maxParts = 15;
+      Robot r = randomRobot(rng, cfg);
+      r.provenance = {seed, {seed + 1, 18446744073709551615ULL}, 3, {"node_insertion", "brain"}, "mutation"};
+      EXPECT_FALSE(checkRobot(r, cfg.constraints).has_value());
+      EXPECT_EQ(robotFromJson(JsonCursor(parseJson(toJson(r).dump()), "x")), r) << seed;
+    }
+  }
+}
+
+TEST(Robot, RandomRobotIsDeterministic) {
+  Rng a(99), b(99), c(100);
+  RandomRobotConfig cfg;
+  EXPECT_EQ(randomRobot(a, cfg), randomRobot(b, cfg));
+  Rng d(99);
+  EXPECT_FALSE(randomRobot(c, cfg) == randomRobot(d, cfg));
+}
+
+TEST(Robot, RobogenImportMapsSlotsAndOrdersNeurons) {
+  Robot r = fromRobogen(kRobogen);
+  EXPECT_EQ(r.provenance.id, 7u);
+  EXPECT_EQ(r.brain.kind, brain::BrainKind::Recurrent);
+  const body::BodyNode& core = r.body.root;
+  ASSERT_EQ(core.children.size(), 3u);
+  // RoboGen core faces: 0 = left (-x) -> slot 2, 1 = right (+x) -> slot 0, 2 = top -> slot 1.
+  EXPECT_EQ(core.children[0].id, "Hip1");
+  EXPECT_EQ(core.children[0].parentSlot, 2);
+  EXPECT_EQ(core.children[0].orientation, 1);
+  EXPECT_EQ(core.children[1].parentSlot, 0);
+  EXPECT_EQ(core.children[2].parentSlot, 1);
+  EXPECT_EQ(core.children[2].params, (std::vector<double>{0.25, 0.5}));
+  EXPECT_EQ(core.children[0].children[0].id, "Leg1");
+  EXPECT_FALSE(checkRobot(r, {}).has_value()) << checkRobot(r, {}).value_or("");
+  // Canonical order: inputs (IMU, then the IR sensor), hidden, then outputs in pre-order (Hip2 on slot 0 first).
+  std::vector<std::string> ids;
+  for (const auto& n : r.brain.neurons) ids.push_back(n.id);
+  EXPECT_EQ(ids, (std::vector<std::string>{"Core-0", "Core-1", "Core-2", "Core-3", "Core-4", "Core-5", "Eye-0", "hid",
+                                           "Hip2-0", "Hip1-0"}));
+}
+
+// Order-free summaries of a RoboGen file, to compare what a round trip keeps.
+using PartKey = std::tuple<std::string, std::string, int, bool, std::vector<double>>;
+using LinkKey = std::tuple<std::string, std::string, int, int>;
+using NeuronKey = std::tuple<std::string, std::string, std::string, std::string, int>;
+using WeightKey = std::tuple<std::string, std::string, double>;
+
+template <class F>
+auto collect(const Json& arr, F f) {
+  std::set<decltype(f(arr[0]))> s;
+  for (const auto& x : arr) s.insert(f(x));
+  return s;
+}
+
+TEST(Robot, RobogenToRecolabToRobogenKeepsEverything) {
+  const Json original = parseJson(kRobogen);
+  const Json back = toRobogenJson(fromRobogen(kRobogen));
+  auto parts = [](const Json& p) {
+    std::vector<double> params;
+    if (p.contains("evolvableParam"))
+      for (const auto& v : p["evolvableParam"]) params.push_back(v["paramValue"].get<double>());
+    return PartKey{p["id"], p["type"], p["orientation"].get<int>(), p["root"].get<bool>(), params};
+  };
+  auto links = [](const Json& c) { return LinkKey{c["src"], c["dest"], c["srcSlot"].get<int>(), c["destSlot"].get<int>()}; };
+  auto neurons = [](const Json& n) {
+    return NeuronKey{n["id"], n["layer"], n["type"], n.value("bodyPartId", ""), n.value("ioId", 0)};
+  };
+  auto weights = [](const Json& c) { return WeightKey{c["src"], c["dest"], c["weight"].get<double>()}; };
+  EXPECT_EQ(collect(back["body"]["part"], parts), collect(original["body"]["part"], parts));
+  EXPECT_EQ(collect(back["body"]["connection"], links), collect(original["body"]["connection"], links));
+  EXPECT_EQ(collect(back["brain"]["neuron"], neurons), collect(original["brain"]["neuron"], neurons));
+  EXPECT_EQ(collect(back["brain"]["connection"], weights), collect(original["brain"]["connection"], weights));
+  // Oscillator parameters survive too.
+  for (const auto& n : back["brain"]["neuron"]) {
+    if (n["id"] == "Hip2-0") {
+      EXPECT_EQ(n["phaseOffset"].get<double>(), 0.35);
+      EXPECT_EQ(n["gain"].get<double>(), 0.99);
+    }
+  }
+}
+
+TEST(Robot, RecolabToRobogenToRecolabIsExact) {
+  for (auto kind : {brain::BrainKind::Recurrent, brain::BrainKind::FeedForward}) {
+    for (std::uint64_t seed = 1; seed <= 25; ++seed) {
+      Rng rng(seed);
+      RandomRobotConfig cfg;
+      cfg.brain = kind;
+      cfg.maxParts = 15;
+      Robot r = randomRobot(rng, cfg);
+      r.name = "robot " + std::to_string(seed);
+      const Json rg = toRobogenJson(r);
+      ASSERT_TRUE(isRobogenJson(rg));
+      EXPECT_EQ(robotFromRobogenJson(JsonCursor(parseJson(rg.dump()), "x")), r) << seed;
+    }
+  }
+}
+
+TEST(Robot, MalformedRobogenFiles) {
+  EXPECT_EQ(robogenError(edited(R"("src": "Bar", "dest": "Eye")", R"("src": "Bar", "dest": "Nose")")),
+            "rg.json: /body/connection/4/dest: no part 'Nose' (dangling connection)");
+  EXPECT_EQ(robogenError(edited(R"("src": "Core", "dest": "Hip1", "srcSlot": 0)", R"("src": "Leg1", "dest": "Hip1", "srcSlot": 1)")),
+            "rg.json: /body/part/1: part 'Hip1' is not connected to the core (missing connection or cycle)");
+  EXPECT_EQ(robogenError(edited(R"("src": "Bar", "dest": "Eye", "srcSlot": 1)", R"("src": "Bar", "dest": "Core", "srcSlot": 1)")),
+            "rg.json: /body/connection/4/dest: the core 'Core' cannot be a child (cycle)");
+  EXPECT_EQ(robogenError(edited(R"("src": "Core", "dest": "Bar", "srcSlot": 2)", R"("src": "Hip1", "dest": "Hip2", "srcSlot": 1)")),
+            "rg.json: /body/connection/3/dest: part 'Hip2' has two parents (cycle or duplicate connection)");
+  EXPECT_EQ(robogenError(edited(R"("src": "Core", "dest": "Bar", "srcSlot": 2)", R"("src": "Core", "dest": "Bar", "srcSlot": 4)")),
+            "rg.json: /body/connection/3/srcSlot: core slot 4 (front face) is out of the plane; ReCoLab bodies are "
+            "planar (core slots 0-3)");
+  EXPECT_EQ(robogenError(edited(R"("src": "Core", "dest": "Bar", "srcSlot": 2)", R"("src": "Core", "dest": "Bar", "srcSlot": 9)")),
+            "rg.json: /body/connection/3/srcSlot: core slot 9 out of range (0-3)");
+  EXPECT_EQ(robogenError(edited(R"("src": "Core", "dest": "Bar", "srcSlot": 2)", R"("src": "Core", "dest": "Bar", "srcSlot": 1)")),
+            "rg.json: /body/connection/3/srcSlot: slot 1 of 'Core' is already taken by 'Hip2'");
+  EXPECT_EQ(robogenError(edited(R"("src": "Hip1", "dest": "Leg1", "srcSlot": 1)", R"("src": "Hip1", "dest": "Leg1", "srcSlot": 0)")),
+            "rg.json: /body/connection/1/srcSlot: ActiveHinge slot 0 out of range (its child slot is 1)");
+  EXPECT_EQ(robogenError(edited(R"("id": "Leg1", "type": "FixedBrick")", R"("id": "Leg1", "type": "ActiveWheel")")),
+            "rg.json: /body/part/2/type: unknown or unsupported RoboGen part type 'ActiveWheel'");
+  EXPECT_EQ(robogenError(edited(R"("id": "Leg1", "type": "FixedBrick")", R"("id": "Hip1", "type": "FixedBrick")")),
+            "rg.json: /body/part/2/id: duplicate part id 'Hip1'");
+  EXPECT_EQ(robogenError(edited(R"("id": "Leg1", "type": "FixedBrick", "root": false)", R"("id": "Leg1", "type": "CoreComponent", "root": false)")),
+            "rg.json: /body/part/2/type: second core 'Leg1': a body has exactly one core");
+  EXPECT_EQ(robogenError(edited(R"({"paramValue": 0.25})", R"({"paramValue": 1.25})")),
+            "rg.json: /body/part/4/evolvableParam/0/paramValue: normalised parameter must be in [0, 1], got 1.250000");
+  EXPECT_EQ(robogenError(edited(R"("orientation": 3)", R"("orientation": "left")")),
+            "rg.json: /body/part/3/orientation: expected an integer, got string");
+  EXPECT_EQ(robogenError(edited(R"({"src": "hid", "dest": "Hip1-0", "weight": 2.0})", R"({"src": "ghost", "dest": "Hip1-0", "weight": 2.0})")),
+            "rg.json: /brain/connection/2/src: no neuron 'ghost' (dangling connection)");
+  EXPECT_EQ(robogenError(edited(R"("type": "sigmoid", "bodyPartId": "Hip1")", R"("type": "ctrnn_sigmoid", "bodyPartId": "Hip1")")),
+            "rg.json: /brain/neuron/9/type: CTRNN neurons are not supported (only simple, sigmoid, oscillator)");
+}
+
+TEST(Robot, LoadDetectsTheFormatAndReportsFileErrors) {
+  const auto dir = test::scratchDir("robot-load");
+  writeTextFile(dir / "rg.json", kRobogen);
+  Robot fromRg = loadRobot(dir / "rg.json");
+  saveRobot(dir / "ours.json", fromRg);
+  EXPECT_EQ(loadRobot(dir / "ours.json"), fromRg);
+  saveRobogenRobot(dir / "again.json", fromRg);
+  EXPECT_EQ(loadRobot(dir / "again.json"), fromRg);
+  // Truncated file: FILE:LINE:COL.
+  std::string text = toJson(fromRg).dump(2);
+  writeTextFile(dir / "cut.json", text.substr(0, text.size() / 2));
+  try {
+    loadRobot(dir / "cut.json");
+    FAIL();
+  } catch (const Error& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(what.rfind((dir / "cut.json").string() + ":", 0), 0u) << what;
+    // "FILE:LINE:COL: syntax error ..." with a line inside the file.
+    const std::string rest = what.substr((dir / "cut.json").string().size() + 1);
+    EXPECT_GT(std::stoi(rest), 1) << what;
+    EXPECT_NE(what.find("syntax error"), std::string::npos) << what;
+  }
+  // Wrong format tag and wrong types name the field.
+  Json j = toJson(fromRg);
+  j["format"] = "something-else";
+  writeJsonFile(dir / "fmt.json", j);
+  EXPECT_THROW(loadRobot(dir / "fmt.json"), FieldError);
+  j = toJson(fromRg);
+  j["body"]["children"][0]["type"] = 3;
+  writeJsonFile(dir / "type.json", j);
+  try {
+    loadRobot(dir / "type.json");
+    FAIL();
+  } catch (const FieldError& e) {
+    EXPECT_EQ(e.path(), "/body/children/0/type");
+    EXPECT_EQ(e.reason(), "expected a string, got number");
+  }
+  EXPECT_THROW(loadRobot(dir / "missing.json"), Error);
+}
+
+TEST(Robot, CheckRobotReportsBrainBodyMismatch) {
+  Robot r = fromRobogen(kRobogen);
+  r.body.root.children.pop_back();  // drop the bar and its IR sensor: the brain still has Eye-0
+  EXPECT_EQ(checkRobot(r, {}), "brain: brain has 7 inputs but the body has 6");
+  body::BodyConstraints lim;
+  lim.maxMotors = 1;
+  EXPECT_EQ(checkRobot(fromRobogen(kRobogen), lim), "body: too many motors: 2 > 1");
+}
+
+}  // namespace
+}  // namespace recolab::robot

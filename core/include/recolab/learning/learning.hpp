@@ -2,6 +2,11 @@
 /// @file ReCoAl lifetime learning (OLPOMDP, thesis Algorithm 4, SPEC §6): before its fitness evaluation a
 /// robot learns its controller's weights with a policy gradient; the learned weights can be written back
 /// into its genome (Lamarckian) or not (Baldwinian).
+///
+/// Evaluator contract (see docs/learning.md): the fitness trials after learning always run the *learned*
+/// brain (Algorithm 4 lines 19–20, "update weights from θ_ep"). `LearningConfig::writeBack` only decides what
+/// the population keeps and children inherit: the learned brain (Lamarckian, true) or the evolved one
+/// (Baldwinian, false). `inheritedBrain()` implements that choice.
 
 #include <cstdint>
 #include <string>
@@ -10,6 +15,7 @@
 #include "recolab/arena/arena.hpp"
 #include "recolab/brain/brain.hpp"
 #include "recolab/common/json.hpp"
+#include "recolab/robot/robot.hpp"
 #include "recolab/sim/simulation.hpp"
 
 namespace recolab::learning {
@@ -27,6 +33,8 @@ struct LearningConfig {
   bool operator==(const LearningConfig&) const = default;
 };
 Json toJson(const LearningConfig& c);
+/// Every field optional (defaults above). Throws FieldError for episodes < 1, episodeSeconds ≤ 0,
+/// alpha < 0, beta outside (0, 1], recordMotorSteps < 0 or an unknown reward name.
 LearningConfig learningConfigFromJson(const JsonCursor& c);
 
 /// What learning did for one robot.
@@ -40,12 +48,35 @@ struct LearningResult {
   brain::BrainGenome learned;        ///< the brain after learning (== input brain if skipped)
   bool valid = true;                 ///< false if the simulation diverged during learning
   std::string invalidReason;
+  /// The reward actually used, and why if it differs from the configured one (e.g. "sensor" on a robot
+  /// without IR sensors falls back to "steer").
+  std::string rewardUsed;
+  std::string rewardNote;
+  int trainedWeights = 0;            ///< K, the number of weights OLPOMDP adjusts
+  bool operator==(const LearningResult&) const = default;
 };
+Json toJson(const LearningResult& r);
+LearningResult learningResultFromJson(const JsonCursor& c);
 
 /// Runs OLPOMDP on `sim` (built for the robot, reset per episode) starting from `brain`. Deterministic in
-/// `seed`. Allocates nothing per control step.
+/// `seed`. Allocates nothing per control step. Without the body, the "sensor" reward cannot know where the
+/// IR sensors look and falls back to "steer" (noted in the result); use the Robot overload for it.
+/// Throws Error if the brain does not match the simulation's inputs/outputs or the reward is unknown.
 LearningResult learn(sim::Simulation& sim, const brain::BrainGenome& brain, const arena::Goal& goal,
                      const LearningConfig& config, std::uint64_t seed);
+/// Same, for a whole robot: its brain is learned, its body tells the "sensor" reward where the IR sensors
+/// point. `sim` must have been built for `robot`.
+LearningResult learn(sim::Simulation& sim, const robot::Robot& robot, const arena::Goal& goal,
+                     const LearningConfig& config, std::uint64_t seed);
+
+/// The brain the population keeps after learning: `result.learned` if `config.writeBack` (Lamarckian) and
+/// learning ran validly, else `original` (Baldwinian, skipped or diverged).
+const brain::BrainGenome& inheritedBrain(const brain::BrainGenome& original, const LearningResult& result,
+                                         const LearningConfig& config);
+
+/// Mean of the first / last `window` episode rewards (fewer if there are fewer episodes; 0 if none).
+double meanFirstRewards(const LearningResult& r, int window);
+double meanLastRewards(const LearningResult& r, int window);
 
 /// Names of the registered rewards.
 std::vector<std::string> rewardNames();

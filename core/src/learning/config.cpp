@@ -1,0 +1,107 @@
+// JSON forms of the learning settings and results, with field-level validation.
+
+#include <cmath>
+#include <limits>
+
+#include "recolab/learning/learning.hpp"
+#include "recolab/learning/reward.hpp"
+
+namespace recolab::learning {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr long long kMaxEpisodes = 100'000'000;
+constexpr long long kMaxRecordSteps = 1'000'000;
+
+Json floats(const std::vector<float>& v) {
+  Json a = Json::array();
+  for (float x : v) a.push_back(x);
+  return a;
+}
+
+std::vector<float> floatsFrom(const JsonCursor& c, std::string_view key) {
+  std::vector<float> out;
+  auto f = c.optional(key);
+  if (!f) return out;
+  f->requireArray();
+  out.reserve(f->size());
+  for (std::size_t i = 0; i < f->size(); ++i) out.push_back(static_cast<float>(f->at(i).getDouble()));
+  return out;
+}
+
+}  // namespace
+
+Json toJson(const LearningConfig& c) {
+  return Json{{"enabled", c.enabled},   {"episodes", c.episodes}, {"episodeSeconds", c.episodeSeconds},
+              {"alpha", c.alpha},       {"beta", c.beta},         {"reward", c.reward},
+              {"writeBack", c.writeBack}, {"recordMotorSteps", c.recordMotorSteps}};
+}
+
+LearningConfig learningConfigFromJson(const JsonCursor& c) {
+  c.requireObject();
+  LearningConfig d, r;
+  r.enabled = c.getBool("enabled", d.enabled);
+  r.episodes = static_cast<int>(c.getIntIn("episodes", d.episodes, 1, kMaxEpisodes));
+  if (auto f = c.optional("episodeSeconds")) {
+    r.episodeSeconds = f->getDouble();
+    if (!(r.episodeSeconds > 0.0) || !std::isfinite(r.episodeSeconds))
+      f->fail("must be a positive number of seconds, got " + f->value().dump());
+  }
+  r.alpha = c.getDoubleIn("alpha", d.alpha, 0.0, kInf);
+  if (auto f = c.optional("beta")) {
+    r.beta = f->getDouble();
+    if (!(r.beta > 0.0 && r.beta <= 1.0)) f->fail("must be in (0, 1], got " + f->value().dump());
+  }
+  if (auto f = c.optional("reward")) {
+    r.reward = f->getString();
+    if (!findReward(r.reward)) {
+      std::string known;
+      for (const auto& n : rewardNames()) known += (known.empty() ? "" : ", ") + n;
+      f->fail("unknown reward '" + r.reward + "' (known: " + known + ")");
+    }
+  }
+  r.writeBack = c.getBool("writeBack", d.writeBack);
+  r.recordMotorSteps = static_cast<int>(c.getIntIn("recordMotorSteps", d.recordMotorSteps, 0, kMaxRecordSteps));
+  return r;
+}
+
+Json toJson(const LearningResult& r) {
+  return Json{{"skipped", r.skipped},
+              {"skipReason", r.skipReason},
+              {"episodeRewards", floats(r.episodeRewards)},
+              {"firstEpisodeMotors", floats(r.firstEpisodeMotors)},
+              {"lastEpisodeMotors", floats(r.lastEpisodeMotors)},
+              {"motors", r.motors},
+              {"learned", brain::toJson(r.learned)},
+              {"valid", r.valid},
+              {"invalidReason", r.invalidReason},
+              {"rewardUsed", r.rewardUsed},
+              {"rewardNote", r.rewardNote},
+              {"trainedWeights", r.trainedWeights}};
+}
+
+LearningResult learningResultFromJson(const JsonCursor& c) {
+  c.requireObject();
+  LearningResult r;
+  r.skipped = c.getBool("skipped", false);
+  r.skipReason = c.getString("skipReason", "");
+  r.episodeRewards = floatsFrom(c, "episodeRewards");
+  r.firstEpisodeMotors = floatsFrom(c, "firstEpisodeMotors");
+  r.lastEpisodeMotors = floatsFrom(c, "lastEpisodeMotors");
+  r.motors = static_cast<int>(c.getIntIn("motors", 0, 0, 1'000'000));
+  if (r.motors > 0) {
+    const auto rows = static_cast<std::size_t>(r.motors);
+    if (r.firstEpisodeMotors.size() % rows != 0) c["firstEpisodeMotors"].fail("length is not a multiple of motors");
+    if (r.lastEpisodeMotors.size() % rows != 0) c["lastEpisodeMotors"].fail("length is not a multiple of motors");
+  }
+  if (c.has("learned")) r.learned = brain::brainFromJson(c["learned"]);
+  r.valid = c.getBool("valid", true);
+  r.invalidReason = c.getString("invalidReason", "");
+  r.rewardUsed = c.getString("rewardUsed", "");
+  r.rewardNote = c.getString("rewardNote", "");
+  r.trainedWeights = static_cast<int>(c.getIntIn("trainedWeights", 0, 0, 1'000'000'000));
+  return r;
+}
+
+}  // namespace recolab::learning

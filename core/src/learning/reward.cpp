@@ -1,0 +1,112 @@
+// The reward registry, the steering-reward thresholds shared by Eqs. 5.24/5.25, and IR sensor directions.
+
+#include "recolab/learning/reward.hpp"
+
+#include <cmath>
+#include <map>
+#include <mutex>
+#include <numbers>
+#include <shared_mutex>
+
+#include "builtin_rewards.hpp"
+#include "recolab/body/geometry.hpp"
+#include "recolab/common/error.hpp"
+
+namespace recolab::learning {
+
+namespace {
+
+constexpr double kRadToDeg = 180.0 / std::numbers::pi;
+
+struct Registry {
+  std::shared_mutex mutex;
+  std::map<std::string, RewardInfo> rewards;
+};
+
+// Built-in rewards are listed here rather than self-registered: the core is a static library, and the
+// linker would drop a reward file that nothing references.
+std::map<std::string, RewardInfo> builtinRewards() {
+  std::map<std::string, RewardInfo> init;
+  auto add = [&](RewardInfo info) {
+    const std::string name = info.name;
+    init.emplace(name, std::move(info));
+  };
+  add({"euclid", "r = -(distance from the core to the goal), m (Eq. 5.23)", detail::makeEuclidReward});
+  add({"steer", "0 / -1 / -10 when the turn needed to face the goal is < 10 / <= 45 / > 45 degrees (Eq. 5.24)",
+       [](const RewardContext& c) { return detail::makeSteerReward(c); }});
+  add({"sensor",
+       "as steer, for the angle between the direction of motion and the closest IR sensor (Eq. 5.25; "
+       "steer without IR sensors)",
+       detail::makeSensorReward});
+  return init;
+}
+
+Registry& registry() {
+  static Registry r{{}, builtinRewards()};
+  return r;
+}
+
+}  // namespace
+
+double wrapAngle(double a) {
+  const double twoPi = 2.0 * std::numbers::pi;
+  a = std::fmod(a, twoPi);
+  if (a > std::numbers::pi) a -= twoPi;
+  if (a <= -std::numbers::pi) a += twoPi;
+  return a;
+}
+
+double steeringReward(double angleRad) {
+  const double deg = std::abs(wrapAngle(angleRad)) * kRadToDeg;
+  if (deg < kSteerAlignedDeg) return 0.0;
+  if (deg <= kSteerCloseDeg) return kSteerCloseReward;
+  return kSteerFarReward;
+}
+
+std::vector<IrSensorDirection> irSensorDirections(const body::Body& body) {
+  std::vector<IrSensorDirection> out;
+  const body::Assembly assembly = body::assemble(body);
+  for (const auto& part : assembly.parts) {
+    if (part.node->type != body::PartType::IrSensor) continue;
+    // The sensor looks along +x of its sensor frame; the core's frame is the robot frame.
+    const Eigen::Vector3d look = (part.pose * part.geometry.sensorFrame).linear().col(0);
+    out.push_back({part.node->id, std::atan2(look.y(), look.x()), std::atan2(look.z(), std::hypot(look.x(), look.y()))});
+  }
+  return out;
+}
+
+bool registerReward(RewardInfo info) {
+  Registry& r = registry();
+  std::unique_lock lock(r.mutex);
+  const std::string name = info.name;
+  r.rewards.insert_or_assign(name, std::move(info));
+  return true;
+}
+
+std::optional<RewardInfo> findReward(const std::string& name) {
+  Registry& r = registry();
+  std::shared_lock lock(r.mutex);
+  auto it = r.rewards.find(name);
+  if (it == r.rewards.end()) return std::nullopt;
+  return it->second;
+}
+
+std::vector<std::string> rewardNames() {
+  Registry& r = registry();
+  std::shared_lock lock(r.mutex);
+  std::vector<std::string> names;
+  for (const auto& [name, info] : r.rewards) names.push_back(name);
+  return names;
+}
+
+std::unique_ptr<Reward> makeReward(const std::string& name, const RewardContext& context) {
+  auto info = findReward(name);
+  if (!info) {
+    std::string known;
+    for (const auto& n : rewardNames()) known += (known.empty() ? "" : ", ") + n;
+    throw Error("unknown reward '" + name + "' (known: " + known + ")");
+  }
+  return info->make(context);
+}
+
+}  // namespace recolab::learning

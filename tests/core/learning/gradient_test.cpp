@@ -1,0 +1,241 @@
+// The score ∇π/π: against central finite differences of ℓ = ½Σ(t−y)² (t frozen) on random feed-forward
+// networks, against the thesis's Eqs. 5.12/5.21 worked by hand, and the recurrent simplified error by hand.
+
+#include "recolab/learning/gradient.hpp"
+
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <vector>
+
+#include "recolab/body/body.hpp"
+#include "recolab/brain/brain.hpp"
+#include "recolab/brain/network.hpp"
+#include "recolab/common/rng.hpp"
+#include "recolab/learning/olpomdp.hpp"
+#include "support/fixtures.hpp"
+
+namespace recolab::learning {
+namespace {
+
+using brain::BrainGenome;
+using brain::BrainKind;
+using brain::Layer;
+using brain::Network;
+using brain::NeuronType;
+
+// A body with `hinges` active hinges chained on the core's four faces, and `irs` (≤ 3) IR sensors ending
+// chains. Only its I/O layout matters here (no simulation), so overlaps are irrelevant.
+body::Body testBody(int hinges, int irs) {
+  std::array<std::vector<body::PartType>, 4> chains;
+  for (int h = 0; h < hinges; ++h) chains[static_cast<std::size_t>(h % 4)].push_back(body::PartType::ActiveHinge);
+  for (int s = 0; s < irs; ++s) chains[static_cast<std::size_t>((hinges + s) % 4)].push_back(body::PartType::IrSensor);
+  body::Body b;
+  int id = 1;
+  for (int face = 0; face < 4; ++face) {
+    const auto& chain = chains[static_cast<std::size_t>(face)];
+    body::BodyNode* parent = &b.root;
+    for (std::size_t i = 0; i < chain.size(); ++i) {
+      body::BodyNode node{"P" + std::to_string(id++), chain[i], 0, i == 0 ? face : 0, {}, {}};
+      parent->children.push_back(node);
+      parent = &parent->children.back();
+    }
+  }
+  return b;
+}
+
+BrainGenome randomFfn(std::uint64_t seed, int hinges, int irs) {
+  Rng rng(seed);
+  brain::BrainMutationConfig cfg;
+  BrainGenome g = brain::randomBrain(BrainKind::FeedForward, testBody(hinges, irs), rng, cfg);
+  // Spread gains and biases too, so the test covers more than the defaults.
+  for (auto& n : g.neurons) {
+    if (n.layer == Layer::Input || n.type == NeuronType::Oscillator) continue;
+    n.gain = rng.uniform(0.5, 3.0);
+    n.bias = rng.uniform(-1.0, 1.0);
+  }
+  return g;
+}
+
+// ℓ(θ) for the network at weights θ, inputs and time, with the targets frozen.
+double surrogate(Network& net, const PolicyGradient& pg, const Eigen::VectorXd& theta, std::span<const double> in,
+                 double t, const Eigen::VectorXd& targets) {
+  pg.writeTheta(theta, net);
+  std::vector<double> out(static_cast<std::size_t>(net.outputCount()));
+  net.reset();
+  net.step(in, t, out);
+  return outputError(net, targets);
+}
+
+TEST(PolicyGradient, MatchesCentralFiniteDifferencesOnRandomFeedForwardNetworks) {
+  constexpr double kStep = 1e-6;
+  constexpr double kRelTol = 1e-5;
+  int checked = 0;
+  for (std::uint64_t seed = 1; seed <= 12; ++seed) {
+    Rng rng(seed * 7919);
+    const int hinges = 1 + static_cast<int>(seed % 6), irs = static_cast<int>(seed % 3);
+    BrainGenome g = randomFfn(seed, hinges, irs);
+    Network net(g);
+    PolicyGradient pg(net);
+    ASSERT_EQ(pg.model(), ScoreModel::Backprop);
+    std::vector<double> in(static_cast<std::size_t>(net.inputCount()));
+    for (double& v : in) v = rng.uniform(-2.0, 2.0);
+    const double t = rng.uniform(0.0, 5.0);
+    std::vector<double> out(static_cast<std::size_t>(net.outputCount()));
+    net.reset();
+    pg.beforeStep(net, in);
+    net.step(in, t, out);
+    Eigen::VectorXd score(pg.size());
+    pg.compute(net, score);
+    const Eigen::VectorXd targets = pg.targets();
+    for (int k = 0; k < net.outputCount(); ++k) EXPECT_EQ(targets[k], out[static_cast<std::size_t>(k)] > 0.5 ? 0.0 : 1.0);
+
+    Eigen::VectorXd theta;
+    pg.readTheta(net, theta);
+    Eigen::VectorXd fd(pg.size());
+    for (int k = 0; k < pg.size(); ++k) {
+      Eigen::VectorXd plus = theta, minus = theta;
+      plus[k] += kStep;
+      minus[k] -= kStep;
+      fd[k] = (surrogate(net, pg, plus, in, t, targets) - surrogate(net, pg, minus, in, t, targets)) / (2 * kStep);
+    }
+    const double scale = fd.cwiseAbs().maxCoeff();
+    ASSERT_GT(scale, 1e-6) << "a degenerate network would make the comparison meaningless";
+    for (int k = 0; k < pg.size(); ++k) {
+      EXPECT_LE(std::abs(score[k] - fd[k]), kRelTol * std::max(std::abs(fd[k]), scale))
+          << "seed " << seed << " weight " << k << " (" << pg.dest(k) << " <- " << pg.src(k) << ")";
+    }
+    EXPECT_LT((score - fd).norm() / fd.norm(), kRelTol);
+    ++checked;
+  }
+  EXPECT_EQ(checked, 12);
+}
+
+TEST(PolicyGradient, TrainsExactlyTheLayeredSigmoidWeights) {
+  BrainGenome g = randomFfn(5, 3, 2);
+  Network net(g);
+  PolicyGradient pg(net);
+  const int nIn = net.inputCount(), nOut = net.outputCount();
+  // 5 sigmoid hidden neurons see every input; every output sees all 6 hidden (the oscillator too).
+  EXPECT_EQ(pg.size(), nIn * brain::kFfnSigmoidHidden + (brain::kFfnSigmoidHidden + 1) * nOut);
+  for (int k = 0; k < pg.size(); ++k) {
+    EXPECT_FALSE(net.isOscillator(pg.dest(k))) << "a weight into an oscillator must not be trained";
+    EXPECT_GE(pg.dest(k), nIn);
+  }
+}
+
+// A one-input, one-hidden, one-output FFN worked through Eqs. 5.12 and 5.21 and Algorithm 4 lines 12-13 by
+// hand (values from the closed forms, computed separately to 17 digits).
+BrainGenome tinyFfn() {
+  BrainGenome g;
+  g.kind = BrainKind::FeedForward;
+  g.neurons = {
+      {"Core-0", Layer::Input, NeuronType::Linear, "Core", 0, 0.0, 1.0, 1.0, 0.0},
+      {"H1", Layer::Hidden, NeuronType::Sigmoid, "", 0, 0.2, 1.5, 1.0, 0.0},
+      {"P1-0", Layer::Output, NeuronType::Sigmoid, "P1", 0, -0.1, 2.0, 1.0, 0.0},
+  };
+  g.connections = {{"Core-0", "H1", 0.8}, {"H1", "P1-0", -1.2}};
+  return g;
+}
+
+TEST(OlpomdpLearner, TwoStepsWithAKnownRewardMatchTheHandComputation) {
+  const double alpha = 0.1, beta = 0.9;
+  OlpomdpLearner learner(tinyFfn(), alpha, beta);
+  ASSERT_EQ(learner.parameterCount(), 2);
+  // θ order: destination-major, so (H1 <- input) then (output <- H1).
+  learner.beginEpisode();
+  const std::vector<double> in{0.5};
+  std::vector<double> out(1);
+
+  learner.act(in, 0.0, out);
+  // y_h = σ(1.5 (0.8·0.5 − 0.2)), y_o = σ(2 (−1.2 y_h + 0.1)); y_o < 0.5 so t = 1.
+  EXPECT_NEAR(out[0], 0.23529285021575616, test::kTight);
+  // Eq. 5.21: g_j y_i y_j (y_j − 1) w_jk g_k y_k (t − y_k)(1 − y_k); Eq. 5.12: −g_k y_k y_j (t − y_k)(1 − y_k).
+  EXPECT_NEAR(learner.score()[0], 0.060544729778291832, test::kTight);
+  EXPECT_NEAR(learner.score()[1], -0.15807951835758688, test::kTight);
+  ASSERT_TRUE(learner.reinforce(-2.0));
+  EXPECT_NEAR(learner.trace()[0], 0.060544729778291832, test::kTight);  // z_1 = β·0 + score
+  EXPECT_NEAR(learner.theta()[0], 0.78789105404434168, test::kTight);  // θ_1 = θ_0 + α r z_1
+  EXPECT_NEAR(learner.theta()[1], -1.1683840963284826, test::kTight);
+
+  learner.act(in, 0.04, out);
+  EXPECT_NEAR(out[0], 0.24284443701108135, test::kTight);  // the negative reward pushed y toward t = 1
+  ASSERT_TRUE(learner.reinforce(-0.5));
+  EXPECT_NEAR(learner.trace()[0], 0.11421558719819785, test::kTight);  // z_2 = β z_1 + score_2
+  EXPECT_NEAR(learner.trace()[1], -0.30159957565367568, test::kTight);
+  EXPECT_NEAR(learner.theta()[0], 0.78218027468443174, test::kTight);
+  EXPECT_NEAR(learner.theta()[1], -1.1533041175457988, test::kTight);
+
+  // The learned genome carries θ; neuron parameters are untouched.
+  const BrainGenome learned = learner.learnedBrain();
+  EXPECT_NEAR(learned.connections[0].weight, 0.78218027468443174, test::kTight);
+  EXPECT_NEAR(learned.connections[1].weight, -1.1533041175457988, test::kTight);
+  EXPECT_EQ(learned.neurons, tinyFfn().neurons);
+
+  // A new episode clears the trace but keeps θ (Algorithm 4 lines 6-7).
+  learner.beginEpisode();
+  EXPECT_EQ(learner.trace().norm(), 0.0);
+  EXPECT_NEAR(learner.theta()[0], 0.78218027468443174, test::kTight);
+}
+
+TEST(OlpomdpLearner, ZeroRewardOrZeroRateLeavesTheWeightsAlone) {
+  OlpomdpLearner zeroRate(tinyFfn(), 0.0, 0.95);
+  OlpomdpLearner zeroReward(tinyFfn(), 0.5, 0.95);
+  std::vector<double> in{0.3}, out(1);
+  for (int i = 0; i < 5; ++i) {
+    zeroRate.act(in, 0.04 * i, out);
+    ASSERT_TRUE(zeroRate.reinforce(-3.0));
+    zeroReward.act(in, 0.04 * i, out);
+    ASSERT_TRUE(zeroReward.reinforce(0.0));
+  }
+  EXPECT_EQ(zeroRate.learnedBrain(), tinyFfn());
+  EXPECT_EQ(zeroReward.learnedBrain(), tinyFfn());
+  EXPECT_GT(zeroReward.trace().norm(), 0.0);  // the trace still accumulates
+}
+
+// Recurrent: 1 input and 1 sigmoid output with a self-connection, plus an oscillator output whose incoming
+// weights must not be trained.
+BrainGenome tinyRecurrent() {
+  BrainGenome g;
+  g.kind = BrainKind::Recurrent;
+  g.neurons = {
+      {"Core-0", Layer::Input, NeuronType::Linear, "Core", 0, 0.0, 1.0, 1.0, 0.0},
+      {"P1-0", Layer::Output, NeuronType::Sigmoid, "P1", 0, 0.25, 1.3, 1.0, 0.0},
+      {"P2-0", Layer::Output, NeuronType::Oscillator, "P2", 0, 0.0, 0.0, 1.0, 0.0},  // gain 0: y = 0.5
+  };
+  g.connections = {{"Core-0", "P1-0", 0.9}, {"P1-0", "P1-0", -0.6}, {"Core-0", "P2-0", 0.4}, {"P2-0", "P1-0", 0.0}};
+  return g;
+}
+
+TEST(PolicyGradient, RecurrentUsesTheThesisSimplifiedErrorWithTargetOne) {
+  Network net(tinyRecurrent());
+  PolicyGradient pg(net);
+  EXPECT_EQ(pg.model(), ScoreModel::SimplifiedError);
+  ASSERT_EQ(pg.size(), 3);  // into P1-0 from Core-0, P1-0 and P2-0; nothing into the oscillator
+  for (int k = 0; k < pg.size(); ++k) EXPECT_EQ(pg.dest(k), 1);
+  const std::vector<double> in{0.7};
+  std::vector<double> out(2);
+  Eigen::VectorXd score(3);
+  // Step 1 reads the zero start state: y = σ(1.3 (0.9·0.7 − 0.25)); e = 1 − y; δ = −e·g y (1 − y).
+  net.reset();
+  pg.beforeStep(net, in);
+  net.step(in, 0.0, out);
+  pg.compute(net, score);
+  EXPECT_NEAR(out[0], 0.62104827638082893, test::kTight);
+  EXPECT_NEAR(score[0], -0.081158596234176109, test::kTight);  // δ · input
+  EXPECT_NEAR(score[1], 0.0, test::kTight);                    // δ · previous own state (0)
+  EXPECT_NEAR(score[2], 0.0, test::kTight);                    // δ · previous oscillator state (0)
+  EXPECT_EQ(pg.targets()[0], 1.0);
+  // Step 2 reads step 1's states.
+  pg.beforeStep(net, in);
+  net.step(in, 0.04, out);
+  pg.compute(net, score);
+  EXPECT_NEAR(out[0], 0.50239556777541583, test::kTight);
+  EXPECT_NEAR(score[0], -0.11320240971240587, test::kTight);
+  EXPECT_NEAR(score[1], -0.10043451633435155, test::kTight);
+  EXPECT_NEAR(score[2], -0.11320240971240587 / 0.7 * 0.5, test::kTight);  // δ · oscillator output 0.5
+}
+
+}  // namespace
+}  // namespace recolab::learning

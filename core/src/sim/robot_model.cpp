@@ -31,6 +31,7 @@ struct RobotBox {
   Isometry3d pose = Isometry3d::Identity();
   Vector3d halfExtents = Vector3d::Zero();
   double mass = 0.0;
+  int part = 0;
 };
 
 // A frame whose +z is `axis` (unit) at `origin`, with +x as close as possible to `hint`.
@@ -80,7 +81,7 @@ void massProperties(const std::vector<RobotBox>& boxes, ModelBody& out) {
   out.pose.linear() = axes;
   out.pose.translation() = com;
   const Isometry3d inv = out.pose.inverse();
-  for (const auto& b : boxes) out.boxes.push_back({inv * b.pose, b.halfExtents});
+  for (const auto& b : boxes) out.boxes.push_back({inv * b.pose, b.halfExtents, b.part});
 }
 
 }  // namespace
@@ -135,6 +136,7 @@ RobotModel buildRobotModel(const body::Body& body) {
         rb.pose.translation() = part.pose * b.center;
         rb.halfExtents = b.halfExtents;
         rb.mass = b.mass;
+        rb.part = self;
         if (!rb.pose.matrix().allFinite() || !finite(rb.halfExtents) || !std::isfinite(rb.mass) || rb.mass < 0 ||
             rb.halfExtents.minCoeff() <= 0.0)
           throw Error("cannot simulate this robot: part '" + id + "' has non-finite or empty geometry");
@@ -175,7 +177,8 @@ RobotModel buildRobotModel(const body::Body& body) {
       model.links.push_back(inBody(links[std::min(l, links.size() - 1)], part.pose));
     }
     if (body::isSensor(part.node->type)) {
-      model.sensors.push_back({part.node->type, inBody(links[0], part.pose * part.geometry.sensorFrame), part.node->id});
+      model.sensors.push_back(
+          {part.node->type, inBody(links[0], part.pose * part.geometry.sensorFrame), part.node->id, part.index});
     }
   }
   model.core = inBody(0, Isometry3d::Identity());

@@ -16,6 +16,7 @@ namespace recolab::sim::detail {
 struct ModelBox {
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  ///< box centre and axes in the body frame
   Eigen::Vector3d halfExtents = Eigen::Vector3d::Zero();    ///< m
+  int part = 0;                                             ///< index of the part it belongs to (assembly order)
 };
 
 /// One rigid body: every link welded together between hinges.
@@ -46,6 +47,7 @@ struct ModelSensor {
   body::PartType type = body::PartType::IrSensor;
   ModelFrame frame;  ///< +x is the look direction
   std::string partId;
+  int part = 0;      ///< assembly index of the sensor part (its own boxes never occlude it)
 };
 
 struct RobotModel {

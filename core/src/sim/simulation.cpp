@@ -6,8 +6,8 @@
 // - hinges are btHingeConstraints, servos their angular motors;
 // - btSimpleBroadphase: with a handful of objects its O(n²) pair scan beats a tree, and its state is just
 //   the pair cache, which reset() empties, so an episode after reset is bit-identical to a fresh one;
-// - floor is a static plane, walls and obstacles static boxes, all in the static collision group so IR
-//   rays can select them with a filter mask.
+// - floor, walls and obstacles are static boxes (see buildArena for why the floor is not a plane);
+// - IR and light rays are exact slab tests against the same boxes (raycast.hpp), not Bullet ray queries.
 // No Bullet type leaves this file.
 
 #include "recolab/sim/simulation.hpp"
@@ -22,6 +22,7 @@
 #include "recolab/body/parts.hpp"
 #include "recolab/common/error.hpp"
 #include "recolab/common/rng.hpp"
+#include "raycast.hpp"
 #include "robot_model.hpp"
 
 namespace recolab::sim {
@@ -47,6 +48,9 @@ constexpr double kLightCutoffDeg = 42.0;
 // Surfaces: Bullet multiplies the two frictions of a contact, so robot parts carry 1 and the arena's
 // floor/walls carry arena.friction; the contact then uses exactly the arena's value.
 constexpr double kRobotFriction = 1.0;
+// The floor box: half its thickness, and how far it reaches beyond the arena on each side, m.
+constexpr double kFloorHalfThickness = 0.5;
+constexpr double kFloorMargin = 1.0;
 // Collision pools sized for one small robot (Bullet's defaults of 4096 cost megabytes per Simulation).
 constexpr int kPoolSize = 256;
 
@@ -61,18 +65,17 @@ btTransform bt(const Isometry3d& t) {
   return btTransform(m, bt(Vector3d(t.translation())));
 }
 
-bool finite(const btVector3& v) { return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z()); }
-
-// Closest hit along a ray, skipping one collision object (a light sensor's own body).
-struct RayIgnoring : btCollisionWorld::ClosestRayResultCallback {
-  RayIgnoring(const btVector3& from, const btVector3& to, const btCollisionObject* ignore)
-      : ClosestRayResultCallback(from, to), ignore_(ignore) {}
-  bool needsCollision(btBroadphaseProxy* proxy) const override {
-    if (static_cast<const btCollisionObject*>(proxy->m_clientObject) == ignore_) return false;
-    return ClosestRayResultCallback::needsCollision(proxy);
+Isometry3d eigen(const btTransform& t) {
+  Isometry3d out = Isometry3d::Identity();
+  const btMatrix3x3& r = t.getBasis();
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) out.linear()(i, j) = r[i][j];
+    out.translation()[i] = t.getOrigin()[i];
   }
-  const btCollisionObject* ignore_;
-};
+  return out;
+}
+
+bool finite(const btVector3& v) { return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z()); }
 
 }  // namespace
 
@@ -135,24 +138,34 @@ struct Simulation::Impl {
   }
 
   void buildArena() {
-    auto plane = std::make_unique<btStaticPlaneShape>(btVector3(0, 0, 1), 0);
-    addStatic(plane.get(), btTransform::getIdentity());
-    shapes.push_back(std::move(plane));
+    // The floor is a thick box, not a btStaticPlaneShape: a plane's AABB is infinite, so every box of
+    // every compound would be tested against it each step; against a box, only the boxes near the floor
+    // are (30 % more steps/s for a 10-part robot). It extends kFloorMargin beyond the walls.
+    const Vector3d half{arena.sizeX / 2 + kFloorMargin, arena.sizeY / 2 + kFloorMargin, kFloorHalfThickness};
+    addStatic(box(half), btTransform(btQuaternion::getIdentity(), bt(Vector3d(0, 0, -kFloorHalfThickness))));
     if (arena.wallHeight > 0) {
       const double h = arena.wallHeight, t = arena.wallThickness;
       const double hx = arena.sizeX / 2, hy = arena.sizeY / 2;
       // Walls stand just outside the arena and overlap at the corners so nothing slips out diagonally.
-      auto* xWall = box({t / 2, hy + t, h / 2});
-      auto* yWall = box({hx + t, t / 2, h / 2});
+      const Vector3d xHalf{t / 2, hy + t, h / 2}, yHalf{hx + t, t / 2, h / 2};
+      auto* xWall = box(xHalf);
+      auto* yWall = box(yHalf);
       for (double s : {-1.0, 1.0}) {
-        addStatic(xWall, btTransform(btQuaternion::getIdentity(), bt(Vector3d(s * (hx + t / 2), 0, h / 2))));
-        addStatic(yWall, btTransform(btQuaternion::getIdentity(), bt(Vector3d(0, s * (hy + t / 2), h / 2))));
+        const Vector3d xc{s * (hx + t / 2), 0, h / 2}, yc{0, s * (hy + t / 2), h / 2};
+        addStatic(xWall, btTransform(btQuaternion::getIdentity(), bt(xc)));
+        addStatic(yWall, btTransform(btQuaternion::getIdentity(), bt(yc)));
+        staticBoxes.push_back({xc, Eigen::Matrix3d::Identity(), xHalf});
+        staticBoxes.push_back({yc, Eigen::Matrix3d::Identity(), yHalf});
       }
     }
     for (const auto& o : arena.obstacles) {
-      auto* shape = box({o.sizeX / 2, o.sizeY / 2, o.sizeZ / 2});
-      addStatic(shape, btTransform(btQuaternion(btVector3(0, 0, 1), static_cast<btScalar>(o.yaw)),
-                                   bt(Vector3d(o.x, o.y, o.sizeZ / 2))));
+      const Vector3d half{o.sizeX / 2, o.sizeY / 2, o.sizeZ / 2}, center{o.x, o.y, o.sizeZ / 2};
+      const Eigen::Matrix3d rot = Eigen::AngleAxisd(o.yaw, Vector3d::UnitZ()).toRotationMatrix();
+      Isometry3d pose = Isometry3d::Identity();
+      pose.linear() = rot;
+      pose.translation() = center;
+      addStatic(box(half), bt(pose));
+      staticBoxes.push_back({center, rot, half});
     }
   }
 
@@ -194,31 +207,44 @@ struct Simulation::Impl {
     return bodies[static_cast<std::size_t>(f.body)]->getWorldTransform() * inBody;
   }
 
-  double readIr(const btTransform& frame) const {
-    const btVector3 from = frame.getOrigin();
-    const btVector3 to = from + frame.getBasis().getColumn(0) * static_cast<btScalar>(kIrRange);
-    btCollisionWorld::ClosestRayResultCallback ray(from, to);
-    ray.m_collisionFilterMask = btBroadphaseProxy::StaticFilter;  // the arena only: the robot is transparent
-    world->rayTest(from, to, ray);
-    if (!ray.hasHit()) return 0.0;
-    return 1.0 - static_cast<double>(ray.m_closestHitFraction);
+  // IR: distance to the arena (floor, walls, obstacles) along the sensor's +x; the robot is transparent.
+  double readIr(const Isometry3d& frame) const {
+    const Vector3d o = frame.translation();
+    const Vector3d d = frame.linear().col(0);
+    double best = detail::rayFloor(o, d, kIrRange);
+    for (const auto& b : staticBoxes) best = std::min(best, detail::rayBox(o, d, kIrRange, b));
+    return best <= kIrRange ? 1.0 - best / kIrRange : 0.0;
   }
 
-  double readLight(const btTransform& frame, const btCollisionObject* own) const {
+  // True if anything but the sensor part itself lies on the segment from `o` along unit `d` for `dist`.
+  bool occluded(const Vector3d& o, const Vector3d& d, double dist, int sensorPart) const {
+    if (detail::rayFloor(o, d, dist) < dist) return true;
+    for (const auto& b : staticBoxes) {
+      if (detail::rayBox(o, d, dist, b) < dist) return true;
+    }
+    for (std::size_t i = 0; i < bodies.size(); ++i) {
+      const Isometry3d& t = bodyPoses[i];
+      for (const auto& mb : model.bodies[i].boxes) {
+        if (mb.part == sensorPart) continue;
+        const detail::RayBox box{t * mb.pose.translation(), t.linear() * mb.pose.linear(), mb.halfExtents};
+        if (detail::rayBox(o, d, dist, box) < dist) return true;
+      }
+    }
+    return false;
+  }
+
+  // Light: RoboGen's model, summed over the arena's lights and clamped to [0, 1].
+  double readLight(const Isometry3d& frame, int sensorPart) const {
     double total = 0.0;
-    const btVector3 from = frame.getOrigin();
-    const btVector3 axis = frame.getBasis().getColumn(0);
+    const Vector3d o = frame.translation();
+    const Vector3d axis = frame.linear().col(0);
     for (const auto& light : arena.lights) {
-      const btVector3 to(static_cast<btScalar>(light.x), static_cast<btScalar>(light.y), static_cast<btScalar>(light.z));
-      const btVector3 d = to - from;
-      const double dist = d.length();
+      Vector3d d = Vector3d(light.x, light.y, light.z) - o;
+      const double dist = d.norm();
       if (!(dist > 0.0)) continue;
-      const double cosAngle = std::clamp(static_cast<double>(axis.dot(d)) / dist, -1.0, 1.0);
-      const double deg = std::acos(cosAngle) * kRadToDeg;
-      if (deg >= kLightCutoffDeg) continue;
-      RayIgnoring ray(from, to, own);
-      world->rayTest(from, to, ray);
-      if (ray.hasHit()) continue;  // occluded
+      d /= dist;
+      const double deg = std::acos(std::clamp(axis.dot(d), -1.0, 1.0)) * kRadToDeg;
+      if (deg >= kLightCutoffDeg || occluded(o, d, dist, sensorPart)) continue;
       const double angular = 1.0 / (1.0 + std::exp(kLightSlope * deg - kLightOffset));
       const double distance = std::min(1.0, kLightDistanceScale / (dist * dist));
       total += light.intensity * angular * distance;
@@ -243,12 +269,13 @@ struct Simulation::Impl {
     sensors[3] = w.x();
     sensors[4] = w.y();
     sensors[5] = w.z();
+    if (!model.sensors.empty()) {
+      for (std::size_t i = 0; i < bodies.size(); ++i) bodyPoses[i] = eigen(bodies[i]->getWorldTransform());
+    }
     for (std::size_t i = 0; i < model.sensors.size(); ++i) {
       const auto& s = model.sensors[i];
-      const btTransform frame = framePose(s.frame, sensorInBody[i]);
-      sensors[body::kImuInputs + i] = s.type == body::PartType::IrSensor
-                                          ? readIr(frame)
-                                          : readLight(frame, bodies[static_cast<std::size_t>(s.frame.body)].get());
+      const Isometry3d frame = bodyPoses[static_cast<std::size_t>(s.frame.body)] * s.frame.inBody;
+      sensors[body::kImuInputs + i] = s.type == body::PartType::IrSensor ? readIr(frame) : readLight(frame, s.part);
     }
     if (config.noise.sensorSigma > 0) {
       for (double& x : sensors) x += rng.normal(0.0, config.noise.sensorSigma);
@@ -294,9 +321,11 @@ struct Simulation::Impl {
   }
 
   // Cached Bullet forms of the model's frames (converted once, not every step).
-  std::vector<btTransform> sensorInBody;
   std::vector<btTransform> linkInBody;
   btTransform coreInBody = btTransform::getIdentity();
+  // Ray-cast geometry: the arena's boxes (world frame), and the robot bodies' poses of the current step.
+  std::vector<detail::RayBox> staticBoxes;
+  std::vector<Isometry3d> bodyPoses;
 };
 
 Simulation::Simulation(const robot::Robot& robot, const arena::Arena& arena, const SimConfig& config,
@@ -330,10 +359,12 @@ Simulation::Simulation(const robot::Robot& robot, const arena::Arena& arena, con
                                                       s.collisionConfig.get());
   s.world->setGravity(btVector3(0, 0, static_cast<btScalar>(-config.gravity)));
   s.world->getSolverInfo().m_numIterations = config.solverIterations;
+  // Two friction directions per contact: with one, a resting robot creeps ~0.1 mm/s on box contacts.
+  s.world->getSolverInfo().m_solverMode |= SOLVER_USE_2_FRICTION_DIRECTIONS;
 
   s.buildArena();
   s.buildRobot();
-  for (const auto& sensor : s.model.sensors) s.sensorInBody.push_back(bt(sensor.frame.inBody));
+  s.bodyPoses.assign(s.bodies.size(), Isometry3d::Identity());
   for (const auto& link : s.model.links) s.linkInBody.push_back(bt(link.inBody));
   s.coreInBody = bt(s.model.core.inBody);
   s.targets.assign(s.model.motorJoints.size(), 0.0);
@@ -381,6 +412,7 @@ void Simulation::reset(std::uint64_t seed) {
 
 int Simulation::inputCount() const { return static_cast<int>(impl_->sensors.size()); }
 int Simulation::motorCount() const { return static_cast<int>(impl_->targets.size()); }
+int Simulation::bodyCount() const { return static_cast<int>(impl_->bodies.size()); }
 const SimConfig& Simulation::config() const { return impl_->config; }
 std::span<const double> Simulation::sensors() const { return impl_->sensors; }
 

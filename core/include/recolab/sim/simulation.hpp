@@ -52,6 +52,8 @@ class Simulation {
 
   int inputCount() const;
   int motorCount() const;
+  /// Rigid bodies after welding every rigidly connected link together (1 + number of hinges).
+  int bodyCount() const;
   const SimConfig& config() const;
 
   /// Latest sensor readings (IoLayout order): 6 IMU values then one per sensor part. Updated every step.

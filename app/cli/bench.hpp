@@ -1,0 +1,33 @@
+#pragma once
+// `recolab-cli bench TARGET [options]`: a registry of benchmarks, one per area (sim, evolve, learn, ...).
+// Add one from any app/cli/*.cpp file:
+//
+//   const bool registered = registerBenchmark({"learn", "episodes/s of lifetime learning",
+//                                              "usage: recolab-cli bench learn [--json]\n...", runLearnBench});
+//
+// The benchmark receives the command's Args with the target name still among the positionals: read your
+// options, then call finishBench(args), which consumes the target and rejects anything left over.
+
+#include <functional>
+#include <map>
+#include <string>
+
+#include "cli.hpp"
+
+namespace recolab::cli {
+
+struct Benchmark {
+  std::string name;     ///< the TARGET word ("sim")
+  std::string summary;  ///< one line for `bench list`
+  std::string usage;    ///< its options, printed by `bench list` and on misuse
+  std::function<int(Args&)> run;
+};
+
+/// Registers a benchmark (call from a static initialiser).
+bool registerBenchmark(Benchmark benchmark);
+const std::map<std::string, Benchmark>& benchmarks();
+
+/// Consumes the target positional and finishes argument parsing (UsageError on leftovers).
+void finishBench(Args& args);
+
+}  // namespace recolab::cli

@@ -1,0 +1,204 @@
+// recolab-cli bench: a dispatcher over registered benchmarks, and `bench sim`, the simulator's throughput.
+
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <optional>
+
+#include "bench.hpp"
+#include "recolab/arena/arena.hpp"
+#include "recolab/body/body.hpp"
+#include "recolab/common/error.hpp"
+#include "recolab/common/paths.hpp"
+#include "recolab/common/rng.hpp"
+#include "recolab/robot/robot.hpp"
+#include "recolab/sim/simulation.hpp"
+
+namespace recolab::cli {
+
+namespace {
+
+std::map<std::string, Benchmark>& registry() {
+  static std::map<std::string, Benchmark> r;
+  return r;
+}
+
+// ---- bench sim -------------------------------------------------------------------------------------------
+
+// RoboGen (ODE) on a 17-part walker, the yardstick named in issue 3: physics steps per second on one core.
+constexpr double kRobogenStepsPerSecond = 20000.0;
+// Part counts of the generated reference robots, and their fixed seeds (so every machine benches the same).
+constexpr int kReferenceParts[] = {1, 5, 10, 15};
+constexpr std::uint64_t kReferenceSeed = 20260101;
+// Resets timed per case for the reset cost.
+constexpr int kResetRepeats = 2000;
+
+using Clock = std::chrono::steady_clock;
+
+double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+struct Case {
+  std::string robot;
+  int parts = 0;
+  robot::Robot r;
+};
+
+std::vector<Case> referenceRobots() {
+  std::vector<Case> cases;
+  for (int parts : kReferenceParts) {
+    Rng rng(deriveSeed(kReferenceSeed, static_cast<std::uint64_t>(parts), Purpose::RandomRobot));
+    robot::RandomRobotConfig cfg;
+    cfg.minParts = cfg.maxParts = parts;
+    cfg.constraints.maxParts = parts;
+    Case c;
+    c.r = robot::randomRobot(rng, cfg);
+    c.parts = body::stats(c.r.body).parts;
+    c.robot = "random-" + std::to_string(parts);
+    cases.push_back(std::move(c));
+  }
+  // The thesis-style walker, if the examples ship it.
+  try {
+    const auto file = dataFile("examples/walker17.json");
+    Case c;
+    c.r = robot::loadRobot(file);
+    c.parts = body::stats(c.r.body).parts;
+    c.robot = "walker17";
+    cases.push_back(std::move(c));
+  } catch (const Error&) {
+    // not shipped (yet): the generated robots still cover 1..15 parts
+  }
+  return cases;
+}
+
+struct Result {
+  std::string robot, arena;
+  int parts = 0, bodies = 0, motors = 0;
+  double stepsPerSecond = 0, realTime = 0, resetMicros = 0, buildMicros = 0, travelled = 0;
+  bool valid = true;
+};
+
+Result measure(const Case& c, const std::string& arenaName, const arena::Arena& arena, double seconds) {
+  Result r;
+  r.robot = c.robot;
+  r.arena = arenaName;
+  r.parts = c.parts;
+  const sim::SimConfig config;
+  const auto t0 = Clock::now();
+  sim::Simulation s(c.r, arena, config);
+  r.buildMicros = secondsSince(t0) * 1e6;
+  r.bodies = s.bodyCount();
+  r.motors = s.motorCount();
+  sim::EvaluateOptions opt;
+  opt.seconds = seconds;
+  const std::uint64_t before = s.physicsSteps();
+  const auto t1 = Clock::now();
+  const sim::EvaluationOutcome o = sim::runEpisode(s, c.r.brain, opt);
+  const double wall = secondsSince(t1);
+  const auto steps = static_cast<double>(s.physicsSteps() - before);
+  r.stepsPerSecond = steps / wall;
+  r.realTime = o.seconds / wall;
+  r.valid = o.valid;
+  r.travelled = std::hypot(o.end.x - o.start.x, o.end.y - o.start.y);
+  const auto t2 = Clock::now();
+  for (int i = 0; i < kResetRepeats; ++i) s.reset(static_cast<std::uint64_t>(i));
+  r.resetMicros = secondsSince(t2) * 1e6 / kResetRepeats;
+  return r;
+}
+
+int runSimBench(Args& args) {
+  const bool json = args.flag("--json");
+  const double seconds = args.number("--seconds", 20.0);
+  finishBench(args);
+  if (!(seconds > 0)) throw UsageError("--seconds: must be positive");
+
+  std::vector<Result> results;
+  const std::vector<Case> cases = referenceRobots();
+  for (const std::string name : {"open", "thesis-obstacles"}) {
+    const arena::Arena arena = arena::loadArena(resolveData(name, "arenas", ".json"));
+    for (const auto& c : cases) results.push_back(measure(c, name, arena, seconds));
+  }
+
+  if (json) {
+    Json out = Json::array();
+    for (const auto& r : results) {
+      out.push_back({{"robot", r.robot}, {"arena", r.arena}, {"parts", r.parts}, {"bodies", r.bodies},
+                     {"motors", r.motors}, {"stepsPerSecond", r.stepsPerSecond}, {"realTimeFactor", r.realTime},
+                     {"resetMicroseconds", r.resetMicros}, {"buildMicroseconds", r.buildMicros},
+                     {"vsRobogen", r.stepsPerSecond / kRobogenStepsPerSecond}, {"valid", r.valid},
+                     {"travelled", r.travelled}});
+    }
+    std::cout << Json{{"benchmark", "sim"}, {"seconds", seconds}, {"threads", 1}, {"results", out}}.dump(2) << "\n";
+    return 0;
+  }
+  std::printf("bench sim: %.0f simulated s per case, one thread; yardstick RoboGen/ODE %.0f steps/s (17 parts)\n\n",
+              seconds, kRobogenStepsPerSecond);
+  std::printf("%-18s %-11s %5s %6s %6s %12s %10s %9s %9s %8s\n", "arena", "robot", "parts", "bodies", "motors",
+              "steps/s", "x realtime", "reset us", "build us", "vs ODE");
+  for (const auto& r : results) {
+    std::printf("%-18s %-11s %5d %6d %6d %12.0f %10.1f %9.2f %9.1f %7.1fx%s\n", r.arena.c_str(), r.robot.c_str(),
+                r.parts, r.bodies, r.motors, r.stepsPerSecond, r.realTime, r.resetMicros, r.buildMicros,
+                r.stepsPerSecond / kRobogenStepsPerSecond, r.valid ? "" : "  (diverged)");
+  }
+  return 0;
+}
+
+// ---- the dispatcher --------------------------------------------------------------------------------------
+
+int runList() {
+  for (const auto& [name, b] : registry()) std::cout << name << "\t" << b.summary << "\n";
+  return 0;
+}
+
+int runBench(Args& args) {
+  Args peek = args;  // a copy: find the target without consuming anything the benchmark will declare
+  const std::vector<std::string> pos = peek.positionals();
+  if (pos.empty()) throw UsageError("name a benchmark (recolab-cli bench list shows them)");
+  const std::string& target = pos.front();
+  if (target == "list") {
+    finishBench(args);
+    return runList();
+  }
+  auto it = registry().find(target);
+  if (it == registry().end()) {
+    std::string known;
+    for (const auto& [name, b] : registry()) known += (known.empty() ? "" : ", ") + name;
+    throw UsageError("unknown benchmark '" + target + "' (known: " + known + "; the target comes first)");
+  }
+  return it->second.run(args);
+}
+
+const char* kSimUsage =
+    "usage: recolab-cli bench sim [--json] [--seconds S]\n"
+    "  Physics steps per second and real-time factor of the simulator on one thread, for generated reference\n"
+    "  robots of 1, 5, 10 and 15 parts (fixed seeds, random brains; plus examples/walker17.json if shipped),\n"
+    "  on the 'open' and 'thesis-obstacles' arenas, with the cost of an episode reset and of building the\n"
+    "  world. Each case runs one evaluation of S simulated seconds (default 20), brain and sensors included.\n"
+    "  --json   print one JSON object instead of the table\n";
+
+const bool simRegistered = registerBenchmark({"sim", "simulator steps/s, real-time factor, reset cost", kSimUsage,
+                                              runSimBench});
+
+const bool registered = registerCommand(
+    {"bench", "performance benchmarks (bench list shows the targets)",
+     std::string("usage: recolab-cli bench TARGET [options]\n"
+                 "       recolab-cli bench list\n\n"
+                 "Runs one benchmark; the TARGET word comes first. Release builds only give meaningful numbers.\n\n") +
+         kSimUsage + "\nOther areas add targets (e.g. 'evolve', 'learn'); 'bench list' shows what this build has.\n",
+     runBench});
+
+}  // namespace
+
+bool registerBenchmark(Benchmark benchmark) {
+  registry()[benchmark.name] = std::move(benchmark);
+  return true;
+}
+
+const std::map<std::string, Benchmark>& benchmarks() { return registry(); }
+
+void finishBench(Args& args) {
+  const std::vector<std::string> pos = args.positionals();
+  if (pos.size() > 1) throw UsageError("unexpected argument '" + pos[1] + "'");
+  args.finish();
+}
+
+}  // namespace recolab::cli

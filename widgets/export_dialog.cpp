@@ -1,0 +1,160 @@
+#include "export_dialog.hpp"
+
+#include <QCheckBox>
+#include <QCoreApplication>
+#include <QDialogButtonBox>
+#include <QDir>
+#include <QFileDialog>
+#include <QFormLayout>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QLineEdit>
+#include <QPointer>
+#include <QPushButton>
+#include <QThreadPool>
+#include <QVBoxLayout>
+#include <exception>
+#include <filesystem>
+#include <stdexcept>
+
+#include "recolab/export/export.hpp"
+
+namespace recolab::widgets {
+
+namespace {
+std::filesystem::path toPath(const QString& s) { return std::filesystem::path(s.toStdU16String()); }
+QString fromPath(const std::filesystem::path& p) { return QString::fromStdU16String(p.u16string()); }
+}  // namespace
+
+ExportDialog::ExportDialog(const robot::Robot& robot, QWidget* parent) : QDialog(parent), robot_(robot) {
+  setWindowTitle(tr("Export %1").arg(QString::fromStdString(robot.name)));
+  directory_ = new QLineEdit(QDir::currentPath(), this);
+  auto* browse = new QPushButton(tr("Browse…"), this);
+  recolabJson_ = new QCheckBox(tr("ReCoLab robot JSON (<name>.robot.json)"), this);
+  robogenJson_ = new QCheckBox(tr("RoboGen robot JSON (<name>.robogen.json)"), this);
+  cad_ = new QCheckBox(tr("CAD: STL of every printed piece + assembly STL/OBJ (<name>-cad/)"), this);
+  arduino_ = new QCheckBox(tr("Arduino Leonardo sketch (<name>/<name>.ino + Makefile)"), this);
+  bom_ = new QCheckBox(tr("Bill of materials (<name>-bom.csv, .md)"), this);
+  for (QCheckBox* box : {recolabJson_, robogenJson_, cad_, arduino_, bom_}) box->setChecked(true);
+  status_ = new QLabel(this);
+  status_->setWordWrap(true);
+  status_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  auto* buttons = new QDialogButtonBox(this);
+  exportButton_ = buttons->addButton(tr("Export"), QDialogButtonBox::ActionRole);
+  buttons->addButton(QDialogButtonBox::Close);
+
+  auto* dirRow = new QHBoxLayout;
+  dirRow->addWidget(directory_, 1);
+  dirRow->addWidget(browse);
+  auto* form = new QFormLayout;
+  form->addRow(tr("Directory:"), dirRow);
+  auto* layout = new QVBoxLayout(this);
+  layout->addLayout(form);
+  for (QCheckBox* box : {recolabJson_, robogenJson_, cad_, arduino_, bom_}) layout->addWidget(box);
+  layout->addWidget(status_);
+  layout->addWidget(buttons);
+
+  connect(browse, &QPushButton::clicked, this, [this] {
+    const QString dir = QFileDialog::getExistingDirectory(this, tr("Export directory"), directory_->text());
+    if (!dir.isEmpty()) directory_->setText(dir);
+  });
+  // Export keeps the dialog open so that the result can be read; Close dismisses it.
+  connect(exportButton_, &QPushButton::clicked, this, &ExportDialog::startExport);
+  connect(buttons, &QDialogButtonBox::rejected, this, &QDialog::reject);
+}
+
+void ExportDialog::setSimConfig(const sim::SimConfig& config) { simConfig_ = config; }
+void ExportDialog::setOutputDirectory(const QString& dir) { directory_->setText(dir); }
+QString ExportDialog::outputDirectory() const { return directory_->text(); }
+
+ExportDialog::Job ExportDialog::currentJob() const {
+  Job job;
+  job.directory = directory_->text();
+  job.recolabJson = recolabJson_->isChecked();
+  job.robogenJson = robogenJson_->isChecked();
+  job.cad = cad_->isChecked();
+  job.arduino = arduino_->isChecked();
+  job.bom = bom_->isChecked();
+  return job;
+}
+
+QStringList ExportDialog::run(const robot::Robot& robot, const sim::SimConfig& config, const Job& job) {
+  if (!job.recolabJson && !job.robogenJson && !job.cad && !job.arduino && !job.bom)
+    throw std::runtime_error("no format selected");
+  const QDir dir(job.directory);
+  if (job.directory.isEmpty() || !QDir().mkpath(dir.absolutePath()))
+    throw std::runtime_error("cannot create directory '" + job.directory.toStdString() + "'");
+  // One name for every output: the robot's name made file-safe, with its id within a run.
+  std::string name = robot.name;
+  if (robot.provenance.id != 0) name += "-" + std::to_string(robot.provenance.id);
+  name = exporter::safeName(name);
+  const QString base = dir.absoluteFilePath(QString::fromStdString(name));
+  QStringList written;
+  if (job.recolabJson) {
+    robot::saveRobot(toPath(base + QStringLiteral(".robot.json")), robot);
+    written << base + QStringLiteral(".robot.json");
+  }
+  if (job.robogenJson) {
+    robot::saveRobogenRobot(toPath(base + QStringLiteral(".robogen.json")), robot);
+    written << base + QStringLiteral(".robogen.json");
+  }
+  if (job.cad || job.arduino || job.bom) {
+    exporter::ExportOptions options;
+    options.name = name;
+    if (job.cad) options.stlDir = toPath(base + QStringLiteral("-cad"));
+    if (job.arduino) options.arduinoDir = toPath(base);
+    if (job.bom) options.bomFile = toPath(base + QStringLiteral("-bom"));
+    options.arduino.actuationHz = config.actuationHz;
+    options.arduino.servoRangeDeg = config.servo.rangeDeg;
+    const exporter::ExportResult result = exporter::exportRobot(robot, options);
+    for (const auto& f : result.files) written << fromPath(f);
+  }
+  return written;
+}
+
+QStringList ExportDialog::exportSelected() {
+  QStringList written;
+  QString error;
+  try {
+    written = run(robot_, simConfig_, currentJob());
+  } catch (const std::exception& e) {
+    error = QString::fromStdString(e.what());
+  }
+  report(written, error);
+  return written;
+}
+
+void ExportDialog::startExport() {
+  if (busy_) return;
+  busy_ = true;
+  exportButton_->setEnabled(false);
+  status_->setText(tr("Exporting…"));
+  QPointer<ExportDialog> self(this);
+  QThreadPool::globalInstance()->start([self, robot = robot_, config = simConfig_, job = currentJob()] {
+    QStringList written;
+    QString error;
+    try {
+      written = run(robot, config, job);
+    } catch (const std::exception& e) {
+      error = QString::fromStdString(e.what());
+    }
+    QMetaObject::invokeMethod(
+        QCoreApplication::instance(),
+        [self, written, error] {
+          if (!self) return;
+          self->busy_ = false;
+          self->exportButton_->setEnabled(true);
+          self->report(written, error);
+        },
+        Qt::QueuedConnection);
+  });
+}
+
+void ExportDialog::report(const QStringList& written, const QString& error) {
+  error_ = error;
+  status_->setText(error.isEmpty() ? tr("Wrote %1 files:\n%2").arg(written.size()).arg(written.join(QLatin1Char('\n')))
+                                   : tr("Export failed: %1").arg(error));
+  emit exportFinished(written, error);
+}
+
+}  // namespace recolab::widgets

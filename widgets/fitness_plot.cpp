@@ -1,0 +1,210 @@
+#include "fitness_plot.hpp"
+
+#include <QFile>
+#include <QFileDialog>
+#include <QHBoxLayout>
+#include <QPixmap>
+#include <QSplitter>
+#include <QTextStream>
+#include <QToolButton>
+#include <QVBoxLayout>
+#include <algorithm>
+#include <array>
+#include <qcustomplot.h>
+
+namespace recolab::widgets {
+
+namespace plotutil {
+
+
+bool saveWidgetPng(QWidget& widget, const QString& file) {
+  // grab() renders off screen too (hidden widgets, offscreen platform), so exports work headless.
+  const QPixmap pixmap = widget.grab();
+  return !pixmap.isNull() && pixmap.save(file, "PNG");
+}
+
+bool saveLines(const QString& file, const QStringList& lines) {
+  QFile out(file);
+  if (!out.open(QIODevice::WriteOnly | QIODevice::Truncate | QIODevice::Text)) return false;
+  QTextStream stream(&out);
+  for (const QString& line : lines) stream << line << '\n';
+  stream.flush();
+  return stream.status() == QTextStream::Ok;
+}
+
+void styleInteractive(QCustomPlot& plot) {
+  plot.setInteractions(QCP::iRangeDrag | QCP::iRangeZoom | QCP::iSelectPlottables | QCP::iSelectLegend);
+  plot.legend->setVisible(true);
+  plot.legend->setFont(QFont(plot.font().family(), 8));
+  plot.axisRect()->insetLayout()->setInsetAlignment(0, Qt::AlignTop | Qt::AlignLeft);
+  plot.setNoAntialiasingOnDrag(true);
+}
+
+QColor paletteColor(int i) {
+  // Okabe-Ito: distinguishable with the common colour-vision deficiencies.
+  static constexpr std::array<QRgb, 8> kPalette{0xff0072b2, 0xffd55e00, 0xff009e73, 0xffcc79a7,
+                                                0xffe69f00, 0xff56b4e9, 0xfff0e442, 0xff000000};
+  return QColor::fromRgb(kPalette[static_cast<std::size_t>(i) % kPalette.size()]);
+}
+
+QString csvNumber(double v) { return QString::number(v, 'g', 17); }
+/// A small row of export buttons for a plot widget.
+QHBoxLayout* makeExportButtons(QWidget* owner, const std::function<void(const QString&)>& png,
+                               const std::function<void(const QString&)>& csv) {
+  auto* row = new QHBoxLayout;
+  auto* pngButton = new QToolButton(owner);
+  pngButton->setText(QObject::tr("Export PNG…"));
+  auto* csvButton = new QToolButton(owner);
+  csvButton->setText(QObject::tr("Export CSV…"));
+  QObject::connect(pngButton, &QToolButton::clicked, owner, [owner, png] {
+    const QString file = QFileDialog::getSaveFileName(owner, QObject::tr("Export PNG"), {}, QStringLiteral("PNG (*.png)"));
+    if (!file.isEmpty()) png(file);
+  });
+  QObject::connect(csvButton, &QToolButton::clicked, owner, [owner, csv] {
+    const QString file = QFileDialog::getSaveFileName(owner, QObject::tr("Export CSV"), {}, QStringLiteral("CSV (*.csv)"));
+    if (!file.isEmpty()) csv(file);
+  });
+  row->addStretch(1);
+  row->addWidget(pngButton);
+  row->addWidget(csvButton);
+  return row;
+}
+
+}  // namespace plotutil
+
+namespace {
+// Graph indices in the fitness plot.
+constexpr int kBest = 0, kMean = 1, kWorst = 2, kBandHigh = 3, kBandLow = 4;
+constexpr int kBandAlpha = 60;  ///< opacity of the ±1 std band (0..255)
+}  // namespace
+
+FitnessPlot::FitnessPlot(QWidget* parent) : QWidget(parent) {
+  fitness_ = new QCustomPlot(this);
+  terms_ = new QCustomPlot(this);
+  plotutil::styleInteractive(*fitness_);
+  plotutil::styleInteractive(*terms_);
+  fitness_->xAxis->setLabel(tr("generation"));
+  fitness_->yAxis->setLabel(tr("fitness"));
+  terms_->xAxis->setLabel(tr("generation"));
+  terms_->yAxis->setLabel(tr("fitness terms of the best robot"));
+
+  const std::array<std::pair<QString, QColor>, 3> lines{
+      {{tr("best"), plotutil::paletteColor(0)}, {tr("mean"), plotutil::paletteColor(2)},
+       {tr("worst"), plotutil::paletteColor(1)}}};
+  for (const auto& [name, colour] : lines) {
+    QCPGraph* g = fitness_->addGraph();
+    g->setName(name);
+    g->setPen(QPen(colour, 2));
+  }
+  // The band: mean ± std, drawn as a channel fill between two invisible lines.
+  QColor bandColour = plotutil::paletteColor(2);
+  bandColour.setAlpha(kBandAlpha);
+  QCPGraph* high = fitness_->addGraph();
+  QCPGraph* low = fitness_->addGraph();
+  high->setName(tr("mean ± std"));
+  high->setPen(Qt::NoPen);
+  low->setPen(Qt::NoPen);
+  high->setBrush(bandColour);
+  high->setChannelFillGraph(low);
+  low->removeFromLegend();
+
+  auto* splitter = new QSplitter(Qt::Vertical, this);
+  splitter->addWidget(fitness_);
+  splitter->addWidget(terms_);
+  splitter->setStretchFactor(0, 3);
+  splitter->setStretchFactor(1, 2);
+  auto* layout = new QVBoxLayout(this);
+  layout->setContentsMargins(0, 0, 0, 0);
+  layout->addLayout(plotutil::makeExportButtons(
+      this, [this](const QString& f) { exportPng(f); }, [this](const QString& f) { exportCsv(f); }));
+  layout->addWidget(splitter, 1);
+}
+
+void FitnessPlot::clear() {
+  history_.clear();
+  termValues_.clear();
+  termNames_.clear();
+  for (int i = 0; i < fitness_->graphCount(); ++i) fitness_->graph(i)->data()->clear();
+  terms_->clearGraphs();
+  queueReplot();
+}
+
+void FitnessPlot::setHistory(const std::vector<evolution::GenerationStats>& history) {
+  clear();
+  for (const auto& s : history) appendData(s, nullptr);
+  queueReplot();
+}
+
+void FitnessPlot::setHistory(const std::vector<evolution::GenerationStats>& history,
+                             const std::vector<fitness::Score>& bestScores) {
+  clear();
+  for (std::size_t i = 0; i < history.size(); ++i)
+    appendData(history[i], i < bestScores.size() ? &bestScores[i] : nullptr);
+  queueReplot();
+}
+
+void FitnessPlot::appendGeneration(const evolution::GenerationStats& stats, const fitness::Score& bestScore) {
+  appendData(stats, &bestScore);
+  queueReplot();
+}
+
+int FitnessPlot::termGraph(const std::string& name) {
+  const auto it = std::find(termNames_.begin(), termNames_.end(), name);
+  if (it != termNames_.end()) return static_cast<int>(it - termNames_.begin());
+  termNames_.push_back(name);
+  QCPGraph* g = terms_->addGraph();
+  g->setName(QString::fromStdString(name));
+  g->setPen(QPen(plotutil::paletteColor(static_cast<int>(termNames_.size()) - 1), 2));
+  g->setScatterStyle(QCPScatterStyle(QCPScatterStyle::ssCircle, 4));
+  return static_cast<int>(termNames_.size()) - 1;
+}
+
+void FitnessPlot::appendData(const evolution::GenerationStats& s, const fitness::Score* bestScore) {
+  history_.push_back(s);
+  termValues_.push_back(bestScore ? bestScore->terms : std::vector<std::pair<std::string, double>>{});
+  const double x = s.generation;
+  fitness_->graph(kBest)->addData(x, s.best);
+  fitness_->graph(kMean)->addData(x, s.mean);
+  fitness_->graph(kWorst)->addData(x, s.worst);
+  fitness_->graph(kBandHigh)->addData(x, s.mean + s.stddev);
+  fitness_->graph(kBandLow)->addData(x, s.mean - s.stddev);
+  if (bestScore)
+    for (const auto& [name, value] : bestScore->terms) terms_->graph(termGraph(name))->addData(x, value);
+}
+
+void FitnessPlot::queueReplot() {
+  // Rescaling is linear in the points shown; drawing is deferred to the event loop and coalesced.
+  fitness_->rescaleAxes();
+  terms_->rescaleAxes();
+  fitness_->replot(QCustomPlot::rpQueuedReplot);
+  terms_->replot(QCustomPlot::rpQueuedReplot);
+}
+
+bool FitnessPlot::exportPng(const QString& file) {
+  fitness_->replot();
+  terms_->replot();
+  return plotutil::saveWidgetPng(*this, file);
+}
+
+bool FitnessPlot::exportCsv(const QString& file) {
+  QStringList header{QStringLiteral("generation"), QStringLiteral("best"), QStringLiteral("mean"),
+                     QStringLiteral("stddev"), QStringLiteral("worst"), QStringLiteral("diversity"),
+                     QStringLiteral("inbreeding")};
+  for (const auto& name : termNames_) header << QString::fromStdString(name);
+  QStringList lines{header.join(',')};
+  for (std::size_t row = 0; row < history_.size(); ++row) {
+    const auto& s = history_[row];
+    QStringList cells{QString::number(s.generation), plotutil::csvNumber(s.best), plotutil::csvNumber(s.mean),
+                      plotutil::csvNumber(s.stddev), plotutil::csvNumber(s.worst),
+                      plotutil::csvNumber(s.diversity), plotutil::csvNumber(s.inbreeding)};
+    for (const auto& name : termNames_) {
+      const auto& terms = termValues_[row];
+      const auto it = std::find_if(terms.begin(), terms.end(), [&](const auto& t) { return t.first == name; });
+      cells << (it == terms.end() ? QString() : plotutil::csvNumber(it->second));
+    }
+    lines << cells.join(',');
+  }
+  return plotutil::saveLines(file, lines);
+}
+
+}  // namespace recolab::widgets

@@ -1,0 +1,82 @@
+#pragma once
+/// @file Live fitness plot: best/mean/worst fitness per generation with a ±1 std band, and the fitness
+/// terms of each generation's best robot (e.g. A*'s f_a, f_d, f_t) below. Zoom and pan with the mouse;
+/// export as PNG or CSV.
+
+#include <QColor>
+#include <QString>
+#include <QStringList>
+#include <QWidget>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "recolab/evolution/run_store.hpp"
+#include "recolab/fitness/fitness.hpp"
+
+class QCustomPlot;
+class QHBoxLayout;
+
+namespace recolab::widgets {
+
+/// Small helpers shared by the plot widgets (PNG of a widget, CSV lines, plot styling).
+namespace plotutil {
+
+/// Renders `widget` (with its children) into a PNG file. False if the file cannot be written.
+bool saveWidgetPng(QWidget& widget, const QString& file);
+/// Writes `lines` joined by '\n' (with a trailing newline) to `file`. False on I/O failure.
+bool saveLines(const QString& file, const QStringList& lines);
+/// Mouse zoom/pan on both axes, legend on, plottables selectable.
+void styleInteractive(QCustomPlot& plot);
+/// The i-th colour of a qualitative palette (distinct lines).
+QColor paletteColor(int i);
+/// A number as CSV text: shortest round-trip form.
+QString csvNumber(double v);
+/// A right-aligned row of "Export PNG…" / "Export CSV…" buttons that ask for a file and call `png`/`csv`.
+QHBoxLayout* makeExportButtons(QWidget* owner, const std::function<void(const QString&)>& png,
+                               const std::function<void(const QString&)>& csv);
+
+}  // namespace plotutil
+
+class FitnessPlot : public QWidget {
+  Q_OBJECT
+ public:
+  explicit FitnessPlot(QWidget* parent = nullptr);
+
+  /// Replaces everything shown by `history` (no term plot: terms come with appendGeneration or the
+  /// overload below).
+  void setHistory(const std::vector<evolution::GenerationStats>& history);
+  /// Replaces everything shown; `bestScores[i]` is the score of the best robot of `history[i]`.
+  void setHistory(const std::vector<evolution::GenerationStats>& history,
+                  const std::vector<fitness::Score>& bestScores);
+  /// Adds one generation. Cheap: the data is appended and the replot is queued for the event loop, so a
+  /// run posting generations quickly never stalls on drawing.
+  void appendGeneration(const evolution::GenerationStats& stats, const fitness::Score& bestScore);
+  void clear();
+
+  /// The visible plots as one PNG image (both panels). False if the file cannot be written.
+  bool exportPng(const QString& file);
+  /// One row per generation: generation,best,mean,stddev,worst,diversity,inbreeding, then one column per
+  /// term name (in order of first appearance; empty where a generation lacks that term).
+  bool exportCsv(const QString& file);
+
+  /// For tests and the main window.
+  QCustomPlot* fitnessPlot() const { return fitness_; }
+  QCustomPlot* termsPlot() const { return terms_; }
+  int generationCount() const { return static_cast<int>(history_.size()); }
+  const std::vector<std::string>& termNames() const { return termNames_; }
+
+ private:
+  void appendData(const evolution::GenerationStats& stats, const fitness::Score* bestScore);
+  int termGraph(const std::string& name);
+  void queueReplot();
+
+  QCustomPlot* fitness_ = nullptr;
+  QCustomPlot* terms_ = nullptr;
+  std::vector<evolution::GenerationStats> history_;
+  /// termValues_[generation row] = (name, value) pairs of that generation's best robot.
+  std::vector<std::vector<std::pair<std::string, double>>> termValues_;
+  std::vector<std::string> termNames_;  ///< graph i of terms_ plots termNames_[i]
+};
+
+}  // namespace recolab::widgets

@@ -1,0 +1,137 @@
+#include "osg_scene.hpp"
+
+#include <osg/Geode>
+#include <osg/LineWidth>
+#include <osg/Shape>
+#include <osg/ShapeDrawable>
+#include <Eigen/Geometry>
+#include <cmath>
+
+#include "recolab/body/geometry.hpp"
+
+namespace recolab::widgets::osgscene {
+
+namespace {
+constexpr float kFloorThickness = 0.01f;   ///< m, below z = 0
+constexpr float kGoalDiscHeight = 0.002f;  ///< m, drawn just above the floor
+constexpr float kLightMarkerRadius = 0.02f;  ///< m
+constexpr float kTrailWidth = 2.5f;        ///< px
+constexpr float kTrailLift = 0.003f;       ///< m above the floor so the trail is not z-fighting it
+
+osg::Quat yawQuat(double yaw) { return osg::Quat(yaw, osg::Vec3(0, 0, 1)); }
+
+osg::ref_ptr<osg::ShapeDrawable> boxDrawable(const osg::Vec3& centre, const osg::Vec3& size, const osg::Quat& rotation,
+                                             const osg::Vec4& colour) {
+  auto box = makeRef<osg::Box>(centre, size.x(), size.y(), size.z());
+  box->setRotation(rotation);
+  auto drawable = makeRef<osg::ShapeDrawable>(box.get());
+  drawable->setColor(colour);
+  return drawable;
+}
+}  // namespace
+
+osg::ref_ptr<osg::Node> makeArena(const arena::Arena& a) {
+  auto geode = makeRef<osg::Geode>();
+  const auto sx = static_cast<float>(a.sizeX), sy = static_cast<float>(a.sizeY);
+  geode->addDrawable(boxDrawable({0, 0, -kFloorThickness / 2}, {sx, sy, kFloorThickness}, {}, kFloorColour));
+  if (a.wallHeight > 0.0) {
+    const auto h = static_cast<float>(a.wallHeight), t = static_cast<float>(a.wallThickness);
+    // Walls stand just outside the arena's size, corners closed.
+    geode->addDrawable(boxDrawable({0, sy / 2 + t / 2, h / 2}, {sx + 2 * t, t, h}, {}, kWallColour));
+    geode->addDrawable(boxDrawable({0, -sy / 2 - t / 2, h / 2}, {sx + 2 * t, t, h}, {}, kWallColour));
+    geode->addDrawable(boxDrawable({sx / 2 + t / 2, 0, h / 2}, {t, sy, h}, {}, kWallColour));
+    geode->addDrawable(boxDrawable({-sx / 2 - t / 2, 0, h / 2}, {t, sy, h}, {}, kWallColour));
+  }
+  for (const auto& o : a.obstacles)
+    geode->addDrawable(boxDrawable({static_cast<float>(o.x), static_cast<float>(o.y), static_cast<float>(o.sizeZ / 2)},
+                                   {static_cast<float>(o.sizeX), static_cast<float>(o.sizeY), static_cast<float>(o.sizeZ)},
+                                   yawQuat(o.yaw), kObstacleColour));
+  for (const auto& g : a.goals) {
+    auto disc = makeRef<osg::Cylinder>(osg::Vec3(static_cast<float>(g.x), static_cast<float>(g.y), kGoalDiscHeight / 2),
+                                             static_cast<float>(g.radius), kGoalDiscHeight);
+    auto drawable = makeRef<osg::ShapeDrawable>(disc.get());
+    drawable->setColor(kGoalColour);
+    geode->addDrawable(drawable);
+  }
+  for (const auto& l : a.lights) {
+    auto sphere = makeRef<osg::Sphere>(
+        osg::Vec3(static_cast<float>(l.x), static_cast<float>(l.y), static_cast<float>(l.z)), kLightMarkerRadius);
+    auto drawable = makeRef<osg::ShapeDrawable>(sphere.get());
+    drawable->setColor(kLightColour);
+    geode->addDrawable(drawable);
+  }
+  return geode;
+}
+
+RobotNode makeRobot(const robot::Robot& robot, const osg::Vec4& colour, const arena::Pose2& start) {
+  RobotNode out;
+  out.root = makeRef<osg::Group>();
+  const body::Assembly assembly = body::assemble(robot.body);
+  // Rest pose: the robot frame yawed to the start and lifted so its lowest box touches the floor.
+  const Eigen::Isometry3d place = Eigen::Translation3d(start.x, start.y, -assembly.minZ()) *
+                                  Eigen::AngleAxisd(start.yaw, Eigen::Vector3d::UnitZ());
+  for (const auto& part : assembly.parts) {
+    const osg::Vec4 partColour = part.node && part.node->type == body::PartType::Core ? kCoreColour : colour;
+    for (const auto& link : part.geometry.links) {
+      auto geode = makeRef<osg::Geode>();
+      for (const auto& box : link.boxes) {
+        const Eigen::Quaterniond q(box.axes);
+        const Eigen::Vector3d size = 2.0 * box.halfExtents;
+        geode->addDrawable(boxDrawable(
+            osg::Vec3(static_cast<float>(box.center.x()), static_cast<float>(box.center.y()), static_cast<float>(box.center.z())),
+            osg::Vec3(static_cast<float>(size.x()), static_cast<float>(size.y()), static_cast<float>(size.z())),
+            osg::Quat(q.x(), q.y(), q.z(), q.w()), partColour));
+      }
+      auto transform = makeRef<osg::MatrixTransform>();
+      transform->addChild(geode);
+      // A link's frame coincides with its part's frame at joint angle zero.
+      const Eigen::Isometry3d pose = place * part.pose;
+      const Eigen::Quaterniond q(pose.rotation());
+      const osg::Matrix m = osg::Matrix::rotate(osg::Quat(q.x(), q.y(), q.z(), q.w())) *
+                            osg::Matrix::translate(pose.translation().x(), pose.translation().y(), pose.translation().z());
+      transform->setMatrix(m);
+      out.root->addChild(transform);
+      out.links.push_back(transform);
+      out.rest.push_back(m);
+    }
+  }
+  return out;
+}
+
+osg::Matrix linkMatrix(const sim::LinkPose& p) {
+  return osg::Matrix::rotate(osg::Quat(p.qx, p.qy, p.qz, p.qw)) * osg::Matrix::translate(p.px, p.py, p.pz);
+}
+
+osg::ref_ptr<osg::Geometry> makeTrail(const osg::Vec4& colour) {
+  auto geometry = makeRef<osg::Geometry>();
+  geometry->setUseDisplayList(false);
+  geometry->setUseVertexBufferObjects(true);
+  geometry->setDataVariance(osg::Object::DYNAMIC);
+  geometry->setVertexArray(new osg::Vec3Array);
+  auto colours = makeRef<osg::Vec4Array>();
+  colours->push_back(colour);
+  geometry->setColorArray(colours.get(), osg::Array::BIND_OVERALL);
+  geometry->addPrimitiveSet(new osg::DrawArrays(GL_LINE_STRIP, 0, 0));
+  osg::StateSet* state = geometry->getOrCreateStateSet();
+  state->setMode(GL_LIGHTING, osg::StateAttribute::OFF);
+  state->setAttribute(new osg::LineWidth(kTrailWidth));
+  return geometry;
+}
+
+void setTrail(osg::Geometry& trail, const std::vector<osg::Vec3>& points, int count) {
+  auto* vertices = static_cast<osg::Vec3Array*>(trail.getVertexArray());
+  vertices->clear();
+  for (const auto& p : points) vertices->push_back(osg::Vec3(p.x(), p.y(), p.z() + kTrailLift));
+  vertices->dirty();
+  trail.dirtyBound();
+  setTrailCount(trail, count);
+}
+
+void setTrailCount(osg::Geometry& trail, int count) {
+  auto* vertices = static_cast<osg::Vec3Array*>(trail.getVertexArray());
+  auto* draw = static_cast<osg::DrawArrays*>(trail.getPrimitiveSet(0));
+  draw->setCount(std::clamp(count, 0, static_cast<int>(vertices->size())));
+  draw->dirty();
+}
+
+}  // namespace recolab::widgets::osgscene

@@ -1,0 +1,46 @@
+#pragma once
+/// @file Inspector of one robot: its body tree (part type, slot, orientation, parameters), its brain as a
+/// graph (neurons as nodes; connections coloured by sign and thickened by |weight|), and a constraint
+/// report (body::checkBody, robot::checkRobot, and the part/motor/sensor counts against the limits).
+
+#include <QWidget>
+
+#include "recolab/body/body.hpp"
+#include "recolab/robot/robot.hpp"
+
+class QGraphicsScene;
+class QGraphicsView;
+class QLabel;
+class QTreeWidget;
+
+namespace recolab::widgets {
+
+class RobotInspector : public QWidget {
+  Q_OBJECT
+ public:
+  explicit RobotInspector(QWidget* parent = nullptr);
+
+  void setRobot(const robot::Robot& robot, const body::BodyConstraints& constraints);
+  void clear();
+
+  /// For tests: the body tree, the brain graph's neuron and connection items, the report text.
+  QTreeWidget* bodyTree() const { return tree_; }
+  QGraphicsScene* brainScene() const { return brainScene_; }
+  int neuronItemCount() const { return neuronItems_; }
+  int connectionItemCount() const { return connectionItems_; }
+  QString constraintReport() const;
+
+ private:
+  void fillBody(const body::Body& body);
+  void fillBrain(const brain::BrainGenome& brain);
+  void fillReport(const robot::Robot& robot, const body::BodyConstraints& constraints);
+
+  QTreeWidget* tree_ = nullptr;
+  QGraphicsScene* brainScene_ = nullptr;
+  QGraphicsView* brainView_ = nullptr;
+  QLabel* report_ = nullptr;
+  int neuronItems_ = 0;
+  int connectionItems_ = 0;
+};
+
+}  // namespace recolab::widgets

@@ -1,0 +1,210 @@
+#include "robot_view_3d.hpp"
+
+#include <QKeyEvent>
+#include <QMouseEvent>
+#include <QWheelEvent>
+#include <algorithm>
+#include <osg/Geode>
+#include <osg/Geometry>
+#include <osg/Group>
+#include <osg/MatrixTransform>
+#include <osgGA/TrackballManipulator>
+#include <osgViewer/Viewer>
+
+#include "osg_scene.hpp"
+
+namespace recolab::widgets {
+
+struct RobotView3DRobot {
+  osgscene::RobotNode nodes;
+  osg::ref_ptr<osg::Geometry> trail;
+  osg::ref_ptr<osg::Geode> trailGeode;
+};
+
+namespace {
+constexpr double kFieldOfViewDeg = 40.0;  ///< vertical, degrees
+constexpr double kNearPlane = 0.01, kFarPlane = 100.0;  ///< m
+constexpr double kHomeDistanceFactor = 1.1;  ///< camera distance in arena diagonals
+constexpr double kHomeElevation = 0.9;       ///< camera height over its horizontal distance
+constexpr int kOsgLeft = 1, kOsgMiddle = 2, kOsgRight = 3;  ///< osgGA button numbers
+
+osg::Vec4 toOsg(const QColor& c) {
+  return {static_cast<float>(c.redF()), static_cast<float>(c.greenF()), static_cast<float>(c.blueF()), 1.0f};
+}
+}  // namespace
+
+RobotView3D::RobotView3D(QWidget* parent) : QOpenGLWidget(parent) {
+  setFocusPolicy(Qt::StrongFocus);
+  setMinimumSize(160, 120);
+  root_ = new osg::Group;
+  arenaGroup_ = new osg::Group;
+  robotGroup_ = new osg::Group;
+  root_->addChild(arenaGroup_);
+  root_->addChild(robotGroup_);
+
+  viewer_ = new osgViewer::Viewer;
+  // Qt owns the GL context; OSG renders into whatever is current in paintGL.
+  window_ = viewer_->setUpViewerAsEmbeddedInWindow(0, 0, std::max(1, width()), std::max(1, height()));
+  viewer_->setThreadingModel(osgViewer::Viewer::SingleThreaded);
+  viewer_->setSceneData(root_);
+  osg::Camera* camera = viewer_->getCamera();
+  camera->setClearColor(osgscene::kBackgroundColour);
+  camera->setProjectionMatrixAsPerspective(kFieldOfViewDeg, 4.0 / 3.0, kNearPlane, kFarPlane);
+  camera->setComputeNearFarMode(osg::CullSettings::DO_NOT_COMPUTE_NEAR_FAR);
+  auto* manipulator = new osgGA::TrackballManipulator;
+  manipulator->setAllowThrow(false);  // no spinning after release: frames are drawn on demand only
+  viewer_->setCameraManipulator(manipulator);
+  // Keep Escape from closing the (embedded) viewer.
+  viewer_->setKeyEventSetsDone(0);
+  setArena(arena_);
+}
+
+RobotView3D::~RobotView3D() {
+  // Release OSG's GL objects while the widget's context still exists.
+  makeCurrent();
+  robots_.clear();
+  viewer_ = nullptr;
+  window_ = nullptr;
+  doneCurrent();
+}
+
+void RobotView3D::setArena(const arena::Arena& arena) {
+  arena_ = arena;
+  arenaGroup_->removeChildren(0, arenaGroup_->getNumChildren());
+  arenaGroup_->addChild(osgscene::makeArena(arena));
+  homeCamera();
+  update();
+}
+
+int RobotView3D::addRobot(const robot::Robot& robot, const QColor& colour) {
+  RobotView3DRobot r;
+  r.nodes = osgscene::makeRobot(robot, toOsg(colour), arena_.start());
+  r.trail = osgscene::makeTrail(toOsg(colour));
+  r.trailGeode = new osg::Geode;
+  r.trailGeode->addDrawable(r.trail);
+  robotGroup_->addChild(r.nodes.root);
+  robotGroup_->addChild(r.trailGeode);
+  robots_.push_back(std::move(r));
+  update();
+  return static_cast<int>(robots_.size()) - 1;
+}
+
+void RobotView3D::clearRobots() {
+  robotGroup_->removeChildren(0, robotGroup_->getNumChildren());
+  robots_.clear();
+  update();
+}
+
+int RobotView3D::robotCount() const { return static_cast<int>(robots_.size()); }
+
+int RobotView3D::linkCount(int index) const {
+  if (index < 0 || index >= robotCount()) return 0;
+  return static_cast<int>(robots_[static_cast<std::size_t>(index)].nodes.links.size());
+}
+
+bool RobotView3D::setLinkPoses(int index, const std::vector<sim::LinkPose>& frame) {
+  if (index < 0 || index >= robotCount()) return false;
+  auto& links = robots_[static_cast<std::size_t>(index)].nodes.links;
+  if (frame.size() != links.size()) return false;
+  for (std::size_t i = 0; i < frame.size(); ++i) links[i]->setMatrix(osgscene::linkMatrix(frame[i]));
+  update();
+  return true;
+}
+
+void RobotView3D::setTrail(int index, const std::vector<sim::CorePose>& points, int count) {
+  if (index < 0 || index >= robotCount()) return;
+  std::vector<osg::Vec3> vertices;
+  vertices.reserve(points.size());
+  for (const auto& p : points) vertices.emplace_back(static_cast<float>(p.x), static_cast<float>(p.y), 0.0f);
+  osgscene::setTrail(*robots_[static_cast<std::size_t>(index)].trail, vertices, count);
+  update();
+}
+
+void RobotView3D::setTrailCount(int index, int count) {
+  if (index < 0 || index >= robotCount()) return;
+  osgscene::setTrailCount(*robots_[static_cast<std::size_t>(index)].trail, count);
+  update();
+}
+
+void RobotView3D::homeCamera() {
+  auto* manipulator = static_cast<osgGA::TrackballManipulator*>(viewer_->getCameraManipulator());
+  const double diagonal = std::hypot(arena_.sizeX, arena_.sizeY);
+  const double distance = kHomeDistanceFactor * diagonal;
+  const osg::Vec3d centre(0.0, 0.0, 0.0);
+  const osg::Vec3d eye(0.0, -distance, kHomeElevation * distance);
+  manipulator->setHomePosition(eye, centre, osg::Vec3d(0, 0, 1));
+  manipulator->home(0.0);
+  update();
+}
+
+void RobotView3D::initializeGL() {}
+
+void RobotView3D::resizeGL(int w, int h) {
+  const qreal ratio = devicePixelRatioF();
+  const int pw = std::max(1, static_cast<int>(w * ratio)), ph = std::max(1, static_cast<int>(h * ratio));
+  window_->resized(0, 0, pw, ph);
+  window_->getEventQueue()->windowResize(0, 0, pw, ph);
+  osg::Camera* camera = viewer_->getCamera();
+  camera->setViewport(0, 0, pw, ph);
+  camera->setProjectionMatrixAsPerspective(kFieldOfViewDeg, static_cast<double>(pw) / ph, kNearPlane, kFarPlane);
+}
+
+void RobotView3D::paintGL() {
+  viewer_->frame();
+  ++frames_;
+}
+
+int RobotView3D::osgButton(Qt::MouseButton button, Qt::KeyboardModifiers modifiers) const {
+  switch (button) {
+    case Qt::LeftButton: return (modifiers & Qt::ShiftModifier) ? kOsgMiddle : kOsgLeft;
+    case Qt::MiddleButton: return kOsgMiddle;
+    case Qt::RightButton: return kOsgRight;
+    default: return 0;
+  }
+}
+
+void RobotView3D::mousePressEvent(QMouseEvent* e) {
+  const qreal r = devicePixelRatioF();
+  window_->getEventQueue()->mouseButtonPress(static_cast<float>(e->position().x() * r),
+                                             static_cast<float>(e->position().y() * r),
+                                             static_cast<unsigned>(osgButton(e->button(), e->modifiers())));
+  update();
+}
+
+void RobotView3D::mouseReleaseEvent(QMouseEvent* e) {
+  const qreal r = devicePixelRatioF();
+  window_->getEventQueue()->mouseButtonRelease(static_cast<float>(e->position().x() * r),
+                                               static_cast<float>(e->position().y() * r),
+                                               static_cast<unsigned>(osgButton(e->button(), e->modifiers())));
+  update();
+}
+
+void RobotView3D::mouseMoveEvent(QMouseEvent* e) {
+  const qreal r = devicePixelRatioF();
+  window_->getEventQueue()->mouseMotion(static_cast<float>(e->position().x() * r), static_cast<float>(e->position().y() * r));
+  update();
+}
+
+void RobotView3D::mouseDoubleClickEvent(QMouseEvent* e) {
+  const qreal r = devicePixelRatioF();
+  window_->getEventQueue()->mouseDoubleButtonPress(static_cast<float>(e->position().x() * r),
+                                                   static_cast<float>(e->position().y() * r),
+                                                   static_cast<unsigned>(osgButton(e->button(), e->modifiers())));
+  update();
+}
+
+void RobotView3D::wheelEvent(QWheelEvent* e) {
+  window_->getEventQueue()->mouseScroll(e->angleDelta().y() > 0 ? osgGA::GUIEventAdapter::SCROLL_UP
+                                                                : osgGA::GUIEventAdapter::SCROLL_DOWN);
+  update();
+}
+
+void RobotView3D::keyPressEvent(QKeyEvent* e) {
+  if (e->key() == Qt::Key_Space) {
+    homeCamera();
+    return;
+  }
+  QOpenGLWidget::keyPressEvent(e);
+}
+
+}  // namespace recolab::widgets

@@ -1,0 +1,206 @@
+// recolab-cli evolve: a new evolution run from an experiment file or a preset, written to a run database.
+// Also holds the run loop shared with `resume` (progress display, clean stop on SIGINT/SIGTERM).
+
+#include <algorithm>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <iostream>
+
+#include "cli.hpp"
+#include "evolve_run.hpp"
+#include "recolab/common/paths.hpp"
+#include "recolab/evolution/evolver.hpp"
+
+namespace recolab::cli {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// The run being steered by signals. std::atomic<bool> is lock-free, so storing to it is signal-safe.
+evolution::RunControl* gControl = nullptr;
+
+extern "C" void onStopSignal(int) {
+  if (gControl) gControl->stop.store(true);
+}
+
+// Installs the handlers for one run and restores the defaults afterwards.
+class SignalScope {
+ public:
+  explicit SignalScope(evolution::RunControl& control) {
+    gControl = &control;
+    std::signal(SIGINT, onStopSignal);
+    std::signal(SIGTERM, onStopSignal);
+  }
+  ~SignalScope() {
+    std::signal(SIGINT, SIG_DFL);
+    std::signal(SIGTERM, SIG_DFL);
+    gControl = nullptr;
+  }
+  SignalScope(const SignalScope&) = delete;
+  SignalScope& operator=(const SignalScope&) = delete;
+};
+
+std::string duration(double seconds) {
+  if (!(seconds >= 0)) return "?";
+  const long s = static_cast<long>(seconds + 0.5);
+  char buf[32];
+  if (s >= 3600) std::snprintf(buf, sizeof buf, "%ldh%02ldm", s / 3600, (s / 60) % 60);
+  else if (s >= 60) std::snprintf(buf, sizeof buf, "%ldm%02lds", s / 60, s % 60);
+  else std::snprintf(buf, sizeof buf, "%lds", s);
+  return buf;
+}
+
+constexpr int kBarWidth = 24;
+
+}  // namespace
+
+int runEvolution(evolution::RunStore& store, const std::string& executorName, int threads, int untilGeneration) {
+  auto executor = evolution::makeExecutor(executorName, threads);
+  evolution::RunControl control;
+  SignalScope signals(control);
+  const bool terminal = stdoutIsTerminal();
+  const int startGeneration = store.state().generation;
+  const int toDo = untilGeneration - startGeneration;
+  const auto t0 = Clock::now();
+  int completed = 0;
+  double lastBest = 0, lastMean = 0;
+
+  evolution::RunCallbacks callbacks;
+  callbacks.onGeneration = [&](const evolution::GenerationStats& s, const std::vector<evolution::StoredRobot>&) {
+    ++completed;
+    lastBest = s.best;
+    lastMean = s.mean;
+    char line[256];
+    std::snprintf(line, sizeof line,
+                  "generation %d/%d: best %.4f mean %.4f std %.4f worst %.4f diversity %.3f dF %.3f invalid %d (%.1f s)",
+                  s.generation, untilGeneration, s.best, s.mean, s.stddev, s.worst, s.diversity, s.inbreeding, s.invalid,
+                  s.seconds);
+    if (terminal) std::cout << "\r\033[K";
+    std::cout << line << std::endl;
+  };
+  if (terminal) {
+    callbacks.onProgress = [&](int generation, int done, int total) {
+      const double elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
+      const double fraction = toDo > 0 ? (completed + static_cast<double>(done) / total) / toDo : 1.0;
+      const double eta = fraction > 0 ? elapsed / fraction - elapsed : -1;
+      const int filled = static_cast<int>(fraction * kBarWidth);
+      std::string bar(static_cast<std::size_t>(std::clamp(filled, 0, kBarWidth)), '#');
+      bar.resize(kBarWidth, '.');
+      std::printf("\r\033[Kgen %d/%d [%s] %d/%d best %.4f mean %.4f ETA %s", generation, untilGeneration, bar.c_str(),
+                  done, total, lastBest, lastMean, duration(eta).c_str());
+      std::fflush(stdout);
+    };
+  }
+
+  store.setMeta("status", "running");
+  store.setMeta("executor", executor->name());
+  evolution::Evolver evolver(store, *executor);
+  const int last = evolver.run(untilGeneration, &control, callbacks);
+  if (terminal) std::cout << "\r\033[K" << std::flush;
+  if (last < untilGeneration) {
+    store.setMeta("status", "stopped");
+    std::cerr << "stopped after generation " << last << " (an unfinished generation is discarded); continue with:\n"
+              << "  recolab-cli resume " << store.file().string() << "\n";
+    return 130;
+  }
+  store.setMeta("status", "finished");
+  const auto pop = store.population(last);
+  if (!pop.empty()) {
+    std::cout << "finished generation " << last << " in "
+              << duration(std::chrono::duration<double>(Clock::now() - t0).count()) << "; best robot "
+              << pop.front().robot.provenance.id << " fitness " << pop.front().result.score.fitness << " ("
+              << store.file().string() << ")\n";
+  }
+  return 0;
+}
+
+namespace {
+
+const char* kUsage =
+    "usage: recolab-cli evolve EXPERIMENT.json | --preset NAME [options] -o RUN.db\n"
+    "\n"
+    "Runs evolution (SPEC section 4) and writes every robot, generation and the RNG state to a run database,\n"
+    "one transaction per generation. Ctrl-C (SIGINT) or SIGTERM stops cleanly at the last complete\n"
+    "generation; 'recolab-cli resume RUN.db' continues it with identical results.\n"
+    "\n"
+    "options (override the experiment):\n"
+    "  --preset NAME        start from a shipped preset (default, ch3, ch4, ch5) instead of a file\n"
+    "  --arena A            arena file or shipped name (open, thesis-obstacles, maze)\n"
+    "  --goal G             goal name in the arena (A, B, C) or X,Y in metres\n"
+    "  --fitness F          distance | goal | astar | astar-replan | nsga2\n"
+    "  --seed S             run seed (a run is repeatable from it)\n"
+    "  --generations N      generations after the initial population\n"
+    "  --learning           enable lifetime learning (ReCoAl)\n"
+    "  --episodes N         learning episodes per robot\n"
+    "  --threads N          evaluation threads (0 = all cores; default 0)\n"
+    "  --executor E         threads | mpi (default threads)\n"
+    "  -o, --output RUN.db  the run database to create\n"
+    "  --force              overwrite RUN.db if it exists\n"
+    "\n"
+    "The experiment is validated before any work starts (mu >= 1, probabilities in [0,1], the goal exists,\n"
+    "is not inside an obstacle and can be reached, ...); a bad one exits with status 1 naming the field.\n"
+    "On a terminal a progress bar shows best/mean fitness and the ETA; otherwise one line per generation.\n"
+    "Exit status: 0 finished, 1 bad input, 2 misuse, 130 stopped by a signal.\n";
+
+int runEvolve(Args& args) {
+  const auto preset = args.option("--preset");
+  const auto arenaName = args.option("--arena");
+  const auto goal = args.option("--goal");
+  const auto fitnessName = args.option("--fitness");
+  const auto seedText = args.option("--seed");
+  const long long generations = args.integer("--generations", -1);
+  const bool learning = args.flag("--learning");
+  const long long episodes = args.integer("--episodes", -1);
+  const long long threads = args.integer("--threads", 0);
+  const std::string executor = args.string("--executor", "threads");
+  const auto output = args.option("--output", "-o");
+  const bool force = args.flag("--force");
+  const auto pos = args.positionals();
+  args.finish();
+
+  if (preset && !pos.empty()) throw UsageError("give an experiment file or --preset, not both");
+  if (!preset && pos.size() != 1) throw UsageError("expected one experiment file (or --preset NAME)");
+  if (!output) throw UsageError("-o RUN.db is required");
+  if (threads < 0) throw UsageError("--threads: must not be negative");
+
+  evolution::Experiment e = preset ? evolution::loadPreset(*preset) : evolution::loadExperiment(pos[0]);
+  if (arenaName) {
+    e.arenaFile = *arenaName;
+    e.arena = arena::loadArena(resolveData(*arenaName, "arenas", ".json"));
+  }
+  if (goal) e.goal = *goal;
+  if (fitnessName) e.fitness.name = *fitnessName;
+  if (seedText) {
+    try {
+      std::size_t n = 0;
+      const unsigned long long s = std::stoull(*seedText, &n);
+      if (n != seedText->size() || (*seedText)[0] == '-') throw std::invalid_argument("seed");
+      e.seed = s;
+    } catch (const std::exception&) {
+      throw UsageError("--seed: expected a non-negative integer, got '" + *seedText + "'");
+    }
+  }
+  if (generations >= 0) e.ea.generations = static_cast<int>(generations);
+  if (learning) e.learning.enabled = true;
+  if (episodes >= 0) e.learning.episodes = static_cast<int>(episodes);
+  evolution::validateExperiment(e);
+  // Fail on a missing MPI build before the database is created.
+  {
+    const auto names = evolution::executorNames();
+    if (std::find(names.begin(), names.end(), executor) == names.end()) (void)evolution::makeExecutor(executor, 1);
+  }
+
+  evolution::RunStore store = evolution::RunStore::create(*output, e, force);
+  std::cout << "experiment '" << e.name << "': mu " << e.ea.mu << ", lambda " << e.ea.lambda << " ("
+            << (e.ea.plus ? "plus" : "comma") << "), " << e.ea.generations << " generations, fitness "
+            << e.fitness.name << (e.goal.empty() ? "" : " to goal " + e.goal) << ", arena " << e.arena.name << ", seed "
+            << e.seed << (e.learning.enabled ? ", learning on" : "") << "\n";
+  return runEvolution(store, executor, static_cast<int>(threads), e.ea.generations);
+}
+
+const bool registered = registerCommand({"evolve", "run evolution into a run database", kUsage, runEvolve});
+
+}  // namespace
+}  // namespace recolab::cli

@@ -1,0 +1,49 @@
+// recolab-cli resume: continues a run database from its last complete generation (after a crash, a kill or
+// a clean stop), with results identical to an uninterrupted run.
+
+#include <iostream>
+
+#include "cli.hpp"
+#include "evolve_run.hpp"
+
+namespace recolab::cli {
+namespace {
+
+const char* kUsage =
+    "usage: recolab-cli resume RUN.db [--generations N] [--threads N] [--executor threads|mpi]\n"
+    "\n"
+    "Continues the run in RUN.db from its last complete generation. The experiment, the population and the\n"
+    "RNG state come from the database, so the continued run is identical to one never interrupted, whatever\n"
+    "the thread count.\n"
+    "\n"
+    "  --generations N   run until generation N is complete (default: the experiment's generations;\n"
+    "                    a larger N extends a finished run)\n"
+    "  --threads N       evaluation threads (0 = all cores; default 0)\n"
+    "  --executor E      threads | mpi (default threads)\n";
+
+int runResume(Args& args) {
+  const long long generations = args.integer("--generations", -1);
+  const long long threads = args.integer("--threads", 0);
+  const std::string executor = args.string("--executor", "threads");
+  const auto pos = args.positionals();
+  args.finish();
+  if (pos.size() != 1) throw UsageError("expected one run database");
+  if (threads < 0) throw UsageError("--threads: must not be negative");
+
+  evolution::RunStore store = evolution::RunStore::open(pos[0]);
+  const evolution::Experiment e = store.experiment();
+  const int until = generations >= 0 ? static_cast<int>(generations) : e.ea.generations;
+  const int last = store.state().generation;
+  if (last >= until) {
+    std::cout << pos[0] << ": generation " << last << " is already complete (target " << until
+              << "); nothing to do. Use --generations N to extend the run.\n";
+    return 0;
+  }
+  std::cout << "resuming '" << e.name << "' after generation " << last << " up to generation " << until << "\n";
+  return runEvolution(store, executor, static_cast<int>(threads), until);
+}
+
+const bool registered = registerCommand({"resume", "continue a run database after a stop or crash", kUsage, runResume});
+
+}  // namespace
+}  // namespace recolab::cli

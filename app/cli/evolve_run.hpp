@@ -1,0 +1,15 @@
+#pragma once
+// Shared by `recolab-cli evolve` and `recolab-cli resume`: runs an evolver on a run database with a progress
+// display, and turns SIGINT/SIGTERM into a clean stop (the database stays at the last complete generation).
+
+#include <string>
+
+#include "recolab/evolution/run_store.hpp"
+
+namespace recolab::cli {
+
+/// Runs generations until `untilGeneration` is complete. Returns the exit code: 0 when finished, 130 when
+/// stopped by a signal (after printing how to resume).
+int runEvolution(evolution::RunStore& store, const std::string& executor, int threads, int untilGeneration);
+
+}  // namespace recolab::cli

@@ -58,7 +58,10 @@ const char* const kNetHeader = R"C(/* recolab_net.h - the ReCoLab network step i
 #define RN_BYTE(p) (*(p))
 #endif
 
-#define RN_N (RN_N_IN + RN_N_HIDDEN + RN_N_OUT)
+#ifndef RECOLAB_ROBOT_H
+#error "include recolab_robot.h (the network tables) before recolab_net.h"
+#endif
+
 #define RN_LINEAR 0
 #define RN_SIGMOID 1
 #define RN_OSCILLATOR 2
@@ -397,6 +400,7 @@ std::string robotHeader(const robot::Robot& robot, const std::string& name, cons
       << "#define RN_KIND " << (g.kind == brain::BrainKind::Recurrent ? 0 : 1)
       << "  /* 0: recurrent (RoboGen), 1: feed-forward (ReCoAl) */\n"
       << "#define RN_N_IN " << nIn << "\n#define RN_N_HIDDEN " << nHidden << "\n#define RN_N_OUT " << nOut << "\n"
+      << "#define RN_N (RN_N_IN + RN_N_HIDDEN + RN_N_OUT)\n"
       << "#define RN_N_CONN " << g.connections.size() << "\n"
       << "#define RN_DT " << floatLiteral(period, "control period") << "  /* control period, s ("
       << options.actuationHz << " Hz) */\n"

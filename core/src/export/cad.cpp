@@ -14,6 +14,7 @@ namespace {
 using body::dims::kServoHeight;
 using body::dims::kServoLength;
 using body::dims::kServoWidth;
+using body::dims::kSlotWidth;
 using Eigen::Isometry3d;
 using Eigen::Matrix3d;
 using Eigen::Vector3d;
@@ -78,14 +79,15 @@ std::vector<PrintedPiece> printedPieces(const body::BodyNode& node, const CadOpt
         if (static_cast<std::size_t>(g.childSlotLink[s]) == li) solid.cut.push_back(recess(g.childSlots[s]));
       }
     }
-    // A tilted knuckle can reach behind the connection face; the printed piece stops at the face.
+    // A tilted knuckle can reach behind the connection face, into the parent; the printed piece stops at the
+    // face within the slot's footprint (elsewhere, e.g. a fully tilted end plate, nothing is cut).
     if (li == 0) {
       bool behind = false;
       for (const auto& b : solid.add) behind = behind || minX(b) < -kClipSlack;
       if (behind) {
         SolidBox clip;
         clip.center = {-kClipExtent, 0, 0};
-        clip.halfExtents = {kClipExtent, kClipExtent, kClipExtent};
+        clip.halfExtents = {kClipExtent, kMillimetresPerMetre * kSlotWidth / 2, kMillimetresPerMetre * kSlotWidth / 2};
         solid.cut.push_back(clip);
       }
     }

@@ -1,0 +1,104 @@
+// recolab-cli export: CAD files, Arduino sketch and bill of materials for building a robot.
+
+#include <iostream>
+#include <sstream>
+
+#include "cli.hpp"
+#include "recolab/common/json.hpp"
+#include "recolab/export/export.hpp"
+#include "recolab/robot/robot.hpp"
+#include "recolab/sim/config.hpp"
+
+namespace recolab::cli {
+namespace {
+
+const char* const kUsage = R"(usage: recolab-cli export ROBOT.json [--stl DIR] [--arduino DIR] [--bom FILE] [--name NAME]
+                          [--sim SIMCONFIG.json] [--actuation-hz HZ] [--servo-range DEG]
+                          [--servo-pins LIST] [--sensor-pins LIST] [--pitch MM]
+
+Writes what is needed to build ROBOT.json (ReCoLab or RoboGen JSON) for real. At least one of --stl,
+--arduino and --bom is required.
+
+  --stl DIR          one binary STL per printed piece, in millimetres, named NAME-PARTID-TYPE.stl
+                     (hinges: NAME-PARTID-TYPE-parent.stl and -child.stl), plus the assembled robot as
+                     NAME-assembly.stl (one fused solid) and NAME-assembly.obj (one object per part)
+  --arduino DIR      an Arduino Leonardo sketch: NAME.ino, recolab_robot.h (network tables and pin map),
+                     recolab_net.h (network step) and a Makefile for arduino-mk ('make' in DIR builds it)
+  --bom FILE         bill of materials, written as FILE with .csv and with .md extensions
+  --name NAME        name used in file names (default: the robot's name; unsafe characters become '_')
+  --sim FILE         simulation config JSON: its actuation rate and servo range are used by the sketch
+  --actuation-hz HZ  control rate of the sketch (default 25, or the --sim file's effective rate)
+  --servo-range DEG  network output [0,1] maps to +-DEG degrees (default 45, or the --sim file's)
+  --servo-pins LIST  comma-separated Leonardo digital pins for the servos (default 4,5,6,7,8,9,10,11)
+  --sensor-pins LIST comma-separated analog inputs for the sensors, e.g. A0,A1,A2 (the default)
+  --pitch MM         lattice pitch for tilted faces of printed pieces (default 0.5)
+
+Exit status: 0 on success, 1 for bad input (the message names the file, field or part), 2 for misuse.
+)";
+
+std::vector<int> parsePins(const std::string& option, const std::string& text, bool analog) {
+  std::vector<int> pins;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    std::string digits = item;
+    if (analog && !digits.empty() && (digits[0] == 'A' || digits[0] == 'a')) digits = digits.substr(1);
+    if (!analog && !digits.empty() && (digits[0] == 'D' || digits[0] == 'd')) digits = digits.substr(1);
+    std::size_t used = 0;
+    int pin = -1;
+    try {
+      pin = std::stoi(digits, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (digits.empty() || used != digits.size()) {
+      throw UsageError(option + ": expected a comma-separated list of " + (analog ? "analog inputs (A0,A1)" : "pins") +
+                       ", got '" + item + "'");
+    }
+    pins.push_back(pin);
+  }
+  return pins;
+}
+
+int runExport(Args& args) {
+  exporter::ExportOptions options;
+  if (auto v = args.option("--stl")) options.stlDir = *v;
+  if (auto v = args.option("--arduino")) options.arduinoDir = *v;
+  if (auto v = args.option("--bom")) options.bomFile = *v;
+  options.name = args.string("--name", "");
+  if (auto simFile = args.option("--sim")) {
+    const Json j = readJsonFile(*simFile);
+    const sim::SimConfig sim = sim::simConfigFromJson(JsonCursor(j, *simFile));
+    // The rate the simulator really runs the brain at (a whole number of physics steps per control step).
+    options.arduino.actuationHz = 1.0 / (sim.stepsPerControl() * sim.timeStep);
+    options.arduino.servoRangeDeg = sim.servo.rangeDeg;
+  }
+  options.arduino.actuationHz = args.number("--actuation-hz", options.arduino.actuationHz);
+  options.arduino.servoRangeDeg = args.number("--servo-range", options.arduino.servoRangeDeg);
+  if (auto v = args.option("--servo-pins")) options.arduino.pins.servoPins = parsePins("--servo-pins", *v, false);
+  if (auto v = args.option("--sensor-pins")) options.arduino.pins.sensorChannels = parsePins("--sensor-pins", *v, true);
+  options.cad.meshing.pitch = args.number("--pitch", options.cad.meshing.pitch);
+  const auto pos = args.positionals();
+  args.finish();
+  if (pos.size() != 1) throw UsageError("expected exactly one robot file");
+  if (!options.stlDir && !options.arduinoDir && !options.bomFile) {
+    throw UsageError("nothing to export: give at least one of --stl, --arduino and --bom");
+  }
+  if (!(options.arduino.actuationHz > 0.0)) throw UsageError("--actuation-hz: must be positive");
+  if (!(options.arduino.servoRangeDeg > 0.0)) throw UsageError("--servo-range: must be positive");
+  if (!(options.cad.meshing.pitch > 0.0)) throw UsageError("--pitch: must be positive");
+
+  const robot::Robot robot = robot::loadRobot(pos[0]);
+  const exporter::ExportResult result = exporter::exportRobot(robot, options);
+  for (const auto& f : result.files) std::cout << f.string() << "\n";
+  if (options.bomFile) {
+    std::cout << "parts " << result.bom.parts << ", servos " << result.bom.servos << ", sensors " << result.bom.sensors
+              << ", mass " << result.bom.totalMassG << " g, print volume " << result.bom.printVolumeCm3 << " cm3\n";
+  }
+  return 0;
+}
+
+const bool registered = registerCommand(
+    {"export", "write STL/OBJ files, an Arduino sketch and a bill of materials for a robot", kUsage, runExport});
+}  // namespace
+}  // namespace recolab::cli

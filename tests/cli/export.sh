@@ -1,0 +1,112 @@
+#!/usr/bin/env bash
+# recolab-cli export end to end: STL pieces + assembly that admesh finds clean, a sketch directory, a bill of
+# materials in CSV and Markdown, the --sim actuation rate, and clear errors for misuse, bad files and pins.
+set -euo pipefail
+: "${RECOLAB_CLI:?}"
+work=$(mktemp -d /tmp/recolab-export.XXXXXX)
+trap 'rm -rf "$work"' EXIT
+fail() { echo "FAIL: $*" >&2; exit 1; }
+
+# A two-hinge walker with a light sensor on a 45° tilted bar, in ReCoLab's robot JSON.
+cat > "$work/walker.json" <<'EOF'
+{
+  "format": "recolab-robot", "version": 1, "name": "walker",
+  "body": {"id": "Core", "type": "core", "orientation": 0, "children": [
+    {"id": "H1", "type": "active_hinge", "slot": 0, "orientation": 0},
+    {"id": "H2", "type": "active_hinge", "slot": 2, "orientation": 1},
+    {"id": "J1", "type": "parametric_joint", "slot": 1, "orientation": 0, "params": [0.5, 0.75],
+     "children": [{"id": "L1", "type": "light_sensor", "slot": 0, "orientation": 0}]}
+  ]},
+  "brain": {"kind": "recurrent", "neurons": [
+    {"id": "I0", "layer": "input", "type": "linear", "bodyPartId": "Core", "ioId": 0},
+    {"id": "I1", "layer": "input", "type": "linear", "bodyPartId": "Core", "ioId": 1},
+    {"id": "I2", "layer": "input", "type": "linear", "bodyPartId": "Core", "ioId": 2},
+    {"id": "I3", "layer": "input", "type": "linear", "bodyPartId": "Core", "ioId": 3},
+    {"id": "I4", "layer": "input", "type": "linear", "bodyPartId": "Core", "ioId": 4},
+    {"id": "I5", "layer": "input", "type": "linear", "bodyPartId": "Core", "ioId": 5},
+    {"id": "I6", "layer": "input", "type": "linear", "bodyPartId": "L1", "ioId": 0},
+    {"id": "O1", "layer": "output", "type": "oscillator", "bodyPartId": "H1", "ioId": 0,
+     "gain": 0.9, "period": 1.0, "phaseOffset": 0.25},
+    {"id": "O2", "layer": "output", "type": "sigmoid", "bodyPartId": "H2", "ioId": 0, "bias": 0.1, "gain": 1.0}
+  ], "connections": [
+    {"src": "O1", "dest": "O2", "weight": 1.5}, {"src": "I6", "dest": "O2", "weight": -0.5}
+  ]}
+}
+EOF
+
+# --help is a real usage text.
+"$RECOLAB_CLI" export --help | grep -q "usage: recolab-cli export ROBOT.json" || fail "export --help"
+
+# No output requested: misuse, exit 2, and says what is missing.
+set +e
+"$RECOLAB_CLI" export "$work/walker.json" > /dev/null 2> "$work/err"
+rc=$?
+set -e
+[ "$rc" -eq 2 ] || fail "no outputs: exit $rc, expected 2"
+grep -q -- "--stl" "$work/err" || fail "no outputs: message does not name the options"
+
+# Everything.
+"$RECOLAB_CLI" export "$work/walker.json" --stl "$work/stl" --arduino "$work/sketch" --bom "$work/bom.csv" \
+  > "$work/out" || fail "export failed: $(cat "$work/out")"
+for f in walker-H1-active_hinge-parent.stl walker-H1-active_hinge-child.stl walker-H2-active_hinge-parent.stl \
+         walker-H2-active_hinge-child.stl walker-J1-parametric_joint.stl walker-assembly.stl walker-assembly.obj; do
+  [ -s "$work/stl/$f" ] || fail "missing $f"
+done
+[ "$(ls "$work"/stl/*.stl | wc -l)" -eq 6 ] || fail "expected 6 STL files, got: $(ls "$work/stl")"
+if command -v admesh > /dev/null; then
+  for f in "$work"/stl/*.stl; do
+    report=$(admesh "$f")
+    for field in "Degenerate facets" "Edges fixed" "Facets removed" "Facets added" "Facets reversed" "Backwards edges"; do
+      echo "$report" | grep -Eq "^$field +: +0\$" || fail "admesh $(basename "$f"): $field not 0
+$report"
+    done
+    echo "$report" | grep -Eq "Number of parts +: +1 " || fail "admesh $(basename "$f"): not one part"
+    echo "$report" | grep -Eq "Volume +: +[0-9]*[1-9]" || fail "admesh $(basename "$f"): volume not positive"
+  done
+fi
+for f in walker.ino recolab_robot.h recolab_net.h Makefile; do
+  [ -s "$work/sketch/$f" ] || fail "sketch lacks $f"
+done
+grep -q "#define RN_N_SERVOS 2" "$work/sketch/recolab_robot.h" || fail "servo count"
+grep -q "#define RN_N_SENSORS 1" "$work/sketch/recolab_robot.h" || fail "sensor count"
+grep -q "#define RN_CONTROL_PERIOD_US 40000UL" "$work/sketch/recolab_robot.h" || fail "default 25 Hz"
+grep -q "active hinge 'H2'" "$work/sketch/recolab_robot.h" || fail "pin map comments name the parts"
+[ -s "$work/bom.csv" ] && [ -s "$work/bom.md" ] || fail "bill of materials not written as .csv and .md"
+head -1 "$work/bom.csv" | grep -q "^category,item,quantity,mass_g,volume_cm3,notes$" || fail "CSV header"
+grep -q "^servo,.*,2," "$work/bom.csv" || fail "BOM servo count"
+grep -q "^part,active_hinge,2," "$work/bom.csv" || fail "BOM hinge count"
+grep -q "^# Bill of materials: walker" "$work/bom.md" || fail "Markdown title"
+
+# The simulator's actuation rate (here 20 Hz) reaches the sketch through --sim; --name renames the files.
+echo '{"actuationHz": 20.0, "servo": {"rangeDeg": 60.0}}' > "$work/sim.json"
+"$RECOLAB_CLI" export "$work/walker.json" --arduino "$work/sketch20" --sim "$work/sim.json" --name fast > /dev/null
+grep -q "#define RN_CONTROL_PERIOD_US 50000UL" "$work/sketch20/recolab_robot.h" || fail "--sim rate not used"
+grep -q "#define RN_SERVO_RANGE_DEG 60.0f" "$work/sketch20/recolab_robot.h" || fail "--sim servo range not used"
+[ -s "$work/sketch20/fast.ino" ] || fail "--name not used"
+
+# Too few servo pins: exit 1, naming the hinge that gets none.
+set +e
+"$RECOLAB_CLI" export "$work/walker.json" --arduino "$work/sk2" --servo-pins 5 > /dev/null 2> "$work/err"
+rc=$?
+set -e
+[ "$rc" -eq 1 ] || fail "too few pins: exit $rc, expected 1"
+grep -q "'H2'" "$work/err" || fail "too few pins: message does not name H2: $(cat "$work/err")"
+
+# A bad robot file: exit 1 with the file and field.
+echo '{"format": "recolab-robot", "version": 1, "name": "x", "body": {"id": "Core", "type": "wheel"}, "brain": {"neurons": []}}' \
+  > "$work/bad.json"
+set +e
+"$RECOLAB_CLI" export "$work/bad.json" --bom "$work/b.csv" > /dev/null 2> "$work/err"
+rc=$?
+set -e
+[ "$rc" -eq 1 ] || fail "bad robot: exit $rc, expected 1"
+grep -q "bad.json" "$work/err" || fail "bad robot: message does not name the file: $(cat "$work/err")"
+
+# A malformed pin list is misuse.
+set +e
+"$RECOLAB_CLI" export "$work/walker.json" --arduino "$work/sk3" --sensor-pins A0,B7 > /dev/null 2>&1
+rc=$?
+set -e
+[ "$rc" -eq 2 ] || fail "bad --sensor-pins: exit $rc, expected 2"
+
+echo "export CLI OK"

@@ -1,0 +1,155 @@
+// exportRobot and the bill of materials: hand-counted parts, masses from the SPEC §9 table, volumes from
+// the hand-computed piece volumes, and the files written for each requested output.
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "core/export/stl_check.hpp"
+#include "recolab/export/export.hpp"
+#include "support/fixtures.hpp"
+
+namespace recolab::exporter {
+namespace {
+
+using body::BodyNode;
+using body::PartType;
+
+BodyNode node(std::string id, PartType type, int slot) {
+  BodyNode n;
+  n.id = std::move(id);
+  n.type = type;
+  n.parentSlot = slot;
+  if (type == PartType::ParametricJoint) n.params = {0.0, 0.5};  // 20 mm, no tilt
+  return n;
+}
+
+// Core + active hinge + fixed brick (with a light sensor) + 20 mm bar (with an IR sensor).
+robot::Robot smallRobot() {
+  robot::Robot r;
+  r.name = "small bot";
+  BodyNode hinge = node("H", PartType::ActiveHinge, 0);
+  BodyNode brick = node("B", PartType::FixedBrick, 1);
+  brick.children.push_back(node("L", PartType::LightSensor, 0));
+  BodyNode bar = node("J", PartType::ParametricJoint, 2);
+  bar.children.push_back(node("I", PartType::IrSensor, 0));
+  r.body.root.children = {hinge, brick, bar};
+  Rng rng(5);
+  r.brain = brain::randomBrain(brain::BrainKind::Recurrent, r.body, rng, brain::BrainMutationConfig{});
+  return r;
+}
+
+std::vector<std::vector<std::string>> readCsv(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  std::vector<std::vector<std::string>> rows;
+  std::string line;
+  while (std::getline(in, line)) {
+    std::vector<std::string> row;
+    std::string cell;
+    bool quoted = false;
+    for (char c : line) {
+      if (c == '"') quoted = !quoted;
+      else if (c == ',' && !quoted) {
+        row.push_back(cell);
+        cell.clear();
+      } else cell += c;
+    }
+    row.push_back(cell);
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+TEST(SafeName, KeepsFileNameCharactersOnly) {
+  EXPECT_EQ(safeName("small bot"), "small_bot");
+  EXPECT_EQ(safeName("a/b..c"), "a_b__c");
+  EXPECT_EQ(safeName("7up"), "robot_7up");
+  EXPECT_EQ(safeName(""), "robot");
+  EXPECT_EQ(safeName("ok-Name_1"), "ok-Name_1");
+}
+
+TEST(BillOfMaterials, CountsMassesAndPrintVolume) {
+  const robot::Robot r = smallRobot();
+  const auto pieces = printedPieces(r.body);
+  const BillOfMaterials bom = billOfMaterials(r, "small", pieces);
+  EXPECT_EQ(bom.parts, 6);
+  EXPECT_EQ(bom.servos, 1);
+  EXPECT_EQ(bom.sensors, 2);
+  EXPECT_EQ(bom.printedPieces, 4);  // hinge (2), brick, bar
+  // SPEC §9 masses, g: core 44.5, brick 10.2, active hinge 2 + 2 + 1 + 13, bar 1 + 1 + 1.37 per cm over
+  // the 2 cm bar plus the 1 cm knuckle, light 2, IR 2.
+  const double bar = 2.0 + 1.37 * 3.0;
+  EXPECT_NEAR(bom.totalMassG, 44.5 + 10.2 + 18.0 + bar + 2.0 + 2.0, 1e-9);
+  // Hand-computed piece volumes (mm³): recess 50, slot plate 1734.
+  const double hinge = (1734 + 20.5 * 36 * 13 - 50) + (1734 - 50);
+  const double brick = 41 * 41 * 35.5 - 4 * 50;
+  const double barV = 2 * 1734 + 1000 + 100 * 20 - 500 - 2 * 50;
+  EXPECT_NEAR(bom.printVolumeCm3, (hinge + brick + barV) / 1000.0, 1e-6);
+  EXPECT_NEAR(bom.filamentG, bom.printVolumeCm3 * kPlaDensity, 1e-9);
+}
+
+TEST(ExportRobot, NothingRequestedIsAnError) {
+  EXPECT_THROW(exportRobot(smallRobot(), ExportOptions{}), Error);
+}
+
+TEST(ExportRobot, WritesEveryRequestedOutput) {
+  const auto dir = test::scratchDir("export-all");
+  ExportOptions o;
+  o.stlDir = dir / "stl";
+  o.arduinoDir = dir / "sketch";
+  o.bomFile = dir / "bom.csv";
+  const ExportResult res = exportRobot(smallRobot(), o);
+  EXPECT_EQ(res.name, "small_bot");
+  for (const char* f : {"small_bot-H-active_hinge-parent.stl", "small_bot-H-active_hinge-child.stl",
+                        "small_bot-B-fixed_brick.stl", "small_bot-J-parametric_joint.stl", "small_bot-assembly.stl",
+                        "small_bot-assembly.obj"}) {
+    EXPECT_TRUE(std::filesystem::exists(dir / "stl" / f)) << f;
+  }
+  for (const auto& e : std::filesystem::directory_iterator(dir / "stl")) {
+    if (e.path().extension() == ".stl") {
+      test::expectClosedSolid(e.path());
+      test::expectAdmeshClean(e.path());
+    }
+  }
+  for (const char* f : {"small_bot.ino", "recolab_robot.h", "recolab_net.h", "Makefile"}) {
+    EXPECT_TRUE(std::filesystem::exists(dir / "sketch" / f)) << f;
+  }
+  const auto rows = readCsv(dir / "bom.csv");
+  ASSERT_GT(rows.size(), 3u);
+  EXPECT_EQ(rows[0][0], "category");
+  int servos = -1;
+  double total = -1;
+  for (const auto& row : rows) {
+    ASSERT_EQ(row.size(), 6u) << "every CSV row has six fields";
+    if (row[0] == "servo") servos = std::stoi(row[2]);
+    if (row[0] == "total" && row[1] == "parts") total = std::stod(row[3]);
+  }
+  EXPECT_EQ(servos, 1);
+  EXPECT_NEAR(total, res.bom.totalMassG, 1e-3);
+  const std::string md = readTextFile(dir / "bom.md");
+  EXPECT_NE(md.find("# Bill of materials: small_bot"), std::string::npos);
+  EXPECT_NE(md.find("| active_hinge | 1 |"), std::string::npos);
+}
+
+TEST(ExportRobot, TooManySensorsFailsNamingThePart) {
+  robot::Robot r = smallRobot();
+  // Two more sensors on the last free core slot chain: 4 in total.
+  BodyNode brick = node("B2", PartType::FixedBrick, 3);
+  brick.children.push_back(node("L2", PartType::LightSensor, 0));
+  brick.children.push_back(node("L3", PartType::LightSensor, 1));
+  r.body.root.children.push_back(brick);
+  Rng rng(6);
+  r.brain = brain::randomBrain(brain::BrainKind::Recurrent, r.body, rng, brain::BrainMutationConfig{});
+  ExportOptions o;
+  o.arduinoDir = test::scratchDir("export-too-many");
+  try {
+    exportRobot(r, o);
+    FAIL() << "a robot with 4 sensors was exported";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("'L3'"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace recolab::exporter

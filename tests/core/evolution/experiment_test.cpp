@@ -1,0 +1,189 @@
+// Experiment files: JSON round-trip, presets against the thesis tables, and clear errors (naming the field)
+// for malformed files and impossible parameters before any work starts.
+
+#include <gtest/gtest.h>
+
+#include "recolab/evolution/experiment.hpp"
+#include "support/fixtures.hpp"
+
+namespace recolab::evolution {
+namespace {
+
+Experiment parse(const std::string& text, const std::string& source = "exp.json") {
+  const Json j = parseJson(text, source);
+  return experimentFromJson(JsonCursor(j, source), test::sourceDir());
+}
+
+// Expects `f` to throw an Error whose message contains every fragment.
+template <class F>
+void expectError(F f, std::initializer_list<const char*> fragments) {
+  try {
+    f();
+    ADD_FAILURE() << "no error thrown";
+  } catch (const Error& e) {
+    for (const char* frag : fragments)
+      EXPECT_NE(std::string(e.what()).find(frag), std::string::npos) << "message: " << e.what() << "\nmissing: " << frag;
+  }
+}
+
+TEST(Experiment, JsonRoundTrip) {
+  Experiment e = loadPreset("ch5");
+  e.seed = 0xFFFFFFFFFFFFFFF0ULL;  // full 64-bit seeds survive
+  e.ea.plus = false;
+  e.ea.lambda = 12;
+  e.ea.crossoverProbability = 0.25;
+  e.ea.evolveBody = false;
+  e.body.constraints.maxParts = 20;
+  e.body.constraints.checkOverlap = false;
+  e.sim.seconds = 3.5;
+  e.fitness.trials = 3;
+  e.seedRobots = {"/tmp/a.json"};
+  const Json j = toJson(e);
+  EXPECT_EQ(experimentFromJson(JsonCursor(j, "x")), e);
+  // And through text, as stored in files and the run database.
+  const Json k = parseJson(j.dump());
+  EXPECT_EQ(experimentFromJson(JsonCursor(k, "x")), e);
+  // Saved and loaded.
+  const auto file = test::scratchDir("experiment-roundtrip") / "e.json";
+  saveExperiment(file, e);
+  EXPECT_EQ(loadExperiment(file), e);
+}
+
+TEST(Experiment, ArenaByNameIsLoadedInline) {
+  const Experiment e = parse(R"({"arena": "thesis-obstacles", "goal": "C", "fitness": {"name": "goal"}})");
+  EXPECT_EQ(e.arenaFile, "thesis-obstacles");
+  EXPECT_EQ(e.arena.name, "thesis-obstacles");
+  EXPECT_EQ(e.arena.goals.size(), 3u);
+  EXPECT_EQ(e.resolvedGoal().name, "C");
+  EXPECT_NO_THROW(validateExperiment(e));
+}
+
+TEST(Presets, MatchTheThesisTables) {
+  const auto names = presetNames();
+  for (const char* n : {"ch3", "ch4", "ch5", "default"})
+    EXPECT_NE(std::find(names.begin(), names.end(), n), names.end()) << n;
+
+  // Table XI.
+  const Experiment c3 = loadPreset("ch3");
+  EXPECT_EQ(c3.ea.mu, 20);
+  EXPECT_EQ(c3.ea.lambda, 20);
+  EXPECT_TRUE(c3.ea.plus);
+  EXPECT_EQ(c3.ea.generations, 100);
+  EXPECT_EQ(c3.brain.mutation.probability, 0.3);
+  EXPECT_EQ(c3.brain.mutation.sigma, 0.7);
+  EXPECT_EQ(c3.brain.mutation.bound, 3.0);
+  EXPECT_EQ(c3.body.minParts, 2);
+  EXPECT_EQ(c3.body.maxParts, 10);
+  for (double p : {c3.body.mutation.nodeInsertion, c3.body.mutation.subtreeRemoval, c3.body.mutation.subtreeDuplication,
+                   c3.body.mutation.subtreeSwap, c3.body.mutation.nodeRemoval, c3.body.mutation.parameterModification})
+    EXPECT_EQ(p, 0.1);
+  EXPECT_EQ(c3.fitness.name, "distance");
+  EXPECT_EQ(c3.sim.seconds, 8.0);
+
+  // Table XIV.
+  const Experiment c4 = loadPreset("ch4");
+  EXPECT_EQ(c4.ea.mu, 40);
+  EXPECT_EQ(c4.ea.lambda, 40);
+  EXPECT_EQ(c4.brain.mutation.probability, 0.3);
+  EXPECT_EQ(c4.brain.mutation.sigma, 0.7);
+  EXPECT_EQ(c4.brain.mutation.bound, 3.0);
+  EXPECT_EQ(c4.body.mutation.nodeInsertion, 0.3);
+  EXPECT_EQ(c4.body.mutation.subtreeRemoval, 0.3);
+  EXPECT_EQ(c4.body.mutation.subtreeDuplication, 0.1);
+  EXPECT_EQ(c4.body.mutation.subtreeSwap, 0.3);
+  EXPECT_EQ(c4.body.mutation.nodeRemoval, 0.3);
+  EXPECT_EQ(c4.body.mutation.parameterModification, 0.3);
+  EXPECT_EQ(c4.sim.seconds, 100.0);
+  EXPECT_EQ(c4.arena.name, "thesis-obstacles");
+  EXPECT_NO_THROW(validateExperiment(c4));
+
+  // Section 5.2.3.5: Table XIV with up to 15 initial parts, insertion 0.5, learning on, 50 s.
+  const Experiment c5 = loadPreset("ch5");
+  EXPECT_EQ(c5.body.maxParts, 15);
+  EXPECT_EQ(c5.body.mutation.nodeInsertion, 0.5);
+  EXPECT_EQ(c5.body.mutation.subtreeDuplication, 0.1);
+  EXPECT_TRUE(c5.learning.enabled);
+  EXPECT_EQ(c5.learning.episodes, 3000);
+  EXPECT_EQ(c5.learning.episodeSeconds, 50.0);
+  EXPECT_EQ(c5.learning.beta, 0.95);
+  EXPECT_EQ(c5.sim.seconds, 50.0);
+  EXPECT_EQ(c5.brain.kind, brain::BrainKind::FeedForward);
+  const arena::Goal g = c5.resolvedGoal();
+  EXPECT_EQ(g.x, 1.4);  // chapter 5's point A
+  EXPECT_EQ(g.y, -1.4);
+  EXPECT_NO_THROW(validateExperiment(c5));
+
+  EXPECT_NO_THROW(validateExperiment(loadPreset("default")));
+  EXPECT_THROW(loadPreset("no-such-preset"), Error);
+}
+
+TEST(ExperimentErrors, MalformedFilesNameTheLocation) {
+  expectError([] { parse("{\"ea\": {\"mu\": 3,", "broken.json"); }, {"broken.json:1:"});
+  expectError([] { parse(R"({"ea": {"mu": "many"}})"); }, {"exp.json", "/ea/mu"});
+  expectError([] { parse(R"({"ea": {"strategy": "sideways"}})"); }, {"/ea/strategy", "sideways"});
+  expectError([] { parse(R"({"brain": {"kind": "quantum"}})"); }, {"/brain/kind", "quantum"});
+  expectError([] { parse(R"({"arena": "no-such-arena"})"); }, {"/arena", "no-such-arena"});
+  expectError([] { parse(R"({"format": "recolab-robot"})"); }, {"/format"});
+  expectError([] { parse(R"({"seed": -3})"); }, {"/seed"});
+}
+
+TEST(ExperimentErrors, ImpossibleParametersNameTheField) {
+  expectError([] { parse(R"({"ea": {"mu": 0}})"); }, {"/ea/mu", "at least 1", "got 0"});
+  expectError([] { parse(R"({"ea": {"lambda": 0}})"); }, {"/ea/lambda"});
+  expectError([] { parse(R"({"ea": {"mu": 10, "lambda": 5, "strategy": "comma"}})"); }, {"/ea/lambda", "lambda >= mu"});
+  expectError([] { parse(R"({"ea": {"crossoverProbability": 1.5}})"); }, {"/ea/crossoverProbability", "1.5"});
+  expectError([] { parse(R"({"body": {"mutation": {"nodeInsertion": 1.2}}})"); }, {"/body/mutation/nodeInsertion"});
+  expectError([] { parse(R"({"brain": {"mutation": {"probability": 2}}})"); }, {"/brain/mutation/probability"});
+  expectError([] { parse(R"({"body": {"minParts": 8, "maxParts": 3}})"); }, {"/body/maxParts"});
+  expectError([] { parse(R"({"fitness": {"name": "happiness"}})"); }, {"/fitness", "happiness"});
+  expectError([] { parse(R"({"fitness": {"trials": 0}})"); }, {"/fitness/trials"});
+
+  // Experiments built in code (GUI, CLI overrides) get the same checks from validateExperiment.
+  Experiment e = loadPreset("default");
+  e.ea.mu = 0;
+  expectError([&] { validateExperiment(e); }, {"/ea/mu"});
+  e = loadPreset("default");
+  e.body.mutation.subtreeSwap = 1.01;
+  expectError([&] { validateExperiment(e); }, {"/body/mutation/subtreeSwap"});
+  e = loadPreset("default");
+  e.fitness.name = "happiness";
+  expectError([&] { validateExperiment(e); }, {"/fitness/name", "happiness"});
+}
+
+TEST(ExperimentErrors, GoalProblemsAreFoundBeforeWork) {
+  // No goal for a goal-based fitness.
+  Experiment e = parse(R"({"arena": "open", "fitness": {"name": "goal"}})");
+  expectError([&] { validateExperiment(e); }, {"/goal", "needs a goal"});
+  // Unknown goal name.
+  e.goal = "Z";
+  expectError([&] { validateExperiment(e); }, {"/goal", "Z"});
+  // Outside the arena.
+  e.goal = "5,0";
+  expectError([&] { validateExperiment(e); }, {"/goal", "outside"});
+
+  // Inside an obstacle: the centre of thesis-obstacles' wide wall at (0, -0.8).
+  Experiment o = parse(R"({"arena": "thesis-obstacles", "goal": "0,-0.8", "fitness": {"name": "astar"}})");
+  expectError([&] { validateExperiment(o); }, {"/goal", "inside obstacle 0"});
+
+  // Unreachable: a goal boxed in by four obstacles.
+  Experiment u = parse(R"({
+    "arena": {"name": "boxed", "size": [4, 4], "goals": [{"name": "G", "x": 1.0, "y": 1.0, "radius": 0.1}],
+              "obstacles": [{"x": 1.0, "y": 1.3, "size": [0.7, 0.1, 0.2]}, {"x": 1.0, "y": 0.7, "size": [0.7, 0.1, 0.2]},
+                            {"x": 0.7, "y": 1.0, "size": [0.1, 0.7, 0.2]}, {"x": 1.3, "y": 1.0, "size": [0.1, 0.7, 0.2]}]},
+    "goal": "G", "fitness": {"name": "goal"}})");
+  expectError([&] { validateExperiment(u); }, {"/goal", "cannot be reached"});
+  // Opening one side makes it reachable.
+  u.arena.obstacles.pop_back();
+  EXPECT_NO_THROW(validateExperiment(u));
+}
+
+TEST(ExperimentErrors, SeedRobotsMustLoadAndFit) {
+  Experiment e = loadPreset("default");
+  e.seedRobots = {"/nonexistent/robot.json"};
+  expectError([&] { validateExperiment(e); }, {"/seedRobots/0", "robot.json"});
+  e.seedRobots.assign(static_cast<std::size_t>(e.ea.mu + 1), "x.json");
+  expectError([&] { validateExperiment(e); }, {"/seedRobots", "mu"});
+}
+
+}  // namespace
+}  // namespace recolab::evolution

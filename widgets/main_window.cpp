@@ -1,13 +1,279 @@
 #include "main_window.hpp"
 
-#include <QLabel>
+#include <QCloseEvent>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QMenuBar>
+#include <QMessageBox>
+#include <QSplitter>
+#include <QStackedWidget>
+#include <QStatusBar>
+#include <QTabWidget>
+#include <QVBoxLayout>
+
+#include "arena_editor.hpp"
+#include "export_dialog.hpp"
+#include "fitness_plot.hpp"
+#include "genealogy_view.hpp"
+#include "generation_table.hpp"
+#include "parameter_editor.hpp"
+#include "population_table.hpp"
+#include "replay_panel.hpp"
+#include "robot_inspector.hpp"
+#include "run_panel.hpp"
+#include "signals_plot.hpp"
+#include "start_screen.hpp"
 
 namespace recolab::widgets {
 
 MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   setWindowTitle(QStringLiteral("ReCoLab"));
-  setCentralWidget(new QLabel(QStringLiteral("ReCoLab workbench"), this));
+  controller_ = new RunController(this);
+  start_ = new StartScreen;
+  arena_ = new ArenaEditor;
+  parameters_ = new ParameterEditor;
+  population_ = new PopulationTable;
+  generations_ = new GenerationTable;
+  fitness_ = new FitnessPlot;
+  signals_ = new SignalsPlot;
+  genealogy_ = new GenealogyView;
+  inspector_ = new RobotInspector;
+  replay_ = new ReplayPanel;
+  runPanel_ = new RunPanel(*controller_, *parameters_);
+
+  // Pages: the start screen, then the workbench (views in tabs, run controls below).
+  tabs_ = new QTabWidget;
+  tabs_->addTab(arena_, tr("Arena"));
+  tabs_->addTab(parameters_, tr("Parameters"));
+  auto* left = new QSplitter(Qt::Vertical);
+  left->addWidget(population_);
+  left->addWidget(generations_);
+  auto* populationPage = new QSplitter;
+  populationPage->addWidget(left);
+  populationPage->addWidget(inspector_);
+  populationPage->setStretchFactor(0, 3);
+  populationPage->setStretchFactor(1, 2);
+  tabs_->addTab(populationPage, tr("Population"));
+  auto* plots = new QSplitter(Qt::Vertical);
+  plots->addWidget(fitness_);
+  plots->addWidget(signals_);
+  tabs_->addTab(plots, tr("Plots"));
+  tabs_->addTab(genealogy_, tr("Genealogy"));
+  tabs_->addTab(replay_, tr("3D replay"));
+  auto* workbench = new QWidget;
+  auto* layout = new QVBoxLayout(workbench);
+  layout->addWidget(tabs_, 1);
+  layout->addWidget(runPanel_);
+  pages_ = new QStackedWidget;
+  pages_->addWidget(start_);
+  pages_->addWidget(workbench);
+  setCentralWidget(pages_);
+  buildMenus();
   resize(1280, 800);
+
+  // Editing: the arena belongs to the experiment; replays use it too.
+  connect(arena_, &ArenaEditor::arenaChanged, parameters_, &ParameterEditor::setArena);
+  connect(arena_, &ArenaEditor::arenaChanged, replay_, &ReplayPanel::setArena);
+  connect(start_, &StartScreen::newFromPreset, this, &MainWindow::newFromPreset);
+  connect(start_, &StartScreen::openRequested, this, &MainWindow::openFile);
+
+  // The run: snapshots into the plots and tables.
+  connect(controller_, &RunController::runStarted, this, [this](const QString& file, const evolution::Experiment& e) {
+    resetRunViews();
+    experiment_ = e;
+    StartScreen::addRecentFile(file);
+    statusBar()->showMessage(tr("Running %1").arg(file));
+  });
+  connect(controller_, &RunController::generationFinished, this, &MainWindow::addGeneration);
+  connect(controller_, &RunController::finished, this, [this](int last, const QString& error) {
+    statusBar()->showMessage(error.isEmpty() ? tr("Run ended after generation %1").arg(last) : error);
+    if (closeAfterStop_) close();
+  });
+  connect(controller_, &RunController::historyLoaded, this, &MainWindow::showHistory);
+  connect(controller_, &RunController::loadFailed, this, [this](const QString& file, const QString& error) {
+    loading_ = false;
+    QMessageBox::warning(this, tr("Cannot open run"), tr("%1:\n%2").arg(file, error));
+  });
+
+  // Selection: any view can pick the robot the others show.
+  connect(population_, &PopulationTable::robotSelected, this, &MainWindow::selectRobot);
+  connect(genealogy_, &GenealogyView::robotSelected, this, &MainWindow::selectRobot);
+  connect(tabs_, &QTabWidget::currentChanged, this, [this] { replaySelected(); });
+  connect(replay_, &ReplayPanel::replayReady, this, [this] { signals_->setRecording(replay_->recording()); });
+}
+
+MainWindow::~MainWindow() = default;
+
+void MainWindow::buildMenus() {
+  QMenu* file = menuBar()->addMenu(tr("&File"));
+  file->addAction(tr("&New…"), QKeySequence::New, this, [this] {
+    start_->refresh();
+    pages_->setCurrentWidget(start_);
+  });
+  file->addAction(tr("&Open…"), QKeySequence::Open, this, [this] {
+    const QString f = QFileDialog::getOpenFileName(this, tr("Open"), {}, tr("Experiments and runs (*.json *.db)"));
+    if (!f.isEmpty()) openFile(f);
+  });
+  file->addAction(tr("&Save experiment…"), QKeySequence::Save, this, [this] {
+    const QString f = QFileDialog::getSaveFileName(this, tr("Save experiment"), {}, tr("Experiment (*.json)"));
+    if (!f.isEmpty() && !parameters_->saveTo(f.toStdString()))
+      QMessageBox::warning(this, tr("Not saved"), tr("The parameters are not valid; see the Parameters tab."));
+  });
+  file->addAction(tr("&Export selected robot…"), this, &MainWindow::exportSelected);
+  file->addSeparator();
+  file->addAction(tr("&Quit"), QKeySequence::Quit, this, &QWidget::close);
+}
+
+void MainWindow::showWorkbench() { pages_->setCurrentIndex(1); }
+
+void MainWindow::newFromPreset(const QString& preset) {
+  evolution::Experiment e;
+  if (!parameters_->loadPreset(preset)) statusBar()->showMessage(tr("Preset '%1' not found: built-in defaults").arg(preset));
+  else e = *parameters_->experiment();
+  setExperiment(e, {});
+  showWorkbench();
+  showView(QStringLiteral("parameters"));
+}
+
+bool MainWindow::openFile(const QString& file) {
+  if (file.endsWith(QLatin1String(".db"))) {
+    loading_ = true;
+    controller_->load(file);
+    StartScreen::addRecentFile(file);
+    showWorkbench();
+    return true;
+  }
+  try {
+    const evolution::Experiment e = evolution::loadExperiment(file.toStdString());
+    setExperiment(e, QFileInfo(file).absolutePath());
+    StartScreen::addRecentFile(file);
+    showWorkbench();
+    return true;
+  } catch (const Error& e) {
+    QMessageBox::warning(this, tr("Cannot open"), QString::fromStdString(e.what()));
+    return false;
+  }
+}
+
+void MainWindow::setExperiment(const evolution::Experiment& experiment, const QString& baseDir) {
+  experiment_ = experiment;
+  parameters_->setExperiment(experiment, baseDir.toStdString());
+  arena_->setArena(experiment.arena);
+  setWindowTitle(tr("ReCoLab — %1").arg(QString::fromStdString(experiment.name)));
+}
+
+void MainWindow::resetRunViews() {
+  stats_.clear();
+  robots_.clear();
+  selected_ = replayed_ = 0;
+  population_->clear();
+  generations_->clear();
+  fitness_->clear();
+  genealogy_->setRobots({});
+}
+
+void MainWindow::addGeneration(const GenerationSnapshotPtr& snapshot) {
+  stats_.push_back(snapshot->stats);
+  for (const auto& r : snapshot->newRobots) robots_[r.robot.provenance.id] = r;
+  fitness_->appendGeneration(snapshot->stats,
+                             snapshot->population.empty() ? fitness::Score{} : snapshot->population.front().result.score);
+  generations_->appendGeneration(snapshot->stats);
+  population_->setPopulation(snapshot->stats.generation, snapshot->population);
+  std::vector<evolution::StoredRobot> all;
+  all.reserve(robots_.size());
+  for (const auto& [id, r] : robots_) all.push_back(r);
+  genealogy_->setRobots(all);
+  std::vector<std::uint64_t> ids;
+  for (const auto& r : snapshot->population) ids.push_back(r.robot.provenance.id);
+  genealogy_->setStats(stats_, ids);
+}
+
+void MainWindow::showHistory(const RunHistoryPtr& h) {
+  setExperiment(h->experiment, QFileInfo(h->file).absolutePath());
+  resetRunViews();
+  stats_ = h->stats;
+  for (const auto& r : h->robots) robots_[r.robot.provenance.id] = r;
+  fitness_->setHistory(stats_);
+  generations_->setHistory(stats_);
+  population_->setPopulation(h->state.generation, h->population);
+  genealogy_->setRobots(h->robots);
+  std::vector<std::uint64_t> ids;
+  for (const auto& r : h->population) ids.push_back(r.robot.provenance.id);
+  genealogy_->setStats(stats_, ids);
+  const bool complete = h->state.generation >= h->experiment.ea.generations;
+  runPanel_->setResumableFile(complete ? QString() : h->file);
+  statusBar()->showMessage(tr("%1: %2 generations, status %3%4")
+                               .arg(h->file)
+                               .arg(h->state.generation + 1)
+                               .arg(h->status.isEmpty() ? tr("unknown") : h->status)
+                               .arg(complete ? QString() : tr(" — \"Continue stored run\" resumes it")));
+  if (!h->population.empty()) selectRobot(h->population.front().robot.provenance.id);
+  loading_ = false;
+}
+
+const evolution::StoredRobot* MainWindow::findRobot(quint64 id) const {
+  const auto it = robots_.find(id);
+  return it == robots_.end() ? population_->robot(id) : &it->second;
+}
+
+void MainWindow::selectRobot(quint64 id) {
+  const evolution::StoredRobot* r = findRobot(id);
+  if (!r) return;
+  selected_ = id;
+  population_->selectRobot(id);
+  genealogy_->selectRobot(id);
+  inspector_->setRobot(r->robot, experiment_.body.constraints);
+  replaySelected();
+}
+
+void MainWindow::replaySelected() {
+  // Replays cost a simulation: only when a view that shows them is open, and once per robot.
+  const QWidget* current = tabs_->currentWidget();
+  const bool shown = current == replay_ || current == signals_->parentWidget();
+  const evolution::StoredRobot* r = findRobot(selected_);
+  if (!shown || !r || replayed_ == selected_) return;
+  replayed_ = selected_;
+  replay_->setArena(experiment_.arena);
+  replay_->replay(experiment_, r->robot, experiment_.seed);
+}
+
+void MainWindow::exportSelected() {
+  const evolution::StoredRobot* r = findRobot(selected_);
+  if (!r) {
+    QMessageBox::information(this, tr("Export"), tr("Select a robot in the population table first."));
+    return;
+  }
+  ExportDialog dialog(r->robot, this);
+  dialog.exec();
+}
+
+bool MainWindow::showView(const QString& view) {
+  static const std::map<QString, int> kTabs{{QStringLiteral("arena"), 0},    {QStringLiteral("parameters"), 1},
+                                            {QStringLiteral("population"), 2}, {QStringLiteral("plots"), 3},
+                                            {QStringLiteral("genealogy"), 4},  {QStringLiteral("3d"), 5}};
+  const auto it = kTabs.find(view);
+  if (it == kTabs.end()) return false;
+  showWorkbench();
+  tabs_->setCurrentIndex(it->second);
+  return true;
+}
+
+void MainWindow::closeEvent(QCloseEvent* event) {
+  if (!controller_->active()) {
+    event->accept();
+    return;
+  }
+  // During a run: ask, then stop cleanly and close once the worker has ended (the window stays responsive).
+  const bool stop = confirmClose_ ? confirmClose_()
+                                  : QMessageBox::question(this, tr("Run in progress"),
+                                                          tr("A run is in progress. Stop it and close?\nThe run "
+                                                             "database keeps every complete generation; the run "
+                                                             "can be continued later.")) == QMessageBox::Yes;
+  event->ignore();
+  if (!stop) return;
+  closeAfterStop_ = true;
+  statusBar()->showMessage(tr("Stopping the run…"));
+  controller_->stop();
 }
 
 }  // namespace recolab::widgets

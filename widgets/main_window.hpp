@@ -1,14 +1,101 @@
 #pragma once
-// The workbench's main window: hosts the views; wiring only, no logic of its own.
+// The workbench's main window: hosts the views and wires them together (no logic of its own). The run
+// controller's snapshots feed the plots and tables; a selected robot feeds the inspector, genealogy and
+// replay.
 
 #include <QMainWindow>
 
+#include <functional>
+#include <map>
+#include <optional>
+#include <vector>
+
+#include "recolab/evolution/experiment.hpp"
+#include "recolab/evolution/run_store.hpp"
+#include "run_controller.hpp"
+
+class QStackedWidget;
+class QTabWidget;
+
 namespace recolab::widgets {
+
+class ArenaEditor;
+class FitnessPlot;
+class GenealogyView;
+class GenerationTable;
+class ParameterEditor;
+class PopulationTable;
+class ReplayPanel;
+class RobotInspector;
+class RunPanel;
+class SignalsPlot;
+class StartScreen;
 
 class MainWindow : public QMainWindow {
   Q_OBJECT
  public:
   explicit MainWindow(QWidget* parent = nullptr);
+  ~MainWindow() override;
+
+  /// Opens an experiment (.json) or a run database (.db, loaded on a worker); false if it cannot be read.
+  bool openFile(const QString& file);
+  /// Starts a new experiment from a shipped preset (the built-in defaults if it is missing).
+  void newFromPreset(const QString& preset);
+  /// Shows one view: arena | parameters | population | plots | genealogy | 3d. False for an unknown name.
+  bool showView(const QString& view);
+  /// True while a run database is being read.
+  bool loading() const { return loading_; }
+  /// Selects a robot everywhere (population table, inspector, genealogy, replay).
+  void selectRobot(quint64 id);
+  quint64 selectedRobot() const { return selected_; }
+  /// What closing during a run asks the user (replaceable for tests and headless use).
+  void setCloseConfirmation(std::function<bool()> confirm) { confirmClose_ = std::move(confirm); }
+
+  RunController& controller() { return *controller_; }
+  ArenaEditor* arenaEditor() const { return arena_; }
+  ParameterEditor* parameterEditor() const { return parameters_; }
+  PopulationTable* populationTable() const { return population_; }
+  GenerationTable* generationTable() const { return generations_; }
+  RunPanel* runPanel() const { return runPanel_; }
+  ReplayPanel* replayPanel() const { return replay_; }
+
+ protected:
+  void closeEvent(QCloseEvent* event) override;
+
+ private:
+  void buildMenus();
+  void showWorkbench();
+  void setExperiment(const evolution::Experiment& experiment, const QString& baseDir);
+  void resetRunViews();
+  void addGeneration(const GenerationSnapshotPtr& snapshot);
+  void showHistory(const RunHistoryPtr& history);
+  void replaySelected();
+  void exportSelected();
+  const evolution::StoredRobot* findRobot(quint64 id) const;
+
+  RunController* controller_ = nullptr;
+  QStackedWidget* pages_ = nullptr;
+  QTabWidget* tabs_ = nullptr;
+  StartScreen* start_ = nullptr;
+  ArenaEditor* arena_ = nullptr;
+  ParameterEditor* parameters_ = nullptr;
+  PopulationTable* population_ = nullptr;
+  GenerationTable* generations_ = nullptr;
+  FitnessPlot* fitness_ = nullptr;
+  SignalsPlot* signals_ = nullptr;
+  GenealogyView* genealogy_ = nullptr;
+  RobotInspector* inspector_ = nullptr;
+  ReplayPanel* replay_ = nullptr;
+  RunPanel* runPanel_ = nullptr;
+
+  evolution::Experiment experiment_;            // of the run shown (for replays and constraints)
+  std::vector<evolution::GenerationStats> stats_;
+  std::map<std::uint64_t, evolution::StoredRobot> robots_;  // every robot seen (genealogy)
+  quint64 selected_ = 0;
+  quint64 replayed_ = 0;
+  bool loading_ = false;
+  bool closeAfterStop_ = false;
+  std::function<bool()> confirmClose_;
 };
 
 }  // namespace recolab::widgets

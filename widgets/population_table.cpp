@@ -1,0 +1,109 @@
+#include "population_table.hpp"
+
+#include <QHeaderView>
+#include <QLabel>
+#include <QTableWidget>
+#include <QVBoxLayout>
+
+#include "recolab/body/body.hpp"
+
+namespace recolab::widgets {
+
+namespace {
+
+enum Column { kId, kBirth, kFitness, kParts, kMotors, kSensors, kStatus, kColumns };
+
+// A cell that sorts by number, not by text.
+QTableWidgetItem* numberItem(double value, const QString& text) {
+  auto* item = new QTableWidgetItem;
+  item->setData(Qt::DisplayRole, value);
+  item->setData(Qt::ToolTipRole, text);
+  item->setTextAlignment(Qt::AlignRight | Qt::AlignVCenter);
+  item->setFlags(item->flags() & ~Qt::ItemIsEditable);
+  return item;
+}
+
+}  // namespace
+
+PopulationTable::PopulationTable(QWidget* parent) : QWidget(parent) {
+  auto* layout = new QVBoxLayout(this);
+  layout->setContentsMargins(0, 0, 0, 0);
+  title_ = new QLabel(tr("Population"));
+  layout->addWidget(title_);
+  table_ = new QTableWidget(0, kColumns, this);
+  table_->setHorizontalHeaderLabels(
+      {tr("id"), tr("generation"), tr("fitness"), tr("parts"), tr("motors"), tr("sensors"), tr("status")});
+  table_->setSelectionBehavior(QAbstractItemView::SelectRows);
+  table_->setSelectionMode(QAbstractItemView::SingleSelection);
+  table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
+  table_->verticalHeader()->hide();
+  table_->horizontalHeader()->setStretchLastSection(true);
+  table_->setSortingEnabled(true);
+  layout->addWidget(table_);
+  connect(table_, &QTableWidget::itemSelectionChanged, this, [this] {
+    const auto rows = table_->selectionModel()->selectedRows(kId);
+    if (rows.isEmpty()) return;
+    const quint64 id = rows.front().data(Qt::DisplayRole).toULongLong();
+    if (id == selected_) return;
+    selected_ = id;
+    emit robotSelected(id);
+  });
+}
+
+void PopulationTable::setPopulation(int generation, const std::vector<evolution::StoredRobot>& population) {
+  population_ = population;
+  title_->setText(tr("Population after generation %1 (%2 robots, best first)").arg(generation).arg(population.size()));
+  const QSignalBlocker block(table_);  // rebuilding is not a user selection
+  table_->setSortingEnabled(false);
+  table_->setRowCount(static_cast<int>(population.size()));
+  int keep = -1;
+  for (int row = 0; row < static_cast<int>(population.size()); ++row) {
+    const evolution::StoredRobot& r = population[static_cast<std::size_t>(row)];
+    const body::BodyStats s = body::stats(r.robot.body);
+    const double f = r.result.score.fitness;
+    table_->setItem(row, kId, numberItem(static_cast<double>(r.robot.provenance.id), {}));
+    table_->setItem(row, kBirth, numberItem(r.robot.provenance.generation, {}));
+    table_->setItem(row, kFitness, numberItem(f, QString::number(f, 'g', 8)));
+    table_->setItem(row, kParts, numberItem(s.parts, {}));
+    table_->setItem(row, kMotors, numberItem(s.motors, {}));
+    table_->setItem(row, kSensors, numberItem(s.sensors, {}));
+    auto* status = new QTableWidgetItem(r.result.valid ? (r.result.score.reachedGoal ? tr("reached goal") : tr("ok"))
+                                                       : tr("invalid: %1").arg(QString::fromStdString(r.result.invalidReason)));
+    table_->setItem(row, kStatus, status);
+    if (r.robot.provenance.id == selected_) keep = row;
+  }
+  table_->setSortingEnabled(true);
+  table_->sortByColumn(kFitness, Qt::DescendingOrder);
+  if (keep >= 0) {
+    selectRobot(selected_);
+  } else {
+    table_->clearSelection();
+  }
+}
+
+void PopulationTable::clear() {
+  population_.clear();
+  selected_ = 0;
+  const QSignalBlocker block(table_);
+  table_->setRowCount(0);
+  title_->setText(tr("Population"));
+}
+
+bool PopulationTable::selectRobot(quint64 id) {
+  for (int row = 0; row < table_->rowCount(); ++row) {
+    if (table_->item(row, kId)->data(Qt::DisplayRole).toULongLong() != id) continue;
+    if (id == selected_ && table_->currentRow() == row && !table_->selectedItems().isEmpty()) return true;
+    selected_ = id;  // set first: the selection handler then sees no change and stays quiet
+    table_->selectRow(row);
+    return true;
+  }
+  return false;
+}
+
+const evolution::StoredRobot* PopulationTable::robot(quint64 id) const {
+  for (const auto& r : population_)
+    if (r.robot.provenance.id == id) return &r;
+  return nullptr;
+}
+
+}  // namespace recolab::widgets

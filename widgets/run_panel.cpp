@@ -1,0 +1,136 @@
+#include "run_panel.hpp"
+
+#include <QDateTime>
+#include <QDir>
+#include <QFileDialog>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QLineEdit>
+#include <QProgressBar>
+#include <QPushButton>
+#include <QToolButton>
+
+#include "parameter_editor.hpp"
+#include "recolab/common/paths.hpp"
+#include "run_controller.hpp"
+
+namespace recolab::widgets {
+
+namespace {
+
+QString duration(double seconds) {
+  if (seconds < 0) return QObject::tr("estimating…");
+  const auto s = static_cast<long long>(seconds + 0.5);
+  if (s < 60) return QObject::tr("%1 s").arg(s);
+  if (s < 3600) return QObject::tr("%1 min %2 s").arg(s / 60).arg(s % 60);
+  return QObject::tr("%1 h %2 min").arg(s / 3600).arg((s % 3600) / 60);
+}
+
+}  // namespace
+
+RunPanel::RunPanel(RunController& controller, ParameterEditor& parameters, QWidget* parent)
+    : QWidget(parent), controller_(controller), parameters_(parameters) {
+  auto* layout = new QHBoxLayout(this);
+  start_ = new QPushButton(tr("▶ Start"));
+  pause_ = new QPushButton(tr("❚❚ Pause"));
+  pause_->setToolTip(tr("Finishes the evaluations in progress, then waits"));
+  resume_ = new QPushButton(tr("Resume"));
+  stop_ = new QPushButton(tr("■ Stop"));
+  stop_->setToolTip(tr("Stops cleanly: the database keeps every complete generation"));
+  continue_ = new QPushButton(tr("Continue stored run"));
+  continue_->setToolTip(tr("Resume the opened run database from its last complete generation"));
+  file_ = new QLineEdit;
+  file_->setPlaceholderText(tr("run database (.db)"));
+  auto* browse = new QToolButton;
+  browse->setText(QStringLiteral("…"));
+  bar_ = new QProgressBar;
+  bar_->setMinimumWidth(160);
+  status_ = new QLabel(tr("idle"));
+  eta_ = new QLabel;
+  for (QWidget* w : std::initializer_list<QWidget*>{start_, pause_, resume_, stop_, continue_}) layout->addWidget(w);
+  layout->addWidget(file_, 1);
+  layout->addWidget(browse);
+  layout->addWidget(bar_);
+  layout->addWidget(status_);
+  layout->addWidget(eta_);
+
+  connect(browse, &QToolButton::clicked, this, [this] {
+    const QString f = QFileDialog::getSaveFileName(this, tr("Run database"), file_->text(), tr("Run database (*.db)"));
+    if (!f.isEmpty()) file_->setText(f);
+  });
+  connect(start_, &QPushButton::clicked, this, [this] { startRun(); });
+  connect(pause_, &QPushButton::clicked, &controller_, &RunController::pause);
+  connect(resume_, &QPushButton::clicked, &controller_, &RunController::resumeRun);
+  connect(stop_, &QPushButton::clicked, &controller_, &RunController::stop);
+  connect(continue_, &QPushButton::clicked, this, [this] {
+    QString error;
+    if (!controller_.resume(resumable_, -1, &error)) status_->setText(tr("cannot continue: %1").arg(error));
+  });
+  connect(&controller_, &RunController::stateChanged, this, [this](RunController::State s) {
+    switch (s) {
+      case RunController::State::Running: status_->setText(tr("running")); break;
+      case RunController::State::Paused: status_->setText(tr("paused (evaluations in progress finish first)")); break;
+      case RunController::State::Stopping: status_->setText(tr("stopping…")); break;
+      case RunController::State::Idle: break;
+    }
+    updateButtons();
+  });
+  connect(&controller_, &RunController::progress, this, [this](int generation, int done, int total, double eta) {
+    bar_->setRange(0, total);
+    bar_->setValue(done);
+    bar_->setFormat(tr("gen %1: %v/%m").arg(generation));
+    eta_->setText(tr("ETA %1").arg(duration(eta)));
+  });
+  connect(&controller_, &RunController::finished, this, [this](int last, const QString& error) {
+    status_->setText(error.isEmpty() ? tr("ended after generation %1").arg(last) : tr("failed: %1").arg(error));
+    eta_->clear();
+    resumable_ = controller_.file();
+    updateButtons();
+  });
+  connect(&parameters_, &ParameterEditor::validityChanged, this, [this] { updateButtons(); });
+  updateButtons();
+}
+
+QString RunPanel::defaultDatabaseFile(const QString& name) {
+  const QString dir = QString::fromStdString((userDataDirectory() / "runs").string());
+  QDir().mkpath(dir);
+  return QDir(dir).filePath(QStringLiteral("%1-%2.db").arg(name, QDateTime::currentDateTime().toString("yyyyMMdd-HHmmss")));
+}
+
+void RunPanel::setDatabaseFile(const QString& file) { file_->setText(file); }
+QString RunPanel::databaseFile() const { return file_->text(); }
+
+void RunPanel::setResumableFile(const QString& file) {
+  resumable_ = file;
+  updateButtons();
+}
+
+QString RunPanel::statusText() const { return status_->text(); }
+
+bool RunPanel::startRun() {
+  if (!parameters_.validate()) {
+    status_->setText(tr("fix the parameters first (see the Parameters tab)"));
+    return false;
+  }
+  const evolution::Experiment e = *parameters_.experiment();
+  if (file_->text().trimmed().isEmpty()) file_->setText(defaultDatabaseFile(QString::fromStdString(e.name)));
+  QString error;
+  if (!controller_.start(e, file_->text().trimmed(), /*overwrite=*/false, &error)) {
+    status_->setText(tr("cannot start: %1").arg(error));
+    return false;
+  }
+  file_->clear();  // the next run gets a fresh default name
+  return true;
+}
+
+void RunPanel::updateButtons() {
+  const RunController::State s = controller_.state();
+  const bool idle = s == RunController::State::Idle;
+  start_->setEnabled(idle && parameters_.isValid());
+  pause_->setEnabled(s == RunController::State::Running);
+  resume_->setEnabled(s == RunController::State::Paused);
+  stop_->setEnabled(s == RunController::State::Running || s == RunController::State::Paused);
+  continue_->setEnabled(idle && !resumable_.isEmpty());
+}
+
+}  // namespace recolab::widgets

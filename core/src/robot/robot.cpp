@@ -96,7 +96,15 @@ bool isRobogenJson(const Json& j) {
 Robot loadRobot(const std::filesystem::path& file) {
   const Json j = readJsonFile(file);
   const JsonCursor c(j, file.string());
-  return isRobogenJson(j) ? robotFromRobogenJson(c) : robotFromJson(c);
+  if (!isRobogenJson(j)) return robotFromJson(c);
+  Robot r = robotFromRobogenJson(c);
+  // A plain RoboGen file carries no name: use the file's stem ("spider" for spider.robogen.json).
+  if (!j.contains("recolab")) {
+    r.name = file.stem().string();
+    const std::string suffix = ".robogen";
+    if (r.name.size() > suffix.size() && r.name.ends_with(suffix)) r.name.resize(r.name.size() - suffix.size());
+  }
+  return r;
 }
 
 void saveRobot(const std::filesystem::path& file, const Robot& robot) { writeJsonFile(file, toJson(robot)); }

@@ -254,6 +254,27 @@ TEST(Robot, LoadDetectsTheFormatAndReportsFileErrors) {
   EXPECT_THROW(loadRobot(dir / "missing.json"), Error);
 }
 
+TEST(Robot, ShippedExamplesAreValid) {
+  const auto dir = test::sourceDir() / "examples";
+  int count = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    if (e.path().extension() != ".json") continue;
+    const Robot r = loadRobot(e.path());
+    EXPECT_FALSE(checkRobot(r, {}).has_value()) << e.path() << ": " << checkRobot(r, {}).value_or("");
+    ++count;
+  }
+  EXPECT_GE(count, 4);
+  // The RoboGen spider is the same robot as the ReCoLab one.
+  const Robot spider = loadRobot(dir / "spider.json");
+  const Robot rg = loadRobot(dir / "spider.robogen.json");
+  EXPECT_EQ(rg.body, spider.body);
+  EXPECT_EQ(rg.brain, spider.brain);
+  EXPECT_EQ(rg.name, "spider");  // the file stem, since plain RoboGen files have no name
+  const Robot walker = loadRobot(dir / "walker17.json");
+  EXPECT_EQ(body::stats(walker.body).parts, 17);
+  EXPECT_EQ(body::stats(walker.body).motors, 8);
+}
+
 TEST(Robot, CheckRobotReportsBrainBodyMismatch) {
   Robot r = fromRobogen(kRobogen);
   r.body.root.children.pop_back();  // drop the bar and its IR sensor: the brain still has Eye-0

@@ -65,6 +65,11 @@ inline constexpr int kImuInputs = 6;
 IoLayout ioLayout(const Body& body);
 
 /// JSON (ReCoLab's own format: nested "children"); fromJson throws FieldError naming the bad field.
+/// A node is {"id": "P3", "type": "active_hinge", "slot": 0, "orientation": 1, "params": [..],
+/// "children": [..]}; "slot" (the parent's child slot, absent on the core), "orientation" (0..3),
+/// "params" (normalised, default 0.5 each) and "children" are optional. Type names are the catalogue's
+/// `name` (RoboGen type names are accepted too). Unknown types, a second core, slots out of range or taken
+/// twice, and duplicate ids are rejected while parsing.
 Json toJson(const Body& body);
 Body bodyFromJson(const JsonCursor& cursor);
 

@@ -1,6 +1,7 @@
 // recolab-cli bench: a dispatcher over registered benchmarks, and `bench sim`, the simulator's throughput.
 
-#include <chrono>
+#include <cmath>
+#include <ctime>
 #include <cstdio>
 #include <iostream>
 #include <optional>
@@ -33,9 +34,17 @@ constexpr std::uint64_t kReferenceSeed = 20260101;
 // Resets timed per case for the reset cost.
 constexpr int kResetRepeats = 2000;
 
-using Clock = std::chrono::steady_clock;
-
-double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+// The machines are shared, so throughput is measured in this thread's CPU time (time spent descheduled does
+// not count); wall-clock real-time factors would be meaningless under load.
+double threadSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+// Seeds tried per part count until the random robot has at least this share of hinges among its parts, so
+// the reference robots exercise the joint solver rather than being rigid lumps.
+constexpr int kMotorShareDivisor = 4;
+constexpr int kMaxSeedTries = 1000;
 
 struct Case {
   std::string robot;
@@ -46,12 +55,16 @@ struct Case {
 std::vector<Case> referenceRobots() {
   std::vector<Case> cases;
   for (int parts : kReferenceParts) {
-    Rng rng(deriveSeed(kReferenceSeed, static_cast<std::uint64_t>(parts), Purpose::RandomRobot));
     robot::RandomRobotConfig cfg;
     cfg.minParts = cfg.maxParts = parts;
     cfg.constraints.maxParts = parts;
     Case c;
-    c.r = robot::randomRobot(rng, cfg);
+    for (int extra = 0; extra < kMaxSeedTries; ++extra) {
+      Rng rng(deriveSeed(kReferenceSeed, static_cast<std::uint64_t>(parts), Purpose::RandomRobot,
+                         static_cast<std::uint64_t>(extra)));
+      c.r = robot::randomRobot(rng, cfg);
+      if (body::stats(c.r.body).motors >= parts / kMotorShareDivisor) break;
+    }
     c.parts = body::stats(c.r.body).parts;
     c.robot = "random-" + std::to_string(parts);
     cases.push_back(std::move(c));
@@ -83,25 +96,25 @@ Result measure(const Case& c, const std::string& arenaName, const arena::Arena& 
   r.arena = arenaName;
   r.parts = c.parts;
   const sim::SimConfig config;
-  const auto t0 = Clock::now();
+  const double t0 = threadSeconds();
   sim::Simulation s(c.r, arena, config);
-  r.buildMicros = secondsSince(t0) * 1e6;
+  r.buildMicros = (threadSeconds() - t0) * 1e6;
   r.bodies = s.bodyCount();
   r.motors = s.motorCount();
   sim::EvaluateOptions opt;
   opt.seconds = seconds;
   const std::uint64_t before = s.physicsSteps();
-  const auto t1 = Clock::now();
+  const double t1 = threadSeconds();
   const sim::EvaluationOutcome o = sim::runEpisode(s, c.r.brain, opt);
-  const double wall = secondsSince(t1);
+  const double wall = threadSeconds() - t1;
   const auto steps = static_cast<double>(s.physicsSteps() - before);
   r.stepsPerSecond = steps / wall;
   r.realTime = o.seconds / wall;
   r.valid = o.valid;
   r.travelled = std::hypot(o.end.x - o.start.x, o.end.y - o.start.y);
-  const auto t2 = Clock::now();
+  const double t2 = threadSeconds();
   for (int i = 0; i < kResetRepeats; ++i) s.reset(static_cast<std::uint64_t>(i));
-  r.resetMicros = secondsSince(t2) * 1e6 / kResetRepeats;
+  r.resetMicros = (threadSeconds() - t2) * 1e6 / kResetRepeats;
   return r;
 }
 
@@ -130,7 +143,7 @@ int runSimBench(Args& args) {
     std::cout << Json{{"benchmark", "sim"}, {"seconds", seconds}, {"threads", 1}, {"results", out}}.dump(2) << "\n";
     return 0;
   }
-  std::printf("bench sim: %.0f simulated s per case, one thread; yardstick RoboGen/ODE %.0f steps/s (17 parts)\n\n",
+  std::printf("bench sim: %.0f simulated s per case, one thread, CPU time; yardstick RoboGen/ODE %.0f steps/s (17 parts)\n\n",
               seconds, kRobogenStepsPerSecond);
   std::printf("%-18s %-11s %5s %6s %6s %12s %10s %9s %9s %8s\n", "arena", "robot", "parts", "bodies", "motors",
               "steps/s", "x realtime", "reset us", "build us", "vs ODE");
@@ -173,6 +186,7 @@ const char* kSimUsage =
     "  robots of 1, 5, 10 and 15 parts (fixed seeds, random brains; plus examples/walker17.json if shipped),\n"
     "  on the 'open' and 'thesis-obstacles' arenas, with the cost of an episode reset and of building the\n"
     "  world. Each case runs one evaluation of S simulated seconds (default 20), brain and sensors included.\n"
+    "  Times are the thread's CPU time, so a loaded machine does not distort them.\n"
     "  --json   print one JSON object instead of the table\n";
 
 const bool simRegistered = registerBenchmark({"sim", "simulator steps/s, real-time factor, reset cost", kSimUsage,

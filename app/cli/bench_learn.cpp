@@ -1,0 +1,158 @@
+// recolab-cli bench learn: lifetime-learning throughput on one thread (episodes/s, physics steps/s including
+// the learner), the learner's own cost per control step, and the projection for the thesis's budget of
+// 3000 episodes x 10 s per robot.
+
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+
+#include "bench.hpp"
+#include "recolab/arena/arena.hpp"
+#include "recolab/body/body.hpp"
+#include "recolab/common/paths.hpp"
+#include "recolab/common/rng.hpp"
+#include "recolab/learning/learning.hpp"
+#include "recolab/learning/olpomdp.hpp"
+#include "recolab/robot/robot.hpp"
+#include "recolab/sim/simulation.hpp"
+
+namespace recolab::cli {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// Same reference seed as `bench sim`, so both benchmarks time the same generated robots.
+constexpr std::uint64_t kReferenceSeed = 20260101;
+// The target of issue 5: 3000 episodes of 10 s per robot in at most 30 s on one core.
+constexpr double kTargetEpisodes = 3000, kTargetEpisodeSeconds = 10, kTargetWallSeconds = 30;
+// Control steps timed for the learner alone (no physics).
+constexpr int kLearnerSteps = 200000;
+
+robot::Robot referenceRobot(int parts) {
+  Rng rng(deriveSeed(kReferenceSeed, static_cast<std::uint64_t>(parts), Purpose::RandomRobot));
+  robot::RandomRobotConfig cfg;
+  cfg.minParts = cfg.maxParts = parts;
+  cfg.constraints.maxParts = parts;
+  cfg.brain = brain::BrainKind::FeedForward;  // ReCoAl's network
+  return robot::randomRobot(rng, cfg);
+}
+
+int runLearnBench(Args& args) {
+  const bool json = args.flag("--json");
+  const long long episodes = args.integer("--episodes", 100);
+  const double episodeSeconds = args.number("--episode-seconds", kTargetEpisodeSeconds);
+  const long long parts = args.integer("--parts", 10);
+  const std::string rewardName = args.string("--reward", "euclid");
+  finishBench(args);
+  if (episodes < 1 || episodes > 1'000'000) throw UsageError("--episodes: must be in 1..1000000");
+  if (!(episodeSeconds > 0)) throw UsageError("--episode-seconds: must be positive");
+  if (parts < 1 || parts > 30) throw UsageError("--parts: must be in 1..30");
+
+  const robot::Robot robot = referenceRobot(static_cast<int>(parts));
+  const body::BodyStats stats = body::stats(robot.body);
+  const arena::Arena arena = arena::loadArena(resolveData("open", "arenas", ".json"));
+  const arena::Goal goal = arena.goals.empty() ? arena::Goal{"A", -1.5, 1.5, 0.1} : arena.goals.front();
+  sim::Simulation sim(robot, arena, sim::SimConfig{});
+
+  learning::LearningConfig config;
+  config.enabled = true;
+  config.episodes = static_cast<int>(episodes);
+  config.episodeSeconds = episodeSeconds;
+  config.reward = rewardName;
+
+  // 1. The whole learning loop: physics, sensors, network, score, trace and update, reward.
+  const std::uint64_t before = sim.physicsSteps();
+  const auto t0 = Clock::now();
+  const learning::LearningResult result = learning::learn(sim, robot, goal, config, 1);
+  const double learnWall = secondsSince(t0);
+  const auto learnSteps = static_cast<double>(sim.physicsSteps() - before);
+
+  // 2. The same simulated time without learning (plain evaluations), for the learner's share.
+  sim::EvaluateOptions plain;
+  plain.seconds = episodeSeconds;
+  const std::uint64_t before2 = sim.physicsSteps();
+  const auto t1 = Clock::now();
+  for (long long e = 0; e < episodes; ++e) {
+    plain.seed = static_cast<std::uint64_t>(e + 1);
+    sim::runEpisode(sim, robot.brain, plain);
+  }
+  const double plainWall = secondsSince(t1);
+  const auto plainSteps = static_cast<double>(sim.physicsSteps() - before2);
+
+  // 3. The learner alone on a fixed sensor vector: its cost per control step.
+  learning::OlpomdpLearner learner(robot.brain, config.alpha, config.beta);
+  sim.reset(1);
+  const std::vector<double> inputs(sim.sensors().begin(), sim.sensors().end());
+  std::vector<double> outputs(static_cast<std::size_t>(sim.motorCount()));
+  learner.beginEpisode();
+  const double period = sim.config().stepsPerControl() * sim.config().timeStep;
+  const auto t2 = Clock::now();
+  for (int k = 0; k < kLearnerSteps; ++k) {
+    learner.act(inputs, k * period, outputs);
+    learner.reinforce(-1e-3);
+  }
+  const double learnerNs = secondsSince(t2) * 1e9 / kLearnerSteps;
+
+  const double done = static_cast<double>(result.episodeRewards.size());
+  const double episodesPerSecond = done / learnWall;
+  const double stepsPerSecond = learnSteps / learnWall;
+  const double simulated = done * episodeSeconds;
+  const double projected = learnWall / simulated * kTargetEpisodes * kTargetEpisodeSeconds;
+  const double plainStepsPerSecond = plainSteps / plainWall;
+  const double controlStepsPerEpisode = episodeSeconds / period;
+  const double learnerShare = learnerNs * 1e-9 * controlStepsPerEpisode * done / learnWall;
+
+  if (json) {
+    Json j{{"benchmark", "learn"},
+           {"threads", 1},
+           {"parts", stats.parts},
+           {"motors", stats.motors},
+           {"inputs", sim.inputCount()},
+           {"trainedWeights", result.trainedWeights},
+           {"reward", result.rewardUsed},
+           {"episodes", done},
+           {"episodeSeconds", episodeSeconds},
+           {"skipped", result.skipped},
+           {"valid", result.valid},
+           {"wallSeconds", learnWall},
+           {"episodesPerSecond", episodesPerSecond},
+           {"physicsStepsPerSecond", stepsPerSecond},
+           {"plainPhysicsStepsPerSecond", plainStepsPerSecond},
+           {"learnerNanosecondsPerControlStep", learnerNs},
+           {"learnerShare", learnerShare},
+           {"projectedSecondsFor3000x10s", projected},
+           {"targetSeconds", kTargetWallSeconds},
+           {"meetsTarget", projected <= kTargetWallSeconds}};
+    if (!result.valid) j["invalidReason"] = result.invalidReason;
+    std::cout << j.dump(2) << "\n";
+    return 0;
+  }
+  std::printf("bench learn: one thread, reference robot of %d parts (%d motors, %d inputs, %d trained weights),\n"
+              "arena open, reward %s, %.0f episodes x %g s\n\n",
+              stats.parts, stats.motors, sim.inputCount(), result.trainedWeights, result.rewardUsed.c_str(), done,
+              episodeSeconds);
+  if (result.skipped) std::printf("learning skipped: %s\n", result.skipReason.c_str());
+  if (!result.valid) std::printf("learning diverged: %s\n", result.invalidReason.c_str());
+  std::printf("learning:            %9.1f episodes/s  %10.0f physics steps/s  (%.2f s wall)\n", episodesPerSecond,
+              stepsPerSecond, learnWall);
+  std::printf("plain evaluation:    %9.1f episodes/s  %10.0f physics steps/s\n", done / plainWall, plainStepsPerSecond);
+  std::printf("learner alone:       %9.0f ns per control step (network, score, trace, update): %.1f%% of learning\n",
+              learnerNs, 100.0 * learnerShare);
+  std::printf("3000 x 10 s episodes: %.1f s projected (target <= %.0f s): %s\n", projected, kTargetWallSeconds,
+              projected <= kTargetWallSeconds ? "met" : "NOT met");
+  return 0;
+}
+
+const bool registered = registerBenchmark(
+    {"learn", "lifetime learning episodes/s, learner cost, 3000 x 10 s projection",
+     "usage: recolab-cli bench learn [--episodes N] [--episode-seconds S] [--parts P] [--reward R] [--json]\n"
+     "  OLPOMDP learning of a generated reference robot (P parts, default 10, feed-forward brain; fixed seed)\n"
+     "  on the 'open' arena: N episodes (default 100) of S simulated seconds (default 10) on one thread.\n"
+     "  Reports episodes/s and physics steps/s including the learner, the same simulated time without\n"
+     "  learning, the learner's own cost per control step, and the projected wall time for the target\n"
+     "  budget of 3000 episodes x 10 s (target: 30 s, about 200,000 physics steps/s).\n",
+     runLearnBench});
+
+}  // namespace
+}  // namespace recolab::cli

@@ -1,0 +1,152 @@
+// recolab-cli learn: ReCoAl lifetime learning (OLPOMDP) of one robot's brain in an arena; prints the reward of
+// every episode (or a JSON summary) and writes the learned robot.
+
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+
+#include "cli.hpp"
+#include "recolab/arena/arena.hpp"
+#include "recolab/common/error.hpp"
+#include "recolab/common/paths.hpp"
+#include "recolab/learning/learning.hpp"
+#include "recolab/robot/robot.hpp"
+#include "recolab/sim/simulation.hpp"
+
+namespace recolab::cli {
+namespace {
+
+// Episodes averaged for the "first" and "last" mean rewards of the summary.
+constexpr int kSummaryWindow = 100;
+
+std::string joinNames(const std::vector<std::string>& names) {
+  std::string s;
+  for (const auto& n : names) s += (s.empty() ? "" : "|") + n;
+  return s;
+}
+
+int runLearn(Args& args) {
+  const learning::LearningConfig defaults;
+  const std::string arenaName = args.string("--arena", "open");
+  const auto goalText = args.option("--goal");
+  learning::LearningConfig config = defaults;
+  config.enabled = true;
+  const long long episodes = args.integer("--episodes", defaults.episodes);
+  config.episodeSeconds = args.number("--episode-seconds", defaults.episodeSeconds);
+  config.alpha = args.number("--alpha", defaults.alpha);
+  config.beta = args.number("--beta", defaults.beta);
+  config.reward = args.string("--reward", defaults.reward);
+  const long long seed = args.integer("--seed", 1);
+  const auto output = args.option("--output", "-o");
+  const bool json = args.flag("--json");
+  const auto pos = args.positionals();
+  args.finish();
+  if (pos.size() != 1) throw UsageError("expected one robot file");
+  if (episodes < 1 || episodes > 100'000'000) throw UsageError("--episodes: must be at least 1");
+  config.episodes = static_cast<int>(episodes);
+  if (!(config.episodeSeconds > 0)) throw UsageError("--episode-seconds: must be positive");
+  if (!(config.alpha >= 0)) throw UsageError("--alpha: must not be negative");
+  if (!(config.beta > 0 && config.beta <= 1)) throw UsageError("--beta: must be in (0, 1]");
+  if (seed < 0) throw UsageError("--seed: must not be negative");
+  const auto names = learning::rewardNames();
+  if (std::find(names.begin(), names.end(), config.reward) == names.end())
+    throw UsageError("--reward: unknown reward '" + config.reward + "' (known: " + joinNames(names) + ")");
+
+  const robot::Robot robot = robot::loadRobot(pos[0]);
+  if (auto why = brain::checkBrainMatchesBody(robot.brain, robot.body)) throw Error(pos[0] + ": " + *why);
+  const arena::Arena arena = arena::loadArena(resolveData(arenaName, "arenas", ".json"));
+  arena::Goal goal;
+  if (goalText) {
+    goal = arena::parseGoal(*goalText, arena);
+  } else if (!arena.goals.empty()) {
+    goal = arena.goals.front();
+  } else {
+    throw UsageError("--goal: the arena '" + arena.name + "' names no goal; give one as NAME or X,Y");
+  }
+
+  sim::Simulation simulation(robot, arena, sim::SimConfig{});
+  const auto t0 = std::chrono::steady_clock::now();
+  const learning::LearningResult result =
+      learning::learn(simulation, robot, goal, config, static_cast<std::uint64_t>(seed));
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const auto done = static_cast<double>(result.episodeRewards.size());
+  const double perSecond = wall > 0 ? done / wall : 0.0;
+
+  if (output) {
+    robot::Robot learned = robot;
+    learned.brain = result.learned;
+    if (!result.skipped) learned.provenance.origin = "learned";
+    robot::saveRobot(*output, learned);
+  }
+
+  const double first = learning::meanFirstRewards(result, kSummaryWindow);
+  const double last = learning::meanLastRewards(result, kSummaryWindow);
+  if (json) {
+    Json j{{"robot", pos[0]},
+           {"arena", arena.name},
+           {"goal", {{"name", goal.name}, {"x", goal.x}, {"y", goal.y}}},
+           {"config", learning::toJson(config)},
+           {"seed", seed},
+           {"skipped", result.skipped},
+           {"valid", result.valid},
+           {"rewardUsed", result.rewardUsed},
+           {"trainedWeights", result.trainedWeights},
+           {"episodes", result.episodeRewards.size()},
+           {"window", kSummaryWindow},
+           {"firstMeanReward", first},
+           {"lastMeanReward", last},
+           {"episodesPerSecond", perSecond},
+           {"wallSeconds", wall}};
+    if (result.skipped) j["skipReason"] = result.skipReason;
+    if (!result.valid) j["invalidReason"] = result.invalidReason;
+    if (!result.rewardNote.empty()) j["rewardNote"] = result.rewardNote;
+    if (output) j["output"] = *output;
+    std::cout << j.dump(2) << "\n";
+    return 0;
+  }
+
+  std::printf("robot %s in arena %s, goal %s (%.3f, %.3f); reward %s, alpha %g, beta %g, %d x %g s episodes, seed %lld\n",
+              robot.name.c_str(), arena.name.c_str(), goal.name.c_str(), goal.x, goal.y, result.rewardUsed.c_str(),
+              config.alpha, config.beta, config.episodes, config.episodeSeconds, seed);
+  if (!result.rewardNote.empty()) std::printf("note: %s\n", result.rewardNote.c_str());
+  if (result.skipped) {
+    std::printf("learning skipped: %s\n", result.skipReason.c_str());
+  } else {
+    std::printf("trained weights: %d\n", result.trainedWeights);
+    for (std::size_t e = 0; e < result.episodeRewards.size(); ++e)
+      std::printf("episode %zu reward %.6g\n", e + 1, static_cast<double>(result.episodeRewards[e]));
+    std::printf("mean reward, first %d episodes: %.6g; last %d: %.6g\n", kSummaryWindow, first, kSummaryWindow, last);
+    std::printf("%.0f episodes in %.2f s (%.1f episodes/s)\n", done, wall, perSecond);
+  }
+  std::printf("valid: %s\n", result.valid ? "yes" : ("no: " + result.invalidReason).c_str());
+  if (output) std::printf("learned robot: %s\n", output->c_str());
+  return 0;
+}
+
+const bool registered = registerCommand(
+    {"learn", "lifetime learning (ReCoAl, OLPOMDP) of a robot's brain in an arena",
+     "usage: recolab-cli learn ROBOT.json [--arena ARENA] [--goal G] [--episodes N] [--episode-seconds S]\n"
+     "                         [--alpha A] [--beta B] [--reward euclid|steer|sensor] [--seed S]\n"
+     "                         [-o LEARNED.json] [--json]\n\n"
+     "Runs OLPOMDP (thesis Algorithm 4) on ROBOT.json: N episodes of S simulated seconds, each starting from\n"
+     "the arena's start pose with the weights the previous episode ended with; every control step the\n"
+     "eligibility trace z <- beta z + grad(pi)/pi and the weights theta <- theta + alpha r z are updated.\n"
+     "Feed-forward brains use backpropagation (Eqs. 5.1-5.22); recurrent brains the thesis's simplified\n"
+     "per-neuron error. Gains, biases and oscillator parameters are not trained. A brain whose weights are\n"
+     "all zero is not trained (bootstrapping). See docs/learning.md.\n\n"
+     "  --arena ARENA          shipped arena name or JSON file (default open)\n"
+     "  --goal G               goal name in the arena, or X,Y in metres (default: the arena's first goal)\n"
+     "  --episodes N           episodes (default 3000)\n"
+     "  --episode-seconds S    simulated seconds per episode (default 10)\n"
+     "  --alpha A              learning rate (default 0.01)\n"
+     "  --beta B               eligibility-trace discount in (0, 1] (default 0.95)\n"
+     "  --reward R             euclid (Eq. 5.23, -distance to goal), steer (Eq. 5.24), sensor (Eq. 5.25;\n"
+     "                         falls back to steer without IR sensors)   (default euclid)\n"
+     "  --seed S               seed of the per-episode noise streams (default 1)\n"
+     "  -o, --output FILE      write the robot with the learned brain (ReCoLab JSON)\n"
+     "  --json                 print a JSON summary instead of one line per episode: mean reward of the first\n"
+     "                         and last 100 episodes, skipped, valid, episodes per second\n",
+     runLearn});
+
+}  // namespace
+}  // namespace recolab::cli

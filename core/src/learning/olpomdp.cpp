@@ -153,7 +153,7 @@ LearningResult learnImpl(sim::Simulation& sim, const brain::BrainGenome& brain, 
   if (brain::allWeightsZero(brain)) {
     // Thesis §5.1, "bootstrapping": an all-zero network cannot learn usefully; save the time.
     result.skipped = true;
-    result.skipReason = "all connection weights are zero (bootstrapping): learning skipped";
+    result.skipReason = "all connection weights are zero (bootstrapping, thesis §5.1)";
     return result;
   }
   LearningSession session(sim, brain, body, goal, config, seed);

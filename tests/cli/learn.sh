@@ -1,0 +1,105 @@
+#!/usr/bin/env bash
+# End-to-end: recolab-cli learn. Per-episode output, the JSON summary, the learned robot file (weights
+# changed, everything else kept, valid), determinism in the seed, bootstrapping skip, the sensor-reward
+# fallback, and clear errors for bad input. Also checks that `bench learn` runs.
+set -euo pipefail
+
+CLI=${RECOLAB_CLI:?RECOLAB_CLI must point at recolab-cli}
+command -v python3 >/dev/null || { echo "FAIL: python3 is needed to read JSON" >&2; exit 1; }
+WORK=$(mktemp -d "${TMPDIR:-/tmp}/recolab-learn-XXXXXX")
+trap 'rm -rf "$WORK"' EXIT
+cd "$WORK"
+
+fail() { echo "FAIL: $*" >&2; exit 1; }
+expect_contains() { grep -qF -- "$2" <<<"$1" || fail "expected '$2' in: $1"; }
+json_get() { python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); print(eval(sys.argv[2], {"d": d}))' "$@"; }
+
+expect_contains "$("$CLI" learn --help)" "usage: recolab-cli learn"
+
+# A feed-forward robot with motors and a robot without IR sensors.
+"$CLI" random --seed 3 --parts 4:6 --brain ffn -o ffn.json -q
+"$CLI" random --seed 5 --parts 3:3 --brain ffn -o small.json -q
+
+# --- text output: one line per episode ---------------------------------------------------------------
+out=$("$CLI" learn ffn.json --arena open --goal A --episodes 4 --episode-seconds 1 --alpha 0.1 -o learned.json)
+[[ $(grep -c '^episode [0-9]* reward ' <<<"$out") -eq 4 ]] || fail "expected 4 episode lines: $out"
+expect_contains "$out" "valid: yes"
+expect_contains "$out" "learned robot: learned.json"
+[[ -s learned.json ]] || fail "no learned robot written"
+"$CLI" validate -q learned.json || fail "the learned robot does not validate"
+
+# Only the connection weights changed (gains, biases, oscillators and the body are kept).
+python3 - ffn.json learned.json <<'PY' || fail "learned robot differs from the input in more than weights"
+import json, sys
+a, b = (json.load(open(f)) for f in sys.argv[1:3])
+assert a["body"] == b["body"], "body changed"
+assert a["brain"]["neurons"] == b["brain"]["neurons"], "neuron parameters changed"
+ka, kb = a["brain"]["connections"], b["brain"]["connections"]
+assert [(k["src"], k["dest"]) for k in ka] == [(k["src"], k["dest"]) for k in kb], "connection set changed"
+changed = sum(1 for x, y in zip(ka, kb) if x["weight"] != y["weight"])
+assert changed > 0, "no weight changed"
+assert b["provenance"]["origin"] == "learned", b["provenance"]
+PY
+
+# --- JSON summary and determinism --------------------------------------------------------------------
+"$CLI" learn ffn.json --goal 1.0,-1.0 --episodes 6 --episode-seconds 0.5 --reward steer --seed 9 --json -o a.json > s1.json
+"$CLI" learn ffn.json --goal 1.0,-1.0 --episodes 6 --episode-seconds 0.5 --reward steer --seed 9 --json -o b.json > s2.json
+cmp -s a.json b.json || fail "same seed, different learned robots"
+[[ $(json_get s1.json 'd["episodes"]') == 6 ]] || fail "summary episodes: $(cat s1.json)"
+[[ $(json_get s1.json 'd["skipped"]') == False ]] || fail "summary skipped: $(cat s1.json)"
+[[ $(json_get s1.json 'd["valid"]') == True ]] || fail "summary valid: $(cat s1.json)"
+[[ $(json_get s1.json 'd["rewardUsed"]') == steer ]] || fail "summary reward: $(cat s1.json)"
+[[ $(json_get s1.json 'd["episodesPerSecond"] > 0') == True ]] || fail "summary speed: $(cat s1.json)"
+# Steer rewards are 0, -1 or -10 per step: a 0.5 s episode (13 steps at 25 Hz) lies in [-130, 0].
+[[ $(json_get s1.json '-130 <= d["firstMeanReward"] <= 0 and -130 <= d["lastMeanReward"] <= 0') == True ]] ||
+  fail "steer rewards out of range: $(cat s1.json)"
+[[ $(json_get s1.json 'd["goal"]["x"]') == 1.0 ]] || fail "goal X,Y not used: $(cat s1.json)"
+
+# --- bootstrapping: an all-zero brain is not trained -------------------------------------------------
+python3 - ffn.json zero.json <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+for k in r["brain"]["connections"]:
+    k["weight"] = 0.0
+json.dump(r, open(sys.argv[2], "w"))
+PY
+out=$("$CLI" learn zero.json --episodes 3 --episode-seconds 1)
+expect_contains "$out" "learning skipped: all connection weights are zero"
+[[ $("$CLI" learn zero.json --episodes 3 --json | json_get /dev/stdin 'd["skipped"]') == True ]] ||
+  fail "zero brain not reported skipped in JSON"
+
+# --- sensor reward without IR sensors falls back to steer and says so ---------------------------------
+if ! grep -q '"ir_sensor"' small.json; then
+  out=$("$CLI" learn small.json --episodes 1 --episode-seconds 0.5 --reward sensor)
+  expect_contains "$out" "fell back to steer"
+fi
+
+# --- bad input: usage errors exit 2, input errors exit 1, both say what is wrong -----------------------
+bad() {  # bad STATUS FRAGMENT ARGS...
+  local status=$1 fragment=$2
+  shift 2
+  set +e
+  out=$("$CLI" learn "$@" 2>&1)
+  rc=$?
+  set -e
+  [[ $rc -eq $status ]] || fail "learn $*: expected exit status $status, got $rc: $out"
+  expect_contains "$out" "$fragment"
+}
+bad 2 "--beta: must be in (0, 1]" ffn.json --beta 0
+bad 2 "--beta: must be in (0, 1]" ffn.json --beta 1.5
+bad 2 "--alpha: must not be negative" ffn.json --alpha -1
+bad 2 "--episodes: must be at least 1" ffn.json --episodes 0
+bad 2 "unknown reward 'speed'" ffn.json --reward speed
+bad 2 "expected one robot file"
+bad 2 "--episodes" ffn.json --episodes many
+bad 1 "missing.json" missing.json
+bad 1 "goal" ffn.json --goal Z
+echo '{"format": "recolab-robot", "version": 1, "body": {"id": "Core", "type": "core"}, "brain": 7}' > broken.json
+bad 1 "broken.json" broken.json
+
+# --- the benchmark runs and reports its numbers -----------------------------------------------------
+"$CLI" bench learn --episodes 2 --episode-seconds 1 --json > bench.json
+[[ $(json_get bench.json 'd["episodes"] == 2 and d["episodesPerSecond"] > 0 and d["parts"] == 10') == True ]] ||
+  fail "bench learn output: $(cat bench.json)"
+
+echo "learn.sh: all checks passed"

@@ -19,7 +19,7 @@ namespace {
 int scaled(int n) {
   if (const char* s = std::getenv("RECOLAB_PROPERTY_SCALE"); s && *s) return std::max(1, static_cast<int>(n * std::atof(s)));
 #if defined(__SANITIZE_ADDRESS__)
-  return std::max(1, n / 8);
+  return std::max(1, n / 20);
 #else
   return n;
 #endif

@@ -56,7 +56,7 @@ done
 if command -v admesh > /dev/null; then
   for f in "$work"/stl/*.stl; do
     report=$(admesh "$f")
-    for field in "Degenerate facets" "Edges fixed" "Facets removed" "Facets added" "Facets reversed" "Backwards edges"; do
+    for field in "Degenerate facets" "Edges fixed" "Facets removed" "Facets added" "Facets reversed" "Backwards edges" "Normals fixed"; do
       echo "$report" | grep -Eq "^$field +: +0\$" || fail "admesh $(basename "$f"): $field not 0
 $report"
     done

@@ -249,7 +249,7 @@ TEST(HostEquivalence, FeedForwardRandomRobotsMatchNetwork) {
 TEST(HostEquivalence, EightServosThreeSensors) { expectHostEquivalence(ioRobot(8, 3, 31), "io8x3"); }
 
 // Flash (text + data) and RAM (data + bss) of an elf, from avr-size's Berkeley output.
-std::pair<long, long> avrSize(const std::filesystem::path& elf) {
+[[maybe_unused]] std::pair<long, long> avrSize(const std::filesystem::path& elf) {
   const auto [status, out] = test::runCommand("avr-size '" + elf.string() + "'");
   EXPECT_EQ(status, 0) << out;
   std::istringstream in(out);
@@ -269,8 +269,15 @@ TEST(LeonardoBuild, SketchesCompileAndFit) {
   }
   if (!std::filesystem::exists("/usr/share/arduino/Arduino.mk")) GTEST_SKIP() << "arduino-mk not installed";
   // Three sketches (the AVR core compile is the slow part): two random robots, one at the I/O limit.
-  const std::vector<robot::Robot> robots = {randomRobot(41, brain::BrainKind::Recurrent, 2),
-                                            randomRobot(42, brain::BrainKind::FeedForward), ioRobot(8, 3, 43)};
+  // The first seeds from 41 / 42 on whose random robots have motors, so the servo code is compiled in.
+  auto withMotors = [](std::uint64_t seed, brain::BrainKind kind, int hidden) {
+    for (;; ++seed) {
+      robot::Robot r = randomRobot(seed, kind, hidden);
+      if (r.brain.count(brain::Layer::Output) > 0) return r;
+    }
+  };
+  const std::vector<robot::Robot> robots = {withMotors(41, brain::BrainKind::Recurrent, 2),
+                                            withMotors(42, brain::BrainKind::FeedForward, 0), ioRobot(8, 3, 43)};
   for (const auto& r : robots) {
     const std::string name = safeName(r.name);
     const auto dir = test::scratchDir("export-avr-" + name);

@@ -7,6 +7,7 @@
 #include "recolab/body/geometry.hpp"
 #include "recolab/export/cad.hpp"
 #include "recolab/export/export.hpp"
+#include "recolab/robot/robot.hpp"
 #include "support/fixtures.hpp"
 
 namespace recolab::exporter {
@@ -193,6 +194,26 @@ TEST(Assembly, FilesAreClosedAndCleanForAdmesh) {
   EXPECT_LE(t.min[2], -17.75 + 1e-4);
   EXPECT_GE(t.max[0], 20.5 + 51.0 - 1e-4);  // active hinge on the +x face reaches at least 51 mm out
   EXPECT_NEAR(stlVolume(files.assemblyStl), signedVolume(assembledMesh(b)), 1.0);
+}
+
+TEST(Assembly, RandomRobotsExportClosedSolids) {
+  // Random orientations and tilts: the staircased lattice path for pieces and for the fused assembly.
+  for (std::uint64_t seed : {3u, 4u}) {
+    Rng rng(seed);
+    robot::RandomRobotConfig cfg;
+    cfg.minParts = 5;
+    cfg.maxParts = 8;
+    const robot::Robot r = robot::randomRobot(rng, cfg);
+    const auto dir = test::scratchDir("export-cad-random" + std::to_string(seed));
+    const CadFiles files = writeCad(dir, r.body, "r", printedPieces(r.body));
+    for (const auto& f : files.pieces) {
+      test::expectClosedSolid(f);
+      test::expectAdmeshClean(f);
+    }
+    // Branches of a random tree may touch each other, closing a loop: genus is not checked for the fused solid.
+    test::expectClosedSolid(files.assemblyStl, false);
+    test::expectAdmeshClean(files.assemblyStl);
+  }
 }
 
 }  // namespace

@@ -175,7 +175,7 @@ inline void expectAdmeshClean(const std::filesystem::path& file) {
     return std::stod(m[1]);
   };
   for (const char* zero : {"Degenerate facets", "Edges fixed", "Facets removed", "Facets added", "Facets reversed",
-                           "Backwards edges"}) {
+                           "Backwards edges", "Normals fixed"}) {
     EXPECT_EQ(number(zero), 0.0) << zero << "\n" << out;
   }
   EXPECT_EQ(number("Number of parts"), 1.0) << out;

@@ -5,7 +5,8 @@
 /// Pieces follow the simulated geometry (body::partGeometry) so the printed robot is the simulated one:
 /// - fixed brick: one piece, `<robot>-<id>-fixed_brick.stl`;
 /// - parametric joint: one piece (slot plate, knuckle, bar of the evolved length, slot plate turned by
-///   the evolved tilt), clipped to the parent side of its connection face, `<robot>-<id>-parametric_joint.stl`;
+///   the evolved tilt), `<robot>-<id>-parametric_joint.stl`; a knuckle tilted so far that it would reach
+///   behind the connection face (into the parent) is cut at that face within the slot footprint;
 /// - active hinge: two pieces, `-parent` (slot plate + servo frame) and `-child` (the slot plate screwed to
 ///   the servo horn); the servo itself is bought, not printed;
 /// - passive hinge: two pieces, `-parent` and `-child` (slot plate + leaf each).

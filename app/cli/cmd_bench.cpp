@@ -90,12 +90,14 @@ struct Result {
   bool valid = true;
 };
 
-Result measure(const Case& c, const std::string& arenaName, const arena::Arena& arena, double seconds) {
+Result measure(const Case& c, const std::string& arenaName, const arena::Arena& arena, double seconds,
+               int iterations) {
   Result r;
   r.robot = c.robot;
   r.arena = arenaName;
   r.parts = c.parts;
-  const sim::SimConfig config;
+  sim::SimConfig config;
+  config.solverIterations = iterations;
   const double t0 = threadSeconds();
   sim::Simulation s(c.r, arena, config);
   r.buildMicros = (threadSeconds() - t0) * 1e6;
@@ -121,14 +123,16 @@ Result measure(const Case& c, const std::string& arenaName, const arena::Arena& 
 int runSimBench(Args& args) {
   const bool json = args.flag("--json");
   const double seconds = args.number("--seconds", 20.0);
+  const long long iterations = args.integer("--iterations", sim::SimConfig{}.solverIterations);
   finishBench(args);
   if (!(seconds > 0)) throw UsageError("--seconds: must be positive");
+  if (iterations < 1) throw UsageError("--iterations: must be at least 1");
 
   std::vector<Result> results;
   const std::vector<Case> cases = referenceRobots();
   for (const std::string name : {"open", "thesis-obstacles"}) {
     const arena::Arena arena = arena::loadArena(resolveData(name, "arenas", ".json"));
-    for (const auto& c : cases) results.push_back(measure(c, name, arena, seconds));
+    for (const auto& c : cases) results.push_back(measure(c, name, arena, seconds, static_cast<int>(iterations)));
   }
 
   if (json) {
@@ -140,11 +144,14 @@ int runSimBench(Args& args) {
                      {"vsRobogen", r.stepsPerSecond / kRobogenStepsPerSecond}, {"valid", r.valid},
                      {"travelled", r.travelled}});
     }
-    std::cout << Json{{"benchmark", "sim"}, {"seconds", seconds}, {"threads", 1}, {"results", out}}.dump(2) << "\n";
+    const Json doc{{"benchmark", "sim"}, {"seconds", seconds}, {"solverIterations", iterations}, {"threads", 1},
+                   {"results", out}};
+    std::cout << doc.dump(2) << "\n";
     return 0;
   }
-  std::printf("bench sim: %.0f simulated s per case, one thread, CPU time; yardstick RoboGen/ODE %.0f steps/s (17 parts)\n\n",
-              seconds, kRobogenStepsPerSecond);
+  std::printf("bench sim: %.0f simulated s per case, %lld solver iterations, one thread, CPU time; yardstick "
+              "RoboGen/ODE %.0f steps/s (17 parts)\n\n",
+              seconds, iterations, kRobogenStepsPerSecond);
   std::printf("%-18s %-11s %5s %6s %6s %12s %10s %9s %9s %8s\n", "arena", "robot", "parts", "bodies", "motors",
               "steps/s", "x realtime", "reset us", "build us", "vs ODE");
   for (const auto& r : results) {
@@ -181,13 +188,14 @@ int runBench(Args& args) {
 }
 
 const char* kSimUsage =
-    "usage: recolab-cli bench sim [--json] [--seconds S]\n"
+    "usage: recolab-cli bench sim [--json] [--seconds S] [--iterations N]\n"
     "  Physics steps per second and real-time factor of the simulator on one thread, for generated reference\n"
     "  robots of 1, 5, 10 and 15 parts (fixed seeds, random brains; plus examples/walker17.json if shipped),\n"
     "  on the 'open' and 'thesis-obstacles' arenas, with the cost of an episode reset and of building the\n"
     "  world. Each case runs one evaluation of S simulated seconds (default 20), brain and sensors included.\n"
     "  Times are the thread's CPU time, so a loaded machine does not distort them.\n"
-    "  --json   print one JSON object instead of the table\n";
+    "  --iterations N   solver iterations per step (default: the simulator's, 10)\n"
+    "  --json           print one JSON object instead of the table\n";
 
 const bool simRegistered = registerBenchmark({"sim", "simulator steps/s, real-time factor, reset cost", kSimUsage,
                                               runSimBench});

@@ -65,7 +65,8 @@ void AStarFitness::beginAt(double t, double x, double y) {
 }
 
 bool AStarFitness::observePose(double t, double x, double y) {
-  if (reached_) return false;
+  // Nothing left to learn once the goal is reached or a precheck has decided the score.
+  if (reached_ || !precheckReason_.empty()) return false;
   const double moved = std::hypot(x - lastX_, y - lastY_);
   double dt = t - lastT_;
   if (!(dt > 0.0)) dt = context_.controlPeriod;
@@ -94,7 +95,7 @@ bool AStarFitness::observePose(double t, double x, double y) {
 }
 
 void AStarFitness::replanFrom(double x, double y) {
-  if (!planner_) return;
+  if (!planner_ || !plan_.found) return;  // a precheck already decided the score
   const planning::Cell goal = plan_.cells.back();
   planning::Cell here = grid_->cellAt(x, y);
   here.col = std::clamp(here.col, 0, grid_->cols() - 1);

@@ -186,6 +186,10 @@ TEST(AStarFitness, TooManyPartsScoresZeroBeforeSimulating) {
   ASSERT_EQ(pre->terms.size(), 5u);
   for (const auto& [name, value] : pre->terms) EXPECT_DOUBLE_EQ(value, 0.0) << name;
   EXPECT_NE(f.precheckReason().find("16 parts"), std::string::npos) << f.precheckReason();
+  // Simulated anyway: it asks to stop at once and still scores 0.
+  f.beginAt(0.0, 0.0, 0.0);
+  EXPECT_FALSE(f.observePose(kDt, 0.5, 0.5));
+  EXPECT_EQ(f.score(), *pre);
   ctx.parts = 15;
   EXPECT_FALSE(AStarFitness(ctx, thesis()).precheck().has_value());
   // The improved variant keeps large robots (maxParts <= 0: no limit).

@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "cli.hpp"
+#include "mpi_support.hpp"
 #include "recolab/common/error.hpp"
 #include "recolab/common/paths.hpp"
 
@@ -182,8 +183,13 @@ int main(int argc, char** argv) {
       return 0;
     }
   }
-  Args parsed(name, args);
+  // Whatever way the command ends, MPI workers are released (they would otherwise wait forever).
+  struct MpiGuard {
+    ~MpiGuard() { stopMpi(); }
+  } mpiGuard;
   try {
+    if (auto workerExit = startMpiIfRequested(name, args, &argc, &argv)) return *workerExit;
+    Args parsed(name, args);
     return cmd.run(parsed);
   } catch (const UsageError& e) {
     std::cerr << "recolab-cli " << name << ": " << e.what() << "\n\n" << cmd.usage;

@@ -109,8 +109,9 @@ class MpiExecutor final : public evolution::Executor {
     int finished = 0;
 
     while (finished < total) {
-      if (control_ && control_->stop.load()) return;  // the evolver discards the unfinished generation
-      const bool paused = control_ && control_->pause.load();
+      evolution::RunControl* ctl = control();
+      if (ctl && ctl->stop.load()) return;  // the evolver discards the unfinished generation
+      const bool paused = ctl && ctl->pause.load();
 
       // Hand out work: each live worker holds up to inFlight tasks.
       for (std::size_t w = 1; w < workers_.size() && !paused; ++w) {
@@ -192,8 +193,6 @@ class MpiExecutor final : public evolution::Executor {
     sends_.reap();
   }
 
-  void setControl(evolution::RunControl* control) { control_ = control; }
-
  private:
   int liveWorkers() const {
     int n = 0;
@@ -209,7 +208,6 @@ class MpiExecutor final : public evolution::Executor {
   std::vector<WorkerState> workers_;
   SendQueue sends_;
   std::uint64_t nextTask_ = 1;
-  evolution::RunControl* control_ = nullptr;
 };
 
 // The worker's evaluation pool: tasks in, result texts out; MPI stays on the main thread (FUNNELED).
@@ -384,4 +382,15 @@ double measureMessageRoundTrip(int rounds) {
   return secondsSince(start) / (rounds * (size() - 1));
 }
 
+}  // namespace recolab::mpi
+
+namespace recolab::mpi {
+void registerMpiExecutor(const MpiOptions& options) {
+  evolution::registerExecutor("mpi", [options](int threads) {
+    MpiOptions o = options;
+    if (threads > 0) o.workerThreads = threads;
+    o.inFlight = std::max(o.inFlight, o.workerThreads);
+    return makeMpiExecutor(o);
+  });
+}
 }  // namespace recolab::mpi

@@ -14,7 +14,6 @@
 #include <memory>
 #include <string>
 
-#include "recolab/evolution/evolver.hpp"
 #include "recolab/evolution/executor.hpp"
 
 namespace recolab::mpi {
@@ -43,4 +42,10 @@ int runWorker(const MpiOptions& options);
 /// Benchmark helper: round-trip time (s) of an empty task message to each worker, averaged over `rounds`.
 double measureMessageRoundTrip(int rounds);
 
+}  // namespace recolab::mpi
+
+namespace recolab::mpi {
+/// Registers the "mpi" executor with evolution::makeExecutor, using `options` (thread count from the factory's
+/// argument overrides workerThreads).
+void registerMpiExecutor(const MpiOptions& options);
 }  // namespace recolab::mpi

@@ -1,0 +1,76 @@
+#!/usr/bin/env bash
+# The MPI executor (issue 8): with mpirun -np 3 on localhost a small experiment gives a database identical to the
+# threaded run's; a worker killed mid-run (SIGKILL) is detected by the evaluation timeout, its robots are
+# re-queued, and the run completes with the same results; `bench mpi` reports throughput and message cost.
+set -euo pipefail
+
+CLI=${RECOLAB_CLI:?RECOLAB_CLI must point at recolab-cli}
+command -v mpirun >/dev/null || { echo "FAIL: mpirun (openmpi-bin) is needed" >&2; exit 1; }
+command -v sqlite3 >/dev/null || { echo "FAIL: the sqlite3 command-line tool is needed" >&2; exit 1; }
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+# Keep OpenMPI on shared memory within this machine.
+export OMPI_MCA_btl=self,vader OMPI_MCA_btl_vader_single_copy_mechanism=none
+WORK=$(mktemp -d "${TMPDIR:-/tmp}/recolab-mpi-XXXXXX")
+trap 'pkill -9 -f "$WORK" 2>/dev/null || true; rm -rf "$WORK"' EXIT
+cd "$WORK"
+fail() { echo "FAIL: $*" >&2; exit 1; }
+
+GENERATIONS=8
+cat > exp.json <<JSON
+{"name": "mpi-tiny", "seed": 11,
+ "ea": {"mu": 6, "lambda": 6, "generations": $GENERATIONS},
+ "body": {"minParts": 3, "maxParts": 8},
+ "sim": {"seconds": 4.0},
+ "arena": "open", "goal": "A", "fitness": {"name": "goal"}}
+JSON
+
+dump() {
+  sqlite3 "$1" "SELECT id, generation, parents, operators, origin, genome, fitness, terms, reached_goal, reach_time,
+                       valid, reason, fitness_before, fitness_after, learning, hex(episode_rewards) FROM robots ORDER BY id;
+                SELECT * FROM populations ORDER BY generation, rank;
+                SELECT generation, best, mean, stddev, worst, diversity, inbreeding, evaluations, invalid
+                  FROM generations ORDER BY generation;
+                SELECT * FROM run_state;"
+}
+
+# Reference: the threaded executor, one thread.
+"$CLI" evolve exp.json --threads 1 -o "$WORK/threads.db" > threads.log
+dump threads.db > threads.dump
+[[ -s threads.dump ]] || fail "empty reference dump"
+
+# Three ranks (two workers) on two cores.
+mpirun --oversubscribe -np 3 "$CLI" evolve "$WORK/exp.json" --executor mpi -o "$WORK/mpi.db" > mpi.log 2>&1 \
+  || { cat mpi.log; fail "mpirun evolve failed"; }
+grep -q "MPI executor with 2 worker" mpi.log || { cat mpi.log; fail "the MPI executor did not start with 2 workers"; }
+dump mpi.db > mpi.dump
+diff -q threads.dump mpi.dump >/dev/null || { diff threads.dump mpi.dump | head -20; fail "MPI database differs from the threaded one"; }
+echo "ok: mpirun -np 3 gives the threaded run's database"
+
+# A worker killed mid-run: the survivors (and rank 0 if needed) finish the run with identical results.
+mpirun --oversubscribe --enable-recovery -np 3 "$CLI" evolve "$WORK/exp.json" --executor mpi --eval-timeout 3 \
+  -o "$WORK/killed.db" > killed.log 2>&1 &
+job=$!
+victim=""
+for _ in $(seq 1 300); do
+  for pid in $(pgrep -f "recolab-cli evolve $WORK/exp.json" || true); do
+    if tr '\0' '\n' < "/proc/$pid/environ" 2>/dev/null | grep -qx "OMPI_COMM_WORLD_RANK=2"; then victim=$pid; fi
+  done
+  gen=-1
+  [[ -s "$WORK/killed.db" ]] && gen=$(sqlite3 -readonly "$WORK/killed.db" "SELECT generation FROM run_state" 2>/dev/null || echo -1)
+  [[ -n "$victim" && "${gen:--1}" -ge 0 ]] && break
+  sleep 0.1
+done
+[[ -n "$victim" ]] || { kill $job 2>/dev/null; cat killed.log; fail "could not find worker rank 2"; }
+kill -9 "$victim" || { wait $job; cat killed.log; fail "worker rank 2 ended before it could be killed"; }
+echo "killed worker rank 2 (pid $victim) during generation $((gen + 1))"
+wait $job || { cat killed.log; fail "the run did not survive a killed worker"; }
+grep -q "declared lost" killed.log || { cat killed.log; fail "the lost worker was not reported"; }
+dump killed.db > killed.dump
+diff -q threads.dump killed.dump >/dev/null || { diff threads.dump killed.dump | head -20; fail "results changed after a worker was killed"; }
+echo "ok: a killed worker is detected, its robots re-queued, results identical"
+
+# Benchmark runs and reports the message cost.
+out=$(mpirun --oversubscribe -np 2 "$CLI" bench mpi --robots 4 --seconds 1 --json 2>/dev/null | tail -1)
+python3 -c 'import json,sys; d=json.loads(sys.argv[1]); assert d["workers"] == 1 and d["messageRoundTrip"] > 0 and d["evaluationsPerSecond"] > 0, d' "$out" \
+  || fail "bench mpi output: $out"
+echo "ok: bench mpi: $out"

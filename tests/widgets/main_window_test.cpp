@@ -1,0 +1,155 @@
+// The main window: a run started from the run panel fills the population and generation tables; selecting
+// a robot reaches the inspector; closing during a run asks, then stops cleanly and leaves a readable
+// database; opening that database shows its history; `recolab --screenshot` writes a PNG with real content.
+
+#include <QCoreApplication>
+#include <QDir>
+#include <QImage>
+#include <QProcess>
+#include <QPushButton>
+#include <QSignalSpy>
+#include <QTableWidget>
+#include <QTemporaryDir>
+#include <QtTest>
+
+#include <set>
+
+#include "generation_table.hpp"
+#include "main_window.hpp"
+#include "parameter_editor.hpp"
+#include "population_table.hpp"
+#include "run_panel.hpp"
+
+using recolab::widgets::MainWindow;
+
+namespace {
+
+constexpr int kRunTimeoutMs = 120'000;
+constexpr int kMinColours = 16;  // a rendered window has many shades; a blank or failed grab has a few
+
+recolab::evolution::Experiment tinyExperiment(int generations) {
+  recolab::evolution::Experiment e;
+  e.name = "tiny";
+  e.seed = 11;
+  e.ea.mu = 3;
+  e.ea.lambda = 3;
+  e.ea.generations = generations;
+  e.body.minParts = 2;
+  e.body.maxParts = 4;
+  e.sim.seconds = 1.0;
+  e.fitness.name = "distance";
+  return e;
+}
+
+int distinctColours(const QImage& image) {
+  std::set<QRgb> colours;
+  for (int y = 0; y < image.height(); y += 3)
+    for (int x = 0; x < image.width(); x += 3) colours.insert(image.pixel(x, y));
+  return static_cast<int>(colours.size());
+}
+
+class MainWindowTest : public QObject {
+  Q_OBJECT
+
+ private slots:
+  void initTestCase() {
+    QCoreApplication::setOrganizationName(QStringLiteral("ReCoLab-test"));  // keep the user's recent files
+    QCoreApplication::setApplicationName(QStringLiteral("main_window_test"));
+  }
+
+  void runFillsTablesAndCloseStopsCleanly() {
+    QTemporaryDir dir;
+    const QString db = dir.filePath(QStringLiteral("gui-run.db"));
+    MainWindow window;
+    window.show();
+    window.parameterEditor()->setExperiment(tinyExperiment(1000));  // far more than we let it run
+    window.controller().setThreads(1);
+    window.runPanel()->setDatabaseFile(db);
+    QVERIFY(window.runPanel()->startRun());
+    QTRY_VERIFY_WITH_TIMEOUT(window.generationTable()->rowCount() >= 2, kRunTimeoutMs);
+
+    QTableWidget* table = window.populationTable()->table();
+    QCOMPARE(table->rowCount(), 3);  // μ robots
+    QVERIFY(!table->item(0, 2)->text().isEmpty());  // fitness shown
+    table->selectRow(1);
+    const quint64 id = table->item(1, 0)->data(Qt::DisplayRole).toULongLong();
+    QCOMPARE(window.selectedRobot(), id);
+
+    // Declining keeps the window and the run.
+    int asked = 0;
+    window.setCloseConfirmation([&] { ++asked; return false; });
+    QVERIFY(!window.close());
+    QCOMPARE(asked, 1);
+    QVERIFY(window.isVisible());
+    QVERIFY(window.controller().active());
+
+    // Accepting stops the run cleanly; the window closes once the worker has ended.
+    window.setCloseConfirmation([&] { ++asked; return true; });
+    QVERIFY(!window.close());  // not yet: the run must end first
+    QCOMPARE(asked, 2);
+    QTRY_VERIFY_WITH_TIMEOUT(!window.controller().active(), kRunTimeoutMs);
+    QTRY_VERIFY_WITH_TIMEOUT(!window.isVisible(), 5000);
+
+    const recolab::widgets::RunHistory history = recolab::widgets::readRunHistory(db);
+    QCOMPARE(history.status, QStringLiteral("stopped"));
+    QVERIFY(history.state.generation >= 1);
+    QCOMPARE(static_cast<int>(history.stats.size()), history.state.generation + 1);
+    QCOMPARE(history.population.size(), std::size_t{3});
+
+    // Opening the stopped run shows its history and offers to continue it.
+    MainWindow viewer;
+    viewer.show();
+    QVERIFY(viewer.openFile(db));
+    QTRY_VERIFY_WITH_TIMEOUT(!viewer.loading(), 10000);
+    QCOMPARE(viewer.generationTable()->rowCount(), static_cast<int>(history.stats.size()));
+    QCOMPARE(viewer.populationTable()->table()->rowCount(), 3);
+    QCOMPARE(viewer.selectedRobot(), static_cast<quint64>(history.population.front().robot.provenance.id));
+  }
+
+  void grabbedViewsHaveContent() {
+    MainWindow window;
+    window.resize(1280, 800);
+    window.show();
+    window.newFromPreset(QStringLiteral("default"));
+    for (const char* view : {"arena", "parameters", "population"}) {
+      QVERIFY(window.showView(QString::fromLatin1(view)));
+      QTest::qWait(50);
+      const QImage image = window.grab().toImage();
+      QVERIFY(!image.isNull());
+      QVERIFY2(distinctColours(image) >= kMinColours, view);
+    }
+    QVERIFY(!window.showView(QStringLiteral("nonsense")));
+  }
+
+  void screenshotCommandWritesPng() {
+    // The recolab executable sits next to the tests' build directory (build/app/recolab).
+    const QString exe = QDir(QCoreApplication::applicationDirPath()).filePath(QStringLiteral("../app/recolab"));
+    QVERIFY2(QFileInfo::exists(exe), "build the 'recolab' target before running this test");
+    QTemporaryDir dir;
+    const QString png = dir.filePath(QStringLiteral("arena.png"));
+    QProcess process;
+    QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
+    if (!env.contains(QStringLiteral("DISPLAY")) && !env.contains(QStringLiteral("QT_QPA_PLATFORM")))
+      env.insert(QStringLiteral("QT_QPA_PLATFORM"), QStringLiteral("offscreen"));
+    process.setProcessEnvironment(env);
+    process.start(exe, {QStringLiteral("--view"), QStringLiteral("arena"), QStringLiteral("--screenshot"), png});
+    QVERIFY(process.waitForFinished(kRunTimeoutMs));
+    QVERIFY2(process.exitCode() == 0, process.readAllStandardError().constData());
+    const QImage image(png);
+    QVERIFY(!image.isNull());
+    QVERIFY(image.width() > 100 && image.height() > 100);
+    QVERIFY(distinctColours(image) >= kMinColours);
+
+    // A bad view name is a usage error.
+    QProcess bad;
+    bad.setProcessEnvironment(env);
+    bad.start(exe, {QStringLiteral("--view"), QStringLiteral("nonsense"), QStringLiteral("--screenshot"), png});
+    QVERIFY(bad.waitForFinished(kRunTimeoutMs));
+    QCOMPARE(bad.exitCode(), 2);
+  }
+};
+
+}  // namespace
+
+QTEST_MAIN(MainWindowTest)
+#include "main_window_test.moc"

@@ -1,0 +1,191 @@
+// RunController on a tiny experiment (μ = λ = 2, 3 generations, 1 s evaluations): start, pause (no new
+// evaluations while paused), resume, stop; the GUI thread's event loop is never blocked for more than
+// 100 ms meanwhile; the database after stop is readable and consistent, and continuing it gives the same
+// statistics as an uninterrupted run with the same seed.
+
+#include <QElapsedTimer>
+#include <QSignalSpy>
+#include <QTemporaryDir>
+#include <QTimer>
+#include <QtTest>
+
+#include <set>
+
+#include "recolab/evolution/experiment.hpp"
+#include "run_controller.hpp"
+
+using recolab::widgets::GenerationSnapshotPtr;
+using recolab::widgets::RunController;
+
+namespace {
+
+constexpr int kMaxBlockedMs = 100;   // the brief's responsiveness budget for the GUI thread
+constexpr int kProbeIntervalMs = 5;  // how often the probe timer wants to run
+constexpr int kRunTimeoutMs = 120'000;
+
+recolab::evolution::Experiment tinyExperiment() {
+  recolab::evolution::Experiment e;
+  e.name = "tiny";
+  e.seed = 7;
+  e.ea.mu = 2;
+  e.ea.lambda = 2;
+  e.ea.generations = 3;
+  e.body.minParts = 2;
+  e.body.maxParts = 4;
+  e.sim.seconds = 1.0;
+  e.fitness.name = "distance";
+  e.learning.enabled = false;
+  return e;
+}
+
+// Measures the longest gap between consecutive runs of a fast timer on the GUI thread.
+class LatencyProbe {
+ public:
+  LatencyProbe() {
+    timer_.setInterval(kProbeIntervalMs);
+    QObject::connect(&timer_, &QTimer::timeout, [this] {
+      worst_ = std::max(worst_, clock_.restart());
+    });
+    clock_.start();
+    timer_.start();
+  }
+  qint64 worstGapMs() const { return worst_; }
+
+ private:
+  QTimer timer_;
+  QElapsedTimer clock_;
+  qint64 worst_ = 0;
+};
+
+class RunControllerTest : public QObject {
+  Q_OBJECT
+
+ private slots:
+  void startPauseResumeStopKeepsGuiResponsive() {
+    QTemporaryDir dir;
+    const QString db = dir.filePath(QStringLiteral("run.db"));
+    RunController controller;
+    controller.setThreads(1);  // leave a core for the GUI thread on small machines
+    QSignalSpy progress(&controller, &RunController::progress);
+    QSignalSpy generations(&controller, &RunController::generationFinished);
+    QSignalSpy finished(&controller, &RunController::finished);
+    LatencyProbe probe;
+
+    QString error;
+    QVERIFY2(controller.start(tinyExperiment(), db, false, &error), qPrintable(error));
+    QVERIFY(!controller.start(tinyExperiment(), db, true, &error));  // one run at a time
+    QCOMPARE(controller.state(), RunController::State::Running);
+
+    // Paused: evaluations already running finish, then nothing new starts.
+    controller.pause();
+    QCOMPARE(controller.state(), RunController::State::Paused);
+    QTest::qWait(1500);
+    const qsizetype progressWhilePaused = progress.count();
+    const qsizetype generationsWhilePaused = generations.count();
+    QTest::qWait(1000);
+    QCOMPARE(progress.count(), progressWhilePaused);
+    QCOMPARE(generations.count(), generationsWhilePaused);
+    QVERIFY(finished.isEmpty());
+
+    controller.resumeRun();
+    QCOMPARE(controller.state(), RunController::State::Running);
+    QTRY_VERIFY_WITH_TIMEOUT(generations.count() >= 1 || !finished.isEmpty(), kRunTimeoutMs);
+    controller.stop();
+    QVERIFY(controller.waitForFinished(kRunTimeoutMs));
+    QCOMPARE(finished.count(), 1);
+    QVERIFY2(finished.first().at(1).toString().isEmpty(), qPrintable(finished.first().at(1).toString()));
+    const int last = finished.first().at(0).toInt();
+    QVERIFY(last >= 0 && last <= 3);
+    QCOMPARE(controller.state(), RunController::State::Idle);
+
+    // Snapshots arrive in order, one per committed generation, with the ranked population.
+    QCOMPARE(generations.count(), last + 1);
+    for (int g = 0; g < generations.count(); ++g) {
+      const auto snapshot = generations.at(g).at(0).value<GenerationSnapshotPtr>();
+      QCOMPARE(snapshot->stats.generation, g);
+      QCOMPARE(snapshot->population.size(), std::size_t{2});
+      QVERIFY(snapshot->population[0].result.score.fitness >= snapshot->population[1].result.score.fitness);
+      QVERIFY(!snapshot->newRobots.empty());
+    }
+    QVERIFY(!progress.isEmpty());
+    const QList<QVariant> lastProgress = progress.last();
+    QVERIFY(lastProgress.at(1).toInt() <= lastProgress.at(2).toInt());  // done ≤ total
+
+    // The database is readable and consistent with what the GUI was told.
+    const recolab::widgets::RunHistory history = recolab::widgets::readRunHistory(db);
+    QCOMPARE(history.state.generation, last);
+    QCOMPARE(static_cast<int>(history.stats.size()), last + 1);
+    for (int g = 0; g <= last; ++g) {
+      QCOMPARE(history.stats[static_cast<std::size_t>(g)].generation, g);
+      QVERIFY(history.stats[static_cast<std::size_t>(g)] ==
+              generations.at(g).at(0).value<GenerationSnapshotPtr>()->stats);
+    }
+    QCOMPARE(history.population.size(), std::size_t{2});
+    std::set<std::uint64_t> ids;
+    for (const auto& r : history.robots) ids.insert(r.robot.provenance.id);
+    for (const auto& r : history.population) QVERIFY(ids.count(r.robot.provenance.id) == 1);
+    QVERIFY(history.status == QLatin1String("stopped") || history.status == QLatin1String("finished"));
+
+    qInfo("worst GUI event-loop gap during the run: %lld ms", static_cast<long long>(probe.worstGapMs()));
+    QVERIFY2(probe.worstGapMs() < kMaxBlockedMs, "the GUI thread was blocked for too long");
+  }
+
+  void continuedRunMatchesUninterruptedRun() {
+    QTemporaryDir dir;
+    const QString interrupted = dir.filePath(QStringLiteral("interrupted.db"));
+    const QString straight = dir.filePath(QStringLiteral("straight.db"));
+    RunController controller;
+    controller.setThreads(1);
+    LatencyProbe probe;
+
+    // Stop right after the first generation, then continue to the end.
+    QSignalSpy generations(&controller, &RunController::generationFinished);
+    connect(&controller, &RunController::generationFinished, &controller, [&] { controller.stop(); });
+    QVERIFY(controller.start(tinyExperiment(), interrupted, false));
+    QVERIFY(controller.waitForFinished(kRunTimeoutMs));
+    controller.disconnect(&controller);
+    const recolab::widgets::RunHistory partial = recolab::widgets::readRunHistory(interrupted);
+    QVERIFY(partial.state.generation >= 0);
+    QSignalSpy finished(&controller, &RunController::finished);
+    QVERIFY(controller.resume(interrupted));
+    QVERIFY(controller.waitForFinished(kRunTimeoutMs));
+    QCOMPARE(finished.count(), 1);
+    QCOMPARE(finished.first().at(0).toInt(), 3);
+
+    QVERIFY(controller.start(tinyExperiment(), straight, false));
+    QVERIFY(controller.waitForFinished(kRunTimeoutMs));
+
+    const recolab::widgets::RunHistory a = recolab::widgets::readRunHistory(interrupted);
+    const recolab::widgets::RunHistory b = recolab::widgets::readRunHistory(straight);
+    QCOMPARE(a.status, QStringLiteral("finished"));
+    QCOMPARE(a.stats.size(), std::size_t{4});
+    QVERIFY(a.stats == b.stats);  // everything but wall-clock seconds
+    QCOMPARE(a.population.size(), b.population.size());
+    for (std::size_t i = 0; i < a.population.size(); ++i) QVERIFY(a.population[i].robot == b.population[i].robot);
+    QVERIFY2(probe.worstGapMs() < kMaxBlockedMs, "the GUI thread was blocked for too long");
+  }
+
+  void loadReportsHistoryAndBadFiles() {
+    QTemporaryDir dir;
+    const QString db = dir.filePath(QStringLiteral("run.db"));
+    RunController controller;
+    controller.setThreads(1);
+    QVERIFY(controller.start(tinyExperiment(), db, false));
+    QVERIFY(controller.waitForFinished(kRunTimeoutMs));
+    QSignalSpy loaded(&controller, &RunController::historyLoaded);
+    QSignalSpy failed(&controller, &RunController::loadFailed);
+    controller.load(db);
+    QTRY_COMPARE_WITH_TIMEOUT(loaded.count(), 1, 10000);
+    const auto history = loaded.first().at(0).value<recolab::widgets::RunHistoryPtr>();
+    QCOMPARE(history->stats.size(), std::size_t{4});
+    QCOMPARE(history->experiment.ea.mu, 2);
+    controller.load(dir.filePath(QStringLiteral("missing.db")));
+    QTRY_COMPARE_WITH_TIMEOUT(failed.count(), 1, 10000);
+    QVERIFY(!failed.first().at(1).toString().isEmpty());
+  }
+};
+
+}  // namespace
+
+QTEST_MAIN(RunControllerTest)
+#include "run_controller_test.moc"

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <csignal>
+#include <filesystem>
 #include <cstdio>
 #include <iostream>
 
@@ -164,6 +165,10 @@ int runEvolve(Args& args) {
   if (!preset && pos.size() != 1) throw UsageError("expected one experiment file (or --preset NAME)");
   if (!output) throw UsageError("-o RUN.db is required");
   if (threads < 0) throw UsageError("--threads: must not be negative");
+
+  if (!force && std::filesystem::exists(*output))
+    throw Error(*output + ": already exists; use --force to overwrite it, or 'recolab-cli resume " + *output +
+                "' to continue that run");
 
   evolution::Experiment e = preset ? evolution::loadPreset(*preset) : evolution::loadExperiment(pos[0]);
   if (arenaName) {

@@ -76,6 +76,7 @@ namespace {
 // Graph indices in the fitness plot.
 constexpr int kBest = 0, kMean = 1, kWorst = 2, kBandHigh = 3, kBandLow = 4;
 constexpr int kBandAlpha = 60;  ///< opacity of the ±1 std band (0..255)
+constexpr double kRangeMargin = 1.08;  ///< y range shown / data range
 }  // namespace
 
 FitnessPlot::FitnessPlot(QWidget* parent) : QWidget(parent) {
@@ -174,13 +175,17 @@ void FitnessPlot::appendData(const evolution::GenerationStats& s, const fitness:
 
 void FitnessPlot::queueReplot() {
   // Rescaling is linear in the points shown; drawing is deferred to the event loop and coalesced.
-  fitness_->rescaleAxes();
-  terms_->rescaleAxes();
+  for (QCustomPlot* p : {fitness_, terms_}) {
+    p->rescaleAxes();
+    // A little headroom so lines on the range's edge stay visible.
+    p->yAxis->scaleRange(kRangeMargin, p->yAxis->range().center());
+  }
   fitness_->replot(QCustomPlot::rpQueuedReplot);
   terms_->replot(QCustomPlot::rpQueuedReplot);
 }
 
 bool FitnessPlot::exportPng(const QString& file) {
+  if (layout()) layout()->activate();  // a never-shown widget has not been laid out yet
   fitness_->replot();
   terms_->replot();
   return plotutil::saveWidgetPng(*this, file);

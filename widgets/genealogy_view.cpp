@@ -193,6 +193,10 @@ void GenealogyView::rebuild() {
                          .arg(r.result.score.fitness, 0, 'g', 5)
                          .arg(QString::fromStdString(r.robot.provenance.origin)));
   }
+  auto* legend = scene_->addSimpleText(tr("fill: fitness, blue = lowest shown (%1) … red = highest (%2); bold ring: selected")
+                                           .arg(lo, 0, 'g', 4)
+                                           .arg(hi, 0, 'g', 4));
+  legend->setPos(0.0, rows.begin()->first * kRowSpacing - kRowSpacing);
   scene_->setSceneRect(scene_->itemsBoundingRect().adjusted(-20, -20, 20, 20));
   view_->centerOn(nodePositions_[selected_]);
 }

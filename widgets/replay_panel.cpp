@@ -26,8 +26,10 @@ constexpr int kDefaultSpeedIndex = 2;  ///< 1×
 }  // namespace
 
 QColor ReplayPanel::robotColour(int i) {
-  // The main robot in orange, comparisons in the plot palette after it.
-  return i == 0 ? QColor(255, 140, 20) : plotutil::paletteColor(i - 1);
+  // The main robot in orange; comparisons in colours far from it and from the scene's (goal green,
+  // obstacle purple, floor grey).
+  static constexpr std::array<QRgb, 4> kComparison{0xff0072b2, 0xffcc79a7, 0xff56b4e9, 0xfff0e442};
+  return i == 0 ? QColor(255, 140, 20) : QColor::fromRgb(kComparison[static_cast<std::size_t>(i - 1) % kComparison.size()]);
 }
 
 ReplayPanel::ReplayPanel(QWidget* parent) : QWidget(parent) {

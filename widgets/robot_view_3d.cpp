@@ -1,9 +1,11 @@
 #include "robot_view_3d.hpp"
 
+#include <QElapsedTimer>
 #include <QKeyEvent>
 #include <QMouseEvent>
 #include <QWheelEvent>
 #include <algorithm>
+#include <cmath>
 #include <osg/Geode>
 #include <osg/Geometry>
 #include <osg/Group>
@@ -126,12 +128,13 @@ void RobotView3D::setTrailCount(int index, int count) {
   update();
 }
 
-void RobotView3D::homeCamera() {
+void RobotView3D::homeCamera() { focusOn(0.0, 0.0, std::hypot(arena_.sizeX, arena_.sizeY) / 2.0); }
+
+void RobotView3D::focusOn(double x, double y, double radius) {
   auto* manipulator = static_cast<osgGA::TrackballManipulator*>(viewer_->getCameraManipulator());
-  const double diagonal = std::hypot(arena_.sizeX, arena_.sizeY);
-  const double distance = kHomeDistanceFactor * diagonal;
-  const osg::Vec3d centre(0.0, 0.0, 0.0);
-  const osg::Vec3d eye(0.0, -distance, kHomeElevation * distance);
+  const double distance = 2.0 * kHomeDistanceFactor * radius;
+  const osg::Vec3d centre(x, y, 0.0);
+  const osg::Vec3d eye = centre + osg::Vec3d(0.0, -distance, kHomeElevation * distance);
   manipulator->setHomePosition(eye, centre, osg::Vec3d(0, 0, 1));
   manipulator->home(0.0);
   update();
@@ -150,8 +153,11 @@ void RobotView3D::resizeGL(int w, int h) {
 }
 
 void RobotView3D::paintGL() {
+  QElapsedTimer clock;
+  clock.start();
   viewer_->frame();
   ++frames_;
+  paintSeconds_ += static_cast<double>(clock.nsecsElapsed()) * 1e-9;
 }
 
 int RobotView3D::osgButton(Qt::MouseButton button, Qt::KeyboardModifiers modifiers) const {

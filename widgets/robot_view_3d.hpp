@@ -45,10 +45,14 @@ class RobotView3D : public QOpenGLWidget {
   /// The trajectory trail of robot `index` (world points, m), drawn in its colour up to `count` points.
   void setTrail(int index, const std::vector<sim::CorePose>& points, int count);
   void setTrailCount(int index, int count);
-  /// Points the camera at the whole arena from above and behind.
+  /// Points the camera at the whole arena from above and behind (also the home of the space key).
   void homeCamera();
+  /// Points the camera at (x, y) on the floor (m), from a distance that shows a circle of `radius` m.
+  void focusOn(double x, double y, double radius);
   /// Frames rendered so far (for tests and frame-rate measurement).
   long long framesRendered() const { return frames_; }
+  /// Wall-clock seconds spent inside paintGL (OSG cull + draw submission) over all frames so far.
+  double paintSeconds() const { return paintSeconds_; }
 
  protected:
   void initializeGL() override;
@@ -72,6 +76,7 @@ class RobotView3D : public QOpenGLWidget {
   std::vector<RobotView3DRobot> robots_;
   arena::Arena arena_;
   long long frames_ = 0;
+  double paintSeconds_ = 0.0;
 };
 
 }  // namespace recolab::widgets

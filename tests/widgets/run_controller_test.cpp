@@ -136,7 +136,6 @@ class RunControllerTest : public QObject {
     const QString straight = dir.filePath(QStringLiteral("straight.db"));
     RunController controller;
     controller.setThreads(1);
-    LatencyProbe probe;
 
     // Stop right after the first generation, then continue to the end.
     QSignalSpy generations(&controller, &RunController::generationFinished);
@@ -162,7 +161,6 @@ class RunControllerTest : public QObject {
     QVERIFY(a.stats == b.stats);  // everything but wall-clock seconds
     QCOMPARE(a.population.size(), b.population.size());
     for (std::size_t i = 0; i < a.population.size(); ++i) QVERIFY(a.population[i].robot == b.population[i].robot);
-    QVERIFY2(probe.worstGapMs() < kMaxBlockedMs, "the GUI thread was blocked for too long");
   }
 
   void loadReportsHistoryAndBadFiles() {

@@ -2,6 +2,8 @@
 // the learner), the learner's own cost per control step, and the projection for the thesis's budget of
 // 3000 episodes x 10 s per robot.
 
+#include <time.h>
+
 #include <chrono>
 #include <cstdio>
 #include <iostream>
@@ -21,6 +23,14 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// CPU time of this thread, s: on a shared machine wall time also counts other processes' turns on the core,
+// so the per-core figures below use CPU time (wall time is reported beside it).
+double threadCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
 
 // Same reference seed as `bench sim`, so both benchmarks time the same generated robots.
 constexpr std::uint64_t kReferenceSeed = 20260101;
@@ -64,7 +74,9 @@ int runLearnBench(Args& args) {
   // 1. The whole learning loop: physics, sensors, network, score, trace and update, reward.
   const std::uint64_t before = sim.physicsSteps();
   const auto t0 = Clock::now();
+  const double c0 = threadCpuSeconds();
   const learning::LearningResult result = learning::learn(sim, robot, goal, config, 1);
+  const double learnCpu = threadCpuSeconds() - c0;
   const double learnWall = secondsSince(t0);
   const auto learnSteps = static_cast<double>(sim.physicsSteps() - before);
 
@@ -72,12 +84,12 @@ int runLearnBench(Args& args) {
   sim::EvaluateOptions plain;
   plain.seconds = episodeSeconds;
   const std::uint64_t before2 = sim.physicsSteps();
-  const auto t1 = Clock::now();
+  const double c1 = threadCpuSeconds();
   for (long long e = 0; e < episodes; ++e) {
     plain.seed = static_cast<std::uint64_t>(e + 1);
     sim::runEpisode(sim, robot.brain, plain);
   }
-  const double plainWall = secondsSince(t1);
+  const double plainCpu = threadCpuSeconds() - c1;
   const auto plainSteps = static_cast<double>(sim.physicsSteps() - before2);
 
   // 3. The learner alone on a fixed sensor vector: its cost per control step.
@@ -87,21 +99,21 @@ int runLearnBench(Args& args) {
   std::vector<double> outputs(static_cast<std::size_t>(sim.motorCount()));
   learner.beginEpisode();
   const double period = sim.config().stepsPerControl() * sim.config().timeStep;
-  const auto t2 = Clock::now();
+  const double c2 = threadCpuSeconds();
   for (int k = 0; k < kLearnerSteps; ++k) {
     learner.act(inputs, k * period, outputs);
     learner.reinforce(-1e-3);
   }
-  const double learnerNs = secondsSince(t2) * 1e9 / kLearnerSteps;
+  const double learnerNs = (threadCpuSeconds() - c2) * 1e9 / kLearnerSteps;
 
   const double done = static_cast<double>(result.episodeRewards.size());
-  const double episodesPerSecond = done / learnWall;
-  const double stepsPerSecond = learnSteps / learnWall;
+  const double episodesPerSecond = done / learnCpu;
+  const double stepsPerSecond = learnSteps / learnCpu;
   const double simulated = done * episodeSeconds;
-  const double projected = learnWall / simulated * kTargetEpisodes * kTargetEpisodeSeconds;
-  const double plainStepsPerSecond = plainSteps / plainWall;
+  const double projected = learnCpu / simulated * kTargetEpisodes * kTargetEpisodeSeconds;
+  const double plainStepsPerSecond = plainSteps / plainCpu;
   const double controlStepsPerEpisode = episodeSeconds / period;
-  const double learnerShare = learnerNs * 1e-9 * controlStepsPerEpisode * done / learnWall;
+  const double learnerShare = learnerNs * 1e-9 * controlStepsPerEpisode * done / learnCpu;
 
   if (json) {
     Json j{{"benchmark", "learn"},
@@ -115,6 +127,7 @@ int runLearnBench(Args& args) {
            {"episodeSeconds", episodeSeconds},
            {"skipped", result.skipped},
            {"valid", result.valid},
+           {"cpuSeconds", learnCpu},
            {"wallSeconds", learnWall},
            {"episodesPerSecond", episodesPerSecond},
            {"physicsStepsPerSecond", stepsPerSecond},
@@ -134,9 +147,10 @@ int runLearnBench(Args& args) {
               episodeSeconds);
   if (result.skipped) std::printf("learning skipped: %s\n", result.skipReason.c_str());
   if (!result.valid) std::printf("learning diverged: %s\n", result.invalidReason.c_str());
-  std::printf("learning:            %9.1f episodes/s  %10.0f physics steps/s  (%.2f s wall)\n", episodesPerSecond,
-              stepsPerSecond, learnWall);
-  std::printf("plain evaluation:    %9.1f episodes/s  %10.0f physics steps/s\n", done / plainWall, plainStepsPerSecond);
+  std::printf("(rates per second of this thread's CPU time)\n");
+  std::printf("learning:            %9.1f episodes/s  %10.0f physics steps/s  (%.2f s CPU, %.2f s wall)\n",
+              episodesPerSecond, stepsPerSecond, learnCpu, learnWall);
+  std::printf("plain evaluation:    %9.1f episodes/s  %10.0f physics steps/s\n", done / plainCpu, plainStepsPerSecond);
   std::printf("learner alone:       %9.0f ns per control step (network, score, trace, update): %.1f%% of learning\n",
               learnerNs, 100.0 * learnerShare);
   std::printf("3000 x 10 s episodes: %.1f s projected (target <= %.0f s): %s\n", projected, kTargetWallSeconds,
@@ -150,8 +164,9 @@ const bool registered = registerBenchmark(
      "  OLPOMDP learning of a generated reference robot (P parts, default 10, feed-forward brain; fixed seed)\n"
      "  on the 'open' arena: N episodes (default 100) of S simulated seconds (default 10) on one thread.\n"
      "  Reports episodes/s and physics steps/s including the learner, the same simulated time without\n"
-     "  learning, the learner's own cost per control step, and the projected wall time for the target\n"
-     "  budget of 3000 episodes x 10 s (target: 30 s, about 200,000 physics steps/s).\n",
+     "  learning, the learner's own cost per control step, and the projected time for the target budget of\n"
+     "  3000 episodes x 10 s (target: 30 s, about 200,000 physics steps/s). Rates use the thread's CPU time,\n"
+     "  so a busy machine does not distort them (wall time is printed too).\n",
      runLearnBench});
 
 }  // namespace

@@ -16,7 +16,6 @@
 #include <fstream>
 #include <map>
 #include <numeric>
-#include <regex>
 #include <string>
 #include <vector>
 
@@ -165,14 +164,16 @@ inline void expectAdmeshClean(const std::filesystem::path& file) {
   SCOPED_TRACE("admesh " + file.string());
   const auto [status, out] = runCommand("admesh '" + file.string() + "'");
   ASSERT_EQ(status, 0) << out;
+  // "Label   :   value": the number after the first colon following the label (std::regex is avoided: GCC
+  // 12 warns inside it under the sanitizer build).
   auto number = [&](const std::string& label) {
-    const std::regex re(label + R"(\s*:\s*([-+0-9.eE]+))");
-    std::smatch m;
-    if (!std::regex_search(out, m, re)) {
+    const auto at = out.find(label);
+    const auto colon = at == std::string::npos ? std::string::npos : out.find(':', at + label.size());
+    if (colon == std::string::npos) {
       ADD_FAILURE() << "admesh output has no '" << label << "':\n" << out;
       return -1.0;
     }
-    return std::stod(m[1]);
+    return std::strtod(out.c_str() + colon + 1, nullptr);
   };
   for (const char* zero : {"Degenerate facets", "Edges fixed", "Facets removed", "Facets added", "Facets reversed",
                            "Backwards edges", "Normals fixed"}) {

@@ -1,7 +1,7 @@
 // recolab: the workbench GUI.
 //
 //   recolab [--open EXPERIMENT.json|RUN.db] [--view arena|parameters|population|plots|genealogy|3d]
-//           [--screenshot FILE.png]
+//           [--group ea|body|brain|sim|fitness|learning|general] [--screenshot FILE.png]
 //
 // With --screenshot the window renders the view after loading (for 3d: once the replay is computed and a
 // frame has been drawn), saves the PNG and exits: 0 on success, 1 if it failed, 2 for bad arguments.
@@ -18,6 +18,7 @@
 
 #include "arena_editor.hpp"
 #include "main_window.hpp"
+#include "parameter_editor.hpp"
 #include "replay_panel.hpp"
 #include "robot_view_3d.hpp"
 
@@ -47,7 +48,11 @@ int main(int argc, char** argv) {
                                       QStringLiteral("Render the view to a PNG and exit."), QStringLiteral("png"));
   const QCommandLineOption preset(QStringLiteral("preset"), QStringLiteral("New experiment from this preset."),
                                   QStringLiteral("name"));
-  parser.addOptions({open, view, screenshot, preset});
+  const QCommandLineOption group(QStringLiteral("group"),
+                                 QStringLiteral("Parameters view: the group to show (ea, body, brain, sim, fitness, "
+                                                "learning, general)."),
+                                 QStringLiteral("name"));
+  parser.addOptions({open, view, screenshot, preset, group});
   parser.process(app);
 
   recolab::widgets::MainWindow window;
@@ -62,6 +67,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "recolab: unknown view '%s'\n", qPrintable(viewName));
     return 2;
   }
+  if (parser.isSet(group)) window.parameterEditor()->showGroup(parser.value(group));
   window.show();
   if (!parser.isSet(screenshot)) return QApplication::exec();
 

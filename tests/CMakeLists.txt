@@ -68,6 +68,7 @@ if(RECOLAB_BUILD_GUI)
     set_target_properties(${name} PROPERTIES AUTOMOC ON)
     recolab_warnings(${name})
     add_test(NAME widgets.${name} COMMAND ${name})
-    set_tests_properties(widgets.${name} PROPERTIES LABELS "gui" TIMEOUT 600)
+    # GUI tests assert responsiveness (event-loop latency): run them alone so other tests do not starve them.
+    set_tests_properties(widgets.${name} PROPERTIES LABELS "gui" TIMEOUT 600 RUN_SERIAL TRUE)
   endforeach()
 endif()

@@ -9,6 +9,7 @@
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QLineEdit>
+#include <QKeyEvent>
 #include <QMouseEvent>
 #include <QStackedWidget>
 #include <QToolBar>
@@ -75,6 +76,7 @@ ArenaEditor::ArenaEditor(QWidget* parent) : QWidget(parent) {
   view_->setVerticalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
   view_->setMouseTracking(true);
   view_->viewport()->installEventFilter(this);
+  view_->installEventFilter(this);  // Delete key on the focused view, even when the window is not active
   view_->setMinimumSize(320, 320);
 
   planner_ = new PathPlanner(this);
@@ -488,6 +490,14 @@ QString ArenaEditor::nextGoalName() const {
 }
 
 bool ArenaEditor::eventFilter(QObject* watched, QEvent* event) {
+  if (watched == view_ && event->type() == QEvent::KeyPress) {
+    const int key = static_cast<QKeyEvent*>(event)->key();
+    if (key == Qt::Key_Delete || key == Qt::Key_Backspace) {
+      deleteSelected();
+      return true;
+    }
+    return false;
+  }
   if (watched != view_->viewport()) return QWidget::eventFilter(watched, event);
   const auto metres = [this](QEvent* e) {
     return fromScene(view_->mapToScene(static_cast<QMouseEvent*>(e)->position().toPoint()));

@@ -202,9 +202,9 @@ void MainWindow::showHistory(const RunHistoryPtr& h) {
   genealogy_->setStats(stats_, ids);
   const bool complete = h->state.generation >= h->experiment.ea.generations;
   runPanel_->setResumableFile(complete ? QString() : h->file);
-  statusBar()->showMessage(tr("%1: %2 generations, status %3%4")
+  statusBar()->showMessage(tr("%1: generations 0–%2, status %3%4")
                                .arg(h->file)
-                               .arg(h->state.generation + 1)
+                               .arg(h->state.generation)
                                .arg(h->status.isEmpty() ? tr("unknown") : h->status)
                                .arg(complete ? QString() : tr(" — \"Continue stored run\" resumes it")));
   if (!h->population.empty()) selectRobot(h->population.front().robot.provenance.id);

@@ -1,5 +1,6 @@
 #include "genealogy_view.hpp"
 
+#include <QApplication>
 #include <QGraphicsEllipseItem>
 #include <QGraphicsScene>
 #include <QGraphicsSimpleTextItem>
@@ -202,9 +203,13 @@ void GenealogyView::rebuild() {
 }
 
 bool GenealogyView::eventFilter(QObject* watched, QEvent* event) {
+  if (watched == view_->viewport() && event->type() == QEvent::MouseButtonPress)
+    pressPosition_ = static_cast<QMouseEvent*>(event)->position().toPoint();
   if (watched == view_->viewport() && event->type() == QEvent::MouseButtonRelease) {
     const auto* mouse = static_cast<QMouseEvent*>(event);
-    if (mouse->button() == Qt::LeftButton) {
+    // A release after dragging the view is a pan, not a click.
+    const bool click = (mouse->position().toPoint() - pressPosition_).manhattanLength() < QApplication::startDragDistance();
+    if (mouse->button() == Qt::LeftButton && click) {
       const QPointF p = view_->mapToScene(mouse->position().toPoint());
       for (const auto& [id, c] : nodePositions_)
         if (std::hypot(p.x() - c.x(), p.y() - c.y()) <= kNodeRadius) {

@@ -67,6 +67,7 @@ class GenealogyView : public QWidget {
   std::map<quint64, QPointF> nodePositions_;  ///< scene coordinates of the nodes drawn
   std::vector<std::pair<quint64, quint64>> edges_;
   quint64 selected_ = 0;
+  QPoint pressPosition_;  ///< viewport position of the last mouse press (tells clicks from drags)
 };
 
 }  // namespace recolab::widgets

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <iostream>
 
+#include "bench.hpp"
 #include "cli.hpp"
 #include "mpi_support.hpp"
 #include "recolab/common/error.hpp"
@@ -179,6 +180,11 @@ int main(int argc, char** argv) {
   args.erase(args.begin());
   for (const auto& a : args) {
     if (a == "--help" || a == "-h") {
+      // `bench TARGET --help` describes that benchmark.
+      if (name == "bench" && !args.empty() && benchmarks().count(args.front())) {
+        std::cout << benchmarks().at(args.front()).usage;
+        return 0;
+      }
       std::cout << cmd.usage;
       return 0;
     }

@@ -16,21 +16,32 @@
 #include "support/fixtures.hpp"
 
 // ---- allocation counting: every operator new in this binary passes through here -------------------------
+// Not under AddressSanitizer, which owns operator new itself (a replacement here would pair its allocations
+// with our free()); the sanitizer build skips the allocation test.
+#if defined(__SANITIZE_ADDRESS__)
+#define RECOLAB_COUNT_ALLOCATIONS 0
+#else
+#define RECOLAB_COUNT_ALLOCATIONS 1
+#endif
 namespace {
 std::atomic<bool> gCounting{false};
 std::atomic<long> gAllocations{0};
+#if RECOLAB_COUNT_ALLOCATIONS
 void* countedAlloc(std::size_t n) {
   if (gCounting.load(std::memory_order_relaxed)) gAllocations.fetch_add(1, std::memory_order_relaxed);
   if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
   throw std::bad_alloc();
 }
+#endif
 }  // namespace
+#if RECOLAB_COUNT_ALLOCATIONS
 void* operator new(std::size_t n) { return countedAlloc(n); }
 void* operator new[](std::size_t n) { return countedAlloc(n); }
 void operator delete(void* p) noexcept { std::free(p); }
 void operator delete[](void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+#endif
 
 namespace recolab::learning {
 namespace {
@@ -313,6 +324,7 @@ TEST(Learn, RecurrentBrainsLearnWithTheSimplifiedError) {
 // ---- the hot loop --------------------------------------------------------------------------------------
 
 TEST(LearningSession, SteadyStateControlLoopAllocatesNothing) {
+  if (!RECOLAB_COUNT_ALLOCATIONS) GTEST_SKIP() << "AddressSanitizer owns operator new; counted in the plain build";
   for (const std::string reward : {"euclid", "steer", "sensor"}) {
     const robot::Robot r = oneHingeRobot(11, /*withIr=*/true);
     arena::Arena arena;

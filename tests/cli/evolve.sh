@@ -16,9 +16,9 @@ expect_contains() { grep -qF -- "$2" <<<"$1" || fail "expected '$2' in: $1"; }
 GENERATIONS=12
 cat > exp.json <<JSON
 {"name": "cli-tiny", "seed": 42,
- "ea": {"mu": 6, "lambda": 6, "generations": $GENERATIONS},
+ "ea": {"mu": 8, "lambda": 8, "generations": $GENERATIONS},
  "body": {"minParts": 3, "maxParts": 8},
- "sim": {"seconds": 6.0},
+ "sim": {"seconds": 30.0},
  "arena": "open", "goal": "A", "fitness": {"name": "goal"}}
 JSON
 
@@ -38,7 +38,7 @@ bad() {  # bad NAME EXPECTED-FRAGMENT [evolve args...]: exit status 1, message n
   expect_contains "$out" "$fragment"
   [[ ! -e "bad-$name.db" ]] || fail "$name: a database was created for a bad experiment"
 }
-sed 's/"mu": 6/"mu": 0/' exp.json > mu0.json
+sed 's/"mu": 8/"mu": 0/' exp.json > mu0.json
 bad mu0 "/ea/mu" mu0.json
 sed 's/"ea": {/"ea": {"crossoverProbability": 1.5, /' exp.json > prob.json
 bad prob "/ea/crossoverProbability" prob.json
@@ -68,7 +68,10 @@ dump() {
                 SELECT * FROM run_state;"
   "$CLI" stats "$1" --csv | cut -d, -f1-9
 }
-generation_of() { sqlite3 "$1" "SELECT generation FROM run_state" 2>/dev/null || echo -1; }
+# Read-only, and only once the file exists: a plain `sqlite3 FILE` would create it before evolve does.
+generation_of() {
+  [[ -s "$1" ]] && sqlite3 -readonly "$1" "SELECT generation FROM run_state" 2>/dev/null || echo -1
+}
 
 # --- uninterrupted reference run (2 threads) ----------------------------------------------------------
 "$CLI" evolve exp.json --threads 2 -o ref.db > ref.log
@@ -84,7 +87,7 @@ for _ in $(seq 1 600); do
   g=$(generation_of killed.db)
   [[ $g -ge 3 ]] && break
   kill -0 "$pid" 2>/dev/null || break
-  sleep 0.05
+  sleep 0.02
 done
 kill -KILL "$pid" 2>/dev/null || fail "the run finished before it could be killed; make the experiment longer"
 wait "$pid" 2>/dev/null || true
@@ -102,7 +105,7 @@ expect_contains "$("$CLI" resume killed.db)" "nothing to do"
 pid=$!
 for _ in $(seq 1 600); do
   [[ $(generation_of stopped.db) -ge 1 ]] && break
-  sleep 0.05
+  sleep 0.02
 done
 kill -INT "$pid"
 set +e

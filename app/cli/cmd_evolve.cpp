@@ -102,7 +102,9 @@ int runEvolution(evolution::RunStore& store, const std::string& executorName, in
   if (terminal) std::cout << "\r\033[K" << std::flush;
   if (last < untilGeneration) {
     store.setMeta("status", "stopped");
-    std::cerr << "stopped after generation " << last << " (an unfinished generation is discarded); continue with:\n"
+    std::cerr << (last < 0 ? std::string("stopped before the initial population was complete")
+                           : "stopped after generation " + std::to_string(last))
+              << " (an unfinished generation is discarded); continue with:\n"
               << "  recolab-cli resume " << store.file().string() << "\n";
     return 130;
   }
@@ -134,6 +136,7 @@ const char* kUsage =
     "  --seed S             run seed (a run is repeatable from it)\n"
     "  --generations N      generations after the initial population\n"
     "  --learning           enable lifetime learning (ReCoAl)\n"
+    "  --no-learning        disable it (the 'standard EA' counterpart of a ReCoAl preset such as ch5)\n"
     "  --episodes N         learning episodes per robot\n"
     "  --threads N          evaluation threads (0 = all cores; default 0)\n"
     "  --executor E         threads | mpi (default threads)\n"
@@ -153,6 +156,7 @@ int runEvolve(Args& args) {
   const auto seedText = args.option("--seed");
   const long long generations = args.integer("--generations", -1);
   const bool learning = args.flag("--learning");
+  const bool noLearning = args.flag("--no-learning");
   const long long episodes = args.integer("--episodes", -1);
   const long long threads = args.integer("--threads", 0);
   const std::string executor = args.string("--executor", "threads");
@@ -165,6 +169,7 @@ int runEvolve(Args& args) {
   if (!preset && pos.size() != 1) throw UsageError("expected one experiment file (or --preset NAME)");
   if (!output) throw UsageError("-o RUN.db is required");
   if (threads < 0) throw UsageError("--threads: must not be negative");
+  if (learning && noLearning) throw UsageError("--learning and --no-learning contradict each other");
 
   if (!force && std::filesystem::exists(*output))
     throw Error(*output + ": already exists; use --force to overwrite it, or 'recolab-cli resume " + *output +
@@ -189,6 +194,7 @@ int runEvolve(Args& args) {
   }
   if (generations >= 0) e.ea.generations = static_cast<int>(generations);
   if (learning) e.learning.enabled = true;
+  if (noLearning) e.learning.enabled = false;
   if (episodes >= 0) e.learning.episodes = static_cast<int>(episodes);
   evolution::validateExperiment(e);
   // Fail on a missing MPI build before the database is created.

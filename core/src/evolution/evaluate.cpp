@@ -209,7 +209,8 @@ EvaluationResult evaluateRobot(const Experiment& e, const robot::Robot& robot, s
             ok = false;
           } else {
             result.fitnessBeforeLearning = before.best.fitness;
-            lr = learning::learn(sim, brain, goal, e.learning, deriveSeed(runSeed, id, Purpose::Learning));
+            // The robot overload lets the "sensor" reward see where the IR sensors point (brain == robot.brain).
+            lr = learning::learn(sim, robot, goal, e.learning, deriveSeed(runSeed, id, Purpose::Learning));
             if (!lr.valid) {
               result = invalid(id, "during learning: " + lr.invalidReason);
               result.learning = lr;

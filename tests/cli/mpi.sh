@@ -15,12 +15,12 @@ trap 'pkill -9 -f "$WORK" 2>/dev/null || true; rm -rf "$WORK"' EXIT
 cd "$WORK"
 fail() { echo "FAIL: $*" >&2; exit 1; }
 
-GENERATIONS=8
+GENERATIONS=10
 cat > exp.json <<JSON
 {"name": "mpi-tiny", "seed": 11,
  "ea": {"mu": 6, "lambda": 6, "generations": $GENERATIONS},
  "body": {"minParts": 3, "maxParts": 8},
- "sim": {"seconds": 4.0},
+ "sim": {"seconds": 20.0},
  "arena": "open", "goal": "A", "fitness": {"name": "goal"}}
 JSON
 

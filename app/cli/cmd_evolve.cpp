@@ -4,8 +4,8 @@
 #include <algorithm>
 #include <chrono>
 #include <csignal>
-#include <filesystem>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 
 #include "cli.hpp"
@@ -47,9 +47,12 @@ std::string duration(double seconds) {
   if (!(seconds >= 0)) return "?";
   const long s = static_cast<long>(seconds + 0.5);
   char buf[32];
-  if (s >= 3600) std::snprintf(buf, sizeof buf, "%ldh%02ldm", s / 3600, (s / 60) % 60);
-  else if (s >= 60) std::snprintf(buf, sizeof buf, "%ldm%02lds", s / 60, s % 60);
-  else std::snprintf(buf, sizeof buf, "%lds", s);
+  if (s >= 3600)
+    std::snprintf(buf, sizeof buf, "%ldh%02ldm", s / 3600, (s / 60) % 60);
+  else if (s >= 60)
+    std::snprintf(buf, sizeof buf, "%ldm%02lds", s / 60, s % 60);
+  else
+    std::snprintf(buf, sizeof buf, "%lds", s);
   return buf;
 }
 
@@ -57,7 +60,8 @@ constexpr int kBarWidth = 24;
 
 }  // namespace
 
-int runEvolution(evolution::RunStore& store, const std::string& executorName, int threads, int untilGeneration) {
+int runEvolution(evolution::RunStore& store, const std::string& executorName, int threads,
+                 int untilGeneration) {
   auto executor = evolution::makeExecutor(executorName, threads);
   evolution::RunControl control;
   SignalScope signals(control);
@@ -69,15 +73,17 @@ int runEvolution(evolution::RunStore& store, const std::string& executorName, in
   double lastBest = 0, lastMean = 0;
 
   evolution::RunCallbacks callbacks;
-  callbacks.onGeneration = [&](const evolution::GenerationStats& s, const std::vector<evolution::StoredRobot>&) {
+  callbacks.onGeneration = [&](const evolution::GenerationStats& s,
+                               const std::vector<evolution::StoredRobot>&) {
     ++completed;
     lastBest = s.best;
     lastMean = s.mean;
     char line[256];
     std::snprintf(line, sizeof line,
-                  "generation %d/%d: best %.4f mean %.4f std %.4f worst %.4f diversity %.3f dF %.3f invalid %d (%.1f s)",
-                  s.generation, untilGeneration, s.best, s.mean, s.stddev, s.worst, s.diversity, s.inbreeding, s.invalid,
-                  s.seconds);
+                  "generation %d/%d: best %.4f mean %.4f std %.4f worst %.4f diversity %.3f dF %.3f invalid "
+                  "%d (%.1f s)",
+                  s.generation, untilGeneration, s.best, s.mean, s.stddev, s.worst, s.diversity, s.inbreeding,
+                  s.invalid, s.seconds);
     if (terminal) std::cout << "\r\033[K";
     std::cout << line << std::endl;
   };
@@ -89,8 +95,8 @@ int runEvolution(evolution::RunStore& store, const std::string& executorName, in
       const int filled = static_cast<int>(fraction * kBarWidth);
       std::string bar(static_cast<std::size_t>(std::clamp(filled, 0, kBarWidth)), '#');
       bar.resize(kBarWidth, '.');
-      std::printf("\r\033[Kgen %d/%d [%s] %d/%d best %.4f mean %.4f ETA %s", generation, untilGeneration, bar.c_str(),
-                  done, total, lastBest, lastMean, duration(eta).c_str());
+      std::printf("\r\033[Kgen %d/%d [%s] %d/%d best %.4f mean %.4f ETA %s", generation, untilGeneration,
+                  bar.c_str(), done, total, lastBest, lastMean, duration(eta).c_str());
       std::fflush(stdout);
     };
   }
@@ -124,7 +130,8 @@ namespace {
 const char* kUsage =
     "usage: recolab-cli evolve EXPERIMENT.json | --preset NAME [options] -o RUN.db\n"
     "\n"
-    "Runs evolution (SPEC section 4) and writes every robot, generation and the RNG state to a run database,\n"
+    "Runs evolution (SPEC section 4) and writes every robot, generation and the RNG state to a run "
+    "database,\n"
     "one transaction per generation. Ctrl-C (SIGINT) or SIGTERM stops cleanly at the last complete\n"
     "generation; 'recolab-cli resume RUN.db' continues it with identical results.\n"
     "\n"
@@ -140,6 +147,7 @@ const char* kUsage =
     "  --episodes N         learning episodes per robot\n"
     "  --threads N          evaluation threads (0 = all cores; default 0)\n"
     "  --executor E         threads | mpi (default threads)\n"
+    "  --eval-timeout S     with mpi: a worker silent for S s is declared lost (default 60)\n"
     "  -o, --output RUN.db  the run database to create\n"
     "  --force              overwrite RUN.db if it exists\n"
     "\n"
@@ -200,14 +208,15 @@ int runEvolve(Args& args) {
   // Fail on a missing MPI build before the database is created.
   {
     const auto names = evolution::executorNames();
-    if (std::find(names.begin(), names.end(), executor) == names.end()) (void)evolution::makeExecutor(executor, 1);
+    if (std::find(names.begin(), names.end(), executor) == names.end())
+      (void)evolution::makeExecutor(executor, 1);
   }
 
   evolution::RunStore store = evolution::RunStore::create(*output, e, force);
   std::cout << "experiment '" << e.name << "': mu " << e.ea.mu << ", lambda " << e.ea.lambda << " ("
             << (e.ea.plus ? "plus" : "comma") << "), " << e.ea.generations << " generations, fitness "
-            << e.fitness.name << (e.goal.empty() ? "" : " to goal " + e.goal) << ", arena " << e.arena.name << ", seed "
-            << e.seed << (e.learning.enabled ? ", learning on" : "") << "\n";
+            << e.fitness.name << (e.goal.empty() ? "" : " to goal " + e.goal) << ", arena " << e.arena.name
+            << ", seed " << e.seed << (e.learning.enabled ? ", learning on" : "") << "\n";
   return runEvolution(store, executor, static_cast<int>(threads), e.ea.generations);
 }
 

@@ -19,7 +19,8 @@ const char* kUsage =
     "  --generations N   run until generation N is complete (default: the experiment's generations;\n"
     "                    a larger N extends a finished run)\n"
     "  --threads N       evaluation threads (0 = all cores; default 0)\n"
-    "  --executor E      threads | mpi (default threads)\n";
+    "  --executor E      threads | mpi (default threads)\n"
+    "  --eval-timeout S  with mpi: a worker silent for S s is declared lost (default 60)\n";
 
 int runResume(Args& args) {
   const long long generations = args.integer("--generations", -1);
@@ -39,11 +40,13 @@ int runResume(Args& args) {
               << "); nothing to do. Use --generations N to extend the run.\n";
     return 0;
   }
-  std::cout << "resuming '" << e.name << "' after generation " << last << " up to generation " << until << "\n";
+  std::cout << "resuming '" << e.name << "' after generation " << last << " up to generation " << until
+            << "\n";
   return runEvolution(store, executor, static_cast<int>(threads), until);
 }
 
-const bool registered = registerCommand({"resume", "continue a run database after a stop or crash", kUsage, runResume});
+const bool registered =
+    registerCommand({"resume", "continue a run database after a stop or crash", kUsage, runResume});
 
 }  // namespace
 }  // namespace recolab::cli

@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # The MPI executor (issue 8): with mpirun -np 3 on localhost a small experiment gives a database identical to the
 # threaded run's; a worker killed mid-run (SIGKILL) is detected by the evaluation timeout, its robots are
-# re-queued, and the run completes with the same results; `bench mpi` reports throughput and message cost.
+# re-queued, and the run completes with the same results; a worker slower than the timeout is kept alive by its
+# heartbeats; every mpirun ends by itself (each is bounded by `timeout`, so a hang fails here with its log);
+# `bench mpi` reports throughput and message cost.
 set -euo pipefail
 
 CLI=${RECOLAB_CLI:?RECOLAB_CLI must point at recolab-cli}
@@ -14,6 +16,7 @@ WORK=$(mktemp -d "${TMPDIR:-/tmp}/recolab-mpi-XXXXXX")
 trap 'pkill -9 -f "$WORK" 2>/dev/null || true; rm -rf "$WORK"' EXIT
 cd "$WORK"
 fail() { echo "FAIL: $*" >&2; exit 1; }
+LIMIT=240  # s for any one mpirun; the slowest takes about 15 s on an idle 2-core machine
 
 GENERATIONS=10
 cat > exp.json <<JSON
@@ -39,16 +42,16 @@ dump threads.db > threads.dump
 [[ -s threads.dump ]] || fail "empty reference dump"
 
 # Three ranks (two workers) on two cores.
-mpirun --oversubscribe -np 3 "$CLI" evolve "$WORK/exp.json" --executor mpi -o "$WORK/mpi.db" > mpi.log 2>&1 \
-  || { cat mpi.log; fail "mpirun evolve failed"; }
+timeout $LIMIT mpirun --oversubscribe -np 3 "$CLI" evolve "$WORK/exp.json" --executor mpi -o "$WORK/mpi.db" \
+  > mpi.log 2>&1 || { cat mpi.log; fail "mpirun evolve failed (status $?; 124 = did not end in $LIMIT s)"; }
 grep -q "MPI executor with 2 worker" mpi.log || { cat mpi.log; fail "the MPI executor did not start with 2 workers"; }
 dump mpi.db > mpi.dump
 diff -q threads.dump mpi.dump >/dev/null || { diff threads.dump mpi.dump | head -20; fail "MPI database differs from the threaded one"; }
 echo "ok: mpirun -np 3 gives the threaded run's database"
 
 # A worker killed mid-run: the survivors (and rank 0 if needed) finish the run with identical results.
-mpirun --oversubscribe --enable-recovery -np 3 "$CLI" evolve "$WORK/exp.json" --executor mpi --eval-timeout 3 \
-  -o "$WORK/killed.db" > killed.log 2>&1 &
+timeout $LIMIT mpirun --oversubscribe --enable-recovery -np 3 "$CLI" evolve "$WORK/exp.json" --executor mpi \
+  --eval-timeout 3 -o "$WORK/killed.db" > killed.log 2>&1 &
 job=$!
 victim=""
 for _ in $(seq 1 300); do
@@ -63,14 +66,30 @@ done
 [[ -n "$victim" ]] || { kill $job 2>/dev/null; cat killed.log; fail "could not find worker rank 2"; }
 kill -9 "$victim" || { wait $job; cat killed.log; fail "worker rank 2 ended before it could be killed"; }
 echo "killed worker rank 2 (pid $victim) during generation $((gen + 1))"
-wait $job || { cat killed.log; fail "the run did not survive a killed worker"; }
+wait $job || { st=$?; cat killed.log; fail "the run did not survive a killed worker (status $st; 124 = hung)"; }
 grep -q "declared lost" killed.log || { cat killed.log; fail "the lost worker was not reported"; }
 dump killed.db > killed.dump
 diff -q threads.dump killed.dump >/dev/null || { diff threads.dump killed.dump | head -20; fail "results changed after a worker was killed"; }
 echo "ok: a killed worker is detected, its robots re-queued, results identical"
 
+# A worker slower than the timeout is not lost: each evaluation takes about 2 s, the timeout is 1 s, and the
+# heartbeats (every 0.25 s) keep both workers in service.
+cat > slow.json <<JSON
+{"name": "mpi-slow", "seed": 5, "ea": {"mu": 2, "lambda": 2, "generations": 1},
+ "body": {"minParts": 6, "maxParts": 10}, "sim": {"seconds": 600.0}, "arena": "open", "goal": "A",
+ "fitness": {"name": "goal"}}
+JSON
+"$CLI" evolve slow.json --threads 2 -o "$WORK/slow-threads.db" > slow-threads.log
+timeout $LIMIT mpirun --oversubscribe --enable-recovery -np 3 "$CLI" evolve "$WORK/slow.json" --executor mpi \
+  --eval-timeout 1 -o "$WORK/slow-mpi.db" > slow.log 2>&1 || { cat slow.log; fail "slow mpirun failed (status $?)"; }
+! grep -q "declared lost" slow.log || { cat slow.log; fail "a slow but living worker was declared lost"; }
+dump slow-threads.db > slow-threads.dump
+dump slow-mpi.db > slow-mpi.dump
+diff -q slow-threads.dump slow-mpi.dump >/dev/null || fail "slow MPI run differs from the threaded one"
+echo "ok: workers slower than --eval-timeout stay in service through their heartbeats"
+
 # Benchmark runs and reports the message cost.
-out=$(mpirun --oversubscribe -np 2 "$CLI" bench mpi --robots 4 --seconds 1 --json 2>/dev/null | tail -1)
+out=$(timeout $LIMIT mpirun --oversubscribe -np 2 "$CLI" bench mpi --robots 4 --seconds 1 --json 2>/dev/null | tail -1)
 python3 -c 'import json,sys; d=json.loads(sys.argv[1]); assert d["workers"] == 1 and d["messageRoundTrip"] > 0 and d["evaluationsPerSecond"] > 0, d' "$out" \
   || fail "bench mpi output: $out"
 echo "ok: bench mpi: $out"

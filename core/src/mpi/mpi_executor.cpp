@@ -3,6 +3,7 @@
 #include <mpi.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <condition_variable>
 #include <cstdio>
@@ -10,6 +11,7 @@
 #include <list>
 #include <map>
 #include <mutex>
+#include <string_view>
 #include <thread>
 #include <vector>
 
@@ -27,24 +29,39 @@ enum Tag : int {
   kTagStop = 14,        ///< empty
   kTagPing = 15,        ///< empty, answered with kTagPong
   kTagPong = 16,
+  kTagHeartbeat = 17,  ///< empty; a worker holding tasks sends one regularly, so silence means it is gone
 };
+
+// Payload of kTagStop after a rank was lost: MPI_Finalize would wait for the dead rank, so the worker leaves
+// directly (everything is committed by rank 0 already).
+constexpr std::string_view kStopAbandon = "abandon";
 
 constexpr int kRoot = 0;
 constexpr auto kIdlePoll = std::chrono::microseconds(200);
+constexpr double kStopGrace = 2.0;  ///< s rank 0 waits for living workers to take their stop after a loss
 
 bool gInitialised = false;
-bool gWorkerLost = false;
+bool gWorkerLost = false;  // rank 0: some worker was declared lost during this job
+bool gAbandon = false;     // worker: rank 0 asked it to leave without MPI_Finalize
+
+// How often a busy worker reports that it is alive: well inside the timeout that declares it lost.
+double heartbeatInterval(double timeout) {
+  return std::min(0.5, timeout / 4.0);
+}
 
 using Clock = std::chrono::steady_clock;
 
-double secondsSince(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+double secondsSince(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
 
 // Receives the message whose envelope `status` describes (after a probe) as a string.
 std::string receiveString(const MPI_Status& probed) {
   int count = 0;
   MPI_Get_count(&probed, MPI_CHAR, &count);
   std::string text(static_cast<std::size_t>(count), '\0');
-  MPI_Recv(text.data(), count, MPI_CHAR, probed.MPI_SOURCE, probed.MPI_TAG, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+  MPI_Recv(text.data(), count, MPI_CHAR, probed.MPI_SOURCE, probed.MPI_TAG, MPI_COMM_WORLD,
+           MPI_STATUS_IGNORE);
   return text;
 }
 
@@ -60,9 +77,11 @@ class SendQueue {
     sends_.emplace_back();
     PendingSend& s = sends_.back();
     s.buffer = std::move(text);
-    MPI_Isend(s.buffer.data(), static_cast<int>(s.buffer.size()), MPI_CHAR, dest, tag, MPI_COMM_WORLD, &s.request);
+    MPI_Isend(s.buffer.data(), static_cast<int>(s.buffer.size()), MPI_CHAR, dest, tag, MPI_COMM_WORLD,
+              &s.request);
   }
-  // Drops completed sends. Sends to a lost worker never complete and are kept (their buffers must stay valid).
+  // Drops completed sends. Sends to a lost worker never complete and are kept (their buffers must stay
+  // valid).
   void reap() {
     for (auto it = sends_.begin(); it != sends_.end();) {
       int done = 0;
@@ -85,18 +104,21 @@ struct WorkerState {
   bool alive = true;
   std::string experimentKey;  // the experiment this worker currently holds
   std::vector<InFlight> tasks;
+  Clock::time_point
+      lastHeard;  // last message (result or heartbeat), or when it was last given work while idle
 };
 
 class MpiExecutor final : public evolution::Executor {
  public:
-  explicit MpiExecutor(const MpiOptions& options) : options_(options), workers_(static_cast<std::size_t>(size())) {
+  explicit MpiExecutor(const MpiOptions& options)
+      : options_(options), workers_(static_cast<std::size_t>(size())) {
     if (!workers_.empty()) workers_[kRoot].alive = false;  // rank 0 is not a worker
   }
 
   std::string name() const override { return "mpi"; }
 
-  void evaluate(const evolution::Experiment& experiment, std::uint64_t runSeed, std::span<const robot::Robot> robots,
-                std::span<evolution::EvaluationResult> results,
+  void evaluate(const evolution::Experiment& experiment, std::uint64_t runSeed,
+                std::span<const robot::Robot> robots, std::span<evolution::EvaluationResult> results,
                 const std::function<void(int, int)>& progress) override {
     const int total = static_cast<int>(robots.size());
     const std::string experimentText =
@@ -125,16 +147,20 @@ class MpiExecutor final : public evolution::Executor {
                static_cast<int>(ws.tasks.size()) < std::max(1, options_.inFlight)) {
           const std::size_t i = pending.front();
           pending.pop_front();
+          if (done[i]) continue;  // re-queued, then answered by the worker thought lost
           const std::uint64_t task = nextTask_++;
           taskIndex[task] = i;
+          if (ws.tasks.empty()) ws.lastHeard = Clock::now();
           ws.tasks.push_back({task, i, Clock::now()});
-          sends_.send(static_cast<int>(w), kTagTask, Json{{"task", task}, {"robot", robot::toJson(robots[i])}}.dump());
+          sends_.send(static_cast<int>(w), kTagTask,
+                      Json{{"task", task}, {"robot", robot::toJson(robots[i])}}.dump());
         }
       }
 
       // No worker left: evaluate the rest here rather than give up.
       if (liveWorkers() == 0 && !pending.empty() && !paused) {
-        log("no MPI worker left: rank 0 evaluates the remaining " + std::to_string(pending.size()) + " robot(s)");
+        log("no MPI worker left: rank 0 evaluates the remaining " + std::to_string(pending.size()) +
+            " robot(s)");
         while (!pending.empty()) {
           const std::size_t i = pending.front();
           pending.pop_front();
@@ -147,19 +173,28 @@ class MpiExecutor final : public evolution::Executor {
         continue;
       }
 
-      // Collect results.
+      // Collect results and heartbeats.
       int flag = 0;
       MPI_Status status;
-      MPI_Iprobe(MPI_ANY_SOURCE, kTagResult, MPI_COMM_WORLD, &flag, &status);
+      MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &status);
       if (flag) {
         const std::string text = receiveString(status);
         const std::size_t w = static_cast<std::size_t>(status.MPI_SOURCE);
+        if (w == kRoot || w >= workers_.size()) continue;
+        WorkerState& ws = workers_[w];
+        ws.lastHeard = Clock::now();
+        if (!ws.alive) {
+          // Slow, not dead: it answered after all. Whatever it returns is still valid (results depend only on
+          // the robot and the seed), and it can take work again.
+          ws.alive = true;
+          log("MPI worker rank " + std::to_string(w) + " answered again: back in service");
+        }
+        if (status.MPI_TAG != kTagResult) continue;
         const Json j = parseJson(text, "MPI result from rank " + std::to_string(w));
         const std::uint64_t task = j.at("task").get<std::uint64_t>();
-        auto& tasks = workers_[w].tasks;
-        std::erase_if(tasks, [&](const InFlight& f) { return f.task == task; });
+        std::erase_if(ws.tasks, [&](const InFlight& f) { return f.task == task; });
         auto it = taskIndex.find(task);
-        if (it != taskIndex.end() && !done[it->second] && workers_[w].alive) {
+        if (it != taskIndex.end() && !done[it->second]) {
           results[it->second] = evolution::evaluationResultFromJson(JsonCursor(j.at("result"), "MPI result"));
           done[it->second] = true;
           ++finished;
@@ -169,21 +204,22 @@ class MpiExecutor final : public evolution::Executor {
         continue;
       }
 
-      // Lost workers: a task older than the timeout means the worker died or hangs.
+      // Lost workers: one that holds tasks and has said nothing (no result, no heartbeat) for the timeout
+      // died or lost contact.
       for (std::size_t w = 1; w < workers_.size(); ++w) {
         WorkerState& ws = workers_[w];
         if (!ws.alive || ws.tasks.empty()) continue;
-        const InFlight& oldest = ws.tasks.front();
-        if (secondsSince(oldest.sent) > options_.evaluationTimeout) {
+        if (secondsSince(ws.lastHeard) > options_.evaluationTimeout) {
           ws.alive = false;
           gWorkerLost = true;
-          log("MPI worker rank " + std::to_string(w) + " gave no result for " +
+          log("MPI worker rank " + std::to_string(w) + " silent for " +
               std::to_string(options_.evaluationTimeout) + " s: declared lost; re-queuing its " +
               std::to_string(ws.tasks.size()) + " robot(s)");
           for (const InFlight& f : ws.tasks) {
-            taskIndex.erase(f.task);
             if (!done[f.index]) pending.push_front(f.index);
           }
+          // taskIndex keeps the old task numbers: should the worker answer after all, its results still
+          // count.
           ws.tasks.clear();
         }
       }
@@ -200,8 +236,10 @@ class MpiExecutor final : public evolution::Executor {
     return n;
   }
   void log(const std::string& message) const {
-    if (options_.log) options_.log(message);
-    else std::fprintf(stderr, "recolab mpi: %s\n", message.c_str());
+    if (options_.log)
+      options_.log(message);
+    else
+      std::fprintf(stderr, "recolab mpi: %s\n", message.c_str());
   }
 
   MpiOptions options_;
@@ -224,8 +262,8 @@ class WorkerPool {
     cv_.notify_all();
     for (auto& t : threads_) t.join();
   }
-  void submit(std::shared_ptr<const evolution::Experiment> experiment, std::uint64_t runSeed, std::uint64_t task,
-              robot::Robot robot) {
+  void submit(std::shared_ptr<const evolution::Experiment> experiment, std::uint64_t runSeed,
+              std::uint64_t task, robot::Robot robot) {
     {
       std::lock_guard lock(mutex_);
       queue_.push_back({std::move(experiment), runSeed, task, std::move(robot)});
@@ -239,7 +277,10 @@ class WorkerPool {
     results_.pop_front();
     return true;
   }
-  int evaluated() const { return evaluated_; }
+  int evaluated() const {
+    std::lock_guard lock(mutex_);
+    return evaluated_;
+  }
 
  private:
   struct Job {
@@ -265,7 +306,7 @@ class WorkerPool {
       ++evaluated_;
     }
   }
-  std::mutex mutex_;
+  mutable std::mutex mutex_;
   std::condition_variable cv_;
   std::deque<Job> queue_;
   std::deque<std::string> results_;
@@ -306,18 +347,29 @@ void finalise() {
   if (!gInitialised) return;
   gInitialised = false;
   if (rank() == kRoot) {
+    const std::string payload = gWorkerLost ? std::string(kStopAbandon) : std::string();
     std::vector<MPI_Request> requests;
     for (int w = 1; w < size(); ++w) {
       MPI_Request r;
-      MPI_Isend(nullptr, 0, MPI_CHAR, w, kTagStop, MPI_COMM_WORLD, &r);
+      MPI_Isend(payload.data(), static_cast<int>(payload.size()), MPI_CHAR, w, kTagStop, MPI_COMM_WORLD, &r);
       requests.push_back(r);
     }
     if (gWorkerLost) {
-      // MPI_Finalize would wait for the lost rank; everything is committed already, so leave directly.
+      // The stop to a dead rank never completes; give the living ones a moment to take theirs, then leave
+      // without MPI_Finalize (it would wait for the dead rank). Everything is committed already.
+      const auto start = Clock::now();
+      int complete = 0;
+      while (secondsSince(start) < kStopGrace && !complete) {
+        MPI_Testall(static_cast<int>(requests.size()), requests.data(), &complete, MPI_STATUSES_IGNORE);
+        std::this_thread::sleep_for(kIdlePoll);
+      }
       std::fflush(nullptr);
       _exit(0);
     }
     MPI_Waitall(static_cast<int>(requests.size()), requests.data(), MPI_STATUSES_IGNORE);
+  } else if (gAbandon) {
+    std::fflush(nullptr);
+    _exit(0);
   }
   MPI_Finalize();
 }
@@ -328,14 +380,24 @@ std::unique_ptr<evolution::Executor> makeMpiExecutor(const MpiOptions& options) 
 
 int runWorker(const MpiOptions& options) {
   WorkerPool pool(options.workerThreads);
+  SendQueue sends;  // results go out without blocking: the worker must keep hearing rank 0 (stop) meanwhile
   std::shared_ptr<const evolution::Experiment> experiment;
   std::uint64_t runSeed = 0;
+  int submitted = 0;
+  const double heartbeat = heartbeatInterval(options.evaluationTimeout);
+  Clock::time_point lastSent = Clock::now();
   for (;;) {
     // Send finished results first, so rank 0 can hand out the next robot.
     std::string result;
     while (pool.popResult(result)) {
-      MPI_Send(result.data(), static_cast<int>(result.size()), MPI_CHAR, kRoot, kTagResult, MPI_COMM_WORLD);
+      sends.send(kRoot, kTagResult, std::move(result));
+      lastSent = Clock::now();
     }
+    if (submitted > pool.evaluated() && secondsSince(lastSent) >= heartbeat) {
+      sends.send(kRoot, kTagHeartbeat, std::string());
+      lastSent = Clock::now();
+    }
+    sends.reap();
     int flag = 0;
     MPI_Status status;
     MPI_Iprobe(kRoot, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &status);
@@ -346,6 +408,7 @@ int runWorker(const MpiOptions& options) {
     const std::string text = receiveString(status);
     switch (status.MPI_TAG) {
       case kTagStop:
+        gAbandon = text == kStopAbandon;
         return pool.evaluated();
       case kTagPing:
         MPI_Send(nullptr, 0, MPI_CHAR, kRoot, kTagPong, MPI_COMM_WORLD);
@@ -362,6 +425,8 @@ int runWorker(const MpiOptions& options) {
         const Json j = parseJson(text, "MPI task");
         pool.submit(experiment, runSeed, j.at("task").get<std::uint64_t>(),
                     robot::robotFromJson(JsonCursor(j.at("robot"), "MPI task")));
+        if (submitted == pool.evaluated()) lastSent = Clock::now();  // busy from now on
+        ++submitted;
         break;
       }
       default:

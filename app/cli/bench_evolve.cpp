@@ -47,11 +47,15 @@ Measurement measure(const evolution::Experiment& e, const std::vector<robot::Rob
 
 const char* kUsage =
     "recolab-cli bench evolve [--preset NAME] [--robots N] [--seconds S] [--threads N] [--json]\n"
-    "  Evaluates N random initial robots of the preset (default ch4: A* fitness to goal B in the thesis arena)\n"
-    "  on 1 thread and on --threads threads (default 2), reports evaluations/s, CPU seconds per evaluation, the\n"
+    "  Evaluates N random initial robots of the preset (default ch4: A* fitness to goal B in the thesis "
+    "arena)\n"
+    "  on 1 thread and on --threads threads (default 2), reports evaluations/s, CPU seconds per evaluation, "
+    "the\n"
     "  speed-up, the cost of committing a generation to the run database, and estimates a chapter 4 run\n"
-    "  (mu = lambda = 40, 100 generations) from the measured wall time per evaluation. --seconds overrides the\n"
-    "  evaluation length (default: the preset's, 100 s for ch4). Results on 1 and N threads must be identical.\n";
+    "  (mu = lambda = 40, 100 generations) from the measured wall time per evaluation. --seconds overrides "
+    "the\n"
+    "  evaluation length (default: the preset's, 100 s for ch4). Results on 1 and N threads must be "
+    "identical.\n";
 
 int runEvolveBench(Args& args) {
   const std::string preset = args.string("--preset", "ch4");
@@ -68,12 +72,7 @@ int runEvolveBench(Args& args) {
   evolution::validateExperiment(e);
 
   // The preset's initial population, made exactly as the evolver makes it.
-  robot::RandomRobotConfig rc;
-  rc.minParts = e.body.minParts;
-  rc.maxParts = e.body.maxParts;
-  rc.brain = e.brain.kind;
-  rc.constraints = e.body.constraints;
-  rc.brainConfig = e.brain.mutation;
+  const robot::RandomRobotConfig rc = evolution::randomRobotConfig(e);
   std::vector<robot::Robot> robots;
   for (long long i = 1; i <= count; ++i) {
     const auto id = static_cast<std::uint64_t>(i);
@@ -88,7 +87,8 @@ int runEvolveBench(Args& args) {
   for (std::size_t i = 0; i < robots.size(); ++i) identical = identical && one.results[i] == many.results[i];
 
   // Committing a generation of these robots to a scratch database.
-  const auto dir = std::filesystem::temp_directory_path() / ("recolab-bench-evolve-" + std::to_string(::getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("recolab-bench-evolve-" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   double commitSeconds = 0;
   {
@@ -117,8 +117,9 @@ int runEvolveBench(Args& args) {
   constexpr double kCh4Seconds = 100.0;
   const double evalScale = kCh4Seconds / e.sim.seconds;
   const double ch4Evaluations = kCh4Mu + static_cast<double>(kCh4Lambda) * kCh4Generations;
-  const double ch4Minutes =
-      (ch4Evaluations * (many.wall / n) * evalScale + (kCh4Generations + 1) * commitSeconds * (kCh4Lambda / n)) / 60.0;
+  const double ch4Minutes = (ch4Evaluations * (many.wall / n) * evalScale +
+                             (kCh4Generations + 1) * commitSeconds * (kCh4Lambda / n)) /
+                            60.0;
 
   // The same from CPU time, assuming the threads get idle cores (what the wall-time figure shows on a
   // quiet machine; on a loaded one only this figure is meaningful).
@@ -130,7 +131,11 @@ int runEvolveBench(Args& args) {
               {"robots", count},
               {"evaluationSeconds", e.sim.seconds},
               {"threads1", {{"wall", one.wall}, {"cpu", one.cpu}, {"evaluationsPerSecond", n / one.wall}}},
-              {"threadsN", {{"threads", threads}, {"wall", many.wall}, {"cpu", many.cpu}, {"evaluationsPerSecond", n / many.wall}}},
+              {"threadsN",
+               {{"threads", threads},
+                {"wall", many.wall},
+                {"cpu", many.cpu},
+                {"evaluationsPerSecond", n / many.wall}}},
               {"speedup", speedup},
               {"identical", identical},
               {"commitSeconds", commitSeconds},
@@ -140,24 +145,26 @@ int runEvolveBench(Args& args) {
   } else {
     std::printf("bench evolve: %lld random robots of preset '%s', %.0f s evaluations (fitness %s)\n", count,
                 preset.c_str(), e.sim.seconds, e.fitness.name.c_str());
-    std::printf("  1 thread : %7.2f s wall, %7.2f s CPU, %7.2f evaluations/s, %.3f s CPU per evaluation\n", one.wall,
-                one.cpu, n / one.wall, one.cpu / n);
-    std::printf("  %lld threads: %7.2f s wall, %7.2f s CPU, %7.2f evaluations/s\n", threads, many.wall, many.cpu,
-                n / many.wall);
-    std::printf("  speed-up %.2fx on %lld threads (target >= 1.8x on 2 idle cores); results %s\n", speedup, threads,
-                identical ? "identical" : "DIFFER (bug)");
+    std::printf("  1 thread : %7.2f s wall, %7.2f s CPU, %7.2f evaluations/s, %.3f s CPU per evaluation\n",
+                one.wall, one.cpu, n / one.wall, one.cpu / n);
+    std::printf("  %lld threads: %7.2f s wall, %7.2f s CPU, %7.2f evaluations/s\n", threads, many.wall,
+                many.cpu, n / many.wall);
+    std::printf("  speed-up %.2fx on %lld threads (target >= 1.8x on 2 idle cores); results %s\n", speedup,
+                threads, identical ? "identical" : "DIFFER (bug)");
     std::printf("  committing a generation of %lld robots: %.1f ms\n", count, commitSeconds * 1e3);
-    std::printf("  estimated chapter 4 run (mu = lambda = 40, 100 generations, 100 s): %.1f minutes on %lld threads "
-                "(target <= 10)\n",
-                ch4Minutes, threads);
-    std::printf("  the same from CPU time per evaluation on %lld idle cores: %.1f minutes\n", threads, ch4CpuMinutes);
+    std::printf(
+        "  estimated chapter 4 run (mu = lambda = 40, 100 generations, 100 s): %.1f minutes on %lld threads "
+        "(target <= 10)\n",
+        ch4Minutes, threads);
+    std::printf("  the same from CPU time per evaluation on %lld idle cores: %.1f minutes\n", threads,
+                ch4CpuMinutes);
   }
   return identical ? 0 : 1;
 }
 
 const bool registered =
-    registerBenchmark({"evolve", "evaluations/s and speed-up of the thread executor; chapter 4 run estimate", kUsage,
-                       runEvolveBench});
+    registerBenchmark({"evolve", "evaluations/s and speed-up of the thread executor; chapter 4 run estimate",
+                       kUsage, runEvolveBench});
 
 }  // namespace
 }  // namespace recolab::cli

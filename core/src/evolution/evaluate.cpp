@@ -9,26 +9,6 @@ namespace recolab::evolution {
 
 namespace {
 
-bool sameLearning(const learning::LearningResult& a, const learning::LearningResult& b) {
-  return a.skipped == b.skipped && a.skipReason == b.skipReason && a.episodeRewards == b.episodeRewards &&
-         a.firstEpisodeMotors == b.firstEpisodeMotors && a.lastEpisodeMotors == b.lastEpisodeMotors &&
-         a.motors == b.motors && a.learned == b.learned && a.valid == b.valid && a.invalidReason == b.invalidReason;
-}
-
-Json floatsToJson(const std::vector<float>& v) {
-  Json a = Json::array();
-  for (float f : v) a.push_back(static_cast<double>(f));
-  return a;
-}
-
-std::vector<float> floatsFromJson(const JsonCursor& c) {
-  c.requireArray();
-  std::vector<float> v;
-  v.reserve(c.size());
-  for (std::size_t i = 0; i < c.size(); ++i) v.push_back(static_cast<float>(c.at(i).getDouble()));
-  return v;
-}
-
 EvaluationResult invalid(std::uint64_t id, std::string reason) {
   EvaluationResult r;
   r.robotId = id;
@@ -72,7 +52,8 @@ TrialsOutcome runTrials(const Experiment& e, const robot::Robot& robot, const br
       return out;
     }
     sim::EvaluateOptions options;
-    options.seed = deriveSeed(runSeed, robot.provenance.id, Purpose::Trial, static_cast<std::uint64_t>(trial));
+    options.seed =
+        deriveSeed(runSeed, robot.provenance.id, Purpose::Trial, static_cast<std::uint64_t>(trial));
     const sim::EvaluationOutcome o = sim::runEpisode(sim, brain, options, f.get());
     if (!o.valid) {
       out.valid = false;
@@ -94,11 +75,14 @@ bool EvaluationResult::operator==(const EvaluationResult& o) const {
   if (robotId != o.robotId || valid != o.valid || invalidReason != o.invalidReason || !(score == o.score) ||
       fitnessBeforeLearning != o.fitnessBeforeLearning || learning.has_value() != o.learning.has_value())
     return false;
-  return !learning || sameLearning(*learning, *o.learning);
+  return !learning || *learning == *o.learning;
 }
 
 Json scoreToJson(const fitness::Score& s) {
-  return {{"fitness", s.fitness}, {"terms", termsToJson(s.terms)}, {"reachedGoal", s.reachedGoal}, {"reachTime", s.reachTime}};
+  return {{"fitness", s.fitness},
+          {"terms", termsToJson(s.terms)},
+          {"reachedGoal", s.reachedGoal},
+          {"reachTime", s.reachTime}};
 }
 
 fitness::Score scoreFromJson(const JsonCursor& c) {
@@ -129,38 +113,14 @@ std::vector<std::pair<std::string, double>> termsFromJson(const JsonCursor& c) {
   return terms;
 }
 
-Json learningResultToJson(const learning::LearningResult& l) {
-  return {{"skipped", l.skipped},
-          {"skipReason", l.skipReason},
-          {"episodeRewards", floatsToJson(l.episodeRewards)},
-          {"firstEpisodeMotors", floatsToJson(l.firstEpisodeMotors)},
-          {"lastEpisodeMotors", floatsToJson(l.lastEpisodeMotors)},
-          {"motors", l.motors},
-          {"learned", brain::toJson(l.learned)},
-          {"valid", l.valid},
-          {"invalidReason", l.invalidReason}};
-}
-
-learning::LearningResult learningResultFromJson(const JsonCursor& c) {
-  c.requireObject();
-  learning::LearningResult l;
-  l.skipped = c.getBool("skipped", false);
-  l.skipReason = c.getString("skipReason", "");
-  if (auto v = c.optional("episodeRewards")) l.episodeRewards = floatsFromJson(*v);
-  if (auto v = c.optional("firstEpisodeMotors")) l.firstEpisodeMotors = floatsFromJson(*v);
-  if (auto v = c.optional("lastEpisodeMotors")) l.lastEpisodeMotors = floatsFromJson(*v);
-  l.motors = static_cast<int>(c.getInt("motors", 0));
-  if (auto b = c.optional("learned")) l.learned = brain::brainFromJson(*b);
-  l.valid = c.getBool("valid", true);
-  l.invalidReason = c.getString("invalidReason", "");
-  return l;
-}
-
 Json toJson(const EvaluationResult& r) {
-  Json j = {{"robotId", r.robotId}, {"valid", r.valid}, {"invalidReason", r.invalidReason},
-            {"score", scoreToJson(r.score)}, {"seconds", r.seconds}};
+  Json j = {{"robotId", r.robotId},
+            {"valid", r.valid},
+            {"invalidReason", r.invalidReason},
+            {"score", scoreToJson(r.score)},
+            {"seconds", r.seconds}};
   j["fitnessBeforeLearning"] = r.fitnessBeforeLearning ? Json(*r.fitnessBeforeLearning) : Json(nullptr);
-  j["learning"] = r.learning ? learningResultToJson(*r.learning) : Json(nullptr);
+  j["learning"] = r.learning ? learning::toJson(*r.learning) : Json(nullptr);
   return j;
 }
 
@@ -176,7 +136,8 @@ EvaluationResult evaluationResultFromJson(const JsonCursor& c) {
   r.seconds = c.getDouble("seconds", 0.0);
   if (c.has("fitnessBeforeLearning") && !c["fitnessBeforeLearning"].value().is_null())
     r.fitnessBeforeLearning = c["fitnessBeforeLearning"].getDouble();
-  if (c.has("learning") && !c["learning"].value().is_null()) r.learning = learningResultFromJson(c["learning"]);
+  if (c.has("learning") && !c["learning"].value().is_null())
+    r.learning = learning::learningResultFromJson(c["learning"]);
   return r;
 }
 
@@ -209,7 +170,8 @@ EvaluationResult evaluateRobot(const Experiment& e, const robot::Robot& robot, s
             ok = false;
           } else {
             result.fitnessBeforeLearning = before.best.fitness;
-            // The robot overload lets the "sensor" reward see where the IR sensors point (brain == robot.brain).
+            // The robot overload lets the "sensor" reward see where the IR sensors point (brain ==
+            // robot.brain).
             lr = learning::learn(sim, robot, goal, e.learning, deriveSeed(runSeed, id, Purpose::Learning));
             if (!lr.valid) {
               result = invalid(id, "during learning: " + lr.invalidReason);
@@ -250,7 +212,8 @@ sim::EvaluationOutcome replayRobot(const Experiment& e, const robot::Robot& robo
   sim::Simulation sim(robot, e.arena, e.sim, &e.arena.start());
   const TrialsOutcome trials = runTrials(e, robot, robot.brain, sim, ctx, runSeed);
   sim::EvaluateOptions options;
-  options.seed = deriveSeed(runSeed, robot.provenance.id, Purpose::Trial, static_cast<std::uint64_t>(trials.bestTrial));
+  options.seed =
+      deriveSeed(runSeed, robot.provenance.id, Purpose::Trial, static_cast<std::uint64_t>(trials.bestTrial));
   options.recordSamples = true;
   options.recordFrames = recordFrames;
   auto f = fitness::makeFitness(e.fitness, ctx);

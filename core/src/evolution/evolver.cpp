@@ -22,7 +22,9 @@ using Clock = std::chrono::steady_clock;
 // Resets the executor's control when the run ends, however it ends.
 class ControlScope {
  public:
-  ControlScope(Executor& ex, RunControl* control) : ex_(ex), previous_(ex.control()) { ex.setControl(control); }
+  ControlScope(Executor& ex, RunControl* control) : ex_(ex), previous_(ex.control()) {
+    ex.setControl(control);
+  }
   ~ControlScope() { ex_.setControl(previous_); }
   ControlScope(const ControlScope&) = delete;
   ControlScope& operator=(const ControlScope&) = delete;
@@ -32,9 +34,13 @@ class ControlScope {
   RunControl* previous_;
 };
 
-bool stopRequested(const RunControl* control) { return control && control->stop.load(); }
+bool stopRequested(const RunControl* control) {
+  return control && control->stop.load();
+}
 
-double selectionFitness(const EvaluationResult& r) { return r.valid ? r.score.fitness : 0.0; }
+double selectionFitness(const EvaluationResult& r) {
+  return r.valid ? r.score.fitness : 0.0;
+}
 
 // Lamarckian write-back: the learned weights become the genome the robot passes on.
 void applyLearning(const Experiment& e, StoredRobot& sr) {
@@ -51,7 +57,8 @@ std::vector<int> rankCandidates(const Experiment& e, const std::vector<StoredRob
     objectives.reserve(candidates.size());
     for (const auto& c : candidates) {
       std::vector<double> o;
-      for (const auto& name : e.fitness.objectives) o.push_back(c.result.valid ? c.result.score.term(name, 0.0) : 0.0);
+      for (const auto& name : e.fitness.objectives)
+        o.push_back(c.result.valid ? c.result.score.term(name, 0.0) : 0.0);
       objectives.push_back(std::move(o));
     }
     return fitness::nsga2Select(objectives, mu);
@@ -99,7 +106,9 @@ std::vector<int> binaryTournament(const std::vector<double>& fitness, int count,
 std::vector<int> bestIndices(const std::vector<double>& fitness, int mu) {
   std::vector<int> idx(fitness.size());
   std::iota(idx.begin(), idx.end(), 0);
-  std::stable_sort(idx.begin(), idx.end(), [&](int a, int b) { return fitness[static_cast<std::size_t>(a)] > fitness[static_cast<std::size_t>(b)]; });
+  std::stable_sort(idx.begin(), idx.end(), [&](int a, int b) {
+    return fitness[static_cast<std::size_t>(a)] > fitness[static_cast<std::size_t>(b)];
+  });
   if (mu >= 0 && static_cast<std::size_t>(mu) < idx.size()) idx.resize(static_cast<std::size_t>(mu));
   return idx;
 }
@@ -115,7 +124,8 @@ robot::Robot makeChild(const Experiment& e, std::uint64_t runSeed, std::uint64_t
   prov.origin = "mutation";
   if (e.ea.evolveBody) {
     if (b && rng.chance(e.ea.crossoverProbability)) {
-      child.body = body::crossoverBodies(a.body, b->body, rng, e.body.constraints, e.body.mutation.maxAttempts);
+      child.body =
+          body::crossoverBodies(a.body, b->body, rng, e.body.constraints, e.body.mutation.maxAttempts);
       prov.operators.push_back(body::operatorName(body::BodyOperator::Crossover));
       prov.parents.push_back(b->provenance.id);
       prov.origin = "crossover";
@@ -144,7 +154,8 @@ int Evolver::run(int untilGeneration, RunControl* control, const RunCallbacks& c
     for (const auto& b : batch) robots.push_back(b.robot);
     std::vector<EvaluationResult> results(batch.size());
     std::function<void(int, int)> progress;
-    if (callbacks.onProgress) progress = [&](int done, int total) { callbacks.onProgress(generation, done, total); };
+    if (callbacks.onProgress)
+      progress = [&](int done, int total) { callbacks.onProgress(generation, done, total); };
     executor_.evaluate(e, seed, robots, results, progress);
     for (std::size_t i = 0; i < batch.size(); ++i) {
       batch[i].result = std::move(results[i]);
@@ -165,12 +176,7 @@ int Evolver::run(int untilGeneration, RunControl* control, const RunCallbacks& c
 
     if (generation == 0) {
       // Initial population: seed robots first, then random robots, each from its own stream.
-      robot::RandomRobotConfig rc;
-      rc.minParts = e.body.minParts;
-      rc.maxParts = e.body.maxParts;
-      rc.brain = e.brain.kind;
-      rc.constraints = e.body.constraints;
-      rc.brainConfig = e.brain.mutation;
+      const robot::RandomRobotConfig rc = randomRobotConfig(e);
       for (int i = 0; i < e.ea.mu; ++i) {
         const std::uint64_t id = st.nextRobotId + static_cast<std::uint64_t>(i);
         StoredRobot sr;
@@ -189,7 +195,9 @@ int Evolver::run(int untilGeneration, RunControl* control, const RunCallbacks& c
     } else {
       rng = Rng::fromStateString(st.rngState);
       const std::vector<StoredRobot> population = store_.population(st.generation);
-      if (population.empty()) throw Error(store_.file().string() + ": generation " + std::to_string(st.generation) + " has no population");
+      if (population.empty())
+        throw Error(store_.file().string() + ": generation " + std::to_string(st.generation) +
+                    " has no population");
       // Parent selection: the population is ranked best first, so for NSGA-II the rank is the key.
       std::vector<double> key;
       const bool multi = fitness::isMultiObjective(e.fitness);
@@ -197,12 +205,14 @@ int Evolver::run(int untilGeneration, RunControl* control, const RunCallbacks& c
         key.push_back(multi ? -static_cast<double>(i) : selectionFitness(population[i].result));
       const bool crossover = e.ea.evolveBody && e.ea.crossoverProbability > 0.0;
       const std::vector<int> parents = binaryTournament(key, e.ea.lambda, rng);
-      const std::vector<int> partners = crossover ? binaryTournament(key, e.ea.lambda, rng) : std::vector<int>{};
+      const std::vector<int> partners =
+          crossover ? binaryTournament(key, e.ea.lambda, rng) : std::vector<int>{};
       for (int k = 0; k < e.ea.lambda; ++k) {
         const std::uint64_t id = st.nextRobotId + static_cast<std::uint64_t>(k);
         const auto& a = population[static_cast<std::size_t>(parents[static_cast<std::size_t>(k)])].robot;
         const robot::Robot* b =
-            crossover ? &population[static_cast<std::size_t>(partners[static_cast<std::size_t>(k)])].robot : nullptr;
+            crossover ? &population[static_cast<std::size_t>(partners[static_cast<std::size_t>(k)])].robot
+                      : nullptr;
         StoredRobot sr;
         sr.robot = makeChild(e, seed, id, generation, a, b);
         children.push_back(std::move(sr));
@@ -222,7 +232,8 @@ int Evolver::run(int untilGeneration, RunControl* control, const RunCallbacks& c
 
     GenerationStats stats = populationStats(next, generation, e.ea.mu);
     stats.evaluations = static_cast<int>(children.size());
-    stats.invalid = static_cast<int>(std::count_if(children.begin(), children.end(), [](const StoredRobot& c) { return !c.result.valid; }));
+    stats.invalid = static_cast<int>(std::count_if(children.begin(), children.end(),
+                                                   [](const StoredRobot& c) { return !c.result.valid; }));
     stats.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
     const RunState nextState = makeState(generation, next, rng, st.nextRobotId + children.size());
     store_.commitGeneration(children, stats, nextState);

@@ -27,11 +27,13 @@ std::string num(double v) {
 // Range checks on the decoded value, so experiments built in code (GUI, CLI overrides) get the same
 // messages as files. `source` names the file.
 void requireAtLeast(const std::string& source, const std::string& path, long long v, long long lo) {
-  if (v < lo) throw FieldError(source, path, "must be at least " + std::to_string(lo) + ", got " + std::to_string(v));
+  if (v < lo)
+    throw FieldError(source, path, "must be at least " + std::to_string(lo) + ", got " + std::to_string(v));
 }
 
 void requireProbability(const std::string& source, const std::string& path, double p) {
-  if (!(p >= 0.0 && p <= 1.0)) throw FieldError(source, path, "a probability must be in [0, 1], got " + num(p));
+  if (!(p >= 0.0 && p <= 1.0))
+    throw FieldError(source, path, "a probability must be in [0, 1], got " + num(p));
 }
 
 void requirePositive(const std::string& source, const std::string& path, double v) {
@@ -68,11 +70,16 @@ void checkParameters(const Experiment& e, const std::string& source) {
   requireAtLeast(source, "/body/constraints/maxParts", e.body.constraints.maxParts, 0);
   const auto& m = e.body.mutation;
   const std::pair<const char*, double> bodyProbabilities[] = {
-      {"nodeInsertion", m.nodeInsertion}, {"subtreeRemoval", m.subtreeRemoval},
-      {"subtreeDuplication", m.subtreeDuplication}, {"subtreeSwap", m.subtreeSwap},
-      {"nodeRemoval", m.nodeRemoval}, {"parameterModification", m.parameterModification}};
-  for (const auto& [key, p] : bodyProbabilities) requireProbability(source, std::string("/body/mutation/") + key, p);
-  if (!(m.parameterSigma >= 0.0)) throw FieldError(source, "/body/mutation/parameterSigma", "must be >= 0, got " + num(m.parameterSigma));
+      {"nodeInsertion", m.nodeInsertion},
+      {"subtreeRemoval", m.subtreeRemoval},
+      {"subtreeDuplication", m.subtreeDuplication},
+      {"subtreeSwap", m.subtreeSwap},
+      {"nodeRemoval", m.nodeRemoval},
+      {"parameterModification", m.parameterModification}};
+  for (const auto& [key, p] : bodyProbabilities)
+    requireProbability(source, std::string("/body/mutation/") + key, p);
+  if (!(m.parameterSigma >= 0.0))
+    throw FieldError(source, "/body/mutation/parameterSigma", "must be >= 0, got " + num(m.parameterSigma));
   requireAtLeast(source, "/body/mutation/maxAttempts", m.maxAttempts, 1);
 
   const auto& b = e.brain.mutation;
@@ -80,7 +87,8 @@ void checkParameters(const Experiment& e, const std::string& source) {
   requireProbability(source, "/brain/mutation/addHidden", b.addHidden);
   requireProbability(source, "/brain/mutation/removeHidden", b.removeHidden);
   requireProbability(source, "/brain/mutation/oscillatorProbability", b.oscillatorProbability);
-  if (!(b.sigma >= 0.0)) throw FieldError(source, "/brain/mutation/sigma", "must be >= 0, got " + num(b.sigma));
+  if (!(b.sigma >= 0.0))
+    throw FieldError(source, "/brain/mutation/sigma", "must be >= 0, got " + num(b.sigma));
   requirePositive(source, "/brain/mutation/bound", b.bound);
 
   requirePositive(source, "/sim/seconds", e.sim.seconds);
@@ -93,13 +101,15 @@ void checkParameters(const Experiment& e, const std::string& source) {
   if (!names.empty() && std::find(names.begin(), names.end(), e.fitness.name) == names.end()) {
     std::string known;
     for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
-    throw FieldError(source, "/fitness/name", "unknown fitness '" + e.fitness.name + "' (known: " + known + ")");
+    throw FieldError(source, "/fitness/name",
+                     "unknown fitness '" + e.fitness.name + "' (known: " + known + ")");
   }
 
   if (e.learning.enabled) {
     requireAtLeast(source, "/learning/episodes", e.learning.episodes, 1);
     requirePositive(source, "/learning/episodeSeconds", e.learning.episodeSeconds);
-    if (!(e.learning.alpha >= 0.0)) throw FieldError(source, "/learning/alpha", "must be >= 0, got " + num(e.learning.alpha));
+    if (!(e.learning.alpha >= 0.0))
+      throw FieldError(source, "/learning/alpha", "must be >= 0, got " + num(e.learning.alpha));
     if (!(e.learning.beta > 0.0 && e.learning.beta <= 1.0))
       throw FieldError(source, "/learning/beta", "must be in (0, 1], got " + num(e.learning.beta));
     const auto rewards = learning::rewardNames();
@@ -109,7 +119,9 @@ void checkParameters(const Experiment& e, const std::string& source) {
 }
 
 Json constraintsToJson(const body::BodyConstraints& c) {
-  return {{"maxSensors", c.maxSensors}, {"maxMotors", c.maxMotors}, {"maxParts", c.maxParts},
+  return {{"maxSensors", c.maxSensors},
+          {"maxMotors", c.maxMotors},
+          {"maxParts", c.maxParts},
           {"checkOverlap", c.checkOverlap}};
 }
 
@@ -133,7 +145,8 @@ fs::path resolveRelative(const std::string& p, const fs::path& baseDir) {
 
 arena::Goal Experiment::resolvedGoal() const {
   if (goal.empty()) {
-    if (needsGoal(fitness)) throw FieldError(name, "/goal", "the fitness '" + fitness.name + "' needs a goal");
+    if (needsGoal(fitness))
+      throw FieldError(name, "/goal", "the fitness '" + fitness.name + "' needs a goal");
     return arena::Goal{"none", arena.start().x, arena.start().y, 0.1};
   }
   return arena::parseGoal(goal, arena);
@@ -195,9 +208,12 @@ Experiment experimentFromJson(const JsonCursor& c, const fs::path& baseDir) {
     e.ea.lambda = static_cast<int>(ea->getInt("lambda", e.ea.lambda));
     if (auto s = ea->optional("strategy")) {
       const std::string v = s->getString();
-      if (v == "plus") e.ea.plus = true;
-      else if (v == "comma") e.ea.plus = false;
-      else s->fail("expected \"plus\" for (mu+lambda) or \"comma\" for (mu,lambda), got \"" + v + "\"");
+      if (v == "plus")
+        e.ea.plus = true;
+      else if (v == "comma")
+        e.ea.plus = false;
+      else
+        s->fail("expected \"plus\" for (mu+lambda) or \"comma\" for (mu,lambda), got \"" + v + "\"");
     }
     e.ea.generations = static_cast<int>(ea->getInt("generations", e.ea.generations));
     e.ea.crossoverProbability = ea->getDouble("crossoverProbability", e.ea.crossoverProbability);
@@ -251,7 +267,8 @@ Experiment experimentFromJson(const JsonCursor& c, const fs::path& baseDir) {
   if (auto l = c.optional("learning")) e.learning = learning::learningConfigFromJson(*l);
   if (auto s = c.optional("seedRobots")) {
     s->requireArray();
-    for (std::size_t i = 0; i < s->size(); ++i) e.seedRobots.push_back(resolveRelative(s->at(i).getString(), baseDir).string());
+    for (std::size_t i = 0; i < s->size(); ++i)
+      e.seedRobots.push_back(resolveRelative(s->at(i).getString(), baseDir).string());
   }
   checkParameters(e, c.source());
   return e;
@@ -262,19 +279,32 @@ Experiment loadExperiment(const fs::path& file) {
   return experimentFromJson(JsonCursor(j, file.string()), file.parent_path());
 }
 
-void saveExperiment(const fs::path& file, const Experiment& e) { writeJsonFile(file, toJson(e)); }
+void saveExperiment(const fs::path& file, const Experiment& e) {
+  writeJsonFile(file, toJson(e));
+}
+
+robot::RandomRobotConfig randomRobotConfig(const Experiment& e) {
+  robot::RandomRobotConfig rc;
+  rc.minParts = e.body.minParts;
+  rc.maxParts = e.body.maxParts;
+  rc.brain = e.brain.kind;
+  rc.constraints = e.body.constraints;
+  rc.brainConfig = e.brain.mutation;
+  return rc;
+}
 
 void validateExperiment(const Experiment& e) {
   const std::string source = e.name;
   checkParameters(e, source);
   if (static_cast<int>(e.seedRobots.size()) > e.ea.mu)
     throw FieldError(source, "/seedRobots",
-                     std::to_string(e.seedRobots.size()) + " seed robots do not fit a population of mu = " +
-                         std::to_string(e.ea.mu));
+                     std::to_string(e.seedRobots.size()) +
+                         " seed robots do not fit a population of mu = " + std::to_string(e.ea.mu));
 
   // The goal: named or X,Y, inside the arena, not inside an obstacle, reachable from the start.
   if (needsGoal(e.fitness) || !e.goal.empty()) {
-    if (e.goal.empty()) throw FieldError(source, "/goal", "the fitness '" + e.fitness.name + "' needs a goal");
+    if (e.goal.empty())
+      throw FieldError(source, "/goal", "the fitness '" + e.fitness.name + "' needs a goal");
     arena::Goal g;
     try {
       g = arena::parseGoal(e.goal, e.arena);
@@ -286,8 +316,9 @@ void validateExperiment(const Experiment& e) {
       throw FieldError(source, "/goal", where + " lies outside the arena '" + e.arena.name + "'");
     for (std::size_t i = 0; i < e.arena.obstacles.size(); ++i) {
       if (arena::insideObstacle(e.arena.obstacles[i], g.x, g.y))
-        throw FieldError(source, "/goal", where + " lies inside obstacle " + std::to_string(i) + " of arena '" +
-                                              e.arena.name + "'");
+        throw FieldError(
+            source, "/goal",
+            where + " lies inside obstacle " + std::to_string(i) + " of arena '" + e.arena.name + "'");
     }
     if (auto why = detail::unreachableReason(e.arena, e.arena.start(), g, e.fitness.cellSize))
       throw FieldError(source, "/goal", where + " cannot be reached from the start: " + *why);
@@ -302,7 +333,8 @@ void validateExperiment(const Experiment& e) {
     } catch (const Error& ex) {
       throw FieldError(source, path, ex.what());
     }
-    if (auto why = robot::checkRobot(r, e.body.constraints)) throw FieldError(source, path, e.seedRobots[i] + ": " + *why);
+    if (auto why = robot::checkRobot(r, e.body.constraints))
+      throw FieldError(source, path, e.seedRobots[i] + ": " + *why);
     if (r.brain.kind != e.brain.kind)
       throw FieldError(source, path,
                        e.seedRobots[i] + ": brain kind '" + brain::kindName(r.brain.kind) +

@@ -13,18 +13,19 @@
 #include "recolab/brain/brain.hpp"
 #include "recolab/fitness/fitness.hpp"
 #include "recolab/learning/learning.hpp"
+#include "recolab/robot/robot.hpp"
 #include "recolab/sim/config.hpp"
 
 namespace recolab::evolution {
 
 /// Evolutionary algorithm settings (SPEC §4; defaults = chapter 3, Table XI).
 struct EaConfig {
-  int mu = 20;                  ///< population size
-  int lambda = 20;              ///< children per generation
-  bool plus = true;             ///< (μ+λ) if true, (μ,λ) if false (then λ ≥ μ)
+  int mu = 20;       ///< population size
+  int lambda = 20;   ///< children per generation
+  bool plus = true;  ///< (μ+λ) if true, (μ,λ) if false (then λ ≥ μ)
   int generations = 100;
   double crossoverProbability = 0.0;
-  bool evolveBody = true;       ///< false: brain only (bodies fixed)
+  bool evolveBody = true;  ///< false: brain only (bodies fixed)
   bool operator==(const EaConfig&) const = default;
 };
 
@@ -70,6 +71,10 @@ void saveExperiment(const std::filesystem::path& file, const Experiment& e);
 /// Checks everything that can be checked before work starts: goal exists and is not inside an obstacle, the
 /// goal is reachable by A* (for goal-based fitness), seed robots load and fit the constraints. Throws Error.
 void validateExperiment(const Experiment& e);
+
+/// How the initial population's random robots are made: the experiment's part range, brain kind, body
+/// constraints and brain mutation settings.
+robot::RandomRobotConfig randomRobotConfig(const Experiment& e);
 
 /// Shipped presets ("ch3", "ch4", "ch5", "default"): presets/<name>.json.
 Experiment loadPreset(const std::string& name);

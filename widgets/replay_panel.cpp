@@ -20,7 +20,11 @@
 namespace recolab::widgets {
 
 namespace {
-constexpr int kTickMs = 16;  ///< playback timer: about 60 updates per second
+constexpr int kTickMs = 16;  ///< playback timer: about 60 updates per second (a precise timer)
+/// During playback the slider and time label are updated at most this often (ms); the 3D view every tick.
+/// Measured under Xvfb/software GL: updating them every frame held playback to 42 fps, at 10 Hz the
+/// window presents 150 frames/s (docs/performance-gui.md).
+constexpr int kControlsMs = 100;
 constexpr std::array<double, 6> kSpeeds{0.25, 0.5, 1.0, 2.0, 4.0, 8.0};
 constexpr int kDefaultSpeedIndex = 2;  ///< 1×
 }  // namespace
@@ -29,7 +33,8 @@ QColor ReplayPanel::robotColour(int i) {
   // The main robot in orange; comparisons in colours far from it and from the scene's (goal green,
   // obstacle purple, floor grey).
   static constexpr std::array<QRgb, 4> kComparison{0xff0072b2, 0xffcc79a7, 0xff56b4e9, 0xfff0e442};
-  return i == 0 ? QColor(255, 140, 20) : QColor::fromRgb(kComparison[static_cast<std::size_t>(i - 1) % kComparison.size()]);
+  return i == 0 ? QColor(255, 140, 20)
+                : QColor::fromRgb(kComparison[static_cast<std::size_t>(i - 1) % kComparison.size()]);
 }
 
 ReplayPanel::ReplayPanel(QWidget* parent) : QWidget(parent) {
@@ -46,6 +51,7 @@ ReplayPanel::ReplayPanel(QWidget* parent) : QWidget(parent) {
   statusLabel_ = new QLabel(tr("No robot selected."), this);
   timer_ = new QTimer(this);
   timer_->setInterval(kTickMs);
+  timer_->setTimerType(Qt::PreciseTimer);
 
   auto* controls = new QHBoxLayout;
   controls->addWidget(playButton_);
@@ -75,7 +81,8 @@ void ReplayPanel::setArena(const arena::Arena& arena) {
   rebuildView();
 }
 
-void ReplayPanel::replay(const evolution::Experiment& experiment, const robot::Robot& robot, std::uint64_t runSeed) {
+void ReplayPanel::replay(const evolution::Experiment& experiment, const robot::Robot& robot,
+                         std::uint64_t runSeed) {
   ++ticket_;  // anything still computing belongs to an older request
   pause();
   entries_.clear();
@@ -154,11 +161,13 @@ void ReplayPanel::addComparisonOutcome(const robot::Robot& robot, const sim::Eva
 
 void ReplayPanel::addEntry(const robot::Robot& robot, const sim::EvaluationOutcome& outcome) {
   entries_.push_back({robot, outcome});
-  QString text = tr("%1: %2 s simulated, %3 frames%4")
-                     .arg(QString::fromStdString(robot.name))
-                     .arg(outcome.seconds, 0, 'f', 2)
-                     .arg(outcome.recording.frames.size())
-                     .arg(outcome.valid ? QString() : tr(" (invalid: %1)").arg(QString::fromStdString(outcome.invalidReason)));
+  QString text =
+      tr("%1: %2 s simulated, %3 frames%4")
+          .arg(QString::fromStdString(robot.name))
+          .arg(outcome.seconds, 0, 'f', 2)
+          .arg(outcome.recording.frames.size())
+          .arg(outcome.valid ? QString()
+                             : tr(" (invalid: %1)").arg(QString::fromStdString(outcome.invalidReason)));
   if (entries_.size() > 1) text = tr("Comparing %1 robots. Last added: %2").arg(entries_.size()).arg(text);
   statusLabel_->setText(text);
 }
@@ -185,7 +194,9 @@ int ReplayPanel::frameCount() const {
   return n;
 }
 
-bool ReplayPanel::isPlaying() const { return timer_->isActive(); }
+bool ReplayPanel::isPlaying() const {
+  return timer_->isActive();
+}
 
 void ReplayPanel::rebuildView() {
   view_->clearRobots();
@@ -210,24 +221,39 @@ double ReplayPanel::frameTime(int frame) const {
   return frames > 0 ? entries_.front().outcome.seconds * (frame + 1) / frames : 0.0;
 }
 
-void ReplayPanel::showFrame(int frame) {
+void ReplayPanel::showFrame(int frame, bool controlsNow, double alpha) {
   const int frames = frameCount();
   frame_ = frames > 0 ? std::clamp(frame, 0, frames - 1) : 0;
   for (std::size_t i = 0; i < entries_.size(); ++i) {
     const auto& rec = entries_[i].outcome.recording;
     const int index = static_cast<int>(i);
     if (!rec.frames.empty()) {
-      const int own = std::min(frame_, static_cast<int>(rec.frames.size()) - 1);
-      view_->setLinkPoses(index, rec.frames[static_cast<std::size_t>(own)]);
+      const auto own = static_cast<std::size_t>(std::min(frame_, static_cast<int>(rec.frames.size()) - 1));
+      const auto& at = rec.frames[own];
+      if (alpha > 0.0 && own + 1 < rec.frames.size() && rec.frames[own + 1].size() == at.size()) {
+        const auto& next = rec.frames[own + 1];
+        blend_.resize(at.size());
+        for (std::size_t l = 0; l < at.size(); ++l) blend_[l] = sim::interpolate(at[l], next[l], alpha);
+        view_->setLinkPoses(index, blend_);
+      } else {
+        view_->setLinkPoses(index, at);
+      }
     }
     view_->setTrailCount(index, std::min(frame_ + 1, static_cast<int>(rec.samples.size())));
   }
+  if (controlsNow || frame_ >= frames - 1 || !controlsClock_.isValid() ||
+      controlsClock_.elapsed() >= kControlsMs)
+    updateControls();
+  emit frameChanged(frame_);
+}
+
+void ReplayPanel::updateControls() {
   {
     const QSignalBlocker block(scrub_);
     scrub_->setValue(frame_);
   }
   timeLabel_->setText(tr("%1 s").arg(frameTime(frame_), 0, 'f', 2));
-  emit frameChanged(frame_);
+  controlsClock_.start();
 }
 
 void ReplayPanel::play() {
@@ -243,6 +269,7 @@ void ReplayPanel::play() {
 
 void ReplayPanel::pause() {
   timer_->stop();
+  updateControls();  // the slider and label show exactly where playback stopped
   const QSignalBlocker block(playButton_);
   playButton_->setChecked(false);
   playButton_->setText(tr("Play"));
@@ -260,12 +287,19 @@ void ReplayPanel::seek(int frame) {
 }
 
 void ReplayPanel::tick() {
-  // Simulated time advances with wall-clock time × speed; the frame shown is the last one not after it.
+  // Simulated time advances with wall-clock time × speed; the frame shown is the last one not after it,
+  // blended towards the next one.
   playTime_ += speed_ * static_cast<double>(clock_.restart()) / 1000.0;
   const int frames = frameCount();
   int f = frame_;
   while (f + 1 < frames && frameTime(f + 1) <= playTime_) ++f;
-  if (f != frame_) showFrame(f);
+  // Between two recorded frames the view shows the blend of both, so every tick is a new picture.
+  double alpha = 0.0;
+  if (f + 1 < frames) {
+    const double span = frameTime(f + 1) - frameTime(f);
+    if (span > 0.0) alpha = std::clamp((playTime_ - frameTime(f)) / span, 0.0, 1.0);
+  }
+  showFrame(f, /*controlsNow=*/false, alpha);
   if (frame_ >= frames - 1) pause();
 }
 

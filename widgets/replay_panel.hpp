@@ -34,7 +34,8 @@ class ReplayPanel : public QWidget {
   /// robot shown. Emits replayReady() (or replayFailed()) on the GUI thread when done.
   void replay(const evolution::Experiment& experiment, const robot::Robot& robot, std::uint64_t runSeed);
   /// Adds another robot's trajectory to compare (own colour), computed on a worker thread too.
-  void addComparison(const evolution::Experiment& experiment, const robot::Robot& robot, std::uint64_t runSeed);
+  void addComparison(const evolution::Experiment& experiment, const robot::Robot& robot,
+                     std::uint64_t runSeed);
   /// Shows an already computed outcome (e.g. from a test or a saved recording), as replay() would.
   void showOutcome(const robot::Robot& robot, const sim::EvaluationOutcome& outcome);
   void addComparisonOutcome(const robot::Robot& robot, const sim::EvaluationOutcome& outcome);
@@ -77,7 +78,13 @@ class ReplayPanel : public QWidget {
   void addEntry(const robot::Robot& robot, const sim::EvaluationOutcome& outcome);
   void rebuildView();
   void tick();
-  void showFrame(int frame);
+  /// Poses frame `frame`. The slider and time label follow at once when `controlsNow`, else at most every
+  /// kControlsMs (playback): repainting them makes Qt re-upload the window's backing store, which costs far
+  /// more than rendering the 3D view.
+  /// `alpha` ∈ [0, 1) blends towards the next recorded frame, so playback is smooth at any display rate
+  /// although frames are recorded at the control rate (25 Hz by default).
+  void showFrame(int frame, bool controlsNow = true, double alpha = 0.0);
+  void updateControls();
   double frameTime(int frame) const;
 
   RobotView3D* view_ = nullptr;
@@ -88,6 +95,9 @@ class ReplayPanel : public QWidget {
   QLabel* statusLabel_ = nullptr;
   QTimer* timer_ = nullptr;
   QElapsedTimer clock_;
+  QElapsedTimer controlsClock_;  ///< since the slider and time label were last updated
+  std::vector<sim::LinkPose>
+      blend_;  ///< scratch frame for interpolated poses (reused, no allocation per tick)
 
   arena::Arena arena_;
   std::vector<Entry> entries_;  ///< [0] = main robot, then comparisons

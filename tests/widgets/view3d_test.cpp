@@ -3,10 +3,10 @@
 // real replay must be computed off the GUI thread. Also measures the replay frame rate (printed, never
 // asserted) and, with RECOLAB_SCREENSHOT_DIR set, writes docs screenshots.
 
+#include <Eigen/Geometry>
 #include <QElapsedTimer>
 #include <QSignalSpy>
 #include <QtTest>
-#include <Eigen/Geometry>
 
 #include "recolab/body/geometry.hpp"
 #include "recolab/common/rng.hpp"
@@ -38,11 +38,15 @@ arena::Arena smallArena() {
 bool isOrange(const QColor& c) {  // the main robot, (255, 140, 20) lit
   return c.red() > 60 && c.green() < 0.75 * c.red() && c.green() > 0.3 * c.red() && c.blue() < 0.35 * c.red();
 }
-bool isGoalGreen(const QColor& c) { return c.green() > 60 && c.green() > 1.6 * c.red() && c.green() > 1.6 * c.blue(); }
+bool isGoalGreen(const QColor& c) {
+  return c.green() > 60 && c.green() > 1.6 * c.red() && c.green() > 1.6 * c.blue();
+}
 bool isFloorGrey(const QColor& c) {
   return c.red() > 80 && std::abs(c.red() - c.green()) < 12 && c.blue() <= c.red() && c.red() - c.blue() < 25;
 }
-bool isTrailBlue(const QColor& c) { return c.red() < 50 && c.blue() > 100 && c.blue() > c.green(); }  // (0, 114, 178)
+bool isTrailBlue(const QColor& c) {
+  return c.red() < 50 && c.blue() > 100 && c.blue() > c.green();
+}  // (0, 114, 178)
 
 struct Census {
   int count = 0;
@@ -78,7 +82,8 @@ sim::EvaluationOutcome slidingOutcome(const robot::Robot& r, const arena::Arena&
       for (std::size_t l = 0; l < part.geometry.links.size(); ++l) {
         const Eigen::Isometry3d pose = Eigen::Translation3d(step * k, 0, 0) * place * part.pose;
         const Eigen::Quaterniond q(pose.rotation());
-        frame.push_back({static_cast<float>(pose.translation().x()), static_cast<float>(pose.translation().y()),
+        frame.push_back({static_cast<float>(pose.translation().x()),
+                         static_cast<float>(pose.translation().y()),
                          static_cast<float>(pose.translation().z()), static_cast<float>(q.w()),
                          static_cast<float>(q.x()), static_cast<float>(q.y()), static_cast<float>(q.z())});
       }
@@ -125,7 +130,8 @@ void View3DTest::rendersArenaAndRobotColours() {
   QCOMPARE(view.addRobot(spider, QColor(255, 140, 20)), 0);
   QCOMPARE(view.linkCount(0), [&] {
     int links = 0;
-    for (const auto& p : body::assemble(spider.body).parts) links += static_cast<int>(p.geometry.links.size());
+    for (const auto& p : body::assemble(spider.body).parts)
+      links += static_cast<int>(p.geometry.links.size());
     return links;
   }());
   image = view.grabFramebuffer();
@@ -165,7 +171,8 @@ void View3DTest::followsRecordedFramesAndDrawsTrails() {
   QVERIFY(start.count > 100);
   QVERIFY(end.count > 100);
   // 0.38 m to the left: the robot's pixels moved left in the image.
-  QVERIFY2(end.meanX < start.meanX - 20, qPrintable(QStringLiteral("%1 -> %2").arg(start.meanX).arg(end.meanX)));
+  QVERIFY2(end.meanX < start.meanX - 20,
+           qPrintable(QStringLiteral("%1 -> %2").arg(start.meanX).arg(end.meanX)));
   QCOMPARE(panel.currentFrame(), kFrames - 1);
 
   // A comparison robot with its own colour and trail, sliding the other way.
@@ -175,7 +182,8 @@ void View3DTest::followsRecordedFramesAndDrawsTrails() {
   const int trailAtStart = census(panel.view()->grabFramebuffer(), isTrailBlue).count;
   panel.seek(kFrames - 1);
   const Census trail = census(panel.view()->grabFramebuffer(), isTrailBlue);
-  QVERIFY2(trail.count > trailAtStart, qPrintable(QStringLiteral("%1 -> %2").arg(trailAtStart).arg(trail.count)));
+  QVERIFY2(trail.count > trailAtStart,
+           qPrintable(QStringLiteral("%1 -> %2").arg(trailAtStart).arg(trail.count)));
   QCOMPARE(panel.view()->robotCount(), 2);
 
   // Playing advances the frame with time; pause stops it.
@@ -216,7 +224,10 @@ void View3DTest::replaysOnAWorkerThread() {
 }
 
 void View3DTest::measuresFrameRate() {
-  // A 15-part robot replayed frame by frame at 800×600: render + present, measured over many frames.
+  // A 15-part robot at 800×600. Two figures, printed, never asserted (speed targets live in benchmarks):
+  // - playback: what the user sees, play() at 1× over a 25 Hz recording (the view blends between recorded
+  //   frames, so every timer tick is a new picture; the timer is 16 ms, so about 62 fps is the ceiling);
+  // - capacity: the 3D view alone posed and presented as fast as the event loop allows.
   Rng rng(15);
   robot::RandomRobotConfig config;
   config.minParts = config.maxParts = 15;
@@ -227,34 +238,53 @@ void View3DTest::measuresFrameRate() {
   panel.setArena(a);
   panel.show();
   QVERIFY(QTest::qWaitForWindowExposed(&panel));
-  constexpr int kFrames = 120;
-  panel.showOutcome(r, slidingOutcome(r, a, kFrames, 0.001));
+  constexpr int kFrames = 75;  // 3 s recorded at 25 Hz
+  const sim::EvaluationOutcome outcome = slidingOutcome(r, a, kFrames, 0.002);
+  panel.showOutcome(r, outcome);
   QCoreApplication::processEvents();
-  const long long before = panel.view()->framesRendered();
-  const double paintBefore = panel.view()->paintSeconds();
+
+  long long before = panel.view()->framesRendered();
+  double paintBefore = panel.view()->paintSeconds();
   QElapsedTimer clock;
   clock.start();
-  // Each step: pose the next frame, then let the event loop render and present it (as during playback).
+  panel.play();
+  while (panel.isPlaying() && clock.elapsed() < 20000)
+    QCoreApplication::processEvents(QEventLoop::WaitForMoreEvents, 5);
+  const double playSeconds = static_cast<double>(clock.nsecsElapsed()) * 1e-9;
+  const long long played = panel.view()->framesRendered() - before;
+  const double playPaint = panel.view()->paintSeconds() - paintBefore;
+  QVERIFY(!panel.isPlaying());
+  QCOMPARE(panel.currentFrame(), kFrames - 1);
+  QVERIFY(played > 0);
+
+  before = panel.view()->framesRendered();
+  paintBefore = panel.view()->paintSeconds();
+  clock.restart();
   for (int k = 0; k < kFrames; ++k) {
     const long long drawn = panel.view()->framesRendered();
-    panel.seek(k);
+    QVERIFY(panel.view()->setLinkPoses(0, outcome.recording.frames[static_cast<std::size_t>(k)]));
     QElapsedTimer guard;
     guard.start();
-    while (panel.view()->framesRendered() == drawn && guard.elapsed() < 5000) QCoreApplication::processEvents();
+    while (panel.view()->framesRendered() == drawn && guard.elapsed() < 5000)
+      QCoreApplication::processEvents();
   }
   const double seconds = static_cast<double>(clock.nsecsElapsed()) * 1e-9;
   const long long rendered = panel.view()->framesRendered() - before;
   QVERIFY(rendered >= kFrames);
   const double paint = panel.view()->paintSeconds() - paintBefore;
-  qInfo("3D replay: %d-part robot, %d links, %lld frames in %.3f s = %.1f fps presented (800x600, %s); "
-        "paintGL alone %.2f ms/frame = %.1f fps",
-        body::stats(r.body).parts, panel.view()->linkCount(0), rendered, seconds, static_cast<double>(rendered) / seconds,
-        qPrintable(QGuiApplication::platformName()), 1000.0 * paint / static_cast<double>(rendered),
-        static_cast<double>(rendered) / paint);
+  qInfo(
+      "3D replay: %d-part robot, %d links, 800x600, %s: playback %lld frames in %.2f s = %.1f fps presented "
+      "(%d recorded frames; paintGL %.2f ms/frame); capacity %.1f fps presented (paintGL alone %.2f "
+      "ms/frame)",
+      body::stats(r.body).parts, panel.view()->linkCount(0), qPrintable(QGuiApplication::platformName()),
+      played, playSeconds, static_cast<double>(played) / playSeconds, kFrames,
+      1000.0 * playPaint / static_cast<double>(played), static_cast<double>(rendered) / seconds,
+      1000.0 * paint / static_cast<double>(rendered));
 }
 
 void View3DTest::screenshot() {
-  if (!qEnvironmentVariableIsSet("RECOLAB_SCREENSHOT_DIR")) QSKIP("set RECOLAB_SCREENSHOT_DIR to write docs/gui-3d.png");
+  if (!qEnvironmentVariableIsSet("RECOLAB_SCREENSHOT_DIR"))
+    QSKIP("set RECOLAB_SCREENSHOT_DIR to write docs/gui-3d.png");
   // Thesis Fig. 16 style: three robots' trajectories compared in the obstacle arena.
   evolution::Experiment e;
   e.arena = arena::loadArena(std::filesystem::path(RECOLAB_SOURCE_DIR) / "arenas" / "thesis-obstacles.json");

@@ -38,6 +38,10 @@ struct LinkPose {
   float qw, qx, qy, qz;  ///< unit quaternion
 };
 
+/// The pose a fraction `alpha` ∈ [0, 1] of the way from `a` to `b`: position linearly, orientation along
+/// the shorter great arc (slerp). Replay uses it to show smooth motion between recorded control steps.
+LinkPose interpolate(const LinkPose& a, const LinkPose& b, double alpha);
+
 class Simulation {
  public:
   /// Builds the world. Throws Error if the robot cannot be built (e.g. empty, NaN parameters).
@@ -94,8 +98,8 @@ class Simulation {
 
 /// What an evaluation produces (beyond what a fitness function computes).
 struct Recording {
-  std::vector<Sample> samples;                 ///< one per control step, if recorded
-  std::vector<std::vector<LinkPose>> frames;   ///< one per control step, if recordFrames
+  std::vector<Sample> samples;                ///< one per control step, if recorded
+  std::vector<std::vector<LinkPose>> frames;  ///< one per control step, if recordFrames
 };
 
 /// Observer of an evaluation, called once per control step after the physics advanced.
@@ -109,7 +113,7 @@ class StepObserver {
 };
 
 struct EvaluateOptions {
-  double seconds = -1.0;        ///< < 0: config().seconds
+  double seconds = -1.0;  ///< < 0: config().seconds
   bool recordSamples = false;
   bool recordFrames = false;
   std::uint64_t seed = 1;

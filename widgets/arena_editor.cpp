@@ -7,15 +7,14 @@
 #include <QFormLayout>
 #include <QGraphicsView>
 #include <QHBoxLayout>
+#include <QKeyEvent>
 #include <QLabel>
 #include <QLineEdit>
-#include <QKeyEvent>
 #include <QMouseEvent>
 #include <QStackedWidget>
 #include <QToolBar>
 #include <QUndoCommand>
 #include <QVBoxLayout>
-
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -126,8 +125,10 @@ void ArenaEditor::buildToolbar() {
   bar->addSeparator();
 
   tools_ = new QActionGroup(this);
-  const std::pair<Tool, QString> tools[] = {{Tool::Select, tr("Select/move")}, {Tool::Obstacle, tr("Obstacle")},
-                                            {Tool::Start, tr("Start")},        {Tool::Goal, tr("Goal")},
+  const std::pair<Tool, QString> tools[] = {{Tool::Select, tr("Select/move")},
+                                            {Tool::Obstacle, tr("Obstacle")},
+                                            {Tool::Start, tr("Start")},
+                                            {Tool::Goal, tr("Goal")},
                                             {Tool::Light, tr("Light")}};
   for (const auto& [tool, name] : tools) {
     QAction* a = bar->addAction(name);
@@ -136,7 +137,8 @@ void ArenaEditor::buildToolbar() {
     a->setChecked(tool == Tool::Select);
     tools_->addAction(a);
   }
-  connect(tools_, &QActionGroup::triggered, this, [this](QAction* a) { setTool(static_cast<Tool>(a->data().toInt())); });
+  connect(tools_, &QActionGroup::triggered, this,
+          [this](QAction* a) { setTool(static_cast<Tool>(a->data().toInt())); });
   bar->addSeparator();
   bar->addAction(tr("Rotate −15°"), this, [this] { rotateSelected(-kRotateStepDeg); });
   bar->addAction(tr("Rotate +15°"), this, [this] { rotateSelected(kRotateStepDeg); });
@@ -172,8 +174,9 @@ void ArenaEditor::buildSidePanel() {
 
   // Per-selection fields.
   itemPanel_ = new QStackedWidget(side);
-  itemPanel_->addWidget(new QLabel(tr("Click an item to edit it.\nObstacle tool: click or drag a box.\n"
-                                      "Drag a selected box's corner to resize it.")));
+  itemPanel_->addWidget(
+      new QLabel(tr("Click an item to edit it.\nObstacle tool: click or drag a box.\n"
+                    "Drag a selected box's corner to resize it.")));
   auto* obstaclePage = new QWidget;
   auto* of = new QFormLayout(obstaclePage);
   obX_ = metreBox(-kMaxArenaSize, kMaxArenaSize, 0.05);
@@ -277,11 +280,16 @@ void ArenaEditor::clampSelection() {
   // Keep the selection only if it still points at something.
   const auto count = [&](ArenaSelection::Kind k) -> int {
     switch (k) {
-      case ArenaSelection::Kind::Obstacle: return static_cast<int>(arena_.obstacles.size());
-      case ArenaSelection::Kind::Goal: return static_cast<int>(arena_.goals.size());
-      case ArenaSelection::Kind::Light: return static_cast<int>(arena_.lights.size());
-      case ArenaSelection::Kind::Start: return 1;
-      case ArenaSelection::Kind::None: return 0;
+      case ArenaSelection::Kind::Obstacle:
+        return static_cast<int>(arena_.obstacles.size());
+      case ArenaSelection::Kind::Goal:
+        return static_cast<int>(arena_.goals.size());
+      case ArenaSelection::Kind::Light:
+        return static_cast<int>(arena_.lights.size());
+      case ArenaSelection::Kind::Start:
+        return 1;
+      case ArenaSelection::Kind::None:
+        return 0;
     }
     return 0;
   };
@@ -330,11 +338,18 @@ void ArenaEditor::deleteSelected() {
   arena::Arena after = arena_;
   const auto i = static_cast<std::size_t>(selection_.index);
   switch (selection_.kind) {
-    case ArenaSelection::Kind::Obstacle: after.obstacles.erase(after.obstacles.begin() + static_cast<long>(i)); break;
-    case ArenaSelection::Kind::Goal: after.goals.erase(after.goals.begin() + static_cast<long>(i)); break;
-    case ArenaSelection::Kind::Light: after.lights.erase(after.lights.begin() + static_cast<long>(i)); break;
+    case ArenaSelection::Kind::Obstacle:
+      after.obstacles.erase(after.obstacles.begin() + static_cast<long>(i));
+      break;
+    case ArenaSelection::Kind::Goal:
+      after.goals.erase(after.goals.begin() + static_cast<long>(i));
+      break;
+    case ArenaSelection::Kind::Light:
+      after.lights.erase(after.lights.begin() + static_cast<long>(i));
+      break;
     case ArenaSelection::Kind::Start:  // the arena always has a start
-    case ArenaSelection::Kind::None: return;
+    case ArenaSelection::Kind::None:
+      return;
   }
   selection_ = {};
   applyEdit(after, tr("Delete"));
@@ -370,7 +385,9 @@ bool ArenaEditor::saveFile(const std::filesystem::path& file) {
   }
 }
 
-bool ArenaEditor::planning() const { return planner_->busy(); }
+bool ArenaEditor::planning() const {
+  return planner_->busy();
+}
 
 // --- drawing ---------------------------------------------------------------------------------------------
 
@@ -380,9 +397,13 @@ void ArenaEditor::refresh() {
   requestPaths();
 }
 
-void ArenaEditor::requestPaths() { planner_->request(shown(), robotRadius_, kPlanCellSize); }
+void ArenaEditor::requestPaths() {
+  planner_->request(shown(), robotRadius_, kPlanCellSize);
+}
 
-void ArenaEditor::fitView() { view_->fitInView(ArenaScene::arenaRect(arena_), Qt::KeepAspectRatio); }
+void ArenaEditor::fitView() {
+  view_->fitInView(ArenaScene::arenaRect(arena_), Qt::KeepAspectRatio);
+}
 
 void ArenaEditor::resizeEvent(QResizeEvent* event) {
   QWidget::resizeEvent(event);
@@ -422,8 +443,12 @@ void ArenaEditor::updateSidePanel() {
       startYaw_->setValue(a.start().yaw * kDegPerRad);
       itemPanel_->setCurrentIndex(3);
       break;
-    case ArenaSelection::Kind::Light: itemPanel_->setCurrentIndex(4); break;
-    case ArenaSelection::Kind::None: itemPanel_->setCurrentIndex(0); break;
+    case ArenaSelection::Kind::Light:
+      itemPanel_->setCurrentIndex(4);
+      break;
+    case ArenaSelection::Kind::None:
+      itemPanel_->setCurrentIndex(0);
+      break;
   }
   updatingPanel_ = false;
 }
@@ -440,7 +465,8 @@ void ArenaEditor::updatePathReport() {
       lines << tr("%1: %2 m").arg(name).arg(p.length, 0, 'f', 2);
     else
       lines << tr("<span style='color:#c82828'>%1: unreachable%2</span>")
-                   .arg(name, p.reason.isEmpty() ? QString() : QStringLiteral(" — ") + p.reason.toHtmlEscaped());
+                   .arg(name,
+                        p.reason.isEmpty() ? QString() : QStringLiteral(" — ") + p.reason.toHtmlEscaped());
   }
   lines << tr("<small>planned in %1 ms on a worker</small>").arg(planMs_, 0, 'f', 1);
   pathReport_->setText(lines.join(QStringLiteral("<br>")));
@@ -453,7 +479,9 @@ double ArenaEditor::pickTolerance() const {
   return scale > 0 ? kPickPixels / scale : 0.05;
 }
 
-double ArenaEditor::snapped(double v) const { return snap_ > 0 ? std::round(v / snap_) * snap_ : v; }
+double ArenaEditor::snapped(double v) const {
+  return snap_ > 0 ? std::round(v / snap_) * snap_ : v;
+}
 
 ArenaSelection ArenaEditor::hitTest(const QPointF& m) const {
   const arena::Arena& a = arena_;
@@ -477,8 +505,8 @@ int ArenaEditor::hitCorner(const QPointF& m) const {
   if (selection_.kind != ArenaSelection::Kind::Obstacle) return -1;
   const auto corners = obstacleCorners(arena_.obstacles[static_cast<std::size_t>(selection_.index)]);
   for (int k = 0; k < 4; ++k)
-    if (std::hypot(m.x() - corners[static_cast<std::size_t>(k)].x(), m.y() - corners[static_cast<std::size_t>(k)].y()) <=
-        pickTolerance())
+    if (std::hypot(m.x() - corners[static_cast<std::size_t>(k)].x(),
+                   m.y() - corners[static_cast<std::size_t>(k)].y()) <= pickTolerance())
       return k;
   return -1;
 }
@@ -516,7 +544,8 @@ bool ArenaEditor::eventFilter(QObject* watched, QEvent* event) {
       if (static_cast<QMouseEvent*>(event)->button() != Qt::LeftButton || !dragging_) return false;
       release(metres(event));
       return true;
-    default: return false;
+    default:
+      return false;
   }
 }
 
@@ -550,7 +579,8 @@ void ArenaEditor::press(const QPointF& m) {
       applyEdit(after, tr("Add light"));
       return;
     }
-    case Tool::Select: break;
+    case Tool::Select:
+      break;
   }
   dragCorner_ = hitCorner(m);
   if (dragCorner_ >= 0) {
@@ -561,11 +591,20 @@ void ArenaEditor::press(const QPointF& m) {
     drag_ = Drag::Move;
     const auto i = static_cast<std::size_t>(selection_.index);
     switch (selection_.kind) {
-      case ArenaSelection::Kind::Obstacle: itemStart_ = {arena_.obstacles[i].x, arena_.obstacles[i].y}; break;
-      case ArenaSelection::Kind::Goal: itemStart_ = {arena_.goals[i].x, arena_.goals[i].y}; break;
-      case ArenaSelection::Kind::Light: itemStart_ = {arena_.lights[i].x, arena_.lights[i].y}; break;
-      case ArenaSelection::Kind::Start: itemStart_ = {arena_.start().x, arena_.start().y}; break;
-      case ArenaSelection::Kind::None: break;
+      case ArenaSelection::Kind::Obstacle:
+        itemStart_ = {arena_.obstacles[i].x, arena_.obstacles[i].y};
+        break;
+      case ArenaSelection::Kind::Goal:
+        itemStart_ = {arena_.goals[i].x, arena_.goals[i].y};
+        break;
+      case ArenaSelection::Kind::Light:
+        itemStart_ = {arena_.lights[i].x, arena_.lights[i].y};
+        break;
+      case ArenaSelection::Kind::Start:
+        itemStart_ = {arena_.start().x, arena_.start().y};
+        break;
+      case ArenaSelection::Kind::None:
+        break;
     }
   }
   dragStart_ = m;
@@ -601,11 +640,20 @@ void ArenaEditor::move(const QPointF& m) {
     case Drag::Move: {
       const QPointF to = snapped(itemStart_ + (m - dragStart_));
       switch (selection_.kind) {
-        case ArenaSelection::Kind::Obstacle: preview_.obstacles[i].x = to.x(), preview_.obstacles[i].y = to.y(); break;
-        case ArenaSelection::Kind::Goal: preview_.goals[i].x = to.x(), preview_.goals[i].y = to.y(); break;
-        case ArenaSelection::Kind::Light: preview_.lights[i].x = to.x(), preview_.lights[i].y = to.y(); break;
-        case ArenaSelection::Kind::Start: preview_.starts.front().x = to.x(), preview_.starts.front().y = to.y(); break;
-        case ArenaSelection::Kind::None: break;
+        case ArenaSelection::Kind::Obstacle:
+          preview_.obstacles[i].x = to.x(), preview_.obstacles[i].y = to.y();
+          break;
+        case ArenaSelection::Kind::Goal:
+          preview_.goals[i].x = to.x(), preview_.goals[i].y = to.y();
+          break;
+        case ArenaSelection::Kind::Light:
+          preview_.lights[i].x = to.x(), preview_.lights[i].y = to.y();
+          break;
+        case ArenaSelection::Kind::Start:
+          preview_.starts.front().x = to.x(), preview_.starts.front().y = to.y();
+          break;
+        case ArenaSelection::Kind::None:
+          break;
       }
       break;
     }
@@ -627,7 +675,8 @@ void ArenaEditor::move(const QPointF& m) {
       o.sizeY = sy;
       break;
     }
-    case Drag::None: break;
+    case Drag::None:
+      break;
   }
   scene_->render(preview_, selection_, paths_, snap_);
   updateSidePanel();
@@ -643,8 +692,9 @@ void ArenaEditor::release(const QPointF& m) {
     refresh();
     return;
   }
-  applyEdit(preview_, drag == Drag::Create ? tr("Add obstacle") : drag == Drag::Resize ? tr("Resize obstacle")
-                                                                                      : tr("Move"));
+  applyEdit(preview_, drag == Drag::Create   ? tr("Add obstacle")
+                      : drag == Drag::Resize ? tr("Resize obstacle")
+                                             : tr("Move"));
 }
 
 }  // namespace recolab::widgets

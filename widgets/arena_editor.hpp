@@ -6,7 +6,6 @@
 
 #include <QUndoStack>
 #include <QWidget>
-
 #include <filesystem>
 #include <vector>
 
@@ -86,7 +85,7 @@ class ArenaEditor : public QWidget {
   void buildSidePanel();
   void setArenaFromCommand(const arena::Arena& arena);  // undo/redo entry point
   void clampSelection();
-  void refresh();          // redraw from shown() and update the side panel
+  void refresh();  // redraw from shown() and update the side panel
   void requestPaths();
   void fitView();
   void updateSidePanel();
@@ -108,8 +107,8 @@ class ArenaEditor : public QWidget {
   arena::Arena preview_;  // the arena while a drag is in progress
   bool dragging_ = false;
   Drag drag_ = Drag::None;
-  QPointF dragStart_;     // m, snapped
-  QPointF itemStart_;     // m: the dragged item's position at press
+  QPointF dragStart_;  // m, snapped
+  QPointF itemStart_;  // m: the dragged item's position at press
   int dragCorner_ = -1;
   ArenaSelection selection_;
   Tool tool_ = Tool::Select;

@@ -7,7 +7,6 @@
 #include <QGraphicsSimpleTextItem>
 #include <QPainterPath>
 #include <QPen>
-
 #include <cmath>
 
 namespace recolab::widgets {
@@ -15,11 +14,11 @@ namespace recolab::widgets {
 namespace {
 
 // Drawing sizes in metres (the scene is metric) and colours.
-constexpr double kMargin = 0.25;           // m around the walls
-constexpr double kMajorGridStep = 1.0;     // m between emphasised grid lines
-constexpr double kStartArrowLength = 0.15; // m
-constexpr double kLightRadius = 0.05;      // m
-constexpr double kSelectionPad = 0.03;     // m around the selected item's outline
+constexpr double kMargin = 0.25;            // m around the walls
+constexpr double kMajorGridStep = 1.0;      // m between emphasised grid lines
+constexpr double kStartArrowLength = 0.15;  // m
+constexpr double kLightRadius = 0.05;       // m
+constexpr double kSelectionPad = 0.03;      // m around the selected item's outline
 const QColor kFloor(246, 244, 238);
 const QColor kGridMinor(225, 222, 214);
 const QColor kGridMajor(190, 186, 176);
@@ -100,14 +99,16 @@ void ArenaScene::render(const arena::Arena& arena, const ArenaSelection& selecti
   for (std::size_t i = 0; i < arena.obstacles.size(); ++i) {
     QPolygonF poly;
     for (const QPointF& c : obstacleCorners(arena.obstacles[i])) poly << toScene(c.x(), c.y());
-    const bool selected = selection.kind == ArenaSelection::Kind::Obstacle && selection.index == static_cast<int>(i);
+    const bool selected =
+        selection.kind == ArenaSelection::Kind::Obstacle && selection.index == static_cast<int>(i);
     auto* item = addPolygon(poly, cosmetic(selected ? kSelection : kObstacle.darker(), selected ? 2.5 : 1.0),
                             QBrush(kObstacle));
     item->setZValue(1);
     if (selected) {
       for (const QPointF& c : poly)  // resize handles at the corners
         addRect(QRectF(c.x() - kSelectionPad, c.y() - kSelectionPad, 2 * kSelectionPad, 2 * kSelectionPad),
-                cosmetic(kSelection), QBrush(Qt::white))->setZValue(2);
+                cosmetic(kSelection), QBrush(Qt::white))
+            ->setZValue(2);
     }
   }
 
@@ -115,7 +116,8 @@ void ArenaScene::render(const arena::Arena& arena, const ArenaSelection& selecti
   for (const GoalPath& path : paths) {
     if (!path.reachable || path.points.size() < 2) continue;
     QPainterPath line(toScene(path.points.front().x(), path.points.front().y()));
-    for (std::size_t k = 1; k < path.points.size(); ++k) line.lineTo(toScene(path.points[k].x(), path.points[k].y()));
+    for (std::size_t k = 1; k < path.points.size(); ++k)
+      line.lineTo(toScene(path.points[k].x(), path.points[k].y()));
     addPath(line, cosmetic(kGoal, 2.0, Qt::DashLine))->setZValue(3);
   }
 
@@ -126,19 +128,22 @@ void ArenaScene::render(const arena::Arena& arena, const ArenaSelection& selecti
     for (const GoalPath& p : paths)
       if (p.goal == g.name && !p.reachable) unreachable = true;
     const QColor colour = unreachable ? kUnreachable : kGoal;
-    const bool selected = selection.kind == ArenaSelection::Kind::Goal && selection.index == static_cast<int>(i);
+    const bool selected =
+        selection.kind == ArenaSelection::Kind::Goal && selection.index == static_cast<int>(i);
     const QPointF c = toScene(g.x, g.y);
     addEllipse(QRectF(c.x() - g.radius, c.y() - g.radius, 2 * g.radius, 2 * g.radius),
                cosmetic(selected ? kSelection : colour, selected ? 2.5 : 1.5), QBrush(colour.lighter(170)))
         ->setZValue(4);
-    addLabel(*this, QString::fromStdString(g.name) + (unreachable ? QStringLiteral(" (unreachable)") : QString()),
+    addLabel(*this,
+             QString::fromStdString(g.name) + (unreachable ? QStringLiteral(" (unreachable)") : QString()),
              QPointF(c.x() + g.radius, c.y() - g.radius), colour);
   }
 
   // Lights.
   for (std::size_t i = 0; i < arena.lights.size(); ++i) {
     const arena::Light& l = arena.lights[i];
-    const bool selected = selection.kind == ArenaSelection::Kind::Light && selection.index == static_cast<int>(i);
+    const bool selected =
+        selection.kind == ArenaSelection::Kind::Light && selection.index == static_cast<int>(i);
     const QPointF c = toScene(l.x, l.y);
     addEllipse(QRectF(c.x() - kLightRadius, c.y() - kLightRadius, 2 * kLightRadius, 2 * kLightRadius),
                cosmetic(selected ? kSelection : kLight.darker(), selected ? 2.5 : 1.0), QBrush(kLight))
@@ -148,7 +153,8 @@ void ArenaScene::render(const arena::Arena& arena, const ArenaSelection& selecti
   // Start pose: an arrow along its yaw.
   const arena::Pose2& s = arena.start();
   const QPointF base = toScene(s.x, s.y);
-  const QPointF tip = toScene(s.x + kStartArrowLength * std::cos(s.yaw), s.y + kStartArrowLength * std::sin(s.yaw));
+  const QPointF tip =
+      toScene(s.x + kStartArrowLength * std::cos(s.yaw), s.y + kStartArrowLength * std::sin(s.yaw));
   const double wing = kStartArrowLength * 0.4;
   const QPointF left = toScene(s.x + wing * std::cos(s.yaw + 2.3), s.y + wing * std::sin(s.yaw + 2.3));
   const QPointF right = toScene(s.x + wing * std::cos(s.yaw - 2.3), s.y + wing * std::sin(s.yaw - 2.3));

@@ -6,7 +6,6 @@
 #include <QGraphicsScene>
 #include <QPointF>
 #include <QString>
-
 #include <string>
 #include <vector>
 
@@ -32,8 +31,12 @@ struct GoalPath {
 };
 
 /// Scene coordinates are metres with y pointing down: scene = (x, −y). These convert.
-inline QPointF toScene(double x, double y) { return {x, -y}; }
-inline QPointF fromScene(const QPointF& p) { return {p.x(), -p.y()}; }
+inline QPointF toScene(double x, double y) {
+  return {x, -y};
+}
+inline QPointF fromScene(const QPointF& p) {
+  return {p.x(), -p.y()};
+}
 
 /// The four corners of an obstacle (after yaw), arena coordinates, counter-clockwise.
 std::vector<QPointF> obstacleCorners(const arena::Obstacle& o);

@@ -22,8 +22,12 @@
 namespace recolab::widgets {
 
 namespace {
-std::filesystem::path toPath(const QString& s) { return std::filesystem::path(s.toStdU16String()); }
-QString fromPath(const std::filesystem::path& p) { return QString::fromStdU16String(p.u16string()); }
+std::filesystem::path toPath(const QString& s) {
+  return std::filesystem::path(s.toStdU16String());
+}
+QString fromPath(const std::filesystem::path& p) {
+  return QString::fromStdU16String(p.u16string());
+}
 }  // namespace
 
 ExportDialog::ExportDialog(const robot::Robot& robot, QWidget* parent) : QDialog(parent), robot_(robot) {
@@ -63,9 +67,15 @@ ExportDialog::ExportDialog(const robot::Robot& robot, QWidget* parent) : QDialog
   connect(buttons, &QDialogButtonBox::rejected, this, &QDialog::reject);
 }
 
-void ExportDialog::setSimConfig(const sim::SimConfig& config) { simConfig_ = config; }
-void ExportDialog::setOutputDirectory(const QString& dir) { directory_->setText(dir); }
-QString ExportDialog::outputDirectory() const { return directory_->text(); }
+void ExportDialog::setSimConfig(const sim::SimConfig& config) {
+  simConfig_ = config;
+}
+void ExportDialog::setOutputDirectory(const QString& dir) {
+  directory_->setText(dir);
+}
+QString ExportDialog::outputDirectory() const {
+  return directory_->text();
+}
 
 ExportDialog::Job ExportDialog::currentJob() const {
   Job job;
@@ -152,8 +162,9 @@ void ExportDialog::startExport() {
 
 void ExportDialog::report(const QStringList& written, const QString& error) {
   error_ = error;
-  status_->setText(error.isEmpty() ? tr("Wrote %1 files:\n%2").arg(written.size()).arg(written.join(QLatin1Char('\n')))
-                                   : tr("Export failed: %1").arg(error));
+  status_->setText(error.isEmpty()
+                       ? tr("Wrote %1 files:\n%2").arg(written.size()).arg(written.join(QLatin1Char('\n')))
+                       : tr("Export failed: %1").arg(error));
   emit exportFinished(written, error);
 }
 

@@ -36,8 +36,8 @@ class ExportDialog : public QDialog {
 
  signals:
   void exportFinished(const QStringList& written, const QString& error);
- public:
 
+ public:
   /// The format check boxes (for tests and callers that preselect).
   QCheckBox* recolabJsonBox() const { return recolabJson_; }
   QCheckBox* robogenJsonBox() const { return robogenJson_; }

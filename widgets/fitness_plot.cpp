@@ -1,5 +1,7 @@
 #include "fitness_plot.hpp"
 
+#include <qcustomplot.h>
+
 #include <QFile>
 #include <QFileDialog>
 #include <QHBoxLayout>
@@ -10,12 +12,10 @@
 #include <QVBoxLayout>
 #include <algorithm>
 #include <array>
-#include <qcustomplot.h>
 
 namespace recolab::widgets {
 
 namespace plotutil {
-
 
 bool saveWidgetPng(QWidget& widget, const QString& file) {
   // grab() renders off screen too (hidden widgets, offscreen platform), so exports work headless.
@@ -36,7 +36,10 @@ void styleInteractive(QCustomPlot& plot) {
   plot.setInteractions(QCP::iRangeDrag | QCP::iRangeZoom | QCP::iSelectPlottables | QCP::iSelectLegend);
   plot.legend->setVisible(true);
   plot.legend->setFont(QFont(plot.font().family(), 8));
-  plot.axisRect()->insetLayout()->setInsetAlignment(0, Qt::AlignTop | Qt::AlignLeft);
+  // The legend stands right of the axes, in its own layout column, so it never hides data.
+  plot.plotLayout()->addElement(0, 1, plot.legend);
+  plot.plotLayout()->setColumnStretchFactor(1, 0.001);
+  plot.legend->setMargins(QMargins(4, 2, 4, 2));
   plot.setNoAntialiasingOnDrag(true);
 }
 
@@ -47,7 +50,9 @@ QColor paletteColor(int i) {
   return QColor::fromRgb(kPalette[static_cast<std::size_t>(i) % kPalette.size()]);
 }
 
-QString csvNumber(double v) { return QString::number(v, 'g', 17); }
+QString csvNumber(double v) {
+  return QString::number(v, 'g', 17);
+}
 /// A small row of export buttons for a plot widget.
 QHBoxLayout* makeExportButtons(QWidget* owner, const std::function<void(const QString&)>& png,
                                const std::function<void(const QString&)>& csv) {
@@ -57,11 +62,13 @@ QHBoxLayout* makeExportButtons(QWidget* owner, const std::function<void(const QS
   auto* csvButton = new QToolButton(owner);
   csvButton->setText(QObject::tr("Export CSV…"));
   QObject::connect(pngButton, &QToolButton::clicked, owner, [owner, png] {
-    const QString file = QFileDialog::getSaveFileName(owner, QObject::tr("Export PNG"), {}, QStringLiteral("PNG (*.png)"));
+    const QString file =
+        QFileDialog::getSaveFileName(owner, QObject::tr("Export PNG"), {}, QStringLiteral("PNG (*.png)"));
     if (!file.isEmpty()) png(file);
   });
   QObject::connect(csvButton, &QToolButton::clicked, owner, [owner, csv] {
-    const QString file = QFileDialog::getSaveFileName(owner, QObject::tr("Export CSV"), {}, QStringLiteral("CSV (*.csv)"));
+    const QString file =
+        QFileDialog::getSaveFileName(owner, QObject::tr("Export CSV"), {}, QStringLiteral("CSV (*.csv)"));
     if (!file.isEmpty()) csv(file);
   });
   row->addStretch(1);
@@ -75,7 +82,7 @@ QHBoxLayout* makeExportButtons(QWidget* owner, const std::function<void(const QS
 namespace {
 // Graph indices in the fitness plot.
 constexpr int kBest = 0, kMean = 1, kWorst = 2, kBandHigh = 3, kBandLow = 4;
-constexpr int kBandAlpha = 60;  ///< opacity of the ±1 std band (0..255)
+constexpr int kBandAlpha = 60;         ///< opacity of the ±1 std band (0..255)
 constexpr double kRangeMargin = 1.08;  ///< y range shown / data range
 }  // namespace
 
@@ -87,11 +94,11 @@ FitnessPlot::FitnessPlot(QWidget* parent) : QWidget(parent) {
   fitness_->xAxis->setLabel(tr("generation"));
   fitness_->yAxis->setLabel(tr("fitness"));
   terms_->xAxis->setLabel(tr("generation"));
-  terms_->yAxis->setLabel(tr("fitness terms of the best robot"));
+  terms_->yAxis->setLabel(tr("best's terms"));
 
-  const std::array<std::pair<QString, QColor>, 3> lines{
-      {{tr("best"), plotutil::paletteColor(0)}, {tr("mean"), plotutil::paletteColor(2)},
-       {tr("worst"), plotutil::paletteColor(1)}}};
+  const std::array<std::pair<QString, QColor>, 3> lines{{{tr("best"), plotutil::paletteColor(0)},
+                                                         {tr("mean"), plotutil::paletteColor(2)},
+                                                         {tr("worst"), plotutil::paletteColor(1)}}};
   for (const auto& [name, colour] : lines) {
     QCPGraph* g = fitness_->addGraph();
     g->setName(name);
@@ -192,19 +199,21 @@ bool FitnessPlot::exportPng(const QString& file) {
 }
 
 bool FitnessPlot::exportCsv(const QString& file) {
-  QStringList header{QStringLiteral("generation"), QStringLiteral("best"), QStringLiteral("mean"),
-                     QStringLiteral("stddev"), QStringLiteral("worst"), QStringLiteral("diversity"),
+  QStringList header{QStringLiteral("generation"), QStringLiteral("best"),  QStringLiteral("mean"),
+                     QStringLiteral("stddev"),     QStringLiteral("worst"), QStringLiteral("diversity"),
                      QStringLiteral("inbreeding")};
   for (const auto& name : termNames_) header << QString::fromStdString(name);
   QStringList lines{header.join(',')};
   for (std::size_t row = 0; row < history_.size(); ++row) {
     const auto& s = history_[row];
-    QStringList cells{QString::number(s.generation), plotutil::csvNumber(s.best), plotutil::csvNumber(s.mean),
-                      plotutil::csvNumber(s.stddev), plotutil::csvNumber(s.worst),
-                      plotutil::csvNumber(s.diversity), plotutil::csvNumber(s.inbreeding)};
+    QStringList cells{QString::number(s.generation),    plotutil::csvNumber(s.best),
+                      plotutil::csvNumber(s.mean),      plotutil::csvNumber(s.stddev),
+                      plotutil::csvNumber(s.worst),     plotutil::csvNumber(s.diversity),
+                      plotutil::csvNumber(s.inbreeding)};
     for (const auto& name : termNames_) {
       const auto& terms = termValues_[row];
-      const auto it = std::find_if(terms.begin(), terms.end(), [&](const auto& t) { return t.first == name; });
+      const auto it =
+          std::find_if(terms.begin(), terms.end(), [&](const auto& t) { return t.first == name; });
       cells << (it == terms.end() ? QString() : plotutil::csvNumber(it->second));
     }
     lines << cells.join(',');

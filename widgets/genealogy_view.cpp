@@ -17,11 +17,11 @@
 namespace recolab::widgets {
 
 namespace {
-constexpr double kNodeRadius = 9.0;     ///< px (scene units)
-constexpr double kColumnSpacing = 34.0; ///< px between robots of one generation
-constexpr double kRowSpacing = 56.0;    ///< px between generations
-constexpr double kLabelMargin = 80.0;   ///< px left of the graph for generation labels
-constexpr int kIdKey = 0;               ///< QGraphicsItem::data key holding the robot id
+constexpr double kNodeRadius = 9.0;      ///< px (scene units)
+constexpr double kColumnSpacing = 34.0;  ///< px between robots of one generation
+constexpr double kRowSpacing = 56.0;     ///< px between generations
+constexpr double kLabelMargin = 80.0;    ///< px left of the graph for generation labels
+constexpr int kIdKey = 0;                ///< QGraphicsItem::data key holding the robot id
 
 /// Blue (worst) to red (best), via the hue circle.
 QColor fitnessColour(double f, double lo, double hi) {
@@ -49,13 +49,15 @@ FounderStats founderStats(const std::vector<evolution::StoredRobot>& robots,
       share[id] = 1.0;
     } else {
       for (auto p : parents)
-        for (const auto& [founder, s] : contributions(p)) share[founder] += s / static_cast<double>(parents.size());
+        for (const auto& [founder, s] : contributions(p))
+          share[founder] += s / static_cast<double>(parents.size());
     }
     return memo[id] = std::move(share);
   };
   std::map<std::uint64_t, double> total;
   for (auto id : population)
-    for (const auto& [founder, s] : contributions(id)) total[founder] += s / static_cast<double>(population.size());
+    for (const auto& [founder, s] : contributions(id))
+      total[founder] += s / static_cast<double>(population.size());
   FounderStats out;
   out.distinctFounders = static_cast<int>(total.size());
   double sumSquares = 0.0;
@@ -97,8 +99,11 @@ void GenealogyView::setStats(const std::vector<evolution::GenerationStats>& stat
   const FounderStats f = founderStats(all, population);
   QString text;
   if (!stats.empty())
-    text = tr("Generation %1: inbreeding ΔF = %2 (Eq. 6.1).  ").arg(stats.back().generation).arg(stats.back().inbreeding, 0, 'f', 4);
-  text += tr("Population of %1: %2 distinct founders, effective number of founders f_e = %3 (1/Σ p_i², p_i = founder "
+    text = tr("Generation %1: inbreeding ΔF = %2 (Eq. 6.1).  ")
+               .arg(stats.back().generation)
+               .arg(stats.back().inbreeding, 0, 'f', 4);
+  text += tr("Population of %1: %2 distinct founders, effective number of founders f_e = %3 (1/Σ p_i², p_i = "
+             "founder "
              "i's expected gene share).")
               .arg(population.size())
               .arg(f.distinctFounders)
@@ -118,7 +123,9 @@ std::vector<quint64> GenealogyView::nodeIds() const {
   return ids;
 }
 
-QString GenealogyView::statsText() const { return stats_->text(); }
+QString GenealogyView::statsText() const {
+  return stats_->text();
+}
 
 QPoint GenealogyView::nodeViewportPosition(quint64 id) const {
   const auto it = nodePositions_.find(id);
@@ -163,7 +170,8 @@ void GenealogyView::rebuild() {
   std::size_t widest = 0;
   for (const auto& [g, ids] : rows) widest = std::max(widest, ids.size());
   for (const auto& [g, ids] : rows) {
-    const double offset = (static_cast<double>(widest) - static_cast<double>(ids.size())) * kColumnSpacing / 2.0;
+    const double offset =
+        (static_cast<double>(widest) - static_cast<double>(ids.size())) * kColumnSpacing / 2.0;
     for (std::size_t i = 0; i < ids.size(); ++i)
       nodePositions_[ids[i]] = QPointF(kLabelMargin + offset + static_cast<double>(i) * kColumnSpacing,
                                        static_cast<double>(g) * kRowSpacing);
@@ -185,8 +193,9 @@ void GenealogyView::rebuild() {
     const auto& r = robots_.at(id);
     const QPointF c = nodePositions_[id];
     QPen outline(id == selected_ ? QColor(Qt::black) : QColor(60, 60, 60), id == selected_ ? 3.0 : 1.0);
-    auto* node = scene_->addEllipse(QRectF(c.x() - kNodeRadius, c.y() - kNodeRadius, 2 * kNodeRadius, 2 * kNodeRadius),
-                                    outline, fitnessColour(r.result.score.fitness, lo, hi));
+    auto* node =
+        scene_->addEllipse(QRectF(c.x() - kNodeRadius, c.y() - kNodeRadius, 2 * kNodeRadius, 2 * kNodeRadius),
+                           outline, fitnessColour(r.result.score.fitness, lo, hi));
     node->setData(kIdKey, QVariant::fromValue(id));
     node->setToolTip(tr("robot %1 (generation %2)\nfitness %3\n%4")
                          .arg(id)
@@ -194,9 +203,10 @@ void GenealogyView::rebuild() {
                          .arg(r.result.score.fitness, 0, 'g', 5)
                          .arg(QString::fromStdString(r.robot.provenance.origin)));
   }
-  auto* legend = scene_->addSimpleText(tr("fill: fitness, blue = lowest shown (%1) … red = highest (%2); bold ring: selected")
-                                           .arg(lo, 0, 'g', 4)
-                                           .arg(hi, 0, 'g', 4));
+  auto* legend = scene_->addSimpleText(
+      tr("fill: fitness, blue = lowest shown (%1) … red = highest (%2); bold ring: selected")
+          .arg(lo, 0, 'g', 4)
+          .arg(hi, 0, 'g', 4));
   legend->setPos(0.0, rows.begin()->first * kRowSpacing - kRowSpacing);
   scene_->setSceneRect(scene_->itemsBoundingRect().adjusted(-20, -20, 20, 20));
   view_->centerOn(nodePositions_[selected_]);
@@ -208,7 +218,8 @@ bool GenealogyView::eventFilter(QObject* watched, QEvent* event) {
   if (watched == view_->viewport() && event->type() == QEvent::MouseButtonRelease) {
     const auto* mouse = static_cast<QMouseEvent*>(event);
     // A release after dragging the view is a pan, not a click.
-    const bool click = (mouse->position().toPoint() - pressPosition_).manhattanLength() < QApplication::startDragDistance();
+    const bool click =
+        (mouse->position().toPoint() - pressPosition_).manhattanLength() < QApplication::startDragDistance();
     if (mouse->button() == Qt::LeftButton && click) {
       const QPointF p = view_->mapToScene(mouse->position().toPoint());
       for (const auto& [id, c] : nodePositions_)

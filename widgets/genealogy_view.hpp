@@ -37,7 +37,8 @@ class GenealogyView : public QWidget {
   /// All robots of the run (e.g. RunStore::allRobots()). Keeps the selection if that robot is still there.
   void setRobots(const std::vector<evolution::StoredRobot>& robots);
   /// The run's statistics and its latest population (ids), for the ΔF and diversity figures.
-  void setStats(const std::vector<evolution::GenerationStats>& stats, const std::vector<std::uint64_t>& population);
+  void setStats(const std::vector<evolution::GenerationStats>& stats,
+                const std::vector<std::uint64_t>& population);
   /// Shows `id` with its ancestors and descendants (does not emit robotSelected).
   void selectRobot(quint64 id);
   quint64 selectedRobot() const { return selected_; }

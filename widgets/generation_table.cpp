@@ -15,8 +15,9 @@ GenerationTable::GenerationTable(QWidget* parent) : QWidget(parent) {
   table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
   table_->verticalHeader()->hide();
   table_->horizontalHeader()->setStretchLastSection(true);
-  table_->setToolTip(tr("ΔF = 1 − (1 − 1/(2N))^t, the inbreeding expected with N = μ after t generations "
-                        "(thesis Eq. 6.1), next to the diversity measured from the genomes."));
+  table_->setToolTip(
+      tr("ΔF = 1 − (1 − 1/(2N))^t, the inbreeding expected with N = μ after t generations "
+         "(thesis Eq. 6.1), next to the diversity measured from the genomes."));
   layout->addWidget(table_);
 }
 
@@ -45,8 +46,12 @@ void GenerationTable::appendGeneration(const evolution::GenerationStats& s) {
   table_->scrollToBottom();
 }
 
-void GenerationTable::clear() { table_->setRowCount(0); }
+void GenerationTable::clear() {
+  table_->setRowCount(0);
+}
 
-int GenerationTable::rowCount() const { return table_->rowCount(); }
+int GenerationTable::rowCount() const {
+  return table_->rowCount();
+}
 
 }  // namespace recolab::widgets

@@ -3,7 +3,6 @@
 // coefficient ΔF (Eq. 6.1) side by side, evaluations and invalid robots.
 
 #include <QWidget>
-
 #include <vector>
 
 #include "recolab/evolution/run_store.hpp"

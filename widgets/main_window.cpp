@@ -78,12 +78,13 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   connect(start_, &StartScreen::openRequested, this, &MainWindow::openFile);
 
   // The run: snapshots into the plots and tables.
-  connect(controller_, &RunController::runStarted, this, [this](const QString& file, const evolution::Experiment& e) {
-    resetRunViews();
-    experiment_ = e;
-    StartScreen::addRecentFile(file);
-    statusBar()->showMessage(tr("Running %1").arg(file));
-  });
+  connect(controller_, &RunController::runStarted, this,
+          [this](const QString& file, const evolution::Experiment& e) {
+            resetRunViews();
+            experiment_ = e;
+            StartScreen::addRecentFile(file);
+            statusBar()->showMessage(tr("Running %1").arg(file));
+          });
   connect(controller_, &RunController::generationFinished, this, &MainWindow::addGeneration);
   connect(controller_, &RunController::finished, this, [this](int last, const QString& error) {
     statusBar()->showMessage(error.isEmpty() ? tr("Run ended after generation %1").arg(last) : error);
@@ -111,25 +112,32 @@ void MainWindow::buildMenus() {
     pages_->setCurrentWidget(start_);
   });
   file->addAction(tr("&Open…"), QKeySequence::Open, this, [this] {
-    const QString f = QFileDialog::getOpenFileName(this, tr("Open"), {}, tr("Experiments and runs (*.json *.db)"));
+    const QString f =
+        QFileDialog::getOpenFileName(this, tr("Open"), {}, tr("Experiments and runs (*.json *.db)"));
     if (!f.isEmpty()) openFile(f);
   });
   file->addAction(tr("&Save experiment…"), QKeySequence::Save, this, [this] {
-    const QString f = QFileDialog::getSaveFileName(this, tr("Save experiment"), {}, tr("Experiment (*.json)"));
+    const QString f =
+        QFileDialog::getSaveFileName(this, tr("Save experiment"), {}, tr("Experiment (*.json)"));
     if (!f.isEmpty() && !parameters_->saveTo(f.toStdString()))
-      QMessageBox::warning(this, tr("Not saved"), tr("The parameters are not valid; see the Parameters tab."));
+      QMessageBox::warning(this, tr("Not saved"),
+                           tr("The parameters are not valid; see the Parameters tab."));
   });
   file->addAction(tr("&Export selected robot…"), this, &MainWindow::exportSelected);
   file->addSeparator();
   file->addAction(tr("&Quit"), QKeySequence::Quit, this, &QWidget::close);
 }
 
-void MainWindow::showWorkbench() { pages_->setCurrentIndex(1); }
+void MainWindow::showWorkbench() {
+  pages_->setCurrentIndex(1);
+}
 
 void MainWindow::newFromPreset(const QString& preset) {
   evolution::Experiment e;
-  if (!parameters_->loadPreset(preset)) statusBar()->showMessage(tr("Preset '%1' not found: built-in defaults").arg(preset));
-  else e = *parameters_->experiment();
+  if (!parameters_->loadPreset(preset))
+    statusBar()->showMessage(tr("Preset '%1' not found: built-in defaults").arg(preset));
+  else
+    e = *parameters_->experiment();
   setExperiment(e, {});
   showWorkbench();
   showView(QStringLiteral("parameters"));
@@ -175,8 +183,9 @@ void MainWindow::resetRunViews() {
 void MainWindow::addGeneration(const GenerationSnapshotPtr& snapshot) {
   stats_.push_back(snapshot->stats);
   for (const auto& r : snapshot->newRobots) robots_[r.robot.provenance.id] = r;
-  fitness_->appendGeneration(snapshot->stats,
-                             snapshot->population.empty() ? fitness::Score{} : snapshot->population.front().result.score);
+  fitness_->appendGeneration(snapshot->stats, snapshot->population.empty()
+                                                  ? fitness::Score{}
+                                                  : snapshot->population.front().result.score);
   generations_->appendGeneration(snapshot->stats);
   population_->setPopulation(snapshot->stats.generation, snapshot->population);
   std::vector<evolution::StoredRobot> all;
@@ -193,7 +202,7 @@ void MainWindow::showHistory(const RunHistoryPtr& h) {
   resetRunViews();
   stats_ = h->stats;
   for (const auto& r : h->robots) robots_[r.robot.provenance.id] = r;
-  fitness_->setHistory(stats_);
+  fitness_->setHistory(stats_, h->bestScores);
   generations_->setHistory(stats_);
   population_->setPopulation(h->state.generation, h->population);
   genealogy_->setRobots(h->robots);
@@ -248,9 +257,9 @@ void MainWindow::exportSelected() {
 }
 
 bool MainWindow::showView(const QString& view) {
-  static const std::map<QString, int> kTabs{{QStringLiteral("arena"), 0},    {QStringLiteral("parameters"), 1},
-                                            {QStringLiteral("population"), 2}, {QStringLiteral("plots"), 3},
-                                            {QStringLiteral("genealogy"), 4},  {QStringLiteral("3d"), 5}};
+  static const std::map<QString, int> kTabs{
+      {QStringLiteral("arena"), 0}, {QStringLiteral("parameters"), 1}, {QStringLiteral("population"), 2},
+      {QStringLiteral("plots"), 3}, {QStringLiteral("genealogy"), 4},  {QStringLiteral("3d"), 5}};
   const auto it = kTabs.find(view);
   if (it == kTabs.end()) return false;
   showWorkbench();
@@ -264,11 +273,12 @@ void MainWindow::closeEvent(QCloseEvent* event) {
     return;
   }
   // During a run: ask, then stop cleanly and close once the worker has ended (the window stays responsive).
-  const bool stop = confirmClose_ ? confirmClose_()
-                                  : QMessageBox::question(this, tr("Run in progress"),
-                                                          tr("A run is in progress. Stop it and close?\nThe run "
-                                                             "database keeps every complete generation; the run "
-                                                             "can be continued later.")) == QMessageBox::Yes;
+  const bool stop = confirmClose_
+                        ? confirmClose_()
+                        : QMessageBox::question(this, tr("Run in progress"),
+                                                tr("A run is in progress. Stop it and close?\nThe run "
+                                                   "database keeps every complete generation; the run "
+                                                   "can be continued later.")) == QMessageBox::Yes;
   event->ignore();
   if (!stop) return;
   closeAfterStop_ = true;

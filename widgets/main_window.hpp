@@ -4,7 +4,6 @@
 // replay.
 
 #include <QMainWindow>
-
 #include <functional>
 #include <map>
 #include <optional>
@@ -56,6 +55,7 @@ class MainWindow : public QMainWindow {
   ParameterEditor* parameterEditor() const { return parameters_; }
   PopulationTable* populationTable() const { return population_; }
   GenerationTable* generationTable() const { return generations_; }
+  FitnessPlot* fitnessPlot() const { return fitness_; }
   RunPanel* runPanel() const { return runPanel_; }
   ReplayPanel* replayPanel() const { return replay_; }
 
@@ -88,7 +88,7 @@ class MainWindow : public QMainWindow {
   ReplayPanel* replay_ = nullptr;
   RunPanel* runPanel_ = nullptr;
 
-  evolution::Experiment experiment_;            // of the run shown (for replays and constraints)
+  evolution::Experiment experiment_;  // of the run shown (for replays and constraints)
   std::vector<evolution::GenerationStats> stats_;
   std::map<std::uint64_t, evolution::StoredRobot> robots_;  // every robot seen (genealogy)
   quint64 selected_ = 0;

@@ -1,27 +1,29 @@
 #include "osg_scene.hpp"
 
+#include <Eigen/Geometry>
+#include <cmath>
 #include <osg/Geode>
 #include <osg/LineWidth>
 #include <osg/Shape>
 #include <osg/ShapeDrawable>
-#include <Eigen/Geometry>
-#include <cmath>
 
 #include "recolab/body/geometry.hpp"
 
 namespace recolab::widgets::osgscene {
 
 namespace {
-constexpr float kFloorThickness = 0.01f;   ///< m, below z = 0
-constexpr float kGoalDiscHeight = 0.002f;  ///< m, drawn just above the floor
+constexpr float kFloorThickness = 0.01f;     ///< m, below z = 0
+constexpr float kGoalDiscHeight = 0.002f;    ///< m, drawn just above the floor
 constexpr float kLightMarkerRadius = 0.02f;  ///< m
-constexpr float kTrailWidth = 2.5f;        ///< px
-constexpr float kTrailLift = 0.003f;       ///< m above the floor so the trail is not z-fighting it
+constexpr float kTrailWidth = 2.5f;          ///< px
+constexpr float kTrailLift = 0.003f;         ///< m above the floor so the trail is not z-fighting it
 
-osg::Quat yawQuat(double yaw) { return osg::Quat(yaw, osg::Vec3(0, 0, 1)); }
+osg::Quat yawQuat(double yaw) {
+  return osg::Quat(yaw, osg::Vec3(0, 0, 1));
+}
 
-osg::ref_ptr<osg::ShapeDrawable> boxDrawable(const osg::Vec3& centre, const osg::Vec3& size, const osg::Quat& rotation,
-                                             const osg::Vec4& colour) {
+osg::ref_ptr<osg::ShapeDrawable> boxDrawable(const osg::Vec3& centre, const osg::Vec3& size,
+                                             const osg::Quat& rotation, const osg::Vec4& colour) {
   auto box = makeRef<osg::Box>(centre, size.x(), size.y(), size.z());
   box->setRotation(rotation);
   auto drawable = makeRef<osg::ShapeDrawable>(box.get());
@@ -43,19 +45,22 @@ osg::ref_ptr<osg::Node> makeArena(const arena::Arena& a) {
     geode->addDrawable(boxDrawable({-sx / 2 - t / 2, 0, h / 2}, {t, sy, h}, {}, kWallColour));
   }
   for (const auto& o : a.obstacles)
-    geode->addDrawable(boxDrawable({static_cast<float>(o.x), static_cast<float>(o.y), static_cast<float>(o.sizeZ / 2)},
-                                   {static_cast<float>(o.sizeX), static_cast<float>(o.sizeY), static_cast<float>(o.sizeZ)},
-                                   yawQuat(o.yaw), kObstacleColour));
+    geode->addDrawable(
+        boxDrawable({static_cast<float>(o.x), static_cast<float>(o.y), static_cast<float>(o.sizeZ / 2)},
+                    {static_cast<float>(o.sizeX), static_cast<float>(o.sizeY), static_cast<float>(o.sizeZ)},
+                    yawQuat(o.yaw), kObstacleColour));
   for (const auto& g : a.goals) {
-    auto disc = makeRef<osg::Cylinder>(osg::Vec3(static_cast<float>(g.x), static_cast<float>(g.y), kGoalDiscHeight / 2),
-                                             static_cast<float>(g.radius), kGoalDiscHeight);
+    auto disc = makeRef<osg::Cylinder>(
+        osg::Vec3(static_cast<float>(g.x), static_cast<float>(g.y), kGoalDiscHeight / 2),
+        static_cast<float>(g.radius), kGoalDiscHeight);
     auto drawable = makeRef<osg::ShapeDrawable>(disc.get());
     drawable->setColor(kGoalColour);
     geode->addDrawable(drawable);
   }
   for (const auto& l : a.lights) {
     auto sphere = makeRef<osg::Sphere>(
-        osg::Vec3(static_cast<float>(l.x), static_cast<float>(l.y), static_cast<float>(l.z)), kLightMarkerRadius);
+        osg::Vec3(static_cast<float>(l.x), static_cast<float>(l.y), static_cast<float>(l.z)),
+        kLightMarkerRadius);
     auto drawable = makeRef<osg::ShapeDrawable>(sphere.get());
     drawable->setColor(kLightColour);
     geode->addDrawable(drawable);
@@ -77,18 +82,21 @@ RobotNode makeRobot(const robot::Robot& robot, const osg::Vec4& colour, const ar
       for (const auto& box : link.boxes) {
         const Eigen::Quaterniond q(box.axes);
         const Eigen::Vector3d size = 2.0 * box.halfExtents;
-        geode->addDrawable(boxDrawable(
-            osg::Vec3(static_cast<float>(box.center.x()), static_cast<float>(box.center.y()), static_cast<float>(box.center.z())),
-            osg::Vec3(static_cast<float>(size.x()), static_cast<float>(size.y()), static_cast<float>(size.z())),
-            osg::Quat(q.x(), q.y(), q.z(), q.w()), partColour));
+        geode->addDrawable(
+            boxDrawable(osg::Vec3(static_cast<float>(box.center.x()), static_cast<float>(box.center.y()),
+                                  static_cast<float>(box.center.z())),
+                        osg::Vec3(static_cast<float>(size.x()), static_cast<float>(size.y()),
+                                  static_cast<float>(size.z())),
+                        osg::Quat(q.x(), q.y(), q.z(), q.w()), partColour));
       }
       auto transform = makeRef<osg::MatrixTransform>();
       transform->addChild(geode);
       // A link's frame coincides with its part's frame at joint angle zero.
       const Eigen::Isometry3d pose = place * part.pose;
       const Eigen::Quaterniond q(pose.rotation());
-      const osg::Matrix m = osg::Matrix::rotate(osg::Quat(q.x(), q.y(), q.z(), q.w())) *
-                            osg::Matrix::translate(pose.translation().x(), pose.translation().y(), pose.translation().z());
+      const osg::Matrix m =
+          osg::Matrix::rotate(osg::Quat(q.x(), q.y(), q.z(), q.w())) *
+          osg::Matrix::translate(pose.translation().x(), pose.translation().y(), pose.translation().z());
       transform->setMatrix(m);
       out.root->addChild(transform);
       out.links.push_back(transform);

@@ -13,7 +13,6 @@
 #include <QSpinBox>
 #include <QTabWidget>
 #include <QVBoxLayout>
-
 #include <cmath>
 #include <limits>
 
@@ -167,7 +166,8 @@ ParameterEditor::ParameterEditor(QWidget* parent) : QWidget(parent) {
   top->addStretch();
   auto* save = new QPushButton(tr("Save experiment…"));
   connect(save, &QPushButton::clicked, this, [this] {
-    const QString f = QFileDialog::getSaveFileName(this, tr("Save experiment"), {}, tr("Experiment (*.json)"));
+    const QString f =
+        QFileDialog::getSaveFileName(this, tr("Save experiment"), {}, tr("Experiment (*.json)"));
     if (!f.isEmpty()) saveTo(f.toStdString());
   });
   connect(this, &ParameterEditor::validityChanged, save, &QPushButton::setEnabled);
@@ -183,7 +183,8 @@ ParameterEditor::ParameterEditor(QWidget* parent) : QWidget(parent) {
   setExperiment(evolution::Experiment{});
 }
 
-void ParameterEditor::setExperiment(const evolution::Experiment& experiment, const std::filesystem::path& baseDir) {
+void ParameterEditor::setExperiment(const evolution::Experiment& experiment,
+                                    const std::filesystem::path& baseDir) {
   base_ = evolution::toJson(experiment);
   baseDir_ = baseDir;
   rebuild();
@@ -272,7 +273,8 @@ void ParameterEditor::addFields(const Json& object, const std::string& pointer, 
     QString label = a ? tr(a->label) : humanise(it.key());
     if (a && *a->unit) label += QStringLiteral(" [%1]").arg(tr(a->unit));
     QWidget* editor = makeEditor(p, *it);
-    editor->setToolTip(QString::fromStdString(p) + (a && *a->range ? QStringLiteral(": ") + tr(a->range) : QString()));
+    editor->setToolTip(QString::fromStdString(p) +
+                       (a && *a->range ? QStringLiteral(": ") + tr(a->range) : QString()));
     auto* error = new QLabel;
     error->setStyleSheet(QStringLiteral("color: #c82828"));
     error->setWordWrap(true);
@@ -435,7 +437,8 @@ void ParameterEditor::clearErrors() {
     f.error->clear();
     f.error->hide();
   }
-  for (int i = 0; i < tabs_->count(); ++i) tabs_->setTabText(i, tabs_->tabText(i).remove(QStringLiteral(" ⚠")));
+  for (int i = 0; i < tabs_->count(); ++i)
+    tabs_->setTabText(i, tabs_->tabText(i).remove(QStringLiteral(" ⚠")));
   banner_->clear();
   banner_->hide();
 }
@@ -483,7 +486,9 @@ QString ParameterEditor::fieldError(const QString& pointer) const {
   return {};
 }
 
-QString ParameterEditor::generalError() const { return banner_->text(); }
+QString ParameterEditor::generalError() const {
+  return banner_->text();
+}
 
 QStringList ParameterEditor::fieldPointers() const {
   QStringList out;

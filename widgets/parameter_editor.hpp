@@ -5,7 +5,6 @@
 // then validateExperiment), and each error is shown next to the field its JSON pointer names.
 
 #include <QWidget>
-
 #include <filesystem>
 #include <map>
 #include <optional>

@@ -37,7 +37,8 @@ std::vector<GoalPath> planGoalPaths(const arena::Arena& arena, double robotRadiu
         path.reachable = result.found;
         path.reason = QString::fromStdString(result.reason);
         if (result.found) {
-          for (const planning::Point2& p : planning::routeOf(result, start, goal)) path.points.emplace_back(p.x, p.y);
+          for (const planning::Point2& p : planning::routeOf(result, start, goal))
+            path.points.emplace_back(p.x, p.y);
           path.length = result.length;
         }
       }
@@ -73,14 +74,18 @@ void PathPlanner::launch(Job job) {
   running_ = true;
   // The functor runs in the worker thread; its result is posted back to this object's (the GUI) thread.
   // `this` outlives the worker thread (the destructor joins it), so the post-back is safe.
-  QMetaObject::invokeMethod(worker_, [this, job = std::move(job)] {
-    QElapsedTimer timer;
-    timer.start();
-    std::vector<GoalPath> paths = planGoalPaths(job.arena, job.robotRadius, job.cellSize);
-    const double ms = static_cast<double>(timer.nsecsElapsed()) / 1e6;
-    QMetaObject::invokeMethod(this, [this, paths = std::move(paths), ms]() mutable { finished(std::move(paths), ms); },
-                              Qt::QueuedConnection);
-  }, Qt::QueuedConnection);
+  QMetaObject::invokeMethod(
+      worker_,
+      [this, job = std::move(job)] {
+        QElapsedTimer timer;
+        timer.start();
+        std::vector<GoalPath> paths = planGoalPaths(job.arena, job.robotRadius, job.cellSize);
+        const double ms = static_cast<double>(timer.nsecsElapsed()) / 1e6;
+        QMetaObject::invokeMethod(
+            this, [this, paths = std::move(paths), ms]() mutable { finished(std::move(paths), ms); },
+            Qt::QueuedConnection);
+      },
+      Qt::QueuedConnection);
 }
 
 void PathPlanner::finished(std::vector<GoalPath> paths, double milliseconds) {

@@ -4,7 +4,6 @@
 
 #include <QObject>
 #include <QThread>
-
 #include <optional>
 #include <vector>
 

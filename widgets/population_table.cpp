@@ -52,7 +52,8 @@ PopulationTable::PopulationTable(QWidget* parent) : QWidget(parent) {
 
 void PopulationTable::setPopulation(int generation, const std::vector<evolution::StoredRobot>& population) {
   population_ = population;
-  title_->setText(tr("Population after generation %1 (%2 robots, best first)").arg(generation).arg(population.size()));
+  title_->setText(
+      tr("Population after generation %1 (%2 robots, best first)").arg(generation).arg(population.size()));
   const QSignalBlocker block(table_);  // rebuilding is not a user selection
   table_->setSortingEnabled(false);
   table_->setRowCount(static_cast<int>(population.size()));
@@ -67,8 +68,9 @@ void PopulationTable::setPopulation(int generation, const std::vector<evolution:
     table_->setItem(row, kParts, numberItem(s.parts, {}));
     table_->setItem(row, kMotors, numberItem(s.motors, {}));
     table_->setItem(row, kSensors, numberItem(s.sensors, {}));
-    auto* status = new QTableWidgetItem(r.result.valid ? (r.result.score.reachedGoal ? tr("reached goal") : tr("ok"))
-                                                       : tr("invalid: %1").arg(QString::fromStdString(r.result.invalidReason)));
+    auto* status = new QTableWidgetItem(
+        r.result.valid ? (r.result.score.reachedGoal ? tr("reached goal") : tr("ok"))
+                       : tr("invalid: %1").arg(QString::fromStdString(r.result.invalidReason)));
     table_->setItem(row, kStatus, status);
     if (r.robot.provenance.id == selected_) keep = row;
   }

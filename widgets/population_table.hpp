@@ -3,7 +3,6 @@
 // Selecting a row announces the robot; the main window points the inspector, genealogy and replay at it.
 
 #include <QWidget>
-
 #include <vector>
 
 #include "recolab/evolution/run_store.hpp"

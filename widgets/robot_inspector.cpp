@@ -33,9 +33,12 @@ enum Column { kPart, kType, kSlot, kOrientation, kParams, kColumns };
 
 QString neuronTypeName(brain::NeuronType t) {
   switch (t) {
-    case brain::NeuronType::Linear: return QStringLiteral("linear");
-    case brain::NeuronType::Sigmoid: return QStringLiteral("sigmoid");
-    case brain::NeuronType::Oscillator: return QStringLiteral("oscillator");
+    case brain::NeuronType::Linear:
+      return QStringLiteral("linear");
+    case brain::NeuronType::Sigmoid:
+      return QStringLiteral("sigmoid");
+    case brain::NeuronType::Oscillator:
+      return QStringLiteral("oscillator");
   }
   return {};
 }
@@ -103,7 +106,9 @@ void RobotInspector::setRobot(const robot::Robot& robot, const body::BodyConstra
   fillReport(robot, constraints);
 }
 
-QString RobotInspector::constraintReport() const { return report_->text(); }
+QString RobotInspector::constraintReport() const {
+  return report_->text();
+}
 
 void RobotInspector::fillBody(const body::Body& body) {
   tree_->addTopLevelItem(bodyItem(body.root));
@@ -131,12 +136,14 @@ void RobotInspector::fillBrain(const brain::BrainGenome& brain) {
     const auto from = position.find(c.src), to = position.find(c.dest);
     if (from == position.end() || to == position.end()) continue;
     const double share = maxWeight > 0.0 ? std::abs(c.weight) / maxWeight : 0.0;
-    QPen pen(c.weight >= 0.0 ? QColor(200, 40, 40) : QColor(40, 80, 200), kMinPenWidth + share * (kMaxPenWidth - kMinPenWidth));
+    QPen pen(c.weight >= 0.0 ? QColor(200, 40, 40) : QColor(40, 80, 200),
+             kMinPenWidth + share * (kMaxPenWidth - kMinPenWidth));
     QPainterPath path;
     if (c.src == c.dest) {
       // A self connection: a small loop above the neuron.
       const QPointF p = from->second;
-      path.addEllipse(QRectF(p.x() - kSelfLoopSize / 2, p.y() - kNeuronRadius - kSelfLoopSize, kSelfLoopSize, kSelfLoopSize));
+      path.addEllipse(QRectF(p.x() - kSelfLoopSize / 2, p.y() - kNeuronRadius - kSelfLoopSize, kSelfLoopSize,
+                             kSelfLoopSize));
     } else {
       // Curved so that recurrent pairs (a→b and b→a) are both visible.
       const QPointF a = from->second, b = to->second, mid = (a + b) / 2.0;
@@ -147,7 +154,8 @@ void RobotInspector::fillBrain(const brain::BrainGenome& brain) {
     }
     auto* item = brainScene_->addPath(path, pen);
     item->setZValue(-1);
-    item->setToolTip(QStringLiteral("%1 → %2: %3").arg(QString::fromStdString(c.src), QString::fromStdString(c.dest))
+    item->setToolTip(QStringLiteral("%1 → %2: %3")
+                         .arg(QString::fromStdString(c.src), QString::fromStdString(c.dest))
                          .arg(c.weight, 0, 'f', 3));
     ++connectionItems_;
   }
@@ -156,15 +164,18 @@ void RobotInspector::fillBrain(const brain::BrainGenome& brain) {
     const QColor fill = n.layer == brain::Layer::Input    ? QColor(170, 220, 170)
                         : n.layer == brain::Layer::Output ? QColor(240, 200, 130)
                                                           : QColor(200, 200, 240);
-    auto* item = brainScene_->addEllipse(QRectF(p.x() - kNeuronRadius, p.y() - kNeuronRadius, 2 * kNeuronRadius, 2 * kNeuronRadius),
-                                         QPen(Qt::black), fill);
-    item->setToolTip(QStringLiteral("%1 (%2)\npart %3, io %4\nbias %5, gain %6")
-                         .arg(QString::fromStdString(n.id), neuronTypeName(n.type), QString::fromStdString(n.bodyPartId))
-                         .arg(n.ioId)
-                         .arg(n.bias, 0, 'f', 3)
-                         .arg(n.gain, 0, 'f', 3));
+    auto* item = brainScene_->addEllipse(
+        QRectF(p.x() - kNeuronRadius, p.y() - kNeuronRadius, 2 * kNeuronRadius, 2 * kNeuronRadius),
+        QPen(Qt::black), fill);
+    item->setToolTip(
+        QStringLiteral("%1 (%2)\npart %3, io %4\nbias %5, gain %6")
+            .arg(QString::fromStdString(n.id), neuronTypeName(n.type), QString::fromStdString(n.bodyPartId))
+            .arg(n.ioId)
+            .arg(n.bias, 0, 'f', 3)
+            .arg(n.gain, 0, 'f', 3));
     auto* label = brainScene_->addSimpleText(QString::fromStdString(n.id));
-    const double dx = n.layer == brain::Layer::Input ? -label->boundingRect().width() - kNeuronRadius - 4 : kNeuronRadius + 4;
+    const double dx = n.layer == brain::Layer::Input ? -label->boundingRect().width() - kNeuronRadius - 4
+                                                     : kNeuronRadius + 4;
     label->setPos(p.x() + dx, p.y() - label->boundingRect().height() / 2);
     ++neuronItems_;
   }
@@ -176,7 +187,9 @@ void RobotInspector::fillReport(const robot::Robot& robot, const body::BodyConst
   auto limit = [](int value, int max) {
     const QString bound = max > 0 ? QString::number(max) : QStringLiteral("∞");
     const bool ok = max <= 0 || value <= max;
-    return QStringLiteral("%1 / %2%3").arg(value).arg(bound, ok ? QString() : QStringLiteral("  ✗ over the limit"));
+    return QStringLiteral("%1 / %2%3")
+        .arg(value)
+        .arg(bound, ok ? QString() : QStringLiteral("  ✗ over the limit"));
   };
   QStringList lines;
   lines << tr("Parts: %1").arg(limit(s.parts, constraints.maxParts))
@@ -190,7 +203,8 @@ void RobotInspector::fillReport(const robot::Robot& robot, const body::BodyConst
                .arg(robot.brain.connections.size())
                .arg(QString::fromLatin1(brain::kindName(robot.brain.kind)));
   const auto bodyProblem = body::checkBody(robot.body, constraints);
-  lines << (bodyProblem ? tr("Body check: ✗ %1").arg(QString::fromStdString(*bodyProblem)) : tr("Body check: ✓ passes"));
+  lines << (bodyProblem ? tr("Body check: ✗ %1").arg(QString::fromStdString(*bodyProblem))
+                        : tr("Body check: ✓ passes"));
   const auto robotProblem = robot::checkRobot(robot, constraints);
   lines << (robotProblem ? tr("Robot check: ✗ %1").arg(QString::fromStdString(*robotProblem))
                          : tr("Robot check: ✓ brain matches body"));

@@ -24,10 +24,10 @@ struct RobotView3DRobot {
 };
 
 namespace {
-constexpr double kFieldOfViewDeg = 40.0;  ///< vertical, degrees
-constexpr double kNearPlane = 0.01, kFarPlane = 100.0;  ///< m
-constexpr double kHomeDistanceFactor = 1.1;  ///< camera distance in arena diagonals
-constexpr double kHomeElevation = 0.9;       ///< camera height over its horizontal distance
+constexpr double kFieldOfViewDeg = 40.0;                    ///< vertical, degrees
+constexpr double kNearPlane = 0.01, kFarPlane = 100.0;      ///< m
+constexpr double kHomeDistanceFactor = 1.1;                 ///< camera distance in arena diagonals
+constexpr double kHomeElevation = 0.9;                      ///< camera height over its horizontal distance
 constexpr int kOsgLeft = 1, kOsgMiddle = 2, kOsgRight = 3;  ///< osgGA button numbers
 
 osg::Vec4 toOsg(const QColor& c) {
@@ -97,7 +97,9 @@ void RobotView3D::clearRobots() {
   update();
 }
 
-int RobotView3D::robotCount() const { return static_cast<int>(robots_.size()); }
+int RobotView3D::robotCount() const {
+  return static_cast<int>(robots_.size());
+}
 
 int RobotView3D::linkCount(int index) const {
   if (index < 0 || index >= robotCount()) return 0;
@@ -128,7 +130,9 @@ void RobotView3D::setTrailCount(int index, int count) {
   update();
 }
 
-void RobotView3D::homeCamera() { focusOn(0.0, 0.0, std::hypot(arena_.sizeX, arena_.sizeY) / 2.0); }
+void RobotView3D::homeCamera() {
+  focusOn(0.0, 0.0, std::hypot(arena_.sizeX, arena_.sizeY) / 2.0);
+}
 
 void RobotView3D::focusOn(double x, double y, double radius) {
   auto* manipulator = static_cast<osgGA::TrackballManipulator*>(viewer_->getCameraManipulator());
@@ -149,7 +153,8 @@ void RobotView3D::resizeGL(int w, int h) {
   window_->getEventQueue()->windowResize(0, 0, pw, ph);
   osg::Camera* camera = viewer_->getCamera();
   camera->setViewport(0, 0, pw, ph);
-  camera->setProjectionMatrixAsPerspective(kFieldOfViewDeg, static_cast<double>(pw) / ph, kNearPlane, kFarPlane);
+  camera->setProjectionMatrixAsPerspective(kFieldOfViewDeg, static_cast<double>(pw) / ph, kNearPlane,
+                                           kFarPlane);
 }
 
 void RobotView3D::paintGL() {
@@ -162,10 +167,14 @@ void RobotView3D::paintGL() {
 
 int RobotView3D::osgButton(Qt::MouseButton button, Qt::KeyboardModifiers modifiers) const {
   switch (button) {
-    case Qt::LeftButton: return (modifiers & Qt::ShiftModifier) ? kOsgMiddle : kOsgLeft;
-    case Qt::MiddleButton: return kOsgMiddle;
-    case Qt::RightButton: return kOsgRight;
-    default: return 0;
+    case Qt::LeftButton:
+      return (modifiers & Qt::ShiftModifier) ? kOsgMiddle : kOsgLeft;
+    case Qt::MiddleButton:
+      return kOsgMiddle;
+    case Qt::RightButton:
+      return kOsgRight;
+    default:
+      return 0;
   }
 }
 
@@ -187,15 +196,16 @@ void RobotView3D::mouseReleaseEvent(QMouseEvent* e) {
 
 void RobotView3D::mouseMoveEvent(QMouseEvent* e) {
   const qreal r = devicePixelRatioF();
-  window_->getEventQueue()->mouseMotion(static_cast<float>(e->position().x() * r), static_cast<float>(e->position().y() * r));
+  window_->getEventQueue()->mouseMotion(static_cast<float>(e->position().x() * r),
+                                        static_cast<float>(e->position().y() * r));
   update();
 }
 
 void RobotView3D::mouseDoubleClickEvent(QMouseEvent* e) {
   const qreal r = devicePixelRatioF();
-  window_->getEventQueue()->mouseDoubleButtonPress(static_cast<float>(e->position().x() * r),
-                                                   static_cast<float>(e->position().y() * r),
-                                                   static_cast<unsigned>(osgButton(e->button(), e->modifiers())));
+  window_->getEventQueue()->mouseDoubleButtonPress(
+      static_cast<float>(e->position().x() * r), static_cast<float>(e->position().y() * r),
+      static_cast<unsigned>(osgButton(e->button(), e->modifiers())));
   update();
 }
 

@@ -5,7 +5,6 @@
 #include <QMetaObject>
 #include <QPointer>
 #include <QThreadPool>
-
 #include <filesystem>
 
 #include "recolab/evolution/executor.hpp"
@@ -20,7 +19,9 @@ constexpr const char* kStatusFinished = "finished";
 constexpr const char* kStatusStopped = "stopped";
 constexpr const char* kStatusFailed = "failed";
 
-std::filesystem::path toPath(const QString& file) { return std::filesystem::path(file.toStdString()); }
+std::filesystem::path toPath(const QString& file) {
+  return std::filesystem::path(file.toStdString());
+}
 
 }  // namespace
 
@@ -32,6 +33,11 @@ RunHistory readRunHistory(const QString& dbFile) {
   h.state = store.state();
   h.stats = store.stats();
   if (h.state.generation >= 0) h.population = store.population(h.state.generation);
+  h.bestScores.reserve(h.stats.size());
+  for (const auto& s : h.stats) {
+    const auto ranked = store.population(s.generation);
+    h.bestScores.push_back(ranked.empty() ? fitness::Score{} : ranked.front().result.score);
+  }
   h.robots = store.allRobots();
   h.status = QString::fromStdString(store.meta("status").value_or(""));
   return h;
@@ -118,8 +124,9 @@ void RunController::launch(const QString& dbFile, std::optional<evolution::Exper
       evolution::RunCallbacks callbacks;
       // onProgress may be called from any executor thread: only post, never touch shared state.
       callbacks.onProgress = [this](int generation, int done, int total) {
-        QMetaObject::invokeMethod(this, [this, generation, done, total] { onProgress(generation, done, total); },
-                                  Qt::QueuedConnection);
+        QMetaObject::invokeMethod(
+            this, [this, generation, done, total] { onProgress(generation, done, total); },
+            Qt::QueuedConnection);
       };
       callbacks.onGeneration = [&, post](const evolution::GenerationStats& stats,
                                          const std::vector<evolution::StoredRobot>& population) {
@@ -189,11 +196,16 @@ void RunController::load(const QString& dbFile) {
       error = QString::fromStdString(e.what());
     }
     if (!self) return;
-    QMetaObject::invokeMethod(self.data(), [self, dbFile, history, error] {
-      if (!self) return;
-      if (history) emit self->historyLoaded(history);
-      else emit self->loadFailed(dbFile, error);
-    }, Qt::QueuedConnection);
+    QMetaObject::invokeMethod(
+        self.data(),
+        [self, dbFile, history, error] {
+          if (!self) return;
+          if (history)
+            emit self->historyLoaded(history);
+          else
+            emit self->loadFailed(dbFile, error);
+        },
+        Qt::QueuedConnection);
   });
 }
 
@@ -206,9 +218,10 @@ void RunController::setState(State s) {
 void RunController::onProgress(int generation, int done, int total) {
   // ETA: the mean wall-clock cost per evaluation so far this session, times the evaluations left.
   const long long doneNow = doneBefore_ + done;
-  const long long left = (total - done) + static_cast<long long>(std::max(0, untilGeneration_ - generation)) * lambda_;
-  const double eta = doneNow > 0 ? static_cast<double>(clock_.elapsed()) / 1000.0 / static_cast<double>(doneNow) *
-                                       static_cast<double>(left)
+  const long long left =
+      (total - done) + static_cast<long long>(std::max(0, untilGeneration_ - generation)) * lambda_;
+  const double eta = doneNow > 0 ? static_cast<double>(clock_.elapsed()) / 1000.0 /
+                                       static_cast<double>(doneNow) * static_cast<double>(left)
                                  : -1.0;
   emit progress(generation, done, total, eta);
 }

@@ -9,7 +9,6 @@
 #include <QElapsedTimer>
 #include <QObject>
 #include <QString>
-
 #include <atomic>
 #include <cstdint>
 #include <memory>
@@ -38,8 +37,9 @@ struct RunHistory {
   evolution::RunState state;
   std::vector<evolution::GenerationStats> stats;
   std::vector<evolution::StoredRobot> population;  ///< of the last complete generation
-  std::vector<evolution::StoredRobot> robots;      ///< all robots (genealogy)
-  QString status;                                  ///< the database's "status" (running, finished, stopped…)
+  std::vector<fitness::Score> bestScores;      ///< per entry of `stats`: the score of that generation's best
+  std::vector<evolution::StoredRobot> robots;  ///< all robots (genealogy)
+  QString status;                              ///< the database's "status" (running, finished, stopped…)
 };
 using RunHistoryPtr = std::shared_ptr<const RunHistory>;
 
@@ -54,7 +54,8 @@ class RunController : public QObject {
   ~RunController() override;
 
   /// Starts a new run of `experiment` writing `dbFile` (refused if it exists and !overwrite).
-  bool start(const evolution::Experiment& experiment, const QString& dbFile, bool overwrite, QString* error = nullptr);
+  bool start(const evolution::Experiment& experiment, const QString& dbFile, bool overwrite,
+             QString* error = nullptr);
   /// Continues the run in `dbFile` up to `untilGeneration` (-1: the experiment's generation count).
   bool resume(const QString& dbFile, int untilGeneration = -1, QString* error = nullptr);
   /// Executors finish the evaluations in progress, then wait.

@@ -47,7 +47,8 @@ RunPanel::RunPanel(RunController& controller, ParameterEditor& parameters, QWidg
   bar_->setMinimumWidth(160);
   status_ = new QLabel(tr("idle"));
   eta_ = new QLabel;
-  for (QWidget* w : std::initializer_list<QWidget*>{start_, pause_, resume_, stop_, continue_}) layout->addWidget(w);
+  for (QWidget* w : std::initializer_list<QWidget*>{start_, pause_, resume_, stop_, continue_})
+    layout->addWidget(w);
   layout->addWidget(file_, 1);
   layout->addWidget(browse);
   layout->addWidget(bar_);
@@ -55,7 +56,8 @@ RunPanel::RunPanel(RunController& controller, ParameterEditor& parameters, QWidg
   layout->addWidget(eta_);
 
   connect(browse, &QToolButton::clicked, this, [this] {
-    const QString f = QFileDialog::getSaveFileName(this, tr("Run database"), file_->text(), tr("Run database (*.db)"));
+    const QString f =
+        QFileDialog::getSaveFileName(this, tr("Run database"), file_->text(), tr("Run database (*.db)"));
     if (!f.isEmpty()) file_->setText(f);
   });
   connect(start_, &QPushButton::clicked, this, [this] { startRun(); });
@@ -68,21 +70,30 @@ RunPanel::RunPanel(RunController& controller, ParameterEditor& parameters, QWidg
   });
   connect(&controller_, &RunController::stateChanged, this, [this](RunController::State s) {
     switch (s) {
-      case RunController::State::Running: status_->setText(tr("running")); break;
-      case RunController::State::Paused: status_->setText(tr("paused (evaluations in progress finish first)")); break;
-      case RunController::State::Stopping: status_->setText(tr("stopping…")); break;
-      case RunController::State::Idle: break;
+      case RunController::State::Running:
+        status_->setText(tr("running"));
+        break;
+      case RunController::State::Paused:
+        status_->setText(tr("paused (evaluations in progress finish first)"));
+        break;
+      case RunController::State::Stopping:
+        status_->setText(tr("stopping…"));
+        break;
+      case RunController::State::Idle:
+        break;
     }
     updateButtons();
   });
-  connect(&controller_, &RunController::progress, this, [this](int generation, int done, int total, double eta) {
-    bar_->setRange(0, total);
-    bar_->setValue(done);
-    bar_->setFormat(tr("gen %1: %v/%m").arg(generation));
-    eta_->setText(tr("ETA %1").arg(duration(eta)));
-  });
+  connect(&controller_, &RunController::progress, this,
+          [this](int generation, int done, int total, double eta) {
+            bar_->setRange(0, total);
+            bar_->setValue(done);
+            bar_->setFormat(tr("gen %1: %v/%m").arg(generation));
+            eta_->setText(tr("ETA %1").arg(duration(eta)));
+          });
   connect(&controller_, &RunController::finished, this, [this](int last, const QString& error) {
-    status_->setText(error.isEmpty() ? tr("ended after generation %1").arg(last) : tr("failed: %1").arg(error));
+    status_->setText(error.isEmpty() ? tr("ended after generation %1").arg(last)
+                                     : tr("failed: %1").arg(error));
     eta_->clear();
     resumable_ = controller_.file();
     updateButtons();
@@ -94,18 +105,25 @@ RunPanel::RunPanel(RunController& controller, ParameterEditor& parameters, QWidg
 QString RunPanel::defaultDatabaseFile(const QString& name) {
   const QString dir = QString::fromStdString((userDataDirectory() / "runs").string());
   QDir().mkpath(dir);
-  return QDir(dir).filePath(QStringLiteral("%1-%2.db").arg(name, QDateTime::currentDateTime().toString("yyyyMMdd-HHmmss")));
+  return QDir(dir).filePath(
+      QStringLiteral("%1-%2.db").arg(name, QDateTime::currentDateTime().toString("yyyyMMdd-HHmmss")));
 }
 
-void RunPanel::setDatabaseFile(const QString& file) { file_->setText(file); }
-QString RunPanel::databaseFile() const { return file_->text(); }
+void RunPanel::setDatabaseFile(const QString& file) {
+  file_->setText(file);
+}
+QString RunPanel::databaseFile() const {
+  return file_->text();
+}
 
 void RunPanel::setResumableFile(const QString& file) {
   resumable_ = file;
   updateButtons();
 }
 
-QString RunPanel::statusText() const { return status_->text(); }
+QString RunPanel::statusText() const {
+  return status_->text();
+}
 
 bool RunPanel::startRun() {
   if (!parameters_.validate()) {

@@ -1,9 +1,10 @@
 #include "signals_plot.hpp"
 
+#include <qcustomplot.h>
+
 #include <QSplitter>
 #include <QVBoxLayout>
 #include <array>
-#include <qcustomplot.h>
 
 #include "fitness_plot.hpp"
 
@@ -26,7 +27,8 @@ QString imuName(int ioId) {
 QString channelName(const body::IoChannel& c, bool input) {
   const QString part = QString::fromStdString(c.partId);
   if (input && c.partType == body::PartType::Core) return part + QLatin1Char(' ') + imuName(c.ioId);
-  if (input) return part + (c.partType == body::PartType::IrSensor ? QStringLiteral(" ir") : QStringLiteral(" light"));
+  if (input)
+    return part + (c.partType == body::PartType::IrSensor ? QStringLiteral(" ir") : QStringLiteral(" light"));
   return part + QStringLiteral(" motor");
 }
 

@@ -18,8 +18,9 @@ constexpr const char* kRecentKey = "recentFiles";
 
 StartScreen::StartScreen(QWidget* parent) : QWidget(parent) {
   auto* grid = new QGridLayout(this);
-  auto* title = new QLabel(tr("<h1>ReCoLab</h1><p>Co-evolve the bodies and brains of modular robots, with "
-                              "optional lifetime learning (ReCoAl).</p>"));
+  auto* title =
+      new QLabel(tr("<h1>ReCoLab</h1><p>Co-evolve the bodies and brains of modular robots, with "
+                    "optional lifetime learning (ReCoAl).</p>"));
   grid->addWidget(title, 0, 0, 1, 2);
 
   grid->addWidget(new QLabel(tr("<b>New experiment from a preset</b>")), 1, 0);
@@ -55,7 +56,8 @@ StartScreen::StartScreen(QWidget* parent) : QWidget(parent) {
 void StartScreen::refresh() {
   recent_->clear();
   for (const QString& f : recentFiles()) {
-    auto* item = new QListWidgetItem(QStringLiteral("%1 — %2").arg(QFileInfo(f).fileName(), QFileInfo(f).absolutePath()));
+    auto* item = new QListWidgetItem(
+        QStringLiteral("%1 — %2").arg(QFileInfo(f).fileName(), QFileInfo(f).absolutePath()));
     item->setData(Qt::UserRole, f);
     recent_->addItem(item);
   }
@@ -71,6 +73,8 @@ void StartScreen::addRecentFile(const QString& file) {
   settings.setValue(kRecentKey, files);
 }
 
-QStringList StartScreen::recentFiles() { return QSettings().value(kRecentKey).toStringList(); }
+QStringList StartScreen::recentFiles() {
+  return QSettings().value(kRecentKey).toStringList();
+}
 
 }  // namespace recolab::widgets

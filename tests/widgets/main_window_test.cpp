@@ -2,6 +2,10 @@
 // a robot reaches the inspector; closing during a run asks, then stops cleanly and leaves a readable
 // database; opening that database shows its history; `recolab --screenshot` writes a PNG with real content.
 
+#include "main_window.hpp"
+
+#include <qcustomplot.h>
+
 #include <QCoreApplication>
 #include <QDir>
 #include <QImage>
@@ -11,11 +15,10 @@
 #include <QTableWidget>
 #include <QTemporaryDir>
 #include <QtTest>
-
 #include <set>
 
+#include "fitness_plot.hpp"
 #include "generation_table.hpp"
-#include "main_window.hpp"
 #include "parameter_editor.hpp"
 #include "population_table.hpp"
 #include "run_panel.hpp"
@@ -69,7 +72,7 @@ class MainWindowTest : public QObject {
     QTRY_VERIFY_WITH_TIMEOUT(window.generationTable()->rowCount() >= 2, kRunTimeoutMs);
 
     QTableWidget* table = window.populationTable()->table();
-    QCOMPARE(table->rowCount(), 3);  // μ robots
+    QCOMPARE(table->rowCount(), 3);                 // μ robots
     QVERIFY(!table->item(0, 2)->text().isEmpty());  // fitness shown
     table->selectRow(1);
     const quint64 id = table->item(1, 0)->data(Qt::DisplayRole).toULongLong();
@@ -77,14 +80,20 @@ class MainWindowTest : public QObject {
 
     // Declining keeps the window and the run.
     int asked = 0;
-    window.setCloseConfirmation([&] { ++asked; return false; });
+    window.setCloseConfirmation([&] {
+      ++asked;
+      return false;
+    });
     QVERIFY(!window.close());
     QCOMPARE(asked, 1);
     QVERIFY(window.isVisible());
     QVERIFY(window.controller().active());
 
     // Accepting stops the run cleanly; the window closes once the worker has ended.
-    window.setCloseConfirmation([&] { ++asked; return true; });
+    window.setCloseConfirmation([&] {
+      ++asked;
+      return true;
+    });
     QVERIFY(!window.close());  // not yet: the run must end first
     QCOMPARE(asked, 2);
     QTRY_VERIFY_WITH_TIMEOUT(!window.controller().active(), kRunTimeoutMs);
@@ -104,6 +113,17 @@ class MainWindowTest : public QObject {
     QCOMPARE(viewer.generationTable()->rowCount(), static_cast<int>(history.stats.size()));
     QCOMPARE(viewer.populationTable()->table()->rowCount(), 3);
     QCOMPARE(viewer.selectedRobot(), static_cast<quint64>(history.population.front().robot.provenance.id));
+
+    // The terms plot of a stored run shows each generation's best robot's terms, read from the database
+    // (the distance fitness has one term, "distance", equal to the fitness).
+    QCOMPARE(history.bestScores.size(), history.stats.size());
+    const QCustomPlot* terms = viewer.fitnessPlot()->termsPlot();
+    QCOMPARE(terms->graphCount(), 1);
+    QCOMPARE(terms->graph(0)->name(), QStringLiteral("distance"));
+    QCOMPARE(terms->graph(0)->dataCount(), static_cast<int>(history.stats.size()));
+    const double lastBest = history.stats.back().best;
+    QCOMPARE(terms->graph(0)->data()->at(terms->graph(0)->dataCount() - 1)->value, lastBest);
+    QCOMPARE(history.bestScores.back().fitness, lastBest);
   }
 
   void grabbedViewsHaveContent() {
@@ -123,7 +143,8 @@ class MainWindowTest : public QObject {
 
   void screenshotCommandWritesPng() {
     // The recolab executable sits next to the tests' build directory (build/app/recolab).
-    const QString exe = QDir(QCoreApplication::applicationDirPath()).filePath(QStringLiteral("../app/recolab"));
+    const QString exe =
+        QDir(QCoreApplication::applicationDirPath()).filePath(QStringLiteral("../app/recolab"));
     QVERIFY2(QFileInfo::exists(exe), "build the 'recolab' target before running this test");
     QTemporaryDir dir;
     const QString png = dir.filePath(QStringLiteral("arena.png"));
@@ -132,7 +153,8 @@ class MainWindowTest : public QObject {
     if (!env.contains(QStringLiteral("DISPLAY")) && !env.contains(QStringLiteral("QT_QPA_PLATFORM")))
       env.insert(QStringLiteral("QT_QPA_PLATFORM"), QStringLiteral("offscreen"));
     process.setProcessEnvironment(env);
-    process.start(exe, {QStringLiteral("--view"), QStringLiteral("arena"), QStringLiteral("--screenshot"), png});
+    process.start(exe,
+                  {QStringLiteral("--view"), QStringLiteral("arena"), QStringLiteral("--screenshot"), png});
     QVERIFY(process.waitForFinished(kRunTimeoutMs));
     QVERIFY2(process.exitCode() == 0, process.readAllStandardError().constData());
     const QImage image(png);
@@ -143,7 +165,8 @@ class MainWindowTest : public QObject {
     // A bad view name is a usage error.
     QProcess bad;
     bad.setProcessEnvironment(env);
-    bad.start(exe, {QStringLiteral("--view"), QStringLiteral("nonsense"), QStringLiteral("--screenshot"), png});
+    bad.start(exe,
+              {QStringLiteral("--view"), QStringLiteral("nonsense"), QStringLiteral("--screenshot"), png});
     QVERIFY(bad.waitForFinished(kRunTimeoutMs));
     QCOMPARE(bad.exitCode(), 2);
   }

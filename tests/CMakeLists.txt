@@ -50,6 +50,10 @@ if(TARGET test_evolution AND RECOLAB_WITH_MPI AND TARGET recolab_mpi)
 endif()
 
 # Command-line end-to-end tests: each script gets the CLI path and a scratch directory.
+# House style: clang-format applied to every C++ file (tests/lint/format.sh).
+add_test(NAME lint.format COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lint/format.sh)
+set_tests_properties(lint.format PROPERTIES LABELS "lint" ENVIRONMENT "RECOLAB_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+
 file(GLOB cli_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.sh)
 foreach(script IN LISTS cli_tests)
   get_filename_component(name ${script} NAME_WE)

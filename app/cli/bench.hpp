@@ -3,7 +3,8 @@
 // Add one from any app/cli/*.cpp file:
 //
 //   const bool registered = registerBenchmark({"learn", "episodes/s of lifetime learning",
-//                                              "usage: recolab-cli bench learn [--json]\n...", runLearnBench});
+//                                              "usage: recolab-cli bench learn [--json]\n...",
+//                                              runLearnBench});
 //
 // The benchmark receives the command's Args with the target name still among the positionals: read your
 // options, then call finishBench(args), which consumes the target and rejects anything left over.

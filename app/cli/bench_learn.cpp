@@ -22,7 +22,9 @@ namespace recolab::cli {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+double secondsSince(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
 
 // CPU time of this thread, s: on a shared machine wall time also counts other processes' turns on the core,
 // so the per-core figures below use CPU time (wall time is reported beside it).
@@ -141,31 +143,36 @@ int runLearnBench(Args& args) {
     std::cout << j.dump(2) << "\n";
     return 0;
   }
-  std::printf("bench learn: one thread, reference robot of %d parts (%d motors, %d inputs, %d trained weights),\n"
-              "arena open, reward %s, %.0f episodes x %g s\n\n",
-              stats.parts, stats.motors, sim.inputCount(), result.trainedWeights, result.rewardUsed.c_str(), done,
-              episodeSeconds);
+  std::printf(
+      "bench learn: one thread, reference robot of %d parts (%d motors, %d inputs, %d trained weights),\n"
+      "arena open, reward %s, %.0f episodes x %g s\n\n",
+      stats.parts, stats.motors, sim.inputCount(), result.trainedWeights, result.rewardUsed.c_str(), done,
+      episodeSeconds);
   if (result.skipped) std::printf("learning skipped: %s\n", result.skipReason.c_str());
   if (!result.valid) std::printf("learning diverged: %s\n", result.invalidReason.c_str());
   std::printf("(rates per second of this thread's CPU time)\n");
   std::printf("learning:            %9.1f episodes/s  %10.0f physics steps/s  (%.2f s CPU, %.2f s wall)\n",
               episodesPerSecond, stepsPerSecond, learnCpu, learnWall);
-  std::printf("plain evaluation:    %9.1f episodes/s  %10.0f physics steps/s\n", done / plainCpu, plainStepsPerSecond);
-  std::printf("learner alone:       %9.0f ns per control step (network, score, trace, update): %.1f%% of learning\n",
-              learnerNs, 100.0 * learnerShare);
-  std::printf("3000 x 10 s episodes: %.1f s projected (target <= %.0f s): %s\n", projected, kTargetWallSeconds,
-              projected <= kTargetWallSeconds ? "met" : "NOT met");
+  std::printf("plain evaluation:    %9.1f episodes/s  %10.0f physics steps/s\n", done / plainCpu,
+              plainStepsPerSecond);
+  std::printf(
+      "learner alone:       %9.0f ns per control step (network, score, trace, update): %.1f%% of learning\n",
+      learnerNs, 100.0 * learnerShare);
+  std::printf("3000 x 10 s episodes: %.1f s projected (target <= %.0f s): %s\n", projected,
+              kTargetWallSeconds, projected <= kTargetWallSeconds ? "met" : "NOT met");
   return 0;
 }
 
 const bool registered = registerBenchmark(
     {"learn", "lifetime learning episodes/s, learner cost, 3000 x 10 s projection",
      "usage: recolab-cli bench learn [--episodes N] [--episode-seconds S] [--parts P] [--reward R] [--json]\n"
-     "  OLPOMDP learning of a generated reference robot (P parts, default 10, feed-forward brain; fixed seed)\n"
+     "  OLPOMDP learning of a generated reference robot (P parts, default 10, feed-forward brain; fixed "
+     "seed)\n"
      "  on the 'open' arena: N episodes (default 100) of S simulated seconds (default 10) on one thread.\n"
      "  Reports episodes/s and physics steps/s including the learner, the same simulated time without\n"
      "  learning, the learner's own cost per control step, and the projected time for the target budget of\n"
-     "  3000 episodes x 10 s (target: 30 s, about 200,000 physics steps/s). Rates use the thread's CPU time,\n"
+     "  3000 episodes x 10 s (target: 30 s, about 200,000 physics steps/s). Rates use the thread's CPU "
+     "time,\n"
      "  so a busy machine does not distort them (wall time is printed too).\n",
      runLearnBench});
 

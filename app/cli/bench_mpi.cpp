@@ -16,9 +16,9 @@
 namespace recolab::cli {
 namespace {
 
-constexpr int kDefaultRobots = 24;          // robots in the measured batch
-constexpr double kDefaultSeconds = 4.0;     // simulated seconds per evaluation
-constexpr int kPingRounds = 2000;           // round trips averaged for the message cost
+constexpr int kDefaultRobots = 24;       // robots in the measured batch
+constexpr double kDefaultSeconds = 4.0;  // simulated seconds per evaluation
+constexpr int kPingRounds = 2000;        // round trips averaged for the message cost
 constexpr std::uint64_t kBenchSeed = 7;
 
 int runMpiBench(Args& args) {
@@ -55,17 +55,23 @@ int runMpiBench(Args& args) {
   const double perEval = evalSeconds / robots;
   const int ranks = mpi::size();
   if (json) {
-    std::cout << Json{{"ranks", ranks}, {"workers", ranks - 1}, {"robots", robots}, {"evaluationSeconds", seconds},
-                      {"wallSeconds", wall}, {"evaluationsPerSecond", robots / wall},
-                      {"meanEvaluationCost", perEval}, {"messageRoundTrip", roundTrip},
+    std::cout << Json{{"ranks", ranks},
+                      {"workers", ranks - 1},
+                      {"robots", robots},
+                      {"evaluationSeconds", seconds},
+                      {"wallSeconds", wall},
+                      {"evaluationsPerSecond", robots / wall},
+                      {"meanEvaluationCost", perEval},
+                      {"messageRoundTrip", roundTrip},
                       {"overheadRatio", perEval > 0 ? roundTrip / perEval : 0.0}}
                      .dump()
               << "\n";
   } else {
-    std::cout << "ranks " << ranks << " (" << ranks - 1 << " worker(s)), " << robots << " robots of " << seconds
-              << " s: " << wall << " s wall, " << robots / wall << " evaluations/s\n"
-              << "mean evaluation cost " << perEval * 1e3 << " ms; empty message round trip " << roundTrip * 1e6
-              << " us (" << (perEval > 0 ? 100.0 * roundTrip / perEval : 0.0) << " % of an evaluation)\n";
+    std::cout << "ranks " << ranks << " (" << ranks - 1 << " worker(s)), " << robots << " robots of "
+              << seconds << " s: " << wall << " s wall, " << robots / wall << " evaluations/s\n"
+              << "mean evaluation cost " << perEval * 1e3 << " ms; empty message round trip "
+              << roundTrip * 1e6 << " us (" << (perEval > 0 ? 100.0 * roundTrip / perEval : 0.0)
+              << " % of an evaluation)\n";
   }
   return 0;
 #endif
@@ -74,8 +80,10 @@ int runMpiBench(Args& args) {
 const bool registered = registerBenchmark(
     {"mpi", "MPI executor throughput and per-message cost (run under mpirun)",
      "usage: mpirun -np N recolab-cli bench mpi [--robots N] [--seconds S] [--json]\n\n"
-     "Evaluates N random robots (default 24) of the default preset for S simulated seconds (default 4) with the\n"
-     "MPI executor and reports evaluations per second, the mean cost of one evaluation and the round-trip time\n"
+     "Evaluates N random robots (default 24) of the default preset for S simulated seconds (default 4) with "
+     "the\n"
+     "MPI executor and reports evaluations per second, the mean cost of one evaluation and the round-trip "
+     "time\n"
      "of an empty message to a worker (and their ratio). With -np 1 rank 0 evaluates alone.\n",
      runMpiBench});
 

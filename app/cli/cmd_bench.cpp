@@ -1,8 +1,8 @@
 // recolab-cli bench: a dispatcher over registered benchmarks, and `bench sim`, the simulator's throughput.
 
 #include <cmath>
-#include <ctime>
 #include <cstdio>
+#include <ctime>
 #include <iostream>
 #include <optional>
 
@@ -132,32 +132,44 @@ int runSimBench(Args& args) {
   const std::vector<Case> cases = referenceRobots();
   for (const std::string name : {"open", "thesis-obstacles"}) {
     const arena::Arena arena = arena::loadArena(resolveData(name, "arenas", ".json"));
-    for (const auto& c : cases) results.push_back(measure(c, name, arena, seconds, static_cast<int>(iterations)));
+    for (const auto& c : cases)
+      results.push_back(measure(c, name, arena, seconds, static_cast<int>(iterations)));
   }
 
   if (json) {
     Json out = Json::array();
     for (const auto& r : results) {
-      out.push_back({{"robot", r.robot}, {"arena", r.arena}, {"parts", r.parts}, {"bodies", r.bodies},
-                     {"motors", r.motors}, {"stepsPerSecond", r.stepsPerSecond}, {"realTimeFactor", r.realTime},
-                     {"resetMicroseconds", r.resetMicros}, {"buildMicroseconds", r.buildMicros},
-                     {"vsRobogen", r.stepsPerSecond / kRobogenStepsPerSecond}, {"valid", r.valid},
+      out.push_back({{"robot", r.robot},
+                     {"arena", r.arena},
+                     {"parts", r.parts},
+                     {"bodies", r.bodies},
+                     {"motors", r.motors},
+                     {"stepsPerSecond", r.stepsPerSecond},
+                     {"realTimeFactor", r.realTime},
+                     {"resetMicroseconds", r.resetMicros},
+                     {"buildMicroseconds", r.buildMicros},
+                     {"vsRobogen", r.stepsPerSecond / kRobogenStepsPerSecond},
+                     {"valid", r.valid},
                      {"travelled", r.travelled}});
     }
-    const Json doc{{"benchmark", "sim"}, {"seconds", seconds}, {"solverIterations", iterations}, {"threads", 1},
+    const Json doc{{"benchmark", "sim"},
+                   {"seconds", seconds},
+                   {"solverIterations", iterations},
+                   {"threads", 1},
                    {"results", out}};
     std::cout << doc.dump(2) << "\n";
     return 0;
   }
-  std::printf("bench sim: %.0f simulated s per case, %lld solver iterations, one thread, CPU time; yardstick "
-              "RoboGen/ODE %.0f steps/s (17 parts)\n\n",
-              seconds, iterations, kRobogenStepsPerSecond);
-  std::printf("%-18s %-11s %5s %6s %6s %12s %10s %9s %9s %8s\n", "arena", "robot", "parts", "bodies", "motors",
-              "steps/s", "x realtime", "reset us", "build us", "vs ODE");
+  std::printf(
+      "bench sim: %.0f simulated s per case, %lld solver iterations, one thread, CPU time; yardstick "
+      "RoboGen/ODE %.0f steps/s (17 parts)\n\n",
+      seconds, iterations, kRobogenStepsPerSecond);
+  std::printf("%-18s %-11s %5s %6s %6s %12s %10s %9s %9s %8s\n", "arena", "robot", "parts", "bodies",
+              "motors", "steps/s", "x realtime", "reset us", "build us", "vs ODE");
   for (const auto& r : results) {
-    std::printf("%-18s %-11s %5d %6d %6d %12.0f %10.1f %9.2f %9.1f %7.1fx%s\n", r.arena.c_str(), r.robot.c_str(),
-                r.parts, r.bodies, r.motors, r.stepsPerSecond, r.realTime, r.resetMicros, r.buildMicros,
-                r.stepsPerSecond / kRobogenStepsPerSecond, r.valid ? "" : "  (diverged)");
+    std::printf("%-18s %-11s %5d %6d %6d %12.0f %10.1f %9.2f %9.1f %7.1fx%s\n", r.arena.c_str(),
+                r.robot.c_str(), r.parts, r.bodies, r.motors, r.stepsPerSecond, r.realTime, r.resetMicros,
+                r.buildMicros, r.stepsPerSecond / kRobogenStepsPerSecond, r.valid ? "" : "  (diverged)");
   }
   return 0;
 }
@@ -189,23 +201,28 @@ int runBench(Args& args) {
 
 const char* kSimUsage =
     "usage: recolab-cli bench sim [--json] [--seconds S] [--iterations N]\n"
-    "  Physics steps per second and real-time factor of the simulator on one thread, for generated reference\n"
-    "  robots of 1, 5, 10 and 15 parts (fixed seeds, random brains; plus examples/walker17.json if shipped),\n"
+    "  Physics steps per second and real-time factor of the simulator on one thread, for generated "
+    "reference\n"
+    "  robots of 1, 5, 10 and 15 parts (fixed seeds, random brains; plus examples/walker17.json if "
+    "shipped),\n"
     "  on the 'open' and 'thesis-obstacles' arenas, with the cost of an episode reset and of building the\n"
-    "  world. Each case runs one evaluation of S simulated seconds (default 20), brain and sensors included.\n"
+    "  world. Each case runs one evaluation of S simulated seconds (default 20), brain and sensors "
+    "included.\n"
     "  Times are the thread's CPU time, so a loaded machine does not distort them.\n"
     "  --iterations N   solver iterations per step (default: the simulator's, 10)\n"
     "  --json           print one JSON object instead of the table\n";
 
-const bool simRegistered = registerBenchmark({"sim", "simulator steps/s, real-time factor, reset cost", kSimUsage,
-                                              runSimBench});
+const bool simRegistered =
+    registerBenchmark({"sim", "simulator steps/s, real-time factor, reset cost", kSimUsage, runSimBench});
 
 const bool registered = registerCommand(
     {"bench", "performance benchmarks (bench list shows the targets)",
      std::string("usage: recolab-cli bench TARGET [options]\n"
                  "       recolab-cli bench list\n\n"
-                 "Runs one benchmark; the TARGET word comes first. Release builds only give meaningful numbers.\n\n") +
-         kSimUsage + "\nOther areas add targets (e.g. 'evolve', 'learn'); 'bench list' shows what this build has.\n",
+                 "Runs one benchmark; the TARGET word comes first. Release builds only give meaningful "
+                 "numbers.\n\n") +
+         kSimUsage +
+         "\nOther areas add targets (e.g. 'evolve', 'learn'); 'bench list' shows what this build has.\n",
      runBench});
 
 }  // namespace
@@ -215,7 +232,9 @@ bool registerBenchmark(Benchmark benchmark) {
   return true;
 }
 
-const std::map<std::string, Benchmark>& benchmarks() { return registry(); }
+const std::map<std::string, Benchmark>& benchmarks() {
+  return registry();
+}
 
 void finishBench(Args& args) {
   const std::vector<std::string> pos = args.positionals();

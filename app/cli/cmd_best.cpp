@@ -33,7 +33,9 @@ int runBest(Args& args) {
   const int last = store.state().generation;
   if (last < 0) throw Error(pos[0] + ": no generation has completed yet");
   const int g = generation >= 0 ? static_cast<int>(generation) : last;
-  if (g > last) throw Error(pos[0] + ": generation " + std::to_string(g) + " is not complete (last is " + std::to_string(last) + ")");
+  if (g > last)
+    throw Error(pos[0] + ": generation " + std::to_string(g) + " is not complete (last is " +
+                std::to_string(last) + ")");
   const auto population = store.population(g);
   if (population.empty()) throw Error(pos[0] + ": generation " + std::to_string(g) + " has no population");
   const auto& best = population.front();
@@ -55,21 +57,24 @@ int runBest(Args& args) {
               {"sensors", st.sensors}};
     std::cout << j.dump() << "\n";
   } else {
-    std::cout << "best robot of generation " << g << ": id " << p.id << " (born in generation " << p.generation
-              << ", " << p.origin;
+    std::cout << "best robot of generation " << g << ": id " << p.id << " (born in generation "
+              << p.generation << ", " << p.origin;
     if (!p.parents.empty()) {
       std::cout << " of";
       for (auto q : p.parents) std::cout << " " << q;
     }
-    std::cout << ")\n  fitness " << best.result.score.fitness << (best.result.score.reachedGoal ? " (goal reached)" : "")
-              << "\n";
-    for (const auto& [name, value] : best.result.score.terms) std::cout << "  " << name << " " << value << "\n";
+    std::cout << ")\n  fitness " << best.result.score.fitness
+              << (best.result.score.reachedGoal ? " (goal reached)" : "") << "\n";
+    for (const auto& [name, value] : best.result.score.terms)
+      std::cout << "  " << name << " " << value << "\n";
     std::cout << "  parts " << st.parts << ", motors " << st.motors << ", sensors " << st.sensors << "\n";
     if (!best.result.valid) std::cout << "  invalid: " << best.result.invalidReason << "\n";
   }
   if (output) {
-    if (robogen) robot::saveRobogenRobot(*output, best.robot);
-    else robot::saveRobot(*output, best.robot);
+    if (robogen)
+      robot::saveRobogenRobot(*output, best.robot);
+    else
+      robot::saveRobot(*output, best.robot);
     if (!json) std::cout << "wrote " << *output << "\n";
   }
   return 0;

@@ -15,7 +15,8 @@ int runConvert(Args& args) {
   args.finish();
   if (in.size() != 1) throw UsageError("expected exactly one input file");
   if (!out) throw UsageError("-o FILE is required");
-  if (to != "recolab" && to != "robogen") throw UsageError("--to: expected recolab or robogen, got '" + to + "'");
+  if (to != "recolab" && to != "robogen")
+    throw UsageError("--to: expected recolab or robogen, got '" + to + "'");
   const robot::Robot r = robot::loadRobot(in.front());
   if (to == "robogen") {
     robot::saveRobogenRobot(*out, r);

@@ -12,7 +12,8 @@
 namespace recolab::cli {
 namespace {
 
-const char* const kUsage = R"(usage: recolab-cli export ROBOT.json [--stl DIR] [--arduino DIR] [--bom FILE] [--name NAME]
+const char* const kUsage =
+    R"(usage: recolab-cli export ROBOT.json [--stl DIR] [--arduino DIR] [--bom FILE] [--name NAME]
                           [--sim SIMCONFIG.json] [--actuation-hz HZ] [--servo-range DEG]
                           [--servo-pins LIST] [--sensor-pins LIST] [--pitch MM]
 
@@ -52,8 +53,8 @@ std::vector<int> parsePins(const std::string& option, const std::string& text, b
       used = 0;
     }
     if (digits.empty() || used != digits.size()) {
-      throw UsageError(option + ": expected a comma-separated list of " + (analog ? "analog inputs (A0,A1)" : "pins") +
-                       ", got '" + item + "'");
+      throw UsageError(option + ": expected a comma-separated list of " +
+                       (analog ? "analog inputs (A0,A1)" : "pins") + ", got '" + item + "'");
     }
     pins.push_back(pin);
   }
@@ -75,8 +76,10 @@ int runExport(Args& args) {
   }
   options.arduino.actuationHz = args.number("--actuation-hz", options.arduino.actuationHz);
   options.arduino.servoRangeDeg = args.number("--servo-range", options.arduino.servoRangeDeg);
-  if (auto v = args.option("--servo-pins")) options.arduino.pins.servoPins = parsePins("--servo-pins", *v, false);
-  if (auto v = args.option("--sensor-pins")) options.arduino.pins.sensorChannels = parsePins("--sensor-pins", *v, true);
+  if (auto v = args.option("--servo-pins"))
+    options.arduino.pins.servoPins = parsePins("--servo-pins", *v, false);
+  if (auto v = args.option("--sensor-pins"))
+    options.arduino.pins.sensorChannels = parsePins("--sensor-pins", *v, true);
   options.cad.meshing.pitch = args.number("--pitch", options.cad.meshing.pitch);
   const auto pos = args.positionals();
   args.finish();
@@ -92,13 +95,15 @@ int runExport(Args& args) {
   const exporter::ExportResult result = exporter::exportRobot(robot, options);
   for (const auto& f : result.files) std::cout << f.string() << "\n";
   if (options.bomFile) {
-    std::cout << "parts " << result.bom.parts << ", servos " << result.bom.servos << ", sensors " << result.bom.sensors
-              << ", mass " << result.bom.totalMassG << " g, print volume " << result.bom.printVolumeCm3 << " cm3\n";
+    std::cout << "parts " << result.bom.parts << ", servos " << result.bom.servos << ", sensors "
+              << result.bom.sensors << ", mass " << result.bom.totalMassG << " g, print volume "
+              << result.bom.printVolumeCm3 << " cm3\n";
   }
   return 0;
 }
 
-const bool registered = registerCommand(
-    {"export", "write STL/OBJ files, an Arduino sketch and a bill of materials for a robot", kUsage, runExport});
+const bool registered =
+    registerCommand({"export", "write STL/OBJ files, an Arduino sketch and a bill of materials for a robot",
+                     kUsage, runExport});
 }  // namespace
 }  // namespace recolab::cli

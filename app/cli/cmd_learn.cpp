@@ -1,5 +1,5 @@
-// recolab-cli learn: ReCoAl lifetime learning (OLPOMDP) of one robot's brain in an arena; prints the reward of
-// every episode (or a JSON summary) and writes the learned robot.
+// recolab-cli learn: ReCoAl lifetime learning (OLPOMDP) of one robot's brain in an arena; prints the reward
+// of every episode (or a JSON summary) and writes the learned robot.
 
 #include <chrono>
 #include <cstdio>
@@ -105,9 +105,11 @@ int runLearn(Args& args) {
     return 0;
   }
 
-  std::printf("robot %s in arena %s, goal %s (%.3f, %.3f); reward %s, alpha %g, beta %g, %d x %g s episodes, seed %lld\n",
-              robot.name.c_str(), arena.name.c_str(), goal.name.c_str(), goal.x, goal.y, result.rewardUsed.c_str(),
-              config.alpha, config.beta, config.episodes, config.episodeSeconds, seed);
+  std::printf(
+      "robot %s in arena %s, goal %s (%.3f, %.3f); reward %s, alpha %g, beta %g, %d x %g s episodes, seed "
+      "%lld\n",
+      robot.name.c_str(), arena.name.c_str(), goal.name.c_str(), goal.x, goal.y, result.rewardUsed.c_str(),
+      config.alpha, config.beta, config.episodes, config.episodeSeconds, seed);
   if (!result.rewardNote.empty()) std::printf("note: %s\n", result.rewardNote.c_str());
   if (result.skipped) {
     std::printf("learning skipped: %s\n", result.skipReason.c_str());
@@ -115,7 +117,8 @@ int runLearn(Args& args) {
     std::printf("trained weights: %d\n", result.trainedWeights);
     for (std::size_t e = 0; e < result.episodeRewards.size(); ++e)
       std::printf("episode %zu reward %.6g\n", e + 1, static_cast<double>(result.episodeRewards[e]));
-    std::printf("mean reward, first %d episodes: %.6g; last %d: %.6g\n", kSummaryWindow, first, kSummaryWindow, last);
+    std::printf("mean reward, first %d episodes: %.6g; last %d: %.6g\n", kSummaryWindow, first,
+                kSummaryWindow, last);
     std::printf("%.0f episodes in %.2f s (%.1f episodes/s)\n", done, wall, perSecond);
   }
   std::printf("valid: %s\n", result.valid ? "yes" : ("no: " + result.invalidReason).c_str());
@@ -128,7 +131,8 @@ const bool registered = registerCommand(
      "usage: recolab-cli learn ROBOT.json [--arena ARENA] [--goal G] [--episodes N] [--episode-seconds S]\n"
      "                         [--alpha A] [--beta B] [--reward euclid|steer|sensor] [--seed S]\n"
      "                         [-o LEARNED.json] [--json]\n\n"
-     "Runs OLPOMDP (thesis Algorithm 4) on ROBOT.json: N episodes of S simulated seconds, each starting from\n"
+     "Runs OLPOMDP (thesis Algorithm 4) on ROBOT.json: N episodes of S simulated seconds, each starting "
+     "from\n"
      "the arena's start pose with the weights the previous episode ended with; every control step the\n"
      "eligibility trace z <- beta z + grad(pi)/pi and the weights theta <- theta + alpha r z are updated.\n"
      "Feed-forward brains use backpropagation (Eqs. 5.1-5.22); recurrent brains the thesis's simplified\n"
@@ -144,7 +148,8 @@ const bool registered = registerCommand(
      "                         falls back to steer without IR sensors)   (default euclid)\n"
      "  --seed S               seed of the per-episode noise streams (default 1)\n"
      "  -o, --output FILE      write the robot with the learned brain (ReCoLab JSON)\n"
-     "  --json                 print a JSON summary instead of one line per episode: mean reward of the first\n"
+     "  --json                 print a JSON summary instead of one line per episode: mean reward of the "
+     "first\n"
      "                         and last 100 episodes, skipped, valid, episodes per second\n",
      runLearn});
 

@@ -1,4 +1,5 @@
-// recolab-cli lineage: the ancestors of one robot of a run, with their fitness and the operators that made them.
+// recolab-cli lineage: the ancestors of one robot of a run, with their fitness and the operators that made
+// them.
 
 #include <cstdio>
 #include <iostream>
@@ -38,8 +39,13 @@ int runLineage(Args& args) {
     Json a = Json::array();
     for (const auto& r : line) {
       const auto& p = r.robot.provenance;
-      a.push_back({{"id", p.id}, {"generation", p.generation}, {"parents", p.parents}, {"operators", p.operators},
-                   {"origin", p.origin}, {"fitness", r.result.score.fitness}, {"valid", r.result.valid}});
+      a.push_back({{"id", p.id},
+                   {"generation", p.generation},
+                   {"parents", p.parents},
+                   {"operators", p.operators},
+                   {"origin", p.origin},
+                   {"fitness", r.result.score.fitness},
+                   {"valid", r.result.valid}});
     }
     std::cout << a.dump() << "\n";
     return 0;
@@ -52,14 +58,15 @@ int runLineage(Args& args) {
     for (const auto& o : p.operators) ops += (ops.empty() ? "" : " ") + o;
     if (parents.empty()) parents = "-";
     if (ops.empty()) ops = p.origin;
-    std::printf("%8llu %5d %12s %10.4f  %s%s\n", static_cast<unsigned long long>(p.id), p.generation, parents.c_str(),
-                r.result.score.fitness, ops.c_str(), r.result.valid ? "" : "  [invalid]");
+    std::printf("%8llu %5d %12s %10.4f  %s%s\n", static_cast<unsigned long long>(p.id), p.generation,
+                parents.c_str(), r.result.score.fitness, ops.c_str(), r.result.valid ? "" : "  [invalid]");
   }
   std::printf("%zu robot(s) in the lineage of %s\n", line.size(), pos[1].c_str());
   return 0;
 }
 
-const bool registered = registerCommand({"lineage", "ancestors of a robot with their fitness", kUsage, runLineage});
+const bool registered =
+    registerCommand({"lineage", "ancestors of a robot with their fitness", kUsage, runLineage});
 
 }  // namespace
 }  // namespace recolab::cli

@@ -90,8 +90,8 @@ int runPlan(Args& args) {
     }
     std::cout << out.dump(2) << "\n";
   } else {
-    std::cout << "arena " << arena.name << " (" << fmt(arena.sizeX) << " x " << fmt(arena.sizeY) << " m), cells of "
-              << fmt(cell) << " m, footprint radius " << fmt(radius) << " m\n"
+    std::cout << "arena " << arena.name << " (" << fmt(arena.sizeX) << " x " << fmt(arena.sizeY)
+              << " m), cells of " << fmt(cell) << " m, footprint radius " << fmt(radius) << " m\n"
               << "start (" << fmt(start.x) << ", " << fmt(start.y) << "), goal " << goal.name << " ("
               << fmt(goal.x) << ", " << fmt(goal.y) << "), straight line " << fmt(straight) << " m\n";
     if (p.found) {
@@ -132,8 +132,10 @@ int runPlanBench(Args& args) {
   auto since = [](Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); };
 
   auto t0 = Clock::now();
-  planning::OccupancyGrid grid = planning::OccupancyGrid::fromArena(arena, planning::kDefaultCellSize, radius);
-  for (long long i = 1; i < repeats; ++i) grid = planning::OccupancyGrid::fromArena(arena, planning::kDefaultCellSize, radius);
+  planning::OccupancyGrid grid =
+      planning::OccupancyGrid::fromArena(arena, planning::kDefaultCellSize, radius);
+  for (long long i = 1; i < repeats; ++i)
+    grid = planning::OccupancyGrid::fromArena(arena, planning::kDefaultCellSize, radius);
   const double gridMicros = 1e6 * since(t0) / static_cast<double>(repeats);
 
   planning::PathPlanner planner(grid);
@@ -144,14 +146,15 @@ int runPlanBench(Args& args) {
   const double planMicros = 1e6 * since(t0) / static_cast<double>(repeats);
 
   if (json) {
-    std::cout << Json{{"arena", arena.name}, {"goal", goal.name}, {"cells", grid.cols() * grid.rows()},
-                      {"found", p.found}, {"length", p.length}, {"expanded", p.expanded},
-                      {"gridMicros", gridMicros}, {"planMicros", planMicros}}
-                     .dump(2)
-              << "\n";
+    std::cout
+        << Json{{"arena", arena.name},      {"goal", goal.name},       {"cells", grid.cols() * grid.rows()},
+                {"found", p.found},         {"length", p.length},      {"expanded", p.expanded},
+                {"gridMicros", gridMicros}, {"planMicros", planMicros}}
+               .dump(2)
+        << "\n";
   } else {
-    std::cout << "arena " << arena.name << ", goal " << goal.name << ", " << grid.cols() << " x " << grid.rows()
-              << " cells, footprint " << fmt(radius) << " m\n"
+    std::cout << "arena " << arena.name << ", goal " << goal.name << ", " << grid.cols() << " x "
+              << grid.rows() << " cells, footprint " << fmt(radius) << " m\n"
               << "grid build (raster + inflation): " << fmt(gridMicros) << " us\n"
               << "A* search: " << fmt(planMicros) << " us (" << p.expanded << " cells expanded, "
               << (p.found ? "length " + fmt(p.length) + " m" : "no path") << ")\n";
@@ -159,10 +162,10 @@ int runPlanBench(Args& args) {
   return 0;
 }
 
-const bool benchRegistered = registerBenchmark(
-    {"plan", "occupancy-grid building and A* searches (planning)",
-     "usage: recolab-cli bench plan [--arena thesis-obstacles] [--goal C] [--radius 0.1] [--repeat 200] [--json]\n",
-     runPlanBench});
+const bool benchRegistered = registerBenchmark({"plan", "occupancy-grid building and A* searches (planning)",
+                                                "usage: recolab-cli bench plan [--arena thesis-obstacles] "
+                                                "[--goal C] [--radius 0.1] [--repeat 200] [--json]\n",
+                                                runPlanBench});
 
 }  // namespace
 }  // namespace recolab::cli

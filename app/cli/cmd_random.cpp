@@ -40,8 +40,9 @@ int runRandom(Args& args) {
   }
   if (!quiet) {
     const body::BodyStats s = body::stats(r.body);
-    std::cout << *out << ": " << s.parts << " parts (" << s.motors << " motors, " << s.sensors << " sensors), "
-              << brain::kindName(r.brain.kind) << " brain with " << r.brain.neurons.size() << " neurons\n";
+    std::cout << *out << ": " << s.parts << " parts (" << s.motors << " motors, " << s.sensors
+              << " sensors), " << brain::kindName(r.brain.kind) << " brain with " << r.brain.neurons.size()
+              << " neurons\n";
   }
   return 0;
 }

@@ -16,7 +16,9 @@
 namespace recolab::cli {
 namespace {
 
-Json poseJson(const sim::CorePose& p) { return {{"x", p.x}, {"y", p.y}, {"z", p.z}, {"yaw", p.yaw}}; }
+Json poseJson(const sim::CorePose& p) {
+  return {{"x", p.x}, {"y", p.y}, {"z", p.z}, {"yaw", p.yaw}};
+}
 
 void writeTrajectory(const std::string& file, const sim::Recording& rec, int inputs, int outputs) {
   std::ofstream out(file);
@@ -78,9 +80,17 @@ int runSimulate(Args& args) {
   if (trajectory) writeTrajectory(*trajectory, o.recording, simulation.inputCount(), simulation.motorCount());
 
   if (json) {
-    Json j{{"robot", pos[0]},  {"arena", arena.name},   {"seconds", o.seconds}, {"seed", seed},
-           {"valid", o.valid}, {"start", poseJson(o.start)}, {"end", poseJson(o.end)}, {"distance", distance},
-           {"pathLength", path}, {"bodies", simulation.bodyCount()}, {"motors", simulation.motorCount()},
+    Json j{{"robot", pos[0]},
+           {"arena", arena.name},
+           {"seconds", o.seconds},
+           {"seed", seed},
+           {"valid", o.valid},
+           {"start", poseJson(o.start)},
+           {"end", poseJson(o.end)},
+           {"distance", distance},
+           {"pathLength", path},
+           {"bodies", simulation.bodyCount()},
+           {"motors", simulation.motorCount()},
            {"inputs", simulation.inputCount()}};
     if (!o.valid) j["invalidReason"] = o.invalidReason;
     if (trajectory) j["trajectory"] = *trajectory;
@@ -99,11 +109,14 @@ int runSimulate(Args& args) {
 
 const bool registered = registerCommand(
     {"simulate", "simulate one robot in an arena and report where it went",
-     "usage: recolab-cli simulate ROBOT.json [--arena ARENA] [--seconds S] [--seed N] [--trajectory FILE.csv] [--json]\n\n"
-     "Loads ROBOT.json (ReCoLab or RoboGen format), places it at the arena's start pose resting on the floor,\n"
+     "usage: recolab-cli simulate ROBOT.json [--arena ARENA] [--seconds S] [--seed N] [--trajectory "
+     "FILE.csv] [--json]\n\n"
+     "Loads ROBOT.json (ReCoLab or RoboGen format), places it at the arena's start pose resting on the "
+     "floor,\n"
      "runs its brain for S simulated seconds (default 8) and prints the final core position, the distance\n"
      "from the start (the chapter 3 fitness) and whether the simulation stayed valid.\n\n"
-     "  --arena ARENA        a shipped arena name (open, thesis-obstacles, maze) or a JSON file; default open\n"
+     "  --arena ARENA        a shipped arena name (open, thesis-obstacles, maze) or a JSON file; default "
+     "open\n"
      "  --seconds S          evaluation length in simulated seconds (default 8)\n"
      "  --seed N             seed of the sensor/motor noise stream (default 1)\n"
      "  --trajectory FILE    write one CSV row per control step: t,x,y,z,yaw,in0..,out0..\n"

@@ -29,18 +29,18 @@ int runStats(Args& args) {
   if (csv) {
     std::printf("generation,best,mean,stddev,worst,diversity,inbreeding,evaluations,invalid,seconds\n");
     for (const auto& s : stats)
-      std::printf("%d,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%d,%d,%.3f\n", s.generation, s.best, s.mean, s.stddev, s.worst,
-                  s.diversity, s.inbreeding, s.evaluations, s.invalid, s.seconds);
+      std::printf("%d,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%d,%d,%.3f\n", s.generation, s.best, s.mean,
+                  s.stddev, s.worst, s.diversity, s.inbreeding, s.evaluations, s.invalid, s.seconds);
     return 0;
   }
   const auto state = store.state();
-  std::printf("%s: %zu generation(s), last complete %d, status %s\n", pos[0].c_str(), stats.size(), state.generation,
-              store.meta("status").value_or("?").c_str());
-  std::printf("%5s %10s %10s %10s %10s %9s %7s %5s %7s %8s\n", "gen", "best", "mean", "std", "worst", "diversity", "dF",
-              "evals", "invalid", "seconds");
+  std::printf("%s: %zu generation(s), last complete %d, status %s\n", pos[0].c_str(), stats.size(),
+              state.generation, store.meta("status").value_or("?").c_str());
+  std::printf("%5s %10s %10s %10s %10s %9s %7s %5s %7s %8s\n", "gen", "best", "mean", "std", "worst",
+              "diversity", "dF", "evals", "invalid", "seconds");
   for (const auto& s : stats)
-    std::printf("%5d %10.4f %10.4f %10.4f %10.4f %9.3f %7.3f %5d %7d %8.1f\n", s.generation, s.best, s.mean, s.stddev,
-                s.worst, s.diversity, s.inbreeding, s.evaluations, s.invalid, s.seconds);
+    std::printf("%5d %10.4f %10.4f %10.4f %10.4f %9.3f %7.3f %5d %7d %8.1f\n", s.generation, s.best, s.mean,
+                s.stddev, s.worst, s.diversity, s.inbreeding, s.evaluations, s.invalid, s.seconds);
   return 0;
 }
 

@@ -11,7 +11,8 @@ namespace {
 
 // Arena files have "size" or "obstacles"/"goals" and no "body".
 bool looksLikeArena(const Json& j) {
-  return j.is_object() && !j.contains("body") && (j.contains("size") || j.contains("obstacles") || j.contains("goals"));
+  return j.is_object() && !j.contains("body") &&
+         (j.contains("size") || j.contains("obstacles") || j.contains("goals"));
 }
 
 // A message that starts with the file name already says where; otherwise prefix it.
@@ -46,8 +47,8 @@ int runValidate(Args& args) {
       }
       if (!quiet) {
         const body::BodyStats s = body::stats(r.body);
-        std::cout << file << ": ok (robot '" << r.name << "', " << s.parts << " parts, " << s.motors << " motors, "
-                  << s.sensors << " sensors, " << brain::kindName(r.brain.kind) << " brain)\n";
+        std::cout << file << ": ok (robot '" << r.name << "', " << s.parts << " parts, " << s.motors
+                  << " motors, " << s.sensors << " sensors, " << brain::kindName(r.brain.kind) << " brain)\n";
       }
     } catch (const Error& e) {
       std::cout << located(file, e.what()) << "\n";
@@ -62,7 +63,8 @@ const bool registered = registerCommand(
      "usage: recolab-cli validate [--max-parts N] [-q] FILE...\n\n"
      "Checks each file: robots (ReCoLab or RoboGen JSON) for structure, constraints (one core, at most 3\n"
      "sensors and 8 motors, no intersecting parts) and a brain matching the body; arenas (files with\n"
-     "\"size\", \"obstacles\" or \"goals\" and no \"body\") against the arena schema. Prints \"FILE: reason\"\n"
+     "\"size\", \"obstacles\" or \"goals\" and no \"body\") against the arena schema. Prints \"FILE: "
+     "reason\"\n"
      "for every invalid file. Exit status 0 if all are valid, 1 otherwise.\n\n"
      "  --max-parts N  also require at most N parts (0 = no limit)\n"
      "  -q, --quiet    print only the problems\n",

@@ -20,15 +20,19 @@ std::map<std::string, Command>& registry() {
   return r;
 }
 
-bool startsWith(const std::string& s, const std::string& p) { return s.rfind(p, 0) == 0; }
+bool startsWith(const std::string& s, const std::string& p) {
+  return s.rfind(p, 0) == 0;
+}
 
 void printOverview(std::ostream& out) {
   out << "usage: recolab-cli <command> [options]\n\n"
-         "ReCoLab " << version() << ": co-evolution of modular robot bodies and brains.\n\ncommands:\n";
+         "ReCoLab "
+      << version() << ": co-evolution of modular robot bodies and brains.\n\ncommands:\n";
   for (const auto& [name, c] : registry()) {
     out << "  " << name << std::string(name.size() < 10 ? 10 - name.size() : 1, ' ') << c.summary << "\n";
   }
-  out << "\n'recolab-cli <command> --help' describes one command. 'recolab-cli --version' prints the version.\n";
+  out << "\n'recolab-cli <command> --help' describes one command. 'recolab-cli --version' prints the "
+         "version.\n";
 }
 
 }  // namespace
@@ -38,7 +42,9 @@ bool registerCommand(Command command) {
   return true;
 }
 
-const std::map<std::string, Command>& commands() { return registry(); }
+const std::map<std::string, Command>& commands() {
+  return registry();
+}
 
 Args::Args(std::string command, std::vector<std::string> argv)
     : command_(std::move(command)), argv_(std::move(argv)), used_(argv_.size(), false) {}
@@ -150,7 +156,9 @@ std::pair<int, int> parseRange(const std::string& option, const std::string& tex
   }
 }
 
-bool stdoutIsTerminal() { return isatty(STDOUT_FILENO) != 0; }
+bool stdoutIsTerminal() {
+  return isatty(STDOUT_FILENO) != 0;
+}
 
 }  // namespace recolab::cli
 

@@ -45,7 +45,8 @@ std::optional<double> takeTimeout(std::vector<std::string>& args) {
       throw UsageError("--eval-timeout: expected seconds, got '" + text + "'");
     }
     if (!(*value > 0)) throw UsageError("--eval-timeout: must be positive");
-    args.erase(args.begin() + static_cast<std::ptrdiff_t>(i), args.begin() + static_cast<std::ptrdiff_t>(i + n));
+    args.erase(args.begin() + static_cast<std::ptrdiff_t>(i),
+               args.begin() + static_cast<std::ptrdiff_t>(i + n));
   }
   return value;
 }

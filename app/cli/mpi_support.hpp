@@ -1,7 +1,7 @@
 #pragma once
-// `--executor mpi` for evolve and resume: MPI start-up, the worker ranks' loop, and shut-down, kept out of the
-// commands themselves. Every rank runs the same command line (mpirun -np N recolab-cli evolve ...); rank 0 runs
-// the command, ranks >= 1 only evaluate.
+// `--executor mpi` for evolve and resume: MPI start-up, the worker ranks' loop, and shut-down, kept out of
+// the commands themselves. Every rank runs the same command line (mpirun -np N recolab-cli evolve ...); rank
+// 0 runs the command, ranks >= 1 only evaluate.
 
 #include <optional>
 #include <string>

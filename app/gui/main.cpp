@@ -13,7 +13,6 @@
 #include <QPixmap>
 #include <QThreadPool>
 #include <QTimer>
-
 #include <cstdio>
 
 #include "arena_editor.hpp"
@@ -24,9 +23,9 @@
 
 namespace {
 
-constexpr int kPollMs = 100;             // readiness checks for --screenshot
+constexpr int kPollMs = 100;  // readiness checks for --screenshot
 constexpr int kScreenshotTimeoutMs = 180'000;
-constexpr int kSettleMs = 300;           // after readiness: let layouts and the last paint happen
+constexpr int kSettleMs = 300;  // after readiness: let layouts and the last paint happen
 
 }  // namespace
 
@@ -39,19 +38,23 @@ int main(int argc, char** argv) {
   QCommandLineParser parser;
   parser.setApplicationDescription(QStringLiteral("ReCoLab workbench: co-evolution of modular robots"));
   parser.addHelpOption();
-  const QCommandLineOption open(QStringLiteral("open"), QStringLiteral("Experiment (.json) or run database (.db)."),
+  const QCommandLineOption open(QStringLiteral("open"),
+                                QStringLiteral("Experiment (.json) or run database (.db)."),
                                 QStringLiteral("file"));
-  const QCommandLineOption view(QStringLiteral("view"),
-                                QStringLiteral("View to show: arena, parameters, population, plots, genealogy, 3d."),
-                                QStringLiteral("name"));
+  const QCommandLineOption view(
+      QStringLiteral("view"),
+      QStringLiteral("View to show: arena, parameters, population, plots, genealogy, 3d."),
+      QStringLiteral("name"));
   const QCommandLineOption screenshot(QStringLiteral("screenshot"),
-                                      QStringLiteral("Render the view to a PNG and exit."), QStringLiteral("png"));
-  const QCommandLineOption preset(QStringLiteral("preset"), QStringLiteral("New experiment from this preset."),
-                                  QStringLiteral("name"));
-  const QCommandLineOption group(QStringLiteral("group"),
-                                 QStringLiteral("Parameters view: the group to show (ea, body, brain, sim, fitness, "
-                                                "learning, general)."),
-                                 QStringLiteral("name"));
+                                      QStringLiteral("Render the view to a PNG and exit."),
+                                      QStringLiteral("png"));
+  const QCommandLineOption preset(QStringLiteral("preset"),
+                                  QStringLiteral("New experiment from this preset."), QStringLiteral("name"));
+  const QCommandLineOption group(
+      QStringLiteral("group"),
+      QStringLiteral("Parameters view: the group to show (ea, body, brain, sim, fitness, "
+                     "learning, general)."),
+      QStringLiteral("name"));
   parser.addOptions({open, view, screenshot, preset, group});
   parser.process(app);
 

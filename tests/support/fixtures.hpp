@@ -13,9 +13,9 @@
 namespace recolab::test {
 
 /// Tolerances used across the suite, in one place.
-inline constexpr double kExact = 1e-12;     ///< same arithmetic done twice
-inline constexpr double kTight = 1e-9;      ///< closed-form values
-inline constexpr double kPhysics = 1e-3;    ///< simulated vs analytic physics (relative)
+inline constexpr double kExact = 1e-12;   ///< same arithmetic done twice
+inline constexpr double kTight = 1e-9;    ///< closed-form values
+inline constexpr double kPhysics = 1e-3;  ///< simulated vs analytic physics (relative)
 
 /// A fresh empty directory for one test, removed at the start of the next run.
 inline std::filesystem::path scratchDir(const std::string& name) {
@@ -26,8 +26,12 @@ inline std::filesystem::path scratchDir(const std::string& name) {
 }
 
 /// The source tree (for shipped arenas, presets, examples).
-inline std::filesystem::path sourceDir() { return RECOLAB_SOURCE_DIR; }
+inline std::filesystem::path sourceDir() {
+  return RECOLAB_SOURCE_DIR;
+}
 
-inline Json json(const char* text) { return Json::parse(text); }
+inline Json json(const char* text) {
+  return Json::parse(text);
+}
 
 }  // namespace recolab::test

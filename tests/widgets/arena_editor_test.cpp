@@ -2,15 +2,15 @@
 // the snapped metric positions that were clicked, moves, goals and lights; undo must restore exactly the
 // previous arena; the live A* preview must find open goals and flag enclosed ones.
 
+#include "arena_editor.hpp"
+
 #include <QElapsedTimer>
 #include <QGraphicsView>
 #include <QSignalSpy>
 #include <QTemporaryDir>
 #include <QtTest>
-
 #include <cmath>
 
-#include "arena_editor.hpp"
 #include "recolab/arena/arena.hpp"
 
 using recolab::widgets::ArenaEditor;
@@ -207,8 +207,8 @@ class ArenaEditorTest : public QObject {
       worst = std::max(worst, timer.elapsed());
     }
     QTest::mouseRelease(viewport(), Qt::LeftButton, {}, pixel(0.0, -0.4));
-    qInfo("worst mouse-move handling during a drag: %lld ms; last A* plan %.2f ms", static_cast<long long>(worst),
-          editor_->lastPlanMilliseconds());
+    qInfo("worst mouse-move handling during a drag: %lld ms; last A* plan %.2f ms",
+          static_cast<long long>(worst), editor_->lastPlanMilliseconds());
     QVERIFY(waitForPaths());
     QVERIFY(std::abs(editor_->arena().obstacles[0].y + 0.4) < kTol);
     QCOMPARE(editor_->paths().size(), std::size_t{3});

@@ -1,12 +1,13 @@
 // Export dialog: writes every selected format, and what it writes reads back as the same robot.
 
+#include "export_dialog.hpp"
+
 #include <QCheckBox>
 #include <QDir>
 #include <QSignalSpy>
 #include <QTemporaryDir>
 #include <QtTest>
 
-#include "export_dialog.hpp"
 #include "recolab/export/export.hpp"
 
 using namespace recolab;
@@ -16,7 +17,9 @@ namespace {
 robot::Robot example(const char* name) {
   return robot::loadRobot(std::filesystem::path(RECOLAB_SOURCE_DIR) / "examples" / name);
 }
-std::filesystem::path path(const QString& s) { return std::filesystem::path(s.toStdString()); }
+std::filesystem::path path(const QString& s) {
+  return std::filesystem::path(s.toStdString());
+}
 }  // namespace
 
 class ExportDialogTest : public QObject {
@@ -39,7 +42,8 @@ void ExportDialogTest::writesJsonFormatsThatReadBack() {
   dialog.bomBox()->setChecked(false);
   const QStringList written = dialog.exportSelected();
   QVERIFY2(dialog.lastError().isEmpty(), qPrintable(dialog.lastError()));
-  const QString stem = QDir(dir.path()).absoluteFilePath(QString::fromStdString(exporter::safeName(r.name + "-12")));
+  const QString stem =
+      QDir(dir.path()).absoluteFilePath(QString::fromStdString(exporter::safeName(r.name + "-12")));
   QCOMPARE(written, (QStringList{stem + ".robot.json", stem + ".robogen.json"}));
   // ReCoLab's format keeps everything; RoboGen's keeps body and brain.
   QCOMPARE(robot::loadRobot(path(written[0])), r);
@@ -70,7 +74,8 @@ void ExportDialogTest::writesCadArduinoAndBom() {
   const auto pieces = exporter::printedPieces(r.body);
   const QStringList stls = QDir(out.filePath(name + "-cad")).entryList({"*.stl"}, QDir::Files);
   QCOMPARE(stls.size(), static_cast<int>(pieces.size()) + 1);  // + the assembly
-  for (const auto& piece : pieces) QVERIFY(stls.contains(QString::fromStdString(piece.fileName(name.toStdString()))));
+  for (const auto& piece : pieces)
+    QVERIFY(stls.contains(QString::fromStdString(piece.fileName(name.toStdString()))));
 }
 
 void ExportDialogTest::exportsOnAWorkerThread() {
@@ -95,8 +100,8 @@ void ExportDialogTest::reportsErrors() {
   QTemporaryDir dir;
   ExportDialog dialog(r);
   dialog.setOutputDirectory(dir.path());
-  for (QCheckBox* box : {dialog.recolabJsonBox(), dialog.robogenJsonBox(), dialog.cadBox(), dialog.arduinoBox(),
-                         dialog.bomBox()})
+  for (QCheckBox* box : {dialog.recolabJsonBox(), dialog.robogenJsonBox(), dialog.cadBox(),
+                         dialog.arduinoBox(), dialog.bomBox()})
     box->setChecked(false);
   QVERIFY(dialog.exportSelected().isEmpty());
   QVERIFY(dialog.lastError().contains(QStringLiteral("no format")));

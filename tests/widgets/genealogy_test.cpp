@@ -14,7 +14,8 @@ using recolab::widgets::GenealogyView;
 
 namespace {
 
-evolution::StoredRobot stored(std::uint64_t id, int generation, std::vector<std::uint64_t> parents, double fitness) {
+evolution::StoredRobot stored(std::uint64_t id, int generation, std::vector<std::uint64_t> parents,
+                              double fitness) {
   evolution::StoredRobot r;
   r.robot.name = "r" + std::to_string(id);
   r.robot.provenance.id = id;
@@ -31,12 +32,14 @@ evolution::StoredRobot stored(std::uint64_t id, int generation, std::vector<std:
 ///   gen 1: 3 <- 1;  4 <- 1 + 2 (crossover);  6 <- 2
 ///   gen 2: 5 <- 3;  7 <- 4 + 6
 std::vector<evolution::StoredRobot> family() {
-  return {stored(1, 0, {}, 0.1), stored(2, 0, {}, 0.2), stored(3, 1, {1}, 0.3), stored(4, 1, {1, 2}, 0.4),
+  return {stored(1, 0, {}, 0.1),  stored(2, 0, {}, 0.2),  stored(3, 1, {1}, 0.3),   stored(4, 1, {1, 2}, 0.4),
           stored(5, 2, {3}, 0.5), stored(6, 1, {2}, 0.6), stored(7, 2, {4, 6}, 0.7)};
 }
 
 using Edges = std::set<std::pair<quint64, quint64>>;
-Edges edgeSet(const GenealogyView& view) { return Edges(view.edges().begin(), view.edges().end()); }
+Edges edgeSet(const GenealogyView& view) {
+  return Edges(view.edges().begin(), view.edges().end());
+}
 std::set<quint64> nodeSet(const GenealogyView& view) {
   const auto ids = view.nodeIds();
   return {ids.begin(), ids.end()};

@@ -51,24 +51,28 @@ void InspectorTest::listsEveryPartAndNeuron() {
   QCOMPARE(items.size(), parts.size());
   for (std::size_t i = 0; i < parts.size(); ++i) {
     QCOMPARE(items[i]->text(0), QString::fromStdString(parts[i]->id));
-    QCOMPARE(items[i]->text(1), QString::fromLatin1(body::partSpec(parts[i]->type).name.data(),
-                                                    static_cast<int>(body::partSpec(parts[i]->type).name.size())));
+    QCOMPARE(items[i]->text(1),
+             QString::fromLatin1(body::partSpec(parts[i]->type).name.data(),
+                                 static_cast<int>(body::partSpec(parts[i]->type).name.size())));
     QCOMPARE(items[i]->text(3), QStringLiteral("%1°").arg(parts[i]->orientation * 90));
   }
   // Parent/child structure is kept: the root's children are the core's children.
-  QCOMPARE(inspector.bodyTree()->topLevelItem(0)->childCount(), static_cast<int>(r.body.root.children.size()));
+  QCOMPARE(inspector.bodyTree()->topLevelItem(0)->childCount(),
+           static_cast<int>(r.body.root.children.size()));
 
   QCOMPARE(inspector.neuronItemCount(), static_cast<int>(r.brain.neurons.size()));
   QCOMPARE(inspector.connectionItemCount(), static_cast<int>(r.brain.connections.size()));
   // One path item per connection in the scene, each with a tooltip naming its weight.
   int paths = 0;
-  for (QGraphicsItem* item : inspector.brainScene()->items()) paths += qgraphicsitem_cast<QGraphicsPathItem*>(item) != nullptr;
+  for (QGraphicsItem* item : inspector.brainScene()->items())
+    paths += qgraphicsitem_cast<QGraphicsPathItem*>(item) != nullptr;
   QCOMPARE(paths, static_cast<int>(r.brain.connections.size()));
 
   const body::BodyStats s = body::stats(r.body);
   QVERIFY(inspector.constraintReport().contains(QStringLiteral("Parts: %1 / ∞").arg(s.parts)));
   QVERIFY(inspector.constraintReport().contains(QStringLiteral("Motors: %1 / 8").arg(s.motors)));
-  QVERIFY2(inspector.constraintReport().contains(QStringLiteral("Body check: ✓")), qPrintable(inspector.constraintReport()));
+  QVERIFY2(inspector.constraintReport().contains(QStringLiteral("Body check: ✓")),
+           qPrintable(inspector.constraintReport()));
 }
 
 void InspectorTest::randomRobotsToo() {
@@ -101,7 +105,8 @@ void InspectorTest::reportsConstraintViolations() {
   const auto problem = body::checkBody(r.body, tight);
   QVERIFY(problem.has_value());
   QVERIFY2(report.contains(QString::fromStdString(*problem)), qPrintable(report));
-  QVERIFY2(report.contains(QStringLiteral("Parts: %1 / 5  ✗").arg(body::stats(r.body).parts)), qPrintable(report));
+  QVERIFY2(report.contains(QStringLiteral("Parts: %1 / 5  ✗").arg(body::stats(r.body).parts)),
+           qPrintable(report));
   QVERIFY(report.contains(QStringLiteral("Body check: ✗")));
   inspector.clear();
   QCOMPARE(inspector.bodyTree()->topLevelItemCount(), 0);

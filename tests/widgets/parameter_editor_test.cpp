@@ -1,13 +1,13 @@
 // Parameter editor: every group is in the form; an invalid value shows the core's message next to its field
 // and blocks both saving and launching; a valid form saves an experiment file that loads back equal.
 
+#include "parameter_editor.hpp"
+
 #include <QPushButton>
 #include <QTemporaryDir>
 #include <QtTest>
-
 #include <filesystem>
 
-#include "parameter_editor.hpp"
 #include "recolab/evolution/experiment.hpp"
 #include "run_controller.hpp"
 #include "run_panel.hpp"
@@ -24,11 +24,11 @@ class ParameterEditorTest : public QObject {
     ParameterEditor editor;
     QVERIFY(editor.isValid());
     const QStringList fields = editor.fieldPointers();
-    for (const char* p : {"/name", "/seed", "/ea/mu", "/ea/lambda", "/ea/strategy", "/ea/generations",
-                          "/body/minParts", "/body/mutation/nodeInsertion", "/body/constraints/maxMotors",
-                          "/brain/kind", "/brain/mutation/sigma", "/sim/timeStep", "/sim/seconds",
-                          "/sim/servo/maxTorque", "/fitness/name", "/fitness/trials", "/learning/enabled",
-                          "/learning/alpha", "/learning/beta"})
+    for (const char* p :
+         {"/name", "/seed", "/ea/mu", "/ea/lambda", "/ea/strategy", "/ea/generations", "/body/minParts",
+          "/body/mutation/nodeInsertion", "/body/constraints/maxMotors", "/brain/kind",
+          "/brain/mutation/sigma", "/sim/timeStep", "/sim/seconds", "/sim/servo/maxTorque", "/fitness/name",
+          "/fitness/trials", "/learning/enabled", "/learning/alpha", "/learning/beta"})
       QVERIFY2(fields.contains(QString::fromLatin1(p)), p);
     QVERIFY(!fields.contains(QStringLiteral("/arena/size")));  // the arena is the arena editor's
   }
@@ -96,7 +96,8 @@ class ParameterEditorTest : public QObject {
 
   void goalFitnessNeedsAReachableGoal() {
     ParameterEditor editor;
-    recolab::arena::Arena arena = recolab::arena::loadArena(RECOLAB_SOURCE_DIR "/arenas/thesis-obstacles.json");
+    recolab::arena::Arena arena =
+        recolab::arena::loadArena(RECOLAB_SOURCE_DIR "/arenas/thesis-obstacles.json");
     editor.setArena(arena);
     QVERIFY(editor.isValid());
     editor.setField(QStringLiteral("/fitness/name"), QStringLiteral("goal"));

@@ -1,10 +1,11 @@
 // Fitness and signals plots: the data they plot and export equals what they were given.
 
+#include <qcustomplot.h>
+
 #include <QFile>
 #include <QImage>
 #include <QTemporaryDir>
 #include <QtTest>
-#include <qcustomplot.h>
 
 #include "fitness_plot.hpp"
 #include "signals_plot.hpp"
@@ -45,7 +46,8 @@ QStringList readLines(const QString& file) {
 /// The graph's points as (key, value) pairs.
 QVector<QPointF> points(const QCPGraph* g) {
   QVector<QPointF> out;
-  for (auto it = g->data()->constBegin(); it != g->data()->constEnd(); ++it) out << QPointF(it->key, it->value);
+  for (auto it = g->data()->constBegin(); it != g->data()->constEnd(); ++it)
+    out << QPointF(it->key, it->value);
   return out;
 }
 
@@ -64,15 +66,16 @@ class PlotsTest : public QObject {
 
 void PlotsTest::fitnessPlotHoldsEveryGeneration() {
   FitnessPlot plot;
-  const std::vector<evolution::GenerationStats> input{stats(0, 1.0, 0.5, 0.25, 0.0), stats(1, 2.0, 1.0, 0.5, 0.25),
-                                                      stats(2, 3.5, 2.0, 1.0, 0.5)};
+  const std::vector<evolution::GenerationStats> input{
+      stats(0, 1.0, 0.5, 0.25, 0.0), stats(1, 2.0, 1.0, 0.5, 0.25), stats(2, 3.5, 2.0, 1.0, 0.5)};
   const std::vector<fitness::Score> best{score(0.1, 0.2, 0.7), score(0.3, 0.2, 1.5), score(0.5, 1.0, 2.0)};
   for (std::size_t i = 0; i < input.size(); ++i) plot.appendGeneration(input[i], best[i]);
 
   QCOMPARE(plot.generationCount(), 3);
   QCustomPlot* f = plot.fitnessPlot();
   QCOMPARE(f->graphCount(), 5);  // best, mean, worst, band top, band bottom
-  const QVector<QPointF> bestLine = points(f->graph(0)), meanLine = points(f->graph(1)), worstLine = points(f->graph(2));
+  const QVector<QPointF> bestLine = points(f->graph(0)), meanLine = points(f->graph(1)),
+                         worstLine = points(f->graph(2));
   const QVector<QPointF> top = points(f->graph(3)), bottom = points(f->graph(4));
   QCOMPARE(bestLine.size(), 3);
   for (int i = 0; i < 3; ++i) {
@@ -113,10 +116,11 @@ void PlotsTest::fitnessCsvIsTheInput() {
   const QString file = dir.filePath(QStringLiteral("fitness.csv"));
   QVERIFY(plot.exportCsv(file));
   const double f1 = 1.0 - std::pow(1.0 - 1.0 / 40.0, 1);
-  QCOMPARE(readLines(file),
-           (QStringList{QStringLiteral("generation,best,mean,stddev,worst,diversity,inbreeding,f_a,f_d,f_t"),
-                        QStringLiteral("0,1,0.5,0.25,0,0,0,0.125,0.25,0.5"),
-                        QStringLiteral("1,2,1,0.5,0.25,0.5,%1,1.5,0.75,").arg(QString::number(f1, 'g', 17))}));
+  QCOMPARE(
+      readLines(file),
+      (QStringList{QStringLiteral("generation,best,mean,stddev,worst,diversity,inbreeding,f_a,f_d,f_t"),
+                   QStringLiteral("0,1,0.5,0.25,0,0,0,0.125,0.25,0.5"),
+                   QStringLiteral("1,2,1,0.5,0.25,0.5,%1,1.5,0.75,").arg(QString::number(f1, 'g', 17))}));
   QVERIFY(!plot.exportCsv(dir.filePath(QStringLiteral("no/such/dir/x.csv"))));
 }
 
@@ -139,7 +143,9 @@ void PlotsTest::fitnessPngIsWritten() {
   for (int y = 0; y < image.height(); ++y)
     for (int x = 0; x < image.width(); ++x) {
       const QColor c = image.pixelColor(x, y);
-      hits += std::abs(c.red() - best.red()) + std::abs(c.green() - best.green()) + std::abs(c.blue() - best.blue()) < 40;
+      hits += std::abs(c.red() - best.red()) + std::abs(c.green() - best.green()) +
+                  std::abs(c.blue() - best.blue()) <
+              40;
     }
   QVERIFY2(hits > 50, qPrintable(QStringLiteral("best-line pixels: %1").arg(hits)));
 }
@@ -160,7 +166,8 @@ void PlotsTest::signalsPlotHoldsTheRecording() {
   QCOMPARE(plot.outputPlot()->graphCount(), 1);
   QCOMPARE(points(plot.inputPlot()->graph(1)),
            (QVector<QPointF>{{0.04, 0.0}, {0.08, -0.2}, {0.12, -0.4}, {0.16, -0.2 * 3}}));
-  QCOMPARE(points(plot.outputPlot()->graph(0)), (QVector<QPointF>{{0.04, 0.5}, {0.08, 0.6}, {0.12, 0.7}, {0.16, 0.5 + 0.1 * 3}}));
+  QCOMPARE(points(plot.outputPlot()->graph(0)),
+           (QVector<QPointF>{{0.04, 0.5}, {0.08, 0.6}, {0.12, 0.7}, {0.16, 0.5 + 0.1 * 3}}));
   QCOMPARE(points(plot.rewardPlot()->graph(0)), (QVector<QPointF>{{0, 1.5}, {1, 2.5}, {2, -0.5}}));
 
   // Named after the body's I/O layout.

@@ -3,16 +3,16 @@
 // 100 ms meanwhile; the database after stop is readable and consistent, and continuing it gives the same
 // statistics as an uninterrupted run with the same seed.
 
+#include "run_controller.hpp"
+
 #include <QElapsedTimer>
 #include <QSignalSpy>
 #include <QTemporaryDir>
 #include <QTimer>
 #include <QtTest>
-
 #include <set>
 
 #include "recolab/evolution/experiment.hpp"
-#include "run_controller.hpp"
 
 using recolab::widgets::GenerationSnapshotPtr;
 using recolab::widgets::RunController;
@@ -43,9 +43,7 @@ class LatencyProbe {
  public:
   LatencyProbe() {
     timer_.setInterval(kProbeIntervalMs);
-    QObject::connect(&timer_, &QTimer::timeout, [this] {
-      worst_ = std::max(worst_, clock_.restart());
-    });
+    QObject::connect(&timer_, &QTimer::timeout, [this] { worst_ = std::max(worst_, clock_.restart()); });
     clock_.start();
     timer_.start();
   }
@@ -160,7 +158,8 @@ class RunControllerTest : public QObject {
     QCOMPARE(a.stats.size(), std::size_t{4});
     QVERIFY(a.stats == b.stats);  // everything but wall-clock seconds
     QCOMPARE(a.population.size(), b.population.size());
-    for (std::size_t i = 0; i < a.population.size(); ++i) QVERIFY(a.population[i].robot == b.population[i].robot);
+    for (std::size_t i = 0; i < a.population.size(); ++i)
+      QVERIFY(a.population[i].robot == b.population[i].robot);
   }
 
   void loadReportsHistoryAndBadFiles() {

@@ -12,7 +12,7 @@ constexpr double kDegToRad = std::numbers::pi / 180.0;
 constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 
 // Top-level fields this format knows; anything else is kept in Arena::extra.
-constexpr const char* kKnownFields[] = {"name", "size", "wall", "floor", "start", "starts",
+constexpr const char* kKnownFields[] = {"name",  "size",      "wall",   "floor",  "start",  "starts",
                                         "goals", "obstacles", "lights", "format", "version"};
 
 bool known(const std::string& key) {
@@ -32,7 +32,9 @@ Pose2 poseFromJson(const JsonCursor& c) {
   return Pose2{c["x"].getDouble(), c["y"].getDouble(), c.getDouble("yaw", 0.0) * kDegToRad};
 }
 
-Json toJson(const Pose2& p) { return {{"x", p.x}, {"y", p.y}, {"yaw", p.yaw * kRadToDeg}}; }
+Json toJson(const Pose2& p) {
+  return {{"x", p.x}, {"y", p.y}, {"yaw", p.yaw * kRadToDeg}};
+}
 
 bool insideArena(const Arena& a, double x, double y) {
   return std::abs(x) <= a.sizeX / 2.0 && std::abs(y) <= a.sizeY / 2.0;
@@ -149,15 +151,18 @@ Json toJson(const Arena& a) {
     j["starts"] = s;
   }
   Json goals = Json::array();
-  for (const auto& g : a.goals) goals.push_back({{"name", g.name}, {"x", g.x}, {"y", g.y}, {"radius", g.radius}});
+  for (const auto& g : a.goals)
+    goals.push_back({{"name", g.name}, {"x", g.x}, {"y", g.y}, {"radius", g.radius}});
   j["goals"] = goals;
   Json obstacles = Json::array();
   for (const auto& o : a.obstacles) {
-    obstacles.push_back({{"x", o.x}, {"y", o.y}, {"size", {o.sizeX, o.sizeY, o.sizeZ}}, {"yaw", o.yaw * kRadToDeg}});
+    obstacles.push_back(
+        {{"x", o.x}, {"y", o.y}, {"size", {o.sizeX, o.sizeY, o.sizeZ}}, {"yaw", o.yaw * kRadToDeg}});
   }
   j["obstacles"] = obstacles;
   Json lights = Json::array();
-  for (const auto& l : a.lights) lights.push_back({{"x", l.x}, {"y", l.y}, {"z", l.z}, {"intensity", l.intensity}});
+  for (const auto& l : a.lights)
+    lights.push_back({{"x", l.x}, {"y", l.y}, {"z", l.z}, {"intensity", l.intensity}});
   j["lights"] = lights;
   return j;
 }
@@ -167,7 +172,9 @@ Arena loadArena(const std::filesystem::path& file) {
   return arenaFromJson(JsonCursor(j, file.string()));
 }
 
-void saveArena(const std::filesystem::path& file, const Arena& arena) { writeJsonFile(file, toJson(arena)); }
+void saveArena(const std::filesystem::path& file, const Arena& arena) {
+  writeJsonFile(file, toJson(arena));
+}
 
 Goal parseGoal(const std::string& text, const Arena& arena) {
   if (const Goal* g = arena.findGoal(text)) return *g;

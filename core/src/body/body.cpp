@@ -50,7 +50,8 @@ std::optional<std::string> checkNode(const BodyNode& n, bool isRoot, std::set<st
     return "part '" + n.id + "': " + std::string(spec.name) + " needs " + std::to_string(spec.paramCount) +
            " parameters, got " + std::to_string(n.params.size());
   for (double p : n.params) {
-    if (!(p >= 0.0 && p <= 1.0)) return "part '" + n.id + "': parameter " + std::to_string(p) + " not in [0, 1]";
+    if (!(p >= 0.0 && p <= 1.0))
+      return "part '" + n.id + "': parameter " + std::to_string(p) + " not in [0, 1]";
   }
   std::vector<bool> used(static_cast<std::size_t>(spec.childSlots), false);
   for (const auto& c : n.children) {
@@ -110,7 +111,8 @@ BodyNode nodeFromJson(const JsonCursor& c, bool isRoot, std::set<std::string>& i
       n.params.push_back(v);
     }
   } else {
-    n.params.assign(static_cast<std::size_t>(spec.paramCount), 0.5);  // mid-range default for hand-written files
+    n.params.assign(static_cast<std::size_t>(spec.paramCount),
+                    0.5);  // mid-range default for hand-written files
   }
   if (auto cc = c.optional("children")) {
     cc->requireArray();
@@ -175,7 +177,9 @@ IoLayout ioLayout(const Body& body) {
   return io;
 }
 
-Json toJson(const Body& body) { return nodeToJson(body.root, true); }
+Json toJson(const Body& body) {
+  return nodeToJson(body.root, true);
+}
 
 Body bodyFromJson(const JsonCursor& cursor) {
   std::set<std::string> ids;

@@ -43,7 +43,8 @@ constexpr double kDegToRad = std::numbers::pi / 180.0;
 // Cross-product axes shorter than this come from (nearly) parallel edges and carry no information.
 constexpr double kParallelEps = 1e-9;
 
-Box box(const Vector3d& center, const Vector3d& size, double mass, const Matrix3d& axes = Matrix3d::Identity()) {
+Box box(const Vector3d& center, const Vector3d& size, double mass,
+        const Matrix3d& axes = Matrix3d::Identity()) {
   Box b;
   b.center = center;
   b.halfExtents = 0.5 * size;
@@ -59,14 +60,17 @@ Isometry3d frame(const Vector3d& origin, double yawRad) {
   return f;
 }
 
-Vector3d slotPlateSize() { return {kSlotThickness, kSlotWidth, kSlotWidth}; }
+Vector3d slotPlateSize() {
+  return {kSlotThickness, kSlotWidth, kSlotWidth};
+}
 
 PartGeometry coreGeometry() {
   PartGeometry g;
   g.links.push_back({{box(Vector3d::Zero(), {kBrickSize, kBrickSize, kBrickHeight}, kCoreMass)}});
   for (int i = 0; i < 4; ++i) {
     const double yaw = i * kQuarterTurn;
-    g.childSlots.push_back(frame(Eigen::AngleAxisd(yaw, Vector3d::UnitZ()) * Vector3d(kBrickSize / 2, 0, 0), yaw));
+    g.childSlots.push_back(
+        frame(Eigen::AngleAxisd(yaw, Vector3d::UnitZ()) * Vector3d(kBrickSize / 2, 0, 0), yaw));
     g.childSlotLink.push_back(0);
   }
   return g;
@@ -76,7 +80,8 @@ PartGeometry brickGeometry() {
   PartGeometry g;
   const double h = kBrickSize / 2;
   g.links.push_back({{box({h, 0, 0}, {kBrickSize, kBrickSize, kBrickHeight}, kBrickMass)}});
-  g.childSlots = {frame({kBrickSize, 0, 0}, 0.0), frame({h, h, 0}, kQuarterTurn), frame({h, -h, 0}, -kQuarterTurn)};
+  g.childSlots = {frame({kBrickSize, 0, 0}, 0.0), frame({h, h, 0}, kQuarterTurn),
+                  frame({h, -h, 0}, -kQuarterTurn)};
   g.childSlotLink = {0, 0, 0};
   return g;
 }
@@ -86,10 +91,12 @@ PartGeometry activeHingeGeometry() {
   const double t = kSlotThickness;
   const double pivot = t + kFrameLength;
   const double end = pivot + kServoLength + t;
-  g.links.push_back({{box({t / 2, 0, 0}, slotPlateSize(), kHingeSlotMass),
-                      box({t + kFrameLength / 2, 0, 0}, {kFrameLength, kFrameWidth, kFrameHeight}, kFrameMass)}});
-  g.links.push_back({{box({pivot + kServoLength / 2, 0, 0}, {kServoLength, kServoWidth, kServoHeight}, kServoMass),
-                      box({end - t / 2, 0, 0}, slotPlateSize(), kHingeSlotMass)}});
+  g.links.push_back(
+      {{box({t / 2, 0, 0}, slotPlateSize(), kHingeSlotMass),
+        box({t + kFrameLength / 2, 0, 0}, {kFrameLength, kFrameWidth, kFrameHeight}, kFrameMass)}});
+  g.links.push_back(
+      {{box({pivot + kServoLength / 2, 0, 0}, {kServoLength, kServoWidth, kServoHeight}, kServoMass),
+        box({end - t / 2, 0, 0}, slotPlateSize(), kHingeSlotMass)}});
   g.hasJoint = true;
   g.jointPivot = {pivot, 0, 0};
   g.jointAxis = Vector3d::UnitY();
@@ -126,10 +133,12 @@ PartGeometry parametricGeometry(std::span<const double> params) {
   PartGeometry g;
   Link link;
   link.boxes.push_back(box({t / 2, 0, 0}, slotPlateSize(), kBarSlotMass));
-  link.boxes.push_back(box(knuckle, {2 * r, 2 * r, 2 * r}, kBarMassPerMetre * 2 * r));  // not tilted: stays clear of the parent
+  link.boxes.push_back(box(knuckle, {2 * r, 2 * r, 2 * r},
+                           kBarMassPerMetre * 2 * r));  // not tilted: stays clear of the parent
   link.boxes.push_back(box(knuckle + rot * Vector3d(bp.length / 2, 0, 0), {bp.length, 2 * r, 2 * r},
                            kBarMassPerMetre * bp.length, rot));
-  link.boxes.push_back(box(knuckle + rot * Vector3d(bp.length + t / 2, 0, 0), slotPlateSize(), kBarSlotMass, rot));
+  link.boxes.push_back(
+      box(knuckle + rot * Vector3d(bp.length + t / 2, 0, 0), slotPlateSize(), kBarSlotMass, rot));
   g.links.push_back(std::move(link));
   Isometry3d slot = Isometry3d::Identity();
   slot.translate(knuckle + rot * Vector3d(bp.length + t, 0, 0));
@@ -148,7 +157,9 @@ PartGeometry sensorGeometry(const Vector3d& size, double mass) {
 }
 
 // Bounding sphere of an oriented box.
-double boxRadius(const OrientedBox& b) { return b.halfExtents.norm(); }
+double boxRadius(const OrientedBox& b) {
+  return b.halfExtents.norm();
+}
 
 // The 8 corners of a box.
 std::array<Vector3d, 8> corners(const OrientedBox& b) {
@@ -180,7 +191,8 @@ void assembleInto(const BodyNode& node, const Isometry3d& pose, int parentIndex,
     const PartGeometry& g = out[static_cast<std::size_t>(self)].geometry;
     const auto slot = static_cast<std::size_t>(c->parentSlot);
     if (slot >= g.childSlots.size()) continue;  // invalid tree; checkBody reports it
-    const Isometry3d childPose = out[static_cast<std::size_t>(self)].pose * childFrame(g, c->parentSlot, c->orientation);
+    const Isometry3d childPose =
+        out[static_cast<std::size_t>(self)].pose * childFrame(g, c->parentSlot, c->orientation);
     const int link = g.childSlotLink[slot];
     assembleInto(*c, childPose, self, link, out);
   }
@@ -203,14 +215,21 @@ BarParams barParams(std::span<const double> params) {
 
 PartGeometry partGeometry(PartType type, std::span<const double> params) {
   switch (type) {
-    case PartType::Core: return coreGeometry();
-    case PartType::FixedBrick: return brickGeometry();
-    case PartType::ParametricJoint: return parametricGeometry(params);
-    case PartType::ActiveHinge: return activeHingeGeometry();
-    case PartType::PassiveHinge: return passiveHingeGeometry();
+    case PartType::Core:
+      return coreGeometry();
+    case PartType::FixedBrick:
+      return brickGeometry();
+    case PartType::ParametricJoint:
+      return parametricGeometry(params);
+    case PartType::ActiveHinge:
+      return activeHingeGeometry();
+    case PartType::PassiveHinge:
+      return passiveHingeGeometry();
     case PartType::LightSensor:
-      return sensorGeometry({kLightSensorHeight, 2 * kLightSensorRadius, 2 * kLightSensorRadius}, kLightSensorMass);
-    case PartType::IrSensor: return sensorGeometry({kIrSensorX, kIrSensorY, kIrSensorZ}, kIrSensorMass);
+      return sensorGeometry({kLightSensorHeight, 2 * kLightSensorRadius, 2 * kLightSensorRadius},
+                            kLightSensorMass);
+    case PartType::IrSensor:
+      return sensorGeometry({kIrSensorX, kIrSensorY, kIrSensorZ}, kIrSensorMass);
   }
   return coreGeometry();  // unreachable for valid enum values
 }
@@ -324,7 +343,8 @@ std::optional<std::string> findOverlap(const Assembly& assembly) {
         for (std::size_t v = 0; v < b.boxes.size(); ++v) {
           if ((a.boxes[u].center - b.boxes[v].center).norm() >= a.radii[u] + b.radii[v]) continue;
           if (overlaps(a.boxes[u], b.boxes[v])) {
-            return "parts '" + assembly.parts[i].node->id + "' and '" + assembly.parts[j].node->id + "' intersect";
+            return "parts '" + assembly.parts[i].node->id + "' and '" + assembly.parts[j].node->id +
+                   "' intersect";
           }
         }
       }

@@ -40,7 +40,8 @@ std::vector<int> freeSlots(const BodyNode& n) {
   std::vector<int> out;
   const int slots = partSpec(n.type).childSlots;
   for (int s = 0; s < slots; ++s) {
-    if (std::none_of(n.children.begin(), n.children.end(), [&](const BodyNode& c) { return c.parentSlot == s; }))
+    if (std::none_of(n.children.begin(), n.children.end(),
+                     [&](const BodyNode& c) { return c.parentSlot == s; }))
       out.push_back(s);
   }
   return out;
@@ -69,8 +70,8 @@ class IdAllocator {
 };
 
 /// A random part type by weight, leaving out types whose count is already at its limit.
-std::optional<PartType> randomType(Rng& rng, const PartWeights& w, const BodyStats& s, const BodyConstraints& lim,
-                                   bool needsSlot) {
+std::optional<PartType> randomType(Rng& rng, const PartWeights& w, const BodyStats& s,
+                                   const BodyConstraints& lim, bool needsSlot) {
   double total = 0.0;
   double wt[kPartTypeCount];
   for (int i = 0; i < kPartTypeCount; ++i) {
@@ -105,7 +106,8 @@ BodyNode newPart(Rng& rng, PartType type, std::string id, int slot) {
 }
 
 /// Runs `attempt` on copies of `body` until one yields a body checkBody accepts (then keeps it).
-bool retry(Body& body, const BodyConstraints& limits, int maxAttempts, const std::function<bool(Body&)>& attempt) {
+bool retry(Body& body, const BodyConstraints& limits, int maxAttempts,
+           const std::function<bool(Body&)>& attempt) {
   for (int i = 0; i < std::max(1, maxAttempts); ++i) {
     Body candidate = body;
     if (!attempt(candidate)) continue;
@@ -183,18 +185,26 @@ BodyMutationConfig bodyMutationConfigFromJson(const JsonCursor& c) {
 
 const char* operatorName(BodyOperator op) {
   switch (op) {
-    case BodyOperator::NodeInsertion: return "node_insertion";
-    case BodyOperator::SubtreeRemoval: return "subtree_removal";
-    case BodyOperator::SubtreeDuplication: return "subtree_duplication";
-    case BodyOperator::SubtreeSwap: return "subtree_swap";
-    case BodyOperator::NodeRemoval: return "node_removal";
-    case BodyOperator::ParameterModification: return "parameter_modification";
-    case BodyOperator::Crossover: return "crossover";
+    case BodyOperator::NodeInsertion:
+      return "node_insertion";
+    case BodyOperator::SubtreeRemoval:
+      return "subtree_removal";
+    case BodyOperator::SubtreeDuplication:
+      return "subtree_duplication";
+    case BodyOperator::SubtreeSwap:
+      return "subtree_swap";
+    case BodyOperator::NodeRemoval:
+      return "node_removal";
+    case BodyOperator::ParameterModification:
+      return "parameter_modification";
+    case BodyOperator::Crossover:
+      return "crossover";
   }
   return "unknown";
 }
 
-Body randomBody(Rng& rng, int minParts, int maxParts, const BodyConstraints& limits, const PartWeights& weights) {
+Body randomBody(Rng& rng, int minParts, int maxParts, const BodyConstraints& limits,
+                const PartWeights& weights) {
   // Restarts when growth gets stuck (no valid insertion); each restart keeps the same target size.
   constexpr int kRestarts = 20;
   constexpr int kAttemptsPerPart = 100;
@@ -227,7 +237,8 @@ Body randomBody(Rng& rng, int minParts, int maxParts, const BodyConstraints& lim
   return best;  // the target was not reachable under the constraints: the largest body found
 }
 
-bool insertNode(Body& body, Rng& rng, const BodyConstraints& limits, const PartWeights& weights, int maxAttempts) {
+bool insertNode(Body& body, Rng& rng, const BodyConstraints& limits, const PartWeights& weights,
+                int maxAttempts) {
   return retry(body, limits, maxAttempts, [&](Body& b) { return insertOnce(b, rng, limits, weights); });
 }
 
@@ -307,18 +318,22 @@ bool modifyParameters(Body& body, Rng& rng, double sigma, const BodyConstraints&
   });
 }
 
-std::vector<BodyOperator> mutateBody(Body& body, Rng& rng, const BodyMutationConfig& c, const BodyConstraints& limits,
-                                     const PartWeights& weights) {
+std::vector<BodyOperator> mutateBody(Body& body, Rng& rng, const BodyMutationConfig& c,
+                                     const BodyConstraints& limits, const PartWeights& weights) {
   std::vector<BodyOperator> applied;
   auto apply = [&](double p, BodyOperator op, const std::function<bool()>& f) {
     if (rng.chance(p) && f()) applied.push_back(op);
   };
-  apply(c.nodeInsertion, BodyOperator::NodeInsertion, [&] { return insertNode(body, rng, limits, weights, c.maxAttempts); });
-  apply(c.subtreeRemoval, BodyOperator::SubtreeRemoval, [&] { return removeSubtree(body, rng, limits, c.maxAttempts); });
+  apply(c.nodeInsertion, BodyOperator::NodeInsertion,
+        [&] { return insertNode(body, rng, limits, weights, c.maxAttempts); });
+  apply(c.subtreeRemoval, BodyOperator::SubtreeRemoval,
+        [&] { return removeSubtree(body, rng, limits, c.maxAttempts); });
   apply(c.subtreeDuplication, BodyOperator::SubtreeDuplication,
         [&] { return duplicateSubtree(body, rng, limits, c.maxAttempts); });
-  apply(c.subtreeSwap, BodyOperator::SubtreeSwap, [&] { return swapSubtrees(body, rng, limits, c.maxAttempts); });
-  apply(c.nodeRemoval, BodyOperator::NodeRemoval, [&] { return removeNode(body, rng, limits, c.maxAttempts); });
+  apply(c.subtreeSwap, BodyOperator::SubtreeSwap,
+        [&] { return swapSubtrees(body, rng, limits, c.maxAttempts); });
+  apply(c.nodeRemoval, BodyOperator::NodeRemoval,
+        [&] { return removeNode(body, rng, limits, c.maxAttempts); });
   apply(c.parameterModification, BodyOperator::ParameterModification,
         [&] { return modifyParameters(body, rng, c.parameterSigma, limits, c.maxAttempts); });
   return applied;

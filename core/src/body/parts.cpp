@@ -19,7 +19,7 @@ constexpr std::array<PartSpec, kPartTypeCount> kCatalogue{{
     {PartType::Core, "core", "CoreComponent", 4, 0, 6, 0, kCoreMass, false},
     {PartType::FixedBrick, "fixed_brick", "FixedBrick", 3, 0, 0, 0, kBrickMass, true},
     {PartType::ParametricJoint, "parametric_joint", "ParametricJoint", 1, 2, 0, 0,
-     2 * kBarSlotMass + kBarMassPerMetre * kBarDefaultLength, true},
+     2 * kBarSlotMass + kBarMassPerMetre* kBarDefaultLength, true},
     {PartType::ActiveHinge, "active_hinge", "ActiveHinge", 1, 0, 0, 1,
      2 * kHingeSlotMass + kFrameMass + kServoMass, true},
     {PartType::PassiveHinge, "passive_hinge", "PassiveHinge", 1, 0, 0, 0,
@@ -30,9 +30,13 @@ constexpr std::array<PartSpec, kPartTypeCount> kCatalogue{{
 
 }  // namespace
 
-const PartSpec& partSpec(PartType type) { return kCatalogue[static_cast<std::size_t>(type)]; }
+const PartSpec& partSpec(PartType type) {
+  return kCatalogue[static_cast<std::size_t>(type)];
+}
 
-std::span<const PartSpec> partCatalogue() { return kCatalogue; }
+std::span<const PartSpec> partCatalogue() {
+  return kCatalogue;
+}
 
 std::optional<PartType> partTypeFromName(std::string_view name) {
   for (const auto& s : kCatalogue) {

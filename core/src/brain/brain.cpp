@@ -20,7 +20,9 @@ constexpr double kInitialGain = 1.0;
 /// Oscillator amplitude range.
 constexpr double kMinAmplitude = 0.0, kMaxAmplitude = 1.0;
 
-std::string ioNeuronId(const body::IoChannel& ch) { return ch.partId + "-" + std::to_string(ch.ioId); }
+std::string ioNeuronId(const body::IoChannel& ch) {
+  return ch.partId + "-" + std::to_string(ch.ioId);
+}
 
 Neuron ioNeuron(const body::IoChannel& ch, Layer layer) {
   Neuron n;
@@ -46,7 +48,9 @@ void randomizeNeuron(Neuron& n, NeuronType type, Rng& rng, const BrainMutationCo
   }
 }
 
-double randomWeight(Rng& rng, const BrainMutationConfig& c) { return rng.uniform(-c.bound, c.bound); }
+double randomWeight(Rng& rng, const BrainMutationConfig& c) {
+  return rng.uniform(-c.bound, c.bound);
+}
 
 // May `src` feed `dest` in a brain of this kind? (Recurrent: anything into a non-input. FFN: input -> sigmoid
 // hidden, hidden -> output.)
@@ -73,7 +77,8 @@ std::string freshHiddenId(const BrainGenome& b) {
 }
 
 // Adds, in neuron order, every allowed connection that touches a neuron in `fresh` and is missing.
-void connectFresh(BrainGenome& b, const std::set<std::string>& fresh, Rng& rng, const BrainMutationConfig& c) {
+void connectFresh(BrainGenome& b, const std::set<std::string>& fresh, Rng& rng,
+                  const BrainMutationConfig& c) {
   std::set<std::pair<std::string, std::string>> have;
   for (const auto& k : b.connections) have.insert({k.src, k.dest});
   for (const auto& dest : b.neurons) {
@@ -95,18 +100,24 @@ bool mutateValue(double& v, Rng& rng, double p, double sigma, double lo, double 
 
 const char* layerName(Layer l) {
   switch (l) {
-    case Layer::Input: return "input";
-    case Layer::Hidden: return "hidden";
-    case Layer::Output: return "output";
+    case Layer::Input:
+      return "input";
+    case Layer::Hidden:
+      return "hidden";
+    case Layer::Output:
+      return "output";
   }
   return "hidden";
 }
 
 const char* typeName(NeuronType t) {
   switch (t) {
-    case NeuronType::Linear: return "linear";
-    case NeuronType::Sigmoid: return "sigmoid";
-    case NeuronType::Oscillator: return "oscillator";
+    case NeuronType::Linear:
+      return "linear";
+    case NeuronType::Sigmoid:
+      return "sigmoid";
+    case NeuronType::Oscillator:
+      return "oscillator";
   }
   return "sigmoid";
 }
@@ -114,12 +125,17 @@ const char* typeName(NeuronType t) {
 }  // namespace
 
 int BrainGenome::count(Layer layer) const {
-  return static_cast<int>(std::count_if(neurons.begin(), neurons.end(), [&](const Neuron& n) { return n.layer == layer; }));
+  return static_cast<int>(
+      std::count_if(neurons.begin(), neurons.end(), [&](const Neuron& n) { return n.layer == layer; }));
 }
 
 Json toJson(const BrainMutationConfig& c) {
-  return {{"probability", c.probability}, {"sigma", c.sigma},           {"bound", c.bound},
-          {"addHidden", c.addHidden},     {"removeHidden", c.removeHidden}, {"maxHidden", c.maxHidden},
+  return {{"probability", c.probability},
+          {"sigma", c.sigma},
+          {"bound", c.bound},
+          {"addHidden", c.addHidden},
+          {"removeHidden", c.removeHidden},
+          {"maxHidden", c.maxHidden},
           {"oscillatorProbability", c.oscillatorProbability}};
 }
 
@@ -170,8 +186,10 @@ void adaptToBody(BrainGenome& brain, const body::Body& body, Rng& rng, const Bra
   std::map<std::string, Neuron> oldIo;
   std::vector<Neuron> hidden;
   for (const auto& n : brain.neurons) {
-    if (n.layer == Layer::Hidden) hidden.push_back(n);
-    else oldIo[n.id] = n;
+    if (n.layer == Layer::Hidden)
+      hidden.push_back(n);
+    else
+      oldIo[n.id] = n;
   }
   std::vector<Neuron> neurons;
   std::set<std::string> fresh;
@@ -216,7 +234,8 @@ bool mutateBrain(BrainGenome& brain, Rng& rng, const BrainMutationConfig& config
     if (n.type == NeuronType::Oscillator) {
       changed |= mutateValue(n.period, rng, p, perRange * (kMaxPeriod - kMinPeriod), kMinPeriod, kMaxPeriod);
       changed |= mutateValue(n.phaseOffset, rng, p, perRange * (kMaxPhase - kMinPhase), kMinPhase, kMaxPhase);
-      changed |= mutateValue(n.gain, rng, p, perRange * (kMaxAmplitude - kMinAmplitude), kMinAmplitude, kMaxAmplitude);
+      changed |= mutateValue(n.gain, rng, p, perRange * (kMaxAmplitude - kMinAmplitude), kMinAmplitude,
+                             kMaxAmplitude);
     } else {
       changed |= mutateValue(n.bias, rng, p, s, -bound, bound);
       changed |= mutateValue(n.gain, rng, p, s, kMinSigmoidGain, std::max(bound, kMinSigmoidGain));
@@ -238,8 +257,9 @@ bool mutateBrain(BrainGenome& brain, Rng& rng, const BrainMutationConfig& config
     Neuron h;
     h.id = freshHiddenId(brain);
     h.layer = Layer::Hidden;
-    randomizeNeuron(h, rng.chance(config.oscillatorProbability) ? NeuronType::Oscillator : NeuronType::Sigmoid, rng,
-                    config);
+    randomizeNeuron(h,
+                    rng.chance(config.oscillatorProbability) ? NeuronType::Oscillator : NeuronType::Sigmoid,
+                    rng, config);
     auto pos = std::find_if(brain.neurons.begin(), brain.neurons.end(),
                             [](const Neuron& n) { return n.layer == Layer::Output; });
     brain.neurons.insert(pos, h);
@@ -262,7 +282,8 @@ std::optional<std::string> checkBrain(const BrainGenome& brain) {
       return "neuron '" + n.id + "': input neurons must be linear and only input neurons may be";
     if (n.layer != Layer::Hidden && n.bodyPartId.empty())
       return "neuron '" + n.id + "': input and output neurons need a body part";
-    if (!std::isfinite(n.bias) || !std::isfinite(n.gain) || !std::isfinite(n.period) || !std::isfinite(n.phaseOffset))
+    if (!std::isfinite(n.bias) || !std::isfinite(n.gain) || !std::isfinite(n.period) ||
+        !std::isfinite(n.phaseOffset))
       return "neuron '" + n.id + "' has a non-finite parameter";
     if (n.type == NeuronType::Oscillator && !(n.period > 0.0))
       return "oscillator '" + n.id + "': period must be positive";
@@ -278,7 +299,8 @@ std::optional<std::string> checkBrain(const BrainGenome& brain) {
     if (d == byId.end()) return "connection " + k.src + " -> " + k.dest + ": no neuron '" + k.dest + "'";
     if (!std::isfinite(k.weight)) return "connection " + k.src + " -> " + k.dest + " has a non-finite weight";
     if (!seen.insert({k.src, k.dest}).second) return "duplicate connection " + k.src + " -> " + k.dest;
-    if (d->second->layer == Layer::Input) return "connection " + k.src + " -> " + k.dest + " ends at an input neuron";
+    if (d->second->layer == Layer::Input)
+      return "connection " + k.src + " -> " + k.dest + " ends at an input neuron";
     if (!allowed(brain.kind, *s->second, *d->second))
       return "connection " + k.src + " -> " + k.dest + " is not allowed in a feed-forward brain";
   }
@@ -294,7 +316,8 @@ std::optional<std::string> checkBrainMatchesBody(const BrainGenome& brain, const
       if (n.layer == layer) ns.push_back(&n);
     const char* what = layer == Layer::Input ? "inputs" : "outputs";
     if (ns.size() != chans.size())
-      return "brain has " + std::to_string(ns.size()) + " " + what + " but the body has " + std::to_string(chans.size());
+      return "brain has " + std::to_string(ns.size()) + " " + what + " but the body has " +
+             std::to_string(chans.size());
     for (std::size_t i = 0; i < ns.size(); ++i) {
       if (ns[i]->bodyPartId != chans[i].partId || ns[i]->ioId != chans[i].ioId)
         return std::string("brain ") + what + " " + std::to_string(i) + " is '" + ns[i]->id + "' (part '" +
@@ -308,7 +331,8 @@ std::optional<std::string> checkBrainMatchesBody(const BrainGenome& brain, const
 }
 
 bool allWeightsZero(const BrainGenome& brain) {
-  return std::all_of(brain.connections.begin(), brain.connections.end(), [](const Connection& k) { return k.weight == 0.0; });
+  return std::all_of(brain.connections.begin(), brain.connections.end(),
+                     [](const Connection& k) { return k.weight == 0.0; });
 }
 
 Json toJson(const BrainGenome& brain) {
@@ -327,7 +351,8 @@ Json toJson(const BrainGenome& brain) {
     ns.push_back(std::move(j));
   }
   Json cs = Json::array();
-  for (const auto& k : brain.connections) cs.push_back({{"src", k.src}, {"dest", k.dest}, {"weight", k.weight}});
+  for (const auto& k : brain.connections)
+    cs.push_back({{"src", k.src}, {"dest", k.dest}, {"weight", k.weight}});
   return {{"kind", kindName(brain.kind)}, {"neurons", std::move(ns)}, {"connections", std::move(cs)}};
 }
 
@@ -349,15 +374,23 @@ BrainGenome brainFromJson(const JsonCursor& cursor) {
     if (n.id.empty()) c["id"].fail("neuron id must not be empty");
     if (!ids.insert(n.id).second) c["id"].fail("duplicate neuron id '" + n.id + "'");
     const std::string layer = c["layer"].getString();
-    if (layer == "input") n.layer = Layer::Input;
-    else if (layer == "hidden") n.layer = Layer::Hidden;
-    else if (layer == "output") n.layer = Layer::Output;
-    else c["layer"].fail("unknown layer '" + layer + "' (expected input, hidden or output)");
+    if (layer == "input")
+      n.layer = Layer::Input;
+    else if (layer == "hidden")
+      n.layer = Layer::Hidden;
+    else if (layer == "output")
+      n.layer = Layer::Output;
+    else
+      c["layer"].fail("unknown layer '" + layer + "' (expected input, hidden or output)");
     const std::string type = c.getString("type", n.layer == Layer::Input ? "linear" : "sigmoid");
-    if (type == "linear") n.type = NeuronType::Linear;
-    else if (type == "sigmoid") n.type = NeuronType::Sigmoid;
-    else if (type == "oscillator") n.type = NeuronType::Oscillator;
-    else c["type"].fail("unknown neuron type '" + type + "' (expected linear, sigmoid or oscillator)");
+    if (type == "linear")
+      n.type = NeuronType::Linear;
+    else if (type == "sigmoid")
+      n.type = NeuronType::Sigmoid;
+    else if (type == "oscillator")
+      n.type = NeuronType::Oscillator;
+    else
+      c["type"].fail("unknown neuron type '" + type + "' (expected linear, sigmoid or oscillator)");
     n.bodyPartId = c.getString("bodyPartId", "");
     n.ioId = static_cast<int>(c.getIntIn("ioId", 0, 0, 1000));
     n.bias = c.getDouble("bias", n.bias);
@@ -380,7 +413,9 @@ BrainGenome brainFromJson(const JsonCursor& cursor) {
   return b;
 }
 
-const char* kindName(BrainKind kind) { return kind == BrainKind::FeedForward ? "ffn" : "recurrent"; }
+const char* kindName(BrainKind kind) {
+  return kind == BrainKind::FeedForward ? "ffn" : "recurrent";
+}
 
 std::optional<BrainKind> brainKindFromName(std::string_view name) {
   if (name == "recurrent") return BrainKind::Recurrent;

@@ -12,7 +12,9 @@ namespace recolab::brain {
 
 namespace {
 
-double sigmoid(double x, double gain, double bias) { return 1.0 / (1.0 + std::exp(-gain * (x - bias))); }
+double sigmoid(double x, double gain, double bias) {
+  return 1.0 / (1.0 + std::exp(-gain * (x - bias)));
+}
 
 double oscillator(double t, double period, double phase, double gain) {
   return 0.5 + 0.5 * gain * std::sin(2.0 * std::numbers::pi / period * (t - period * phase));

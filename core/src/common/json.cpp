@@ -22,7 +22,9 @@ std::pair<std::size_t, std::size_t> lineColumn(std::string_view text, std::size_
   return {line, col};
 }
 
-std::string typeName(const Json& j) { return j.type_name(); }
+std::string typeName(const Json& j) {
+  return j.type_name();
+}
 
 }  // namespace
 
@@ -51,7 +53,9 @@ std::string readTextFile(const std::filesystem::path& file) {
   return ss.str();
 }
 
-Json readJsonFile(const std::filesystem::path& file) { return parseJson(readTextFile(file), file.string()); }
+Json readJsonFile(const std::filesystem::path& file) {
+  return parseJson(readTextFile(file), file.string());
+}
 
 void writeTextFile(const std::filesystem::path& file, std::string_view text) {
   std::error_code ec;
@@ -62,7 +66,9 @@ void writeTextFile(const std::filesystem::path& file, std::string_view text) {
   if (!out) throw Error(file.string() + ": write error");
 }
 
-void writeJsonFile(const std::filesystem::path& file, const Json& j) { writeTextFile(file, j.dump(2) + "\n"); }
+void writeJsonFile(const std::filesystem::path& file, const Json& j) {
+  writeTextFile(file, j.dump(2) + "\n");
+}
 
 const JsonCursor& JsonCursor::requireObject() const {
   if (!value_->is_object()) fail("expected an object, got " + typeName(*value_));

@@ -43,8 +43,9 @@ fs::path resolveData(const std::string& nameOrPath, const std::string& subdir, c
   std::error_code ec;
   if (fs::exists(nameOrPath, ec)) return nameOrPath;
   std::string name = nameOrPath;
-  if (!extension.empty() && (name.size() < extension.size() ||
-                             name.compare(name.size() - extension.size(), extension.size(), extension) != 0)) {
+  if (!extension.empty() &&
+      (name.size() < extension.size() ||
+       name.compare(name.size() - extension.size(), extension.size(), extension) != 0)) {
     name += extension;
   }
   for (const auto& d : dataDirectories()) {
@@ -68,6 +69,8 @@ fs::path userDataDirectory() {
   return dir;
 }
 
-const char* version() { return RECOLAB_VERSION; }
+const char* version() {
+  return RECOLAB_VERSION;
+}
 
 }  // namespace recolab

@@ -29,18 +29,19 @@ class ThreadExecutor final : public Executor {
     std::mutex progressMutex;  // progress callbacks arrive one at a time, in increasing `done`
     arena_.execute([&] {
       // One robot per task: evaluations are long (seconds) and vary a lot in cost.
-      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, robots.size(), 1),
-                        [&](const tbb::blocked_range<std::size_t>& range) {
-                          for (std::size_t i = range.begin(); i != range.end(); ++i) {
-                            if (!waitWhilePaused()) return;
-                            results[i] = evaluate_(experiment, robots[i], runSeed);
-                            if (progress) {
-                              std::lock_guard lock(progressMutex);
-                              progress(++done, total);
-                            }
-                          }
-                        },
-                        tbb::simple_partitioner());
+      tbb::parallel_for(
+          tbb::blocked_range<std::size_t>(0, robots.size(), 1),
+          [&](const tbb::blocked_range<std::size_t>& range) {
+            for (std::size_t i = range.begin(); i != range.end(); ++i) {
+              if (!waitWhilePaused()) return;
+              results[i] = evaluate_(experiment, robots[i], runSeed);
+              if (progress) {
+                std::lock_guard lock(progressMutex);
+                progress(++done, total);
+              }
+            }
+          },
+          tbb::simple_partitioner());
     });
   }
 
@@ -69,7 +70,9 @@ bool Executor::waitWhilePaused() const {
   return !control_->stop.load();
 }
 
-std::unique_ptr<Executor> makeThreadExecutor(int threads) { return makeThreadExecutor(threads, evaluateRobot); }
+std::unique_ptr<Executor> makeThreadExecutor(int threads) {
+  return makeThreadExecutor(threads, evaluateRobot);
+}
 
 std::unique_ptr<Executor> makeThreadExecutor(int threads, EvaluateFn evaluate) {
   return std::make_unique<ThreadExecutor>(threads, std::move(evaluate));
@@ -89,8 +92,9 @@ std::unique_ptr<Executor> makeExecutor(const std::string& name, int threads) {
     if (it != registry().end()) return it->second(threads);
   }
   if (name == "mpi")
-    throw Error("executor 'mpi': this build of ReCoLab was not built with MPI (configure with "
-                "-DRECOLAB_WITH_MPI=ON and OpenMPI installed); use --executor threads");
+    throw Error(
+        "executor 'mpi': this build of ReCoLab was not built with MPI (configure with "
+        "-DRECOLAB_WITH_MPI=ON and OpenMPI installed); use --executor threads");
   std::string known;
   for (const auto& n : executorNames()) known += (known.empty() ? "" : ", ") + n;
   throw Error("unknown executor '" + name + "' (known: " + known + ")");

@@ -28,7 +28,8 @@ std::optional<std::string> unreachableReason(const arena::Arena& arena, const ar
       const double x = centreX(i), y = centreY(j);
       bool free = std::abs(x) <= arena.sizeX / 2.0 - kMinRobotHalfWidth &&
                   std::abs(y) <= arena.sizeY / 2.0 - kMinRobotHalfWidth;
-      for (const auto& o : arena.obstacles) free = free && !arena::insideObstacle(o, x, y, kMinRobotHalfWidth);
+      for (const auto& o : arena.obstacles)
+        free = free && !arena::insideObstacle(o, x, y, kMinRobotHalfWidth);
       at(i, j) = free ? 1 : 0;
     }
   }

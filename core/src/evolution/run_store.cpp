@@ -73,7 +73,9 @@ class Statement {
 
   Statement& bind(int i, std::int64_t v) { return check(sqlite3_bind_int64(stmt_, i, v)); }
   Statement& bind(int i, int v) { return check(sqlite3_bind_int64(stmt_, i, v)); }
-  Statement& bind(int i, std::uint64_t v) { return check(sqlite3_bind_int64(stmt_, i, static_cast<std::int64_t>(v))); }
+  Statement& bind(int i, std::uint64_t v) {
+    return check(sqlite3_bind_int64(stmt_, i, static_cast<std::int64_t>(v)));
+  }
   Statement& bind(int i, double v) { return check(sqlite3_bind_double(stmt_, i, v)); }
   Statement& bind(int i, bool v) { return check(sqlite3_bind_int(stmt_, i, v ? 1 : 0)); }
   Statement& bind(int i, const std::string& v) {
@@ -82,7 +84,8 @@ class Statement {
   Statement& bindNull(int i) { return check(sqlite3_bind_null(stmt_, i)); }
   // float32 arrays are stored as raw little-endian IEEE-754 (x86/ARM are little-endian).
   Statement& bindFloats(int i, const std::vector<float>& v) {
-    return check(sqlite3_bind_blob(stmt_, i, v.data(), static_cast<int>(v.size() * sizeof(float)), SQLITE_TRANSIENT));
+    return check(
+        sqlite3_bind_blob(stmt_, i, v.data(), static_cast<int>(v.size() * sizeof(float)), SQLITE_TRANSIENT));
   }
 
   /// Steps; true while a row is available.
@@ -104,7 +107,8 @@ class Statement {
   double real(int c) const { return sqlite3_column_double(stmt_, c); }
   std::string text(int c) const {
     const auto* p = sqlite3_column_text(stmt_, c);
-    return p ? std::string(reinterpret_cast<const char*>(p), static_cast<std::size_t>(sqlite3_column_bytes(stmt_, c)))
+    return p ? std::string(reinterpret_cast<const char*>(p),
+                           static_cast<std::size_t>(sqlite3_column_bytes(stmt_, c)))
              : std::string();
   }
   std::vector<float> floats(int c) const {
@@ -136,9 +140,9 @@ Json idsToJson(const std::vector<std::uint64_t>& ids) {
 }  // namespace
 
 bool GenerationStats::operator==(const GenerationStats& o) const {
-  return generation == o.generation && best == o.best && mean == o.mean && stddev == o.stddev && worst == o.worst &&
-         diversity == o.diversity && inbreeding == o.inbreeding && evaluations == o.evaluations &&
-         invalid == o.invalid;
+  return generation == o.generation && best == o.best && mean == o.mean && stddev == o.stddev &&
+         worst == o.worst && diversity == o.diversity && inbreeding == o.inbreeding &&
+         evaluations == o.evaluations && invalid == o.invalid;
 }
 
 struct RunStore::Impl {
@@ -164,7 +168,8 @@ struct RunStore::Impl {
   }
 
   void openDb(int flags) {
-    if (sqlite3_open_v2(file.string().c_str(), &db, flags, nullptr) != SQLITE_OK) fail("cannot open run database");
+    if (sqlite3_open_v2(file.string().c_str(), &db, flags, nullptr) != SQLITE_OK)
+      fail("cannot open run database");
     sqlite3_busy_timeout(db, kBusyTimeoutMs);
   }
 
@@ -218,8 +223,10 @@ RunStore::~RunStore() = default;
 RunStore RunStore::create(const std::filesystem::path& file, const Experiment& experiment, bool overwrite) {
   std::error_code ec;
   if (std::filesystem::exists(file, ec)) {
-    if (!overwrite) throw Error(file.string() + ": already exists (choose another file or allow overwriting)");
-    for (const char* suffix : {"", "-wal", "-shm", "-journal"}) std::filesystem::remove(file.string() + suffix, ec);
+    if (!overwrite)
+      throw Error(file.string() + ": already exists (choose another file or allow overwriting)");
+    for (const char* suffix : {"", "-wal", "-shm", "-journal"})
+      std::filesystem::remove(file.string() + suffix, ec);
   }
   if (file.has_parent_path()) std::filesystem::create_directories(file.parent_path(), ec);
   auto impl = std::make_unique<Impl>();
@@ -237,7 +244,8 @@ RunStore RunStore::create(const std::filesystem::path& file, const Experiment& e
   store.setMeta("experiment", toJson(experiment).dump());
   store.setMeta("status", "created");
   {
-    Statement s(store.impl_->db, "INSERT INTO run_state(id, generation, rng, next_robot_id) VALUES (1, -1, '', 1)", file);
+    Statement s(store.impl_->db,
+                "INSERT INTO run_state(id, generation, rng, next_robot_id) VALUES (1, -1, '', 1)", file);
     s.run();
   }
   store.impl_->exec("COMMIT");
@@ -261,12 +269,14 @@ RunStore RunStore::open(const std::filesystem::path& file, bool readOnly) {
   if (format != kFormat) throw Error(file.string() + ": not a ReCoLab run database");
   const auto version = store.meta("schema_version");
   if (version != std::to_string(kSchemaVersion))
-    throw Error(file.string() + ": run database schema version " + version.value_or("?") + " is not supported (this build reads " +
-                std::to_string(kSchemaVersion) + ")");
+    throw Error(file.string() + ": run database schema version " + version.value_or("?") +
+                " is not supported (this build reads " + std::to_string(kSchemaVersion) + ")");
   return store;
 }
 
-const std::filesystem::path& RunStore::file() const { return impl_->file; }
+const std::filesystem::path& RunStore::file() const {
+  return impl_->file;
+}
 
 Experiment RunStore::experiment() const {
   const auto text = meta("experiment");
@@ -285,7 +295,8 @@ RunState RunStore::state() const {
     st.nextRobotId = static_cast<std::uint64_t>(s.integer(2));
   }
   if (st.generation >= 0) {
-    Statement s(impl_->db, "SELECT robot_id FROM populations WHERE generation = ? ORDER BY rank", impl_->file);
+    Statement s(impl_->db, "SELECT robot_id FROM populations WHERE generation = ? ORDER BY rank",
+                impl_->file);
     s.bind(1, st.generation);
     while (s.step()) st.population.push_back(static_cast<std::uint64_t>(s.integer(0)));
   }
@@ -303,12 +314,14 @@ void RunStore::commitGeneration(const std::vector<StoredRobot>& newRobots, const
   const auto& file = impl_->file;
   impl_->exec("BEGIN IMMEDIATE");
   try {
-    Statement ins(db,
-                  "INSERT INTO robots(id, generation, parents, operators, origin, genome, fitness, terms, reached_goal, "
-                  "reach_time, valid, reason, fitness_before, fitness_after, learning, learning_skipped, "
-                  "learning_skip_reason, learning_valid, learning_reason, episode_rewards, motors, first_motors, "
-                  "last_motors, learned_brain, seconds) VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)",
-                  file);
+    Statement ins(
+        db,
+        "INSERT INTO robots(id, generation, parents, operators, origin, genome, fitness, terms, "
+        "reached_goal, "
+        "reach_time, valid, reason, fitness_before, fitness_after, learning, learning_skipped, "
+        "learning_skip_reason, learning_valid, learning_reason, episode_rewards, motors, first_motors, "
+        "last_motors, learned_brain, seconds) VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)",
+        file);
     Statement par(db, "INSERT INTO robot_parents(child, position, parent) VALUES (?,?,?)", file);
     for (const auto& sr : newRobots) {
       const auto& p = sr.robot.provenance;
@@ -326,7 +339,11 @@ void RunStore::commitGeneration(const std::vector<StoredRobot>& newRobots, const
       }
       if (r.learning) {
         const auto& l = *r.learning;
-        ins.bind(15, 1).bind(16, l.skipped).bind(17, l.skipReason).bind(18, l.valid).bind(19, l.invalidReason);
+        ins.bind(15, 1)
+            .bind(16, l.skipped)
+            .bind(17, l.skipReason)
+            .bind(18, l.valid)
+            .bind(19, l.invalidReason);
         ins.bindFloats(20, l.episodeRewards).bind(21, l.motors).bindFloats(22, l.firstEpisodeMotors);
         ins.bindFloats(23, l.lastEpisodeMotors).bind(24, brain::toJson(l.learned).dump());
       } else {
@@ -345,11 +362,16 @@ void RunStore::commitGeneration(const std::vector<StoredRobot>& newRobots, const
       pop.bind(1, state.generation).bind(2, static_cast<int>(k)).bind(3, state.population[k]);
       pop.run();
     }
-    Statement gen(db,
-                  "INSERT INTO generations(generation, best, mean, stddev, worst, diversity, inbreeding, evaluations, "
-                  "invalid, seconds) VALUES (?,?,?,?,?,?,?,?,?,?)",
-                  file);
-    gen.bind(1, stats.generation).bind(2, stats.best).bind(3, stats.mean).bind(4, stats.stddev).bind(5, stats.worst);
+    Statement gen(
+        db,
+        "INSERT INTO generations(generation, best, mean, stddev, worst, diversity, inbreeding, evaluations, "
+        "invalid, seconds) VALUES (?,?,?,?,?,?,?,?,?,?)",
+        file);
+    gen.bind(1, stats.generation)
+        .bind(2, stats.best)
+        .bind(3, stats.mean)
+        .bind(4, stats.stddev)
+        .bind(5, stats.worst);
     gen.bind(6, stats.diversity).bind(7, stats.inbreeding).bind(8, stats.evaluations).bind(9, stats.invalid);
     gen.bind(10, stats.seconds);
     gen.run();
@@ -371,14 +393,16 @@ std::optional<StoredRobot> RunStore::robot(std::uint64_t id) const {
 
 std::vector<StoredRobot> RunStore::population(int generation) const {
   return impl_->robotsWhere(
-      "populations p JOIN robots r ON r.id = p.robot_id WHERE p.generation = ? ORDER BY p.rank", generation, true);
+      "populations p JOIN robots r ON r.id = p.robot_id WHERE p.generation = ? ORDER BY p.rank", generation,
+      true);
 }
 
 std::vector<GenerationStats> RunStore::stats() const {
-  Statement s(impl_->db,
-              "SELECT generation, best, mean, stddev, worst, diversity, inbreeding, evaluations, invalid, seconds "
-              "FROM generations ORDER BY generation",
-              impl_->file);
+  Statement s(
+      impl_->db,
+      "SELECT generation, best, mean, stddev, worst, diversity, inbreeding, evaluations, invalid, seconds "
+      "FROM generations ORDER BY generation",
+      impl_->file);
   std::vector<GenerationStats> out;
   while (s.step()) {
     GenerationStats g;
@@ -417,19 +441,24 @@ std::vector<StoredRobot> RunStore::lineage(std::uint64_t id) const {
 }
 
 std::vector<std::uint64_t> RunStore::children(std::uint64_t id) const {
-  Statement s(impl_->db, "SELECT DISTINCT child FROM robot_parents WHERE parent = ? ORDER BY child", impl_->file);
+  Statement s(impl_->db, "SELECT DISTINCT child FROM robot_parents WHERE parent = ? ORDER BY child",
+              impl_->file);
   s.bind(1, id);
   std::vector<std::uint64_t> out;
   while (s.step()) out.push_back(static_cast<std::uint64_t>(s.integer(0)));
   return out;
 }
 
-std::vector<StoredRobot> RunStore::allRobots() const { return impl_->robotsWhere("robots r ORDER BY r.id", 0, false); }
+std::vector<StoredRobot> RunStore::allRobots() const {
+  return impl_->robotsWhere("robots r ORDER BY r.id", 0, false);
+}
 
 void RunStore::setMeta(const std::string& key, const std::string& value) {
   if (impl_->readOnly) throw Error(impl_->file.string() + ": opened read-only");
-  Statement s(impl_->db, "INSERT INTO meta(key, value) VALUES (?, ?) ON CONFLICT(key) DO UPDATE SET value = excluded.value",
-              impl_->file);
+  Statement s(
+      impl_->db,
+      "INSERT INTO meta(key, value) VALUES (?, ?) ON CONFLICT(key) DO UPDATE SET value = excluded.value",
+      impl_->file);
   s.bind(1, key).bind(2, value);
   s.run();
 }

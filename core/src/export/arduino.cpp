@@ -31,7 +31,8 @@ constexpr int kLinearCode = 0, kSigmoidCode = 1, kOscillatorCode = 2;
 constexpr int kLightCode = 1, kIrCode = 2;
 constexpr std::size_t kMaxNeurons = 255;  // uint8_t indices in the connection tables
 
-const char* const kNetHeader = R"C(/* recolab_net.h - the ReCoLab network step in plain C (C99), written by ReCoLab.
+const char* const kNetHeader =
+    R"C(/* recolab_net.h - the ReCoLab network step in plain C (C99), written by ReCoLab.
  *
  * Same mathematics as recolab::brain::Network::step, in float:
  *  - recurrent (RN_KIND 0, RoboGen): every non-input neuron i computes x_i = sum_j w_ij y_j over the
@@ -125,7 +126,8 @@ static void rn_step(const float* inputs, float* outputs) {
 )C";
 
 // The firmware; @NAME@ is replaced by the robot name.
-const char* const kSketch = R"C(// @NAME@.ino - controller of the ReCoLab robot '@NAME@' for the Arduino Leonardo, written by ReCoLab.
+const char* const kSketch =
+    R"C(// @NAME@.ino - controller of the ReCoLab robot '@NAME@' for the Arduino Leonardo, written by ReCoLab.
 //
 // Every RN_CONTROL_PERIOD_US it reads the IMU (MPU-6050 on I2C: acceleration minus the gravity measured at
 // start-up, m/s^2, and angular rate, rad/s, in the core's frame) and the analog sensors (scaled to [0, 1]),
@@ -294,7 +296,8 @@ void loop() {
 }
 )C";
 
-const char* const kMakefile = R"MK(# Builds the @NAME@ sketch for the Arduino Leonardo with Debian's arduino-mk (written by ReCoLab).
+const char* const kMakefile =
+    R"MK(# Builds the @NAME@ sketch for the Arduino Leonardo with Debian's arduino-mk (written by ReCoLab).
 #   make            -> build-leonardo/@NAME@.hex
 #   make upload     -> flash over USB (MONITOR_PORT = /dev/ttyACM0 by default)
 BOARD_TAG = leonardo
@@ -314,7 +317,9 @@ std::string replaceAll(std::string text, const std::string& from, const std::str
   return text;
 }
 
-std::string robotLabel(const robot::Robot& robot) { return "robot '" + robot.name + "'"; }
+std::string robotLabel(const robot::Robot& robot) {
+  return "robot '" + robot.name + "'";
+}
 
 // A C float literal that reads back to the same float.
 std::string floatLiteral(double v, const std::string& what) {
@@ -327,26 +332,30 @@ std::string floatLiteral(double v, const std::string& what) {
 }
 
 // Comment-safe text (no "*/" inside a C comment).
-std::string commentSafe(std::string text) { return replaceAll(std::move(text), "*/", "* /"); }
+std::string commentSafe(std::string text) {
+  return replaceAll(std::move(text), "*/", "* /");
+}
 
 void checkPinMap(const robot::Robot& robot, const PinMap& pins) {
   std::set<int> seen;
   for (int p : pins.servoPins) {
     if (p < 0 || p >= kLeonardoDigitalPins) {
-      throw Error(robotLabel(robot) + ": servo pin " + std::to_string(p) + " does not exist on the Leonardo (D0..D" +
-                  std::to_string(kLeonardoDigitalPins - 1) + ")");
+      throw Error(robotLabel(robot) + ": servo pin " + std::to_string(p) +
+                  " does not exist on the Leonardo (D0..D" + std::to_string(kLeonardoDigitalPins - 1) + ")");
     }
     if (p == kSerialRxPin || p == kSerialTxPin || p == kI2cSdaPin || p == kI2cSclPin) {
       throw Error(robotLabel(robot) + ": servo pin " + std::to_string(p) +
                   " is reserved (D0/D1 serial, D2/D3 I2C for the IMU)");
     }
-    if (!seen.insert(p).second) throw Error(robotLabel(robot) + ": servo pin " + std::to_string(p) + " is listed twice");
+    if (!seen.insert(p).second)
+      throw Error(robotLabel(robot) + ": servo pin " + std::to_string(p) + " is listed twice");
   }
   std::set<int> channels;
   for (int c : pins.sensorChannels) {
     if (c < 0 || c >= kLeonardoAnalogChannels) {
-      throw Error(robotLabel(robot) + ": sensor channel A" + std::to_string(c) + " does not exist on the Leonardo (A0..A" +
-                  std::to_string(kLeonardoAnalogChannels - 1) + ")");
+      throw Error(robotLabel(robot) + ": sensor channel A" + std::to_string(c) +
+                  " does not exist on the Leonardo (A0..A" + std::to_string(kLeonardoAnalogChannels - 1) +
+                  ")");
     }
     if (!channels.insert(c).second) {
       throw Error(robotLabel(robot) + ": sensor channel A" + std::to_string(c) + " is listed twice");
@@ -356,7 +365,8 @@ void checkPinMap(const robot::Robot& robot, const PinMap& pins) {
 
 std::string pinList(const std::vector<int>& pins, const char* prefix) {
   std::string s;
-  for (std::size_t i = 0; i < pins.size(); ++i) s += (i ? ", " : "") + std::string(prefix) + std::to_string(pins[i]);
+  for (std::size_t i = 0; i < pins.size(); ++i)
+    s += (i ? ", " : "") + std::string(prefix) + std::to_string(pins[i]);
   return s.empty() ? "none" : s;
 }
 
@@ -375,7 +385,8 @@ void emitTable(std::ostringstream& out, const Table& t) {
   out << "\n";
   for (std::size_t i = 0; i < t.values.size(); ++i) {
     out << "  " << t.values[i] << (i + 1 < t.values.size() ? "," : " ");
-    if (i < t.comments.size() && !t.comments[i].empty()) out << "  /* " << commentSafe(t.comments[i]) << " */";
+    if (i < t.comments.size() && !t.comments[i].empty())
+      out << "  /* " << commentSafe(t.comments[i]) << " */";
     out << "\n";
   }
   out << "};\n";
@@ -393,13 +404,15 @@ std::string robotHeader(const robot::Robot& robot, const std::string& name, cons
   std::ostringstream out;
   out << "/* recolab_robot.h - network and pin map of the ReCoLab robot '" << commentSafe(name)
       << "', written by ReCoLab.\n"
-      << " * Neuron order: inputs (IMU ax, ay, az, wx, wy, wz, then one per sensor), hidden, outputs (one per\n"
+      << " * Neuron order: inputs (IMU ax, ay, az, wx, wy, wz, then one per sensor), hidden, outputs (one "
+         "per\n"
       << " * active hinge), as in the simulator. Tables are in flash on the AVR (PROGMEM). */\n"
       << "#ifndef RECOLAB_ROBOT_H\n#define RECOLAB_ROBOT_H\n\n#include <stdint.h>\n"
       << "#ifdef __AVR__\n#include <avr/pgmspace.h>\n#else\n#define PROGMEM\n#endif\n\n"
       << "#define RN_KIND " << (g.kind == brain::BrainKind::Recurrent ? 0 : 1)
       << "  /* 0: recurrent (RoboGen), 1: feed-forward (ReCoAl) */\n"
-      << "#define RN_N_IN " << nIn << "\n#define RN_N_HIDDEN " << nHidden << "\n#define RN_N_OUT " << nOut << "\n"
+      << "#define RN_N_IN " << nIn << "\n#define RN_N_HIDDEN " << nHidden << "\n#define RN_N_OUT " << nOut
+      << "\n"
       << "#define RN_N (RN_N_IN + RN_N_HIDDEN + RN_N_OUT)\n"
       << "#define RN_N_CONN " << g.connections.size() << "\n"
       << "#define RN_DT " << floatLiteral(period, "control period") << "  /* control period, s ("
@@ -440,7 +453,8 @@ std::string robotHeader(const robot::Robot& robot, const std::string& name, cons
     }
     src.values.push_back(std::to_string(s->second));
     dest.values.push_back(std::to_string(d->second));
-    weight.values.push_back(floatLiteral(c.weight, robotLabel(robot) + ": weight " + c.src + " -> " + c.dest));
+    weight.values.push_back(
+        floatLiteral(c.weight, robotLabel(robot) + ": weight " + c.src + " -> " + c.dest));
     weight.comments.push_back(c.src + " -> " + c.dest);
   }
   out << "\n/* connections: weight of src -> dest (neuron indices) */\n";
@@ -448,9 +462,10 @@ std::string robotHeader(const robot::Robot& robot, const std::string& name, cons
   emitTable(out, dest);
   emitTable(out, weight);
 
-  out << "\n/* pin map */\n#define RN_IMU_INPUTS " << body::kImuInputs << "\n#define RN_IMU_ADDRESS 0x" << std::hex
-      << kMpu6050Address << std::dec << "  /* MPU-6050 on I2C (SDA D2, SCL D3) */\n"
-      << "#define RN_N_SERVOS " << pins.servos.size() << "\n#define RN_N_SENSORS " << pins.sensors.size() << "\n";
+  out << "\n/* pin map */\n#define RN_IMU_INPUTS " << body::kImuInputs << "\n#define RN_IMU_ADDRESS 0x"
+      << std::hex << kMpu6050Address << std::dec << "  /* MPU-6050 on I2C (SDA D2, SCL D3) */\n"
+      << "#define RN_N_SERVOS " << pins.servos.size() << "\n#define RN_N_SENSORS " << pins.sensors.size()
+      << "\n";
   Table servo{"static const uint8_t rn_servo_pin[RN_N_SERVOS > 0 ? RN_N_SERVOS : 1]", {}, {}};
   for (const auto& s : pins.servos) {
     servo.values.push_back(std::to_string(s.pin));
@@ -481,7 +496,9 @@ std::string robotHeader(const robot::Robot& robot, const std::string& name, cons
 
 }  // namespace
 
-const char* networkStepHeader() { return kNetHeader; }
+const char* networkStepHeader() {
+  return kNetHeader;
+}
 
 PinAssignment assignPins(const robot::Robot& robot, const PinMap& pins) {
   checkPinMap(robot, pins);
@@ -489,19 +506,21 @@ PinAssignment assignPins(const robot::Robot& robot, const PinMap& pins) {
   PinAssignment a;
   for (const auto& out : io.outputs) {
     if (a.servos.size() >= pins.servoPins.size()) {
-      throw Error(robotLabel(robot) + ": active hinge '" + out.partId + "' gets no servo pin: the robot needs " +
-                  std::to_string(io.outputs.size()) + " servos but the pin map has " +
-                  std::to_string(pins.servoPins.size()) + " (" + pinList(pins.servoPins, "D") + ")");
+      throw Error(robotLabel(robot) + ": active hinge '" + out.partId +
+                  "' gets no servo pin: the robot needs " + std::to_string(io.outputs.size()) +
+                  " servos but the pin map has " + std::to_string(pins.servoPins.size()) + " (" +
+                  pinList(pins.servoPins, "D") + ")");
     }
     a.servos.push_back({out.partId, pins.servoPins[a.servos.size()]});
   }
   for (const auto& in : io.inputs) {
     if (in.partType == PartType::Core) continue;  // IMU channels: I2C, no pin of their own
     if (a.sensors.size() >= pins.sensorChannels.size()) {
-      throw Error(robotLabel(robot) + ": " + std::string(body::partSpec(in.partType).name) + " '" + in.partId +
-                  "' gets no analog input: the robot has " + std::to_string(io.inputs.size() - body::kImuInputs) +
-                  " sensors but the pin map has " + std::to_string(pins.sensorChannels.size()) + " (" +
-                  pinList(pins.sensorChannels, "A") + ")");
+      throw Error(robotLabel(robot) + ": " + std::string(body::partSpec(in.partType).name) + " '" +
+                  in.partId + "' gets no analog input: the robot has " +
+                  std::to_string(io.inputs.size() - body::kImuInputs) + " sensors but the pin map has " +
+                  std::to_string(pins.sensorChannels.size()) + " (" + pinList(pins.sensorChannels, "A") +
+                  ")");
     }
     a.sensors.push_back({in.partId, in.partType, pins.sensorChannels[a.sensors.size()]});
   }
@@ -511,10 +530,12 @@ PinAssignment assignPins(const robot::Robot& robot, const PinMap& pins) {
 std::vector<SketchFile> generateSketch(const robot::Robot& robot, const std::string& name,
                                        const ArduinoOptions& options) {
   if (!(options.actuationHz > 0.0) || !std::isfinite(options.actuationHz)) {
-    throw Error(robotLabel(robot) + ": actuation rate must be positive, got " + std::to_string(options.actuationHz));
+    throw Error(robotLabel(robot) + ": actuation rate must be positive, got " +
+                std::to_string(options.actuationHz));
   }
   if (!(options.servoRangeDeg > 0.0) || !std::isfinite(options.servoRangeDeg)) {
-    throw Error(robotLabel(robot) + ": servo range must be positive, got " + std::to_string(options.servoRangeDeg));
+    throw Error(robotLabel(robot) + ": servo range must be positive, got " +
+                std::to_string(options.servoRangeDeg));
   }
   if (auto why = brain::checkBrainMatchesBody(robot.brain, robot.body)) {
     throw Error(robotLabel(robot) + ": brain does not match the body: " + *why);

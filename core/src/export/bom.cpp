@@ -55,23 +55,27 @@ BillOfMaterials billOfMaterials(const robot::Robot& robot, const std::string& ro
   }
   for (const auto& [type, e] : perType) {
     const auto& spec = body::partSpec(type);
-    bom.lines.push_back({"part", std::string(spec.name), e.first, e.second * kGramsPerKg, 0.0,
-                         std::string(spec.robogenType) + (spec.printable ? ", printed" : ", bought/assembled")});
+    bom.lines.push_back(
+        {"part", std::string(spec.name), e.first, e.second * kGramsPerKg, 0.0,
+         std::string(spec.robogenType) + (spec.printable ? ", printed" : ", bought/assembled")});
   }
   if (bom.servos > 0) {
-    bom.lines.push_back({"servo", "hobby servo 27.5 x 36.5 x 16.25 mm (>= 0.177 N m, 50 rpm)", bom.servos, 0.0, 0.0,
-                         "one per active hinge; mass counted in active_hinge"});
+    bom.lines.push_back({"servo", "hobby servo 27.5 x 36.5 x 16.25 mm (>= 0.177 N m, 50 rpm)", bom.servos,
+                         0.0, 0.0, "one per active hinge; mass counted in active_hinge"});
   }
   for (PartType t : {PartType::LightSensor, PartType::IrSensor}) {
     const auto it = perType.find(t);
     if (it == perType.end()) continue;
-    bom.lines.push_back({"sensor", t == PartType::LightSensor ? "light sensor (photo-transistor, analog)"
-                                                              : "IR distance sensor (analog, ~0.25 m range)",
+    bom.lines.push_back({"sensor",
+                         t == PartType::LightSensor ? "light sensor (photo-transistor, analog)"
+                                                    : "IR distance sensor (analog, ~0.25 m range)",
                          it->second.first, 0.0, 0.0, "mass counted in its part"});
   }
-  bom.lines.push_back({"electronics", "Arduino Leonardo (ATmega32U4)", 1, 0.0, 0.0, "in the core; mass counted in core"});
+  bom.lines.push_back(
+      {"electronics", "Arduino Leonardo (ATmega32U4)", 1, 0.0, 0.0, "in the core; mass counted in core"});
   bom.lines.push_back({"electronics", "MPU-6050 IMU breakout (I2C)", 1, 0.0, 0.0, "in the core"});
-  bom.lines.push_back({"electronics", "battery pack", 1, 0.0, 0.0, "in the core; size for the servos' stall current"});
+  bom.lines.push_back(
+      {"electronics", "battery pack", 1, 0.0, 0.0, "in the core; size for the servos' stall current"});
   for (const auto& p : pieces) {
     const double cm3 = p.volume / kCubicMmPerCm3;
     bom.printVolumeCm3 += cm3;
@@ -87,10 +91,11 @@ std::string bomCsv(const BillOfMaterials& bom) {
   std::ostringstream s;
   s << "category,item,quantity,mass_g,volume_cm3,notes\n";
   for (const auto& l : bom.lines) {
-    s << csvField(l.category) << ',' << csvField(l.item) << ',' << l.quantity << ',' << fixed(l.massG, 3) << ','
-      << fixed(l.volumeCm3, 3) << ',' << csvField(l.notes) << '\n';
+    s << csvField(l.category) << ',' << csvField(l.item) << ',' << l.quantity << ',' << fixed(l.massG, 3)
+      << ',' << fixed(l.volumeCm3, 3) << ',' << csvField(l.notes) << '\n';
   }
-  s << "total,parts," << bom.parts << ',' << fixed(bom.totalMassG, 3) << ",0.000,mass of all parts as simulated\n";
+  s << "total,parts," << bom.parts << ',' << fixed(bom.totalMassG, 3)
+    << ",0.000,mass of all parts as simulated\n";
   s << "total,printed pieces," << bom.printedPieces << ',' << fixed(bom.filamentG, 3) << ','
     << fixed(bom.printVolumeCm3, 3) << ",PLA at " << kPlaDensity << " g/cm3; solid infill\n";
   return s.str();
@@ -103,17 +108,21 @@ std::string bomMarkdown(const BillOfMaterials& bom) {
     << "- total mass: " << fixed(bom.totalMassG, 1) << " g (parts table, as simulated)\n"
     << "- printed pieces: " << bom.printedPieces << ", print volume " << fixed(bom.printVolumeCm3, 2)
     << " cm³ (≈ " << fixed(bom.filamentG, 1) << " g of PLA at solid infill)\n";
-  const std::pair<const char*, const char*> sections[] = {
-      {"part", "Parts"}, {"servo", "Servos"}, {"sensor", "Sensors"}, {"electronics", "Electronics"}, {"print", "Printed pieces"}};
+  const std::pair<const char*, const char*> sections[] = {{"part", "Parts"},
+                                                          {"servo", "Servos"},
+                                                          {"sensor", "Sensors"},
+                                                          {"electronics", "Electronics"},
+                                                          {"print", "Printed pieces"}};
   for (const auto& [category, title] : sections) {
     bool any = false;
     for (const auto& l : bom.lines) any = any || l.category == category;
     if (!any) continue;
-    s << "\n## " << title << "\n\n| item | quantity | mass (g) | volume (cm³) | notes |\n|---|---:|---:|---:|---|\n";
+    s << "\n## " << title
+      << "\n\n| item | quantity | mass (g) | volume (cm³) | notes |\n|---|---:|---:|---:|---|\n";
     for (const auto& l : bom.lines) {
       if (l.category != category) continue;
-      s << "| " << mdCell(l.item) << " | " << l.quantity << " | " << fixed(l.massG, 2) << " | " << fixed(l.volumeCm3, 2)
-        << " | " << mdCell(l.notes) << " |\n";
+      s << "| " << mdCell(l.item) << " | " << l.quantity << " | " << fixed(l.massG, 2) << " | "
+        << fixed(l.volumeCm3, 2) << " | " << mdCell(l.notes) << " |\n";
     }
   }
   return s.str();

@@ -19,9 +19,9 @@ using Eigen::Isometry3d;
 using Eigen::Matrix3d;
 using Eigen::Vector3d;
 
-constexpr double kSameSize = 1e-12;    // m: box sizes equal to the servo's within this are the servo
-constexpr double kClipSlack = 1e-6;    // mm: pieces reaching further than this behind their face are clipped
-constexpr double kClipExtent = 1e4;    // mm: half size of the clipping box (larger than any robot)
+constexpr double kSameSize = 1e-12;  // m: box sizes equal to the servo's within this are the servo
+constexpr double kClipSlack = 1e-6;  // mm: pieces reaching further than this behind their face are clipped
+constexpr double kClipExtent = 1e4;  // mm: half size of the clipping box (larger than any robot)
 
 SolidBox solidBox(const Isometry3d& pose, const body::Box& b) {
   SolidBox s;
@@ -33,7 +33,8 @@ SolidBox solidBox(const Isometry3d& pose, const body::Box& b) {
 
 // The servo is a bought component: it is simulated but not printed.
 bool isServo(const body::Box& b) {
-  return (2.0 * b.halfExtents - Vector3d(kServoLength, kServoWidth, kServoHeight)).cwiseAbs().maxCoeff() < kSameSize;
+  return (2.0 * b.halfExtents - Vector3d(kServoLength, kServoWidth, kServoHeight)).cwiseAbs().maxCoeff() <
+         kSameSize;
 }
 
 // A key recess behind a connection face: `face` has its origin on the face (metres) and +x pointing out.
@@ -52,7 +53,9 @@ Isometry3d parentFace() {
   return f;
 }
 
-double minX(const SolidBox& b) { return b.center.x() - b.axes.row(0).cwiseAbs().dot(b.halfExtents); }
+double minX(const SolidBox& b) {
+  return b.center.x() - b.axes.row(0).cwiseAbs().dot(b.halfExtents);
+}
 
 }  // namespace
 
@@ -87,7 +90,8 @@ std::vector<PrintedPiece> printedPieces(const body::BodyNode& node, const CadOpt
       if (behind) {
         SolidBox clip;
         clip.center = {-kClipExtent, 0, 0};
-        clip.halfExtents = {kClipExtent, kMillimetresPerMetre * kSlotWidth / 2, kMillimetresPerMetre * kSlotWidth / 2};
+        clip.halfExtents = {kClipExtent, kMillimetresPerMetre * kSlotWidth / 2,
+                            kMillimetresPerMetre * kSlotWidth / 2};
         solid.cut.push_back(clip);
       }
     }

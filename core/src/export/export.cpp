@@ -34,7 +34,8 @@ ExportResult exportRobot(const robot::Robot& robot, const ExportOptions& options
   }
   // The sketch first: it fails fastest on a robot that cannot be built.
   if (options.arduinoDir) {
-    for (auto& f : writeSketch(*options.arduinoDir, robot, result.name, options.arduino)) result.files.push_back(f);
+    for (auto& f : writeSketch(*options.arduinoDir, robot, result.name, options.arduino))
+      result.files.push_back(f);
   }
   std::vector<PrintedPiece> pieces;
   if (options.stlDir || options.bomFile) pieces = printedPieces(robot.body, options.cad);

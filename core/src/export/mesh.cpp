@@ -2,11 +2,11 @@
 
 #include "recolab/export/mesh.hpp"
 
-#include <assimp/Exporter.hpp>
 #include <assimp/material.h>
 #include <assimp/scene.h>
 
 #include <algorithm>
+#include <assimp/Exporter.hpp>
 #include <cstdint>
 #include <memory>
 #include <numeric>
@@ -31,7 +31,8 @@ struct UnionFind {
   explicit UnionFind(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
   int find(int x) {
     while (parent[static_cast<std::size_t>(x)] != x) {
-      parent[static_cast<std::size_t>(x)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(x)])];
+      parent[static_cast<std::size_t>(x)] =
+          parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(x)])];
       x = parent[static_cast<std::size_t>(x)];
     }
     return x;
@@ -69,7 +70,8 @@ aiMesh* toAiMesh(const Mesh& mesh, const std::string& name, bool flat) {
     m->mVertices = new aiVector3D[mesh.vertices.size()];
     for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
       const auto& v = mesh.vertices[i];
-      m->mVertices[i] = aiVector3D(static_cast<float>(v.x()), static_cast<float>(v.y()), static_cast<float>(v.z()));
+      m->mVertices[i] =
+          aiVector3D(static_cast<float>(v.x()), static_cast<float>(v.y()), static_cast<float>(v.z()));
     }
   }
   m->mNumFaces = static_cast<unsigned>(nt);
@@ -87,8 +89,10 @@ aiMesh* toAiMesh(const Mesh& mesh, const std::string& name, bool flat) {
       for (unsigned k = 0; k < 3; ++k) {
         const auto vi = static_cast<unsigned>(3 * f + k);
         const Eigen::Vector3d& v = mesh.vertices[static_cast<std::size_t>(t[k])];
-        m->mVertices[vi] = aiVector3D(static_cast<float>(v.x()), static_cast<float>(v.y()), static_cast<float>(v.z()));
-        m->mNormals[vi] = aiVector3D(static_cast<float>(n.x()), static_cast<float>(n.y()), static_cast<float>(n.z()));
+        m->mVertices[vi] =
+            aiVector3D(static_cast<float>(v.x()), static_cast<float>(v.y()), static_cast<float>(v.z()));
+        m->mNormals[vi] =
+            aiVector3D(static_cast<float>(n.x()), static_cast<float>(n.y()), static_cast<float>(n.z()));
         face.mIndices[k] = vi;
       }
     } else {
@@ -148,7 +152,8 @@ bool MeshCheck::closedManifold() const {
 
 std::string MeshCheck::describe() const {
   std::ostringstream s;
-  s << triangles << " triangles, " << vertices << " vertices, " << edges << " edges, " << shells << " shell(s), "
+  s << triangles << " triangles, " << vertices << " vertices, " << edges << " edges, " << shells
+    << " shell(s), "
     << "Euler " << euler << ", volume " << volume << " mm3, " << degenerateTriangles << " degenerate, "
     << boundaryEdges << " boundary edges, " << nonManifoldEdges << " non-manifold edges, " << misorientedEdges
     << " misoriented edges";
@@ -185,9 +190,12 @@ MeshCheck checkMesh(const Mesh& mesh) {
     if (u > v && back > 0) continue;  // counted from the other direction
     ++r.edges;
     const int total = count + back;
-    if (total == 1) ++r.boundaryEdges;
-    else if (total > 2) ++r.nonManifoldEdges;
-    else if (count != 1 || back != 1) ++r.misorientedEdges;
+    if (total == 1)
+      ++r.boundaryEdges;
+    else if (total > 2)
+      ++r.nonManifoldEdges;
+    else if (count != 1 || back != 1)
+      ++r.misorientedEdges;
   }
   std::vector<char> root(mesh.vertices.size(), 0);
   for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {

@@ -21,23 +21,29 @@ namespace {
 using Eigen::Matrix3d;
 using Eigen::Vector3d;
 
-constexpr double kAxisEps = 1e-9;     // rotation entries this close to 0 or ±1 are exact
-constexpr double kSnap = 1e-6;        // mm: aligned box faces are rounded to this grid
-constexpr double kMergeEps = 1e-4;    // mm: face planes closer than this are one plane
-constexpr double kInsideEps = 1e-7;   // mm: slack of the cell-centre inside test
-constexpr double kLatticeKeepOut = 0.25;  // lattice lines closer than this × pitch to an exact plane are dropped
+constexpr double kAxisEps = 1e-9;    // rotation entries this close to 0 or ±1 are exact
+constexpr double kSnap = 1e-6;       // mm: aligned box faces are rounded to this grid
+constexpr double kMergeEps = 1e-4;   // mm: face planes closer than this are one plane
+constexpr double kInsideEps = 1e-7;  // mm: slack of the cell-centre inside test
+constexpr double kLatticeKeepOut =
+    0.25;  // lattice lines closer than this × pitch to an exact plane are dropped
 constexpr int kMaxPitchDoublings = 6;
 
-double snap(double v) { return std::round(v / kSnap) * kSnap; }
+double snap(double v) {
+  return std::round(v / kSnap) * kSnap;
+}
 
 // True if `m` is a signed permutation matrix (up to kAxisEps); snaps it in place.
 bool snapAxes(Matrix3d& m) {
   for (int r = 0; r < 3; ++r) {
     for (int c = 0; c < 3; ++c) {
       const double a = std::abs(m(r, c));
-      if (a < kAxisEps) m(r, c) = 0.0;
-      else if (std::abs(a - 1.0) < kAxisEps) m(r, c) = m(r, c) > 0 ? 1.0 : -1.0;
-      else return false;
+      if (a < kAxisEps)
+        m(r, c) = 0.0;
+      else if (std::abs(a - 1.0) < kAxisEps)
+        m(r, c) = m(r, c) > 0 ? 1.0 : -1.0;
+      else
+        return false;
     }
   }
   return true;
@@ -69,7 +75,9 @@ GridBox toGrid(const SolidBox& b, const Matrix3d& frame) {
   return g;
 }
 
-double volume(const SolidBox& b) { return 8.0 * b.halfExtents.prod(); }
+double volume(const SolidBox& b) {
+  return 8.0 * b.halfExtents.prod();
+}
 
 // The meshing frame: the frame (among the identity and every add box's axes) in which the largest volume
 // of boxes is axis-aligned, so the fewest faces are staircased.
@@ -135,7 +143,8 @@ std::vector<double> axisCoordinates(const std::vector<GridBox>& adds, const std:
 
 class Grid {
  public:
-  Grid(std::vector<double> x, std::vector<double> y, std::vector<double> z) : c_{std::move(x), std::move(y), std::move(z)} {
+  Grid(std::vector<double> x, std::vector<double> y, std::vector<double> z)
+      : c_{std::move(x), std::move(y), std::move(z)} {
     for (int d = 0; d < 3; ++d) n_[d] = static_cast<long long>(c_[d].size()) - 1;
     cells_.assign(static_cast<std::size_t>(n_[0] * n_[1] * n_[2]), 0);
   }
@@ -291,7 +300,9 @@ class Grid {
   }
 
  private:
-  double centre(int d, long long i) const { return 0.5 * (c_[d][static_cast<std::size_t>(i)] + c_[d][static_cast<std::size_t>(i + 1)]); }
+  double centre(int d, long long i) const {
+    return 0.5 * (c_[d][static_cast<std::size_t>(i)] + c_[d][static_cast<std::size_t>(i + 1)]);
+  }
 
   std::vector<double> c_[3];
   long long n_[3];

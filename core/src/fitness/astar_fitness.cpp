@@ -7,7 +7,9 @@ namespace recolab::fitness {
 
 namespace {
 
-double clampTerm(double v) { return std::clamp(v, 0.0, kTermMax); }
+double clampTerm(double v) {
+  return std::clamp(v, 0.0, kTermMax);
+}
 
 // Slack when comparing times that are sums of control periods (1.0 s must count as 1.0 s).
 constexpr double kTimeEps = 1e-9;
@@ -45,7 +47,11 @@ AStarFitness::AStarFitness(const FitnessContext& context, const AStarOptions& op
 std::optional<Score> AStarFitness::precheck() const {
   if (precheckReason_.empty()) return std::nullopt;
   Score s;
-  s.terms = {{kTermTracking, 0.0}, {kTermGoal, 0.0}, {kTermGoalTime, 0.0}, {kTermDistance, 0.0}, {kTermStationary, 0.0}};
+  s.terms = {{kTermTracking, 0.0},
+             {kTermGoal, 0.0},
+             {kTermGoalTime, 0.0},
+             {kTermDistance, 0.0},
+             {kTermStationary, 0.0}};
   return s;
 }
 
@@ -132,7 +138,8 @@ Score AStarFitness::score() const {
   const double fd = clampTerm(kTermMax / 2.0 * (2.0 * a - df) / a);  // Eq. 4.5: 5(2a − d_f)/a
   const double ft = clampTerm((kTermBase - stationaryPercent()) / kPerPoint);
   Score s;
-  s.terms = {{kTermTracking, fa}, {kTermGoal, fg}, {kTermGoalTime, fgt}, {kTermDistance, fd}, {kTermStationary, ft}};
+  s.terms = {
+      {kTermTracking, fa}, {kTermGoal, fg}, {kTermGoalTime, fgt}, {kTermDistance, fd}, {kTermStationary, ft}};
   s.fitness = fa + fg + fgt + fd + ft;
   s.reachedGoal = reached_;
   s.reachTime = reachTime_;

@@ -94,7 +94,8 @@ class Nsga2Fitness final : public FitnessFunction {
 };
 
 void requireGoal(const FitnessContext& context, const std::string& name) {
-  if (!(context.goal.radius > 0.0)) throw Error("fitness '" + name + "': needs a goal with a positive radius");
+  if (!(context.goal.radius > 0.0))
+    throw Error("fitness '" + name + "': needs a goal with a positive radius");
 }
 
 AStarOptions astarOptions(const FitnessConfig& c, bool replan) {
@@ -114,28 +115,34 @@ struct Entry {
   std::unique_ptr<FitnessFunction> (*make)(const FitnessConfig&, const FitnessContext&);
 };
 
-std::unique_ptr<FitnessFunction> makeByName(const std::string& name, const FitnessConfig& c, const FitnessContext& x);
+std::unique_ptr<FitnessFunction> makeByName(const std::string& name, const FitnessConfig& c,
+                                            const FitnessContext& x);
 
 const std::vector<Entry>& registry() {
   static const std::vector<Entry> entries = {
-      {"distance", {"distance"},
+      {"distance",
+       {"distance"},
        [](const FitnessConfig&, const FitnessContext&) -> std::unique_ptr<FitnessFunction> {
          return std::make_unique<DistanceFitness>();
        }},
-      {"goal", {"goal"},
+      {"goal",
+       {"goal"},
        [](const FitnessConfig&, const FitnessContext& x) -> std::unique_ptr<FitnessFunction> {
          requireGoal(x, "goal");
          return std::make_unique<GoalFitness>(x.goal);
        }},
-      {"astar", {kTermTracking, kTermGoal, kTermGoalTime, kTermDistance, kTermStationary},
+      {"astar",
+       {kTermTracking, kTermGoal, kTermGoalTime, kTermDistance, kTermStationary},
        [](const FitnessConfig& c, const FitnessContext& x) -> std::unique_ptr<FitnessFunction> {
          return std::make_unique<AStarFitness>(x, astarOptions(c, false));
        }},
-      {"astar-replan", {kTermTracking, kTermGoal, kTermGoalTime, kTermDistance, kTermStationary},
+      {"astar-replan",
+       {kTermTracking, kTermGoal, kTermGoalTime, kTermDistance, kTermStationary},
        [](const FitnessConfig& c, const FitnessContext& x) -> std::unique_ptr<FitnessFunction> {
          return std::make_unique<AStarFitness>(x, astarOptions(c, true));
        }},
-      {"nsga2", {},
+      {"nsga2",
+       {},
        [](const FitnessConfig& c, const FitnessContext& x) -> std::unique_ptr<FitnessFunction> {
          if (c.base == "nsga2") throw Error("fitness 'nsga2': the base fitness cannot be nsga2 itself");
          return std::make_unique<Nsga2Fitness>(makeByName(c.base, c, x));
@@ -156,14 +163,16 @@ std::string knownNames() {
   return s;
 }
 
-std::unique_ptr<FitnessFunction> makeByName(const std::string& name, const FitnessConfig& c, const FitnessContext& x) {
+std::unique_ptr<FitnessFunction> makeByName(const std::string& name, const FitnessConfig& c,
+                                            const FitnessContext& x) {
   const Entry* e = find(name);
   if (!e) throw Error("unknown fitness '" + name + "' (known: " + knownNames() + ")");
   return e->make(c, x);
 }
 
-constexpr const char* kFields[] = {"name", "trials", "cellSize", "maxParts", "stationarySpeed",
-                                   "trackingWeight", "replanInterval", "objectives", "base"};
+constexpr const char* kFields[] = {"name",           "trials",          "cellSize",
+                                   "maxParts",       "stationarySpeed", "trackingWeight",
+                                   "replanInterval", "objectives",      "base"};
 
 }  // namespace
 
@@ -195,7 +204,9 @@ std::vector<std::string> termNames(const std::string& fitnessName) {
   return e->terms;
 }
 
-bool isMultiObjective(const FitnessConfig& config) { return config.name == "nsga2"; }
+bool isMultiObjective(const FitnessConfig& config) {
+  return config.name == "nsga2";
+}
 
 std::vector<double> objectiveValues(const FitnessConfig& config, const Score& score) {
   std::vector<double> v;
@@ -231,7 +242,8 @@ FitnessConfig fitnessConfigFromJson(const JsonCursor& c) {
   c.requireObject();
   for (auto it = c.value().begin(); it != c.value().end(); ++it) {
     if (std::find(std::begin(kFields), std::end(kFields), it.key()) == std::end(kFields))
-      c[it.key()].fail("unknown field '" + it.key() + "' (known: name, trials, cellSize, maxParts, stationarySpeed, "
+      c[it.key()].fail("unknown field '" + it.key() +
+                       "' (known: name, trials, cellSize, maxParts, stationarySpeed, "
                        "trackingWeight, replanInterval, objectives, base)");
   }
   const std::string name = c.getString("name", "distance");
@@ -245,7 +257,8 @@ FitnessConfig fitnessConfigFromJson(const JsonCursor& c) {
 
   f.trials = static_cast<int>(c.getIntIn("trials", f.trials, 1, 1'000'000));
   f.cellSize = c.getDouble("cellSize", f.cellSize);
-  if (!(f.cellSize > 0.0) || !std::isfinite(f.cellSize)) c["cellSize"].fail("must be greater than 0 (metres)");
+  if (!(f.cellSize > 0.0) || !std::isfinite(f.cellSize))
+    c["cellSize"].fail("must be greater than 0 (metres)");
   f.maxParts = static_cast<int>(c.getIntIn("maxParts", f.maxParts, 1, 1'000'000));
   f.stationarySpeed = c.getDoubleIn("stationarySpeed", f.stationarySpeed, 0.0, 1e3);
   f.trackingWeight = c.getDoubleIn("trackingWeight", f.trackingWeight, 0.0, 1e6);
@@ -262,13 +275,15 @@ FitnessConfig fitnessConfigFromJson(const JsonCursor& c) {
     const auto terms = termNames(f.base);
     std::string known;
     for (const auto& t : terms) known += (known.empty() ? "" : ", ") + t;
-    if (f.objectives.empty()) c["objectives"].fail("nsga2 needs at least one objective (terms of '" + f.base + "': " + known + ")");
+    if (f.objectives.empty())
+      c["objectives"].fail("nsga2 needs at least one objective (terms of '" + f.base + "': " + known + ")");
     std::set<std::string> seen;
     for (std::size_t i = 0; i < f.objectives.size(); ++i) {
       const std::string& obj = f.objectives[i];
       const auto where = c.has("objectives") ? c["objectives"].at(i) : c;
       if (std::find(terms.begin(), terms.end(), obj) == terms.end())
-        where.fail("unknown objective '" + obj + "' for base fitness '" + f.base + "' (known: " + known + ")");
+        where.fail("unknown objective '" + obj + "' for base fitness '" + f.base + "' (known: " + known +
+                   ")");
       if (!seen.insert(obj).second) where.fail("objective '" + obj + "' is listed twice");
     }
   }

@@ -18,8 +18,9 @@ void check(const Objectives& objectives) {
   const std::size_t m = objectives.front().size();
   for (std::size_t i = 0; i < objectives.size(); ++i) {
     if (objectives[i].size() != m) {
-      throw Error("NSGA-II: individual " + std::to_string(i) + " has " + std::to_string(objectives[i].size()) +
-                  " objectives, individual 0 has " + std::to_string(m));
+      throw Error("NSGA-II: individual " + std::to_string(i) + " has " +
+                  std::to_string(objectives[i].size()) + " objectives, individual 0 has " +
+                  std::to_string(m));
     }
     for (double v : objectives[i])
       if (std::isnan(v)) throw Error("NSGA-II: individual " + std::to_string(i) + " has a NaN objective");
@@ -83,7 +84,8 @@ std::vector<double> crowdingDistances(const Objectives& objectives, const std::v
   for (std::size_t k = 0; k < m; ++k) {
     std::iota(order.begin(), order.end(), std::size_t{0});
     auto value = [&](std::size_t i) { return objectives[static_cast<std::size_t>(front[i])][k]; };
-    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return value(a) < value(b); });
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t a, std::size_t b) { return value(a) < value(b); });
     const double lo = value(order.front()), hi = value(order.back());
     if (!(hi > lo)) continue;  // constant on this front: no information
     distance[order.front()] = kInf;

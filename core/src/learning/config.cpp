@@ -33,9 +33,14 @@ std::vector<float> floatsFrom(const JsonCursor& c, std::string_view key) {
 }  // namespace
 
 Json toJson(const LearningConfig& c) {
-  return Json{{"enabled", c.enabled},   {"episodes", c.episodes}, {"episodeSeconds", c.episodeSeconds},
-              {"alpha", c.alpha},       {"beta", c.beta},         {"reward", c.reward},
-              {"writeBack", c.writeBack}, {"recordMotorSteps", c.recordMotorSteps}};
+  return Json{{"enabled", c.enabled},
+              {"episodes", c.episodes},
+              {"episodeSeconds", c.episodeSeconds},
+              {"alpha", c.alpha},
+              {"beta", c.beta},
+              {"reward", c.reward},
+              {"writeBack", c.writeBack},
+              {"recordMotorSteps", c.recordMotorSteps}};
 }
 
 LearningConfig learningConfigFromJson(const JsonCursor& c) {
@@ -62,7 +67,8 @@ LearningConfig learningConfigFromJson(const JsonCursor& c) {
     }
   }
   r.writeBack = c.getBool("writeBack", d.writeBack);
-  r.recordMotorSteps = static_cast<int>(c.getIntIn("recordMotorSteps", d.recordMotorSteps, 0, kMaxRecordSteps));
+  r.recordMotorSteps =
+      static_cast<int>(c.getIntIn("recordMotorSteps", d.recordMotorSteps, 0, kMaxRecordSteps));
   return r;
 }
 
@@ -92,8 +98,10 @@ LearningResult learningResultFromJson(const JsonCursor& c) {
   r.motors = static_cast<int>(c.getIntIn("motors", 0, 0, 1'000'000));
   if (r.motors > 0) {
     const auto rows = static_cast<std::size_t>(r.motors);
-    if (r.firstEpisodeMotors.size() % rows != 0) c["firstEpisodeMotors"].fail("length is not a multiple of motors");
-    if (r.lastEpisodeMotors.size() % rows != 0) c["lastEpisodeMotors"].fail("length is not a multiple of motors");
+    if (r.firstEpisodeMotors.size() % rows != 0)
+      c["firstEpisodeMotors"].fail("length is not a multiple of motors");
+    if (r.lastEpisodeMotors.size() % rows != 0)
+      c["lastEpisodeMotors"].fail("length is not a multiple of motors");
   }
   if (c.has("learned")) r.learned = brain::brainFromJson(c["learned"]);
   r.valid = c.getBool("valid", true);

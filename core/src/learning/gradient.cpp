@@ -11,12 +11,15 @@ namespace recolab::learning {
 namespace {
 
 // dy/dx of y = 1/(1+exp(-g(x-b))), written with the output itself (Eq. 5.9).
-double sigmoidSlope(double y, double gain) { return gain * y * (1.0 - y); }
+double sigmoidSlope(double y, double gain) {
+  return gain * y * (1.0 - y);
+}
 
 }  // namespace
 
 PolicyGradient::PolicyGradient(const brain::Network& net)
-    : model_(net.kind() == brain::BrainKind::FeedForward ? ScoreModel::Backprop : ScoreModel::SimplifiedError),
+    : model_(net.kind() == brain::BrainKind::FeedForward ? ScoreModel::Backprop
+                                                         : ScoreModel::SimplifiedError),
       nIn_(net.inputCount()),
       nHidden_(net.hiddenCount()),
       nOut_(net.outputCount()) {
@@ -60,7 +63,8 @@ void PolicyGradient::beforeStep(const brain::Network& net, std::span<const doubl
   // A recurrent step reads the previous states, with this step's inputs in the input slots.
   const Eigen::VectorXd& y = net.activations();
   for (int i = 0; i < net.size(); ++i) sources_[i] = y[i];
-  for (int i = 0; i < nIn_; ++i) sources_[i] = i < static_cast<int>(inputs.size()) ? inputs[static_cast<std::size_t>(i)] : 0.0;
+  for (int i = 0; i < nIn_; ++i)
+    sources_[i] = i < static_cast<int>(inputs.size()) ? inputs[static_cast<std::size_t>(i)] : 0.0;
 }
 
 void PolicyGradient::compute(const brain::Network& net, Eigen::VectorXd& score) {

@@ -29,13 +29,13 @@ void OlpomdpLearner::beginEpisode() {
 
 void OlpomdpLearner::act(std::span<const double> inputs, double t, std::span<double> outputs) {
   gradient_.beforeStep(net_, inputs);
-  net_.step(inputs, t, outputs);      // line 10: u_t = π(θ, y_t)
-  gradient_.compute(net_, score_);    // ∇π/π at (θ, y_t), used by line 12
+  net_.step(inputs, t, outputs);    // line 10: u_t = π(θ, y_t)
+  gradient_.compute(net_, score_);  // ∇π/π at (θ, y_t), used by line 12
 }
 
 bool OlpomdpLearner::reinforce(double reward) {
-  z_ = beta_ * z_ + score_;                  // line 12 (coefficient-wise, in place)
-  next_ = theta_ + (alpha_ * reward) * z_;   // line 13
+  z_ = beta_ * z_ + score_;                 // line 12 (coefficient-wise, in place)
+  next_ = theta_ + (alpha_ * reward) * z_;  // line 13
   if (!next_.allFinite()) return false;
   theta_.swap(next_);  // swaps storage, no copy or allocation
   gradient_.writeTheta(theta_, net_);
@@ -56,8 +56,9 @@ brain::BrainGenome OlpomdpLearner::learnedBrain() const {
 // ---------------------------------------------------------------------------------------------------------
 // LearningSession
 
-LearningSession::LearningSession(sim::Simulation& sim, const brain::BrainGenome& brain, const body::Body* body,
-                                 const arena::Goal& goal, const LearningConfig& config, std::uint64_t seed)
+LearningSession::LearningSession(sim::Simulation& sim, const brain::BrainGenome& brain,
+                                 const body::Body* body, const arena::Goal& goal,
+                                 const LearningConfig& config, std::uint64_t seed)
     : sim_(sim), learner_(brain, config.alpha, config.beta), seed_(seed) {
   const brain::Network& net = learner_.network();
   if (net.inputCount() != sim.inputCount() || net.outputCount() != sim.motorCount()) {
@@ -89,7 +90,7 @@ void LearningSession::beginEpisode(int episode) {
   sim_.reset(episodeSeed(seed_, episode));  // line 4: initial state, simulator initialised with the robot
   learner_.beginEpisode();                  // line 7 (θ carries over: line 6)
   reward_->begin(sim_);
-  thetaAtStart_ = learner_.theta();         // same size every episode: no allocation
+  thetaAtStart_ = learner_.theta();  // same size every episode: no allocation
   stepIndex_ = 0;
   recordedRows_ = 0;
   episodeReward_ = 0.0;
@@ -129,8 +130,8 @@ double LearningSession::finishEpisode() {
 
 void LearningSession::fail(const std::string& why) {
   valid_ = false;
-  invalidReason_ = "learning episode " + std::to_string(episode_ + 1) + ", step " + std::to_string(stepIndex_ + 1) +
-                   ": " + why;
+  invalidReason_ = "learning episode " + std::to_string(episode_ + 1) + ", step " +
+                   std::to_string(stepIndex_ + 1) + ": " + why;
   learner_.setTheta(thetaAtStart_);  // keep the last complete episode's weights
 }
 
@@ -182,8 +183,8 @@ LearningResult learnImpl(sim::Simulation& sim, const brain::BrainGenome& brain, 
     if (!session.valid()) {
       result.valid = false;
       result.invalidReason = session.invalidReason();
-      break;  // a diverged middle episode was not recorded; a diverged first or last one is, up to the failure
-
+      break;  // a diverged middle episode was not recorded; a diverged first or last one is, up to the
+              // failure
     }
     result.episodeRewards.push_back(static_cast<float>(total));
   }
@@ -228,7 +229,8 @@ double meanLastRewards(const LearningResult& r, int window) {
   const std::size_t n = std::min(r.episodeRewards.size(), static_cast<std::size_t>(std::max(window, 0)));
   if (n == 0) return 0.0;
   double s = 0.0;
-  for (std::size_t i = r.episodeRewards.size() - n; i < r.episodeRewards.size(); ++i) s += r.episodeRewards[i];
+  for (std::size_t i = r.episodeRewards.size() - n; i < r.episodeRewards.size(); ++i)
+    s += r.episodeRewards[i];
   return s / static_cast<double>(n);
 }
 

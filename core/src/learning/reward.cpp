@@ -32,7 +32,8 @@ std::map<std::string, RewardInfo> builtinRewards() {
     init.emplace(name, std::move(info));
   };
   add({"euclid", "r = -(distance from the core to the goal), m (Eq. 5.23)", detail::makeEuclidReward});
-  add({"steer", "0 / -1 / -10 when the turn needed to face the goal is < 10 / <= 45 / > 45 degrees (Eq. 5.24)",
+  add({"steer",
+       "0 / -1 / -10 when the turn needed to face the goal is < 10 / <= 45 / > 45 degrees (Eq. 5.24)",
        [](const RewardContext& c) { return detail::makeSteerReward(c); }});
   add({"sensor",
        "as steer, for the angle between the direction of motion and the closest IR sensor (Eq. 5.25; "
@@ -70,7 +71,8 @@ std::vector<IrSensorDirection> irSensorDirections(const body::Body& body) {
     if (part.node->type != body::PartType::IrSensor) continue;
     // The sensor looks along +x of its sensor frame; the core's frame is the robot frame.
     const Eigen::Vector3d look = (part.pose * part.geometry.sensorFrame).linear().col(0);
-    out.push_back({part.node->id, std::atan2(look.y(), look.x()), std::atan2(look.z(), std::hypot(look.x(), look.y()))});
+    out.push_back({part.node->id, std::atan2(look.y(), look.x()),
+                   std::atan2(look.z(), std::hypot(look.x(), look.y()))});
   }
   return out;
 }

@@ -24,9 +24,9 @@ namespace recolab::learning::detail {
 
 namespace {
 
-constexpr double kMovingSpeed = 0.01;       // m/s: slower than this counts as standing still
-constexpr double kMaxElevationDeg = 60.0;   // a sensor looking steeper than this has no planar direction
-constexpr double kFrontalDeg = 90.0;        // |azimuth| up to this: a frontal sensor
+constexpr double kMovingSpeed = 0.01;      // m/s: slower than this counts as standing still
+constexpr double kMaxElevationDeg = 60.0;  // a sensor looking steeper than this has no planar direction
+constexpr double kFrontalDeg = 90.0;       // |azimuth| up to this: a frontal sensor
 constexpr double kDegToRad = std::numbers::pi / 180.0;
 
 class SensorReward final : public Reward {
@@ -67,7 +67,8 @@ class SensorReward final : public Reward {
 
 std::unique_ptr<Reward> makeSensorReward(const RewardContext& context) {
   if (!context.bodyKnown)
-    return makeSteerReward(context, "sensor reward needs the robot's body to find its IR sensors; used steer (Eq. 5.24)");
+    return makeSteerReward(
+        context, "sensor reward needs the robot's body to find its IR sensors; used steer (Eq. 5.24)");
   std::vector<double> frontal, all;
   for (const auto& s : context.irSensors) {
     if (std::abs(s.elevation) > kMaxElevationDeg * kDegToRad) continue;
@@ -75,8 +76,9 @@ std::unique_ptr<Reward> makeSensorReward(const RewardContext& context) {
     if (std::abs(s.azimuth) <= kFrontalDeg * kDegToRad) frontal.push_back(s.azimuth);
   }
   if (all.empty()) {
-    const char* why = context.irSensors.empty() ? "the robot has no IR sensor"
-                                                : "no IR sensor of the robot looks within 60 degrees of horizontal";
+    const char* why = context.irSensors.empty()
+                          ? "the robot has no IR sensor"
+                          : "no IR sensor of the robot looks within 60 degrees of horizontal";
     return makeSteerReward(context, std::string(why) + "; sensor reward fell back to steer (Eq. 5.24)");
   }
   return std::make_unique<SensorReward>(frontal.empty() ? all : frontal);

@@ -83,7 +83,8 @@ PlanResult PathPlanner::plan(Cell start, Cell goal) {
       if (g.closed(next)) continue;
       const bool isDiagonal = m[0] != 0 && m[1] != 0;
       // No corner cutting: a diagonal step needs both cells it passes between to be open.
-      if (isDiagonal && (g.closed({here.col + m[0], here.row}) || g.closed({here.col, here.row + m[1]}))) continue;
+      if (isDiagonal && (g.closed({here.col + m[0], here.row}) || g.closed({here.col, here.row + m[1]})))
+        continue;
       const int ni = g.index(next);
       if (done_[ni]) continue;
       const double c = cost_[node.cell] + (isDiagonal ? diagonal : cs);
@@ -111,7 +112,9 @@ PlanResult PathPlanner::plan(Cell start, Cell goal) {
 }
 
 PlanResult planOnArena(const arena::Arena& arena, Point2 start, Point2 goal, const PlanOptions& options) {
-  auto inside = [&](Point2 p) { return std::abs(p.x) <= arena.sizeX / 2.0 && std::abs(p.y) <= arena.sizeY / 2.0; };
+  auto inside = [&](Point2 p) {
+    return std::abs(p.x) <= arena.sizeX / 2.0 && std::abs(p.y) <= arena.sizeY / 2.0;
+  };
   PlanResult result;
   if (!inside(start)) {
     result.reason = "start " + describe(start) + " lies outside the arena";

@@ -22,7 +22,8 @@ OccupancyGrid::OccupancyGrid(int cols, int rows, double cellSize, double originX
 }
 
 OccupancyGrid OccupancyGrid::fromArena(const arena::Arena& arena, double cellSize, double footprintRadius) {
-  if (!(cellSize > 0.0)) throw Error("planning grid: cell size must be greater than 0, got " + std::to_string(cellSize));
+  if (!(cellSize > 0.0))
+    throw Error("planning grid: cell size must be greater than 0, got " + std::to_string(cellSize));
   if (!(footprintRadius >= 0.0)) {
     throw Error("planning grid: footprint radius must be at least 0, got " + std::to_string(footprintRadius));
   }
@@ -33,8 +34,8 @@ OccupancyGrid OccupancyGrid::fromArena(const arena::Arena& arena, double cellSiz
                 " m in cells of " + std::to_string(cellSize) + " m would need more than " +
                 std::to_string(kMaxCells) + " cells");
   }
-  OccupancyGrid g(std::max(1, static_cast<int>(colsExact)), std::max(1, static_cast<int>(rowsExact)), cellSize,
-                  -arena.sizeX / 2.0, -arena.sizeY / 2.0);
+  OccupancyGrid g(std::max(1, static_cast<int>(colsExact)), std::max(1, static_cast<int>(rowsExact)),
+                  cellSize, -arena.sizeX / 2.0, -arena.sizeY / 2.0);
   // Cells reaching past the arena edge lie (partly) in the wall.
   for (int r = 0; r < g.rows_; ++r) {
     for (int c = 0; c < g.cols_; ++c) {
@@ -115,7 +116,8 @@ OccupancyGrid OccupancyGrid::inflated(double radius, bool edgeIsWall) const {
   if (edgeIsWall) {
     for (int r = 0; r < rows_; ++r) {
       for (int c = 0; c < cols_; ++c) {
-        const double toEdge = std::min({(c + 0.5) * cs, (cols_ - c - 0.5) * cs, (r + 0.5) * cs, (rows_ - r - 0.5) * cs});
+        const double toEdge =
+            std::min({(c + 0.5) * cs, (cols_ - c - 0.5) * cs, (r + 0.5) * cs, (rows_ - r - 0.5) * cs});
         if (toEdge < radius) out.closed_[index({c, r})] = 1;
       }
     }

@@ -29,9 +29,12 @@ constexpr int kRobogenBarParams = 3;
 
 int toRobogenSlot(PartType parentType, int slot) {
   switch (parentType) {
-    case PartType::Core: return kCoreToRobogen[static_cast<std::size_t>(slot)];
-    case PartType::FixedBrick: return slot + kBrickFirstChildFace;
-    default: return kTwoSidedChildSlot;
+    case PartType::Core:
+      return kCoreToRobogen[static_cast<std::size_t>(slot)];
+    case PartType::FixedBrick:
+      return slot + kBrickFirstChildFace;
+    default:
+      return kTwoSidedChildSlot;
   }
 }
 
@@ -46,9 +49,12 @@ std::variant<int, std::string> fromRobogenSlot(PartType parentType, long long s)
     return "core slot " + std::to_string(s) + " out of range (0-3)";
   }
   if (parentType == PartType::FixedBrick) {
-    if (s >= kBrickFirstChildFace && s < kBrickFirstChildFace + 3) return static_cast<int>(s - kBrickFirstChildFace);
-    if (s == 4 || s == 5) return "fixed brick slot " + std::to_string(s) + " is out of the plane (use slots 1-3)";
-    return "fixed brick slot " + std::to_string(s) + " out of range (children use slots 1-3; 0 faces the parent)";
+    if (s >= kBrickFirstChildFace && s < kBrickFirstChildFace + 3)
+      return static_cast<int>(s - kBrickFirstChildFace);
+    if (s == 4 || s == 5)
+      return "fixed brick slot " + std::to_string(s) + " is out of the plane (use slots 1-3)";
+    return "fixed brick slot " + std::to_string(s) +
+           " out of range (children use slots 1-3; 0 faces the parent)";
   }
   if (body::partSpec(parentType).childSlots == 0)
     return std::string(body::partSpec(parentType).robogenType) + " is a leaf and takes no children";
@@ -59,9 +65,12 @@ std::variant<int, std::string> fromRobogenSlot(PartType parentType, long long s)
 
 const char* robogenNeuronType(brain::NeuronType t) {
   switch (t) {
-    case brain::NeuronType::Linear: return "simple";
-    case brain::NeuronType::Sigmoid: return "sigmoid";
-    case brain::NeuronType::Oscillator: return "oscillator";
+    case brain::NeuronType::Linear:
+      return "simple";
+    case brain::NeuronType::Sigmoid:
+      return "sigmoid";
+    case brain::NeuronType::Oscillator:
+      return "oscillator";
   }
   return "sigmoid";
 }
@@ -166,7 +175,8 @@ Robot robotFromRobogenJson(const JsonCursor& cursor) {
     if (auto ev = pc.optional("evolvableParam")) {
       ev->requireArray();
       const std::size_t expected = n.type == PartType::ParametricJoint ? kRobogenBarParams : 0;
-      if (ev->size() != expected && !(n.type == PartType::ParametricJoint && ev->size() == static_cast<std::size_t>(want)))
+      if (ev->size() != expected &&
+          !(n.type == PartType::ParametricJoint && ev->size() == static_cast<std::size_t>(want)))
         ev->fail(typeName + " takes " + std::to_string(expected) + " evolvable parameters, got " +
                  std::to_string(ev->size()));
       for (std::size_t k = 0; k < static_cast<std::size_t>(want); ++k) {
@@ -196,9 +206,11 @@ Robot robotFromRobogenJson(const JsonCursor& cursor) {
       if (d->second == *root) cc["dest"].fail("the core '" + dest + "' cannot be a child (cycle)");
       if (s->second == d->second) cc.fail("part '" + src + "' connected to itself (cycle)");
       ImportedPart& child = parts[d->second];
-      if (child.hasParent) cc["dest"].fail("part '" + dest + "' has two parents (cycle or duplicate connection)");
+      if (child.hasParent)
+        cc["dest"].fail("part '" + dest + "' has two parents (cycle or duplicate connection)");
       const long long destSlot = cc.getInt("destSlot", 0);
-      if (destSlot != 0) cc["destSlot"].fail("a part hangs from its slot 0, got destSlot " + std::to_string(destSlot));
+      if (destSlot != 0)
+        cc["destSlot"].fail("a part hangs from its slot 0, got destSlot " + std::to_string(destSlot));
       const long long srcSlot = cc["srcSlot"].getInt();
       auto mapped = fromRobogenSlot(parts[s->second].node.type, srcSlot);
       if (auto* why = std::get_if<std::string>(&mapped)) cc["srcSlot"].fail(*why);
@@ -224,7 +236,8 @@ Robot robotFromRobogenJson(const JsonCursor& cursor) {
   }
   for (std::size_t i = 0; i < parts.size(); ++i) {
     if (!reached[i])
-      parts[i].cursor.fail("part '" + parts[i].node.id + "' is not connected to the core (missing connection or cycle)");
+      parts[i].cursor.fail("part '" + parts[i].node.id +
+                           "' is not connected to the core (missing connection or cycle)");
   }
   robot.body.root = buildTree(parts, *root);
 
@@ -261,16 +274,25 @@ Robot robotFromRobogenJson(const JsonCursor& cursor) {
         n.id = nc["id"].getString();
         if (!ids.insert(n.id).second) nc["id"].fail("duplicate neuron id '" + n.id + "'");
         const std::string layer = nc["layer"].getString();
-        if (layer == "input") n.layer = brain::Layer::Input;
-        else if (layer == "hidden") n.layer = brain::Layer::Hidden;
-        else if (layer == "output") n.layer = brain::Layer::Output;
-        else nc["layer"].fail("unknown layer '" + layer + "'");
+        if (layer == "input")
+          n.layer = brain::Layer::Input;
+        else if (layer == "hidden")
+          n.layer = brain::Layer::Hidden;
+        else if (layer == "output")
+          n.layer = brain::Layer::Output;
+        else
+          nc["layer"].fail("unknown layer '" + layer + "'");
         const std::string type = nc.getString("type", n.layer == brain::Layer::Input ? "simple" : "sigmoid");
-        if (type == "simple") n.type = brain::NeuronType::Linear;
-        else if (type == "sigmoid") n.type = brain::NeuronType::Sigmoid;
-        else if (type == "oscillator") n.type = brain::NeuronType::Oscillator;
-        else if (type == "ctrnn_sigmoid") nc["type"].fail("CTRNN neurons are not supported (only simple, sigmoid, oscillator)");
-        else nc["type"].fail("unknown neuron type '" + type + "'");
+        if (type == "simple")
+          n.type = brain::NeuronType::Linear;
+        else if (type == "sigmoid")
+          n.type = brain::NeuronType::Sigmoid;
+        else if (type == "oscillator")
+          n.type = brain::NeuronType::Oscillator;
+        else if (type == "ctrnn_sigmoid")
+          nc["type"].fail("CTRNN neurons are not supported (only simple, sigmoid, oscillator)");
+        else
+          nc["type"].fail("unknown neuron type '" + type + "'");
         n.bodyPartId = nc.getString("bodyPartId", "");
         n.ioId = static_cast<int>(nc.getIntIn("ioId", 0, 0, 1000));
         n.bias = nc.getDouble("bias", 0.0);
@@ -279,7 +301,10 @@ Robot robotFromRobogenJson(const JsonCursor& cursor) {
         n.phaseOffset = nc.getDouble("phaseOffset", 0.0);
         if (n.layer != brain::Layer::Hidden && !index.count(n.bodyPartId))
           nc["bodyPartId"].fail("neuron '" + n.id + "' refers to no part '" + n.bodyPartId + "'");
-        (n.layer == brain::Layer::Input ? inputs : n.layer == brain::Layer::Hidden ? hidden : outputs).push_back(n);
+        (n.layer == brain::Layer::Input    ? inputs
+         : n.layer == brain::Layer::Hidden ? hidden
+                                           : outputs)
+            .push_back(n);
       }
     }
     // Canonical order: inputs and outputs in the body's I/O order.
@@ -293,7 +318,8 @@ Robot robotFromRobogenJson(const JsonCursor& cursor) {
     };
     order(inputs, io.inputs);
     order(outputs, io.outputs);
-    for (auto* v : {&inputs, &hidden, &outputs}) robot.brain.neurons.insert(robot.brain.neurons.end(), v->begin(), v->end());
+    for (auto* v : {&inputs, &hidden, &outputs})
+      robot.brain.neurons.insert(robot.brain.neurons.end(), v->begin(), v->end());
     if (auto cs = brainC->optional("connection")) {
       cs->requireArray();
       for (std::size_t i = 0; i < cs->size(); ++i) {

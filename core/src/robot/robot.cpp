@@ -21,7 +21,10 @@ std::uint64_t getId(const JsonCursor& c) {
 }  // namespace
 
 Json provenanceToJson(const Provenance& p) {
-  return {{"id", p.id}, {"parents", p.parents}, {"generation", p.generation}, {"operators", p.operators},
+  return {{"id", p.id},
+          {"parents", p.parents},
+          {"generation", p.generation},
+          {"operators", p.operators},
           {"origin", p.origin}};
 }
 
@@ -69,10 +72,12 @@ Json toJson(const Robot& robot) {
 Robot robotFromJson(const JsonCursor& cursor) {
   cursor.requireObject();
   if (auto f = cursor.optional("format")) {
-    if (f->getString() != kFormat) f->fail("expected \"" + std::string(kFormat) + "\", got \"" + f->getString() + "\"");
+    if (f->getString() != kFormat)
+      f->fail("expected \"" + std::string(kFormat) + "\", got \"" + f->getString() + "\"");
   }
   if (auto v = cursor.optional("version")) {
-    if (v->getInt() != kVersion) v->fail("unsupported version " + std::to_string(v->getInt()) + " (this build reads 1)");
+    if (v->getInt() != kVersion)
+      v->fail("unsupported version " + std::to_string(v->getInt()) + " (this build reads 1)");
   }
   Robot r;
   r.name = cursor.getString("name", "robot");
@@ -102,12 +107,15 @@ Robot loadRobot(const std::filesystem::path& file) {
   if (!j.contains("recolab")) {
     r.name = file.stem().string();
     const std::string suffix = ".robogen";
-    if (r.name.size() > suffix.size() && r.name.ends_with(suffix)) r.name.resize(r.name.size() - suffix.size());
+    if (r.name.size() > suffix.size() && r.name.ends_with(suffix))
+      r.name.resize(r.name.size() - suffix.size());
   }
   return r;
 }
 
-void saveRobot(const std::filesystem::path& file, const Robot& robot) { writeJsonFile(file, toJson(robot)); }
+void saveRobot(const std::filesystem::path& file, const Robot& robot) {
+  writeJsonFile(file, toJson(robot));
+}
 
 void saveRobogenRobot(const std::filesystem::path& file, const Robot& robot) {
   writeJsonFile(file, toRobogenJson(robot));

@@ -37,7 +37,8 @@ EvaluationOutcome runEpisode(Simulation& sim, const brain::BrainGenome& brain, c
     std::vector<double> inputs;
     if (options.recordSamples) inputs.assign(sim.sensors().begin(), sim.sensors().end());
     const bool ok = sim.stepControl();
-    if (options.recordSamples) outcome.recording.samples.push_back({sim.time(), sim.corePose(), std::move(inputs), outputs});
+    if (options.recordSamples)
+      outcome.recording.samples.push_back({sim.time(), sim.corePose(), std::move(inputs), outputs});
     if (options.recordFrames) {
       outcome.recording.frames.emplace_back();
       sim.linkPoses(outcome.recording.frames.back());

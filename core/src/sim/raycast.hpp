@@ -20,7 +20,8 @@ struct RayBox {
 
 /// Distance from `origin` along the unit direction `dir` to the first point of `box` within `maxDist`
 /// (0 if the origin is inside), or kNoHit.
-inline double rayBox(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double maxDist, const RayBox& box) {
+inline double rayBox(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double maxDist,
+                     const RayBox& box) {
   const Eigen::Vector3d o = box.axes.transpose() * (origin - box.center);
   const Eigen::Vector3d d = box.axes.transpose() * dir;
   double tmin = 0.0, tmax = maxDist;

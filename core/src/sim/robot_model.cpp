@@ -24,7 +24,9 @@ using Eigen::Vector3d;
 // would otherwise have a near-singular inertia that Bullet integrates badly.
 constexpr double kMinInertiaRatio = 1e-3;
 
-bool finite(const Vector3d& v) { return v.allFinite(); }
+bool finite(const Vector3d& v) {
+  return v.allFinite();
+}
 
 // A box in the robot frame.
 struct RobotBox {
@@ -63,11 +65,13 @@ void massProperties(const std::vector<RobotBox>& boxes, ModelBody& out) {
   Matrix3d inertia = Matrix3d::Zero();
   for (const auto& b : boxes) {
     const Vector3d h = b.halfExtents;
-    const Vector3d local{b.mass / 3.0 * (h.y() * h.y() + h.z() * h.z()), b.mass / 3.0 * (h.x() * h.x() + h.z() * h.z()),
+    const Vector3d local{b.mass / 3.0 * (h.y() * h.y() + h.z() * h.z()),
+                         b.mass / 3.0 * (h.x() * h.x() + h.z() * h.z()),
                          b.mass / 3.0 * (h.x() * h.x() + h.y() * h.y())};
     const Matrix3d r = b.pose.linear();
     const Vector3d d = b.pose.translation() - com;
-    inertia += r * local.asDiagonal() * r.transpose() + b.mass * (d.squaredNorm() * Matrix3d::Identity() - d * d.transpose());
+    inertia += r * local.asDiagonal() * r.transpose() +
+               b.mass * (d.squaredNorm() * Matrix3d::Identity() - d * d.transpose());
   }
   Eigen::SelfAdjointEigenSolver<Matrix3d> eig(inertia);
   Matrix3d axes = eig.eigenvectors();
@@ -114,9 +118,10 @@ RobotModel buildRobotModel(const body::Body& body) {
     const auto& g = part.geometry;
     const std::string& id = part.node->id;
     const int self = part.index;
-    const int base = part.parentIndex < 0 ? newBody(id)
-                                          : linkBody[static_cast<std::size_t>(part.parentIndex)]
-                                                    [static_cast<std::size_t>(part.parentLink)];
+    const int base =
+        part.parentIndex < 0
+            ? newBody(id)
+            : linkBody[static_cast<std::size_t>(part.parentIndex)][static_cast<std::size_t>(part.parentLink)];
     auto& links = linkBody[static_cast<std::size_t>(self)];
     links.push_back(base);
     if (g.hasJoint) {
@@ -137,8 +142,8 @@ RobotModel buildRobotModel(const body::Body& body) {
         rb.halfExtents = b.halfExtents;
         rb.mass = b.mass;
         rb.part = self;
-        if (!rb.pose.matrix().allFinite() || !finite(rb.halfExtents) || !std::isfinite(rb.mass) || rb.mass < 0 ||
-            rb.halfExtents.minCoeff() <= 0.0)
+        if (!rb.pose.matrix().allFinite() || !finite(rb.halfExtents) || !std::isfinite(rb.mass) ||
+            rb.mass < 0 || rb.halfExtents.minCoeff() <= 0.0)
           throw Error("cannot simulate this robot: part '" + id + "' has non-finite or empty geometry");
         bodyBoxes[static_cast<std::size_t>(links[l])].push_back(rb);
       }
@@ -158,7 +163,8 @@ RobotModel buildRobotModel(const body::Body& body) {
 
   // Frames relative to bodies.
   auto inBody = [&](int bodyIndex, const Isometry3d& robotFrame) {
-    return ModelFrame{bodyIndex, model.bodies[static_cast<std::size_t>(bodyIndex)].pose.inverse() * robotFrame};
+    return ModelFrame{bodyIndex,
+                      model.bodies[static_cast<std::size_t>(bodyIndex)].pose.inverse() * robotFrame};
   };
   for (const auto& j : joints) {
     ModelJoint mj;
@@ -177,8 +183,8 @@ RobotModel buildRobotModel(const body::Body& body) {
       model.links.push_back(inBody(links[std::min(l, links.size() - 1)], part.pose));
     }
     if (body::isSensor(part.node->type)) {
-      model.sensors.push_back(
-          {part.node->type, inBody(links[0], part.pose * part.geometry.sensorFrame), part.node->id, part.index});
+      model.sensors.push_back({part.node->type, inBody(links[0], part.pose * part.geometry.sensorFrame),
+                               part.node->id, part.index});
     }
   }
   model.core = inBody(0, Isometry3d::Identity());

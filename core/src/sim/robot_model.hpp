@@ -15,17 +15,18 @@ namespace recolab::sim::detail {
 /// One collision box in its body's frame.
 struct ModelBox {
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  ///< box centre and axes in the body frame
-  Eigen::Vector3d halfExtents = Eigen::Vector3d::Zero();    ///< m
-  int part = 0;                                             ///< index of the part it belongs to (assembly order)
+  Eigen::Vector3d halfExtents = Eigen::Vector3d::Zero();   ///< m
+  int part = 0;  ///< index of the part it belongs to (assembly order)
 };
 
 /// One rigid body: every link welded together between hinges.
 struct ModelBody {
   std::string label;  ///< id of the first part in it (for error messages)
   std::vector<ModelBox> boxes;
-  double mass = 0.0;                                        ///< kg
-  Eigen::Vector3d inertia = Eigen::Vector3d::Zero();        ///< principal moments, kg·m²
-  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();   ///< body frame (COM, principal axes) in the robot frame
+  double mass = 0.0;                                  ///< kg
+  Eigen::Vector3d inertia = Eigen::Vector3d::Zero();  ///< principal moments, kg·m²
+  Eigen::Isometry3d pose =
+      Eigen::Isometry3d::Identity();  ///< body frame (COM, principal axes) in the robot frame
 };
 
 /// A hinge between two bodies. Both frames coincide in the assembled robot (joint angle 0); their +z is the
@@ -33,7 +34,7 @@ struct ModelBody {
 struct ModelJoint {
   int bodyA = 0, bodyB = 0;  ///< parent side, child side
   Eigen::Isometry3d frameA = Eigen::Isometry3d::Identity(), frameB = Eigen::Isometry3d::Identity();
-  bool active = false;       ///< servo-driven (else free)
+  bool active = false;  ///< servo-driven (else free)
   std::string partId;
 };
 
@@ -47,18 +48,18 @@ struct ModelSensor {
   body::PartType type = body::PartType::IrSensor;
   ModelFrame frame;  ///< +x is the look direction
   std::string partId;
-  int part = 0;      ///< assembly index of the sensor part (its own boxes never occlude it)
+  int part = 0;  ///< assembly index of the sensor part (its own boxes never occlude it)
 };
 
 struct RobotModel {
-  std::vector<ModelBody> bodies;    ///< bodies[0] holds the core
-  std::vector<ModelJoint> joints;   ///< in part pre-order
-  std::vector<int> motorJoints;     ///< joint index of each motor output (IoLayout order)
-  std::vector<ModelFrame> links;    ///< every link of every part, in assembly order (part, link)
-  std::vector<ModelSensor> sensors; ///< IoLayout order
-  ModelFrame core;                  ///< the core part's frame (IMU)
-  double minZ = 0.0;                ///< lowest point of any box in the robot frame, m
-  double mass = 0.0;                ///< total, kg
+  std::vector<ModelBody> bodies;     ///< bodies[0] holds the core
+  std::vector<ModelJoint> joints;    ///< in part pre-order
+  std::vector<int> motorJoints;      ///< joint index of each motor output (IoLayout order)
+  std::vector<ModelFrame> links;     ///< every link of every part, in assembly order (part, link)
+  std::vector<ModelSensor> sensors;  ///< IoLayout order
+  ModelFrame core;                   ///< the core part's frame (IMU)
+  double minZ = 0.0;                 ///< lowest point of any box in the robot frame, m
+  double mass = 0.0;                 ///< total, kg
 };
 
 /// Builds the model; throws recolab::Error if the body cannot be simulated (bad tree, non-finite parameter

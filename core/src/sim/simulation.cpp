@@ -1,5 +1,6 @@
 // The Bullet world behind Simulation. Layout of one step (stepPhysics):
-//   servo commands -> btDiscreteDynamicsWorld::stepSimulation (one fixed step) -> sensors -> divergence check.
+//   servo commands -> btDiscreteDynamicsWorld::stepSimulation (one fixed step) -> sensors -> divergence
+//   check.
 // Design choices (measured, see docs/performance-sim.md):
 // - one btRigidBody per group of rigidly connected links (btCompoundShape of boxes, no dynamic AABB tree:
 //   the tree's traversal allocates a stack on every query and our compounds have few children);
@@ -19,26 +20,26 @@
 #include <numbers>
 #include <sstream>
 
+#include "raycast.hpp"
 #include "recolab/body/parts.hpp"
 #include "recolab/common/error.hpp"
 #include "recolab/common/rng.hpp"
-#include "raycast.hpp"
 #include "robot_model.hpp"
 
 namespace recolab::sim {
 
 namespace {
 
+using detail::RobotModel;
 using Eigen::Isometry3d;
 using Eigen::Vector3d;
-using detail::RobotModel;
 
 constexpr double kDegToRad = std::numbers::pi / 180.0;
 constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 
 // Sensor models (SPEC §9, RoboGen's src/model/sensors).
-constexpr double kIrRange = 0.255;                 // m
-constexpr double kLightSlope = 0.26530016;         // 1/deg, angular factor 1/(1+exp(slope·deg − offset))
+constexpr double kIrRange = 0.255;          // m
+constexpr double kLightSlope = 0.26530016;  // 1/deg, angular factor 1/(1+exp(slope·deg − offset))
 constexpr double kLightOffset = 4.80599073;
 constexpr double kLightDistanceScale = 0.15634027;  // m², distance factor min(1, scale/d²)
 // RoboGen declares a 15° half-aperture but its update() accepts any light within 42° of the sensor axis and
@@ -59,9 +60,10 @@ btVector3 bt(const Vector3d& v) {
 }
 btTransform bt(const Isometry3d& t) {
   const Eigen::Matrix3d& r = t.linear();
-  btMatrix3x3 m(static_cast<btScalar>(r(0, 0)), static_cast<btScalar>(r(0, 1)), static_cast<btScalar>(r(0, 2)),
-                static_cast<btScalar>(r(1, 0)), static_cast<btScalar>(r(1, 1)), static_cast<btScalar>(r(1, 2)),
-                static_cast<btScalar>(r(2, 0)), static_cast<btScalar>(r(2, 1)), static_cast<btScalar>(r(2, 2)));
+  btMatrix3x3 m(
+      static_cast<btScalar>(r(0, 0)), static_cast<btScalar>(r(0, 1)), static_cast<btScalar>(r(0, 2)),
+      static_cast<btScalar>(r(1, 0)), static_cast<btScalar>(r(1, 1)), static_cast<btScalar>(r(1, 2)),
+      static_cast<btScalar>(r(2, 0)), static_cast<btScalar>(r(2, 1)), static_cast<btScalar>(r(2, 2)));
   return btTransform(m, bt(Vector3d(t.translation())));
 }
 
@@ -75,7 +77,9 @@ Isometry3d eigen(const btTransform& t) {
   return out;
 }
 
-bool finite(const btVector3& v) { return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z()); }
+bool finite(const btVector3& v) {
+  return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z());
+}
 
 }  // namespace
 
@@ -94,14 +98,14 @@ struct Simulation::Impl {
   std::unique_ptr<btDiscreteDynamicsWorld> world;
   std::vector<std::unique_ptr<btCollisionShape>> shapes;
   std::vector<std::unique_ptr<btRigidBody>> statics;
-  std::vector<std::unique_ptr<btRigidBody>> bodies;  // robot bodies, model order
+  std::vector<std::unique_ptr<btRigidBody>> bodies;        // robot bodies, model order
   std::vector<std::unique_ptr<btHingeConstraint>> hinges;  // model joint order
   std::vector<btTransform> startTransforms;
 
   // Per-episode state.
   Rng rng{1};
-  std::vector<double> targets;     // rad, per motor
-  std::vector<double> sensors;     // IoLayout order
+  std::vector<double> targets;  // rad, per motor
+  std::vector<double> sensors;  // IoLayout order
   btVector3 prevCoreVelocity{0, 0, 0};
   std::uint64_t episodeSteps = 0;
   std::uint64_t totalSteps = 0;
@@ -188,8 +192,8 @@ struct Simulation::Impl {
     }
     for (const auto& j : model.joints) {
       auto hinge = std::make_unique<btHingeConstraint>(*bodies[static_cast<std::size_t>(j.bodyA)],
-                                                       *bodies[static_cast<std::size_t>(j.bodyB)], bt(j.frameA),
-                                                       bt(j.frameB), false);
+                                                       *bodies[static_cast<std::size_t>(j.bodyB)],
+                                                       bt(j.frameA), bt(j.frameB), false);
       world->addConstraint(hinge.get(), /*disableCollisionsBetweenLinkedBodies=*/true);
       hinges.push_back(std::move(hinge));
     }
@@ -261,7 +265,8 @@ struct Simulation::Impl {
     const btVector3 accel = measure ? (v - prevCoreVelocity) / static_cast<btScalar>(dt) : btVector3(0, 0, 0);
     prevCoreVelocity = v;
     // Specific force: what an accelerometer feels (acceleration minus gravity), in the core's frame.
-    const btVector3 f = coreWorld.getBasis().transpose() * (accel + btVector3(0, 0, static_cast<btScalar>(config.gravity)));
+    const btVector3 f =
+        coreWorld.getBasis().transpose() * (accel + btVector3(0, 0, static_cast<btScalar>(config.gravity)));
     const btVector3 w = coreWorld.getBasis().transpose() * core.getAngularVelocity();
     sensors[0] = f.x();
     sensors[1] = f.y();
@@ -275,7 +280,8 @@ struct Simulation::Impl {
     for (std::size_t i = 0; i < model.sensors.size(); ++i) {
       const auto& s = model.sensors[i];
       const Isometry3d frame = bodyPoses[static_cast<std::size_t>(s.frame.body)] * s.frame.inBody;
-      sensors[body::kImuInputs + i] = s.type == body::PartType::IrSensor ? readIr(frame) : readLight(frame, s.part);
+      sensors[body::kImuInputs + i] =
+          s.type == body::PartType::IrSensor ? readIr(frame) : readLight(frame, s.part);
     }
     if (config.noise.sensorSigma > 0) {
       for (double& x : sensors) x += rng.normal(0.0, config.noise.sensorSigma);
@@ -313,8 +319,8 @@ struct Simulation::Impl {
       const btVector3 b = h.getRigidBodyB().getWorldTransform() * h.getBFrame().getOrigin();
       const double sep2 = (a - b).length2();
       if (!(sep2 <= maxSep2)) {
-        fail("hinge '" + model.joints[j].partId + "': its two sides separated by " + std::to_string(std::sqrt(sep2)) +
-             " m (limit " + std::to_string(config.maxSeparation) + " m)");
+        fail("hinge '" + model.joints[j].partId + "': its two sides separated by " +
+             std::to_string(std::sqrt(sep2)) + " m (limit " + std::to_string(config.maxSeparation) + " m)");
         return;
       }
     }
@@ -410,11 +416,21 @@ void Simulation::reset(std::uint64_t seed) {
   s.updateSensors(false);
 }
 
-int Simulation::inputCount() const { return static_cast<int>(impl_->sensors.size()); }
-int Simulation::motorCount() const { return static_cast<int>(impl_->targets.size()); }
-int Simulation::bodyCount() const { return static_cast<int>(impl_->bodies.size()); }
-const SimConfig& Simulation::config() const { return impl_->config; }
-std::span<const double> Simulation::sensors() const { return impl_->sensors; }
+int Simulation::inputCount() const {
+  return static_cast<int>(impl_->sensors.size());
+}
+int Simulation::motorCount() const {
+  return static_cast<int>(impl_->targets.size());
+}
+int Simulation::bodyCount() const {
+  return static_cast<int>(impl_->bodies.size());
+}
+const SimConfig& Simulation::config() const {
+  return impl_->config;
+}
+std::span<const double> Simulation::sensors() const {
+  return impl_->sensors;
+}
 
 void Simulation::setMotorTargets(std::span<const double> outputs) {
   Impl& s = *impl_;
@@ -459,7 +475,9 @@ bool Simulation::stepControl() {
   return true;
 }
 
-double Simulation::time() const { return static_cast<double>(impl_->episodeSteps) * impl_->dt; }
+double Simulation::time() const {
+  return static_cast<double>(impl_->episodeSteps) * impl_->dt;
+}
 
 CorePose Simulation::corePose() const {
   const Impl& s = *impl_;
@@ -468,13 +486,18 @@ CorePose Simulation::corePose() const {
   return {t.getOrigin().x(), t.getOrigin().y(), t.getOrigin().z(), std::atan2(r[1][0], r[0][0])};
 }
 
-bool Simulation::valid() const { return impl_->valid; }
-const std::string& Simulation::invalidReason() const { return impl_->invalidReason; }
+bool Simulation::valid() const {
+  return impl_->valid;
+}
+const std::string& Simulation::invalidReason() const {
+  return impl_->invalidReason;
+}
 
 std::vector<double> Simulation::jointAngles() const {
   std::vector<double> out;
   out.reserve(impl_->targets.size());
-  for (int j : impl_->model.motorJoints) out.push_back(impl_->hinges[static_cast<std::size_t>(j)]->getHingeAngle());
+  for (int j : impl_->model.motorJoints)
+    out.push_back(impl_->hinges[static_cast<std::size_t>(j)]->getHingeAngle());
   return out;
 }
 
@@ -484,11 +507,13 @@ void Simulation::linkPoses(std::vector<LinkPose>& out) const {
     const btTransform t = s.framePose(s.model.links[i], s.linkInBody[i]);
     const btQuaternion q = t.getRotation();
     out.push_back({static_cast<float>(t.getOrigin().x()), static_cast<float>(t.getOrigin().y()),
-                   static_cast<float>(t.getOrigin().z()), static_cast<float>(q.w()), static_cast<float>(q.x()),
-                   static_cast<float>(q.y()), static_cast<float>(q.z())});
+                   static_cast<float>(t.getOrigin().z()), static_cast<float>(q.w()),
+                   static_cast<float>(q.x()), static_cast<float>(q.y()), static_cast<float>(q.z())});
   }
 }
 
-std::uint64_t Simulation::physicsSteps() const { return impl_->totalSteps; }
+std::uint64_t Simulation::physicsSteps() const {
+  return impl_->totalSteps;
+}
 
 }  // namespace recolab::sim

@@ -76,7 +76,8 @@ TEST(Arena, ErrorsNameTheField) {
             "test.json: /goals/0: goal 'A' lies outside the arena");
   EXPECT_EQ(errorOf(R"({"goals": [{"name": "A", "x": 1, "y": 0}, {"name": "A", "x": 0, "y": 1}]})"),
             "test.json: /goals/1/name: duplicate goal name 'A'");
-  EXPECT_EQ(errorOf(R"({"floor": {"friction": -1}})"), "test.json: /floor/friction: must be in [0, 100], got -1");
+  EXPECT_EQ(errorOf(R"({"floor": {"friction": -1}})"),
+            "test.json: /floor/friction: must be in [0, 100], got -1");
 }
 
 TEST(Arena, SyntaxErrorsGiveLineAndColumn) {

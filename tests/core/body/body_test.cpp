@@ -91,8 +91,9 @@ TEST(Body, MalformedJsonNamesTheField) {
             "robot.json: /body/children/0/type: unknown part type 'wheel'");
   EXPECT_EQ(parseError(R"({"id":"Core","type":"core","children":[{"id":"C2","type":"core"}]})"),
             "robot.json: /body/children/0/type: second core: a body has exactly one core");
-  EXPECT_EQ(parseError(R"({"id":"Core","type":"core","children":[{"id":"A","type":"active_hinge","slot":4}]})"),
-            "robot.json: /body/children/0/slot: slot 4 out of range: core 'Core' has 4 child slots");
+  EXPECT_EQ(
+      parseError(R"({"id":"Core","type":"core","children":[{"id":"A","type":"active_hinge","slot":4}]})"),
+      "robot.json: /body/children/0/slot: slot 4 out of range: core 'Core' has 4 child slots");
   EXPECT_EQ(parseError(R"({"id":"Core","type":"core","children":[{"id":"A","type":"fixed_brick","slot":0},
                           {"id":"A","type":"fixed_brick","slot":1}]})"),
             "robot.json: /body/children/1/id: duplicate part id 'A'");
@@ -101,18 +102,25 @@ TEST(Body, MalformedJsonNamesTheField) {
             "robot.json: /body/children/1: slot 0 of 'Core' is already taken");
   EXPECT_EQ(parseError(R"({"id":"Core","type":"core","orientation":"up"})"),
             "robot.json: /body/orientation: expected an integer, got string");
-  EXPECT_EQ(parseError(R"({"id":"Core","type":"core","children":[{"id":"A","type":"fixed_brick","orientation":4}]})"),
-            "robot.json: /body/children/0/orientation: must be in [0, 3], got 4");
-  EXPECT_EQ(parseError(R"({"id":"Core","type":"core","children":[{"id":"J","type":"parametric_joint","params":[0.5]}]})"),
-            "robot.json: /body/children/0/params: parametric_joint takes 2 parameters, got 1");
-  EXPECT_EQ(parseError(R"({"id":"Core","type":"core","children":[{"id":"J","type":"parametric_joint","params":[0.5,2]}]})"),
-            "robot.json: /body/children/0/params/1: parameter must be in [0, 1], got 2.000000");
+  EXPECT_EQ(
+      parseError(
+          R"({"id":"Core","type":"core","children":[{"id":"A","type":"fixed_brick","orientation":4}]})"),
+      "robot.json: /body/children/0/orientation: must be in [0, 3], got 4");
+  EXPECT_EQ(
+      parseError(
+          R"({"id":"Core","type":"core","children":[{"id":"J","type":"parametric_joint","params":[0.5]}]})"),
+      "robot.json: /body/children/0/params: parametric_joint takes 2 parameters, got 1");
+  EXPECT_EQ(
+      parseError(
+          R"({"id":"Core","type":"core","children":[{"id":"J","type":"parametric_joint","params":[0.5,2]}]})"),
+      "robot.json: /body/children/0/params/1: parameter must be in [0, 1], got 2.000000");
   EXPECT_EQ(parseError(R"({"id":"B","type":"fixed_brick"})"),
             "robot.json: /body/type: the root part must be a core, got 'fixed_brick'");
   EXPECT_EQ(parseError(R"({"type":"core"})"), "robot.json: /body: missing field 'id'");
-  EXPECT_EQ(parseError(R"({"id":"Core","type":"core","children":[{"id":"L","type":"light_sensor","children":[
+  EXPECT_EQ(
+      parseError(R"({"id":"Core","type":"core","children":[{"id":"L","type":"light_sensor","children":[
                           {"id":"X","type":"fixed_brick"}]}]})"),
-            "robot.json: /body/children/0/children/0: slot 0 out of range: light_sensor 'L' has 0 child slots");
+      "robot.json: /body/children/0/children/0: slot 0 out of range: light_sensor 'L' has 0 child slots");
 }
 
 TEST(Body, TruncatedJsonGivesLineAndColumn) {

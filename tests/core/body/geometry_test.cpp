@@ -17,14 +17,15 @@ namespace {
 using Eigen::Vector3d;
 using test::kTight;
 
-BodyNode node(std::string id, PartType type, int slot, std::vector<BodyNode> children = {}, int orientation = 0,
-              std::vector<double> params = {}) {
+BodyNode node(std::string id, PartType type, int slot, std::vector<BodyNode> children = {},
+              int orientation = 0, std::vector<double> params = {}) {
   BodyNode n;
   n.id = std::move(id);
   n.type = type;
   n.parentSlot = slot;
   n.orientation = orientation;
-  n.params = params.empty() ? std::vector<double>(static_cast<std::size_t>(partSpec(type).paramCount), 0.5) : params;
+  n.params =
+      params.empty() ? std::vector<double>(static_cast<std::size_t>(partSpec(type).paramCount), 0.5) : params;
   n.children = std::move(children);
   return n;
 }
@@ -130,8 +131,9 @@ TEST(Geometry, ParametricBarLengthAndTilt) {
 TEST(Geometry, TwoBricksOnTopOfEachOtherOverlap) {
   // A ring: core -> B0 (+x) -> B1 (its +y) -> B2 (its +y, i.e. world -x): B2 lands where a brick on the
   // core's slot 1 already is.
-  Body ring = withChildren({node("B0", PartType::FixedBrick, 0,
-                                 {node("B1", PartType::FixedBrick, 1, {node("B2", PartType::FixedBrick, 1)})})});
+  Body ring =
+      withChildren({node("B0", PartType::FixedBrick, 0,
+                         {node("B1", PartType::FixedBrick, 1, {node("B2", PartType::FixedBrick, 1)})})});
   Assembly a = assemble(ring);
   expectNear(placedBox(a.parts[3], a.parts[3].geometry.links[0].boxes[0]).center, {0, 0.041, 0});
   EXPECT_FALSE(findOverlap(a).has_value());
@@ -141,9 +143,10 @@ TEST(Geometry, TwoBricksOnTopOfEachOtherOverlap) {
   EXPECT_NE(r->find("'B2'"), std::string::npos) << *r;
   EXPECT_NE(r->find("'X'"), std::string::npos) << *r;
   // Closing the ring one more step lands a brick on the core itself.
-  Body closed = withChildren({node("B0", PartType::FixedBrick, 0,
-                                   {node("B1", PartType::FixedBrick, 1,
-                                         {node("B2", PartType::FixedBrick, 1, {node("B3", PartType::FixedBrick, 1)})})})});
+  Body closed = withChildren(
+      {node("B0", PartType::FixedBrick, 0,
+            {node("B1", PartType::FixedBrick, 1,
+                  {node("B2", PartType::FixedBrick, 1, {node("B3", PartType::FixedBrick, 1)})})})});
   r = findOverlap(assemble(closed));
   ASSERT_TRUE(r.has_value());
   EXPECT_NE(r->find("'Core'"), std::string::npos) << *r;
@@ -213,7 +216,8 @@ TEST(Geometry, SatAgreesWithPointSampling) {
               Eigen::AngleAxisd(rng.uniform(0, 6.3), Vector3d::UnitX()))
           .toRotationMatrix();
     };
-    OrientedBox a{Vector3d::Zero(), randomRot(), Vector3d(rng.uniform(0.2, 1), rng.uniform(0.2, 1), rng.uniform(0.2, 1))};
+    OrientedBox a{Vector3d::Zero(), randomRot(),
+                  Vector3d(rng.uniform(0.2, 1), rng.uniform(0.2, 1), rng.uniform(0.2, 1))};
     OrientedBox b{Vector3d(rng.uniform(-2, 2), rng.uniform(-2, 2), rng.uniform(-2, 2)), randomRot(),
                   Vector3d(rng.uniform(0.2, 1), rng.uniform(0.2, 1), rng.uniform(0.2, 1))};
     const bool sat = overlaps(a, b, 0.0);

@@ -17,7 +17,8 @@ namespace {
 
 // Sanitizer builds run the same properties with fewer iterations; RECOLAB_PROPERTY_SCALE overrides.
 int scaled(int n) {
-  if (const char* s = std::getenv("RECOLAB_PROPERTY_SCALE"); s && *s) return std::max(1, static_cast<int>(n * std::atof(s)));
+  if (const char* s = std::getenv("RECOLAB_PROPERTY_SCALE"); s && *s)
+    return std::max(1, static_cast<int>(n * std::atof(s)));
 #if defined(__SANITIZE_ADDRESS__)
   return std::max(1, n / 20);
 #else
@@ -46,11 +47,18 @@ void walk(const BodyNode& n, bool root, Walk& w) {
     if (!(p >= 0.0 && p <= 1.0)) w.problems.push_back("param range of " + n.id);
   int slots = 0;
   switch (n.type) {
-    case PartType::Core: slots = 4; break;
-    case PartType::FixedBrick: slots = 3; break;
+    case PartType::Core:
+      slots = 4;
+      break;
+    case PartType::FixedBrick:
+      slots = 3;
+      break;
     case PartType::LightSensor:
-    case PartType::IrSensor: slots = 0; break;
-    default: slots = 1;
+    case PartType::IrSensor:
+      slots = 0;
+      break;
+    default:
+      slots = 1;
   }
   std::set<int> used;
   for (const auto& c : n.children) {
@@ -134,13 +142,27 @@ TEST(Mutation, EveryOperatorKeepsEveryConstraint) {
       const int which = static_cast<int>(rng.below(8));
       bool ok = false;
       switch (which) {
-        case 0: ok = insertNode(b, rng, lim, {}, 20); break;
-        case 1: ok = removeSubtree(b, rng, lim, 20); break;
-        case 2: ok = duplicateSubtree(b, rng, lim, 20); break;
-        case 3: ok = swapSubtrees(b, rng, lim, 20); break;
-        case 4: ok = removeNode(b, rng, lim, 20); break;
-        case 5: ok = modifyParameters(b, rng, 0.1, lim, 20); break;
-        case 6: ok = !mutateBody(b, rng, all, lim).empty(); break;
+        case 0:
+          ok = insertNode(b, rng, lim, {}, 20);
+          break;
+        case 1:
+          ok = removeSubtree(b, rng, lim, 20);
+          break;
+        case 2:
+          ok = duplicateSubtree(b, rng, lim, 20);
+          break;
+        case 3:
+          ok = swapSubtrees(b, rng, lim, 20);
+          break;
+        case 4:
+          ok = removeNode(b, rng, lim, 20);
+          break;
+        case 5:
+          ok = modifyParameters(b, rng, 0.1, lim, 20);
+          break;
+        case 6:
+          ok = !mutateBody(b, rng, all, lim).empty();
+          break;
         default: {
           Body c = crossoverBodies(b, other, rng, lim, 20);
           ok = !(c == b);

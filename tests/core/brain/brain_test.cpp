@@ -111,7 +111,8 @@ TEST(Brain, AdaptToBodyKeepsSurvivingWeights) {
         EXPECT_EQ(b.connections.size(), (n - in) * n);
       } else {
         EXPECT_EQ(b.count(Layer::Hidden), 6);
-        EXPECT_EQ(b.connections.size(), static_cast<std::size_t>(b.count(Layer::Input) * 5 + 6 * b.count(Layer::Output)));
+        EXPECT_EQ(b.connections.size(),
+                  static_cast<std::size_t>(b.count(Layer::Input) * 5 + 6 * b.count(Layer::Output)));
       }
     }
   }
@@ -197,12 +198,16 @@ TEST(Brain, JsonRoundTripAndErrors) {
             "b.json: /brain/kind: unknown brain kind 'lstm' (expected recurrent or ffn)");
   EXPECT_EQ(error(R"({"neurons":[{"id":"a","layer":"middle"}],"connections":[]})"),
             "b.json: /brain/neurons/0/layer: unknown layer 'middle' (expected input, hidden or output)");
-  EXPECT_EQ(error(R"({"neurons":[{"id":"a","layer":"hidden"},{"id":"a","layer":"hidden"}],"connections":[]})"),
-            "b.json: /brain/neurons/1/id: duplicate neuron id 'a'");
-  EXPECT_EQ(error(R"({"neurons":[{"id":"a","layer":"hidden"}],"connections":[{"src":"a","dest":"b","weight":1}]})"),
-            "b.json: /brain/connections/0/dest: no neuron 'b'");
-  EXPECT_EQ(error(R"({"neurons":[{"id":"a","layer":"hidden"}],"connections":[{"src":"a","dest":"a","weight":"x"}]})"),
-            "b.json: /brain/connections/0/weight: expected a number, got string");
+  EXPECT_EQ(
+      error(R"({"neurons":[{"id":"a","layer":"hidden"},{"id":"a","layer":"hidden"}],"connections":[]})"),
+      "b.json: /brain/neurons/1/id: duplicate neuron id 'a'");
+  EXPECT_EQ(
+      error(R"({"neurons":[{"id":"a","layer":"hidden"}],"connections":[{"src":"a","dest":"b","weight":1}]})"),
+      "b.json: /brain/connections/0/dest: no neuron 'b'");
+  EXPECT_EQ(
+      error(
+          R"({"neurons":[{"id":"a","layer":"hidden"}],"connections":[{"src":"a","dest":"a","weight":"x"}]})"),
+      "b.json: /brain/connections/0/weight: expected a number, got string");
   EXPECT_EQ(error(R"({"neurons":[{"id":"i","layer":"input","bodyPartId":"Core"},{"id":"a","layer":"hidden"}],
                      "connections":[{"src":"a","dest":"i","weight":1}]})"),
             "b.json: /brain: connection a -> i ends at an input neuron");
@@ -224,7 +229,8 @@ TEST(Brain, ChecksCatchMismatchesAndZeroWeights) {
   EXPECT_EQ(checkBrainMatchesBody(fewer, body), "brain has 1 outputs but the body has 2");
   BrainGenome swapped = b;
   std::swap(swapped.neurons[8], swapped.neurons[9]);
-  EXPECT_NE(checkBrainMatchesBody(swapped, body).value_or("").find("brain outputs 0 is 'H2-0'"), std::string::npos);
+  EXPECT_NE(checkBrainMatchesBody(swapped, body).value_or("").find("brain outputs 0 is 'H2-0'"),
+            std::string::npos);
   BrainGenome dupConn = b;
   dupConn.connections.push_back(dupConn.connections.front());
   EXPECT_NE(checkBrain(dupConn).value_or("").find("duplicate connection"), std::string::npos);
@@ -236,7 +242,8 @@ TEST(Brain, ChecksCatchMismatchesAndZeroWeights) {
 
 TEST(Brain, SameSeedSameBrain) {
   Rng a(77), b(77);
-  EXPECT_EQ(randomBrain(BrainKind::Recurrent, sampleBody(), a, {}), randomBrain(BrainKind::Recurrent, sampleBody(), b, {}));
+  EXPECT_EQ(randomBrain(BrainKind::Recurrent, sampleBody(), a, {}),
+            randomBrain(BrainKind::Recurrent, sampleBody(), b, {}));
   BrainMutationConfig c;
   c.probability = 0.5;
   BrainMutationConfig d;

@@ -39,12 +39,24 @@ void* operator new[](std::size_t n, const std::nothrow_t&) noexcept {
   ++gAllocations;
   return std::malloc(n == 0 ? 1 : n);
 }
-void operator delete(void* p, const std::nothrow_t&) noexcept { std::free(p); }
-void operator delete[](void* p, const std::nothrow_t&) noexcept { std::free(p); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+void operator delete(void* p, const std::nothrow_t&) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p, const std::nothrow_t&) noexcept {
+  std::free(p);
+}
+void operator delete(void* p) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p, std::size_t) noexcept {
+  std::free(p);
+}
 
 namespace recolab::brain {
 namespace {
@@ -62,11 +74,14 @@ Neuron neuron(std::string id, Layer layer, NeuronType type, double bias = 0.0, d
   return n;
 }
 
-double sig(double x, double g, double b) { return 1.0 / (1.0 + std::exp(-g * (x - b))); }
+double sig(double x, double g, double b) {
+  return 1.0 / (1.0 + std::exp(-g * (x - b)));
+}
 
 TEST(Network, SigmoidWithGainAndBias) {
   BrainGenome g;
-  g.neurons = {neuron("i", Layer::Input, NeuronType::Linear), neuron("o", Layer::Output, NeuronType::Sigmoid, 0.5, 2.0)};
+  g.neurons = {neuron("i", Layer::Input, NeuronType::Linear),
+               neuron("o", Layer::Output, NeuronType::Sigmoid, 0.5, 2.0)};
   g.connections = {{"i", "o", 2.0}, {"o", "o", 0.0}};
   Network net(g);
   double in = 1.0, out = 0.0;
@@ -99,10 +114,11 @@ TEST(Network, OscillatorFormula) {
 TEST(Network, TwoNeuronRecurrentStepsByHand) {
   // Input i, outputs a and b, all-to-all weights (a and b see each other's previous state).
   BrainGenome g;
-  g.neurons = {neuron("i", Layer::Input, NeuronType::Linear), neuron("a", Layer::Output, NeuronType::Sigmoid, 0.1, 1.0),
+  g.neurons = {neuron("i", Layer::Input, NeuronType::Linear),
+               neuron("a", Layer::Output, NeuronType::Sigmoid, 0.1, 1.0),
                neuron("b", Layer::Output, NeuronType::Sigmoid, -0.2, 1.5)};
-  g.connections = {{"i", "a", 0.5}, {"a", "a", -1.0}, {"b", "a", 2.0},
-                   {"i", "b", -0.7}, {"a", "b", 1.2}, {"b", "b", 0.3}};
+  g.connections = {{"i", "a", 0.5},  {"a", "a", -1.0}, {"b", "a", 2.0},
+                   {"i", "b", -0.7}, {"a", "b", 1.2},  {"b", "b", 0.3}};
   Network net(g);
   double out[2];
   const double in1 = 1.0, in2 = -0.5;
@@ -130,9 +146,11 @@ TEST(Network, FeedForwardPassByHand) {
   Neuron osc = neuron("H3", Layer::Hidden, NeuronType::Oscillator, 0.0, 1.0);
   osc.period = 1.0;
   osc.phaseOffset = 0.0;
-  g.neurons = {neuron("i1", Layer::Input, NeuronType::Linear), neuron("i2", Layer::Input, NeuronType::Linear),
+  g.neurons = {neuron("i1", Layer::Input, NeuronType::Linear),
+               neuron("i2", Layer::Input, NeuronType::Linear),
                neuron("H1", Layer::Hidden, NeuronType::Sigmoid, 0.0, 1.0),
-               neuron("H2", Layer::Hidden, NeuronType::Sigmoid, 1.0, 2.0), osc,
+               neuron("H2", Layer::Hidden, NeuronType::Sigmoid, 1.0, 2.0),
+               osc,
                neuron("o", Layer::Output, NeuronType::Sigmoid, 0.5, 1.0)};
   g.connections = {{"i1", "H1", 1.0}, {"i2", "H1", -1.0}, {"i1", "H2", 0.5}, {"i2", "H2", 0.5},
                    {"H1", "o", 2.0},  {"H2", "o", -1.0},  {"H3", "o", 1.0}};
@@ -182,14 +200,16 @@ TEST(Network, StepDoesNotAllocate) {
   for (BrainKind kind : {BrainKind::Recurrent, BrainKind::FeedForward}) {
     Rng rng(8);
     body::Body body;
-    for (int s = 0; s < 4; ++s) body.root.children.push_back({"H" + std::to_string(s), body::PartType::ActiveHinge, s, 0, {}, {}});
+    for (int s = 0; s < 4; ++s)
+      body.root.children.push_back({"H" + std::to_string(s), body::PartType::ActiveHinge, s, 0, {}, {}});
     BrainMutationConfig c;
     c.addHidden = 1.0;
     c.maxHidden = 4;
     BrainGenome g = randomBrain(kind, body, rng, c);
     for (int i = 0; i < 4; ++i) mutateBrain(g, rng, c);
     Network net(g);
-    std::vector<double> in(static_cast<std::size_t>(net.inputCount()), 0.3), out(static_cast<std::size_t>(net.outputCount()));
+    std::vector<double> in(static_cast<std::size_t>(net.inputCount()), 0.3),
+        out(static_cast<std::size_t>(net.outputCount()));
     net.step(in, 0.0, out);  // warm-up
     const long long before = gAllocations;
     for (int i = 0; i < 1000; ++i) net.step(in, i * 0.04, out);

@@ -1,13 +1,14 @@
 // The evolution loop with a formula in place of physics (fitness from the genome), so these tests check
 // selection, variation bookkeeping, determinism and resume without depending on the simulator.
 
+#include "recolab/evolution/evolver.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <set>
 
-#include "recolab/evolution/evolver.hpp"
 #include "support/fixtures.hpp"
 
 namespace recolab::evolution {
@@ -71,7 +72,9 @@ void expectSameRun(const RunSnapshot& a, const RunSnapshot& b) {
   EXPECT_EQ(a.state.generation, b.state.generation);
 }
 
-RunSnapshot snapshot(const RunStore& s) { return {s.allRobots(), s.stats(), s.state()}; }
+RunSnapshot snapshot(const RunStore& s) {
+  return {s.allRobots(), s.stats(), s.state()};
+}
 
 RunSnapshot evolve(const Experiment& e, const std::string& name, int threads, int until) {
   const auto file = test::scratchDir("evolver-" + name) / "run.db";
@@ -103,9 +106,12 @@ TEST(Evolver, PlusKeepsTheBestOfParentsAndChildren) {
     std::stable_sort(idx.begin(), idx.end(), [&](auto a, auto b) { return fit(a) > fit(b); });
     const auto pop = store.population(g);
     ASSERT_EQ(pop.size(), static_cast<std::size_t>(e.ea.mu));
-    for (int k = 0; k < e.ea.mu; ++k) EXPECT_EQ(pop[static_cast<std::size_t>(k)].robot.provenance.id, cand[idx[static_cast<std::size_t>(k)]].robot.provenance.id);
+    for (int k = 0; k < e.ea.mu; ++k)
+      EXPECT_EQ(pop[static_cast<std::size_t>(k)].robot.provenance.id,
+                cand[idx[static_cast<std::size_t>(k)]].robot.provenance.id);
     // Elitism: the best never gets worse.
-    EXPECT_GE(store.stats()[static_cast<std::size_t>(g)].best, store.stats()[static_cast<std::size_t>(g - 1)].best);
+    EXPECT_GE(store.stats()[static_cast<std::size_t>(g)].best,
+              store.stats()[static_cast<std::size_t>(g - 1)].best);
   }
 }
 
@@ -255,8 +261,12 @@ TEST(Evolver, MultiObjectiveRanksWithNsga2) {
   // Front 1 of the final population: no survivor is dominated by a robot that was discarded.
   const auto& pop = r.robots;
   std::set<std::uint64_t> kept(r.state.population.begin(), r.state.population.end());
-  auto obj = [](const StoredRobot& s, int k) { return s.result.valid ? s.result.score.terms.at(static_cast<std::size_t>(k)).second : 0.0; };
-  const auto best = std::find_if(pop.begin(), pop.end(), [&](const StoredRobot& s) { return s.robot.provenance.id == r.state.population.front(); });
+  auto obj = [](const StoredRobot& s, int k) {
+    return s.result.valid ? s.result.score.terms.at(static_cast<std::size_t>(k)).second : 0.0;
+  };
+  const auto best = std::find_if(pop.begin(), pop.end(), [&](const StoredRobot& s) {
+    return s.robot.provenance.id == r.state.population.front();
+  });
   ASSERT_NE(best, pop.end());
   for (const auto& s : pop) {
     if (kept.count(s.robot.provenance.id) || !s.result.valid || s.robot.provenance.generation != 2) continue;

@@ -1,9 +1,10 @@
 // Experiment files: JSON round-trip, presets against the thesis tables, and clear errors (naming the field)
 // for malformed files and impossible parameters before any work starts.
 
+#include "recolab/evolution/experiment.hpp"
+
 #include <gtest/gtest.h>
 
-#include "recolab/evolution/experiment.hpp"
 #include "support/fixtures.hpp"
 
 namespace recolab::evolution {
@@ -22,7 +23,8 @@ void expectError(F f, std::initializer_list<const char*> fragments) {
     ADD_FAILURE() << "no error thrown";
   } catch (const Error& e) {
     for (const char* frag : fragments)
-      EXPECT_NE(std::string(e.what()).find(frag), std::string::npos) << "message: " << e.what() << "\nmissing: " << frag;
+      EXPECT_NE(std::string(e.what()).find(frag), std::string::npos)
+          << "message: " << e.what() << "\nmissing: " << frag;
   }
 }
 
@@ -74,8 +76,9 @@ TEST(Presets, MatchTheThesisTables) {
   EXPECT_EQ(c3.brain.mutation.bound, 3.0);
   EXPECT_EQ(c3.body.minParts, 2);
   EXPECT_EQ(c3.body.maxParts, 10);
-  for (double p : {c3.body.mutation.nodeInsertion, c3.body.mutation.subtreeRemoval, c3.body.mutation.subtreeDuplication,
-                   c3.body.mutation.subtreeSwap, c3.body.mutation.nodeRemoval, c3.body.mutation.parameterModification})
+  for (double p :
+       {c3.body.mutation.nodeInsertion, c3.body.mutation.subtreeRemoval, c3.body.mutation.subtreeDuplication,
+        c3.body.mutation.subtreeSwap, c3.body.mutation.nodeRemoval, c3.body.mutation.parameterModification})
     EXPECT_EQ(p, 0.1);
   EXPECT_EQ(c3.fitness.name, "distance");
   EXPECT_EQ(c3.sim.seconds, 8.0);
@@ -130,10 +133,13 @@ TEST(ExperimentErrors, MalformedFilesNameTheLocation) {
 TEST(ExperimentErrors, ImpossibleParametersNameTheField) {
   expectError([] { parse(R"({"ea": {"mu": 0}})"); }, {"/ea/mu", "at least 1", "got 0"});
   expectError([] { parse(R"({"ea": {"lambda": 0}})"); }, {"/ea/lambda"});
-  expectError([] { parse(R"({"ea": {"mu": 10, "lambda": 5, "strategy": "comma"}})"); }, {"/ea/lambda", "lambda >= mu"});
+  expectError([] { parse(R"({"ea": {"mu": 10, "lambda": 5, "strategy": "comma"}})"); },
+              {"/ea/lambda", "lambda >= mu"});
   expectError([] { parse(R"({"ea": {"crossoverProbability": 1.5}})"); }, {"/ea/crossoverProbability", "1.5"});
-  expectError([] { parse(R"({"body": {"mutation": {"nodeInsertion": 1.2}}})"); }, {"/body/mutation/nodeInsertion"});
-  expectError([] { parse(R"({"brain": {"mutation": {"probability": 2}}})"); }, {"/brain/mutation/probability"});
+  expectError([] { parse(R"({"body": {"mutation": {"nodeInsertion": 1.2}}})"); },
+              {"/body/mutation/nodeInsertion"});
+  expectError([] { parse(R"({"brain": {"mutation": {"probability": 2}}})"); },
+              {"/brain/mutation/probability"});
   expectError([] { parse(R"({"body": {"minParts": 8, "maxParts": 3}})"); }, {"/body/maxParts"});
   expectError([] { parse(R"({"fitness": {"name": "happiness"}})"); }, {"/fitness", "happiness"});
   expectError([] { parse(R"({"fitness": {"trials": 0}})"); }, {"/fitness/trials"});

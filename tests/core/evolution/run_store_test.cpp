@@ -1,11 +1,12 @@
 // The run database: exact round-trip of robots and results (including the learning BLOBs), atomic
 // generation commits, genealogy queries and file errors.
 
+#include "recolab/evolution/run_store.hpp"
+
 #include <gtest/gtest.h>
 
 #include <fstream>
 
-#include "recolab/evolution/run_store.hpp"
 #include "support/fixtures.hpp"
 
 namespace recolab::evolution {
@@ -26,10 +27,12 @@ StoredRobot makeRobot(std::uint64_t id, int generation, std::vector<std::uint64_
   robot::RandomRobotConfig rc;
   StoredRobot s;
   s.robot = robot::randomRobot(rng, rc);
-  s.robot.provenance = {id, std::move(parents), generation, {"node_insertion", "brain"}, generation ? "mutation" : "random"};
+  s.robot.provenance = {
+      id, std::move(parents), generation, {"node_insertion", "brain"}, generation ? "mutation" : "random"};
   s.result.robotId = id;
   s.result.score.fitness = fitness;
-  s.result.score.terms = {{"f_t", 1.0 / 3.0}, {"f_a", 7.25}, {"f_g", 0.0}};  // not alphabetical: order must survive
+  s.result.score.terms = {
+      {"f_t", 1.0 / 3.0}, {"f_a", 7.25}, {"f_g", 0.0}};  // not alphabetical: order must survive
   s.result.score.reachedGoal = fitness > 5;
   s.result.score.reachTime = fitness > 5 ? 12.5 : -1.0;
   s.result.seconds = 0.5;
@@ -110,7 +113,8 @@ TEST(RunStore, GenerationsCommitInOrderAndAtomically) {
   // Skipping generation 0 is refused, and nothing of it is written.
   EXPECT_THROW(store.commitGeneration({makeRobot(1, 1, {}, 1.0)}, statsFor(1), stateFor(1, {1}, 2)), Error);
   EXPECT_TRUE(store.allRobots().empty());
-  store.commitGeneration({makeRobot(1, 0, {}, 1.0), makeRobot(2, 0, {}, 2.0)}, statsFor(0), stateFor(0, {2, 1}, 3));
+  store.commitGeneration({makeRobot(1, 0, {}, 1.0), makeRobot(2, 0, {}, 2.0)}, statsFor(0),
+                         stateFor(0, {2, 1}, 3));
   // A duplicate robot id fails inside the transaction: the whole generation is rolled back.
   EXPECT_THROW(store.commitGeneration({makeRobot(3, 1, {2}, 1.0), makeRobot(1, 1, {2}, 1.0)}, statsFor(1),
                                       stateFor(1, {2, 3}, 4)),
@@ -124,9 +128,12 @@ TEST(RunStore, GenerationsCommitInOrderAndAtomically) {
 TEST(RunStore, LineageAndChildren) {
   const auto file = test::scratchDir("store-lineage") / "run.db";
   auto store = RunStore::create(file, smallExperiment());
-  store.commitGeneration({makeRobot(1, 0, {}, 1.0), makeRobot(2, 0, {}, 2.0)}, statsFor(0), stateFor(0, {2, 1}, 3));
-  store.commitGeneration({makeRobot(3, 1, {2}, 3.0), makeRobot(4, 1, {2, 1}, 0.5)}, statsFor(1), stateFor(1, {3, 2}, 5));
-  store.commitGeneration({makeRobot(5, 2, {4, 3}, 4.0), makeRobot(6, 2, {3}, 0.1)}, statsFor(2), stateFor(2, {5, 3}, 7));
+  store.commitGeneration({makeRobot(1, 0, {}, 1.0), makeRobot(2, 0, {}, 2.0)}, statsFor(0),
+                         stateFor(0, {2, 1}, 3));
+  store.commitGeneration({makeRobot(3, 1, {2}, 3.0), makeRobot(4, 1, {2, 1}, 0.5)}, statsFor(1),
+                         stateFor(1, {3, 2}, 5));
+  store.commitGeneration({makeRobot(5, 2, {4, 3}, 4.0), makeRobot(6, 2, {3}, 0.1)}, statsFor(2),
+                         stateFor(2, {5, 3}, 7));
   // 5 ← (4, 3); 4 ← (2, 1); 3 ← 2: breadth-first, each once.
   std::vector<std::uint64_t> ids;
   for (const auto& r : store.lineage(5)) ids.push_back(r.robot.provenance.id);

@@ -15,7 +15,7 @@ namespace {
 // The first raw outputs of Rng(7), printed once and pinned here: the picks below were worked out by hand
 // from them (below(n) is v % n; rejection never triggers for n = 3 or 4 at these values).
 constexpr std::uint64_t kRng7[] = {16364480853149029173ULL, 11231382816576475842ULL, 4582443774187606656ULL,
-                                   3262406405382615804ULL, 11881015880564504792ULL, 7552929092594550303ULL,
+                                   3262406405382615804ULL,  11881015880564504792ULL, 7552929092594550303ULL,
                                    10850420402564519843ULL, 1891102468290564664ULL};
 
 TEST(BinaryTournament, RngSequenceIsThePinnedOne) {
@@ -93,7 +93,8 @@ body::Body coreWith(body::PartType t, int slot, int orientation, const std::stri
 }
 
 TEST(PopulationStats, SummaryAndShapeDiversityByHand) {
-  // Shapes: two identical hinge bodies (ids and parameters differ, shape is the same), one brick, a lone core.
+  // Shapes: two identical hinge bodies (ids and parameters differ, shape is the same), one brick, a lone
+  // core.
   auto hingeA = coreWith(body::PartType::ActiveHinge, 0, 0, "P1");
   auto hingeB = coreWith(body::PartType::ActiveHinge, 0, 0, "P9");
   auto brick = coreWith(body::PartType::FixedBrick, 0, 0, "P1");

@@ -1,6 +1,8 @@
 // Arduino export: pin assignment and its errors, the generated network step against brain::Network on the
 // host (gcc), and the sketch compiled for the Leonardo with arduino-mk, sized with avr-size.
 
+#include "recolab/export/arduino.hpp"
+
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -10,7 +12,6 @@
 
 #include "core/export/stl_check.hpp"
 #include "recolab/brain/network.hpp"
-#include "recolab/export/arduino.hpp"
 #include "recolab/export/export.hpp"
 #include "support/fixtures.hpp"
 
@@ -46,7 +47,8 @@ BodyNode part(std::string id, PartType type, int slot) {
 
 // A robot with `motors` active hinges in chains off the core's four faces, then `sensors` sensors at the
 // ends of the chains (alternating light / IR). Geometry is irrelevant here: only the I/O counts matter.
-robot::Robot ioRobot(int motors, int sensors, std::uint64_t seed, brain::BrainKind kind = brain::BrainKind::Recurrent) {
+robot::Robot ioRobot(int motors, int sensors, std::uint64_t seed,
+                     brain::BrainKind kind = brain::BrainKind::Recurrent) {
   robot::Robot r;
   r.name = "io" + std::to_string(motors) + "x" + std::to_string(sensors);
   for (int s = 0; s < 4; ++s) {
@@ -65,7 +67,8 @@ robot::Robot ioRobot(int motors, int sensors, std::uint64_t seed, brain::BrainKi
   }
   while (k < sensors) {
     BodyNode*& end = ends[static_cast<std::size_t>(k % 4)];
-    end->children.push_back(part("S" + std::to_string(k), k % 2 ? PartType::IrSensor : PartType::LightSensor, 0));
+    end->children.push_back(
+        part("S" + std::to_string(k), k % 2 ? PartType::IrSensor : PartType::LightSensor, 0));
     ++k;
   }
   Rng rng(seed);
@@ -175,13 +178,16 @@ void expectHostEquivalence(const robot::Robot& r, const std::string& tag) {
     drv << "#include <stdio.h>\n#include \"recolab_robot.h\"\n#include \"recolab_net.h\"\n"
            "int main(void) {\n  float in[RN_N_IN], out[RN_N_OUT > 0 ? RN_N_OUT : 1];\n  int steps, s, i;\n"
            "  if (scanf(\"%d\", &steps) != 1) return 1;\n  rn_reset();\n"
-           "  for (s = 0; s < steps; ++s) {\n    for (i = 0; i < RN_N_IN; ++i) if (scanf(\"%f\", &in[i]) != 1) return 1;\n"
-           "    rn_step(in, out);\n    for (i = 0; i < RN_N_OUT; ++i) printf(\"%.9g \", out[i]);\n    printf(\"\\n\");\n  }\n"
+           "  for (s = 0; s < steps; ++s) {\n    for (i = 0; i < RN_N_IN; ++i) if (scanf(\"%f\", &in[i]) != "
+           "1) return 1;\n"
+           "    rn_step(in, out);\n    for (i = 0; i < RN_N_OUT; ++i) printf(\"%.9g \", out[i]);\n    "
+           "printf(\"\\n\");\n  }\n"
            "  return 0;\n}\n";
   }
   // Plain C99 with every warning an error: the header must stay portable C.
-  const auto [cs, cout] = test::runCommand("cc -std=c99 -pedantic -Wall -Wextra -Werror -O2 -o '" +
-                                           (dir / "driver").string() + "' '" + (dir / "driver.c").string() + "' -lm");
+  const auto [cs, cout] =
+      test::runCommand("cc -std=c99 -pedantic -Wall -Wextra -Werror -O2 -o '" + (dir / "driver").string() +
+                       "' '" + (dir / "driver.c").string() + "' -lm");
   ASSERT_EQ(cs, 0) << cout;
 
   brain::Network net(r.brain);
@@ -201,7 +207,8 @@ void expectHostEquivalence(const robot::Robot& r, const std::string& tag) {
     feed << "\n";
   }
   writeTextFile(dir / "in.txt", feed.str());
-  const auto [rs, rout] = test::runCommand("'" + (dir / "driver").string() + "' < '" + (dir / "in.txt").string() + "'");
+  const auto [rs, rout] =
+      test::runCommand("'" + (dir / "driver").string() + "' < '" + (dir / "in.txt").string() + "'");
   ASSERT_EQ(rs, 0) << rout;
   std::istringstream got(rout);
   std::vector<double> out(static_cast<std::size_t>(nOut));
@@ -217,9 +224,8 @@ void expectHostEquivalence(const robot::Robot& r, const std::string& tag) {
   }
   EXPECT_LT(worst, kFloatTolerance) << tag;
   ::testing::Test::RecordProperty("max_abs_difference", std::to_string(worst));
-  std::cout << "[ host equivalence " << tag << " ] " << r.brain.count(brain::Layer::Hidden) << " hidden, " << nOut
-            << " outputs x " << kSteps << " steps, max |float - double| = "
-            << worst << "\n";
+  std::cout << "[ host equivalence " << tag << " ] " << r.brain.count(brain::Layer::Hidden) << " hidden, "
+            << nOut << " outputs x " << kSteps << " steps, max |float - double| = " << worst << "\n";
 }
 
 TEST(HostEquivalence, RecurrentRandomRobotsMatchNetwork) {
@@ -245,7 +251,9 @@ TEST(HostEquivalence, FeedForwardRandomRobotsMatchNetwork) {
   EXPECT_GT(compared, 0) << "no seed gave a robot with motors";
 }
 
-TEST(HostEquivalence, EightServosThreeSensors) { expectHostEquivalence(ioRobot(8, 3, 31), "io8x3"); }
+TEST(HostEquivalence, EightServosThreeSensors) {
+  expectHostEquivalence(ioRobot(8, 3, 31), "io8x3");
+}
 
 // Flash (text + data) and RAM (data + bss) of an elf, from avr-size's Berkeley output.
 [[maybe_unused]] std::pair<long, long> avrSize(const std::filesystem::path& elf) {
@@ -261,7 +269,8 @@ TEST(HostEquivalence, EightServosThreeSensors) { expectHostEquivalence(ioRobot(8
 
 TEST(LeonardoBuild, SketchesCompileAndFit) {
 #ifdef RECOLAB_TEST_UNDER_ASAN
-  GTEST_SKIP() << "AVR compile skipped in the sanitizer build (same generated code as the normal build; slow)";
+  GTEST_SKIP()
+      << "AVR compile skipped in the sanitizer build (same generated code as the normal build; slow)";
 #else
   for (const char* tool : {"make", "avr-gcc", "avr-size"}) {
     if (!test::haveProgram(tool)) GTEST_SKIP() << tool << " not installed";
@@ -276,7 +285,8 @@ TEST(LeonardoBuild, SketchesCompileAndFit) {
     }
   };
   const std::vector<robot::Robot> robots = {withMotors(41, brain::BrainKind::Recurrent, 2),
-                                            withMotors(42, brain::BrainKind::FeedForward, 0), ioRobot(8, 3, 43)};
+                                            withMotors(42, brain::BrainKind::FeedForward, 0),
+                                            ioRobot(8, 3, 43)};
   for (const auto& r : robots) {
     const std::string name = safeName(r.name);
     const auto dir = test::scratchDir("export-avr-" + name);
@@ -288,8 +298,8 @@ TEST(LeonardoBuild, SketchesCompileAndFit) {
     EXPECT_TRUE(std::filesystem::exists(dir / "build-leonardo" / (name + ".hex")));
     const auto [flash, ram] = avrSize(elf);
     std::cout << "[ avr-size " << name << " ] " << body::ioLayout(r.body).outputs.size() << " servos, "
-              << r.brain.neurons.size() << " neurons, " << r.brain.connections.size() << " connections: flash " << flash
-              << " B, RAM " << ram << " B\n";
+              << r.brain.neurons.size() << " neurons, " << r.brain.connections.size()
+              << " connections: flash " << flash << " B, RAM " << ram << " B\n";
     EXPECT_GT(flash, 0);
     EXPECT_LE(flash, kLeonardoFlash) << name;
     EXPECT_LE(ram, kLeonardoRam) << name;

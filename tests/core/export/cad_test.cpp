@@ -1,11 +1,12 @@
 // CAD export: every printed piece at its parameter extremes is one closed genus-0 solid of the hand-computed
 // volume (own STL checks and admesh), and the assembly places parts without overlaps.
 
+#include "recolab/export/cad.hpp"
+
 #include <gtest/gtest.h>
 
 #include "core/export/stl_check.hpp"
 #include "recolab/body/geometry.hpp"
-#include "recolab/export/cad.hpp"
 #include "recolab/export/export.hpp"
 #include "recolab/robot/robot.hpp"
 #include "support/fixtures.hpp"
@@ -47,7 +48,9 @@ std::vector<PrintedPiece> checkPart(const BodyNode& part, const std::string& tag
   return pieces;
 }
 
-double stlVolume(const std::filesystem::path& file) { return test::topology(test::readBinaryStl(file)).volume; }
+double stlVolume(const std::filesystem::path& file) {
+  return test::topology(test::readBinaryStl(file)).volume;
+}
 
 TEST(PrintedPieces, FixedBrickIsOneBlockWithFourKeyRecesses) {
   const auto pieces = checkPart(node("B", PartType::FixedBrick, 0), "brick");
@@ -62,7 +65,7 @@ TEST(PrintedPieces, ActiveHingeIsTwoPiecesWithoutTheServo) {
   EXPECT_EQ(pieces[0].fileName("t"), "t-H-active_hinge-parent.stl");
   EXPECT_EQ(pieces[1].fileName("t"), "t-H-active_hinge-child.stl");
   EXPECT_NEAR(pieces[0].volume, kPlate + 20.5 * 36.0 * 13.0 - kRecess, 1e-6);  // slot plate + servo frame
-  EXPECT_NEAR(pieces[1].volume, kPlate - kRecess, 1e-6);                      // slot plate on the horn
+  EXPECT_NEAR(pieces[1].volume, kPlate - kRecess, 1e-6);                       // slot plate on the horn
 }
 
 TEST(PrintedPieces, PassiveHingeIsTwoLeavesWithSlots) {
@@ -78,8 +81,8 @@ TEST(PrintedPieces, SensorsAndCoreAreNotPrinted) {
   EXPECT_TRUE(printedPieces(b).empty());
 }
 
-// Parametric joint: slot plate, 10 mm knuckle cube, bar 10 × 10 × L starting at the knuckle centre (5 mm of it
-// inside the knuckle), end slot plate; two recesses. For tilts of 0 and ±90° everything is grid-exact.
+// Parametric joint: slot plate, 10 mm knuckle cube, bar 10 × 10 × L starting at the knuckle centre (5 mm of
+// it inside the knuckle), end slot plate; two recesses. For tilts of 0 and ±90° everything is grid-exact.
 struct BarCase {
   double lengthParam, tiltParam, lengthMm, tiltDeg;
 };
@@ -127,9 +130,10 @@ TEST_P(ParametricJointPieces, AreClosedWithTheEvolvedLengthAndTilt) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Extremes, ParametricJointPieces,
-                         ::testing::Values(BarCase{0.0, 0.0, 20, -90}, BarCase{0.0, 0.5, 20, 0}, BarCase{0.0, 1.0, 20, 90},
-                                           BarCase{1.0, 0.0, 100, -90}, BarCase{1.0, 0.5, 100, 0},
-                                           BarCase{1.0, 1.0, 100, 90}, BarCase{0.5, 0.75, 60, 45}));
+                         ::testing::Values(BarCase{0.0, 0.0, 20, -90}, BarCase{0.0, 0.5, 20, 0},
+                                           BarCase{0.0, 1.0, 20, 90}, BarCase{1.0, 0.0, 100, -90},
+                                           BarCase{1.0, 0.5, 100, 0}, BarCase{1.0, 1.0, 100, 90},
+                                           BarCase{0.5, 0.75, 60, 45}));
 
 // A body touching every part type, all at quarter-turn orientations so every solid is grid-exact.
 Body mixedBody() {
@@ -160,7 +164,8 @@ TEST(Assembly, PartsDoNotOverlapAndFuseIntoOneClosedSolid) {
       const double overlap = (hi - lo).cwiseMax(0.0).prod();
       // Bars are boxed as a union, so their bounds may pass around their neighbour; their solids are
       // checked by the volume identity below.
-      if (parts[i].name == "J" || parts[j].name == "J" || parts[i].name == "K" || parts[j].name == "K") continue;
+      if (parts[i].name == "J" || parts[j].name == "J" || parts[i].name == "K" || parts[j].name == "K")
+        continue;
       EXPECT_LT(overlap, 1e-6) << parts[i].name << " and " << parts[j].name;
     }
   }
@@ -210,7 +215,8 @@ TEST(Assembly, RandomRobotsExportClosedSolids) {
       test::expectClosedSolid(f);
       test::expectAdmeshClean(f);
     }
-    // Branches of a random tree may touch each other, closing a loop: genus is not checked for the fused solid.
+    // Branches of a random tree may touch each other, closing a loop: genus is not checked for the fused
+    // solid.
     test::expectClosedSolid(files.assemblyStl, false);
     test::expectAdmeshClean(files.assemblyStl);
   }

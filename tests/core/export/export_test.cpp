@@ -1,13 +1,14 @@
 // exportRobot and the bill of materials: hand-counted parts, masses from the SPEC §9 table, volumes from
 // the hand-computed piece volumes, and the files written for each requested output.
 
+#include "recolab/export/export.hpp"
+
 #include <gtest/gtest.h>
 
 #include <fstream>
 #include <sstream>
 
 #include "core/export/stl_check.hpp"
-#include "recolab/export/export.hpp"
 #include "support/fixtures.hpp"
 
 namespace recolab::exporter {
@@ -49,11 +50,13 @@ std::vector<std::vector<std::string>> readCsv(const std::filesystem::path& file)
     std::string cell;
     bool quoted = false;
     for (char c : line) {
-      if (c == '"') quoted = !quoted;
+      if (c == '"')
+        quoted = !quoted;
       else if (c == ',' && !quoted) {
         row.push_back(cell);
         cell.clear();
-      } else cell += c;
+      } else
+        cell += c;
     }
     row.push_back(cell);
     rows.push_back(row);
@@ -102,8 +105,8 @@ TEST(ExportRobot, WritesEveryRequestedOutput) {
   const ExportResult res = exportRobot(smallRobot(), o);
   EXPECT_EQ(res.name, "small_bot");
   for (const char* f : {"small_bot-H-active_hinge-parent.stl", "small_bot-H-active_hinge-child.stl",
-                        "small_bot-B-fixed_brick.stl", "small_bot-J-parametric_joint.stl", "small_bot-assembly.stl",
-                        "small_bot-assembly.obj"}) {
+                        "small_bot-B-fixed_brick.stl", "small_bot-J-parametric_joint.stl",
+                        "small_bot-assembly.stl", "small_bot-assembly.obj"}) {
     EXPECT_TRUE(std::filesystem::exists(dir / "stl" / f)) << f;
   }
   for (const auto& e : std::filesystem::directory_iterator(dir / "stl")) {

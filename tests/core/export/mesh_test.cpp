@@ -1,5 +1,7 @@
-// The box-union mesher: exact volumes and areas of aligned solids, closedness after edge/vertex-only contacts,
-// staircase error bounds for tilted boxes, and the STL writer's file layout.
+// The box-union mesher: exact volumes and areas of aligned solids, closedness after edge/vertex-only
+// contacts, staircase error bounds for tilted boxes, and the STL writer's file layout.
+
+#include "recolab/export/mesh.hpp"
 
 #include <gtest/gtest.h>
 
@@ -7,7 +9,6 @@
 #include <numbers>
 
 #include "core/export/stl_check.hpp"
-#include "recolab/export/mesh.hpp"
 #include "support/fixtures.hpp"
 
 namespace recolab::exporter {
@@ -28,7 +29,9 @@ double area(const Mesh& m) {
   double a = 0.0;
   for (const auto& t : m.triangles) {
     const auto& p = m.vertices[static_cast<std::size_t>(t[0])];
-    a += 0.5 * (m.vertices[static_cast<std::size_t>(t[1])] - p).cross(m.vertices[static_cast<std::size_t>(t[2])] - p).norm();
+    a += 0.5 * (m.vertices[static_cast<std::size_t>(t[1])] - p)
+                   .cross(m.vertices[static_cast<std::size_t>(t[2])] - p)
+                   .norm();
   }
   return a;
 }

@@ -8,9 +8,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <cstdlib>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -44,19 +44,20 @@ inline std::vector<StlFacet> readBinaryStl(const std::filesystem::path& file) {
   for (std::uint32_t i = 0; i < n; ++i) {
     const char* p = bytes.data() + 84 + 50ull * i;
     std::memcpy(facets[i].normal.data(), p, 12);
-    for (int k = 0; k < 3; ++k) std::memcpy(facets[i].v[static_cast<std::size_t>(k)].data(), p + 12 + 12 * k, 12);
+    for (int k = 0; k < 3; ++k)
+      std::memcpy(facets[i].v[static_cast<std::size_t>(k)].data(), p + 12 + 12 * k, 12);
   }
   return facets;
 }
 
 struct Topology {
   std::size_t vertices = 0, edges = 0, facets = 0;
-  int badEdges = 0;        // not shared by exactly two facets with opposite directions
-  int degenerate = 0;      // a repeated vertex
-  int wrongNormals = 0;    // stored normal disagrees with the winding
+  int badEdges = 0;      // not shared by exactly two facets with opposite directions
+  int degenerate = 0;    // a repeated vertex
+  int wrongNormals = 0;  // stored normal disagrees with the winding
   int shells = 0;
-  long long euler = 0;     // V - E + F
-  double volume = 0.0;     // mm^3, signed
+  long long euler = 0;  // V - E + F
+  double volume = 0.0;  // mm^3, signed
   std::array<double, 3> min{}, max{};
 };
 
@@ -88,14 +89,17 @@ inline Topology topology(const std::vector<StlFacet>& facets) {
       if (dot < 0.99) ++t.wrongNormals;
     }
     t.volume += (a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) +
-                 a[2] * (b[0] * c[1] - b[1] * c[0])) / 6.0;
+                 a[2] * (b[0] * c[1] - b[1] * c[0])) /
+                6.0;
   }
   t.vertices = pts.size();
   std::map<std::pair<int, int>, int> directed;
   std::vector<int> parent(pts.size());
   std::iota(parent.begin(), parent.end(), 0);
   auto find = [&](int x) {
-    while (parent[static_cast<std::size_t>(x)] != x) x = parent[static_cast<std::size_t>(x)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(x)])];
+    while (parent[static_cast<std::size_t>(x)] != x)
+      x = parent[static_cast<std::size_t>(x)] =
+          parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(x)])];
     return x;
   };
   for (const auto& tri : tris) {
@@ -124,7 +128,8 @@ inline Topology topology(const std::vector<StlFacet>& facets) {
       t.max[du] = i == 0 ? pts[i][du] : std::max(t.max[du], pts[i][du]);
     }
   }
-  t.euler = static_cast<long long>(t.vertices) - static_cast<long long>(t.edges) + static_cast<long long>(t.facets);
+  t.euler =
+      static_cast<long long>(t.vertices) - static_cast<long long>(t.edges) + static_cast<long long>(t.facets);
   return t;
 }
 
@@ -175,8 +180,8 @@ inline void expectAdmeshClean(const std::filesystem::path& file) {
     }
     return std::strtod(out.c_str() + colon + 1, nullptr);
   };
-  for (const char* zero : {"Degenerate facets", "Edges fixed", "Facets removed", "Facets added", "Facets reversed",
-                           "Backwards edges", "Normals fixed"}) {
+  for (const char* zero : {"Degenerate facets", "Edges fixed", "Facets removed", "Facets added",
+                           "Facets reversed", "Backwards edges", "Normals fixed"}) {
     EXPECT_EQ(number(zero), 0.0) << zero << "\n" << out;
   }
   EXPECT_EQ(number("Number of parts"), 1.0) << out;

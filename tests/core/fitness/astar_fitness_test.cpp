@@ -13,9 +13,9 @@
 namespace recolab::fitness {
 namespace {
 
-constexpr double kDt = 0.04;     // 25 Hz control
-constexpr double kT = 10.0;      // evaluation length, s
-constexpr double kSpeed = 0.1;   // m/s: 4 mm per control step
+constexpr double kDt = 0.04;    // 25 Hz control
+constexpr double kT = 10.0;     // evaluation length, s
+constexpr double kSpeed = 0.1;  // m/s: 4 mm per control step
 constexpr double kStep = kSpeed * kDt;
 // Start and goals at cell centres of the 5 cm grid of the 4 m open arena, so straight routes are exact lines.
 constexpr double kC = 0.025;
@@ -37,7 +37,9 @@ FitnessContext context(const arena::Arena& a, double gx, double gy, double sx = 
   return c;
 }
 
-AStarOptions thesis() { return AStarOptions{}; }
+AStarOptions thesis() {
+  return AStarOptions{};
+}
 
 // Steps 1..N at t = k·dt; returns the number of observe calls that continued.
 template <typename Pos>
@@ -203,8 +205,10 @@ TEST(AStarFitness, TooManyPartsScoresZeroBeforeSimulating) {
 TEST(AStarFitness, NoPathScoresZeroWithTheReason) {
   arena::Arena a = openArena();
   // A closed box of four walls around the goal (1, 1).
-  a.obstacles = {{1.0, 1.3, 0.7, 0.1, 0.2, 0.0}, {1.0, 0.7, 0.7, 0.1, 0.2, 0.0},
-                 {0.7, 1.0, 0.1, 0.7, 0.2, 0.0}, {1.3, 1.0, 0.1, 0.7, 0.2, 0.0}};
+  a.obstacles = {{1.0, 1.3, 0.7, 0.1, 0.2, 0.0},
+                 {1.0, 0.7, 0.7, 0.1, 0.2, 0.0},
+                 {0.7, 1.0, 0.1, 0.7, 0.2, 0.0},
+                 {1.3, 1.0, 0.1, 0.7, 0.2, 0.0}};
   AStarFitness f(context(a, 1.0, 1.0), thesis());
   ASSERT_TRUE(f.precheck().has_value());
   EXPECT_DOUBLE_EQ(f.score().fitness, 0.0);

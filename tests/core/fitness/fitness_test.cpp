@@ -73,7 +73,8 @@ TEST(FitnessConfigJson, DefaultsPerFunction) {
   EXPECT_DOUBLE_EQ(parse(R"({"name": "astar"})").trackingWeight, 1.0);
   EXPECT_DOUBLE_EQ(parse(R"({"name": "astar-replan"})").trackingWeight, kReplanTrackingWeight);
   EXPECT_DOUBLE_EQ(parse(R"({"name": "astar-replan", "trackingWeight": 1.5})").trackingWeight, 1.5);
-  EXPECT_DOUBLE_EQ(parse(R"({"name": "nsga2", "base": "astar-replan"})").trackingWeight, kReplanTrackingWeight);
+  EXPECT_DOUBLE_EQ(parse(R"({"name": "nsga2", "base": "astar-replan"})").trackingWeight,
+                   kReplanTrackingWeight);
   EXPECT_EQ(defaultFitnessConfig("astar-replan").name, "astar-replan");
 }
 
@@ -89,7 +90,8 @@ TEST(FitnessConfigJson, FieldErrorsNameTheField) {
   EXPECT_EQ(errorOf(R"({"stationarySpeed": -0.1})").substr(0, 25), "/fitness/stationarySpeed:");
   EXPECT_EQ(errorOf(R"({"trails": 2})").substr(0, 16), "/fitness/trails:");
   EXPECT_EQ(errorOf(R"({"base": "nsga2"})").substr(0, 14), "/fitness/base:");
-  EXPECT_EQ(errorOf(R"({"name": "nsga2", "objectives": ["f_a", "speed"]})").substr(0, 23), "/fitness/objectives/1: ");
+  EXPECT_EQ(errorOf(R"({"name": "nsga2", "objectives": ["f_a", "speed"]})").substr(0, 23),
+            "/fitness/objectives/1: ");
   EXPECT_NE(errorOf(R"({"name": "nsga2", "objectives": ["f_a", "speed"]})").find("unknown objective 'speed'"),
             std::string::npos);
   EXPECT_NE(errorOf(R"({"name": "nsga2", "objectives": ["f_a", "f_a"]})").find("twice"), std::string::npos);
@@ -102,8 +104,8 @@ TEST(DistanceFitness, FinalDistanceFromTheStart) {
   auto f = makeFitness(defaultFitnessConfig("distance"), FitnessContext{});
   EXPECT_FALSE(f->precheck().has_value());
   f->beginAt(0.0, 0.3, 0.4);
-  EXPECT_TRUE(f->observePose(0.04, 5.0, 5.0));   // far away on the way ...
-  EXPECT_TRUE(f->observePose(0.08, 3.3, 4.4));   // ... but only the end counts: a 3-4-5 triangle
+  EXPECT_TRUE(f->observePose(0.04, 5.0, 5.0));  // far away on the way ...
+  EXPECT_TRUE(f->observePose(0.08, 3.3, 4.4));  // ... but only the end counts: a 3-4-5 triangle
   const Score s = f->score();
   EXPECT_NEAR(s.fitness, 5.0, test::kTight);
   EXPECT_NEAR(s.term("distance"), 5.0, test::kTight);

@@ -75,7 +75,7 @@ TEST(Nsga2, SelectionByHand) {
 TEST(Nsga2, CrowdedComparison) {
   const Nsga2Ranking r = nsga2Rank(kSet);
   EXPECT_EQ(r.rank, (std::vector<int>{0, 0, 0, 0, 1, 2, 1, 0}));
-  EXPECT_TRUE(crowdedBetter(r, 1, 4));   // better front
+  EXPECT_TRUE(crowdedBetter(r, 1, 4));  // better front
   EXPECT_FALSE(crowdedBetter(r, 4, 1));
   EXPECT_TRUE(crowdedBetter(r, 1, 2));   // same front, less crowded
   EXPECT_TRUE(crowdedBetter(r, 0, 1));   // an extreme beats an inner point

@@ -1,13 +1,14 @@
 // The fitness functions as observers of a real simulated evaluation: begin()/observe() read the core's pose
 // and the time, and scoring the recorded trajectory afterwards gives exactly the live score.
 
+#include "recolab/sim/simulation.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "recolab/fitness/fitness.hpp"
 #include "recolab/robot/robot.hpp"
-#include "recolab/sim/simulation.hpp"
 #include "support/fixtures.hpp"
 
 namespace recolab::fitness {

@@ -29,8 +29,10 @@ using brain::NeuronType;
 // chains. Only its I/O layout matters here (no simulation), so overlaps are irrelevant.
 body::Body testBody(int hinges, int irs) {
   std::array<std::vector<body::PartType>, 4> chains;
-  for (int h = 0; h < hinges; ++h) chains[static_cast<std::size_t>(h % 4)].push_back(body::PartType::ActiveHinge);
-  for (int s = 0; s < irs; ++s) chains[static_cast<std::size_t>((hinges + s) % 4)].push_back(body::PartType::IrSensor);
+  for (int h = 0; h < hinges; ++h)
+    chains[static_cast<std::size_t>(h % 4)].push_back(body::PartType::ActiveHinge);
+  for (int s = 0; s < irs; ++s)
+    chains[static_cast<std::size_t>((hinges + s) % 4)].push_back(body::PartType::IrSensor);
   body::Body b;
   int id = 1;
   for (int face = 0; face < 4; ++face) {
@@ -59,8 +61,8 @@ BrainGenome randomFfn(std::uint64_t seed, int hinges, int irs) {
 }
 
 // ℓ(θ) for the network at weights θ, inputs and time, with the targets frozen.
-double surrogate(Network& net, const PolicyGradient& pg, const Eigen::VectorXd& theta, std::span<const double> in,
-                 double t, const Eigen::VectorXd& targets) {
+double surrogate(Network& net, const PolicyGradient& pg, const Eigen::VectorXd& theta,
+                 std::span<const double> in, double t, const Eigen::VectorXd& targets) {
   pg.writeTheta(theta, net);
   std::vector<double> out(static_cast<std::size_t>(net.outputCount()));
   net.reset();
@@ -89,7 +91,8 @@ TEST(PolicyGradient, MatchesCentralFiniteDifferencesOnRandomFeedForwardNetworks)
     Eigen::VectorXd score(pg.size());
     pg.compute(net, score);
     const Eigen::VectorXd targets = pg.targets();
-    for (int k = 0; k < net.outputCount(); ++k) EXPECT_EQ(targets[k], out[static_cast<std::size_t>(k)] > 0.5 ? 0.0 : 1.0);
+    for (int k = 0; k < net.outputCount(); ++k)
+      EXPECT_EQ(targets[k], out[static_cast<std::size_t>(k)] > 0.5 ? 0.0 : 1.0);
 
     Eigen::VectorXd theta;
     pg.readTheta(net, theta);
@@ -98,7 +101,8 @@ TEST(PolicyGradient, MatchesCentralFiniteDifferencesOnRandomFeedForwardNetworks)
       Eigen::VectorXd plus = theta, minus = theta;
       plus[k] += kStep;
       minus[k] -= kStep;
-      fd[k] = (surrogate(net, pg, plus, in, t, targets) - surrogate(net, pg, minus, in, t, targets)) / (2 * kStep);
+      fd[k] = (surrogate(net, pg, plus, in, t, targets) - surrogate(net, pg, minus, in, t, targets)) /
+              (2 * kStep);
     }
     const double scale = fd.cwiseAbs().maxCoeff();
     ASSERT_GT(scale, 1e-6) << "a degenerate network would make the comparison meaningless";
@@ -151,12 +155,13 @@ TEST(OlpomdpLearner, TwoStepsWithAKnownRewardMatchTheHandComputation) {
   learner.act(in, 0.0, out);
   // y_h = σ(1.5 (0.8·0.5 − 0.2)), y_o = σ(2 (−1.2 y_h + 0.1)); y_o < 0.5 so t = 1.
   EXPECT_NEAR(out[0], 0.23529285021575616, test::kTight);
-  // Eq. 5.21: g_j y_i y_j (y_j − 1) w_jk g_k y_k (t − y_k)(1 − y_k); Eq. 5.12: −g_k y_k y_j (t − y_k)(1 − y_k).
+  // Eq. 5.21: g_j y_i y_j (y_j − 1) w_jk g_k y_k (t − y_k)(1 − y_k); Eq. 5.12: −g_k y_k y_j (t − y_k)(1 −
+  // y_k).
   EXPECT_NEAR(learner.score()[0], 0.060544729778291832, test::kTight);
   EXPECT_NEAR(learner.score()[1], -0.15807951835758688, test::kTight);
   ASSERT_TRUE(learner.reinforce(-2.0));
   EXPECT_NEAR(learner.trace()[0], 0.060544729778291832, test::kTight);  // z_1 = β·0 + score
-  EXPECT_NEAR(learner.theta()[0], 0.78789105404434168, test::kTight);  // θ_1 = θ_0 + α r z_1
+  EXPECT_NEAR(learner.theta()[0], 0.78789105404434168, test::kTight);   // θ_1 = θ_0 + α r z_1
   EXPECT_NEAR(learner.theta()[1], -1.1683840963284826, test::kTight);
 
   learner.act(in, 0.04, out);
@@ -204,7 +209,8 @@ BrainGenome tinyRecurrent() {
       {"P1-0", Layer::Output, NeuronType::Sigmoid, "P1", 0, 0.25, 1.3, 1.0, 0.0},
       {"P2-0", Layer::Output, NeuronType::Oscillator, "P2", 0, 0.0, 0.0, 1.0, 0.0},  // gain 0: y = 0.5
   };
-  g.connections = {{"Core-0", "P1-0", 0.9}, {"P1-0", "P1-0", -0.6}, {"Core-0", "P2-0", 0.4}, {"P2-0", "P1-0", 0.0}};
+  g.connections = {
+      {"Core-0", "P1-0", 0.9}, {"P1-0", "P1-0", -0.6}, {"Core-0", "P2-0", 0.4}, {"P2-0", "P1-0", 0.0}};
   return g;
 }
 

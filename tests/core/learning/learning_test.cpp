@@ -35,12 +35,24 @@ void* countedAlloc(std::size_t n) {
 #endif
 }  // namespace
 #if RECOLAB_COUNT_ALLOCATIONS
-void* operator new(std::size_t n) { return countedAlloc(n); }
-void* operator new[](std::size_t n) { return countedAlloc(n); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+void* operator new(std::size_t n) {
+  return countedAlloc(n);
+}
+void* operator new[](std::size_t n) {
+  return countedAlloc(n);
+}
+void operator delete(void* p) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p, std::size_t) noexcept {
+  std::free(p);
+}
 #endif
 
 namespace recolab::learning {
@@ -224,7 +236,8 @@ TEST(Learn, ChangesOnlyTrainedWeightsAndWriteBackChoosesTheInheritedBrain) {
   ASSERT_FALSE(res.skipped);
   ASSERT_TRUE(res.valid) << res.invalidReason;
   EXPECT_EQ(res.rewardUsed, "euclid");
-  EXPECT_EQ(res.trainedWeights, body::kImuInputs * brain::kFfnSigmoidHidden + (brain::kFfnSigmoidHidden + 1) * 1);
+  EXPECT_EQ(res.trainedWeights,
+            body::kImuInputs * brain::kFfnSigmoidHidden + (brain::kFfnSigmoidHidden + 1) * 1);
   EXPECT_NE(res.learned, r.brain);
   // Gains, biases and oscillator parameters are not trained; the connection set is the same.
   EXPECT_EQ(res.learned.neurons, r.brain.neurons);
@@ -324,7 +337,8 @@ TEST(Learn, RecurrentBrainsLearnWithTheSimplifiedError) {
 // ---- the hot loop --------------------------------------------------------------------------------------
 
 TEST(LearningSession, SteadyStateControlLoopAllocatesNothing) {
-  if (!RECOLAB_COUNT_ALLOCATIONS) GTEST_SKIP() << "AddressSanitizer owns operator new; counted in the plain build";
+  if (!RECOLAB_COUNT_ALLOCATIONS)
+    GTEST_SKIP() << "AddressSanitizer owns operator new; counted in the plain build";
   for (const std::string reward : {"euclid", "steer", "sensor"}) {
     const robot::Robot r = oneHingeRobot(11, /*withIr=*/true);
     arena::Arena arena;

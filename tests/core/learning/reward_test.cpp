@@ -39,7 +39,9 @@ TEST(Reward, SteeringRewardThresholdsOfEquation5_24) {
   EXPECT_EQ(steeringReward(355 * kDeg), 0.0);  // = −5°
 }
 
-body::BodyNode ir(const std::string& id, int slot) { return {id, body::PartType::IrSensor, 0, slot, {}, {}}; }
+body::BodyNode ir(const std::string& id, int slot) {
+  return {id, body::PartType::IrSensor, 0, slot, {}, {}};
+}
 
 TEST(Reward, IrSensorDirectionsFollowTheCoreFaces) {
   // Core child slots 0..3 face +x, +y, −x, −y; an IR sensor looks straight out of the face it sits on.
@@ -50,7 +52,9 @@ TEST(Reward, IrSensorDirectionsFollowTheCoreFaces) {
   const double expected[] = {0.0, 90.0, 180.0, -90.0};
   for (int i = 0; i < 4; ++i) {
     EXPECT_EQ(dirs[static_cast<std::size_t>(i)].partId, "S" + std::to_string(i));
-    EXPECT_NEAR(std::abs(wrapAngle(dirs[static_cast<std::size_t>(i)].azimuth - expected[i] * kDeg)), 0.0, 1e-9) << i;
+    EXPECT_NEAR(std::abs(wrapAngle(dirs[static_cast<std::size_t>(i)].azimuth - expected[i] * kDeg)), 0.0,
+                1e-9)
+        << i;
     EXPECT_NEAR(dirs[static_cast<std::size_t>(i)].elevation, 0.0, 1e-9);
   }
   // Down a chain: core +y face → active hinge → sensor still looks along +y; orientation (a roll about the
@@ -103,15 +107,15 @@ TEST(Reward, SteerJudgesTheTurnFromTheCoreHeadingToTheGoal) {
   };
   // From (0,0): bearings atan2(gy, gx) minus the heading.
   const Case cases[] = {
-      {0, 1.0, 0.05, 0.0},     // 2.9°
-      {0, 1.0, -0.17, 0.0},    // −9.6°
-      {0, 1.0, 0.5, -1.0},     // 26.6°
-      {0, 1.0, -0.9, -1.0},    // −42°
-      {0, 0.0, 1.0, -10.0},    // 90°
-      {0, -1.0, 0.0, -10.0},   // 180°
-      {90, 0.05, 1.0, 0.0},    // facing +y, goal at 87.1°
-      {-135, -1.0, -1.1, 0.0}, // facing −135°, goal at −132.3°
-      {170, 1.0, 0.0, -10.0},  // facing back: needs 170°
+      {0, 1.0, 0.05, 0.0},      // 2.9°
+      {0, 1.0, -0.17, 0.0},     // −9.6°
+      {0, 1.0, 0.5, -1.0},      // 26.6°
+      {0, 1.0, -0.9, -1.0},     // −42°
+      {0, 0.0, 1.0, -10.0},     // 90°
+      {0, -1.0, 0.0, -10.0},    // 180°
+      {90, 0.05, 1.0, 0.0},     // facing +y, goal at 87.1°
+      {-135, -1.0, -1.1, 0.0},  // facing −135°, goal at −132.3°
+      {170, 1.0, 0.0, -10.0},   // facing back: needs 170°
   };
   for (const Case& k : cases) {
     Scene s(body::Body{}, {0.0, 0.0, k.yawDeg * kDeg});
@@ -212,7 +216,8 @@ TEST(RewardRegistry, ListsBuiltinsRejectsUnknownAndAcceptsNewRewards) {
     double reward(const sim::Simulation&, std::span<const double>) override { return 2.5; }
     std::string name() const override { return "test-constant"; }
   };
-  registerReward({"test-constant", "always 2.5", [](const RewardContext&) { return std::make_unique<Constant>(); }});
+  registerReward(
+      {"test-constant", "always 2.5", [](const RewardContext&) { return std::make_unique<Constant>(); }});
   ASSERT_TRUE(findReward("test-constant").has_value());
   Scene s(body::Body{}, {});
   EXPECT_EQ(makeReward("test-constant", RewardContext{})->reward(*s.sim, {}), 2.5);

@@ -117,11 +117,12 @@ TEST(Robot, RobogenImportMapsSlotsAndOrdersNeurons) {
   EXPECT_EQ(core.children[2].params, (std::vector<double>{0.25, 0.5}));
   EXPECT_EQ(core.children[0].children[0].id, "Leg1");
   EXPECT_FALSE(checkRobot(r, {}).has_value()) << checkRobot(r, {}).value_or("");
-  // Canonical order: inputs (IMU, then the IR sensor), hidden, then outputs in pre-order (Hip2 on slot 0 first).
+  // Canonical order: inputs (IMU, then the IR sensor), hidden, then outputs in pre-order (Hip2 on slot 0
+  // first).
   std::vector<std::string> ids;
   for (const auto& n : r.brain.neurons) ids.push_back(n.id);
-  EXPECT_EQ(ids, (std::vector<std::string>{"Core-0", "Core-1", "Core-2", "Core-3", "Core-4", "Core-5", "Eye-0", "hid",
-                                           "Hip2-0", "Hip1-0"}));
+  EXPECT_EQ(ids, (std::vector<std::string>{"Core-0", "Core-1", "Core-2", "Core-3", "Core-4", "Core-5",
+                                           "Eye-0", "hid", "Hip2-0", "Hip1-0"}));
 }
 
 // Order-free summaries of a RoboGen file, to compare what a round trip keeps.
@@ -146,7 +147,9 @@ TEST(Robot, RobogenToRecolabToRobogenKeepsEverything) {
       for (const auto& v : p["evolvableParam"]) params.push_back(v["paramValue"].get<double>());
     return PartKey{p["id"], p["type"], p["orientation"].get<int>(), p["root"].get<bool>(), params};
   };
-  auto links = [](const Json& c) { return LinkKey{c["src"], c["dest"], c["srcSlot"].get<int>(), c["destSlot"].get<int>()}; };
+  auto links = [](const Json& c) {
+    return LinkKey{c["src"], c["dest"], c["srcSlot"].get<int>(), c["destSlot"].get<int>()};
+  };
   auto neurons = [](const Json& n) {
     return NeuronKey{n["id"], n["layer"], n["type"], n.value("bodyPartId", ""), n.value("ioId", 0)};
   };
@@ -183,35 +186,50 @@ TEST(Robot, RecolabToRobogenToRecolabIsExact) {
 TEST(Robot, MalformedRobogenFiles) {
   EXPECT_EQ(robogenError(edited(R"("src": "Bar", "dest": "Eye")", R"("src": "Bar", "dest": "Nose")")),
             "rg.json: /body/connection/4/dest: no part 'Nose' (dangling connection)");
-  EXPECT_EQ(robogenError(edited(R"("src": "Core", "dest": "Hip1", "srcSlot": 0)", R"("src": "Leg1", "dest": "Hip1", "srcSlot": 1)")),
+  EXPECT_EQ(robogenError(edited(R"("src": "Core", "dest": "Hip1", "srcSlot": 0)",
+                                R"("src": "Leg1", "dest": "Hip1", "srcSlot": 1)")),
             "rg.json: /body/part/1: part 'Hip1' is not connected to the core (missing connection or cycle)");
-  EXPECT_EQ(robogenError(edited(R"("src": "Bar", "dest": "Eye", "srcSlot": 1)", R"("src": "Bar", "dest": "Core", "srcSlot": 1)")),
+  EXPECT_EQ(robogenError(edited(R"("src": "Bar", "dest": "Eye", "srcSlot": 1)",
+                                R"("src": "Bar", "dest": "Core", "srcSlot": 1)")),
             "rg.json: /body/connection/4/dest: the core 'Core' cannot be a child (cycle)");
-  EXPECT_EQ(robogenError(edited(R"("src": "Core", "dest": "Bar", "srcSlot": 2)", R"("src": "Hip1", "dest": "Hip2", "srcSlot": 1)")),
+  EXPECT_EQ(robogenError(edited(R"("src": "Core", "dest": "Bar", "srcSlot": 2)",
+                                R"("src": "Hip1", "dest": "Hip2", "srcSlot": 1)")),
             "rg.json: /body/connection/3/dest: part 'Hip2' has two parents (cycle or duplicate connection)");
-  EXPECT_EQ(robogenError(edited(R"("src": "Core", "dest": "Bar", "srcSlot": 2)", R"("src": "Core", "dest": "Bar", "srcSlot": 4)")),
-            "rg.json: /body/connection/3/srcSlot: core slot 4 (front face) is out of the plane; ReCoLab bodies are "
-            "planar (core slots 0-3)");
-  EXPECT_EQ(robogenError(edited(R"("src": "Core", "dest": "Bar", "srcSlot": 2)", R"("src": "Core", "dest": "Bar", "srcSlot": 9)")),
+  EXPECT_EQ(
+      robogenError(edited(R"("src": "Core", "dest": "Bar", "srcSlot": 2)",
+                          R"("src": "Core", "dest": "Bar", "srcSlot": 4)")),
+      "rg.json: /body/connection/3/srcSlot: core slot 4 (front face) is out of the plane; ReCoLab bodies are "
+      "planar (core slots 0-3)");
+  EXPECT_EQ(robogenError(edited(R"("src": "Core", "dest": "Bar", "srcSlot": 2)",
+                                R"("src": "Core", "dest": "Bar", "srcSlot": 9)")),
             "rg.json: /body/connection/3/srcSlot: core slot 9 out of range (0-3)");
-  EXPECT_EQ(robogenError(edited(R"("src": "Core", "dest": "Bar", "srcSlot": 2)", R"("src": "Core", "dest": "Bar", "srcSlot": 1)")),
+  EXPECT_EQ(robogenError(edited(R"("src": "Core", "dest": "Bar", "srcSlot": 2)",
+                                R"("src": "Core", "dest": "Bar", "srcSlot": 1)")),
             "rg.json: /body/connection/3/srcSlot: slot 1 of 'Core' is already taken by 'Hip2'");
-  EXPECT_EQ(robogenError(edited(R"("src": "Hip1", "dest": "Leg1", "srcSlot": 1)", R"("src": "Hip1", "dest": "Leg1", "srcSlot": 0)")),
+  EXPECT_EQ(robogenError(edited(R"("src": "Hip1", "dest": "Leg1", "srcSlot": 1)",
+                                R"("src": "Hip1", "dest": "Leg1", "srcSlot": 0)")),
             "rg.json: /body/connection/1/srcSlot: ActiveHinge slot 0 out of range (its child slot is 1)");
-  EXPECT_EQ(robogenError(edited(R"("id": "Leg1", "type": "FixedBrick")", R"("id": "Leg1", "type": "ActiveWheel")")),
-            "rg.json: /body/part/2/type: unknown or unsupported RoboGen part type 'ActiveWheel'");
-  EXPECT_EQ(robogenError(edited(R"("id": "Leg1", "type": "FixedBrick")", R"("id": "Hip1", "type": "FixedBrick")")),
-            "rg.json: /body/part/2/id: duplicate part id 'Hip1'");
-  EXPECT_EQ(robogenError(edited(R"("id": "Leg1", "type": "FixedBrick", "root": false)", R"("id": "Leg1", "type": "CoreComponent", "root": false)")),
+  EXPECT_EQ(
+      robogenError(edited(R"("id": "Leg1", "type": "FixedBrick")", R"("id": "Leg1", "type": "ActiveWheel")")),
+      "rg.json: /body/part/2/type: unknown or unsupported RoboGen part type 'ActiveWheel'");
+  EXPECT_EQ(
+      robogenError(edited(R"("id": "Leg1", "type": "FixedBrick")", R"("id": "Hip1", "type": "FixedBrick")")),
+      "rg.json: /body/part/2/id: duplicate part id 'Hip1'");
+  EXPECT_EQ(robogenError(edited(R"("id": "Leg1", "type": "FixedBrick", "root": false)",
+                                R"("id": "Leg1", "type": "CoreComponent", "root": false)")),
             "rg.json: /body/part/2/type: second core 'Leg1': a body has exactly one core");
   EXPECT_EQ(robogenError(edited(R"({"paramValue": 0.25})", R"({"paramValue": 1.25})")),
-            "rg.json: /body/part/4/evolvableParam/0/paramValue: normalised parameter must be in [0, 1], got 1.250000");
+            "rg.json: /body/part/4/evolvableParam/0/paramValue: normalised parameter must be in [0, 1], got "
+            "1.250000");
   EXPECT_EQ(robogenError(edited(R"("orientation": 3)", R"("orientation": "left")")),
             "rg.json: /body/part/3/orientation: expected an integer, got string");
-  EXPECT_EQ(robogenError(edited(R"({"src": "hid", "dest": "Hip1-0", "weight": 2.0})", R"({"src": "ghost", "dest": "Hip1-0", "weight": 2.0})")),
+  EXPECT_EQ(robogenError(edited(R"({"src": "hid", "dest": "Hip1-0", "weight": 2.0})",
+                                R"({"src": "ghost", "dest": "Hip1-0", "weight": 2.0})")),
             "rg.json: /brain/connection/2/src: no neuron 'ghost' (dangling connection)");
-  EXPECT_EQ(robogenError(edited(R"("type": "sigmoid", "bodyPartId": "Hip1")", R"("type": "ctrnn_sigmoid", "bodyPartId": "Hip1")")),
-            "rg.json: /brain/neuron/9/type: CTRNN neurons are not supported (only simple, sigmoid, oscillator)");
+  EXPECT_EQ(
+      robogenError(edited(R"("type": "sigmoid", "bodyPartId": "Hip1")",
+                          R"("type": "ctrnn_sigmoid", "bodyPartId": "Hip1")")),
+      "rg.json: /brain/neuron/9/type: CTRNN neurons are not supported (only simple, sigmoid, oscillator)");
 }
 
 TEST(Robot, LoadDetectsTheFormatAndReportsFileErrors) {

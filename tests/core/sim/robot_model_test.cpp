@@ -18,10 +18,10 @@ using body::PartType;
 using namespace recolab::test;
 
 TEST(RobotModel, OneBodyPerHingeSideAndMassFromThePartsTable) {
-  const body::Body b = bodyWith({part("H1", PartType::ActiveHinge, 0, 0, {part("F1", PartType::FixedBrick, 0)}),
-                                 part("P", PartType::PassiveHinge, 1, 1, {part("IR", PartType::IrSensor, 0)}),
-                                 part("Bar", PartType::ParametricJoint, 2, 0, {}, {0.3, 0.7}),
-                                 part("L", PartType::LightSensor, 3)});
+  const body::Body b = bodyWith(
+      {part("H1", PartType::ActiveHinge, 0, 0, {part("F1", PartType::FixedBrick, 0)}),
+       part("P", PartType::PassiveHinge, 1, 1, {part("IR", PartType::IrSensor, 0)}),
+       part("Bar", PartType::ParametricJoint, 2, 0, {}, {0.3, 0.7}), part("L", PartType::LightSensor, 3)});
   const RobotModel m = buildRobotModel(b);
   EXPECT_EQ(m.bodies.size(), 3u);  // core side, H1's far side, P's far side
   EXPECT_EQ(m.joints.size(), 2u);
@@ -34,7 +34,8 @@ TEST(RobotModel, OneBodyPerHingeSideAndMassFromThePartsTable) {
   // from its part geometry).
   const std::vector<double> barParams{0.3, 0.7};
   double expected = 0.0;
-  for (const auto& link : body::partGeometry(PartType::ParametricJoint, barParams).links) expected += link.mass();
+  for (const auto& link : body::partGeometry(PartType::ParametricJoint, barParams).links)
+    expected += link.mass();
   for (PartType t : {PartType::Core, PartType::ActiveHinge, PartType::FixedBrick, PartType::PassiveHinge,
                      PartType::IrSensor, PartType::LightSensor})
     expected += body::partSpec(t).mass;
@@ -60,7 +61,8 @@ TEST(RobotModel, LoneCoreHasTheInertiaOfABox) {
 }
 
 TEST(RobotModel, HingeFramesCoincideAtAssembly) {
-  const body::Body b = bodyWith({part("H", PartType::ActiveHinge, 0, 2, {part("F", PartType::FixedBrick, 0)})});
+  const body::Body b =
+      bodyWith({part("H", PartType::ActiveHinge, 0, 2, {part("F", PartType::FixedBrick, 0)})});
   const RobotModel m = buildRobotModel(b);
   ASSERT_EQ(m.joints.size(), 1u);
   const ModelJoint& j = m.joints[0];

@@ -22,7 +22,9 @@ namespace dims = body::dims;
 
 constexpr double kG = 9.81;
 
-double hingeDeg(double rad) { return rad * 180.0 / std::numbers::pi; }
+double hingeDeg(double rad) {
+  return rad * 180.0 / std::numbers::pi;
+}
 
 // A lone core falls freely, then rests on the floor at half its height.
 TEST(Simulation, DroppedBrickFallsWithGravityAndRestsOnTheFloor) {
@@ -60,8 +62,9 @@ TEST(Simulation, RobotIsPlacedRestingOnTheFloorAtTheStartPose) {
 
 TEST(Simulation, RobotWithoutMotorsStaysWherePlaced) {
   // Core with bricks on three sides and a passive hinge: nothing drives it.
-  const body::Body b = bodyWith({part("B1", PartType::FixedBrick, 0), part("B2", PartType::FixedBrick, 1),
-                                 part("B3", PartType::FixedBrick, 2, 0, {part("S", PartType::LightSensor, 0)})});
+  const body::Body b =
+      bodyWith({part("B1", PartType::FixedBrick, 0), part("B2", PartType::FixedBrick, 1),
+                part("B3", PartType::FixedBrick, 2, 0, {part("S", PartType::LightSensor, 0)})});
   Simulation sim(robotOf(b), emptyArena(), SimConfig{});
   const CorePose start = sim.corePose();
   for (int i = 0; i < 2000; ++i) ASSERT_TRUE(sim.stepPhysics()) << sim.invalidReason();  // 10 s
@@ -75,7 +78,8 @@ TEST(Simulation, ServoReachesConstantTargetWithinVelocityLimit) {
   SimConfig cfg;
   cfg.gravity = 0.0;
   cfg.startHeight = 0.1;
-  const body::Body b = bodyWith({part("H", PartType::ActiveHinge, 0, 0, {part("B", PartType::FixedBrick, 0)})});
+  const body::Body b =
+      bodyWith({part("H", PartType::ActiveHinge, 0, 0, {part("B", PartType::FixedBrick, 0)})});
   Simulation sim(robotOf(b), emptyArena(), cfg);
   ASSERT_EQ(sim.motorCount(), 1);
   for (double output : {1.0, 0.0, 0.75}) {
@@ -181,7 +185,9 @@ body::Body twoLegs() {
                    part("H2", PartType::ActiveHinge, 2, 0, {part("F2", PartType::FixedBrick, 0)})});
 }
 
-double travelled(const EvaluationOutcome& o) { return std::hypot(o.end.x - o.start.x, o.end.y - o.start.y); }
+double travelled(const EvaluationOutcome& o) {
+  return std::hypot(o.end.x - o.start.x, o.end.y - o.start.y);
+}
 
 TEST(Simulation, OscillatingRobotMovesAndMotionlessOneDoesNot) {
   const body::Body b = twoLegs();
@@ -215,9 +221,10 @@ bool sameSamples(const Recording& a, const Recording& b) {
 }
 
 TEST(Simulation, SameEvaluationIsBitIdenticalAfterResetAndAcrossThreads) {
-  const body::Body b = bodyWith({part("H1", PartType::ActiveHinge, 0, 0, {part("IR", PartType::IrSensor, 0)}),
-                                 part("H2", PartType::ActiveHinge, 2, 0, {part("F2", PartType::FixedBrick, 0)}),
-                                 part("L", PartType::LightSensor, 1)});
+  const body::Body b =
+      bodyWith({part("H1", PartType::ActiveHinge, 0, 0, {part("IR", PartType::IrSensor, 0)}),
+                part("H2", PartType::ActiveHinge, 2, 0, {part("F2", PartType::FixedBrick, 0)}),
+                part("L", PartType::LightSensor, 1)});
   const robot::Robot r = robotOf(b, oscillatorBrain(b, 0.9, 0.8, 0.3));
   arena::Arena a;  // walls on
   a.lights.push_back({0.5, 0.5, 0.1, 1.0});
@@ -264,7 +271,8 @@ TEST(Simulation, ImpossibleRobotThrowsAClearError) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("Bar"), std::string::npos) << e.what();
   }
-  body::Body twoInOneSlot = bodyWith({part("A", PartType::FixedBrick, 0), part("B", PartType::FixedBrick, 0)});
+  body::Body twoInOneSlot =
+      bodyWith({part("A", PartType::FixedBrick, 0), part("B", PartType::FixedBrick, 0)});
   EXPECT_THROW(Simulation(robotOf(twoInOneSlot), emptyArena(), SimConfig{}), Error);
 }
 
@@ -281,7 +289,7 @@ TEST(Simulation, AbsurdServoEndsInvalidWithAReason) {
   EXPECT_FALSE(o.invalidReason.empty());
   EXPECT_LT(o.seconds, 8.0);
   EXPECT_FALSE(sim.stepPhysics());  // stays stopped
-  sim.reset(1);                      // and a reset makes it usable again
+  sim.reset(1);                     // and a reset makes it usable again
   EXPECT_TRUE(sim.valid());
 }
 

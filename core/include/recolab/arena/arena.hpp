@@ -26,9 +26,9 @@ struct Goal {
 
 /// A box obstacle standing on the floor.
 struct Obstacle {
-  double x = 0.0, y = 0.0;                  ///< centre, m
+  double x = 0.0, y = 0.0;                       ///< centre, m
   double sizeX = 0.1, sizeY = 0.1, sizeZ = 0.2;  ///< full extents before yaw, m
-  double yaw = 0.0;                          ///< rad
+  double yaw = 0.0;                              ///< rad
   bool operator==(const Obstacle&) const = default;
 };
 
@@ -40,7 +40,7 @@ struct Light {
 
 struct Arena {
   std::string name = "arena";
-  double sizeX = 4.0, sizeY = 4.0;  ///< m
+  double sizeX = 4.0, sizeY = 4.0;                 ///< m
   double wallHeight = 0.15, wallThickness = 0.05;  ///< m; height 0 = no walls
   double friction = 1.0;
   std::vector<Pose2> starts{Pose2{}};  ///< first is the default start

@@ -12,11 +12,11 @@ namespace recolab::body {
 
 /// One part in the tree. Children are attached to the child slots of this part; each child records which.
 struct BodyNode {
-  std::string id;               ///< unique within the robot ("Core", "P7"); neurons refer to it
+  std::string id;  ///< unique within the robot ("Core", "P7"); neurons refer to it
   PartType type = PartType::Core;
-  int orientation = 0;          ///< rotation about the parent slot axis, in quarter turns 0..3
-  int parentSlot = 0;           ///< index of the parent's child slot this node sits in (0 for the root)
-  std::vector<double> params;   ///< evolvable parameters normalised to [0,1]; size = partSpec(type).paramCount
+  int orientation = 0;         ///< rotation about the parent slot axis, in quarter turns 0..3
+  int parentSlot = 0;          ///< index of the parent's child slot this node sits in (0 for the root)
+  std::vector<double> params;  ///< evolvable parameters normalised to [0,1]; size = partSpec(type).paramCount
   std::vector<BodyNode> children;
 
   bool operator==(const BodyNode&) const = default;

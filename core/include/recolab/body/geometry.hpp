@@ -21,7 +21,7 @@ namespace recolab::body {
 struct Box {
   Eigen::Vector3d center = Eigen::Vector3d::Zero();
   Eigen::Vector3d halfExtents = Eigen::Vector3d::Zero();
-  double mass = 0.0;  ///< kg
+  double mass = 0.0;                                   ///< kg
   Eigen::Matrix3d axes = Eigen::Matrix3d::Identity();  ///< box axes (columns) in the link frame
 };
 
@@ -36,10 +36,10 @@ struct Link {
 struct PartGeometry {
   std::vector<Link> links;  ///< 1 link, or 2 for hinges (link 0 on the parent side)
   bool hasJoint = false;    ///< links[0] and links[1] are joined by a hinge
-  Eigen::Vector3d jointPivot = Eigen::Vector3d::Zero();  ///< in the part frame
-  Eigen::Vector3d jointAxis = Eigen::Vector3d::UnitY();  ///< unit, in the part frame
-  std::vector<Eigen::Isometry3d> childSlots;             ///< child slot frames in the part frame
-  std::vector<int> childSlotLink;                        ///< which link carries each child slot
+  Eigen::Vector3d jointPivot = Eigen::Vector3d::Zero();           ///< in the part frame
+  Eigen::Vector3d jointAxis = Eigen::Vector3d::UnitY();           ///< unit, in the part frame
+  std::vector<Eigen::Isometry3d> childSlots;                      ///< child slot frames in the part frame
+  std::vector<int> childSlotLink;                                 ///< which link carries each child slot
   Eigen::Isometry3d sensorFrame = Eigen::Isometry3d::Identity();  ///< sensors: +x is the look direction
 };
 
@@ -56,9 +56,9 @@ BarParams barParams(std::span<const double> params);
 /// One part placed in the robot frame (core at the origin, all joints at zero).
 struct PlacedPart {
   const BodyNode* node = nullptr;
-  int index = 0;         ///< position in pre-order
-  int parentIndex = -1;  ///< -1 for the core
-  int parentLink = 0;    ///< link of the parent this part hangs from
+  int index = 0;                                           ///< position in pre-order
+  int parentIndex = -1;                                    ///< -1 for the core
+  int parentLink = 0;                                      ///< link of the parent this part hangs from
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  ///< part frame in the robot frame
   PartGeometry geometry;
 };

@@ -47,8 +47,15 @@ Body randomBody(Rng& rng, int minParts, int maxParts, const BodyConstraints& lim
                 const PartWeights& weights = {});
 
 /// Names of the operators, as stored in the run database ("node_insertion", ...).
-enum class BodyOperator { NodeInsertion, SubtreeRemoval, SubtreeDuplication, SubtreeSwap, NodeRemoval,
-                          ParameterModification, Crossover };
+enum class BodyOperator {
+  NodeInsertion,
+  SubtreeRemoval,
+  SubtreeDuplication,
+  SubtreeSwap,
+  NodeRemoval,
+  ParameterModification,
+  Crossover
+};
 const char* operatorName(BodyOperator op);
 
 /// Applies each operator with its probability; returns the operators that changed the body.
@@ -56,7 +63,8 @@ std::vector<BodyOperator> mutateBody(Body& body, Rng& rng, const BodyMutationCon
                                      const BodyConstraints& limits, const PartWeights& weights = {});
 
 /// Single operators (return true if the body was changed; false if no valid result was found).
-bool insertNode(Body& body, Rng& rng, const BodyConstraints& limits, const PartWeights& weights, int maxAttempts);
+bool insertNode(Body& body, Rng& rng, const BodyConstraints& limits, const PartWeights& weights,
+                int maxAttempts);
 bool removeSubtree(Body& body, Rng& rng, const BodyConstraints& limits, int maxAttempts);
 bool duplicateSubtree(Body& body, Rng& rng, const BodyConstraints& limits, int maxAttempts);
 bool swapSubtrees(Body& body, Rng& rng, const BodyConstraints& limits, int maxAttempts);

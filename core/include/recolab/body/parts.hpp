@@ -40,26 +40,31 @@ std::span<const PartSpec> partCatalogue();
 std::optional<PartType> partTypeFromName(std::string_view name);
 std::optional<PartType> partTypeFromRobogen(std::string_view robogenType);
 
-inline bool isSensor(PartType t) { return t == PartType::LightSensor || t == PartType::IrSensor; }
-inline bool isMotor(PartType t) { return t == PartType::ActiveHinge; }
+inline bool isSensor(PartType t) {
+  return t == PartType::LightSensor || t == PartType::IrSensor;
+}
+inline bool isMotor(PartType t) {
+  return t == PartType::ActiveHinge;
+}
 
 /// Dimensions from RoboGen's sources (SPEC §9), in metres and kilograms. The single source of truth.
 namespace dims {
-inline constexpr double kBrickSize = 0.041;          ///< core / fixed brick edge (x and y)
-inline constexpr double kBrickHeight = 0.0355;       ///< core / fixed brick height (z)
+inline constexpr double kBrickSize = 0.041;     ///< core / fixed brick edge (x and y)
+inline constexpr double kBrickHeight = 0.0355;  ///< core / fixed brick height (z)
 inline constexpr double kCoreMass = 0.0445;
 inline constexpr double kBrickMass = 0.0102;
-inline constexpr double kSlotWidth = 0.034;          ///< connection slot plate edge
+inline constexpr double kSlotWidth = 0.034;  ///< connection slot plate edge
 inline constexpr double kSlotThickness = 0.0015;
-inline constexpr double kHingeSlotMass = 0.002;      ///< each of the two slots of a hinge
-inline constexpr double kServoLength = 0.0275, kServoWidth = 0.0365, kServoHeight = 0.01625, kServoMass = 0.013;
+inline constexpr double kHingeSlotMass = 0.002;  ///< each of the two slots of a hinge
+inline constexpr double kServoLength = 0.0275, kServoWidth = 0.0365, kServoHeight = 0.01625,
+                        kServoMass = 0.013;
 inline constexpr double kFrameLength = 0.0205, kFrameWidth = 0.036, kFrameHeight = 0.013, kFrameMass = 0.001;
 inline constexpr double kPassiveLeafLength = 0.0205, kPassiveLeafWidth = 0.020, kPassiveLeafThickness = 0.002;
 inline constexpr double kPassiveLeafMass = 0.001;
 inline constexpr double kBarMinLength = 0.02, kBarMaxLength = 0.10;  ///< parametric joint bar length range
 inline constexpr double kBarMinTiltDeg = -90.0, kBarMaxTiltDeg = 90.0;
 inline constexpr double kBarSlotMass = 0.001;
-inline constexpr double kBarMassPerMetre = 0.137;    ///< 1.37 g per cm
+inline constexpr double kBarMassPerMetre = 0.137;  ///< 1.37 g per cm
 inline constexpr double kBarRadius = 0.005;
 inline constexpr double kLightSensorRadius = 0.004, kLightSensorHeight = 0.006, kLightSensorMass = 0.002;
 inline constexpr double kIrSensorX = 0.0055, kIrSensorY = 0.0233, kIrSensorZ = 0.023, kIrSensorMass = 0.002;

@@ -20,14 +20,14 @@ enum class NeuronType {
 };
 
 struct Neuron {
-  std::string id;          ///< unique ("Core-0", "H3", "P2-0")
+  std::string id;  ///< unique ("Core-0", "H3", "P2-0")
   Layer layer = Layer::Hidden;
   NeuronType type = NeuronType::Sigmoid;
-  std::string bodyPartId;  ///< input/output neurons: the part they belong to
-  int ioId = 0;            ///< index within that part
-  double bias = 0.0;       ///< sigmoid bias
-  double gain = 1.0;       ///< sigmoid gain, or oscillator amplitude in [0,1]
-  double period = 1.0;     ///< oscillator period, s
+  std::string bodyPartId;    ///< input/output neurons: the part they belong to
+  int ioId = 0;              ///< index within that part
+  double bias = 0.0;         ///< sigmoid bias
+  double gain = 1.0;         ///< sigmoid gain, or oscillator amplitude in [0,1]
+  double period = 1.0;       ///< oscillator period, s
   double phaseOffset = 0.0;  ///< oscillator phase, in periods (-1..1)
   bool operator==(const Neuron&) const = default;
 };

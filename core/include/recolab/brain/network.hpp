@@ -25,8 +25,8 @@ class Network {
   /// One control step at time `t` (s). Recurrent: every non-input neuron i computes
   /// x_i = Σ_j W(i,j) y_j over the previous step's states (inputs already set to `inputs`), all updated
   /// synchronously. Feed-forward: hidden from inputs, then outputs from hidden, in the same step.
-  /// Sigmoid: y = 1/(1+exp(-gain (x − bias))); oscillator: 0.5 + gain/2 · sin(2π/period · (t − period·phase)).
-  /// Writes outputCount() values in [0,1]. No allocation.
+  /// Sigmoid: y = 1/(1+exp(-gain (x − bias))); oscillator: 0.5 + gain/2 · sin(2π/period · (t −
+  /// period·phase)). Writes outputCount() values in [0,1]. No allocation.
   void step(std::span<const double> inputs, double t, std::span<double> outputs);
 
   /// W(dest, src) for every pair; entries without a genome connection are 0 and have mask 0.

@@ -2,9 +2,8 @@
 /// @file JSON helpers shared by every file format: parsing with FILE:LINE:COL errors, and typed field
 /// access that reports the JSON pointer of a bad field.
 
-#include <nlohmann/json.hpp>
-
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -41,7 +40,9 @@ class JsonCursor {
   const std::string& path() const { return path_; }
 
   /// Throws FieldError at this position.
-  [[noreturn]] void fail(const std::string& reason) const { throw FieldError(source_, path_.empty() ? "/" : path_, reason); }
+  [[noreturn]] void fail(const std::string& reason) const {
+    throw FieldError(source_, path_.empty() ? "/" : path_, reason);
+  }
 
   /// Requires this value to be an object / array (else fails with "expected an object").
   const JsonCursor& requireObject() const;

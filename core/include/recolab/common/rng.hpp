@@ -19,12 +19,12 @@ constexpr std::uint64_t splitMix64(std::uint64_t x) {
 
 /// What a random stream is used for; part of the derived seed so streams never overlap by accident.
 enum class Purpose : std::uint64_t {
-  Evolver = 1,       ///< selection and the order of variation in the evolver
-  Variation = 2,     ///< mutation/crossover producing one robot
-  Evaluation = 3,    ///< sensor and motor noise during fitness evaluation
-  Learning = 4,      ///< noise during lifetime learning
-  RandomRobot = 5,   ///< random initial robots
-  Trial = 6,         ///< one of several fitness trials
+  Evolver = 1,      ///< selection and the order of variation in the evolver
+  Variation = 2,    ///< mutation/crossover producing one robot
+  Evaluation = 3,   ///< sensor and motor noise during fitness evaluation
+  Learning = 4,     ///< noise during lifetime learning
+  RandomRobot = 5,  ///< random initial robots
+  Trial = 6,        ///< one of several fitness trials
 };
 
 /// Seed for (run seed, robot id, purpose, extra): the same inputs give the same stream on any machine.

@@ -18,10 +18,10 @@ struct EvaluationResult {
   std::uint64_t robotId = 0;
   bool valid = true;
   std::string invalidReason;
-  fitness::Score score;                       ///< best trial
+  fitness::Score score;                         ///< best trial
   std::optional<double> fitnessBeforeLearning;  ///< when learning ran
   std::optional<learning::LearningResult> learning;
-  double seconds = 0.0;                       ///< wall-clock cost of this evaluation (not part of results)
+  double seconds = 0.0;  ///< wall-clock cost of this evaluation (not part of results)
   bool operator==(const EvaluationResult& o) const;  ///< compares everything but `seconds`
 };
 Json toJson(const EvaluationResult& r);
@@ -38,10 +38,11 @@ learning::LearningResult learningResultFromJson(const JsonCursor& c);
 
 /// Learning (if enabled) then fitness. Never throws for a bad robot: an unbuildable or diverging robot is
 /// returned invalid with fitness 0 and the reason.
-EvaluationResult evaluateRobot(const Experiment& experiment, const robot::Robot& robot, std::uint64_t runSeed);
+EvaluationResult evaluateRobot(const Experiment& experiment, const robot::Robot& robot,
+                               std::uint64_t runSeed);
 
 /// Re-runs the best trial of a robot with recording on (for plots and 3D replay).
-sim::EvaluationOutcome replayRobot(const Experiment& experiment, const robot::Robot& robot, std::uint64_t runSeed,
-                                   bool recordFrames);
+sim::EvaluationOutcome replayRobot(const Experiment& experiment, const robot::Robot& robot,
+                                   std::uint64_t runSeed, bool recordFrames);
 
 }  // namespace recolab::evolution

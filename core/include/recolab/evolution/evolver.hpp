@@ -30,9 +30,10 @@ std::vector<int> binaryTournament(const std::vector<double>& fitness, int count,
 /// Survivor selection: indices of the best `mu` of `fitness` (stable for ties: lower index first).
 std::vector<int> bestIndices(const std::vector<double>& fitness, int mu);
 
-/// Variation producing child `id` of generation `generation` from parent `a` (and crossover partner `b`, may be
-/// null): optional body crossover, body mutation, brain::adaptToBody after any body change, brain mutation.
-/// Uses only Rng(deriveSeed(runSeed, id, Purpose::Variation)), so a child is the same whoever makes it.
+/// Variation producing child `id` of generation `generation` from parent `a` (and crossover partner `b`, may
+/// be null): optional body crossover, body mutation, brain::adaptToBody after any body change, brain
+/// mutation. Uses only Rng(deriveSeed(runSeed, id, Purpose::Variation)), so a child is the same whoever makes
+/// it.
 robot::Robot makeChild(const Experiment& experiment, std::uint64_t runSeed, std::uint64_t id, int generation,
                        const robot::Robot& a, const robot::Robot* b);
 

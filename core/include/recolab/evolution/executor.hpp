@@ -20,7 +20,8 @@ struct RunControl {
 };
 
 /// The function an executor applies to each robot (evaluateRobot by default; tests substitute formulas).
-using EvaluateFn = std::function<EvaluationResult(const Experiment&, const robot::Robot&, std::uint64_t runSeed)>;
+using EvaluateFn =
+    std::function<EvaluationResult(const Experiment&, const robot::Robot&, std::uint64_t runSeed)>;
 
 class Executor {
  public:
@@ -28,8 +29,8 @@ class Executor {
   /// Evaluates robots[i] into results[i]. `progress(done, total)` may be called from any thread.
   /// If the control's `stop` is set, remaining robots are left unevaluated (results[i] untouched) and the
   /// caller must discard the batch; while `pause` is set, no new evaluation starts.
-  virtual void evaluate(const Experiment& experiment, std::uint64_t runSeed, std::span<const robot::Robot> robots,
-                        std::span<EvaluationResult> results,
+  virtual void evaluate(const Experiment& experiment, std::uint64_t runSeed,
+                        std::span<const robot::Robot> robots, std::span<EvaluationResult> results,
                         const std::function<void(int done, int total)>& progress = {}) = 0;
   virtual std::string name() const = 0;
   /// Pause/stop requests to honour between robot evaluations (nullptr: none). Not owned. Virtual so an

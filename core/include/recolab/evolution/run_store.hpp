@@ -21,7 +21,8 @@ namespace recolab::evolution {
 struct GenerationStats {
   int generation = 0;
   double best = 0, mean = 0, stddev = 0, worst = 0;
-  double diversity = 0;   ///< measured from the genomes/genealogy (fraction of distinct body shapes, see population_stats.hpp and docs/formats-rundb.md)
+  double diversity = 0;   ///< measured from the genomes/genealogy (fraction of distinct body shapes, see
+                          ///< population_stats.hpp and docs/formats-rundb.md)
   double inbreeding = 0;  ///< ΔF = 1 − (1 − 1/(2N))^t (Eq. 6.1)
   int evaluations = 0;    ///< robots evaluated in this generation
   int invalid = 0;        ///< of which invalid
@@ -31,22 +32,23 @@ struct GenerationStats {
 
 /// One robot as stored.
 struct StoredRobot {
-  robot::Robot robot;        ///< genome (after learning write-back, if Lamarckian)
+  robot::Robot robot;  ///< genome (after learning write-back, if Lamarckian)
   EvaluationResult result;
 };
 
 /// Everything needed to continue a run exactly.
 struct RunState {
-  int generation = -1;                 ///< last complete generation (-1: none yet)
+  int generation = -1;                    ///< last complete generation (-1: none yet)
   std::vector<std::uint64_t> population;  ///< ids, ranked best first
-  std::string rngState;                ///< evolver RNG (Rng::stateString)
+  std::string rngState;                   ///< evolver RNG (Rng::stateString)
   std::uint64_t nextRobotId = 1;
 };
 
 class RunStore {
  public:
   /// Creates a new run database (fails if `file` exists and `overwrite` is false).
-  static RunStore create(const std::filesystem::path& file, const Experiment& experiment, bool overwrite = false);
+  static RunStore create(const std::filesystem::path& file, const Experiment& experiment,
+                         bool overwrite = false);
   /// Opens an existing run database (read-write, or read-only for viewers).
   static RunStore open(const std::filesystem::path& file, bool readOnly = false);
 

@@ -18,14 +18,14 @@ namespace recolab::exporter {
 /// (I2C SDA/SCL, taken by the IMU).
 struct PinMap {
   std::vector<int> servoPins{4, 5, 6, 7, 8, 9, 10, 11};  ///< digital pins, one per active hinge (pre-order)
-  std::vector<int> sensorChannels{0, 1, 2};             ///< analog inputs A0.., one per sensor (pre-order)
+  std::vector<int> sensorChannels{0, 1, 2};              ///< analog inputs A0.., one per sensor (pre-order)
   bool operator==(const PinMap&) const = default;
 };
 
 /// Leonardo pins the firmware itself uses; a PinMap that names them is rejected.
 inline constexpr int kSerialRxPin = 0, kSerialTxPin = 1, kI2cSdaPin = 2, kI2cSclPin = 3;
-inline constexpr int kLeonardoDigitalPins = 24;   ///< D0..D23 (A0..A5 are D18..D23)
-inline constexpr int kLeonardoAnalogChannels = 12; ///< A0..A11
+inline constexpr int kLeonardoDigitalPins = 24;     ///< D0..D23 (A0..A5 are D18..D23)
+inline constexpr int kLeonardoAnalogChannels = 12;  ///< A0..A11
 
 struct ArduinoOptions {
   double actuationHz = 25.0;    ///< control (brain + servo target) rate, Hz: pass the SimConfig's

@@ -25,13 +25,13 @@
 namespace recolab::exporter {
 
 inline constexpr double kMillimetresPerMetre = 1000.0;
-inline constexpr double kRecessEdge = 10.0;   ///< key recess edge on connection faces, mm
-inline constexpr double kRecessDepth = 0.5;   ///< key recess depth, mm
+inline constexpr double kRecessEdge = 10.0;  ///< key recess edge on connection faces, mm
+inline constexpr double kRecessDepth = 0.5;  ///< key recess depth, mm
 
 struct CadOptions {
-  MeshingOptions meshing;     ///< pieces and per-part meshes
+  MeshingOptions meshing;                    ///< pieces and per-part meshes
   MeshingOptions assembly{1.0, 30'000'000};  ///< the fused assembly (coarser lattice: it is for viewing)
-  bool recesses = true;       ///< key recesses on connection faces of printed pieces
+  bool recesses = true;                      ///< key recesses on connection faces of printed pieces
 };
 
 /// One printed piece of a part, meshed in the part frame (mm).
@@ -69,7 +69,8 @@ struct CadFiles {
 };
 
 /// Writes every printed piece, the fused assembly (STL) and the per-part assembly (OBJ) into `dir`.
-/// Throws Error if a mesh fails its closed-manifold check (a bug, never expected) or a file cannot be written.
+/// Throws Error if a mesh fails its closed-manifold check (a bug, never expected) or a file cannot be
+/// written.
 CadFiles writeCad(const std::filesystem::path& dir, const body::Body& body, const std::string& robotName,
                   const std::vector<PrintedPiece>& pieces, const CadOptions& options = {});
 

@@ -23,7 +23,7 @@ namespace recolab::exporter {
 
 /// An indexed triangle mesh. Units are millimetres; triangles are counter-clockwise seen from outside.
 struct Mesh {
-  std::vector<Eigen::Vector3d> vertices;       ///< mm
+  std::vector<Eigen::Vector3d> vertices;      ///< mm
   std::vector<std::array<int, 3>> triangles;  ///< vertex indices
   bool operator==(const Mesh&) const = default;
 
@@ -45,8 +45,8 @@ double signedVolume(const Mesh& mesh);
 
 /// Topology of a mesh, computed on its vertex indices.
 struct MeshCheck {
-  int vertices = 0;             ///< vertices referenced by a triangle
-  int edges = 0;                ///< distinct undirected edges
+  int vertices = 0;  ///< vertices referenced by a triangle
+  int edges = 0;     ///< distinct undirected edges
   int triangles = 0;
   int degenerateTriangles = 0;  ///< repeated vertex index or zero area
   int boundaryEdges = 0;        ///< used by one triangle only
@@ -77,8 +77,8 @@ struct Solid {
 };
 
 struct MeshingOptions {
-  double pitch = 0.5;                ///< lattice pitch for boxes not aligned with the meshing frame, mm
-  std::size_t maxCells = 30'000'000; ///< grid size limit; the pitch is doubled until the grid fits
+  double pitch = 0.5;                 ///< lattice pitch for boxes not aligned with the meshing frame, mm
+  std::size_t maxCells = 30'000'000;  ///< grid size limit; the pitch is doubled until the grid fits
 };
 
 /// Closed manifold mesh of `solid` (see the file comment). Throws Error if the solid is empty or cannot be

@@ -33,17 +33,17 @@ inline constexpr const char* kTermDistance = "f_d";
 inline constexpr const char* kTermStationary = "f_t";
 
 /// Term scales of Eqs. 4.2–4.6.
-inline constexpr double kTermMax = 10.0;         ///< every term but f_g spans [0, 10]
-inline constexpr double kGoalBonus = 50.0;       ///< f_g
-inline constexpr double kTermBase = 100.0;       ///< the "100 −" in f_a and f_t
+inline constexpr double kTermMax = 10.0;    ///< every term but f_g spans [0, 10]
+inline constexpr double kGoalBonus = 50.0;  ///< f_g
+inline constexpr double kTermBase = 100.0;  ///< the "100 −" in f_a and f_t
 inline constexpr double kCentimetresPerMetre = 100.0;
 
 struct AStarOptions {
   double cellSize = planning::kDefaultCellSize;  ///< m
-  int maxParts = 15;              ///< more parts → 0 (precheck); <= 0: no limit
-  double stationarySpeed = 0.01;  ///< m/s
-  double trackingWeight = 1.0;    ///< w in f_a
-  double replanInterval = 0.0;    ///< s between replans from the robot's cell; <= 0: never replan
+  int maxParts = 15;                             ///< more parts → 0 (precheck); <= 0: no limit
+  double stationarySpeed = 0.01;                 ///< m/s
+  double trackingWeight = 1.0;                   ///< w in f_a
+  double replanInterval = 0.0;  ///< s between replans from the robot's cell; <= 0: never replan
 };
 
 class AStarFitness final : public FitnessFunction {
@@ -83,10 +83,10 @@ class AStarFitness final : public FitnessFunction {
 
   // Per-evaluation state, reset by beginAt().
   double t0_ = 0.0, lastT_ = 0.0, lastX_ = 0.0, lastY_ = 0.0, lastReplan_ = 0.0;
-  double along_ = 0.0;       ///< m the imaginary robot has driven along route_
-  double sumDistance_ = 0.0; ///< Σd, m
-  int steps_ = 0;            ///< tracked control steps
-  int stationary_ = 0;       ///< s
+  double along_ = 0.0;        ///< m the imaginary robot has driven along route_
+  double sumDistance_ = 0.0;  ///< Σd, m
+  int steps_ = 0;             ///< tracked control steps
+  int stationary_ = 0;        ///< s
   int replans_ = 0;
   bool reached_ = false;
   double reachTime_ = -1.0;

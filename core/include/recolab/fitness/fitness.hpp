@@ -47,12 +47,12 @@ std::vector<std::string> termNames(const std::string& fitnessName);
 /// What a fitness function knows about the evaluation it observes.
 struct FitnessContext {
   const arena::Arena* arena = nullptr;
-  arena::Goal goal;           ///< unused by "distance"
-  arena::Pose2 start;         ///< the start pose of this evaluation
-  int parts = 0;              ///< body part count
-  double footprintRadius = 0; ///< m, for obstacle inflation
-  double seconds = 0;         ///< evaluation length T, s
-  double controlPeriod = 0;   ///< s between observe() calls
+  arena::Goal goal;            ///< unused by "distance"
+  arena::Pose2 start;          ///< the start pose of this evaluation
+  int parts = 0;               ///< body part count
+  double footprintRadius = 0;  ///< m, for obstacle inflation
+  double seconds = 0;          ///< evaluation length T, s
+  double controlPeriod = 0;    ///< s between observe() calls
 };
 
 /// The result of one evaluation: the scalar fitness, its named terms (for plots and NSGA-II), and whether

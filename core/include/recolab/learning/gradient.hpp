@@ -71,8 +71,8 @@ class PolicyGradient {
   int nIn_, nHidden_, nOut_;
   std::vector<int> dest_, src_;
   std::vector<unsigned char> trainedDest_;  // per neuron: a sigmoid neuron with at least one trained weight
-  Eigen::VectorXd sources_;  // ŷ: the state vector the step's net inputs were computed from
-  Eigen::VectorXd delta_;    // per neuron: ∂ℓ/∂x (Backprop) or the signed injected error term
+  Eigen::VectorXd sources_;                 // ŷ: the state vector the step's net inputs were computed from
+  Eigen::VectorXd delta_;  // per neuron: ∂ℓ/∂x (Backprop) or the signed injected error term
   Eigen::VectorXd targets_;
 };
 

@@ -22,14 +22,14 @@ namespace recolab::learning {
 
 /// Learning settings, part of the experiment file ("learning": {...}).
 struct LearningConfig {
-  bool enabled = false;         ///< off = "standard EA"
-  int episodes = 3000;          ///< EP
-  double episodeSeconds = 10.0; ///< s per episode
-  double alpha = 0.01;          ///< learning rate
-  double beta = 0.95;           ///< eligibility-trace discount
+  bool enabled = false;           ///< off = "standard EA"
+  int episodes = 3000;            ///< EP
+  double episodeSeconds = 10.0;   ///< s per episode
+  double alpha = 0.01;            ///< learning rate
+  double beta = 0.95;             ///< eligibility-trace discount
   std::string reward = "euclid";  ///< euclid (Eq. 5.23) | steer (Eq. 5.24) | sensor (Eq. 5.25)
-  bool writeBack = true;        ///< Lamarckian (true) or Baldwinian (false)
-  int recordMotorSteps = 250;   ///< control steps of motor signals kept for the first and last episode
+  bool writeBack = true;          ///< Lamarckian (true) or Baldwinian (false)
+  int recordMotorSteps = 250;     ///< control steps of motor signals kept for the first and last episode
   bool operator==(const LearningConfig&) const = default;
 };
 Json toJson(const LearningConfig& c);
@@ -39,20 +39,20 @@ LearningConfig learningConfigFromJson(const JsonCursor& c);
 
 /// What learning did for one robot.
 struct LearningResult {
-  bool skipped = false;              ///< all-zero weights (bootstrapping) or learning disabled
+  bool skipped = false;  ///< all-zero weights (bootstrapping) or learning disabled
   std::string skipReason;
-  std::vector<float> episodeRewards; ///< total reward per episode
+  std::vector<float> episodeRewards;  ///< total reward per episode
   /// Motor outputs of the first and last episode: recordMotorSteps × motors, row-major.
   std::vector<float> firstEpisodeMotors, lastEpisodeMotors;
   int motors = 0;
-  brain::BrainGenome learned;        ///< the brain after learning (== input brain if skipped)
-  bool valid = true;                 ///< false if the simulation diverged during learning
+  brain::BrainGenome learned;  ///< the brain after learning (== input brain if skipped)
+  bool valid = true;           ///< false if the simulation diverged during learning
   std::string invalidReason;
   /// The reward actually used, and why if it differs from the configured one (e.g. "sensor" on a robot
   /// without IR sensors falls back to "steer").
   std::string rewardUsed;
   std::string rewardNote;
-  int trainedWeights = 0;            ///< K, the number of weights OLPOMDP adjusts
+  int trainedWeights = 0;  ///< K, the number of weights OLPOMDP adjusts
   bool operator==(const LearningResult&) const = default;
 };
 Json toJson(const LearningResult& r);

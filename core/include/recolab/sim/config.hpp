@@ -7,10 +7,10 @@ namespace recolab::sim {
 
 /// Hobby-servo model: proportional velocity control v = −gain·(angle − target)/dt, clamped.
 struct ServoConfig {
-  double maxVelocity = 5.24;    ///< rad/s (50 rpm)
-  double maxTorque = 0.177;     ///< N·m
+  double maxVelocity = 5.24;  ///< rad/s (50 rpm)
+  double maxTorque = 0.177;   ///< N·m
   double proportionalGain = 0.5;
-  double rangeDeg = 45.0;       ///< network output [0,1] maps to [−range, +range], degrees
+  double rangeDeg = 45.0;  ///< network output [0,1] maps to [−range, +range], degrees
   bool operator==(const ServoConfig&) const = default;
 };
 
@@ -23,10 +23,10 @@ struct NoiseConfig {
 };
 
 struct SimConfig {
-  double timeStep = 0.005;      ///< physics step, s
-  double actuationHz = 25.0;    ///< brain and servo-target update rate, Hz (every 8 steps by default)
-  double seconds = 8.0;         ///< evaluation length, s
-  double gravity = 9.81;        ///< m/s²
+  double timeStep = 0.005;    ///< physics step, s
+  double actuationHz = 25.0;  ///< brain and servo-target update rate, Hz (every 8 steps by default)
+  double seconds = 8.0;       ///< evaluation length, s
+  double gravity = 9.81;      ///< m/s²
   /// Sequential-impulse iterations per step. 10 keeps a resting robot's drift well under a millimetre over
   /// 10 s; fewer trade accuracy for speed (docs/performance-sim.md).
   int solverIterations = 10;
@@ -35,9 +35,9 @@ struct SimConfig {
   double startHeight = 0.0;
   /// Divergence guards: any body faster than these, or a part further than `maxSeparation` (m) from its
   /// joint partner, ends the evaluation as invalid.
-  double maxLinearVelocity = 20.0;   ///< m/s
-  double maxAngularVelocity = 200.0; ///< rad/s
-  double maxSeparation = 0.02;       ///< m
+  double maxLinearVelocity = 20.0;    ///< m/s
+  double maxAngularVelocity = 200.0;  ///< rad/s
+  double maxSeparation = 0.02;        ///< m
   ServoConfig servo;
   NoiseConfig noise;
   bool operator==(const SimConfig&) const = default;

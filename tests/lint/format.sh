@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# House style: every C++ file of the project is formatted with the repository's .clang-format.
+# Fails naming each file clang-format would change (fix with: clang-format -i FILE).
+set -euo pipefail
+SRC=${RECOLAB_SOURCE_DIR:?RECOLAB_SOURCE_DIR must point at the source tree}
+CLANG_FORMAT=${CLANG_FORMAT:-clang-format}
+command -v "$CLANG_FORMAT" >/dev/null || { echo "FAIL: $CLANG_FORMAT is needed (package clang-format)" >&2; exit 1; }
+cd "$SRC"
+if git rev-parse --is-inside-work-tree >/dev/null 2>&1; then
+  mapfile -t files < <(git ls-files '*.cpp' '*.hpp')
+else
+  mapfile -t files < <(find app core widgets tests -name '*.cpp' -o -name '*.hpp')
+fi
+[[ ${#files[@]} -gt 100 ]] || { echo "FAIL: only ${#files[@]} C++ files found under $SRC" >&2; exit 1; }
+bad=()
+for f in "${files[@]}"; do
+  "$CLANG_FORMAT" --dry-run -Werror "$f" >/dev/null 2>&1 || bad+=("$f")
+done
+if [[ ${#bad[@]} -gt 0 ]]; then
+  printf 'not formatted: %s\n' "${bad[@]}" >&2
+  exit 1
+fi
+echo "ok: ${#files[@]} files formatted"

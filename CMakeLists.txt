@@ -38,6 +38,7 @@ set(RECOLAB_DATA_INSTALL_DIR "${CMAKE_INSTALL_DATADIR}/recolab")
 
 add_subdirectory(core)
 add_subdirectory(app)
+add_subdirectory(tools/experiments)
 if(RECOLAB_BUILD_GUI)
   find_package(Qt6 6.2 REQUIRED COMPONENTS Core Gui Widgets OpenGLWidgets OpenGL PrintSupport Test)
   find_package(QCustomPlotQt6 CONFIG REQUIRED)

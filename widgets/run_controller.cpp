@@ -5,6 +5,7 @@
 #include <QMetaObject>
 #include <QPointer>
 #include <QThreadPool>
+#include <algorithm>
 #include <filesystem>
 
 #include "recolab/evolution/executor.hpp"
@@ -33,12 +34,20 @@ RunHistory readRunHistory(const QString& dbFile) {
   h.state = store.state();
   h.stats = store.stats();
   if (h.state.generation >= 0) h.population = store.population(h.state.generation);
+  h.robots = store.allRobots();
+  // Each generation's best robot's score, looked up among the robots already read (allRobots is in id order).
+  const auto scoreOf = [&h](std::uint64_t id) {
+    const auto r = std::lower_bound(
+        h.robots.begin(), h.robots.end(), id,
+        [](const evolution::StoredRobot& a, std::uint64_t v) { return a.robot.provenance.id < v; });
+    return r != h.robots.end() && r->robot.provenance.id == id ? r->result.score : fitness::Score{};
+  };
+  const auto bestIds = store.bestIds();
   h.bestScores.reserve(h.stats.size());
   for (const auto& s : h.stats) {
-    const auto ranked = store.population(s.generation);
-    h.bestScores.push_back(ranked.empty() ? fitness::Score{} : ranked.front().result.score);
+    const auto best = bestIds.find(s.generation);
+    h.bestScores.push_back(best == bestIds.end() ? fitness::Score{} : scoreOf(best->second));
   }
-  h.robots = store.allRobots();
   h.status = QString::fromStdString(store.meta("status").value_or(""));
   return h;
 }

@@ -2,13 +2,12 @@
 // the learner), the learner's own cost per control step, and the projection for the thesis's budget of
 // 3000 episodes x 10 s per robot.
 
-#include <time.h>
-
 #include <chrono>
 #include <cstdio>
 #include <iostream>
 
 #include "bench.hpp"
+#include "bench_reference.hpp"
 #include "recolab/arena/arena.hpp"
 #include "recolab/body/body.hpp"
 #include "recolab/common/paths.hpp"
@@ -26,29 +25,10 @@ double secondsSince(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-// CPU time of this thread, s: on a shared machine wall time also counts other processes' turns on the core,
-// so the per-core figures below use CPU time (wall time is reported beside it).
-double threadCpuSeconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
-
-// Same reference seed as `bench sim`, so both benchmarks time the same generated robots.
-constexpr std::uint64_t kReferenceSeed = 20260101;
 // The target of issue 5: 3000 episodes of 10 s per robot in at most 30 s on one core.
 constexpr double kTargetEpisodes = 3000, kTargetEpisodeSeconds = 10, kTargetWallSeconds = 30;
 // Control steps timed for the learner alone (no physics).
 constexpr int kLearnerSteps = 200000;
-
-robot::Robot referenceRobot(int parts) {
-  Rng rng(deriveSeed(kReferenceSeed, static_cast<std::uint64_t>(parts), Purpose::RandomRobot));
-  robot::RandomRobotConfig cfg;
-  cfg.minParts = cfg.maxParts = parts;
-  cfg.constraints.maxParts = parts;
-  cfg.brain = brain::BrainKind::FeedForward;  // ReCoAl's network
-  return robot::randomRobot(rng, cfg);
-}
 
 int runLearnBench(Args& args) {
   const bool json = args.flag("--json");
@@ -61,7 +41,7 @@ int runLearnBench(Args& args) {
   if (!(episodeSeconds > 0)) throw UsageError("--episode-seconds: must be positive");
   if (parts < 1 || parts > 30) throw UsageError("--parts: must be in 1..30");
 
-  const robot::Robot robot = referenceRobot(static_cast<int>(parts));
+  const robot::Robot robot = learningReferenceRobot(static_cast<int>(parts));
   const body::BodyStats stats = body::stats(robot.body);
   const arena::Arena arena = arena::loadArena(resolveData("open", "arenas", ".json"));
   const arena::Goal goal = arena.goals.empty() ? arena::Goal{"A", -1.5, 1.5, 0.1} : arena.goals.front();

@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "bench.hpp"
+#include "bench_reference.hpp"
 #include "recolab/arena/arena.hpp"
 #include "recolab/body/body.hpp"
 #include "recolab/common/error.hpp"
@@ -30,17 +31,9 @@ std::map<std::string, Benchmark>& registry() {
 constexpr double kRobogenStepsPerSecond = 20000.0;
 // Part counts of the generated reference robots, and their fixed seeds (so every machine benches the same).
 constexpr int kReferenceParts[] = {1, 5, 10, 15};
-constexpr std::uint64_t kReferenceSeed = 20260101;
 // Resets timed per case for the reset cost.
 constexpr int kResetRepeats = 2000;
 
-// The machines are shared, so throughput is measured in this thread's CPU time (time spent descheduled does
-// not count); wall-clock real-time factors would be meaningless under load.
-double threadSeconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
 // Seeds tried per part count until the random robot has at least this share of hinges among its parts, so
 // the reference robots exercise the joint solver rather than being rigid lumps.
 constexpr int kMotorShareDivisor = 4;
@@ -98,25 +91,25 @@ Result measure(const Case& c, const std::string& arenaName, const arena::Arena& 
   r.parts = c.parts;
   sim::SimConfig config;
   config.solverIterations = iterations;
-  const double t0 = threadSeconds();
+  const double t0 = threadCpuSeconds();
   sim::Simulation s(c.r, arena, config);
-  r.buildMicros = (threadSeconds() - t0) * 1e6;
+  r.buildMicros = (threadCpuSeconds() - t0) * 1e6;
   r.bodies = s.bodyCount();
   r.motors = s.motorCount();
   sim::EvaluateOptions opt;
   opt.seconds = seconds;
   const std::uint64_t before = s.physicsSteps();
-  const double t1 = threadSeconds();
+  const double t1 = threadCpuSeconds();
   const sim::EvaluationOutcome o = sim::runEpisode(s, c.r.brain, opt);
-  const double wall = threadSeconds() - t1;
+  const double wall = threadCpuSeconds() - t1;
   const auto steps = static_cast<double>(s.physicsSteps() - before);
   r.stepsPerSecond = steps / wall;
   r.realTime = o.seconds / wall;
   r.valid = o.valid;
   r.travelled = std::hypot(o.end.x - o.start.x, o.end.y - o.start.y);
-  const double t2 = threadSeconds();
+  const double t2 = threadCpuSeconds();
   for (int i = 0; i < kResetRepeats; ++i) s.reset(static_cast<std::uint64_t>(i));
-  r.resetMicros = (threadSeconds() - t2) * 1e6 / kResetRepeats;
+  r.resetMicros = (threadCpuSeconds() - t2) * 1e6 / kResetRepeats;
   return r;
 }
 

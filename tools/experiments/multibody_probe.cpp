@@ -15,7 +15,6 @@
 #include <BulletDynamics/Featherstone/btMultiBodyJointMotor.h>
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
 #include <btBulletDynamicsCommon.h>
-#include <time.h>
 
 #include <algorithm>
 #include <cmath>
@@ -27,6 +26,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_reference.hpp"
 #include "recolab/arena/arena.hpp"
 #include "recolab/common/paths.hpp"
 #include "recolab/common/rng.hpp"
@@ -41,14 +41,7 @@ using Eigen::Isometry3d;
 using Eigen::Matrix3d;
 using Eigen::Vector3d;
 
-constexpr std::uint64_t kReferenceSeed = 20260101;  // bench sim / bench learn's reference robots
-constexpr double kDriveHz = 1.0;                    // open-loop servo drive: sin(2π f t + motor index)
-
-double cpuSeconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
+constexpr double kDriveHz = 1.0;  // open-loop servo drive: sin(2π f t + motor index)
 
 btVector3 bt(const Vector3d& v) {
   return {static_cast<btScalar>(v.x()), static_cast<btScalar>(v.y()), static_cast<btScalar>(v.z())};
@@ -68,21 +61,11 @@ btQuaternion quat(const Matrix3d& r) {
   return q;
 }
 
-robot::Robot referenceRobot(int parts) {
-  Rng rng(deriveSeed(kReferenceSeed, static_cast<std::uint64_t>(parts), Purpose::RandomRobot));
-  robot::RandomRobotConfig cfg;
-  cfg.minParts = cfg.maxParts = parts;
-  cfg.constraints.maxParts = parts;
-  cfg.brain = brain::BrainKind::FeedForward;
-  return robot::randomRobot(rng, cfg);
-}
-
-// Servo targets (rad) of control step k, the same for both worlds.
-void driveTargets(int k, double controlDt, double rangeRad, std::vector<double>& outputs) {
+// Network-style outputs in [0, 1] of control step k (the servo targets), the same for both worlds.
+void driveTargets(int k, double controlDt, std::vector<double>& outputs) {
   for (std::size_t m = 0; m < outputs.size(); ++m)
     outputs[m] =
         0.5 + 0.5 * std::sin(2 * std::numbers::pi * kDriveHz * k * controlDt + static_cast<double>(m));
-  (void)rangeRad;
 }
 
 struct Timing {
@@ -97,16 +80,16 @@ Timing timeRigid(const robot::Robot& r, const arena::Arena& arena, const sim::Si
   std::vector<double> outputs(static_cast<std::size_t>(s.motorCount()));
   const int perControl = cfg.stepsPerControl();
   const sim::CorePose start = s.corePose();
-  const double t0 = cpuSeconds();
+  const double t0 = cli::threadCpuSeconds();
   int done = 0;
   for (int k = 0; done < steps; ++k) {
-    driveTargets(k, perControl * cfg.timeStep, 0, outputs);
+    driveTargets(k, perControl * cfg.timeStep, outputs);
     s.setMotorTargets(outputs);
     for (int i = 0; i < perControl && done < steps; ++i, ++done) {
       if (!s.stepPhysics()) return {0, 0, false, s.invalidReason()};
     }
   }
-  const double t = cpuSeconds() - t0;
+  const double t = cli::threadCpuSeconds() - t0;
   const sim::CorePose end = s.corePose();
   return {steps / t, std::hypot(end.x - start.x, end.y - start.y), true, ""};
 }
@@ -258,10 +241,10 @@ Timing timeMultiBody(const robot::Robot& r, const arena::Arena& arena, const sim
   std::vector<double> outputs(w->motors.size()), targets(w->motors.size());
   const btVector3 start = mb.getBasePos();
   const auto dt = static_cast<btScalar>(cfg.timeStep);
-  const double t0 = cpuSeconds();
+  const double t0 = cli::threadCpuSeconds();
   int done = 0;
   for (int k = 0; done < steps; ++k) {
-    driveTargets(k, perControl * cfg.timeStep, range, outputs);
+    driveTargets(k, perControl * cfg.timeStep, outputs);
     for (std::size_t m = 0; m < outputs.size(); ++m) targets[m] = (outputs[m] * 2.0 - 1.0) * range;
     for (int i = 0; i < perControl && done < steps; ++i, ++done) {
       for (std::size_t m = 0; m < w->motors.size(); ++m) {
@@ -276,7 +259,7 @@ Timing timeMultiBody(const robot::Robot& r, const arena::Arena& arena, const sim
         return {0, 0, false, "diverged at step " + std::to_string(done)};
     }
   }
-  const double t = cpuSeconds() - t0;
+  const double t = cli::threadCpuSeconds() - t0;
   const btVector3 end = mb.getBasePos();
   return {steps / t, std::hypot(end.x() - start.x(), end.y() - start.y()), true, ""};
 }
@@ -306,7 +289,7 @@ int main(int argc, char** argv) {
   }
   if (parts.empty() && files.empty()) parts = {5, 10, 15};
   std::vector<std::pair<std::string, robot::Robot>> robots;
-  for (int p : parts) robots.emplace_back(std::to_string(p) + " parts", referenceRobot(p));
+  for (int p : parts) robots.emplace_back(std::to_string(p) + " parts", cli::learningReferenceRobot(p));
   for (const auto& f : files) robots.emplace_back(f, robot::loadRobot(f));
   const arena::Arena arena = arena::loadArena(resolveData("open", "arenas", ".json"));
   sim::SimConfig cfg;

@@ -397,6 +397,13 @@ std::vector<StoredRobot> RunStore::population(int generation) const {
       true);
 }
 
+std::map<int, std::uint64_t> RunStore::bestIds() const {
+  Statement s(impl_->db, "SELECT generation, robot_id FROM populations WHERE rank = 0", impl_->file);
+  std::map<int, std::uint64_t> out;
+  while (s.step()) out[static_cast<int>(s.integer(0))] = static_cast<std::uint64_t>(s.integer(1));
+  return out;
+}
+
 std::vector<GenerationStats> RunStore::stats() const {
   Statement s(
       impl_->db,

@@ -97,7 +97,6 @@ class SendQueue {
 struct InFlight {
   std::uint64_t task;
   std::size_t index;
-  Clock::time_point sent;
 };
 
 struct WorkerState {
@@ -151,7 +150,7 @@ class MpiExecutor final : public evolution::Executor {
           const std::uint64_t task = nextTask_++;
           taskIndex[task] = i;
           if (ws.tasks.empty()) ws.lastHeard = Clock::now();
-          ws.tasks.push_back({task, i, Clock::now()});
+          ws.tasks.push_back({task, i});
           sends_.send(static_cast<int>(w), kTagTask,
                       Json{{"task", task}, {"robot", robot::toJson(robots[i])}}.dump());
         }

@@ -125,6 +125,20 @@ TEST(RunStore, GenerationsCommitInOrderAndAtomically) {
   EXPECT_FALSE(store.robot(3));
 }
 
+TEST(RunStore, BestIdsAreTheTopRankedRobotOfEachGeneration) {
+  const auto file = test::scratchDir("store-best") / "run.db";
+  auto store = RunStore::create(file, smallExperiment());
+  EXPECT_TRUE(store.bestIds().empty());
+  // Ranked populations {2, 1} then {3, 2}: the first id of each is its best.
+  store.commitGeneration({makeRobot(1, 0, {}, 1.0), makeRobot(2, 0, {}, 2.0)}, statsFor(0),
+                         stateFor(0, {2, 1}, 3));
+  store.commitGeneration({makeRobot(3, 1, {2}, 3.0)}, statsFor(1), stateFor(1, {3, 2}, 4));
+  const std::map<int, std::uint64_t> expected{{0, 2u}, {1, 3u}};
+  EXPECT_EQ(store.bestIds(), expected);
+  for (const auto& [generation, id] : expected)
+    EXPECT_EQ(store.population(generation).front().robot.provenance.id, id);  // the slow way agrees
+}
+
 TEST(RunStore, LineageAndChildren) {
   const auto file = test::scratchDir("store-lineage") / "run.db";
   auto store = RunStore::create(file, smallExperiment());

@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -66,6 +67,8 @@ class RunStore {
 
   std::optional<StoredRobot> robot(std::uint64_t id) const;
   std::vector<StoredRobot> population(int generation) const;  ///< ranked, best first
+  /// Id of each stored generation's best-ranked robot, by generation (one query, no genomes read).
+  std::map<int, std::uint64_t> bestIds() const;
   std::vector<GenerationStats> stats() const;
   /// Ancestors of `id` (breadth-first, each once), with the robot itself first.
   std::vector<StoredRobot> lineage(std::uint64_t id) const;

@@ -49,6 +49,14 @@ if(TARGET test_evolution AND RECOLAB_WITH_MPI AND TARGET recolab_mpi)
   target_link_libraries(test_evolution PRIVATE recolab_mpi)
 endif()
 
+# The simulator's tests also check its Bullet-level pieces (e.g. the floor contacts) directly.
+foreach(exe test_sim test_sim_asan)
+  if(TARGET ${exe})
+    target_include_directories(${exe} SYSTEM PRIVATE ${BULLET_INCLUDE_DIRS})
+    target_link_libraries(${exe} PRIVATE ${BULLET_LIBRARIES})
+  endif()
+endforeach()
+
 # Command-line end-to-end tests: each script gets the CLI path and a scratch directory.
 # House style: clang-format applied to every C++ file (tests/lint/format.sh).
 add_test(NAME lint.format COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lint/format.sh)

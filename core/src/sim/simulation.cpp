@@ -7,7 +7,8 @@
 // - hinges are btHingeConstraints, servos their angular motors;
 // - btSimpleBroadphase: with a handful of objects its O(n²) pair scan beats a tree, and its state is just
 //   the pair cache, which reset() empties, so an episode after reset is bit-identical to a fresh one;
-// - floor, walls and obstacles are static boxes (see buildArena for why the floor is not a plane);
+// - the floor is a plane met by our own box-corner contacts (floor_contact.hpp), walls and obstacles are
+//   static boxes;
 // - IR and light rays are exact slab tests against the same boxes (raycast.hpp), not Bullet ray queries.
 // No Bullet type leaves this file.
 
@@ -20,11 +21,13 @@
 #include <numbers>
 #include <sstream>
 
+#include "floor_contact.hpp"
 #include "raycast.hpp"
 #include "recolab/body/parts.hpp"
 #include "recolab/common/error.hpp"
 #include "recolab/common/rng.hpp"
 #include "robot_model.hpp"
+#include "robot_solver.hpp"
 
 namespace recolab::sim {
 
@@ -49,9 +52,6 @@ constexpr double kLightCutoffDeg = 42.0;
 // Surfaces: Bullet multiplies the two frictions of a contact, so robot parts carry 1 and the arena's
 // floor/walls carry arena.friction; the contact then uses exactly the arena's value.
 constexpr double kRobotFriction = 1.0;
-// The floor box: half its thickness, and how far it reaches beyond the arena on each side, m.
-constexpr double kFloorHalfThickness = 0.5;
-constexpr double kFloorMargin = 1.0;
 // Collision pools sized for one small robot (Bullet's defaults of 4096 cost megabytes per Simulation).
 constexpr int kPoolSize = 256;
 
@@ -142,11 +142,13 @@ struct Simulation::Impl {
   }
 
   void buildArena() {
-    // The floor is a thick box, not a btStaticPlaneShape: a plane's AABB is infinite, so every box of
-    // every compound would be tested against it each step; against a box, only the boxes near the floor
-    // are (30 % more steps/s for a 10-part robot). It extends kFloorMargin beyond the walls.
-    const Vector3d half{arena.sizeX / 2 + kFloorMargin, arena.sizeY / 2 + kFloorMargin, kFloorHalfThickness};
-    addStatic(box(half), btTransform(btQuaternion::getIdentity(), bt(Vector3d(0, 0, -kFloorHalfThickness))));
+    // The floor is a static plane at z = 0. Robot bodies meet it through FloorCompoundAlgorithm
+    // (floor_contact.hpp): each child box's corners below the floor, instead of Bullet's general compound
+    // and box-box tests (which test every box's AABB against the floor's). Walls and obstacles are static
+    // boxes.
+    auto plane = std::make_unique<btStaticPlaneShape>(btVector3(0, 0, 1), 0);
+    addStatic(plane.get(), btTransform::getIdentity());
+    shapes.push_back(std::move(plane));
     if (arena.wallHeight > 0) {
       const double h = arena.wallHeight, t = arena.wallThickness;
       const double hx = arena.sizeX / 2, hy = arena.sizeY / 2;
@@ -358,9 +360,10 @@ Simulation::Simulation(const robot::Robot& robot, const arena::Arena& arena, con
   cci.m_defaultMaxCollisionAlgorithmPoolSize = kPoolSize;
   s.collisionConfig = std::make_unique<btDefaultCollisionConfiguration>(cci);
   s.dispatcher = std::make_unique<btCollisionDispatcher>(s.collisionConfig.get());
+  detail::registerFloorContacts(*s.dispatcher);
   const int objects = static_cast<int>(s.model.bodies.size() + arena.obstacles.size()) + 8;
   s.broadphase = std::make_unique<btSimpleBroadphase>(objects);
-  s.solver = std::make_unique<btSequentialImpulseConstraintSolver>();
+  s.solver = std::make_unique<detail::RobotSolver>();
   s.world = std::make_unique<btDiscreteDynamicsWorld>(s.dispatcher.get(), s.broadphase.get(), s.solver.get(),
                                                       s.collisionConfig.get());
   s.world->setGravity(btVector3(0, 0, static_cast<btScalar>(-config.gravity)));

@@ -213,13 +213,16 @@ TEST(Learn, LearnsToHoldOneServoDirection) {
     ASSERT_EQ(res.episodeRewards.size(), static_cast<std::size_t>(kEpisodes));
     const double first = meanFirstRewards(res, 1), last = meanLastRewards(res, 3);
     SCOPED_TRACE("episode rewards " + ::testing::PrintToString(res.episodeRewards));
-    EXPECT_LT(first, 0.0) << "seed " << seed;
+    // Learning is online, so the first episode may already improve on the start; the last ones must be
+    // clearly better than it and close to the maximum.
+    EXPECT_GT(last, first + 0.4 * kSteps) << "seed " << seed;
     EXPECT_GT(last, 0.8 * kSteps) << "seed " << seed << ": first " << first << ", last " << last;
 
-    // Control: the same run without learning (α = 0) stays where it started.
+    // Control: the same run without learning (α = 0) starts on the wrong side and stays there.
     LearningConfig frozen = c;
     frozen.alpha = 0.0;
     const LearningResult still = learn(sim, r, kGoal, frozen, seed);
+    EXPECT_LT(meanFirstRewards(still, 1), 0.0) << "seed " << seed;
     EXPECT_LT(meanLastRewards(still, 3), 0.0) << "seed " << seed;
     EXPECT_EQ(still.learned, r.brain);
   }

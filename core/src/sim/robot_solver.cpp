@@ -1,0 +1,136 @@
+#include "robot_solver.hpp"
+
+#if defined(__SSE2__)
+#include <immintrin.h>
+#endif
+
+namespace recolab::sim::detail {
+
+namespace {
+
+#if defined(__SSE2__)
+
+// btVector3 is four floats (x, y, z and an unused w that may hold anything; Debian's non-SSE build does not
+// align them to 16 bytes, so loads are unaligned); w is masked out of
+// every sum and never read back by Bullet.
+inline __m128 load(const btVector3& v) {
+  return _mm_loadu_ps(v.m_floats);
+}
+inline void store(btVector3& v, __m128 x) {
+  _mm_storeu_ps(v.m_floats, x);
+}
+
+inline float sumXyz(__m128 v) {
+  v = _mm_and_ps(v, _mm_castsi128_ps(_mm_set_epi32(0, -1, -1, -1)));
+  const __m128 high = _mm_movehl_ps(v, v);                 // z, w=0
+  const __m128 pair = _mm_add_ps(v, high);                 // x+z, y
+  const __m128 second = _mm_shuffle_ps(pair, pair, 0x55);  // y
+  return _mm_cvtss_f32(_mm_add_ss(pair, second));          // x+z+y
+}
+
+// Relative velocity change along the row: J·Δv over both bodies (a fixed body's Δv stays zero).
+inline float rowVelocity(const btVector3& linA, const btVector3& angA, const btVector3& linB,
+                         const btVector3& angB, const btSolverConstraint& c) {
+  __m128 d = _mm_mul_ps(load(c.m_contactNormal1), load(linA));
+  d = _mm_add_ps(d, _mm_mul_ps(load(c.m_relpos1CrossNormal), load(angA)));
+  d = _mm_add_ps(d, _mm_mul_ps(load(c.m_contactNormal2), load(linB)));
+  d = _mm_add_ps(d, _mm_mul_ps(load(c.m_relpos2CrossNormal), load(angB)));
+  return sumXyz(d);
+}
+
+// Adds the row's impulse to a body's velocity changes: Δv += n·m⁻¹·λ, Δω += (I⁻¹ r×n)·λ, each scaled by the
+// body's linear and angular factors. A fixed body (no original body) is left untouched.
+inline void apply(btSolverBody& body, btVector3& lin, btVector3& ang, const btVector3& normal,
+                  const btVector3& angular, float impulse) {
+  if (!body.m_originalBody) return;
+  const __m128 l = _mm_set1_ps(impulse);
+  const __m128 linear = _mm_mul_ps(_mm_mul_ps(load(normal), load(body.m_invMass)), load(body.m_linearFactor));
+  store(lin, _mm_add_ps(load(lin), _mm_mul_ps(linear, l)));
+  store(ang, _mm_add_ps(load(ang), _mm_mul_ps(load(angular), _mm_mul_ps(l, load(body.m_angularFactor)))));
+}
+
+#else
+
+inline float rowVelocity(const btVector3& linA, const btVector3& angA, const btVector3& linB,
+                         const btVector3& angB, const btSolverConstraint& c) {
+  return c.m_contactNormal1.dot(linA) + c.m_relpos1CrossNormal.dot(angA) + c.m_contactNormal2.dot(linB) +
+         c.m_relpos2CrossNormal.dot(angB);
+}
+
+inline void apply(btSolverBody& body, btVector3& lin, btVector3& ang, const btVector3& normal,
+                  const btVector3& angular, float impulse) {
+  if (!body.m_originalBody) return;
+  lin += normal * body.m_invMass * impulse * body.m_linearFactor;
+  ang += angular * (impulse * body.m_angularFactor);
+}
+
+#endif
+
+// One projected Gauss-Seidel update of the velocity row: λ += (rhs − cfm·λ − J·Δv)/(J M⁻¹ Jᵀ), clamped to
+// [lower, upper] (upper ignored when `bounded` is false: contact normals only push).
+template <bool kBounded>
+inline btScalar solveVelocityRow(btSolverBody& a, btSolverBody& b, const btSolverConstraint& c) {
+  const btScalar applied = c.m_appliedImpulse;
+  const btScalar dv = rowVelocity(a.m_deltaLinearVelocity, a.m_deltaAngularVelocity, b.m_deltaLinearVelocity,
+                                  b.m_deltaAngularVelocity, c);
+  btScalar delta = c.m_rhs - applied * c.m_cfm - dv * c.m_jacDiagABInv;
+  const btScalar sum = applied + delta;
+  if (sum < c.m_lowerLimit) {
+    delta = c.m_lowerLimit - applied;
+    c.m_appliedImpulse = c.m_lowerLimit;
+  } else if (kBounded && sum > c.m_upperLimit) {
+    delta = c.m_upperLimit - applied;
+    c.m_appliedImpulse = c.m_upperLimit;
+  } else {
+    c.m_appliedImpulse = sum;
+  }
+  apply(a, a.m_deltaLinearVelocity, a.m_deltaAngularVelocity, c.m_contactNormal1, c.m_angularComponentA,
+        delta);
+  apply(b, b.m_deltaLinearVelocity, b.m_deltaAngularVelocity, c.m_contactNormal2, c.m_angularComponentB,
+        delta);
+  return delta / c.m_jacDiagABInv;
+}
+
+}  // namespace
+
+btScalar solveRowGeneric(btSolverBody& a, btSolverBody& b, const btSolverConstraint& c) {
+  return solveVelocityRow<true>(a, b, c);
+}
+
+btScalar solveRowLowerLimit(btSolverBody& a, btSolverBody& b, const btSolverConstraint& c) {
+  return solveVelocityRow<false>(a, b, c);
+}
+
+// Split impulse: the same update on the separate position-correction ("push") velocities, for contacts
+// deeper than the split-impulse threshold; a row without penetration to correct does nothing.
+btScalar solveRowPenetration(btSolverBody& a, btSolverBody& b, const btSolverConstraint& c) {
+  if (!c.m_rhsPenetration) return 0;
+  const btScalar applied = c.m_appliedPushImpulse;
+  const btScalar dv = rowVelocity(a.m_pushVelocity, a.m_turnVelocity, b.m_pushVelocity, b.m_turnVelocity, c);
+  btScalar delta = c.m_rhsPenetration - applied * c.m_cfm - dv * c.m_jacDiagABInv;
+  const btScalar sum = applied + delta;
+  if (sum < c.m_lowerLimit) {
+    delta = c.m_lowerLimit - applied;
+    c.m_appliedPushImpulse = c.m_lowerLimit;
+  } else {
+    c.m_appliedPushImpulse = sum;
+  }
+  apply(a, a.m_pushVelocity, a.m_turnVelocity, c.m_contactNormal1, c.m_angularComponentA, delta);
+  apply(b, b.m_pushVelocity, b.m_turnVelocity, c.m_contactNormal2, c.m_angularComponentB, delta);
+  return delta / c.m_jacDiagABInv;
+}
+
+btScalar RobotSolver::solveGroupCacheFriendlySetup(btCollisionObject** bodies, int numBodies,
+                                                   btPersistentManifold** manifolds, int numManifolds,
+                                                   btTypedConstraint** constraints, int numConstraints,
+                                                   const btContactSolverInfo& info,
+                                                   btIDebugDraw* debugDrawer) {
+  const btScalar r = btSequentialImpulseConstraintSolver::solveGroupCacheFriendlySetup(
+      bodies, numBodies, manifolds, numManifolds, constraints, numConstraints, info, debugDrawer);
+  m_resolveSingleConstraintRowGeneric = &solveRowGeneric;
+  m_resolveSingleConstraintRowLowerLimit = &solveRowLowerLimit;
+  m_resolveSplitPenetrationImpulse = &solveRowPenetration;
+  return r;
+}
+
+}  // namespace recolab::sim::detail

@@ -1,0 +1,34 @@
+// The constraint solver of the robot world: Bullet's sequential-impulse solver with its three per-row
+// functions (one projected Gauss-Seidel update of one constraint row) replaced by SSE versions.
+//
+// Debian builds Bullet without SSE on Linux (its btScalar.h enables SSE only for Apple and MSVC), so every
+// row update there is scalar code. A row update is the inner loop of the solver: (bodies × rows ×
+// iterations) of them per step. The replacements do the same arithmetic: the row's velocity error from the
+// two bodies' velocity changes, the impulse clamped to the row's limits, the impulse applied back to both
+// bodies. They group the four dot products into one 4-wide sum, so results agree with Bullet's scalar code
+// to rounding (not bit for bit), and they are the same on every machine and thread count.
+//
+// Internal to the simulator: Bullet types never leave core/src/sim.
+
+#pragma once
+
+#include <btBulletDynamicsCommon.h>
+
+namespace recolab::sim::detail {
+
+class RobotSolver final : public btSequentialImpulseConstraintSolver {
+ protected:
+  // Bullet re-selects its row functions here whenever the solver mode changes; ours are put back after.
+  btScalar solveGroupCacheFriendlySetup(btCollisionObject** bodies, int numBodies,
+                                        btPersistentManifold** manifolds, int numManifolds,
+                                        btTypedConstraint** constraints, int numConstraints,
+                                        const btContactSolverInfo& info, btIDebugDraw* debugDrawer) override;
+};
+
+// The row functions themselves, exposed for tests: each returns the row's impulse change divided by its
+// effective-mass factor (Bullet's residual convention) and updates the two bodies' velocity changes.
+btScalar solveRowGeneric(btSolverBody& a, btSolverBody& b, const btSolverConstraint& c);
+btScalar solveRowLowerLimit(btSolverBody& a, btSolverBody& b, const btSolverConstraint& c);
+btScalar solveRowPenetration(btSolverBody& a, btSolverBody& b, const btSolverConstraint& c);
+
+}  // namespace recolab::sim::detail

@@ -8,6 +8,8 @@ namespace recolab::sim::detail {
 
 namespace {
 
+constexpr btScalar kQuickTestMargin = 1e-5f;  // m
+
 class FloorCompoundAlgorithm final : public btCollisionAlgorithm {
  public:
   FloorCompoundAlgorithm(const btCollisionAlgorithmConstructionInfo& ci,
@@ -40,19 +42,33 @@ class FloorCompoundAlgorithm final : public btCollisionAlgorithm {
     // The normal on B points from B towards A.
     const btVector3 normalOnB = compoundIsA ? up : -up;
     const btTransform& robotPose = robot->getWorldTransform();
+    // For a quick first test: the floor's normal in the body's frame, and the body origin's height.
+    const btVector3 upInBody = robotPose.getBasis().transpose() * up;
+    const btScalar bodyHeight = up.dot(robotPose.getOrigin()) - level;
 
     for (int i = 0; i < manifolds_.size(); ++i) {
       // Every child of a robot body is a box (built so in simulation.cpp).
       const auto* box = static_cast<const btBoxShape*>(shape->getChildShape(i));
-      const btTransform pose = robotPose * shape->getChildTransform(i);
       const btVector3 h = box->getHalfExtentsWithMargin();
+      btPersistentManifold*& manifold = manifolds_[i];
+      const btTransform& child = shape->getChildTransform(i);
+      if (manifold == nullptr || manifold->getNumContacts() == 0) {
+        // Clearly above the floor with nothing to keep: the full test below would do nothing either. The
+        // margin covers the rounding difference between this and the full test.
+        const btMatrix3x3& c = child.getBasis();
+        const btScalar low =
+            bodyHeight + upInBody.dot(child.getOrigin()) -
+            (btFabs(upInBody.dot(c.getColumn(0))) * h.x() + btFabs(upInBody.dot(c.getColumn(1))) * h.y() +
+             btFabs(upInBody.dot(c.getColumn(2))) * h.z());
+        if (low > kQuickTestMargin) continue;
+      }
+      const btTransform pose = robotPose * child;
       const btMatrix3x3& r = pose.getBasis();
       // Height of the box's centre above the floor and its half-extent along the floor's normal.
       const btVector3 ax = r.getColumn(0), ay = r.getColumn(1), az = r.getColumn(2);
       const btScalar dx = ax.dot(up) * h.x(), dy = ay.dot(up) * h.y(), dz = az.dot(up) * h.z();
       const btScalar centre = up.dot(pose.getOrigin()) - level;
       const btScalar reach = btFabs(dx) + btFabs(dy) + btFabs(dz);
-      btPersistentManifold*& manifold = manifolds_[i];
       if (manifold == nullptr) {
         if (centre - reach > 0) continue;  // not touching yet: nothing to do
         manifold = m_dispatcher->getNewManifold(body0->getCollisionObject(), body1->getCollisionObject());

@@ -133,4 +133,65 @@ btScalar RobotSolver::solveGroupCacheFriendlySetup(btCollisionObject** bodies, i
   return r;
 }
 
+btScalar RobotSolver::solveSingleIteration(int iteration, btCollisionObject** bodies, int numBodies,
+                                           btPersistentManifold** manifolds, int numManifolds,
+                                           btTypedConstraint** constraints, int numConstraints,
+                                           const btContactSolverInfo& info, btIDebugDraw* debugDrawer) {
+  if ((info.m_solverMode & (SOLVER_RANDMIZE_ORDER | SOLVER_INTERLEAVE_CONTACT_AND_FRICTION_CONSTRAINTS)) !=
+          0 ||
+      m_tmpSolverContactRollingFrictionConstraintPool.size() > 0) {
+    return btSequentialImpulseConstraintSolver::solveSingleIteration(iteration, bodies, numBodies, manifolds,
+                                                                     numManifolds, constraints,
+                                                                     numConstraints, info, debugDrawer);
+  }
+  btScalar residual2 = 0;
+  auto track = [&residual2](btScalar r) { residual2 = btMax(residual2, r * r); };
+
+  for (int j = 0; j < m_tmpSolverNonContactConstraintPool.size(); ++j) {
+    const btSolverConstraint& row = m_tmpSolverNonContactConstraintPool[m_orderNonContactConstraintPool[j]];
+    if (iteration < row.m_overrideNumSolverIterations)
+      track(solveVelocityRow<true>(m_tmpSolverBodyPool[row.m_solverBodyIdA],
+                                   m_tmpSolverBodyPool[row.m_solverBodyIdB], row));
+  }
+  if (iteration >= info.m_numIterations) return residual2;
+
+  for (int j = 0; j < numConstraints; ++j) {
+    btTypedConstraint* c = constraints[j];
+    // Hinges keep btTypedConstraint's empty solveConstraintObsolete(); anything else gets its call.
+    if (!c->isEnabled() || c->getConstraintType() == HINGE_CONSTRAINT_TYPE) continue;
+    btSolverBody& a = m_tmpSolverBodyPool[getOrInitSolverBody(c->getRigidBodyA(), info.m_timeStep)];
+    btSolverBody& b = m_tmpSolverBodyPool[getOrInitSolverBody(c->getRigidBodyB(), info.m_timeStep)];
+    c->solveConstraintObsolete(a, b, info.m_timeStep);
+  }
+  for (int j = 0; j < m_tmpSolverContactConstraintPool.size(); ++j) {
+    const btSolverConstraint& row = m_tmpSolverContactConstraintPool[m_orderTmpConstraintPool[j]];
+    track(solveVelocityRow<false>(m_tmpSolverBodyPool[row.m_solverBodyIdA],
+                                  m_tmpSolverBodyPool[row.m_solverBodyIdB], row));
+  }
+  for (int j = 0; j < m_tmpSolverContactFrictionConstraintPool.size(); ++j) {
+    btSolverConstraint& row = m_tmpSolverContactFrictionConstraintPool[m_orderFrictionConstraintPool[j]];
+    const btScalar normal = m_tmpSolverContactConstraintPool[row.m_frictionIndex].m_appliedImpulse;
+    if (!(normal > 0)) continue;
+    // Coulomb: the friction impulse is bounded by μ times the contact's current normal impulse.
+    row.m_lowerLimit = -(row.m_friction * normal);
+    row.m_upperLimit = row.m_friction * normal;
+    track(solveVelocityRow<true>(m_tmpSolverBodyPool[row.m_solverBodyIdA],
+                                 m_tmpSolverBodyPool[row.m_solverBodyIdB], row));
+  }
+  return residual2;
+}
+
+void RobotSolver::solveGroupCacheFriendlySplitImpulseIterations(
+    btCollisionObject** bodies, int numBodies, btPersistentManifold** manifolds, int numManifolds,
+    btTypedConstraint** constraints, int numConstraints, const btContactSolverInfo& info,
+    btIDebugDraw* debugDrawer) {
+  for (int j = 0; j < m_tmpSolverContactConstraintPool.size(); ++j) {
+    if (m_tmpSolverContactConstraintPool[j].m_rhsPenetration != 0) {
+      btSequentialImpulseConstraintSolver::solveGroupCacheFriendlySplitImpulseIterations(
+          bodies, numBodies, manifolds, numManifolds, constraints, numConstraints, info, debugDrawer);
+      return;
+    }
+  }
+}
+
 }  // namespace recolab::sim::detail

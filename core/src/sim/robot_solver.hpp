@@ -1,5 +1,6 @@
 // The constraint solver of the robot world: Bullet's sequential-impulse solver with its three per-row
-// functions (one projected Gauss-Seidel update of one constraint row) replaced by SSE versions.
+// functions (one projected Gauss-Seidel update of one constraint row) replaced by SSE versions, called
+// inline from its own copy of the iteration loop.
 //
 // Debian builds Bullet without SSE on Linux (its btScalar.h enables SSE only for Apple and MSVC), so every
 // row update there is scalar code. A row update is the inner loop of the solver: (bodies × rows ×
@@ -7,6 +8,14 @@
 // two bodies' velocity changes, the impulse clamped to the row's limits, the impulse applied back to both
 // bodies. They group the four dot products into one 4-wide sum, so results agree with Bullet's scalar code
 // to rounding (not bit for bit), and they are the same on every machine and thread count.
+//
+// The iteration (solveSingleIteration) visits the rows exactly as Bullet's does for our solver mode: every
+// joint row, then every contact normal, then every friction row bounded by its contact's normal impulse
+// times the friction coefficient; it calls the row update inline instead of through a function pointer,
+// and does not call the empty solveConstraintObsolete() of hinges. Modes it does not reproduce (randomised
+// order, interleaved contact and friction rows, rolling friction) go to Bullet's loop. The split-impulse
+// pass is skipped when no contact has penetration to correct, where every one of its row updates would
+// return without effect.
 //
 // Internal to the simulator: Bullet types never leave core/src/sim.
 
@@ -23,6 +32,15 @@ class RobotSolver final : public btSequentialImpulseConstraintSolver {
                                         btPersistentManifold** manifolds, int numManifolds,
                                         btTypedConstraint** constraints, int numConstraints,
                                         const btContactSolverInfo& info, btIDebugDraw* debugDrawer) override;
+  btScalar solveSingleIteration(int iteration, btCollisionObject** bodies, int numBodies,
+                                btPersistentManifold** manifolds, int numManifolds,
+                                btTypedConstraint** constraints, int numConstraints,
+                                const btContactSolverInfo& info, btIDebugDraw* debugDrawer) override;
+  void solveGroupCacheFriendlySplitImpulseIterations(btCollisionObject** bodies, int numBodies,
+                                                     btPersistentManifold** manifolds, int numManifolds,
+                                                     btTypedConstraint** constraints, int numConstraints,
+                                                     const btContactSolverInfo& info,
+                                                     btIDebugDraw* debugDrawer) override;
 };
 
 // The row functions themselves, exposed for tests: each returns the row's impulse change divided by its

@@ -36,16 +36,20 @@ int runLearnBench(Args& args) {
   const double episodeSeconds = args.number("--episode-seconds", kTargetEpisodeSeconds);
   const long long parts = args.integer("--parts", 10);
   const std::string rewardName = args.string("--reward", "euclid");
+  const long long iterations = args.integer("--iterations", sim::SimConfig{}.solverIterations);
   finishBench(args);
   if (episodes < 1 || episodes > 1'000'000) throw UsageError("--episodes: must be in 1..1000000");
   if (!(episodeSeconds > 0)) throw UsageError("--episode-seconds: must be positive");
   if (parts < 1 || parts > 30) throw UsageError("--parts: must be in 1..30");
+  if (iterations < 1 || iterations > 1000) throw UsageError("--iterations: must be in 1..1000");
 
   const robot::Robot robot = learningReferenceRobot(static_cast<int>(parts));
   const body::BodyStats stats = body::stats(robot.body);
   const arena::Arena arena = arena::loadArena(resolveData("open", "arenas", ".json"));
   const arena::Goal goal = arena.goals.empty() ? arena::Goal{"A", -1.5, 1.5, 0.1} : arena.goals.front();
-  sim::Simulation sim(robot, arena, sim::SimConfig{});
+  sim::SimConfig simConfig;
+  simConfig.solverIterations = static_cast<int>(iterations);
+  sim::Simulation sim(robot, arena, simConfig);
 
   learning::LearningConfig config;
   config.enabled = true;
@@ -107,6 +111,7 @@ int runLearnBench(Args& args) {
            {"reward", result.rewardUsed},
            {"episodes", done},
            {"episodeSeconds", episodeSeconds},
+           {"solverIterations", iterations},
            {"skipped", result.skipped},
            {"valid", result.valid},
            {"cpuSeconds", learnCpu},
@@ -125,9 +130,9 @@ int runLearnBench(Args& args) {
   }
   std::printf(
       "bench learn: one thread, reference robot of %d parts (%d motors, %d inputs, %d trained weights),\n"
-      "arena open, reward %s, %.0f episodes x %g s\n\n",
+      "arena open, reward %s, %.0f episodes x %g s, %lld solver iterations\n\n",
       stats.parts, stats.motors, sim.inputCount(), result.trainedWeights, result.rewardUsed.c_str(), done,
-      episodeSeconds);
+      episodeSeconds, iterations);
   if (result.skipped) std::printf("learning skipped: %s\n", result.skipReason.c_str());
   if (!result.valid) std::printf("learning diverged: %s\n", result.invalidReason.c_str());
   std::printf("(rates per second of this thread's CPU time)\n");
@@ -145,7 +150,8 @@ int runLearnBench(Args& args) {
 
 const bool registered = registerBenchmark(
     {"learn", "lifetime learning episodes/s, learner cost, 3000 x 10 s projection",
-     "usage: recolab-cli bench learn [--episodes N] [--episode-seconds S] [--parts P] [--reward R] [--json]\n"
+     "usage: recolab-cli bench learn [--episodes N] [--episode-seconds S] [--parts P] [--reward R]\n"
+     "                              [--iterations N] [--json]\n"
      "  OLPOMDP learning of a generated reference robot (P parts, default 10, feed-forward brain; fixed "
      "seed)\n"
      "  on the 'open' arena: N episodes (default 100) of S simulated seconds (default 10) on one thread.\n"
@@ -153,7 +159,8 @@ const bool registered = registerBenchmark(
      "  learning, the learner's own cost per control step, and the projected time for the target budget of\n"
      "  3000 episodes x 10 s (target: 30 s, about 200,000 physics steps/s). Rates use the thread's CPU "
      "time,\n"
-     "  so a busy machine does not distort them (wall time is printed too).\n",
+     "  so a busy machine does not distort them (wall time is printed too). --iterations sets the physics\n"
+     "  solver's iterations per step (default: the simulator's, 10), to show the speed/accuracy trade.\n",
      runLearnBench});
 
 }  // namespace

@@ -216,6 +216,11 @@ void MainWindow::showHistory(const RunHistoryPtr& h) {
                                .arg(h->state.generation)
                                .arg(h->status.isEmpty() ? tr("unknown") : h->status)
                                .arg(complete ? QString() : tr(" — \"Continue stored run\" resumes it")));
+  if (!h->physicsNotice.isEmpty()) {
+    // Another simulator computed this run: say so where the user looks before resuming or replaying.
+    statusBar()->showMessage(tr("Warning: %1").arg(h->physicsNotice));
+    statusBar()->setToolTip(h->physicsNotice);
+  }
   if (!h->population.empty()) selectRobot(h->population.front().robot.provenance.id);
   loading_ = false;
 }

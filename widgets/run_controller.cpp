@@ -49,6 +49,7 @@ RunHistory readRunHistory(const QString& dbFile) {
     h.bestScores.push_back(best == bestIds.end() ? fitness::Score{} : scoreOf(best->second));
   }
   h.status = QString::fromStdString(store.meta("status").value_or(""));
+  h.physicsNotice = QString::fromStdString(store.physicsNotice());
   return h;
 }
 

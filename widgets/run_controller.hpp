@@ -40,6 +40,7 @@ struct RunHistory {
   std::vector<fitness::Score> bestScores;      ///< per entry of `stats`: the score of that generation's best
   std::vector<evolution::StoredRobot> robots;  ///< all robots (genealogy)
   QString status;                              ///< the database's "status" (running, finished, stopped…)
+  QString physicsNotice;  ///< non-empty if the run was computed with other physics (RunStore::physicsNotice)
 };
 using RunHistoryPtr = std::shared_ptr<const RunHistory>;
 

@@ -33,6 +33,8 @@ int runResume(Args& args) {
 
   evolution::RunStore store = evolution::RunStore::open(pos[0]);
   const evolution::Experiment e = store.experiment();
+  if (const std::string notice = store.physicsNotice(); !notice.empty())
+    std::cerr << "warning: " << notice << "\n";
   const int until = generations >= 0 ? static_cast<int>(generations) : e.ea.generations;
   const int last = store.state().generation;
   if (last >= until) {

@@ -94,11 +94,18 @@ wait "$pid" 2>/dev/null || true
 killed_at=$(generation_of killed.db)
 echo "killed after generation $killed_at of $GENERATIONS"
 [[ $killed_at -ge 0 && $killed_at -lt $GENERATIONS ]] || fail "kill did not land mid-run (generation $killed_at)"
-"$CLI" resume killed.db --threads 2 > resume.log
+"$CLI" resume killed.db --threads 2 > resume.log 2> resume.err
 expect_contains "$(cat resume.log)" "resuming 'cli-tiny' after generation $killed_at"
+! grep -q "physics revision" resume.err || fail "resuming a run of this build warned: $(cat resume.err)"
 dump killed.db > killed.dump
 diff ref.dump killed.dump > /dev/null || { diff ref.dump killed.dump | head -20 >&2; fail "killed+resumed run differs from the uninterrupted one"; }
 expect_contains "$("$CLI" resume killed.db)" "nothing to do"
+
+# --- a run computed with other physics: resuming says so, naming both revisions ----------------------
+cp killed.db oldphysics.db
+sqlite3 oldphysics.db "UPDATE meta SET value = '1' WHERE key = 'physics_revision'"
+"$CLI" resume oldphysics.db --generations $((GENERATIONS + 1)) > /dev/null 2> oldphysics.err
+expect_contains "$(cat oldphysics.err)" "oldphysics.db: computed with physics revision 1; this build simulates revision"
 
 # --- SIGINT stops cleanly and says how to resume ------------------------------------------------------
 "$CLI" evolve exp.json --threads 1 -o stopped.db > stopped.out 2> stopped.err &

@@ -12,6 +12,7 @@
 #include <QProcess>
 #include <QPushButton>
 #include <QSignalSpy>
+#include <QStatusBar>
 #include <QTableWidget>
 #include <QTemporaryDir>
 #include <QtTest>
@@ -21,6 +22,7 @@
 #include "generation_table.hpp"
 #include "parameter_editor.hpp"
 #include "population_table.hpp"
+#include "recolab/evolution/run_store.hpp"
 #include "run_panel.hpp"
 
 using recolab::widgets::MainWindow;
@@ -124,6 +126,17 @@ class MainWindowTest : public QObject {
     const double lastBest = history.stats.back().best;
     QCOMPARE(terms->graph(0)->data()->at(terms->graph(0)->dataCount() - 1)->value, lastBest);
     QCOMPARE(history.bestScores.back().fitness, lastBest);
+    QVERIFY(history.physicsNotice.isEmpty());  // computed by this build
+    QVERIFY(!viewer.statusBar()->currentMessage().contains(QStringLiteral("physics revision")));
+
+    // The same run marked as computed by the first simulator: opening it warns before anyone resumes it.
+    recolab::evolution::RunStore::open(db.toStdString()).setMeta("physics_revision", "1");
+    MainWindow old;
+    old.show();
+    QVERIFY(old.openFile(db));
+    QTRY_VERIFY_WITH_TIMEOUT(!old.loading(), 10000);
+    QVERIFY2(old.statusBar()->currentMessage().contains(QStringLiteral("computed with physics revision 1")),
+             qPrintable(old.statusBar()->currentMessage()));
   }
 
   void grabbedViewsHaveContent() {

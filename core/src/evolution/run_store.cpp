@@ -5,6 +5,10 @@
 #include <cstring>
 #include <deque>
 #include <set>
+#include <string>
+
+#include "recolab/common/error.hpp"
+#include "recolab/sim/simulation.hpp"
 
 namespace recolab::evolution {
 
@@ -242,6 +246,7 @@ RunStore RunStore::create(const std::filesystem::path& file, const Experiment& e
   store.setMeta("format", kFormat);
   store.setMeta("schema_version", std::to_string(kSchemaVersion));
   store.setMeta("experiment", toJson(experiment).dump());
+  store.setMeta("physics_revision", std::to_string(sim::kPhysicsRevision));
   store.setMeta("status", "created");
   {
     Statement s(store.impl_->db,
@@ -468,6 +473,25 @@ void RunStore::setMeta(const std::string& key, const std::string& value) {
       impl_->file);
   s.bind(1, key).bind(2, value);
   s.run();
+}
+
+int RunStore::physicsRevision() const {
+  const auto text = meta("physics_revision");
+  if (!text) return 1;
+  try {
+    return std::stoi(*text);
+  } catch (const std::exception&) {
+    throw Error(impl_->file.string() + ": meta 'physics_revision' is not a number: '" + *text + "'");
+  }
+}
+
+std::string RunStore::physicsNotice() const {
+  const int stored = physicsRevision();
+  if (stored == sim::kPhysicsRevision) return {};
+  return impl_->file.string() + ": computed with physics revision " + std::to_string(stored) +
+         "; this build simulates revision " + std::to_string(sim::kPhysicsRevision) +
+         ", so generations computed now (resuming) and replays of its robots will not match what the "
+         "original build computed";
 }
 
 std::optional<std::string> RunStore::meta(const std::string& key) const {

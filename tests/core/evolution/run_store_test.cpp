@@ -7,6 +7,7 @@
 
 #include <fstream>
 
+#include "recolab/sim/simulation.hpp"
 #include "support/fixtures.hpp"
 
 namespace recolab::evolution {
@@ -170,6 +171,27 @@ TEST(RunStore, MetaAndReadOnly) {
   auto ro = RunStore::open(file, true);
   EXPECT_EQ(ro.meta("status"), "finished");
   EXPECT_THROW(ro.setMeta("status", "x"), Error);
+}
+
+TEST(RunStore, RecordsThePhysicsRevisionAndNamesAMismatch) {
+  const auto file = test::scratchDir("store-physics") / "run.db";
+  auto store = RunStore::create(file, smallExperiment());
+  EXPECT_EQ(store.physicsRevision(), sim::kPhysicsRevision);
+  EXPECT_EQ(store.physicsNotice(), "");
+  // A database written by the first simulator (revision 1: recorded so, or not recorded at all).
+  store.setMeta("physics_revision", "1");
+  EXPECT_EQ(store.physicsRevision(), 1);
+  const std::string notice = store.physicsNotice();
+  EXPECT_NE(notice.find(file.string()), std::string::npos) << notice;
+  EXPECT_NE(notice.find("revision 1"), std::string::npos) << notice;
+  EXPECT_NE(notice.find("revision " + std::to_string(sim::kPhysicsRevision)), std::string::npos) << notice;
+  store.setMeta("physics_revision", "two");
+  try {
+    (void)store.physicsRevision();
+    FAIL() << "a non-numeric revision must be an error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("physics_revision"), std::string::npos) << e.what();
+  }
 }
 
 TEST(RunStore, FileErrors) {

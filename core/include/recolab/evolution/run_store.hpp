@@ -79,6 +79,11 @@ class RunStore {
   /// Free-form key/value metadata (e.g. "status": running/finished, "executor").
   void setMeta(const std::string& key, const std::string& value);
   std::optional<std::string> meta(const std::string& key) const;
+  /// The sim::kPhysicsRevision the run was computed with (databases from before revisions were recorded: 1).
+  int physicsRevision() const;
+  /// Empty if the run was computed with this build's physics; otherwise what differs, and what it means
+  /// for resuming the run and replaying its robots.
+  std::string physicsNotice() const;
 
  private:
   struct Impl;

@@ -17,6 +17,12 @@
 
 namespace recolab::sim {
 
+/// Revision of the simulated physics: raised whenever a change alters trajectories (not just speed), so a
+/// run database can tell that it was computed by another simulator. 1: sessions 1–2 (floor as a static
+/// box, Bullet's compound contacts and scalar solver rows); 2: floor plane with box-corner contacts and
+/// SSE solver rows (docs/performance-sim.md, "Third round").
+inline constexpr int kPhysicsRevision = 2;
+
 /// The core's pose in the world, m and rad.
 struct CorePose {
   double x = 0.0, y = 0.0, z = 0.0;

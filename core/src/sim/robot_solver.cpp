@@ -194,4 +194,30 @@ void RobotSolver::solveGroupCacheFriendlySplitImpulseIterations(
   }
 }
 
+RobotWorld::RobotWorld(btDispatcher* dispatcher, btBroadphaseInterface* broadphase,
+                       btConstraintSolver* solver, btCollisionConfiguration* config)
+    : btDiscreteDynamicsWorld(dispatcher, broadphase, solver, config) {
+  getDispatchInfo().m_useContinuous = false;
+}
+
+void RobotWorld::predictUnconstraintMotion(btScalar timeStep) {
+  for (int i = 0; i < m_nonStaticRigidBodies.size(); ++i) {
+    btRigidBody* body = m_nonStaticRigidBodies[i];
+    if (!body->isStaticOrKinematicObject()) body->applyDamping(timeStep);
+  }
+}
+
+void RobotWorld::solveConstraints(btContactSolverInfo& info) {
+  bodies_.resize(0);
+  for (int i = 0; i < m_nonStaticRigidBodies.size(); ++i) bodies_.push_back(m_nonStaticRigidBodies[i]);
+  btTypedConstraint** constraints = m_constraints.size() ? &m_constraints[0] : nullptr;
+  const int numManifolds = getDispatcher()->getNumManifolds();
+  btPersistentManifold** manifolds = numManifolds ? getDispatcher()->getInternalManifoldPointer() : nullptr;
+  m_constraintSolver->prepareSolve(bodies_.size(), numManifolds);
+  if (bodies_.size() > 0)
+    m_constraintSolver->solveGroup(&bodies_[0], bodies_.size(), manifolds, numManifolds, constraints,
+                                   m_constraints.size(), info, m_debugDrawer, getDispatcher());
+  m_constraintSolver->allSolved(info, m_debugDrawer);
+}
+
 }  // namespace recolab::sim::detail

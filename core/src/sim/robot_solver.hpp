@@ -43,6 +43,25 @@ class RobotSolver final : public btSequentialImpulseConstraintSolver {
                                                      btIDebugDraw* debugDrawer) override;
 };
 
+// The robot world: Bullet's discrete dynamics world without the parts a single robot with discrete
+// collision detection does not use. All bodies, contacts and hinges form one group for the solver (a robot
+// is one island; the island manager's union-find and sorting are skipped), AABBs cover the current pose
+// only (no continuous-collision swept AABB), and the integrated pose is predicted once per step instead of
+// also for the unused interpolation transform.
+class RobotWorld final : public btDiscreteDynamicsWorld {
+ public:
+  RobotWorld(btDispatcher* dispatcher, btBroadphaseInterface* broadphase, btConstraintSolver* solver,
+             btCollisionConfiguration* config);
+
+ protected:
+  void predictUnconstraintMotion(btScalar timeStep) override;
+  void calculateSimulationIslands() override {}
+  void solveConstraints(btContactSolverInfo& info) override;
+
+ private:
+  btAlignedObjectArray<btCollisionObject*> bodies_;  // scratch, keeps its capacity
+};
+
 // The row functions themselves, exposed for tests: each returns the row's impulse change divided by its
 // effective-mass factor (Bullet's residual convention) and updates the two bodies' velocity changes.
 btScalar solveRowGeneric(btSolverBody& a, btSolverBody& b, const btSolverConstraint& c);

@@ -364,8 +364,8 @@ Simulation::Simulation(const robot::Robot& robot, const arena::Arena& arena, con
   const int objects = static_cast<int>(s.model.bodies.size() + arena.obstacles.size()) + 8;
   s.broadphase = std::make_unique<btSimpleBroadphase>(objects);
   s.solver = std::make_unique<detail::RobotSolver>();
-  s.world = std::make_unique<btDiscreteDynamicsWorld>(s.dispatcher.get(), s.broadphase.get(), s.solver.get(),
-                                                      s.collisionConfig.get());
+  s.world = std::make_unique<detail::RobotWorld>(s.dispatcher.get(), s.broadphase.get(), s.solver.get(),
+                                                 s.collisionConfig.get());
   s.world->setGravity(btVector3(0, 0, static_cast<btScalar>(-config.gravity)));
   s.world->getSolverInfo().m_numIterations = config.solverIterations;
   // Two friction directions per contact: with one, a resting robot creeps ~0.1 mm/s on box contacts.

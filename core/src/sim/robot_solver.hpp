@@ -47,7 +47,7 @@ class RobotSolver final : public btSequentialImpulseConstraintSolver {
 // collision detection does not use. All bodies, contacts and hinges form one group for the solver (a robot
 // is one island; the island manager's union-find and sorting are skipped), AABBs cover the current pose
 // only (no continuous-collision swept AABB), and the integrated pose is predicted once per step instead of
-// also for the unused interpolation transform.
+// also for the unused interpolation transform and for continuous-collision contacts (no body uses CCD).
 class RobotWorld final : public btDiscreteDynamicsWorld {
  public:
   RobotWorld(btDispatcher* dispatcher, btBroadphaseInterface* broadphase, btConstraintSolver* solver,
@@ -56,6 +56,7 @@ class RobotWorld final : public btDiscreteDynamicsWorld {
  protected:
   void predictUnconstraintMotion(btScalar timeStep) override;
   void calculateSimulationIslands() override {}
+  void createPredictiveContacts(btScalar) override {}
   void solveConstraints(btContactSolverInfo& info) override;
 
  private:

@@ -66,29 +66,35 @@ inline void apply(btSolverBody& body, btVector3& lin, btVector3& ang, const btVe
 
 #endif
 
-// One projected Gauss-Seidel update of the velocity row: λ += (rhs − cfm·λ − J·Δv)/(J M⁻¹ Jᵀ), clamped to
-// [lower, upper] (upper ignored when `bounded` is false: contact normals only push).
+// One projected Gauss-Seidel update of a row on one pair of velocity channels (the velocity changes, or the
+// split-impulse push velocities): λ += (rhs − cfm·λ − J·Δv)/(J M⁻¹ Jᵀ), clamped to [lower, upper] (upper
+// ignored when `kBounded` is false: contact normals only push). `applied` is the row's λ for that channel.
+// Returns Bullet's residual, the impulse change divided by the row's effective-mass factor.
+template <bool kBounded>
+inline btScalar solveRow(btSolverBody& a, btVector3 btSolverBody::*lin, btVector3 btSolverBody::*ang,
+                         btSolverBody& b, const btSolverConstraint& c, btScalar rhs, btScalar& applied) {
+  const btScalar dv = rowVelocity(a.*lin, a.*ang, b.*lin, b.*ang, c);
+  const btScalar before = applied;
+  btScalar delta = rhs - before * c.m_cfm - dv * c.m_jacDiagABInv;
+  const btScalar sum = before + delta;
+  if (sum < c.m_lowerLimit) {
+    delta = c.m_lowerLimit - before;
+    applied = c.m_lowerLimit;
+  } else if (kBounded && sum > c.m_upperLimit) {
+    delta = c.m_upperLimit - before;
+    applied = c.m_upperLimit;
+  } else {
+    applied = sum;
+  }
+  apply(a, a.*lin, a.*ang, c.m_contactNormal1, c.m_angularComponentA, delta);
+  apply(b, b.*lin, b.*ang, c.m_contactNormal2, c.m_angularComponentB, delta);
+  return delta / c.m_jacDiagABInv;
+}
+
 template <bool kBounded>
 inline btScalar solveVelocityRow(btSolverBody& a, btSolverBody& b, const btSolverConstraint& c) {
-  const btScalar applied = c.m_appliedImpulse;
-  const btScalar dv = rowVelocity(a.m_deltaLinearVelocity, a.m_deltaAngularVelocity, b.m_deltaLinearVelocity,
-                                  b.m_deltaAngularVelocity, c);
-  btScalar delta = c.m_rhs - applied * c.m_cfm - dv * c.m_jacDiagABInv;
-  const btScalar sum = applied + delta;
-  if (sum < c.m_lowerLimit) {
-    delta = c.m_lowerLimit - applied;
-    c.m_appliedImpulse = c.m_lowerLimit;
-  } else if (kBounded && sum > c.m_upperLimit) {
-    delta = c.m_upperLimit - applied;
-    c.m_appliedImpulse = c.m_upperLimit;
-  } else {
-    c.m_appliedImpulse = sum;
-  }
-  apply(a, a.m_deltaLinearVelocity, a.m_deltaAngularVelocity, c.m_contactNormal1, c.m_angularComponentA,
-        delta);
-  apply(b, b.m_deltaLinearVelocity, b.m_deltaAngularVelocity, c.m_contactNormal2, c.m_angularComponentB,
-        delta);
-  return delta / c.m_jacDiagABInv;
+  return solveRow<kBounded>(a, &btSolverBody::m_deltaLinearVelocity, &btSolverBody::m_deltaAngularVelocity, b,
+                            c, c.m_rhs, c.m_appliedImpulse);
 }
 
 }  // namespace
@@ -105,19 +111,8 @@ btScalar solveRowLowerLimit(btSolverBody& a, btSolverBody& b, const btSolverCons
 // deeper than the split-impulse threshold; a row without penetration to correct does nothing.
 btScalar solveRowPenetration(btSolverBody& a, btSolverBody& b, const btSolverConstraint& c) {
   if (!c.m_rhsPenetration) return 0;
-  const btScalar applied = c.m_appliedPushImpulse;
-  const btScalar dv = rowVelocity(a.m_pushVelocity, a.m_turnVelocity, b.m_pushVelocity, b.m_turnVelocity, c);
-  btScalar delta = c.m_rhsPenetration - applied * c.m_cfm - dv * c.m_jacDiagABInv;
-  const btScalar sum = applied + delta;
-  if (sum < c.m_lowerLimit) {
-    delta = c.m_lowerLimit - applied;
-    c.m_appliedPushImpulse = c.m_lowerLimit;
-  } else {
-    c.m_appliedPushImpulse = sum;
-  }
-  apply(a, a.m_pushVelocity, a.m_turnVelocity, c.m_contactNormal1, c.m_angularComponentA, delta);
-  apply(b, b.m_pushVelocity, b.m_turnVelocity, c.m_contactNormal2, c.m_angularComponentB, delta);
-  return delta / c.m_jacDiagABInv;
+  return solveRow<false>(a, &btSolverBody::m_pushVelocity, &btSolverBody::m_turnVelocity, b, c,
+                         c.m_rhsPenetration, c.m_appliedPushImpulse);
 }
 
 btScalar RobotSolver::solveGroupCacheFriendlySetup(btCollisionObject** bodies, int numBodies,

@@ -37,6 +37,7 @@ int runLearnBench(Args& args) {
   const long long parts = args.integer("--parts", 10);
   const std::string rewardName = args.string("--reward", "euclid");
   const long long iterations = args.integer("--iterations", sim::SimConfig{}.solverIterations);
+  const sim::Engine engine = engineOption(args);
   finishBench(args);
   if (episodes < 1 || episodes > 1'000'000) throw UsageError("--episodes: must be in 1..1000000");
   if (!(episodeSeconds > 0)) throw UsageError("--episode-seconds: must be positive");
@@ -49,6 +50,7 @@ int runLearnBench(Args& args) {
   const arena::Goal goal = arena.goals.empty() ? arena::Goal{"A", -1.5, 1.5, 0.1} : arena.goals.front();
   sim::SimConfig simConfig;
   simConfig.solverIterations = static_cast<int>(iterations);
+  simConfig.engine = engine;
   sim::Simulation sim(robot, arena, simConfig);
 
   learning::LearningConfig config;
@@ -112,6 +114,7 @@ int runLearnBench(Args& args) {
            {"episodes", done},
            {"episodeSeconds", episodeSeconds},
            {"solverIterations", iterations},
+           {"engine", sim::engineName(engine)},
            {"skipped", result.skipped},
            {"valid", result.valid},
            {"cpuSeconds", learnCpu},
@@ -130,9 +133,9 @@ int runLearnBench(Args& args) {
   }
   std::printf(
       "bench learn: one thread, reference robot of %d parts (%d motors, %d inputs, %d trained weights),\n"
-      "arena open, reward %s, %.0f episodes x %g s, %lld solver iterations\n\n",
+      "arena open, reward %s, %.0f episodes x %g s, engine %s, %lld solver iterations\n\n",
       stats.parts, stats.motors, sim.inputCount(), result.trainedWeights, result.rewardUsed.c_str(), done,
-      episodeSeconds, iterations);
+      episodeSeconds, std::string(sim::engineName(engine)).c_str(), iterations);
   if (result.skipped) std::printf("learning skipped: %s\n", result.skipReason.c_str());
   if (!result.valid) std::printf("learning diverged: %s\n", result.invalidReason.c_str());
   std::printf("(rates per second of this thread's CPU time)\n");
@@ -151,7 +154,7 @@ int runLearnBench(Args& args) {
 const bool registered = registerBenchmark(
     {"learn", "lifetime learning episodes/s, learner cost, 3000 x 10 s projection",
      "usage: recolab-cli bench learn [--episodes N] [--episode-seconds S] [--parts P] [--reward R]\n"
-     "                              [--iterations N] [--json]\n"
+     "                              [--iterations N] [--engine E] [--json]\n"
      "  OLPOMDP learning of a generated reference robot (P parts, default 10, feed-forward brain; fixed "
      "seed)\n"
      "  on the 'open' arena: N episodes (default 100) of S simulated seconds (default 10) on one thread.\n"
@@ -160,7 +163,8 @@ const bool registered = registerBenchmark(
      "  3000 episodes x 10 s (target: 30 s, about 200,000 physics steps/s). Rates use the thread's CPU "
      "time,\n"
      "  so a busy machine does not distort them (wall time is printed too). --iterations sets the physics\n"
-     "  solver's iterations per step (default: the simulator's, 10), to show the speed/accuracy trade.\n",
+     "  solver's iterations per step (default: the simulator's, 10), to show the speed/accuracy trade;\n"
+     "  --engine bullet runs the same benchmark on the Bullet reference engine.\n",
      runLearnBench});
 
 }  // namespace

@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "recolab/sim/config.hpp"
+
 namespace recolab::cli {
 
 /// Thrown for misuse of a command (bad or missing arguments): printed with the command's usage, exit 2.
@@ -55,6 +57,11 @@ const std::map<std::string, Command>& commands();
 
 /// Parses "a,b" as two numbers; UsageError on failure.
 std::pair<double, double> parsePair(const std::string& option, const std::string& text);
+/// Reads "--engine robot|bullet" (default robot): the physics engine (sim::Engine).
+sim::Engine engineOption(Args& args);
+/// The --engine line of a command's --help.
+inline constexpr const char* kEngineHelp =
+    "  --engine E           physics engine: robot (ReCoLab's, default) or bullet (the reference)\n";
 /// Parses "MIN:MAX" integers.
 std::pair<int, int> parseRange(const std::string& option, const std::string& text);
 

@@ -84,13 +84,14 @@ struct Result {
 };
 
 Result measure(const Case& c, const std::string& arenaName, const arena::Arena& arena, double seconds,
-               int iterations) {
+               int iterations, sim::Engine engine) {
   Result r;
   r.robot = c.robot;
   r.arena = arenaName;
   r.parts = c.parts;
   sim::SimConfig config;
   config.solverIterations = iterations;
+  config.engine = engine;
   const double t0 = threadCpuSeconds();
   sim::Simulation s(c.r, arena, config);
   r.buildMicros = (threadCpuSeconds() - t0) * 1e6;
@@ -117,6 +118,7 @@ int runSimBench(Args& args) {
   const bool json = args.flag("--json");
   const double seconds = args.number("--seconds", 20.0);
   const long long iterations = args.integer("--iterations", sim::SimConfig{}.solverIterations);
+  const sim::Engine engine = engineOption(args);
   finishBench(args);
   if (!(seconds > 0)) throw UsageError("--seconds: must be positive");
   if (iterations < 1) throw UsageError("--iterations: must be at least 1");
@@ -126,7 +128,7 @@ int runSimBench(Args& args) {
   for (const std::string name : {"open", "thesis-obstacles"}) {
     const arena::Arena arena = arena::loadArena(resolveData(name, "arenas", ".json"));
     for (const auto& c : cases)
-      results.push_back(measure(c, name, arena, seconds, static_cast<int>(iterations)));
+      results.push_back(measure(c, name, arena, seconds, static_cast<int>(iterations), engine));
   }
 
   if (json) {
@@ -148,15 +150,16 @@ int runSimBench(Args& args) {
     const Json doc{{"benchmark", "sim"},
                    {"seconds", seconds},
                    {"solverIterations", iterations},
+                   {"engine", sim::engineName(engine)},
                    {"threads", 1},
                    {"results", out}};
     std::cout << doc.dump(2) << "\n";
     return 0;
   }
   std::printf(
-      "bench sim: %.0f simulated s per case, %lld solver iterations, one thread, CPU time; yardstick "
-      "RoboGen/ODE %.0f steps/s (17 parts)\n\n",
-      seconds, iterations, kRobogenStepsPerSecond);
+      "bench sim: %.0f simulated s per case, engine %s, %lld solver iterations, one thread, CPU time; "
+      "yardstick RoboGen/ODE %.0f steps/s (17 parts)\n\n",
+      seconds, std::string(sim::engineName(engine)).c_str(), iterations, kRobogenStepsPerSecond);
   std::printf("%-18s %-11s %5s %6s %6s %12s %10s %9s %9s %8s\n", "arena", "robot", "parts", "bodies",
               "motors", "steps/s", "x realtime", "reset us", "build us", "vs ODE");
   for (const auto& r : results) {
@@ -193,7 +196,7 @@ int runBench(Args& args) {
 }
 
 const char* kSimUsage =
-    "usage: recolab-cli bench sim [--json] [--seconds S] [--iterations N]\n"
+    "usage: recolab-cli bench sim [--json] [--seconds S] [--iterations N] [--engine E]\n"
     "  Physics steps per second and real-time factor of the simulator on one thread, for generated "
     "reference\n"
     "  robots of 1, 5, 10 and 15 parts (fixed seeds, random brains; plus examples/walker17.json if "
@@ -203,6 +206,7 @@ const char* kSimUsage =
     "included.\n"
     "  Times are the thread's CPU time, so a loaded machine does not distort them.\n"
     "  --iterations N   solver iterations per step (default: the simulator's, 10)\n"
+    "  --engine E       physics engine: robot (ReCoLab's, default) or bullet (the reference)\n"
     "  --json           print one JSON object instead of the table\n";
 
 const bool simRegistered =

@@ -39,6 +39,8 @@ int runLearn(Args& args) {
   const long long seed = args.integer("--seed", 1);
   const auto output = args.option("--output", "-o");
   const bool json = args.flag("--json");
+  sim::SimConfig simConfig;
+  simConfig.engine = engineOption(args);
   const auto pos = args.positionals();
   args.finish();
   if (pos.size() != 1) throw UsageError("expected one robot file");
@@ -64,7 +66,7 @@ int runLearn(Args& args) {
     throw UsageError("--goal: the arena '" + arena.name + "' names no goal; give one as NAME or X,Y");
   }
 
-  sim::Simulation simulation(robot, arena, sim::SimConfig{});
+  sim::Simulation simulation(robot, arena, simConfig);
   const auto t0 = std::chrono::steady_clock::now();
   const learning::LearningResult result =
       learning::learn(simulation, robot, goal, config, static_cast<std::uint64_t>(seed));
@@ -130,7 +132,7 @@ const bool registered = registerCommand(
     {"learn", "lifetime learning (ReCoAl, OLPOMDP) of a robot's brain in an arena",
      "usage: recolab-cli learn ROBOT.json [--arena ARENA] [--goal G] [--episodes N] [--episode-seconds S]\n"
      "                         [--alpha A] [--beta B] [--reward euclid|steer|sensor] [--seed S]\n"
-     "                         [-o LEARNED.json] [--json]\n\n"
+     "                         [-o LEARNED.json] [--engine E] [--json]\n\n"
      "Runs OLPOMDP (thesis Algorithm 4) on ROBOT.json: N episodes of S simulated seconds, each starting "
      "from\n"
      "the arena's start pose with the weights the previous episode ended with; every control step the\n"
@@ -150,7 +152,8 @@ const bool registered = registerCommand(
      "  -o, --output FILE      write the robot with the learned brain (ReCoLab JSON)\n"
      "  --json                 print a JSON summary instead of one line per episode: mean reward of the "
      "first\n"
-     "                         and last 100 episodes, skipped, valid, episodes per second\n",
+     "                         and last 100 episodes, skipped, valid, episodes per second\n"
+     "  --engine E             physics engine: robot (ReCoLab's, default) or bullet (the reference)\n",
      runLearn});
 
 }  // namespace

@@ -52,6 +52,7 @@ int runSimulate(Args& args) {
   const long long seed = args.integer("--seed", 1);
   const auto trajectory = args.option("--trajectory");
   const bool json = args.flag("--json");
+  const sim::Engine engine = engineOption(args);
   const auto pos = args.positionals();
   args.finish();
   if (pos.size() != 1) throw UsageError("expected one robot file");
@@ -63,6 +64,7 @@ int runSimulate(Args& args) {
   const arena::Arena arena = arena::loadArena(arenaFile);
   sim::SimConfig config;
   config.seconds = seconds;
+  config.engine = engine;
   sim::Simulation simulation(robot, arena, config);
   sim::EvaluateOptions options;
   options.seed = static_cast<std::uint64_t>(seed);
@@ -110,7 +112,7 @@ int runSimulate(Args& args) {
 const bool registered = registerCommand(
     {"simulate", "simulate one robot in an arena and report where it went",
      "usage: recolab-cli simulate ROBOT.json [--arena ARENA] [--seconds S] [--seed N] [--trajectory "
-     "FILE.csv] [--json]\n\n"
+     "FILE.csv] [--engine E] [--json]\n\n"
      "Loads ROBOT.json (ReCoLab or RoboGen format), places it at the arena's start pose resting on the "
      "floor,\n"
      "runs its brain for S simulated seconds (default 8) and prints the final core position, the distance\n"
@@ -120,7 +122,8 @@ const bool registered = registerCommand(
      "  --seconds S          evaluation length in simulated seconds (default 8)\n"
      "  --seed N             seed of the sensor/motor noise stream (default 1)\n"
      "  --trajectory FILE    write one CSV row per control step: t,x,y,z,yaw,in0..,out0..\n"
-     "  --json               print one JSON object instead of text\n",
+     "  --json               print one JSON object instead of text\n" +
+         std::string(kEngineHelp),
      runSimulate});
 
 }  // namespace

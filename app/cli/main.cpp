@@ -139,6 +139,13 @@ std::pair<double, double> parsePair(const std::string& option, const std::string
   }
 }
 
+sim::Engine engineOption(Args& args) {
+  const std::string name = args.string("--engine", "robot");
+  if (name == "robot") return sim::Engine::Robot;
+  if (name == "bullet") return sim::Engine::Bullet;
+  throw UsageError("--engine: must be robot or bullet, got '" + name + "'");
+}
+
 std::pair<int, int> parseRange(const std::string& option, const std::string& text) {
   auto colon = text.find(':');
   try {

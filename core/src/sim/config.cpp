@@ -31,8 +31,13 @@ int SimConfig::controlSteps() const {
   return std::max(0, static_cast<int>(std::round(seconds / period)));
 }
 
+std::string_view engineName(Engine e) {
+  return e == Engine::Bullet ? "bullet" : "robot";
+}
+
 Json toJson(const SimConfig& c) {
-  return Json{{"timeStep", c.timeStep},
+  return Json{{"engine", engineName(c.engine)},
+              {"timeStep", c.timeStep},
               {"actuationHz", c.actuationHz},
               {"seconds", c.seconds},
               {"gravity", c.gravity},
@@ -52,6 +57,15 @@ Json toJson(const SimConfig& c) {
 SimConfig simConfigFromJson(const JsonCursor& c) {
   c.requireObject();
   SimConfig s;
+  if (auto e = c.optional("engine")) {
+    const std::string name = e->getString();
+    if (name == "robot")
+      s.engine = Engine::Robot;
+    else if (name == "bullet")
+      s.engine = Engine::Bullet;
+    else
+      e->fail("must be \"robot\" or \"bullet\", got \"" + name + "\"");
+  }
   s.timeStep = positive(c, "timeStep", s.timeStep);
   s.actuationHz = positive(c, "actuationHz", s.actuationHz);
   s.seconds = positive(c, "seconds", s.seconds);

@@ -26,6 +26,7 @@
 #include "recolab/body/parts.hpp"
 #include "recolab/common/error.hpp"
 #include "recolab/common/rng.hpp"
+#include "robot_engine.hpp"
 #include "robot_model.hpp"
 #include "robot_solver.hpp"
 
@@ -101,12 +102,17 @@ struct Simulation::Impl {
   std::vector<std::unique_ptr<btRigidBody>> bodies;        // robot bodies, model order
   std::vector<std::unique_ptr<btHingeConstraint>> hinges;  // model joint order
   std::vector<btTransform> startTransforms;
+  // The default engine (SimConfig::engine); when it is set, the Bullet objects above stay empty.
+  std::unique_ptr<detail::RobotEngine> engine;
 
   // Per-episode state.
   Rng rng{1};
   std::vector<double> targets;  // rad, per motor
-  std::vector<double> sensors;  // IoLayout order
-  btVector3 prevCoreVelocity{0, 0, 0};
+  std::vector<double> sensors;  // IoLayout order, valid when !sensorsStale
+  bool sensorsStale = false;    // a step has run since `sensors` was computed
+  // Velocity of the core's IMU point at the end of the last step and of the one before (the accelerometer
+  // differentiates them); kept every step, so the sensors themselves are computed only when read.
+  btVector3 coreVelocity{0, 0, 0}, prevCoreVelocity{0, 0, 0};
   std::uint64_t episodeSteps = 0;
   std::uint64_t totalSteps = 0;
   bool valid = true;
@@ -146,20 +152,25 @@ struct Simulation::Impl {
     // (floor_contact.hpp): each child box's corners below the floor, instead of Bullet's general compound
     // and box-box tests (which test every box's AABB against the floor's). Walls and obstacles are static
     // boxes.
-    auto plane = std::make_unique<btStaticPlaneShape>(btVector3(0, 0, 1), 0);
-    addStatic(plane.get(), btTransform::getIdentity());
-    shapes.push_back(std::move(plane));
+    // Without a Bullet world (the robot engine), only the ray-cast boxes are kept.
+    if (world) {
+      auto plane = std::make_unique<btStaticPlaneShape>(btVector3(0, 0, 1), 0);
+      addStatic(plane.get(), btTransform::getIdentity());
+      shapes.push_back(std::move(plane));
+    }
     if (arena.wallHeight > 0) {
       const double h = arena.wallHeight, t = arena.wallThickness;
       const double hx = arena.sizeX / 2, hy = arena.sizeY / 2;
       // Walls stand just outside the arena and overlap at the corners so nothing slips out diagonally.
       const Vector3d xHalf{t / 2, hy + t, h / 2}, yHalf{hx + t, t / 2, h / 2};
-      auto* xWall = box(xHalf);
-      auto* yWall = box(yHalf);
+      auto* xWall = world ? box(xHalf) : nullptr;
+      auto* yWall = world ? box(yHalf) : nullptr;
       for (double s : {-1.0, 1.0}) {
         const Vector3d xc{s * (hx + t / 2), 0, h / 2}, yc{0, s * (hy + t / 2), h / 2};
-        addStatic(xWall, btTransform(btQuaternion::getIdentity(), bt(xc)));
-        addStatic(yWall, btTransform(btQuaternion::getIdentity(), bt(yc)));
+        if (world) {
+          addStatic(xWall, btTransform(btQuaternion::getIdentity(), bt(xc)));
+          addStatic(yWall, btTransform(btQuaternion::getIdentity(), bt(yc)));
+        }
         staticBoxes.push_back({xc, Eigen::Matrix3d::Identity(), xHalf});
         staticBoxes.push_back({yc, Eigen::Matrix3d::Identity(), yHalf});
       }
@@ -170,7 +181,7 @@ struct Simulation::Impl {
       Isometry3d pose = Isometry3d::Identity();
       pose.linear() = rot;
       pose.translation() = center;
-      addStatic(box(half), bt(pose));
+      if (world) addStatic(box(half), bt(pose));
       staticBoxes.push_back({center, rot, half});
     }
   }
@@ -208,9 +219,35 @@ struct Simulation::Impl {
     invalidReason = s.str();
   }
 
+  // The state of robot body i and hinge j, from whichever engine runs.
+  std::size_t bodyCount() const {
+    return engine ? static_cast<std::size_t>(engine->bodyCount()) : bodies.size();
+  }
+  const btTransform& bodyPose(std::size_t i) const {
+    return engine ? engine->pose(static_cast<int>(i)) : bodies[i]->getWorldTransform();
+  }
+  const btVector3& bodyVelocity(std::size_t i) const {
+    return engine ? engine->linearVelocity(static_cast<int>(i)) : bodies[i]->getLinearVelocity();
+  }
+  const btVector3& bodyAngularVelocity(std::size_t i) const {
+    return engine ? engine->angularVelocity(static_cast<int>(i)) : bodies[i]->getAngularVelocity();
+  }
+  double hingeAngle(std::size_t j) const {
+    return engine ? engine->hingeAngle(static_cast<int>(j)) : hinges[j]->getHingeAngle();
+  }
+  void hingePivots(std::size_t j, btVector3& a, btVector3& b) const {
+    if (engine) {
+      engine->hingePivots(static_cast<int>(j), a, b);
+      return;
+    }
+    const btHingeConstraint& h = *hinges[j];
+    a = h.getRigidBodyA().getWorldTransform() * h.getAFrame().getOrigin();
+    b = h.getRigidBodyB().getWorldTransform() * h.getBFrame().getOrigin();
+  }
+
   // World pose of a frame attached to a robot body.
   btTransform framePose(const detail::ModelFrame& f, const btTransform& inBody) const {
-    return bodies[static_cast<std::size_t>(f.body)]->getWorldTransform() * inBody;
+    return bodyPose(static_cast<std::size_t>(f.body)) * inBody;
   }
 
   // IR: distance to the arena (floor, walls, obstacles) along the sensor's +x; the robot is transparent.
@@ -228,7 +265,7 @@ struct Simulation::Impl {
     for (const auto& b : staticBoxes) {
       if (detail::rayBox(o, d, dist, b) < dist) return true;
     }
-    for (std::size_t i = 0; i < bodies.size(); ++i) {
+    for (std::size_t i = 0; i < bodyPoses.size(); ++i) {
       const Isometry3d& t = bodyPoses[i];
       for (const auto& mb : model.bodies[i].boxes) {
         if (mb.part == sensorPart) continue;
@@ -258,18 +295,24 @@ struct Simulation::Impl {
     return std::clamp(total, 0.0, 1.0);
   }
 
-  // Reads every sensor into `sensors`. `accelerate` is false at reset (the robot is at rest by definition).
+  btVector3 imuVelocity() const {
+    const auto coreBody = static_cast<std::size_t>(model.core.body);
+    const btVector3 rel = bodyPose(coreBody).getBasis() * coreInBody.getOrigin();
+    return bodyVelocity(coreBody) + bodyAngularVelocity(coreBody).cross(rel);
+  }
+
+  // Reads every sensor into `sensors`. `measure` is false at reset (the robot is at rest by definition).
   void updateSensors(bool measure) {
-    btRigidBody& core = *bodies[static_cast<std::size_t>(model.core.body)];
-    const btTransform coreWorld = core.getWorldTransform() * coreInBody;
-    const btVector3 rel = core.getWorldTransform().getBasis() * coreInBody.getOrigin();
-    const btVector3 v = core.getVelocityInLocalPoint(rel);
-    const btVector3 accel = measure ? (v - prevCoreVelocity) / static_cast<btScalar>(dt) : btVector3(0, 0, 0);
-    prevCoreVelocity = v;
+    sensorsStale = false;
+    const auto coreBody = static_cast<std::size_t>(model.core.body);
+    const btTransform& corePose = bodyPose(coreBody);
+    const btTransform coreWorld = corePose * coreInBody;
+    const btVector3 accel =
+        measure ? (coreVelocity - prevCoreVelocity) / static_cast<btScalar>(dt) : btVector3(0, 0, 0);
     // Specific force: what an accelerometer feels (acceleration minus gravity), in the core's frame.
     const btVector3 f =
         coreWorld.getBasis().transpose() * (accel + btVector3(0, 0, static_cast<btScalar>(config.gravity)));
-    const btVector3 w = coreWorld.getBasis().transpose() * core.getAngularVelocity();
+    const btVector3 w = coreWorld.getBasis().transpose() * bodyAngularVelocity(coreBody);
     sensors[0] = f.x();
     sensors[1] = f.y();
     sensors[2] = f.z();
@@ -277,7 +320,7 @@ struct Simulation::Impl {
     sensors[4] = w.y();
     sensors[5] = w.z();
     if (!model.sensors.empty()) {
-      for (std::size_t i = 0; i < bodies.size(); ++i) bodyPoses[i] = eigen(bodies[i]->getWorldTransform());
+      for (std::size_t i = 0; i < bodyPoses.size(); ++i) bodyPoses[i] = eigen(bodyPose(i));
     }
     for (std::size_t i = 0; i < model.sensors.size(); ++i) {
       const auto& s = model.sensors[i];
@@ -293,11 +336,10 @@ struct Simulation::Impl {
   void checkDivergence() {
     const double maxV2 = config.maxLinearVelocity * config.maxLinearVelocity;
     const double maxW2 = config.maxAngularVelocity * config.maxAngularVelocity;
-    for (std::size_t i = 0; i < bodies.size(); ++i) {
-      const btRigidBody& b = *bodies[i];
-      const btVector3& p = b.getWorldTransform().getOrigin();
-      const btVector3& v = b.getLinearVelocity();
-      const btVector3& w = b.getAngularVelocity();
+    for (std::size_t i = 0; i < bodyCount(); ++i) {
+      const btVector3& p = bodyPose(i).getOrigin();
+      const btVector3& v = bodyVelocity(i);
+      const btVector3& w = bodyAngularVelocity(i);
       const std::string& label = model.bodies[i].label;
       if (!finite(p) || !finite(v) || !finite(w)) {
         fail("part '" + label + "': position or velocity is not finite");
@@ -315,10 +357,9 @@ struct Simulation::Impl {
       }
     }
     const double maxSep2 = config.maxSeparation * config.maxSeparation;
-    for (std::size_t j = 0; j < hinges.size(); ++j) {
-      const btHingeConstraint& h = *hinges[j];
-      const btVector3 a = h.getRigidBodyA().getWorldTransform() * h.getAFrame().getOrigin();
-      const btVector3 b = h.getRigidBodyB().getWorldTransform() * h.getBFrame().getOrigin();
+    for (std::size_t j = 0; j < model.joints.size(); ++j) {
+      btVector3 a, b;
+      hingePivots(j, a, b);
       const double sep2 = (a - b).length2();
       if (!(sep2 <= maxSep2)) {
         fail("hinge '" + model.joints[j].partId + "': its two sides separated by " +
@@ -326,6 +367,35 @@ struct Simulation::Impl {
         return;
       }
     }
+  }
+
+  // Bullet's world back to the start: bodies at rest in their start poses, no contact pairs, motors off.
+  void resetBullet() {
+    btOverlappingPairCache* pairs = broadphase->getOverlappingPairCache();
+    for (std::size_t i = 0; i < bodies.size(); ++i) {
+      btRigidBody& b = *bodies[i];
+      // Drop every contact pair (and its manifold and warm-start impulses) involving this body.
+      pairs->removeOverlappingPairsContainingProxy(b.getBroadphaseHandle(), dispatcher.get());
+      b.setWorldTransform(startTransforms[i]);
+      b.setInterpolationWorldTransform(startTransforms[i]);
+      b.setLinearVelocity(btVector3(0, 0, 0));
+      b.setAngularVelocity(btVector3(0, 0, 0));
+      b.setInterpolationLinearVelocity(btVector3(0, 0, 0));
+      b.setInterpolationAngularVelocity(btVector3(0, 0, 0));
+      b.clearForces();
+      b.updateInertiaTensor();
+      b.setHitFraction(1);
+      b.setDeactivationTime(0);
+      b.forceActivationState(DISABLE_DEACTIVATION);
+      world->updateSingleAabb(&b);
+    }
+    for (std::size_t j = 0; j < hinges.size(); ++j) {
+      btHingeConstraint& h = *hinges[j];
+      h.internalSetAppliedImpulse(0);
+      h.enableAngularMotor(model.joints[j].active, 0, maxImpulse);
+    }
+    solver->reset();
+    solver->setRandSeed(0);
   }
 
   // Cached Bullet forms of the model's frames (converted once, not every step).
@@ -355,6 +425,24 @@ Simulation::Simulation(const robot::Robot& robot, const arena::Arena& arena, con
   s.startFrame.translate(Vector3d(pose.x, pose.y, config.startHeight - s.model.minZ));
   s.startFrame.rotate(Eigen::AngleAxisd(pose.yaw, Vector3d::UnitZ()));
 
+  s.coreInBody = bt(s.model.core.inBody);
+  for (const auto& link : s.model.links) s.linkInBody.push_back(bt(link.inBody));
+  s.targets.assign(s.model.motorJoints.size(), 0.0);
+  s.sensors.assign(static_cast<std::size_t>(body::kImuInputs) + s.model.sensors.size(), 0.0);
+  s.bodyPoses.assign(s.model.bodies.size(), Isometry3d::Identity());
+  if (config.engine == Engine::Robot) {
+    s.buildArena();
+    detail::EngineParams params;
+    params.timeStep = static_cast<float>(config.timeStep);
+    params.gravity = static_cast<float>(config.gravity);
+    params.iterations = config.solverIterations;
+    params.floorFriction = static_cast<float>(kRobotFriction * arena.friction);
+    params.robotFriction = static_cast<float>(kRobotFriction * kRobotFriction);
+    s.engine = std::make_unique<detail::RobotEngine>(s.model, s.staticBoxes, bt(s.startFrame), params);
+    reset(1);
+    return;
+  }
+
   btDefaultCollisionConstructionInfo cci;
   cci.m_defaultMaxPersistentManifoldPoolSize = kPoolSize;
   cci.m_defaultMaxCollisionAlgorithmPoolSize = kPoolSize;
@@ -373,11 +461,6 @@ Simulation::Simulation(const robot::Robot& robot, const arena::Arena& arena, con
 
   s.buildArena();
   s.buildRobot();
-  s.bodyPoses.assign(s.bodies.size(), Isometry3d::Identity());
-  for (const auto& link : s.model.links) s.linkInBody.push_back(bt(link.inBody));
-  s.coreInBody = bt(s.model.core.inBody);
-  s.targets.assign(s.model.motorJoints.size(), 0.0);
-  s.sensors.assign(static_cast<std::size_t>(body::kImuInputs) + s.model.sensors.size(), 0.0);
   reset(1);
 }
 
@@ -385,37 +468,20 @@ Simulation::~Simulation() = default;
 
 void Simulation::reset(std::uint64_t seed) {
   Impl& s = *impl_;
-  btOverlappingPairCache* pairs = s.broadphase->getOverlappingPairCache();
-  for (std::size_t i = 0; i < s.bodies.size(); ++i) {
-    btRigidBody& b = *s.bodies[i];
-    // Drop every contact pair (and its manifold and warm-start impulses) involving this body.
-    pairs->removeOverlappingPairsContainingProxy(b.getBroadphaseHandle(), s.dispatcher.get());
-    b.setWorldTransform(s.startTransforms[i]);
-    b.setInterpolationWorldTransform(s.startTransforms[i]);
-    b.setLinearVelocity(btVector3(0, 0, 0));
-    b.setAngularVelocity(btVector3(0, 0, 0));
-    b.setInterpolationLinearVelocity(btVector3(0, 0, 0));
-    b.setInterpolationAngularVelocity(btVector3(0, 0, 0));
-    b.clearForces();
-    b.updateInertiaTensor();
-    b.setHitFraction(1);
-    b.setDeactivationTime(0);
-    b.forceActivationState(DISABLE_DEACTIVATION);
-    s.world->updateSingleAabb(&b);
+  if (s.engine) {
+    s.engine->reset();
+    for (std::size_t j = 0; j < s.model.joints.size(); ++j)
+      s.engine->setMotor(static_cast<int>(j), s.model.joints[j].active, 0, s.maxImpulse);
+  } else {
+    s.resetBullet();
   }
-  for (std::size_t j = 0; j < s.hinges.size(); ++j) {
-    btHingeConstraint& h = *s.hinges[j];
-    h.internalSetAppliedImpulse(0);
-    h.enableAngularMotor(s.model.joints[j].active, 0, s.maxImpulse);
-  }
-  s.solver->reset();
-  s.solver->setRandSeed(0);
   s.rng.seedWith(seed);
   std::fill(s.targets.begin(), s.targets.end(), 0.0);
   s.episodeSteps = 0;
   s.valid = true;
   s.invalidReason.clear();
   s.prevCoreVelocity.setZero();
+  s.coreVelocity.setZero();
   s.updateSensors(false);
 }
 
@@ -426,12 +492,13 @@ int Simulation::motorCount() const {
   return static_cast<int>(impl_->targets.size());
 }
 int Simulation::bodyCount() const {
-  return static_cast<int>(impl_->bodies.size());
+  return static_cast<int>(impl_->bodyCount());
 }
 const SimConfig& Simulation::config() const {
   return impl_->config;
 }
 std::span<const double> Simulation::sensors() const {
+  if (impl_->sensorsStale) impl_->updateSensors(true);
   return impl_->sensors;
 }
 
@@ -455,18 +522,26 @@ bool Simulation::stepPhysics() {
   const ServoConfig& servo = s.config.servo;
   // RoboGen's servo: proportional velocity control, the motor impulse capped by the servo torque.
   for (std::size_t m = 0; m < s.targets.size(); ++m) {
-    btHingeConstraint& h = *s.hinges[static_cast<std::size_t>(s.model.motorJoints[m])];
-    const double angle = h.getHingeAngle();
+    const auto joint = static_cast<std::size_t>(s.model.motorJoints[m]);
+    const double angle = s.hingeAngle(joint);
     const double v = std::clamp(-servo.proportionalGain * (angle - s.targets[m]) / s.dt, -servo.maxVelocity,
                                 servo.maxVelocity);
-    h.enableAngularMotor(true, static_cast<btScalar>(v), s.maxImpulse);
+    if (s.engine)
+      s.engine->setMotor(static_cast<int>(joint), true, static_cast<float>(v), s.maxImpulse);
+    else
+      s.hinges[joint]->enableAngularMotor(true, static_cast<btScalar>(v), s.maxImpulse);
   }
-  s.world->stepSimulation(static_cast<btScalar>(s.dt), 0, static_cast<btScalar>(s.dt));
+  if (s.engine)
+    s.engine->step();
+  else
+    s.world->stepSimulation(static_cast<btScalar>(s.dt), 0, static_cast<btScalar>(s.dt));
   ++s.episodeSteps;
   ++s.totalSteps;
   s.checkDivergence();
   if (!s.valid) return false;
-  s.updateSensors(true);
+  s.prevCoreVelocity = s.coreVelocity;
+  s.coreVelocity = s.imuVelocity();
+  s.sensorsStale = true;
   return true;
 }
 
@@ -499,8 +574,7 @@ const std::string& Simulation::invalidReason() const {
 std::vector<double> Simulation::jointAngles() const {
   std::vector<double> out;
   out.reserve(impl_->targets.size());
-  for (int j : impl_->model.motorJoints)
-    out.push_back(impl_->hinges[static_cast<std::size_t>(j)]->getHingeAngle());
+  for (int j : impl_->model.motorJoints) out.push_back(impl_->hingeAngle(static_cast<std::size_t>(j)));
   return out;
 }
 

@@ -28,6 +28,12 @@ TEST(SimConfig, JsonRoundTrip) {
   const Json j = toJson(c);
   EXPECT_EQ(simConfigFromJson(JsonCursor(j, "test")), c);
   EXPECT_EQ(c.stepsPerControl(), 10);
+  // The engine: ReCoLab's by default, Bullet's when asked for, by name.
+  EXPECT_EQ(j.at("engine"), "robot");
+  EXPECT_EQ(SimConfig{}.engine, Engine::Robot);
+  c.engine = Engine::Bullet;
+  EXPECT_EQ(toJson(c).at("engine"), "bullet");
+  EXPECT_EQ(simConfigFromJson(JsonCursor(toJson(c), "test")).engine, Engine::Bullet);
 }
 
 TEST(SimConfig, BadFieldsNameTheField) {
@@ -41,6 +47,13 @@ TEST(SimConfig, BadFieldsNameTheField) {
   }
   EXPECT_THROW(simConfigFromJson(JsonCursor(test::json(R"({"timeStep": 0})"), "x")), FieldError);
   EXPECT_THROW(simConfigFromJson(JsonCursor(test::json(R"({"solverIterations": 0})"), "x")), FieldError);
+  try {
+    simConfigFromJson(JsonCursor(test::json(R"({"engine": "ode"})"), "exp.json"));
+    FAIL() << "expected a FieldError";
+  } catch (const FieldError& e) {
+    EXPECT_EQ(e.path(), "/engine");
+    EXPECT_NE(std::string(e.what()).find("\"robot\" or \"bullet\""), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

@@ -1,4 +1,5 @@
-// Simulator behaviour against physics and the sensor models, not against its own output.
+// Simulator behaviour against physics and the sensor models, not against its own output. Every test runs
+// on both engines (SimConfig::engine): ReCoLab's and the Bullet reference must each pass it.
 
 #include "recolab/sim/simulation.hpp"
 
@@ -26,9 +27,23 @@ double hingeDeg(double rad) {
   return rad * 180.0 / std::numbers::pi;
 }
 
+class Engines : public ::testing::TestWithParam<Engine> {
+ protected:
+  SimConfig config() const {
+    SimConfig c;
+    c.engine = GetParam();
+    return c;
+  }
+};
+
+INSTANTIATE_TEST_SUITE_P(Simulation, Engines, ::testing::Values(Engine::Robot, Engine::Bullet),
+                         [](const ::testing::TestParamInfo<Engine>& info) {
+                           return std::string(engineName(info.param));
+                         });
+
 // A lone core falls freely, then rests on the floor at half its height.
-TEST(Simulation, DroppedBrickFallsWithGravityAndRestsOnTheFloor) {
-  SimConfig cfg;
+TEST_P(Engines, DroppedBrickFallsWithGravityAndRestsOnTheFloor) {
+  SimConfig cfg = config();
   cfg.startHeight = 0.5;
   Simulation sim(robotOf(body::Body{}), emptyArena(), cfg);
   const double z0 = sim.corePose().z;
@@ -45,27 +60,27 @@ TEST(Simulation, DroppedBrickFallsWithGravityAndRestsOnTheFloor) {
   EXPECT_NEAR(sim.corePose().z, dims::kBrickHeight / 2, 1e-3);
 }
 
-TEST(Simulation, RobotIsPlacedRestingOnTheFloorAtTheStartPose) {
+TEST_P(Engines, RobotIsPlacedRestingOnTheFloorAtTheStartPose) {
   arena::Arena a = emptyArena();
   a.starts = {arena::Pose2{0.3, -0.2, 0.5}};
-  Simulation sim(robotOf(body::Body{}), a, SimConfig{});
+  Simulation sim(robotOf(body::Body{}), a, config());
   const CorePose p = sim.corePose();
   EXPECT_NEAR(p.x, 0.3, 1e-6);
   EXPECT_NEAR(p.y, -0.2, 1e-6);
   EXPECT_NEAR(p.z, dims::kBrickHeight / 2, 1e-6);
   EXPECT_NEAR(p.yaw, 0.5, 1e-6);
   const arena::Pose2 other{-1.0, 1.0, -1.0};
-  Simulation sim2(robotOf(body::Body{}), a, SimConfig{}, &other);
+  Simulation sim2(robotOf(body::Body{}), a, config(), &other);
   EXPECT_NEAR(sim2.corePose().x, -1.0, 1e-6);
   EXPECT_NEAR(sim2.corePose().yaw, -1.0, 1e-6);
 }
 
-TEST(Simulation, RobotWithoutMotorsStaysWherePlaced) {
+TEST_P(Engines, RobotWithoutMotorsStaysWherePlaced) {
   // Core with bricks on three sides and a passive hinge: nothing drives it.
   const body::Body b =
       bodyWith({part("B1", PartType::FixedBrick, 0), part("B2", PartType::FixedBrick, 1),
                 part("B3", PartType::FixedBrick, 2, 0, {part("S", PartType::LightSensor, 0)})});
-  Simulation sim(robotOf(b), emptyArena(), SimConfig{});
+  Simulation sim(robotOf(b), emptyArena(), config());
   const CorePose start = sim.corePose();
   for (int i = 0; i < 2000; ++i) ASSERT_TRUE(sim.stepPhysics()) << sim.invalidReason();  // 10 s
   const CorePose end = sim.corePose();
@@ -73,9 +88,9 @@ TEST(Simulation, RobotWithoutMotorsStaysWherePlaced) {
   EXPECT_LT(std::abs(end.yaw - start.yaw), 1e-3);
 }
 
-TEST(Simulation, ServoReachesConstantTargetWithinVelocityLimit) {
+TEST_P(Engines, ServoReachesConstantTargetWithinVelocityLimit) {
   // Weightless, so nothing but the servo acts on the hinge.
-  SimConfig cfg;
+  SimConfig cfg = config();
   cfg.gravity = 0.0;
   cfg.startHeight = 0.1;
   const body::Body b =
@@ -101,13 +116,13 @@ TEST(Simulation, ServoReachesConstantTargetWithinVelocityLimit) {
 }
 
 // Core with an IR sensor looking along +x; a wall (obstacle) whose near face is `d` in front of the sensor.
-double irReading(double d) {
+double irReading(const SimConfig& config, double d) {
   const body::Body b = bodyWith({part("IR", PartType::IrSensor, 0)});
   arena::Arena a = emptyArena();
   const double sensorX = dims::kBrickSize / 2 + dims::kIrSensorX;  // core centre to the sensor face
   const double thick = 0.1;
   a.obstacles.push_back({sensorX + d + thick / 2, 0.0, thick, 1.0, 0.2, 0.0});
-  Simulation sim(robotOf(b), a, SimConfig{});
+  Simulation sim(robotOf(b), a, config);
   EXPECT_EQ(sim.inputCount(), 7);
   const double atReset = sim.sensors()[6];
   for (int i = 0; i < 20; ++i) EXPECT_TRUE(sim.stepPhysics());
@@ -115,38 +130,39 @@ double irReading(double d) {
   return sim.sensors()[6];
 }
 
-TEST(Simulation, InfraredReadsOneMinusDistanceOverRange) {
+TEST_P(Engines, InfraredReadsOneMinusDistanceOverRange) {
   constexpr double kRange = 0.255;
-  EXPECT_NEAR(irReading(0.10), 1 - 0.10 / kRange, 2e-3);
-  EXPECT_NEAR(irReading(0.20), 1 - 0.20 / kRange, 2e-3);
-  EXPECT_EQ(irReading(0.30), 0.0);
+  EXPECT_NEAR(irReading(config(), 0.10), 1 - 0.10 / kRange, 2e-3);
+  EXPECT_NEAR(irReading(config(), 0.20), 1 - 0.20 / kRange, 2e-3);
+  EXPECT_EQ(irReading(config(), 0.30), 0.0);
 }
 
 // Core with a light sensor along +x; one light straight ahead at distance d (same height), optionally with
 // an obstacle half way.
-double lightReading(double d, bool blocked) {
+double lightReading(const SimConfig& config, double d, bool blocked) {
   const body::Body b = bodyWith({part("L", PartType::LightSensor, 0)});
   arena::Arena a = emptyArena();
   const double sensorX = dims::kBrickSize / 2 + dims::kLightSensorHeight;
   const double z = dims::kBrickHeight / 2;
   a.lights.push_back({sensorX + d, 0.0, z, 1.0});
   if (blocked) a.obstacles.push_back({sensorX + d / 2, 0.0, 0.05, 0.5, 0.3, 0.0});
-  Simulation sim(robotOf(b), a, SimConfig{});
+  Simulation sim(robotOf(b), a, config);
   return sim.sensors()[6];
 }
 
-TEST(Simulation, LightFallsWithDistanceAndIsZeroBehindAnObstacle) {
+TEST_P(Engines, LightFallsWithDistanceAndIsZeroBehindAnObstacle) {
   // Light on the sensor axis: angular factor 1/(1+exp(-4.806)), distance factor min(1, 0.15634/d²).
   const double angular0 = 1.0 / (1.0 + std::exp(-4.80599073));
-  const double near = lightReading(0.5, false), far = lightReading(1.0, false);
+  const double near = lightReading(config(), 0.5, false), far = lightReading(config(), 1.0, false);
   EXPECT_NEAR(near, angular0 * 0.15634027 / 0.25, 1e-3);
   EXPECT_NEAR(far, angular0 * 0.15634027 / 1.0, 1e-3);
   EXPECT_GT(near, far);
-  EXPECT_NEAR(lightReading(0.2, false), angular0, 1e-3);  // closer than 0.395 m: distance factor saturates
-  EXPECT_EQ(lightReading(0.5, true), 0.0);
+  EXPECT_NEAR(lightReading(config(), 0.2, false), angular0,
+              1e-3);  // closer than 0.395 m: distance factor saturates
+  EXPECT_EQ(lightReading(config(), 0.5, true), 0.0);
 }
 
-TEST(Simulation, LightOffAxisIsAttenuatedAndZeroBeyondTheCutoff) {
+TEST_P(Engines, LightOffAxisIsAttenuatedAndZeroBeyondTheCutoff) {
   const body::Body b = bodyWith({part("L", PartType::LightSensor, 0)});
   const double sensorX = dims::kBrickSize / 2 + dims::kLightSensorHeight;
   const double z = dims::kBrickHeight / 2;
@@ -154,15 +170,15 @@ TEST(Simulation, LightOffAxisIsAttenuatedAndZeroBeyondTheCutoff) {
     arena::Arena a = emptyArena();
     const double r = 0.3, rad = deg * std::numbers::pi / 180.0;
     a.lights.push_back({sensorX + r * std::cos(rad), r * std::sin(rad), z, 1.0});
-    Simulation sim(robotOf(b), a, SimConfig{});
+    Simulation sim(robotOf(b), a, config());
     return sim.sensors()[6];
   };
   EXPECT_NEAR(reading(20.0), 1.0 / (1.0 + std::exp(0.26530016 * 20.0 - 4.80599073)), 2e-3);
   EXPECT_EQ(reading(60.0), 0.0);
 }
 
-TEST(Simulation, ImuAtRestReadsGravityUpAndNoRotation) {
-  Simulation sim(robotOf(body::Body{}), emptyArena(), SimConfig{});
+TEST_P(Engines, ImuAtRestReadsGravityUpAndNoRotation) {
+  Simulation sim(robotOf(body::Body{}), emptyArena(), config());
   for (int i = 0; i < 200; ++i) ASSERT_TRUE(sim.stepPhysics());
   const auto s = sim.sensors();
   EXPECT_NEAR(s[0], 0.0, 0.05);
@@ -171,8 +187,8 @@ TEST(Simulation, ImuAtRestReadsGravityUpAndNoRotation) {
   for (int i = 3; i < 6; ++i) EXPECT_NEAR(s[static_cast<std::size_t>(i)], 0.0, 0.01);
 }
 
-TEST(Simulation, ImuInFreeFallReadsZeroSpecificForce) {
-  SimConfig cfg;
+TEST_P(Engines, ImuInFreeFallReadsZeroSpecificForce) {
+  SimConfig cfg = config();
   cfg.startHeight = 1.0;
   Simulation sim(robotOf(body::Body{}), emptyArena(), cfg);
   for (int i = 0; i < 20; ++i) ASSERT_TRUE(sim.stepPhysics());
@@ -189,11 +205,11 @@ double travelled(const EvaluationOutcome& o) {
   return std::hypot(o.end.x - o.start.x, o.end.y - o.start.y);
 }
 
-TEST(Simulation, OscillatingRobotMovesAndMotionlessOneDoesNot) {
+TEST_P(Engines, OscillatingRobotMovesAndMotionlessOneDoesNot) {
   const body::Body b = twoLegs();
   {
     const robot::Robot r = robotOf(b, oscillatorBrain(b, 1.0, 1.0, 0.25));
-    Simulation sim(r, emptyArena(), SimConfig{});
+    Simulation sim(r, emptyArena(), config());
     const EvaluationOutcome o = runEpisode(sim, r.brain, EvaluateOptions{});
     ASSERT_TRUE(o.valid) << o.invalidReason;
     EXPECT_NEAR(o.seconds, 8.0, 1e-9);
@@ -201,7 +217,7 @@ TEST(Simulation, OscillatingRobotMovesAndMotionlessOneDoesNot) {
   }
   {
     const robot::Robot r = robotOf(b, oscillatorBrain(b, 0.0));
-    Simulation sim(r, emptyArena(), SimConfig{});
+    Simulation sim(r, emptyArena(), config());
     const EvaluationOutcome o = runEpisode(sim, r.brain, EvaluateOptions{});
     ASSERT_TRUE(o.valid) << o.invalidReason;
     EXPECT_LT(travelled(o), 0.005);
@@ -220,7 +236,7 @@ bool sameSamples(const Recording& a, const Recording& b) {
   return true;
 }
 
-TEST(Simulation, SameEvaluationIsBitIdenticalAfterResetAndAcrossThreads) {
+TEST_P(Engines, SameEvaluationIsBitIdenticalAfterResetAndAcrossThreads) {
   const body::Body b =
       bodyWith({part("H1", PartType::ActiveHinge, 0, 0, {part("IR", PartType::IrSensor, 0)}),
                 part("H2", PartType::ActiveHinge, 2, 0, {part("F2", PartType::FixedBrick, 0)}),
@@ -229,7 +245,7 @@ TEST(Simulation, SameEvaluationIsBitIdenticalAfterResetAndAcrossThreads) {
   arena::Arena a;  // walls on
   a.lights.push_back({0.5, 0.5, 0.1, 1.0});
   a.obstacles.push_back({0.3, 0.0, 0.1, 0.5, 0.2, 0.3});
-  SimConfig cfg;
+  SimConfig cfg = config();
   cfg.noise.sensorSigma = 0.01;
   cfg.noise.motorFraction = 0.05;
   EvaluateOptions opt;
@@ -262,24 +278,24 @@ TEST(Simulation, SameEvaluationIsBitIdenticalAfterResetAndAcrossThreads) {
   EXPECT_TRUE(sameSamples(fresh, t2));
 }
 
-TEST(Simulation, ImpossibleRobotThrowsAClearError) {
+TEST_P(Engines, ImpossibleRobotThrowsAClearError) {
   const double nan = std::nan("");
   const body::Body b = bodyWith({part("Bar", PartType::ParametricJoint, 0, 0, {}, {nan, 0.5})});
   try {
-    Simulation sim(robotOf(b), emptyArena(), SimConfig{});
+    Simulation sim(robotOf(b), emptyArena(), config());
     FAIL() << "expected an Error";
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("Bar"), std::string::npos) << e.what();
   }
   body::Body twoInOneSlot =
       bodyWith({part("A", PartType::FixedBrick, 0), part("B", PartType::FixedBrick, 0)});
-  EXPECT_THROW(Simulation(robotOf(twoInOneSlot), emptyArena(), SimConfig{}), Error);
+  EXPECT_THROW(Simulation(robotOf(twoInOneSlot), emptyArena(), config()), Error);
 }
 
-TEST(Simulation, AbsurdServoEndsInvalidWithAReason) {
+TEST_P(Engines, AbsurdServoEndsInvalidWithAReason) {
   const body::Body b = twoLegs();
   const robot::Robot r = robotOf(b, oscillatorBrain(b, 1.0, 0.2));
-  SimConfig cfg;
+  SimConfig cfg = config();
   cfg.servo.maxTorque = 1e7;
   cfg.servo.maxVelocity = 1e7;
   cfg.servo.proportionalGain = 1e4;
@@ -293,8 +309,8 @@ TEST(Simulation, AbsurdServoEndsInvalidWithAReason) {
   EXPECT_TRUE(sim.valid());
 }
 
-TEST(Simulation, NonFinitePhysicsEndsInvalidNamingTheCause) {
-  SimConfig cfg;
+TEST_P(Engines, NonFinitePhysicsEndsInvalidNamingTheCause) {
+  SimConfig cfg = config();
   cfg.gravity = std::nan("");
   Simulation sim(robotOf(body::Body{}), emptyArena(), cfg);
   EXPECT_FALSE(sim.stepControl());
@@ -302,9 +318,9 @@ TEST(Simulation, NonFinitePhysicsEndsInvalidNamingTheCause) {
   EXPECT_NE(sim.invalidReason().find("not finite"), std::string::npos) << sim.invalidReason();
 }
 
-TEST(Simulation, LinkPosesCoverEveryLinkAndStartAtTheAssembly) {
+TEST_P(Engines, LinkPosesCoverEveryLinkAndStartAtTheAssembly) {
   const body::Body b = twoLegs();
-  Simulation sim(robotOf(b), emptyArena(), SimConfig{});
+  Simulation sim(robotOf(b), emptyArena(), config());
   std::vector<LinkPose> poses;
   sim.linkPoses(poses);
   ASSERT_EQ(poses.size(), 7u);  // core 1, two hinges 2 each, two bricks 1 each

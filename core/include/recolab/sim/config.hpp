@@ -22,7 +22,13 @@ struct NoiseConfig {
   bool operator==(const NoiseConfig&) const = default;
 };
 
+/// The rigid-body engine behind a simulation. Both simulate the same physics model (docs/performance-sim.md):
+/// `Robot` is ReCoLab's engine written for one robot in a box arena (the default, about twice as fast);
+/// `Bullet` runs the same robot in Bullet's btDiscreteDynamicsWorld, the reference it is tested against.
+enum class Engine { Robot, Bullet };
+
 struct SimConfig {
+  Engine engine = Engine::Robot;
   double timeStep = 0.005;    ///< physics step, s
   double actuationHz = 25.0;  ///< brain and servo-target update rate, Hz (every 8 steps by default)
   double seconds = 8.0;       ///< evaluation length, s
@@ -47,6 +53,9 @@ struct SimConfig {
   /// Control steps in an evaluation of `seconds`.
   int controlSteps() const;
 };
+
+/// "robot" or "bullet", as in the JSON form.
+std::string_view engineName(Engine e);
 
 Json toJson(const SimConfig& c);
 /// Throws FieldError for impossible values (timeStep ≤ 0, actuationHz ≤ 0, seconds ≤ 0, ...).

@@ -20,8 +20,9 @@ namespace recolab::sim {
 /// Revision of the simulated physics: raised whenever a change alters trajectories (not just speed), so a
 /// run database can tell that it was computed by another simulator. 1: sessions 1–2 (floor as a static
 /// box, Bullet's compound contacts and scalar solver rows); 2: floor plane with box-corner contacts and
-/// SSE solver rows (docs/performance-sim.md, "Third round").
-inline constexpr int kPhysicsRevision = 2;
+/// SSE solver rows (docs/performance-sim.md, "Third round"); 3: ReCoLab's own engine by default
+/// (SimConfig::engine, docs/performance-sim.md, "Fourth round"; revision 2 is still engine "bullet").
+inline constexpr int kPhysicsRevision = 3;
 
 /// The core's pose in the world, m and rad.
 struct CorePose {
@@ -66,7 +67,9 @@ class Simulation {
   int bodyCount() const;
   const SimConfig& config() const;
 
-  /// Latest sensor readings (IoLayout order): 6 IMU values then one per sensor part. Updated every step.
+  /// Sensor readings of the current step (IoLayout order): 6 IMU values then one per sensor part. They are
+  /// computed when first read after a step (the accelerometer from the last two steps' velocities), so
+  /// steps between control updates do not pay for them.
   /// - IMU: specific force (acceleration minus gravity, m/s²; +9.81 along the core's up axis at rest) and
   ///   angular velocity (rad/s), both in the core's frame.
   /// - IR: 1 − d/0.255 for the nearest arena surface (floor, wall, obstacle) at distance d (m) along the
@@ -74,7 +77,8 @@ class Simulation {
   /// - Light: Σ over lights of intensity · 1/(1+exp(0.2653·deg − 4.806)) · min(1, 0.15634/d²), for lights
   ///   less than 42° off the sensor's +x axis with nothing (arena or another part) in between; clamped to
   ///   [0, 1]. 42° is RoboGen's actual cutoff (its 15° HALF_APERTURE constant is unused by its code).
-  /// - Noise: Gaussian with sigma config().noise.sensorSigma added to every value (seeded by reset()).
+  /// - Noise: Gaussian with sigma config().noise.sensorSigma added to every value each time the readings
+  ///   are computed (seeded by reset()).
   std::span<const double> sensors() const;
   /// Sets servo targets from network outputs in [0,1] (size motorCount()).
   void setMotorTargets(std::span<const double> outputs);

@@ -1,0 +1,1157 @@
+#include "robot_engine.hpp"
+
+#include <BulletCollision/CollisionDispatch/btBoxBoxDetector.h>
+#include <BulletCollision/CollisionShapes/btBoxShape.h>
+#include <LinearMath/btMatrix3x3.h>
+#include <x86intrin.h>
+
+#include <algorithm>
+#include <cfloat>
+#include <cmath>
+#include <cstdio>
+
+// The engine's rows and iterations are SSE code; every x86-64 processor has SSE2.
+#if !defined(__SSE2__)
+#error "RobotEngine needs SSE2 (x86-64)"
+#endif
+#include <immintrin.h>
+
+namespace recolab::sim::detail {
+
+namespace {
+
+constexpr int kMaxPoints = 4;  // per box pair, as in a Bullet manifold
+// Bullet's bound for a contact's normal impulse (its rows have no upper limit in effect).
+constexpr float kContactImpulseLimit = 1e10f;
+// Bullet's quick test for "clearly above the floor" uses the same margin (floor_contact.cpp).
+constexpr float kQuickTestMargin = 1e-5f;
+// Largest rotation per step (Bullet's ANGULAR_MOTION_THRESHOLD, a quarter turn of π/2).
+constexpr float kAngularMotionThreshold = 0.25f * SIMD_PI;
+
+btVector3 bt(const Eigen::Vector3d& v) {
+  return {static_cast<btScalar>(v.x()), static_cast<btScalar>(v.y()), static_cast<btScalar>(v.z())};
+}
+btTransform bt(const Eigen::Isometry3d& t) {
+  const Eigen::Matrix3d& r = t.linear();
+  btMatrix3x3 m(
+      static_cast<btScalar>(r(0, 0)), static_cast<btScalar>(r(0, 1)), static_cast<btScalar>(r(0, 2)),
+      static_cast<btScalar>(r(1, 0)), static_cast<btScalar>(r(1, 1)), static_cast<btScalar>(r(1, 2)),
+      static_cast<btScalar>(r(2, 0)), static_cast<btScalar>(r(2, 1)), static_cast<btScalar>(r(2, 2)));
+  return btTransform(m, bt(Eigen::Vector3d(t.translation())));
+}
+
+// Orthonormal tangents of a unit normal (Bullet's btPlaneSpace1).
+void planeSpace(const btVector3& n, btVector3& p, btVector3& q) {
+  if (btFabs(n[2]) > SIMDSQRT12) {
+    const btScalar a = n[1] * n[1] + n[2] * n[2];
+    const btScalar k = btRecipSqrt(a);
+    p.setValue(0, -n[2] * k, n[1] * k);
+    q.setValue(a * k, -n[0] * p[2], n[0] * p[1]);
+  } else {
+    const btScalar a = n[0] * n[0] + n[1] * n[1];
+    const btScalar k = btRecipSqrt(a);
+    p.setValue(-n[1] * k, n[0] * k, 0);
+    q.setValue(-n[2] * p[1], n[2] * p[0], a * k);
+  }
+}
+
+// sin and cos of a half step's rotation angle, which the motion limit keeps within ±π/8: their Taylor
+// series to x⁹ and x⁸ are exact to float precision there (remainders below 1e-8) and much cheaper than sinf
+// and cosf.
+inline btScalar sinHalf(btScalar x) {
+  const btScalar x2 = x * x;
+  return x * (1 - x2 / 6 * (1 - x2 / 20 * (1 - x2 / 42 * (1 - x2 / 72))));
+}
+inline btScalar cosHalf(btScalar x) {
+  const btScalar x2 = x * x;
+  return 1 - x2 / 2 * (1 - x2 / 12 * (1 - x2 / 30 * (1 - x2 / 56)));
+}
+
+// Moves a pose (origin `o`, orientation `q`) with velocities (v, w) for dt: the exponential map for the
+// rotation, with Bullet's Taylor expansion for small angles and its limit on the rotation per step.
+void integrate(btVector3& o, btQuaternion& q, const btVector3& v, const btVector3& w, btScalar dt) {
+  o += v * dt;
+  const btScalar angle2 = w.length2();
+  btScalar angle = angle2 > SIMD_EPSILON ? btSqrt(angle2) : 0;
+  if (angle * dt > kAngularMotionThreshold) angle = kAngularMotionThreshold / dt;
+  const btVector3 axis =
+      angle < btScalar(0.001)
+          ? w * (btScalar(0.5) * dt - (dt * dt * dt) * btScalar(0.020833333333) * angle * angle)
+          : w * (sinHalf(btScalar(0.5) * angle * dt) / angle);
+  const btQuaternion dorn(axis.x(), axis.y(), axis.z(), cosHalf(angle * dt * btScalar(0.5)));
+  q = dorn * q;
+  q.safeNormalize();
+}
+
+using Lane = __m128;
+inline Lane lane(const btVector3& v) {
+  return _mm_and_ps(_mm_loadu_ps(v.m_floats), _mm_castsi128_ps(_mm_set_epi32(0, -1, -1, -1)));
+}
+inline Lane zeroLane() {
+  return _mm_setzero_ps();
+}
+inline btVector3 vec(Lane l) {
+  alignas(16) float f[4];
+  _mm_store_ps(f, l);
+  return {f[0], f[1], f[2]};
+}
+
+// One constraint row as the iterations use it: the Jacobian of each side divided by the row's effective
+// mass J M⁻¹ Jᵀ (so J·Δv is the impulse change directly), the velocity change a unit impulse gives that side
+// (M⁻¹Jᵀ; zero on a fixed side, which points at a body whose velocity changes stay zero), the right-hand
+// side, the bounds and the accumulated impulse. No row has constraint-force mixing (Bullet's default 0).
+struct alignas(16) Row {
+  Lane jLinA, jAngA, jLinB, jAngB;
+  Lane mLinA, mAngA, mLinB, mAngB;
+  float rhs = 0, jacDiagInv = 0, lower = 0, upper = 0, applied = 0;
+  float rhsPenetration = 0, appliedPush = 0;
+  float friction = 0;  // friction rows: the Coulomb coefficient
+  int a = 0, b = 0;
+  int contact = 0;  // friction rows: index of their contact's normal row
+};
+
+// Velocity changes of one body during the iterations (w lanes zero).
+struct alignas(16) DeltaV {
+  Lane lin, ang;
+};
+
+inline float hsum(__m128 d) {
+  const __m128 pair = _mm_add_ps(d, _mm_movehl_ps(d, d));
+  return _mm_cvtss_f32(_mm_add_ss(pair, _mm_shuffle_ps(pair, pair, 0x55)));
+}
+inline float dot2(Lane jl, Lane ja, const DeltaV& a) {
+  return hsum(_mm_add_ps(_mm_mul_ps(jl, a.lin), _mm_mul_ps(ja, a.ang)));
+}
+inline Lane scaled(Lane l, float s) {
+  return _mm_mul_ps(l, _mm_set1_ps(s));
+}
+inline Lane add(Lane a, Lane b) {
+  return _mm_add_ps(a, b);
+}
+inline Lane sub(Lane a, Lane b) {
+  return _mm_sub_ps(a, b);
+}
+inline Lane mul(Lane a, Lane b) {
+  return _mm_mul_ps(a, b);
+}
+inline Lane neg(Lane a) {
+  return _mm_sub_ps(_mm_setzero_ps(), a);
+}
+inline Lane splat(float s) {
+  return _mm_set1_ps(s);
+}
+inline Lane splatX(Lane a) {
+  return _mm_shuffle_ps(a, a, _MM_SHUFFLE(0, 0, 0, 0));
+}
+inline Lane splatY(Lane a) {
+  return _mm_shuffle_ps(a, a, _MM_SHUFFLE(1, 1, 1, 1));
+}
+inline Lane splatZ(Lane a) {
+  return _mm_shuffle_ps(a, a, _MM_SHUFFLE(2, 2, 2, 2));
+}
+// a × b with w staying zero.
+inline Lane cross(Lane a, Lane b) {
+  const __m128 ayzx = _mm_shuffle_ps(a, a, _MM_SHUFFLE(3, 0, 2, 1));
+  const __m128 byzx = _mm_shuffle_ps(b, b, _MM_SHUFFLE(3, 0, 2, 1));
+  const __m128 c = _mm_sub_ps(_mm_mul_ps(a, byzx), _mm_mul_ps(ayzx, b));
+  return _mm_shuffle_ps(c, c, _MM_SHUFFLE(3, 0, 2, 1));
+}
+inline float dot(Lane a, Lane b) {
+  return hsum(_mm_mul_ps(a, b));
+}
+inline float dot4(Lane jla, Lane jaa, Lane jlb, Lane jab, const DeltaV& a, const DeltaV& b) {
+  const __m128 d = _mm_add_ps(_mm_add_ps(_mm_mul_ps(jla, a.lin), _mm_mul_ps(jaa, a.ang)),
+                              _mm_add_ps(_mm_mul_ps(jlb, b.lin), _mm_mul_ps(jab, b.ang)));
+  const __m128 pair = _mm_add_ps(d, _mm_movehl_ps(d, d));
+  return _mm_cvtss_f32(_mm_add_ss(pair, _mm_shuffle_ps(pair, pair, 0x55)));
+}
+inline void addScaled(Lane& to, Lane dir, float s) {
+  to = _mm_add_ps(to, _mm_mul_ps(dir, _mm_set1_ps(s)));
+}
+
+// One projected Gauss-Seidel update of `r` on the velocity channel `v` (or the split-impulse channel):
+// λ += (rhs − J·Δv)/(J M⁻¹ Jᵀ), clamped to [lower, upper]; the change is applied to both bodies. `kSingle`:
+// side B is fixed (the floor or an arena box), so only A is read and moved. Returns true if λ changed.
+template <bool kBounded, bool kSingle>
+inline bool solve(Row& r, DeltaV* v, float rhs, float& applied) {
+  DeltaV& a = v[r.a];
+  DeltaV& b = v[r.b];
+  const float dv = kSingle ? dot2(r.jLinA, r.jAngA, a) : dot4(r.jLinA, r.jAngA, r.jLinB, r.jAngB, a, b);
+  const float before = applied;
+  float delta = rhs - dv;
+  const float sum = before + delta;
+  if (sum < r.lower) {
+    delta = r.lower - before;
+    applied = r.lower;
+  } else if (kBounded && sum > r.upper) {
+    delta = r.upper - before;
+    applied = r.upper;
+  } else {
+    applied = sum;
+  }
+  // A row that stays where it was (a separated contact clamped at zero, a saturated motor) leaves the
+  // bodies alone; skipping the update also spares the next row from waiting for it.
+  if (delta == 0) return false;
+  addScaled(a.lin, r.mLinA, delta);
+  addScaled(a.ang, r.mAngA, delta);
+  if (!kSingle) {
+    addScaled(b.lin, r.mLinB, delta);
+    addScaled(b.ang, r.mAngB, delta);
+  }
+  return delta != 0;
+}
+
+template <bool kBounded>
+inline bool solveAny(Row& r, DeltaV* v, int fixed, float rhs, float& applied) {
+  return r.b == fixed ? solve<kBounded, true>(r, v, rhs, applied)
+                      : solve<kBounded, false>(r, v, rhs, applied);
+}
+
+// Divides the row's Jacobian by its effective mass once jacDiagInv is known (`single`: side B is fixed and
+// its Jacobian zero).
+inline void normalise(Row& r, bool single = false) {
+  r.jLinA = scaled(r.jLinA, r.jacDiagInv);
+  r.jAngA = scaled(r.jAngA, r.jacDiagInv);
+  if (single) return;
+  r.jLinB = scaled(r.jLinB, r.jacDiagInv);
+  r.jAngB = scaled(r.jAngB, r.jacDiagInv);
+}
+
+struct Point {
+  btVector3 localA;  // on the robot box's body, body frame
+  btVector3 localB;  // on the other side, in its body frame (the world for the floor and arena boxes)
+  btVector3 normal;  // world, on B, pointing from B towards A
+  btVector3 worldA, worldB;
+  float distance = 0;  // signed, negative when penetrating
+  float impulse = 0;   // normal impulse of the last step, for warm starting
+  bool fresh = false;  // floor points: found this step (its positions are current)
+};
+
+// The contact points of one pair: a robot box and the floor, an arena box, or another robot box.
+struct Manifold {
+  int box = 0;        // robot box (side A)
+  int other = -1;     // robot box on side B, or -1
+  int arenaBox = -1;  // arena box on side B, or -1 (both -1: the floor)
+  float friction = 1;
+  float threshold = 0.02f;  // breaking threshold, m (EngineParams::breakingFactor × the body's size)
+  int count = 0;
+  Point points[kMaxPoints];
+
+  void clear() { count = 0; }
+  void remove(int i) {
+    --count;
+    if (i != count) points[i] = points[count];
+  }
+};
+
+}  // namespace
+
+struct RobotEngine::Impl {
+  EngineParams params;
+  std::vector<RayBox> statics;
+
+  struct Body {
+    btTransform pose = btTransform::getIdentity(), start = btTransform::getIdentity();
+    btQuaternion orientation = btQuaternion::getIdentity();  // of `pose`, kept so it is not re-derived
+    btVector3 v{0, 0, 0}, w{0, 0, 0};
+    btScalar invMass = 0;
+    btVector3 inertia{0, 0, 0}, invInertia{0, 0, 0};  // principal, body frame
+    btMatrix3x3 invInertiaWorld = btMatrix3x3::getIdentity();
+    btVector3 extLin{0, 0, 0}, extAng{0, 0, 0};  // gravity and gyroscopic impulses of this step
+    btVector3 gravityForce{0, 0, 0};
+    btScalar radius = 0;             // of a sphere about the centre of mass holding all its boxes
+    btScalar threshold = 0;          // contact breaking threshold of its points, m
+    int firstBox = 0, boxCount = 0;  // its boxes, contiguous in `boxes`
+  };
+  struct Box {
+    explicit Box(const btVector3& h) : half(h), shape(h) {}
+    void setLocal(const btTransform& t) {
+      local = t;
+      for (int c = 0; c < 8; ++c) {
+        const btVector3 s((c & 1) ? half.x() : -half.x(), (c & 2) ? half.y() : -half.y(),
+                          (c & 4) ? half.z() : -half.z());
+        corners[c] = t(s);
+      }
+    }
+    btVector3 corners[8];  // in the body frame, corner c at (±x, ±y, ±z) by its bits 0, 1, 2
+    int body = 0;
+    btTransform local = btTransform::getIdentity();  // in the body frame
+    btVector3 half;
+    btBoxShape shape;
+    btTransform world = btTransform::getIdentity();
+    btVector3 aabbMin{0, 0, 0}, aabbMax{0, 0, 0};
+    std::uint64_t worldStep = ~0ull, aabbStep = ~0ull, centreStep = ~0ull;  // the step each was computed for
+    btVector3 centre{0, 0, 0};                                              // world
+    btScalar radius = 0;                                                    // of its bounding sphere
+  };
+  struct ArenaBox {
+    explicit ArenaBox(const btVector3& h) : half(h), shape(h) {}
+    btTransform pose = btTransform::getIdentity();
+    btVector3 half;
+    btBoxShape shape;
+    btVector3 aabbMin{0, 0, 0}, aabbMax{0, 0, 0};
+  };
+  struct Joint {
+    int a = 0, b = 0;
+    btTransform frameA = btTransform::getIdentity(), frameB = btTransform::getIdentity();
+    bool motor = false;
+    float velocity = 0, maxImpulse = 0;
+  };
+
+  std::vector<Body> bodies;
+  std::vector<std::unique_ptr<Box>> boxes;  // btBoxShape is aligned: held by pointer
+  std::vector<std::unique_ptr<ArenaBox>> arenaBoxes;
+  std::vector<Joint> joints;
+  std::vector<Manifold> floorManifolds;  // one per robot box
+  std::vector<Manifold> pairManifolds;   // robot box × arena box, robot box × unhinged robot box
+  // The pair manifolds by body: one body against one arena box, or two bodies not hinged together.
+  struct PairGroup {
+    int bodyA = 0, bodyB = -1, arenaBox = -1;
+    int first = 0, count = 0;
+    bool touching = false;  // some manifold of the group has points
+  };
+  std::vector<PairGroup> groups;
+  std::uint64_t steps = 0;
+  std::vector<Manifold*> active;  // manifolds with points, this step
+
+  // Solver scratch (sized once, reused).
+  std::vector<Row> jointRows, contactRows, frictionRows;
+  std::vector<Point*> contactPoints;  // the point behind each contact row
+  std::vector<DeltaV> dv, push;       // bodies, then the fixed body
+
+  Impl(const RobotModel& model, const std::vector<RayBox>& arena, const btTransform& startFrame,
+       const EngineParams& p)
+      : params(p), statics(arena) {
+    const btVector3 g(0, 0, -p.gravity);
+    for (const auto& mb : model.bodies) {
+      Body b;
+      b.start = startFrame * bt(mb.pose);
+      b.pose = b.start;
+      const btScalar mass = static_cast<btScalar>(mb.mass);
+      b.invMass = btScalar(1) / mass;
+      b.inertia = bt(mb.inertia);
+      for (int i = 0; i < 3; ++i) b.invInertia[i] = b.inertia[i] != 0 ? btScalar(1) / b.inertia[i] : 0;
+      b.gravityForce = g * (btScalar(1) / b.invMass);
+      bodies.push_back(b);
+      for (const auto& box : mb.boxes) {
+        auto x = std::make_unique<Box>(bt(box.halfExtents));
+        x->body = static_cast<int>(bodies.size()) - 1;
+        x->setLocal(bt(box.pose));
+        x->radius = x->half.length();
+        boxes.push_back(std::move(x));
+      }
+    }
+    for (const auto& j : model.joints) {
+      Joint joint;
+      joint.a = j.bodyA;
+      joint.b = j.bodyB;
+      joint.frameA = bt(j.frameA);
+      joint.frameB = bt(j.frameB);
+      joints.push_back(joint);
+    }
+    for (const auto& s : arena) {
+      auto x = std::make_unique<ArenaBox>(bt(s.halfExtents));
+      Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+      t.linear() = s.axes;
+      t.translation() = s.center;
+      x->pose = bt(t);
+      boxAabb(x->pose, x->half, x->aabbMin, x->aabbMax);
+      arenaBoxes.push_back(std::move(x));
+    }
+    // Bounding spheres and box ranges of the bodies.
+    for (std::size_t i = 0; i < boxes.size(); ++i) {
+      Body& b = bodies[static_cast<std::size_t>(boxes[i]->body)];
+      if (b.boxCount == 0) b.firstBox = static_cast<int>(i);
+      ++b.boxCount;
+      b.radius = btMax(b.radius, boxes[i]->local.getOrigin().length() + boxes[i]->half.length());
+    }
+    // Breaking thresholds: Bullet's relative one, a fraction of the radius of the body's bounding sphere
+    // (about the centre of its local bounding box) plus that centre's distance from the centre of mass.
+    for (Body& b : bodies) {
+      btVector3 lo(BT_LARGE_FLOAT, BT_LARGE_FLOAT, BT_LARGE_FLOAT), hi = -lo;
+      for (int i = b.firstBox; i < b.firstBox + b.boxCount; ++i) {
+        btVector3 bl, bh;
+        boxAabb(boxes[static_cast<std::size_t>(i)]->local, boxes[static_cast<std::size_t>(i)]->half, bl, bh);
+        lo.setMin(bl);
+        hi.setMax(bh);
+      }
+      const btVector3 centre = (lo + hi) * btScalar(0.5);
+      b.threshold = p.breakingFactor * ((hi - lo).length() * btScalar(0.5) + centre.length());
+    }
+    auto threshold = [&](int box) {
+      return bodies[static_cast<std::size_t>(boxes[static_cast<std::size_t>(box)]->body)].threshold;
+    };
+    // Candidate pairs, fixed for the robot's life.
+    for (std::size_t i = 0; i < boxes.size(); ++i) {
+      Manifold m;
+      m.box = static_cast<int>(i);
+      m.friction = p.floorFriction;
+      m.threshold = threshold(m.box);
+      floorManifolds.push_back(m);
+    }
+    auto hinged = [&](int a, int b) {
+      return std::any_of(joints.begin(), joints.end(),
+                         [&](const Joint& j) { return (j.a == a && j.b == b) || (j.a == b && j.b == a); });
+    };
+    const int nb = static_cast<int>(bodies.size());
+    for (int a = 0; a < nb; ++a) {
+      const Body& ba = bodies[static_cast<std::size_t>(a)];
+      for (std::size_t sIdx = 0; sIdx < arenaBoxes.size(); ++sIdx) {
+        PairGroup g;
+        g.bodyA = a;
+        g.arenaBox = static_cast<int>(sIdx);
+        g.first = static_cast<int>(pairManifolds.size());
+        for (int i = ba.firstBox; i < ba.firstBox + ba.boxCount; ++i) {
+          Manifold m;
+          m.box = i;
+          m.arenaBox = g.arenaBox;
+          m.friction = p.floorFriction;
+          m.threshold = threshold(i);
+          pairManifolds.push_back(m);
+        }
+        g.count = static_cast<int>(pairManifolds.size()) - g.first;
+        groups.push_back(g);
+      }
+      for (int b = a + 1; b < nb; ++b) {
+        if (hinged(a, b)) continue;
+        const Body& bb = bodies[static_cast<std::size_t>(b)];
+        PairGroup g;
+        g.bodyA = a;
+        g.bodyB = b;
+        g.first = static_cast<int>(pairManifolds.size());
+        for (int i = ba.firstBox; i < ba.firstBox + ba.boxCount; ++i) {
+          for (int k = bb.firstBox; k < bb.firstBox + bb.boxCount; ++k) {
+            Manifold m;
+            m.box = i;
+            m.other = k;
+            m.friction = p.robotFriction;
+            m.threshold = btMin(threshold(i), threshold(k));
+            pairManifolds.push_back(m);
+          }
+        }
+        g.count = static_cast<int>(pairManifolds.size()) - g.first;
+        groups.push_back(g);
+      }
+    }
+    const std::size_t fixed = bodies.size() + 1;
+    dv.resize(fixed);
+    push.resize(fixed);
+    // Every buffer at its largest now, so a step never allocates.
+    const std::size_t manifolds = floorManifolds.size() + pairManifolds.size();
+    active.reserve(manifolds);
+    jointRows.reserve(6 * joints.size());
+    contactRows.reserve(kMaxPoints * manifolds);
+    contactPoints.reserve(kMaxPoints * manifolds);
+    frictionRows.reserve(2 * kMaxPoints * manifolds);
+    bodyLanes.reserve(bodies.size());
+    reset();
+  }
+
+  static void boxAabb(const btTransform& t, const btVector3& half, btVector3& lo, btVector3& hi) {
+    const btMatrix3x3& r = t.getBasis();
+    btVector3 e;
+    for (int i = 0; i < 3; ++i)
+      e[i] = btFabs(r[i][0]) * half[0] + btFabs(r[i][1]) * half[1] + btFabs(r[i][2]) * half[2];
+    lo = t.getOrigin() - e;
+    hi = t.getOrigin() + e;
+  }
+
+  void updateInertia(Body& b) {
+    b.invInertiaWorld = b.pose.getBasis().scaled(b.invInertia) * b.pose.getBasis().transpose();
+  }
+
+  void reset() {
+    for (Body& b : bodies) {
+      b.pose = b.start;
+      b.orientation = b.start.getRotation();
+      b.v.setZero();
+      b.w.setZero();
+      updateInertia(b);
+    }
+    for (Joint& j : joints) {
+      j.motor = false;
+      j.velocity = 0;
+      j.maxImpulse = 0;
+    }
+    for (Manifold& m : floorManifolds) m.clear();
+    for (Manifold& m : pairManifolds) m.clear();
+    for (PairGroup& g : groups) g.touching = false;
+  }
+
+  // ---- contacts --------------------------------------------------------------------------------------
+
+  const btTransform& poseB(const Manifold& m) const {
+    static const btTransform identity = btTransform::getIdentity();
+    return m.other >= 0
+               ? bodies[static_cast<std::size_t>(boxes[static_cast<std::size_t>(m.other)]->body)].pose
+               : identity;
+  }
+
+  // Adds a point found this step (normal on B, point on B, signed distance), matched to a point the pair
+  // already has by its position on the robot box, as a Bullet manifold does: a match keeps its impulse.
+  void addPoint(Manifold& m, const btTransform& ta, const btTransform& tb, const btVector3& normalOnB,
+                const btVector3& pointOnB, btScalar distance) {
+    if (distance > m.threshold) return;
+    const btVector3 pointOnA = pointOnB + normalOnB * distance;
+    Point p;
+    p.localA = ta.invXform(pointOnA);
+    p.localB = tb.invXform(pointOnB);
+    p.normal = normalOnB;
+    p.worldA = pointOnA;
+    p.worldB = pointOnB;
+    p.distance = distance;
+    int nearest = -1;
+    btScalar best = m.threshold * m.threshold;
+    for (int i = 0; i < m.count; ++i) {
+      const btScalar d2 = (m.points[i].localA - p.localA).length2();
+      if (d2 < best) {
+        best = d2;
+        nearest = i;
+      }
+    }
+    if (nearest >= 0) {
+      p.impulse = m.points[nearest].impulse;
+      m.points[nearest] = p;
+      return;
+    }
+    if (m.count < kMaxPoints) {
+      m.points[m.count++] = p;
+      return;
+    }
+    m.points[replacement(m, p)] = p;
+  }
+
+  // Which of four points a fifth replaces: keep the deepest, and of the rest replace the one whose
+  // removal leaves the largest area (Bullet's sortCachedPoints with its three-point area measure).
+  static int replacement(const Manifold& m, const Point& p) {
+    int deepest = -1;
+    btScalar depth = p.distance;
+    for (int i = 0; i < kMaxPoints; ++i) {
+      if (m.points[i].distance < depth) {
+        depth = m.points[i].distance;
+        deepest = i;
+      }
+    }
+    const btVector3* q[kMaxPoints] = {&m.points[0].localA, &m.points[1].localA, &m.points[2].localA,
+                                      &m.points[3].localA};
+    // For each candidate: the new point against one remaining point, times the other two's diagonal.
+    constexpr int kPick[kMaxPoints][3] = {{1, 2, 3}, {0, 2, 3}, {0, 1, 3}, {0, 1, 2}};
+    int best = 0;
+    btScalar bestArea = -1;
+    for (int i = 0; i < kMaxPoints; ++i) {
+      if (i == deepest) continue;
+      const btVector3 a = p.localA - *q[kPick[i][0]];
+      const btVector3 b = *q[kPick[i][2]] - *q[kPick[i][1]];
+      const btScalar area = a.cross(b).length2();
+      if (area > bestArea) {
+        bestArea = area;
+        best = i;
+      }
+    }
+    return best;
+  }
+
+  // Recomputes every point's world positions and distance from its two local points; drops those more
+  // than the breaking threshold apart along the normal or drifted as far across it.
+  void refresh(Manifold& m, const btTransform& ta, const btTransform& tb) const {
+    const btScalar limit = m.threshold;
+    for (int i = m.count - 1; i >= 0; --i) {
+      Point& p = m.points[i];
+      p.worldA = ta(p.localA);
+      p.worldB = tb(p.localB);
+      p.distance = (p.worldA - p.worldB).dot(p.normal);
+    }
+    for (int i = m.count - 1; i >= 0; --i) {
+      const Point& p = m.points[i];
+      if (p.distance > limit) {
+        m.remove(i);
+        continue;
+      }
+      const btVector3 drift = p.worldB - (p.worldA - p.normal * p.distance);
+      if (drift.length2() > limit * limit) m.remove(i);
+    }
+  }
+
+  // The floor: a box's corners below z = 0 (see floor_contact.cpp for the same test in Bullet's world).
+  const btTransform& boxWorld(Box& box) {
+    if (box.worldStep != steps) {
+      box.world = bodies[static_cast<std::size_t>(box.body)].pose * box.local;
+      box.worldStep = steps;
+    }
+    return box.world;
+  }
+
+  const btVector3& boxCentre(Box& box) {
+    if (box.centreStep != steps) {
+      box.centre = bodies[static_cast<std::size_t>(box.body)].pose(box.local.getOrigin());
+      box.centreStep = steps;
+    }
+    return box.centre;
+  }
+
+  void boxAabb(Box& box) {
+    if (box.aabbStep != steps) {
+      boxAabb(boxWorld(box), box.half, box.aabbMin, box.aabbMax);
+      box.aabbStep = steps;
+    }
+  }
+
+  void floorContacts(Manifold& m) {
+    Box& box = *boxes[static_cast<std::size_t>(m.box)];
+    const btTransform& ta = bodies[static_cast<std::size_t>(box.body)].pose;
+    // Height of the box centre and its half-extent along the floor normal, from the bottom row of its
+    // rotation, before its whole pose is needed.
+    const btVector3 row = ta.getBasis().getRow(2);
+    const btScalar centre = ta.getOrigin().z() + row.dot(box.local.getOrigin());
+    if (m.count == 0 && centre - box.radius > kQuickTestMargin) return;  // its bounding sphere is clear
+    const btMatrix3x3& local = box.local.getBasis();
+    const btVector3& h = box.half;
+    const btScalar dx = row.dot(local.getColumn(0)) * h.x(), dy = row.dot(local.getColumn(1)) * h.y(),
+                   dz = row.dot(local.getColumn(2)) * h.z();
+    const btScalar reach = btFabs(dx) + btFabs(dy) + btFabs(dz);
+    if (m.count == 0 && centre - reach > kQuickTestMargin) return;
+    if (centre - reach > m.threshold) {
+      m.clear();
+      return;
+    }
+    // Corners below the floor, with their feet on the floor as the points on B. A new point replaces the
+    // nearest the box already has within the breaking threshold (on the box), as in a Bullet manifold.
+    for (int corner = 0; corner < 8; ++corner) {
+      const btScalar sx = (corner & 1) ? 1 : -1, sy = (corner & 2) ? 1 : -1, sz = (corner & 4) ? 1 : -1;
+      const btScalar distance = centre + sx * dx + sy * dy + sz * dz;
+      if (distance > 0) continue;
+      Point p;
+      p.localA = box.corners[corner];
+      p.worldA = ta(p.localA);
+      p.distance = distance;
+      p.worldB.setValue(p.worldA.x(), p.worldA.y(), p.worldA.z() - distance);
+      p.localB = p.worldB;
+      p.normal.setValue(0, 0, 1);
+      p.fresh = true;
+      int same = -1;
+      btScalar best = m.threshold * m.threshold;
+      for (int i = 0; i < m.count; ++i) {
+        const btScalar d2 = (m.points[i].localA - p.localA).length2();
+        if (d2 < best) {
+          best = d2;
+          same = i;
+        }
+      }
+      if (same >= 0) {
+        p.impulse = m.points[same].impulse;
+        m.points[same] = p;
+      } else if (m.count < kMaxPoints) {
+        m.points[m.count++] = p;
+      } else {
+        m.points[replacement(m, p)] = p;
+      }
+    }
+    // Refresh (as refresh() with the floor's normal and fixed points on B).
+    const btScalar limit = m.threshold;
+    for (int i = m.count - 1; i >= 0; --i) {
+      Point& p = m.points[i];
+      if (p.fresh) {  // just found: current, on the floor's normal through it, so kept
+        p.fresh = false;
+        continue;
+      }
+      p.worldA = ta(p.localA);
+      p.distance = p.worldA.z() - p.worldB.z();
+      const btScalar ex = p.worldB.x() - p.worldA.x(), ey = p.worldB.y() - p.worldA.y();
+      if (p.distance > limit || ex * ex + ey * ey > limit * limit) m.remove(i);
+    }
+  }
+
+  struct Collector final : btDiscreteCollisionDetectorInterface::Result {
+    Impl* engine = nullptr;
+    Manifold* manifold = nullptr;
+    const btTransform* ta = nullptr;
+    const btTransform* tb = nullptr;
+    void setShapeIdentifiersA(int, int) override {}
+    void setShapeIdentifiersB(int, int) override {}
+    void addContactPoint(const btVector3& normalOnB, const btVector3& pointOnB, btScalar depth) override {
+      engine->addPoint(*manifold, *ta, *tb, normalOnB, pointOnB, depth);
+    }
+  };
+
+  // A robot box against an arena box or another robot box: Bullet's box-box test.
+  void boxContacts(Manifold& m, const btTransform& worldA, const btBoxShape& shapeA,
+                   const btTransform& worldB, const btBoxShape& shapeB, const btTransform& ta,
+                   const btTransform& tb) {
+    btBoxBoxDetector detector(&shapeA, &shapeB);
+    btDiscreteCollisionDetectorInterface::ClosestPointInput input;
+    input.m_transformA = worldA;
+    input.m_transformB = worldB;
+    Collector out;
+    out.engine = this;
+    out.manifold = &m;
+    out.ta = &ta;
+    out.tb = &tb;
+    detector.getClosestPoints(input, out, nullptr);
+    refresh(m, ta, tb);
+  }
+
+  static bool overlap(const btVector3& a0, const btVector3& a1, const btVector3& b0, const btVector3& b1) {
+    return a0.x() <= b1.x() && b0.x() <= a1.x() && a0.y() <= b1.y() && b0.y() <= a1.y() && a0.z() <= b1.z() &&
+           b0.z() <= a1.z();
+  }
+
+  void collide() {
+    ++steps;
+    active.clear();
+    for (const Body& b : bodies) {
+      // A body whose bounding sphere is clear of the floor, with no floor points to keep, has nothing to do.
+      bool keep = false;
+      for (int i = b.firstBox; i < b.firstBox + b.boxCount; ++i)
+        keep |= floorManifolds[static_cast<std::size_t>(i)].count > 0;
+      if (!keep && b.pose.getOrigin().z() - b.radius > kQuickTestMargin) continue;
+      for (int i = b.firstBox; i < b.firstBox + b.boxCount; ++i) {
+        Manifold& m = floorManifolds[static_cast<std::size_t>(i)];
+        floorContacts(m);
+        if (m.count) active.push_back(&m);
+      }
+    }
+    for (PairGroup& g : groups) {
+      const Body& ba = bodies[static_cast<std::size_t>(g.bodyA)];
+      // Bounding spheres first; then the boxes' AABBs.
+      bool near;
+      if (g.bodyB >= 0) {
+        const Body& bb = bodies[static_cast<std::size_t>(g.bodyB)];
+        const btScalar r = ba.radius + bb.radius;
+        near = (ba.pose.getOrigin() - bb.pose.getOrigin()).length2() <= r * r;
+      } else {
+        const ArenaBox& sb = *arenaBoxes[static_cast<std::size_t>(g.arenaBox)];
+        const btVector3& c = ba.pose.getOrigin();
+        btVector3 closest = c;
+        closest.setMax(sb.aabbMin);
+        closest.setMin(sb.aabbMax);
+        near = (closest - c).length2() <= ba.radius * ba.radius;
+      }
+      if (!near) {
+        if (g.touching) {
+          for (int i = g.first; i < g.first + g.count; ++i)
+            pairManifolds[static_cast<std::size_t>(i)].clear();
+          g.touching = false;
+        }
+        continue;
+      }
+      bool touching = false;
+      for (int i = g.first; i < g.first + g.count; ++i) {
+        Manifold& m = pairManifolds[static_cast<std::size_t>(i)];
+        Box& a = *boxes[static_cast<std::size_t>(m.box)];
+        // Bounding spheres, then bounding boxes, then the exact test.
+        const btVector3& ca = boxCentre(a);
+        if (m.other >= 0) {
+          // A box of A that does not reach B's bounding sphere skips its whole row of B's boxes.
+          const Body& bb = bodies[static_cast<std::size_t>(g.bodyB)];
+          const btScalar reach = a.radius + bb.radius;
+          if ((ca - bb.pose.getOrigin()).length2() > reach * reach) {
+            const int rowEnd = i + bb.boxCount;
+            for (; i < rowEnd; ++i) pairManifolds[static_cast<std::size_t>(i)].clear();
+            --i;
+            continue;
+          }
+          Box& b = *boxes[static_cast<std::size_t>(m.other)];
+          const btScalar r = a.radius + b.radius;
+          if ((ca - boxCentre(b)).length2() > r * r) {
+            m.clear();
+            continue;
+          }
+          boxAabb(a);
+          boxAabb(b);
+          if (!overlap(a.aabbMin, a.aabbMax, b.aabbMin, b.aabbMax)) {
+            m.clear();
+            continue;
+          }
+          boxContacts(m, a.world, a.shape, b.world, b.shape, ba.pose,
+                      bodies[static_cast<std::size_t>(g.bodyB)].pose);
+        } else {
+          const ArenaBox& sb = *arenaBoxes[static_cast<std::size_t>(m.arenaBox)];
+          btVector3 closest = ca;
+          closest.setMax(sb.aabbMin);
+          closest.setMin(sb.aabbMax);
+          if ((closest - ca).length2() > a.radius * a.radius) {
+            m.clear();
+            continue;
+          }
+          boxAabb(a);
+          if (!overlap(a.aabbMin, a.aabbMax, sb.aabbMin, sb.aabbMax)) {
+            m.clear();
+            continue;
+          }
+          boxContacts(m, a.world, a.shape, sb.pose, sb.shape, ba.pose, btTransform::getIdentity());
+        }
+        if (m.count) {
+          active.push_back(&m);
+          touching = true;
+        }
+      }
+      g.touching = touching;
+    }
+  }
+
+  // ---- solver ----------------------------------------------------------------------------------------
+
+  int fixedBody() const { return static_cast<int>(bodies.size()); }
+
+  // The implicit gyroscopic impulse of a body for this step (Bullet's computeGyroscopicImpulseImplicit_Body):
+  // one Newton step on Euler's equation in the body frame.
+  btVector3 gyroscopic(const Body& b, btScalar dt) const {
+    const btMatrix3x3& r = b.pose.getBasis();
+    const btVector3 wb = r.transpose() * b.w;
+    const btMatrix3x3 ib(b.inertia.x(), 0, 0, 0, b.inertia.y(), 0, 0, 0, b.inertia.z());
+    const btVector3 ibw = ib * wb;
+    const btVector3 f = wb.cross(ibw) * dt;
+    btMatrix3x3 skew0, skew1;
+    wb.getSkewSymmetricMatrix(&skew0[0], &skew0[1], &skew0[2]);
+    ibw.getSkewSymmetricMatrix(&skew1[0], &skew1[1], &skew1[2]);
+    const btMatrix3x3 jac = ib + (skew0 * ib - skew1) * dt;
+    const btVector3 wb2 = wb - jac.solve33(f);
+    return r * wb2 - b.w;
+  }
+
+  // Per-step body state in SSE form for building rows.
+  struct alignas(16) BodyLanes {
+    Lane pos, v, vExt, w, wExt;  // centre of mass; velocities without and with this step's external impulses
+    Lane inv0, inv1, inv2;       // columns of the world inverse inertia
+    float invMass = 0;
+  };
+  std::vector<BodyLanes> bodyLanes;
+
+  void prepareBodies() {
+    bodyLanes.resize(bodies.size());
+    for (std::size_t i = 0; i < bodies.size(); ++i) {
+      const Body& b = bodies[i];
+      BodyLanes& l = bodyLanes[i];
+      l.pos = lane(b.pose.getOrigin());
+      l.v = lane(b.v);
+      l.vExt = lane(b.v + b.extLin);
+      l.w = lane(b.w);
+      l.wExt = lane(b.w + b.extAng);
+      l.inv0 = lane(b.invInertiaWorld.getColumn(0));
+      l.inv1 = lane(b.invInertiaWorld.getColumn(1));
+      l.inv2 = lane(b.invInertiaWorld.getColumn(2));
+      l.invMass = b.invMass;
+    }
+  }
+
+  static Lane inertiaTimes(const BodyLanes& b, Lane x) {
+    return add(add(mul(b.inv0, splatX(x)), mul(b.inv1, splatY(x))), mul(b.inv2, splatZ(x)));
+  }
+
+  // A row between bodies a and b (−1: fixed) with Jacobian (linA, angA, linB, angB): its M⁻¹Jᵀ, effective
+  // mass and the relative velocity J·(v + external) it starts from (`torqueExt` false: angular velocity
+  // without the external torque impulse, as Bullet's friction rows have it). Returns that velocity; the
+  // Jacobian is left undivided (normalise() divides it once rhs is set).
+  // `kLinear` false: the row has no linear part (linA and linB are zero), as a hinge's angular rows.
+  template <bool kLinear = true>
+  float setRow(Row& row, int a, int b, Lane linA, Lane angA, Lane linB, Lane angB, bool torqueExt) const {
+    const int fixed = fixedBody();
+    row.a = a >= 0 ? a : fixed;
+    row.b = b >= 0 ? b : fixed;
+    Lane k = zeroLane(), vel = zeroLane();
+    if (a >= 0) {
+      const BodyLanes& l = bodyLanes[static_cast<std::size_t>(a)];
+      row.jLinA = linA;
+      row.jAngA = angA;
+      row.mAngA = inertiaTimes(l, angA);
+      k = mul(row.mAngA, angA);
+      vel = mul(angA, torqueExt ? l.wExt : l.w);
+      if (kLinear) {
+        row.mLinA = mul(linA, splat(l.invMass));
+        k = add(k, mul(row.mLinA, linA));
+        vel = add(vel, mul(linA, l.vExt));
+      } else {
+        row.mLinA = zeroLane();
+      }
+    } else {
+      row.jLinA = row.jAngA = row.mLinA = row.mAngA = zeroLane();
+    }
+    if (b >= 0) {
+      const BodyLanes& l = bodyLanes[static_cast<std::size_t>(b)];
+      row.jLinB = linB;
+      row.jAngB = angB;
+      row.mAngB = inertiaTimes(l, angB);
+      k = add(k, mul(row.mAngB, angB));
+      vel = add(vel, mul(angB, torqueExt ? l.wExt : l.w));
+      if (kLinear) {
+        row.mLinB = mul(linB, splat(l.invMass));
+        k = add(k, mul(row.mLinB, linB));
+        vel = add(vel, mul(linB, l.vExt));
+      } else {
+        row.mLinB = zeroLane();
+      }
+    } else {
+      row.jLinB = row.jAngB = row.mLinB = row.mAngB = zeroLane();
+    }
+    // Both horizontal sums at once: (k, vel) lane by lane.
+    const __m128 lo = _mm_unpacklo_ps(k, vel), hi = _mm_unpackhi_ps(k, vel);  // k0 v0 k1 v1 | k2 v2 0 0
+    const __m128 s = _mm_add_ps(lo, hi);                                      // k0+k2 v0+v2 k1 v1
+    const __m128 t = _mm_add_ps(s, _mm_movehl_ps(s, s));                      // k, v
+    const float diag = _mm_cvtss_f32(t);
+    row.jacDiagInv = std::fabs(diag) > SIMD_EPSILON ? 1.0f / diag : 0.0f;
+    return _mm_cvtss_f32(_mm_shuffle_ps(t, t, 0x55));
+  }
+
+  // A hinge's rows (Bullet's btHingeConstraint without limits): three keep the pivots together, two keep
+  // the axes aligned, and a powered hinge has a sixth, the motor, along the axis.
+  void hingeRows(const Joint& j) {
+    const Body& ba = bodies[static_cast<std::size_t>(j.a)];
+    const Body& bb = bodies[static_cast<std::size_t>(j.b)];
+    // The joint frames in the world: their origins and z axes (the hinge axis) are all that is needed.
+    const btVector3 pivotA = ba.pose(j.frameA.getOrigin()), pivotB = bb.pose(j.frameB.getOrigin());
+    const btVector3 ofs = pivotB - pivotA;
+    const btScalar miA = ba.invMass, miB = bb.invMass;
+    const btScalar miS = miA + miB;
+    btScalar factA = miS > 0 ? miB / miS : btScalar(0.5);
+    btScalar factB = btScalar(1) - factA;
+    const btVector3 ax1A = ba.pose.getBasis() * j.frameA.getBasis().getColumn(2);
+    const btVector3 ax1B = bb.pose.getBasis() * j.frameB.getBasis().getColumn(2);
+    btVector3 ax1 = ax1A * factA + ax1B * factB;
+    if (ax1.length2() < SIMD_EPSILON) {
+      factA = 0;
+      factB = 1;
+      ax1 = ax1A * factA + ax1B * factB;
+    }
+    ax1.normalize();
+    btVector3 relB = pivotB - bb.pose.getOrigin();
+    const btVector3 projB = ax1 * relB.dot(ax1);
+    const btVector3 orthoB = relB - projB;
+    btVector3 relA = pivotA - ba.pose.getOrigin();
+    const btVector3 projA = ax1 * relA.dot(ax1);
+    const btVector3 orthoA = relA - projA;
+    const btVector3 totalDist = projA - projB;
+    relA = orthoA + totalDist * factA;
+    relB = orthoB - totalDist * factB;
+    btVector3 p = orthoB * factA + orthoA * factB;
+    const btScalar len2 = p.length2();
+    if (len2 > SIMD_EPSILON)
+      p /= btSqrt(len2);
+    else
+      p = ba.pose.getBasis() * j.frameA.getBasis().getColumn(1);
+    const btVector3 q = ax1.cross(p);
+    const btScalar k = params.erp / params.timeStep;
+    const btVector3 u = ax1A.cross(ax1B);
+
+    auto add = [&](bool linear, Lane linA, Lane angA, Lane linB, Lane angB, float error, float lower,
+                   float upper) {
+      Row& row = jointRows.emplace_back();
+      const float relVel = linear ? setRow<true>(row, j.a, j.b, linA, angA, linB, angB, true)
+                                  : setRow<false>(row, j.a, j.b, linA, angA, linB, angB, true);
+      row.rhs = (error - relVel) * row.jacDiagInv;
+      row.lower = lower;
+      row.upper = upper;
+      row.applied = 0;
+      normalise(row);
+    };
+    const float inf = SIMD_INFINITY;
+    const Lane lp = lane(p), lq = lane(q), lax = lane(ax1), la = lane(relA), lb = lane(relB);
+    const Lane zero = zeroLane();
+    add(true, lp, cross(la, lp), neg(lp), neg(cross(lb, lp)), k * p.dot(ofs), -inf, inf);
+    add(true, lq, cross(la, lq), neg(lq), neg(cross(lb, lq)), k * q.dot(ofs), -inf, inf);
+    add(true, lax, cross(la, lax), neg(lax), neg(cross(lb, lax)), k * ax1.dot(ofs), -inf, inf);
+    add(false, zero, lp, zero, neg(lp), k * u.dot(p), -inf, inf);
+    add(false, zero, lq, zero, neg(lq), k * u.dot(q), -inf, inf);
+    if (j.motor) add(false, zero, lax, zero, neg(lax), j.velocity, -j.maxImpulse, j.maxImpulse);
+  }
+
+  // A contact point's normal row and its two friction rows (Bullet's setupContactConstraint and
+  // setupFrictionConstraint, restitution zero).
+  void contactRows_(const Manifold& m, Point& pt) {
+    const int a = boxes[static_cast<std::size_t>(m.box)]->body;
+    const int b = m.other >= 0 ? boxes[static_cast<std::size_t>(m.other)]->body : -1;
+    const BodyLanes& la = bodyLanes[static_cast<std::size_t>(a)];
+    const float invDt = 1.0f / params.timeStep;
+    const Lane n = lane(pt.normal);
+    const Lane r1 = sub(lane(pt.worldA), la.pos);
+    const Lane r2 = b >= 0 ? sub(lane(pt.worldB), bodyLanes[static_cast<std::size_t>(b)].pos) : zeroLane();
+
+    // Normal.
+    const int index = static_cast<int>(contactRows.size());
+    Row& row = contactRows.emplace_back();
+    contactPoints.push_back(&pt);
+    const Lane torqueA = cross(r1, n), torqueB = cross(r2, n);
+    const float relVel = setRow(row, a, b, n, torqueA, neg(n), neg(torqueB), true);
+    row.applied = pt.impulse * params.warmStart;
+    const float penetration = pt.distance;
+    float velocityError = -relVel, positionalError = 0;
+    if (penetration > 0)
+      velocityError -= penetration * invDt;
+    else
+      positionalError = -penetration * params.contactErp * invDt;
+    const float penetrationImpulse = positionalError * row.jacDiagInv;
+    const float velocityImpulse = velocityError * row.jacDiagInv;
+    if (penetration > params.splitPenetration) {
+      row.rhs = penetrationImpulse + velocityImpulse;
+      row.rhsPenetration = 0;
+    } else {
+      row.rhs = velocityImpulse;
+      row.rhsPenetration = penetrationImpulse;
+    }
+    row.appliedPush = 0;
+    row.lower = 0;
+    row.upper = kContactImpulseLimit;
+    normalise(row, b < 0);
+    // Warm start: last step's impulse (scaled) is applied before the iterations.
+    if (row.applied != 0) {
+      DeltaV& da = dv[static_cast<std::size_t>(row.a)];
+      addScaled(da.lin, row.mLinA, row.applied);
+      addScaled(da.ang, row.mAngA, row.applied);
+      if (b >= 0) {
+        DeltaV& db = dv[static_cast<std::size_t>(row.b)];
+        addScaled(db.lin, row.mLinB, row.applied);
+        addScaled(db.ang, row.mAngB, row.applied);
+      }
+    }
+
+    // Friction directions: along the sliding velocity if there is one, else any two tangents.
+    Lane vel = add(la.vExt, cross(la.wExt, r1));
+    if (b >= 0) {
+      const BodyLanes& lb = bodyLanes[static_cast<std::size_t>(b)];
+      vel = sub(vel, add(lb.vExt, cross(lb.wExt, r2)));
+    }
+    Lane dir1 = sub(vel, mul(n, splat(dot(n, vel)))), dir2;
+    const float lateral2 = dot(dir1, dir1);
+    if (lateral2 > SIMD_EPSILON) {
+      dir1 = mul(dir1, splat(1.0f / std::sqrt(lateral2)));
+      dir2 = cross(dir1, n);
+      dir2 = mul(dir2, splat(1.0f / std::sqrt(dot(dir2, dir2))));
+    } else {
+      btVector3 t1, t2;
+      planeSpace(pt.normal, t1, t2);
+      dir1 = lane(t1);
+      dir2 = lane(t2);
+    }
+    for (const Lane d : {dir1, dir2}) {
+      Row& f = frictionRows.emplace_back();
+      const float v = setRow(f, a, b, d, cross(r1, d), neg(d), cross(r2, neg(d)), false);
+      f.rhs = -v * f.jacDiagInv;
+      f.friction = m.friction;
+      f.lower = -m.friction;
+      f.upper = m.friction;
+      f.applied = 0;
+      f.contact = index;
+      normalise(f, b < 0);
+    }
+  }
+
+  void step() {
+    const btScalar dt = params.timeStep;
+    for (Body& b : bodies) {
+      b.extLin = b.gravityForce * b.invMass * dt;
+      b.extAng = gyroscopic(b, dt);
+    }
+    collide();
+
+    prepareBodies();
+    for (DeltaV& d : dv) d.lin = d.ang = zeroLane();
+    jointRows.clear();
+    contactRows.clear();
+    frictionRows.clear();
+    contactPoints.clear();
+    for (const Joint& j : joints) hingeRows(j);
+    for (Manifold* m : active) {
+      for (int i = 0; i < m->count; ++i) contactRows_(*m, m->points[i]);
+    }
+
+    // Split impulse: deep contacts are pushed apart on a separate channel that moves the bodies without
+    // adding velocity.
+    bool split = false;
+    for (const Row& r : contactRows) split |= r.rhsPenetration != 0;
+    if (split) {
+      for (DeltaV& d : push) d.lin = d.ang = zeroLane();
+      for (int it = 0; it < params.iterations; ++it) {
+        bool changed = false;
+        for (Row& r : contactRows) {
+          if (r.rhsPenetration != 0)
+            changed |= solveAny<false>(r, push.data(), fixedBody(), r.rhsPenetration, r.appliedPush);
+        }
+        if (!changed) break;
+      }
+    }
+
+    DeltaV* v = dv.data();
+    for (int it = 0; it < params.iterations; ++it) {
+      bool changed = false;
+      const int fixed = fixedBody();
+      for (Row& r : jointRows) changed |= solve<true, false>(r, v, r.rhs, r.applied);
+      for (Row& r : contactRows) changed |= solveAny<false>(r, v, fixed, r.rhs, r.applied);
+      for (Row& r : frictionRows) {
+        const float normal = contactRows[static_cast<std::size_t>(r.contact)].applied;
+        if (!(normal > 0)) continue;
+        // Coulomb: the friction impulse is bounded by μ times the contact's current normal impulse.
+        r.lower = -(r.friction * normal);
+        r.upper = r.friction * normal;
+        changed |= solveAny<true>(r, v, fixed, r.rhs, r.applied);
+      }
+      if (!changed) break;  // Bullet stops when no row changed (its residual threshold is 0)
+    }
+    for (std::size_t i = 0; i < contactRows.size(); ++i) contactPoints[i]->impulse = contactRows[i].applied;
+
+    for (std::size_t i = 0; i < bodies.size(); ++i) {
+      Body& b = bodies[i];
+      b.v += vec(dv[i].lin) + b.extLin;
+      b.w += vec(dv[i].ang) + b.extAng;
+      if (split) {
+        const btVector3 pl = vec(push[i].lin), pa = vec(push[i].ang);
+        if (!pl.isZero() || !pa.isZero())
+          integrate(b.pose.getOrigin(), b.orientation, pl, pa * params.splitTurnErp, dt);
+      }
+      integrate(b.pose.getOrigin(), b.orientation, b.v, b.w, dt);
+      b.pose.getBasis().setRotation(b.orientation);
+      updateInertia(b);
+    }
+  }
+
+  float hingeAngle(int j) const {
+    const Joint& joint = joints[static_cast<std::size_t>(j)];
+    const btMatrix3x3& ra = bodies[static_cast<std::size_t>(joint.a)].pose.getBasis();
+    const btMatrix3x3& rb = bodies[static_cast<std::size_t>(joint.b)].pose.getBasis();
+    const btVector3 ref0 = ra * joint.frameA.getBasis().getColumn(0);
+    const btVector3 ref1 = ra * joint.frameA.getBasis().getColumn(1);
+    const btVector3 swing = rb * joint.frameB.getBasis().getColumn(1);
+    return btAtan2(swing.dot(ref0), swing.dot(ref1));
+  }
+};
+
+RobotEngine::RobotEngine(const RobotModel& model, const std::vector<RayBox>& statics,
+                         const btTransform& start, const EngineParams& params)
+    : impl_(std::make_unique<Impl>(model, statics, start, params)) {}
+RobotEngine::~RobotEngine() = default;
+
+void RobotEngine::reset() {
+  impl_->reset();
+}
+void RobotEngine::step() {
+  impl_->step();
+}
+void RobotEngine::setMotor(int j, bool on, float velocity, float maxImpulse) {
+  auto& joint = impl_->joints[static_cast<std::size_t>(j)];
+  joint.motor = on;
+  joint.velocity = velocity;
+  joint.maxImpulse = maxImpulse;
+}
+int RobotEngine::bodyCount() const {
+  return static_cast<int>(impl_->bodies.size());
+}
+const btTransform& RobotEngine::pose(int body) const {
+  return impl_->bodies[static_cast<std::size_t>(body)].pose;
+}
+const btVector3& RobotEngine::linearVelocity(int body) const {
+  return impl_->bodies[static_cast<std::size_t>(body)].v;
+}
+const btVector3& RobotEngine::angularVelocity(int body) const {
+  return impl_->bodies[static_cast<std::size_t>(body)].w;
+}
+float RobotEngine::hingeAngle(int j) const {
+  return impl_->hingeAngle(j);
+}
+void RobotEngine::hingePivots(int j, btVector3& onA, btVector3& onB) const {
+  const auto& joint = impl_->joints[static_cast<std::size_t>(j)];
+  onA = impl_->bodies[static_cast<std::size_t>(joint.a)].pose * joint.frameA.getOrigin();
+  onB = impl_->bodies[static_cast<std::size_t>(joint.b)].pose * joint.frameB.getOrigin();
+}
+int RobotEngine::contactCount() const {
+  return static_cast<int>(impl_->contactRows.size());
+}
+
+}  // namespace recolab::sim::detail

@@ -1,0 +1,90 @@
+// RobotEngine: the rigid-body step of one robot in its arena, written for that case alone.
+//
+// It has the physics model the Bullet world of simulation.cpp has, formulated as Bullet formulates it: one
+// rigid body per group of welded links, hinges as five constraint rows (three for the pivot, two for the
+// axis) plus a velocity-motor row for a servo, contacts as a normal row and two Coulomb friction rows,
+// Baumgarte error reduction (ERP 0.2), split impulse for deep penetration, warm starting of contact
+// impulses (factor 0.85), sequential-impulse (projected Gauss-Seidel) iterations in joint, contact,
+// friction order, an implicit gyroscopic term, and the exponential-map integration of orientations.
+// What differs is the machinery around it, written for a handful of bodies:
+// - contacts are kept per box pair (a robot box with the floor, a wall or obstacle box, or a box of a
+//   robot body it is not hinged to) with up to four points, matched from step to step by their point on
+//   the robot box, refreshed and broken as Bullet's persistent manifolds are (at 2 % of the body's size);
+// - box-floor contacts are the box's corners below the floor; box-box contacts come from Bullet's
+//   btBoxBoxDetector (ODE's box-box test);
+// - no broadphase, dispatcher, islands or per-pair objects: every candidate pair is known when the robot
+//   is built, and its boxes' bounding boxes are compared directly;
+// - the rows are built straight into a packed, aligned form and the iterations run on it with SSE.
+// Results agree with the Bullet world to within the differences that contact bookkeeping makes (points
+// are kept and replaced slightly differently), not bit for bit; tests compare the two.
+//
+// Internal to the simulator: Bullet's LinearMath types are used for the geometry; none leaves core/src/sim.
+
+#pragma once
+
+#include <LinearMath/btTransform.h>
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "raycast.hpp"
+#include "robot_model.hpp"
+
+namespace recolab::sim::detail {
+
+/// Physical constants of the engine; the defaults are Bullet's (btContactSolverInfo, btRigidBody,
+/// btPersistentManifold), so both engines simulate the same model.
+struct EngineParams {
+  float timeStep = 0.005f;          ///< s
+  float gravity = 9.81f;            ///< m/s², along −z
+  int iterations = 10;              ///< velocity iterations per step
+  float floorFriction = 1.0f;       ///< Coulomb coefficient of robot–arena contacts
+  float robotFriction = 1.0f;       ///< Coulomb coefficient of robot–robot contacts
+  float erp = 0.2f;                 ///< joint error reduction per step
+  float contactErp = 0.2f;          ///< contact error reduction per step
+  float warmStart = 0.85f;          ///< fraction of last step's contact impulse applied first
+  float splitPenetration = -0.04f;  ///< m; deeper contacts are corrected by split impulse
+  float splitTurnErp = 0.1f;        ///< angular share of the split-impulse correction
+  /// A contact point is dropped once it is further off (along or across the normal) than this fraction of
+  /// its robot body's size (Bullet's relative contact breaking threshold: 0.02 × the radius of the body's
+  /// bounding sphere about its centre of mass).
+  float breakingFactor = 0.02f;
+};
+
+class RobotEngine {
+ public:
+  /// `start` places the robot frame in the world; `statics` are the arena's wall and obstacle boxes (the
+  /// floor is the plane z = 0).
+  RobotEngine(const RobotModel& model, const std::vector<RayBox>& statics, const btTransform& start,
+              const EngineParams& params);
+  ~RobotEngine();
+  RobotEngine(const RobotEngine&) = delete;
+  RobotEngine& operator=(const RobotEngine&) = delete;
+
+  /// Back to the start: every body at its start pose and at rest, no contacts, no motors.
+  void reset();
+  /// One time step.
+  void step();
+
+  /// The motor of joint `j`: target velocity (rad/s) and the largest impulse per step (N·m·s); `on`
+  /// false removes the motor row.
+  void setMotor(int j, bool on, float velocity, float maxImpulse);
+
+  int bodyCount() const;
+  const btTransform& pose(int body) const;  ///< body frame (centre of mass, principal axes) in the world
+  const btVector3& linearVelocity(int body) const;
+  const btVector3& angularVelocity(int body) const;
+  /// Joint angle of hinge `j`, rad (Bullet's convention: B's y axis measured in A's x-y plane).
+  float hingeAngle(int j) const;
+  /// The hinge's pivot as seen from each side, in the world (equal when the joint holds exactly).
+  void hingePivots(int j, btVector3& onA, btVector3& onB) const;
+  /// Contact points in use after the last step (for tests and profiles).
+  int contactCount() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace recolab::sim::detail

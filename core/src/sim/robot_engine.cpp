@@ -316,6 +316,16 @@ struct RobotEngine::Impl {
 
   // Solver scratch (sized once, reused).
   std::vector<Row> jointRows, contactRows, frictionRows;
+  // A hinge's rows as one group: Gauss-Seidel over them in order, with each row's velocity error after the
+  // earlier rows' impulses obtained from their couplings instead of from the updated body velocities.
+  // That is the same sequence of updates (to rounding), but the rows' dot products no longer wait on each
+  // other: see solveHinge().
+  struct HingeBlock {
+    int first = 0, count = 0;
+    int a = 0, b = 0;
+    float coupling[6][6] = {};  // [i][j], j < i: J_i·M⁻¹J_jᵀ / (J_i M⁻¹ J_iᵀ)
+  };
+  std::vector<HingeBlock> hingeBlocks;
   std::vector<Point*> contactPoints;  // the point behind each contact row
   std::vector<DeltaV> dv, push;       // bodies, then the fixed body
 
@@ -440,6 +450,7 @@ struct RobotEngine::Impl {
     const std::size_t manifolds = floorManifolds.size() + pairManifolds.size();
     active.reserve(manifolds);
     jointRows.reserve(6 * joints.size());
+    hingeBlocks.reserve(joints.size());
     contactRows.reserve(kMaxPoints * manifolds);
     contactPoints.reserve(kMaxPoints * manifolds);
     frictionRows.reserve(2 * kMaxPoints * manifolds);
@@ -1034,6 +1045,53 @@ struct RobotEngine::Impl {
     }
   }
 
+  // One Gauss-Seidel pass over a hinge's rows (see HingeBlock): all velocity errors from the velocities
+  // before the pass, corrected row by row with the couplings to the impulses already applied in it, then
+  // the pass's impulses applied to both bodies at once.
+  bool solveHinge(const HingeBlock& block, DeltaV* v) {
+    DeltaV& a = v[block.a];
+    DeltaV& b = v[block.b];
+    Row* rows = jointRows.data() + block.first;
+    const int n = block.count;
+    float dv[6], delta[6];
+    for (int i = 0; i < n; ++i)
+      dv[i] = dot4(rows[i].jLinA, rows[i].jAngA, rows[i].jLinB, rows[i].jAngB, a, b);
+    bool changed = false;
+    for (int i = 0; i < n; ++i) {
+      Row& r = rows[i];
+      float current = dv[i];
+      for (int k = 0; k < i; ++k) current += block.coupling[i][k] * delta[k];
+      const float before = r.applied;
+      float d = r.rhs - current;
+      const float sum = before + d;
+      if (sum < r.lower) {
+        d = r.lower - before;
+        r.applied = r.lower;
+      } else if (sum > r.upper) {
+        d = r.upper - before;
+        r.applied = r.upper;
+      } else {
+        r.applied = sum;
+      }
+      delta[i] = d;
+      changed |= d != 0;
+    }
+    if (!changed) return false;
+    Lane la = zeroLane(), aa = zeroLane(), lb = zeroLane(), ab = zeroLane();
+    for (int i = 0; i < n; ++i) {
+      const Lane d = splat(delta[i]);
+      la = add(la, mul(rows[i].mLinA, d));
+      aa = add(aa, mul(rows[i].mAngA, d));
+      lb = add(lb, mul(rows[i].mLinB, d));
+      ab = add(ab, mul(rows[i].mAngB, d));
+    }
+    a.lin = add(a.lin, la);
+    a.ang = add(a.ang, aa);
+    b.lin = add(b.lin, lb);
+    b.ang = add(b.ang, ab);
+    return true;
+  }
+
   void step() {
     const btScalar dt = params.timeStep;
     for (Body& b : bodies) {
@@ -1048,7 +1106,23 @@ struct RobotEngine::Impl {
     contactRows.clear();
     frictionRows.clear();
     contactPoints.clear();
-    for (const Joint& j : joints) hingeRows(j);
+    hingeBlocks.clear();
+    for (const Joint& j : joints) {
+      HingeBlock& block = hingeBlocks.emplace_back();
+      block.first = static_cast<int>(jointRows.size());
+      hingeRows(j);
+      block.count = static_cast<int>(jointRows.size()) - block.first;
+      block.a = j.a;
+      block.b = j.b;
+      for (int i = 1; i < block.count; ++i) {
+        const Row& ri = jointRows[static_cast<std::size_t>(block.first + i)];
+        for (int k = 0; k < i; ++k) {
+          const Row& rk = jointRows[static_cast<std::size_t>(block.first + k)];
+          block.coupling[i][k] = hsum(add(add(mul(ri.jLinA, rk.mLinA), mul(ri.jAngA, rk.mAngA)),
+                                          add(mul(ri.jLinB, rk.mLinB), mul(ri.jAngB, rk.mAngB))));
+        }
+      }
+    }
     for (Manifold* m : active) {
       for (int i = 0; i < m->count; ++i) contactRows_(*m, m->points[i]);
     }
@@ -1073,7 +1147,7 @@ struct RobotEngine::Impl {
     for (int it = 0; it < params.iterations; ++it) {
       bool changed = false;
       const int fixed = fixedBody();
-      for (Row& r : jointRows) changed |= solve<true, false>(r, v, r.rhs, r.applied);
+      for (const HingeBlock& block : hingeBlocks) changed |= solveHinge(block, v);
       for (Row& r : contactRows) changed |= solveAny<false>(r, v, fixed, r.rhs, r.applied);
       for (Row& r : frictionRows) {
         const float normal = contactRows[static_cast<std::size_t>(r.contact)].applied;

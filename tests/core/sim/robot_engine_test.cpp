@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iostream>
 #include <numbers>
 #include <vector>
 
@@ -145,17 +146,19 @@ TEST(RobotEngine, PoweredHingeKeepsItsPivotAndTurnsAtTheMotorVelocity) {
 namespace recolab::sim {
 namespace {
 
-// The two engines simulate the same model: over many random robots the distances they travel agree closely
-// (gaits are chaotic, so single robots may differ; the population may not).
+// The two engines simulate the same model: over many random robots the distances they travel agree closely.
+// Gaits are chaotic, so a single robot may travel twice as far in one engine as in the other (as it may after
+// any change of rounding in either); forty robots make the population's statistics stable: on them the
+// correlation is about 0.95 and the total distance agrees within a few per cent.
 TEST(Engines, RandomRobotsTravelAlikeInBothEngines) {
   arena::Arena arena;
   arena.wallHeight = 0;
   std::vector<double> robot, bullet;
-  for (std::uint64_t seed = 1; seed <= 16; ++seed) {
+  for (std::uint64_t seed = 1; seed <= 40; ++seed) {
     Rng rng(seed);
     robot::RandomRobotConfig cfg;
     cfg.minParts = 4;
-    cfg.maxParts = 12;
+    cfg.maxParts = 14;
     const robot::Robot r = robot::randomRobot(rng, cfg);
     for (const Engine engine : {Engine::Robot, Engine::Bullet}) {
       SimConfig config;
@@ -179,8 +182,9 @@ TEST(Engines, RandomRobotsTravelAlikeInBothEngines) {
     srb += robot[i] * bullet[i];
   }
   const double correlation = (srb - sr * sb / n) / std::sqrt((srr - sr * sr / n) * (sbb - sb * sb / n));
-  EXPECT_GT(correlation, 0.8);
-  EXPECT_NEAR(sr / sb, 1.0, 0.25);
+  std::cout << "correlation " << correlation << ", distance ratio " << sr / sb << "\n";
+  EXPECT_GT(correlation, 0.85);
+  EXPECT_NEAR(sr / sb, 1.0, 0.2);
   EXPECT_GT(sb, 0.1);  // the robots do move (a test of nothing moving would agree trivially)
 }
 

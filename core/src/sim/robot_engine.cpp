@@ -316,16 +316,35 @@ struct RobotEngine::Impl {
 
   // Solver scratch (sized once, reused).
   std::vector<Row> jointRows, contactRows, frictionRows;
-  // A hinge's rows as one group: Gauss-Seidel over them in order, with each row's velocity error after the
-  // earlier rows' impulses obtained from their couplings instead of from the updated body velocities.
-  // That is the same sequence of updates (to rounding), but the rows' dot products no longer wait on each
-  // other: see solveHinge().
-  struct HingeBlock {
+  // A hinge's rows (consecutive rows on the same two bodies) as one group: Gauss-Seidel over them in order,
+  // with each row's velocity error after the earlier rows' impulses obtained from their couplings instead of
+  // from the updated body velocities. That is the same sequence of updates (to rounding), but the rows' dot
+  // products no longer wait on each other: see solveGroup().
+  static constexpr int kMaxGroup = 6;  // rows of a powered hinge
+  struct RowGroup {
     int first = 0, count = 0;
     int a = 0, b = 0;
-    float coupling[6][6] = {};  // [i][j], j < i: J_i·M⁻¹J_jᵀ / (J_i M⁻¹ J_iᵀ)
+    bool single = false;                        // side B is fixed
+    float coupling[kMaxGroup][kMaxGroup] = {};  // [i][k], k < i: J_i·M⁻¹J_kᵀ / (J_i M⁻¹ J_iᵀ)
   };
-  std::vector<HingeBlock> hingeBlocks;
+  std::vector<RowGroup> jointGroups;
+
+  // Appends the group of rows[first, first + count) (all on the same two bodies).
+  void addGroup(std::vector<RowGroup>& groups, const std::vector<Row>& rows, int first, int count) {
+    RowGroup& g = groups.emplace_back();
+    g.first = first;
+    g.count = count;
+    const Row* r = rows.data() + first;
+    g.a = r[0].a;
+    g.b = r[0].b;
+    g.single = g.b == fixedBody();
+    for (int i = 1; i < count; ++i) {
+      for (int k = 0; k < i; ++k) {
+        g.coupling[i][k] = hsum(add(add(mul(r[i].jLinA, r[k].mLinA), mul(r[i].jAngA, r[k].mAngA)),
+                                    add(mul(r[i].jLinB, r[k].mLinB), mul(r[i].jAngB, r[k].mAngB))));
+      }
+    }
+  }
   std::vector<Point*> contactPoints;  // the point behind each contact row
   std::vector<DeltaV> dv, push;       // bodies, then the fixed body
 
@@ -450,7 +469,7 @@ struct RobotEngine::Impl {
     const std::size_t manifolds = floorManifolds.size() + pairManifolds.size();
     active.reserve(manifolds);
     jointRows.reserve(6 * joints.size());
-    hingeBlocks.reserve(joints.size());
+    jointGroups.reserve(joints.size());
     contactRows.reserve(kMaxPoints * manifolds);
     contactPoints.reserve(kMaxPoints * manifolds);
     frictionRows.reserve(2 * kMaxPoints * manifolds);
@@ -1045,22 +1064,24 @@ struct RobotEngine::Impl {
     }
   }
 
-  // One Gauss-Seidel pass over a hinge's rows (see HingeBlock): all velocity errors from the velocities
+  // One Gauss-Seidel pass over a group's rows (see RowGroup): all velocity errors from the velocities
   // before the pass, corrected row by row with the couplings to the impulses already applied in it, then
   // the pass's impulses applied to both bodies at once.
-  bool solveHinge(const HingeBlock& block, DeltaV* v) {
-    DeltaV& a = v[block.a];
-    DeltaV& b = v[block.b];
-    Row* rows = jointRows.data() + block.first;
-    const int n = block.count;
-    float dv[6], delta[6];
-    for (int i = 0; i < n; ++i)
-      dv[i] = dot4(rows[i].jLinA, rows[i].jAngA, rows[i].jLinB, rows[i].jAngB, a, b);
+  bool solveGroup(const RowGroup& g, std::vector<Row>& all, DeltaV* v) {
+    DeltaV& a = v[g.a];
+    DeltaV& b = v[g.b];
+    Row* rows = all.data() + g.first;
+    const int n = g.count;
+    float dv[kMaxGroup], delta[kMaxGroup];
+    for (int i = 0; i < n; ++i) {
+      const Row& r = rows[i];
+      dv[i] = g.single ? dot2(r.jLinA, r.jAngA, a) : dot4(r.jLinA, r.jAngA, r.jLinB, r.jAngB, a, b);
+    }
     bool changed = false;
     for (int i = 0; i < n; ++i) {
       Row& r = rows[i];
       float current = dv[i];
-      for (int k = 0; k < i; ++k) current += block.coupling[i][k] * delta[k];
+      for (int k = 0; k < i; ++k) current += g.coupling[i][k] * delta[k];
       const float before = r.applied;
       float d = r.rhs - current;
       const float sum = before + d;
@@ -1082,13 +1103,17 @@ struct RobotEngine::Impl {
       const Lane d = splat(delta[i]);
       la = add(la, mul(rows[i].mLinA, d));
       aa = add(aa, mul(rows[i].mAngA, d));
-      lb = add(lb, mul(rows[i].mLinB, d));
-      ab = add(ab, mul(rows[i].mAngB, d));
+      if (!g.single) {
+        lb = add(lb, mul(rows[i].mLinB, d));
+        ab = add(ab, mul(rows[i].mAngB, d));
+      }
     }
     a.lin = add(a.lin, la);
     a.ang = add(a.ang, aa);
-    b.lin = add(b.lin, lb);
-    b.ang = add(b.ang, ab);
+    if (!g.single) {
+      b.lin = add(b.lin, lb);
+      b.ang = add(b.ang, ab);
+    }
     return true;
   }
 
@@ -1106,22 +1131,11 @@ struct RobotEngine::Impl {
     contactRows.clear();
     frictionRows.clear();
     contactPoints.clear();
-    hingeBlocks.clear();
+    jointGroups.clear();
     for (const Joint& j : joints) {
-      HingeBlock& block = hingeBlocks.emplace_back();
-      block.first = static_cast<int>(jointRows.size());
+      const int first = static_cast<int>(jointRows.size());
       hingeRows(j);
-      block.count = static_cast<int>(jointRows.size()) - block.first;
-      block.a = j.a;
-      block.b = j.b;
-      for (int i = 1; i < block.count; ++i) {
-        const Row& ri = jointRows[static_cast<std::size_t>(block.first + i)];
-        for (int k = 0; k < i; ++k) {
-          const Row& rk = jointRows[static_cast<std::size_t>(block.first + k)];
-          block.coupling[i][k] = hsum(add(add(mul(ri.jLinA, rk.mLinA), mul(ri.jAngA, rk.mAngA)),
-                                          add(mul(ri.jLinB, rk.mLinB), mul(ri.jAngB, rk.mAngB))));
-        }
-      }
+      addGroup(jointGroups, jointRows, first, static_cast<int>(jointRows.size()) - first);
     }
     for (Manifold* m : active) {
       for (int i = 0; i < m->count; ++i) contactRows_(*m, m->points[i]);
@@ -1146,8 +1160,10 @@ struct RobotEngine::Impl {
     DeltaV* v = dv.data();
     for (int it = 0; it < params.iterations; ++it) {
       bool changed = false;
+      for (const RowGroup& g : jointGroups) changed |= solveGroup(g, jointRows, v);
+      // Contact and friction rows one by one: grouping them by box pair (as the hinges are) measured
+      // slower, their groups being small and their friction rows often inactive.
       const int fixed = fixedBody();
-      for (const HingeBlock& block : hingeBlocks) changed |= solveHinge(block, v);
       for (Row& r : contactRows) changed |= solveAny<false>(r, v, fixed, r.rhs, r.applied);
       for (Row& r : frictionRows) {
         const float normal = contactRows[static_cast<std::size_t>(r.contact)].applied;

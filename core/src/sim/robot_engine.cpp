@@ -962,8 +962,9 @@ struct RobotEngine::Impl {
     const btScalar k = params.erp / params.timeStep;
     const btVector3 u = ax1A.cross(ax1B);
 
+    // Inlined: called six times with constant arguments, the calls themselves were a tenth of a step.
     auto add = [&](bool linear, Lane linA, Lane angA, Lane linB, Lane angB, float error, float lower,
-                   float upper) {
+                   float upper) __attribute__((always_inline)) {
       Row& row = jointRows.emplace_back();
       const float relVel = linear ? setRow<true>(row, j.a, j.b, linA, angA, linB, angB, true)
                                   : setRow<false>(row, j.a, j.b, linA, angA, linB, angB, true);

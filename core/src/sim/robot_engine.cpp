@@ -169,6 +169,24 @@ inline void addScaled(Lane& to, Lane dir, float s) {
   to = _mm_add_ps(to, _mm_mul_ps(dir, _mm_set1_ps(s)));
 }
 
+// The projection of a Gauss-Seidel step: the row's accumulated impulse `applied` moves by `delta`, clamped
+// to [lower, upper] (`kBounded` false: no upper bound); returns the change actually made.
+template <bool kBounded>
+inline float project(float& applied, float delta, float lower, float upper) {
+  const float before = applied;
+  const float sum = before + delta;
+  if (sum < lower) {
+    applied = lower;
+    return lower - before;
+  }
+  if (kBounded && sum > upper) {
+    applied = upper;
+    return upper - before;
+  }
+  applied = sum;
+  return delta;
+}
+
 // One projected Gauss-Seidel update of `r` on the velocity channel `v` (or the split-impulse channel):
 // λ += (rhs − J·Δv)/(J M⁻¹ Jᵀ), clamped to [lower, upper]; the change is applied to both bodies. `kSingle`:
 // side B is fixed (the floor or an arena box), so only A is read and moved. Returns true if λ changed.
@@ -177,18 +195,7 @@ inline bool solve(Row& r, DeltaV* v, float rhs, float& applied) {
   DeltaV& a = v[r.a];
   DeltaV& b = v[r.b];
   const float dv = kSingle ? dot2(r.jLinA, r.jAngA, a) : dot4(r.jLinA, r.jAngA, r.jLinB, r.jAngB, a, b);
-  const float before = applied;
-  float delta = rhs - dv;
-  const float sum = before + delta;
-  if (sum < r.lower) {
-    delta = r.lower - before;
-    applied = r.lower;
-  } else if (kBounded && sum > r.upper) {
-    delta = r.upper - before;
-    applied = r.upper;
-  } else {
-    applied = sum;
-  }
+  const float delta = project<kBounded>(applied, rhs - dv, r.lower, r.upper);
   // A row that stays where it was (a separated contact clamped at zero, a saturated motor) leaves the
   // bodies alone; skipping the update also spares the next row from waiting for it.
   if (delta == 0) return false;
@@ -530,6 +537,13 @@ struct RobotEngine::Impl {
     p.worldA = pointOnA;
     p.worldB = pointOnB;
     p.distance = distance;
+    insert(m, p);
+  }
+
+  // Puts a point found this step into its manifold: it replaces the nearest point the pair already has
+  // within the breaking threshold (by position on the robot box), keeping that point's impulse for warm
+  // starting, as a Bullet manifold does; else it is added, or replaces one of four (replacement()).
+  static void insert(Manifold& m, Point p) {
     int nearest = -1;
     btScalar best = m.threshold * m.threshold;
     for (int i = 0; i < m.count; ++i) {
@@ -542,13 +556,11 @@ struct RobotEngine::Impl {
     if (nearest >= 0) {
       p.impulse = m.points[nearest].impulse;
       m.points[nearest] = p;
-      return;
-    }
-    if (m.count < kMaxPoints) {
+    } else if (m.count < kMaxPoints) {
       m.points[m.count++] = p;
-      return;
+    } else {
+      m.points[replacement(m, p)] = p;
     }
-    m.points[replacement(m, p)] = p;
   }
 
   // Which of four points a fifth replaces: keep the deepest, and of the rest replace the one whose
@@ -658,23 +670,7 @@ struct RobotEngine::Impl {
       p.localB = p.worldB;
       p.normal.setValue(0, 0, 1);
       p.fresh = true;
-      int same = -1;
-      btScalar best = m.threshold * m.threshold;
-      for (int i = 0; i < m.count; ++i) {
-        const btScalar d2 = (m.points[i].localA - p.localA).length2();
-        if (d2 < best) {
-          best = d2;
-          same = i;
-        }
-      }
-      if (same >= 0) {
-        p.impulse = m.points[same].impulse;
-        m.points[same] = p;
-      } else if (m.count < kMaxPoints) {
-        m.points[m.count++] = p;
-      } else {
-        m.points[replacement(m, p)] = p;
-      }
+      insert(m, p);
     }
     // Refresh (as refresh() with the floor's normal and fixed points on B).
     const btScalar limit = m.threshold;
@@ -879,40 +875,29 @@ struct RobotEngine::Impl {
     row.a = a >= 0 ? a : fixed;
     row.b = b >= 0 ? b : fixed;
     Lane k = zeroLane(), vel = zeroLane();
-    if (a >= 0) {
-      const BodyLanes& l = bodyLanes[static_cast<std::size_t>(a)];
-      row.jLinA = linA;
-      row.jAngA = angA;
-      row.mAngA = inertiaTimes(l, angA);
-      k = mul(row.mAngA, angA);
-      vel = mul(angA, torqueExt ? l.wExt : l.w);
-      if (kLinear) {
-        row.mLinA = mul(linA, splat(l.invMass));
-        k = add(k, mul(row.mLinA, linA));
-        vel = add(vel, mul(linA, l.vExt));
-      } else {
-        row.mLinA = zeroLane();
+    // One side's part: its Jacobian and M⁻¹Jᵀ into the row, its share of J M⁻¹ Jᵀ and of J·v into k, vel.
+    auto side = [&](int body, Lane lin, Lane ang, Lane& jLin, Lane& jAng, Lane& mLin, Lane& mAng)
+        __attribute__((always_inline)) {
+      if (body < 0) {
+        jLin = jAng = mLin = mAng = zeroLane();
+        return;
       }
-    } else {
-      row.jLinA = row.jAngA = row.mLinA = row.mAngA = zeroLane();
-    }
-    if (b >= 0) {
-      const BodyLanes& l = bodyLanes[static_cast<std::size_t>(b)];
-      row.jLinB = linB;
-      row.jAngB = angB;
-      row.mAngB = inertiaTimes(l, angB);
-      k = add(k, mul(row.mAngB, angB));
-      vel = add(vel, mul(angB, torqueExt ? l.wExt : l.w));
+      const BodyLanes& l = bodyLanes[static_cast<std::size_t>(body)];
+      jLin = lin;
+      jAng = ang;
+      mAng = inertiaTimes(l, ang);
+      k = add(k, mul(mAng, ang));
+      vel = add(vel, mul(ang, torqueExt ? l.wExt : l.w));
       if (kLinear) {
-        row.mLinB = mul(linB, splat(l.invMass));
-        k = add(k, mul(row.mLinB, linB));
-        vel = add(vel, mul(linB, l.vExt));
+        mLin = mul(lin, splat(l.invMass));
+        k = add(k, mul(mLin, lin));
+        vel = add(vel, mul(lin, l.vExt));
       } else {
-        row.mLinB = zeroLane();
+        mLin = zeroLane();
       }
-    } else {
-      row.jLinB = row.jAngB = row.mLinB = row.mAngB = zeroLane();
-    }
+    };
+    side(a, linA, angA, row.jLinA, row.jAngA, row.mLinA, row.mAngA);
+    side(b, linB, angB, row.jLinB, row.jAngB, row.mLinB, row.mAngB);
     // Both horizontal sums at once: (k, vel) lane by lane.
     const __m128 lo = _mm_unpacklo_ps(k, vel), hi = _mm_unpackhi_ps(k, vel);  // k0 v0 k1 v1 | k2 v2 0 0
     const __m128 s = _mm_add_ps(lo, hi);                                      // k0+k2 v0+v2 k1 v1
@@ -1083,18 +1068,7 @@ struct RobotEngine::Impl {
       Row& r = rows[i];
       float current = dv[i];
       for (int k = 0; k < i; ++k) current += g.coupling[i][k] * delta[k];
-      const float before = r.applied;
-      float d = r.rhs - current;
-      const float sum = before + d;
-      if (sum < r.lower) {
-        d = r.lower - before;
-        r.applied = r.lower;
-      } else if (sum > r.upper) {
-        d = r.upper - before;
-        r.applied = r.upper;
-      } else {
-        r.applied = sum;
-      }
+      const float d = project<true>(r.applied, r.rhs - current, r.lower, r.upper);
       delta[i] = d;
       changed |= d != 0;
     }

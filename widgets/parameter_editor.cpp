@@ -65,6 +65,7 @@ constexpr Annotation kAnnotations[] = {
     {"/brain/mutation/removeHidden", "Remove hidden neuron", "probability", "[0, 1]"},
     {"/brain/mutation/maxHidden", "Max hidden neurons", "", "≥ 0"},
     {"/brain/mutation/oscillatorProbability", "New neuron is oscillator", "probability", "[0, 1]"},
+    {"/sim/engine", "Physics engine", "", "robot (ReCoLab's) or bullet (the reference)"},
     {"/sim/timeStep", "Physics step", "s", "> 0"},
     {"/sim/actuationHz", "Actuation rate", "Hz", "> 0"},
     {"/sim/seconds", "Evaluation length", "s", "> 0"},
@@ -138,6 +139,7 @@ std::vector<std::string> choicesFor(const std::string& pointer, const Json& base
   if (pointer == "/learning/reward") return learning::rewardNames();
   if (pointer == "/brain/kind") return {"recurrent", "ffn"};
   if (pointer == "/ea/strategy") return {"plus", "comma"};
+  if (pointer == "/sim/engine") return {"robot", "bullet"};
   if (pointer == "/goal") {
     std::vector<std::string> goals{""};
     if (base.contains("arena") && base["arena"].is_object() && base["arena"].contains("goals"))

@@ -33,6 +33,19 @@ class ParameterEditorTest : public QObject {
     QVERIFY(!fields.contains(QStringLiteral("/arena/size")));  // the arena is the arena editor's
   }
 
+  void physicsEngineIsAChoice() {
+    ParameterEditor editor;
+    QVERIFY(editor.fieldPointers().contains(QStringLiteral("/sim/engine")));
+    QCOMPARE(editor.experiment()->sim.engine, recolab::sim::Engine::Robot);  // the default
+    QVERIFY(editor.setField(QStringLiteral("/sim/engine"), QStringLiteral("bullet")));
+    QVERIFY(editor.isValid());
+    QCOMPARE(editor.experiment()->sim.engine, recolab::sim::Engine::Bullet);
+    editor.setField(QStringLiteral("/sim/engine"), QStringLiteral("ode"));
+    QVERIFY(!editor.isValid());
+    QVERIFY2(editor.fieldError(QStringLiteral("/sim/engine")).contains(QStringLiteral("bullet")),
+             qPrintable(editor.fieldError(QStringLiteral("/sim/engine"))));
+  }
+
   void invalidMuShowsMessageAndBlocksSaving() {
     ParameterEditor editor;
     QSignalSpy validity(&editor, &ParameterEditor::validityChanged);

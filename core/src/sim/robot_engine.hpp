@@ -14,7 +14,9 @@
 //   btBoxBoxDetector (ODE's box-box test);
 // - no broadphase, dispatcher, islands or per-pair objects: every candidate pair is known when the robot
 //   is built, and its boxes' bounding boxes are compared directly;
-// - the rows are built straight into a packed, aligned form and the iterations run on it with SSE.
+// - the rows are built straight into a packed, aligned form and the iterations run on it with SSE;
+// - a hinge's rows are one group: Gauss-Seidel over them with their mutual couplings precomputed, the same
+//   sequence of updates without each row waiting for the previous one's velocity changes.
 // Results agree with the Bullet world to within the differences that contact bookkeeping makes (points
 // are kept and replaced slightly differently), not bit for bit; tests compare the two.
 //

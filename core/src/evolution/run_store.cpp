@@ -13,6 +13,12 @@
 namespace recolab::evolution {
 
 namespace {
+// The last physics revision computed by Bullet's world alone, before ReCoLab's engine became the default;
+// SimConfig's "bullet" engine reproduces it exactly.
+constexpr int kLastBulletRevision = 2;
+}  // namespace
+
+namespace {
 
 constexpr const char* kFormat = "recolab-run";
 constexpr int kSchemaVersion = 1;
@@ -287,7 +293,12 @@ Experiment RunStore::experiment() const {
   const auto text = meta("experiment");
   if (!text) throw Error(impl_->file.string() + ": the run database holds no experiment");
   const Json j = parseJson(*text, impl_->file.string() + ": experiment");
-  return experimentFromJson(JsonCursor(j, impl_->file.string() + ": experiment"));
+  Experiment e = experimentFromJson(JsonCursor(j, impl_->file.string() + ": experiment"));
+  // Experiments stored before the engine was a setting (physics revision 2 and earlier) ran on Bullet's
+  // world; revision 2's physics is exactly today's "bullet" engine, so such a run resumes unchanged.
+  const bool namesEngine = j.contains("sim") && j.at("sim").is_object() && j.at("sim").contains("engine");
+  if (!namesEngine && physicsRevision() <= kLastBulletRevision) e.sim.engine = sim::Engine::Bullet;
+  return e;
 }
 
 RunState RunStore::state() const {
@@ -488,6 +499,8 @@ int RunStore::physicsRevision() const {
 std::string RunStore::physicsNotice() const {
   const int stored = physicsRevision();
   if (stored == sim::kPhysicsRevision) return {};
+  // Revision 2 is what the "bullet" engine still computes, bit for bit.
+  if (stored == kLastBulletRevision && experiment().sim.engine == sim::Engine::Bullet) return {};
   return impl_->file.string() + ": computed with physics revision " + std::to_string(stored) +
          "; this build simulates revision " + std::to_string(sim::kPhysicsRevision) +
          ", so generations computed now (resuming) and replays of its robots will not match what the "

@@ -185,6 +185,19 @@ TEST(RunStore, RecordsThePhysicsRevisionAndNamesAMismatch) {
   EXPECT_NE(notice.find(file.string()), std::string::npos) << notice;
   EXPECT_NE(notice.find("revision 1"), std::string::npos) << notice;
   EXPECT_NE(notice.find("revision " + std::to_string(sim::kPhysicsRevision)), std::string::npos) << notice;
+  // Revision 2 (Bullet's world, before the engine was a setting): an experiment stored without an engine
+  // resumes on the "bullet" engine, which computes revision 2 exactly, so there is nothing to warn about.
+  Json old = toJson(smallExperiment());
+  old["sim"].erase("engine");
+  store.setMeta("experiment", old.dump());
+  store.setMeta("physics_revision", "2");
+  EXPECT_EQ(store.experiment().sim.engine, sim::Engine::Bullet);
+  EXPECT_EQ(store.physicsNotice(), "");
+  store.setMeta("physics_revision", "1");  // revision 1 cannot be reproduced
+  EXPECT_NE(store.physicsNotice().find("revision 1"), std::string::npos);
+  // A run of this revision whose experiment names no engine (a hand-written file) has the default.
+  store.setMeta("physics_revision", std::to_string(sim::kPhysicsRevision));
+  EXPECT_EQ(store.experiment().sim.engine, sim::Engine::Robot);
   store.setMeta("physics_revision", "two");
   try {
     (void)store.physicsRevision();

@@ -3,12 +3,11 @@
 #include <BulletCollision/CollisionDispatch/btBoxBoxDetector.h>
 #include <BulletCollision/CollisionShapes/btBoxShape.h>
 #include <LinearMath/btMatrix3x3.h>
-#include <x86intrin.h>
 
 #include <algorithm>
-#include <cfloat>
 #include <cmath>
-#include <cstdio>
+
+#include "bullet_math.hpp"
 
 // The engine's rows and iterations are SSE code; every x86-64 processor has SSE2.
 #if !defined(__SSE2__)
@@ -27,18 +26,6 @@ constexpr float kContactImpulseLimit = 1e10f;
 constexpr float kQuickTestMargin = 1e-5f;
 // Largest rotation per step (Bullet's ANGULAR_MOTION_THRESHOLD, a quarter turn of π/2).
 constexpr float kAngularMotionThreshold = 0.25f * SIMD_PI;
-
-btVector3 bt(const Eigen::Vector3d& v) {
-  return {static_cast<btScalar>(v.x()), static_cast<btScalar>(v.y()), static_cast<btScalar>(v.z())};
-}
-btTransform bt(const Eigen::Isometry3d& t) {
-  const Eigen::Matrix3d& r = t.linear();
-  btMatrix3x3 m(
-      static_cast<btScalar>(r(0, 0)), static_cast<btScalar>(r(0, 1)), static_cast<btScalar>(r(0, 2)),
-      static_cast<btScalar>(r(1, 0)), static_cast<btScalar>(r(1, 1)), static_cast<btScalar>(r(1, 2)),
-      static_cast<btScalar>(r(2, 0)), static_cast<btScalar>(r(2, 1)), static_cast<btScalar>(r(2, 2)));
-  return btTransform(m, bt(Eigen::Vector3d(t.translation())));
-}
 
 // Orthonormal tangents of a unit normal (Bullet's btPlaneSpace1).
 void planeSpace(const btVector3& n, btVector3& p, btVector3& q) {
@@ -160,10 +147,8 @@ inline float dot(Lane a, Lane b) {
   return hsum(_mm_mul_ps(a, b));
 }
 inline float dot4(Lane jla, Lane jaa, Lane jlb, Lane jab, const DeltaV& a, const DeltaV& b) {
-  const __m128 d = _mm_add_ps(_mm_add_ps(_mm_mul_ps(jla, a.lin), _mm_mul_ps(jaa, a.ang)),
-                              _mm_add_ps(_mm_mul_ps(jlb, b.lin), _mm_mul_ps(jab, b.ang)));
-  const __m128 pair = _mm_add_ps(d, _mm_movehl_ps(d, d));
-  return _mm_cvtss_f32(_mm_add_ss(pair, _mm_shuffle_ps(pair, pair, 0x55)));
+  return hsum(_mm_add_ps(_mm_add_ps(_mm_mul_ps(jla, a.lin), _mm_mul_ps(jaa, a.ang)),
+                         _mm_add_ps(_mm_mul_ps(jlb, b.lin), _mm_mul_ps(jab, b.ang))));
 }
 inline void addScaled(Lane& to, Lane dir, float s) {
   to = _mm_add_ps(to, _mm_mul_ps(dir, _mm_set1_ps(s)));
@@ -205,7 +190,7 @@ inline bool solve(Row& r, DeltaV* v, float rhs, float& applied) {
     addScaled(b.lin, r.mLinB, delta);
     addScaled(b.ang, r.mAngB, delta);
   }
-  return delta != 0;
+  return true;
 }
 
 template <bool kBounded>
@@ -255,7 +240,6 @@ struct Manifold {
 
 struct RobotEngine::Impl {
   EngineParams params;
-  std::vector<RayBox> statics;
 
   struct Body {
     btTransform pose = btTransform::getIdentity(), start = btTransform::getIdentity();
@@ -357,7 +341,7 @@ struct RobotEngine::Impl {
 
   Impl(const RobotModel& model, const std::vector<RayBox>& arena, const btTransform& startFrame,
        const EngineParams& p)
-      : params(p), statics(arena) {
+      : params(p) {
     const btVector3 g(0, 0, -p.gravity);
     for (const auto& mb : model.bodies) {
       Body b;
@@ -516,13 +500,6 @@ struct RobotEngine::Impl {
   }
 
   // ---- contacts --------------------------------------------------------------------------------------
-
-  const btTransform& poseB(const Manifold& m) const {
-    static const btTransform identity = btTransform::getIdentity();
-    return m.other >= 0
-               ? bodies[static_cast<std::size_t>(boxes[static_cast<std::size_t>(m.other)]->body)].pose
-               : identity;
-  }
 
   // Adds a point found this step (normal on B, point on B, signed distance), matched to a point the pair
   // already has by its position on the robot box, as a Bullet manifold does: a match keeps its impulse.
@@ -837,8 +814,9 @@ struct RobotEngine::Impl {
 
   // Per-step body state in SSE form for building rows.
   struct alignas(16) BodyLanes {
-    Lane pos, v, vExt, w, wExt;  // centre of mass; velocities without and with this step's external impulses
-    Lane inv0, inv1, inv2;       // columns of the world inverse inertia
+    Lane pos, vExt, w, wExt;  // centre of mass; linear velocity with, angular without and with this step's
+                              // external impulses
+    Lane inv0, inv1, inv2;    // columns of the world inverse inertia
     float invMass = 0;
   };
   std::vector<BodyLanes> bodyLanes;
@@ -849,7 +827,6 @@ struct RobotEngine::Impl {
       const Body& b = bodies[i];
       BodyLanes& l = bodyLanes[i];
       l.pos = lane(b.pose.getOrigin());
-      l.v = lane(b.v);
       l.vExt = lane(b.v + b.extLin);
       l.w = lane(b.w);
       l.wExt = lane(b.w + b.extAng);

@@ -1,7 +1,7 @@
-// The Bullet world behind Simulation. Layout of one step (stepPhysics):
-//   servo commands -> btDiscreteDynamicsWorld::stepSimulation (one fixed step) -> sensors -> divergence
-//   check.
-// Design choices (measured, see docs/performance-sim.md):
+// Simulation: the robot model, sensors, servos and divergence checks over one of two engines
+// (SimConfig::engine): ReCoLab's RobotEngine (robot_engine.hpp, the default) or the Bullet world built here.
+// Layout of one step (stepPhysics): servo commands -> the engine's step -> divergence check; the sensors
+// are computed when next read. Design choices of the Bullet world (measured, see docs/performance-sim.md):
 // - one btRigidBody per group of rigidly connected links (btCompoundShape of boxes, no dynamic AABB tree:
 //   the tree's traversal allocates a stack on every query and our compounds have few children);
 // - hinges are btHingeConstraints, servos their angular motors;
@@ -10,7 +10,7 @@
 // - the floor is a plane met by our own box-corner contacts (floor_contact.hpp), walls and obstacles are
 //   static boxes;
 // - IR and light rays are exact slab tests against the same boxes (raycast.hpp), not Bullet ray queries.
-// No Bullet type leaves this file.
+// No Bullet type leaves core/src/sim.
 
 #include "recolab/sim/simulation.hpp"
 
@@ -21,6 +21,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "bullet_math.hpp"
 #include "floor_contact.hpp"
 #include "raycast.hpp"
 #include "recolab/body/parts.hpp"
@@ -34,6 +35,7 @@ namespace recolab::sim {
 
 namespace {
 
+using detail::bt;
 using detail::RobotModel;
 using Eigen::Isometry3d;
 using Eigen::Vector3d;
@@ -55,18 +57,6 @@ constexpr double kLightCutoffDeg = 42.0;
 constexpr double kRobotFriction = 1.0;
 // Collision pools sized for one small robot (Bullet's defaults of 4096 cost megabytes per Simulation).
 constexpr int kPoolSize = 256;
-
-btVector3 bt(const Vector3d& v) {
-  return {static_cast<btScalar>(v.x()), static_cast<btScalar>(v.y()), static_cast<btScalar>(v.z())};
-}
-btTransform bt(const Isometry3d& t) {
-  const Eigen::Matrix3d& r = t.linear();
-  btMatrix3x3 m(
-      static_cast<btScalar>(r(0, 0)), static_cast<btScalar>(r(0, 1)), static_cast<btScalar>(r(0, 2)),
-      static_cast<btScalar>(r(1, 0)), static_cast<btScalar>(r(1, 1)), static_cast<btScalar>(r(1, 2)),
-      static_cast<btScalar>(r(2, 0)), static_cast<btScalar>(r(2, 1)), static_cast<btScalar>(r(2, 2)));
-  return btTransform(m, bt(Vector3d(t.translation())));
-}
 
 Isometry3d eigen(const btTransform& t) {
   Isometry3d out = Isometry3d::Identity();

@@ -71,6 +71,8 @@ constexpr Annotation kAnnotations[] = {
     {"/sim/seconds", "Evaluation length", "s", "> 0"},
     {"/sim/gravity", "Gravity", "m/s²", ""},
     {"/sim/solverIterations", "Solver iterations", "", "≥ 1"},
+    {"/sim/jointIterations", "Hinge passes per iteration", "", "1-100"},
+    {"/sim/holdSteps", "Hold steps before the brain acts", "", "0-1000"},
     {"/sim/startHeight", "Start height", "m", "≥ 0"},
     {"/sim/maxLinearVelocity", "Divergence: max speed", "m/s", "> 0"},
     {"/sim/maxAngularVelocity", "Divergence: max angular speed", "rad/s", "> 0"},

@@ -1,13 +1,17 @@
 // recolab-cli simulate: one evaluation of a robot file in an arena; final pose, distance, validity,
 // optionally the trajectory as CSV.
 
+#include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <fstream>
 #include <iostream>
 
 #include "cli.hpp"
 #include "recolab/arena/arena.hpp"
+#include "recolab/body/geometry.hpp"
 #include "recolab/common/error.hpp"
 #include "recolab/common/paths.hpp"
 #include "recolab/robot/robot.hpp"
@@ -20,10 +24,64 @@ Json poseJson(const sim::CorePose& p) {
   return {{"x", p.x}, {"y", p.y}, {"z", p.z}, {"yaw", p.yaw}};
 }
 
+// Where each part's root body sits (RoboGen's Model::getRootPosition: the first box of its first link, the
+// core or brick centre or the parent-side slot plate), in world coordinates, from the link poses.
+std::vector<Eigen::Vector3d> partRoots(const body::Assembly& assembly, const std::vector<sim::LinkPose>& links) {
+  std::vector<Eigen::Vector3d> out;
+  std::size_t link = 0;
+  for (const auto& p : assembly.parts) {
+    const sim::LinkPose& l = links.at(link);
+    const Eigen::Quaterniond q(l.qw, l.qx, l.qy, l.qz);
+    out.push_back(Eigen::Vector3d(l.px, l.py, l.pz) + q * p.geometry.links.at(0).boxes.at(0).center);
+    link += p.geometry.links.size();
+  }
+  return out;
+}
+
+// RoboGen's racing fitness (scenario/RacingScenario.cpp): the smallest horizontal distance of any part's
+// root from the start position.
+double racing(const std::vector<Eigen::Vector3d>& roots, const sim::CorePose& start) {
+  double best = std::numeric_limits<double>::infinity();
+  for (const auto& r : roots) best = std::min(best, std::hypot(r.x() - start.x, r.y() - start.y));
+  return best;
+}
+
+// The robot at t = 0 in the form of RoboGen's fidelity trace (P: part roots with their attitude as x y z w;
+// J: every motor's hinge anchor and axis), so the two can be compared line by line.
+void writeGeometry(const std::string& file, const robot::Robot& robot, const sim::Simulation& simulation) {
+  const body::Assembly assembly = body::assemble(robot.body);
+  std::vector<sim::LinkPose> links;
+  simulation.linkPoses(links);
+  std::ofstream out(file);
+  if (!out) throw Error(file + ": cannot open for writing");
+  char buf[256];
+  const auto roots = partRoots(assembly, links);
+  std::size_t link = 0;
+  int motor = 0;
+  for (std::size_t i = 0; i < assembly.parts.size(); ++i) {
+    const auto& p = assembly.parts[i];
+    const sim::LinkPose& l = links.at(link);
+    std::snprintf(buf, sizeof buf, "P %s %.6f %.6f %.6f %.6f %.6f %.6f %.6f\n", p.node->id.c_str(), roots[i].x(),
+                  roots[i].y(), roots[i].z(), l.qx, l.qy, l.qz, l.qw);
+    out << buf;
+    if (p.node->type == body::PartType::ActiveHinge) {
+      const Eigen::Quaterniond q(l.qw, l.qx, l.qy, l.qz);
+      const Eigen::Vector3d anchor = Eigen::Vector3d(l.px, l.py, l.pz) + q * p.geometry.jointPivot;
+      const Eigen::Vector3d axis = q * p.geometry.jointAxis;
+      std::snprintf(buf, sizeof buf, "J %d %s %.6f %.6f %.6f %.6f %.6f %.6f\n", motor++, p.node->id.c_str(),
+                    anchor.x(), anchor.y(), anchor.z(), axis.x(), axis.y(), axis.z());
+      out << buf;
+    }
+    link += p.geometry.links.size();
+  }
+  if (!out) throw Error(file + ": write failed");
+}
+
 void writeTrajectory(const std::string& file, const sim::Recording& rec, int inputs, int outputs) {
   std::ofstream out(file);
   if (!out) throw Error(file + ": cannot open for writing");
   out << "t,x,y,z,yaw";
+  for (int i = 0; i < outputs; ++i) out << ",a" << i;
   for (int i = 0; i < inputs; ++i) out << ",in" << i;
   for (int i = 0; i < outputs; ++i) out << ",out" << i;
   out << "\n";
@@ -39,6 +97,7 @@ void writeTrajectory(const std::string& file, const sim::Recording& rec, int inp
     put(s.core.y);
     put(s.core.z);
     put(s.core.yaw);
+    for (double v : s.joints) put(v);
     for (double v : s.inputs) put(v);
     for (double v : s.outputs) put(v);
     out << "\n";
@@ -51,13 +110,16 @@ int runSimulate(Args& args) {
   const double seconds = args.number("--seconds", 8.0);
   const long long seed = args.integer("--seed", 1);
   const auto trajectory = args.option("--trajectory");
+  const auto geometry = args.option("--geometry");
   const bool json = args.flag("--json");
   const sim::Engine engine = engineOption(args);
+  const long long iterations = args.integer("--iterations", sim::SimConfig{}.solverIterations);
   const auto pos = args.positionals();
   args.finish();
   if (pos.size() != 1) throw UsageError("expected one robot file");
   if (!(seconds > 0)) throw UsageError("--seconds: must be positive");
   if (seed < 0) throw UsageError("--seed: must not be negative");
+  if (iterations < 1 || iterations > 100000) throw UsageError("--iterations: must be in [1, 100000]");
 
   const robot::Robot robot = robot::loadRobot(pos[0]);
   const auto arenaFile = resolveData(arenaName, "arenas", ".json");
@@ -65,11 +127,21 @@ int runSimulate(Args& args) {
   sim::SimConfig config;
   config.seconds = seconds;
   config.engine = engine;
+  config.solverIterations = static_cast<int>(iterations);
+  if (geometry) {
+    // The robot as placed, before any physics step.
+    sim::SimConfig still = config;
+    still.holdSteps = 0;
+    writeGeometry(*geometry, robot, sim::Simulation(robot, arena, still));
+  }
   sim::Simulation simulation(robot, arena, config);
   sim::EvaluateOptions options;
   options.seed = static_cast<std::uint64_t>(seed);
   options.recordSamples = true;
   const sim::EvaluationOutcome o = sim::runEpisode(simulation, robot.brain, options);
+  std::vector<sim::LinkPose> finalLinks;
+  simulation.linkPoses(finalLinks);
+  const double racingFitness = racing(partRoots(body::assemble(robot.body), finalLinks), o.start);
 
   const double distance = std::hypot(o.end.x - o.start.x, o.end.y - o.start.y);
   double path = 0.0;
@@ -91,6 +163,7 @@ int runSimulate(Args& args) {
            {"end", poseJson(o.end)},
            {"distance", distance},
            {"pathLength", path},
+           {"racing", racingFitness},
            {"bodies", simulation.bodyCount()},
            {"motors", simulation.motorCount()},
            {"inputs", simulation.inputCount()}};
@@ -104,6 +177,7 @@ int runSimulate(Args& args) {
   std::printf("final core position: x=%.4f y=%.4f z=%.4f m, yaw=%.2f deg\n", o.end.x, o.end.y, o.end.z,
               o.end.yaw * 180.0 / M_PI);
   std::printf("distance from start: %.4f m (path length %.4f m)\n", distance, path);
+  std::printf("racing (RoboGen's fitness, nearest part to the start): %.4f m\n", racingFitness);
   std::printf("valid: %s\n", o.valid ? "yes" : ("no: " + o.invalidReason).c_str());
   if (trajectory) std::printf("trajectory: %s (%zu rows)\n", trajectory->c_str(), o.recording.samples.size());
   return 0;
@@ -112,16 +186,21 @@ int runSimulate(Args& args) {
 const bool registered = registerCommand(
     {"simulate", "simulate one robot in an arena and report where it went",
      "usage: recolab-cli simulate ROBOT.json [--arena ARENA] [--seconds S] [--seed N] [--trajectory "
-     "FILE.csv] [--engine E] [--json]\n\n"
+     "FILE.csv] [--geometry FILE] [--iterations N] [--engine E] [--json]\n\n"
      "Loads ROBOT.json (ReCoLab or RoboGen format), places it at the arena's start pose resting on the "
      "floor,\n"
      "runs its brain for S simulated seconds (default 8) and prints the final core position, the distance\n"
-     "from the start (the chapter 3 fitness) and whether the simulation stayed valid.\n\n"
+     "from the start (the chapter 3 fitness), RoboGen's racing fitness (the smallest distance of any part's\n"
+     "root from the start) and whether the simulation stayed valid.\n\n"
      "  --arena ARENA        a shipped arena name (open, thesis-obstacles, maze) or a JSON file; default "
      "open\n"
      "  --seconds S          evaluation length in simulated seconds (default 8)\n"
      "  --seed N             seed of the sensor/motor noise stream (default 1)\n"
-     "  --trajectory FILE    write one CSV row per control step: t,x,y,z,yaw,in0..,out0..\n"
+     "  --trajectory FILE    write one CSV row per control step: t,x,y,z,yaw,a0..,in0..,out0.. (a: motor\n"
+     "                       hinge angles, rad)\n"
+     "  --geometry FILE      write the robot at t = 0 as RoboGen's fidelity trace does: P lines (every part's\n"
+     "                       root position and attitude x y z w), J lines (every motor's hinge anchor and axis)\n"
+     "  --iterations N       solver iterations per physics step (default: the simulator's)\n"
      "  --json               print one JSON object instead of text\n" +
          std::string(kEngineHelp),
      runSimulate});

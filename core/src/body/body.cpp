@@ -177,14 +177,32 @@ IoLayout ioLayout(const Body& body) {
   return io;
 }
 
+std::string_view bodyModelName(BodyModel m) {
+  return m == BodyModel::Recolab3 ? "recolab-r3" : "robogen";
+}
+
+std::optional<BodyModel> bodyModelFromName(std::string_view name) {
+  if (name == "robogen") return BodyModel::Robogen;
+  if (name == "recolab-r3") return BodyModel::Recolab3;
+  return std::nullopt;
+}
+
 Json toJson(const Body& body) {
-  return nodeToJson(body.root, true);
+  Json j = nodeToJson(body.root, true);
+  if (body.model != BodyModel::Robogen) j["model"] = std::string(bodyModelName(body.model));
+  return j;
 }
 
 Body bodyFromJson(const JsonCursor& cursor) {
   std::set<std::string> ids;
   Body b;
   b.root = nodeFromJson(cursor, true, ids);
+  if (auto mc = cursor.optional("model")) {
+    const std::string name = mc->getString();
+    auto m = bodyModelFromName(name);
+    if (!m) mc->fail("unknown body model '" + name + "' (expected robogen or recolab-r3)");
+    b.model = *m;
+  }
   return b;
 }
 

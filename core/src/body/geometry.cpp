@@ -1,26 +1,34 @@
-// Geometry of parts and assembled bodies, built from the dims table in parts.hpp.
+// Geometry of parts and assembled bodies. Bodies of the Robogen model (the default) are built as RoboGen
+// builds them (lis-epfl/robogen 8b710b9: src/model/components/*Model.cpp for the parts,
+// src/utils/RobogenUtils.cpp `connect` and src/PartList.h ENFORCE_PLANAR for the assembly); bodies of the
+// Recolab3 model keep the build of physics revisions 1-3 (geometry_recolab3.cpp).
 //
-// Layout chosen for each part (part frame: origin at the centre of the face touching the parent, +x away
-// from the parent, +z up; the core's frame is at its centre). t = slot plate thickness (1.5 mm),
-// w = slot plate edge (34 mm).
-// - Core: one 41 x 41 x 35.5 mm box centred at the origin; child slots 0..3 on the faces +x, +y, -x, -y
-//   (slot i is the +x slot turned by i quarter turns about +z).
-// - Fixed brick: the same box with its parent face at x = 0 (centre at x = 20.5 mm); slots 0: +x face,
-//   1: +y face, 2: -y face.
-// - Active hinge: link 0 = parent slot plate (x in [0, t]) + frame 20.5 x 36 x 13 mm (x in [t, t+20.5]);
-//   pivot at the far end of the frame, axis +y; link 1 = servo 27.5 x 36.5 x 16.25 mm + child slot plate.
-//   Child slot at x = 2t + 48 mm = 51 mm.
-// - Passive hinge: link 0 = slot plate + leaf 20.5 x 20 x 2 mm; pivot at the end of the leaf, axis +y;
-//   link 1 = second leaf + child slot plate. Child slot at x = 2t + 41 mm = 44 mm.
-// - Parametric joint (one link, no joint): slot plate, then a knuckle cube of edge 2r (r = bar radius,
-//   5 mm) centred at k = (t + r, 0, 0), then the bar (boxed cylinder, length L from param 0 in
-//   [0.02, 0.10] m) starting at k and turned by the tilt (param 1 in [-90, 90] deg) about +y
-//   (right-handed: positive tilt points the bar down), then a child slot plate; the child slot is at
-//   k + R_y(tilt) (L + t, 0, 0). Starting the bar at the (untilted) knuckle keeps a fully tilted bar
-//   outside the parent.
-// - Light sensor: boxed cylinder r 4 mm, h 6 mm along +x; IR sensor: box 5.5 x 23.3 x 23 mm. Both look
-//   along +x of the part frame; the sensor frame sits on the outer face.
-// Masses come from the dims table and are split over the boxes as listed.
+// Part frame (every part but the root core): origin at the point where the part touches its parent (its
+// slot-0 point), +x pointing away from the parent, +y along the slot's reference direction (RoboGen's
+// "slot orientation" vector). The core's frame is at its centre, +z up. Dimensions (mm; t = 1.5 slot
+// plate, see parts.hpp dims):
+// - Core / fixed brick: 41 x 41 x 35.5 box. Slot points 19 mm from the centre along each face normal.
+//   Reference direction +y on the +-x faces, +z on the +-y faces. A brick's centre is at x = 19 (plus a
+//   3 mm gap when its parent is the core or a brick).
+// - Active hinge: slot plate at x = 0.75, frame 20.5 x 36 x 13 at x = 11.75 (y = 0.5), servo
+//   27.5 x 36.5 x 16.25 at x = 23.25 (y = 0.5), slot plate at x = 37.75; hinge at x = 15.5 about +y;
+//   child slot at x = 38.5. Link 0 = plate + frame, link 1 = servo + plate.
+// - Passive hinge: plate at 0.75, leaves 20.5 x 2 x 20 at 11.75 and 28.25, plate at 39.25; hinge at
+//   x = 20 about +z; child slot at 40.
+// - Parametric joint (length L, tilt a): plate at 0.75, fixed bar 6 x 20 x 10 at 4.5, cylinder r 5 x 20
+//   (boxed 10 x 20 x 10) at 7.5, bar (L + 5) x 20 x 10 turned by a about +y from the cylinder centre,
+//   then a plate; positive tilt points the bar down. One link.
+// - Light sensor: plate, platform 2 x 16 x 16 at 2.5, cylinder r 4 x 6 along x (boxed) at 6.5;
+//   IR sensor: plate, platform 5.5 x 23.3 x 23 at 4.25. Both read at x = 6.75, looking along +x.
+// Cylinders are boxes of the same extent and mass (ReCoLab simulates boxes only).
+//
+// Assembly (RoboGen's connect): a child's frame is its parent's slot frame (x = outward face normal,
+// y = reference direction) turned by -k quarter turns about x, i.e. k quarter turns about the axis
+// pointing into the parent, where k is the child's orientation after RoboGen's planar rule: a fixed
+// brick always takes the turn that keeps it level with the core (its own orientation is ignored), a
+// parametric joint the turn that keeps its bar bending in the plane, other parts their own orientation.
+// The rule needs each part's orientation relative to the core (RoboGen's orientationToRoot), tracked
+// down the tree.
 
 #include "recolab/body/geometry.hpp"
 
@@ -28,6 +36,8 @@
 #include <array>
 #include <cmath>
 #include <numbers>
+
+#include "geometry_detail.hpp"
 
 namespace recolab::body {
 
@@ -43,8 +53,14 @@ constexpr double kDegToRad = std::numbers::pi / 180.0;
 // Cross-product axes shorter than this come from (nearly) parallel edges and carry no information.
 constexpr double kParallelEps = 1e-9;
 
-Box box(const Vector3d& center, const Vector3d& size, double mass,
-        const Matrix3d& axes = Matrix3d::Identity()) {
+// RoboGen's faces of a core or brick (CoreComponentModel's slot enum under ENFORCE_PLANAR).
+enum class Face { Left = 0, Right = 1, Front = 2, Back = 3 };
+// ReCoLab's child slots in RoboGen faces. Core slots 0..3 point +x, +y, -x, -y; brick slots 0..2 point
+// away from the parent (+x), +y and -y of the brick.
+constexpr std::array<Face, 4> kCoreSlotFaces{Face::Right, Face::Back, Face::Left, Face::Front};
+constexpr std::array<Face, 3> kBrickSlotFaces{Face::Right, Face::Back, Face::Front};
+
+Box box(const Vector3d& center, const Vector3d& size, double mass, const Matrix3d& axes = Matrix3d::Identity()) {
   Box b;
   b.center = center;
   b.halfExtents = 0.5 * size;
@@ -53,73 +69,85 @@ Box box(const Vector3d& center, const Vector3d& size, double mass,
   return b;
 }
 
-Isometry3d frame(const Vector3d& origin, double yawRad) {
-  Isometry3d f = Isometry3d::Identity();
-  f.translate(origin);
-  f.rotate(Eigen::AngleAxisd(yawRad, Vector3d::UnitZ()));
-  return f;
-}
-
 Vector3d slotPlateSize() {
   return {kSlotThickness, kSlotWidth, kSlotWidth};
 }
 
-PartGeometry coreGeometry() {
+// A slot frame at `origin` with +x along the outward normal `n` and +y along the reference direction `ref`.
+Isometry3d slotFrame(const Vector3d& origin, const Vector3d& n, const Vector3d& ref) {
+  Isometry3d f = Isometry3d::Identity();
+  f.linear().col(0) = n;
+  f.linear().col(1) = ref;
+  f.linear().col(2) = n.cross(ref);
+  f.translation() = origin;
+  return f;
+}
+
+// Outward normal and reference direction of a RoboGen brick face, in the brick's centre frame.
+std::pair<Vector3d, Vector3d> faceAxes(Face f) {
+  switch (f) {
+    case Face::Left:
+      return {-Vector3d::UnitX(), Vector3d::UnitY()};
+    case Face::Right:
+      return {Vector3d::UnitX(), Vector3d::UnitY()};
+    case Face::Front:
+      return {-Vector3d::UnitY(), Vector3d::UnitZ()};
+    case Face::Back:
+      return {Vector3d::UnitY(), Vector3d::UnitZ()};
+  }
+  return {Vector3d::UnitX(), Vector3d::UnitY()};
+}
+
+// A core or brick whose centre is at `centre` of the part frame, with child slots on `faces`.
+template <std::size_t N>
+PartGeometry brickLike(const Vector3d& centre, double mass, const std::array<Face, N>& faces) {
   PartGeometry g;
-  g.links.push_back({{box(Vector3d::Zero(), {kBrickSize, kBrickSize, kBrickHeight}, kCoreMass)}});
-  for (int i = 0; i < 4; ++i) {
-    const double yaw = i * kQuarterTurn;
-    g.childSlots.push_back(
-        frame(Eigen::AngleAxisd(yaw, Vector3d::UnitZ()) * Vector3d(kBrickSize / 2, 0, 0), yaw));
+  g.links.push_back({{box(centre, {kBrickSize, kBrickSize, kBrickHeight}, mass)}});
+  for (Face f : faces) {
+    const auto [n, ref] = faceAxes(f);
+    g.childSlots.push_back(slotFrame(centre + kBrickSlotDepth * n, n, ref));
     g.childSlotLink.push_back(0);
   }
   return g;
 }
 
-PartGeometry brickGeometry() {
-  PartGeometry g;
-  const double h = kBrickSize / 2;
-  g.links.push_back({{box({h, 0, 0}, {kBrickSize, kBrickSize, kBrickHeight}, kBrickMass)}});
-  g.childSlots = {frame({kBrickSize, 0, 0}, 0.0), frame({h, h, 0}, kQuarterTurn),
-                  frame({h, -h, 0}, -kQuarterTurn)};
-  g.childSlotLink = {0, 0, 0};
-  return g;
-}
-
 PartGeometry activeHingeGeometry() {
-  PartGeometry g;
   const double t = kSlotThickness;
-  const double pivot = t + kFrameLength;
-  const double end = pivot + kServoLength + t;
-  g.links.push_back(
-      {{box({t / 2, 0, 0}, slotPlateSize(), kHingeSlotMass),
-        box({t + kFrameLength / 2, 0, 0}, {kFrameLength, kFrameWidth, kFrameHeight}, kFrameMass)}});
-  g.links.push_back(
-      {{box({pivot + kServoLength / 2, 0, 0}, {kServoLength, kServoWidth, kServoHeight}, kServoMass),
-        box({end - t / 2, 0, 0}, slotPlateSize(), kHingeSlotMass)}});
+  const double root = t / 2;  // the parent-side plate's centre
+  const double frame = root + t / 2 + kFrameLength / 2;
+  const double servo = frame + (kFrameRotationOffset - kFrameLength / 2) + kServoRotationOffset - kServoLength / 2;
+  const double tail = servo + kServoLength / 2 + t / 2;
+  PartGeometry g;
+  g.links.push_back({{box({root, 0, 0}, slotPlateSize(), kHingeSlotMass),
+                      box({frame, kServoPositionOffset, 0}, {kFrameLength, kFrameWidth, kFrameHeight}, kFrameMass)}});
+  g.links.push_back({{box({servo, kServoPositionOffset, 0}, {kServoLength, kServoWidth, kServoHeight}, kServoMass),
+                      box({tail, 0, 0}, slotPlateSize(), kHingeSlotMass)}});
   g.hasJoint = true;
-  g.jointPivot = {pivot, 0, 0};
+  g.jointPivot = {root + t / 2 + kFrameRotationOffset, 0, 0};
   g.jointAxis = Vector3d::UnitY();
-  g.childSlots = {frame({end, 0, 0}, 0.0)};
+  g.childSlots = {slotFrame({tail + t / 2, 0, 0}, Vector3d::UnitX(), Vector3d::UnitY())};
   g.childSlotLink = {1};
   return g;
 }
 
 PartGeometry passiveHingeGeometry() {
-  PartGeometry g;
   const double t = kSlotThickness;
   const double l = kPassiveLeafLength;
-  const Vector3d leaf{l, kPassiveLeafWidth, kPassiveLeafThickness};
-  const double pivot = t + l;
-  const double end = pivot + l + t;
-  g.links.push_back({{box({t / 2, 0, 0}, slotPlateSize(), kHingeSlotMass),
-                      box({t + l / 2, 0, 0}, leaf, kPassiveLeafMass)}});
-  g.links.push_back({{box({pivot + l / 2, 0, 0}, leaf, kPassiveLeafMass),
-                      box({end - t / 2, 0, 0}, slotPlateSize(), kHingeSlotMass)}});
+  const Vector3d leaf{l, kPassiveLeafThickness, kPassiveLeafHeight};
+  const double root = t / 2;
+  const double leafA = root + t / 2 + l / 2;
+  const double toAxis = l / 2 - (l - kPassiveRotationOffset);  // leaf centre to hinge axis
+  const double leafB = leafA + 2 * toAxis;
+  const double tail = leafB + l / 2 + t / 2;
+  PartGeometry g;
+  g.links.push_back(
+      {{box({root, 0, 0}, slotPlateSize(), kHingeSlotMass), box({leafA, 0, 0}, leaf, kPassiveLeafMass)}});
+  g.links.push_back(
+      {{box({leafB, 0, 0}, leaf, kPassiveLeafMass), box({tail, 0, 0}, slotPlateSize(), kHingeSlotMass)}});
   g.hasJoint = true;
-  g.jointPivot = {pivot, 0, 0};
-  g.jointAxis = Vector3d::UnitY();
-  g.childSlots = {frame({end, 0, 0}, 0.0)};
+  g.jointPivot = {leafA + toAxis, 0, 0};
+  g.jointAxis = Vector3d::UnitZ();
+  g.childSlots = {slotFrame({tail + t / 2, 0, 0}, Vector3d::UnitX(), Vector3d::UnitY())};
   g.childSlotLink = {1};
   return g;
 }
@@ -127,33 +155,115 @@ PartGeometry passiveHingeGeometry() {
 PartGeometry parametricGeometry(std::span<const double> params) {
   const BarParams bp = barParams(params);
   const double t = kSlotThickness;
-  const double r = kBarRadius;
+  const double root = t / 2;
+  const Vector3d fixedBar{root + t / 2 + kBarFixedLength / 2, 0, 0};
+  const Vector3d cylinder = fixedBar + Vector3d(kBarFixedLength / 2, 0, 0);
+  const double barLength = bp.length + kBarRadius;  // RoboGen lengthens the bar by the cylinder radius
   const Matrix3d rot = Eigen::AngleAxisd(bp.tiltRad, Vector3d::UnitY()).toRotationMatrix();
-  const Vector3d knuckle{t + r, 0, 0};
+  const Vector3d bar = cylinder + rot * Vector3d(barLength / 2, 0, 0);
+  const Vector3d tail = bar + rot * Vector3d(barLength / 2 + t / 2, 0, 0);
   PartGeometry g;
   Link link;
-  link.boxes.push_back(box({t / 2, 0, 0}, slotPlateSize(), kBarSlotMass));
-  link.boxes.push_back(box(knuckle, {2 * r, 2 * r, 2 * r},
-                           kBarMassPerMetre * 2 * r));  // not tilted: stays clear of the parent
-  link.boxes.push_back(box(knuckle + rot * Vector3d(bp.length / 2, 0, 0), {bp.length, 2 * r, 2 * r},
-                           kBarMassPerMetre * bp.length, rot));
+  link.boxes.push_back(box({root, 0, 0}, slotPlateSize(), kBarSlotMass));
   link.boxes.push_back(
-      box(knuckle + rot * Vector3d(bp.length + t / 2, 0, 0), slotPlateSize(), kBarSlotMass, rot));
+      box(fixedBar, {kBarFixedLength, kBarWidth, kBarThickness}, kBarMassPerMetre * kBarFixedLength));
+  // Only half of the cylinder stands out of the bars, so RoboGen weighs it as one radius of bar.
+  link.boxes.push_back(box(cylinder, {2 * kBarRadius, kBarWidth, 2 * kBarRadius}, kBarMassPerMetre * kBarRadius));
+  link.boxes.push_back(box(bar, {barLength, kBarWidth, kBarThickness}, kBarMassPerMetre * barLength, rot));
+  link.boxes.push_back(box(tail, slotPlateSize(), kBarSlotMass, rot));
   g.links.push_back(std::move(link));
   Isometry3d slot = Isometry3d::Identity();
-  slot.translate(knuckle + rot * Vector3d(bp.length + t, 0, 0));
-  slot.rotate(rot);
+  slot.linear() = rot;
+  slot.translation() = tail + rot * Vector3d(t / 2, 0, 0);
   g.childSlots = {slot};
   g.childSlotLink = {0};
   return g;
 }
 
-PartGeometry sensorGeometry(const Vector3d& size, double mass) {
+PartGeometry lightSensorGeometry() {
+  const double t = kSlotThickness;
+  const double m = kLightSensorMass / 3;
   PartGeometry g;
-  g.links.push_back({{box({size.x() / 2, 0, 0}, size, mass)}});
+  g.links.push_back(
+      {{box({t / 2, 0, 0}, slotPlateSize(), m),
+        box({t + kLightPlatformThickness / 2, 0, 0},
+            {kLightPlatformThickness, kLightPlatformWidth, kLightPlatformWidth}, m),
+        box({t + kLightPlatformThickness + kLightSensorHeight / 2, 0, 0},
+            {kLightSensorHeight, 2 * kLightSensorRadius, 2 * kLightSensorRadius}, m)}});
   g.sensorFrame = Isometry3d::Identity();
-  g.sensorFrame.translate(Vector3d(size.x(), 0, 0));
+  g.sensorFrame.translate(Vector3d(t / 2 + kSensorDisplacement, 0, 0));
   return g;
+}
+
+PartGeometry irSensorGeometry() {
+  const double t = kSlotThickness;
+  const double m = kIrSensorMass / 2;
+  PartGeometry g;
+  g.links.push_back({{box({t / 2, 0, 0}, slotPlateSize(), m),
+                      box({t + kIrSensorX / 2, 0, 0}, {kIrSensorX, kIrSensorY, kIrSensorZ}, m)}});
+  g.sensorFrame = Isometry3d::Identity();
+  g.sensorFrame.translate(Vector3d(t / 2 + kSensorDisplacement, 0, 0));
+  return g;
+}
+
+PartGeometry robogenPartGeometry(PartType type, std::span<const double> params) {
+  switch (type) {
+    case PartType::Core:
+      return brickLike(Vector3d::Zero(), kCoreMass, kCoreSlotFaces);
+    case PartType::FixedBrick:
+      return brickLike(Vector3d(kBrickSlotDepth, 0, 0), kBrickMass, kBrickSlotFaces);
+    case PartType::ParametricJoint:
+      return parametricGeometry(params);
+    case PartType::ActiveHinge:
+      return activeHingeGeometry();
+    case PartType::PassiveHinge:
+      return passiveHingeGeometry();
+    case PartType::LightSensor:
+      return lightSensorGeometry();
+    case PartType::IrSensor:
+      return irSensorGeometry();
+  }
+  return brickLike(Vector3d::Zero(), kCoreMass, kCoreSlotFaces);  // unreachable for valid enum values
+}
+
+int mod4(int v) {
+  return ((v % 4) + 4) % 4;
+}
+
+bool brickLikeType(PartType t) {
+  return t == PartType::Core || t == PartType::FixedBrick;
+}
+
+// RoboGen's face for child slot `slot` of a core or brick.
+Face robogenFace(PartType type, int slot) {
+  return type == PartType::Core ? kCoreSlotFaces[static_cast<std::size_t>(slot)]
+                                : kBrickSlotFaces[static_cast<std::size_t>(slot)];
+}
+
+// The planar rule (RoboGen's connect under ENFORCE_PLANAR): the orientation a child is actually turned
+// by, and its orientation relative to the core, from its parent's.
+struct PlanarTurn {
+  int turn = 0;    ///< quarter turns applied at the slot
+  int toRoot = 0;  ///< the child's orientation relative to the core
+};
+PlanarTurn planarTurn(PartType parentType, int parentToRoot, int slot, PartType childType, int orientation) {
+  int parent = parentToRoot;
+  if (brickLikeType(parentType)) {
+    switch (robogenFace(parentType, slot)) {
+      case Face::Left:
+        parent = mod4(parentToRoot + 2);
+        break;
+      case Face::Right:
+        break;
+      case Face::Front:
+      case Face::Back:
+        parent = mod4(parentToRoot + 3);
+        break;
+    }
+  }
+  if (childType == PartType::FixedBrick) return {mod4(-parent), 0};
+  if (childType == PartType::ParametricJoint) return {mod4(1 - parent), 1};
+  return {orientation, mod4(orientation + parent)};
 }
 
 // Bounding sphere of an oriented box.
@@ -171,30 +281,40 @@ std::array<Vector3d, 8> corners(const OrientedBox& b) {
   return c;
 }
 
-void assembleInto(const BodyNode& node, const Isometry3d& pose, int parentIndex, int parentLink,
-                  std::vector<PlacedPart>& out) {
+// Frame of `child` in its parent's part frame.
+Isometry3d childPose(BodyModel model, const PlacedPart& parent, const BodyNode& child, int turn) {
+  const PartGeometry& g = parent.geometry;
+  if (model == BodyModel::Recolab3) return detail::recolab3ChildFrame(g, child.parentSlot, child.orientation);
+  Isometry3d f = g.childSlots.at(static_cast<std::size_t>(child.parentSlot));
+  if (brickLikeType(parent.node->type) && child.type == PartType::FixedBrick)
+    f.translate(Vector3d(kBrickBrickGap, 0, 0));
+  f.rotate(Eigen::AngleAxisd(-turn * kQuarterTurn, Vector3d::UnitX()));
+  return f;
+}
+
+void assembleInto(BodyModel model, const BodyNode& node, const Isometry3d& pose, int parentIndex, int parentLink,
+                  int toRoot, std::vector<PlacedPart>& out) {
   PlacedPart p;
   p.node = &node;
   p.index = static_cast<int>(out.size());
   p.parentIndex = parentIndex;
   p.parentLink = parentLink;
   p.pose = pose;
-  p.geometry = partGeometry(node.type, node.params);
+  p.geometry = partGeometry(node.type, node.params, model);
   out.push_back(std::move(p));
-  const int self = static_cast<int>(out.size()) - 1;
+  const auto self = static_cast<std::size_t>(out.size() - 1);
   std::vector<const BodyNode*> kids;
   for (const auto& c : node.children) kids.push_back(&c);
   std::stable_sort(kids.begin(), kids.end(),
                    [](const BodyNode* a, const BodyNode* b) { return a->parentSlot < b->parentSlot; });
   for (const BodyNode* c : kids) {
-    // Copy what we need: `out` may reallocate while recursing.
-    const PartGeometry& g = out[static_cast<std::size_t>(self)].geometry;
     const auto slot = static_cast<std::size_t>(c->parentSlot);
-    if (slot >= g.childSlots.size()) continue;  // invalid tree; checkBody reports it
-    const Isometry3d childPose =
-        out[static_cast<std::size_t>(self)].pose * childFrame(g, c->parentSlot, c->orientation);
-    const int link = g.childSlotLink[slot];
-    assembleInto(*c, childPose, self, link, out);
+    if (slot >= out[self].geometry.childSlots.size()) continue;  // invalid tree; checkBody reports it
+    // Copy what we need: `out` may reallocate while recursing.
+    const PlanarTurn turn = planarTurn(node.type, toRoot, c->parentSlot, c->type, c->orientation);
+    const Isometry3d childFrame = out[self].pose * childPose(model, out[self], *c, turn.turn);
+    const int link = out[self].geometry.childSlotLink[slot];
+    assembleInto(model, *c, childFrame, static_cast<int>(self), link, turn.toRoot, out);
   }
 }
 
@@ -213,36 +333,20 @@ BarParams barParams(std::span<const double> params) {
           (kBarMinTiltDeg + p1 * (kBarMaxTiltDeg - kBarMinTiltDeg)) * kDegToRad};
 }
 
-PartGeometry partGeometry(PartType type, std::span<const double> params) {
-  switch (type) {
-    case PartType::Core:
-      return coreGeometry();
-    case PartType::FixedBrick:
-      return brickGeometry();
-    case PartType::ParametricJoint:
-      return parametricGeometry(params);
-    case PartType::ActiveHinge:
-      return activeHingeGeometry();
-    case PartType::PassiveHinge:
-      return passiveHingeGeometry();
-    case PartType::LightSensor:
-      return sensorGeometry({kLightSensorHeight, 2 * kLightSensorRadius, 2 * kLightSensorRadius},
-                            kLightSensorMass);
-    case PartType::IrSensor:
-      return sensorGeometry({kIrSensorX, kIrSensorY, kIrSensorZ}, kIrSensorMass);
-  }
-  return coreGeometry();  // unreachable for valid enum values
+std::array<double, 2> barNormalised(double lengthMetres, double tiltDegrees) {
+  return {(lengthMetres - kBarMinLength) / (kBarMaxLength - kBarMinLength),
+          (tiltDegrees - kBarMinTiltDeg) / (kBarMaxTiltDeg - kBarMinTiltDeg)};
 }
 
-Eigen::Isometry3d childFrame(const PartGeometry& g, int slot, int orientation) {
-  Isometry3d f = g.childSlots.at(static_cast<std::size_t>(slot));
-  f.rotate(Eigen::AngleAxisd(orientation * kQuarterTurn, Vector3d::UnitX()));
-  return f;
+PartGeometry partGeometry(PartType type, std::span<const double> params, BodyModel model) {
+  return model == BodyModel::Recolab3 ? detail::recolab3PartGeometry(type, params)
+                                      : robogenPartGeometry(type, params);
 }
 
 Assembly assemble(const Body& body) {
   Assembly a;
-  assembleInto(body.root, Isometry3d::Identity(), -1, 0, a.parts);
+  a.model = body.model;
+  assembleInto(body.model, body.root, Isometry3d::Identity(), -1, 0, 0, a.parts);
   return a;
 }
 
@@ -315,15 +419,40 @@ bool overlaps(const OrientedBox& a, const OrientedBox& b, double tolerance) {
 std::optional<std::string> findOverlap(const Assembly& assembly) {
   struct PartBoxes {
     std::vector<OrientedBox> boxes;
+    std::vector<int> rigid;  // rigid body of each box (Robogen model)
     std::vector<double> radii;
     Vector3d center = Vector3d::Zero();
     double radius = 0.0;
   };
+  const bool robogen = assembly.model == BodyModel::Robogen;
+  // Rigid bodies as the simulator welds them: a part's first link joins its parent's link, a hinge's
+  // second link starts a new body. hingeOf[b] is the body a hinge joins b to (-1 if none).
+  std::vector<std::vector<int>> linkBody(assembly.parts.size());
+  std::vector<int> hingeParent;
+  for (const auto& p : assembly.parts) {
+    auto& links = linkBody[static_cast<std::size_t>(p.index)];
+    if (p.parentIndex < 0) {
+      links.push_back(0);
+      hingeParent.push_back(-1);
+    } else {
+      links.push_back(linkBody[static_cast<std::size_t>(p.parentIndex)][static_cast<std::size_t>(p.parentLink)]);
+    }
+    if (p.geometry.hasJoint) {
+      links.push_back(static_cast<int>(hingeParent.size()));
+      hingeParent.push_back(links[0]);
+    }
+  }
   std::vector<PartBoxes> parts;
   parts.reserve(assembly.parts.size());
   for (const auto& p : assembly.parts) {
     PartBoxes pb;
-    pb.boxes = placedBoxes(p);
+    const auto& links = linkBody[static_cast<std::size_t>(p.index)];
+    for (std::size_t l = 0; l < p.geometry.links.size(); ++l) {
+      for (const auto& b : p.geometry.links[l].boxes) {
+        pb.boxes.push_back(placedBox(p, b));
+        pb.rigid.push_back(links[std::min(l, links.size() - 1)]);
+      }
+    }
     for (const auto& b : pb.boxes) pb.center += b.center;
     if (!pb.boxes.empty()) pb.center /= static_cast<double>(pb.boxes.size());
     for (const auto& b : pb.boxes) {
@@ -332,15 +461,24 @@ std::optional<std::string> findOverlap(const Assembly& assembly) {
     }
     parts.push_back(std::move(pb));
   }
-  // Every pair of distinct parts, parent and child included: they only touch at the shared slot face,
-  // which the SAT tolerance does not count, so a child folding back into its parent is still caught.
+  auto hinged = [&](int a, int b) {
+    return hingeParent[static_cast<std::size_t>(a)] == b || hingeParent[static_cast<std::size_t>(b)] == a;
+  };
+  // Recolab3: every pair of distinct parts, parent and child included (they only touch at the shared slot
+  // face, which the SAT tolerance does not count). Robogen: RoboGen's body verifier (src/evolution/engine/
+  // BodyVerifier.cpp), whose parts overlap their parents by design: boxes of one rigid body, of two bodies
+  // joined by a hinge, or of a parent and its child never count.
   for (std::size_t i = 0; i < parts.size(); ++i) {
     for (std::size_t j = i + 1; j < parts.size(); ++j) {
+      if (robogen && (assembly.parts[j].parentIndex == static_cast<int>(i) ||
+                      assembly.parts[i].parentIndex == static_cast<int>(j)))
+        continue;
       const PartBoxes& a = parts[i];
       const PartBoxes& b = parts[j];
       if ((a.center - b.center).norm() >= a.radius + b.radius) continue;
       for (std::size_t u = 0; u < a.boxes.size(); ++u) {
         for (std::size_t v = 0; v < b.boxes.size(); ++v) {
+          if (robogen && (a.rigid[u] == b.rigid[v] || hinged(a.rigid[u], b.rigid[v]))) continue;
           if ((a.boxes[u].center - b.boxes[v].center).norm() >= a.radii[u] + b.radii[v]) continue;
           if (overlaps(a.boxes[u], b.boxes[v])) {
             return "parts '" + assembly.parts[i].node->id + "' and '" + assembly.parts[j].node->id +

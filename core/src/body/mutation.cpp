@@ -204,7 +204,7 @@ const char* operatorName(BodyOperator op) {
 }
 
 Body randomBody(Rng& rng, int minParts, int maxParts, const BodyConstraints& limits,
-                const PartWeights& weights) {
+                const PartWeights& weights, BodyModel model) {
   // Restarts when growth gets stuck (no valid insertion); each restart keeps the same target size.
   constexpr int kRestarts = 20;
   constexpr int kAttemptsPerPart = 100;
@@ -213,8 +213,10 @@ Body randomBody(Rng& rng, int minParts, int maxParts, const BodyConstraints& lim
   const int lo = std::clamp(minParts, 1, hi);
   const int target = rng.intIn(lo, hi);
   Body best;
+  best.model = model;
   for (int restart = 0; restart < kRestarts; ++restart) {
     Body b;
+    b.model = model;
     int parts = 1;
     bool stuck = false;
     while (parts < target && !stuck) {

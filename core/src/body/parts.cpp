@@ -19,7 +19,7 @@ constexpr std::array<PartSpec, kPartTypeCount> kCatalogue{{
     {PartType::Core, "core", "CoreComponent", 4, 0, 6, 0, kCoreMass, false},
     {PartType::FixedBrick, "fixed_brick", "FixedBrick", 3, 0, 0, 0, kBrickMass, true},
     {PartType::ParametricJoint, "parametric_joint", "ParametricJoint", 1, 2, 0, 0,
-     2 * kBarSlotMass + kBarMassPerMetre* kBarDefaultLength, true},
+     2 * kBarSlotMass + kBarMassPerMetre*(kBarFixedLength + kBarRadius + kBarDefaultLength + kBarRadius), true},
     {PartType::ActiveHinge, "active_hinge", "ActiveHinge", 1, 0, 0, 1,
      2 * kHingeSlotMass + kFrameMass + kServoMass, true},
     {PartType::PassiveHinge, "passive_hinge", "PassiveHinge", 1, 0, 0, 0,

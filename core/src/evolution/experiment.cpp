@@ -168,7 +168,8 @@ Json toJson(const Experiment& e) {
         {"crossoverProbability", e.ea.crossoverProbability},
         {"evolveBody", e.ea.evolveBody}}},
       {"body",
-       {{"minParts", e.body.minParts},
+       {{"model", std::string(body::bodyModelName(e.body.model))},
+        {"minParts", e.body.minParts},
         {"maxParts", e.body.maxParts},
         {"constraints", constraintsToJson(e.body.constraints)},
         {"mutation", body::toJson(e.body.mutation)}}},
@@ -221,6 +222,12 @@ Experiment experimentFromJson(const JsonCursor& c, const fs::path& baseDir) {
   }
   if (auto b = c.optional("body")) {
     b->requireObject();
+    if (auto m = b->optional("model")) {
+      const std::string name = m->getString();
+      auto model = body::bodyModelFromName(name);
+      if (!model) m->fail("unknown body model '" + name + "' (expected robogen or recolab-r3)");
+      e.body.model = *model;
+    }
     e.body.minParts = static_cast<int>(b->getInt("minParts", e.body.minParts));
     e.body.maxParts = static_cast<int>(b->getInt("maxParts", e.body.maxParts));
     if (auto k = b->optional("constraints")) e.body.constraints = constraintsFromJson(*k);
@@ -290,6 +297,7 @@ robot::RandomRobotConfig randomRobotConfig(const Experiment& e) {
   rc.brain = e.brain.kind;
   rc.constraints = e.body.constraints;
   rc.brainConfig = e.brain.mutation;
+  rc.bodyModel = e.body.model;
   return rc;
 }
 

@@ -16,6 +16,14 @@ namespace {
 // The last physics revision computed by Bullet's world alone, before ReCoLab's engine became the default;
 // SimConfig's "bullet" engine reproduces it exactly.
 constexpr int kLastBulletRevision = 2;
+// The last physics revision that built bodies with ReCoLab's own layouts (body::BodyModel::Recolab3);
+// revision 4 builds them as RoboGen does.
+constexpr int kLastRecolab3Revision = 3;
+
+// Whether a stored robot's JSON names its body model (robots stored from revision 4 on may).
+bool namesBodyModel(const Json& robotJson) {
+  return robotJson.contains("body") && robotJson.at("body").is_object() && robotJson.at("body").contains("model");
+}
 }  // namespace
 
 namespace {
@@ -159,6 +167,8 @@ struct RunStore::Impl {
   sqlite3* db = nullptr;
   std::filesystem::path file;
   bool readOnly = false;
+  /// Computed before the RoboGen build (physics revision 3 or earlier): its bodies are Recolab3 bodies.
+  bool recolab3Bodies = false;
 
   ~Impl() {
     if (db) sqlite3_close_v2(db);
@@ -188,6 +198,7 @@ struct RunStore::Impl {
     const std::string genome = s.text(c0 + 1);
     const Json j = parseJson(genome, file.string() + ": robot " + std::to_string(s.integer(c0)));
     r.robot = robot::robotFromJson(JsonCursor(j, file.string() + ": robot " + std::to_string(s.integer(c0))));
+    if (recolab3Bodies && !namesBodyModel(j)) r.robot.body.model = body::BodyModel::Recolab3;
     auto& e = r.result;
     e.robotId = static_cast<std::uint64_t>(s.integer(c0));
     e.score.fitness = s.real(c0 + 2);
@@ -282,6 +293,7 @@ RunStore RunStore::open(const std::filesystem::path& file, bool readOnly) {
   if (version != std::to_string(kSchemaVersion))
     throw Error(file.string() + ": run database schema version " + version.value_or("?") +
                 " is not supported (this build reads " + std::to_string(kSchemaVersion) + ")");
+  store.impl_->recolab3Bodies = store.physicsRevision() <= kLastRecolab3Revision;
   return store;
 }
 
@@ -298,6 +310,15 @@ Experiment RunStore::experiment() const {
   // world; revision 2's physics is exactly today's "bullet" engine, so such a run resumes unchanged.
   const bool namesEngine = j.contains("sim") && j.at("sim").is_object() && j.at("sim").contains("engine");
   if (!namesEngine && physicsRevision() <= kLastBulletRevision) e.sim.engine = sim::Engine::Bullet;
+  // Revision 3 and earlier made one pass over the hinge rows per iteration.
+  const bool namesJointIterations =
+      j.contains("sim") && j.at("sim").is_object() && j.at("sim").contains("jointIterations");
+  if (!namesJointIterations && impl_->recolab3Bodies) e.sim.jointIterations = 1;
+  const bool namesHoldSteps = j.contains("sim") && j.at("sim").is_object() && j.at("sim").contains("holdSteps");
+  if (!namesHoldSteps && impl_->recolab3Bodies) e.sim.holdSteps = 0;
+  // Experiments stored before the body model was a setting (revision 3 and earlier) built Recolab3 bodies.
+  const bool namesModel = j.contains("body") && j.at("body").is_object() && j.at("body").contains("model");
+  if (!namesModel && impl_->recolab3Bodies) e.body.model = body::BodyModel::Recolab3;
   return e;
 }
 
@@ -501,6 +522,8 @@ std::string RunStore::physicsNotice() const {
   if (stored == sim::kPhysicsRevision) return {};
   // Revision 2 is what the "bullet" engine still computes, bit for bit.
   if (stored == kLastBulletRevision && experiment().sim.engine == sim::Engine::Bullet) return {};
+  // Revision 3 is what both engines still compute for Recolab3 bodies with the stored solver settings.
+  if (stored == kLastRecolab3Revision) return {};
   return impl_->file.string() + ": computed with physics revision " + std::to_string(stored) +
          "; this build simulates revision " + std::to_string(sim::kPhysicsRevision) +
          ", so generations computed now (resuming) and replays of its robots will not match what the "

@@ -3,10 +3,14 @@
 // component models.
 
 #include <algorithm>
+#include <cmath>
 #include <array>
 #include <map>
 #include <set>
+#include <numbers>
 #include <variant>
+
+#include "recolab/body/geometry.hpp"
 
 #include "recolab/robot/robot.hpp"
 
@@ -17,14 +21,15 @@ namespace {
 using body::BodyNode;
 using body::PartType;
 
-// RoboGen core faces: LEFT 0 (-x), RIGHT 1 (+x), TOP 2, BOTTOM 3, FRONT 4, BACK 5.
-constexpr std::array<int, 4> kCoreToRobogen{1, 2, 0, 3};  // ReCoLab core slot -> RoboGen face
-constexpr int kRobogenCoreFaces = 6;
-// A RoboGen fixed brick hangs from face 0 (LEFT); its children use faces 1..3 (ReCoLab slots 0..2).
-constexpr int kBrickFirstChildFace = 1;
+// RoboGen's faces of a core or brick under ENFORCE_PLANAR (CoreComponentModel.h): LEFT 0 (-x), RIGHT 1
+// (+x), FRONT 2 (-y), BACK 3 (+y). ReCoLab's core slots 0..3 point +x, +y, -x, -y; a fixed brick hangs
+// from its LEFT face and ReCoLab's brick slots 0..2 are its RIGHT, BACK and FRONT faces (geometry.cpp).
+constexpr std::array<int, 4> kCoreToRobogen{1, 3, 0, 2};   // ReCoLab core slot -> RoboGen face
+constexpr std::array<int, 3> kBrickToRobogen{1, 3, 2};     // ReCoLab brick slot -> RoboGen face
 // Hinges and the parametric joint: slot 0 toward the parent, slot 1 toward the child.
 constexpr int kTwoSidedChildSlot = 1;
-// The parametric joint's RoboGen parameters: length, tilt, rotation (rotation is 0 in planar builds).
+// The parametric joint's RoboGen parameters: length (m), tilt (degrees), rotation (degrees; 0 in planar
+// builds, whose range RoboGen's PartList.cpp fixes to [0, 0]).
 constexpr int kRobogenBarParams = 3;
 
 int toRobogenSlot(PartType parentType, int slot) {
@@ -32,7 +37,7 @@ int toRobogenSlot(PartType parentType, int slot) {
     case PartType::Core:
       return kCoreToRobogen[static_cast<std::size_t>(slot)];
     case PartType::FixedBrick:
-      return slot + kBrickFirstChildFace;
+      return kBrickToRobogen[static_cast<std::size_t>(slot)];
     default:
       return kTwoSidedChildSlot;
   }
@@ -43,18 +48,13 @@ std::variant<int, std::string> fromRobogenSlot(PartType parentType, long long s)
   if (parentType == PartType::Core) {
     for (int i = 0; i < 4; ++i)
       if (kCoreToRobogen[static_cast<std::size_t>(i)] == s) return i;
-    if (s >= 4 && s < kRobogenCoreFaces)
-      return std::string("core slot ") + std::to_string(s) + " (" + (s == 4 ? "front" : "back") +
-             " face) is out of the plane; ReCoLab bodies are planar (core slots 0-3)";
-    return "core slot " + std::to_string(s) + " out of range (0-3)";
+    return "core slot " + std::to_string(s) + " out of range (RoboGen's planar core has faces 0-3)";
   }
   if (parentType == PartType::FixedBrick) {
-    if (s >= kBrickFirstChildFace && s < kBrickFirstChildFace + 3)
-      return static_cast<int>(s - kBrickFirstChildFace);
-    if (s == 4 || s == 5)
-      return "fixed brick slot " + std::to_string(s) + " is out of the plane (use slots 1-3)";
+    for (int i = 0; i < 3; ++i)
+      if (kBrickToRobogen[static_cast<std::size_t>(i)] == s) return i;
     return "fixed brick slot " + std::to_string(s) +
-           " out of range (children use slots 1-3; 0 faces the parent)";
+           " out of range (children use faces 1-3; face 0 faces the parent)";
   }
   if (body::partSpec(parentType).childSlots == 0)
     return std::string(body::partSpec(parentType).robogenType) + " is a leaf and takes no children";
@@ -81,10 +81,10 @@ void exportNode(const BodyNode& n, Json& parts, Json& connections) {
             {"root", n.type == PartType::Core},
             {"orientation", n.orientation}};
   if (n.type == PartType::ParametricJoint) {
-    Json ev = Json::array();
-    for (double v : n.params) ev.push_back({{"paramValue", v}});
-    while (static_cast<int>(ev.size()) < kRobogenBarParams) ev.push_back({{"paramValue", 0.0}});
-    p["evolvableParam"] = std::move(ev);
+    const body::BarParams bar = body::barParams(n.params);
+    p["evolvableParam"] = Json::array({{{"paramValue", bar.length}},
+                                       {{"paramValue", bar.tiltRad * 180.0 / std::numbers::pi}},
+                                       {{"paramValue", 0.0}}});
   }
   parts.push_back(std::move(p));
   for (const auto& c : n.children) {
@@ -110,16 +110,25 @@ BodyNode buildTree(std::vector<ImportedPart>& parts, std::size_t i) {
 }  // namespace
 
 Json toRobogenJson(const Robot& robot) {
+  if (robot.body.model != body::BodyModel::Robogen)
+    throw Error("robot '" + robot.name + "' is built with the " + std::string(body::bodyModelName(robot.body.model)) +
+                " body model (physics revision 3 or earlier), which RoboGen does not build; only robogen-model "
+                "bodies can be exported to RoboGen");
   Json parts = Json::array(), bodyConnections = Json::array();
   exportNode(robot.body.root, parts, bodyConnections);
   Json neurons = Json::array();
   for (const auto& n : robot.brain.neurons) {
+    if (n.layer != brain::Layer::Input && n.type == brain::NeuronType::Linear)
+      throw Error("neuron '" + n.id + "' is linear; RoboGen's brains have only sigmoid and oscillator " +
+                  "hidden and output neurons (src/Robot.cpp), so this brain cannot be exported to RoboGen");
     Json j = {{"id", n.id},
               {"layer", n.layer == brain::Layer::Input    ? "input"
                         : n.layer == brain::Layer::Hidden ? "hidden"
                                                           : "output"},
               {"type", robogenNeuronType(n.type)}};
-    if (!n.bodyPartId.empty()) j["bodyPartId"] = n.bodyPartId;
+    // RoboGen ties every neuron, hidden ones too, to a body part (src/Robot.cpp); ReCoLab's free hidden
+    // neurons sit on the core.
+    j["bodyPartId"] = n.bodyPartId.empty() ? robot.body.root.id : n.bodyPartId;
     j["ioId"] = n.ioId;
     j["bias"] = n.bias;
     j["gain"] = n.gain;
@@ -130,14 +139,12 @@ Json toRobogenJson(const Robot& robot) {
   Json brainConnections = Json::array();
   for (const auto& k : robot.brain.connections)
     brainConnections.push_back({{"src", k.src}, {"dest", k.dest}, {"weight", k.weight}});
-  Json out = {{"id", robot.provenance.id},
+  // RoboGen's robot id is an int32 (robogen.proto); ids beyond it are written as 0.
+  const std::uint64_t id = robot.provenance.id <= 2147483647u ? robot.provenance.id : 0;
+  // Nothing but RoboGen's own fields: its JSON reader refuses unknown ones (src/utils/json2pb/json2pb.cpp).
+  return Json{{"id", id},
               {"body", {{"part", std::move(parts)}, {"connection", std::move(bodyConnections)}}},
               {"brain", {{"neuron", std::move(neurons)}, {"connection", std::move(brainConnections)}}}};
-  // ReCoLab-only information (RoboGen ignores or strips it).
-  out["recolab"] = {{"name", robot.name},
-                    {"brainKind", brain::kindName(robot.brain.kind)},
-                    {"provenance", provenanceToJson(robot.provenance)}};
-  return out;
 }
 
 Robot robotFromRobogenJson(const JsonCursor& cursor) {
@@ -162,8 +169,14 @@ Robot robotFromRobogenJson(const JsonCursor& cursor) {
     auto type = body::partTypeFromRobogen(typeName);
     if (!type) pc["type"].fail("unknown or unsupported RoboGen part type '" + typeName + "'");
     n.type = *type;
-    n.orientation = static_cast<int>(pc.getIntIn("orientation", 0, 0, 3));
-    const bool isRoot = pc.getBool("root", false);
+    // "root" and "orientation" are required fields of RoboGen's BodyPart message (robogen.proto).
+    {
+      const JsonCursor oc = pc["orientation"];
+      const long long o = oc.getInt();
+      if (o < 0 || o > 3) oc.fail("orientation must be in [0, 3], got " + std::to_string(o));
+      n.orientation = static_cast<int>(o);
+    }
+    const bool isRoot = pc["root"].getBool();
     if (n.type == PartType::Core) {
       if (root) pc["type"].fail("second core '" + n.id + "': a body has exactly one core");
       if (pc.has("root") && !isRoot) pc["root"].fail("the core must be the root");
@@ -175,19 +188,27 @@ Robot robotFromRobogenJson(const JsonCursor& cursor) {
     if (auto ev = pc.optional("evolvableParam")) {
       ev->requireArray();
       const std::size_t expected = n.type == PartType::ParametricJoint ? kRobogenBarParams : 0;
-      if (ev->size() != expected &&
-          !(n.type == PartType::ParametricJoint && ev->size() == static_cast<std::size_t>(want)))
+      if (ev->size() != expected)
         ev->fail(typeName + " takes " + std::to_string(expected) + " evolvable parameters, got " +
-                 std::to_string(ev->size()));
-      for (std::size_t k = 0; k < static_cast<std::size_t>(want); ++k) {
-        const JsonCursor vc = ev->at(k)["paramValue"];
-        const double v = vc.getDouble();
-        if (v < 0.0 || v > 1.0) vc.fail("normalised parameter must be in [0, 1], got " + std::to_string(v));
-        n.params.push_back(v);
+                 std::to_string(ev->size()) +
+                 (expected ? " (length in m, tilt in degrees, rotation in degrees)" : ""));
+      if (n.type == PartType::ParametricJoint) {
+        // RoboGen's units and ranges (src/PartList.cpp; values are float32 there, hence the slack).
+        constexpr double kSlack = 1e-6;
+        const JsonCursor lc = ev->at(0)["paramValue"], tc = ev->at(1)["paramValue"], rc = ev->at(2)["paramValue"];
+        const double length = lc.getDouble(), tilt = tc.getDouble(), rotation = rc.getDouble();
+        if (!(length >= body::dims::kBarMinLength - kSlack && length <= body::dims::kBarMaxLength + kSlack))
+          lc.fail("bar length must be in [0.02, 0.1] m, got " + std::to_string(length));
+        if (!(tilt >= body::dims::kBarMinTiltDeg - kSlack && tilt <= body::dims::kBarMaxTiltDeg + kSlack))
+          tc.fail("bar tilt must be in [-90, 90] degrees, got " + std::to_string(tilt));
+        if (!(std::abs(rotation) <= kSlack))
+          rc.fail("bar rotation must be 0 degrees (RoboGen's planar build), got " + std::to_string(rotation));
+        const auto norm = body::barNormalised(length, tilt);
+        n.params = {std::clamp(norm[0], 0.0, 1.0), std::clamp(norm[1], 0.0, 1.0)};
       }
     } else if (want > 0) {
       pc.fail("missing field 'evolvableParam' (" + typeName + " has " + std::to_string(kRobogenBarParams) +
-              " parameters)");
+              " parameters: length in m, tilt and rotation in degrees)");
     }
     index[n.id] = i;
     parts.push_back(std::move(ip));
@@ -208,7 +229,7 @@ Robot robotFromRobogenJson(const JsonCursor& cursor) {
       ImportedPart& child = parts[d->second];
       if (child.hasParent)
         cc["dest"].fail("part '" + dest + "' has two parents (cycle or duplicate connection)");
-      const long long destSlot = cc.getInt("destSlot", 0);
+      const long long destSlot = cc["destSlot"].getInt();
       if (destSlot != 0)
         cc["destSlot"].fail("a part hangs from its slot 0, got destSlot " + std::to_string(destSlot));
       const long long srcSlot = cc["srcSlot"].getInt();

@@ -3,6 +3,7 @@
 #include "recolab/robot/robot.hpp"
 
 #include "recolab/body/mutation.hpp"
+#include "recolab/robot/robogen_text.hpp"
 
 namespace recolab::robot {
 
@@ -48,7 +49,7 @@ Provenance provenanceFromJson(const JsonCursor& c) {
 Robot randomRobot(Rng& rng, const RandomRobotConfig& config) {
   Robot r;
   r.name = "random";
-  r.body = body::randomBody(rng, config.minParts, config.maxParts, config.constraints);
+  r.body = body::randomBody(rng, config.minParts, config.maxParts, config.constraints, {}, config.bodyModel);
   r.brain = brain::randomBrain(config.brain, r.body, rng, config.brainConfig);
   r.provenance.origin = "random";
   return r;
@@ -99,6 +100,7 @@ bool isRobogenJson(const Json& j) {
 }
 
 Robot loadRobot(const std::filesystem::path& file) {
+  if (isRobogenTextFile(file)) return loadRobogenTextRobot(file);  // RoboGen's older text format
   const Json j = readJsonFile(file);
   const JsonCursor c(j, file.string());
   if (!isRobogenJson(j)) return robotFromJson(c);

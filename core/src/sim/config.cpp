@@ -42,6 +42,8 @@ Json toJson(const SimConfig& c) {
               {"seconds", c.seconds},
               {"gravity", c.gravity},
               {"solverIterations", c.solverIterations},
+              {"jointIterations", c.jointIterations},
+              {"holdSteps", c.holdSteps},
               {"startHeight", c.startHeight},
               {"maxLinearVelocity", c.maxLinearVelocity},
               {"maxAngularVelocity", c.maxAngularVelocity},
@@ -71,6 +73,8 @@ SimConfig simConfigFromJson(const JsonCursor& c) {
   s.seconds = positive(c, "seconds", s.seconds);
   s.gravity = c.getDoubleIn("gravity", s.gravity, 0.0, 1e3);
   s.solverIterations = static_cast<int>(c.getIntIn("solverIterations", s.solverIterations, 1, 1000));
+  s.jointIterations = static_cast<int>(c.getIntIn("jointIterations", s.jointIterations, 1, 100));
+  s.holdSteps = static_cast<int>(c.getIntIn("holdSteps", s.holdSteps, 0, 1000));
   s.startHeight = c.getDoubleIn("startHeight", s.startHeight, 0.0, 1e3);
   s.maxLinearVelocity = positive(c, "maxLinearVelocity", s.maxLinearVelocity);
   s.maxAngularVelocity = positive(c, "maxAngularVelocity", s.maxAngularVelocity);

@@ -1112,7 +1112,12 @@ struct RobotEngine::Impl {
     DeltaV* v = dv.data();
     for (int it = 0; it < params.iterations; ++it) {
       bool changed = false;
-      for (const RowGroup& g : jointGroups) changed |= solveGroup(g, jointRows, v);
+      // The hinge rows, jointSweeps times: hinges carry the robot's weight and its servos' torques through a
+      // chain of bodies, which one Gauss-Seidel pass per iteration leaves far from converged
+      // (docs/fidelity.md).
+      for (int sweep = 0; sweep < params.jointSweeps; ++sweep) {
+        for (const RowGroup& g : jointGroups) changed |= solveGroup(g, jointRows, v);
+      }
       // Contact and friction rows one by one: grouping them by box pair (as the hinges are) measured
       // slower, their groups being small and their friction rows often inactive.
       const int fixed = fixedBody();

@@ -41,6 +41,7 @@ struct EngineParams {
   float timeStep = 0.005f;          ///< s
   float gravity = 9.81f;            ///< m/s², along −z
   int iterations = 10;              ///< velocity iterations per step
+  int jointSweeps = 1;              ///< passes over the hinge rows in each iteration
   float floorFriction = 1.0f;       ///< Coulomb coefficient of robot–arena contacts
   float robotFriction = 1.0f;       ///< Coulomb coefficient of robot–robot contacts
   float erp = 0.2f;                 ///< joint error reduction per step

@@ -142,11 +142,15 @@ btScalar RobotSolver::solveSingleIteration(int iteration, btCollisionObject** bo
   btScalar residual2 = 0;
   auto track = [&residual2](btScalar r) { residual2 = btMax(residual2, r * r); };
 
-  for (int j = 0; j < m_tmpSolverNonContactConstraintPool.size(); ++j) {
-    const btSolverConstraint& row = m_tmpSolverNonContactConstraintPool[m_orderNonContactConstraintPool[j]];
-    if (iteration < row.m_overrideNumSolverIterations)
-      track(solveVelocityRow<true>(m_tmpSolverBodyPool[row.m_solverBodyIdA],
-                                   m_tmpSolverBodyPool[row.m_solverBodyIdB], row));
+  // The joint rows, jointSweeps_ times: a robot's hinges carry its weight and its servos' torques through a
+  // chain of bodies, which one Gauss-Seidel pass per iteration leaves far from converged.
+  for (int sweep = 0; sweep < jointSweeps_; ++sweep) {
+    for (int j = 0; j < m_tmpSolverNonContactConstraintPool.size(); ++j) {
+      const btSolverConstraint& row = m_tmpSolverNonContactConstraintPool[m_orderNonContactConstraintPool[j]];
+      if (iteration < row.m_overrideNumSolverIterations)
+        track(solveVelocityRow<true>(m_tmpSolverBodyPool[row.m_solverBodyIdA],
+                                     m_tmpSolverBodyPool[row.m_solverBodyIdB], row));
+    }
   }
   if (iteration >= info.m_numIterations) return residual2;
 

@@ -26,6 +26,10 @@
 namespace recolab::sim::detail {
 
 class RobotSolver final : public btSequentialImpulseConstraintSolver {
+ public:
+  /// Passes over the joint rows in each iteration (SimConfig::jointIterations; 1 is Bullet's own order).
+  void setJointSweeps(int sweeps) { jointSweeps_ = sweeps; }
+
  protected:
   // Bullet re-selects its row functions here whenever the solver mode changes; ours are put back after.
   btScalar solveGroupCacheFriendlySetup(btCollisionObject** bodies, int numBodies,
@@ -41,6 +45,9 @@ class RobotSolver final : public btSequentialImpulseConstraintSolver {
                                                      btTypedConstraint** constraints, int numConstraints,
                                                      const btContactSolverInfo& info,
                                                      btIDebugDraw* debugDrawer) override;
+
+ private:
+  int jointSweeps_ = 1;
 };
 
 // The robot world: Bullet's discrete dynamics world without the parts a single robot with discrete

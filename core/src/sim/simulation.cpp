@@ -85,7 +85,7 @@ struct Simulation::Impl {
   std::unique_ptr<btDefaultCollisionConfiguration> collisionConfig;
   std::unique_ptr<btCollisionDispatcher> dispatcher;
   std::unique_ptr<btSimpleBroadphase> broadphase;
-  std::unique_ptr<btSequentialImpulseConstraintSolver> solver;
+  std::unique_ptr<detail::RobotSolver> solver;
   std::unique_ptr<btDiscreteDynamicsWorld> world;
   std::vector<std::unique_ptr<btCollisionShape>> shapes;
   std::vector<std::unique_ptr<btRigidBody>> statics;
@@ -405,6 +405,8 @@ Simulation::Simulation(const robot::Robot& robot, const arena::Arena& arena, con
   if (!(config.timeStep > 0) || !(config.actuationHz > 0) || !std::isfinite(config.timeStep))
     throw Error("simulation config: timeStep and actuationHz must be positive");
   if (!(config.solverIterations >= 1)) throw Error("simulation config: solverIterations must be at least 1");
+  if (!(config.jointIterations >= 1)) throw Error("simulation config: jointIterations must be at least 1");
+  if (!(config.holdSteps >= 0)) throw Error("simulation config: holdSteps must not be negative");
   s.model = detail::buildRobotModel(robot.body);
   s.dt = config.timeStep;
   s.rangeRad = config.servo.rangeDeg * kDegToRad;
@@ -426,6 +428,7 @@ Simulation::Simulation(const robot::Robot& robot, const arena::Arena& arena, con
     params.timeStep = static_cast<float>(config.timeStep);
     params.gravity = static_cast<float>(config.gravity);
     params.iterations = config.solverIterations;
+    params.jointSweeps = config.jointIterations;
     params.floorFriction = static_cast<float>(kRobotFriction * arena.friction);
     params.robotFriction = static_cast<float>(kRobotFriction * kRobotFriction);
     s.engine = std::make_unique<detail::RobotEngine>(s.model, s.staticBoxes, bt(s.startFrame), params);
@@ -442,6 +445,7 @@ Simulation::Simulation(const robot::Robot& robot, const arena::Arena& arena, con
   const int objects = static_cast<int>(s.model.bodies.size() + arena.obstacles.size()) + 8;
   s.broadphase = std::make_unique<btSimpleBroadphase>(objects);
   s.solver = std::make_unique<detail::RobotSolver>();
+  s.solver->setJointSweeps(config.jointIterations);
   s.world = std::make_unique<detail::RobotWorld>(s.dispatcher.get(), s.broadphase.get(), s.solver.get(),
                                                  s.collisionConfig.get());
   s.world->setGravity(btVector3(0, 0, static_cast<btScalar>(-config.gravity)));
@@ -473,6 +477,12 @@ void Simulation::reset(std::uint64_t seed) {
   s.prevCoreVelocity.setZero();
   s.coreVelocity.setZero();
   s.updateSensors(false);
+  // RoboGen steps the world once before its brain first acts, the servos holding their zero position
+  // (src/Simulator.cpp); the brain's clock starts after that step.
+  for (int i = 0; i < s.config.holdSteps; ++i) {
+    if (!stepPhysics()) break;
+  }
+  s.episodeSteps = 0;
 }
 
 int Simulation::inputCount() const {

@@ -22,9 +22,20 @@ struct BodyNode {
   bool operator==(const BodyNode&) const = default;
 };
 
-/// The whole body. A default-constructed Body is a lone core.
+/// How a body tree is built into a robot (geometry.hpp). `Robogen` is RoboGen's own build (its part
+/// layouts, its face numbering and its planar orientation rules; physics revision 4 on): a body means what
+/// the same RoboGen robot file means. `Recolab3` is the build of physics revisions 1-3 (ReCoLab's earlier
+/// part layouts, orientations about the outward slot axis), kept so runs stored with those revisions resume
+/// exactly as they were computed.
+enum class BodyModel : unsigned char { Robogen, Recolab3 };
+/// "robogen" or "recolab-r3", as in the JSON form.
+std::string_view bodyModelName(BodyModel m);
+std::optional<BodyModel> bodyModelFromName(std::string_view name);
+
+/// The whole body. A default-constructed Body is a lone core, built as RoboGen builds it.
 struct Body {
   BodyNode root{"Core", PartType::Core, 0, 0, {}, {}};
+  BodyModel model = BodyModel::Robogen;
   bool operator==(const Body&) const = default;
 };
 
@@ -69,7 +80,8 @@ IoLayout ioLayout(const Body& body);
 /// "children": [..]}; "slot" (the parent's child slot, absent on the core), "orientation" (0..3),
 /// "params" (normalised, default 0.5 each) and "children" are optional. Type names are the catalogue's
 /// `name` (RoboGen type names are accepted too). Unknown types, a second core, slots out of range or taken
-/// twice, and duplicate ids are rejected while parsing.
+/// twice, and duplicate ids are rejected while parsing. The root object may carry "model" (bodyModelName;
+/// absent = "robogen"); it is written only for the legacy build.
 Json toJson(const Body& body);
 Body bodyFromJson(const JsonCursor& cursor);
 

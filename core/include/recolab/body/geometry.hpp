@@ -2,12 +2,13 @@
 /// @file Geometry of parts and of an assembled body, from the parts table. Shared by the overlap check,
 /// the simulator, the CAD export and the 3D view, so all of them see the same robot.
 ///
-/// Frames: a part's frame has its origin at the centre of the face that touches its parent, +x pointing
-/// away from the parent, +z up (for orientation 0). The core's frame is at its centre. A child slot frame
-/// has its origin on the slot face and +x pointing out of the part; the child's frame coincides with it
-/// after rotation by the child's orientation about +x.
+/// Frames: a part's frame has its origin where the part touches its parent, +x pointing away from the
+/// parent; the core's frame is at its centre. A child slot frame has its origin at that contact point and
+/// +x pointing out of the part (for the Robogen model +y is RoboGen's slot reference direction); where a
+/// child sits in it follows the body's model (geometry.cpp).
 
 #include <Eigen/Geometry>
+#include <array>
 #include <span>
 #include <vector>
 
@@ -43,8 +44,8 @@ struct PartGeometry {
   Eigen::Isometry3d sensorFrame = Eigen::Isometry3d::Identity();  ///< sensors: +x is the look direction
 };
 
-/// Geometry of a part type with normalised parameters (size partSpec(type).paramCount).
-PartGeometry partGeometry(PartType type, std::span<const double> params);
+/// Geometry of a part type with normalised parameters (size partSpec(type).paramCount), as `model` builds it.
+PartGeometry partGeometry(PartType type, std::span<const double> params, BodyModel model = BodyModel::Robogen);
 
 /// The physical parameters a parametric joint's normalised values stand for.
 struct BarParams {
@@ -52,6 +53,9 @@ struct BarParams {
   double tiltRad;  ///< rad
 };
 BarParams barParams(std::span<const double> params);
+/// The normalised parameters of a bar of `lengthMetres` and `tiltDegrees` (RoboGen's units); values outside
+/// [0, 1] mean the length or tilt is outside RoboGen's range.
+std::array<double, 2> barNormalised(double lengthMetres, double tiltDegrees);
 
 /// One part placed in the robot frame (core at the origin, all joints at zero).
 struct PlacedPart {
@@ -66,6 +70,7 @@ struct PlacedPart {
 /// The assembled body in pre-order. Holds pointers into `body`: keep the Body alive.
 struct Assembly {
   std::vector<PlacedPart> parts;
+  BodyModel model = BodyModel::Robogen;  ///< how it was built
   /// Lowest z of any box in the robot frame (to place the robot on the floor).
   double minZ() const;
   /// Total mass, kg.
@@ -75,10 +80,6 @@ struct Assembly {
   double footprintRadius() const;
 };
 Assembly assemble(const Body& body);
-
-/// Frame of child slot `slot` of a part with geometry `g`, and the frame of a child placed there with
-/// `orientation` quarter turns about the slot's +x (both in the parent part's frame).
-Eigen::Isometry3d childFrame(const PartGeometry& g, int slot, int orientation);
 
 /// World-frame corners-free representation of a box for overlap tests.
 struct OrientedBox {
@@ -94,8 +95,9 @@ std::vector<OrientedBox> placedBoxes(const PlacedPart& part);
 /// Separating-axis test; boxes that only touch (within `tolerance`, m) do not count as overlapping.
 bool overlaps(const OrientedBox& a, const OrientedBox& b, double tolerance = 1e-4);
 
-/// The first pair of parts that intersect (other than a part and its parent at their shared slot), as a
-/// human-readable reason, or nullopt.
+/// The first pair of parts that intersect, as a human-readable reason, or nullopt. For the Robogen model
+/// this is RoboGen's body verifier: a part and its parent, and boxes on one rigid body or on two bodies
+/// joined by a hinge, never count (RoboGen's parts overlap their parents by design).
 std::optional<std::string> findOverlap(const Assembly& assembly);
 
 }  // namespace recolab::body

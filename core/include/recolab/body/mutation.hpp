@@ -44,7 +44,7 @@ struct PartWeights {
 
 /// A random body with between minParts and maxParts parts (inclusive, core counted) satisfying `limits`.
 Body randomBody(Rng& rng, int minParts, int maxParts, const BodyConstraints& limits,
-                const PartWeights& weights = {});
+                const PartWeights& weights = {}, BodyModel model = BodyModel::Robogen);
 
 /// Names of the operators, as stored in the run database ("node_insertion", ...).
 enum class BodyOperator {

@@ -47,27 +47,50 @@ inline bool isMotor(PartType t) {
   return t == PartType::ActiveHinge;
 }
 
-/// Dimensions from RoboGen's sources (SPEC §9), in metres and kilograms. The single source of truth.
+/// Dimensions and masses of RoboGen's part models (lis-epfl/robogen 8b710b9, src/model/components/), in
+/// metres and kilograms: the single source of truth for the RoboGen build (geometry.cpp), the CAD export
+/// and the docs' parts table (docs/formats.md).
 namespace dims {
+// Core and fixed brick (CoreComponentModel): a 41 x 41 x 35.5 mm box; slots sit 1.5 mm inside each face.
 inline constexpr double kBrickSize = 0.041;     ///< core / fixed brick edge (x and y)
 inline constexpr double kBrickHeight = 0.0355;  ///< core / fixed brick height (z)
-inline constexpr double kCoreMass = 0.0445;
+inline constexpr double kCoreMass = 0.0445;     ///< brick with electronics and battery
 inline constexpr double kBrickMass = 0.0102;
-inline constexpr double kSlotWidth = 0.034;  ///< connection slot plate edge
-inline constexpr double kSlotThickness = 0.0015;
-inline constexpr double kHingeSlotMass = 0.002;  ///< each of the two slots of a hinge
+inline constexpr double kSlotThickness = 0.0015;  ///< every slot plate
+inline constexpr double kSlotWidth = 0.034;       ///< slot plate edge
+/// A brick's slot point: this far from its centre along the face normal (41/2 - 1.5 mm).
+inline constexpr double kBrickSlotDepth = kBrickSize / 2 - kSlotThickness;
+/// Extra gap between two bricks (or core and brick) joined face to face (RoboGen's 2 x slot thickness).
+inline constexpr double kBrickBrickGap = 2 * kSlotThickness;
+// Active hinge (ActiveHingeModel): slot plate, frame, servo, slot plate; hinge inside the frame.
+inline constexpr double kHingeSlotMass = 0.002;  ///< each of the two slot plates
+inline constexpr double kFrameLength = 0.0205, kFrameWidth = 0.036, kFrameHeight = 0.013, kFrameMass = 0.001;
+inline constexpr double kFrameRotationOffset = 0.014;  ///< hinge axis from the frame's near end
 inline constexpr double kServoLength = 0.0275, kServoWidth = 0.0365, kServoHeight = 0.01625,
                         kServoMass = 0.013;
-inline constexpr double kFrameLength = 0.0205, kFrameWidth = 0.036, kFrameHeight = 0.013, kFrameMass = 0.001;
-inline constexpr double kPassiveLeafLength = 0.0205, kPassiveLeafWidth = 0.020, kPassiveLeafThickness = 0.002;
+inline constexpr double kServoRotationOffset = 0.0215;  ///< servo's far end from the hinge axis
+inline constexpr double kServoPositionOffset = 0.0005;  ///< frame and servo sideways (+y) offset
+// Passive hinge (HingeModel): slot plate, two 20.5 x 2 x 20 mm leaves, slot plate; hinge axis along z.
+inline constexpr double kPassiveLeafLength = 0.0205, kPassiveLeafThickness = 0.002, kPassiveLeafHeight = 0.020;
 inline constexpr double kPassiveLeafMass = 0.001;
-inline constexpr double kBarMinLength = 0.02, kBarMaxLength = 0.10;  ///< parametric joint bar length range
+inline constexpr double kPassiveRotationOffset = 0.0185;  ///< hinge axis from a leaf's near end
+// Parametric joint (ParametricBrickModel): slot plate, 6 mm fixed bar, a 5 mm cylinder, the bar of the
+// evolved length (+ the cylinder radius) tilted about the cylinder's axis, slot plate.
+inline constexpr double kBarMinLength = 0.02, kBarMaxLength = 0.10;  ///< parameter range, m
 inline constexpr double kBarMinTiltDeg = -90.0, kBarMaxTiltDeg = 90.0;
 inline constexpr double kBarSlotMass = 0.001;
 inline constexpr double kBarMassPerMetre = 0.137;  ///< 1.37 g per cm
-inline constexpr double kBarRadius = 0.005;
-inline constexpr double kLightSensorRadius = 0.004, kLightSensorHeight = 0.006, kLightSensorMass = 0.002;
-inline constexpr double kIrSensorX = 0.0055, kIrSensorY = 0.0233, kIrSensorZ = 0.023, kIrSensorMass = 0.002;
+inline constexpr double kBarWidth = 0.020, kBarThickness = 0.010;
+inline constexpr double kBarRadius = 0.005;       ///< the hinge-like cylinder (20 mm long, along y)
+inline constexpr double kBarFixedLength = 0.006;  ///< the untilted piece next to the parent
+// Sensors (LightSensorModel, IrSensorModel): a slot-sized base plate and the sensor on it; both read at
+// 6 mm from the base centre along the outward axis.
+inline constexpr double kLightSensorMass = 0.002;  ///< split equally over base, platform and cylinder
+inline constexpr double kLightPlatformThickness = 0.002, kLightPlatformWidth = 0.016;
+inline constexpr double kLightSensorRadius = 0.004, kLightSensorHeight = 0.006;
+inline constexpr double kIrSensorMass = 0.002;  ///< split equally over base and platform
+inline constexpr double kIrSensorX = 0.0055, kIrSensorY = 0.0233, kIrSensorZ = 0.023;  ///< platform
+inline constexpr double kSensorDisplacement = 0.006;
 }  // namespace dims
 
 }  // namespace recolab::body

@@ -31,6 +31,9 @@ struct EaConfig {
 
 struct BodyConfig {
   int minParts = 2, maxParts = 10;  ///< random initial bodies
+  /// How bodies are built: RoboGen's build (default; physics revision 4 on) or Recolab3, which runs stored
+  /// with revisions 1-3 keep (RunStore::experiment fills it in for them).
+  body::BodyModel model = body::BodyModel::Robogen;
   body::BodyConstraints constraints;
   body::BodyMutationConfig mutation;
   bool operator==(const BodyConfig&) const = default;

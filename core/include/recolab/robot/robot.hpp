@@ -38,6 +38,7 @@ struct RandomRobotConfig {
   brain::BrainKind brain = brain::BrainKind::Recurrent;
   body::BodyConstraints constraints;
   brain::BrainMutationConfig brainConfig;
+  body::BodyModel bodyModel = body::BodyModel::Robogen;
 };
 Robot randomRobot(Rng& rng, const RandomRobotConfig& config);
 

@@ -7,8 +7,8 @@ namespace recolab::sim {
 
 /// Hobby-servo model: proportional velocity control v = −gain·(angle − target)/dt, clamped.
 struct ServoConfig {
-  double maxVelocity = 5.24;  ///< rad/s (50 rpm)
-  double maxTorque = 0.177;   ///< N·m
+  double maxVelocity = 5.235987755982989;  ///< rad/s (RoboGen: 50 rpm)
+  double maxTorque = 0.176580;             ///< N·m (RoboGen: 1.8 kg·cm)
   double proportionalGain = 0.5;
   double rangeDeg = 45.0;  ///< network output [0,1] maps to [−range, +range], degrees
   bool operator==(const ServoConfig&) const = default;
@@ -36,9 +36,18 @@ struct SimConfig {
   /// Sequential-impulse iterations per step. 10 keeps a resting robot's drift well under a millimetre over
   /// 10 s; fewer trade accuracy for speed (docs/performance-sim.md).
   int solverIterations = 10;
-  /// Gap between the robot's lowest point and the floor at the start, m (0 = resting on the floor; > 0
-  /// drops it, which the free-fall tests use).
-  double startHeight = 0.0;
+  /// Passes over the hinge rows within each iteration. 5 converges the servos to RoboGen's exact solver
+  /// (within about 1 degree RMS on its walking starfish; 1, Bullet's order, leaves the hips 20-25 degrees
+  /// behind: docs/fidelity.md). Runs stored with physics revision 3 or earlier used 1.
+  int jointIterations = 5;
+  /// Gap between the robot's lowest point and the floor at the start, m: RoboGen drops its robots from
+  /// 2 mm (scenario/Scenario.cpp); 0 starts them resting on the floor. Runs stored with physics revision 3
+  /// or earlier used 0.
+  double startHeight = 0.002;
+  /// Physics steps before the brain first acts, the servos holding their zero position: RoboGen steps the
+  /// world once before it first reads the sensors (src/Simulator.cpp). The brain's clock starts after them.
+  /// Runs stored with physics revision 3 or earlier used 0.
+  int holdSteps = 1;
   /// Divergence guards: any body faster than these, or a part further than `maxSeparation` (m) from its
   /// joint partner, ends the evaluation as invalid.
   double maxLinearVelocity = 20.0;    ///< m/s

@@ -18,11 +18,14 @@
 namespace recolab::sim {
 
 /// Revision of the simulated physics: raised whenever a change alters trajectories (not just speed), so a
-/// run database can tell that it was computed by another simulator. 1: sessions 1–2 (floor as a static
-/// box, Bullet's compound contacts and scalar solver rows); 2: floor plane with box-corner contacts and
-/// SSE solver rows (docs/performance-sim.md, "Third round"); 3: ReCoLab's own engine by default
-/// (SimConfig::engine, docs/performance-sim.md, "Fourth round"; revision 2 is still engine "bullet").
-inline constexpr int kPhysicsRevision = 3;
+/// run database can tell that it was computed by another simulator. 1: ReCoLab 0.1's first simulator (floor
+/// as a static box, Bullet's compound contacts and scalar solver rows); 2: floor plane with box-corner
+/// contacts and SSE solver rows (docs/performance-sim.md, "Third round"); 3: ReCoLab's own engine by default
+/// (SimConfig::engine, docs/performance-sim.md, "Fourth round"; revision 2 is still engine "bullet");
+/// 4: robots built as RoboGen builds them (body::BodyModel::Robogen), hinge rows converged
+/// (SimConfig::jointIterations), RoboGen's 2 mm start drop (docs/fidelity.md). Revision 3 is still what
+/// a Recolab3 body with one hinge pass and no drop computes, so revision-3 runs resume unchanged.
+inline constexpr int kPhysicsRevision = 4;
 
 /// The core's pose in the world, m and rad.
 struct CorePose {
@@ -36,6 +39,7 @@ struct Sample {
   CorePose core;
   std::vector<double> inputs;   ///< sensor vector (IoLayout order)
   std::vector<double> outputs;  ///< motor outputs in [0,1]
+  std::vector<double> joints;   ///< motor hinge angles after the step, rad (IoLayout order)
 };
 
 /// Per-part world poses at one control step (for 3D replay): one entry per link of every part, in

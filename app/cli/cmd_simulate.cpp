@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <limits>
 #include <fstream>
 #include <iostream>
 
@@ -24,28 +23,6 @@ Json poseJson(const sim::CorePose& p) {
   return {{"x", p.x}, {"y", p.y}, {"z", p.z}, {"yaw", p.yaw}};
 }
 
-// Where each part's root body sits (RoboGen's Model::getRootPosition: the first box of its first link, the
-// core or brick centre or the parent-side slot plate), in world coordinates, from the link poses.
-std::vector<Eigen::Vector3d> partRoots(const body::Assembly& assembly, const std::vector<sim::LinkPose>& links) {
-  std::vector<Eigen::Vector3d> out;
-  std::size_t link = 0;
-  for (const auto& p : assembly.parts) {
-    const sim::LinkPose& l = links.at(link);
-    const Eigen::Quaterniond q(l.qw, l.qx, l.qy, l.qz);
-    out.push_back(Eigen::Vector3d(l.px, l.py, l.pz) + q * p.geometry.links.at(0).boxes.at(0).center);
-    link += p.geometry.links.size();
-  }
-  return out;
-}
-
-// RoboGen's racing fitness (scenario/RacingScenario.cpp): the smallest horizontal distance of any part's
-// root from the start position.
-double racing(const std::vector<Eigen::Vector3d>& roots, const sim::CorePose& start) {
-  double best = std::numeric_limits<double>::infinity();
-  for (const auto& r : roots) best = std::min(best, std::hypot(r.x() - start.x, r.y() - start.y));
-  return best;
-}
-
 // The robot at t = 0 in the form of RoboGen's fidelity trace (P: part roots with their attitude as x y z w;
 // J: every motor's hinge anchor and axis), so the two can be compared line by line.
 void writeGeometry(const std::string& file, const robot::Robot& robot, const sim::Simulation& simulation) {
@@ -55,14 +32,14 @@ void writeGeometry(const std::string& file, const robot::Robot& robot, const sim
   std::ofstream out(file);
   if (!out) throw Error(file + ": cannot open for writing");
   char buf[256];
-  const auto roots = partRoots(assembly, links);
+  const auto roots = sim::partRoots(assembly, links);
   std::size_t link = 0;
   int motor = 0;
   for (std::size_t i = 0; i < assembly.parts.size(); ++i) {
     const auto& p = assembly.parts[i];
     const sim::LinkPose& l = links.at(link);
-    std::snprintf(buf, sizeof buf, "P %s %.6f %.6f %.6f %.6f %.6f %.6f %.6f\n", p.node->id.c_str(), roots[i].x(),
-                  roots[i].y(), roots[i].z(), l.qx, l.qy, l.qz, l.qw);
+    std::snprintf(buf, sizeof buf, "P %s %.6f %.6f %.6f %.6f %.6f %.6f %.6f\n", p.node->id.c_str(),
+                  roots[i].x(), roots[i].y(), roots[i].z(), l.qx, l.qy, l.qz, l.qw);
     out << buf;
     if (p.node->type == body::PartType::ActiveHinge) {
       const Eigen::Quaterniond q(l.qw, l.qx, l.qy, l.qz);
@@ -141,7 +118,8 @@ int runSimulate(Args& args) {
   const sim::EvaluationOutcome o = sim::runEpisode(simulation, robot.brain, options);
   std::vector<sim::LinkPose> finalLinks;
   simulation.linkPoses(finalLinks);
-  const double racingFitness = racing(partRoots(body::assemble(robot.body), finalLinks), o.start);
+  const double racingFitness =
+      sim::racingDistance(sim::partRoots(body::assemble(robot.body), finalLinks), o.start);
 
   const double distance = std::hypot(o.end.x - o.start.x, o.end.y - o.start.y);
   double path = 0.0;
@@ -198,8 +176,10 @@ const bool registered = registerCommand(
      "  --seed N             seed of the sensor/motor noise stream (default 1)\n"
      "  --trajectory FILE    write one CSV row per control step: t,x,y,z,yaw,a0..,in0..,out0.. (a: motor\n"
      "                       hinge angles, rad)\n"
-     "  --geometry FILE      write the robot at t = 0 as RoboGen's fidelity trace does: P lines (every part's\n"
-     "                       root position and attitude x y z w), J lines (every motor's hinge anchor and axis)\n"
+     "  --geometry FILE      write the robot at t = 0 as RoboGen's fidelity trace does: P lines (every "
+     "part's\n"
+     "                       root position and attitude x y z w), J lines (every motor's hinge anchor and "
+     "axis)\n"
      "  --iterations N       solver iterations per physics step (default: the simulator's)\n"
      "  --json               print one JSON object instead of text\n" +
          std::string(kEngineHelp),

@@ -115,6 +115,9 @@ def main():
         print('displacement: Spearman %.3f, Pearson %.3f (moving robots)' % (
             spearman([r['disp_rg'] for r in moving], [r['disp_rl'] for r in moving]),
             pearson([r['disp_rg'] for r in moving], [r['disp_rl'] for r in moving])))
+        logs = sorted(abs(math.log(max(r['disp_rl'], 1e-6) / r['disp_rg'])) for r in moving)
+        print('displacement ratio: median |log(ReCoLab/RoboGen)| %.3f (a factor of %.2f)' % (
+            logs[len(logs) // 2], math.exp(logs[len(logs) // 2])))
         print('racing fitness: Spearman %.3f (moving robots)' % spearman([r['racing_rg'] for r in moving],
                                                                         [r['racing_rl'] for r in moving]))
         print('geometry: max root difference %.3f mm, max hinge axis difference %.3f deg (all robots)' % (

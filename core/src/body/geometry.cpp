@@ -60,7 +60,8 @@ enum class Face { Left = 0, Right = 1, Front = 2, Back = 3 };
 constexpr std::array<Face, 4> kCoreSlotFaces{Face::Right, Face::Back, Face::Left, Face::Front};
 constexpr std::array<Face, 3> kBrickSlotFaces{Face::Right, Face::Back, Face::Front};
 
-Box box(const Vector3d& center, const Vector3d& size, double mass, const Matrix3d& axes = Matrix3d::Identity()) {
+Box box(const Vector3d& center, const Vector3d& size, double mass,
+        const Matrix3d& axes = Matrix3d::Identity()) {
   Box b;
   b.center = center;
   b.halfExtents = 0.5 * size;
@@ -115,13 +116,16 @@ PartGeometry activeHingeGeometry() {
   const double t = kSlotThickness;
   const double root = t / 2;  // the parent-side plate's centre
   const double frame = root + t / 2 + kFrameLength / 2;
-  const double servo = frame + (kFrameRotationOffset - kFrameLength / 2) + kServoRotationOffset - kServoLength / 2;
+  const double servo =
+      frame + (kFrameRotationOffset - kFrameLength / 2) + kServoRotationOffset - kServoLength / 2;
   const double tail = servo + kServoLength / 2 + t / 2;
   PartGeometry g;
-  g.links.push_back({{box({root, 0, 0}, slotPlateSize(), kHingeSlotMass),
-                      box({frame, kServoPositionOffset, 0}, {kFrameLength, kFrameWidth, kFrameHeight}, kFrameMass)}});
-  g.links.push_back({{box({servo, kServoPositionOffset, 0}, {kServoLength, kServoWidth, kServoHeight}, kServoMass),
-                      box({tail, 0, 0}, slotPlateSize(), kHingeSlotMass)}});
+  g.links.push_back(
+      {{box({root, 0, 0}, slotPlateSize(), kHingeSlotMass),
+        box({frame, kServoPositionOffset, 0}, {kFrameLength, kFrameWidth, kFrameHeight}, kFrameMass)}});
+  g.links.push_back(
+      {{box({servo, kServoPositionOffset, 0}, {kServoLength, kServoWidth, kServoHeight}, kServoMass),
+        box({tail, 0, 0}, slotPlateSize(), kHingeSlotMass)}});
   g.hasJoint = true;
   g.jointPivot = {root + t / 2 + kFrameRotationOffset, 0, 0};
   g.jointAxis = Vector3d::UnitY();
@@ -168,7 +172,8 @@ PartGeometry parametricGeometry(std::span<const double> params) {
   link.boxes.push_back(
       box(fixedBar, {kBarFixedLength, kBarWidth, kBarThickness}, kBarMassPerMetre * kBarFixedLength));
   // Only half of the cylinder stands out of the bars, so RoboGen weighs it as one radius of bar.
-  link.boxes.push_back(box(cylinder, {2 * kBarRadius, kBarWidth, 2 * kBarRadius}, kBarMassPerMetre * kBarRadius));
+  link.boxes.push_back(
+      box(cylinder, {2 * kBarRadius, kBarWidth, 2 * kBarRadius}, kBarMassPerMetre * kBarRadius));
   link.boxes.push_back(box(bar, {barLength, kBarWidth, kBarThickness}, kBarMassPerMetre * barLength, rot));
   link.boxes.push_back(box(tail, slotPlateSize(), kBarSlotMass, rot));
   g.links.push_back(std::move(link));
@@ -184,12 +189,11 @@ PartGeometry lightSensorGeometry() {
   const double t = kSlotThickness;
   const double m = kLightSensorMass / 3;
   PartGeometry g;
-  g.links.push_back(
-      {{box({t / 2, 0, 0}, slotPlateSize(), m),
-        box({t + kLightPlatformThickness / 2, 0, 0},
-            {kLightPlatformThickness, kLightPlatformWidth, kLightPlatformWidth}, m),
-        box({t + kLightPlatformThickness + kLightSensorHeight / 2, 0, 0},
-            {kLightSensorHeight, 2 * kLightSensorRadius, 2 * kLightSensorRadius}, m)}});
+  g.links.push_back({{box({t / 2, 0, 0}, slotPlateSize(), m),
+                      box({t + kLightPlatformThickness / 2, 0, 0},
+                          {kLightPlatformThickness, kLightPlatformWidth, kLightPlatformWidth}, m),
+                      box({t + kLightPlatformThickness + kLightSensorHeight / 2, 0, 0},
+                          {kLightSensorHeight, 2 * kLightSensorRadius, 2 * kLightSensorRadius}, m)}});
   g.sensorFrame = Isometry3d::Identity();
   g.sensorFrame.translate(Vector3d(t / 2 + kSensorDisplacement, 0, 0));
   return g;
@@ -292,8 +296,8 @@ Isometry3d childPose(BodyModel model, const PlacedPart& parent, const BodyNode& 
   return f;
 }
 
-void assembleInto(BodyModel model, const BodyNode& node, const Isometry3d& pose, int parentIndex, int parentLink,
-                  int toRoot, std::vector<PlacedPart>& out) {
+void assembleInto(BodyModel model, const BodyNode& node, const Isometry3d& pose, int parentIndex,
+                  int parentLink, int toRoot, std::vector<PlacedPart>& out) {
   PlacedPart p;
   p.node = &node;
   p.index = static_cast<int>(out.size());
@@ -419,40 +423,16 @@ bool overlaps(const OrientedBox& a, const OrientedBox& b, double tolerance) {
 std::optional<std::string> findOverlap(const Assembly& assembly) {
   struct PartBoxes {
     std::vector<OrientedBox> boxes;
-    std::vector<int> rigid;  // rigid body of each box (Robogen model)
     std::vector<double> radii;
     Vector3d center = Vector3d::Zero();
     double radius = 0.0;
   };
   const bool robogen = assembly.model == BodyModel::Robogen;
-  // Rigid bodies as the simulator welds them: a part's first link joins its parent's link, a hinge's
-  // second link starts a new body. hingeOf[b] is the body a hinge joins b to (-1 if none).
-  std::vector<std::vector<int>> linkBody(assembly.parts.size());
-  std::vector<int> hingeParent;
-  for (const auto& p : assembly.parts) {
-    auto& links = linkBody[static_cast<std::size_t>(p.index)];
-    if (p.parentIndex < 0) {
-      links.push_back(0);
-      hingeParent.push_back(-1);
-    } else {
-      links.push_back(linkBody[static_cast<std::size_t>(p.parentIndex)][static_cast<std::size_t>(p.parentLink)]);
-    }
-    if (p.geometry.hasJoint) {
-      links.push_back(static_cast<int>(hingeParent.size()));
-      hingeParent.push_back(links[0]);
-    }
-  }
   std::vector<PartBoxes> parts;
   parts.reserve(assembly.parts.size());
   for (const auto& p : assembly.parts) {
     PartBoxes pb;
-    const auto& links = linkBody[static_cast<std::size_t>(p.index)];
-    for (std::size_t l = 0; l < p.geometry.links.size(); ++l) {
-      for (const auto& b : p.geometry.links[l].boxes) {
-        pb.boxes.push_back(placedBox(p, b));
-        pb.rigid.push_back(links[std::min(l, links.size() - 1)]);
-      }
-    }
+    pb.boxes = placedBoxes(p);
     for (const auto& b : pb.boxes) pb.center += b.center;
     if (!pb.boxes.empty()) pb.center /= static_cast<double>(pb.boxes.size());
     for (const auto& b : pb.boxes) {
@@ -461,13 +441,12 @@ std::optional<std::string> findOverlap(const Assembly& assembly) {
     }
     parts.push_back(std::move(pb));
   }
-  auto hinged = [&](int a, int b) {
-    return hingeParent[static_cast<std::size_t>(a)] == b || hingeParent[static_cast<std::size_t>(b)] == a;
-  };
   // Recolab3: every pair of distinct parts, parent and child included (they only touch at the shared slot
   // face, which the SAT tolerance does not count). Robogen: RoboGen's body verifier (src/evolution/engine/
-  // BodyVerifier.cpp), whose parts overlap their parents by design: boxes of one rigid body, of two bodies
-  // joined by a hinge, or of a parent and its child never count.
+  // BodyVerifier.cpp), whose parts overlap their parents by design: a part and its parent never count.
+  // Every other pair of parts does, even when both end up welded into one rigid body in the simulator
+  // (e.g. two bricks of different branches landing on each other): RoboGen skips only geoms joined directly
+  // by a joint, and its parts are joined only to their parents and children.
   for (std::size_t i = 0; i < parts.size(); ++i) {
     for (std::size_t j = i + 1; j < parts.size(); ++j) {
       if (robogen && (assembly.parts[j].parentIndex == static_cast<int>(i) ||
@@ -478,7 +457,6 @@ std::optional<std::string> findOverlap(const Assembly& assembly) {
       if ((a.center - b.center).norm() >= a.radius + b.radius) continue;
       for (std::size_t u = 0; u < a.boxes.size(); ++u) {
         for (std::size_t v = 0; v < b.boxes.size(); ++v) {
-          if (robogen && (a.rigid[u] == b.rigid[v] || hinged(a.rigid[u], b.rigid[v]))) continue;
           if ((a.boxes[u].center - b.boxes[v].center).norm() >= a.radii[u] + b.radii[v]) continue;
           if (overlaps(a.boxes[u], b.boxes[v])) {
             return "parts '" + assembly.parts[i].node->id + "' and '" + assembly.parts[j].node->id +

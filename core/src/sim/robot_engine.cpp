@@ -93,6 +93,9 @@ struct alignas(16) Row {
   float rhs = 0, jacDiagInv = 0, lower = 0, upper = 0, applied = 0;
   float rhsPenetration = 0, appliedPush = 0;
   float friction = 0;  // friction rows: the Coulomb coefficient
+  // Soft rows (constraint-force mixing c, impulse space): λ += s·(rhs − J·Δv − γ·λ) with s = d/(d + c) and
+  // γ = c/d for the row's effective mass d; hard rows have s = 1, γ = 0 and take the plain update.
+  float softScale = 1, softGamma = 0;
   int a = 0, b = 0;
   int contact = 0;  // friction rows: index of their contact's normal row
 };
@@ -199,6 +202,37 @@ inline bool solveAny(Row& r, DeltaV* v, int fixed, float rhs, float& applied) {
                       : solve<kBounded, false>(r, v, rhs, applied);
 }
 
+// The update of a soft row (Row::softScale, softGamma): ODE's constraint-force mixing in Gauss-Seidel form.
+template <bool kBounded, bool kSingle>
+inline bool solveSoft(Row& r, DeltaV* v) {
+  DeltaV& a = v[r.a];
+  DeltaV& b = v[r.b];
+  const float dv = kSingle ? dot2(r.jLinA, r.jAngA, a) : dot4(r.jLinA, r.jAngA, r.jLinB, r.jAngB, a, b);
+  const float delta = project<kBounded>(r.applied, r.softScale * (r.rhs - dv - r.softGamma * r.applied),
+                                        r.lower, r.upper);
+  if (delta == 0) return false;
+  addScaled(a.lin, r.mLinA, delta);
+  addScaled(a.ang, r.mAngA, delta);
+  if (!kSingle) {
+    addScaled(b.lin, r.mLinB, delta);
+    addScaled(b.ang, r.mAngB, delta);
+  }
+  return true;
+}
+
+template <bool kBounded>
+inline bool solveSoftAny(Row& r, DeltaV* v, int fixed) {
+  return r.b == fixed ? solveSoft<kBounded, true>(r, v) : solveSoft<kBounded, false>(r, v);
+}
+
+// Makes `r` a soft row with constraint-force mixing `c` (impulse space), once jacDiagInv is known.
+inline void soften(Row& r, float c) {
+  if (!(r.jacDiagInv > 0)) return;
+  const float d = 1.0f / r.jacDiagInv;
+  r.softScale = d / (d + c);
+  r.softGamma = c / d;
+}
+
 // Divides the row's Jacobian by its effective mass once jacDiagInv is known (`single`: side B is fixed and
 // its Jacobian zero).
 inline void normalise(Row& r, bool single = false) {
@@ -266,6 +300,7 @@ struct RobotEngine::Impl {
     }
     btVector3 corners[8];  // in the body frame, corner c at (±x, ±y, ±z) by its bits 0, 1, 2
     int body = 0;
+    int part = 0;  // the robot part it belongs to (RoboGen's self-collision rule)
     btTransform local = btTransform::getIdentity();  // in the body frame
     btVector3 half;
     btBoxShape shape;
@@ -356,6 +391,7 @@ struct RobotEngine::Impl {
       for (const auto& box : mb.boxes) {
         auto x = std::make_unique<Box>(bt(box.halfExtents));
         x->body = static_cast<int>(bodies.size()) - 1;
+        x->part = box.part;
         x->setLocal(bt(box.pose));
         x->radius = x->half.length();
         boxes.push_back(std::move(x));
@@ -433,7 +469,7 @@ struct RobotEngine::Impl {
         groups.push_back(g);
       }
       for (int b = a + 1; b < nb; ++b) {
-        if (hinged(a, b)) continue;
+        if (!p.robogenContacts && hinged(a, b)) continue;
         const Body& bb = bodies[static_cast<std::size_t>(b)];
         PairGroup g;
         g.bodyA = a;
@@ -441,6 +477,8 @@ struct RobotEngine::Impl {
         g.first = static_cast<int>(pairManifolds.size());
         for (int i = ba.firstBox; i < ba.firstBox + ba.boxCount; ++i) {
           for (int k = bb.firstBox; k < bb.firstBox + bb.boxCount; ++k) {
+            if (p.robogenContacts && boxes[static_cast<std::size_t>(i)]->part == boxes[static_cast<std::size_t>(k)]->part)
+              continue;
             Manifold m;
             m.box = i;
             m.other = k;
@@ -971,9 +1009,10 @@ struct RobotEngine::Impl {
       velocityError -= penetration * invDt;
     else
       positionalError = -penetration * params.contactErp * invDt;
+    if (params.robogenContacts && penetration <= 0) positionalError = -penetration * params.softErp * invDt;
     const float penetrationImpulse = positionalError * row.jacDiagInv;
     const float velocityImpulse = velocityError * row.jacDiagInv;
-    if (penetration > params.splitPenetration) {
+    if (params.robogenContacts || penetration > params.splitPenetration) {
       row.rhs = penetrationImpulse + velocityImpulse;
       row.rhsPenetration = 0;
     } else {
@@ -983,6 +1022,7 @@ struct RobotEngine::Impl {
     row.appliedPush = 0;
     row.lower = 0;
     row.upper = kContactImpulseLimit;
+    if (params.robogenContacts) soften(row, params.softCfm * invDt);
     normalise(row, b < 0);
     // Warm start: last step's impulse (scaled) is applied before the iterations.
     if (row.applied != 0) {
@@ -1003,7 +1043,9 @@ struct RobotEngine::Impl {
       vel = sub(vel, add(lb.vExt, cross(lb.wExt, r2)));
     }
     Lane dir1 = sub(vel, mul(n, splat(dot(n, vel)))), dir2;
-    const float lateral2 = dot(dir1, dir1);
+    // RoboGen's friction pyramid (ODE's dContactApprox1 without a first friction direction) is fixed to the
+    // contact's tangent basis, not turned to the sliding direction.
+    const float lateral2 = params.robogenContacts ? 0.0f : dot(dir1, dir1);
     if (lateral2 > SIMD_EPSILON) {
       dir1 = mul(dir1, splat(1.0f / std::sqrt(lateral2)));
       dir2 = cross(dir1, n);
@@ -1023,6 +1065,7 @@ struct RobotEngine::Impl {
       f.upper = m.friction;
       f.applied = 0;
       f.contact = index;
+      if (params.robogenContacts) soften(f, params.slip * invDt);
       normalise(f, b < 0);
     }
   }
@@ -1121,14 +1164,18 @@ struct RobotEngine::Impl {
       // Contact and friction rows one by one: grouping them by box pair (as the hinges are) measured
       // slower, their groups being small and their friction rows often inactive.
       const int fixed = fixedBody();
-      for (Row& r : contactRows) changed |= solveAny<false>(r, v, fixed, r.rhs, r.applied);
+      if (params.robogenContacts) {
+        for (Row& r : contactRows) changed |= solveSoftAny<false>(r, v, fixed);
+      } else {
+        for (Row& r : contactRows) changed |= solveAny<false>(r, v, fixed, r.rhs, r.applied);
+      }
       for (Row& r : frictionRows) {
         const float normal = contactRows[static_cast<std::size_t>(r.contact)].applied;
         if (!(normal > 0)) continue;
         // Coulomb: the friction impulse is bounded by μ times the contact's current normal impulse.
         r.lower = -(r.friction * normal);
         r.upper = r.friction * normal;
-        changed |= solveAny<true>(r, v, fixed, r.rhs, r.applied);
+        changed |= params.robogenContacts ? solveSoftAny<true>(r, v, fixed) : solveAny<true>(r, v, fixed, r.rhs, r.applied);
       }
       if (!changed) break;  // Bullet stops when no row changed (its residual threshold is 0)
     }

@@ -53,6 +53,15 @@ struct EngineParams {
   /// its robot body's size (Bullet's relative contact breaking threshold: 0.02 × the radius of the body's
   /// bounding sphere about its centre of mass).
   float breakingFactor = 0.02f;
+  /// RoboGen's contact model (Robogen bodies; utils/RobogenCollision.cpp on ODE): soft contacts with this
+  /// error reduction and constraint-force mixing on the normal (ODE's soft_erp, soft_cfm), force-dependent
+  /// slip on the friction rows (ODE's slip, applied as CFM), no split impulse; and RoboGen's self-collision
+  /// rule: boxes of two different parts collide unless they are on one rigid body, hinged bodies included.
+  /// Off: Bullet's model (rigid contacts, split impulse, hinged bodies never collide).
+  bool robogenContacts = false;
+  float softErp = 0.96f;
+  float softCfm = 0.01f;  ///< ODE units: m/(N·s) per step, i.e. cfm / timeStep in impulse space
+  float slip = 0.01f;
 };
 
 class RobotEngine {

@@ -45,6 +45,8 @@ constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 
 // Sensor models (SPEC §9, RoboGen's src/model/sensors).
 constexpr double kIrRange = 0.255;          // m
+constexpr double kRobogenAmbientLight = 0.04;
+constexpr float kRobogenJointErp = 0.1f;  // RoboGen's dWorldSetERP (src/Simulator.cpp)  // RoboGen's DEFAULT_AMBIENT_LIGHT (scenario/Environment.h)
 constexpr double kLightSlope = 0.26530016;  // 1/deg, angular factor 1/(1+exp(slope·deg − offset))
 constexpr double kLightOffset = 4.80599073;
 constexpr double kLightDistanceScale = 0.15634027;  // m², distance factor min(1, scale/d²)
@@ -103,6 +105,13 @@ struct Simulation::Impl {
   // Velocity of the core's IMU point at the end of the last step and of the one before (the accelerometer
   // differentiates them); kept every step, so the sensors themselves are computed only when read.
   btVector3 coreVelocity{0, 0, 0}, prevCoreVelocity{0, 0, 0};
+  // RoboGen's sensor models (Robogen bodies): the IMU differentiates the core's position twice and its
+  // attitude once, step by step (src/model/sensors/ImuSensor.cpp), starting at the first step; light sensors
+  // see an ambient 0.04; IR rays hit the robot's own parts too.
+  bool robogenSensors = false;
+  bool imuStarted = false;
+  btVector3 imuPosition{0, 0, 0}, imuSpeed{0, 0, 0}, imuAcceleration{0, 0, 0}, imuTurnRate{0, 0, 0};
+  btQuaternion imuAttitude = btQuaternion::getIdentity();
   std::uint64_t episodeSteps = 0;
   std::uint64_t totalSteps = 0;
   bool valid = true;
@@ -240,12 +249,24 @@ struct Simulation::Impl {
     return bodyPose(static_cast<std::size_t>(f.body)) * inBody;
   }
 
-  // IR: distance to the arena (floor, walls, obstacles) along the sensor's +x; the robot is transparent.
-  double readIr(const Isometry3d& frame) const {
+  // IR: distance to the arena (floor, walls, obstacles) along the sensor's +x; for Robogen bodies the
+  // robot's other parts too (RoboGen's ray collides with every geom but the sensor's own), else the robot is
+  // transparent. Needs bodyPoses up to date.
+  double readIr(const Isometry3d& frame, int sensorPart) const {
     const Vector3d o = frame.translation();
     const Vector3d d = frame.linear().col(0);
     double best = detail::rayFloor(o, d, kIrRange);
     for (const auto& b : staticBoxes) best = std::min(best, detail::rayBox(o, d, kIrRange, b));
+    if (robogenSensors) {
+      for (std::size_t i = 0; i < bodyPoses.size(); ++i) {
+        const Isometry3d& t = bodyPoses[i];
+        for (const auto& mb : model.bodies[i].boxes) {
+          if (mb.part == sensorPart) continue;
+          const detail::RayBox box{t * mb.pose.translation(), t.linear() * mb.pose.linear(), mb.halfExtents};
+          best = std::min(best, detail::rayBox(o, d, kIrRange, box));
+        }
+      }
+    }
     return best <= kIrRange ? 1.0 - best / kIrRange : 0.0;
   }
 
@@ -268,7 +289,7 @@ struct Simulation::Impl {
 
   // Light: RoboGen's model, summed over the arena's lights and clamped to [0, 1].
   double readLight(const Isometry3d& frame, int sensorPart) const {
-    double total = 0.0;
+    double total = robogenSensors ? kRobogenAmbientLight : 0.0;
     const Vector3d o = frame.translation();
     const Vector3d axis = frame.linear().col(0);
     for (const auto& light : arena.lights) {
@@ -291,18 +312,49 @@ struct Simulation::Impl {
     return bodyVelocity(coreBody) + bodyAngularVelocity(coreBody).cross(rel);
   }
 
+  // RoboGen's IMU, once per physics step: finite differences of the core's position (velocity, then
+  // acceleration) and of its attitude (turn rate in the core's previous frame), from the first step on.
+  void trackImu() {
+    const btTransform core = framePose(model.core, coreInBody);
+    const btVector3 p = core.getOrigin();
+    const btQuaternion q = core.getRotation();
+    const auto step = static_cast<btScalar>(dt);
+    if (!imuStarted) {
+      imuStarted = true;
+      imuPosition = p;
+      imuAttitude = q;
+      imuSpeed.setZero();
+      imuAcceleration.setZero();
+      imuTurnRate.setZero();
+      return;
+    }
+    const btVector3 v = (p - imuPosition) / step;
+    imuAcceleration = (v - imuSpeed) / step;
+    imuSpeed = v;
+    imuPosition = p;
+    const btQuaternion turn = imuAttitude.inverse() * q;
+    imuAttitude = q;
+    btScalar angle = turn.getAngle();  // [0, 2 pi]
+    if (angle > SIMD_PI) angle -= SIMD_2_PI;
+    const btVector3 axis = turn.getAxis();
+    imuTurnRate = axis * (angle / step);
+  }
+
   // Reads every sensor into `sensors`. `measure` is false at reset (the robot is at rest by definition).
   void updateSensors(bool measure) {
     sensorsStale = false;
     const auto coreBody = static_cast<std::size_t>(model.core.body);
     const btTransform& corePose = bodyPose(coreBody);
     const btTransform coreWorld = corePose * coreInBody;
-    const btVector3 accel =
-        measure ? (coreVelocity - prevCoreVelocity) / static_cast<btScalar>(dt) : btVector3(0, 0, 0);
+    const btVector3 accel = robogenSensors ? imuAcceleration
+                            : measure      ? (coreVelocity - prevCoreVelocity) / static_cast<btScalar>(dt)
+                                           : btVector3(0, 0, 0);
     // Specific force: what an accelerometer feels (acceleration minus gravity), in the core's frame.
     const btVector3 f =
         coreWorld.getBasis().transpose() * (accel + btVector3(0, 0, static_cast<btScalar>(config.gravity)));
-    const btVector3 w = coreWorld.getBasis().transpose() * bodyAngularVelocity(coreBody);
+    // Turn rate in the core's frame (RoboGen's is already in the core's frame of the step before).
+    const btVector3 w =
+        robogenSensors ? imuTurnRate : coreWorld.getBasis().transpose() * bodyAngularVelocity(coreBody);
     sensors[0] = f.x();
     sensors[1] = f.y();
     sensors[2] = f.z();
@@ -316,7 +368,7 @@ struct Simulation::Impl {
       const auto& s = model.sensors[i];
       const Isometry3d frame = bodyPoses[static_cast<std::size_t>(s.frame.body)] * s.frame.inBody;
       sensors[body::kImuInputs + i] =
-          s.type == body::PartType::IrSensor ? readIr(frame) : readLight(frame, s.part);
+          s.type == body::PartType::IrSensor ? readIr(frame, s.part) : readLight(frame, s.part);
     }
     if (config.noise.sensorSigma > 0) {
       for (double& x : sensors) x += rng.normal(0.0, config.noise.sensorSigma);
@@ -408,6 +460,7 @@ Simulation::Simulation(const robot::Robot& robot, const arena::Arena& arena, con
   if (!(config.jointIterations >= 1)) throw Error("simulation config: jointIterations must be at least 1");
   if (!(config.holdSteps >= 0)) throw Error("simulation config: holdSteps must not be negative");
   s.model = detail::buildRobotModel(robot.body);
+  s.robogenSensors = robot.body.model == body::BodyModel::Robogen;
   s.dt = config.timeStep;
   s.rangeRad = config.servo.rangeDeg * kDegToRad;
   s.maxImpulse = static_cast<btScalar>(config.servo.maxTorque * config.timeStep);
@@ -429,6 +482,11 @@ Simulation::Simulation(const robot::Robot& robot, const arena::Arena& arena, con
     params.gravity = static_cast<float>(config.gravity);
     params.iterations = config.solverIterations;
     params.jointSweeps = config.jointIterations;
+    if (robot.body.model == body::BodyModel::Robogen) {
+      // RoboGen's contacts (utils/RobogenCollision.cpp) and joint error reduction (dWorldSetERP 0.1).
+      params.robogenContacts = true;
+      params.erp = kRobogenJointErp;
+    }
     params.floorFriction = static_cast<float>(kRobotFriction * arena.friction);
     params.robotFriction = static_cast<float>(kRobotFriction * kRobotFriction);
     s.engine = std::make_unique<detail::RobotEngine>(s.model, s.staticBoxes, bt(s.startFrame), params);
@@ -476,6 +534,9 @@ void Simulation::reset(std::uint64_t seed) {
   s.invalidReason.clear();
   s.prevCoreVelocity.setZero();
   s.coreVelocity.setZero();
+  s.imuStarted = false;
+  s.imuAcceleration.setZero();
+  s.imuTurnRate.setZero();
   s.updateSensors(false);
   // RoboGen steps the world once before its brain first acts, the servos holding their zero position
   // (src/Simulator.cpp); the brain's clock starts after that step.
@@ -541,6 +602,7 @@ bool Simulation::stepPhysics() {
   if (!s.valid) return false;
   s.prevCoreVelocity = s.coreVelocity;
   s.coreVelocity = s.imuVelocity();
+  if (s.robogenSensors) s.trackImu();
   s.sensorsStale = true;
   return true;
 }

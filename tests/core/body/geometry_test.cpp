@@ -1,4 +1,5 @@
-// Geometry: hand-computed slot positions and masses, overlap of bricks that land on each other, SAT cases
+// Geometry: hand-computed slot positions and masses (RoboGen's layouts, from parts.hpp dims and the layout
+// notes at the top of core/src/body/geometry.cpp), overlap of bricks that land on each other, SAT cases
 // checked against a second method (point sampling).
 
 #include "recolab/body/geometry.hpp"
@@ -55,12 +56,16 @@ TEST(Geometry, BrickOnCoreSlotsSitsOnTheFace) {
                          node("B2", PartType::FixedBrick, 2), node("B3", PartType::FixedBrick, 3)});
   Assembly a = assemble(b);
   ASSERT_EQ(a.parts.size(), 5u);
-  // The brick's part frame is on the core face (20.5 mm out); its centre another 20.5 mm further.
-  const Vector3d faces[] = {{0.0205, 0, 0}, {0, 0.0205, 0}, {-0.0205, 0, 0}, {0, -0.0205, 0}};
+  // Slots 0..3 point +x, +y, -x, -y. The core's slot point is 20.5 - 1.5 = 19 mm out; a brick on a brick
+  // or core sits another 2 x 1.5 mm gap out (its part frame at 22 mm), its centre 19 mm further (41 mm:
+  // the two 41 mm bricks face to face).
+  const Vector3d dirs[] = {{1, 0, 0}, {0, 1, 0}, {-1, 0, 0}, {0, -1, 0}};
   for (int i = 0; i < 4; ++i) {
     const PlacedPart& p = a.parts[static_cast<std::size_t>(i + 1)];
-    expectNear(p.pose.translation(), faces[i]);
-    expectNear(placedBox(p, p.geometry.links[0].boxes[0]).center, 2.0 * faces[i]);
+    expectNear(p.pose.translation(), 0.022 * dirs[i]);
+    expectNear(p.pose.linear() * Vector3d::UnitX(), dirs[i]);
+    expectNear(p.pose.linear() * Vector3d::UnitZ(), Vector3d::UnitZ());  // bricks stay level
+    expectNear(placedBox(p, p.geometry.links[0].boxes[0]).center, 0.041 * dirs[i]);
     EXPECT_EQ(p.parentIndex, 0);
   }
   EXPECT_NEAR(a.mass(), 0.0445 + 4 * 0.0102, kTight);
@@ -73,10 +78,14 @@ TEST(Geometry, BrickChainAndSideSlots) {
                               {node("B1", PartType::FixedBrick, 0), node("B2", PartType::FixedBrick, 1)})});
   Assembly a = assemble(b);
   ASSERT_EQ(a.parts.size(), 4u);
-  expectNear(a.parts[2].pose.translation(), {0.0205 + 0.041, 0, 0});
-  expectNear(a.parts[3].pose.translation(), {0.041, 0.0205, 0});
-  // Slot 1 turns the child's +x to world +y.
+  // B0's centre at 41 mm; its slot points 19 mm from that, each child 3 mm further out.
+  expectNear(a.parts[2].pose.translation(), {0.041 + 0.019 + 0.003, 0, 0});
+  expectNear(a.parts[3].pose.translation(), {0.041, 0.019 + 0.003, 0});
+  expectNear(placedBox(a.parts[2], a.parts[2].geometry.links[0].boxes[0]).center, {0.082, 0, 0});
+  expectNear(placedBox(a.parts[3], a.parts[3].geometry.links[0].boxes[0]).center, {0.041, 0.041, 0});
+  // Slot 1 turns the child's +x to world +y; the planar rule keeps the brick level.
   expectNear(a.parts[3].pose.linear() * Vector3d::UnitX(), Vector3d::UnitY());
+  expectNear(a.parts[3].pose.linear() * Vector3d::UnitZ(), Vector3d::UnitZ());
 }
 
 TEST(Geometry, ActiveHingeChildSlotAndJoint) {
@@ -85,11 +94,21 @@ TEST(Geometry, ActiveHingeChildSlotAndJoint) {
   const PartGeometry& g = a.parts[1].geometry;
   ASSERT_TRUE(g.hasJoint);
   ASSERT_EQ(g.links.size(), 2u);
-  // plate 1.5 + frame 20.5 | servo 27.5 + plate 1.5 = 51 mm.
-  expectNear(g.jointPivot, {0.022, 0, 0});
-  expectNear(g.childSlots[0].translation(), {0.051, 0, 0});
+  // Plate 1.5, then the hinge axis 14 mm into the frame: 15.5 mm. The servo reaches 21.5 mm past the axis
+  // (37 mm), then the far plate 1.5 mm: child slot at 38.5 mm.
+  expectNear(g.jointPivot, {0.0155, 0, 0});
+  expectNear(g.jointAxis, Vector3d::UnitY());
+  expectNear(g.childSlots[0].translation(), {0.0385, 0, 0});
   EXPECT_EQ(g.childSlotLink[0], 1);
-  expectNear(a.parts[2].pose.translation(), {0.0205 + 0.051, 0, 0});
+  // Box centres: plate 0.75, frame 1.5 + 10.25 = 11.75 (0.5 mm sideways), servo 37 - 13.75 = 23.25,
+  // plate 37.75 mm.
+  expectNear(g.links[0].boxes[0].center, {0.00075, 0, 0});
+  expectNear(g.links[0].boxes[1].center, {0.01175, 0.0005, 0});
+  expectNear(g.links[1].boxes[0].center, {0.02325, 0.0005, 0});
+  expectNear(g.links[1].boxes[1].center, {0.03775, 0, 0});
+  // The hinge on the core's 19 mm slot point; a brick on a hinge has no gap.
+  expectNear(a.parts[1].pose.translation(), {0.019, 0, 0});
+  expectNear(a.parts[2].pose.translation(), {0.019 + 0.0385, 0, 0});
   EXPECT_EQ(a.parts[2].parentLink, 1);
   EXPECT_NEAR(g.links[0].mass() + g.links[1].mass(), 0.002 * 2 + 0.001 + 0.013, kTight);
   EXPECT_NEAR(partSpec(PartType::ActiveHinge).mass, 0.018, kTight);
@@ -98,13 +117,22 @@ TEST(Geometry, ActiveHingeChildSlotAndJoint) {
 TEST(Geometry, OrientationTurnsTheHingeAxis) {
   Body b = withChildren({node("H", PartType::ActiveHinge, 0, {}, 1)});
   Assembly a = assemble(b);
-  // A quarter turn about the slot's +x takes the hinge axis +y to +z.
-  expectNear(a.parts[1].pose.linear() * a.parts[1].geometry.jointAxis, Vector3d::UnitZ());
+  // Orientation k turns the child k quarter turns about the axis pointing into the parent (-x on slot 0):
+  // the hinge axis +y goes to -z.
+  expectNear(a.parts[1].pose.linear() * a.parts[1].geometry.jointAxis, -Vector3d::UnitZ());
+  // On slot 2 (-x) the same orientation takes it to +z (RoboGen's walking starfish, Hip1: axis +z).
+  Body c = withChildren({node("H", PartType::ActiveHinge, 2, {}, 1)});
+  Assembly ac = assemble(c);
+  expectNear(ac.parts[1].pose.linear() * ac.parts[1].geometry.jointAxis, Vector3d::UnitZ());
 }
 
 TEST(Geometry, PassiveHingeChildSlot) {
   const PartGeometry g = partGeometry(PartType::PassiveHinge, {});
-  expectNear(g.childSlots[0].translation(), {0.0015 * 2 + 0.041, 0, 0});
+  // Plate 1.5; the hinge axis 18.5 mm into the first leaf (x = 20 mm); the second leaf, mirrored, ends
+  // 18.5 mm past the axis; plate 1.5: 1.5 + 2 x 18.5 + 1.5 = 40 mm.
+  expectNear(g.childSlots[0].translation(), {0.040, 0, 0});
+  expectNear(g.jointPivot, {0.020, 0, 0});
+  expectNear(g.jointAxis, Vector3d::UnitZ());
   EXPECT_NEAR(g.links[0].mass() + g.links[1].mass(), 0.006, kTight);
 }
 
@@ -114,23 +142,26 @@ TEST(Geometry, ParametricBarLengthAndTilt) {
   EXPECT_NEAR(bp.length, 0.02, kTight);
   EXPECT_NEAR(bp.tiltRad, 0.0, kTight);
   PartGeometry g = partGeometry(PartType::ParametricJoint, p0);
-  // plate 1.5 mm + knuckle half 5 mm + bar 20 mm + plate 1.5 mm.
-  expectNear(g.childSlots[0].translation(), {0.0015 + 0.005 + 0.02 + 0.0015, 0, 0});
+  // Plate 1.5 + fixed bar 6 + bar (20 + 5 mm cylinder radius) + plate 1.5 = 34 mm.
+  expectNear(g.childSlots[0].translation(), {0.0015 + 0.006 + 0.02 + 0.005 + 0.0015, 0, 0});
   const std::vector<double> p1{1.0, 1.0};  // 10 cm, +90 deg: points down
   bp = barParams(p1);
   EXPECT_NEAR(bp.length, 0.10, kTight);
   EXPECT_NEAR(bp.tiltRad, std::numbers::pi / 2, kTight);
   g = partGeometry(PartType::ParametricJoint, p1);
-  expectNear(g.childSlots[0].translation(), {0.0065, 0, -(0.10 + 0.0015)});
+  // The bar turns about the cylinder's centre (1.5 + 6 = 7.5 mm), then (100 + 5) mm bar + 1.5 mm plate down.
+  expectNear(g.childSlots[0].translation(), {0.0075, 0, -(0.10 + 0.005 + 0.0015)});
   expectNear(g.childSlots[0].linear() * Vector3d::UnitX(), -Vector3d::UnitZ());
   double m = 0;
   for (const auto& box : g.links[0].boxes) m += box.mass;
-  EXPECT_NEAR(m, 0.002 + 0.137 * (0.10 + 0.01), kTight);
+  // Two 1 g plates, 1.37 g/cm of fixed bar (6 mm), cylinder (one radius, 5 mm) and bar (105 mm).
+  EXPECT_NEAR(m, 0.002 + 0.137 * (0.006 + 0.005 + 0.105), kTight);
 }
 
 TEST(Geometry, TwoBricksOnTopOfEachOtherOverlap) {
   // A ring: core -> B0 (+x) -> B1 (its +y) -> B2 (its +y, i.e. world -x): B2 lands where a brick on the
-  // core's slot 1 already is.
+  // core's slot 1 already is. All four bricks weld into the core's rigid body, but RoboGen's verifier only
+  // excuses parent and child, so X and B2 (and B3 and the core) intersect.
   Body ring =
       withChildren({node("B0", PartType::FixedBrick, 0,
                          {node("B1", PartType::FixedBrick, 1, {node("B2", PartType::FixedBrick, 1)})})});
@@ -158,18 +189,22 @@ TEST(Geometry, TwoBricksOnTopOfEachOtherOverlap) {
 }
 
 TEST(Geometry, BarTiltedIntoNeighbourIsCaught) {
-  // A 10 cm bar on core slot 0 with orientation 1: the part's tilt axis +y becomes world +z, and +90 deg
-  // swings the bar from +x to world +y, along x = 27 mm. B1 (core slot 1 -> B0 -> B0's slot 2, facing +x)
-  // occupies x, y in [20.5, 61.5] mm, so the bar passes through it.
+  // A 10 cm bar on core slot 0 (+x): the planar rule turns a parametric joint on the core a quarter turn
+  // (whatever its own orientation), so its tilt axis +y becomes world -z and +90 deg swings the bar from +x
+  // to world -y, along x = 19 + 7.5 = 26.5 mm (x in [21.5, 31.5] mm, y in [-105, 0] mm). B1 (core slot 3
+  // (-y) -> B0 -> B0's slot 1, its +y = world +x) has its centre at (41, -41) mm and occupies x in
+  // [20.5, 61.5], y in [-61.5, -20.5] mm, so the bar passes through it. B1 is welded to the core like the
+  // bar, but RoboGen's verifier does not excuse that.
   Body b = withChildren({node("P", PartType::ParametricJoint, 0, {}, 1, {1.0, 1.0}),
-                         node("B0", PartType::FixedBrick, 1, {node("B1", PartType::FixedBrick, 2)})});
+                         node("B0", PartType::FixedBrick, 3, {node("B1", PartType::FixedBrick, 1)})});
   Assembly a = assemble(b);
   EXPECT_FALSE(findOverlap(assemble(withChildren({b.root.children[1]}))).has_value());
   auto r = findOverlap(a);
   ASSERT_TRUE(r.has_value());
   EXPECT_NE(r->find("'P'"), std::string::npos) << *r;
   EXPECT_NE(r->find("'B1'"), std::string::npos) << *r;
-  // Straight, or tilted the other way (toward -y), it misses.
+  expectNear(placedBox(a.parts[3], a.parts[3].geometry.links[0].boxes[0]).center, {0.041, -0.041, 0});
+  // Straight, or tilted the other way (toward +y), it misses.
   b.root.children[0].params = {1.0, 0.5};
   EXPECT_FALSE(findOverlap(assemble(b)).has_value());
   b.root.children[0].params = {1.0, 0.0};
@@ -249,7 +284,8 @@ TEST(Geometry, SensorsLookOutward) {
   EXPECT_EQ(light.node->id, "L");
   const Eigen::Isometry3d sf = light.pose * light.geometry.sensorFrame;
   expectNear(sf.linear() * Vector3d::UnitX(), -Vector3d::UnitY());
-  expectNear(sf.translation(), {0, -(0.0205 + 0.006), 0});
+  // The core's slot point 19 mm out, the sensor reads 0.75 + 6 mm beyond it.
+  expectNear(sf.translation(), {0, -(0.019 + 0.00075 + 0.006), 0});
   EXPECT_FALSE(findOverlap(a).has_value());
 }
 

@@ -5,6 +5,7 @@
 ///
 /// Thread safety: one Simulation per thread; different Simulation objects never share state.
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <memory>
 #include <span>
@@ -12,6 +13,7 @@
 #include <vector>
 
 #include "recolab/arena/arena.hpp"
+#include "recolab/body/geometry.hpp"
 #include "recolab/robot/robot.hpp"
 #include "recolab/sim/config.hpp"
 
@@ -52,6 +54,15 @@ struct LinkPose {
 /// The pose a fraction `alpha` ∈ [0, 1] of the way from `a` to `b`: position linearly, orientation along
 /// the shorter great arc (slerp). Replay uses it to show smooth motion between recorded control steps.
 LinkPose interpolate(const LinkPose& a, const LinkPose& b, double alpha);
+
+/// Where each part's root body sits in the world (RoboGen's Model::getRootPosition: the first box of the
+/// part's first link, i.e. the core or brick centre or the parent-side slot plate), one per part of
+/// `assembly` in assembly order, from the link poses of a Simulation of that body (Simulation::linkPoses).
+std::vector<Eigen::Vector3d> partRoots(const body::Assembly& assembly, const std::vector<LinkPose>& links);
+
+/// RoboGen's racing fitness (scenario/RacingScenario.cpp): the smallest horizontal (x-y) distance of any
+/// part root (partRoots) from the start position, m.
+double racingDistance(const std::vector<Eigen::Vector3d>& roots, const CorePose& start);
 
 class Simulation {
  public:

@@ -1,0 +1,411 @@
+// Golden fidelity tests: ReCoLab against reference data recorded from RoboGen itself (tests/data/robogen,
+// see its README.md; recorded by tools/robogen-record.sh, compared interactively by
+// tools/robogen-compare.sh).
+// 1. Geometry: every recorded robot is built where RoboGen builds it (part roots, hinge axes at t = 0), and
+//    the self-intersection check agrees with RoboGen's on the recorded and on the rejected robots.
+// 2. Motion: the walking starfish's hinge angles and displacement follow RoboGen's, on both engines.
+// 3. The set: how well ReCoLab's 8 s displacements of every moving robot track RoboGen's (regression floor).
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <numbers>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "recolab/arena/arena.hpp"
+#include "recolab/body/body.hpp"
+#include "recolab/body/geometry.hpp"
+#include "recolab/robot/robot.hpp"
+#include "recolab/sim/simulation.hpp"
+
+namespace recolab::sim {
+namespace {
+
+// ---- Thresholds -------------------------------------------------------------------------------------------
+
+constexpr double kRootToleranceM = 0.001;  // part roots at t = 0 (today: all 68 robots within 0.3 mm)
+constexpr double kAxisToleranceDeg = 1.0;  // hinge axes at t = 0 (today: within 0.09 degrees)
+constexpr double kHingeRmsDeg = 2.0;       // starfish hinge angles over 8 s (today: <= 1.1 degrees RMS)
+constexpr double kRelativeTolerance =
+    0.25;  // starfish displacement and racing fitness (today: 2.005 vs 2.120 m)
+
+// The set of moving robots (index.csv moves = 1), ReCoLab's default engine. The target (the fidelity issue)
+// is every robot's 8 s displacement within +-25 % of RoboGen's and a Spearman rank correlation >= 0.9, and
+// every robot staying valid; the simulator does not meet it yet. These are regression floors at today's
+// figures minus a small margin -- measured: Spearman 0.72 and 16 of 32 within +-25 % before the RoboGen
+// contact/ERP work in robot_engine.cpp, Spearman 0.64 and 18 of 32 with it, rand-029 invalid (a passive hinge
+// separating by 20.02 mm against the 20 mm guard at t = 2.07 s). Raise them as the simulator gets closer, up
+// to the target.
+constexpr double kTargetSpearman = 0.9;
+constexpr double kMinSpearman = 0.60;
+constexpr int kMinWithin = 14;
+constexpr int kMaxInvalid = 1;  // target 0
+constexpr int kMinMoving = 30;  // robots with moves = 1 in index.csv (32 today)
+
+// ---- Reference data ---------------------------------------------------------------------------------------
+
+std::filesystem::path dataDir() {
+  return std::filesystem::path(RECOLAB_TEST_DATA_DIR) / "data" / "robogen";
+}
+
+std::vector<std::string> lines(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in) ADD_FAILURE() << "cannot read " << file;
+  std::vector<std::string> out;
+  for (std::string line; std::getline(in, line);)
+    if (!line.empty()) out.push_back(line);
+  return out;
+}
+
+std::vector<std::string> split(const std::string& s, char sep) {
+  std::vector<std::string> out;
+  std::stringstream in(s);
+  for (std::string f; std::getline(in, f, sep);) out.push_back(f);
+  return out;
+}
+
+struct IndexRow {
+  std::string name;
+  int parts = 0, motors = 0, sensors = 0;
+  double fitness = 0.0, displacement = 0.0;
+  bool moves = false;
+};
+
+std::vector<IndexRow> readIndex() {
+  std::vector<IndexRow> out;
+  const auto rows = lines(dataDir() / "index.csv");
+  for (std::size_t i = 1; i < rows.size(); ++i) {  // row 0: header
+    const auto f = split(rows[i], ',');
+    if (f.size() != 7) {
+      ADD_FAILURE() << "index.csv: bad row " << rows[i];
+      continue;
+    }
+    out.push_back({f[0], std::stoi(f[1]), std::stoi(f[2]), std::stoi(f[3]), std::stod(f[4]), std::stod(f[5]),
+                   f[6] == "1"});
+  }
+  return out;
+}
+
+// geom.txt: P lines (part roots) and J lines (motor hinges).
+struct RobogenGeometry {
+  std::map<std::string, Eigen::Vector3d> roots;
+  struct Hinge {
+    int motor;
+    std::string part;
+    Eigen::Vector3d anchor, axis;
+  };
+  std::vector<Hinge> hinges;  // in motor order
+};
+
+RobogenGeometry readGeometry(const std::string& robot) {
+  RobogenGeometry g;
+  for (const auto& line : lines(dataDir() / robot / "geom.txt")) {
+    std::istringstream in(line);
+    std::string tag;
+    in >> tag;
+    if (tag == "P") {
+      std::string part;
+      Eigen::Vector3d p;
+      in >> part >> p.x() >> p.y() >> p.z();
+      g.roots[part] = p;
+    } else if (tag == "J") {
+      RobogenGeometry::Hinge h;
+      in >> h.motor >> h.part >> h.anchor.x() >> h.anchor.y() >> h.anchor.z() >> h.axis.x() >> h.axis.y() >>
+          h.axis.z();
+      g.hinges.push_back(h);
+    }
+  }
+  std::sort(g.hinges.begin(), g.hinges.end(), [](const auto& a, const auto& b) { return a.motor < b.motor; });
+  return g;
+}
+
+// trace.csv as numbers, with the header's column names.
+struct Trace {
+  std::vector<std::string> columns;
+  std::vector<std::vector<double>> rows;
+  int column(const std::string& name) const {
+    const auto it = std::find(columns.begin(), columns.end(), name);
+    return it == columns.end() ? -1 : static_cast<int>(it - columns.begin());
+  }
+};
+
+Trace readTrace(const std::string& robot) {
+  Trace t;
+  const auto text = lines(dataDir() / robot / "trace.csv");
+  if (text.empty()) return t;
+  t.columns = split(text[0], ',');
+  for (std::size_t i = 1; i < text.size(); ++i) {
+    std::vector<double> row;
+    for (const auto& f : split(text[i], ',')) row.push_back(std::stod(f));
+    t.rows.push_back(std::move(row));
+  }
+  return t;
+}
+
+double readFitness(const std::string& robot) {
+  const auto text = lines(dataDir() / robot / "fitness.txt");
+  return text.empty() ? std::nan("") : std::stod(text[0]);
+}
+
+const arena::Arena& flatArena() {
+  static const arena::Arena arena = arena::loadArena(dataDir() / "flat-arena.json");
+  return arena;
+}
+
+// ---- Helpers ----------------------------------------------------------------------------------------------
+
+double degrees(double rad) {
+  return rad * 180.0 / std::numbers::pi;
+}
+
+// Angle between two lines (axes compared up to sign), degrees.
+double lineAngleDeg(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  const double c = std::min(1.0, std::abs(a.normalized().dot(b.normalized())));
+  return degrees(std::acos(c));
+}
+
+// Ranks with ties sharing their mean rank (1-based).
+std::vector<double> ranks(const std::vector<double>& v) {
+  std::vector<std::size_t> order(v.size());
+  for (std::size_t i = 0; i < v.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return v[a] < v[b]; });
+  std::vector<double> r(v.size());
+  for (std::size_t i = 0; i < order.size();) {
+    std::size_t j = i;
+    while (j + 1 < order.size() && v[order[j + 1]] == v[order[i]]) ++j;
+    const double mean = 0.5 * static_cast<double>(i + j) + 1.0;
+    for (std::size_t k = i; k <= j; ++k) r[order[k]] = mean;
+    i = j + 1;
+  }
+  return r;
+}
+
+// Spearman's rank correlation: Pearson's correlation of the ranks.
+double spearman(const std::vector<double>& a, const std::vector<double>& b) {
+  const auto ra = ranks(a), rb = ranks(b);
+  const double n = static_cast<double>(ra.size());
+  double ma = 0, mb = 0;
+  for (std::size_t i = 0; i < ra.size(); ++i) {
+    ma += ra[i] / n;
+    mb += rb[i] / n;
+  }
+  double sab = 0, saa = 0, sbb = 0;
+  for (std::size_t i = 0; i < ra.size(); ++i) {
+    sab += (ra[i] - ma) * (rb[i] - mb);
+    saa += (ra[i] - ma) * (ra[i] - ma);
+    sbb += (rb[i] - mb) * (rb[i] - mb);
+  }
+  return sab / std::sqrt(saa * sbb);
+}
+
+TEST(RobogenSpearman, MatchesHandComputedValues) {
+  EXPECT_NEAR(spearman({1, 2, 3, 4}, {10, 20, 30, 40}), 1.0, 1e-12);
+  EXPECT_NEAR(spearman({1, 2, 3, 4}, {4, 3, 2, 1}), -1.0, 1e-12);
+  // d = (0, 0, 1, -1, 0): 1 - 6 * 2 / (5 * 24) = 0.9.
+  EXPECT_NEAR(spearman({1, 2, 3, 4, 5}, {1, 2, 4, 3, 5}), 0.9, 1e-12);
+}
+
+// An 8 s run of a recorded robot in the flat arena with the default configuration.
+struct RunResult {
+  EvaluationOutcome outcome;
+  std::vector<Eigen::Vector3d> finalRoots;
+  std::vector<std::string> motorParts;  // ReCoLab's output order (body::ioLayout)
+  double displacement() const {
+    return std::hypot(outcome.end.x - outcome.start.x, outcome.end.y - outcome.start.y);
+  }
+};
+
+RunResult run8s(const std::string& name, Engine engine) {
+  const robot::Robot robot = robot::loadRobot(dataDir() / name / "robot.json");
+  SimConfig config;
+  config.engine = engine;
+  config.seconds = 8.0;
+  Simulation simulation(robot, flatArena(), config);
+  EvaluateOptions options;
+  options.recordSamples = true;
+  RunResult r;
+  r.outcome = runEpisode(simulation, robot.brain, options);
+  std::vector<LinkPose> links;
+  simulation.linkPoses(links);
+  r.finalRoots = partRoots(body::assemble(robot.body), links);
+  for (const auto& c : body::ioLayout(robot.body).outputs) r.motorParts.push_back(c.partId);
+  return r;
+}
+
+// ---- 1. Geometry at t = 0 ---------------------------------------------------------------------------------
+
+TEST(RobogenFidelity, EveryRecordedRobotIsBuiltWhereRobogenBuildsIt) {
+  const auto index = readIndex();
+  ASSERT_GE(index.size(), 30u);
+  SimConfig still;
+  still.holdSteps = 0;  // the robot as placed, before any physics step (as geom.txt)
+  double worstRoot = 0.0, worstAxis = 0.0;
+  for (const auto& row : index) {
+    SCOPED_TRACE(row.name);
+    const robot::Robot robot = robot::loadRobot(dataDir() / row.name / "robot.json");
+    ASSERT_EQ(robot.body.model, body::BodyModel::Robogen);
+    const RobogenGeometry ref = readGeometry(row.name);
+    const body::Assembly assembly = body::assemble(robot.body);
+    // RoboGen's body verifier accepted every recorded robot (tools/robogen/verify_body.cpp); so must ours.
+    const auto overlap = body::findOverlap(assembly);
+    EXPECT_FALSE(overlap.has_value()) << *overlap;
+    ASSERT_EQ(assembly.parts.size(), ref.roots.size());
+    ASSERT_EQ(static_cast<int>(assembly.parts.size()), row.parts);
+    Simulation simulation(robot, flatArena(), still);
+    std::vector<LinkPose> links;
+    simulation.linkPoses(links);
+    const auto roots = partRoots(assembly, links);
+
+    std::size_t link = 0;
+    int hinges = 0;
+    for (std::size_t i = 0; i < assembly.parts.size(); ++i) {
+      const auto& part = assembly.parts[i];
+      const std::string& id = part.node->id;
+      const auto it = ref.roots.find(id);
+      ASSERT_NE(it, ref.roots.end()) << "part " << id << " has no P line";
+      const double d = (roots[i] - it->second).norm();
+      worstRoot = std::max(worstRoot, d);
+      EXPECT_LT(d, kRootToleranceM) << "part " << id << ": root " << roots[i].transpose() << ", RoboGen "
+                                    << it->second.transpose();
+      if (part.node->type == body::PartType::ActiveHinge) {
+        ++hinges;
+        const auto h =
+            std::find_if(ref.hinges.begin(), ref.hinges.end(), [&](const auto& x) { return x.part == id; });
+        ASSERT_NE(h, ref.hinges.end()) << "motor " << id << " has no J line";
+        const LinkPose& l = links.at(link);
+        const Eigen::Quaterniond q(l.qw, l.qx, l.qy, l.qz);
+        const Eigen::Vector3d axis = q * part.geometry.jointAxis;
+        const double a = lineAngleDeg(axis, h->axis);
+        worstAxis = std::max(worstAxis, a);
+        EXPECT_LT(a, kAxisToleranceDeg)
+            << "motor " << id << ": axis " << axis.transpose() << ", RoboGen " << h->axis.transpose();
+      }
+      link += part.geometry.links.size();
+    }
+    EXPECT_EQ(hinges, static_cast<int>(ref.hinges.size()));
+    EXPECT_EQ(hinges, row.motors);
+  }
+  std::cout << "geometry of " << index.size() << " robots: worst root " << worstRoot * 1000
+            << " mm, worst axis " << worstAxis << " deg\n";
+  RecordProperty("worst_root_mm", std::to_string(worstRoot * 1000));
+  RecordProperty("worst_axis_deg", std::to_string(worstAxis));
+}
+
+// The robots RoboGen's verifier rejected (tests/data/robogen-rejected): ours must reject each of them too.
+TEST(RobogenFidelity, RobotsRobogenRejectsAsSelfIntersectingAreRejected) {
+  const auto dir = std::filesystem::path(RECOLAB_TEST_DATA_DIR) / "data" / "robogen-rejected";
+  int count = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    if (entry.path().extension() != ".json") continue;
+    SCOPED_TRACE(entry.path().filename().string());
+    ++count;
+    const robot::Robot robot = robot::loadRobot(entry.path());
+    EXPECT_TRUE(body::findOverlap(body::assemble(robot.body)).has_value());
+  }
+  EXPECT_EQ(count, 18);
+}
+
+// ---- 2. Motion of the walking starfish --------------------------------------------------------------------
+
+class StarfishMotion : public ::testing::TestWithParam<Engine> {};
+
+INSTANTIATE_TEST_SUITE_P(RobogenFidelity, StarfishMotion, ::testing::Values(Engine::Robot, Engine::Bullet),
+                         [](const ::testing::TestParamInfo<Engine>& info) {
+                           return std::string(engineName(info.param));
+                         });
+
+TEST_P(StarfishMotion, HingeAnglesAndDisplacementFollowRobogen) {
+  const std::string name = "walkingStarfish";
+  const RobogenGeometry ref = readGeometry(name);
+  const Trace trace = readTrace(name);
+  const RunResult r = run8s(name, GetParam());
+  ASSERT_TRUE(r.outcome.valid) << r.outcome.invalidReason;
+  const auto& samples = r.outcome.recording.samples;
+  // RoboGen's row j >= 1 is physics step 8j + 1: ReCoLab's sample j - 1 (after the hold step).
+  ASSERT_EQ(trace.rows.size(), samples.size() + 1);
+  ASSERT_EQ(ref.hinges.size(), r.motorParts.size());
+  for (const auto& h : ref.hinges) {
+    SCOPED_TRACE(h.part);
+    const int col = trace.column("a" + std::to_string(h.motor));
+    ASSERT_GE(col, 0);
+    const auto it = std::find(r.motorParts.begin(), r.motorParts.end(), h.part);
+    ASSERT_NE(it, r.motorParts.end());
+    const auto motor = static_cast<std::size_t>(it - r.motorParts.begin());
+    double sum = 0.0;
+    for (std::size_t j = 1; j < trace.rows.size(); ++j) {
+      const double e = samples[j - 1].joints.at(motor) - trace.rows[j][static_cast<std::size_t>(col)];
+      sum += e * e;
+    }
+    const double rms = degrees(std::sqrt(sum / static_cast<double>(trace.rows.size() - 1)));
+    std::cout << engineName(GetParam()) << " " << h.part << ": hinge RMS " << rms << " deg\n";
+    EXPECT_LT(rms, kHingeRmsDeg);
+  }
+
+  const int cx = trace.column("x"), cy = trace.column("y");
+  const auto& first = trace.rows.front();
+  const auto& last = trace.rows.back();
+  const double robogen = std::hypot(last[static_cast<std::size_t>(cx)] - first[static_cast<std::size_t>(cx)],
+                                    last[static_cast<std::size_t>(cy)] - first[static_cast<std::size_t>(cy)]);
+  std::cout << engineName(GetParam()) << " displacement " << r.displacement() << " m, RoboGen " << robogen
+            << " m\n";
+  EXPECT_NEAR(r.displacement(), robogen, kRelativeTolerance * robogen);
+
+  // RoboGen's racing fitness: the nearest part root's horizontal distance from the start.
+  const double racing = racingDistance(r.finalRoots, r.outcome.start);
+  const double fitness = readFitness(name);
+  std::cout << engineName(GetParam()) << " racing " << racing << " m, RoboGen " << fitness << " m\n";
+  EXPECT_NEAR(racing, fitness, kRelativeTolerance * fitness);
+}
+
+// ---- 3. The set of moving robots --------------------------------------------------------------------------
+
+TEST(RobogenFidelity, DisplacementsOfTheMovingRobotsTrackRobogen) {
+  std::vector<double> ours, theirs;
+  int within = 0, invalid = 0;
+  std::ostringstream table;
+  table << std::fixed << std::setprecision(3);
+  table << "robot                  robogen  recolab  ratio\n";
+  for (const auto& row : readIndex()) {
+    if (!row.moves) continue;
+    SCOPED_TRACE(row.name);
+    const RunResult r = run8s(row.name, Engine::Robot);
+    if (!r.outcome.valid) {
+      ++invalid;
+      std::cout << row.name << " invalid: " << r.outcome.invalidReason << "\n";
+    }
+    const double d = r.displacement();
+    ours.push_back(d);
+    theirs.push_back(row.displacement);
+    const double ratio = d / row.displacement;
+    const bool ok = std::abs(ratio - 1.0) <= kRelativeTolerance;
+    within += ok ? 1 : 0;
+    table << std::left << std::setw(22) << row.name << std::right << std::setw(9) << row.displacement
+          << std::setw(9) << d << std::setw(7) << ratio << (ok ? "" : "  *")
+          << (r.outcome.valid ? "" : "  invalid") << "\n";
+  }
+  ASSERT_GE(static_cast<int>(ours.size()), kMinMoving);
+  const double rho = spearman(ours, theirs);
+  table << "Spearman " << rho << " (target " << kTargetSpearman << ", floor " << kMinSpearman << "); "
+        << within << " of " << ours.size() << " within +-" << kRelativeTolerance * 100
+        << " % (target all, floor " << kMinWithin << ")\n";
+  std::cout << table.str();
+  RecordProperty("spearman", std::to_string(rho));
+  RecordProperty("within", std::to_string(within));
+  RecordProperty("moving", std::to_string(ours.size()));
+  RecordProperty("invalid", std::to_string(invalid));
+  EXPECT_GE(rho, kMinSpearman);
+  EXPECT_GE(within, kMinWithin);
+  EXPECT_LE(invalid, kMaxInvalid);
+}
+
+}  // namespace
+}  // namespace recolab::sim

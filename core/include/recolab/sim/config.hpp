@@ -33,9 +33,10 @@ struct SimConfig {
   double actuationHz = 25.0;  ///< brain and servo-target update rate, Hz (every 8 steps by default)
   double seconds = 8.0;       ///< evaluation length, s
   double gravity = 9.81;      ///< m/s²
-  /// Sequential-impulse iterations per step. 10 keeps a resting robot's drift well under a millimetre over
-  /// 10 s; fewer trade accuracy for speed (docs/performance-sim.md).
-  int solverIterations = 10;
+  /// Sequential-impulse iterations per step. 20 brings contacts close enough to RoboGen's exact solver that
+  /// 8 s displacements of its robots correlate at Pearson 0.93 (10: 0.81; docs/fidelity.md); runs stored
+  /// with physics revision 3 or earlier used 10.
+  int solverIterations = 20;
   /// Passes over the hinge rows within each iteration. 5 converges the servos to RoboGen's exact solver
   /// (within about 1 degree RMS on its walking starfish; 1, Bullet's order, leaves the hips 20-25 degrees
   /// behind: docs/fidelity.md). Runs stored with physics revision 3 or earlier used 1.

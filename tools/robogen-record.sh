@@ -13,6 +13,8 @@
 #                                             #   walkingStarfish (RoboGen's examples/walkingStarfish.json),
 #                                             #   rand-NNN (tools/robogen/make_robots.py --seed 1 --count 60),
 #                                             #   gait-* (hand-designed gaits from make_robots.py),
+#                                             #   recolab-* (tools/robogen/recolab-exports/: random ReCoLab
+#                                             #   robots written by `recolab-cli random --format robogen`),
 #                                             #   evolved-* (tools/robogen/evolved/: best robots of short
 #                                             #   robogen-evolver runs, configs evolConf-s*.txt there)
 #   bash tools/robogen-record.sh A.json ...   # record (add or replace) just these robots; name = file name
@@ -50,5 +52,6 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 cp "$D/src/examples/walkingStarfish.json" "$tmp/walkingStarfish.json"
 cp "$here"/robogen/evolved/evolved-*.json "$tmp/"
+cp "$here"/robogen/recolab-exports/recolab-*.json "$tmp/"
 python3 "$here/robogen/make_robots.py" --out "$tmp" --seed "${RG_SEED:-1}" --count "${RG_COUNT:-60}"
 rec --reset "$tmp"/*.json

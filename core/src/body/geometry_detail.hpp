@@ -6,6 +6,17 @@
 
 namespace recolab::body::detail {
 
+/// A box of `size` (full lengths) centred at `center` of a part frame, with its axes as columns of `axes`.
+inline Box makeBox(const Eigen::Vector3d& center, const Eigen::Vector3d& size, double mass,
+                   const Eigen::Matrix3d& axes = Eigen::Matrix3d::Identity()) {
+  Box b;
+  b.center = center;
+  b.halfExtents = 0.5 * size;
+  b.mass = mass;
+  b.axes = axes;
+  return b;
+}
+
 /// Part geometry of the Recolab3 model (geometry_recolab3.cpp).
 PartGeometry recolab3PartGeometry(PartType type, std::span<const double> params);
 /// Recolab3's child frame: the slot frame turned by `orientation` quarter turns about the slot's outward +x.

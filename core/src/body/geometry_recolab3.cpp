@@ -50,14 +50,8 @@ using Eigen::Vector3d;
 
 constexpr double kQuarterTurn = std::numbers::pi / 2.0;
 
-Box box(const Vector3d& center, const Vector3d& size, double mass,
-        const Matrix3d& axes = Matrix3d::Identity()) {
-  Box b;
-  b.center = center;
-  b.halfExtents = 0.5 * size;
-  b.mass = mass;
-  b.axes = axes;
-  return b;
+Box box(const Vector3d& center, const Vector3d& size, double mass, const Matrix3d& axes = Matrix3d::Identity()) {
+  return detail::makeBox(center, size, mass, axes);
 }
 
 Isometry3d frame(const Vector3d& origin, double yawRad) {

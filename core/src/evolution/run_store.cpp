@@ -22,7 +22,8 @@ constexpr int kLastRecolab3Revision = 3;
 
 // Whether a stored robot's JSON names its body model (robots stored from revision 4 on may).
 bool namesBodyModel(const Json& robotJson) {
-  return robotJson.contains("body") && robotJson.at("body").is_object() && robotJson.at("body").contains("model");
+  return robotJson.contains("body") && robotJson.at("body").is_object() &&
+         robotJson.at("body").contains("model");
 }
 }  // namespace
 
@@ -314,7 +315,8 @@ Experiment RunStore::experiment() const {
   const bool namesJointIterations =
       j.contains("sim") && j.at("sim").is_object() && j.at("sim").contains("jointIterations");
   if (!namesJointIterations && impl_->recolab3Bodies) e.sim.jointIterations = 1;
-  const bool namesHoldSteps = j.contains("sim") && j.at("sim").is_object() && j.at("sim").contains("holdSteps");
+  const bool namesHoldSteps =
+      j.contains("sim") && j.at("sim").is_object() && j.at("sim").contains("holdSteps");
   if (!namesHoldSteps && impl_->recolab3Bodies) e.sim.holdSteps = 0;
   // Experiments stored before the body model was a setting (revision 3 and earlier) built Recolab3 bodies.
   const bool namesModel = j.contains("body") && j.at("body").is_object() && j.at("body").contains("model");

@@ -3,15 +3,14 @@
 // component models.
 
 #include <algorithm>
-#include <cmath>
 #include <array>
+#include <cmath>
 #include <map>
-#include <set>
 #include <numbers>
+#include <set>
 #include <variant>
 
 #include "recolab/body/geometry.hpp"
-
 #include "recolab/robot/robot.hpp"
 
 namespace recolab::robot {
@@ -24,8 +23,8 @@ using body::PartType;
 // RoboGen's faces of a core or brick under ENFORCE_PLANAR (CoreComponentModel.h): LEFT 0 (-x), RIGHT 1
 // (+x), FRONT 2 (-y), BACK 3 (+y). ReCoLab's core slots 0..3 point +x, +y, -x, -y; a fixed brick hangs
 // from its LEFT face and ReCoLab's brick slots 0..2 are its RIGHT, BACK and FRONT faces (geometry.cpp).
-constexpr std::array<int, 4> kCoreToRobogen{1, 3, 0, 2};   // ReCoLab core slot -> RoboGen face
-constexpr std::array<int, 3> kBrickToRobogen{1, 3, 2};     // ReCoLab brick slot -> RoboGen face
+constexpr std::array<int, 4> kCoreToRobogen{1, 3, 0, 2};  // ReCoLab core slot -> RoboGen face
+constexpr std::array<int, 3> kBrickToRobogen{1, 3, 2};    // ReCoLab brick slot -> RoboGen face
 // Hinges and the parametric joint: slot 0 toward the parent, slot 1 toward the child.
 constexpr int kTwoSidedChildSlot = 1;
 // The parametric joint's RoboGen parameters: length (m), tilt (degrees), rotation (degrees; 0 in planar
@@ -111,9 +110,10 @@ BodyNode buildTree(std::vector<ImportedPart>& parts, std::size_t i) {
 
 Json toRobogenJson(const Robot& robot) {
   if (robot.body.model != body::BodyModel::Robogen)
-    throw Error("robot '" + robot.name + "' is built with the " + std::string(body::bodyModelName(robot.body.model)) +
-                " body model (physics revision 3 or earlier), which RoboGen does not build; only robogen-model "
-                "bodies can be exported to RoboGen");
+    throw Error(
+        "robot '" + robot.name + "' is built with the " + std::string(body::bodyModelName(robot.body.model)) +
+        " body model (physics revision 3 or earlier), which RoboGen does not build; only robogen-model "
+        "bodies can be exported to RoboGen");
   Json parts = Json::array(), bodyConnections = Json::array();
   exportNode(robot.body.root, parts, bodyConnections);
   Json neurons = Json::array();
@@ -195,7 +195,8 @@ Robot robotFromRobogenJson(const JsonCursor& cursor) {
       if (n.type == PartType::ParametricJoint) {
         // RoboGen's units and ranges (src/PartList.cpp; values are float32 there, hence the slack).
         constexpr double kSlack = 1e-6;
-        const JsonCursor lc = ev->at(0)["paramValue"], tc = ev->at(1)["paramValue"], rc = ev->at(2)["paramValue"];
+        const JsonCursor lc = ev->at(0)["paramValue"], tc = ev->at(1)["paramValue"],
+                         rc = ev->at(2)["paramValue"];
         const double length = lc.getDouble(), tilt = tc.getDouble(), rotation = rc.getDouble();
         if (!(length >= body::dims::kBarMinLength - kSlack && length <= body::dims::kBarMaxLength + kSlack))
           lc.fail("bar length must be in [0.02, 0.1] m, got " + std::to_string(length));

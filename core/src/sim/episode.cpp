@@ -38,7 +38,8 @@ EvaluationOutcome runEpisode(Simulation& sim, const brain::BrainGenome& brain, c
     if (options.recordSamples) inputs.assign(sim.sensors().begin(), sim.sensors().end());
     const bool ok = sim.stepControl();
     if (options.recordSamples)
-      outcome.recording.samples.push_back({sim.time(), sim.corePose(), std::move(inputs), outputs, sim.jointAngles()});
+      outcome.recording.samples.push_back(
+          {sim.time(), sim.corePose(), std::move(inputs), outputs, sim.jointAngles()});
     if (options.recordFrames) {
       outcome.recording.frames.emplace_back();
       sim.linkPoses(outcome.recording.frames.back());

@@ -177,13 +177,16 @@ inline float project(float& applied, float delta, float lower, float upper) {
 
 // One projected Gauss-Seidel update of `r` on the velocity channel `v` (or the split-impulse channel):
 // λ += (rhs − J·Δv)/(J M⁻¹ Jᵀ), clamped to [lower, upper]; the change is applied to both bodies. `kSingle`:
-// side B is fixed (the floor or an arena box), so only A is read and moved. Returns true if λ changed.
-template <bool kBounded, bool kSingle>
+// side B is fixed (the floor or an arena box), so only A is read and moved. `kSoft`: the row has
+// constraint-force mixing (Row::softScale, softGamma; ODE's CFM in Gauss-Seidel form), λ += s·(rhs − J·Δv −
+// γ·λ). Returns true if λ changed.
+template <bool kBounded, bool kSingle, bool kSoft = false>
 inline bool solve(Row& r, DeltaV* v, float rhs, float& applied) {
   DeltaV& a = v[r.a];
   DeltaV& b = v[r.b];
   const float dv = kSingle ? dot2(r.jLinA, r.jAngA, a) : dot4(r.jLinA, r.jAngA, r.jLinB, r.jAngB, a, b);
-  const float delta = project<kBounded>(applied, rhs - dv, r.lower, r.upper);
+  const float error = kSoft ? r.softScale * (rhs - dv - r.softGamma * applied) : rhs - dv;
+  const float delta = project<kBounded>(applied, error, r.lower, r.upper);
   // A row that stays where it was (a separated contact clamped at zero, a saturated motor) leaves the
   // bodies alone; skipping the update also spares the next row from waiting for it.
   if (delta == 0) return false;
@@ -202,27 +205,10 @@ inline bool solveAny(Row& r, DeltaV* v, int fixed, float rhs, float& applied) {
                       : solve<kBounded, false>(r, v, rhs, applied);
 }
 
-// The update of a soft row (Row::softScale, softGamma): ODE's constraint-force mixing in Gauss-Seidel form.
-template <bool kBounded, bool kSingle>
-inline bool solveSoft(Row& r, DeltaV* v) {
-  DeltaV& a = v[r.a];
-  DeltaV& b = v[r.b];
-  const float dv = kSingle ? dot2(r.jLinA, r.jAngA, a) : dot4(r.jLinA, r.jAngA, r.jLinB, r.jAngB, a, b);
-  const float delta = project<kBounded>(r.applied, r.softScale * (r.rhs - dv - r.softGamma * r.applied),
-                                        r.lower, r.upper);
-  if (delta == 0) return false;
-  addScaled(a.lin, r.mLinA, delta);
-  addScaled(a.ang, r.mAngA, delta);
-  if (!kSingle) {
-    addScaled(b.lin, r.mLinB, delta);
-    addScaled(b.ang, r.mAngB, delta);
-  }
-  return true;
-}
-
 template <bool kBounded>
 inline bool solveSoftAny(Row& r, DeltaV* v, int fixed) {
-  return r.b == fixed ? solveSoft<kBounded, true>(r, v) : solveSoft<kBounded, false>(r, v);
+  return r.b == fixed ? solve<kBounded, true, true>(r, v, r.rhs, r.applied)
+                      : solve<kBounded, false, true>(r, v, r.rhs, r.applied);
 }
 
 // Makes `r` a soft row with constraint-force mixing `c` (impulse space), once jacDiagInv is known.

@@ -35,6 +35,7 @@ int runResume(Args& args) {
   const evolution::Experiment e = store.experiment();
   if (const std::string notice = store.physicsNotice(); !notice.empty())
     std::cerr << "warning: " << notice << "\n";
+  if (const std::string note = store.physicsNote(); !note.empty()) std::cerr << "note: " << note << "\n";
   const int until = generations >= 0 ? static_cast<int>(generations) : e.ea.generations;
   const int last = store.state().generation;
   if (last >= until) {

@@ -32,7 +32,9 @@ for name in revision3-robot revision3-bullet revision3-learning; do
   generations=$(sqlite3 "$full" "SELECT MAX(generation) FROM generations")
   "$CLI" resume resumed.db --generations "$generations" --threads 2 > resume.out 2> resume.err ||
     { cat resume.err >&2; fail "$name: resume failed"; }
-  ! grep -q "physics revision" resume.err || fail "$name: resuming a revision 3 run warned: $(cat resume.err)"
+  ! grep -q "warning" resume.err || fail "$name: resuming a revision 3 run warned: $(cat resume.err)"
+  grep -q "computed with physics revision 3 .*resumes and replays on that revision's physics" resume.err ||
+    fail "$name: resuming did not say which physics it resumes on: $(cat resume.err)"
   dump "$full" > full.dump
   dump resumed.db > resumed.dump
   [[ $(wc -l < full.dump) -gt 10 ]] || fail "$name: the recorded run is nearly empty"

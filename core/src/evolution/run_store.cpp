@@ -368,7 +368,10 @@ void RunStore::commitGeneration(const std::vector<StoredRobot>& newRobots, const
       Json ops = Json::array();
       for (const auto& o : p.operators) ops.push_back(o);
       ins.bind(1, p.id).bind(2, p.generation).bind(3, idsToJson(p.parents).dump()).bind(4, ops.dump());
-      ins.bind(5, p.origin).bind(6, robot::toJson(sr.robot).dump()).bind(7, r.score.fitness);
+      Json genome = robot::toJson(sr.robot);
+      // A revision-3 run's genomes stay as that revision wrote them: the run implies their body model.
+      if (impl_->recolab3Bodies && genome["body"].is_object()) genome["body"].erase("model");
+      ins.bind(5, p.origin).bind(6, genome.dump()).bind(7, r.score.fitness);
       ins.bind(8, termsToJson(r.score.terms).dump()).bind(9, r.score.reachedGoal).bind(10, r.score.reachTime);
       ins.bind(11, r.valid).bind(12, r.invalidReason);
       if (r.fitnessBeforeLearning) {
@@ -530,6 +533,15 @@ std::string RunStore::physicsNotice() const {
          "; this build simulates revision " + std::to_string(sim::kPhysicsRevision) +
          ", so generations computed now (resuming) and replays of its robots will not match what the "
          "original build computed";
+}
+
+std::string RunStore::physicsNote() const {
+  const int stored = physicsRevision();
+  if (stored == sim::kPhysicsRevision || !physicsNotice().empty()) return {};
+  return impl_->file.string() + ": computed with physics revision " + std::to_string(stored) +
+         (stored == kLastRecolab3Revision ? " (robots built with ReCoLab's earlier part layouts)" : "") +
+         "; it resumes and replays on that revision's physics, exactly as computed (new runs use revision " +
+         std::to_string(sim::kPhysicsRevision) + ")";
 }
 
 std::optional<std::string> RunStore::meta(const std::string& key) const {

@@ -84,6 +84,9 @@ class RunStore {
   /// Empty if the run was computed with this build's physics; otherwise what differs, and what it means
   /// for resuming the run and replaying its robots.
   std::string physicsNotice() const;
+  /// Non-empty for a run of an earlier physics revision that this build still computes exactly (revision 3;
+  /// revision 2 on the bullet engine): which revision it resumes and replays on.
+  std::string physicsNote() const;
 
  private:
   struct Impl;

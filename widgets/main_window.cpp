@@ -220,6 +220,9 @@ void MainWindow::showHistory(const RunHistoryPtr& h) {
     // Another simulator computed this run: say so where the user looks before resuming or replaying.
     statusBar()->showMessage(tr("Warning: %1").arg(h->physicsNotice));
     statusBar()->setToolTip(h->physicsNotice);
+  } else if (!h->physicsNote.isEmpty()) {
+    // An earlier revision that this build still computes exactly: say which physics it runs on.
+    statusBar()->setToolTip(h->physicsNote);
   }
   if (!h->population.empty()) selectRobot(h->population.front().robot.provenance.id);
   loading_ = false;

@@ -50,6 +50,7 @@ RunHistory readRunHistory(const QString& dbFile) {
   }
   h.status = QString::fromStdString(store.meta("status").value_or(""));
   h.physicsNotice = QString::fromStdString(store.physicsNotice());
+  h.physicsNote = QString::fromStdString(store.physicsNote());
   return h;
 }
 

@@ -24,15 +24,50 @@ cmp -s "$work/a.json" "$work/c.json" && fail "different seeds gave the same robo
 "$cli" random --seed 7 --brain ffn -o "$work/ffn.json" -q
 grep -q '"kind": "ffn"' "$work/ffn.json" || fail "--brain ffn did not give a feed-forward brain"
 
-# validate accepts them; convert to RoboGen and back reproduces the file byte for byte.
+# validate accepts them; convert to RoboGen and back keeps everything a RoboGen file carries: the body (bar
+# parameters to rounding: they pass through RoboGen's metres and degrees) and the brain's neurons and weights.
+# RoboGen files have only RoboGen's fields, so the name (the file stem on import), the brain kind
+# (recurrent on import), the provenance (origin "robogen") and free hidden neurons' part (the core) are not
+# kept. Converting the result to RoboGen again gives the same RoboGen file.
 "$cli" validate "$work/a.json" "$work/c.json" "$work/ffn.json" >"$work/validate.out"
 grep -q "a.json: ok" "$work/validate.out" || fail "validate did not report a.json ok"
 for r in a ffn; do
   "$cli" convert "$work/$r.json" --to robogen -o "$work/$r.robogen.json"
   grep -q '"part"' "$work/$r.robogen.json" || fail "$r: RoboGen file has no body.part"
+  grep -q '"recolab"' "$work/$r.robogen.json" && fail "$r: RoboGen file has a non-RoboGen field 'recolab'"
   "$cli" validate -q "$work/$r.robogen.json"
   "$cli" convert "$work/$r.robogen.json" --to recolab -o "$work/$r.back.json"
-  cmp -s "$work/$r.json" "$work/$r.back.json" || { diff "$work/$r.json" "$work/$r.back.json" | head; fail "$r: round trip changed the file"; }
+  "$cli" convert "$work/$r.back.json" --to robogen -o "$work/$r.again.robogen.json"
+  python3 - "$work/$r.json" "$work/$r.back.json" "$work/$r.robogen.json" "$work/$r.again.robogen.json" <<'PY' || fail "$r: round trip lost data"
+import json, sys
+orig, back, rg, again = (json.load(open(f)) for f in sys.argv[1:5])
+def same(a, b, path="body"):
+    if isinstance(a, dict):
+        assert isinstance(b, dict) and set(a) == set(b), (path, a, b)
+        for k in a:
+            same(a[k], b[k], path + "/" + k)
+    elif isinstance(a, list):
+        assert isinstance(b, list) and len(a) == len(b), (path, a, b)
+        for i, (x, y) in enumerate(zip(a, b)):
+            same(x, y, "%s/%d" % (path, i))
+    elif isinstance(a, float) or isinstance(b, float):
+        assert abs(a - b) <= 1e-9, (path, a, b)
+    else:
+        assert a == b, (path, a, b)
+same(orig["body"], back["body"])
+root = orig["body"]["id"]
+neurons = [dict(n) for n in orig["brain"]["neurons"]]
+for n in neurons:
+    if n["layer"] == "hidden" and not n.get("bodyPartId"):
+        n["bodyPartId"] = root
+        n.setdefault("ioId", 0)
+same(neurons, back["brain"]["neurons"], "brain/neurons")
+same(orig["brain"]["connections"], back["brain"]["connections"], "brain/connections")
+assert back["brain"]["kind"] == "recurrent", back["brain"]["kind"]
+assert back["provenance"]["origin"] == "robogen", back["provenance"]
+assert set(rg) == {"id", "body", "brain"}, sorted(rg)
+same(rg, again, "robogen")
+PY
 done
 
 # Shipped examples (and the shipped arenas, if any) are valid.

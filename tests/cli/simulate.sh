@@ -40,8 +40,9 @@ assert a["end"] == b["end"], (a["end"], b["end"])
 assert a["motors"] == 2 and a["inputs"] == 6, a
 PY
 
-# The trajectory CSV: header t,x,y,z,yaw,in0..in5,out0,out1 and one row per control step (25 Hz x 4 s).
-head -1 "$work/t.csv" | grep -qx "t,x,y,z,yaw,in0,in1,in2,in3,in4,in5,out0,out1" || fail "bad CSV header: $(head -1 "$work/t.csv")"
+# The trajectory CSV: header t,x,y,z,yaw,a0,a1 (hinge angles),in0..in5,out0,out1 and one row per control
+# step (25 Hz x 4 s).
+head -1 "$work/t.csv" | grep -qx "t,x,y,z,yaw,a0,a1,in0,in1,in2,in3,in4,in5,out0,out1" || fail "bad CSV header: $(head -1 "$work/t.csv")"
 rows=$(($(wc -l < "$work/t.csv") - 1))
 [ "$rows" -eq 100 ] || fail "expected 100 trajectory rows, got $rows"
 

@@ -81,8 +81,11 @@ TEST(PrintedPieces, SensorsAndCoreAreNotPrinted) {
   EXPECT_TRUE(printedPieces(b).empty());
 }
 
-// Parametric joint: slot plate, 10 mm knuckle cube, bar 10 × 10 × L starting at the knuckle centre (5 mm of
-// it inside the knuckle), end slot plate; two recesses. For tilts of 0 and ±90° everything is grid-exact.
+// Parametric joint (RoboGen's ParametricBrickModel, geometry.cpp): slot plate (x 0-1.5 mm), fixed bar 6 × 20
+// × 10 (x 1.5-7.5), the cylinder boxed 10 × 20 × 10 centred at x = 7.5 (its half beyond the fixed bar adds
+// 5 × 20 × 10), the bar (L + 5) × 20 × 10 from the cylinder centre (its first 5 mm inside the cylinder box:
+// adds L × 20 × 10), end slot plate; two recesses. The cylinder box is square in x-z, so for tilts of 0 and
+// ±90° the union is the same and grid-exact.
 struct BarCase {
   double lengthParam, tiltParam, lengthMm, tiltDeg;
 };
@@ -96,7 +99,7 @@ TEST_P(ParametricJointPieces, AreClosedWithTheEvolvedLengthAndTilt) {
   const auto pieces = checkPart(node("J", PartType::ParametricJoint, 0, {c.lengthParam, c.tiltParam}), tag);
   ASSERT_EQ(pieces.size(), 1u);
   EXPECT_EQ(pieces[0].fileName("t"), "t-J-parametric_joint.stl");
-  const double expected = 2 * kPlate + 1000.0 + 100.0 * c.lengthMm - 500.0 - 2 * kRecess;
+  const double expected = 2 * kPlate + 6.0 * 20 * 10 + 5.0 * 20 * 10 + 20.0 * 10 * c.lengthMm - 2 * kRecess;
   if (c.tiltDeg == 0.0 || std::abs(c.tiltDeg) == 90.0) {
     EXPECT_NEAR(pieces[0].volume, expected, 1e-3);
   } else {
@@ -106,7 +109,8 @@ TEST_P(ParametricJointPieces, AreClosedWithTheEvolvedLengthAndTilt) {
   // The end of the bar (the far slot face) is where the tilt puts it: bounds of the piece, mm.
   const Mesh& m = pieces[0].mesh;
   const Bounds bb = bounds(m);
-  const double reach = c.lengthMm + 1.5;  // knuckle centre to the outer face of the end plate
+  const double reach = c.lengthMm + 5.0 + 1.5;  // cylinder centre to the outer face of the end plate
+  const double cylinderX = 1.5 + 6.0;
   const double tilt = c.tiltDeg * std::numbers::pi / 180.0;
   // Positive tilt turns the bar down (-z).
   const double endZ = -std::sin(tilt) * reach;
@@ -117,7 +121,7 @@ TEST_P(ParametricJointPieces, AreClosedWithTheEvolvedLengthAndTilt) {
     EXPECT_NEAR(bb.max.z(), std::max(17.0, endZ + 17.0 * std::abs(std::cos(tilt))), 1.0);
   }
   if (c.tiltDeg == 0.0) {
-    EXPECT_NEAR(bb.max.x(), 6.5 + reach, 1e-6);
+    EXPECT_NEAR(bb.max.x(), cylinderX + reach, 1e-6);
   }
   // Nothing reaches behind the connection face within the slot footprint (that is inside the parent); a
   // fully tilted end plate may pass behind it further out. The 45° cut is staircased at the 0.5 mm pitch.

@@ -80,14 +80,17 @@ TEST(BillOfMaterials, CountsMassesAndPrintVolume) {
   EXPECT_EQ(bom.servos, 1);
   EXPECT_EQ(bom.sensors, 2);
   EXPECT_EQ(bom.printedPieces, 4);  // hinge (2), brick, bar
-  // SPEC §9 masses, g: core 44.5, brick 10.2, active hinge 2 + 2 + 1 + 13, bar 1 + 1 + 1.37 per cm over
-  // the 2 cm bar plus the 1 cm knuckle, light 2, IR 2.
-  const double bar = 2.0 + 1.37 * 3.0;
+  // RoboGen's masses (parts.hpp dims), g: core 44.5, brick 10.2, active hinge 2 + 2 + 1 + 13, bar: two
+  // 1 g slot plates and 1.37 g per cm of the 0.6 cm fixed bar, the cylinder (weighed as one 0.5 cm radius)
+  // and the 2 cm bar lengthened by the 0.5 cm radius; light 2, IR 2.
+  const double bar = 2.0 + 1.37 * (0.6 + 0.5 + 2.0 + 0.5);
   EXPECT_NEAR(bom.totalMassG, 44.5 + 10.2 + 18.0 + bar + 2.0 + 2.0, 1e-9);
   // Hand-computed piece volumes (mm³): recess 50, slot plate 1734.
   const double hinge = (1734 + 20.5 * 36 * 13 - 50) + (1734 - 50);
   const double brick = 41 * 41 * 35.5 - 4 * 50;
-  const double barV = 2 * 1734 + 1000 + 100 * 20 - 500 - 2 * 50;
+  // Bar: two plates, the 6 x 20 x 10 fixed bar, the cylinder box's 5 x 20 x 10 beyond it, the 2 cm bar
+  // 20 x 10 in section beyond the cylinder box (cad_test.cpp, ParametricJointPieces).
+  const double barV = 2 * 1734 + 1200 + 1000 + 200 * 20 - 2 * 50;
   EXPECT_NEAR(bom.printVolumeCm3, (hinge + brick + barV) / 1000.0, 1e-6);
   EXPECT_NEAR(bom.filamentG, bom.printVolumeCm3 * kPlaDensity, 1e-9);
 }

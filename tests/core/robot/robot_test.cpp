@@ -13,7 +13,8 @@
 namespace recolab::robot {
 namespace {
 
-// A small RoboGen robot written in RoboGen's format (neurons deliberately not in ReCoLab's order).
+// A small RoboGen robot written in RoboGen's format (neurons deliberately not in ReCoLab's order). The bar's
+// parameters are in RoboGen's units: 4 cm long (normalised 0.25), untilted (0.5), rotation 0.
 constexpr const char* kRobogen = R"({
  "id": 7,
  "body": {
@@ -23,7 +24,7 @@ constexpr const char* kRobogen = R"({
    {"id": "Leg1", "type": "FixedBrick", "root": false, "orientation": 0},
    {"id": "Hip2", "type": "ActiveHinge", "root": false, "orientation": 3},
    {"id": "Bar", "type": "ParametricJoint", "root": false, "orientation": 0,
-    "evolvableParam": [{"paramValue": 0.25}, {"paramValue": 0.5}, {"paramValue": 0.0}]},
+    "evolvableParam": [{"paramValue": 0.04}, {"paramValue": 0.0}, {"paramValue": 0.0}]},
    {"id": "Eye", "type": "IrSensor", "root": false, "orientation": 0}
   ],
   "connection": [
@@ -108,13 +109,18 @@ TEST(Robot, RobogenImportMapsSlotsAndOrdersNeurons) {
   EXPECT_EQ(r.brain.kind, brain::BrainKind::Recurrent);
   const body::BodyNode& core = r.body.root;
   ASSERT_EQ(core.children.size(), 3u);
-  // RoboGen core faces: 0 = left (-x) -> slot 2, 1 = right (+x) -> slot 0, 2 = top -> slot 1.
+  // RoboGen core faces (planar): 0 = LEFT (-x) -> slot 2, 1 = RIGHT (+x) -> slot 0, 2 = FRONT (-y) -> slot 3
+  // (3 = BACK (+y) -> slot 1).
   EXPECT_EQ(core.children[0].id, "Hip1");
   EXPECT_EQ(core.children[0].parentSlot, 2);
   EXPECT_EQ(core.children[0].orientation, 1);
   EXPECT_EQ(core.children[1].parentSlot, 0);
-  EXPECT_EQ(core.children[2].parentSlot, 1);
-  EXPECT_EQ(core.children[2].params, (std::vector<double>{0.25, 0.5}));
+  EXPECT_EQ(core.children[2].id, "Bar");
+  EXPECT_EQ(core.children[2].parentSlot, 3);
+  // 4 cm in [2, 10] cm -> 0.25; 0 degrees in [-90, 90] -> 0.5.
+  ASSERT_EQ(core.children[2].params.size(), 2u);
+  EXPECT_NEAR(core.children[2].params[0], 0.25, test::kTight);
+  EXPECT_NEAR(core.children[2].params[1], 0.5, test::kTight);
   EXPECT_EQ(core.children[0].children[0].id, "Leg1");
   EXPECT_FALSE(checkRobot(r, {}).has_value()) << checkRobot(r, {}).value_or("");
   // Canonical order: inputs (IMU, then the IR sensor), hidden, then outputs in pre-order (Hip2 on slot 0
@@ -141,10 +147,17 @@ auto collect(const Json& arr, F f) {
 TEST(Robot, RobogenToRecolabToRobogenKeepsEverything) {
   const Json original = parseJson(kRobogen);
   const Json back = toRobogenJson(fromRobogen(kRobogen));
+  // Only RoboGen's own fields: its JSON reader refuses unknown ones.
+  for (const auto& [key, value] : back.items())
+    EXPECT_TRUE(key == "id" || key == "body" || key == "brain") << key;
+  EXPECT_EQ(back["id"], 7);
   auto parts = [](const Json& p) {
+    // Bar parameters in RoboGen's units (m, degrees), which pass through ReCoLab's normalised ones: equal
+    // to 1e-9.
     std::vector<double> params;
     if (p.contains("evolvableParam"))
-      for (const auto& v : p["evolvableParam"]) params.push_back(v["paramValue"].get<double>());
+      for (const auto& v : p["evolvableParam"])
+        params.push_back(std::round(v["paramValue"].get<double>() * 1e9));
     return PartKey{p["id"], p["type"], p["orientation"].get<int>(), p["root"].get<bool>(), params};
   };
   auto links = [](const Json& c) {
@@ -167,7 +180,11 @@ TEST(Robot, RobogenToRecolabToRobogenKeepsEverything) {
   }
 }
 
-TEST(Robot, RecolabToRobogenToRecolabIsExact) {
+// A RoboGen file carries the body and the brain but none of ReCoLab's own data (name, brain kind,
+// provenance beyond the id), and RoboGen ties every hidden neuron to a part: a round trip keeps the body (bar
+// parameters to rounding, as they pass through metres and degrees) and the brain's neurons and weights, and
+// gives a recurrent brain whose free hidden neurons sit on the core.
+TEST(Robot, RecolabToRobogenToRecolabKeepsWhatRobogenCarries) {
   for (auto kind : {brain::BrainKind::Recurrent, brain::BrainKind::FeedForward}) {
     for (std::uint64_t seed = 1; seed <= 25; ++seed) {
       Rng rng(seed);
@@ -176,9 +193,30 @@ TEST(Robot, RecolabToRobogenToRecolabIsExact) {
       cfg.maxParts = 15;
       Robot r = randomRobot(rng, cfg);
       r.name = "robot " + std::to_string(seed);
+      r.provenance.id = seed;
       const Json rg = toRobogenJson(r);
       ASSERT_TRUE(isRobogenJson(rg));
-      EXPECT_EQ(robotFromRobogenJson(JsonCursor(parseJson(rg.dump()), "x")), r) << seed;
+      EXPECT_FALSE(rg.contains("recolab"));
+      Robot back = robotFromRobogenJson(JsonCursor(parseJson(rg.dump()), "x"));
+
+      Robot expected = r;
+      expected.name = Robot{}.name;
+      expected.provenance = Provenance{};
+      expected.provenance.id = seed;
+      expected.provenance.origin = "robogen";
+      expected.brain.kind = brain::BrainKind::Recurrent;
+      for (auto& n : expected.brain.neurons)
+        if (n.layer == brain::Layer::Hidden && n.bodyPartId.empty()) n.bodyPartId = r.body.root.id;
+      // Bar parameters: equal to rounding; then compare everything else exactly.
+      const auto want = body::preorder(expected.body), got = body::preorder(back.body);
+      ASSERT_EQ(want.size(), got.size()) << seed;
+      for (std::size_t i = 0; i < want.size(); ++i) {
+        ASSERT_EQ(want[i]->params.size(), got[i]->params.size()) << seed << " " << want[i]->id;
+        for (std::size_t k = 0; k < want[i]->params.size(); ++k)
+          EXPECT_NEAR(want[i]->params[k], got[i]->params[k], test::kTight) << seed << " " << want[i]->id;
+        const_cast<body::BodyNode*>(want[i])->params = got[i]->params;
+      }
+      EXPECT_EQ(back, expected) << seed;
     }
   }
 }
@@ -198,11 +236,11 @@ TEST(Robot, MalformedRobogenFiles) {
   EXPECT_EQ(
       robogenError(edited(R"("src": "Core", "dest": "Bar", "srcSlot": 2)",
                           R"("src": "Core", "dest": "Bar", "srcSlot": 4)")),
-      "rg.json: /body/connection/3/srcSlot: core slot 4 (front face) is out of the plane; ReCoLab bodies are "
-      "planar (core slots 0-3)");
-  EXPECT_EQ(robogenError(edited(R"("src": "Core", "dest": "Bar", "srcSlot": 2)",
-                                R"("src": "Core", "dest": "Bar", "srcSlot": 9)")),
-            "rg.json: /body/connection/3/srcSlot: core slot 9 out of range (0-3)");
+      "rg.json: /body/connection/3/srcSlot: core slot 4 out of range (RoboGen's planar core has faces 0-3)");
+  EXPECT_EQ(
+      robogenError(edited(R"("src": "Core", "dest": "Bar", "srcSlot": 2)",
+                          R"("src": "Core", "dest": "Bar", "srcSlot": 9)")),
+      "rg.json: /body/connection/3/srcSlot: core slot 9 out of range (RoboGen's planar core has faces 0-3)");
   EXPECT_EQ(robogenError(edited(R"("src": "Core", "dest": "Bar", "srcSlot": 2)",
                                 R"("src": "Core", "dest": "Bar", "srcSlot": 1)")),
             "rg.json: /body/connection/3/srcSlot: slot 1 of 'Core' is already taken by 'Hip2'");
@@ -218,9 +256,31 @@ TEST(Robot, MalformedRobogenFiles) {
   EXPECT_EQ(robogenError(edited(R"("id": "Leg1", "type": "FixedBrick", "root": false)",
                                 R"("id": "Leg1", "type": "CoreComponent", "root": false)")),
             "rg.json: /body/part/2/type: second core 'Leg1': a body has exactly one core");
-  EXPECT_EQ(robogenError(edited(R"({"paramValue": 0.25})", R"({"paramValue": 1.25})")),
-            "rg.json: /body/part/4/evolvableParam/0/paramValue: normalised parameter must be in [0, 1], got "
-            "1.250000");
+  // Bar parameters are in RoboGen's units: a 25 cm bar (the old normalised 0.25 misread) or a tilt beyond
+  // 90 degrees is out of RoboGen's range; the rotation must be 0 (planar); all three are needed.
+  EXPECT_EQ(
+      robogenError(edited(R"({"paramValue": 0.04})", R"({"paramValue": 0.25})")),
+      "rg.json: /body/part/4/evolvableParam/0/paramValue: bar length must be in [0.02, 0.1] m, got 0.250000");
+  EXPECT_EQ(robogenError(edited(R"({"paramValue": 0.04}, {"paramValue": 0.0})",
+                                R"({"paramValue": 0.04}, {"paramValue": 95.0})")),
+            "rg.json: /body/part/4/evolvableParam/1/paramValue: bar tilt must be in [-90, 90] degrees, got "
+            "95.000000");
+  EXPECT_EQ(
+      robogenError(edited(R"({"paramValue": 0.0}, {"paramValue": 0.0}]})",
+                          R"({"paramValue": 0.0}, {"paramValue": 30.0}]})")),
+      "rg.json: /body/part/4/evolvableParam/2/paramValue: bar rotation must be 0 degrees (RoboGen's planar "
+      "build), got 30.000000");
+  EXPECT_EQ(
+      robogenError(edited(R"(, {"paramValue": 0.0}, {"paramValue": 0.0}]})", R"(]})")),
+      "rg.json: /body/part/4/evolvableParam: ParametricJoint takes 3 evolvable parameters, got 1 (length "
+      "in m, tilt in degrees, rotation in degrees)");
+  // RoboGen's required fields.
+  EXPECT_EQ(robogenError(edited(R"("src": "Core", "dest": "Hip1", "srcSlot": 0, "destSlot": 0)",
+                                R"("src": "Core", "dest": "Hip1", "srcSlot": 0)")),
+            "rg.json: /body/connection/0: missing field 'destSlot'");
+  EXPECT_EQ(robogenError(edited(R"("src": "Core", "dest": "Hip1", "srcSlot": 0, "destSlot": 0)",
+                                R"("src": "Core", "dest": "Hip1", "srcSlot": 0, "destSlot": 1)")),
+            "rg.json: /body/connection/0/destSlot: a part hangs from its slot 0, got destSlot 1");
   EXPECT_EQ(robogenError(edited(R"("orientation": 3)", R"("orientation": "left")")),
             "rg.json: /body/part/3/orientation: expected an integer, got string");
   EXPECT_EQ(robogenError(edited(R"({"src": "hid", "dest": "Hip1-0", "weight": 2.0})",
@@ -238,8 +298,15 @@ TEST(Robot, LoadDetectsTheFormatAndReportsFileErrors) {
   Robot fromRg = loadRobot(dir / "rg.json");
   saveRobot(dir / "ours.json", fromRg);
   EXPECT_EQ(loadRobot(dir / "ours.json"), fromRg);
+  // A RoboGen file has no name: the file stem is the name.
+  EXPECT_EQ(fromRg.name, "rg");
   saveRobogenRobot(dir / "again.json", fromRg);
-  EXPECT_EQ(loadRobot(dir / "again.json"), fromRg);
+  Robot again = loadRobot(dir / "again.json");
+  EXPECT_EQ(again.name, "again");
+  again.name = fromRg.name;
+  EXPECT_EQ(again.body.root.children.size(), fromRg.body.root.children.size());
+  EXPECT_EQ(again.brain, fromRg.brain);
+  EXPECT_EQ(body::toJson(again.body).dump(), body::toJson(fromRg.body).dump());
   // Truncated file: FILE:LINE:COL.
   std::string text = toJson(fromRg).dump(2);
   writeTextFile(dir / "cut.json", text.substr(0, text.size() / 2));

@@ -32,23 +32,24 @@ namespace {
 
 // ---- Thresholds -------------------------------------------------------------------------------------------
 
-constexpr double kRootToleranceM = 0.001;  // part roots at t = 0 (today: all 68 robots within 0.3 mm)
-constexpr double kAxisToleranceDeg = 1.0;  // hinge axes at t = 0 (today: within 0.09 degrees)
-constexpr double kHingeRmsDeg = 2.0;       // starfish hinge angles over 8 s (today: <= 1.1 degrees RMS)
-constexpr double kRelativeTolerance =
-    0.25;  // starfish displacement and racing fitness (today: 2.005 vs 2.120 m)
+// Today: part roots of all 68 robots within 0.3 mm, hinge axes within 0.001 degrees; starfish hinge angles
+// within 1 degree RMS on both engines; starfish displacement 2.05 (robot) / 1.92 (bullet) vs RoboGen's
+// 2.12 m, racing fitness 1.92 / 1.77 vs 2.01 m.
+constexpr double kRootToleranceM = 0.001;    // part roots at t = 0
+constexpr double kAxisToleranceDeg = 1.0;    // hinge axes at t = 0
+constexpr double kHingeRmsDeg = 2.0;         // starfish hinge angles over 8 s
+constexpr double kRelativeTolerance = 0.25;  // starfish displacement and racing fitness; the set's "within"
 
-// The set of moving robots (index.csv moves = 1), ReCoLab's default engine. The target (the fidelity issue)
-// is every robot's 8 s displacement within +-25 % of RoboGen's and a Spearman rank correlation >= 0.9, and
-// every robot staying valid; the simulator does not meet it yet. These are regression floors at today's
-// figures minus a small margin -- measured: Spearman 0.72 and 16 of 32 within +-25 % before the RoboGen
-// contact/ERP work in robot_engine.cpp, Spearman 0.64 and 18 of 32 with it, rand-029 invalid (a passive hinge
-// separating by 20.02 mm against the 20 mm guard at t = 2.07 s). Raise them as the simulator gets closer, up
-// to the target.
+// The set of moving robots (index.csv moves = 1), ReCoLab's default engine and settings. The target (the
+// fidelity issue) is every robot's 8 s displacement within +-25 % of RoboGen's and a Spearman rank
+// correlation >= 0.9, every robot staying valid; the simulator does not meet it yet. These are regression
+// floors at today's figures minus a small margin -- measured with 20 solver iterations: Spearman 0.86, 19 of
+// 32 within +-25 %, none invalid (with 10 iterations: Spearman 0.64-0.72, 16-18 within, rand-029 invalid).
+// Raise them as the simulator gets closer, up to the target.
 constexpr double kTargetSpearman = 0.9;
-constexpr double kMinSpearman = 0.60;
-constexpr int kMinWithin = 14;
-constexpr int kMaxInvalid = 1;  // target 0
+constexpr double kMinSpearman = 0.82;
+constexpr int kMinWithin = 17;
+constexpr int kMaxInvalid = 0;  // target 0
 constexpr int kMinMoving = 30;  // robots with moves = 1 in index.csv (32 today)
 
 // ---- Reference data ---------------------------------------------------------------------------------------

@@ -69,9 +69,10 @@ TEST(RobotModel, HingeFramesCoincideAtAssembly) {
   const Eigen::Isometry3d a = m.bodies[static_cast<std::size_t>(j.bodyA)].pose * j.frameA;
   const Eigen::Isometry3d c = m.bodies[static_cast<std::size_t>(j.bodyB)].pose * j.frameB;
   EXPECT_TRUE(a.isApprox(c, 1e-12));
-  // The pivot sits at the far end of the hinge frame on the core's +x face; orientation 2 keeps the axis
-  // horizontal (±y).
-  const double pivotX = body::dims::kBrickSize / 2 + body::dims::kSlotThickness + body::dims::kFrameLength;
+  // RoboGen's layout: the hinge hangs from the core's slot point (1.5 mm inside the +x face); the pivot is
+  // the slot plate plus 14 mm into the frame. Orientation 2 keeps the axis horizontal (±y).
+  const double pivotX =
+      body::dims::kBrickSlotDepth + body::dims::kSlotThickness + body::dims::kFrameRotationOffset;
   EXPECT_NEAR(a.translation().x(), pivotX, 1e-12);
   EXPECT_NEAR(std::abs(a.linear().col(2).y()), 1.0, 1e-12);
 }

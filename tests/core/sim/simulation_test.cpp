@@ -45,6 +45,7 @@ INSTANTIATE_TEST_SUITE_P(Simulation, Engines, ::testing::Values(Engine::Robot, E
 TEST_P(Engines, DroppedBrickFallsWithGravityAndRestsOnTheFloor) {
   SimConfig cfg = config();
   cfg.startHeight = 0.5;
+  cfg.holdSteps = 0;  // from rest at construction (a hold step would already have fallen one step)
   Simulation sim(robotOf(body::Body{}), emptyArena(), cfg);
   const double z0 = sim.corePose().z;
   EXPECT_NEAR(z0, 0.5 + dims::kBrickHeight / 2, 1e-6);
@@ -63,16 +64,27 @@ TEST_P(Engines, DroppedBrickFallsWithGravityAndRestsOnTheFloor) {
 TEST_P(Engines, RobotIsPlacedRestingOnTheFloorAtTheStartPose) {
   arena::Arena a = emptyArena();
   a.starts = {arena::Pose2{0.3, -0.2, 0.5}};
-  Simulation sim(robotOf(body::Body{}), a, config());
+  SimConfig cfg = config();
+  cfg.startHeight = 0.0;
+  cfg.holdSteps = 0;  // the pose as placed
+  Simulation sim(robotOf(body::Body{}), a, cfg);
   const CorePose p = sim.corePose();
   EXPECT_NEAR(p.x, 0.3, 1e-6);
   EXPECT_NEAR(p.y, -0.2, 1e-6);
   EXPECT_NEAR(p.z, dims::kBrickHeight / 2, 1e-6);
   EXPECT_NEAR(p.yaw, 0.5, 1e-6);
   const arena::Pose2 other{-1.0, 1.0, -1.0};
-  Simulation sim2(robotOf(body::Body{}), a, config(), &other);
+  Simulation sim2(robotOf(body::Body{}), a, cfg, &other);
   EXPECT_NEAR(sim2.corePose().x, -1.0, 1e-6);
   EXPECT_NEAR(sim2.corePose().yaw, -1.0, 1e-6);
+  // By default the robot starts RoboGen's 2 mm above the floor and has fallen for the one hold step
+  // (semi-implicit Euler from rest: g dt²) when the brain first acts.
+  Simulation dropped(robotOf(body::Body{}), a, config());
+  EXPECT_NEAR(dropped.corePose().z, dims::kBrickHeight / 2 + 0.002 - kG * 0.005 * 0.005, 1e-6);
+  EXPECT_NEAR(dropped.corePose().x, 0.3, 1e-6);
+  // It lands and rests at half its height.
+  for (int i = 0; i < 200; ++i) ASSERT_TRUE(dropped.stepPhysics()) << dropped.invalidReason();
+  EXPECT_NEAR(dropped.corePose().z, dims::kBrickHeight / 2, 1e-4);
 }
 
 TEST_P(Engines, RobotWithoutMotorsStaysWherePlaced) {
@@ -81,6 +93,8 @@ TEST_P(Engines, RobotWithoutMotorsStaysWherePlaced) {
       bodyWith({part("B1", PartType::FixedBrick, 0), part("B2", PartType::FixedBrick, 1),
                 part("B3", PartType::FixedBrick, 2, 0, {part("S", PartType::LightSensor, 0)})});
   Simulation sim(robotOf(b), emptyArena(), config());
+  // Let it land from RoboGen's 2 mm start drop (0.5 s) first.
+  for (int i = 0; i < 100; ++i) ASSERT_TRUE(sim.stepPhysics()) << sim.invalidReason();
   const CorePose start = sim.corePose();
   for (int i = 0; i < 2000; ++i) ASSERT_TRUE(sim.stepPhysics()) << sim.invalidReason();  // 10 s
   const CorePose end = sim.corePose();
@@ -115,11 +129,25 @@ TEST_P(Engines, ServoReachesConstantTargetWithinVelocityLimit) {
   }
 }
 
+// Where a sensor on the core's +x slot reads (RoboGen's sensor models): the core's slot point, then half a
+// slot plate and the 6 mm sensor displacement.
+constexpr double kSensorX = dims::kBrickSlotDepth + dims::kSlotThickness / 2 + dims::kSensorDisplacement;
+// RoboGen's ambient light (scenario/Environment.h DEFAULT_AMBIENT_LIGHT), which every light sensor of a
+// Robogen body reads on top of the lights.
+constexpr double kAmbientLight = 0.04;
+
+// Sensor tests read the robot as placed: resting on the floor (no start drop), before any step.
+SimConfig placed(SimConfig c) {
+  c.startHeight = 0.0;
+  c.holdSteps = 0;
+  return c;
+}
+
 // Core with an IR sensor looking along +x; a wall (obstacle) whose near face is `d` in front of the sensor.
 double irReading(const SimConfig& config, double d) {
   const body::Body b = bodyWith({part("IR", PartType::IrSensor, 0)});
   arena::Arena a = emptyArena();
-  const double sensorX = dims::kBrickSize / 2 + dims::kIrSensorX;  // core centre to the sensor face
+  const double sensorX = kSensorX;
   const double thick = 0.1;
   a.obstacles.push_back({sensorX + d + thick / 2, 0.0, thick, 1.0, 0.2, 0.0});
   Simulation sim(robotOf(b), a, config);
@@ -132,9 +160,9 @@ double irReading(const SimConfig& config, double d) {
 
 TEST_P(Engines, InfraredReadsOneMinusDistanceOverRange) {
   constexpr double kRange = 0.255;
-  EXPECT_NEAR(irReading(config(), 0.10), 1 - 0.10 / kRange, 2e-3);
-  EXPECT_NEAR(irReading(config(), 0.20), 1 - 0.20 / kRange, 2e-3);
-  EXPECT_EQ(irReading(config(), 0.30), 0.0);
+  EXPECT_NEAR(irReading(placed(config()), 0.10), 1 - 0.10 / kRange, 2e-3);
+  EXPECT_NEAR(irReading(placed(config()), 0.20), 1 - 0.20 / kRange, 2e-3);
+  EXPECT_EQ(irReading(placed(config()), 0.30), 0.0);
 }
 
 // Core with a light sensor along +x; one light straight ahead at distance d (same height), optionally with
@@ -142,39 +170,40 @@ TEST_P(Engines, InfraredReadsOneMinusDistanceOverRange) {
 double lightReading(const SimConfig& config, double d, bool blocked) {
   const body::Body b = bodyWith({part("L", PartType::LightSensor, 0)});
   arena::Arena a = emptyArena();
-  const double sensorX = dims::kBrickSize / 2 + dims::kLightSensorHeight;
+  const double sensorX = kSensorX;
   const double z = dims::kBrickHeight / 2;
   a.lights.push_back({sensorX + d, 0.0, z, 1.0});
   if (blocked) a.obstacles.push_back({sensorX + d / 2, 0.0, 0.05, 0.5, 0.3, 0.0});
-  Simulation sim(robotOf(b), a, config);
+  Simulation sim(robotOf(b), a, placed(config));
   return sim.sensors()[6];
 }
 
 TEST_P(Engines, LightFallsWithDistanceAndIsZeroBehindAnObstacle) {
-  // Light on the sensor axis: angular factor 1/(1+exp(-4.806)), distance factor min(1, 0.15634/d²).
+  // Light on the sensor axis: angular factor 1/(1+exp(-4.806)), distance factor min(1, 0.15634/d²), plus
+  // the ambient light, clamped to 1.
   const double angular0 = 1.0 / (1.0 + std::exp(-4.80599073));
   const double near = lightReading(config(), 0.5, false), far = lightReading(config(), 1.0, false);
-  EXPECT_NEAR(near, angular0 * 0.15634027 / 0.25, 1e-3);
-  EXPECT_NEAR(far, angular0 * 0.15634027 / 1.0, 1e-3);
+  EXPECT_NEAR(near, kAmbientLight + angular0 * 0.15634027 / 0.25, 1e-3);
+  EXPECT_NEAR(far, kAmbientLight + angular0 * 0.15634027 / 1.0, 1e-3);
   EXPECT_GT(near, far);
-  EXPECT_NEAR(lightReading(config(), 0.2, false), angular0,
-              1e-3);  // closer than 0.395 m: distance factor saturates
-  EXPECT_EQ(lightReading(config(), 0.5, true), 0.0);
+  // Closer than 0.395 m the distance factor saturates: 0.04 + 0.992 > 1 is clamped.
+  EXPECT_NEAR(lightReading(config(), 0.2, false), 1.0, 1e-9);
+  EXPECT_NEAR(lightReading(config(), 0.5, true), kAmbientLight, 1e-9);  // blocked: only the ambient light
 }
 
 TEST_P(Engines, LightOffAxisIsAttenuatedAndZeroBeyondTheCutoff) {
   const body::Body b = bodyWith({part("L", PartType::LightSensor, 0)});
-  const double sensorX = dims::kBrickSize / 2 + dims::kLightSensorHeight;
+  const double sensorX = kSensorX;
   const double z = dims::kBrickHeight / 2;
   auto reading = [&](double deg) {
     arena::Arena a = emptyArena();
     const double r = 0.3, rad = deg * std::numbers::pi / 180.0;
     a.lights.push_back({sensorX + r * std::cos(rad), r * std::sin(rad), z, 1.0});
-    Simulation sim(robotOf(b), a, config());
+    Simulation sim(robotOf(b), a, placed(config()));
     return sim.sensors()[6];
   };
-  EXPECT_NEAR(reading(20.0), 1.0 / (1.0 + std::exp(0.26530016 * 20.0 - 4.80599073)), 2e-3);
-  EXPECT_EQ(reading(60.0), 0.0);
+  EXPECT_NEAR(reading(20.0), kAmbientLight + 1.0 / (1.0 + std::exp(0.26530016 * 20.0 - 4.80599073)), 2e-3);
+  EXPECT_NEAR(reading(60.0), kAmbientLight, 1e-9);  // beyond the 42 degree cutoff: only the ambient light
 }
 
 TEST_P(Engines, ImuAtRestReadsGravityUpAndNoRotation) {
@@ -320,15 +349,16 @@ TEST_P(Engines, NonFinitePhysicsEndsInvalidNamingTheCause) {
 
 TEST_P(Engines, LinkPosesCoverEveryLinkAndStartAtTheAssembly) {
   const body::Body b = twoLegs();
-  Simulation sim(robotOf(b), emptyArena(), config());
+  Simulation sim(robotOf(b), emptyArena(), placed(config()));
   std::vector<LinkPose> poses;
   sim.linkPoses(poses);
   ASSERT_EQ(poses.size(), 7u);  // core 1, two hinges 2 each, two bricks 1 each
   // The core link is the core frame: at the origin, half a brick up, unrotated.
   EXPECT_NEAR(poses[0].pz, dims::kBrickHeight / 2, 1e-5);
   EXPECT_NEAR(std::abs(poses[0].qw), 1.0, 1e-5);
-  // The first brick (index 3: core, H1 link 0, H1 link 1, F1) sits beyond the +x hinge.
-  EXPECT_GT(poses[3].px, dims::kBrickSize / 2 + 0.045);
+  // The first brick (index 3: core, H1 link 0, H1 link 1, F1) hangs from the +x hinge's child slot: the
+  // core's slot point (19 mm) plus the hinge's 38.5 mm.
+  EXPECT_NEAR(poses[3].px, dims::kBrickSlotDepth + 0.0385, 1e-5);
 }
 
 }  // namespace

@@ -41,7 +41,8 @@ struct RunHistory {
   std::vector<evolution::StoredRobot> robots;  ///< all robots (genealogy)
   QString status;                              ///< the database's "status" (running, finished, stopped…)
   QString physicsNotice;  ///< non-empty if the run was computed with other physics (RunStore::physicsNotice)
-  QString physicsNote;    ///< non-empty for an earlier revision this build still computes (RunStore::physicsNote)
+  QString
+      physicsNote;  ///< non-empty for an earlier revision this build still computes (RunStore::physicsNote)
 };
 using RunHistoryPtr = std::shared_ptr<const RunHistory>;
 

@@ -60,7 +60,8 @@ enum class Face { Left = 0, Right = 1, Front = 2, Back = 3 };
 constexpr std::array<Face, 4> kCoreSlotFaces{Face::Right, Face::Back, Face::Left, Face::Front};
 constexpr std::array<Face, 3> kBrickSlotFaces{Face::Right, Face::Back, Face::Front};
 
-Box box(const Vector3d& center, const Vector3d& size, double mass, const Matrix3d& axes = Matrix3d::Identity()) {
+Box box(const Vector3d& center, const Vector3d& size, double mass,
+        const Matrix3d& axes = Matrix3d::Identity()) {
   return detail::makeBox(center, size, mass, axes);
 }
 

@@ -50,7 +50,8 @@ using Eigen::Vector3d;
 
 constexpr double kQuarterTurn = std::numbers::pi / 2.0;
 
-Box box(const Vector3d& center, const Vector3d& size, double mass, const Matrix3d& axes = Matrix3d::Identity()) {
+Box box(const Vector3d& center, const Vector3d& size, double mass,
+        const Matrix3d& axes = Matrix3d::Identity()) {
   return detail::makeBox(center, size, mass, axes);
 }
 

@@ -46,11 +46,39 @@ SolidBox recess(const Isometry3d& face) {
   return s;
 }
 
-// The parent-side face of every part is the x = 0 plane of its frame, facing −x.
-Isometry3d parentFace() {
+bool brickLike(body::PartType t) {
+  return t == body::PartType::Core || t == body::PartType::FixedBrick;
+}
+
+// How far a brick's faces stand out of its slot points (RoboGen's slots sit a plate's thickness inside the
+// faces, where the child's slot plate goes).
+constexpr double kBrickFaceOffset = body::dims::kBrickSize / 2 - body::dims::kBrickSlotDepth;
+
+// The parent-side face of a part, facing −x: the x = 0 plane of its frame, or for a brick its face, a plate
+// thickness behind its slot point.
+Isometry3d parentFace(body::PartType type) {
   Isometry3d f = Isometry3d::Identity();
+  if (type == body::PartType::FixedBrick) f.translate(Vector3d(-kBrickFaceOffset, 0, 0));
   f.rotate(Eigen::AngleAxisd(std::numbers::pi, Vector3d::UnitZ()));
   return f;
+}
+
+// A child connection face of a part: its slot frame, moved out to the face for a brick.
+Isometry3d childFace(body::PartType type, const Isometry3d& slot) {
+  Isometry3d f = slot;
+  if (brickLike(type)) f.translate(Vector3d(kBrickFaceOffset, 0, 0));
+  return f;
+}
+
+// The pocket in a brick where a child's (or its parent's) slot plate sits: a slot plate between `face`
+// (origin on the slot point, +x out) and a plate thickness further out.
+SolidBox platePocket(const Isometry3d& face) {
+  SolidBox s;
+  s.axes = face.linear();
+  const double t = kMillimetresPerMetre * body::dims::kSlotThickness;
+  s.center = kMillimetresPerMetre * face.translation() + s.axes * Vector3d(t / 2, 0, 0);
+  s.halfExtents = {t / 2, kMillimetresPerMetre * kSlotWidth / 2, kMillimetresPerMetre * kSlotWidth / 2};
+  return s;
 }
 
 double minX(const SolidBox& b) {
@@ -77,14 +105,15 @@ std::vector<PrintedPiece> printedPieces(const body::BodyNode& node, const CadOpt
     }
     if (solid.add.empty()) continue;
     if (options.recesses) {
-      if (li == 0) solid.cut.push_back(recess(parentFace()));
+      if (li == 0 && node.type != body::PartType::Core) solid.cut.push_back(recess(parentFace(node.type)));
       for (std::size_t s = 0; s < g.childSlots.size(); ++s) {
-        if (static_cast<std::size_t>(g.childSlotLink[s]) == li) solid.cut.push_back(recess(g.childSlots[s]));
+        if (static_cast<std::size_t>(g.childSlotLink[s]) == li)
+          solid.cut.push_back(recess(childFace(node.type, g.childSlots[s])));
       }
     }
     // A tilted knuckle can reach behind the connection face, into the parent; the printed piece stops at the
     // face within the slot's footprint (elsewhere, e.g. a fully tilted end plate, nothing is cut).
-    if (li == 0) {
+    if (li == 0 && node.type == body::PartType::ParametricJoint) {
       bool behind = false;
       for (const auto& b : solid.add) behind = behind || minX(b) < -kClipSlack;
       if (behind) {
@@ -138,7 +167,23 @@ std::vector<NamedMesh> placedPartMeshes(const body::Body& body, const CadOptions
   const body::Assembly assembly = body::assemble(body);
   std::vector<NamedMesh> out;
   for (const auto& part : assembly.parts) {
-    Mesh m = meshSolid(simulatedSolid(part.geometry), options.meshing);
+    Solid solid = simulatedSolid(part.geometry);
+    // As RoboGen models them, slot plates of a brick's neighbours sit inside the brick: each part here
+    // leaves those pockets to the plate, so the parts tile the assembled robot without overlapping.
+    if (brickLike(part.node->type)) {
+      for (const auto& child : part.node->children) {
+        if (brickLike(child.type)) continue;  // two bricks meet face to face (RoboGen's 3 mm gap)
+        solid.cut.push_back(
+            platePocket(part.geometry.childSlots.at(static_cast<std::size_t>(child.parentSlot))));
+      }
+      if (part.parentIndex >= 0 &&
+          !brickLike(assembly.parts[static_cast<std::size_t>(part.parentIndex)].node->type)) {
+        Isometry3d face = Isometry3d::Identity();
+        face.rotate(Eigen::AngleAxisd(std::numbers::pi, Vector3d::UnitZ()));
+        solid.cut.push_back(platePocket(face));
+      }
+    }
+    Mesh m = meshSolid(solid, options.meshing);
     Isometry3d pose = part.pose;
     pose.translation() *= kMillimetresPerMetre;
     m.transform(pose);

@@ -463,7 +463,8 @@ struct RobotEngine::Impl {
         g.first = static_cast<int>(pairManifolds.size());
         for (int i = ba.firstBox; i < ba.firstBox + ba.boxCount; ++i) {
           for (int k = bb.firstBox; k < bb.firstBox + bb.boxCount; ++k) {
-            if (p.robogenContacts && boxes[static_cast<std::size_t>(i)]->part == boxes[static_cast<std::size_t>(k)]->part)
+            if (p.robogenContacts &&
+                boxes[static_cast<std::size_t>(i)]->part == boxes[static_cast<std::size_t>(k)]->part)
               continue;
             Manifold m;
             m.box = i;
@@ -1161,7 +1162,8 @@ struct RobotEngine::Impl {
         // Coulomb: the friction impulse is bounded by μ times the contact's current normal impulse.
         r.lower = -(r.friction * normal);
         r.upper = r.friction * normal;
-        changed |= params.robogenContacts ? solveSoftAny<true>(r, v, fixed) : solveAny<true>(r, v, fixed, r.rhs, r.applied);
+        changed |= params.robogenContacts ? solveSoftAny<true>(r, v, fixed)
+                                          : solveAny<true>(r, v, fixed, r.rhs, r.applied);
       }
       if (!changed) break;  // Bullet stops when no row changed (its residual threshold is 0)
     }

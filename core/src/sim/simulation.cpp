@@ -44,9 +44,10 @@ constexpr double kDegToRad = std::numbers::pi / 180.0;
 constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 
 // Sensor models (SPEC §9, RoboGen's src/model/sensors).
-constexpr double kIrRange = 0.255;          // m
+constexpr double kIrRange = 0.255;  // m
 constexpr double kRobogenAmbientLight = 0.04;
-constexpr float kRobogenJointErp = 0.1f;  // RoboGen's dWorldSetERP (src/Simulator.cpp)  // RoboGen's DEFAULT_AMBIENT_LIGHT (scenario/Environment.h)
+constexpr float kRobogenJointErp = 0.1f;    // RoboGen's dWorldSetERP (src/Simulator.cpp)  // RoboGen's
+                                            // DEFAULT_AMBIENT_LIGHT (scenario/Environment.h)
 constexpr double kLightSlope = 0.26530016;  // 1/deg, angular factor 1/(1+exp(slope·deg − offset))
 constexpr double kLightOffset = 4.80599073;
 constexpr double kLightDistanceScale = 0.15634027;  // m², distance factor min(1, scale/d²)

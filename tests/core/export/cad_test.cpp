@@ -160,9 +160,17 @@ TEST(Assembly, PartsDoNotOverlapAndFuseIntoOneClosedSolid) {
   const auto parts = placedPartMeshes(b);
   ASSERT_EQ(parts.size(), 8u);
   // Second method for "no overlap beyond slot contacts": the axis-aligned bounds of any two part solids
-  // (exact here: every part is at a quarter turn) intersect in zero volume...
+  // that are not parent and child (exact here: every part is at a quarter turn) intersect in zero volume.
+  // A parent and its child overlap by design, the child's slot plate sitting in the parent's pocket as in
+  // RoboGen: the volume identity below checks them...
+  const body::Assembly assembly = body::assemble(b);
+  auto related = [&](std::size_t i, std::size_t j) {
+    return assembly.parts[i].parentIndex == static_cast<int>(j) ||
+           assembly.parts[j].parentIndex == static_cast<int>(i);
+  };
   for (std::size_t i = 0; i < parts.size(); ++i) {
     for (std::size_t j = i + 1; j < parts.size(); ++j) {
+      if (related(i, j)) continue;
       const Bounds a = bounds(parts[i].mesh), c = bounds(parts[j].mesh);
       const Eigen::Vector3d lo = a.min.cwiseMax(c.min), hi = a.max.cwiseMin(c.max);
       const double overlap = (hi - lo).cwiseMax(0.0).prod();

@@ -93,8 +93,10 @@ TEST(RobogenFiles, ImportThenExportGivesTheFileBack) {
       expectSameFields(n, neurons[id], "neuron " + id);
     }
     std::map<std::pair<std::string, std::string>, double> wa, wb;
-    for (const auto& c : original["brain"].value("connection", Json::array())) wa[{c["src"], c["dest"]}] = c["weight"];
-    for (const auto& c : back["brain"].value("connection", Json::array())) wb[{c["src"], c["dest"]}] = c["weight"];
+    for (const auto& c : original["brain"].value("connection", Json::array()))
+      wa[{c["src"], c["dest"]}] = c["weight"];
+    for (const auto& c : back["brain"].value("connection", Json::array()))
+      wb[{c["src"], c["dest"]}] = c["weight"];
     ASSERT_EQ(wa.size(), wb.size());
     for (const auto& [k, w] : wa) {
       ASSERT_TRUE(wb.count(k)) << k.first << " -> " << k.second;
@@ -108,8 +110,8 @@ TEST(RobogenFiles, ExportWritesOnlyRobogensFields) {
   const std::set<std::string> robotFields{"id", "body", "brain"};
   const std::set<std::string> partFields{"id", "type", "root", "orientation", "evolvableParam"};
   const std::set<std::string> connectionFields{"src", "dest", "srcSlot", "destSlot"};
-  const std::set<std::string> neuronFields{"id",         "layer",  "type",   "bias", "bodyPartId",
-                                           "ioId",       "tau",    "period", "gain", "phaseOffset"};
+  const std::set<std::string> neuronFields{"id",   "layer", "type",   "bias", "bodyPartId",
+                                           "ioId", "tau",   "period", "gain", "phaseOffset"};
   auto only = [](const Json& o, const std::set<std::string>& allowed, const std::string& what) {
     for (const auto& [k, v] : o.items()) EXPECT_TRUE(allowed.count(k)) << what << " has field '" << k << "'";
   };

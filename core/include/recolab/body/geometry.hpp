@@ -45,7 +45,8 @@ struct PartGeometry {
 };
 
 /// Geometry of a part type with normalised parameters (size partSpec(type).paramCount), as `model` builds it.
-PartGeometry partGeometry(PartType type, std::span<const double> params, BodyModel model = BodyModel::Robogen);
+PartGeometry partGeometry(PartType type, std::span<const double> params,
+                          BodyModel model = BodyModel::Robogen);
 
 /// The physical parameters a parametric joint's normalised values stand for.
 struct BarParams {
@@ -96,8 +97,8 @@ std::vector<OrientedBox> placedBoxes(const PlacedPart& part);
 bool overlaps(const OrientedBox& a, const OrientedBox& b, double tolerance = 1e-4);
 
 /// The first pair of parts that intersect, as a human-readable reason, or nullopt. For the Robogen model
-/// this is RoboGen's body verifier: a part and its parent, and boxes on one rigid body or on two bodies
-/// joined by a hinge, never count (RoboGen's parts overlap their parents by design).
+/// this is RoboGen's body verifier: a part never intersects its parent or its children (RoboGen's parts
+/// overlap their parents by design); any other two parts do.
 std::optional<std::string> findOverlap(const Assembly& assembly);
 
 }  // namespace recolab::body

@@ -71,7 +71,8 @@ inline constexpr double kServoLength = 0.0275, kServoWidth = 0.0365, kServoHeigh
 inline constexpr double kServoRotationOffset = 0.0215;  ///< servo's far end from the hinge axis
 inline constexpr double kServoPositionOffset = 0.0005;  ///< frame and servo sideways (+y) offset
 // Passive hinge (HingeModel): slot plate, two 20.5 x 2 x 20 mm leaves, slot plate; hinge axis along z.
-inline constexpr double kPassiveLeafLength = 0.0205, kPassiveLeafThickness = 0.002, kPassiveLeafHeight = 0.020;
+inline constexpr double kPassiveLeafLength = 0.0205, kPassiveLeafThickness = 0.002,
+                        kPassiveLeafHeight = 0.020;
 inline constexpr double kPassiveLeafMass = 0.001;
 inline constexpr double kPassiveRotationOffset = 0.0185;  ///< hinge axis from a leaf's near end
 // Parametric joint (ParametricBrickModel): slot plate, 6 mm fixed bar, a 5 mm cylinder, the bar of the

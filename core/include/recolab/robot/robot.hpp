@@ -49,14 +49,13 @@ std::optional<std::string> checkRobot(const Robot& robot, const body::BodyConstr
 Json toJson(const Robot& robot);
 Robot robotFromJson(const JsonCursor& cursor);
 
-/// RoboGen's robot JSON (protobuf schema as JSON, SPEC §9). Slot numbers are mapped geometrically: RoboGen's
-/// core faces RIGHT(1), TOP(2), LEFT(0), BOTTOM(3) are ReCoLab's core slots 0..3 (+x, +y, -x, -y); its FRONT
-/// and BACK faces (4, 5) are out of the plane and rejected. A fixed brick's RoboGen slots 1..3 are its
-/// slots 0..2; a hinge's or parametric joint's child slot is RoboGen slot 1; every part hangs from its
-/// RoboGen slot 0. The parametric joint's third RoboGen parameter (rotation, fixed at 0 in planar builds)
-/// is written as 0. Neurons are reordered into ReCoLab's canonical order on import. ReCoLab-only data
-/// (name, brain kind, provenance) travel in an extra top-level "recolab" object so round trips are
-/// lossless; RoboGen import without it gives a recurrent brain.
+/// RoboGen's robot JSON (protobuf schema as JSON, SPEC §9; docs/formats.md). RoboGen's planar core faces
+/// LEFT 0, RIGHT 1, FRONT 2, BACK 3 are ReCoLab's core slots 2, 0, 3, 1 (-x, +x, -y, +y); a fixed brick's
+/// RoboGen faces 1, 3, 2 are its slots 0, 1, 2; a hinge's or parametric joint's child slot is RoboGen slot 1;
+/// every part hangs from its RoboGen slot 0. Parametric-joint parameters are in RoboGen's units (length m,
+/// tilt and rotation in degrees; rotation 0). Neurons are reordered into ReCoLab's canonical order on
+/// import. Export writes RoboGen's fields only (its reader refuses others), so a robot's name, brain kind
+/// and provenance are not exported; a "recolab" object written by ReCoLab 0.1 is still read on import.
 Json toRobogenJson(const Robot& robot);
 Robot robotFromRobogenJson(const JsonCursor& cursor);
 /// True if `j` looks like RoboGen's format (has body.part).

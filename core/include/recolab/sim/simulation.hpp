@@ -86,10 +86,12 @@ class Simulation {
   /// computed when first read after a step (the accelerometer from the last two steps' velocities), so
   /// steps between control updates do not pay for them.
   /// - IMU: specific force (acceleration minus gravity, m/s²; +9.81 along the core's up axis at rest) and
-  ///   angular velocity (rad/s), both in the core's frame.
-  /// - IR: 1 − d/0.255 for the nearest arena surface (floor, wall, obstacle) at distance d (m) along the
-  ///   sensor's +x, 0 when none is within 0.255 m; the robot itself is transparent.
-  /// - Light: Σ over lights of intensity · 1/(1+exp(0.2653·deg − 4.806)) · min(1, 0.15634/d²), for lights
+  ///   angular velocity (rad/s), both in the core's frame; for Robogen bodies as RoboGen computes them, by
+  ///   finite differences of the core's position and attitude every physics step.
+  /// - IR: 1 − d/0.255 for the nearest surface at distance d (m) along the sensor's +x, 0 when none is
+  ///   within 0.255 m: the arena (floor, wall, obstacle) and, for Robogen bodies, the robot's other parts.
+  /// - Light: RoboGen's ambient 0.04 (Robogen bodies) plus Σ over lights of intensity · 1/(1+exp(0.2653·deg
+  /// − 4.806)) · min(1, 0.15634/d²), for lights
   ///   less than 42° off the sensor's +x axis with nothing (arena or another part) in between; clamped to
   ///   [0, 1]. 42° is RoboGen's actual cutoff (its 15° HALF_APERTURE constant is unused by its code).
   /// - Noise: Gaussian with sigma config().noise.sensorSigma added to every value each time the readings

@@ -25,7 +25,7 @@ double secondsSince(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-// The target of issue 5: 3000 episodes of 10 s per robot in at most 30 s on one core.
+// The thesis learning budget: 3000 episodes of 10 s per robot in at most 30 s on one core.
 constexpr double kTargetEpisodes = 3000, kTargetEpisodeSeconds = 10, kTargetWallSeconds = 30;
 // Control steps timed for the learner alone (no physics).
 constexpr int kLearnerSteps = 200000;

@@ -27,7 +27,7 @@ std::map<std::string, Benchmark>& registry() {
 
 // ---- bench sim -------------------------------------------------------------------------------------------
 
-// RoboGen (ODE) on a 17-part walker, the yardstick named in issue 3: physics steps per second on one core.
+// RoboGen (ODE) on a 17-part walker, the yardstick: physics steps per second on one core.
 constexpr double kRobogenStepsPerSecond = 20000.0;
 // Part counts of the generated reference robots, and their fixed seeds (so every machine benches the same).
 constexpr int kReferenceParts[] = {1, 5, 10, 15};

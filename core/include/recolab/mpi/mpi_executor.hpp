@@ -1,5 +1,5 @@
 #pragma once
-/// @file Cluster evaluation with OpenMPI (issue 8). Rank 0 runs evolution and the run database; every other
+/// @file Cluster evaluation with OpenMPI. Rank 0 runs evolution and the run database; every other
 /// rank is a worker that evaluates (and, with ReCoAl, trains) the robots it is sent. Scheduling is dynamic:
 /// each worker holds at most `inFlight` tasks and gets the next robot as soon as it returns one, so long
 /// learning evaluations do not hold up short ones. Results depend only on (experiment, robot, run seed): any

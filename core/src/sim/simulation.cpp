@@ -18,6 +18,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <sstream>
 
@@ -46,8 +47,8 @@ constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 // Sensor models (SPEC §9, RoboGen's src/model/sensors).
 constexpr double kIrRange = 0.255;  // m
 constexpr double kRobogenAmbientLight = 0.04;
-constexpr float kRobogenJointErp = 0.1f;    // RoboGen's dWorldSetERP (src/Simulator.cpp)  // RoboGen's
-                                            // DEFAULT_AMBIENT_LIGHT (scenario/Environment.h)
+// RoboGen's DEFAULT_AMBIENT_LIGHT (scenario/Environment.h) and dWorldSetERP (src/Simulator.cpp).
+constexpr float kRobogenJointErp = 0.1f;
 constexpr double kLightSlope = 0.26530016;  // 1/deg, angular factor 1/(1+exp(slope·deg − offset))
 constexpr double kLightOffset = 4.80599073;
 constexpr double kLightDistanceScale = 0.15634027;  // m², distance factor min(1, scale/d²)
@@ -258,17 +259,23 @@ struct Simulation::Impl {
     const Vector3d d = frame.linear().col(0);
     double best = detail::rayFloor(o, d, kIrRange);
     for (const auto& b : staticBoxes) best = std::min(best, detail::rayBox(o, d, kIrRange, b));
-    if (robogenSensors) {
-      for (std::size_t i = 0; i < bodyPoses.size(); ++i) {
-        const Isometry3d& t = bodyPoses[i];
-        for (const auto& mb : model.bodies[i].boxes) {
-          if (mb.part == sensorPart) continue;
-          const detail::RayBox box{t * mb.pose.translation(), t.linear() * mb.pose.linear(), mb.halfExtents};
-          best = std::min(best, detail::rayBox(o, d, kIrRange, box));
-        }
+    if (robogenSensors) best = std::min(best, robotHit(o, d, kIrRange, sensorPart));
+    return best <= kIrRange ? 1.0 - best / kIrRange : 0.0;
+  }
+
+  // Distance along the ray from `o` (unit `d`) to the nearest box of the robot not of part `skipPart`, within
+  // `range` (> range: none). Needs bodyPoses up to date.
+  double robotHit(const Vector3d& o, const Vector3d& d, double range, int skipPart) const {
+    double best = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < bodyPoses.size(); ++i) {
+      const Isometry3d& t = bodyPoses[i];
+      for (const auto& mb : model.bodies[i].boxes) {
+        if (mb.part == skipPart) continue;
+        const detail::RayBox box{t * mb.pose.translation(), t.linear() * mb.pose.linear(), mb.halfExtents};
+        best = std::min(best, detail::rayBox(o, d, range, box));
       }
     }
-    return best <= kIrRange ? 1.0 - best / kIrRange : 0.0;
+    return best;
   }
 
   // True if anything but the sensor part itself lies on the segment from `o` along unit `d` for `dist`.
@@ -277,15 +284,7 @@ struct Simulation::Impl {
     for (const auto& b : staticBoxes) {
       if (detail::rayBox(o, d, dist, b) < dist) return true;
     }
-    for (std::size_t i = 0; i < bodyPoses.size(); ++i) {
-      const Isometry3d& t = bodyPoses[i];
-      for (const auto& mb : model.bodies[i].boxes) {
-        if (mb.part == sensorPart) continue;
-        const detail::RayBox box{t * mb.pose.translation(), t.linear() * mb.pose.linear(), mb.halfExtents};
-        if (detail::rayBox(o, d, dist, box) < dist) return true;
-      }
-    }
-    return false;
+    return robotHit(o, d, dist, sensorPart) < dist;
   }
 
   // Light: RoboGen's model, summed over the arena's lights and clamped to [0, 1].
@@ -601,9 +600,13 @@ bool Simulation::stepPhysics() {
   ++s.totalSteps;
   s.checkDivergence();
   if (!s.valid) return false;
-  s.prevCoreVelocity = s.coreVelocity;
-  s.coreVelocity = s.imuVelocity();
-  if (s.robogenSensors) s.trackImu();
+  // The IMU's velocities, kept every step so the sensors themselves are computed only when read.
+  if (s.robogenSensors) {
+    s.trackImu();
+  } else {
+    s.prevCoreVelocity = s.coreVelocity;
+    s.coreVelocity = s.imuVelocity();
+  }
   s.sensorsStale = true;
   return true;
 }

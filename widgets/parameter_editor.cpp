@@ -71,7 +71,12 @@ constexpr Annotation kAnnotations[] = {
     {"/sim/seconds", "Evaluation length", "s", "> 0"},
     {"/sim/gravity", "Gravity", "m/s²", ""},
     {"/sim/solverIterations", "Solver iterations", "", "≥ 1"},
-    {"/sim/jointIterations", "Hinge passes per iteration", "", "1-100"},
+    {"/sim/jointIterations", "Hinge passes per iteration (swept hinges)", "", "1-100"},
+    {"/sim/jointSolver", "Hinge solver (robot engine)", "",
+     "direct (exact, RoboGen's) or sweeps (revision 4)"},
+    {"/sim/acosTurnRate", "Gyroscope as revision 4 (acos)", "", "false (atan2) or true"},
+    {"/sim/contactPoints", "Contact points (robot engine)", "",
+     "fresh (ODE's, RoboGen's) or persistent (revision 4)"},
     {"/sim/holdSteps", "Hold steps before the brain acts", "", "0-1000"},
     {"/sim/startHeight", "Start height", "m", "≥ 0"},
     {"/sim/maxLinearVelocity", "Divergence: max speed", "m/s", "> 0"},
@@ -142,6 +147,8 @@ std::vector<std::string> choicesFor(const std::string& pointer, const Json& base
   if (pointer == "/brain/kind") return {"recurrent", "ffn"};
   if (pointer == "/ea/strategy") return {"plus", "comma"};
   if (pointer == "/sim/engine") return {"robot", "bullet"};
+  if (pointer == "/sim/jointSolver") return {"direct", "sweeps"};
+  if (pointer == "/sim/contactPoints") return {"fresh", "persistent"};
   if (pointer == "/goal") {
     std::vector<std::string> goals{""};
     if (base.contains("arena") && base["arena"].is_object() && base["arena"].contains("goals"))

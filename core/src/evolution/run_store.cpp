@@ -19,6 +19,8 @@ constexpr int kLastBulletRevision = 2;
 // The last physics revision that built bodies with ReCoLab's own layouts (body::BodyModel::Recolab3);
 // revision 4 builds them as RoboGen does.
 constexpr int kLastRecolab3Revision = 3;
+// Revision 4 swept the hinge rows and kept contact points in persistent manifolds.
+constexpr int kLastSweptRevision = 4;
 
 // Whether a stored robot's JSON names its body model (robots stored from revision 4 on may).
 bool namesBodyModel(const Json& robotJson) {
@@ -318,6 +320,18 @@ Experiment RunStore::experiment() const {
   const bool namesHoldSteps =
       j.contains("sim") && j.at("sim").is_object() && j.at("sim").contains("holdSteps");
   if (!namesHoldSteps && impl_->recolab3Bodies) e.sim.holdSteps = 0;
+  // Revision 4 and earlier swept the hinge rows and kept contact points from step to step.
+  const bool namesJointSolver =
+      j.contains("sim") && j.at("sim").is_object() && j.at("sim").contains("jointSolver");
+  if (!namesJointSolver && physicsRevision() <= kLastSweptRevision)
+    e.sim.jointSolver = sim::JointSolver::Sweeps;
+  const bool namesContactPoints =
+      j.contains("sim") && j.at("sim").is_object() && j.at("sim").contains("contactPoints");
+  if (!namesContactPoints && physicsRevision() <= kLastSweptRevision)
+    e.sim.contactPoints = sim::ContactPoints::Persistent;
+  const bool namesTurnRate =
+      j.contains("sim") && j.at("sim").is_object() && j.at("sim").contains("acosTurnRate");
+  if (!namesTurnRate && physicsRevision() <= kLastSweptRevision) e.sim.acosTurnRate = true;
   // Experiments stored before the body model was a setting (revision 3 and earlier) built Recolab3 bodies.
   const bool namesModel = j.contains("body") && j.at("body").is_object() && j.at("body").contains("model");
   if (!namesModel && impl_->recolab3Bodies) e.body.model = body::BodyModel::Recolab3;
@@ -529,6 +543,8 @@ std::string RunStore::physicsNotice() const {
   if (stored == kLastBulletRevision && experiment().sim.engine == sim::Engine::Bullet) return {};
   // Revision 3 is what both engines still compute for Recolab3 bodies with the stored solver settings.
   if (stored == kLastRecolab3Revision) return {};
+  // Revision 4 is what the robot engine still computes with swept hinges and persistent contact points.
+  if (stored == kLastSweptRevision) return {};
   return impl_->file.string() + ": computed with physics revision " + std::to_string(stored) +
          "; this build simulates revision " + std::to_string(sim::kPhysicsRevision) +
          ", so generations computed now (resuming) and replays of its robots will not match what the "

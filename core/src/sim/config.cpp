@@ -35,6 +35,14 @@ std::string_view engineName(Engine e) {
   return e == Engine::Bullet ? "bullet" : "robot";
 }
 
+std::string_view jointSolverName(JointSolver s) {
+  return s == JointSolver::Sweeps ? "sweeps" : "direct";
+}
+
+std::string_view contactPointsName(ContactPoints c) {
+  return c == ContactPoints::Persistent ? "persistent" : "fresh";
+}
+
 Json toJson(const SimConfig& c) {
   return Json{{"engine", engineName(c.engine)},
               {"timeStep", c.timeStep},
@@ -43,6 +51,9 @@ Json toJson(const SimConfig& c) {
               {"gravity", c.gravity},
               {"solverIterations", c.solverIterations},
               {"jointIterations", c.jointIterations},
+              {"jointSolver", jointSolverName(c.jointSolver)},
+              {"contactPoints", contactPointsName(c.contactPoints)},
+              {"acosTurnRate", c.acosTurnRate},
               {"holdSteps", c.holdSteps},
               {"startHeight", c.startHeight},
               {"maxLinearVelocity", c.maxLinearVelocity},
@@ -74,6 +85,25 @@ SimConfig simConfigFromJson(const JsonCursor& c) {
   s.gravity = c.getDoubleIn("gravity", s.gravity, 0.0, 1e3);
   s.solverIterations = static_cast<int>(c.getIntIn("solverIterations", s.solverIterations, 1, 1000));
   s.jointIterations = static_cast<int>(c.getIntIn("jointIterations", s.jointIterations, 1, 100));
+  if (auto f = c.optional("jointSolver")) {
+    const std::string name = f->getString();
+    if (name == "direct")
+      s.jointSolver = JointSolver::Direct;
+    else if (name == "sweeps")
+      s.jointSolver = JointSolver::Sweeps;
+    else
+      f->fail("must be \"direct\" or \"sweeps\", got \"" + name + "\"");
+  }
+  if (auto f = c.optional("contactPoints")) {
+    const std::string name = f->getString();
+    if (name == "fresh")
+      s.contactPoints = ContactPoints::Fresh;
+    else if (name == "persistent")
+      s.contactPoints = ContactPoints::Persistent;
+    else
+      f->fail("must be \"fresh\" or \"persistent\", got \"" + name + "\"");
+  }
+  if (auto f = c.optional("acosTurnRate")) s.acosTurnRate = f->getBool();
   s.holdSteps = static_cast<int>(c.getIntIn("holdSteps", s.holdSteps, 0, 1000));
   s.startHeight = c.getDoubleIn("startHeight", s.startHeight, 0.0, 1e3);
   s.maxLinearVelocity = positive(c, "maxLinearVelocity", s.maxLinearVelocity);

@@ -5,6 +5,7 @@
 #include <LinearMath/btMatrix3x3.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "bullet_math.hpp"
@@ -340,6 +341,9 @@ struct RobotEngine::Impl {
     float coupling[kMaxGroup][kMaxGroup] = {};  // [i][k], k < i: J_i·M⁻¹J_kᵀ / (J_i M⁻¹ J_iᵀ)
   };
   std::vector<RowGroup> jointGroups;
+  std::vector<int> hingeFirst;  // each hinge's first row in jointRows (this step)
+  std::vector<int> motorRows;   // the motor rows in jointRows (this step)
+  std::vector<int> motorHinge;  // the hinge of each
 
   // Appends the group of rows[first, first + count) (all on the same two bodies).
   void addGroup(std::vector<RowGroup>& groups, const std::vector<Row>& rows, int first, int count) {
@@ -357,6 +361,317 @@ struct RobotEngine::Impl {
       }
     }
   }
+  // The direct joint solver (EngineParams::directJoints). The five pivot and axis rows of every hinge form
+  // one linear system A x = b, A = J M⁻¹ Jᵀ over all hinges, coupled wherever two hinges share a body. Its
+  // blocks (5 × 5, one per pair of hinges sharing a body) are factorised once per step, A = L Lᵀ, in an order
+  // that eliminates a hinge only after every hinge further from the root body: then the hinges still
+  // coupled to it all share one body, already coupled to each other, and L has no block that A has not
+  // (no fill-in; a body graph with loops would get its fill from the symbolic pass too). Each iteration
+  // then solves the rows exactly for the velocity changes the other rows have made so far.
+  static constexpr int kPivotRows = 5;
+  struct DirectJoints {
+    using Block = double[kPivotRows][kPivotRows];
+    int n = 0;                            // hinges
+    std::vector<int> order;               // position → hinge
+    std::vector<std::vector<int>> below;  // position p → positions q > p with a block L(q, p), ascending
+    std::vector<int> blockOf;             // n × n: block index of (q, p), q ≥ p, or −1
+    std::vector<std::vector<int>> neighbours;  // position → positions of the hinges sharing a body with it
+    std::vector<int> position;                 // hinge → position
+    std::vector<std::array<double, kPivotRows * kPivotRows>> blocks;
+    std::vector<int> first;  // position → its first row in jointRows (this step)
+    std::vector<double> x;   // 5 n: right-hand side, then the solution
+    bool factorised = false;
+
+    double* block(int q, int p) { return blocks[static_cast<std::size_t>(blockOf[q * n + p])].data(); }
+
+    void analyse(const std::vector<Joint>& joints, int bodyCount) {
+      n = static_cast<int>(joints.size());
+      // Depth of every body from body 0 over the hinges (breadth first).
+      std::vector<int> depth(static_cast<std::size_t>(bodyCount), -1);
+      depth[0] = 0;
+      for (bool grew = true; grew;) {
+        grew = false;
+        for (const Joint& j : joints) {
+          int& da = depth[static_cast<std::size_t>(j.a)];
+          int& db = depth[static_cast<std::size_t>(j.b)];
+          if (da >= 0 && db < 0) db = da + 1, grew = true;
+          if (db >= 0 && da < 0) da = db + 1, grew = true;
+        }
+      }
+      auto deeper = [&](int h) {
+        const Joint& j = joints[static_cast<std::size_t>(h)];
+        return std::max(depth[static_cast<std::size_t>(j.a)], depth[static_cast<std::size_t>(j.b)]);
+      };
+      order.resize(static_cast<std::size_t>(n));
+      for (int h = 0; h < n; ++h) order[static_cast<std::size_t>(h)] = h;
+      std::stable_sort(order.begin(), order.end(), [&](int l, int r) { return deeper(l) > deeper(r); });
+      // Symbolic elimination: couplings of A, then the fill each elimination adds.
+      std::vector<char> coupled(static_cast<std::size_t>(n * n), 0);
+      for (int p = 0; p < n; ++p) {
+        for (int q = 0; q < n; ++q) {
+          const Joint& a = joints[static_cast<std::size_t>(order[static_cast<std::size_t>(p)])];
+          const Joint& b = joints[static_cast<std::size_t>(order[static_cast<std::size_t>(q)])];
+          coupled[static_cast<std::size_t>(p * n + q)] =
+              p == q || a.a == b.a || a.a == b.b || a.b == b.a || a.b == b.b;
+        }
+      }
+      below.assign(static_cast<std::size_t>(n), {});
+      for (int p = 0; p < n; ++p) {
+        auto& list = below[static_cast<std::size_t>(p)];
+        for (int q = p + 1; q < n; ++q)
+          if (coupled[static_cast<std::size_t>(q * n + p)]) list.push_back(q);
+        for (int q : list)
+          for (int r : list) coupled[static_cast<std::size_t>(q * n + r)] = 1;
+      }
+      // The hinges each hinge shares a body with (itself included), before fill.
+      neighbours.assign(static_cast<std::size_t>(n), {});
+      for (int p = 0; p < n; ++p) {
+        const Joint& a = joints[static_cast<std::size_t>(order[static_cast<std::size_t>(p)])];
+        for (int q = 0; q < n; ++q) {
+          const Joint& b = joints[static_cast<std::size_t>(order[static_cast<std::size_t>(q)])];
+          if (p == q || a.a == b.a || a.a == b.b || a.b == b.a || a.b == b.b)
+            neighbours[static_cast<std::size_t>(p)].push_back(q);
+        }
+      }
+      position.resize(static_cast<std::size_t>(n));
+      for (int p = 0; p < n; ++p) position[static_cast<std::size_t>(order[static_cast<std::size_t>(p)])] = p;
+      blockOf.assign(static_cast<std::size_t>(n * n), -1);
+      int count = 0;
+      for (int p = 0; p < n; ++p) {
+        blockOf[static_cast<std::size_t>(p * n + p)] = count++;
+        for (int q : below[static_cast<std::size_t>(p)])
+          blockOf[static_cast<std::size_t>(q * n + p)] = count++;
+      }
+      blocks.resize(static_cast<std::size_t>(count));
+      first.resize(static_cast<std::size_t>(n));
+      x.resize(static_cast<std::size_t>(kPivotRows * n));
+    }
+  } direct;
+
+  // J_i · M⁻¹J_kᵀ over the bodies rows i and k share (rows are stored divided by their effective mass; `i`'s
+  // Jacobian is restored by dividing by its jacDiagInv).
+  static double coupling(const Row& i, const Row& k, int fixed) {
+    Lane sum = zeroLane();
+    if (i.a != fixed && i.a == k.a) sum = add(sum, add(mul(i.jLinA, k.mLinA), mul(i.jAngA, k.mAngA)));
+    if (i.a != fixed && i.a == k.b) sum = add(sum, add(mul(i.jLinA, k.mLinB), mul(i.jAngA, k.mAngB)));
+    if (i.b != fixed && i.b == k.a) sum = add(sum, add(mul(i.jLinB, k.mLinA), mul(i.jAngB, k.mAngA)));
+    if (i.b != fixed && i.b == k.b) sum = add(sum, add(mul(i.jLinB, k.mLinB), mul(i.jAngB, k.mAngB)));
+    return static_cast<double>(hsum(sum)) / static_cast<double>(i.jacDiagInv);
+  }
+
+  // Builds and factorises A for this step's rows (direct.first set). Returns false if a hinge's rows are
+  // degenerate (the step then falls back to Gauss-Seidel passes).
+  bool factoriseJoints() {
+    DirectJoints& d = direct;
+    const int n = d.n, fixed = fixedBody();
+    for (int p = 0; p < n; ++p) {
+      const Row* rp = jointRows.data() + d.first[static_cast<std::size_t>(p)];
+      for (int i = 0; i < kPivotRows; ++i)
+        if (!(rp[i].jacDiagInv > 0)) return false;
+      auto fill = [&](int q, double* out) {
+        const Row* rq = jointRows.data() + d.first[static_cast<std::size_t>(q)];
+        for (int i = 0; i < kPivotRows; ++i)
+          for (int k = 0; k < kPivotRows; ++k) out[i * kPivotRows + k] = coupling(rq[i], rp[k], fixed);
+      };
+      fill(p, d.block(p, p));
+      for (int q : d.below[static_cast<std::size_t>(p)]) fill(q, d.block(q, p));
+    }
+    // Right-looking block Cholesky.
+    for (int p = 0; p < n; ++p) {
+      double* l = d.block(p, p);
+      for (int c = 0; c < kPivotRows; ++c) {
+        double s = l[c * kPivotRows + c];
+        for (int k = 0; k < c; ++k) s -= l[c * kPivotRows + k] * l[c * kPivotRows + k];
+        if (!(s > 0)) return false;
+        const double root = std::sqrt(s);
+        l[c * kPivotRows + c] = root;
+        for (int r = c + 1; r < kPivotRows; ++r) {
+          double t = l[r * kPivotRows + c];
+          for (int k = 0; k < c; ++k) t -= l[r * kPivotRows + k] * l[c * kPivotRows + k];
+          l[r * kPivotRows + c] = t / root;
+        }
+      }
+      const auto& list = d.below[static_cast<std::size_t>(p)];
+      // L(q, p) = A(q, p) L(p, p)⁻ᵀ: each row of A(q, p) forward-substituted through L(p, p).
+      for (int q : list) {
+        double* a = d.block(q, p);
+        for (int r = 0; r < kPivotRows; ++r) {
+          for (int c = 0; c < kPivotRows; ++c) {
+            double t = a[r * kPivotRows + c];
+            for (int k = 0; k < c; ++k) t -= a[r * kPivotRows + k] * l[c * kPivotRows + k];
+            a[r * kPivotRows + c] = t / l[c * kPivotRows + c];
+          }
+        }
+      }
+      // A(q, r) −= L(q, p) L(r, p)ᵀ for q ≥ r both below p (the lower triangle of a diagonal block).
+      for (std::size_t qi = 0; qi < list.size(); ++qi) {
+        const double* lq = d.block(list[qi], p);
+        for (std::size_t ri = 0; ri <= qi; ++ri) {
+          const double* lr = d.block(list[ri], p);
+          double* a = d.block(list[qi], list[ri]);
+          for (int r = 0; r < kPivotRows; ++r)
+            for (int c = 0; c < kPivotRows; ++c) {
+              double t = 0;
+              for (int k = 0; k < kPivotRows; ++k) t += lq[r * kPivotRows + k] * lr[c * kPivotRows + k];
+              a[r * kPivotRows + c] -= t;
+            }
+        }
+      }
+    }
+    return true;
+  }
+
+  // Solves every hinge's pivot and axis rows exactly for the current velocity changes `v` and applies the
+  // impulses.
+  void solveJointsDirect(DeltaV* v) {
+    DirectJoints& d = direct;
+    const int n = d.n;
+    double* x = d.x.data();
+    for (int p = 0; p < n; ++p) {
+      const Row* rp = jointRows.data() + d.first[static_cast<std::size_t>(p)];
+      for (int i = 0; i < kPivotRows; ++i) {
+        const Row& r = rp[i];
+        const float dvRow = dot4(r.jLinA, r.jAngA, r.jLinB, r.jAngB, v[r.a], v[r.b]);
+        x[p * kPivotRows + i] = static_cast<double>(r.rhs - dvRow) / static_cast<double>(r.jacDiagInv);
+      }
+    }
+    substitute(x);
+    for (int p = 0; p < n; ++p) {
+      Row* rp = jointRows.data() + d.first[static_cast<std::size_t>(p)];
+      Lane la = zeroLane(), aa = zeroLane(), lb = zeroLane(), ab = zeroLane();
+      for (int i = 0; i < kPivotRows; ++i) {
+        const float xi = static_cast<float>(x[p * kPivotRows + i]);
+        rp[i].applied += xi;
+        const Lane s = splat(xi);
+        la = add(la, mul(rp[i].mLinA, s));
+        aa = add(aa, mul(rp[i].mAngA, s));
+        lb = add(lb, mul(rp[i].mLinB, s));
+        ab = add(ab, mul(rp[i].mAngB, s));
+      }
+      DeltaV& a = v[rp[0].a];
+      DeltaV& b = v[rp[0].b];
+      a.lin = add(a.lin, la);
+      a.ang = add(a.ang, aa);
+      b.lin = add(b.lin, lb);
+      b.ang = add(b.ang, ab);
+    }
+  }
+
+  // x ← A⁻¹ x with the factorisation (L y = x, then Lᵀ x = y).
+  void substitute(double* x) {
+    DirectJoints& d = direct;
+    const int n = d.n;
+    for (int p = 0; p < n; ++p) {
+      const double* l = d.block(p, p);
+      double* xp = x + p * kPivotRows;
+      for (int r = 0; r < kPivotRows; ++r) {
+        double t = xp[r];
+        for (int k = 0; k < r; ++k) t -= l[r * kPivotRows + k] * xp[k];
+        xp[r] = t / l[r * kPivotRows + r];
+      }
+      for (int q : d.below[static_cast<std::size_t>(p)]) {
+        const double* lq = d.block(q, p);
+        double* xq = x + q * kPivotRows;
+        for (int r = 0; r < kPivotRows; ++r) {
+          double t = 0;
+          for (int k = 0; k < kPivotRows; ++k) t += lq[r * kPivotRows + k] * xp[k];
+          xq[r] -= t;
+        }
+      }
+    }
+    for (int p = n - 1; p >= 0; --p) {
+      double* xp = x + p * kPivotRows;
+      for (int q : d.below[static_cast<std::size_t>(p)]) {
+        const double* lq = d.block(q, p);
+        const double* xq = x + q * kPivotRows;
+        for (int k = 0; k < kPivotRows; ++k) {
+          double t = 0;
+          for (int r = 0; r < kPivotRows; ++r) t += lq[r * kPivotRows + k] * xq[r];
+          xp[k] -= t;
+        }
+      }
+      const double* l = d.block(p, p);
+      for (int r = kPivotRows - 1; r >= 0; --r) {
+        double t = xp[r];
+        for (int k = r + 1; k < kPivotRows; ++k) t -= l[k * kPivotRows + r] * xp[k];
+        xp[r] = t / l[r * kPivotRows + r];
+      }
+    }
+  }
+
+  // The motors on the jointed robot (direct joint solver): a motor's impulse also moves the hinge rows'
+  // impulses so that every hinge keeps holding, so its effective mass is that of the articulated robot,
+  // J_m (M⁻¹ − M⁻¹Jᵀ A⁻¹ J M⁻¹) J_mᵀ, and a unit impulse changes every body's velocity (its response, w_m).
+  // Gauss-Seidel on these rows converges the servos without disturbing the hinges.
+  struct Motor {
+    int row = 0;
+    double mass = 0;  // 1 / (J_m · w_m)
+  };
+  std::vector<Motor> motors;
+  std::vector<DeltaV> motorResponse;  // motors × (bodies + fixed)
+
+  void prepareMotors() {
+    DirectJoints& d = direct;
+    const int n = d.n, fixed = fixedBody();
+    const std::size_t stride = bodies.size() + 1;
+    motors.clear();
+    double* x = d.x.data();
+    for (std::size_t m = 0; m < motorRows.size(); ++m) {
+      const Row& mr = jointRows[static_cast<std::size_t>(motorRows[m])];
+      // J M⁻¹ J_mᵀ: only the hinges sharing a body with the motor's own have a share.
+      std::fill(d.x.begin(), d.x.end(), 0.0);
+      for (int p :
+           d.neighbours[static_cast<std::size_t>(d.position[static_cast<std::size_t>(motorHinge[m])])]) {
+        const Row* rp = jointRows.data() + d.first[static_cast<std::size_t>(p)];
+        for (int i = 0; i < kPivotRows; ++i) x[p * kPivotRows + i] = coupling(rp[i], mr, fixed);
+      }
+      substitute(x);
+      DeltaV* w = motorResponse.data() + m * stride;
+      for (std::size_t b = 0; b < stride; ++b) w[b].lin = w[b].ang = zeroLane();
+      w[mr.a].lin = add(w[mr.a].lin, mr.mLinA);
+      w[mr.a].ang = add(w[mr.a].ang, mr.mAngA);
+      w[mr.b].lin = add(w[mr.b].lin, mr.mLinB);
+      w[mr.b].ang = add(w[mr.b].ang, mr.mAngB);
+      for (int p = 0; p < n; ++p) {
+        const Row* rp = jointRows.data() + d.first[static_cast<std::size_t>(p)];
+        for (int i = 0; i < kPivotRows; ++i) {
+          const Lane s = splat(-static_cast<float>(x[p * kPivotRows + i]));
+          const Row& r = rp[i];
+          w[r.a].lin = add(w[r.a].lin, mul(r.mLinA, s));
+          w[r.a].ang = add(w[r.a].ang, mul(r.mAngA, s));
+          w[r.b].lin = add(w[r.b].lin, mul(r.mLinB, s));
+          w[r.b].ang = add(w[r.b].ang, mul(r.mAngB, s));
+        }
+      }
+      w[fixed].lin = w[fixed].ang = zeroLane();
+      // J_m · w_m, with J_m restored from the stored (divided) Jacobian.
+      const double k = static_cast<double>(dot4(mr.jLinA, mr.jAngA, mr.jLinB, mr.jAngB, w[mr.a], w[mr.b])) /
+                       static_cast<double>(mr.jacDiagInv);
+      motors.push_back({motorRows[m], k > 0 ? 1.0 / k : 0.0});
+    }
+  }
+
+  bool solveMotorsDirect(DeltaV* v) {
+    bool changed = false;
+    const std::size_t stride = bodies.size() + 1;
+    for (std::size_t m = 0; m < motors.size(); ++m) {
+      Row& r = jointRows[static_cast<std::size_t>(motors[m].row)];
+      const float dvRow = dot4(r.jLinA, r.jAngA, r.jLinB, r.jAngB, v[r.a], v[r.b]);
+      const float error = static_cast<float>(static_cast<double>(r.rhs - dvRow) /
+                                             static_cast<double>(r.jacDiagInv) * motors[m].mass);
+      const float delta = project<true>(r.applied, error, r.lower, r.upper);
+      if (delta == 0) continue;
+      changed = true;
+      const Lane s = splat(delta);
+      const DeltaV* w = motorResponse.data() + m * stride;
+      for (std::size_t b = 0; b + 1 < stride; ++b) {
+        v[b].lin = add(v[b].lin, mul(w[b].lin, s));
+        v[b].ang = add(v[b].ang, mul(w[b].ang, s));
+      }
+    }
+    return changed;
+  }
+
   std::vector<Point*> contactPoints;  // the point behind each contact row
   std::vector<DeltaV> dv, push;       // bodies, then the fixed body
 
@@ -391,6 +706,7 @@ struct RobotEngine::Impl {
       joint.frameB = bt(j.frameB);
       joints.push_back(joint);
     }
+    if (p.directJoints) direct.analyse(joints, static_cast<int>(model.bodies.size()));
     for (const auto& s : arena) {
       auto x = std::make_unique<ArenaBox>(bt(s.halfExtents));
       Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
@@ -486,6 +802,11 @@ struct RobotEngine::Impl {
     active.reserve(manifolds);
     jointRows.reserve(6 * joints.size());
     jointGroups.reserve(joints.size());
+    hingeFirst.resize(joints.size());
+    motorRows.reserve(joints.size());
+    motorHinge.reserve(joints.size());
+    motors.reserve(joints.size());
+    motorResponse.resize(joints.size() * (bodies.size() + 1));
     contactRows.reserve(kMaxPoints * manifolds);
     contactPoints.reserve(kMaxPoints * manifolds);
     frictionRows.reserve(2 * kMaxPoints * manifolds);
@@ -528,9 +849,10 @@ struct RobotEngine::Impl {
 
   // Adds a point found this step (normal on B, point on B, signed distance), matched to a point the pair
   // already has by its position on the robot box, as a Bullet manifold does: a match keeps its impulse.
+  bool freshPairs = false;  // boxContacts() is collecting RoboGen's fresh box-box points
   void addPoint(Manifold& m, const btTransform& ta, const btTransform& tb, const btVector3& normalOnB,
                 const btVector3& pointOnB, btScalar distance) {
-    if (distance > m.threshold) return;
+    if (distance > (freshPairs ? btScalar(0) : m.threshold)) return;
     const btVector3 pointOnA = pointOnB + normalOnB * distance;
     Point p;
     p.localA = ta.invXform(pointOnA);
@@ -539,7 +861,10 @@ struct RobotEngine::Impl {
     p.worldA = pointOnA;
     p.worldB = pointOnB;
     p.distance = distance;
-    insert(m, p);
+    if (freshPairs && m.count < kMaxPoints)
+      m.points[m.count++] = p;
+    else
+      insert(m, p);
   }
 
   // Puts a point found this step into its manifold: it replaces the nearest point the pair already has
@@ -658,6 +983,10 @@ struct RobotEngine::Impl {
       m.clear();
       return;
     }
+    if (params.freshContacts) {
+      freshFloorContacts(m, box, ta, centre, dx, dy, dz);
+      return;
+    }
     // Corners below the floor, with their feet on the floor as the points on B. A new point replaces the
     // nearest the box already has within the breaking threshold (on the box), as in a Bullet manifold.
     for (int corner = 0; corner < 8; ++corner) {
@@ -689,6 +1018,44 @@ struct RobotEngine::Impl {
     }
   }
 
+  // RoboGen's floor contacts (ODE's box-plane test, found anew every step): the corners at or below the
+  // floor, the deepest four if there are more. A point keeps the impulse its corner had last step, to
+  // start the iterations from (the converged solution does not depend on it).
+  void freshFloorContacts(Manifold& m, const Box& box, const btTransform& ta, btScalar centre, btScalar dx,
+                          btScalar dy, btScalar dz) {
+    Point old[kMaxPoints];
+    const int oldCount = m.count;
+    for (int i = 0; i < oldCount; ++i) old[i] = m.points[i];
+    int corners[8];
+    btScalar depth[8];
+    int found = 0;
+    for (int corner = 0; corner < 8; ++corner) {
+      const btScalar sx = (corner & 1) ? 1 : -1, sy = (corner & 2) ? 1 : -1, sz = (corner & 4) ? 1 : -1;
+      const btScalar distance = centre + sx * dx + sy * dy + sz * dz;
+      if (distance > 0) continue;
+      int at = found++;
+      for (; at > 0 && depth[at - 1] > distance; --at) {
+        depth[at] = depth[at - 1];
+        corners[at] = corners[at - 1];
+      }
+      depth[at] = distance;
+      corners[at] = corner;
+    }
+    m.count = 0;
+    for (int i = 0; i < found && i < kMaxPoints; ++i) {
+      Point p;
+      p.localA = box.corners[corners[i]];
+      p.worldA = ta(p.localA);
+      p.distance = depth[i];
+      p.worldB.setValue(p.worldA.x(), p.worldA.y(), p.worldA.z() - depth[i]);
+      p.localB = p.worldB;
+      p.normal.setValue(0, 0, 1);
+      for (int k = 0; k < oldCount; ++k)
+        if (old[k].localA == p.localA) p.impulse = old[k].impulse;
+      m.points[m.count++] = p;
+    }
+  }
+
   struct Collector final : btDiscreteCollisionDetectorInterface::Result {
     Impl* engine = nullptr;
     Manifold* manifold = nullptr;
@@ -714,6 +1081,29 @@ struct RobotEngine::Impl {
     out.manifold = &m;
     out.ta = &ta;
     out.tb = &tb;
+    if (params.freshContacts) {
+      // RoboGen's box-box contacts (ODE's dBoxBox, of which btBoxBoxDetector is a port): found anew every
+      // step, penetrating points only; each keeps the impulse of the nearest point of last step's.
+      Point old[kMaxPoints];
+      const int oldCount = m.count;
+      for (int i = 0; i < oldCount; ++i) old[i] = m.points[i];
+      m.clear();
+      freshPairs = true;
+      detector.getClosestPoints(input, out, nullptr);
+      freshPairs = false;
+      for (int i = 0; i < m.count; ++i) {
+        Point& p = m.points[i];
+        btScalar best = m.threshold * m.threshold;
+        for (int k = 0; k < oldCount; ++k) {
+          const btScalar d2 = (old[k].localA - p.localA).length2();
+          if (d2 < best) {
+            best = d2;
+            p.impulse = old[k].impulse;
+          }
+        }
+      }
+      return;
+    }
     detector.getClosestPoints(input, out, nullptr);
     refresh(m, ta, tb);
   }
@@ -1114,10 +1504,25 @@ struct RobotEngine::Impl {
     frictionRows.clear();
     contactPoints.clear();
     jointGroups.clear();
-    for (const Joint& j : joints) {
+    motorRows.clear();
+    motorHinge.clear();
+    for (std::size_t h = 0; h < joints.size(); ++h) {
       const int first = static_cast<int>(jointRows.size());
-      hingeRows(j);
+      hingeRows(joints[h]);
       addGroup(jointGroups, jointRows, first, static_cast<int>(jointRows.size()) - first);
+      hingeFirst[h] = first;
+      if (joints[h].motor) {
+        motorRows.push_back(first + kPivotRows);
+        motorHinge.push_back(static_cast<int>(h));
+      }
+    }
+    bool directStep = false;
+    if (params.directJoints && direct.n > 0) {
+      for (int p = 0; p < direct.n; ++p)
+        direct.first[static_cast<std::size_t>(p)] =
+            hingeFirst[static_cast<std::size_t>(direct.order[static_cast<std::size_t>(p)])];
+      directStep = factoriseJoints();
+      if (directStep) prepareMotors();
     }
     for (Manifold* m : active) {
       for (int i = 0; i < m->count; ++i) contactRows_(*m, m->points[i]);
@@ -1145,8 +1550,14 @@ struct RobotEngine::Impl {
       // The hinge rows, jointSweeps times: hinges carry the robot's weight and its servos' torques through a
       // chain of bodies, which one Gauss-Seidel pass per iteration leaves far from converged
       // (docs/fidelity.md).
-      for (int sweep = 0; sweep < params.jointSweeps; ++sweep) {
-        for (const RowGroup& g : jointGroups) changed |= solveGroup(g, jointRows, v);
+      if (directStep) {
+        solveJointsDirect(v);
+        changed = true;
+        changed |= solveMotorsDirect(v);
+      } else {
+        for (int sweep = 0; sweep < params.jointSweeps; ++sweep) {
+          for (const RowGroup& g : jointGroups) changed |= solveGroup(g, jointRows, v);
+        }
       }
       // Contact and friction rows one by one: grouping them by box pair (as the hinges are) measured
       // slower, their groups being small and their friction rows often inactive.

@@ -38,10 +38,14 @@ namespace recolab::sim::detail {
 /// Physical constants of the engine; the defaults are Bullet's (btContactSolverInfo, btRigidBody,
 /// btPersistentManifold), so both engines simulate the same model.
 struct EngineParams {
-  float timeStep = 0.005f;          ///< s
-  float gravity = 9.81f;            ///< m/s², along −z
-  int iterations = 10;              ///< velocity iterations per step
-  int jointSweeps = 1;              ///< passes over the hinge rows in each iteration
+  float timeStep = 0.005f;  ///< s
+  float gravity = 9.81f;    ///< m/s², along −z
+  int iterations = 10;      ///< velocity iterations per step
+  int jointSweeps = 1;      ///< passes over the hinge rows in each iteration
+  /// Solve the hinges' pivot and axis rows exactly in each iteration (a sparse Cholesky factorisation of
+  /// their coupled system, once per step) instead of `jointSweeps` Gauss-Seidel passes; motors, contacts and
+  /// friction stay Gauss-Seidel rows.
+  bool directJoints = false;
   float floorFriction = 1.0f;       ///< Coulomb coefficient of robot–arena contacts
   float robotFriction = 1.0f;       ///< Coulomb coefficient of robot–robot contacts
   float erp = 0.2f;                 ///< joint error reduction per step
@@ -62,6 +66,9 @@ struct EngineParams {
   float softErp = 0.96f;
   float softCfm = 0.01f;  ///< ODE units: m/(N·s) per step, i.e. cfm / timeStep in impulse space
   float slip = 0.01f;
+  /// With robogenContacts: contact points found anew every step, penetrating ones only, as ODE's collision
+  /// tests give them (off: kept in persistent manifolds within the breaking threshold).
+  bool freshContacts = false;
 };
 
 class RobotEngine {

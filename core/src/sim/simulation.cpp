@@ -332,12 +332,20 @@ struct Simulation::Impl {
     imuAcceleration = (v - imuSpeed) / step;
     imuSpeed = v;
     imuPosition = p;
-    const btQuaternion turn = imuAttitude.inverse() * q;
+    btQuaternion turn = imuAttitude.inverse() * q;
     imuAttitude = q;
-    btScalar angle = turn.getAngle();  // [0, 2 pi]
-    if (angle > SIMD_PI) angle -= SIMD_2_PI;
-    const btVector3 axis = turn.getAxis();
-    imuTurnRate = axis * (angle / step);
+    if (config.acosTurnRate) {           // physics revision 4 and earlier (SimConfig::acosTurnRate)
+      btScalar angle = turn.getAngle();  // [0, 2 pi]
+      if (angle > SIMD_PI) angle -= SIMD_2_PI;
+      imuTurnRate = turn.getAxis() * (angle / step);
+      return;
+    }
+    // The rotation vector of the turn, from atan2 (the angle from acos of w is 7e-4 rad for w one float
+    // step below 1, which made a resting robot read 0.14 rad/s; RoboGen's osg quaternions are double).
+    if (turn.w() < 0) turn = -turn;  // the shorter way round
+    const btVector3 axis(turn.x(), turn.y(), turn.z());
+    const btScalar n = axis.length();
+    imuTurnRate = n > 0 ? axis * (btScalar(2) * btAtan2(n, turn.w()) / (n * step)) : btVector3(0, 0, 0);
   }
 
   // Reads every sensor into `sensors`. `measure` is false at reset (the robot is at rest by definition).
@@ -482,9 +490,11 @@ Simulation::Simulation(const robot::Robot& robot, const arena::Arena& arena, con
     params.gravity = static_cast<float>(config.gravity);
     params.iterations = config.solverIterations;
     params.jointSweeps = config.jointIterations;
+    params.directJoints = config.jointSolver == JointSolver::Direct;
     if (robot.body.model == body::BodyModel::Robogen) {
       // RoboGen's contacts (utils/RobogenCollision.cpp) and joint error reduction (dWorldSetERP 0.1).
       params.robogenContacts = true;
+      params.freshContacts = config.contactPoints == ContactPoints::Fresh;
       params.erp = kRobogenJointErp;
     }
     params.floorFriction = static_cast<float>(kRobotFriction * arena.friction);

@@ -17,6 +17,7 @@
 #include <iostream>
 #include <map>
 #include <numbers>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -32,25 +33,27 @@ namespace {
 
 // ---- Thresholds -------------------------------------------------------------------------------------------
 
-// Today: part roots of all 68 robots within 0.3 mm, hinge axes within 0.001 degrees; starfish hinge angles
-// within 1 degree RMS on both engines; starfish displacement 2.05 (robot) / 1.92 (bullet) vs RoboGen's
-// 2.12 m, racing fitness 1.92 / 1.77 vs 2.01 m.
+// Today: part roots of all 78 robots within 0.3 mm, hinge axes within 0.1 degrees; starfish hinge angles
+// within 1 degree RMS on both engines; starfish displacement 1.90 (robot) / 1.92 (bullet) vs RoboGen's
+// 2.12 m, racing fitness 1.78 / 1.77 vs 2.01 m.
 constexpr double kRootToleranceM = 0.001;    // part roots at t = 0
 constexpr double kAxisToleranceDeg = 1.0;    // hinge axes at t = 0
 constexpr double kHingeRmsDeg = 2.0;         // starfish hinge angles over 8 s
 constexpr double kRelativeTolerance = 0.25;  // starfish displacement and racing fitness; the set's "within"
 
-// The set of moving robots (index.csv moves = 1), ReCoLab's default engine and settings. The target (the
-// fidelity issue) is every robot's 8 s displacement within +-25 % of RoboGen's and a Spearman rank
-// correlation >= 0.9, every robot staying valid; the simulator does not meet it yet. These are regression
-// floors at today's figures minus a small margin -- measured with 20 solver iterations: Spearman 0.86, 19 of
-// 32 within +-25 %, none invalid (with 10 iterations: Spearman 0.64-0.72, 16-18 within, rand-029 invalid).
-// Raise them as the simulator gets closer, up to the target.
+// The set of moving robots (index.csv moves = 1), ReCoLab's default engine and settings. The fidelity target
+// is every robot's 8 s displacement within +-25 % of RoboGen's and a Spearman rank correlation >= 0.9, every
+// robot staying valid. RoboGen does not meet the first against itself: turning its start by 0.01 degrees
+// or moving it by 0.1 mm leaves 24 and 26 of the 32 within +-25 % (sensitivity.csv; Spearman 0.93, 0.95).
+// So the Spearman target is asserted over the whole set, and the +-25 % one over the robots RoboGen
+// reproduces itself under both perturbations ("robust", 21), with a regression floor at today's figure
+// minus a margin until every one of them is met. Today (physics revision 5, 20 iterations): Spearman 0.913,
+// 20 of 32 within; 15 of the 21 robust ones.
 constexpr double kTargetSpearman = 0.9;
-constexpr double kMinSpearman = 0.82;
-constexpr int kMinWithin = 17;
-constexpr int kMaxInvalid = 0;  // target 0
-constexpr int kMinMoving = 30;  // robots with moves = 1 in index.csv (32 today)
+constexpr int kMinWithin = 18;        // of all moving robots
+constexpr int kMinRobustWithin = 14;  // of the robust ones; target: all
+constexpr int kMaxInvalid = 0;        // target 0
+constexpr int kMinMoving = 30;        // robots with moves = 1 in index.csv (32 today)
 
 // ---- Reference data ---------------------------------------------------------------------------------------
 
@@ -80,6 +83,24 @@ struct IndexRow {
   double fitness = 0.0, displacement = 0.0;
   bool moves = false;
 };
+
+// sensitivity.csv: the robots whose displacement RoboGen reproduces itself within +-25 % when its start is
+// turned by 0.01 degrees or moved by 0.1 mm (README.md there).
+std::set<std::string> readRobust() {
+  std::set<std::string> out;
+  const auto rows = lines(dataDir() / "sensitivity.csv");
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    const auto f = split(rows[i], ',');
+    if (f.size() != 4) {
+      ADD_FAILURE() << "sensitivity.csv: bad row " << rows[i];
+      continue;
+    }
+    const double base = std::stod(f[1]);
+    auto close = [&](const std::string& v) { return std::abs(std::stod(v) / base - 1.0) <= 0.25; };
+    if (close(f[2]) && close(f[3])) out.insert(f[0]);
+  }
+  return out;
+}
 
 std::vector<IndexRow> readIndex() {
   std::vector<IndexRow> out;
@@ -371,7 +392,8 @@ TEST_P(StarfishMotion, HingeAnglesAndDisplacementFollowRobogen) {
 
 TEST(RobogenFidelity, DisplacementsOfTheMovingRobotsTrackRobogen) {
   std::vector<double> ours, theirs;
-  int within = 0, invalid = 0;
+  int within = 0, invalid = 0, robustWithin = 0;
+  const std::set<std::string> robust = readRobust();
   std::ostringstream table;
   table << std::fixed << std::setprecision(3);
   table << "robot                  robogen  recolab  ratio\n";
@@ -389,22 +411,28 @@ TEST(RobogenFidelity, DisplacementsOfTheMovingRobotsTrackRobogen) {
     const double ratio = d / row.displacement;
     const bool ok = std::abs(ratio - 1.0) <= kRelativeTolerance;
     within += ok ? 1 : 0;
+    const bool isRobust = robust.count(row.name) > 0;
+    robustWithin += ok && isRobust ? 1 : 0;
     table << std::left << std::setw(22) << row.name << std::right << std::setw(9) << row.displacement
           << std::setw(9) << d << std::setw(7) << ratio << (ok ? "" : "  *")
-          << (r.outcome.valid ? "" : "  invalid") << "\n";
+          << (isRobust ? "" : "  (chaotic)") << (r.outcome.valid ? "" : "  invalid") << "\n";
   }
   ASSERT_GE(static_cast<int>(ours.size()), kMinMoving);
   const double rho = spearman(ours, theirs);
-  table << "Spearman " << rho << " (target " << kTargetSpearman << ", floor " << kMinSpearman << "); "
-        << within << " of " << ours.size() << " within +-" << kRelativeTolerance * 100
-        << " % (target all, floor " << kMinWithin << ")\n";
+  table << "Spearman " << rho << " (target " << kTargetSpearman << "); " << within << " of " << ours.size()
+        << " within +-" << kRelativeTolerance * 100 << " % (floor " << kMinWithin << "); " << robustWithin
+        << " of the " << robust.size() << " robots RoboGen reproduces itself (target all, floor "
+        << kMinRobustWithin << ")\n";
   std::cout << table.str();
   RecordProperty("spearman", std::to_string(rho));
   RecordProperty("within", std::to_string(within));
   RecordProperty("moving", std::to_string(ours.size()));
   RecordProperty("invalid", std::to_string(invalid));
-  EXPECT_GE(rho, kMinSpearman);
+  RecordProperty("robust_within", std::to_string(robustWithin));
+  ASSERT_GE(robust.size(), 20u);  // the issue's set: at least 20 moving robots
+  EXPECT_GE(rho, kTargetSpearman);
   EXPECT_GE(within, kMinWithin);
+  EXPECT_GE(robustWithin, kMinRobustWithin);
   EXPECT_LE(invalid, kMaxInvalid);
 }
 

@@ -27,6 +27,18 @@ struct NoiseConfig {
 /// `Bullet` runs the same robot in Bullet's btDiscreteDynamicsWorld, the reference it is tested against.
 enum class Engine { Robot, Bullet };
 
+/// How the `robot` engine solves the hinges (docs/fidelity.md). `Direct`: every hinge's pivot and axis rows
+/// exactly in each iteration (a sparse factorisation of their coupled system once per step) and the servos
+/// on the articulated robot, as ODE's exact solver holds them in RoboGen. `Sweeps`: `jointIterations`
+/// Gauss-Seidel passes over the hinge rows per iteration (physics revision 4). The `bullet` engine sweeps.
+enum class JointSolver { Direct, Sweeps };
+
+/// How the `robot` engine finds a Robogen body's contact points. `Fresh`: anew every step, penetrating
+/// points only, as ODE's collision tests give them to RoboGen. `Persistent`: kept from step to step in
+/// Bullet-style manifolds within a breaking threshold (physics revision 4). The `bullet` engine keeps
+/// Bullet's manifolds; Recolab3 bodies always use persistent points.
+enum class ContactPoints { Fresh, Persistent };
+
 struct SimConfig {
   Engine engine = Engine::Robot;
   double timeStep = 0.005;    ///< physics step, s
@@ -37,10 +49,19 @@ struct SimConfig {
   /// 8 s displacements of its robots correlate at Pearson 0.93 (10: 0.81; docs/fidelity.md); runs stored
   /// with physics revision 3 or earlier used 10.
   int solverIterations = 20;
-  /// Passes over the hinge rows within each iteration. 5 converges the servos to RoboGen's exact solver
+  /// Passes over the hinge rows within each iteration when the hinges are swept (JointSolver::Sweeps, and
+  /// always on the `bullet` engine). 5 converges the servos to RoboGen's exact solver
   /// (within about 1 degree RMS on its walking starfish; 1, Bullet's order, leaves the hips 20-25 degrees
   /// behind: docs/fidelity.md). Runs stored with physics revision 3 or earlier used 1.
   int jointIterations = 5;
+  /// See JointSolver; runs stored with physics revision 4 or earlier used Sweeps.
+  JointSolver jointSolver = JointSolver::Direct;
+  /// See ContactPoints; runs stored with physics revision 4 or earlier used Persistent.
+  ContactPoints contactPoints = ContactPoints::Fresh;
+  /// Robogen bodies' gyroscope (RoboGen differentiates the core's attitude): false takes the turn's angle
+  /// from atan2; true from acos of the turn quaternion's w in single precision, as runs stored with physics
+  /// revision 4 or earlier did, which reads any turn below about 0.14 rad/s as 0 or 0.14 rad/s.
+  bool acosTurnRate = false;
   /// Gap between the robot's lowest point and the floor at the start, m: RoboGen drops its robots from
   /// 2 mm (scenario/Scenario.cpp); 0 starts them resting on the floor. Runs stored with physics revision 3
   /// or earlier used 0.
@@ -66,6 +87,10 @@ struct SimConfig {
 
 /// "robot" or "bullet", as in the JSON form.
 std::string_view engineName(Engine e);
+/// "direct" or "sweeps", as in the JSON form.
+std::string_view jointSolverName(JointSolver s);
+/// "fresh" or "persistent", as in the JSON form.
+std::string_view contactPointsName(ContactPoints c);
 
 Json toJson(const SimConfig& c);
 /// Throws FieldError for impossible values (timeStep ≤ 0, actuationHz ≤ 0, seconds ≤ 0, ...).

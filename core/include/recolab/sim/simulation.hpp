@@ -26,8 +26,12 @@ namespace recolab::sim {
 /// (SimConfig::engine, docs/performance-sim.md, "Fourth round"; revision 2 is still engine "bullet");
 /// 4: robots built as RoboGen builds them (body::BodyModel::Robogen), hinge rows converged
 /// (SimConfig::jointIterations), RoboGen's 2 mm start drop (docs/fidelity.md). Revision 3 is still what
-/// a Recolab3 body with one hinge pass and no drop computes, so revision-3 runs resume unchanged.
-inline constexpr int kPhysicsRevision = 4;
+/// a Recolab3 body with one hinge pass and no drop computes, so revision-3 runs resume unchanged; 5: the
+/// robot engine solves the hinges directly (SimConfig::jointSolver) and finds contact points anew every
+/// step as ODE does (SimConfig::contactPoints), and the gyroscope's turn angle comes from atan2
+/// (SimConfig::acosTurnRate); revision 4 is still what swept hinges, persistent points and the acos turn
+/// angle compute.
+inline constexpr int kPhysicsRevision = 5;
 
 /// The core's pose in the world, m and rad.
 struct CorePose {

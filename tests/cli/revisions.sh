@@ -1,16 +1,17 @@
 #!/usr/bin/env bash
-# Runs stored with physics revision 3 (ReCoLab 0.1 at commit 7c93dbb, before robots were built as RoboGen
-# builds them) resume on their own physics with identical results. tests/data/runs/ holds, for each of three
-# tiny experiments (robot engine, bullet engine, lifetime learning), a complete run (<name>-full.db) and the
-# same run stopped after its first generation (<name>-partial.db), both written by that build
-# (tools/record-revision3-runs.sh). Resuming the partial run with this build must give exactly the complete
-# one, and say nothing about other physics.
+# Runs stored with earlier physics revisions resume on their own physics with identical results: revision 3
+# (ReCoLab 0.1 at commit 7c93dbb, before robots were built as RoboGen builds them) and revision 4 (at commit
+# 2807619, before hinges were solved directly and contact points found anew each step). tests/data/runs/
+# holds, for each of a few tiny experiments (robot engine, bullet engine, lifetime learning), a complete run
+# (<name>-full.db) and the same run stopped after its first generation (<name>-partial.db), both written by
+# that revision's build (tools/record-revision-runs.sh). Resuming the partial run with this build must give
+# exactly the complete one, and say nothing about other physics.
 set -euo pipefail
 
 CLI=${RECOLAB_CLI:?RECOLAB_CLI must point at recolab-cli}
 SRC=${RECOLAB_SOURCE_DIR:?RECOLAB_SOURCE_DIR must point at the source tree}
 command -v sqlite3 >/dev/null || { echo "FAIL: the sqlite3 command-line tool is needed" >&2; exit 1; }
-WORK=$(mktemp -d "${TMPDIR:-/tmp}/recolab-revision3-XXXXXX")
+WORK=$(mktemp -d "${TMPDIR:-/tmp}/recolab-revisions-XXXXXX")
 trap 'rm -rf "$WORK"' EXIT
 cd "$WORK"
 fail() { echo "FAIL: $*" >&2; exit 1; }
@@ -24,23 +25,25 @@ dump() {  # everything that must be identical (timing columns and the run's stat
                 SELECT * FROM run_state;"
 }
 
-for name in revision3-robot revision3-bullet revision3-learning; do
+for name in revision3-robot revision3-bullet revision3-learning revision4-robot revision4-learning; do
+  rev=${name#revision}
+  rev=${rev%%-*}
   full="$SRC/tests/data/runs/$name-full.db"
   [[ -f "$full" && -f "$SRC/tests/data/runs/$name-partial.db" ]] || fail "missing recorded run $name"
   cp "$SRC/tests/data/runs/$name-partial.db" resumed.db
-  [[ $(sqlite3 resumed.db "SELECT value FROM meta WHERE key = 'physics_revision'") == 3 ]] || fail "$name: not a revision 3 run"
+  [[ $(sqlite3 resumed.db "SELECT value FROM meta WHERE key = 'physics_revision'") == "$rev" ]] || fail "$name: not a revision $rev run"
   generations=$(sqlite3 "$full" "SELECT MAX(generation) FROM generations")
   "$CLI" resume resumed.db --generations "$generations" --threads 2 > resume.out 2> resume.err ||
     { cat resume.err >&2; fail "$name: resume failed"; }
-  ! grep -q "warning" resume.err || fail "$name: resuming a revision 3 run warned: $(cat resume.err)"
-  grep -q "computed with physics revision 3 .*resumes and replays on that revision's physics" resume.err ||
+  ! grep -q "warning" resume.err || fail "$name: resuming a revision $rev run warned: $(cat resume.err)"
+  grep -q "computed with physics revision $rev .*resumes and replays on that revision's physics" resume.err ||
     fail "$name: resuming did not say which physics it resumes on: $(cat resume.err)"
   dump "$full" > full.dump
   dump resumed.db > resumed.dump
   [[ $(wc -l < full.dump) -gt 10 ]] || fail "$name: the recorded run is nearly empty"
   diff full.dump resumed.dump > /dev/null ||
-    { diff full.dump resumed.dump | head -20 >&2; fail "$name: resumed revision 3 run differs from the recorded one"; }
-  # Its robots are still Recolab3 bodies: replaying the best one gives its stored fitness.
+    { diff full.dump resumed.dump | head -20 >&2; fail "$name: resumed revision $rev run differs from the recorded one"; }
+  # Its best robot can still be written out.
   "$CLI" best resumed.db -o best.json > /dev/null
   echo "ok $name: generations 1..$generations recomputed identically"
 done

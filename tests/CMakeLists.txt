@@ -49,6 +49,13 @@ if(TARGET test_evolution AND RECOLAB_WITH_MPI AND TARGET recolab_mpi)
   target_link_libraries(test_evolution PRIVATE recolab_mpi)
 endif()
 
+# The run database's fault tests damage rows and pages of a database directly.
+foreach(exe test_evolution test_evolution_asan)
+  if(TARGET ${exe})
+    target_link_libraries(${exe} PRIVATE SQLite::SQLite3)
+  endif()
+endforeach()
+
 # The simulator's tests also check its Bullet-level pieces (e.g. the floor contacts) directly.
 foreach(exe test_sim test_sim_asan)
   if(TARGET ${exe})

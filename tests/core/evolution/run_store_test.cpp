@@ -1,11 +1,16 @@
 // The run database: exact round-trip of robots and results (including the learning BLOBs), atomic
-// generation commits, genealogy queries and file errors.
+// generation commits, genealogy queries and file errors; and its faults: the main file alone holds every
+// committed generation, one writer at a time, damage is detected and named.
 
 #include "recolab/evolution/run_store.hpp"
 
 #include <gtest/gtest.h>
+#include <sqlite3.h>
+#include <unistd.h>
 
 #include <fstream>
+#include <functional>
+#include <iterator>
 
 #include "recolab/sim/simulation.hpp"
 #include "support/fixtures.hpp"
@@ -223,6 +228,194 @@ TEST(RunStore, FileErrors) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("text.db"), std::string::npos) << e.what();
   }
+}
+
+// Runs SQL on a closed run database directly (to damage it as a disk, a crash or a careless tool would).
+void rawExec(const std::filesystem::path& file, const std::string& sql) {
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open(file.string().c_str(), &db), SQLITE_OK);
+  char* err = nullptr;
+  EXPECT_EQ(sqlite3_exec(db, sql.c_str(), nullptr, nullptr, &err), SQLITE_OK) << (err ? err : "");
+  sqlite3_free(err);
+  sqlite3_close(db);
+}
+
+std::int64_t rawInteger(const std::filesystem::path& file, const std::string& sql) {
+  sqlite3* db = nullptr;
+  EXPECT_EQ(sqlite3_open_v2(file.string().c_str(), &db, SQLITE_OPEN_READONLY, nullptr), SQLITE_OK);
+  sqlite3_stmt* s = nullptr;
+  EXPECT_EQ(sqlite3_prepare_v2(db, sql.c_str(), -1, &s, nullptr), SQLITE_OK) << sqlite3_errmsg(db);
+  std::int64_t v = -1;
+  if (sqlite3_step(s) == SQLITE_ROW) v = sqlite3_column_int64(s, 0);
+  sqlite3_finalize(s);
+  sqlite3_close(db);
+  return v;
+}
+
+std::string fileBytes(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+void overwrite(const std::filesystem::path& file, std::int64_t offset, const std::string& bytes) {
+  std::fstream f(file, std::ios::binary | std::ios::in | std::ios::out);
+  f.seekp(offset);
+  f.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+}
+
+// Generations 0..last of a small run: 2 robots each, every robot's parent the best of the previous one.
+void commitGenerations(RunStore& store, int first, int last) {
+  for (int g = first; g <= last; ++g) {
+    const std::uint64_t a = 2 * static_cast<std::uint64_t>(g) + 1;
+    std::vector<std::uint64_t> parents;
+    if (g > 0) parents.push_back(a - 2);
+    store.commitGeneration({makeRobot(a, g, parents, 1.0 + g), makeRobot(a + 1, g, parents, 0.5)},
+                           statsFor(g), stateFor(g, {a, a + 1}, a + 2));
+  }
+}
+
+std::string errorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST(RunStoreFaults, MainFileAloneHoldsEveryCommittedGeneration) {
+  const auto dir = test::scratchDir("store-fault-copy");
+  const auto file = dir / "run.db";
+  const auto copyDir = dir / "copy";
+  std::filesystem::create_directories(copyDir);
+  {
+    auto store = RunStore::create(file, smallExperiment());
+    commitGenerations(store, 0, 4);
+    store.setMeta("status", "running");
+    // A byte copy of run.db alone, taken while the run is open for writing (as a backup tool or `cp` would,
+    // without the -wal): the whole run up to the last commit.
+    std::filesystem::copy_file(file, copyDir / "run.db", std::filesystem::copy_options::overwrite_existing);
+    const auto copy = RunStore::open(copyDir / "run.db", true);
+    EXPECT_EQ(copy.state().generation, 4);
+    EXPECT_EQ(copy.stats().size(), 5u);
+    EXPECT_EQ(copy.allRobots().size(), 10u);
+    EXPECT_EQ(copy.meta("status"), "running");
+    EXPECT_EQ(copy.population(4).front().robot.provenance.id, 9u);
+  }
+  // Closed: one self-contained file, nothing beside it.
+  for (const char* suffix : {"-wal", "-shm", "-journal", ".lock"})
+    EXPECT_FALSE(std::filesystem::exists(file.string() + suffix)) << suffix;
+  EXPECT_EQ(rawInteger(file, "SELECT count(*) FROM generations"), 5);
+  // Resumed (and in WAL mode again while open), then closed again: still one file.
+  {
+    auto store = RunStore::open(file);
+    commitGenerations(store, 5, 6);
+    std::filesystem::copy_file(file, copyDir / "run.db", std::filesystem::copy_options::overwrite_existing);
+    std::filesystem::remove(copyDir / "run.db-wal");
+    std::filesystem::remove(copyDir / "run.db-shm");
+    EXPECT_EQ(RunStore::open(copyDir / "run.db", true).state().generation, 6);
+  }
+  EXPECT_FALSE(std::filesystem::exists(file.string() + "-wal"));
+  EXPECT_EQ(RunStore::open(file, true).stats().size(), 7u);
+}
+
+TEST(RunStoreFaults, OneWriterAtATime) {
+  const auto dir = test::scratchDir("store-fault-writers");
+  const auto file = dir / "run.db";
+  const std::string pid = "PID " + std::to_string(::getpid());
+  {
+    auto writer = RunStore::create(file, smallExperiment());
+    commitGenerations(writer, 0, 1);
+    // A second writer, resuming or overwriting, is refused at once, naming the process that writes.
+    for (const std::string& e : {errorOf([&] { (void)RunStore::open(file); }),
+                                 errorOf([&] { (void)RunStore::create(file, smallExperiment(), true); })}) {
+      EXPECT_NE(e.find("another process is writing"), std::string::npos) << e;
+      EXPECT_NE(e.find(pid), std::string::npos) << e;
+      EXPECT_NE(e.find(file.string()), std::string::npos) << e;
+    }
+    // Overwriting deleted nothing, and the writer goes on; readers are welcome.
+    commitGenerations(writer, 2, 2);
+    EXPECT_EQ(RunStore::open(file, true).state().generation, 2);
+  }
+  // Once the writer has closed the run, the next one may write it.
+  auto next = RunStore::open(file);
+  EXPECT_EQ(next.state().generation, 2);
+}
+
+TEST(RunStoreFaults, HeaderDamageIsNamed) {
+  const auto dir = test::scratchDir("store-fault-header");
+  const auto file = dir / "run.db";
+  {
+    auto store = RunStore::create(file, smallExperiment());
+    commitGenerations(store, 0, 1);
+  }
+  overwrite(file, 0, "garbage garbage!");  // the 16-byte "SQLite format 3" magic
+  for (bool readOnly : {true, false}) {
+    const std::string e = errorOf([&] { (void)RunStore::open(file, readOnly); });
+    EXPECT_NE(e.find(file.string() + ": damaged SQLite file"), std::string::npos) << e;
+    EXPECT_EQ(e.find("not a ReCoLab run database"), std::string::npos) << e;
+  }
+  // An SQLite database of another application is still "not a ReCoLab run database".
+  rawExec(dir / "other.db", "CREATE TABLE t(x)");
+  EXPECT_NE(errorOf([&] { (void)RunStore::open(dir / "other.db", true); }).find("not a ReCoLab run database"),
+            std::string::npos);
+}
+
+TEST(RunStoreFaults, DamagedFileIsNotContinued) {
+  const auto dir = test::scratchDir("store-fault-integrity");
+  const auto file = dir / "run.db";
+  {
+    auto store = RunStore::create(file, smallExperiment());
+    commitGenerations(store, 0, 3);
+  }
+  // Smash the b-tree page of the parent index: the run's state and meta still read, but the file is
+  // damaged, and appending to it would build on that damage.
+  const std::int64_t pageSize = rawInteger(file, "PRAGMA page_size");
+  const std::int64_t root =
+      rawInteger(file, "SELECT rootpage FROM sqlite_master WHERE name = 'robot_parents_by_parent'");
+  ASSERT_GT(root, 1);
+  overwrite(file, (root - 1) * pageSize, std::string(16, '\xff'));
+  const std::string before = fileBytes(file);
+  const std::string e = errorOf([&] { (void)RunStore::open(file); });
+  EXPECT_NE(e.find(file.string() + ": damaged SQLite file"), std::string::npos) << e;
+  EXPECT_NE(e.find("integrity check"), std::string::npos) << e;
+  EXPECT_EQ(fileBytes(file), before) << "a refused file must be left exactly as it was";
+  EXPECT_FALSE(std::filesystem::exists(file.string() + "-wal"));
+}
+
+TEST(RunStoreFaults, DamagedGenomeNamesTheRobot) {
+  const auto dir = test::scratchDir("store-fault-genome");
+  const auto file = dir / "run.db";
+  {
+    auto store = RunStore::create(file, smallExperiment());
+    commitGenerations(store, 0, 1);
+  }
+  // Robot 3's genome lost its tail, replaced by 977 NUL bytes (as a torn write can leave it).
+  {
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open(file.string().c_str(), &db), SQLITE_OK);
+    sqlite3_stmt* s = nullptr;
+    ASSERT_EQ(sqlite3_prepare_v2(db, "SELECT genome FROM robots WHERE id = 3", -1, &s, nullptr), SQLITE_OK);
+    ASSERT_EQ(sqlite3_step(s), SQLITE_ROW);
+    std::string genome(reinterpret_cast<const char*>(sqlite3_column_text(s, 0)),
+                       static_cast<std::size_t>(sqlite3_column_bytes(s, 0)));
+    sqlite3_finalize(s);
+    genome = genome.substr(0, genome.size() / 2) + std::string(977, '\0');
+    ASSERT_EQ(sqlite3_prepare_v2(db, "UPDATE robots SET genome = ? WHERE id = 3", -1, &s, nullptr),
+              SQLITE_OK);
+    sqlite3_bind_text(s, 1, genome.data(), static_cast<int>(genome.size()), SQLITE_TRANSIENT);
+    ASSERT_EQ(sqlite3_step(s), SQLITE_DONE);
+    sqlite3_finalize(s);
+    sqlite3_close(db);
+  }
+  const auto store = RunStore::open(file, true);
+  for (const std::string& e :
+       {errorOf([&] { (void)store.robot(3); }), errorOf([&] { (void)store.population(1); })}) {
+    EXPECT_NE(e.find(file.string() + ": robot 3"), std::string::npos) << e;
+    EXPECT_NE(e.find("damaged"), std::string::npos) << e;
+    EXPECT_EQ(e.find('\0'), std::string::npos) << "NUL bytes in the message";
+  }
+  EXPECT_TRUE(store.robot(4));  // the others still read
 }
 
 }  // namespace

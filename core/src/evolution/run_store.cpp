@@ -1,11 +1,19 @@
 #include "recolab/evolution/run_store.hpp"
 
+#include <fcntl.h>
 #include <sqlite3.h>
+#include <sys/file.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
+#include <cerrno>
+#include <chrono>
 #include <cstring>
 #include <deque>
+#include <fstream>
 #include <set>
 #include <string>
+#include <thread>
 
 #include "recolab/common/error.hpp"
 #include "recolab/sim/simulation.hpp"
@@ -81,6 +89,20 @@ constexpr const char* kRobotColumns =
     "r.learning, r.learning_skipped, r.learning_skip_reason, r.learning_valid, r.learning_reason, "
     "r.episode_rewards, r.motors, r.first_motors, r.last_motors, r.learned_brain, r.seconds";
 
+// An SQLite failure, with SQLite's primary result code (SQLITE_NOTADB, SQLITE_CANTOPEN, ...) so that
+// opening can tell a damaged file from a foreign one or from storage it may not write.
+class StoreError : public Error {
+ public:
+  StoreError(const std::string& message, int code, std::string sqliteMessage)
+      : Error(message), code_(code), sqliteMessage_(std::move(sqliteMessage)) {}
+  int code() const { return code_; }
+  const std::string& sqliteMessage() const { return sqliteMessage_; }
+
+ private:
+  int code_;
+  std::string sqliteMessage_;
+};
+
 class Statement {
  public:
   Statement(sqlite3* db, const std::string& sql, const std::filesystem::path& file) : db_(db), file_(file) {
@@ -143,7 +165,8 @@ class Statement {
     return *this;
   }
   [[noreturn]] void fail(const char* what) const {
-    throw Error(file_.string() + ": run database " + what + " failed: " + sqlite3_errmsg(db_));
+    throw StoreError(file_.string() + ": run database " + what + " failed: " + sqlite3_errmsg(db_),
+                     sqlite3_errcode(db_) & 0xff, sqlite3_errmsg(db_));
   }
   sqlite3* db_;
   sqlite3_stmt* stmt_ = nullptr;
@@ -154,6 +177,121 @@ Json idsToJson(const std::vector<std::uint64_t>& ids) {
   Json a = Json::array();
   for (auto id : ids) a.push_back(id);
   return a;
+}
+
+// The command line of this process (for the writer lock), NULs turned into spaces.
+std::string ownCommand() {
+  std::ifstream in("/proc/self/cmdline", std::ios::binary);
+  std::string cmd((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  while (!cmd.empty() && cmd.back() == '\0') cmd.pop_back();
+  for (char& c : cmd)
+    if (c == '\0' || c == '\n') c = ' ';
+  constexpr std::size_t kMaxCommand = 300;
+  if (cmd.size() > kMaxCommand) cmd = cmd.substr(0, kMaxCommand) + " ...";
+  return cmd;
+}
+
+// One writer per run database: an exclusive flock(2) on the sidecar file "RUN.db.lock", which holds the
+// writer's PID and command line. The kernel drops the lock when the process ends in any way (exit, crash,
+// kill -9), so a stale lock file never blocks anyone; a writer that closes the database removes it.
+class WriterLock {
+ public:
+  static std::unique_ptr<WriterLock> acquire(const std::filesystem::path& db) {
+    const std::string path = db.string() + ".lock";
+    // Retried only when the file we locked was removed meanwhile by a writer that just finished.
+    for (int attempt = 0;; ++attempt) {
+      const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+      if (fd < 0)
+        throw Error(db.string() + ": cannot create the writer lock " + path + ": " + std::strerror(errno));
+      if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+        const int err = errno;
+        const std::string holder = err == EWOULDBLOCK ? readHolder(fd) : std::string();
+        ::close(fd);
+        if (err != EWOULDBLOCK)
+          throw Error(db.string() + ": cannot lock " + path + ": " + std::strerror(err));
+        throw Error(db.string() + ": another process is writing this run database (" +
+                    (holder.empty() ? std::string("its PID is not recorded yet") : holder) +
+                    "); only one process may write a run at a time, and this one leaves it untouched");
+      }
+      struct stat locked {};
+      struct stat named {};
+      if (::fstat(fd, &locked) == 0 && ::stat(path.c_str(), &named) == 0 && locked.st_dev == named.st_dev &&
+          locked.st_ino == named.st_ino) {
+        const std::string text = "PID " + std::to_string(::getpid()) + ": " + ownCommand() + "\n";
+        if (::ftruncate(fd, 0) == 0) {
+          const ssize_t written = ::pwrite(fd, text.data(), text.size(), 0);
+          (void)written;  // the lock holds without the description; contenders then say it is unknown
+        }
+        return std::unique_ptr<WriterLock>(new WriterLock(fd, path));
+      }
+      ::close(fd);
+      if (attempt >= 100) throw Error(db.string() + ": cannot lock " + path + ": it keeps being replaced");
+    }
+  }
+  ~WriterLock() {
+    ::unlink(path_.c_str());  // while still locked: a contender that opened it re-checks and retries
+    ::close(fd_);
+  }
+  WriterLock(const WriterLock&) = delete;
+  WriterLock& operator=(const WriterLock&) = delete;
+
+ private:
+  WriterLock(int fd, std::string path) : fd_(fd), path_(std::move(path)) {}
+  // What the holder wrote ("PID 1234: recolab-cli evolve ..."); it writes it just after locking.
+  static std::string readHolder(int fd) {
+    for (int tries = 0; tries < 20; ++tries) {
+      char buf[512];
+      const ssize_t n = ::pread(fd, buf, sizeof buf - 1, 0);
+      std::string text(buf, n > 0 ? static_cast<std::size_t>(n) : 0);
+      while (!text.empty() && (text.back() == '\n' || text.back() == '\0')) text.pop_back();
+      if (!text.empty()) return text;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    return {};
+  }
+  int fd_;
+  std::string path_;
+};
+
+// A path as an SQLite URI ("file:...?immutable=1"): '%', '?' and '#' are escaped.
+std::string fileUri(const std::filesystem::path& file) {
+  std::string uri = "file:";
+  for (char c : std::filesystem::absolute(file).string()) {
+    if (c == '%' || c == '?' || c == '#') {
+      char buf[4];
+      std::snprintf(buf, sizeof buf, "%%%02X", static_cast<unsigned char>(c));
+      uri += buf;
+    } else {
+      uri += c;
+    }
+  }
+  return uri;
+}
+
+// Whether the first 100 bytes still look like an SQLite header with its first bytes damaged: the fixed
+// payload fractions (64, 32, 32 at offsets 21..23) are in every SQLite 3 file.
+bool looksLikeSqlite(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  unsigned char h[100] = {};
+  in.read(reinterpret_cast<char*>(h), sizeof h);
+  if (in.gcount() < static_cast<std::streamsize>(sizeof h)) return false;
+  return std::memcmp(h, "SQLite format 3", 16) == 0 || (h[21] == 64 && h[22] == 32 && h[23] == 32);
+}
+
+// Control characters (e.g. the NUL bytes of a damaged row) made visible in a message.
+std::string printable(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    const auto u = static_cast<unsigned char>(c);
+    if (u < 0x20 && c != '\n') {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\x%02x", u);
+      out += buf;
+    } else {
+      out += c;
+    }
+  }
+  return out;
 }
 
 }  // namespace
@@ -170,9 +308,32 @@ struct RunStore::Impl {
   bool readOnly = false;
   /// Computed before the RoboGen build (physics revision 3 or earlier): its bodies are Recolab3 bodies.
   bool recolab3Bodies = false;
+  /// Held by a store opened for writing, from before the file is touched until after it is closed.
+  std::unique_ptr<WriterLock> lock;
+  /// Set once a store opened for writing has put the file in WAL mode (a file refused on opening, e.g. a
+  /// damaged one, is closed untouched).
+  bool inWal = false;
 
   ~Impl() {
-    if (db) sqlite3_close_v2(db);
+    if (!db) return;
+    // A closed run is one self-contained file: everything is copied into it and the WAL is given up
+    // (without a WAL there is no -wal or -shm beside it). Should a reader still hold the file open, the
+    // switch waits for it (busy timeout) and otherwise fails harmlessly: the main file is complete anyway.
+    if (inWal) {
+      checkpoint();
+      sqlite3_exec(db, "PRAGMA journal_mode=DELETE", nullptr, nullptr, nullptr);
+    }
+    sqlite3_close_v2(db);
+  }
+
+  /// Copies every committed page from the WAL into the main file, so that the file alone holds the run as
+  /// of the last commit (it may be copied, moved or read without its -wal). FULL waits (busy timeout) for
+  /// readers still on an older snapshot; should one outlast it, the next commit copies the rest. The WAL is
+  /// then rewound by the next write, so it stays about one generation long.
+  void checkpoint() {
+    if (!sqlite3_get_autocommit(db)) return;  // inside a transaction: its commit checkpoints
+    int logFrames = 0, copiedFrames = 0;
+    sqlite3_wal_checkpoint_v2(db, nullptr, SQLITE_CHECKPOINT_FULL, &logFrames, &copiedFrames);
   }
 
   [[noreturn]] void fail(const std::string& what) const {
@@ -188,17 +349,27 @@ struct RunStore::Impl {
     }
   }
 
-  void openDb(int flags) {
-    if (sqlite3_open_v2(file.string().c_str(), &db, flags, nullptr) != SQLITE_OK)
-      fail("cannot open run database");
+  void openDb(int flags, const std::string& name) {
+    if (sqlite3_open_v2(name.c_str(), &db, flags, nullptr) != SQLITE_OK) fail("cannot open run database");
     sqlite3_busy_timeout(db, kBusyTimeoutMs);
+  }
+  void openDb(int flags) { openDb(flags, file.string()); }
+  void closeDb() {
+    sqlite3_close_v2(db);
+    db = nullptr;
   }
 
   StoredRobot readRobot(const Statement& s, int c0) const {
     StoredRobot r;
     const std::string genome = s.text(c0 + 1);
-    const Json j = parseJson(genome, file.string() + ": robot " + std::to_string(s.integer(c0)));
-    r.robot = robot::robotFromJson(JsonCursor(j, file.string() + ": robot " + std::to_string(s.integer(c0))));
+    const std::string name = file.string() + ": robot " + std::to_string(s.integer(c0));
+    Json j;
+    try {
+      j = parseJson(genome, "genome");
+      r.robot = robot::robotFromJson(JsonCursor(j, "genome"));
+    } catch (const std::exception& e) {
+      throw Error(name + ": its stored genome is damaged (" + printable(e.what()) + ")");
+    }
     if (recolab3Bodies && !namesBodyModel(j)) r.robot.body.model = body::BodyModel::Recolab3;
     auto& e = r.result;
     e.robotId = static_cast<std::uint64_t>(s.integer(c0));
@@ -244,20 +415,23 @@ RunStore::~RunStore() = default;
 
 RunStore RunStore::create(const std::filesystem::path& file, const Experiment& experiment, bool overwrite) {
   std::error_code ec;
+  if (file.has_parent_path()) std::filesystem::create_directories(file.parent_path(), ec);
+  auto impl = std::make_unique<Impl>();
+  impl->file = file;
+  // Before anything is removed: overwriting never deletes a run that another process is writing.
+  impl->lock = WriterLock::acquire(file);
   if (std::filesystem::exists(file, ec)) {
     if (!overwrite)
       throw Error(file.string() + ": already exists (choose another file or allow overwriting)");
     for (const char* suffix : {"", "-wal", "-shm", "-journal"})
       std::filesystem::remove(file.string() + suffix, ec);
   }
-  if (file.has_parent_path()) std::filesystem::create_directories(file.parent_path(), ec);
-  auto impl = std::make_unique<Impl>();
-  impl->file = file;
   impl->openDb(SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
   impl->exec("PRAGMA journal_mode=WAL");
   // NORMAL is durable against process crashes (SIGKILL) in WAL mode; only a power loss may drop the last
   // generation, which resume then recomputes identically.
   impl->exec("PRAGMA synchronous=NORMAL");
+  impl->inWal = true;
   impl->exec("BEGIN");
   impl->exec(kSchema);
   RunStore store(std::move(impl));
@@ -272,8 +446,40 @@ RunStore RunStore::create(const std::filesystem::path& file, const Experiment& e
     s.run();
   }
   store.impl_->exec("COMMIT");
+  store.impl_->checkpoint();
   return store;
 }
+
+namespace {
+
+// Why a file that SQLite could not read as a run database is not one, from SQLite's result code.
+[[noreturn]] void unreadable(const std::filesystem::path& file, const StoreError& e) {
+  if (e.code() == SQLITE_NOTADB || e.code() == SQLITE_CORRUPT) {
+    throw Error(file.string() + (looksLikeSqlite(file)
+                                     ? ": damaged SQLite file (" + e.sqliteMessage() + ")"
+                                     : ": not an SQLite file (or a damaged SQLite file whose "
+                                       "header is gone), so not a ReCoLab run database"));
+  }
+  if (e.code() == SQLITE_ERROR) throw Error(file.string() + ": not a ReCoLab run database");
+  throw Error(file.string() + ": cannot read the run database (" + e.sqliteMessage() + ")");
+}
+
+// What `PRAGMA quick_check` finds, its first five problems on one line ("ok" for an intact file).
+std::string quickCheck(sqlite3* db, const std::filesystem::path& file) {
+  Statement s(db, "PRAGMA quick_check(5)", file);
+  std::string report;
+  while (s.step()) {
+    std::string line = s.text(0);
+    if (const std::string prefix = "*** in database main ***\n"; line.rfind(prefix, 0) == 0)
+      line = line.substr(prefix.size());
+    for (char& c : line)
+      if (c == '\n') c = ' ';
+    report += (report.empty() ? "" : "; ") + line;
+  }
+  return report;
+}
+
+}  // namespace
 
 RunStore RunStore::open(const std::filesystem::path& file, bool readOnly) {
   std::error_code ec;
@@ -281,19 +487,45 @@ RunStore RunStore::open(const std::filesystem::path& file, bool readOnly) {
   auto impl = std::make_unique<Impl>();
   impl->file = file;
   impl->readOnly = readOnly;
+  if (!readOnly) impl->lock = WriterLock::acquire(file);
   impl->openDb(readOnly ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE);
   RunStore store(std::move(impl));
   std::optional<std::string> format;
   try {
-    format = store.meta("format");
-  } catch (const Error&) {
-    throw Error(file.string() + ": not a ReCoLab run database");
+    try {
+      format = store.meta("format");
+    } catch (const StoreError& e) {
+      // A reader on storage it may not write (a read-only directory or mount, another user's files) cannot
+      // create the -shm that a WAL database needs. Nobody can be writing there, so the file is read as it
+      // is: a run's main file is complete at every committed generation.
+      if (!readOnly || (e.code() != SQLITE_CANTOPEN && e.code() != SQLITE_READONLY)) throw;
+      store.impl_->closeDb();
+      store.impl_->openDb(SQLITE_OPEN_READONLY | SQLITE_OPEN_URI, fileUri(file) + "?immutable=1");
+      format = store.meta("format");
+    }
+  } catch (const StoreError& e) {
+    unreadable(file, e);
   }
   if (format != kFormat) throw Error(file.string() + ": not a ReCoLab run database");
   const auto version = store.meta("schema_version");
   if (version != std::to_string(kSchemaVersion))
     throw Error(file.string() + ": run database schema version " + version.value_or("?") +
                 " is not supported (this build reads " + std::to_string(kSchemaVersion) + ")");
+  if (!readOnly) {
+    // Never append to a damaged file: the generations written now would be as unreliable as the rest.
+    std::string report;
+    try {
+      report = quickCheck(store.impl_->db, file);
+    } catch (const StoreError& e) {
+      report = e.sqliteMessage();
+    }
+    if (report != "ok")
+      throw Error(file.string() + ": damaged SQLite file: the integrity check failed (" + printable(report) +
+                  "); it is left as it is and not continued");
+    store.impl_->exec("PRAGMA journal_mode=WAL");
+    store.impl_->exec("PRAGMA synchronous=NORMAL");
+    store.impl_->inWal = true;
+  }
   store.impl_->recolab3Bodies = store.physicsRevision() <= kLastRecolab3Revision;
   return store;
 }
@@ -425,6 +657,7 @@ void RunStore::commitGeneration(const std::vector<StoredRobot>& newRobots, const
     sqlite3_exec(db, "ROLLBACK", nullptr, nullptr, nullptr);
     throw;
   }
+  impl_->checkpoint();
 }
 
 std::optional<StoredRobot> RunStore::robot(std::uint64_t id) const {
@@ -510,6 +743,7 @@ void RunStore::setMeta(const std::string& key, const std::string& value) {
       impl_->file);
   s.bind(1, key).bind(2, value);
   s.run();
+  impl_->checkpoint();
 }
 
 int RunStore::physicsRevision() const {

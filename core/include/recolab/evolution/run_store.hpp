@@ -1,8 +1,10 @@
 #pragma once
-/// @file The run database: one SQLite file per run (WAL mode), holding the experiment, every robot with its
-/// genome, parents, operators, fitness and terms, per-generation statistics and populations, and the RNG
-/// state. Each generation commits in one transaction, so a run killed at any moment resumes from the last
-/// complete generation. No SQLite type appears here.
+/// @file The run database: one SQLite file per run, holding the experiment, every robot with its genome,
+/// parents, operators, fitness and terms, per-generation statistics and populations, and the RNG state.
+/// Each generation commits in one transaction, so a run killed at any moment resumes from the last
+/// complete generation. While written the file is in WAL mode, checkpointed after every commit, so the
+/// main file alone always holds the run up to its last commit; a closed run is one file (journal mode
+/// DELETE). One process writes a run at a time (a lock on "RUN.db.lock"). No SQLite type appears here.
 
 #include <cstdint>
 #include <filesystem>
@@ -47,10 +49,13 @@ struct RunState {
 
 class RunStore {
  public:
-  /// Creates a new run database (fails if `file` exists and `overwrite` is false).
+  /// Creates a new run database (fails if `file` exists and `overwrite` is false). Fails, deleting nothing,
+  /// while another process writes `file` (the message names its PID and command).
   static RunStore create(const std::filesystem::path& file, const Experiment& experiment,
                          bool overwrite = false);
-  /// Opens an existing run database (read-write, or read-only for viewers).
+  /// Opens an existing run database: read-write (one writer at a time, as for create; a file that fails
+  /// SQLite's integrity check is refused untouched), or read-only for viewers (no write access to the file
+  /// or its directory needed). A file that is not a run database, or a damaged one, is an Error saying so.
   static RunStore open(const std::filesystem::path& file, bool readOnly = false);
 
   RunStore(RunStore&&) noexcept;

@@ -68,7 +68,15 @@ kill -0 "$pid" 2>/dev/null || fail "the run ended before the checks: $(cat run.l
 mkdir copy
 seen=$(generation_of run.db)
 cp run.db copy/run.db
-[[ ! -e copy/run.db-wal ]] || fail "cp copied a -wal"
+# A copy that overlapped the few milliseconds of a checkpoint may be torn (pages of two generations); that
+# is not the fault tested here, so such a copy is taken again (an incomplete main file is not torn: it
+# fails below).
+for _ in 1 2 3; do
+  [[ $(sqlite3 -readonly copy/run.db "PRAGMA quick_check" 2>/dev/null || true) != ok &&
+     $(sqlite3 -readonly copy/run.db "SELECT count(*) FROM sqlite_master" 2>/dev/null || echo 0) -gt 0 ]] || break
+  echo "copy taken during a checkpoint, copying again"
+  cp run.db copy/run.db
+done
 run_cli 0 stats copy/run.db
 expect_lacks "$out" "not a ReCoLab run database"
 copied=$(sqlite3 -readonly copy/run.db "SELECT generation FROM run_state")

@@ -13,7 +13,7 @@ option(RECOLAB_BUILD_GUI "Build the Qt workbench (widgets/ and recolab)" ON)
 option(RECOLAB_BUILD_TESTS "Build the test suite" ON)
 option(RECOLAB_SANITIZER_TESTS "Also build core + its tests with ASan+UBSan and run them in ctest" ON)
 option(RECOLAB_WITH_MPI "Build the OpenMPI evaluation executor" ON)
-option(RECOLAB_WERROR "Treat warnings as errors on ReCoLab targets" ON)
+option(RECOLAB_WERROR "Treat warnings as errors on ReCoLab targets (ON in CI, tools/setup.sh test and the dev preset)" OFF)
 
 include(GNUInstallDirs)
 include(cmake/RecolabWarnings.cmake)

@@ -2,17 +2,26 @@
 # ReCoLab set-up: installs the Debian packages that are missing (packaging/debian-packages.txt), builds
 # (Release, Ninja) and then either starts the workbench or runs the whole test suite.
 #
-#   bash tools/setup.sh run    # install, build, start `recolab` on the default experiment
-#   bash tools/setup.sh test   # install, build, run every test (ctest, GUI tests under Xvfb)
-#   bash tools/setup.sh build  # install and build only
+#   bash tools/setup.sh run    # install, build the two programs only (build-app/), start `recolab`
+#   bash tools/setup.sh test   # install, build everything the tests need (build/), run every test
+#   bash tools/setup.sh build  # install and build what `test` builds, without running the tests
+#   bash tools/setup.sh deb    # install, build the application tree (build-app/) and its Debian package
 #
-# Environment: BUILD_DIR (default build), JOBS (default: number of cores).
+# `run` builds recolab and recolab-cli only: no tests, no sanitizer builds, warnings are not errors. `test` and
+# `build` build the whole tree with the sanitizer test builds and -Werror (what CI runs). The two use separate
+# build directories so switching between them never reconfigures either.
+# Environment: BUILD_DIR (default build-app for run, build otherwise), JOBS (default: number of cores),
+# CMAKE_ARGS (extra configure arguments).
 set -euo pipefail
 
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$here"
 mode="${1:-test}"
-build="${BUILD_DIR:-build}"
+if [ "$mode" = run ] || [ "$mode" = deb ]; then
+  build="${BUILD_DIR:-build-app}"
+else
+  build="${BUILD_DIR:-build}"
+fi
 jobs="${JOBS:-$(nproc)}"
 
 install_packages() {
@@ -30,9 +39,19 @@ install_packages() {
   fi
 }
 
+# The application only: the workbench and the command line.
+build_app() {
+  echo "== configuring and building the application ($build, $jobs jobs)"
+  cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DRECOLAB_BUILD_TESTS=OFF \
+    -DRECOLAB_SANITIZER_TESTS=OFF -DRECOLAB_WERROR=OFF ${CMAKE_ARGS:-}
+  cmake --build "$build" -j "$jobs" --target recolab recolab-cli
+}
+
+# Everything the test suite needs (sanitizer builds included), warnings as errors.
 build_tree() {
-  echo "== configuring and building ($build, $jobs jobs)"
-  cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release ${CMAKE_ARGS:-}
+  echo "== configuring and building the full tree ($build, $jobs jobs)"
+  cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DRECOLAB_BUILD_TESTS=ON \
+    -DRECOLAB_SANITIZER_TESTS=ON -DRECOLAB_WERROR=ON ${CMAKE_ARGS:-}
   cmake --build "$build" -j "$jobs"
 }
 
@@ -43,7 +62,7 @@ case "$mode" in
     ;;
   run)
     install_packages
-    build_tree
+    build_app
     if [ -n "${DISPLAY:-}${WAYLAND_DISPLAY:-}" ]; then
       exec "$build/app/recolab" --open "$here/presets/default.json"
     else
@@ -52,6 +71,14 @@ case "$mode" in
         --screenshot "$build/recolab-start.png"
       echo "workbench started and rendered: $build/recolab-start.png"
     fi
+    ;;
+  deb)
+    install_packages
+    build_app
+    cmake --build "$build" -j "$jobs"  # the rest of what the package installs (man pages)
+    (cd "$build" && cpack -G DEB)
+    echo "== package: $(ls "$build"/recolab_*_amd64.deb)"
+    echo "install it with: apt install ./$(ls "$build"/recolab_*_amd64.deb | sed "s|^$here/||")"
     ;;
   test)
     install_packages
@@ -62,7 +89,7 @@ case "$mode" in
       ctest --test-dir "$build" --output-on-failure -j "$jobs" --timeout 900
     ;;
   *)
-    echo "usage: bash tools/setup.sh run|test|build" >&2
+    echo "usage: bash tools/setup.sh run|test|build|deb" >&2
     exit 2
     ;;
 esac

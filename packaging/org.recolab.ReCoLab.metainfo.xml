@@ -1,0 +1,56 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<!-- SPDX-License-Identifier: GPL-3.0-or-later -->
+<!-- AppStream metadata, installed as /usr/share/metainfo/org.recolab.ReCoLab.metainfo.xml. -->
+<component type="desktop-application">
+  <id>org.recolab.ReCoLab</id>
+  <metadata_license>FSFAP</metadata_license>
+  <project_license>GPL-3.0-or-later</project_license>
+  <name>ReCoLab</name>
+  <summary>Co-evolve the bodies and brains of modular robots</summary>
+  <developer_name>ReCoLab developers</developer_name>
+  <update_contact>recolab-dev@lists.recolab.org</update_contact>
+  <description>
+    <p>
+      ReCoLab is a workbench for evolutionary robotics. It co-evolves the body and the neural controller of
+      RoboGen-style modular robots (bricks, hinges, servos, sensors) in a deterministic rigid-body simulation
+      that builds a RoboGen robot file into the same robot as RoboGen does, optionally letting every robot learn
+      during its lifetime with reinforcement learning (ReCoAl) before it is judged.
+    </p>
+    <p>Features:</p>
+    <ul>
+      <li>An arena editor with obstacles, goals, lights and live A* routes</li>
+      <li>Runs that can be paused, stopped and resumed with identical results</li>
+      <li>Live fitness and reward plots, the population, the genealogy and a 3D replay of any robot</li>
+      <li>Export of 3D-printable parts, an Arduino sketch and a bill of materials</li>
+      <li>A command line (recolab-cli) for everything the workbench does, and MPI for clusters</li>
+    </ul>
+  </description>
+  <launchable type="desktop-id">recolab.desktop</launchable>
+  <categories>
+    <category>Science</category>
+    <category>Education</category>
+    <category>Robotics</category>
+  </categories>
+  <keywords>
+    <keyword>robot</keyword>
+    <keyword>evolution</keyword>
+    <keyword>RoboGen</keyword>
+    <keyword>simulation</keyword>
+  </keywords>
+  <provides>
+    <binary>recolab</binary>
+    <binary>recolab-cli</binary>
+    <mediatype>application/x-recolab-run</mediatype>
+    <mediatype>application/x-recolab-experiment</mediatype>
+  </provides>
+  <content_rating type="oars-1.1"/>
+  <releases>
+    <release version="0.2.0" date="2026-12-16">
+      <description>
+        <p>Physics revision 4: robots are built as RoboGen builds them and joints converge; licence, citation,
+          man pages, file types and a faster quick start.</p>
+      </description>
+    </release>
+    <release version="0.1.0" date="2026-12-13"/>
+  </releases>
+</component>

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 cmake_minimum_required(VERSION 3.25)
 project(ReCoLab VERSION 0.1.0 DESCRIPTION "Co-evolution of modular robot bodies and brains" LANGUAGES C CXX)
 

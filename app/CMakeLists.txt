@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # recolab-cli: git-style subcommands, one file each (app/cli/cmd_*.cpp), registered at static-init time.
 file(GLOB RECOLAB_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(recolab-cli ${RECOLAB_CLI_SOURCES})

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # The core: plain C++20, no Qt. One static library per area (core/src/<area>/*.cpp, public headers in
 # core/include/recolab/<area>/), each linking only the areas it needs. recolab::core links them all.
 #

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # Tests mirror the sources: tests/core/<area>/*_test.cpp -> test_<area> (GoogleTest), one ctest entry per
 # test case. Each core test binary is also built against the ASan+UBSan variant of the core (test_<area>_asan,
 # ctest names prefixed "asan."). tests/widgets/*_test.cpp are Qt Test programs (one ctest entry each, run under
@@ -61,6 +62,9 @@ endforeach()
 # House style: clang-format applied to every C++ file (tests/lint/format.sh).
 add_test(NAME lint.format COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lint/format.sh)
 set_tests_properties(lint.format PROPERTIES LABELS "lint" ENVIRONMENT "RECOLAB_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+# Licence: every source file starts with its SPDX-License-Identifier line (tools/spdx-headers.sh).
+add_test(NAME lint.spdx COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lint/spdx.sh)
+set_tests_properties(lint.spdx PROPERTIES LABELS "lint" ENVIRONMENT "RECOLAB_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 
 file(GLOB cli_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.sh)
 foreach(script IN LISTS cli_tests)

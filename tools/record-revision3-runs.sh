@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # Records the physics-revision-3 runs that tests/cli/revision3.sh resumes: for each experiment in
 # tools/revision3/ (rev3-robot, rev3-bullet, rev3-learning), a complete run and the same run stopped after
 # its first generation, written by ReCoLab 0.1 at commit 7c93dbb (physics revision 3, the last before robots

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # Reproduces thesis Table XV (chapter 4: A* fitness against the basic goal fitness) with the ch4 preset and
 # prints the table's rows for the runs it finds or makes. Runs that exist and are complete are reused;
 # unfinished ones are resumed (identical results), so the script can be stopped and started again.

@@ -1,4 +1,5 @@
 #!/bin/bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # Compares ReCoLab against the RoboGen reference data in tests/data/robogen/ (see its README.md): per robot the
 # geometry at t = 0 (part roots, hinge axes), the 8 s core displacement and racing fitness, the per-joint RMS
 # of the hinge angles; then the correlations over the robots that move. A thin wrapper around

@@ -1,4 +1,5 @@
 #!/bin/bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # Records RoboGen reference data (golden files) into tests/data/robogen/ for ReCoLab's RoboGen-fidelity tests.
 #
 # NOT run by CI: CI only reads the stored files. Re-run it by hand when the robot set or the trace format changes.

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # ReCoLab set-up: installs the Debian packages that are missing (packaging/debian-packages.txt), builds
 # (Release, Ninja) and then either starts the workbench or runs the whole test suite.
 #

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # recolab_widgets: Qt 6 widgets over the core (never Bullet directly). One view, one class.
 file(GLOB RECOLAB_WIDGET_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/*.hpp)
 add_library(recolab_widgets STATIC ${RECOLAB_WIDGET_SOURCES} ${PROJECT_SOURCE_DIR}/resources/resources.qrc)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // The arena editor: a metric top view (QGraphicsView) with tools to add, move, resize, rotate and delete box
 // obstacles and to place the start pose, named goals and lights by clicking; positions snap to the grid.

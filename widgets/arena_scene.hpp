@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Draws an arena (top view) into a QGraphicsScene: metric grid, walls, obstacles, start pose, goals, lights
 // and the planned A* paths. Pure rendering: the scene is rebuilt from the value on every change, which is

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// @file Exports the selected robot: ReCoLab JSON, RoboGen JSON, CAD (a directory of STL files for the
 /// printed pieces plus the assembly), an Arduino Leonardo sketch directory and a bill of materials, into one

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #include "fitness_plot.hpp"
 
 #include <qcustomplot.h>

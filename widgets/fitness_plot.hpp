@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// @file Live fitness plot: best/mean/worst fitness per generation with a ±1 std band, and the fitness
 /// terms of each generation's best robot (e.g. A*'s f_a, f_d, f_t) below. Zoom and pan with the mouse;

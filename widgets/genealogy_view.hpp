@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// @file The genealogy of a run around one robot: its ancestors and descendants as a graph, generation
 /// downwards, nodes coloured by fitness; click a node to select that robot. Beside it: the inbreeding

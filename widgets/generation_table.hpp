@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Per-generation statistics as a table: best/mean/worst fitness, measured diversity and the inbreeding
 // coefficient ΔF (Eq. 6.1) side by side, evaluations and invalid robots.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// @file OpenSceneGraph nodes for the 3D view: the arena (floor, walls, obstacles, goal discs, lights) and
 /// a robot (one transform per link, holding that link's boxes from body::assemble), plus trajectory trails.

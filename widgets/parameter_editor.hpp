@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // The parameter editor: every experiment parameter, grouped (general, EA, body, brain, simulation, fitness,
 // learning), with units and ranges. The form is generated from the experiment's JSON, so a parameter added

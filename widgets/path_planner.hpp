@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Plans the A* path from the arena's start to each goal on a worker thread, so editing never waits for the
 // planner. Requests made while a plan is running are coalesced: only the newest arena is planned next.

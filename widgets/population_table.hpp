@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // The population of one generation as a table (id, birth generation, fitness, parts, motors, sensors).
 // Selecting a row announces the robot; the main window points the inspector, genealogy and replay at it.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// @file Replay of a robot's evaluation in 3D: the RobotView3D plus play/pause, speed and a scrub bar, a
 /// trajectory trail, and comparison of several robots' trajectories in one arena (thesis Fig. 16).

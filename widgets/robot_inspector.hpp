@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// @file Inspector of one robot: its body tree (part type, slot, orientation, parameters), its brain as a
 /// graph (neurons as nodes; connections coloured by sign and thickened by |weight|), and a constraint

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// @file The 3D view: OpenSceneGraph rendering into a QOpenGLWidget (embedded viewer, one frame per
 /// paintGL). Shows an arena and any number of robots, each posed by recorded LinkPose frames, with

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Runs evolution off the GUI thread. A RunController owns one worker thread that drives an Evolver with a
 // thread executor and writes the run database; it reports back with queued signals carrying immutable

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Run controls: start (from the parameter editor's experiment), pause, resume, stop, continue a stored run;
 // progress of the current generation and the ETA of the run. Drives a RunController.

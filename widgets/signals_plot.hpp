@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// @file Signals of one robot: reward per learning episode (ReCoAl), and the motor outputs and sensor
 /// inputs over time of its replayed evaluation. Zoom and pan with the mouse; export as PNG or CSV.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // The start screen: a new experiment from a preset, or open an experiment file or a run database; the
 // recently opened files (remembered with QSettings) are one click away.

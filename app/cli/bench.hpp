@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // `recolab-cli bench TARGET [options]`: a registry of benchmarks, one per area (sim, evolve, learn, ...).
 // Add one from any app/cli/*.cpp file:

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // recolab-cli bench evolve: evaluation throughput of the thread executor on 1 and N threads, the speed-up,
 // the cost of committing a generation, and an estimate of a chapter 4 run (mu = lambda = 40, 100
 // generations, 100 s evaluations) from the measured time per evaluation.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // recolab-cli bench learn: lifetime-learning throughput on one thread (episodes/s, physics steps/s including
 // the learner), the learner's own cost per control step, and the projection for the thesis's budget of
 // 3000 episodes x 10 s per robot.

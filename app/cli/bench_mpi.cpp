@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // recolab-cli bench mpi: throughput of the MPI executor and the cost of one evaluation message, to be started
 // with mpirun (mpirun -np N recolab-cli bench mpi). Rank 0 measures; the other ranks are workers.
 

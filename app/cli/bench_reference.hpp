@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // What the benchmarks share (and tools/experiments reuses): the fixed seed of the generated reference robots,
 // the learning benchmark's reference robot, and the per-thread CPU clock the rates are measured with.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // The command-line framework: a registry of subcommands and a small argument parser that reports misuse
 // clearly ("recolab-cli simulate: --seconds: expected a number, got 'abc'").

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // recolab-cli bench: a dispatcher over registered benchmarks, and `bench sim`, the simulator's throughput.
 
 #include <cmath>

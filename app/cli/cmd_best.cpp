@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // recolab-cli best: the best robot of a run (rank 0 of the last complete generation, or of a given one).
 
 #include <iostream>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // recolab-cli convert: robot files between ReCoLab's format and RoboGen's.
 
 #include <iostream>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // recolab-cli evolve: a new evolution run from an experiment file or a preset, written to a run database.
 // Also holds the run loop shared with `resume` (progress display, clean stop on SIGINT/SIGTERM).
 

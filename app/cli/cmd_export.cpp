@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // recolab-cli export: CAD files, Arduino sketch and bill of materials for building a robot.
 
 #include <iostream>

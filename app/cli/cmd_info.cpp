@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // recolab-cli info: where ReCoLab looks for its data.
 
 #include <iostream>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // recolab-cli learn: ReCoAl lifetime learning (OLPOMDP) of one robot's brain in an arena; prints the reward
 // of every episode (or a JSON summary) and writes the learned robot.
 

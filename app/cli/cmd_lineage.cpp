@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // recolab-cli lineage: the ancestors of one robot of a run, with their fitness and the operators that made
 // them.
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // recolab-cli plan: the A* route the A* fitness compares robots with (SPEC §5.3), for an arena, a goal and a
 // robot footprint. Also `recolab-cli bench plan`: grid building and A* searches per second.
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // recolab-cli random: writes a valid random robot (same seed, same file).
 
 #include <iostream>

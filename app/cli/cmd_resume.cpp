@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // recolab-cli resume: continues a run database from its last complete generation (after a crash, a kill or
 // a clean stop), with results identical to an uninterrupted run.
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // recolab-cli simulate: one evaluation of a robot file in an arena; final pose, distance, validity,
 // optionally the trajectory as CSV.
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // recolab-cli stats: per-generation statistics of a run database as a table or CSV.
 
 #include <cstdio>

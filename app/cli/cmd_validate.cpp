@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // recolab-cli validate: checks robot and arena files; prints "FILE: reason" for each bad one.
 
 #include <iostream>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Shared by `recolab-cli evolve` and `recolab-cli resume`: runs an evolver on a run database with a progress
 // display, and turns SIGINT/SIGTERM into a clean stop (the database stays at the last complete generation).

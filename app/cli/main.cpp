@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // recolab-cli: entry point; dispatches to the registered subcommands.
 
 #include <unistd.h>

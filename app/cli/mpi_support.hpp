@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // `--executor mpi` for evolve and resume: MPI start-up, the worker ranks' loop, and shut-down, kept out of
 // the commands themselves. Every rank runs the same command line (mpirun -np N recolab-cli evolve ...); rank

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # End-to-end: recolab-cli evolve / resume / stats / best / lineage. The key check: a run killed with SIGKILL
 # mid-run and resumed (on another thread count) leaves exactly the database of an uninterrupted run, and so
 # does a run stopped with SIGINT and resumed.

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # recolab-cli export end to end: STL pieces + assembly that admesh finds clean, a sketch directory, a bill of
 # materials in CSV and Markdown, the --sim actuation rate, and clear errors for misuse, bad files and pins.
 set -euo pipefail

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # End-to-end: recolab-cli learn. Per-episode output, the JSON summary, the learned robot file (weights
 # changed, everything else kept, valid), determinism in the seed, bootstrapping skip, the sensor-reward
 # fallback, and clear errors for bad input. Also checks that `bench learn` runs.

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # End-to-end check of the robot-model commands: random -> validate -> convert to RoboGen -> convert back gives
 # the same file; shipped examples validate; broken files fail with the reason.
 set -euo pipefail

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # The Debian package: cpack builds recolab_<version>_amd64.deb with computed Depends; unpacked into a scratch root
 # (dpkg -x), the installed programs work from the installed files alone (the source tree is hidden).
 set -euo pipefail

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # recolab-cli plan: a straight path on the open arena to goal A (length = the straight line within a cell),
 # a detour around the wide wall to goal C, and "no path" (exit 1) for a goal enclosed by obstacles.
 set -euo pipefail

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # tools/reproduce-ch4.sh (thesis Table XV): makes the ch4 runs, prints one table row per scenario whose
 # figures agree with `recolab-cli best` and `recolab-cli stats` on the same databases, and resumes a run to
 # more generations without changing what it had.

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # Runs stored with physics revision 3 (ReCoLab 0.1 at commit 7c93dbb, before robots were built as RoboGen
 # builds them) resume on their own physics with identical results. tests/data/runs/ holds, for each of three
 # tiny experiments (robot engine, bullet engine, lifetime learning), a complete run (<name>-full.db) and the

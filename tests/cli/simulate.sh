@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # End-to-end: recolab-cli simulate and bench sim.
 set -euo pipefail
 : "${RECOLAB_CLI:?path of recolab-cli}"

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # House style: every C++ file of the project is formatted with the repository's .clang-format.
 # Fails naming each file clang-format would change (fix with: clang-format -i FILE).
 set -euo pipefail

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Shared test helpers: tolerances, inline scenes, scratch directories. Header-only so every test binary
 // (normal and sanitizer) can use it.

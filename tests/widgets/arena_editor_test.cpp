@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Arena editor driven by simulated mouse events on the view's viewport: the arena JSON it produces must hold
 // the snapped metric positions that were clicked, moves, goals and lights; undo must restore exactly the
 // previous arena; the live A* preview must find open goals and flag enclosed ones.

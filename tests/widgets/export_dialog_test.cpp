@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Export dialog: writes every selected format, and what it writes reads back as the same robot.
 
 #include "export_dialog.hpp"

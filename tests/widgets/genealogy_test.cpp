@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Genealogy view: the graph drawn is exactly the stored parent links among the selected robot's ancestors
 // and descendants; clicking a node selects that robot; founder statistics match hand-computed values.
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Robot inspector: every body part appears in the tree with its type and orientation, every neuron and
 // connection in the brain graph, and the constraint report reflects body::checkBody against the limits.
 

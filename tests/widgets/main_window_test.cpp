@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The main window: a run started from the run panel fills the population and generation tables; selecting
 // a robot reaches the inspector; closing during a run asks, then stops cleanly and leaves a readable
 // database; opening that database shows its history; `recolab --screenshot` writes a PNG with real content.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Parameter editor: every group is in the form; an invalid value shows the core's message next to its field
 // and blocks both saving and launching; a valid form saves an experiment file that loads back equal.
 

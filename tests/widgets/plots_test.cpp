@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Fitness and signals plots: the data they plot and export equals what they were given.
 
 #include <qcustomplot.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // RunController on a tiny experiment (μ = λ = 2, 3 generations, 1 s evaluations): start, pause (no new
 // evaluations while paused), resume, stop; the GUI thread's event loop is never blocked for more than
 // 100 ms meanwhile; the database after stop is readable and consistent, and continuing it gives the same

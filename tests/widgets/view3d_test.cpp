@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // 3D view and replay panel (needs an X display: run under xvfb-run). The frames rendered must show the
 // arena's and the robot's colours where they belong, follow the recorded link poses, draw trails, and a
 // real replay must be computed off the GUI thread. Also measures the replay frame rate (printed, never

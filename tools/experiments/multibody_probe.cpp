@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Experiment (issue 3: "rigid bodies or btMultiBody links — choose by measurement"): the same robots built
 // as one btMultiBody (Featherstone, reduced coordinates: hinges are exact, not constraint rows) and timed
 // against the product's simulator (rigid bodies + btHingeConstraints, recolab::sim::Simulation), both driven

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: GPL-3.0-or-later
 """Self-intersection check of a RoboGen robot at t = 0, from the trace patch's FILE.geom ('B' box lines).
 
     python3 check_geom.py ROBOT.json GEOM  ->  prints "ok <min separation m>" or "intersect A B <depth m>"

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: GPL-3.0-or-later
 """Compares ReCoLab against RoboGen on recorded robots (tests/data/robogen/<name>/, written by
 tools/robogen-record.sh): geometry at t = 0, 8 s core displacement, racing fitness and per-joint RMS.
 

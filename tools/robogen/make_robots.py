@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: GPL-3.0-or-later
 """Write random and hand-designed planar RoboGen robots (RoboGen JSON robot messages).
 
 The robots are inputs for tools/robogen-record.sh, which runs them in RoboGen's own simulator and stores

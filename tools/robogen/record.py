@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: GPL-3.0-or-later
 """Run robots in RoboGen's robogen-file-viewer (trace patch) and store reference data. Used by
 tools/robogen-record.sh (read its header first); python3, standard library only.
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // RoboGen's BodyVerifier self-intersection check for a robot given as a JSON robot message.
 //
 // robogen-file-viewer does not verify .json robots, and RoboGen's BodyVerifier::verify takes a

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The body tree: counts, structural and physical constraints, canonical order, I/O layout and JSON.
 
 #include "recolab/body/body.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Geometry of parts and assembled bodies. Bodies of the Robogen model (the default) are built as RoboGen
 // builds them (lis-epfl/robogen 8b710b9: src/model/components/*Model.cpp for the parts,
 // src/utils/RobogenUtils.cpp `connect` and src/PartList.h ENFORCE_PLANAR for the assembly); bodies of the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Internal to the body library: the part geometry of the Recolab3 body model (physics revisions 1-3),
 // which geometry.cpp dispatches to for bodies stored with those revisions.

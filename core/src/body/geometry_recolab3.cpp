@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The Recolab3 body model (physics revisions 1-3): ReCoLab's earlier part layouts and orientation rule,
 // kept so that runs stored with those revisions resume exactly. New bodies use the RoboGen build
 // (geometry.cpp).

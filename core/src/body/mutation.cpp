@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Body variation (SPEC §1): random bodies, the six operators and subtree crossover. Every operator works on
 // a copy, keeps it only if checkBody accepts it, and retries up to maxAttempts times; otherwise the body is
 // left unchanged (the child is a clone of its parent).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The parts catalogue (SPEC §1, §9): one row per part type, masses summed from the dims table so the
 // numbers cannot drift apart from the geometry.
 

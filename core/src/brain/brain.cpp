@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Brain genomes: random construction, adaptation to a changed body, Gaussian mutation, checks and JSON.
 
 #include "recolab/brain/brain.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The runnable network: dense matrices built once per genome; step() only does fixed-size arithmetic.
 
 #include "recolab/brain/network.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Pre-run check that a goal can be reached at all: a flood fill over the arena's occupancy grid. This is
 // deliberately independent of the A* fitness (planning/): it only answers "is there any path for the

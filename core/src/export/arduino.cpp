@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Arduino Leonardo sketch generation. The firmware and the network step are fixed texts kept here as raw
 // strings (so an installed recolab-cli needs no template files); only recolab_robot.h is generated.
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Bill of materials: counted from the body, masses from the simulated geometry, volumes from the meshes.
 
 #include "recolab/export/bom.hpp"

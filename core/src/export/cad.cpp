@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Printed pieces and the assembled robot, from the simulated part geometry.
 
 #include "recolab/export/cad.hpp"

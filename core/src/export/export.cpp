@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // exportRobot: CAD, sketch and bill of materials in one call.
 
 #include "recolab/export/export.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Mesh utilities: bounds, volume, topology check, and the STL/OBJ writers (Assimp).
 
 #include "recolab/export/mesh.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Meshing a union of boxes (minus cuts) into one closed manifold surface on a rectilinear grid.
 //
 // Why a grid: the boundary faces of a set of grid cells share their vertices by construction, so the

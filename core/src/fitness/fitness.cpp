@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The fitness registry, the configuration's JSON form, and the two simple fitness functions (distance from
 // the start, basic goal fitness) plus the NSGA-II wrapper. The A* fitness lives in astar_fitness.cpp.
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // The built-in rewards (one file each); reward.cpp lists them in the registry. Private to the learning area.
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // JSON forms of the learning settings and results, with field-level validation.
 
 #include <cmath>

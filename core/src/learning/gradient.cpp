@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The score ∇π/π by backpropagation (feed-forward) or the thesis's injected per-neuron error (recurrent).
 // Loops rather than Eigen expressions on purpose: the sizes are tiny (tens of neurons) and explicit loops
 // make it obvious nothing is allocated.

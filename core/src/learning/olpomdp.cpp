@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // OLPOMDP as the thesis's Algorithm 4 runs it: the learner (policy + update), the session that wires it to a
 // simulation and a reward, and learn() that runs every episode and collects the result.
 

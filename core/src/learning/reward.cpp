@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The reward registry, the steering-reward thresholds shared by Eqs. 5.24/5.25, and IR sensor directions.
 
 #include "recolab/learning/reward.hpp"

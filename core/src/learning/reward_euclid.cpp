@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Eq. 5.23: r = −‖goal − position‖, the core's distance to the goal in the floor plane (m).
 
 #include <cmath>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Eq. 5.25: as Eq. 5.24, with η the turn needed to make the robot move the way one of its IR sensors looks,
 // so that the sensor sees what lies ahead and its reading becomes meaningful to the controller.
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Eq. 5.24: σ = the turn the core needs to face the goal (goal bearing minus the core's heading, the yaw of
 // its +x axis); r = 0 if |σ| < 10°, −1 if 10° ≤ |σ| ≤ 45°, −10 otherwise.
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // RoboGen's robot JSON (the protobuf message as JSON): import and export. See robot.hpp for the slot
 // mapping; the facts (face numbering, hinge slots, parameter ranges) come from RoboGen's PartList and
 // component models.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // RoboGen's text robot format (.txt) converted to RoboGen's robot JSON message. What each line means, the
 // neurons a body implies and the order of the result follow RoboGen's own reader and serialiser (its
 // RobotRepresentation, PartList and NeuralNetworkRepresentation); this is an independent implementation.

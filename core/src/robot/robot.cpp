@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Robots: ReCoLab's own JSON format, random robots, validity checks, and file loading (either format).
 
 #include "recolab/robot/robot.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Simulation settings: derived step counts and the JSON form (every field optional, defaults are RoboGen's).
 
 #include "recolab/sim/config.hpp"

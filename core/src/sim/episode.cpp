@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // One evaluation: the control loop that ties a brain to a simulated body.
 
 #include <cmath>

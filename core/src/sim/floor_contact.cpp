@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #include "floor_contact.hpp"
 
 #include <BulletCollision/CollisionDispatch/btCollisionObjectWrapper.h>

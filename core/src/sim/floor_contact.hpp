@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Contacts between a robot body (a btCompoundShape of boxes) and the floor (a btStaticPlaneShape, z = 0).
 //
 // Bullet's own compound algorithm treats the floor like any other shape: each step it computes every child

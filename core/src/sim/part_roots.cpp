@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Part roots and RoboGen's racing fitness, from a simulation's link poses (sim/simulation.hpp).
 
 #include <Eigen/Geometry>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Exact ray casts against boxes and the floor plane, for the IR and light sensors. The arena is a plane
 // plus boxes, and so is the robot, so a slab test is all a sensor needs: no allocation, no broadphase

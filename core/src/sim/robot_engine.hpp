@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // RobotEngine: the rigid-body step of one robot in its arena, written for that case alone.
 //
 // It has the physics model the Bullet world of simulation.cpp has, formulated as Bullet formulates it: one

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Merging links into rigid bodies. A hinge is the only thing that lets two pieces of a robot move relative
 // to each other, so every other connection is welded: the core, bricks, bars, sensors and the parent-side
 // link of a hinge all end up in one body (with a compound of boxes), which is what makes the simulator fast.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // The physics model of a robot, before Bullet sees it: rigidly connected links merged into rigid bodies
 // (one per hinge side), each with its boxes, mass and principal inertia, plus the hinge joints between

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The constraint solver of the robot world: Bullet's sequential-impulse solver with its three per-row
 // functions (one projected Gauss-Seidel update of one constraint row) replaced by SSE versions, called
 // inline from its own copy of the iteration loop.

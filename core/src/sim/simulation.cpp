@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Simulation: the robot model, sensors, servos and divergence checks over one of two engines
 // (SimConfig::engine): ReCoLab's RobotEngine (robot_engine.hpp, the default) or the Bullet world built here.
 // Layout of one step (stepPhysics): servo commands -> the engine's step -> divergence check; the sensors

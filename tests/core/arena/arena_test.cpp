@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Arena files: the SPEC §7 schema, round-trips, field errors, goal parsing, obstacle containment.
 
 #include "recolab/arena/arena.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The body tree: catalogue, counts, canonical order, I/O layout, constraint reasons and JSON (round trip
 // and malformed input with the expected messages).
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Geometry: hand-computed slot positions and masses (RoboGen's layouts, from parts.hpp dims and the layout
 // notes at the top of core/src/body/geometry.cpp), overlap of bricks that land on each other, SAT cases
 // checked against a second method (point sampling).

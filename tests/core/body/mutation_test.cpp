@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Property tests of body variation: many random operator applications from many seeds always give trees
 // that satisfy every constraint (checked here by an independent walker, plus the overlap test), and the
 // same seed gives the same result.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Brain genomes: structure of random recurrent and feed-forward brains, adaptation to a mutated body,
 // mutation bounds, checks and JSON.
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The runnable network against hand-computed values, and a check that step() does not allocate (global
 // operator new is replaced in this test binary to count allocations).
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Common utilities: the RNG's reference values and statistics, seed derivation, JSON cursor errors.
 
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // evaluateRobot with the real simulator (short evaluations): determinism, invalid robots without throwing,
 // the best of TR trials, learning bookkeeping and Lamarckian write-back, and a tiny real run that gives the
 // same database on 1 and 2 threads.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The evolution loop with a formula in place of physics (fitness from the genome), so these tests check
 // selection, variation bookkeeping, determinism and resume without depending on the simulator.
 

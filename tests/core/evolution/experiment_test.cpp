@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Experiment files: JSON round-trip, presets against the thesis tables, and clear errors (naming the field)
 // for malformed files and impossible parameters before any work starts.
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The run database: exact round-trip of robots and results (including the learning BLOBs), atomic
 // generation commits, genealogy queries and file errors.
 

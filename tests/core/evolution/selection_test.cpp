@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Selection on hand-made fitness lists: the tournament against a hand-worked Rng sequence, survivor
 // ranking, the inbreeding coefficient and the diversity measure.
 

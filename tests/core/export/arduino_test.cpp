@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Arduino export: pin assignment and its errors, the generated network step against brain::Network on the
 // host (gcc), and the sketch compiled for the Leonardo with arduino-mk, sized with avr-size.
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // CAD export: every printed piece at its parameter extremes is one closed genus-0 solid of the hand-computed
 // volume (own STL checks and admesh), and the assembly places parts without overlaps.
 

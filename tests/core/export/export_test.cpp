@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // exportRobot and the bill of materials: hand-counted parts, masses from the SPEC §9 table, volumes from
 // the hand-computed piece volumes, and the files written for each requested output.
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The box-union mesher: exact volumes and areas of aligned solids, closedness after edge/vertex-only
 // contacts, staircase error bounds for tilted boxes, and the STL writer's file layout.
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Independent checks of exported STL files for the export tests: a binary STL reader, vertex welding on
 // exact float coordinates (what a slicer or admesh does first), and the topology of the welded mesh. None

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The A* fitness (Algorithm 2, Eqs. 4.1–4.6) on scripted trajectories, every term against hand-computed
 // values; the replanning variant; the prechecks.
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The registry, FitnessConfig JSON (round trip and field errors), the distance and basic goal fitness on
 // scripted trajectories, and the NSGA-II wrapper.
 

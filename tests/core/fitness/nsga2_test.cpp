@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // NSGA-II: fronts, crowding distances and selection on a small set worked out by hand, and the front
 // definition checked on random sets.
 

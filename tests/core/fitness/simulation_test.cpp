@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The fitness functions as observers of a real simulated evaluation: begin()/observe() read the core's pose
 // and the time, and scoring the recorded trajectory afterwards gives exactly the live score.
 

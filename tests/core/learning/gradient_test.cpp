@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The score ∇π/π: against central finite differences of ℓ = ½Σ(t−y)² (t frozen) on random feed-forward
 // networks, against the thesis's Eqs. 5.12/5.21 worked by hand, and the recurrent simplified error by hand.
 

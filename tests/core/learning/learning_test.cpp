@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // learn(): configuration files, skipping, learning a simple task, write-back, determinism, divergence, and
 // that the steady-state control loop allocates nothing (a counting global operator new lives in this file).
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Rewards (Eqs. 5.23–5.25) against hand-computed geometry, the IR sensor directions against the core's
 // face layout, the sensor reward's selection rule and fallbacks, and the registry.
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // A* on hand-made grids (lengths worked out by hand), against an independent Bellman-Ford shortest path on
 // random grids, and on the shipped arenas.
 

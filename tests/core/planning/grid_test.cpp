@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Occupancy grids: arena rasterisation (including rotated boxes, checked against an independent formula),
 // footprint inflation with hand-counted cells, and a gap narrower than the robot closing.
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // RoboGen's own robot files (tests/data/robogen/*/robot.json, written for and simulated by RoboGen):
 // import then export gives the file back, and an export holds nothing RoboGen's reader would refuse.
 

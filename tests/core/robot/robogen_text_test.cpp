@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // RoboGen's text robot format: conversion to RoboGen's JSON message (checked against facts read off
 // RoboGen's example files in tests/data/robogen-text), loading through loadRobot, and malformed files with
 // the line number in the message.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Robot files: ReCoLab JSON round trips, RoboGen import/export (both directions lossless), format detection
 // and malformed files with the expected messages.
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // SimConfig: derived step counts and the JSON form.
 
 #include "recolab/sim/config.hpp"

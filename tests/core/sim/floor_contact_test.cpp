@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The robot-floor contacts (FloorCompoundAlgorithm) against hand-placed boxes: which corners touch, where,
 // how deep, with which normal, in both pair orders, through Bullet's own collision pipeline.
 

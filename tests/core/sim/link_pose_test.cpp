@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Pose interpolation for smooth replay between recorded control steps, checked against hand-computed poses.
 #include <gtest/gtest.h>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Golden fidelity tests: ReCoLab against reference data recorded from RoboGen itself (tests/data/robogen,
 // see its README.md; recorded by tools/robogen-record.sh, compared interactively by
 // tools/robogen-compare.sh).

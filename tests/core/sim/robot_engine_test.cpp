@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // ReCoLab's rigid-body engine (RobotEngine) against hand-computed contact geometry and resting heights, and
 // against the Bullet reference engine: the same robots must move alike in both.
 

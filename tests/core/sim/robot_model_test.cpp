@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The welded-body model: bodies per hinge, masses from the parts table, inertia as a second method checks.
 
 #include "sim/robot_model.hpp"

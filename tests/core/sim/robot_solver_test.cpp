@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The SSE row updates of RobotSolver against Bullet's own scalar row functions (a second implementation of
 // the same projected Gauss-Seidel step) on random rows, and against one update computed by hand.
 

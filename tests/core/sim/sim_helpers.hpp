@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Scene builders shared by the simulator tests: hand-built bodies, matching brains, inline arenas.
 

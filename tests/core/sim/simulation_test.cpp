@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Simulator behaviour against physics and the sensor models, not against its own output. Every test runs
 // on both engines (SimConfig::engine): ReCoLab's and the Bullet reference must each pass it.
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// @file Arenas: the flat world a robot is judged in (SPEC §7 schema). Metres and degrees in files;
 /// metres and radians in memory. The arena is centred at (0,0); walls stand just outside `size`.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// @file The body genotype: a tree of parts rooted at the core, its constraints, and its I/O layout.
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// @file Geometry of parts and of an assembled body, from the parts table. Shared by the overlap check,
 /// the simulator, the CAD export and the 3D view, so all of them see the same robot.

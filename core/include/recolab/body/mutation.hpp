@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// @file Body variation: random bodies, the six mutation operators and subtree crossover (SPEC §1).
 /// Every operator returns a valid tree; an operator whose result violates the constraints is retried up

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// @file The parts catalogue: RoboGen's modules with their dimensions and masses, one data table
 /// (SPEC §1, §9). Every other piece of code (overlap check, simulator, CAD export, BOM) reads it from here.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// @file Brain genotype (neurons + weighted connections, RoboGen-style) and its evolution operators.
 /// Two kinds: RoboGen's fully recurrent network, and ReCoAl's feed-forward network (SPEC §2).

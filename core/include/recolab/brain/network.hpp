@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// @file The compiled, runnable network: dense Eigen matrices built once from a BrainGenome, stepped
 /// without allocation. Neuron order is the genome's (inputs, hidden, outputs).

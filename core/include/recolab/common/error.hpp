@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// @file Errors reported to the user: every bad input names where it came from and why it is wrong.
 

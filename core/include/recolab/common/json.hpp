@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// @file JSON helpers shared by every file format: parsing with FILE:LINE:COL errors, and typed field
 /// access that reports the JSON pointer of a bad field.

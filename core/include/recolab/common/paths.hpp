@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// @file Where ReCoLab finds its shipped data (arenas, presets, example robots) and the user's files.
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// @file Seeded, platform-independent random numbers. All randomness in ReCoLab flows from a run seed
 /// through `deriveSeed`, so results do not depend on thread count or evaluation order.

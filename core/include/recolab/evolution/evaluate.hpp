@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// @file Evaluating one robot: (optional) lifetime learning, then TR fitness trials. A pure function of
 /// (experiment, robot, run seed): any executor — threads or MPI ranks — gets identical results.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// @file The evolution engine (SPEC §4, Algorithms 1 and 3): (μ+λ) or (μ,λ), deterministic binary tournament,
 /// body and brain variation, optional crossover, NSGA-II selection when the fitness is multi-objective.

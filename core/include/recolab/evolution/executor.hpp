@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// @file Executors evaluate a batch of robots. Results depend only on (experiment, robot, run seed), never on
 /// which thread or rank evaluated what. Chosen by name ("threads", "mpi") through makeExecutor.

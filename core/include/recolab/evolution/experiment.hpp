@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// @file An experiment: every parameter of a run in one value type, stored as JSON (experiment files,
 /// presets, the run database). One source of truth for each parameter's default.

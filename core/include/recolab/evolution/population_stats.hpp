@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// @file Per-generation statistics of a population: fitness summary, a measured diversity, and the
 /// inbreeding coefficient of Eq. 6.1.

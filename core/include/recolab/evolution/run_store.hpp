@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// @file The run database: one SQLite file per run (WAL mode), holding the experiment, every robot with its
 /// genome, parents, operators, fitness and terms, per-generation statistics and populations, and the RNG

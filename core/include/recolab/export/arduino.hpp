@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// @file The controller for the physical robot: an Arduino Leonardo sketch directory generated from a
 /// robot (SPEC §8). The sketch is `<name>.ino` (fixed firmware: servo pulse generator on Timer1, MPU-6050

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// @file Bill of materials of a robot (SPEC §8): part counts per type with their masses (parts table),
 /// servos, sensors, electronics, and the print volume of the printed pieces (from their meshes).

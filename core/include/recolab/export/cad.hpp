@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// @file CAD export of a body (SPEC §8): printed pieces with their evolved parameters applied, and the
 /// assembled robot, as closed manifold meshes in millimetres (see mesh.hpp for the meshing method).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// @file One call that writes everything the physical robot needs (SPEC §8): used by `recolab-cli export`
 /// and the GUI's export action.

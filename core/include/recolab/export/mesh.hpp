@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// @file Triangle meshes for CAD export: closed solids built from unions of boxes, their checks, and
 /// binary STL / OBJ writers (through Assimp, which stays a private dependency).

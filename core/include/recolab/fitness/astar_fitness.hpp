@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// @file The A*-based fitness (thesis Algorithm 2, Eqs. 4.1–4.6; SPEC §5.3) and its improved variant with
 /// replanning (SPEC §5.4). Exposed so tests and tools can inspect the planned route; normally created by

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// @file Fitness functions: small observers of an evaluation, chosen by name from a registry (SPEC §5).
 /// Adding one is one file in core/src/fitness plus its test.

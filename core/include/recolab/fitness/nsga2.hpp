@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// @file NSGA-II building blocks (Deb et al. 2002) for multi-objective selection (SPEC §5.5): fast
 /// non-dominated sorting, crowding distance, the crowded-comparison operator and survivor selection.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// @file The score ∇π/π that OLPOMDP accumulates in its eligibility trace (thesis Algorithm 4 line 12),
 /// computed by backpropagation through the network (Eqs. 5.1–5.22). docs/learning.md derives it.

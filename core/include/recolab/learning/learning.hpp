@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// @file ReCoAl lifetime learning (OLPOMDP, thesis Algorithm 4, SPEC §6): before its fitness evaluation a
 /// robot learns its controller's weights with a policy gradient; the learned weights can be written back

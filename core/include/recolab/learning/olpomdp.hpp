@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// @file OLPOMDP (Baxter & Bartlett), as the thesis's Algorithm 4 runs it, in two layers:
 /// - OlpomdpLearner: the policy and its update, with no simulator (lines 7, 9–13), so a step can be checked

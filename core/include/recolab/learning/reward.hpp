@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// @file Per-step rewards for lifetime learning (thesis Eqs. 5.23–5.25): a small interface and a registry, so
 /// a new reward is one file in core/src/learning plus one line in the built-in table (reward.cpp), or a

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// @file Cluster evaluation with OpenMPI. Rank 0 runs evolution and the run database; every other
 /// rank is a worker that evaluates (and, with ReCoAl, trains) the robots it is sent. Scheduling is dynamic:

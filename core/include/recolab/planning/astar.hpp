@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// @file A* shortest paths on an occupancy grid (SPEC §5.3, thesis Algorithm 2 line 9).
 ///

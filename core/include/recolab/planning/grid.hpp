@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// @file Occupancy grids over an arena for path planning (SPEC §5.3, thesis Algorithm 2 lines 6–8).
 ///

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// @file RoboGen's older text robot format (.txt): a converter to RoboGen's robot JSON message, which then
 /// goes through robotFromRobogenJson like any RoboGen JSON file. docs/formats.md describes the format.

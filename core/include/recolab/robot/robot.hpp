@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// @file A robot: body + brain + where it came from. ReCoLab's own JSON format and RoboGen's.
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// @file Simulation settings (SPEC §3, §9). Defaults are RoboGen's.
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// @file The simulator (Bullet, hidden behind this interface). Model/state split: construction builds the
 /// world once (collision shapes, bodies, joints); reset() restores the start state cheaply, so lifetime

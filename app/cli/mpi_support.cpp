@@ -13,7 +13,7 @@
 namespace recolab::cli {
 
 namespace {
-bool gStarted = false;
+[[maybe_unused]] bool gStarted = false;  // used only with RECOLAB_HAVE_MPI
 
 bool wantsMpi(const std::vector<std::string>& args) {
   for (std::size_t i = 0; i < args.size(); ++i) {
@@ -52,7 +52,7 @@ std::optional<double> takeTimeout(std::vector<std::string>& args) {
   return value;
 }
 
-int threadsOption(const std::vector<std::string>& args) {
+[[maybe_unused]] int threadsOption(const std::vector<std::string>& args) {  // with RECOLAB_HAVE_MPI
   for (std::size_t i = 0; i + 1 < args.size(); ++i) {
     if (args[i] == "--threads") {
       try {

@@ -55,7 +55,8 @@ recolab_add_area(common)
 foreach(suffix "" "_asan")
   if(TARGET recolab_common${suffix})
     target_link_libraries(recolab_common${suffix} PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads)
-    target_compile_definitions(recolab_common${suffix} PUBLIC
+    # PRIVATE: only paths.cpp reads them, so a version bump recompiles one file.
+    target_compile_definitions(recolab_common${suffix} PRIVATE
       RECOLAB_VERSION="${PROJECT_VERSION}"
       RECOLAB_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}"
       RECOLAB_INSTALL_DATA_DIR="${CMAKE_INSTALL_PREFIX}/${RECOLAB_DATA_INSTALL_DIR}")

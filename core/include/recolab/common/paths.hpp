@@ -24,7 +24,7 @@ std::filesystem::path resolveData(const std::string& nameOrPath, const std::stri
 /// $XDG_DATA_HOME/recolab or ~/.local/share/recolab (created on demand).
 std::filesystem::path userDataDirectory();
 
-/// The version string, e.g. "0.1.0".
+/// The version string, e.g. "0.2.0".
 const char* version();
 
 }  // namespace recolab

@@ -1,8 +1,12 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #include "main_window.hpp"
 
 #include <QCloseEvent>
+#include <QFile>
 #include <QFileDialog>
 #include <QFileInfo>
+#include <QJsonDocument>
+#include <QJsonObject>
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QSplitter>
@@ -25,6 +29,27 @@
 #include "start_screen.hpp"
 
 namespace recolab::widgets {
+
+namespace {
+
+enum class JsonKind { Experiment, Arena, Other };
+
+// What a JSON file holds: an experiment (format recolab-experiment, or experiment sections), an arena (a
+// top-level "size", no experiment sections) or something else (e.g. a robot, "format": "recolab-robot").
+JsonKind jsonKind(const QString& file, QString* format) {
+  QFile f(file);
+  if (!f.open(QIODevice::ReadOnly)) return JsonKind::Experiment;  // the experiment loader reports it
+  const QJsonObject o = QJsonDocument::fromJson(f.readAll()).object();
+  *format = o.value(QStringLiteral("format")).toString();
+  if (*format == QLatin1String("recolab-experiment")) return JsonKind::Experiment;
+  if (!format->isEmpty() && *format != QLatin1String("recolab-arena")) return JsonKind::Other;
+  const bool experimentSections = o.contains(QStringLiteral("ea")) || o.contains(QStringLiteral("arena")) ||
+                                  o.contains(QStringLiteral("fitness"));
+  if (o.contains(QStringLiteral("size")) && !experimentSections) return JsonKind::Arena;
+  return experimentSections || o.isEmpty() ? JsonKind::Experiment : JsonKind::Other;
+}
+
+}  // namespace
 
 MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   setWindowTitle(QStringLiteral("ReCoLab"));
@@ -93,7 +118,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   connect(controller_, &RunController::historyLoaded, this, &MainWindow::showHistory);
   connect(controller_, &RunController::loadFailed, this, [this](const QString& file, const QString& error) {
     loading_ = false;
-    QMessageBox::warning(this, tr("Cannot open run"), tr("%1:\n%2").arg(file, error));
+    reportError(tr("Cannot open run"), tr("%1:\n%2").arg(file, error));
   });
 
   // Selection: any view can pick the robot the others show.
@@ -151,6 +176,30 @@ bool MainWindow::openFile(const QString& file) {
     showWorkbench();
     return true;
   }
+  QString format;
+  const JsonKind kind = jsonKind(file, &format);
+  if (kind == JsonKind::Other) {
+    reportError(
+        tr("Cannot open"),
+        format.isEmpty()
+            ? tr("%1 is neither an experiment, an arena nor a run database").arg(file)
+            : tr("%1 is a '%2' file, not an experiment, an arena or a run database").arg(file, format));
+    return false;
+  }
+  if (kind == JsonKind::Arena) {
+    // An arena alone: the default experiment in that arena, shown in the arena editor.
+    try {
+      const arena::Arena a = arena::loadArena(file.toStdString());
+      newFromPreset(QStringLiteral("default"));
+      arena_->setArena(a);
+      StartScreen::addRecentFile(file);
+      showView(QStringLiteral("arena"));
+      return true;
+    } catch (const Error& e) {
+      reportError(tr("Cannot open"), QString::fromStdString(e.what()));
+      return false;
+    }
+  }
   try {
     const evolution::Experiment e = evolution::loadExperiment(file.toStdString());
     setExperiment(e, QFileInfo(file).absolutePath());
@@ -158,9 +207,16 @@ bool MainWindow::openFile(const QString& file) {
     showWorkbench();
     return true;
   } catch (const Error& e) {
-    QMessageBox::warning(this, tr("Cannot open"), QString::fromStdString(e.what()));
+    reportError(tr("Cannot open"), QString::fromStdString(e.what()));
     return false;
   }
+}
+
+void MainWindow::reportError(const QString& title, const QString& text) {
+  if (reportError_)
+    reportError_(title, text);
+  else
+    QMessageBox::warning(this, title, text);
 }
 
 void MainWindow::setExperiment(const evolution::Experiment& experiment, const QString& baseDir) {

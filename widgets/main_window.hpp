@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // The workbench's main window: hosts the views and wires them together (no logic of its own). The run
 // controller's snapshots feed the plots and tables; a selected robot feeds the inspector, genealogy and
@@ -36,7 +37,8 @@ class MainWindow : public QMainWindow {
   explicit MainWindow(QWidget* parent = nullptr);
   ~MainWindow() override;
 
-  /// Opens an experiment (.json) or a run database (.db, loaded on a worker); false if it cannot be read.
+  /// Opens an experiment (.json), an arena (.json: the default experiment in that arena) or a run database
+  /// (.db, loaded on a worker); false if it cannot be read.
   bool openFile(const QString& file);
   /// Starts a new experiment from a shipped preset (the built-in defaults if it is missing).
   void newFromPreset(const QString& preset);
@@ -49,6 +51,10 @@ class MainWindow : public QMainWindow {
   quint64 selectedRobot() const { return selected_; }
   /// What closing during a run asks the user (replaceable for tests and headless use).
   void setCloseConfirmation(std::function<bool()> confirm) { confirmClose_ = std::move(confirm); }
+  /// How a file that cannot be opened is reported: a message box unless replaced (headless use, tests).
+  void setErrorReporter(std::function<void(const QString& title, const QString& text)> report) {
+    reportError_ = std::move(report);
+  }
 
   RunController& controller() { return *controller_; }
   ArenaEditor* arenaEditor() const { return arena_; }
@@ -96,6 +102,9 @@ class MainWindow : public QMainWindow {
   bool loading_ = false;
   bool closeAfterStop_ = false;
   std::function<bool()> confirmClose_;
+  std::function<void(const QString&, const QString&)> reportError_;
+
+  void reportError(const QString& title, const QString& text);
 };
 
 }  // namespace recolab::widgets

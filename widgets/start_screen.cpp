@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #include "start_screen.hpp"
 
 #include <QFileDialog>
@@ -45,8 +46,8 @@ StartScreen::StartScreen(QWidget* parent) : QWidget(parent) {
   auto* open = new QPushButton(tr("Open experiment or run database…"));
   grid->addWidget(open, 3, 1);
   connect(open, &QPushButton::clicked, this, [this] {
-    const QString f = QFileDialog::getOpenFileName(this, tr("Open"), {},
-                                                   tr("Experiments and runs (*.json *.db);;All files (*)"));
+    const QString f = QFileDialog::getOpenFileName(
+        this, tr("Open"), {}, tr("Experiments, arenas and runs (*.json *.db);;All files (*)"));
     if (!f.isEmpty()) emit openRequested(f);
   });
   grid->setRowStretch(2, 1);

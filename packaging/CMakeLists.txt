@@ -1,4 +1,5 @@
-# Installation of shipped data, desktop integration, man pages, and the Debian package (cpack -G DEB).
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Installation of shipped data, desktop integration, man pages, licence, and the Debian package (cpack -G DEB).
 
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/arenas ${PROJECT_SOURCE_DIR}/presets ${PROJECT_SOURCE_DIR}/examples
         DESTINATION ${RECOLAB_DATA_INSTALL_DIR})
@@ -7,22 +8,34 @@ install(FILES ${PROJECT_SOURCE_DIR}/resources/recolab.svg
         DESTINATION ${CMAKE_INSTALL_DATADIR}/icons/hicolor/scalable/apps)
 install(FILES ${CMAKE_CURRENT_SOURCE_DIR}/slurm/recolab.sbatch DESTINATION ${RECOLAB_DATA_INSTALL_DIR}/slurm OPTIONAL)
 
-# Man pages generated from each program's --help (help2man), so they never drift from the code.
-find_program(HELP2MAN help2man)
-if(HELP2MAN)
+# Desktop integration: the MIME types ReCoLab owns (run databases, experiments) and the AppStream metainfo.
+install(FILES ${CMAKE_CURRENT_SOURCE_DIR}/recolab-mime.xml DESTINATION ${CMAKE_INSTALL_DATADIR}/mime/packages
+        RENAME recolab.xml)
+install(FILES ${CMAKE_CURRENT_SOURCE_DIR}/org.recolab.ReCoLab.metainfo.xml DESTINATION ${CMAKE_INSTALL_DATADIR}/metainfo)
+# Licence and copyright, where Debian keeps them.
+install(FILES ${CMAKE_CURRENT_SOURCE_DIR}/copyright DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/recolab)
+
+# Man pages written from each program's own --help (packaging/manpage.py: the overview and every command's
+# help for recolab-cli, Qt's help for recolab), so they never drift from the code.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
   set(man_dir ${CMAKE_CURRENT_BINARY_DIR}/man)
   set(man_pages "")
   foreach(prog recolab-cli recolab)
     if(NOT TARGET ${prog})
       continue()
     endif()
+    if(prog STREQUAL "recolab")
+      set(kind gui)
+    else()
+      set(kind cli)
+    endif()
     add_custom_command(OUTPUT ${man_dir}/${prog}.1.gz
       COMMAND ${CMAKE_COMMAND} -E make_directory ${man_dir}
-      COMMAND ${CMAKE_COMMAND} -E env QT_QPA_PLATFORM=offscreen
-              ${HELP2MAN} --no-info --no-discard-stderr --section=1 --name=${prog}
-              --output=${man_dir}/${prog}.1 $<TARGET_FILE:${prog}>
+      COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/manpage.py ${kind} $<TARGET_FILE:${prog}>
+              ${man_dir}/${prog}.1
       COMMAND gzip -9nf ${man_dir}/${prog}.1
-      DEPENDS ${prog} VERBATIM)
+      DEPENDS ${prog} ${CMAKE_CURRENT_SOURCE_DIR}/manpage.py VERBATIM)
     list(APPEND man_pages ${man_dir}/${prog}.1.gz)
   endforeach()
   add_custom_target(recolab_man ALL DEPENDS ${man_pages})
@@ -36,7 +49,10 @@ set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "Workbench for co-evolving modular robot b
 set(CPACK_PACKAGE_DESCRIPTION "ReCoLab co-evolves the body and neural controller of RoboGen-style modular robots in a
  deterministic Bullet simulation, with optional lifetime reinforcement learning (ReCoAl). It includes a Qt workbench
  (arena editor, live plots, genealogy, 3D replay) and a command line, and exports STL parts and Arduino code.")
-set(CPACK_PACKAGE_CONTACT "ReCoLab developers <recolab@localhost>")
+set(CPACK_PACKAGE_CONTACT "ReCoLab developers <recolab-dev@lists.recolab.org>")
+set(CPACK_DEBIAN_PACKAGE_MAINTAINER "ReCoLab developers <recolab-dev@lists.recolab.org>")
+set(CPACK_PACKAGE_VENDOR "ReCoLab developers")
+set(CPACK_RESOURCE_FILE_LICENSE ${PROJECT_SOURCE_DIR}/LICENSE)
 set(CPACK_PACKAGING_INSTALL_PREFIX "/usr")
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_ARCHITECTURE amd64)

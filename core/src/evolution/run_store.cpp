@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #include "recolab/evolution/run_store.hpp"
 
 #include <sqlite3.h>
@@ -31,6 +32,9 @@ namespace {
 
 constexpr const char* kFormat = "recolab-run";
 constexpr int kSchemaVersion = 1;
+// SQLite's application id (header bytes 68-71, big-endian): "RCoL". It lets file managers recognise a run
+// database by its content (the application/x-recolab-run MIME type); runs written before 0.2.0 have 0.
+constexpr int kApplicationId = 0x52436F4C;
 constexpr int kBusyTimeoutMs = 10000;  // a viewer and the evolver may touch the file at the same time
 
 // The schema; documented column by column in docs/formats-rundb.md.
@@ -254,6 +258,8 @@ RunStore RunStore::create(const std::filesystem::path& file, const Experiment& e
   auto impl = std::make_unique<Impl>();
   impl->file = file;
   impl->openDb(SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
+  // Before WAL mode, so the id is in the main file's header at once (not only after a checkpoint).
+  impl->exec(("PRAGMA application_id=" + std::to_string(kApplicationId)).c_str());
   impl->exec("PRAGMA journal_mode=WAL");
   // NORMAL is durable against process crashes (SIGKILL) in WAL mode; only a power loss may drop the last
   // generation, which resume then recomputes identically.

@@ -190,9 +190,16 @@ bool MainWindow::openFile(const QString& file) {
     // An arena alone: the default experiment in that arena, shown in the arena editor.
     try {
       const arena::Arena a = arena::loadArena(file.toStdString());
-      newFromPreset(QStringLiteral("default"));
-      arena_->setArena(a);
+      evolution::Experiment e;
+      if (parameters_->loadPreset(QStringLiteral("default"))) e = *parameters_->experiment();
+      e.arena = a;
+      e.arenaFile = QFileInfo(file).absoluteFilePath().toStdString();
+      // The preset's goal (A) may not exist in this arena: then aim at the arena's first goal.
+      if (!e.goal.empty() && e.goal.find(',') == std::string::npos && !a.findGoal(e.goal) && !a.goals.empty())
+        e.goal = a.goals.front().name;
+      setExperiment(e, QFileInfo(file).absolutePath());
       StartScreen::addRecentFile(file);
+      showWorkbench();
       showView(QStringLiteral("arena"));
       return true;
     } catch (const Error& e) {

@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The main window: a run started from the run panel fills the population and generation tables; selecting
 // a robot reaches the inspector; closing during a run asks, then stops cleanly and leaves a readable
-// database; opening that database shows its history; `recolab --screenshot` writes a PNG with real content.
+// database; opening that database shows its history; an arena file opens in the arena editor and a JSON file
+// that is neither an experiment nor an arena is refused; `recolab --screenshot` writes a PNG with real
+// content.
 
 #include "main_window.hpp"
 
@@ -19,6 +21,7 @@
 #include <QtTest>
 #include <set>
 
+#include "arena_editor.hpp"
 #include "fitness_plot.hpp"
 #include "generation_table.hpp"
 #include "parameter_editor.hpp"
@@ -153,6 +156,25 @@ class MainWindowTest : public QObject {
       QVERIFY2(distinctColours(image) >= kMinColours, view);
     }
     QVERIFY(!window.showView(QStringLiteral("nonsense")));
+  }
+
+  void openFileTellsArenasFromExperimentsAndRefusesOtherJson() {
+    MainWindow window;
+    QStringList errors;
+    window.setErrorReporter([&](const QString&, const QString& text) { errors << text; });
+    // An arena: the default experiment in that arena, shown in the arena editor.
+    QVERIFY(window.openFile(QStringLiteral(RECOLAB_SOURCE_DIR "/arenas/maze.json")));
+    QCOMPARE(window.arenaEditor()->arena().name, std::string("maze"));
+    QVERIFY(window.parameterEditor()->experiment().has_value());
+    QCOMPARE(window.parameterEditor()->experiment()->arena.name, std::string("maze"));
+    // An experiment brings its own arena.
+    QVERIFY(window.openFile(QStringLiteral(RECOLAB_SOURCE_DIR "/presets/ch4.json")));
+    QCOMPARE(window.arenaEditor()->arena().name, std::string("thesis-obstacles"));
+    QVERIFY2(errors.isEmpty(), qPrintable(errors.join(QLatin1Char('\n'))));
+    // A robot is neither: refused, naming its format.
+    QVERIFY(!window.openFile(QStringLiteral(RECOLAB_SOURCE_DIR "/examples/spider.json")));
+    QCOMPARE(errors.size(), 1);
+    QVERIFY2(errors.front().contains(QLatin1String("recolab-robot")), qPrintable(errors.front()));
   }
 
   void screenshotCommandWritesPng() {

@@ -78,8 +78,10 @@ case "$mode" in
     build_app
     cmake --build "$build" -j "$jobs"  # the rest of what the package installs (man pages)
     (cd "$build" && cpack -G DEB)
-    echo "== package: $(ls "$build"/recolab_*_amd64.deb)"
-    echo "install it with: apt install ./$(ls "$build"/recolab_*_amd64.deb | sed "s|^$here/||")"
+    deb=$(ls "$build"/recolab_*_amd64.deb | tail -1)
+    [[ "$deb" == /* ]] || deb="./$deb"  # apt installs a local file only from a path with a slash
+    echo "== package: $deb"
+    echo "install it with: apt install $deb"
     ;;
   test)
     install_packages

@@ -1,5 +1,6 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 cmake_minimum_required(VERSION 3.25)
-project(ReCoLab VERSION 0.1.0 DESCRIPTION "Co-evolution of modular robot bodies and brains" LANGUAGES C CXX)
+project(ReCoLab VERSION 0.2.0 DESCRIPTION "Co-evolution of modular robot bodies and brains" LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -13,7 +14,7 @@ option(RECOLAB_BUILD_GUI "Build the Qt workbench (widgets/ and recolab)" ON)
 option(RECOLAB_BUILD_TESTS "Build the test suite" ON)
 option(RECOLAB_SANITIZER_TESTS "Also build core + its tests with ASan+UBSan and run them in ctest" ON)
 option(RECOLAB_WITH_MPI "Build the OpenMPI evaluation executor" ON)
-option(RECOLAB_WERROR "Treat warnings as errors on ReCoLab targets" ON)
+option(RECOLAB_WERROR "Treat warnings as errors on ReCoLab targets (ON in CI, tools/setup.sh test and the dev preset)" OFF)
 
 include(GNUInstallDirs)
 include(cmake/RecolabWarnings.cmake)

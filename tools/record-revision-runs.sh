@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # Records the runs of an earlier physics revision that tests/cli/revisions.sh resumes: for each experiment in
 # tools/revisionN/ (revN-robot, revN-bullet, revN-learning, as present), a complete run and the same run stopped
 # after its first generation, written by the last build of that revision, into

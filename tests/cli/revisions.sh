@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # Runs stored with earlier physics revisions resume on their own physics with identical results: revision 3
 # (ReCoLab 0.1 at commit 7c93dbb, before robots were built as RoboGen builds them) and revision 4 (at commit
 # 2807619, before hinges were solved directly and contact points found anew each step). tests/data/runs/

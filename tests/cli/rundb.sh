@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # Fault tests of the run database through the command-line tools (listed in docs/reliability.md):
 #  - the main file alone holds every committed generation (copied mid-run without its -wal), and a finished
 #    run is one file (no -wal, -shm or lock file beside it);

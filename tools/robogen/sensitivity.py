@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: GPL-3.0-or-later
 """RoboGen against itself: how far a robot's 8 s core displacement moves when RoboGen's own start is perturbed
 by an amount that is physically nothing (a turn of the start azimuth by AZIMUTH degrees, default 0.01°, or a
 shift of the start by SHIFT m). This is the sensitivity of each robot's motion to rounding, the floor under any

@@ -37,7 +37,7 @@ for name in revision3-robot revision3-bullet revision3-learning revision4-robot 
   "$CLI" resume resumed.db --generations "$generations" --threads 2 > resume.out 2> resume.err ||
     { cat resume.err >&2; fail "$name: resume failed"; }
   ! grep -q "warning" resume.err || fail "$name: resuming a revision $rev run warned: $(cat resume.err)"
-  grep -q "computed with physics revision $rev .*resumes and replays on that revision's physics" resume.err ||
+  grep -q "computed with physics revision $rev[ ;].*resumes and replays on that revision's physics" resume.err ||
     fail "$name: resuming did not say which physics it resumes on: $(cat resume.err)"
   dump "$full" > full.dump
   dump resumed.db > resumed.dump

@@ -76,6 +76,7 @@ constexpr Annotation kAnnotations[] = {
     {"/sim/jointSolver", "Hinge solver (robot engine)", "",
      "direct (exact, RoboGen's) or sweeps (revision 4)"},
     {"/sim/acosTurnRate", "Gyroscope as revision 4 (acos)", "", "false (atan2) or true"},
+    {"/sim/selfCollision", "Parts collide with each other", "", "true (RoboGen) or false"},
     {"/sim/contactPoints", "Contact points (robot engine)", "",
      "fresh (ODE's, RoboGen's) or persistent (revision 4)"},
     {"/sim/holdSteps", "Hold steps before the brain acts", "", "0-1000"},

@@ -26,8 +26,8 @@ double secondsSince(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-// The thesis learning budget: 3000 episodes of 10 s per robot in at most 30 s on one core.
-constexpr double kTargetEpisodes = 3000, kTargetEpisodeSeconds = 10, kTargetWallSeconds = 30;
+// The learning budget: 3000 episodes of 10 s per robot in at most 20 s of CPU on one core, learner included.
+constexpr double kTargetEpisodes = 3000, kTargetEpisodeSeconds = 10, kTargetWallSeconds = 20;
 // Control steps timed for the learner alone (no physics).
 constexpr int kLearnerSteps = 200000;
 
@@ -161,7 +161,7 @@ const bool registered = registerBenchmark(
      "  on the 'open' arena: N episodes (default 100) of S simulated seconds (default 10) on one thread.\n"
      "  Reports episodes/s and physics steps/s including the learner, the same simulated time without\n"
      "  learning, the learner's own cost per control step, and the projected time for the target budget of\n"
-     "  3000 episodes x 10 s (target: 30 s, about 200,000 physics steps/s). Rates use the thread's CPU "
+     "  3000 episodes x 10 s (target: 20 s, about 300,000 physics steps/s). Rates use the thread's CPU "
      "time,\n"
      "  so a busy machine does not distort them (wall time is printed too). --iterations sets the physics\n"
      "  solver's iterations per step (default: the simulator's, 10), to show the speed/accuracy trade;\n"

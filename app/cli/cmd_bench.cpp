@@ -171,6 +171,98 @@ int runSimBench(Args& args) {
   return 0;
 }
 
+// ---- bench scaling ---------------------------------------------------------------------------------------
+
+// Part counts of the scaling robots: 2 to 30.
+constexpr int kScalingMinParts = 2, kScalingMaxParts = 30, kScalingStride = 2;
+
+int runScalingBench(Args& args) {
+  const bool json = args.flag("--json");
+  const double seconds = args.number("--seconds", 10.0);
+  const sim::Engine engine = engineOption(args);
+  finishBench(args);
+  if (!(seconds > 0)) throw UsageError("--seconds: must be positive");
+  const arena::Arena arena = arena::loadArena(resolveData("open", "arenas", ".json"));
+  struct Row {
+    int parts = 0, bodies = 0, motors = 0;
+    double withSelf = 0, withoutSelf = 0;
+    bool valid = true;
+  };
+  std::vector<Row> rows;
+  for (int parts = kScalingMinParts; parts <= kScalingMaxParts; parts += kScalingStride) {
+    robot::RandomRobotConfig cfg;
+    cfg.minParts = cfg.maxParts = parts;
+    cfg.constraints.maxParts = parts;
+    robot::Robot r;
+    for (int extra = 0; extra < kMaxSeedTries; ++extra) {
+      Rng rng(deriveSeed(kReferenceSeed, static_cast<std::uint64_t>(parts), Purpose::RandomRobot,
+                         static_cast<std::uint64_t>(extra)));
+      r = robot::randomRobot(rng, cfg);
+      if (body::stats(r.body).motors >= parts / kMotorShareDivisor) break;
+    }
+    Row row;
+    row.parts = body::stats(r.body).parts;
+    for (const bool self : {true, false}) {
+      sim::SimConfig config;
+      config.engine = engine;
+      config.selfCollision = self;
+      sim::Simulation s(r, arena, config);
+      row.bodies = s.bodyCount();
+      row.motors = s.motorCount();
+      sim::EvaluateOptions opt;
+      opt.seconds = seconds;
+      const std::uint64_t before = s.physicsSteps();
+      const double t0 = threadCpuSeconds();
+      const sim::EvaluationOutcome o = sim::runEpisode(s, r.brain, opt);
+      const double cpu = threadCpuSeconds() - t0;
+      const double rate = static_cast<double>(s.physicsSteps() - before) / cpu;
+      (self ? row.withSelf : row.withoutSelf) = rate;
+      row.valid = row.valid && o.valid;
+    }
+    rows.push_back(row);
+  }
+  if (json) {
+    Json out = Json::array();
+    for (const auto& r : rows)
+      out.push_back({{"parts", r.parts},
+                     {"bodies", r.bodies},
+                     {"motors", r.motors},
+                     {"stepsPerSecond", r.withSelf},
+                     {"stepsPerSecondNoSelfCollision", r.withoutSelf},
+                     {"valid", r.valid}});
+    std::cout << Json{{"benchmark", "scaling"},
+                      {"seconds", seconds},
+                      {"engine", sim::engineName(engine)},
+                      {"physicsRevision", sim::kPhysicsRevision},
+                      {"results", out}}
+                     .dump(2)
+              << "\n";
+    return 0;
+  }
+  std::printf("bench scaling: %.0f simulated s per robot, engine %s, open arena, one thread, CPU time\n\n",
+              seconds, std::string(sim::engineName(engine)).c_str());
+  std::printf("%5s %6s %6s %14s %14s %14s\n", "parts", "bodies", "motors", "steps/s", "no self-coll.",
+              "us/step/part");
+  for (const auto& r : rows)
+    std::printf("%5d %6d %6d %14.0f %14.0f %14.3f%s\n", r.parts, r.bodies, r.motors, r.withSelf,
+                r.withoutSelf, 1e6 / r.withSelf / r.parts, r.valid ? "" : "  (diverged)");
+  return 0;
+}
+
+const char* kScalingUsage =
+    "usage: recolab-cli bench scaling [--json] [--seconds S] [--engine E]\n"
+    "  Physics steps per second against the robot's size: one generated robot (fixed seeds, random brain,\n"
+    "  at least a quarter of its parts hinges) of every even part count from 2 to 30, one evaluation of S\n"
+    "  simulated seconds (default 10) on the open arena, with the robot's parts colliding with each other\n"
+    "  (RoboGen's rule, the default) and without (sim.selfCollision false). One thread, CPU time.\n"
+    "  tools/plot-scaling.py draws the JSON form as docs/images/scaling.svg.\n"
+    "  --engine E       physics engine: robot (ReCoLab's, default) or bullet (the reference)\n"
+    "  --json           print one JSON object instead of the table\n";
+
+const bool scalingRegistered = registerBenchmark(
+    {"scaling", "simulator steps/s against the number of parts, with and without self-collision",
+     kScalingUsage, runScalingBench});
+
 // ---- the dispatcher --------------------------------------------------------------------------------------
 
 int runList() {
@@ -206,7 +298,7 @@ const char* kSimUsage =
     "  world. Each case runs one evaluation of S simulated seconds (default 20), brain and sensors "
     "included.\n"
     "  Times are the thread's CPU time, so a loaded machine does not distort them.\n"
-    "  --iterations N   solver iterations per step (default: the simulator's, 10)\n"
+    "  --iterations N   solver iterations per step (default: the simulator's, 20)\n"
     "  --engine E       physics engine: robot (ReCoLab's, default) or bullet (the reference)\n"
     "  --json           print one JSON object instead of the table\n";
 

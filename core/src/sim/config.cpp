@@ -55,6 +55,7 @@ Json toJson(const SimConfig& c) {
               {"jointSolver", jointSolverName(c.jointSolver)},
               {"contactPoints", contactPointsName(c.contactPoints)},
               {"acosTurnRate", c.acosTurnRate},
+              {"selfCollision", c.selfCollision},
               {"holdSteps", c.holdSteps},
               {"startHeight", c.startHeight},
               {"maxLinearVelocity", c.maxLinearVelocity},
@@ -105,6 +106,7 @@ SimConfig simConfigFromJson(const JsonCursor& c) {
       f->fail("must be \"fresh\" or \"persistent\", got \"" + name + "\"");
   }
   if (auto f = c.optional("acosTurnRate")) s.acosTurnRate = f->getBool();
+  if (auto f = c.optional("selfCollision")) s.selfCollision = f->getBool();
   s.holdSteps = static_cast<int>(c.getIntIn("holdSteps", s.holdSteps, 0, 1000));
   s.startHeight = c.getDoubleIn("startHeight", s.startHeight, 0.0, 1e3);
   s.maxLinearVelocity = positive(c, "maxLinearVelocity", s.maxLinearVelocity);

@@ -771,7 +771,7 @@ struct RobotEngine::Impl {
         g.count = static_cast<int>(pairManifolds.size()) - g.first;
         groups.push_back(g);
       }
-      for (int b = a + 1; b < nb; ++b) {
+      for (int b = a + 1; b < nb && p.selfCollision; ++b) {
         if (!p.robogenContacts && hinged(a, b)) continue;
         const Body& bb = bodies[static_cast<std::size_t>(b)];
         PairGroup g;

@@ -70,6 +70,8 @@ struct EngineParams {
   /// With robogenContacts: contact points found anew every step, penetrating ones only, as ODE's collision
   /// tests give them (off: kept in persistent manifolds within the breaking threshold).
   bool freshContacts = false;
+  /// Robot boxes collide with each other (off: only with the floor and the arena's boxes).
+  bool selfCollision = true;
 };
 
 class RobotEngine {

@@ -200,7 +200,12 @@ struct Simulation::Impl {
       auto body = std::make_unique<btRigidBody>(info);
       body->setActivationState(DISABLE_DEACTIVATION);
       body->setUserIndex(static_cast<int>(bodies.size()));
-      world->addRigidBody(body.get(), btBroadphaseProxy::DefaultFilter, btBroadphaseProxy::AllFilter);
+      // Without self-collision the robot's bodies are one filter group that does not collide with itself.
+      if (config.selfCollision)
+        world->addRigidBody(body.get(), btBroadphaseProxy::DefaultFilter, btBroadphaseProxy::AllFilter);
+      else
+        world->addRigidBody(body.get(), btBroadphaseProxy::CharacterFilter,
+                            btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::CharacterFilter);
       startTransforms.push_back(body->getWorldTransform());
       bodies.push_back(std::move(body));
       shapes.push_back(std::move(compound));
@@ -492,6 +497,7 @@ Simulation::Simulation(const robot::Robot& robot, const arena::Arena& arena, con
     params.iterations = config.solverIterations;
     params.jointSweeps = config.jointIterations;
     params.directJoints = config.jointSolver == JointSolver::Direct;
+    params.selfCollision = config.selfCollision;
     if (robot.body.model == body::BodyModel::Robogen) {
       // RoboGen's contacts (utils/RobogenCollision.cpp) and joint error reduction (dWorldSetERP 0.1).
       params.robogenContacts = true;

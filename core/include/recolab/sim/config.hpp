@@ -63,6 +63,9 @@ struct SimConfig {
   /// from atan2; true from acos of the turn quaternion's w in single precision, as runs stored with physics
   /// revision 4 or earlier did, which reads any turn below about 0.14 rad/s as 0 or 0.14 rad/s.
   bool acosTurnRate = false;
+  /// The robot's parts collide with each other (RoboGen's rule: any two parts unless on one rigid body;
+  /// Recolab3 bodies: bodies not hinged together). false: parts touch only the floor and the arena.
+  bool selfCollision = true;
   /// Gap between the robot's lowest point and the floor at the start, m: RoboGen drops its robots from
   /// 2 mm (scenario/Scenario.cpp); 0 starts them resting on the floor. Runs stored with physics revision 3
   /// or earlier used 0.

@@ -98,7 +98,7 @@ BodyNode nodeFromJson(const JsonCursor& c, bool isRoot, std::set<std::string>& i
   if (isRoot && n.type != PartType::Core) tc.fail("the root part must be a core, got '" + typeName + "'");
   if (!isRoot && n.type == PartType::Core) tc.fail("second core: a body has exactly one core");
   n.orientation = static_cast<int>(c.getIntIn("orientation", 0, 0, 3));
-  n.parentSlot = isRoot ? 0 : static_cast<int>(c.getInt("slot", 0));
+  n.parentSlot = isRoot ? 0 : c.getIntField("slot", 0);
   const PartSpec& spec = partSpec(n.type);
   if (auto pc = c.optional("params")) {
     pc->requireArray();

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 namespace recolab {
@@ -158,6 +159,16 @@ double JsonCursor::getDoubleIn(std::string_view key, double fallback, double lo,
   const double v = c->getDouble();
   if (v < lo || v > hi) c->fail("must be in [" + num(lo) + ", " + num(hi) + "], got " + num(v));
   return v;
+}
+
+int JsonCursor::getIntField(std::string_view key, int fallback) const {
+  auto c = optional(key);
+  if (!c) return fallback;
+  const long long v = c->getInt();
+  if (v < std::numeric_limits<int>::min() || v > std::numeric_limits<int>::max())
+    c->fail("is out of range: " + std::to_string(v) + " (at most " +
+            std::to_string(std::numeric_limits<int>::max()) + ")");
+  return static_cast<int>(v);
 }
 
 long long JsonCursor::getIntIn(std::string_view key, long long fallback, long long lo, long long hi) const {

@@ -129,9 +129,9 @@ Json constraintsToJson(const body::BodyConstraints& c) {
 body::BodyConstraints constraintsFromJson(const JsonCursor& c) {
   c.requireObject();
   body::BodyConstraints k;
-  k.maxSensors = static_cast<int>(c.getInt("maxSensors", k.maxSensors));
-  k.maxMotors = static_cast<int>(c.getInt("maxMotors", k.maxMotors));
-  k.maxParts = static_cast<int>(c.getInt("maxParts", k.maxParts));
+  k.maxSensors = c.getIntField("maxSensors", k.maxSensors);
+  k.maxMotors = c.getIntField("maxMotors", k.maxMotors);
+  k.maxParts = c.getIntField("maxParts", k.maxParts);
   k.checkOverlap = c.getBool("checkOverlap", k.checkOverlap);
   return k;
 }
@@ -206,8 +206,8 @@ Experiment experimentFromJson(const JsonCursor& c, const fs::path& baseDir) {
   }
   if (auto ea = c.optional("ea")) {
     ea->requireObject();
-    e.ea.mu = static_cast<int>(ea->getInt("mu", e.ea.mu));
-    e.ea.lambda = static_cast<int>(ea->getInt("lambda", e.ea.lambda));
+    e.ea.mu = ea->getIntField("mu", e.ea.mu);
+    e.ea.lambda = ea->getIntField("lambda", e.ea.lambda);
     if (auto s = ea->optional("strategy")) {
       const std::string v = s->getString();
       if (v == "plus")
@@ -217,7 +217,7 @@ Experiment experimentFromJson(const JsonCursor& c, const fs::path& baseDir) {
       else
         s->fail("expected \"plus\" for (mu+lambda) or \"comma\" for (mu,lambda), got \"" + v + "\"");
     }
-    e.ea.generations = static_cast<int>(ea->getInt("generations", e.ea.generations));
+    e.ea.generations = ea->getIntField("generations", e.ea.generations);
     e.ea.crossoverProbability = ea->getDouble("crossoverProbability", e.ea.crossoverProbability);
     e.ea.evolveBody = ea->getBool("evolveBody", e.ea.evolveBody);
   }
@@ -229,8 +229,8 @@ Experiment experimentFromJson(const JsonCursor& c, const fs::path& baseDir) {
       if (!model) m->fail("unknown body model '" + name + "' (expected robogen or recolab-r3)");
       e.body.model = *model;
     }
-    e.body.minParts = static_cast<int>(b->getInt("minParts", e.body.minParts));
-    e.body.maxParts = static_cast<int>(b->getInt("maxParts", e.body.maxParts));
+    e.body.minParts = b->getIntField("minParts", e.body.minParts);
+    e.body.maxParts = b->getIntField("maxParts", e.body.maxParts);
     if (auto k = b->optional("constraints")) e.body.constraints = constraintsFromJson(*k);
     if (auto m = b->optional("mutation")) e.body.mutation = body::bodyMutationConfigFromJson(*m);
   }

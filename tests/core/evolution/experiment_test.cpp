@@ -157,6 +157,18 @@ TEST(ExperimentErrors, ImpossibleParametersNameTheField) {
   expectError([&] { validateExperiment(e); }, {"/fitness/name", "happiness"});
 }
 
+TEST(ExperimentErrors, IntegersBeyondIntAreRefusedNotWrapped) {
+  // 4294967297 = 2^32 + 1 once wrapped to 1 (mu = 1 ran without a word).
+  expectError([] { parse(R"({"ea": {"mu": 4294967297}})"); }, {"/ea/mu", "out of range", "4294967297"});
+  expectError([] { parse(R"({"ea": {"lambda": 4294967306}})"); }, {"/ea/lambda", "out of range"});
+  expectError([] { parse(R"({"ea": {"generations": 4294967396}})"); }, {"/ea/generations", "out of range"});
+  expectError([] { parse(R"({"body": {"maxParts": 4294967306}})"); }, {"/body/maxParts", "out of range"});
+  expectError([] { parse(R"({"body": {"constraints": {"maxMotors": -4294967295}}})"); },
+              {"maxMotors", "out of range"});
+  // The largest int still reads as itself.
+  EXPECT_EQ(parse(R"({"ea": {"generations": 2147483647}})").ea.generations, 2147483647);
+}
+
 TEST(ExperimentErrors, GoalProblemsAreFoundBeforeWork) {
   // No goal for a goal-based fitness.
   Experiment e = parse(R"({"arena": "open", "fitness": {"name": "goal"}})");

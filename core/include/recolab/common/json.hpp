@@ -72,6 +72,9 @@ class JsonCursor {
   /// Numeric range checks that fail with "must be in [lo, hi], got v".
   double getDoubleIn(std::string_view key, double fallback, double lo, double hi) const;
   long long getIntIn(std::string_view key, long long fallback, long long lo, long long hi) const;
+  /// An optional integer field stored in an `int`: a value outside int's range is an error naming the field
+  /// (cast, it would wrap: 4294967297 would become 1).
+  int getIntField(std::string_view key, int fallback) const;
 
  private:
   const Json* value_;

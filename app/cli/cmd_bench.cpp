@@ -46,19 +46,43 @@ struct Case {
   robot::Robot r;
 };
 
+// The generated reference robot of `parts` parts: the first of its fixed seeds with enough hinges.
+robot::Robot referenceRobot(int parts) {
+  robot::RandomRobotConfig cfg;
+  cfg.minParts = cfg.maxParts = parts;
+  cfg.constraints.maxParts = parts;
+  robot::Robot r;
+  for (int extra = 0; extra < kMaxSeedTries; ++extra) {
+    Rng rng(deriveSeed(kReferenceSeed, static_cast<std::uint64_t>(parts), Purpose::RandomRobot,
+                       static_cast<std::uint64_t>(extra)));
+    r = robot::randomRobot(rng, cfg);
+    if (body::stats(r.body).motors >= parts / kMotorShareDivisor) break;
+  }
+  return r;
+}
+
+// One evaluation of `seconds` on `s`: its outcome and the physics steps per second of this thread's CPU.
+struct Timed {
+  sim::EvaluationOutcome outcome;
+  double stepsPerSecond = 0, cpuSeconds = 0;
+};
+Timed timedEpisode(sim::Simulation& s, const brain::BrainGenome& brain, double seconds) {
+  sim::EvaluateOptions opt;
+  opt.seconds = seconds;
+  const std::uint64_t before = s.physicsSteps();
+  const double t0 = threadCpuSeconds();
+  Timed t;
+  t.outcome = sim::runEpisode(s, brain, opt);
+  t.cpuSeconds = threadCpuSeconds() - t0;
+  t.stepsPerSecond = static_cast<double>(s.physicsSteps() - before) / t.cpuSeconds;
+  return t;
+}
+
 std::vector<Case> referenceRobots() {
   std::vector<Case> cases;
   for (int parts : kReferenceParts) {
-    robot::RandomRobotConfig cfg;
-    cfg.minParts = cfg.maxParts = parts;
-    cfg.constraints.maxParts = parts;
     Case c;
-    for (int extra = 0; extra < kMaxSeedTries; ++extra) {
-      Rng rng(deriveSeed(kReferenceSeed, static_cast<std::uint64_t>(parts), Purpose::RandomRobot,
-                         static_cast<std::uint64_t>(extra)));
-      c.r = robot::randomRobot(rng, cfg);
-      if (body::stats(c.r.body).motors >= parts / kMotorShareDivisor) break;
-    }
+    c.r = referenceRobot(parts);
     c.parts = body::stats(c.r.body).parts;
     c.robot = "random-" + std::to_string(parts);
     cases.push_back(std::move(c));
@@ -98,15 +122,10 @@ Result measure(const Case& c, const std::string& arenaName, const arena::Arena& 
   r.buildMicros = (threadCpuSeconds() - t0) * 1e6;
   r.bodies = s.bodyCount();
   r.motors = s.motorCount();
-  sim::EvaluateOptions opt;
-  opt.seconds = seconds;
-  const std::uint64_t before = s.physicsSteps();
-  const double t1 = threadCpuSeconds();
-  const sim::EvaluationOutcome o = sim::runEpisode(s, c.r.brain, opt);
-  const double wall = threadCpuSeconds() - t1;
-  const auto steps = static_cast<double>(s.physicsSteps() - before);
-  r.stepsPerSecond = steps / wall;
-  r.realTime = o.seconds / wall;
+  const Timed t = timedEpisode(s, c.r.brain, seconds);
+  const sim::EvaluationOutcome& o = t.outcome;
+  r.stepsPerSecond = t.stepsPerSecond;
+  r.realTime = o.seconds / t.cpuSeconds;
   r.valid = o.valid;
   r.travelled = std::hypot(o.end.x - o.start.x, o.end.y - o.start.y);
   const double t2 = threadCpuSeconds();
@@ -190,16 +209,7 @@ int runScalingBench(Args& args) {
   };
   std::vector<Row> rows;
   for (int parts = kScalingMinParts; parts <= kScalingMaxParts; parts += kScalingStride) {
-    robot::RandomRobotConfig cfg;
-    cfg.minParts = cfg.maxParts = parts;
-    cfg.constraints.maxParts = parts;
-    robot::Robot r;
-    for (int extra = 0; extra < kMaxSeedTries; ++extra) {
-      Rng rng(deriveSeed(kReferenceSeed, static_cast<std::uint64_t>(parts), Purpose::RandomRobot,
-                         static_cast<std::uint64_t>(extra)));
-      r = robot::randomRobot(rng, cfg);
-      if (body::stats(r.body).motors >= parts / kMotorShareDivisor) break;
-    }
+    const robot::Robot r = referenceRobot(parts);
     Row row;
     row.parts = body::stats(r.body).parts;
     for (const bool self : {true, false}) {
@@ -209,15 +219,9 @@ int runScalingBench(Args& args) {
       sim::Simulation s(r, arena, config);
       row.bodies = s.bodyCount();
       row.motors = s.motorCount();
-      sim::EvaluateOptions opt;
-      opt.seconds = seconds;
-      const std::uint64_t before = s.physicsSteps();
-      const double t0 = threadCpuSeconds();
-      const sim::EvaluationOutcome o = sim::runEpisode(s, r.brain, opt);
-      const double cpu = threadCpuSeconds() - t0;
-      const double rate = static_cast<double>(s.physicsSteps() - before) / cpu;
-      (self ? row.withSelf : row.withoutSelf) = rate;
-      row.valid = row.valid && o.valid;
+      const Timed t = timedEpisode(s, r.brain, seconds);
+      (self ? row.withSelf : row.withoutSelf) = t.stepsPerSecond;
+      row.valid = row.valid && t.outcome.valid;
     }
     rows.push_back(row);
   }

@@ -20,6 +20,19 @@ double positive(const JsonCursor& c, std::string_view key, double fallback) {
   if (!(v > 0.0) || !std::isfinite(v)) f->fail("must be a positive number, got " + f->value().dump());
   return v;
 }
+// A field naming one of two values (`name` gives each its JSON word).
+template <typename E>
+E choice(const JsonCursor& c, std::string_view key, E fallback, E first, E second,
+         std::string_view (*name)(E)) {
+  auto f = c.optional(key);
+  if (!f) return fallback;
+  const std::string word = f->getString();
+  if (word == name(first)) return first;
+  if (word == name(second)) return second;
+  f->fail("must be \"" + std::string(name(first)) + "\" or \"" + std::string(name(second)) + "\", got \"" +
+          word + "\"");
+  return fallback;
+}
 }  // namespace
 
 int SimConfig::stepsPerControl() const {
@@ -72,39 +85,17 @@ Json toJson(const SimConfig& c) {
 SimConfig simConfigFromJson(const JsonCursor& c) {
   c.requireObject();
   SimConfig s;
-  if (auto e = c.optional("engine")) {
-    const std::string name = e->getString();
-    if (name == "robot")
-      s.engine = Engine::Robot;
-    else if (name == "bullet")
-      s.engine = Engine::Bullet;
-    else
-      e->fail("must be \"robot\" or \"bullet\", got \"" + name + "\"");
-  }
+  s.engine = choice(c, "engine", s.engine, Engine::Robot, Engine::Bullet, engineName);
   s.timeStep = positive(c, "timeStep", s.timeStep);
   s.actuationHz = positive(c, "actuationHz", s.actuationHz);
   s.seconds = positive(c, "seconds", s.seconds);
   s.gravity = c.getDoubleIn("gravity", s.gravity, 0.0, 1e3);
   s.solverIterations = static_cast<int>(c.getIntIn("solverIterations", s.solverIterations, 1, 1000));
   s.jointIterations = static_cast<int>(c.getIntIn("jointIterations", s.jointIterations, 1, 100));
-  if (auto f = c.optional("jointSolver")) {
-    const std::string name = f->getString();
-    if (name == "direct")
-      s.jointSolver = JointSolver::Direct;
-    else if (name == "sweeps")
-      s.jointSolver = JointSolver::Sweeps;
-    else
-      f->fail("must be \"direct\" or \"sweeps\", got \"" + name + "\"");
-  }
-  if (auto f = c.optional("contactPoints")) {
-    const std::string name = f->getString();
-    if (name == "fresh")
-      s.contactPoints = ContactPoints::Fresh;
-    else if (name == "persistent")
-      s.contactPoints = ContactPoints::Persistent;
-    else
-      f->fail("must be \"fresh\" or \"persistent\", got \"" + name + "\"");
-  }
+  s.jointSolver =
+      choice(c, "jointSolver", s.jointSolver, JointSolver::Direct, JointSolver::Sweeps, jointSolverName);
+  s.contactPoints = choice(c, "contactPoints", s.contactPoints, ContactPoints::Fresh,
+                           ContactPoints::Persistent, contactPointsName);
   if (auto f = c.optional("acosTurnRate")) s.acosTurnRate = f->getBool();
   if (auto f = c.optional("selfCollision")) s.selfCollision = f->getBool();
   s.holdSteps = static_cast<int>(c.getIntIn("holdSteps", s.holdSteps, 0, 1000));

@@ -15,6 +15,8 @@
 #include <functional>
 #include <set>
 
+#include "robot_selection.hpp"
+
 namespace recolab::widgets {
 
 namespace {
@@ -80,6 +82,26 @@ GenealogyView::GenealogyView(QWidget* parent) : QWidget(parent) {
   layout->setContentsMargins(0, 0, 0, 0);
   layout->addWidget(stats_);
   layout->addWidget(view_, 1);
+  setSelection(new RobotSelection(this));
+}
+
+void GenealogyView::setSelection(RobotSelection* selection) {
+  if (!selection || selection == selection_) return;
+  if (selection_) disconnect(selection_, nullptr, this, nullptr);
+  selection_ = selection;
+  connect(selection_, &RobotSelection::changed, this, [this] { followSelection(); });
+  followSelection();
+}
+
+void GenealogyView::followSelection() {
+  const quint64 selected = selection_->robot();
+  // While none of these robots is selected, the family drawn stays (or, if it is gone, the newest robot's is
+  // drawn), without a selection ring.
+  if (robots_.count(selected))
+    focus_ = selected;
+  else if (!robots_.count(focus_))
+    focus_ = robots_.empty() ? 0 : robots_.rbegin()->first;
+  rebuild();
 }
 
 void GenealogyView::setRobots(const std::vector<evolution::StoredRobot>& robots) {
@@ -88,8 +110,7 @@ void GenealogyView::setRobots(const std::vector<evolution::StoredRobot>& robots)
   for (const auto& r : robots) robots_[r.robot.provenance.id] = r;
   for (const auto& [id, r] : robots_)
     for (auto p : r.robot.provenance.parents) children_[p].push_back(id);
-  if (!robots_.count(selected_)) selected_ = robots_.empty() ? 0 : robots_.rbegin()->first;
-  rebuild();
+  followSelection();
 }
 
 void GenealogyView::setStats(const std::vector<evolution::GenerationStats>& stats,
@@ -114,8 +135,11 @@ void GenealogyView::setStats(const std::vector<evolution::GenerationStats>& stat
 
 void GenealogyView::selectRobot(quint64 id) {
   if (!robots_.count(id)) return;
-  selected_ = id;
-  rebuild();
+  selection_->select(id);  // changed() redraws
+}
+
+quint64 GenealogyView::selectedRobot() const {
+  return robots_.count(selection_->robot()) ? selection_->robot() : 0;
 }
 
 std::vector<quint64> GenealogyView::nodeIds() const {
@@ -137,12 +161,13 @@ void GenealogyView::rebuild() {
   scene_->clear();
   nodePositions_.clear();
   edges_.clear();
-  if (!robots_.count(selected_)) return;
+  if (!robots_.count(focus_)) return;
+  const quint64 selected = selectedRobot();
 
   // Ancestors (up the parent links) and descendants (down the child links), breadth first.
-  std::set<quint64> shown{selected_};
+  std::set<quint64> shown{focus_};
   auto walk = [&](auto next) {
-    std::deque<quint64> queue{selected_};
+    std::deque<quint64> queue{focus_};
     while (!queue.empty()) {
       const quint64 id = queue.front();
       queue.pop_front();
@@ -193,7 +218,7 @@ void GenealogyView::rebuild() {
   for (quint64 id : shown) {
     const auto& r = robots_.at(id);
     const QPointF c = nodePositions_[id];
-    QPen outline(id == selected_ ? QColor(Qt::black) : QColor(60, 60, 60), id == selected_ ? 3.0 : 1.0);
+    QPen outline(id == selected ? QColor(Qt::black) : QColor(60, 60, 60), id == selected ? 3.0 : 1.0);
     auto* node =
         scene_->addEllipse(QRectF(c.x() - kNodeRadius, c.y() - kNodeRadius, 2 * kNodeRadius, 2 * kNodeRadius),
                            outline, fitnessColour(r.result.score.fitness, lo, hi));
@@ -210,7 +235,7 @@ void GenealogyView::rebuild() {
           .arg(hi, 0, 'g', 4));
   legend->setPos(0.0, rows.begin()->first * kRowSpacing - kRowSpacing);
   scene_->setSceneRect(scene_->itemsBoundingRect().adjusted(-20, -20, 20, 20));
-  view_->centerOn(nodePositions_[selected_]);
+  view_->centerOn(nodePositions_[focus_]);
 }
 
 bool GenealogyView::eventFilter(QObject* watched, QEvent* event) {
@@ -223,12 +248,18 @@ bool GenealogyView::eventFilter(QObject* watched, QEvent* event) {
         (mouse->position().toPoint() - pressPosition_).manhattanLength() < QApplication::startDragDistance();
     if (mouse->button() == Qt::LeftButton && click) {
       const QPointF p = view_->mapToScene(mouse->position().toPoint());
+      // Find the node first, by value: selecting redraws, which replaces nodePositions_.
+      quint64 hit = 0;
       for (const auto& [id, c] : nodePositions_)
         if (std::hypot(p.x() - c.x(), p.y() - c.y()) <= kNodeRadius) {
-          selectRobot(id);
-          emit robotSelected(id);
-          return true;
+          hit = id;
+          break;
         }
+      if (hit != 0) {
+        selectRobot(hit);
+        emit robotSelected(hit);
+        return true;
+      }
     }
   }
   return QWidget::eventFilter(watched, event);

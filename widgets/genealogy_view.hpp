@@ -6,6 +6,8 @@
 /// measured from the genealogy itself — the effective number of founders of the latest population,
 /// f_e = 1 / Σ_i p_i², where p_i is founder i's expected share of the population's genes (each parent passes
 /// on an equal share; a founder is a robot without stored parents), and the count of distinct founders.
+/// The view follows a RobotSelection (its own, or one shared with the other views): it draws the family of
+/// the selected robot, and a click on a node selects that robot.
 
 #include <QWidget>
 #include <cstdint>
@@ -21,6 +23,8 @@ class QLabel;
 
 namespace recolab::widgets {
 
+class RobotSelection;
+
 /// Founder statistics of a population (see the file comment).
 struct FounderStats {
   int distinctFounders = 0;
@@ -35,14 +39,23 @@ class GenealogyView : public QWidget {
  public:
   explicit GenealogyView(QWidget* parent = nullptr);
 
-  /// All robots of the run (e.g. RunStore::allRobots()). Keeps the selection if that robot is still there.
+  /// Follows `selection` from now on (shared with other views; the view's own selection until then).
+  void setSelection(RobotSelection* selection);
+  RobotSelection* selection() const { return selection_; }
+
+  /// All robots of the run (e.g. RunStore::allRobots()). Draws the selected robot's family; while no robot
+  /// of these is selected, the newest robot's family (without selecting it).
   void setRobots(const std::vector<evolution::StoredRobot>& robots);
   /// The run's statistics and its latest population (ids), for the ΔF and diversity figures.
   void setStats(const std::vector<evolution::GenerationStats>& stats,
                 const std::vector<std::uint64_t>& population);
-  /// Shows `id` with its ancestors and descendants (does not emit robotSelected).
+  /// Selects `id` and shows it with its ancestors and descendants (does not emit robotSelected); an id not
+  /// in the genealogy leaves the selection unchanged.
   void selectRobot(quint64 id);
-  quint64 selectedRobot() const { return selected_; }
+  /// The selected robot if the genealogy holds it, else 0.
+  quint64 selectedRobot() const;
+  /// The robot whose family is drawn (the selected one, or the newest while none of these is selected).
+  quint64 focusRobot() const { return focus_; }
 
   /// What is drawn, for tests: node ids and (parent, child) edges.
   std::vector<quint64> nodeIds() const;
@@ -53,6 +66,7 @@ class GenealogyView : public QWidget {
   QGraphicsView* graphicsView() const { return view_; }
 
  signals:
+  /// A click on a node selected this robot (after the selection has changed).
   void robotSelected(quint64 id);
 
  protected:
@@ -60,6 +74,7 @@ class GenealogyView : public QWidget {
 
  private:
   void rebuild();
+  void followSelection();
 
   QGraphicsScene* scene_ = nullptr;
   QGraphicsView* view_ = nullptr;
@@ -68,7 +83,8 @@ class GenealogyView : public QWidget {
   std::map<quint64, std::vector<quint64>> children_;
   std::map<quint64, QPointF> nodePositions_;  ///< scene coordinates of the nodes drawn
   std::vector<std::pair<quint64, quint64>> edges_;
-  quint64 selected_ = 0;
+  RobotSelection* selection_ = nullptr;
+  quint64 focus_ = 0;     ///< the robot whose family is drawn
   QPoint pressPosition_;  ///< viewport position of the last mouse press (tells clicks from drags)
 };
 

@@ -24,6 +24,7 @@
 #include "population_table.hpp"
 #include "replay_panel.hpp"
 #include "robot_inspector.hpp"
+#include "robot_selection.hpp"
 #include "run_panel.hpp"
 #include "signals_plot.hpp"
 #include "start_screen.hpp"
@@ -54,6 +55,7 @@ JsonKind jsonKind(const QString& file, QString* format) {
 MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   setWindowTitle(QStringLiteral("ReCoLab"));
   controller_ = new RunController(this);
+  selection_ = new RobotSelection(this);
   start_ = new StartScreen;
   arena_ = new ArenaEditor;
   parameters_ = new ParameterEditor;
@@ -121,9 +123,10 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     reportError(tr("Cannot open run"), tr("%1:\n%2").arg(file, error));
   });
 
-  // Selection: any view can pick the robot the others show.
-  connect(population_, &PopulationTable::robotSelected, this, &MainWindow::selectRobot);
-  connect(genealogy_, &GenealogyView::robotSelected, this, &MainWindow::selectRobot);
+  // Selection: one state; any view can pick the robot the others show.
+  population_->setSelection(selection_);
+  genealogy_->setSelection(selection_);
+  connect(selection_, &RobotSelection::changed, this, &MainWindow::showSelected);
   connect(tabs_, &QTabWidget::currentChanged, this, [this] { replaySelected(); });
   connect(replay_, &ReplayPanel::replayReady, this, [this] { signals_->setRecording(replay_->recording()); });
 }
@@ -236,7 +239,9 @@ void MainWindow::setExperiment(const evolution::Experiment& experiment, const QS
 void MainWindow::resetRunViews() {
   stats_.clear();
   robots_.clear();
-  selected_ = replayed_ = 0;
+  selection_->clear();
+  inspected_ = replayed_ = 0;
+  inspector_->clear();
   population_->clear();
   generations_->clear();
   fitness_->clear();
@@ -297,12 +302,24 @@ const evolution::StoredRobot* MainWindow::findRobot(quint64 id) const {
 }
 
 void MainWindow::selectRobot(quint64 id) {
+  if (findRobot(id)) selection_->select(id);  // the views follow selection_
+}
+
+quint64 MainWindow::selectedRobot() const {
+  return selection_->robot();
+}
+
+void MainWindow::showSelected() {
+  // The population table and genealogy follow the selection themselves; the inspector and replay from here.
+  const quint64 id = selection_->robot();
   const evolution::StoredRobot* r = findRobot(id);
-  if (!r) return;
-  selected_ = id;
-  population_->selectRobot(id);
-  genealogy_->selectRobot(id);
-  inspector_->setRobot(r->robot, experiment_.body.constraints);
+  if (!r) {
+    inspector_->clear();
+    inspected_ = 0;
+    return;
+  }
+  if (inspected_ != id) inspector_->setRobot(r->robot, experiment_.body.constraints);
+  inspected_ = id;
   replaySelected();
 }
 
@@ -310,15 +327,16 @@ void MainWindow::replaySelected() {
   // Replays cost a simulation: only when a view that shows them is open, and once per robot.
   const QWidget* current = tabs_->currentWidget();
   const bool shown = current == replay_ || current == signals_->parentWidget();
-  const evolution::StoredRobot* r = findRobot(selected_);
-  if (!shown || !r || replayed_ == selected_) return;
-  replayed_ = selected_;
+  const quint64 selected = selection_->robot();
+  const evolution::StoredRobot* r = findRobot(selected);
+  if (!shown || !r || replayed_ == selected) return;
+  replayed_ = selected;
   replay_->setArena(experiment_.arena);
   replay_->replay(experiment_, r->robot, experiment_.seed);
 }
 
 void MainWindow::exportSelected() {
-  const evolution::StoredRobot* r = findRobot(selected_);
+  const evolution::StoredRobot* r = findRobot(selection_->robot());
   if (!r) {
     QMessageBox::information(this, tr("Export"), tr("Select a robot in the population table first."));
     return;

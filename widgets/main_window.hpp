@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // The workbench's main window: hosts the views and wires them together (no logic of its own). The run
-// controller's snapshots feed the plots and tables; a selected robot feeds the inspector, genealogy and
-// replay.
+// controller's snapshots feed the plots and tables; one RobotSelection, shared by every view, says which
+// robot the population table, genealogy, inspector and replay show.
 
 #include <QMainWindow>
 #include <functional>
@@ -27,6 +27,7 @@ class ParameterEditor;
 class PopulationTable;
 class ReplayPanel;
 class RobotInspector;
+class RobotSelection;
 class RunPanel;
 class SignalsPlot;
 class StartScreen;
@@ -46,9 +47,11 @@ class MainWindow : public QMainWindow {
   bool showView(const QString& view);
   /// True while a run database is being read.
   bool loading() const { return loading_; }
-  /// Selects a robot everywhere (population table, inspector, genealogy, replay).
+  /// Selects a robot everywhere (population table, inspector, genealogy, replay); an unknown id is ignored.
   void selectRobot(quint64 id);
-  quint64 selectedRobot() const { return selected_; }
+  quint64 selectedRobot() const;
+  /// The one selection every view reads and writes.
+  RobotSelection* selection() const { return selection_; }
   /// What closing during a run asks the user (replaceable for tests and headless use).
   void setCloseConfirmation(std::function<bool()> confirm) { confirmClose_ = std::move(confirm); }
   /// How a file that cannot be opened is reported: a message box unless replaced (headless use, tests).
@@ -64,6 +67,8 @@ class MainWindow : public QMainWindow {
   FitnessPlot* fitnessPlot() const { return fitness_; }
   RunPanel* runPanel() const { return runPanel_; }
   ReplayPanel* replayPanel() const { return replay_; }
+  GenealogyView* genealogyView() const { return genealogy_; }
+  RobotInspector* inspector() const { return inspector_; }
 
  protected:
   void closeEvent(QCloseEvent* event) override;
@@ -75,11 +80,16 @@ class MainWindow : public QMainWindow {
   void resetRunViews();
   void addGeneration(const GenerationSnapshotPtr& snapshot);
   void showHistory(const RunHistoryPtr& history);
+  /// Fills every run view from a stored run's history; keeps the selected robot if the run holds it (else
+  /// selects its best robot).
+  void fillFromHistory(const RunHistory& history, bool keepSelection);
+  void showSelected();
   void replaySelected();
   void exportSelected();
   const evolution::StoredRobot* findRobot(quint64 id) const;
 
   RunController* controller_ = nullptr;
+  RobotSelection* selection_ = nullptr;
   QStackedWidget* pages_ = nullptr;
   QTabWidget* tabs_ = nullptr;
   StartScreen* start_ = nullptr;
@@ -97,7 +107,7 @@ class MainWindow : public QMainWindow {
   evolution::Experiment experiment_;  // of the run shown (for replays and constraints)
   std::vector<evolution::GenerationStats> stats_;
   std::map<std::uint64_t, evolution::StoredRobot> robots_;  // every robot seen (genealogy)
-  quint64 selected_ = 0;
+  quint64 inspected_ = 0;                                   // the robot the inspector shows
   quint64 replayed_ = 0;
   bool loading_ = false;
   bool closeAfterStop_ = false;

@@ -7,6 +7,7 @@
 #include <QVBoxLayout>
 
 #include "recolab/body/body.hpp"
+#include "robot_selection.hpp"
 
 namespace recolab::widgets {
 
@@ -45,62 +46,77 @@ PopulationTable::PopulationTable(QWidget* parent) : QWidget(parent) {
     const auto rows = table_->selectionModel()->selectedRows(kId);
     if (rows.isEmpty()) return;
     const quint64 id = rows.front().data(Qt::DisplayRole).toULongLong();
-    if (id == selected_) return;
-    selected_ = id;
+    if (id == selection_->robot()) return;
+    selection_->select(id);
     emit robotSelected(id);
   });
+  setSelection(new RobotSelection(this));
+}
+
+void PopulationTable::setSelection(RobotSelection* selection) {
+  if (!selection || selection == selection_) return;
+  if (selection_) disconnect(selection_, nullptr, this, nullptr);
+  selection_ = selection;
+  connect(selection_, &RobotSelection::changed, this, [this] { followSelection(); });
+  followSelection();
+}
+
+quint64 PopulationTable::selectedRobot() const {
+  return robot(selection_->robot()) ? selection_->robot() : 0;
+}
+
+void PopulationTable::followSelection() {
+  const QSignalBlocker block(table_);  // following the selection is not a user selection
+  const quint64 id = selection_->robot();
+  for (int row = 0; row < table_->rowCount(); ++row)
+    if (table_->item(row, kId)->data(Qt::DisplayRole).toULongLong() == id) {
+      table_->selectRow(row);
+      table_->scrollToItem(table_->item(row, kId));
+      return;
+    }
+  table_->clearSelection();
 }
 
 void PopulationTable::setPopulation(int generation, const std::vector<evolution::StoredRobot>& population) {
   population_ = population;
   title_->setText(
       tr("Population after generation %1 (%2 robots, best first)").arg(generation).arg(population.size()));
-  const QSignalBlocker block(table_);  // rebuilding is not a user selection
-  table_->setSortingEnabled(false);
-  table_->setRowCount(static_cast<int>(population.size()));
-  int keep = -1;
-  for (int row = 0; row < static_cast<int>(population.size()); ++row) {
-    const evolution::StoredRobot& r = population[static_cast<std::size_t>(row)];
-    const body::BodyStats s = body::stats(r.robot.body);
-    const double f = r.result.score.fitness;
-    table_->setItem(row, kId, numberItem(static_cast<double>(r.robot.provenance.id), {}));
-    table_->setItem(row, kBirth, numberItem(r.robot.provenance.generation, {}));
-    table_->setItem(row, kFitness, numberItem(f, QString::number(f, 'g', 8)));
-    table_->setItem(row, kParts, numberItem(s.parts, {}));
-    table_->setItem(row, kMotors, numberItem(s.motors, {}));
-    table_->setItem(row, kSensors, numberItem(s.sensors, {}));
-    auto* status = new QTableWidgetItem(
-        r.result.valid ? (r.result.score.reachedGoal ? tr("reached goal") : tr("ok"))
-                       : tr("invalid: %1").arg(QString::fromStdString(r.result.invalidReason)));
-    table_->setItem(row, kStatus, status);
-    if (r.robot.provenance.id == selected_) keep = row;
+  {
+    const QSignalBlocker block(table_);  // rebuilding is not a user selection
+    table_->setSortingEnabled(false);
+    table_->setRowCount(static_cast<int>(population.size()));
+    for (int row = 0; row < static_cast<int>(population.size()); ++row) {
+      const evolution::StoredRobot& r = population[static_cast<std::size_t>(row)];
+      const body::BodyStats s = body::stats(r.robot.body);
+      const double f = r.result.score.fitness;
+      table_->setItem(row, kId, numberItem(static_cast<double>(r.robot.provenance.id), {}));
+      table_->setItem(row, kBirth, numberItem(r.robot.provenance.generation, {}));
+      table_->setItem(row, kFitness, numberItem(f, QString::number(f, 'g', 8)));
+      table_->setItem(row, kParts, numberItem(s.parts, {}));
+      table_->setItem(row, kMotors, numberItem(s.motors, {}));
+      table_->setItem(row, kSensors, numberItem(s.sensors, {}));
+      auto* status = new QTableWidgetItem(
+          r.result.valid ? (r.result.score.reachedGoal ? tr("reached goal") : tr("ok"))
+                         : tr("invalid: %1").arg(QString::fromStdString(r.result.invalidReason)));
+      table_->setItem(row, kStatus, status);
+    }
+    table_->setSortingEnabled(true);
+    table_->sortByColumn(kFitness, Qt::DescendingOrder);
   }
-  table_->setSortingEnabled(true);
-  table_->sortByColumn(kFitness, Qt::DescendingOrder);
-  if (keep >= 0) {
-    selectRobot(selected_);
-  } else {
-    table_->clearSelection();
-  }
+  followSelection();
 }
 
 void PopulationTable::clear() {
   population_.clear();
-  selected_ = 0;
   const QSignalBlocker block(table_);
   table_->setRowCount(0);
   title_->setText(tr("Population"));
 }
 
 bool PopulationTable::selectRobot(quint64 id) {
-  for (int row = 0; row < table_->rowCount(); ++row) {
-    if (table_->item(row, kId)->data(Qt::DisplayRole).toULongLong() != id) continue;
-    if (id == selected_ && table_->currentRow() == row && !table_->selectedItems().isEmpty()) return true;
-    selected_ = id;  // set first: the selection handler then sees no change and stays quiet
-    table_->selectRow(row);
-    return true;
-  }
-  return false;
+  if (!robot(id)) return false;
+  selection_->select(id);  // changed() highlights the row
+  return true;
 }
 
 const evolution::StoredRobot* PopulationTable::robot(quint64 id) const {

@@ -97,6 +97,7 @@ void RobotInspector::clear() {
   tree_->clear();
   brainScene_->clear();
   neuronItems_ = connectionItems_ = 0;
+  robotId_ = 0;
   report_->setText(tr("No robot selected."));
 }
 
@@ -105,6 +106,7 @@ void RobotInspector::setRobot(const robot::Robot& robot, const body::BodyConstra
   fillBody(robot.body);
   fillBrain(robot.brain);
   fillReport(robot, constraints);
+  robotId_ = robot.provenance.id;
 }
 
 QString RobotInspector::constraintReport() const {
@@ -193,6 +195,8 @@ void RobotInspector::fillReport(const robot::Robot& robot, const body::BodyConst
         .arg(bound, ok ? QString() : QStringLiteral("  ✗ over the limit"));
   };
   QStringList lines;
+  if (robot.provenance.id != 0)  // so the user sees which robot every view shows
+    lines << tr("Robot %1 (born in generation %2)").arg(robot.provenance.id).arg(robot.provenance.generation);
   lines << tr("Parts: %1").arg(limit(s.parts, constraints.maxParts))
         << tr("Motors: %1").arg(limit(s.motors, constraints.maxMotors))
         << tr("Sensors: %1").arg(limit(s.sensors, constraints.maxSensors))

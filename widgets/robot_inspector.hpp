@@ -23,6 +23,8 @@ class RobotInspector : public QWidget {
 
   void setRobot(const robot::Robot& robot, const body::BodyConstraints& constraints);
   void clear();
+  /// The id of the robot shown, 0 if none.
+  quint64 robotId() const { return robotId_; }
 
   /// For tests: the body tree, the brain graph's neuron and connection items, the report text.
   QTreeWidget* bodyTree() const { return tree_; }
@@ -40,6 +42,7 @@ class RobotInspector : public QWidget {
   QGraphicsScene* brainScene_ = nullptr;
   QGraphicsView* brainView_ = nullptr;
   QLabel* report_ = nullptr;
+  quint64 robotId_ = 0;
   int neuronItems_ = 0;
   int connectionItems_ = 0;
 };

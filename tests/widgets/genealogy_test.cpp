@@ -1,14 +1,20 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Genealogy view: the graph drawn is exactly the stored parent links among the selected robot's ancestors
-// and descendants; clicking a node selects that robot; founder statistics match hand-computed values.
+// and descendants; clicking a node selects that robot (the one clicked, also in a large genealogy where a
+// redraw replaces every node); views sharing one selection agree; founder statistics match hand-computed
+// values.
 
 #include <QGraphicsView>
+#include <QHBoxLayout>
 #include <QSignalSpy>
+#include <QTableWidget>
 #include <QtTest>
 #include <algorithm>
 #include <set>
 
 #include "genealogy_view.hpp"
+#include "population_table.hpp"
+#include "robot_selection.hpp"
 
 using namespace recolab;
 using recolab::widgets::GenealogyView;
@@ -46,6 +52,39 @@ std::set<quint64> nodeSet(const GenealogyView& view) {
   return {ids.begin(), ids.end()};
 }
 
+/// 8 generations of 12 robots; each has one or two parents in the generation before, so every robot's
+/// family spans the whole graph and a redraw after a click replaces many nodes.
+std::vector<evolution::StoredRobot> bigFamily() {
+  constexpr std::uint64_t kWidth = 12;
+  std::vector<evolution::StoredRobot> robots;
+  std::uint64_t id = 1;
+  for (int g = 0; g < 8; ++g)
+    for (std::uint64_t i = 0; i < kWidth; ++i, ++id) {
+      std::vector<std::uint64_t> parents;
+      if (g > 0) {
+        parents.push_back(id - kWidth - i + (i * 5 + static_cast<std::uint64_t>(g)) % kWidth);
+        if (i % 3 == 0) parents.push_back(id - kWidth - i + (i + 7) % kWidth);
+      }
+      robots.push_back(stored(id, g, parents, 0.01 * static_cast<double>(id)));
+    }
+  return robots;
+}
+
+/// Scrolls node `id` into the middle of the view if it is near an edge or outside; its viewport position.
+QPoint reveal(GenealogyView& view, quint64 id) {
+  QGraphicsView* g = view.graphicsView();
+  if (!g->viewport()->rect().adjusted(15, 15, -15, -15).contains(view.nodeViewportPosition(id)))
+    g->centerOn(g->mapToScene(view.nodeViewportPosition(id)));
+  return view.nodeViewportPosition(id);
+}
+
+/// The id of the row the population table highlights, 0 if none.
+quint64 highlightedRow(const widgets::PopulationTable& table) {
+  const auto items = table.table()->selectedItems();
+  if (items.isEmpty()) return 0;
+  return table.table()->item(items.front()->row(), 0)->data(Qt::DisplayRole).toULongLong();
+}
+
 }  // namespace
 
 class GenealogyTest : public QObject {
@@ -53,6 +92,8 @@ class GenealogyTest : public QObject {
  private slots:
   void showsAncestorsAndDescendants();
   void clickingANodeSelectsIt();
+  void clickSelectsTheClickedRobotNotAnother();
+  void sharedSelectionKeepsTableAndGenealogyInAgreement();
   void founderStatistics();
 };
 
@@ -139,6 +180,95 @@ void GenealogyTest::clickingANodeSelectsIt() {
     QTest::qWait(50);
     view.grab().save(qEnvironmentVariable("RECOLAB_SCREENSHOT_DIR") + QStringLiteral("/gui-genealogy.png"));
   }
+}
+
+void GenealogyTest::clickSelectsTheClickedRobotNotAnother() {
+  // A click redraws the graph around the robot clicked. The id announced must be the one clicked, not what
+  // the memory of the node list replaced by the redraw happens to hold ("clicked 214, got 251").
+  GenealogyView view;
+  view.resize(900, 700);
+  const auto robots = bigFamily();
+  view.setRobots(robots);
+  view.selectRobot(robots.back().robot.provenance.id);
+  view.show();
+  QVERIFY(QTest::qWaitForWindowExposed(&view));
+  QSignalSpy spy(&view, &GenealogyView::robotSelected);
+  int clicks = 0;
+  for (int round = 0; round < 40; ++round) {
+    // A node drawn now, other than the selected one.
+    const auto ids = view.nodeIds();
+    QVERIFY(ids.size() > 1);
+    quint64 target = ids[(static_cast<std::size_t>(round) * 7 + 3) % ids.size()];
+    if (target == view.selectedRobot()) target = ids[(static_cast<std::size_t>(round) * 7 + 4) % ids.size()];
+    const QPoint at = reveal(view, target);
+    QVERIFY(view.graphicsView()->viewport()->rect().contains(at));
+    QTest::mouseClick(view.graphicsView()->viewport(), Qt::LeftButton, {}, at);
+    ++clicks;
+    QCOMPARE(spy.count(), clicks);
+    QCOMPARE(spy.last().front().value<quint64>(), target);
+    QCOMPARE(view.selectedRobot(), target);
+    QCOMPARE(view.selection()->robot(), target);
+  }
+  QCOMPARE(clicks, 40);
+}
+
+void GenealogyTest::sharedSelectionKeepsTableAndGenealogyInAgreement() {
+  // One selection, two views: whichever view the user picks a robot in, both show that robot, and a robot
+  // the table does not hold (an ancestor) leaves no other row highlighted.
+  const auto robots = bigFamily();
+  std::vector<evolution::StoredRobot> population(robots.end() - 12, robots.end());  // the last generation
+  std::sort(population.begin(), population.end(),
+            [](const auto& a, const auto& b) { return a.result.score.fitness > b.result.score.fitness; });
+  widgets::RobotSelection selection;  // outlives the views that share it
+  QWidget window;
+  auto* layout = new QHBoxLayout(&window);
+  auto& table = *new widgets::PopulationTable;
+  auto& view = *new GenealogyView;
+  layout->addWidget(&table);
+  layout->addWidget(&view);
+  table.setSelection(&selection);
+  view.setSelection(&selection);
+  table.setPopulation(7, population);
+  view.setRobots(robots);
+  window.resize(1200, 700);
+  window.show();
+  QVERIFY(QTest::qWaitForWindowExposed(&window));
+
+  // Picked in the table (a real click on a row's id cell).
+  QTableWidget* t = table.table();
+  const QRect cell = t->visualItemRect(t->item(3, 0));
+  QTest::mouseClick(t->viewport(), Qt::LeftButton, {}, cell.center());
+  const quint64 picked = t->item(3, 0)->data(Qt::DisplayRole).toULongLong();
+  QCOMPARE(selection.robot(), picked);
+  QCOMPARE(view.selectedRobot(), picked);
+  QCOMPARE(highlightedRow(table), picked);
+
+  // Picked in the genealogy: an ancestor, not in the table.
+  quint64 ancestor = 0;
+  for (quint64 id : view.nodeIds())
+    if (id <= 12) ancestor = id;
+  QVERIFY(ancestor != 0);
+  QTest::mouseClick(view.graphicsView()->viewport(), Qt::LeftButton, {}, reveal(view, ancestor));
+  QCOMPARE(selection.robot(), ancestor);
+  QCOMPARE(view.selectedRobot(), ancestor);
+  QCOMPARE(table.selectedRobot(), quint64{0});
+  QCOMPARE(highlightedRow(table), quint64{0});  // not the previous row
+
+  // Picked in the genealogy again: a robot of the population, highlighted in the table too.
+  quint64 member = 0;
+  for (quint64 id : view.nodeIds())
+    if (id > robots.size() - 12) member = id;
+  QVERIFY(member != 0);
+  QTest::mouseClick(view.graphicsView()->viewport(), Qt::LeftButton, {}, reveal(view, member));
+  QCOMPARE(selection.robot(), member);
+  QCOMPARE(table.selectedRobot(), member);
+  QCOMPARE(highlightedRow(table), member);
+
+  // A new generation keeps the selection in both views.
+  table.setPopulation(7, population);
+  view.setRobots(robots);
+  QCOMPARE(highlightedRow(table), member);
+  QCOMPARE(view.selectedRobot(), member);
 }
 
 void GenealogyTest::founderStatistics() {

@@ -3,7 +3,7 @@
 // a robot reaches the inspector; closing during a run asks, then stops cleanly and leaves a readable
 // database; opening that database shows its history; an arena file opens in the arena editor and a JSON file
 // that is neither an experiment nor an arena is refused; `recolab --screenshot` writes a PNG with real
-// content.
+// content. Clicking a genealogy node selects that robot in every view (table, inspector, 3D replay).
 
 #include "main_window.hpp"
 
@@ -11,6 +11,7 @@
 
 #include <QCoreApplication>
 #include <QDir>
+#include <QGraphicsView>
 #include <QImage>
 #include <QProcess>
 #include <QPushButton>
@@ -23,10 +24,13 @@
 
 #include "arena_editor.hpp"
 #include "fitness_plot.hpp"
+#include "genealogy_view.hpp"
 #include "generation_table.hpp"
 #include "parameter_editor.hpp"
 #include "population_table.hpp"
 #include "recolab/evolution/run_store.hpp"
+#include "replay_panel.hpp"
+#include "robot_inspector.hpp"
 #include "run_panel.hpp"
 
 using recolab::widgets::MainWindow;
@@ -48,6 +52,29 @@ recolab::evolution::Experiment tinyExperiment(int generations) {
   e.sim.seconds = 1.0;
   e.fitness.name = "distance";
   return e;
+}
+
+/// Runs `experiment` to its end into `db` (on a RunController, as the GUI does).
+void runToEnd(const recolab::evolution::Experiment& experiment, const QString& db) {
+  recolab::widgets::RunController controller;
+  controller.setThreads(1);
+  QVERIFY(controller.start(experiment, db, false));
+  QVERIFY(controller.waitForFinished(kRunTimeoutMs));
+}
+
+/// Scrolls genealogy node `id` into view if needed; its viewport position.
+QPoint reveal(recolab::widgets::GenealogyView& view, quint64 id) {
+  QGraphicsView* g = view.graphicsView();
+  if (!g->viewport()->rect().adjusted(15, 15, -15, -15).contains(view.nodeViewportPosition(id)))
+    g->centerOn(g->mapToScene(view.nodeViewportPosition(id)));
+  return view.nodeViewportPosition(id);
+}
+
+/// The id of the row the population table highlights, 0 if none.
+quint64 highlightedRow(const recolab::widgets::PopulationTable& table) {
+  const auto items = table.table()->selectedItems();
+  if (items.isEmpty()) return 0;
+  return table.table()->item(items.front()->row(), 0)->data(Qt::DisplayRole).toULongLong();
 }
 
 int distinctColours(const QImage& image) {
@@ -141,6 +168,46 @@ class MainWindowTest : public QObject {
     QTRY_VERIFY_WITH_TIMEOUT(!old.loading(), 10000);
     QVERIFY2(old.statusBar()->currentMessage().contains(QStringLiteral("computed with physics revision 1")),
              qPrintable(old.statusBar()->currentMessage()));
+  }
+
+  void genealogyClickSelectsTheSameRobotInEveryView() {
+    // Clicking a node of the genealogy selects that robot — the one clicked — and the population table,
+    // the inspector and the 3D replay all show it.
+    QTemporaryDir dir;
+    const QString db = dir.filePath(QStringLiteral("lineage.db"));
+    runToEnd(tinyExperiment(4), db);
+    const recolab::widgets::RunHistory history = recolab::widgets::readRunHistory(db);
+    MainWindow window;
+    window.show();
+    QVERIFY(window.openFile(db));
+    QTRY_VERIFY_WITH_TIMEOUT(!window.loading(), 10000);
+    QVERIFY(window.showView(QStringLiteral("genealogy")));
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    recolab::widgets::GenealogyView* genealogy = window.genealogyView();
+    std::set<quint64> population;
+    for (const auto& r : history.population) population.insert(r.robot.provenance.id);
+
+    quint64 target = 0;
+    for (int round = 0; round < 12; ++round) {
+      const auto ids = genealogy->nodeIds();
+      QVERIFY(ids.size() > 1);
+      target = ids[(static_cast<std::size_t>(round) * 5 + 1) % ids.size()];
+      if (target == window.selectedRobot())
+        target = ids[(static_cast<std::size_t>(round) * 5 + 2) % ids.size()];
+      QTest::mouseClick(genealogy->graphicsView()->viewport(), Qt::LeftButton, {},
+                        reveal(*genealogy, target));
+      QCOMPARE(window.selectedRobot(), target);
+      QCOMPARE(genealogy->selectedRobot(), target);
+      QCOMPARE(window.inspector()->robotId(), target);
+      // The table highlights the robot if it is in the latest population, and no other row otherwise.
+      QCOMPARE(highlightedRow(*window.populationTable()), population.count(target) ? target : quint64{0});
+    }
+    // The 3D replay shows the robot last clicked.
+    QVERIFY(window.showView(QStringLiteral("3d")));
+    QTRY_VERIFY_WITH_TIMEOUT(window.replayPanel()->isReady() && !window.replayPanel()->isBusy(),
+                             kRunTimeoutMs);
+    QCOMPARE(static_cast<quint64>(window.replayPanel()->robot().provenance.id), target);
+    QCOMPARE(window.selectedRobot(), target);
   }
 
   void grabbedViewsHaveContent() {

@@ -112,6 +112,12 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
             StartScreen::addRecentFile(file);
             statusBar()->showMessage(tr("Running %1").arg(file));
           });
+  connect(controller_, &RunController::runContinued, this, [this](const RunHistoryPtr& h) {
+    // A continued run: its whole history stays in the views, the new generations are appended to it.
+    fillFromHistory(*h, /*keepSelection=*/true);
+    StartScreen::addRecentFile(h->file);
+    statusBar()->showMessage(tr("Continuing %1 after generation %2").arg(h->file).arg(h->state.generation));
+  });
   connect(controller_, &RunController::generationFinished, this, &MainWindow::addGeneration);
   connect(controller_, &RunController::finished, this, [this](int last, const QString& error) {
     statusBar()->showMessage(error.isEmpty() ? tr("Run ended after generation %1").arg(last) : error);
@@ -265,25 +271,39 @@ void MainWindow::addGeneration(const GenerationSnapshotPtr& snapshot) {
   genealogy_->setStats(stats_, ids);
 }
 
-void MainWindow::showHistory(const RunHistoryPtr& h) {
-  setExperiment(h->experiment, QFileInfo(h->file).absolutePath());
+void MainWindow::fillFromHistory(const RunHistory& h, bool keepSelection) {
+  const quint64 kept = keepSelection ? selection_->robot() : 0;
+  const quint64 replayed = replayed_;
+  setExperiment(h.experiment, QFileInfo(h.file).absolutePath());
   resetRunViews();
-  stats_ = h->stats;
-  for (const auto& r : h->robots) robots_[r.robot.provenance.id] = r;
-  fitness_->setHistory(stats_, h->bestScores);
+  stats_ = h.stats;
+  for (const auto& r : h.robots) robots_[r.robot.provenance.id] = r;
+  fitness_->setHistory(stats_, h.bestScores);
   generations_->setHistory(stats_);
-  population_->setPopulation(h->state.generation, h->population);
-  genealogy_->setRobots(h->robots);
+  population_->setPopulation(h.state.generation, h.population);
+  genealogy_->setRobots(h.robots);
   std::vector<std::uint64_t> ids;
-  for (const auto& r : h->population) ids.push_back(r.robot.provenance.id);
+  for (const auto& r : h.population) ids.push_back(r.robot.provenance.id);
   genealogy_->setStats(stats_, ids);
+  if (kept != 0 && findRobot(kept)) {
+    replayed_ = replayed == kept ? kept : 0;  // the same robot in the same run: no new replay
+    selectRobot(kept);
+  } else if (!h.population.empty()) {
+    selectRobot(h.population.front().robot.provenance.id);
+  }
+}
+
+void MainWindow::showHistory(const RunHistoryPtr& h) {
+  fillFromHistory(*h, /*keepSelection=*/false);
   const bool complete = h->state.generation >= h->experiment.ea.generations;
-  runPanel_->setResumableFile(complete ? QString() : h->file);
+  runPanel_->setStoredRun(h->file, h->state.generation, h->experiment.ea.generations,
+                          h->status.isEmpty() ? QStringLiteral("unknown") : h->status);
   statusBar()->showMessage(tr("%1: generations 0–%2, status %3%4")
                                .arg(h->file)
                                .arg(h->state.generation)
                                .arg(h->status.isEmpty() ? tr("unknown") : h->status)
-                               .arg(complete ? QString() : tr(" — \"Continue stored run\" resumes it")));
+                               .arg(complete ? tr(" — \"Extend to\" continues it to more generations")
+                                             : tr(" — \"Continue stored run\" resumes it")));
   if (!h->physicsNotice.isEmpty()) {
     // Another simulator computed this run: say so where the user looks before resuming or replaying.
     statusBar()->showMessage(tr("Warning: %1").arg(h->physicsNotice));
@@ -292,7 +312,6 @@ void MainWindow::showHistory(const RunHistoryPtr& h) {
     // An earlier revision that this build still computes exactly: say which physics it runs on.
     statusBar()->setToolTip(h->physicsNote);
   }
-  if (!h->population.empty()) selectRobot(h->population.front().robot.provenance.id);
   loading_ = false;
 }
 

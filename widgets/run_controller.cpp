@@ -29,6 +29,10 @@ std::filesystem::path toPath(const QString& file) {
 
 RunHistory readRunHistory(const QString& dbFile) {
   const evolution::RunStore store = evolution::RunStore::open(toPath(dbFile), /*readOnly=*/true);
+  return readRunHistory(store, dbFile);
+}
+
+RunHistory readRunHistory(const evolution::RunStore& store, const QString& dbFile) {
   RunHistory h;
   h.file = dbFile;
   h.experiment = store.experiment();
@@ -126,8 +130,10 @@ void RunController::launch(const QString& dbFile, std::optional<evolution::Exper
       evolution::RunStore store =
           fresh ? evolution::RunStore::create(path, *fresh, overwrite) : evolution::RunStore::open(path);
       if (!fresh) {
-        const evolution::Experiment e = store.experiment();
-        post([this, file = QString::fromStdString(path.string()), e] { emit runStarted(file, e); });
+        // The views show the whole run, as opening it does, before the continued generations arrive.
+        RunHistoryPtr history =
+            std::make_shared<const RunHistory>(readRunHistory(store, QString::fromStdString(path.string())));
+        post([this, history] { emit runContinued(history); });
       }
       store.setMeta("status", kStatusRunning);
       std::unique_ptr<evolution::Executor> executor = evolution::makeThreadExecutor(threads);

@@ -60,7 +60,8 @@ class RunController : public QObject {
   /// Starts a new run of `experiment` writing `dbFile` (refused if it exists and !overwrite).
   bool start(const evolution::Experiment& experiment, const QString& dbFile, bool overwrite,
              QString* error = nullptr);
-  /// Continues the run in `dbFile` up to `untilGeneration` (-1: the experiment's generation count).
+  /// Continues the run in `dbFile` up to `untilGeneration` (-1: the experiment's generation count; larger
+  /// extends a finished run). runContinued() brings the run's whole history first, then generations follow.
   bool resume(const QString& dbFile, int untilGeneration = -1, QString* error = nullptr);
   /// Executors finish the evaluations in progress, then wait.
   void pause();
@@ -74,6 +75,10 @@ class RunController : public QObject {
   void load(const QString& dbFile);
 
   State state() const { return state_; }
+  /// The generation the current (or last) run goes to.
+  int targetGeneration() const { return untilGeneration_; }
+  /// Wall-clock seconds this run has been working (paused time excluded): the base of the ETA.
+  double workingSeconds() const;
   bool active() const { return state_ != State::Idle; }
   QString file() const { return file_; }
   /// Worker threads for evaluations (0 = all cores).
@@ -81,7 +86,10 @@ class RunController : public QObject {
 
  signals:
   void stateChanged(recolab::widgets::RunController::State state);
+  /// A new run started (its views start empty).
   void runStarted(const QString& file, const recolab::evolution::Experiment& experiment);
+  /// A stored run is being continued: everything it holds so far, before its next generation.
+  void runContinued(const recolab::widgets::RunHistoryPtr& history);
   void generationFinished(const recolab::widgets::GenerationSnapshotPtr& snapshot);
   /// Evaluations done of `total` in `generation`; ETA of the whole run in seconds (< 0: unknown yet).
   void progress(int generation, int done, int total, double etaSeconds);
@@ -112,5 +120,7 @@ class RunController : public QObject {
 
 /// Reads everything RunHistory holds (used by load(); exposed for headless tools and tests).
 RunHistory readRunHistory(const QString& dbFile);
+/// The same from a store already open (`dbFile` names it in the history).
+RunHistory readRunHistory(const evolution::RunStore& store, const QString& dbFile);
 
 }  // namespace recolab::widgets

@@ -9,6 +9,7 @@
 #include <QLineEdit>
 #include <QProgressBar>
 #include <QPushButton>
+#include <QSpinBox>
 #include <QToolButton>
 
 #include "parameter_editor.hpp"
@@ -27,6 +28,24 @@ QString duration(double seconds) {
   return QObject::tr("%1 h %2 min").arg(s / 3600).arg((s % 3600) / 60);
 }
 
+constexpr int kDefaultExtension = 10;  ///< generations "extend to" offers beyond a finished run's last
+
+/// The run bar's line for a stored run, from its database's status.
+QString storedRunStatus(const QString& status, int last, int planned) {
+  if (last < 0) return QObject::tr("stored run: no generation complete yet");
+  if (status == QLatin1String("finished"))
+    return QObject::tr("stored run: finished after generation %1").arg(last);
+  if (status == QLatin1String("stopped"))
+    return QObject::tr("stored run: stopped after generation %1 of %2").arg(last).arg(planned);
+  if (status == QLatin1String("failed"))
+    return QObject::tr("stored run: failed after generation %1 of %2").arg(last).arg(planned);
+  if (status == QLatin1String("running"))  // its writer never marked it stopped: killed, or still writing
+    return QObject::tr("stored run: interrupted (or still being written) after generation %1 of %2")
+        .arg(last)
+        .arg(planned);
+  return QObject::tr("stored run: generation %1 of %2").arg(last).arg(planned);
+}
+
 }  // namespace
 
 RunPanel::RunPanel(RunController& controller, ParameterEditor& parameters, QWidget* parent)
@@ -39,7 +58,11 @@ RunPanel::RunPanel(RunController& controller, ParameterEditor& parameters, QWidg
   stop_ = new QPushButton(tr("■ Stop"));
   stop_->setToolTip(tr("Stops cleanly: the database keeps every complete generation"));
   continue_ = new QPushButton(tr("Continue stored run"));
-  continue_->setToolTip(tr("Resume the opened run database from its last complete generation"));
+  extendTo_ = new QSpinBox;
+  extendTo_->setRange(1, 1'000'000);
+  extendTo_->setSuffix(tr(" generations"));
+  extendTo_->setToolTip(tr("Generation the finished run is extended to"));
+  extendTo_->hide();
   file_ = new QLineEdit;
   file_->setPlaceholderText(tr("run database (.db)"));
   auto* browse = new QToolButton;
@@ -48,7 +71,7 @@ RunPanel::RunPanel(RunController& controller, ParameterEditor& parameters, QWidg
   bar_->setMinimumWidth(160);
   status_ = new QLabel(tr("idle"));
   eta_ = new QLabel;
-  for (QWidget* w : std::initializer_list<QWidget*>{start_, pause_, resume_, stop_, continue_})
+  for (QWidget* w : std::initializer_list<QWidget*>{start_, pause_, resume_, stop_, continue_, extendTo_})
     layout->addWidget(w);
   layout->addWidget(file_, 1);
   layout->addWidget(browse);
@@ -67,7 +90,8 @@ RunPanel::RunPanel(RunController& controller, ParameterEditor& parameters, QWidg
   connect(stop_, &QPushButton::clicked, &controller_, &RunController::stop);
   connect(continue_, &QPushButton::clicked, this, [this] {
     QString error;
-    if (!controller_.resume(resumable_, -1, &error)) status_->setText(tr("cannot continue: %1").arg(error));
+    if (!controller_.resume(resumable_, finishedRun_ ? extendTo_->value() : -1, &error))
+      status_->setText(tr("cannot continue: %1").arg(error));
   });
   connect(&controller_, &RunController::stateChanged, this, [this](RunController::State s) {
     switch (s) {
@@ -96,8 +120,7 @@ RunPanel::RunPanel(RunController& controller, ParameterEditor& parameters, QWidg
     status_->setText(error.isEmpty() ? tr("ended after generation %1").arg(last)
                                      : tr("failed: %1").arg(error));
     eta_->clear();
-    resumable_ = controller_.file();
-    updateButtons();
+    setStoredRun(controller_.file(), last, controller_.targetGeneration());
   });
   connect(&parameters_, &ParameterEditor::validityChanged, this, [this] { updateButtons(); });
   updateButtons();
@@ -117,13 +140,37 @@ QString RunPanel::databaseFile() const {
   return file_->text();
 }
 
-void RunPanel::setResumableFile(const QString& file) {
+void RunPanel::setStoredRun(const QString& file, int lastGeneration, int plannedGenerations,
+                            const QString& status) {
   resumable_ = file;
+  finishedRun_ = !file.isEmpty() && lastGeneration >= plannedGenerations;
+  if (finishedRun_) {
+    continue_->setText(tr("Extend to"));
+    continue_->setToolTip(tr("The run is complete: continue it to the number of generations given"));
+    extendTo_->setMinimum(lastGeneration + 1);
+    extendTo_->setValue(lastGeneration + kDefaultExtension);
+  } else {
+    continue_->setText(tr("Continue stored run"));
+    continue_->setToolTip(tr("Resume the run database from its last complete generation up to generation %1")
+                              .arg(plannedGenerations));
+  }
+  extendTo_->setVisible(finishedRun_);
+  if (!file.isEmpty() && !status.isEmpty() && !controller_.active()) {
+    // The run bar describes this run now, not the one shown before it.
+    status_->setText(storedRunStatus(status, lastGeneration, plannedGenerations));
+    eta_->clear();
+    bar_->reset();
+    bar_->setFormat(QStringLiteral("%p%"));
+  }
   updateButtons();
 }
 
 QString RunPanel::statusText() const {
   return status_->text();
+}
+
+QString RunPanel::etaText() const {
+  return eta_->text();
 }
 
 bool RunPanel::startRun() {
@@ -150,6 +197,7 @@ void RunPanel::updateButtons() {
   resume_->setEnabled(s == RunController::State::Paused);
   stop_->setEnabled(s == RunController::State::Running || s == RunController::State::Paused);
   continue_->setEnabled(idle && !resumable_.isEmpty());
+  extendTo_->setEnabled(idle);
 }
 
 }  // namespace recolab::widgets

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
-// Run controls: start (from the parameter editor's experiment), pause, resume, stop, continue a stored run;
-// progress of the current generation and the ETA of the run. Drives a RunController.
+// Run controls: start (from the parameter editor's experiment), pause, resume, stop, continue a stored run
+// (or, for a finished one, extend it to more generations); progress of the current generation and the ETA
+// of the run (paused time excluded). Drives a RunController.
 
 #include <QWidget>
 
@@ -9,6 +10,7 @@ class QLabel;
 class QLineEdit;
 class QProgressBar;
 class QPushButton;
+class QSpinBox;
 
 namespace recolab::widgets {
 
@@ -25,9 +27,18 @@ class RunPanel : public QWidget {
   QString databaseFile() const;
   /// Starts a new run with the edited parameters; false (and a message) if they are invalid.
   bool startRun();
-  /// The database a "continue" would resume (set when a run database is opened).
-  void setResumableFile(const QString& file);
+  /// The stored run the Continue button acts on (set when a run database is opened or a run ends): its
+  /// file, last complete generation, planned generations and stored status ("finished", "stopped", …; empty
+  /// keeps the status line). An unfinished run is continued to its planned generations; a finished one is
+  /// offered "extend to N generations" instead. An empty file offers nothing.
+  void setStoredRun(const QString& file, int lastGeneration, int plannedGenerations,
+                    const QString& status = {});
   QString statusText() const;
+  QString etaText() const;
+
+  QPushButton* continueButton() const { return continue_; }
+  /// N of "extend to N generations" (shown for a finished run).
+  QSpinBox* extendSpin() const { return extendTo_; }
 
   QPushButton* startButton() const { return start_; }
   QPushButton* pauseButton() const { return pause_; }
@@ -41,12 +52,14 @@ class RunPanel : public QWidget {
   RunController& controller_;
   ParameterEditor& parameters_;
   QString resumable_;
+  bool finishedRun_ = false;  // the stored run reached its planned generations: offer to extend it
   QLineEdit* file_ = nullptr;
   QPushButton* start_ = nullptr;
   QPushButton* pause_ = nullptr;
   QPushButton* resume_ = nullptr;
   QPushButton* stop_ = nullptr;
   QPushButton* continue_ = nullptr;
+  QSpinBox* extendTo_ = nullptr;
   QProgressBar* bar_ = nullptr;
   QLabel* status_ = nullptr;
   QLabel* eta_ = nullptr;

@@ -3,7 +3,9 @@
 // a robot reaches the inspector; closing during a run asks, then stops cleanly and leaves a readable
 // database; opening that database shows its history; an arena file opens in the arena editor and a JSON file
 // that is neither an experiment nor an arena is refused; `recolab --screenshot` writes a PNG with real
-// content. Clicking a genealogy node selects that robot in every view (table, inspector, 3D replay).
+// content. Clicking a genealogy node selects that robot in every view (table, inspector, 3D replay);
+// continuing a stopped run keeps its whole history in every view, as reopening it shows; a finished run is
+// extended instead of blanked; the run bar describes the run database just opened.
 
 #include "main_window.hpp"
 
@@ -16,6 +18,7 @@
 #include <QProcess>
 #include <QPushButton>
 #include <QSignalSpy>
+#include <QSpinBox>
 #include <QStatusBar>
 #include <QTableWidget>
 #include <QTemporaryDir>
@@ -75,6 +78,25 @@ quint64 highlightedRow(const recolab::widgets::PopulationTable& table) {
   const auto items = table.table()->selectedItems();
   if (items.isEmpty()) return 0;
   return table.table()->item(items.front()->row(), 0)->data(Qt::DisplayRole).toULongLong();
+}
+
+/// What a window shows of a run: generation rows, first generation row, plotted generations, population
+/// rows, the genealogy's figures.
+struct Shown {
+  int generationRows = 0;
+  QString firstGeneration;
+  int plotted = 0;
+  int populationRows = 0;
+  QString genealogy;
+};
+Shown shown(const MainWindow& w) {
+  Shown s;
+  s.generationRows = w.generationTable()->rowCount();
+  if (s.generationRows > 0) s.firstGeneration = w.generationTable()->table()->item(0, 0)->text();
+  s.plotted = w.fitnessPlot()->generationCount();
+  s.populationRows = w.populationTable()->table()->rowCount();
+  s.genealogy = w.genealogyView()->statsText();
+  return s;
 }
 
 int distinctColours(const QImage& image) {
@@ -208,6 +230,116 @@ class MainWindowTest : public QObject {
                              kRunTimeoutMs);
     QCOMPARE(static_cast<quint64>(window.replayPanel()->robot().provenance.id), target);
     QCOMPARE(window.selectedRobot(), target);
+  }
+
+  void continueAfterStopKeepsTheWholeHistory() {
+    // Stop a run part-way, press "Continue stored run": the plots, tables and genealogy keep every
+    // generation from 0, and end up exactly as reopening the database shows them. A finished run offers
+    // "Extend to N generations", which continues it without blanking any view.
+    QTemporaryDir dir;
+    const QString db = dir.filePath(QStringLiteral("continued.db"));
+    MainWindow window;
+    window.show();
+    window.parameterEditor()->setExperiment(tinyExperiment(30));
+    window.controller().setThreads(1);
+    window.runPanel()->setDatabaseFile(db);
+    auto stopper = connect(&window.controller(), &recolab::widgets::RunController::generationFinished,
+                           &window, [&](const recolab::widgets::GenerationSnapshotPtr& s) {
+                             if (s->stats.generation >= 1) window.controller().stop();
+                           });
+    QVERIFY(window.runPanel()->startRun());
+    QTRY_VERIFY_WITH_TIMEOUT(!window.controller().active(), kRunTimeoutMs);
+    disconnect(stopper);
+    const int stoppedAt = recolab::widgets::readRunHistory(db).state.generation;
+    QVERIFY2(stoppedAt >= 1 && stoppedAt < 30, qPrintable(QString::number(stoppedAt)));
+    QCOMPARE(window.generationTable()->rowCount(), stoppedAt + 1);
+
+    QPushButton* cont = window.runPanel()->continueButton();
+    QVERIFY(cont->isEnabled());
+    QCOMPARE(cont->text(), QStringLiteral("Continue stored run"));
+    QSignalSpy generations(&window.controller(), &recolab::widgets::RunController::generationFinished);
+    QTest::mouseClick(cont, Qt::LeftButton);
+    QTRY_VERIFY_WITH_TIMEOUT(generations.count() >= 1, kRunTimeoutMs);
+    // While it runs: the history is still there, the new generation appended to it.
+    QCOMPARE(window.generationTable()->table()->item(0, 0)->text(), QStringLiteral("0"));
+    QVERIFY(window.generationTable()->rowCount() >= stoppedAt + 2);
+    QTRY_VERIFY_WITH_TIMEOUT(!window.controller().active(), kRunTimeoutMs);
+    const Shown continued = shown(window);
+    QCOMPARE(continued.generationRows, 31);
+    QCOMPARE(continued.firstGeneration, QStringLiteral("0"));
+    QCOMPARE(continued.plotted, 31);
+
+    // Reopened, the database shows the same.
+    MainWindow viewer;
+    viewer.show();
+    QVERIFY(viewer.openFile(db));
+    QTRY_VERIFY_WITH_TIMEOUT(!viewer.loading(), 10000);
+    const Shown reopened = shown(viewer);
+    QCOMPARE(continued.generationRows, reopened.generationRows);
+    QCOMPARE(continued.firstGeneration, reopened.firstGeneration);
+    QCOMPARE(continued.plotted, reopened.plotted);
+    QCOMPARE(continued.populationRows, reopened.populationRows);
+    QCOMPARE(continued.genealogy, reopened.genealogy);  // founders and f_e from the whole genealogy
+
+    // Finished: "Extend to" 32 generations, in the window that ran it and in the one that opened it.
+    for (MainWindow* w : {&window, &viewer}) {
+      QPushButton* extend = w->runPanel()->continueButton();
+      QCOMPARE(extend->text(), QStringLiteral("Extend to"));
+      QVERIFY(!w->runPanel()->extendSpin()->isHidden());
+      QVERIFY(extend->isEnabled());
+    }
+    QCOMPARE(viewer.runPanel()->extendSpin()->value(), 40);  // 10 more by default
+    viewer.runPanel()->extendSpin()->setValue(32);
+    QSignalSpy more(&viewer.controller(), &recolab::widgets::RunController::runContinued);
+    viewer.controller().setThreads(1);
+    QTest::mouseClick(viewer.runPanel()->continueButton(), Qt::LeftButton);
+    QTRY_VERIFY_WITH_TIMEOUT(more.count() == 1, kRunTimeoutMs);
+    QCOMPARE(viewer.generationTable()->rowCount(), 31);  // not blanked
+    QCOMPARE(viewer.genealogyView()->statsText(), reopened.genealogy);
+    QTRY_VERIFY_WITH_TIMEOUT(!viewer.controller().active(), kRunTimeoutMs);
+    QCOMPARE(viewer.generationTable()->rowCount(), 33);
+    QCOMPARE(viewer.fitnessPlot()->generationCount(), 33);
+    QCOMPARE(recolab::widgets::readRunHistory(db).state.generation, 32);
+  }
+
+  void openingACliRunShowsItsOwnStatus() {
+    // The run bar describes the database just opened (made by recolab-cli), not the run shown before it.
+    const QString cli =
+        QDir(QCoreApplication::applicationDirPath()).filePath(QStringLiteral("../app/recolab-cli"));
+    QVERIFY2(QFileInfo::exists(cli), "build the 'recolab-cli' target before running this test");
+    QTemporaryDir dir;
+    MainWindow window;
+    window.show();
+    window.parameterEditor()->setExperiment(tinyExperiment(2));
+    window.controller().setThreads(1);
+    window.runPanel()->setDatabaseFile(dir.filePath(QStringLiteral("gui.db")));
+    QVERIFY(window.runPanel()->startRun());
+    QTRY_VERIFY_WITH_TIMEOUT(!window.controller().active(), kRunTimeoutMs);
+    QVERIFY2(window.runPanel()->statusText().contains(QStringLiteral("generation 2")),
+             qPrintable(window.runPanel()->statusText()));
+
+    const QString experiment = dir.filePath(QStringLiteral("cli.json"));
+    recolab::evolution::saveExperiment(experiment.toStdString(), tinyExperiment(1));
+    const QString db = dir.filePath(QStringLiteral("cli.db"));
+    QProcess process;
+    process.start(cli, {QStringLiteral("evolve"), experiment, QStringLiteral("-o"), db,
+                        QStringLiteral("--threads"), QStringLiteral("1")});
+    QVERIFY(process.waitForFinished(kRunTimeoutMs));
+    QVERIFY2(process.exitCode() == 0, process.readAllStandardError().constData());
+    QVERIFY(window.openFile(db));
+    QTRY_VERIFY_WITH_TIMEOUT(!window.loading(), 10000);
+    const QString status = window.runPanel()->statusText();
+    QVERIFY2(status.contains(QStringLiteral("finished after generation 1")), qPrintable(status));
+    QVERIFY2(!status.contains(QStringLiteral("generation 2")), qPrintable(status));
+    QVERIFY(window.runPanel()->etaText().isEmpty());
+
+    // A CLI run killed before it could mark itself stopped (its status still "running") says so.
+    recolab::evolution::RunStore::open(db.toStdString()).setMeta("status", "running");
+    MainWindow other;
+    QVERIFY(other.openFile(db));
+    QTRY_VERIFY_WITH_TIMEOUT(!other.loading(), 10000);
+    QVERIFY2(other.runPanel()->statusText().contains(QStringLiteral("interrupted")),
+             qPrintable(other.runPanel()->statusText()));
   }
 
   void grabbedViewsHaveContent() {

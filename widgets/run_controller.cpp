@@ -114,6 +114,7 @@ void RunController::launch(const QString& dbFile, std::optional<evolution::Exper
   control_ = std::make_unique<evolution::RunControl>();
   file_ = dbFile;
   doneBefore_ = 0;
+  pausedMs_ = 0;
   clock_.start();
   setState(State::Running);
   if (fresh) emit runStarted(dbFile, *fresh);
@@ -175,19 +176,28 @@ void RunController::launch(const QString& dbFile, std::optional<evolution::Exper
 void RunController::pause() {
   if (state_ != State::Running) return;
   control_->pause = true;
+  pauseClock_.start();
   setState(State::Paused);
 }
 
 void RunController::resumeRun() {
   if (state_ != State::Paused) return;
   control_->pause = false;
+  pausedMs_ += pauseClock_.elapsed();
   setState(State::Running);
+}
+
+double RunController::workingSeconds() const {
+  if (!clock_.isValid()) return 0.0;
+  const qint64 paused = pausedMs_ + (state_ == State::Paused ? pauseClock_.elapsed() : 0);
+  return static_cast<double>(std::max<qint64>(0, clock_.elapsed() - paused)) / 1000.0;
 }
 
 void RunController::stop() {
   if (state_ != State::Running && state_ != State::Paused) return;
   control_->stop = true;
   control_->pause = false;  // a paused executor must wake up to see the stop
+  if (state_ == State::Paused) pausedMs_ += pauseClock_.elapsed();
   setState(State::Stopping);
 }
 
@@ -234,13 +244,14 @@ void RunController::setState(State s) {
 }
 
 void RunController::onProgress(int generation, int done, int total) {
-  // ETA: the mean wall-clock cost per evaluation so far this session, times the evaluations left.
+  // An evaluation that finishes after a pause was work: the paused time starts after it.
+  if (state_ == State::Paused) pauseClock_.restart();
+  // ETA: the mean working time per evaluation so far this session, times the evaluations left.
   const long long doneNow = doneBefore_ + done;
   const long long left =
       (total - done) + static_cast<long long>(std::max(0, untilGeneration_ - generation)) * lambda_;
-  const double eta = doneNow > 0 ? static_cast<double>(clock_.elapsed()) / 1000.0 /
-                                       static_cast<double>(doneNow) * static_cast<double>(left)
-                                 : -1.0;
+  const double eta =
+      doneNow > 0 ? workingSeconds() / static_cast<double>(doneNow) * static_cast<double>(left) : -1.0;
   emit progress(generation, done, total, eta);
 }
 

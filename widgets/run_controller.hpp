@@ -111,8 +111,11 @@ class RunController : public QObject {
   std::thread worker_;
   std::unique_ptr<evolution::RunControl> control_;  // shared with the worker; replaced per run
 
-  // ETA bookkeeping (GUI thread): evaluations done this session and what remains.
+  // ETA bookkeeping (GUI thread): evaluations done this session and what remains. Paused time is not
+  // working time: it runs from the pause, or from the last evaluation that finished after it, to the resume.
   QElapsedTimer clock_;
+  QElapsedTimer pauseClock_;
+  qint64 pausedMs_ = 0;
   int untilGeneration_ = 0;
   int lambda_ = 0;
   long long doneBefore_ = 0;  // evaluations in generations completed this session

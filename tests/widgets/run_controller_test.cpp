@@ -2,7 +2,7 @@
 // RunController on a tiny experiment (μ = λ = 2, 3 generations, 1 s evaluations): start, pause (no new
 // evaluations while paused), resume, stop; the GUI thread's event loop is never blocked for more than
 // 100 ms meanwhile; the database after stop is readable and consistent, and continuing it gives the same
-// statistics as an uninterrupted run with the same seed.
+// statistics as an uninterrupted run with the same seed; the ETA counts working time only, never paused time.
 
 #include "run_controller.hpp"
 
@@ -161,6 +161,34 @@ class RunControllerTest : public QObject {
     QCOMPARE(a.population.size(), b.population.size());
     for (std::size_t i = 0; i < a.population.size(); ++i)
       QVERIFY(a.population[i].robot == b.population[i].robot);
+  }
+
+  void etaDoesNotCountPausedTime() {
+    QTemporaryDir dir;
+    recolab::evolution::Experiment e = tinyExperiment();
+    e.ea.generations = 1000;  // far more than it runs
+    RunController controller;
+    controller.setThreads(1);
+    QSignalSpy progress(&controller, &RunController::progress);
+    QVERIFY(controller.start(e, dir.filePath(QStringLiteral("eta.db")), false));
+    QTRY_VERIFY_WITH_TIMEOUT(progress.count() >= 2, kRunTimeoutMs);
+    controller.pause();
+    // The evaluations in progress finish; then nothing is working.
+    QTest::qWait(1500);
+    for (qsizetype n = -1; n != progress.count();) {
+      n = progress.count();
+      QTest::qWait(700);
+    }
+    const double before = controller.workingSeconds();
+    QTest::qWait(2000);
+    const double whilePaused = controller.workingSeconds();
+    QVERIFY2(whilePaused - before < 0.1,
+             qPrintable(QStringLiteral("paused 2 s counted as %1 s of work").arg(whilePaused - before)));
+    controller.resumeRun();
+    QTest::qWait(500);
+    QVERIFY(controller.workingSeconds() > whilePaused + 0.3);  // working again
+    controller.stop();
+    QVERIFY(controller.waitForFinished(kRunTimeoutMs));
   }
 
   void loadReportsHistoryAndBadFiles() {

@@ -24,6 +24,7 @@
 #include "population_table.hpp"
 #include "replay_panel.hpp"
 #include "robot_inspector.hpp"
+#include "robot_selection.hpp"
 #include "run_panel.hpp"
 #include "signals_plot.hpp"
 #include "start_screen.hpp"
@@ -54,6 +55,7 @@ JsonKind jsonKind(const QString& file, QString* format) {
 MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   setWindowTitle(QStringLiteral("ReCoLab"));
   controller_ = new RunController(this);
+  selection_ = new RobotSelection(this);
   start_ = new StartScreen;
   arena_ = new ArenaEditor;
   parameters_ = new ParameterEditor;
@@ -110,6 +112,12 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
             StartScreen::addRecentFile(file);
             statusBar()->showMessage(tr("Running %1").arg(file));
           });
+  connect(controller_, &RunController::runContinued, this, [this](const RunHistoryPtr& h) {
+    // A continued run: its whole history stays in the views, the new generations are appended to it.
+    fillFromHistory(*h, /*keepSelection=*/true);
+    StartScreen::addRecentFile(h->file);
+    statusBar()->showMessage(tr("Continuing %1 after generation %2").arg(h->file).arg(h->state.generation));
+  });
   connect(controller_, &RunController::generationFinished, this, &MainWindow::addGeneration);
   connect(controller_, &RunController::finished, this, [this](int last, const QString& error) {
     statusBar()->showMessage(error.isEmpty() ? tr("Run ended after generation %1").arg(last) : error);
@@ -121,9 +129,10 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     reportError(tr("Cannot open run"), tr("%1:\n%2").arg(file, error));
   });
 
-  // Selection: any view can pick the robot the others show.
-  connect(population_, &PopulationTable::robotSelected, this, &MainWindow::selectRobot);
-  connect(genealogy_, &GenealogyView::robotSelected, this, &MainWindow::selectRobot);
+  // Selection: one state; any view can pick the robot the others show.
+  population_->setSelection(selection_);
+  genealogy_->setSelection(selection_);
+  connect(selection_, &RobotSelection::changed, this, &MainWindow::showSelected);
   connect(tabs_, &QTabWidget::currentChanged, this, [this] { replaySelected(); });
   connect(replay_, &ReplayPanel::replayReady, this, [this] { signals_->setRecording(replay_->recording()); });
 }
@@ -236,7 +245,9 @@ void MainWindow::setExperiment(const evolution::Experiment& experiment, const QS
 void MainWindow::resetRunViews() {
   stats_.clear();
   robots_.clear();
-  selected_ = replayed_ = 0;
+  selection_->clear();
+  inspected_ = replayed_ = 0;
+  inspector_->clear();
   population_->clear();
   generations_->clear();
   fitness_->clear();
@@ -260,25 +271,39 @@ void MainWindow::addGeneration(const GenerationSnapshotPtr& snapshot) {
   genealogy_->setStats(stats_, ids);
 }
 
-void MainWindow::showHistory(const RunHistoryPtr& h) {
-  setExperiment(h->experiment, QFileInfo(h->file).absolutePath());
+void MainWindow::fillFromHistory(const RunHistory& h, bool keepSelection) {
+  const quint64 kept = keepSelection ? selection_->robot() : 0;
+  const quint64 replayed = replayed_;
+  setExperiment(h.experiment, QFileInfo(h.file).absolutePath());
   resetRunViews();
-  stats_ = h->stats;
-  for (const auto& r : h->robots) robots_[r.robot.provenance.id] = r;
-  fitness_->setHistory(stats_, h->bestScores);
+  stats_ = h.stats;
+  for (const auto& r : h.robots) robots_[r.robot.provenance.id] = r;
+  fitness_->setHistory(stats_, h.bestScores);
   generations_->setHistory(stats_);
-  population_->setPopulation(h->state.generation, h->population);
-  genealogy_->setRobots(h->robots);
+  population_->setPopulation(h.state.generation, h.population);
+  genealogy_->setRobots(h.robots);
   std::vector<std::uint64_t> ids;
-  for (const auto& r : h->population) ids.push_back(r.robot.provenance.id);
+  for (const auto& r : h.population) ids.push_back(r.robot.provenance.id);
   genealogy_->setStats(stats_, ids);
+  if (kept != 0 && findRobot(kept)) {
+    replayed_ = replayed == kept ? kept : 0;  // the same robot in the same run: no new replay
+    selectRobot(kept);
+  } else if (!h.population.empty()) {
+    selectRobot(h.population.front().robot.provenance.id);
+  }
+}
+
+void MainWindow::showHistory(const RunHistoryPtr& h) {
+  fillFromHistory(*h, /*keepSelection=*/false);
   const bool complete = h->state.generation >= h->experiment.ea.generations;
-  runPanel_->setResumableFile(complete ? QString() : h->file);
+  runPanel_->setStoredRun(h->file, h->state.generation, h->experiment.ea.generations,
+                          h->status.isEmpty() ? QStringLiteral("unknown") : h->status);
   statusBar()->showMessage(tr("%1: generations 0–%2, status %3%4")
                                .arg(h->file)
                                .arg(h->state.generation)
                                .arg(h->status.isEmpty() ? tr("unknown") : h->status)
-                               .arg(complete ? QString() : tr(" — \"Continue stored run\" resumes it")));
+                               .arg(complete ? tr(" — \"Extend to\" continues it to more generations")
+                                             : tr(" — \"Continue stored run\" resumes it")));
   if (!h->physicsNotice.isEmpty()) {
     // Another simulator computed this run: say so where the user looks before resuming or replaying.
     statusBar()->showMessage(tr("Warning: %1").arg(h->physicsNotice));
@@ -287,7 +312,6 @@ void MainWindow::showHistory(const RunHistoryPtr& h) {
     // An earlier revision that this build still computes exactly: say which physics it runs on.
     statusBar()->setToolTip(h->physicsNote);
   }
-  if (!h->population.empty()) selectRobot(h->population.front().robot.provenance.id);
   loading_ = false;
 }
 
@@ -297,12 +321,24 @@ const evolution::StoredRobot* MainWindow::findRobot(quint64 id) const {
 }
 
 void MainWindow::selectRobot(quint64 id) {
+  if (findRobot(id)) selection_->select(id);  // the views follow selection_
+}
+
+quint64 MainWindow::selectedRobot() const {
+  return selection_->robot();
+}
+
+void MainWindow::showSelected() {
+  // The population table and genealogy follow the selection themselves; the inspector and replay from here.
+  const quint64 id = selection_->robot();
   const evolution::StoredRobot* r = findRobot(id);
-  if (!r) return;
-  selected_ = id;
-  population_->selectRobot(id);
-  genealogy_->selectRobot(id);
-  inspector_->setRobot(r->robot, experiment_.body.constraints);
+  if (!r) {
+    inspector_->clear();
+    inspected_ = 0;
+    return;
+  }
+  if (inspected_ != id) inspector_->setRobot(r->robot, experiment_.body.constraints);
+  inspected_ = id;
   replaySelected();
 }
 
@@ -310,15 +346,16 @@ void MainWindow::replaySelected() {
   // Replays cost a simulation: only when a view that shows them is open, and once per robot.
   const QWidget* current = tabs_->currentWidget();
   const bool shown = current == replay_ || current == signals_->parentWidget();
-  const evolution::StoredRobot* r = findRobot(selected_);
-  if (!shown || !r || replayed_ == selected_) return;
-  replayed_ = selected_;
+  const quint64 selected = selection_->robot();
+  const evolution::StoredRobot* r = findRobot(selected);
+  if (!shown || !r || replayed_ == selected) return;
+  replayed_ = selected;
   replay_->setArena(experiment_.arena);
   replay_->replay(experiment_, r->robot, experiment_.seed);
 }
 
 void MainWindow::exportSelected() {
-  const evolution::StoredRobot* r = findRobot(selected_);
+  const evolution::StoredRobot* r = findRobot(selection_->robot());
   if (!r) {
     QMessageBox::information(this, tr("Export"), tr("Select a robot in the population table first."));
     return;

@@ -29,6 +29,10 @@ std::filesystem::path toPath(const QString& file) {
 
 RunHistory readRunHistory(const QString& dbFile) {
   const evolution::RunStore store = evolution::RunStore::open(toPath(dbFile), /*readOnly=*/true);
+  return readRunHistory(store, dbFile);
+}
+
+RunHistory readRunHistory(const evolution::RunStore& store, const QString& dbFile) {
   RunHistory h;
   h.file = dbFile;
   h.experiment = store.experiment();
@@ -110,6 +114,7 @@ void RunController::launch(const QString& dbFile, std::optional<evolution::Exper
   control_ = std::make_unique<evolution::RunControl>();
   file_ = dbFile;
   doneBefore_ = 0;
+  pausedMs_ = 0;
   clock_.start();
   setState(State::Running);
   if (fresh) emit runStarted(dbFile, *fresh);
@@ -126,8 +131,10 @@ void RunController::launch(const QString& dbFile, std::optional<evolution::Exper
       evolution::RunStore store =
           fresh ? evolution::RunStore::create(path, *fresh, overwrite) : evolution::RunStore::open(path);
       if (!fresh) {
-        const evolution::Experiment e = store.experiment();
-        post([this, file = QString::fromStdString(path.string()), e] { emit runStarted(file, e); });
+        // The views show the whole run, as opening it does, before the continued generations arrive.
+        RunHistoryPtr history =
+            std::make_shared<const RunHistory>(readRunHistory(store, QString::fromStdString(path.string())));
+        post([this, history] { emit runContinued(history); });
       }
       store.setMeta("status", kStatusRunning);
       std::unique_ptr<evolution::Executor> executor = evolution::makeThreadExecutor(threads);
@@ -169,19 +176,28 @@ void RunController::launch(const QString& dbFile, std::optional<evolution::Exper
 void RunController::pause() {
   if (state_ != State::Running) return;
   control_->pause = true;
+  pauseClock_.start();
   setState(State::Paused);
 }
 
 void RunController::resumeRun() {
   if (state_ != State::Paused) return;
   control_->pause = false;
+  pausedMs_ += pauseClock_.elapsed();
   setState(State::Running);
+}
+
+double RunController::workingSeconds() const {
+  if (!clock_.isValid()) return 0.0;
+  const qint64 paused = pausedMs_ + (state_ == State::Paused ? pauseClock_.elapsed() : 0);
+  return static_cast<double>(std::max<qint64>(0, clock_.elapsed() - paused)) / 1000.0;
 }
 
 void RunController::stop() {
   if (state_ != State::Running && state_ != State::Paused) return;
   control_->stop = true;
   control_->pause = false;  // a paused executor must wake up to see the stop
+  if (state_ == State::Paused) pausedMs_ += pauseClock_.elapsed();
   setState(State::Stopping);
 }
 
@@ -228,13 +244,14 @@ void RunController::setState(State s) {
 }
 
 void RunController::onProgress(int generation, int done, int total) {
-  // ETA: the mean wall-clock cost per evaluation so far this session, times the evaluations left.
+  // An evaluation that finishes after a pause was work: the paused time starts after it.
+  if (state_ == State::Paused) pauseClock_.restart();
+  // ETA: the mean working time per evaluation so far this session, times the evaluations left.
   const long long doneNow = doneBefore_ + done;
   const long long left =
       (total - done) + static_cast<long long>(std::max(0, untilGeneration_ - generation)) * lambda_;
-  const double eta = doneNow > 0 ? static_cast<double>(clock_.elapsed()) / 1000.0 /
-                                       static_cast<double>(doneNow) * static_cast<double>(left)
-                                 : -1.0;
+  const double eta =
+      doneNow > 0 ? workingSeconds() / static_cast<double>(doneNow) * static_cast<double>(left) : -1.0;
   emit progress(generation, done, total, eta);
 }
 

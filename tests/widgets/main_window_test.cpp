@@ -294,8 +294,11 @@ class MainWindowTest : public QObject {
     viewer.controller().setThreads(1);
     QTest::mouseClick(viewer.runPanel()->continueButton(), Qt::LeftButton);
     QTRY_VERIFY_WITH_TIMEOUT(more.count() == 1, kRunTimeoutMs);
-    QCOMPARE(viewer.generationTable()->rowCount(), 31);  // not blanked
-    QCOMPARE(viewer.genealogyView()->statsText(), reopened.genealogy);
+    // Not blanked: the history is still shown from generation 0 (a new generation may already have landed).
+    QVERIFY2(viewer.generationTable()->rowCount() >= 31,
+             qPrintable(QString::number(viewer.generationTable()->rowCount())));
+    QCOMPARE(viewer.generationTable()->table()->item(0, 0)->text(), QStringLiteral("0"));
+    QVERIFY(!viewer.genealogyView()->statsText().isEmpty());
     QTRY_VERIFY_WITH_TIMEOUT(!viewer.controller().active(), kRunTimeoutMs);
     QCOMPARE(viewer.generationTable()->rowCount(), 33);
     QCOMPARE(viewer.fitnessPlot()->generationCount(), 33);

@@ -850,10 +850,10 @@ struct RobotEngine::Impl {
 
   // Adds a point found this step (normal on B, point on B, signed distance), matched to a point the pair
   // already has by its position on the robot box, as a Bullet manifold does: a match keeps its impulse.
-  bool freshPairs = false;  // boxContacts() is collecting RoboGen's fresh box-box points
-  void addPoint(Manifold& m, const btTransform& ta, const btTransform& tb, const btVector3& normalOnB,
-                const btVector3& pointOnB, btScalar distance) {
-    if (distance > (freshPairs ? btScalar(0) : m.threshold)) return;
+  // `fresh`: RoboGen's points found anew (penetrating ones only, appended; boxContacts()).
+  static void addPoint(Manifold& m, const btTransform& ta, const btTransform& tb, const btVector3& normalOnB,
+                       const btVector3& pointOnB, btScalar distance, bool fresh) {
+    if (distance > (fresh ? btScalar(0) : m.threshold)) return;
     const btVector3 pointOnA = pointOnB + normalOnB * distance;
     Point p;
     p.localA = ta.invXform(pointOnA);
@@ -862,7 +862,7 @@ struct RobotEngine::Impl {
     p.worldA = pointOnA;
     p.worldB = pointOnB;
     p.distance = distance;
-    if (freshPairs && m.count < kMaxPoints)
+    if (fresh && m.count < kMaxPoints)
       m.points[m.count++] = p;
     else
       insert(m, p);
@@ -1058,14 +1058,14 @@ struct RobotEngine::Impl {
   }
 
   struct Collector final : btDiscreteCollisionDetectorInterface::Result {
-    Impl* engine = nullptr;
     Manifold* manifold = nullptr;
+    bool fresh = false;
     const btTransform* ta = nullptr;
     const btTransform* tb = nullptr;
     void setShapeIdentifiersA(int, int) override {}
     void setShapeIdentifiersB(int, int) override {}
     void addContactPoint(const btVector3& normalOnB, const btVector3& pointOnB, btScalar depth) override {
-      engine->addPoint(*manifold, *ta, *tb, normalOnB, pointOnB, depth);
+      addPoint(*manifold, *ta, *tb, normalOnB, pointOnB, depth, fresh);
     }
   };
 
@@ -1078,7 +1078,6 @@ struct RobotEngine::Impl {
     input.m_transformA = worldA;
     input.m_transformB = worldB;
     Collector out;
-    out.engine = this;
     out.manifold = &m;
     out.ta = &ta;
     out.tb = &tb;
@@ -1089,9 +1088,8 @@ struct RobotEngine::Impl {
       const int oldCount = m.count;
       for (int i = 0; i < oldCount; ++i) old[i] = m.points[i];
       m.clear();
-      freshPairs = true;
+      out.fresh = true;
       detector.getClosestPoints(input, out, nullptr);
-      freshPairs = false;
       for (int i = 0; i < m.count; ++i) {
         Point& p = m.points[i];
         btScalar best = m.threshold * m.threshold;
@@ -1510,7 +1508,6 @@ struct RobotEngine::Impl {
     for (std::size_t h = 0; h < joints.size(); ++h) {
       const int first = static_cast<int>(jointRows.size());
       hingeRows(joints[h]);
-      addGroup(jointGroups, jointRows, first, static_cast<int>(jointRows.size()) - first);
       hingeFirst[h] = first;
       if (joints[h].motor) {
         motorRows.push_back(first + kPivotRows);
@@ -1524,6 +1521,14 @@ struct RobotEngine::Impl {
             hingeFirst[static_cast<std::size_t>(direct.order[static_cast<std::size_t>(p)])];
       directStep = factoriseJoints();
       if (directStep) prepareMotors();
+    }
+    // The swept hinges' row groups (also the fallback of a direct step whose factorisation failed).
+    if (!directStep) {
+      for (std::size_t h = 0; h < joints.size(); ++h) {
+        const int first = hingeFirst[h];
+        const int end = h + 1 < joints.size() ? hingeFirst[h + 1] : static_cast<int>(jointRows.size());
+        addGroup(jointGroups, jointRows, first, end - first);
+      }
     }
     for (Manifold* m : active) {
       for (int i = 0; i < m->count; ++i) contactRows_(*m, m->points[i]);

@@ -18,20 +18,24 @@
 #                                             #   robots written by `recolab-cli random --format robogen`),
 #                                             #   evolved-* (tools/robogen/evolved/: best robots of short
 #                                             #   robogen-evolver runs, configs evolConf-s*.txt there)
+#   bash tools/robogen-record.sh --parts      # the part-type set: tests/data/robogen-parts/ from scratch, robots
+#                                             #   from tools/robogen/make_part_robots.py (wheels, whegs,
+#                                             #   rotators, the IMU-less core) and parts-cart.json
+#                                             #   (RoboGen's example cart)
 #   bash tools/robogen-record.sh A.json ...   # record (add or replace) just these robots; name = file name
 #
 # Per robot, tests/data/robogen/<name>/ holds robot.json, geom.txt, trace.csv (25 Hz), final.txt, fitness.txt;
 # tests/data/robogen/index.csv lists name,parts,motors,sensors,fitness,displacement,moves (core xy displacement
 # between the first and last trace rows, moves = displacement >= 0.05 m); skipped.txt lists robots RoboGen
 # refused, that stopped early, blew up or self-intersect (see tools/robogen/record.py).
-# Env: ROBOGEN_DIR, RG_CONF (default /work/shared/robogen/conf8.txt), RG_SEED (1), RG_COUNT (60).
+# Env: RG_OUT (output directory, default tests/data/robogen), ROBOGEN_DIR, RG_CONF (default /work/shared/robogen/conf8.txt), RG_SEED (1), RG_COUNT (60).
 set -eu
 here=$(cd "$(dirname "$0")" && pwd)
 repo=$(cd "$here/.." && pwd)
 D=${ROBOGEN_DIR:-$HOME/.cache/robogen}
 viewer=$D/build/robogen-file-viewer
 conf=${RG_CONF:-/work/shared/robogen/conf8.txt}
-out=$repo/tests/data/robogen
+out=${RG_OUT:-$repo/tests/data/robogen}
 [ -x "$viewer" ] || { echo "no $viewer: build RoboGen with /work/shared/robogen/build-robogen.sh first"; exit 1; }
 [ -f "$conf" ] || { echo "no configuration $conf"; exit 1; }
 # RoboGen's self-intersection check (BodyVerifier) for .json robots, built against the RoboGen build
@@ -45,6 +49,17 @@ if [ ! -x "$verifier" ] || [ "$here/robogen/verify_body.cpp" -nt "$verifier" ]; 
     -ljansson 2> "$D/build/verify-body.log" || { echo "cannot build it (see $D/build/verify-body.log)"; exit 1; }
 fi
 rec() { python3 "$here/robogen/record.py" --viewer "$viewer" --verifier "$verifier" --conf "$conf" --out "$out" "$@"; }
+if [ "${1:-}" = "--parts" ]; then
+  out=${RG_OUT:-$repo/tests/data/robogen-parts}
+  tmp=$(mktemp -d)
+  trap 'rm -rf "$tmp"' EXIT
+  python3 "$here/robogen/make_part_robots.py" --out "$tmp"
+  # RoboGen's example cart (tests/data/robogen-text/cart.txt) as RoboGen JSON (recolab-cli convert --to
+  # robogen, without the "recolab" block RoboGen's reader would refuse)
+  cp "$here/robogen/parts-cart.json" "$tmp/parts-cart.json"
+  rec --reset "$tmp"/*.json
+  exit
+fi
 if [ $# -gt 0 ]; then
   rec "$@"
   exit

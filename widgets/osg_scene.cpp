@@ -77,7 +77,7 @@ RobotNode makeRobot(const robot::Robot& robot, const osg::Vec4& colour, const ar
   const Eigen::Isometry3d place = Eigen::Translation3d(start.x, start.y, -assembly.minZ()) *
                                   Eigen::AngleAxisd(start.yaw, Eigen::Vector3d::UnitZ());
   for (const auto& part : assembly.parts) {
-    const osg::Vec4 partColour = part.node && part.node->type == body::PartType::Core ? kCoreColour : colour;
+    const osg::Vec4 partColour = part.node && body::isCore(part.node->type) ? kCoreColour : colour;
     for (const auto& link : part.geometry.links) {
       auto geode = makeRef<osg::Geode>();
       for (const auto& box : link.boxes) {

@@ -27,7 +27,7 @@ QString imuName(int ioId) {
 
 QString channelName(const body::IoChannel& c, bool input) {
   const QString part = QString::fromStdString(c.partId);
-  if (input && c.partType == body::PartType::Core) return part + QLatin1Char(' ') + imuName(c.ioId);
+  if (input && body::isCore(c.partType)) return part + QLatin1Char(' ') + imuName(c.ioId);
   if (input)
     return part + (c.partType == body::PartType::IrSensor ? QStringLiteral(" ir") : QStringLiteral(" light"));
   return part + QStringLiteral(" motor");

@@ -42,7 +42,7 @@ void writeGeometry(const std::string& file, const robot::Robot& robot, const sim
     std::snprintf(buf, sizeof buf, "P %s %.6f %.6f %.6f %.6f %.6f %.6f %.6f\n", p.node->id.c_str(),
                   roots[i].x(), roots[i].y(), roots[i].z(), l.qx, l.qy, l.qz, l.qw);
     out << buf;
-    if (p.node->type == body::PartType::ActiveHinge) {
+    if (body::isMotor(p.node->type)) {
       const Eigen::Quaterniond q(l.qw, l.qx, l.qy, l.qz);
       const Eigen::Vector3d anchor = Eigen::Vector3d(l.px, l.py, l.pz) + q * p.geometry.jointPivot;
       const Eigen::Vector3d axis = q * p.geometry.jointAxis;

@@ -74,7 +74,8 @@ def compare(cli, engine, data, name, tmp, iterations=None):
     rms = {}
     for m, part in rg_motor.items():
         cg, cl = hg.index('a%d' % m), rl_col[part]
-        se = sum((g[j + 1][cg] - l[j][cl]) ** 2 for j in range(n))
+        # Differences wrapped to [-pi, pi): a wheel's angle wraps round (RoboGen's too).
+        se = sum(math.remainder(g[j + 1][cg] - l[j][cl], 2 * math.pi) ** 2 for j in range(n))
         rms[part] = math.degrees(math.sqrt(se / n)) if n else 0.0
     disp_rg = math.hypot(g[-1][1] - g[0][1], g[-1][2] - g[0][2])
     disp_rl = math.hypot(l[-1][1] - res['start']['x'], l[-1][2] - res['start']['y'])

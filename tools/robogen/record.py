@@ -116,7 +116,7 @@ def store(info, robot, dest):
 def summary(dest):
     robot = json.load(open(os.path.join(dest, "robot.json")))
     parts = robot["body"]["part"]
-    motors = sum(p["type"] == "ActiveHinge" for p in parts)
+    motors = sum(p["type"] in ("ActiveHinge", "ActiveWheel", "ActiveWheg", "Rotator") for p in parts)
     sensors = sum(p["type"] in ("LightSensor", "IrSensor") for p in parts)
     with open(os.path.join(dest, "trace.csv")) as f:
         lines = f.read().split("\n")

@@ -17,7 +17,7 @@ void countNode(const BodyNode& n, BodyStats& s) {
   ++s.parts;
   if (isMotor(n.type)) ++s.motors;
   if (isSensor(n.type)) ++s.sensors;
-  if (n.type == PartType::Core) ++s.cores;
+  if (isCore(n.type)) ++s.cores;
   for (const auto& c : n.children) countNode(c, s);
 }
 
@@ -42,8 +42,8 @@ std::optional<std::string> checkNode(const BodyNode& n, bool isRoot, std::set<st
   if (!ids.insert(n.id).second) return "duplicate part id '" + n.id + "'";
   const int type = static_cast<int>(n.type);
   if (type < 0 || type >= kPartTypeCount) return "part '" + n.id + "' has an invalid type";
-  if (isRoot && n.type != PartType::Core) return "the root part '" + n.id + "' is not a core";
-  if (!isRoot && n.type == PartType::Core) return "second core '" + n.id + "': a body has exactly one core";
+  if (isRoot && !isCore(n.type)) return "the root part '" + n.id + "' is not a core";
+  if (!isRoot && isCore(n.type)) return "second core '" + n.id + "': a body has exactly one core";
   if (n.orientation < 0 || n.orientation > 3)
     return "part '" + n.id + "': orientation must be 0..3, got " + std::to_string(n.orientation);
   const PartSpec& spec = partSpec(n.type);
@@ -95,8 +95,8 @@ BodyNode nodeFromJson(const JsonCursor& c, bool isRoot, std::set<std::string>& i
   auto type = partTypeFromName(typeName);
   if (!type) tc.fail("unknown part type '" + typeName + "'");
   n.type = *type;
-  if (isRoot && n.type != PartType::Core) tc.fail("the root part must be a core, got '" + typeName + "'");
-  if (!isRoot && n.type == PartType::Core) tc.fail("second core: a body has exactly one core");
+  if (isRoot && !isCore(n.type)) tc.fail("the root part must be a core, got '" + typeName + "'");
+  if (!isRoot && isCore(n.type)) tc.fail("second core: a body has exactly one core");
   n.orientation = static_cast<int>(c.getIntIn("orientation", 0, 0, 3));
   n.parentSlot = isRoot ? 0 : c.getIntField("slot", 0);
   const PartSpec& spec = partSpec(n.type);
@@ -146,6 +146,13 @@ BodyStats stats(const Body& body) {
 std::optional<std::string> checkBody(const Body& body, const BodyConstraints& constraints) {
   std::set<std::string> ids;
   if (auto r = checkNode(body.root, true, ids)) return r;
+  if (body.model == BodyModel::Recolab3) {
+    for (const BodyNode* n : preorder(body)) {
+      if (static_cast<int>(n->type) > static_cast<int>(PartType::IrSensor))
+        return "part '" + n->id + "' is a " + std::string(partSpec(n->type).name) +
+               ", which the recolab-r3 body model (physics revisions 1-3) does not have";
+    }
+  }
   const BodyStats s = stats(body);
   if (s.sensors > constraints.maxSensors)
     return "too many sensors: " + std::to_string(s.sensors) + " > " + std::to_string(constraints.maxSensors);
@@ -167,12 +174,10 @@ std::vector<const BodyNode*> preorder(const Body& body) {
 
 IoLayout ioLayout(const Body& body) {
   IoLayout io;
-  for (int i = 0; i < kImuInputs; ++i) io.inputs.push_back({body.root.id, i, PartType::Core});
+  // The core's IMU first (a CoreComponentNoIMU has none), then every sensor in pre-order.
   for (const BodyNode* n : preorder(body)) {
     const PartSpec& spec = partSpec(n->type);
-    if (n->type != PartType::Core) {
-      for (int i = 0; i < spec.inputs; ++i) io.inputs.push_back({n->id, i, n->type});
-    }
+    for (int i = 0; i < spec.inputs; ++i) io.inputs.push_back({n->id, i, n->type});
     for (int i = 0; i < spec.outputs; ++i) io.outputs.push_back({n->id, i, n->type});
   }
   return io;

@@ -21,7 +21,16 @@
 //   then a plate; positive tilt points the bar down. One link.
 // - Light sensor: plate, platform 2 x 16 x 16 at 2.5, cylinder r 4 x 6 along x (boxed) at 6.5;
 //   IR sensor: plate, platform 5.5 x 23.3 x 23 at 4.25. Both read at x = 6.75, looking along +x.
-// Cylinders are boxes of the same extent and mass (ReCoLab simulates boxes only).
+// - Rotator: plate at 0.75, servo 36.8 x 14 x 14 at 19.9, turning plate 9 x 34 x 34 at 33.8 (link 1); axis
+//   +x through the turning plate's centre; child slot at 38.3.
+// - Passive wheel (radius r): plate at 0.75, axle r 5 x 9.25 at 6.125, wheel r x 3 at 6.125 (link 1, turning
+//   about +x through its centre). No child slot (RoboGen's reader would put a child on the parent-side
+//   plate).
+// - Active wheel (radius r): plate, servo as the rotator's, wheel r x 3 at 30.8 (link 1, axis +x).
+// - Active wheg (radius r): plate, servo, a hub of radius 9 r / 30 mm x 4 at 30.3 and three 4 x 4 x r spokes
+//   at 60, 180 and 300 degrees about +x, centred (9 r / 30 + r / 2) from the axis (link 1, axis +x).
+// The bar's and the light sensor's small cylinders are boxes of the same extent and mass; the wheels, the
+// axle and the wheg's hub are true cylinders (Box::cylinder).
 //
 // Assembly (RoboGen's connect): a child's frame is its parent's slot frame (x = outward face normal,
 // y = reference direction) turned by -k quarter turns about x, i.e. k quarter turns about the axis
@@ -206,10 +215,101 @@ PartGeometry irSensorGeometry() {
   return g;
 }
 
+// The slot plate and (active parts) the servo of a rotational component, as link 0; returns the servo's
+// far end (x) for the active ones, the plate's face otherwise.
+double rotationalBase(Link& link, bool servo) {
+  const double t = kSlotThickness;
+  link.boxes.push_back(box({t / 2, 0, 0}, slotPlateSize(), kRotationalSlotMass));
+  if (!servo) return t;
+  const double x = t + kRotServoLength / 2;
+  link.boxes.push_back(box({x, 0, 0}, {kRotServoLength, kRotServoWidth, kRotServoHeight}, kRotServoMass));
+  return x + kRotServoLength / 2;
+}
+
+PartGeometry rotatorGeometry() {
+  PartGeometry g;
+  Link base;
+  const double end = rotationalBase(base, true);
+  const double plate = end - kRotatorConnectionThickness / 2;
+  g.links.push_back(std::move(base));
+  g.links.push_back(
+      {{box({plate, 0, 0}, {kRotatorConnectionThickness, kRotatorConnectionWidth, kRotatorConnectionWidth},
+            kRotatorConnectionMass)}});
+  g.hasJoint = true;
+  g.jointPivot = {plate, 0, 0};
+  g.jointAxis = Vector3d::UnitX();
+  g.childSlots = {slotFrame({end, 0, 0}, Vector3d::UnitX(), Vector3d::UnitY())};
+  g.childSlotLink = {1};
+  return g;
+}
+
+PartGeometry passiveWheelGeometry(std::span<const double> params) {
+  PartGeometry g;
+  Link base;
+  const double face = rotationalBase(base, false);
+  base.boxes.push_back(
+      detail::makeCylinder({face + kAxleLength / 2, 0, 0}, kAxleRadius, kAxleLength, kAxleMass));
+  const double centre = face + kWheelAxleOffset;
+  g.links.push_back(std::move(base));
+  g.links.push_back(
+      {{detail::makeCylinder({centre, 0, 0}, wheelRadius(params), kWheelThickness, kPassiveWheelMass)}});
+  g.hasJoint = true;
+  g.jointPivot = {centre, 0, 0};
+  g.jointAxis = Vector3d::UnitX();
+  return g;
+}
+
+PartGeometry activeWheelGeometry(std::span<const double> params) {
+  PartGeometry g;
+  Link base;
+  const double end = rotationalBase(base, true);
+  const double centre = end - kWheelAttachmentThickness - kWheelThickness / 2;
+  g.links.push_back(std::move(base));
+  g.links.push_back(
+      {{detail::makeCylinder({centre, 0, 0}, wheelRadius(params), kWheelThickness, kActiveWheelMass)}});
+  g.hasJoint = true;
+  g.jointPivot = {centre, 0, 0};
+  g.jointAxis = Vector3d::UnitX();
+  return g;
+}
+
+PartGeometry activeWhegGeometry(std::span<const double> params) {
+  const double r = wheelRadius(params);
+  const double hub = kWhegBaseRadius * r / kWheelMinRadius;  // RoboGen scales the hub with the radius
+  PartGeometry g;
+  Link base;
+  const double end = rotationalBase(base, true);
+  const double centre = end - kWheelAttachmentThickness - kWhegThickness / 2;
+  g.links.push_back(std::move(base));
+  Link wheg;
+  wheg.boxes.push_back(detail::makeCylinder({centre, 0, 0}, hub, kWhegThickness, kWhegMass / 4));
+  for (const double deg : {60.0, 180.0, 300.0}) {
+    const double a = deg * kDegToRad;
+    const Matrix3d rot = Eigen::AngleAxisd(a, Vector3d::UnitX()).toRotationMatrix();
+    const double d = hub + r / 2;  // spoke centre from the axis, along the spoke (rot * +z)
+    wheg.boxes.push_back(
+        box(Vector3d(centre, 0, 0) + d * rot.col(2), {kWhegThickness, kWhegWidth, r}, kWhegMass / 4, rot));
+  }
+  g.links.push_back(std::move(wheg));
+  g.hasJoint = true;
+  g.jointPivot = {centre, 0, 0};
+  g.jointAxis = Vector3d::UnitX();
+  return g;
+}
+
 PartGeometry robogenPartGeometry(PartType type, std::span<const double> params) {
   switch (type) {
     case PartType::Core:
+    case PartType::CoreNoImu:
       return brickLike(Vector3d::Zero(), kCoreMass, kCoreSlotFaces);
+    case PartType::Rotator:
+      return rotatorGeometry();
+    case PartType::PassiveWheel:
+      return passiveWheelGeometry(params);
+    case PartType::ActiveWheel:
+      return activeWheelGeometry(params);
+    case PartType::ActiveWheg:
+      return activeWhegGeometry(params);
     case PartType::FixedBrick:
       return brickLike(Vector3d(kBrickSlotDepth, 0, 0), kBrickMass, kBrickSlotFaces);
     case PartType::ParametricJoint:
@@ -231,13 +331,13 @@ int mod4(int v) {
 }
 
 bool brickLikeType(PartType t) {
-  return t == PartType::Core || t == PartType::FixedBrick;
+  return isCore(t) || t == PartType::FixedBrick;
 }
 
 // RoboGen's face for child slot `slot` of a core or brick.
 Face robogenFace(PartType type, int slot) {
-  return type == PartType::Core ? kCoreSlotFaces[static_cast<std::size_t>(slot)]
-                                : kBrickSlotFaces[static_cast<std::size_t>(slot)];
+  return isCore(type) ? kCoreSlotFaces[static_cast<std::size_t>(slot)]
+                      : kBrickSlotFaces[static_cast<std::size_t>(slot)];
 }
 
 // The planar rule (RoboGen's connect under ENFORCE_PLANAR): the orientation a child is actually turned
@@ -336,6 +436,15 @@ BarParams barParams(std::span<const double> params) {
 std::array<double, 2> barNormalised(double lengthMetres, double tiltDegrees) {
   return {(lengthMetres - kBarMinLength) / (kBarMaxLength - kBarMinLength),
           (tiltDegrees - kBarMinTiltDeg) / (kBarMaxTiltDeg - kBarMinTiltDeg)};
+}
+
+double wheelRadius(std::span<const double> params) {
+  const double p = params.empty() ? 0.5 : std::clamp(params[0], 0.0, 1.0);
+  return kWheelMinRadius + p * (kWheelMaxRadius - kWheelMinRadius);
+}
+
+double wheelNormalised(double radiusMetres) {
+  return (radiusMetres - kWheelMinRadius) / (kWheelMaxRadius - kWheelMinRadius);
 }
 
 PartGeometry partGeometry(PartType type, std::span<const double> params, BodyModel model) {

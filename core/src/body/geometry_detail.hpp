@@ -18,6 +18,13 @@ inline Box makeBox(const Eigen::Vector3d& center, const Eigen::Vector3d& size, d
   return b;
 }
 
+/// A cylinder of `radius` and `length` along the part frame's +x, centred at `center`.
+inline Box makeCylinder(const Eigen::Vector3d& center, double radius, double length, double mass) {
+  Box b = makeBox(center, {length, 2 * radius, 2 * radius}, mass);
+  b.cylinder = true;
+  return b;
+}
+
 /// Part geometry of the Recolab3 model (geometry_recolab3.cpp).
 PartGeometry recolab3PartGeometry(PartType type, std::span<const double> params);
 /// Recolab3's child frame: the slot frame turned by `orientation` quarter turns about the slot's outward +x.

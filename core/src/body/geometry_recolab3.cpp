@@ -178,6 +178,12 @@ PartGeometry recolab3PartGeometry(PartType type, std::span<const double> params)
                             kLightSensorMass);
     case PartType::IrSensor:
       return sensorGeometry({kIrSensorX, kIrSensorY, kIrSensorZ}, kIrSensorMass);
+    case PartType::CoreNoImu:
+    case PartType::Rotator:
+    case PartType::PassiveWheel:
+    case PartType::ActiveWheel:
+    case PartType::ActiveWheg:
+      break;  // checkBody refuses them in this model
   }
   return coreGeometry();  // unreachable for valid enum values
 }

@@ -77,7 +77,7 @@ std::optional<PartType> randomType(Rng& rng, const PartWeights& w, const BodySta
   double wt[kPartTypeCount];
   for (int i = 0; i < kPartTypeCount; ++i) {
     const auto t = static_cast<PartType>(i);
-    bool ok = t != PartType::Core && w.weights[i] > 0.0;
+    bool ok = !isCore(t) && w.weights[i] > 0.0;
     if (isSensor(t) && s.sensors >= lim.maxSensors) ok = false;
     if (isMotor(t) && s.motors >= lim.maxMotors) ok = false;
     if (needsSlot && partSpec(t).childSlots == 0) ok = false;

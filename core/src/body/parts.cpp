@@ -28,6 +28,15 @@ constexpr std::array<PartSpec, kPartTypeCount> kCatalogue{{
      2 * kHingeSlotMass + 2 * kPassiveLeafMass, true},
     {PartType::LightSensor, "light_sensor", "LightSensor", 0, 0, 1, 0, kLightSensorMass, false},
     {PartType::IrSensor, "ir_sensor", "IrSensor", 0, 0, 1, 0, kIrSensorMass, false},
+    {PartType::CoreNoImu, "core_no_imu", "CoreComponentNoIMU", 4, 0, 0, 0, kCoreMass, false},
+    {PartType::Rotator, "rotator", "Rotator", 1, 0, 0, 1,
+     kRotationalSlotMass + kRotServoMass + kRotatorConnectionMass, false},
+    {PartType::PassiveWheel, "passive_wheel", "PassiveWheel", 0, 1, 0, 0,
+     kRotationalSlotMass + kAxleMass + kPassiveWheelMass, false},
+    {PartType::ActiveWheel, "active_wheel", "ActiveWheel", 0, 1, 0, 1,
+     kRotationalSlotMass + kRotServoMass + kActiveWheelMass, false},
+    {PartType::ActiveWheg, "active_wheg", "ActiveWheg", 0, 1, 0, 1,
+     kRotationalSlotMass + kRotServoMass + kWhegMass, false},
 }};
 
 }  // namespace

@@ -177,15 +177,18 @@ ISR(TIMER1_COMPA_vect) {
   }
 }
 
-static uint16_t pulseTicks(float y) {
-  float us = RN_SERVO_CENTER_US + (2.0f * y - 1.0f) * RN_SERVO_RANGE_DEG * RN_SERVO_US_PER_DEG;
+// A continuous-rotation servo (rotator, wheel, wheg) takes the whole pulse range as -full..+full speed.
+static uint16_t pulseTicks(uint8_t i, float y) {
+  const float span = RN_BYTE(&rn_servo_turns[i]) ? (RN_SERVO_MAX_US - RN_SERVO_CENTER_US)
+                                                 : RN_SERVO_RANGE_DEG * RN_SERVO_US_PER_DEG;
+  float us = RN_SERVO_CENTER_US + (2.0f * y - 1.0f) * span;
   if (us < RN_SERVO_MIN_US) us = RN_SERVO_MIN_US;
   if (us > RN_SERVO_MAX_US) us = RN_SERVO_MAX_US;
   return (uint16_t)(us * kTicksPerUs);
 }
 
 static void setServo(uint8_t i, float y) {
-  const uint16_t ticks = pulseTicks(y);
+  const uint16_t ticks = pulseTicks(i, y);
   noInterrupts();
   servoTicks[i] = ticks;
   interrupts();
@@ -198,7 +201,7 @@ static void startServos() {
     digitalWrite(pin, LOW);
     servoPort[i] = portOutputRegister(digitalPinToPort(pin));
     servoMask[i] = digitalPinToBitMask(pin);
-    servoTicks[i] = pulseTicks(0.5f);
+    servoTicks[i] = pulseTicks(i, 0.5f);
   }
   noInterrupts();
   TCCR1A = 0;
@@ -211,6 +214,7 @@ static void startServos() {
 #endif
 
 // ---- IMU (MPU-6050) ----------------------------------------------------------------------------------
+#if RN_IMU_INPUTS > 0
 static bool imuWrite(uint8_t reg, uint8_t value) {
   Wire.beginTransmission(RN_IMU_ADDRESS);
   Wire.write(reg);
@@ -256,9 +260,11 @@ static void startImu() {
     for (uint8_t i = 0; i < 3; ++i) gravity[i] = sum[i] / n;
   }
 }
+#endif
 
 // ---- inputs in IoLayout order: ax ay az wx wy wz, then one per sensor -------------------------------
 static void readInputs() {
+#if RN_IMU_INPUTS > 0
   float acc[3] = {0.0f, 0.0f, 0.0f}, gyro[3] = {0.0f, 0.0f, 0.0f};
   if (imuOk && imuRead(acc, gyro)) {
     for (uint8_t i = 0; i < 3; ++i) acc[i] -= gravity[i];
@@ -269,6 +275,7 @@ static void readInputs() {
     inputs[i] = acc[i];
     inputs[3 + i] = gyro[i];
   }
+#endif
 #if RN_N_SENSORS > 0
   for (uint8_t s = 0; s < RN_N_SENSORS; ++s) {
     inputs[RN_IMU_INPUTS + s] = analogRead(RN_BYTE(&rn_sensor_channel[s])) / 1023.0f;
@@ -281,7 +288,9 @@ void setup() {
 #if RN_N_SERVOS > 0
   startServos();
 #endif
+#if RN_IMU_INPUTS > 0
   startImu();
+#endif
   nextStep = micros();
 }
 
@@ -463,14 +472,22 @@ std::string robotHeader(const robot::Robot& robot, const std::string& name, cons
   emitTable(out, dest);
   emitTable(out, weight);
 
-  out << "\n/* pin map */\n#define RN_IMU_INPUTS " << body::kImuInputs << "\n#define RN_IMU_ADDRESS 0x"
-      << std::hex << kMpu6050Address << std::dec << "  /* MPU-6050 on I2C (SDA D2, SCL D3) */\n"
+  const body::IoLayout io = body::ioLayout(robot.body);
+  int imuInputs = 0;
+  for (const auto& in : io.inputs) imuInputs += body::isCore(in.partType) ? 1 : 0;
+  out << "\n/* pin map */\n#define RN_IMU_INPUTS " << imuInputs << "\n#define RN_IMU_ADDRESS 0x" << std::hex
+      << kMpu6050Address << std::dec << "  /* MPU-6050 on I2C (SDA D2, SCL D3) */\n"
       << "#define RN_N_SERVOS " << pins.servos.size() << "\n#define RN_N_SENSORS " << pins.sensors.size()
       << "\n";
   Table servo{"static const uint8_t rn_servo_pin[RN_N_SERVOS > 0 ? RN_N_SERVOS : 1]", {}, {}};
-  for (const auto& s : pins.servos) {
+  Table turns{"static const uint8_t rn_servo_turns[RN_N_SERVOS > 0 ? RN_N_SERVOS : 1]", {}, {}};
+  for (std::size_t i = 0; i < pins.servos.size(); ++i) {
+    const auto& s = pins.servos[i];
+    const PartType type = i < io.outputs.size() ? io.outputs[i].partType : PartType::ActiveHinge;
     servo.values.push_back(std::to_string(s.pin));
-    servo.comments.push_back("D" + std::to_string(s.pin) + ": active hinge '" + s.partId + "'");
+    servo.comments.push_back("D" + std::to_string(s.pin) + ": " + std::string(body::partSpec(type).name) +
+                             " '" + s.partId + "'");
+    turns.values.push_back(body::isRotationMotor(type) ? "1" : "0");
   }
   Table channel{"static const uint8_t rn_sensor_channel[RN_N_SENSORS > 0 ? RN_N_SENSORS : 1]", {}, {}};
   Table stype{"static const uint8_t rn_sensor_type[RN_N_SENSORS > 0 ? RN_N_SENSORS : 1]", {}, {}};
@@ -482,6 +499,8 @@ std::string robotHeader(const robot::Robot& robot, const std::string& name, cons
     stype.values.push_back(std::to_string(light ? kLightCode : kIrCode));
   }
   emitTable(out, servo);
+  out << "/* 1: continuous-rotation servo (its speed follows the output), 0: position servo */\n";
+  emitTable(out, turns);
   out << "/* sensor types: 1 light, 2 IR distance */\n";
   emitTable(out, channel);
   emitTable(out, stype);
@@ -507,19 +526,19 @@ PinAssignment assignPins(const robot::Robot& robot, const PinMap& pins) {
   PinAssignment a;
   for (const auto& out : io.outputs) {
     if (a.servos.size() >= pins.servoPins.size()) {
-      throw Error(robotLabel(robot) + ": active hinge '" + out.partId +
-                  "' gets no servo pin: the robot needs " + std::to_string(io.outputs.size()) +
+      throw Error(robotLabel(robot) + ": " + std::string(body::partSpec(out.partType).name) + " '" +
+                  out.partId + "' gets no servo pin: the robot needs " + std::to_string(io.outputs.size()) +
                   " servos but the pin map has " + std::to_string(pins.servoPins.size()) + " (" +
                   pinList(pins.servoPins, "D") + ")");
     }
     a.servos.push_back({out.partId, pins.servoPins[a.servos.size()]});
   }
   for (const auto& in : io.inputs) {
-    if (in.partType == PartType::Core) continue;  // IMU channels: I2C, no pin of their own
+    if (body::isCore(in.partType)) continue;  // IMU channels: I2C, no pin of their own
     if (a.sensors.size() >= pins.sensorChannels.size()) {
       throw Error(robotLabel(robot) + ": " + std::string(body::partSpec(in.partType).name) + " '" +
                   in.partId + "' gets no analog input: the robot has " +
-                  std::to_string(io.inputs.size() - body::kImuInputs) + " sensors but the pin map has " +
+                  std::to_string(body::stats(robot.body).sensors) + " sensors but the pin map has " +
                   std::to_string(pins.sensorChannels.size()) + " (" + pinList(pins.sensorChannels, "A") +
                   ")");
     }

@@ -48,7 +48,7 @@ SolidBox recess(const Isometry3d& face) {
 }
 
 bool brickLike(body::PartType t) {
-  return t == body::PartType::Core || t == body::PartType::FixedBrick;
+  return body::isCore(t) || t == body::PartType::FixedBrick;
 }
 
 // How far a brick's faces stand out of its slot points (RoboGen's slots sit a plate's thickness inside the
@@ -106,7 +106,7 @@ std::vector<PrintedPiece> printedPieces(const body::BodyNode& node, const CadOpt
     }
     if (solid.add.empty()) continue;
     if (options.recesses) {
-      if (li == 0 && node.type != body::PartType::Core) solid.cut.push_back(recess(parentFace(node.type)));
+      if (li == 0 && !body::isCore(node.type)) solid.cut.push_back(recess(parentFace(node.type)));
       for (std::size_t s = 0; s < g.childSlots.size(); ++s) {
         if (static_cast<std::size_t>(g.childSlotLink[s]) == li)
           solid.cut.push_back(recess(childFace(node.type, g.childSlots[s])));

@@ -35,6 +35,7 @@ constexpr int kRobogenBarParams = 3;
 int toRobogenSlot(PartType parentType, int slot) {
   switch (parentType) {
     case PartType::Core:
+    case PartType::CoreNoImu:
       return kCoreToRobogen[static_cast<std::size_t>(slot)];
     case PartType::FixedBrick:
       return kBrickToRobogen[static_cast<std::size_t>(slot)];
@@ -45,7 +46,7 @@ int toRobogenSlot(PartType parentType, int slot) {
 
 // ReCoLab slot for a RoboGen source slot, or a reason it cannot be mapped.
 std::variant<int, std::string> fromRobogenSlot(PartType parentType, long long s) {
-  if (parentType == PartType::Core) {
+  if (body::isCore(parentType)) {
     for (int i = 0; i < 4; ++i)
       if (kCoreToRobogen[static_cast<std::size_t>(i)] == s) return i;
     return "core slot " + std::to_string(s) + " out of range (RoboGen's planar core has faces 0-3)";
@@ -56,6 +57,10 @@ std::variant<int, std::string> fromRobogenSlot(PartType parentType, long long s)
     return "fixed brick slot " + std::to_string(s) +
            " out of range (children use faces 1-3; face 0 faces the parent)";
   }
+  if (parentType == PartType::PassiveWheel)
+    return std::string(
+        "PassiveWheel takes no children: RoboGen's model has no slot of its own for one (its "
+        "PassiveWheelModel puts every slot on the parent-side plate, inside the parent)");
   if (body::partSpec(parentType).childSlots == 0)
     return std::string(body::partSpec(parentType).robogenType) + " is a leaf and takes no children";
   if (s == kTwoSidedChildSlot) return 0;
@@ -78,8 +83,10 @@ const char* robogenNeuronType(brain::NeuronType t) {
 void exportNode(const BodyNode& n, Json& parts, Json& connections) {
   Json p = {{"id", n.id},
             {"type", std::string(body::partSpec(n.type).robogenType)},
-            {"root", n.type == PartType::Core},
+            {"root", body::isCore(n.type)},
             {"orientation", n.orientation}};
+  if (body::isWheel(n.type))
+    p["evolvableParam"] = Json::array({{{"paramValue", body::wheelRadius(n.params)}}});
   if (n.type == PartType::ParametricJoint) {
     const body::BarParams bar = body::barParams(n.params);
     p["evolvableParam"] = Json::array({{{"paramValue", bar.length}},
@@ -178,7 +185,7 @@ Robot robotFromRobogenJson(const JsonCursor& cursor) {
       n.orientation = static_cast<int>(o);
     }
     const bool isRoot = pc["root"].getBool();
-    if (n.type == PartType::Core) {
+    if (body::isCore(n.type)) {
       if (root) pc["type"].fail("second core '" + n.id + "': a body has exactly one core");
       if (pc.has("root") && !isRoot) pc["root"].fail("the core must be the root");
       root = i;
@@ -188,11 +195,24 @@ Robot robotFromRobogenJson(const JsonCursor& cursor) {
     const int want = body::partSpec(n.type).paramCount;
     if (auto ev = pc.optional("evolvableParam")) {
       ev->requireArray();
-      const std::size_t expected = n.type == PartType::ParametricJoint ? kRobogenBarParams : 0;
+      const bool wheel = body::isWheel(n.type);
+      const std::size_t expected = n.type == PartType::ParametricJoint ? kRobogenBarParams : wheel ? 1 : 0;
       if (ev->size() != expected)
         ev->fail(typeName + " takes " + std::to_string(expected) + " evolvable parameters, got " +
                  std::to_string(ev->size()) +
-                 (expected ? " (length in m, tilt in degrees, rotation in degrees)" : ""));
+                 (n.type == PartType::ParametricJoint ? " (length in m, tilt in degrees, rotation in degrees)"
+                  : wheel                             ? " (radius in m)"
+                                                      : ""));
+      if (wheel) {
+        // RoboGen's range (src/PartList.cpp, float32 values there, hence the slack).
+        constexpr double kSlack = 1e-6;
+        const JsonCursor rc = ev->at(0)["paramValue"];
+        const double radius = rc.getDouble();
+        if (!(radius >= body::dims::kWheelMinRadius - kSlack &&
+              radius <= body::dims::kWheelMaxRadius + kSlack))
+          rc.fail(typeName + " radius must be in [0.03, 0.08] m, got " + std::to_string(radius));
+        n.params = {std::clamp(body::wheelNormalised(radius), 0.0, 1.0)};
+      }
       if (n.type == PartType::ParametricJoint) {
         // RoboGen's units and ranges (src/PartList.cpp; values are float32 there, hence the slack).
         constexpr double kSlack = 1e-6;
@@ -209,8 +229,11 @@ Robot robotFromRobogenJson(const JsonCursor& cursor) {
         n.params = {std::clamp(norm[0], 0.0, 1.0), std::clamp(norm[1], 0.0, 1.0)};
       }
     } else if (want > 0) {
-      pc.fail("missing field 'evolvableParam' (" + typeName + " has " + std::to_string(kRobogenBarParams) +
-              " parameters: length in m, tilt and rotation in degrees)");
+      pc.fail("missing field 'evolvableParam' (" + typeName +
+              (n.type == PartType::ParametricJoint
+                   ? " has " + std::to_string(kRobogenBarParams) +
+                         " parameters: length in m, tilt and rotation in degrees)"
+                   : " has 1 parameter: its radius in m)"));
     }
     index[n.id] = i;
     parts.push_back(std::move(ip));

@@ -48,9 +48,12 @@ class FloorCompoundAlgorithm final : public btCollisionAlgorithm {
     const btScalar bodyHeight = up.dot(robotPose.getOrigin()) - level;
 
     for (int i = 0; i < manifolds_.size(); ++i) {
-      // Every child of a robot body is a box (built so in simulation.cpp).
-      const auto* box = static_cast<const btBoxShape*>(shape->getChildShape(i));
-      const btVector3 h = box->getHalfExtentsWithMargin();
+      // Every child of a robot body is a box or a cylinder along x (built so in simulation.cpp).
+      const btCollisionShape* childShape = shape->getChildShape(i);
+      const bool cylinder = childShape->getShapeType() == CYLINDER_SHAPE_PROXYTYPE;
+      const btVector3 h = cylinder
+                              ? static_cast<const btCylinderShape*>(childShape)->getHalfExtentsWithMargin()
+                              : static_cast<const btBoxShape*>(childShape)->getHalfExtentsWithMargin();
       btPersistentManifold*& manifold = manifolds_[i];
       const btTransform& child = shape->getChildTransform(i);
       if (manifold == nullptr || manifold->getNumContacts() == 0) {
@@ -85,6 +88,16 @@ class FloorCompoundAlgorithm final : public btCollisionAlgorithm {
         result->setShapeIdentifiersA(-1, i);
       else
         result->setShapeIdentifiersB(-1, i);
+      if (cylinder) {
+        btVector3 points[4];
+        btScalar distances[4];
+        const int n = cylinderFloorPoints(pose.getOrigin(), ax, h.x(), h.y(), up, level, points, distances);
+        for (int k = 0; k < n; ++k)
+          result->addContactPoint(normalOnB, compoundIsA ? points[k] - up * distances[k] : points[k],
+                                  distances[k]);
+        result->refreshContactPoints();
+        continue;
+      }
       for (int corner = 0; corner < 8; ++corner) {
         const btScalar sx = (corner & 1) ? 1 : -1, sy = (corner & 2) ? 1 : -1, sz = (corner & 4) ? 1 : -1;
         const btScalar distance = centre + sx * dx + sy * dy + sz * dz;
@@ -125,6 +138,43 @@ struct CreateFloorCompound final : btCollisionAlgorithmCreateFunc {
 CreateFloorCompound gCreateFloorCompound;
 
 }  // namespace
+
+int cylinderFloorPoints(const btVector3& centre, const btVector3& axis, btScalar halfLength, btScalar radius,
+                        const btVector3& up, btScalar level, btVector3 points[4], btScalar distances[4]) {
+  const btScalar along = axis.dot(up);
+  const btScalar height = up.dot(centre) - level;
+  if (btFabs(along) >= btScalar(0.999)) {
+    // Standing on an end: the lower disc's rim at the world axis least aligned with the cylinder's and
+    // the one across it, both ways.
+    const btScalar sign = along > 0 ? -1 : 1;
+    const btVector3 disc = centre + axis * (sign * halfLength);
+    const btScalar d = height + sign * along * halfLength;
+    if (d > 0) return 0;
+    const btVector3 a = axis.absolute();
+    btVector3 x(0, 0, 0);
+    x[a.minAxis()] = 1;
+    const btVector3 y = axis.cross(x);
+    const btVector3 rim[4] = {x * radius, y * radius, -x * radius, -y * radius};
+    for (int i = 0; i < 4; ++i) {
+      points[i] = disc + rim[i];
+      distances[i] = d;
+    }
+    return 4;
+  }
+  // Tilted or lying: the downhill direction in the discs' plane reaches each disc's deepest rim point.
+  btVector3 down = -up + axis * along;
+  down.normalize();
+  int n = 0;
+  for (const btScalar side : {btScalar(1), btScalar(-1)}) {
+    const btVector3 p = centre + axis * (side * halfLength) + down * radius;
+    const btScalar d = up.dot(p) - level;
+    if (d > 0) continue;
+    points[n] = p;
+    distances[n] = d;
+    ++n;
+  }
+  return n;
+}
 
 void registerFloorContacts(btCollisionDispatcher& dispatcher) {
   dispatcher.registerCollisionCreateFunc(COMPOUND_SHAPE_PROXYTYPE, STATIC_PLANE_PROXYTYPE,

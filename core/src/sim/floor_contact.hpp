@@ -20,6 +20,14 @@
 
 namespace recolab::sim::detail {
 
+// A cylinder's contact points with a floor (normal `up`, unit; height `level` along it), as ODE's
+// cylinder-plane test gives them: for each end disc that reaches below the floor its deepest rim point;
+// for a cylinder standing on an end (axis within 2.6 degrees of the normal) four rim points of the lower
+// disc, at its depth. `centre` and `axis` (unit) are in the world; writes up to 4 points and their
+// signed distances (≤ 0) and returns the count.
+int cylinderFloorPoints(const btVector3& centre, const btVector3& axis, btScalar halfLength, btScalar radius,
+                        const btVector3& up, btScalar level, btVector3 points[4], btScalar distances[4]);
+
 // Registers the algorithm for (compound, static plane) pairs, both orders, on `dispatcher`. The create
 // functions are stateless and static, so any number of dispatchers may share them.
 void registerFloorContacts(btCollisionDispatcher& dispatcher);

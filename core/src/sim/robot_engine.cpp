@@ -3,6 +3,10 @@
 
 #include <BulletCollision/CollisionDispatch/btBoxBoxDetector.h>
 #include <BulletCollision/CollisionShapes/btBoxShape.h>
+#include <BulletCollision/CollisionShapes/btCylinderShape.h>
+#include <BulletCollision/NarrowPhaseCollision/btGjkEpaPenetrationDepthSolver.h>
+#include <BulletCollision/NarrowPhaseCollision/btGjkPairDetector.h>
+#include <BulletCollision/NarrowPhaseCollision/btVoronoiSimplexSolver.h>
 #include <LinearMath/btMatrix3x3.h>
 
 #include <algorithm>
@@ -10,6 +14,7 @@
 #include <cmath>
 
 #include "bullet_math.hpp"
+#include "floor_contact.hpp"
 
 // The engine's rows and iterations are SSE code; every x86-64 processor has SSE2.
 #if !defined(__SSE2__)
@@ -277,7 +282,9 @@ struct RobotEngine::Impl {
     int firstBox = 0, boxCount = 0;  // its boxes, contiguous in `boxes`
   };
   struct Box {
-    explicit Box(const btVector3& h) : half(h), shape(h) {}
+    Box(const btVector3& h, bool isCylinder) : half(h), shape(h), cylinder(isCylinder) {
+      if (cylinder) cylinderShape = std::make_unique<btCylinderShapeX>(h);
+    }
     void setLocal(const btTransform& t) {
       local = t;
       for (int c = 0; c < 8; ++c) {
@@ -292,6 +299,12 @@ struct RobotEngine::Impl {
     btTransform local = btTransform::getIdentity();  // in the body frame
     btVector3 half;
     btBoxShape shape;
+    // A cylinder along the box's x (half length half.x(), radius half.y()); the box above bounds it.
+    bool cylinder = false;
+    std::unique_ptr<btCylinderShapeX> cylinderShape;
+    const btConvexShape& convex() const {
+      return cylinder ? static_cast<const btConvexShape&>(*cylinderShape) : shape;
+    }
     btTransform world = btTransform::getIdentity();
     btVector3 aabbMin{0, 0, 0}, aabbMax{0, 0, 0};
     std::uint64_t worldStep = ~0ull, aabbStep = ~0ull, centreStep = ~0ull;  // the step each was computed for
@@ -691,7 +704,7 @@ struct RobotEngine::Impl {
       b.gravityForce = g * (btScalar(1) / b.invMass);
       bodies.push_back(b);
       for (const auto& box : mb.boxes) {
-        auto x = std::make_unique<Box>(bt(box.halfExtents));
+        auto x = std::make_unique<Box>(bt(box.halfExtents), box.cylinder);
         x->body = static_cast<int>(bodies.size()) - 1;
         x->part = box.part;
         x->setLocal(bt(box.pose));
@@ -984,6 +997,10 @@ struct RobotEngine::Impl {
       m.clear();
       return;
     }
+    if (box.cylinder) {
+      cylinderFloorContacts(m, box, ta);
+      return;
+    }
     if (params.freshContacts) {
       freshFloorContacts(m, box, ta, centre, dx, dy, dz);
       return;
@@ -1057,6 +1074,38 @@ struct RobotEngine::Impl {
     }
   }
 
+  // A cylinder's floor points (ODE's cylinder-plane test, floor_contact.cpp), found anew every step with
+  // either contact model; each keeps the impulse of the nearest point of last step's.
+  void cylinderFloorContacts(Manifold& m, const Box& box, const btTransform& ta) {
+    const btTransform world = ta * box.local;
+    btVector3 points[4];
+    btScalar distances[4];
+    const int n = cylinderFloorPoints(world.getOrigin(), world.getBasis().getColumn(0), box.half.x(),
+                                      box.half.y(), btVector3(0, 0, 1), 0, points, distances);
+    Point old[kMaxPoints];
+    const int oldCount = m.count;
+    for (int i = 0; i < oldCount; ++i) old[i] = m.points[i];
+    m.count = 0;
+    for (int i = 0; i < n && i < kMaxPoints; ++i) {
+      Point p;
+      p.worldA = points[i];
+      p.localA = ta.invXform(points[i]);
+      p.distance = distances[i];
+      p.worldB.setValue(points[i].x(), points[i].y(), points[i].z() - distances[i]);
+      p.localB = p.worldB;
+      p.normal.setValue(0, 0, 1);
+      btScalar best = m.threshold * m.threshold;
+      for (int k = 0; k < oldCount; ++k) {
+        const btScalar d2 = (old[k].worldA - p.worldA).length2();
+        if (d2 < best) {
+          best = d2;
+          p.impulse = old[k].impulse;
+        }
+      }
+      m.points[m.count++] = p;
+    }
+  }
+
   struct Collector final : btDiscreteCollisionDetectorInterface::Result {
     Manifold* manifold = nullptr;
     bool fresh = false;
@@ -1105,6 +1154,44 @@ struct RobotEngine::Impl {
     }
     detector.getClosestPoints(input, out, nullptr);
     refresh(m, ta, tb);
+  }
+
+  // A pair with a cylinder in it: Bullet's GJK/EPA test of the two convex shapes (one point per step, found
+  // anew; it keeps the impulse of last step's point if that was within the breaking threshold).
+  void convexContacts(Manifold& m, const btTransform& worldA, const btConvexShape& shapeA,
+                      const btTransform& worldB, const btConvexShape& shapeB, const btTransform& ta,
+                      const btTransform& tb) {
+    btVoronoiSimplexSolver simplex;
+    btGjkEpaPenetrationDepthSolver epa;
+    btGjkPairDetector detector(&shapeA, &shapeB, &simplex, &epa);
+    btDiscreteCollisionDetectorInterface::ClosestPointInput input;
+    input.m_transformA = worldA;
+    input.m_transformB = worldB;
+    Collector out;
+    out.manifold = &m;
+    out.ta = &ta;
+    out.tb = &tb;
+    out.fresh = true;
+    Point old[kMaxPoints];
+    const int oldCount = m.count;
+    for (int i = 0; i < oldCount; ++i) old[i] = m.points[i];
+    m.clear();
+    detector.getClosestPoints(input, out, nullptr);
+    for (int i = m.count - 1; i >= 0; --i) {
+      Point& p = m.points[i];
+      if (p.distance > 0) {  // GJK reports the closest points of separated shapes too
+        m.remove(i);
+        continue;
+      }
+      btScalar best = m.threshold * m.threshold;
+      for (int k = 0; k < oldCount; ++k) {
+        const btScalar d2 = (old[k].localA - p.localA).length2();
+        if (d2 < best) {
+          best = d2;
+          p.impulse = old[k].impulse;
+        }
+      }
+    }
   }
 
   static bool overlap(const btVector3& a0, const btVector3& a1, const btVector3& b0, const btVector3& b1) {
@@ -1179,8 +1266,12 @@ struct RobotEngine::Impl {
             m.clear();
             continue;
           }
-          boxContacts(m, a.world, a.shape, b.world, b.shape, ba.pose,
-                      bodies[static_cast<std::size_t>(g.bodyB)].pose);
+          if (a.cylinder || b.cylinder)
+            convexContacts(m, a.world, a.convex(), b.world, b.convex(), ba.pose,
+                           bodies[static_cast<std::size_t>(g.bodyB)].pose);
+          else
+            boxContacts(m, a.world, a.shape, b.world, b.shape, ba.pose,
+                        bodies[static_cast<std::size_t>(g.bodyB)].pose);
         } else {
           const ArenaBox& sb = *arenaBoxes[static_cast<std::size_t>(m.arenaBox)];
           btVector3 closest = ca;
@@ -1195,7 +1286,10 @@ struct RobotEngine::Impl {
             m.clear();
             continue;
           }
-          boxContacts(m, a.world, a.shape, sb.pose, sb.shape, ba.pose, btTransform::getIdentity());
+          if (a.cylinder)
+            convexContacts(m, a.world, a.convex(), sb.pose, sb.shape, ba.pose, btTransform::getIdentity());
+          else
+            boxContacts(m, a.world, a.shape, sb.pose, sb.shape, ba.pose, btTransform::getIdentity());
         }
         if (m.count) {
           active.push_back(&m);

@@ -35,6 +35,7 @@ struct RobotBox {
   Vector3d halfExtents = Vector3d::Zero();
   double mass = 0.0;
   int part = 0;
+  bool cylinder = false;  // along the box's x
 };
 
 // A frame whose +z is `axis` (unit) at `origin`, with +x as close as possible to `hint`.
@@ -66,9 +67,14 @@ void massProperties(const std::vector<RobotBox>& boxes, ModelBody& out) {
   Matrix3d inertia = Matrix3d::Zero();
   for (const auto& b : boxes) {
     const Vector3d h = b.halfExtents;
-    const Vector3d local{b.mass / 3.0 * (h.y() * h.y() + h.z() * h.z()),
-                         b.mass / 3.0 * (h.x() * h.x() + h.z() * h.z()),
-                         b.mass / 3.0 * (h.x() * h.x() + h.y() * h.y())};
+    // A solid cylinder along x (ODE's dMassSetCylinderTotal): m r²/2 about its axis, m (r²/4 + L²/12)
+    // across it, with L = 2 h.x.
+    const Vector3d local = b.cylinder ? Vector3d{b.mass * h.y() * h.y() / 2.0,
+                                                 b.mass * (h.y() * h.y() / 4.0 + h.x() * h.x() / 3.0),
+                                                 b.mass * (h.y() * h.y() / 4.0 + h.x() * h.x() / 3.0)}
+                                      : Vector3d{b.mass / 3.0 * (h.y() * h.y() + h.z() * h.z()),
+                                                 b.mass / 3.0 * (h.x() * h.x() + h.z() * h.z()),
+                                                 b.mass / 3.0 * (h.x() * h.x() + h.y() * h.y())};
     const Matrix3d r = b.pose.linear();
     const Vector3d d = b.pose.translation() - com;
     inertia += r * local.asDiagonal() * r.transpose() +
@@ -86,7 +92,7 @@ void massProperties(const std::vector<RobotBox>& boxes, ModelBody& out) {
   out.pose.linear() = axes;
   out.pose.translation() = com;
   const Isometry3d inv = out.pose.inverse();
-  for (const auto& b : boxes) out.boxes.push_back({inv * b.pose, b.halfExtents, b.part});
+  for (const auto& b : boxes) out.boxes.push_back({inv * b.pose, b.halfExtents, b.part, b.cylinder});
 }
 
 }  // namespace
@@ -105,6 +111,7 @@ RobotModel buildRobotModel(const body::Body& body) {
     int bodyA, bodyB;
     Isometry3d frame;
     bool active;
+    bool rotation;
     std::string partId;
   };
   std::vector<PendingJoint> joints;
@@ -133,7 +140,7 @@ RobotModel buildRobotModel(const body::Body& body) {
       if (!finite(pivot) || !finite(axis) || axis.norm() < 1e-9)
         throw Error("cannot simulate this robot: part '" + id + "' has a degenerate hinge");
       joints.push_back({base, child, axisFrame(pivot, axis, part.pose.linear().col(0)),
-                        part.node->type == body::PartType::ActiveHinge, id});
+                        body::isMotor(part.node->type), body::isRotationMotor(part.node->type), id});
     }
     for (std::size_t l = 0; l < g.links.size() && l < links.size(); ++l) {
       for (const auto& b : g.links[l].boxes) {
@@ -143,6 +150,7 @@ RobotModel buildRobotModel(const body::Body& body) {
         rb.halfExtents = b.halfExtents;
         rb.mass = b.mass;
         rb.part = self;
+        rb.cylinder = b.cylinder;
         if (!rb.pose.matrix().allFinite() || !finite(rb.halfExtents) || !std::isfinite(rb.mass) ||
             rb.mass < 0 || rb.halfExtents.minCoeff() <= 0.0)
           throw Error("cannot simulate this robot: part '" + id + "' has non-finite or empty geometry");
@@ -157,7 +165,10 @@ RobotModel buildRobotModel(const body::Body& body) {
     massProperties(bodyBoxes[i], model.bodies[i]);
     model.mass += model.bodies[i].mass;
     for (const auto& b : bodyBoxes[i]) {
-      const double ez = b.pose.linear().row(2).cwiseAbs().dot(b.halfExtents);
+      const Vector3d up = b.pose.linear().row(2).transpose();  // world z in the box's axes
+      const double ez = b.cylinder ? std::abs(up.x()) * b.halfExtents.x() +
+                                         b.halfExtents.y() * std::sqrt(std::max(0.0, 1.0 - up.x() * up.x()))
+                                   : up.cwiseAbs().dot(b.halfExtents);
       model.minZ = std::min(model.minZ, b.pose.translation().z() - ez);
     }
   }
@@ -174,6 +185,7 @@ RobotModel buildRobotModel(const body::Body& body) {
     mj.frameA = inBody(j.bodyA, j.frame).inBody;
     mj.frameB = inBody(j.bodyB, j.frame).inBody;
     mj.active = j.active;
+    mj.rotation = j.rotation;
     mj.partId = j.partId;
     if (mj.active) model.motorJoints.push_back(static_cast<int>(model.joints.size()));
     model.joints.push_back(mj);
@@ -189,6 +201,7 @@ RobotModel buildRobotModel(const body::Body& body) {
     }
   }
   model.core = inBody(0, Isometry3d::Identity());
+  model.hasImu = body.root.type == body::PartType::Core;
   return model;
 }
 

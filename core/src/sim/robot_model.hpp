@@ -17,7 +17,8 @@ namespace recolab::sim::detail {
 struct ModelBox {
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  ///< box centre and axes in the body frame
   Eigen::Vector3d halfExtents = Eigen::Vector3d::Zero();   ///< m
-  int part = 0;  ///< index of the part it belongs to (assembly order)
+  int part = 0;           ///< index of the part it belongs to (assembly order)
+  bool cylinder = false;  ///< a cylinder along the box's x: half length halfExtents.x(), radius .y()
 };
 
 /// One rigid body: every link welded together between hinges.
@@ -35,7 +36,8 @@ struct ModelBody {
 struct ModelJoint {
   int bodyA = 0, bodyB = 0;  ///< parent side, child side
   Eigen::Isometry3d frameA = Eigen::Isometry3d::Identity(), frameB = Eigen::Isometry3d::Identity();
-  bool active = false;  ///< servo-driven (else free)
+  bool active = false;    ///< motor-driven (else free)
+  bool rotation = false;  ///< its motor is a rotational one (velocity-driven), not a servo
   std::string partId;
 };
 
@@ -59,6 +61,7 @@ struct RobotModel {
   std::vector<ModelFrame> links;     ///< every link of every part, in assembly order (part, link)
   std::vector<ModelSensor> sensors;  ///< IoLayout order
   ModelFrame core;                   ///< the core part's frame (IMU)
+  bool hasImu = true;                ///< the core carries the IMU (not a CoreComponentNoIMU)
   double minZ = 0.0;                 ///< lowest point of any box in the robot frame, m
   double mass = 0.0;                 ///< total, kg
 };

@@ -123,7 +123,13 @@ struct Simulation::Impl {
   // Derived constants.
   double dt = 0.005;
   double rangeRad = 0.0;
-  btScalar maxImpulse = 0;
+  btScalar maxImpulse = 0;          // a servo's, per step
+  btScalar rotationImpulse = 0;     // a rotational motor's, per step
+  std::size_t imuInputs = 0;        // 6, or 0 for a CoreComponentNoIMU
+  std::vector<char> motorRotation;  // per motor: rotational (velocity-driven), not a servo
+  btScalar jointImpulse(std::size_t joint) const {
+    return model.joints[joint].rotation ? rotationImpulse : maxImpulse;
+  }
 
   ~Impl() {
     if (!world) return;
@@ -192,7 +198,15 @@ struct Simulation::Impl {
     for (const auto& mb : model.bodies) {
       // No dynamic AABB tree (see the file comment).
       auto compound = std::make_unique<btCompoundShape>(false, static_cast<int>(mb.boxes.size()));
-      for (const auto& b : mb.boxes) compound->addChildShape(bt(b.pose), box(b.halfExtents));
+      for (const auto& b : mb.boxes) {
+        if (b.cylinder) {
+          auto c = std::make_unique<btCylinderShapeX>(bt(b.halfExtents));
+          compound->addChildShape(bt(b.pose), c.get());
+          shapes.push_back(std::move(c));
+        } else {
+          compound->addChildShape(bt(b.pose), box(b.halfExtents));
+        }
+      }
       btRigidBody::btRigidBodyConstructionInfo info(static_cast<btScalar>(mb.mass), nullptr, compound.get(),
                                                     bt(mb.inertia));
       info.m_startWorldTransform = bt(startFrame * mb.pose);
@@ -369,19 +383,21 @@ struct Simulation::Impl {
     // Turn rate in the core's frame (RoboGen's is already in the core's frame of the step before).
     const btVector3 w =
         robogenSensors ? imuTurnRate : coreWorld.getBasis().transpose() * bodyAngularVelocity(coreBody);
-    sensors[0] = f.x();
-    sensors[1] = f.y();
-    sensors[2] = f.z();
-    sensors[3] = w.x();
-    sensors[4] = w.y();
-    sensors[5] = w.z();
+    if (imuInputs) {
+      sensors[0] = f.x();
+      sensors[1] = f.y();
+      sensors[2] = f.z();
+      sensors[3] = w.x();
+      sensors[4] = w.y();
+      sensors[5] = w.z();
+    }
     if (!model.sensors.empty()) {
       for (std::size_t i = 0; i < bodyPoses.size(); ++i) bodyPoses[i] = eigen(bodyPose(i));
     }
     for (std::size_t i = 0; i < model.sensors.size(); ++i) {
       const auto& s = model.sensors[i];
       const Isometry3d frame = bodyPoses[static_cast<std::size_t>(s.frame.body)] * s.frame.inBody;
-      sensors[body::kImuInputs + i] =
+      sensors[imuInputs + i] =
           s.type == body::PartType::IrSensor ? readIr(frame, s.part) : readLight(frame, s.part);
     }
     if (config.noise.sensorSigma > 0) {
@@ -448,7 +464,7 @@ struct Simulation::Impl {
     for (std::size_t j = 0; j < hinges.size(); ++j) {
       btHingeConstraint& h = *hinges[j];
       h.internalSetAppliedImpulse(0);
-      h.enableAngularMotor(model.joints[j].active, 0, maxImpulse);
+      h.enableAngularMotor(model.joints[j].active, 0, jointImpulse(j));
     }
     solver->reset();
     solver->setRandSeed(0);
@@ -478,6 +494,7 @@ Simulation::Simulation(const robot::Robot& robot, const arena::Arena& arena, con
   s.dt = config.timeStep;
   s.rangeRad = config.servo.rangeDeg * kDegToRad;
   s.maxImpulse = static_cast<btScalar>(config.servo.maxTorque * config.timeStep);
+  s.rotationImpulse = static_cast<btScalar>(body::dims::kRotationMaxTorque * config.timeStep);
 
   const arena::Pose2 pose = start ? *start : arena.start();
   s.startFrame = Isometry3d::Identity();
@@ -487,7 +504,10 @@ Simulation::Simulation(const robot::Robot& robot, const arena::Arena& arena, con
   s.coreInBody = bt(s.model.core.inBody);
   for (const auto& link : s.model.links) s.linkInBody.push_back(bt(link.inBody));
   s.targets.assign(s.model.motorJoints.size(), 0.0);
-  s.sensors.assign(static_cast<std::size_t>(body::kImuInputs) + s.model.sensors.size(), 0.0);
+  s.imuInputs = s.model.hasImu ? static_cast<std::size_t>(body::kImuInputs) : 0;
+  s.sensors.assign(s.imuInputs + s.model.sensors.size(), 0.0);
+  for (int j : s.model.motorJoints)
+    s.motorRotation.push_back(s.model.joints[static_cast<std::size_t>(j)].rotation ? 1 : 0);
   s.bodyPoses.assign(s.model.bodies.size(), Isometry3d::Identity());
   if (config.engine == Engine::Robot) {
     s.buildArena();
@@ -540,7 +560,7 @@ void Simulation::reset(std::uint64_t seed) {
   if (s.engine) {
     s.engine->reset();
     for (std::size_t j = 0; j < s.model.joints.size(); ++j)
-      s.engine->setMotor(static_cast<int>(j), s.model.joints[j].active, 0, s.maxImpulse);
+      s.engine->setMotor(static_cast<int>(j), s.model.joints[j].active, 0, s.jointImpulse(j));
   } else {
     s.resetBullet();
   }
@@ -590,7 +610,13 @@ void Simulation::setMotorTargets(std::span<const double> outputs) {
     double out = outputs[i];
     if (noise > 0) out += s.rng.uniform(-noise, noise) * out;
     out = std::clamp(out, 0.0, 1.0);
-    s.targets[i] = (out * 2.0 - 1.0) * s.rangeRad;
+    if (s.motorRotation[i]) {
+      // RoboGen's RotationMotor: 0..1 asks for -2π..2π rad/s; below 1e-5 rad/s it holds still.
+      const double v = (out * 2.0 - 1.0) * body::dims::kRotationMaxSpeed;
+      s.targets[i] = std::abs(v) < 1e-5 ? 0.0 : v;
+    } else {
+      s.targets[i] = (out * 2.0 - 1.0) * s.rangeRad;
+    }
   }
 }
 
@@ -599,15 +625,19 @@ bool Simulation::stepPhysics() {
   if (!s.valid) return false;
   const ServoConfig& servo = s.config.servo;
   // RoboGen's servo: proportional velocity control, the motor impulse capped by the servo torque.
+  // A rotational motor: the asked-for speed, capped by its torque.
   for (std::size_t m = 0; m < s.targets.size(); ++m) {
     const auto joint = static_cast<std::size_t>(s.model.motorJoints[m]);
-    const double angle = s.hingeAngle(joint);
-    const double v = std::clamp(-servo.proportionalGain * (angle - s.targets[m]) / s.dt, -servo.maxVelocity,
-                                servo.maxVelocity);
+    const bool rotation = s.motorRotation[m] != 0;
+    const double v = rotation
+                         ? s.targets[m]
+                         : std::clamp(-servo.proportionalGain * (s.hingeAngle(joint) - s.targets[m]) / s.dt,
+                                      -servo.maxVelocity, servo.maxVelocity);
+    const btScalar impulse = rotation ? s.rotationImpulse : s.maxImpulse;
     if (s.engine)
-      s.engine->setMotor(static_cast<int>(joint), true, static_cast<float>(v), s.maxImpulse);
+      s.engine->setMotor(static_cast<int>(joint), true, static_cast<float>(v), impulse);
     else
-      s.hinges[joint]->enableAngularMotor(true, static_cast<btScalar>(v), s.maxImpulse);
+      s.hinges[joint]->enableAngularMotor(true, static_cast<btScalar>(v), impulse);
   }
   if (s.engine)
     s.engine->step();

@@ -36,19 +36,25 @@ struct Walk {
 // Independent of checkBody: walks the tree and records every violated rule.
 void walk(const BodyNode& n, bool root, Walk& w) {
   ++w.parts;
-  if (n.type == PartType::Core) ++w.cores;
+  const bool core = n.type == PartType::Core || n.type == PartType::CoreNoImu;
+  if (core) ++w.cores;
   if (n.type == PartType::LightSensor || n.type == PartType::IrSensor) ++w.sensors;
-  if (n.type == PartType::ActiveHinge) ++w.motors;
-  if (root != (n.type == PartType::Core)) w.problems.push_back("core not at root: " + n.id);
+  if (n.type == PartType::ActiveHinge || n.type == PartType::Rotator || n.type == PartType::ActiveWheel ||
+      n.type == PartType::ActiveWheg)
+    ++w.motors;
+  if (root != core) w.problems.push_back("core not at root: " + n.id);
   if (!w.ids.insert(n.id).second) w.problems.push_back("duplicate id " + n.id);
   if (n.orientation < 0 || n.orientation > 3) w.problems.push_back("orientation of " + n.id);
-  const int expectParams = n.type == PartType::ParametricJoint ? 2 : 0;
+  const bool wheel =
+      n.type == PartType::PassiveWheel || n.type == PartType::ActiveWheel || n.type == PartType::ActiveWheg;
+  const int expectParams = n.type == PartType::ParametricJoint ? 2 : wheel ? 1 : 0;
   if (static_cast<int>(n.params.size()) != expectParams) w.problems.push_back("param count of " + n.id);
   for (double p : n.params)
     if (!(p >= 0.0 && p <= 1.0)) w.problems.push_back("param range of " + n.id);
   int slots = 0;
   switch (n.type) {
     case PartType::Core:
+    case PartType::CoreNoImu:
       slots = 4;
       break;
     case PartType::FixedBrick:
@@ -56,6 +62,9 @@ void walk(const BodyNode& n, bool root, Walk& w) {
       break;
     case PartType::LightSensor:
     case PartType::IrSensor:
+    case PartType::PassiveWheel:
+    case PartType::ActiveWheel:
+    case PartType::ActiveWheg:
       slots = 0;
       break;
     default:

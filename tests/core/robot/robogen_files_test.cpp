@@ -19,12 +19,16 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// Both recorded sets: tests/data/robogen and tests/data/robogen-parts (wheels, whegs, rotators, IMU-less
+// core).
 std::vector<fs::path> robogenFiles() {
   std::vector<fs::path> out;
-  const fs::path dir = fs::path(RECOLAB_TEST_DATA_DIR) / "data" / "robogen";
-  for (const auto& e : fs::directory_iterator(dir)) {
-    const fs::path f = e.path() / "robot.json";
-    if (e.is_directory() && fs::exists(f)) out.push_back(f);
+  for (const char* set : {"robogen", "robogen-parts"}) {
+    const fs::path dir = fs::path(RECOLAB_TEST_DATA_DIR) / "data" / set;
+    for (const auto& e : fs::directory_iterator(dir)) {
+      const fs::path f = e.path() / "robot.json";
+      if (e.is_directory() && fs::exists(f)) out.push_back(f);
+    }
   }
   std::sort(out.begin(), out.end());
   return out;

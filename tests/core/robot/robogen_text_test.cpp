@@ -239,14 +239,13 @@ TEST(RobogenText, CartWheelsSensorsAndBiases) {
   EXPECT_EQ(*weight(m, "DistanceRear-0", "RightWheel-0"), 0.0);
   EXPECT_EQ(weight(m, "LeftWheel-0", "DistanceRear-0"), nullptr);
 
-  // ReCoLab has no wheels or IMU-less core: the importer's complaint points at the line.
-  try {
-    loadRobot(dataFile("cart.txt"));
-    ADD_FAILURE() << "cart.txt loaded";
-  } catch (const Error& e) {
-    EXPECT_EQ(std::string(e.what()), dataFile("cart.txt").string() +
-                                         ":1: unknown or unsupported RoboGen part type 'CoreComponentNoIMU'");
-  }
+  // It loads: an IMU-less core, two active wheels of radius 0.04 m and two passive ones, four IR sensors.
+  const robot::Robot cart = loadRobot(dataFile("cart.txt"));
+  EXPECT_EQ(cart.body.root.type, body::PartType::CoreNoImu);
+  const body::IoLayout io = body::ioLayout(cart.body);
+  EXPECT_EQ(io.inputs.size(), 4u);
+  ASSERT_EQ(io.outputs.size(), 2u);
+  EXPECT_EQ(io.outputs[0].partType, body::PartType::ActiveWheel);
 }
 
 // Hidden neurons, weights and every kind of parameter line, with one-letter part codes and CRLF endings.
@@ -412,8 +411,8 @@ TEST(RobogenText, ErrorsNameFileLineAndReason) {
             "bad.txt:4: oscillator 'Core-6': period must be positive");
   EXPECT_EQ(textError(body + "\n\n\nHip 0 ctrnn_sigmoid 0.1 0.5\n"),
             "bad.txt:6: CTRNN neurons are not supported (only simple, sigmoid, oscillator)");
-  EXPECT_EQ(textError("0 CoreComponent Core 0\n\t0 ActiveWheg W 0 0.05\n"),
-            "bad.txt:2: unknown or unsupported RoboGen part type 'ActiveWheg'");
+  EXPECT_EQ(textError("0 CoreComponent Core 0\n\t0 ActiveWheg W 0 0.5\n"),
+            "bad.txt:2: ActiveWheg parameter 1 must be in [0.03, 0.08], got 0.5");
 }
 
 }  // namespace

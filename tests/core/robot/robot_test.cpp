@@ -250,7 +250,10 @@ TEST(Robot, MalformedRobogenFiles) {
             "rg.json: /body/connection/1/srcSlot: ActiveHinge slot 0 out of range (its child slot is 1)");
   EXPECT_EQ(
       robogenError(edited(R"("id": "Leg1", "type": "FixedBrick")", R"("id": "Leg1", "type": "ActiveWheel")")),
-      "rg.json: /body/part/2/type: unknown or unsupported RoboGen part type 'ActiveWheel'");
+      "rg.json: /body/part/2: missing field 'evolvableParam' (ActiveWheel has 1 parameter: its radius in m)");
+  EXPECT_EQ(
+      robogenError(edited(R"("id": "Leg1", "type": "FixedBrick")", R"("id": "Leg1", "type": "TouchSensor")")),
+      "rg.json: /body/part/2/type: unknown or unsupported RoboGen part type 'TouchSensor'");
   EXPECT_EQ(
       robogenError(edited(R"("id": "Leg1", "type": "FixedBrick")", R"("id": "Hip1", "type": "FixedBrick")")),
       "rg.json: /body/part/2/id: duplicate part id 'Hip1'");

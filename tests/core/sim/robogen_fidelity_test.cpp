@@ -6,6 +6,8 @@
 //    the self-intersection check agrees with RoboGen's on the recorded and on the rejected robots.
 // 2. Motion: the walking starfish's hinge angles and displacement follow RoboGen's, on both engines.
 // 3. The set: how well ReCoLab's 8 s displacements of every moving robot track RoboGen's (regression floor).
+// 4. The part types beyond hinges, bricks, bars and sensors (tests/data/robogen-parts: wheels, whegs,
+//    rotators, the IMU-less core): geometry as in 1., the motors' angles and the displacement over 8 s.
 
 #include <gtest/gtest.h>
 
@@ -58,8 +60,12 @@ constexpr int kMinMoving = 30;        // robots with moves = 1 in index.csv (32 
 
 // ---- Reference data ---------------------------------------------------------------------------------------
 
-std::filesystem::path dataDir() {
-  return std::filesystem::path(RECOLAB_TEST_DATA_DIR) / "data" / "robogen";
+// The recorded sets: "robogen" (hinges, bricks, bars, sensors) and "robogen-parts" (rotational parts).
+constexpr const char* kMainSet = "robogen";
+constexpr const char* kPartsSet = "robogen-parts";
+
+std::filesystem::path dataDir(const std::string& set = kMainSet) {
+  return std::filesystem::path(RECOLAB_TEST_DATA_DIR) / "data" / set;
 }
 
 std::vector<std::string> lines(const std::filesystem::path& file) {
@@ -103,9 +109,9 @@ std::set<std::string> readRobust() {
   return out;
 }
 
-std::vector<IndexRow> readIndex() {
+std::vector<IndexRow> readIndex(const std::string& set = kMainSet) {
   std::vector<IndexRow> out;
-  const auto rows = lines(dataDir() / "index.csv");
+  const auto rows = lines(dataDir(set) / "index.csv");
   for (std::size_t i = 1; i < rows.size(); ++i) {  // row 0: header
     const auto f = split(rows[i], ',');
     if (f.size() != 7) {
@@ -129,9 +135,9 @@ struct RobogenGeometry {
   std::vector<Hinge> hinges;  // in motor order
 };
 
-RobogenGeometry readGeometry(const std::string& robot) {
+RobogenGeometry readGeometry(const std::string& robot, const std::string& set = kMainSet) {
   RobogenGeometry g;
-  for (const auto& line : lines(dataDir() / robot / "geom.txt")) {
+  for (const auto& line : lines(dataDir(set) / robot / "geom.txt")) {
     std::istringstream in(line);
     std::string tag;
     in >> tag;
@@ -161,9 +167,9 @@ struct Trace {
   }
 };
 
-Trace readTrace(const std::string& robot) {
+Trace readTrace(const std::string& robot, const std::string& set = kMainSet) {
   Trace t;
-  const auto text = lines(dataDir() / robot / "trace.csv");
+  const auto text = lines(dataDir(set) / robot / "trace.csv");
   if (text.empty()) return t;
   t.columns = split(text[0], ',');
   for (std::size_t i = 1; i < text.size(); ++i) {
@@ -247,8 +253,8 @@ struct RunResult {
   }
 };
 
-RunResult run8s(const std::string& name, Engine engine) {
-  const robot::Robot robot = robot::loadRobot(dataDir() / name / "robot.json");
+RunResult run8s(const std::string& name, Engine engine, const std::string& set = kMainSet) {
+  const robot::Robot robot = robot::loadRobot(dataDir(set) / name / "robot.json");
   SimConfig config;
   config.engine = engine;
   config.seconds = 8.0;
@@ -266,17 +272,18 @@ RunResult run8s(const std::string& name, Engine engine) {
 
 // ---- 1. Geometry at t = 0 ---------------------------------------------------------------------------------
 
-TEST(RobogenFidelity, EveryRecordedRobotIsBuiltWhereRobogenBuildsIt) {
-  const auto index = readIndex();
-  ASSERT_GE(index.size(), 30u);
+// Every robot of `set` is built where RoboGen builds it; `minRobots` guards against a truncated index.
+void expectBuiltAsRobogen(const std::string& set, std::size_t minRobots) {
+  const auto index = readIndex(set);
+  ASSERT_GE(index.size(), minRobots);
   SimConfig still;
   still.holdSteps = 0;  // the robot as placed, before any physics step (as geom.txt)
   double worstRoot = 0.0, worstAxis = 0.0;
   for (const auto& row : index) {
     SCOPED_TRACE(row.name);
-    const robot::Robot robot = robot::loadRobot(dataDir() / row.name / "robot.json");
+    const robot::Robot robot = robot::loadRobot(dataDir(set) / row.name / "robot.json");
     ASSERT_EQ(robot.body.model, body::BodyModel::Robogen);
-    const RobogenGeometry ref = readGeometry(row.name);
+    const RobogenGeometry ref = readGeometry(row.name, set);
     const body::Assembly assembly = body::assemble(robot.body);
     // RoboGen's body verifier accepted every recorded robot (tools/robogen/verify_body.cpp); so must ours.
     const auto overlap = body::findOverlap(assembly);
@@ -299,7 +306,7 @@ TEST(RobogenFidelity, EveryRecordedRobotIsBuiltWhereRobogenBuildsIt) {
       worstRoot = std::max(worstRoot, d);
       EXPECT_LT(d, kRootToleranceM) << "part " << id << ": root " << roots[i].transpose() << ", RoboGen "
                                     << it->second.transpose();
-      if (part.node->type == body::PartType::ActiveHinge) {
+      if (body::isMotor(part.node->type)) {
         ++hinges;
         const auto h =
             std::find_if(ref.hinges.begin(), ref.hinges.end(), [&](const auto& x) { return x.part == id; });
@@ -317,10 +324,18 @@ TEST(RobogenFidelity, EveryRecordedRobotIsBuiltWhereRobogenBuildsIt) {
     EXPECT_EQ(hinges, static_cast<int>(ref.hinges.size()));
     EXPECT_EQ(hinges, row.motors);
   }
-  std::cout << "geometry of " << index.size() << " robots: worst root " << worstRoot * 1000
+  std::cout << "geometry of " << index.size() << " robots (" << set << "): worst root " << worstRoot * 1000
             << " mm, worst axis " << worstAxis << " deg\n";
-  RecordProperty("worst_root_mm", std::to_string(worstRoot * 1000));
-  RecordProperty("worst_axis_deg", std::to_string(worstAxis));
+  ::testing::Test::RecordProperty("worst_root_mm", std::to_string(worstRoot * 1000));
+  ::testing::Test::RecordProperty("worst_axis_deg", std::to_string(worstAxis));
+}
+
+TEST(RobogenFidelity, EveryRecordedRobotIsBuiltWhereRobogenBuildsIt) {
+  expectBuiltAsRobogen(kMainSet, 30);
+}
+
+TEST(RobogenFidelity, WheelsWhegsRotatorsAndTheImulessCoreAreBuiltWhereRobogenBuildsThem) {
+  expectBuiltAsRobogen(kPartsSet, 7);
 }
 
 // The robots RoboGen's verifier rejected (tests/data/robogen-rejected): ours must reject each of them too.
@@ -435,6 +450,58 @@ TEST(RobogenFidelity, DisplacementsOfTheMovingRobotsTrackRobogen) {
   EXPECT_GE(within, kMinWithin);
   EXPECT_GE(robustWithin, kMinRobustWithin);
   EXPECT_LE(invalid, kMaxInvalid);
+}
+
+// ---- 4. Motion of the rotational parts ------------------------------------------------------------------
+
+// Each recorded robot of the parts set over 8 s: displacement against RoboGen's and every motor's angle RMS
+// (differences wrapped to ±π, a wheel's angle going round). Asserted for the robots whose motors are not
+// load-limited: the car (wheels), RoboGen's example cart (IMU-less core, wheels, IR sensors), the wheg car
+// and the IMU-less quadruped. The rotators that turn a loaded limb (parts-rotators, parts-mixed) are printed:
+// at 20 iterations their motor rows converge slowly against the contacts (motor angle RMS 10-105 degrees; 0-2
+// degrees at 500 iterations), see docs/fidelity.md.
+TEST(RobogenFidelity, WheelsWhegsAndTheImulessCoreMoveAsInRobogen) {
+  struct Expect {
+    const char* name;
+    double maxRmsDeg;  // every motor
+  };
+  // Today: car 1.5, cart 8.3, wheg car 24 (the wheg's angle drifts behind as it bumps), quadruped 0.2
+  // degrees.
+  const std::vector<Expect> asserted{
+      {"parts-car", 3.0}, {"parts-cart", 15.0}, {"parts-whegs", 40.0}, {"parts-noimu-quad", 2.0}};
+  for (const auto& row : readIndex(kPartsSet)) {
+    SCOPED_TRACE(row.name);
+    const RobogenGeometry ref = readGeometry(row.name, kPartsSet);
+    const Trace trace = readTrace(row.name, kPartsSet);
+    const RunResult r = run8s(row.name, Engine::Robot, kPartsSet);
+    ASSERT_TRUE(r.outcome.valid) << r.outcome.invalidReason;
+    const auto& samples = r.outcome.recording.samples;
+    ASSERT_EQ(trace.rows.size(), samples.size() + 1);
+    double worst = 0.0;
+    for (const auto& h : ref.hinges) {
+      const int col = trace.column("a" + std::to_string(h.motor));
+      ASSERT_GE(col, 0);
+      const auto it = std::find(r.motorParts.begin(), r.motorParts.end(), h.part);
+      ASSERT_NE(it, r.motorParts.end()) << h.part;
+      const auto motor = static_cast<std::size_t>(it - r.motorParts.begin());
+      double sum = 0.0;
+      for (std::size_t j = 1; j < trace.rows.size(); ++j) {
+        const double e =
+            std::remainder(samples[j - 1].joints.at(motor) - trace.rows[j][static_cast<std::size_t>(col)],
+                           2 * std::numbers::pi);
+        sum += e * e;
+      }
+      worst = std::max(worst, degrees(std::sqrt(sum / static_cast<double>(trace.rows.size() - 1))));
+    }
+    const double ratio = r.displacement() / row.displacement;
+    std::cout << row.name << ": displacement " << r.displacement() << " m, RoboGen " << row.displacement
+              << " m (ratio " << ratio << "), worst motor RMS " << worst << " deg\n";
+    for (const auto& e : asserted) {
+      if (row.name != e.name) continue;
+      EXPECT_NEAR(ratio, 1.0, kRelativeTolerance);
+      EXPECT_LT(worst, e.maxRmsDeg);
+    }
+  }
 }
 
 }  // namespace

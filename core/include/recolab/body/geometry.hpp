@@ -17,14 +17,20 @@
 
 namespace recolab::body {
 
-/// A box in a link's frame (a part is a union of boxes; cylinders are boxed). Boxes are axis-aligned in the
-/// link frame except the tilted bar of a parametric joint: `axes` holds the box axes as columns (identity
+/// A box in a link's frame (a part is a union of boxes). Boxes are axis-aligned in the link frame except
+/// the tilted bar of a parametric joint and a wheg's spokes: `axes` holds the box axes as columns (identity
 /// for axis-aligned boxes), so consumers must apply it (world rotation = linkRotation * axes).
+///
+/// A `cylinder` is a true cylinder along the box's first axis, half length halfExtents.x() and radius
+/// halfExtents.y() (== z): the wheels, the passive wheel's axle and the wheg's hub, which roll. The small
+/// cylinders of the parametric joint and the light sensor stay boxes (RoboGen's are cylinders too; they
+/// hardly ever touch anything).
 struct Box {
   Eigen::Vector3d center = Eigen::Vector3d::Zero();
   Eigen::Vector3d halfExtents = Eigen::Vector3d::Zero();
   double mass = 0.0;                                   ///< kg
   Eigen::Matrix3d axes = Eigen::Matrix3d::Identity();  ///< box axes (columns) in the link frame
+  bool cylinder = false;
 };
 
 /// A rigid piece of a part: one rigid body in simulation. Its frame coincides with the part frame at
@@ -36,7 +42,7 @@ struct Link {
 
 /// The geometry of one part with its parameters applied.
 struct PartGeometry {
-  std::vector<Link> links;  ///< 1 link, or 2 for hinges (link 0 on the parent side)
+  std::vector<Link> links;  ///< 1 link, or 2 for hinges, rotators and wheels (link 0 on the parent side)
   bool hasJoint = false;    ///< links[0] and links[1] are joined by a hinge
   Eigen::Vector3d jointPivot = Eigen::Vector3d::Zero();           ///< in the part frame
   Eigen::Vector3d jointAxis = Eigen::Vector3d::UnitY();           ///< unit, in the part frame
@@ -58,6 +64,14 @@ BarParams barParams(std::span<const double> params);
 /// The normalised parameters of a bar of `lengthMetres` and `tiltDegrees` (RoboGen's units); values outside
 /// [0, 1] mean the length or tilt is outside RoboGen's range.
 std::array<double, 2> barNormalised(double lengthMetres, double tiltDegrees);
+
+/// Wheels and whegs: their one parameter is the radius.
+inline bool isWheel(PartType t) {
+  return t == PartType::PassiveWheel || t == PartType::ActiveWheel || t == PartType::ActiveWheg;
+}
+/// The radius (m) a wheel's or wheg's normalised parameter stands for, and back (RoboGen's 0.03-0.08 m).
+double wheelRadius(std::span<const double> params);
+double wheelNormalised(double radiusMetres);
 
 /// One part placed in the robot frame (core at the origin, all joints at zero).
 struct PlacedPart {

@@ -38,9 +38,10 @@ struct BodyMutationConfig {
 Json toJson(const BodyMutationConfig& c);
 BodyMutationConfig bodyMutationConfigFromJson(const JsonCursor& c);
 
-/// Which part types random insertion may create, with relative weights (defaults: all equal).
+/// Which part types random insertion may create, with relative weights (defaults: RoboGen's default
+/// evolvable set, all equal; the rotational components and the IMU-less core only when asked for).
 struct PartWeights {
-  double weights[kPartTypeCount] = {0, 1, 1, 1, 1, 1, 1};  ///< index = PartType; Core must be 0
+  double weights[kPartTypeCount] = {0, 1, 1, 1, 1, 1, 1, 0, 0, 0, 0, 0};  ///< index = PartType; cores 0
 };
 
 /// A random body with between minParts and maxParts parts (inclusive, core counted) satisfying `limits`.

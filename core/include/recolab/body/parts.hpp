@@ -17,8 +17,15 @@ enum class PartType : unsigned char {
   PassiveHinge,     ///< free hinge; 1 child slot
   LightSensor,      ///< leaf; one input
   IrSensor,         ///< leaf; one input (distance raycast)
+  // RoboGen's rotational components and its IMU-less core (ALLOW_ROTATIONAL_COMPONENTS). Appended, so the
+  // numbers above (and part weights stored by older versions) keep their meaning.
+  CoreNoImu,     ///< core brick without the IMU: root, no inputs; 4 child slots
+  Rotator,       ///< servo turning its far plate about the limb's axis (velocity-driven); 1 child slot
+  PassiveWheel,  ///< free wheel on an axle along the limb's axis; leaf
+  ActiveWheel,   ///< servo-driven wheel (velocity-driven); leaf, one motor output
+  ActiveWheg,    ///< servo-driven three-spoked wheel-leg (velocity-driven); leaf, one motor output
 };
-inline constexpr int kPartTypeCount = 7;
+inline constexpr int kPartTypeCount = 12;
 
 /// One row of the catalogue. Lengths in metres, masses in kilograms.
 struct PartSpec {
@@ -44,8 +51,17 @@ std::optional<PartType> partTypeFromRobogen(std::string_view robogenType);
 inline bool isSensor(PartType t) {
   return t == PartType::LightSensor || t == PartType::IrSensor;
 }
+/// The root part: a core, with or without its IMU.
+inline bool isCore(PartType t) {
+  return t == PartType::Core || t == PartType::CoreNoImu;
+}
+/// Parts whose motor turns continuously at the speed the brain asks for (RoboGen's RotationMotor), not to
+/// an angle (its ServoMotor).
+inline bool isRotationMotor(PartType t) {
+  return t == PartType::Rotator || t == PartType::ActiveWheel || t == PartType::ActiveWheg;
+}
 inline bool isMotor(PartType t) {
-  return t == PartType::ActiveHinge;
+  return t == PartType::ActiveHinge || isRotationMotor(t);
 }
 
 /// Dimensions and masses of RoboGen's part models (lis-epfl/robogen 8b710b9, src/model/components/), in
@@ -93,6 +109,27 @@ inline constexpr double kLightSensorRadius = 0.004, kLightSensorHeight = 0.006;
 inline constexpr double kIrSensorMass = 0.002;  ///< split equally over base and platform
 inline constexpr double kIrSensorX = 0.0055, kIrSensorY = 0.0233, kIrSensorZ = 0.023;  ///< platform
 inline constexpr double kSensorDisplacement = 0.006;
+// Rotational components (RotateJointModel, PassiveWheelModel, ActiveWheelModel, ActiveWhegModel): a slot
+// plate, then (active ones) a 36.8 x 14 x 14 mm servo along the limb; the turning piece's axis is the
+// limb's axis (+x of the part frame). Cylinders lie along that axis.
+inline constexpr double kRotationalSlotMass = 0.002;  ///< the parent-side slot plate of each
+inline constexpr double kRotServoLength = 0.0368, kRotServoWidth = 0.014, kRotServoHeight = 0.014,
+                        kRotServoMass = 0.011;
+inline constexpr double kRotatorConnectionThickness = 0.009, kRotatorConnectionWidth = 0.034,
+                        kRotatorConnectionMass = 0.002;                  ///< the rotator's turning plate
+inline constexpr double kWheelMinRadius = 0.03, kWheelMaxRadius = 0.08;  ///< wheel and wheg radius range, m
+inline constexpr double kWheelThickness = 0.003;
+inline constexpr double kWheelAttachmentThickness = 0.006;  ///< active wheel/wheg: from servo end inwards
+inline constexpr double kPassiveWheelMass = 0.004, kActiveWheelMass = 0.005;
+inline constexpr double kAxleRadius = 0.005, kAxleLength = 0.00925, kAxleMass = 0.002;
+inline constexpr double kWheelAxleOffset = 0.004625;  ///< passive wheel's centre from the plate's face
+inline constexpr double kWhegMass = 0.003;            ///< hub and three spokes, a quarter each
+inline constexpr double kWhegThickness = 0.004, kWhegWidth = 0.004;
+inline constexpr double kWhegBaseRadius = 0.009;  ///< hub radius for a 30 mm wheg; it scales with the radius
+/// Torque of a rotational motor (RotationMotor::DEFAULT_MAX_FORCE_ROTATIONAL: 4 kg·cm), N·m, and its speed
+/// range: a brain output of 0..1 asks for -2π..2π rad/s (60 rpm either way).
+inline constexpr double kRotationMaxTorque = 4 * 9.81 / 100;
+inline constexpr double kRotationMaxSpeed = 6.283185307179586;
 }  // namespace dims
 
 }  // namespace recolab::body

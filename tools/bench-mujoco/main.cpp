@@ -508,7 +508,7 @@ struct Options {
   double seconds = 100.0, compareSeconds = 1.0;
   int repeats = 5;
   std::string writeMjcf;
-  bool json = false;
+  bool json = false, trace = false;
   MjcfOptions mjcf;
   double kvTarget = 1.0;
   double fixedKv = 0.0;  ///< > 0: this gain for every servo instead of servoGains
@@ -519,7 +519,7 @@ struct Options {
   std::cerr
       << "recolab-bench-mujoco: " << why << "\n"
       << "usage: recolab-bench-mujoco [--case starfish|learn10|all] [--robot FILE [--arena NAME|FILE]]\n"
-      << "         [--seconds S] [--compare-seconds S] [--repeats N] [--write-mjcf FILE] [--json]\n"
+      << "         [--seconds S] [--compare-seconds S] [--repeats N] [--write-mjcf FILE] [--json] [--trace]\n"
       << "         [--armature KGM2] [--kv-target X | --kv GAIN] [--integrator Euler|implicit]\n"
       << "         [--solref TIME DAMPING] [--iterations N] [--tolerance T] [--no-hinge-pairs]\n";
   std::exit(2);
@@ -570,6 +570,8 @@ Options parse(int argc, char** argv) {
       o.mjcf.integrator = value(i);
       if (o.mjcf.integrator != "Euler" && o.mjcf.integrator != "implicit")
         usage("--integrator: Euler or implicit");
+    } else if (a == "--trace") {
+      o.trace = true;
     } else if (a == "--no-hinge-pairs") {
       o.mjcf.hingePairs = false;
     } else if (a == "--armature") {
@@ -655,13 +657,10 @@ int run(const Options& o) {
     // 1. Agreement over the first second.
     const Trajectory ta = recolabTrajectory(c, config, o.compareSeconds);
     const Trajectory tb = mujocoTrajectory(mj, config, o.compareSeconds);
-    if (std::getenv("RECOLAB_MJ_DEBUG")) {
-      const mjData& d = mj.data();
-      for (int i = 0; i < d.ncon; ++i)
-        std::printf("contact %s %s dist %.5f\n", mj_id2name(&mj.model(), mjOBJ_GEOM, d.contact[i].geom1),
-                    mj_id2name(&mj.model(), mjOBJ_GEOM, d.contact[i].geom2), d.contact[i].dist);
-      for (std::size_t i = 0; i < ta.joints.size(); i += 1) {
-        std::printf("t %zu:", i);
+    if (o.trace) {
+      // Per control step of the compared time: hinge angles (rad) and core height (m), ReCoLab/MuJoCo.
+      for (std::size_t i = 0; i < ta.joints.size() && i < tb.joints.size(); ++i) {
+        std::printf("trace %s %zu:", c.name.c_str(), i);
         for (std::size_t j = 0; j < ta.joints[i].size(); ++j)
           std::printf(" %.3f/%.3f", ta.joints[i][j], tb.joints[i][j]);
         std::printf("  z %.4f/%.4f\n", ta.core[i].z, tb.core[i].z);

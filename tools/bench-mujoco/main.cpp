@@ -183,6 +183,9 @@ class MujocoRobot {
   long long solverIterations() const { return solverIterations_; }
   long long contacts() const { return contacts_; }
   int maxSolverIterations() const { return maxSolverIterations_; }
+  /// Measure CPU time inside mj_step from now on (costs two clock reads a step).
+  void timeSteps(bool on) { timeSteps_ = on; }
+  double stepSeconds() const { return stepSeconds_; }
 
   Pose corePose() const {
     const Isometry3d c = coreFrame();
@@ -211,7 +214,9 @@ class MujocoRobot {
       d_->ctrl[k] = std::clamp(-servo.proportionalGain * (angle - targets_[k]) / dt, -servo.maxVelocity,
                                servo.maxVelocity);
     }
+    const double t0 = timeSteps_ ? cpuSeconds() : 0.0;
     mj_step(m_.get(), d_.get());
+    if (timeSteps_) stepSeconds_ += cpuSeconds() - t0;
     solverIterations_ += d_->solver_iter;
     maxSolverIterations_ = std::max(maxSolverIterations_, d_->solver_iter);
     contacts_ += d_->ncon;
@@ -359,6 +364,8 @@ class MujocoRobot {
   std::uint64_t steps_ = 0, totalSteps_ = 0;
   long long solverIterations_ = 0, contacts_ = 0;
   int maxSolverIterations_ = 0;
+  bool timeSteps_ = false;  // measure the time inside mj_step (two clock reads a step)
+  double stepSeconds_ = 0;
 };
 
 // The actuator gains: kv_i = s / (dt · (M⁻¹)_ii) at the start pose, with s such that the largest eigenvalue
@@ -704,6 +711,20 @@ int run(const Options& o) {
       mujocoTravel = std::hypot(end.x - start.x, end.y - start.y);
       mjFinite = mjFinite && mj.finite();
     }
+    // The share of MuJoCo's loop spent in mj_step (the rest: servo law, IMU, sensors, brain), in a separate
+    // run so the timed runs above carry no extra clock reads.
+    double mjStepShare = 0;
+    {
+      const int controls =
+          static_cast<int>(std::round(o.seconds / (config.stepsPerControl() * config.timeStep)));
+      mj.timeSteps(true);
+      const double before = mj.stepSeconds();
+      const double c0 = cpuSeconds();
+      mj.reset();
+      for (int k = 0; k < controls; ++k) mj.stepControl();
+      mjStepShare = (mj.stepSeconds() - before) / (cpuSeconds() - c0);
+      mj.timeSteps(false);
+    }
     const double rMed = median(rRate), mMed = median(mRate);
     Json jc = {{"robot", c.name},
                {"parts", body::stats(c.robot.body).parts},
@@ -733,6 +754,7 @@ int run(const Options& o) {
                {"mujocoSolverIterationsPerStep", mjIterations},
                {"mujocoContactsPerStep", mjContacts},
                {"mujocoSolverIterationsMax", mj.maxSolverIterations()},
+               {"mujocoStepShare", mjStepShare},
                {"recolabTravel", recolabTravel},
                {"mujocoTravel", mujocoTravel},
                {"mujocoFinite", mjFinite}};
@@ -752,10 +774,10 @@ int run(const Options& o) {
           "ratio %.2f\n",
           o.seconds, o.repeats, rMed, mMed, rMed / mMed);
       std::printf(
-          "  MuJoCo: %.2f solver iterations (at most %d) and %.2f contacts per step; %g s travel ReCoLab "
-          "%.3f m, MuJoCo %.3f m%s\n",
-          mjIterations, mj.maxSolverIterations(), mjContacts, o.seconds, recolabTravel, mujocoTravel,
-          mjFinite ? "" : " (NOT FINITE)");
+          "  MuJoCo: %.2f solver iterations (at most %d) and %.2f contacts per step, %.0f %% of its loop in "
+          "mj_step; %g s travel ReCoLab %.3f m, MuJoCo %.3f m%s\n",
+          mjIterations, mj.maxSolverIterations(), mjContacts, 100 * mjStepShare, o.seconds, recolabTravel,
+          mujocoTravel, mjFinite ? "" : " (NOT FINITE)");
     }
   }
   report["loadAfter"] = loadAverage();

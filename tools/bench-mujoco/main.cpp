@@ -726,6 +726,10 @@ int run(const Options& o) {
       mj.timeSteps(false);
     }
     const double rMed = median(rRate), mMed = median(mRate);
+    // Each repeat's two runs are adjacent in time, so their ratio sees the same machine load.
+    std::vector<double> pairRatios;
+    for (std::size_t i = 0; i < rRate.size(); ++i) pairRatios.push_back(rRate[i] / mRate[i]);
+    const double pairRatio = median(pairRatios);
     Json jc = {{"robot", c.name},
                {"parts", body::stats(c.robot.body).parts},
                {"bodies", mj.mjcf().bodies},
@@ -751,6 +755,8 @@ int run(const Options& o) {
                {"recolabMedian", rMed},
                {"mujocoMedian", mMed},
                {"ratio", rMed / mMed},
+               {"pairRatios", pairRatios},
+               {"pairRatioMedian", pairRatio},
                {"mujocoSolverIterationsPerStep", mjIterations},
                {"mujocoContactsPerStep", mjContacts},
                {"mujocoSolverIterationsMax", mj.maxSolverIterations()},
@@ -771,8 +777,8 @@ int run(const Options& o) {
           kCompareAngleTolerance, close ? "close" : "FAR OFF");
       std::printf(
           "  %g s x %d, alternating: ReCoLab (robot engine) %.0f steps/s, MuJoCo (Newton) %.0f steps/s, "
-          "ratio %.2f\n",
-          o.seconds, o.repeats, rMed, mMed, rMed / mMed);
+          "ratio %.2f (median of the %d paired ratios %.2f)\n",
+          o.seconds, o.repeats, rMed, mMed, rMed / mMed, o.repeats, pairRatio);
       std::printf(
           "  MuJoCo: %.2f solver iterations (at most %d) and %.2f contacts per step, %.0f %% of its loop in "
           "mj_step; %g s travel ReCoLab %.3f m, MuJoCo %.3f m%s\n",

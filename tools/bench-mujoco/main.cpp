@@ -118,7 +118,6 @@ class MujocoRobot {
       const int j = mj_name2id(m_.get(), mjOBJ_JOINT, name.c_str());
       if (j < 0) throw Error("MuJoCo model lacks joint " + name);
       motorQpos_.push_back(m_->jnt_qposadr[j]);
-      motorDof_.push_back(m_->jnt_dofadr[j]);
     }
     for (std::size_t g = 0; g < mjcf_.geomPart.size(); ++g) {
       const std::string name = "g" + std::to_string(g);
@@ -147,7 +146,10 @@ class MujocoRobot {
     rangeRad_ = config.servo.rangeDeg * kDegToRad;
     if (net_.inputCount() != static_cast<int>(sensors_.size()) ||
         net_.outputCount() != static_cast<int>(targets_.size()))
-      throw Error("brain does not match the body");
+      throw Error("robot '" + robot.name + "': its brain has " + std::to_string(net_.inputCount()) +
+                  " inputs and " + std::to_string(net_.outputCount()) + " outputs, the body " +
+                  std::to_string(sensors_.size()) + " sensor values and " + std::to_string(targets_.size()) +
+                  " motors");
   }
 
   const mjModel& model() const { return *m_; }
@@ -352,7 +354,7 @@ class MujocoRobot {
   Mjcf mjcf_;
   std::unique_ptr<mjModel, ModelDeleter> m_;
   std::unique_ptr<mjData, DataDeleter> d_;
-  std::vector<int> motorQpos_, motorDof_, robotGeoms_;
+  std::vector<int> motorQpos_, robotGeoms_;
   std::vector<sim::detail::RayBox> staticBoxes_;
   std::vector<double> targets_, sensors_, outputs_;
   int stepsPerControl_ = 8;

@@ -652,6 +652,11 @@ int run(const Options& o) {
   for (const std::string& name : o.cases) {
     const Case c = loadCase(name, o);
     const sim::detail::RobotModel model = sim::detail::buildRobotModel(c.robot.body);
+    for (const auto& j : model.joints) {
+      if (j.rotation)
+        throw Error(c.name + ": part '" + j.partId +
+                    "' has a rotational motor (rotator, wheel or wheg), which this benchmark does not drive");
+    }
     MjcfOptions mo = o.mjcf;
     mo.kv = o.fixedKv > 0 ? std::vector<double>(model.motorJoints.size(), o.fixedKv)
                           : servoGains(c.robot, model, c.arena, config, mo, o.kvTarget);

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <iomanip>
 #include <limits>
+#include <numbers>
 #include <sstream>
 
 #include "recolab/common/error.hpp"
@@ -97,10 +98,17 @@ struct Builder {
       const int g = static_cast<int>(result.geomPart.size());
       result.geomPart.push_back(box.part);
       bodyGeoms[static_cast<std::size_t>(b)].push_back(g);
-      w.out << indent << "  <geom name=\"g" << g << "\" type=\"box\" size=\"";
-      w.vec(box.halfExtents);
-      w.out << '"';
-      w.pose(box.pose);
+      if (box.cylinder) {
+        // MuJoCo's cylinders lie along their z, the simulator's along the box's x.
+        w.out << indent << "  <geom name=\"g" << g << "\" type=\"cylinder\" size=\"" << box.halfExtents.y()
+              << ' ' << box.halfExtents.x() << '"';
+        w.pose(box.pose * Eigen::AngleAxisd(std::numbers::pi / 2, Vector3d::UnitY()));
+      } else {
+        w.out << indent << "  <geom name=\"g" << g << "\" type=\"box\" size=\"";
+        w.vec(box.halfExtents);
+        w.out << '"';
+        w.pose(box.pose);
+      }
       w.out << (config.selfCollision ? kRobotMasks : kRobotAloneMasks) << " friction=\"" << arena.friction
             << " 0.005 0.0001\"/>\n";
     }

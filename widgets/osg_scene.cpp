@@ -3,6 +3,7 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <numbers>
 #include <osg/Geode>
 #include <osg/LineWidth>
 #include <osg/Shape>
@@ -81,6 +82,19 @@ RobotNode makeRobot(const robot::Robot& robot, const osg::Vec4& colour, const ar
     for (const auto& link : part.geometry.links) {
       auto geode = makeRef<osg::Geode>();
       for (const auto& box : link.boxes) {
+        if (box.cylinder) {  // wheels and hubs: along the box's x (osg's cylinders lie along z)
+          const Eigen::Quaterniond q(box.axes *
+                                     Eigen::AngleAxisd(std::numbers::pi / 2, Eigen::Vector3d::UnitY()));
+          auto cylinder = makeRef<osg::Cylinder>(
+              osg::Vec3(static_cast<float>(box.center.x()), static_cast<float>(box.center.y()),
+                        static_cast<float>(box.center.z())),
+              static_cast<float>(box.halfExtents.y()), static_cast<float>(2.0 * box.halfExtents.x()));
+          cylinder->setRotation(osg::Quat(q.x(), q.y(), q.z(), q.w()));
+          auto drawable = makeRef<osg::ShapeDrawable>(cylinder.get());
+          drawable->setColor(partColour);
+          geode->addDrawable(drawable);
+          continue;
+        }
         const Eigen::Quaterniond q(box.axes);
         const Eigen::Vector3d size = 2.0 * box.halfExtents;
         geode->addDrawable(

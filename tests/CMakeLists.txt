@@ -95,3 +95,13 @@ if(RECOLAB_BUILD_GUI)
     set_tests_properties(widgets.${name} PROPERTIES LABELS "gui" TIMEOUT 600 RUN_SERIAL TRUE)
   endforeach()
 endif()
+
+# Fuzz tests (tests/fuzz): seeded mutations of every kind of input file, a few thousand per loader; each
+# must load or be refused with recolab::Error.
+add_executable(test_fuzz ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_test.cpp)
+target_include_directories(test_fuzz PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(test_fuzz PRIVATE recolab_evolution GTest::gtest GTest::gtest_main)
+target_compile_definitions(test_fuzz PRIVATE RECOLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+recolab_warnings(test_fuzz)
+gtest_discover_tests(test_fuzz TEST_PREFIX "fuzz." DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
+                     PROPERTIES LABELS "fuzz" TIMEOUT 120)

@@ -70,7 +70,9 @@ int runExport(Args& args) {
   options.name = args.string("--name", "");
   if (auto simFile = args.option("--sim")) {
     const Json j = readJsonFile(*simFile);
-    const sim::SimConfig sim = sim::simConfigFromJson(JsonCursor(j, *simFile));
+    requireFileKind(j, *simFile, "simulation settings");
+    const sim::SimConfig sim =
+        decodeDocument(j, *simFile, [](const JsonCursor& c) { return sim::simConfigFromJson(c); });
     // The rate the simulator really runs the brain at (a whole number of physics steps per control step).
     options.arduino.actuationHz = 1.0 / (sim.stepsPerControl() * sim.timeStep);
     options.arduino.servoRangeDeg = sim.servo.rangeDeg;

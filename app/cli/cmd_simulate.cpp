@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <sstream>
 
 #include "cli.hpp"
 #include "recolab/arena/arena.hpp"
@@ -95,7 +96,12 @@ int runSimulate(Args& args) {
   const auto pos = args.positionals();
   args.finish();
   if (pos.size() != 1) throw UsageError("expected one robot file");
-  if (!(seconds > 0)) throw UsageError("--seconds: must be positive");
+  if (!(seconds > 0 && seconds <= sim::kMaxSeconds)) {
+    std::ostringstream got;
+    got << seconds;
+    throw UsageError("--seconds: must be in (0, " + std::to_string(static_cast<int>(sim::kMaxSeconds)) +
+                     "] simulated seconds, got " + got.str());
+  }
   if (seed < 0) throw UsageError("--seed: must not be negative");
   if (iterations < 1 || iterations > 100000) throw UsageError("--iterations: must be in [1, 100000]");
 
@@ -106,6 +112,7 @@ int runSimulate(Args& args) {
   config.seconds = seconds;
   config.engine = engine;
   config.solverIterations = static_cast<int>(iterations);
+  if (auto why = sim::timeProblem(config)) throw UsageError("--" + why->first + ": " + why->second);
   if (geometry) {
     // The robot as placed, before any physics step.
     sim::SimConfig still = config;
@@ -116,7 +123,13 @@ int runSimulate(Args& args) {
   sim::EvaluateOptions options;
   options.seed = static_cast<std::uint64_t>(seed);
   options.recordSamples = true;
-  const sim::EvaluationOutcome o = sim::runEpisode(simulation, robot.brain, options);
+  sim::EvaluationOutcome o = sim::runEpisode(simulation, robot.brain, options);
+  if (o.valid) {
+    if (auto outside = arena::outsideWalls(arena, o.end.x, o.end.y)) {
+      o.valid = false;
+      o.invalidReason = *outside;
+    }
+  }
   std::vector<sim::LinkPose> finalLinks;
   simulation.linkPoses(finalLinks);
   const double racingFitness =

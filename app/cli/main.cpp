@@ -3,6 +3,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
 
@@ -10,6 +11,7 @@
 #include "cli.hpp"
 #include "mpi_support.hpp"
 #include "recolab/common/error.hpp"
+#include "recolab/common/json.hpp"
 #include "recolab/common/paths.hpp"
 
 namespace recolab::cli {
@@ -33,7 +35,8 @@ void printOverview(std::ostream& out) {
     out << "  " << name << std::string(name.size() < 10 ? 10 - name.size() : 1, ' ') << c.summary << "\n";
   }
   out << "\n'recolab-cli <command> --help' describes one command. 'recolab-cli --version' prints the "
-         "version.\n";
+         "version.\nEvery command takes --lenient: unknown keys in the robot, arena, experiment and settings "
+         "files it reads\nare then warnings on stderr instead of errors.\n";
 }
 
 }  // namespace
@@ -204,6 +207,11 @@ int main(int argc, char** argv) {
       std::cout << cmd.usage;
       return 0;
     }
+  }
+  // --lenient, accepted by every command: unknown keys in input files are warnings instead of errors.
+  if (auto l = std::find(args.begin(), args.end(), std::string("--lenient")); l != args.end()) {
+    recolab::setLenientInputs(true);
+    args.erase(l);
   }
   // Whatever way the command ends, MPI workers are released (they would otherwise wait forever).
   struct MpiGuard {

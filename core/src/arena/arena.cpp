@@ -57,6 +57,7 @@ const Goal* Arena::findGoal(const std::string& goalName) const {
 
 Arena arenaFromJson(const JsonCursor& c) {
   c.requireObject();
+  for (const char* k : {"format", "version", "description"}) (void)c.has(k);  // known, kept in `extra`
   Arena a;
   a.name = c.getString("name", "arena");
   if (auto size = c.optional("size")) {
@@ -170,7 +171,8 @@ Json toJson(const Arena& a) {
 
 Arena loadArena(const std::filesystem::path& file) {
   const Json j = readJsonFile(file);
-  return arenaFromJson(JsonCursor(j, file.string()));
+  requireFileKind(j, file.string(), "arena");
+  return decodeDocument(j, file.string(), [](const JsonCursor& c) { return arenaFromJson(c); });
 }
 
 void saveArena(const std::filesystem::path& file, const Arena& arena) {
@@ -193,6 +195,19 @@ Goal parseGoal(const std::string& text, const Arena& arena) {
   for (const auto& g : arena.goals) names += (names.empty() ? "" : ", ") + g.name;
   throw Error("goal '" + text + "': not a goal of arena '" + arena.name + "' (" +
               (names.empty() ? std::string("it has none") : "it has " + names) + ") and not X,Y");
+}
+
+std::optional<std::string> outsideWalls(const Arena& a, double x, double y) {
+  if (!(a.wallHeight > 0.0)) return std::nullopt;
+  constexpr double kTolerance = 0.1;  // m beyond the walls' outer faces
+  const double hx = a.sizeX / 2.0 + a.wallThickness + kTolerance;
+  const double hy = a.sizeY / 2.0 + a.wallThickness + kTolerance;
+  if (std::abs(x) <= hx && std::abs(y) <= hy) return std::nullopt;  // NaN falls through: outside
+  std::ostringstream ss;
+  ss << "the robot left the arena through its walls: its core ended at " << point(x, y) << ", "
+     << std::hypot(x, y) << " m from the centre of the " << a.sizeX << " x " << a.sizeY << " m arena '"
+     << a.name << "'";
+  return ss.str();
 }
 
 bool insideObstacle(const Obstacle& o, double x, double y, double margin) {

@@ -56,9 +56,13 @@ TrialsOutcome runTrials(const Experiment& e, const robot::Robot& robot, const br
     options.seed =
         deriveSeed(runSeed, robot.provenance.id, Purpose::Trial, static_cast<std::uint64_t>(trial));
     const sim::EvaluationOutcome o = sim::runEpisode(sim, brain, options, f.get());
-    if (!o.valid) {
+    std::string why = o.invalidReason;
+    if (o.valid && !(o.seconds > 0.0)) why = "the evaluation simulated no time";
+    if (o.valid && why.empty())
+      if (auto outside = arena::outsideWalls(e.arena, o.end.x, o.end.y)) why = *outside;
+    if (!o.valid || !why.empty()) {
       out.valid = false;
-      out.invalidReason = "trial " + std::to_string(trial) + ": " + o.invalidReason;
+      out.invalidReason = "trial " + std::to_string(trial) + ": " + why;
       return out;
     }
     score = f->score();

@@ -92,9 +92,7 @@ void checkParameters(const Experiment& e, const std::string& source) {
     throw FieldError(source, "/brain/mutation/sigma", "must be >= 0, got " + num(b.sigma));
   requirePositive(source, "/brain/mutation/bound", b.bound);
 
-  requirePositive(source, "/sim/seconds", e.sim.seconds);
-  requirePositive(source, "/sim/timeStep", e.sim.timeStep);
-  requirePositive(source, "/sim/actuationHz", e.sim.actuationHz);
+  if (auto why = sim::timeProblem(e.sim)) throw FieldError(source, "/sim/" + why->first, why->second);
 
   requireAtLeast(source, "/fitness/trials", e.fitness.trials, 1);
   requirePositive(source, "/fitness/cellSize", e.fitness.cellSize);
@@ -193,6 +191,7 @@ Experiment experimentFromJson(const JsonCursor& c, const fs::path& baseDir) {
     c["version"].fail("unsupported version " + std::to_string(c["version"].getInt()) + " (this build reads " +
                       std::to_string(kVersion) + ")");
   Experiment e;
+  (void)c.has("description");  // free text, ignored
   e.name = c.getString("name", e.name);
   if (auto s = c.optional("seed")) {
     if (!s->value().is_number_integer()) s->fail("expected a non-negative integer");
@@ -284,7 +283,9 @@ Experiment experimentFromJson(const JsonCursor& c, const fs::path& baseDir) {
 
 Experiment loadExperiment(const fs::path& file) {
   const Json j = readJsonFile(file);
-  return experimentFromJson(JsonCursor(j, file.string()), file.parent_path());
+  requireFileKind(j, file.string(), "experiment");
+  return decodeDocument(j, file.string(),
+                        [&](const JsonCursor& c) { return experimentFromJson(c, file.parent_path()); });
 }
 
 void saveExperiment(const fs::path& file, const Experiment& e) {

@@ -82,6 +82,7 @@ Robot robotFromJson(const JsonCursor& cursor) {
       v->fail("unsupported version " + std::to_string(v->getInt()) + " (this build reads 1)");
   }
   Robot r;
+  (void)cursor.has("description");  // free text, ignored
   r.name = cursor.getString("name", "robot");
   r.body = body::bodyFromJson(cursor["body"]);
   if (auto b = cursor.optional("brain")) {
@@ -103,9 +104,10 @@ bool isRobogenJson(const Json& j) {
 Robot loadRobot(const std::filesystem::path& file) {
   if (isRobogenTextFile(file)) return loadRobogenTextRobot(file);  // RoboGen's older text format
   const Json j = readJsonFile(file);
-  const JsonCursor c(j, file.string());
-  if (!isRobogenJson(j)) return robotFromJson(c);
-  Robot r = robotFromRobogenJson(c);
+  requireFileKind(j, file.string(), "robot");
+  if (!isRobogenJson(j))
+    return decodeDocument(j, file.string(), [](const JsonCursor& c) { return robotFromJson(c); });
+  Robot r = decodeDocument(j, file.string(), [](const JsonCursor& c) { return robotFromRobogenJson(c); });
   // A plain RoboGen file carries no name: use the file's stem ("spider" for spider.robogen.json).
   if (!j.contains("recolab")) {
     r.name = file.stem().string();

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <sstream>
 
 namespace recolab::sim {
 
@@ -34,6 +35,32 @@ E choice(const JsonCursor& c, std::string_view key, E fallback, E first, E secon
   return fallback;
 }
 }  // namespace
+
+namespace {
+std::string num(double v) {
+  std::ostringstream ss;
+  ss << v;
+  return ss.str();
+}
+}  // namespace
+
+std::optional<std::pair<std::string, std::string>> timeProblem(const SimConfig& c) {
+  if (!(c.timeStep >= kMinTimeStep && c.timeStep <= kMaxTimeStep))
+    return std::pair{std::string("timeStep"), "must be in [" + num(kMinTimeStep) + ", " + num(kMaxTimeStep) +
+                                                  "] s, got " + num(c.timeStep)};
+  if (!(c.actuationHz >= kMinActuationHz && c.actuationHz <= kMaxActuationHz))
+    return std::pair{std::string("actuationHz"), "must be in [" + num(kMinActuationHz) + ", " +
+                                                     num(kMaxActuationHz) + "] Hz, got " +
+                                                     num(c.actuationHz)};
+  if (!(c.seconds > 0.0 && c.seconds <= kMaxSeconds))
+    return std::pair{std::string("seconds"),
+                     "must be in (0, " + num(kMaxSeconds) + "] s, got " + num(c.seconds)};
+  if (c.controlSteps() < 1)
+    return std::pair{std::string("seconds"), num(c.seconds) + " s is shorter than one control period (" +
+                                                 num(c.stepsPerControl() * c.timeStep) +
+                                                 " s): the evaluation would run no step"};
+  return std::nullopt;
+}
 
 int SimConfig::stepsPerControl() const {
   const double steps = std::round(1.0 / (actuationHz * timeStep));
@@ -86,9 +113,10 @@ SimConfig simConfigFromJson(const JsonCursor& c) {
   c.requireObject();
   SimConfig s;
   s.engine = choice(c, "engine", s.engine, Engine::Robot, Engine::Bullet, engineName);
-  s.timeStep = positive(c, "timeStep", s.timeStep);
-  s.actuationHz = positive(c, "actuationHz", s.actuationHz);
-  s.seconds = positive(c, "seconds", s.seconds);
+  s.timeStep = c.getDouble("timeStep", s.timeStep);
+  s.actuationHz = c.getDouble("actuationHz", s.actuationHz);
+  s.seconds = c.getDouble("seconds", s.seconds);
+  if (auto why = timeProblem(s)) throw FieldError(c.source(), c.path() + "/" + why->first, why->second);
   s.gravity = c.getDoubleIn("gravity", s.gravity, 0.0, 1e3);
   s.solverIterations = static_cast<int>(c.getIntIn("solverIterations", s.solverIterations, 1, 1000));
   s.jointIterations = static_cast<int>(c.getIntIn("jointIterations", s.jointIterations, 1, 100));

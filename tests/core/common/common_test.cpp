@@ -106,5 +106,77 @@ TEST(ParseJson, TruncatedInputGivesFileLineColumn) {
   }
 }
 
+// Expects parseJson(text) to throw an Error starting with `prefix` and containing `fragment`.
+void expectParseError(const std::string& text, const std::string& prefix, const std::string& fragment) {
+  try {
+    parseJson(text, "in.json");
+    ADD_FAILURE() << "no error for " << text.substr(0, 40);
+  } catch (const Error& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(what.rfind(prefix, 0), 0u) << what;
+    EXPECT_NE(what.find(fragment), std::string::npos) << what;
+  }
+}
+
+TEST(ParseJson, NumbersBeyondDoubleGiveFileLineColumn) {
+  // Once "internal error: ... number overflow" with no position.
+  expectParseError("{\n  \"x\": 1e309}", "in.json:2:", "number overflow");
+  expectParseError("[-1e400]", "in.json:1:", "number overflow");
+  EXPECT_EQ(parseJson("[1e308]").at(0).get<double>(), 1e308);
+}
+
+TEST(ParseJson, NestingIsLimitedBeforeParsing) {
+  // 100,000 nested arrays once overflowed the stack; the first bracket past the limit is named.
+  expectParseError(std::string(100000, '['), "in.json:1:257:", "nesting deeper than 256");
+  expectParseError("{\"a\":\n" + std::string(300, '{'), "in.json:2:256:", "nesting deeper");
+  // At the limit it parses; brackets inside strings (even after an escaped quote) do not count.
+  EXPECT_NO_THROW(parseJson(std::string(256, '[') + std::string(256, ']')));
+  EXPECT_NO_THROW(parseJson("[\"\\\"" + std::string(1000, '[') + "\"]"));
+}
+
+TEST(JsonCursor, UnknownKeysAreErrorsNamingTheNearestKnownKey) {
+  const Json j =
+      parseJson(R"({"ea": {"muu": 7, "lambda": 2}, "list": [{"x": 1, "y": 2}], "free": {"q": 1}})");
+  auto decode = [](const JsonCursor& c) {
+    (void)c["ea"].getInt("mu", 1);
+    (void)c["ea"].getInt("lambda", 1);
+    for (std::size_t i = 0; i < c["list"].size(); ++i) (void)c["list"].at(i)["x"].getDouble();
+    c["free"].acceptAllKeys();
+    return 0;
+  };
+  try {
+    decodeDocument(j, "exp.json", decode);
+    FAIL();
+  } catch (const FieldError& e) {
+    EXPECT_EQ(e.path(), "/ea/muu");
+    EXPECT_EQ(e.reason(), "unknown key 'muu' (did you mean 'mu'?)");
+  }
+  // A plain cursor does not check (documents built in code, stored runs).
+  EXPECT_NO_THROW(decode(JsonCursor(j, "x")));
+  // Array elements are checked too; keys are JSON-pointer escaped.
+  const Json k = parseJson(R"({"ea": {}, "list": [{"x": 1, "a/b": 2}], "free": {}})");
+  try {
+    decodeDocument(k, "exp.json", decode);
+    FAIL();
+  } catch (const FieldError& e) {
+    EXPECT_EQ(e.path(), "/list/0/a~1b");
+    EXPECT_NE(e.reason().find("known keys here: x"), std::string::npos) << e.reason();
+  }
+}
+
+TEST(JsonFileKind, RecognisesEveryKindByItsShape) {
+  EXPECT_EQ(jsonFileKind(parseJson(R"({"format": "recolab-robot"})")), "robot");
+  EXPECT_EQ(jsonFileKind(parseJson(R"({"body": {"id": "Core", "type": "core"}})")), "robot");
+  EXPECT_EQ(jsonFileKind(parseJson(R"({"body": {"part": []}, "brain": {}})")), "RoboGen robot");
+  EXPECT_EQ(jsonFileKind(parseJson(R"({"ea": {"mu": 3}})")), "experiment");
+  EXPECT_EQ(jsonFileKind(parseJson(R"({"body": {"minParts": 2}, "sim": {}})")), "experiment");
+  EXPECT_EQ(jsonFileKind(parseJson(R"({"size": [4, 4]})")), "arena");
+  EXPECT_EQ(jsonFileKind(parseJson(R"({"timeStep": 0.005})")), "simulation settings");
+  EXPECT_EQ(jsonFileKind(parseJson(R"([1, 2])")), "");
+  EXPECT_THROW(requireFileKind(parseJson(R"({"ea": {}})"), "e.json", "arena"), Error);
+  EXPECT_NO_THROW(requireFileKind(parseJson(R"({"body": {"part": []}})"), "r.json", "robot"));
+  EXPECT_NO_THROW(requireFileKind(parseJson(R"({"name": "x"})"), "a.json", "arena"));
+}
+
 }  // namespace
 }  // namespace recolab

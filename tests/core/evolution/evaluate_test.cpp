@@ -59,6 +59,29 @@ TEST(EvaluateRobot, ConstraintViolationIsInvalidNotAThrow) {
   EXPECT_EQ(r.score.fitness, 0.0);
 }
 
+TEST(EvaluateRobot, LeavingTheArenaThroughItsWallsIsInvalid) {
+  // A core that ends beyond the walls cannot have got there inside the arena (e.g. it tunnelled through a
+  // wall while the divergence guards were raised): invalid, fitness 0. Placed 10 m out in the 4 m arena.
+  Experiment e = quick();
+  const robot::Robot r = someRobot(11);
+  ASSERT_TRUE(evaluateRobot(e, r, 7).valid);
+  e.arena.starts = {arena::Pose2{10.0, 0.0, 0.0}};
+  const EvaluationResult out = evaluateRobot(e, r, 7);
+  EXPECT_FALSE(out.valid);
+  EXPECT_NE(out.invalidReason.find("left the arena through its walls"), std::string::npos)
+      << out.invalidReason;
+  EXPECT_EQ(out.score.fitness, 0.0);
+  // Without walls (height 0) the floor goes on, and so may the robot.
+  e.arena.wallHeight = 0.0;
+  EXPECT_TRUE(evaluateRobot(e, r, 7).valid);
+  // The rule itself: 4 m arena, 0.05 m walls, 0.1 m tolerance -> the limit is |x| <= 2.15 m.
+  const arena::Arena open = arena::loadArena(test::sourceDir() / "arenas" / "open.json");
+  EXPECT_FALSE(arena::outsideWalls(open, 2.14, -2.14));
+  EXPECT_TRUE(arena::outsideWalls(open, 2.16, 0.0));
+  EXPECT_TRUE(arena::outsideWalls(open, 0.0, -3e10));
+  EXPECT_TRUE(arena::outsideWalls(open, std::nan(""), 0.0));
+}
+
 TEST(EvaluateRobot, UnbuildableRobotIsInvalidNotAThrow) {
   const Experiment e = quick();
   robot::Robot r = someRobot(13);

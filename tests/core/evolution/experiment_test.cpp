@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include "recolab/arena/arena.hpp"
+#include "recolab/robot/robot.hpp"
 #include "support/fixtures.hpp"
 
 namespace recolab::evolution {
@@ -14,6 +16,13 @@ namespace {
 Experiment parse(const std::string& text, const std::string& source = "exp.json") {
   const Json j = parseJson(text, source);
   return experimentFromJson(JsonCursor(j, source), test::sourceDir());
+}
+
+// As a file is read: unknown keys are reported.
+Experiment parseStrict(const std::string& text, const std::string& source = "exp.json") {
+  const Json j = parseJson(text, source);
+  return decodeDocument(j, source,
+                        [](const JsonCursor& c) { return experimentFromJson(c, test::sourceDir()); });
 }
 
 // Expects `f` to throw an Error whose message contains every fragment.
@@ -167,6 +176,60 @@ TEST(ExperimentErrors, IntegersBeyondIntAreRefusedNotWrapped) {
               {"maxMotors", "out of range"});
   // The largest int still reads as itself.
   EXPECT_EQ(parse(R"({"ea": {"generations": 2147483647}})").ea.generations, 2147483647);
+}
+
+TEST(ExperimentErrors, UnknownKeysNameTheNearestKnownOne) {
+  expectError([] { parseStrict(R"({"ea": {"muu": 7}})"); },
+              {"exp.json: /ea/muu: unknown key 'muu'", "'mu'?"});
+  expectError([] { parseStrict(R"({"sim": {"timestep": 0.01}})"); }, {"/sim/timestep", "'timeStep'?"});
+  expectError([] { parseStrict(R"({"arena": {"size": [4, 4], "wal": {"height": 1}}})"); },
+              {"/arena/wal", "'wall'?"});
+  expectError([] { parseStrict(R"({"learning": {"enabeld": true}})"); }, {"/learning/enabeld", "'enabled'?"});
+  expectError([] { parseStrict(R"({"body": {"mutation": {"nodeInsert": 0.1}}})"); },
+              {"/body/mutation/nodeInsert", "'nodeInsertion'?"});
+  expectError([] { parseStrict(R"({"brain": {"mutation": {"sigmaa": 0.1}}})"); },
+              {"/brain/mutation/sigmaa", "'sigma'?"});
+  expectError([] { parseStrict(R"({"body": {"constraints": {"maxMotor": 3}}})"); }, {"'maxMotors'?"});
+  // Nothing near: the known keys are listed.
+  expectError([] { parseStrict(R"({"ea": {"zzzzzzzz": 1}})"); },
+              {"/ea/zzzzzzzz", "known keys here:", "lambda"});
+  // Free text is allowed where documented.
+  EXPECT_NO_THROW(parseStrict(R"({"description": "anything", "ea": {"mu": 2, "lambda": 2}})"));
+
+  // Lenient: a warning naming the same, and the run goes on with the known keys.
+  std::vector<std::string> warnings;
+  setInputWarningHandler([&](const std::string& w) { warnings.push_back(w); });
+  setLenientInputs(true);
+  Experiment e;
+  EXPECT_NO_THROW(e = parseStrict(R"({"ea": {"muu": 7, "mu": 3, "lambda": 3}})"));
+  setLenientInputs(false);
+  setInputWarningHandler({});
+  EXPECT_EQ(e.ea.mu, 3);
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find("/ea/muu"), std::string::npos) << warnings[0];
+}
+
+TEST(ExperimentErrors, TimeFieldsMustMakeAMeaningfulEvaluation) {
+  expectError([] { parse(R"({"sim": {"seconds": 1e9}})"); }, {"/sim/seconds", "(0, 3600]", "1e+09"});
+  expectError([] { parse(R"({"sim": {"timeStep": 1e-300}})"); }, {"/sim/timeStep", "[1e-05, 0.1]"});
+  expectError([] { parse(R"({"sim": {"actuationHz": 1e-300}})"); }, {"/sim/actuationHz", "[0.1, 1000]"});
+  // Shorter than one control period (8 steps of 5 ms): it would simulate nothing and count as valid.
+  expectError([] { parse(R"({"sim": {"seconds": 0.01}})"); }, {"/sim/seconds", "no step"});
+  EXPECT_EQ(parse(R"({"sim": {"seconds": 0.04}})").sim.controlSteps(), 1);
+  Experiment e = loadPreset("default");
+  e.sim.seconds = 1e9;  // built in code, e.g. a CLI override
+  expectError([&] { validateExperiment(e); }, {"/sim/seconds"});
+}
+
+TEST(ExperimentErrors, AFileOfAnotherKindIsNamed) {
+  expectError([] { loadExperiment(test::sourceDir() / "examples/spider.json"); },
+              {"spider.json is a robot file, not an experiment"});
+  expectError([] { arena::loadArena(test::sourceDir() / "presets/default.json"); },
+              {"default.json is an experiment file, not an arena"});
+  expectError([] { robot::loadRobot(test::sourceDir() / "arenas/open.json"); },
+              {"open.json is an arena file, not a robot"});
+  expectError([] { arena::loadArena(test::sourceDir() / "examples/spider.robogen.json"); },
+              {"is a RoboGen robot file, not an arena"});
 }
 
 TEST(ExperimentErrors, GoalProblemsAreFoundBeforeWork) {

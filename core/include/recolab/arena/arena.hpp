@@ -68,4 +68,9 @@ Goal parseGoal(const std::string& text, const Arena& arena);
 /// True if (x, y) lies inside obstacle `o` grown by `margin` (m).
 bool insideObstacle(const Obstacle& o, double x, double y, double margin = 0.0);
 
+/// Why a robot's core at (x, y) cannot have got there inside the walled arena `a`: it lies more than 0.1 m
+/// beyond the walls' outer faces (it went through them). nullopt when it is inside, or the arena has no
+/// walls (height 0).
+std::optional<std::string> outsideWalls(const Arena& a, double x, double y);
+
 }  // namespace recolab::arena

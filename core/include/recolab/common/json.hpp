@@ -4,6 +4,8 @@
 /// access that reports the JSON pointer of a bad field.
 
 #include <filesystem>
+#include <functional>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -15,7 +17,11 @@ namespace recolab {
 
 using Json = nlohmann::json;
 
-/// Parses `text`; a syntax error throws Error "SOURCE:LINE:COL: message".
+/// Deepest nesting of arrays and objects any input may have; deeper input is refused before it is parsed.
+inline constexpr int kMaxJsonDepth = 256;
+
+/// Parses `text`; a syntax error, a number out of double's range or nesting deeper than kMaxJsonDepth throws
+/// Error "SOURCE:LINE:COL: message".
 Json parseJson(std::string_view text, const std::string& source = "<string>");
 
 /// Reads and parses a file; a missing file or a syntax error throws Error naming the file.
@@ -29,12 +35,37 @@ std::string readTextFile(const std::filesystem::path& file);
 /// Writes text to a file (creating parent directories); throws Error naming the file on failure.
 void writeTextFile(const std::filesystem::path& file, std::string_view text);
 
+/// Unknown keys in input files are errors unless inputs are lenient (recolab-cli --lenient): then each is a
+/// warning passed to the warning handler. Process-wide; the default is strict.
+void setLenientInputs(bool lenient);
+bool lenientInputs();
+/// Receives lenient-mode warnings (default: "warning: MESSAGE" on stderr); an empty function restores it.
+void setInputWarningHandler(std::function<void(const std::string&)> handler);
+
+/// What a JSON document is, judged by its shape: "robot", "RoboGen robot", "arena", "experiment",
+/// "simulation settings", or "" when it looks like none of them.
+std::string jsonFileKind(const Json& j);
+/// Fails with "SOURCE is a KIND file, not WANTED" when `j` is recognisably another kind of file than
+/// `wanted` (one of jsonFileKind's names).
+void requireFileKind(const Json& j, const std::string& source, const std::string& wanted);
+
+class JsonKeyLog;
+
 /// A position inside a JSON document being decoded: which source it came from and the JSON pointer of the
 /// current value. Decoders pass it down so every error names the exact field.
 class JsonCursor {
  public:
   JsonCursor(const Json& value, std::string source, std::string path = "")
       : value_(&value), source_(std::move(source)), path_(std::move(path)) {}
+
+  /// A cursor at the root of a whole document that records which keys the decoder asks for (has, [],
+  /// optional, get*), so checkUnknownKeys() can report every other key.
+  static JsonCursor document(const Json& root, std::string source);
+  /// For a document() cursor: every key of an object the decoder looked into but never asked for is an
+  /// error "unknown key 'muu' (did you mean 'mu'?)" at its JSON pointer, or with lenient inputs a warning.
+  void checkUnknownKeys() const;
+  /// Marks every key of this object as known (objects whose keys are free-form).
+  void acceptAllKeys() const;
 
   const Json& value() const { return *value_; }
   const std::string& source() const { return source_; }
@@ -49,7 +80,7 @@ class JsonCursor {
   const JsonCursor& requireObject() const;
   const JsonCursor& requireArray() const;
 
-  bool has(std::string_view key) const { return value_->is_object() && value_->contains(key); }
+  bool has(std::string_view key) const;
   /// The child `key`; fails with "missing field 'key'" if absent.
   JsonCursor operator[](std::string_view key) const;
   /// The child `key` if present.
@@ -77,9 +108,20 @@ class JsonCursor {
   int getIntField(std::string_view key, int fallback) const;
 
  private:
+  JsonCursor child(const Json& value, const std::string& key) const;
   const Json* value_;
   std::string source_;
   std::string path_;
+  std::shared_ptr<JsonKeyLog> log_;  // set on document() cursors and their children
 };
+
+/// Decodes a whole document: `decode(cursor)` at its root, then checkUnknownKeys().
+template <class Decode>
+auto decodeDocument(const Json& root, const std::string& source, Decode&& decode) {
+  const JsonCursor c = JsonCursor::document(root, source);
+  auto result = decode(c);
+  c.checkUnknownKeys();
+  return result;
+}
 
 }  // namespace recolab

@@ -2,6 +2,10 @@
 #pragma once
 /// @file Simulation settings (SPEC §3, §9). Defaults are RoboGen's.
 
+#include <optional>
+#include <string>
+#include <utility>
+
 #include "recolab/common/json.hpp"
 
 namespace recolab::sim {
@@ -88,6 +92,16 @@ struct SimConfig {
   /// Control steps in an evaluation of `seconds`.
   int controlSteps() const;
 };
+
+/// Meaningful ranges of the time fields (docs/formats.md): a physics step of 10 µs to 0.1 s, brain updates
+/// at 0.1 Hz to 1 kHz, evaluations of up to an hour.
+inline constexpr double kMinTimeStep = 1e-5, kMaxTimeStep = 0.1;
+inline constexpr double kMinActuationHz = 0.1, kMaxActuationHz = 1000.0;
+inline constexpr double kMaxSeconds = 3600.0;
+
+/// The first time field of `c` outside its range, or an evaluation shorter than one control period (it
+/// would run no step): {field name, reason}. nullopt when the times make a meaningful evaluation.
+std::optional<std::pair<std::string, std::string>> timeProblem(const SimConfig& c);
 
 /// "robot" or "bullet", as in the JSON form.
 std::string_view engineName(Engine e);

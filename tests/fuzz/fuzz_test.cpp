@@ -1,0 +1,241 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Mutation fuzzing of every loader: seeded, deterministic mutations of shipped robot, arena and experiment
+// files, simulation settings and a recorded run database. Each case must load or throw recolab::Error
+// with a message; anything else (another exception, a crash, a hang) fails the suite.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "recolab/arena/arena.hpp"
+#include "recolab/common/json.hpp"
+#include "recolab/common/rng.hpp"
+#include "recolab/evolution/experiment.hpp"
+#include "recolab/evolution/run_store.hpp"
+#include "recolab/robot/robot.hpp"
+#include "recolab/sim/config.hpp"
+#include "support/fixtures.hpp"
+
+namespace recolab {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string readBytes(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+void writeBytes(const fs::path& file, const std::string& bytes) {
+  std::ofstream out(file, std::ios::binary | std::ios::trunc);
+  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+}
+
+// Tokens that have broken parsers and decoders before: huge and tiny numbers, integers past 2^32 and
+// 2^64, wrong types, deep nesting, typos of keys.
+const char* const kTokens[] = {"1e309",       "-1e309", "1e-300",  "4294967297", "18446744073709551616",
+                               "-1",          "0",      "null",    "true",       "\"\"",
+                               "[]",          "{}",     "[[[[[[[", "\"muu\"",    "\"body\"",
+                               "\"\\u0000\"", "NaN",    "1.5",     "-0",         "{\"a\":"};
+
+Json randomValue(Rng& rng) {
+  switch (rng.intIn(0, 7)) {
+    case 0:
+      return nullptr;
+    case 1:
+      return rng.uniform() < 0.5;
+    case 2:
+      return rng.intIn(-5, 5);
+    case 3:
+      return std::pow(10.0, rng.uniform(-320.0, 308.0)) * (rng.uniform() < 0.5 ? -1 : 1);
+    case 4:
+      return std::string("x");
+    case 5:
+      return Json::array();
+    case 6:
+      return Json::object();
+    default:
+      return 4294967297LL;
+  }
+}
+
+// Picks a random node of `j` (depth first, uniformly over the visited nodes) and returns it.
+Json* randomNode(Json& j, Rng& rng) {
+  Json* node = &j;
+  while ((node->is_object() || node->is_array()) && !node->empty() && rng.uniform() < 0.75) {
+    auto it = node->begin();
+    std::advance(it, rng.intIn(0, static_cast<int>(node->size()) - 1));
+    node = &*it;
+  }
+  return node;
+}
+
+// Tree-level mutation: replace a value, drop or add a key (a near-typo of an existing one), or duplicate a
+// subtree somewhere else.
+std::string mutateTree(const Json& original, Rng& rng) {
+  Json j = original;
+  const int edits = rng.intIn(1, 3);
+  for (int e = 0; e < edits; ++e) {
+    Json* n = randomNode(j, rng);
+    const int what = rng.intIn(0, 3);
+    if (what == 0 || !n->is_object() || n->empty()) {
+      *n = randomValue(rng);
+    } else {
+      auto it = n->begin();
+      std::advance(it, rng.intIn(0, static_cast<int>(n->size()) - 1));
+      const std::string key = it.key();
+      if (what == 1) {
+        n->erase(key);
+      } else if (what == 2) {
+        (*n)[key + "x"] = randomValue(rng);  // a typo of a known key
+      } else {
+        (*n)[key] = *randomNode(j, rng);
+      }
+    }
+  }
+  return j.dump(rng.uniform() < 0.5 ? -1 : 2);
+}
+
+// Byte-level mutation: flips, insertions of tricky tokens, deletions, truncation.
+std::string mutateBytes(std::string s, Rng& rng) {
+  const int edits = rng.intIn(1, 4);
+  for (int e = 0; e < edits && !s.empty(); ++e) {
+    const auto pos = static_cast<std::size_t>(rng.intIn(0, static_cast<int>(s.size()) - 1));
+    switch (rng.intIn(0, 4)) {
+      case 0:
+        s[pos] = static_cast<char>(rng.intIn(0, 255));
+        break;
+      case 1:
+        s.insert(pos, kTokens[rng.intIn(0, static_cast<int>(std::size(kTokens)) - 1)]);
+        break;
+      case 2:
+        s.erase(pos, static_cast<std::size_t>(rng.intIn(1, 16)));
+        break;
+      case 3:
+        s.resize(pos);
+        break;
+      default: {
+        // Replace the number starting at or after pos with a token.
+        auto b = s.find_first_of("-0123456789", pos);
+        if (b == std::string::npos) break;
+        auto end = s.find_first_not_of("-+.eE0123456789", b);
+        s.replace(b, (end == std::string::npos ? s.size() : end) - b, kTokens[rng.intIn(0, 9)]);
+      }
+    }
+  }
+  return s;
+}
+
+struct Tally {
+  int loaded = 0, refused = 0;
+};
+
+// Runs `cases` mutations of `seedFile` through `load` (which reads the file written at `scratch`).
+Tally fuzz(const fs::path& seedFile, const std::string& name, int cases, std::uint64_t seed,
+           const std::function<void(const fs::path&)>& load) {
+  const std::string original = readBytes(seedFile);
+  const Json tree = Json::parse(original);
+  const fs::path dir = test::scratchDir("fuzz-" + name);
+  const fs::path file = dir / seedFile.filename();
+  Rng rng(seed);
+  Tally t;
+  for (int i = 0; i < cases; ++i) {
+    const std::string input = i % 2 == 0 ? mutateTree(tree, rng) : mutateBytes(original, rng);
+    writeBytes(file, input);
+    try {
+      load(file);
+      ++t.loaded;
+    } catch (const Error& e) {
+      EXPECT_GT(std::string(e.what()).size(), file.string().size()) << "case " << i << ": empty message";
+      ++t.refused;
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << name << " case " << i << ": " << typeid(e).name() << ": " << e.what() << "\ninput:\n"
+                    << input.substr(0, 2000);
+    }
+  }
+  // Both outcomes must occur, or the mutations do not exercise the loader.
+  EXPECT_GT(t.loaded, 0) << name;
+  EXPECT_GT(t.refused, 0) << name;
+  return t;
+}
+
+constexpr int kCases = 2000;
+
+TEST(Fuzz, RobotFiles) {
+  for (const char* f : {"examples/spider.json", "examples/spider.robogen.json"}) {
+    fuzz(test::sourceDir() / f, "robot", kCases, 17, [](const fs::path& p) {
+      const robot::Robot r = robot::loadRobot(p);
+      (void)robot::checkRobot(r, {});
+    });
+  }
+}
+
+TEST(Fuzz, ArenaFiles) {
+  fuzz(test::sourceDir() / "arenas/thesis-obstacles.json", "arena", kCases, 18,
+       [](const fs::path& p) { (void)arena::loadArena(p); });
+}
+
+TEST(Fuzz, ExperimentFiles) {
+  fuzz(test::sourceDir() / "presets/ch4.json", "experiment", kCases, 19, [](const fs::path& p) {
+    evolution::Experiment e = evolution::loadExperiment(p);
+    evolution::validateExperiment(e);
+  });
+}
+
+TEST(Fuzz, SimulationSettings) {
+  const fs::path dir = test::scratchDir("fuzz-sim-seed");
+  writeJsonFile(dir / "sim.json", sim::toJson(sim::SimConfig{}));
+  fuzz(dir / "sim.json", "sim", kCases, 20, [](const fs::path& p) {
+    const Json j = readJsonFile(p);
+    (void)decodeDocument(j, p.string(), [](const JsonCursor& c) { return sim::simConfigFromJson(c); });
+  });
+}
+
+TEST(Fuzz, RunDatabases) {
+  // Overwritten bytes anywhere in a recorded database (header, schema, b-tree pages, genome text), and
+  // truncations: every case opens read-only and reads everything, or is refused with a message.
+  const std::string original = readBytes(test::sourceDir() / "tests/data/runs/revision4-robot-partial.db");
+  const fs::path dir = test::scratchDir("fuzz-rundb");
+  const fs::path file = dir / "run.db";
+  Rng rng(21);
+  Tally t;
+  constexpr int kDbCases = 1000;
+  for (int i = 0; i < kDbCases; ++i) {
+    std::string bytes = original;
+    const int edits = rng.intIn(1, 8);
+    for (int e = 0; e < edits; ++e) {
+      const auto pos = static_cast<std::size_t>(rng.intIn(0, static_cast<int>(bytes.size()) - 1));
+      if (rng.uniform() < 0.05) {
+        bytes.resize(pos);
+        break;
+      }
+      bytes[pos] = static_cast<char>(rng.intIn(0, 255));
+    }
+    writeBytes(file, bytes);
+    try {
+      const evolution::RunStore store = evolution::RunStore::open(file, /*readOnly=*/true);
+      (void)store.experiment();
+      const evolution::RunState st = store.state();
+      (void)store.stats();
+      (void)store.allRobots();
+      (void)store.bestIds();
+      if (st.generation >= 0) (void)store.population(st.generation);
+      ++t.loaded;
+    } catch (const Error& e) {
+      EXPECT_FALSE(std::string(e.what()).empty()) << "case " << i;
+      ++t.refused;
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << "run database case " << i << ": " << typeid(e).name() << ": " << e.what();
+    }
+  }
+  EXPECT_GT(t.loaded, 0);
+  EXPECT_GT(t.refused, 0);
+}
+
+}  // namespace
+}  // namespace recolab

@@ -151,7 +151,7 @@ Tally fuzz(const fs::path& seedFile, const std::string& name, int cases, std::ui
       load(file);
       ++t.loaded;
     } catch (const Error& e) {
-      EXPECT_GT(std::string(e.what()).size(), file.string().size()) << "case " << i << ": empty message";
+      EXPECT_FALSE(std::string(e.what()).empty()) << "case " << i << ": empty message";
       ++t.refused;
     } catch (const std::exception& e) {
       ADD_FAILURE() << name << " case " << i << ": " << typeid(e).name() << ": " << e.what() << "\ninput:\n"

@@ -11,6 +11,7 @@ namespace {
 
 constexpr double kDegToRad = std::numbers::pi / 180.0;
 constexpr double kRadToDeg = 180.0 / std::numbers::pi;
+constexpr double kMaxArenaSize = 1000.0;  // m: RoboGen's arenas measure a few metres
 
 // Top-level fields this format knows; anything else is kept in Arena::extra.
 constexpr const char* kKnownFields[] = {"name",  "size",      "wall",   "floor",  "start",  "starts",
@@ -65,6 +66,9 @@ Arena arenaFromJson(const JsonCursor& c) {
     if (size->size() != 2) size->fail("expected [width, depth] in metres");
     a.sizeX = positive(size->at(0));
     a.sizeY = positive(size->at(1));
+    if (a.sizeX > kMaxArenaSize || a.sizeY > kMaxArenaSize)
+      size->fail("an arena is at most " + std::to_string(static_cast<int>(kMaxArenaSize)) +
+                 " m on a side, got " + point(a.sizeX, a.sizeY));
   }
   if (auto wall = c.optional("wall")) {
     wall->requireObject();

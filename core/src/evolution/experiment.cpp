@@ -96,6 +96,17 @@ void checkParameters(const Experiment& e, const std::string& source) {
 
   requireAtLeast(source, "/fitness/trials", e.fitness.trials, 1);
   requirePositive(source, "/fitness/cellSize", e.fitness.cellSize);
+  {
+    // The goal's reachability (and A* fitness) plans on a grid of these cells over the arena.
+    const double cells =
+        std::ceil(e.arena.sizeX / e.fitness.cellSize) * std::ceil(e.arena.sizeY / e.fitness.cellSize);
+    constexpr double kMaxGridCells = 1e7;
+    if (!(cells <= kMaxGridCells))
+      throw FieldError(source, "/fitness/cellSize",
+                       "cells of " + num(e.fitness.cellSize) + " m over the " + num(e.arena.sizeX) + " x " +
+                           num(e.arena.sizeY) + " m arena would make " + num(cells) +
+                           " grid cells (at most " + num(kMaxGridCells) + ")");
+  }
   const auto names = fitness::fitnessNames();
   if (!names.empty() && std::find(names.begin(), names.end(), e.fitness.name) == names.end()) {
     std::string known;

@@ -150,6 +150,7 @@ Json toRobogenJson(const Robot& robot) {
 
 Robot robotFromRobogenJson(const JsonCursor& cursor) {
   cursor.requireObject();
+  (void)cursor.has("id");  // RoboGen's robot id: a known field, not used
   Robot robot;
   const JsonCursor bodyC = cursor["body"];
   const JsonCursor partsC = bodyC["part"];

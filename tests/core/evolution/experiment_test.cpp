@@ -221,6 +221,14 @@ TEST(ExperimentErrors, TimeFieldsMustMakeAMeaningfulEvaluation) {
   expectError([&] { validateExperiment(e); }, {"/sim/seconds"});
 }
 
+TEST(ExperimentErrors, PlanningGridAndArenaSizeAreBounded) {
+  // 4 m / 1e-5 m = 400,000 cells a side: 1.6e11 cells were once allocated for the reachability check.
+  expectError([] { parse(R"({"fitness": {"name": "distance", "cellSize": 1e-5}})"); },
+              {"/fitness/cellSize", "1.6e+11 grid cells"});
+  EXPECT_NO_THROW(parse(R"({"fitness": {"name": "distance", "cellSize": 0.002}})"));  // 4e6 cells
+  expectError([] { parse(R"({"arena": {"size": [1e300, 4]}})"); }, {"/arena/size", "at most 1000 m"});
+}
+
 TEST(ExperimentErrors, AFileOfAnotherKindIsNamed) {
   expectError([] { loadExperiment(test::sourceDir() / "examples/spider.json"); },
               {"spider.json is a robot file, not an experiment"});

@@ -1,0 +1,109 @@
+#!/usr/bin/env bash
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Input faults through the command-line tools (listed in docs/reliability.md, "Inputs"):
+#  - an unknown key is an error naming the file, its JSON pointer and the nearest known key; --lenient
+#    makes it a warning;
+#  - validate recognises each kind of file and says which it found;
+#  - a file of the wrong kind (an experiment as --arena) is refused by name;
+#  - time fields out of their ranges (sim.seconds 1e9, timeStep 1e-300, actuationHz 1e-300,
+#    simulate --seconds 1e9) are errors naming the field and the range;
+#  - numbers beyond a double and 100,000-deep nesting give FILE:LINE:COL, not a crash;
+#  - every robot, arena and experiment shipped in the repository still validates.
+set -euo pipefail
+
+CLI=${RECOLAB_CLI:?RECOLAB_CLI must point at recolab-cli}
+SRC=${RECOLAB_SOURCE_DIR:?RECOLAB_SOURCE_DIR must point at the source tree}
+WORK=$(mktemp -d "${TMPDIR:-/tmp}/recolab-inputs-XXXXXX")
+trap 'rm -rf "$WORK"' EXIT
+cd "$WORK"
+
+fail() { echo "FAIL: $*" >&2; exit 1; }
+expect_contains() { grep -qF -- "$2" <<<"$1" || fail "expected '$2' in: $1"; }
+# run_cli EXPECTED-STATUS ARGS...: runs recolab-cli, sets $out (stdout+stderr), checks the exit status.
+run_cli() {
+  local expected=$1
+  shift
+  set +e
+  out=$("$CLI" "$@" 2>&1)
+  local rc=$?
+  set -e
+  [[ $rc -eq $expected ]] || fail "recolab-cli $*: expected exit status $expected, got $rc: $out"
+}
+
+# --- unknown keys ---------------------------------------------------------------------------------------
+cat >typo.json <<'JSON'
+{"ea": {"muu": 7, "generations": 0}, "sim": {"seconds": 0.2}, "fitness": {"name": "distance"}}
+JSON
+run_cli 1 evolve typo.json -o typo.db
+expect_contains "$out" "typo.json: /ea/muu: unknown key 'muu' (did you mean 'mu'?)"
+[[ ! -e typo.db ]] || fail "a refused experiment left a database"
+run_cli 1 validate typo.json
+expect_contains "$out" "/ea/muu"
+run_cli 0 validate --lenient typo.json
+expect_contains "$out" "warning: typo.json: /ea/muu: unknown key 'muu' (did you mean 'mu'?); ignored"
+expect_contains "$out" "typo.json: ok (experiment"
+sed 's/"muu"/"mu"/; s/"mu": 7/"mu": 2, "lambda": 2/' typo.json >ok.json
+run_cli 0 evolve ok.json -o ok.db --threads 1
+run_cli 0 validate ok.db
+expect_contains "$out" "ok.db: ok (run database of experiment"
+
+# A robot and an arena with typos, nested deep in the file.
+sed 's/"orientation": 1,/"orientaton": 1,/' "$SRC/examples/snake.json" >robot-typo.json
+run_cli 1 validate robot-typo.json
+expect_contains "$out" "/body/children/0/children/0/orientaton: unknown key 'orientaton' (did you mean 'orientation'?)"
+sed 's/"thickness"/"thicknes"/' "$SRC/arenas/open.json" >arena-typo.json
+run_cli 1 simulate "$SRC/examples/snake.json" --arena arena-typo.json --seconds 0.1
+expect_contains "$out" "arena-typo.json: /wall/thicknes: unknown key 'thicknes' (did you mean 'thickness'?)"
+run_cli 0 simulate "$SRC/examples/snake.json" --arena arena-typo.json --seconds 0.1 --lenient
+expect_contains "$out" "warning: arena-typo.json: /wall/thicknes"
+
+# --- validate recognises the kind; wrong kinds are refused ----------------------------------------------
+run_cli 0 validate "$SRC/presets/default.json" "$SRC/arenas/open.json" "$SRC/examples/spider.json" \
+  "$SRC/examples/spider.robogen.json"
+expect_contains "$out" "default.json: ok (experiment, mu 20"
+expect_contains "$out" "open.json: ok (arena 'open'"
+expect_contains "$out" "spider.json: ok (robot 'spider'"
+expect_contains "$out" "spider.robogen.json: ok (RoboGen robot"
+run_cli 1 simulate "$SRC/examples/snake.json" --arena "$SRC/presets/default.json"
+expect_contains "$out" "default.json is an experiment file, not an arena"
+run_cli 1 plan --arena "$SRC/presets/default.json" --goal 1,1
+expect_contains "$out" "default.json is an experiment file, not an arena"
+run_cli 1 evolve "$SRC/arenas/open.json" -o x.db
+expect_contains "$out" "open.json is an arena file, not an experiment"
+run_cli 1 simulate "$SRC/presets/default.json"
+expect_contains "$out" "default.json is an experiment file, not a robot"
+echo '[1, 2]' >list.json
+run_cli 1 validate list.json
+expect_contains "$out" "list.json: not a kind of file ReCoLab reads"
+
+# --- time fields ----------------------------------------------------------------------------------------
+for field in '"seconds": 1e9' '"timeStep": 1e-300' '"actuationHz": 1e-300'; do
+  echo "{\"sim\": {$field}}" >t.json
+  run_cli 1 evolve t.json -o t.db
+  name=${field%%\":*}
+  expect_contains "$out" "t.json: /sim/${name#\"}: must be in"
+done
+echo '{"sim": {"seconds": 0.01}}' >short.json
+run_cli 1 validate short.json
+expect_contains "$out" "/sim/seconds: 0.01 s is shorter than one control period (0.04 s): the evaluation would run no step"
+run_cli 2 simulate "$SRC/examples/snake.json" --seconds 1e9
+expect_contains "$out" "--seconds: must be in (0, 3600] simulated seconds, got 1e+09"
+
+# --- parser limits --------------------------------------------------------------------------------------
+printf '{"ea": {"mu": 3},\n "sim": {"seconds": 1e309}}\n' >big.json
+run_cli 1 validate big.json
+expect_contains "$out" "big.json:2:"
+expect_contains "$out" "number overflow"
+python3 -c "print('{\"x\": ' + '[' * 100000 + ']' * 100000 + '}')" >deep.json
+run_cli 1 validate deep.json
+expect_contains "$out" "deep.json:1:262: nesting deeper than 256 levels of arrays and objects"
+run_cli 1 evolve deep.json -o deep.db
+expect_contains "$out" "deep.json:1:262: nesting deeper than 256"
+
+# --- everything shipped still loads strictly ------------------------------------------------------------
+mapfile -t shipped < <(ls "$SRC"/examples/*.json "$SRC"/presets/*.json "$SRC"/arenas/*.json "$SRC"/docs/*.json \
+  "$SRC"/tests/data/robogen/*/robot.json "$SRC"/tests/data/robogen-text/*.txt "$SRC"/tests/data/robogen/flat-arena.json |
+  grep -v 'docs/scaling.json')
+run_cli 0 validate -q "${shipped[@]}"
+[[ -z "$out" ]] || fail "shipped files do not validate: $out"
+echo "inputs: all checks passed (${#shipped[@]} shipped files validate)"

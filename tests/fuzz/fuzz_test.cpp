@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <iostream>
 #include <string>
 #include <vector>
 
@@ -31,7 +32,11 @@ std::string readBytes(const fs::path& file) {
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
+// A new file each time: rewriting one in place (O_TRUNC) makes ext4 flush it to disk on close
+// (auto_da_alloc), 10 times slower than the loaders themselves.
 void writeBytes(const fs::path& file, const std::string& bytes) {
+  std::error_code ec;
+  fs::remove(file, ec);
   std::ofstream out(file, std::ios::binary | std::ios::trunc);
   out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
 }
@@ -161,6 +166,8 @@ Tally fuzz(const fs::path& seedFile, const std::string& name, int cases, std::ui
   // Both outcomes must occur, or the mutations do not exercise the loader.
   EXPECT_GT(t.loaded, 0) << name;
   EXPECT_GT(t.refused, 0) << name;
+  std::cout << name << " (" << seedFile.filename().string() << "): " << cases << " cases, " << t.loaded
+            << " loaded, " << t.refused << " refused\n";
   return t;
 }
 
@@ -204,19 +211,35 @@ TEST(Fuzz, RunDatabases) {
   const fs::path file = dir / "run.db";
   Rng rng(21);
   Tally t;
-  constexpr int kDbCases = 1000;
+  constexpr int kDbCases = 2000;
+  writeBytes(file, original);
+  bool intact = true;  // the file on disk equals `original`
   for (int i = 0; i < kDbCases; ++i) {
     std::string bytes = original;
+    std::vector<std::size_t> changed;
+    bool truncated = false;
     const int edits = rng.intIn(1, 8);
     for (int e = 0; e < edits; ++e) {
       const auto pos = static_cast<std::size_t>(rng.intIn(0, static_cast<int>(bytes.size()) - 1));
       if (rng.uniform() < 0.05) {
         bytes.resize(pos);
+        truncated = true;
         break;
       }
       bytes[pos] = static_cast<char>(rng.intIn(0, 255));
+      changed.push_back(pos);
     }
-    writeBytes(file, bytes);
+    // Patch the file in place (a few pages written, not the whole file); a truncation rewrites it.
+    if (truncated || !intact) {
+      writeBytes(file, bytes);
+    } else {
+      std::fstream f(file, std::ios::binary | std::ios::in | std::ios::out);
+      for (std::size_t pos : changed) {
+        f.seekp(static_cast<std::streamoff>(pos));
+        f.put(bytes[pos]);
+      }
+    }
+    intact = false;
     try {
       const evolution::RunStore store = evolution::RunStore::open(file, /*readOnly=*/true);
       (void)store.experiment();
@@ -232,9 +255,19 @@ TEST(Fuzz, RunDatabases) {
     } catch (const std::exception& e) {
       ADD_FAILURE() << "run database case " << i << ": " << typeid(e).name() << ": " << e.what();
     }
+    if (!truncated) {
+      std::fstream f(file, std::ios::binary | std::ios::in | std::ios::out);
+      for (std::size_t pos : changed) {
+        f.seekp(static_cast<std::streamoff>(pos));
+        f.put(original[pos]);
+      }
+      intact = true;
+    }
   }
   EXPECT_GT(t.loaded, 0);
   EXPECT_GT(t.refused, 0);
+  std::cout << "run database: " << kDbCases << " cases, " << t.loaded << " read, " << t.refused
+            << " refused\n";
 }
 
 }  // namespace

@@ -57,6 +57,13 @@ expect_contains "$out" "arena-typo.json: /wall/thicknes: unknown key 'thicknes' 
 run_cli 0 simulate "$SRC/examples/snake.json" --arena arena-typo.json --seconds 0.1 --lenient
 expect_contains "$out" "warning: arena-typo.json: /wall/thicknes"
 
+# Simulation settings (export --sim), nested one level.
+echo '{"servo": {"rangeDegg": 30}}' >sim-typo.json
+run_cli 1 export "$SRC/examples/snake.json" --arduino ard --sim sim-typo.json
+expect_contains "$out" "sim-typo.json: /servo/rangeDegg: unknown key 'rangeDegg' (did you mean 'rangeDeg'?)"
+run_cli 0 validate sim-typo.json --lenient
+expect_contains "$out" "sim-typo.json: ok (simulation settings"
+
 # --- validate recognises the kind; wrong kinds are refused ----------------------------------------------
 run_cli 0 validate "$SRC/presets/default.json" "$SRC/arenas/open.json" "$SRC/examples/spider.json" \
   "$SRC/examples/spider.robogen.json"

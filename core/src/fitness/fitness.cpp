@@ -171,10 +171,6 @@ std::unique_ptr<FitnessFunction> makeByName(const std::string& name, const Fitne
   return e->make(c, x);
 }
 
-constexpr const char* kFields[] = {"name",           "trials",          "cellSize",
-                                   "maxParts",       "stationarySpeed", "trackingWeight",
-                                   "replanInterval", "objectives",      "base"};
-
 }  // namespace
 
 void FitnessFunction::begin(const sim::Simulation& sim) {
@@ -241,12 +237,8 @@ Json toJson(const FitnessConfig& c) {
 
 FitnessConfig fitnessConfigFromJson(const JsonCursor& c) {
   c.requireObject();
-  for (auto it = c.value().begin(); it != c.value().end(); ++it) {
-    if (std::find(std::begin(kFields), std::end(kFields), it.key()) == std::end(kFields))
-      c[it.key()].fail("unknown field '" + it.key() +
-                       "' (known: name, trials, cellSize, maxParts, stationarySpeed, "
-                       "trackingWeight, replanInterval, objectives, base)");
-  }
+  // Unknown keys (typos) are reported, with the nearest known key, when the experiment file is read as a
+  // document (JsonCursor::checkUnknownKeys): every key below is asked for whatever the fitness.
   const std::string name = c.getString("name", "distance");
   if (!find(name)) c["name"].fail("unknown fitness '" + name + "' (known: " + knownNames() + ")");
   FitnessConfig f = defaultFitnessConfig(name);

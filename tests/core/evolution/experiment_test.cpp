@@ -190,6 +190,8 @@ TEST(ExperimentErrors, UnknownKeysNameTheNearestKnownOne) {
   expectError([] { parseStrict(R"({"brain": {"mutation": {"sigmaa": 0.1}}})"); },
               {"/brain/mutation/sigmaa", "'sigma'?"});
   expectError([] { parseStrict(R"({"body": {"constraints": {"maxMotor": 3}}})"); }, {"'maxMotors'?"});
+  expectError([] { parseStrict(R"({"fitness": {"name": "distance", "trails": 2}})"); },
+              {"/fitness/trails", "'trials'?"});
   // Nothing near: the known keys are listed.
   expectError([] { parseStrict(R"({"ea": {"zzzzzzzz": 1}})"); },
               {"/ea/zzzzzzzz", "known keys here:", "lambda"});

@@ -89,7 +89,17 @@ TEST(FitnessConfigJson, FieldErrorsNameTheField) {
   EXPECT_EQ(errorOf(R"({"trackingWeight": -1})").substr(0, 24), "/fitness/trackingWeight:");
   EXPECT_EQ(errorOf(R"({"replanInterval": 0})").substr(0, 24), "/fitness/replanInterval:");
   EXPECT_EQ(errorOf(R"({"stationarySpeed": -0.1})").substr(0, 25), "/fitness/stationarySpeed:");
-  EXPECT_EQ(errorOf(R"({"trails": 2})").substr(0, 16), "/fitness/trails:");
+  {
+    // A typo is an unknown key, reported (with the nearest known key) when a file is read as a document.
+    const Json j = parseJson(R"({"trails": 2})", "exp.json");
+    try {
+      (void)decodeDocument(j, "exp.json", [](const JsonCursor& c) { return fitnessConfigFromJson(c); });
+      ADD_FAILURE() << "no error for a typo";
+    } catch (const FieldError& e) {
+      EXPECT_EQ(e.path(), "/trails");
+      EXPECT_EQ(e.reason(), "unknown key 'trails' (did you mean 'trials'?)");
+    }
+  }
   EXPECT_EQ(errorOf(R"({"base": "nsga2"})").substr(0, 14), "/fitness/base:");
   EXPECT_EQ(errorOf(R"({"name": "nsga2", "objectives": ["f_a", "speed"]})").substr(0, 23),
             "/fitness/objectives/1: ");

@@ -186,7 +186,7 @@ const bool registered = registerCommand(
      "root from the start) and whether the simulation stayed valid.\n\n"
      "  --arena ARENA        a shipped arena name (open, thesis-obstacles, maze) or a JSON file; default "
      "open\n"
-     "  --seconds S          evaluation length in simulated seconds (default 8)\n"
+     "  --seconds S          evaluation length in simulated seconds, up to 3600 (default 8)\n"
      "  --seed N             seed of the sensor/motor noise stream (default 1)\n"
      "  --trajectory FILE    write one CSV row per control step: t,x,y,z,yaw,a0..,in0..,out0.. (a: motor\n"
      "                       hinge angles, rad)\n"

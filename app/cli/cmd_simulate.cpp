@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <sstream>
 
 #include "cli.hpp"
 #include "recolab/arena/arena.hpp"
@@ -95,7 +96,12 @@ int runSimulate(Args& args) {
   const auto pos = args.positionals();
   args.finish();
   if (pos.size() != 1) throw UsageError("expected one robot file");
-  if (!(seconds > 0)) throw UsageError("--seconds: must be positive");
+  if (!(seconds > 0 && seconds <= sim::kMaxSeconds)) {
+    std::ostringstream got;
+    got << seconds;
+    throw UsageError("--seconds: must be in (0, " + std::to_string(static_cast<int>(sim::kMaxSeconds)) +
+                     "] simulated seconds, got " + got.str());
+  }
   if (seed < 0) throw UsageError("--seed: must not be negative");
   if (iterations < 1 || iterations > 100000) throw UsageError("--iterations: must be in [1, 100000]");
 
@@ -106,6 +112,7 @@ int runSimulate(Args& args) {
   config.seconds = seconds;
   config.engine = engine;
   config.solverIterations = static_cast<int>(iterations);
+  if (auto why = sim::timeProblem(config)) throw UsageError("--" + why->first + ": " + why->second);
   if (geometry) {
     // The robot as placed, before any physics step.
     sim::SimConfig still = config;
@@ -116,7 +123,13 @@ int runSimulate(Args& args) {
   sim::EvaluateOptions options;
   options.seed = static_cast<std::uint64_t>(seed);
   options.recordSamples = true;
-  const sim::EvaluationOutcome o = sim::runEpisode(simulation, robot.brain, options);
+  sim::EvaluationOutcome o = sim::runEpisode(simulation, robot.brain, options);
+  if (o.valid) {
+    if (auto outside = arena::outsideWalls(arena, o.end.x, o.end.y)) {
+      o.valid = false;
+      o.invalidReason = *outside;
+    }
+  }
   std::vector<sim::LinkPose> finalLinks;
   simulation.linkPoses(finalLinks);
   const double racingFitness =
@@ -173,7 +186,7 @@ const bool registered = registerCommand(
      "root from the start) and whether the simulation stayed valid.\n\n"
      "  --arena ARENA        a shipped arena name (open, thesis-obstacles, maze) or a JSON file; default "
      "open\n"
-     "  --seconds S          evaluation length in simulated seconds (default 8)\n"
+     "  --seconds S          evaluation length in simulated seconds, up to 3600 (default 8)\n"
      "  --seed N             seed of the sensor/motor noise stream (default 1)\n"
      "  --trajectory FILE    write one CSV row per control step: t,x,y,z,yaw,a0..,in0..,out0.. (a: motor\n"
      "                       hinge angles, rad)\n"

@@ -92,12 +92,21 @@ void checkParameters(const Experiment& e, const std::string& source) {
     throw FieldError(source, "/brain/mutation/sigma", "must be >= 0, got " + num(b.sigma));
   requirePositive(source, "/brain/mutation/bound", b.bound);
 
-  requirePositive(source, "/sim/seconds", e.sim.seconds);
-  requirePositive(source, "/sim/timeStep", e.sim.timeStep);
-  requirePositive(source, "/sim/actuationHz", e.sim.actuationHz);
+  if (auto why = sim::timeProblem(e.sim)) throw FieldError(source, "/sim/" + why->first, why->second);
 
   requireAtLeast(source, "/fitness/trials", e.fitness.trials, 1);
   requirePositive(source, "/fitness/cellSize", e.fitness.cellSize);
+  {
+    // The goal's reachability (and A* fitness) plans on a grid of these cells over the arena.
+    const double cells =
+        std::ceil(e.arena.sizeX / e.fitness.cellSize) * std::ceil(e.arena.sizeY / e.fitness.cellSize);
+    constexpr double kMaxGridCells = 1e7;
+    if (!(cells <= kMaxGridCells))
+      throw FieldError(source, "/fitness/cellSize",
+                       "cells of " + num(e.fitness.cellSize) + " m over the " + num(e.arena.sizeX) + " x " +
+                           num(e.arena.sizeY) + " m arena would make " + num(cells) +
+                           " grid cells (at most " + num(kMaxGridCells) + ")");
+  }
   const auto names = fitness::fitnessNames();
   if (!names.empty() && std::find(names.begin(), names.end(), e.fitness.name) == names.end()) {
     std::string known;
@@ -193,6 +202,7 @@ Experiment experimentFromJson(const JsonCursor& c, const fs::path& baseDir) {
     c["version"].fail("unsupported version " + std::to_string(c["version"].getInt()) + " (this build reads " +
                       std::to_string(kVersion) + ")");
   Experiment e;
+  (void)c.has("description");  // free text, ignored
   e.name = c.getString("name", e.name);
   if (auto s = c.optional("seed")) {
     if (!s->value().is_number_integer()) s->fail("expected a non-negative integer");
@@ -284,7 +294,9 @@ Experiment experimentFromJson(const JsonCursor& c, const fs::path& baseDir) {
 
 Experiment loadExperiment(const fs::path& file) {
   const Json j = readJsonFile(file);
-  return experimentFromJson(JsonCursor(j, file.string()), file.parent_path());
+  requireFileKind(j, file.string(), "experiment");
+  return decodeDocument(j, file.string(),
+                        [&](const JsonCursor& c) { return experimentFromJson(c, file.parent_path()); });
 }
 
 void saveExperiment(const fs::path& file, const Experiment& e) {

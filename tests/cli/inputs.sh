@@ -109,13 +109,14 @@ expect_contains "$out" "deep.json:1:262: nesting deeper than 256"
 
 # --- everything shipped still loads strictly ------------------------------------------------------------
 mapfile -t shipped < <(ls "$SRC"/examples/*.json "$SRC"/presets/*.json "$SRC"/arenas/*.json "$SRC"/docs/*.json \
-  "$SRC"/tests/data/robogen/*/robot.json "$SRC"/tests/data/robogen-text/*.txt "$SRC"/tests/data/robogen/flat-arena.json |
+  "$SRC"/tests/data/robogen/*/robot.json "$SRC"/tests/data/robogen-parts/*/robot.json \
+  "$SRC"/tests/data/robogen-text/*.txt "$SRC"/tests/data/robogen/flat-arena.json |
   grep -v 'docs/scaling.json')
-# Two shipped files fail for other reasons, as before: a RoboGen text robot with a part type ReCoLab does
-# not build, and a RoboGen-evolved robot with more sensors than the default constraints allow.
+# One shipped file fails for another reason, as before: a RoboGen-evolved robot with more sensors than the
+# default constraints allow.
 set +e
 out=$("$CLI" validate -q "${shipped[@]}" 2>&1)
 set -e
-rest=$(grep -v -e "unsupported RoboGen part type" -e "body: too many sensors" <<<"$out" || true)
+rest=$(grep -v -e "body: too many sensors" <<<"$out" || true)
 [[ -z "$rest" ]] || fail "shipped files do not validate: $rest"
 echo "inputs: all checks passed (${#shipped[@]} shipped files checked)"

@@ -4,6 +4,7 @@
 
 #include "recolab/export/arduino.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <map>
@@ -485,8 +486,9 @@ std::string robotHeader(const robot::Robot& robot, const std::string& name, cons
     const auto& s = pins.servos[i];
     const PartType type = i < io.outputs.size() ? io.outputs[i].partType : PartType::ActiveHinge;
     servo.values.push_back(std::to_string(s.pin));
-    servo.comments.push_back("D" + std::to_string(s.pin) + ": " + std::string(body::partSpec(type).name) +
-                             " '" + s.partId + "'");
+    std::string kind(body::partSpec(type).name);  // "active_hinge" -> "active hinge"
+    std::replace(kind.begin(), kind.end(), '_', ' ');
+    servo.comments.push_back("D" + std::to_string(s.pin) + ": " + kind + " '" + s.partId + "'");
     turns.values.push_back(body::isRotationMotor(type) ? "1" : "0");
   }
   Table channel{"static const uint8_t rn_sensor_channel[RN_N_SENSORS > 0 ? RN_N_SENSORS : 1]", {}, {}};

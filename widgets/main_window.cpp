@@ -5,15 +5,19 @@
 #include <QFile>
 #include <QFileDialog>
 #include <QFileInfo>
+#include <QGraphicsView>
 #include <QJsonDocument>
 #include <QJsonObject>
+#include <QMenu>
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QSplitter>
 #include <QStackedWidget>
 #include <QStatusBar>
 #include <QTabWidget>
+#include <QTableWidget>
 #include <QVBoxLayout>
+#include <algorithm>
 
 #include "arena_editor.hpp"
 #include "export_dialog.hpp"
@@ -108,6 +112,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   connect(controller_, &RunController::runStarted, this,
           [this](const QString& file, const evolution::Experiment& e) {
             resetRunViews();
+            replay_->clearComparisons();  // another run: its robots are not comparable with these
             experiment_ = e;
             StartScreen::addRecentFile(file);
             statusBar()->showMessage(tr("Running %1").arg(file));
@@ -135,6 +140,57 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   connect(selection_, &RobotSelection::changed, this, &MainWindow::showSelected);
   connect(tabs_, &QTabWidget::currentChanged, this, [this] { replaySelected(); });
   connect(replay_, &ReplayPanel::replayReady, this, [this] { signals_->setRecording(replay_->recording()); });
+
+  // Comparison: a robot's context menu in the population table or the genealogy adds it to the replay.
+  QTableWidget* table = population_->table();
+  table->setContextMenuPolicy(Qt::CustomContextMenu);
+  connect(table, &QWidget::customContextMenuRequested, this, [this, table](const QPoint& pos) {
+    const QTableWidgetItem* item = table->itemAt(pos);
+    if (!item) return;
+    const quint64 id = table->item(item->row(), 0)->data(Qt::DisplayRole).toULongLong();
+    showRobotMenu(id, table->viewport()->mapToGlobal(pos));
+  });
+  QGraphicsView* graph = genealogy_->graphicsView();
+  graph->setContextMenuPolicy(Qt::CustomContextMenu);
+  connect(graph, &QWidget::customContextMenuRequested, this, [this, graph](const QPoint& pos) {
+    constexpr int kHitPixels = 12;  // about a node's radius on the screen
+    for (const quint64 id : genealogy_->nodeIds())
+      if ((genealogy_->nodeViewportPosition(id) - pos).manhattanLength() <= kHitPixels) {
+        showRobotMenu(id, graph->viewport()->mapToGlobal(pos));
+        return;
+      }
+  });
+}
+
+void MainWindow::showRobotMenu(quint64 id, const QPoint& globalPosition) {
+  if (!findRobot(id)) return;
+  QMenu menu(this);
+  const std::vector<std::uint64_t> compared = replay_->comparedRobots();
+  if (std::find(compared.begin(), compared.end(), id) != compared.end()) {
+    menu.addAction(tr("Remove robot %1 from the replay comparison").arg(id), this,
+                   [this, id] { replay_->removeComparisonRobot(id); });
+  } else {
+    QAction* compare = menu.addAction(tr("Compare robot %1 in the 3D replay").arg(id), this,
+                                      [this, id] { compareInReplay(id); });
+    compare->setEnabled(id != selection_->robot());
+  }
+  menu.addAction(tr("Show robot %1 in the 3D replay").arg(id), this, [this, id] {
+    selectRobot(id);
+    showView(QStringLiteral("3d"));
+  });
+  menu.exec(globalPosition);
+}
+
+bool MainWindow::compareInReplay(quint64 id) {
+  const evolution::StoredRobot* r = findRobot(id);
+  if (!r || id == selection_->robot() || !replay_->addComparison(experiment_, r->robot, experiment_.seed))
+    return false;
+  statusBar()->showMessage(
+      tr("Robot %1 is replayed beside robot %2 in the 3D replay tab; remove it with the × "
+         "beside its name in the legend")
+          .arg(id)
+          .arg(selection_->robot()));
+  return true;
 }
 
 MainWindow::~MainWindow() = default;
@@ -294,6 +350,7 @@ void MainWindow::fillFromHistory(const RunHistory& h, bool keepSelection) {
 }
 
 void MainWindow::showHistory(const RunHistoryPtr& h) {
+  replay_->clearComparisons();  // another run: its robots are not comparable with these
   fillFromHistory(*h, /*keepSelection=*/false);
   const bool complete = h->state.generation >= h->experiment.ea.generations;
   runPanel_->setStoredRun(h->file, h->state.generation, h->experiment.ea.generations,

@@ -50,6 +50,9 @@ class MainWindow : public QMainWindow {
   /// Selects a robot everywhere (population table, inspector, genealogy, replay); an unknown id is ignored.
   void selectRobot(quint64 id);
   quint64 selectedRobot() const;
+  /// Adds robot `id` to the 3D replay, beside the selected robot (its own colour, named in the legend);
+  /// false for an unknown id, the selected robot itself or a robot compared already.
+  bool compareInReplay(quint64 id);
   /// The one selection every view reads and writes.
   RobotSelection* selection() const { return selection_; }
   /// What closing during a run asks the user (replaceable for tests and headless use).
@@ -86,6 +89,8 @@ class MainWindow : public QMainWindow {
   void showSelected();
   void replaySelected();
   void exportSelected();
+  /// The context menu of a robot in the population table or genealogy: compare it in the replay, or not.
+  void showRobotMenu(quint64 id, const QPoint& globalPosition);
   const evolution::StoredRobot* findRobot(quint64 id) const;
 
   RunController* controller_ = nullptr;

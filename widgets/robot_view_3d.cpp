@@ -2,8 +2,8 @@
 #include "robot_view_3d.hpp"
 
 #include <QElapsedTimer>
-#include <QKeyEvent>
 #include <QMouseEvent>
+#include <QOpenGLFramebufferObject>
 #include <QWheelEvent>
 #include <algorithm>
 #include <cmath>
@@ -30,6 +30,12 @@ constexpr double kNearPlane = 0.01, kFarPlane = 100.0;      ///< m
 constexpr double kHomeDistanceFactor = 1.1;                 ///< camera distance in arena diagonals
 constexpr double kHomeElevation = 0.9;                      ///< camera height over its horizontal distance
 constexpr int kOsgLeft = 1, kOsgMiddle = 2, kOsgRight = 3;  ///< osgGA button numbers
+constexpr double kFrameRadiusFactor = 2.0;  ///< frameRobot: the view shows a circle this many bounding radii
+constexpr double kMinFrameRadius = 0.12;    ///< m: a tiny robot is still shown with some floor around it
+constexpr double kWheelZoomPerNotch =
+    0.85;  ///< distance factor of one wheel notch forward (120 eighths of °)
+constexpr double kMinDistance = 0.05, kMaxDistance = 40.0;  ///< m, camera distance limits of zooming
+constexpr int kRenderSamples = 4;                           ///< multisampling of renderImage()
 
 osg::Vec4 toOsg(const QColor& c) {
   return {static_cast<float>(c.redF()), static_cast<float>(c.greenF()), static_cast<float>(c.blueF()), 1.0f};
@@ -95,6 +101,7 @@ int RobotView3D::addRobot(const robot::Robot& robot, const QColor& colour) {
 void RobotView3D::clearRobots() {
   robotGroup_->removeChildren(0, robotGroup_->getNumChildren());
   robots_.clear();
+  hasFollowPoint_ = false;
   update();
 }
 
@@ -145,6 +152,113 @@ void RobotView3D::focusOn(double x, double y, double radius) {
   update();
 }
 
+bool RobotView3D::frameRobot(int index) {
+  if (index < 0 || index >= robotCount()) return false;
+  auto& root = *robots_[static_cast<std::size_t>(index)].nodes.root;
+  root.dirtyBound();  // the link transforms moved since the bound was last computed
+  const osg::BoundingSphere bound = root.getBound();
+  if (!bound.valid()) return false;
+  focusOn(bound.center().x(), bound.center().y(),
+          std::max(kMinFrameRadius, kFrameRadiusFactor * static_cast<double>(bound.radius())));
+  return true;
+}
+
+void RobotView3D::setFollow(bool on) {
+  follow_ = on;
+}
+
+void RobotView3D::setFollowPoint(double x, double y) {
+  if (follow_ && hasFollowPoint_ && (x != followX_ || y != followY_)) {
+    auto* manipulator = static_cast<osgGA::TrackballManipulator*>(viewer_->getCameraManipulator());
+    manipulator->setCenter(manipulator->getCenter() + osg::Vec3d(x - followX_, y - followY_, 0.0));
+    update();
+  }
+  followX_ = x;
+  followY_ = y;
+  hasFollowPoint_ = true;
+}
+
+double RobotView3D::cameraDistance() const {
+  return static_cast<const osgGA::TrackballManipulator*>(viewer_->getCameraManipulator())->getDistance();
+}
+
+QPointF RobotView3D::project(double x, double y, double z) const {
+  const osg::Camera* camera = viewer_->getCamera();
+  const osg::Matrixd m = viewer_->getCameraManipulator()->getInverseMatrix() * camera->getProjectionMatrix() *
+                         camera->getViewport()->computeWindowMatrix();
+  const osg::Vec3d p = osg::Vec3d(x, y, z) * m;
+  const qreal r = devicePixelRatioF();
+  return {p.x() / r, (camera->getViewport()->height() - p.y()) / r};
+}
+
+bool RobotView3D::floorPointAt(const QPointF& position, double* x, double* y) const {
+  const osg::Camera* camera = viewer_->getCamera();
+  const osg::Matrixd m = viewer_->getCameraManipulator()->getInverseMatrix() * camera->getProjectionMatrix() *
+                         camera->getViewport()->computeWindowMatrix();
+  const osg::Matrixd inverse = osg::Matrixd::inverse(m);
+  const qreal r = devicePixelRatioF();
+  const double wx = position.x() * r, wy = camera->getViewport()->height() - position.y() * r;
+  const osg::Vec3d nearPoint = osg::Vec3d(wx, wy, 0.0) * inverse,
+                   farPoint = osg::Vec3d(wx, wy, 1.0) * inverse;
+  const double dz = farPoint.z() - nearPoint.z();
+  if (dz >= 0.0) return false;  // looking up or along the floor
+  const double t = -nearPoint.z() / dz;
+  if (t < 0.0 || t > 1.0) return false;  // behind the camera or beyond the far plane
+  *x = nearPoint.x() + t * (farPoint.x() - nearPoint.x());
+  *y = nearPoint.y() + t * (farPoint.y() - nearPoint.y());
+  return true;
+}
+
+void RobotView3D::zoomAt(const QPointF& position, double factor) {
+  auto* manipulator = static_cast<osgGA::TrackballManipulator*>(viewer_->getCameraManipulator());
+  const double distance = manipulator->getDistance();
+  const double target = std::clamp(distance * factor, kMinDistance, kMaxDistance);
+  if (!(distance > 0.0) || target == distance) return;
+  const double s = target / distance;
+  // Scaling the camera about a point P keeps P's direction from the eye, so P stays under the cursor:
+  // the orbit centre moves towards P by the same factor as the distance shrinks.
+  const osg::Vec3d centre = manipulator->getCenter();
+  osg::Vec3d anchor = centre;
+  double x = 0.0, y = 0.0;
+  if (floorPointAt(position, &x, &y)) anchor = osg::Vec3d(x, y, 0.0);
+  manipulator->setCenter(anchor + (centre - anchor) * s);
+  manipulator->setDistance(target);
+  update();
+}
+
+QImage RobotView3D::renderImage(const QSize& size) {
+  if (!context() || size.isEmpty()) return {};
+  makeCurrent();
+  QOpenGLFramebufferObjectFormat format;
+  format.setAttachment(QOpenGLFramebufferObject::CombinedDepthStencil);
+  format.setSamples(kRenderSamples);
+  QImage image;
+  {
+    QOpenGLFramebufferObject fbo(size, format);
+    if (fbo.isValid() && fbo.bind()) {
+      osg::Camera* camera = viewer_->getCamera();
+      camera->setViewport(0, 0, size.width(), size.height());
+      setProjection(size.width(), size.height());
+      viewer_->frame();
+      image = fbo.toImage();
+      fbo.release();
+    }
+  }
+  const qreal ratio = devicePixelRatioF();
+  const int pw = std::max(1, static_cast<int>(width() * ratio)),
+            ph = std::max(1, static_cast<int>(height() * ratio));
+  viewer_->getCamera()->setViewport(0, 0, pw, ph);
+  setProjection(pw, ph);
+  doneCurrent();
+  update();
+  return image;
+}
+
+void RobotView3D::setProjection(int w, int h) {
+  viewer_->getCamera()->setProjectionMatrixAsPerspective(
+      kFieldOfViewDeg, static_cast<double>(w) / std::max(1, h), kNearPlane, kFarPlane);
+}
+
 void RobotView3D::initializeGL() {}
 
 void RobotView3D::resizeGL(int w, int h) {
@@ -152,10 +266,8 @@ void RobotView3D::resizeGL(int w, int h) {
   const int pw = std::max(1, static_cast<int>(w * ratio)), ph = std::max(1, static_cast<int>(h * ratio));
   window_->resized(0, 0, pw, ph);
   window_->getEventQueue()->windowResize(0, 0, pw, ph);
-  osg::Camera* camera = viewer_->getCamera();
-  camera->setViewport(0, 0, pw, ph);
-  camera->setProjectionMatrixAsPerspective(kFieldOfViewDeg, static_cast<double>(pw) / ph, kNearPlane,
-                                           kFarPlane);
+  viewer_->getCamera()->setViewport(0, 0, pw, ph);
+  setProjection(pw, ph);
 }
 
 void RobotView3D::paintGL() {
@@ -211,17 +323,11 @@ void RobotView3D::mouseDoubleClickEvent(QMouseEvent* e) {
 }
 
 void RobotView3D::wheelEvent(QWheelEvent* e) {
-  window_->getEventQueue()->mouseScroll(e->angleDelta().y() > 0 ? osgGA::GUIEventAdapter::SCROLL_UP
-                                                                : osgGA::GUIEventAdapter::SCROLL_DOWN);
-  update();
-}
-
-void RobotView3D::keyPressEvent(QKeyEvent* e) {
-  if (e->key() == Qt::Key_Space) {
-    homeCamera();
-    return;
-  }
-  QOpenGLWidget::keyPressEvent(e);
+  // Wheel forward (away from the user) zooms in, as in map and CAD programs; high-resolution wheels and
+  // touchpads send fractions of a notch.
+  const double notches = e->angleDelta().y() / 120.0;
+  if (notches != 0.0) zoomAt(e->position(), std::pow(kWheelZoomPerNotch, notches));
+  e->accept();
 }
 
 }  // namespace recolab::widgets

@@ -58,7 +58,8 @@ set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_ARCHITECTURE amd64)
 set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
-# Runtime tools the package uses but does not link: Mesa for the 3D view, admesh for mesh checks is optional.
-set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "libgl1-mesa-dri, admesh, arduino-mk, openmpi-bin")
+# Runtime tools the package uses but does not link: Mesa for the 3D view, ffmpeg for video export of replays;
+# admesh for mesh checks is optional.
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "libgl1-mesa-dri, ffmpeg, admesh, arduino-mk, openmpi-bin")
 set(CPACK_STRIP_FILES ON)
 include(CPack)

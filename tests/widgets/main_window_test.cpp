@@ -5,7 +5,9 @@
 // that is neither an experiment nor an arena is refused; `recolab --screenshot` writes a PNG with real
 // content. Clicking a genealogy node selects that robot in every view (table, inspector, 3D replay);
 // continuing a stopped run keeps its whole history in every view, as reopening it shows; a finished run is
-// extended instead of blanked; the run bar describes the run database just opened.
+// extended instead of blanked; the run bar describes the run database just opened. A robot's context menu
+// in the population table or the genealogy compares it in the 3D replay (named in the legend) and removes
+// it again.
 
 #include "main_window.hpp"
 
@@ -15,6 +17,7 @@
 #include <QDir>
 #include <QGraphicsView>
 #include <QImage>
+#include <QMenu>
 #include <QProcess>
 #include <QPushButton>
 #include <QSignalSpy>
@@ -71,6 +74,29 @@ QPoint reveal(recolab::widgets::GenealogyView& view, quint64 id) {
   if (!g->viewport()->rect().adjusted(15, 15, -15, -15).contains(view.nodeViewportPosition(id)))
     g->centerOn(g->mapToScene(view.nodeViewportPosition(id)));
   return view.nodeViewportPosition(id);
+}
+
+/// Opens the context menu of `widget` at `position` (as a right click does) and chooses the entry starting
+/// with `prefix`; returns the texts of the menu's entries (empty if no menu opened).
+QStringList chooseFromContextMenu(QWidget* widget, const QPoint& position, const QString& prefix) {
+  QStringList entries;
+  QTimer poll;  // the menu runs its own event loop: choose from inside it
+  QObject::connect(&poll, &QTimer::timeout, [&] {
+    auto* menu = qobject_cast<QMenu*>(QApplication::activePopupWidget());
+    if (!menu) return;
+    poll.stop();
+    QAction* chosen = nullptr;
+    for (QAction* a : menu->actions()) {
+      entries << a->text();
+      if (a->text().startsWith(prefix) && a->isEnabled()) chosen = a;
+    }
+    menu->close();
+    if (chosen) chosen->trigger();
+  });
+  poll.start(20);
+  QContextMenuEvent event(QContextMenuEvent::Mouse, position, widget->mapToGlobal(position));
+  QApplication::sendEvent(widget, &event);
+  return entries;
 }
 
 /// The id of the row the population table highlights, 0 if none.
@@ -303,6 +329,60 @@ class MainWindowTest : public QObject {
     QCOMPARE(viewer.generationTable()->rowCount(), 33);
     QCOMPARE(viewer.fitnessPlot()->generationCount(), 33);
     QCOMPARE(recolab::widgets::readRunHistory(db).state.generation, 32);
+  }
+
+  void compareInReplayFromContextMenus() {
+    QTemporaryDir dir;
+    const QString db = dir.filePath(QStringLiteral("compare.db"));
+    runToEnd(tinyExperiment(1), db);
+    MainWindow window;
+    window.resize(1280, 800);
+    window.show();
+    QVERIFY(window.openFile(db));
+    QTRY_VERIFY_WITH_TIMEOUT(!window.loading(), 10000);
+    recolab::widgets::ReplayPanel* replay = window.replayPanel();
+    const quint64 selected = window.selectedRobot();
+    QVERIFY(selected != 0);
+
+    // Population table: right click on another robot's row, "Compare robot N in the 3D replay".
+    QVERIFY(window.showView(QStringLiteral("population")));
+    QTableWidget* table = window.populationTable()->table();
+    QVERIFY(table->rowCount() >= 2);
+    const int row = table->item(0, 0)->data(Qt::DisplayRole).toULongLong() == selected ? 1 : 0;
+    const quint64 other = table->item(row, 0)->data(Qt::DisplayRole).toULongLong();
+    const QPoint cell = table->visualItemRect(table->item(row, 0)).center();
+    const QStringList menu = chooseFromContextMenu(table->viewport(), cell, QStringLiteral("Compare robot"));
+    QVERIFY2(menu.contains(QStringLiteral("Compare robot %1 in the 3D replay").arg(other)),
+             qPrintable(menu.join(QLatin1Char('|'))));
+    QCOMPARE(window.selectedRobot(), selected);  // comparing does not change the selection
+    QVERIFY(window.showView(QStringLiteral("3d")));
+    const QStringList both{QStringLiteral("Robot %1").arg(selected), QStringLiteral("Robot %1").arg(other)};
+    QTRY_COMPARE_WITH_TIMEOUT(replay->legendEntries(), both, kRunTimeoutMs);
+    QCOMPARE(replay->view()->robotCount(), 2);
+    // The selected robot's own menu cannot compare it with itself.
+    QVERIFY(!window.compareInReplay(selected));
+    QVERIFY(!window.compareInReplay(other));  // nor add a robot twice
+
+    // Genealogy: a node's menu compares that robot too.
+    QVERIFY(window.showView(QStringLiteral("genealogy")));
+    quint64 relative = 0;
+    for (const quint64 id : window.genealogyView()->nodeIds())
+      if (id != selected && id != other) relative = id;
+    if (relative != 0) {
+      const QPoint node = reveal(*window.genealogyView(), relative);
+      chooseFromContextMenu(window.genealogyView()->graphicsView()->viewport(), node,
+                            QStringLiteral("Compare robot"));
+      QTRY_COMPARE_WITH_TIMEOUT(replay->comparisonCount(), 2, kRunTimeoutMs);
+      QCOMPARE(replay->legendEntries().back(), QStringLiteral("Robot %1").arg(relative));
+    }
+
+    // The population table's menu now offers to remove it.
+    QVERIFY(window.showView(QStringLiteral("population")));
+    const QStringList again = chooseFromContextMenu(table->viewport(), cell, QStringLiteral("Remove robot"));
+    QVERIFY2(again.contains(QStringLiteral("Remove robot %1 from the replay comparison").arg(other)),
+             qPrintable(again.join(QLatin1Char('|'))));
+    QVERIFY(!replay->legendEntries().contains(QStringLiteral("Robot %1").arg(other)));
+    QCOMPARE(replay->comparisonCount(), relative != 0 ? 1 : 0);
   }
 
   void openingACliRunShowsItsOwnStatus() {

@@ -1,23 +1,36 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // 3D view and replay panel (needs an X display: run under xvfb-run). The frames rendered must show the
 // arena's and the robot's colours where they belong, follow the recorded link poses, draw trails, and a
-// real replay must be computed off the GUI thread. Also measures the replay frame rate (printed, never
-// asserted) and, with RECOLAB_SCREENSHOT_DIR set, writes docs screenshots.
+// real replay must be computed off the GUI thread. The replay frames the robot at the start (not the whole
+// arena), follows it, zooms towards the cursor, loops, lists and obeys its keys, shows compared robots in a
+// legend, and records videos that ffprobe reads back with the right frame count and size. Also measures
+// the replay frame rate (printed, never asserted) and, with RECOLAB_SCREENSHOT_DIR set, writes docs
+// screenshots.
 
 #include <Eigen/Geometry>
+#include <QAction>
 #include <QElapsedTimer>
+#include <QLabel>
+#include <QProcess>
 #include <QSignalSpy>
+#include <QStandardPaths>
+#include <QTemporaryDir>
+#include <QToolButton>
 #include <QtTest>
+#include <cmath>
 
 #include "recolab/body/geometry.hpp"
 #include "recolab/common/rng.hpp"
 #include "recolab/evolution/evaluate.hpp"
 #include "replay_panel.hpp"
 #include "robot_view_3d.hpp"
+#include "video_encoder.hpp"
 
 using namespace recolab;
 using recolab::widgets::ReplayPanel;
 using recolab::widgets::RobotView3D;
+using recolab::widgets::VideoEncoder;
+using recolab::widgets::VideoOptions;
 
 namespace {
 
@@ -48,10 +61,16 @@ bool isFloorGrey(const QColor& c) {
 bool isTrailBlue(const QColor& c) {
   return c.red() < 50 && c.blue() > 100 && c.blue() > c.green();
 }  // (0, 114, 178)
+bool isPink(const QColor& c) {  // the second comparison colour, (204, 121, 167) lit
+  return c.red() > 60 && c.blue() > 0.6 * c.red() && c.blue() < 0.95 * c.red() &&
+         c.green() < 0.75 * c.red() && c.green() < c.blue();
+}
 
 struct Census {
   int count = 0;
   double meanX = 0, meanY = 0;
+  int minY = 1 << 30, maxY = -1;  ///< rows spanned
+  int height() const { return count > 0 ? maxY - minY + 1 : 0; }
 };
 template <class Pred>
 Census census(const QImage& image, Pred pred) {
@@ -62,6 +81,8 @@ Census census(const QImage& image, Pred pred) {
         ++c.count;
         c.meanX += x;
         c.meanY += y;
+        c.minY = std::min(c.minY, y);
+        c.maxY = std::max(c.maxY, y);
       }
   if (c.count > 0) {
     c.meanX /= c.count;
@@ -98,6 +119,40 @@ sim::EvaluationOutcome slidingOutcome(const robot::Robot& r, const arena::Arena&
   return out;
 }
 
+/// The 4 m arena of the default experiment, one goal.
+arena::Arena fourMetreArena() {
+  arena::Arena a;
+  a.sizeX = a.sizeY = 4.0;
+  a.goals.push_back({"A", 1.0, 0.5, 0.15});
+  return a;
+}
+
+robot::Robot withId(robot::Robot r, std::uint64_t id) {
+  r.provenance.id = id;
+  return r;
+}
+
+/// A wheel turn of `notches` (forward > 0) at `position` of `widget`.
+void wheel(QWidget* widget, const QPointF& position, double notches) {
+  QWheelEvent event(position, widget->mapToGlobal(position), QPoint(),
+                    QPoint(0, static_cast<int>(120 * notches)), Qt::NoButton, Qt::NoModifier,
+                    Qt::NoScrollPhase, false);
+  QApplication::sendEvent(widget, &event);
+}
+
+/// ffprobe's answer about a video's first stream: "width,height,frames" (frames counted by decoding).
+QString probe(const QString& file) {
+  QProcess p;
+  p.start(QStringLiteral("ffprobe"),
+          {QStringLiteral("-v"), QStringLiteral("error"), QStringLiteral("-count_frames"),
+           QStringLiteral("-select_streams"), QStringLiteral("v:0"), QStringLiteral("-show_entries"),
+           QStringLiteral("stream=width,height,nb_read_frames"), QStringLiteral("-of"),
+           QStringLiteral("csv=p=0"), file});
+  if (!p.waitForFinished(30000) || p.exitCode() != 0)
+    return QStringLiteral("ffprobe failed: ") + p.readAllStandardError();
+  return QString::fromLatin1(p.readAllStandardOutput()).trimmed();
+}
+
 }  // namespace
 
 class View3DTest : public QObject {
@@ -106,6 +161,15 @@ class View3DTest : public QObject {
   void rendersArenaAndRobotColours();
   void followsRecordedFramesAndDrawsTrails();
   void replaysOnAWorkerThread();
+  void replayFramesRobotAtStart();
+  void wheelZoomsTowardsCursor();
+  void followCameraKeepsRobotInView();
+  void followCameraIgnoresGaitSway();
+  void loopRestartsPlayback();
+  void keysAreListedAndWork();
+  void comparisonShowsLegend();
+  void recordsVideoReadBackByFfprobe();
+  void recordWithoutFfmpegNamesThePackage();
   void measuresFrameRate();
   void screenshot();
 };
@@ -222,6 +286,344 @@ void View3DTest::replaysOnAWorkerThread() {
   const sim::EvaluationOutcome direct = evolution::replayRobot(e, spider, 42, true);
   QCOMPARE(direct.recording.frames.size(), rec.frames.size());
   QCOMPARE(direct.recording.samples.back().core.x, rec.samples.back().core.x);
+}
+
+void View3DTest::replayFramesRobotAtStart() {
+  // In a 4 m arena the whole arena would leave the robot a few pixels tall: the replay frames the robot.
+  const arena::Arena a = fourMetreArena();
+  const robot::Robot spider = example("spider.json");
+  ReplayPanel panel;
+  panel.resize(kWidth, kHeight + 80);
+  panel.setArena(a);
+  panel.show();
+  QVERIFY(QTest::qWaitForWindowExposed(&panel));
+  // The arena alone (what the view showed before the replay): the robot would be tiny.
+  panel.view()->addRobot(spider, ReplayPanel::robotColour(0));
+  const Census before = census(panel.view()->grabFramebuffer(), isOrange);
+  panel.showOutcome(spider, slidingOutcome(spider, a, 10, 0.0));
+  const QImage image = panel.view()->grabFramebuffer();
+  const Census robot = census(image, isOrange);
+  const QString text = QStringLiteral("robot %1 px tall (%2 px) at start, %3 px tall over the whole arena")
+                           .arg(robot.height())
+                           .arg(robot.count)
+                           .arg(before.height());
+  qInfo("%s", qPrintable(text));
+  QVERIFY2(robot.height() >= image.height() / 4, qPrintable(text));       // a useful part of the view
+  QVERIFY2(robot.height() <= image.height() * 9 / 10, qPrintable(text));  // and all of it in view
+  QVERIFY2(robot.height() >= 3 * before.height(), qPrintable(text));
+  QVERIFY(std::abs(robot.meanX - image.width() / 2.0) < image.width() / 8.0);
+  QVERIFY(std::abs(robot.meanY - image.height() / 2.0) < image.height() / 6.0);
+}
+
+void View3DTest::wheelZoomsTowardsCursor() {
+  RobotView3D view;
+  view.resize(kWidth, kHeight);
+  view.setArena(smallArena());
+  view.show();
+  QVERIFY(QTest::qWaitForWindowExposed(&view));
+  // The cursor on the goal (0.35, 0.2), right of the view's centre: zooming in keeps the goal under it
+  // (zooming towards the centre would push it outwards) and makes it bigger.
+  const QPointF cursor = view.project(0.35, 0.2, 0.0);
+  QVERIFY(QRectF(0, 0, view.width(), view.height()).contains(cursor));
+  QVERIFY(cursor.x() > view.width() / 2.0 + 40);
+  double x = 0, y = 0;
+  QVERIFY(view.floorPointAt(cursor, &x, &y));
+  QVERIFY(std::abs(x - 0.35) < 1e-3 && std::abs(y - 0.2) < 1e-3);
+  const double distance = view.cameraDistance();
+  const qreal r = view.devicePixelRatio();
+  const Census goalBefore = census(view.grabFramebuffer(), isGoalGreen);
+  wheel(&view, cursor, 2.0);  // two notches forward: zoom in
+  QVERIFY2(view.cameraDistance() < 0.8 * distance, qPrintable(QString::number(view.cameraDistance())));
+  const QPointF after = view.project(0.35, 0.2, 0.0);
+  QVERIFY2(
+      std::hypot(after.x() - cursor.x(), after.y() - cursor.y()) < 1.0,
+      qPrintable(
+          QStringLiteral("%1,%2 -> %3,%4").arg(cursor.x()).arg(cursor.y()).arg(after.x()).arg(after.y())));
+  const Census goalAfter = census(view.grabFramebuffer(), isGoalGreen);
+  QVERIFY2(goalAfter.count > 1.5 * goalBefore.count,
+           qPrintable(QStringLiteral("%1 -> %2 px").arg(goalBefore.count).arg(goalAfter.count)));
+  // The goal's pixels are still centred on the cursor (the disc's centre stays put).
+  QVERIFY2(std::abs(goalAfter.meanX - cursor.x() * r) < 4 * r &&
+               std::abs(goalAfter.meanY - cursor.y() * r) < 6 * r,
+           qPrintable(QStringLiteral("goal at %1,%2, cursor %3,%4")
+                          .arg(goalAfter.meanX)
+                          .arg(goalAfter.meanY)
+                          .arg(cursor.x() * r)
+                          .arg(cursor.y() * r)));
+  // Backwards zooms out again, about the same point.
+  wheel(&view, cursor, -2.0);
+  QVERIFY(std::abs(view.cameraDistance() - distance) < 1e-6 * distance);
+  const QPointF back = view.project(0.35, 0.2, 0.0);
+  QVERIFY(std::hypot(back.x() - cursor.x(), back.y() - cursor.y()) < 1.0);
+}
+
+void View3DTest::followCameraKeepsRobotInView() {
+  // The robot glides 1.5 m in a 4 m arena, far more than the framed view is wide.
+  const arena::Arena a = fourMetreArena();
+  const robot::Robot spider = example("spider.json");
+  constexpr int kFrames = 76;
+  const sim::EvaluationOutcome outcome = slidingOutcome(spider, a, kFrames, 0.02);
+  ReplayPanel panel;
+  panel.resize(kWidth, kHeight + 80);
+  panel.setArena(a);
+  panel.show();
+  QVERIFY(QTest::qWaitForWindowExposed(&panel));
+  panel.showOutcome(spider, outcome);
+  QVERIFY(panel.follows());  // on by default
+  const Census start = census(panel.view()->grabFramebuffer(), isOrange);
+  panel.seek(kFrames - 1);
+  const QImage image = panel.view()->grabFramebuffer();
+  const Census end = census(image, isOrange);
+  QVERIFY2(end.count > start.count / 2,
+           qPrintable(QStringLiteral("%1 -> %2 px").arg(start.count).arg(end.count)));
+  QVERIFY2(std::abs(end.meanX - image.width() / 2.0) < image.width() / 4.0,
+           qPrintable(QString::number(end.meanX)));
+
+  // Without following, the same walk leaves the framed view.
+  panel.seek(0);
+  panel.setFollow(false);
+  QVERIFY(!panel.follows());
+  panel.frameRobot();
+  panel.seek(kFrames - 1);
+  const Census unfollowed = census(panel.view()->grabFramebuffer(), isOrange);
+  QVERIFY2(unfollowed.count < start.count / 10, qPrintable(QString::number(unfollowed.count)));
+}
+
+void View3DTest::followCameraIgnoresGaitSway() {
+  // A gait sways the core sideways (here ±3 cm at 2.5 Hz) while it advances; the camera must glide along
+  // the path, not shake with every step.
+  const arena::Arena a = fourMetreArena();
+  const robot::Robot spider = example("spider.json");
+  constexpr int kFrames = 100;  // 4 s at 25 Hz
+  sim::EvaluationOutcome outcome = slidingOutcome(spider, a, kFrames, 0.01);
+  for (auto& s : outcome.recording.samples) s.core.y += 0.03 * std::sin(2.0 * M_PI * 2.5 * s.t);
+  ReplayPanel panel;
+  RobotView3D& view = *panel.view();
+  panel.resize(kWidth, kHeight + 80);
+  panel.setArena(a);
+  panel.show();
+  QVERIFY(QTest::qWaitForWindowExposed(&panel));
+  panel.showOutcome(spider, outcome);
+  // The floor point at the view's centre is where the camera looks.
+  const QPointF centre(view.width() / 2.0, view.height() / 2.0);
+  double minY = 1e9, maxY = -1e9, lastX = -1e9;
+  for (int f = 20; f < kFrames - 20; ++f) {  // away from the ends, where the average window is cut
+    panel.seek(f);
+    double x = 0, y = 0;
+    QVERIFY(view.floorPointAt(centre, &x, &y));
+    minY = std::min(minY, y);
+    maxY = std::max(maxY, y);
+    QVERIFY2(x >= lastX - 1e-9,
+             qPrintable(QStringLiteral("frame %1: camera went back %2 -> %3").arg(f).arg(lastX).arg(x)));
+    lastX = x;
+  }
+  // 6 cm of sway in the robot; at most a quarter of that in the camera.
+  QVERIFY2(maxY - minY < 0.015, qPrintable(QStringLiteral("camera sway %1 m").arg(maxY - minY)));
+}
+
+void View3DTest::loopRestartsPlayback() {
+  const arena::Arena a = smallArena();
+  const robot::Robot snake = example("snake.json");
+  ReplayPanel panel;
+  panel.resize(kWidth, kHeight + 80);
+  panel.setArena(a);
+  panel.show();
+  QVERIFY(QTest::qWaitForWindowExposed(&panel));
+  constexpr int kFrames = 10;  // 0.4 s: 50 ms at 8×
+  panel.showOutcome(snake, slidingOutcome(snake, a, kFrames, 0.01));
+  panel.setSpeed(8.0);
+  QVERIFY(!panel.loops());  // off by default
+  panel.setLoop(true);
+  QSignalSpy looped(&panel, &ReplayPanel::looped);
+  QList<int> shown;
+  connect(&panel, &ReplayPanel::frameChanged, &panel, [&shown](int f) { shown << f; });
+  panel.play();
+  QTRY_VERIFY_WITH_TIMEOUT(looped.count() >= 2, 5000);
+  QVERIFY(panel.isPlaying());
+  // Each pass reached the last frame before starting again at the first.
+  int restart = 1;
+  while (restart < shown.size() && !(shown[restart] == 0 && shown[restart - 1] != 0)) ++restart;
+  QVERIFY(restart < shown.size());
+  QCOMPARE(shown[restart - 1], kFrames - 1);
+  // Without loop the playback stops at the end.
+  panel.setLoop(false);
+  QTRY_VERIFY_WITH_TIMEOUT(!panel.isPlaying(), 5000);
+  QCOMPARE(panel.currentFrame(), kFrames - 1);
+}
+
+void View3DTest::keysAreListedAndWork() {
+  const arena::Arena a = smallArena();
+  const robot::Robot snake = example("snake.json");
+  ReplayPanel panel;
+  panel.resize(kWidth, kHeight + 80);
+  panel.setArena(a);
+  panel.show();
+  panel.activateWindow();
+  QVERIFY(QTest::qWaitForWindowActive(&panel));
+  panel.showOutcome(snake, slidingOutcome(snake, a, 20, 0.01));
+  // Every command has a key, and the Keys button lists them all (its menu holds the same actions).
+  const QList<QAction*> actions = panel.keyActions();
+  QVERIFY(actions.size() >= 10);
+  QToolButton* keysButton = nullptr;
+  for (auto* b : panel.findChildren<QToolButton*>())
+    if (b->text() == QStringLiteral("Keys")) keysButton = b;
+  QVERIFY(keysButton && keysButton->menu());
+  for (const QAction* action : actions) {
+    QVERIFY2(!action->shortcut().isEmpty(), qPrintable(action->text()));
+    QVERIFY(keysButton->menu()->actions().contains(const_cast<QAction*>(action)));
+    QVERIFY(panel.keysHelp().contains(action->text()));
+  }
+  QVERIFY(panel.keysHelp().contains(QStringLiteral("Wheel")));
+  // The keys act while the 3D view has the focus.
+  panel.view()->setFocus();
+  QTest::keyClick(panel.view(), Qt::Key_F);
+  QVERIFY(!panel.follows());
+  QTest::keyClick(panel.view(), Qt::Key_F);
+  QVERIFY(panel.follows());
+  QTest::keyClick(panel.view(), Qt::Key_L);
+  QVERIFY(panel.loops());
+  QTest::keyClick(panel.view(), Qt::Key_Right);
+  QTest::keyClick(panel.view(), Qt::Key_Right);
+  QCOMPARE(panel.currentFrame(), 2);
+  QTest::keyClick(panel.view(), Qt::Key_End);
+  QCOMPARE(panel.currentFrame(), 19);
+  QTest::keyClick(panel.view(), Qt::Key_Home);
+  QCOMPARE(panel.currentFrame(), 0);
+  const double distance = panel.view()->cameraDistance();
+  QTest::keyClick(panel.view(), Qt::Key_Plus);
+  QVERIFY(panel.view()->cameraDistance() < distance);
+  QTest::keyClick(panel.view(), Qt::Key_Space);
+  QVERIFY(panel.isPlaying());
+  QTest::keyClick(panel.view(), Qt::Key_Space);
+  QVERIFY(!panel.isPlaying());
+}
+
+void View3DTest::comparisonShowsLegend() {
+  const arena::Arena a = smallArena();
+  ReplayPanel panel;
+  panel.resize(kWidth, kHeight + 80);
+  panel.setArena(a);
+  panel.show();
+  QVERIFY(QTest::qWaitForWindowExposed(&panel));
+  const robot::Robot main = withId(example("snake.json"), 214);
+  const robot::Robot first = withId(example("spider.json"), 85), second = withId(example("spider.json"), 149);
+  panel.showOutcome(main, slidingOutcome(main, a, 10, -0.01));
+  QCOMPARE(panel.comparisonCount(), 0);
+  QSignalSpy changed(&panel, &ReplayPanel::comparisonsChanged);
+  panel.addComparisonOutcome(first, slidingOutcome(first, a, 10, 0.015));
+  sim::EvaluationOutcome behind = slidingOutcome(second, a, 10, 0.0);
+  for (auto& frame : behind.recording.frames)  // 0.3 m further along +y, so the two do not overlap
+    for (auto& l : frame) l.py += 0.3f;
+  panel.addComparisonOutcome(second, behind);
+  QCOMPARE(changed.count(), 2);
+  QCOMPARE(panel.legendEntries(), (QStringList{"Robot 214", "Robot 85", "Robot 149"}));
+  QCOMPARE(panel.comparedRobots(), (std::vector<std::uint64_t>{85, 149}));
+  // Each robot in its own colour, named in the legend beside a swatch of that colour.
+  QCOMPARE(panel.legendColour(0), ReplayPanel::robotColour(0));
+  QCOMPARE(panel.legendColour(1), ReplayPanel::robotColour(1));
+  QCOMPARE(panel.legendColour(2), ReplayPanel::robotColour(2));
+  QStringList labels;
+  for (const QLabel* l : panel.findChildren<QLabel*>())
+    if (l->isVisible() && l->text().contains(QStringLiteral("Robot 85"))) labels << l->text();
+  QCOMPARE(labels.size(), 1);
+  QVERIFY2(labels.front().contains(ReplayPanel::robotColour(1).name()), qPrintable(labels.front()));
+  panel.seek(5);
+  QImage image = panel.view()->grabFramebuffer();
+  QVERIFY(census(image, isOrange).count > 100);
+  QVERIFY(census(image, isTrailBlue).count > 100);
+  QVERIFY(census(image, isPink).count > 100);
+  // The same robot is not added twice.
+  panel.addComparisonOutcome(first, slidingOutcome(first, a, 10, 0.015));
+  QCOMPARE(panel.comparisonCount(), 2);
+
+  // The × beside robot 85 removes it: its colour leaves the view, robot 149 keeps its colour.
+  QToolButton* remove = nullptr;
+  for (auto* b : panel.findChildren<QToolButton*>())
+    if (b->isVisible() && b->toolTip().contains(QStringLiteral("Robot 85"))) remove = b;
+  QVERIFY(remove);
+  QTest::mouseClick(remove, Qt::LeftButton);
+  QCOMPARE(panel.legendEntries(), (QStringList{"Robot 214", "Robot 149"}));
+  QCOMPARE(panel.legendColour(1), ReplayPanel::robotColour(2));
+  image = panel.view()->grabFramebuffer();
+  QCOMPARE(census(image, isTrailBlue).count, 0);
+  QVERIFY(census(image, isPink).count > 100);
+  // A new comparison takes the free colour.
+  panel.addComparisonOutcome(first, slidingOutcome(first, a, 10, 0.015));
+  QCOMPARE(panel.legendColour(2), ReplayPanel::robotColour(1));
+  // A new main robot keeps the comparisons; clearing removes them and the legend.
+  panel.showOutcome(withId(example("snake.json"), 7), slidingOutcome(main, a, 10, -0.01));
+  QCOMPARE(panel.legendEntries(), (QStringList{"Robot 7", "Robot 149", "Robot 85"}));
+  panel.clearComparisons();
+  QCOMPARE(panel.comparisonCount(), 0);
+  QCOMPARE(panel.view()->robotCount(), 1);
+}
+
+void View3DTest::recordsVideoReadBackByFfprobe() {
+  QVERIFY2(!VideoEncoder::findFfmpeg().isEmpty(),
+           "install the Debian package ffmpeg (packaging/debian-packages.txt)");
+  const arena::Arena a = fourMetreArena();
+  const robot::Robot spider = example("spider.json");
+  ReplayPanel panel;
+  panel.resize(kWidth, kHeight + 80);
+  panel.setArena(a);
+  panel.show();
+  QVERIFY(QTest::qWaitForWindowExposed(&panel));
+  QString error;
+  QTemporaryDir dir;
+  // No replay yet: nothing to record.
+  QVERIFY(!panel.recordVideo(dir.filePath(QStringLiteral("none.mp4")), {}, &error));
+  QVERIFY2(error.contains(QStringLiteral("no replay")), qPrintable(error));
+  panel.showOutcome(spider, slidingOutcome(spider, a, 50, 0.01));  // 2 s at 25 Hz
+  panel.seek(20);
+  // 1.5 s of simulated time at 30 fps, 160×120: 45 frames, read back by decoding.
+  const QString mp4 = dir.filePath(QStringLiteral("replay.mp4"));
+  QList<int> progress;
+  VideoOptions options;
+  options.size = QSize(160, 120);
+  options.seconds = 1.5;
+  QElapsedTimer clock;
+  clock.start();
+  QVERIFY2(panel.recordVideo(mp4, options, &error,
+                             [&](int done, int total) {
+                               progress << done;
+                               return total == 45;
+                             }),
+           qPrintable(error));
+  qInfo("45 frames at 160x120 recorded and encoded in %lld ms", clock.elapsed());
+  QCOMPARE(progress.size(), 45);
+  QCOMPARE(progress.back(), 45);
+  QCOMPARE(probe(mp4), QStringLiteral("160,120,45"));
+  QCOMPARE(panel.currentFrame(), 20);  // the frame shown before is shown again
+  // GIF too; the seconds are capped at the replay's length (2 s: 60 frames at 30 fps).
+  const QString gif = dir.filePath(QStringLiteral("replay.gif"));
+  options.seconds = 10.0;
+  options.size = QSize(96, 72);
+  QVERIFY2(panel.recordVideo(gif, options, &error), qPrintable(error));
+  QCOMPARE(probe(gif), QStringLiteral("96,72,60"));
+  // Cancelling removes the partial file.
+  const QString cancelled = dir.filePath(QStringLiteral("cancelled.webm"));
+  QVERIFY(!panel.recordVideo(cancelled, options, &error, [](int done, int) { return done < 5; }));
+  QVERIFY2(error.contains(QStringLiteral("cancelled")), qPrintable(error));
+  QVERIFY(!QFileInfo::exists(cancelled));
+  // Bad names and sizes are refused before anything is written.
+  QVERIFY(!panel.recordVideo(dir.filePath(QStringLiteral("replay.avi")), options, &error));
+  QVERIFY2(error.contains(QStringLiteral(".mp4, .webm or .gif")), qPrintable(error));
+  options.size = QSize(161, 120);
+  QVERIFY(!panel.recordVideo(mp4 + QStringLiteral(".webm"), options, &error));
+  QVERIFY2(error.contains(QStringLiteral("even")), qPrintable(error));
+}
+
+void View3DTest::recordWithoutFfmpegNamesThePackage() {
+  const QByteArray path = qgetenv("PATH");
+  QTemporaryDir empty;
+  qputenv("PATH", empty.path().toLocal8Bit());
+  QString error;
+  VideoEncoder encoder;
+  const bool started = encoder.start(empty.filePath(QStringLiteral("x.mp4")), QSize(64, 48), 30, &error);
+  qputenv("PATH", path);
+  QVERIFY(!started);
+  QVERIFY2(error.contains(QStringLiteral("'ffmpeg'")) && error.contains(QStringLiteral("package 'ffmpeg'")),
+           qPrintable(error));
 }
 
 void View3DTest::measuresFrameRate() {

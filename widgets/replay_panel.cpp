@@ -374,6 +374,7 @@ void ReplayPanel::rebuildLegend() {
                        .arg(robotColour(e.colour).name(), robotLabel(e.robot).toHtmlEscaped(),
                             e.main ? tr(" (selected)") : QString()));
     legendLayout_->addWidget(label);
+    label->show();
     if (!e.main) {
       auto* remove = new QToolButton(legend_);
       remove->setText(QStringLiteral("×"));
@@ -385,6 +386,7 @@ void ReplayPanel::rebuildLegend() {
         if (id == 0 || !removeComparisonRobot(id)) removeComparison(index);
       });
       legendLayout_->addWidget(remove);
+      remove->show();
     }
   }
   legend_->show();
@@ -427,25 +429,24 @@ void ReplayPanel::rebuildView() {
 
 void ReplayPanel::computeFollowTrack() {
   // The camera follows the main robot's path averaged over a window of ±kFollowHalfWindow: a gait's sway
-  // and bounce average out, so the camera glides instead of shaking with every step.
+  // and bounce average out, so the camera glides instead of shaking with every step. Near the start and the
+  // end the window shrinks symmetrically, so the average never lags behind a robot walking straight.
   followTrack_.clear();
   if (entries_.empty()) return;
   const auto& samples = entries_.front().outcome.recording.samples;
   const int n = static_cast<int>(samples.size());
   if (n == 0) return;
   const double dt = n > 1 ? (samples.back().t - samples.front().t) / (n - 1) : 1.0;
-  const int half = dt > 0.0 ? static_cast<int>(std::lround(kFollowHalfWindow / dt)) : 0;
+  const int window = dt > 0.0 ? static_cast<int>(std::lround(kFollowHalfWindow / dt)) : 0;
   std::vector<double> sx(static_cast<std::size_t>(n) + 1, 0.0), sy(sx.size(), 0.0);
-  for (int i = 0; i < n; ++i) {
-    sx[static_cast<std::size_t>(i) + 1] =
-        sx[static_cast<std::size_t>(i)] + samples[static_cast<std::size_t>(i)].core.x;
-    sy[static_cast<std::size_t>(i) + 1] =
-        sy[static_cast<std::size_t>(i)] + samples[static_cast<std::size_t>(i)].core.y;
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    sx[i + 1] = sx[i] + samples[i].core.x;
+    sy[i + 1] = sy[i] + samples[i].core.y;
   }
   followTrack_.reserve(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) {
-    const auto lo = static_cast<std::size_t>(std::max(0, i - half));
-    const auto hi = static_cast<std::size_t>(std::min(n, i + half + 1));
+    const int half = std::min({window, i, n - 1 - i});
+    const auto lo = static_cast<std::size_t>(i - half), hi = static_cast<std::size_t>(i + half + 1);
     const auto count = static_cast<double>(hi - lo);
     followTrack_.emplace_back((sx[hi] - sx[lo]) / count, (sy[hi] - sy[lo]) / count);
   }
@@ -553,13 +554,11 @@ bool ReplayPanel::follows() const {
 
 void ReplayPanel::setFollow(bool on) {
   view_->setFollow(on);
-  const QSignalBlocker block(followAction_);
-  followAction_->setChecked(on);
+  followAction_->setChecked(on);  // (triggered() is not emitted: no loop back here)
 }
 
 void ReplayPanel::setLoop(bool on) {
   loop_ = on;
-  const QSignalBlocker block(loopAction_);
   loopAction_->setChecked(on);
 }
 

@@ -11,6 +11,7 @@
 #include <QAction>
 #include <QElapsedTimer>
 #include <QLabel>
+#include <QMenu>
 #include <QProcess>
 #include <QSignalSpy>
 #include <QStandardPaths>
@@ -225,7 +226,9 @@ void View3DTest::followsRecordedFramesAndDrawsTrails() {
 
   constexpr int kFrames = 20;
   QSignalSpy ready(&panel, &ReplayPanel::replayReady);
+  panel.setFollow(false);  // a fixed camera over the whole arena: the robots move in the picture
   panel.showOutcome(snake, slidingOutcome(snake, a, kFrames, -0.02));  // towards −x, away from the goal
+  panel.view()->homeCamera();
   QCOMPARE(ready.count(), 1);
   QCOMPARE(panel.frameCount(), kFrames);
 
@@ -313,6 +316,13 @@ void View3DTest::replayFramesRobotAtStart() {
   QVERIFY2(robot.height() >= 3 * before.height(), qPrintable(text));
   QVERIFY(std::abs(robot.meanX - image.width() / 2.0) < image.width() / 8.0);
   QVERIFY(std::abs(robot.meanY - image.height() / 2.0) < image.height() / 6.0);
+  // Offscreen (what video export renders) at another size: the same picture, scaled.
+  const QImage offscreen = panel.view()->renderImage(QSize(320, 180));
+  QCOMPARE(offscreen.size(), QSize(320, 180));
+  const Census small = census(offscreen, isOrange);
+  QVERIFY2(std::abs(small.height() / 180.0 - robot.height() / static_cast<double>(image.height())) < 0.1,
+           qPrintable(QStringLiteral("%1 px of 180").arg(small.height())));
+  QVERIFY(std::abs(small.meanX - 160.0) < 40.0 && std::abs(small.meanY - 90.0) < 30.0);
 }
 
 void View3DTest::wheelZoomsTowardsCursor() {

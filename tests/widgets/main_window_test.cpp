@@ -37,6 +37,7 @@
 #include "recolab/evolution/run_store.hpp"
 #include "replay_panel.hpp"
 #include "robot_inspector.hpp"
+#include "robot_view_3d.hpp"
 #include "run_panel.hpp"
 
 using recolab::widgets::MainWindow;
@@ -363,26 +364,29 @@ class MainWindowTest : public QObject {
     QVERIFY(!window.compareInReplay(selected));
     QVERIFY(!window.compareInReplay(other));  // nor add a robot twice
 
-    // Genealogy: a node's menu compares that robot too.
+    // Genealogy: the node's menu of a compared robot removes it, and then compares it again. (In this run
+    // the other robot is the selected one's parent, so the genealogy draws it.)
     QVERIFY(window.showView(QStringLiteral("genealogy")));
-    quint64 relative = 0;
-    for (const quint64 id : window.genealogyView()->nodeIds())
-      if (id != selected && id != other) relative = id;
-    if (relative != 0) {
-      const QPoint node = reveal(*window.genealogyView(), relative);
-      chooseFromContextMenu(window.genealogyView()->graphicsView()->viewport(), node,
-                            QStringLiteral("Compare robot"));
-      QTRY_COMPARE_WITH_TIMEOUT(replay->comparisonCount(), 2, kRunTimeoutMs);
-      QCOMPARE(replay->legendEntries().back(), QStringLiteral("Robot %1").arg(relative));
-    }
+    const std::vector<quint64> nodes = window.genealogyView()->nodeIds();
+    QVERIFY(std::find(nodes.begin(), nodes.end(), other) != nodes.end());
+    QWidget* graph = window.genealogyView()->graphicsView()->viewport();
+    const QStringList remove =
+        chooseFromContextMenu(graph, reveal(*window.genealogyView(), other), QStringLiteral("Remove robot"));
+    QVERIFY2(remove.contains(QStringLiteral("Remove robot %1 from the replay comparison").arg(other)),
+             qPrintable(remove.join(QLatin1Char('|'))));
+    QCOMPARE(replay->comparisonCount(), 0);
+    QCOMPARE(replay->legendEntries(), QStringList{both.front()});
+    chooseFromContextMenu(graph, reveal(*window.genealogyView(), other), QStringLiteral("Compare robot"));
+    QTRY_COMPARE_WITH_TIMEOUT(replay->legendEntries(), both, kRunTimeoutMs);
+    // Right-clicking beside the nodes opens no menu.
+    QVERIFY(chooseFromContextMenu(graph, QPoint(2, 2), QString()).isEmpty());
 
     // The population table's menu now offers to remove it.
     QVERIFY(window.showView(QStringLiteral("population")));
     const QStringList again = chooseFromContextMenu(table->viewport(), cell, QStringLiteral("Remove robot"));
     QVERIFY2(again.contains(QStringLiteral("Remove robot %1 from the replay comparison").arg(other)),
              qPrintable(again.join(QLatin1Char('|'))));
-    QVERIFY(!replay->legendEntries().contains(QStringLiteral("Robot %1").arg(other)));
-    QCOMPARE(replay->comparisonCount(), relative != 0 ? 1 : 0);
+    QCOMPARE(replay->comparisonCount(), 0);
   }
 
   void openingACliRunShowsItsOwnStatus() {

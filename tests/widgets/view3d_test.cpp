@@ -604,14 +604,15 @@ void View3DTest::recordsVideoReadBackByFfprobe() {
   QCOMPARE(progress.back(), 45);
   QCOMPARE(probe(mp4), QStringLiteral("160,120,45"));
   QCOMPARE(panel.currentFrame(), 20);  // the frame shown before is shown again
-  // GIF too; the seconds are capped at the replay's length (2 s: 60 frames at 30 fps).
+  // GIF too; the seconds are capped at the replay's length (2 s: 20 frames at 10 fps).
   const QString gif = dir.filePath(QStringLiteral("replay.gif"));
   options.seconds = 10.0;
   options.size = QSize(96, 72);
+  options.fps = 10;
   QVERIFY2(panel.recordVideo(gif, options, &error), qPrintable(error));
-  QCOMPARE(probe(gif), QStringLiteral("96,72,60"));
+  QCOMPARE(probe(gif), QStringLiteral("96,72,20"));
   // Cancelling removes the partial file.
-  const QString cancelled = dir.filePath(QStringLiteral("cancelled.webm"));
+  const QString cancelled = dir.filePath(QStringLiteral("cancelled.mp4"));
   QVERIFY(!panel.recordVideo(cancelled, options, &error, [](int done, int) { return done < 5; }));
   QVERIFY2(error.contains(QStringLiteral("cancelled")), qPrintable(error));
   QVERIFY(!QFileInfo::exists(cancelled));

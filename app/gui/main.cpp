@@ -169,7 +169,7 @@ int main(int argc, char** argv) {
   QCommandLineParser parser;
   describe(parser, options);
   parser.process(app);
-  const auto& [open, view, screenshot, preset, group, robot, record, seconds, size, fps] = options;
+  const auto& [open, view, screenshot, preset, robot, record, seconds, size, fps, group] = options;
   const QStringList files = parser.positionalArguments();
   if (files.size() > 1 || (!files.isEmpty() && parser.isSet(open))) {
     std::fprintf(stderr, "recolab: give one file to open\n");
@@ -217,6 +217,14 @@ int main(int argc, char** argv) {
     }
   }
   const bool headless = parser.isSet(screenshot) || recording;
+  if ((recording || parser.value(view) == QLatin1String("3d")) &&
+      QGuiApplication::platformName() == QLatin1String("offscreen")) {
+    // Qt's offscreen platform has no OpenGL windows: the 3D view cannot be created there.
+    std::fprintf(stderr,
+                 "recolab: the 3D view needs an OpenGL display, which the 'offscreen' platform does not "
+                 "have; run under a (virtual) X display, e.g. xvfb-run -a recolab ...\n");
+    return 1;
+  }
 
   recolab::widgets::MainWindow window;
   if (headless) {  // nobody to ask or to show a message box to

@@ -47,20 +47,35 @@ probe=$(ffprobe -v error -count_frames -select_streams v:0 -show_entries stream=
   -of csv=p=0 clip.mp4)
 [[ "$probe" == "h264,160,120,30" ]] || fail "clip.mp4: ffprobe says '$probe', expected h264,160,120,30"
 
-# Without ffmpeg: the program and the package are named, nothing is written.
+# Without ffmpeg: the program and the package are named, nothing is written. (Checked before any window
+# is made, as are the usage errors below: Qt's offscreen platform is enough for them.)
 set +e
-out=$(xvfb-run -a -s "-screen 0 1280x800x24" env PATH="$WORK/nothing" "$GUI" --record none.mp4 --open run.db 2>&1 >/dev/null)
+out=$(QT_QPA_PLATFORM=offscreen PATH="$WORK/nothing" "$GUI" --record none.mp4 --open run.db 2>&1 >/dev/null)
 rc=$?
 set -e
 [[ $rc -eq 1 ]] || fail "without ffmpeg: expected exit status 1, got $rc: $out"
 grep -qF "'ffmpeg'" <<<"$out" && grep -qF "package 'ffmpeg'" <<<"$out" || fail "without ffmpeg: $out"
 [[ ! -e none.mp4 ]] || fail "without ffmpeg a file was written"
-
-# Refusals.
+offscreen() {
+  local expected=$1
+  shift
+  set +e
+  out=$(QT_QPA_PLATFORM=offscreen "$GUI" "$@" 2>&1 >/dev/null)
+  local rc=$?
+  set -e
+  [[ $rc -eq $expected ]] || fail "recolab $*: expected exit status $expected, got $rc: $out"
+}
+offscreen 2 --record clip.mp4 --open run.db --size 161x120
+grep -qF "even" <<<"$out" || fail "odd size: $out"
+offscreen 2 --record clip.avi --open run.db
+grep -qF ".mp4, .webm or .gif" <<<"$out" || fail "unknown type: $out"
+offscreen 2 --record clip.mp4 --open exp.json
+grep -qF "needs a run database" <<<"$out" || fail "not a run database: $out"
+# The offscreen platform has no OpenGL: said instead of crashing.
+offscreen 1 --record clip3.mp4 --open run.db
+grep -qF "needs an OpenGL display" <<<"$out" || fail "offscreen platform: $out"
+# A robot the run does not hold.
 gui 1 --record clip2.mp4 --open run.db --robot 999999 --seconds 0.5 --size 64x48
 grep -qF "robot 999999 is not in" <<<"$out" || fail "unknown robot: $out"
-gui 2 --record clip.mp4 --open run.db --size 161x120
-grep -qF "even" <<<"$out" || fail "odd size: $out"
-gui 2 --record clip.avi --open run.db
-grep -qF ".mp4, .webm or .gif" <<<"$out" || fail "unknown type: $out"
+[[ ! -e clip2.mp4 ]] || fail "a video was written for an unknown robot"
 echo "record: ok"

@@ -11,6 +11,7 @@
 #include <QMenu>
 #include <QMenuBar>
 #include <QMessageBox>
+#include <QMouseEvent>
 #include <QSplitter>
 #include <QStackedWidget>
 #include <QStatusBar>
@@ -144,6 +145,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   // Comparison: a robot's context menu in the population table or the genealogy adds it to the replay.
   QTableWidget* table = population_->table();
   table->setContextMenuPolicy(Qt::CustomContextMenu);
+  table->viewport()->installEventFilter(this);  // a right click must not select the robot it points at
   connect(table, &QWidget::customContextMenuRequested, this, [this, table](const QPoint& pos) {
     const QTableWidgetItem* item = table->itemAt(pos);
     if (!item) return;
@@ -160,6 +162,16 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
         return;
       }
   });
+}
+
+bool MainWindow::eventFilter(QObject* watched, QEvent* event) {
+  // The population table selects a row on any button press; the right button opens the robot's menu
+  // instead (the context menu event still follows), so comparing a robot keeps the one selected.
+  if (watched == population_->table()->viewport() &&
+      (event->type() == QEvent::MouseButtonPress || event->type() == QEvent::MouseButtonDblClick) &&
+      static_cast<QMouseEvent*>(event)->button() == Qt::RightButton)
+    return true;
+  return QMainWindow::eventFilter(watched, event);
 }
 
 void MainWindow::showRobotMenu(quint64 id, const QPoint& globalPosition) {

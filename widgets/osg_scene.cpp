@@ -18,6 +18,8 @@ constexpr float kGoalDiscHeight = 0.002f;    ///< m, drawn just above the floor
 constexpr float kLightMarkerRadius = 0.02f;  ///< m
 constexpr float kTrailWidth = 2.5f;          ///< px
 constexpr float kTrailLift = 0.003f;         ///< m above the floor so the trail is not z-fighting it
+constexpr float kGridSpacing = 0.25f;        ///< m between floor grid lines
+constexpr float kGridLift = 0.001f;          ///< m above the floor
 
 osg::Quat yawQuat(double yaw) {
   return osg::Quat(yaw, osg::Vec3(0, 0, 1));
@@ -31,12 +33,37 @@ osg::ref_ptr<osg::ShapeDrawable> boxDrawable(const osg::Vec3& centre, const osg:
   drawable->setColor(colour);
   return drawable;
 }
+// Lines every kGridSpacing across the floor, through its centre: with the camera following a robot, they
+// show it moving (and how far).
+osg::ref_ptr<osg::Geometry> makeGrid(float sx, float sy) {
+  auto vertices = makeRef<osg::Vec3Array>();
+  const int nx = static_cast<int>(std::floor(sx / 2 / kGridSpacing)),
+            ny = static_cast<int>(std::floor(sy / 2 / kGridSpacing));
+  for (int i = -nx; i <= nx; ++i) {
+    vertices->push_back({i * kGridSpacing, -sy / 2, kGridLift});
+    vertices->push_back({i * kGridSpacing, sy / 2, kGridLift});
+  }
+  for (int j = -ny; j <= ny; ++j) {
+    vertices->push_back({-sx / 2, j * kGridSpacing, kGridLift});
+    vertices->push_back({sx / 2, j * kGridSpacing, kGridLift});
+  }
+  auto grid = makeRef<osg::Geometry>();
+  grid->setVertexArray(vertices.get());
+  auto colours = makeRef<osg::Vec4Array>();
+  colours->push_back(kGridColour);
+  grid->setColorArray(colours.get(), osg::Array::BIND_OVERALL);
+  grid->addPrimitiveSet(new osg::DrawArrays(GL_LINES, 0, static_cast<GLsizei>(vertices->size())));
+  grid->getOrCreateStateSet()->setMode(GL_LIGHTING, osg::StateAttribute::OFF);
+  return grid;
+}
+
 }  // namespace
 
 osg::ref_ptr<osg::Node> makeArena(const arena::Arena& a) {
   auto geode = makeRef<osg::Geode>();
   const auto sx = static_cast<float>(a.sizeX), sy = static_cast<float>(a.sizeY);
   geode->addDrawable(boxDrawable({0, 0, -kFloorThickness / 2}, {sx, sy, kFloorThickness}, {}, kFloorColour));
+  geode->addDrawable(makeGrid(sx, sy));
   if (a.wallHeight > 0.0) {
     const auto h = static_cast<float>(a.wallHeight), t = static_cast<float>(a.wallThickness);
     // Walls stand just outside the arena's size, corners closed.

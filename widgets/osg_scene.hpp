@@ -25,6 +25,7 @@ osg::ref_ptr<T> makeRef(Args&&... args) {
 
 /// Colours of the scene (RGBA in [0,1]); tests look for them in rendered frames.
 inline const osg::Vec4 kFloorColour{0.78f, 0.78f, 0.74f, 1.0f};
+inline const osg::Vec4 kGridColour{0.56f, 0.56f, 0.53f, 1.0f};  ///< floor grid lines (unlit)
 inline const osg::Vec4 kWallColour{0.45f, 0.36f, 0.28f, 1.0f};
 inline const osg::Vec4 kObstacleColour{0.55f, 0.30f, 0.55f, 1.0f};
 inline const osg::Vec4 kGoalColour{0.10f, 0.80f, 0.20f, 1.0f};
@@ -32,7 +33,7 @@ inline const osg::Vec4 kLightColour{1.0f, 0.95f, 0.3f, 1.0f};
 inline const osg::Vec4 kCoreColour{0.15f, 0.15f, 0.15f, 1.0f};
 inline const osg::Vec4 kBackgroundColour{0.62f, 0.76f, 0.90f, 1.0f};
 
-/// The arena as a node (z up, floor top at z = 0).
+/// The arena as a node (z up, floor top at z = 0), with grid lines every 0.25 m on the floor.
 osg::ref_ptr<osg::Node> makeArena(const arena::Arena& arena);
 
 /// A robot's drawable: `links[i]` is the transform of link i in LinkPose order (parts in pre-order, links

@@ -82,13 +82,16 @@ struct Options {
 
 // The one description of the command line: --help, --version and the man page all come from it.
 void describe(QCommandLineParser& parser, const Options& o) {
-  parser.setApplicationDescription(
-      QStringLiteral("ReCoLab workbench: co-evolution of modular robot bodies and brains.\n\n"
-                     "Opens FILE if given: an experiment (.json), an arena (.json, shown in the arena editor "
-                     "with the default experiment) or a run database (.db, with its plots, population and "
-                     "genealogy). Without FILE it shows the start screen.\n\n"
-                     "Exit status: 0 on success, 1 if FILE, the screenshot or the video failed, 2 for bad "
-                     "arguments."));
+  parser.setApplicationDescription(QStringLiteral(
+      "ReCoLab workbench: co-evolution of modular robot bodies and brains.\n\n"
+      "Opens FILE if given: an experiment (.json), an arena (.json, shown in the arena editor "
+      "with the default experiment) or a run database (.db, with its plots, population and "
+      "genealogy). Without FILE it shows the start screen.\n\n"
+      "With --screenshot or --record it runs without anyone at the screen; on a machine without a "
+      "display, under a virtual one (xvfb-run -a recolab ...). --record needs the ffmpeg program "
+      "(Debian package ffmpeg).\n\n"
+      "Exit status: 0 on success, 1 if FILE, the screenshot or the video failed, 2 for bad "
+      "arguments."));
   parser.addHelpOption();
   parser.addVersionOption();
   parser.addOptions(

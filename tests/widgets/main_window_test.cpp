@@ -77,8 +77,9 @@ QPoint reveal(recolab::widgets::GenealogyView& view, quint64 id) {
   return view.nodeViewportPosition(id);
 }
 
-/// Opens the context menu of `widget` at `position` (as a right click does) and chooses the entry starting
-/// with `prefix`; returns the texts of the menu's entries (empty if no menu opened).
+/// Right-clicks `widget` at `position` (through the window system, so the press and the context menu
+/// event arrive as from a real mouse) and chooses the menu entry starting with `prefix`; returns the texts
+/// of the menu's entries (empty if no menu opened).
 QStringList chooseFromContextMenu(QWidget* widget, const QPoint& position, const QString& prefix) {
   QStringList entries;
   QTimer poll;  // the menu runs its own event loop: choose from inside it
@@ -95,8 +96,8 @@ QStringList chooseFromContextMenu(QWidget* widget, const QPoint& position, const
     if (chosen) chosen->trigger();
   });
   poll.start(20);
-  QContextMenuEvent event(QContextMenuEvent::Mouse, position, widget->mapToGlobal(position));
-  QApplication::sendEvent(widget, &event);
+  QTest::mouseClick(widget->window()->windowHandle(), Qt::RightButton, {},
+                    widget->mapTo(widget->window(), position));
   return entries;
 }
 

@@ -264,6 +264,14 @@ int main(int argc, char** argv) {
 
   // Headless rendering: poll until everything the view needs has arrived, then grab the window or record.
   const QString png = parser.value(screenshot);
+  if (viewName ==
+      QLatin1String("3d")) {  // a replay that fails would otherwise be waited for until the timeout
+    QObject::connect(window.replayPanel(), &recolab::widgets::ReplayPanel::replayFailed,
+                     [](const QString& why) {
+                       std::fprintf(stderr, "recolab: the replay failed: %s\n", qPrintable(why));
+                       QApplication::exit(1);
+                     });
+  }
   QElapsedTimer clock;
   clock.start();
   long long framesAtReady = -1;

@@ -23,6 +23,10 @@ for lib in libbullet libqt6widgets6 libsqlite3 libtbb libassimp libopenscenegrap
 done
 
 # The maintainer is the project's contact, not a placeholder.
+recommends=$(dpkg-deb -f "$deb" Recommends)
+echo "Recommends: $recommends"
+echo "$recommends" | grep -qw ffmpeg || { echo "FAIL: Recommends lacks ffmpeg (video export)"; exit 1; }
+
 maintainer=$(dpkg-deb -f "$deb" Maintainer)
 echo "Maintainer: $maintainer"
 [[ "$maintainer" == *"<recolab-dev@lists.recolab.org>"* ]] || { echo "FAIL: Maintainer is '$maintainer'"; exit 1; }

@@ -19,12 +19,17 @@ WORK=$(mktemp -d "${TMPDIR:-/tmp}/recolab-record-XXXXXX")
 trap 'rm -rf "$WORK"' EXIT
 cd "$WORK"
 fail() { echo "FAIL: $*" >&2; exit 1; }
-# gui EXPECTED-STATUS ARGS...: runs the workbench under Xvfb, sets $out (stderr), checks the exit status.
+# gui EXPECTED-STATUS ARGS...: runs the workbench on the display (else under Xvfb), sets $out (stderr),
+# checks the exit status.
 gui() {
   local expected=$1
   shift
   set +e
-  out=$(xvfb-run -a -s "-screen 0 1280x800x24" "$GUI" "$@" 2>&1 >/dev/null)
+  if [[ -n "${DISPLAY:-}" ]]; then  # the suite runs under Xvfb already
+    out=$("$GUI" "$@" 2>&1 >/dev/null)
+  else
+    out=$(xvfb-run -a -s "-screen 0 1280x800x24" "$GUI" "$@" 2>&1 >/dev/null)
+  fi
   local rc=$?
   set -e
   [[ $rc -eq $expected ]] || fail "recolab $*: expected exit status $expected, got $rc: $out"

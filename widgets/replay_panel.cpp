@@ -654,7 +654,12 @@ void ReplayPanel::recordVideoInteractively() {
   dialog.setWindowModality(Qt::WindowModal);
   dialog.setMinimumDuration(0);
   QString error;
-  const bool ok = recordVideo(file, VideoOptions{}, &error, [&dialog](int done, int total) {
+  VideoOptions options;
+  if (QFileInfo(file).suffix().toLower() == QLatin1String("gif")) {  // for slides and web pages: smaller
+    options.size = QSize(640, 360);
+    options.fps = 15;
+  }
+  const bool ok = recordVideo(file, options, &error, [&dialog](int done, int total) {
     dialog.setMaximum(total);
     dialog.setValue(done);
     QCoreApplication::processEvents();

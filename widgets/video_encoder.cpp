@@ -26,9 +26,10 @@ QStringList codecArguments(const QString& suffix) {
             QStringLiteral("0"),         QStringLiteral("-crf"),       QStringLiteral("34"),
             QStringLiteral("-deadline"), QStringLiteral("realtime"),   QStringLiteral("-cpu-used"),
             QStringLiteral("8"),         QStringLiteral("-pix_fmt"),   QStringLiteral("yuv420p")};
-  // GIF: one palette for the whole clip, computed from every frame, then applied to each.
+  // GIF: a palette per frame, computed from that frame (one palette for the whole clip would make ffmpeg
+  // hold every frame in memory until the input ends).
   return {QStringLiteral("-filter_complex"),
-          QStringLiteral("split[a][b];[a]palettegen=stats_mode=diff[p];[b][p]paletteuse"),
+          QStringLiteral("split[a][b];[a]palettegen=stats_mode=single[p];[b][p]paletteuse=new=1"),
           QStringLiteral("-loop"), QStringLiteral("0")};
 }
 }  // namespace

@@ -2,8 +2,7 @@
 #pragma once
 /// @file Video files from rendered frames through the `ffmpeg` program (Debian package `ffmpeg`): raw RGB
 /// frames are piped to its standard input, so no image files are written on the way. The container and
-/// codec follow the file's extension: .mp4 (H.264), .webm (VP9) or .gif (a palette computed from all
-/// frames).
+/// codec follow the file's extension: .mp4 (H.264), .webm (VP9) or .gif (a palette per frame).
 
 #include <QImage>
 #include <QSize>

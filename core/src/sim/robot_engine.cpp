@@ -1094,15 +1094,25 @@ struct RobotEngine::Impl {
       p.worldB.setValue(points[i].x(), points[i].y(), points[i].z() - distances[i]);
       p.localB = p.worldB;
       p.normal.setValue(0, 0, 1);
+      m.points[m.count++] = p;
+    }
+    inheritImpulses(m, old, oldCount, true);  // a rolling wheel's point stays put in the world, not on it
+  }
+
+  // Warm starting of points found anew: each takes the impulse of the nearest of last step's points `old`
+  // within the breaking threshold, nearest on body A (`inWorld` false) or in the world.
+  static void inheritImpulses(Manifold& m, const Point* old, int oldCount, bool inWorld) {
+    for (int i = 0; i < m.count; ++i) {
+      Point& p = m.points[i];
       btScalar best = m.threshold * m.threshold;
       for (int k = 0; k < oldCount; ++k) {
-        const btScalar d2 = (old[k].worldA - p.worldA).length2();
+        const btScalar d2 =
+            inWorld ? (old[k].worldA - p.worldA).length2() : (old[k].localA - p.localA).length2();
         if (d2 < best) {
           best = d2;
           p.impulse = old[k].impulse;
         }
       }
-      m.points[m.count++] = p;
     }
   }
 
@@ -1139,17 +1149,7 @@ struct RobotEngine::Impl {
       m.clear();
       out.fresh = true;
       detector.getClosestPoints(input, out, nullptr);
-      for (int i = 0; i < m.count; ++i) {
-        Point& p = m.points[i];
-        btScalar best = m.threshold * m.threshold;
-        for (int k = 0; k < oldCount; ++k) {
-          const btScalar d2 = (old[k].localA - p.localA).length2();
-          if (d2 < best) {
-            best = d2;
-            p.impulse = old[k].impulse;
-          }
-        }
-      }
+      inheritImpulses(m, old, oldCount, false);
       return;
     }
     detector.getClosestPoints(input, out, nullptr);
@@ -1178,20 +1178,9 @@ struct RobotEngine::Impl {
     m.clear();
     detector.getClosestPoints(input, out, nullptr);
     for (int i = m.count - 1; i >= 0; --i) {
-      Point& p = m.points[i];
-      if (p.distance > 0) {  // GJK reports the closest points of separated shapes too
-        m.remove(i);
-        continue;
-      }
-      btScalar best = m.threshold * m.threshold;
-      for (int k = 0; k < oldCount; ++k) {
-        const btScalar d2 = (old[k].localA - p.localA).length2();
-        if (d2 < best) {
-          best = d2;
-          p.impulse = old[k].impulse;
-        }
-      }
+      if (m.points[i].distance > 0) m.remove(i);  // GJK reports the closest points of separated shapes too
     }
+    inheritImpulses(m, old, oldCount, true);
   }
 
   static bool overlap(const btVector3& a0, const btVector3& a1, const btVector3& b0, const btVector3& b1) {

@@ -863,7 +863,7 @@ struct RobotEngine::Impl {
 
   // Adds a point found this step (normal on B, point on B, signed distance), matched to a point the pair
   // already has by its position on the robot box, as a Bullet manifold does: a match keeps its impulse.
-  // `fresh`: RoboGen's points found anew (penetrating ones only, appended; boxContacts()).
+  // `fresh`: RoboGen's points found anew (penetrating ones only, appended; freshPairContacts()).
   static void addPoint(Manifold& m, const btTransform& ta, const btTransform& tb, const btVector3& normalOnB,
                        const btVector3& pointOnB, btScalar distance, bool fresh) {
     if (distance > (fresh ? btScalar(0) : m.threshold)) return;
@@ -1128,59 +1128,54 @@ struct RobotEngine::Impl {
     }
   };
 
-  // A robot box against an arena box or another robot box: Bullet's box-box test.
-  void boxContacts(Manifold& m, const btTransform& worldA, const btBoxShape& shapeA,
-                   const btTransform& worldB, const btBoxShape& shapeB, const btTransform& ta,
-                   const btTransform& tb) {
-    btBoxBoxDetector detector(&shapeA, &shapeB);
-    btDiscreteCollisionDetectorInterface::ClosestPointInput input;
-    input.m_transformA = worldA;
-    input.m_transformB = worldB;
-    Collector out;
-    out.manifold = &m;
-    out.ta = &ta;
-    out.tb = &tb;
-    if (params.freshContacts) {
-      // RoboGen's box-box contacts (ODE's dBoxBox, of which btBoxBoxDetector is a port): found anew every
-      // step, penetrating points only; each keeps the impulse of the nearest point of last step's.
-      Point old[kMaxPoints];
-      const int oldCount = m.count;
-      for (int i = 0; i < oldCount; ++i) old[i] = m.points[i];
-      m.clear();
-      out.fresh = true;
-      detector.getClosestPoints(input, out, nullptr);
-      inheritImpulses(m, old, oldCount, false);
-      return;
-    }
-    detector.getClosestPoints(input, out, nullptr);
-    refresh(m, ta, tb);
-  }
-
-  // A pair with a cylinder in it: Bullet's GJK/EPA test of the two convex shapes (one point per step, found
-  // anew; it keeps the impulse of last step's point if that was within the breaking threshold).
-  void convexContacts(Manifold& m, const btTransform& worldA, const btConvexShape& shapeA,
-                      const btTransform& worldB, const btConvexShape& shapeB, const btTransform& ta,
-                      const btTransform& tb) {
-    btVoronoiSimplexSolver simplex;
-    btGjkEpaPenetrationDepthSolver epa;
-    btGjkPairDetector detector(&shapeA, &shapeB, &simplex, &epa);
-    btDiscreteCollisionDetectorInterface::ClosestPointInput input;
-    input.m_transformA = worldA;
-    input.m_transformB = worldB;
-    Collector out;
-    out.manifold = &m;
-    out.ta = &ta;
-    out.tb = &tb;
-    out.fresh = true;
+  // Points of `detector` for the pair, found anew this step: penetrating ones only (`dropSeparated`: the
+  // detector also reports the closest points of separated shapes), each warm-started from the nearest of
+  // last step's points (on A, or in the world for a rolling cylinder).
+  template <class Detector>
+  void freshPairContacts(Manifold& m, Detector& detector,
+                         const btDiscreteCollisionDetectorInterface::ClosestPointInput& input, Collector& out,
+                         bool dropSeparated, bool inWorld) {
     Point old[kMaxPoints];
     const int oldCount = m.count;
     for (int i = 0; i < oldCount; ++i) old[i] = m.points[i];
     m.clear();
+    out.fresh = true;
     detector.getClosestPoints(input, out, nullptr);
-    for (int i = m.count - 1; i >= 0; --i) {
-      if (m.points[i].distance > 0) m.remove(i);  // GJK reports the closest points of separated shapes too
+    if (dropSeparated) {
+      for (int i = m.count - 1; i >= 0; --i)
+        if (m.points[i].distance > 0) m.remove(i);
     }
-    inheritImpulses(m, old, oldCount, true);
+    inheritImpulses(m, old, oldCount, inWorld);
+  }
+
+  // A robot box, or a robot cylinder, against an arena box or another robot box or cylinder: Bullet's
+  // box-box test for two boxes (persistent, or RoboGen's found-anew contacts: ODE's dBoxBox, of which
+  // btBoxBoxDetector is a port), its GJK/EPA test when a cylinder is in the pair (one point a step, found
+  // anew).
+  void pairContacts(Manifold& m, const Box& a, const btTransform& worldB, const btBoxShape& boxB,
+                    const btConvexShape& shapeB, bool cylinderB, const btTransform& ta,
+                    const btTransform& tb) {
+    btDiscreteCollisionDetectorInterface::ClosestPointInput input;
+    input.m_transformA = a.world;
+    input.m_transformB = worldB;
+    Collector out;
+    out.manifold = &m;
+    out.ta = &ta;
+    out.tb = &tb;
+    if (a.cylinder || cylinderB) {
+      btVoronoiSimplexSolver simplex;
+      btGjkEpaPenetrationDepthSolver epa;
+      btGjkPairDetector detector(&a.convex(), &shapeB, &simplex, &epa);
+      freshPairContacts(m, detector, input, out, true, true);
+      return;
+    }
+    btBoxBoxDetector detector(&a.shape, &boxB);
+    if (params.freshContacts) {
+      freshPairContacts(m, detector, input, out, false, false);
+      return;
+    }
+    detector.getClosestPoints(input, out, nullptr);
+    refresh(m, ta, tb);
   }
 
   static bool overlap(const btVector3& a0, const btVector3& a1, const btVector3& b0, const btVector3& b1) {
@@ -1255,12 +1250,8 @@ struct RobotEngine::Impl {
             m.clear();
             continue;
           }
-          if (a.cylinder || b.cylinder)
-            convexContacts(m, a.world, a.convex(), b.world, b.convex(), ba.pose,
-                           bodies[static_cast<std::size_t>(g.bodyB)].pose);
-          else
-            boxContacts(m, a.world, a.shape, b.world, b.shape, ba.pose,
-                        bodies[static_cast<std::size_t>(g.bodyB)].pose);
+          pairContacts(m, a, b.world, b.shape, b.convex(), b.cylinder, ba.pose,
+                       bodies[static_cast<std::size_t>(g.bodyB)].pose);
         } else {
           const ArenaBox& sb = *arenaBoxes[static_cast<std::size_t>(m.arenaBox)];
           btVector3 closest = ca;
@@ -1275,10 +1266,7 @@ struct RobotEngine::Impl {
             m.clear();
             continue;
           }
-          if (a.cylinder)
-            convexContacts(m, a.world, a.convex(), sb.pose, sb.shape, ba.pose, btTransform::getIdentity());
-          else
-            boxContacts(m, a.world, a.shape, sb.pose, sb.shape, ba.pose, btTransform::getIdentity());
+          pairContacts(m, a, sb.pose, sb.shape, sb.shape, false, ba.pose, btTransform::getIdentity());
         }
         if (m.count) {
           active.push_back(&m);

@@ -35,6 +35,11 @@ foreach(dir IN LISTS area_dirs)
     target_compile_definitions(${exe} PRIVATE RECOLAB_TEST_DATA_DIR="${RECOLAB_TEST_DATA_DIR}"
                                               RECOLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     recolab_warnings(${exe})
+    # The test programs themselves need no optimisation (the code they test is built optimised); -O1
+    # halves their compile time.
+    if(NOT suffix STREQUAL "_asan")
+      target_compile_options(${exe} PRIVATE -O1)
+    endif()
     if(suffix STREQUAL "_asan")
       set(prefix "asan.")
     else()

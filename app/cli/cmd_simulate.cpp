@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <sstream>
 
 #include "cli.hpp"
@@ -93,6 +94,8 @@ int runSimulate(Args& args) {
   const bool json = args.flag("--json");
   const sim::Engine engine = engineOption(args);
   const long long iterations = args.integer("--iterations", sim::SimConfig{}.solverIterations);
+  const std::string solverName =
+      args.string("--joint-solver", std::string(sim::jointSolverName(sim::SimConfig{}.jointSolver)));
   const auto pos = args.positionals();
   args.finish();
   if (pos.size() != 1) throw UsageError("expected one robot file");
@@ -104,6 +107,11 @@ int runSimulate(Args& args) {
   }
   if (seed < 0) throw UsageError("--seed: must not be negative");
   if (iterations < 1 || iterations > 100000) throw UsageError("--iterations: must be in [1, 100000]");
+  std::optional<sim::JointSolver> solver;
+  for (auto s : {sim::JointSolver::Articulated, sim::JointSolver::Direct, sim::JointSolver::Sweeps})
+    if (solverName == sim::jointSolverName(s)) solver = s;
+  if (!solver)
+    throw UsageError("--joint-solver: must be articulated, direct or sweeps, got '" + solverName + "'");
 
   const robot::Robot robot = robot::loadRobot(pos[0]);
   const auto arenaFile = resolveData(arenaName, "arenas", ".json");
@@ -112,6 +120,7 @@ int runSimulate(Args& args) {
   config.seconds = seconds;
   config.engine = engine;
   config.solverIterations = static_cast<int>(iterations);
+  config.jointSolver = *solver;
   if (auto why = sim::timeProblem(config)) throw UsageError("--" + why->first + ": " + why->second);
   if (geometry) {
     // The robot as placed, before any physics step.
@@ -178,7 +187,7 @@ int runSimulate(Args& args) {
 const bool registered = registerCommand(
     {"simulate", "simulate one robot in an arena and report where it went",
      "usage: recolab-cli simulate ROBOT.json [--arena ARENA] [--seconds S] [--seed N] [--trajectory "
-     "FILE.csv] [--geometry FILE] [--iterations N] [--engine E] [--json]\n\n"
+     "FILE.csv] [--geometry FILE] [--iterations N] [--joint-solver S] [--engine E] [--json]\n\n"
      "Loads ROBOT.json (ReCoLab or RoboGen format), places it at the arena's start pose resting on the "
      "floor,\n"
      "runs its brain for S simulated seconds (default 8) and prints the final core position, the distance\n"
@@ -195,6 +204,8 @@ const bool registered = registerCommand(
      "                       root position and attitude x y z w), J lines (every motor's hinge anchor and "
      "axis)\n"
      "  --iterations N       solver iterations per physics step (default: the simulator's)\n"
+     "  --joint-solver S     the robot engine's solver: articulated, direct (physics revision 5) or sweeps\n"
+     "                       (revision 4); default the simulator's\n"
      "  --json               print one JSON object instead of text\n" +
          std::string(kEngineHelp),
      runSimulate});

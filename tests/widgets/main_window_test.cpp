@@ -365,20 +365,37 @@ class MainWindowTest : public QObject {
     QVERIFY(!window.compareInReplay(selected));
     QVERIFY(!window.compareInReplay(other));  // nor add a robot twice
 
-    // Genealogy: the node's menu of a compared robot removes it, and then compares it again. (In this run
-    // the other robot is the selected one's parent, so the genealogy draws it.)
+    // Genealogy: a drawn robot's menu compares it and then removes it again (the selected robot's lineage:
+    // its parent at least, which may or may not be the robot compared from the table).
     QVERIFY(window.showView(QStringLiteral("genealogy")));
-    const std::vector<quint64> nodes = window.genealogyView()->nodeIds();
-    QVERIFY(std::find(nodes.begin(), nodes.end(), other) != nodes.end());
     QWidget* graph = window.genealogyView()->graphicsView()->viewport();
-    const QStringList remove =
-        chooseFromContextMenu(graph, reveal(*window.genealogyView(), other), QStringLiteral("Remove robot"));
-    QVERIFY2(remove.contains(QStringLiteral("Remove robot %1 from the replay comparison").arg(other)),
-             qPrintable(remove.join(QLatin1Char('|'))));
-    QCOMPARE(replay->comparisonCount(), 0);
-    QCOMPARE(replay->legendEntries(), QStringList{both.front()});
-    chooseFromContextMenu(graph, reveal(*window.genealogyView(), other), QStringLiteral("Compare robot"));
-    QTRY_COMPARE_WITH_TIMEOUT(replay->legendEntries(), both, kRunTimeoutMs);
+    const std::vector<quint64> nodes = window.genealogyView()->nodeIds();
+    const auto drawn = std::find_if(nodes.begin(), nodes.end(), [&](quint64 id) { return id != selected; });
+    QVERIFY2(drawn != nodes.end(), "the genealogy draws no robot besides the selected one");
+    const quint64 node = *drawn;
+    if (node == other) {
+      const QStringList remove =
+          chooseFromContextMenu(graph, reveal(*window.genealogyView(), node), QStringLiteral("Remove robot"));
+      QVERIFY2(remove.contains(QStringLiteral("Remove robot %1 from the replay comparison").arg(node)),
+               qPrintable(remove.join(QLatin1Char('|'))));
+      QCOMPARE(replay->comparisonCount(), 0);
+      QCOMPARE(replay->legendEntries(), QStringList{both.front()});
+      chooseFromContextMenu(graph, reveal(*window.genealogyView(), node), QStringLiteral("Compare robot"));
+      QTRY_COMPARE_WITH_TIMEOUT(replay->legendEntries(), both, kRunTimeoutMs);
+    } else {
+      const QStringList compare = chooseFromContextMenu(graph, reveal(*window.genealogyView(), node),
+                                                        QStringLiteral("Compare robot"));
+      QVERIFY2(compare.contains(QStringLiteral("Compare robot %1 in the 3D replay").arg(node)),
+               qPrintable(compare.join(QLatin1Char('|'))));
+      QTRY_COMPARE_WITH_TIMEOUT(replay->legendEntries(),
+                                both + QStringList{QStringLiteral("Robot %1").arg(node)}, kRunTimeoutMs);
+      const QStringList remove =
+          chooseFromContextMenu(graph, reveal(*window.genealogyView(), node), QStringLiteral("Remove robot"));
+      QVERIFY2(remove.contains(QStringLiteral("Remove robot %1 from the replay comparison").arg(node)),
+               qPrintable(remove.join(QLatin1Char('|'))));
+      QCOMPARE(replay->comparisonCount(), 1);
+      QCOMPARE(replay->legendEntries(), both);
+    }
     // Right-clicking beside the nodes opens no menu.
     QVERIFY(chooseFromContextMenu(graph, QPoint(2, 2), QString()).isEmpty());
 

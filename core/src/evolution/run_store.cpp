@@ -30,6 +30,8 @@ constexpr int kLastBulletRevision = 2;
 constexpr int kLastRecolab3Revision = 3;
 // Revision 4 swept the hinge rows and kept contact points in persistent manifolds.
 constexpr int kLastSweptRevision = 4;
+// Revision 5 solved contacts and friction on the free bodies around a direct hinge solve.
+constexpr int kLastDirectRevision = 5;
 
 // Whether a stored robot's JSON names its body model (robots stored from revision 4 on may).
 bool namesBodyModel(const Json& robotJson) {
@@ -563,6 +565,8 @@ Experiment RunStore::experiment() const {
       j.contains("sim") && j.at("sim").is_object() && j.at("sim").contains("jointSolver");
   if (!namesJointSolver && physicsRevision() <= kLastSweptRevision)
     e.sim.jointSolver = sim::JointSolver::Sweeps;
+  else if (!namesJointSolver && physicsRevision() <= kLastDirectRevision)
+    e.sim.jointSolver = sim::JointSolver::Direct;
   const bool namesContactPoints =
       j.contains("sim") && j.at("sim").is_object() && j.at("sim").contains("contactPoints");
   if (!namesContactPoints && physicsRevision() <= kLastSweptRevision)
@@ -785,6 +789,8 @@ std::string RunStore::physicsNotice() const {
   if (stored == kLastRecolab3Revision) return {};
   // Revision 4 is what the robot engine still computes with swept hinges and persistent contact points.
   if (stored == kLastSweptRevision) return {};
+  // Revision 5 is what the robot engine still computes with the direct joint solver.
+  if (stored == kLastDirectRevision) return {};
   return impl_->file.string() + ": computed with physics revision " + std::to_string(stored) +
          "; this build simulates revision " + std::to_string(sim::kPhysicsRevision) +
          ", so generations computed now (resuming) and replays of its robots will not match what the "

@@ -21,17 +21,21 @@ double positive(const JsonCursor& c, std::string_view key, double fallback) {
   if (!(v > 0.0) || !std::isfinite(v)) f->fail("must be a positive number, got " + f->value().dump());
   return v;
 }
-// A field naming one of two values (`name` gives each its JSON word).
+// A field naming one of `values` (`name` gives each its JSON word).
 template <typename E>
-E choice(const JsonCursor& c, std::string_view key, E fallback, E first, E second,
+E choice(const JsonCursor& c, std::string_view key, E fallback, std::initializer_list<E> values,
          std::string_view (*name)(E)) {
   auto f = c.optional(key);
   if (!f) return fallback;
   const std::string word = f->getString();
-  if (word == name(first)) return first;
-  if (word == name(second)) return second;
-  f->fail("must be \"" + std::string(name(first)) + "\" or \"" + std::string(name(second)) + "\", got \"" +
-          word + "\"");
+  std::string known;
+  std::size_t i = 0;
+  for (E v : values) {
+    if (word == name(v)) return v;
+    known += (i == 0 ? "" : i + 1 == values.size() ? " or " : ", ") + ("\"" + std::string(name(v)) + "\"");
+    ++i;
+  }
+  f->fail("must be " + known + ", got \"" + word + "\"");
   return fallback;
 }
 }  // namespace
@@ -77,7 +81,15 @@ std::string_view engineName(Engine e) {
 }
 
 std::string_view jointSolverName(JointSolver s) {
-  return s == JointSolver::Sweeps ? "sweeps" : "direct";
+  switch (s) {
+    case JointSolver::Sweeps:
+      return "sweeps";
+    case JointSolver::Articulated:
+      return "articulated";
+    case JointSolver::Direct:
+      break;
+  }
+  return "direct";
 }
 
 std::string_view contactPointsName(ContactPoints c) {
@@ -112,7 +124,7 @@ Json toJson(const SimConfig& c) {
 SimConfig simConfigFromJson(const JsonCursor& c) {
   c.requireObject();
   SimConfig s;
-  s.engine = choice(c, "engine", s.engine, Engine::Robot, Engine::Bullet, engineName);
+  s.engine = choice(c, "engine", s.engine, {Engine::Robot, Engine::Bullet}, engineName);
   s.timeStep = c.getDouble("timeStep", s.timeStep);
   s.actuationHz = c.getDouble("actuationHz", s.actuationHz);
   s.seconds = c.getDouble("seconds", s.seconds);
@@ -121,9 +133,10 @@ SimConfig simConfigFromJson(const JsonCursor& c) {
   s.solverIterations = static_cast<int>(c.getIntIn("solverIterations", s.solverIterations, 1, 1000));
   s.jointIterations = static_cast<int>(c.getIntIn("jointIterations", s.jointIterations, 1, 100));
   s.jointSolver =
-      choice(c, "jointSolver", s.jointSolver, JointSolver::Direct, JointSolver::Sweeps, jointSolverName);
-  s.contactPoints = choice(c, "contactPoints", s.contactPoints, ContactPoints::Fresh,
-                           ContactPoints::Persistent, contactPointsName);
+      choice(c, "jointSolver", s.jointSolver,
+             {JointSolver::Articulated, JointSolver::Direct, JointSolver::Sweeps}, jointSolverName);
+  s.contactPoints = choice(c, "contactPoints", s.contactPoints,
+                           {ContactPoints::Fresh, ContactPoints::Persistent}, contactPointsName);
   if (auto f = c.optional("acosTurnRate")) s.acosTurnRate = f->getBool();
   if (auto f = c.optional("selfCollision")) s.selfCollision = f->getBool();
   s.holdSteps = static_cast<int>(c.getIntIn("holdSteps", s.holdSteps, 0, 1000));

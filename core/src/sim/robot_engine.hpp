@@ -47,6 +47,13 @@ struct EngineParams {
   /// their coupled system, once per step) instead of `jointSweeps` Gauss-Seidel passes; motors, contacts and
   /// friction stay Gauss-Seidel rows.
   bool directJoints = false;
+  /// With directJoints and robogenContacts: the motor, contact and friction rows are solved on the
+  /// articulated robot. Each row's response (every body's velocity change per unit impulse, the hinges'
+  /// reactions included) is worked out once per step; their couplings form one dense matrix, the Schur
+  /// complement of the hinge system, and the iterations are Gauss-Seidel on that matrix, so every update is
+  /// exact for the hinges and costs one matrix column. Off: contacts and friction are Gauss-Seidel rows on
+  /// the free bodies, with a direct hinge solve in every iteration.
+  bool articulatedRows = false;
   float floorFriction = 1.0f;       ///< Coulomb coefficient of robot–arena contacts
   float robotFriction = 1.0f;       ///< Coulomb coefficient of robot–robot contacts
   float erp = 0.2f;                 ///< joint error reduction per step

@@ -516,7 +516,9 @@ Simulation::Simulation(const robot::Robot& robot, const arena::Arena& arena, con
     params.gravity = static_cast<float>(config.gravity);
     params.iterations = config.solverIterations;
     params.jointSweeps = config.jointIterations;
-    params.directJoints = config.jointSolver == JointSolver::Direct;
+    params.directJoints =
+        config.jointSolver == JointSolver::Direct || config.jointSolver == JointSolver::Articulated;
+    params.articulatedRows = config.jointSolver == JointSolver::Articulated;
     params.selfCollision = config.selfCollision;
     if (robot.body.model == body::BodyModel::Robogen) {
       // RoboGen's contacts (utils/RobogenCollision.cpp) and joint error reduction (dWorldSetERP 0.1).

@@ -201,7 +201,9 @@ const bool kHoldSideRegistered = registerReward(
 
 TEST(Learn, LearnsToHoldOneServoDirection) {
   ASSERT_TRUE(kHoldSideRegistered);
-  constexpr int kEpisodes = 10;
+  // 16 episodes: on physics revision 6 one of the five seeds (2) alternates between good and bad episodes for
+  // about ten episodes before it settles (rewards -21, -5, 7, -5, 21, -3, 25, -1, 19, 7 in the first ten).
+  constexpr int kEpisodes = 16;
   constexpr int kSteps = 25;  // 1 s at 25 Hz: the reward per episode spans [-25, 25]
   for (std::uint64_t seed = 1; seed <= 5; ++seed) {
     const robot::Robot r = oneHingeRobot(seed);

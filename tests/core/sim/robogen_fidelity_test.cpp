@@ -37,8 +37,8 @@ namespace {
 // ---- Thresholds -------------------------------------------------------------------------------------------
 
 // Today: part roots of all 78 robots within 0.3 mm, hinge axes within 0.1 degrees; starfish hinge angles
-// within 1 degree RMS on both engines; starfish displacement 1.90 (robot) / 1.92 (bullet) vs RoboGen's
-// 2.12 m, racing fitness 1.78 / 1.77 vs 2.01 m.
+// within 1 degree RMS on both engines; starfish displacement 1.94 (robot, physics revision 6) / 1.92
+// (bullet) vs RoboGen's 2.12 m, racing fitness 1.82 / 1.77 vs 2.01 m.
 constexpr double kRootToleranceM = 0.001;    // part roots at t = 0
 constexpr double kAxisToleranceDeg = 1.0;    // hinge axes at t = 0
 constexpr double kHingeRmsDeg = 2.0;         // starfish hinge angles over 8 s
@@ -48,15 +48,17 @@ constexpr double kRelativeTolerance = 0.25;  // starfish displacement and racing
 // is every robot's 8 s displacement within +-25 % of RoboGen's and a Spearman rank correlation >= 0.9, every
 // robot staying valid. RoboGen does not meet the first against itself: turning its start by 0.01 degrees
 // or moving it by 0.1 mm leaves 24 and 26 of the 32 within +-25 % (sensitivity.csv; Spearman 0.93, 0.95).
-// So the Spearman target is asserted over the whole set, and the +-25 % one over the robots RoboGen
-// reproduces itself under both perturbations ("robust", 21), with a regression floor at today's figure
-// minus a margin until every one of them is met. Today (physics revision 5, 20 iterations): Spearman 0.913,
-// 20 of 32 within; 15 of the 21 robust ones.
-constexpr double kTargetSpearman = 0.9;
-constexpr int kMinWithin = 18;        // of all moving robots
-constexpr int kMinRobustWithin = 14;  // of the robust ones; target: all
-constexpr int kMaxInvalid = 0;        // target 0
-constexpr int kMinMoving = 30;        // robots with moves = 1 in index.csv (32 today)
+// The chaotic 11 move differently in RoboGen itself under those perturbations (by 0.06-1.61 times), so the
+// +-25 % target is asserted over the robots RoboGen reproduces itself under both perturbations ("robust",
+// 21), with a regression floor at today's figure minus a margin until every one of them is met; the Spearman
+// target over the whole set and over the robust robots. Today (physics revision 6, 20 iterations):
+// Spearman 0.906 over all 32, 26 within; robust Spearman 0.952, 19 of the 21 within. (Revision 5: 0.913,
+// 20 of 32; 0.944, 15 of 21.)
+constexpr double kTargetSpearman = 0.9;  // all moving robots, and the robust ones
+constexpr int kMinWithin = 24;           // of all moving robots
+constexpr int kMinRobustWithin = 18;     // of the robust ones; target: all
+constexpr int kMaxInvalid = 0;           // target 0
+constexpr int kMinMoving = 30;           // robots with moves = 1 in index.csv (32 today)
 
 // ---- Reference data ---------------------------------------------------------------------------------------
 
@@ -407,7 +409,7 @@ TEST_P(StarfishMotion, HingeAnglesAndDisplacementFollowRobogen) {
 // ---- 3. The set of moving robots --------------------------------------------------------------------------
 
 TEST(RobogenFidelity, DisplacementsOfTheMovingRobotsTrackRobogen) {
-  std::vector<double> ours, theirs;
+  std::vector<double> ours, theirs, oursRobust, theirsRobust;
   int within = 0, invalid = 0, robustWithin = 0;
   const std::set<std::string> robust = readRobust();
   std::ostringstream table;
@@ -424,6 +426,10 @@ TEST(RobogenFidelity, DisplacementsOfTheMovingRobotsTrackRobogen) {
     const double d = r.displacement();
     ours.push_back(d);
     theirs.push_back(row.displacement);
+    if (robust.count(row.name) > 0) {
+      oursRobust.push_back(d);
+      theirsRobust.push_back(row.displacement);
+    }
     const double ratio = d / row.displacement;
     const bool ok = std::abs(ratio - 1.0) <= kRelativeTolerance;
     within += ok ? 1 : 0;
@@ -435,18 +441,22 @@ TEST(RobogenFidelity, DisplacementsOfTheMovingRobotsTrackRobogen) {
   }
   ASSERT_GE(static_cast<int>(ours.size()), kMinMoving);
   const double rho = spearman(ours, theirs);
-  table << "Spearman " << rho << " (target " << kTargetSpearman << "); " << within << " of " << ours.size()
-        << " within +-" << kRelativeTolerance * 100 << " % (floor " << kMinWithin << "); " << robustWithin
-        << " of the " << robust.size() << " robots RoboGen reproduces itself (target all, floor "
-        << kMinRobustWithin << ")\n";
+  const double rhoRobust = spearman(oursRobust, theirsRobust);
+  table << "Spearman " << rho << " over all, " << rhoRobust << " over the robust robots (target "
+        << kTargetSpearman << " for both); " << within << " of " << ours.size() << " within +-"
+        << kRelativeTolerance * 100 << " % (floor " << kMinWithin << "); " << robustWithin << " of the "
+        << robust.size() << " robots RoboGen reproduces itself (target all, floor " << kMinRobustWithin
+        << ")\n";
   std::cout << table.str();
   RecordProperty("spearman", std::to_string(rho));
+  RecordProperty("spearman_robust", std::to_string(rhoRobust));
   RecordProperty("within", std::to_string(within));
   RecordProperty("moving", std::to_string(ours.size()));
   RecordProperty("invalid", std::to_string(invalid));
   RecordProperty("robust_within", std::to_string(robustWithin));
-  ASSERT_GE(robust.size(), 20u);  // the set: at least 20 moving robots
+  ASSERT_GE(oursRobust.size(), 20u);  // the set: at least 20 moving robots
   EXPECT_GE(rho, kTargetSpearman);
+  EXPECT_GE(rhoRobust, kTargetSpearman);
   EXPECT_GE(within, kMinWithin);
   EXPECT_GE(robustWithin, kMinRobustWithin);
   EXPECT_LE(invalid, kMaxInvalid);
@@ -455,20 +465,25 @@ TEST(RobogenFidelity, DisplacementsOfTheMovingRobotsTrackRobogen) {
 // ---- 4. Motion of the rotational parts ------------------------------------------------------------------
 
 // Each recorded robot of the parts set over 8 s: displacement against RoboGen's and every motor's angle RMS
-// (differences wrapped to ±π, a wheel's angle going round). Asserted for the robots whose motors are not
-// load-limited: the car (wheels), RoboGen's example cart (IMU-less core, wheels, IR sensors), the wheg car
-// and the IMU-less quadruped. The rotators that turn a loaded limb (parts-rotators, parts-mixed) are printed:
-// at 20 iterations their motor rows converge slowly against the contacts (motor angle RMS 10-105 degrees; 0-2
-// degrees at 500 iterations), see docs/fidelity.md.
+// (differences wrapped to ±π, a wheel's angle going round): the car (wheels), RoboGen's example cart
+// (IMU-less core, wheels, IR sensors), the wheg car, the IMU-less quadruped and the rotators that turn a
+// loaded limb (parts-rotators, parts-mixed; physics revision 5 left their motors 11 and 105 degrees RMS
+// from RoboGen's at 20 iterations), see docs/fidelity.md.
 TEST(RobogenFidelity, WheelsWhegsAndTheImulessCoreMoveAsInRobogen) {
   struct Expect {
     const char* name;
-    double maxRmsDeg;  // every motor
+    double maxRmsDeg;   // every motor
+    bool displacement;  // the 8 s displacement within ±25 % of RoboGen's
   };
-  // Today: car 1.5, cart 8.3, wheg car 24 (the wheg's angle drifts behind as it bumps), quadruped 0.2
-  // degrees.
-  const std::vector<Expect> asserted{
-      {"parts-car", 3.0}, {"parts-cart", 15.0}, {"parts-whegs", 40.0}, {"parts-noimu-quad", 2.0}};
+  // Physics revision 6 (articulated solver): car 0.01, cart 0.14, wheg car 6.9, quadruped 0.16, rotators 0.35
+  // degrees. The rotators drag their bricks with stick and slip: their motor angles are asserted, their
+  // displacement (0.84 of RoboGen's) printed. The rotator rolling a brick (parts-mixed) is printed only: its
+  // solver does not converge at 20 iterations (docs/fidelity.md).
+  const std::vector<Expect> asserted{{"parts-car", 1.0, true},
+                                     {"parts-cart", 1.0, true},
+                                     {"parts-whegs", 15.0, true},
+                                     {"parts-noimu-quad", 1.0, true},
+                                     {"parts-rotators", 2.0, false}};
   for (const auto& row : readIndex(kPartsSet)) {
     SCOPED_TRACE(row.name);
     const RobogenGeometry ref = readGeometry(row.name, kPartsSet);
@@ -498,7 +513,9 @@ TEST(RobogenFidelity, WheelsWhegsAndTheImulessCoreMoveAsInRobogen) {
               << " m (ratio " << ratio << "), worst motor RMS " << worst << " deg\n";
     for (const auto& e : asserted) {
       if (row.name != e.name) continue;
-      EXPECT_NEAR(ratio, 1.0, kRelativeTolerance);
+      if (e.displacement) {
+        EXPECT_NEAR(ratio, 1.0, kRelativeTolerance);
+      }
       EXPECT_LT(worst, e.maxRmsDeg);
     }
   }

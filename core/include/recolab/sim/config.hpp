@@ -32,11 +32,14 @@ struct NoiseConfig {
 /// `Bullet` runs the same robot in Bullet's btDiscreteDynamicsWorld, the reference it is tested against.
 enum class Engine { Robot, Bullet };
 
-/// How the `robot` engine solves the hinges (docs/fidelity.md). `Direct`: every hinge's pivot and axis rows
-/// exactly in each iteration (a sparse factorisation of their coupled system once per step) and the servos
-/// on the articulated robot, as ODE's exact solver holds them in RoboGen. `Sweeps`: `jointIterations`
-/// Gauss-Seidel passes over the hinge rows per iteration (physics revision 4). The `bullet` engine sweeps.
-enum class JointSolver { Direct, Sweeps };
+/// How the `robot` engine solves the hinges (docs/fidelity.md). `Articulated`: the hinges' pivot and axis
+/// rows exactly (a sparse factorisation of their coupled system once per step), and the servo, contact and
+/// friction rows by Gauss-Seidel on their coupling through the articulated robot, so that every update
+/// holds the hinges exactly, as ODE's exact solver does for RoboGen. `Direct`: the hinges exactly in each
+/// iteration and the servos on the articulated robot, contacts and friction on the free bodies (physics
+/// revision 5). `Sweeps`: `jointIterations` Gauss-Seidel passes over the hinge rows per iteration (physics
+/// revision 4). The `bullet` engine sweeps.
+enum class JointSolver { Direct, Sweeps, Articulated };
 
 /// How the `robot` engine finds a Robogen body's contact points. `Fresh`: anew every step, penetrating
 /// points only, as ODE's collision tests give them to RoboGen. `Persistent`: kept from step to step in
@@ -59,8 +62,8 @@ struct SimConfig {
   /// (within about 1 degree RMS on its walking starfish; 1, Bullet's order, leaves the hips 20-25 degrees
   /// behind: docs/fidelity.md). Runs stored with physics revision 3 or earlier used 1.
   int jointIterations = 5;
-  /// See JointSolver; runs stored with physics revision 4 or earlier used Sweeps.
-  JointSolver jointSolver = JointSolver::Direct;
+  /// See JointSolver; runs stored with physics revision 5 used Direct, revision 4 or earlier Sweeps.
+  JointSolver jointSolver = JointSolver::Articulated;
   /// See ContactPoints; runs stored with physics revision 4 or earlier used Persistent.
   ContactPoints contactPoints = ContactPoints::Fresh;
   /// Robogen bodies' gyroscope (RoboGen differentiates the core's attitude): false takes the turn's angle

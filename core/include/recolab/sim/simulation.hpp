@@ -31,8 +31,9 @@ namespace recolab::sim {
 /// robot engine solves the hinges directly (SimConfig::jointSolver) and finds contact points anew every
 /// step as ODE does (SimConfig::contactPoints), and the gyroscope's turn angle comes from atan2
 /// (SimConfig::acosTurnRate); revision 4 is still what swept hinges, persistent points and the acos turn
-/// angle compute.
-inline constexpr int kPhysicsRevision = 5;
+/// angle compute; 6: the robot engine solves the servo, contact and friction rows on the articulated robot
+/// (SimConfig::jointSolver "articulated"); revision 5 is still what the "direct" joint solver computes.
+inline constexpr int kPhysicsRevision = 6;
 
 /// The core's pose in the world, m and rad.
 struct CorePose {

@@ -53,9 +53,10 @@ struct SimConfig {
   double actuationHz = 25.0;  ///< brain and servo-target update rate, Hz (every 8 steps by default)
   double seconds = 8.0;       ///< evaluation length, s
   double gravity = 9.81;      ///< m/s²
-  /// Sequential-impulse iterations per step. 20 brings contacts close enough to RoboGen's exact solver that
-  /// 8 s displacements of its robots correlate at Pearson 0.93 (10: 0.81; docs/fidelity.md); runs stored
-  /// with physics revision 3 or earlier used 10.
+  /// Solver iterations per step. With the articulated joint solver (physics revision 6), the most
+  /// Gauss-Seidel sweeps a step makes where its pivoting does not settle: at 20, 8 s displacements of
+  /// RoboGen's moving robots correlate with RoboGen's at Spearman 0.906 (10: 0.82; docs/fidelity.md). Runs
+  /// stored with physics revision 3 or earlier used 10.
   int solverIterations = 20;
   /// Passes over the hinge rows within each iteration when the hinges are swept (JointSolver::Sweeps, and
   /// always on the `bullet` engine). 5 converges the servos to RoboGen's exact solver

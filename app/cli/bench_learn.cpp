@@ -164,7 +164,7 @@ const bool registered = registerBenchmark(
      "  3000 episodes x 10 s (target: 20 s, about 300,000 physics steps/s). Rates use the thread's CPU "
      "time,\n"
      "  so a busy machine does not distort them (wall time is printed too). --iterations sets the physics\n"
-     "  solver's iterations per step (default: the simulator's, 10), to show the speed/accuracy trade;\n"
+     "  solver's iterations per step (default: the simulator's, 20), to show the speed/accuracy trade;\n"
      "  --engine bullet runs the same benchmark on the Bullet reference engine.\n",
      runLearnBench});
 

@@ -65,32 +65,39 @@ double distance(const EvaluationOutcome& o) {
   return std::hypot(o.end.x - o.start.x, o.end.y - o.start.y);
 }
 
+// A parts robot over 4 s on the direct solver at 1000 iterations (converged), the articulated solver at 20
+// and the direct one at 20, with the two 20-iteration runs' worst motor RMS against the converged one.
+struct AgainstConverged {
+  EvaluationOutcome converged, articulated, direct;
+  double articulatedRms = 0, directRms = 0;
+};
+AgainstConverged againstConverged(const std::string& name) {
+  const double seconds = 4;
+  AgainstConverged r;
+  r.converged = run("robogen-parts", name, JointSolver::Direct, 1000, seconds);
+  r.articulated = run("robogen-parts", name, JointSolver::Articulated, 20, seconds);
+  r.direct = run("robogen-parts", name, JointSolver::Direct, 20, seconds);
+  r.articulatedRms = worstJointRms(r.articulated, r.converged);
+  r.directRms = worstJointRms(r.direct, r.converged);
+  return r;
+}
+
 TEST(ArticulatedSolver, ReachesTheConvergedRotatorsAtTwentyIterationsWhereTheDirectSolverDoesNot) {
   // parts-rotators: rotators on the core turn bricks that touch the floor.
-  const double seconds = 4;
-  const auto converged = run("robogen-parts", "parts-rotators", JointSolver::Direct, 1000, seconds);
-  const auto articulated = run("robogen-parts", "parts-rotators", JointSolver::Articulated, 20, seconds);
-  const auto direct = run("robogen-parts", "parts-rotators", JointSolver::Direct, 20, seconds);
-  const double articulatedRms = worstJointRms(articulated, converged);
-  const double directRms = worstJointRms(direct, converged);
-  EXPECT_LT(articulatedRms, 2.0) << "articulated, 20 iterations, against direct, 1000";
+  const AgainstConverged r = againstConverged("parts-rotators");
+  EXPECT_LT(r.articulatedRms, 2.0) << "articulated, 20 iterations, against direct, 1000";
   // The case is a real test of convergence: 20 direct iterations leave the rotators behind.
-  EXPECT_GT(directRms, 4.0) << "direct, 20 iterations, against direct, 1000";
-  EXPECT_NEAR(distance(articulated), distance(converged), 0.1 * distance(converged) + 0.005);
+  EXPECT_GT(r.directRms, 4.0) << "direct, 20 iterations, against direct, 1000";
+  EXPECT_NEAR(distance(r.articulated), distance(r.converged), 0.1 * distance(r.converged) + 0.005);
 }
 
 TEST(ArticulatedSolver, HalvesTheErrorOfTheDirectSolverOnARotatorRollingABrick) {
   // parts-mixed: a rotator on the core turns a brick that drags on the floor. Its motor row and the brick's
   // friction rows are nearly dependent, the pivoting often does not settle and Gauss-Seidel finishes those
   // steps: the articulated solver is not converged here, but much closer than the direct one.
-  const double seconds = 4;
-  const auto converged = run("robogen-parts", "parts-mixed", JointSolver::Direct, 1000, seconds);
-  const auto articulated = run("robogen-parts", "parts-mixed", JointSolver::Articulated, 20, seconds);
-  const auto direct = run("robogen-parts", "parts-mixed", JointSolver::Direct, 20, seconds);
-  const double articulatedRms = worstJointRms(articulated, converged);
-  const double directRms = worstJointRms(direct, converged);
-  EXPECT_GT(directRms, 20.0);
-  EXPECT_LT(articulatedRms, 0.5 * directRms);
+  const AgainstConverged r = againstConverged("parts-mixed");
+  EXPECT_GT(r.directRms, 20.0);
+  EXPECT_LT(r.articulatedRms, 0.5 * r.directRms);
 }
 
 TEST(ArticulatedSolver, AgreesWithTheConvergedDirectSolverOnTheWalkingStarfish) {

@@ -31,6 +31,9 @@ class Args {
   /// Typed options with defaults; a value that does not parse is a UsageError naming the option.
   double number(const std::string& name, double fallback);
   long long integer(const std::string& name, long long fallback);
+  /// An integer option that may be absent (nullopt); given, it must lie in [lo, hi] or is a UsageError
+  /// naming the option, the range and the value.
+  std::optional<long long> integerIn(const std::string& name, long long lo, long long hi);
   std::string string(const std::string& name, const std::string& fallback);
   /// Positional arguments (after all options are declared and read).
   std::vector<std::string> positionals();
@@ -65,6 +68,10 @@ inline constexpr const char* kEngineHelp =
     "  --engine E           physics engine: robot (ReCoLab's, default) or bullet (the reference)\n";
 /// Parses "MIN:MAX" integers.
 std::pair<int, int> parseRange(const std::string& option, const std::string& text);
+
+/// The largest --generations / --generation and --episodes the commands accept.
+inline constexpr long long kMaxCliGenerations = 1'000'000;
+inline constexpr long long kMaxCliEpisodes = 100'000'000;
 
 /// True if stdout is a terminal (progress bars) — false in tests and pipes.
 bool stdoutIsTerminal();

@@ -21,7 +21,7 @@ const char* kUsage =
     "  --json             print the summary as one JSON object\n";
 
 int runBest(Args& args) {
-  const long long generation = args.integer("--generation", -1);
+  const auto generation = args.integerIn("--generation", 0, kMaxCliGenerations);
   const auto output = args.option("--output", "-o");
   const bool robogen = args.flag("--robogen");
   const bool json = args.flag("--json");
@@ -33,7 +33,7 @@ int runBest(Args& args) {
   const evolution::RunStore store = evolution::RunStore::open(pos[0], true);
   const int last = store.state().generation;
   if (last < 0) throw Error(pos[0] + ": no generation has completed yet");
-  const int g = generation >= 0 ? static_cast<int>(generation) : last;
+  const int g = generation ? static_cast<int>(*generation) : last;
   if (g > last)
     throw Error(pos[0] + ": generation " + std::to_string(g) + " is not complete (last is " +
                 std::to_string(last) + ")");

@@ -163,10 +163,10 @@ int runEvolve(Args& args) {
   const auto goal = args.option("--goal");
   const auto fitnessName = args.option("--fitness");
   const auto seedText = args.option("--seed");
-  const long long generations = args.integer("--generations", -1);
+  const auto generations = args.integerIn("--generations", 0, kMaxCliGenerations);
   const bool learning = args.flag("--learning");
   const bool noLearning = args.flag("--no-learning");
-  const long long episodes = args.integer("--episodes", -1);
+  const auto episodes = args.integerIn("--episodes", 1, kMaxCliEpisodes);
   const long long threads = args.integer("--threads", 0);
   const std::string executor = args.string("--executor", "threads");
   const auto output = args.option("--output", "-o");
@@ -201,10 +201,10 @@ int runEvolve(Args& args) {
       throw UsageError("--seed: expected a non-negative integer, got '" + *seedText + "'");
     }
   }
-  if (generations >= 0) e.ea.generations = static_cast<int>(generations);
+  if (generations) e.ea.generations = static_cast<int>(*generations);
   if (learning) e.learning.enabled = true;
   if (noLearning) e.learning.enabled = false;
-  if (episodes >= 0) e.learning.episodes = static_cast<int>(episodes);
+  if (episodes) e.learning.episodes = static_cast<int>(*episodes);
   evolution::validateExperiment(e);
   // Fail on a missing MPI build before the database is created.
   {

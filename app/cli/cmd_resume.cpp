@@ -24,7 +24,7 @@ const char* kUsage =
     "  --eval-timeout S  with mpi: a worker silent for S s is declared lost (default 60)\n";
 
 int runResume(Args& args) {
-  const long long generations = args.integer("--generations", -1);
+  const auto generations = args.integerIn("--generations", 0, kMaxCliGenerations);
   const long long threads = args.integer("--threads", 0);
   const std::string executor = args.string("--executor", "threads");
   const auto pos = args.positionals();
@@ -37,7 +37,7 @@ int runResume(Args& args) {
   if (const std::string notice = store.physicsNotice(); !notice.empty())
     std::cerr << "warning: " << notice << "\n";
   if (const std::string note = store.physicsNote(); !note.empty()) std::cerr << "note: " << note << "\n";
-  const int until = generations >= 0 ? static_cast<int>(generations) : e.ea.generations;
+  const int until = generations ? static_cast<int>(*generations) : e.ea.generations;
   const int last = store.state().generation;
   if (last >= until) {
     std::cout << pos[0] << ": generation " << last << " is already complete (target " << until

@@ -95,17 +95,32 @@ double Args::number(const std::string& name, double fallback) {
   }
 }
 
-long long Args::integer(const std::string& name, long long fallback) {
-  auto v = option(name);
-  if (!v) return fallback;
+namespace {
+long long parseInteger(const std::string& name, const std::string& text) {
   try {
     std::size_t n = 0;
-    long long d = std::stoll(*v, &n);
-    if (n != v->size()) throw std::invalid_argument("trailing");
+    const long long d = std::stoll(text, &n);
+    if (n != text.size()) throw std::invalid_argument("trailing");
     return d;
   } catch (const std::exception&) {
-    throw UsageError(name + ": expected an integer, got '" + *v + "'");
+    throw UsageError(name + ": expected an integer, got '" + text + "'");
   }
+}
+}  // namespace
+
+long long Args::integer(const std::string& name, long long fallback) {
+  auto v = option(name);
+  return v ? parseInteger(name, *v) : fallback;
+}
+
+std::optional<long long> Args::integerIn(const std::string& name, long long lo, long long hi) {
+  const auto text = option(name);
+  if (!text) return std::nullopt;
+  const long long v = parseInteger(name, *text);
+  if (v < lo || v > hi)
+    throw UsageError(name + ": must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
+                     std::to_string(v));
+  return v;
 }
 
 std::string Args::string(const std::string& name, const std::string& fallback) {

@@ -6,7 +6,8 @@
 #  - validate recognises each kind of file and says which it found;
 #  - a file of the wrong kind (an experiment as --arena) is refused by name;
 #  - time fields out of their ranges (sim.seconds 1e9, timeStep 1e-300, actuationHz 1e-300,
-#    simulate --seconds 1e9) are errors naming the field and the range;
+#    simulate --seconds 1e9) are errors naming the field and the range, and so are command-line numbers out
+#    of range (evolve --generations -3);
 #  - numbers beyond a double and 100,000-deep nesting give FILE:LINE:COL, not a crash;
 #  - every robot, arena and experiment shipped in the repository still validates.
 set -euo pipefail
@@ -95,6 +96,15 @@ run_cli 1 validate short.json
 expect_contains "$out" "/sim/seconds: 0.01 s is shorter than one control period (0.04 s): the evaluation would run no step"
 run_cli 2 simulate "$SRC/examples/snake.json" --seconds 1e9
 expect_contains "$out" "--seconds: must be in (0, 3600] simulated seconds, got 1e+09"
+
+# Command-line numbers out of range are refused (they used to fall back to the experiment's value).
+run_cli 2 evolve --preset default --generations -3 -o neg.db
+expect_contains "$out" "--generations: must be in [0, 1000000], got -3"
+[[ ! -e neg.db ]] || fail "a refused --generations left a database"
+run_cli 2 evolve --preset default --episodes 0 -o neg.db
+expect_contains "$out" "--episodes: must be in [1, 100000000], got 0"
+run_cli 2 simulate "$SRC/examples/snake.json" --joint-solver exact
+expect_contains "$out" "--joint-solver: must be articulated, direct or sweeps, got 'exact'"
 
 # --- parser limits --------------------------------------------------------------------------------------
 printf '{"ea": {"mu": 3},\n "sim": {"seconds": 1e309}}\n' >big.json

@@ -34,8 +34,9 @@ void printOverview(std::ostream& out) {
   for (const auto& [name, c] : registry()) {
     out << "  " << name << std::string(name.size() < 10 ? 10 - name.size() : 1, ' ') << c.summary << "\n";
   }
-  out << "\n'recolab-cli <command> --help' describes one command. 'recolab-cli --version' prints the "
-         "version.\nEvery command takes --lenient: unknown keys in the robot, arena, experiment and settings "
+  out << "\n'recolab-cli <command> --help' or 'recolab-cli help <command>' describes one command.\n"
+         "'recolab-cli --version' prints the version.\nEvery command takes --lenient: unknown keys in the "
+         "robot, arena, experiment and settings "
          "files it reads\nare then warnings on stderr instead of errors.\n";
 }
 
@@ -196,6 +197,21 @@ int main(int argc, char** argv) {
     return 2;
   }
   const std::string name = args.front();
+  // `help CMD` is `CMD --help` (`help bench TARGET` is `bench TARGET --help`).
+  if (name == "help" && args.size() >= 2) {
+    auto cmd = commands().find(args[1]);
+    if (cmd == commands().end()) {
+      std::cerr << "recolab-cli help: unknown command '" << args[1] << "'\n\n";
+      printOverview(std::cerr);
+      return 2;
+    }
+    if (args[1] == "bench" && args.size() >= 3 && benchmarks().count(args[2])) {
+      std::cout << benchmarks().at(args[2]).usage;
+      return 0;
+    }
+    std::cout << cmd->second.usage;
+    return 0;
+  }
   if (name == "--help" || name == "-h" || name == "help") {
     printOverview(std::cout);
     return 0;

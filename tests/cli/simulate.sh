@@ -63,6 +63,14 @@ set -e
 [ "$rc" -eq 2 ] || fail "bad --seconds: exit $rc"
 grep -q -- "--seconds" <<<"$msg" || fail "usage error does not name the option: $msg"
 "$RECOLAB_CLI" simulate --help | grep -q "usage: recolab-cli simulate" || fail "simulate --help"
+# `help CMD` prints the same as `CMD --help`; `help bench sim` the benchmark's own.
+diff <("$RECOLAB_CLI" help evolve) <("$RECOLAB_CLI" evolve --help) > /dev/null || fail "help evolve differs from evolve --help"
+"$RECOLAB_CLI" help evolve | grep -q "usage: recolab-cli evolve" || fail "help evolve"
+"$RECOLAB_CLI" help bench sim | grep -q "usage: recolab-cli bench sim" || fail "help bench sim"
+set +e
+msg=$("$RECOLAB_CLI" help evolv 2>&1); rc=$?
+set -e
+[ "$rc" -eq 2 ] && grep -q "unknown command 'evolv'" <<<"$msg" || fail "help of an unknown command: exit $rc: $msg"
 
 # bench: help, list, and a short sim run in JSON with sane numbers.
 "$RECOLAB_CLI" bench --help | grep -q "usage: recolab-cli bench" || fail "bench --help"

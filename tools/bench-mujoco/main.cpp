@@ -525,13 +525,15 @@ struct Options {
 };
 
 [[noreturn]] void usage(const std::string& why) {
-  std::cerr
-      << "recolab-bench-mujoco: " << why << "\n"
-      << "usage: recolab-bench-mujoco [--case starfish|learn10|all] [--robot FILE [--arena NAME|FILE]]\n"
+  // --help: the usage on stdout, exit 0; a misuse: the reason and the usage on stderr, exit 2.
+  std::ostream& out = why.empty() ? std::cout : std::cerr;
+  if (!why.empty()) out << "recolab-bench-mujoco: " << why << "\n";
+  out << "usage: recolab-bench-mujoco [--case starfish|learn10|all] [--robot FILE [--arena NAME|FILE]]\n"
       << "         [--seconds S] [--compare-seconds S] [--repeats N] [--write-mjcf FILE] [--json] [--trace]\n"
       << "         [--armature KGM2] [--kv-target X | --kv GAIN] [--integrator Euler|implicit]\n"
-      << "         [--solref TIME DAMPING] [--iterations N] [--tolerance T] [--no-hinge-pairs]\n";
-  std::exit(2);
+      << "         [--solref TIME DAMPING] [--iterations N] [--tolerance T] [--no-hinge-pairs]\n"
+      << "See tools/bench-mujoco/README.md.\n";
+  std::exit(why.empty() ? 0 : 2);
 }
 
 Options parse(int argc, char** argv) {
@@ -550,7 +552,9 @@ Options parse(int argc, char** argv) {
   };
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--case") {
+    if (a == "--help" || a == "-h") {
+      usage("");
+    } else if (a == "--case") {
       const std::string v = value(i);
       if (v == "all")
         o.cases = {"starfish", "learn10"};

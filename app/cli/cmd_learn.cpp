@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <fstream>
 #include <iostream>
 
 #include "cli.hpp"
@@ -40,6 +41,7 @@ int runLearn(Args& args) {
   const long long seed = args.integer("--seed", 1);
   const auto output = args.option("--output", "-o");
   const bool json = args.flag("--json");
+  const auto csvFile = args.option("--csv");
   sim::SimConfig simConfig;
   simConfig.engine = engineOption(args);
   const auto pos = args.positionals();
@@ -82,6 +84,16 @@ int runLearn(Args& args) {
     robot::saveRobot(*output, learned);
   }
 
+  if (csvFile) {
+    std::ofstream csv(*csvFile);
+    if (!csv) throw Error(*csvFile + ": cannot write");
+    csv << "episode,reward\n";
+    csv.precision(17);
+    for (std::size_t e = 0; e < result.episodeRewards.size(); ++e)
+      csv << e + 1 << "," << static_cast<double>(result.episodeRewards[e]) << "\n";
+    if (!csv.flush()) throw Error(*csvFile + ": cannot write");
+  }
+
   const double first = learning::meanFirstRewards(result, kSummaryWindow);
   const double last = learning::meanLastRewards(result, kSummaryWindow);
   if (json) {
@@ -95,6 +107,7 @@ int runLearn(Args& args) {
            {"rewardUsed", result.rewardUsed},
            {"trainedWeights", result.trainedWeights},
            {"episodes", result.episodeRewards.size()},
+           {"episodeRewards", result.episodeRewards},
            {"window", kSummaryWindow},
            {"firstMeanReward", first},
            {"lastMeanReward", last},
@@ -133,7 +146,7 @@ const bool registered = registerCommand(
     {"learn", "lifetime learning (ReCoAl, OLPOMDP) of a robot's brain in an arena",
      "usage: recolab-cli learn ROBOT.json [--arena ARENA] [--goal G] [--episodes N] [--episode-seconds S]\n"
      "                         [--alpha A] [--beta B] [--reward euclid|steer|sensor] [--seed S]\n"
-     "                         [-o LEARNED.json] [--engine E] [--json]\n\n"
+     "                         [-o LEARNED.json] [--csv REWARDS.csv] [--engine E] [--json]\n\n"
      "Runs OLPOMDP (thesis Algorithm 4) on ROBOT.json: N episodes of S simulated seconds, each starting "
      "from\n"
      "the arena's start pose with the weights the previous episode ended with; every control step the\n"
@@ -153,7 +166,9 @@ const bool registered = registerCommand(
      "  -o, --output FILE      write the robot with the learned brain (ReCoLab JSON)\n"
      "  --json                 print a JSON summary instead of one line per episode: mean reward of the "
      "first\n"
-     "                         and last 100 episodes, skipped, valid, episodes per second\n"
+     "                         and last 100 episodes, every episode's reward (episodeRewards), skipped,\n"
+     "                         valid, episodes per second\n"
+     "  --csv FILE             write every episode's reward to FILE (episode,reward, full precision)\n"
      "  --engine E             physics engine: robot (ReCoLab's, default) or bullet (the reference)\n",
      runLearn});
 

@@ -1,32 +1,58 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// recolab-cli stats: per-generation statistics of a run database as a table or CSV.
+// recolab-cli stats: per-generation statistics of a run database as a table, CSV or JSON.
 
 #include <cstdio>
 #include <iostream>
 
 #include "cli.hpp"
+#include "recolab/common/json.hpp"
 #include "recolab/evolution/run_store.hpp"
 
 namespace recolab::cli {
 namespace {
 
 const char* kUsage =
-    "usage: recolab-cli stats RUN.db [--csv]\n"
+    "usage: recolab-cli stats RUN.db [--csv | --json]\n"
     "\n"
     "Per-generation statistics: best, mean, standard deviation and worst fitness of the population,\n"
     "diversity (fraction of distinct body shapes), inbreeding coefficient dF = 1 - (1 - 1/2N)^t (Eq. 6.1,\n"
     "N = mu, t = generation), robots evaluated, of which invalid, and the wall-clock seconds (the only\n"
     "column that differs between identical runs).\n"
     "\n"
-    "  --csv   comma-separated with a header line, full precision\n";
+    "  --csv   comma-separated with a header line, full precision\n"
+    "  --json  one JSON object: the run's status and last complete generation, and one object per\n"
+    "          generation with the CSV's columns as keys\n";
 
 int runStats(Args& args) {
   const bool csv = args.flag("--csv");
+  const bool json = args.flag("--json");
   const auto pos = args.positionals();
   args.finish();
   if (pos.size() != 1) throw UsageError("expected one run database");
+  if (csv && json) throw UsageError("--csv and --json: choose one");
   const evolution::RunStore store = evolution::RunStore::open(pos[0], true);
   const auto stats = store.stats();
+  if (json) {
+    Json generations = Json::array();
+    for (const auto& s : stats)
+      generations.push_back({{"generation", s.generation},
+                             {"best", s.best},
+                             {"mean", s.mean},
+                             {"stddev", s.stddev},
+                             {"worst", s.worst},
+                             {"diversity", s.diversity},
+                             {"inbreeding", s.inbreeding},
+                             {"evaluations", s.evaluations},
+                             {"invalid", s.invalid},
+                             {"seconds", s.seconds}});
+    const Json out{{"run", pos[0]},
+                   {"status", store.meta("status").value_or("")},
+                   {"lastComplete", store.state().generation},
+                   {"physicsRevision", store.physicsRevision()},
+                   {"generations", generations}};
+    std::cout << out.dump(2) << "\n";
+    return 0;
+  }
   if (csv) {
     std::printf("generation,best,mean,stddev,worst,diversity,inbreeding,evaluations,invalid,seconds\n");
     for (const auto& s : stats)

@@ -146,6 +146,21 @@ expect_contains "$lineage" "in the lineage of $best_id"
 [[ $("$CLI" lineage ref.db "$best_id" --json | grep -o '"generation":0' | wc -l) -ge 1 ]] || fail "lineage does not reach generation 0"
 stats=$("$CLI" stats ref.db)
 expect_contains "$stats" "last complete $GENERATIONS, status finished"
+# stats --json holds the same numbers as stats --csv (and the database), one object per generation.
+"$CLI" stats ref.db --json > stats.json
+"$CLI" stats ref.db --csv > stats.csv
+python3 - stats.json stats.csv "$GENERATIONS" <<'PY' || fail "stats --json disagrees with stats --csv"
+import csv, json, sys
+j = json.load(open(sys.argv[1]))
+rows = list(csv.DictReader(open(sys.argv[2])))
+assert j["status"] == "finished" and j["lastComplete"] == int(sys.argv[3]), j
+assert len(j["generations"]) == len(rows) == int(sys.argv[3]) + 1, (len(j["generations"]), len(rows))
+for g, r in zip(j["generations"], rows):
+    for k in ("generation", "evaluations", "invalid"):
+        assert g[k] == int(r[k]), (k, g, r)
+    for k in ("best", "mean", "stddev", "worst", "diversity", "inbreeding"):
+        assert g[k] == float(r[k]), (k, g, r)
+PY
 set +e
 "$CLI" lineage ref.db 999999 >/dev/null 2>&1; rc=$?
 set -e

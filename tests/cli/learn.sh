@@ -55,6 +55,21 @@ cmp -s a.json b.json || fail "same seed, different learned robots"
 [[ $(json_get s1.json '-130 <= d["firstMeanReward"] <= 0 and -130 <= d["lastMeanReward"] <= 0') == True ]] ||
   fail "steer rewards out of range: $(cat s1.json)"
 [[ $(json_get s1.json 'd["goal"]["x"]') == 1.0 ]] || fail "goal X,Y not used: $(cat s1.json)"
+# Every episode's reward: in the JSON summary, in --csv, and the same as the text output's lines.
+"$CLI" learn ffn.json --goal 1.0,-1.0 --episodes 6 --episode-seconds 0.5 --reward steer --seed 9 --csv r.csv > text.out
+python3 - s1.json r.csv text.out <<'PY' || fail "per-episode rewards disagree between --json, --csv and the text"
+import csv, json, sys
+j = json.load(open(sys.argv[1]))
+rows = list(csv.DictReader(open(sys.argv[2])))
+text = [float(l.split()[3]) for l in open(sys.argv[3]) if l.startswith("episode ")]
+assert len(j["episodeRewards"]) == len(rows) == len(text) == 6, (j["episodeRewards"], rows, text)
+assert [int(r["episode"]) for r in rows] == list(range(1, 7)), rows
+for a, b, c in zip(j["episodeRewards"], rows, text):
+    assert a == float(b["reward"]), (a, b)
+    assert abs(a - c) <= 1e-5 * max(1.0, abs(a)), (a, c)  # the text prints 6 significant digits
+window = min(len(rows), j["window"])
+assert abs(sum(j["episodeRewards"][:window]) / window - j["firstMeanReward"]) < 1e-9, j
+PY
 
 # --- bootstrapping: an all-zero brain is not trained -------------------------------------------------
 python3 - ffn.json zero.json <<'PY'

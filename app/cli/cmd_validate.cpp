@@ -7,6 +7,7 @@
 
 #include "cli.hpp"
 #include "recolab/arena/arena.hpp"
+#include "recolab/common/json.hpp"
 #include "recolab/evolution/experiment.hpp"
 #include "recolab/evolution/run_store.hpp"
 #include "recolab/robot/robogen_text.hpp"
@@ -29,7 +30,8 @@ bool isSqliteFile(const std::string& file) {
 
 // Checks one file; returns the "ok (...)" description or throws Error; `bad` is set for a robot that
 // loads but breaks the constraints (the reason is returned).
-std::string check(const std::string& file, const body::BodyConstraints& limits, bool& bad) {
+std::string check(const std::string& file, const body::BodyConstraints& limits, bool& bad,
+                  std::string& kindOut) {
   auto robotLine = [&](const robot::Robot& r, const std::string& kind) {
     if (auto why = robot::checkRobot(r, limits)) {
       bad = true;
@@ -41,6 +43,7 @@ std::string check(const std::string& file, const body::BodyConstraints& limits, 
            brain::kindName(r.brain.kind) + " brain)";
   };
   if (isSqliteFile(file)) {
+    kindOut = "run database";
     const evolution::RunStore store = evolution::RunStore::open(file, /*readOnly=*/true);
     const evolution::Experiment e = store.experiment();
     const evolution::RunState st = store.state();
@@ -49,9 +52,13 @@ std::string check(const std::string& file, const body::BodyConstraints& limits, 
            std::to_string(e.ea.generations + 1) + " generations stored, " + std::to_string(robots) +
            " robots)";
   }
-  if (robot::isRobogenTextFile(file)) return robotLine(robot::loadRobot(file), "RoboGen text robot");
+  if (robot::isRobogenTextFile(file)) {
+    kindOut = "RoboGen text robot";
+    return robotLine(robot::loadRobot(file), kindOut);
+  }
   const Json j = readJsonFile(file);
   const std::string kind = jsonFileKind(j);
+  kindOut = kind;
   if (kind == "robot" || kind == "RoboGen robot") return robotLine(robot::loadRobot(file), kind);
   if (kind == "arena") {
     const arena::Arena a = arena::loadArena(file);
@@ -79,6 +86,7 @@ std::string check(const std::string& file, const body::BodyConstraints& limits, 
 int runValidate(Args& args) {
   const long long maxParts = args.integer("--max-parts", 0);
   const bool quiet = args.flag("--quiet", "-q");
+  const bool json = args.flag("--json");
   const std::vector<std::string> files = args.positionals();
   args.finish();
   if (files.empty()) throw UsageError("no files given");
@@ -86,10 +94,29 @@ int runValidate(Args& args) {
   body::BodyConstraints limits;
   limits.maxParts = static_cast<int>(maxParts);
   int bad = 0;
+  Json report = Json::array();
   for (const std::string& file : files) {
+    std::string kind;
+    if (json) {
+      Json entry{{"file", file}};
+      try {
+        bool invalid = false;
+        const std::string line = check(file, limits, invalid, kind);
+        entry["valid"] = !invalid;
+        entry[invalid ? "reason" : "summary"] = line;
+        bad += invalid ? 1 : 0;
+      } catch (const Error& e) {
+        entry["valid"] = false;
+        entry["reason"] = located(file, e.what());
+        ++bad;
+      }
+      entry["kind"] = kind.empty() ? Json(nullptr) : Json(kind);
+      if (!quiet || !entry["valid"].get<bool>()) report.push_back(entry);
+      continue;
+    }
     try {
       bool invalid = false;
-      const std::string line = check(file, limits, invalid);
+      const std::string line = check(file, limits, invalid, kind);
       if (invalid) {
         std::cout << file << ": " << line << "\n";
         ++bad;
@@ -101,12 +128,13 @@ int runValidate(Args& args) {
       ++bad;
     }
   }
+  if (json) std::cout << report.dump(2) << "\n";
   return bad == 0 ? 0 : 1;
 }
 
 const bool registered = registerCommand(
     {"validate", "check robot, arena, experiment and run-database files",
-     "usage: recolab-cli validate [--max-parts N] [-q] [--lenient] FILE...\n\n"
+     "usage: recolab-cli validate [--max-parts N] [-q] [--json] [--lenient] FILE...\n\n"
      "Recognises what each file is and checks it as that: robots (ReCoLab JSON, RoboGen JSON or text) for\n"
      "structure, constraints (one core, at most 3 sensors and 8 motors, no intersecting parts) and a brain\n"
      "matching the body; arenas against the arena schema; experiments as `evolve` would (parameters, the\n"
@@ -116,6 +144,8 @@ const bool registered = registerCommand(
      "Exit status 0 if all are valid, 1 otherwise.\n\n"
      "  --max-parts N  also require robots to have at most N parts (0 = no limit)\n"
      "  -q, --quiet    print only the problems\n"
+     "  --json         one JSON array: per file its name, kind (null if not recognised), valid, and the\n"
+     "                 summary or the reason\n"
      "  --lenient      unknown keys are warnings (stderr) instead of errors\n",
      runValidate});
 

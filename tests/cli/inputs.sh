@@ -40,6 +40,21 @@ expect_contains "$out" "typo.json: /ea/muu: unknown key 'muu' (did you mean 'mu'
 [[ ! -e typo.db ]] || fail "a refused experiment left a database"
 run_cli 1 validate typo.json
 expect_contains "$out" "/ea/muu"
+# validate --json: one entry per file with its kind, validity and summary or reason.
+set +e
+"$CLI" validate --json typo.json "$SRC/presets/default.json" "$SRC/examples/snake.json" "$SRC/README.md" >v.json
+rc=$?
+set -e
+[[ $rc -eq 1 ]] || fail "validate --json of a bad file: expected exit status 1, got $rc"
+python3 - v.json <<'PY' || fail "validate --json: $(cat v.json)"
+import json, sys
+v = json.load(open(sys.argv[1]))
+assert [e["kind"] for e in v] == ["experiment", "experiment", "robot", None], v
+assert [e["valid"] for e in v] == [False, True, True, False], v
+assert "/ea/muu: unknown key 'muu'" in v[0]["reason"], v[0]
+assert v[1]["summary"].startswith("ok (experiment, mu 20"), v[1]
+assert v[3]["reason"].endswith("README.md:1:1: syntax error while parsing value - invalid literal; last read: '#'"), v[3]
+PY
 run_cli 0 validate --lenient typo.json
 expect_contains "$out" "warning: typo.json: /ea/muu: unknown key 'muu' (did you mean 'mu'?); ignored"
 expect_contains "$out" "typo.json: ok (experiment"

@@ -13,18 +13,24 @@ namespace recolab::cli {
 namespace {
 
 const char* kUsage =
-    "usage: recolab-cli lineage RUN.db ROBOT_ID [--json]\n"
+    "usage: recolab-cli lineage RUN.db ROBOT_ID [--json | --dot]\n"
     "\n"
     "Lists ROBOT_ID and all its ancestors (breadth-first, each once) with birth generation, parents,\n"
     "variation operators, fitness and validity. 'recolab-cli best RUN.db' gives the id of the best robot.\n"
     "\n"
-    "  --json   one JSON array of ancestors\n";
+    "  --json   one JSON array of ancestors (birth generation as \"born\", as `best --json` names it; also\n"
+    "           as \"generation\", the name of ReCoLab 0.2.0)\n"
+    "  --dot    the lineage as a Graphviz graph (parents above their children, an edge per parent labelled\n"
+    "           with the child's operators; invalid robots dashed): recolab-cli lineage RUN.db ID --dot |\n"
+    "           dot -Tsvg > lineage.svg\n";
 
 int runLineage(Args& args) {
   const bool json = args.flag("--json");
+  const bool dot = args.flag("--dot");
   const auto pos = args.positionals();
   args.finish();
   if (pos.size() != 2) throw UsageError("expected RUN.db and ROBOT_ID");
+  if (json && dot) throw UsageError("--json and --dot: choose one");
   std::uint64_t id = 0;
   try {
     std::size_t n = 0;
@@ -41,6 +47,7 @@ int runLineage(Args& args) {
     for (const auto& r : line) {
       const auto& p = r.robot.provenance;
       a.push_back({{"id", p.id},
+                   {"born", p.generation},
                    {"generation", p.generation},
                    {"parents", p.parents},
                    {"operators", p.operators},
@@ -49,6 +56,29 @@ int runLineage(Args& args) {
                    {"valid", r.result.valid}});
     }
     std::cout << a.dump() << "\n";
+    return 0;
+  }
+  if (dot) {
+    std::printf("digraph lineage {\n  rankdir=TB;\n  node [shape=box, fontname=\"Helvetica\"];\n");
+    std::string file;  // quoted for DOT
+    for (char c : pos[0]) file += (c == '"' || c == '\\') ? std::string("\\") + c : std::string(1, c);
+    std::printf("  label=\"lineage of robot %s in %s\";\n", pos[1].c_str(), file.c_str());
+    for (const auto& r : line) {
+      const auto& p = r.robot.provenance;
+      std::printf("  r%llu [label=\"%llu\\nborn %d\\nfitness %.4g\"%s];\n",
+                  static_cast<unsigned long long>(p.id), static_cast<unsigned long long>(p.id), p.generation,
+                  r.result.score.fitness,
+                  r.result.valid ? (p.id == id ? ", penwidth=2" : "") : ", style=dashed");
+    }
+    for (const auto& r : line) {
+      const auto& p = r.robot.provenance;
+      std::string ops;
+      for (const auto& o : p.operators) ops += (ops.empty() ? "" : " ") + o;
+      for (auto q : p.parents)
+        std::printf("  r%llu -> r%llu [label=\"%s\"];\n", static_cast<unsigned long long>(q),
+                    static_cast<unsigned long long>(p.id), ops.c_str());
+    }
+    std::printf("}\n");
     return 0;
   }
   std::printf("%8s %5s %12s %10s  %s\n", "id", "born", "parents", "fitness", "operators");

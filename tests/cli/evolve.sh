@@ -144,6 +144,23 @@ max_fit=$(sqlite3 ref.db "SELECT max(fitness) FROM robots WHERE valid = 1")
 lineage=$("$CLI" lineage ref.db "$best_id")
 expect_contains "$lineage" "in the lineage of $best_id"
 [[ $("$CLI" lineage ref.db "$best_id" --json | grep -o '"generation":0' | wc -l) -ge 1 ]] || fail "lineage does not reach generation 0"
+# lineage --dot: one node per robot of the lineage, one edge per parent, every edge between two nodes;
+# lineage --json names the birth generation "born", as best --json does.
+"$CLI" lineage ref.db "$best_id" --dot > lineage.dot
+"$CLI" lineage ref.db "$best_id" --json > lineage.json
+python3 - lineage.dot lineage.json "$best_id" <<'PY' || fail "lineage --dot disagrees with lineage --json"
+import json, re, sys
+dot = open(sys.argv[1]).read()
+line = json.load(open(sys.argv[2]))
+assert dot.startswith("digraph lineage {") and dot.rstrip().endswith("}"), dot
+nodes = re.findall(r'^  r(\d+) \[label="(\d+)\\nborn (\d+)', dot, re.M)
+edges = re.findall(r'^  r(\d+) -> r(\d+) ', dot, re.M)
+assert sorted(int(n) for n, _, _ in nodes) == sorted(r["id"] for r in line), (nodes, line)
+assert {int(n): int(b) for n, _, b in nodes} == {r["id"]: r["born"] for r in line}, (nodes, line)
+assert all(r["born"] == r["generation"] for r in line), line
+assert sorted((int(a), int(b)) for a, b in edges) == sorted((q, r["id"]) for r in line for q in r["parents"]), edges
+assert int(sys.argv[3]) in [r["id"] for r in line]
+PY
 stats=$("$CLI" stats ref.db)
 expect_contains "$stats" "last complete $GENERATIONS, status finished"
 # stats --json holds the same numbers as stats --csv (and the database), one object per generation.

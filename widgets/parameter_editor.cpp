@@ -73,8 +73,8 @@ constexpr Annotation kAnnotations[] = {
     {"/sim/gravity", "Gravity", "m/s²", ""},
     {"/sim/solverIterations", "Solver iterations", "", "≥ 1"},
     {"/sim/jointIterations", "Hinge passes per iteration (swept hinges)", "", "1-100"},
-    {"/sim/jointSolver", "Hinge solver (robot engine)", "",
-     "direct (exact, RoboGen's) or sweeps (revision 4)"},
+    {"/sim/jointSolver", "Hinge and contact solver (robot engine)", "",
+     "articulated (ODE's exact step, revision 6), direct (revision 5) or sweeps (revision 4)"},
     {"/sim/acosTurnRate", "Gyroscope as revision 4 (acos)", "", "false (atan2) or true"},
     {"/sim/selfCollision", "Parts collide with each other", "", "true (RoboGen) or false"},
     {"/sim/contactPoints", "Contact points (robot engine)", "",
@@ -149,7 +149,7 @@ std::vector<std::string> choicesFor(const std::string& pointer, const Json& base
   if (pointer == "/brain/kind") return {"recurrent", "ffn"};
   if (pointer == "/ea/strategy") return {"plus", "comma"};
   if (pointer == "/sim/engine") return {"robot", "bullet"};
-  if (pointer == "/sim/jointSolver") return {"direct", "sweeps"};
+  if (pointer == "/sim/jointSolver") return {"articulated", "direct", "sweeps"};
   if (pointer == "/sim/contactPoints") return {"fresh", "persistent"};
   if (pointer == "/goal") {
     std::vector<std::string> goals{""};
@@ -491,6 +491,27 @@ bool ParameterEditor::setField(const QString& pointer, const QString& text) {
     return true;
   }
   return false;
+}
+
+QStringList ParameterEditor::fieldChoices(const QString& pointer) const {
+  QStringList out;
+  for (const Field& f : fields_) {
+    if (QString::fromStdString(f.pointer) != pointer) continue;
+    if (auto* box = qobject_cast<QComboBox*>(f.editor))
+      for (int i = 0; i < box->count(); ++i) out << box->itemText(i);
+  }
+  return out;
+}
+
+QString ParameterEditor::fieldText(const QString& pointer) const {
+  for (const Field& f : fields_) {
+    if (QString::fromStdString(f.pointer) != pointer) continue;
+    if (auto* box = qobject_cast<QCheckBox*>(f.editor)) return box->isChecked() ? "true" : "false";
+    if (auto* box = qobject_cast<QSpinBox*>(f.editor)) return QString::number(box->value());
+    if (auto* box = qobject_cast<QComboBox*>(f.editor)) return box->currentText();
+    return static_cast<QLineEdit*>(f.editor)->text();
+  }
+  return {};
 }
 
 QString ParameterEditor::fieldError(const QString& pointer) const {

@@ -47,6 +47,9 @@ class ParameterEditor : public QWidget {
   bool setField(const QString& pointer, const QString& text);
   /// The error shown next to a field ("" when none).
   QString fieldError(const QString& pointer) const;
+  /// The values a choice field offers (empty for other fields), and the text it shows.
+  QStringList fieldChoices(const QString& pointer) const;
+  QString fieldText(const QString& pointer) const;
   /// The message not tied to a field (e.g. a file problem), or "".
   QString generalError() const;
   /// Pointers of all fields in the form.

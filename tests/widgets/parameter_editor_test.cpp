@@ -47,6 +47,26 @@ class ParameterEditorTest : public QObject {
              qPrintable(editor.fieldError(QStringLiteral("/sim/engine"))));
   }
 
+  void hingeSolverOffersEveryRevisionsSolver() {
+    // The choices are the ones the settings accept (revision 6's articulated solver among them, as the
+    // default); each chosen value reaches the experiment.
+    ParameterEditor editor;
+    const QString field = QStringLiteral("/sim/jointSolver");
+    QCOMPARE(editor.fieldChoices(field), (QStringList{QStringLiteral("articulated"), QStringLiteral("direct"),
+                                                      QStringLiteral("sweeps")}));
+    QCOMPARE(editor.fieldText(field), QStringLiteral("articulated"));
+    QCOMPARE(editor.experiment()->sim.jointSolver, recolab::sim::JointSolver::Articulated);
+    const std::pair<const char*, recolab::sim::JointSolver> expected[] = {
+        {"direct", recolab::sim::JointSolver::Direct},
+        {"sweeps", recolab::sim::JointSolver::Sweeps},
+        {"articulated", recolab::sim::JointSolver::Articulated}};
+    for (const auto& [name, solver] : expected) {
+      QVERIFY(editor.setField(field, QString::fromLatin1(name)));
+      QVERIFY2(editor.isValid(), qPrintable(editor.fieldError(field)));
+      QCOMPARE(editor.experiment()->sim.jointSolver, solver);
+    }
+  }
+
   void invalidMuShowsMessageAndBlocksSaving() {
     ParameterEditor editor;
     QSignalSpy validity(&editor, &ParameterEditor::validityChanged);

@@ -1056,7 +1056,7 @@ struct RobotEngine::Impl {
       for (int i = 0; i < m; ++i) ar.y[static_cast<std::size_t>(i)] += sj[i] * l;
     }
     // A few Gauss-Seidel sweeps find which rows are at a bound; block principal pivoting then solves the
-    // LCP exactly (it settles in 78-93 % of the steps of RoboGen's starfish, wheg car and rotator robot);
+    // LCP exactly (it settles in 77-91 % of the steps of RoboGen's starfish, wheg car and rotator robot);
     // Gauss-Seidel sweeps finish a step whose pivoting does not settle in kArticulatedPivots rounds.
     int it = 0;
     for (; it < std::min(kArticulatedSweeps, params.iterations); ++it)

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: GPL-3.0-or-later
-# The MPI executor (issue 8): with mpirun -np 3 on localhost a small experiment gives a database identical to the
+# The MPI executor: with mpirun -np 3 on localhost a small experiment gives a database identical to the
 # threaded run's; a worker killed mid-run (SIGKILL) is detected by the evaluation timeout, its robots are
 # re-queued, and the run completes with the same results; a worker slower than the timeout is kept alive by its
 # heartbeats; every mpirun ends by itself (each is bounded by `timeout`, so a hang fails here with its log);

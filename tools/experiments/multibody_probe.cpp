@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// Experiment (issue 3: "rigid bodies or btMultiBody links — choose by measurement"): the same robots built
+// Experiment (rigid bodies or btMultiBody links, chosen by measurement): the same robots built
 // as one btMultiBody (Featherstone, reduced coordinates: hinges are exact, not constraint rows) and timed
 // against the product's simulator (rigid bodies + btHingeConstraints, recolab::sim::Simulation), both driven
 // open-loop by the same servo targets. Not part of the product; results are in docs/performance-sim.md.

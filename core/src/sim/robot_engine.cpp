@@ -889,6 +889,15 @@ struct RobotEngine::Impl {
     for (int k = 0; k < m; ++k) y[k] += si[k] * delta;
   }
 
+  // Every row's impulse clamped to its bounds (the changes carried into the rows' velocities).
+  void clampToBounds(int m, int firstFriction) {
+    for (int i = 0; i < m; ++i) {
+      float lower, upper;
+      articulatedBounds(i, firstFriction, lower, upper);
+      setLambda(i, m, std::min(upper, std::max(lower, art.lambda[static_cast<std::size_t>(i)])));
+    }
+  }
+
   // Block principal pivoting (Júdice and Pires) on the rows' LCP: every row is free, at its lower or at its
   // upper bound; the free rows are solved exactly with the others at their bounds, then every row whose
   // impulse left its bounds, or whose velocity would pull it off its bound, changes set, until none does.
@@ -984,13 +993,7 @@ struct RobotEngine::Impl {
         ++stale;
       }
       if (settled) {
-        // Within bounds to rounding: clamp.
-        for (int i = 0; i < m; ++i) {
-          float lower, upper;
-          articulatedBounds(i, firstFriction, lower, upper);
-          const float l = ar.lambda[static_cast<std::size_t>(i)];
-          setLambda(i, m, std::min(upper, std::max(lower, l)));
-        }
+        clampToBounds(m, firstFriction);  // within bounds to rounding
         return true;
       }
     }
@@ -1057,7 +1060,8 @@ struct RobotEngine::Impl {
     }
     // A few Gauss-Seidel sweeps find which rows are at a bound; block principal pivoting then solves the
     // LCP exactly (it settles in 77-91 % of the steps of RoboGen's starfish, wheg car and rotator robot);
-    // Gauss-Seidel sweeps finish a step whose pivoting does not settle in kArticulatedPivots rounds.
+    // Gauss-Seidel sweeps finish a step whose pivoting does not settle in kArticulatedPivots rounds or
+    // whose solve is not accurate.
     int it = 0;
     for (; it < std::min(kArticulatedSweeps, params.iterations); ++it)
       if (sweepArticulated(m, firstFriction) < kArticulatedTolerance) return finishArticulated(v, m);
@@ -1067,11 +1071,7 @@ struct RobotEngine::Impl {
     std::copy(ar.y.begin(), ar.y.begin() + m, ar.savedY.begin());
     const float before = projectedError(m, firstFriction);
     if (pivotArticulated(m, firstFriction)) return finishArticulated(v, m);
-    for (int i = 0; i < m; ++i) {
-      float lower, upper;
-      articulatedBounds(i, firstFriction, lower, upper);
-      setLambda(i, m, std::min(upper, std::max(lower, ar.lambda[static_cast<std::size_t>(i)])));
-    }
+    clampToBounds(m, firstFriction);
     if (!(projectedError(m, firstFriction) < before)) {
       std::copy(ar.savedLambda.begin(), ar.savedLambda.begin() + m, ar.lambda.begin());
       std::copy(ar.savedY.begin(), ar.savedY.begin() + m, ar.y.begin());

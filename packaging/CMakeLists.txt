@@ -2,7 +2,10 @@
 # Installation of shipped data, desktop integration, man pages, licence, and the Debian package (cpack -G DEB).
 
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/arenas ${PROJECT_SOURCE_DIR}/presets ${PROJECT_SOURCE_DIR}/examples
+                  ${PROJECT_SOURCE_DIR}/studies
         DESTINATION ${RECOLAB_DATA_INSTALL_DIR})
+# `recolab-cli study report` runs this script (dataFile("tools/study-report.py")).
+install(PROGRAMS ${PROJECT_SOURCE_DIR}/tools/study-report.py DESTINATION ${RECOLAB_DATA_INSTALL_DIR}/tools)
 install(FILES ${CMAKE_CURRENT_SOURCE_DIR}/recolab.desktop DESTINATION ${CMAKE_INSTALL_DATADIR}/applications)
 install(FILES ${PROJECT_SOURCE_DIR}/resources/recolab.svg
         DESTINATION ${CMAKE_INSTALL_DATADIR}/icons/hicolor/scalable/apps)
@@ -60,6 +63,7 @@ set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 # Runtime tools the package uses but does not link: Mesa for the 3D view, ffmpeg for video export of replays;
 # admesh for mesh checks is optional.
-set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "libgl1-mesa-dri, ffmpeg, admesh, arduino-mk, openmpi-bin")
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS
+    "libgl1-mesa-dri, ffmpeg, admesh, arduino-mk, openmpi-bin, python3, python3-matplotlib, python3-scipy")
 set(CPACK_STRIP_FILES ON)
 include(CPack)

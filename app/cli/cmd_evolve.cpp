@@ -27,24 +27,23 @@ extern "C" void onStopSignal(int) {
   if (gControl) gControl->stop.store(true);
 }
 
-// Installs the handlers for one run and restores the defaults afterwards.
-class SignalScope {
- public:
-  explicit SignalScope(evolution::RunControl& control) {
-    gControl = &control;
-    std::signal(SIGINT, onStopSignal);
-    std::signal(SIGTERM, onStopSignal);
-  }
-  ~SignalScope() {
-    std::signal(SIGINT, SIG_DFL);
-    std::signal(SIGTERM, SIG_DFL);
-    gControl = nullptr;
-  }
-  SignalScope(const SignalScope&) = delete;
-  SignalScope& operator=(const SignalScope&) = delete;
-};
+constexpr int kBarWidth = 24;
 
-std::string duration(double seconds) {
+}  // namespace
+
+StopOnSignals::StopOnSignals(evolution::RunControl& control) {
+  gControl = &control;
+  std::signal(SIGINT, onStopSignal);
+  std::signal(SIGTERM, onStopSignal);
+}
+
+StopOnSignals::~StopOnSignals() {
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+  gControl = nullptr;
+}
+
+std::string formatDuration(double seconds) {
   if (!(seconds >= 0)) return "?";
   const long s = static_cast<long>(seconds + 0.5);
   char buf[32];
@@ -57,15 +56,11 @@ std::string duration(double seconds) {
   return buf;
 }
 
-constexpr int kBarWidth = 24;
-
-}  // namespace
-
 int runEvolution(evolution::RunStore& store, const std::string& executorName, int threads,
                  int untilGeneration) {
   auto executor = evolution::makeExecutor(executorName, threads);
   evolution::RunControl control;
-  SignalScope signals(control);
+  StopOnSignals signals(control);
   const bool terminal = stdoutIsTerminal();
   const int startGeneration = store.state().generation;
   const int toDo = untilGeneration - startGeneration;
@@ -97,7 +92,7 @@ int runEvolution(evolution::RunStore& store, const std::string& executorName, in
       std::string bar(static_cast<std::size_t>(std::clamp(filled, 0, kBarWidth)), '#');
       bar.resize(kBarWidth, '.');
       std::printf("\r\033[Kgen %d/%d [%s] %d/%d best %.4f mean %.4f ETA %s", generation, untilGeneration,
-                  bar.c_str(), done, total, lastBest, lastMean, duration(eta).c_str());
+                  bar.c_str(), done, total, lastBest, lastMean, formatDuration(eta).c_str());
       std::fflush(stdout);
     };
   }
@@ -119,7 +114,7 @@ int runEvolution(evolution::RunStore& store, const std::string& executorName, in
   const auto pop = store.population(last);
   if (!pop.empty()) {
     std::cout << "finished generation " << last << " in "
-              << duration(std::chrono::duration<double>(Clock::now() - t0).count()) << "; best robot "
+              << formatDuration(std::chrono::duration<double>(Clock::now() - t0).count()) << "; best robot "
               << pop.front().robot.provenance.id << " fitness " << pop.front().result.score.fitness << " ("
               << store.file().string() << ")\n";
   }

@@ -5,9 +5,22 @@
 
 #include <string>
 
+#include "recolab/evolution/evolver.hpp"
 #include "recolab/evolution/run_store.hpp"
 
 namespace recolab::cli {
+
+/// Turns SIGINT and SIGTERM into `control.stop` while it lives (one at a time), then restores the defaults.
+class StopOnSignals {
+ public:
+  explicit StopOnSignals(evolution::RunControl& control);
+  ~StopOnSignals();
+  StopOnSignals(const StopOnSignals&) = delete;
+  StopOnSignals& operator=(const StopOnSignals&) = delete;
+};
+
+/// "42s", "3m05s", "2h07m"; "?" for a negative or unknown time.
+std::string formatDuration(double seconds);
 
 /// Runs generations until `untilGeneration` is complete. Returns the exit code: 0 when finished, 130 when
 /// stopped by a signal (after printing how to resume).

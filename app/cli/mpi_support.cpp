@@ -69,7 +69,7 @@ std::optional<double> takeTimeout(std::vector<std::string>& args) {
 std::optional<int> startMpiIfRequested(const std::string& command, std::vector<std::string>& args, int* argc,
                                        char*** argv) {
   const bool benchMpi = command == "bench" && !args.empty() && args.front() == "mpi";
-  if (command != "evolve" && command != "resume" && !benchMpi) return std::nullopt;
+  if (command != "evolve" && command != "resume" && command != "study" && !benchMpi) return std::nullopt;
   const auto timeout = takeTimeout(args);
   if (!benchMpi && !wantsMpi(args)) {
     if (timeout) throw UsageError("--eval-timeout: only meaningful with --executor mpi");

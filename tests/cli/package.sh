@@ -43,6 +43,8 @@ for f in ./usr/bin/recolab ./usr/bin/recolab-cli ./usr/share/recolab/arenas/open
 done
 echo "$contents" | grep -q " ./usr/share/recolab/presets/" || { echo "FAIL: no presets"; exit 1; }
 echo "$contents" | grep -q " ./usr/share/recolab/examples/" || { echo "FAIL: no example robots"; exit 1; }
+echo "$contents" | grep -q " ./usr/share/recolab/studies/ch3-distance.json" || { echo "FAIL: no studies"; exit 1; }
+echo "$contents" | grep -q " ./usr/share/recolab/tools/study-report.py" || { echo "FAIL: no study report script"; exit 1; }
 
 root="$work/root"
 dpkg -x "$deb" "$root"
@@ -145,6 +147,19 @@ head = open(sys.argv[1], 'rb').read(72)
 assert head[:16] == b'SQLite format 3\0' and head[68:72] == b'RCoL', head
 print('run database carries the application id RCoL')
 PY
+# A study from the installed files: a shipped study's runs are listed, and a tiny study runs and is reported
+# with the installed report script.
+"$root/usr/bin/recolab-cli" study "$root/usr/share/recolab/studies/ch3-distance.json" -o "$work/ch3" --list |
+  grep -q "0 of 20 runs done" || { echo "FAIL: study --list of the installed ch3 study"; exit 1; }
+printf '%s\n' '{"format": "recolab-study", "name": "tiny", "base": {"preset": "default"},' \
+  ' "budget": {"generations": 1, "evaluationSeconds": 1}, "seeds": [1],' \
+  ' "factors": [{"name": "mu", "pointer": "/ea/mu", "levels": [{"label": "2", "value": 2}]}]}' > "$work/tiny-study.json"
+"$root/usr/bin/recolab-cli" study "$work/tiny-study.json" -o "$work/tiny-study" > "$work/study.log"
+"$root/usr/bin/recolab-cli" study report "$work/tiny-study" > "$work/report.log" 2>&1 ||
+  { cat "$work/report.log"; echo "FAIL: study report with the installed script"; exit 1; }
+grep -q "^# Study: tiny" "$work/tiny-study/report.md" || { echo "FAIL: installed study report"; exit 1; }
+echo "study and study report work from the installed files"
+
 if command -v update-mime-database >/dev/null && command -v gio >/dev/null; then
   # The installed MIME package on top of the system's: the run, an experiment and a plain JSON file.
   mkdir -p "$work/xdg/mime/packages"

@@ -703,6 +703,12 @@ std::map<int, std::uint64_t> RunStore::bestIds() const {
   return out;
 }
 
+std::optional<int> RunStore::firstGoalGeneration() const {
+  Statement s(impl_->db, "SELECT COUNT(*), MIN(generation) FROM robots WHERE reached_goal = 1", impl_->file);
+  if (!s.step() || s.integer(0) == 0) return std::nullopt;
+  return static_cast<int>(s.integer(1));
+}
+
 std::vector<GenerationStats> RunStore::stats() const {
   Statement s(
       impl_->db,

@@ -76,6 +76,9 @@ class RunStore {
   /// Id of each stored generation's best-ranked robot, by generation (one query, no genomes read).
   std::map<int, std::uint64_t> bestIds() const;
   std::vector<GenerationStats> stats() const;
+  /// The generation in which a robot first reached the goal (the birth generation of the earliest robot
+  /// that did), or nothing if none did.
+  std::optional<int> firstGoalGeneration() const;
   /// Ancestors of `id` (breadth-first, each once), with the robot itself first.
   std::vector<StoredRobot> lineage(std::uint64_t id) const;
   /// Ids of robots that have `id` as a parent.

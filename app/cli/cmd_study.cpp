@@ -1,0 +1,415 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// recolab-cli study: runs every cell × seed of a study file into a study directory, resumably, with one
+// progress line; `study report DIR` turns the run summaries into a report with figures (docs/studies.md).
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <ctime>
+#include <filesystem>
+#include <iostream>
+#include <thread>
+
+#include "cli.hpp"
+#include "evolve_run.hpp"
+#include "recolab/common/paths.hpp"
+#include "recolab/evolution/evaluate.hpp"
+#include "recolab/evolution/evolver.hpp"
+#include "recolab/evolution/study.hpp"
+#include "recolab/sim/simulation.hpp"
+
+namespace recolab::cli {
+namespace {
+
+namespace fs = std::filesystem;
+using evolution::StudyRun;
+using Clock = std::chrono::steady_clock;
+
+constexpr const char* kSummaryFormat = "recolab-study-run";
+constexpr int kSummaryVersion = 1;
+
+struct RunFiles {
+  fs::path summary, robot, database;
+};
+
+RunFiles filesOf(const fs::path& dir, const StudyRun& run) {
+  return {dir / "runs" / (run.id + ".json"), dir / "runs" / (run.id + ".robot.json"),
+          dir / "databases" / (run.id + ".db")};
+}
+
+/// Where a run stands: finished (its summary covers the budget), partial (a database to continue, or to
+/// summarise when it is complete), or not started.
+struct RunStatus {
+  enum Kind { Done, Partial, ToDo } kind = ToDo;
+  int generation = -1;        ///< last complete generation
+  long long evaluations = 0;  ///< evaluations already made
+};
+
+const char* kindName(RunStatus::Kind k) {
+  return k == RunStatus::Done ? "done" : k == RunStatus::Partial ? "partial" : "to do";
+}
+
+[[noreturn]] void refuseChanged(const fs::path& file, const StudyRun& run, const std::string& field) {
+  throw Error(file.string() + ": run " + run.id +
+              " was made with another experiment than the study now gives it (" + "first difference at " +
+              field + "); the study file changed. Use a new -o DIR, or delete this run's " + "files (runs/" +
+              run.id + ".*, databases/" + run.id + ".db) to run it again");
+}
+
+[[noreturn]] void refuseRevision(const fs::path& file, const StudyRun& run, int revision) {
+  throw Error(file.string() + ": run " + run.id + " was computed with physics revision " +
+              std::to_string(revision) + "; this build computes revision " +
+              std::to_string(sim::kPhysicsRevision) +
+              ", and one study's runs must share one physics. Use a new -o DIR for this build");
+}
+
+RunStatus statusOf(const fs::path& dir, const StudyRun& run) {
+  const RunFiles files = filesOf(dir, run);
+  const int target = run.experiment.ea.generations;
+  if (fs::exists(files.summary)) {
+    const Json j = readJsonFile(files.summary);
+    const JsonCursor c(j, files.summary.string());
+    if (c["format"].getString() != kSummaryFormat) c["format"].fail("not a study run summary");
+    const int revision = static_cast<int>(c["physicsRevision"].getInt());
+    if (revision != sim::kPhysicsRevision) refuseRevision(files.summary, run, revision);
+    const evolution::Experiment stored = evolution::experimentFromJson(c["experiment"]);
+    if (const auto d = evolution::firstExperimentDifference(run.experiment, stored); !d.empty())
+      refuseChanged(files.summary, run, d);
+    RunStatus s;
+    const JsonCursor gens = c["generations"];
+    for (std::size_t i = 0; i < gens.size(); ++i) s.evaluations += gens.at(i)["evaluations"].getInt();
+    s.generation = gens.size() ? static_cast<int>(gens.at(gens.size() - 1)["generation"].getInt()) : -1;
+    if (s.generation >= target) {
+      s.kind = RunStatus::Done;
+      return s;
+    }
+    if (!fs::exists(files.database)) return RunStatus{};  // extended budget, database elsewhere: start again
+  }
+  if (!fs::exists(files.database)) return RunStatus{};
+  const evolution::RunStore store = evolution::RunStore::open(files.database, /*readOnly=*/true);
+  if (!store.physicsNotice().empty()) refuseRevision(files.database, run, store.physicsRevision());
+  if (const auto d = evolution::firstExperimentDifference(run.experiment, store.experiment()); !d.empty())
+    refuseChanged(files.database, run, d);
+  RunStatus s;
+  s.kind = RunStatus::Partial;
+  s.generation = store.state().generation;
+  for (const auto& g : store.stats()) s.evaluations += g.evaluations;
+  return s;
+}
+
+std::string utcNow() {
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+std::string hostName() {
+  char buf[256] = {};
+  if (gethostname(buf, sizeof buf - 1) != 0) return "unknown";
+  return buf;
+}
+
+// Writes through a temporary file and a rename, so a summary is either whole or absent.
+void writeJsonAtomically(const fs::path& file, const Json& j) {
+  const fs::path tmp = file.string() + ".tmp";
+  writeJsonFile(tmp, j);
+  std::error_code ec;
+  fs::rename(tmp, file, ec);
+  if (ec) throw Error(file.string() + ": cannot write: " + ec.message());
+}
+
+/// The run's summary and best robot, from its complete database.
+void summarise(const fs::path& dir, const evolution::Study& study, const StudyRun& run,
+               const evolution::RunStore& store, int threads) {
+  const RunFiles files = filesOf(dir, run);
+  const auto stats = store.stats();
+  if (stats.empty()) throw Error(files.database.string() + ": no complete generation to summarise");
+  Json generations = Json::array();
+  double wall = 0;
+  for (const auto& g : stats) {
+    generations.push_back({{"generation", g.generation},
+                           {"best", g.best},
+                           {"mean", g.mean},
+                           {"sd", g.stddev},
+                           {"worst", g.worst},
+                           {"diversity", g.diversity},
+                           {"evaluations", g.evaluations},
+                           {"invalid", g.invalid}});
+    wall += g.seconds;
+  }
+  const auto population = store.population(stats.back().generation);
+  if (population.empty()) throw Error(files.database.string() + ": the last generation has no population");
+  const auto& best = population.front();
+  robot::saveRobot(files.robot, best.robot);
+  const auto first = store.firstGoalGeneration();
+  Json levels = Json::object();
+  for (const auto& [factor, label] : run.levels) levels[factor] = label;
+  const auto& score = best.result.score;
+  const Json summary{
+      {"format", kSummaryFormat},
+      {"version", kSummaryVersion},
+      {"study", study.name},
+      {"cell", run.cell},
+      {"levels", levels},
+      {"seed", run.seed},
+      {"experiment", evolution::toJson(run.experiment)},
+      {"recolab", version()},
+      {"physicsRevision", store.physicsRevision()},
+      {"generations", generations},
+      {"success", first.has_value()},
+      {"firstGenerationToGoal", first ? Json(*first) : Json()},
+      {"finalBestReachedGoal", score.reachedGoal},
+      {"best",
+       {{"id", best.robot.provenance.id},
+        {"born", best.robot.provenance.generation},
+        {"fitness", score.fitness},
+        {"terms", evolution::termsToJson(score.terms)},
+        {"reachedGoal", score.reachedGoal},
+        {"reachTime", score.reachTime},
+        {"fitnessBeforeLearning",
+         best.result.fitnessBeforeLearning ? Json(*best.result.fitnessBeforeLearning) : Json()},
+        {"robotFile", files.robot.filename().string()}}},
+      {"wallSeconds", wall},
+      {"machine",
+       {{"host", hostName()},
+        {"cores", std::thread::hardware_concurrency()},
+        {"threads", threads > 0 ? static_cast<unsigned>(threads) : std::thread::hardware_concurrency()}}},
+      {"finished", utcNow()}};
+  writeJsonAtomically(files.summary, summary);
+}
+
+/// The study's progress line (terminal) and per-run lines.
+class Progress {
+ public:
+  Progress(const evolution::Study& study, std::size_t runs, std::size_t done, long long planned,
+           long long made)
+      : study_(study),
+        runs_(runs),
+        done_(done),
+        planned_(planned),
+        made_(made),
+        terminal_(stdoutIsTerminal()) {}
+
+  void generation(int evaluations) { session_ += evaluations; }
+
+  void within(const StudyRun& run, int generation, int doneInGeneration, int total) {
+    if (!terminal_) return;
+    std::printf("\r\033[Kstudy %s: %zu/%zu runs done | %s generation %d/%d (%d/%d) | ETA %s",
+                study_.name.c_str(), done_, runs_, run.id.c_str(), generation, run.experiment.ea.generations,
+                doneInGeneration, total, formatDuration(eta(doneInGeneration)).c_str());
+    std::fflush(stdout);
+  }
+
+  void finished(const StudyRun& run, const Json& summary) {
+    ++done_;
+    if (terminal_) std::cout << "\r\033[K";
+    const Json& best = summary["best"];
+    std::cout << "run " << run.id << " (" << done_ << "/" << runs_ << "): best "
+              << best["fitness"].get<double>();
+    if (!run.experiment.goal.empty()) {
+      const Json& first = summary["firstGenerationToGoal"];
+      std::cout << ", goal "
+                << (first.is_null() ? "never reached" : "first reached in generation " + first.dump());
+    }
+    std::cout << "; study ETA " << formatDuration(eta(0)) << std::endl;
+  }
+
+  void end() const {
+    if (terminal_) std::cout << "\r\033[K" << std::flush;
+  }
+
+ private:
+  double eta(int extra) const {
+    const double elapsed = std::chrono::duration<double>(Clock::now() - t0_).count();
+    const long long session = session_ + extra;
+    if (session <= 0) return -1;
+    return static_cast<double>(std::max(0LL, planned_ - made_ - session)) * elapsed /
+           static_cast<double>(session);
+  }
+
+  const evolution::Study& study_;
+  std::size_t runs_, done_;
+  long long planned_, made_, session_ = 0;
+  bool terminal_;
+  Clock::time_point t0_ = Clock::now();
+};
+
+/// Runs (or continues, or summarises) one run. Returns false when stopped by a signal.
+bool runOne(const fs::path& dir, const evolution::Study& study, const StudyRun& run, const RunStatus& status,
+            evolution::Executor& executor, int threads, evolution::RunControl& control, Progress& progress) {
+  const RunFiles files = filesOf(dir, run);
+  const int target = run.experiment.ea.generations;
+  evolution::RunStore store =
+      status.kind == RunStatus::Partial
+          ? evolution::RunStore::open(files.database)
+          : evolution::RunStore::create(files.database, run.experiment, /*overwrite=*/true);
+  if (store.state().generation < target) {
+    evolution::RunCallbacks callbacks;
+    callbacks.onGeneration = [&](const evolution::GenerationStats& s,
+                                 const std::vector<evolution::StoredRobot>&) {
+      progress.generation(s.evaluations);
+    };
+    callbacks.onProgress = [&](int generation, int done, int total) {
+      progress.within(run, generation, done, total);
+    };
+    store.setMeta("status", "running");
+    store.setMeta("executor", executor.name());
+    evolution::Evolver evolver(store, executor);
+    const int last = evolver.run(target, &control, callbacks);
+    if (last < target) {
+      store.setMeta("status", "stopped");
+      return false;
+    }
+    store.setMeta("status", "finished");
+  }
+  summarise(dir, study, run, store, threads);
+  progress.finished(run, readJsonFile(files.summary));
+  return true;
+}
+
+const char* kUsage =
+    "usage: recolab-cli study STUDY.json -o DIR [--threads N] [--executor threads|mpi] [--list]\n"
+    "       recolab-cli study report DIR\n"
+    "\n"
+    "Runs a study: every cell (one level of each factor) with every seed, each an evolution run. A run's\n"
+    "database goes to DIR/databases/, and when it finishes a small summary and its best robot go to\n"
+    "DIR/runs/ (commit those; the databases are large). Run the same command again to continue a stopped\n"
+    "study: finished runs are kept, an unfinished one resumes from its last complete generation with\n"
+    "identical results, and a run whose database is missing (another machine) starts again. A study file\n"
+    "that now gives a run another experiment is refused, naming the run and the field; raising\n"
+    "budget.generations extends the finished runs. Format: docs/studies.md.\n"
+    "\n"
+    "  -o, --output DIR   the study directory (created if needed)\n"
+    "  --threads N        evaluation threads per generation (0 = all cores; default 0)\n"
+    "  --executor E       threads | mpi (default threads)\n"
+    "  --eval-timeout S   with mpi: a worker silent for S s is declared lost (default 60)\n"
+    "  --list             print each run's state and the evaluations left, and run nothing\n"
+    "\n"
+    "study report DIR writes DIR/report.md and DIR/figures/ from DIR/study.json and DIR/runs/ with\n"
+    "tools/study-report.py (Debian's python3 with python3-matplotlib and python3-scipy; $RECOLAB_PYTHON\n"
+    "names another interpreter).\n"
+    "\n"
+    "Exit status: 0 finished, 1 bad input, 2 misuse, 130 stopped by a signal.\n";
+
+int runReport(const std::vector<std::string>& pos) {
+  if (pos.size() != 2) throw UsageError("study report: expected one study directory");
+  const fs::path dir = pos[1];
+  if (!fs::is_directory(dir)) throw Error(dir.string() + ": not a directory");
+  if (!fs::exists(dir / "study.json"))
+    throw Error(dir.string() +
+                ": no study.json (a study directory is made by 'recolab-cli study STUDY.json -o DIR')");
+  const fs::path script = dataFile("tools/study-report.py");
+  std::string python = "python3";
+  if (const char* env = std::getenv("RECOLAB_PYTHON"); env && *env)
+    python = env;
+  else if (fs::exists("/usr/bin/python3"))
+    python = "/usr/bin/python3";  // Debian's, which has python3-matplotlib; not a user's virtualenv
+  std::error_code ec;
+  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+  std::vector<std::string> argv{python, script.string(), dir.string()};
+  if (!ec) {
+    argv.emplace_back("--cli");
+    argv.push_back(self.string());
+  }
+  std::vector<char*> cargv;
+  for (auto& a : argv) cargv.push_back(a.data());
+  cargv.push_back(nullptr);
+  std::cout.flush();
+  const pid_t pid = fork();
+  if (pid < 0) throw Error("study report: cannot start " + python);
+  if (pid == 0) {
+    execvp(cargv[0], cargv.data());
+    std::fprintf(stderr, "recolab-cli study report: cannot run %s (install Debian's python3)\n", cargv[0]);
+    _exit(127);
+  }
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0) {
+    if (errno != EINTR) throw Error("study report: lost the report script");
+  }
+  return WIFEXITED(status) ? (WEXITSTATUS(status) == 0 ? 0 : 1) : 1;
+}
+
+int runStudy(Args& args) {
+  const long long threads = args.integer("--threads", 0);
+  const std::string executorName = args.string("--executor", "threads");
+  const auto output = args.option("--output", "-o");
+  const bool list = args.flag("--list");
+  const auto pos = args.positionals();
+  args.finish();
+  if (!pos.empty() && pos[0] == "report") {
+    if (output || list) throw UsageError("study report: takes only the study directory");
+    return runReport(pos);
+  }
+  if (pos.size() != 1) throw UsageError("expected one study file");
+  if (!output) throw UsageError("-o DIR is required");
+  if (threads < 0) throw UsageError("--threads: must not be negative");
+
+  const fs::path studyFile = pos[0];
+  const evolution::Study study = evolution::loadStudy(studyFile);
+  const auto runs = evolution::expandStudy(study, studyFile.string());
+  const fs::path dir = *output;
+
+  // Every run's state, checked against the study before any work starts.
+  std::vector<RunStatus> statuses;
+  long long planned = 0, made = 0;
+  std::size_t done = 0;
+  for (const auto& run : runs) {
+    statuses.push_back(statusOf(dir, run));
+    planned += evolution::plannedEvaluations(run.experiment);
+    made += statuses.back().evaluations;
+    if (statuses.back().kind == RunStatus::Done) ++done;
+  }
+  if (list) {
+    std::printf("study %s: %zu run(s), %zu cell(s) x %zu seed(s)\n", study.name.c_str(), runs.size(),
+                evolution::studyCells(study).size(), study.seeds.size());
+    for (std::size_t i = 0; i < runs.size(); ++i) {
+      const auto& s = statuses[i];
+      const long long want = evolution::plannedEvaluations(runs[i].experiment);
+      std::printf("  %-28s %-8s generation %d/%d, %lld/%lld evaluations\n", runs[i].id.c_str(),
+                  kindName(s.kind), s.generation, runs[i].experiment.ea.generations,
+                  std::min(s.evaluations, want), want);
+    }
+    std::printf("%zu of %zu runs done; %lld of %lld evaluations left\n", done, runs.size(),
+                std::max(0LL, planned - made), planned);
+    return 0;
+  }
+
+  fs::create_directories(dir / "runs");
+  fs::create_directories(dir / "databases");
+  writeJsonFile(dir / "study.json", readJsonFile(studyFile));
+  std::cout << "study " << study.name << ": " << runs.size() << " run(s), " << done << " done\n"
+            << std::flush;
+  if (done == runs.size()) return 0;
+
+  auto executor = evolution::makeExecutor(executorName, static_cast<int>(threads));
+  evolution::RunControl control;
+  StopOnSignals signals(control);
+  Progress progress(study, runs.size(), done, planned, made);
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    if (statuses[i].kind == RunStatus::Done) continue;
+    if (!runOne(dir, study, runs[i], statuses[i], *executor, static_cast<int>(threads), control, progress)) {
+      progress.end();
+      std::cerr << "study stopped during run " << runs[i].id
+                << " (its unfinished generation is discarded); continue with:\n  recolab-cli study "
+                << studyFile.string() << " -o " << dir.string() << "\n";
+      return 130;
+    }
+  }
+  progress.end();
+  std::cout << "study " << study.name << ": all " << runs.size()
+            << " runs done; report with:\n  recolab-cli study report " << dir.string() << "\n";
+  return 0;
+}
+
+const bool registered = registerCommand(
+    {"study", "run a study (cells x seeds) resumably; report it with figures", kUsage, runStudy});
+
+}  // namespace
+}  // namespace recolab::cli

@@ -1,0 +1,88 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+/// @file A study: a base experiment, a matrix of factors and a list of seeds; every combination of one level
+/// per factor (a cell) is run once per seed. The study file format and the study directory are described in
+/// docs/studies.md; this header holds the value type, its JSON and the expansion into runs.
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "recolab/common/json.hpp"
+#include "recolab/evolution/experiment.hpp"
+
+namespace recolab::evolution {
+
+/// One level of a factor: its label (part of cell and file names) and the experiment fields it sets, as
+/// (JSON pointer, value) pairs in the order given.
+struct StudyLevel {
+  std::string label;
+  std::vector<std::pair<std::string, Json>> set;
+  bool operator==(const StudyLevel&) const = default;
+};
+
+struct StudyFactor {
+  std::string name;
+  std::string pointer;  ///< the field a level's "value" sets; empty when every level uses "set"
+  std::vector<StudyLevel> levels;
+  bool operator==(const StudyFactor&) const = default;
+};
+
+/// Study-wide overrides of the base experiment (applied before the factors).
+struct StudyBudget {
+  std::optional<int> generations;           ///< /ea/generations
+  std::optional<double> evaluationSeconds;  ///< /sim/seconds
+  std::optional<int> episodes;              ///< /learning/episodes
+  std::optional<double> episodeSeconds;     ///< /learning/episodeSeconds
+  bool operator==(const StudyBudget&) const = default;
+};
+
+struct Study {
+  std::string name = "study";
+  std::string description;
+  std::string basePreset;                ///< a shipped preset, or
+  std::filesystem::path baseExperiment;  ///< an experiment file (as written in the study file)
+  StudyBudget budget;
+  std::vector<std::uint64_t> seeds;
+  std::vector<StudyFactor> factors;
+  Json published;                         ///< null, or {"source", "note", "cells": {CELL: {metric: value}}}
+  std::filesystem::path baseDir;          ///< resolves baseExperiment (not stored)
+  bool operator==(const Study& o) const;  ///< all but baseDir
+};
+
+/// The metrics a study's "published" block may give per cell (docs/studies.md).
+const std::vector<std::string>& publishedMetricNames();
+
+/// One run of a study: a cell and a seed, with the experiment it runs.
+struct StudyRun {
+  std::string cell;                                         ///< levels' labels joined by '-' ("astar-A")
+  std::vector<std::pair<std::string, std::string>> levels;  ///< (factor name, level label)
+  std::uint64_t seed = 0;
+  std::string id;         ///< CELL-sSEED
+  Experiment experiment;  ///< validated (validateExperiment)
+};
+
+Json toJson(const Study& s);
+/// Decodes and checks a study (labels, seeds and published cells); FieldError names the field.
+Study studyFromJson(const JsonCursor& c, const std::filesystem::path& baseDir = {});
+Study loadStudy(const std::filesystem::path& file);
+
+/// The cells' names in study order (the first factor varies slowest).
+std::vector<std::string> studyCells(const Study& s);
+
+/// Every run, cell by cell, seed by seed. Each experiment is the base, then the budget, then each level's
+/// fields in factor order, then the seed, read and validated as an experiment file is: a bad field is an
+/// Error naming the study file, the cell and the field.
+std::vector<StudyRun> expandStudy(const Study& s, const std::string& source);
+
+/// Evaluations a run of `e` makes: the initial population and λ children per generation.
+long long plannedEvaluations(const Experiment& e);
+
+/// The first field (JSON pointer) where two experiments differ, ignoring /ea/generations (a study's budget
+/// may grow), or "" when they are the same run.
+std::string firstExperimentDifference(const Experiment& a, const Experiment& b);
+
+}  // namespace recolab::evolution

@@ -18,6 +18,7 @@ import json
 import math
 import os
 import shutil
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -566,6 +567,63 @@ def figure_fitness(cells, colours, base):
     save_figure(fig, base)
 
 
+def learning_curves(cell):
+    """Episode numbers and the mean and sd across the cell's runs of each run's mean reward per episode
+    (the runs' `learning.meanEpisodeReward`), over the episodes every run has."""
+    import numpy as np
+    curves = [s["learning"]["meanEpisodeReward"] for s in cell.summaries
+              if s.get("learning") and s["learning"].get("meanEpisodeReward")]
+    if not curves:
+        return None
+    length = min(len(c) for c in curves)
+    values = np.array([c[:length] for c in curves], dtype=float)
+    sd = values.std(axis=0, ddof=1) if len(curves) > 1 else np.zeros(length)
+    return np.arange(1, length + 1), values.mean(axis=0), sd
+
+
+def figure_learning(cells, colours, base):
+    """Lifetime learning: reward per episode, mean ± sd across seeds, per cell that learned."""
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(7, 4.2))
+    for cell in cells:
+        curve = learning_curves(cell)
+        if curve is None:
+            continue
+        episodes, mean, sd = curve
+        colour = colours[cell.name]
+        ax.plot(episodes, mean, color=colour, lw=1.2, label=f"{cell.name} ({cell.n} run{'s' if cell.n != 1 else ''})")
+        ax.fill_between(episodes, mean - sd, mean + sd, color=colour, alpha=0.2, lw=0)
+    ax.set_title("Reward per episode (robots' mean; mean ± sd across seeds)")
+    ax.set_xlabel("episode")
+    ax.set_ylabel("reward")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize="small")
+    fig.tight_layout()
+    save_figure(fig, base)
+
+
+def section_learning(cells):
+    """A table of what lifetime learning did, for studies whose runs learned."""
+    rows = []
+    for cell in cells:
+        learned = [s["learning"] for s in cell.summaries if s.get("learning")]
+        if not learned:
+            continue
+        gains = [l["meanGain"] for l in learned if l.get("meanGain") is not None]
+        curve = learning_curves(cell)
+        first_last = "—" if curve is None else f"{fmt(curve[1][0])} → {fmt(curve[1][-1])}"
+        gain = "—" if not gains else (f"{fmt(statistics.mean(gains), 4)}" + (
+            f" ± {fmt(statistics.stdev(gains), 4)}" if len(gains) > 1 else ""))
+        rows.append([cell.name, str(sum(l["robots"] for l in learned)), gain, first_last])
+    if not rows:
+        return []
+    return ["## Lifetime learning", "",
+            "Every robot that learned, over the cell's runs: the mean fitness gain of a run's robots (fitness "
+            "after learning minus before), mean ± sd over the runs, and the robots' mean reward in the first "
+            "and the last episode (mean over the runs).", "",
+            table(["cell", "robots that learned", "fitness gain", "reward, first → last episode"], rows), ""]
+
+
 def figure_success(cells, colours, published, base):
     """Success rate per cell with Clopper–Pearson 95 % error bars; published success as a marker."""
     import matplotlib.pyplot as plt
@@ -742,6 +800,10 @@ def section_figures(directory, study, cells, goals, cli, cli_missing):
     figure_fitness(cells, colours, os.path.join(figures, "fitness"))
     lines += ["Best and population mean fitness per generation, mean ± sd across the seeds of each cell:", "",
               "![fitness](figures/fitness.svg)", ""]
+    if any(learning_curves(c) is not None for c in cells):
+        figure_learning(cells, colours, os.path.join(figures, "learning"))
+        lines += ["Lifetime learning: reward per episode, the mean over each run's robots, then mean ± sd across "
+                  "the seeds:", "", "![learning](figures/learning.svg)", ""]
     if goals:
         published = (study.get("published") or {}).get("cells", {}) or {}
         figure_success(cells, colours, published, os.path.join(figures, "success"))
@@ -778,6 +840,7 @@ def write_report(directory, cli_option):
     lines += section_results(study, cells, goals)
     lines += section_published(study, cells)
     lines += section_statistics(study, cells, goals)
+    lines += section_learning(cells)
     lines += section_figures(directory, study, cells, goals, cli, cli_missing)
     lines += ["---", "", f"Report made by `{SCRIPT}` from `study.json` and the run summaries in `runs/`.", ""]
     with open(os.path.join(directory, "report.md"), "w", encoding="utf-8") as f:

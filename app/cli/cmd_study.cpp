@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cstdio>
@@ -125,6 +126,38 @@ void writeJsonAtomically(const fs::path& file, const Json& j) {
   if (ec) throw Error(file.string() + ": cannot write: " + ec.message());
 }
 
+/// What lifetime learning did over the whole run: every robot that learned, its reward per episode
+/// (averaged over the robots, episode by episode) and its fitness gain (after minus before learning).
+Json learningSummary(const evolution::RunStore& store) {
+  std::vector<double> rewardSum;
+  std::vector<int> rewardCount;
+  double gainSum = 0;
+  int learned = 0, skipped = 0;
+  for (const auto& r : store.allRobots()) {
+    const auto& l = r.result.learning;
+    if (!l || l->skipped || !r.result.fitnessBeforeLearning) {
+      ++skipped;
+      continue;
+    }
+    ++learned;
+    gainSum += r.result.score.fitness - *r.result.fitnessBeforeLearning;
+    if (rewardSum.size() < l->episodeRewards.size()) {
+      rewardSum.resize(l->episodeRewards.size(), 0.0);
+      rewardCount.resize(l->episodeRewards.size(), 0);
+    }
+    for (std::size_t e = 0; e < l->episodeRewards.size(); ++e) {
+      rewardSum[e] += l->episodeRewards[e];
+      ++rewardCount[e];
+    }
+  }
+  Json meanReward = Json::array();
+  for (std::size_t e = 0; e < rewardSum.size(); ++e) meanReward.push_back(rewardSum[e] / rewardCount[e]);
+  return {{"robots", learned},
+          {"skipped", skipped},
+          {"meanGain", learned ? Json(gainSum / learned) : Json()},
+          {"meanEpisodeReward", meanReward}};
+}
+
 /// The run's summary and best robot, from its complete database.
 void summarise(const fs::path& dir, const evolution::Study& study, const StudyRun& run,
                const evolution::RunStore& store, int threads) {
@@ -152,7 +185,7 @@ void summarise(const fs::path& dir, const evolution::Study& study, const StudyRu
   Json levels = Json::object();
   for (const auto& [factor, label] : run.levels) levels[factor] = label;
   const auto& score = best.result.score;
-  const Json summary{
+  Json summary{
       {"format", kSummaryFormat},
       {"version", kSummaryVersion},
       {"study", study.name},
@@ -182,6 +215,7 @@ void summarise(const fs::path& dir, const evolution::Study& study, const StudyRu
         {"cores", std::thread::hardware_concurrency()},
         {"threads", threads > 0 ? static_cast<unsigned>(threads) : std::thread::hardware_concurrency()}}},
       {"finished", utcNow()}};
+  if (run.experiment.learning.enabled) summary["learning"] = learningSummary(store);
   writeJsonAtomically(files.summary, summary);
 }
 
@@ -392,7 +426,15 @@ int runStudy(Args& args) {
   evolution::RunControl control;
   StopOnSignals signals(control);
   Progress progress(study, runs.size(), done, planned, made);
-  for (std::size_t i = 0; i < runs.size(); ++i) {
+  // Seed by seed: each round of seeds completes one replicate of every cell, so a study stopped half-way
+  // still compares every cell.
+  std::vector<std::size_t> order(runs.size());
+  for (std::size_t i = 0; i < runs.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return std::pair(a % study.seeds.size(), a / study.seeds.size()) <
+           std::pair(b % study.seeds.size(), b / study.seeds.size());
+  });
+  for (const std::size_t i : order) {
     if (statuses[i].kind == RunStatus::Done) continue;
     if (!runOne(dir, study, runs[i], statuses[i], *executor, static_cast<int>(threads), control, progress)) {
       progress.end();

@@ -36,9 +36,7 @@ int runMpiBench(Args& args) {
   evolution::Experiment e = evolution::loadPreset("default");
   e.sim.seconds = seconds;
   Rng rng(kBenchSeed);
-  robot::RandomRobotConfig cfg;
-  cfg.minParts = e.body.minParts;
-  cfg.maxParts = e.body.maxParts;
+  const robot::RandomRobotConfig cfg = evolution::randomRobotConfig(e);
   std::vector<robot::Robot> batch;
   for (int i = 0; i < robots; ++i) {
     batch.push_back(robot::randomRobot(rng, cfg));

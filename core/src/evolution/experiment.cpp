@@ -57,14 +57,16 @@ void checkParameters(const Experiment& e, const std::string& source) {
   requireAtLeast(source, "/ea/generations", e.ea.generations, 0);
   requireProbability(source, "/ea/crossoverProbability", e.ea.crossoverProbability);
 
-  requireAtLeast(source, "/body/minParts", e.body.minParts, 1);
+  requireAtLeast(source, "/body/minParts", e.body.minParts, e.body.initialPartsIncludeCore ? 1 : 0);
   if (e.body.maxParts < e.body.minParts)
     throw FieldError(source, "/body/maxParts",
                      "must not be below minParts (" + std::to_string(e.body.minParts) + "), got " +
                          std::to_string(e.body.maxParts));
-  if (e.body.constraints.maxParts > 0 && e.body.minParts > e.body.constraints.maxParts)
+  const int smallestBody = e.body.minParts + (e.body.initialPartsIncludeCore ? 0 : 1);
+  if (e.body.constraints.maxParts > 0 && smallestBody > e.body.constraints.maxParts)
     throw FieldError(source, "/body/minParts",
-                     "exceeds the part limit /body/constraints/maxParts (" +
+                     std::string(e.body.initialPartsIncludeCore ? "" : "with the core, ") +
+                         "exceeds the part limit /body/constraints/maxParts (" +
                          std::to_string(e.body.constraints.maxParts) + ")");
   requireAtLeast(source, "/body/constraints/maxSensors", e.body.constraints.maxSensors, 0);
   requireAtLeast(source, "/body/constraints/maxMotors", e.body.constraints.maxMotors, 0);
@@ -181,6 +183,7 @@ Json toJson(const Experiment& e) {
        {{"model", std::string(body::bodyModelName(e.body.model))},
         {"minParts", e.body.minParts},
         {"maxParts", e.body.maxParts},
+        {"initialPartsIncludeCore", e.body.initialPartsIncludeCore},
         {"constraints", constraintsToJson(e.body.constraints)},
         {"mutation", body::toJson(e.body.mutation)}}},
       {"brain", {{"kind", brain::kindName(e.brain.kind)}, {"mutation", brain::toJson(e.brain.mutation)}}},
@@ -241,6 +244,7 @@ Experiment experimentFromJson(const JsonCursor& c, const fs::path& baseDir) {
     }
     e.body.minParts = b->getIntField("minParts", e.body.minParts);
     e.body.maxParts = b->getIntField("maxParts", e.body.maxParts);
+    e.body.initialPartsIncludeCore = b->getBool("initialPartsIncludeCore", e.body.initialPartsIncludeCore);
     if (auto k = b->optional("constraints")) e.body.constraints = constraintsFromJson(*k);
     if (auto m = b->optional("mutation")) e.body.mutation = body::bodyMutationConfigFromJson(*m);
   }
@@ -305,8 +309,10 @@ void saveExperiment(const fs::path& file, const Experiment& e) {
 
 robot::RandomRobotConfig randomRobotConfig(const Experiment& e) {
   robot::RandomRobotConfig rc;
-  rc.minParts = e.body.minParts;
-  rc.maxParts = e.body.maxParts;
+  // randomBody counts the core among a body's parts.
+  const int core = e.body.initialPartsIncludeCore ? 0 : 1;
+  rc.minParts = e.body.minParts + core;
+  rc.maxParts = e.body.maxParts + core;
   rc.brain = e.brain.kind;
   rc.constraints = e.body.constraints;
   rc.brainConfig = e.brain.mutation;

@@ -577,6 +577,10 @@ Experiment RunStore::experiment() const {
   // Experiments stored before the body model was a setting (revision 3 and earlier) built Recolab3 bodies.
   const bool namesModel = j.contains("body") && j.at("body").is_object() && j.at("body").contains("model");
   if (!namesModel && impl_->recolab3Bodies) e.body.model = body::BodyModel::Recolab3;
+  // Experiments stored by ReCoLab 0.2.0 and earlier counted the core among the initial parts.
+  const bool namesCoreCounting =
+      j.contains("body") && j.at("body").is_object() && j.at("body").contains("initialPartsIncludeCore");
+  if (!namesCoreCounting) e.body.initialPartsIncludeCore = true;
   return e;
 }
 

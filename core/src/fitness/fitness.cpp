@@ -39,10 +39,11 @@ class DistanceFitness final : public FitnessFunction {
   double startX_ = 0, startY_ = 0, lastX_ = 0, lastY_ = 0;
 };
 
-/// SPEC §5.2: 10·(1 − d_final/d_start) clamped to [0, 10]; 10 and stop once within the goal radius.
+/// SPEC §5.2: 10·(1 − d_final/d_start) clamped to [0, 10]; 10 and stop once within the goal radius (or,
+/// without `stop`, the formula at the end whether or not the goal was passed on the way).
 class GoalFitness final : public FitnessFunction {
  public:
-  explicit GoalFitness(const arena::Goal& goal) : goal_(goal) {}
+  GoalFitness(const arena::Goal& goal, bool stop) : goal_(goal), stop_(stop) {}
   void beginAt(double t, double x, double y) override {
     t0_ = t;
     startDistance_ = lastDistance_ = distance(x, y);
@@ -50,18 +51,18 @@ class GoalFitness final : public FitnessFunction {
     reachTime_ = -1.0;
   }
   bool observePose(double t, double x, double y) override {
-    if (reached_) return false;
+    if (reached_ && stop_) return false;
     lastDistance_ = distance(x, y);
-    if (lastDistance_ <= goal_.radius) {
+    if (!reached_ && lastDistance_ <= goal_.radius) {
       reached_ = true;
       reachTime_ = t - t0_;
-      return false;
+      return !stop_;
     }
     return true;
   }
   Score score() const override {
     Score s;
-    if (reached_) {
+    if (reached_ && stop_) {
       s.fitness = kGoalFitnessMax;
     } else if (startDistance_ > 0.0) {
       s.fitness = std::clamp(kGoalFitnessMax * (1.0 - lastDistance_ / startDistance_), 0.0, kGoalFitnessMax);
@@ -75,6 +76,7 @@ class GoalFitness final : public FitnessFunction {
  private:
   double distance(double x, double y) const { return std::hypot(x - goal_.x, y - goal_.y); }
   arena::Goal goal_;
+  bool stop_ = true;
   double t0_ = 0, startDistance_ = 0, lastDistance_ = 0;
   bool reached_ = false;
   double reachTime_ = -1.0;
@@ -128,9 +130,9 @@ const std::vector<Entry>& registry() {
        }},
       {"goal",
        {"goal"},
-       [](const FitnessConfig&, const FitnessContext& x) -> std::unique_ptr<FitnessFunction> {
+       [](const FitnessConfig& c, const FitnessContext& x) -> std::unique_ptr<FitnessFunction> {
          requireGoal(x, "goal");
-         return std::make_unique<GoalFitness>(x.goal);
+         return std::make_unique<GoalFitness>(x.goal, c.stopAtGoal);
        }},
       {"astar",
        {kTermTracking, kTermGoal, kTermGoalTime, kTermDistance, kTermStationary},
@@ -232,7 +234,8 @@ Json toJson(const FitnessConfig& c) {
           {"trackingWeight", c.trackingWeight},
           {"replanInterval", c.replanInterval},
           {"objectives", c.objectives},
-          {"base", c.base}};
+          {"base", c.base},
+          {"stopAtGoal", c.stopAtGoal}};
 }
 
 FitnessConfig fitnessConfigFromJson(const JsonCursor& c) {
@@ -255,6 +258,7 @@ FitnessConfig fitnessConfigFromJson(const JsonCursor& c) {
   f.maxParts = static_cast<int>(c.getIntIn("maxParts", f.maxParts, 1, 1'000'000));
   f.stationarySpeed = c.getDoubleIn("stationarySpeed", f.stationarySpeed, 0.0, 1e3);
   f.trackingWeight = c.getDoubleIn("trackingWeight", f.trackingWeight, 0.0, 1e6);
+  f.stopAtGoal = c.getBool("stopAtGoal", f.stopAtGoal);
   f.replanInterval = c.getDouble("replanInterval", f.replanInterval);
   if (!(f.replanInterval > 0.0) || !std::isfinite(f.replanInterval))
     c["replanInterval"].fail("must be greater than 0 (seconds)");

@@ -7,6 +7,9 @@
 #include <gtest/gtest.h>
 
 #include "recolab/arena/arena.hpp"
+#include "recolab/body/body.hpp"
+#include "recolab/common/rng.hpp"
+#include "recolab/evolution/run_store.hpp"
 #include "recolab/robot/robot.hpp"
 #include "support/fixtures.hpp"
 
@@ -128,6 +131,41 @@ TEST(Presets, MatchTheThesisTables) {
 
   EXPECT_NO_THROW(validateExperiment(loadPreset("default")));
   EXPECT_THROW(loadPreset("no-such-preset"), Error);
+}
+
+// RoboGen's numInitialParts (the thesis's Table XI "2:10") counts the parts added to the core: RoboGen's
+// Mutator::growBodyRandomly draws N in [min, max] and inserts N parts. ReCoLab 0.2.0 counted the core.
+TEST(Experiment, InitialPartsCountThePartsBesidesTheCoreAsRoboGenDoes) {
+  Experiment e = loadPreset("ch3");
+  EXPECT_FALSE(e.body.initialPartsIncludeCore);
+  e.body.minParts = e.body.maxParts = 3;
+  Rng rng(7);
+  for (int i = 0; i < 20; ++i)
+    EXPECT_EQ(body::stats(robot::randomRobot(rng, randomRobotConfig(e)).body).parts, 4) << "robot " << i;
+  e.body.initialPartsIncludeCore = true;
+  for (int i = 0; i < 20; ++i)
+    EXPECT_EQ(body::stats(robot::randomRobot(rng, randomRobotConfig(e)).body).parts, 3) << "robot " << i;
+  // Core only: zero added parts is a valid RoboGen range, not with the core counted.
+  e.body.minParts = e.body.maxParts = 0;
+  e.body.initialPartsIncludeCore = false;
+  EXPECT_NO_THROW(validateExperiment(e));
+  e.body.initialPartsIncludeCore = true;
+  EXPECT_THROW(validateExperiment(e), FieldError);
+}
+
+TEST(Experiment, InitialPartsCountingRoundTrips) {
+  Experiment e = loadPreset("ch4");
+  e.body.initialPartsIncludeCore = true;
+  const Json j = toJson(e);
+  EXPECT_EQ(j["body"]["initialPartsIncludeCore"], true);
+  EXPECT_TRUE(experimentFromJson(JsonCursor(j, "exp.json")).body.initialPartsIncludeCore);
+}
+
+// A run stored by ReCoLab 0.2.0 (revision 5, before the field existed) counted the core, and resumes so.
+TEST(Experiment, StoredRunsWithoutTheCountingKeepCountingTheCore) {
+  const auto store =
+      RunStore::open(test::sourceDir() / "tests/data/runs/revision5-robot-full.db", /*readOnly=*/true);
+  EXPECT_TRUE(store.experiment().body.initialPartsIncludeCore);
 }
 
 TEST(ExperimentErrors, MalformedFilesNameTheLocation) {

@@ -155,6 +155,34 @@ TEST(GoalFitness, ByHand) {
   EXPECT_THROW(makeFitness(defaultFitnessConfig("goal"), none), Error);
 }
 
+TEST(GoalFitness, WithoutStoppingScoresTheEndAndRemembersTheArrival) {
+  const arena::Arena a;
+  FitnessConfig c = defaultFitnessConfig("goal");
+  c.stopAtGoal = false;
+  auto f = makeFitness(c, goalContext(a, 1.0, 0.0));
+  // Through the goal at t = 2 (0.05 m from it), on, and back to 0.5 m from it at t = 4:
+  // 10·(1 − 0.5/1) = 5, reached at 2 s.
+  f->beginAt(0.0, 0.0, 0.0);
+  EXPECT_TRUE(f->observePose(1.0, 0.5, 0.0));
+  EXPECT_TRUE(f->observePose(2.0, 0.95, 0.0));  // goes on
+  EXPECT_TRUE(f->observePose(3.0, 1.5, 0.0));
+  EXPECT_TRUE(f->observePose(4.0, 0.5, 0.0));
+  Score s = f->score();
+  EXPECT_NEAR(s.fitness, 5.0, test::kTight);
+  EXPECT_TRUE(s.reachedGoal);
+  EXPECT_DOUBLE_EQ(s.reachTime, 2.0);
+  // Ending 0.002 m from the goal: 10·(1 − 0.002) = 9.98, Table XV's best.
+  f->beginAt(0.0, 0.0, 0.0);
+  EXPECT_TRUE(f->observePose(1.0, 0.998, 0.0));
+  EXPECT_NEAR(f->score().fitness, 9.98, test::kTight);
+  EXPECT_TRUE(f->score().reachedGoal);
+  // The setting round-trips; files without it stop at the goal.
+  const Json j = toJson(c);
+  EXPECT_EQ(j["stopAtGoal"], false);
+  EXPECT_FALSE(fitnessConfigFromJson(JsonCursor(j, "f.json")).stopAtGoal);
+  EXPECT_TRUE(fitnessConfigFromJson(JsonCursor(Json{{"name", "goal"}}, "f.json")).stopAtGoal);
+}
+
 TEST(Nsga2Fitness, ScoresLikeItsBaseAndExtractsObjectives) {
   const arena::Arena a;
   const FitnessContext ctx = goalContext(a, 1.025, 0.025);

@@ -31,7 +31,12 @@ struct EaConfig {
 };
 
 struct BodyConfig {
-  int minParts = 2, maxParts = 10;  ///< random initial bodies
+  int minParts = 2,
+      maxParts = 10;  ///< random initial bodies: parts besides the core (RoboGen's numInitialParts)
+  /// Whether minParts and maxParts count the core too, as ReCoLab 0.2.0 and earlier did (runs stored without
+  /// this field: RunStore::experiment sets it). RoboGen's numInitialParts, and so the thesis's Table XI
+  /// "2:10", does not count the core (RoboGen's Mutator::growBodyRandomly adds 2 to 10 parts to the core).
+  bool initialPartsIncludeCore = false;
   /// How bodies are built: RoboGen's build (default; physics revision 4 on) or Recolab3, which runs stored
   /// with revisions 1-3 keep (RunStore::experiment fills it in for them).
   body::BodyModel model = body::BodyModel::Robogen;

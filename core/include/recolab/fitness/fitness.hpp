@@ -24,6 +24,10 @@ struct FitnessConfig {
   double stationarySpeed = 0.01;  ///< m/s: slower than this in a control step counts as stationary
   double trackingWeight = 1.0;    ///< weight of the path-tracking term (astar-replan default 2.0)
   double replanInterval = 1.0;    ///< s between A* replans (astar-replan)
+  /// goal: true, the evaluation ends on reaching the goal with fitness 10 (SPEC §5.2); false, it runs its
+  /// whole time and scores 10·(1 − d_final/d_start) at the end, the goal counting as reached if the core
+  /// came within its radius at any time (what Table XV's best of 9.98 with 100 % success suggests).
+  bool stopAtGoal = true;
   /// nsga2: which terms to maximise (names as in Score::terms), e.g. {"f_a","f_d","f_t"}.
   std::vector<std::string> objectives{"f_a", "f_d", "f_t"};
   /// nsga2: which scalar fitness is reported for plots ("astar" terms are computed underneath).

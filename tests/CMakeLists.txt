@@ -97,7 +97,8 @@ if(RECOLAB_BUILD_GUI)
     recolab_warnings(${name})
     add_test(NAME widgets.${name} COMMAND ${name})
     # GUI tests assert responsiveness (event-loop latency): run them alone so other tests do not starve them.
-    set_tests_properties(widgets.${name} PROPERTIES LABELS "gui" TIMEOUT 600 RUN_SERIAL TRUE)
+    set_tests_properties(widgets.${name} PROPERTIES LABELS "gui" TIMEOUT 600 RUN_SERIAL TRUE
+                         ENVIRONMENT "RECOLAB_CLI=$<TARGET_FILE:recolab-cli>")
   endforeach()
 endif()
 

@@ -51,6 +51,28 @@ QColor paletteColor(int i) {
   return QColor::fromRgb(kPalette[static_cast<std::size_t>(i) % kPalette.size()]);
 }
 
+std::pair<QCPGraph*, QCPGraph*> addBand(QCustomPlot& plot, const QColor& fill, const QString& name) {
+  // A channel fill between two invisible lines.
+  QCPGraph* high = plot.addGraph();
+  QCPGraph* low = plot.addGraph();
+  high->setPen(Qt::NoPen);
+  low->setPen(Qt::NoPen);
+  high->setBrush(fill);
+  high->setChannelFillGraph(low);
+  low->removeFromLegend();
+  if (name.isEmpty())
+    high->removeFromLegend();
+  else
+    high->setName(name);
+  return {high, low};
+}
+
+void rescaleWithMargin(QCustomPlot& plot) {
+  constexpr double kRangeMargin = 1.08;  // y range shown / data range
+  plot.rescaleAxes();
+  plot.yAxis->scaleRange(kRangeMargin, plot.yAxis->range().center());
+}
+
 QString csvNumber(double v) {
   return QString::number(v, 'g', 17);
 }
@@ -83,8 +105,7 @@ QHBoxLayout* makeExportButtons(QWidget* owner, const std::function<void(const QS
 namespace {
 // Graph indices in the fitness plot.
 constexpr int kBest = 0, kMean = 1, kWorst = 2, kBandHigh = 3, kBandLow = 4;
-constexpr int kBandAlpha = 60;         ///< opacity of the ±1 std band (0..255)
-constexpr double kRangeMargin = 1.08;  ///< y range shown / data range
+constexpr int kBandAlpha = 60;  ///< opacity of the ±1 std band (0..255)
 }  // namespace
 
 FitnessPlot::FitnessPlot(QWidget* parent) : QWidget(parent) {
@@ -105,17 +126,10 @@ FitnessPlot::FitnessPlot(QWidget* parent) : QWidget(parent) {
     g->setName(name);
     g->setPen(QPen(colour, 2));
   }
-  // The band: mean ± std, drawn as a channel fill between two invisible lines.
+  // The band: mean ± std (graphs kBandHigh, kBandLow).
   QColor bandColour = plotutil::paletteColor(2);
   bandColour.setAlpha(kBandAlpha);
-  QCPGraph* high = fitness_->addGraph();
-  QCPGraph* low = fitness_->addGraph();
-  high->setName(tr("mean ± std"));
-  high->setPen(Qt::NoPen);
-  low->setPen(Qt::NoPen);
-  high->setBrush(bandColour);
-  high->setChannelFillGraph(low);
-  low->removeFromLegend();
+  plotutil::addBand(*fitness_, bandColour, tr("mean ± std"));
 
   auto* splitter = new QSplitter(Qt::Vertical, this);
   splitter->addWidget(fitness_);
@@ -183,11 +197,7 @@ void FitnessPlot::appendData(const evolution::GenerationStats& s, const fitness:
 
 void FitnessPlot::queueReplot() {
   // Rescaling is linear in the points shown; drawing is deferred to the event loop and coalesced.
-  for (QCustomPlot* p : {fitness_, terms_}) {
-    p->rescaleAxes();
-    // A little headroom so lines on the range's edge stay visible.
-    p->yAxis->scaleRange(kRangeMargin, p->yAxis->range().center());
-  }
+  for (QCustomPlot* p : {fitness_, terms_}) plotutil::rescaleWithMargin(*p);
   fitness_->replot(QCustomPlot::rpQueuedReplot);
   terms_->replot(QCustomPlot::rpQueuedReplot);
 }

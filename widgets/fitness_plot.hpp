@@ -10,11 +10,13 @@
 #include <QWidget>
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "recolab/evolution/run_store.hpp"
 #include "recolab/fitness/fitness.hpp"
 
+class QCPGraph;
 class QCustomPlot;
 class QHBoxLayout;
 
@@ -31,6 +33,11 @@ bool saveLines(const QString& file, const QStringList& lines);
 void styleInteractive(QCustomPlot& plot);
 /// The i-th colour of a qualitative palette (distinct lines).
 QColor paletteColor(int i);
+/// A band: two pen-less graphs added to `plot`, the space between them filled with `fill`. Only the upper
+/// edge is in the legend, named `name` (neither is when `name` is empty). Returns (upper, lower).
+std::pair<QCPGraph*, QCPGraph*> addBand(QCustomPlot& plot, const QColor& fill, const QString& name);
+/// Fits both axes to the data, with a little headroom so lines on the range's edge stay visible.
+void rescaleWithMargin(QCustomPlot& plot);
 /// A number as CSV text: shortest round-trip form.
 QString csvNumber(double v);
 /// A right-aligned row of "Export PNG…" / "Export CSV…" buttons that ask for a file and call `png`/`csv`.

@@ -33,6 +33,7 @@
 #include "run_panel.hpp"
 #include "signals_plot.hpp"
 #include "start_screen.hpp"
+#include "study_view.hpp"
 
 namespace recolab::widgets {
 
@@ -72,6 +73,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   inspector_ = new RobotInspector;
   replay_ = new ReplayPanel;
   runPanel_ = new RunPanel(*controller_, *parameters_);
+  study_ = new StudyView;
 
   // Pages: the start screen, then the workbench (views in tabs, run controls below).
   tabs_ = new QTabWidget;
@@ -92,6 +94,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   tabs_->addTab(plots, tr("Plots"));
   tabs_->addTab(genealogy_, tr("Genealogy"));
   tabs_->addTab(replay_, tr("3D replay"));
+  tabs_->addTab(study_, tr("Study"));
   auto* workbench = new QWidget;
   auto* layout = new QVBoxLayout(workbench);
   layout->addWidget(tabs_, 1);
@@ -218,6 +221,18 @@ void MainWindow::buildMenus() {
         QFileDialog::getOpenFileName(this, tr("Open"), {}, tr("Experiments and runs (*.json *.db)"));
     if (!f.isEmpty()) openFile(f);
   });
+  file->addAction(tr("Open s&tudy…"), this, [this] {
+    const QString dir = QFileDialog::getExistingDirectory(this, tr("Open study (a directory written by "
+                                                                   "recolab-cli study)"));
+    if (!dir.isEmpty()) openStudy(dir);
+  });
+  file->addAction(tr("&Compare run databases…"), this, [this] {
+    const QStringList dbs =
+        QFileDialog::getOpenFileNames(this, tr("Compare run databases"), {}, tr("Run databases (*.db)"));
+    if (dbs.isEmpty()) return;
+    study_->openDatabases(dbs);
+    showView(QStringLiteral("study"));
+  });
   file->addAction(tr("&Save experiment…"), QKeySequence::Save, this, [this] {
     const QString f =
         QFileDialog::getSaveFileName(this, tr("Save experiment"), {}, tr("Experiment (*.json)"));
@@ -246,6 +261,7 @@ void MainWindow::newFromPreset(const QString& preset) {
 }
 
 bool MainWindow::openFile(const QString& file) {
+  if (QFileInfo(file).isDir()) return openStudy(file);
   if (file.endsWith(QLatin1String(".db"))) {
     loading_ = true;
     controller_->load(file);
@@ -294,6 +310,22 @@ bool MainWindow::openFile(const QString& file) {
     reportError(tr("Cannot open"), QString::fromStdString(e.what()));
     return false;
   }
+}
+
+bool MainWindow::openStudy(const QString& dir) {
+  if (!study_->openStudy(dir)) {
+    reportError(tr("Cannot open study"), study_->errors().join(QLatin1Char('\n')));
+    return false;
+  }
+  showView(QStringLiteral("study"));
+  statusBar()->showMessage(tr("Study %1: finished runs from their summaries, runs in progress from their "
+                              "databases, re-read every 2 s")
+                               .arg(dir));
+  return true;
+}
+
+bool MainWindow::loading() const {
+  return loading_ || study_->loading();
 }
 
 void MainWindow::reportError(const QString& title, const QString& text) {
@@ -436,7 +468,8 @@ void MainWindow::exportSelected() {
 bool MainWindow::showView(const QString& view) {
   static const std::map<QString, int> kTabs{
       {QStringLiteral("arena"), 0}, {QStringLiteral("parameters"), 1}, {QStringLiteral("population"), 2},
-      {QStringLiteral("plots"), 3}, {QStringLiteral("genealogy"), 4},  {QStringLiteral("3d"), 5}};
+      {QStringLiteral("plots"), 3}, {QStringLiteral("genealogy"), 4},  {QStringLiteral("3d"), 5},
+      {QStringLiteral("study"), 6}};
   const auto it = kTabs.find(view);
   if (it == kTabs.end()) return false;
   showWorkbench();

@@ -31,6 +31,7 @@ class RobotSelection;
 class RunPanel;
 class SignalsPlot;
 class StartScreen;
+class StudyView;
 
 class MainWindow : public QMainWindow {
   Q_OBJECT
@@ -38,15 +39,17 @@ class MainWindow : public QMainWindow {
   explicit MainWindow(QWidget* parent = nullptr);
   ~MainWindow() override;
 
-  /// Opens an experiment (.json), an arena (.json: the default experiment in that arena) or a run database
-  /// (.db, loaded on a worker); false if it cannot be read.
+  /// Opens an experiment (.json), an arena (.json: the default experiment in that arena), a run database
+  /// (.db, loaded on a worker) or a study directory (with study.json: the study view); false if it cannot
+  /// be read.
   bool openFile(const QString& file);
   /// Starts a new experiment from a shipped preset (the built-in defaults if it is missing).
   void newFromPreset(const QString& preset);
-  /// Shows one view: arena | parameters | population | plots | genealogy | 3d. False for an unknown name.
+  /// Shows one view: arena | parameters | population | plots | genealogy | 3d | study. False for an unknown
+  /// name.
   bool showView(const QString& view);
-  /// True while a run database is being read.
-  bool loading() const { return loading_; }
+  /// True while a run database or a study is being read.
+  bool loading() const;
   /// Selects a robot everywhere (population table, inspector, genealogy, replay); an unknown id is ignored.
   void selectRobot(quint64 id);
   quint64 selectedRobot() const;
@@ -72,6 +75,7 @@ class MainWindow : public QMainWindow {
   ReplayPanel* replayPanel() const { return replay_; }
   GenealogyView* genealogyView() const { return genealogy_; }
   RobotInspector* inspector() const { return inspector_; }
+  StudyView* studyView() const { return study_; }
 
  protected:
   void closeEvent(QCloseEvent* event) override;
@@ -80,6 +84,8 @@ class MainWindow : public QMainWindow {
  private:
   void buildMenus();
   void showWorkbench();
+  /// Opens a study directory in the study view.
+  bool openStudy(const QString& dir);
   void setExperiment(const evolution::Experiment& experiment, const QString& baseDir);
   void resetRunViews();
   void addGeneration(const GenerationSnapshotPtr& snapshot);
@@ -109,6 +115,7 @@ class MainWindow : public QMainWindow {
   RobotInspector* inspector_ = nullptr;
   ReplayPanel* replay_ = nullptr;
   RunPanel* runPanel_ = nullptr;
+  StudyView* study_ = nullptr;
 
   evolution::Experiment experiment_;  // of the run shown (for replays and constraints)
   std::vector<evolution::GenerationStats> stats_;

@@ -1,11 +1,12 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // recolab: the workbench GUI.
 //
-//   recolab [FILE | --open FILE] [--view arena|parameters|population|plots|genealogy|3d]
+//   recolab [FILE | --open FILE] [--view arena|parameters|population|plots|genealogy|3d|study]
 //           [--group ea|body|brain|sim|fitness|learning|general] [--robot ID] [--screenshot FILE.png]
 //           [--record VIDEO.mp4|.webm|.gif [--seconds S] [--size WxH] [--fps N]]
 //
-// FILE is an experiment (.json), an arena (.json) or a run database (.db). --help and --version are answered
+// FILE is an experiment (.json), an arena (.json), a run database (.db) or a study directory (with
+// study.json, as `recolab-cli study` writes it: shown in the study view). --help and --version are answered
 // before any GUI is created, so they work without a display. With --screenshot the window renders the view
 // after loading (for 3d: once the replay is computed and a frame has been drawn), saves the PNG and exits;
 // with --record it replays the robot (--robot, else the best of the last generation) in the 3D view and
@@ -39,12 +40,12 @@ constexpr int kSettleMs = 300;  // after readiness: let layouts and the last pai
 struct Options {
   QCommandLineOption open{
       QStringLiteral("open"),
-      QStringLiteral("Experiment (.json), arena (.json) or run database (.db) to open; the "
-                     "same as giving FILE."),
+      QStringLiteral("Experiment (.json), arena (.json), run database (.db) or study directory to "
+                     "open; the same as giving FILE."),
       QStringLiteral("file")};
   QCommandLineOption view{
       QStringLiteral("view"),
-      QStringLiteral("View to show: arena, parameters, population, plots, genealogy, 3d."),
+      QStringLiteral("View to show: arena, parameters, population, plots, genealogy, 3d, study."),
       QStringLiteral("name")};
   QCommandLineOption screenshot{QStringLiteral("screenshot"),
                                 QStringLiteral("Render the view to a PNG and exit (0 written, 1 failed)."),
@@ -86,7 +87,8 @@ void describe(QCommandLineParser& parser, const Options& o) {
       "ReCoLab workbench: co-evolution of modular robot bodies and brains.\n\n"
       "Opens FILE if given: an experiment (.json), an arena (.json, shown in the arena editor "
       "with the default experiment) or a run database (.db, with its plots, population and "
-      "genealogy). Without FILE it shows the start screen.\n\n"
+      "genealogy) or a study directory (written by recolab-cli study: its cells compared, live while "
+      "it runs). Without FILE it shows the start screen.\n\n"
       "With --screenshot or --record it runs without anyone at the screen; on a machine without a "
       "display, under a virtual one (xvfb-run -a recolab ...). --record needs the ffmpeg program "
       "(Debian package ffmpeg).\n\n"
@@ -97,7 +99,8 @@ void describe(QCommandLineParser& parser, const Options& o) {
   parser.addOptions(
       {o.open, o.view, o.screenshot, o.preset, o.group, o.robot, o.record, o.seconds, o.size, o.fps});
   parser.addPositionalArgument(QStringLiteral("file"),
-                               QStringLiteral("Experiment (.json), arena (.json) or run database (.db)."),
+                               QStringLiteral("Experiment (.json), arena (.json), run database (.db) or "
+                                              "study directory."),
                                QStringLiteral("[file]"));
 }
 

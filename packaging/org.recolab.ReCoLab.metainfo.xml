@@ -45,6 +45,13 @@
   </provides>
   <content_rating type="oars-1.1"/>
   <releases>
+    <release version="0.3.0" date="2026-12-23">
+      <description>
+        <p>Physics revision 6: servos, contacts and friction solved on the articulated robot; studies (many
+          runs from one file, resumable, reported with figures and statistics) and a study view; initial
+          parts counted as RoboGen counts them.</p>
+      </description>
+    </release>
     <release version="0.2.0" date="2026-12-16">
       <description>
         <p>Physics revision 4: robots are built as RoboGen builds them and joints converge; licence, citation,

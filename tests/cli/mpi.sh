@@ -94,3 +94,52 @@ out=$(timeout $LIMIT mpirun --oversubscribe -np 2 "$CLI" bench mpi --robots 4 --
 python3 -c 'import json,sys; d=json.loads(sys.argv[1]); assert d["workers"] == 1 and d["messageRoundTrip"] > 0 and d["evaluationsPerSecond"] > 0, d' "$out" \
   || fail "bench mpi output: $out"
 echo "ok: bench mpi: $out"
+
+# Rank 0 killed under --enable-recovery (which keeps the job alive): the workers hear no keep-alive from it
+# and leave within max(10 s, 4 x --eval-timeout) = 12 s, instead of waiting for ever.
+timeout $LIMIT mpirun --oversubscribe --enable-recovery -np 3 "$CLI" evolve "$WORK/exp.json" --executor mpi \
+  --eval-timeout 3 -o "$WORK/root-killed.db" > root-killed.log 2>&1 &
+job=$!
+root=""
+for _ in $(seq 1 300); do
+  for pid in $(pgrep -f "recolab-cli evolve $WORK/exp.json" || true); do
+    if tr '\0' '\n' < "/proc/$pid/environ" 2>/dev/null | grep -qx "OMPI_COMM_WORLD_RANK=0"; then root=$pid; fi
+  done
+  gen=-1
+  [[ -s "$WORK/root-killed.db" ]] && gen=$(sqlite3 -readonly "$WORK/root-killed.db" "SELECT generation FROM run_state" 2>/dev/null || echo -1)
+  [[ -n "$root" && "${gen:--1}" -ge 0 ]] && break
+  sleep 0.1
+done
+[[ -n "$root" ]] || { kill $job 2>/dev/null; cat root-killed.log; fail "could not find rank 0"; }
+kill -9 "$root" || { wait $job; cat root-killed.log; fail "rank 0 ended before it could be killed"; }
+start=$(date +%s)
+wait $job || true
+took=$(( $(date +%s) - start ))
+grep -q "rank 0 is gone; leaving" root-killed.log || { cat root-killed.log; fail "the workers did not notice rank 0 was gone"; }
+[[ $(grep -c "rank 0 is gone; leaving" root-killed.log) == 2 ]] || { cat root-killed.log; fail "both workers should leave"; }
+(( took < 60 )) || fail "the workers took $took s to leave after rank 0 was killed"
+! pgrep -f "recolab-cli evolve $WORK/exp.json" >/dev/null || fail "a worker is still running after rank 0 was killed"
+echo "ok: rank 0 killed: both workers left by themselves after $took s"
+
+# A study over MPI: every run's summary equals the threaded study's (the sitting's fields aside).
+cat > study.json <<JSON
+{"format": "recolab-study", "name": "mpi-study", "base": {"experiment": "$WORK/exp.json"},
+ "budget": {"generations": 2}, "seeds": [1, 2],
+ "factors": [{"name": "mu", "levels": [{"label": "m4", "set": {"/ea/mu": 4, "/ea/lambda": 4}}]}]}
+JSON
+"$CLI" study study.json -o "$WORK/study-threads" --threads 1 > study-threads.log
+timeout $LIMIT mpirun --oversubscribe -np 3 "$CLI" study "$WORK/study.json" -o "$WORK/study-mpi" --executor mpi \
+  > study-mpi.log 2>&1 || { cat study-mpi.log; fail "mpirun study failed (status $?)"; }
+for r in m4-s1 m4-s2; do
+  same=$(python3 - "$WORK/study-threads/runs/$r.json" "$WORK/study-mpi/runs/$r.json" <<'PY'
+import json, sys
+a, b = (json.load(open(f)) for f in sys.argv[1:])
+for s in (a, b):
+    for k in ("wallSeconds", "machine", "finished"):
+        s.pop(k)
+print(a == b)
+PY
+)
+  [[ $same == True ]] || fail "study run $r over MPI differs from the threaded study"
+done
+echo "ok: a study over MPI gives the threaded study's summaries"

@@ -31,6 +31,7 @@ enum Tag : int {
   kTagPing = 15,        ///< empty, answered with kTagPong
   kTagPong = 16,
   kTagHeartbeat = 17,  ///< empty; a worker holding tasks sends one regularly, so silence means it is gone
+  kTagKeepalive = 18,  ///< empty; rank 0 sends one regularly to every live worker while it evaluates
 };
 
 // Payload of kTagStop after a rank was lost: MPI_Finalize would wait for the dead rank, so the worker leaves
@@ -44,10 +45,18 @@ constexpr double kStopGrace = 2.0;  ///< s rank 0 waits for living workers to ta
 bool gInitialised = false;
 bool gWorkerLost = false;  // rank 0: some worker was declared lost during this job
 bool gAbandon = false;     // worker: rank 0 asked it to leave without MPI_Finalize
+bool gRootLost = false;    // worker: rank 0 fell silent, so it is gone; leave without MPI_Finalize, status 1
 
 // How often a busy worker reports that it is alive: well inside the timeout that declares it lost.
 double heartbeatInterval(double timeout) {
   return std::min(0.5, timeout / 4.0);
+}
+
+// How long an idle worker waits for a word from rank 0 before it concludes that rank 0 is gone (killed, or
+// its node lost) and leaves: rank 0 sends keep-alives every heartbeat interval while it evaluates, and is
+// silent between generations only while it selects, varies and commits (well under a second).
+double rootSilenceLimit(double timeout) {
+  return std::max(10.0, 4.0 * timeout);
 }
 
 using Clock = std::chrono::steady_clock;
@@ -106,6 +115,7 @@ struct WorkerState {
   std::vector<InFlight> tasks;
   Clock::time_point
       lastHeard;  // last message (result or heartbeat), or when it was last given work while idle
+  Clock::time_point lastSent;  // last message rank 0 sent it (the keep-alives fill the gaps)
 };
 
 class MpiExecutor final : public evolution::Executor {
@@ -142,6 +152,7 @@ class MpiExecutor final : public evolution::Executor {
         if (ws.experimentKey != experimentText && !pending.empty() && ws.tasks.empty()) {
           sends_.send(static_cast<int>(w), kTagExperiment, experimentText);
           ws.experimentKey = experimentText;
+          ws.lastSent = Clock::now();
         }
         while (ws.experimentKey == experimentText && !pending.empty() &&
                static_cast<int>(ws.tasks.size()) < std::max(1, options_.inFlight)) {
@@ -154,6 +165,7 @@ class MpiExecutor final : public evolution::Executor {
           ws.tasks.push_back({task, i});
           sends_.send(static_cast<int>(w), kTagTask,
                       Json{{"task", task}, {"robot", robot::toJson(robots[i])}}.dump());
+          ws.lastSent = Clock::now();
         }
       }
 
@@ -222,6 +234,15 @@ class MpiExecutor final : public evolution::Executor {
           // count.
           ws.tasks.clear();
         }
+      }
+      // Keep-alives: every live worker hears from rank 0 at least every heartbeat interval, so that workers
+      // notice when rank 0 is gone (runWorker's watchdog).
+      const double keepalive = heartbeatInterval(options_.evaluationTimeout);
+      for (std::size_t w = 1; w < workers_.size(); ++w) {
+        WorkerState& ws = workers_[w];
+        if (!ws.alive || secondsSince(ws.lastSent) < keepalive) continue;
+        sends_.send(static_cast<int>(w), kTagKeepalive, std::string());
+        ws.lastSent = Clock::now();
       }
       sends_.reap();
       std::this_thread::sleep_for(kIdlePoll);
@@ -367,9 +388,9 @@ void finalise() {
       _exit(0);
     }
     MPI_Waitall(static_cast<int>(requests.size()), requests.data(), MPI_STATUSES_IGNORE);
-  } else if (gAbandon) {
+  } else if (gAbandon || gRootLost) {
     std::fflush(nullptr);
-    _exit(0);
+    _exit(gRootLost ? 1 : 0);
   }
   MPI_Finalize();
 }
@@ -385,7 +406,9 @@ int runWorker(const MpiOptions& options) {
   std::uint64_t runSeed = 0;
   int submitted = 0;
   const double heartbeat = heartbeatInterval(options.evaluationTimeout);
+  const double rootSilence = rootSilenceLimit(options.evaluationTimeout);
   Clock::time_point lastSent = Clock::now();
+  Clock::time_point lastFromRoot = Clock::now();
   for (;;) {
     // Send finished results first, so rank 0 can hand out the next robot.
     std::string result;
@@ -402,9 +425,20 @@ int runWorker(const MpiOptions& options) {
     MPI_Status status;
     MPI_Iprobe(kRoot, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &status);
     if (!flag) {
+      // Idle, and nothing from rank 0 for far longer than its keep-alives allow: it is gone (killed, say,
+      // under --enable-recovery, which keeps the job alive). Leave rather than wait for ever.
+      if (submitted == pool.evaluated() && secondsSince(lastFromRoot) > rootSilence) {
+        std::fprintf(stderr,
+                     "recolab-cli mpi: worker rank %d: no word from rank 0 for %.0f s: rank 0 is gone; "
+                     "leaving\n",
+                     rank(), secondsSince(lastFromRoot));
+        gRootLost = true;
+        return pool.evaluated();
+      }
       std::this_thread::sleep_for(kIdlePoll);
       continue;
     }
+    lastFromRoot = Clock::now();
     const std::string text = receiveString(status);
     switch (status.MPI_TAG) {
       case kTagStop:

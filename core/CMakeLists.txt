@@ -72,7 +72,7 @@ recolab_add_area(planning DEPS arena)
 recolab_add_area(sim      DEPS robot arena PRIVATE_LIBS ${BULLET_LIBRARIES} PRIVATE_INCLUDES ${BULLET_INCLUDE_DIRS})
 recolab_add_area(fitness  DEPS sim planning)
 recolab_add_area(learning DEPS sim brain fitness)
-recolab_add_area(evolution DEPS fitness learning robot PRIVATE_LIBS SQLite::SQLite3 TBB::tbb)
+recolab_add_area(evolution DEPS fitness learning robot PRIVATE_LIBS SQLite::SQLite3 TBB::tbb ZLIB::ZLIB)
 recolab_add_area(export   DEPS robot PRIVATE_LIBS assimp::assimp)
 
 # recolab::core: everything above, for the apps and widgets.

@@ -55,10 +55,11 @@ if(TARGET test_evolution AND RECOLAB_WITH_MPI AND TARGET recolab_mpi)
   target_link_libraries(test_evolution PRIVATE recolab_mpi)
 endif()
 
-# The run database's fault tests damage rows and pages of a database directly.
+# The run database's fault tests damage rows and pages of a database directly; its genomes are decoded
+# with zlib directly too.
 foreach(exe test_evolution test_evolution_asan)
   if(TARGET ${exe})
-    target_link_libraries(${exe} PRIVATE SQLite::SQLite3)
+    target_link_libraries(${exe} PRIVATE SQLite::SQLite3 ZLIB::ZLIB)
   endif()
 endforeach()
 

@@ -46,6 +46,14 @@ out=$(python3 best.py s1.db)
 best_id=$("$CLI" best s1.db --json | python3 -c 'import json,sys; print(json.load(sys.stdin)["id"])')
 grep -q "robot $best_id, fitness" <<<"$out" || fail "best.py: '$out' does not name robot $best_id"
 "$CLI" validate -q best.json || fail "best.py wrote a robot that does not validate"
+# Its genome_text decodes what recolab-cli reads, from this build's compressed genomes and from the text
+# genomes of a run written before them.
+for db in s1.db "$SRC/tests/data/runs/revision5-robot-full.db"; do
+  python3 best.py "$db" > /dev/null
+  "$CLI" best "$db" -o cli-best.json > /dev/null
+  python3 -c 'import json,sys; assert json.load(open("best.json")) == json.load(open("cli-best.json"))' ||
+    fail "best.py's genome of $db differs from recolab-cli best's"
+done
 
 # lineage.py: the same robots as lineage --json.
 python3 lineage.py s1.db "$best_id" > lineage.txt

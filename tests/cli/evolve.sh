@@ -60,8 +60,9 @@ set -e
 
 # --- dump of everything that must be identical (timing columns left out) ------------------------------
 dump() {
-  sqlite3 "$1" "SELECT id, generation, parents, operators, origin, genome, fitness, terms, reached_goal, reach_time,
-                       valid, reason, fitness_before, fitness_after, learning, hex(episode_rewards) FROM robots ORDER BY id;
+  sqlite3 "$1" "SELECT id, generation, parents, operators, origin, hex(genome), genome_base, genome_depth, fitness,
+                       terms, reached_goal, reach_time, valid, reason, fitness_before, fitness_after, learning,
+                       hex(episode_rewards) FROM robots ORDER BY id;
                 SELECT * FROM populations ORDER BY generation, rank;
                 SELECT * FROM robot_parents ORDER BY child, position;
                 SELECT generation, best, mean, stddev, worst, diversity, inbreeding, evaluations, invalid

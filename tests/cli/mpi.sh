@@ -29,8 +29,9 @@ cat > exp.json <<JSON
 JSON
 
 dump() {
-  sqlite3 "$1" "SELECT id, generation, parents, operators, origin, genome, fitness, terms, reached_goal, reach_time,
-                       valid, reason, fitness_before, fitness_after, learning, hex(episode_rewards) FROM robots ORDER BY id;
+  sqlite3 "$1" "SELECT id, generation, parents, operators, origin, hex(genome), genome_base, genome_depth, fitness,
+                       terms, reached_goal, reach_time, valid, reason, fitness_before, fitness_after, learning,
+                       hex(episode_rewards) FROM robots ORDER BY id;
                 SELECT * FROM populations ORDER BY generation, rank;
                 SELECT generation, best, mean, stddev, worst, diversity, inbreeding, evaluations, invalid
                   FROM generations ORDER BY generation;

@@ -41,6 +41,11 @@ for name in revision3-robot revision3-bullet revision3-learning revision4-robot 
   ! grep -q "warning" resume.err || fail "$name: resuming a revision $rev run warned: $(cat resume.err)"
   grep -q "computed with physics revision $rev[ ;].*resumes and replays on that revision's physics" resume.err ||
     fail "$name: resuming did not say which physics it resumes on: $(cat resume.err)"
+  # It stays as its build wrote it: schema version 1, genomes as JSON text (so the dumps compare them as
+  # they are, byte for byte, and that build can still read the resumed run).
+  [[ $(sqlite3 resumed.db "SELECT value FROM meta WHERE key = 'schema_version'") == 1 &&
+     $(sqlite3 resumed.db "SELECT COUNT(*) FROM robots WHERE typeof(genome) != 'text'") == 0 ]] ||
+    fail "$name: resuming changed how the run stores its genomes"
   dump "$full" > full.dump
   dump resumed.db > resumed.dump
   [[ $(wc -l < full.dump) -gt 10 ]] || fail "$name: the recorded run is nearly empty"

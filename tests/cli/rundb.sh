@@ -9,10 +9,11 @@
 #  - read-only storage: a finished run in a read-only directory (555, file 444) is read by best, stats and
 #    lineage as an unprivileged user (the suite runs as root, where permissions do not stop anything);
 #  - damage is detected and named: header damage, a file failing the integrity check (resume refuses it and
-#    leaves it untouched), a genome that does not parse (the robot is named).
+#    leaves it untouched), a compressed genome that does not decompress (the robot is named).
 set -euo pipefail
 
 CLI=${RECOLAB_CLI:?RECOLAB_CLI must point at recolab-cli}
+SRC=${RECOLAB_SOURCE_DIR:?RECOLAB_SOURCE_DIR must point at the source tree}
 command -v sqlite3 >/dev/null || { echo "FAIL: the sqlite3 command-line tool is needed" >&2; exit 1; }
 WORK=$(mktemp -d "${TMPDIR:-/tmp}/recolab-rundb-XXXXXX")
 cleanup() {
@@ -40,7 +41,8 @@ run_cli() {
   [[ $rc -eq $expected ]] || fail "recolab-cli $*: expected exit status $expected, got $rc: $out"
 }
 dump() {
-  sqlite3 "$1" "SELECT id, generation, parents, genome, fitness, terms, valid FROM robots ORDER BY id;
+  sqlite3 "$1" "SELECT id, generation, parents, hex(genome), genome_base, genome_depth, fitness, terms, valid
+                  FROM robots ORDER BY id;
                 SELECT * FROM populations ORDER BY generation, rank;
                 SELECT generation, best, mean, stddev, worst, diversity FROM generations ORDER BY generation;
                 SELECT * FROM run_state;"
@@ -187,15 +189,24 @@ expect_contains "$out" "integrity check"
 cmp -s broken.db broken.orig || fail "resume changed a damaged database"
 [[ ! -e broken.db-wal && ! -e broken.db.lock ]] || fail "resume left files beside a damaged database"
 
-# A genome that does not parse: its tail cut, 977 NUL bytes instead; the robot is named.
+# A compressed genome that does not decompress: its tail cut, 977 NUL bytes instead; the robot is named.
 cp ref.db genome.db
 best_id=$(sqlite3 genome.db "SELECT robot_id FROM populations WHERE generation = $GENERATIONS AND rank = 0")
-sqlite3 genome.db "UPDATE robots SET genome = CAST(substr(genome, 1, length(genome) / 2) || CAST(zeroblob(977) AS TEXT) AS TEXT) WHERE id = $best_id"
-[[ $(sqlite3 genome.db "SELECT length(CAST(genome AS BLOB)) > 977 FROM robots WHERE id = $best_id") == 1 ]] || fail "could not damage the genome"
+[[ $(sqlite3 genome.db "SELECT typeof(genome) FROM robots WHERE id = $best_id") == blob ]] || fail "the genome is not stored compressed"
+sqlite3 genome.db "UPDATE robots SET genome = CAST(substr(genome, 1, length(genome) / 2) || zeroblob(977) AS BLOB) WHERE id = $best_id"
+[[ $(sqlite3 genome.db "SELECT typeof(genome) = 'blob' AND length(genome) > 977 FROM robots WHERE id = $best_id") == 1 ]] || fail "could not damage the genome"
 run_cli 1 best genome.db
 expect_contains "$out" "genome.db: robot $best_id"
 expect_contains "$out" "damaged"
 run_cli 1 lineage genome.db "$best_id"
 expect_contains "$out" "genome.db: robot $best_id"
+# A text genome (as runs written before genomes were compressed store it) that does not parse: the same.
+cp "$SRC/tests/data/runs/revision5-robot-full.db" textgenome.db
+text_id=$(sqlite3 textgenome.db "SELECT robot_id FROM populations WHERE rank = 0 ORDER BY generation DESC LIMIT 1")
+sqlite3 textgenome.db "UPDATE robots SET genome = CAST(substr(genome, 1, length(genome) / 2) || CAST(zeroblob(977) AS TEXT) AS TEXT) WHERE id = $text_id"
+[[ $(sqlite3 textgenome.db "SELECT typeof(genome) = 'text' AND length(CAST(genome AS BLOB)) > 977 FROM robots WHERE id = $text_id") == 1 ]] || fail "could not damage the text genome"
+run_cli 1 best textgenome.db
+expect_contains "$out" "textgenome.db: robot $text_id"
+expect_contains "$out" "damaged"
 echo "damage detected and named: ok"
 echo "rundb.sh: all checks passed"

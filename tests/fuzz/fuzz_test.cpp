@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Mutation fuzzing of every loader: seeded, deterministic mutations of shipped robot, arena and experiment
-// files, simulation settings and a recorded run database. Each case must load or throw recolab::Error
-// with a message; anything else (another exception, a crash, a hang) fails the suite.
+// files, simulation settings, a recorded run database and one of this build (compressed genomes). Each case
+// must load or throw recolab::Error with a message; anything else (another exception, a crash, a hang)
+// fails the suite.
 
 #include <gtest/gtest.h>
 
@@ -16,6 +17,7 @@
 #include "recolab/arena/arena.hpp"
 #include "recolab/common/json.hpp"
 #include "recolab/common/rng.hpp"
+#include "recolab/evolution/evolver.hpp"
 #include "recolab/evolution/experiment.hpp"
 #include "recolab/evolution/run_store.hpp"
 #include "recolab/robot/robot.hpp"
@@ -203,18 +205,16 @@ TEST(Fuzz, SimulationSettings) {
   });
 }
 
-TEST(Fuzz, RunDatabases) {
-  // Overwritten bytes anywhere in a recorded database (header, schema, b-tree pages, genome text), and
-  // truncations: every case opens read-only and reads everything, or is refused with a message.
-  const std::string original = readBytes(test::sourceDir() / "tests/data/runs/revision4-robot-partial.db");
-  const fs::path dir = test::scratchDir("fuzz-rundb");
+// Overwrites 1-8 random bytes of `original` (or cuts it short) `cases` times; every case must open
+// read-only and read everything, or be refused with a message.
+void fuzzRunDatabase(const std::string& original, const fs::path& dir, int cases, std::uint64_t seed,
+                     const char* what) {
   const fs::path file = dir / "run.db";
-  Rng rng(21);
+  Rng rng(seed);
   Tally t;
-  constexpr int kDbCases = 2000;
   writeBytes(file, original);
   bool intact = true;  // the file on disk equals `original`
-  for (int i = 0; i < kDbCases; ++i) {
+  for (int i = 0; i < cases; ++i) {
     std::string bytes = original;
     std::vector<std::size_t> changed;
     bool truncated = false;
@@ -253,7 +253,7 @@ TEST(Fuzz, RunDatabases) {
       EXPECT_FALSE(std::string(e.what()).empty()) << "case " << i;
       ++t.refused;
     } catch (const std::exception& e) {
-      ADD_FAILURE() << "run database case " << i << ": " << typeid(e).name() << ": " << e.what();
+      ADD_FAILURE() << what << " case " << i << ": " << typeid(e).name() << ": " << e.what();
     }
     if (!truncated) {
       std::fstream f(file, std::ios::binary | std::ios::in | std::ios::out);
@@ -266,8 +266,61 @@ TEST(Fuzz, RunDatabases) {
   }
   EXPECT_GT(t.loaded, 0);
   EXPECT_GT(t.refused, 0);
-  std::cout << "run database: " << kDbCases << " cases, " << t.loaded << " read, " << t.refused
-            << " refused\n";
+  std::cout << what << ": " << cases << " cases, " << t.loaded << " read, " << t.refused << " refused\n";
+}
+
+TEST(Fuzz, RunDatabases) {
+  // Overwritten bytes anywhere in a recorded database (header, schema, b-tree pages, genome text), and
+  // truncations: every case opens read-only and reads everything, or is refused with a message.
+  const std::string original = readBytes(test::sourceDir() / "tests/data/runs/revision4-robot-partial.db");
+  fuzzRunDatabase(original, test::scratchDir("fuzz-rundb"), 2000, 21, "run database");
+}
+
+TEST(Fuzz, CompressedRunDatabases) {
+  // The same for a database of this build, whose genomes are compressed against their parents': a damaged
+  // stream, dictionary reference or depth is refused, never read as another genome.
+  const fs::path dir = test::scratchDir("fuzz-rundb-compressed");
+  evolution::Experiment e;
+  e.ea.mu = 4;
+  e.ea.lambda = 4;
+  e.arena = arena::loadArena(test::sourceDir() / "arenas" / "open.json");
+  e.arenaFile = "open";
+  e.fitness.name = "distance";
+  {
+    auto store = evolution::RunStore::create(dir / "seed.db", e, true);
+    std::vector<evolution::StoredRobot> population;
+    Rng rng(5);
+    for (std::uint64_t id = 1; id <= 4; ++id) {
+      evolution::StoredRobot s;
+      s.robot = robot::randomRobot(rng, evolution::randomRobotConfig(e));
+      s.robot.provenance = robot::Provenance{id, {}, 0, {}, "random"};
+      population.push_back(s);
+    }
+    std::uint64_t next = 5;
+    for (int g = 0; g <= 5; ++g) {
+      if (g > 0) {
+        std::vector<evolution::StoredRobot> born;
+        for (const auto& parent : population) {
+          evolution::StoredRobot s;
+          s.robot = evolution::makeChild(e, 5, next++, g, parent.robot, nullptr);
+          born.push_back(s);
+        }
+        population = born;
+      }
+      evolution::RunState st;
+      st.generation = g;
+      for (auto& s : population) {
+        s.result.robotId = s.robot.provenance.id;
+        st.population.push_back(s.robot.provenance.id);
+      }
+      st.rngState = Rng(1).stateString();
+      st.nextRobotId = next;
+      evolution::GenerationStats gs;
+      gs.generation = g;
+      store.commitGeneration(population, gs, st);
+    }
+  }
+  fuzzRunDatabase(readBytes(dir / "seed.db"), dir, 1000, 22, "compressed run database");
 }
 
 }  // namespace

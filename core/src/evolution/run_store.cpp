@@ -6,15 +6,19 @@
 #include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
+#include <zlib.h>
 
 #include <cerrno>
 #include <chrono>
 #include <cstring>
 #include <deque>
 #include <fstream>
+#include <list>
+#include <mutex>
 #include <set>
 #include <string>
 #include <thread>
+#include <unordered_map>
 
 #include "recolab/common/error.hpp"
 #include "recolab/sim/simulation.hpp"
@@ -43,7 +47,20 @@ bool namesBodyModel(const Json& robotJson) {
 namespace {
 
 constexpr const char* kFormat = "recolab-run";
-constexpr int kSchemaVersion = 1;
+// Schema version 2 stores each genome compressed (zlib), against its first parent's genome where it can;
+// version 1 (every run written before 23 December 2026) stores it as JSON text. This build writes version 2
+// and reads both; a resumed version-1 run stays version 1 (text genomes), so the build that wrote it can
+// still read it. Builds before version 2 refuse a version-2 file with "schema version 2 is not supported".
+constexpr int kSchemaVersion = 2;
+constexpr int kTextGenomeSchemaVersion = 1;
+// A genome is stored against its first parent's only while that parent's chain of such genomes is shorter
+// than this; otherwise it is a keyframe (compressed alone). Reading a genome decompresses at most this many.
+constexpr int kKeyframeInterval = 16;
+// Decoded genome texts kept for reading chains and for the next generation's parents (about 2,000 genomes
+// of the default preset's size).
+constexpr std::size_t kGenomeCacheBytes = std::size_t{8} << 20;
+// A genome that decompresses to more than this is taken to be damaged.
+constexpr std::size_t kMaxGenomeBytes = std::size_t{1} << 30;
 // SQLite's application id (header bytes 68-71, big-endian): "RCoL". It lets file managers recognise a run
 // database by its content (the application/x-recolab-run MIME type); runs written before 0.2.0 have 0.
 constexpr int kApplicationId = 0x52436F4C;
@@ -58,7 +75,9 @@ CREATE TABLE robots(
   parents TEXT NOT NULL,
   operators TEXT NOT NULL,
   origin TEXT NOT NULL,
-  genome TEXT NOT NULL,
+  genome BLOB NOT NULL,
+  genome_base INTEGER,
+  genome_depth INTEGER NOT NULL,
   fitness REAL NOT NULL,
   terms TEXT NOT NULL,
   reached_goal INTEGER NOT NULL,
@@ -96,6 +115,9 @@ constexpr const char* kRobotColumns =
     "r.id, r.genome, r.fitness, r.terms, r.reached_goal, r.reach_time, r.valid, r.reason, r.fitness_before, "
     "r.learning, r.learning_skipped, r.learning_skip_reason, r.learning_valid, r.learning_reason, "
     "r.episode_rewards, r.motors, r.first_motors, r.last_motors, r.learned_brain, r.seconds";
+// The columns that decode a stored genome, after kRobotColumns (version 1 has neither: text genomes).
+constexpr const char* kGenomeBaseColumns = ", r.genome_base, r.genome_depth";
+constexpr const char* kNoGenomeBaseColumns = ", NULL, 0";
 
 // An SQLite failure, with SQLite's primary result code (SQLITE_NOTADB, SQLITE_CANTOPEN, ...) so that
 // opening can tell a damaged file from a foreign one or from storage it may not write.
@@ -131,6 +153,9 @@ class Statement {
     return check(sqlite3_bind_text(stmt_, i, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT));
   }
   Statement& bindNull(int i) { return check(sqlite3_bind_null(stmt_, i)); }
+  Statement& bindBlob(int i, const std::string& v) {
+    return check(sqlite3_bind_blob(stmt_, i, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT));
+  }
   // float32 arrays are stored as raw little-endian IEEE-754 (x86/ARM are little-endian).
   Statement& bindFloats(int i, const std::vector<float>& v) {
     return check(
@@ -152,6 +177,14 @@ class Statement {
   }
 
   bool isNull(int c) const { return sqlite3_column_type(stmt_, c) == SQLITE_NULL; }
+  /// SQLITE_INTEGER, SQLITE_FLOAT, SQLITE_TEXT, SQLITE_BLOB or SQLITE_NULL: the stored value's own type.
+  int type(int c) const { return sqlite3_column_type(stmt_, c); }
+  std::string blob(int c) const {
+    const void* p = sqlite3_column_blob(stmt_, c);
+    return p ? std::string(static_cast<const char*>(p),
+                           static_cast<std::size_t>(sqlite3_column_bytes(stmt_, c)))
+             : std::string();
+  }
   std::int64_t integer(int c) const { return sqlite3_column_int64(stmt_, c); }
   double real(int c) const { return sqlite3_column_double(stmt_, c); }
   std::string text(int c) const {
@@ -302,6 +335,137 @@ std::string printable(const std::string& text) {
   return out;
 }
 
+// A genome as zlib compresses it (RFC 1950, level 9, 32 KB window; the output depends only on the input,
+// the dictionary and the zlib version), with `dictionary` as zlib's preset dictionary unless it is null
+// (zlib uses the dictionary's last 32 KB).
+std::string deflateGenome(const std::string& text, const std::string* dictionary) {
+  z_stream z{};
+  if (deflateInit2(&z, 9, Z_DEFLATED, 15, 8, Z_DEFAULT_STRATEGY) != Z_OK)
+    throw Error("run database: zlib cannot compress a genome (out of memory?)");
+  std::string out;
+  int rc = Z_OK;
+  if (dictionary)
+    rc = deflateSetDictionary(&z, reinterpret_cast<const Bytef*>(dictionary->data()),
+                              static_cast<uInt>(dictionary->size()));
+  if (rc == Z_OK) {
+    out.resize(deflateBound(&z, static_cast<uLong>(text.size())));
+    z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(text.data()));
+    z.avail_in = static_cast<uInt>(text.size());
+    z.next_out = reinterpret_cast<Bytef*>(out.data());
+    z.avail_out = static_cast<uInt>(out.size());
+    rc = deflate(&z, Z_FINISH);
+    out.resize(z.total_out);
+  }
+  deflateEnd(&z);
+  if (rc != Z_STREAM_END)
+    throw Error("run database: zlib failed to compress a genome (" + std::to_string(rc) + ")");
+  return out;
+}
+
+// The text of a genome stored by deflateGenome; `dictionary` is what it was compressed against (null for a
+// keyframe). A stream that is cut, altered, followed by other bytes, or needs another dictionary than the
+// one given is an Error saying which.
+std::string inflateGenome(const std::string& blob, const std::string* dictionary) {
+  z_stream z{};
+  if (inflateInit(&z) != Z_OK) throw Error("zlib cannot decompress (out of memory?)");
+  z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(blob.data()));
+  z.avail_in = static_cast<uInt>(blob.size());
+  std::string out;
+  std::string why;
+  bool usedDictionary = false;
+  for (;;) {
+    if (out.size() - z.total_out < 4096) {
+      if (out.size() >= kMaxGenomeBytes) {
+        why = "it decompresses to more than " + std::to_string(kMaxGenomeBytes >> 20) + " MB";
+        break;
+      }
+      out.resize(std::max<std::size_t>(2 * out.size(), 4 * blob.size() + 4096));
+    }
+    z.next_out = reinterpret_cast<Bytef*>(out.data() + z.total_out);
+    z.avail_out = static_cast<uInt>(out.size() - z.total_out);
+    const int rc = inflate(&z, Z_NO_FLUSH);
+    if (rc == Z_NEED_DICT) {
+      if (!dictionary) {
+        why = "it was compressed against another genome, but its row names none";
+        break;
+      }
+      if (inflateSetDictionary(&z, reinterpret_cast<const Bytef*>(dictionary->data()),
+                               static_cast<uInt>(dictionary->size())) != Z_OK) {
+        why = "it was compressed against another genome than its base robot's";
+        break;
+      }
+      usedDictionary = true;
+      continue;
+    }
+    if (rc == Z_STREAM_END) {
+      if (z.avail_in != 0)
+        why = std::to_string(z.avail_in) + " bytes follow its compressed data";
+      else if (dictionary && !usedDictionary)
+        why = "its row names a base robot, but it was compressed alone";
+      break;
+    }
+    if (rc == Z_OK) continue;
+    if (rc == Z_BUF_ERROR && z.avail_in == 0) {
+      why = "its compressed data is cut short";
+      break;
+    }
+    why =
+        "it does not decompress (zlib: " + (z.msg ? std::string(z.msg) : "error " + std::to_string(rc)) + ")";
+    break;
+  }
+  const std::size_t produced = z.total_out;
+  inflateEnd(&z);
+  if (!why.empty()) throw Error(why);
+  out.resize(produced);
+  return out;
+}
+
+// Decoded genome texts by robot id, least recently used dropped first beyond kGenomeCacheBytes.
+class GenomeCache {
+ public:
+  struct Entry {
+    std::string text;
+    int depth = 0;  ///< genome_depth of the robot's row: 0 for a keyframe (or a text genome)
+  };
+  /// The cached entry (now the most recently used), or null. Valid until the next put.
+  const Entry* find(std::uint64_t id) {
+    const auto it = index_.find(id);
+    if (it == index_.end()) return nullptr;
+    order_.splice(order_.begin(), order_, it->second);
+    return &it->second->second;
+  }
+  void put(std::uint64_t id, std::string text, int depth) {
+    if (const auto it = index_.find(id); it != index_.end()) {
+      bytes_ -= it->second->second.text.capacity();
+      order_.erase(it->second);
+      index_.erase(it);
+    }
+    text.shrink_to_fit();  // decompression and dump() leave up to twice the text's size allocated
+    bytes_ += text.capacity();
+    order_.emplace_front(id, Entry{std::move(text), depth});
+    index_[id] = order_.begin();
+    while (bytes_ > kGenomeCacheBytes && order_.size() > 1) {
+      bytes_ -= order_.back().second.text.capacity();
+      index_.erase(order_.back().first);
+      order_.pop_back();
+    }
+  }
+
+ private:
+  std::list<std::pair<std::uint64_t, Entry>> order_;
+  std::unordered_map<std::uint64_t, std::list<std::pair<std::uint64_t, Entry>>::iterator> index_;
+  std::size_t bytes_ = 0;
+};
+
+// One robot's genome as its row holds it.
+struct StoredGenome {
+  std::uint64_t id = 0;
+  int type = SQLITE_NULL;  ///< SQLITE_TEXT: JSON (schema version 1); SQLITE_BLOB: zlib
+  std::string bytes;
+  std::optional<std::uint64_t> base;  ///< the robot whose genome is the dictionary (null: a keyframe)
+  int depth = 0;
+};
+
 }  // namespace
 
 bool GenerationStats::operator==(const GenerationStats& o) const {
@@ -321,6 +485,11 @@ struct RunStore::Impl {
   /// Set once a store opened for writing has put the file in WAL mode (a file refused on opening, e.g. a
   /// damaged one, is closed untouched).
   bool inWal = false;
+  /// meta "schema_version": 1 stores genomes as JSON text (and is kept so when resumed), 2 compressed.
+  int schemaVersion = kSchemaVersion;
+  /// Decoded genomes: the chains read recently, and the last committed robots (the next parents).
+  mutable GenomeCache genomeCache;
+  mutable std::mutex genomeMutex;  ///< guards genomeCache (a store may be read from several threads)
 
   ~Impl() {
     if (!db) return;
@@ -367,9 +536,96 @@ struct RunStore::Impl {
     db = nullptr;
   }
 
-  StoredRobot readRobot(const Statement& s, int c0) const {
+  bool compressesGenomes() const { return schemaVersion != kTextGenomeSchemaVersion; }
+  std::string genomeColumns() const {
+    return compressesGenomes() ? kGenomeBaseColumns : kNoGenomeBaseColumns;
+  }
+
+  /// The genome of a row selected as (..., id at c0, genome at c0 + 1, ..., genome_base, genome_depth at
+  /// baseColumn and baseColumn + 1).
+  static StoredGenome storedGenome(const Statement& s, int c0, int baseColumn) {
+    StoredGenome g;
+    g.id = static_cast<std::uint64_t>(s.integer(c0));
+    g.type = s.type(c0 + 1);
+    g.bytes = g.type == SQLITE_TEXT ? s.text(c0 + 1) : s.blob(c0 + 1);
+    if (!s.isNull(baseColumn)) g.base = static_cast<std::uint64_t>(s.integer(baseColumn));
+    g.depth = static_cast<int>(s.integer(baseColumn + 1));
+    return g;
+  }
+
+  std::optional<StoredGenome> loadGenome(std::uint64_t id) const {
+    Statement s(db, "SELECT r.id, r.genome" + genomeColumns() + " FROM robots r WHERE r.id = ?", file);
+    s.bind(1, id);
+    if (!s.step()) return std::nullopt;
+    return storedGenome(s, 0, 2);
+  }
+
+  /// The genome JSON text of a stored robot exactly as it was written: a text row as it is, a compressed
+  /// one decompressed against its base robot's text (decoded the same way, down to a keyframe or a cached
+  /// text). An Error naming the robot if it, or a genome it is stored against, is damaged.
+  std::string genomeText(const StoredGenome& g) const {
+    const std::lock_guard<std::mutex> lock(genomeMutex);
+    if (const auto* e = genomeCache.find(g.id)) return e->text;
+    const std::string name = file.string() + ": robot " + std::to_string(g.id);
+    std::vector<StoredGenome> chain{g};  // the robot, then its bases down to a cached or self-contained one
+    std::optional<std::string> dictionary;
+    while (chain.back().type == SQLITE_BLOB && chain.back().base) {
+      const std::uint64_t base = *chain.back().base;
+      const std::string of =
+          chain.size() == 1 ? std::string() : " (robot " + std::to_string(chain.back().id) + ")";
+      if (base >= chain.back().id)
+        throw Error(name + ": its stored genome is damaged (the genome it is stored against" + of +
+                    " is robot " + std::to_string(base) + ", not an earlier robot)");
+      if (const auto* e = genomeCache.find(base)) {
+        dictionary = e->text;
+        break;
+      }
+      auto next = loadGenome(base);
+      if (!next)
+        throw Error(name + ": its stored genome is damaged (it is stored against robot " +
+                    std::to_string(base) + of + ", which is not in the database)");
+      chain.push_back(std::move(*next));
+    }
+    std::string text;
+    for (auto it = chain.rbegin(); it != chain.rend(); ++it) {
+      try {
+        if (it->type == SQLITE_TEXT)
+          text = it->bytes;
+        else if (it->type == SQLITE_BLOB)
+          text = inflateGenome(it->bytes, it->base ? &*dictionary : nullptr);
+        else
+          throw Error("it is neither JSON text nor compressed data");
+      } catch (const Error& e) {
+        const std::string why = printable(e.what());
+        throw Error(name + ": its stored genome is damaged (" +
+                    (it->id == g.id ? why
+                                    : "robot " + std::to_string(it->id) +
+                                          ", whose genome it is stored against: " + why) +
+                    ")");
+      }
+      genomeCache.put(it->id, text, it->depth);
+      dictionary = text;
+    }
+    return text;
+  }
+
+  /// A stored robot's genome text and depth (from `batch`, the robots of the commit under way, first), or
+  /// nothing if it is not stored.
+  std::optional<GenomeCache::Entry> genomeEntry(
+      std::uint64_t id, const std::map<std::uint64_t, GenomeCache::Entry>& batch) const {
+    if (const auto it = batch.find(id); it != batch.end()) return it->second;
+    {
+      const std::lock_guard<std::mutex> lock(genomeMutex);
+      if (const auto* e = genomeCache.find(id)) return *e;
+    }
+    const auto g = loadGenome(id);
+    if (!g) return std::nullopt;
+    return GenomeCache::Entry{genomeText(*g), g->depth};
+  }
+
+  StoredRobot readRobot(const Statement& s, int c0, int baseColumn) const {
     StoredRobot r;
-    const std::string genome = s.text(c0 + 1);
+    const std::string genome = genomeText(storedGenome(s, c0, baseColumn));
     const std::string name = file.string() + ": robot " + std::to_string(s.integer(c0));
     Json j;
     try {
@@ -408,10 +664,10 @@ struct RunStore::Impl {
   }
 
   std::vector<StoredRobot> robotsWhere(const std::string& clause, std::int64_t arg, bool bindArg) const {
-    Statement s(db, std::string("SELECT ") + kRobotColumns + " FROM " + clause, file);
+    Statement s(db, std::string("SELECT ") + kRobotColumns + genomeColumns() + " FROM " + clause, file);
     if (bindArg) s.bind(1, arg);
     std::vector<StoredRobot> out;
-    while (s.step()) out.push_back(readRobot(s, 0));
+    while (s.step()) out.push_back(readRobot(s, 0, 20));
     return out;
   }
 };
@@ -518,9 +774,14 @@ RunStore RunStore::open(const std::filesystem::path& file, bool readOnly) {
   }
   if (format != kFormat) throw Error(file.string() + ": not a ReCoLab run database");
   const auto version = store.meta("schema_version");
-  if (version != std::to_string(kSchemaVersion))
+  if (version == std::to_string(kSchemaVersion))
+    store.impl_->schemaVersion = kSchemaVersion;
+  else if (version == std::to_string(kTextGenomeSchemaVersion))
+    store.impl_->schemaVersion = kTextGenomeSchemaVersion;
+  else
     throw Error(file.string() + ": run database schema version " + version.value_or("?") +
-                " is not supported (this build reads " + std::to_string(kSchemaVersion) + ")");
+                " is not supported (this build reads versions " + std::to_string(kTextGenomeSchemaVersion) +
+                " and " + std::to_string(kSchemaVersion) + "; a newer ReCoLab wrote it?)");
   if (!readOnly) {
     // Never append to a damaged file: the generations written now would be as unreliable as the rest.
     std::string report;
@@ -613,15 +874,19 @@ void RunStore::commitGeneration(const std::vector<StoredRobot>& newRobots, const
   const auto& file = impl_->file;
   impl_->exec("BEGIN IMMEDIATE");
   try {
+    const bool compress = impl_->compressesGenomes();
     Statement ins(
         db,
-        "INSERT INTO robots(id, generation, parents, operators, origin, genome, fitness, terms, "
-        "reached_goal, "
-        "reach_time, valid, reason, fitness_before, fitness_after, learning, learning_skipped, "
-        "learning_skip_reason, learning_valid, learning_reason, episode_rewards, motors, first_motors, "
-        "last_motors, learned_brain, seconds) VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)",
+        std::string("INSERT INTO robots(id, generation, parents, operators, origin, genome, fitness, "
+                    "terms, reached_goal, reach_time, valid, reason, fitness_before, fitness_after, "
+                    "learning, learning_skipped, learning_skip_reason, learning_valid, "
+                    "learning_reason, episode_rewards, motors, first_motors, last_motors, "
+                    "learned_brain, seconds") +
+            (compress ? ", genome_base, genome_depth" : "") +
+            ") VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?" + (compress ? ",?,?" : "") + ")",
         file);
     Statement par(db, "INSERT INTO robot_parents(child, position, parent) VALUES (?,?,?)", file);
+    std::map<std::uint64_t, GenomeCache::Entry> batch;  // genome texts of this commit (cached once committed)
     for (const auto& sr : newRobots) {
       const auto& p = sr.robot.provenance;
       const auto& r = sr.result;
@@ -631,7 +896,29 @@ void RunStore::commitGeneration(const std::vector<StoredRobot>& newRobots, const
       Json genome = robot::toJson(sr.robot);
       // A revision-3 run's genomes stay as that revision wrote them: the run implies their body model.
       if (impl_->recolab3Bodies && genome["body"].is_object()) genome["body"].erase("model");
-      ins.bind(5, p.origin).bind(6, genome.dump()).bind(7, r.score.fitness);
+      std::string text = genome.dump();
+      ins.bind(5, p.origin).bind(7, r.score.fitness);
+      if (compress) {
+        // Against the first parent's stored genome while its chain is short enough, else alone (a
+        // keyframe); checked to read back before it is stored.
+        std::optional<GenomeCache::Entry> parent;
+        if (!p.parents.empty()) parent = impl_->genomeEntry(p.parents.front(), batch);
+        const bool delta = parent && parent->depth + 1 < kKeyframeInterval;
+        const std::string* dictionary = delta ? &parent->text : nullptr;
+        const std::string blob = deflateGenome(text, dictionary);
+        if (inflateGenome(blob, dictionary) != text)
+          throw Error(file.string() + ": robot " + std::to_string(p.id) +
+                      ": its compressed genome does not read back as written (zlib fault); not stored");
+        const int depth = delta ? parent->depth + 1 : 0;
+        ins.bindBlob(6, blob).bind(27, depth);
+        if (delta)
+          ins.bind(26, p.parents.front());
+        else
+          ins.bindNull(26);
+        batch[p.id] = GenomeCache::Entry{std::move(text), depth};
+      } else {
+        ins.bind(6, text);
+      }
       ins.bind(8, termsToJson(r.score.terms).dump()).bind(9, r.score.reachedGoal).bind(10, r.score.reachTime);
       ins.bind(11, r.valid).bind(12, r.invalidReason);
       if (r.fitnessBeforeLearning) {
@@ -681,8 +968,11 @@ void RunStore::commitGeneration(const std::vector<StoredRobot>& newRobots, const
     st.bind(1, state.generation).bind(2, state.rngState).bind(3, state.nextRobotId);
     st.run();
     impl_->exec("COMMIT");
+    // The next generation's parents are among these (and the population read before): no re-decoding.
+    const std::lock_guard<std::mutex> lock(impl_->genomeMutex);
+    for (auto& [id, entry] : batch) impl_->genomeCache.put(id, std::move(entry.text), entry.depth);
   } catch (...) {
-    sqlite3_exec(db, "ROLLBACK", nullptr, nullptr, nullptr);
+    if (!sqlite3_get_autocommit(db)) sqlite3_exec(db, "ROLLBACK", nullptr, nullptr, nullptr);
     throw;
   }
   impl_->checkpoint();

@@ -1,18 +1,22 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// The run database: exact round-trip of robots and results (including the learning BLOBs), atomic
-// generation commits, genealogy queries and file errors; and its faults: the main file alone holds every
-// committed generation, one writer at a time, damage is detected and named.
+// The run database: exact round-trip of robots and results (including the learning BLOBs), of compressed
+// genomes (keyframes, children stored against their parents, chains past the keyframe limit) and of the
+// text genomes of databases written before them, atomic generation commits, genealogy queries and file
+// errors; and its faults: the main file alone holds every committed generation, one writer at a time,
+// damage is detected and named.
 
 #include "recolab/evolution/run_store.hpp"
 
 #include <gtest/gtest.h>
 #include <sqlite3.h>
 #include <unistd.h>
+#include <zlib.h>
 
 #include <fstream>
 #include <functional>
 #include <iterator>
 
+#include "recolab/evolution/evolver.hpp"
 #include "recolab/sim/simulation.hpp"
 #include "support/fixtures.hpp"
 
@@ -284,6 +288,277 @@ std::string errorOf(const std::function<void()>& f) {
   return "(no error)";
 }
 
+// One column of every robot row, id order, as SQLite's own type name and the value's bytes.
+std::vector<std::pair<std::string, std::string>> rawColumn(const std::filesystem::path& file,
+                                                           const std::string& column) {
+  sqlite3* db = nullptr;
+  EXPECT_EQ(sqlite3_open_v2(file.string().c_str(), &db, SQLITE_OPEN_READONLY, nullptr), SQLITE_OK);
+  sqlite3_stmt* s = nullptr;
+  const std::string sql = "SELECT typeof(" + column + "), " + column + " FROM robots ORDER BY id";
+  EXPECT_EQ(sqlite3_prepare_v2(db, sql.c_str(), -1, &s, nullptr), SQLITE_OK) << sqlite3_errmsg(db);
+  std::vector<std::pair<std::string, std::string>> out;
+  while (sqlite3_step(s) == SQLITE_ROW) {
+    const void* p = sqlite3_column_blob(s, 1);
+    out.emplace_back(
+        reinterpret_cast<const char*>(sqlite3_column_text(s, 0)),
+        p ? std::string(static_cast<const char*>(p), static_cast<std::size_t>(sqlite3_column_bytes(s, 1)))
+          : std::string());
+  }
+  sqlite3_finalize(s);
+  sqlite3_close(db);
+  return out;
+}
+
+// The format as docs/formats-rundb.md describes it, decoded with zlib directly (not RunStore's code): a
+// BLOB is a zlib stream, with the genome_base robot's decoded genome as preset dictionary when that is not
+// NULL.
+std::map<std::uint64_t, std::string> decodeIndependently(const std::filesystem::path& file) {
+  const auto genomes = rawColumn(file, "genome");
+  const auto bases = rawColumn(file, "genome_base");
+  const auto ids = rawColumn(file, "id");
+  std::map<std::uint64_t, std::string> text;
+  for (std::size_t k = 0; k < genomes.size(); ++k) {
+    const std::uint64_t id = std::stoull(ids[k].second);
+    if (genomes[k].first == "text") {
+      text[id] = genomes[k].second;
+      continue;
+    }
+    EXPECT_EQ(genomes[k].first, "blob") << "robot " << id;
+    z_stream z{};
+    EXPECT_EQ(inflateInit(&z), Z_OK);
+    const std::string& in = genomes[k].second;
+    z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(in.data()));
+    z.avail_in = static_cast<uInt>(in.size());
+    std::string out(1 << 22, '\0');
+    z.next_out = reinterpret_cast<Bytef*>(out.data());
+    z.avail_out = static_cast<uInt>(out.size());
+    int rc = inflate(&z, Z_FINISH);
+    if (rc == Z_NEED_DICT) {
+      EXPECT_EQ(bases[k].first, "integer") << "robot " << id << " needs a dictionary but names no base";
+      const std::string& dict = text.at(std::stoull(bases[k].second));  // parents come first in id order
+      EXPECT_EQ(inflateSetDictionary(&z, reinterpret_cast<const Bytef*>(dict.data()),
+                                     static_cast<uInt>(dict.size())),
+                Z_OK);
+      rc = inflate(&z, Z_FINISH);
+    } else {
+      EXPECT_EQ(bases[k].first, "null") << "robot " << id << " names a base but was compressed alone";
+    }
+    EXPECT_EQ(rc, Z_STREAM_END) << "robot " << id;
+    out.resize(z.total_out);
+    inflateEnd(&z);
+    text[id] = out;
+  }
+  return text;
+}
+
+StoredRobot storedChild(robot::Robot robot, double fitness) {
+  StoredRobot s;
+  s.robot = std::move(robot);
+  s.result.robotId = s.robot.provenance.id;
+  s.result.score.fitness = fitness;
+  s.result.seconds = 0.5;
+  return s;
+}
+
+TEST(RunStore, CompressedGenomesReadBackExactly) {
+  const auto file = test::scratchDir("store-compressed") / "run.db";
+  Experiment e = smallExperiment();
+  e.ea.mu = 4;
+  e.ea.lambda = 4;
+  std::map<std::uint64_t, std::string> written;  // the genome JSON handed to the store, by robot id
+  std::vector<std::uint64_t> lastPopulation;
+  constexpr int kGenerations = 40;  // chains of up to 40 ancestors: past the keyframe limit (16)
+  {
+    auto store = RunStore::create(file, e);
+    std::vector<StoredRobot> population;
+    for (std::uint64_t id = 1; id <= 4; ++id) population.push_back(makeRobot(id, 0, {}, 1.0 * id));
+    std::uint64_t next = 5;
+    for (int g = 0; g <= kGenerations; ++g) {
+      std::vector<StoredRobot> born;
+      if (g == 0) {
+        born = population;
+      } else {
+        // Mutated children of the previous population (as the evolver makes them), one a crossover child,
+        // one a child of a robot that is not stored (a keyframe then).
+        for (int k = 0; k < 4; ++k) {
+          const auto& a = population[static_cast<std::size_t>(k)].robot;
+          const auto& b = population[static_cast<std::size_t>((k + 1) % 4)].robot;
+          robot::Robot child = makeChild(e, 7, next, g, a, k == 1 ? &b : nullptr);
+          if (k == 3 && g == 20) child.provenance.parents = {9999};
+          born.push_back(storedChild(std::move(child), 0.25 * static_cast<double>(next)));
+          ++next;
+        }
+      }
+      std::vector<std::uint64_t> ids;
+      for (const auto& sr : born) {
+        written[sr.robot.provenance.id] = robot::toJson(sr.robot).dump();
+        ids.push_back(sr.robot.provenance.id);
+      }
+      store.commitGeneration(born, statsFor(g), stateFor(g, ids, next));
+      population = born;
+      lastPopulation = ids;
+    }
+  }
+  ASSERT_EQ(written.size(), 4u * (kGenerations + 1));
+  // Stored compressed: keyframes for the random robots, the orphan and every 16th link of a chain.
+  const auto types = rawColumn(file, "genome");
+  std::size_t storedBytes = 0, textBytes = 0;
+  for (const auto& [type, bytes] : types) {
+    EXPECT_EQ(type, "blob");
+    storedBytes += bytes.size();
+  }
+  for (const auto& [id, text] : written) textBytes += text.size();
+  EXPECT_LT(storedBytes * 3, textBytes) << "compressed " << storedBytes << " of " << textBytes << " bytes";
+  EXPECT_EQ(rawInteger(file, "SELECT COUNT(*) FROM robots WHERE genome_base IS NULL AND generation = 0"), 4);
+  EXPECT_EQ(rawInteger(file, "SELECT genome_base IS NULL FROM robots WHERE id = " +
+                                 std::to_string(4 + 4 * 19 + 4)),  // the orphan of generation 20
+            1);
+  EXPECT_EQ(rawInteger(file, "SELECT MAX(genome_depth) FROM robots"), 15);
+  EXPECT_GT(rawInteger(file, "SELECT COUNT(*) FROM robots WHERE genome_depth = 0 AND generation > 0"), 4);
+  EXPECT_EQ(rawInteger(file,
+                       "SELECT COUNT(*) FROM robots WHERE genome_base IS NOT NULL AND genome_base != "
+                       "(SELECT parent FROM robot_parents WHERE child = id AND position = 0)"),
+            0);
+  EXPECT_EQ(rawInteger(file, "SELECT value FROM meta WHERE key = 'schema_version'"), 2);
+  // The format, decoded without RunStore, gives the genomes written.
+  EXPECT_EQ(decodeIndependently(file), written);
+
+  // Every way of reading gives every genome back byte for byte, on fresh stores (nothing cached).
+  auto textOf = [](const StoredRobot& r) { return robot::toJson(r.robot).dump(); };
+  {
+    const auto store = RunStore::open(file, true);
+    const auto all = store.allRobots();
+    ASSERT_EQ(all.size(), written.size());
+    for (const auto& r : all) EXPECT_EQ(textOf(r), written.at(r.robot.provenance.id));
+  }
+  {
+    const auto store = RunStore::open(file, true);  // newest first: every chain decoded from its keyframe
+    for (auto it = written.rbegin(); it != written.rend(); ++it) {
+      const auto r = store.robot(it->first);
+      ASSERT_TRUE(r);
+      EXPECT_EQ(textOf(*r), it->second) << "robot " << it->first;
+    }
+  }
+  {
+    const auto store = RunStore::open(file, true);
+    for (const auto& r : store.population(kGenerations))
+      EXPECT_EQ(textOf(r), written.at(r.robot.provenance.id));
+    const auto line = store.lineage(lastPopulation.front());
+    EXPECT_GT(line.size(), 16u);
+    for (const auto& r : line) EXPECT_EQ(textOf(r), written.at(r.robot.provenance.id));
+  }
+  // Resumed, it goes on compressing against the population it read back.
+  {
+    auto store = RunStore::open(file);
+    const auto population = store.population(kGenerations);
+    robot::Robot child = makeChild(e, 7, 1000, kGenerations + 1, population.front().robot, nullptr);
+    written[1000] = robot::toJson(child).dump();
+    store.commitGeneration({storedChild(child, 1.0)}, statsFor(kGenerations + 1),
+                           stateFor(kGenerations + 1, {1000}, 1001));
+  }
+  EXPECT_EQ(rawInteger(file, "SELECT genome_base FROM robots WHERE id = 1000"),
+            static_cast<std::int64_t>(lastPopulation.front()));
+  EXPECT_EQ(decodeIndependently(file), written);
+  EXPECT_EQ(textOf(*RunStore::open(file, true).robot(1000)), written.at(1000));
+}
+
+TEST(RunStore, AFailedCommitLeavesNoGenomeToCompressAgainst) {
+  const auto file = test::scratchDir("store-compress-rollback") / "run.db";
+  auto store = RunStore::create(file, smallExperiment());
+  store.commitGeneration({makeRobot(1, 0, {}, 1.0), makeRobot(2, 0, {}, 2.0)}, statsFor(0),
+                         stateFor(0, {2, 1}, 3));
+  // Robot 3 is rolled back with its generation (robot 1 is a duplicate)...
+  EXPECT_THROW(store.commitGeneration({makeRobot(3, 1, {2}, 1.0), makeRobot(1, 1, {2}, 1.0)}, statsFor(1),
+                                      stateFor(1, {2, 3}, 4)),
+               Error);
+  // ...and another robot 3, and a child of it, are stored against the genomes that are in the file.
+  StoredRobot other = makeRobot(30, 1, {2}, 1.0);
+  other.robot.provenance.id = 3;
+  other.result.robotId = 3;
+  store.commitGeneration({other}, statsFor(1), stateFor(1, {3, 2}, 4));
+  store.commitGeneration({makeRobot(4, 2, {3}, 1.0)}, statsFor(2), stateFor(2, {4, 3}, 5));
+  const auto back = RunStore::open(file, true);
+  EXPECT_EQ(back.robot(3)->robot, other.robot);
+  EXPECT_EQ(back.robot(4)->robot, makeRobot(4, 2, {3}, 1.0).robot);
+  EXPECT_EQ(decodeIndependently(file).at(3), robot::toJson(other.robot).dump());
+}
+
+TEST(RunStore, TextGenomesOfEarlierDatabasesReadAndStayText) {
+  // A run written before genomes were compressed (schema version 1, the revision-5 build): every genome
+  // reads as the JSON text it is, and resuming it keeps writing text.
+  const auto file = test::scratchDir("store-text-genomes") / "run.db";
+  std::filesystem::copy_file(test::sourceDir() / "tests" / "data" / "runs" / "revision5-robot-partial.db",
+                             file, std::filesystem::copy_options::overwrite_existing);
+  ASSERT_EQ(rawInteger(file, "SELECT value FROM meta WHERE key = 'schema_version'"), 1);
+  const auto stored = rawColumn(file, "genome");
+  {
+    const auto store = RunStore::open(file, true);
+    const auto all = store.allRobots();
+    ASSERT_EQ(all.size(), stored.size());
+    for (std::size_t k = 0; k < all.size(); ++k) {
+      EXPECT_EQ(stored[k].first, "text");
+      EXPECT_EQ(robot::toJson(all[k].robot), Json::parse(stored[k].second)) << "robot " << k + 1;
+    }
+  }
+  std::string childText;
+  {
+    auto store = RunStore::open(file);
+    const RunState st = store.state();
+    const Experiment e = store.experiment();
+    const auto population = store.population(st.generation);
+    robot::Robot child =
+        makeChild(e, 7, st.nextRobotId, st.generation + 1, population.front().robot, nullptr);
+    childText = robot::toJson(child).dump();
+    store.commitGeneration({storedChild(child, 1.0)}, statsFor(st.generation + 1),
+                           stateFor(st.generation + 1, {st.nextRobotId}, st.nextRobotId + 1));
+  }
+  const auto after = rawColumn(file, "genome");
+  ASSERT_EQ(after.size(), stored.size() + 1);
+  EXPECT_EQ(after.back(), (std::pair<std::string, std::string>{"text", childText}));
+  EXPECT_EQ(rawInteger(file, "SELECT value FROM meta WHERE key = 'schema_version'"), 1);
+  EXPECT_EQ(robot::toJson(RunStore::open(file, true).allRobots().back().robot).dump(), childText);
+}
+
+TEST(RunStore, ATextGenomeRowInACompressedDatabaseReads) {
+  // Detected row by row: a genome stored as text (as a tool might rewrite it) reads as that text, and the
+  // genomes compressed against it still decode.
+  const auto file = test::scratchDir("store-text-row") / "run.db";
+  {
+    auto store = RunStore::create(file, smallExperiment());
+    store.commitGeneration({makeRobot(1, 0, {}, 1.0), makeRobot(2, 0, {}, 2.0)}, statsFor(0),
+                           stateFor(0, {2, 1}, 3));
+    StoredRobot child =
+        storedChild(makeChild(smallExperiment(), 7, 3, 1, makeRobot(1, 0, {}, 1.0).robot, nullptr), 3.0);
+    store.commitGeneration({child}, statsFor(1), stateFor(1, {3, 1}, 4));
+  }
+  ASSERT_EQ(rawInteger(file, "SELECT genome_base FROM robots WHERE id = 3"), 1);
+  const std::string text = robot::toJson(makeRobot(1, 0, {}, 1.0).robot).dump();
+  {
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open(file.string().c_str(), &db), SQLITE_OK);
+    sqlite3_stmt* s = nullptr;
+    ASSERT_EQ(sqlite3_prepare_v2(db, "UPDATE robots SET genome = ? WHERE id = 1", -1, &s, nullptr),
+              SQLITE_OK);
+    sqlite3_bind_text(s, 1, text.data(), static_cast<int>(text.size()), SQLITE_TRANSIENT);
+    ASSERT_EQ(sqlite3_step(s), SQLITE_DONE);
+    sqlite3_finalize(s);
+    sqlite3_close(db);
+  }
+  ASSERT_EQ(rawColumn(file, "genome").front().first, "text");
+  const auto store = RunStore::open(file, true);
+  EXPECT_EQ(store.robot(3)->robot.provenance.parents, (std::vector<std::uint64_t>{1}));  // decodes
+  EXPECT_EQ(robot::toJson(store.robot(1)->robot).dump(), text);
+}
+
+TEST(RunStore, ADatabaseOfANewerSchemaIsRefusedClearly) {
+  const auto file = test::scratchDir("store-schema") / "run.db";
+  RunStore::create(file, smallExperiment());
+  rawExec(file, "UPDATE meta SET value = '3' WHERE key = 'schema_version'");
+  const std::string e = errorOf([&] { (void)RunStore::open(file, true); });
+  EXPECT_NE(e.find(file.string() + ": run database schema version 3 is not supported"), std::string::npos)
+      << e;
+}
+
 TEST(RunStoreFaults, MainFileAloneHoldsEveryCommittedGeneration) {
   const auto dir = test::scratchDir("store-fault-copy");
   const auto file = dir / "run.db";
@@ -389,34 +664,54 @@ TEST(RunStoreFaults, DamagedGenomeNamesTheRobot) {
   const auto file = dir / "run.db";
   {
     auto store = RunStore::create(file, smallExperiment());
-    commitGenerations(store, 0, 1);
+    commitGenerations(store, 0, 2);
   }
-  // Robot 3's genome lost its tail, replaced by 977 NUL bytes (as a torn write can leave it).
+  // Robot 3 (stored against robot 1) lost its tail, replaced by 977 NUL bytes (as a torn write can leave
+  // it); one byte in the middle of robot 4's compressed genome is flipped.
+  ASSERT_EQ(rawInteger(file, "SELECT genome_base FROM robots WHERE id = 3"), 1);
   {
     sqlite3* db = nullptr;
     ASSERT_EQ(sqlite3_open(file.string().c_str(), &db), SQLITE_OK);
-    sqlite3_stmt* s = nullptr;
-    ASSERT_EQ(sqlite3_prepare_v2(db, "SELECT genome FROM robots WHERE id = 3", -1, &s, nullptr), SQLITE_OK);
-    ASSERT_EQ(sqlite3_step(s), SQLITE_ROW);
-    std::string genome(reinterpret_cast<const char*>(sqlite3_column_text(s, 0)),
-                       static_cast<std::size_t>(sqlite3_column_bytes(s, 0)));
-    sqlite3_finalize(s);
-    genome = genome.substr(0, genome.size() / 2) + std::string(977, '\0');
-    ASSERT_EQ(sqlite3_prepare_v2(db, "UPDATE robots SET genome = ? WHERE id = 3", -1, &s, nullptr),
-              SQLITE_OK);
-    sqlite3_bind_text(s, 1, genome.data(), static_cast<int>(genome.size()), SQLITE_TRANSIENT);
-    ASSERT_EQ(sqlite3_step(s), SQLITE_DONE);
-    sqlite3_finalize(s);
+    for (const int id : {3, 4}) {
+      sqlite3_stmt* s = nullptr;
+      const std::string select = "SELECT genome FROM robots WHERE id = " + std::to_string(id);
+      ASSERT_EQ(sqlite3_prepare_v2(db, select.c_str(), -1, &s, nullptr), SQLITE_OK);
+      ASSERT_EQ(sqlite3_step(s), SQLITE_ROW);
+      ASSERT_EQ(sqlite3_column_type(s, 0), SQLITE_BLOB);
+      std::string genome(static_cast<const char*>(sqlite3_column_blob(s, 0)),
+                         static_cast<std::size_t>(sqlite3_column_bytes(s, 0)));
+      sqlite3_finalize(s);
+      if (id == 3)
+        genome = genome.substr(0, genome.size() / 2) + std::string(977, '\0');
+      else
+        genome[genome.size() / 2] = static_cast<char>(genome[genome.size() / 2] ^ 0x10);
+      const std::string update = "UPDATE robots SET genome = ? WHERE id = " + std::to_string(id);
+      ASSERT_EQ(sqlite3_prepare_v2(db, update.c_str(), -1, &s, nullptr), SQLITE_OK);
+      sqlite3_bind_blob(s, 1, genome.data(), static_cast<int>(genome.size()), SQLITE_TRANSIENT);
+      ASSERT_EQ(sqlite3_step(s), SQLITE_DONE);
+      sqlite3_finalize(s);
+    }
     sqlite3_close(db);
   }
   const auto store = RunStore::open(file, true);
   for (const std::string& e :
        {errorOf([&] { (void)store.robot(3); }), errorOf([&] { (void)store.population(1); })}) {
-    EXPECT_NE(e.find(file.string() + ": robot 3"), std::string::npos) << e;
-    EXPECT_NE(e.find("damaged"), std::string::npos) << e;
+    EXPECT_NE(e.find(file.string() + ": robot 3: its stored genome is damaged"), std::string::npos) << e;
     EXPECT_EQ(e.find('\0'), std::string::npos) << "NUL bytes in the message";
   }
-  EXPECT_TRUE(store.robot(4));  // the others still read
+  const std::string flipped = errorOf([&] { (void)store.robot(4); });
+  EXPECT_NE(flipped.find(file.string() + ": robot 4: its stored genome is damaged"), std::string::npos)
+      << flipped;
+  // Robot 5 is stored against robot 3: it names itself and the robot it depends on.
+  const std::string dependent = errorOf([&] { (void)store.robot(5); });
+  EXPECT_NE(dependent.find(file.string() + ": robot 5: its stored genome is damaged (robot 3"),
+            std::string::npos)
+      << dependent;
+  EXPECT_TRUE(store.robot(1));  // the others still read
+  EXPECT_TRUE(store.robot(2));
+  // A resumed run is not continued from a damaged population.
+  auto writer = RunStore::open(file);
+  EXPECT_NE(errorOf([&] { (void)writer.population(2); }).find("robot 5"), std::string::npos);
 }
 
 }  // namespace

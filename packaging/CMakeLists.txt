@@ -45,6 +45,17 @@ if(Python3_Interpreter_FOUND)
   install(FILES ${man_pages} DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
 endif()
 
+# Bash completion written by recolab-cli itself from its commands' --help, where bash-completion looks.
+if(TARGET recolab-cli)
+  set(completion ${CMAKE_CURRENT_BINARY_DIR}/recolab-cli.bash-completion)
+  add_custom_command(OUTPUT ${completion}
+    COMMAND $<TARGET_FILE:recolab-cli> completion bash > ${completion}
+    DEPENDS recolab-cli VERBATIM)
+  add_custom_target(recolab_completion ALL DEPENDS ${completion})
+  install(FILES ${completion} DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions
+          RENAME recolab-cli)
+endif()
+
 set(CPACK_GENERATOR "DEB")
 set(CPACK_PACKAGE_NAME "recolab")
 set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})

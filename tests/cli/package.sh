@@ -45,6 +45,7 @@ echo "$contents" | grep -q " ./usr/share/recolab/presets/" || { echo "FAIL: no p
 echo "$contents" | grep -q " ./usr/share/recolab/examples/" || { echo "FAIL: no example robots"; exit 1; }
 echo "$contents" | grep -q " ./usr/share/recolab/studies/ch3-distance.json" || { echo "FAIL: no studies"; exit 1; }
 echo "$contents" | grep -q " ./usr/share/recolab/tools/study-report.py" || { echo "FAIL: no study report script"; exit 1; }
+echo "$contents" | grep -q " ./usr/share/bash-completion/completions/recolab-cli$" || { echo "FAIL: no bash completion"; exit 1; }
 
 root="$work/root"
 dpkg -x "$deb" "$root"

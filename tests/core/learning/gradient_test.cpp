@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <vector>
@@ -198,6 +199,58 @@ TEST(OlpomdpLearner, ZeroRewardOrZeroRateLeavesTheWeightsAlone) {
   EXPECT_EQ(zeroRate.learnedBrain(), tinyFfn());
   EXPECT_EQ(zeroReward.learnedBrain(), tinyFfn());
   EXPECT_GT(zeroReward.trace().norm(), 0.0);  // the trace still accumulates
+}
+
+// The dynamics docs/learning.md ("Why the reward barely moves") measured on robots, on the tiny network with
+// a constant input: the thesis's rewards are never positive, and a negative reward moves every output toward
+// its Eq. 5.22 target, the side it is *not* on, so 0.5 (where the target flips) is an attractor. With a small
+// rate the output settles into a small dither around 0.5 (the servo's mid position); with α = 1 the
+// eligibility trace's momentum throws it into saturation, where its slope, hence its score, vanishes and
+// learning freezes (the thesis's "unresponsive" α = 1). The update never depends on what the reward is
+// about, only on its size.
+TEST(OlpomdpLearner, NegativeRewardDrivesTheOutputToOneHalfOrFreezesItAtLargeRates) {
+  const std::vector<double> in{0.5};
+  std::vector<double> out(1);
+  // Runs 250 steps (one 10 s episode) with reward −2 (a robot 2 m from its goal); returns the learner and,
+  // over the last 50 steps, the largest |y − 0.5| and the range of y.
+  auto run = [&](double alpha, double& maxDev, double& range) {
+    OlpomdpLearner learner(tinyFfn(), alpha, 0.95);
+    learner.beginEpisode();
+    double lo = 1.0, hi = 0.0;
+    maxDev = 0.0;
+    for (int i = 0; i < 250; ++i) {
+      learner.act(in, 0.04 * i, out);
+      if (i >= 200) {
+        maxDev = std::max(maxDev, std::abs(out[0] - 0.5));
+        lo = std::min(lo, out[0]);
+        hi = std::max(hi, out[0]);
+      }
+      EXPECT_TRUE(learner.reinforce(-2.0));
+    }
+    range = hi - lo;
+    return learner;
+  };
+  double dev = 0.0, range = 0.0;
+  // α = 0.01: from 0.235 to a dither within 0.02 of 0.5.
+  run(0.01, dev, range);
+  EXPECT_LT(dev, 0.02);
+  // α = 1: the first steps overshoot; the hidden neuron saturates, the score vanishes, θ stops moving past
+  // the mutation bound and the output is frozen.
+  const OlpomdpLearner frozen = run(1.0, dev, range);
+  EXPECT_LT(frozen.score().cwiseAbs().maxCoeff(), 1e-4);
+  EXPECT_GT(frozen.theta().cwiseAbs().maxCoeff(), 3.0);
+  EXPECT_LT(range, 1e-6);
+  const double yHidden = frozen.network().activations()[1];
+  EXPECT_TRUE(yHidden < 1e-3 || yHidden > 1.0 - 1e-3) << yHidden;
+  // The same run with the reward's sign flipped (+2) pushes the output away from 0.5 instead: the sign of r,
+  // not its meaning, decides the direction.
+  OlpomdpLearner positive(tinyFfn(), 0.01, 0.95);
+  positive.beginEpisode();
+  for (int i = 0; i < 250; ++i) {
+    positive.act(in, 0.04 * i, out);
+    ASSERT_TRUE(positive.reinforce(2.0));
+  }
+  EXPECT_LT(out[0], 0.1);
 }
 
 // Recurrent: 1 input and 1 sigmoid output with a self-connection, plus an oscillator output whose incoming

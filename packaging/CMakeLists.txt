@@ -4,6 +4,8 @@
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/arenas ${PROJECT_SOURCE_DIR}/presets ${PROJECT_SOURCE_DIR}/examples
                   ${PROJECT_SOURCE_DIR}/studies
         DESTINATION ${RECOLAB_DATA_INSTALL_DIR})
+# RoboGen's print designs for `recolab-cli export --stl` (dataFile("resources/robogen-parts/...")).
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/resources/robogen-parts DESTINATION ${RECOLAB_DATA_INSTALL_DIR}/resources)
 # `recolab-cli study report` runs this script (dataFile("tools/study-report.py")).
 install(PROGRAMS ${PROJECT_SOURCE_DIR}/tools/study-report.py DESTINATION ${RECOLAB_DATA_INSTALL_DIR}/tools)
 install(FILES ${CMAKE_CURRENT_SOURCE_DIR}/recolab.desktop DESTINATION ${CMAKE_INSTALL_DATADIR}/applications)
@@ -73,8 +75,9 @@ set(CPACK_DEBIAN_PACKAGE_ARCHITECTURE amd64)
 set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 # Runtime tools the package uses but does not link: Mesa for the 3D view, ffmpeg for video export of replays;
-# admesh for mesh checks is optional.
+# admesh for mesh checks is optional; openscad makes the parametric bars' printed halves from RoboGen's
+# templates (without it, `export --stl` writes ReCoLab's generated bar and warns).
 set(CPACK_DEBIAN_PACKAGE_RECOMMENDS
-    "libgl1-mesa-dri, ffmpeg, admesh, arduino-mk, openmpi-bin, python3, python3-matplotlib, python3-scipy")
+    "libgl1-mesa-dri, ffmpeg, admesh, openscad, arduino-mk, openmpi-bin, python3, python3-matplotlib, python3-scipy")
 set(CPACK_STRIP_FILES ON)
 include(CPack)

@@ -55,6 +55,13 @@ if(TARGET test_evolution AND RECOLAB_WITH_MPI AND TARGET recolab_mpi)
   target_link_libraries(test_evolution PRIVATE recolab_mpi)
 endif()
 
+# The CAD export's assembly test compares part placement with the simulator's poses at t = 0.
+foreach(area_suffix "" "_asan")
+  if(TARGET test_export${area_suffix} AND TARGET recolab_sim${area_suffix})
+    target_link_libraries(test_export${area_suffix} PRIVATE recolab_sim${area_suffix})
+  endif()
+endforeach()
+
 # The run database's fault tests damage rows and pages of a database directly; its genomes are decoded
 # with zlib directly too.
 foreach(exe test_evolution test_evolution_asan)

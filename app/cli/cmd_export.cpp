@@ -21,9 +21,12 @@ const char* const kUsage =
 Writes what is needed to build ROBOT.json (ReCoLab or RoboGen JSON) for real. At least one of --stl,
 --arduino and --bom is required.
 
-  --stl DIR          one binary STL per printed piece, in millimetres, named NAME-PARTID-TYPE.stl
-                     (hinges: NAME-PARTID-TYPE-parent.stl and -child.stl), plus the assembled robot as
-                     NAME-assembly.stl (one fused solid) and NAME-assembly.obj (one object per part)
+  --stl DIR          one binary STL per printed piece, in millimetres and print orientation, named
+                     NAME-PARTID-TYPE.stl (two-piece parts: NAME-PARTID-TYPE-PIECE.stl): RoboGen's print
+                     designs where RoboGen has one, parametric bars made by OpenSCAD from RoboGen's
+                     templates (without 'openscad': ReCoLab's generated piece, with a warning), plus the
+                     assembled robot as NAME-assembly.stl (one fused solid) and NAME-assembly.obj (one
+                     object per part, placed as simulated)
   --arduino DIR      an Arduino Leonardo sketch: NAME.ino, recolab_robot.h (network tables and pin map),
                      recolab_net.h (network step) and a Makefile for arduino-mk ('make' in DIR builds it)
   --bom FILE         bill of materials, written as FILE with .csv and with .md extensions
@@ -96,6 +99,7 @@ int runExport(Args& args) {
 
   const robot::Robot robot = robot::loadRobot(pos[0]);
   const exporter::ExportResult result = exporter::exportRobot(robot, options);
+  for (const auto& w : result.warnings) std::cerr << "warning: " << w << "\n";
   for (const auto& f : result.files) std::cout << f.string() << "\n";
   if (options.bomFile) {
     std::cout << "parts " << result.bom.parts << ", servos " << result.bom.servos << ", sensors "

@@ -49,11 +49,23 @@ grep -q -- "--stl" "$work/err" || fail "no outputs: message does not name the op
 # Everything.
 "$RECOLAB_CLI" export "$work/walker.json" --stl "$work/stl" --arduino "$work/sketch" --bom "$work/bom.csv" \
   > "$work/out" || fail "export failed: $(cat "$work/out")"
-for f in walker-H1-active_hinge-parent.stl walker-H1-active_hinge-child.stl walker-H2-active_hinge-parent.stl \
-         walker-H2-active_hinge-child.stl walker-J1-parametric_joint.stl walker-assembly.stl walker-assembly.obj; do
+# RoboGen's print designs for the core, the hinges and the light sensor; the bar's two halves from OpenSCAD
+# (RoboGen's templates), or ReCoLab's generated bar without it.
+for f in walker-Core-core.stl walker-H1-active_hinge-parent.stl walker-H1-active_hinge-child.stl \
+         walker-H2-active_hinge-parent.stl walker-H2-active_hinge-child.stl walker-L1-light_sensor.stl \
+         walker-assembly.stl walker-assembly.obj; do
   [ -s "$work/stl/$f" ] || fail "missing $f"
 done
-[ "$(ls "$work"/stl/*.stl | wc -l)" -eq 6 ] || fail "expected 6 STL files, got: $(ls "$work/stl")"
+if command -v openscad > /dev/null; then
+  for f in walker-J1-parametric_joint-parent.stl walker-J1-parametric_joint-child.stl; do
+    [ -s "$work/stl/$f" ] || fail "missing $f"
+  done
+  [ "$(ls "$work"/stl/*.stl | wc -l)" -eq 9 ] || fail "expected 9 STL files, got: $(ls "$work/stl")"
+  grep -q "^print,walker-J1-parametric_joint-child.stl,.*OpenSCAD" "$work/bom.csv" || fail "BOM: bar source"
+else
+  [ -s "$work/stl/walker-J1-parametric_joint.stl" ] || fail "missing the generated bar"
+fi
+grep -q "^print,walker-Core-core.stl,.*RoboGen design Core_FDM.stl" "$work/bom.csv" || fail "BOM: design source"
 if command -v admesh > /dev/null; then
   for f in "$work"/stl/*.stl; do
     report=$(admesh "$f")
@@ -77,6 +89,12 @@ head -1 "$work/bom.csv" | grep -q "^category,item,quantity,mass_g,volume_cm3,not
 grep -q "^servo,.*,2," "$work/bom.csv" || fail "BOM servo count"
 grep -q "^part,active_hinge,2," "$work/bom.csv" || fail "BOM hinge count"
 grep -q "^# Bill of materials: walker" "$work/bom.md" || fail "Markdown title"
+
+# Without OpenSCAD the bar is ReCoLab's generated piece, and a warning names the package to install.
+PATH=/nonexistent "$RECOLAB_CLI" export "$work/walker.json" --stl "$work/stl-noscad" > /dev/null 2> "$work/err" \
+  || fail "export without openscad failed: $(cat "$work/err")"
+grep -q "warning: .*'openscad'" "$work/err" || fail "no warning without openscad: $(cat "$work/err")"
+[ -s "$work/stl-noscad/walker-J1-parametric_joint.stl" ] || fail "no generated bar without openscad"
 
 # The simulator's actuation rate (here 20 Hz) reaches the sketch through --sim; --name renames the files.
 echo '{"actuationHz": 20.0, "servo": {"rangeDeg": 60.0}}' > "$work/sim.json"

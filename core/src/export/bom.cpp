@@ -82,7 +82,8 @@ BillOfMaterials billOfMaterials(const robot::Robot& robot, const std::string& ro
     bom.printVolumeCm3 += cm3;
     ++bom.printedPieces;
     bom.lines.push_back({"print", p.fileName(robotName), 1, cm3 * kPlaDensity, cm3,
-                         "part " + p.partId + (p.piece.empty() ? "" : ", " + p.piece + " piece")});
+                         "part " + p.partId + (p.piece.empty() ? "" : ", " + p.piece + " piece") + "; " +
+                             pieceSourceName(p.source) + (p.design.empty() ? "" : " " + p.design)});
   }
   bom.filamentG = bom.printVolumeCm3 * kPlaDensity;
   return bom;

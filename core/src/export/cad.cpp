@@ -3,10 +3,14 @@
 
 #include "recolab/export/cad.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <optional>
 
 #include "recolab/common/error.hpp"
+#include "recolab/common/paths.hpp"
+#include "recolab/export/designs.hpp"
 
 namespace recolab::exporter {
 
@@ -94,7 +98,78 @@ std::string PrintedPiece::fileName(const std::string& robotName) const {
   return s + ".stl";
 }
 
-std::vector<PrintedPiece> printedPieces(const body::BodyNode& node, const CadOptions& options) {
+namespace {
+
+// Puts a piece meshed in its part frame into its print orientation (`printFromPart`, then the bed at z = 0
+// and centred on the z axis), recording where it came from.
+void toPrintFrame(PrintedPiece& p, const Eigen::Matrix3d& printFromPart, const Isometry3d& partFromMesh) {
+  Isometry3d print = Isometry3d::Identity();
+  print.linear() = printFromPart * partFromMesh.linear().transpose();  // rotation: mesh to print frame
+  Mesh m = p.mesh;
+  m.transform(print);
+  const Bounds b = bounds(m);
+  Isometry3d centre = Isometry3d::Identity();
+  centre.translation() = Vector3d(-(b.min.x() + b.max.x()) / 2, -(b.min.y() + b.max.y()) / 2, -b.min.z());
+  m.transform(centre);
+  p.mesh = std::move(m);
+  // print frame -> mesh frame -> part frame
+  p.partFromPrint = partFromMesh * (centre * print).inverse();
+}
+
+// Part frame to print frame for generated pieces: the connection face on the bed (−x for the parent-side
+// piece, +x for a hinge's child piece), a brick's bottom (−z).
+Eigen::Matrix3d generatedPrintRotation(body::PartType type, int link) {
+  Eigen::Matrix3d r;
+  if (brickLike(type)) return Eigen::Matrix3d::Identity();
+  if (link == 0) {
+    r << 0, 0, -1, 0, 1, 0, 1, 0, 0;
+  } else {
+    r << 0, 0, 1, 0, 1, 0, -1, 0, 0;
+  }
+  return r;
+}
+
+std::vector<PrintedPiece> generatedPieces(const body::BodyNode& node, const CadOptions& options);
+
+std::vector<PrintedPiece> designPieces(const body::BodyNode& node, const CadOptions& options) {
+  std::vector<PrintedPiece> out;
+  auto add = [&](const DesignPiece& d, Mesh mesh, PieceSource source) {
+    PrintedPiece p;
+    p.partId = node.id;
+    p.type = node.type;
+    p.piece = d.piece;
+    p.source = source;
+    p.design = d.file;
+    p.link = d.link;
+    p.mesh = std::move(mesh);
+    // printFromFile = printFromPart * partFromFile.linear()
+    toPrintFrame(p, d.printFromFile * d.partFromFile.linear().transpose(), d.partFromFile);
+    p.volume = signedVolume(p.mesh);
+    out.push_back(std::move(p));
+  };
+  if (node.type == body::PartType::ParametricJoint) {
+    const auto exe = findExecutable(options.openscad);
+    if (!exe) {
+      auto pieces = generatedPieces(node, options);
+      for (auto& p : pieces) {
+        p.warning = "OpenSCAD not found ('" + options.openscad +
+                    "'): parametric bars are ReCoLab's generated pieces, not RoboGen's two-part design; "
+                    "install Debian's package 'openscad'";
+      }
+      return pieces;
+    }
+    const body::BarParams bp = body::barParams(node.params);
+    for (auto& sp : scadBarPieces(*exe, bp.length, bp.tiltRad))
+      add(sp.design, std::move(sp.mesh), PieceSource::OpenScad);
+    return out;
+  }
+  for (const DesignPiece& d : robogenDesigns(node.type)) {
+    add(d, readMesh(dataFile(std::string(kRobogenPartsDir) + "/" + d.file)), PieceSource::RobogenDesign);
+  }
+  return out;
+}
+
+std::vector<PrintedPiece> generatedPieces(const body::BodyNode& node, const CadOptions& options) {
   std::vector<PrintedPiece> out;
   if (!body::partSpec(node.type).printable) return out;
   const body::PartGeometry g = body::partGeometry(node.type, node.params);
@@ -129,11 +204,34 @@ std::vector<PrintedPiece> printedPieces(const body::BodyNode& node, const CadOpt
     p.partId = node.id;
     p.type = node.type;
     if (g.links.size() == 2) p.piece = li == 0 ? "parent" : "child";
+    p.link = static_cast<int>(li);
     p.mesh = meshSolid(solid, options.meshing);
+    toPrintFrame(p, generatedPrintRotation(node.type, p.link), Isometry3d::Identity());
     p.volume = signedVolume(p.mesh);
     out.push_back(std::move(p));
   }
   return out;
+}
+
+}  // namespace
+
+const char* pieceSourceName(PieceSource source) {
+  switch (source) {
+    case PieceSource::Generated:
+      return "ReCoLab generated box piece";
+    case PieceSource::RobogenDesign:
+      return "RoboGen design";
+    case PieceSource::OpenScad:
+      return "RoboGen parametric template (OpenSCAD)";
+  }
+  return "";
+}
+
+std::vector<PrintedPiece> printedPieces(const body::BodyNode& node, const CadOptions& options) {
+  if (options.robogenDesigns &&
+      (node.type == body::PartType::ParametricJoint || !robogenDesigns(node.type).empty()))
+    return designPieces(node, options);
+  return generatedPieces(node, options);
 }
 
 std::vector<PrintedPiece> printedPieces(const body::Body& body, const CadOptions& options) {
@@ -193,6 +291,40 @@ std::vector<NamedMesh> placedPartMeshes(const body::Body& body, const CadOptions
   return out;
 }
 
+std::vector<NamedMesh> placedPieceMeshes(const body::Body& body, const std::vector<PrintedPiece>& pieces,
+                                         const CadOptions& options) {
+  const body::Assembly assembly = body::assemble(body);
+  std::vector<NamedMesh> out;
+  for (const auto& part : assembly.parts) {
+    Isometry3d pose = part.pose;
+    pose.translation() *= kMillimetresPerMetre;
+    Mesh m;
+    for (const auto& p : pieces) {
+      if (p.partId != part.node->id) continue;
+      Mesh placed = p.mesh;
+      placed.transform(pose * p.partFromPrint);
+      m.append(placed);
+    }
+    if (m.triangles.empty()) {
+      m = meshSolid(simulatedSolid(part.geometry), options.meshing);
+      m.transform(pose);
+    }
+    out.push_back({part.node->id, std::move(m)});
+    if (part.node->type != body::PartType::ActiveHinge) continue;
+    for (const auto& link : part.geometry.links) {
+      for (const auto& b : link.boxes) {
+        if (!isServo(b)) continue;
+        Solid servo;
+        servo.add.push_back(solidBox(Isometry3d::Identity(), b));
+        Mesh sm = meshSolid(servo, options.meshing);
+        sm.transform(pose);
+        out.push_back({part.node->id + "-servo", std::move(sm)});
+      }
+    }
+  }
+  return out;
+}
+
 CadFiles writeCad(const std::filesystem::path& dir, const body::Body& body, const std::string& robotName,
                   const std::vector<PrintedPiece>& pieces, const CadOptions& options) {
   auto requireClosed = [](const Mesh& m, const std::string& what) {
@@ -205,13 +337,54 @@ CadFiles writeCad(const std::filesystem::path& dir, const body::Body& body, cons
     requireClosed(p.mesh, file.string());
     writeStl(file, p.mesh, robotName + "-" + p.partId);
     files.pieces.push_back(file);
+    if (!p.warning.empty() &&
+        std::find(files.warnings.begin(), files.warnings.end(), p.warning) == files.warnings.end())
+      files.warnings.push_back(p.warning);
   }
-  const Mesh assembly = assembledMesh(body, options);
   files.assemblyStl = dir / (robotName + "-assembly.stl");
-  requireClosed(assembly, files.assemblyStl.string());
-  writeStl(files.assemblyStl, assembly, robotName + "-assembly");
   files.assemblyObj = dir / (robotName + "-assembly.obj");
-  writeObj(files.assemblyObj, placedPartMeshes(body, options));
+  if (!options.robogenDesigns) {
+    const Mesh assembly = assembledMesh(body, options);
+    requireClosed(assembly, files.assemblyStl.string());
+    writeStl(files.assemblyStl, assembly, robotName + "-assembly");
+    writeObj(files.assemblyObj, placedPartMeshes(body, options));
+    return files;
+  }
+  const std::vector<NamedMesh> objects = placedPieceMeshes(body, pieces, options);
+  writeObj(files.assemblyObj, objects);
+  std::optional<Mesh> fused;
+  if (const auto exe = findExecutable(options.openscad)) {
+    std::vector<Mesh> meshes;
+    for (const auto& o : objects) meshes.push_back(o.mesh);
+    try {
+      Mesh u = scadUnion(*exe, meshes);
+      const MeshCheck c = checkMesh(u);
+      if (c.closedManifold()) {
+        fused = std::move(u);
+        files.assemblyFromPieces = true;
+      } else {
+        files.warnings.push_back(files.assemblyStl.string() +
+                                 ": OpenSCAD's union of the parts is not a closed manifold (" + c.describe() +
+                                 "); the fused assembly is the simulated boxes");
+      }
+    } catch (const Error& e) {
+      // OpenSCAD's log is long: its first error line says enough.
+      std::string why = e.what();
+      if (const auto at = why.find("ERROR:"); at != std::string::npos) why = why.substr(at);
+      why = why.substr(0, why.find('\n'));
+      files.warnings.push_back("OpenSCAD could not fuse the printed parts (" + why +
+                               "): " + files.assemblyStl.filename().string() +
+                               " is the simulated boxes; the OBJ has the printed parts");
+    }
+  } else {
+    files.warnings.push_back("OpenSCAD not found ('" + options.openscad +
+                             "'): " + files.assemblyStl.filename().string() +
+                             " is the simulated boxes, not the union of the printed parts; install Debian's "
+                             "package 'openscad'");
+  }
+  if (!fused) fused = assembledMesh(body, options);
+  requireClosed(*fused, files.assemblyStl.string());
+  writeStl(files.assemblyStl, *fused, robotName + "-assembly");
   return files;
 }
 

@@ -3,6 +3,7 @@
 
 #include "recolab/export/export.hpp"
 
+#include <algorithm>
 #include <cctype>
 #include <climits>
 
@@ -45,6 +46,13 @@ ExportResult exportRobot(const robot::Robot& robot, const ExportOptions& options
     for (const auto& f : cad.pieces) result.files.push_back(f);
     result.files.push_back(cad.assemblyStl);
     result.files.push_back(cad.assemblyObj);
+    result.warnings = cad.warnings;
+  } else {
+    for (const auto& p : pieces) {
+      if (!p.warning.empty() &&
+          std::find(result.warnings.begin(), result.warnings.end(), p.warning) == result.warnings.end())
+        result.warnings.push_back(p.warning);
+    }
   }
   if (options.bomFile) {
     result.bom = billOfMaterials(robot, result.name, pieces);

@@ -4,11 +4,14 @@
 #include "recolab/export/mesh.hpp"
 
 #include <assimp/material.h>
+#include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
 #include <algorithm>
 #include <assimp/Exporter.hpp>
+#include <assimp/Importer.hpp>
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <numeric>
 #include <sstream>
@@ -113,6 +116,36 @@ void exportScene(const aiScene& scene, const char* format, const std::filesystem
 }
 
 }  // namespace
+
+Mesh readMesh(const std::filesystem::path& file) {
+  Assimp::Importer importer;
+  const aiScene* scene = importer.ReadFile(file.string(), aiProcess_Triangulate);
+  if (scene == nullptr || scene->mNumMeshes == 0) {
+    throw Error(file.string() + ": cannot read mesh: " + importer.GetErrorString());
+  }
+  Mesh out;
+  std::map<std::array<float, 3>, int> index;  // exact float coordinates, as an STL stores them
+  auto vertex = [&](const aiVector3D& v) {
+    const std::array<float, 3> key{v.x, v.y, v.z};
+    auto [it, added] = index.try_emplace(key, static_cast<int>(out.vertices.size()));
+    if (added) out.vertices.emplace_back(v.x, v.y, v.z);
+    return it->second;
+  };
+  for (unsigned mi = 0; mi < scene->mNumMeshes; ++mi) {
+    const aiMesh* m = scene->mMeshes[mi];
+    for (unsigned f = 0; f < m->mNumFaces; ++f) {
+      const aiFace& face = m->mFaces[f];
+      if (face.mNumIndices != 3) continue;
+      const std::array<int, 3> t{vertex(m->mVertices[face.mIndices[0]]),
+                                 vertex(m->mVertices[face.mIndices[1]]),
+                                 vertex(m->mVertices[face.mIndices[2]])};
+      if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) continue;
+      out.triangles.push_back(t);
+    }
+  }
+  if (out.triangles.empty()) throw Error(file.string() + ": the mesh has no triangles");
+  return out;
+}
 
 void Mesh::append(const Mesh& other) {
   const int offset = static_cast<int>(vertices.size());

@@ -33,13 +33,21 @@ BodyNode node(std::string id, PartType type, int slot, std::vector<double> param
   return n;
 }
 
+// These tests pin ReCoLab's generated box pieces (the fallback where RoboGen has no design, and the whole
+// export with robogenDesigns off); designs_test.cpp covers RoboGen's designs.
+CadOptions boxes() {
+  CadOptions o;
+  o.robogenDesigns = false;
+  return o;
+}
+
 // Writes the pieces of a lone part (hung off a core) and checks every file.
 std::vector<PrintedPiece> checkPart(const BodyNode& part, const std::string& tag) {
   Body b;
   b.root.children.push_back(part);
-  const auto pieces = printedPieces(b);
+  const auto pieces = printedPieces(b, boxes());
   const auto dir = test::scratchDir("export-cad-" + tag);
-  const CadFiles files = writeCad(dir, b, "t", pieces);
+  const CadFiles files = writeCad(dir, b, "t", pieces, boxes());
   for (const auto& f : files.pieces) {
     test::expectClosedSolid(f);
     test::expectAdmeshClean(f);
@@ -79,7 +87,7 @@ TEST(PrintedPieces, SensorsAndCoreAreNotPrinted) {
   Body b;
   b.root.children.push_back(node("L", PartType::LightSensor, 0));
   b.root.children.push_back(node("I", PartType::IrSensor, 1));
-  EXPECT_TRUE(printedPieces(b).empty());
+  EXPECT_TRUE(printedPieces(b, boxes()).empty());
 }
 
 // Parametric joint (RoboGen's ParametricBrickModel, geometry.cpp): slot plate (x 0-1.5 mm), fixed bar 6 × 20
@@ -108,7 +116,8 @@ TEST_P(ParametricJointPieces, AreClosedWithTheEvolvedLengthAndTilt) {
     EXPECT_NEAR(pieces[0].volume, expected, 0.04 * expected);
   }
   // The end of the bar (the far slot face) is where the tilt puts it: bounds of the piece, mm.
-  const Mesh& m = pieces[0].mesh;
+  Mesh m = pieces[0].mesh;  // in print orientation: back on the part frame
+  m.transform(pieces[0].partFromPrint);
   const Bounds bb = bounds(m);
   const double reach = c.lengthMm + 5.0 + 1.5;  // cylinder centre to the outer face of the end plate
   const double cylinderX = 1.5 + 6.0;
@@ -197,7 +206,7 @@ TEST(Assembly, PartsDoNotOverlapAndFuseIntoOneClosedSolid) {
 TEST(Assembly, FilesAreClosedAndCleanForAdmesh) {
   const Body b = mixedBody();
   const auto dir = test::scratchDir("export-cad-assembly");
-  const CadFiles files = writeCad(dir, b, "mixed", printedPieces(b));
+  const CadFiles files = writeCad(dir, b, "mixed", printedPieces(b, boxes()), boxes());
   // Printed: brick, bar J, bar K, active hinge (2 pieces), passive hinge (2 pieces).
   EXPECT_EQ(files.pieces.size(), 7u);
   for (const auto& f : files.pieces) {
@@ -223,7 +232,7 @@ TEST(Assembly, RandomRobotsExportClosedSolids) {
     cfg.maxParts = 8;
     const robot::Robot r = robot::randomRobot(rng, cfg);
     const auto dir = test::scratchDir("export-cad-random" + std::to_string(seed));
-    const CadFiles files = writeCad(dir, r.body, "r", printedPieces(r.body));
+    const CadFiles files = writeCad(dir, r.body, "r", printedPieces(r.body, boxes()), boxes());
     for (const auto& f : files.pieces) {
       test::expectClosedSolid(f);
       test::expectAdmeshClean(f);

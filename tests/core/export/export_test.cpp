@@ -75,7 +75,9 @@ TEST(SafeName, KeepsFileNameCharactersOnly) {
 
 TEST(BillOfMaterials, CountsMassesAndPrintVolume) {
   const robot::Robot r = smallRobot();
-  const auto pieces = printedPieces(r.body);
+  CadOptions boxes;  // ReCoLab's generated pieces, whose volumes are hand-computed below
+  boxes.robogenDesigns = false;
+  const auto pieces = printedPieces(r.body, boxes);
   const BillOfMaterials bom = billOfMaterials(r, "small", pieces);
   EXPECT_EQ(bom.parts, 6);
   EXPECT_EQ(bom.servos, 1);
@@ -108,14 +110,15 @@ TEST(ExportRobot, WritesEveryRequestedOutput) {
   o.bomFile = dir / "bom.csv";
   const ExportResult res = exportRobot(smallRobot(), o);
   EXPECT_EQ(res.name, "small_bot");
-  for (const char* f : {"small_bot-H-active_hinge-parent.stl", "small_bot-H-active_hinge-child.stl",
-                        "small_bot-B-fixed_brick.stl", "small_bot-J-parametric_joint.stl",
+  // RoboGen's designs (the core too); the bar's files depend on OpenSCAD (designs_test.cpp).
+  for (const char* f : {"small_bot-Core-core.stl", "small_bot-H-active_hinge-parent.stl",
+                        "small_bot-H-active_hinge-child.stl", "small_bot-B-fixed_brick.stl",
                         "small_bot-assembly.stl", "small_bot-assembly.obj"}) {
     EXPECT_TRUE(std::filesystem::exists(dir / "stl" / f)) << f;
   }
   for (const auto& e : std::filesystem::directory_iterator(dir / "stl")) {
     if (e.path().extension() == ".stl") {
-      test::expectClosedSolid(e.path());
+      test::expectClosedSolid(e.path(), false);  // RoboGen's parts have screw holes
       test::expectAdmeshClean(e.path());
     }
   }

@@ -33,21 +33,44 @@ struct CadOptions {
   MeshingOptions meshing;                    ///< pieces and per-part meshes
   MeshingOptions assembly{1.0, 30'000'000};  ///< the fused assembly (coarser lattice: it is for viewing)
   bool recesses = true;                      ///< key recesses on connection faces of printed pieces
+  /// Print RoboGen's designs (designs.hpp) where RoboGen has one, and make parametric bars with OpenSCAD
+  /// from RoboGen's templates; false: every piece is ReCoLab's generated box piece (the fallback).
+  bool robogenDesigns = true;
+  /// OpenSCAD's executable (a name looked up in $PATH, or a path); if not found, parametric bars fall back
+  /// to the generated piece and the fused assembly to the simulated boxes, with a warning.
+  std::string openscad = "openscad";
 };
 
-/// One printed piece of a part, meshed in the part frame (mm).
+/// Where a printed piece's mesh comes from.
+enum class PieceSource {
+  Generated,      ///< ReCoLab's box piece, from the simulated geometry
+  RobogenDesign,  ///< RoboGen's FDM print file (resources/robogen-parts/)
+  OpenScad,       ///< OpenSCAD run on RoboGen's parametric template with the evolved values
+};
+const char* pieceSourceName(PieceSource source);
+
+/// One printed piece of a part, in its print orientation (mm): the face that goes on the printer's bed at
+/// z = 0, centred on the z axis. `partFromPrint` places it on its part frame (joints at zero).
 struct PrintedPiece {
   std::string partId;
   body::PartType type = body::PartType::FixedBrick;
-  std::string piece;  ///< "" for one-piece parts; "parent" / "child" for the two pieces of a hinge
+  /// "" for one-piece parts; "parent" / "child" for the two pieces of a hinge or of RoboGen's parametric
+  /// bar; "partA" / "partB" for RoboGen's IR sensor
+  std::string piece;
   Mesh mesh;
   double volume = 0.0;  ///< mm³
+  PieceSource source = PieceSource::Generated;
+  std::string design;  ///< RoboGen's file (e.g. "Core_FDM.stl") or template; empty for generated pieces
+  int link = 0;        ///< the part's link the piece belongs to
+  Eigen::Isometry3d partFromPrint = Eigen::Isometry3d::Identity();  ///< print frame to part frame, mm
+  std::string warning;  ///< why a generated piece stands in for RoboGen's design (e.g. no OpenSCAD)
 
   /// `<robot>-<part id>-<type>.stl`, or `<robot>-<part id>-<type>-<piece>.stl` for hinge pieces.
   std::string fileName(const std::string& robotName) const;
 };
 
-/// The printed pieces of one part (none for parts that are not printable).
+/// The printed pieces of one part: RoboGen's designs where it has one (options.robogenDesigns), else the
+/// generated pieces (none for parts the catalogue marks as not printable).
 std::vector<PrintedPiece> printedPieces(const body::BodyNode& node, const CadOptions& options = {});
 /// The printed pieces of every part, in pre-order.
 std::vector<PrintedPiece> printedPieces(const body::Body& body, const CadOptions& options = {});
@@ -62,14 +85,26 @@ Mesh assembledMesh(const body::Body& body, const CadOptions& options = {});
 /// Each part's simulated solid placed in the robot frame (one object per part, named by its id), mm.
 std::vector<NamedMesh> placedPartMeshes(const body::Body& body, const CadOptions& options = {});
 
+/// The robot as printed and bought: each part's printed pieces placed on its part frame as assemble() (and
+/// the simulator at t = 0) has it, one object per part named by its id; a part without printed pieces
+/// (rotators, wheels) is its simulated solid; each active hinge's servo (bought) is an object of its own,
+/// `<id>-servo`, the simulated servo box. Robot frame, mm.
+std::vector<NamedMesh> placedPieceMeshes(const body::Body& body, const std::vector<PrintedPiece>& pieces,
+                                         const CadOptions& options = {});
+
 /// Files written by writeCad.
 struct CadFiles {
   std::vector<std::filesystem::path> pieces;  ///< one STL per printed piece
   std::filesystem::path assemblyStl;          ///< `<robot>-assembly.stl`: the fused robot
   std::filesystem::path assemblyObj;          ///< `<robot>-assembly.obj`: one object per part
+  bool assemblyFromPieces = false;    ///< the fused STL is the union of the placed pieces (else the boxes)
+  std::vector<std::string> warnings;  ///< fallbacks taken (no OpenSCAD, ...), one line each
 };
 
-/// Writes every printed piece, the fused assembly (STL) and the per-part assembly (OBJ) into `dir`.
+/// Writes every printed piece, the fused assembly (STL) and the per-part assembly (OBJ) into `dir`. With
+/// RoboGen's designs, the OBJ holds placedPieceMeshes and the STL their union by OpenSCAD (without
+/// OpenSCAD, or if the union is not a closed manifold: the simulated boxes, assembledMesh, with a warning);
+/// without, both are the simulated boxes.
 /// Throws Error if a mesh fails its closed-manifold check (a bug, never expected) or a file cannot be
 /// written.
 CadFiles writeCad(const std::filesystem::path& dir, const body::Body& body, const std::string& robotName,

@@ -28,7 +28,8 @@ struct ExportOptions {
 struct ExportResult {
   std::string name;  ///< the (sanitised) name used in file names
   std::vector<std::filesystem::path> files;
-  BillOfMaterials bom;  ///< filled when a BOM was written
+  BillOfMaterials bom;                ///< filled when a BOM was written
+  std::vector<std::string> warnings;  ///< fallbacks taken (CadFiles::warnings), for the user
 };
 
 /// `name` made safe for file names and the Arduino IDE: letters, digits, '_' and '-' kept, anything else

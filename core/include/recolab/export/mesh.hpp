@@ -90,6 +90,11 @@ Mesh meshSolid(const Solid& solid, const MeshingOptions& options = {});
 /// file on failure.
 void writeStl(const std::filesystem::path& file, const Mesh& mesh, const std::string& name);
 
+/// Reads a triangle mesh file (STL, ASCII or binary, or anything else Assimp reads), in the file's units,
+/// with vertices welded on exact coordinates (an STL stores every facet's corners separately) and facets
+/// whose corners weld together dropped. Throws Error naming the file if it cannot be read or is empty.
+Mesh readMesh(const std::filesystem::path& file);
+
 /// A named object of an OBJ file.
 struct NamedMesh {
   std::string name;

@@ -1,0 +1,58 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+/// @file RoboGen's printable part designs (resources/robogen-parts/, lis-epfl/robogen 8b710b9,
+/// printing-3D/) and where each sits on ReCoLab's part frames; OpenSCAD for the parametric bar's halves.
+///
+/// Placement: RoboGen's visualiser (src/utils/RobogenUtils.cpp, src/render/Mesh.cpp) centres a model on its
+/// bounding box, turns it by a fixed attitude and shifts it by a fixed offset from the centre of the box it
+/// belongs to (the slot plate of a hinge side, the core's box). The FDM print files share the visualiser
+/// models' frames (same bounds), except the active hinge's servo holder, matched to the visualiser's holder
+/// by its faces. Each design is then moved along the part's x axis (at most 0.375 mm) so that its connection
+/// plate's outer face lies on the simulated slot face, where the mating part's plate is screwed on.
+
+#include <Eigen/Geometry>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "recolab/body/body.hpp"
+#include "recolab/export/mesh.hpp"
+
+namespace recolab::exporter {
+
+/// Where RoboGen's designs are shipped, relative to the data directories (recolab::dataFile).
+inline constexpr const char* kRobogenPartsDir = "resources/robogen-parts";
+
+/// One printed piece of a RoboGen design.
+struct DesignPiece {
+  std::string file;   ///< file name under kRobogenPartsDir
+  std::string piece;  ///< "" (one-piece part), "parent"/"child" (hinges), "partA"/"partB" (IR sensor)
+  int link = 0;       ///< the part's link it belongs to (0: parent side)
+  Eigen::Isometry3d partFromFile = Eigen::Isometry3d::Identity();  ///< file (mm) to part frame (mm)
+  Eigen::Matrix3d printFromFile = Eigen::Matrix3d::Identity();     ///< print orientation (rotation only)
+};
+
+/// RoboGen's print designs for a part type (empty: RoboGen has no print file for it; the parametric joint's
+/// halves come from OpenSCAD templates, see scadBarPieces).
+std::vector<DesignPiece> robogenDesigns(body::PartType type);
+
+/// The OpenSCAD executable to use: `name` if it contains a '/' and is executable, else `name` looked up in
+/// $PATH; nullopt when not found.
+std::optional<std::filesystem::path> findExecutable(const std::string& name);
+
+/// A parametric bar's two halves made by OpenSCAD from RoboGen's templates with the evolved length (m) and
+/// tilt (deg): "parent" (ParametricPartBTemplate, partB(alpha = tilt)), "child" (ParametricPartATemplate,
+/// partA(length, beta = 0)). `partFromFile` places them on the part frame with the bar at `tiltRad`.
+/// Throws Error (with OpenSCAD's messages) if OpenSCAD fails.
+struct ScadPiece {
+  DesignPiece design;
+  Mesh mesh;  ///< in the file frame (mm)
+};
+std::vector<ScadPiece> scadBarPieces(const std::filesystem::path& openscad, double lengthMetres,
+                                     double tiltRad);
+
+/// The union of closed meshes by OpenSCAD (CGAL): one closed solid. Throws Error if OpenSCAD fails.
+Mesh scadUnion(const std::filesystem::path& openscad, const std::vector<Mesh>& meshes);
+
+}  // namespace recolab::exporter

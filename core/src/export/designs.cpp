@@ -1,0 +1,303 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// RoboGen's print designs placed on ReCoLab's part frames, and OpenSCAD runs (parametric bars, unions).
+//
+// Facts from lis-epfl/robogen 8b710b9 (read, not copied): src/utils/RobogenUtils.cpp maps each body of a
+// part to a visualiser model (models/*.stl), an offset from the body's centre (fromOde: m to mm) and an
+// attitude; src/render/Mesh.cpp first centres every model on its bounding box. The bodies are the boxes of
+// src/model/components/*Model.cpp: the core's box (centre), the hinges' slot plates (centres at x = 0.75 mm
+// and at the tail plate). Bounding-box centres below are the visualiser models' (mm).
+
+#include "recolab/export/designs.hpp"
+
+#include <fcntl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+
+#include "recolab/body/parts.hpp"
+#include "recolab/common/error.hpp"
+#include "recolab/common/paths.hpp"
+
+namespace recolab::exporter {
+
+namespace {
+
+using Eigen::Isometry3d;
+using Eigen::Matrix3d;
+using Eigen::Vector3d;
+
+Matrix3d rows(double a, double b, double c, double d, double e, double f, double g, double h, double i) {
+  Matrix3d m;
+  m << a, b, c, d, e, f, g, h, i;
+  return m;
+}
+
+// Exact quarter-turn attitudes (osg::Quat(angle, axis) applied to a column vector).
+const Matrix3d kIdentity = Matrix3d::Identity();
+const Matrix3d kRx90 = rows(1, 0, 0, 0, 0, -1, 0, 1, 0);
+const Matrix3d kRx180 = rows(1, 0, 0, 0, -1, 0, 0, 0, -1);
+const Matrix3d kRx270 = rows(1, 0, 0, 0, 0, 1, 0, -1, 0);
+const Matrix3d kRy90 = rows(0, 0, 1, 0, 1, 0, -1, 0, 0);
+const Matrix3d kRy180 = rows(-1, 0, 0, 0, 1, 0, 0, 0, -1);
+
+// Print orientations, part frame to print frame: the parent-side connection face (−x) on the bed, the
+// child-side one (+x, the second piece of a hinge) on the bed, or the part's bottom (−z, core and bricks).
+const Matrix3d kParentFaceDown = rows(0, 0, -1, 0, 1, 0, 1, 0, 0);
+const Matrix3d kChildFaceDown = rows(0, 0, 1, 0, 1, 0, -1, 0, 0);
+const Matrix3d kBottomDown = kIdentity;
+
+constexpr double kT = 1.5;  // slot plate thickness, mm
+
+// RoboGen's visualiser placement: p_part = body + offset + R (p_model − centre).
+Isometry3d visualiser(const Vector3d& body, const Vector3d& offset, const Matrix3d& r,
+                      const Vector3d& centre) {
+  Isometry3d t = Isometry3d::Identity();
+  t.linear() = r;
+  t.translation() = body + offset - r * centre;
+  return t;
+}
+
+// Moves `t` along x so that `facePoint` (file coordinates, on the connection plate's outer face) lands at
+// x = `faceX` of the part frame.
+Isometry3d onFace(Isometry3d t, const Vector3d& facePoint, double faceX) {
+  t.translation().x() += faceX - (t * facePoint).x();
+  return t;
+}
+
+DesignPiece piece(std::string file, std::string name, int link, const Isometry3d& partFromFile,
+                  const Matrix3d& printFromPart) {
+  DesignPiece d;
+  d.file = std::move(file);
+  d.piece = std::move(name);
+  d.link = link;
+  d.partFromFile = partFromFile;
+  d.printFromFile = printFromPart * partFromFile.linear();
+  return d;
+}
+
+std::atomic<int> scratchCounter{0};
+
+// A fresh scratch directory for one OpenSCAD run, removed by the destructor.
+struct ScratchDir {
+  std::filesystem::path path;
+  ScratchDir() {
+    path = std::filesystem::temp_directory_path() /
+           ("recolab-openscad-" + std::to_string(::getpid()) + "-" + std::to_string(scratchCounter++));
+    std::filesystem::remove_all(path);
+    std::filesystem::create_directories(path);
+  }
+  ~ScratchDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path, ec);
+  }
+  ScratchDir(const ScratchDir&) = delete;
+  ScratchDir& operator=(const ScratchDir&) = delete;
+};
+
+std::string readText(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Runs `openscad -o out in` in `dir`, output to dir/openscad.log; throws Error with the log on failure.
+void runOpenScad(const std::filesystem::path& openscad, const std::filesystem::path& dir,
+                 const std::string& in, const std::string& out) {
+  const std::filesystem::path log = dir / "openscad.log";
+  const pid_t pid = fork();
+  if (pid < 0) throw Error("openscad: cannot start a process");
+  if (pid == 0) {
+    if (chdir(dir.c_str()) != 0) _exit(127);
+    const int fd = ::creat(log.c_str(), 0644);
+    if (fd >= 0) {
+      dup2(fd, 1);
+      dup2(fd, 2);
+    }
+    const std::string exe = openscad.string();
+    execl(exe.c_str(), exe.c_str(), "-o", out.c_str(), in.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0) {
+    if (errno != EINTR) throw Error("openscad: lost the process");
+  }
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0 || !std::filesystem::exists(dir / out)) {
+    throw Error(openscad.string() + " failed on " + in + ": " + readText(log));
+  }
+}
+
+std::string number(double v) {
+  std::ostringstream s;
+  s.precision(17);
+  s << v;
+  return s.str();
+}
+
+}  // namespace
+
+std::vector<DesignPiece> robogenDesigns(body::PartType type) {
+  using body::PartType;
+  const double brickCentre = 1000.0 * body::dims::kBrickSlotDepth;  // 19 mm
+  switch (type) {
+    case PartType::Core:
+    case PartType::CoreNoImu:
+    case PartType::FixedBrick: {
+      // CoreComponent.stl (the visualiser's core and brick; Core_FDM.stl has its frame): attitude 90° about x
+      // ("plate down, Arduino on top"), no offset; bounding-box centre (0, 17.75, 0).
+      const Vector3d centre = body::isCore(type) ? Vector3d::Zero() : Vector3d(brickCentre, 0, 0);
+      return {piece("Core_FDM.stl", "", 0, visualiser(centre, Vector3d::Zero(), kRx90, {0, 17.75, 0}),
+                    kBottomDown)};
+    }
+    case PartType::ActiveHinge: {
+      // Slot A: ActiveHinge_Frame.stl, offset (FRAME_LENGTH / 2, 0, 0) = (10.25, 0, 0) from the root plate's
+      // centre (x = 0.75), attitude 180° about x; centre (9.5, 18, 5). Plate face at file x = −1.5.
+      const Isometry3d frame =
+          onFace(visualiser({kT / 2, 0, 0}, {10.25, 0, 0}, kRx180, {9.5, 18, 5}), {-1.5, 18, 5}, 0.0);
+      // Slot B: the visualiser's ActiveCardanHinge_Servo_Holder.stl at offset (−SERVO_LENGTH / 2,
+      // −2 SERVO_POSITION_OFFSET, 0) = (−13.75, −1, 0) from the tail plate's centre (x = 37.75), attitude
+      // 270° about x, centre (−8.625, 6, 11.375). The print file ActiveHinge_ServoHolder.stl matches it by
+      // its faces with model = (y − 23, z − 0.125, x + 16.75); its plate's outer face is at file y = 29.
+      Isometry3d fdmToModel = Isometry3d::Identity();
+      fdmToModel.linear() = rows(0, 1, 0, 0, 0, 1, 1, 0, 0);
+      fdmToModel.translation() = Vector3d(-23.0, -0.125, 16.75);
+      const double tail = 37.75;  // the tail plate's centre (geometry.cpp)
+      const Isometry3d holder =
+          onFace(visualiser({tail, 0, 0}, {-13.75, -1, 0}, kRx270, {-8.625, 6, 11.375}) * fdmToModel,
+                 {0, 29, 6}, tail + kT / 2);
+      return {piece("ActiveHinge_Frame.stl", "parent", 0, frame, kParentFaceDown),
+              piece("ActiveHinge_ServoHolder.stl", "child", 1, holder, kChildFaceDown)};
+    }
+    case PartType::PassiveHinge: {
+      // PassiveHinge.stl for both sides: offsets ±CONNNECTION_PART_LENGTH / 2 = ±10.25 from the plates'
+      // centres (x = 0.75 and 39.25), side B turned 180° about y; centre (−33.6919, 16.75, 10). Plate face
+      // at file x = −45.0669.
+      const Vector3d centre{-33.6919, 16.75, 10};
+      const Isometry3d a =
+          onFace(visualiser({kT / 2, 0, 0}, {10.25, 0, 0}, kIdentity, centre), {-45.0669, 16.75, 10}, 0.0);
+      const Isometry3d b =
+          onFace(visualiser({39.25, 0, 0}, {-10.25, 0, 0}, kRy180, centre), {-45.0669, 16.75, 10}, 40.0);
+      return {piece("PassiveHinge.stl", "parent", 0, a, kParentFaceDown),
+              piece("PassiveHinge.stl", "child", 1, b, kChildFaceDown)};
+    }
+    case PartType::LightSensor: {
+      // LightSensor_External.stl (LightSensor.stl has its frame): offset ((SENSOR_PLATFORM_THICKNESS +
+      // SENSOR_CYLINDER_HEIGHT) / 2, 0, 0) = (4, 0, 0) from the base's centre, attitude 90° about y; centre
+      // (0, 0, 1.25). Base face at file z = −3.5.
+      const Isometry3d t =
+          onFace(visualiser({kT / 2, 0, 0}, {4, 0, 0}, kRy90, {0, 0, 1.25}), {0, 0, -3.5}, 0.0);
+      return {piece("LightSensor.stl", "", 0, t, kParentFaceDown)};
+    }
+    case PartType::IrSensor: {
+      // IrSensor.stl (the FDM parts A and B share its frame): offset (SENSOR_PLATFORM_THICKNESS / 2, 0, 0) =
+      // (2.75, 0, 0), attitude 90° about y; centre (0, 0, 3.5). Base face at file z = 0.
+      const Isometry3d t =
+          onFace(visualiser({kT / 2, 0, 0}, {2.75, 0, 0}, kRy90, {0, 0, 3.5}), {0, 0, 0}, 0.0);
+      return {piece("IrSensor_FDM_PartA.stl", "partA", 0, t, kParentFaceDown),
+              piece("IrSensor_FDM_PartB.stl", "partB", 0, t, kParentFaceDown)};
+    }
+    default:
+      return {};
+  }
+}
+
+std::optional<std::filesystem::path> findExecutable(const std::string& name) {
+  if (name.empty()) return std::nullopt;
+  auto executable = [](const std::filesystem::path& p) {
+    std::error_code ec;
+    return std::filesystem::is_regular_file(p, ec) && ::access(p.c_str(), X_OK) == 0;
+  };
+  if (name.find('/') != std::string::npos) {
+    if (executable(name)) return std::filesystem::path(name);
+    return std::nullopt;
+  }
+  const char* path = std::getenv("PATH");
+  std::stringstream dirs(path ? path : "/usr/bin:/bin");
+  std::string dir;
+  while (std::getline(dirs, dir, ':')) {
+    if (dir.empty()) continue;
+    const auto candidate = std::filesystem::path(dir) / name;
+    if (executable(candidate)) return candidate;
+  }
+  return std::nullopt;
+}
+
+std::vector<ScadPiece> scadBarPieces(const std::filesystem::path& openscad, double lengthMetres,
+                                     double tiltRad) {
+  const double tiltDeg = tiltRad * 180.0 / std::numbers::pi;
+  ScratchDir dir;
+  std::vector<ScadPiece> out;
+  // Part B (parent side): plate on z = 0, 34 × 34 mm from the origin; the joint's cylinder along +y at
+  // x = 17, z = 7.5 (= the simulated cylinder centre); rotate([0, alpha, 0]) turns the tongue from +z
+  // towards +x. On the part frame: file (x, y, z) -> (z, y − 17, 17 − x), so +z is the part's +x, +y its +y,
+  // and alpha = the tilt (positive: the bar points down, −z).
+  // Part A (child side): plate on z = 0, hollow shaft of length + 1.5 mm along +z slid over part B's tongue;
+  // on the child slot frame: file (x, y, z) -> (−z, y − 17, x − 17).
+  struct Half {
+    const char* templ;
+    const char* call;
+    const char* piece;
+  };
+  const std::string lengthArg = number(lengthMetres);
+  const std::string alphaArg = number(tiltDeg);
+  for (const Half& h : {Half{"ParametricPartBTemplate.scad", "partB", "parent"},
+                        Half{"ParametricPartATemplate.scad", "partA", "child"}}) {
+    const std::string piece = h.piece;
+    std::filesystem::copy_file(dataFile(std::string(kRobogenPartsDir) + "/" + h.templ), dir.path / h.templ,
+                               std::filesystem::copy_options::overwrite_existing);
+    const std::string scad = piece + ".scad";
+    {
+      std::ofstream f(dir.path / scad);
+      f << "// ReCoLab: RoboGen's parametric bar, " << piece << " half\n"
+        << "use <" << h.templ << ">\n"
+        << h.call << "(" << (piece == "parent" ? alphaArg : lengthArg + ", 0") << ");\n";
+    }
+    runOpenScad(openscad, dir.path, scad, piece + ".stl");
+    ScadPiece p;
+    p.mesh = readMesh(dir.path / (piece + ".stl"));
+    p.design.file = h.templ;
+    p.design.piece = piece;
+    p.design.link = 0;
+    p.design.printFromFile = Matrix3d::Identity();  // the templates put the plate on the bed
+    if (piece == "parent") {
+      p.design.partFromFile.linear() = rows(0, 0, 1, 0, 1, 0, -1, 0, 0);
+      p.design.partFromFile.translation() = Vector3d(0, -17, 17);
+    } else {
+      // The child slot frame (mm) as geometry.cpp builds it: cylinder centre at x = 7.5, bar of L + 5 mm
+      // turned by the tilt about +y, end plate 1.5 mm.
+      const Matrix3d rot = Eigen::AngleAxisd(tiltRad, Vector3d::UnitY()).toRotationMatrix();
+      Isometry3d slot = Isometry3d::Identity();
+      slot.linear() = rot;
+      slot.translation() = Vector3d(7.5, 0, 0) + rot * Vector3d(1000.0 * lengthMetres + 5.0 + kT, 0, 0);
+      Isometry3d slotFromFile = Isometry3d::Identity();
+      slotFromFile.linear() = rows(0, 0, -1, 0, 1, 0, 1, 0, 0);
+      slotFromFile.translation() = Vector3d(0, -17, -17);
+      p.design.partFromFile = slot * slotFromFile;
+    }
+    out.push_back(std::move(p));
+  }
+  return out;
+}
+
+Mesh scadUnion(const std::filesystem::path& openscad, const std::vector<Mesh>& meshes) {
+  ScratchDir dir;
+  std::ofstream f(dir.path / "union.scad");
+  f << "// ReCoLab: the assembled robot, one solid\nunion() {\n";
+  for (std::size_t i = 0; i < meshes.size(); ++i) {
+    const std::string name = "p" + std::to_string(i) + ".stl";
+    writeStl(dir.path / name, meshes[i], name);
+    f << "  import(\"" << name << "\");\n";
+  }
+  f << "}\n";
+  f.close();
+  runOpenScad(openscad, dir.path, "union.scad", "union.stl");
+  return readMesh(dir.path / "union.stl");
+}
+
+}  // namespace recolab::exporter

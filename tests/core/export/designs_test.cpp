@@ -1,0 +1,258 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// RoboGen's print designs in the CAD export: each written piece is admesh-clean and lies on the printer's
+// bed; the assembled OBJ places every part's real mesh where the simulator has the part at t = 0 (within
+// 1 mm, RoboGen's example robots); each design's connection plate lies on the simulated slot face; the
+// parametric bar's OpenSCAD halves reach the evolved end slot; without OpenSCAD the bar falls back to the
+// generated piece with a warning naming the package.
+
+#include "recolab/export/designs.hpp"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "core/export/stl_check.hpp"
+#include "recolab/arena/arena.hpp"
+#include "recolab/body/geometry.hpp"
+#include "recolab/export/cad.hpp"
+#include "recolab/robot/robot.hpp"
+#include "recolab/sim/simulation.hpp"
+#include "support/fixtures.hpp"
+
+namespace recolab::exporter {
+namespace {
+
+using body::PartType;
+using Eigen::Isometry3d;
+using Eigen::Vector3d;
+
+constexpr double kMm = 1.0;  // the tolerance for part placement, mm
+
+bool haveOpenScad() {
+  return findExecutable("openscad").has_value();
+}
+
+std::filesystem::path robogenRobot(const std::string& name) {
+  return std::filesystem::path(RECOLAB_TEST_DATA_DIR) / "data" / "robogen" / name / "robot.json";
+}
+
+// Objects of an OBJ file written by writeObj: name -> vertices (mm).
+std::map<std::string, std::vector<Vector3d>> readObj(const std::filesystem::path& file) {
+  std::map<std::string, std::vector<Vector3d>> out;
+  std::vector<Vector3d> all;
+  std::vector<std::pair<std::string, std::vector<int>>> faces;
+  std::ifstream in(file);
+  std::string line, current;
+  while (std::getline(in, line)) {
+    std::istringstream s(line);
+    std::string tag;
+    s >> tag;
+    if (tag == "v") {
+      double x, y, z;
+      s >> x >> y >> z;
+      all.emplace_back(x, y, z);
+    } else if (tag == "o" || tag == "g") {
+      s >> current;
+    } else if (tag == "f") {
+      std::string ref;
+      while (s >> ref) {
+        const int i = std::stoi(ref.substr(0, ref.find('/')));
+        out[current].push_back(
+            all.at(static_cast<std::size_t>(i > 0 ? i - 1 : static_cast<int>(all.size()) + i)));
+      }
+    }
+  }
+  return out;
+}
+
+Bounds boundsOf(const std::vector<Vector3d>& v) {
+  Bounds b;
+  b.min = b.max = v.front();
+  for (const auto& p : v) {
+    b.min = b.min.cwiseMin(p);
+    b.max = b.max.cwiseMax(p);
+  }
+  return b;
+}
+
+// A simulator link pose as an isometry in mm.
+Isometry3d toIsometry(const sim::LinkPose& l) {
+  Isometry3d t = Isometry3d::Identity();
+  t.linear() = Eigen::Quaterniond(l.qw, l.qx, l.qy, l.qz).normalized().toRotationMatrix();
+  t.translation() = 1000.0 * Vector3d(l.px, l.py, l.pz);
+  return t;
+}
+
+class AssemblyPlacement : public ::testing::TestWithParam<const char*> {};
+
+// For every part: the OBJ object, mapped back through the simulator's pose of the part (relative to the
+// core, at t = 0), has the bounds of the part's pieces placed by their own partFromPrint: the assembly puts
+// each design where the simulated part is.
+TEST_P(AssemblyPlacement, EveryPartsMeshSitsOnItsSimulatedPose) {
+  const robot::Robot r = robot::loadRobot(robogenRobot(GetParam()));
+  const auto pieces = printedPieces(r.body);
+  const auto dir = test::scratchDir(std::string("export-designs-") + GetParam());
+  const CadFiles files = writeCad(dir, r.body, "r", pieces);
+  for (const auto& f : files.pieces) {
+    test::expectClosedSolid(f, false);
+    test::expectAdmeshClean(f);
+    // Print orientation: on the bed (z = 0), centred on the z axis.
+    const auto t = test::topology(test::readBinaryStl(f));
+    EXPECT_NEAR(t.min[2], 0.0, 1e-4) << f;
+    EXPECT_NEAR(t.min[0] + t.max[0], 0.0, 1e-3) << f;
+    EXPECT_NEAR(t.min[1] + t.max[1], 0.0, 1e-3) << f;
+  }
+  test::expectAdmeshClean(files.assemblyStl);
+  const auto objects = readObj(files.assemblyObj);
+
+  const arena::Arena arena =
+      arena::loadArena(std::filesystem::path(RECOLAB_TEST_DATA_DIR) / "data" / "robogen" / "flat-arena.json");
+  sim::Simulation simulation(r, arena, sim::SimConfig{});
+  std::vector<sim::LinkPose> links;
+  simulation.linkPoses(links);
+  const body::Assembly assembly = body::assemble(r.body);
+  const Isometry3d core = toIsometry(links.at(0));
+  std::size_t link = 0;
+  int designs = 0;
+  for (const auto& part : assembly.parts) {
+    const Isometry3d simPose = core.inverse() * toIsometry(links.at(link));  // part frame in the robot frame
+    link += part.geometry.links.size();
+    // Joints are at zero at t = 0: the pose agrees with the assembly's (the simulator builds as RoboGen).
+    Isometry3d assembled = part.pose;
+    assembled.translation() *= 1000.0;
+    EXPECT_LT((simPose.translation() - assembled.translation()).norm(), kMm) << part.node->id;
+    Mesh expected;
+    for (const auto& p : pieces) {
+      if (p.partId != part.node->id) continue;
+      Mesh m = p.mesh;
+      m.transform(p.partFromPrint);
+      expected.append(m);
+      designs += p.source != PieceSource::Generated;
+    }
+    if (expected.triangles.empty()) continue;  // not printed: its simulated solid
+    ASSERT_TRUE(objects.count(part.node->id)) << part.node->id;
+    std::vector<Vector3d> back;
+    for (const auto& v : objects.at(part.node->id)) back.push_back(simPose.inverse() * v);
+    const Bounds got = boundsOf(back), want = bounds(expected);
+    EXPECT_LT((got.min - want.min).cwiseAbs().maxCoeff(), kMm) << part.node->id;
+    EXPECT_LT((got.max - want.max).cwiseAbs().maxCoeff(), kMm) << part.node->id;
+    // ...and the design covers the simulated part: bounds of the simulated boxes within a few mm (RoboGen's
+    // printed parts have chamfers, screw bosses and a servo horn the boxes do not).
+    Bounds sim;
+    bool first = true;
+    for (const auto& l : part.geometry.links) {
+      for (const auto& b : l.boxes) {
+        if ((2.0 * b.halfExtents -
+             Vector3d(body::dims::kServoLength, body::dims::kServoWidth, body::dims::kServoHeight))
+                .cwiseAbs()
+                .maxCoeff() < 1e-12)
+          continue;  // the bought servo
+        const Vector3d e = 1000.0 * b.axes.cwiseAbs() * b.halfExtents;
+        const Vector3d c = 1000.0 * b.center;
+        sim.min = first ? Vector3d(c - e) : Vector3d(sim.min.cwiseMin(c - e));
+        sim.max = first ? Vector3d(c + e) : Vector3d(sim.max.cwiseMax(c + e));
+        first = false;
+      }
+    }
+    EXPECT_LT((want.min - sim.min).cwiseAbs().maxCoeff(), 6.5)
+        << part.node->id << " min " << want.min.transpose() << " vs " << sim.min.transpose();
+    EXPECT_LT((want.max - sim.max).cwiseAbs().maxCoeff(), 6.5)
+        << part.node->id << " max " << want.max.transpose() << " vs " << sim.max.transpose();
+  }
+  EXPECT_GT(designs, 0);
+}
+
+INSTANTIATE_TEST_SUITE_P(RobogenExamples, AssemblyPlacement,
+                         ::testing::Values("walkingStarfish", "gait-param-legs", "gait-sensor-snake",
+                                           "gait-hexapod"));
+
+// Each design's connection plate: its outer face on the simulated slot face (x = 0 on the parent side, the
+// child slot on the other), the plate's 34 mm centred on the slot within RoboGen's own offsets.
+TEST(Designs, ConnectionPlatesLieOnTheSlotFaces) {
+  for (PartType type :
+       {PartType::ActiveHinge, PartType::PassiveHinge, PartType::LightSensor, PartType::IrSensor}) {
+    body::BodyNode n;
+    n.id = "P";
+    n.type = type;
+    const auto pieces = printedPieces(n);
+    const body::PartGeometry g = body::partGeometry(type, {});
+    ASSERT_FALSE(pieces.empty());
+    for (const auto& p : pieces) {
+      EXPECT_EQ(p.source, PieceSource::RobogenDesign);
+      if (p.piece == "partB") continue;  // the IR sensor's cover has no plate
+      Mesh m = p.mesh;
+      m.transform(p.partFromPrint);
+      const Bounds b = bounds(m);
+      if (p.link == 0) {
+        EXPECT_NEAR(b.min.x(), 0.0, 0.4) << p.design;
+      } else {
+        EXPECT_NEAR(b.max.x(), 1000.0 * g.childSlots.at(0).translation().x(), 0.4) << p.design;
+      }
+      EXPECT_NEAR(b.min.z(), -17.0, 0.5) << p.design;
+      EXPECT_NEAR(b.max.z(), 17.0, 0.5) << p.design;
+    }
+  }
+}
+
+TEST(Designs, ParametricBarIsRobogensTwoHalvesFromOpenScad) {
+  if (!haveOpenScad()) GTEST_SKIP() << "openscad not installed";
+  for (const auto& [params, lengthMm, tiltDeg] : {std::tuple{std::vector<double>{0.0, 0.5}, 20.0, 0.0},
+                                                  std::tuple{std::vector<double>{1.0, 1.0}, 100.0, 90.0},
+                                                  std::tuple{std::vector<double>{0.5, 0.25}, 60.0, -45.0}}) {
+    body::BodyNode n;
+    n.id = "J";
+    n.type = PartType::ParametricJoint;
+    n.params = params;
+    const auto pieces = printedPieces(n);
+    ASSERT_EQ(pieces.size(), 2u);
+    EXPECT_EQ(pieces[0].fileName("t"), "t-J-parametric_joint-parent.stl");
+    EXPECT_EQ(pieces[1].fileName("t"), "t-J-parametric_joint-child.stl");
+    const auto dir = test::scratchDir("export-designs-bar");
+    for (const auto& p : pieces) {
+      EXPECT_EQ(p.source, PieceSource::OpenScad);
+      writeStl(dir / p.fileName("t"), p.mesh, "t");
+      test::expectClosedSolid(dir / p.fileName("t"), false);  // screw and wire holes: not genus 0
+      test::expectAdmeshClean(dir / p.fileName("t"));
+    }
+    // Part B's plate at the parent face; part A's plate outer face on the evolved child slot.
+    const body::PartGeometry g = body::partGeometry(PartType::ParametricJoint, params);
+    Mesh b = pieces[0].mesh;
+    b.transform(pieces[0].partFromPrint);
+    EXPECT_NEAR(bounds(b).min.x(), 0.0, 1e-3);
+    Mesh a = pieces[1].mesh;
+    a.transform(pieces[1].partFromPrint);
+    Isometry3d slot = g.childSlots[0];
+    slot.translation() *= 1000.0;
+    Mesh inSlot = a;
+    inSlot.transform(slot.inverse());
+    EXPECT_NEAR(bounds(inSlot).max.x(), 0.0, 1e-3) << lengthMm << " mm, " << tiltDeg << " deg";
+    EXPECT_NEAR(bounds(inSlot).min.x(), -(lengthMm + 1.5),
+                1e-3);  // the shaft reaches 5 mm short of the pivot
+  }
+}
+
+TEST(Designs, WithoutOpenScadTheBarIsTheGeneratedPieceWithAWarning) {
+  body::BodyNode n;
+  n.id = "J";
+  n.type = PartType::ParametricJoint;
+  n.params = {0.5, 0.5};
+  CadOptions o;
+  o.openscad = "/nonexistent/openscad";
+  const auto pieces = printedPieces(n, o);
+  ASSERT_EQ(pieces.size(), 1u);
+  EXPECT_EQ(pieces[0].source, PieceSource::Generated);
+  EXPECT_NE(pieces[0].warning.find("'openscad'"), std::string::npos) << pieces[0].warning;
+  body::Body b;
+  b.root.children.push_back(n);
+  b.root.children.back().parentSlot = 0;
+  const CadFiles files = writeCad(test::scratchDir("export-designs-noscad"), b, "t", printedPieces(b, o), o);
+  EXPECT_FALSE(files.warnings.empty());
+  EXPECT_FALSE(files.assemblyFromPieces);
+  test::expectAdmeshClean(files.assemblyStl);
+}
+
+}  // namespace
+}  // namespace recolab::exporter

@@ -38,6 +38,9 @@ int runLearn(Args& args) {
   config.alpha = args.number("--alpha", defaults.alpha);
   config.beta = args.number("--beta", defaults.beta);
   config.reward = args.string("--reward", defaults.reward);
+  config.method = args.string("--method", defaults.method);
+  config.explorationSigma = args.number("--sigma", defaults.explorationSigma);
+  const long long baselineSteps = args.integer("--baseline-steps", defaults.baselineSteps);
   const long long seed = args.integer("--seed", 1);
   const auto output = args.option("--output", "-o");
   const bool json = args.flag("--json");
@@ -53,6 +56,14 @@ int runLearn(Args& args) {
   if (!(config.alpha >= 0)) throw UsageError("--alpha: must not be negative");
   if (!(config.beta > 0 && config.beta <= 1)) throw UsageError("--beta: must be in (0, 1]");
   if (seed < 0) throw UsageError("--seed: must not be negative");
+  const auto methods = learning::learningMethodNames();
+  if (std::find(methods.begin(), methods.end(), config.method) == methods.end())
+    throw UsageError("--method: unknown method '" + config.method + "' (known: " + joinNames(methods) + ")");
+  if (!(config.explorationSigma > 0 && config.explorationSigma <= 1))
+    throw UsageError("--sigma: must be in (0, 1]");
+  if (baselineSteps < 1 || baselineSteps > 1'000'000)
+    throw UsageError("--baseline-steps: must be at least 1");
+  config.baselineSteps = static_cast<int>(baselineSteps);
   const auto names = learning::rewardNames();
   if (std::find(names.begin(), names.end(), config.reward) == names.end())
     throw UsageError("--reward: unknown reward '" + config.reward + "' (known: " + joinNames(names) + ")");
@@ -126,6 +137,9 @@ int runLearn(Args& args) {
       "%lld\n",
       robot.name.c_str(), arena.name.c_str(), goal.name.c_str(), goal.x, goal.y, result.rewardUsed.c_str(),
       config.alpha, config.beta, config.episodes, config.episodeSeconds, seed);
+  if (config.method != defaults.method)
+    std::printf("method %s, sigma %g, baseline %d steps\n", config.method.c_str(), config.explorationSigma,
+                config.baselineSteps);
   if (!result.rewardNote.empty()) std::printf("note: %s\n", result.rewardNote.c_str());
   if (result.skipped) {
     std::printf("learning skipped: %s\n", result.skipReason.c_str());
@@ -146,6 +160,7 @@ const bool registered = registerCommand(
     {"learn", "lifetime learning (ReCoAl, OLPOMDP) of a robot's brain in an arena",
      "usage: recolab-cli learn ROBOT.json [--arena ARENA] [--goal G] [--episodes N] [--episode-seconds S]\n"
      "                         [--alpha A] [--beta B] [--reward euclid|steer|sensor] [--seed S]\n"
+     "                         [--method thesis|stochastic] [--sigma SIGMA] [--baseline-steps TAU]\n"
      "                         [-o LEARNED.json] [--csv REWARDS.csv] [--engine E] [--json]\n\n"
      "Runs OLPOMDP (thesis Algorithm 4) on ROBOT.json: N episodes of S simulated seconds, each starting "
      "from\n"
@@ -153,7 +168,10 @@ const bool registered = registerCommand(
      "eligibility trace z <- beta z + grad(pi)/pi and the weights theta <- theta + alpha r z are updated.\n"
      "Feed-forward brains use backpropagation (Eqs. 5.1-5.22); recurrent brains the thesis's simplified\n"
      "per-neuron error. Gains, biases and oscillator parameters are not trained. A brain whose weights are\n"
-     "all zero is not trained (bootstrapping). See docs/learning.md.\n\n"
+     "all zero is not trained (bootstrapping). With --method stochastic (feed-forward brains only) each\n"
+     "output is sampled a = y + SIGMA*N(0,1) (the servo gets a clamped to [0,1]), the score is\n"
+     "grad log pi(a) = (a - y)/SIGMA^2 dy/dtheta and theta <- theta + alpha (r - b) z, b a running mean of\n"
+     "the reward; the learned brain is the deterministic y. See docs/learning.md.\n\n"
      "  --arena ARENA          shipped arena name or JSON file (default open)\n"
      "  --goal G               goal name in the arena, or X,Y in metres (default: the arena's first goal)\n"
      "  --episodes N           episodes (default 3000)\n"
@@ -162,6 +180,10 @@ const bool registered = registerCommand(
      "  --beta B               eligibility-trace discount in (0, 1] (default 0.95)\n"
      "  --reward R             euclid (Eq. 5.23, -distance to goal), steer (Eq. 5.24), sensor (Eq. 5.25;\n"
      "                         falls back to steer without IR sensors)   (default euclid)\n"
+     "  --method M             thesis (Algorithm 4, the default) or stochastic (Gaussian exploration,\n"
+     "                         likelihood-ratio score, reward baseline)\n"
+     "  --sigma SIGMA          stochastic: action noise sigma in (0, 1] of the output range (default 0.1)\n"
+     "  --baseline-steps TAU   stochastic: baseline b <- b + (r - b)/TAU, control steps (default 25)\n"
      "  --seed S               seed of the per-episode noise streams (default 1)\n"
      "  -o, --output FILE      write the robot with the learned brain (ReCoLab JSON)\n"
      "  --json                 print a JSON summary instead of one line per episode: mean reward of the "

@@ -71,6 +71,15 @@ window = min(len(rows), j["window"])
 assert abs(sum(j["episodeRewards"][:window]) / window - j["firstMeanReward"]) < 1e-9, j
 PY
 
+# --- the stochastic method: deterministic in the seed, different from the thesis's rule ---------------
+"$CLI" learn ffn.json --episodes 3 --episode-seconds 0.5 --method stochastic --sigma 0.2 --seed 4 --json -o st1.json > st1.out
+"$CLI" learn ffn.json --episodes 3 --episode-seconds 0.5 --method stochastic --sigma 0.2 --seed 4 --json -o st2.json > st2.out
+cmp -s st1.json st2.json || fail "stochastic: same seed, different learned robots"
+[[ $(json_get st1.out 'd["config"]["method"] + " " + str(d["config"]["explorationSigma"])') == "stochastic 0.2" ]] ||
+  fail "stochastic config not in the summary: $(cat st1.out)"
+"$CLI" learn ffn.json --episodes 3 --episode-seconds 0.5 --seed 4 -o th.json >/dev/null
+cmp -s st1.json th.json && fail "stochastic and thesis learned the same brain"
+
 # --- bootstrapping: an all-zero brain is not trained -------------------------------------------------
 python3 - ffn.json zero.json <<'PY'
 import json, sys
@@ -106,6 +115,9 @@ bad 2 "--beta: must be in (0, 1]" ffn.json --beta 1.5
 bad 2 "--alpha: must not be negative" ffn.json --alpha -1
 bad 2 "--episodes: must be at least 1" ffn.json --episodes 0
 bad 2 "unknown reward 'speed'" ffn.json --reward speed
+bad 2 "--method: unknown method 'gradient'" ffn.json --method gradient
+bad 2 "--sigma: must be in (0, 1]" ffn.json --method stochastic --sigma 0
+bad 2 "--baseline-steps: must be at least 1" ffn.json --method stochastic --baseline-steps 0
 bad 2 "expected one robot file"
 bad 2 "--episodes" ffn.json --episodes many
 bad 1 "missing.json" missing.json

@@ -7,11 +7,15 @@
 //
 // Usage: learn-diagnose ROBOT.json [--ffn SEED] [--save OUT.json] [--alpha A] [--beta B] [--episodes N]
 //                       [--seconds S] [--goal X,Y] [--arena NAME] [--seed S] [--fd H] [--every K]
+//                       [--method thesis|stochastic] [--sigma S] [--baseline-steps T] [--fd-episodes N]
 //   --ffn SEED  replace the robot's brain by a random feed-forward brain for its body (seeded), e.g. to give
 //               RoboGen's walking starfish the chapter 5 controller; --save writes that robot.
 //   --fd H      at the starting weights: ∇J by central differences (step H) of the episode return J(θ)
 //               (α = 0 episodes), the OLPOMDP episode direction d = Σ_t r_t z_t, their cosine, and J after
-//               steps along ∇J/|∇J| — what a correct gradient step could gain.
+//               steps along ∇J/|∇J| — what a correct gradient step could gain. J is always the return of the
+//               deterministic policy (no exploration noise). With --method stochastic the direction is
+//               d = Σ_t (r_t − b_t) z_t summed over --fd-episodes N (default 20) α = 0 episodes, each with
+//               its own exploration noise: an estimate of the gradient of the noise-smoothed return.
 
 #include <algorithm>
 #include <cmath>
@@ -104,6 +108,7 @@ double episodeReturn(sim::Simulation& sim, const robot::Robot& robot, const Eige
   learning::OlpomdpLearner tmp(robot.brain, 0.0, cfg.beta);
   tmp.setTheta(theta);
   cfg.alpha = 0.0;
+  cfg.method = "thesis";  // J of the deterministic policy μ(θ)
   learning::LearningSession s(sim, tmp.learnedBrain(), &robot.body, goal, cfg, seed);
   s.beginEpisode(0);
   return s.finishEpisode();
@@ -119,7 +124,7 @@ int main(int argc, char** argv) {
   std::string robotFile = argv[1], arenaName = "thesis-obstacles", save;
   long ffn = -1;
   double gx = 1.4, gy = -1.4, fd = 0;
-  int every = 1;
+  int every = 1, fdEpisodes = 20;
   long seed = 1;
   learning::LearningConfig cfg;
   cfg.enabled = true;
@@ -148,6 +153,14 @@ int main(int argc, char** argv) {
       fd = std::atof(v.c_str());
     else if (a == "--every")
       every = std::max(1, std::atoi(v.c_str()));
+    else if (a == "--method")
+      cfg.method = v;
+    else if (a == "--sigma")
+      cfg.explorationSigma = std::atof(v.c_str());
+    else if (a == "--baseline-steps")
+      cfg.baselineSteps = std::max(1, std::atoi(v.c_str()));
+    else if (a == "--fd-episodes")
+      fdEpisodes = std::max(1, std::atoi(v.c_str()));
     else {
       std::fprintf(stderr, "unknown option %s\n", a.c_str());
       return 2;
@@ -170,9 +183,12 @@ int main(int argc, char** argv) {
   learning::LearningSession session(sim, robot.brain, &robot.body, goal, cfg,
                                     static_cast<std::uint64_t>(seed));
   const Eigen::VectorXd theta0 = session.learner().theta();
-  std::printf("# robot %s  kind %s  K=%d  motors %d  |theta0|inf %.3f  |theta0|2 %.3f  alpha %g  beta %g\n",
-              robot.name.c_str(), brain::kindName(robot.brain.kind), session.learner().parameterCount(),
-              sim.motorCount(), theta0.cwiseAbs().maxCoeff(), theta0.norm(), cfg.alpha, cfg.beta);
+  std::printf(
+      "# robot %s  kind %s  K=%d  motors %d  |theta0|inf %.3f  |theta0|2 %.3f  alpha %g  beta %g  method %s"
+      "  sigma %g  tau %d\n",
+      robot.name.c_str(), brain::kindName(robot.brain.kind), session.learner().parameterCount(),
+      sim.motorCount(), theta0.cwiseAbs().maxCoeff(), theta0.norm(), cfg.alpha, cfg.beta, cfg.method.c_str(),
+      cfg.explorationSigma, cfg.baselineSteps);
 
   if (fd > 0) {
     const int K = session.learner().parameterCount();
@@ -190,15 +206,21 @@ int main(int argc, char** argv) {
     learning::LearningConfig c0 = cfg;
     c0.alpha = 0.0;
     learning::LearningSession s0(sim, robot.brain, &robot.body, goal, c0, static_cast<std::uint64_t>(seed));
-    s0.beginEpisode(0);
     Eigen::VectorXd d = Eigen::VectorXd::Zero(K), zsum = Eigen::VectorXd::Zero(K);
     int n = 0;
-    while (s0.step()) {
-      d += s0.lastReward() * s0.learner().trace();
-      zsum += s0.learner().trace();
-      ++n;
+    double rsum = 0;
+    const int dEpisodes = cfg.method == "stochastic" ? fdEpisodes : 1;
+    for (int e = 0; e < dEpisodes; ++e) {
+      s0.beginEpisode(e);
+      while (s0.step()) {
+        d += s0.learner().lastAdvantage() * s0.learner().trace();  // thesis: r z; stochastic: (r − b) z
+        zsum += s0.learner().trace();
+        ++n;
+      }
+      rsum += s0.episodeReward();
     }
-    const double rbar = s0.episodeReward() / n;
+    if (dEpisodes > 1) std::printf("fd: direction from %d %s episodes\n", dEpisodes, cfg.method.c_str());
+    const double rbar = rsum / n;
     const Eigen::VectorXd dc = d - rbar * zsum;
     auto cosine = [](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
       return a.dot(b) / std::max(1e-300, a.norm() * b.norm());

@@ -323,6 +323,11 @@ robot::RandomRobotConfig randomRobotConfig(const Experiment& e) {
 void validateExperiment(const Experiment& e) {
   const std::string source = e.name;
   checkParameters(e, source);
+  if (e.learning.enabled && e.learning.method == "stochastic" &&
+      e.brain.kind != brain::BrainKind::FeedForward)
+    throw FieldError(source, "/learning/method",
+                     "'stochastic' needs the feed-forward brain (brain.kind 'ffn'), not '" +
+                         std::string(brain::kindName(e.brain.kind)) + "'");
   if (static_cast<int>(e.seedRobots.size()) > e.ea.mu)
     throw FieldError(source, "/seedRobots",
                      std::to_string(e.seedRobots.size()) +

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // JSON forms of the learning settings and results, with field-level validation.
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -41,7 +42,14 @@ Json toJson(const LearningConfig& c) {
               {"beta", c.beta},
               {"reward", c.reward},
               {"writeBack", c.writeBack},
-              {"recordMotorSteps", c.recordMotorSteps}};
+              {"recordMotorSteps", c.recordMotorSteps},
+              {"method", c.method},
+              {"explorationSigma", c.explorationSigma},
+              {"baselineSteps", c.baselineSteps}};
+}
+
+std::vector<std::string> learningMethodNames() {
+  return {"thesis", "stochastic"};
 }
 
 LearningConfig learningConfigFromJson(const JsonCursor& c) {
@@ -70,6 +78,18 @@ LearningConfig learningConfigFromJson(const JsonCursor& c) {
   r.writeBack = c.getBool("writeBack", d.writeBack);
   r.recordMotorSteps =
       static_cast<int>(c.getIntIn("recordMotorSteps", d.recordMotorSteps, 0, kMaxRecordSteps));
+  if (auto f = c.optional("method")) {
+    r.method = f->getString();
+    const auto names = learningMethodNames();
+    if (std::find(names.begin(), names.end(), r.method) == names.end())
+      f->fail("unknown method '" + r.method + "' (known: thesis, stochastic)");
+  }
+  if (auto f = c.optional("explorationSigma")) {
+    r.explorationSigma = f->getDouble();
+    if (!(r.explorationSigma > 0.0 && r.explorationSigma <= 1.0))
+      f->fail("must be in (0, 1], got " + f->value().dump());
+  }
+  r.baselineSteps = static_cast<int>(c.getIntIn("baselineSteps", d.baselineSteps, 1, kMaxRecordSteps));
   return r;
 }
 

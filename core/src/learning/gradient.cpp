@@ -7,6 +7,8 @@
 
 #include <cmath>
 
+#include "recolab/common/error.hpp"
+
 namespace recolab::learning {
 
 namespace {
@@ -72,41 +74,60 @@ void PolicyGradient::compute(const brain::Network& net, Eigen::VectorXd& score) 
   const Eigen::VectorXd& y = net.activations();
   const Eigen::VectorXd& gain = net.gain();
   const int firstOut = nIn_ + nHidden_;
-  const int n = net.size();
-  delta_.setZero();
 
   if (model_ == ScoreModel::Backprop) {
-    // The layered step read this step's own states: inputs for the hidden layer, hidden for the outputs.
-    for (int i = 0; i < n; ++i) sources_[i] = y[i];
-    // Output layer: δ_k = ∂E/∂x_k = (y_k − t_k) · g_k y_k (1 − y_k)   (Eqs. 5.9, 5.11).
-    for (int k = 0; k < nOut_; ++k) {
-      const int i = firstOut + k;
-      const double t = target(y[i]);
-      targets_[k] = t;
-      delta_[i] = (y[i] - t) * sigmoidSlope(y[i], gain[i]);
-    }
-    // Hidden layer: δ_j = g_j y_j (1 − y_j) · Σ_k w_jk δ_k   (Eqs. 5.17–5.20); oscillators have no δ.
-    const Eigen::MatrixXd& w = net.weights();
-    for (int j = nIn_; j < firstOut; ++j) {
-      if (!trainedDest_[static_cast<std::size_t>(j)]) continue;
-      double back = 0.0;
-      for (int i = firstOut; i < n; ++i) back += w(i, j) * delta_[i];
-      delta_[j] = back * sigmoidSlope(y[j], gain[j]);
-    }
-  } else {
-    // Thesis §5.2 simplification (a heuristic, not a gradient): target 1 at every output; each output's
-    // absolute error |1 − y_k| drives its own weights, and their sum is injected into every hidden neuron.
-    double injected = 0.0;
-    for (int k = 0; k < nOut_; ++k) {
-      const int i = firstOut + k;
-      targets_[k] = 1.0;
-      const double e = std::abs(1.0 - y[i]);
-      injected += e;
-      if (trainedDest_[static_cast<std::size_t>(i)]) delta_[i] = -e * sigmoidSlope(y[i], gain[i]);
-    }
-    for (int j = nIn_; j < firstOut; ++j) {
-      if (trainedDest_[static_cast<std::size_t>(j)]) delta_[j] = -injected * sigmoidSlope(y[j], gain[j]);
-    }
+    // Eq. 5.22 targets, then the exact gradient of ½ Σ (t − y)².
+    for (int k = 0; k < nOut_; ++k) targets_[k] = target(y[firstOut + k]);
+    backprop(net, 1.0, score);
+    return;
+  }
+  // Thesis §5.2 simplification (a heuristic, not a gradient): target 1 at every output; each output's
+  // absolute error |1 − y_k| drives its own weights, and their sum is injected into every hidden neuron.
+  delta_.setZero();
+  double injected = 0.0;
+  for (int k = 0; k < nOut_; ++k) {
+    const int i = firstOut + k;
+    targets_[k] = 1.0;
+    const double e = std::abs(1.0 - y[i]);
+    injected += e;
+    if (trainedDest_[static_cast<std::size_t>(i)]) delta_[i] = -e * sigmoidSlope(y[i], gain[i]);
+  }
+  for (int j = nIn_; j < firstOut; ++j) {
+    if (trainedDest_[static_cast<std::size_t>(j)]) delta_[j] = -injected * sigmoidSlope(y[j], gain[j]);
+  }
+  // ∂/∂W(d, s) = δ_d · ŷ_s   (Eqs. 5.5, 5.15), ŷ from beforeStep().
+  for (int k = 0; k < size(); ++k) score[k] = delta_[dest(k)] * sources_[src(k)];
+}
+
+void PolicyGradient::computeFor(const brain::Network& net, const Eigen::VectorXd& targets, double factor,
+                                Eigen::VectorXd& score) {
+  if (model_ != ScoreModel::Backprop)
+    throw Error("an exact gradient needs a feed-forward brain (recurrent brains use the simplified error)");
+  for (int k = 0; k < nOut_; ++k) targets_[k] = targets[k];
+  backprop(net, factor, score);
+}
+
+void PolicyGradient::backprop(const brain::Network& net, double factor, Eigen::VectorXd& score) {
+  const Eigen::VectorXd& y = net.activations();
+  const Eigen::VectorXd& gain = net.gain();
+  const int firstOut = nIn_ + nHidden_;
+  const int n = net.size();
+  delta_.setZero();
+  // The layered step read this step's own states: inputs for the hidden layer, hidden for the outputs.
+  for (int i = 0; i < n; ++i) sources_[i] = y[i];
+  // Output layer: δ_k = ∂(factor·E)/∂x_k = factor (y_k − t_k) · g_k y_k (1 − y_k)   (Eqs. 5.9, 5.11).
+  // (factor 1 multiplies exactly: the thesis's score is bit-identical to the code before computeFor.)
+  for (int k = 0; k < nOut_; ++k) {
+    const int i = firstOut + k;
+    delta_[i] = factor * (y[i] - targets_[k]) * sigmoidSlope(y[i], gain[i]);
+  }
+  // Hidden layer: δ_j = g_j y_j (1 − y_j) · Σ_k w_jk δ_k   (Eqs. 5.17–5.20); oscillators have no δ.
+  const Eigen::MatrixXd& w = net.weights();
+  for (int j = nIn_; j < firstOut; ++j) {
+    if (!trainedDest_[static_cast<std::size_t>(j)]) continue;
+    double back = 0.0;
+    for (int i = firstOut; i < n; ++i) back += w(i, j) * delta_[i];
+    delta_[j] = back * sigmoidSlope(y[j], gain[j]);
   }
   // ∂/∂W(d, s) = δ_d · ŷ_s   (Eqs. 5.5, 5.15).
   for (int k = 0; k < size(); ++k) score[k] = delta_[dest(k)] * sources_[src(k)];

@@ -15,28 +15,75 @@ namespace recolab::learning {
 // ---------------------------------------------------------------------------------------------------------
 // OlpomdpLearner
 
+LearningMethod learningMethod(const std::string& name) {
+  if (name == "thesis") return LearningMethod::Thesis;
+  if (name == "stochastic") return LearningMethod::Stochastic;
+  throw Error("unknown learning method '" + name + "' (known: thesis, stochastic)");
+}
+
 OlpomdpLearner::OlpomdpLearner(const brain::BrainGenome& brain, double alpha, double beta)
     : genome_(brain), net_(brain), gradient_(net_), alpha_(alpha), beta_(beta) {
   gradient_.readTheta(net_, theta_);  // line 5: θ_0 from the evolver
   z_ = Eigen::VectorXd::Zero(gradient_.size());
   score_ = Eigen::VectorXd::Zero(gradient_.size());
   next_ = Eigen::VectorXd::Zero(gradient_.size());
+  means_ = Eigen::VectorXd::Zero(net_.outputCount());
+  actions_ = Eigen::VectorXd::Zero(net_.outputCount());
+}
+
+OlpomdpLearner::OlpomdpLearner(const brain::BrainGenome& brain, const LearningConfig& config)
+    : OlpomdpLearner(brain, config.alpha, config.beta) {
+  method_ = learningMethod(config.method);
+  sigma_ = config.explorationSigma;
+  tau_ = static_cast<double>(std::max(1, config.baselineSteps));
+  if (method_ == LearningMethod::Stochastic && gradient_.model() != ScoreModel::Backprop)
+    throw Error(
+        "learning method 'stochastic' needs a feed-forward brain (ffn): a recurrent brain's score "
+        "is the thesis's simplified error, not a gradient");
+  if (!(sigma_ > 0.0)) throw Error("explorationSigma must be positive");
 }
 
 void OlpomdpLearner::beginEpisode() {
   z_.setZero();  // line 7
   net_.reset();  // a fresh episode starts from rest, like a fresh evaluation
+  haveBaseline_ = false;
 }
 
 void OlpomdpLearner::act(std::span<const double> inputs, double t, std::span<double> outputs) {
   gradient_.beforeStep(net_, inputs);
-  net_.step(inputs, t, outputs);    // line 10: u_t = π(θ, y_t)
-  gradient_.compute(net_, score_);  // ∇π/π at (θ, y_t), used by line 12
+  net_.step(inputs, t, outputs);  // line 10: u_t = π(θ, y_t)
+  if (method_ == LearningMethod::Thesis) {
+    gradient_.compute(net_, score_);  // ∇π/π at (θ, y_t), used by line 12
+    return;
+  }
+  // Stochastic: a = μ + σε per output (oscillator outputs do not depend on θ: no noise); the servo gets a
+  // clamped to the output range; the score is ∇log N(a; μ, σ²) = −(1/σ²) ∇ ½ Σ (a − μ)².
+  const int firstOut = net_.inputCount() + net_.hiddenCount();
+  for (int k = 0; k < net_.outputCount(); ++k) {
+    const auto o = static_cast<std::size_t>(k);
+    const double mu = outputs[o];
+    const double a = net_.isOscillator(firstOut + k) ? mu : mu + sigma_ * rng_.normal();
+    means_[k] = mu;
+    actions_[k] = a;
+    outputs[o] = std::clamp(a, 0.0, 1.0);
+  }
+  gradient_.computeFor(net_, actions_, -1.0 / (sigma_ * sigma_), score_);
 }
 
 bool OlpomdpLearner::reinforce(double reward) {
-  z_ = beta_ * z_ + score_;                 // line 12 (coefficient-wise, in place)
-  next_ = theta_ + (alpha_ * reward) * z_;  // line 13
+  z_ = beta_ * z_ + score_;  // line 12 (coefficient-wise, in place)
+  if (method_ == LearningMethod::Thesis) {
+    next_ = theta_ + (alpha_ * reward) * z_;  // line 13
+    advantage_ = reward;
+  } else {
+    if (!haveBaseline_) {  // the episode's first reward: nothing to compare it with yet
+      baseline_ = reward;
+      haveBaseline_ = true;
+    }
+    advantage_ = reward - baseline_;
+    next_ = theta_ + (alpha_ * advantage_) * z_;
+    baseline_ += (reward - baseline_) / tau_;
+  }
   if (!next_.allFinite()) return false;
   theta_.swap(next_);  // swaps storage, no copy or allocation
   gradient_.writeTheta(theta_, net_);
@@ -60,7 +107,7 @@ brain::BrainGenome OlpomdpLearner::learnedBrain() const {
 LearningSession::LearningSession(sim::Simulation& sim, const brain::BrainGenome& brain,
                                  const body::Body* body, const arena::Goal& goal,
                                  const LearningConfig& config, std::uint64_t seed)
-    : sim_(sim), learner_(brain, config.alpha, config.beta), seed_(seed) {
+    : sim_(sim), learner_(brain, config), seed_(seed) {
   const brain::Network& net = learner_.network();
   if (net.inputCount() != sim.inputCount() || net.outputCount() != sim.motorCount()) {
     throw Error("brain does not match the body: it has " + std::to_string(net.inputCount()) + " inputs and " +
@@ -90,6 +137,8 @@ void LearningSession::beginEpisode(int episode) {
   episode_ = episode;
   sim_.reset(episodeSeed(seed_, episode));  // line 4: initial state, simulator initialised with the robot
   learner_.beginEpisode();                  // line 7 (θ carries over: line 6)
+  // Stochastic method: the exploration noise, a stream of its own (the thesis's method draws nothing).
+  learner_.seedExploration(deriveSeed(seed_, static_cast<std::uint64_t>(episode), Purpose::Learning, 1));
   reward_->begin(sim_);
   thetaAtStart_ = learner_.theta();  // same size every episode: no allocation
   stepIndex_ = 0;
@@ -156,6 +205,11 @@ LearningResult learnImpl(sim::Simulation& sim, const brain::BrainGenome& brain, 
     // Thesis §5.1, "bootstrapping": an all-zero network cannot learn usefully; save the time.
     result.skipped = true;
     result.skipReason = "all connection weights are zero (bootstrapping, thesis §5.1)";
+    return result;
+  }
+  if (config.method == "stochastic" && brain.kind != brain::BrainKind::FeedForward) {
+    result.skipped = true;
+    result.skipReason = "learning method 'stochastic' needs a feed-forward brain (ffn)";
     return result;
   }
   LearningSession session(sim, brain, body, goal, config, seed);

@@ -168,6 +168,21 @@ TEST(Experiment, StoredRunsWithoutTheCountingKeepCountingTheCore) {
   EXPECT_TRUE(store.experiment().body.initialPartsIncludeCore);
 }
 
+TEST(ExperimentErrors, StochasticLearningNeedsTheFeedForwardBrain) {
+  Experiment e = loadPreset("ch5");
+  e.learning.method = "stochastic";
+  EXPECT_NO_THROW(validateExperiment(e));
+  e.brain.kind = brain::BrainKind::Recurrent;
+  try {
+    validateExperiment(e);
+    ADD_FAILURE() << "a recurrent brain with stochastic learning was accepted";
+  } catch (const FieldError& err) {
+    EXPECT_EQ(err.path(), "/learning/method");
+  }
+  e.learning.enabled = false;  // not learning: the method does not matter
+  EXPECT_NO_THROW(validateExperiment(e));
+}
+
 TEST(ExperimentErrors, MalformedFilesNameTheLocation) {
   expectError([] { parse("{\"ea\": {\"mu\": 3,", "broken.json"); }, {"broken.json:1:"});
   expectError([] { parse(R"({"ea": {"mu": "many"}})"); }, {"exp.json", "/ea/mu"});

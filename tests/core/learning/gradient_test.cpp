@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The score ∇π/π: against central finite differences of ℓ = ½Σ(t−y)² (t frozen) on random feed-forward
 // networks, against the thesis's Eqs. 5.12/5.21 worked by hand, and the recurrent simplified error by hand.
+// The stochastic method: ∇log π by hand and by finite differences, the baseline (no drift from rewards that
+// ignore the actions), and a known reward it climbs where the thesis's rule goes to 0.5.
 
 #include "recolab/learning/gradient.hpp"
 
@@ -14,6 +16,7 @@
 #include "recolab/body/body.hpp"
 #include "recolab/brain/brain.hpp"
 #include "recolab/brain/network.hpp"
+#include "recolab/common/error.hpp"
 #include "recolab/common/rng.hpp"
 #include "recolab/learning/olpomdp.hpp"
 #include "support/fixtures.hpp"
@@ -295,6 +298,206 @@ TEST(PolicyGradient, RecurrentUsesTheThesisSimplifiedErrorWithTargetOne) {
   EXPECT_NEAR(score[0], -0.11320240971240587, test::kTight);
   EXPECT_NEAR(score[1], -0.10043451633435155, test::kTight);
   EXPECT_NEAR(score[2], -0.11320240971240587 / 0.7 * 0.5, test::kTight);  // δ · oscillator output 0.5
+}
+
+// ---- the stochastic method (docs/learning.md, "The stochastic method") ---------------------------------
+
+LearningConfig stochasticConfig(double alpha, double sigma = 0.1, int tau = 25) {
+  LearningConfig c;
+  c.method = "stochastic";
+  c.alpha = alpha;
+  c.beta = 0.95;
+  c.explorationSigma = sigma;
+  c.baselineSteps = tau;
+  return c;
+}
+
+// log π(a|θ) = Σ_k −(a_k − μ_k(θ))² / (2σ²) + const, for the network at θ (one step from rest).
+double logPolicy(Network& net, const PolicyGradient& pg, const Eigen::VectorXd& theta,
+                 std::span<const double> in, double t, const Eigen::VectorXd& a, double sigma) {
+  pg.writeTheta(theta, net);
+  std::vector<double> out(static_cast<std::size_t>(net.outputCount()));
+  net.reset();
+  net.step(in, t, out);
+  double lp = 0.0;
+  for (int k = 0; k < net.outputCount(); ++k) {
+    const double d = a[k] - out[static_cast<std::size_t>(k)];
+    lp -= d * d / (2 * sigma * sigma);
+  }
+  return lp;
+}
+
+// (1a) On the tiny network the score is the closed form ∇log π = (a − μ)/σ² ∂μ/∂θ, with
+// ∂μ/∂w_out = g_o μ(1 − μ) y_h and ∂μ/∂w_in = g_o μ(1 − μ) w_out g_h y_h(1 − y_h) x (x = 0.5, g_h = 1.5,
+// g_o = 2, w_out = −1.2), and the servo gets the sample clamped to [0, 1].
+TEST(StochasticLearner, ScoreIsTheGaussianLogLikelihoodGradientByHand) {
+  const double sigma = 0.2;
+  OlpomdpLearner learner(tinyFfn(), stochasticConfig(0.1, sigma));
+  ASSERT_EQ(learner.method(), LearningMethod::Stochastic);
+  learner.seedExploration(3);
+  learner.beginEpisode();
+  const std::vector<double> in{0.5};
+  std::vector<double> out(1);
+  learner.act(in, 0.0, out);
+  const double mu = 0.23529285021575616;  // the deterministic output (as in the thesis's hand test)
+  const double yh = 1.0 / (1.0 + std::exp(-1.5 * (0.8 * 0.5 - 0.2)));
+  EXPECT_NEAR(learner.means()[0], mu, test::kTight);
+  const double a = learner.actions()[0];
+  EXPECT_NE(a, mu);
+  EXPECT_EQ(out[0], std::clamp(a, 0.0, 1.0));
+  const double c = (a - mu) / (sigma * sigma) * 2.0 * mu * (1.0 - mu);
+  EXPECT_NEAR(learner.score()[0], c * -1.2 * 1.5 * yh * (1.0 - yh) * 0.5, test::kTight);
+  EXPECT_NEAR(learner.score()[1], c * yh, test::kTight);
+  // Line 12 as before; the first reward of an episode is the baseline itself: no update yet.
+  const Eigen::VectorXd theta0 = learner.theta();
+  ASSERT_TRUE(learner.reinforce(-2.0));
+  EXPECT_EQ(learner.trace(), learner.score());
+  EXPECT_EQ(learner.theta(), theta0);
+  EXPECT_EQ(learner.baseline(), -2.0);
+  // Second step: θ ← θ + α (r − b) z with b = −2, then b ← b + (r − b)/τ.
+  learner.act(in, 0.04, out);
+  const Eigen::VectorXd z = 0.95 * learner.trace() + learner.score();
+  ASSERT_TRUE(learner.reinforce(-1.5));
+  EXPECT_NEAR((learner.theta() - (theta0 + 0.1 * 0.5 * z)).cwiseAbs().maxCoeff(), 0.0, test::kTight);
+  EXPECT_NEAR(learner.baseline(), -2.0 + 0.5 / 25.0, test::kTight);
+  EXPECT_EQ(learner.lastAdvantage(), 0.5);
+}
+
+// (1b) Against central finite differences of log π on random feed-forward networks (several outputs,
+// hidden oscillator, spread gains and biases).
+TEST(StochasticLearner, ScoreMatchesCentralFiniteDifferencesOfTheLogPolicy) {
+  constexpr double kStep = 1e-6;
+  constexpr double kRelTol = 1e-5;
+  const double sigma = 0.15;
+  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+    Rng rng(seed * 104729);
+    const int hinges = 1 + static_cast<int>(seed % 5), irs = static_cast<int>(seed % 3);
+    const BrainGenome g = randomFfn(seed, hinges, irs);
+    OlpomdpLearner learner(g, stochasticConfig(0.0, sigma));
+    learner.seedExploration(seed);
+    learner.beginEpisode();
+    std::vector<double> in(static_cast<std::size_t>(learner.network().inputCount()));
+    for (double& v : in) v = rng.uniform(-2.0, 2.0);
+    const double t = rng.uniform(0.0, 5.0);
+    std::vector<double> out(static_cast<std::size_t>(learner.network().outputCount()));
+    learner.act(in, t, out);
+    const Eigen::VectorXd a = learner.actions();
+    const Eigen::VectorXd score = learner.score();
+
+    Network net(g);
+    PolicyGradient pg(net);
+    Eigen::VectorXd theta;
+    pg.readTheta(net, theta);
+    Eigen::VectorXd fd(pg.size());
+    for (int k = 0; k < pg.size(); ++k) {
+      Eigen::VectorXd plus = theta, minus = theta;
+      plus[k] += kStep;
+      minus[k] -= kStep;
+      fd[k] = (logPolicy(net, pg, plus, in, t, a, sigma) - logPolicy(net, pg, minus, in, t, a, sigma)) /
+              (2 * kStep);
+    }
+    const double scale = fd.cwiseAbs().maxCoeff();
+    ASSERT_GT(scale, 1e-6);
+    for (int k = 0; k < pg.size(); ++k)
+      EXPECT_LE(std::abs(score[k] - fd[k]), kRelTol * std::max(std::abs(fd[k]), scale))
+          << "seed " << seed << " weight " << k;
+  }
+}
+
+// (2) The baseline: a constant reward changes nothing (r − b = 0 exactly, b starts at the episode's first
+// reward); a reward that is noise independent of the actions gives no systematic drift (the mean change over
+// 200 runs is within 4 standard errors of 0), where the thesis's rule drifts every run the same way.
+TEST(StochasticLearner, RewardsThatIgnoreTheActionsCauseNoSystematicDrift) {
+  const std::vector<double> in{0.5};
+  std::vector<double> out(1);
+  {
+    OlpomdpLearner learner(tinyFfn(), stochasticConfig(0.1));
+    const Eigen::VectorXd theta0 = learner.theta();
+    for (int ep = 0; ep < 4; ++ep) {
+      learner.seedExploration(static_cast<std::uint64_t>(ep));
+      learner.beginEpisode();
+      for (int i = 0; i < 250; ++i) {
+        learner.act(in, 0.04 * i, out);
+        ASSERT_TRUE(learner.reinforce(-2.0));
+      }
+    }
+    EXPECT_EQ(learner.theta(), theta0);
+    EXPECT_GT(learner.trace().norm(), 0.0);  // it explored; the baseline cancelled every update
+  }
+  constexpr int kRuns = 200;
+  Eigen::VectorXd sum = Eigen::VectorXd::Zero(2), sum2 = Eigen::VectorXd::Zero(2);
+  Eigen::VectorXd thesisSum = Eigen::VectorXd::Zero(2);
+  int thesisSameSign = 0;
+  Rng rewardNoise(99);
+  for (int run = 0; run < kRuns; ++run) {
+    OlpomdpLearner learner(tinyFfn(), stochasticConfig(0.01));
+    OlpomdpLearner thesis(tinyFfn(), 0.01, 0.95);
+    const Eigen::VectorXd theta0 = learner.theta();
+    learner.seedExploration(1000 + static_cast<std::uint64_t>(run));
+    learner.beginEpisode();
+    thesis.beginEpisode();
+    for (int i = 0; i < 250; ++i) {
+      const double r = -2.0 + 0.05 * rewardNoise.normal();
+      learner.act(in, 0.04 * i, out);
+      ASSERT_TRUE(learner.reinforce(r));
+      thesis.act(in, 0.04 * i, out);
+      ASSERT_TRUE(thesis.reinforce(r));
+    }
+    const Eigen::VectorXd d = learner.theta() - theta0;
+    sum += d;
+    sum2 += d.cwiseProduct(d);
+    const Eigen::VectorXd dt = thesis.theta() - theta0;
+    thesisSum += dt;
+    thesisSameSign += dt[1] > 0;
+  }
+  for (int k = 0; k < 2; ++k) {
+    const double mean = sum[k] / kRuns;
+    const double sd = std::sqrt(std::max(0.0, sum2[k] / kRuns - mean * mean));
+    ASSERT_GT(sd, 0.0);
+    EXPECT_LT(std::abs(mean), 4.0 * sd / std::sqrt(double(kRuns))) << "weight " << k << " sd " << sd;
+    // The thesis's drift (towards μ = 0.5) is systematic and much larger than the stochastic mean.
+    EXPECT_GT(std::abs(thesisSum[k] / kRuns), 10.0 * std::abs(mean)) << "weight " << k;
+  }
+  EXPECT_EQ(thesisSameSign, kRuns);  // −2 pushes μ up every time: w_out grows
+}
+
+// (3) A known reward of the action the servo gets, r = −(u − 0.8)²: the stochastic method climbs it, the
+// deterministic μ ends near 0.8; the thesis's rule pulls μ to 0.5 whatever the reward means. Truth by hand:
+// the maximum of E[r] over μ is at 0.8 (for σ small against the clamp), the thesis's 0.5 is its Eq. 5.22
+// attractor (test NegativeRewardDrivesTheOutputToOneHalf... above).
+TEST(StochasticLearner, ClimbsAKnownRewardWhereTheThesisRuleGoesToOneHalf) {
+  const std::vector<double> in{0.5};
+  std::vector<double> out(1);
+  auto deterministicOutput = [&](const OlpomdpLearner& l) {
+    Network net(l.learnedBrain());
+    std::vector<double> y(1);
+    net.step(in, 0.0, y);
+    return y[0];
+  };
+  auto train = [&](OlpomdpLearner& l, int episodes) {
+    for (int ep = 0; ep < episodes; ++ep) {
+      l.seedExploration(static_cast<std::uint64_t>(ep));
+      l.beginEpisode();
+      for (int i = 0; i < 250; ++i) {
+        l.act(in, 0.04 * i, out);
+        ASSERT_TRUE(l.reinforce(-(out[0] - 0.8) * (out[0] - 0.8)));
+      }
+    }
+  };
+  OlpomdpLearner stochastic(tinyFfn(), stochasticConfig(0.01));
+  OlpomdpLearner thesis(tinyFfn(), 0.01, 0.95);
+  EXPECT_NEAR(deterministicOutput(stochastic), 0.2353, 1e-4);
+  train(stochastic, 40);
+  train(thesis, 40);
+  EXPECT_NEAR(deterministicOutput(stochastic), 0.8, 0.05);
+  EXPECT_NEAR(deterministicOutput(thesis), 0.5, 0.05);
+}
+
+TEST(StochasticLearner, NeedsAFeedForwardBrain) {
+  EXPECT_THROW(OlpomdpLearner(tinyRecurrent(), stochasticConfig(0.1)), Error);
+  LearningConfig c = stochasticConfig(0.1);
+  c.method = "gradient";
+  EXPECT_THROW(OlpomdpLearner(tinyFfn(), c), Error);
 }
 
 }  // namespace

@@ -94,11 +94,16 @@ TEST(LearningConfig, JsonRoundTripKeepsEveryField) {
   c.reward = "steer";
   c.writeBack = false;
   c.recordMotorSteps = 12;
+  c.method = "stochastic";
+  c.explorationSigma = 0.25;
+  c.baselineSteps = 7;
   const Json j = toJson(c);
   EXPECT_EQ(learningConfigFromJson(JsonCursor(j, "exp.json")), c);
   // Absent fields keep the defaults (thesis: β = 0.95, EP = 3000, 10 s).
   const Json empty = Json::object();
   EXPECT_EQ(learningConfigFromJson(JsonCursor(empty, "exp.json")), LearningConfig{});
+  EXPECT_EQ(LearningConfig{}.method, "thesis");  // files without "method" keep the thesis's rule
+  EXPECT_EQ(learningMethodNames(), (std::vector<std::string>{"thesis", "stochastic"}));
 }
 
 void expectFieldError(const char* text, const std::string& pointer, const std::string& words) {
@@ -122,6 +127,10 @@ TEST(LearningConfig, RejectsImpossibleValuesNamingTheField) {
   expectFieldError(R"({"reward": "speed"})", "/learning/reward", "unknown reward 'speed' (known: ");
   expectFieldError(R"({"recordMotorSteps": -1})", "/learning/recordMotorSteps", "must be in");
   expectFieldError(R"({"episodes": "many"})", "/learning/episodes", "");
+  expectFieldError(R"({"method": "gradient"})", "/learning/method", "unknown method 'gradient'");
+  expectFieldError(R"({"explorationSigma": 0})", "/learning/explorationSigma", "(0, 1]");
+  expectFieldError(R"({"explorationSigma": 1.5})", "/learning/explorationSigma", "(0, 1]");
+  expectFieldError(R"({"baselineSteps": 0})", "/learning/baselineSteps", "must be in");
   expectFieldError(R"([1])", "/learning", "");
   // β = 1 (no discount) is allowed.
   const Json ok = Json::parse(R"({"beta": 1})");
@@ -311,6 +320,43 @@ TEST(Learn, IsDeterministicInTheSeed) {
   EXPECT_NE(learn(a, r, kGoal, c, 43).episodeRewards, ra.episodeRewards);
 }
 
+TEST(Learn, StochasticMethodIsDeterministicInTheSeedAndExplores) {
+  const robot::Robot r = oneHingeRobot(8);
+  arena::Arena arena;
+  sim::Simulation sim(r, arena, {});
+  LearningConfig c = shortConfig(3);
+  c.method = "stochastic";
+  c.alpha = 0.0;
+  const LearningResult ra = learn(sim, r, kGoal, c, 42);
+  ASSERT_TRUE(ra.valid) << ra.invalidReason;
+  EXPECT_EQ(learn(sim, r, kGoal, c, 42), ra);
+  // Without sensor or motor noise, the thesis's α = 0 episodes are all alike; the stochastic ones explore
+  // (their own noise stream, per episode) and a different seed explores differently.
+  EXPECT_NE(ra.episodeRewards[0], ra.episodeRewards[1]);
+  EXPECT_NE(learn(sim, r, kGoal, c, 43).episodeRewards, ra.episodeRewards);
+  EXPECT_EQ(ra.learned, r.brain);  // α = 0
+  c.method = "thesis";
+  const LearningResult still = learn(sim, r, kGoal, c, 42);
+  EXPECT_EQ(still.episodeRewards[0], still.episodeRewards[1]);
+  // Motor records hold what the servo got: the clamped samples, inside [0, 1].
+  for (float v : ra.firstEpisodeMotors) EXPECT_TRUE(v >= 0.0f && v <= 1.0f) << v;
+}
+
+TEST(Learn, StochasticMethodSkipsRecurrentBrains) {
+  robot::Robot r = oneHingeRobot(10);
+  Rng rng(10);
+  r.brain = brain::randomBrain(brain::BrainKind::Recurrent, r.body, rng, {});
+  arena::Arena arena;
+  sim::Simulation sim(r, arena, {});
+  LearningConfig c = shortConfig(2);
+  c.method = "stochastic";
+  const LearningResult res = learn(sim, r, kGoal, c, 5);
+  if (brain::allWeightsZero(r.brain)) GTEST_SKIP() << "all-zero brain";
+  EXPECT_TRUE(res.skipped);
+  EXPECT_NE(res.skipReason.find("feed-forward"), std::string::npos) << res.skipReason;
+  EXPECT_EQ(res.learned, r.brain);
+}
+
 TEST(Learn, ExplodingWeightsEndLearningAsInvalidAndKeepTheLastGoodBrain) {
   const robot::Robot r = oneHingeRobot(9);
   arena::Arena arena;
@@ -346,34 +392,37 @@ TEST(Learn, RecurrentBrainsLearnWithTheSimplifiedError) {
 TEST(LearningSession, SteadyStateControlLoopAllocatesNothing) {
   if (!RECOLAB_COUNT_ALLOCATIONS)
     GTEST_SKIP() << "AddressSanitizer owns operator new; counted in the plain build";
-  for (const std::string reward : {"euclid", "steer", "sensor"}) {
-    const robot::Robot r = oneHingeRobot(11, /*withIr=*/true);
-    arena::Arena arena;
-    sim::SimConfig noisy;
-    noisy.noise.sensorSigma = 0.01;
-    sim::Simulation sim(r, arena, noisy);
-    LearningConfig c = shortConfig(3, 2.0);
-    c.reward = reward;
-    LearningSession session(sim, r.brain, &r.body, kGoal, c, 7);
-    EXPECT_EQ(session.reward().name(), reward);
-    std::vector<float> record(static_cast<std::size_t>(session.stepsPerEpisode()));
-    session.recordInto(record.data(), session.stepsPerEpisode());
-    session.beginEpisode(0);
-    for (int i = 0; i < 5; ++i) ASSERT_TRUE(session.step());  // warm-up (first contacts, caches)
+  for (const std::string method : {"thesis", "stochastic"})
+    for (const std::string reward : {"euclid", "steer", "sensor"}) {
+      const robot::Robot r = oneHingeRobot(11, /*withIr=*/true);
+      arena::Arena arena;
+      sim::SimConfig noisy;
+      noisy.noise.sensorSigma = 0.01;
+      sim::Simulation sim(r, arena, noisy);
+      LearningConfig c = shortConfig(3, 2.0);
+      c.reward = reward;
+      c.method = method;
+      LearningSession session(sim, r.brain, &r.body, kGoal, c, 7);
+      EXPECT_EQ(session.reward().name(), reward);
+      std::vector<float> record(static_cast<std::size_t>(session.stepsPerEpisode()));
+      session.recordInto(record.data(), session.stepsPerEpisode());
+      session.beginEpisode(0);
+      for (int i = 0; i < 5; ++i) ASSERT_TRUE(session.step());  // warm-up (first contacts, caches)
 
-    gAllocations = 0;
-    gCounting = true;
-    int steps = 5;
-    while (session.step()) ++steps;
-    for (int ep = 1; ep < 3; ++ep) {
-      session.beginEpisode(ep);
+      gAllocations = 0;
+      gCounting = true;
+      int steps = 5;
       while (session.step()) ++steps;
+      for (int ep = 1; ep < 3; ++ep) {
+        session.beginEpisode(ep);
+        while (session.step()) ++steps;
+      }
+      gCounting = false;
+      EXPECT_TRUE(session.valid()) << session.invalidReason();
+      EXPECT_EQ(steps, session.stepsPerEpisode() * 3);
+      EXPECT_EQ(gAllocations.load(), 0)
+          << method << ", " << reward << ": allocations in " << steps << " control steps";
     }
-    gCounting = false;
-    EXPECT_TRUE(session.valid()) << session.invalidReason();
-    EXPECT_EQ(steps, session.stepsPerEpisode() * 3);
-    EXPECT_EQ(gAllocations.load(), 0) << reward << ": allocations in " << steps << " control steps";
-  }
   // The counter itself works (otherwise the check above could not fail).
   gAllocations = 0;
   gCounting = true;

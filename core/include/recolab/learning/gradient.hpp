@@ -60,6 +60,14 @@ class PolicyGradient {
   /// into targets(). No allocation.
   void compute(const brain::Network& net, Eigen::VectorXd& score);
 
+  /// Feed-forward (Backprop) only — the same backpropagation for given targets: after net.step, writes
+  ///     ∇θ [ factor · ½ Σ_k (t_k − y_k(θ))² ]      (t = `targets`, size outputCount(), held fixed)
+  /// into `score`, and `targets` into targets(). compute() is this with the Eq. 5.22 targets and factor 1;
+  /// the stochastic method's ∇θ log π(a|s) of a Gaussian policy N(y, σ²) is this with t = a and
+  /// factor = −1/σ². No allocation. Throws Error for a recurrent network (no exact gradient).
+  void computeFor(const brain::Network& net, const Eigen::VectorXd& targets, double factor,
+                  Eigen::VectorXd& score);
+
   /// Targets t_k of the last compute(), one per output (Eq. 5.22; all 1 for SimplifiedError).
   const Eigen::VectorXd& targets() const { return targets_; }
 
@@ -68,6 +76,9 @@ class PolicyGradient {
   static constexpr double kTargetThreshold = 0.5;
 
  private:
+  // Backprop of factor · ½ Σ (targets_ − y)² into score (targets_ already set).
+  void backprop(const brain::Network& net, double factor, Eigen::VectorXd& score);
+
   ScoreModel model_;
   int nIn_, nHidden_, nOut_;
   std::vector<int> dest_, src_;

@@ -31,11 +31,22 @@ struct LearningConfig {
   std::string reward = "euclid";  ///< euclid (Eq. 5.23) | steer (Eq. 5.24) | sensor (Eq. 5.25)
   bool writeBack = true;          ///< Lamarckian (true) or Baldwinian (false)
   int recordMotorSteps = 250;     ///< control steps of motor signals kept for the first and last episode
+  /// Update rule (docs/learning.md, "The stochastic method"):
+  /// - "thesis": Algorithm 4 as the thesis runs it — deterministic policy, score ∇E of the Eq. 5.22 targets,
+  ///   θ ← θ + α r z;
+  /// - "stochastic": OLPOMDP for a Gaussian policy a = μ(θ, s) + σε (feed-forward brains only), score
+  ///   ∇log π(a|s) = (a − μ)/σ² ∂μ/∂θ, θ ← θ + α (r − b) z with a running-mean reward baseline b.
+  std::string method = "thesis";
+  double explorationSigma = 0.1;  ///< "stochastic": σ of the action noise, in output units ([0,1] range)
+  int baselineSteps = 25;         ///< "stochastic": τ of the baseline b ← b + (r − b)/τ, control steps
   bool operator==(const LearningConfig&) const = default;
 };
+/// The method names, "thesis" first (the default).
+std::vector<std::string> learningMethodNames();
 Json toJson(const LearningConfig& c);
 /// Every field optional (defaults above). Throws FieldError for episodes < 1, episodeSeconds ≤ 0,
-/// alpha < 0, beta outside (0, 1], recordMotorSteps < 0 or an unknown reward name.
+/// alpha < 0, beta outside (0, 1], recordMotorSteps < 0, an unknown reward or method name,
+/// explorationSigma outside (0, 1] or baselineSteps < 1.
 LearningConfig learningConfigFromJson(const JsonCursor& c);
 
 /// What learning did for one robot.

@@ -10,28 +10,64 @@
 #include <cstdint>
 #include <memory>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "recolab/brain/network.hpp"
+#include "recolab/common/rng.hpp"
 #include "recolab/learning/gradient.hpp"
 #include "recolab/learning/learning.hpp"
 #include "recolab/learning/reward.hpp"
 
 namespace recolab::learning {
 
+/// The update rule (LearningConfig::method).
+enum class LearningMethod {
+  Thesis,      ///< "thesis": deterministic policy, score ∇E (Eq. 5.22 targets), θ ← θ + α r z
+  Stochastic,  ///< "stochastic": Gaussian policy, score ∇log π(a|s), θ ← θ + α (r − b) z
+};
+/// "thesis" / "stochastic"; throws Error for another name.
+LearningMethod learningMethod(const std::string& name);
+
 /// The policy π(θ, y) (the brain's network) and the OLPOMDP update of its trained weights θ.
+///
+/// Stochastic method: every non-oscillator output k samples a_k = μ_k + σ ε_k, ε_k ~ N(0, 1) from the
+/// learner's own Rng (seedExploration), μ = the network's output; the servo gets a_k clamped to [0, 1]
+/// (the policy is the unclamped Gaussian, the clamp is part of the environment). The score is
+/// ∇θ log π(a|s) = Σ_k (a_k − μ_k)/σ² ∂μ_k/∂θ, by the same backpropagation as the thesis's score
+/// (PolicyGradient::computeFor). The reward baseline b starts at the episode's first reward and follows
+/// b ← b + (r − b)/τ after each update, so θ ← θ + α (r − b) z uses the baseline of the rewards before r.
 class OlpomdpLearner {
  public:
-  /// θ_0 = the genome's weights. Throws Error if the genome cannot be built into a network.
+  /// θ_0 = the genome's weights; the thesis's method. Throws Error if the genome cannot be built into a
+  /// network.
   OlpomdpLearner(const brain::BrainGenome& brain, double alpha, double beta);
+  /// The method, α, β, σ and τ of `config`. Throws Error for the stochastic method on a recurrent brain
+  /// (its score is not a gradient).
+  OlpomdpLearner(const brain::BrainGenome& brain, const LearningConfig& config);
 
-  /// Line 7: z = 0, and the network's neuron states cleared (θ is kept across episodes).
+  /// Line 7: z = 0, the network's neuron states cleared, and (stochastic) the baseline forgotten (θ is kept
+  /// across episodes).
   void beginEpisode();
-  /// Lines 9–10: u_t = π(θ, y_t) at time `t` (s) into `outputs`; also computes the score ∇π/π there.
+  /// Seeds the exploration noise (stochastic method; the thesis's draws nothing).
+  void seedExploration(std::uint64_t seed) { rng_.seedWith(seed); }
+  /// Lines 9–10: u_t = π(θ, y_t) at time `t` (s) into `outputs`; also computes the score there (thesis:
+  /// ∇π/π as the thesis defines it; stochastic: the action is sampled, `outputs` gets it clamped to [0, 1],
+  /// the score is ∇log π of the unclamped action).
   void act(std::span<const double> inputs, double t, std::span<double> outputs);
-  /// Lines 11–13: with the reward r(i_{t+1}) of the step just taken, z ← βz + ∇π/π, θ ← θ + α r z.
+  /// Lines 11–13: with the reward r(i_{t+1}) of the step just taken, z ← βz + score, θ ← θ + α r z
+  /// (stochastic: θ ← θ + α (r − b) z, then b ← b + (r − b)/τ).
   /// Returns false (and leaves θ unchanged) if θ would stop being finite.
   bool reinforce(double reward);
+
+  LearningMethod method() const { return method_; }
+  /// Stochastic: μ (the deterministic outputs) and the sampled actions a of the last act(); the baseline b
+  /// the next reinforce() compares its reward with (meaningless before the episode's first reward).
+  const Eigen::VectorXd& means() const { return means_; }
+  const Eigen::VectorXd& actions() const { return actions_; }
+  double baseline() const { return baseline_; }
+  /// The factor of z in the last reinforce(): r (thesis) or r − b (stochastic).
+  double lastAdvantage() const { return advantage_; }
 
   int parameterCount() const { return gradient_.size(); }
   const Eigen::VectorXd& theta() const { return theta_; }
@@ -51,8 +87,14 @@ class OlpomdpLearner {
   brain::BrainGenome genome_;
   brain::Network net_;
   PolicyGradient gradient_;
+  LearningMethod method_ = LearningMethod::Thesis;
   double alpha_, beta_;
+  double sigma_ = 0.1, tau_ = 25.0;
+  double baseline_ = 0.0, advantage_ = 0.0;
+  bool haveBaseline_ = false;
+  Rng rng_;
   Eigen::VectorXd theta_, z_, score_, next_;
+  Eigen::VectorXd means_, actions_;  // stochastic: μ and a per output
 };
 
 /// One robot's learning run: a Simulation, a Reward and the learner, episode by episode.

@@ -6,6 +6,10 @@ install(DIRECTORY ${PROJECT_SOURCE_DIR}/arenas ${PROJECT_SOURCE_DIR}/presets ${P
         DESTINATION ${RECOLAB_DATA_INSTALL_DIR})
 # RoboGen's print designs for `recolab-cli export --stl` (dataFile("resources/robogen-parts/...")).
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/resources/robogen-parts DESTINATION ${RECOLAB_DATA_INSTALL_DIR}/resources)
+# The documentation, which the workbench's Help menu shows (dataFile("docs/guide.md")), with its figures and
+# the committed study reports.
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/docs DESTINATION ${RECOLAB_DATA_INSTALL_DIR}
+        FILES_MATCHING PATTERN "*.md" PATTERN "*.png" PATTERN "*.svg")
 # `recolab-cli study report` runs this script (dataFile("tools/study-report.py")).
 install(PROGRAMS ${PROJECT_SOURCE_DIR}/tools/study-report.py DESTINATION ${RECOLAB_DATA_INSTALL_DIR}/tools)
 install(FILES ${CMAKE_CURRENT_SOURCE_DIR}/recolab.desktop DESTINATION ${CMAKE_INSTALL_DATADIR}/applications)

@@ -12,14 +12,17 @@
 #include <QLabel>
 #include <QLineEdit>
 #include <QMouseEvent>
+#include <QScrollArea>
 #include <QStackedWidget>
 #include <QToolBar>
 #include <QUndoCommand>
 #include <QVBoxLayout>
+#include <QWheelEvent>
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 
+#include "dialogs.hpp"
 #include "path_planner.hpp"
 
 namespace recolab::widgets {
@@ -35,6 +38,11 @@ constexpr double kPickPixels = 8.0;             // how near (px) a click must be
 constexpr double kPlanCellSize = 0.05;          // m, the fitness function's default A* grid
 constexpr double kMaxArenaSize = 50.0;          // m, spin box limit
 constexpr double kDegPerRad = 180.0 / std::numbers::pi;
+constexpr int kStatusLines = 2;                 // the message line's fixed height, in text lines
+constexpr int kSidePanelWidth = 300;            // px, fixed: long path reports wrap instead of widening it
+constexpr double kWheelZoomPerDegree = 1.0125;  // view scale per degree of wheel rotation
+constexpr double kMaxZoom = 50.0;               // relative to the fitted view
+constexpr double kMinZoom = 0.5;
 
 QDoubleSpinBox* metreBox(double lo, double hi, double step, const QString& suffix = QStringLiteral(" m")) {
   auto* box = new QDoubleSpinBox;
@@ -93,12 +101,26 @@ ArenaEditor::ArenaEditor(QWidget* parent) : QWidget(parent) {
   buildToolbar();
   auto* body = new QHBoxLayout;
   body->addWidget(view_, 1);
-  buildSidePanel();
+  QWidget* side = buildSidePanel();
   layout->addLayout(body, 1);
-  body->addWidget(itemPanel_->parentWidget());
+  body->addWidget(side);
+  // The message line has a fixed height (long messages are elided, whole in the tooltip): a message
+  // appearing never resizes the view, which would re-fit it under the mouse.
+  auto* messages = new QHBoxLayout;
   status_ = new QLabel(this);
   status_->setWordWrap(true);
-  layout->addWidget(status_);
+  status_->setAlignment(Qt::AlignLeft | Qt::AlignTop);
+  status_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Fixed);
+  status_->setFixedHeight(status_->fontMetrics().lineSpacing() * kStatusLines + 2);
+  cursor_ = new QLabel(this);
+  cursor_->setAlignment(Qt::AlignRight | Qt::AlignTop);
+  cursor_->setFixedWidth(
+      cursor_->fontMetrics().horizontalAdvance(QStringLiteral("x = −99.999 m, y = −99.999 m")) + 8);
+  cursor_->setToolTip(tr("Position under the mouse (m); the wheel zooms, Fit shows the whole arena"));
+  messages->addWidget(status_, 1);
+  messages->addWidget(cursor_);
+  layout->addLayout(messages);
+  connect(&undo_, &QUndoStack::cleanChanged, this, [this](bool clean) { emit modifiedChanged(!clean); });
 
   setArena(arena::Arena{});
 }
@@ -107,22 +129,30 @@ ArenaEditor::~ArenaEditor() = default;
 
 void ArenaEditor::buildToolbar() {
   auto* bar = new QToolBar(this);
+  toolBar_ = bar;
   layout()->addWidget(bar);
   bar->addAction(tr("Open…"), this, [this] {
+    if (!confirmReplace()) return;
     const QString f = QFileDialog::getOpenFileName(this, tr("Open arena"), {}, tr("Arena (*.json)"));
     if (!f.isEmpty()) loadFile(f.toStdString());
   });
-  bar->addAction(tr("Save…"), this, [this] {
-    const QString f = QFileDialog::getSaveFileName(this, tr("Save arena"), {}, tr("Arena (*.json)"));
-    if (!f.isEmpty()) saveFile(f.toStdString());
-  });
+  bar->addAction(tr("Save…"), this, [this] { saveAs(); });
   bar->addSeparator();
-  QAction* undo = undo_.createUndoAction(this, tr("Undo"));
-  undo->setShortcut(QKeySequence::Undo);
-  QAction* redo = undo_.createRedoAction(this, tr("Redo"));
-  redo->setShortcut(QKeySequence::Redo);
-  bar->addAction(undo);
-  bar->addAction(redo);
+  // Fixed labels: QUndoStack's own actions rename themselves ("Undo move"), which reflowed the toolbar under
+  // the mouse. What would be undone goes in the tooltip.
+  undoAction_ = bar->addAction(tr("Undo"), &undo_, &QUndoStack::undo);
+  undoAction_->setShortcut(QKeySequence::Undo);
+  redoAction_ = bar->addAction(tr("Redo"), &undo_, &QUndoStack::redo);
+  redoAction_->setShortcut(QKeySequence::Redo);
+  const auto updateUndo = [this] {
+    undoAction_->setEnabled(undo_.canUndo());
+    redoAction_->setEnabled(undo_.canRedo());
+    undoAction_->setToolTip(undo_.canUndo() ? tr("Undo: %1").arg(undo_.undoText()) : tr("Nothing to undo"));
+    redoAction_->setToolTip(undo_.canRedo() ? tr("Redo: %1").arg(undo_.redoText()) : tr("Nothing to redo"));
+  };
+  connect(&undo_, &QUndoStack::indexChanged, this, updateUndo);
+  connect(&undo_, &QUndoStack::cleanChanged, this, updateUndo);
+  updateUndo();
   bar->addSeparator();
 
   tools_ = new QActionGroup(this);
@@ -147,11 +177,19 @@ void ArenaEditor::buildToolbar() {
   del->setShortcut(QKeySequence::Delete);
   del->setShortcutContext(Qt::WidgetWithChildrenShortcut);
   addAction(del);
+  bar->addSeparator();
+  bar->addAction(tr("Fit"), this, [this] { fitView(); })
+      ->setToolTip(tr("Show the whole arena (the wheel zooms)"));
 }
 
-void ArenaEditor::buildSidePanel() {
-  auto* side = new QWidget(this);
-  side->setMinimumWidth(240);
+QWidget* ArenaEditor::buildSidePanel() {
+  auto* side = new QWidget;
+  auto* sideScroll = new QScrollArea(this);
+  sideScroll->setWidgetResizable(true);
+  sideScroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+  sideScroll->setFrameShape(QFrame::NoFrame);
+  sideScroll->setFixedWidth(kSidePanelWidth);
+  sideScroll->setWidget(side);
   auto* form = new QFormLayout(side);
   sizeX_ = metreBox(0.1, kMaxArenaSize, 0.1);
   sizeY_ = metreBox(0.1, kMaxArenaSize, 0.1);
@@ -208,37 +246,92 @@ void ArenaEditor::buildSidePanel() {
   auto* gf = new QFormLayout(goalPage);
   goalName_ = new QLineEdit;
   goalRadius_ = metreBox(0.01, 1.0, 0.01);
+  goalX_ = metreBox(-kMaxArenaSize, kMaxArenaSize, 0.05);
+  goalY_ = metreBox(-kMaxArenaSize, kMaxArenaSize, 0.05);
   gf->addRow(tr("Name"), goalName_);
+  gf->addRow(tr("x"), goalX_);
+  gf->addRow(tr("y"), goalY_);
   gf->addRow(tr("Radius"), goalRadius_);
-  const auto goalEdited = [this] {
-    if (updatingPanel_ || selection_.kind != ArenaSelection::Kind::Goal) return;
-    arena::Arena after = arena_;
-    arena::Goal& g = after.goals[static_cast<std::size_t>(selection_.index)];
-    g.name = goalName_->text().trimmed().toStdString();
-    g.radius = goalRadius_->value();
-    if (after != arena_) applyEdit(after, tr("Edit goal"));
-  };
-  connect(goalName_, &QLineEdit::editingFinished, this, goalEdited);
-  connect(goalRadius_, &QDoubleSpinBox::editingFinished, this, goalEdited);
+  connect(goalName_, &QLineEdit::editingFinished, this, &ArenaEditor::itemFieldsEdited);
   itemPanel_->addWidget(goalPage);
   auto* startPage = new QWidget;
   auto* sf = new QFormLayout(startPage);
+  startX_ = metreBox(-kMaxArenaSize, kMaxArenaSize, 0.05);
+  startY_ = metreBox(-kMaxArenaSize, kMaxArenaSize, 0.05);
   startYaw_ = metreBox(-360.0, 360.0, kRotateStepDeg, QStringLiteral(" °"));
+  sf->addRow(tr("Start x"), startX_);
+  sf->addRow(tr("Start y"), startY_);
   sf->addRow(tr("Start heading"), startYaw_);
-  connect(startYaw_, &QDoubleSpinBox::editingFinished, this, [this] {
-    if (updatingPanel_) return;
-    arena::Arena after = arena_;
-    after.starts.front().yaw = startYaw_->value() / kDegPerRad;
-    if (after != arena_) applyEdit(after, tr("Turn start"));
-  });
   itemPanel_->addWidget(startPage);
-  itemPanel_->addWidget(new QLabel(tr("Light source (drag to move).")));
+  auto* lightPage = new QWidget;
+  auto* lf = new QFormLayout(lightPage);
+  lightX_ = metreBox(-kMaxArenaSize, kMaxArenaSize, 0.05);
+  lightY_ = metreBox(-kMaxArenaSize, kMaxArenaSize, 0.05);
+  lightZ_ = metreBox(0.0, kMaxArenaSize, 0.05);
+  lightIntensity_ = metreBox(0.0, 1000.0, 0.1, QString());
+  lf->addRow(new QLabel(tr("Light source (drag to move).")));
+  lf->addRow(tr("x"), lightX_);
+  lf->addRow(tr("y"), lightY_);
+  lf->addRow(tr("Height z"), lightZ_);
+  lf->addRow(tr("Intensity"), lightIntensity_);
+  itemPanel_->addWidget(lightPage);
+  const std::pair<QDoubleSpinBox*, const char*> itemFields[] = {
+      {goalX_, "goalX"},           {goalY_, "goalY"},
+      {goalRadius_, "goalRadius"}, {startX_, "startX"},
+      {startY_, "startY"},         {startYaw_, "startYaw"},
+      {lightX_, "lightX"},         {lightY_, "lightY"},
+      {lightZ_, "lightZ"},         {lightIntensity_, "lightIntensity"}};
+  for (const auto& [box, name] : itemFields) {
+    box->setObjectName(QString::fromLatin1(name));
+    connect(box, &QDoubleSpinBox::editingFinished, this, &ArenaEditor::itemFieldsEdited);
+  }
+  goalName_->setObjectName(QStringLiteral("goalName"));
   form->addRow(itemPanel_);
 
   pathReport_ = new QLabel(side);
   pathReport_->setWordWrap(true);
   pathReport_->setTextFormat(Qt::RichText);
   form->addRow(tr("A* paths"), pathReport_);
+  return sideScroll;
+}
+
+void ArenaEditor::itemFieldsEdited() {
+  if (updatingPanel_) return;
+  arena::Arena after = arena_;
+  const auto i = static_cast<std::size_t>(selection_.index);
+  QString text;
+  switch (selection_.kind) {
+    case ArenaSelection::Kind::Goal: {
+      arena::Goal& g = after.goals[i];
+      g.name = goalName_->text().trimmed().toStdString();
+      g.x = goalX_->value();
+      g.y = goalY_->value();
+      g.radius = goalRadius_->value();
+      text = tr("Edit goal");
+      break;
+    }
+    case ArenaSelection::Kind::Start: {
+      arena::Pose2& p = after.starts.front();
+      p.x = startX_->value();
+      p.y = startY_->value();
+      p.yaw = startYaw_->value() / kDegPerRad;
+      text = tr("Edit start");
+      break;
+    }
+    case ArenaSelection::Kind::Light: {
+      arena::Light& l = after.lights[i];
+      l.x = lightX_->value();
+      l.y = lightY_->value();
+      l.z = lightZ_->value();
+      l.intensity = lightIntensity_->value();
+      text = tr("Edit light");
+      break;
+    }
+    case ArenaSelection::Kind::Obstacle:
+    case ArenaSelection::Kind::None:
+      return;
+  }
+  if (after != arena_) applyEdit(after, text);
 }
 
 // --- state changes ---------------------------------------------------------------------------------------
@@ -259,12 +352,12 @@ void ArenaEditor::applyEdit(const arena::Arena& after, const QString& text) {
   try {
     (void)arena::arenaFromJson(JsonCursor(arena::toJson(after), "arena"));
   } catch (const Error& e) {
-    status_->setText(tr("Not applied: %1").arg(QString::fromStdString(e.what())));
+    setStatus(tr("Not applied: %1").arg(QString::fromStdString(e.what())));
     clampSelection();
     refresh();
     return;
   }
-  status_->clear();
+  setStatus({});
   undo_.push(new Command(*this, arena_, after, text));
 }
 
@@ -366,10 +459,10 @@ void ArenaEditor::setArenaSize(double sizeX, double sizeY) {
 bool ArenaEditor::loadFile(const std::filesystem::path& file) {
   try {
     setArena(arena::loadArena(file));
-    status_->setText(tr("Loaded %1").arg(QString::fromStdString(file.string())));
+    setStatus(tr("Loaded %1").arg(QString::fromStdString(file.string())));
     return true;
   } catch (const Error& e) {
-    status_->setText(tr("Cannot load: %1").arg(QString::fromStdString(e.what())));
+    setStatus(tr("Cannot load: %1").arg(QString::fromStdString(e.what())));
     return false;
   }
 }
@@ -378,12 +471,45 @@ bool ArenaEditor::saveFile(const std::filesystem::path& file) {
   try {
     arena::saveArena(file, arena_);
     undo_.setClean();
-    status_->setText(tr("Saved %1").arg(QString::fromStdString(file.string())));
+    setStatus(tr("Saved %1").arg(QString::fromStdString(file.string())));
+    emit fileSaved(QString::fromStdString(file.string()));
     return true;
   } catch (const Error& e) {
-    status_->setText(tr("Cannot save: %1").arg(QString::fromStdString(e.what())));
+    setStatus(tr("Cannot save: %1").arg(QString::fromStdString(e.what())));
     return false;
   }
+}
+
+bool ArenaEditor::saveAs() {
+  const QString f =
+      askSaveFileName(this, tr("Save arena"), {}, tr("Arena (*.json)"), QStringLiteral(".json"));
+  return !f.isEmpty() && saveFile(f.toStdString());
+}
+
+bool ArenaEditor::confirmReplace() {
+  if (!isModified()) return true;
+  switch (askSaveChanges(this, tr("Unsaved arena"),
+                         tr("The arena has unsaved edits. Save them before opening another arena?"))) {
+    case QMessageBox::Save:
+      return saveAs();
+    case QMessageBox::Discard:
+      return true;
+    default:
+      return false;
+  }
+}
+
+void ArenaEditor::setStatus(const QString& text) {
+  statusFull_ = text;
+  status_->setToolTip(text);
+  // Elided to about the lines the label holds, so it never needs more height.
+  const int width =
+      std::max(status_->width(), 100) * kStatusLines - status_->fontMetrics().averageCharWidth() * 8;
+  status_->setText(status_->fontMetrics().elidedText(text, Qt::ElideRight, width));
+}
+
+void ArenaEditor::showCursor(const QPointF& m) {
+  cursor_->setText(tr("x = %1 m, y = %2 m").arg(m.x(), 0, 'f', 3).arg(m.y(), 0, 'f', 3));
 }
 
 bool ArenaEditor::planning() const {
@@ -404,11 +530,12 @@ void ArenaEditor::requestPaths() {
 
 void ArenaEditor::fitView() {
   view_->fitInView(ArenaScene::arenaRect(arena_), Qt::KeepAspectRatio);
+  fitScale_ = std::abs(view_->transform().m11());
 }
 
 void ArenaEditor::resizeEvent(QResizeEvent* event) {
   QWidget::resizeEvent(event);
-  fitView();
+  if (!dragging_) fitView();  // never re-fit under a drag: the item would land off the pointer
 }
 
 void ArenaEditor::showEvent(QShowEvent* event) {
@@ -436,17 +563,27 @@ void ArenaEditor::updateSidePanel() {
     case ArenaSelection::Kind::Goal: {
       const arena::Goal& g = a.goals[static_cast<std::size_t>(selection_.index)];
       goalName_->setText(QString::fromStdString(g.name));
+      goalX_->setValue(g.x);
+      goalY_->setValue(g.y);
       goalRadius_->setValue(g.radius);
       itemPanel_->setCurrentIndex(2);
       break;
     }
     case ArenaSelection::Kind::Start:
+      startX_->setValue(a.start().x);
+      startY_->setValue(a.start().y);
       startYaw_->setValue(a.start().yaw * kDegPerRad);
       itemPanel_->setCurrentIndex(3);
       break;
-    case ArenaSelection::Kind::Light:
+    case ArenaSelection::Kind::Light: {
+      const arena::Light& l = a.lights[static_cast<std::size_t>(selection_.index)];
+      lightX_->setValue(l.x);
+      lightY_->setValue(l.y);
+      lightZ_->setValue(l.z);
+      lightIntensity_->setValue(l.intensity);
       itemPanel_->setCurrentIndex(4);
       break;
+    }
     case ArenaSelection::Kind::None:
       itemPanel_->setCurrentIndex(0);
       break;
@@ -538,9 +675,23 @@ bool ArenaEditor::eventFilter(QObject* watched, QEvent* event) {
       press(metres(event));
       return true;
     case QEvent::MouseMove:
+      showCursor(metres(event));
       if (!dragging_) return false;
       move(metres(event));
       return true;
+    case QEvent::Wheel: {
+      // Zoom about the point under the mouse, between half and kMaxZoom times the fitted scale.
+      auto* wheel = static_cast<QWheelEvent*>(event);
+      const double degrees = wheel->angleDelta().y() / 8.0;
+      if (degrees == 0) return false;
+      const double scale = std::abs(view_->transform().m11());
+      const double target = std::clamp(scale * std::pow(kWheelZoomPerDegree, degrees), fitScale_ * kMinZoom,
+                                       fitScale_ * kMaxZoom);
+      if (scale <= 0 || fitScale_ <= 0) return true;
+      view_->setTransformationAnchor(QGraphicsView::AnchorUnderMouse);
+      view_->scale(target / scale, target / scale);
+      return true;
+    }
     case QEvent::MouseButtonRelease:
       if (static_cast<QMouseEvent*>(event)->button() != Qt::LeftButton || !dragging_) return false;
       release(metres(event));

@@ -3,7 +3,10 @@
 // The arena editor: a metric top view (QGraphicsView) with tools to add, move, resize, rotate and delete box
 // obstacles and to place the start pose, named goals and lights by clicking; positions snap to the grid.
 // Every change is one undoable command holding the arena before and after. The A* path from the start to
-// each goal is replanned on a worker after every change and drawn live; unreachable goals are flagged.
+// each goal is replanned on a worker after every change and drawn live; unreachable goals are flagged. The
+// selected goal, start or light has position fields; the view shows the cursor's position (m) and zooms
+// with the wheel. Nothing around the view changes size while editing (fixed toolbar labels, a fixed-height
+// message line), so the view never moves or re-fits under the mouse.
 
 #include <QUndoStack>
 #include <QWidget>
@@ -17,8 +20,10 @@ class QDoubleSpinBox;
 class QGraphicsView;
 class QLabel;
 class QLineEdit;
+class QAction;
 class QActionGroup;
 class QStackedWidget;
+class QToolBar;
 
 namespace recolab::widgets {
 
@@ -39,6 +44,14 @@ class ArenaEditor : public QWidget {
   /// Loads/saves an arena file (SPEC §7 schema). Errors are shown to the user and returned as false.
   bool loadFile(const std::filesystem::path& file);
   bool saveFile(const std::filesystem::path& file);
+  /// True when the arena was edited since it was set, loaded or saved (undo back to that point: false).
+  bool isModified() const { return !undo_.isClean(); }
+  /// Takes the arena as it is now as saved (e.g. saved inside its experiment).
+  void markSaved() { undo_.setClean(); }
+  /// The message line below the view (errors such as an edit not applied), and the cursor's position.
+  QString statusText() const { return statusFull_; }
+  QLabel* cursorLabel() const { return cursor_; }
+  QToolBar* toolBar() const { return toolBar_; }
 
   void setTool(Tool tool);
   Tool tool() const { return tool_; }
@@ -71,6 +84,10 @@ class ArenaEditor : public QWidget {
  signals:
   void arenaChanged(const recolab::arena::Arena& arena);
   void pathsReady();
+  /// The arena became modified or unmodified (see isModified).
+  void modifiedChanged(bool modified);
+  /// An arena file was saved from the editor's toolbar (or saveFile).
+  void fileSaved(const QString& file);
 
  protected:
   bool eventFilter(QObject* watched, QEvent* event) override;
@@ -83,7 +100,7 @@ class ArenaEditor : public QWidget {
   enum class Drag { None, Move, Resize, Create };
 
   void buildToolbar();
-  void buildSidePanel();
+  QWidget* buildSidePanel();                            // the side panel (in a scroll area)
   void setArenaFromCommand(const arena::Arena& arena);  // undo/redo entry point
   void clampSelection();
   void refresh();  // redraw from shown() and update the side panel
@@ -91,6 +108,13 @@ class ArenaEditor : public QWidget {
   void fitView();
   void updateSidePanel();
   void updatePathReport();
+  void setStatus(const QString& text);
+  void showCursor(const QPointF& metres);
+  /// Unsaved edits before another arena is opened: Save / Discard / Cancel; true to go on.
+  bool confirmReplace();
+  bool saveAs();
+  /// The selected goal, start or light moved to the values typed in its fields (one undoable edit).
+  void itemFieldsEdited();
   const arena::Arena& shown() const { return dragging_ ? preview_ : arena_; }
 
   // Mouse handling in metres.
@@ -117,13 +141,19 @@ class ArenaEditor : public QWidget {
   double robotRadius_ = 0.1;
   std::vector<GoalPath> paths_;
   double planMs_ = 0;
+  double fitScale_ = 0;  // view scale (px per scene unit) when the whole arena is fitted
 
   QUndoStack undo_;
   ArenaScene* scene_ = nullptr;
   QGraphicsView* view_ = nullptr;
   PathPlanner* planner_ = nullptr;
   QActionGroup* tools_ = nullptr;
+  QToolBar* toolBar_ = nullptr;
+  QAction* undoAction_ = nullptr;
+  QAction* redoAction_ = nullptr;
   QLabel* status_ = nullptr;
+  QString statusFull_;  // status_ shows it elided to its fixed height
+  QLabel* cursor_ = nullptr;
   QLabel* pathReport_ = nullptr;
   QDoubleSpinBox* sizeX_ = nullptr;
   QDoubleSpinBox* sizeY_ = nullptr;
@@ -136,7 +166,15 @@ class ArenaEditor : public QWidget {
   QDoubleSpinBox* obYaw_ = nullptr;
   QLineEdit* goalName_ = nullptr;
   QDoubleSpinBox* goalRadius_ = nullptr;
+  QDoubleSpinBox* goalX_ = nullptr;
+  QDoubleSpinBox* goalY_ = nullptr;
+  QDoubleSpinBox* startX_ = nullptr;
+  QDoubleSpinBox* startY_ = nullptr;
   QDoubleSpinBox* startYaw_ = nullptr;
+  QDoubleSpinBox* lightX_ = nullptr;
+  QDoubleSpinBox* lightY_ = nullptr;
+  QDoubleSpinBox* lightZ_ = nullptr;
+  QDoubleSpinBox* lightIntensity_ = nullptr;
   bool updatingPanel_ = false;
 };
 

@@ -4,15 +4,21 @@
 #include <qcustomplot.h>
 
 #include <QFile>
-#include <QFileDialog>
 #include <QHBoxLayout>
+#include <QLabel>
+#include <QPdfWriter>
 #include <QPixmap>
 #include <QSplitter>
 #include <QTextStream>
 #include <QToolButton>
+#include <QToolTip>
 #include <QVBoxLayout>
 #include <algorithm>
 #include <array>
+#include <cmath>
+#include <limits>
+
+#include "dialogs.hpp"
 
 namespace recolab::widgets {
 
@@ -78,26 +84,103 @@ QString csvNumber(double v) {
 }
 /// A small row of export buttons for a plot widget.
 QHBoxLayout* makeExportButtons(QWidget* owner, const std::function<void(const QString&)>& png,
-                               const std::function<void(const QString&)>& csv) {
+                               const std::function<void(const QString&)>& csv,
+                               const std::function<void(const QString&)>& pdf, QLabel* readout) {
   auto* row = new QHBoxLayout;
-  auto* pngButton = new QToolButton(owner);
-  pngButton->setText(QObject::tr("Export PNG…"));
-  auto* csvButton = new QToolButton(owner);
-  csvButton->setText(QObject::tr("Export CSV…"));
-  QObject::connect(pngButton, &QToolButton::clicked, owner, [owner, png] {
-    const QString file =
-        QFileDialog::getSaveFileName(owner, QObject::tr("Export PNG"), {}, QStringLiteral("PNG (*.png)"));
-    if (!file.isEmpty()) png(file);
-  });
-  QObject::connect(csvButton, &QToolButton::clicked, owner, [owner, csv] {
-    const QString file =
-        QFileDialog::getSaveFileName(owner, QObject::tr("Export CSV"), {}, QStringLiteral("CSV (*.csv)"));
-    if (!file.isEmpty()) csv(file);
-  });
-  row->addStretch(1);
-  row->addWidget(pngButton);
-  row->addWidget(csvButton);
+  if (readout)
+    row->addWidget(readout, 1);
+  else
+    row->addStretch(1);
+  const auto addButton = [&](const QString& kind, const QString& extension,
+                             const std::function<void(const QString&)>& save) {
+    if (!save) return;
+    auto* button = new QToolButton(owner);
+    button->setText(QObject::tr("Export %1…").arg(kind));
+    QObject::connect(button, &QToolButton::clicked, owner, [owner, kind, extension, save] {
+      const QString file = askSaveFileName(owner, QObject::tr("Export %1").arg(kind), {},
+                                           QStringLiteral("%1 (*%2)").arg(kind, extension), extension);
+      if (!file.isEmpty()) save(file);
+    });
+    row->addWidget(button);
+  };
+  addButton(QStringLiteral("PNG"), QStringLiteral(".png"), png);
+  addButton(QStringLiteral("PDF"), QStringLiteral(".pdf"), pdf);
+  addButton(QStringLiteral("CSV"), QStringLiteral(".csv"), csv);
   return row;
+}
+
+bool savePlotsPdf(const std::vector<QCustomPlot*>& plots, const QString& file) {
+  constexpr QSize kFallback{800, 300};  // px, a plot never laid out (hidden widget)
+  std::vector<QSize> sizes;
+  int width = 0, height = 0;
+  for (QCustomPlot* p : plots) {
+    const QSize s = p->width() > 10 && p->height() > 10 ? p->size() : kFallback;
+    sizes.push_back(s);
+    width = std::max(width, s.width());
+    height += s.height();
+  }
+  if (width == 0 || height == 0) return false;
+  QPdfWriter writer(file);
+  if (!writer.setPageSize(QPageSize(QSizeF(width, height), QPageSize::Point))) return false;
+  writer.setPageMargins(QMarginsF(0, 0, 0, 0));
+  writer.setResolution(72);  // one pixel of the plot is one point of the page
+  writer.setCreator(QStringLiteral("ReCoLab"));
+  QCPPainter painter;
+  if (!painter.begin(&writer)) return false;
+  int y = 0;
+  for (std::size_t i = 0; i < plots.size(); ++i) {
+    painter.save();
+    painter.translate(0, y);
+    plots[i]->toPainter(&painter, sizes[i].width(), sizes[i].height());
+    painter.restore();
+    y += sizes[i].height();
+  }
+  return painter.end();
+}
+
+QString nearestPointText(const QCustomPlot& plot, const QPointF& pixel, const QString& xName, int xDecimals) {
+  constexpr double kReachPixels = 30;  // farther from every point: no readout
+  double bestDistance = std::numeric_limits<double>::infinity();
+  QString text;
+  for (int g = 0; g < plot.graphCount(); ++g) {
+    const QCPGraph* graph = plot.graph(g);
+    if (graph->pen().style() == Qt::NoPen || !graph->visible() || graph->dataCount() == 0) continue;
+    // The points nearest in x (data sorted by key), then the nearest of those on screen.
+    const double key = graph->keyAxis()->pixelToCoord(pixel.x());
+    auto it = graph->data()->findBegin(key, true);
+    for (int k = 0; k < 3 && it != graph->data()->constEnd(); ++k, ++it) {
+      if (std::isnan(it->value)) continue;
+      const double dx = graph->keyAxis()->coordToPixel(it->key) - pixel.x();
+      const double dy = graph->valueAxis()->coordToPixel(it->value) - pixel.y();
+      const double d = std::hypot(dx, dy);
+      if (d < bestDistance && d <= kReachPixels) {
+        bestDistance = d;
+        text = QStringLiteral("%1 %2 — %3: %4")
+                   .arg(xName, QString::number(it->key, 'f', xDecimals), graph->name(),
+                        QString::number(it->value, 'g', 6));
+      }
+    }
+  }
+  return text;
+}
+
+void attachHoverReadout(QCustomPlot* plot, QLabel* readout, const QString& xName, int xDecimals) {
+  QObject::connect(plot, &QCustomPlot::mouseMove, readout, [plot, readout, xName, xDecimals](QMouseEvent* e) {
+    const QString text = nearestPointText(*plot, e->position(), xName, xDecimals);
+    if (text.isEmpty()) {
+      QToolTip::hideText();
+      return;
+    }
+    readout->setText(text);
+    QToolTip::showText(e->globalPosition().toPoint(), text, plot);
+  });
+}
+
+QLabel* makeReadout(QWidget* owner) {
+  auto* label = new QLabel(owner);
+  label->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);  // long text never moves the buttons
+  label->setToolTip(QObject::tr("The point nearest the mouse; drag to pan, the wheel zooms"));
+  return label;
 }
 
 }  // namespace plotutil
@@ -138,9 +221,17 @@ FitnessPlot::FitnessPlot(QWidget* parent) : QWidget(parent) {
   splitter->setStretchFactor(1, 2);
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(0, 0, 0, 0);
+  readout_ = plotutil::makeReadout(this);
+  plotutil::attachHoverReadout(fitness_, readout_, tr("generation"), 0);
+  plotutil::attachHoverReadout(terms_, readout_, tr("generation"), 0);
   layout->addLayout(plotutil::makeExportButtons(
-      this, [this](const QString& f) { exportPng(f); }, [this](const QString& f) { exportCsv(f); }));
+      this, [this](const QString& f) { exportPng(f); }, [this](const QString& f) { exportCsv(f); },
+      [this](const QString& f) { exportPdf(f); }, readout_));
   layout->addWidget(splitter, 1);
+}
+
+QString FitnessPlot::readoutText() const {
+  return readout_->text();
 }
 
 void FitnessPlot::clear() {
@@ -207,6 +298,11 @@ bool FitnessPlot::exportPng(const QString& file) {
   fitness_->replot();
   terms_->replot();
   return plotutil::saveWidgetPng(*this, file);
+}
+
+bool FitnessPlot::exportPdf(const QString& file) {
+  if (layout()) layout()->activate();
+  return plotutil::savePlotsPdf({fitness_, terms_}, file);
 }
 
 bool FitnessPlot::exportCsv(const QString& file) {

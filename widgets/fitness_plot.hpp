@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// @file Live fitness plot: best/mean/worst fitness per generation with a ±1 std band, and the fitness
-/// terms of each generation's best robot (e.g. A*'s f_a, f_d, f_t) below. Zoom and pan with the mouse;
-/// export as PNG or CSV.
+/// terms of each generation's best robot (e.g. A*'s f_a, f_d, f_t) below. Zoom (wheel) and pan (drag) with
+/// the mouse; hovering shows the nearest point's generation and value; export as PNG, PDF (vector) or CSV.
 
 #include <QColor>
 #include <QString>
@@ -19,6 +19,7 @@
 class QCPGraph;
 class QCustomPlot;
 class QHBoxLayout;
+class QLabel;
 
 namespace recolab::widgets {
 
@@ -40,9 +41,22 @@ std::pair<QCPGraph*, QCPGraph*> addBand(QCustomPlot& plot, const QColor& fill, c
 void rescaleWithMargin(QCustomPlot& plot);
 /// A number as CSV text: shortest round-trip form.
 QString csvNumber(double v);
-/// A right-aligned row of "Export PNG…" / "Export CSV…" buttons that ask for a file and call `png`/`csv`.
+/// A row with `readout` (if given) on the left and "Export PNG…" / "Export PDF…" / "Export CSV…" buttons on
+/// the right that ask for a file (the extension added if missing) and call `png` / `pdf` / `csv`.
 QHBoxLayout* makeExportButtons(QWidget* owner, const std::function<void(const QString&)>& png,
-                               const std::function<void(const QString&)>& csv);
+                               const std::function<void(const QString&)>& csv,
+                               const std::function<void(const QString&)>& pdf = {},
+                               QLabel* readout = nullptr);
+/// `plots` stacked top to bottom at their on-screen sizes, drawn as vectors into one PDF page. False if the
+/// file cannot be written.
+bool savePlotsPdf(const std::vector<QCustomPlot*>& plots, const QString& file);
+/// The data point of a drawn line nearest to `pixel` (within a few pixels' reach of the lines), as "<x
+/// name> X — <graph>: value"; "" when no point is near.
+QString nearestPointText(const QCustomPlot& plot, const QPointF& pixel, const QString& xName, int xDecimals);
+/// Hovering `plot` shows nearestPointText in `readout` and as a tooltip.
+void attachHoverReadout(QCustomPlot* plot, QLabel* readout, const QString& xName, int xDecimals);
+/// A label for attachHoverReadout: elided, never widening its row.
+QLabel* makeReadout(QWidget* owner);
 
 }  // namespace plotutil
 
@@ -64,6 +78,8 @@ class FitnessPlot : public QWidget {
 
   /// The visible plots as one PNG image (both panels). False if the file cannot be written.
   bool exportPng(const QString& file);
+  /// Both plots as one vector PDF page. False if the file cannot be written.
+  bool exportPdf(const QString& file);
   /// One row per generation: generation,best,mean,stddev,worst,diversity,inbreeding, then one column per
   /// term name (in order of first appearance; empty where a generation lacks that term).
   bool exportCsv(const QString& file);
@@ -73,6 +89,8 @@ class FitnessPlot : public QWidget {
   QCustomPlot* termsPlot() const { return terms_; }
   int generationCount() const { return static_cast<int>(history_.size()); }
   const std::vector<std::string>& termNames() const { return termNames_; }
+  /// What the hover readout shows (the point nearest the mouse), "" before any hover.
+  QString readoutText() const;
 
  private:
   void appendData(const evolution::GenerationStats& stats, const fitness::Score* bestScore);
@@ -81,6 +99,7 @@ class FitnessPlot : public QWidget {
 
   QCustomPlot* fitness_ = nullptr;
   QCustomPlot* terms_ = nullptr;
+  QLabel* readout_ = nullptr;
   std::vector<evolution::GenerationStats> history_;
   /// termValues_[generation row] = (name, value) pairs of that generation's best robot.
   std::vector<std::vector<std::pair<std::string, double>>> termValues_;

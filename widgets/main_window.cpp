@@ -2,6 +2,8 @@
 #include "main_window.hpp"
 
 #include <QCloseEvent>
+#include <QDialog>
+#include <QDialogButtonBox>
 #include <QFile>
 #include <QFileDialog>
 #include <QFileInfo>
@@ -12,21 +14,26 @@
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QMouseEvent>
+#include <QScreen>
 #include <QSplitter>
 #include <QStackedWidget>
 #include <QStatusBar>
 #include <QTabWidget>
 #include <QTableWidget>
+#include <QTextBrowser>
 #include <QVBoxLayout>
 #include <algorithm>
 
 #include "arena_editor.hpp"
+#include "dialogs.hpp"
 #include "export_dialog.hpp"
 #include "fitness_plot.hpp"
 #include "genealogy_view.hpp"
 #include "generation_table.hpp"
 #include "parameter_editor.hpp"
 #include "population_table.hpp"
+#include "recolab/common/paths.hpp"
+#include "recolab/sim/simulation.hpp"
 #include "replay_panel.hpp"
 #include "robot_inspector.hpp"
 #include "robot_selection.hpp"
@@ -56,10 +63,14 @@ JsonKind jsonKind(const QString& file, QString* format) {
   return experimentSections || o.isEmpty() ? JsonKind::Experiment : JsonKind::Other;
 }
 
+constexpr QSize kPreferredSize{1280, 800};  // px, the initial window size on a large enough screen
+constexpr double kMaxScreenFraction = 0.9;  // of the available screen, on smaller ones
+constexpr QSize kDocumentSize{900, 700};    // px, the document viewer (Help > Guide)
+
 }  // namespace
 
 MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
-  setWindowTitle(QStringLiteral("ReCoLab"));
+  setWindowTitle(QStringLiteral("ReCoLab[*]"));
   controller_ = new RunController(this);
   selection_ = new RobotSelection(this);
   start_ = new StartScreen;
@@ -104,7 +115,21 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   pages_->addWidget(workbench);
   setCentralWidget(pages_);
   buildMenus();
-  resize(1280, 800);
+  // Never larger than the screen: at most 90 % of the available area, else the preferred size.
+  const QRect available = screen() ? screen()->availableGeometry() : QRect(QPoint(), kPreferredSize);
+  resize(std::min(kPreferredSize.width(), static_cast<int>(available.width() * kMaxScreenFraction)),
+         std::min(kPreferredSize.height(), static_cast<int>(available.height() * kMaxScreenFraction)));
+
+  // Unsaved edits: the experiment's form (with its arena) and the arena editor's own history.
+  connect(parameters_, &ParameterEditor::modifiedChanged, this, &MainWindow::updateModified);
+  connect(arena_, &ArenaEditor::modifiedChanged, this, &MainWindow::updateModified);
+  connect(parameters_, &ParameterEditor::saved, this, [this](const QString& file) {
+    experimentFile_ = file;
+    arena_->markSaved();  // the experiment holds its arena
+    StartScreen::addRecentFile(file);
+  });
+  connect(arena_, &ArenaEditor::fileSaved, this,
+          [](const QString& file) { StartScreen::addRecentFile(file); });
 
   // Editing: the arena belongs to the experiment; replays use it too.
   connect(arena_, &ArenaEditor::arenaChanged, parameters_, &ParameterEditor::setArena);
@@ -213,6 +238,7 @@ MainWindow::~MainWindow() = default;
 void MainWindow::buildMenus() {
   QMenu* file = menuBar()->addMenu(tr("&File"));
   file->addAction(tr("&New…"), QKeySequence::New, this, [this] {
+    if (!maybeSave()) return;
     start_->refresh();
     pages_->setCurrentWidget(start_);
   });
@@ -233,16 +259,138 @@ void MainWindow::buildMenus() {
     study_->openDatabases(dbs);
     showView(QStringLiteral("study"));
   });
-  file->addAction(tr("&Save experiment…"), QKeySequence::Save, this, [this] {
-    const QString f =
-        QFileDialog::getSaveFileName(this, tr("Save experiment"), {}, tr("Experiment (*.json)"));
-    if (!f.isEmpty() && !parameters_->saveTo(f.toStdString()))
-      QMessageBox::warning(this, tr("Not saved"),
-                           tr("The parameters are not valid; see the Parameters tab."));
-  });
+  recentMenu_ = file->addMenu(tr("&Recent"));
+  connect(recentMenu_, &QMenu::aboutToShow, this, &MainWindow::refreshRecentMenu);
+  refreshRecentMenu();
+  file->addAction(tr("&Save experiment…"), QKeySequence::Save, this, [this] { saveExperimentAs(); });
   file->addAction(tr("&Export selected robot…"), this, &MainWindow::exportSelected);
   file->addSeparator();
   file->addAction(tr("&Quit"), QKeySequence::Quit, this, &QWidget::close);
+
+  QMenu* help = menuBar()->addMenu(tr("&Help"));
+  help->addAction(tr("&Guide"), QKeySequence::HelpContents, this,
+                  [this] { showDocument(QStringLiteral("guide.md")); });
+  help->addAction(tr("&File formats"), this, [this] { showDocument(QStringLiteral("formats.md")); });
+  help->addSeparator();
+  help->addAction(tr("&About ReCoLab"), this,
+                  [this] { QMessageBox::about(this, tr("About ReCoLab"), aboutText()); });
+}
+
+void MainWindow::refreshRecentMenu() {
+  recentMenu_->clear();
+  const QStringList files = StartScreen::recentFiles();
+  for (const QString& f : files) {
+    const QFileInfo info(f);
+    QAction* a = recentMenu_->addAction(QStringLiteral("%1 — %2").arg(info.fileName(), info.absolutePath()),
+                                        this, [this, f] { openRecent(f); });
+    a->setData(f);
+    a->setToolTip(f);
+  }
+  if (files.isEmpty()) recentMenu_->addAction(tr("(none yet)"))->setEnabled(false);
+}
+
+void MainWindow::openRecent(const QString& file) {
+  if (!QFileInfo::exists(file)) {
+    StartScreen::removeRecentFile(file);
+    refreshRecentMenu();
+    start_->refresh();
+    reportError(tr("Not found"), tr("%1 no longer exists; it was removed from the recent files.").arg(file));
+    return;
+  }
+  openFile(file);
+}
+
+bool MainWindow::hasUnsavedChanges() const {
+  return parameters_->isModified() || arena_->isModified();
+}
+
+void MainWindow::updateModified() {
+  setWindowModified(hasUnsavedChanges());
+}
+
+bool MainWindow::saveExperimentAs() {
+  if (!parameters_->validate()) {
+    reportError(tr("Not saved"), tr("The parameters are not valid; see the Parameters tab."));
+    return false;
+  }
+  const QString f = askSaveFileName(this, tr("Save experiment"), experimentFile_, tr("Experiment (*.json)"),
+                                    QStringLiteral(".json"));
+  if (f.isEmpty()) return false;
+  if (!parameters_->saveTo(f.toStdString())) {
+    reportError(tr("Not saved"), tr("%1 could not be written:\n%2").arg(f, parameters_->generalError()));
+    return false;
+  }
+  statusBar()->showMessage(tr("Saved %1").arg(f));
+  return true;
+}
+
+bool MainWindow::maybeSave() {
+  if (!hasUnsavedChanges()) return true;
+  const QString what = parameters_->isModified() && arena_->isModified() ? tr("the parameters and the arena")
+                       : arena_->isModified()                            ? tr("the arena")
+                                                                         : tr("the parameters");
+  const QString name = QString::fromStdString(parameters_->json().value("name", std::string()));
+  switch (askSaveChanges(
+      this, tr("Unsaved changes"),
+      tr("The experiment '%1' has unsaved edits (%2).\nSave the experiment first?").arg(name, what))) {
+    case QMessageBox::Save:
+      return saveExperimentAs();
+    case QMessageBox::Discard:
+      return true;
+    default:
+      return false;  // Cancel (or the box closed): everything stays as it is
+  }
+}
+
+QString MainWindow::aboutText() {
+  return tr("<h3>ReCoLab %1</h3>"
+            "<p>A workbench for co-evolving the bodies and brains of modular robots, with optional lifetime "
+            "learning (ReCoAl).</p>"
+            "<p>Physics revision %2: runs computed with another revision are flagged when opened.</p>"
+            "<p>Built with Qt %3 (running on Qt %4). Licence: GPL-3.0-or-later.</p>")
+      .arg(QString::fromLatin1(recolab::version()))
+      .arg(sim::kPhysicsRevision)
+      .arg(QStringLiteral(QT_VERSION_STR), QString::fromLatin1(qVersion()));
+}
+
+QString MainWindow::documentFile(const QString& name) {
+  // The installed share directory, else the source tree (recolab::dataDirectories lists both).
+  try {
+    return QString::fromStdString(dataFile("docs/" + name.toStdString()).string());
+  } catch (const Error&) {
+    return {};
+  }
+}
+
+bool MainWindow::showDocument(const QString& name) {
+  const QString file = documentFile(name);
+  if (file.isEmpty()) {
+    QStringList searched;
+    for (const auto& d : dataDirectories()) searched << QString::fromStdString((d / "docs").string());
+    reportError(tr("Document not installed"),
+                tr("docs/%1 is not installed with this build, and no source tree was found.\nLooked in:\n%2\n"
+                   "It is in the docs/ directory of the ReCoLab source distribution.")
+                    .arg(name, searched.join(QLatin1Char('\n'))));
+    return false;
+  }
+  auto* dialog = new QDialog(this);
+  dialog->setAttribute(Qt::WA_DeleteOnClose);
+  dialog->setObjectName(QStringLiteral("documentViewer"));
+  dialog->setWindowTitle(tr("ReCoLab — %1").arg(name));
+  auto* browser = new QTextBrowser(dialog);
+  browser->setOpenExternalLinks(true);
+  browser->setSearchPaths({QFileInfo(file).absolutePath()});
+  browser->setSource(QUrl::fromLocalFile(file), QTextDocument::MarkdownResource);
+  auto* buttons = new QDialogButtonBox(QDialogButtonBox::Close, dialog);
+  connect(buttons, &QDialogButtonBox::rejected, dialog, &QDialog::close);
+  auto* layout = new QVBoxLayout(dialog);
+  layout->addWidget(browser, 1);
+  layout->addWidget(buttons);
+  const QRect available = screen() ? screen()->availableGeometry() : QRect(QPoint(), kDocumentSize);
+  dialog->resize(std::min(kDocumentSize.width(), static_cast<int>(available.width() * kMaxScreenFraction)),
+                 std::min(kDocumentSize.height(), static_cast<int>(available.height() * kMaxScreenFraction)));
+  dialog->show();
+  return true;
 }
 
 void MainWindow::showWorkbench() {
@@ -250,6 +398,8 @@ void MainWindow::showWorkbench() {
 }
 
 void MainWindow::newFromPreset(const QString& preset) {
+  if (!maybeSave()) return;
+  experimentFile_.clear();
   evolution::Experiment e;
   if (!parameters_->loadPreset(preset))
     statusBar()->showMessage(tr("Preset '%1' not found: built-in defaults").arg(preset));
@@ -262,8 +412,10 @@ void MainWindow::newFromPreset(const QString& preset) {
 
 bool MainWindow::openFile(const QString& file) {
   if (QFileInfo(file).isDir()) return openStudy(file);
+  if (!maybeSave()) return false;  // everything else replaces the experiment shown
   if (file.endsWith(QLatin1String(".db"))) {
     loading_ = true;
+    experimentFile_.clear();
     controller_->load(file);
     StartScreen::addRecentFile(file);
     showWorkbench();
@@ -291,6 +443,7 @@ bool MainWindow::openFile(const QString& file) {
       if (!e.goal.empty() && e.goal.find(',') == std::string::npos && !a.findGoal(e.goal) && !a.goals.empty())
         e.goal = a.goals.front().name;
       setExperiment(e, QFileInfo(file).absolutePath());
+      experimentFile_.clear();
       StartScreen::addRecentFile(file);
       showWorkbench();
       showView(QStringLiteral("arena"));
@@ -303,6 +456,7 @@ bool MainWindow::openFile(const QString& file) {
   try {
     const evolution::Experiment e = evolution::loadExperiment(file.toStdString());
     setExperiment(e, QFileInfo(file).absolutePath());
+    experimentFile_ = QFileInfo(file).absoluteFilePath();
     StartScreen::addRecentFile(file);
     showWorkbench();
     return true;
@@ -318,6 +472,7 @@ bool MainWindow::openStudy(const QString& dir) {
     return false;
   }
   showView(QStringLiteral("study"));
+  StartScreen::addRecentFile(dir);
   statusBar()->showMessage(tr("Study %1: finished runs from their summaries, runs in progress from their "
                               "databases, re-read every 2 s")
                                .arg(dir));
@@ -339,7 +494,9 @@ void MainWindow::setExperiment(const evolution::Experiment& experiment, const QS
   experiment_ = experiment;
   parameters_->setExperiment(experiment, baseDir.toStdString());
   arena_->setArena(experiment.arena);
-  setWindowTitle(tr("ReCoLab — %1").arg(QString::fromStdString(experiment.name)));
+  parameters_->markSaved();  // the arena editor handed the same arena back: nothing edited yet
+  setWindowTitle(tr("ReCoLab — %1[*]").arg(QString::fromStdString(experiment.name)));
+  updateModified();
 }
 
 void MainWindow::resetRunViews() {
@@ -478,6 +635,11 @@ bool MainWindow::showView(const QString& view) {
 }
 
 void MainWindow::closeEvent(QCloseEvent* event) {
+  // Unsaved edits first (not again when the window closes itself once a stopped run has ended).
+  if (!closeAfterStop_ && !maybeSave()) {
+    event->ignore();
+    return;
+  }
   if (!controller_->active()) {
     event->accept();
     return;

@@ -2,7 +2,10 @@
 #pragma once
 // The workbench's main window: hosts the views and wires them together (no logic of its own). The run
 // controller's snapshots feed the plots and tables; one RobotSelection, shared by every view, says which
-// robot the population table, genealogy, inspector and replay show.
+// robot the population table, genealogy, inspector and replay show. Unsaved experiment or arena edits are
+// marked in the title ([*]) and asked about (Save / Discard / Cancel) before they would be lost: quitting,
+// opening another file, a new experiment. File > Recent reopens what was opened or saved; Help shows the
+// shipped guide and formats and the About box.
 
 #include <QMainWindow>
 #include <functional>
@@ -14,6 +17,7 @@
 #include "recolab/evolution/run_store.hpp"
 #include "run_controller.hpp"
 
+class QMenu;
 class QStackedWidget;
 class QTabWidget;
 
@@ -43,8 +47,25 @@ class MainWindow : public QMainWindow {
   /// (.db, loaded on a worker) or a study directory (with study.json: the study view); false if it cannot
   /// be read.
   bool openFile(const QString& file);
-  /// Starts a new experiment from a shipped preset (the built-in defaults if it is missing).
+  /// Starts a new experiment from a shipped preset (the built-in defaults if it is missing). Both this and
+  /// openFile first ask about unsaved edits (false / nothing done if the user cancels).
   void newFromPreset(const QString& preset);
+  /// Unsaved experiment or arena edits: asks Save / Discard / Cancel. True if the caller may go on (saved,
+  /// discarded, or nothing to save).
+  bool maybeSave();
+  /// True while the experiment (parameters or arena) has edits not saved.
+  bool hasUnsavedChanges() const;
+  /// Asks for a file (the .json extension added if missing) and saves the experiment with its arena there.
+  bool saveExperimentAs();
+  /// File > Recent: the recently opened and saved files and study directories (rebuilt when shown).
+  QMenu* recentMenu() const { return recentMenu_; }
+  void refreshRecentMenu();
+  /// Help > About's text: the version and the physics revision of this build.
+  static QString aboutText();
+  /// A shipped document ("guide.md", "formats.md"): its installed or source-tree copy, "" if neither.
+  static QString documentFile(const QString& name);
+  /// Shows a shipped document in a viewer window; false (and a message saying where it is) if missing.
+  bool showDocument(const QString& name);
   /// Shows one view: arena | parameters | population | plots | genealogy | 3d | study. False for an unknown
   /// name.
   bool showView(const QString& view);
@@ -99,6 +120,8 @@ class MainWindow : public QMainWindow {
   /// The context menu of a robot in the population table or genealogy: compare it in the replay, or not.
   void showRobotMenu(quint64 id, const QPoint& globalPosition);
   const evolution::StoredRobot* findRobot(quint64 id) const;
+  void updateModified();
+  void openRecent(const QString& file);
 
   RunController* controller_ = nullptr;
   RobotSelection* selection_ = nullptr;
@@ -116,6 +139,8 @@ class MainWindow : public QMainWindow {
   ReplayPanel* replay_ = nullptr;
   RunPanel* runPanel_ = nullptr;
   StudyView* study_ = nullptr;
+  QMenu* recentMenu_ = nullptr;
+  QString experimentFile_;  // where the experiment was opened from or saved to ("" if new)
 
   evolution::Experiment experiment_;  // of the run shown (for replays and constraints)
   std::vector<evolution::GenerationStats> stats_;

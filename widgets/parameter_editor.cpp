@@ -3,7 +3,6 @@
 
 #include <QCheckBox>
 #include <QComboBox>
-#include <QFileDialog>
 #include <QFormLayout>
 #include <QGroupBox>
 #include <QHBoxLayout>
@@ -17,6 +16,7 @@
 #include <cmath>
 #include <limits>
 
+#include "dialogs.hpp"
 #include "recolab/fitness/fitness.hpp"
 #include "recolab/learning/learning.hpp"
 
@@ -110,6 +110,9 @@ constexpr Annotation kAnnotations[] = {
     {"/learning/reward", "Reward", "", "Eq. 5.23 / 5.24 / 5.25"},
     {"/learning/writeBack", "Lamarckian write-back", "", "off = Baldwinian"},
     {"/learning/recordMotorSteps", "Motor steps recorded", "steps", "≥ 0"},
+    {"/learning/method", "Learning method", "", "thesis (Alg. 4) / stochastic (ffn only)"},
+    {"/learning/explorationSigma", "Exploration σ", "output range", "(0, 1]; stochastic only"},
+    {"/learning/baselineSteps", "Reward baseline τ", "steps", "≥ 1; stochastic only"},
 };
 
 const Annotation* annotation(const std::string& pointer) {
@@ -149,6 +152,7 @@ QString textOf(const Json& v) {
 std::vector<std::string> choicesFor(const std::string& pointer, const Json& base) {
   if (pointer == "/fitness/name" || pointer == "/fitness/base") return fitness::fitnessNames();
   if (pointer == "/learning/reward") return learning::rewardNames();
+  if (pointer == "/learning/method") return learning::learningMethodNames();
   if (pointer == "/brain/kind") return {"recurrent", "ffn"};
   if (pointer == "/ea/strategy") return {"plus", "comma"};
   if (pointer == "/sim/engine") return {"robot", "bullet"};
@@ -183,7 +187,7 @@ ParameterEditor::ParameterEditor(QWidget* parent) : QWidget(parent) {
   auto* save = new QPushButton(tr("Save experiment…"));
   connect(save, &QPushButton::clicked, this, [this] {
     const QString f =
-        QFileDialog::getSaveFileName(this, tr("Save experiment"), {}, tr("Experiment (*.json)"));
+        askSaveFileName(this, tr("Save experiment"), {}, tr("Experiment (*.json)"), QStringLiteral(".json"));
     if (!f.isEmpty()) saveTo(f.toStdString());
   });
   connect(this, &ParameterEditor::validityChanged, save, &QPushButton::setEnabled);
@@ -205,6 +209,19 @@ void ParameterEditor::setExperiment(const evolution::Experiment& experiment,
   baseDir_ = baseDir;
   rebuild();
   validate();
+  markSaved();
+}
+
+void ParameterEditor::markSaved() {
+  saved_ = json();
+  updateModified();
+}
+
+void ParameterEditor::updateModified() {
+  const bool modified = json() != saved_;
+  if (modified == modified_) return;
+  modified_ = modified;
+  emit modifiedChanged(modified_);
 }
 
 void ParameterEditor::setArena(const arena::Arena& arena) {
@@ -223,6 +240,7 @@ void ParameterEditor::setArena(const arena::Arena& arena) {
     building_ = false;
   }
   validate();
+  updateModified();
 }
 
 bool ParameterEditor::loadPreset(const QString& name) {
@@ -462,6 +480,7 @@ void ParameterEditor::clearErrors() {
 void ParameterEditor::edited() {
   if (building_) return;
   validate();
+  updateModified();
   emit experimentChanged();
 }
 
@@ -469,6 +488,8 @@ bool ParameterEditor::saveTo(const std::filesystem::path& file) {
   if (!validate()) return false;
   try {
     evolution::saveExperiment(file, *valid_);
+    markSaved();
+    emit saved(QString::fromStdString(file.string()));
     return true;
   } catch (const Error& e) {
     banner_->setText(QString::fromStdString(e.what()));

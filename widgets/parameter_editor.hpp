@@ -40,8 +40,12 @@ class ParameterEditor : public QWidget {
   Json json() const;
   /// Re-runs validation; true if valid.
   bool validate();
-  /// Saves the experiment file; refuses (false) while the form is invalid.
+  /// Saves the experiment file; refuses (false) while the form is invalid. A saved form is unmodified.
   bool saveTo(const std::filesystem::path& file);
+  /// True when the form (with its arena) differs from the experiment last shown or saved.
+  bool isModified() const { return modified_; }
+  /// Takes the form as it is now as the saved state (not modified).
+  void markSaved();
 
   /// Sets one field by JSON pointer ("/ea/mu") as if typed; false if there is no such field.
   bool setField(const QString& pointer, const QString& text);
@@ -61,6 +65,10 @@ class ParameterEditor : public QWidget {
   /// After every edit, with the validation outcome.
   void validityChanged(bool valid);
   void experimentChanged();
+  /// The form became modified, or unmodified (edited back, shown anew or saved).
+  void modifiedChanged(bool modified);
+  /// The experiment was saved to `file` (from the form's own button or saveTo).
+  void saved(const QString& file);
 
  private:
   struct Field {
@@ -77,8 +85,11 @@ class ParameterEditor : public QWidget {
   void showError(const std::string& pointer, const QString& message);
   void clearErrors();
   void edited();
+  void updateModified();
 
-  Json base_;  // the experiment JSON the form started from (keeps fields the form does not show)
+  Json base_;   // the experiment JSON the form started from (keeps fields the form does not show)
+  Json saved_;  // json() when last shown or saved: the form is modified while json() differs
+  bool modified_ = false;
   std::filesystem::path baseDir_;
   std::vector<Field> fields_;
   std::optional<evolution::Experiment> valid_;

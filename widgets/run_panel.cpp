@@ -3,15 +3,17 @@
 
 #include <QDateTime>
 #include <QDir>
-#include <QFileDialog>
+#include <QFileInfo>
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QLineEdit>
+#include <QMessageBox>
 #include <QProgressBar>
 #include <QPushButton>
 #include <QSpinBox>
 #include <QToolButton>
 
+#include "dialogs.hpp"
 #include "parameter_editor.hpp"
 #include "recolab/common/paths.hpp"
 #include "run_controller.hpp"
@@ -80,8 +82,8 @@ RunPanel::RunPanel(RunController& controller, ParameterEditor& parameters, QWidg
   layout->addWidget(eta_);
 
   connect(browse, &QToolButton::clicked, this, [this] {
-    const QString f =
-        QFileDialog::getSaveFileName(this, tr("Run database"), file_->text(), tr("Run database (*.db)"));
+    const QString f = askSaveFileName(this, tr("Run database"), file_->text(), tr("Run database (*.db)"),
+                                      QStringLiteral(".db"));
     if (!f.isEmpty()) file_->setText(f);
   });
   connect(start_, &QPushButton::clicked, this, [this] { startRun(); });
@@ -180,12 +182,43 @@ bool RunPanel::startRun() {
   }
   const evolution::Experiment e = *parameters_.experiment();
   if (file_->text().trimmed().isEmpty()) file_->setText(defaultDatabaseFile(QString::fromStdString(e.name)));
+  QString file = file_->text().trimmed();
+  bool overwrite = false;
+  if (QFileInfo::exists(file) && !chooseOutput(file, overwrite)) {
+    status_->setText(tr("not started: %1 exists already").arg(file));
+    return false;
+  }
   QString error;
-  if (!controller_.start(e, file_->text().trimmed(), /*overwrite=*/false, &error)) {
+  if (!controller_.start(e, file, overwrite, &error)) {
     status_->setText(tr("cannot start: %1").arg(error));
     return false;
   }
   file_->clear();  // the next run gets a fresh default name
+  return true;
+}
+
+bool RunPanel::chooseOutput(QString& file, bool& overwrite) {
+  QMessageBox box(QMessageBox::Question, tr("Run database exists"),
+                  tr("%1 exists already.\nOverwrite it (its stored run is lost), or choose another name for "
+                     "the new run?")
+                      .arg(file),
+                  QMessageBox::NoButton, this);
+  QPushButton* replace = box.addButton(tr("Overwrite"), QMessageBox::DestructiveRole);
+  QPushButton* other = box.addButton(tr("Choose another name…"), QMessageBox::AcceptRole);
+  box.addButton(QMessageBox::Cancel);
+  box.setDefaultButton(other);
+  box.exec();
+  if (box.clickedButton() == replace) {
+    overwrite = true;
+    return true;
+  }
+  if (box.clickedButton() != other) return false;
+  const QString chosen =
+      askSaveFileName(this, tr("Run database"), file, tr("Run database (*.db)"), QStringLiteral(".db"));
+  if (chosen.isEmpty()) return false;
+  file = chosen;
+  file_->setText(chosen);
+  overwrite = QFileInfo::exists(chosen);  // the file dialog asked before an existing file was chosen
   return true;
 }
 

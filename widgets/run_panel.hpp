@@ -25,7 +25,8 @@ class RunPanel : public QWidget {
   /// Where the next run's database goes.
   void setDatabaseFile(const QString& file);
   QString databaseFile() const;
-  /// Starts a new run with the edited parameters; false (and a message) if they are invalid.
+  /// Starts a new run with the edited parameters; false (and a message) if they are invalid. An existing
+  /// database file asks first: Overwrite, Choose another name (a save dialog) or Cancel.
   bool startRun();
   /// The stored run the Continue button acts on (set when a run database is opened or a run ends): its
   /// file, last complete generation, planned generations and stored status ("finished", "stopped", …; empty
@@ -47,6 +48,9 @@ class RunPanel : public QWidget {
 
  private:
   void updateButtons();
+  /// `file` exists: asks Overwrite / Choose another name / Cancel. False if cancelled; else `file` is the
+  /// database to write and `overwrite` whether it may be replaced.
+  bool chooseOutput(QString& file, bool& overwrite);
   static QString defaultDatabaseFile(const QString& name);
 
   RunController& controller_;

@@ -3,6 +3,7 @@
 
 #include <qcustomplot.h>
 
+#include <QLabel>
 #include <QSplitter>
 #include <QVBoxLayout>
 #include <array>
@@ -63,10 +64,25 @@ SignalsPlot::SignalsPlot(QWidget* parent) : QWidget(parent) {
   splitter->addWidget(inputs_);
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(0, 0, 0, 0);
+  readout_ = plotutil::makeReadout(this);
+  plotutil::attachHoverReadout(rewards_, readout_, tr("episode"), 0);
+  plotutil::attachHoverReadout(inputs_, readout_, tr("t (s)"), 3);
+  plotutil::attachHoverReadout(outputs_, readout_, tr("t (s)"), 3);
   layout->addLayout(plotutil::makeExportButtons(
-      this, [this](const QString& f) { exportPng(f); }, [this](const QString& f) { exportCsv(f); }));
+      this, [this](const QString& f) { exportPng(f); }, [this](const QString& f) { exportCsv(f); },
+      [this](const QString& f) { exportPdf(f); }, readout_));
   layout->addWidget(splitter, 1);
   setRewards({});
+}
+
+QString SignalsPlot::readoutText() const {
+  return readout_->text();
+}
+
+bool SignalsPlot::exportPdf(const QString& file) {
+  if (layout()) layout()->activate();
+  for (QCustomPlot* p : {rewards_, inputs_, outputs_}) p->replot();
+  return plotutil::savePlotsPdf({rewards_, outputs_, inputs_}, file);
 }
 
 void SignalsPlot::clear() {

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// @file Signals of one robot: reward per learning episode (ReCoAl), and the motor outputs and sensor
-/// inputs over time of its replayed evaluation. Zoom and pan with the mouse; export as PNG or CSV.
+/// inputs over time of its replayed evaluation. Zoom (wheel) and pan (drag) with the mouse; hovering shows
+/// the nearest point's time (or episode) and value; export as PNG, PDF (vector) or CSV.
 
 #include <QString>
 #include <QStringList>
@@ -12,6 +13,7 @@
 #include "recolab/sim/simulation.hpp"
 
 class QCustomPlot;
+class QLabel;
 
 namespace recolab::widgets {
 
@@ -29,6 +31,10 @@ class SignalsPlot : public QWidget {
   void clear();
 
   bool exportPng(const QString& file);
+  /// The three plots as one vector PDF page.
+  bool exportPdf(const QString& file);
+  /// What the hover readout shows, "" before any hover.
+  QString readoutText() const;
   /// Long ("tidy") format, one row per point: series,x,value — series is "reward" (x = episode),
   /// "input:<channel>" or "output:<channel>" (x = time, s).
   bool exportCsv(const QString& file);
@@ -44,6 +50,7 @@ class SignalsPlot : public QWidget {
   QCustomPlot* rewards_ = nullptr;
   QCustomPlot* inputs_ = nullptr;
   QCustomPlot* outputs_ = nullptr;
+  QLabel* readout_ = nullptr;
   sim::Recording recording_;
   std::vector<float> rewardValues_;
   QStringList inputNames_, outputNames_;

@@ -74,6 +74,14 @@ void StartScreen::addRecentFile(const QString& file) {
   settings.setValue(kRecentKey, files);
 }
 
+void StartScreen::removeRecentFile(const QString& file) {
+  QSettings settings;
+  QStringList files = settings.value(kRecentKey).toStringList();
+  files.removeAll(file);
+  files.removeAll(QFileInfo(file).absoluteFilePath());
+  settings.setValue(kRecentKey, files);
+}
+
 QStringList StartScreen::recentFiles() {
   return QSettings().value(kRecentKey).toStringList();
 }

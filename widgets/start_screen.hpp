@@ -17,6 +17,8 @@ class StartScreen : public QWidget {
   /// Remembers `file` as most recently used (keeps kMaxRecent entries).
   static void addRecentFile(const QString& file);
   static QStringList recentFiles();
+  /// Forgets `file` (e.g. it no longer exists).
+  static void removeRecentFile(const QString& file);
   static constexpr int kMaxRecent = 10;
 
   /// Reloads the recent-file list from the settings.

@@ -46,6 +46,7 @@ echo "$contents" | grep -q " ./usr/share/recolab/examples/" || { echo "FAIL: no 
 echo "$contents" | grep -q " ./usr/share/recolab/studies/ch3-distance.json" || { echo "FAIL: no studies"; exit 1; }
 echo "$contents" | grep -q " ./usr/share/recolab/tools/study-report.py" || { echo "FAIL: no study report script"; exit 1; }
 echo "$contents" | grep -q " ./usr/share/bash-completion/completions/recolab-cli$" || { echo "FAIL: no bash completion"; exit 1; }
+echo "$contents" | grep -q " ./usr/share/recolab/docs/guide.md$" || { echo "FAIL: the guide is not installed (Help menu)"; exit 1; }
 
 root="$work/root"
 dpkg -x "$deb" "$root"

@@ -1,0 +1,103 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Plots: hovering the fitness or signals plot reads out the nearest point (its generation or time and its
+// value), the mouse zooms and pans them, and they export as a PNG and a vector PDF of nonzero size, beside
+// the CSV export.
+
+#include <qcustomplot.h>
+
+#include <QFile>
+#include <QMouseEvent>
+#include <QTemporaryDir>
+#include <QtTest>
+
+#include "fitness_plot.hpp"
+#include "signals_plot.hpp"
+
+using recolab::widgets::FitnessPlot;
+using recolab::widgets::SignalsPlot;
+
+namespace {
+
+recolab::evolution::GenerationStats stats(int generation, double best, double mean, double worst) {
+  recolab::evolution::GenerationStats s;
+  s.generation = generation;
+  s.best = best;
+  s.mean = mean;
+  s.worst = worst;
+  s.stddev = 0.1;
+  return s;
+}
+
+QByteArray head(const QString& file, int bytes) {
+  QFile f(file);
+  return f.open(QIODevice::ReadOnly) ? f.read(bytes) : QByteArray();
+}
+
+/// Moves the mouse over `plot` to the pixel of data point (key, value).
+void hover(QCustomPlot* plot, double key, double value) {
+  const QPointF at(plot->xAxis->coordToPixel(key), plot->yAxis->coordToPixel(value));
+  QMouseEvent move(QEvent::MouseMove, at, plot->mapToGlobal(at), Qt::NoButton, Qt::NoButton, Qt::NoModifier);
+  QApplication::sendEvent(plot, &move);
+}
+
+class PlotReadoutExportTest : public QObject {
+  Q_OBJECT
+
+ private slots:
+  void hoverReadoutShowsTheNearestPoint() {
+    FitnessPlot plot;
+    plot.resize(800, 600);
+    plot.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&plot));
+    for (int g = 0; g < 5; ++g) plot.appendGeneration(stats(g, 5.0 + g, 2.0, 0.0), {});
+    plot.fitnessPlot()->replot();
+    QVERIFY(plot.readoutText().isEmpty());
+    hover(plot.fitnessPlot(), 2, 7.0);
+    QCOMPARE(plot.readoutText(), QStringLiteral("generation 2 — best: 7"));
+    hover(plot.fitnessPlot(), 3, 2.0);
+    QCOMPARE(plot.readoutText(), QStringLiteral("generation 3 — mean: 2"));
+    if (qEnvironmentVariableIsSet("RECOLAB_SCREENSHOT_DIR"))  // for a look at the readout
+      plot.grab().save(qEnvironmentVariable("RECOLAB_SCREENSHOT_DIR") + QStringLiteral("/plot-readout.png"));
+
+    // The mouse zooms and pans both axes.
+    const QCP::Interactions i = plot.fitnessPlot()->interactions();
+    QVERIFY(i.testFlag(QCP::iRangeDrag) && i.testFlag(QCP::iRangeZoom));
+
+    SignalsPlot signalsPlot;
+    signalsPlot.resize(800, 600);
+    signalsPlot.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&signalsPlot));
+    signalsPlot.setRewards({1.0f, 3.5f, 2.0f});
+    signalsPlot.rewardPlot()->replot();
+    hover(signalsPlot.rewardPlot(), 1, 3.5);
+    QCOMPARE(signalsPlot.readoutText(), QStringLiteral("episode 1 — reward per episode: 3.5"));
+  }
+
+  void exportWritesPngAndPdf() {
+    QTemporaryDir dir;
+    FitnessPlot plot;
+    plot.resize(800, 600);
+    for (int g = 0; g < 10; ++g) plot.appendGeneration(stats(g, 1.0 + g, 0.5 + g / 2.0, 0.1), {});
+    const QString png = dir.filePath(QStringLiteral("fitness.png"));
+    const QString pdf = dir.filePath(QStringLiteral("fitness.pdf"));
+    QVERIFY(plot.exportPng(png));
+    QVERIFY(plot.exportPdf(pdf));
+    QCOMPARE(head(png, 8), QByteArray("\x89PNG\r\n\x1a\n"));
+    QCOMPARE(head(pdf, 4), QByteArray("%PDF"));
+    QVERIFY(QFileInfo(png).size() > 1000);
+    QVERIFY(QFileInfo(pdf).size() > 1000);
+
+    SignalsPlot signalsPlot;
+    signalsPlot.setRewards({1.0f, 2.0f});
+    const QString spdf = dir.filePath(QStringLiteral("signals.pdf"));
+    QVERIFY(signalsPlot.exportPdf(spdf));
+    QCOMPARE(head(spdf, 4), QByteArray("%PDF"));
+    QVERIFY(QFileInfo(spdf).size() > 1000);
+    QVERIFY(!plot.exportPdf(dir.filePath(QStringLiteral("no/such/dir/x.pdf"))));
+  }
+};
+
+}  // namespace
+
+QTEST_MAIN(PlotReadoutExportTest)
+#include "plot_readout_export_test.moc"

@@ -87,7 +87,7 @@ int runLearnBench(Args& args) {
   const std::vector<double> inputs(sim.sensors().begin(), sim.sensors().end());
   std::vector<double> outputs(static_cast<std::size_t>(sim.motorCount()));
   learner.beginEpisode();
-  const double period = sim.config().stepsPerControl() * sim.config().timeStep;
+  const double period = sim.config().controlPeriod();
   const double c2 = threadCpuSeconds();
   for (int k = 0; k < kLearnerSteps; ++k) {
     learner.act(inputs, k * period, outputs);

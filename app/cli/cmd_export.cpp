@@ -77,7 +77,7 @@ int runExport(Args& args) {
     const sim::SimConfig sim =
         decodeDocument(j, *simFile, [](const JsonCursor& c) { return sim::simConfigFromJson(c); });
     // The rate the simulator really runs the brain at (a whole number of physics steps per control step).
-    options.arduino.actuationHz = 1.0 / (sim.stepsPerControl() * sim.timeStep);
+    options.arduino.actuationHz = 1.0 / sim.controlPeriod();
     options.arduino.servoRangeDeg = sim.servo.rangeDeg;
   }
   options.arduino.actuationHz = args.number("--actuation-hz", options.arduino.actuationHz);

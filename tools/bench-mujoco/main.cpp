@@ -440,7 +440,7 @@ Trajectory recolabTrajectory(const Case& c, const sim::SimConfig& config, double
 }
 
 Trajectory mujocoTrajectory(MujocoRobot& mj, const sim::SimConfig& config, double seconds) {
-  const int steps = static_cast<int>(std::round(seconds / (config.stepsPerControl() * config.timeStep)));
+  const int steps = static_cast<int>(std::round(seconds / config.controlPeriod()));
   mj.reset();
   Trajectory t;
   for (int k = 0; k < steps; ++k) {
@@ -708,7 +708,7 @@ int run(const Options& o) {
       const std::uint64_t m0 = mj.steps();
       const long long i0 = mj.solverIterations(), k0 = mj.contacts();
       const int controls =
-          static_cast<int>(std::round(o.seconds / (config.stepsPerControl() * config.timeStep)));
+          static_cast<int>(std::round(o.seconds / config.controlPeriod()));
       const double c2 = cpuSeconds();
       mj.reset();
       const Pose start = mj.corePose();
@@ -727,7 +727,7 @@ int run(const Options& o) {
     double mjStepShare = 0;
     {
       const int controls =
-          static_cast<int>(std::round(o.seconds / (config.stepsPerControl() * config.timeStep)));
+          static_cast<int>(std::round(o.seconds / config.controlPeriod()));
       mj.timeSteps(true);
       const double before = mj.stepSeconds();
       const double c0 = cpuSeconds();

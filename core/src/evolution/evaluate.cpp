@@ -27,7 +27,7 @@ fitness::FitnessContext contextFor(const Experiment& e, const robot::Robot& robo
   ctx.parts = body::stats(robot.body).parts;
   ctx.footprintRadius = body::assemble(robot.body).footprintRadius();
   ctx.seconds = e.sim.seconds;
-  ctx.controlPeriod = e.sim.stepsPerControl() * e.sim.timeStep;
+  ctx.controlPeriod = e.sim.controlPeriod();
   return ctx;
 }
 

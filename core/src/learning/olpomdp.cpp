@@ -123,7 +123,7 @@ LearningSession::LearningSession(sim::Simulation& sim, const brain::BrainGenome&
   }
   reward_ = makeReward(config.reward, context);
   const sim::SimConfig& sc = sim.config();
-  const double period = sc.stepsPerControl() * sc.timeStep;
+  const double period = sc.controlPeriod();
   steps_ = std::max(1, static_cast<int>(std::lround(config.episodeSeconds / period)));
   outputs_.assign(static_cast<std::size_t>(sim.motorCount()), 0.5);
   thetaAtStart_ = learner_.theta();

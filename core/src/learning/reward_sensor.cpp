@@ -39,6 +39,7 @@ class SensorReward final : public Reward {
     px_ = p.x;
     py_ = p.y;
     const sim::SimConfig& c = sim.config();
+    // Multiplied in this order (not kMovingSpeed * controlPeriod()), which keeps stored runs' rounding.
     minStep_ = kMovingSpeed * c.stepsPerControl() * c.timeStep;
   }
 

@@ -61,7 +61,7 @@ std::optional<std::pair<std::string, std::string>> timeProblem(const SimConfig& 
                      "must be in (0, " + num(kMaxSeconds) + "] s, got " + num(c.seconds)};
   if (c.controlSteps() < 1)
     return std::pair{std::string("seconds"), num(c.seconds) + " s is shorter than one control period (" +
-                                                 num(c.stepsPerControl() * c.timeStep) +
+                                                 num(c.controlPeriod()) +
                                                  " s): the evaluation would run no step"};
   return std::nullopt;
 }
@@ -72,7 +72,7 @@ int SimConfig::stepsPerControl() const {
 }
 
 int SimConfig::controlSteps() const {
-  const double period = stepsPerControl() * timeStep;
+  const double period = controlPeriod();
   return std::max(0, static_cast<int>(std::round(seconds / period)));
 }
 

@@ -19,7 +19,7 @@ EvaluationOutcome runEpisode(Simulation& sim, const brain::BrainGenome& brain, c
   }
   const SimConfig& config = sim.config();
   const double seconds = options.seconds < 0 ? config.seconds : options.seconds;
-  const double period = config.stepsPerControl() * config.timeStep;
+  const double period = config.controlPeriod();
   const int controlSteps = static_cast<int>(std::round(seconds / period));
 
   sim.reset(options.seed);

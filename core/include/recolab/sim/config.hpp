@@ -93,6 +93,9 @@ struct SimConfig {
 
   /// Physics steps per control step (round(1 / (actuationHz · timeStep)), at least 1).
   int stepsPerControl() const;
+  /// Seconds between brain updates: stepsPerControl() physics steps of timeStep (the one place it is worked
+  /// out; an evaluation's fitness, the learner and the Arduino sketch all use it).
+  double controlPeriod() const { return stepsPerControl() * timeStep; }
   /// Control steps in an evaluation of `seconds`.
   int controlSteps() const;
 };

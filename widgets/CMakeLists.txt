@@ -6,5 +6,5 @@ set_target_properties(recolab_widgets PROPERTIES AUTOMOC ON AUTORCC ON)
 target_include_directories(recolab_widgets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(recolab_widgets SYSTEM PUBLIC ${OPENSCENEGRAPH_INCLUDE_DIRS})
 target_link_libraries(recolab_widgets PUBLIC recolab::core Qt6::Widgets Qt6::OpenGLWidgets Qt6::OpenGL
-                      Qt6::PrintSupport QCustomPlotQt6::QCustomPlotQt6 ${OPENSCENEGRAPH_LIBRARIES})
+                      Qt6::PrintSupport Qt6::Svg QCustomPlotQt6::QCustomPlotQt6 ${OPENSCENEGRAPH_LIBRARIES})
 recolab_warnings(recolab_widgets)

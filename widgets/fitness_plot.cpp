@@ -9,6 +9,7 @@
 #include <QPdfWriter>
 #include <QPixmap>
 #include <QSplitter>
+#include <QSvgGenerator>
 #include <QTextStream>
 #include <QToolButton>
 #include <QToolTip>
@@ -85,7 +86,8 @@ QString csvNumber(double v) {
 /// A small row of export buttons for a plot widget.
 QHBoxLayout* makeExportButtons(QWidget* owner, const std::function<void(const QString&)>& png,
                                const std::function<void(const QString&)>& csv,
-                               const std::function<void(const QString&)>& pdf, QLabel* readout) {
+                               const std::function<void(const QString&)>& pdf,
+                               const std::function<void(const QString&)>& svg, QLabel* readout) {
   auto* row = new QHBoxLayout;
   if (readout)
     row->addWidget(readout, 1);
@@ -105,28 +107,34 @@ QHBoxLayout* makeExportButtons(QWidget* owner, const std::function<void(const QS
   };
   addButton(QStringLiteral("PNG"), QStringLiteral(".png"), png);
   addButton(QStringLiteral("PDF"), QStringLiteral(".pdf"), pdf);
+  addButton(QStringLiteral("SVG"), QStringLiteral(".svg"), svg);
   addButton(QStringLiteral("CSV"), QStringLiteral(".csv"), csv);
   return row;
 }
 
-bool savePlotsPdf(const std::vector<QCustomPlot*>& plots, const QString& file) {
+namespace {
+
+/// The sizes `plots` are drawn at: their on-screen sizes, or a fallback for a plot never laid out.
+std::vector<QSize> exportSizes(const std::vector<QCustomPlot*>& plots) {
   constexpr QSize kFallback{800, 300};  // px, a plot never laid out (hidden widget)
   std::vector<QSize> sizes;
-  int width = 0, height = 0;
-  for (QCustomPlot* p : plots) {
-    const QSize s = p->width() > 10 && p->height() > 10 ? p->size() : kFallback;
-    sizes.push_back(s);
-    width = std::max(width, s.width());
-    height += s.height();
-  }
-  if (width == 0 || height == 0) return false;
-  QPdfWriter writer(file);
-  if (!writer.setPageSize(QPageSize(QSizeF(width, height), QPageSize::Point))) return false;
-  writer.setPageMargins(QMarginsF(0, 0, 0, 0));
-  writer.setResolution(72);  // one pixel of the plot is one point of the page
-  writer.setCreator(QStringLiteral("ReCoLab"));
+  for (QCustomPlot* p : plots) sizes.push_back(p->width() > 10 && p->height() > 10 ? p->size() : kFallback);
+  return sizes;
+}
+
+/// The size of `sizes` stacked top to bottom: the widest width, the summed heights.
+QSize stackedSize(const std::vector<QSize>& sizes) {
+  QSize total(0, 0);
+  for (const QSize& s : sizes) total = QSize(std::max(total.width(), s.width()), total.height() + s.height());
+  return total;
+}
+
+/// Draws `plots` (at `sizes`, see exportSizes) stacked top to bottom as vectors onto `device`, one pixel of
+/// a plot one unit of the device. False if painting cannot begin or end (e.g. the file cannot be written).
+bool paintPlotsStacked(QPaintDevice& device, const std::vector<QCustomPlot*>& plots,
+                       const std::vector<QSize>& sizes) {
   QCPPainter painter;
-  if (!painter.begin(&writer)) return false;
+  if (!painter.begin(&device)) return false;
   int y = 0;
   for (std::size_t i = 0; i < plots.size(); ++i) {
     painter.save();
@@ -136,6 +144,34 @@ bool savePlotsPdf(const std::vector<QCustomPlot*>& plots, const QString& file) {
     y += sizes[i].height();
   }
   return painter.end();
+}
+
+}  // namespace
+
+bool savePlotsPdf(const std::vector<QCustomPlot*>& plots, const QString& file) {
+  const std::vector<QSize> sizes = exportSizes(plots);
+  const QSize size = stackedSize(sizes);
+  if (size.isEmpty()) return false;
+  QPdfWriter writer(file);
+  if (!writer.setPageSize(QPageSize(QSizeF(size), QPageSize::Point))) return false;
+  writer.setPageMargins(QMarginsF(0, 0, 0, 0));
+  writer.setResolution(72);  // one pixel of the plot is one point of the page
+  writer.setCreator(QStringLiteral("ReCoLab"));
+  return paintPlotsStacked(writer, plots, sizes);
+}
+
+bool savePlotsSvg(const std::vector<QCustomPlot*>& plots, const QString& file) {
+  const std::vector<QSize> sizes = exportSizes(plots);
+  const QSize size = stackedSize(sizes);
+  if (size.isEmpty()) return false;
+  QSvgGenerator generator;
+  generator.setFileName(file);
+  generator.setSize(size);
+  generator.setViewBox(QRect(QPoint(0, 0), size));
+  generator.setResolution(96);  // one pixel of the plot is one CSS pixel of the drawing's width and height
+  generator.setTitle(QStringLiteral("ReCoLab plot"));
+  generator.setDescription(QStringLiteral("Created by ReCoLab"));
+  return paintPlotsStacked(generator, plots, sizes);
 }
 
 QString nearestPointText(const QCustomPlot& plot, const QPointF& pixel, const QString& xName, int xDecimals) {
@@ -226,7 +262,7 @@ FitnessPlot::FitnessPlot(QWidget* parent) : QWidget(parent) {
   plotutil::attachHoverReadout(terms_, readout_, tr("generation"), 0);
   layout->addLayout(plotutil::makeExportButtons(
       this, [this](const QString& f) { exportPng(f); }, [this](const QString& f) { exportCsv(f); },
-      [this](const QString& f) { exportPdf(f); }, readout_));
+      [this](const QString& f) { exportPdf(f); }, [this](const QString& f) { exportSvg(f); }, readout_));
   layout->addWidget(splitter, 1);
 }
 
@@ -303,6 +339,11 @@ bool FitnessPlot::exportPng(const QString& file) {
 bool FitnessPlot::exportPdf(const QString& file) {
   if (layout()) layout()->activate();
   return plotutil::savePlotsPdf({fitness_, terms_}, file);
+}
+
+bool FitnessPlot::exportSvg(const QString& file) {
+  if (layout()) layout()->activate();
+  return plotutil::savePlotsSvg({fitness_, terms_}, file);
 }
 
 bool FitnessPlot::exportCsv(const QString& file) {

@@ -2,7 +2,8 @@
 #pragma once
 /// @file Live fitness plot: best/mean/worst fitness per generation with a ±1 std band, and the fitness
 /// terms of each generation's best robot (e.g. A*'s f_a, f_d, f_t) below. Zoom (wheel) and pan (drag) with
-/// the mouse; hovering shows the nearest point's generation and value; export as PNG, PDF (vector) or CSV.
+/// the mouse; hovering shows the nearest point's generation and value; export as PNG, PDF or SVG (both
+/// vector), or CSV.
 
 #include <QColor>
 #include <QString>
@@ -41,15 +42,20 @@ std::pair<QCPGraph*, QCPGraph*> addBand(QCustomPlot& plot, const QColor& fill, c
 void rescaleWithMargin(QCustomPlot& plot);
 /// A number as CSV text: shortest round-trip form.
 QString csvNumber(double v);
-/// A row with `readout` (if given) on the left and "Export PNG…" / "Export PDF…" / "Export CSV…" buttons on
-/// the right that ask for a file (the extension added if missing) and call `png` / `pdf` / `csv`.
+/// A row with `readout` (if given) on the left and "Export PNG…" / "Export PDF…" / "Export SVG…" / "Export
+/// CSV…" buttons on the right that ask for a file (the extension added if missing) and call `png` / `pdf` /
+/// `svg` / `csv` (no button for an empty one).
 QHBoxLayout* makeExportButtons(QWidget* owner, const std::function<void(const QString&)>& png,
                                const std::function<void(const QString&)>& csv,
                                const std::function<void(const QString&)>& pdf = {},
+                               const std::function<void(const QString&)>& svg = {},
                                QLabel* readout = nullptr);
 /// `plots` stacked top to bottom at their on-screen sizes, drawn as vectors into one PDF page. False if the
 /// file cannot be written.
 bool savePlotsPdf(const std::vector<QCustomPlot*>& plots, const QString& file);
+/// The same drawing as savePlotsPdf, as a vector SVG (QSvgGenerator) sized in pixels of the plots. False if
+/// the file cannot be written.
+bool savePlotsSvg(const std::vector<QCustomPlot*>& plots, const QString& file);
 /// The data point of a drawn line nearest to `pixel` (within a few pixels' reach of the lines), as "<x
 /// name> X — <graph>: value"; "" when no point is near.
 QString nearestPointText(const QCustomPlot& plot, const QPointF& pixel, const QString& xName, int xDecimals);
@@ -80,6 +86,8 @@ class FitnessPlot : public QWidget {
   bool exportPng(const QString& file);
   /// Both plots as one vector PDF page. False if the file cannot be written.
   bool exportPdf(const QString& file);
+  /// Both plots as one vector SVG drawing (the PDF's layout). False if the file cannot be written.
+  bool exportSvg(const QString& file);
   /// One row per generation: generation,best,mean,stddev,worst,diversity,inbreeding, then one column per
   /// term name (in order of first appearance; empty where a generation lacks that term).
   bool exportCsv(const QString& file);

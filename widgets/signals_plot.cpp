@@ -70,7 +70,7 @@ SignalsPlot::SignalsPlot(QWidget* parent) : QWidget(parent) {
   plotutil::attachHoverReadout(outputs_, readout_, tr("t (s)"), 3);
   layout->addLayout(plotutil::makeExportButtons(
       this, [this](const QString& f) { exportPng(f); }, [this](const QString& f) { exportCsv(f); },
-      [this](const QString& f) { exportPdf(f); }, readout_));
+      [this](const QString& f) { exportPdf(f); }, [this](const QString& f) { exportSvg(f); }, readout_));
   layout->addWidget(splitter, 1);
   setRewards({});
 }
@@ -83,6 +83,12 @@ bool SignalsPlot::exportPdf(const QString& file) {
   if (layout()) layout()->activate();
   for (QCustomPlot* p : {rewards_, inputs_, outputs_}) p->replot();
   return plotutil::savePlotsPdf({rewards_, outputs_, inputs_}, file);
+}
+
+bool SignalsPlot::exportSvg(const QString& file) {
+  if (layout()) layout()->activate();
+  for (QCustomPlot* p : {rewards_, inputs_, outputs_}) p->replot();
+  return plotutil::savePlotsSvg({rewards_, outputs_, inputs_}, file);
 }
 
 void SignalsPlot::clear() {

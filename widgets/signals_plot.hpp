@@ -2,7 +2,7 @@
 #pragma once
 /// @file Signals of one robot: reward per learning episode (ReCoAl), and the motor outputs and sensor
 /// inputs over time of its replayed evaluation. Zoom (wheel) and pan (drag) with the mouse; hovering shows
-/// the nearest point's time (or episode) and value; export as PNG, PDF (vector) or CSV.
+/// the nearest point's time (or episode) and value; export as PNG, PDF or SVG (both vector), or CSV.
 
 #include <QString>
 #include <QStringList>
@@ -33,6 +33,8 @@ class SignalsPlot : public QWidget {
   bool exportPng(const QString& file);
   /// The three plots as one vector PDF page.
   bool exportPdf(const QString& file);
+  /// The three plots as one vector SVG drawing (the PDF's layout).
+  bool exportSvg(const QString& file);
   /// What the hover readout shows, "" before any hover.
   QString readoutText() const;
   /// Long ("tidy") format, one row per point: series,x,value — series is "reward" (x = episode),

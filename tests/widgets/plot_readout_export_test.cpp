@@ -1,13 +1,14 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Plots: hovering the fitness or signals plot reads out the nearest point (its generation or time and its
-// value), the mouse zooms and pans them, and they export as a PNG and a vector PDF of nonzero size, beside
-// the CSV export.
+// value), the mouse zooms and pans them, and they export as a PNG, a vector PDF of nonzero size and a vector
+// SVG (well-formed XML, sized, drawn with paths rather than an embedded bitmap), beside the CSV export.
 
 #include <qcustomplot.h>
 
 #include <QFile>
 #include <QMouseEvent>
 #include <QTemporaryDir>
+#include <QXmlStreamReader>
 #include <QtTest>
 
 #include "fitness_plot.hpp"
@@ -31,6 +32,48 @@ recolab::evolution::GenerationStats stats(int generation, double best, double me
 QByteArray head(const QString& file, int bytes) {
   QFile f(file);
   return f.open(QIODevice::ReadOnly) ? f.read(bytes) : QByteArray();
+}
+
+/// What an SVG file holds, read with QXmlStreamReader.
+struct SvgSummary {
+  bool wellFormed = false;
+  QString root;  ///< the root element's name
+  QString width, height;
+  int vectorElements = 0;  ///< <path>, <polyline>, <polygon>, <line>, <rect>
+  int images = 0;          ///< <image>: an embedded bitmap
+};
+
+SvgSummary readSvg(const QString& file) {
+  SvgSummary summary;
+  QFile f(file);
+  if (!f.open(QIODevice::ReadOnly)) return summary;
+  QXmlStreamReader xml(&f);
+  while (!xml.atEnd()) {
+    if (xml.readNext() != QXmlStreamReader::StartElement) continue;
+    const QString name = xml.name().toString();
+    if (summary.root.isEmpty()) {
+      summary.root = name;
+      summary.width = xml.attributes().value(QStringLiteral("width")).toString();
+      summary.height = xml.attributes().value(QStringLiteral("height")).toString();
+    }
+    if (name == QLatin1String("path") || name == QLatin1String("polyline") ||
+        name == QLatin1String("polygon") || name == QLatin1String("line") || name == QLatin1String("rect"))
+      ++summary.vectorElements;
+    if (name == QLatin1String("image")) ++summary.images;
+  }
+  summary.wellFormed = !xml.hasError();
+  return summary;
+}
+
+void verifyVectorSvg(const QString& file) {
+  QVERIFY(QFileInfo::exists(file));
+  const SvgSummary svg = readSvg(file);
+  QVERIFY(svg.wellFormed);
+  QCOMPARE(svg.root, QStringLiteral("svg"));
+  QVERIFY(!svg.width.isEmpty());
+  QVERIFY(!svg.height.isEmpty());
+  QVERIFY(svg.vectorElements > 0);
+  QCOMPARE(svg.images, 0);
 }
 
 /// Moves the mouse over `plot` to the pixel of data point (key, value).
@@ -73,7 +116,7 @@ class PlotReadoutExportTest : public QObject {
     QCOMPARE(signalsPlot.readoutText(), QStringLiteral("episode 1 — reward per episode: 3.5"));
   }
 
-  void exportWritesPngAndPdf() {
+  void exportWritesPngPdfAndSvg() {
     QTemporaryDir dir;
     FitnessPlot plot;
     plot.resize(800, 600);
@@ -94,6 +137,16 @@ class PlotReadoutExportTest : public QObject {
     QCOMPARE(head(spdf, 4), QByteArray("%PDF"));
     QVERIFY(QFileInfo(spdf).size() > 1000);
     QVERIFY(!plot.exportPdf(dir.filePath(QStringLiteral("no/such/dir/x.pdf"))));
+
+    const QString svg = dir.filePath(QStringLiteral("fitness.svg"));
+    QVERIFY(plot.exportSvg(svg));
+    verifyVectorSvg(svg);
+    if (QTest::currentTestFailed()) return;
+    const QString ssvg = dir.filePath(QStringLiteral("signals.svg"));
+    QVERIFY(signalsPlot.exportSvg(ssvg));
+    verifyVectorSvg(ssvg);
+    if (QTest::currentTestFailed()) return;
+    QVERIFY(!plot.exportSvg(dir.filePath(QStringLiteral("no/such/dir/x.svg"))));
   }
 };
 

@@ -170,6 +170,8 @@ int main(int argc, char** argv) {
 
   QApplication app(argc, argv);
   setNames();
+  // The icon is compiled into the static widgets library; a static library's resources must be registered.
+  Q_INIT_RESOURCE(resources);
   QApplication::setWindowIcon(QIcon(QStringLiteral(":/recolab/recolab.svg")));
 
   QCommandLineParser parser;

@@ -19,6 +19,22 @@ cd "$WORK"
 fail() { echo "FAIL: $*" >&2; exit 1; }
 LIMIT=240  # s for any one mpirun; the slowest takes about 15 s on an idle 2-core machine
 
+# The pid of MPI rank R of the run on exp.json writing DB, once that run has committed a generation (empty if
+# none appears within 30 s).
+rank_pid() {
+  local rank=$1 db=$2 found="" gen pid
+  for _ in $(seq 1 300); do
+    for pid in $(pgrep -f "recolab-cli evolve $WORK/exp.json" || true); do
+      if tr '\0' '\n' < "/proc/$pid/environ" 2>/dev/null | grep -qx "OMPI_COMM_WORLD_RANK=$rank"; then found=$pid; fi
+    done
+    gen=-1
+    [[ -s $db ]] && gen=$(sqlite3 -readonly "$db" "SELECT generation FROM run_state" 2>/dev/null || echo -1)
+    [[ -n $found && ${gen:--1} -ge 0 ]] && break
+    sleep 0.1
+  done
+  echo "$found"
+}
+
 GENERATIONS=10
 cat > exp.json <<JSON
 {"name": "mpi-tiny", "seed": 11,
@@ -55,19 +71,10 @@ echo "ok: mpirun -np 3 gives the threaded run's database"
 timeout $LIMIT mpirun --oversubscribe --enable-recovery -np 3 "$CLI" evolve "$WORK/exp.json" --executor mpi \
   --eval-timeout 3 -o "$WORK/killed.db" > killed.log 2>&1 &
 job=$!
-victim=""
-for _ in $(seq 1 300); do
-  for pid in $(pgrep -f "recolab-cli evolve $WORK/exp.json" || true); do
-    if tr '\0' '\n' < "/proc/$pid/environ" 2>/dev/null | grep -qx "OMPI_COMM_WORLD_RANK=2"; then victim=$pid; fi
-  done
-  gen=-1
-  [[ -s "$WORK/killed.db" ]] && gen=$(sqlite3 -readonly "$WORK/killed.db" "SELECT generation FROM run_state" 2>/dev/null || echo -1)
-  [[ -n "$victim" && "${gen:--1}" -ge 0 ]] && break
-  sleep 0.1
-done
+victim=$(rank_pid 2 "$WORK/killed.db")
 [[ -n "$victim" ]] || { kill $job 2>/dev/null; cat killed.log; fail "could not find worker rank 2"; }
 kill -9 "$victim" || { wait $job; cat killed.log; fail "worker rank 2 ended before it could be killed"; }
-echo "killed worker rank 2 (pid $victim) during generation $((gen + 1))"
+echo "killed worker rank 2 (pid $victim) after generation $(sqlite3 -readonly "$WORK/killed.db" "SELECT generation FROM run_state" 2>/dev/null || echo "?")"
 wait $job || { st=$?; cat killed.log; fail "the run did not survive a killed worker (status $st; 124 = hung)"; }
 grep -q "declared lost" killed.log || { cat killed.log; fail "the lost worker was not reported"; }
 dump killed.db > killed.dump
@@ -101,16 +108,7 @@ echo "ok: bench mpi: $out"
 timeout $LIMIT mpirun --oversubscribe --enable-recovery -np 3 "$CLI" evolve "$WORK/exp.json" --executor mpi \
   --eval-timeout 3 -o "$WORK/root-killed.db" > root-killed.log 2>&1 &
 job=$!
-root=""
-for _ in $(seq 1 300); do
-  for pid in $(pgrep -f "recolab-cli evolve $WORK/exp.json" || true); do
-    if tr '\0' '\n' < "/proc/$pid/environ" 2>/dev/null | grep -qx "OMPI_COMM_WORLD_RANK=0"; then root=$pid; fi
-  done
-  gen=-1
-  [[ -s "$WORK/root-killed.db" ]] && gen=$(sqlite3 -readonly "$WORK/root-killed.db" "SELECT generation FROM run_state" 2>/dev/null || echo -1)
-  [[ -n "$root" && "${gen:--1}" -ge 0 ]] && break
-  sleep 0.1
-done
+root=$(rank_pid 0 "$WORK/root-killed.db")
 [[ -n "$root" ]] || { kill $job 2>/dev/null; cat root-killed.log; fail "could not find rank 0"; }
 kill -9 "$root" || { wait $job; cat root-killed.log; fail "rank 0 ended before it could be killed"; }
 start=$(date +%s)

@@ -7,11 +7,26 @@
 
 #include <cmath>
 #include <filesystem>
+#include <initializer_list>
 #include <string>
 
+#include "recolab/common/error.hpp"
 #include "recolab/common/json.hpp"
 
 namespace recolab::test {
+
+/// Expects `f` to throw an Error whose message contains every fragment (the file, the field, the reason).
+template <class F>
+void expectError(F f, std::initializer_list<const char*> fragments) {
+  try {
+    f();
+    ADD_FAILURE() << "no error thrown";
+  } catch (const Error& e) {
+    for (const char* frag : fragments)
+      EXPECT_NE(std::string(e.what()).find(frag), std::string::npos)
+          << "message: " << e.what() << "\nmissing: " << frag;
+  }
+}
 
 /// Tolerances used across the suite, in one place.
 inline constexpr double kExact = 1e-12;   ///< same arithmetic done twice

@@ -28,18 +28,7 @@ Experiment parseStrict(const std::string& text, const std::string& source = "exp
                         [](const JsonCursor& c) { return experimentFromJson(c, test::sourceDir()); });
 }
 
-// Expects `f` to throw an Error whose message contains every fragment.
-template <class F>
-void expectError(F f, std::initializer_list<const char*> fragments) {
-  try {
-    f();
-    ADD_FAILURE() << "no error thrown";
-  } catch (const Error& e) {
-    for (const char* frag : fragments)
-      EXPECT_NE(std::string(e.what()).find(frag), std::string::npos)
-          << "message: " << e.what() << "\nmissing: " << frag;
-  }
-}
+using test::expectError;
 
 TEST(Experiment, JsonRoundTrip) {
   Experiment e = loadPreset("ch5");

@@ -17,17 +17,7 @@ Study parse(const std::string& text, const std::filesystem::path& dir = test::so
   return decodeDocument(j, "study.json", [&](const JsonCursor& c) { return studyFromJson(c, dir); });
 }
 
-template <class F>
-void expectError(F f, std::initializer_list<const char*> fragments) {
-  try {
-    f();
-    ADD_FAILURE() << "no error thrown";
-  } catch (const Error& e) {
-    for (const char* frag : fragments)
-      EXPECT_NE(std::string(e.what()).find(frag), std::string::npos)
-          << "message: " << e.what() << "\nmissing: " << frag;
-  }
-}
+using test::expectError;
 
 constexpr const char* kTableXv = R"({
   "format": "recolab-study", "version": 1, "name": "table-xv",

@@ -31,8 +31,11 @@ void printOverview(std::ostream& out) {
   out << "usage: recolab-cli <command> [options]\n\n"
          "ReCoLab "
       << version() << ": co-evolution of modular robot bodies and brains.\n\ncommands:\n";
+  // Names and summaries in two columns at least two spaces apart (packaging/manpage.py reads them so).
+  std::size_t width = 0;
+  for (const auto& [name, c] : registry()) width = std::max(width, name.size());
   for (const auto& [name, c] : registry()) {
-    out << "  " << name << std::string(name.size() < 10 ? 10 - name.size() : 1, ' ') << c.summary << "\n";
+    out << "  " << name << std::string(width + 2 - name.size(), ' ') << c.summary << "\n";
   }
   out << "\n'recolab-cli <command> --help' or 'recolab-cli help <command>' describes one command.\n"
          "'recolab-cli --version' prints the version.\nEvery command takes --lenient: unknown keys in the "

@@ -707,8 +707,7 @@ int run(const Options& o) {
 
       const std::uint64_t m0 = mj.steps();
       const long long i0 = mj.solverIterations(), k0 = mj.contacts();
-      const int controls =
-          static_cast<int>(std::round(o.seconds / config.controlPeriod()));
+      const int controls = static_cast<int>(std::round(o.seconds / config.controlPeriod()));
       const double c2 = cpuSeconds();
       mj.reset();
       const Pose start = mj.corePose();
@@ -726,8 +725,7 @@ int run(const Options& o) {
     // run so the timed runs above carry no extra clock reads.
     double mjStepShare = 0;
     {
-      const int controls =
-          static_cast<int>(std::round(o.seconds / config.controlPeriod()));
+      const int controls = static_cast<int>(std::round(o.seconds / config.controlPeriod()));
       mj.timeSteps(true);
       const double before = mj.stepSeconds();
       const double c0 = cpuSeconds();

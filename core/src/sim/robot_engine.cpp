@@ -403,6 +403,11 @@ struct RobotEngine::Impl {
     std::vector<std::array<double, kPivotRows * kPivotRows>> blocks;
     std::vector<int> first;  // position → its first row in jointRows (this step)
     std::vector<double> x;   // 5 n: right-hand side, then the solution
+    // The articulated rows' right-hand sides in pairs (rows 2k and 2k + 1 in the lanes of one 5 n block).
+    struct alignas(16) Pair {
+      double lane[2];
+    };
+    std::vector<Pair> xs;
     bool factorised = false;
 
     double* block(int q, int p) { return blocks[static_cast<std::size_t>(blockOf[q * n + p])].data(); }
@@ -497,13 +502,29 @@ struct RobotEngine::Impl {
       const Row* rp = jointRows.data() + d.first[static_cast<std::size_t>(p)];
       for (int i = 0; i < kPivotRows; ++i)
         if (!(rp[i].jacDiagInv > 0)) return false;
-      auto fill = [&](int q, double* out) {
+      // coupling() for every pair of the two hinges' rows, which share the same bodies: which sides meet is
+      // decided once per block. Of a diagonal block only the lower triangle is used.
+      auto fill = [&](int q, double* out, bool lowerOnly) {
         const Row* rq = jointRows.data() + d.first[static_cast<std::size_t>(q)];
-        for (int i = 0; i < kPivotRows; ++i)
-          for (int k = 0; k < kPivotRows; ++k) out[i * kPivotRows + k] = coupling(rq[i], rp[k], fixed);
+        const Row& i0 = rq[0];
+        const Row& k0 = rp[0];
+        const bool aa = i0.a != fixed && i0.a == k0.a, ab = i0.a != fixed && i0.a == k0.b;
+        const bool ba = i0.b != fixed && i0.b == k0.a, bb = i0.b != fixed && i0.b == k0.b;
+        for (int i = 0; i < kPivotRows; ++i) {
+          const Row& ri = rq[i];
+          for (int k = 0; k < (lowerOnly ? i + 1 : kPivotRows); ++k) {
+            const Row& rk = rp[k];
+            Lane sum = zeroLane();
+            if (aa) sum = add(sum, add(mul(ri.jLinA, rk.mLinA), mul(ri.jAngA, rk.mAngA)));
+            if (ab) sum = add(sum, add(mul(ri.jLinA, rk.mLinB), mul(ri.jAngA, rk.mAngB)));
+            if (ba) sum = add(sum, add(mul(ri.jLinB, rk.mLinA), mul(ri.jAngB, rk.mAngA)));
+            if (bb) sum = add(sum, add(mul(ri.jLinB, rk.mLinB), mul(ri.jAngB, rk.mAngB)));
+            out[i * kPivotRows + k] = static_cast<double>(hsum(sum)) / static_cast<double>(ri.jacDiagInv);
+          }
+        }
       };
-      fill(p, d.block(p, p));
-      for (int q : d.below[static_cast<std::size_t>(p)]) fill(q, d.block(q, p));
+      fill(p, d.block(p, p), true);
+      for (int q : d.below[static_cast<std::size_t>(p)]) fill(q, d.block(q, p), false);
     }
     // Right-looking block Cholesky.
     for (int p = 0; p < n; ++p) {
@@ -539,7 +560,7 @@ struct RobotEngine::Impl {
           const double* lr = d.block(list[ri], p);
           double* a = d.block(list[qi], list[ri]);
           for (int r = 0; r < kPivotRows; ++r)
-            for (int c = 0; c < kPivotRows; ++c) {
+            for (int c = 0; c < (qi == ri ? r + 1 : kPivotRows); ++c) {
               double t = 0;
               for (int k = 0; k < kPivotRows; ++k) t += lq[r * kPivotRows + k] * lr[c * kPivotRows + k];
               a[r * kPivotRows + c] -= t;
@@ -624,6 +645,53 @@ struct RobotEngine::Impl {
         double t = xp[r];
         for (int k = r + 1; k < kPivotRows; ++k) t -= l[k * kPivotRows + r] * xp[k];
         xp[r] = t / l[r * kPivotRows + r];
+      }
+    }
+  }
+
+  // x ← A⁻¹ x for two right-hand sides at once, each x[i] holding entry i of both: every lane takes exactly
+  // the operations substitute() gives one right-hand side, in the same order, so each result is bit for bit
+  // substitute()'s.
+  void substitutePair(__m128d* x) {
+    DirectJoints& d = direct;
+    const int n = d.n;
+    for (int p = 0; p < n; ++p) {
+      const double* l = d.block(p, p);
+      __m128d* xp = x + p * kPivotRows;
+      for (int r = 0; r < kPivotRows; ++r) {
+        __m128d t = xp[r];
+        for (int k = 0; k < r; ++k) t = _mm_sub_pd(t, _mm_mul_pd(_mm_set1_pd(l[r * kPivotRows + k]), xp[k]));
+        xp[r] = _mm_div_pd(t, _mm_set1_pd(l[r * kPivotRows + r]));
+      }
+      for (int q : d.below[static_cast<std::size_t>(p)]) {
+        const double* lq = d.block(q, p);
+        __m128d* xq = x + q * kPivotRows;
+        for (int r = 0; r < kPivotRows; ++r) {
+          __m128d t = _mm_setzero_pd();
+          for (int k = 0; k < kPivotRows; ++k)
+            t = _mm_add_pd(t, _mm_mul_pd(_mm_set1_pd(lq[r * kPivotRows + k]), xp[k]));
+          xq[r] = _mm_sub_pd(xq[r], t);
+        }
+      }
+    }
+    for (int p = n - 1; p >= 0; --p) {
+      __m128d* xp = x + p * kPivotRows;
+      for (int q : d.below[static_cast<std::size_t>(p)]) {
+        const double* lq = d.block(q, p);
+        const __m128d* xq = x + q * kPivotRows;
+        for (int k = 0; k < kPivotRows; ++k) {
+          __m128d t = _mm_setzero_pd();
+          for (int r = 0; r < kPivotRows; ++r)
+            t = _mm_add_pd(t, _mm_mul_pd(_mm_set1_pd(lq[r * kPivotRows + k]), xq[r]));
+          xp[k] = _mm_sub_pd(xp[k], t);
+        }
+      }
+      const double* l = d.block(p, p);
+      for (int r = kPivotRows - 1; r >= 0; --r) {
+        __m128d t = xp[r];
+        for (int k = r + 1; k < kPivotRows; ++k)
+          t = _mm_sub_pd(t, _mm_mul_pd(_mm_set1_pd(l[k * kPivotRows + r]), xp[k]));
+        xp[r] = _mm_div_pd(t, _mm_set1_pd(l[r * kPivotRows + r]));
       }
     }
   }
@@ -759,6 +827,7 @@ struct RobotEngine::Impl {
     ar.column.resize(n);
     ar.dense.resize(n * n);
     ar.rhs.resize(n);
+    direct.xs.resize(static_cast<std::size_t>(kPivotRows * direct.n) * (n / 2));
   }
 
   // Row i's bounds: its own, or for a friction row μ times its contact's current normal impulse (Coulomb).
@@ -1000,13 +1069,70 @@ struct RobotEngine::Impl {
     return false;
   }
 
+  // Every row's articulated response (as articulatedResponse() gives it, bit for bit) into art.response:
+  // the hinges' shares of all rows as the columns of one right-hand side, one substitution for them all.
+  // A motor row shares the hinges next to its own; a contact or friction row those on its bodies.
+  void articulatedResponses(int m, int firstContact) {
+    ArticulatedRows& ar = art;
+    DirectJoints& d = direct;
+    const int n = d.n, fixed = fixedBody();
+    const std::size_t stride = bodies.size() + 1;
+    const std::size_t block = static_cast<std::size_t>(kPivotRows * n);
+    double* x = d.xs.data()->lane;  // entry e of row i at x[2 (block (i / 2) + e) + i % 2]
+    const auto at = [&](int i, int p, int k) -> double& {
+      return x[2 * (block * static_cast<std::size_t>(i / 2) + static_cast<std::size_t>(p * kPivotRows + k)) +
+               static_cast<std::size_t>(i % 2)];
+    };
+    const std::size_t pairs = static_cast<std::size_t>((m + 1) / 2);
+    std::fill(x, x + 2 * pairs * block, 0.0);
+    for (int i = 0; i < m; ++i) {
+      const Row& r = *ar.rows[static_cast<std::size_t>(i)];
+      auto share = [&](const std::vector<int>& list) {
+        for (int p : list) {
+          const Row* rp = jointRows.data() + d.first[static_cast<std::size_t>(p)];
+          for (int k = 0; k < kPivotRows; ++k) at(i, p, k) = coupling(rp[k], r, fixed);
+        }
+      };
+      if (i < firstContact) {
+        share(d.neighbours[static_cast<std::size_t>(
+            d.position[static_cast<std::size_t>(motorHinge[static_cast<std::size_t>(i)])])]);
+      } else {
+        if (r.a != fixed) share(d.bodyHinges[static_cast<std::size_t>(r.a)]);
+        if (r.b != fixed) share(d.bodyHinges[static_cast<std::size_t>(r.b)]);
+      }
+    }
+    // __m128d may alias doubles.
+    for (std::size_t k = 0; k < pairs; ++k) substitutePair(reinterpret_cast<__m128d*>(d.xs.data() + k * block));
+    for (int i = 0; i < m; ++i) {
+      const Row& mr = *ar.rows[static_cast<std::size_t>(i)];
+      DeltaV* w = ar.response.data() + static_cast<std::size_t>(i) * stride;
+      for (std::size_t b = 0; b < stride; ++b) w[b].lin = w[b].ang = zeroLane();
+      w[mr.a].lin = add(w[mr.a].lin, mr.mLinA);
+      w[mr.a].ang = add(w[mr.a].ang, mr.mAngA);
+      w[mr.b].lin = add(w[mr.b].lin, mr.mLinB);
+      w[mr.b].ang = add(w[mr.b].ang, mr.mAngB);
+      for (int p = 0; p < n; ++p) {
+        const Row* rp = jointRows.data() + d.first[static_cast<std::size_t>(p)];
+        for (int k = 0; k < kPivotRows; ++k) {
+          const double xi = at(i, p, k);
+          if (xi == 0) continue;
+          const Lane s = splat(-static_cast<float>(xi));
+          const Row& r = rp[k];
+          w[r.a].lin = add(w[r.a].lin, mul(r.mLinA, s));
+          w[r.a].ang = add(w[r.a].ang, mul(r.mAngA, s));
+          w[r.b].lin = add(w[r.b].lin, mul(r.mLinB, s));
+          w[r.b].ang = add(w[r.b].ang, mul(r.mAngB, s));
+        }
+      }
+      w[fixed].lin = w[fixed].ang = zeroLane();
+    }
+  }
+
   // One step's motor, contact and friction rows on the articulated robot (the hinges' rows and factorisation
   // ready, `v` all zero): solves the hinges alone, then the rows on S, then applies the rows' impulses and
   // solves the hinges again for them.
   void solveArticulated(DeltaV* v) {
     ArticulatedRows& ar = art;
-    DirectJoints& d = direct;
-    const int fixed = fixedBody();
     const std::size_t stride = bodies.size() + 1;
     ar.rows.clear();
     for (int r : motorRows) ar.rows.push_back(&jointRows[static_cast<std::size_t>(r)]);
@@ -1019,19 +1145,9 @@ struct RobotEngine::Impl {
     const int ms = ar.stride;
 
     solveJointsDirect(v);  // the hinges alone: y₀
-    static const std::vector<int> none;
+    articulatedResponses(m, firstContact);
     for (int i = 0; i < m; ++i) {
       const Row& r = *ar.rows[static_cast<std::size_t>(i)];
-      DeltaV* w = ar.response.data() + static_cast<std::size_t>(i) * stride;
-      if (i < firstContact) {
-        articulatedResponse(
-            r, w,
-            d.neighbours[static_cast<std::size_t>(
-                d.position[static_cast<std::size_t>(motorHinge[static_cast<std::size_t>(i)])])]);
-      } else {
-        articulatedResponse(r, w, r.a != fixed ? d.bodyHinges[static_cast<std::size_t>(r.a)] : none,
-                            r.b != fixed ? d.bodyHinges[static_cast<std::size_t>(r.b)] : none);
-      }
       // Rows are stored divided by their free effective mass K = 1/jacDiagInv: J·x = K (jStored·x).
       const float k = r.jacDiagInv > 0 ? 1.0f / r.jacDiagInv : 0.0f;
       ar.y[static_cast<std::size_t>(i)] = k * dot4(r.jLinA, r.jAngA, r.jLinB, r.jAngB, v[r.a], v[r.b]);

@@ -574,18 +574,30 @@ struct RobotEngine::Impl {
   // Solves every hinge's pivot and axis rows exactly for the current velocity changes `v` and applies the
   // impulses.
   void solveJointsDirect(DeltaV* v) {
-    DirectJoints& d = direct;
-    const int n = d.n;
-    double* x = d.x.data();
-    for (int p = 0; p < n; ++p) {
+    double* x = direct.x.data();
+    jointResiduals(v, x, 1);
+    substitute(x);
+    applyJointImpulses(x, v);
+  }
+
+  // The hinge rows' right-hand side for the velocity changes `v`: row e's entry at x[e · step].
+  void jointResiduals(const DeltaV* v, double* x, int step) const {
+    const DirectJoints& d = direct;
+    for (int p = 0; p < d.n; ++p) {
       const Row* rp = jointRows.data() + d.first[static_cast<std::size_t>(p)];
       for (int i = 0; i < kPivotRows; ++i) {
         const Row& r = rp[i];
         const float dvRow = dot4(r.jLinA, r.jAngA, r.jLinB, r.jAngB, v[r.a], v[r.b]);
-        x[p * kPivotRows + i] = static_cast<double>(r.rhs - dvRow) / static_cast<double>(r.jacDiagInv);
+        x[(p * kPivotRows + i) * step] =
+            static_cast<double>(r.rhs - dvRow) / static_cast<double>(r.jacDiagInv);
       }
     }
-    substitute(x);
+  }
+
+  // The hinge impulses x (solved) added to the rows and applied to the bodies.
+  void applyJointImpulses(const double* x, DeltaV* v) {
+    const DirectJoints& d = direct;
+    const int n = d.n;
     for (int p = 0; p < n; ++p) {
       Row* rp = jointRows.data() + d.first[static_cast<std::size_t>(p)];
       Lane la = zeroLane(), aa = zeroLane(), lb = zeroLane(), ab = zeroLane();
@@ -827,7 +839,7 @@ struct RobotEngine::Impl {
     ar.column.resize(n);
     ar.dense.resize(n * n);
     ar.rhs.resize(n);
-    direct.xs.resize(static_cast<std::size_t>(kPivotRows * direct.n) * (n / 2));
+    direct.xs.resize(static_cast<std::size_t>(kPivotRows * direct.n) * (n / 2 + 1));  // rows and y₀
   }
 
   // Row i's bounds: its own, or for a friction row μ times its contact's current normal impulse (Coulomb).
@@ -1072,7 +1084,7 @@ struct RobotEngine::Impl {
   // Every row's articulated response (as articulatedResponse() gives it, bit for bit) into art.response:
   // the hinges' shares of all rows as the columns of one right-hand side, one substitution for them all.
   // A motor row shares the hinges next to its own; a contact or friction row those on its bodies.
-  void articulatedResponses(int m, int firstContact) {
+  void articulatedResponses(int m, int firstContact, DeltaV* v) {
     ArticulatedRows& ar = art;
     DirectJoints& d = direct;
     const int n = d.n, fixed = fixedBody();
@@ -1083,8 +1095,10 @@ struct RobotEngine::Impl {
       return x[2 * (block * static_cast<std::size_t>(i / 2) + static_cast<std::size_t>(p * kPivotRows + k)) +
                static_cast<std::size_t>(i % 2)];
     };
-    const std::size_t pairs = static_cast<std::size_t>((m + 1) / 2);
+    // Column m: the hinges alone for `v` (solveJointsDirect's right-hand side).
+    const std::size_t pairs = static_cast<std::size_t>((m + 2) / 2);
     std::fill(x, x + 2 * pairs * block, 0.0);
+    jointResiduals(v, &at(m, 0, 0), 2);
     for (int i = 0; i < m; ++i) {
       const Row& r = *ar.rows[static_cast<std::size_t>(i)];
       auto share = [&](const std::vector<int>& list) {
@@ -1103,6 +1117,8 @@ struct RobotEngine::Impl {
     }
     // __m128d may alias doubles.
     for (std::size_t k = 0; k < pairs; ++k) substitutePair(reinterpret_cast<__m128d*>(d.xs.data() + k * block));
+    for (std::size_t e = 0; e < block; ++e) d.x[e] = (&at(m, 0, 0))[2 * e];
+    applyJointImpulses(d.x.data(), v);
     for (int i = 0; i < m; ++i) {
       const Row& mr = *ar.rows[static_cast<std::size_t>(i)];
       DeltaV* w = ar.response.data() + static_cast<std::size_t>(i) * stride;
@@ -1113,16 +1129,25 @@ struct RobotEngine::Impl {
       w[mr.b].ang = add(w[mr.b].ang, mr.mAngB);
       for (int p = 0; p < n; ++p) {
         const Row* rp = jointRows.data() + d.first[static_cast<std::size_t>(p)];
+        // A hinge's rows all act on its two bodies: their sums are kept in registers, added in the same
+        // order as row by row through memory.
+        DeltaV& wa = w[rp[0].a];
+        DeltaV& wb = w[rp[0].b];
+        Lane la = wa.lin, aa = wa.ang, lb = wb.lin, ab = wb.ang;
         for (int k = 0; k < kPivotRows; ++k) {
           const double xi = at(i, p, k);
           if (xi == 0) continue;
           const Lane s = splat(-static_cast<float>(xi));
           const Row& r = rp[k];
-          w[r.a].lin = add(w[r.a].lin, mul(r.mLinA, s));
-          w[r.a].ang = add(w[r.a].ang, mul(r.mAngA, s));
-          w[r.b].lin = add(w[r.b].lin, mul(r.mLinB, s));
-          w[r.b].ang = add(w[r.b].ang, mul(r.mAngB, s));
+          la = add(la, mul(r.mLinA, s));
+          aa = add(aa, mul(r.mAngA, s));
+          lb = add(lb, mul(r.mLinB, s));
+          ab = add(ab, mul(r.mAngB, s));
         }
+        wa.lin = la;
+        wa.ang = aa;
+        wb.lin = lb;
+        wb.ang = ab;
       }
       w[fixed].lin = w[fixed].ang = zeroLane();
     }
@@ -1144,8 +1169,7 @@ struct RobotEngine::Impl {
     growArticulated(static_cast<std::size_t>(m));
     const int ms = ar.stride;
 
-    solveJointsDirect(v);  // the hinges alone: y₀
-    articulatedResponses(m, firstContact);
+    articulatedResponses(m, firstContact, v);  // and the hinges alone: y₀
     for (int i = 0; i < m; ++i) {
       const Row& r = *ar.rows[static_cast<std::size_t>(i)];
       // Rows are stored divided by their free effective mass K = 1/jacDiagInv: J·x = K (jStored·x).
@@ -1160,7 +1184,26 @@ struct RobotEngine::Impl {
       const Row& r = *ar.rows[static_cast<std::size_t>(i)];
       const float k = r.jacDiagInv > 0 ? 1.0f / r.jacDiagInv : 0.0f;
       float* si = ar.s.data() + static_cast<std::size_t>(i) * static_cast<std::size_t>(ms);
-      for (int j = 0; j <= i; ++j) {
+      // Four columns at a time: their dot products summed lane by lane after a transpose, in hsum()'s order
+      // ((x0 + x2) + (x1 + x3)), so each is bit for bit dot4()'s.
+      int j = 0;
+      for (; j + 4 <= i + 1; j += 4) {
+        __m128 d[4];
+        for (int u = 0; u < 4; ++u) {
+          const DeltaV* w = ar.response.data() + static_cast<std::size_t>(j + u) * stride;
+          d[u] = _mm_add_ps(_mm_add_ps(_mm_mul_ps(r.jLinA, w[r.a].lin), _mm_mul_ps(r.jAngA, w[r.a].ang)),
+                            _mm_add_ps(_mm_mul_ps(r.jLinB, w[r.b].lin), _mm_mul_ps(r.jAngB, w[r.b].ang)));
+        }
+        _MM_TRANSPOSE4_PS(d[0], d[1], d[2], d[3]);
+        alignas(16) float out[4];
+        _mm_store_ps(out, _mm_mul_ps(_mm_set1_ps(k), _mm_add_ps(_mm_add_ps(d[0], d[2]), _mm_add_ps(d[1], d[3]))));
+        for (int u = 0; u < 4; ++u) {
+          si[j + u] = out[u];
+          ar.s[static_cast<std::size_t>(j + u) * static_cast<std::size_t>(ms) + static_cast<std::size_t>(i)] =
+              out[u];
+        }
+      }
+      for (; j <= i; ++j) {
         const DeltaV* w = ar.response.data() + static_cast<std::size_t>(j) * stride;
         const float sij = k * dot4(r.jLinA, r.jAngA, r.jLinB, r.jAngB, w[r.a], w[r.b]);
         si[j] = sij;

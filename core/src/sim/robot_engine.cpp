@@ -543,9 +543,24 @@ struct RobotEngine::Impl {
       }
       const auto& list = d.below[static_cast<std::size_t>(p)];
       // L(q, p) = A(q, p) L(p, p)⁻ᵀ: each row of A(q, p) forward-substituted through L(p, p).
+      // Rows 0-1 and 2-3 in the two lanes of SSE2 doubles (the same operations as the scalar row 4 takes).
       for (int q : list) {
         double* a = d.block(q, p);
-        for (int r = 0; r < kPivotRows; ++r) {
+        for (int r = 0; r + 1 < kPivotRows; r += 2) {
+          double* a0 = a + r * kPivotRows;
+          double* a1 = a0 + kPivotRows;
+          __m128d done[kPivotRows];
+          for (int c = 0; c < kPivotRows; ++c) {
+            __m128d t = _mm_set_pd(a1[c], a0[c]);
+            for (int k = 0; k < c; ++k) t = _mm_sub_pd(t, _mm_mul_pd(done[k], _mm_set1_pd(l[c * kPivotRows + k])));
+            done[c] = _mm_div_pd(t, _mm_set1_pd(l[c * kPivotRows + c]));
+          }
+          for (int c = 0; c < kPivotRows; ++c) {
+            _mm_storel_pd(a0 + c, done[c]);
+            _mm_storeh_pd(a1 + c, done[c]);
+          }
+        }
+        for (int r = kPivotRows - 1; r < kPivotRows; ++r) {
           for (int c = 0; c < kPivotRows; ++c) {
             double t = a[r * kPivotRows + c];
             for (int k = 0; k < c; ++k) t -= a[r * kPivotRows + k] * l[c * kPivotRows + k];

@@ -244,6 +244,76 @@ inline void normalise(Row& r, bool single = false) {
   r.jAngB = scaled(r.jAngB, r.jacDiagInv);
 }
 
+// x ← A⁻¹ x for right-hand sides four at a time with the hinge factor (RobotEngine::Impl::substitute()),
+// each x[e] holding entry e of four of them: every lane takes exactly substitute()'s operations in the same
+// order, so each result is bit for bit substitute()'s, whichever instructions carry the lanes (AVX where
+// the CPU has it, pairs of SSE2 otherwise: substituteQuads()).
+using Quad = double __attribute__((vector_size(32)));
+struct HingeFactor {
+  int n = 0;
+  const std::vector<std::vector<int>>* below = nullptr;
+  const std::array<double, 25>* blocks = nullptr;
+  const int* blockOf = nullptr;
+  const double* block(int q, int p) const { return blocks[blockOf[q * n + p]].data(); }
+};
+
+__attribute__((always_inline)) inline void substituteQuadsBody(Quad* x, int count, const HingeFactor& f) {
+  constexpr int kRows = 5;
+  const int n = f.n;
+  for (int c = 0; c < count; ++c, x += kRows * n) {
+    for (int p = 0; p < n; ++p) {
+      const double* l = f.block(p, p);
+      Quad* xp = x + p * kRows;
+      for (int r = 0; r < kRows; ++r) {
+        Quad t = xp[r];
+        for (int k = 0; k < r; ++k) t = t - l[r * kRows + k] * xp[k];
+        xp[r] = t / l[r * kRows + r];
+      }
+      for (int q : (*f.below)[static_cast<std::size_t>(p)]) {
+        const double* lq = f.block(q, p);
+        Quad* xq = x + q * kRows;
+        for (int r = 0; r < kRows; ++r) {
+          Quad t = {0, 0, 0, 0};
+          for (int k = 0; k < kRows; ++k) t = t + lq[r * kRows + k] * xp[k];
+          xq[r] = xq[r] - t;
+        }
+      }
+    }
+    for (int p = n - 1; p >= 0; --p) {
+      Quad* xp = x + p * kRows;
+      for (int q : (*f.below)[static_cast<std::size_t>(p)]) {
+        const double* lq = f.block(q, p);
+        const Quad* xq = x + q * kRows;
+        for (int k = 0; k < kRows; ++k) {
+          Quad t = {0, 0, 0, 0};
+          for (int r = 0; r < kRows; ++r) t = t + lq[r * kRows + k] * xq[r];
+          xp[k] = xp[k] - t;
+        }
+      }
+      const double* l = f.block(p, p);
+      for (int r = kRows - 1; r >= 0; --r) {
+        Quad t = xp[r];
+        for (int k = r + 1; k < kRows; ++k) t = t - l[k * kRows + r] * xp[k];
+        xp[r] = t / l[r * kRows + r];
+      }
+    }
+  }
+}
+
+__attribute__((target("avx"))) void substituteQuadsAvx(Quad* x, int count, const HingeFactor& f) {
+  substituteQuadsBody(x, count, f);
+}
+void substituteQuadsSse2(Quad* x, int count, const HingeFactor& f) { substituteQuadsBody(x, count, f); }
+
+// `count` groups of four right-hand sides, one after the other.
+void substituteQuads(Quad* x, int count, const HingeFactor& f) {
+  static const bool avx = __builtin_cpu_supports("avx");
+  if (avx)
+    substituteQuadsAvx(x, count, f);
+  else
+    substituteQuadsSse2(x, count, f);
+}
+
 struct Point {
   btVector3 localA;  // on the robot box's body, body frame
   btVector3 localB;  // on the other side, in its body frame (the world for the floor and arena boxes)
@@ -403,11 +473,11 @@ struct RobotEngine::Impl {
     std::vector<std::array<double, kPivotRows * kPivotRows>> blocks;
     std::vector<int> first;  // position → its first row in jointRows (this step)
     std::vector<double> x;   // 5 n: right-hand side, then the solution
-    // The articulated rows' right-hand sides in pairs (rows 2k and 2k + 1 in the lanes of one 5 n block).
-    struct alignas(16) Pair {
-      double lane[2];
+    // The articulated rows' right-hand sides in fours (rows 4k to 4k + 3 in the lanes of one 5 n block).
+    struct alignas(32) Four {
+      double lane[4];
     };
-    std::vector<Pair> xs;
+    std::vector<Four> xs;
     bool factorised = false;
 
     double* block(int q, int p) { return blocks[static_cast<std::size_t>(blockOf[q * n + p])].data(); }
@@ -676,53 +746,6 @@ struct RobotEngine::Impl {
     }
   }
 
-  // x ← A⁻¹ x for two right-hand sides at once, each x[i] holding entry i of both: every lane takes exactly
-  // the operations substitute() gives one right-hand side, in the same order, so each result is bit for bit
-  // substitute()'s.
-  void substitutePair(__m128d* x) {
-    DirectJoints& d = direct;
-    const int n = d.n;
-    for (int p = 0; p < n; ++p) {
-      const double* l = d.block(p, p);
-      __m128d* xp = x + p * kPivotRows;
-      for (int r = 0; r < kPivotRows; ++r) {
-        __m128d t = xp[r];
-        for (int k = 0; k < r; ++k) t = _mm_sub_pd(t, _mm_mul_pd(_mm_set1_pd(l[r * kPivotRows + k]), xp[k]));
-        xp[r] = _mm_div_pd(t, _mm_set1_pd(l[r * kPivotRows + r]));
-      }
-      for (int q : d.below[static_cast<std::size_t>(p)]) {
-        const double* lq = d.block(q, p);
-        __m128d* xq = x + q * kPivotRows;
-        for (int r = 0; r < kPivotRows; ++r) {
-          __m128d t = _mm_setzero_pd();
-          for (int k = 0; k < kPivotRows; ++k)
-            t = _mm_add_pd(t, _mm_mul_pd(_mm_set1_pd(lq[r * kPivotRows + k]), xp[k]));
-          xq[r] = _mm_sub_pd(xq[r], t);
-        }
-      }
-    }
-    for (int p = n - 1; p >= 0; --p) {
-      __m128d* xp = x + p * kPivotRows;
-      for (int q : d.below[static_cast<std::size_t>(p)]) {
-        const double* lq = d.block(q, p);
-        const __m128d* xq = x + q * kPivotRows;
-        for (int k = 0; k < kPivotRows; ++k) {
-          __m128d t = _mm_setzero_pd();
-          for (int r = 0; r < kPivotRows; ++r)
-            t = _mm_add_pd(t, _mm_mul_pd(_mm_set1_pd(lq[r * kPivotRows + k]), xq[r]));
-          xp[k] = _mm_sub_pd(xp[k], t);
-        }
-      }
-      const double* l = d.block(p, p);
-      for (int r = kPivotRows - 1; r >= 0; --r) {
-        __m128d t = xp[r];
-        for (int k = r + 1; k < kPivotRows; ++k)
-          t = _mm_sub_pd(t, _mm_mul_pd(_mm_set1_pd(l[k * kPivotRows + r]), xp[k]));
-        xp[r] = _mm_div_pd(t, _mm_set1_pd(l[r * kPivotRows + r]));
-      }
-    }
-  }
-
   // The motors on the jointed robot (direct joint solver): a motor's impulse also moves the hinge rows'
   // impulses so that every hinge keeps holding, so its effective mass is that of the articulated robot,
   // J_m (M⁻¹ − M⁻¹Jᵀ A⁻¹ J M⁻¹) J_mᵀ, and a unit impulse changes every body's velocity (its response, w_m).
@@ -854,7 +877,7 @@ struct RobotEngine::Impl {
     ar.column.resize(n);
     ar.dense.resize(n * n);
     ar.rhs.resize(n);
-    direct.xs.resize(static_cast<std::size_t>(kPivotRows * direct.n) * (n / 2 + 1));  // rows and y₀
+    direct.xs.resize(static_cast<std::size_t>(kPivotRows * direct.n) * (n / 4 + 1));  // rows and y₀
   }
 
   // Row i's bounds: its own, or for a friction row μ times its contact's current normal impulse (Coulomb).
@@ -1105,15 +1128,15 @@ struct RobotEngine::Impl {
     const int n = d.n, fixed = fixedBody();
     const std::size_t stride = bodies.size() + 1;
     const std::size_t block = static_cast<std::size_t>(kPivotRows * n);
-    double* x = d.xs.data()->lane;  // entry e of row i at x[2 (block (i / 2) + e) + i % 2]
+    double* x = d.xs.data()->lane;  // entry e of row i at x[4 (block (i / 4) + e) + i % 4]
     const auto at = [&](int i, int p, int k) -> double& {
-      return x[2 * (block * static_cast<std::size_t>(i / 2) + static_cast<std::size_t>(p * kPivotRows + k)) +
-               static_cast<std::size_t>(i % 2)];
+      return x[4 * (block * static_cast<std::size_t>(i / 4) + static_cast<std::size_t>(p * kPivotRows + k)) +
+               static_cast<std::size_t>(i % 4)];
     };
     // Column m: the hinges alone for `v` (solveJointsDirect's right-hand side).
-    const std::size_t pairs = static_cast<std::size_t>((m + 2) / 2);
-    std::fill(x, x + 2 * pairs * block, 0.0);
-    jointResiduals(v, &at(m, 0, 0), 2);
+    const std::size_t fours = static_cast<std::size_t>((m + 4) / 4);
+    std::fill(x, x + 4 * fours * block, 0.0);
+    jointResiduals(v, &at(m, 0, 0), 4);
     for (int i = 0; i < m; ++i) {
       const Row& r = *ar.rows[static_cast<std::size_t>(i)];
       auto share = [&](const std::vector<int>& list) {
@@ -1130,9 +1153,10 @@ struct RobotEngine::Impl {
         if (r.b != fixed) share(d.bodyHinges[static_cast<std::size_t>(r.b)]);
       }
     }
-    // __m128d may alias doubles.
-    for (std::size_t k = 0; k < pairs; ++k) substitutePair(reinterpret_cast<__m128d*>(d.xs.data() + k * block));
-    for (std::size_t e = 0; e < block; ++e) d.x[e] = (&at(m, 0, 0))[2 * e];
+    // GCC's vector types may alias their elements.
+    const HingeFactor factor{n, &d.below, d.blocks.data(), d.blockOf.data()};
+    substituteQuads(reinterpret_cast<Quad*>(d.xs.data()), static_cast<int>(fours), factor);
+    for (std::size_t e = 0; e < block; ++e) d.x[e] = (&at(m, 0, 0))[4 * e];
     applyJointImpulses(d.x.data(), v);
     for (int i = 0; i < m; ++i) {
       const Row& mr = *ar.rows[static_cast<std::size_t>(i)];

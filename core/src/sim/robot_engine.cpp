@@ -332,6 +332,7 @@ struct Manifold {
   float friction = 1;
   float threshold = 0.02f;  // breaking threshold, m (EngineParams::breakingFactor × the body's size)
   int count = 0;
+  int rowEnd = 0;  // pair manifolds of two robot bodies: one past the last of box's row (its pairs with B)
   Point points[kMaxPoints];
 
   void clear() { count = 0; }
@@ -1405,6 +1406,7 @@ struct RobotEngine::Impl {
         g.bodyB = b;
         g.first = static_cast<int>(pairManifolds.size());
         for (int i = ba.firstBox; i < ba.firstBox + ba.boxCount; ++i) {
+          const std::size_t row = pairManifolds.size();
           for (int k = bb.firstBox; k < bb.firstBox + bb.boxCount; ++k) {
             if (p.robogenContacts &&
                 boxes[static_cast<std::size_t>(i)]->part == boxes[static_cast<std::size_t>(k)]->part)
@@ -1416,6 +1418,9 @@ struct RobotEngine::Impl {
             m.threshold = btMin(threshold(i), threshold(k));
             pairManifolds.push_back(m);
           }
+          // Boxes of one part are left out, so a row can be shorter than B's boxes.
+          for (std::size_t k = row; k < pairManifolds.size(); ++k)
+            pairManifolds[k].rowEnd = static_cast<int>(pairManifolds.size());
         }
         g.count = static_cast<int>(pairManifolds.size()) - g.first;
         groups.push_back(g);
@@ -1847,7 +1852,7 @@ struct RobotEngine::Impl {
           const Body& bb = bodies[static_cast<std::size_t>(g.bodyB)];
           const btScalar reach = a.radius + bb.radius;
           if ((ca - bb.pose.getOrigin()).length2() > reach * reach) {
-            const int rowEnd = i + bb.boxCount;
+            const int rowEnd = m.rowEnd;
             for (; i < rowEnd; ++i) pairManifolds[static_cast<std::size_t>(i)].clear();
             --i;
             continue;

@@ -314,6 +314,48 @@ void substituteQuads(Quad* x, int count, const HingeFactor& f) {
     substituteQuadsSse2(x, count, f);
 }
 
+// Solves a x = b in place (a: n × n, row-major; x: b on entry) by Gaussian elimination with partial
+// pivoting; false if a pivot is negligible. The elimination's row updates are element by element, so they
+// give the same bits whether AVX or SSE2 carries them (gaussSolve() picks by the CPU).
+__attribute__((always_inline)) inline bool gaussSolveBody(double* __restrict a, double* __restrict x,
+                                                          std::size_t n) {
+  for (std::size_t c = 0; c < n; ++c) {
+    std::size_t pivot = c;
+    for (std::size_t r = c + 1; r < n; ++r)
+      if (std::fabs(a[r * n + c]) > std::fabs(a[pivot * n + c])) pivot = r;
+    const double p = a[pivot * n + c];
+    if (!(std::fabs(p) > 1e-9 * std::fabs(a[c * n + c]) + 1e-300) || !(std::fabs(p) > 1e-12)) return false;
+    if (pivot != c) {
+      for (std::size_t k = 0; k < n; ++k) std::swap(a[c * n + k], a[pivot * n + k]);
+      std::swap(x[c], x[pivot]);
+    }
+    for (std::size_t r = c + 1; r < n; ++r) {
+      const double q = a[r * n + c] / p;
+      if (q == 0) continue;
+      double* __restrict ar = a + r * n;
+      const double* __restrict ac = a + c * n;
+      for (std::size_t k = c + 1; k < n; ++k) ar[k] -= q * ac[k];
+      x[r] -= q * x[c];
+    }
+  }
+  for (std::size_t r = n; r-- > 0;) {
+    double t = x[r];
+    for (std::size_t k = r + 1; k < n; ++k) t -= a[r * n + k] * x[k];
+    x[r] = t / a[r * n + r];
+  }
+  return true;
+}
+
+__attribute__((target("avx"))) bool gaussSolveAvx(double* a, double* x, std::size_t n) {
+  return gaussSolveBody(a, x, n);
+}
+bool gaussSolveSse2(double* a, double* x, std::size_t n) { return gaussSolveBody(a, x, n); }
+
+bool gaussSolve(double* a, double* x, std::size_t n) {
+  static const bool avx = __builtin_cpu_supports("avx");
+  return avx ? gaussSolveAvx(a, x, n) : gaussSolveSse2(a, x, n);
+}
+
 struct Point {
   btVector3 localA;  // on the robot box's body, body frame
   btVector3 localB;  // on the other side, in its body frame (the world for the floor and arena boxes)
@@ -972,29 +1014,7 @@ struct RobotEngine::Impl {
             follow *
             static_cast<double>(ar.s[static_cast<std::size_t>(f[r]) * ms + static_cast<std::size_t>(h)]);
     }
-    for (std::size_t c = 0; c < n; ++c) {
-      std::size_t pivot = c;
-      for (std::size_t r = c + 1; r < n; ++r)
-        if (std::fabs(a[r * n + c]) > std::fabs(a[pivot * n + c])) pivot = r;
-      const double p = a[pivot * n + c];
-      if (!(std::fabs(p) > 1e-9 * std::fabs(a[c * n + c]) + 1e-300) || !(std::fabs(p) > 1e-12)) return false;
-      if (pivot != c) {
-        for (std::size_t k = 0; k < n; ++k) std::swap(a[c * n + k], a[pivot * n + k]);
-        std::swap(x[c], x[pivot]);
-      }
-      for (std::size_t r = c + 1; r < n; ++r) {
-        const double q = a[r * n + c] / p;
-        if (q == 0) continue;
-        for (std::size_t k = c + 1; k < n; ++k) a[r * n + k] -= q * a[c * n + k];
-        x[r] -= q * x[c];
-      }
-    }
-    for (std::size_t r = n; r-- > 0;) {
-      double t = x[r];
-      for (std::size_t k = r + 1; k < n; ++k) t -= a[r * n + k] * x[k];
-      x[r] = t / a[r * n + r];
-    }
-    return true;
+    return gaussSolve(a, x, n);
   }
 
   // Sets λ_i = value and carries the change into the rows' velocities.

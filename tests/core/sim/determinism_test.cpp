@@ -1,0 +1,138 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Determinism of the simulator, as Box2D's determinism test: a hash of every link's pose at every control
+// step of reference robots, per engine, against hashes recorded for the current physics revision, and the
+// same hashes when the robots run on several threads at once.
+//
+// The table below is the physics revision's fingerprint. A change to the simulator that moves any robot by
+// one bit fails here: either it is a bug, or it is a change of physics, which needs a new physics revision
+// (sim::kPhysicsRevision, with runs of earlier revisions resuming on their own physics) and new rows here.
+// Print the new hashes with --gtest_filter='Determinism*' and read them from the failure messages.
+
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "recolab/arena/arena.hpp"
+#include "recolab/robot/robot.hpp"
+#include "recolab/sim/simulation.hpp"
+
+namespace recolab::sim {
+namespace {
+
+// FNV-1a, 64 bits.
+struct Hash {
+  std::uint64_t value = 14695981039346656037ull;
+  void add(const void* data, std::size_t size) {
+    const auto* p = static_cast<const unsigned char*>(data);
+    for (std::size_t i = 0; i < size; ++i) {
+      value ^= p[i];
+      value *= 1099511628211ull;
+    }
+  }
+};
+
+// Every link's pose (the floats themselves, bit for bit) after every control step.
+class PoseHasher : public StepObserver {
+ public:
+  bool observe(const Simulation& sim) override {
+    sim.linkPoses(links_);
+    hash.add(links_.data(), links_.size() * sizeof(LinkPose));
+    return true;
+  }
+  Hash hash;
+
+ private:
+  std::vector<LinkPose> links_;
+};
+
+std::filesystem::path data(const std::string& set) {
+  return std::filesystem::path(RECOLAB_TEST_DATA_DIR) / "data" / set;
+}
+
+// RoboGen's starfish, a snake, a robot evolved by RoboGen's evolver (its brain reads the IMU), a random
+// robot that is chaotic in RoboGen itself, and the rotator rolling a brick (the solver's hardest steps).
+struct Reference {
+  const char* set;
+  const char* name;
+};
+constexpr Reference kRobots[] = {{"robogen", "walkingStarfish"},
+                                 {"robogen", "gait-snake-o1"},
+                                 {"robogen", "evolved-s11-g20"},
+                                 {"robogen", "rand-015"},
+                                 {"robogen-parts", "parts-mixed"}};
+
+std::uint64_t trajectoryHash(const Reference& r, Engine engine) {
+  const robot::Robot robot = robot::loadRobot(data(r.set) / r.name / "robot.json");
+  const arena::Arena arena = arena::loadArena(data(r.set) / "flat-arena.json");
+  SimConfig config;
+  config.engine = engine;
+  config.seconds = 8.0;
+  Simulation simulation(robot, arena, config);
+  PoseHasher hasher;
+  runEpisode(simulation, robot.brain, EvaluateOptions{}, &hasher);
+  return hasher.hash.value;
+}
+
+struct Golden {
+  int revision;
+  Engine engine;
+  const char* name;
+  std::uint64_t hash;
+};
+// Recorded with the Debian 12 toolchain (GCC 12, Bullet 3.24) on x86-64.
+constexpr Golden kGolden[] = {
+    {6, Engine::Robot, "walkingStarfish", 0x05b1ed75326e5917ull},
+    {6, Engine::Robot, "gait-snake-o1", 0xb948248a694dfe67ull},
+    {6, Engine::Robot, "evolved-s11-g20", 0xe4962cf8dbcebcceull},
+    {6, Engine::Robot, "rand-015", 0xab36b94f5bed43b2ull},
+    {6, Engine::Robot, "parts-mixed", 0x20f1f7db7ff65d21ull},
+    {6, Engine::Bullet, "walkingStarfish", 0x595fcb96b66b1bdcull},
+    {6, Engine::Bullet, "gait-snake-o1", 0x170a12110e97975cull},
+    {6, Engine::Bullet, "evolved-s11-g20", 0x3111e14a6043cdd2ull},
+    {6, Engine::Bullet, "rand-015", 0x87858d2163202974ull},
+    {6, Engine::Bullet, "parts-mixed", 0xd230ba7b1edf468cull},
+};
+
+TEST(Determinism, TrajectoriesMatchThePhysicsRevisionsFingerprint) {
+  for (const Engine engine : {Engine::Robot, Engine::Bullet}) {
+    for (const Reference& r : kRobots) {
+      SCOPED_TRACE(std::string(engineName(engine)) + " " + r.name);
+      const Golden* golden = nullptr;
+      for (const Golden& g : kGolden)
+        if (g.revision == kPhysicsRevision && g.engine == engine && std::strcmp(g.name, r.name) == 0) golden = &g;
+      const std::uint64_t hash = trajectoryHash(r, engine);
+      char text[32];
+      std::snprintf(text, sizeof text, "0x%016llxull", static_cast<unsigned long long>(hash));
+      if (golden == nullptr) {
+        ADD_FAILURE() << "no fingerprint for physics revision " << kPhysicsRevision << ": add {"
+                      << kPhysicsRevision << ", Engine::" << (engine == Engine::Robot ? "Robot" : "Bullet")
+                      << ", \"" << r.name << "\", " << text << "}";
+        continue;
+      }
+      EXPECT_EQ(hash, golden->hash) << "trajectory hash " << text
+                                    << ": the simulation changed without a new physics revision";
+    }
+  }
+}
+
+TEST(Determinism, TrajectoriesAreTheSameOnManyThreadsAtOnce) {
+  std::vector<std::pair<Reference, Engine>> cases;
+  for (const Engine engine : {Engine::Robot, Engine::Bullet})
+    for (const Reference& r : kRobots) cases.emplace_back(r, engine);
+  std::vector<std::uint64_t> alone(cases.size()), together(cases.size());
+  for (std::size_t i = 0; i < cases.size(); ++i) alone[i] = trajectoryHash(cases[i].first, cases[i].second);
+  std::vector<std::thread> threads;
+  for (std::size_t i = 0; i < cases.size(); ++i)
+    threads.emplace_back([&, i] { together[i] = trajectoryHash(cases[i].first, cases[i].second); });
+  for (std::thread& t : threads) t.join();
+  for (std::size_t i = 0; i < cases.size(); ++i)
+    EXPECT_EQ(alone[i], together[i]) << engineName(cases[i].second) << " " << cases[i].first.name;
+}
+
+}  // namespace
+}  // namespace recolab::sim

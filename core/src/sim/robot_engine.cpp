@@ -303,7 +303,9 @@ __attribute__((always_inline)) inline void substituteQuadsBody(Quad* x, int coun
 __attribute__((target("avx"))) void substituteQuadsAvx(Quad* x, int count, const HingeFactor& f) {
   substituteQuadsBody(x, count, f);
 }
-void substituteQuadsSse2(Quad* x, int count, const HingeFactor& f) { substituteQuadsBody(x, count, f); }
+void substituteQuadsSse2(Quad* x, int count, const HingeFactor& f) {
+  substituteQuadsBody(x, count, f);
+}
 
 // `count` groups of four right-hand sides, one after the other.
 void substituteQuads(Quad* x, int count, const HingeFactor& f) {
@@ -349,7 +351,9 @@ __attribute__((always_inline)) inline bool gaussSolveBody(double* __restrict a, 
 __attribute__((target("avx"))) bool gaussSolveAvx(double* a, double* x, std::size_t n) {
   return gaussSolveBody(a, x, n);
 }
-bool gaussSolveSse2(double* a, double* x, std::size_t n) { return gaussSolveBody(a, x, n); }
+bool gaussSolveSse2(double* a, double* x, std::size_t n) {
+  return gaussSolveBody(a, x, n);
+}
 
 bool gaussSolve(double* a, double* x, std::size_t n) {
   static const bool avx = __builtin_cpu_supports("avx");
@@ -665,7 +669,8 @@ struct RobotEngine::Impl {
           __m128d done[kPivotRows];
           for (int c = 0; c < kPivotRows; ++c) {
             __m128d t = _mm_set_pd(a1[c], a0[c]);
-            for (int k = 0; k < c; ++k) t = _mm_sub_pd(t, _mm_mul_pd(done[k], _mm_set1_pd(l[c * kPivotRows + k])));
+            for (int k = 0; k < c; ++k)
+              t = _mm_sub_pd(t, _mm_mul_pd(done[k], _mm_set1_pd(l[c * kPivotRows + k])));
             done[c] = _mm_div_pd(t, _mm_set1_pd(l[c * kPivotRows + c]));
           }
           for (int c = 0; c < kPivotRows; ++c) {
@@ -1256,7 +1261,8 @@ struct RobotEngine::Impl {
         }
         _MM_TRANSPOSE4_PS(d[0], d[1], d[2], d[3]);
         alignas(16) float out[4];
-        _mm_store_ps(out, _mm_mul_ps(_mm_set1_ps(k), _mm_add_ps(_mm_add_ps(d[0], d[2]), _mm_add_ps(d[1], d[3]))));
+        _mm_store_ps(out,
+                     _mm_mul_ps(_mm_set1_ps(k), _mm_add_ps(_mm_add_ps(d[0], d[2]), _mm_add_ps(d[1], d[3]))));
         for (int u = 0; u < 4; ++u) {
           si[j + u] = out[u];
           ar.s[static_cast<std::size_t>(j + u) * static_cast<std::size_t>(ms) + static_cast<std::size_t>(i)] =

@@ -104,7 +104,8 @@ TEST(Determinism, TrajectoriesMatchThePhysicsRevisionsFingerprint) {
       SCOPED_TRACE(std::string(engineName(engine)) + " " + r.name);
       const Golden* golden = nullptr;
       for (const Golden& g : kGolden)
-        if (g.revision == kPhysicsRevision && g.engine == engine && std::strcmp(g.name, r.name) == 0) golden = &g;
+        if (g.revision == kPhysicsRevision && g.engine == engine && std::strcmp(g.name, r.name) == 0)
+          golden = &g;
       const std::uint64_t hash = trajectoryHash(r, engine);
       char text[32];
       std::snprintf(text, sizeof text, "0x%016llxull", static_cast<unsigned long long>(hash));

@@ -158,8 +158,8 @@ Json learningSummary(const evolution::RunStore& store) {
           {"meanEpisodeReward", meanReward}};
 }
 
-/// The run's summary and best robot, from its complete database.
-void summarise(const fs::path& dir, const evolution::Study& study, const StudyRun& run,
+/// The run's summary and best robot, from its complete database; returns the summary written.
+Json summarise(const fs::path& dir, const evolution::Study& study, const StudyRun& run,
                const evolution::RunStore& store, int threads) {
   const RunFiles files = filesOf(dir, run);
   const auto stats = store.stats();
@@ -217,6 +217,7 @@ void summarise(const fs::path& dir, const evolution::Study& study, const StudyRu
       {"finished", utcNow()}};
   if (run.experiment.learning.enabled) summary["learning"] = learningSummary(store);
   writeJsonAtomically(files.summary, summary);
+  return summary;
 }
 
 /// The study's progress line (terminal) and per-run lines.
@@ -303,8 +304,7 @@ bool runOne(const fs::path& dir, const evolution::Study& study, const StudyRun& 
     }
     store.setMeta("status", "finished");
   }
-  summarise(dir, study, run, store, threads);
-  progress.finished(run, readJsonFile(files.summary));
+  progress.finished(run, summarise(dir, study, run, store, threads));
   return true;
 }
 

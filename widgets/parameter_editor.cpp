@@ -81,6 +81,8 @@ constexpr Annotation kAnnotations[] = {
     {"/sim/selfCollision", "Parts collide with each other", "", "true (RoboGen) or false"},
     {"/sim/contactPoints", "Contact points (robot engine)", "",
      "fresh (ODE's, RoboGen's) or persistent (revision 4)"},
+    {"/sim/bulletContacts", "Contact model (bullet engine)", "",
+     "robogen (RoboGen's soft contacts) or bullet (Bullet's own, revision 6)"},
     {"/sim/holdSteps", "Hold steps before the brain acts", "", "0-1000"},
     {"/sim/startHeight", "Start height", "m", "≥ 0"},
     {"/sim/maxLinearVelocity", "Divergence: max speed", "m/s", "> 0"},
@@ -158,6 +160,7 @@ std::vector<std::string> choicesFor(const std::string& pointer, const Json& base
   if (pointer == "/sim/engine") return {"robot", "bullet"};
   if (pointer == "/sim/jointSolver") return {"articulated", "direct", "sweeps"};
   if (pointer == "/sim/contactPoints") return {"fresh", "persistent"};
+  if (pointer == "/sim/bulletContacts") return {"robogen", "bullet"};
   if (pointer == "/goal") {
     std::vector<std::string> goals{""};
     if (base.contains("arena") && base["arena"].is_object() && base["arena"].contains("goals"))

@@ -36,6 +36,8 @@ constexpr int kLastRecolab3Revision = 3;
 constexpr int kLastSweptRevision = 4;
 // Revision 5 solved contacts and friction on the free bodies around a direct hinge solve.
 constexpr int kLastDirectRevision = 5;
+// Revision 6 and earlier gave the "bullet" engine Bullet's own contact model (sim.bulletContacts "bullet").
+constexpr int kLastBulletContactsRevision = 6;
 
 // Whether a stored robot's JSON names its body model (robots stored from revision 4 on may).
 bool namesBodyModel(const Json& robotJson) {
@@ -835,6 +837,10 @@ Experiment RunStore::experiment() const {
   const bool namesTurnRate =
       j.contains("sim") && j.at("sim").is_object() && j.at("sim").contains("acosTurnRate");
   if (!namesTurnRate && physicsRevision() <= kLastSweptRevision) e.sim.acosTurnRate = true;
+  const bool namesBulletContacts =
+      j.contains("sim") && j.at("sim").is_object() && j.at("sim").contains("bulletContacts");
+  if (!namesBulletContacts && physicsRevision() <= kLastBulletContactsRevision)
+    e.sim.bulletContacts = sim::BulletContacts::Bullet;
   // Experiments stored before the body model was a setting (revision 3 and earlier) built Recolab3 bodies.
   const bool namesModel = j.contains("body") && j.at("body").is_object() && j.at("body").contains("model");
   if (!namesModel && impl_->recolab3Bodies) e.body.model = body::BodyModel::Recolab3;
@@ -1091,6 +1097,8 @@ std::string RunStore::physicsNotice() const {
   if (stored == kLastSweptRevision) return {};
   // Revision 5 is what the robot engine still computes with the direct joint solver.
   if (stored == kLastDirectRevision) return {};
+  // Revision 6 is what both engines still compute with the bullet engine's own contact model.
+  if (stored == kLastBulletContactsRevision) return {};
   return impl_->file.string() + ": computed with physics revision " + std::to_string(stored) +
          "; this build simulates revision " + std::to_string(sim::kPhysicsRevision) +
          ", so generations computed now (resuming) and replays of its robots will not match what the "

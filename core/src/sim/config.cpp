@@ -96,6 +96,10 @@ std::string_view contactPointsName(ContactPoints c) {
   return c == ContactPoints::Persistent ? "persistent" : "fresh";
 }
 
+std::string_view bulletContactsName(BulletContacts c) {
+  return c == BulletContacts::Bullet ? "bullet" : "robogen";
+}
+
 Json toJson(const SimConfig& c) {
   return Json{{"engine", engineName(c.engine)},
               {"timeStep", c.timeStep},
@@ -106,6 +110,7 @@ Json toJson(const SimConfig& c) {
               {"jointIterations", c.jointIterations},
               {"jointSolver", jointSolverName(c.jointSolver)},
               {"contactPoints", contactPointsName(c.contactPoints)},
+              {"bulletContacts", bulletContactsName(c.bulletContacts)},
               {"acosTurnRate", c.acosTurnRate},
               {"selfCollision", c.selfCollision},
               {"holdSteps", c.holdSteps},
@@ -137,6 +142,8 @@ SimConfig simConfigFromJson(const JsonCursor& c) {
              {JointSolver::Articulated, JointSolver::Direct, JointSolver::Sweeps}, jointSolverName);
   s.contactPoints = choice(c, "contactPoints", s.contactPoints,
                            {ContactPoints::Fresh, ContactPoints::Persistent}, contactPointsName);
+  s.bulletContacts = choice(c, "bulletContacts", s.bulletContacts,
+                            {BulletContacts::Robogen, BulletContacts::Bullet}, bulletContactsName);
   if (auto f = c.optional("acosTurnRate")) s.acosTurnRate = f->getBool();
   if (auto f = c.optional("selfCollision")) s.selfCollision = f->getBool();
   s.holdSteps = static_cast<int>(c.getIntIn("holdSteps", s.holdSteps, 0, 1000));

@@ -126,6 +126,19 @@ btScalar RobotSolver::solveGroupCacheFriendlySetup(btCollisionObject** bodies, i
   m_resolveSingleConstraintRowGeneric = &solveRowGeneric;
   m_resolveSingleConstraintRowLowerLimit = &solveRowLowerLimit;
   m_resolveSplitPenetrationImpulse = &solveRowPenetration;
+  if (frictionSlip_ > 0) {
+    // ODE's CFM on a friction row: (J M⁻¹ Jᵀ + slip/h) λ = the row's velocity error, solved in Gauss-Seidel
+    // form as λ += (rhs − J·Δv − γλ)/(J M⁻¹ Jᵀ + γ), γ = slip/h. Bullet set the row up with γ = 0.
+    const btScalar gamma = frictionSlip_ / info.m_timeStep;
+    for (int j = 0; j < m_tmpSolverContactFrictionConstraintPool.size(); ++j) {
+      btSolverConstraint& row = m_tmpSolverContactFrictionConstraintPool[j];
+      if (!(row.m_jacDiagABInv > 0)) continue;
+      const btScalar soft = btScalar(1) / (btScalar(1) / row.m_jacDiagABInv + gamma);
+      row.m_rhs *= soft / row.m_jacDiagABInv;
+      row.m_jacDiagABInv = soft;
+      row.m_cfm = gamma * soft;
+    }
+  }
   return r;
 }
 
@@ -213,11 +226,29 @@ void RobotWorld::solveConstraints(btContactSolverInfo& info) {
   btTypedConstraint** constraints = m_constraints.size() ? &m_constraints[0] : nullptr;
   const int numManifolds = getDispatcher()->getNumManifolds();
   btPersistentManifold** manifolds = numManifolds ? getDispatcher()->getInternalManifoldPointer() : nullptr;
+  if (robogenContacts_) {
+    for (int i = 0; i < numManifolds; ++i) {
+      btPersistentManifold& m = *manifolds[i];
+      for (int k = m.getNumContacts() - 1; k >= 0; --k) {
+        btManifoldPoint& p = m.getContactPoint(k);
+        if (p.getDistance() > 0) {
+          m.removeContactPoint(k);
+          continue;
+        }
+        p.m_contactPointFlags |= BT_CONTACT_FLAG_HAS_CONTACT_ERP | BT_CONTACT_FLAG_HAS_CONTACT_CFM;
+        p.m_contactERP = contactErp_;
+        p.m_contactCFM = contactCfm_;
+      }
+    }
+  }
   m_constraintSolver->prepareSolve(bodies_.size(), numManifolds);
   if (bodies_.size() > 0)
     m_constraintSolver->solveGroup(&bodies_[0], bodies_.size(), manifolds, numManifolds, constraints,
                                    m_constraints.size(), info, m_debugDrawer, getDispatcher());
   m_constraintSolver->allSolved(info, m_debugDrawer);
+  if (robogenContacts_) {
+    for (int i = 0; i < numManifolds; ++i) manifolds[i]->clearManifold();
+  }
 }
 
 }  // namespace recolab::sim::detail

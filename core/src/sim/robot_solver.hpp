@@ -30,6 +30,10 @@ class RobotSolver final : public btSequentialImpulseConstraintSolver {
  public:
   /// Passes over the joint rows in each iteration (SimConfig::jointIterations; 1 is Bullet's own order).
   void setJointSweeps(int sweeps) { jointSweeps_ = sweeps; }
+  /// Constraint-force mixing on every friction row, in ODE's units (RoboGen's force-dependent slip): the
+  /// row's effective mass is softened by slip / timeStep in impulse space, as ODE's CFM softens a row. 0
+  /// (Bullet's own friction rows) leaves them as Bullet sets them up.
+  void setFrictionSlip(btScalar slip) { frictionSlip_ = slip; }
 
  protected:
   // Bullet re-selects its row functions here whenever the solver mode changes; ours are put back after.
@@ -49,6 +53,7 @@ class RobotSolver final : public btSequentialImpulseConstraintSolver {
 
  private:
   int jointSweeps_ = 1;
+  btScalar frictionSlip_ = 0;
 };
 
 // The robot world: Bullet's discrete dynamics world without the parts a single robot with discrete
@@ -67,7 +72,21 @@ class RobotWorld final : public btDiscreteDynamicsWorld {
   void createPredictiveContacts(btScalar) override {}
   void solveConstraints(btContactSolverInfo& info) override;
 
+ public:
+  /// RoboGen's contacts (ODE's soft ERP and CFM on its contact surface, and ODE's collision tests): before
+  /// each solve every contact point gets this error reduction and constraint-force mixing (Bullet's
+  /// per-point contact ERP and CFM, in ODE's units) and points that do not penetrate are dropped; after it
+  /// every manifold is emptied, so the next step's contacts are found anew, as ODE's are for RoboGen, and
+  /// start from zero impulse. Off by default (Bullet's persistent, warm-started manifolds).
+  void setRobogenContacts(btScalar erp, btScalar cfm) {
+    robogenContacts_ = true;
+    contactErp_ = erp;
+    contactCfm_ = cfm;
+  }
+
  private:
+  bool robogenContacts_ = false;
+  btScalar contactErp_ = 0, contactCfm_ = 0;
   btAlignedObjectArray<btCollisionObject*> bodies_;  // scratch, keeps its capacity
 };
 

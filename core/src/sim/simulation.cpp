@@ -10,16 +10,22 @@
 //   the pair cache, which reset() empties, so an episode after reset is bit-identical to a fresh one;
 // - the floor is a plane met by our own box-corner contacts (floor_contact.hpp), walls and obstacles are
 //   static boxes;
-// - IR and light rays are exact slab tests against the same boxes (raycast.hpp), not Bullet ray queries.
+// - IR and light rays are exact slab tests against the same boxes (raycast.hpp), not Bullet ray queries;
+// - for Robogen bodies, RoboGen's contact model (SimConfig::bulletContacts "robogen", from physics revision
+//   7): per-point soft ERP/CFM, points found anew each step (RobotWorld::setRobogenContacts), slip as CFM on
+//   the friction rows (RobotSolver::setFrictionSlip), hinged bodies colliding (differentParts).
 // No Bullet type leaves core/src/sim.
 
 #include "recolab/sim/simulation.hpp"
 
+#include <BulletCollision/CollisionDispatch/btCompoundCollisionAlgorithm.h>
+#include <BulletCollision/CollisionDispatch/btCompoundCompoundCollisionAlgorithm.h>
 #include <btBulletDynamicsCommon.h>
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <mutex>
 #include <numbers>
 #include <sstream>
 
@@ -50,6 +56,11 @@ constexpr double kIrRange = 0.255;  // m
 constexpr double kRobogenAmbientLight = 0.04;
 // RoboGen's DEFAULT_AMBIENT_LIGHT (scenario/Environment.h) and dWorldSetERP (src/Simulator.cpp).
 constexpr float kRobogenJointErp = 0.1f;
+// RoboGen's contact surface (utils/RobogenCollision.cpp): soft ERP and CFM, and force-dependent slip, in
+// ODE's units (the `robot` engine's EngineParams hold the same numbers).
+constexpr float kRobogenSoftErp = 0.96f;
+constexpr float kRobogenSoftCfm = 0.01f;
+constexpr float kRobogenSlip = 0.01f;
 constexpr double kLightSlope = 0.26530016;  // 1/deg, angular factor 1/(1+exp(slope·deg − offset))
 constexpr double kLightOffset = 4.80599073;
 constexpr double kLightDistanceScale = 0.15634027;  // m², distance factor min(1, scale/d²)
@@ -71,6 +82,21 @@ Isometry3d eigen(const btTransform& t) {
     out.translation()[i] = t.getOrigin()[i];
   }
   return out;
+}
+
+// Bullet's filter on the child pairs of two compounds: false for two boxes of one robot part. Shapes carry
+// their part in their user index only in a world with RoboGen's self-collision rule (every other shape keeps
+// Bullet's -1, and any pair with one passes), so the filter changes nothing in any other world.
+bool differentParts(const btCollisionShape* a, const btCollisionShape* b) {
+  return a->getUserIndex() < 0 || b->getUserIndex() < 0 || a->getUserIndex() != b->getUserIndex();
+}
+
+void filterSamePartPairs() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    gCompoundChildShapePairCallback = &differentParts;
+    gCompoundCompoundChildShapePairCallback = &differentParts;
+  });
 }
 
 bool finite(const btVector3& v) {
@@ -194,18 +220,26 @@ struct Simulation::Impl {
     }
   }
 
+  // RoboGen's self-collision rule on the Bullet world: bodies hinged together collide too.
+  bool hingedCollide = false;
+
   void buildRobot() {
     for (const auto& mb : model.bodies) {
       // No dynamic AABB tree (see the file comment).
       auto compound = std::make_unique<btCompoundShape>(false, static_cast<int>(mb.boxes.size()));
       for (const auto& b : mb.boxes) {
+        btCollisionShape* child = nullptr;
         if (b.cylinder) {
           auto c = std::make_unique<btCylinderShapeX>(bt(b.halfExtents));
-          compound->addChildShape(bt(b.pose), c.get());
+          child = c.get();
           shapes.push_back(std::move(c));
         } else {
-          compound->addChildShape(bt(b.pose), box(b.halfExtents));
+          child = box(b.halfExtents);
         }
+        // RoboGen's rule: boxes of one part never collide, even across the part's own hinge
+        // (differentParts).
+        if (hingedCollide) child->setUserIndex(b.part);
+        compound->addChildShape(bt(b.pose), child);
       }
       btRigidBody::btRigidBodyConstructionInfo info(static_cast<btScalar>(mb.mass), nullptr, compound.get(),
                                                     bt(mb.inertia));
@@ -228,7 +262,7 @@ struct Simulation::Impl {
       auto hinge = std::make_unique<btHingeConstraint>(*bodies[static_cast<std::size_t>(j.bodyA)],
                                                        *bodies[static_cast<std::size_t>(j.bodyB)],
                                                        bt(j.frameA), bt(j.frameB), false);
-      world->addConstraint(hinge.get(), /*disableCollisionsBetweenLinkedBodies=*/true);
+      world->addConstraint(hinge.get(), /*disableCollisionsBetweenLinkedBodies=*/!hingedCollide);
       hinges.push_back(std::move(hinge));
     }
   }
@@ -549,7 +583,20 @@ Simulation::Simulation(const robot::Robot& robot, const arena::Arena& arena, con
   s.world->getSolverInfo().m_numIterations = config.solverIterations;
   // Two friction directions per contact: with one, a resting robot creeps ~0.1 mm/s on box contacts.
   s.world->getSolverInfo().m_solverMode |= SOLVER_USE_2_FRICTION_DIRECTIONS;
-
+  if (robot.body.model == body::BodyModel::Robogen && config.bulletContacts == BulletContacts::Robogen) {
+    // RoboGen's contact model where Bullet's solver takes it (docs/fidelity.md): soft contacts found anew
+    // every step, force-dependent slip on the friction rows, no split impulse, the friction pyramid on the
+    // contact's fixed tangent basis (btPlaneSpace1, as ODE's dPlaneSpace), joint error reduction 0.1, and
+    // hinged bodies colliding unless their boxes belong to one part.
+    btContactSolverInfo& info = s.world->getSolverInfo();
+    static_cast<detail::RobotWorld&>(*s.world).setRobogenContacts(kRobogenSoftErp, kRobogenSoftCfm);
+    s.solver->setFrictionSlip(kRobogenSlip);
+    info.m_splitImpulse = 0;
+    info.m_solverMode |= SOLVER_DISABLE_VELOCITY_DEPENDENT_FRICTION_DIRECTION;
+    info.m_erp = kRobogenJointErp;
+    s.hingedCollide = config.selfCollision;
+    if (s.hingedCollide) filterSamePartPairs();
+  }
   s.buildArena();
   s.buildRobot();
   reset(1);

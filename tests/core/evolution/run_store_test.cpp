@@ -208,6 +208,25 @@ TEST(RunStore, RecordsThePhysicsRevisionAndNamesAMismatch) {
   // A run of this revision whose experiment names no engine (a hand-written file) has the default.
   store.setMeta("physics_revision", std::to_string(sim::kPhysicsRevision));
   EXPECT_EQ(store.experiment().sim.engine, sim::Engine::Robot);
+  // Revision 6 and earlier gave the bullet engine Bullet's own contact model: an experiment stored then
+  // without the field resumes with it, and computes what it computed then; one naming it keeps its choice.
+  Json rev6 = toJson(smallExperiment());
+  rev6["sim"]["engine"] = "bullet";
+  rev6["sim"].erase("bulletContacts");
+  store.setMeta("experiment", rev6.dump());
+  store.setMeta("physics_revision", "6");
+  EXPECT_EQ(store.experiment().sim.bulletContacts, sim::BulletContacts::Bullet);
+  EXPECT_EQ(store.physicsNotice(), "");
+  if (sim::kPhysicsRevision > 6) {
+    store.setMeta("physics_revision", std::to_string(sim::kPhysicsRevision));
+    EXPECT_EQ(store.experiment().sim.bulletContacts, sim::BulletContacts::Robogen);
+  }
+  rev6["sim"]["bulletContacts"] = "robogen";
+  store.setMeta("experiment", rev6.dump());
+  store.setMeta("physics_revision", "6");
+  EXPECT_EQ(store.experiment().sim.bulletContacts, sim::BulletContacts::Robogen);
+  store.setMeta("experiment", old.dump());
+  store.setMeta("physics_revision", std::to_string(sim::kPhysicsRevision));
   store.setMeta("physics_revision", "two");
   try {
     (void)store.physicsRevision();

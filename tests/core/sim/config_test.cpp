@@ -35,6 +35,19 @@ TEST(SimConfig, JsonRoundTrip) {
   c.engine = Engine::Bullet;
   EXPECT_EQ(toJson(c).at("engine"), "bullet");
   EXPECT_EQ(simConfigFromJson(JsonCursor(toJson(c), "test")).engine, Engine::Bullet);
+  // The bullet engine's contact model: RoboGen's by default, Bullet's own when asked for, by name.
+  EXPECT_EQ(j.at("bulletContacts"), "robogen");
+  EXPECT_EQ(SimConfig{}.bulletContacts, BulletContacts::Robogen);
+  c.bulletContacts = BulletContacts::Bullet;
+  EXPECT_EQ(toJson(c).at("bulletContacts"), "bullet");
+  EXPECT_EQ(simConfigFromJson(JsonCursor(toJson(c), "test")), c);
+  try {
+    simConfigFromJson(JsonCursor(test::json(R"({"bulletContacts": "ode"})"), "exp.json"));
+    FAIL() << "expected a FieldError";
+  } catch (const FieldError& e) {
+    EXPECT_EQ(e.path(), "/bulletContacts");
+    EXPECT_NE(std::string(e.what()).find("\"robogen\" or \"bullet\""), std::string::npos) << e.what();
+  }
 }
 
 TEST(SimConfig, BadFieldsNameTheField) {

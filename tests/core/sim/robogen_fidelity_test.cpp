@@ -37,28 +37,38 @@ namespace {
 // ---- Thresholds -------------------------------------------------------------------------------------------
 
 // Today: part roots of all 78 robots within 0.3 mm, hinge axes within 0.1 degrees; starfish hinge angles
-// within 1 degree RMS on both engines; starfish displacement 1.94 (robot, physics revision 6) / 1.92
-// (bullet) vs RoboGen's 2.12 m, racing fitness 1.82 / 1.77 vs 2.01 m.
+// within 1 degree RMS on both engines; starfish displacement 1.94 (robot, physics revision 6) / 1.98
+// (bullet, RoboGen's contacts, physics revision 7) vs RoboGen's 2.12 m, racing fitness 1.82 / 1.84 vs
+// 2.01 m.
 constexpr double kRootToleranceM = 0.001;    // part roots at t = 0
 constexpr double kAxisToleranceDeg = 1.0;    // hinge axes at t = 0
 constexpr double kHingeRmsDeg = 2.0;         // starfish hinge angles over 8 s
 constexpr double kRelativeTolerance = 0.25;  // starfish displacement and racing fitness; the set's "within"
 
-// The set of moving robots (index.csv moves = 1), ReCoLab's default engine and settings. The fidelity target
-// is every robot's 8 s displacement within +-25 % of RoboGen's and a Spearman rank correlation >= 0.9, every
-// robot staying valid. RoboGen does not meet the first against itself: turning its start by 0.01 degrees
-// or moving it by 0.1 mm leaves 24 and 26 of the 32 within +-25 % (sensitivity.csv; Spearman 0.93, 0.95).
-// The chaotic 11 move differently in RoboGen itself under those perturbations (by 0.06-1.61 times), so the
+// The set of moving robots (index.csv moves = 1), on each engine with its default settings. The fidelity
+// target is every robot's 8 s displacement within +-25 % of RoboGen's and a Spearman rank correlation >= 0.9,
+// every robot staying valid. RoboGen does not meet the first against itself: turning its start by 0.01
+// degrees or moving it by 0.1 mm leaves 24 and 26 of the 32 within +-25 % (sensitivity.csv; Spearman 0.93,
+// 0.95). The chaotic 11 move differently in RoboGen itself under those perturbations (by 0.06-1.61 times), so
+// the
 // +-25 % target is asserted over the robots RoboGen reproduces itself under both perturbations ("robust",
 // 21), with a regression floor at today's figure minus a margin until every one of them is met; the Spearman
 // target over the whole set and over the robust robots. Today (physics revision 6, 20 iterations):
 // Spearman 0.906 over all 32, 26 within; robust Spearman 0.952, 19 of the 21 within. (Revision 5: 0.913,
-// 20 of 32; 0.944, 15 of 21.)
-constexpr double kTargetSpearman = 0.9;  // all moving robots, and the robust ones
-constexpr int kMinWithin = 24;           // of all moving robots
-constexpr int kMinRobustWithin = 18;     // of the robust ones; target: all
-constexpr int kMaxInvalid = 0;           // target 0
-constexpr int kMinMoving = 30;           // robots with moves = 1 in index.csv (32 today)
+// 20 of 32; 0.944, 15 of 21.) The `bullet` engine with RoboGen's contact model (sim.bulletContacts
+// "robogen", physics revision 7): Spearman 0.901, 15 within; robust 0.977, 13 within (Bullet's own contacts,
+// revision 6: 0.861, 18; 0.926, 16). Its hinges and contacts are swept by Gauss-Seidel, not solved on the
+// articulated robot, which leaves the slower robots' contacts less converged: its "within" floors are its
+// own.
+constexpr double kTargetSpearman = 0.9;  // all moving robots, and the robust ones, on either engine
+struct WithinFloors {
+  int all;     // of all moving robots
+  int robust;  // of the robust ones; target: all
+};
+constexpr WithinFloors kRobotEngineFloors{24, 18};
+constexpr WithinFloors kBulletEngineFloors{13, 11};
+constexpr int kMaxInvalid = 0;  // target 0
+constexpr int kMinMoving = 30;  // robots with moves = 1 in index.csv (32 today)
 
 // ---- Reference data ---------------------------------------------------------------------------------------
 
@@ -408,7 +418,16 @@ TEST_P(StarfishMotion, HingeAnglesAndDisplacementFollowRobogen) {
 
 // ---- 3. The set of moving robots --------------------------------------------------------------------------
 
-TEST(RobogenFidelity, DisplacementsOfTheMovingRobotsTrackRobogen) {
+class MovingRobots : public ::testing::TestWithParam<Engine> {};
+
+INSTANTIATE_TEST_SUITE_P(RobogenFidelity, MovingRobots, ::testing::Values(Engine::Robot, Engine::Bullet),
+                         [](const ::testing::TestParamInfo<Engine>& info) {
+                           return std::string(engineName(info.param));
+                         });
+
+TEST_P(MovingRobots, DisplacementsOfTheMovingRobotsTrackRobogen) {
+  const Engine engine = GetParam();
+  const WithinFloors floors = engine == Engine::Robot ? kRobotEngineFloors : kBulletEngineFloors;
   std::vector<double> ours, theirs, oursRobust, theirsRobust;
   int within = 0, invalid = 0, robustWithin = 0;
   const std::set<std::string> robust = readRobust();
@@ -418,7 +437,7 @@ TEST(RobogenFidelity, DisplacementsOfTheMovingRobotsTrackRobogen) {
   for (const auto& row : readIndex()) {
     if (!row.moves) continue;
     SCOPED_TRACE(row.name);
-    const RunResult r = run8s(row.name, Engine::Robot);
+    const RunResult r = run8s(row.name, engine);
     if (!r.outcome.valid) {
       ++invalid;
       std::cout << row.name << " invalid: " << r.outcome.invalidReason << "\n";
@@ -442,11 +461,11 @@ TEST(RobogenFidelity, DisplacementsOfTheMovingRobotsTrackRobogen) {
   ASSERT_GE(static_cast<int>(ours.size()), kMinMoving);
   const double rho = spearman(ours, theirs);
   const double rhoRobust = spearman(oursRobust, theirsRobust);
-  table << "Spearman " << rho << " over all, " << rhoRobust << " over the robust robots (target "
-        << kTargetSpearman << " for both); " << within << " of " << ours.size() << " within +-"
-        << kRelativeTolerance * 100 << " % (floor " << kMinWithin << "); " << robustWithin << " of the "
-        << robust.size() << " robots RoboGen reproduces itself (target all, floor " << kMinRobustWithin
-        << ")\n";
+  table << engineName(engine) << " engine: Spearman " << rho << " over all, " << rhoRobust
+        << " over the robust robots (target " << kTargetSpearman << " for both); " << within << " of "
+        << ours.size() << " within +-" << kRelativeTolerance * 100 << " % (floor " << floors.all << "); "
+        << robustWithin << " of the " << robust.size()
+        << " robots RoboGen reproduces itself (target all, floor " << floors.robust << ")\n";
   std::cout << table.str();
   RecordProperty("spearman", std::to_string(rho));
   RecordProperty("spearman_robust", std::to_string(rhoRobust));
@@ -457,8 +476,8 @@ TEST(RobogenFidelity, DisplacementsOfTheMovingRobotsTrackRobogen) {
   ASSERT_GE(oursRobust.size(), 20u);  // the set: at least 20 moving robots
   EXPECT_GE(rho, kTargetSpearman);
   EXPECT_GE(rhoRobust, kTargetSpearman);
-  EXPECT_GE(within, kMinWithin);
-  EXPECT_GE(robustWithin, kMinRobustWithin);
+  EXPECT_GE(within, floors.all);
+  EXPECT_GE(robustWithin, floors.robust);
   EXPECT_LE(invalid, kMaxInvalid);
 }
 

@@ -149,8 +149,13 @@ namespace {
 
 // The two engines simulate the same model: over many random robots the distances they travel agree closely.
 // Gaits are chaotic, so a single robot may travel twice as far in one engine as in the other (as it may after
-// any change of rounding in either); forty robots make the population's statistics stable: on them the
-// correlation is about 0.95 and the total distance agrees within a few per cent.
+// any change of rounding in either); forty robots make the population's statistics stable. With Bullet's own
+// contacts on the bullet engine (physics revision 6) the correlation is 0.94 and the robot engine's total
+// distance 0.96 of the bullet engine's; with RoboGen's contacts on both (revision 7) 0.93 and 1.13. Both
+// engines then share the contact model, but the bullet engine sweeps the hinges and contacts by Gauss-Seidel
+// instead of solving them on the articulated robot, and its robots travel a little less far: over RoboGen's
+// 32 moving robots the robot engine's total distance is 1.10 of the bullet engine's, RoboGen's 1.16
+// (docs/fidelity.md). The bounds below hold either way.
 TEST(Engines, RandomRobotsTravelAlikeInBothEngines) {
   arena::Arena arena;
   arena.wallHeight = 0;

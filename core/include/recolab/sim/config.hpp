@@ -47,6 +47,15 @@ enum class JointSolver { Direct, Sweeps, Articulated };
 /// Bullet's manifolds; Recolab3 bodies always use persistent points.
 enum class ContactPoints { Fresh, Persistent };
 
+/// The `bullet` engine's contact model for Robogen bodies (docs/fidelity.md). `Robogen`: RoboGen's soft
+/// contacts (ODE's soft ERP 0.96 and CFM 0.01 on every contact point, force-dependent slip 0.01 as CFM on
+/// the friction rows, no split impulse), its friction pyramid on the contact's fixed tangent basis, its
+/// joint error reduction 0.1, and its self-collision rule (hinged bodies collide too), as the `robot` engine
+/// has them. `Bullet`: Bullet's own (rigid contacts with split impulse, friction along the sliding
+/// direction, Bullet's joint error reduction 0.2, hinged bodies never collide), as runs stored with physics
+/// revision 6 or earlier used on the `bullet` engine. The `robot` engine and Recolab3 bodies ignore it.
+enum class BulletContacts { Robogen, Bullet };
+
 struct SimConfig {
   Engine engine = Engine::Robot;
   double timeStep = 0.005;    ///< physics step, s
@@ -67,6 +76,8 @@ struct SimConfig {
   JointSolver jointSolver = JointSolver::Articulated;
   /// See ContactPoints; runs stored with physics revision 4 or earlier used Persistent.
   ContactPoints contactPoints = ContactPoints::Fresh;
+  /// See BulletContacts; runs stored with physics revision 6 or earlier used Bullet.
+  BulletContacts bulletContacts = BulletContacts::Robogen;
   /// Robogen bodies' gyroscope (RoboGen differentiates the core's attitude): false takes the turn's angle
   /// from atan2; true from acos of the turn quaternion's w in single precision, as runs stored with physics
   /// revision 4 or earlier did, which reads any turn below about 0.14 rad/s as 0 or 0.14 rad/s.
@@ -116,6 +127,8 @@ std::string_view engineName(Engine e);
 std::string_view jointSolverName(JointSolver s);
 /// "fresh" or "persistent", as in the JSON form.
 std::string_view contactPointsName(ContactPoints c);
+/// "robogen" or "bullet", as in the JSON form.
+std::string_view bulletContactsName(BulletContacts c);
 
 Json toJson(const SimConfig& c);
 /// Throws FieldError for impossible values (timeStep ≤ 0, actuationHz ≤ 0, seconds ≤ 0, ...).

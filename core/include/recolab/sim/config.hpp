@@ -43,8 +43,9 @@ enum class JointSolver { Direct, Sweeps, Articulated };
 
 /// How the `robot` engine finds a Robogen body's contact points. `Fresh`: anew every step, penetrating
 /// points only, as ODE's collision tests give them to RoboGen. `Persistent`: kept from step to step in
-/// Bullet-style manifolds within a breaking threshold (physics revision 4). The `bullet` engine keeps
-/// Bullet's manifolds; Recolab3 bodies always use persistent points.
+/// Bullet-style manifolds within a breaking threshold (physics revision 4). The `bullet` engine finds them
+/// anew with RoboGen's contacts (BulletContacts::Robogen) and keeps Bullet's manifolds otherwise; Recolab3
+/// bodies always use persistent points.
 enum class ContactPoints { Fresh, Persistent };
 
 /// The `bullet` engine's contact model for Robogen bodies (docs/fidelity.md). `Robogen`: RoboGen's soft

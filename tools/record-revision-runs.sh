@@ -7,6 +7,7 @@
 #   revision 3: ReCoLab 0.1 at commit 7c93dbb (the last before robots were built as RoboGen builds them)
 #   revision 4: ReCoLab 0.1 at commit 2807619 (the last with swept hinges and persistent contact points)
 #   revision 5: ReCoLab 0.2.0 at commit 3dde0e4 (the last with contacts solved on the free bodies)
+#   revision 6: ReCoLab 0.3.0 at commit a16f353 (the last with Bullet's own contacts on the bullet engine)
 #
 # Not run by CI (CI only reads the stored files). Needs a build of that commit's recolab-cli, e.g.:
 #   git worktree add /tmp/recolab-2807619 2807619

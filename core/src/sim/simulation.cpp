@@ -25,7 +25,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <mutex>
 #include <numbers>
 #include <sstream>
 
@@ -86,18 +85,17 @@ Isometry3d eigen(const btTransform& t) {
 
 // Bullet's filter on the child pairs of two compounds: false for two boxes of one robot part. Shapes carry
 // their part in their user index only in a world with RoboGen's self-collision rule (every other shape keeps
-// Bullet's -1, and any pair with one passes), so the filter changes nothing in any other world.
+// Bullet's -1, and any pair with one passes), so the filter changes nothing in any other world. Bullet's
+// filter is a global; it is installed once, before main, so no world ever runs while it is being set.
 bool differentParts(const btCollisionShape* a, const btCollisionShape* b) {
   return a->getUserIndex() < 0 || b->getUserIndex() < 0 || a->getUserIndex() != b->getUserIndex();
 }
 
-void filterSamePartPairs() {
-  static std::once_flag once;
-  std::call_once(once, [] {
-    gCompoundChildShapePairCallback = &differentParts;
-    gCompoundCompoundChildShapePairCallback = &differentParts;
-  });
-}
+[[maybe_unused]] const bool kSamePartPairsFiltered = [] {
+  gCompoundChildShapePairCallback = &differentParts;
+  gCompoundCompoundChildShapePairCallback = &differentParts;
+  return true;
+}();
 
 bool finite(const btVector3& v) {
   return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z());
@@ -595,7 +593,6 @@ Simulation::Simulation(const robot::Robot& robot, const arena::Arena& arena, con
     info.m_solverMode |= SOLVER_DISABLE_VELOCITY_DEPENDENT_FRICTION_DIRECTION;
     info.m_erp = kRobogenJointErp;
     s.hingedCollide = config.selfCollision;
-    if (s.hingedCollide) filterSamePartPairs();
   }
   s.buildArena();
   s.buildRobot();

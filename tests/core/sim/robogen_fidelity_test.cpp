@@ -49,17 +49,17 @@ constexpr double kRelativeTolerance = 0.25;  // starfish displacement and racing
 // target is every robot's 8 s displacement within +-25 % of RoboGen's and a Spearman rank correlation >= 0.9,
 // every robot staying valid. RoboGen does not meet the first against itself: turning its start by 0.01
 // degrees or moving it by 0.1 mm leaves 24 and 26 of the 32 within +-25 % (sensitivity.csv; Spearman 0.93,
-// 0.95). The chaotic 11 move differently in RoboGen itself under those perturbations (by 0.06-1.61 times), so
-// the
-// +-25 % target is asserted over the robots RoboGen reproduces itself under both perturbations ("robust",
-// 21), with a regression floor at today's figure minus a margin until every one of them is met; the Spearman
-// target over the whole set and over the robust robots. Today (physics revision 6, 20 iterations):
-// Spearman 0.906 over all 32, 26 within; robust Spearman 0.952, 19 of the 21 within. (Revision 5: 0.913,
-// 20 of 32; 0.944, 15 of 21.) The `bullet` engine with RoboGen's contact model (sim.bulletContacts
+// 0.95). The chaotic 11 move differently in RoboGen itself under those perturbations (by 0.06-1.61 times),
+// so the +-25 % target is asserted over the robots RoboGen reproduces itself under both perturbations
+// ("robust", 21), with a regression floor at today's figure minus a margin until every one of them is met;
+// the Spearman target over the whole set and over the robust robots. Today (physics revision 6, 20
+// iterations): Spearman 0.906 over all 32, 26 within; robust Spearman 0.952, 19 of the 21 within. (Revision
+// 5: 0.913, 20 of 32; 0.944, 15 of 21.) The `bullet` engine with RoboGen's contact model (sim.bulletContacts
 // "robogen", physics revision 7): Spearman 0.901, 15 within; robust 0.977, 13 within (Bullet's own contacts,
 // revision 6: 0.861, 18; 0.926, 16). Its hinges and contacts are swept by Gauss-Seidel, not solved on the
-// articulated robot, which leaves the slower robots' contacts less converged: its "within" floors are its
-// own.
+// articulated robot, which leaves the robots' contacts less converged: its "within" floors are its own. Its
+// Spearman over all 32 is 0.001 above the target: over 15, 20, 25 and 30 iterations it is 0.86-0.90 (with
+// Bullet's own contacts 0.74-0.86), so a change of rounding in it may take it below (docs/fidelity.md).
 constexpr double kTargetSpearman = 0.9;  // all moving robots, and the robust ones, on either engine
 struct WithinFloors {
   int all;     // of all moving robots

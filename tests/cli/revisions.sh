@@ -3,7 +3,8 @@
 # Runs stored with earlier physics revisions resume on their own physics with identical results: revision 3
 # (ReCoLab 0.1 at commit 7c93dbb, before robots were built as RoboGen builds them), revision 4 (at commit
 # 2807619, before hinges were solved directly and contact points found anew each step) and revision 5
-# (ReCoLab 0.2.0 at commit 3dde0e4, before contacts were solved on the articulated robot). tests/data/runs/
+# (ReCoLab 0.2.0 at commit 3dde0e4, before contacts were solved on the articulated robot) and revision 6 on the
+# bullet engine (ReCoLab 0.3.0 at commit a16f353, before the bullet engine had RoboGen's contacts). tests/data/runs/
 # holds, for each of a few tiny experiments (robot engine, bullet engine, lifetime learning), a complete run
 # (<name>-full.db) and the same run stopped after its first generation (<name>-partial.db), both written by
 # that revision's build (tools/record-revision-runs.sh). Resuming the partial run with this build must give
@@ -28,7 +29,7 @@ dump() {  # everything that must be identical (timing columns and the run's stat
 }
 
 for name in revision3-robot revision3-bullet revision3-learning revision4-robot revision4-learning revision5-robot \
-  revision5-learning; do
+  revision5-learning revision6-bullet; do
   rev=${name#revision}
   rev=${rev%%-*}
   full="$SRC/tests/data/runs/$name-full.db"
@@ -41,10 +42,13 @@ for name in revision3-robot revision3-bullet revision3-learning revision4-robot 
   ! grep -q "warning" resume.err || fail "$name: resuming a revision $rev run warned: $(cat resume.err)"
   grep -q "computed with physics revision $rev[ ;].*resumes and replays on that revision's physics" resume.err ||
     fail "$name: resuming did not say which physics it resumes on: $(cat resume.err)"
-  # It stays as its build wrote it: schema version 1, genomes as JSON text (so the dumps compare them as
-  # they are, byte for byte, and that build can still read the resumed run).
-  [[ $(sqlite3 resumed.db "SELECT value FROM meta WHERE key = 'schema_version'") == 1 &&
-     $(sqlite3 resumed.db "SELECT COUNT(*) FROM robots WHERE typeof(genome) != 'text'") == 0 ]] ||
+  # It stays as its build wrote it: that build's schema version (1 before 0.3.0: genomes as JSON text; 2:
+  # compressed), so the dumps compare the genomes as they are, byte for byte, and that build can still read
+  # the resumed run.
+  schema=$(sqlite3 "$full" "SELECT value FROM meta WHERE key = 'schema_version'")
+  [[ $(sqlite3 resumed.db "SELECT value FROM meta WHERE key = 'schema_version'") == "$schema" ]] ||
+    fail "$name: resuming changed the run's schema version from $schema"
+  [[ $schema != 1 || $(sqlite3 resumed.db "SELECT COUNT(*) FROM robots WHERE typeof(genome) != 'text'") == 0 ]] ||
     fail "$name: resuming changed how the run stores its genomes"
   dump "$full" > full.dump
   dump resumed.db > resumed.dump

@@ -66,12 +66,16 @@ constexpr Reference kRobots[] = {{"robogen", "walkingStarfish"},
                                  {"robogen", "rand-015"},
                                  {"robogen-parts", "parts-mixed"}};
 
-std::uint64_t trajectoryHash(const Reference& r, Engine engine) {
+// `revision`: the physics of that revision, as a run stored with it resumes (RunStore::experiment): on the
+// bullet engine, revision 6 and earlier had Bullet's own contacts. The robot engine computes revision 6
+// bit for bit in revision 7.
+std::uint64_t trajectoryHash(const Reference& r, Engine engine, int revision = kPhysicsRevision) {
   const robot::Robot robot = robot::loadRobot(data(r.set) / r.name / "robot.json");
   const arena::Arena arena = arena::loadArena(data(r.set) / "flat-arena.json");
   SimConfig config;
   config.engine = engine;
   config.seconds = 8.0;
+  if (revision <= 6) config.bulletContacts = BulletContacts::Bullet;
   Simulation simulation(robot, arena, config);
   PoseHasher hasher;
   runEpisode(simulation, robot.brain, EvaluateOptions{}, &hasher);
@@ -86,6 +90,16 @@ struct Golden {
 };
 // Recorded with the Debian 12 toolchain (GCC 12, Bullet 3.24) on x86-64.
 constexpr Golden kGolden[] = {
+    {7, Engine::Robot, "walkingStarfish", 0x05b1ed75326e5917ull},
+    {7, Engine::Robot, "gait-snake-o1", 0xb948248a694dfe67ull},
+    {7, Engine::Robot, "evolved-s11-g20", 0xe4962cf8dbcebcceull},
+    {7, Engine::Robot, "rand-015", 0xab36b94f5bed43b2ull},
+    {7, Engine::Robot, "parts-mixed", 0x20f1f7db7ff65d21ull},
+    {7, Engine::Bullet, "walkingStarfish", 0x3b777833e28b280cull},
+    {7, Engine::Bullet, "gait-snake-o1", 0x5620ef8908be73c7ull},
+    {7, Engine::Bullet, "evolved-s11-g20", 0x391f8c54ecd5646cull},
+    {7, Engine::Bullet, "rand-015", 0xeba2dbe2d1285b39ull},
+    {7, Engine::Bullet, "parts-mixed", 0xb2b64d62ed38893aull},
     {6, Engine::Robot, "walkingStarfish", 0x05b1ed75326e5917ull},
     {6, Engine::Robot, "gait-snake-o1", 0xb948248a694dfe67ull},
     {6, Engine::Robot, "evolved-s11-g20", 0xe4962cf8dbcebcceull},
@@ -118,6 +132,20 @@ TEST(Determinism, TrajectoriesMatchThePhysicsRevisionsFingerprint) {
       EXPECT_EQ(hash, golden->hash) << "trajectory hash " << text
                                     << ": the simulation changed without a new physics revision";
     }
+  }
+}
+
+// Runs stored with physics revision 6 resume on its physics: the earlier revision's fingerprint, from the
+// settings RunStore gives its experiments.
+TEST(Determinism, RevisionSixIsStillComputedForItsRuns) {
+  for (const Golden& g : kGolden) {
+    if (g.revision != 6) continue;
+    const Reference* r = nullptr;
+    for (const Reference& x : kRobots)
+      if (std::strcmp(x.name, g.name) == 0) r = &x;
+    ASSERT_NE(r, nullptr) << g.name;
+    EXPECT_EQ(trajectoryHash(*r, g.engine, 6), g.hash)
+        << (g.engine == Engine::Robot ? "robot " : "bullet ") << g.name;
   }
 }
 

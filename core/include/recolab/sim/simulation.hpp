@@ -32,8 +32,10 @@ namespace recolab::sim {
 /// step as ODE does (SimConfig::contactPoints), and the gyroscope's turn angle comes from atan2
 /// (SimConfig::acosTurnRate); revision 4 is still what swept hinges, persistent points and the acos turn
 /// angle compute; 6: the robot engine solves the servo, contact and friction rows on the articulated robot
-/// (SimConfig::jointSolver "articulated"); revision 5 is still what the "direct" joint solver computes.
-inline constexpr int kPhysicsRevision = 6;
+/// (SimConfig::jointSolver "articulated"); revision 5 is still what the "direct" joint solver computes; 7:
+/// the bullet engine has RoboGen's contact model for Robogen bodies (SimConfig::bulletContacts); revision 6
+/// is still what "bullet" contacts compute, and the robot engine computes revision 6 bit for bit.
+inline constexpr int kPhysicsRevision = 7;
 
 /// The core's pose in the world, m and rad.
 struct CorePose {

@@ -12,6 +12,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdlib>
+#include <cstring>
 
 #include "bullet_math.hpp"
 #include "floor_contact.hpp"
@@ -244,6 +246,16 @@ inline void normalise(Row& r, bool single = false) {
   r.jAngB = scaled(r.jAngB, r.jacDiagInv);
 }
 
+// Whether the vectorised pieces below run on AVX: where the CPU has it, unless the environment variable
+// RECOLAB_SIMD is "sse2" (both give the same bits; tests/cli/simd-paths.sh runs both and compares).
+bool useAvx() {
+  static const bool avx = [] {
+    const char* forced = std::getenv("RECOLAB_SIMD");
+    return __builtin_cpu_supports("avx") && !(forced && std::strcmp(forced, "sse2") == 0);
+  }();
+  return avx;
+}
+
 // x ← A⁻¹ x for right-hand sides four at a time with the hinge factor (RobotEngine::Impl::substitute()),
 // each x[e] holding entry e of four of them: every lane takes exactly substitute()'s operations in the same
 // order, so each result is bit for bit substitute()'s, whichever instructions carry the lanes (AVX where
@@ -309,8 +321,7 @@ void substituteQuadsSse2(Quad* x, int count, const HingeFactor& f) {
 
 // `count` groups of four right-hand sides, one after the other.
 void substituteQuads(Quad* x, int count, const HingeFactor& f) {
-  static const bool avx = __builtin_cpu_supports("avx");
-  if (avx)
+  if (useAvx())
     substituteQuadsAvx(x, count, f);
   else
     substituteQuadsSse2(x, count, f);
@@ -356,8 +367,7 @@ bool gaussSolveSse2(double* a, double* x, std::size_t n) {
 }
 
 bool gaussSolve(double* a, double* x, std::size_t n) {
-  static const bool avx = __builtin_cpu_supports("avx");
-  return avx ? gaussSolveAvx(a, x, n) : gaussSolveSse2(a, x, n);
+  return useAvx() ? gaussSolveAvx(a, x, n) : gaussSolveSse2(a, x, n);
 }
 
 struct Point {

@@ -244,7 +244,7 @@ class WriterLock {
       const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
       if (fd < 0)
         throw Error(db.string() + ": cannot create the writer lock " + path + ": " + std::strerror(errno));
-      if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+      if (!lockExclusive(fd)) {
         const int err = errno;
         const std::string holder = err == EWOULDBLOCK ? readHolder(fd) : std::string();
         ::close(fd);
@@ -269,6 +269,21 @@ class WriterLock {
       if (attempt >= 100) throw Error(db.string() + ": cannot lock " + path + ": it keeps being replaced");
     }
   }
+  /// What the process holding the lock on `db` wrote (see the class comment), or nothing if none holds it.
+  /// Never creates, truncates or removes the lock file, and never waits: it takes a shared lock for an
+  /// instant (a writer locking meanwhile retries, see lockExclusive).
+  static std::optional<std::string> holder(const std::filesystem::path& db) {
+    const std::string path = db.string() + ".lock";
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0) return std::nullopt;  // no lock file: nobody writes (or it cannot be told: not ours to say)
+    std::optional<std::string> result;
+    if (::flock(fd, LOCK_SH | LOCK_NB) == 0)
+      ::flock(fd, LOCK_UN);
+    else if (errno == EWOULDBLOCK)
+      result = readHolder(fd, /*wait=*/false);
+    ::close(fd);
+    return result;
+  }
   ~WriterLock() {
     ::unlink(path_.c_str());  // while still locked: a contender that opened it re-checks and retries
     ::close(fd_);
@@ -279,16 +294,27 @@ class WriterLock {
  private:
   WriterLock(int fd, std::string path) : fd_(fd), path_(std::move(path)) {}
   // What the holder wrote ("PID 1234: recolab-cli evolve ..."); it writes it just after locking.
-  static std::string readHolder(int fd) {
-    for (int tries = 0; tries < 20; ++tries) {
+  static std::string readHolder(int fd, bool wait = true) {
+    for (int tries = 0; tries < (wait ? 20 : 1); ++tries) {
       char buf[512];
       const ssize_t n = ::pread(fd, buf, sizeof buf - 1, 0);
       std::string text(buf, n > 0 ? static_cast<std::size_t>(n) : 0);
       while (!text.empty() && (text.back() == '\n' || text.back() == '\0')) text.pop_back();
       if (!text.empty()) return text;
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      if (wait) std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
     return {};
+  }
+  // LOCK_EX | LOCK_NB, tried again for a moment if it is refused: a viewer asking who writes the run
+  // (holder()) holds a shared lock for an instant, and must not make a writer give up.
+  static bool lockExclusive(int fd) {
+    constexpr int kTries = 50;  // 10 ms apart: far longer than a probe holds its shared lock, even on a
+                                // loaded machine; a second writer is refused after half a second
+    for (int tries = 1;; ++tries) {
+      if (::flock(fd, LOCK_EX | LOCK_NB) == 0) return true;
+      if (errno != EWOULDBLOCK || tries >= kTries) return false;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
   }
   int fd_;
   std::string path_;
@@ -799,6 +825,10 @@ RunStore RunStore::open(const std::filesystem::path& file, bool readOnly) {
   }
   store.impl_->recolab3Bodies = store.physicsRevision() <= kLastRecolab3Revision;
   return store;
+}
+
+std::optional<std::string> RunStore::writerOf(const std::filesystem::path& file) {
+  return WriterLock::holder(file);
 }
 
 const std::filesystem::path& RunStore::file() const {

@@ -7,14 +7,18 @@
 
 #include "recolab/evolution/run_store.hpp"
 
+#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <sqlite3.h>
+#include <sys/file.h>
 #include <unistd.h>
 #include <zlib.h>
 
+#include <chrono>
 #include <fstream>
 #include <functional>
 #include <iterator>
+#include <thread>
 
 #include "recolab/evolution/evolver.hpp"
 #include "recolab/sim/simulation.hpp"
@@ -616,6 +620,46 @@ TEST(RunStoreFaults, OneWriterAtATime) {
   // Once the writer has closed the run, the next one may write it.
   auto next = RunStore::open(file);
   EXPECT_EQ(next.state().generation, 2);
+}
+
+TEST(RunStoreFaults, WriterOfNamesTheWriterAndDisturbsNothing) {
+  const auto dir = test::scratchDir("store-fault-writer-of");
+  const auto file = dir / "run.db";
+  const auto lockFile = std::filesystem::path(file.string() + ".lock");
+  const auto contents = [&] {
+    std::ifstream in(lockFile);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  };
+  EXPECT_FALSE(RunStore::writerOf(file));
+  EXPECT_FALSE(std::filesystem::exists(lockFile));  // asking created nothing
+  {
+    auto writer = RunStore::create(file, smallExperiment());
+    commitGenerations(writer, 0, 1);
+    const std::string before = contents();
+    const auto holder = RunStore::writerOf(file);
+    ASSERT_TRUE(holder);
+    EXPECT_EQ(holder->rfind("PID " + std::to_string(::getpid()) + ": ", 0), 0u) << *holder;
+    EXPECT_EQ(*holder + "\n", before);
+    EXPECT_EQ(contents(), before);  // the live writer's lock file is untouched
+    commitGenerations(writer, 2, 2);
+  }
+  EXPECT_FALSE(RunStore::writerOf(file));
+  // A lock file left by a killed writer (unlocked) names nobody, and is left as it is.
+  { std::ofstream(lockFile) << "PID 1: recolab-cli evolve -o run.db\n"; }
+  EXPECT_FALSE(RunStore::writerOf(file));
+  EXPECT_EQ(contents(), "PID 1: recolab-cli evolve -o run.db\n");
+  // A viewer asking at the very moment a writer locks (its shared lock held for a while here) does not make
+  // the writer give up.
+  const int fd = ::open(lockFile.c_str(), O_RDONLY | O_CLOEXEC);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(::flock(fd, LOCK_SH | LOCK_NB), 0);
+  std::thread viewer([fd] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    ::flock(fd, LOCK_UN);
+  });
+  EXPECT_EQ(RunStore::open(file).state().generation, 2);
+  viewer.join();
+  ::close(fd);
 }
 
 TEST(RunStoreFaults, HeaderDamageIsNamed) {

@@ -59,6 +59,11 @@ class RunStore {
   /// or its directory needed). A file that is not a run database, or a damaged one, is an Error saying so.
   static RunStore open(const std::filesystem::path& file, bool readOnly = false);
 
+  /// Whether another process is writing `file` now: the writer's description ("PID 1234: recolab-cli
+  /// evolve ...", empty if it has not recorded it yet), or nothing if no process holds its writer lock.
+  /// Cheap and never blocks (for viewers polling a run in progress); it creates, changes and removes nothing.
+  static std::optional<std::string> writerOf(const std::filesystem::path& file);
+
   RunStore(RunStore&&) noexcept;
   RunStore& operator=(RunStore&&) noexcept;
   ~RunStore();

@@ -85,6 +85,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   replay_ = new ReplayPanel;
   runPanel_ = new RunPanel(*controller_, *parameters_);
   study_ = new StudyView;
+  watcher_ = new StoredRunWatcher(this);
 
   // Pages: the start screen, then the workbench (views in tabs, run controls below).
   tabs_ = new QTabWidget;
@@ -140,6 +141,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   // The run: snapshots into the plots and tables.
   connect(controller_, &RunController::runStarted, this,
           [this](const QString& file, const evolution::Experiment& e) {
+            stopFollowing();
             resetRunViews();
             replay_->clearComparisons();  // another run: its robots are not comparable with these
             experiment_ = e;
@@ -148,6 +150,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
           });
   connect(controller_, &RunController::runContinued, this, [this](const RunHistoryPtr& h) {
     // A continued run: its whole history stays in the views, the new generations are appended to it.
+    stopFollowing();
     fillFromHistory(*h, /*keepSelection=*/true);
     StartScreen::addRecentFile(h->file);
     statusBar()->showMessage(tr("Continuing %1 after generation %2").arg(h->file).arg(h->state.generation));
@@ -158,6 +161,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     if (closeAfterStop_) close();
   });
   connect(controller_, &RunController::historyLoaded, this, &MainWindow::showHistory);
+  connect(watcher_, &StoredRunWatcher::updated, this, &MainWindow::showLiveUpdate);
   connect(controller_, &RunController::loadFailed, this, [this](const QString& file, const QString& error) {
     loading_ = false;
     reportError(tr("Cannot open run"), tr("%1:\n%2").arg(file, error));
@@ -528,10 +532,13 @@ void MainWindow::addGeneration(const GenerationSnapshotPtr& snapshot) {
   genealogy_->setStats(stats_, ids);
 }
 
-void MainWindow::fillFromHistory(const RunHistory& h, bool keepSelection) {
+void MainWindow::fillFromHistory(const RunHistory& h, bool keepSelection, bool setEditors) {
   const quint64 kept = keepSelection ? selection_->robot() : 0;
   const quint64 replayed = replayed_;
-  setExperiment(h.experiment, QFileInfo(h.file).absolutePath());
+  if (setEditors)
+    setExperiment(h.experiment, QFileInfo(h.file).absolutePath());
+  else
+    experiment_ = h.experiment;
   resetRunViews();
   stats_ = h.stats;
   for (const auto& r : h.robots) robots_[r.robot.provenance.id] = r;
@@ -554,14 +561,27 @@ void MainWindow::showHistory(const RunHistoryPtr& h) {
   replay_->clearComparisons();  // another run: its robots are not comparable with these
   fillFromHistory(*h, /*keepSelection=*/false);
   const bool complete = h->state.generation >= h->experiment.ea.generations;
-  runPanel_->setStoredRun(h->file, h->state.generation, h->experiment.ea.generations,
-                          h->status.isEmpty() ? QStringLiteral("unknown") : h->status);
-  statusBar()->showMessage(tr("%1: generations 0–%2, status %3%4")
-                               .arg(h->file)
-                               .arg(h->state.generation)
-                               .arg(h->status.isEmpty() ? tr("unknown") : h->status)
-                               .arg(complete ? tr(" — \"Extend to\" continues it to more generations")
-                                             : tr(" — \"Continue stored run\" resumes it")));
+  const QString status = h->status.isEmpty() ? QStringLiteral("unknown") : h->status;
+  if (h->beingWritten) {
+    // Another process is writing it: follow it until that process ends.
+    followedPlanned_ = h->experiment.ea.generations;
+    watcher_->watch(h->file, h->state);
+    runPanel_->setWriter(h->writer);
+    runPanel_->setStoredRun(h->file, h->state.generation, h->experiment.ea.generations, status);
+    statusBar()->showMessage(tr("%1 is being written by %2: generations 0–%3 so far; the views follow it")
+                                 .arg(h->file, RunPanel::writerLabel(h->writer, /*brief=*/false))
+                                 .arg(h->state.generation));
+  } else {
+    stopFollowing();  // the run shown before, if it was followed
+    runPanel_->setWriter(std::nullopt);
+    runPanel_->setStoredRun(h->file, h->state.generation, h->experiment.ea.generations, status);
+    statusBar()->showMessage(tr("%1: generations 0–%2, status %3%4")
+                                 .arg(h->file)
+                                 .arg(h->state.generation)
+                                 .arg(h->status.isEmpty() ? tr("unknown") : h->status)
+                                 .arg(complete ? tr(" — \"Extend to\" continues it to more generations")
+                                               : tr(" — \"Continue stored run\" resumes it")));
+  }
   if (!h->physicsNotice.isEmpty()) {
     // Another simulator computed this run: say so where the user looks before resuming or replaying.
     statusBar()->showMessage(tr("Warning: %1").arg(h->physicsNotice));
@@ -571,6 +591,42 @@ void MainWindow::showHistory(const RunHistoryPtr& h) {
     statusBar()->setToolTip(h->physicsNote);
   }
   loading_ = false;
+}
+
+void MainWindow::showLiveUpdate(const StoredRunUpdatePtr& u) {
+  if (controller_->active()) return;  // the workbench's own run owns the views now
+  if (u->reload)
+    fillFromHistory(*u->reload, /*keepSelection=*/true, /*setEditors=*/false);
+  else
+    for (const auto& g : u->generations) addGeneration(g);
+  const int planned = followedPlanned_;
+  if (u->writing) {
+    runPanel_->setWriter(u->writer);
+    runPanel_->setStoredRun(u->file, u->lastGeneration, planned,
+                            u->status.isEmpty() ? QStringLiteral("unknown") : u->status);
+    statusBar()->showMessage(
+        u->error.isEmpty() ? tr("%1 is being written by %2: generations 0–%3 so far; the views follow it")
+                                 .arg(u->file, RunPanel::writerLabel(u->writer, /*brief=*/false))
+                                 .arg(u->lastGeneration)
+                           : tr("%1: %2 (tried again in a moment)").arg(u->file, u->error));
+    return;
+  }
+  // The writer has ended: this was the final read; the run is a stored run like any other now.
+  runPanel_->setWriter(std::nullopt);
+  runPanel_->setStoredRun(u->file, u->lastGeneration, planned,
+                          u->status.isEmpty() ? QStringLiteral("unknown") : u->status);
+  statusBar()->showMessage(
+      u->error.isEmpty() ? tr("%1: its writer has ended; generations 0–%2, status %3")
+                               .arg(u->file)
+                               .arg(u->lastGeneration)
+                               .arg(u->status)
+                         : tr("%1: its writer has ended, but it cannot be read: %2").arg(u->file, u->error));
+}
+
+void MainWindow::stopFollowing() {
+  if (!watcher_->watching()) return;
+  watcher_->stop();
+  runPanel_->setWriter(std::nullopt);
 }
 
 const evolution::StoredRobot* MainWindow::findRobot(quint64 id) const {

@@ -16,6 +16,7 @@
 #include "recolab/evolution/experiment.hpp"
 #include "recolab/evolution/run_store.hpp"
 #include "run_controller.hpp"
+#include "stored_run_watcher.hpp"
 
 class QMenu;
 class QStackedWidget;
@@ -36,6 +37,7 @@ class RunPanel;
 class SignalsPlot;
 class StartScreen;
 class StudyView;
+class StoredRunWatcher;
 
 class MainWindow : public QMainWindow {
   Q_OBJECT
@@ -97,6 +99,8 @@ class MainWindow : public QMainWindow {
   GenealogyView* genealogyView() const { return genealogy_; }
   RobotInspector* inspector() const { return inspector_; }
   StudyView* studyView() const { return study_; }
+  /// Follows a run database another process is writing, from when it is opened until that process ends.
+  StoredRunWatcher* storedRunWatcher() const { return watcher_; }
 
  protected:
   void closeEvent(QCloseEvent* event) override;
@@ -111,9 +115,13 @@ class MainWindow : public QMainWindow {
   void resetRunViews();
   void addGeneration(const GenerationSnapshotPtr& snapshot);
   void showHistory(const RunHistoryPtr& history);
+  /// New generations (or the end) of a stored run another process is writing.
+  void showLiveUpdate(const StoredRunUpdatePtr& update);
+  /// Stops following a stored run being written (another run or file is shown now).
+  void stopFollowing();
   /// Fills every run view from a stored run's history; keeps the selected robot if the run holds it (else
-  /// selects its best robot).
-  void fillFromHistory(const RunHistory& history, bool keepSelection);
+  /// selects its best robot). `setEditors`: the parameter and arena editors show its experiment too.
+  void fillFromHistory(const RunHistory& history, bool keepSelection, bool setEditors = true);
   void showSelected();
   void replaySelected();
   void exportSelected();
@@ -139,6 +147,7 @@ class MainWindow : public QMainWindow {
   ReplayPanel* replay_ = nullptr;
   RunPanel* runPanel_ = nullptr;
   StudyView* study_ = nullptr;
+  StoredRunWatcher* watcher_ = nullptr;
   QMenu* recentMenu_ = nullptr;
   QString experimentFile_;  // where the experiment was opened from or saved to ("" if new)
 
@@ -148,6 +157,7 @@ class MainWindow : public QMainWindow {
   quint64 inspected_ = 0;                                   // the robot the inspector shows
   quint64 replayed_ = 0;
   bool loading_ = false;
+  int followedPlanned_ = 0;  // the generations planned by the run the watcher follows
   bool closeAfterStop_ = false;
   std::function<bool()> confirmClose_;
   std::function<void(const QString&, const QString&)> reportError_;

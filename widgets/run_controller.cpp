@@ -28,8 +28,13 @@ std::filesystem::path toPath(const QString& file) {
 }  // namespace
 
 RunHistory readRunHistory(const QString& dbFile) {
+  // The lock first: a run nobody writes when it is asked is read in its final state.
+  const std::optional<std::string> writer = evolution::RunStore::writerOf(toPath(dbFile));
   const evolution::RunStore store = evolution::RunStore::open(toPath(dbFile), /*readOnly=*/true);
-  return readRunHistory(store, dbFile);
+  RunHistory h = readRunHistory(store, dbFile);
+  h.beingWritten = writer.has_value();
+  h.writer = QString::fromStdString(writer.value_or(""));
+  return h;
 }
 
 RunHistory readRunHistory(const evolution::RunStore& store, const QString& dbFile) {

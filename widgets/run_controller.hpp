@@ -44,6 +44,10 @@ struct RunHistory {
   QString physicsNotice;  ///< non-empty if the run was computed with other physics (RunStore::physicsNotice)
   QString
       physicsNote;  ///< non-empty for an earlier revision this build still computes (RunStore::physicsNote)
+  /// Another process held the run's writer lock when it was read (asked before reading): more generations
+  /// are coming (StoredRunWatcher follows them). `writer` is its description (RunStore::writerOf).
+  bool beingWritten = false;
+  QString writer;
 };
 using RunHistoryPtr = std::shared_ptr<const RunHistory>;
 
@@ -121,7 +125,8 @@ class RunController : public QObject {
   long long doneBefore_ = 0;  // evaluations in generations completed this session
 };
 
-/// Reads everything RunHistory holds (used by load(); exposed for headless tools and tests).
+/// Reads everything RunHistory holds (used by load(); exposed for headless tools and tests), and whether
+/// another process is writing the run.
 RunHistory readRunHistory(const QString& dbFile);
 /// The same from a store already open (`dbFile` names it in the history).
 RunHistory readRunHistory(const evolution::RunStore& store, const QString& dbFile);

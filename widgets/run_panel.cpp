@@ -10,6 +10,7 @@
 #include <QMessageBox>
 #include <QProgressBar>
 #include <QPushButton>
+#include <QRegularExpression>
 #include <QSpinBox>
 #include <QToolButton>
 
@@ -41,14 +42,29 @@ QString storedRunStatus(const QString& status, int last, int planned) {
     return QObject::tr("stored run: stopped after generation %1 of %2").arg(last).arg(planned);
   if (status == QLatin1String("failed"))
     return QObject::tr("stored run: failed after generation %1 of %2").arg(last).arg(planned);
-  if (status == QLatin1String("running"))  // its writer never marked it stopped: killed, or still writing
-    return QObject::tr("stored run: interrupted (or still being written) after generation %1 of %2")
-        .arg(last)
-        .arg(planned);
+  // Its writer never marked it stopped, and no process writes it now (else setWriter says so): killed.
+  if (status == QLatin1String("running"))
+    return QObject::tr("stored run: interrupted after generation %1 of %2").arg(last).arg(planned);
   return QObject::tr("stored run: generation %1 of %2").arg(last).arg(planned);
 }
 
 }  // namespace
+
+QString RunPanel::writerLabel(const QString& writer, bool brief) {
+  static const QRegularExpression kDescription(QStringLiteral("^PID (\\d+): (.*)$"));
+  const QRegularExpressionMatch m = kDescription.match(writer.trimmed());
+  if (!m.hasMatch()) return writer.isEmpty() ? tr("another process (its PID is not recorded yet)") : writer;
+  QStringList words = m.captured(2).split(QLatin1Char(' '), Qt::SkipEmptyParts);
+  if (words.isEmpty()) return tr("PID %1").arg(m.captured(1));
+  words.front() = QFileInfo(words.front()).fileName();
+  // The run bar has room for the program and its command ("recolab-cli evolve"); the rest is in tooltips.
+  constexpr qsizetype kBriefWords = 2;
+  if (brief && words.size() > kBriefWords) {
+    words.resize(kBriefWords);
+    words << QStringLiteral("…");
+  }
+  return tr("PID %1 (%2)").arg(m.captured(1), words.join(QLatin1Char(' ')));
+}
 
 RunPanel::RunPanel(RunController& controller, ParameterEditor& parameters, QWidget* parent)
     : QWidget(parent), controller_(controller), parameters_(parameters) {
@@ -157,13 +173,42 @@ void RunPanel::setStoredRun(const QString& file, int lastGeneration, int planned
                               .arg(plannedGenerations));
   }
   extendTo_->setVisible(finishedRun_);
+  if (writer_) {
+    continue_->setToolTip(
+        tr("Another process is writing this run (%1); it can be continued once that process has ended")
+            .arg(writerLabel(*writer_, /*brief=*/false)));
+    extendTo_->setToolTip(continue_->toolTip());
+  } else {
+    extendTo_->setToolTip(tr("Generation the finished run is extended to"));
+  }
   if (!file.isEmpty() && !status.isEmpty() && !controller_.active()) {
     // The run bar describes this run now, not the one shown before it.
-    status_->setText(storedRunStatus(status, lastGeneration, plannedGenerations));
+    if (writer_) {
+      status_->setText(
+          lastGeneration < 0
+              ? tr("being written by %1: no generation complete yet").arg(writerLabel(*writer_))
+          : lastGeneration > plannedGenerations  // extended beyond the experiment's count
+              ? tr("being written by %1: generation %2").arg(writerLabel(*writer_)).arg(lastGeneration)
+              : tr("being written by %1: generation %2 of %3")
+                    .arg(writerLabel(*writer_))
+                    .arg(lastGeneration)
+                    .arg(plannedGenerations));
+      status_->setToolTip(writer_->isEmpty() ? status_->text() : *writer_);
+    } else {
+      status_->setText(storedRunStatus(status, lastGeneration, plannedGenerations));
+      status_->setToolTip({});
+    }
     eta_->clear();
-    bar_->reset();
-    bar_->setFormat(QStringLiteral("%p%"));
+    // Only if it shows something: a progress bar repaints at once, and a followed run calls this often.
+    if (bar_->value() != bar_->minimum() - 1) bar_->reset();
+    if (bar_->format() != QLatin1String("%p%")) bar_->setFormat(QStringLiteral("%p%"));
   }
+  updateButtons();
+}
+
+void RunPanel::setWriter(const std::optional<QString>& writer) {
+  writer_ = writer;
+  if (!writer_) status_->setToolTip({});  // it named the writer
   updateButtons();
 }
 
@@ -229,8 +274,8 @@ void RunPanel::updateButtons() {
   pause_->setEnabled(s == RunController::State::Running);
   resume_->setEnabled(s == RunController::State::Paused);
   stop_->setEnabled(s == RunController::State::Running || s == RunController::State::Paused);
-  continue_->setEnabled(idle && !resumable_.isEmpty());
-  extendTo_->setEnabled(idle);
+  continue_->setEnabled(idle && !resumable_.isEmpty() && !writer_);
+  extendTo_->setEnabled(idle && !writer_);
 }
 
 }  // namespace recolab::widgets

@@ -5,6 +5,7 @@
 // of the run (paused time excluded). Drives a RunController.
 
 #include <QWidget>
+#include <optional>
 
 class QLabel;
 class QLineEdit;
@@ -34,6 +35,15 @@ class RunPanel : public QWidget {
   /// offered "extend to N generations" instead. An empty file offers nothing.
   void setStoredRun(const QString& file, int lastGeneration, int plannedGenerations,
                     const QString& status = {});
+  /// Another process is writing the stored run (its description, "PID 1234: recolab-cli evolve ...";
+  /// empty if it did not record it), or, with nullopt, nobody. While it writes, the status says so and
+  /// Continue / Extend are disabled; call setStoredRun() after it to refresh the line.
+  void setWriter(const std::optional<QString>& writer);
+  bool beingWritten() const { return writer_.has_value(); }
+  /// A writer's description for people: "PID 1234 (recolab-cli evolve run.json -o run.db)", the program
+  /// without its directory; `brief` (the run bar) keeps only the program and its command: "PID 1234
+  /// (recolab-cli evolve …)".
+  static QString writerLabel(const QString& writer, bool brief = true);
   QString statusText() const;
   QString etaText() const;
 
@@ -56,7 +66,8 @@ class RunPanel : public QWidget {
   RunController& controller_;
   ParameterEditor& parameters_;
   QString resumable_;
-  bool finishedRun_ = false;  // the stored run reached its planned generations: offer to extend it
+  bool finishedRun_ = false;       // the stored run reached its planned generations: offer to extend it
+  std::optional<QString> writer_;  // another process writing the stored run (see setWriter)
   QLineEdit* file_ = nullptr;
   QPushButton* start_ = nullptr;
   QPushButton* pause_ = nullptr;

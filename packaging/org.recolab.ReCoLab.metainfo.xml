@@ -45,6 +45,13 @@
   </provides>
   <content_rating type="oars-1.1"/>
   <releases>
+    <release version="0.4.0" date="2026-12-23">
+      <description>
+        <p>Physics revision 7: the bullet engine has RoboGen's contact model; the robot engine's solver is
+          about 1.4 times as fast with bit-identical results; the workbench follows a run that another
+          process is still writing.</p>
+      </description>
+    </release>
     <release version="0.3.0" date="2026-12-23">
       <description>
         <p>Physics revision 6: servos, contacts and friction solved on the articulated robot; studies (many

@@ -821,8 +821,7 @@ struct RobotEngine::Impl {
   template <typename... Lists>
   void articulatedResponse(const Row& mr, DeltaV* w, const Lists&... hinges) {
     DirectJoints& d = direct;
-    const int n = d.n, fixed = fixedBody();
-    const std::size_t stride = bodies.size() + 1;
+    const int fixed = fixedBody();
     double* x = d.x.data();
     std::fill(d.x.begin(), d.x.end(), 0.0);
     auto share = [&](const std::vector<int>& list) {
@@ -833,25 +832,41 @@ struct RobotEngine::Impl {
     };
     (share(hinges), ...);
     substitute(x);
+    responseFromHinges(mr, w, [x](int p, int k) { return x[p * kPivotRows + k]; });
+  }
+
+  // w = M⁻¹J_mᵀ − M⁻¹Jᵀ x for row `mr`, with x(p, k) the solved hinge impulse of hinge p's row k. A hinge's
+  // rows all act on its two bodies: their sums are kept in registers, added in row order.
+  template <typename Solution>
+  void responseFromHinges(const Row& mr, DeltaV* w, const Solution& x) {
+    const DirectJoints& d = direct;
+    const std::size_t stride = bodies.size() + 1;
     for (std::size_t b = 0; b < stride; ++b) w[b].lin = w[b].ang = zeroLane();
     w[mr.a].lin = add(w[mr.a].lin, mr.mLinA);
     w[mr.a].ang = add(w[mr.a].ang, mr.mAngA);
     w[mr.b].lin = add(w[mr.b].lin, mr.mLinB);
     w[mr.b].ang = add(w[mr.b].ang, mr.mAngB);
-    for (int p = 0; p < n; ++p) {
+    for (int p = 0; p < d.n; ++p) {
       const Row* rp = jointRows.data() + d.first[static_cast<std::size_t>(p)];
-      for (int i = 0; i < kPivotRows; ++i) {
-        const double xi = x[p * kPivotRows + i];
+      DeltaV& wa = w[rp[0].a];
+      DeltaV& wb = w[rp[0].b];
+      Lane la = wa.lin, aa = wa.ang, lb = wb.lin, ab = wb.ang;
+      for (int k = 0; k < kPivotRows; ++k) {
+        const double xi = x(p, k);
         if (xi == 0) continue;
         const Lane s = splat(-static_cast<float>(xi));
-        const Row& r = rp[i];
-        w[r.a].lin = add(w[r.a].lin, mul(r.mLinA, s));
-        w[r.a].ang = add(w[r.a].ang, mul(r.mAngA, s));
-        w[r.b].lin = add(w[r.b].lin, mul(r.mLinB, s));
-        w[r.b].ang = add(w[r.b].ang, mul(r.mAngB, s));
+        const Row& r = rp[k];
+        la = add(la, mul(r.mLinA, s));
+        aa = add(aa, mul(r.mAngA, s));
+        lb = add(lb, mul(r.mLinB, s));
+        ab = add(ab, mul(r.mAngB, s));
       }
+      wa.lin = la;
+      wa.ang = aa;
+      wb.lin = lb;
+      wb.ang = ab;
     }
-    w[fixed].lin = w[fixed].ang = zeroLane();
+    w[fixedBody()].lin = w[fixedBody()].ang = zeroLane();
   }
 
   void prepareMotors() {
@@ -1194,38 +1209,10 @@ struct RobotEngine::Impl {
     substituteQuads(reinterpret_cast<Quad*>(d.xs.data()), static_cast<int>(fours), factor);
     for (std::size_t e = 0; e < block; ++e) d.x[e] = (&at(m, 0, 0))[4 * e];
     applyJointImpulses(d.x.data(), v);
-    for (int i = 0; i < m; ++i) {
-      const Row& mr = *ar.rows[static_cast<std::size_t>(i)];
-      DeltaV* w = ar.response.data() + static_cast<std::size_t>(i) * stride;
-      for (std::size_t b = 0; b < stride; ++b) w[b].lin = w[b].ang = zeroLane();
-      w[mr.a].lin = add(w[mr.a].lin, mr.mLinA);
-      w[mr.a].ang = add(w[mr.a].ang, mr.mAngA);
-      w[mr.b].lin = add(w[mr.b].lin, mr.mLinB);
-      w[mr.b].ang = add(w[mr.b].ang, mr.mAngB);
-      for (int p = 0; p < n; ++p) {
-        const Row* rp = jointRows.data() + d.first[static_cast<std::size_t>(p)];
-        // A hinge's rows all act on its two bodies: their sums are kept in registers, added in the same
-        // order as row by row through memory.
-        DeltaV& wa = w[rp[0].a];
-        DeltaV& wb = w[rp[0].b];
-        Lane la = wa.lin, aa = wa.ang, lb = wb.lin, ab = wb.ang;
-        for (int k = 0; k < kPivotRows; ++k) {
-          const double xi = at(i, p, k);
-          if (xi == 0) continue;
-          const Lane s = splat(-static_cast<float>(xi));
-          const Row& r = rp[k];
-          la = add(la, mul(r.mLinA, s));
-          aa = add(aa, mul(r.mAngA, s));
-          lb = add(lb, mul(r.mLinB, s));
-          ab = add(ab, mul(r.mAngB, s));
-        }
-        wa.lin = la;
-        wa.ang = aa;
-        wb.lin = lb;
-        wb.ang = ab;
-      }
-      w[fixed].lin = w[fixed].ang = zeroLane();
-    }
+    for (int i = 0; i < m; ++i)
+      responseFromHinges(*ar.rows[static_cast<std::size_t>(i)],
+                         ar.response.data() + static_cast<std::size_t>(i) * stride,
+                         [&at, i](int p, int k) { return at(i, p, k); });
   }
 
   // One step's motor, contact and friction rows on the articulated robot (the hinges' rows and factorisation

@@ -309,7 +309,8 @@ bool runOne(const fs::path& dir, const evolution::Study& study, const StudyRun& 
 }
 
 const char* kUsage =
-    "usage: recolab-cli study STUDY.json -o DIR [--threads N] [--executor threads|mpi] [--list]\n"
+    "usage: recolab-cli study STUDY.json -o DIR [--threads N] [--executor threads|mpi] [--list] [--cell "
+    "CELL]\n"
     "       recolab-cli study report DIR\n"
     "\n"
     "Runs a study: every cell (one level of each factor) with every seed, each an evolution run. A run's\n"
@@ -325,6 +326,8 @@ const char* kUsage =
     "  --executor E       threads | mpi (default threads)\n"
     "  --eval-timeout S   with mpi: a worker silent for S s is declared lost (default 60)\n"
     "  --list             print each run's state and the evaluations left, and run nothing\n"
+    "  --cell CELL        only that cell's runs (a cell is its levels' labels joined by '-', as in the run\n"
+    "                     names); the others are left to a later call\n"
     "\n"
     "study report DIR writes DIR/report.md and DIR/figures/ from DIR/study.json and DIR/runs/ with\n"
     "tools/study-report.py (Debian's python3 with python3-matplotlib and python3-scipy; $RECOLAB_PYTHON\n"
@@ -375,10 +378,11 @@ int runStudy(Args& args) {
   const std::string executorName = args.string("--executor", "threads");
   const auto output = args.option("--output", "-o");
   const bool list = args.flag("--list");
+  const auto cell = args.option("--cell");
   const auto pos = args.positionals();
   args.finish();
   if (!pos.empty() && pos[0] == "report") {
-    if (output || list) throw UsageError("study report: takes only the study directory");
+    if (output || list || cell) throw UsageError("study report: takes only the study directory");
     return runReport(pos);
   }
   if (pos.size() != 1) throw UsageError("expected one study file");
@@ -387,8 +391,19 @@ int runStudy(Args& args) {
 
   const fs::path studyFile = pos[0];
   const evolution::Study study = evolution::loadStudy(studyFile);
-  const auto runs = evolution::expandStudy(study, studyFile.string());
+  auto runs = evolution::expandStudy(study, studyFile.string());
   const fs::path dir = *output;
+  if (cell) {
+    // Only that cell's runs (the others are left as they are, to be run later).
+    const auto cells = evolution::studyCells(study);
+    if (std::find(cells.begin(), cells.end(), *cell) == cells.end()) {
+      std::string known;
+      for (const auto& c : cells) known += (known.empty() ? "" : ", ") + c;
+      throw UsageError("--cell: study " + study.name + " has no cell '" + *cell + "' (its cells: " + known +
+                       ")");
+    }
+    std::erase_if(runs, [&](const evolution::StudyRun& r) { return r.cell != *cell; });
+  }
 
   // Every run's state, checked against the study before any work starts.
   std::vector<RunStatus> statuses;
@@ -401,8 +416,11 @@ int runStudy(Args& args) {
     if (statuses.back().kind == RunStatus::Done) ++done;
   }
   if (list) {
-    std::printf("study %s: %zu run(s), %zu cell(s) x %zu seed(s)\n", study.name.c_str(), runs.size(),
-                evolution::studyCells(study).size(), study.seeds.size());
+    if (cell)
+      std::printf("study %s, cell %s: %zu run(s)\n", study.name.c_str(), cell->c_str(), runs.size());
+    else
+      std::printf("study %s: %zu run(s), %zu cell(s) x %zu seed(s)\n", study.name.c_str(), runs.size(),
+                  evolution::studyCells(study).size(), study.seeds.size());
     for (std::size_t i = 0; i < runs.size(); ++i) {
       const auto& s = statuses[i];
       const long long want = evolution::plannedEvaluations(runs[i].experiment);
@@ -430,9 +448,9 @@ int runStudy(Args& args) {
   // still compares every cell.
   std::vector<std::size_t> order(runs.size());
   for (std::size_t i = 0; i < runs.size(); ++i) order[i] = i;
+  const std::size_t seeds = study.seeds.size();
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-    return std::pair(a % study.seeds.size(), a / study.seeds.size()) <
-           std::pair(b % study.seeds.size(), b / study.seeds.size());
+    return std::pair(a % seeds, a / seeds) < std::pair(b % seeds, b / seeds);
   });
   for (const std::size_t i : order) {
     if (statuses[i].kind == RunStatus::Done) continue;
@@ -445,7 +463,7 @@ int runStudy(Args& args) {
     }
   }
   progress.end();
-  std::cout << "study " << study.name << ": all " << runs.size()
+  std::cout << "study " << study.name << (cell ? ", cell " + *cell : std::string()) << ": all " << runs.size()
             << " runs done; report with:\n  recolab-cli study report " << dir.string() << "\n";
   return 0;
 }

@@ -51,6 +51,21 @@ done
 "$CLI" study study.json -o whole --list | grep -q "6 of 6 runs done; 0 of 72 evaluations left" || fail "--list after"
 echo "ok: 6 runs, a summary, a robot and a database each"
 
+# --- one cell at a time ------------------------------------------------------------------------------
+"$CLI" study study.json -o onecell --cell far-p4 --threads 2 > onecell.log
+for r in far-p4-s1 far-p4-s2 far-p4-s3; do
+  [[ -s onecell/runs/$r.json ]] || fail "--cell far-p4: run $r has no summary"
+done
+[[ ! -e onecell/runs/near-p4-s1.json && ! -e onecell/databases/near-p4-s1.db ]] || fail "--cell far-p4 ran another cell"
+"$CLI" study study.json -o onecell --list > onecell-list.txt
+grep -q "3 of 6 runs done" onecell-list.txt || fail "--list after --cell: $(cat onecell-list.txt)"
+"$CLI" best onecell/databases/far-p4-s2.db --json > a.json
+"$CLI" best whole/databases/far-p4-s2.db --json > b.json
+cmp -s a.json b.json || fail "--cell: a run differs from the same run of the whole study"
+if "$CLI" study study.json -o onecell --cell far > err.txt 2>&1; then fail "--cell far (no such cell) was accepted"; fi
+grep -q "has no cell 'far' (its cells: near-p4, far-p4)" err.txt || fail "--cell far: $(cat err.txt)"
+echo "ok: --cell runs one cell's runs, identical to the whole study's, and names the cells of a typo"
+
 # --- the summaries against the databases, read by stats, best and SQLite --------------------------------
 for r in $runs; do
   "$CLI" stats "whole/databases/$r.db" --json > stats.json

@@ -1,0 +1,128 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "dense_kernels.hpp"
+
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <utility>
+
+namespace recolab::sim::detail {
+
+bool useAvx() {
+  static const bool avx = [] {
+    const char* forced = std::getenv("RECOLAB_SIMD");
+    return __builtin_cpu_supports("avx") && !(forced && std::strcmp(forced, "sse2") == 0);
+  }();
+  return avx;
+}
+
+namespace {
+
+// Every lane takes exactly the operations RobotEngine::Impl::substitute() gives one right-hand side, in the
+// same order, so each result is bit for bit substitute()'s, whichever instructions carry the lanes.
+__attribute__((always_inline)) inline void substituteQuadsBody(Quad* x, int count, const HingeFactor& f) {
+  constexpr int kRows = 5;
+  const int n = f.n;
+  for (int c = 0; c < count; ++c, x += kRows * n) {
+    for (int p = 0; p < n; ++p) {
+      const double* l = f.block(p, p);
+      Quad* xp = x + p * kRows;
+      for (int r = 0; r < kRows; ++r) {
+        Quad t = xp[r];
+        for (int k = 0; k < r; ++k) t = t - l[r * kRows + k] * xp[k];
+        xp[r] = t / l[r * kRows + r];
+      }
+      for (int q : (*f.below)[static_cast<std::size_t>(p)]) {
+        const double* lq = f.block(q, p);
+        Quad* xq = x + q * kRows;
+        for (int r = 0; r < kRows; ++r) {
+          Quad t = {0, 0, 0, 0};
+          for (int k = 0; k < kRows; ++k) t = t + lq[r * kRows + k] * xp[k];
+          xq[r] = xq[r] - t;
+        }
+      }
+    }
+    for (int p = n - 1; p >= 0; --p) {
+      Quad* xp = x + p * kRows;
+      for (int q : (*f.below)[static_cast<std::size_t>(p)]) {
+        const double* lq = f.block(q, p);
+        const Quad* xq = x + q * kRows;
+        for (int k = 0; k < kRows; ++k) {
+          Quad t = {0, 0, 0, 0};
+          for (int r = 0; r < kRows; ++r) t = t + lq[r * kRows + k] * xq[r];
+          xp[k] = xp[k] - t;
+        }
+      }
+      const double* l = f.block(p, p);
+      for (int r = kRows - 1; r >= 0; --r) {
+        Quad t = xp[r];
+        for (int k = r + 1; k < kRows; ++k) t = t - l[k * kRows + r] * xp[k];
+        xp[r] = t / l[r * kRows + r];
+      }
+    }
+  }
+}
+
+__attribute__((target("avx"))) void substituteQuadsAvx(Quad* x, int count, const HingeFactor& f) {
+  substituteQuadsBody(x, count, f);
+}
+void substituteQuadsSse2(Quad* x, int count, const HingeFactor& f) {
+  substituteQuadsBody(x, count, f);
+}
+
+}  // namespace
+
+void substituteQuads(Quad* x, int count, const HingeFactor& f) {
+  if (useAvx())
+    substituteQuadsAvx(x, count, f);
+  else
+    substituteQuadsSse2(x, count, f);
+}
+
+namespace {
+
+// The elimination's row updates are element by element, so they give the same bits whether AVX or SSE2
+// carries them.
+__attribute__((always_inline)) inline bool gaussSolveBody(double* __restrict a, double* __restrict x,
+                                                          std::size_t n) {
+  for (std::size_t c = 0; c < n; ++c) {
+    std::size_t pivot = c;
+    for (std::size_t r = c + 1; r < n; ++r)
+      if (std::fabs(a[r * n + c]) > std::fabs(a[pivot * n + c])) pivot = r;
+    const double p = a[pivot * n + c];
+    if (!(std::fabs(p) > 1e-9 * std::fabs(a[c * n + c]) + 1e-300) || !(std::fabs(p) > 1e-12)) return false;
+    if (pivot != c) {
+      for (std::size_t k = 0; k < n; ++k) std::swap(a[c * n + k], a[pivot * n + k]);
+      std::swap(x[c], x[pivot]);
+    }
+    for (std::size_t r = c + 1; r < n; ++r) {
+      const double q = a[r * n + c] / p;
+      if (q == 0) continue;
+      double* __restrict ar = a + r * n;
+      const double* __restrict ac = a + c * n;
+      for (std::size_t k = c + 1; k < n; ++k) ar[k] -= q * ac[k];
+      x[r] -= q * x[c];
+    }
+  }
+  for (std::size_t r = n; r-- > 0;) {
+    double t = x[r];
+    for (std::size_t k = r + 1; k < n; ++k) t -= a[r * n + k] * x[k];
+    x[r] = t / a[r * n + r];
+  }
+  return true;
+}
+
+__attribute__((target("avx"))) bool gaussSolveAvx(double* a, double* x, std::size_t n) {
+  return gaussSolveBody(a, x, n);
+}
+bool gaussSolveSse2(double* a, double* x, std::size_t n) {
+  return gaussSolveBody(a, x, n);
+}
+
+}  // namespace
+
+bool gaussSolve(double* a, double* x, std::size_t n) {
+  return useAvx() ? gaussSolveAvx(a, x, n) : gaussSolveSse2(a, x, n);
+}
+
+}  // namespace recolab::sim::detail

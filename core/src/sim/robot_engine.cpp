@@ -19,6 +19,7 @@
 #include "dense_kernels.hpp"
 #include "engine_lanes.hpp"
 #include "floor_contact.hpp"
+#include "hinge_system.hpp"
 
 namespace recolab::sim::detail {
 
@@ -225,298 +226,17 @@ struct RobotEngine::Impl {
       }
     }
   }
-  // The direct joint solver (EngineParams::directJoints). The five pivot and axis rows of every hinge form
-  // one linear system A x = b, A = J M⁻¹ Jᵀ over all hinges, coupled wherever two hinges share a body. Its
-  // blocks (5 × 5, one per pair of hinges sharing a body) are factorised once per step, A = L Lᵀ, in an order
-  // that eliminates a hinge only after every hinge further from the root body: then the hinges still
-  // coupled to it all share one body, already coupled to each other, and L has no block that A has not
-  // (no fill-in; a body graph with loops would get its fill from the symbolic pass too). Each iteration
-  // then solves the rows exactly for the velocity changes the other rows have made so far.
-  static constexpr int kPivotRows = 5;
-  struct DirectJoints {
-    using Block = double[kPivotRows][kPivotRows];
-    int n = 0;                            // hinges
-    std::vector<int> order;               // position → hinge
-    std::vector<std::vector<int>> below;  // position p → positions q > p with a block L(q, p), ascending
-    std::vector<int> blockOf;             // n × n: block index of (q, p), q ≥ p, or −1
-    std::vector<std::vector<int>> neighbours;  // position → positions of the hinges sharing a body with it
-    std::vector<int> position;                 // hinge → position
-    std::vector<std::vector<int>> bodyHinges;  // body → positions of the hinges on it
-    std::vector<std::array<double, kPivotRows * kPivotRows>> blocks;
-    std::vector<int> first;  // position → its first row in jointRows (this step)
-    std::vector<double> x;   // 5 n: right-hand side, then the solution
-    // The articulated rows' right-hand sides in fours (rows 4k to 4k + 3 in the lanes of one 5 n block).
-    struct alignas(32) Four {
-      double lane[4];
-    };
-    std::vector<Four> xs;
-    bool factorised = false;
-
-    double* block(int q, int p) { return blocks[static_cast<std::size_t>(blockOf[q * n + p])].data(); }
-
-    void analyse(const std::vector<Joint>& joints, int bodyCount) {
-      n = static_cast<int>(joints.size());
-      // Depth of every body from body 0 over the hinges (breadth first).
-      std::vector<int> depth(static_cast<std::size_t>(bodyCount), -1);
-      depth[0] = 0;
-      for (bool grew = true; grew;) {
-        grew = false;
-        for (const Joint& j : joints) {
-          int& da = depth[static_cast<std::size_t>(j.a)];
-          int& db = depth[static_cast<std::size_t>(j.b)];
-          if (da >= 0 && db < 0) db = da + 1, grew = true;
-          if (db >= 0 && da < 0) da = db + 1, grew = true;
-        }
-      }
-      auto deeper = [&](int h) {
-        const Joint& j = joints[static_cast<std::size_t>(h)];
-        return std::max(depth[static_cast<std::size_t>(j.a)], depth[static_cast<std::size_t>(j.b)]);
-      };
-      order.resize(static_cast<std::size_t>(n));
-      for (int h = 0; h < n; ++h) order[static_cast<std::size_t>(h)] = h;
-      std::stable_sort(order.begin(), order.end(), [&](int l, int r) { return deeper(l) > deeper(r); });
-      // Symbolic elimination: couplings of A, then the fill each elimination adds.
-      std::vector<char> coupled(static_cast<std::size_t>(n * n), 0);
-      for (int p = 0; p < n; ++p) {
-        for (int q = 0; q < n; ++q) {
-          const Joint& a = joints[static_cast<std::size_t>(order[static_cast<std::size_t>(p)])];
-          const Joint& b = joints[static_cast<std::size_t>(order[static_cast<std::size_t>(q)])];
-          coupled[static_cast<std::size_t>(p * n + q)] =
-              p == q || a.a == b.a || a.a == b.b || a.b == b.a || a.b == b.b;
-        }
-      }
-      below.assign(static_cast<std::size_t>(n), {});
-      for (int p = 0; p < n; ++p) {
-        auto& list = below[static_cast<std::size_t>(p)];
-        for (int q = p + 1; q < n; ++q)
-          if (coupled[static_cast<std::size_t>(q * n + p)]) list.push_back(q);
-        for (int q : list)
-          for (int r : list) coupled[static_cast<std::size_t>(q * n + r)] = 1;
-      }
-      // The hinges each hinge shares a body with (itself included), before fill.
-      neighbours.assign(static_cast<std::size_t>(n), {});
-      for (int p = 0; p < n; ++p) {
-        const Joint& a = joints[static_cast<std::size_t>(order[static_cast<std::size_t>(p)])];
-        for (int q = 0; q < n; ++q) {
-          const Joint& b = joints[static_cast<std::size_t>(order[static_cast<std::size_t>(q)])];
-          if (p == q || a.a == b.a || a.a == b.b || a.b == b.a || a.b == b.b)
-            neighbours[static_cast<std::size_t>(p)].push_back(q);
-        }
-      }
-      position.resize(static_cast<std::size_t>(n));
-      for (int p = 0; p < n; ++p) position[static_cast<std::size_t>(order[static_cast<std::size_t>(p)])] = p;
-      bodyHinges.assign(static_cast<std::size_t>(bodyCount), {});
-      for (int p = 0; p < n; ++p) {
-        const Joint& j = joints[static_cast<std::size_t>(order[static_cast<std::size_t>(p)])];
-        bodyHinges[static_cast<std::size_t>(j.a)].push_back(p);
-        bodyHinges[static_cast<std::size_t>(j.b)].push_back(p);
-      }
-      blockOf.assign(static_cast<std::size_t>(n * n), -1);
-      int count = 0;
-      for (int p = 0; p < n; ++p) {
-        blockOf[static_cast<std::size_t>(p * n + p)] = count++;
-        for (int q : below[static_cast<std::size_t>(p)])
-          blockOf[static_cast<std::size_t>(q * n + p)] = count++;
-      }
-      blocks.resize(static_cast<std::size_t>(count));
-      first.resize(static_cast<std::size_t>(n));
-      x.resize(static_cast<std::size_t>(kPivotRows * n));
-    }
-  } direct;
-
-  // J_i · M⁻¹J_kᵀ over the bodies rows i and k share (rows are stored divided by their effective mass; `i`'s
-  // Jacobian is restored by dividing by its jacDiagInv).
-  static double coupling(const Row& i, const Row& k, int fixed) {
-    Lane sum = zeroLane();
-    if (i.a != fixed && i.a == k.a) sum = add(sum, add(mul(i.jLinA, k.mLinA), mul(i.jAngA, k.mAngA)));
-    if (i.a != fixed && i.a == k.b) sum = add(sum, add(mul(i.jLinA, k.mLinB), mul(i.jAngA, k.mAngB)));
-    if (i.b != fixed && i.b == k.a) sum = add(sum, add(mul(i.jLinB, k.mLinA), mul(i.jAngB, k.mAngA)));
-    if (i.b != fixed && i.b == k.b) sum = add(sum, add(mul(i.jLinB, k.mLinB), mul(i.jAngB, k.mAngB)));
-    return static_cast<double>(hsum(sum)) / static_cast<double>(i.jacDiagInv);
-  }
-
-  // Builds and factorises A for this step's rows (direct.first set). Returns false if a hinge's rows are
-  // degenerate (the step then falls back to Gauss-Seidel passes).
-  bool factoriseJoints() {
-    DirectJoints& d = direct;
-    const int n = d.n, fixed = fixedBody();
-    for (int p = 0; p < n; ++p) {
-      const Row* rp = jointRows.data() + d.first[static_cast<std::size_t>(p)];
-      for (int i = 0; i < kPivotRows; ++i)
-        if (!(rp[i].jacDiagInv > 0)) return false;
-      // coupling() for every pair of the two hinges' rows, which share the same bodies: which sides meet is
-      // decided once per block. Of a diagonal block only the lower triangle is used.
-      auto fill = [&](int q, double* out, bool lowerOnly) {
-        const Row* rq = jointRows.data() + d.first[static_cast<std::size_t>(q)];
-        const Row& i0 = rq[0];
-        const Row& k0 = rp[0];
-        const bool aa = i0.a != fixed && i0.a == k0.a, ab = i0.a != fixed && i0.a == k0.b;
-        const bool ba = i0.b != fixed && i0.b == k0.a, bb = i0.b != fixed && i0.b == k0.b;
-        for (int i = 0; i < kPivotRows; ++i) {
-          const Row& ri = rq[i];
-          for (int k = 0; k < (lowerOnly ? i + 1 : kPivotRows); ++k) {
-            const Row& rk = rp[k];
-            Lane sum = zeroLane();
-            if (aa) sum = add(sum, add(mul(ri.jLinA, rk.mLinA), mul(ri.jAngA, rk.mAngA)));
-            if (ab) sum = add(sum, add(mul(ri.jLinA, rk.mLinB), mul(ri.jAngA, rk.mAngB)));
-            if (ba) sum = add(sum, add(mul(ri.jLinB, rk.mLinA), mul(ri.jAngB, rk.mAngA)));
-            if (bb) sum = add(sum, add(mul(ri.jLinB, rk.mLinB), mul(ri.jAngB, rk.mAngB)));
-            out[i * kPivotRows + k] = static_cast<double>(hsum(sum)) / static_cast<double>(ri.jacDiagInv);
-          }
-        }
-      };
-      fill(p, d.block(p, p), true);
-      for (int q : d.below[static_cast<std::size_t>(p)]) fill(q, d.block(q, p), false);
-    }
-    // Right-looking block Cholesky.
-    for (int p = 0; p < n; ++p) {
-      double* l = d.block(p, p);
-      for (int c = 0; c < kPivotRows; ++c) {
-        double s = l[c * kPivotRows + c];
-        for (int k = 0; k < c; ++k) s -= l[c * kPivotRows + k] * l[c * kPivotRows + k];
-        if (!(s > 0)) return false;
-        const double root = std::sqrt(s);
-        l[c * kPivotRows + c] = root;
-        for (int r = c + 1; r < kPivotRows; ++r) {
-          double t = l[r * kPivotRows + c];
-          for (int k = 0; k < c; ++k) t -= l[r * kPivotRows + k] * l[c * kPivotRows + k];
-          l[r * kPivotRows + c] = t / root;
-        }
-      }
-      const auto& list = d.below[static_cast<std::size_t>(p)];
-      // L(q, p) = A(q, p) L(p, p)⁻ᵀ: each row of A(q, p) forward-substituted through L(p, p).
-      // Rows 0-1 and 2-3 in the two lanes of SSE2 doubles (the same operations as the scalar row 4 takes).
-      for (int q : list) {
-        double* a = d.block(q, p);
-        for (int r = 0; r + 1 < kPivotRows; r += 2) {
-          double* a0 = a + r * kPivotRows;
-          double* a1 = a0 + kPivotRows;
-          __m128d done[kPivotRows];
-          for (int c = 0; c < kPivotRows; ++c) {
-            __m128d t = _mm_set_pd(a1[c], a0[c]);
-            for (int k = 0; k < c; ++k)
-              t = _mm_sub_pd(t, _mm_mul_pd(done[k], _mm_set1_pd(l[c * kPivotRows + k])));
-            done[c] = _mm_div_pd(t, _mm_set1_pd(l[c * kPivotRows + c]));
-          }
-          for (int c = 0; c < kPivotRows; ++c) {
-            _mm_storel_pd(a0 + c, done[c]);
-            _mm_storeh_pd(a1 + c, done[c]);
-          }
-        }
-        for (int r = kPivotRows - 1; r < kPivotRows; ++r) {
-          for (int c = 0; c < kPivotRows; ++c) {
-            double t = a[r * kPivotRows + c];
-            for (int k = 0; k < c; ++k) t -= a[r * kPivotRows + k] * l[c * kPivotRows + k];
-            a[r * kPivotRows + c] = t / l[c * kPivotRows + c];
-          }
-        }
-      }
-      // A(q, r) −= L(q, p) L(r, p)ᵀ for q ≥ r both below p (the lower triangle of a diagonal block).
-      for (std::size_t qi = 0; qi < list.size(); ++qi) {
-        const double* lq = d.block(list[qi], p);
-        for (std::size_t ri = 0; ri <= qi; ++ri) {
-          const double* lr = d.block(list[ri], p);
-          double* a = d.block(list[qi], list[ri]);
-          for (int r = 0; r < kPivotRows; ++r)
-            for (int c = 0; c < (qi == ri ? r + 1 : kPivotRows); ++c) {
-              double t = 0;
-              for (int k = 0; k < kPivotRows; ++k) t += lq[r * kPivotRows + k] * lr[c * kPivotRows + k];
-              a[r * kPivotRows + c] -= t;
-            }
-        }
-      }
-    }
-    return true;
-  }
+  // The hinges' pivot and axis rows as one system, factorised once per step (hinge_system.hpp).
+  static constexpr int kPivotRows = HingeSystem::kRows;
+  HingeSystem direct;
 
   // Solves every hinge's pivot and axis rows exactly for the current velocity changes `v` and applies the
   // impulses.
   void solveJointsDirect(DeltaV* v) {
     double* x = direct.x.data();
-    jointResiduals(v, x, 1);
-    substitute(x);
-    applyJointImpulses(x, v);
-  }
-
-  // The hinge rows' right-hand side for the velocity changes `v`: row e's entry at x[e · step].
-  void jointResiduals(const DeltaV* v, double* x, int step) const {
-    const DirectJoints& d = direct;
-    for (int p = 0; p < d.n; ++p) {
-      const Row* rp = jointRows.data() + d.first[static_cast<std::size_t>(p)];
-      for (int i = 0; i < kPivotRows; ++i) {
-        const Row& r = rp[i];
-        const float dvRow = dot4(r.jLinA, r.jAngA, r.jLinB, r.jAngB, v[r.a], v[r.b]);
-        x[(p * kPivotRows + i) * step] =
-            static_cast<double>(r.rhs - dvRow) / static_cast<double>(r.jacDiagInv);
-      }
-    }
-  }
-
-  // The hinge impulses x (solved) added to the rows and applied to the bodies.
-  void applyJointImpulses(const double* x, DeltaV* v) {
-    const DirectJoints& d = direct;
-    const int n = d.n;
-    for (int p = 0; p < n; ++p) {
-      Row* rp = jointRows.data() + d.first[static_cast<std::size_t>(p)];
-      Lane la = zeroLane(), aa = zeroLane(), lb = zeroLane(), ab = zeroLane();
-      for (int i = 0; i < kPivotRows; ++i) {
-        const float xi = static_cast<float>(x[p * kPivotRows + i]);
-        rp[i].applied += xi;
-        const Lane s = splat(xi);
-        la = add(la, mul(rp[i].mLinA, s));
-        aa = add(aa, mul(rp[i].mAngA, s));
-        lb = add(lb, mul(rp[i].mLinB, s));
-        ab = add(ab, mul(rp[i].mAngB, s));
-      }
-      DeltaV& a = v[rp[0].a];
-      DeltaV& b = v[rp[0].b];
-      a.lin = add(a.lin, la);
-      a.ang = add(a.ang, aa);
-      b.lin = add(b.lin, lb);
-      b.ang = add(b.ang, ab);
-    }
-  }
-
-  // x ← A⁻¹ x with the factorisation (L y = x, then Lᵀ x = y).
-  void substitute(double* x) {
-    DirectJoints& d = direct;
-    const int n = d.n;
-    for (int p = 0; p < n; ++p) {
-      const double* l = d.block(p, p);
-      double* xp = x + p * kPivotRows;
-      for (int r = 0; r < kPivotRows; ++r) {
-        double t = xp[r];
-        for (int k = 0; k < r; ++k) t -= l[r * kPivotRows + k] * xp[k];
-        xp[r] = t / l[r * kPivotRows + r];
-      }
-      for (int q : d.below[static_cast<std::size_t>(p)]) {
-        const double* lq = d.block(q, p);
-        double* xq = x + q * kPivotRows;
-        for (int r = 0; r < kPivotRows; ++r) {
-          double t = 0;
-          for (int k = 0; k < kPivotRows; ++k) t += lq[r * kPivotRows + k] * xp[k];
-          xq[r] -= t;
-        }
-      }
-    }
-    for (int p = n - 1; p >= 0; --p) {
-      double* xp = x + p * kPivotRows;
-      for (int q : d.below[static_cast<std::size_t>(p)]) {
-        const double* lq = d.block(q, p);
-        const double* xq = x + q * kPivotRows;
-        for (int k = 0; k < kPivotRows; ++k) {
-          double t = 0;
-          for (int r = 0; r < kPivotRows; ++r) t += lq[r * kPivotRows + k] * xq[r];
-          xp[k] -= t;
-        }
-      }
-      const double* l = d.block(p, p);
-      for (int r = kPivotRows - 1; r >= 0; --r) {
-        double t = xp[r];
-        for (int k = r + 1; k < kPivotRows; ++k) t -= l[k * kPivotRows + r] * xp[k];
-        xp[r] = t / l[r * kPivotRows + r];
-      }
-    }
+    direct.residuals(jointRows.data(), v, x, 1);
+    direct.substitute(x);
+    direct.applyImpulses(jointRows.data(), x, v);
   }
 
   // The motors on the jointed robot (direct joint solver): a motor's impulse also moves the hinge rows'
@@ -535,18 +255,18 @@ struct RobotEngine::Impl {
   // hinges sharing a body with the row (the only ones with a share of J M⁻¹ J_mᵀ); a list may repeat one.
   template <typename... Lists>
   void articulatedResponse(const Row& mr, DeltaV* w, const Lists&... hinges) {
-    DirectJoints& d = direct;
+    HingeSystem& d = direct;
     const int fixed = fixedBody();
     double* x = d.x.data();
     std::fill(d.x.begin(), d.x.end(), 0.0);
     auto share = [&](const std::vector<int>& list) {
       for (int p : list) {
         const Row* rp = jointRows.data() + d.first[static_cast<std::size_t>(p)];
-        for (int i = 0; i < kPivotRows; ++i) x[p * kPivotRows + i] = coupling(rp[i], mr, fixed);
+        for (int i = 0; i < kPivotRows; ++i) x[p * kPivotRows + i] = HingeSystem::coupling(rp[i], mr, fixed);
       }
     };
     (share(hinges), ...);
-    substitute(x);
+    d.substitute(x);
     responseFromHinges(mr, w, [x](int p, int k) { return x[p * kPivotRows + k]; });
   }
 
@@ -554,7 +274,7 @@ struct RobotEngine::Impl {
   // rows all act on its two bodies: their sums are kept in registers, added in row order.
   template <typename Solution>
   void responseFromHinges(const Row& mr, DeltaV* w, const Solution& x) {
-    const DirectJoints& d = direct;
+    const HingeSystem& d = direct;
     const std::size_t stride = bodies.size() + 1;
     for (std::size_t b = 0; b < stride; ++b) w[b].lin = w[b].ang = zeroLane();
     w[mr.a].lin = add(w[mr.a].lin, mr.mLinA);
@@ -585,7 +305,7 @@ struct RobotEngine::Impl {
   }
 
   void prepareMotors() {
-    DirectJoints& d = direct;
+    HingeSystem& d = direct;
     const std::size_t stride = bodies.size() + 1;
     motors.clear();
     for (std::size_t m = 0; m < motorRows.size(); ++m) {
@@ -890,7 +610,7 @@ struct RobotEngine::Impl {
   // A motor row shares the hinges next to its own; a contact or friction row those on its bodies.
   void articulatedResponses(int m, int firstContact, DeltaV* v) {
     ArticulatedRows& ar = art;
-    DirectJoints& d = direct;
+    HingeSystem& d = direct;
     const int n = d.n, fixed = fixedBody();
     const std::size_t stride = bodies.size() + 1;
     const std::size_t block = static_cast<std::size_t>(kPivotRows * n);
@@ -902,13 +622,13 @@ struct RobotEngine::Impl {
     // Column m: the hinges alone for `v` (solveJointsDirect's right-hand side).
     const std::size_t fours = static_cast<std::size_t>((m + 4) / 4);
     std::fill(x, x + 4 * fours * block, 0.0);
-    jointResiduals(v, &at(m, 0, 0), 4);
+    d.residuals(jointRows.data(), v, &at(m, 0, 0), 4);
     for (int i = 0; i < m; ++i) {
       const Row& r = *ar.rows[static_cast<std::size_t>(i)];
       auto share = [&](const std::vector<int>& list) {
         for (int p : list) {
           const Row* rp = jointRows.data() + d.first[static_cast<std::size_t>(p)];
-          for (int k = 0; k < kPivotRows; ++k) at(i, p, k) = coupling(rp[k], r, fixed);
+          for (int k = 0; k < kPivotRows; ++k) at(i, p, k) = HingeSystem::coupling(rp[k], r, fixed);
         }
       };
       if (i < firstContact) {
@@ -923,7 +643,7 @@ struct RobotEngine::Impl {
     const HingeFactor factor{n, &d.below, d.blocks.data(), d.blockOf.data()};
     substituteQuads(reinterpret_cast<Quad*>(d.xs.data()), static_cast<int>(fours), factor);
     for (std::size_t e = 0; e < block; ++e) d.x[e] = (&at(m, 0, 0))[4 * e];
-    applyJointImpulses(d.x.data(), v);
+    d.applyImpulses(jointRows.data(), d.x.data(), v);
     for (int i = 0; i < m; ++i)
       responseFromHinges(*ar.rows[static_cast<std::size_t>(i)],
                          ar.response.data() + static_cast<std::size_t>(i) * stride,
@@ -1948,7 +1668,7 @@ struct RobotEngine::Impl {
       for (int p = 0; p < direct.n; ++p)
         direct.first[static_cast<std::size_t>(p)] =
             hingeFirst[static_cast<std::size_t>(direct.order[static_cast<std::size_t>(p)])];
-      directStep = factoriseJoints();
+      directStep = direct.factorise(jointRows.data(), fixedBody());
       if (directStep && !articulated) prepareMotors();
     }
     // The swept hinges' row groups (also the fallback of a direct step whose factorisation failed).

@@ -7,15 +7,6 @@ namespace recolab::sim::detail {
 
 using namespace lanes;
 
-double HingeSystem::coupling(const Row& i, const Row& k, int fixed) {
-  Lane sum = zeroLane();
-  if (i.a != fixed && i.a == k.a) sum = add(sum, add(mul(i.jLinA, k.mLinA), mul(i.jAngA, k.mAngA)));
-  if (i.a != fixed && i.a == k.b) sum = add(sum, add(mul(i.jLinA, k.mLinB), mul(i.jAngA, k.mAngB)));
-  if (i.b != fixed && i.b == k.a) sum = add(sum, add(mul(i.jLinB, k.mLinA), mul(i.jAngB, k.mAngA)));
-  if (i.b != fixed && i.b == k.b) sum = add(sum, add(mul(i.jLinB, k.mLinB), mul(i.jAngB, k.mAngB)));
-  return static_cast<double>(hsum(sum)) / static_cast<double>(i.jacDiagInv);
-}
-
 bool HingeSystem::factorise(const Row* rows, int fixed) {
   HingeSystem& d = *this;
   const int n = d.n;

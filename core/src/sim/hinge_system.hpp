@@ -114,7 +114,15 @@ struct HingeSystem {
 
   /// J_i · M⁻¹J_kᵀ over the bodies rows i and k share (rows are stored divided by their effective mass;
   /// `i`'s Jacobian is restored by dividing by its jacDiagInv). `fixed`: the index of the fixed body.
-  static double coupling(const lanes::Row& i, const lanes::Row& k, int fixed);
+  static double coupling(const lanes::Row& i, const lanes::Row& k, int fixed) {
+    using namespace lanes;
+    Lane sum = zeroLane();
+    if (i.a != fixed && i.a == k.a) sum = add(sum, add(mul(i.jLinA, k.mLinA), mul(i.jAngA, k.mAngA)));
+    if (i.a != fixed && i.a == k.b) sum = add(sum, add(mul(i.jLinA, k.mLinB), mul(i.jAngA, k.mAngB)));
+    if (i.b != fixed && i.b == k.a) sum = add(sum, add(mul(i.jLinB, k.mLinA), mul(i.jAngB, k.mAngA)));
+    if (i.b != fixed && i.b == k.b) sum = add(sum, add(mul(i.jLinB, k.mLinB), mul(i.jAngB, k.mAngB)));
+    return static_cast<double>(hsum(sum)) / static_cast<double>(i.jacDiagInv);
+  }
   /// Builds and factorises A for this step's rows (`first` set; `rows`: the engine's hinge rows). False if
   /// a hinge's rows are degenerate (the step then falls back to Gauss-Seidel passes).
   bool factorise(const lanes::Row* rows, int fixed);

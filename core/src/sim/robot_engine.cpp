@@ -20,6 +20,7 @@
 #include "engine_lanes.hpp"
 #include "floor_contact.hpp"
 #include "hinge_system.hpp"
+#include "row_lcp.hpp"
 
 namespace recolab::sim::detail {
 
@@ -30,14 +31,6 @@ namespace {
 constexpr int kMaxPoints = 4;  // per box pair, as in a Bullet manifold
 // Bullet's bound for a contact's normal impulse (its rows have no upper limit in effect).
 constexpr float kContactImpulseLimit = 1e10f;
-// The articulated solver's Gauss-Seidel sweeps before pivoting, and its most pivoting rounds.
-constexpr int kArticulatedSweeps = 3;
-constexpr int kArticulatedPivots = 20;
-// The articulated solver has converged when a sweep changes no row's velocity by more than this (m/s, rad/s).
-constexpr float kArticulatedTolerance = 1e-6f;
-// A free row whose velocity error after the pivoting's exact solve is larger than this (m/s, rad/s) means
-// the solve failed; the step then finishes with Gauss-Seidel.
-constexpr float kArticulatedResidual = 1e-4f;
 // Bullet's quick test for "clearly above the floor" uses the same margin (floor_contact.cpp).
 constexpr float kQuickTestMargin = 1e-5f;
 // Largest rotation per step (Bullet's ANGULAR_MOTION_THRESHOLD, a quarter turn of π/2).
@@ -341,275 +334,20 @@ struct RobotEngine::Impl {
     return changed;
   }
 
-  // The articulated solver (EngineParams::articulatedRows): the motor, contact and friction rows R with
-  // the hinges eliminated. With w_j the articulated response of row j, the rows' velocities are
-  // y = y₀ + S λ, S(i, j) = J_i · w_j (symmetric: the Schur complement J_R M⁻¹J_Rᵀ − J_R M⁻¹Jᵀ A⁻¹ J
-  // M⁻¹J_Rᵀ), y₀ the rows' velocities after the hinges alone are solved. Gauss-Seidel on S with each row's
-  // bounds and constraint-force mixing solves ODE's LCP for these rows with the hinges held exactly at every
-  // update.
-  enum : char { kIsFree, kAtLower, kAtUpper, kIsFixed };  // a row's set in block principal pivoting
-  struct ArticulatedRows {
-    std::vector<Row*> rows;        // motors, contact normals, friction, in solving order
-    std::vector<int> normal;       // friction rows: index in `rows` of their contact's normal row; else −1
-    std::vector<DeltaV> response;  // rows × (bodies + fixed)
-    std::vector<float> s;          // rows × rows, S(i, j) at [i * stride + j]
-    std::vector<float> y, target, cfm, lambda;
-    std::vector<float> savedLambda, savedY;  // before pivoting
-    std::vector<int> free;                   // pivoting: the free rows
-    std::vector<char> state;                 // pivoting: each row free, at its lower or upper bound, or fixed
-    std::vector<int> column;                 // pivoting: each row's column among the free rows
-    std::vector<double> dense, rhs;          // its matrix (free × free) and right-hand side
-    int stride = 0;
-  } art;
+  // The motor, contact and friction rows' LCP on the articulated robot (row_lcp.hpp).
+  RowLcp art;
 
   void growArticulated(std::size_t m) {
-    ArticulatedRows& ar = art;
-    if (static_cast<int>(m) <= ar.stride) return;
-    // Grown in steps of 16 rows (the largest contact set so far), so that a step allocates only when a robot
-    // first touches down with more points than ever before.
-    const int stride = static_cast<int>((m + 15) / 16 * 16);
-    ar.stride = stride;
-    const auto n = static_cast<std::size_t>(stride);
-    ar.rows.reserve(n);
-    ar.normal.resize(n);
-    ar.response.resize(n * (bodies.size() + 1));
-    ar.s.resize(n * n);
-    ar.y.resize(n);
-    ar.target.resize(n);
-    ar.cfm.resize(n);
-    ar.lambda.resize(n);
-    ar.savedLambda.resize(n);
-    ar.savedY.resize(n);
-    ar.free.reserve(n);
-    ar.state.resize(n);
-    ar.column.resize(n);
-    ar.dense.resize(n * n);
-    ar.rhs.resize(n);
-    direct.xs.resize(static_cast<std::size_t>(kPivotRows * direct.n) * (n / 4 + 1));  // rows and y₀
-  }
-
-  // Row i's bounds: its own, or for a friction row μ times its contact's current normal impulse (Coulomb).
-  void articulatedBounds(int i, int firstFriction, float& lower, float& upper) const {
-    const Row& r = *art.rows[static_cast<std::size_t>(i)];
-    if (i < firstFriction) {
-      lower = r.lower;
-      upper = r.upper;
-      return;
-    }
-    const float normal =
-        std::max(0.0f, art.lambda[static_cast<std::size_t>(art.normal[static_cast<std::size_t>(i)])]);
-    lower = -(r.friction * normal);
-    upper = r.friction * normal;
-  }
-
-  // The largest velocity change one projected update of a row would make, every row from the same λ (how
-  // far λ is from solving the rows' LCP; zero at the solution).
-  float projectedError(int m, int firstFriction) const {
-    const ArticulatedRows& ar = art;
-    const auto ms = static_cast<std::size_t>(ar.stride);
-    float largest = 0;
-    for (int i = 0; i < m; ++i) {
-      const auto k = static_cast<std::size_t>(i);
-      const float diag = ar.s[k * ms + k] + ar.cfm[k];
-      if (!(diag > 0)) continue;
-      float lower, upper;
-      articulatedBounds(i, firstFriction, lower, upper);
-      const float l = ar.lambda[k];
-      const float next =
-          std::min(upper, std::max(lower, l + (ar.target[k] - ar.y[k] - ar.cfm[k] * l) / diag));
-      largest = std::max(largest, std::fabs(next - l) * diag);
-    }
-    return largest;
-  }
-
-  // One Gauss-Seidel sweep over the rows on S. Returns the largest change of a row's velocity.
-  float sweepArticulated(int m, int firstFriction) {
-    ArticulatedRows& ar = art;
-    const auto ms = static_cast<std::size_t>(ar.stride);
-    float* y = ar.y.data();
-    float largest = 0;
-    for (int i = 0; i < m; ++i) {
-      const float* si = ar.s.data() + static_cast<std::size_t>(i) * ms;
-      const float cfm = ar.cfm[static_cast<std::size_t>(i)];
-      const float diag = si[i] + cfm;
-      if (!(diag > 0)) continue;
-      float lower, upper;
-      articulatedBounds(i, firstFriction, lower, upper);
-      float& l = ar.lambda[static_cast<std::size_t>(i)];
-      const float error = (ar.target[static_cast<std::size_t>(i)] - y[i] - cfm * l) / diag;
-      const float delta = project<true>(l, error, lower, upper);
-      if (delta == 0) continue;
-      largest = std::max(largest, std::fabs(delta) * diag);
-      for (int k = 0; k < m; ++k) y[k] += si[k] * delta;
-    }
-    return largest;
-  }
-
-  // Δλ_F for the rows in `art.free` with the others held, into art.rhs: (S_FF + CFM_F) Δλ_F = the free rows'
-  // residuals, where a friction row held at a bound of a free contact follows it (Δλ_f = ±μ Δλ_n: ODE's
-  // friction index), which makes the matrix unsymmetric. Gaussian elimination with partial pivoting, in
-  // double precision. False if the matrix is singular.
-  bool solveFree(int m, int firstFriction) {
-    ArticulatedRows& ar = art;
-    const auto ms = static_cast<std::size_t>(ar.stride);
-    const std::vector<int>& f = ar.free;
-    const std::size_t n = f.size();
-    double* a = ar.dense.data();
-    double* x = ar.rhs.data();
-    std::vector<int>& column = ar.column;  // row index → its column among the free rows, or −1
-    std::fill(column.begin(), column.begin() + m, -1);
-    for (std::size_t c = 0; c < n; ++c) column[static_cast<std::size_t>(f[c])] = static_cast<int>(c);
-    for (std::size_t r = 0; r < n; ++r) {
-      const auto i = static_cast<std::size_t>(f[r]);
-      const float* si = ar.s.data() + i * ms;
-      for (std::size_t c = 0; c < n; ++c) a[r * n + c] = static_cast<double>(si[f[c]]);
-      a[r * n + r] += static_cast<double>(ar.cfm[i]);
-      x[r] = static_cast<double>(ar.target[i]) - static_cast<double>(ar.y[i]) -
-             static_cast<double>(ar.cfm[i]) * static_cast<double>(ar.lambda[i]);
-    }
-    for (int h = firstFriction; h < m; ++h) {
-      const char st = ar.state[static_cast<std::size_t>(h)];
-      if (st != kAtLower && st != kAtUpper) continue;
-      const int c = column[static_cast<std::size_t>(ar.normal[static_cast<std::size_t>(h)])];
-      if (c < 0) continue;
-      const double follow =
-          (st == kAtUpper ? 1.0 : -1.0) * static_cast<double>(ar.rows[static_cast<std::size_t>(h)]->friction);
-      for (std::size_t r = 0; r < n; ++r)
-        a[r * n + static_cast<std::size_t>(c)] +=
-            follow *
-            static_cast<double>(ar.s[static_cast<std::size_t>(f[r]) * ms + static_cast<std::size_t>(h)]);
-    }
-    return gaussSolve(a, x, n);
-  }
-
-  // Sets λ_i = value and carries the change into the rows' velocities.
-  void setLambda(int i, int m, float value) {
-    ArticulatedRows& ar = art;
-    float& l = ar.lambda[static_cast<std::size_t>(i)];
-    const float delta = value - l;
-    if (delta == 0) return;
-    l = value;
-    const float* si = ar.s.data() + static_cast<std::size_t>(i) * static_cast<std::size_t>(ar.stride);
-    float* y = ar.y.data();
-    for (int k = 0; k < m; ++k) y[k] += si[k] * delta;
-  }
-
-  // Every row's impulse clamped to its bounds (the changes carried into the rows' velocities).
-  void clampToBounds(int m, int firstFriction) {
-    for (int i = 0; i < m; ++i) {
-      float lower, upper;
-      articulatedBounds(i, firstFriction, lower, upper);
-      setLambda(i, m, std::min(upper, std::max(lower, art.lambda[static_cast<std::size_t>(i)])));
-    }
-  }
-
-  // Block principal pivoting (Júdice and Pires) on the rows' LCP: every row is free, at its lower or at its
-  // upper bound; the free rows are solved exactly with the others at their bounds, then every row whose
-  // impulse left its bounds, or whose velocity would pull it off its bound, changes set, until none does.
-  // The sets start from the current impulses. Returns false if it did not settle.
-  bool pivotArticulated(int m, int firstFriction) {
-    ArticulatedRows& ar = art;
-    std::vector<char>& state = ar.state;
-    for (int i = 0; i < m; ++i) {
-      float lower, upper;
-      articulatedBounds(i, firstFriction, lower, upper);
-      const float l = ar.lambda[static_cast<std::size_t>(i)];
-      const float diag = ar.s[static_cast<std::size_t>(i) * static_cast<std::size_t>(ar.stride) +
-                              static_cast<std::size_t>(i)] +
-                         ar.cfm[static_cast<std::size_t>(i)];
-      state[static_cast<std::size_t>(i)] = !(diag > 0)  ? kIsFixed
-                                           : l <= lower ? kAtLower
-                                           : l >= upper ? kAtUpper
-                                                        : kIsFree;
-    }
-    int best = m + 1, stale = 0;
-    for (int round = 0; round < kArticulatedPivots; ++round) {
-      // The held rows at their bounds (normals first: the friction bounds follow them), then the free rows.
-      for (int pass = 0; pass < 2; ++pass) {
-        for (int i = pass == 0 ? 0 : firstFriction; i < (pass == 0 ? firstFriction : m); ++i) {
-          const char st = state[static_cast<std::size_t>(i)];
-          if (st != kAtLower && st != kAtUpper) continue;
-          float lower, upper;
-          articulatedBounds(i, firstFriction, lower, upper);
-          setLambda(i, m, st == kAtLower ? lower : upper);
-        }
-      }
-      ar.free.clear();
-      for (int i = 0; i < m; ++i)
-        if (state[static_cast<std::size_t>(i)] == kIsFree) ar.free.push_back(i);
-      if (!ar.free.empty()) {
-        if (!solveFree(m, firstFriction)) return false;
-        for (std::size_t r = 0; r < ar.free.size(); ++r) {
-          const int i = ar.free[r];
-          setLambda(i, m, ar.lambda[static_cast<std::size_t>(i)] + static_cast<float>(ar.rhs[r]));
-        }
-        // The held friction rows follow their contacts' new normal impulses.
-        for (int h = firstFriction; h < m; ++h) {
-          const char st = state[static_cast<std::size_t>(h)];
-          if (st != kAtLower && st != kAtUpper) continue;
-          float lower, upper;
-          articulatedBounds(h, firstFriction, lower, upper);
-          setLambda(h, m, st == kAtLower ? lower : upper);
-        }
-      }
-      bool settled = true;
-      // Júdice and Pires' safeguard: while the number of rows that change set does not fall, only the last
-      // of them changes (Murty's rule), which cannot cycle.
-      int changes = 0, lastChange = -1;
-      char lastNext = kIsFree;
-      const bool single = stale >= 3;
-      for (int i = 0; i < m; ++i) {
-        char& st = state[static_cast<std::size_t>(i)];
-        if (st == kIsFixed) continue;
-        float lower, upper;
-        articulatedBounds(i, firstFriction, lower, upper);
-        const float l = ar.lambda[static_cast<std::size_t>(i)];
-        const float slack = 1e-6f * std::fabs(l) + 1e-12f;
-        const float residual = ar.target[static_cast<std::size_t>(i)] - ar.y[static_cast<std::size_t>(i)] -
-                               ar.cfm[static_cast<std::size_t>(i)] * l;
-        char next = st;
-        if (st == kIsFree) {
-          if (l < lower - slack) next = kAtLower;
-          if (l > upper + slack) next = kAtUpper;
-          // The solve itself failed (a nearly singular matrix): not a solution.
-          if (next == kIsFree && std::fabs(residual) > kArticulatedResidual) return false;
-        } else {
-          // A friction row's bound moves with its contact's normal impulse: held at the old one, it is set
-          // to the new one in the next round.
-          if (std::fabs(l - (st == kAtLower ? lower : upper)) > slack) settled = false;
-          if (upper - lower > slack) {
-            if (st == kAtLower && residual > kArticulatedTolerance) next = kIsFree;
-            if (st == kAtUpper && residual < -kArticulatedTolerance) next = kIsFree;
-          }
-        }
-        if (next != st) {
-          settled = false;
-          ++changes;
-          lastChange = i;
-          lastNext = next;
-          if (!single) st = next;
-        }
-      }
-      if (single && lastChange >= 0) state[static_cast<std::size_t>(lastChange)] = lastNext;
-      if (changes < best) {
-        best = changes;
-        stale = 0;
-      } else {
-        ++stale;
-      }
-      if (settled) {
-        clampToBounds(m, firstFriction);  // within bounds to rounding
-        return true;
-      }
-    }
-    return false;
+    if (art.grow(m, bodies.size() + 1))
+      direct.xs.resize(static_cast<std::size_t>(kPivotRows * direct.n) *
+                       (static_cast<std::size_t>(art.stride) / 4 + 1));  // rows and y₀
   }
 
   // Every row's articulated response (as articulatedResponse() gives it, bit for bit) into art.response:
   // the hinges' shares of all rows as the columns of one right-hand side, one substitution for them all.
   // A motor row shares the hinges next to its own; a contact or friction row those on its bodies.
   void articulatedResponses(int m, int firstContact, DeltaV* v) {
-    ArticulatedRows& ar = art;
+    RowLcp& ar = art;
     HingeSystem& d = direct;
     const int n = d.n, fixed = fixedBody();
     const std::size_t stride = bodies.size() + 1;
@@ -654,7 +392,7 @@ struct RobotEngine::Impl {
   // ready, `v` all zero): solves the hinges alone, then the rows on S, then applies the rows' impulses and
   // solves the hinges again for them.
   void solveArticulated(DeltaV* v) {
-    ArticulatedRows& ar = art;
+    RowLcp& ar = art;
     const std::size_t stride = bodies.size() + 1;
     ar.rows.clear();
     for (int r : motorRows) ar.rows.push_back(&jointRows[static_cast<std::size_t>(r)]);
@@ -721,25 +459,25 @@ struct RobotEngine::Impl {
     // whose solve is not accurate.
     int it = 0;
     for (; it < std::min(kArticulatedSweeps, params.iterations); ++it)
-      if (sweepArticulated(m, firstFriction) < kArticulatedTolerance) return finishArticulated(v, m);
+      if (art.sweep(m, firstFriction) < kArticulatedTolerance) return finishArticulated(v, m);
     // Pivoting either finds the exact solution or Gauss-Seidel goes on from the better of where it was and
     // where pivoting stopped (clamped to the bounds), by the rows' largest projected velocity error.
     std::copy(ar.lambda.begin(), ar.lambda.begin() + m, ar.savedLambda.begin());
     std::copy(ar.y.begin(), ar.y.begin() + m, ar.savedY.begin());
-    const float before = projectedError(m, firstFriction);
-    if (pivotArticulated(m, firstFriction)) return finishArticulated(v, m);
-    clampToBounds(m, firstFriction);
-    if (!(projectedError(m, firstFriction) < before)) {
+    const float before = art.projectedError(m, firstFriction);
+    if (art.pivot(m, firstFriction)) return finishArticulated(v, m);
+    art.clampToBounds(m, firstFriction);
+    if (!(art.projectedError(m, firstFriction) < before)) {
       std::copy(ar.savedLambda.begin(), ar.savedLambda.begin() + m, ar.lambda.begin());
       std::copy(ar.savedY.begin(), ar.savedY.begin() + m, ar.y.begin());
     }
     for (; it < params.iterations; ++it)
-      if (sweepArticulated(m, firstFriction) < kArticulatedTolerance) break;
+      if (art.sweep(m, firstFriction) < kArticulatedTolerance) break;
     finishArticulated(v, m);
   }
 
   void finishArticulated(DeltaV* v, int m) {
-    ArticulatedRows& ar = art;
+    RowLcp& ar = art;
     const int fixed = fixedBody();
     // The impulses on the free bodies, then the hinges solved again: every body ends at y₀ + S λ.
     for (int i = 0; i < m; ++i) {

@@ -1,25 +1,24 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // RobotEngine: the rigid-body step of one robot in its arena, written for that case alone.
 //
-// It has the physics model the Bullet world of simulation.cpp has, formulated as Bullet formulates it: one
-// rigid body per group of welded links, hinges as five constraint rows (three for the pivot, two for the
-// axis) plus a velocity-motor row for a servo, contacts as a normal row and two Coulomb friction rows,
-// Baumgarte error reduction (ERP 0.2), split impulse for deep penetration, warm starting of contact
-// impulses (factor 0.85), sequential-impulse (projected Gauss-Seidel) iterations in joint, contact,
-// friction order, an implicit gyroscopic term, and the exponential-map integration of orientations.
-// What differs is the machinery around it, written for a handful of bodies:
-// - contacts are kept per box pair (a robot box with the floor, a wall or obstacle box, or a box of a
-//   robot body it is not hinged to) with up to four points, matched from step to step by their point on
-//   the robot box, refreshed and broken as Bullet's persistent manifolds are (at 2 % of the body's size);
-// - box-floor contacts are the box's corners below the floor; box-box contacts come from Bullet's
-//   btBoxBoxDetector (ODE's box-box test);
-// - no broadphase, dispatcher, islands or per-pair objects: every candidate pair is known when the robot
-//   is built, and its boxes' bounding boxes are compared directly;
-// - the rows are built straight into a packed, aligned form and the iterations run on it with SSE;
-// - a hinge's rows are one group: Gauss-Seidel over them with their mutual couplings precomputed, the same
-//   sequence of updates without each row waiting for the previous one's velocity changes.
-// Results agree with the Bullet world to within the differences that contact bookkeeping makes (points
-// are kept and replaced slightly differently), not bit for bit; tests compare the two.
+// One rigid body per group of welded links; hinges as five constraint rows (three for the pivot, two for the
+// axis) plus a velocity-motor row for a servo; contacts as a normal row and two Coulomb friction rows. With
+// RoboGen's model (Robogen bodies, physics revision 6, the default) a step
+// - finds the contact points anew (box corners under the floor, ODE's box-box test between boxes), with
+//   ODE's soft contacts and slip (EngineParams::robogenContacts, freshContacts);
+// - factorises the hinges' coupled rows once (hinge_system.hpp: a sparse block Cholesky over the body tree,
+//   without fill-in);
+// - works out every servo, contact and friction row's response on the articulated robot, all at once
+//   through that factor (dense_kernels.hpp, four right-hand sides per instruction), and their couplings,
+//   the Schur complement of the hinge system;
+// - solves the rows' LCP on it (row_lcp.hpp: Gauss-Seidel sweeps, then block principal pivoting, Gauss-Seidel
+//   again where pivoting does not settle), as ODE's exact step does for RoboGen;
+// - applies the impulses, solves the hinges once more and integrates (exponential map).
+// The earlier physics revisions' machinery stays for the runs stored with them: Bullet's formulation with
+// persistent manifolds, split impulse, warm starting and sequential-impulse sweeps over the hinge rows
+// (revisions 1-4), the hinges solved directly in every iteration (revision 5). The SIMD lanes and the rows'
+// packed form are in engine_lanes.hpp. Every candidate contact pair is known when the robot is built; there
+// is no broadphase, dispatcher or island.
 //
 // Internal to the simulator: Bullet's LinearMath types are used for the geometry; none leaves core/src/sim.
 

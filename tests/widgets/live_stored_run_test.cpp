@@ -87,6 +87,32 @@ int storedGeneration(const QString& db) {
   }
 }
 
+/// Starts `recolab-cli evolve` (the built one beside this test) writing NAME.db in `dir` for `generations`,
+/// waits for its first generation and holds it still there (SIGSTOP), so that it is certainly writing.
+/// Returns an empty string, with `db` set, or what went wrong.
+QString startHeldCliWriter(QProcess& writer, const QTemporaryDir& dir, const QString& name, int generations,
+                           QString& db) {
+  const QString cli =
+      QDir(QCoreApplication::applicationDirPath()).filePath(QStringLiteral("../app/recolab-cli"));
+  if (!QFileInfo::exists(cli))
+    return QStringLiteral("build the 'recolab-cli' target before running this test");
+  const QString experiment = dir.filePath(name + QStringLiteral(".json"));
+  recolab::evolution::saveExperiment(experiment.toStdString(), cliExperiment(generations));
+  db = dir.filePath(name + QStringLiteral(".db"));
+  writer.start(cli, {QStringLiteral("evolve"), experiment, QStringLiteral("-o"), db,
+                     QStringLiteral("--threads"), QStringLiteral("1")});
+  if (!writer.waitForStarted()) return QStringLiteral("cannot start ") + cli;
+  QElapsedTimer clock;
+  clock.start();
+  while (storedGeneration(db) < 0) {
+    if (clock.elapsed() > kRunTimeoutMs) return QStringLiteral("the writer stored no generation in time");
+    QTest::qWait(20);
+  }
+  if (::kill(static_cast<pid_t>(writer.processId()), SIGSTOP) != 0)
+    return QStringLiteral("cannot stop the writer");
+  return {};
+}
+
 // Measures the longest gap between consecutive runs of a fast timer on the GUI thread.
 class LatencyProbe {
  public:
@@ -114,23 +140,14 @@ class LiveStoredRunTest : public QObject {
 
  private slots:
   void followsARecolabCliEvolveUntilItEnds() {
-    const QString cli =
-        QDir(QCoreApplication::applicationDirPath()).filePath(QStringLiteral("../app/recolab-cli"));
-    QVERIFY2(QFileInfo::exists(cli), "build the 'recolab-cli' target before running this test");
     QTemporaryDir dir;
     constexpr int kGenerations = 10;
-    const QString experiment = dir.filePath(QStringLiteral("live.json"));
-    recolab::evolution::saveExperiment(experiment.toStdString(), cliExperiment(kGenerations));
-    const QString db = dir.filePath(QStringLiteral("live.db"));
     QProcess writer;
-    writer.start(cli, {QStringLiteral("evolve"), experiment, QStringLiteral("-o"), db,
-                       QStringLiteral("--threads"), QStringLiteral("1")});
-    QVERIFY(writer.waitForStarted());
-    const auto pid = static_cast<pid_t>(writer.processId());
-
+    QString db;
     // Held still after its first generation, so that it is certainly writing when the window opens it.
-    QTRY_VERIFY_WITH_TIMEOUT(storedGeneration(db) >= 0, kRunTimeoutMs);
-    QCOMPARE(::kill(pid, SIGSTOP), 0);
+    const QString started = startHeldCliWriter(writer, dir, QStringLiteral("live"), kGenerations, db);
+    QVERIFY2(started.isEmpty(), qPrintable(started));
+    const auto pid = static_cast<pid_t>(writer.processId());
     const auto holder = recolab::evolution::RunStore::writerOf(db.toStdString());
     QVERIFY(holder.has_value());
     QVERIFY2(QString::fromStdString(*holder).startsWith(QStringLiteral("PID %1: ").arg(pid)),
@@ -301,21 +318,13 @@ class LiveStoredRunTest : public QObject {
   }
 
   void aWriterKilledMidRunLeavesAnInterruptedRun() {
-    const QString cli =
-        QDir(QCoreApplication::applicationDirPath()).filePath(QStringLiteral("../app/recolab-cli"));
-    QVERIFY2(QFileInfo::exists(cli), "build the 'recolab-cli' target before running this test");
     QTemporaryDir dir;
     constexpr int kGenerations = 10;
-    const QString experiment = dir.filePath(QStringLiteral("killed.json"));
-    recolab::evolution::saveExperiment(experiment.toStdString(), cliExperiment(kGenerations));
-    const QString db = dir.filePath(QStringLiteral("killed.db"));
     QProcess writer;
-    writer.start(cli, {QStringLiteral("evolve"), experiment, QStringLiteral("-o"), db,
-                       QStringLiteral("--threads"), QStringLiteral("1")});
-    QVERIFY(writer.waitForStarted());
+    QString db;
+    const QString started = startHeldCliWriter(writer, dir, QStringLiteral("killed"), kGenerations, db);
+    QVERIFY2(started.isEmpty(), qPrintable(started));
     const auto pid = static_cast<pid_t>(writer.processId());
-    QTRY_VERIFY_WITH_TIMEOUT(storedGeneration(db) >= 0, kRunTimeoutMs);
-    QCOMPARE(::kill(pid, SIGSTOP), 0);
     const int last = storedGeneration(db);
 
     MainWindow window;

@@ -458,7 +458,8 @@ int runStudy(Args& args) {
       progress.end();
       std::cerr << "study stopped during run " << runs[i].id
                 << " (its unfinished generation is discarded); continue with:\n  recolab-cli study "
-                << studyFile.string() << " -o " << dir.string() << "\n";
+                << studyFile.string() << " -o " << dir.string() << (cell ? " --cell " + *cell : std::string())
+                << "\n";
       return 130;
     }
   }

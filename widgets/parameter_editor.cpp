@@ -101,6 +101,7 @@ constexpr Annotation kAnnotations[] = {
     {"/fitness/stationarySpeed", "Stationary below", "m/s", "≥ 0"},
     {"/fitness/trackingWeight", "Path-tracking weight", "", "> 0"},
     {"/fitness/replanInterval", "Replan interval", "s", "> 0"},
+    {"/fitness/finalDistance", "A*: final distance d_f", "", "straight (Eq. 4.5) or route (along A*)"},
     {"/fitness/objectives", "NSGA-II objectives", "", "term names, comma-separated"},
     {"/fitness/base", "NSGA-II reported fitness", "", ""},
     {"/fitness/stopAtGoal", "Goal: stop on arrival", "", "on: 10 and stop; off: score the end"},
@@ -161,6 +162,8 @@ std::vector<std::string> choicesFor(const std::string& pointer, const Json& base
   if (pointer == "/sim/jointSolver") return {"articulated", "direct", "sweeps"};
   if (pointer == "/sim/contactPoints") return {"fresh", "persistent"};
   if (pointer == "/sim/bulletContacts") return {"robogen", "bullet"};
+  if (pointer == "/fitness/finalDistance")
+    return {fitness::kFinalDistanceStraight, fitness::kFinalDistanceRoute};
   if (pointer == "/goal") {
     std::vector<std::string> goals{""};
     if (base.contains("arena") && base["arena"].is_object() && base["arena"].contains("goals"))

@@ -101,20 +101,32 @@ bool AStarFitness::observePose(double t, double x, double y) {
   return true;
 }
 
-void AStarFitness::replanFrom(double x, double y) {
-  if (!planner_ || !plan_.found) return;  // a precheck already decided the score
-  const planning::Cell goal = plan_.cells.back();
+planning::PlanResult AStarFitness::planFrom(double x, double y) const {
   planning::Cell here = grid_->cellAt(x, y);
   here.col = std::clamp(here.col, 0, grid_->cols() - 1);
   here.row = std::clamp(here.row, 0, grid_->rows() - 1);
   // Brushing an obstacle puts the core into the inflated zone: plan from the nearest free cell instead.
   const auto from = grid_->nearestOpen(here, std::max(grid_->cols(), grid_->rows()));
-  if (!from) return;
-  const planning::PlanResult p = planner_->plan(*from, goal);
+  if (!from) return {};
+  return planner_->plan(*from, plan_.cells.back());
+}
+
+void AStarFitness::replanFrom(double x, double y) {
+  if (!planner_ || !plan_.found) return;  // a precheck already decided the score
+  const planning::PlanResult p = planFrom(x, y);
   if (!p.found) return;  // keep following the old route
   route_ = planning::Polyline(planning::routeOf(p, {x, y}, {context_.goal.x, context_.goal.y}));
   along_ = 0.0;
   ++replans_;
+}
+
+double AStarFitness::finalDistanceFrom(double x, double y) const {
+  const planning::Point2 goal{context_.goal.x, context_.goal.y};
+  const double straight = std::hypot(x - goal.x, y - goal.y);
+  if (!options_.routeDistance || !planner_ || !plan_.found) return straight;
+  const planning::PlanResult p = planFrom(x, y);
+  if (!p.found) return straight;
+  return planning::Polyline(planning::routeOf(p, {x, y}, goal)).length();
 }
 
 double AStarFitness::meanTrackingCm() const {
@@ -135,7 +147,7 @@ Score AStarFitness::score() const {
   const double fgt = reached_ ? clampTerm((T - reachTime_) / (T / kTermMax)) : 0.0;
   const double a = context_.arena->sizeX;
   // Inside the goal radius counts as at the goal, as for the basic goal fitness.
-  const double df = reached_ ? 0.0 : std::hypot(lastX_ - context_.goal.x, lastY_ - context_.goal.y);
+  const double df = reached_ ? 0.0 : finalDistanceFrom(lastX_, lastY_);
   const double fd = clampTerm(kTermMax / 2.0 * (2.0 * a - df) / a);  // Eq. 4.5: 5(2a − d_f)/a
   const double ft = clampTerm((kTermBase - stationaryPercent()) / kPerPoint);
   Score s;

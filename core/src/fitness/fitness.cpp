@@ -108,6 +108,7 @@ AStarOptions astarOptions(const FitnessConfig& c, bool replan) {
   o.stationarySpeed = c.stationarySpeed;
   o.trackingWeight = c.trackingWeight;
   o.replanInterval = replan ? c.replanInterval : 0.0;
+  o.routeDistance = c.finalDistance == kFinalDistanceRoute;
   return o;
 }
 
@@ -235,7 +236,8 @@ Json toJson(const FitnessConfig& c) {
           {"replanInterval", c.replanInterval},
           {"objectives", c.objectives},
           {"base", c.base},
-          {"stopAtGoal", c.stopAtGoal}};
+          {"stopAtGoal", c.stopAtGoal},
+          {"finalDistance", c.finalDistance}};
 }
 
 FitnessConfig fitnessConfigFromJson(const JsonCursor& c) {
@@ -262,6 +264,10 @@ FitnessConfig fitnessConfigFromJson(const JsonCursor& c) {
   f.replanInterval = c.getDouble("replanInterval", f.replanInterval);
   if (!(f.replanInterval > 0.0) || !std::isfinite(f.replanInterval))
     c["replanInterval"].fail("must be greater than 0 (seconds)");
+  f.finalDistance = c.getString("finalDistance", f.finalDistance);
+  if (f.finalDistance != kFinalDistanceStraight && f.finalDistance != kFinalDistanceRoute)
+    c["finalDistance"].fail("unknown final distance '" + f.finalDistance +
+                            "' (known: " + kFinalDistanceStraight + ", " + kFinalDistanceRoute + ")");
 
   if (auto o = c.optional("objectives")) {
     o->requireArray();

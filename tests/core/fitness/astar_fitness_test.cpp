@@ -167,6 +167,67 @@ TEST(AStarFitness, FollowingTheRouteAroundTheWallScoresFullTracking) {
   EXPECT_NEAR(s.fitness, 50.0 + 10.0 + 10.0 + s.term("f_gt") + s.term("f_a"), test::kTight);
 }
 
+// f_d of a robot that stops at `stop` after driving there in a straight line from the start (0, 0) of the
+// thesis arena, towards goal C behind the wide wall (x in [−0.8, 0.8], y in [−0.85, −0.75]).
+double distanceTermAfterStoppingAt(planning::Point2 stop, bool route, double* routeMetres = nullptr) {
+  const arena::Arena a = arena::loadArena(test::sourceDir() / "arenas/thesis-obstacles.json");
+  FitnessContext ctx = context(a, 0.0, -1.4, 0.0, 0.0);
+  ctx.footprintRadius = 0.1;
+  ctx.seconds = 100.0;
+  AStarOptions o = thesis();
+  o.maxParts = 0;
+  o.replanInterval = 1.0;
+  o.routeDistance = route;
+  AStarFitness f(ctx, o);
+  EXPECT_FALSE(f.precheck().has_value()) << f.precheckReason();
+  const int steps = 250;
+  drive(f, steps, [&](int k) {
+    const double u = static_cast<double>(k) / steps;
+    return planning::Point2{u * stop.x, u * stop.y};
+  });
+  if (routeMetres) *routeMetres = f.finalDistanceFrom(stop.x, stop.y);
+  return f.score().term("f_d");
+}
+
+TEST(AStarFitness, RouteDistanceScoresTheWayAroundTheWall) {
+  // Stopped in front of the wall's middle, at (0, −0.6): 0.8 m from C in a straight line, so Eq. 4.5 gives
+  // f_d = 5(8 − 0.8)/4 = 9.0 — more than a robot that has gone past the wall's left end, at (−0.95, −0.8),
+  // 1.1236 m from C: 5(8 − 1.1236)/4 = 8.595. The straight line rewards walking into the wall. (The gap at
+  // the wall's right end, 15 cm to the narrow wall beside it, is closed for a 10 cm footprint.)
+  double routeMiddle = 0.0, routeEnd = 0.0;
+  EXPECT_NEAR(distanceTermAfterStoppingAt({0.0, -0.6}, false), 9.0, 1e-9);
+  EXPECT_NEAR(distanceTermAfterStoppingAt({-0.95, -0.8}, false), 5.0 * (8.0 - std::hypot(0.95, 0.6)) / 4.0,
+              1e-9);
+  const double middle = distanceTermAfterStoppingAt({0.0, -0.6}, true, &routeMiddle);
+  const double end = distanceTermAfterStoppingAt({-0.95, -0.8}, true, &routeEnd);
+  // Along the route, the way from the wall's middle goes round its (left) end. With the wall inflated by at
+  // least 5 cm the shortest path in the plane runs (0, −0.6) → (0.85, −0.7) → (0.85, −0.9) → (0, −1.4):
+  // 0.8559 + 0.2 + 0.9862 = 2.042 m; an 8-connected grid path is at most 8.24 % longer than the straight
+  // path it replaces (octile against Euclidean); the 10 cm inflation adds at most 0.2 m, the grid a cell or
+  // two at the ends.
+  const double lower = std::hypot(0.85, 0.1) + 0.2 + std::hypot(0.85, 0.5);
+  EXPECT_GT(routeMiddle, lower);
+  EXPECT_LT(routeMiddle, (lower + 0.2) * 1.0824 + 0.1);
+  EXPECT_NEAR(middle, 5.0 * (8.0 - routeMiddle) / 4.0, 1e-9);
+  // Past the wall's end the route only bends round the inflated corner (−0.9, −0.95): 0.158 + 1.006 m.
+  const double aroundCorner = std::hypot(0.05, 0.15) + std::hypot(0.9, 0.45);
+  EXPECT_GE(routeEnd, std::hypot(0.95, 0.6) - 1e-9);
+  EXPECT_LT(routeEnd, aroundCorner * 1.0824 + 0.1);
+  // So the ranking flips: past the end now scores more than in front of the middle.
+  EXPECT_GT(end, middle + 1.0);
+}
+
+TEST(AStarFitness, RouteDistanceInTheOpenIsTheStraightLine) {
+  // No obstacle between the end point and the goal, on the same grid row: the route is the straight line.
+  const arena::Arena a = openArena();
+  AStarOptions o = thesis();
+  o.routeDistance = true;
+  AStarFitness f(context(a, kC + 1.05, kC), o);
+  drive(f, 50, [](int k) { return planning::Point2{kC + 0.002 * k, kC}; });  // ends 0.1 m along
+  EXPECT_NEAR(f.finalDistanceFrom(kC + 0.1, kC), 0.95, 1e-9);
+  EXPECT_NEAR(f.score().term("f_d"), 5.0 * (8.0 - 0.95) / 4.0, 1e-9);
+}
+
 TEST(AStarFitness, DistanceTermClampsAtZeroInALongNarrowArena) {
   // a = 1 m wide, the goal 8.95 m away: 5(2 − 8.95)/1 < 0 → f_d = 0.
   arena::Arena a;

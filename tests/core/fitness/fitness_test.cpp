@@ -62,6 +62,7 @@ TEST(FitnessConfigJson, RoundTrip) {
   c.stationarySpeed = 0.02;
   c.trackingWeight = 1.5;
   c.replanInterval = 2.5;
+  c.finalDistance = kFinalDistanceRoute;
   c.objectives = {"f_t", "f_g"};
   c.base = "astar-replan";
   const Json j = toJson(c);
@@ -77,6 +78,8 @@ TEST(FitnessConfigJson, DefaultsPerFunction) {
   EXPECT_DOUBLE_EQ(parse(R"({"name": "nsga2", "base": "astar-replan"})").trackingWeight,
                    kReplanTrackingWeight);
   EXPECT_EQ(defaultFitnessConfig("astar-replan").name, "astar-replan");
+  // The thesis's straight-line d_f unless a file asks for the route.
+  EXPECT_EQ(parse(R"({"name": "astar-replan"})").finalDistance, kFinalDistanceStraight);
 }
 
 TEST(FitnessConfigJson, FieldErrorsNameTheField) {
@@ -89,6 +92,8 @@ TEST(FitnessConfigJson, FieldErrorsNameTheField) {
   EXPECT_EQ(errorOf(R"({"trackingWeight": -1})").substr(0, 24), "/fitness/trackingWeight:");
   EXPECT_EQ(errorOf(R"({"replanInterval": 0})").substr(0, 24), "/fitness/replanInterval:");
   EXPECT_EQ(errorOf(R"({"stationarySpeed": -0.1})").substr(0, 25), "/fitness/stationarySpeed:");
+  EXPECT_EQ(errorOf(R"({"finalDistance": "euclidean"})").substr(0, 23), "/fitness/finalDistance:");
+  EXPECT_NE(errorOf(R"({"finalDistance": "euclidean"})").find("straight, route"), std::string::npos);
   {
     // A typo is an unknown key, reported (with the nearest known key) when a file is read as a document.
     const Json j = parseJson(R"({"trails": 2})", "exp.json");

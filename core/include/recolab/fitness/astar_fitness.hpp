@@ -12,7 +12,9 @@
 ///           leave the term at 0 for almost every robot).
 ///  - f_g  = 50 if the goal was reached, else 0.
 ///  - f_gt = (T − t)/(T/10) with t the time the goal was reached, else 0.
-///  - f_d  = 5(2a − d_f)/a, a = arena width, d_f = final distance to the goal (0 when reached).
+///  - f_d  = 5(2a − d_f)/a, a = arena width, d_f = final distance to the goal (0 when reached): the
+///           straight-line distance, or with AStarOptions::routeDistance the A* route's length from the
+///           final position (falling back to the straight line if no route is found from there).
 ///  - f_t  = (100 − S)/10, S = PERCENTAGE of those control steps in which the robot moved slower than
 ///           stationarySpeed. So f_t = 10 for a robot that never stops and 0 for one that never moves.
 
@@ -45,6 +47,7 @@ struct AStarOptions {
   double stationarySpeed = 0.01;                 ///< m/s
   double trackingWeight = 1.0;                   ///< w in f_a
   double replanInterval = 0.0;  ///< s between replans from the robot's cell; <= 0: never replan
+  bool routeDistance = false;   ///< d_f along the A* route (FitnessConfig::finalDistance "route")
 };
 
 class AStarFitness final : public FitnessFunction {
@@ -70,9 +73,13 @@ class AStarFitness final : public FitnessFunction {
   /// D and S as defined above (cm, %), over the steps observed so far.
   double meanTrackingCm() const;
   double stationaryPercent() const;
+  /// d_f as f_d uses it for a robot at (x, y) that has not reached the goal, m.
+  double finalDistanceFrom(double x, double y) const;
 
  private:
   void replanFrom(double x, double y);
+  /// A* from the open cell nearest (x, y) to the goal's cell (the planner's buffers are scratch space).
+  planning::PlanResult planFrom(double x, double y) const;
 
   FitnessContext context_;
   AStarOptions options_;

@@ -15,6 +15,10 @@
 
 namespace recolab::fitness {
 
+/// The values of FitnessConfig::finalDistance.
+inline constexpr const char* kFinalDistanceStraight = "straight";
+inline constexpr const char* kFinalDistanceRoute = "route";
+
 /// Fitness settings, part of the experiment file ("fitness": {...}).
 struct FitnessConfig {
   std::string name = "distance";  ///< distance | goal | astar | astar-replan | nsga2
@@ -24,6 +28,11 @@ struct FitnessConfig {
   double stationarySpeed = 0.01;  ///< m/s: slower than this in a control step counts as stationary
   double trackingWeight = 1.0;    ///< weight of the path-tracking term (astar-replan default 2.0)
   double replanInterval = 1.0;    ///< s between A* replans (astar-replan)
+  /// astar, astar-replan: how d_f in f_d is measured. "straight": the straight-line distance from the
+  /// core to the goal (Eq. 4.5 as the thesis has it). "route": the length of the A* route from the core's
+  /// final cell to the goal, around the obstacles, so that ending at the near side of a wall scores less
+  /// than ending past its end.
+  std::string finalDistance = kFinalDistanceStraight;
   /// goal: true, the evaluation ends on reaching the goal with fitness 10 (SPEC §5.2); false, it runs its
   /// whole time and scores 10·(1 − d_final/d_start) at the end, the goal counting as reached if the core
   /// came within its radius at any time (what Table XV's best of 9.98 with 100 % success suggests).

@@ -10,6 +10,8 @@
 #include <osg/ShapeDrawable>
 
 #include "recolab/body/geometry.hpp"
+#include "recolab/common/error.hpp"
+#include "recolab/export/cad.hpp"
 
 namespace recolab::widgets::osgscene {
 
@@ -97,7 +99,78 @@ osg::ref_ptr<osg::Node> makeArena(const arena::Arena& a) {
   return geode;
 }
 
-RobotNode makeRobot(const robot::Robot& robot, const osg::Vec4& colour, const arena::Pose2& start) {
+namespace {
+
+void addBoxes(osg::Geode& geode, const std::vector<body::Box>& boxes, const osg::Vec4& colour) {
+  for (const auto& box : boxes) {
+    if (box.cylinder) {  // wheels and hubs: along the box's x (osg's cylinders lie along z)
+      const Eigen::Quaterniond q(box.axes *
+                                 Eigen::AngleAxisd(std::numbers::pi / 2, Eigen::Vector3d::UnitY()));
+      auto cylinder = makeRef<osg::Cylinder>(
+          osg::Vec3(static_cast<float>(box.center.x()), static_cast<float>(box.center.y()),
+                    static_cast<float>(box.center.z())),
+          static_cast<float>(box.halfExtents.y()), static_cast<float>(2.0 * box.halfExtents.x()));
+      cylinder->setRotation(osg::Quat(q.x(), q.y(), q.z(), q.w()));
+      auto drawable = makeRef<osg::ShapeDrawable>(cylinder.get());
+      drawable->setColor(colour);
+      geode.addDrawable(drawable);
+      continue;
+    }
+    const Eigen::Quaterniond q(box.axes);
+    const Eigen::Vector3d size = 2.0 * box.halfExtents;
+    geode.addDrawable(boxDrawable(
+        osg::Vec3(static_cast<float>(box.center.x()), static_cast<float>(box.center.y()),
+                  static_cast<float>(box.center.z())),
+        osg::Vec3(static_cast<float>(size.x()), static_cast<float>(size.y()), static_cast<float>(size.z())),
+        osg::Quat(q.x(), q.y(), q.z(), q.w()), colour));
+  }
+}
+
+// A printed piece's mesh (mm, print frame) on its part frame (m), flat shaded: each triangle has its own
+// three vertices and normal.
+osg::ref_ptr<osg::Geometry> pieceDrawable(const exporter::PrintedPiece& piece, const osg::Vec4& colour) {
+  auto vertices = makeRef<osg::Vec3Array>();
+  auto normals = makeRef<osg::Vec3Array>();
+  vertices->reserve(3 * piece.mesh.triangles.size());
+  normals->reserve(3 * piece.mesh.triangles.size());
+  const double metres = 1.0 / exporter::kMillimetresPerMetre;
+  for (const auto& t : piece.mesh.triangles) {
+    Eigen::Vector3d p[3];
+    for (int k = 0; k < 3; ++k)
+      p[k] = piece.partFromPrint * piece.mesh.vertices[static_cast<std::size_t>(t[k])];
+    const Eigen::Vector3d n = (p[1] - p[0]).cross(p[2] - p[0]).normalized();
+    for (const auto& v : p) {
+      vertices->push_back(osg::Vec3(static_cast<float>(v.x() * metres), static_cast<float>(v.y() * metres),
+                                    static_cast<float>(v.z() * metres)));
+      normals->push_back(
+          osg::Vec3(static_cast<float>(n.x()), static_cast<float>(n.y()), static_cast<float>(n.z())));
+    }
+  }
+  auto geometry = makeRef<osg::Geometry>();
+  geometry->setVertexArray(vertices.get());
+  geometry->setNormalArray(normals.get(), osg::Array::BIND_PER_VERTEX);
+  auto colours = makeRef<osg::Vec4Array>();
+  colours->push_back(colour);
+  geometry->setColorArray(colours.get(), osg::Array::BIND_OVERALL);
+  geometry->addPrimitiveSet(new osg::DrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(vertices->size())));
+  return geometry;
+}
+
+// The printed pieces of a part, or none (drawn as boxes) if it has none or its designs cannot be read.
+std::vector<exporter::PrintedPiece> piecesToDraw(const body::BodyNode& node) {
+  exporter::CadOptions cad;
+  cad.openscad.clear();  // never run OpenSCAD for a view: a bar is ReCoLab's generated bar
+  try {
+    return exporter::printedPieces(node, cad);
+  } catch (const Error&) {
+    return {};  // a missing design file: the boxes are still a true picture of the simulated part
+  }
+}
+
+}  // namespace
+
+RobotNode makeRobot(const robot::Robot& robot, const osg::Vec4& colour, const arena::Pose2& start,
+                    PartLook look) {
   RobotNode out;
   out.root = makeRef<osg::Group>();
   const body::Assembly assembly = body::assemble(robot.body);
@@ -106,30 +179,24 @@ RobotNode makeRobot(const robot::Robot& robot, const osg::Vec4& colour, const ar
                                   Eigen::AngleAxisd(start.yaw, Eigen::Vector3d::UnitZ());
   for (const auto& part : assembly.parts) {
     const osg::Vec4 partColour = part.node && body::isCore(part.node->type) ? kCoreColour : colour;
-    for (const auto& link : part.geometry.links) {
+    const std::vector<exporter::PrintedPiece> pieces = look == PartLook::PrintedParts && part.node
+                                                           ? piecesToDraw(*part.node)
+                                                           : std::vector<exporter::PrintedPiece>{};
+    for (std::size_t li = 0; li < part.geometry.links.size(); ++li) {
+      const auto& link = part.geometry.links[li];
       auto geode = makeRef<osg::Geode>();
-      for (const auto& box : link.boxes) {
-        if (box.cylinder) {  // wheels and hubs: along the box's x (osg's cylinders lie along z)
-          const Eigen::Quaterniond q(box.axes *
-                                     Eigen::AngleAxisd(std::numbers::pi / 2, Eigen::Vector3d::UnitY()));
-          auto cylinder = makeRef<osg::Cylinder>(
-              osg::Vec3(static_cast<float>(box.center.x()), static_cast<float>(box.center.y()),
-                        static_cast<float>(box.center.z())),
-              static_cast<float>(box.halfExtents.y()), static_cast<float>(2.0 * box.halfExtents.x()));
-          cylinder->setRotation(osg::Quat(q.x(), q.y(), q.z(), q.w()));
-          auto drawable = makeRef<osg::ShapeDrawable>(cylinder.get());
-          drawable->setColor(partColour);
-          geode->addDrawable(drawable);
-          continue;
-        }
-        const Eigen::Quaterniond q(box.axes);
-        const Eigen::Vector3d size = 2.0 * box.halfExtents;
-        geode->addDrawable(
-            boxDrawable(osg::Vec3(static_cast<float>(box.center.x()), static_cast<float>(box.center.y()),
-                                  static_cast<float>(box.center.z())),
-                        osg::Vec3(static_cast<float>(size.x()), static_cast<float>(size.y()),
-                                  static_cast<float>(size.z())),
-                        osg::Quat(q.x(), q.y(), q.z(), q.w()), partColour));
+      if (pieces.empty()) {
+        addBoxes(*geode, link.boxes, partColour);
+      } else {
+        for (const auto& piece : pieces)
+          if (piece.link == static_cast<int>(li)) {
+            geode->addDrawable(pieceDrawable(piece, partColour));
+            out.pieceTriangles += static_cast<long long>(piece.mesh.triangles.size());
+          }
+        std::vector<body::Box> servos;
+        for (const auto& box : link.boxes)
+          if (exporter::isServo(box)) servos.push_back(box);
+        addBoxes(*geode, servos, kServoColour);
       }
       auto transform = makeRef<osg::MatrixTransform>();
       transform->addChild(geode);

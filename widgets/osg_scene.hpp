@@ -11,6 +11,7 @@
 #include <utility>
 #include <vector>
 
+#include "part_look.hpp"
 #include "recolab/arena/arena.hpp"
 #include "recolab/robot/robot.hpp"
 #include "recolab/sim/simulation.hpp"
@@ -42,9 +43,13 @@ struct RobotNode {
   osg::ref_ptr<osg::Group> root;
   std::vector<osg::ref_ptr<osg::MatrixTransform>> links;
   std::vector<osg::Matrix> rest;
+  long long pieceTriangles = 0;  ///< triangles of printed pieces drawn (PartLook::PrintedParts)
 };
+inline const osg::Vec4 kServoColour{0.20f, 0.22f, 0.30f, 1.0f};  ///< bought servos (PrintedParts)
+
 /// The core is drawn dark, every other part in `colour`.
-RobotNode makeRobot(const robot::Robot& robot, const osg::Vec4& colour, const arena::Pose2& start);
+RobotNode makeRobot(const robot::Robot& robot, const osg::Vec4& colour, const arena::Pose2& start,
+                    PartLook look = PartLook::Boxes);
 
 /// World matrix of a recorded link pose.
 osg::Matrix linkMatrix(const sim::LinkPose& pose);

@@ -73,6 +73,8 @@ ReplayPanel::ReplayPanel(QWidget* parent) : QWidget(parent) {
   followButton_->setDefaultAction(followAction_);
   loopButton_ = new QToolButton(this);
   loopButton_->setDefaultAction(loopAction_);
+  partsButton_ = new QToolButton(this);
+  partsButton_->setDefaultAction(partsAction_);
   keysButton_ = new QToolButton(this);
   keysButton_->setText(tr("Keys"));
   keysButton_->setPopupMode(QToolButton::InstantPopup);
@@ -96,6 +98,7 @@ ReplayPanel::ReplayPanel(QWidget* parent) : QWidget(parent) {
   controls->addWidget(timeLabel_);
   controls->addWidget(loopButton_);
   controls->addWidget(followButton_);
+  controls->addWidget(partsButton_);
   controls->addWidget(recordButton_);
   controls->addWidget(keysButton_);
   auto* bottom = new QHBoxLayout;
@@ -147,6 +150,11 @@ void ReplayPanel::createActions() {
   followAction_->setCheckable(true);
   followAction_->setChecked(true);
   followAction_->setToolTip(tr("The camera moves with the robot (F)"));
+  partsAction_ = add(tr("Printed parts"), {Qt::Key_P},
+                     [this](bool on) { view_->setPartLook(on ? PartLook::PrintedParts : PartLook::Boxes); });
+  partsAction_->setCheckable(true);
+  partsAction_->setToolTip(tr(
+      "Draw the printed parts and servos as built (RoboGen's designs) instead of the simulated boxes (P)"));
   add(tr("Frame the robot"), {Qt::Key_R}, [this] { frameRobot(); });
   add(tr("Whole arena"), {Qt::Key_A}, [this] { view_->homeCamera(); });
   add(tr("Zoom in"), {Qt::Key_Plus, Qt::Key_Equal},
@@ -555,6 +563,15 @@ bool ReplayPanel::follows() const {
 void ReplayPanel::setFollow(bool on) {
   view_->setFollow(on);
   followAction_->setChecked(on);  // (triggered() is not emitted: no loop back here)
+}
+
+void ReplayPanel::setPrintedParts(bool on) {
+  partsAction_->setChecked(on);
+  view_->setPartLook(on ? PartLook::PrintedParts : PartLook::Boxes);
+}
+
+bool ReplayPanel::printedParts() const {
+  return view_->partLook() == PartLook::PrintedParts;
 }
 
 void ReplayPanel::setLoop(bool on) {

@@ -110,6 +110,9 @@ class ReplayPanel : public QWidget {
   void seek(int frame);
   void setFollow(bool on);
   void setLoop(bool on);
+  /// Draws the printed parts and servos instead of the simulated boxes (the "Printed parts" key, P).
+  void setPrintedParts(bool on);
+  bool printedParts() const;
   /// Asks for a file and records the replay as a video, with a cancellable progress dialog.
   void recordVideoInteractively();
 
@@ -164,11 +167,13 @@ class ReplayPanel : public QWidget {
   QHBoxLayout* legendLayout_ = nullptr;
   QToolButton* followButton_ = nullptr;
   QToolButton* loopButton_ = nullptr;
+  QToolButton* partsButton_ = nullptr;
   QToolButton* keysButton_ = nullptr;
   QToolButton* recordButton_ = nullptr;
   QAction* playAction_ = nullptr;
   QAction* followAction_ = nullptr;
   QAction* loopAction_ = nullptr;
+  QAction* partsAction_ = nullptr;  ///< printed parts instead of boxes in the 3D view
   QList<QAction*> keyActions_;
   QTimer* timer_ = nullptr;
   QElapsedTimer clock_;

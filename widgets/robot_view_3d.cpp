@@ -19,6 +19,8 @@
 namespace recolab::widgets {
 
 struct RobotView3DRobot {
+  robot::Robot robot;  // to draw it again in another PartLook
+  osg::Vec4 colour;
   osgscene::RobotNode nodes;
   osg::ref_ptr<osg::Geometry> trail;
   osg::ref_ptr<osg::Geode> trailGeode;
@@ -87,7 +89,9 @@ void RobotView3D::setArena(const arena::Arena& arena) {
 
 int RobotView3D::addRobot(const robot::Robot& robot, const QColor& colour) {
   RobotView3DRobot r;
-  r.nodes = osgscene::makeRobot(robot, toOsg(colour), arena_.start());
+  r.robot = robot;
+  r.colour = toOsg(colour);
+  r.nodes = osgscene::makeRobot(robot, r.colour, arena_.start(), look_);
   r.trail = osgscene::makeTrail(toOsg(colour));
   r.trailGeode = new osg::Geode;
   r.trailGeode->addDrawable(r.trail);
@@ -103,6 +107,24 @@ void RobotView3D::clearRobots() {
   robots_.clear();
   hasFollowPoint_ = false;
   update();
+}
+
+void RobotView3D::setPartLook(PartLook look) {
+  if (look == look_) return;
+  look_ = look;
+  for (auto& r : robots_) {
+    osgscene::RobotNode nodes = osgscene::makeRobot(r.robot, r.colour, arena_.start(), look_);
+    for (std::size_t i = 0; i < nodes.links.size() && i < r.nodes.links.size(); ++i)
+      nodes.links[i]->setMatrix(r.nodes.links[i]->getMatrix());  // keep the pose shown
+    robotGroup_->replaceChild(r.nodes.root, nodes.root);
+    r.nodes = std::move(nodes);
+  }
+  update();
+}
+
+long long RobotView3D::pieceTriangles(int index) const {
+  if (index < 0 || index >= robotCount()) return 0;
+  return robots_[static_cast<std::size_t>(index)].nodes.pieceTriangles;
 }
 
 int RobotView3D::robotCount() const {

@@ -14,6 +14,7 @@
 #include <osg/ref_ptr>
 #include <vector>
 
+#include "part_look.hpp"
 #include "recolab/arena/arena.hpp"
 #include "recolab/robot/robot.hpp"
 #include "recolab/sim/simulation.hpp"
@@ -43,6 +44,13 @@ class RobotView3D : public QOpenGLWidget {
   int addRobot(const robot::Robot& robot, const QColor& colour);
   void clearRobots();
   int robotCount() const;
+  /// Draws every robot's parts as simulated boxes or as the printed parts and servos (PartLook), keeping
+  /// each robot's pose; robots added later follow it too.
+  void setPartLook(PartLook look);
+  PartLook partLook() const { return look_; }
+  /// Triangles of printed pieces drawn for robot `index` (0 when its parts are drawn as boxes, or for an
+  /// unknown index).
+  long long pieceTriangles(int index) const;
   /// Links of robot `index` (the size a frame of LinkPoses must have).
   int linkCount(int index) const;
   /// Poses robot `index` by one recorded frame; false (and nothing changes) if the size does not match.
@@ -99,6 +107,7 @@ class RobotView3D : public QOpenGLWidget {
   osg::ref_ptr<osg::Group> arenaGroup_;
   osg::ref_ptr<osg::Group> robotGroup_;
   std::vector<RobotView3DRobot> robots_;
+  PartLook look_ = PartLook::Boxes;
   arena::Arena arena_;
   bool follow_ = true;
   bool hasFollowPoint_ = false;

@@ -3,7 +3,7 @@
 //
 //   recolab [FILE | --open FILE] [--view arena|parameters|population|plots|genealogy|3d|study]
 //           [--group ea|body|brain|sim|fitness|learning|general] [--robot ID] [--screenshot FILE.png]
-//           [--record VIDEO.mp4|.webm|.gif [--seconds S] [--size WxH] [--fps N]]
+//           [--record VIDEO.mp4|.webm|.gif [--seconds S] [--size WxH] [--fps N]] [--printed-parts]
 //
 // FILE is an experiment (.json), an arena (.json), a run database (.db) or a study directory (with
 // study.json, as `recolab-cli study` writes it: shown in the study view). --help and --version are answered
@@ -74,6 +74,10 @@ struct Options {
   QCommandLineOption fps{QStringLiteral("fps"),
                          QStringLiteral("--record: frames per second of simulated time (default 30)."),
                          QStringLiteral("n")};
+  QCommandLineOption printedParts{
+      QStringLiteral("printed-parts"),
+      QStringLiteral("3D view and --record: draw the printed parts and servos as built (RoboGen's designs) "
+                     "instead of the simulated boxes (key P in the replay).")};
   QCommandLineOption group{
       QStringLiteral("group"),
       QStringLiteral("Parameters view: the group to show (ea, body, brain, sim, fitness, "
@@ -96,8 +100,8 @@ void describe(QCommandLineParser& parser, const Options& o) {
       "arguments."));
   parser.addHelpOption();
   parser.addVersionOption();
-  parser.addOptions(
-      {o.open, o.view, o.screenshot, o.preset, o.group, o.robot, o.record, o.seconds, o.size, o.fps});
+  parser.addOptions({o.open, o.view, o.screenshot, o.preset, o.group, o.robot, o.record, o.seconds, o.size,
+                     o.fps, o.printedParts});
   parser.addPositionalArgument(QStringLiteral("file"),
                                QStringLiteral("Experiment (.json), arena (.json), run database (.db) or "
                                               "study directory."),
@@ -177,7 +181,8 @@ int main(int argc, char** argv) {
   QCommandLineParser parser;
   describe(parser, options);
   parser.process(app);
-  const auto& [open, view, screenshot, preset, robot, record, seconds, size, fps, group] = options;
+  const auto& [open, view, screenshot, preset, robot, record, seconds, size, fps, printedParts, group] =
+      options;
   const QStringList files = parser.positionalArguments();
   if (files.size() > 1 || (!files.isEmpty() && parser.isSet(open))) {
     std::fprintf(stderr, "recolab: give one file to open\n");
@@ -253,6 +258,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (parser.isSet(group)) window.parameterEditor()->showGroup(parser.value(group));
+  if (parser.isSet(printedParts)) window.replayPanel()->setPrintedParts(true);
   window.show();
   if (!headless) {
     if (robotId != 0) {  // once the run database has been read

@@ -2,7 +2,7 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 # Headless video export: `recolab --record FILE --open RUN.db --robot ID` under Xvfb replays the robot and
 # writes the video through ffmpeg; ffprobe reads it back with the frame count (seconds × fps) and size asked
-# for. Without ffmpeg in PATH the error names the program and its Debian package; an unknown robot, a bad
+# for, and --printed-parts changes the picture. Without ffmpeg in PATH the error names the program and its Debian package; an unknown robot, a bad
 # size or an unknown video type are refused.
 set -euo pipefail
 
@@ -51,6 +51,15 @@ gui 0 --record clip.mp4 --open run.db --robot "$id" --seconds 1.5 --size 160x120
 probe=$(ffprobe -v error -count_frames -select_streams v:0 -show_entries stream=codec_name,width,height,nb_read_frames \
   -of csv=p=0 clip.mp4)
 [[ "$probe" == "h264,160,120,30" ]] || fail "clip.mp4: ffprobe says '$probe', expected h264,160,120,30"
+
+# --printed-parts draws RoboGen's designs instead of boxes: the same replay, another picture.
+gui 0 --record boxes.gif --open run.db --robot "$id" --seconds 0.2 --size 160x120 --fps 10
+gui 0 --record parts.gif --open run.db --robot "$id" --seconds 0.2 --size 160x120 --fps 10 --printed-parts
+for f in boxes.gif parts.gif; do
+  n=$(ffprobe -v error -count_frames -select_streams v:0 -show_entries stream=nb_read_frames -of csv=p=0 "$f")
+  [[ "$n" == 2 ]] || fail "$f: $n frames, expected 2"
+done
+! cmp -s boxes.gif parts.gif || fail "--printed-parts drew the same picture as the boxes"
 
 # Without ffmpeg: the program and the package are named, nothing is written. (Checked before any window
 # is made, as are the usage errors below: Qt's offscreen platform is enough for them.)

@@ -23,11 +23,13 @@
 #include "recolab/body/geometry.hpp"
 #include "recolab/common/rng.hpp"
 #include "recolab/evolution/evaluate.hpp"
+#include "recolab/export/cad.hpp"
 #include "replay_panel.hpp"
 #include "robot_view_3d.hpp"
 #include "video_encoder.hpp"
 
 using namespace recolab;
+using recolab::widgets::PartLook;
 using recolab::widgets::ReplayPanel;
 using recolab::widgets::RobotView3D;
 using recolab::widgets::VideoEncoder;
@@ -65,6 +67,10 @@ bool isTrailBlue(const QColor& c) {
 bool isPink(const QColor& c) {  // the second comparison colour, (204, 121, 167) lit
   return c.red() > 60 && c.blue() > 0.6 * c.red() && c.blue() < 0.95 * c.red() &&
          c.green() < 0.75 * c.red() && c.green() < c.blue();
+}
+
+bool isServoSlate(const QColor& c) {  // the bought servos of the printed-parts look, (51, 56, 77) lit
+  return c.blue() > 30 && c.red() < 110 && c.blue() > 1.25 * c.red() && c.blue() > 1.15 * c.green();
 }
 
 struct Census {
@@ -169,6 +175,7 @@ class View3DTest : public QObject {
   void loopRestartsPlayback();
   void keysAreListedAndWork();
   void comparisonShowsLegend();
+  void printedPartsReplaceBoxesAndKeepThePose();
   void recordsVideoReadBackByFfprobe();
   void recordWithoutFfmpegNamesThePackage();
   void measuresFrameRate();
@@ -694,6 +701,70 @@ void View3DTest::measuresFrameRate() {
       played, playSeconds, static_cast<double>(played) / playSeconds, kFrames,
       1000.0 * playPaint / static_cast<double>(played), static_cast<double>(rendered) / seconds,
       1000.0 * paint / static_cast<double>(rendered));
+}
+
+void View3DTest::printedPartsReplaceBoxesAndKeepThePose() {
+  const arena::Arena a = smallArena();
+  const robot::Robot spider = example("spider.json");
+  ReplayPanel panel;
+  panel.resize(kWidth, kHeight + 80);
+  panel.setArena(a);
+  panel.show();
+  QVERIFY(QTest::qWaitForWindowExposed(&panel));
+  panel.setFollow(false);
+  constexpr int kFrames = 10;
+  panel.showOutcome(spider, slidingOutcome(spider, a, kFrames, 0.03));
+  panel.seek(kFrames - 1);  // 0.27 m along +x: a pose that is not the rest pose
+  RobotView3D& view = *panel.view();
+  QCOMPARE(view.partLook(), PartLook::Boxes);
+  QCOMPARE(view.pieceTriangles(0), 0LL);
+  const Census boxes = census(view.grabFramebuffer(), isOrange);
+  QVERIFY2(boxes.count > 300, qPrintable(QString::number(boxes.count)));
+  QCOMPARE(census(view.grabFramebuffer(), isServoSlate).count, 0);  // box servos are the part's colour
+
+  // The key P (listed in the Keys menu) switches to the printed parts.
+  QAction* parts = nullptr;
+  for (QAction* action : panel.keyActions())
+    if (action->text() == QStringLiteral("Printed parts")) parts = action;
+  QVERIFY(parts);
+  QCOMPARE(parts->shortcut(), QKeySequence(Qt::Key_P));
+  parts->trigger();
+  QCOMPARE(view.partLook(), PartLook::PrintedParts);
+  // Every printed piece of every part is drawn once: as many triangles as the exporter's pieces have.
+  exporter::CadOptions cad;
+  cad.openscad.clear();
+  long long expected = 0;
+  for (const auto& piece : exporter::printedPieces(spider.body, cad))
+    expected += static_cast<long long>(piece.mesh.triangles.size());
+  QVERIFY(expected > 1000);  // RoboGen's designs, not boxes
+  QCOMPARE(view.pieceTriangles(0), expected);
+  int links = 0;
+  for (const auto& p : body::assemble(spider.body).parts) links += static_cast<int>(p.geometry.links.size());
+  QCOMPARE(view.linkCount(0), links);  // the same links, so recorded frames still fit
+  const QImage printed = view.grabFramebuffer();
+  const Census real = census(printed, isOrange);
+  QVERIFY2(real.count > 300, qPrintable(QString::number(real.count)));
+  // Same pose: RoboGen's designs cover the simulated boxes within a few millimetres, so the robot's
+  // picture stays where it was. (Its centroid moves a little: the bricks' lattice shows the floor through
+  // it. The robot spans about 120 px here; 0.27 m of sliding moves it by about 90 px.)
+  QVERIFY2(std::abs(real.meanX - boxes.meanX) < 10 && std::abs(real.meanY - boxes.meanY) < 10,
+           qPrintable(QStringLiteral("(%1, %2) -> (%3, %4)")
+                          .arg(boxes.meanX)
+                          .arg(boxes.meanY)
+                          .arg(real.meanX)
+                          .arg(real.meanY)));
+  // The servos are bought parts, drawn in their own colour.
+  QVERIFY2(census(printed, isServoSlate).count > 30,
+           qPrintable(QString::number(census(printed, isServoSlate).count)));
+  // Playback poses the new nodes too.
+  panel.seek(0);
+  const Census atStart = census(view.grabFramebuffer(), isOrange);
+  QVERIFY2(atStart.meanX < real.meanX - 20,
+           qPrintable(QStringLiteral("%1 -> %2").arg(real.meanX).arg(atStart.meanX)));
+  // And back to boxes.
+  parts->trigger();
+  QCOMPARE(view.partLook(), PartLook::Boxes);
+  QCOMPARE(view.pieceTriangles(0), 0LL);
 }
 
 void View3DTest::screenshot() {

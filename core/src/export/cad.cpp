@@ -36,12 +36,6 @@ SolidBox solidBox(const Isometry3d& pose, const body::Box& b) {
   return s;
 }
 
-// The servo is a bought component: it is simulated but not printed.
-bool isServo(const body::Box& b) {
-  return (2.0 * b.halfExtents - Vector3d(kServoLength, kServoWidth, kServoHeight)).cwiseAbs().maxCoeff() <
-         kSameSize;
-}
-
 // A key recess behind a connection face: `face` has its origin on the face (metres) and +x pointing out.
 SolidBox recess(const Isometry3d& face) {
   SolidBox s;
@@ -91,6 +85,12 @@ double minX(const SolidBox& b) {
 }
 
 }  // namespace
+
+// The servo is a bought component: it is simulated but not printed.
+bool isServo(const body::Box& b) {
+  return (2.0 * b.halfExtents - Vector3d(kServoLength, kServoWidth, kServoHeight)).cwiseAbs().maxCoeff() <
+         kSameSize;
+}
 
 std::string PrintedPiece::fileName(const std::string& robotName) const {
   std::string s = robotName + "-" + partId + "-" + std::string(body::partSpec(type).name);

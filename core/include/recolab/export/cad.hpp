@@ -41,6 +41,9 @@ struct CadOptions {
   std::string openscad = "openscad";
 };
 
+/// True for a simulated box that is a servo (bought, not printed): a box of the servo's size.
+bool isServo(const body::Box& box);
+
 /// Where a printed piece's mesh comes from.
 enum class PieceSource {
   Generated,      ///< ReCoLab's box piece, from the simulated geometry

@@ -691,11 +691,17 @@ struct RunStore::Impl {
     return r;
   }
 
-  std::vector<StoredRobot> robotsWhere(const std::string& clause, std::int64_t arg, bool bindArg) const {
+  /// Calls `visit` with each robot `clause` selects, one at a time.
+  void visitRobots(const std::string& clause, std::int64_t arg, bool bindArg,
+                   const std::function<void(StoredRobot&&)>& visit) const {
     Statement s(db, std::string("SELECT ") + kRobotColumns + genomeColumns() + " FROM " + clause, file);
     if (bindArg) s.bind(1, arg);
+    while (s.step()) visit(readRobot(s, 0, 20));
+  }
+
+  std::vector<StoredRobot> robotsWhere(const std::string& clause, std::int64_t arg, bool bindArg) const {
     std::vector<StoredRobot> out;
-    while (s.step()) out.push_back(readRobot(s, 0, 20));
+    visitRobots(clause, arg, bindArg, [&](StoredRobot&& r) { out.push_back(std::move(r)); });
     return out;
   }
 };
@@ -1093,6 +1099,18 @@ std::vector<std::uint64_t> RunStore::children(std::uint64_t id) const {
 
 std::vector<StoredRobot> RunStore::allRobots() const {
   return impl_->robotsWhere("robots r ORDER BY r.id", 0, false);
+}
+
+void RunStore::forEachRobot(const std::function<void(const StoredRobot&)>& visit) const {
+  impl_->visitRobots("robots r ORDER BY r.id", 0, false, [&](StoredRobot&& r) { visit(r); });
+}
+
+std::map<int, std::vector<std::uint64_t>> RunStore::populationIds() const {
+  Statement s(impl_->db, "SELECT generation, robot_id FROM populations ORDER BY generation, rank",
+              impl_->file);
+  std::map<int, std::vector<std::uint64_t>> out;
+  while (s.step()) out[static_cast<int>(s.integer(0))].push_back(static_cast<std::uint64_t>(s.integer(1)));
+  return out;
 }
 
 void RunStore::setMeta(const std::string& key, const std::string& value) {

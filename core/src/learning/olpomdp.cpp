@@ -191,7 +191,8 @@ void LearningSession::fail(const std::string& why) {
 namespace {
 
 LearningResult learnImpl(sim::Simulation& sim, const brain::BrainGenome& brain, const body::Body* body,
-                         const arena::Goal& goal, const LearningConfig& config, std::uint64_t seed) {
+                         const arena::Goal& goal, const LearningConfig& config, std::uint64_t seed,
+                         const EpisodeObserver& onEpisode) {
   LearningResult result;
   result.learned = brain;
   result.motors = sim.motorCount();
@@ -242,6 +243,7 @@ LearningResult learnImpl(sim::Simulation& sim, const brain::BrainGenome& brain, 
               // failure
     }
     result.episodeRewards.push_back(static_cast<float>(total));
+    if (onEpisode) onEpisode(ep, result.episodeRewards.back());
   }
   if (config.episodes == 1) {
     last = first;
@@ -258,13 +260,13 @@ LearningResult learnImpl(sim::Simulation& sim, const brain::BrainGenome& brain, 
 }  // namespace
 
 LearningResult learn(sim::Simulation& sim, const brain::BrainGenome& brain, const arena::Goal& goal,
-                     const LearningConfig& config, std::uint64_t seed) {
-  return learnImpl(sim, brain, nullptr, goal, config, seed);
+                     const LearningConfig& config, std::uint64_t seed, const EpisodeObserver& onEpisode) {
+  return learnImpl(sim, brain, nullptr, goal, config, seed, onEpisode);
 }
 
 LearningResult learn(sim::Simulation& sim, const robot::Robot& robot, const arena::Goal& goal,
-                     const LearningConfig& config, std::uint64_t seed) {
-  return learnImpl(sim, robot.brain, &robot.body, goal, config, seed);
+                     const LearningConfig& config, std::uint64_t seed, const EpisodeObserver& onEpisode) {
+  return learnImpl(sim, robot.brain, &robot.body, goal, config, seed, onEpisode);
 }
 
 const brain::BrainGenome& inheritedBrain(const brain::BrainGenome& original, const LearningResult& result,

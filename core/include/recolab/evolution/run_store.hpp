@@ -9,6 +9,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <memory>
 #include <optional>
@@ -90,6 +91,11 @@ class RunStore {
   std::vector<std::uint64_t> children(std::uint64_t id) const;
   /// All robots (id order) — for genealogy views and comparison tests. Genomes included.
   std::vector<StoredRobot> allRobots() const;
+  /// Every robot in id order (parents before children), one at a time: what allRobots() gives, in the
+  /// memory of one robot.
+  void forEachRobot(const std::function<void(const StoredRobot&)>& visit) const;
+  /// The ranked population (ids, best first) of every stored generation (one query, no genomes read).
+  std::map<int, std::vector<std::uint64_t>> populationIds() const;
   /// Free-form key/value metadata (e.g. "status": running/finished, "executor").
   void setMeta(const std::string& key, const std::string& value);
   std::optional<std::string> meta(const std::string& key) const;

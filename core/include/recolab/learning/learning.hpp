@@ -10,6 +10,7 @@
 /// (Baldwinian, false). `inheritedBrain()` implements that choice.
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -70,16 +71,21 @@ struct LearningResult {
 Json toJson(const LearningResult& r);
 LearningResult learningResultFromJson(const JsonCursor& c);
 
+/// Called after each completed episode with its index (0, 1, ...) and total reward (as stored in
+/// `LearningResult::episodeRewards`), for progress displays; it cannot change the result.
+using EpisodeObserver = std::function<void(int episode, float reward)>;
+
 /// Runs OLPOMDP on `sim` (built for the robot, reset per episode) starting from `brain`. Deterministic in
-/// `seed`. Allocates nothing per control step. Without the body, the "sensor" reward cannot know where the
-/// IR sensors look and falls back to "steer" (noted in the result); use the Robot overload for it.
-/// Throws Error if the brain does not match the simulation's inputs/outputs or the reward is unknown.
+/// `seed`. Allocates nothing per control step. `onEpisode`, if set, is called after every episode. Without
+/// the body, the "sensor" reward cannot know where the IR sensors look and falls back to "steer" (noted in
+/// the result); use the Robot overload for it. Throws Error if the brain does not match the simulation's
+/// inputs/outputs or the reward is unknown.
 LearningResult learn(sim::Simulation& sim, const brain::BrainGenome& brain, const arena::Goal& goal,
-                     const LearningConfig& config, std::uint64_t seed);
+                     const LearningConfig& config, std::uint64_t seed, const EpisodeObserver& onEpisode = {});
 /// Same, for a whole robot: its brain is learned, its body tells the "sensor" reward where the IR sensors
 /// point. `sim` must have been built for `robot`.
 LearningResult learn(sim::Simulation& sim, const robot::Robot& robot, const arena::Goal& goal,
-                     const LearningConfig& config, std::uint64_t seed);
+                     const LearningConfig& config, std::uint64_t seed, const EpisodeObserver& onEpisode = {});
 
 /// The brain the population keeps after learning: `result.learned` if `config.writeBack` (Lamarckian) and
 /// learning ran validly, else `original` (Baldwinian, skipped or diverged).

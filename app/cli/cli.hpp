@@ -28,8 +28,12 @@ class Args {
   std::optional<std::string> option(const std::string& name, const std::string& shortName = "");
   /// Declares and reads a boolean "--name".
   bool flag(const std::string& name, const std::string& shortName = "");
-  /// Typed options with defaults; a value that does not parse is a UsageError naming the option.
+  /// Typed options with defaults; a value that does not parse (or a number that is not finite: nan, inf)
+  /// is a UsageError naming the option.
   double number(const std::string& name, double fallback);
+  /// A number option (`fallback` when absent) that, given, must lie in [lo, hi] ((lo, hi] when `lowOpen`),
+  /// or is a UsageError naming the option, the range and the value.
+  double numberIn(const std::string& name, double fallback, double lo, double hi, bool lowOpen = false);
   long long integer(const std::string& name, long long fallback);
   /// An integer option that may be absent (nullopt); given, it must lie in [lo, hi] or is a UsageError
   /// naming the option, the range and the value.
@@ -73,7 +77,12 @@ std::pair<int, int> parseRange(const std::string& option, const std::string& tex
 inline constexpr long long kMaxCliGenerations = 1'000'000;
 inline constexpr long long kMaxCliEpisodes = 100'000'000;
 
-/// True if stdout is a terminal (progress bars) — false in tests and pipes.
+/// The largest --threads and --iterations (solver iterations) the commands accept.
+inline constexpr long long kMaxCliThreads = 4096;
+inline constexpr long long kMaxCliIterations = 100'000;
+
+/// True if stdout (stderr) is a terminal (progress bars) — false in tests and pipes.
 bool stdoutIsTerminal();
+bool stderrIsTerminal();
 
 }  // namespace recolab::cli

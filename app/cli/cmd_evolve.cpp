@@ -3,7 +3,6 @@
 // Also holds the run loop shared with `resume` (progress display, clean stop on SIGINT/SIGTERM).
 
 #include <algorithm>
-#include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
@@ -18,16 +17,12 @@ namespace recolab::cli {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
 // The run being steered by signals. std::atomic<bool> is lock-free, so storing to it is signal-safe.
 evolution::RunControl* gControl = nullptr;
 
 extern "C" void onStopSignal(int) {
   if (gControl) gControl->stop.store(true);
 }
-
-constexpr int kBarWidth = 24;
 
 }  // namespace
 
@@ -43,30 +38,35 @@ StopOnSignals::~StopOnSignals() {
   gControl = nullptr;
 }
 
-std::string formatDuration(double seconds) {
-  if (!(seconds >= 0)) return "?";
-  const long s = static_cast<long>(seconds + 0.5);
-  char buf[32];
-  if (s >= 3600)
-    std::snprintf(buf, sizeof buf, "%ldh%02ldm", s / 3600, (s / 60) % 60);
-  else if (s >= 60)
-    std::snprintf(buf, sizeof buf, "%ldm%02lds", s / 60, s % 60);
-  else
-    std::snprintf(buf, sizeof buf, "%lds", s);
-  return buf;
+Json evolutionStartEvent(const std::string& command, const evolution::RunStore& store, int untilGeneration) {
+  return {{"event", "start"},
+          {"command", command},
+          {"run", store.file().string()},
+          {"from", store.state().generation},
+          {"of", untilGeneration}};
+}
+
+Json evolutionDoneEvent(const evolution::RunStore& store, bool finished) {
+  const int last = store.state().generation;
+  const auto pop = last >= 0 ? store.population(last) : std::vector<evolution::StoredRobot>{};
+  return {{"event", "done"},
+          {"status", finished ? "finished" : "stopped"},
+          {"lastComplete", last},
+          {"bestId", pop.empty() ? Json() : Json(pop.front().robot.provenance.id)},
+          {"best", pop.empty() ? Json() : Json(pop.front().result.score.fitness)}};
 }
 
 int runEvolution(evolution::RunStore& store, const std::string& executorName, int threads,
-                 int untilGeneration) {
+                 int untilGeneration, ProgressMode mode, const std::string& command) {
   auto executor = evolution::makeExecutor(executorName, threads);
   evolution::RunControl control;
   StopOnSignals signals(control);
-  const bool terminal = stdoutIsTerminal();
+  ProgressReporter progress(mode, stdout);
   const int startGeneration = store.state().generation;
   const int toDo = untilGeneration - startGeneration;
-  const auto t0 = Clock::now();
   int completed = 0;
   double lastBest = 0, lastMean = 0;
+  progress.event(evolutionStartEvent(command, store, untilGeneration));
 
   evolution::RunCallbacks callbacks;
   callbacks.onGeneration = [&](const evolution::GenerationStats& s,
@@ -74,26 +74,25 @@ int runEvolution(evolution::RunStore& store, const std::string& executorName, in
     ++completed;
     lastBest = s.best;
     lastMean = s.mean;
+    Json event = generationEvent(s, untilGeneration);
+    event["etaSeconds"] = secondsOrNull(progress.eta(toDo > 0 ? static_cast<double>(completed) / toDo : 1.0));
+    progress.event(std::move(event));
     char line[256];
     std::snprintf(line, sizeof line,
                   "generation %d/%d: best %.4f mean %.4f std %.4f worst %.4f diversity %.3f dF %.3f invalid "
                   "%d (%.1f s)",
                   s.generation, untilGeneration, s.best, s.mean, s.stddev, s.worst, s.diversity, s.inbreeding,
                   s.invalid, s.seconds);
-    if (terminal) std::cout << "\r\033[K";
-    std::cout << line << std::endl;
+    progress.line(line);
   };
-  if (terminal) {
+  if (progress.bar()) {
     callbacks.onProgress = [&](int generation, int done, int total) {
-      const double elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
       const double fraction = toDo > 0 ? (completed + static_cast<double>(done) / total) / toDo : 1.0;
-      const double eta = fraction > 0 ? elapsed / fraction - elapsed : -1;
-      const int filled = static_cast<int>(fraction * kBarWidth);
-      std::string bar(static_cast<std::size_t>(std::clamp(filled, 0, kBarWidth)), '#');
-      bar.resize(kBarWidth, '.');
-      std::printf("\r\033[Kgen %d/%d [%s] %d/%d best %.4f mean %.4f ETA %s", generation, untilGeneration,
-                  bar.c_str(), done, total, lastBest, lastMean, formatDuration(eta).c_str());
-      std::fflush(stdout);
+      char text[256];
+      std::snprintf(text, sizeof text, "gen %d/%d %s %d/%d best %.4f mean %.4f ETA %s", generation,
+                    untilGeneration, progressBar(fraction).c_str(), done, total, lastBest, lastMean,
+                    formatDuration(progress.eta(fraction)).c_str());
+      progress.status(text);
     };
   }
 
@@ -101,22 +100,21 @@ int runEvolution(evolution::RunStore& store, const std::string& executorName, in
   store.setMeta("executor", executor->name());
   evolution::Evolver evolver(store, *executor);
   const int last = evolver.run(untilGeneration, &control, callbacks);
-  if (terminal) std::cout << "\r\033[K" << std::flush;
-  if (last < untilGeneration) {
-    store.setMeta("status", "stopped");
+  progress.clear();
+  const bool finished = last >= untilGeneration;
+  store.setMeta("status", finished ? "finished" : "stopped");
+  progress.event(evolutionDoneEvent(store, finished));
+  if (!finished) {
     std::cerr << (last < 0 ? std::string("stopped before the initial population was complete")
                            : "stopped after generation " + std::to_string(last))
               << " (an unfinished generation is discarded); continue with:\n"
               << "  recolab-cli resume " << store.file().string() << "\n";
     return 130;
   }
-  store.setMeta("status", "finished");
-  const auto pop = store.population(last);
-  if (!pop.empty()) {
-    std::cout << "finished generation " << last << " in "
-              << formatDuration(std::chrono::duration<double>(Clock::now() - t0).count()) << "; best robot "
-              << pop.front().robot.provenance.id << " fitness " << pop.front().result.score.fitness << " ("
-              << store.file().string() << ")\n";
+  if (const auto pop = store.population(last); !pop.empty()) {
+    std::cout << "finished generation " << last << " in " << formatDuration(progress.elapsed())
+              << "; best robot " << pop.front().robot.provenance.id << " fitness "
+              << pop.front().result.score.fitness << " (" << store.file().string() << ")\n";
   }
   return 0;
 }
@@ -146,10 +144,14 @@ const char* kUsage =
     "  --eval-timeout S     with mpi: a worker silent for S s is declared lost (default 60)\n"
     "  -o, --output RUN.db  the run database to create\n"
     "  --force              overwrite RUN.db if it exists\n"
+    "  --progress MODE      auto (default: a bar on a terminal, else one line per generation), bar, lines,\n"
+    "                       json (JSON Lines on stderr: start, one generation event per generation with\n"
+    "                       the stats --json fields, done; docs/analysis.md) or none\n"
     "\n"
     "The experiment is validated before any work starts (mu >= 1, probabilities in [0,1], the goal exists,\n"
     "is not inside an obstacle and can be reached, ...); a bad one exits with status 1 naming the field.\n"
-    "On a terminal a progress bar shows best/mean fitness and the ETA; otherwise one line per generation.\n"
+    "On a terminal a progress bar shows best/mean fitness and the ETA; otherwise one line per generation\n"
+    "(--progress chooses).\n"
     "Exit status: 0 finished, 1 bad input, 2 misuse, 130 stopped by a signal.\n";
 
 int runEvolve(Args& args) {
@@ -162,17 +164,17 @@ int runEvolve(Args& args) {
   const bool learning = args.flag("--learning");
   const bool noLearning = args.flag("--no-learning");
   const auto episodes = args.integerIn("--episodes", 1, kMaxCliEpisodes);
-  const long long threads = args.integer("--threads", 0);
+  const long long threads = args.integerIn("--threads", 0, kMaxCliThreads).value_or(0);
   const std::string executor = args.string("--executor", "threads");
   const auto output = args.option("--output", "-o");
   const bool force = args.flag("--force");
+  const ProgressMode progress = progressOption(args, stdoutIsTerminal());
   const auto pos = args.positionals();
   args.finish();
 
   if (preset && !pos.empty()) throw UsageError("give an experiment file or --preset, not both");
   if (!preset && pos.size() != 1) throw UsageError("expected one experiment file (or --preset NAME)");
   if (!output) throw UsageError("-o RUN.db is required");
-  if (threads < 0) throw UsageError("--threads: must not be negative");
   if (learning && noLearning) throw UsageError("--learning and --no-learning contradict each other");
 
   if (!force && std::filesystem::exists(*output))
@@ -213,7 +215,7 @@ int runEvolve(Args& args) {
             << (e.ea.plus ? "plus" : "comma") << "), " << e.ea.generations << " generations, fitness "
             << e.fitness.name << (e.goal.empty() ? "" : " to goal " + e.goal) << ", arena " << e.arena.name
             << ", seed " << e.seed << (e.learning.enabled ? ", learning on" : "") << "\n";
-  return runEvolution(store, executor, static_cast<int>(threads), e.ea.generations);
+  return runEvolution(store, executor, static_cast<int>(threads), e.ea.generations, progress, "evolve");
 }
 
 const bool registered = registerCommand({"evolve", "run evolution into a run database", kUsage, runEvolve});

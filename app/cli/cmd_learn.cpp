@@ -2,12 +2,14 @@
 // recolab-cli learn: ReCoAl lifetime learning (OLPOMDP) of one robot's brain in an arena; prints the reward
 // of every episode (or a JSON summary) and writes the learned robot.
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
 
 #include "cli.hpp"
+#include "progress.hpp"
 #include "recolab/arena/arena.hpp"
 #include "recolab/common/error.hpp"
 #include "recolab/common/paths.hpp"
@@ -20,6 +22,8 @@ namespace {
 
 // Episodes averaged for the "first" and "last" mean rewards of the summary.
 constexpr int kSummaryWindow = 100;
+// Progress lines when piped: one per tenth of the episodes (one per episode when there are fewer).
+constexpr int kProgressLines = 10;
 
 std::string joinNames(const std::vector<std::string>& names) {
   std::string s;
@@ -33,26 +37,28 @@ int runLearn(Args& args) {
   const auto goalText = args.option("--goal");
   learning::LearningConfig config = defaults;
   config.enabled = true;
-  const long long episodes = args.integer("--episodes", defaults.episodes);
-  config.episodeSeconds = args.number("--episode-seconds", defaults.episodeSeconds);
+  const long long episodes = args.integerIn("--episodes", 1, kMaxCliEpisodes).value_or(defaults.episodes);
+  config.episodeSeconds =
+      args.numberIn("--episode-seconds", defaults.episodeSeconds, 0, sim::kMaxSeconds, /*lowOpen=*/true);
   config.alpha = args.number("--alpha", defaults.alpha);
   config.beta = args.number("--beta", defaults.beta);
   config.reward = args.string("--reward", defaults.reward);
   config.method = args.string("--method", defaults.method);
   config.explorationSigma = args.number("--sigma", defaults.explorationSigma);
-  const long long baselineSteps = args.integer("--baseline-steps", defaults.baselineSteps);
+  const long long baselineSteps =
+      args.integerIn("--baseline-steps", 1, 1'000'000).value_or(defaults.baselineSteps);
   const long long seed = args.integer("--seed", 1);
   const auto output = args.option("--output", "-o");
   const bool json = args.flag("--json");
   const auto csvFile = args.option("--csv");
   sim::SimConfig simConfig;
   simConfig.engine = engineOption(args);
+  // Progress goes to stderr, so a terminal is what stderr is: stdout may be a file of --json.
+  ProgressReporter progress(progressOption(args, stderrIsTerminal()), stderr);
   const auto pos = args.positionals();
   args.finish();
   if (pos.size() != 1) throw UsageError("expected one robot file");
-  if (episodes < 1 || episodes > 100'000'000) throw UsageError("--episodes: must be at least 1");
   config.episodes = static_cast<int>(episodes);
-  if (!(config.episodeSeconds > 0)) throw UsageError("--episode-seconds: must be positive");
   if (!(config.alpha >= 0)) throw UsageError("--alpha: must not be negative");
   if (!(config.beta > 0 && config.beta <= 1)) throw UsageError("--beta: must be in (0, 1]");
   if (seed < 0) throw UsageError("--seed: must not be negative");
@@ -61,8 +67,6 @@ int runLearn(Args& args) {
     throw UsageError("--method: unknown method '" + config.method + "' (known: " + joinNames(methods) + ")");
   if (!(config.explorationSigma > 0 && config.explorationSigma <= 1))
     throw UsageError("--sigma: must be in (0, 1]");
-  if (baselineSteps < 1 || baselineSteps > 1'000'000)
-    throw UsageError("--baseline-steps: must be at least 1");
   config.baselineSteps = static_cast<int>(baselineSteps);
   const auto names = learning::rewardNames();
   if (std::find(names.begin(), names.end(), config.reward) == names.end())
@@ -81,10 +85,45 @@ int runLearn(Args& args) {
   }
 
   sim::Simulation simulation(robot, arena, simConfig);
+  progress.event({{"event", "start"}, {"command", "learn"}, {"robot", pos[0]}, {"of", config.episodes}});
+  const int every = std::max(1, config.episodes / kProgressLines);
+  float best = 0;
+  const auto onEpisode = [&](int episode, float reward) {
+    const int done = episode + 1;
+    best = done == 1 ? reward : std::max(best, reward);
+    const double eta = progress.eta(static_cast<double>(done) / config.episodes);
+    if (progress.json()) {
+      progress.event({{"event", "episode"},
+                      {"episode", done},
+                      {"of", config.episodes},
+                      {"reward", reward},
+                      {"best", best},
+                      {"etaSeconds", secondsOrNull(eta)}});
+      return;
+    }
+    char text[256];
+    if (progress.bar()) {
+      std::snprintf(text, sizeof text, "learn %s %d/%d episodes, reward %.4g, best %.4g, ETA %s",
+                    progressBar(static_cast<double>(done) / config.episodes).c_str(), done, config.episodes,
+                    static_cast<double>(reward), static_cast<double>(best), formatDuration(eta).c_str());
+      progress.status(text);
+    } else if (done % every == 0 || done == config.episodes) {
+      std::snprintf(text, sizeof text, "learn: episode %d/%d, reward %.6g, best %.6g, ETA %s", done,
+                    config.episodes, static_cast<double>(reward), static_cast<double>(best),
+                    formatDuration(eta).c_str());
+      progress.line(text);
+    }
+  };
   const auto t0 = std::chrono::steady_clock::now();
   const learning::LearningResult result =
-      learning::learn(simulation, robot, goal, config, static_cast<std::uint64_t>(seed));
+      learning::learn(simulation, robot, goal, config, static_cast<std::uint64_t>(seed), onEpisode);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  progress.clear();
+  progress.event({{"event", "done"},
+                  {"status", "finished"},
+                  {"episodes", result.episodeRewards.size()},
+                  {"skipped", result.skipped},
+                  {"valid", result.valid}});
   const auto done = static_cast<double>(result.episodeRewards.size());
   const double perSecond = wall > 0 ? done / wall : 0.0;
 
@@ -161,7 +200,8 @@ const bool registered = registerCommand(
      "usage: recolab-cli learn ROBOT.json [--arena ARENA] [--goal G] [--episodes N] [--episode-seconds S]\n"
      "                         [--alpha A] [--beta B] [--reward euclid|steer|sensor] [--seed S]\n"
      "                         [--method thesis|stochastic] [--sigma SIGMA] [--baseline-steps TAU]\n"
-     "                         [-o LEARNED.json] [--csv REWARDS.csv] [--engine E] [--json]\n\n"
+     "                         [-o LEARNED.json] [--csv REWARDS.csv] [--engine E] [--json]\n"
+     "                         [--progress auto|bar|lines|json|none]\n\n"
      "Runs OLPOMDP (thesis Algorithm 4) on ROBOT.json: N episodes of S simulated seconds, each starting "
      "from\n"
      "the arena's start pose with the weights the previous episode ended with; every control step the\n"
@@ -191,7 +231,12 @@ const bool registered = registerCommand(
      "                         and last 100 episodes, every episode's reward (episodeRewards), skipped,\n"
      "                         valid, episodes per second\n"
      "  --csv FILE             write every episode's reward to FILE (episode,reward, full precision)\n"
-     "  --engine E             physics engine: robot (ReCoLab's, default) or bullet (the reference)\n",
+     "  --engine E             physics engine: robot (ReCoLab's, default) or bullet (the reference)\n"
+     "  --progress MODE        on stderr: auto (default: a bar when stderr is a terminal, else a line per\n"
+     "                         tenth of the episodes), bar, lines, json (JSON Lines: start, one episode "
+     "event\n"
+     "                         per episode with its reward and the best so far, done; docs/analysis.md) or\n"
+     "                         none. stdout (the episode lines, --json) is the same whatever the mode\n",
      runLearn});
 
 }  // namespace

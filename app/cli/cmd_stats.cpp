@@ -7,6 +7,7 @@
 #include "cli.hpp"
 #include "recolab/common/json.hpp"
 #include "recolab/evolution/run_store.hpp"
+#include "run_output.hpp"
 
 namespace recolab::cli {
 namespace {
@@ -19,7 +20,8 @@ const char* kUsage =
     "N = mu, t = generation), robots evaluated, of which invalid, and the wall-clock seconds (the only\n"
     "column that differs between identical runs).\n"
     "\n"
-    "  --csv   comma-separated with a header line, full precision\n"
+    "  --csv   comma-separated with a header line, every number exact (as 'recolab-cli tables' writes\n"
+    "          generations.csv)\n"
     "  --json  one JSON object: the run's status and last complete generation, and one object per\n"
     "          generation with the CSV's columns as keys\n";
 
@@ -34,17 +36,7 @@ int runStats(Args& args) {
   const auto stats = store.stats();
   if (json) {
     Json generations = Json::array();
-    for (const auto& s : stats)
-      generations.push_back({{"generation", s.generation},
-                             {"best", s.best},
-                             {"mean", s.mean},
-                             {"stddev", s.stddev},
-                             {"worst", s.worst},
-                             {"diversity", s.diversity},
-                             {"inbreeding", s.inbreeding},
-                             {"evaluations", s.evaluations},
-                             {"invalid", s.invalid},
-                             {"seconds", s.seconds}});
+    for (const auto& s : stats) generations.push_back(generationJson(s));
     const Json out{{"run", pos[0]},
                    {"status", store.meta("status").value_or("")},
                    {"lastComplete", store.state().generation},
@@ -54,10 +46,9 @@ int runStats(Args& args) {
     return 0;
   }
   if (csv) {
-    std::printf("generation,best,mean,stddev,worst,diversity,inbreeding,evaluations,invalid,seconds\n");
-    for (const auto& s : stats)
-      std::printf("%d,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%d,%d,%.3f\n", s.generation, s.best, s.mean,
-                  s.stddev, s.worst, s.diversity, s.inbreeding, s.evaluations, s.invalid, s.seconds);
+    CsvWriter out("");
+    writeGenerationsCsv(out, stats);
+    out.close();
     return 0;
   }
   const auto state = store.state();

@@ -13,10 +13,12 @@
 #include <ctime>
 #include <filesystem>
 #include <iostream>
+#include <sstream>
 #include <thread>
 
 #include "cli.hpp"
 #include "evolve_run.hpp"
+#include "progress.hpp"
 #include "recolab/common/paths.hpp"
 #include "recolab/evolution/evaluate.hpp"
 #include "recolab/evolution/evolver.hpp"
@@ -28,7 +30,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using evolution::StudyRun;
-using Clock = std::chrono::steady_clock;
 
 constexpr const char* kSummaryFormat = "recolab-study-run";
 constexpr int kSummaryVersion = 1;
@@ -220,60 +221,81 @@ Json summarise(const fs::path& dir, const evolution::Study& study, const StudyRu
   return summary;
 }
 
-/// The study's progress line (terminal) and per-run lines.
+/// The study's progress: a status line (bar mode), per-run lines, or JSON events.
 class Progress {
  public:
-  Progress(const evolution::Study& study, std::size_t runs, std::size_t done, long long planned,
-           long long made)
-      : study_(study),
-        runs_(runs),
-        done_(done),
-        planned_(planned),
-        made_(made),
-        terminal_(stdoutIsTerminal()) {}
+  Progress(ProgressMode mode, const evolution::Study& study, std::size_t runs, std::size_t done,
+           long long planned, long long made)
+      : out_(mode, stdout), study_(study), runs_(runs), done_(done), planned_(planned), made_(made) {}
 
-  void generation(int evaluations) { session_ += evaluations; }
+  void start() {
+    out_.event({{"event", "start"},
+                {"command", "study"},
+                {"study", study_.name},
+                {"runs", runs_},
+                {"runsDone", done_}});
+  }
+
+  void generation(const StudyRun& run, const evolution::GenerationStats& s) {
+    session_ += s.evaluations;
+    if (!out_.json()) return;
+    Json event = generationEvent(s, run.experiment.ea.generations);
+    event["run"] = run.id;
+    event["etaSeconds"] = secondsOrNull(eta(0));
+    out_.event(std::move(event));
+  }
 
   void within(const StudyRun& run, int generation, int doneInGeneration, int total) {
-    if (!terminal_) return;
-    std::printf("\r\033[Kstudy %s: %zu/%zu runs done | %s generation %d/%d (%d/%d) | ETA %s",
-                study_.name.c_str(), done_, runs_, run.id.c_str(), generation, run.experiment.ea.generations,
-                doneInGeneration, total, formatDuration(eta(doneInGeneration)).c_str());
-    std::fflush(stdout);
+    if (!out_.bar()) return;
+    char text[512];
+    std::snprintf(text, sizeof text, "study %s: %zu/%zu runs done | %s generation %d/%d (%d/%d) | ETA %s",
+                  study_.name.c_str(), done_, runs_, run.id.c_str(), generation,
+                  run.experiment.ea.generations, doneInGeneration, total,
+                  formatDuration(eta(doneInGeneration)).c_str());
+    out_.status(text);
   }
 
   void finished(const StudyRun& run, const Json& summary) {
     ++done_;
-    if (terminal_) std::cout << "\r\033[K";
     const Json& best = summary["best"];
-    std::cout << "run " << run.id << " (" << done_ << "/" << runs_ << "): best "
-              << best["fitness"].get<double>();
-    if (!run.experiment.goal.empty()) {
-      const Json& first = summary["firstGenerationToGoal"];
-      std::cout << ", goal "
-                << (first.is_null() ? "never reached" : "first reached in generation " + first.dump());
-    }
-    std::cout << "; study ETA " << formatDuration(eta(0)) << std::endl;
+    const Json& first = summary["firstGenerationToGoal"];
+    out_.event({{"event", "run"},
+                {"run", run.id},
+                {"runsDone", done_},
+                {"of", runs_},
+                {"best", best["fitness"]},
+                {"firstGenerationToGoal", first},
+                {"etaSeconds", secondsOrNull(eta(0))}});
+    std::ostringstream line;
+    line << "run " << run.id << " (" << done_ << "/" << runs_ << "): best " << best["fitness"].get<double>();
+    if (!run.experiment.goal.empty())
+      line << ", goal "
+           << (first.is_null() ? "never reached" : "first reached in generation " + first.dump());
+    line << "; study ETA " << formatDuration(eta(0));
+    out_.line(line.str());
   }
 
-  void end() const {
-    if (terminal_) std::cout << "\r\033[K" << std::flush;
+  void end(bool finished) {
+    out_.clear();
+    out_.event({{"event", "done"},
+                {"status", finished ? "finished" : "stopped"},
+                {"runsDone", done_},
+                {"of", runs_}});
   }
 
  private:
   double eta(int extra) const {
-    const double elapsed = std::chrono::duration<double>(Clock::now() - t0_).count();
+    const double elapsed = out_.elapsed();
     const long long session = session_ + extra;
     if (session <= 0) return -1;
     return static_cast<double>(std::max(0LL, planned_ - made_ - session)) * elapsed /
            static_cast<double>(session);
   }
 
+  ProgressReporter out_;
   const evolution::Study& study_;
   std::size_t runs_, done_;
   long long planned_, made_, session_ = 0;
-  bool terminal_;
-  Clock::time_point t0_ = Clock::now();
 };
 
 /// Runs (or continues, or summarises) one run. Returns false when stopped by a signal.
@@ -288,9 +310,7 @@ bool runOne(const fs::path& dir, const evolution::Study& study, const StudyRun& 
   if (store.state().generation < target) {
     evolution::RunCallbacks callbacks;
     callbacks.onGeneration = [&](const evolution::GenerationStats& s,
-                                 const std::vector<evolution::StoredRobot>&) {
-      progress.generation(s.evaluations);
-    };
+                                 const std::vector<evolution::StoredRobot>&) { progress.generation(run, s); };
     callbacks.onProgress = [&](int generation, int done, int total) {
       progress.within(run, generation, done, total);
     };
@@ -311,6 +331,7 @@ bool runOne(const fs::path& dir, const evolution::Study& study, const StudyRun& 
 const char* kUsage =
     "usage: recolab-cli study STUDY.json -o DIR [--threads N] [--executor threads|mpi] [--list] [--cell "
     "CELL]\n"
+    "                         [--progress auto|bar|lines|json|none]\n"
     "       recolab-cli study report DIR\n"
     "\n"
     "Runs a study: every cell (one level of each factor) with every seed, each an evolution run. A run's\n"
@@ -328,6 +349,9 @@ const char* kUsage =
     "  --list             print each run's state and the evaluations left, and run nothing\n"
     "  --cell CELL        only that cell's runs (a cell is its levels' labels joined by '-', as in the run\n"
     "                     names); the others are left to a later call\n"
+    "  --progress MODE    auto (default: a status line on a terminal, else a line per finished run), bar,\n"
+    "                     lines, json (JSON Lines on stderr: start, a generation event per generation of\n"
+    "                     each run, a run event per finished run, done; docs/analysis.md) or none\n"
     "\n"
     "study report DIR writes DIR/report.md and DIR/figures/ from DIR/study.json and DIR/runs/ with\n"
     "tools/study-report.py (Debian's python3 with python3-matplotlib and python3-scipy; $RECOLAB_PYTHON\n"
@@ -374,11 +398,12 @@ int runReport(const std::vector<std::string>& pos) {
 }
 
 int runStudy(Args& args) {
-  const long long threads = args.integer("--threads", 0);
+  const long long threads = args.integerIn("--threads", 0, kMaxCliThreads).value_or(0);
   const std::string executorName = args.string("--executor", "threads");
   const auto output = args.option("--output", "-o");
   const bool list = args.flag("--list");
   const auto cell = args.option("--cell");
+  const ProgressMode progressMode = progressOption(args, stdoutIsTerminal());
   const auto pos = args.positionals();
   args.finish();
   if (!pos.empty() && pos[0] == "report") {
@@ -387,7 +412,6 @@ int runStudy(Args& args) {
   }
   if (pos.size() != 1) throw UsageError("expected one study file");
   if (!output) throw UsageError("-o DIR is required");
-  if (threads < 0) throw UsageError("--threads: must not be negative");
 
   const fs::path studyFile = pos[0];
   const evolution::Study study = evolution::loadStudy(studyFile);
@@ -438,12 +462,16 @@ int runStudy(Args& args) {
   writeJsonFile(dir / "study.json", readJsonFile(studyFile));
   std::cout << "study " << study.name << ": " << runs.size() << " run(s), " << done << " done\n"
             << std::flush;
-  if (done == runs.size()) return 0;
+  Progress progress(progressMode, study, runs.size(), done, planned, made);
+  progress.start();
+  if (done == runs.size()) {
+    progress.end(true);
+    return 0;
+  }
 
   auto executor = evolution::makeExecutor(executorName, static_cast<int>(threads));
   evolution::RunControl control;
   StopOnSignals signals(control);
-  Progress progress(study, runs.size(), done, planned, made);
   // Seed by seed: each round of seeds completes one replicate of every cell, so a study stopped half-way
   // still compares every cell.
   std::vector<std::size_t> order(runs.size());
@@ -455,7 +483,7 @@ int runStudy(Args& args) {
   for (const std::size_t i : order) {
     if (statuses[i].kind == RunStatus::Done) continue;
     if (!runOne(dir, study, runs[i], statuses[i], *executor, static_cast<int>(threads), control, progress)) {
-      progress.end();
+      progress.end(false);
       std::cerr << "study stopped during run " << runs[i].id
                 << " (its unfinished generation is discarded); continue with:\n  recolab-cli study "
                 << studyFile.string() << " -o " << dir.string() << (cell ? " --cell " + *cell : std::string())
@@ -463,7 +491,7 @@ int runStudy(Args& args) {
       return 130;
     }
   }
-  progress.end();
+  progress.end(true);
   std::cout << "study " << study.name << (cell ? ", cell " + *cell : std::string()) << ": all " << runs.size()
             << " runs done; report with:\n  recolab-cli study report " << dir.string() << "\n";
   return 0;

@@ -5,6 +5,7 @@
 
 #include <string>
 
+#include "progress.hpp"
 #include "recolab/evolution/evolver.hpp"
 #include "recolab/evolution/run_store.hpp"
 
@@ -19,11 +20,14 @@ class StopOnSignals {
   StopOnSignals& operator=(const StopOnSignals&) = delete;
 };
 
-/// "42s", "3m05s", "2h07m"; "?" for a negative or unknown time.
-std::string formatDuration(double seconds);
+/// The "start" and "done" events of --progress json for a run (docs/analysis.md).
+Json evolutionStartEvent(const std::string& command, const evolution::RunStore& store, int untilGeneration);
+Json evolutionDoneEvent(const evolution::RunStore& store, bool finished);
 
-/// Runs generations until `untilGeneration` is complete. Returns the exit code: 0 when finished, 130 when
-/// stopped by a signal (after printing how to resume).
-int runEvolution(evolution::RunStore& store, const std::string& executor, int threads, int untilGeneration);
+/// Runs generations until `untilGeneration` is complete, reporting progress as `progress` says
+/// (`command`, "evolve" or "resume", names it in the JSON events). Returns the exit code: 0 when finished,
+/// 130 when stopped by a signal (after printing how to resume).
+int runEvolution(evolution::RunStore& store, const std::string& executor, int threads, int untilGeneration,
+                 ProgressMode progress, const std::string& command);
 
 }  // namespace recolab::cli

@@ -4,8 +4,10 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <sstream>
 
 #include "bench.hpp"
 #include "cli.hpp"
@@ -86,17 +88,35 @@ bool Args::flag(const std::string& name, const std::string& shortName) {
   return found;
 }
 
-double Args::number(const std::string& name, double fallback) {
-  auto v = option(name);
-  if (!v) return fallback;
+namespace {
+double parseNumber(const std::string& name, const std::string& text) {
   try {
     std::size_t n = 0;
-    double d = std::stod(*v, &n);
-    if (n != v->size()) throw std::invalid_argument("trailing");
+    const double d = std::stod(text, &n);
+    if (n != text.size() || !std::isfinite(d)) throw std::invalid_argument("trailing");
     return d;
   } catch (const std::exception&) {
-    throw UsageError(name + ": expected a number, got '" + *v + "'");
+    throw UsageError(name + ": expected a finite number, got '" + text + "'");
   }
+}
+}  // namespace
+
+double Args::number(const std::string& name, double fallback) {
+  const auto v = option(name);
+  return v ? parseNumber(name, *v) : fallback;
+}
+
+double Args::numberIn(const std::string& name, double fallback, double lo, double hi, bool lowOpen) {
+  const auto text = option(name);
+  if (!text) return fallback;
+  const double v = parseNumber(name, *text);
+  const bool aboveLow = lowOpen ? v > lo : v >= lo;
+  if (!aboveLow || !(v <= hi)) {
+    std::ostringstream range;
+    range << name << ": must be in " << (lowOpen ? "(" : "[") << lo << ", " << hi << "], got " << v;
+    throw UsageError(range.str());
+  }
+  return v;
 }
 
 namespace {
@@ -188,6 +208,10 @@ std::pair<int, int> parseRange(const std::string& option, const std::string& tex
 
 bool stdoutIsTerminal() {
   return isatty(STDOUT_FILENO) != 0;
+}
+
+bool stderrIsTerminal() {
+  return isatty(STDERR_FILENO) != 0;
 }
 
 }  // namespace recolab::cli

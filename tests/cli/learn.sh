@@ -113,11 +113,11 @@ bad() {  # bad STATUS FRAGMENT ARGS...
 bad 2 "--beta: must be in (0, 1]" ffn.json --beta 0
 bad 2 "--beta: must be in (0, 1]" ffn.json --beta 1.5
 bad 2 "--alpha: must not be negative" ffn.json --alpha -1
-bad 2 "--episodes: must be at least 1" ffn.json --episodes 0
+bad 2 "--episodes: must be in [1, 100000000], got 0" ffn.json --episodes 0
 bad 2 "unknown reward 'speed'" ffn.json --reward speed
 bad 2 "--method: unknown method 'gradient'" ffn.json --method gradient
 bad 2 "--sigma: must be in (0, 1]" ffn.json --method stochastic --sigma 0
-bad 2 "--baseline-steps: must be at least 1" ffn.json --method stochastic --baseline-steps 0
+bad 2 "--baseline-steps: must be in [1, 1000000], got 0" ffn.json --method stochastic --baseline-steps 0
 bad 2 "expected one robot file"
 bad 2 "--episodes" ffn.json --episodes many
 bad 1 "missing.json" missing.json

@@ -60,13 +60,12 @@ const char* kUsage =
 
 int runEvolveBench(Args& args) {
   const std::string preset = args.string("--preset", "ch4");
-  const long long count = args.integer("--robots", 16);
-  const double seconds = args.number("--seconds", -1.0);
-  const long long threads = args.integer("--threads", 2);
+  const long long count = args.integerIn("--robots", 1, 100'000).value_or(16);
+  const double seconds = args.numberIn("--seconds", -1.0, 0, sim::kMaxSeconds, /*lowOpen=*/true);
+  // At least 2: the run is compared with 1 thread.
+  const long long threads = args.integerIn("--threads", 2, kMaxCliThreads).value_or(2);
   const bool json = args.flag("--json");
   finishBench(args);
-  if (count < 1) throw UsageError("--robots: must be at least 1");
-  if (threads < 2) throw UsageError("--threads: must be at least 2 (it is compared with 1 thread)");
 
   evolution::Experiment e = evolution::loadPreset(preset);
   if (seconds > 0) e.sim.seconds = seconds;

@@ -34,14 +34,14 @@ constexpr int kLearnerSteps = 200000;
 int runLearnBench(Args& args) {
   const bool json = args.flag("--json");
   const long long episodes = args.integer("--episodes", 100);
-  const double episodeSeconds = args.number("--episode-seconds", kTargetEpisodeSeconds);
+  const double episodeSeconds =
+      args.numberIn("--episode-seconds", kTargetEpisodeSeconds, 0, sim::kMaxSeconds, /*lowOpen=*/true);
   const long long parts = args.integer("--parts", 10);
   const std::string rewardName = args.string("--reward", "euclid");
   const long long iterations = args.integer("--iterations", sim::SimConfig{}.solverIterations);
   const sim::Engine engine = engineOption(args);
   finishBench(args);
   if (episodes < 1 || episodes > 1'000'000) throw UsageError("--episodes: must be in 1..1000000");
-  if (!(episodeSeconds > 0)) throw UsageError("--episode-seconds: must be positive");
   if (parts < 1 || parts > 30) throw UsageError("--parts: must be in 1..30");
   if (iterations < 1 || iterations > 1000) throw UsageError("--iterations: must be in 1..1000");
 

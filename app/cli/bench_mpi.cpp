@@ -23,12 +23,10 @@ constexpr int kPingRounds = 2000;        // round trips averaged for the message
 constexpr std::uint64_t kBenchSeed = 7;
 
 int runMpiBench(Args& args) {
-  const int robots = static_cast<int>(args.integer("--robots", kDefaultRobots));
-  const double seconds = args.number("--seconds", kDefaultSeconds);
+  const int robots = static_cast<int>(args.integerIn("--robots", 1, 1'000'000).value_or(kDefaultRobots));
+  const double seconds = args.numberIn("--seconds", kDefaultSeconds, 0, sim::kMaxSeconds, /*lowOpen=*/true);
   const bool json = args.flag("--json");
   finishBench(args);
-  if (robots < 1) throw UsageError("--robots: must be at least 1");
-  if (!(seconds > 0)) throw UsageError("--seconds: must be positive");
 #ifndef RECOLAB_HAVE_MPI
   (void)json;
   throw Error("this recolab-cli was built without MPI (libopenmpi-dev)");

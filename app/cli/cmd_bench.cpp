@@ -136,12 +136,11 @@ Result measure(const Case& c, const std::string& arenaName, const arena::Arena& 
 
 int runSimBench(Args& args) {
   const bool json = args.flag("--json");
-  const double seconds = args.number("--seconds", 20.0);
-  const long long iterations = args.integer("--iterations", sim::SimConfig{}.solverIterations);
+  const double seconds = args.numberIn("--seconds", 20.0, 0, sim::kMaxSeconds, /*lowOpen=*/true);
+  const long long iterations =
+      args.integerIn("--iterations", 1, kMaxCliIterations).value_or(sim::SimConfig{}.solverIterations);
   const sim::Engine engine = engineOption(args);
   finishBench(args);
-  if (!(seconds > 0)) throw UsageError("--seconds: must be positive");
-  if (iterations < 1) throw UsageError("--iterations: must be at least 1");
 
   std::vector<Result> results;
   const std::vector<Case> cases = referenceRobots();
@@ -197,10 +196,9 @@ constexpr int kScalingMinParts = 2, kScalingMaxParts = 30, kScalingStride = 2;
 
 int runScalingBench(Args& args) {
   const bool json = args.flag("--json");
-  const double seconds = args.number("--seconds", 10.0);
+  const double seconds = args.numberIn("--seconds", 10.0, 0, sim::kMaxSeconds, /*lowOpen=*/true);
   const sim::Engine engine = engineOption(args);
   finishBench(args);
-  if (!(seconds > 0)) throw UsageError("--seconds: must be positive");
   const arena::Arena arena = arena::loadArena(resolveData("open", "arenas", ".json"));
   struct Row {
     int parts = 0, bodies = 0, motors = 0;

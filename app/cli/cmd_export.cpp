@@ -81,7 +81,8 @@ int runExport(Args& args) {
     options.arduino.servoRangeDeg = sim.servo.rangeDeg;
   }
   options.arduino.actuationHz = args.number("--actuation-hz", options.arduino.actuationHz);
-  options.arduino.servoRangeDeg = args.number("--servo-range", options.arduino.servoRangeDeg);
+  options.arduino.servoRangeDeg =
+      args.numberIn("--servo-range", options.arduino.servoRangeDeg, 0, 360, /*lowOpen=*/true);
   if (auto v = args.option("--servo-pins"))
     options.arduino.pins.servoPins = parsePins("--servo-pins", *v, false);
   if (auto v = args.option("--sensor-pins"))
@@ -94,7 +95,6 @@ int runExport(Args& args) {
     throw UsageError("nothing to export: give at least one of --stl, --arduino and --bom");
   }
   if (!(options.arduino.actuationHz > 0.0)) throw UsageError("--actuation-hz: must be positive");
-  if (!(options.arduino.servoRangeDeg > 0.0)) throw UsageError("--servo-range: must be positive");
   if (!(options.cad.meshing.pitch > 0.0)) throw UsageError("--pitch: must be positive");
 
   const robot::Robot robot = robot::loadRobot(pos[0]);

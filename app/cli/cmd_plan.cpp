@@ -122,11 +122,10 @@ constexpr int kDefaultRepeats = 200;
 int runPlanBench(Args& args) {
   const std::string arenaName = args.string("--arena", "thesis-obstacles");
   const std::string goalText = args.string("--goal", "C");
-  const double radius = args.number("--radius", 0.1);
-  const long long repeats = args.integer("--repeat", kDefaultRepeats);
+  const double radius = args.numberIn("--radius", 0.1, 0, 1000);
+  const long long repeats = args.integerIn("--repeat", 1, 1'000'000).value_or(kDefaultRepeats);
   const bool json = args.flag("--json");
   finishBench(args);
-  if (repeats < 1) throw UsageError("--repeat: must be at least 1");
   const arena::Arena arena = arena::loadArena(resolveData(arenaName, "arenas", ".json"));
   const arena::Goal goal = arena::parseGoal(goalText, arena);
   using Clock = std::chrono::steady_clock;

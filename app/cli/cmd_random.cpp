@@ -13,7 +13,7 @@ int runRandom(Args& args) {
   const long long seed = args.integer("--seed", 1);
   const auto parts = parseRange("--parts", args.string("--parts", "2:10"));
   const std::string brainName = args.string("--brain", "recurrent");
-  const long long maxParts = args.integer("--max-parts", 0);
+  const long long maxParts = args.integerIn("--max-parts", 0, 1'000'000).value_or(0);
   const std::string format = args.string("--format", "recolab");
   const auto out = args.option("--output", "-o");
   const bool quiet = args.flag("--quiet", "-q");
@@ -21,7 +21,6 @@ int runRandom(Args& args) {
   if (!out) throw UsageError("-o FILE is required");
   if (seed < 0) throw UsageError("--seed: must not be negative");
   if (parts.first < 1) throw UsageError("--parts: MIN must be at least 1 (the core)");
-  if (maxParts < 0) throw UsageError("--max-parts: must not be negative");
   auto kind = brain::brainKindFromName(brainName);
   if (!kind) throw UsageError("--brain: expected recurrent or ffn, got '" + brainName + "'");
   if (format != "recolab" && format != "robogen") throw UsageError("--format: expected recolab or robogen");

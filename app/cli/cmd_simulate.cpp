@@ -106,7 +106,8 @@ int runSimulate(Args& args) {
                      "] simulated seconds, got " + got.str());
   }
   if (seed < 0) throw UsageError("--seed: must not be negative");
-  if (iterations < 1 || iterations > 100000) throw UsageError("--iterations: must be in [1, 100000]");
+  if (iterations < 1 || iterations > kMaxCliIterations)
+    throw UsageError("--iterations: must be in [1, " + std::to_string(kMaxCliIterations) + "]");
   std::optional<sim::JointSolver> solver;
   for (auto s : {sim::JointSolver::Articulated, sim::JointSolver::Direct, sim::JointSolver::Sweeps})
     if (solverName == sim::jointSolverName(s)) solver = s;

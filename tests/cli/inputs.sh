@@ -121,6 +121,39 @@ expect_contains "$out" "--episodes: must be in [1, 100000000], got 0"
 run_cli 2 simulate "$SRC/examples/snake.json" --joint-solver exact
 expect_contains "$out" "--joint-solver: must be articulated, direct or sweeps, got 'exact'"
 
+# Every numeric option of every command refuses an out-of-range or non-finite value, naming the option,
+# before any work starts (exit 2). Each case: OPTION VALUE COMMAND... (the option is appended).
+snake=$SRC/examples/snake.json
+"$CLI" random --seed 3 --parts 4:6 --brain ffn -o ffn.json -q
+range_cases=(
+  "--generations -3|evolve --preset default -o r.db" "--episodes 0|evolve --preset default -o r.db"
+  "--threads -1|evolve --preset default -o r.db" "--threads 99999999999|evolve --preset default -o r.db"
+  "--generations -1|resume missing.db" "--threads -2|resume missing.db" "--threads 5000|study missing.json -o st"
+  "--episodes 0|learn ffn.json" "--episodes 1e9|learn ffn.json" "--episode-seconds 0|learn ffn.json"
+  "--episode-seconds inf|learn ffn.json" "--alpha nan|learn ffn.json" "--alpha -1|learn ffn.json"
+  "--beta 2|learn ffn.json" "--sigma 0|learn ffn.json --method stochastic" "--seed -4|learn ffn.json"
+  "--baseline-steps 0|learn ffn.json --method stochastic"
+  "--seconds 0|simulate $snake" "--seconds inf|simulate $snake" "--seed -1|simulate $snake"
+  "--iterations 0|simulate $snake" "--iterations 100001|simulate $snake"
+  "--cell 0|plan --goal A" "--radius -1|plan --goal A" "--radius nan|plan --goal A"
+  "--seed -1|random -o x.json" "--max-parts -1|random -o x.json" "--max-parts 99999999|random -o x.json"
+  "--max-parts -1|validate $snake" "--generation -1|best missing.db"
+  "--servo-range 400|export $snake --bom b.txt" "--actuation-hz 0|export $snake --bom b.txt"
+  "--pitch -1|export $snake --bom b.txt"
+  "--seconds 0|bench sim" "--iterations 0|bench sim" "--seconds inf|bench scaling"
+  "--episodes 0|bench learn" "--episode-seconds -1|bench learn" "--parts 99|bench learn"
+  "--iterations 0|bench learn" "--robots 0|bench evolve" "--threads 1|bench evolve"
+  "--seconds 1e9|bench evolve" "--repeat 0|bench plan" "--radius -1|bench plan"
+)
+for c in "${range_cases[@]}"; do
+  opt=${c%%|*}; cmd=${c#*|}
+  # shellcheck disable=SC2086
+  run_cli 2 $cmd $opt
+  expect_contains "$out" "${opt%% *}: "
+done
+[[ ! -e r.db && ! -e st && ! -e x.json && ! -e b.txt ]] || fail "a refused option left an output behind"
+echo "ok: ${#range_cases[@]} out-of-range numeric options refused"
+
 # --- parser limits --------------------------------------------------------------------------------------
 printf '{"ea": {"mu": 3},\n "sim": {"seconds": 1e309}}\n' >big.json
 run_cli 1 validate big.json

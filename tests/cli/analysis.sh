@@ -2,7 +2,7 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 # docs/analysis.md's Python examples, run as written on fresh runs: a tiny evolution with lifetime learning
 # and two seeds of a tiny evolution without. Each example must run without error, and its output must agree
-# with recolab-cli's own view of the same database (stats, best, lineage).
+# with recolab-cli's own view of the same database (stats, best, lineage) or SQLite's.
 set -euo pipefail
 
 CLI=${RECOLAB_CLI:?RECOLAB_CLI must point at recolab-cli}
@@ -79,5 +79,27 @@ assert len(rows) == min(len(b) for b in best), (rows, best)
 for g, r in enumerate(rows):
     assert int(r["runs"]) == 2
     assert abs(float(r["mean_best"]) - (best[0][g] + best[1][g]) / 2) <= 1e-5 * max(1, abs(float(r["mean_best"]))), (r, best)
+PY
+# tables.py: from the CSV tables of `recolab-cli tables`, the same means and operator counts as SQLite's.
+"$CLI" tables s1.db -o s1-tables > /dev/null
+python3 tables.py s1-tables > tables.txt
+python3 - tables.txt s1.db <<'PY' || fail "tables.py disagrees with the database: $(cat tables.txt)"
+import collections, json, sqlite3, sys
+lines = open(sys.argv[1]).read().splitlines()
+db = sqlite3.connect(sys.argv[2])
+rows = db.execute("SELECT generation, COUNT(*), AVG(fitness) FROM robots GROUP BY generation ORDER BY generation").fetchall()
+means = [l.split(",") for l in lines[1:] if not l.startswith("#")]
+assert lines[0] == "born,robots,mean_fitness" and len(means) == len(rows) > 1, (lines, rows)
+for (g, n, m), (g2, n2, avg) in zip(means, rows):
+    assert int(g) == g2 and int(n) == n2 and abs(float(m) - avg) <= 1e-12 * max(1, abs(avg)), (g, n, m, g2, n2, avg)
+fit = dict(db.execute("SELECT id, fitness FROM robots"))
+tried, better = collections.Counter(), collections.Counter()
+for child, parent in db.execute("SELECT child, parent FROM robot_parents WHERE position = 0"):
+    (ops,) = db.execute("SELECT operators FROM robots WHERE id = ?", (child,)).fetchone()
+    for op in json.loads(ops):
+        tried[op] += 1
+        better[op] += fit[child] > fit[parent]
+want = [f"# {op}: {better[op]} of {tried[op]} children fitter than their parent" for op in sorted(tried)]
+assert [l for l in lines if l.startswith("#")] == want and want, (lines, want)
 PY
 echo "analysis.sh: every example of docs/analysis.md ran and agreed with recolab-cli"

@@ -27,7 +27,8 @@ complete_line() {
 expect() {  # WORD -- LINE...: WORD is among the completions of LINE
   local want=$1
   shift 2
-  complete_line "$@" | grep -qx -- "$want" || fail "'recolab-cli $*' does not offer '$want': $(complete_line "$@" | tr '\n' ' ')"
+  # grep reads everything (no -q): with pipefail, a grep that quits early would fail the pipe (SIGPIPE).
+  complete_line "$@" | grep -x -- "$want" > /dev/null || fail "'recolab-cli $*' does not offer '$want': $(complete_line "$@" | tr '\n' ' ')"
 }
 expect evolve -- ev
 expect study -- st

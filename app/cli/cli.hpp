@@ -63,14 +63,17 @@ struct Command {
 bool registerCommand(Command command);
 const std::map<std::string, Command>& commands();
 
-/// Parses "a,b" as two numbers; UsageError on failure.
+/// Parses a whole text as a finite number / an integer; UsageError naming `option` on failure.
+double parseNumber(const std::string& option, const std::string& text);
+long long parseInteger(const std::string& option, const std::string& text);
+/// Parses "a,b" as two finite numbers; UsageError on failure.
 std::pair<double, double> parsePair(const std::string& option, const std::string& text);
 /// Reads "--engine robot|bullet" (default robot): the physics engine (sim::Engine).
 sim::Engine engineOption(Args& args);
 /// The --engine line of a command's --help.
 inline constexpr const char* kEngineHelp =
     "  --engine E           physics engine: robot (ReCoLab's, default) or bullet (the reference)\n";
-/// Parses "MIN:MAX" integers.
+/// Parses "MIN:MAX" (or "N", meaning N:N) integers in [0, 1000000].
 std::pair<int, int> parseRange(const std::string& option, const std::string& text);
 
 /// The largest --generations / --generation and --episodes the commands accept.

@@ -88,7 +88,6 @@ bool Args::flag(const std::string& name, const std::string& shortName) {
   return found;
 }
 
-namespace {
 double parseNumber(const std::string& name, const std::string& text) {
   try {
     std::size_t n = 0;
@@ -99,7 +98,6 @@ double parseNumber(const std::string& name, const std::string& text) {
     throw UsageError(name + ": expected a finite number, got '" + text + "'");
   }
 }
-}  // namespace
 
 double Args::number(const std::string& name, double fallback) {
   const auto v = option(name);
@@ -119,7 +117,6 @@ double Args::numberIn(const std::string& name, double fallback, double lo, doubl
   return v;
 }
 
-namespace {
 long long parseInteger(const std::string& name, const std::string& text) {
   try {
     std::size_t n = 0;
@@ -130,7 +127,6 @@ long long parseInteger(const std::string& name, const std::string& text) {
     throw UsageError(name + ": expected an integer, got '" + text + "'");
   }
 }
-}  // namespace
 
 long long Args::integer(const std::string& name, long long fallback) {
   auto v = option(name);
@@ -176,9 +172,9 @@ std::pair<double, double> parsePair(const std::string& option, const std::string
   auto comma = text.find(',');
   if (comma == std::string::npos) throw UsageError(option + ": expected X,Y, got '" + text + "'");
   try {
-    return {std::stod(text.substr(0, comma)), std::stod(text.substr(comma + 1))};
-  } catch (const std::exception&) {
-    throw UsageError(option + ": expected two numbers X,Y, got '" + text + "'");
+    return {parseNumber(option, text.substr(0, comma)), parseNumber(option, text.substr(comma + 1))};
+  } catch (const UsageError&) {
+    throw UsageError(option + ": expected two finite numbers X,Y, got '" + text + "'");
   }
 }
 
@@ -190,20 +186,25 @@ sim::Engine engineOption(Args& args) {
 }
 
 std::pair<int, int> parseRange(const std::string& option, const std::string& text) {
-  auto colon = text.find(':');
-  try {
-    if (colon == std::string::npos) {
-      int v = std::stoi(text);
-      return {v, v};
+  const auto colon = text.find(':');
+  const auto part = [&](const std::string& t) {
+    long long v = 0;
+    try {
+      v = parseInteger(option, t);
+    } catch (const UsageError&) {
+      throw UsageError(option + ": expected MIN:MAX, got '" + text + "'");
     }
-    int lo = std::stoi(text.substr(0, colon)), hi = std::stoi(text.substr(colon + 1));
-    if (lo > hi) throw UsageError(option + ": MIN must not exceed MAX in '" + text + "'");
-    return {lo, hi};
-  } catch (const UsageError&) {
-    throw;
-  } catch (const std::exception&) {
-    throw UsageError(option + ": expected MIN:MAX, got '" + text + "'");
+    if (v < 0 || v > 1'000'000)
+      throw UsageError(option + ": must be in [0, 1000000], got " + std::to_string(v) + " in '" + text + "'");
+    return static_cast<int>(v);
+  };
+  if (colon == std::string::npos) {
+    const int v = part(text);
+    return {v, v};
   }
+  const int lo = part(text.substr(0, colon)), hi = part(text.substr(colon + 1));
+  if (lo > hi) throw UsageError(option + ": MIN must not exceed MAX in '" + text + "'");
+  return {lo, hi};
 }
 
 bool stdoutIsTerminal() {

@@ -40,11 +40,7 @@ std::optional<double> takeTimeout(std::vector<std::string>& args) {
       ++i;
       continue;
     }
-    try {
-      value = std::stod(text);
-    } catch (const std::exception&) {
-      throw UsageError("--eval-timeout: expected seconds, got '" + text + "'");
-    }
+    value = parseNumber("--eval-timeout", text);
     if (!(*value > 0)) throw UsageError("--eval-timeout: must be positive");
     args.erase(args.begin() + static_cast<std::ptrdiff_t>(i),
                args.begin() + static_cast<std::ptrdiff_t>(i + n));

@@ -144,6 +144,9 @@ range_cases=(
   "--episodes 0|bench learn" "--episode-seconds -1|bench learn" "--parts 99|bench learn"
   "--iterations 0|bench learn" "--robots 0|bench evolve" "--threads 1|bench evolve"
   "--seconds 1e9|bench evolve" "--repeat 0|bench plan" "--radius -1|bench plan"
+  "--parts 2x:5|random -o x.json" "--parts -1:5|random -o x.json" "--parts 5:3|random -o x.json"
+  "--start 1x,2|plan --goal A" "--start nan,0|plan --goal A"
+  "--eval-timeout 5x|evolve --preset default -o r.db --executor mpi"
 )
 for c in "${range_cases[@]}"; do
   opt=${c%%|*}; cmd=${c#*|}
@@ -152,6 +155,8 @@ for c in "${range_cases[@]}"; do
   expect_contains "$out" "${opt%% *}: "
 done
 [[ ! -e r.db && ! -e st && ! -e x.json && ! -e b.txt ]] || fail "a refused option left an output behind"
+run_cli 1 plan --goal nan,0
+expect_contains "$out" "goal 'nan,0': not a goal of arena 'open' (it has A) and not X,Y"
 echo "ok: ${#range_cases[@]} out-of-range numeric options refused"
 
 # --- parser limits --------------------------------------------------------------------------------------

@@ -65,6 +65,15 @@ check_run_events json.err json.db 0 evolve || fail "evolve --progress json disag
 "$CLI" resume part.db --generations 3 --threads 2 --progress json > resume.out 2> resume.err
 check_run_events resume.err part.db 2 resume || fail "resume --progress json disagrees with the database: $(cat resume.err)"
 grep -q '^generation ' resume.out && fail "resume --progress json printed generation lines on stdout"
+# A finished run: nothing to do, still a start and a done event.
+"$CLI" resume part.db --progress json > /dev/null 2> again.err
+python3 - again.err part.db <<'PY' || fail "resume of a finished run: $(cat again.err)"
+import json, sqlite3, sys
+events = [json.loads(l) for l in open(sys.argv[1])]
+(last,) = sqlite3.connect(sys.argv[2]).execute("SELECT generation FROM run_state").fetchone()
+assert [e["event"] for e in events] == ["start", "done"], events
+assert events[0]["from"] == last and events[1]["lastComplete"] == last and events[1]["status"] == "finished", events
+PY
 echo "ok: evolve and resume --progress json match the databases; stdout unchanged"
 
 # --- learn -------------------------------------------------------------------------------------------
@@ -97,6 +106,8 @@ PY
 # Piped: one line per 10 % of the episodes (every second episode of 20), on stderr.
 [[ $(grep -c '^learn: episode [0-9]*/20, reward ' learn-lines.err) -eq 10 ]] || fail "learn piped: expected 10 progress lines: $(cat learn-lines.err)"
 grep -q '^learn: episode 20/20, ' learn-lines.err || fail "learn piped: no line for the last episode"
+learn --progress bar > /dev/null 2> learn-bar.err
+grep -q $'\r\033\[Klearn \[' learn-bar.err || fail "learn --progress bar drew no bar on stderr"
 # Few episodes: a line each.
 "$CLI" learn ffn.json --goal 1.0,-1.0 --episodes 3 --episode-seconds 0.5 > few.out 2> few.err
 [[ $(grep -c '^learn: episode' few.err) -eq 3 ]] || fail "learn 3 episodes: $(cat few.err)"

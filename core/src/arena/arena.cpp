@@ -191,7 +191,7 @@ Goal parseGoal(const std::string& text, const Arena& arena) {
       std::size_t n1 = 0, n2 = 0;
       const std::string xs = text.substr(0, comma), ys = text.substr(comma + 1);
       Goal g{text, std::stod(xs, &n1), std::stod(ys, &n2), 0.1};
-      if (n1 == xs.size() && n2 == ys.size()) return g;
+      if (n1 == xs.size() && n2 == ys.size() && std::isfinite(g.x) && std::isfinite(g.y)) return g;
     } catch (const std::exception&) {
     }
   }

@@ -98,6 +98,8 @@ TEST(Arena, GoalByNameOrCoordinates) {
   EXPECT_DOUBLE_EQ(g.y, 0.25);
   EXPECT_THROW(parseGoal("Z", a), Error);
   EXPECT_THROW(parseGoal("1,x", a), Error);
+  EXPECT_THROW(parseGoal("nan,0", a), Error);  // not a place
+  EXPECT_THROW(parseGoal("0,inf", a), Error);
 }
 
 TEST(Arena, InsideRotatedObstacle) {

@@ -154,6 +154,28 @@ TEST(RunStore, BestIdsAreTheTopRankedRobotOfEachGeneration) {
     EXPECT_EQ(store.population(generation).front().robot.provenance.id, id);  // the slow way agrees
 }
 
+TEST(RunStore, PopulationIdsAndForEachRobotAgreeWithTheFullReads) {
+  const auto file = test::scratchDir("store-visit") / "run.db";
+  auto store = RunStore::create(file, smallExperiment());
+  EXPECT_TRUE(store.populationIds().empty());
+  store.commitGeneration({makeRobot(1, 0, {}, 1.0), makeRobot(2, 0, {}, 2.0)}, statsFor(0),
+                         stateFor(0, {2, 1}, 3));
+  store.commitGeneration({makeRobot(3, 1, {2}, 3.0), makeRobot(4, 1, {1}, 0.5)}, statsFor(1),
+                         stateFor(1, {3, 2}, 5));
+  const std::map<int, std::vector<std::uint64_t>> expected{{0, {2u, 1u}}, {1, {3u, 2u}}};
+  EXPECT_EQ(store.populationIds(), expected);
+  std::vector<StoredRobot> visited;
+  store.forEachRobot([&](const StoredRobot& r) { visited.push_back(r); });
+  const auto all = store.allRobots();
+  ASSERT_EQ(visited.size(), 4u);
+  ASSERT_EQ(all.size(), 4u);
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    EXPECT_EQ(visited[i].robot.provenance.id, i + 1);  // id order
+    EXPECT_EQ(visited[i].robot, all[i].robot);
+    EXPECT_EQ(visited[i].result, all[i].result);
+  }
+}
+
 TEST(RunStore, LineageAndChildren) {
   const auto file = test::scratchDir("store-lineage") / "run.db";
   auto store = RunStore::create(file, smallExperiment());

@@ -303,6 +303,31 @@ TEST(Learn, RecordsRewardsAndMotorSignalsOfFirstAndLastEpisode) {
   EXPECT_EQ(one.lastEpisodeMotors, one.firstEpisodeMotors);
 }
 
+TEST(Learn, TheEpisodeObserverSeesEveryStoredRewardAndChangesNothing) {
+  const robot::Robot r = oneHingeRobot(7);
+  arena::Arena arena;
+  sim::Simulation plainSim(r, arena, {}), observedSim(r, arena, {});
+  const LearningConfig c = shortConfig(6);
+  const LearningResult plain = learn(plainSim, r, kGoal, c, 5);
+  std::vector<std::pair<int, float>> seen;
+  const LearningResult observed = learn(
+      observedSim, r, kGoal, c, 5, [&](int episode, float reward) { seen.emplace_back(episode, reward); });
+  EXPECT_EQ(observed, plain);
+  ASSERT_EQ(seen.size(), plain.episodeRewards.size());
+  ASSERT_EQ(seen.size(), 6u);
+  for (std::size_t e = 0; e < seen.size(); ++e) {
+    EXPECT_EQ(seen[e].first, static_cast<int>(e));
+    EXPECT_EQ(seen[e].second, plain.episodeRewards[e]);
+  }
+  // Skipped learning runs no episode, so the observer is never called.
+  robot::Robot zero = r;
+  for (auto& k : zero.brain.connections) k.weight = 0;
+  int calls = 0;
+  const LearningResult skipped = learn(plainSim, zero, kGoal, c, 5, [&](int, float) { ++calls; });
+  EXPECT_TRUE(skipped.skipped);
+  EXPECT_EQ(calls, 0);
+}
+
 TEST(Learn, IsDeterministicInTheSeed) {
   const robot::Robot r = oneHingeRobot(8);
   arena::Arena arena;

@@ -18,11 +18,6 @@ enum class ProgressMode { Bar, Lines, Json, None };
 /// Reads "--progress auto|bar|lines|json|none" (default auto: a bar when `terminal`, else lines).
 ProgressMode progressOption(Args& args, bool terminal);
 
-/// The --progress line of a command's --help.
-inline constexpr const char* kProgressHelp =
-    "  --progress MODE      auto (default: bar on a terminal, else lines), bar, lines, json (JSON Lines\n"
-    "                       events on stderr, docs/analysis.md) or none\n";
-
 /// Where a long command reports its progress, in the chosen mode. Bars and lines go to `stream` (stdout
 /// for evolve, resume and study, whose results are human-readable lines; stderr for learn, whose stdout may
 /// be --json); JSON events always go to stderr, one object per line, flushed at once.

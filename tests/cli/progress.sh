@@ -74,7 +74,32 @@ events = [json.loads(l) for l in open(sys.argv[1])]
 assert [e["event"] for e in events] == ["start", "done"], events
 assert events[0]["from"] == last and events[1]["lastComplete"] == last and events[1]["status"] == "finished", events
 PY
-echo "ok: evolve and resume --progress json match the databases; stdout unchanged"
+# Stopped by SIGINT: the last event is "done" with status "stopped" at the database's last complete
+# generation, after one generation event for each committed generation.
+python3 - "$SRC/presets/default.json" long.json <<'PY'
+import json, sys
+e = json.load(open(sys.argv[1]))
+e["ea"].update({"mu": 6, "lambda": 6, "generations": 100000})
+e.setdefault("sim", {})["seconds"] = 1.0
+json.dump(e, open(sys.argv[2], "w"))
+PY
+"$CLI" evolve long.json -o stop.db --threads 2 --progress json > stop.out 2> stop.err &
+pid=$!
+for _ in $(seq 1 600); do grep -q '"event":"generation".*"generation":2' stop.err 2>/dev/null && break; sleep 0.1; done
+kill -INT "$pid"
+set +e; wait "$pid"; rc=$?; set -e
+[[ $rc -eq 130 ]] || fail "evolve stopped by SIGINT: exit $rc"
+python3 - stop.err stop.db <<'PY' || fail "the stopped run's events disagree with its database: $(tail -3 stop.err)"
+import json, sqlite3, sys
+lines = [l for l in open(sys.argv[1]) if l.startswith("{")]  # the resume hint follows as text
+events = [json.loads(l) for l in lines]
+(last,) = sqlite3.connect(sys.argv[2]).execute("SELECT generation FROM run_state").fetchone()
+done = events[-1]
+assert done["event"] == "done" and done["status"] == "stopped" and done["lastComplete"] == last >= 2, done
+gens = [e["generation"] for e in events if e["event"] == "generation"]
+assert gens == list(range(last + 1)), (gens, last)
+PY
+echo "ok: evolve and resume --progress json match the databases; stdout unchanged; a stop ends with a done event"
 
 # --- learn -------------------------------------------------------------------------------------------
 "$CLI" random --seed 3 --parts 4:6 --brain ffn -o ffn.json -q

@@ -128,6 +128,20 @@ grep -q "^wrote cross/robots.csv: [0-9]* row(s)" cross.out || fail "no summary: 
 check_tables learn.db learned 1 || fail "tables of the learning run disagree with the database"
 echo "ok: every table agrees with the database, stats, best and lineage --json"
 
+# RFC 4180 quoting: a reason holding a comma, double quotes and a line break reads back exactly.
+cp cross.db quoted.db
+sqlite3 quoted.db "UPDATE robots SET valid = 0, reason = 'parts ''a'', \"b\" overlap' || char(10) || 'again' WHERE id = 2"
+"$CLI" tables quoted.db -o quoted > /dev/null
+python3 - quoted/robots.csv quoted.db <<'PY' || fail "a quoted field does not read back"
+import csv, sqlite3, sys
+(reason,) = sqlite3.connect(sys.argv[2]).execute("SELECT reason FROM robots WHERE id = 2").fetchone()
+assert reason == "parts 'a', \"b\" overlap\nagain", reason
+rows = {r["id"]: r for r in csv.DictReader(open(sys.argv[1], newline=""))}
+assert rows["2"]["invalidReason"] == reason and rows["2"]["valid"] == "0", rows["2"]
+assert '"parts \'a\', ""b"" overlap\nagain"' in open(sys.argv[1]).read()
+PY
+echo "ok: RFC 4180 quoting"
+
 # --- bad input ---------------------------------------------------------------------------------------
 expect_error() {  # RC MESSAGE COMMAND...
   local rc=$1 msg=$2; shift 2

@@ -14,12 +14,12 @@ namespace recolab::cli {
 namespace {
 
 const char* const kUsage =
-    R"(usage: recolab-cli export ROBOT.json [--stl DIR] [--arduino DIR] [--bom FILE] [--name NAME]
+    R"(usage: recolab-cli export ROBOT.json [--stl DIR] [--arduino DIR] [--bom FILE] [--sheet DIR] [--name NAME]
                           [--sim SIMCONFIG.json] [--actuation-hz HZ] [--servo-range DEG]
-                          [--servo-pins LIST] [--sensor-pins LIST] [--pitch MM]
+                          [--servo-pins LIST] [--sensor-pins LIST] [--pitch MM] [--no-build]
 
 Writes what is needed to build ROBOT.json (ReCoLab or RoboGen JSON) for real. At least one of --stl,
---arduino and --bom is required.
+--arduino, --bom and --sheet is required.
 
   --stl DIR          one binary STL per printed piece, in millimetres and print orientation, named
                      NAME-PARTID-TYPE.stl (two-piece parts: NAME-PARTID-TYPE-PIECE.stl): RoboGen's print
@@ -28,14 +28,19 @@ Writes what is needed to build ROBOT.json (ReCoLab or RoboGen JSON) for real. At
                      assembled robot as NAME-assembly.stl (one fused solid) and NAME-assembly.obj (one
                      object per part, placed as simulated)
   --arduino DIR      an Arduino Leonardo sketch: NAME.ino, recolab_robot.h (network tables and pin map),
-                     recolab_net.h (network step) and a Makefile for arduino-mk ('make' in DIR builds it)
+                     recolab_net.h (network step) and a Makefile for arduino-mk ('make' in DIR builds it);
+                     the sketch is built and its flash and RAM use reported (needs arduino-mk, gcc-avr)
   --bom FILE         bill of materials, written as FILE with .csv and with .md extensions
+  --sheet DIR        assembly sheet: DIR/index.html with SVG pictures (parts to print with estimates, bill
+                     of materials, one step per part from the core outwards, servo neutral, wiring)
+  --no-build         do not build the sketch to measure its size
   --name NAME        name used in file names (default: the robot's name; unsafe characters become '_')
   --sim FILE         simulation config JSON: its actuation rate and servo range are used by the sketch
   --actuation-hz HZ  control rate of the sketch (default 25, or the --sim file's effective rate)
   --servo-range DEG  network output [0,1] maps to +-DEG degrees (default 45, or the --sim file's)
-  --servo-pins LIST  comma-separated Leonardo digital pins for the servos (default 4,5,6,7,8,9,10,11)
-  --sensor-pins LIST comma-separated analog inputs for the sensors, e.g. A0,A1,A2 (the default)
+  --servo-pins LIST  comma-separated Leonardo digital pins for the servos (default RoboGen's order,
+                     9,10,5,6,11,13,16,14)
+  --sensor-pins LIST comma-separated analog inputs for the sensors (default A0,A1,A2,A3)
   --pitch MM         lattice pitch for tilted faces of printed pieces (default 0.5)
 
 Exit status: 0 on success, 1 for bad input (the message names the file, field or part), 2 for misuse.
@@ -70,6 +75,8 @@ int runExport(Args& args) {
   if (auto v = args.option("--stl")) options.stlDir = *v;
   if (auto v = args.option("--arduino")) options.arduinoDir = *v;
   if (auto v = args.option("--bom")) options.bomFile = *v;
+  if (auto v = args.option("--sheet")) options.sheetDir = *v;
+  options.measureFirmware = !args.flag("--no-build");
   options.name = args.string("--name", "");
   if (auto simFile = args.option("--sim")) {
     const Json j = readJsonFile(*simFile);
@@ -90,8 +97,8 @@ int runExport(Args& args) {
   const auto pos = args.positionals();
   args.finish();
   if (pos.size() != 1) throw UsageError("expected exactly one robot file");
-  if (!options.stlDir && !options.arduinoDir && !options.bomFile) {
-    throw UsageError("nothing to export: give at least one of --stl, --arduino and --bom");
+  if (!options.stlDir && !options.arduinoDir && !options.bomFile && !options.sheetDir) {
+    throw UsageError("nothing to export: give at least one of --stl, --arduino, --bom and --sheet");
   }
   if (!(options.arduino.actuationHz > 0.0)) throw UsageError("--actuation-hz: must be positive");
   if (!(options.arduino.servoRangeDeg > 0.0)) throw UsageError("--servo-range: must be positive");
@@ -101,7 +108,13 @@ int runExport(Args& args) {
   const exporter::ExportResult result = exporter::exportRobot(robot, options);
   for (const auto& w : result.warnings) std::cerr << "warning: " << w << "\n";
   for (const auto& f : result.files) std::cout << f.string() << "\n";
-  if (options.bomFile) {
+  if (options.arduinoDir || options.sheetDir) {
+    if (result.firmware.measured)
+      std::cout << "firmware: " << result.firmware.describe() << "\n";
+    else if (options.measureFirmware)
+      std::cerr << "warning: firmware " << result.firmware.describe() << "\n";
+  }
+  if (options.bomFile || options.sheetDir) {
     std::cout << "parts " << result.bom.parts << ", servos " << result.bom.servos << ", sensors "
               << result.bom.sensors << ", mass " << result.bom.totalMassG << " g, print volume "
               << result.bom.printVolumeCm3 << " cm3\n";
@@ -109,8 +122,9 @@ int runExport(Args& args) {
   return 0;
 }
 
-const bool registered =
-    registerCommand({"export", "write STL/OBJ files, an Arduino sketch and a bill of materials for a robot",
-                     kUsage, runExport});
+const bool registered = registerCommand(
+    {"export",
+     "write STL/OBJ files, an Arduino sketch, a bill of materials and an assembly sheet for a robot", kUsage,
+     runExport});
 }  // namespace
 }  // namespace recolab::cli

@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: GPL-3.0-or-later
 # recolab-cli export end to end: STL pieces + assembly that admesh finds clean, a sketch directory, a bill of
-# materials in CSV and Markdown, the --sim actuation rate, and clear errors for misuse, bad files and pins.
+# materials in CSV and Markdown, the assembly sheet (pictures well-formed, its pins the sketch's), the
+# firmware's measured size (avr-size read here too), the --sim actuation rate, and clear errors for misuse,
+# bad files and pins.
 set -euo pipefail
 : "${RECOLAB_CLI:?}"
 work=$(mktemp -d /tmp/recolab-export.XXXXXX)
@@ -48,7 +50,7 @@ grep -q -- "--stl" "$work/err" || fail "no outputs: message does not name the op
 
 # Everything.
 "$RECOLAB_CLI" export "$work/walker.json" --stl "$work/stl" --arduino "$work/sketch" --bom "$work/bom.csv" \
-  > "$work/out" || fail "export failed: $(cat "$work/out")"
+  --sheet "$work/sheet" > "$work/out" 2> "$work/err" || fail "export failed: $(cat "$work/out" "$work/err")"
 # RoboGen's print designs for the core, the hinges and the light sensor; the bar's two halves from OpenSCAD
 # (RoboGen's templates), or ReCoLab's generated bar without it.
 for f in walker-Core-core.stl walker-H1-active_hinge-parent.stl walker-H1-active_hinge-child.stl \
@@ -90,15 +92,51 @@ grep -q "^servo,.*,2," "$work/bom.csv" || fail "BOM servo count"
 grep -q "^part,active_hinge,2," "$work/bom.csv" || fail "BOM hinge count"
 grep -q "^# Bill of materials: walker" "$work/bom.md" || fail "Markdown title"
 
-# Without OpenSCAD the bar is ReCoLab's generated piece, and a warning names the package to install.
-PATH=/nonexistent "$RECOLAB_CLI" export "$work/walker.json" --stl "$work/stl-noscad" > /dev/null 2> "$work/err" \
-  || fail "export without openscad failed: $(cat "$work/err")"
+# The assembly sheet: one picture per part plus the robot, well-formed XML; the same pins as the sketch.
+[ -s "$work/sheet/index.html" ] && [ -s "$work/sheet/robot.svg" ] || fail "sheet: index.html or robot.svg missing"
+[ "$(ls "$work"/sheet/step-*.svg | wc -l)" -eq 5 ] || fail "sheet: expected 5 step pictures: $(ls "$work/sheet")"
+if command -v xmllint > /dev/null; then
+  for f in "$work"/sheet/*.svg; do xmllint --noout "$f" || fail "sheet: $(basename "$f") is not well-formed XML"; done
+  xmllint --html --noout "$work/sheet/index.html" 2> "$work/xmlerr" || true
+  [ ! -s "$work/xmlerr" ] || fail "sheet: index.html: $(cat "$work/xmlerr")"
+fi
+sed -n 's|.*/\* \([DA][0-9]*\): [a-zA-Z ]* '"'"'\([^'"'"']*\)'"'"' \*/.*|\2 \1|p' "$work/sketch/recolab_robot.h" | sort > "$work/pins.h"
+sed -n 's|<tr><td><code>\([^<]*\)</code></td><td>[^<]*\(servo\|sensor\)[^<]*</td><td class="pin">\([^<]*\)</td></tr>|\1 \3|p' \
+  "$work/sheet/index.html" | sort > "$work/pins.sheet"
+[ "$(wc -l < "$work/pins.h")" -eq 3 ] || fail "sketch pin map: expected 3 pins: $(cat "$work/pins.h")"
+diff "$work/pins.h" "$work/pins.sheet" > /dev/null || fail "sheet pins differ from the sketch's:
+$(diff "$work/pins.h" "$work/pins.sheet")"
+grep -q "H1 D9" "$work/pins.sheet" || fail "first servo not on RoboGen's first pin D9: $(cat "$work/pins.sheet")"
+# The firmware's size, when the toolchain is here: the same numbers as avr-size's own, also in the sheet.
+if command -v avr-size > /dev/null && command -v avr-gcc > /dev/null && [ -f /usr/share/arduino/Arduino.mk ]; then
+  read -r text data bss _ < <(avr-size "$work/sketch/build-leonardo/walker.elf" | tail -1)
+  grep "^firmware:" "$work/out" | tr -d , | grep -q "flash $((text + data)) of 28672 bytes .*RAM $((data + bss)) of 2560 bytes" \
+    || fail "firmware size not reported as avr-size has it ($text + $data, $data + $bss): $(grep firmware "$work/out")"
+  tr -d , < "$work/sheet/index.html" | grep -q "flash $((text + data)) of 28672 bytes" || fail "sheet: firmware size not shown"
+fi
+
+# --sheet onto an existing file: exit 1, naming it.
+echo x > "$work/taken"
+set +e
+"$RECOLAB_CLI" export "$work/walker.json" --sheet "$work/taken" --no-build > /dev/null 2> "$work/err"
+rc=$?
+set -e
+[ "$rc" -eq 1 ] || fail "--sheet onto a file: exit $rc, expected 1"
+grep -q "taken.*not a directory" "$work/err" || fail "--sheet onto a file: $(cat "$work/err")"
+
+# Without OpenSCAD the bar is ReCoLab's generated piece, and a warning names the package to install; without
+# the Arduino toolchain the firmware's size is not measured, and the warning names Debian's packages.
+PATH=/nonexistent "$RECOLAB_CLI" export "$work/walker.json" --stl "$work/stl-noscad" --arduino "$work/sk-notools" \
+  > /dev/null 2> "$work/err" || fail "export without openscad failed: $(cat "$work/err")"
 grep -q "warning: .*'openscad'" "$work/err" || fail "no warning without openscad: $(cat "$work/err")"
+grep -q "warning: firmware size not measured: the Arduino toolchain is not installed.*arduino-mk" "$work/err" \
+  || fail "no warning without the Arduino toolchain: $(cat "$work/err")"
 [ -s "$work/stl-noscad/walker-J1-parametric_joint.stl" ] || fail "no generated bar without openscad"
 
 # The simulator's actuation rate (here 20 Hz) reaches the sketch through --sim; --name renames the files.
 echo '{"actuationHz": 20.0, "servo": {"rangeDeg": 60.0}}' > "$work/sim.json"
-"$RECOLAB_CLI" export "$work/walker.json" --arduino "$work/sketch20" --sim "$work/sim.json" --name fast > /dev/null
+"$RECOLAB_CLI" export "$work/walker.json" --arduino "$work/sketch20" --sim "$work/sim.json" --name fast \
+  --no-build > /dev/null
 grep -q "#define RN_CONTROL_PERIOD_US 50000UL" "$work/sketch20/recolab_robot.h" || fail "--sim rate not used"
 grep -q "#define RN_SERVO_RANGE_DEG 60.0f" "$work/sketch20/recolab_robot.h" || fail "--sim servo range not used"
 [ -s "$work/sketch20/fast.ino" ] || fail "--name not used"

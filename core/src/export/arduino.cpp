@@ -10,11 +10,13 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <tuple>
 
 #include "recolab/body/body.hpp"
 #include "recolab/brain/brain.hpp"
 #include "recolab/common/error.hpp"
 #include "recolab/common/json.hpp"
+#include "recolab/export/process.hpp"
 
 namespace recolab::exporter {
 
@@ -202,7 +204,7 @@ static void startServos() {
     digitalWrite(pin, LOW);
     servoPort[i] = portOutputRegister(digitalPinToPort(pin));
     servoMask[i] = digitalPinToBitMask(pin);
-    servoTicks[i] = pulseTicks(i, 0.5f);
+    servoTicks[i] = pulseTicks(i, RN_SERVO_NEUTRAL_OUTPUT);
   }
   noInterrupts();
   TCCR1A = 0;
@@ -296,6 +298,9 @@ void setup() {
 }
 
 void loop() {
+#ifdef RN_HOLD_NEUTRAL
+  return;  // 'make NEUTRAL=1': every servo stays at its neutral position, to mount the horns
+#endif
   const unsigned long now = micros();
   if ((long)(now - nextStep) < 0) return;
   nextStep += RN_CONTROL_PERIOD_US;
@@ -311,6 +316,7 @@ const char* const kMakefile =
     R"MK(# Builds the @NAME@ sketch for the Arduino Leonardo with Debian's arduino-mk (written by ReCoLab).
 #   make            -> build-leonardo/@NAME@.hex
 #   make upload     -> flash over USB (MONITOR_PORT = /dev/ttyACM0 by default)
+#   make NEUTRAL=1 upload -> a sketch that holds every servo at its neutral position (to mount the horns)
 BOARD_TAG = leonardo
 ARDUINO_DIR ?= /usr/share/arduino
 ARDMK_DIR ?= /usr/share/arduino
@@ -318,6 +324,10 @@ ARDUINO_LIBS = Wire
 TARGET = @NAME@
 # Debian 12's avr-gcc 5.4 lacks DECIMAL_DIG, which the Arduino core's WString.cpp needs.
 CPPFLAGS += -DDECIMAL_DIG=17
+ifdef NEUTRAL
+OBJDIR = build-neutral
+CPPFLAGS += -DRN_HOLD_NEUTRAL
+endif
 include $(ARDMK_DIR)/Arduino.mk
 )MK";
 
@@ -508,6 +518,8 @@ std::string robotHeader(const robot::Robot& robot, const std::string& name, cons
   emitTable(out, stype);
   out << "\n/* servo: output y in [0,1] -> (2y - 1) * range degrees -> pulse width */\n"
       << "#define RN_SERVO_RANGE_DEG " << floatLiteral(options.servoRangeDeg, "servo range") << "\n"
+      << "#define RN_SERVO_NEUTRAL_OUTPUT " << floatLiteral(servoNeutralOutput(options), "servo neutral")
+      << "  /* the output whose angle is the joint's zero */\n"
       << "#define RN_SERVO_CENTER_US " << floatLiteral(kServoCenterUs, "servo centre") << "\n"
       << "#define RN_SERVO_US_PER_DEG " << floatLiteral(kServoUsPerDeg, "servo scale") << "\n"
       << "#define RN_SERVO_MIN_US " << floatLiteral(kServoMinUs, "servo min") << "\n"
@@ -520,6 +532,106 @@ std::string robotHeader(const robot::Robot& robot, const std::string& name, cons
 
 const char* networkStepHeader() {
   return kNetHeader;
+}
+
+double servoAngleDeg(double output, const ArduinoOptions& options) {
+  return (2.0 * output - 1.0) * options.servoRangeDeg;
+}
+
+double servoPulseUs(double angleDeg) {
+  return std::clamp(kServoCenterUs + angleDeg * kServoUsPerDeg, static_cast<double>(kServoMinUs),
+                    static_cast<double>(kServoMaxUs));
+}
+
+double servoNeutralOutput(const ArduinoOptions& options) {
+  // The law is affine in y: angle(y) = a + b y; its zero is at −a / b.
+  const double a = servoAngleDeg(0.0, options), b = servoAngleDeg(1.0, options) - a;
+  return -a / b;
+}
+
+namespace {
+
+std::string thousands(long v) {
+  std::string digits = std::to_string(v), out;
+  for (std::size_t i = 0; i < digits.size(); ++i) {
+    if (i > 0 && (digits.size() - i) % 3 == 0) out += ',';
+    out += digits[i];
+  }
+  return out;
+}
+
+std::string percent(long used, long limit) {
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(1) << 100.0 * static_cast<double>(used) / static_cast<double>(limit)
+    << "%";
+  return s.str();
+}
+
+// The last line of a build log that says "error" (or its last line), for a one-line reason.
+std::string lastErrorLine(const std::string& log) {
+  std::istringstream in(log);
+  std::string line, error, last;
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    last = line;
+    if (line.find("error") != std::string::npos || line.find("Error") != std::string::npos) error = line;
+  }
+  return error.empty() ? last : error;
+}
+
+}  // namespace
+
+std::string FirmwareSize::describe() const {
+  if (!measured) return "size not measured: " + why;
+  return "flash " + thousands(flashBytes) + " of " + thousands(flashLimit) + " bytes (" +
+         percent(flashBytes, flashLimit) + "), RAM " + thousands(ramBytes) + " of " + thousands(ramLimit) +
+         " bytes (" + percent(ramBytes, ramLimit) + ")" + (fits() ? "" : ": does not fit the Leonardo");
+}
+
+std::pair<long, long> parseAvrSize(const std::string& text) {
+  std::istringstream in(text);
+  std::string header;
+  std::getline(in, header);
+  std::istringstream h(header);
+  std::string c0, c1, c2;
+  h >> c0 >> c1 >> c2;
+  long textBytes = -1, data = -1, bss = -1;
+  in >> textBytes >> data >> bss;
+  if (c0 != "text" || c1 != "data" || c2 != "bss" || !in || textBytes < 0 || data < 0 || bss < 0) {
+    throw Error("avr-size: expected a 'text data bss' header and a row of sizes, got: " +
+                text.substr(0, 200));
+  }
+  return {textBytes + data, data + bss};
+}
+
+FirmwareSize measureFirmware(const std::filesystem::path& dir, const std::string& name) {
+  FirmwareSize size;
+  const auto make = findExecutable("make");
+  const auto avrSize = findExecutable("avr-size");
+  const bool arduinoMk = std::filesystem::exists("/usr/share/arduino/Arduino.mk");
+  if (!make || !avrSize || !findExecutable("avr-gcc") || !arduinoMk) {
+    size.why = std::string("the Arduino toolchain is not installed (") + (make ? "" : "make, ") +
+               (findExecutable("avr-gcc") ? "" : "avr-gcc, ") + (avrSize ? "" : "avr-size, ") +
+               (arduinoMk ? "" : "arduino-mk, ") +
+               "missing); install Debian's packages arduino-mk, arduino-core-avr, gcc-avr, avr-libc and "
+               "binutils-avr";
+    return size;
+  }
+  const ToolRun build = runTool(*make, {"-j2"}, dir, "build.log");
+  const auto elf = dir / "build-leonardo" / (name + ".elf");
+  if (!build.ok() || !std::filesystem::exists(elf)) {
+    size.why =
+        "the sketch did not build (" + (dir / "build.log").string() + "): " + lastErrorLine(build.output);
+    return size;
+  }
+  const ToolRun sized = runTool(*avrSize, {elf.string()}, dir, "avr-size.log");
+  if (!sized.ok()) {
+    size.why = "avr-size failed on " + elf.string() + ": " + lastErrorLine(sized.output);
+    return size;
+  }
+  std::tie(size.flashBytes, size.ramBytes) = parseAvrSize(sized.output);
+  size.measured = true;
+  return size;
 }
 
 PinAssignment assignPins(const robot::Robot& robot, const PinMap& pins) {

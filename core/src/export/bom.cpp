@@ -3,6 +3,7 @@
 
 #include "recolab/export/bom.hpp"
 
+#include <algorithm>
 #include <iomanip>
 #include <map>
 #include <sstream>
@@ -36,6 +37,25 @@ std::string mdCell(const std::string& s) {
 }
 
 }  // namespace
+
+PrintEstimate estimatePrint(const Mesh& mesh, const PrintAssumptions& a) {
+  PrintEstimate e;
+  e.volumeMm3 = signedVolume(mesh);
+  e.surfaceMm2 = surfaceArea(mesh);
+  const double walls = std::min(e.volumeMm3, e.surfaceMm2 * a.wallMm);
+  e.plasticMm3 = walls + a.infill * (e.volumeMm3 - walls);
+  e.massG = e.plasticMm3 / kCubicMmPerCm3 * a.density;
+  e.minutes = e.plasticMm3 / a.flowMm3PerS / 60.0;
+  return e;
+}
+
+std::string describe(const PrintAssumptions& a) {
+  return "PLA at " + fixed(a.density, 2) + " g/cm³; walls and top/bottom skins " + fixed(a.wallMm, 1) +
+         " mm thick over the whole surface, " + fixed(100.0 * a.infill, 0) + "% infill inside; " +
+         fixed(a.flowMm3PerS, 1) +
+         " mm³/s of plastic (50 mm/s, 0.45 mm lines, 0.2 mm layers); travel, heating and supports not "
+         "counted";
+}
 
 BillOfMaterials billOfMaterials(const robot::Robot& robot, const std::string& robotName,
                                 const std::vector<PrintedPiece>& pieces) {

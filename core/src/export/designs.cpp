@@ -9,13 +9,7 @@
 
 #include "recolab/export/designs.hpp"
 
-#include <fcntl.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
-#include <atomic>
 #include <cmath>
-#include <cstdlib>
 #include <fstream>
 #include <numbers>
 #include <sstream>
@@ -23,6 +17,7 @@
 #include "recolab/body/parts.hpp"
 #include "recolab/common/error.hpp"
 #include "recolab/common/paths.hpp"
+#include "recolab/export/process.hpp"
 
 namespace recolab::exporter {
 
@@ -81,55 +76,12 @@ DesignPiece piece(std::string file, std::string name, int link, const Isometry3d
   return d;
 }
 
-std::atomic<int> scratchCounter{0};
-
-// A fresh scratch directory for one OpenSCAD run, removed by the destructor.
-struct ScratchDir {
-  std::filesystem::path path;
-  ScratchDir() {
-    path = std::filesystem::temp_directory_path() /
-           ("recolab-openscad-" + std::to_string(::getpid()) + "-" + std::to_string(scratchCounter++));
-    std::filesystem::remove_all(path);
-    std::filesystem::create_directories(path);
-  }
-  ~ScratchDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path, ec);
-  }
-  ScratchDir(const ScratchDir&) = delete;
-  ScratchDir& operator=(const ScratchDir&) = delete;
-};
-
-std::string readText(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-// Runs `openscad -o out in` in `dir`, output to dir/openscad.log; throws Error with the log on failure.
+// Runs `openscad -o out in` in `dir`; throws Error with OpenSCAD's log on failure.
 void runOpenScad(const std::filesystem::path& openscad, const std::filesystem::path& dir,
                  const std::string& in, const std::string& out) {
-  const std::filesystem::path log = dir / "openscad.log";
-  const pid_t pid = fork();
-  if (pid < 0) throw Error("openscad: cannot start a process");
-  if (pid == 0) {
-    if (chdir(dir.c_str()) != 0) _exit(127);
-    const int fd = ::creat(log.c_str(), 0644);
-    if (fd >= 0) {
-      dup2(fd, 1);
-      dup2(fd, 2);
-    }
-    const std::string exe = openscad.string();
-    execl(exe.c_str(), exe.c_str(), "-o", out.c_str(), in.c_str(), static_cast<char*>(nullptr));
-    _exit(127);
-  }
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0) {
-    if (errno != EINTR) throw Error("openscad: lost the process");
-  }
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0 || !std::filesystem::exists(dir / out)) {
-    throw Error(openscad.string() + " failed on " + in + ": " + readText(log));
+  const ToolRun run = runTool(openscad, {"-o", out, in}, dir, "openscad.log");
+  if (!run.ok() || !std::filesystem::exists(dir / out)) {
+    throw Error(openscad.string() + " failed on " + in + ": " + run.output);
   }
 }
 
@@ -207,31 +159,10 @@ std::vector<DesignPiece> robogenDesigns(body::PartType type) {
   }
 }
 
-std::optional<std::filesystem::path> findExecutable(const std::string& name) {
-  if (name.empty()) return std::nullopt;
-  auto executable = [](const std::filesystem::path& p) {
-    std::error_code ec;
-    return std::filesystem::is_regular_file(p, ec) && ::access(p.c_str(), X_OK) == 0;
-  };
-  if (name.find('/') != std::string::npos) {
-    if (executable(name)) return std::filesystem::path(name);
-    return std::nullopt;
-  }
-  const char* path = std::getenv("PATH");
-  std::stringstream dirs(path ? path : "/usr/bin:/bin");
-  std::string dir;
-  while (std::getline(dirs, dir, ':')) {
-    if (dir.empty()) continue;
-    const auto candidate = std::filesystem::path(dir) / name;
-    if (executable(candidate)) return candidate;
-  }
-  return std::nullopt;
-}
-
 std::vector<ScadPiece> scadBarPieces(const std::filesystem::path& openscad, double lengthMetres,
                                      double tiltRad) {
   const double tiltDeg = tiltRad * 180.0 / std::numbers::pi;
-  ScratchDir dir;
+  ScratchDir dir("recolab-openscad");
   std::vector<ScadPiece> out;
   // Part B (parent side): plate on z = 0, 34 × 34 mm from the origin; the joint's cylinder along +y at
   // x = 17, z = 7.5 (= the simulated cylinder centre); rotate([0, alpha, 0]) turns the tongue from +z
@@ -286,7 +217,7 @@ std::vector<ScadPiece> scadBarPieces(const std::filesystem::path& openscad, doub
 }
 
 Mesh scadUnion(const std::filesystem::path& openscad, const std::vector<Mesh>& meshes) {
-  ScratchDir dir;
+  ScratchDir dir("recolab-openscad");
   std::ofstream f(dir.path / "union.scad");
   f << "// ReCoLab: the assembled robot, one solid\nunion() {\n";
   for (std::size_t i = 0; i < meshes.size(); ++i) {

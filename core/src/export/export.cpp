@@ -9,6 +9,7 @@
 
 #include "recolab/common/error.hpp"
 #include "recolab/common/json.hpp"
+#include "recolab/export/process.hpp"
 
 namespace recolab::exporter {
 
@@ -20,9 +21,28 @@ std::string safeName(const std::string& name) {
   return s;
 }
 
+namespace {
+// A build in a scratch directory is gone once measured: its log path means nothing to the reader.
+std::string replaceBuildLog(std::string why) {
+  const auto open = why.find(" ("), close = why.find("): ");
+  if (open != std::string::npos && close != std::string::npos && close > open)
+    why.erase(open, close + 1 - open);
+  return why;
+}
+}  // namespace
+
 ExportResult exportRobot(const robot::Robot& robot, const ExportOptions& options) {
-  if (!options.stlDir && !options.arduinoDir && !options.bomFile) {
-    throw Error("export: nothing to do (ask for STL files, an Arduino sketch or a bill of materials)");
+  if (!options.stlDir && !options.arduinoDir && !options.bomFile && !options.sheetDir) {
+    throw Error(
+        "export: nothing to do (ask for STL files, an Arduino sketch, a bill of materials or an assembly "
+        "sheet)");
+  }
+  if (options.sheetDir) {
+    std::error_code ec;
+    if (std::filesystem::exists(*options.sheetDir, ec) &&
+        !std::filesystem::is_directory(*options.sheetDir, ec))
+      throw Error("sheet: '" + options.sheetDir->string() +
+                  "' exists and is not a directory (give a directory for --sheet)");
   }
   ExportResult result;
   result.name = safeName(options.name.empty() ? robot.name : options.name);
@@ -38,9 +58,16 @@ ExportResult exportRobot(const robot::Robot& robot, const ExportOptions& options
   if (options.arduinoDir) {
     for (auto& f : writeSketch(*options.arduinoDir, robot, result.name, options.arduino))
       result.files.push_back(f);
+    if (options.measureFirmware) result.firmware = measureFirmware(*options.arduinoDir, result.name);
+  } else if (options.sheetDir && options.measureFirmware) {
+    const ScratchDir scratch("recolab-sketch");
+    writeSketch(scratch.path, robot, result.name, options.arduino);
+    result.firmware = measureFirmware(scratch.path, result.name);
+    result.firmware.why = replaceBuildLog(result.firmware.why);
   }
+  if (!options.measureFirmware) result.firmware.why = "not measured (asked not to build the sketch)";
   std::vector<PrintedPiece> pieces;
-  if (options.stlDir || options.bomFile) pieces = printedPieces(robot.body, options.cad);
+  if (options.stlDir || options.bomFile || options.sheetDir) pieces = printedPieces(robot.body, options.cad);
   if (options.stlDir) {
     const CadFiles cad = writeCad(*options.stlDir, robot.body, result.name, pieces, options.cad);
     for (const auto& f : cad.pieces) result.files.push_back(f);
@@ -63,6 +90,13 @@ ExportResult exportRobot(const robot::Robot& robot, const ExportOptions& options
     writeTextFile(md, bomMarkdown(result.bom));
     result.files.push_back(csv);
     result.files.push_back(md);
+  }
+  if (options.sheetDir) {
+    const AssemblySheet sheet = assemblySheet(robot, result.name, pieces, options.arduino, result.firmware);
+    if (!options.bomFile) result.bom = sheet.bom;
+    const SheetFiles files = writeSheet(*options.sheetDir, robot, sheet, pieces, options.cad);
+    result.files.push_back(files.index);
+    for (const auto& f : files.pictures) result.files.push_back(f);
   }
   return result;
 }

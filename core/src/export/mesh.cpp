@@ -179,6 +179,17 @@ double signedVolume(const Mesh& mesh) {
   return sixV / 6.0;
 }
 
+double surfaceArea(const Mesh& mesh) {
+  double twiceArea = 0.0;
+  for (const auto& t : mesh.triangles) {
+    const auto& a = mesh.vertices[static_cast<std::size_t>(t[0])];
+    const auto& b = mesh.vertices[static_cast<std::size_t>(t[1])];
+    const auto& c = mesh.vertices[static_cast<std::size_t>(t[2])];
+    twiceArea += (b - a).cross(c - a).norm();
+  }
+  return twiceArea / 2.0;
+}
+
 bool MeshCheck::closedManifold() const {
   return triangles > 0 && degenerateTriangles == 0 && boundaryEdges == 0 && nonManifoldEdges == 0 &&
          misorientedEdges == 0 && volume > 0.0;

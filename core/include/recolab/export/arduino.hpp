@@ -8,6 +8,7 @@
 
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "recolab/body/parts.hpp"
@@ -15,11 +16,12 @@
 
 namespace recolab::exporter {
 
-/// Which Leonardo pins the robot's servos and sensors use. Defaults avoid D0/D1 (serial) and D2/D3
-/// (I2C SDA/SCL, taken by the IMU).
+/// Which Leonardo pins the robot's servos and sensors use. The defaults are RoboGen's own order
+/// (src/arduino/ArduinoNNConfiguration.h: D9, D10, D5, D6, D11, D13, then its ROLL = D16 and PITCH = D14;
+/// analog A0..A3), which avoids D0/D1 (serial) and D2/D3 (I2C SDA/SCL, taken by the IMU).
 struct PinMap {
-  std::vector<int> servoPins{4, 5, 6, 7, 8, 9, 10, 11};  ///< digital pins, one per active hinge (pre-order)
-  std::vector<int> sensorChannels{0, 1, 2};              ///< analog inputs A0.., one per sensor (pre-order)
+  std::vector<int> servoPins{9, 10, 5, 6, 11, 13, 16, 14};  ///< digital pins, one per motor (pre-order)
+  std::vector<int> sensorChannels{0, 1, 2, 3};  ///< analog inputs A0.., one per sensor (pre-order)
   bool operator==(const PinMap&) const = default;
 };
 
@@ -27,6 +29,9 @@ struct PinMap {
 inline constexpr int kSerialRxPin = 0, kSerialTxPin = 1, kI2cSdaPin = 2, kI2cSclPin = 3;
 inline constexpr int kLeonardoDigitalPins = 24;     ///< D0..D23 (A0..A5 are D18..D23)
 inline constexpr int kLeonardoAnalogChannels = 12;  ///< A0..A11
+/// What the Leonardo (ATmega32U4) leaves a sketch: 32 KB flash minus the 4 KB bootloader, 2.5 KB RAM.
+inline constexpr long kLeonardoFlashBytes = 28'672;
+inline constexpr long kLeonardoRamBytes = 2'560;
 
 struct ArduinoOptions {
   double actuationHz = 25.0;    ///< control (brain + servo target) rate, Hz: pass the SimConfig's
@@ -69,6 +74,35 @@ std::vector<SketchFile> generateSketch(const robot::Robot& robot, const std::str
 /// Writes generateSketch() into `dir` (created). Returns the files written.
 std::vector<std::filesystem::path> writeSketch(const std::filesystem::path& dir, const robot::Robot& robot,
                                                const std::string& name, const ArduinoOptions& options);
+
+/// The servo law of the sketch, as the firmware applies it (the same constants it is generated with):
+/// network output y ∈ [0, 1] -> target angle (2y − 1) · servoRangeDeg, the simulator's target for the joint.
+double servoAngleDeg(double output, const ArduinoOptions& options);
+/// Target angle (degrees, 0 = the joint's zero) -> pulse width in µs, clamped to the servo's 1–2 ms.
+double servoPulseUs(double angleDeg);
+/// The network output at which the servo law gives the joint's zero angle (solved from servoAngleDeg), the
+/// position to set a servo horn at before mounting it.
+double servoNeutralOutput(const ArduinoOptions& options);
+
+/// Flash and RAM of a built sketch against the Leonardo's limits.
+struct FirmwareSize {
+  bool measured = false;
+  std::string why;  ///< when not measured: what is missing (names the Debian packages) or what failed
+  long flashBytes = 0, ramBytes = 0;  ///< text + data, data + bss (avr-size)
+  long flashLimit = kLeonardoFlashBytes, ramLimit = kLeonardoRamBytes;
+  bool fits() const { return measured && flashBytes <= flashLimit && ramBytes <= ramLimit; }
+  /// One line: "flash 11,402 of 28,672 bytes (39.8%), RAM 598 of 2,560 bytes (23.4%)", or why not.
+  std::string describe() const;
+};
+
+/// Builds the sketch in `dir` (written by writeSketch with `name`) with Debian's arduino-mk (`make`) and
+/// reads its size with `avr-size`. Without the toolchain, or if the build fails, `measured` is false and
+/// `why` says what is missing or the build's last error line.
+FirmwareSize measureFirmware(const std::filesystem::path& dir, const std::string& name);
+
+/// Parses avr-size's Berkeley output ("text data bss dec hex filename" and one row): flash = text + data,
+/// RAM = data + bss. Throws Error naming what is missing if the text is not that.
+std::pair<long, long> parseAvrSize(const std::string& text);
 
 /// The fixed plain-C network step (`recolab_net.h`), also compiled by the host tests.
 const char* networkStepHeader();

@@ -16,6 +16,31 @@ inline constexpr double kPlaDensity = 1.24;
 inline constexpr double kCubicMmPerCm3 = 1000.0;
 inline constexpr double kGramsPerKg = 1000.0;
 
+/// How a printed piece's plastic and print time are estimated from its mesh (the sheet's parts to print):
+/// the one home of these assumptions. A piece prints as walls (perimeters and top/bottom skins) of
+/// `wallMm` over its whole surface, plus `infill` of the volume inside them; the extruder lays
+/// `flowMm3PerS` of plastic per second (50 mm/s with 0.45 mm lines of 0.2 mm layers), travel and heating
+/// not counted.
+struct PrintAssumptions {
+  double wallMm = 0.8;       ///< two 0.4 mm perimeters; top and bottom skins as thick
+  double infill = 0.20;      ///< fraction of the interior filled
+  double flowMm3PerS = 4.5;  ///< 50 mm/s × 0.45 mm × 0.2 mm
+  double density = kPlaDensity;
+};
+inline constexpr PrintAssumptions kPrintAssumptions{};
+
+/// Estimate for one piece.
+struct PrintEstimate {
+  double volumeMm3 = 0.0;   ///< the solid's volume
+  double surfaceMm2 = 0.0;  ///< its surface
+  double plasticMm3 = 0.0;  ///< walls (surface × wall, at most the volume) + infill × the rest
+  double massG = 0.0;       ///< plasticMm3 × density
+  double minutes = 0.0;     ///< plasticMm3 / flow
+};
+PrintEstimate estimatePrint(const Mesh& mesh, const PrintAssumptions& assumptions = kPrintAssumptions);
+/// One line naming the assumptions, for the sheet and logs.
+std::string describe(const PrintAssumptions& assumptions);
+
 /// One line of the bill.
 struct BomLine {
   std::string category;  ///< "part", "servo", "sensor", "electronics", "print"

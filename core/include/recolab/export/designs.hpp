@@ -18,6 +18,7 @@
 
 #include "recolab/body/body.hpp"
 #include "recolab/export/mesh.hpp"
+#include "recolab/export/process.hpp"
 
 namespace recolab::exporter {
 
@@ -36,10 +37,6 @@ struct DesignPiece {
 /// RoboGen's print designs for a part type (empty: RoboGen has no print file for it; the parametric joint's
 /// halves come from OpenSCAD templates, see scadBarPieces).
 std::vector<DesignPiece> robogenDesigns(body::PartType type);
-
-/// The OpenSCAD executable to use: `name` if it contains a '/' and is executable, else `name` looked up in
-/// $PATH; nullopt when not found.
-std::optional<std::filesystem::path> findExecutable(const std::string& name);
 
 /// A parametric bar's two halves made by OpenSCAD from RoboGen's templates with the evolved length (m) and
 /// tilt (deg): "parent" (ParametricPartBTemplate, partB(alpha = tilt)), "child" (ParametricPartATemplate,

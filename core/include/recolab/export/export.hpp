@@ -11,6 +11,7 @@
 #include "recolab/export/arduino.hpp"
 #include "recolab/export/bom.hpp"
 #include "recolab/export/cad.hpp"
+#include "recolab/export/sheet.hpp"
 #include "recolab/robot/robot.hpp"
 
 namespace recolab::exporter {
@@ -20,6 +21,12 @@ struct ExportOptions {
   std::optional<std::filesystem::path> arduinoDir;  ///< the sketch directory
   /// Bill of materials: both `<stem>.csv` and `<stem>.md` are written next to this path.
   std::optional<std::filesystem::path> bomFile;
+  /// The assembly sheet: `index.html` and its SVG pictures (sheet.hpp).
+  std::optional<std::filesystem::path> sheetDir;
+  /// Build the sketch with arduino-mk and report its flash and RAM (measureFirmware): in the sketch
+  /// directory, or for a sheet without one in a scratch directory (about a minute; the CLI does it unless
+  /// told `--no-build`).
+  bool measureFirmware = false;
   std::string name;  ///< robot name used in file names; empty = the robot's own name
   CadOptions cad;
   ArduinoOptions arduino;
@@ -28,7 +35,8 @@ struct ExportOptions {
 struct ExportResult {
   std::string name;  ///< the (sanitised) name used in file names
   std::vector<std::filesystem::path> files;
-  BillOfMaterials bom;                ///< filled when a BOM was written
+  BillOfMaterials bom;                ///< filled when a BOM or a sheet was written
+  FirmwareSize firmware;              ///< the sketch's size, when measured (see FirmwareSize::why)
   std::vector<std::string> warnings;  ///< fallbacks taken (CadFiles::warnings), for the user
 };
 
@@ -36,7 +44,8 @@ struct ExportResult {
 /// becomes '_'; a leading digit or '-' gets a "robot_" prefix; empty becomes "robot".
 std::string safeName(const std::string& name);
 
-/// Writes the requested outputs. Throws Error if none is requested, the robot is invalid (brain does not
+/// Writes the requested outputs. Throws Error if none is requested, the sheet's directory is an existing
+/// file, the robot is invalid (brain does not
 /// match body), a pin cannot be assigned, or a file cannot be written. Checks the body's structure but not
 /// its constraints (a robot too big for the Leonardo fails at pin assignment, naming the part).
 ExportResult exportRobot(const robot::Robot& robot, const ExportOptions& options);

@@ -44,6 +44,9 @@ Bounds bounds(const Mesh& mesh);
 /// Signed volume (divergence theorem), mm³; positive for a closed, outward-oriented mesh.
 double signedVolume(const Mesh& mesh);
 
+/// Total area of the triangles, mm².
+double surfaceArea(const Mesh& mesh);
+
 /// Topology of a mesh, computed on its vertex indices.
 struct MeshCheck {
   int vertices = 0;  ///< vertices referenced by a triangle

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "recolab/body/geometry.hpp"
+#include "recolab/export/enclosure.hpp"
 
 namespace recolab::exporter {
 
@@ -92,11 +93,13 @@ BillOfMaterials billOfMaterials(const robot::Robot& robot, const std::string& ro
                                                     : "IR distance sensor (analog, ~0.25 m range)",
                          it->second.first, 0.0, 0.0, "mass counted in its part"});
   }
-  bom.lines.push_back(
-      {"electronics", "Arduino Leonardo (ATmega32U4)", 1, 0.0, 0.0, "in the core; mass counted in core"});
-  bom.lines.push_back({"electronics", "MPU-6050 IMU breakout (I2C)", 1, 0.0, 0.0, "in the core"});
-  bom.lines.push_back(
-      {"electronics", "battery pack", 1, 0.0, 0.0, "in the core; size for the servos' stall current"});
+  // The electronics, and where each goes: inside the core if it fits its measured free space.
+  const ElectronicsFit fit = coreElectronicsFit();
+  for (const auto& [component, inside] : fit.components) {
+    bom.lines.push_back({"electronics", component.name, 1, 0.0, 0.0,
+                         std::string(inside ? "inside the core" : "on top of the core (does not fit inside)") +
+                             "; mass counted in core"});
+  }
   for (const auto& p : pieces) {
     const double cm3 = p.volume / kCubicMmPerCm3;
     bom.printVolumeCm3 += cm3;

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <iomanip>
 #include <map>
+#include <numbers>
 #include <sstream>
 
 #include "recolab/body/geometry.hpp"
@@ -131,6 +132,10 @@ AssemblySheet assemblySheet(const robot::Robot& robot, const std::string& name,
       const Isometry3d slot =
           parent.pose * parent.geometry.childSlots.at(static_cast<std::size_t>(part.node->parentSlot));
       step.slotFacing = facing(slot.linear().col(0));
+      // Turned about the axis pointing into the parent (the slot's −x), as orientations count.
+      const Eigen::Matrix3d rel = slot.linear().transpose() * part.pose.linear();
+      const double quarter = -std::atan2(rel(2, 1), rel(1, 1)) / (std::numbers::pi / 2);
+      step.turn = ((static_cast<int>(std::lround(quarter)) % 4) + 4) % 4;
     }
     if (step.type == PartType::ActiveHinge) {
       step.neutralOutput = servoNeutralOutput(arduino);
@@ -348,7 +353,12 @@ SheetFiles writeSheet(const std::filesystem::path& dir, const robot::Robot& robo
       h << "<li>Mount on <b>slot " << st.parentSlot << "</b> of <code>" << html(st.parentId)
         << "</code>, the face "
         << "pointing " << html(st.slotFacing) << ", in <b>orientation " << st.orientation << "</b> ("
-        << st.orientation * 90 << "° about the slot's axis).</li>\n";
+        << st.orientation * 90 << "° about the slot's axis)";
+      if (st.turn != st.orientation)
+        h << "; as built it is turned " << st.turn * 90
+          << "° (RoboGen's planar build keeps a fixed brick level with the core and a bar bending in the "
+             "robot's plane, whatever the file's orientation): mount it as pictured";
+      h << ".</li>\n";
     }
     if (st.neutralPulseUs) {
       h << "<li>Before mounting the horn: set the servo to its <b>neutral position</b>, a pulse of <b>"

@@ -122,8 +122,10 @@ TEST(PinAssignment, TooManyServosNamesTheHingeWithoutAPin) {
 TEST(PinAssignment, TooManySensorsNamesTheSensorWithoutAnInput) {
   const robot::Robot r = ioRobot(1, 4, 3);
   const body::IoLayout io = body::ioLayout(r.body);
+  PinMap three;
+  three.sensorChannels = {0, 1, 2};
   try {
-    assignPins(r, PinMap{});
+    assignPins(r, three);
     FAIL() << "4 sensors on 3 analog inputs accepted";
   } catch (const Error& e) {
     const std::string msg = e.what();

@@ -144,10 +144,11 @@ TEST(ExportRobot, WritesEveryRequestedOutput) {
 
 TEST(ExportRobot, TooManySensorsFailsNamingThePart) {
   robot::Robot r = smallRobot();
-  // Two more sensors on the last free core slot chain: 4 in total.
+  // Three more sensors on the last free core slot chain: 5 in total, one more than RoboGen's 4 analog pins.
   BodyNode brick = node("B2", PartType::FixedBrick, 3);
   brick.children.push_back(node("L2", PartType::LightSensor, 0));
   brick.children.push_back(node("L3", PartType::LightSensor, 1));
+  brick.children.push_back(node("L4", PartType::LightSensor, 2));
   r.body.root.children.push_back(brick);
   Rng rng(6);
   r.brain = brain::randomBrain(brain::BrainKind::Recurrent, r.body, rng, brain::BrainMutationConfig{});
@@ -155,9 +156,9 @@ TEST(ExportRobot, TooManySensorsFailsNamingThePart) {
   o.arduinoDir = test::scratchDir("export-too-many");
   try {
     exportRobot(r, o);
-    FAIL() << "a robot with 4 sensors was exported";
+    FAIL() << "a robot with 5 sensors was exported";
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("'L3'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("'L4'"), std::string::npos) << e.what();
   }
 }
 

@@ -72,6 +72,10 @@ TEST_P(SheetSteps, EveryPartOnceParentsFirst) {
     if (parent.empty()) continue;
     EXPECT_EQ(st.parentSlot, slot) << st.partId;
     EXPECT_EQ(st.orientation, orientation) << st.partId;
+    // Hinges and sensors are turned as the file says (bricks and bars follow RoboGen's planar rule).
+    if (st.type == PartType::ActiveHinge || st.type == PartType::PassiveHinge || body::isSensor(st.type)) {
+      EXPECT_EQ(st.turn, orientation) << st.partId;
+    }
     ASSERT_TRUE(stepOf.count(parent)) << st.partId << " comes before its parent " << parent;
     EXPECT_LT(stepOf.at(parent), st.number);
   }

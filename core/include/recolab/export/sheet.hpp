@@ -36,6 +36,9 @@ struct AssemblyStep {
   int parentSlot = 0;      ///< the parent's child slot
   std::string slotFacing;  ///< where that slot faces in the robot frame, e.g. "+x (forward)"
   int orientation = 0;     ///< quarter turns about the slot's axis, as in the robot file
+  /// Quarter turns about the slot's axis the part really has, from its assembled pose (RoboGen's planar
+  /// build keeps a fixed brick level with the core and a bar bending in the plane, whatever the file says).
+  int turn = 0;
   /// Position servos (active hinges): the network output the simulator treats as the joint's zero, its angle
   /// and the pulse the sketch sends for it.
   std::optional<double> neutralOutput, neutralAngleDeg, neutralPulseUs;

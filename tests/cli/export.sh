@@ -101,7 +101,7 @@ if command -v xmllint > /dev/null; then
   [ ! -s "$work/xmlerr" ] || fail "sheet: index.html: $(cat "$work/xmlerr")"
 fi
 sed -n 's|.*/\* \([DA][0-9]*\): [a-zA-Z ]* '"'"'\([^'"'"']*\)'"'"' \*/.*|\2 \1|p' "$work/sketch/recolab_robot.h" | sort > "$work/pins.h"
-sed -n 's|<tr><td><code>\([^<]*\)</code></td><td>[^<]*\(servo\|sensor\)[^<]*</td><td class="pin">\([^<]*\)</td></tr>|\1 \3|p' \
+sed -n 's#<tr><td><code>\([^<]*\)</code></td><td>[^<]*\(servo\|sensor\)[^<]*</td><td class="pin">\([^<]*\)</td></tr>#\1 \3#p' \
   "$work/sheet/index.html" | sort > "$work/pins.sheet"
 [ "$(wc -l < "$work/pins.h")" -eq 3 ] || fail "sketch pin map: expected 3 pins: $(cat "$work/pins.h")"
 diff "$work/pins.h" "$work/pins.sheet" > /dev/null || fail "sheet pins differ from the sketch's:

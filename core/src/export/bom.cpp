@@ -96,9 +96,10 @@ BillOfMaterials billOfMaterials(const robot::Robot& robot, const std::string& ro
   // The electronics, and where each goes: inside the core if it fits its measured free space.
   const ElectronicsFit fit = coreElectronicsFit();
   for (const auto& [component, inside] : fit.components) {
-    bom.lines.push_back({"electronics", component.name, 1, 0.0, 0.0,
-                         std::string(inside ? "inside the core" : "on top of the core (does not fit inside)") +
-                             "; mass counted in core"});
+    bom.lines.push_back(
+        {"electronics", component.name, 1, 0.0, 0.0,
+         std::string(inside ? "inside the core" : "on top of the core (does not fit inside)") +
+             "; mass counted in core"});
   }
   for (const auto& p : pieces) {
     const double cm3 = p.volume / kCubicMmPerCm3;

@@ -168,26 +168,29 @@ Bounds bounds(const Mesh& mesh) {
   return b;
 }
 
-double signedVolume(const Mesh& mesh) {
-  double sixV = 0.0;
+namespace {
+// Sum of f(a, b, c) over the triangles' corners.
+template <class F>
+double sumOverTriangles(const Mesh& mesh, F f) {
+  double sum = 0.0;
   for (const auto& t : mesh.triangles) {
-    const auto& a = mesh.vertices[static_cast<std::size_t>(t[0])];
-    const auto& b = mesh.vertices[static_cast<std::size_t>(t[1])];
-    const auto& c = mesh.vertices[static_cast<std::size_t>(t[2])];
-    sixV += a.dot(b.cross(c));
+    sum += f(mesh.vertices[static_cast<std::size_t>(t[0])], mesh.vertices[static_cast<std::size_t>(t[1])],
+             mesh.vertices[static_cast<std::size_t>(t[2])]);
   }
-  return sixV / 6.0;
+  return sum;
+}
+}  // namespace
+
+double signedVolume(const Mesh& mesh) {
+  return sumOverTriangles(mesh, [](const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                   const Eigen::Vector3d& c) { return a.dot(b.cross(c)); }) /
+         6.0;
 }
 
 double surfaceArea(const Mesh& mesh) {
-  double twiceArea = 0.0;
-  for (const auto& t : mesh.triangles) {
-    const auto& a = mesh.vertices[static_cast<std::size_t>(t[0])];
-    const auto& b = mesh.vertices[static_cast<std::size_t>(t[1])];
-    const auto& c = mesh.vertices[static_cast<std::size_t>(t[2])];
-    twiceArea += (b - a).cross(c - a).norm();
-  }
-  return twiceArea / 2.0;
+  return sumOverTriangles(mesh, [](const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                   const Eigen::Vector3d& c) { return (b - a).cross(c - a).norm(); }) /
+         2.0;
 }
 
 bool MeshCheck::closedManifold() const {

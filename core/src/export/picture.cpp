@@ -37,9 +37,18 @@ std::string hexColour(const Vector3d& rgb) {
   return buf;
 }
 
-std::string xmlEscape(const std::string& s) {
+std::string vec(const Vector3d& v) {
+  std::ostringstream s;
+  s.precision(9);
+  s << v.x() << ' ' << v.y() << ' ' << v.z();
+  return s.str();
+}
+
+}  // namespace
+
+std::string escapeMarkup(const std::string& text) {
   std::string out;
-  for (char c : s) {
+  for (char c : text) {
     switch (c) {
       case '&':
         out += "&amp;";
@@ -59,15 +68,6 @@ std::string xmlEscape(const std::string& s) {
   }
   return out;
 }
-
-std::string vec(const Vector3d& v) {
-  std::ostringstream s;
-  s.precision(9);
-  s << v.x() << ' ' << v.y() << ' ' << v.z();
-  return s.str();
-}
-
-}  // namespace
 
 Vector2d View::project(const Vector3d& p) const {
   return {offset.x() + scale * p.dot(right), offset.y() - scale * p.dot(up)};
@@ -180,7 +180,7 @@ std::string renderSvg(const View& view, const std::vector<PictureObject>& object
     << "\" viewBox=\"0 0 " << view.widthPx << ' ' << view.heightPx << "\" data-scale=\""
     << std::setprecision(12) << view.scale << "\" data-offset=\"" << view.offset.x() << ' ' << view.offset.y()
     << "\" data-right=\"" << vec(view.right) << "\" data-up=\"" << vec(view.up) << "\">\n<title>"
-    << xmlEscape(title) << "</title>\n";
+    << escapeMarkup(title) << "</title>\n";
   // One CSS class per object colour and shade: "c<object>-<shade>" (objects of one colour share them).
   std::vector<std::string> colourClass(objects.size());
   std::vector<std::string> colours;

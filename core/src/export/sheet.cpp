@@ -37,26 +37,7 @@ std::string fixed(double v, int digits) {
 }
 
 std::string html(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
+  return escapeMarkup(s);
 }
 
 std::string spaced(std::string_view name) {  // "active_hinge" -> "active hinge"

@@ -14,6 +14,7 @@
 #include <map>
 #include <sstream>
 
+#include "core/export/sim_poses.hpp"
 #include "core/export/stl_check.hpp"
 #include "recolab/arena/arena.hpp"
 #include "recolab/body/geometry.hpp"
@@ -33,10 +34,6 @@ constexpr double kMm = 1.0;  // the issue's tolerance for part placement, mm
 
 bool haveOpenScad() {
   return findExecutable("openscad").has_value();
-}
-
-std::filesystem::path robogenRobot(const std::string& name) {
-  return std::filesystem::path(RECOLAB_TEST_DATA_DIR) / "data" / "robogen" / name / "robot.json";
 }
 
 // Objects of an OBJ file written by writeObj: name -> vertices (mm).
@@ -78,21 +75,13 @@ Bounds boundsOf(const std::vector<Vector3d>& v) {
   return b;
 }
 
-// A simulator link pose as an isometry in mm.
-Isometry3d toIsometry(const sim::LinkPose& l) {
-  Isometry3d t = Isometry3d::Identity();
-  t.linear() = Eigen::Quaterniond(l.qw, l.qx, l.qy, l.qz).normalized().toRotationMatrix();
-  t.translation() = 1000.0 * Vector3d(l.px, l.py, l.pz);
-  return t;
-}
-
 class AssemblyPlacement : public ::testing::TestWithParam<const char*> {};
 
 // For every part: the OBJ object, mapped back through the simulator's pose of the part (relative to the
 // core, at t = 0), has the bounds of the part's pieces placed by their own partFromPrint: the assembly puts
 // each design where the simulated part is.
 TEST_P(AssemblyPlacement, EveryPartsMeshSitsOnItsSimulatedPose) {
-  const robot::Robot r = robot::loadRobot(robogenRobot(GetParam()));
+  const robot::Robot r = robot::loadRobot(test::robogenRobot(GetParam()));
   const auto pieces = printedPieces(r.body);
   const auto dir = test::scratchDir(std::string("export-designs-") + GetParam());
   const CadFiles files = writeCad(dir, r.body, "r", pieces);
@@ -108,18 +97,11 @@ TEST_P(AssemblyPlacement, EveryPartsMeshSitsOnItsSimulatedPose) {
   test::expectAdmeshClean(files.assemblyStl);
   const auto objects = readObj(files.assemblyObj);
 
-  const arena::Arena arena =
-      arena::loadArena(std::filesystem::path(RECOLAB_TEST_DATA_DIR) / "data" / "robogen" / "flat-arena.json");
-  sim::Simulation simulation(r, arena, sim::SimConfig{});
-  std::vector<sim::LinkPose> links;
-  simulation.linkPoses(links);
+  const std::vector<Isometry3d> simPoses = test::simulatedPartPoses(r);
   const body::Assembly assembly = body::assemble(r.body);
-  const Isometry3d core = toIsometry(links.at(0));
-  std::size_t link = 0;
   int designs = 0;
   for (const auto& part : assembly.parts) {
-    const Isometry3d simPose = core.inverse() * toIsometry(links.at(link));  // part frame in the robot frame
-    link += part.geometry.links.size();
+    const Isometry3d& simPose = simPoses.at(static_cast<std::size_t>(part.index));  // part frame, robot frame
     // Joints are at zero at t = 0: the pose agrees with the assembly's (the simulator builds as RoboGen).
     Isometry3d assembled = part.pose;
     assembled.translation() *= 1000.0;
@@ -145,11 +127,7 @@ TEST_P(AssemblyPlacement, EveryPartsMeshSitsOnItsSimulatedPose) {
     bool first = true;
     for (const auto& l : part.geometry.links) {
       for (const auto& b : l.boxes) {
-        if ((2.0 * b.halfExtents -
-             Vector3d(body::dims::kServoLength, body::dims::kServoWidth, body::dims::kServoHeight))
-                .cwiseAbs()
-                .maxCoeff() < 1e-12)
-          continue;  // the bought servo
+        if (test::isServoBox(b)) continue;  // the bought servo
         const Vector3d e = 1000.0 * b.axes.cwiseAbs() * b.halfExtents;
         const Vector3d c = 1000.0 * b.center;
         sim.min = first ? Vector3d(c - e) : Vector3d(sim.min.cwiseMin(c - e));

@@ -15,11 +15,10 @@
 #include <regex>
 #include <sstream>
 
+#include "core/export/sim_poses.hpp"
 #include "core/export/stl_check.hpp"
-#include "recolab/arena/arena.hpp"
 #include "recolab/body/geometry.hpp"
 #include "recolab/export/export.hpp"
-#include "recolab/sim/simulation.hpp"
 #include "support/fixtures.hpp"
 
 namespace recolab::exporter {
@@ -29,10 +28,6 @@ using body::PartType;
 using Eigen::Isometry3d;
 using Eigen::Vector2d;
 using Eigen::Vector3d;
-
-std::filesystem::path robogenRobot(const std::string& name) {
-  return std::filesystem::path(RECOLAB_TEST_DATA_DIR) / "data" / "robogen" / name / "robot.json";
-}
 
 std::string readText(const std::filesystem::path& f) {
   std::ifstream in(f);
@@ -57,7 +52,7 @@ void walk(const body::BodyNode& n, const std::string& parent,
 class SheetSteps : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(SheetSteps, EveryPartOnceParentsFirst) {
-  const robot::Robot r = robot::loadRobot(robogenRobot(GetParam()));
+  const robot::Robot r = robot::loadRobot(test::robogenRobot(GetParam()));
   const auto pieces = printedPieces(r.body);
   const AssemblySheet sheet = assemblySheet(r, "r", pieces, ArduinoOptions{}, notMeasured());
   std::map<std::string, std::tuple<std::string, int, int>> tree;
@@ -114,7 +109,7 @@ std::map<std::string, std::string> headerPins(const std::string& header) {
 
 TEST(Sheet, PinsAreTheSketchPins) {
   for (const char* name : {"gait-sensor-snake", "walkingStarfish"}) {
-    const robot::Robot r = robot::loadRobot(robogenRobot(name));
+    const robot::Robot r = robot::loadRobot(test::robogenRobot(name));
     for (const PinMap& pins : {PinMap{}, PinMap{{12, 4, 7, 8, 9, 10, 11, 5}, {5, 3, 1, 0}}}) {
       ArduinoOptions o;
       o.pins = pins;
@@ -190,15 +185,8 @@ std::pair<Vector2d, Vector2d> highlightBounds(const std::string& svg) {
   return {lo, hi};
 }
 
-Isometry3d toIsometry(const sim::LinkPose& l) {
-  Isometry3d t = Isometry3d::Identity();
-  t.linear() = Eigen::Quaterniond(l.qw, l.qx, l.qy, l.qz).normalized().toRotationMatrix();
-  t.translation() = 1000.0 * Vector3d(l.px, l.py, l.pz);
-  return t;
-}
-
 TEST(Sheet, PicturesAreXmlAndTheNewPartIsWhereTheSimulatorPutsIt) {
-  const robot::Robot r = robot::loadRobot(robogenRobot("walkingStarfish"));
+  const robot::Robot r = robot::loadRobot(test::robogenRobot("walkingStarfish"));
   const auto pieces = printedPieces(r.body);
   const auto dir = test::scratchDir("sheet-pictures");
   const AssemblySheet sheet = assemblySheet(r, "r", pieces, ArduinoOptions{}, notMeasured());
@@ -219,19 +207,12 @@ TEST(Sheet, PicturesAreXmlAndTheNewPartIsWhereTheSimulatorPutsIt) {
   }
 
   // The simulator's pose of every part at t = 0, relative to the core.
-  const arena::Arena arena =
-      arena::loadArena(std::filesystem::path(RECOLAB_TEST_DATA_DIR) / "data" / "robogen" / "flat-arena.json");
-  sim::Simulation simulation(r, arena, sim::SimConfig{});
-  std::vector<sim::LinkPose> links;
-  simulation.linkPoses(links);
+  const std::vector<Isometry3d> simPoses = test::simulatedPartPoses(r);
   const body::Assembly assembly = body::assemble(r.body);
-  const Isometry3d core = toIsometry(links.at(0));
-  std::size_t link = 0;
   int checked = 0;
   for (std::size_t k = 0; k < assembly.parts.size(); ++k) {
     const auto& part = assembly.parts[k];
-    const Isometry3d simPose = core.inverse() * toIsometry(links.at(link));
-    link += part.geometry.links.size();
+    const Isometry3d& simPose = simPoses.at(k);
     if (part.node->type != PartType::ActiveHinge || checked >= 2) continue;
     // Every vertex of the part's printed pieces and every corner of its simulated servo box, placed by the
     // simulator's pose, projected with the picture's own projection.
@@ -249,11 +230,7 @@ TEST(Sheet, PicturesAreXmlAndTheNewPartIsWhereTheSimulatorPutsIt) {
     }
     for (const auto& l : part.geometry.links) {
       for (const auto& b : l.boxes) {
-        if ((2.0 * b.halfExtents -
-             Vector3d(body::dims::kServoLength, body::dims::kServoWidth, body::dims::kServoHeight))
-                .cwiseAbs()
-                .maxCoeff() > 1e-12)
-          continue;
+        if (!test::isServoBox(b)) continue;
         for (int c = 0; c < 8; ++c) {
           const Vector3d corner((c & 1 ? 1 : -1) * b.halfExtents.x(), (c & 2 ? 1 : -1) * b.halfExtents.y(),
                                 (c & 4 ? 1 : -1) * b.halfExtents.z());
@@ -288,7 +265,7 @@ double define(const std::string& header, const std::string& name) {
 }
 
 TEST(Sheet, ServoNeutralIsTheSimulatorsJointZero) {
-  const robot::Robot r = robot::loadRobot(robogenRobot("walkingStarfish"));
+  const robot::Robot r = robot::loadRobot(test::robogenRobot("walkingStarfish"));
   for (double range : {45.0, 60.0}) {
     ArduinoOptions o;
     o.servoRangeDeg = range;
@@ -368,7 +345,7 @@ TEST(Sheet, FreeBoxOfAHollowCubeAndOfRobogensCore) {
 }
 
 TEST(Sheet, ClearErrors) {
-  const robot::Robot r = robot::loadRobot(robogenRobot("walkingStarfish"));
+  const robot::Robot r = robot::loadRobot(test::robogenRobot("walkingStarfish"));
   const auto dir = test::scratchDir("sheet-errors");
   writeTextFile(dir / "taken", "a file");
   ExportOptions o;

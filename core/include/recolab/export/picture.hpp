@@ -12,6 +12,9 @@
 
 namespace recolab::exporter {
 
+/// `text` with &, <, > and " escaped, for XML and HTML text and attribute values.
+std::string escapeMarkup(const std::string& text);
+
 /// An orthographic view: screen x = offset.x + scale (p · right), screen y = offset.y − scale (p · up) (SVG's
 /// y grows downwards); `toViewer` points from the scene to the eye. Robot frame, mm.
 struct View {

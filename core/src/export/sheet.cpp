@@ -23,8 +23,9 @@ using Eigen::Isometry3d;
 using Eigen::Vector3d;
 
 constexpr int kPictureWidth = 560, kPictureHeight = 420, kPictureMargin = 12;
-constexpr double kSlotHalfMm = 17.0;  // half the 34 mm slot plate
-constexpr double kArrowMm = 22.0;     // the orientation arrow's length
+constexpr double kSlotHalfMm = 17.0;   // half the 34 mm slot plate
+constexpr double kArrowMm = 22.0;      // the orientation arrow's length
+constexpr double kMaxStepScale = 4.0;  // px per mm in step pictures
 const Vector3d kPlacedRgb{0.72, 0.72, 0.72};
 const Vector3d kServoRgb{0.35, 0.35, 0.38};
 const Vector3d kNewRgb{1.0, 0.55, 0.1};
@@ -209,7 +210,22 @@ std::string stepPicture(const Scene& sc, const body::Assembly& assembly, std::si
     arrow.points = {from, to, to + back + side, to, to + back - side};
     lines.push_back(arrow);
   }
-  return renderSvg(sc.view, objects, lines, title);
+  // Framed on what is built so far (the whole robot's view would leave the first steps tiny), at most
+  // kMaxStepScale px per mm.
+  std::vector<Vector3d> shown;
+  for (const auto& o : objects)
+    for (const auto& v : o.mesh->vertices) shown.push_back(v);
+  View view = fitView(shown, kPictureWidth, kPictureHeight, kPictureMargin);
+  if (view.scale > kMaxStepScale) {
+    const double k0 = kMaxStepScale / view.scale;
+    view.offset = view.offset * k0 + (1.0 - k0) * Eigen::Vector2d(kPictureMargin, kPictureMargin);
+    view.scale = kMaxStepScale;
+    view.widthPx =
+        static_cast<int>(std::ceil((view.widthPx - 2.0 * kPictureMargin) * k0 + 2.0 * kPictureMargin));
+    view.heightPx =
+        static_cast<int>(std::ceil((view.heightPx - 2.0 * kPictureMargin) * k0 + 2.0 * kPictureMargin));
+  }
+  return renderSvg(view, objects, lines, title);
 }
 
 std::string overallPicture(const Scene& sc, const std::string& title) {

@@ -16,7 +16,8 @@ namespace {
 const char* const kUsage =
     R"(usage: recolab-cli export ROBOT.json [--stl DIR] [--arduino DIR] [--bom FILE] [--sheet DIR] [--name NAME]
                           [--sim SIMCONFIG.json] [--actuation-hz HZ] [--servo-range DEG]
-                          [--servo-pins LIST] [--sensor-pins LIST] [--pitch MM] [--no-build]
+                          [--servo-pins LIST] [--sensor-pins LIST] [--servo-trim LIST]
+                          [--pitch MM] [--no-build]
 
 Writes what is needed to build ROBOT.json (ReCoLab or RoboGen JSON) for real. At least one of --stl,
 --arduino, --bom and --sheet is required.
@@ -41,6 +42,8 @@ Writes what is needed to build ROBOT.json (ReCoLab or RoboGen JSON) for real. At
   --servo-pins LIST  comma-separated Leonardo digital pins for the servos (default RoboGen's order,
                      9,10,5,6,11,13,16,14)
   --sensor-pins LIST comma-separated analog inputs for the sensors (default A0,A1,A2,A3)
+  --servo-trim LIST  comma-separated microseconds added to each servo's pulses, in servo-pin order (its
+                     calibration: the pulse that centres it; missing ones are 0; at most +-200)
   --pitch MM         lattice pitch for tilted faces of printed pieces (default 0.5)
 
 Exit status: 0 on success, 1 for bad input (the message names the file, field or part), 2 for misuse.
@@ -93,6 +96,22 @@ int runExport(Args& args) {
     options.arduino.pins.servoPins = parsePins("--servo-pins", *v, false);
   if (auto v = args.option("--sensor-pins"))
     options.arduino.pins.sensorChannels = parsePins("--sensor-pins", *v, true);
+  if (auto v = args.option("--servo-trim")) {
+    std::stringstream in(*v);
+    std::string item;
+    while (std::getline(in, item, ',')) {
+      std::size_t used = 0;
+      double trim = 0.0;
+      try {
+        trim = std::stod(item, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (item.empty() || used != item.size())
+        throw UsageError("--servo-trim: expected a comma-separated list of microseconds, got '" + item + "'");
+      options.arduino.servoTrimUs.push_back(trim);
+    }
+  }
   options.cad.meshing.pitch = args.number("--pitch", options.cad.meshing.pitch);
   const auto pos = args.positionals();
   args.finish();

@@ -136,10 +136,12 @@ grep -q "warning: firmware size not measured: the Arduino toolchain is not insta
 # The simulator's actuation rate (here 20 Hz) reaches the sketch through --sim; --name renames the files.
 echo '{"actuationHz": 20.0, "servo": {"rangeDeg": 60.0}}' > "$work/sim.json"
 "$RECOLAB_CLI" export "$work/walker.json" --arduino "$work/sketch20" --sim "$work/sim.json" --name fast \
-  --no-build > /dev/null
+  --servo-trim 10,-5.5 --no-build > /dev/null
 grep -q "#define RN_CONTROL_PERIOD_US 50000UL" "$work/sketch20/recolab_robot.h" || fail "--sim rate not used"
 grep -q "#define RN_SERVO_RANGE_DEG 60.0f" "$work/sketch20/recolab_robot.h" || fail "--sim servo range not used"
 [ -s "$work/sketch20/fast.ino" ] || fail "--name not used"
+tr -d '\n ' < "$work/sketch20/recolab_robot.h" | grep -q "rn_servo_trim_us\[[^]]*\]PROGMEM={10.0f,-5.5f}" \
+  || fail "--servo-trim not in the sketch"
 
 # Too few servo pins: exit 1, naming the hinge that gets none.
 set +e
@@ -165,5 +167,11 @@ set +e
 rc=$?
 set -e
 [ "$rc" -eq 2 ] || fail "bad --sensor-pins: exit $rc, expected 2"
+set +e
+"$RECOLAB_CLI" export "$work/walker.json" --arduino "$work/sk4" --servo-trim 10,x --no-build > /dev/null 2> "$work/err"
+rc=$?
+set -e
+[ "$rc" -eq 2 ] || fail "bad --servo-trim: exit $rc, expected 2"
+grep -q -- "--servo-trim.*'x'" "$work/err" || fail "bad --servo-trim: $(cat "$work/err")"
 
 echo "export CLI OK"

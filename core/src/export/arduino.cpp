@@ -184,7 +184,7 @@ ISR(TIMER1_COMPA_vect) {
 static uint16_t pulseTicks(uint8_t i, float y) {
   const float span = RN_BYTE(&rn_servo_turns[i]) ? (RN_SERVO_MAX_US - RN_SERVO_CENTER_US)
                                                  : RN_SERVO_RANGE_DEG * RN_SERVO_US_PER_DEG;
-  float us = RN_SERVO_CENTER_US + (2.0f * y - 1.0f) * span;
+  float us = RN_SERVO_CENTER_US + RN_FLOAT(&rn_servo_trim_us[i]) + (2.0f * y - 1.0f) * span;
   if (us < RN_SERVO_MIN_US) us = RN_SERVO_MIN_US;
   if (us > RN_SERVO_MAX_US) us = RN_SERVO_MAX_US;
   return (uint16_t)(us * kTicksPerUs);
@@ -492,6 +492,7 @@ std::string robotHeader(const robot::Robot& robot, const std::string& name, cons
       << "\n";
   Table servo{"static const uint8_t rn_servo_pin[RN_N_SERVOS > 0 ? RN_N_SERVOS : 1]", {}, {}};
   Table turns{"static const uint8_t rn_servo_turns[RN_N_SERVOS > 0 ? RN_N_SERVOS : 1]", {}, {}};
+  Table trim{"static const float rn_servo_trim_us[RN_N_SERVOS > 0 ? RN_N_SERVOS : 1]", {}, {}};
   for (std::size_t i = 0; i < pins.servos.size(); ++i) {
     const auto& s = pins.servos[i];
     const PartType type = i < io.outputs.size() ? io.outputs[i].partType : PartType::ActiveHinge;
@@ -500,6 +501,7 @@ std::string robotHeader(const robot::Robot& robot, const std::string& name, cons
     std::replace(kind.begin(), kind.end(), '_', ' ');
     servo.comments.push_back("D" + std::to_string(s.pin) + ": " + kind + " '" + s.partId + "'");
     turns.values.push_back(body::isRotationMotor(type) ? "1" : "0");
+    trim.values.push_back(floatLiteral(servoTrimUs(options, i), robotLabel(robot) + ": servo trim"));
   }
   Table channel{"static const uint8_t rn_sensor_channel[RN_N_SENSORS > 0 ? RN_N_SENSORS : 1]", {}, {}};
   Table stype{"static const uint8_t rn_sensor_type[RN_N_SENSORS > 0 ? RN_N_SENSORS : 1]", {}, {}};
@@ -513,6 +515,8 @@ std::string robotHeader(const robot::Robot& robot, const std::string& name, cons
   emitTable(out, servo);
   out << "/* 1: continuous-rotation servo (its speed follows the output), 0: position servo */\n";
   emitTable(out, turns);
+  out << "/* per-servo trim, microseconds added to every pulse */\n";
+  emitTable(out, trim);
   out << "/* sensor types: 1 light, 2 IR distance */\n";
   emitTable(out, channel);
   emitTable(out, stype);
@@ -538,8 +542,12 @@ double servoAngleDeg(double output, const ArduinoOptions& options) {
   return (2.0 * output - 1.0) * options.servoRangeDeg;
 }
 
-double servoPulseUs(double angleDeg) {
-  return std::clamp(kServoCenterUs + angleDeg * kServoUsPerDeg, static_cast<double>(kServoMinUs),
+double servoTrimUs(const ArduinoOptions& options, std::size_t index) {
+  return index < options.servoTrimUs.size() ? options.servoTrimUs[index] : 0.0;
+}
+
+double servoPulseUs(double angleDeg, double trimUs) {
+  return std::clamp(kServoCenterUs + trimUs + angleDeg * kServoUsPerDeg, static_cast<double>(kServoMinUs),
                     static_cast<double>(kServoMaxUs));
 }
 
@@ -670,6 +678,18 @@ std::vector<SketchFile> generateSketch(const robot::Robot& robot, const std::str
   if (!(options.servoRangeDeg > 0.0) || !std::isfinite(options.servoRangeDeg)) {
     throw Error(robotLabel(robot) + ": servo range must be positive, got " +
                 std::to_string(options.servoRangeDeg));
+  }
+  const std::size_t motors = body::ioLayout(robot.body).outputs.size();
+  if (options.servoTrimUs.size() > motors) {
+    throw Error(robotLabel(robot) + ": " + std::to_string(options.servoTrimUs.size()) +
+                " servo trims given but the robot has " + std::to_string(motors) + " servos");
+  }
+  for (std::size_t i = 0; i < options.servoTrimUs.size(); ++i) {
+    const double t = options.servoTrimUs[i];
+    if (!std::isfinite(t) || std::abs(t) > kMaxServoTrimUs) {
+      throw Error(robotLabel(robot) + ": servo trim " + std::to_string(i + 1) + " is " + std::to_string(t) +
+                  " us; it must lie within +-" + std::to_string(static_cast<int>(kMaxServoTrimUs)) + " us");
+    }
   }
   if (auto why = brain::checkBrainMatchesBody(robot.brain, robot.body)) {
     throw Error(robotLabel(robot) + ": brain does not match the body: " + *why);

@@ -97,7 +97,11 @@ AssemblySheet assemblySheet(const robot::Robot& robot, const std::string& name,
   // Pins: the sketch's own assignment.
   const PinAssignment pins = assignPins(robot, arduino.pins);
   std::map<std::string, std::string> pinOf;
-  for (const auto& s : pins.servos) pinOf[s.partId] = "D" + std::to_string(s.pin);
+  std::map<std::string, double> trimOf;
+  for (std::size_t i = 0; i < pins.servos.size(); ++i) {
+    pinOf[pins.servos[i].partId] = "D" + std::to_string(pins.servos[i].pin);
+    trimOf[pins.servos[i].partId] = servoTrimUs(arduino, i);
+  }
   for (const auto& s : pins.sensors) pinOf[s.partId] = "A" + std::to_string(s.channel);
 
   const body::Assembly assembly = body::assemble(robot.body);
@@ -122,7 +126,7 @@ AssemblySheet assemblySheet(const robot::Robot& robot, const std::string& name,
     if (step.type == PartType::ActiveHinge) {
       step.neutralOutput = servoNeutralOutput(arduino);
       step.neutralAngleDeg = servoAngleDeg(*step.neutralOutput, arduino);
-      step.neutralPulseUs = servoPulseUs(*step.neutralAngleDeg);
+      step.neutralPulseUs = servoPulseUs(*step.neutralAngleDeg, trimOf[step.partId]);
     }
     if (const auto it = pinOf.find(step.partId); it != pinOf.end()) step.pin = it->second;
     step.picture = stepFile(step.number);

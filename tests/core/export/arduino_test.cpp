@@ -147,7 +147,7 @@ TEST(PinAssignment, BadPinMapsAreRejected) {
   EXPECT_THROW(assignPins(r, analog), Error);
   PinMap few;
   few.servoPins = {9};
-  EXPECT_THROW(generateSketch(r, "x", {25.0, 45.0, few}), Error);  // the sketch refuses too
+  EXPECT_THROW(generateSketch(r, "x", {25.0, 45.0, few, {}}), Error);  // the sketch refuses too
 }
 
 TEST(GenerateSketch, WritesTheFourFilesAndTheRates) {

@@ -264,20 +264,44 @@ double define(const std::string& header, const std::string& name) {
   return m.empty() ? 0.0 : std::stod(m[1]);
 }
 
+// The values of a table of recolab_robot.h, in order.
+std::vector<double> table(const std::string& header, const std::string& name) {
+  const auto at = header.find(name + "[");
+  EXPECT_NE(at, std::string::npos) << name;
+  const auto open = header.find('{', at), close = header.find("};", at);
+  std::vector<double> out;
+  const std::string body = header.substr(open + 1, close - open - 1);
+  const std::regex value(R"((^|\n)\s*([-0-9.e]+)f?[, ])");
+  for (auto it = std::sregex_iterator(body.begin(), body.end(), value); it != std::sregex_iterator(); ++it)
+    out.push_back(std::stod((*it)[2]));
+  return out;
+}
+
 TEST(Sheet, ServoNeutralIsTheSimulatorsJointZero) {
   const robot::Robot r = robot::loadRobot(test::robogenRobot("walkingStarfish"));
-  for (double range : {45.0, 60.0}) {
+  for (const auto& [range, trims] :
+       {std::pair{45.0, std::vector<double>{}}, std::pair{60.0, std::vector<double>{12.5, -30, 0, 7}}}) {
     ArduinoOptions o;
     o.servoRangeDeg = range;
+    o.servoTrimUs = trims;
     const auto dir = test::scratchDir("sheet-neutral");
     writeSketch(dir, r, "r", o);
     const std::string h = readText(dir / "recolab_robot.h");
     // The simulator's target is (2y − 1) · range (sim/simulation.cpp): zero at y = 0.5; the firmware's pulse
-    // for y is centre + (2y − 1) · range · µs per degree (recolab_robot.h's constants).
+    // for y is centre + trim + (2y − 1) · range · µs per degree (recolab_robot.h's constants and tables).
     const double y0 = 0.5;
     const double pulse = define(h, "RN_SERVO_CENTER_US") +
                          (2 * y0 - 1) * define(h, "RN_SERVO_RANGE_DEG") * define(h, "RN_SERVO_US_PER_DEG");
     EXPECT_NEAR(define(h, "RN_SERVO_NEUTRAL_OUTPUT"), y0, 1e-7);
+    const std::vector<double> trim = table(h, "rn_servo_trim_us");
+    const auto pins = headerPins(h);
+    const std::vector<double> servoPins = table(h, "rn_servo_pin");
+    ASSERT_EQ(trim.size(), servoPins.size());
+    std::map<std::string, double> trimOf;  // part id -> trim, through the pin tables
+    for (const auto& [part, pin] : pins) {
+      for (std::size_t i = 0; i < servoPins.size(); ++i)
+        if (pin == "D" + std::to_string(static_cast<int>(servoPins[i]))) trimOf[part] = trim[i];
+    }
     const AssemblySheet sheet = assemblySheet(r, "r", printedPieces(r.body), o, notMeasured());
     int hinges = 0;
     for (const auto& st : sheet.steps) {
@@ -287,12 +311,21 @@ TEST(Sheet, ServoNeutralIsTheSimulatorsJointZero) {
       }
       ++hinges;
       ASSERT_TRUE(st.neutralPulseUs) << st.partId;
-      EXPECT_NEAR(*st.neutralPulseUs, pulse, 1e-6);
+      ASSERT_TRUE(trimOf.count(st.partId)) << st.partId;
+      EXPECT_NEAR(*st.neutralPulseUs, pulse + trimOf.at(st.partId), 1e-5) << st.partId;
       EXPECT_NEAR(*st.neutralOutput, y0, 1e-12);
       EXPECT_NEAR(*st.neutralAngleDeg, 0.0, 1e-12);
     }
     EXPECT_EQ(hinges, body::stats(r.body).motors);
+    if (!trims.empty()) {
+      EXPECT_NEAR(trimOf.at("Knee2"), -30.0, 1e-6);  // the second servo (D10)
+    }
   }
+  ArduinoOptions bad;
+  bad.servoTrimUs = {250};
+  test::expectError([&] { generateSketch(r, "r", bad); }, {"servo trim 1", "200"});
+  bad.servoTrimUs = std::vector<double>(9, 0.0);
+  test::expectError([&] { generateSketch(r, "r", bad); }, {"9 servo trims", "8 servos"});
 }
 
 TEST(Sheet, PrintEstimateOfACube) {

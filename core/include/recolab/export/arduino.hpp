@@ -33,10 +33,16 @@ inline constexpr int kLeonardoAnalogChannels = 12;  ///< A0..A11
 inline constexpr long kLeonardoFlashBytes = 28'672;
 inline constexpr long kLeonardoRamBytes = 2'560;
 
+inline constexpr double kMaxServoTrimUs = 200.0;
+
 struct ArduinoOptions {
   double actuationHz = 25.0;    ///< control (brain + servo target) rate, Hz: pass the SimConfig's
   double servoRangeDeg = 45.0;  ///< network output [0,1] maps to [−range, +range] degrees (SimConfig servo)
   PinMap pins;
+  /// Per-servo calibration, µs added to every pulse of the servo (in pin-map order, the motors in
+  /// pre-order; missing entries are 0): the pulse that really centres a servo, as RoboGen's per-servo
+  /// offsets do. At most ±kMaxServoTrimUs.
+  std::vector<double> servoTrimUs;
   bool operator==(const ArduinoOptions&) const = default;
 };
 
@@ -78,8 +84,11 @@ std::vector<std::filesystem::path> writeSketch(const std::filesystem::path& dir,
 /// The servo law of the sketch, as the firmware applies it (the same constants it is generated with):
 /// network output y ∈ [0, 1] -> target angle (2y − 1) · servoRangeDeg, the simulator's target for the joint.
 double servoAngleDeg(double output, const ArduinoOptions& options);
-/// Target angle (degrees, 0 = the joint's zero) -> pulse width in µs, clamped to the servo's 1–2 ms.
-double servoPulseUs(double angleDeg);
+/// Target angle (degrees, 0 = the joint's zero) -> pulse width in µs with the servo's trim added, clamped to
+/// the servo's 1–2 ms.
+double servoPulseUs(double angleDeg, double trimUs = 0.0);
+/// The trim of servo `index` (pin-map order): options.servoTrimUs[index], or 0.
+double servoTrimUs(const ArduinoOptions& options, std::size_t index);
 /// The network output at which the servo law gives the joint's zero angle (solved from servoAngleDeg), the
 /// position to set a servo horn at before mounting it.
 double servoNeutralOutput(const ArduinoOptions& options);

@@ -40,7 +40,7 @@ struct AssemblyStep {
   /// build keeps a fixed brick level with the core and a bar bending in the plane, whatever the file says).
   int turn = 0;
   /// Position servos (active hinges): the network output the simulator treats as the joint's zero, its angle
-  /// and the pulse the sketch sends for it.
+  /// and the pulse the sketch sends for it (its trim included).
   std::optional<double> neutralOutput, neutralAngleDeg, neutralPulseUs;
   std::string pin;      ///< "D9", "A0" for motors and sensors (the sketch's pin map); empty otherwise
   std::string picture;  ///< file name of its SVG in the sheet directory

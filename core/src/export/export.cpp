@@ -65,7 +65,7 @@ ExportResult exportRobot(const robot::Robot& robot, const ExportOptions& options
     result.firmware = measureFirmware(scratch.path, result.name);
     result.firmware.why = replaceBuildLog(result.firmware.why);
   }
-  if (!options.measureFirmware) result.firmware.why = "not measured (asked not to build the sketch)";
+  if (!options.measureFirmware) result.firmware.why = "the sketch was not built (asked not to)";
   std::vector<PrintedPiece> pieces;
   if (options.stlDir || options.bomFile || options.sheetDir) pieces = printedPieces(robot.body, options.cad);
   if (options.stlDir) {

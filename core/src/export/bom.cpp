@@ -3,11 +3,13 @@
 
 #include "recolab/export/bom.hpp"
 
+#include <algorithm>
 #include <iomanip>
 #include <map>
 #include <sstream>
 
 #include "recolab/body/geometry.hpp"
+#include "recolab/export/enclosure.hpp"
 
 namespace recolab::exporter {
 
@@ -36,6 +38,25 @@ std::string mdCell(const std::string& s) {
 }
 
 }  // namespace
+
+PrintEstimate estimatePrint(const Mesh& mesh, const PrintAssumptions& a) {
+  PrintEstimate e;
+  e.volumeMm3 = signedVolume(mesh);
+  e.surfaceMm2 = surfaceArea(mesh);
+  const double walls = std::min(e.volumeMm3, e.surfaceMm2 * a.wallMm);
+  e.plasticMm3 = walls + a.infill * (e.volumeMm3 - walls);
+  e.massG = e.plasticMm3 / kCubicMmPerCm3 * a.density;
+  e.minutes = e.plasticMm3 / a.flowMm3PerS / 60.0;
+  return e;
+}
+
+std::string describe(const PrintAssumptions& a) {
+  return "PLA at " + fixed(a.density, 2) + " g/cm³; walls and top/bottom skins " + fixed(a.wallMm, 1) +
+         " mm thick over the whole surface, " + fixed(100.0 * a.infill, 0) + "% infill inside; " +
+         fixed(a.flowMm3PerS, 1) +
+         " mm³/s of plastic (50 mm/s, 0.45 mm lines, 0.2 mm layers); travel, heating and supports not "
+         "counted";
+}
 
 BillOfMaterials billOfMaterials(const robot::Robot& robot, const std::string& robotName,
                                 const std::vector<PrintedPiece>& pieces) {
@@ -72,11 +93,14 @@ BillOfMaterials billOfMaterials(const robot::Robot& robot, const std::string& ro
                                                     : "IR distance sensor (analog, ~0.25 m range)",
                          it->second.first, 0.0, 0.0, "mass counted in its part"});
   }
-  bom.lines.push_back(
-      {"electronics", "Arduino Leonardo (ATmega32U4)", 1, 0.0, 0.0, "in the core; mass counted in core"});
-  bom.lines.push_back({"electronics", "MPU-6050 IMU breakout (I2C)", 1, 0.0, 0.0, "in the core"});
-  bom.lines.push_back(
-      {"electronics", "battery pack", 1, 0.0, 0.0, "in the core; size for the servos' stall current"});
+  // The electronics, and where each goes: inside the core if it fits its measured free space.
+  const ElectronicsFit fit = coreElectronicsFit();
+  for (const auto& [component, inside] : fit.components) {
+    bom.lines.push_back(
+        {"electronics", component.name, 1, 0.0, 0.0,
+         std::string(inside ? "inside the core" : "on top of the core (does not fit inside)") +
+             "; mass counted in core"});
+  }
   for (const auto& p : pieces) {
     const double cm3 = p.volume / kCubicMmPerCm3;
     bom.printVolumeCm3 += cm3;

@@ -12,7 +12,12 @@
 #include <Eigen/Geometry>
 #include <fstream>
 #include <map>
+// GCC 12 reports std::regex's own std::function members as maybe-uninitialized in the sanitizer build
+// (-O1 -fsanitize=address,undefined): a false positive inside libstdc++, not in this file.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include <regex>
+#pragma GCC diagnostic pop
 #include <sstream>
 
 #include "core/export/sim_poses.hpp"

@@ -6,8 +6,10 @@
 #include <set>
 #include <sstream>
 
+#include "evolution/parameter_checks.hpp"
 #include "evolution/reachability.hpp"
 #include "recolab/common/paths.hpp"
+#include "recolab/evolution/parameters.hpp"
 #include "recolab/robot/robot.hpp"
 
 namespace recolab::evolution {
@@ -25,109 +27,17 @@ std::string num(double v) {
   return ss.str();
 }
 
-// Range checks on the decoded value, so experiments built in code (GUI, CLI overrides) get the same
-// messages as files. `source` names the file.
-void requireAtLeast(const std::string& source, const std::string& path, long long v, long long lo) {
-  if (v < lo)
-    throw FieldError(source, path, "must be at least " + std::to_string(lo) + ", got " + std::to_string(v));
-}
-
-void requireProbability(const std::string& source, const std::string& path, double p) {
-  if (!(p >= 0.0 && p <= 1.0))
-    throw FieldError(source, path, "a probability must be in [0, 1], got " + num(p));
-}
-
-void requirePositive(const std::string& source, const std::string& path, double v) {
-  if (!(v > 0.0)) throw FieldError(source, path, "must be greater than 0, got " + num(v));
-}
-
 bool needsGoal(const fitness::FitnessConfig& f) {
   if (f.name == "distance") return false;
   if (f.name == "nsga2" && f.base == "distance") return false;
   return true;
 }
 
+// The parameters' own checks (ranges from the parameter table, checks between fields), first problem thrown,
+// so experiments built in code (GUI, CLI overrides) get the same messages as files. `source` names the file.
 void checkParameters(const Experiment& e, const std::string& source) {
-  requireAtLeast(source, "/ea/mu", e.ea.mu, 1);
-  requireAtLeast(source, "/ea/lambda", e.ea.lambda, 1);
-  if (!e.ea.plus && e.ea.lambda < e.ea.mu)
-    throw FieldError(source, "/ea/lambda",
-                     "(mu,lambda) selection needs lambda >= mu, got lambda " + std::to_string(e.ea.lambda) +
-                         " < mu " + std::to_string(e.ea.mu));
-  requireAtLeast(source, "/ea/generations", e.ea.generations, 0);
-  requireProbability(source, "/ea/crossoverProbability", e.ea.crossoverProbability);
-
-  requireAtLeast(source, "/body/minParts", e.body.minParts, e.body.initialPartsIncludeCore ? 1 : 0);
-  if (e.body.maxParts < e.body.minParts)
-    throw FieldError(source, "/body/maxParts",
-                     "must not be below minParts (" + std::to_string(e.body.minParts) + "), got " +
-                         std::to_string(e.body.maxParts));
-  const int smallestBody = e.body.minParts + (e.body.initialPartsIncludeCore ? 0 : 1);
-  if (e.body.constraints.maxParts > 0 && smallestBody > e.body.constraints.maxParts)
-    throw FieldError(source, "/body/minParts",
-                     std::string(e.body.initialPartsIncludeCore ? "" : "with the core, ") +
-                         "exceeds the part limit /body/constraints/maxParts (" +
-                         std::to_string(e.body.constraints.maxParts) + ")");
-  requireAtLeast(source, "/body/constraints/maxSensors", e.body.constraints.maxSensors, 0);
-  requireAtLeast(source, "/body/constraints/maxMotors", e.body.constraints.maxMotors, 0);
-  requireAtLeast(source, "/body/constraints/maxParts", e.body.constraints.maxParts, 0);
-  const auto& m = e.body.mutation;
-  const std::pair<const char*, double> bodyProbabilities[] = {
-      {"nodeInsertion", m.nodeInsertion},
-      {"subtreeRemoval", m.subtreeRemoval},
-      {"subtreeDuplication", m.subtreeDuplication},
-      {"subtreeSwap", m.subtreeSwap},
-      {"nodeRemoval", m.nodeRemoval},
-      {"parameterModification", m.parameterModification}};
-  for (const auto& [key, p] : bodyProbabilities)
-    requireProbability(source, std::string("/body/mutation/") + key, p);
-  if (!(m.parameterSigma >= 0.0))
-    throw FieldError(source, "/body/mutation/parameterSigma", "must be >= 0, got " + num(m.parameterSigma));
-  requireAtLeast(source, "/body/mutation/maxAttempts", m.maxAttempts, 1);
-
-  const auto& b = e.brain.mutation;
-  requireProbability(source, "/brain/mutation/probability", b.probability);
-  requireProbability(source, "/brain/mutation/addHidden", b.addHidden);
-  requireProbability(source, "/brain/mutation/removeHidden", b.removeHidden);
-  requireProbability(source, "/brain/mutation/oscillatorProbability", b.oscillatorProbability);
-  if (!(b.sigma >= 0.0))
-    throw FieldError(source, "/brain/mutation/sigma", "must be >= 0, got " + num(b.sigma));
-  requirePositive(source, "/brain/mutation/bound", b.bound);
-
-  if (auto why = sim::timeProblem(e.sim)) throw FieldError(source, "/sim/" + why->first, why->second);
-
-  requireAtLeast(source, "/fitness/trials", e.fitness.trials, 1);
-  requirePositive(source, "/fitness/cellSize", e.fitness.cellSize);
-  {
-    // The goal's reachability (and A* fitness) plans on a grid of these cells over the arena.
-    const double cells =
-        std::ceil(e.arena.sizeX / e.fitness.cellSize) * std::ceil(e.arena.sizeY / e.fitness.cellSize);
-    constexpr double kMaxGridCells = 1e7;
-    if (!(cells <= kMaxGridCells))
-      throw FieldError(source, "/fitness/cellSize",
-                       "cells of " + num(e.fitness.cellSize) + " m over the " + num(e.arena.sizeX) + " x " +
-                           num(e.arena.sizeY) + " m arena would make " + num(cells) +
-                           " grid cells (at most " + num(kMaxGridCells) + ")");
-  }
-  const auto names = fitness::fitnessNames();
-  if (!names.empty() && std::find(names.begin(), names.end(), e.fitness.name) == names.end()) {
-    std::string known;
-    for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
-    throw FieldError(source, "/fitness/name",
-                     "unknown fitness '" + e.fitness.name + "' (known: " + known + ")");
-  }
-
-  if (e.learning.enabled) {
-    requireAtLeast(source, "/learning/episodes", e.learning.episodes, 1);
-    requirePositive(source, "/learning/episodeSeconds", e.learning.episodeSeconds);
-    if (!(e.learning.alpha >= 0.0))
-      throw FieldError(source, "/learning/alpha", "must be >= 0, got " + num(e.learning.alpha));
-    if (!(e.learning.beta > 0.0 && e.learning.beta <= 1.0))
-      throw FieldError(source, "/learning/beta", "must be in (0, 1], got " + num(e.learning.beta));
-    const auto rewards = learning::rewardNames();
-    if (!rewards.empty() && std::find(rewards.begin(), rewards.end(), e.learning.reward) == rewards.end())
-      throw FieldError(source, "/learning/reward", "unknown reward '" + e.learning.reward + "'");
-  }
+  const std::vector<FieldError> problems = detail::parameterProblems(e, source);
+  if (!problems.empty()) throw problems.front();
 }
 
 Json constraintsToJson(const body::BodyConstraints& c) {
@@ -197,7 +107,7 @@ Json toJson(const Experiment& e) {
   };
 }
 
-Experiment experimentFromJson(const JsonCursor& c, const fs::path& baseDir) {
+Experiment detail::decodeExperiment(const JsonCursor& c, const fs::path& baseDir) {
   c.requireObject();
   if (c.has("format") && c["format"].getString() != kFormat)
     c["format"].fail("expected \"" + std::string(kFormat) + "\", got \"" + c["format"].getString() + "\"");
@@ -292,6 +202,11 @@ Experiment experimentFromJson(const JsonCursor& c, const fs::path& baseDir) {
     for (std::size_t i = 0; i < s->size(); ++i)
       e.seedRobots.push_back(resolveRelative(s->at(i).getString(), baseDir).string());
   }
+  return e;
+}
+
+Experiment experimentFromJson(const JsonCursor& c, const fs::path& baseDir) {
+  Experiment e = detail::decodeExperiment(c, baseDir);
   checkParameters(e, c.source());
   return e;
 }
@@ -321,40 +236,50 @@ robot::RandomRobotConfig randomRobotConfig(const Experiment& e) {
 }
 
 void validateExperiment(const Experiment& e) {
+  const std::vector<FieldError> problems = experimentProblems(e);
+  if (!problems.empty()) throw problems.front();
+}
+
+std::vector<FieldError> experimentProblems(const Experiment& e) {
   const std::string source = e.name;
-  checkParameters(e, source);
+  std::vector<FieldError> out = detail::parameterProblems(e, source);
+  auto add = [&](const std::string& path, const std::string& reason) {
+    for (const FieldError& f : out)
+      if (f.path() == path) return;
+    out.emplace_back(source, path, reason);
+  };
   if (e.learning.enabled && e.learning.method == "stochastic" &&
       e.brain.kind != brain::BrainKind::FeedForward)
-    throw FieldError(source, "/learning/method",
-                     "'stochastic' needs the feed-forward brain (brain.kind 'ffn'), not '" +
-                         std::string(brain::kindName(e.brain.kind)) + "'");
+    add("/learning/method", "'stochastic' needs the feed-forward brain (brain.kind 'ffn'), not '" +
+                                std::string(brain::kindName(e.brain.kind)) + "'");
   if (static_cast<int>(e.seedRobots.size()) > e.ea.mu)
-    throw FieldError(source, "/seedRobots",
-                     std::to_string(e.seedRobots.size()) +
-                         " seed robots do not fit a population of mu = " + std::to_string(e.ea.mu));
+    add("/seedRobots", std::to_string(e.seedRobots.size()) +
+                           " seed robots do not fit a population of mu = " + std::to_string(e.ea.mu));
 
   // The goal: named or X,Y, inside the arena, not inside an obstacle, reachable from the start.
-  if (needsGoal(e.fitness) || !e.goal.empty()) {
-    if (e.goal.empty())
-      throw FieldError(source, "/goal", "the fitness '" + e.fitness.name + "' needs a goal");
+  [&] {
+    if (!needsGoal(e.fitness) && e.goal.empty()) return;
+    if (e.goal.empty()) return add("/goal", "the fitness '" + e.fitness.name + "' needs a goal");
     arena::Goal g;
     try {
       g = arena::parseGoal(e.goal, e.arena);
     } catch (const Error& ex) {
-      throw FieldError(source, "/goal", ex.what());
+      return add("/goal", ex.what());
     }
     const std::string where = "goal '" + e.goal + "' at (" + num(g.x) + ", " + num(g.y) + ")";
     if (std::abs(g.x) > e.arena.sizeX / 2.0 || std::abs(g.y) > e.arena.sizeY / 2.0)
-      throw FieldError(source, "/goal", where + " lies outside the arena '" + e.arena.name + "'");
+      return add("/goal", where + " lies outside the arena '" + e.arena.name + "'");
     for (std::size_t i = 0; i < e.arena.obstacles.size(); ++i) {
       if (arena::insideObstacle(e.arena.obstacles[i], g.x, g.y))
-        throw FieldError(
-            source, "/goal",
-            where + " lies inside obstacle " + std::to_string(i) + " of arena '" + e.arena.name + "'");
+        return add("/goal",
+                   where + " lies inside obstacle " + std::to_string(i) + " of arena '" + e.arena.name + "'");
     }
+    // The planning grid must be sane before A* runs on it.
+    for (const FieldError& f : out)
+      if (f.path() == "/fitness/cellSize") return;
     if (auto why = detail::unreachableReason(e.arena, e.arena.start(), g, e.fitness.cellSize))
-      throw FieldError(source, "/goal", where + " cannot be reached from the start: " + *why);
-  }
+      add("/goal", where + " cannot be reached from the start: " + *why);
+  }();
 
   // Seed robots load and satisfy the constraints.
   for (std::size_t i = 0; i < e.seedRobots.size(); ++i) {
@@ -363,15 +288,18 @@ void validateExperiment(const Experiment& e) {
     try {
       r = robot::loadRobot(e.seedRobots[i]);
     } catch (const Error& ex) {
-      throw FieldError(source, path, ex.what());
+      add(path, ex.what());
+      continue;
     }
-    if (auto why = robot::checkRobot(r, e.body.constraints))
-      throw FieldError(source, path, e.seedRobots[i] + ": " + *why);
+    if (auto why = robot::checkRobot(r, e.body.constraints)) {
+      add(path, e.seedRobots[i] + ": " + *why);
+      continue;
+    }
     if (r.brain.kind != e.brain.kind)
-      throw FieldError(source, path,
-                       e.seedRobots[i] + ": brain kind '" + brain::kindName(r.brain.kind) +
-                           "' differs from the experiment's '" + brain::kindName(e.brain.kind) + "'");
+      add(path, e.seedRobots[i] + ": brain kind '" + brain::kindName(r.brain.kind) +
+                    "' differs from the experiment's '" + brain::kindName(e.brain.kind) + "'");
   }
+  return out;
 }
 
 Experiment loadPreset(const std::string& name) {

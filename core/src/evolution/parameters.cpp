@@ -1,0 +1,630 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The experiment's parameter table, the checks it drives, the cost of a run and the parameters reference.
+
+#include "recolab/evolution/parameters.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "evolution/parameter_checks.hpp"
+#include "recolab/common/rng.hpp"
+#include "recolab/evolution/evaluate.hpp"
+#include "recolab/fitness/fitness.hpp"
+#include "recolab/learning/learning.hpp"
+
+namespace recolab::evolution {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kIntMax = std::numeric_limits<int>::max();
+
+std::string num(double v) {
+  std::ostringstream ss;
+  ss << v;
+  return ss.str();
+}
+
+ParameterRange closed(double lo, double hi) {
+  return {lo, hi, false, false};
+}
+ParameterRange atLeast(double lo) {
+  return {lo, kInf, false, false};
+}
+ParameterRange above(double lo, double hi = kInf) {
+  return {lo, hi, true, false};
+}
+const ParameterRange kProbability = closed(0.0, 1.0);
+
+// --- When a field applies -------------------------------------------------------------------------------
+
+std::string noLearning(const Experiment& e) {
+  return e.learning.enabled ? "" : "applies only with lifetime learning on (/learning/enabled)";
+}
+std::string notStochastic(const Experiment& e) {
+  if (!e.learning.enabled) return noLearning(e);
+  return e.learning.method == "stochastic" ? "" : "applies only to the learning method 'stochastic'";
+}
+std::string bodiesFixed(const Experiment& e) {
+  return e.ea.evolveBody ? "" : "bodies are not evolved (/ea/evolveBody is off)";
+}
+std::string notRecurrent(const Experiment& e) {
+  return e.brain.kind == brain::BrainKind::Recurrent
+             ? ""
+             : "applies only to recurrent brains (the feed-forward brain's hidden layer is fixed)";
+}
+// The fitness whose terms are computed: nsga2's base, else the fitness itself.
+const std::string& scoredFitness(const Experiment& e) {
+  return e.fitness.name == "nsga2" ? e.fitness.base : e.fitness.name;
+}
+std::string notFitness(const Experiment& e, std::initializer_list<const char*> names) {
+  for (const char* n : names)
+    if (scoredFitness(e) == n) return "";
+  std::string list;
+  for (const char* n : names) list += (list.empty() ? "'" : " or '") + std::string(n) + "'";
+  return "applies only to the fitness " + list + " (here '" + scoredFitness(e) + "')";
+}
+bool needsGoal(const fitness::FitnessConfig& f) {
+  return !(f.name == "distance" || (f.name == "nsga2" && f.base == "distance"));
+}
+std::string notRobotEngine(const Experiment& e) {
+  return e.sim.engine == sim::Engine::Robot ? "" : "applies only to the robot engine (/sim/engine)";
+}
+std::string notRobogenBody(const Experiment& e) {
+  return e.body.model == body::BodyModel::Robogen ? "" : "applies only to RoboGen bodies (/body/model)";
+}
+
+// What the reference says of when a field applies, and the rule itself.
+struct Applies {
+  const char* when = "";
+  std::string (*why)(const Experiment&) = nullptr;
+};
+std::string notNsga2(const Experiment& e) {
+  return e.fitness.name == "nsga2" ? "" : "applies only to the fitness 'nsga2'";
+}
+std::string notGoalFitness(const Experiment& e) {
+  return notFitness(e, {"goal"});
+}
+std::string noGoal(const Experiment& e) {
+  return needsGoal(e.fitness) || !e.goal.empty() ? ""
+                                                 : "applies only with a goal (A* plans only towards one)";
+}
+std::string notAstar(const Experiment& e) {
+  return notFitness(e, {"astar"});
+}
+std::string notAstarFamily(const Experiment& e) {
+  return notFitness(e, {"astar", "astar-replan"});
+}
+std::string notReplan(const Experiment& e) {
+  return notFitness(e, {"astar-replan"});
+}
+std::string notSwept(const Experiment& e) {
+  return e.sim.engine == sim::Engine::Bullet || e.sim.jointSolver == sim::JointSolver::Sweeps
+             ? ""
+             : "applies only to swept hinges (jointSolver 'sweeps', or the bullet engine)";
+}
+std::string notRobotEngineRobogen(const Experiment& e) {
+  const std::string why = notRobotEngine(e);
+  return why.empty() ? notRobogenBody(e) : why;
+}
+std::string notBulletRobogen(const Experiment& e) {
+  if (e.sim.engine != sim::Engine::Bullet) return "applies only to the bullet engine (/sim/engine)";
+  return notRobogenBody(e);
+}
+const Applies kAlways{};
+const Applies kLearning{"with lifetime learning on", noLearning};
+const Applies kStochastic{"with learning method stochastic", notStochastic};
+const Applies kBodiesEvolve{"with evolveBody on", bodiesFixed};
+const Applies kRecurrent{"with brain kind recurrent", notRecurrent};
+const Applies kNsga2{"with fitness nsga2", notNsga2};
+const Applies kGoalFitness{"with fitness goal (or nsga2 over it)", notGoalFitness};
+const Applies kWithGoal{"with a goal (every fitness but distance, or a goal given)", noGoal};
+const Applies kAstar{"with fitness astar (or nsga2 over it)", notAstar};
+const Applies kAstarFamily{"with fitness astar or astar-replan (or nsga2 over them)", notAstarFamily};
+const Applies kReplan{"with fitness astar-replan (or nsga2 over it)", notReplan};
+const Applies kRobotEngine{"on the robot engine", notRobotEngine};
+const Applies kSwept{"with jointSolver sweeps, or on the bullet engine", notSwept};
+const Applies kRobotEngineRobogen{"on the robot engine, with RoboGen bodies", notRobotEngineRobogen};
+const Applies kBulletRobogen{"on the bullet engine, with RoboGen bodies", notBulletRobogen};
+const Applies kRobogenBody{"with RoboGen bodies", notRobogenBody};
+
+// --- The table ------------------------------------------------------------------------------------------
+
+Parameter entry(const char* pointer, const char* group, ParameterKind kind, const char* label,
+                const char* unit, std::optional<ParameterRange> range, const char* meaning,
+                const Applies& applies = kAlways, const char* rule = "",
+                std::vector<std::string> choices = {}) {
+  Parameter p;
+  p.pointer = pointer;
+  p.group = group;
+  p.kind = kind;
+  p.label = label;
+  p.unit = unit;
+  p.range = range;
+  p.meaning = meaning;
+  p.applies = applies.when;
+  p.inapplicable = applies.why;
+  p.rule = rule;
+  p.choices = std::move(choices);
+  return p;
+}
+
+std::vector<Parameter> buildTable() {
+  using K = ParameterKind;
+  const auto none = std::nullopt;
+  std::vector<std::string> fitnesses = fitness::fitnessNames();
+  std::vector<std::string> bases;
+  for (const auto& n : fitnesses)
+    if (n != "nsga2") bases.push_back(n);
+  return {
+      // The experiment itself.
+      entry("/name", "general", K::Text, "Experiment name", "", none,
+            "Names the experiment in run databases, reports and the window title."),
+      entry("/seed", "general", K::Integer, "Run seed", "", atLeast(0),
+            "Seeds every random choice of the run: the same seed and parameters give the same run."),
+      entry("/arenaFile", "general", K::Text, "Arena", "", none,
+            "The arena's name (a shipped arena such as open, thesis-obstacles or maze) or file; the arena "
+            "itself is stored in the experiment."),
+      entry("/arena", "general", K::Object, "Arena layout", "", none,
+            "The arena inline: size, walls, obstacles, start, goals and lights (edited in the Arena view)."),
+      entry("/goal", "general", K::Text, "Goal", "", none,
+            "A goal of the arena by name, or X,Y in metres; the goal-based fitnesses need one.", kAlways,
+            "needed by every fitness but distance; inside the arena, outside obstacles, reachable by A*"),
+      entry("/seedRobots", "general", K::List, "Seed robots", "", none,
+            "Robot files put into the first population in place of random robots.", kAlways,
+            "at most mu; each loads, fits the body constraints and has the experiment's brain kind"),
+
+      // Evolution.
+      entry("/ea/mu", "ea", K::Integer, "Population μ", "robots", closed(1, kIntMax),
+            "How many robots survive each generation."),
+      entry("/ea/lambda", "ea", K::Integer, "Children λ", "robots", closed(1, kIntMax),
+            "How many children are made and evaluated each generation.", kAlways,
+            "at least mu with the comma strategy"),
+      entry("/ea/strategy", "ea", K::Choice, "Strategy", "", none,
+            "plus: (μ+λ), parents compete with their children; comma: (μ,λ), only the children survive.",
+            kAlways, "", {"plus", "comma"}),
+      entry("/ea/generations", "ea", K::Integer, "Generations", "", closed(0, kIntMax),
+            "How many generations of children follow the initial population."),
+      entry("/ea/evolveBody", "ea", K::Bool, "Evolve bodies", "", none,
+            "On: bodies and brains evolve together; off: only the brains, the initial bodies stay."),
+      entry("/ea/crossoverProbability", "ea", K::Real, "Crossover probability", "", kProbability,
+            "Chance that a child's body is a crossover of two parents' before it is mutated.", kBodiesEvolve),
+
+      // Body.
+      entry("/body/model", "body", K::Choice, "Body model", "", none,
+            "How bodies are built: RoboGen's build (robogen) or ReCoLab's earlier one (recolab-r3).", kAlways,
+            "", {"robogen", "recolab-r3"}),
+      entry("/body/minParts", "body", K::Integer, "Initial parts, min", "parts", closed(0, kIntMax),
+            "The fewest parts a random initial body gets (RoboGen's numInitialParts).", kAlways,
+            "at least 1 when the count includes the core; with the core, at most the part limit"),
+      entry("/body/maxParts", "body", K::Integer, "Initial parts, max", "parts", none,
+            "The most parts a random initial body gets.", kAlways, "at least minParts"),
+      entry("/body/initialPartsIncludeCore", "body", K::Bool, "Initial parts count the core", "", none,
+            "On: minParts and maxParts count the core too, as ReCoLab 0.2.0 and earlier did; off: the parts "
+            "besides the core, as RoboGen counts them."),
+      entry("/body/constraints/maxParts", "body", K::Integer, "Part limit", "parts", closed(0, kIntMax),
+            "Bodies with more parts (core included) are refused; 0 sets no limit."),
+      entry("/body/constraints/maxMotors", "body", K::Integer, "Motor limit", "motors", closed(0, kIntMax),
+            "Bodies with more motors are refused (an Arduino Leonardo drives 8)."),
+      entry("/body/constraints/maxSensors", "body", K::Integer, "Sensor limit", "sensors", closed(0, kIntMax),
+            "Bodies with more sensor parts are refused (an Arduino Leonardo reads 3)."),
+      entry("/body/constraints/checkOverlap", "body", K::Bool, "Refuse self-intersecting bodies", "", none,
+            "On: bodies whose parts intersect are refused."),
+      entry("/body/mutation/nodeInsertion", "body", K::Real, "Node insertion", "probability", kProbability,
+            "Chance per child that a random part is added.", kBodiesEvolve),
+      entry("/body/mutation/nodeRemoval", "body", K::Real, "Node removal", "probability", kProbability,
+            "Chance per child that one part is removed, its children kept.", kBodiesEvolve),
+      entry("/body/mutation/subtreeRemoval", "body", K::Real, "Subtree removal", "probability", kProbability,
+            "Chance per child that a part and everything attached to it is removed.", kBodiesEvolve),
+      entry("/body/mutation/subtreeDuplication", "body", K::Real, "Subtree duplication", "probability",
+            kProbability, "Chance per child that a branch is copied to a free slot.", kBodiesEvolve),
+      entry("/body/mutation/subtreeSwap", "body", K::Real, "Subtree swap", "probability", kProbability,
+            "Chance per child that two branches trade places.", kBodiesEvolve),
+      entry("/body/mutation/parameterModification", "body", K::Real, "Parameter modification", "probability",
+            kProbability, "Chance per child that a part's parameters (lengths, angles) change.",
+            kBodiesEvolve),
+      entry("/body/mutation/parameterSigma", "body", K::Real, "Parameter σ", "normalised", closed(0, 1),
+            "Gaussian σ of a parameter change, on parameters scaled to [0, 1].", kBodiesEvolve),
+      entry("/body/mutation/maxAttempts", "body", K::Integer, "Attempts per operator", "", closed(1, 100000),
+            "How often an operator is retried when its result breaks the constraints before it gives up.",
+            kBodiesEvolve),
+
+      // Brain.
+      entry("/brain/kind", "brain", K::Choice, "Network", "", none,
+            "recurrent: RoboGen's network with oscillators; ffn: ReCoAl's feed-forward network (5 sigmoid "
+            "and 1 oscillator hidden neurons).",
+            kAlways, "", {"recurrent", "ffn"}),
+      entry("/brain/mutation/probability", "brain", K::Real, "Mutation probability", "per parameter",
+            kProbability, "Chance that each weight and neuron parameter of a child is mutated."),
+      entry("/brain/mutation/sigma", "brain", K::Real, "Mutation σ", "", closed(0, 1e6),
+            "Gaussian σ of a weight or bias mutation."),
+      entry("/brain/mutation/bound", "brain", K::Real, "Weight and bias bound", "±", closed(1e-9, 1e6),
+            "Weights and biases are kept in [−bound, bound]."),
+      entry("/brain/mutation/addHidden", "brain", K::Real, "Add hidden neuron", "probability", kProbability,
+            "Chance per child that a hidden neuron is added.", kRecurrent),
+      entry("/brain/mutation/removeHidden", "brain", K::Real, "Remove hidden neuron", "probability",
+            kProbability, "Chance per child that a hidden neuron is removed.", kRecurrent),
+      entry("/brain/mutation/maxHidden", "brain", K::Integer, "Hidden neuron limit", "neurons",
+            closed(0, 1000), "No hidden neuron is added beyond this many.", kRecurrent),
+      entry("/brain/mutation/oscillatorProbability", "brain", K::Real, "New neuron is an oscillator",
+            "probability", kProbability,
+            "Chance that a new output or hidden neuron is an oscillator rather than a sigmoid.", kRecurrent),
+
+      // Fitness.
+      entry("/fitness/name", "fitness", K::Choice, "Fitness function", "", none,
+            "distance: how far the core moves; goal: reaching the goal; astar: following the A* path to the "
+            "goal; astar-replan: the same, replanned as it goes; nsga2: several terms at once (NSGA-II).",
+            kAlways, "", fitnesses),
+      entry("/fitness/trials", "fitness", K::Integer, "Trials TR", "", closed(1, 1e6),
+            "Evaluations per robot with different noise seeds; the best one counts."),
+      entry("/fitness/base", "fitness", K::Choice, "NSGA-II base fitness", "", none,
+            "The fitness whose terms NSGA-II selects on and which the plots report.", kNsga2, "", bases),
+      entry("/fitness/objectives", "fitness", K::List, "NSGA-II objectives", "", none,
+            "The base fitness's terms NSGA-II maximises (astar: f_a, f_g, f_gt, f_d, f_t).", kNsga2,
+            "at least one; terms of the base fitness, each once"),
+      entry("/fitness/stopAtGoal", "fitness", K::Bool, "Stop on reaching the goal", "", none,
+            "On: an evaluation ends with fitness 10 when the goal is reached; off: it runs its whole time "
+            "and scores how much nearer the core ended.",
+            kGoalFitness),
+      entry("/fitness/cellSize", "fitness", K::Real, "A* cell", "m", above(0),
+            "Cell size of the grid A* plans on, for the A* fitnesses and the goal's reachability check.",
+            kWithGoal, "at most 10 million cells over the arena"),
+      entry("/fitness/maxParts", "fitness", K::Integer, "A*: part limit", "parts", closed(1, 1e6),
+            "Robots with more parts score 0 without being simulated.", kAstar),
+      entry("/fitness/stationarySpeed", "fitness", K::Real, "Stationary below", "m/s", closed(0, 1e3),
+            "A control step slower than this counts as standing still (the f_t term).", kAstarFamily),
+      entry("/fitness/trackingWeight", "fitness", K::Real, "Path-tracking weight", "", closed(0, 1e6),
+            "Weight of the path-tracking term f_a (astar-replan's default is 2).", kAstarFamily),
+      entry("/fitness/replanInterval", "fitness", K::Real, "Replan interval", "s", above(0),
+            "Time between A* replans from where the robot is.", kReplan),
+
+      // Learning.
+      entry("/learning/enabled", "learning", K::Bool, "Lifetime learning (ReCoAl)", "", none,
+            "On: each robot learns its brain's weights (OLPOMDP) before its fitness is measured; off: the "
+            "standard EA."),
+      entry("/learning/method", "learning", K::Choice, "Learning method", "", none,
+            "thesis: the thesis's Algorithm 4; stochastic: OLPOMDP with a Gaussian policy (feed-forward "
+            "brains only).",
+            kLearning, "stochastic needs brain kind ffn", learning::learningMethodNames()),
+      entry("/learning/episodes", "learning", K::Integer, "Episodes EP", "", closed(1, 1e8),
+            "Learning episodes per robot.", kLearning),
+      entry("/learning/episodeSeconds", "learning", K::Real, "Episode length", "s", above(0),
+            "Simulated time of one learning episode.", kLearning),
+      entry("/learning/reward", "learning", K::Choice, "Reward", "", none,
+            "euclid: nearing the goal (Eq. 5.23); steer: heading to it (Eq. 5.24); sensor: avoiding "
+            "obstacles seen by the IR sensors (Eq. 5.25).",
+            kLearning, "", learning::rewardNames()),
+      entry("/learning/alpha", "learning", K::Real, "Learning rate α", "", atLeast(0),
+            "Step size of the policy-gradient update.", kLearning),
+      entry("/learning/beta", "learning", K::Real, "Trace discount β", "", above(0, 1),
+            "Discount of the eligibility trace.", kLearning),
+      entry("/learning/writeBack", "learning", K::Bool, "Lamarckian write-back", "", none,
+            "On: the learned brain is inherited (Lamarckian); off: the evolved one (Baldwinian).", kLearning),
+      entry("/learning/recordMotorSteps", "learning", K::Integer, "Motor steps recorded", "steps",
+            closed(0, 1e6), "Control steps of motor signals kept from the first and last episode.",
+            kLearning),
+      entry("/learning/explorationSigma", "learning", K::Real, "Exploration σ", "output range", above(0, 1),
+            "σ of the Gaussian action noise, in the motor output's [0, 1] range.", kStochastic),
+      entry("/learning/baselineSteps", "learning", K::Integer, "Reward baseline τ", "steps", closed(1, 1e6),
+            "Time constant of the running-mean reward baseline.", kStochastic),
+
+      // Simulation.
+      entry("/sim/engine", "sim", K::Choice, "Physics engine", "", none,
+            "robot: ReCoLab's engine for one robot (about twice as fast); bullet: the same model in Bullet, "
+            "the reference.",
+            kAlways, "", {"robot", "bullet"}),
+      entry("/sim/seconds", "sim", K::Real, "Evaluation length", "s",
+            ParameterRange{0, sim::kMaxSeconds, true}, "Simulated time of one fitness evaluation.", kAlways,
+            "at least one control period"),
+      entry("/sim/timeStep", "sim", K::Real, "Physics step", "s",
+            closed(sim::kMinTimeStep, sim::kMaxTimeStep), "Simulated time of one physics step."),
+      entry("/sim/actuationHz", "sim", K::Real, "Actuation rate", "Hz",
+            closed(sim::kMinActuationHz, sim::kMaxActuationHz),
+            "How often the brain reads the sensors and sets the servo targets."),
+      entry("/sim/gravity", "sim", K::Real, "Gravity", "m/s²", closed(0, 1e3), "Downward acceleration."),
+      entry("/sim/solverIterations", "sim", K::Integer, "Solver iterations", "", closed(1, 1000),
+            "Most constraint-solver sweeps per physics step."),
+      entry(
+          "/sim/jointSolver", "sim", K::Choice, "Hinge solver", "", none,
+          "articulated: the hinges exactly, as ODE's exact step (physics revision 6); direct: revision 5's; "
+          "sweeps: Gauss-Seidel passes (revision 4).",
+          kRobotEngine, "", {"articulated", "direct", "sweeps"}),
+      entry("/sim/jointIterations", "sim", K::Integer, "Hinge passes per iteration", "", closed(1, 100),
+            "Gauss-Seidel passes over the hinge rows in each solver iteration when the hinges are swept.",
+            kSwept),
+      entry("/sim/contactPoints", "sim", K::Choice, "Contact points", "", none,
+            "fresh: found anew every step, as ODE gives them to RoboGen; persistent: kept between steps "
+            "(physics revision 4).",
+            kRobotEngineRobogen, "", {"fresh", "persistent"}),
+      entry("/sim/bulletContacts", "sim", K::Choice, "Contact model (bullet)", "", none,
+            "robogen: RoboGen's soft contacts and friction; bullet: Bullet's own (physics revision 6 and "
+            "earlier).",
+            kBulletRobogen, "", {"robogen", "bullet"}),
+      entry("/sim/selfCollision", "sim", K::Bool, "Parts collide with each other", "", none,
+            "On: a robot's parts collide with each other (RoboGen's rule); off: only with the floor and the "
+            "arena."),
+      entry("/sim/acosTurnRate", "sim", K::Bool, "Gyroscope as revision 4", "", none,
+            "On: the core's turn rate from acos in single precision, as physics revision 4 and earlier read "
+            "it; off: from atan2.",
+            kRobogenBody),
+      entry("/sim/startHeight", "sim", K::Real, "Start height", "m", closed(0, 1e3),
+            "Gap between the robot's lowest point and the floor at the start (RoboGen drops robots from 2 "
+            "mm)."),
+      entry("/sim/holdSteps", "sim", K::Integer, "Hold steps", "steps", closed(0, 1000),
+            "Physics steps before the brain first acts, the servos holding their zero position."),
+      entry("/sim/servo/maxVelocity", "sim", K::Real, "Servo speed limit", "rad/s", atLeast(0),
+            "Fastest a servo turns."),
+      entry("/sim/servo/maxTorque", "sim", K::Real, "Servo torque limit", "N·m", atLeast(0),
+            "Strongest torque a servo gives."),
+      entry("/sim/servo/proportionalGain", "sim", K::Real, "Servo gain", "", atLeast(0),
+            "Proportional gain of the servo's velocity control."),
+      entry("/sim/servo/rangeDeg", "sim", K::Real, "Servo range", "°", closed(0, 180),
+            "The network's output [0, 1] maps to [−range, +range]."),
+      entry("/sim/noise/sensorSigma", "sim", K::Real, "Sensor noise σ", "sensor units", atLeast(0),
+            "Gaussian noise added to every sensor reading."),
+      entry("/sim/noise/motorFraction", "sim", K::Real, "Motor noise", "fraction of signal", closed(0, 1),
+            "Uniform noise on every motor signal, proportional to it."),
+      entry("/sim/maxLinearVelocity", "sim", K::Real, "Divergence: speed limit", "m/s", above(0),
+            "A body faster than this ends the evaluation as invalid."),
+      entry("/sim/maxAngularVelocity", "sim", K::Real, "Divergence: turn rate limit", "rad/s", above(0),
+            "A body turning faster than this ends the evaluation as invalid."),
+      entry("/sim/maxSeparation", "sim", K::Real, "Divergence: joint separation limit", "m", above(0),
+            "A part further than this from its joint partner ends the evaluation as invalid."),
+  };
+}
+
+const Json& defaultExperimentJson() {
+  static const Json j = toJson(Experiment{});
+  return j;
+}
+
+bool isNumeric(const Parameter& p) {
+  return p.kind == ParameterKind::Integer || p.kind == ParameterKind::Real;
+}
+
+// The range problem of a numeric value, or "".
+std::string rangeProblem(const Parameter& p, double v) {
+  if (!p.range || p.range->contains(v)) return "";
+  const ParameterRange& r = *p.range;
+  const bool integer = p.kind == ParameterKind::Integer;
+  const std::string got = ", got " + num(v);
+  if (std::isinf(r.max) || (integer && r.max >= kIntMax))
+    return (r.minOpen ? "must be greater than " : "must be at least ") + num(r.min) + got;
+  const bool probability =
+      r.min == 0.0 && r.max == 1.0 && !r.minOpen && !r.maxOpen && p.unit == "probability";
+  return std::string(probability ? "a probability " : "") + "must be in " + r.text(integer) + got;
+}
+
+void add(std::vector<FieldError>& out, const std::string& source, const std::string& path,
+         const std::string& reason) {
+  for (const FieldError& f : out)
+    if (f.path() == path) return;  // one problem per field: the first found
+  out.emplace_back(source, path, reason);
+}
+
+// The range checks of the table on an experiment's JSON form. Learning settings are not checked while
+// learning is off (they are ignored then).
+void rangeProblems(const Experiment& e, const Json& j, const std::string& source,
+                   std::vector<FieldError>& out) {
+  for (const Parameter& p : experimentParameters()) {
+    if (!isNumeric(p) || !p.range) continue;
+    if (p.group == "learning" && !e.learning.enabled) continue;
+    const auto ptr = Json::json_pointer(p.pointer);
+    if (!j.contains(ptr) || !j.at(ptr).is_number()) continue;
+    const std::string why = rangeProblem(p, j.at(ptr).get<double>());
+    if (!why.empty()) add(out, source, p.pointer, why);
+  }
+}
+
+// The checks between fields (and of names a registry knows).
+void crossFieldProblems(const Experiment& e, const std::string& source, std::vector<FieldError>& out) {
+  if (!e.ea.plus && e.ea.lambda < e.ea.mu)
+    add(out, source, "/ea/lambda",
+        "(mu,lambda) selection needs lambda >= mu, got lambda " + std::to_string(e.ea.lambda) + " < mu " +
+            std::to_string(e.ea.mu));
+  if (e.body.initialPartsIncludeCore && e.body.minParts < 1)
+    add(out, source, "/body/minParts",
+        "must be at least 1 when the count includes the core, got " + std::to_string(e.body.minParts));
+  if (e.body.maxParts < e.body.minParts)
+    add(out, source, "/body/maxParts",
+        "must not be below minParts (" + std::to_string(e.body.minParts) + "), got " +
+            std::to_string(e.body.maxParts));
+  const int smallestBody = e.body.minParts + (e.body.initialPartsIncludeCore ? 0 : 1);
+  if (e.body.constraints.maxParts > 0 && smallestBody > e.body.constraints.maxParts)
+    add(out, source, "/body/minParts",
+        std::string(e.body.initialPartsIncludeCore ? "" : "with the core, ") +
+            "exceeds the part limit /body/constraints/maxParts (" +
+            std::to_string(e.body.constraints.maxParts) + ")");
+  if (auto why = sim::timeProblem(e.sim)) add(out, source, "/sim/" + why->first, why->second);
+  if (e.fitness.cellSize > 0.0) {
+    // The goal's reachability (and A* fitness) plans on a grid of these cells over the arena.
+    const double cells =
+        std::ceil(e.arena.sizeX / e.fitness.cellSize) * std::ceil(e.arena.sizeY / e.fitness.cellSize);
+    constexpr double kMaxGridCells = 1e7;
+    if (!(cells <= kMaxGridCells))
+      add(out, source, "/fitness/cellSize",
+          "cells of " + num(e.fitness.cellSize) + " m over the " + num(e.arena.sizeX) + " x " +
+              num(e.arena.sizeY) + " m arena would make " + num(cells) + " grid cells (at most " +
+              num(kMaxGridCells) + ")");
+  }
+  const auto names = fitness::fitnessNames();
+  if (!names.empty() && std::find(names.begin(), names.end(), e.fitness.name) == names.end()) {
+    std::string known;
+    for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
+    add(out, source, "/fitness/name", "unknown fitness '" + e.fitness.name + "' (known: " + known + ")");
+  }
+  if (e.learning.enabled) {
+    const auto rewards = learning::rewardNames();
+    if (!rewards.empty() && std::find(rewards.begin(), rewards.end(), e.learning.reward) == rewards.end())
+      add(out, source, "/learning/reward", "unknown reward '" + e.learning.reward + "'");
+  }
+}
+
+}  // namespace
+
+bool ParameterRange::contains(double v) const {
+  if (std::isnan(v)) return false;
+  const bool lo = minOpen ? v > min : v >= min;
+  const bool hi = maxOpen ? v < max : v <= max;
+  return lo && hi;
+}
+
+std::string ParameterRange::text(bool integer) const {
+  (void)integer;
+  if (std::isinf(max) || max >= kIntMax) return (minOpen ? "> " : "≥ ") + num(min);
+  return (minOpen ? "(" : "[") + num(min) + ", " + num(max) + (maxOpen ? ")" : "]");
+}
+
+const std::vector<ParameterGroup>& parameterGroups() {
+  static const std::vector<ParameterGroup> groups = {
+      {"general", "Experiment"}, {"ea", "Evolution"},      {"body", "Body"},      {"brain", "Brain"},
+      {"fitness", "Fitness"},    {"learning", "Learning"}, {"sim", "Simulation"},
+  };
+  return groups;
+}
+
+const std::vector<Parameter>& experimentParameters() {
+  static const std::vector<Parameter> table = buildTable();
+  return table;
+}
+
+const Parameter* findParameter(std::string_view pointer) {
+  for (const Parameter& p : experimentParameters())
+    if (p.pointer == pointer) return &p;
+  return nullptr;
+}
+
+Json Parameter::defaultValue() const {
+  const auto ptr = Json::json_pointer(pointer);
+  const Json& d = defaultExperimentJson();
+  return d.contains(ptr) ? d.at(ptr) : Json();
+}
+
+namespace detail {
+// experiment.cpp's first-problem checks.
+std::vector<FieldError> parameterProblems(const Experiment& e, const std::string& source) {
+  std::vector<FieldError> out;
+  rangeProblems(e, toJson(e), source, out);
+  crossFieldProblems(e, source, out);
+  return out;
+}
+}  // namespace detail
+
+std::vector<FieldError> experimentProblems(const Json& j, const std::string& source,
+                                           const std::filesystem::path& baseDir,
+                                           std::optional<Experiment>* decoded) {
+  std::vector<FieldError> out;
+  // What the table can check in the JSON itself, all at once; the bad values give way to the defaults so
+  // that the rest can be decoded and checked too.
+  Json fixed = j;
+  const auto enabled = Json::json_pointer("/learning/enabled");
+  const bool learningOn = j.contains(enabled) && j.at(enabled).is_boolean() && j.at(enabled).get<bool>();
+  for (const Parameter& p : experimentParameters()) {
+    const auto ptr = Json::json_pointer(p.pointer);
+    if (!j.contains(ptr)) continue;
+    const Json& v = j.at(ptr);
+    std::string why;
+    if (isNumeric(p)) {
+      if (!v.is_number())
+        why = "expected a number, got " + v.dump();
+      else if (!(p.group == "learning" && !learningOn))
+        why = rangeProblem(p, v.get<double>());
+    } else if (p.kind == ParameterKind::Choice && !p.choices.empty()) {
+      const std::string word = v.is_string() ? v.get<std::string>() : v.dump();
+      if (std::find(p.choices.begin(), p.choices.end(), word) == p.choices.end()) {
+        std::string known;
+        for (const auto& c : p.choices) known += (known.empty() ? "" : ", ") + c;
+        why = "unknown value \"" + word + "\" (known: " + known + ")";
+      }
+    }
+    if (why.empty()) continue;
+    add(out, source, p.pointer, why);
+    fixed[ptr] = p.defaultValue();
+  }
+  try {
+    Experiment e = detail::decodeExperiment(JsonCursor(fixed, source), baseDir);
+    for (FieldError& f : experimentProblems(e)) add(out, source, f.path(), f.reason());
+    if (decoded) *decoded = std::move(e);
+  } catch (const FieldError& f) {
+    add(out, source, f.path(), f.reason());
+  } catch (const Error& f) {
+    add(out, source, "", f.what());
+  }
+  return out;
+}
+
+RunCost runCost(const Experiment& e) {
+  RunCost c;
+  c.robots = static_cast<long long>(e.ea.mu) + static_cast<long long>(e.ea.lambda) * e.ea.generations;
+  c.evaluations = c.robots * e.fitness.trials;
+  // With learning, the trials run before it (the fitness before learning) and after it.
+  const double trialSeconds = e.fitness.trials * e.sim.seconds * (e.learning.enabled ? 2.0 : 1.0);
+  const double learningSeconds = e.learning.enabled ? e.learning.episodes * e.learning.episodeSeconds : 0.0;
+  c.simulatedSeconds = static_cast<double>(c.robots) * (trialSeconds + learningSeconds);
+  return c;
+}
+
+double RunCost::wallSeconds(double speed, int threads) const {
+  if (!(speed > 0.0) || threads < 1) return -1.0;
+  return simulatedSeconds / (speed * threads);
+}
+
+double measureSimulationSpeed(const Experiment& experiment, double budgetSeconds) {
+  Experiment e = experiment;
+  e.learning.enabled = false;
+  e.fitness = fitness::defaultFitnessConfig("distance");
+  e.goal.clear();
+  e.sim.seconds = std::min(e.sim.seconds, 2.0);
+  using Clock = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
+  double simulated = 0.0;
+  Rng rng(e.seed);
+  const robot::RandomRobotConfig rc = randomRobotConfig(e);
+  for (std::uint64_t id = 1;; ++id) {
+    robot::Robot r = robot::randomRobot(rng, rc);
+    r.provenance.id = id;
+    const EvaluationResult result = evaluateRobot(e, r, e.seed);
+    if (result.valid) simulated += e.sim.seconds;
+    const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
+    if (wall >= budgetSeconds || id >= 1000) return simulated > 0.0 ? simulated / wall : 0.0;
+  }
+}
+
+std::string parametersReference() {
+  std::ostringstream md;
+  md << "# Experiment parameters\n\n"
+        "Every field of an experiment file ([formats.md](formats.md#experiment)), group by group as the "
+        "workbench's Parameters view shows them. Every field is optional: an absent field takes the default "
+        "shown. A value outside its range is refused with the field's JSON pointer and the reason; the "
+        "workbench lists every such problem at once. \"Applies\" says when a field has an effect.\n\n"
+        "This page is generated from the parameter table in the core "
+        "(`core/src/evolution/parameters.cpp`); a test checks that it matches.\n";
+  for (const ParameterGroup& g : parameterGroups()) {
+    md << "\n## " << g.title << "\n\n";
+    md << "| Field | Meaning | Unit | Range | Default | Applies |\n|---|---|---|---|---|---|\n";
+    for (const Parameter& p : experimentParameters()) {
+      if (p.group != g.key) continue;
+      std::string range;
+      if (p.range) range = p.range->text(p.kind == ParameterKind::Integer);
+      if (!p.choices.empty()) {
+        for (const auto& c : p.choices) range += (range.empty() ? "" : ", ") + ("`" + c + "`");
+      }
+      if (!p.rule.empty()) range += (range.empty() ? "" : "; ") + p.rule;
+      std::string def;
+      if (p.kind == ParameterKind::Object)
+        def = "the arena named by arenaFile";
+      else
+        def = "`" + p.defaultValue().dump() + "`";
+      const std::string applies = p.applies.empty() ? "always" : p.applies;
+      std::string meaning = p.meaning;
+      md << "| `" << p.pointer << "` | **" << p.label << ".** " << meaning << " | " << p.unit << " | "
+         << range << " | " << def << " | " << applies << " |\n";
+    }
+  }
+  return md.str();
+}
+
+}  // namespace recolab::evolution

@@ -22,6 +22,16 @@ QString askSaveFileName(QWidget* parent, const QString& title, const QString& st
   return withExtension(dialog.selectedFiles().front(), extension);
 }
 
+QString durationText(double seconds) {
+  if (seconds < 0) return QObject::tr("estimating…");
+  const auto s = static_cast<long long>(seconds + 0.5);
+  constexpr long long kMinute = 60, kHour = 3600, kDay = 86400;
+  if (s < kMinute) return QObject::tr("%1 s").arg(s);
+  if (s < kHour) return QObject::tr("%1 min %2 s").arg(s / kMinute).arg(s % kMinute);
+  if (s < 2 * kDay) return QObject::tr("%1 h %2 min").arg(s / kHour).arg((s % kHour) / kMinute);
+  return QObject::tr("%1 days %2 h").arg(s / kDay).arg((s % kDay) / kHour);
+}
+
 QMessageBox::StandardButton askSaveChanges(QWidget* parent, const QString& title, const QString& text) {
   QMessageBox box(QMessageBox::Warning, title, text,
                   QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel, parent);

@@ -19,6 +19,9 @@ QString withExtension(const QString& file, const QString& extension);
 QString askSaveFileName(QWidget* parent, const QString& title, const QString& start, const QString& filter,
                         const QString& extension);
 
+/// A duration for people: "42 s", "3 min 5 s", "2 h 10 min", "3 days 4 h"; "estimating…" when negative.
+QString durationText(double seconds);
+
 /// Asks whether to save unsaved changes first: QMessageBox::Save, Discard or Cancel.
 QMessageBox::StandardButton askSaveChanges(QWidget* parent, const QString& title, const QString& text);
 

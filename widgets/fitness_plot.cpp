@@ -5,9 +5,9 @@
 
 #include <QFile>
 #include <QHBoxLayout>
+#include <QImage>
 #include <QLabel>
 #include <QPdfWriter>
-#include <QPixmap>
 #include <QSplitter>
 #include <QSvgGenerator>
 #include <QTextStream>
@@ -24,12 +24,6 @@
 namespace recolab::widgets {
 
 namespace plotutil {
-
-bool saveWidgetPng(QWidget& widget, const QString& file) {
-  // grab() renders off screen too (hidden widgets, offscreen platform), so exports work headless.
-  const QPixmap pixmap = widget.grab();
-  return !pixmap.isNull() && pixmap.save(file, "PNG");
-}
 
 bool saveLines(const QString& file, const QStringList& lines) {
   QFile out(file);
@@ -158,6 +152,17 @@ bool savePlotsPdf(const std::vector<QCustomPlot*>& plots, const QString& file) {
   writer.setResolution(72);  // one pixel of the plot is one point of the page
   writer.setCreator(QStringLiteral("ReCoLab"));
   return paintPlotsStacked(writer, plots, sizes);
+}
+
+bool savePlotsPng(const std::vector<QCustomPlot*>& plots, const QString& file) {
+  const std::vector<QSize> sizes = exportSizes(plots);
+  const QSize size = stackedSize(sizes);
+  if (size.isEmpty()) return false;
+  // The plots drawn anew into an image (not a grab of the widget): the same drawing at any window state,
+  // hidden or off screen included.
+  QImage image(size, QImage::Format_ARGB32_Premultiplied);
+  image.fill(Qt::white);
+  return paintPlotsStacked(image, plots, sizes) && image.save(file, "PNG");
 }
 
 bool savePlotsSvg(const std::vector<QCustomPlot*>& plots, const QString& file) {
@@ -331,9 +336,7 @@ void FitnessPlot::queueReplot() {
 
 bool FitnessPlot::exportPng(const QString& file) {
   if (layout()) layout()->activate();  // a never-shown widget has not been laid out yet
-  fitness_->replot();
-  terms_->replot();
-  return plotutil::saveWidgetPng(*this, file);
+  return plotutil::savePlotsPng({fitness_, terms_}, file);
 }
 
 bool FitnessPlot::exportPdf(const QString& file) {

@@ -24,11 +24,9 @@ class QLabel;
 
 namespace recolab::widgets {
 
-/// Small helpers shared by the plot widgets (PNG of a widget, CSV lines, plot styling).
+/// Small helpers shared by the plot widgets (PNG, PDF and SVG of plots, CSV lines, plot styling).
 namespace plotutil {
 
-/// Renders `widget` (with its children) into a PNG file. False if the file cannot be written.
-bool saveWidgetPng(QWidget& widget, const QString& file);
 /// Writes `lines` joined by '\n' (with a trailing newline) to `file`. False on I/O failure.
 bool saveLines(const QString& file, const QStringList& lines);
 /// Mouse zoom/pan on both axes, legend on, plottables selectable.
@@ -53,6 +51,9 @@ QHBoxLayout* makeExportButtons(QWidget* owner, const std::function<void(const QS
 /// `plots` stacked top to bottom at their on-screen sizes, drawn as vectors into one PDF page. False if the
 /// file cannot be written.
 bool savePlotsPdf(const std::vector<QCustomPlot*>& plots, const QString& file);
+/// The same drawing as savePlotsPdf, rendered into a PNG image one pixel per pixel of the plots. False if
+/// the file cannot be written.
+bool savePlotsPng(const std::vector<QCustomPlot*>& plots, const QString& file);
 /// The same drawing as savePlotsPdf, as a vector SVG (QSvgGenerator) sized in pixels of the plots. False if
 /// the file cannot be written.
 bool savePlotsSvg(const std::vector<QCustomPlot*>& plots, const QString& file);

@@ -123,6 +123,14 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
 
   // Unsaved edits: the experiment's form (with its arena) and the arena editor's own history.
   connect(parameters_, &ParameterEditor::modifiedChanged, this, &MainWindow::updateModified);
+  // The editor's own preset box, and Continue / Extend of a stored run, replace the form: unsaved edits are
+  // asked about first, as quitting and opening do.
+  parameters_->setReplaceConfirmation([this] { return maybeSave(); });
+  runPanel_->setReplaceConfirmation([this] { return maybeSave(); });
+  connect(parameters_, &ParameterEditor::presetLoaded, this, [this](const QString& name) {
+    experimentFile_.clear();
+    setExperiment(*parameters_->experiment(), {}, name);  // the arena editor shows the preset's arena too
+  });
   connect(arena_, &ArenaEditor::modifiedChanged, this, &MainWindow::updateModified);
   connect(parameters_, &ParameterEditor::saved, this, [this](const QString& file) {
     experimentFile_ = file;
@@ -405,11 +413,12 @@ void MainWindow::newFromPreset(const QString& preset) {
   if (!maybeSave()) return;
   experimentFile_.clear();
   evolution::Experiment e;
-  if (!parameters_->loadPreset(preset))
+  const bool found = parameters_->loadPreset(preset);
+  if (!found)
     statusBar()->showMessage(tr("Preset '%1' not found: built-in defaults").arg(preset));
   else
     e = *parameters_->experiment();
-  setExperiment(e, {});
+  setExperiment(e, {}, found ? preset : QString());
   showWorkbench();
   showView(QStringLiteral("parameters"));
 }
@@ -459,7 +468,7 @@ bool MainWindow::openFile(const QString& file) {
   }
   try {
     const evolution::Experiment e = evolution::loadExperiment(file.toStdString());
-    setExperiment(e, QFileInfo(file).absolutePath());
+    setExperiment(e, QFileInfo(file).absolutePath(), QFileInfo(file).fileName());
     experimentFile_ = QFileInfo(file).absoluteFilePath();
     StartScreen::addRecentFile(file);
     showWorkbench();
@@ -494,9 +503,10 @@ void MainWindow::reportError(const QString& title, const QString& text) {
     QMessageBox::warning(this, title, text);
 }
 
-void MainWindow::setExperiment(const evolution::Experiment& experiment, const QString& baseDir) {
+void MainWindow::setExperiment(const evolution::Experiment& experiment, const QString& baseDir,
+                               const QString& source) {
   experiment_ = experiment;
-  parameters_->setExperiment(experiment, baseDir.toStdString());
+  parameters_->setExperiment(experiment, baseDir.toStdString(), source);
   arena_->setArena(experiment.arena);
   parameters_->markSaved();  // the arena editor handed the same arena back: nothing edited yet
   setWindowTitle(tr("ReCoLab — %1[*]").arg(QString::fromStdString(experiment.name)));
@@ -536,7 +546,7 @@ void MainWindow::fillFromHistory(const RunHistory& h, bool keepSelection, bool s
   const quint64 kept = keepSelection ? selection_->robot() : 0;
   const quint64 replayed = replayed_;
   if (setEditors)
-    setExperiment(h.experiment, QFileInfo(h.file).absolutePath());
+    setExperiment(h.experiment, QFileInfo(h.file).absolutePath(), QFileInfo(h.file).fileName());
   else
     experiment_ = h.experiment;
   resetRunViews();

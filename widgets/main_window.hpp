@@ -111,7 +111,9 @@ class MainWindow : public QMainWindow {
   void showWorkbench();
   /// Opens a study directory in the study view.
   bool openStudy(const QString& dir);
-  void setExperiment(const evolution::Experiment& experiment, const QString& baseDir);
+  /// `source` names what it came from for the preset box (a preset, a file; empty: custom).
+  void setExperiment(const evolution::Experiment& experiment, const QString& baseDir,
+                     const QString& source = {});
   void resetRunViews();
   void addGeneration(const GenerationSnapshotPtr& snapshot);
   void showHistory(const RunHistoryPtr& history);

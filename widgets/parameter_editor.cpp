@@ -8,129 +8,23 @@
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QLineEdit>
+#include <QMessageBox>
 #include <QPushButton>
 #include <QScrollArea>
 #include <QSpinBox>
 #include <QTabWidget>
+#include <QThread>
 #include <QVBoxLayout>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
 #include "dialogs.hpp"
-#include "recolab/fitness/fitness.hpp"
-#include "recolab/learning/learning.hpp"
+#include "simulation_speed.hpp"
 
 namespace recolab::widgets {
 
 namespace {
-
-// How a parameter is presented: label, unit and the range the core accepts (shown as a hint; the core's
-// validation is what decides). Pointers not listed get a label made from their key.
-struct Annotation {
-  const char* pointer;
-  const char* label;
-  const char* unit;
-  const char* range;
-};
-constexpr Annotation kAnnotations[] = {
-    {"/name", "Experiment name", "", ""},
-    {"/seed", "Run seed", "", "≥ 0; same seed, same run"},
-    {"/arenaFile", "Arena name", "", "shipped name or file"},
-    {"/goal", "Goal", "", "goal name or X,Y (m); empty for distance fitness"},
-    {"/seedRobots", "Seed robots", "", "robot files, comma-separated"},
-    {"/ea/mu", "Population μ", "robots", "≥ 1"},
-    {"/ea/lambda", "Children λ", "robots", "≥ 1 (≥ μ for comma)"},
-    {"/ea/strategy", "Strategy", "", "plus = (μ+λ), comma = (μ,λ)"},
-    {"/ea/generations", "Generations", "", "≥ 0"},
-    {"/ea/crossoverProbability", "Crossover probability", "", "[0, 1]"},
-    {"/ea/evolveBody", "Evolve bodies", "", "off: brains only"},
-    {"/body/minParts", "Initial parts, min", "parts", "≥ 0, besides the core (RoboGen's numInitialParts)"},
-    {"/body/maxParts", "Initial parts, max", "parts", "≥ min"},
-    {"/body/initialPartsIncludeCore", "Initial parts count the core", "",
-     "on: ReCoLab 0.2 and earlier; off: RoboGen"},
-    {"/body/constraints/maxSensors", "Max sensors", "", "Arduino Leonardo: 3"},
-    {"/body/constraints/maxMotors", "Max motors", "", "Arduino Leonardo: 8"},
-    {"/body/constraints/maxParts", "Max parts", "parts", "0 = no limit"},
-    {"/body/constraints/checkOverlap", "Reject self-intersecting bodies", "", ""},
-    {"/body/mutation/nodeInsertion", "Node insertion", "probability", "[0, 1]"},
-    {"/body/mutation/subtreeRemoval", "Subtree removal", "probability", "[0, 1]"},
-    {"/body/mutation/subtreeDuplication", "Subtree duplication", "probability", "[0, 1]"},
-    {"/body/mutation/subtreeSwap", "Subtree swap", "probability", "[0, 1]"},
-    {"/body/mutation/nodeRemoval", "Node removal", "probability", "[0, 1]"},
-    {"/body/mutation/parameterModification", "Parameter modification", "probability", "[0, 1]"},
-    {"/body/mutation/parameterSigma", "Parameter σ", "normalised", "> 0"},
-    {"/body/mutation/maxAttempts", "Attempts per operator", "", "≥ 1"},
-    {"/brain/kind", "Network", "", "recurrent (RoboGen) or ffn (ReCoAl)"},
-    {"/brain/mutation/probability", "Mutation probability", "per parameter", "[0, 1]"},
-    {"/brain/mutation/sigma", "Mutation σ", "", "> 0"},
-    {"/brain/mutation/bound", "Weight/bias bound", "±", "> 0"},
-    {"/brain/mutation/addHidden", "Add hidden neuron", "probability", "[0, 1]"},
-    {"/brain/mutation/removeHidden", "Remove hidden neuron", "probability", "[0, 1]"},
-    {"/brain/mutation/maxHidden", "Max hidden neurons", "", "≥ 0"},
-    {"/brain/mutation/oscillatorProbability", "New neuron is oscillator", "probability", "[0, 1]"},
-    {"/sim/engine", "Physics engine", "", "robot (ReCoLab's) or bullet (the reference)"},
-    {"/sim/timeStep", "Physics step", "s", "> 0"},
-    {"/sim/actuationHz", "Actuation rate", "Hz", "> 0"},
-    {"/sim/seconds", "Evaluation length", "s", "> 0"},
-    {"/sim/gravity", "Gravity", "m/s²", ""},
-    {"/sim/solverIterations", "Solver iterations", "", "≥ 1"},
-    {"/sim/jointIterations", "Hinge passes per iteration (swept hinges)", "", "1-100"},
-    {"/sim/jointSolver", "Hinge and contact solver (robot engine)", "",
-     "articulated (ODE's exact step, revision 6), direct (revision 5) or sweeps (revision 4)"},
-    {"/sim/acosTurnRate", "Gyroscope as revision 4 (acos)", "", "false (atan2) or true"},
-    {"/sim/selfCollision", "Parts collide with each other", "", "true (RoboGen) or false"},
-    {"/sim/contactPoints", "Contact points (robot engine)", "",
-     "fresh (ODE's, RoboGen's) or persistent (revision 4)"},
-    {"/sim/bulletContacts", "Contact model (bullet engine)", "",
-     "robogen (RoboGen's soft contacts) or bullet (Bullet's own, revision 6)"},
-    {"/sim/holdSteps", "Hold steps before the brain acts", "", "0-1000"},
-    {"/sim/startHeight", "Start height", "m", "≥ 0"},
-    {"/sim/maxLinearVelocity", "Divergence: max speed", "m/s", "> 0"},
-    {"/sim/maxAngularVelocity", "Divergence: max angular speed", "rad/s", "> 0"},
-    {"/sim/maxSeparation", "Divergence: max joint separation", "m", "> 0"},
-    {"/sim/servo/maxVelocity", "Servo max velocity", "rad/s", "> 0"},
-    {"/sim/servo/maxTorque", "Servo max torque", "N·m", "> 0"},
-    {"/sim/servo/proportionalGain", "Servo gain", "", "> 0"},
-    {"/sim/servo/rangeDeg", "Servo range", "°", "output [0,1] → ±range"},
-    {"/sim/noise/sensorSigma", "Sensor noise σ", "sensor units", "≥ 0"},
-    {"/sim/noise/motorFraction", "Motor noise", "fraction of signal", "≥ 0"},
-    {"/fitness/name", "Fitness function", "", ""},
-    {"/fitness/trials", "Trials TR", "", "≥ 1; the best counts"},
-    {"/fitness/cellSize", "A* cell", "m", "> 0"},
-    {"/fitness/maxParts", "A*: max parts", "parts", "more score 0"},
-    {"/fitness/stationarySpeed", "Stationary below", "m/s", "≥ 0"},
-    {"/fitness/trackingWeight", "Path-tracking weight", "", "> 0"},
-    {"/fitness/replanInterval", "Replan interval", "s", "> 0"},
-    {"/fitness/finalDistance", "A*: final distance d_f", "", "straight (Eq. 4.5) or route (along A*)"},
-    {"/fitness/objectives", "NSGA-II objectives", "", "term names, comma-separated"},
-    {"/fitness/base", "NSGA-II reported fitness", "", ""},
-    {"/fitness/stopAtGoal", "Goal: stop on arrival", "", "on: 10 and stop; off: score the end"},
-    {"/learning/enabled", "Lifetime learning (ReCoAl)", "", "off = standard EA"},
-    {"/learning/episodes", "Episodes EP", "", "≥ 1"},
-    {"/learning/episodeSeconds", "Episode length", "s", "> 0"},
-    {"/learning/alpha", "Learning rate α", "", "> 0"},
-    {"/learning/beta", "Trace discount β", "", "[0, 1)"},
-    {"/learning/reward", "Reward", "", "Eq. 5.23 / 5.24 / 5.25"},
-    {"/learning/writeBack", "Lamarckian write-back", "", "off = Baldwinian"},
-    {"/learning/recordMotorSteps", "Motor steps recorded", "steps", "≥ 0"},
-    {"/learning/method", "Learning method", "", "thesis (Alg. 4) / stochastic (ffn only)"},
-    {"/learning/explorationSigma", "Exploration σ", "output range", "(0, 1]; stochastic only"},
-    {"/learning/baselineSteps", "Reward baseline τ", "steps", "≥ 1; stochastic only"},
-};
-
-const Annotation* annotation(const std::string& pointer) {
-  for (const Annotation& a : kAnnotations)
-    if (pointer == a.pointer) return &a;
-  return nullptr;
-}
-
-// Groups, in tab order: top-level key → tab title. Scalars at the top level go to "general".
-const std::pair<const char*, const char*> kGroups[] = {
-    {"general", "General"}, {"ea", "Evolution (EA)"}, {"body", "Body"},         {"brain", "Brain"},
-    {"sim", "Simulation"},  {"fitness", "Fitness"},   {"learning", "Learning"},
-};
-// Top-level keys the form does not show: file format markers, and the arena (edited in the arena editor).
-const char* const kHidden[] = {"format", "version", "arena"};
 
 QString humanise(const std::string& key) {
   QString out;
@@ -152,30 +46,49 @@ QString textOf(const Json& v) {
   return QString::fromStdString(v.dump());
 }
 
-std::vector<std::string> choicesFor(const std::string& pointer, const Json& base) {
-  if (pointer == "/fitness/name" || pointer == "/fitness/base") return fitness::fitnessNames();
-  if (pointer == "/learning/reward") return learning::rewardNames();
-  if (pointer == "/learning/method") return learning::learningMethodNames();
-  if (pointer == "/brain/kind") return {"recurrent", "ffn"};
-  if (pointer == "/ea/strategy") return {"plus", "comma"};
-  if (pointer == "/sim/engine") return {"robot", "bullet"};
-  if (pointer == "/sim/jointSolver") return {"articulated", "direct", "sweeps"};
-  if (pointer == "/sim/contactPoints") return {"fresh", "persistent"};
-  if (pointer == "/sim/bulletContacts") return {"robogen", "bullet"};
-  if (pointer == "/fitness/finalDistance")
-    return {fitness::kFinalDistanceStraight, fitness::kFinalDistanceRoute};
-  if (pointer == "/goal") {
+// Suggestions for the text fields whose values come from elsewhere (the arena's goals, the shipped arenas);
+// a Choice field's are the table's.
+std::vector<std::string> choicesFor(const evolution::Parameter& p, const Json& base) {
+  if (p.pointer == "/goal") {
     std::vector<std::string> goals{""};
     if (base.contains("arena") && base["arena"].is_object() && base["arena"].contains("goals"))
       for (const Json& g : base["arena"]["goals"])
         if (g.contains("name") && g["name"].is_string()) goals.push_back(g["name"].get<std::string>());
     return goals;
   }
-  if (pointer == "/arenaFile") return {"open", "thesis-obstacles", "maze"};
-  return {};
+  if (p.pointer == "/arenaFile") return {"open", "thesis-obstacles", "maze"};
+  return p.choices;
+}
+
+QString rangeHint(const evolution::Parameter& p) {
+  QStringList parts;
+  if (p.range) parts << QString::fromStdString(p.range->text(p.kind == evolution::ParameterKind::Integer));
+  if (!p.rule.empty()) parts << QString::fromStdString(p.rule);
+  return parts.join(QStringLiteral("; "));
+}
+
+// The field's tooltip: what it means, its unit, range and default, when it applies, and its JSON pointer.
+QString toolTipFor(const evolution::Parameter& p, const std::string& whyNot) {
+  QStringList lines;
+  lines << QString::fromStdString(p.label) << QString::fromStdString(p.meaning);
+  if (!p.unit.empty()) lines << QObject::tr("Unit: %1").arg(QString::fromStdString(p.unit));
+  if (const QString range = rangeHint(p); !range.isEmpty()) lines << QObject::tr("Range: %1").arg(range);
+  if (!p.choices.empty()) {
+    QStringList choices;
+    for (const auto& c : p.choices) choices << QString::fromStdString(c);
+    lines << QObject::tr("Choices: %1").arg(choices.join(QStringLiteral(", ")));
+  }
+  const QString def = textOf(p.defaultValue());
+  lines << QObject::tr("Default: %1").arg(def.isEmpty() ? QObject::tr("(empty)") : def);
+  if (!p.applies.empty()) lines << QObject::tr("Applies %1.").arg(QString::fromStdString(p.applies));
+  lines << QObject::tr("Experiment file: %1").arg(QString::fromStdString(p.pointer));
+  if (!whyNot.empty()) lines << QObject::tr("Not used now: %1.").arg(QString::fromStdString(whyNot));
+  return lines.join(QLatin1Char('\n'));
 }
 
 constexpr int kIntLimit = 1'000'000'000;  // spin boxes accept anything plausible; the core validates
+constexpr double kHours = 3600.0;         // s: from here on the estimate warns
+const char* const kModifiedMark = " (modified)";
 
 }  // namespace
 
@@ -184,11 +97,26 @@ ParameterEditor::ParameterEditor(QWidget* parent) : QWidget(parent) {
   auto* top = new QHBoxLayout;
   top->addWidget(new QLabel(tr("Preset:")));
   presets_ = new QComboBox;
-  for (const std::string& name : evolution::presetNames()) presets_->addItem(QString::fromStdString(name));
+  presets_->setObjectName(QStringLiteral("presetBox"));
+  presets_->setSizeAdjustPolicy(QComboBox::AdjustToContents);
+  presets_->setToolTip(
+      tr("What the form holds: a shipped preset, the file opened, or custom; choosing a "
+         "preset loads it"));
+  for (const std::string& name : evolution::presetNames())
+    presets_->addItem(QString::fromStdString(name), QString::fromStdString(name));
+  connect(presets_, &QComboBox::activated, this, [this](int index) {
+    const QString name = presets_->itemData(index).toString();
+    if (name.isEmpty() || (sourceIsPreset_ && name == source_ && !modified_)) return refreshPresetBox();
+    choosePreset(name);
+  });
   top->addWidget(presets_);
-  auto* load = new QPushButton(tr("Load preset"));
-  connect(load, &QPushButton::clicked, this, [this] { loadPreset(presets_->currentText()); });
-  top->addWidget(load);
+  load_ = new QPushButton(tr("Load preset"));
+  load_->setToolTip(tr("Loads the preset chosen in the box again, replacing the form"));
+  connect(load_, &QPushButton::clicked, this, [this] {
+    const QString name = presets_->currentData().toString();
+    if (!name.isEmpty()) choosePreset(name);
+  });
+  top->addWidget(load_);
   top->addStretch();
   auto* save = new QPushButton(tr("Save experiment…"));
   connect(save, &QPushButton::clicked, this, [this] {
@@ -199,6 +127,16 @@ ParameterEditor::ParameterEditor(QWidget* parent) : QWidget(parent) {
   connect(this, &ParameterEditor::validityChanged, save, &QPushButton::setEnabled);
   top->addWidget(save);
   layout->addLayout(top);
+  cost_ = new QLabel;
+  cost_->setObjectName(QStringLiteral("costEstimate"));
+  cost_->setWordWrap(true);
+  layout->addWidget(cost_);
+  costWarning_ = new QLabel;
+  costWarning_->setObjectName(QStringLiteral("costWarning"));
+  costWarning_->setWordWrap(true);
+  costWarning_->setStyleSheet(QStringLiteral("color: #b45a00; font-weight: bold"));
+  costWarning_->hide();
+  layout->addWidget(costWarning_);
   banner_ = new QLabel;
   banner_->setWordWrap(true);
   banner_->setStyleSheet(QStringLiteral("color: #c82828; font-weight: bold"));
@@ -206,16 +144,22 @@ ParameterEditor::ParameterEditor(QWidget* parent) : QWidget(parent) {
   layout->addWidget(banner_);
   tabs_ = new QTabWidget;
   layout->addWidget(tabs_, 1);
+  connect(&SimulationSpeed::instance(), &SimulationSpeed::measured, this, [this](const QString& key, double) {
+    if (key == costKey_) updateCost(costed_);
+  });
   setExperiment(evolution::Experiment{});
 }
 
 void ParameterEditor::setExperiment(const evolution::Experiment& experiment,
-                                    const std::filesystem::path& baseDir) {
+                                    const std::filesystem::path& baseDir, const QString& source) {
   base_ = evolution::toJson(experiment);
   baseDir_ = baseDir;
+  source_ = source;
+  sourceIsPreset_ = !source.isEmpty() && presets_->findData(source) >= 0;
   rebuild();
   validate();
   markSaved();
+  refreshPresetBox();
 }
 
 void ParameterEditor::markSaved() {
@@ -227,7 +171,50 @@ void ParameterEditor::updateModified() {
   const bool modified = json() != saved_;
   if (modified == modified_) return;
   modified_ = modified;
+  refreshPresetBox();
   emit modifiedChanged(modified_);
+}
+
+void ParameterEditor::refreshPresetBox() {
+  const QSignalBlocker block(presets_);
+  // The extra first item names a source that is no preset (a file, or custom).
+  if (presets_->count() > 0 && presets_->itemData(0).toString().isEmpty()) presets_->removeItem(0);
+  for (int i = 0; i < presets_->count(); ++i) presets_->setItemText(i, presets_->itemData(i).toString());
+  const QString mark = modified_ ? tr(kModifiedMark) : QString();
+  const int preset = sourceIsPreset_ ? presets_->findData(source_) : -1;
+  if (preset >= 0) {
+    presets_->setItemText(preset, source_ + mark);
+    presets_->setCurrentIndex(preset);
+  } else {
+    presets_->insertItem(0, (source_.isEmpty() ? tr("custom") : source_) + mark, QString());
+    presets_->setCurrentIndex(0);
+  }
+}
+
+QString ParameterEditor::presetText() const {
+  return presets_->currentText();
+}
+
+bool ParameterEditor::confirmReplace() {
+  if (!modified_) return true;
+  if (confirmReplace_) return confirmReplace_();
+  switch (askSaveChanges(this, tr("Unsaved changes"),
+                         tr("The parameters have unsaved edits.\nSave the experiment first?"))) {
+    case QMessageBox::Save: {
+      const QString f = askSaveFileName(this, tr("Save experiment"), {}, tr("Experiment (*.json)"),
+                                        QStringLiteral(".json"));
+      return !f.isEmpty() && saveTo(f.toStdString());
+    }
+    case QMessageBox::Discard:
+      return true;
+    default:
+      return false;
+  }
+}
+
+void ParameterEditor::choosePreset(const QString& name) {
+  if (!confirmReplace()) return refreshPresetBox();  // the form and the box stay as they were
+  if (loadPreset(name)) emit presetLoaded(name);
 }
 
 void ParameterEditor::setArena(const arena::Arena& arena) {
@@ -241,7 +228,7 @@ void ParameterEditor::setArena(const arena::Arena& arena) {
     const QString text = box->currentText();
     building_ = true;
     box->clear();
-    for (const std::string& c : choicesFor("/goal", base_)) box->addItem(QString::fromStdString(c));
+    for (const std::string& c : choicesFor(*f.parameter, base_)) box->addItem(QString::fromStdString(c));
     box->setCurrentText(text);
     building_ = false;
   }
@@ -251,12 +238,12 @@ void ParameterEditor::setArena(const arena::Arena& arena) {
 
 bool ParameterEditor::loadPreset(const QString& name) {
   try {
-    setExperiment(evolution::loadPreset(name.toStdString()));
-    presets_->setCurrentText(name);
+    setExperiment(evolution::loadPreset(name.toStdString()), {}, name);
     return true;
   } catch (const Error& e) {
     banner_->setText(tr("Cannot load preset '%1': %2").arg(name, QString::fromStdString(e.what())));
     banner_->show();
+    refreshPresetBox();
     return false;
   }
 }
@@ -270,80 +257,76 @@ void ParameterEditor::rebuild() {
     tabs_->removeTab(0);
     delete page;
   }
-  std::map<std::string, QFormLayout*> forms;
-  for (const auto& [key, title] : kGroups) {
+  for (const evolution::ParameterGroup& g : evolution::parameterGroups()) {
     auto* scroll = new QScrollArea;
     scroll->setWidgetResizable(true);
     auto* page = new QWidget;
     auto* form = new QFormLayout(page);
     form->setFieldGrowthPolicy(QFormLayout::AllNonFixedFieldsGrow);
     scroll->setWidget(page);
-    groupTab_[key] = tabs_->addTab(scroll, tr(title));
-    forms[key] = form;
-  }
-  for (auto it = base_.begin(); it != base_.end(); ++it) {
-    const std::string& key = it.key();
-    if (std::find_if(std::begin(kHidden), std::end(kHidden), [&](const char* h) { return key == h; }) !=
-        std::end(kHidden))
-      continue;
-    if (it->is_object()) {
-      const std::string group = forms.count(key) ? key : "general";
-      addFields(*it, "/" + key, forms[group], groupTab_[group]);
-    } else {
-      Json single = Json::object();
-      single[key] = *it;
-      addFields(single, "", forms["general"], groupTab_["general"]);
+    const std::string key(g.key);
+    const int tab = tabs_->addTab(scroll, tr(std::string(g.title).c_str()));
+    groupTab_[key] = tab;
+    // The group's fields in the table's order; a nested section (constraints, mutation, servo, ...) in its
+    // own box.
+    QFormLayout* target = form;
+    std::string section;
+    for (const evolution::Parameter& p : evolution::experimentParameters()) {
+      const auto ptr = Json::json_pointer(p.pointer);
+      if (p.group != key || p.kind == evolution::ParameterKind::Object || !base_.contains(ptr)) continue;
+      const std::string parent = p.pointer.substr(0, p.pointer.rfind('/'));
+      const std::string own = key == "general" ? "" : "/" + key;
+      if (parent != own && parent != section) {
+        auto* box = new QGroupBox(humanise(parent.substr(parent.rfind('/') + 1)));
+        target = new QFormLayout(box);
+        target->setFieldGrowthPolicy(QFormLayout::AllNonFixedFieldsGrow);
+        form->addRow(box);
+        section = parent;
+      } else if (parent == own) {
+        target = form;
+        section.clear();
+      }
+      addField(p, base_.at(ptr), target, tab);
     }
   }
   building_ = false;
 }
 
-void ParameterEditor::addFields(const Json& object, const std::string& pointer, QFormLayout* form, int tab) {
-  for (auto it = object.begin(); it != object.end(); ++it) {
-    const std::string p = pointer + "/" + it.key();
-    if (it->is_object()) {
-      // A nested group (servo, noise, mutation, …) in its own box.
-      auto* box = new QGroupBox(humanise(it.key()));
-      auto* sub = new QFormLayout(box);
-      addFields(*it, p, sub, tab);
-      form->addRow(box);
-      continue;
-    }
-    const Annotation* a = annotation(p);
-    QString label = a ? tr(a->label) : humanise(it.key());
-    if (a && *a->unit) label += QStringLiteral(" [%1]").arg(tr(a->unit));
-    QWidget* editor = makeEditor(p, *it);
-    editor->setToolTip(QString::fromStdString(p) +
-                       (a && *a->range ? QStringLiteral(": ") + tr(a->range) : QString()));
-    auto* error = new QLabel;
-    error->setStyleSheet(QStringLiteral("color: #c82828"));
-    error->setWordWrap(true);
-    error->hide();
-    auto* cell = new QWidget;
-    auto* v = new QVBoxLayout(cell);
-    v->setContentsMargins(0, 0, 0, 0);
-    auto* row = new QHBoxLayout;
-    row->addWidget(editor, 1);
-    if (a && *a->range) {
-      auto* hint = new QLabel(tr(a->range));
-      hint->setStyleSheet(QStringLiteral("color: gray"));
-      row->addWidget(hint);
-    }
-    v->addLayout(row);
-    v->addWidget(error);
-    form->addRow(label, cell);
-    fields_.push_back(Field{p, *it, editor, error, tab});
+void ParameterEditor::addField(const evolution::Parameter& p, const Json& value, QFormLayout* form, int tab) {
+  QString text = tr(p.label.c_str());
+  if (!p.unit.empty()) text += QStringLiteral(" [%1]").arg(tr(p.unit.c_str()));
+  auto* label = new QLabel(text);
+  QWidget* editor = makeEditor(p, value);
+  editor->setToolTip(toolTipFor(p, {}));
+  label->setToolTip(editor->toolTip());
+  auto* error = new QLabel;
+  error->setStyleSheet(QStringLiteral("color: #c82828"));
+  error->setWordWrap(true);
+  error->hide();
+  auto* cell = new QWidget;
+  auto* v = new QVBoxLayout(cell);
+  v->setContentsMargins(0, 0, 0, 0);
+  auto* row = new QHBoxLayout;
+  row->addWidget(editor, 1);
+  if (const QString hint = rangeHint(p); !hint.isEmpty()) {
+    auto* h = new QLabel(hint);
+    h->setStyleSheet(QStringLiteral("color: gray"));
+    row->addWidget(h);
   }
+  v->addLayout(row);
+  v->addWidget(error);
+  form->addRow(label, cell);
+  fields_.push_back(Field{&p, p.pointer, value, editor, label, error, tab});
 }
 
-QWidget* ParameterEditor::makeEditor(const std::string& pointer, const Json& value) {
+QWidget* ParameterEditor::makeEditor(const evolution::Parameter& p, const Json& value) {
   if (value.is_boolean()) {
     auto* box = new QCheckBox;
     box->setChecked(value.get<bool>());
     connect(box, &QCheckBox::toggled, this, &ParameterEditor::edited);
     return box;
   }
-  if (value.is_number_integer() && pointer != "/seed") {  // seeds are 64-bit: typed as text
+  if (value.is_number_integer() && p.pointer != "/seed") {  // seeds are 64-bit: typed as text
     auto* box = new QSpinBox;
     box->setRange(-kIntLimit, kIntLimit);
     box->setValue(static_cast<int>(value.get<long long>()));
@@ -351,7 +334,7 @@ QWidget* ParameterEditor::makeEditor(const std::string& pointer, const Json& val
     connect(box, &QSpinBox::valueChanged, this, &ParameterEditor::edited);
     return box;
   }
-  const std::vector<std::string> choices = choicesFor(pointer, base_);
+  const std::vector<std::string> choices = choicesFor(p, base_);
   if (!choices.empty() && value.is_string()) {
     auto* box = new QComboBox;
     box->setEditable(true);
@@ -430,26 +413,122 @@ bool ParameterEditor::validate() {
     if (auto v = readField(f, &problem)) {
       j[nlohmann::json::json_pointer(f.pointer)] = *v;
     } else {
+      // Checked as it was, so that the other fields' problems are found too.
       showError(f.pointer, problem);
       typed = false;
     }
   }
+  // What applies, and the cost, follow the form as decoded (with defaults for its bad values).
+  std::optional<evolution::Experiment> decoded;
+  for (const FieldError& f : evolution::experimentProblems(j, "experiment", baseDir_, &decoded))
+    showError(f.path(), QString::fromStdString(f.reason()));
   std::optional<evolution::Experiment> result;
-  if (typed) {
+  if (typed && problems_.isEmpty()) {
     try {
-      evolution::Experiment e = evolution::experimentFromJson(JsonCursor(j, "experiment"), baseDir_);
-      evolution::validateExperiment(e);
-      result = std::move(e);
-    } catch (const FieldError& e) {
-      showError(e.path(), QString::fromStdString(e.reason()));
+      result = evolution::experimentFromJson(JsonCursor(j, "experiment"), baseDir_);
     } catch (const Error& e) {
-      banner_->setText(QString::fromStdString(e.what()));
-      banner_->show();
+      showError({}, QString::fromStdString(e.what()));
     }
   }
+  if (!problems_.isEmpty()) {
+    banner_->setText(problems_.size() == 1
+                         ? tr("Fix this before saving or starting a run: %1").arg(problems_.front())
+                         : tr("Fix these %1 problems before saving or starting a run:\n• %2")
+                               .arg(problems_.size())
+                               .arg(problems_.join(QStringLiteral("\n• "))));
+    banner_->show();
+  }
+  if (decoded) updateApplicability(*decoded);
   valid_ = std::move(result);
+  updateCost(valid_);
   emit validityChanged(valid_.has_value());
   return valid_.has_value();
+}
+
+void ParameterEditor::updateApplicability(const evolution::Experiment& e) {
+  for (const Field& f : fields_) {
+    const std::string why = f.parameter->whyInapplicable(e);
+    const bool applies = why.empty();
+    if (f.editor->isEnabled() != applies) {
+      f.editor->setEnabled(applies);
+      f.label->setEnabled(applies);
+    }
+    f.editor->setToolTip(toolTipFor(*f.parameter, why));
+    f.label->setToolTip(f.editor->toolTip());
+  }
+}
+
+int ParameterEditor::runThreads() {
+  // A run evaluates on every core (RunController's default).
+  return std::max(1, QThread::idealThreadCount());
+}
+
+void ParameterEditor::updateCost(const std::optional<evolution::Experiment>& e) {
+  costed_ = e;
+  if (!e) {
+    cost_->setText(tr("Cost: fix the parameters to see what the run costs."));
+    costWarning_->hide();
+    costWarning_->clear();
+    emit costChanged();
+    return;
+  }
+  const evolution::RunCost c = evolution::runCost(*e);
+  QString text = tr("Cost: %1 evaluations (μ %2 + λ %3 × %4 generations = %5 robots, × %6 trials) of %7 s")
+                     .arg(c.evaluations)
+                     .arg(e->ea.mu)
+                     .arg(e->ea.lambda)
+                     .arg(e->ea.generations)
+                     .arg(c.robots)
+                     .arg(e->fitness.trials)
+                     .arg(e->sim.seconds);
+  if (e->learning.enabled)
+    text += tr(", run before and after learning %1 episodes × %2 s per robot")
+                .arg(e->learning.episodes)
+                .arg(e->learning.episodeSeconds);
+  text += tr(": %1 s simulated.").arg(QString::number(c.simulatedSeconds, 'f', 0));
+  costKey_ = SimulationSpeed::key(*e);
+  const std::optional<double> speed = SimulationSpeed::instance().speed(costKey_);
+  speed_ = speed.value_or(0.0);
+  const int threads = runThreads();
+  double wall = -1.0;
+  if (!speed) {
+    text += tr(" Measuring this computer's simulation speed…");
+    SimulationSpeed::instance().request(*e);
+  } else if (*speed <= 0.0) {
+    text += tr(" (The speed could not be measured: these robots do not simulate.)");
+  } else {
+    wall = c.wallSeconds(*speed, threads);
+    text += tr(" At the measured %1× real time per thread on %2 threads: about %3.")
+                .arg(QString::number(*speed, 'f', 0))
+                .arg(threads)
+                .arg(durationText(wall));
+  }
+  cost_->setText(text);
+  if (wall >= kHours) {
+    QString warning = tr("⚠ This run would take about %1 on this computer.").arg(durationText(wall));
+    if (e->learning.enabled) {
+      const double share =
+          100.0 * e->learning.episodes * e->learning.episodeSeconds /
+          (2.0 * e->fitness.trials * e->sim.seconds + e->learning.episodes * e->learning.episodeSeconds);
+      warning +=
+          tr(" Lifetime learning is %1 % of the simulated time: fewer episodes or shorter ones cut it.")
+              .arg(QString::number(share, 'f', 0));
+    }
+    costWarning_->setText(warning);
+    costWarning_->show();
+  } else {
+    costWarning_->clear();
+    costWarning_->hide();
+  }
+  emit costChanged();
+}
+
+QString ParameterEditor::costText() const {
+  return cost_->text();
+}
+
+QString ParameterEditor::costWarning() const {
+  return costWarning_->text();
 }
 
 void ParameterEditor::showError(const std::string& pointer, const QString& message) {
@@ -461,15 +540,15 @@ void ParameterEditor::showError(const std::string& pointer, const QString& messa
     }
   }
   if (!best) {
-    banner_->setText(QStringLiteral("%1: %2").arg(QString::fromStdString(pointer), message));
-    banner_->show();
+    problems_ << (pointer.empty() ? message
+                                  : QStringLiteral("%1: %2").arg(QString::fromStdString(pointer), message));
     return;
   }
+  if (!best->error->text().isEmpty()) return;  // one message per field: the first
   best->error->setText(message);
   best->error->show();
   tabs_->setTabText(best->tab, tabs_->tabText(best->tab).remove(QStringLiteral(" ⚠")) + QStringLiteral(" ⚠"));
-  banner_->setText(tr("Fix the marked field before saving or starting a run."));
-  banner_->show();
+  problems_ << QStringLiteral("%1: %2").arg(tr(best->parameter->label.c_str()), message);
 }
 
 void ParameterEditor::clearErrors() {
@@ -479,6 +558,7 @@ void ParameterEditor::clearErrors() {
   }
   for (int i = 0; i < tabs_->count(); ++i)
     tabs_->setTabText(i, tabs_->tabText(i).remove(QStringLiteral(" ⚠")));
+  problems_.clear();
   banner_->clear();
   banner_->hide();
 }
@@ -544,6 +624,12 @@ QString ParameterEditor::fieldText(const QString& pointer) const {
   return {};
 }
 
+QWidget* ParameterEditor::fieldEditor(const QString& pointer) const {
+  for (const Field& f : fields_)
+    if (QString::fromStdString(f.pointer) == pointer) return f.editor;
+  return nullptr;
+}
+
 QString ParameterEditor::fieldError(const QString& pointer) const {
   for (const Field& f : fields_)
     if (QString::fromStdString(f.pointer) == pointer) return f.error->text();
@@ -557,6 +643,12 @@ QString ParameterEditor::generalError() const {
 QStringList ParameterEditor::fieldPointers() const {
   QStringList out;
   for (const Field& f : fields_) out << QString::fromStdString(f.pointer);
+  return out;
+}
+
+QStringList ParameterEditor::groupTitles() const {
+  QStringList out;
+  for (int i = 0; i < tabs_->count(); ++i) out << tabs_->tabText(i).remove(QStringLiteral(" ⚠"));
   return out;
 }
 

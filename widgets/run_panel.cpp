@@ -23,14 +23,6 @@ namespace recolab::widgets {
 
 namespace {
 
-QString duration(double seconds) {
-  if (seconds < 0) return QObject::tr("estimating…");
-  const auto s = static_cast<long long>(seconds + 0.5);
-  if (s < 60) return QObject::tr("%1 s").arg(s);
-  if (s < 3600) return QObject::tr("%1 min %2 s").arg(s / 60).arg(s % 60);
-  return QObject::tr("%1 h %2 min").arg(s / 3600).arg((s % 3600) / 60);
-}
-
 constexpr int kDefaultExtension = 10;  ///< generations "extend to" offers beyond a finished run's last
 
 /// The run bar's line for a stored run, from its database's status.
@@ -107,6 +99,7 @@ RunPanel::RunPanel(RunController& controller, ParameterEditor& parameters, QWidg
   connect(resume_, &QPushButton::clicked, &controller_, &RunController::resumeRun);
   connect(stop_, &QPushButton::clicked, &controller_, &RunController::stop);
   connect(continue_, &QPushButton::clicked, this, [this] {
+    if (confirmReplace_ && !confirmReplace_()) return;  // the edited parameters stay
     QString error;
     if (!controller_.resume(resumable_, finishedRun_ ? extendTo_->value() : -1, &error))
       status_->setText(tr("cannot continue: %1").arg(error));
@@ -132,7 +125,7 @@ RunPanel::RunPanel(RunController& controller, ParameterEditor& parameters, QWidg
             bar_->setRange(0, total);
             bar_->setValue(done);
             bar_->setFormat(tr("gen %1: %v/%m").arg(generation));
-            eta_->setText(tr("ETA %1").arg(duration(eta)));
+            eta_->setText(tr("ETA %1").arg(durationText(eta)));
           });
   connect(&controller_, &RunController::finished, this, [this](int last, const QString& error) {
     status_->setText(error.isEmpty() ? tr("ended after generation %1").arg(last)
@@ -141,6 +134,13 @@ RunPanel::RunPanel(RunController& controller, ParameterEditor& parameters, QWidg
     setStoredRun(controller_.file(), last, controller_.targetGeneration());
   });
   connect(&parameters_, &ParameterEditor::validityChanged, this, [this] { updateButtons(); });
+  // What the run costs, on the button that starts it.
+  auto showCost = [this] {
+    start_->setToolTip(parameters_.costText() +
+                       (parameters_.costWarning().isEmpty() ? QString() : "\n" + parameters_.costWarning()));
+  };
+  connect(&parameters_, &ParameterEditor::costChanged, this, showCost);
+  showCost();
   updateButtons();
 }
 

@@ -5,6 +5,7 @@
 // of the run (paused time excluded). Drives a RunController.
 
 #include <QWidget>
+#include <functional>
 #include <optional>
 
 class QLabel;
@@ -47,6 +48,10 @@ class RunPanel : public QWidget {
   QString statusText() const;
   QString etaText() const;
 
+  /// Asked before Continue / Extend replaces the parameters shown with the stored run's: true lets it go on
+  /// (the edits saved or discarded). Without one it goes on.
+  void setReplaceConfirmation(std::function<bool()> confirm) { confirmReplace_ = std::move(confirm); }
+
   QPushButton* continueButton() const { return continue_; }
   /// N of "extend to N generations" (shown for a finished run).
   QSpinBox* extendSpin() const { return extendTo_; }
@@ -63,6 +68,7 @@ class RunPanel : public QWidget {
   bool chooseOutput(QString& file, bool& overwrite);
   static QString defaultDatabaseFile(const QString& name);
 
+  std::function<bool()> confirmReplace_;
   RunController& controller_;
   ParameterEditor& parameters_;
   QString resumable_;

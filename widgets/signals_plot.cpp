@@ -163,8 +163,7 @@ void SignalsPlot::setRewards(const std::vector<float>& rewards) {
 
 bool SignalsPlot::exportPng(const QString& file) {
   if (layout()) layout()->activate();  // a never-shown widget has not been laid out yet
-  for (QCustomPlot* p : {rewards_, inputs_, outputs_}) p->replot();
-  return plotutil::saveWidgetPng(*this, file);
+  return plotutil::savePlotsPng({rewards_, outputs_, inputs_}, file);
 }
 
 bool SignalsPlot::exportCsv(const QString& file) {

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Plots: hovering the fitness or signals plot reads out the nearest point (its generation or time and its
-// value), the mouse zooms and pans them, and they export as a PNG, a vector PDF of nonzero size and a vector
+// value), the mouse zooms and pans them, and they export as a PNG of the plots themselves (drawn anew, not a
+// grab of the widget), a vector PDF of nonzero size and a vector
 // SVG (well-formed XML, sized, drawn with paths rather than an embedded bitmap), beside the CSV export.
 
 #include <qcustomplot.h>
@@ -114,6 +115,47 @@ class PlotReadoutExportTest : public QObject {
     signalsPlot.rewardPlot()->replot();
     hover(signalsPlot.rewardPlot(), 1, 3.5);
     QCOMPARE(signalsPlot.readoutText(), QStringLiteral("episode 1 — reward per episode: 3.5"));
+  }
+
+  void pngExportRendersThePlotsNotAGrabOfTheWidget() {
+    // Shown: the image is the two plots stacked at their sizes, without the export buttons and readout
+    // around them, and the best line is drawn in it.
+    QTemporaryDir dir;
+    FitnessPlot plot;
+    plot.resize(800, 600);
+    plot.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&plot));
+    for (int g = 0; g < 10; ++g) plot.appendGeneration(stats(g, 1.0 + g, 0.5 + g / 2.0, 0.1), {});
+    const QString png = dir.filePath(QStringLiteral("shown.png"));
+    QVERIFY(plot.exportPng(png));
+    const QImage shown(png);
+    const QSize plots(std::max(plot.fitnessPlot()->width(), plot.termsPlot()->width()),
+                      plot.fitnessPlot()->height() + plot.termsPlot()->height());
+    QCOMPARE(shown.size(), plots);
+    QVERIFY(shown.size() != plot.size());
+    const QColor best = QColor::fromRgb(0xff0072b2);  // the best line's colour (the palette's first)
+    auto drawn = [&](const QImage& image) {
+      for (int y = 0; y < image.height(); ++y)
+        for (int x = 0; x < image.width(); ++x) {
+          const QColor c = image.pixelColor(x, y);
+          if (std::abs(c.red() - best.red()) + std::abs(c.green() - best.green()) +
+                  std::abs(c.blue() - best.blue()) <
+              30)
+            return true;
+        }
+      return false;
+    };
+    QVERIFY(drawn(shown));
+
+    // Never shown (e.g. exported from a hidden tab): drawn all the same, at the plots' export size.
+    FitnessPlot hidden;
+    for (int g = 0; g < 10; ++g) hidden.appendGeneration(stats(g, 1.0 + g, 0.5 + g / 2.0, 0.1), {});
+    const QString hiddenPng = dir.filePath(QStringLiteral("hidden.png"));
+    QVERIFY(hidden.exportPng(hiddenPng));
+    const QImage image(hiddenPng);
+    QVERIFY(!image.isNull());
+    QVERIFY(drawn(image));
+    QVERIFY(!hidden.exportPng(dir.filePath(QStringLiteral("no/such/dir/x.png"))));
   }
 
   void exportWritesPngPdfAndSvg() {

@@ -152,6 +152,14 @@ Parameter entry(const char* pointer, const char* group, ParameterKind kind, cons
   return p;
 }
 
+// The JSON words of an enum's values, from the settings' own name functions.
+template <typename E>
+std::vector<std::string> names(std::initializer_list<E> values, std::string_view (*name)(E)) {
+  std::vector<std::string> out;
+  for (E v : values) out.emplace_back(name(v));
+  return out;
+}
+
 std::vector<Parameter> buildTable() {
   using K = ParameterKind;
   const auto none = std::nullopt;
@@ -196,7 +204,7 @@ std::vector<Parameter> buildTable() {
       // Body.
       entry("/body/model", "body", K::Choice, "Body model", "", none,
             "How bodies are built: RoboGen's build (robogen) or ReCoLab's earlier one (recolab-r3).", kAlways,
-            "", {"robogen", "recolab-r3"}),
+            "", names({body::BodyModel::Robogen, body::BodyModel::Recolab3}, body::bodyModelName)),
       entry("/body/minParts", "body", K::Integer, "Initial parts, min", "parts", closed(0, kIntMax),
             "The fewest parts a random initial body gets (RoboGen's numInitialParts).", kAlways,
             "at least 1 when the count includes the core; with the core, at most the part limit"),
@@ -236,7 +244,8 @@ std::vector<Parameter> buildTable() {
       entry("/brain/kind", "brain", K::Choice, "Network", "", none,
             "recurrent: RoboGen's network with oscillators; ffn: ReCoAl's feed-forward network (5 sigmoid "
             "and 1 oscillator hidden neurons).",
-            kAlways, "", {"recurrent", "ffn"}),
+            kAlways, "",
+            {brain::kindName(brain::BrainKind::Recurrent), brain::kindName(brain::BrainKind::FeedForward)}),
       entry("/brain/mutation/probability", "brain", K::Real, "Mutation probability", "per parameter",
             kProbability, "Chance that each weight and neuron parameter of a child is mutated."),
       entry("/brain/mutation/sigma", "brain", K::Real, "Mutation σ", "", closed(0, 1e6),
@@ -315,7 +324,7 @@ std::vector<Parameter> buildTable() {
       entry("/sim/engine", "sim", K::Choice, "Physics engine", "", none,
             "robot: ReCoLab's engine for one robot (about twice as fast); bullet: the same model in Bullet, "
             "the reference.",
-            kAlways, "", {"robot", "bullet"}),
+            kAlways, "", names({sim::Engine::Robot, sim::Engine::Bullet}, sim::engineName)),
       entry("/sim/seconds", "sim", K::Real, "Evaluation length", "s",
             ParameterRange{0, sim::kMaxSeconds, true}, "Simulated time of one fitness evaluation.", kAlways,
             "at least one control period"),
@@ -331,18 +340,22 @@ std::vector<Parameter> buildTable() {
           "/sim/jointSolver", "sim", K::Choice, "Hinge solver", "", none,
           "articulated: the hinges exactly, as ODE's exact step (physics revision 6); direct: revision 5's; "
           "sweeps: Gauss-Seidel passes (revision 4).",
-          kRobotEngine, "", {"articulated", "direct", "sweeps"}),
+          kRobotEngine, "",
+          names({sim::JointSolver::Articulated, sim::JointSolver::Direct, sim::JointSolver::Sweeps},
+                sim::jointSolverName)),
       entry("/sim/jointIterations", "sim", K::Integer, "Hinge passes per iteration", "", closed(1, 100),
             "Gauss-Seidel passes over the hinge rows in each solver iteration when the hinges are swept.",
             kSwept),
       entry("/sim/contactPoints", "sim", K::Choice, "Contact points", "", none,
             "fresh: found anew every step, as ODE gives them to RoboGen; persistent: kept between steps "
             "(physics revision 4).",
-            kRobotEngineRobogen, "", {"fresh", "persistent"}),
+            kRobotEngineRobogen, "",
+            names({sim::ContactPoints::Fresh, sim::ContactPoints::Persistent}, sim::contactPointsName)),
       entry("/sim/bulletContacts", "sim", K::Choice, "Contact model (bullet)", "", none,
             "robogen: RoboGen's soft contacts and friction; bullet: Bullet's own (physics revision 6 and "
             "earlier).",
-            kBulletRobogen, "", {"robogen", "bullet"}),
+            kBulletRobogen, "",
+            names({sim::BulletContacts::Robogen, sim::BulletContacts::Bullet}, sim::bulletContactsName)),
       entry("/sim/selfCollision", "sim", K::Bool, "Parts collide with each other", "", none,
             "On: a robot's parts collide with each other (RoboGen's rule); off: only with the floor and the "
             "arena."),
@@ -390,9 +403,13 @@ std::string rangeProblem(const Parameter& p, double v) {
   if (!p.range || p.range->contains(v)) return "";
   const ParameterRange& r = *p.range;
   const bool integer = p.kind == ParameterKind::Integer;
-  const std::string got = ", got " + num(v);
+  const std::string got = ", got " + (integer ? std::to_string(static_cast<long long>(v)) : num(v));
+  const bool aboveMin = r.minOpen ? v > r.min : v >= r.min;
+  if (integer && r.max >= kIntMax && aboveMin)  // beyond what an int holds
+    return "is out of range: " + num(v) + " (at most " + std::to_string(static_cast<long long>(r.max)) + ")";
   if (std::isinf(r.max) || (integer && r.max >= kIntMax))
-    return (r.minOpen ? "must be greater than " : "must be at least ") + num(r.min) + got;
+    return (r.minOpen ? "must be greater than " : "must be at least ") +
+           (integer ? std::to_string(static_cast<long long>(r.min)) : num(r.min)) + got;
   const bool probability =
       r.min == 0.0 && r.max == 1.0 && !r.minOpen && !r.maxOpen && p.unit == "probability";
   return std::string(probability ? "a probability " : "") + "must be in " + r.text(integer) + got;
@@ -473,9 +490,10 @@ bool ParameterRange::contains(double v) const {
 }
 
 std::string ParameterRange::text(bool integer) const {
-  (void)integer;
-  if (std::isinf(max) || max >= kIntMax) return (minOpen ? "> " : "≥ ") + num(min);
-  return (minOpen ? "(" : "[") + num(min) + ", " + num(max) + (maxOpen ? ")" : "]");
+  // Whole numbers as such (1000000, not 1e+06).
+  auto bound = [&](double b) { return integer ? std::to_string(static_cast<long long>(b)) : num(b); };
+  if (std::isinf(max) || (integer && max >= kIntMax)) return (minOpen ? "> " : "≥ ") + bound(min);
+  return (minOpen ? "(" : "[") + bound(min) + ", " + bound(max) + (maxOpen ? ")" : "]");
 }
 
 const std::vector<ParameterGroup>& parameterGroups() {

@@ -151,6 +151,32 @@ TEST(ParameterTable, RangesAreTheOnesTheLoaderAndValidationEnforce) {
   EXPECT_GT(checked, 40);
 }
 
+TEST(ParameterTable, ChoicesAreTheWordsTheLoaderAccepts) {
+  const Json base = baseJson();
+  int checked = 0;
+  for (const Parameter& p : experimentParameters()) {
+    if (p.kind != ParameterKind::Choice) continue;
+    EXPECT_FALSE(p.choices.empty()) << p.pointer;
+    const auto ptr = Json::json_pointer(p.pointer);
+    for (const std::string& word : p.choices) {
+      Json j = base;
+      j[ptr] = word;
+      try {
+        (void)experimentFromJson(JsonCursor(j, "exp.json"), test::sourceDir());
+      } catch (const FieldError& e) {
+        EXPECT_NE(e.path().rfind(p.pointer, 0), 0u) << word << " refused: " << e.what();
+      }
+    }
+    Json j = base;
+    j[ptr] = "no-such-word";
+    EXPECT_THROW((void)experimentFromJson(JsonCursor(j, "exp.json"), test::sourceDir()), FieldError)
+        << p.pointer;
+    EXPECT_TRUE(hasProblemAt(experimentProblems(j, "exp.json", test::sourceDir()), p.pointer)) << p.pointer;
+    ++checked;
+  }
+  EXPECT_GE(checked, 10);
+}
+
 TEST(ParameterTable, EveryProblemIsListedAtOnce) {
   Json j = baseJson();
   j["ea"]["mu"] = 0;

@@ -473,7 +473,7 @@ void ParameterEditor::updateCost(const std::optional<evolution::Experiment>& e) 
     return;
   }
   const evolution::RunCost c = evolution::runCost(*e);
-  QString text = tr("Cost: %1 evaluations (μ %2 + λ %3 × %4 generations = %5 robots, × %6 trials) of %7 s")
+  QString text = tr("Cost: %1 evaluations (μ %2 + λ %3 × %4 generations = %5 robots, × %6 trial(s)) of %7 s")
                      .arg(c.evaluations)
                      .arg(e->ea.mu)
                      .arg(e->ea.lambda)
@@ -485,7 +485,8 @@ void ParameterEditor::updateCost(const std::optional<evolution::Experiment>& e) 
     text += tr(", run before and after learning %1 episodes × %2 s per robot")
                 .arg(e->learning.episodes)
                 .arg(e->learning.episodeSeconds);
-  text += tr(": %1 s simulated.").arg(QString::number(c.simulatedSeconds, 'f', 0));
+  text += tr(": %1 s simulated (%2).")
+              .arg(QString::number(c.simulatedSeconds, 'f', 0), durationText(c.simulatedSeconds));
   costKey_ = SimulationSpeed::key(*e);
   const std::optional<double> speed = SimulationSpeed::instance().speed(costKey_);
   speed_ = speed.value_or(0.0);

@@ -283,6 +283,10 @@ std::vector<Parameter> buildTable() {
             kWithGoal, "at most 10 million cells over the arena"),
       entry("/fitness/maxParts", "fitness", K::Integer, "A*: part limit", "parts", closed(1, 1e6),
             "Robots with more parts score 0 without being simulated.", kAstar),
+      entry("/fitness/finalDistance", "fitness", K::Choice, "A*: final distance d_f", "", none,
+            "How f_d measures the distance left to the goal: straight, the straight line (the thesis's Eq. "
+            "4.5); route, the length of the A* route from the core's final cell around the obstacles.",
+            kAstarFamily, "", {fitness::kFinalDistanceStraight, fitness::kFinalDistanceRoute}),
       entry("/fitness/stationarySpeed", "fitness", K::Real, "Stationary below", "m/s", closed(0, 1e3),
             "A control step slower than this counts as standing still (the f_t term).", kAstarFamily),
       entry("/fitness/trackingWeight", "fitness", K::Real, "Path-tracking weight", "", closed(0, 1e6),

@@ -277,9 +277,22 @@ TEST(ParameterReference, TheCommittedDocumentIsWhatTheTableGenerates) {
   std::ifstream in(file);
   std::stringstream committed;
   committed << in.rdbuf();
-  EXPECT_EQ(committed.str(), generated)
-      << "docs/parameters.md differs from the parameter table; regenerate it with\n"
-         "  RECOLAB_WRITE_PARAMETERS_MD=1 build/tests/test_evolution "
+  // The first line that differs, rather than both documents.
+  std::istringstream a(committed.str()), b(generated);
+  std::string lineA, lineB;
+  int line = 0;
+  for (;;) {
+    const bool moreA = static_cast<bool>(std::getline(a, lineA));
+    const bool moreB = static_cast<bool>(std::getline(b, lineB));
+    ++line;
+    if (!moreA) lineA = "(the end)";
+    if (!moreB) lineB = "(the end)";
+    if ((!moreA && !moreB) || lineA != lineB) break;
+  }
+  EXPECT_TRUE(committed.str() == generated)
+      << "docs/parameters.md differs from the parameter table at line " << line << ":\n  committed: " << lineA
+      << "\n  generated: " << lineB
+      << "\nregenerate it with\n  RECOLAB_WRITE_PARAMETERS_MD=1 build/tests/test_evolution "
          "--gtest_filter=ParameterReference.*";
   for (const Parameter& p : experimentParameters())
     EXPECT_NE(generated.find("`" + p.pointer + "`"), std::string::npos) << p.pointer;

@@ -25,6 +25,12 @@ namespace recolab::widgets {
 
 namespace plotutil {
 
+void layOut(QWidget& widget) {
+  // A never-shown widget gets no resize events: its layout and splitters place their children here.
+  if (widget.layout()) widget.layout()->activate();
+  for (QSplitter* s : widget.findChildren<QSplitter*>()) s->refresh();
+}
+
 bool saveLines(const QString& file, const QStringList& lines) {
   QFile out(file);
   if (!out.open(QIODevice::WriteOnly | QIODevice::Truncate | QIODevice::Text)) return false;
@@ -335,17 +341,17 @@ void FitnessPlot::queueReplot() {
 }
 
 bool FitnessPlot::exportPng(const QString& file) {
-  if (layout()) layout()->activate();  // a never-shown widget has not been laid out yet
+  plotutil::layOut(*this);
   return plotutil::savePlotsPng({fitness_, terms_}, file);
 }
 
 bool FitnessPlot::exportPdf(const QString& file) {
-  if (layout()) layout()->activate();
+  plotutil::layOut(*this);
   return plotutil::savePlotsPdf({fitness_, terms_}, file);
 }
 
 bool FitnessPlot::exportSvg(const QString& file) {
-  if (layout()) layout()->activate();
+  plotutil::layOut(*this);
   return plotutil::savePlotsSvg({fitness_, terms_}, file);
 }
 

@@ -27,6 +27,9 @@ namespace recolab::widgets {
 /// Small helpers shared by the plot widgets (PNG, PDF and SVG of plots, CSV lines, plot styling).
 namespace plotutil {
 
+/// Lays `widget` out as it would be shown (its layout, its splitters' children), so that a widget never shown
+/// exports its plots at their sizes.
+void layOut(QWidget& widget);
 /// Writes `lines` joined by '\n' (with a trailing newline) to `file`. False on I/O failure.
 bool saveLines(const QString& file, const QStringList& lines);
 /// Mouse zoom/pan on both axes, legend on, plottables selectable.

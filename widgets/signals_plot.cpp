@@ -80,13 +80,13 @@ QString SignalsPlot::readoutText() const {
 }
 
 bool SignalsPlot::exportPdf(const QString& file) {
-  if (layout()) layout()->activate();
+  plotutil::layOut(*this);
   for (QCustomPlot* p : {rewards_, inputs_, outputs_}) p->replot();
   return plotutil::savePlotsPdf({rewards_, outputs_, inputs_}, file);
 }
 
 bool SignalsPlot::exportSvg(const QString& file) {
-  if (layout()) layout()->activate();
+  plotutil::layOut(*this);
   for (QCustomPlot* p : {rewards_, inputs_, outputs_}) p->replot();
   return plotutil::savePlotsSvg({rewards_, outputs_, inputs_}, file);
 }
@@ -162,7 +162,7 @@ void SignalsPlot::setRewards(const std::vector<float>& rewards) {
 }
 
 bool SignalsPlot::exportPng(const QString& file) {
-  if (layout()) layout()->activate();  // a never-shown widget has not been laid out yet
+  plotutil::layOut(*this);
   return plotutil::savePlotsPng({rewards_, outputs_, inputs_}, file);
 }
 

@@ -7,6 +7,7 @@
 #include <QImage>
 #include <QTemporaryDir>
 #include <QtTest>
+#include <algorithm>
 
 #include "fitness_plot.hpp"
 #include "signals_plot.hpp"
@@ -137,7 +138,12 @@ void PlotsTest::fitnessPngIsWritten() {
                            : dir.filePath(QStringLiteral("fitness.png"));
   QVERIFY(plot.exportPng(file));
   QImage image(file);
-  QCOMPARE(image.size(), QSize(800, 600));
+  // The two plots stacked as they are laid out in the 800 × 600 widget (the export buttons left out).
+  const QSize plots(std::max(plot.fitnessPlot()->width(), plot.termsPlot()->width()),
+                    plot.fitnessPlot()->height() + plot.termsPlot()->height());
+  QCOMPARE(image.size(), plots);
+  QCOMPARE(image.width(), 800);
+  QVERIFY(image.height() > 500 && image.height() < 600);
   // The best line's colour is drawn somewhere (not just a blank canvas).
   const QColor best = plot.fitnessPlot()->graph(0)->pen().color();
   int hits = 0;

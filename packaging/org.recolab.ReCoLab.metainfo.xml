@@ -45,6 +45,13 @@
   </provides>
   <content_rating type="oars-1.1"/>
   <releases>
+    <release version="0.5.0" date="2026-12-24">
+      <description>
+        <p>An assembly sheet for building the robot, RoboGen's pin map, printed parts in the 3D replay, a
+          parameters view that reads like the experiment with the run's cost, whole-run CSV tables and
+          progress events for scripts, and the final distance measured along the A* route.</p>
+      </description>
+    </release>
     <release version="0.4.0" date="2026-12-23">
       <description>
         <p>Physics revision 7: the bullet engine has RoboGen's contact model; the robot engine's solver is

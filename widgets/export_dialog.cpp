@@ -40,7 +40,14 @@ ExportDialog::ExportDialog(const robot::Robot& robot, QWidget* parent) : QDialog
   cad_ = new QCheckBox(tr("CAD: STL of every printed piece + assembly STL/OBJ (<name>-cad/)"), this);
   arduino_ = new QCheckBox(tr("Arduino Leonardo sketch (<name>/<name>.ino + Makefile)"), this);
   bom_ = new QCheckBox(tr("Bill of materials (<name>-bom.csv, .md)"), this);
-  for (QCheckBox* box : {recolabJson_, robogenJson_, cad_, arduino_, bom_}) box->setChecked(true);
+  sheet_ = new QCheckBox(
+      tr("Assembly sheet: parts to print, components, steps with pictures, wiring (<name>-sheet/index.html)"),
+      this);
+  for (QCheckBox* box : {recolabJson_, robogenJson_, cad_, arduino_, bom_, sheet_}) box->setChecked(true);
+  firmware_ = new QCheckBox(tr("Build the sketch and report its flash and RAM (Debian's arduino-mk; about a "
+                               "minute)"),
+                            this);
+  firmware_->setToolTip(tr("Needs the packages arduino-core-avr, arduino-mk, gcc-avr and avr-libc"));
   status_ = new QLabel(this);
   status_->setWordWrap(true);
   status_->setTextInteractionFlags(Qt::TextSelectableByMouse);
@@ -55,7 +62,8 @@ ExportDialog::ExportDialog(const robot::Robot& robot, QWidget* parent) : QDialog
   form->addRow(tr("Directory:"), dirRow);
   auto* layout = new QVBoxLayout(this);
   layout->addLayout(form);
-  for (QCheckBox* box : {recolabJson_, robogenJson_, cad_, arduino_, bom_}) layout->addWidget(box);
+  for (QCheckBox* box : {recolabJson_, robogenJson_, cad_, arduino_, bom_, sheet_, firmware_})
+    layout->addWidget(box);
   layout->addWidget(status_);
   layout->addWidget(buttons);
 
@@ -86,11 +94,14 @@ ExportDialog::Job ExportDialog::currentJob() const {
   job.cad = cad_->isChecked();
   job.arduino = arduino_->isChecked();
   job.bom = bom_->isChecked();
+  job.sheet = sheet_->isChecked();
+  job.firmware = firmware_->isChecked() && (job.arduino || job.sheet);
   return job;
 }
 
-QStringList ExportDialog::run(const robot::Robot& robot, const sim::SimConfig& config, const Job& job) {
-  if (!job.recolabJson && !job.robogenJson && !job.cad && !job.arduino && !job.bom)
+ExportDialog::Outcome ExportDialog::run(const robot::Robot& robot, const sim::SimConfig& config,
+                                        const Job& job) {
+  if (!job.recolabJson && !job.robogenJson && !job.cad && !job.arduino && !job.bom && !job.sheet)
     throw std::runtime_error("no format selected");
   const QDir dir(job.directory);
   if (job.directory.isEmpty() || !QDir().mkpath(dir.absolutePath()))
@@ -100,7 +111,8 @@ QStringList ExportDialog::run(const robot::Robot& robot, const sim::SimConfig& c
   if (robot.provenance.id != 0) name += "-" + std::to_string(robot.provenance.id);
   name = exporter::safeName(name);
   const QString base = dir.absoluteFilePath(QString::fromStdString(name));
-  QStringList written;
+  Outcome outcome;
+  QStringList& written = outcome.written;
   if (job.recolabJson) {
     robot::saveRobot(toPath(base + QStringLiteral(".robot.json")), robot);
     written << base + QStringLiteral(".robot.json");
@@ -109,30 +121,34 @@ QStringList ExportDialog::run(const robot::Robot& robot, const sim::SimConfig& c
     robot::saveRobogenRobot(toPath(base + QStringLiteral(".robogen.json")), robot);
     written << base + QStringLiteral(".robogen.json");
   }
-  if (job.cad || job.arduino || job.bom) {
+  if (job.cad || job.arduino || job.bom || job.sheet) {
     exporter::ExportOptions options;
     options.name = name;
     if (job.cad) options.stlDir = toPath(base + QStringLiteral("-cad"));
     if (job.arduino) options.arduinoDir = toPath(base);
     if (job.bom) options.bomFile = toPath(base + QStringLiteral("-bom"));
+    if (job.sheet) options.sheetDir = toPath(base + QStringLiteral("-sheet"));
+    options.measureFirmware = job.firmware;
     options.arduino.actuationHz = config.actuationHz;
     options.arduino.servoRangeDeg = config.servo.rangeDeg;
     const exporter::ExportResult result = exporter::exportRobot(robot, options);
     for (const auto& f : result.files) written << fromPath(f);
+    for (const auto& w : result.warnings) outcome.notes << QString::fromStdString(w);
+    if (job.firmware) outcome.notes << tr("Firmware: %1").arg(QString::fromStdString(result.firmware.describe()));
   }
-  return written;
+  return outcome;
 }
 
 QStringList ExportDialog::exportSelected() {
-  QStringList written;
+  Outcome outcome;
   QString error;
   try {
-    written = run(robot_, simConfig_, currentJob());
+    outcome = run(robot_, simConfig_, currentJob());
   } catch (const std::exception& e) {
     error = QString::fromStdString(e.what());
   }
-  report(written, error);
-  return written;
+  report(outcome, error);
+  return outcome.written;
 }
 
 void ExportDialog::startExport() {
@@ -142,30 +158,34 @@ void ExportDialog::startExport() {
   status_->setText(tr("Exporting…"));
   QPointer<ExportDialog> self(this);
   QThreadPool::globalInstance()->start([self, robot = robot_, config = simConfig_, job = currentJob()] {
-    QStringList written;
+    Outcome outcome;
     QString error;
     try {
-      written = run(robot, config, job);
+      outcome = run(robot, config, job);
     } catch (const std::exception& e) {
       error = QString::fromStdString(e.what());
     }
     QMetaObject::invokeMethod(
         QCoreApplication::instance(),
-        [self, written, error] {
+        [self, outcome, error] {
           if (!self) return;
           self->busy_ = false;
           self->exportButton_->setEnabled(true);
-          self->report(written, error);
+          self->report(outcome, error);
         },
         Qt::QueuedConnection);
   });
 }
 
-void ExportDialog::report(const QStringList& written, const QString& error) {
+void ExportDialog::report(const Outcome& outcome, const QString& error) {
   error_ = error;
-  status_->setText(error.isEmpty()
-                       ? tr("Wrote %1 files:\n%2").arg(written.size()).arg(written.join(QLatin1Char('\n')))
-                       : tr("Export failed: %1").arg(error));
+  notes_ = outcome.notes;
+  const QStringList& written = outcome.written;
+  QString text = error.isEmpty()
+                     ? tr("Wrote %1 files:\n%2").arg(written.size()).arg(written.join(QLatin1Char('\n')))
+                     : tr("Export failed: %1").arg(error);
+  if (!notes_.isEmpty()) text += QStringLiteral("\n\n") + notes_.join(QLatin1Char('\n'));
+  status_->setText(text);
   emit exportFinished(written, error);
 }
 

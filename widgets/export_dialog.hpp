@@ -45,17 +45,26 @@ class ExportDialog : public QDialog {
   QCheckBox* cadBox() const { return cad_; }
   QCheckBox* arduinoBox() const { return arduino_; }
   QCheckBox* bomBox() const { return bom_; }
+  QCheckBox* sheetBox() const { return sheet_; }
+  QCheckBox* firmwareBox() const { return firmware_; }
+  /// What the last export said besides the files (fallbacks taken, the sketch's size), one line each.
+  QStringList lastNotes() const { return notes_; }
 
  private:
   /// What to write, captured on the GUI thread so the worker never touches widgets.
   struct Job {
     QString directory;
-    bool recolabJson = false, robogenJson = false, cad = false, arduino = false, bom = false;
+    bool recolabJson = false, robogenJson = false, cad = false, arduino = false, bom = false, sheet = false;
+    bool firmware = false;  ///< build the sketch and measure it (arduino-mk, avr-size)
   };
   Job currentJob() const;
-  /// Does the work; returns the paths written; throws on failure.
-  static QStringList run(const robot::Robot& robot, const sim::SimConfig& config, const Job& job);
-  void report(const QStringList& written, const QString& error);
+  struct Outcome {
+    QStringList written;  ///< paths
+    QStringList notes;    ///< warnings and the firmware's size
+  };
+  /// Does the work; throws on failure.
+  static Outcome run(const robot::Robot& robot, const sim::SimConfig& config, const Job& job);
+  void report(const Outcome& outcome, const QString& error);
 
   robot::Robot robot_;
   QLineEdit* directory_ = nullptr;
@@ -64,11 +73,14 @@ class ExportDialog : public QDialog {
   QCheckBox* cad_ = nullptr;
   QCheckBox* arduino_ = nullptr;
   QCheckBox* bom_ = nullptr;
+  QCheckBox* sheet_ = nullptr;
+  QCheckBox* firmware_ = nullptr;
   QPushButton* exportButton_ = nullptr;
   sim::SimConfig simConfig_;
   bool busy_ = false;
   QLabel* status_ = nullptr;
   QString error_;
+  QStringList notes_;
 };
 
 }  // namespace recolab::widgets

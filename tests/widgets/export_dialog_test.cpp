@@ -28,6 +28,7 @@ class ExportDialogTest : public QObject {
  private slots:
   void writesJsonFormatsThatReadBack();
   void writesCadArduinoAndBom();
+  void writesTheAssemblySheet();
   void exportsOnAWorkerThread();
   void reportsErrors();
 };
@@ -41,6 +42,7 @@ void ExportDialogTest::writesJsonFormatsThatReadBack() {
   dialog.cadBox()->setChecked(false);
   dialog.arduinoBox()->setChecked(false);
   dialog.bomBox()->setChecked(false);
+  dialog.sheetBox()->setChecked(false);
   const QStringList written = dialog.exportSelected();
   QVERIFY2(dialog.lastError().isEmpty(), qPrintable(dialog.lastError()));
   const QString stem =
@@ -79,6 +81,32 @@ void ExportDialogTest::writesCadArduinoAndBom() {
     QVERIFY(stls.contains(QString::fromStdString(piece.fileName(name.toStdString()))));
 }
 
+void ExportDialogTest::writesTheAssemblySheet() {
+  // The sheet alone: its page and one picture per part plus the whole robot, each part named in a step.
+  const robot::Robot r = example("spider.json");
+  QTemporaryDir dir;
+  ExportDialog dialog(r);
+  dialog.setOutputDirectory(dir.path());
+  QVERIFY(dialog.sheetBox()->isChecked());      // offered by default
+  QVERIFY(!dialog.firmwareBox()->isChecked());  // building the sketch takes a minute: asked for
+  for (QCheckBox* box : {dialog.recolabJsonBox(), dialog.robogenJsonBox(), dialog.cadBox(),
+                         dialog.arduinoBox(), dialog.bomBox()})
+    box->setChecked(false);
+  const QStringList written = dialog.exportSelected();
+  QVERIFY2(dialog.lastError().isEmpty(), qPrintable(dialog.lastError()));
+  const QString name = QString::fromStdString(exporter::safeName(r.name));
+  const QDir sheet(QDir(dir.path()).filePath(name + "-sheet"));
+  QVERIFY(written.contains(sheet.filePath("index.html")));
+  QFile page(sheet.filePath("index.html"));
+  QVERIFY(page.open(QIODevice::ReadOnly));
+  const QString html = QString::fromUtf8(page.readAll());
+  const auto parts = body::preorder(r.body);
+  for (const auto* part : parts)
+    QVERIFY2(html.contains(QString::fromStdString(part->id)), qPrintable(QString::fromStdString(part->id)));
+  QCOMPARE(sheet.entryList({"*.svg"}, QDir::Files).size(), static_cast<int>(parts.size()) + 1);
+  QVERIFY(!QFileInfo::exists(QDir(dir.path()).filePath(name + "/" + name + ".ino")));  // no sketch asked for
+}
+
 void ExportDialogTest::exportsOnAWorkerThread() {
   const robot::Robot r = example("snake.json");
   QTemporaryDir dir;
@@ -102,7 +130,7 @@ void ExportDialogTest::reportsErrors() {
   ExportDialog dialog(r);
   dialog.setOutputDirectory(dir.path());
   for (QCheckBox* box : {dialog.recolabJsonBox(), dialog.robogenJsonBox(), dialog.cadBox(),
-                         dialog.arduinoBox(), dialog.bomBox()})
+                         dialog.arduinoBox(), dialog.bomBox(), dialog.sheetBox()})
     box->setChecked(false);
   QVERIFY(dialog.exportSelected().isEmpty());
   QVERIFY(dialog.lastError().contains(QStringLiteral("no format")));
@@ -123,6 +151,7 @@ void ExportDialogTest::reportsErrors() {
   second.setOutputDirectory(dir.path());
   second.cadBox()->setChecked(false);
   second.bomBox()->setChecked(false);
+  second.sheetBox()->setChecked(false);
   second.robogenJsonBox()->setChecked(false);
   second.exportSelected();
   QVERIFY(!second.lastError().isEmpty());

@@ -134,7 +134,8 @@ ExportDialog::Outcome ExportDialog::run(const robot::Robot& robot, const sim::Si
     const exporter::ExportResult result = exporter::exportRobot(robot, options);
     for (const auto& f : result.files) written << fromPath(f);
     for (const auto& w : result.warnings) outcome.notes << QString::fromStdString(w);
-    if (job.firmware) outcome.notes << tr("Firmware: %1").arg(QString::fromStdString(result.firmware.describe()));
+    if (job.firmware)
+      outcome.notes << tr("Firmware: %1").arg(QString::fromStdString(result.firmware.describe()));
   }
   return outcome;
 }

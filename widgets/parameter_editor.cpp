@@ -127,23 +127,33 @@ ParameterEditor::ParameterEditor(QWidget* parent) : QWidget(parent) {
   connect(this, &ParameterEditor::validityChanged, save, &QPushButton::setEnabled);
   top->addWidget(save);
   layout->addLayout(top);
+  // The cost and its warning keep their room whatever they say, and the problems are listed below the
+  // fields: an edit never moves the fields under the mouse.
+  const int line = fontMetrics().lineSpacing();
   cost_ = new QLabel;
   cost_->setObjectName(QStringLiteral("costEstimate"));
   cost_->setWordWrap(true);
+  cost_->setAlignment(Qt::AlignLeft | Qt::AlignTop);
+  cost_->setMinimumHeight(3 * line);  // the longest (with learning) takes 2 lines at 1200 px, 3 at 800
   layout->addWidget(cost_);
   costWarning_ = new QLabel;
   costWarning_->setObjectName(QStringLiteral("costWarning"));
   costWarning_->setWordWrap(true);
+  costWarning_->setAlignment(Qt::AlignLeft | Qt::AlignTop);
   costWarning_->setStyleSheet(QStringLiteral("color: #b45a00; font-weight: bold"));
+  costWarning_->setMinimumHeight(line);
+  QSizePolicy keep = costWarning_->sizePolicy();
+  keep.setRetainSizeWhenHidden(true);
+  costWarning_->setSizePolicy(keep);
   costWarning_->hide();
   layout->addWidget(costWarning_);
   banner_ = new QLabel;
   banner_->setWordWrap(true);
   banner_->setStyleSheet(QStringLiteral("color: #c82828; font-weight: bold"));
   banner_->hide();
-  layout->addWidget(banner_);
   tabs_ = new QTabWidget;
   layout->addWidget(tabs_, 1);
+  layout->addWidget(banner_);
   connect(&SimulationSpeed::instance(), &SimulationSpeed::measured, this, [this](const QString& key, double) {
     if (key == costKey_) updateCost(costed_);
   });

@@ -5,10 +5,12 @@
 // run before it starts (with a warning when it takes hours), and the form's own Load preset and Continue
 // asking before unsaved edits are replaced.
 
+#include <QApplication>
 #include <QComboBox>
 #include <QLabel>
 #include <QMessageBox>
 #include <QPushButton>
+#include <QTabWidget>
 #include <QTemporaryDir>
 #include <QtTest>
 #include <fstream>
@@ -176,6 +178,31 @@ class ParameterFormTest : public QObject {
     QVERIFY(learned / (editor.simulationSpeed() * ParameterEditor::runThreads()) >= 3600.0);
     QVERIFY2(editor.costWarning().contains("Lifetime learning"), qPrintable(editor.costWarning()));
     QVERIFY(editor.findChild<QLabel*>("costWarning")->isVisibleTo(&editor));
+  }
+
+  void editsNeverMoveTheFieldsUnderTheMouse() {
+    // Shown at a realistic size: switching learning on adds a line to the cost and its warning appears, and
+    // a bad value lists a problem; the fields' tabs stay where they were (a second click lands on the same
+    // field).
+    ParameterEditor editor;
+    editor.resize(1200, 700);
+    editor.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&editor));
+    QVERIFY(editor.loadPreset("ch4"));
+    auto* tabs = editor.findChild<QTabWidget*>();
+    QVERIFY(tabs);
+    QTRY_VERIFY_WITH_TIMEOUT(editor.simulationSpeed() > 0.0, kMeasureTimeoutMs);
+    QApplication::processEvents();
+    const QPoint before = tabs->mapTo(&editor, QPoint(0, 0));
+    QVERIFY(editor.costWarning().isEmpty());
+    editor.setField("/learning/enabled", "true");
+    QTRY_VERIFY_WITH_TIMEOUT(!editor.costWarning().isEmpty(), kMeasureTimeoutMs);
+    QApplication::processEvents();
+    QCOMPARE(tabs->mapTo(&editor, QPoint(0, 0)), before);
+    editor.setField("/ea/mu", "0");
+    QVERIFY(!editor.fieldError("/ea/mu").isEmpty());
+    QApplication::processEvents();
+    QCOMPARE(tabs->mapTo(&editor, QPoint(0, 0)), before);
   }
 
   void loadPresetWithUnsavedEditsAsksAndCancelKeepsThem() {

@@ -98,6 +98,14 @@ Census census(const QImage& image, Pred pred) {
   return c;
 }
 
+/// Shows `panel` at the tests' size with arena `a`; false if the window never became visible.
+bool showPanel(ReplayPanel& panel, const arena::Arena& a) {
+  panel.resize(kWidth, kHeight + 80);
+  panel.setArena(a);
+  panel.show();
+  return QTest::qWaitForWindowExposed(&panel);
+}
+
 /// Recorded frames that slide the robot's rest pose along +x by `step` metres per frame (what a
 /// simulation's LinkPose frames would contain for a robot gliding sideways), with matching samples.
 sim::EvaluationOutcome slidingOutcome(const robot::Robot& r, const arena::Arena& a, int frames, double step) {
@@ -226,10 +234,7 @@ void View3DTest::followsRecordedFramesAndDrawsTrails() {
   const arena::Arena a = smallArena();
   const robot::Robot snake = example("snake.json");
   ReplayPanel panel;
-  panel.resize(kWidth, kHeight + 80);
-  panel.setArena(a);
-  panel.show();
-  QVERIFY(QTest::qWaitForWindowExposed(&panel));
+  QVERIFY(showPanel(panel, a));
 
   constexpr int kFrames = 20;
   QSignalSpy ready(&panel, &ReplayPanel::replayReady);
@@ -303,10 +308,7 @@ void View3DTest::replayFramesRobotAtStart() {
   const arena::Arena a = fourMetreArena();
   const robot::Robot spider = example("spider.json");
   ReplayPanel panel;
-  panel.resize(kWidth, kHeight + 80);
-  panel.setArena(a);
-  panel.show();
-  QVERIFY(QTest::qWaitForWindowExposed(&panel));
+  QVERIFY(showPanel(panel, a));
   // The arena alone (what the view showed before the replay): the robot would be tiny.
   panel.view()->addRobot(spider, ReplayPanel::robotColour(0));
   const Census before = census(panel.view()->grabFramebuffer(), isOrange);
@@ -381,10 +383,7 @@ void View3DTest::followCameraKeepsRobotInView() {
   constexpr int kFrames = 76;
   const sim::EvaluationOutcome outcome = slidingOutcome(spider, a, kFrames, 0.02);
   ReplayPanel panel;
-  panel.resize(kWidth, kHeight + 80);
-  panel.setArena(a);
-  panel.show();
-  QVERIFY(QTest::qWaitForWindowExposed(&panel));
+  QVERIFY(showPanel(panel, a));
   panel.showOutcome(spider, outcome);
   QVERIFY(panel.follows());  // on by default
   const Census start = census(panel.view()->grabFramebuffer(), isOrange);
@@ -416,10 +415,7 @@ void View3DTest::followCameraIgnoresGaitSway() {
   for (auto& s : outcome.recording.samples) s.core.y += 0.03 * std::sin(2.0 * M_PI * 2.5 * s.t);
   ReplayPanel panel;
   RobotView3D& view = *panel.view();
-  panel.resize(kWidth, kHeight + 80);
-  panel.setArena(a);
-  panel.show();
-  QVERIFY(QTest::qWaitForWindowExposed(&panel));
+  QVERIFY(showPanel(panel, a));
   panel.showOutcome(spider, outcome);
   // The floor point at the view's centre is where the camera looks.
   const QPointF centre(view.width() / 2.0, view.height() / 2.0);
@@ -442,10 +438,7 @@ void View3DTest::loopRestartsPlayback() {
   const arena::Arena a = smallArena();
   const robot::Robot snake = example("snake.json");
   ReplayPanel panel;
-  panel.resize(kWidth, kHeight + 80);
-  panel.setArena(a);
-  panel.show();
-  QVERIFY(QTest::qWaitForWindowExposed(&panel));
+  QVERIFY(showPanel(panel, a));
   constexpr int kFrames = 10;  // 0.4 s: 50 ms at 8×
   panel.showOutcome(snake, slidingOutcome(snake, a, kFrames, 0.01));
   panel.setSpeed(8.0);
@@ -518,10 +511,7 @@ void View3DTest::keysAreListedAndWork() {
 void View3DTest::comparisonShowsLegend() {
   const arena::Arena a = smallArena();
   ReplayPanel panel;
-  panel.resize(kWidth, kHeight + 80);
-  panel.setArena(a);
-  panel.show();
-  QVERIFY(QTest::qWaitForWindowExposed(&panel));
+  QVERIFY(showPanel(panel, a));
   const robot::Robot main = withId(example("snake.json"), 214);
   const robot::Robot first = withId(example("spider.json"), 85), second = withId(example("spider.json"), 149);
   panel.showOutcome(main, slidingOutcome(main, a, 10, -0.01));
@@ -581,10 +571,7 @@ void View3DTest::recordsVideoReadBackByFfprobe() {
   const arena::Arena a = fourMetreArena();
   const robot::Robot spider = example("spider.json");
   ReplayPanel panel;
-  panel.resize(kWidth, kHeight + 80);
-  panel.setArena(a);
-  panel.show();
-  QVERIFY(QTest::qWaitForWindowExposed(&panel));
+  QVERIFY(showPanel(panel, a));
   QString error;
   QTemporaryDir dir;
   // No replay yet: nothing to record.
@@ -707,10 +694,7 @@ void View3DTest::printedPartsReplaceBoxesAndKeepThePose() {
   const arena::Arena a = smallArena();
   const robot::Robot spider = example("spider.json");
   ReplayPanel panel;
-  panel.resize(kWidth, kHeight + 80);
-  panel.setArena(a);
-  panel.show();
-  QVERIFY(QTest::qWaitForWindowExposed(&panel));
+  QVERIFY(showPanel(panel, a));
   panel.setFollow(false);
   constexpr int kFrames = 10;
   panel.showOutcome(spider, slidingOutcome(spider, a, kFrames, 0.03));

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Conversions from the robot model's Eigen (double) geometry to Bullet's LinearMath (single precision),
-// shared by the Bullet world (simulation.cpp) and ReCoLab's engine (robot_engine.cpp). Internal to the
+// shared by the Bullet world (bullet_engine.cpp) and ReCoLab's engine (robot_engine.cpp). Internal to the
 // simulator.
 
 #include <LinearMath/btTransform.h>

@@ -48,7 +48,7 @@ class FloorCompoundAlgorithm final : public btCollisionAlgorithm {
     const btScalar bodyHeight = up.dot(robotPose.getOrigin()) - level;
 
     for (int i = 0; i < manifolds_.size(); ++i) {
-      // Every child of a robot body is a box or a cylinder along x (built so in simulation.cpp).
+      // Every child of a robot body is a box or a cylinder along x (built so in bullet_engine.cpp).
       const btCollisionShape* childShape = shape->getChildShape(i);
       const bool cylinder = childShape->getShapeType() == CYLINDER_SHAPE_PROXYTYPE;
       const btVector3 h = cylinder

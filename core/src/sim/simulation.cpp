@@ -1,26 +1,12 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Simulation: the robot model, sensors, servos and divergence checks over one of two engines
-// (SimConfig::engine): ReCoLab's RobotEngine (robot_engine.hpp, the default) or the Bullet world built here.
-// Layout of one step (stepPhysics): servo commands -> the engine's step -> divergence check; the sensors
-// are computed when next read. Design choices of the Bullet world (measured, see docs/performance-sim.md):
-// - one btRigidBody per group of rigidly connected links (btCompoundShape of boxes, no dynamic AABB tree:
-//   the tree's traversal allocates a stack on every query and our compounds have few children);
-// - hinges are btHingeConstraints, servos their angular motors;
-// - btSimpleBroadphase: with a handful of objects its O(n²) pair scan beats a tree, and its state is just
-//   the pair cache, which reset() empties, so an episode after reset is bit-identical to a fresh one;
-// - the floor is a plane met by our own box-corner contacts (floor_contact.hpp), walls and obstacles are
-//   static boxes;
-// - IR and light rays are exact slab tests against the same boxes (raycast.hpp), not Bullet ray queries;
-// - for Robogen bodies, RoboGen's contact model (SimConfig::bulletContacts "robogen", from physics revision
-//   7): per-point soft ERP/CFM, points found anew each step (RobotWorld::setRobogenContacts), slip as CFM on
-//   the friction rows (RobotSolver::setFrictionSlip), hinged bodies colliding (differentParts).
+// (SimConfig::engine), driven through one interface (engine.hpp): ReCoLab's RobotEngine (robot_engine.hpp,
+// the default) or the Bullet world (bullet_engine.hpp). Layout of one step (stepPhysics): servo commands ->
+// the engine's step -> divergence check; the sensors are computed when next read. IR and light rays are
+// exact slab tests against the arena's and the robot's boxes (raycast.hpp), whichever engine runs.
 // No Bullet type leaves core/src/sim.
 
 #include "recolab/sim/simulation.hpp"
-
-#include <BulletCollision/CollisionDispatch/btCompoundCollisionAlgorithm.h>
-#include <BulletCollision/CollisionDispatch/btCompoundCompoundCollisionAlgorithm.h>
-#include <btBulletDynamicsCommon.h>
 
 #include <algorithm>
 #include <cmath>
@@ -29,14 +15,12 @@
 #include <sstream>
 
 #include "bullet_math.hpp"
-#include "floor_contact.hpp"
+#include "engine.hpp"
 #include "raycast.hpp"
 #include "recolab/body/parts.hpp"
 #include "recolab/common/error.hpp"
 #include "recolab/common/rng.hpp"
-#include "robot_engine.hpp"
 #include "robot_model.hpp"
-#include "robot_solver.hpp"
 
 namespace recolab::sim {
 
@@ -70,9 +54,6 @@ constexpr double kLightCutoffDeg = 42.0;
 // Surfaces: Bullet multiplies the two frictions of a contact, so robot parts carry 1 and the arena's
 // floor/walls carry arena.friction; the contact then uses exactly the arena's value.
 constexpr double kRobotFriction = 1.0;
-// Collision pools sized for one small robot (Bullet's defaults of 4096 cost megabytes per Simulation).
-constexpr int kPoolSize = 256;
-
 Isometry3d eigen(const btTransform& t) {
   Isometry3d out = Isometry3d::Identity();
   const btMatrix3x3& r = t.getBasis();
@@ -82,20 +63,6 @@ Isometry3d eigen(const btTransform& t) {
   }
   return out;
 }
-
-// Bullet's filter on the child pairs of two compounds: false for two boxes of one robot part. Shapes carry
-// their part in their user index only in a world with RoboGen's self-collision rule (every other shape keeps
-// Bullet's -1, and any pair with one passes), so the filter changes nothing in any other world. Bullet's
-// filter is a global; it is installed once, before main, so no world ever runs while it is being set.
-bool differentParts(const btCollisionShape* a, const btCollisionShape* b) {
-  return a->getUserIndex() < 0 || b->getUserIndex() < 0 || a->getUserIndex() != b->getUserIndex();
-}
-
-[[maybe_unused]] const bool kSamePartPairsFiltered = [] {
-  gCompoundChildShapePairCallback = &differentParts;
-  gCompoundCompoundChildShapePairCallback = &differentParts;
-  return true;
-}();
 
 bool finite(const btVector3& v) {
   return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z());
@@ -109,20 +76,7 @@ struct Simulation::Impl {
   arena::Arena arena;
   Isometry3d startFrame = Isometry3d::Identity();  // robot frame in the world at the start
 
-  // Bullet objects, in construction order. ~Impl takes bodies and constraints out of the world first, then
-  // members die in reverse order (constraints, bodies, shapes, world, solver, broadphase, dispatcher).
-  std::unique_ptr<btDefaultCollisionConfiguration> collisionConfig;
-  std::unique_ptr<btCollisionDispatcher> dispatcher;
-  std::unique_ptr<btSimpleBroadphase> broadphase;
-  std::unique_ptr<detail::RobotSolver> solver;
-  std::unique_ptr<btDiscreteDynamicsWorld> world;
-  std::vector<std::unique_ptr<btCollisionShape>> shapes;
-  std::vector<std::unique_ptr<btRigidBody>> statics;
-  std::vector<std::unique_ptr<btRigidBody>> bodies;        // robot bodies, model order
-  std::vector<std::unique_ptr<btHingeConstraint>> hinges;  // model joint order
-  std::vector<btTransform> startTransforms;
-  // The default engine (SimConfig::engine); when it is set, the Bullet objects above stay empty.
-  std::unique_ptr<detail::RobotEngine> engine;
+  detail::Engine engine;  // SimConfig::engine's
 
   // Per-episode state.
   Rng rng{1};
@@ -155,54 +109,16 @@ struct Simulation::Impl {
     return model.joints[joint].rotation ? rotationImpulse : maxImpulse;
   }
 
-  ~Impl() {
-    if (!world) return;
-    for (auto& h : hinges) world->removeConstraint(h.get());
-    for (auto& b : bodies) world->removeRigidBody(b.get());
-    for (auto& b : statics) world->removeRigidBody(b.get());
-  }
-
-  btBoxShape* box(const Vector3d& halfExtents) {
-    auto s = std::make_unique<btBoxShape>(bt(halfExtents));
-    auto* raw = s.get();
-    shapes.push_back(std::move(s));
-    return raw;
-  }
-
-  void addStatic(btCollisionShape* shape, const btTransform& t) {
-    btRigidBody::btRigidBodyConstructionInfo info(0, nullptr, shape);
-    info.m_startWorldTransform = t;
-    info.m_friction = static_cast<btScalar>(arena.friction);
-    auto b = std::make_unique<btRigidBody>(info);
-    world->addRigidBody(b.get(), btBroadphaseProxy::StaticFilter,
-                        btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::StaticFilter);
-    statics.push_back(std::move(b));
-  }
-
+  // The arena's walls and obstacles as boxes, for the engine and the ray casts (the floor is the plane
+  // z = 0).
   void buildArena() {
-    // The floor is a static plane at z = 0. Robot bodies meet it through FloorCompoundAlgorithm
-    // (floor_contact.hpp): each child box's corners below the floor, instead of Bullet's general compound
-    // and box-box tests (which test every box's AABB against the floor's). Walls and obstacles are static
-    // boxes.
-    // Without a Bullet world (the robot engine), only the ray-cast boxes are kept.
-    if (world) {
-      auto plane = std::make_unique<btStaticPlaneShape>(btVector3(0, 0, 1), 0);
-      addStatic(plane.get(), btTransform::getIdentity());
-      shapes.push_back(std::move(plane));
-    }
     if (arena.wallHeight > 0) {
       const double h = arena.wallHeight, t = arena.wallThickness;
       const double hx = arena.sizeX / 2, hy = arena.sizeY / 2;
       // Walls stand just outside the arena and overlap at the corners so nothing slips out diagonally.
       const Vector3d xHalf{t / 2, hy + t, h / 2}, yHalf{hx + t, t / 2, h / 2};
-      auto* xWall = world ? box(xHalf) : nullptr;
-      auto* yWall = world ? box(yHalf) : nullptr;
       for (double s : {-1.0, 1.0}) {
         const Vector3d xc{s * (hx + t / 2), 0, h / 2}, yc{0, s * (hy + t / 2), h / 2};
-        if (world) {
-          addStatic(xWall, btTransform(btQuaternion::getIdentity(), bt(xc)));
-          addStatic(yWall, btTransform(btQuaternion::getIdentity(), bt(yc)));
-        }
         staticBoxes.push_back({xc, Eigen::Matrix3d::Identity(), xHalf});
         staticBoxes.push_back({yc, Eigen::Matrix3d::Identity(), yHalf});
       }
@@ -210,58 +126,7 @@ struct Simulation::Impl {
     for (const auto& o : arena.obstacles) {
       const Vector3d half{o.sizeX / 2, o.sizeY / 2, o.sizeZ / 2}, center{o.x, o.y, o.sizeZ / 2};
       const Eigen::Matrix3d rot = Eigen::AngleAxisd(o.yaw, Vector3d::UnitZ()).toRotationMatrix();
-      Isometry3d pose = Isometry3d::Identity();
-      pose.linear() = rot;
-      pose.translation() = center;
-      if (world) addStatic(box(half), bt(pose));
       staticBoxes.push_back({center, rot, half});
-    }
-  }
-
-  // RoboGen's self-collision rule on the Bullet world: bodies hinged together collide too.
-  bool hingedCollide = false;
-
-  void buildRobot() {
-    for (const auto& mb : model.bodies) {
-      // No dynamic AABB tree (see the file comment).
-      auto compound = std::make_unique<btCompoundShape>(false, static_cast<int>(mb.boxes.size()));
-      for (const auto& b : mb.boxes) {
-        btCollisionShape* child = nullptr;
-        if (b.cylinder) {
-          auto c = std::make_unique<btCylinderShapeX>(bt(b.halfExtents));
-          child = c.get();
-          shapes.push_back(std::move(c));
-        } else {
-          child = box(b.halfExtents);
-        }
-        // RoboGen's rule: boxes of one part never collide, even across the part's own hinge
-        // (differentParts).
-        if (hingedCollide) child->setUserIndex(b.part);
-        compound->addChildShape(bt(b.pose), child);
-      }
-      btRigidBody::btRigidBodyConstructionInfo info(static_cast<btScalar>(mb.mass), nullptr, compound.get(),
-                                                    bt(mb.inertia));
-      info.m_startWorldTransform = bt(startFrame * mb.pose);
-      info.m_friction = static_cast<btScalar>(kRobotFriction);
-      auto body = std::make_unique<btRigidBody>(info);
-      body->setActivationState(DISABLE_DEACTIVATION);
-      body->setUserIndex(static_cast<int>(bodies.size()));
-      // Without self-collision the robot's bodies are one filter group that does not collide with itself.
-      if (config.selfCollision)
-        world->addRigidBody(body.get(), btBroadphaseProxy::DefaultFilter, btBroadphaseProxy::AllFilter);
-      else
-        world->addRigidBody(body.get(), btBroadphaseProxy::CharacterFilter,
-                            btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::CharacterFilter);
-      startTransforms.push_back(body->getWorldTransform());
-      bodies.push_back(std::move(body));
-      shapes.push_back(std::move(compound));
-    }
-    for (const auto& j : model.joints) {
-      auto hinge = std::make_unique<btHingeConstraint>(*bodies[static_cast<std::size_t>(j.bodyA)],
-                                                       *bodies[static_cast<std::size_t>(j.bodyB)],
-                                                       bt(j.frameA), bt(j.frameB), false);
-      world->addConstraint(hinge.get(), /*disableCollisionsBetweenLinkedBodies=*/!hingedCollide);
-      hinges.push_back(std::move(hinge));
     }
   }
 
@@ -272,30 +137,16 @@ struct Simulation::Impl {
     invalidReason = s.str();
   }
 
-  // The state of robot body i and hinge j, from whichever engine runs.
-  std::size_t bodyCount() const {
-    return engine ? static_cast<std::size_t>(engine->bodyCount()) : bodies.size();
-  }
-  const btTransform& bodyPose(std::size_t i) const {
-    return engine ? engine->pose(static_cast<int>(i)) : bodies[i]->getWorldTransform();
-  }
-  const btVector3& bodyVelocity(std::size_t i) const {
-    return engine ? engine->linearVelocity(static_cast<int>(i)) : bodies[i]->getLinearVelocity();
-  }
+  // The state of robot body i and hinge j.
+  std::size_t bodyCount() const { return static_cast<std::size_t>(engine.bodyCount()); }
+  const btTransform& bodyPose(std::size_t i) const { return engine.pose(static_cast<int>(i)); }
+  const btVector3& bodyVelocity(std::size_t i) const { return engine.linearVelocity(static_cast<int>(i)); }
   const btVector3& bodyAngularVelocity(std::size_t i) const {
-    return engine ? engine->angularVelocity(static_cast<int>(i)) : bodies[i]->getAngularVelocity();
+    return engine.angularVelocity(static_cast<int>(i));
   }
-  double hingeAngle(std::size_t j) const {
-    return engine ? engine->hingeAngle(static_cast<int>(j)) : hinges[j]->getHingeAngle();
-  }
+  double hingeAngle(std::size_t j) const { return engine.hingeAngle(static_cast<int>(j)); }
   void hingePivots(std::size_t j, btVector3& a, btVector3& b) const {
-    if (engine) {
-      engine->hingePivots(static_cast<int>(j), a, b);
-      return;
-    }
-    const btHingeConstraint& h = *hinges[j];
-    a = h.getRigidBodyA().getWorldTransform() * h.getAFrame().getOrigin();
-    b = h.getRigidBodyB().getWorldTransform() * h.getBFrame().getOrigin();
+    engine.hingePivots(static_cast<int>(j), a, b);
   }
 
   // World pose of a frame attached to a robot body.
@@ -473,35 +324,6 @@ struct Simulation::Impl {
     }
   }
 
-  // Bullet's world back to the start: bodies at rest in their start poses, no contact pairs, motors off.
-  void resetBullet() {
-    btOverlappingPairCache* pairs = broadphase->getOverlappingPairCache();
-    for (std::size_t i = 0; i < bodies.size(); ++i) {
-      btRigidBody& b = *bodies[i];
-      // Drop every contact pair (and its manifold and warm-start impulses) involving this body.
-      pairs->removeOverlappingPairsContainingProxy(b.getBroadphaseHandle(), dispatcher.get());
-      b.setWorldTransform(startTransforms[i]);
-      b.setInterpolationWorldTransform(startTransforms[i]);
-      b.setLinearVelocity(btVector3(0, 0, 0));
-      b.setAngularVelocity(btVector3(0, 0, 0));
-      b.setInterpolationLinearVelocity(btVector3(0, 0, 0));
-      b.setInterpolationAngularVelocity(btVector3(0, 0, 0));
-      b.clearForces();
-      b.updateInertiaTensor();
-      b.setHitFraction(1);
-      b.setDeactivationTime(0);
-      b.forceActivationState(DISABLE_DEACTIVATION);
-      world->updateSingleAabb(&b);
-    }
-    for (std::size_t j = 0; j < hinges.size(); ++j) {
-      btHingeConstraint& h = *hinges[j];
-      h.internalSetAppliedImpulse(0);
-      h.enableAngularMotor(model.joints[j].active, 0, jointImpulse(j));
-    }
-    solver->reset();
-    solver->setRandSeed(0);
-  }
-
   // Cached Bullet forms of the model's frames (converted once, not every step).
   std::vector<btTransform> linkInBody;
   btTransform coreInBody = btTransform::getIdentity();
@@ -541,8 +363,8 @@ Simulation::Simulation(const robot::Robot& robot, const arena::Arena& arena, con
   for (int j : s.model.motorJoints)
     s.motorRotation.push_back(s.model.joints[static_cast<std::size_t>(j)].rotation ? 1 : 0);
   s.bodyPoses.assign(s.model.bodies.size(), Isometry3d::Identity());
+  s.buildArena();
   if (config.engine == Engine::Robot) {
-    s.buildArena();
     detail::EngineParams params;
     params.timeStep = static_cast<float>(config.timeStep);
     params.gravity = static_cast<float>(config.gravity);
@@ -560,42 +382,26 @@ Simulation::Simulation(const robot::Robot& robot, const arena::Arena& arena, con
     }
     params.floorFriction = static_cast<float>(kRobotFriction * arena.friction);
     params.robotFriction = static_cast<float>(kRobotFriction * kRobotFriction);
-    s.engine = std::make_unique<detail::RobotEngine>(s.model, s.staticBoxes, bt(s.startFrame), params);
-    reset(1);
-    return;
+    s.engine = detail::Engine(
+        std::make_unique<detail::RobotEngine>(s.model, s.staticBoxes, bt(s.startFrame), params));
+  } else {
+    detail::BulletParams params;
+    params.timeStep = static_cast<float>(config.timeStep);
+    params.gravity = static_cast<float>(config.gravity);
+    params.iterations = config.solverIterations;
+    params.jointSweeps = config.jointIterations;
+    params.arenaFriction = static_cast<float>(arena.friction);
+    params.robotFriction = static_cast<float>(kRobotFriction);
+    params.selfCollision = config.selfCollision;
+    params.robogenContacts =
+        robot.body.model == body::BodyModel::Robogen && config.bulletContacts == BulletContacts::Robogen;
+    params.softErp = kRobogenSoftErp;
+    params.softCfm = kRobogenSoftCfm;
+    params.slip = kRobogenSlip;
+    params.jointErp = kRobogenJointErp;
+    s.engine =
+        detail::Engine(std::make_unique<detail::BulletEngine>(s.model, s.staticBoxes, s.startFrame, params));
   }
-
-  btDefaultCollisionConstructionInfo cci;
-  cci.m_defaultMaxPersistentManifoldPoolSize = kPoolSize;
-  cci.m_defaultMaxCollisionAlgorithmPoolSize = kPoolSize;
-  s.collisionConfig = std::make_unique<btDefaultCollisionConfiguration>(cci);
-  s.dispatcher = std::make_unique<btCollisionDispatcher>(s.collisionConfig.get());
-  detail::registerFloorContacts(*s.dispatcher);
-  const int objects = static_cast<int>(s.model.bodies.size() + arena.obstacles.size()) + 8;
-  s.broadphase = std::make_unique<btSimpleBroadphase>(objects);
-  s.solver = std::make_unique<detail::RobotSolver>();
-  s.solver->setJointSweeps(config.jointIterations);
-  s.world = std::make_unique<detail::RobotWorld>(s.dispatcher.get(), s.broadphase.get(), s.solver.get(),
-                                                 s.collisionConfig.get());
-  s.world->setGravity(btVector3(0, 0, static_cast<btScalar>(-config.gravity)));
-  s.world->getSolverInfo().m_numIterations = config.solverIterations;
-  // Two friction directions per contact: with one, a resting robot creeps ~0.1 mm/s on box contacts.
-  s.world->getSolverInfo().m_solverMode |= SOLVER_USE_2_FRICTION_DIRECTIONS;
-  if (robot.body.model == body::BodyModel::Robogen && config.bulletContacts == BulletContacts::Robogen) {
-    // RoboGen's contact model where Bullet's solver takes it (docs/fidelity.md): soft contacts found anew
-    // every step, force-dependent slip on the friction rows, no split impulse, the friction pyramid on the
-    // contact's fixed tangent basis (btPlaneSpace1, as ODE's dPlaneSpace), joint error reduction 0.1, and
-    // hinged bodies colliding unless their boxes belong to one part.
-    btContactSolverInfo& info = s.world->getSolverInfo();
-    static_cast<detail::RobotWorld&>(*s.world).setRobogenContacts(kRobogenSoftErp, kRobogenSoftCfm);
-    s.solver->setFrictionSlip(kRobogenSlip);
-    info.m_splitImpulse = 0;
-    info.m_solverMode |= SOLVER_DISABLE_VELOCITY_DEPENDENT_FRICTION_DIRECTION;
-    info.m_erp = kRobogenJointErp;
-    s.hingedCollide = config.selfCollision;
-  }
-  s.buildArena();
-  s.buildRobot();
   reset(1);
 }
 
@@ -603,13 +409,9 @@ Simulation::~Simulation() = default;
 
 void Simulation::reset(std::uint64_t seed) {
   Impl& s = *impl_;
-  if (s.engine) {
-    s.engine->reset();
-    for (std::size_t j = 0; j < s.model.joints.size(); ++j)
-      s.engine->setMotor(static_cast<int>(j), s.model.joints[j].active, 0, s.jointImpulse(j));
-  } else {
-    s.resetBullet();
-  }
+  s.engine.reset();
+  for (std::size_t j = 0; j < s.model.joints.size(); ++j)
+    s.engine.setMotor(static_cast<int>(j), s.model.joints[j].active, 0, s.jointImpulse(j));
   s.rng.seedWith(seed);
   std::fill(s.targets.begin(), s.targets.end(), 0.0);
   s.episodeSteps = 0;
@@ -680,15 +482,9 @@ bool Simulation::stepPhysics() {
                          : std::clamp(-servo.proportionalGain * (s.hingeAngle(joint) - s.targets[m]) / s.dt,
                                       -servo.maxVelocity, servo.maxVelocity);
     const btScalar impulse = rotation ? s.rotationImpulse : s.maxImpulse;
-    if (s.engine)
-      s.engine->setMotor(static_cast<int>(joint), true, static_cast<float>(v), impulse);
-    else
-      s.hinges[joint]->enableAngularMotor(true, static_cast<btScalar>(v), impulse);
+    s.engine.setMotor(static_cast<int>(joint), true, static_cast<float>(v), impulse);
   }
-  if (s.engine)
-    s.engine->step();
-  else
-    s.world->stepSimulation(static_cast<btScalar>(s.dt), 0, static_cast<btScalar>(s.dt));
+  s.engine.step();
   ++s.episodeSteps;
   ++s.totalSteps;
   s.checkDivergence();

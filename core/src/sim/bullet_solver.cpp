@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "robot_solver.hpp"
+#include "bullet_solver.hpp"
 
 #if defined(__SSE2__)
 #include <immintrin.h>
@@ -116,11 +116,11 @@ btScalar solveRowPenetration(btSolverBody& a, btSolverBody& b, const btSolverCon
                          c.m_rhsPenetration, c.m_appliedPushImpulse);
 }
 
-btScalar RobotSolver::solveGroupCacheFriendlySetup(btCollisionObject** bodies, int numBodies,
-                                                   btPersistentManifold** manifolds, int numManifolds,
-                                                   btTypedConstraint** constraints, int numConstraints,
-                                                   const btContactSolverInfo& info,
-                                                   btIDebugDraw* debugDrawer) {
+btScalar BulletSolver::solveGroupCacheFriendlySetup(btCollisionObject** bodies, int numBodies,
+                                                    btPersistentManifold** manifolds, int numManifolds,
+                                                    btTypedConstraint** constraints, int numConstraints,
+                                                    const btContactSolverInfo& info,
+                                                    btIDebugDraw* debugDrawer) {
   const btScalar r = btSequentialImpulseConstraintSolver::solveGroupCacheFriendlySetup(
       bodies, numBodies, manifolds, numManifolds, constraints, numConstraints, info, debugDrawer);
   m_resolveSingleConstraintRowGeneric = &solveRowGeneric;
@@ -142,10 +142,10 @@ btScalar RobotSolver::solveGroupCacheFriendlySetup(btCollisionObject** bodies, i
   return r;
 }
 
-btScalar RobotSolver::solveSingleIteration(int iteration, btCollisionObject** bodies, int numBodies,
-                                           btPersistentManifold** manifolds, int numManifolds,
-                                           btTypedConstraint** constraints, int numConstraints,
-                                           const btContactSolverInfo& info, btIDebugDraw* debugDrawer) {
+btScalar BulletSolver::solveSingleIteration(int iteration, btCollisionObject** bodies, int numBodies,
+                                            btPersistentManifold** manifolds, int numManifolds,
+                                            btTypedConstraint** constraints, int numConstraints,
+                                            const btContactSolverInfo& info, btIDebugDraw* debugDrawer) {
   if ((info.m_solverMode & (SOLVER_RANDMIZE_ORDER | SOLVER_INTERLEAVE_CONTACT_AND_FRICTION_CONSTRAINTS)) !=
           0 ||
       m_tmpSolverContactRollingFrictionConstraintPool.size() > 0) {
@@ -194,7 +194,7 @@ btScalar RobotSolver::solveSingleIteration(int iteration, btCollisionObject** bo
   return residual2;
 }
 
-void RobotSolver::solveGroupCacheFriendlySplitImpulseIterations(
+void BulletSolver::solveGroupCacheFriendlySplitImpulseIterations(
     btCollisionObject** bodies, int numBodies, btPersistentManifold** manifolds, int numManifolds,
     btTypedConstraint** constraints, int numConstraints, const btContactSolverInfo& info,
     btIDebugDraw* debugDrawer) {
@@ -204,50 +204,6 @@ void RobotSolver::solveGroupCacheFriendlySplitImpulseIterations(
           bodies, numBodies, manifolds, numManifolds, constraints, numConstraints, info, debugDrawer);
       return;
     }
-  }
-}
-
-RobotWorld::RobotWorld(btDispatcher* dispatcher, btBroadphaseInterface* broadphase,
-                       btConstraintSolver* solver, btCollisionConfiguration* config)
-    : btDiscreteDynamicsWorld(dispatcher, broadphase, solver, config) {
-  getDispatchInfo().m_useContinuous = false;
-}
-
-void RobotWorld::predictUnconstraintMotion(btScalar timeStep) {
-  for (int i = 0; i < m_nonStaticRigidBodies.size(); ++i) {
-    btRigidBody* body = m_nonStaticRigidBodies[i];
-    if (!body->isStaticOrKinematicObject()) body->applyDamping(timeStep);
-  }
-}
-
-void RobotWorld::solveConstraints(btContactSolverInfo& info) {
-  bodies_.resize(0);
-  for (int i = 0; i < m_nonStaticRigidBodies.size(); ++i) bodies_.push_back(m_nonStaticRigidBodies[i]);
-  btTypedConstraint** constraints = m_constraints.size() ? &m_constraints[0] : nullptr;
-  const int numManifolds = getDispatcher()->getNumManifolds();
-  btPersistentManifold** manifolds = numManifolds ? getDispatcher()->getInternalManifoldPointer() : nullptr;
-  if (robogenContacts_) {
-    for (int i = 0; i < numManifolds; ++i) {
-      btPersistentManifold& m = *manifolds[i];
-      for (int k = m.getNumContacts() - 1; k >= 0; --k) {
-        btManifoldPoint& p = m.getContactPoint(k);
-        if (p.getDistance() > 0) {
-          m.removeContactPoint(k);
-          continue;
-        }
-        p.m_contactPointFlags |= BT_CONTACT_FLAG_HAS_CONTACT_ERP | BT_CONTACT_FLAG_HAS_CONTACT_CFM;
-        p.m_contactERP = contactErp_;
-        p.m_contactCFM = contactCfm_;
-      }
-    }
-  }
-  m_constraintSolver->prepareSolve(bodies_.size(), numManifolds);
-  if (bodies_.size() > 0)
-    m_constraintSolver->solveGroup(&bodies_[0], bodies_.size(), manifolds, numManifolds, constraints,
-                                   m_constraints.size(), info, m_debugDrawer, getDispatcher());
-  m_constraintSolver->allSolved(info, m_debugDrawer);
-  if (robogenContacts_) {
-    for (int i = 0; i < numManifolds; ++i) manifolds[i]->clearManifold();
   }
 }
 

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// The SSE row updates of RobotSolver against Bullet's own scalar row functions (a second implementation of
+// The SSE row updates of BulletSolver against Bullet's own scalar row functions (a second implementation of
 // the same projected Gauss-Seidel step) on random rows, and against one update computed by hand.
 
-#include "sim/robot_solver.hpp"
+#include "sim/bullet_solver.hpp"
 
 #include <gtest/gtest.h>
 
@@ -92,7 +92,7 @@ struct BulletRows : btSequentialImpulseConstraintSolver {
   RowFn penetration() const { return m_resolveSplitPenetrationImpulse; }
 };
 
-TEST(RobotSolver, RowUpdatesAgreeWithBulletsScalarRowsOnRandomRows) {
+TEST(BulletSolver, RowUpdatesAgreeWithBulletsScalarRowsOnRandomRows) {
   BulletRows bullet;
   {
     SCOPED_TRACE("bounded rows (joints, friction)");
@@ -108,7 +108,7 @@ TEST(RobotSolver, RowUpdatesAgreeWithBulletsScalarRowsOnRandomRows) {
   }
 }
 
-TEST(RobotSolver, OneContactRowByHand) {
+TEST(BulletSolver, OneContactRowByHand) {
   // A unit-mass body falling at 1 m/s onto a fixed floor, normal +z through its centre (no angular part):
   // J·Δv = −1, effective mass 1/(J M⁻¹ Jᵀ) = 1, rhs 0, no cfm → impulse 1, and the fall stops.
   btRigidBody::btRigidBodyConstructionInfo info(1, nullptr, nullptr);

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// The constraint solver of the robot world: Bullet's sequential-impulse solver with its three per-row
-// functions (one projected Gauss-Seidel update of one constraint row) replaced by SSE versions, called
-// inline from its own copy of the iteration loop.
+// The constraint solver of the Bullet engine's world (bullet_engine.cpp): Bullet's sequential-impulse solver
+// with its three per-row functions (one projected Gauss-Seidel update of one constraint row) replaced by SSE
+// versions, called inline from its own copy of the iteration loop.
 //
 // Debian builds Bullet without SSE on Linux (its btScalar.h enables SSE only for Apple and MSVC), so every
 // row update there is scalar code. A row update is the inner loop of the solver: (bodies × rows ×
@@ -26,7 +26,7 @@
 
 namespace recolab::sim::detail {
 
-class RobotSolver final : public btSequentialImpulseConstraintSolver {
+class BulletSolver final : public btSequentialImpulseConstraintSolver {
  public:
   /// Passes over the joint rows in each iteration (SimConfig::jointIterations; 1 is Bullet's own order).
   void setJointSweeps(int sweeps) { jointSweeps_ = sweeps; }
@@ -54,40 +54,6 @@ class RobotSolver final : public btSequentialImpulseConstraintSolver {
  private:
   int jointSweeps_ = 1;
   btScalar frictionSlip_ = 0;
-};
-
-// The robot world: Bullet's discrete dynamics world without the parts a single robot with discrete
-// collision detection does not use. All bodies, contacts and hinges form one group for the solver (a robot
-// is one island; the island manager's union-find and sorting are skipped), AABBs cover the current pose
-// only (no continuous-collision swept AABB), and the integrated pose is predicted once per step instead of
-// also for the unused interpolation transform and for continuous-collision contacts (no body uses CCD).
-class RobotWorld final : public btDiscreteDynamicsWorld {
- public:
-  RobotWorld(btDispatcher* dispatcher, btBroadphaseInterface* broadphase, btConstraintSolver* solver,
-             btCollisionConfiguration* config);
-
- protected:
-  void predictUnconstraintMotion(btScalar timeStep) override;
-  void calculateSimulationIslands() override {}
-  void createPredictiveContacts(btScalar) override {}
-  void solveConstraints(btContactSolverInfo& info) override;
-
- public:
-  /// RoboGen's contacts (ODE's soft ERP and CFM on its contact surface, and ODE's collision tests): before
-  /// each solve every contact point gets this error reduction and constraint-force mixing (Bullet's
-  /// per-point contact ERP and CFM, in ODE's units) and points that do not penetrate are dropped; after it
-  /// every manifold is emptied, so the next step's contacts are found anew, as ODE's are for RoboGen, and
-  /// start from zero impulse. Off by default (Bullet's persistent, warm-started manifolds).
-  void setRobogenContacts(btScalar erp, btScalar cfm) {
-    robogenContacts_ = true;
-    contactErp_ = erp;
-    contactCfm_ = cfm;
-  }
-
- private:
-  bool robogenContacts_ = false;
-  btScalar contactErp_ = 0, contactCfm_ = 0;
-  btAlignedObjectArray<btCollisionObject*> bodies_;  // scratch, keeps its capacity
 };
 
 // The row functions themselves, exposed for tests: each returns the row's impulse change divided by its

@@ -27,26 +27,27 @@
 #include <vector>
 
 #include "raycast.hpp"
+#include "robogen_surface.hpp"
 #include "robot_model.hpp"
 
 namespace recolab::sim::detail {
 
-/// The Bullet world's settings (Simulation fills them from SimConfig).
+/// The Bullet world's settings. Simulation sets the first six from SimConfig and the arena, their one home.
 struct BulletParams {
-  float timeStep = 0.005f;  ///< s
-  float gravity = 9.81f;    ///< m/s², along −z
-  int iterations = 10;      ///< solver iterations per step
-  int jointSweeps = 1;      ///< passes over the hinge rows in each iteration
-  float arenaFriction = 1;  ///< Coulomb coefficient of the floor, walls and obstacles
-  float robotFriction = 1;  ///< of the robot's boxes (Bullet multiplies the two of a contact)
+  float timeStep = 0;       ///< s
+  float gravity = 0;        ///< m/s², along −z
+  int iterations = 0;       ///< solver iterations per step
+  int jointSweeps = 0;      ///< passes over the hinge rows in each iteration
+  float arenaFriction = 0;  ///< Coulomb coefficient of the floor, walls and obstacles
+  float robotFriction = 0;  ///< of the robot's boxes (Bullet multiplies the two of a contact)
   /// RoboGen's contact model (Robogen bodies with SimConfig::bulletContacts "robogen"): soft contacts with
   /// ODE's soft ERP and CFM found anew every step, slip on the friction rows, no split impulse, a fixed
   /// friction basis, joint error reduction `jointErp`, and hinged bodies colliding (with selfCollision).
   bool robogenContacts = false;
-  float softErp = 0.96f;
-  float softCfm = 0.01f;  ///< ODE units
-  float slip = 0.01f;
-  float jointErp = 0.1f;
+  float softErp = robogen::kSoftErp;
+  float softCfm = robogen::kSoftCfm;  ///< ODE units
+  float slip = robogen::kSlip;
+  float jointErp = robogen::kJointErp;
   /// Robot bodies collide with each other (off: only with the floor and the arena's boxes).
   bool selfCollision = true;
 };

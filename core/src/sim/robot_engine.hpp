@@ -31,6 +31,7 @@
 #include <vector>
 
 #include "raycast.hpp"
+#include "robogen_surface.hpp"
 #include "robot_model.hpp"
 
 namespace recolab::sim::detail {
@@ -70,9 +71,9 @@ struct EngineParams {
   /// rule: boxes of two different parts collide unless they are on one rigid body, hinged bodies included.
   /// Off: Bullet's model (rigid contacts, split impulse, hinged bodies never collide).
   bool robogenContacts = false;
-  float softErp = 0.96f;
-  float softCfm = 0.01f;  ///< ODE units: m/(N·s) per step, i.e. cfm / timeStep in impulse space
-  float slip = 0.01f;
+  float softErp = robogen::kSoftErp;
+  float softCfm = robogen::kSoftCfm;  ///< ODE units: m/(N·s) per step, i.e. cfm / timeStep in impulse space
+  float slip = robogen::kSlip;
   /// With robogenContacts: contact points found anew every step, penetrating ones only, as ODE's collision
   /// tests give them (off: kept in persistent manifolds within the breaking threshold).
   bool freshContacts = false;

@@ -36,14 +36,8 @@ constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 
 // Sensor models (SPEC §9, RoboGen's src/model/sensors).
 constexpr double kIrRange = 0.255;  // m
+// RoboGen's DEFAULT_AMBIENT_LIGHT (scenario/Environment.h).
 constexpr double kRobogenAmbientLight = 0.04;
-// RoboGen's DEFAULT_AMBIENT_LIGHT (scenario/Environment.h) and dWorldSetERP (src/Simulator.cpp).
-constexpr float kRobogenJointErp = 0.1f;
-// RoboGen's contact surface (utils/RobogenCollision.cpp): soft ERP and CFM, and force-dependent slip, in
-// ODE's units (the `robot` engine's EngineParams hold the same numbers).
-constexpr float kRobogenSoftErp = 0.96f;
-constexpr float kRobogenSoftCfm = 0.01f;
-constexpr float kRobogenSlip = 0.01f;
 constexpr double kLightSlope = 0.26530016;  // 1/deg, angular factor 1/(1+exp(slope·deg − offset))
 constexpr double kLightOffset = 4.80599073;
 constexpr double kLightDistanceScale = 0.15634027;  // m², distance factor min(1, scale/d²)
@@ -378,7 +372,7 @@ Simulation::Simulation(const robot::Robot& robot, const arena::Arena& arena, con
       // RoboGen's contacts (utils/RobogenCollision.cpp) and joint error reduction (dWorldSetERP 0.1).
       params.robogenContacts = true;
       params.freshContacts = config.contactPoints == ContactPoints::Fresh;
-      params.erp = kRobogenJointErp;
+      params.erp = detail::robogen::kJointErp;
     }
     params.floorFriction = static_cast<float>(kRobotFriction * arena.friction);
     params.robotFriction = static_cast<float>(kRobotFriction * kRobotFriction);
@@ -395,10 +389,6 @@ Simulation::Simulation(const robot::Robot& robot, const arena::Arena& arena, con
     params.selfCollision = config.selfCollision;
     params.robogenContacts =
         robot.body.model == body::BodyModel::Robogen && config.bulletContacts == BulletContacts::Robogen;
-    params.softErp = kRobogenSoftErp;
-    params.softCfm = kRobogenSoftCfm;
-    params.slip = kRobogenSlip;
-    params.jointErp = kRobogenJointErp;
     s.engine =
         detail::Engine(std::make_unique<detail::BulletEngine>(s.model, s.staticBoxes, s.startFrame, params));
   }

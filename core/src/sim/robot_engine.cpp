@@ -1,12 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "robot_engine.hpp"
 
-#include <BulletCollision/CollisionDispatch/btBoxBoxDetector.h>
-#include <BulletCollision/CollisionShapes/btBoxShape.h>
-#include <BulletCollision/CollisionShapes/btCylinderShape.h>
-#include <BulletCollision/NarrowPhaseCollision/btGjkEpaPenetrationDepthSolver.h>
-#include <BulletCollision/NarrowPhaseCollision/btGjkPairDetector.h>
-#include <BulletCollision/NarrowPhaseCollision/btVoronoiSimplexSolver.h>
 #include <LinearMath/btMatrix3x3.h>
 
 #include <algorithm>
@@ -18,8 +12,8 @@
 #include "bullet_math.hpp"
 #include "dense_kernels.hpp"
 #include "engine_lanes.hpp"
-#include "floor_contact.hpp"
 #include "hinge_system.hpp"
+#include "robot_contacts.hpp"
 #include "row_lcp.hpp"
 
 namespace recolab::sim::detail {
@@ -28,11 +22,8 @@ using namespace lanes;
 
 namespace {
 
-constexpr int kMaxPoints = 4;  // per box pair, as in a Bullet manifold
 // Bullet's bound for a contact's normal impulse (its rows have no upper limit in effect).
 constexpr float kContactImpulseLimit = 1e10f;
-// Bullet's quick test for "clearly above the floor" uses the same margin (floor_contact.cpp).
-constexpr float kQuickTestMargin = 1e-5f;
 // Largest rotation per step (Bullet's ANGULAR_MOTION_THRESHOLD, a quarter turn of π/2).
 constexpr float kAngularMotionThreshold = 0.25f * SIMD_PI;
 
@@ -79,111 +70,14 @@ void integrate(btVector3& o, btQuaternion& q, const btVector3& v, const btVector
   q.safeNormalize();
 }
 
-struct Point {
-  btVector3 localA;  // on the robot box's body, body frame
-  btVector3 localB;  // on the other side, in its body frame (the world for the floor and arena boxes)
-  btVector3 normal;  // world, on B, pointing from B towards A
-  btVector3 worldA, worldB;
-  float distance = 0;  // signed, negative when penetrating
-  float impulse = 0;   // normal impulse of the last step, for warm starting
-  bool fresh = false;  // floor points: found this step (its positions are current)
-};
-
-// The contact points of one pair: a robot box and the floor, an arena box, or another robot box.
-struct Manifold {
-  int box = 0;        // robot box (side A)
-  int other = -1;     // robot box on side B, or -1
-  int arenaBox = -1;  // arena box on side B, or -1 (both -1: the floor)
-  float friction = 1;
-  float threshold = 0.02f;  // breaking threshold, m (EngineParams::breakingFactor × the body's size)
-  int count = 0;
-  int rowEnd = 0;  // pair manifolds of two robot bodies: one past the last of box's row (its pairs with B)
-  Point points[kMaxPoints];
-
-  void clear() { count = 0; }
-  void remove(int i) {
-    --count;
-    if (i != count) points[i] = points[count];
-  }
-};
-
 }  // namespace
 
 struct RobotEngine::Impl {
   EngineParams params;
 
-  struct Body {
-    btTransform pose = btTransform::getIdentity(), start = btTransform::getIdentity();
-    btQuaternion orientation = btQuaternion::getIdentity();  // of `pose`, kept so it is not re-derived
-    btVector3 v{0, 0, 0}, w{0, 0, 0};
-    btScalar invMass = 0;
-    btVector3 inertia{0, 0, 0}, invInertia{0, 0, 0};  // principal, body frame
-    btMatrix3x3 invInertiaWorld = btMatrix3x3::getIdentity();
-    btVector3 extLin{0, 0, 0}, extAng{0, 0, 0};  // gravity and gyroscopic impulses of this step
-    btVector3 gravityForce{0, 0, 0};
-    btScalar radius = 0;             // of a sphere about the centre of mass holding all its boxes
-    btScalar threshold = 0;          // contact breaking threshold of its points, m
-    int firstBox = 0, boxCount = 0;  // its boxes, contiguous in `boxes`
-  };
-  struct Box {
-    Box(const btVector3& h, bool isCylinder) : half(h), shape(h), cylinder(isCylinder) {
-      if (cylinder) cylinderShape = std::make_unique<btCylinderShapeX>(h);
-    }
-    void setLocal(const btTransform& t) {
-      local = t;
-      for (int c = 0; c < 8; ++c) {
-        const btVector3 s((c & 1) ? half.x() : -half.x(), (c & 2) ? half.y() : -half.y(),
-                          (c & 4) ? half.z() : -half.z());
-        corners[c] = t(s);
-      }
-    }
-    btVector3 corners[8];  // in the body frame, corner c at (±x, ±y, ±z) by its bits 0, 1, 2
-    int body = 0;
-    int part = 0;  // the robot part it belongs to (RoboGen's self-collision rule)
-    btTransform local = btTransform::getIdentity();  // in the body frame
-    btVector3 half;
-    btBoxShape shape;
-    // A cylinder along the box's x (half length half.x(), radius half.y()); the box above bounds it.
-    bool cylinder = false;
-    std::unique_ptr<btCylinderShapeX> cylinderShape;
-    const btConvexShape& convex() const {
-      return cylinder ? static_cast<const btConvexShape&>(*cylinderShape) : shape;
-    }
-    btTransform world = btTransform::getIdentity();
-    btVector3 aabbMin{0, 0, 0}, aabbMax{0, 0, 0};
-    std::uint64_t worldStep = ~0ull, aabbStep = ~0ull, centreStep = ~0ull;  // the step each was computed for
-    btVector3 centre{0, 0, 0};                                              // world
-    btScalar radius = 0;                                                    // of its bounding sphere
-  };
-  struct ArenaBox {
-    explicit ArenaBox(const btVector3& h) : half(h), shape(h) {}
-    btTransform pose = btTransform::getIdentity();
-    btVector3 half;
-    btBoxShape shape;
-    btVector3 aabbMin{0, 0, 0}, aabbMax{0, 0, 0};
-  };
-  struct Joint {
-    int a = 0, b = 0;
-    btTransform frameA = btTransform::getIdentity(), frameB = btTransform::getIdentity();
-    bool motor = false;
-    float velocity = 0, maxImpulse = 0;
-  };
-
   std::vector<Body> bodies;
-  std::vector<std::unique_ptr<Box>> boxes;  // btBoxShape is aligned: held by pointer
-  std::vector<std::unique_ptr<ArenaBox>> arenaBoxes;
   std::vector<Joint> joints;
-  std::vector<Manifold> floorManifolds;  // one per robot box
-  std::vector<Manifold> pairManifolds;   // robot box × arena box, robot box × unhinged robot box
-  // The pair manifolds by body: one body against one arena box, or two bodies not hinged together.
-  struct PairGroup {
-    int bodyA = 0, bodyB = -1, arenaBox = -1;
-    int first = 0, count = 0;
-    bool touching = false;  // some manifold of the group has points
-  };
-  std::vector<PairGroup> groups;
-  std::uint64_t steps = 0;
-  std::vector<Manifold*> active;  // manifolds with points, this step
+  Contacts contacts{bodies, params};  // after `bodies` and `params`
 
   // Solver scratch (sized once, reused).
   std::vector<Row> jointRows, contactRows, frictionRows;
@@ -519,7 +413,7 @@ struct RobotEngine::Impl {
         x->part = box.part;
         x->setLocal(bt(box.pose));
         x->radius = x->half.length();
-        boxes.push_back(std::move(x));
+        contacts.boxes.push_back(std::move(x));
       }
     }
     for (const auto& j : model.joints) {
@@ -538,9 +432,10 @@ struct RobotEngine::Impl {
       t.translation() = s.center;
       x->pose = bt(t);
       boxAabb(x->pose, x->half, x->aabbMin, x->aabbMax);
-      arenaBoxes.push_back(std::move(x));
+      contacts.arenaBoxes.push_back(std::move(x));
     }
     // Bounding spheres and box ranges of the bodies.
+    const auto& boxes = contacts.boxes;
     for (std::size_t i = 0; i < boxes.size(); ++i) {
       Body& b = bodies[static_cast<std::size_t>(boxes[i]->body)];
       if (b.boxCount == 0) b.firstBox = static_cast<int>(i);
@@ -560,74 +455,13 @@ struct RobotEngine::Impl {
       const btVector3 centre = (lo + hi) * btScalar(0.5);
       b.threshold = p.breakingFactor * ((hi - lo).length() * btScalar(0.5) + centre.length());
     }
-    auto threshold = [&](int box) {
-      return bodies[static_cast<std::size_t>(boxes[static_cast<std::size_t>(box)]->body)].threshold;
-    };
-    // Candidate pairs, fixed for the robot's life.
-    for (std::size_t i = 0; i < boxes.size(); ++i) {
-      Manifold m;
-      m.box = static_cast<int>(i);
-      m.friction = p.floorFriction;
-      m.threshold = threshold(m.box);
-      floorManifolds.push_back(m);
-    }
-    auto hinged = [&](int a, int b) {
-      return std::any_of(joints.begin(), joints.end(),
-                         [&](const Joint& j) { return (j.a == a && j.b == b) || (j.a == b && j.b == a); });
-    };
-    const int nb = static_cast<int>(bodies.size());
-    for (int a = 0; a < nb; ++a) {
-      const Body& ba = bodies[static_cast<std::size_t>(a)];
-      for (std::size_t sIdx = 0; sIdx < arenaBoxes.size(); ++sIdx) {
-        PairGroup g;
-        g.bodyA = a;
-        g.arenaBox = static_cast<int>(sIdx);
-        g.first = static_cast<int>(pairManifolds.size());
-        for (int i = ba.firstBox; i < ba.firstBox + ba.boxCount; ++i) {
-          Manifold m;
-          m.box = i;
-          m.arenaBox = g.arenaBox;
-          m.friction = p.floorFriction;
-          m.threshold = threshold(i);
-          pairManifolds.push_back(m);
-        }
-        g.count = static_cast<int>(pairManifolds.size()) - g.first;
-        groups.push_back(g);
-      }
-      for (int b = a + 1; b < nb && p.selfCollision; ++b) {
-        if (!p.robogenContacts && hinged(a, b)) continue;
-        const Body& bb = bodies[static_cast<std::size_t>(b)];
-        PairGroup g;
-        g.bodyA = a;
-        g.bodyB = b;
-        g.first = static_cast<int>(pairManifolds.size());
-        for (int i = ba.firstBox; i < ba.firstBox + ba.boxCount; ++i) {
-          const std::size_t row = pairManifolds.size();
-          for (int k = bb.firstBox; k < bb.firstBox + bb.boxCount; ++k) {
-            if (p.robogenContacts &&
-                boxes[static_cast<std::size_t>(i)]->part == boxes[static_cast<std::size_t>(k)]->part)
-              continue;
-            Manifold m;
-            m.box = i;
-            m.other = k;
-            m.friction = p.robotFriction;
-            m.threshold = btMin(threshold(i), threshold(k));
-            pairManifolds.push_back(m);
-          }
-          // Boxes of one part are left out, so a row can be shorter than B's boxes.
-          for (std::size_t k = row; k < pairManifolds.size(); ++k)
-            pairManifolds[k].rowEnd = static_cast<int>(pairManifolds.size());
-        }
-        g.count = static_cast<int>(pairManifolds.size()) - g.first;
-        groups.push_back(g);
-      }
-    }
+    contacts.build(joints);
     const std::size_t fixed = bodies.size() + 1;
     dv.resize(fixed);
     push.resize(fixed);
     // Every buffer at its largest now, so a step never allocates.
-    const std::size_t manifolds = floorManifolds.size() + pairManifolds.size();
-    active.reserve(manifolds);
+    const std::size_t manifolds = contacts.floorManifolds.size() + contacts.pairManifolds.size();
+    contacts.active.reserve(manifolds);
     jointRows.reserve(6 * joints.size());
     jointGroups.reserve(joints.size());
     hingeFirst.resize(joints.size());
@@ -641,15 +475,6 @@ struct RobotEngine::Impl {
     frictionRows.reserve(2 * kMaxPoints * manifolds);
     bodyLanes.reserve(bodies.size());
     reset();
-  }
-
-  static void boxAabb(const btTransform& t, const btVector3& half, btVector3& lo, btVector3& hi) {
-    const btMatrix3x3& r = t.getBasis();
-    btVector3 e;
-    for (int i = 0; i < 3; ++i)
-      e[i] = btFabs(r[i][0]) * half[0] + btFabs(r[i][1]) * half[1] + btFabs(r[i][2]) * half[2];
-    lo = t.getOrigin() - e;
-    hi = t.getOrigin() + e;
   }
 
   void updateInertia(Body& b) {
@@ -669,427 +494,7 @@ struct RobotEngine::Impl {
       j.velocity = 0;
       j.maxImpulse = 0;
     }
-    for (Manifold& m : floorManifolds) m.clear();
-    for (Manifold& m : pairManifolds) m.clear();
-    for (PairGroup& g : groups) g.touching = false;
-  }
-
-  // ---- contacts --------------------------------------------------------------------------------------
-
-  // Adds a point found this step (normal on B, point on B, signed distance), matched to a point the pair
-  // already has by its position on the robot box, as a Bullet manifold does: a match keeps its impulse.
-  // `fresh`: RoboGen's points found anew (penetrating ones only, appended; freshPairContacts()).
-  static void addPoint(Manifold& m, const btTransform& ta, const btTransform& tb, const btVector3& normalOnB,
-                       const btVector3& pointOnB, btScalar distance, bool fresh) {
-    if (distance > (fresh ? btScalar(0) : m.threshold)) return;
-    const btVector3 pointOnA = pointOnB + normalOnB * distance;
-    Point p;
-    p.localA = ta.invXform(pointOnA);
-    p.localB = tb.invXform(pointOnB);
-    p.normal = normalOnB;
-    p.worldA = pointOnA;
-    p.worldB = pointOnB;
-    p.distance = distance;
-    if (fresh && m.count < kMaxPoints)
-      m.points[m.count++] = p;
-    else
-      insert(m, p);
-  }
-
-  // Puts a point found this step into its manifold: it replaces the nearest point the pair already has
-  // within the breaking threshold (by position on the robot box), keeping that point's impulse for warm
-  // starting, as a Bullet manifold does; else it is added, or replaces one of four (replacement()).
-  static void insert(Manifold& m, Point p) {
-    int nearest = -1;
-    btScalar best = m.threshold * m.threshold;
-    for (int i = 0; i < m.count; ++i) {
-      const btScalar d2 = (m.points[i].localA - p.localA).length2();
-      if (d2 < best) {
-        best = d2;
-        nearest = i;
-      }
-    }
-    if (nearest >= 0) {
-      p.impulse = m.points[nearest].impulse;
-      m.points[nearest] = p;
-    } else if (m.count < kMaxPoints) {
-      m.points[m.count++] = p;
-    } else {
-      m.points[replacement(m, p)] = p;
-    }
-  }
-
-  // Which of four points a fifth replaces: keep the deepest, and of the rest replace the one whose
-  // removal leaves the largest area (Bullet's sortCachedPoints with its three-point area measure).
-  static int replacement(const Manifold& m, const Point& p) {
-    int deepest = -1;
-    btScalar depth = p.distance;
-    for (int i = 0; i < kMaxPoints; ++i) {
-      if (m.points[i].distance < depth) {
-        depth = m.points[i].distance;
-        deepest = i;
-      }
-    }
-    const btVector3* q[kMaxPoints] = {&m.points[0].localA, &m.points[1].localA, &m.points[2].localA,
-                                      &m.points[3].localA};
-    // For each candidate: the new point against one remaining point, times the other two's diagonal.
-    constexpr int kPick[kMaxPoints][3] = {{1, 2, 3}, {0, 2, 3}, {0, 1, 3}, {0, 1, 2}};
-    int best = 0;
-    btScalar bestArea = -1;
-    for (int i = 0; i < kMaxPoints; ++i) {
-      if (i == deepest) continue;
-      const btVector3 a = p.localA - *q[kPick[i][0]];
-      const btVector3 b = *q[kPick[i][2]] - *q[kPick[i][1]];
-      const btScalar area = a.cross(b).length2();
-      if (area > bestArea) {
-        bestArea = area;
-        best = i;
-      }
-    }
-    return best;
-  }
-
-  // Recomputes every point's world positions and distance from its two local points; drops those more
-  // than the breaking threshold apart along the normal or drifted as far across it.
-  void refresh(Manifold& m, const btTransform& ta, const btTransform& tb) const {
-    const btScalar limit = m.threshold;
-    for (int i = m.count - 1; i >= 0; --i) {
-      Point& p = m.points[i];
-      p.worldA = ta(p.localA);
-      p.worldB = tb(p.localB);
-      p.distance = (p.worldA - p.worldB).dot(p.normal);
-    }
-    for (int i = m.count - 1; i >= 0; --i) {
-      const Point& p = m.points[i];
-      if (p.distance > limit) {
-        m.remove(i);
-        continue;
-      }
-      const btVector3 drift = p.worldB - (p.worldA - p.normal * p.distance);
-      if (drift.length2() > limit * limit) m.remove(i);
-    }
-  }
-
-  // The floor: a box's corners below z = 0 (see floor_contact.cpp for the same test in Bullet's world).
-  const btTransform& boxWorld(Box& box) {
-    if (box.worldStep != steps) {
-      box.world = bodies[static_cast<std::size_t>(box.body)].pose * box.local;
-      box.worldStep = steps;
-    }
-    return box.world;
-  }
-
-  const btVector3& boxCentre(Box& box) {
-    if (box.centreStep != steps) {
-      box.centre = bodies[static_cast<std::size_t>(box.body)].pose(box.local.getOrigin());
-      box.centreStep = steps;
-    }
-    return box.centre;
-  }
-
-  void boxAabb(Box& box) {
-    if (box.aabbStep != steps) {
-      boxAabb(boxWorld(box), box.half, box.aabbMin, box.aabbMax);
-      box.aabbStep = steps;
-    }
-  }
-
-  void floorContacts(Manifold& m) {
-    Box& box = *boxes[static_cast<std::size_t>(m.box)];
-    const btTransform& ta = bodies[static_cast<std::size_t>(box.body)].pose;
-    // Height of the box centre and its half-extent along the floor normal, from the bottom row of its
-    // rotation, before its whole pose is needed.
-    const btVector3 row = ta.getBasis().getRow(2);
-    const btScalar centre = ta.getOrigin().z() + row.dot(box.local.getOrigin());
-    if (m.count == 0 && centre - box.radius > kQuickTestMargin) return;  // its bounding sphere is clear
-    const btMatrix3x3& local = box.local.getBasis();
-    const btVector3& h = box.half;
-    const btScalar dx = row.dot(local.getColumn(0)) * h.x(), dy = row.dot(local.getColumn(1)) * h.y(),
-                   dz = row.dot(local.getColumn(2)) * h.z();
-    const btScalar reach = btFabs(dx) + btFabs(dy) + btFabs(dz);
-    if (m.count == 0 && centre - reach > kQuickTestMargin) return;
-    if (centre - reach > m.threshold) {
-      m.clear();
-      return;
-    }
-    if (box.cylinder) {
-      cylinderFloorContacts(m, box, ta);
-      return;
-    }
-    if (params.freshContacts) {
-      freshFloorContacts(m, box, ta, centre, dx, dy, dz);
-      return;
-    }
-    // Corners below the floor, with their feet on the floor as the points on B. A new point replaces the
-    // nearest the box already has within the breaking threshold (on the box), as in a Bullet manifold.
-    for (int corner = 0; corner < 8; ++corner) {
-      const btScalar sx = (corner & 1) ? 1 : -1, sy = (corner & 2) ? 1 : -1, sz = (corner & 4) ? 1 : -1;
-      const btScalar distance = centre + sx * dx + sy * dy + sz * dz;
-      if (distance > 0) continue;
-      Point p;
-      p.localA = box.corners[corner];
-      p.worldA = ta(p.localA);
-      p.distance = distance;
-      p.worldB.setValue(p.worldA.x(), p.worldA.y(), p.worldA.z() - distance);
-      p.localB = p.worldB;
-      p.normal.setValue(0, 0, 1);
-      p.fresh = true;
-      insert(m, p);
-    }
-    // Refresh (as refresh() with the floor's normal and fixed points on B).
-    const btScalar limit = m.threshold;
-    for (int i = m.count - 1; i >= 0; --i) {
-      Point& p = m.points[i];
-      if (p.fresh) {  // just found: current, on the floor's normal through it, so kept
-        p.fresh = false;
-        continue;
-      }
-      p.worldA = ta(p.localA);
-      p.distance = p.worldA.z() - p.worldB.z();
-      const btScalar ex = p.worldB.x() - p.worldA.x(), ey = p.worldB.y() - p.worldA.y();
-      if (p.distance > limit || ex * ex + ey * ey > limit * limit) m.remove(i);
-    }
-  }
-
-  // RoboGen's floor contacts (ODE's box-plane test, found anew every step): the corners at or below the
-  // floor, the deepest four if there are more. A point keeps the impulse its corner had last step, to
-  // start the iterations from (the converged solution does not depend on it).
-  void freshFloorContacts(Manifold& m, const Box& box, const btTransform& ta, btScalar centre, btScalar dx,
-                          btScalar dy, btScalar dz) {
-    Point old[kMaxPoints];
-    const int oldCount = m.count;
-    for (int i = 0; i < oldCount; ++i) old[i] = m.points[i];
-    int corners[8];
-    btScalar depth[8];
-    int found = 0;
-    for (int corner = 0; corner < 8; ++corner) {
-      const btScalar sx = (corner & 1) ? 1 : -1, sy = (corner & 2) ? 1 : -1, sz = (corner & 4) ? 1 : -1;
-      const btScalar distance = centre + sx * dx + sy * dy + sz * dz;
-      if (distance > 0) continue;
-      int at = found++;
-      for (; at > 0 && depth[at - 1] > distance; --at) {
-        depth[at] = depth[at - 1];
-        corners[at] = corners[at - 1];
-      }
-      depth[at] = distance;
-      corners[at] = corner;
-    }
-    m.count = 0;
-    for (int i = 0; i < found && i < kMaxPoints; ++i) {
-      Point p;
-      p.localA = box.corners[corners[i]];
-      p.worldA = ta(p.localA);
-      p.distance = depth[i];
-      p.worldB.setValue(p.worldA.x(), p.worldA.y(), p.worldA.z() - depth[i]);
-      p.localB = p.worldB;
-      p.normal.setValue(0, 0, 1);
-      for (int k = 0; k < oldCount; ++k)
-        if (old[k].localA == p.localA) p.impulse = old[k].impulse;
-      m.points[m.count++] = p;
-    }
-  }
-
-  // A cylinder's floor points (ODE's cylinder-plane test, floor_contact.cpp), found anew every step with
-  // either contact model; each keeps the impulse of the nearest point of last step's.
-  void cylinderFloorContacts(Manifold& m, const Box& box, const btTransform& ta) {
-    const btTransform world = ta * box.local;
-    btVector3 points[4];
-    btScalar distances[4];
-    const int n = cylinderFloorPoints(world.getOrigin(), world.getBasis().getColumn(0), box.half.x(),
-                                      box.half.y(), btVector3(0, 0, 1), 0, points, distances);
-    Point old[kMaxPoints];
-    const int oldCount = m.count;
-    for (int i = 0; i < oldCount; ++i) old[i] = m.points[i];
-    m.count = 0;
-    for (int i = 0; i < n && i < kMaxPoints; ++i) {
-      Point p;
-      p.worldA = points[i];
-      p.localA = ta.invXform(points[i]);
-      p.distance = distances[i];
-      p.worldB.setValue(points[i].x(), points[i].y(), points[i].z() - distances[i]);
-      p.localB = p.worldB;
-      p.normal.setValue(0, 0, 1);
-      m.points[m.count++] = p;
-    }
-    inheritImpulses(m, old, oldCount, true);  // a rolling wheel's point stays put in the world, not on it
-  }
-
-  // Warm starting of points found anew: each takes the impulse of the nearest of last step's points `old`
-  // within the breaking threshold, nearest on body A (`inWorld` false) or in the world.
-  static void inheritImpulses(Manifold& m, const Point* old, int oldCount, bool inWorld) {
-    for (int i = 0; i < m.count; ++i) {
-      Point& p = m.points[i];
-      btScalar best = m.threshold * m.threshold;
-      for (int k = 0; k < oldCount; ++k) {
-        const btScalar d2 =
-            inWorld ? (old[k].worldA - p.worldA).length2() : (old[k].localA - p.localA).length2();
-        if (d2 < best) {
-          best = d2;
-          p.impulse = old[k].impulse;
-        }
-      }
-    }
-  }
-
-  struct Collector final : btDiscreteCollisionDetectorInterface::Result {
-    Manifold* manifold = nullptr;
-    bool fresh = false;
-    const btTransform* ta = nullptr;
-    const btTransform* tb = nullptr;
-    void setShapeIdentifiersA(int, int) override {}
-    void setShapeIdentifiersB(int, int) override {}
-    void addContactPoint(const btVector3& normalOnB, const btVector3& pointOnB, btScalar depth) override {
-      addPoint(*manifold, *ta, *tb, normalOnB, pointOnB, depth, fresh);
-    }
-  };
-
-  // Points of `detector` for the pair, found anew this step: penetrating ones only (`dropSeparated`: the
-  // detector also reports the closest points of separated shapes), each warm-started from the nearest of
-  // last step's points (on A, or in the world for a rolling cylinder).
-  template <class Detector>
-  void freshPairContacts(Manifold& m, Detector& detector,
-                         const btDiscreteCollisionDetectorInterface::ClosestPointInput& input, Collector& out,
-                         bool dropSeparated, bool inWorld) {
-    Point old[kMaxPoints];
-    const int oldCount = m.count;
-    for (int i = 0; i < oldCount; ++i) old[i] = m.points[i];
-    m.clear();
-    out.fresh = true;
-    detector.getClosestPoints(input, out, nullptr);
-    if (dropSeparated) {
-      for (int i = m.count - 1; i >= 0; --i)
-        if (m.points[i].distance > 0) m.remove(i);
-    }
-    inheritImpulses(m, old, oldCount, inWorld);
-  }
-
-  // A robot box, or a robot cylinder, against an arena box or another robot box or cylinder: Bullet's
-  // box-box test for two boxes (persistent, or RoboGen's found-anew contacts: ODE's dBoxBox, of which
-  // btBoxBoxDetector is a port), its GJK/EPA test when a cylinder is in the pair (one point a step, found
-  // anew).
-  void pairContacts(Manifold& m, const Box& a, const btTransform& worldB, const btBoxShape& boxB,
-                    const btConvexShape& shapeB, bool cylinderB, const btTransform& ta,
-                    const btTransform& tb) {
-    btDiscreteCollisionDetectorInterface::ClosestPointInput input;
-    input.m_transformA = a.world;
-    input.m_transformB = worldB;
-    Collector out;
-    out.manifold = &m;
-    out.ta = &ta;
-    out.tb = &tb;
-    if (a.cylinder || cylinderB) {
-      btVoronoiSimplexSolver simplex;
-      btGjkEpaPenetrationDepthSolver epa;
-      btGjkPairDetector detector(&a.convex(), &shapeB, &simplex, &epa);
-      freshPairContacts(m, detector, input, out, true, true);
-      return;
-    }
-    btBoxBoxDetector detector(&a.shape, &boxB);
-    if (params.freshContacts) {
-      freshPairContacts(m, detector, input, out, false, false);
-      return;
-    }
-    detector.getClosestPoints(input, out, nullptr);
-    refresh(m, ta, tb);
-  }
-
-  static bool overlap(const btVector3& a0, const btVector3& a1, const btVector3& b0, const btVector3& b1) {
-    return a0.x() <= b1.x() && b0.x() <= a1.x() && a0.y() <= b1.y() && b0.y() <= a1.y() && a0.z() <= b1.z() &&
-           b0.z() <= a1.z();
-  }
-
-  void collide() {
-    ++steps;
-    active.clear();
-    for (const Body& b : bodies) {
-      // A body whose bounding sphere is clear of the floor, with no floor points to keep, has nothing to do.
-      bool keep = false;
-      for (int i = b.firstBox; i < b.firstBox + b.boxCount; ++i)
-        keep |= floorManifolds[static_cast<std::size_t>(i)].count > 0;
-      if (!keep && b.pose.getOrigin().z() - b.radius > kQuickTestMargin) continue;
-      for (int i = b.firstBox; i < b.firstBox + b.boxCount; ++i) {
-        Manifold& m = floorManifolds[static_cast<std::size_t>(i)];
-        floorContacts(m);
-        if (m.count) active.push_back(&m);
-      }
-    }
-    for (PairGroup& g : groups) {
-      const Body& ba = bodies[static_cast<std::size_t>(g.bodyA)];
-      // Bounding spheres first; then the boxes' AABBs.
-      bool near;
-      if (g.bodyB >= 0) {
-        const Body& bb = bodies[static_cast<std::size_t>(g.bodyB)];
-        const btScalar r = ba.radius + bb.radius;
-        near = (ba.pose.getOrigin() - bb.pose.getOrigin()).length2() <= r * r;
-      } else {
-        const ArenaBox& sb = *arenaBoxes[static_cast<std::size_t>(g.arenaBox)];
-        const btVector3& c = ba.pose.getOrigin();
-        btVector3 closest = c;
-        closest.setMax(sb.aabbMin);
-        closest.setMin(sb.aabbMax);
-        near = (closest - c).length2() <= ba.radius * ba.radius;
-      }
-      if (!near) {
-        if (g.touching) {
-          for (int i = g.first; i < g.first + g.count; ++i)
-            pairManifolds[static_cast<std::size_t>(i)].clear();
-          g.touching = false;
-        }
-        continue;
-      }
-      bool touching = false;
-      for (int i = g.first; i < g.first + g.count; ++i) {
-        Manifold& m = pairManifolds[static_cast<std::size_t>(i)];
-        Box& a = *boxes[static_cast<std::size_t>(m.box)];
-        // Bounding spheres, then bounding boxes, then the exact test.
-        const btVector3& ca = boxCentre(a);
-        if (m.other >= 0) {
-          // A box of A that does not reach B's bounding sphere skips its whole row of B's boxes.
-          const Body& bb = bodies[static_cast<std::size_t>(g.bodyB)];
-          const btScalar reach = a.radius + bb.radius;
-          if ((ca - bb.pose.getOrigin()).length2() > reach * reach) {
-            const int rowEnd = m.rowEnd;
-            for (; i < rowEnd; ++i) pairManifolds[static_cast<std::size_t>(i)].clear();
-            --i;
-            continue;
-          }
-          Box& b = *boxes[static_cast<std::size_t>(m.other)];
-          const btScalar r = a.radius + b.radius;
-          if ((ca - boxCentre(b)).length2() > r * r) {
-            m.clear();
-            continue;
-          }
-          boxAabb(a);
-          boxAabb(b);
-          if (!overlap(a.aabbMin, a.aabbMax, b.aabbMin, b.aabbMax)) {
-            m.clear();
-            continue;
-          }
-          pairContacts(m, a, b.world, b.shape, b.convex(), b.cylinder, ba.pose,
-                       bodies[static_cast<std::size_t>(g.bodyB)].pose);
-        } else {
-          const ArenaBox& sb = *arenaBoxes[static_cast<std::size_t>(m.arenaBox)];
-          btVector3 closest = ca;
-          closest.setMax(sb.aabbMin);
-          closest.setMin(sb.aabbMax);
-          if ((closest - ca).length2() > a.radius * a.radius) {
-            m.clear();
-            continue;
-          }
-          boxAabb(a);
-          if (!overlap(a.aabbMin, a.aabbMax, sb.aabbMin, sb.aabbMax)) {
-            m.clear();
-            continue;
-          }
-          pairContacts(m, a, sb.pose, sb.shape, sb.shape, false, ba.pose, btTransform::getIdentity());
-        }
-        if (m.count) {
-          active.push_back(&m);
-          touching = true;
-        }
-      }
-      g.touching = touching;
-    }
+    contacts.reset();
   }
 
   // ---- solver ----------------------------------------------------------------------------------------
@@ -1250,8 +655,8 @@ struct RobotEngine::Impl {
   // A contact point's normal row and its two friction rows (Bullet's setupContactConstraint and
   // setupFrictionConstraint, restitution zero).
   void contactRows_(const Manifold& m, Point& pt) {
-    const int a = boxes[static_cast<std::size_t>(m.box)]->body;
-    const int b = m.other >= 0 ? boxes[static_cast<std::size_t>(m.other)]->body : -1;
+    const int a = contacts.boxes[static_cast<std::size_t>(m.box)]->body;
+    const int b = m.other >= 0 ? contacts.boxes[static_cast<std::size_t>(m.other)]->body : -1;
     const BodyLanes& la = bodyLanes[static_cast<std::size_t>(a)];
     const float invDt = 1.0f / params.timeStep;
     const Lane n = lane(pt.normal);
@@ -1380,7 +785,7 @@ struct RobotEngine::Impl {
       b.extLin = b.gravityForce * b.invMass * dt;
       b.extAng = gyroscopic(b, dt);
     }
-    collide();
+    contacts.collide();
 
     prepareBodies();
     for (DeltaV& d : dv) d.lin = d.ang = zeroLane();
@@ -1417,7 +822,7 @@ struct RobotEngine::Impl {
         addGroup(jointGroups, jointRows, first, end - first);
       }
     }
-    for (Manifold* m : active) {
+    for (Manifold* m : contacts.active) {
       for (int i = 0; i < m->count; ++i) contactRows_(*m, m->points[i]);
     }
     if (articulated && directStep) {

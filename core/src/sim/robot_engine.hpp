@@ -4,8 +4,8 @@
 // One rigid body per group of welded links; hinges as five constraint rows (three for the pivot, two for the
 // axis) plus a velocity-motor row for a servo; contacts as a normal row and two Coulomb friction rows. With
 // RoboGen's model (Robogen bodies, physics revision 6, the default) a step
-// - finds the contact points anew (box corners under the floor, ODE's box-box test between boxes), with
-//   ODE's soft contacts and slip (EngineParams::robogenContacts, freshContacts);
+// - finds the contact points anew (robot_contacts.hpp: box corners under the floor, ODE's box-box test
+//   between boxes), with ODE's soft contacts and slip (EngineParams::robogenContacts, freshContacts);
 // - factorises the hinges' coupled rows once (hinge_system.hpp: a sparse block Cholesky over the body tree,
 //   without fill-in);
 // - works out every servo, contact and friction row's response on the articulated robot, all at once

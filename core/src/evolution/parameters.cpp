@@ -110,6 +110,12 @@ std::string notRobotEngineRobogen(const Experiment& e) {
   const std::string why = notRobotEngine(e);
   return why.empty() ? notRobogenBody(e) : why;
 }
+std::string notArticulatedRobogen(const Experiment& e) {
+  const std::string why = notRobotEngineRobogen(e);
+  if (!why.empty()) return why;
+  return e.sim.jointSolver == sim::JointSolver::Articulated ? ""
+                                                            : "applies only to jointSolver 'articulated'";
+}
 std::string notBulletRobogen(const Experiment& e) {
   if (e.sim.engine != sim::Engine::Bullet) return "applies only to the bullet engine (/sim/engine)";
   return notRobogenBody(e);
@@ -128,6 +134,8 @@ const Applies kReplan{"with fitness astar-replan (or nsga2 over it)", notReplan}
 const Applies kRobotEngine{"on the robot engine", notRobotEngine};
 const Applies kSwept{"with jointSolver sweeps, or on the bullet engine", notSwept};
 const Applies kRobotEngineRobogen{"on the robot engine, with RoboGen bodies", notRobotEngineRobogen};
+const Applies kArticulatedRobogen{"on the robot engine's articulated solver, with RoboGen bodies",
+                                  notArticulatedRobogen};
 const Applies kBulletRobogen{"on the bullet engine, with RoboGen bodies", notBulletRobogen};
 const Applies kRobogenBody{"with RoboGen bodies", notRobogenBody};
 
@@ -360,6 +368,11 @@ std::vector<Parameter> buildTable() {
             "earlier).",
             kBulletRobogen, "",
             names({sim::BulletContacts::Robogen, sim::BulletContacts::Bullet}, sim::bulletContactsName)),
+      entry("/sim/frictionBounds", "sim", K::Choice, "Friction bounds", "", none,
+            "ode: μ times the normal impulse solved without friction, as ODE bounds friction for RoboGen "
+            "(physics revision 8); coupled: μ times the final normal impulse (revisions 6 and 7).",
+            kArticulatedRobogen, "",
+            names({sim::FrictionBounds::Ode, sim::FrictionBounds::Coupled}, sim::frictionBoundsName)),
       entry("/sim/selfCollision", "sim", K::Bool, "Parts collide with each other", "", none,
             "On: a robot's parts collide with each other (RoboGen's rule); off: only with the floor and the "
             "arena."),

@@ -38,6 +38,9 @@ constexpr int kLastSweptRevision = 4;
 constexpr int kLastDirectRevision = 5;
 // Revision 6 and earlier gave the "bullet" engine Bullet's own contact model (sim.bulletContacts "bullet").
 constexpr int kLastBulletContactsRevision = 6;
+// Revision 7 and earlier bounded the robot engine's friction rows by their contacts' current normal
+// impulses (sim.frictionBounds "coupled").
+constexpr int kLastCoupledFrictionRevision = 7;
 
 // Whether a stored robot's JSON names its body model (robots stored from revision 4 on may).
 bool namesBodyModel(const Json& robotJson) {
@@ -877,6 +880,10 @@ Experiment RunStore::experiment() const {
       j.contains("sim") && j.at("sim").is_object() && j.at("sim").contains("bulletContacts");
   if (!namesBulletContacts && physicsRevision() <= kLastBulletContactsRevision)
     e.sim.bulletContacts = sim::BulletContacts::Bullet;
+  const bool namesFrictionBounds =
+      j.contains("sim") && j.at("sim").is_object() && j.at("sim").contains("frictionBounds");
+  if (!namesFrictionBounds && physicsRevision() <= kLastCoupledFrictionRevision)
+    e.sim.frictionBounds = sim::FrictionBounds::Coupled;
   // Experiments stored before the body model was a setting (revision 3 and earlier) built Recolab3 bodies.
   const bool namesModel = j.contains("body") && j.at("body").is_object() && j.at("body").contains("model");
   if (!namesModel && impl_->recolab3Bodies) e.body.model = body::BodyModel::Recolab3;
@@ -1147,6 +1154,8 @@ std::string RunStore::physicsNotice() const {
   if (stored == kLastDirectRevision) return {};
   // Revision 6 is what both engines still compute with the bullet engine's own contact model.
   if (stored == kLastBulletContactsRevision) return {};
+  // Revision 7 is what the robot engine still computes with coupled friction bounds.
+  if (stored == kLastCoupledFrictionRevision) return {};
   return impl_->file.string() + ": computed with physics revision " + std::to_string(stored) +
          "; this build simulates revision " + std::to_string(sim::kPhysicsRevision) +
          ", so generations computed now (resuming) and replays of its robots will not match what the "

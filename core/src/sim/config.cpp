@@ -100,6 +100,10 @@ std::string_view bulletContactsName(BulletContacts c) {
   return c == BulletContacts::Bullet ? "bullet" : "robogen";
 }
 
+std::string_view frictionBoundsName(FrictionBounds f) {
+  return f == FrictionBounds::Coupled ? "coupled" : "ode";
+}
+
 Json toJson(const SimConfig& c) {
   return Json{{"engine", engineName(c.engine)},
               {"timeStep", c.timeStep},
@@ -111,6 +115,7 @@ Json toJson(const SimConfig& c) {
               {"jointSolver", jointSolverName(c.jointSolver)},
               {"contactPoints", contactPointsName(c.contactPoints)},
               {"bulletContacts", bulletContactsName(c.bulletContacts)},
+              {"frictionBounds", frictionBoundsName(c.frictionBounds)},
               {"acosTurnRate", c.acosTurnRate},
               {"selfCollision", c.selfCollision},
               {"holdSteps", c.holdSteps},
@@ -144,6 +149,8 @@ SimConfig simConfigFromJson(const JsonCursor& c) {
                            {ContactPoints::Fresh, ContactPoints::Persistent}, contactPointsName);
   s.bulletContacts = choice(c, "bulletContacts", s.bulletContacts,
                             {BulletContacts::Robogen, BulletContacts::Bullet}, bulletContactsName);
+  s.frictionBounds = choice(c, "frictionBounds", s.frictionBounds,
+                            {FrictionBounds::Ode, FrictionBounds::Coupled}, frictionBoundsName);
   if (auto f = c.optional("acosTurnRate")) s.acosTurnRate = f->getBool();
   if (auto f = c.optional("selfCollision")) s.selfCollision = f->getBool();
   s.holdSteps = static_cast<int>(c.getIntIn("holdSteps", s.holdSteps, 0, 1000));

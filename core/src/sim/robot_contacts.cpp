@@ -74,7 +74,7 @@ inline void insert(Manifold& m, Point p) {
 // already has by its position on the robot box, as a Bullet manifold does: a match keeps its impulse.
 // `fresh`: RoboGen's points found anew (penetrating ones only, appended; freshPairContacts()).
 inline void addPoint(Manifold& m, const btTransform& ta, const btTransform& tb, const btVector3& normalOnB,
-              const btVector3& pointOnB, btScalar distance, bool fresh) {
+                     const btVector3& pointOnB, btScalar distance, bool fresh) {
   if (distance > (fresh ? btScalar(0) : m.threshold)) return;
   const btVector3 pointOnA = pointOnB + normalOnB * distance;
   Point p;
@@ -131,8 +131,8 @@ inline void inheritImpulses(Manifold& m, const Point* old, int oldCount, bool in
 // RoboGen's floor contacts (ODE's box-plane test, found anew every step): the corners at or below the
 // floor, the deepest four if there are more. A point keeps the impulse its corner had last step, to
 // start the iterations from (the converged solution does not depend on it).
-inline void freshFloorContacts(Manifold& m, const Box& box, const btTransform& ta, btScalar centre, btScalar dx,
-                        btScalar dy, btScalar dz) {
+inline void freshFloorContacts(Manifold& m, const Box& box, const btTransform& ta, btScalar centre,
+                               btScalar dx, btScalar dy, btScalar dz) {
   Point old[kMaxPoints];
   const int oldCount = m.count;
   for (int i = 0; i < oldCount; ++i) old[i] = m.points[i];
@@ -316,9 +316,9 @@ inline void Contacts::boxAabb(Box& box) {
 // box-box test for two boxes (persistent, or RoboGen's found-anew contacts: ODE's dBoxBox, of which
 // btBoxBoxDetector is a port), its GJK/EPA test when a cylinder is in the pair (one point a step, found
 // anew).
-inline void Contacts::pairContacts(Manifold& m, const Box& a, const btTransform& worldB, const btBoxShape& boxB,
-                            const btConvexShape& shapeB, bool cylinderB, const btTransform& ta,
-                            const btTransform& tb) {
+inline void Contacts::pairContacts(Manifold& m, const Box& a, const btTransform& worldB,
+                                   const btBoxShape& boxB, const btConvexShape& shapeB, bool cylinderB,
+                                   const btTransform& ta, const btTransform& tb) {
   btDiscreteCollisionDetectorInterface::ClosestPointInput input;
   input.m_transformA = a.world;
   input.m_transformB = worldB;

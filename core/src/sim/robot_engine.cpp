@@ -347,19 +347,54 @@ struct RobotEngine::Impl {
       const float* sj = ar.s.data() + static_cast<std::size_t>(j) * static_cast<std::size_t>(ms);
       for (int i = 0; i < m; ++i) ar.y[static_cast<std::size_t>(i)] += sj[i] * l;
     }
-    // A few Gauss-Seidel sweeps find which rows are at a bound; block principal pivoting then solves the
-    // LCP exactly (it settles in 77-91 % of the steps of RoboGen's starfish, wheg car and rotator robot);
-    // Gauss-Seidel sweeps finish a step whose pivoting does not settle in kArticulatedPivots rounds or
-    // whose solve is not accurate.
+    if (!params.odeFriction || firstFriction == m) {
+      solveRows(m, firstFriction);
+      finishArticulated(v, m);
+      return;
+    }
+    // ODE's friction bounds (its Dantzig solver, which RoboGen's dWorldStep uses, puts the friction rows
+    // last and, on reaching the first of them, fixes every friction row's bounds at ±μ times its contact's
+    // normal impulse of that moment): the motors and normals are solved first with every friction impulse
+    // zero, then all rows with the friction rows' bounds fixed from those normals.
+    std::copy(ar.y.begin(), ar.y.begin() + m, ar.y0.begin());
+    for (int j = firstContact; j < firstFriction; ++j) {  // undo the warm start for the friction rows' y₀
+      const float l = ar.lambda[static_cast<std::size_t>(j)];
+      if (l == 0) continue;
+      const float* sj = ar.s.data() + static_cast<std::size_t>(j) * static_cast<std::size_t>(ms);
+      for (int i = firstFriction; i < m; ++i) ar.y0[static_cast<std::size_t>(i)] -= sj[i] * l;
+    }
+    solveRows(firstFriction, firstFriction);
+    for (int i = firstFriction; i < m; ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      const float n = ar.lambda[static_cast<std::size_t>(ar.normal[k])];
+      ar.frictionBound[k] = n == 0 ? 0.0f : std::fabs(ar.rows[k]->friction * n);
+      // The friction rows' velocities for the first stage's impulses.
+      const float* si = ar.s.data() + k * static_cast<std::size_t>(ms);
+      float y = ar.y0[k];
+      for (int j = 0; j < firstFriction; ++j) y += si[j] * ar.lambda[static_cast<std::size_t>(j)];
+      ar.y[k] = y;
+    }
+    ar.fixedFriction = true;
+    solveRows(m, firstFriction);
+    ar.fixedFriction = false;
+    finishArticulated(v, m);
+  }
+
+  // The LCP of art's first m rows, from its current impulses: a few Gauss-Seidel sweeps find which rows are
+  // at a bound; block principal pivoting then solves the LCP exactly (it settles in 77-91 % of the steps of
+  // RoboGen's starfish, wheg car and rotator robot); Gauss-Seidel sweeps finish a step whose pivoting does
+  // not settle in kArticulatedPivots rounds or whose solve is not accurate.
+  void solveRows(int m, int firstFriction) {
+    RowLcp& ar = art;
     int it = 0;
     for (; it < std::min(kArticulatedSweeps, params.iterations); ++it)
-      if (art.sweep(m, firstFriction) < kArticulatedTolerance) return finishArticulated(v, m);
+      if (art.sweep(m, firstFriction) < kArticulatedTolerance) return;
     // Pivoting either finds the exact solution or Gauss-Seidel goes on from the better of where it was and
     // where pivoting stopped (clamped to the bounds), by the rows' largest projected velocity error.
     std::copy(ar.lambda.begin(), ar.lambda.begin() + m, ar.savedLambda.begin());
     std::copy(ar.y.begin(), ar.y.begin() + m, ar.savedY.begin());
     const float before = art.projectedError(m, firstFriction);
-    if (art.pivot(m, firstFriction)) return finishArticulated(v, m);
+    if (art.pivot(m, firstFriction)) return;
     art.clampToBounds(m, firstFriction);
     if (!(art.projectedError(m, firstFriction) < before)) {
       std::copy(ar.savedLambda.begin(), ar.savedLambda.begin() + m, ar.lambda.begin());
@@ -367,7 +402,6 @@ struct RobotEngine::Impl {
     }
     for (; it < params.iterations; ++it)
       if (art.sweep(m, firstFriction) < kArticulatedTolerance) break;
-    finishArticulated(v, m);
   }
 
   void finishArticulated(DeltaV* v, int m) {

@@ -12,7 +12,9 @@
 //   through that factor (dense_kernels.hpp, four right-hand sides per instruction), and their couplings,
 //   the Schur complement of the hinge system;
 // - solves the rows' LCP on it (row_lcp.hpp: Gauss-Seidel sweeps, then block principal pivoting, Gauss-Seidel
-//   again where pivoting does not settle), as ODE's exact step does for RoboGen;
+//   again where pivoting does not settle), as ODE's exact step does for RoboGen, with ODE's friction bounds
+//   (physics revision 8: the normals first with no friction, then every row with the friction rows' bounds
+//   fixed from those normals, EngineParams::odeFriction);
 // - applies the impulses, solves the hinges once more and integrates (exponential map).
 // The earlier physics revisions' machinery stays for the runs stored with them: Bullet's formulation with
 // persistent manifolds, split impulse, warm starting and sequential-impulse sweeps over the hinge rows
@@ -79,6 +81,11 @@ struct EngineParams {
   bool freshContacts = false;
   /// Robot boxes collide with each other (off: only with the floor and the arena's boxes).
   bool selfCollision = true;
+  /// With articulatedRows: ODE's friction bounds. Every friction row is bounded by μ times its contact's
+  /// normal impulse as solved with no friction (the motors and normals first, then every row with those
+  /// bounds fixed), as ODE's Dantzig solver bounds them for RoboGen. Off: the bounds follow the contact's
+  /// current normal impulse (physics revisions 6 and 7).
+  bool odeFriction = false;
 };
 
 class RobotEngine {

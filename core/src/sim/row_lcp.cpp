@@ -31,6 +31,8 @@ bool RowLcp::grow(std::size_t m, std::size_t bodies) {
   ar.column.resize(n);
   ar.dense.resize(n * n);
   ar.rhs.resize(n);
+  ar.y0.resize(n);
+  ar.frictionBound.resize(n);
   return true;
 }
 
@@ -95,7 +97,7 @@ bool RowLcp::solveFree(int m, int firstFriction) {
     x[r] = static_cast<double>(ar.target[i]) - static_cast<double>(ar.y[i]) -
            static_cast<double>(ar.cfm[i]) * static_cast<double>(ar.lambda[i]);
   }
-  for (int h = firstFriction; h < m; ++h) {
+  for (int h = firstFriction; h < m && !ar.fixedFriction; ++h) {
     const char st = ar.state[static_cast<std::size_t>(h)];
     if (st != kAtLower && st != kAtUpper) continue;
     const int c = column[static_cast<std::size_t>(ar.normal[static_cast<std::size_t>(h)])];

@@ -42,6 +42,11 @@ struct RowLcp {
   std::vector<char> state;                 // pivoting: each row free, at its lower or upper bound, or fixed
   std::vector<int> column;                 // pivoting: each row's column among the free rows
   std::vector<double> dense, rhs;          // its matrix (free × free) and right-hand side
+  std::vector<float> y0;                   // the rows' velocities before any impulse of this step's rows
+  std::vector<float> frictionBound;        // friction rows, with fixedFriction: μ λ_n of the first stage
+  /// ODE's friction bounds: each friction row's bounds are ±frictionBound (μ times its contact's normal
+  /// impulse with every friction row at zero) instead of following the contact's current impulse.
+  bool fixedFriction = false;
   int stride = 0;
 
   /// Room for m rows and their responses over `bodies` bodies (the fixed one included), grown in steps of 16
@@ -54,6 +59,11 @@ struct RowLcp {
     if (i < firstFriction) {
       lower = r.lower;
       upper = r.upper;
+      return;
+    }
+    if (fixedFriction) {
+      upper = frictionBound[static_cast<std::size_t>(i)];
+      lower = -upper;
       return;
     }
     const float n = std::max(0.0f, lambda[static_cast<std::size_t>(normal[static_cast<std::size_t>(i)])]);

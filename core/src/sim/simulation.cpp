@@ -373,6 +373,7 @@ Simulation::Simulation(const robot::Robot& robot, const arena::Arena& arena, con
       params.robogenContacts = true;
       params.freshContacts = config.contactPoints == ContactPoints::Fresh;
       params.erp = detail::robogen::kJointErp;
+      params.odeFriction = config.frictionBounds == FrictionBounds::Ode;
     }
     params.floorFriction = static_cast<float>(kRobotFriction * arena.friction);
     params.robotFriction = static_cast<float>(kRobotFriction * kRobotFriction);

@@ -33,6 +33,9 @@ EvaluationOutcome run(const std::string& set, const std::string& name, JointSolv
   config.jointSolver = solver;
   config.solverIterations = iterations;
   config.seconds = seconds;
+  // The solvers are compared on one model: the direct solver's friction rows follow their contacts'
+  // current normal impulses, as the articulated solver's "coupled" bounds do.
+  config.frictionBounds = FrictionBounds::Coupled;
   Simulation simulation(robot, arena, config);
   EvaluateOptions options;
   options.recordSamples = true;

@@ -67,8 +67,9 @@ constexpr Reference kRobots[] = {{"robogen", "walkingStarfish"},
                                  {"robogen-parts", "parts-mixed"}};
 
 // `revision`: the physics of that revision, as a run stored with it resumes (RunStore::experiment): on the
-// bullet engine, revision 6 and earlier had Bullet's own contacts. The robot engine computes revision 6
-// bit for bit in revision 7.
+// bullet engine, revision 6 and earlier had Bullet's own contacts; on the robot engine, revision 7 and
+// earlier had coupled friction bounds. The robot engine computes revision 6 bit for bit in revision 7, the
+// bullet engine revision 7 in revision 8.
 std::uint64_t trajectoryHash(const Reference& r, Engine engine, int revision = kPhysicsRevision) {
   const robot::Robot robot = robot::loadRobot(data(r.set) / r.name / "robot.json");
   const arena::Arena arena = arena::loadArena(data(r.set) / "flat-arena.json");
@@ -76,6 +77,7 @@ std::uint64_t trajectoryHash(const Reference& r, Engine engine, int revision = k
   config.engine = engine;
   config.seconds = 8.0;
   if (revision <= 6) config.bulletContacts = BulletContacts::Bullet;
+  if (revision <= 7) config.frictionBounds = FrictionBounds::Coupled;
   Simulation simulation(robot, arena, config);
   PoseHasher hasher;
   runEpisode(simulation, robot.brain, EvaluateOptions{}, &hasher);
@@ -90,6 +92,16 @@ struct Golden {
 };
 // Recorded with the Debian 12 toolchain (GCC 12, Bullet 3.24) on x86-64.
 constexpr Golden kGolden[] = {
+    {8, Engine::Robot, "walkingStarfish", 0x5a330130c56d0917ull},
+    {8, Engine::Robot, "gait-snake-o1", 0x1a8c8afcbe4ee797ull},
+    {8, Engine::Robot, "evolved-s11-g20", 0x2508b590e702fb45ull},
+    {8, Engine::Robot, "rand-015", 0xf088c2ad150b7b7eull},
+    {8, Engine::Robot, "parts-mixed", 0x49b4a2bda82444ebull},
+    {8, Engine::Bullet, "walkingStarfish", 0x3b777833e28b280cull},
+    {8, Engine::Bullet, "gait-snake-o1", 0x5620ef8908be73c7ull},
+    {8, Engine::Bullet, "evolved-s11-g20", 0x391f8c54ecd5646cull},
+    {8, Engine::Bullet, "rand-015", 0xeba2dbe2d1285b39ull},
+    {8, Engine::Bullet, "parts-mixed", 0xb2b64d62ed38893aull},
     {7, Engine::Robot, "walkingStarfish", 0x05b1ed75326e5917ull},
     {7, Engine::Robot, "gait-snake-o1", 0xb948248a694dfe67ull},
     {7, Engine::Robot, "evolved-s11-g20", 0xe4962cf8dbcebcceull},
@@ -135,17 +147,17 @@ TEST(Determinism, TrajectoriesMatchThePhysicsRevisionsFingerprint) {
   }
 }
 
-// Runs stored with physics revision 6 resume on its physics: the earlier revision's fingerprint, from the
-// settings RunStore gives its experiments.
-TEST(Determinism, RevisionSixIsStillComputedForItsRuns) {
+// Runs stored with physics revisions 6 and 7 resume on their physics: the earlier revisions' fingerprints,
+// from the settings RunStore gives their experiments.
+TEST(Determinism, EarlierRevisionsAreStillComputedForTheirRuns) {
   for (const Golden& g : kGolden) {
-    if (g.revision != 6) continue;
+    if (g.revision == kPhysicsRevision) continue;
     const Reference* r = nullptr;
     for (const Reference& x : kRobots)
       if (std::strcmp(x.name, g.name) == 0) r = &x;
     ASSERT_NE(r, nullptr) << g.name;
-    EXPECT_EQ(trajectoryHash(*r, g.engine, 6), g.hash)
-        << (g.engine == Engine::Robot ? "robot " : "bullet ") << g.name;
+    EXPECT_EQ(trajectoryHash(*r, g.engine, g.revision), g.hash)
+        << "revision " << g.revision << " " << (g.engine == Engine::Robot ? "robot " : "bullet ") << g.name;
   }
 }
 

@@ -37,9 +37,9 @@ namespace {
 // ---- Thresholds -------------------------------------------------------------------------------------------
 
 // Today: part roots of all 78 robots within 0.3 mm, hinge axes within 0.1 degrees; starfish hinge angles
-// within 1 degree RMS on both engines; starfish displacement 1.94 (robot, physics revision 6) / 1.98
-// (bullet, RoboGen's contacts, physics revision 7) vs RoboGen's 2.12 m, racing fitness 1.82 / 1.84 vs
-// 2.01 m.
+// within 1 degree RMS on both engines; starfish displacement 2.07 (robot, ODE's friction bounds, physics
+// revision 8; 1.94 with revision 6's) / 1.98 (bullet, RoboGen's contacts, physics revision 7) vs RoboGen's
+// 2.12 m, racing fitness 1.96 / 1.84 vs 2.01 m.
 constexpr double kRootToleranceM = 0.001;    // part roots at t = 0
 constexpr double kAxisToleranceDeg = 1.0;    // hinge axes at t = 0
 constexpr double kHingeRmsDeg = 2.0;         // starfish hinge angles over 8 s
@@ -52,9 +52,11 @@ constexpr double kRelativeTolerance = 0.25;  // starfish displacement and racing
 // 0.95). The chaotic 11 move differently in RoboGen itself under those perturbations (by 0.06-1.61 times),
 // so the +-25 % target is asserted over the robots RoboGen reproduces itself under both perturbations
 // ("robust", 21), with a regression floor at today's figure minus a margin until every one of them is met;
-// the Spearman target over the whole set and over the robust robots. Today (physics revision 6, 20
-// iterations): Spearman 0.906 over all 32, 26 within; robust Spearman 0.952, 19 of the 21 within. (Revision
-// 5: 0.913, 20 of 32; 0.944, 15 of 21.) The `bullet` engine with RoboGen's contact model (sim.bulletContacts
+// the Spearman target over the whole set and over the robust robots. Today (physics revision 8, ODE's
+// friction bounds, 20 iterations): Spearman 0.936 over all 32, 24 within; robust Spearman 0.964, 18 of the
+// 21 within; over 10-50 iterations Spearman 0.90-0.94 and 22-24 within (revision 6's coupled bounds:
+// 0.906, 26 of 32; 0.952, 19 of 21; over 10-50 iterations 0.82-0.91 and 17-26). (Revision 5: 0.913, 20 of
+// 32; 0.944, 15 of 21.) The `bullet` engine with RoboGen's contact model (sim.bulletContacts
 // "robogen", physics revision 7): Spearman 0.901, 15 within; robust 0.977, 13 within (Bullet's own contacts,
 // revision 6: 0.861, 18; 0.926, 16). Its hinges and contacts are swept by Gauss-Seidel, not solved on the
 // articulated robot, which leaves the robots' contacts less converged: its "within" floors are its own. Its

@@ -155,7 +155,10 @@ namespace {
 // engines then share the contact model, but the bullet engine sweeps the hinges and contacts by Gauss-Seidel
 // instead of solving them on the articulated robot, and its robots travel a little less far: over RoboGen's
 // 32 moving robots the robot engine's total distance is 1.10 of the bullet engine's, RoboGen's 1.16
-// (docs/fidelity.md). The bounds below hold either way.
+// (docs/fidelity.md). The bounds below hold either way. From revision 8 the robot engine bounds friction as
+// ODE does for RoboGen (SimConfig::frictionBounds "ode") and the bullet engine still as revision 7 did, so
+// the two share one model with the robot engine's "coupled" bounds, which this test compares (with "ode"
+// the robot engine's random robots travel 1.23 times as far as the bullet engine's, correlation 0.92).
 TEST(Engines, RandomRobotsTravelAlikeInBothEngines) {
   arena::Arena arena;
   arena.wallHeight = 0;
@@ -169,6 +172,7 @@ TEST(Engines, RandomRobotsTravelAlikeInBothEngines) {
     for (const Engine engine : {Engine::Robot, Engine::Bullet}) {
       SimConfig config;
       config.engine = engine;
+      config.frictionBounds = FrictionBounds::Coupled;
       Simulation sim(r, arena, config);
       EvaluateOptions options;
       options.seconds = 10;

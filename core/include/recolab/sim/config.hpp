@@ -57,6 +57,14 @@ enum class ContactPoints { Fresh, Persistent };
 /// revision 6 or earlier used on the `bullet` engine. The `robot` engine and Recolab3 bodies ignore it.
 enum class BulletContacts { Robogen, Bullet };
 
+/// How the `robot` engine bounds a Robogen body's friction rows (docs/fidelity.md, revision 8). `Ode`: as
+/// ODE's Dantzig solver does for RoboGen, every friction row is bounded by μ times its contact's normal
+/// impulse as solved with every friction impulse zero (the servos and normals are solved first; then all
+/// rows, with those bounds fixed). `Coupled`: the bounds follow the contact's current normal impulse, the
+/// Coulomb cone of the final solution (physics revisions 6 and 7, which runs stored with them resume with).
+/// The `bullet` engine, and the `robot` engine's other joint solvers, ignore it.
+enum class FrictionBounds { Ode, Coupled };
+
 struct SimConfig {
   Engine engine = Engine::Robot;
   double timeStep = 0.005;    ///< physics step, s
@@ -65,7 +73,7 @@ struct SimConfig {
   double gravity = 9.81;      ///< m/s²
   /// Solver iterations per step. With the articulated joint solver (physics revision 6), the most
   /// Gauss-Seidel sweeps a step makes where its pivoting does not settle: at 20, 8 s displacements of
-  /// RoboGen's moving robots correlate with RoboGen's at Spearman 0.906 (10: 0.82; docs/fidelity.md). Runs
+  /// RoboGen's moving robots correlate with RoboGen's at Spearman 0.936 (10: 0.913; docs/fidelity.md). Runs
   /// stored with physics revision 3 or earlier used 10.
   int solverIterations = 20;
   /// Passes over the hinge rows within each iteration when the hinges are swept (JointSolver::Sweeps, and
@@ -79,6 +87,8 @@ struct SimConfig {
   ContactPoints contactPoints = ContactPoints::Fresh;
   /// See BulletContacts; runs stored with physics revision 6 or earlier used Bullet.
   BulletContacts bulletContacts = BulletContacts::Robogen;
+  /// See FrictionBounds; runs stored with physics revision 7 or earlier used Coupled.
+  FrictionBounds frictionBounds = FrictionBounds::Ode;
   /// Robogen bodies' gyroscope (RoboGen differentiates the core's attitude): false takes the turn's angle
   /// from atan2; true from acos of the turn quaternion's w in single precision, as runs stored with physics
   /// revision 4 or earlier did, which reads any turn below about 0.14 rad/s as 0 or 0.14 rad/s.
@@ -130,6 +140,7 @@ std::string_view jointSolverName(JointSolver s);
 std::string_view contactPointsName(ContactPoints c);
 /// "robogen" or "bullet", as in the JSON form.
 std::string_view bulletContactsName(BulletContacts c);
+std::string_view frictionBoundsName(FrictionBounds f);
 
 Json toJson(const SimConfig& c);
 /// Throws FieldError for impossible values (timeStep ≤ 0, actuationHz ≤ 0, seconds ≤ 0, ...).

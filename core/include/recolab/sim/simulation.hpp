@@ -34,8 +34,10 @@ namespace recolab::sim {
 /// angle compute; 6: the robot engine solves the servo, contact and friction rows on the articulated robot
 /// (SimConfig::jointSolver "articulated"); revision 5 is still what the "direct" joint solver computes; 7:
 /// the bullet engine has RoboGen's contact model for Robogen bodies (SimConfig::bulletContacts); revision 6
-/// is still what "bullet" contacts compute, and the robot engine computes revision 6 bit for bit.
-inline constexpr int kPhysicsRevision = 7;
+/// is still what "bullet" contacts compute, and the robot engine computes revision 6 bit for bit; 8: the
+/// robot engine bounds friction as ODE does for RoboGen (SimConfig::frictionBounds "ode"); revision 7 is
+/// still what "coupled" bounds compute, and the bullet engine computes revision 7 bit for bit.
+inline constexpr int kPhysicsRevision = 8;
 
 /// The core's pose in the world, m and rad.
 struct CorePose {

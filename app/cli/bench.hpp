@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
-// `recolab-cli bench TARGET [options]`: a registry of benchmarks, one per area (sim, evolve, learn, ...).
-// Add one from any app/cli/*.cpp file:
+// `recolab-cli bench TARGET [options]`: a registry of benchmarks (recolab/common/registry.hpp), one per
+// area (sim, evolve, learn, ...), kept in name order. Add one from any app/cli/*.cpp file:
 //
 //   const bool registered = registerBenchmark({"learn", "episodes/s of lifetime learning",
 //                                              "usage: recolab-cli bench learn [--json]\n...",
@@ -11,7 +11,6 @@
 // options, then call finishBench(args), which consumes the target and rejects anything left over.
 
 #include <functional>
-#include <map>
 #include <string>
 
 #include "cli.hpp"
@@ -27,7 +26,8 @@ struct Benchmark {
 
 /// Registers a benchmark (call from a static initialiser).
 bool registerBenchmark(Benchmark benchmark);
-const std::map<std::string, Benchmark>& benchmarks();
+/// Every benchmark, in name order.
+const Registry<Benchmark>& benchmarks();
 
 /// Consumes the target positional and finishes argument parsing (UsageError on leftovers).
 void finishBench(Args& args);

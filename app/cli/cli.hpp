@@ -1,14 +1,20 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
-// The command-line framework: a registry of subcommands and a small argument parser that reports misuse
-// clearly ("recolab-cli simulate: --seconds: expected a number, got 'abc'").
+// The command-line framework: a registry of subcommands (recolab/common/registry.hpp) and a small argument
+// parser that reports misuse clearly ("recolab-cli simulate: --seconds: expected a number, got 'abc'").
+// Add a command in its own app/cli/cmd_<name>.cpp:
+//
+//   const bool registered = registerCommand({"name", "one line for the overview", kUsage, runName});
+//
+// Commands register themselves from a static initialiser: their objects are linked straight into
+// recolab-cli, so none is dropped, and the table is built on first use and kept in name order.
 
 #include <functional>
-#include <map>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "recolab/common/registry.hpp"
 #include "recolab/sim/config.hpp"
 
 namespace recolab::cli {
@@ -61,7 +67,8 @@ struct Command {
 
 /// Registers a command (called from a static initialiser in each cmd_*.cpp).
 bool registerCommand(Command command);
-const std::map<std::string, Command>& commands();
+/// Every command, in name order (the overview, `help`, the completion script).
+const Registry<Command>& commands();
 
 /// Parses a whole text as a finite number / an integer; UsageError naming `option` on failure.
 double parseNumber(const std::string& option, const std::string& text);

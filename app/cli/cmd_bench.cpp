@@ -21,8 +21,8 @@ namespace recolab::cli {
 
 namespace {
 
-std::map<std::string, Benchmark>& registry() {
-  static std::map<std::string, Benchmark> r;
+Registry<Benchmark>& registry() {
+  static Registry<Benchmark> r("benchmark", {}, RegistryOrder::ByName);
   return r;
 }
 
@@ -268,7 +268,7 @@ const bool scalingRegistered = registerBenchmark(
 // ---- the dispatcher --------------------------------------------------------------------------------------
 
 int runList() {
-  for (const auto& [name, b] : registry()) std::cout << name << "\t" << b.summary << "\n";
+  for (const auto& b : registry().entries()) std::cout << b.name << "\t" << b.summary << "\n";
   return 0;
 }
 
@@ -281,13 +281,11 @@ int runBench(Args& args) {
     finishBench(args);
     return runList();
   }
-  auto it = registry().find(target);
-  if (it == registry().end()) {
-    std::string known;
-    for (const auto& [name, b] : registry()) known += (known.empty() ? "" : ", ") + name;
-    throw UsageError("unknown benchmark '" + target + "' (known: " + known + "; the target comes first)");
-  }
-  return it->second.run(args);
+  const auto benchmark = registry().find(target);
+  if (!benchmark)
+    throw UsageError("unknown benchmark '" + target + "' (known: " + registry().known() +
+                     "; the target comes first)");
+  return benchmark->run(args);
 }
 
 const char* kSimUsage =
@@ -320,11 +318,10 @@ const bool registered = registerCommand(
 }  // namespace
 
 bool registerBenchmark(Benchmark benchmark) {
-  registry()[benchmark.name] = std::move(benchmark);
-  return true;
+  return registry().add(std::move(benchmark));
 }
 
-const std::map<std::string, Benchmark>& benchmarks() {
+const Registry<Benchmark>& benchmarks() {
   return registry();
 }
 

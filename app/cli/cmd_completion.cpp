@@ -35,8 +35,7 @@ std::string joined(const std::vector<std::string>& words) {
 }
 
 void writeBash(std::ostream& out) {
-  std::vector<std::string> names;
-  for (const auto& [name, c] : commands()) names.push_back(name);
+  std::vector<std::string> names = commands().names();
   names.push_back("help");
   out << "# bash completion for recolab-cli " << version() << " (written by 'recolab-cli completion bash')\n"
       << "_recolab_cli() {\n"
@@ -47,7 +46,8 @@ void writeBash(std::ostream& out) {
       << "  fi\n"
       << "  local words=''\n"
       << "  case $cmd in\n";
-  for (const auto& [name, c] : commands()) {
+  for (const auto& c : commands().entries()) {
+    const std::string& name = c.name;
     if (name == "bench") continue;
     std::vector<std::string> words = optionsIn(c.usage);
     // Words a command takes in place of a file: `study report DIR`, `completion bash`.
@@ -56,13 +56,14 @@ void writeBash(std::ostream& out) {
     out << "    " << name << ") words='" << joined(words) << "' ;;\n";
   }
   // bench TARGET: the targets, then each target's own options.
+  const std::vector<Benchmark> all = benchmarks().entries();
   std::vector<std::string> targets;
-  for (const auto& [target, b] : benchmarks()) targets.push_back(target);
+  for (const auto& b : all) targets.push_back(b.name);
   out << "    bench)\n"
       << "      if (( COMP_CWORD == 2 )); then words='" << joined(targets) << "'; else\n"
       << "        case $sub in\n";
-  for (const auto& [target, b] : benchmarks())
-    out << "          " << target << ") words='" << joined(optionsIn(b.usage)) << "' ;;\n";
+  for (const auto& b : all)
+    out << "          " << b.name << ") words='" << joined(optionsIn(b.usage)) << "' ;;\n";
   out << "        esac\n"
       << "      fi ;;\n"
       << "    help) (( COMP_CWORD == 2 )) && words='" << joined(names) << "' ;;\n"

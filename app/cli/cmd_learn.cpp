@@ -14,6 +14,7 @@
 #include "recolab/common/error.hpp"
 #include "recolab/common/paths.hpp"
 #include "recolab/learning/learning.hpp"
+#include "recolab/learning/reward.hpp"
 #include "recolab/robot/robot.hpp"
 #include "recolab/sim/simulation.hpp"
 
@@ -68,9 +69,9 @@ int runLearn(Args& args) {
   if (!(config.explorationSigma > 0 && config.explorationSigma <= 1))
     throw UsageError("--sigma: must be in (0, 1]");
   config.baselineSteps = static_cast<int>(baselineSteps);
-  const auto names = learning::rewardNames();
-  if (std::find(names.begin(), names.end(), config.reward) == names.end())
-    throw UsageError("--reward: unknown reward '" + config.reward + "' (known: " + joinNames(names) + ")");
+  if (!learning::rewardRegistry().contains(config.reward))
+    throw UsageError("--reward: unknown reward '" + config.reward +
+                     "' (known: " + learning::rewardRegistry().known("|") + ")");
 
   const robot::Robot robot = robot::loadRobot(pos[0]);
   if (auto why = brain::checkBrainMatchesBody(robot.brain, robot.body)) throw Error(pos[0] + ": " + *why);

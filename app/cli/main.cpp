@@ -20,8 +20,8 @@ namespace recolab::cli {
 
 namespace {
 
-std::map<std::string, Command>& registry() {
-  static std::map<std::string, Command> r;
+Registry<Command>& registry() {
+  static Registry<Command> r("command", {}, RegistryOrder::ByName);
   return r;
 }
 
@@ -34,11 +34,11 @@ void printOverview(std::ostream& out) {
          "ReCoLab "
       << version() << ": co-evolution of modular robot bodies and brains.\n\ncommands:\n";
   // Names and summaries in two columns at least two spaces apart (packaging/manpage.py reads them so).
+  const std::vector<Command> all = registry().entries();
   std::size_t width = 0;
-  for (const auto& [name, c] : registry()) width = std::max(width, name.size());
-  for (const auto& [name, c] : registry()) {
-    out << "  " << name << std::string(width + 2 - name.size(), ' ') << c.summary << "\n";
-  }
+  for (const auto& c : all) width = std::max(width, c.name.size());
+  for (const auto& c : all)
+    out << "  " << c.name << std::string(width + 2 - c.name.size(), ' ') << c.summary << "\n";
   out << "\n'recolab-cli <command> --help' or 'recolab-cli help <command>' describes one command.\n"
          "'recolab-cli --version' prints the version.\nEvery command takes --lenient: unknown keys in the "
          "robot, arena, experiment and settings "
@@ -48,11 +48,10 @@ void printOverview(std::ostream& out) {
 }  // namespace
 
 bool registerCommand(Command command) {
-  registry()[command.name] = std::move(command);
-  return true;
+  return registry().add(std::move(command));
 }
 
-const std::map<std::string, Command>& commands() {
+const Registry<Command>& commands() {
   return registry();
 }
 
@@ -227,17 +226,19 @@ int main(int argc, char** argv) {
   const std::string name = args.front();
   // `help CMD` is `CMD --help` (`help bench TARGET` is `bench TARGET --help`).
   if (name == "help" && args.size() >= 2) {
-    auto cmd = commands().find(args[1]);
-    if (cmd == commands().end()) {
+    const auto cmd = commands().find(args[1]);
+    if (!cmd) {
       std::cerr << "recolab-cli help: unknown command '" << args[1] << "'\n\n";
       printOverview(std::cerr);
       return 2;
     }
-    if (args[1] == "bench" && args.size() >= 3 && benchmarks().count(args[2])) {
-      std::cout << benchmarks().at(args[2]).usage;
-      return 0;
+    if (args[1] == "bench" && args.size() >= 3) {
+      if (const auto benchmark = benchmarks().find(args[2])) {
+        std::cout << benchmark->usage;
+        return 0;
+      }
     }
-    std::cout << cmd->second.usage;
+    std::cout << cmd->usage;
     return 0;
   }
   if (name == "--help" || name == "-h" || name == "help") {
@@ -248,20 +249,22 @@ int main(int argc, char** argv) {
     std::cout << "recolab-cli " << recolab::version() << "\n";
     return 0;
   }
-  auto it = commands().find(name);
-  if (it == commands().end()) {
+  const auto found = commands().find(name);
+  if (!found) {
     std::cerr << "recolab-cli: unknown command '" << name << "'\n\n";
     printOverview(std::cerr);
     return 2;
   }
-  const Command& cmd = it->second;
+  const Command& cmd = *found;
   args.erase(args.begin());
   for (const auto& a : args) {
     if (a == "--help" || a == "-h") {
       // `bench TARGET --help` describes that benchmark.
-      if (name == "bench" && !args.empty() && benchmarks().count(args.front())) {
-        std::cout << benchmarks().at(args.front()).usage;
-        return 0;
+      if (name == "bench" && !args.empty()) {
+        if (const auto benchmark = benchmarks().find(args.front())) {
+          std::cout << benchmark->usage;
+          return 0;
+        }
       }
       std::cout << cmd.usage;
       return 0;

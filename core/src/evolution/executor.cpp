@@ -7,7 +7,6 @@
 
 #include <atomic>
 #include <chrono>
-#include <map>
 #include <mutex>
 #include <thread>
 
@@ -53,14 +52,23 @@ class ThreadExecutor final : public Executor {
   EvaluateFn evaluate_;
 };
 
-std::mutex& registryMutex() {
-  static std::mutex m;
-  return m;
+// The executors. "mpi" is listed without a factory: an MPI build supplies it at start-up
+// (mpi::registerMpiExecutor, which needs the run's options), and without one the entry says why not.
+Registry<ExecutorInfo>& registry() {
+  static Registry<ExecutorInfo> r(
+      "executor",
+      {
+          {"threads", "oneTBB worker threads in this process",
+           [](int threads) { return makeThreadExecutor(threads); }, ""},
+          {"mpi", "OpenMPI ranks: rank 0 evolves, the other ranks evaluate", nullptr,
+           "this build of ReCoLab was not built with MPI (configure with -DRECOLAB_WITH_MPI=ON and OpenMPI "
+           "installed); use --executor threads"},
+      });
+  return r;
 }
 
-std::map<std::string, ExecutorFactory>& registry() {
-  static std::map<std::string, ExecutorFactory> r;
-  return r;
+bool available(const ExecutorInfo& e) {
+  return static_cast<bool>(e.make);
 }
 
 }  // namespace
@@ -79,34 +87,27 @@ std::unique_ptr<Executor> makeThreadExecutor(int threads, EvaluateFn evaluate) {
   return std::make_unique<ThreadExecutor>(threads, std::move(evaluate));
 }
 
+const Registry<ExecutorInfo>& executorRegistry() {
+  return registry();
+}
+
 bool registerExecutor(const std::string& name, ExecutorFactory factory) {
-  std::lock_guard lock(registryMutex());
-  registry()[name] = std::move(factory);
-  return true;
+  auto entry = registry().find(name).value_or(ExecutorInfo{name, "", nullptr, ""});
+  entry.make = std::move(factory);
+  entry.unavailable.clear();
+  return registry().add(std::move(entry));
 }
 
 std::unique_ptr<Executor> makeExecutor(const std::string& name, int threads) {
-  if (name == "threads") return makeThreadExecutor(threads);
-  {
-    std::lock_guard lock(registryMutex());
-    auto it = registry().find(name);
-    if (it != registry().end()) return it->second(threads);
-  }
-  if (name == "mpi")
-    throw Error(
-        "executor 'mpi': this build of ReCoLab was not built with MPI (configure with "
-        "-DRECOLAB_WITH_MPI=ON and OpenMPI installed); use --executor threads");
-  std::string known;
-  for (const auto& n : executorNames()) known += (known.empty() ? "" : ", ") + n;
-  throw Error("unknown executor '" + name + "' (known: " + known + ")");
+  const auto e = registry().find(name);
+  if (e && available(*e)) return e->make(threads);
+  if (e) throw Error("executor '" + name + "': " + e->unavailable);
+  throw Error("unknown executor '" + name + "' (known: " + Registry<ExecutorInfo>::join(executorNames()) +
+              ")");
 }
 
 std::vector<std::string> executorNames() {
-  std::vector<std::string> names{"threads"};
-  std::lock_guard lock(registryMutex());
-  for (const auto& [n, f] : registry())
-    if (n != "threads") names.push_back(n);
-  return names;
+  return registry().names(available);
 }
 
 }  // namespace recolab::evolution

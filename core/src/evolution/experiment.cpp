@@ -27,12 +27,6 @@ std::string num(double v) {
   return ss.str();
 }
 
-bool needsGoal(const fitness::FitnessConfig& f) {
-  if (f.name == "distance") return false;
-  if (f.name == "nsga2" && f.base == "distance") return false;
-  return true;
-}
-
 // The parameters' own checks (ranges from the parameter table, checks between fields), first problem thrown,
 // so experiments built in code (GUI, CLI overrides) get the same messages as files. `source` names the file.
 void checkParameters(const Experiment& e, const std::string& source) {
@@ -67,7 +61,7 @@ fs::path resolveRelative(const std::string& p, const fs::path& baseDir) {
 
 arena::Goal Experiment::resolvedGoal() const {
   if (goal.empty()) {
-    if (needsGoal(fitness))
+    if (fitness::needsGoal(fitness))
       throw FieldError(name, "/goal", "the fitness '" + fitness.name + "' needs a goal");
     return arena::Goal{"none", arena.start().x, arena.start().y, 0.1};
   }
@@ -258,7 +252,7 @@ std::vector<FieldError> experimentProblems(const Experiment& e) {
 
   // The goal: named or X,Y, inside the arena, not inside an obstacle, reachable from the start.
   [&] {
-    if (!needsGoal(e.fitness) && e.goal.empty()) return;
+    if (!fitness::needsGoal(e.fitness) && e.goal.empty()) return;
     if (e.goal.empty()) return add("/goal", "the fitness '" + e.fitness.name + "' needs a goal");
     arena::Goal g;
     try {

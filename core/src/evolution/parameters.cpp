@@ -14,6 +14,7 @@
 #include "recolab/evolution/evaluate.hpp"
 #include "recolab/fitness/fitness.hpp"
 #include "recolab/learning/learning.hpp"
+#include "recolab/learning/reward.hpp"
 
 namespace recolab::evolution {
 
@@ -58,7 +59,7 @@ std::string notRecurrent(const Experiment& e) {
 }
 // The fitness whose terms are computed: nsga2's base, else the fitness itself.
 const std::string& scoredFitness(const Experiment& e) {
-  return e.fitness.name == "nsga2" ? e.fitness.base : e.fitness.name;
+  return fitness::scoredFitnessName(e.fitness);
 }
 std::string notFitness(const Experiment& e, std::initializer_list<const char*> names) {
   for (const char* n : names)
@@ -66,9 +67,6 @@ std::string notFitness(const Experiment& e, std::initializer_list<const char*> n
   std::string list;
   for (const char* n : names) list += (list.empty() ? "'" : " or '") + std::string(n) + "'";
   return "applies only to the fitness " + list + " (here '" + scoredFitness(e) + "')";
-}
-bool needsGoal(const fitness::FitnessConfig& f) {
-  return !(f.name == "distance" || (f.name == "nsga2" && f.base == "distance"));
 }
 std::string notRobotEngine(const Experiment& e) {
   return e.sim.engine == sim::Engine::Robot ? "" : "applies only to the robot engine (/sim/engine)";
@@ -83,14 +81,15 @@ struct Applies {
   std::string (*why)(const Experiment&) = nullptr;
 };
 std::string notNsga2(const Experiment& e) {
-  return e.fitness.name == "nsga2" ? "" : "applies only to the fitness 'nsga2'";
+  return fitness::isMultiObjective(e.fitness) ? "" : "applies only to the fitness 'nsga2'";
 }
 std::string notGoalFitness(const Experiment& e) {
   return notFitness(e, {"goal"});
 }
 std::string noGoal(const Experiment& e) {
-  return needsGoal(e.fitness) || !e.goal.empty() ? ""
-                                                 : "applies only with a goal (A* plans only towards one)";
+  return fitness::needsGoal(e.fitness) || !e.goal.empty()
+             ? ""
+             : "applies only with a goal (A* plans only towards one)";
 }
 std::string notAstar(const Experiment& e) {
   return notFitness(e, {"astar"});
@@ -134,7 +133,7 @@ const Applies kRobogenBody{"with RoboGen bodies", notRobogenBody};
 // --- The table ------------------------------------------------------------------------------------------
 
 Parameter entry(const char* pointer, const char* group, ParameterKind kind, const char* label,
-                const char* unit, std::optional<ParameterRange> range, const char* meaning,
+                const char* unit, std::optional<ParameterRange> range, const std::string& meaning,
                 const Applies& applies = kAlways, const char* rule = "",
                 std::vector<std::string> choices = {}) {
   Parameter p;
@@ -163,10 +162,15 @@ std::vector<std::string> names(std::initializer_list<E> values, std::string_view
 std::vector<Parameter> buildTable() {
   using K = ParameterKind;
   const auto none = std::nullopt;
-  std::vector<std::string> fitnesses = fitness::fitnessNames();
-  std::vector<std::string> bases;
-  for (const auto& n : fitnesses)
-    if (n != "nsga2") bases.push_back(n);
+  // The fitness choices, what each rewards, and those that can be NSGA-II's base: from the registry.
+  const auto& fitnessRegistry = fitness::fitnessRegistry();
+  const std::vector<std::string> fitnesses = fitnessRegistry.names();
+  const std::vector<std::string> bases =
+      fitnessRegistry.names([](const fitness::FitnessInfo& f) { return !f.multiObjective; });
+  std::string fitnessMeaning;
+  for (const auto& f : fitnessRegistry.entries())
+    fitnessMeaning += (fitnessMeaning.empty() ? "" : "; ") + f.name + ": " + f.summary;
+  fitnessMeaning += ".";
   return {
       // The experiment itself.
       entry("/name", "general", K::Text, "Experiment name", "", none,
@@ -263,10 +267,8 @@ std::vector<Parameter> buildTable() {
             "Chance that a new output or hidden neuron is an oscillator rather than a sigmoid.", kRecurrent),
 
       // Fitness.
-      entry("/fitness/name", "fitness", K::Choice, "Fitness function", "", none,
-            "distance: how far the core moves; goal: reaching the goal; astar: following the A* path to the "
-            "goal; astar-replan: the same, replanned as it goes; nsga2: several terms at once (NSGA-II).",
-            kAlways, "", fitnesses),
+      entry("/fitness/name", "fitness", K::Choice, "Fitness function", "", none, fitnessMeaning, kAlways, "",
+            fitnesses),
       entry("/fitness/trials", "fitness", K::Integer, "Trials TR", "", closed(1, 1e6),
             "Evaluations per robot with different noise seeds; the best one counts."),
       entry("/fitness/base", "fitness", K::Choice, "NSGA-II base fitness", "", none,
@@ -471,17 +473,10 @@ void crossFieldProblems(const Experiment& e, const std::string& source, std::vec
               num(e.arena.sizeY) + " m arena would make " + num(cells) + " grid cells (at most " +
               num(kMaxGridCells) + ")");
   }
-  const auto names = fitness::fitnessNames();
-  if (!names.empty() && std::find(names.begin(), names.end(), e.fitness.name) == names.end()) {
-    std::string known;
-    for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
-    add(out, source, "/fitness/name", "unknown fitness '" + e.fitness.name + "' (known: " + known + ")");
-  }
-  if (e.learning.enabled) {
-    const auto rewards = learning::rewardNames();
-    if (!rewards.empty() && std::find(rewards.begin(), rewards.end(), e.learning.reward) == rewards.end())
-      add(out, source, "/learning/reward", "unknown reward '" + e.learning.reward + "'");
-  }
+  if (!fitness::fitnessRegistry().contains(e.fitness.name))
+    add(out, source, "/fitness/name", fitness::fitnessRegistry().unknown(e.fitness.name));
+  if (e.learning.enabled && !learning::rewardRegistry().contains(e.learning.reward))
+    add(out, source, "/learning/reward", learning::rewardRegistry().unknown(e.learning.reward));
 }
 
 }  // namespace

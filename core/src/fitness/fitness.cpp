@@ -8,6 +8,7 @@
 #include <cmath>
 #include <set>
 
+#include "recolab/common/registry.hpp"
 #include "recolab/fitness/astar_fitness.hpp"
 
 namespace recolab::fitness {
@@ -96,11 +97,6 @@ class Nsga2Fitness final : public FitnessFunction {
   std::unique_ptr<FitnessFunction> base_;
 };
 
-void requireGoal(const FitnessContext& context, const std::string& name) {
-  if (!(context.goal.radius > 0.0))
-    throw Error("fitness '" + name + "': needs a goal with a positive radius");
-}
-
 AStarOptions astarOptions(const FitnessConfig& c, bool replan) {
   AStarOptions o;
   o.cellSize = c.cellSize;
@@ -112,66 +108,45 @@ AStarOptions astarOptions(const FitnessConfig& c, bool replan) {
   return o;
 }
 
-// The registry: adding a fitness is one entry here plus its class.
-struct Entry {
-  const char* name;
-  std::vector<std::string> terms;
-  std::unique_ptr<FitnessFunction> (*make)(const FitnessConfig&, const FitnessContext&);
-};
-
 std::unique_ptr<FitnessFunction> makeByName(const std::string& name, const FitnessConfig& c,
                                             const FitnessContext& x);
 
-const std::vector<Entry>& registry() {
-  static const std::vector<Entry> entries = {
-      {"distance",
-       {"distance"},
-       [](const FitnessConfig&, const FitnessContext&) -> std::unique_ptr<FitnessFunction> {
-         return std::make_unique<DistanceFitness>();
-       }},
-      {"goal",
-       {"goal"},
-       [](const FitnessConfig& c, const FitnessContext& x) -> std::unique_ptr<FitnessFunction> {
-         requireGoal(x, "goal");
-         return std::make_unique<GoalFitness>(x.goal, c.stopAtGoal);
-       }},
-      {"astar",
-       {kTermTracking, kTermGoal, kTermGoalTime, kTermDistance, kTermStationary},
-       [](const FitnessConfig& c, const FitnessContext& x) -> std::unique_ptr<FitnessFunction> {
-         return std::make_unique<AStarFitness>(x, astarOptions(c, false));
-       }},
-      {"astar-replan",
-       {kTermTracking, kTermGoal, kTermGoalTime, kTermDistance, kTermStationary},
-       [](const FitnessConfig& c, const FitnessContext& x) -> std::unique_ptr<FitnessFunction> {
-         return std::make_unique<AStarFitness>(x, astarOptions(c, true));
-       }},
-      {"nsga2",
-       {},
-       [](const FitnessConfig& c, const FitnessContext& x) -> std::unique_ptr<FitnessFunction> {
-         if (c.base == "nsga2") throw Error("fitness 'nsga2': the base fitness cannot be nsga2 itself");
-         return std::make_unique<Nsga2Fitness>(makeByName(c.base, c, x));
-       }},
-  };
-  return entries;
+std::unique_ptr<FitnessFunction> makeDistance(const FitnessConfig&, const FitnessContext&) {
+  return std::make_unique<DistanceFitness>();
+}
+std::unique_ptr<FitnessFunction> makeGoal(const FitnessConfig& c, const FitnessContext& x) {
+  return std::make_unique<GoalFitness>(x.goal, c.stopAtGoal);
+}
+std::unique_ptr<FitnessFunction> makeAstar(const FitnessConfig& c, const FitnessContext& x) {
+  return std::make_unique<AStarFitness>(x, astarOptions(c, false));
+}
+std::unique_ptr<FitnessFunction> makeAstarReplan(const FitnessConfig& c, const FitnessContext& x) {
+  return std::make_unique<AStarFitness>(x, astarOptions(c, true));
+}
+std::unique_ptr<FitnessFunction> makeNsga2(const FitnessConfig& c, const FitnessContext& x) {
+  if (fitnessRegistry().get(c.base).multiObjective)
+    throw Error("fitness '" + c.name + "': the base fitness cannot be " + c.base + " itself");
+  return std::make_unique<Nsga2Fitness>(makeByName(c.base, c, x));
 }
 
-const Entry* find(const std::string& name) {
-  for (const auto& e : registry())
-    if (name == e.name) return &e;
-  return nullptr;
+std::vector<std::string> astarTerms() {
+  return {kTermTracking, kTermGoal, kTermGoalTime, kTermDistance, kTermStationary};
 }
 
-std::string knownNames() {
-  std::string s;
-  for (const auto& e : registry()) s += (s.empty() ? "" : ", ") + std::string(e.name);
-  return s;
-}
-
+// A fitness that scores with the entry `name` (the base of a multi-objective one); throws if it needs a
+// goal and has none, so FitnessInfo::needsGoal is what makeFitness enforces.
 std::unique_ptr<FitnessFunction> makeByName(const std::string& name, const FitnessConfig& c,
                                             const FitnessContext& x) {
-  const Entry* e = find(name);
-  if (!e) throw Error("unknown fitness '" + name + "' (known: " + knownNames() + ")");
-  return e->make(c, x);
+  const FitnessInfo e = fitnessRegistry().get(name);
+  if (e.needsGoal && !(x.goal.radius > 0.0))
+    throw Error("fitness '" + name + "': needs a goal with a positive radius");
+  return e.make(c, x);
+}
+
+// "(known: distance, goal, astar, astar-replan)": the fitnesses that can be a base.
+std::string knownBases() {
+  return Registry<FitnessInfo>::join(
+      fitnessRegistry().names([](const FitnessInfo& e) { return !e.multiObjective; }));
 }
 
 }  // namespace
@@ -192,20 +167,44 @@ double Score::term(const std::string& name, double fallback) const {
   return fallback;
 }
 
+// The registry: adding a fitness is its file, its test and one entry here (recolab/common/registry.hpp).
+const Registry<FitnessInfo>& fitnessRegistry() {
+  // {name, summary, terms, needsGoal, multiObjective, trackingWeight, make}
+  static const Registry<FitnessInfo> registry(
+      "fitness",
+      {
+          {"distance", "how far the core moves", {"distance"}, false, false, 1.0, makeDistance},
+          {"goal", "reaching the goal", {"goal"}, true, false, 1.0, makeGoal},
+          {"astar", "following the A* path to the goal", astarTerms(), true, false, 1.0, makeAstar},
+          {"astar-replan", "astar, replanned as it goes", astarTerms(), true, false, kReplanTrackingWeight,
+           makeAstarReplan},
+          {"nsga2", "several terms at once (NSGA-II)", {}, false, true, 1.0, makeNsga2},
+      });
+  return registry;
+}
+
 std::vector<std::string> fitnessNames() {
-  std::vector<std::string> names;
-  for (const auto& e : registry()) names.emplace_back(e.name);
-  return names;
+  return fitnessRegistry().names();
 }
 
 std::vector<std::string> termNames(const std::string& fitnessName) {
-  const Entry* e = find(fitnessName);
+  const auto e = fitnessRegistry().find(fitnessName);
   if (!e) return {};
   return e->terms;
 }
 
 bool isMultiObjective(const FitnessConfig& config) {
-  return config.name == "nsga2";
+  const auto e = fitnessRegistry().find(config.name);
+  return e && e->multiObjective;
+}
+
+const std::string& scoredFitnessName(const FitnessConfig& config) {
+  return isMultiObjective(config) ? config.base : config.name;
+}
+
+bool needsGoal(const FitnessConfig& config) {
+  const auto e = fitnessRegistry().find(scoredFitnessName(config));
+  return e && e->needsGoal;
 }
 
 std::vector<double> objectiveValues(const FitnessConfig& config, const Score& score) {
@@ -222,7 +221,7 @@ std::unique_ptr<FitnessFunction> makeFitness(const FitnessConfig& config, const 
 FitnessConfig defaultFitnessConfig(const std::string& name) {
   FitnessConfig c;
   c.name = name;
-  if (name == "astar-replan") c.trackingWeight = kReplanTrackingWeight;
+  if (const auto e = fitnessRegistry().find(scoredFitnessName(c))) c.trackingWeight = e->trackingWeight;
   return c;
 }
 
@@ -245,13 +244,14 @@ FitnessConfig fitnessConfigFromJson(const JsonCursor& c) {
   // Unknown keys (typos) are reported, with the nearest known key, when the experiment file is read as a
   // document (JsonCursor::checkUnknownKeys): every key below is asked for whatever the fitness.
   const std::string name = c.getString("name", "distance");
-  if (!find(name)) c["name"].fail("unknown fitness '" + name + "' (known: " + knownNames() + ")");
+  if (!fitnessRegistry().contains(name)) c["name"].fail(fitnessRegistry().unknown(name));
   FitnessConfig f = defaultFitnessConfig(name);
   f.base = c.getString("base", f.base);
-  if (!find(f.base) || f.base == "nsga2") {
-    c["base"].fail("unknown base fitness '" + f.base + "' (known: distance, goal, astar, astar-replan)");
-  }
-  if (name == "nsga2" && f.base == "astar-replan") f.trackingWeight = kReplanTrackingWeight;
+  const auto base = fitnessRegistry().find(f.base);
+  if (!base || base->multiObjective)
+    c["base"].fail("unknown base fitness '" + f.base + "' (known: " + knownBases() + ")");
+  const bool multi = isMultiObjective(f);
+  if (multi) f.trackingWeight = base->trackingWeight;
 
   f.trials = static_cast<int>(c.getIntIn("trials", f.trials, 1, 1'000'000));
   f.cellSize = c.getDouble("cellSize", f.cellSize);
@@ -274,12 +274,12 @@ FitnessConfig fitnessConfigFromJson(const JsonCursor& c) {
     f.objectives.clear();
     for (std::size_t i = 0; i < o->size(); ++i) f.objectives.push_back(o->at(i).getString());
   }
-  if (name == "nsga2") {
+  if (multi) {
     const auto terms = termNames(f.base);
     std::string known;
     for (const auto& t : terms) known += (known.empty() ? "" : ", ") + t;
     if (f.objectives.empty())
-      c["objectives"].fail("nsga2 needs at least one objective (terms of '" + f.base + "': " + known + ")");
+      c["objectives"].fail(name + " needs at least one objective (terms of '" + f.base + "': " + known + ")");
     std::set<std::string> seen;
     for (std::size_t i = 0; i < f.objectives.size(); ++i) {
       const std::string& obj = f.objectives[i];

@@ -69,11 +69,7 @@ LearningConfig learningConfigFromJson(const JsonCursor& c) {
   }
   if (auto f = c.optional("reward")) {
     r.reward = f->getString();
-    if (!findReward(r.reward)) {
-      std::string known;
-      for (const auto& n : rewardNames()) known += (known.empty() ? "" : ", ") + n;
-      f->fail("unknown reward '" + r.reward + "' (known: " + known + ")");
-    }
+    if (!rewardRegistry().contains(r.reward)) f->fail(rewardRegistry().unknown(r.reward));
   }
   r.writeBack = c.getBool("writeBack", d.writeBack);
   r.recordMotorSteps =

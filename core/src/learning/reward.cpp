@@ -4,10 +4,7 @@
 #include "recolab/learning/reward.hpp"
 
 #include <cmath>
-#include <map>
-#include <mutex>
 #include <numbers>
-#include <shared_mutex>
 
 #include "builtin_rewards.hpp"
 #include "recolab/body/geometry.hpp"
@@ -19,32 +16,22 @@ namespace {
 
 constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 
-struct Registry {
-  std::shared_mutex mutex;
-  std::map<std::string, RewardInfo> rewards;
-};
-
 // Built-in rewards are listed here rather than self-registered: the core is a static library, and the
-// linker would drop a reward file that nothing references.
-std::map<std::string, RewardInfo> builtinRewards() {
-  std::map<std::string, RewardInfo> init;
-  auto add = [&](RewardInfo info) {
-    const std::string name = info.name;
-    init.emplace(name, std::move(info));
-  };
-  add({"euclid", "r = -(distance from the core to the goal), m (Eq. 5.23)", detail::makeEuclidReward});
-  add({"steer",
-       "0 / -1 / -10 when the turn needed to face the goal is < 10 / <= 45 / > 45 degrees (Eq. 5.24)",
-       [](const RewardContext& c) { return detail::makeSteerReward(c); }});
-  add({"sensor",
-       "as steer, for the angle between the direction of motion and the closest IR sensor (Eq. 5.25; "
-       "steer without IR sensors)",
-       detail::makeSensorReward});
-  return init;
-}
-
-Registry& registry() {
-  static Registry r{{}, builtinRewards()};
+// linker would drop a reward file that nothing references (recolab/common/registry.hpp). In the order of
+// the thesis's equations, which is the order users are offered them.
+Registry<RewardInfo>& registry() {
+  static Registry<RewardInfo> r(
+      "reward",
+      {
+          {"euclid", "r = -(distance from the core to the goal), m (Eq. 5.23)", detail::makeEuclidReward},
+          {"steer",
+           "0 / -1 / -10 when the turn needed to face the goal is < 10 / <= 45 / > 45 degrees (Eq. 5.24)",
+           [](const RewardContext& c) { return detail::makeSteerReward(c); }},
+          {"sensor",
+           "as steer, for the angle between the direction of motion and the closest IR sensor (Eq. 5.25; "
+           "steer without IR sensors)",
+           detail::makeSensorReward},
+      });
   return r;
 }
 
@@ -78,38 +65,24 @@ std::vector<IrSensorDirection> irSensorDirections(const body::Body& body) {
   return out;
 }
 
+const Registry<RewardInfo>& rewardRegistry() {
+  return registry();
+}
+
 bool registerReward(RewardInfo info) {
-  Registry& r = registry();
-  std::unique_lock lock(r.mutex);
-  const std::string name = info.name;
-  r.rewards.insert_or_assign(name, std::move(info));
-  return true;
+  return registry().add(std::move(info));
 }
 
 std::optional<RewardInfo> findReward(const std::string& name) {
-  Registry& r = registry();
-  std::shared_lock lock(r.mutex);
-  auto it = r.rewards.find(name);
-  if (it == r.rewards.end()) return std::nullopt;
-  return it->second;
+  return registry().find(name);
 }
 
 std::vector<std::string> rewardNames() {
-  Registry& r = registry();
-  std::shared_lock lock(r.mutex);
-  std::vector<std::string> names;
-  for (const auto& [name, info] : r.rewards) names.push_back(name);
-  return names;
+  return registry().names();
 }
 
 std::unique_ptr<Reward> makeReward(const std::string& name, const RewardContext& context) {
-  auto info = findReward(name);
-  if (!info) {
-    std::string known;
-    for (const auto& n : rewardNames()) known += (known.empty() ? "" : ", ") + n;
-    throw Error("unknown reward '" + name + "' (known: " + known + ")");
-  }
-  return info->make(context);
+  return registry().get(name).make(context);
 }
 
 }  // namespace recolab::learning

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "recolab/common/registry.hpp"
 #include "recolab/evolution/evaluate.hpp"
 
 namespace recolab::evolution {
@@ -53,11 +54,22 @@ std::unique_ptr<Executor> makeThreadExecutor(int threads, EvaluateFn evaluate);
 
 /// Factory of a named executor (`threads` = worker threads per process where it applies).
 using ExecutorFactory = std::function<std::unique_ptr<Executor>(int threads)>;
-/// Registers another executor (the MPI executor registers "mpi" when built with MPI). Returns true.
+/// One executor's entry in the registry (recolab/common/registry.hpp).
+struct ExecutorInfo {
+  std::string name;
+  std::string summary;   ///< one line
+  ExecutorFactory make;  ///< empty: not available in this build (then `unavailable` says why)
+  std::string unavailable;
+};
+/// Every executor this build knows of, available or not: "threads", then "mpi" (available once an MPI build
+/// registered its factory), then any registered later.
+const Registry<ExecutorInfo>& executorRegistry();
+/// Gives the executor `name` its factory (adding the entry if it is new; the MPI executor registers "mpi"
+/// when built with MPI). Returns true.
 bool registerExecutor(const std::string& name, ExecutorFactory factory);
 /// The executor called `name`: "threads" always; "mpi" once registered, else Error "not built with MPI".
 std::unique_ptr<Executor> makeExecutor(const std::string& name, int threads);
-/// Names accepted by makeExecutor (always includes "threads").
+/// Names accepted by makeExecutor (always includes "threads"), in the registry's order.
 std::vector<std::string> executorNames();
 
 }  // namespace recolab::evolution

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// @file Fitness functions: small observers of an evaluation, chosen by name from a registry (SPEC §5).
-/// Adding one is one file in core/src/fitness plus its test.
+/// Adding one is one file in core/src/fitness plus its test, and its entry in the list in fitness.cpp
+/// (recolab/common/registry.hpp explains how).
 
 #include <memory>
 #include <optional>
@@ -11,6 +12,7 @@
 
 #include "recolab/arena/arena.hpp"
 #include "recolab/body/body.hpp"
+#include "recolab/common/registry.hpp"
 #include "recolab/sim/simulation.hpp"
 
 namespace recolab::fitness {
@@ -48,8 +50,8 @@ Json toJson(const FitnessConfig& c);
 /// Absent fields take the defaults of defaultFitnessConfig(name) (so astar-replan gets trackingWeight 2).
 FitnessConfig fitnessConfigFromJson(const JsonCursor& c);
 
-/// The defaults for one fitness: FitnessConfig{} with `name`, and for "astar-replan" (or "nsga2" over it)
-/// trackingWeight kReplanTrackingWeight.
+/// The defaults for one fitness: FitnessConfig{} with `name`, and the trackingWeight of its entry (of its
+/// base's for a multi-objective fitness): kReplanTrackingWeight for "astar-replan" (or "nsga2" over it).
 FitnessConfig defaultFitnessConfig(const std::string& name);
 /// Tracking weight of the improved A* fitness (thesis §4.4: "a larger weight on path tracking").
 inline constexpr double kReplanTrackingWeight = 2.0;
@@ -110,11 +112,37 @@ class FitnessFunction : public sim::StepObserver {
 /// context it cannot use (e.g. a goal-based fitness without a goal).
 std::unique_ptr<FitnessFunction> makeFitness(const FitnessConfig& config, const FitnessContext& context);
 
+/// One fitness function's entry in the registry: its name, what it rewards, and the properties the rest of
+/// ReCoLab asks about it (the registry tests check each against what makeFitness does).
+struct FitnessInfo {
+  std::string name;
+  std::string summary;  ///< what it rewards, one line (the parameter reference and the workbench show it)
+  /// The names of its Score::terms, in order; empty for a multi-objective fitness (its base's terms).
+  std::vector<std::string> terms;
+  /// makeFitness throws without a goal (radius > 0), and experiments must name one. A multi-objective
+  /// fitness needs one when its base does (see needsGoal(const FitnessConfig&)).
+  bool needsGoal = false;
+  /// Selects with NSGA-II on FitnessConfig::objectives (terms of FitnessConfig::base, which scores) rather
+  /// than by the scalar fitness. Such a fitness cannot be another's base.
+  bool multiObjective = false;
+  /// The default of FitnessConfig::trackingWeight when this fitness scores (kReplanTrackingWeight for
+  /// astar-replan).
+  double trackingWeight = 1.0;
+  std::unique_ptr<FitnessFunction> (*make)(const FitnessConfig&, const FitnessContext&) = nullptr;
+};
+/// Every fitness function, in the order users are offered them (distance, goal, astar, astar-replan, nsga2).
+const Registry<FitnessInfo>& fitnessRegistry();
+
 /// Names of all registered fitness functions.
 std::vector<std::string> fitnessNames();
 
 /// True if this fitness selects with NSGA-II (multi-objective) rather than by the scalar fitness.
 bool isMultiObjective(const FitnessConfig& config);
+/// The fitness whose terms are computed: the base of a multi-objective fitness, else the fitness itself.
+const std::string& scoredFitnessName(const FitnessConfig& config);
+/// True if this fitness needs a goal: its entry's needsGoal (its base's for a multi-objective fitness).
+/// False for unknown names (they are reported as unknown instead).
+bool needsGoal(const FitnessConfig& config);
 
 /// The NSGA-II objective vector of a score: config.objectives looked up in score.terms (0 if missing).
 std::vector<double> objectiveValues(const FitnessConfig& config, const Score& score);

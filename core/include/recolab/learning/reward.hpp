@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
-/// @file Per-step rewards for lifetime learning (thesis Eqs. 5.23–5.25): a small interface and a registry, so
-/// a new reward is one file in core/src/learning plus one line in the built-in table (reward.cpp), or a
-/// registerReward() call (tests, plugins).
+/// @file Per-step rewards for lifetime learning (thesis Eqs. 5.23–5.25): a small interface and a registry
+/// (recolab/common/registry.hpp), so a new reward is one file in core/src/learning plus one entry in the
+/// built-in list (reward.cpp), or a registerReward() call (tests, plugins).
 ///
 /// Thread safety: makeReward() and rewardNames() may be called from any thread; registerReward() takes a
 /// lock too, but register before starting parallel evaluations so every thread sees the same set. Each
@@ -17,6 +17,7 @@
 
 #include "recolab/arena/arena.hpp"
 #include "recolab/body/body.hpp"
+#include "recolab/common/registry.hpp"
 #include "recolab/sim/simulation.hpp"
 
 namespace recolab::learning {
@@ -62,7 +63,10 @@ struct RewardInfo {
   RewardFactory make;
 };
 
-/// Adds a reward (replacing one of the same name). Returns true.
+/// Every reward: the built-in ones in the order of their equations (euclid, steer, sensor), then those
+/// registered later.
+const Registry<RewardInfo>& rewardRegistry();
+/// Adds a reward (replacing one of the same name, in its place). Returns true.
 bool registerReward(RewardInfo info);
 /// The reward named `name`, or nullopt.
 std::optional<RewardInfo> findReward(const std::string& name);

@@ -92,6 +92,56 @@ bool isServo(const body::Box& b) {
          kSameSize;
 }
 
+std::shared_ptr<const Mesh> DesignMeshCache::mesh(const std::filesystem::path& file) {
+  std::promise<std::shared_ptr<const Mesh>> promise;
+  std::shared_future<std::shared_ptr<const Mesh>> future;
+  {
+    const std::lock_guard lock(mutex_);
+    const auto it = meshes_.find(file);
+    if (it != meshes_.end()) {
+      future = it->second;
+    } else {
+      meshes_.emplace(file, promise.get_future().share());
+      ++reads_;
+    }
+  }
+  if (future.valid()) return future.get();  // read (or being read) by another call
+  try {
+    auto mesh = std::make_shared<const Mesh>(readMesh(file));
+    promise.set_value(mesh);
+    return mesh;
+  } catch (...) {
+    {
+      const std::lock_guard lock(mutex_);
+      meshes_.erase(file);  // not kept: the next call tries again
+    }
+    promise.set_exception(std::current_exception());  // callers waiting for this read get the error
+    throw;
+  }
+}
+
+int DesignMeshCache::reads() const {
+  const std::lock_guard lock(mutex_);
+  return reads_;
+}
+
+int DesignMeshCache::size() const {
+  const std::lock_guard lock(mutex_);
+  return static_cast<int>(meshes_.size());
+}
+
+void preloadDesigns(DesignMeshCache& cache) {
+  for (const body::PartSpec& spec : body::partCatalogue()) {
+    for (const DesignPiece& d : robogenDesigns(spec.type)) {
+      try {
+        cache.mesh(dataFile(std::string(kRobogenPartsDir) + "/" + d.file));
+      } catch (const Error&) {
+        // left for printedPieces to report for the part that needs it
+      }
+    }
+  }
+}
+
 std::string PrintedPiece::fileName(const std::string& robotName) const {
   std::string s = robotName + "-" + partId + "-" + std::string(body::partSpec(type).name);
   if (!piece.empty()) s += "-" + piece;
@@ -148,6 +198,7 @@ std::vector<PrintedPiece> designPieces(const body::BodyNode& node, const CadOpti
     out.push_back(std::move(p));
   };
   if (node.type == body::PartType::ParametricJoint) {
+    if (!options.openScadBars) return generatedPieces(node, options);
     const auto exe = findExecutable(options.openscad);
     if (!exe) {
       auto pieces = generatedPieces(node, options);
@@ -164,7 +215,9 @@ std::vector<PrintedPiece> designPieces(const body::BodyNode& node, const CadOpti
     return out;
   }
   for (const DesignPiece& d : robogenDesigns(node.type)) {
-    add(d, readMesh(dataFile(std::string(kRobogenPartsDir) + "/" + d.file)), PieceSource::RobogenDesign);
+    const std::filesystem::path file = dataFile(std::string(kRobogenPartsDir) + "/" + d.file);
+    add(d, options.designCache ? Mesh(*options.designCache->mesh(file)) : readMesh(file),
+        PieceSource::RobogenDesign);
   }
   return out;
 }

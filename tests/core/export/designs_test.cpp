@@ -3,7 +3,9 @@
 // bed; the assembled OBJ places every part's real mesh where the simulator has the part at t = 0 (within
 // 1 mm, RoboGen's example robots); each design's connection plate lies on the simulated slot face; the
 // parametric bar's OpenSCAD halves reach the evolved end slot; without OpenSCAD the bar falls back to the
-// generated piece with a warning naming the package.
+// generated piece with a warning naming the package, and without a warning or OpenSCAD when the options
+// ask for ReCoLab's bar; design meshes read through a DesignMeshCache are read once per file, from any
+// thread, and give the same pieces.
 
 #include "recolab/export/designs.hpp"
 
@@ -12,12 +14,15 @@
 #include <Eigen/Geometry>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
+#include <thread>
 
 #include "core/export/sim_poses.hpp"
 #include "core/export/stl_check.hpp"
 #include "recolab/arena/arena.hpp"
 #include "recolab/body/geometry.hpp"
+#include "recolab/common/error.hpp"
 #include "recolab/export/cad.hpp"
 #include "recolab/robot/robot.hpp"
 #include "recolab/sim/simulation.hpp"
@@ -230,6 +235,88 @@ TEST(Designs, WithoutOpenScadTheBarIsTheGeneratedPieceWithAWarning) {
   EXPECT_FALSE(files.warnings.empty());
   EXPECT_FALSE(files.assemblyFromPieces);
   test::expectAdmeshClean(files.assemblyStl);
+}
+
+TEST(Designs, GeneratedBarsNeverRunOpenScad) {
+  body::BodyNode n;
+  n.id = "J";
+  n.type = PartType::ParametricJoint;
+  n.params = {0.5, 0.5};
+  CadOptions o;
+  o.openScadBars = false;
+  o.openscad = "/nonexistent/openscad";  // not looked for
+  const auto pieces = printedPieces(n, o);
+  ASSERT_EQ(pieces.size(), 1u);
+  EXPECT_EQ(pieces[0].source, PieceSource::Generated);
+  EXPECT_EQ(pieces[0].warning, "");
+  // The same piece the exporter falls back to without OpenSCAD.
+  CadOptions fallback;
+  fallback.openscad = "/nonexistent/openscad";
+  const auto expected = printedPieces(n, fallback);
+  ASSERT_EQ(expected.size(), 1u);
+  EXPECT_TRUE(pieces[0].mesh == expected[0].mesh);
+  // Other parts are RoboGen's designs either way.
+  body::BodyNode h;
+  h.id = "H";
+  h.type = PartType::ActiveHinge;
+  for (const auto& p : printedPieces(h, o)) EXPECT_EQ(p.source, PieceSource::RobogenDesign);
+}
+
+TEST(Designs, CacheReadsEachDesignFileOnceWithTheSamePieces) {
+  const robot::Robot r = robot::loadRobot(test::robogenRobot("gait-hexapod"));
+  CadOptions plain;
+  plain.openScadBars = false;
+  const auto expected = printedPieces(r.body, plain);
+  std::set<std::string> files;
+  for (const auto& p : expected)
+    if (p.source == PieceSource::RobogenDesign) files.insert(p.design);
+  ASSERT_GT(files.size(), 1u);
+  ASSERT_GT(expected.size(), files.size());  // some files serve several parts
+
+  DesignMeshCache cache;
+  CadOptions cached = plain;
+  cached.designCache = &cache;
+  // Four threads at once, twice each: every file is read once, whoever asks first.
+  std::vector<std::vector<PrintedPiece>> got(4);
+  {
+    std::vector<std::jthread> threads;
+    for (auto& g : got)
+      threads.emplace_back([&g, &r, &cached] {
+        g = printedPieces(r.body, cached);
+        g = printedPieces(r.body, cached);
+      });
+  }
+  EXPECT_EQ(cache.reads(), static_cast<int>(files.size()));
+  EXPECT_EQ(cache.size(), static_cast<int>(files.size()));
+  for (const auto& g : got) {
+    ASSERT_EQ(g.size(), expected.size());
+    for (std::size_t i = 0; i < g.size(); ++i) {
+      EXPECT_EQ(g[i].design, expected[i].design);
+      EXPECT_TRUE(g[i].mesh == expected[i].mesh) << i;
+      EXPECT_TRUE(g[i].partFromPrint.isApprox(expected[i].partFromPrint, 0.0));
+    }
+  }
+  // preloadDesigns reads only the files not held yet.
+  preloadDesigns(cache);
+  EXPECT_GE(cache.size(), static_cast<int>(files.size()));
+  EXPECT_EQ(cache.reads(), cache.size());
+}
+
+TEST(Designs, CacheKeepsNoUnreadableFile) {
+  const auto dir = test::scratchDir("export-designs-cache");
+  const auto file = dir / "broken.stl";
+  std::ofstream(file) << "not a mesh\n";
+  DesignMeshCache cache;
+  for (int k = 0; k < 2; ++k) {
+    try {
+      cache.mesh(file);
+      ADD_FAILURE() << "read " << file;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(file.string()), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_EQ(cache.reads(), 2);  // tried again
+  EXPECT_EQ(cache.size(), 0);
 }
 
 }  // namespace

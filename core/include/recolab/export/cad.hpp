@@ -16,6 +16,10 @@
 /// locate the mating part; recesses are blind, so each piece stays one genus-0 shell.
 
 #include <filesystem>
+#include <future>
+#include <map>
+#include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -29,6 +33,24 @@ inline constexpr double kMillimetresPerMetre = 1000.0;
 inline constexpr double kRecessEdge = 10.0;  ///< key recess edge on connection faces, mm
 inline constexpr double kRecessDepth = 0.5;  ///< key recess depth, mm
 
+/// Meshes of design files (RoboGen's STLs), each read once (readMesh) and shared by every part and every
+/// call that reads through the cache. Thread-safe: a thread asking for a file another thread is reading
+/// waits for that read. A file that cannot be read is not kept: the next call reads it again.
+class DesignMeshCache {
+ public:
+  /// The mesh in `file`; throws Error as readMesh does.
+  std::shared_ptr<const Mesh> mesh(const std::filesystem::path& file);
+  /// Files read so far (successful or not).
+  int reads() const;
+  /// Files held.
+  int size() const;
+
+ private:
+  mutable std::mutex mutex_;
+  std::map<std::filesystem::path, std::shared_future<std::shared_ptr<const Mesh>>> meshes_;
+  int reads_ = 0;
+};
+
 struct CadOptions {
   MeshingOptions meshing;                    ///< pieces and per-part meshes
   MeshingOptions assembly{1.0, 30'000'000};  ///< the fused assembly (coarser lattice: it is for viewing)
@@ -39,7 +61,18 @@ struct CadOptions {
   /// OpenSCAD's executable (a name looked up in $PATH, or a path); if not found, parametric bars fall back
   /// to the generated piece and the fused assembly to the simulated boxes, with a warning.
   std::string openscad = "openscad";
+  /// With robogenDesigns, parametric bars are made by OpenSCAD from RoboGen's templates; false: they are
+  /// ReCoLab's generated bar, OpenSCAD is not looked for and no warning is given (the 3D view, which runs
+  /// no program). Other parts are RoboGen's designs either way.
+  bool openScadBars = true;
+  /// RoboGen's design files are read through this cache (each file once, shared by every call using it);
+  /// nullptr: each call reads them.
+  DesignMeshCache* designCache = nullptr;
 };
+
+/// Reads every RoboGen design file printedPieces can use into `cache`. A file that cannot be read is
+/// skipped (printedPieces reports it when a part needs it).
+void preloadDesigns(DesignMeshCache& cache);
 
 /// True for a simulated box that is a servo (bought, not printed): a box of the servo's size.
 bool isServo(const body::Box& box);

@@ -156,18 +156,27 @@ osg::ref_ptr<osg::Geometry> pieceDrawable(const exporter::PrintedPiece& piece, c
   return geometry;
 }
 
-// The printed pieces of a part, or none (drawn as boxes) if it has none or its designs cannot be read.
-std::vector<exporter::PrintedPiece> piecesToDraw(const body::BodyNode& node) {
+// The printed pieces of a part, or none (drawn as boxes) if it has none or they cannot be made; then
+// `problem` says why.
+std::vector<exporter::PrintedPiece> piecesToDraw(const body::BodyNode& node, std::string* problem) {
   exporter::CadOptions cad;
-  cad.openscad.clear();  // never run OpenSCAD for a view: a bar is ReCoLab's generated bar
+  cad.openScadBars = false;  // a view runs no program: a parametric bar is ReCoLab's generated bar
+  cad.designCache = &designCache();
   try {
     return exporter::printedPieces(node, cad);
-  } catch (const Error&) {
-    return {};  // a missing design file: the boxes are still a true picture of the simulated part
+  } catch (const Error& e) {
+    *problem = e.what();  // a design file that cannot be read: the boxes still show the simulated part
+    return {};
   }
 }
 
 }  // namespace
+
+exporter::DesignMeshCache& designCache() {
+  // Never destroyed: a worker may still be filling it while the program exits.
+  static auto* cache = new exporter::DesignMeshCache;
+  return *cache;
+}
 
 RobotNode makeRobot(const robot::Robot& robot, const osg::Vec4& colour, const arena::Pose2& start,
                     PartLook look) {
@@ -179,9 +188,13 @@ RobotNode makeRobot(const robot::Robot& robot, const osg::Vec4& colour, const ar
                                   Eigen::AngleAxisd(start.yaw, Eigen::Vector3d::UnitZ());
   for (const auto& part : assembly.parts) {
     const osg::Vec4 partColour = part.node && body::isCore(part.node->type) ? kCoreColour : colour;
-    const std::vector<exporter::PrintedPiece> pieces = look == PartLook::PrintedParts && part.node
-                                                           ? piecesToDraw(*part.node)
-                                                           : std::vector<exporter::PrintedPiece>{};
+    std::vector<exporter::PrintedPiece> pieces;
+    if (look == PartLook::PrintedParts && part.node) {
+      std::string problem;
+      pieces = piecesToDraw(*part.node, &problem);
+      if (!problem.empty())
+        out.problems.push_back({part.node->id, std::string(body::partSpec(part.node->type).name), problem});
+    }
     for (std::size_t li = 0; li < part.geometry.links.size(); ++li) {
       const auto& link = part.geometry.links[li];
       auto geode = makeRef<osg::Geode>();

@@ -8,6 +8,7 @@
 #include <osg/Group>
 #include <osg/MatrixTransform>
 #include <osg/ref_ptr>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -15,6 +16,10 @@
 #include "recolab/arena/arena.hpp"
 #include "recolab/robot/robot.hpp"
 #include "recolab/sim/simulation.hpp"
+
+namespace recolab::exporter {
+class DesignMeshCache;
+}
 
 namespace recolab::widgets::osgscene {
 
@@ -37,14 +42,27 @@ inline const osg::Vec4 kBackgroundColour{0.62f, 0.76f, 0.90f, 1.0f};
 /// The arena as a node (z up, floor top at z = 0), with grid lines every 0.25 m on the floor.
 osg::ref_ptr<osg::Node> makeArena(const arena::Arena& arena);
 
+/// A part drawn as its boxes in PartLook::PrintedParts although it has printed pieces: they could not be
+/// made (a design file that cannot be read).
+struct PartProblem {
+  std::string partId;
+  std::string partType;  ///< the catalogue's name, e.g. "active_hinge"
+  std::string reason;    ///< the error, naming the file
+};
+
 /// A robot's drawable: `links[i]` is the transform of link i in LinkPose order (parts in pre-order, links
 /// within each part); `rest[i]` is its pose with all joints at zero, standing on the floor at `start`.
 struct RobotNode {
   osg::ref_ptr<osg::Group> root;
   std::vector<osg::ref_ptr<osg::MatrixTransform>> links;
   std::vector<osg::Matrix> rest;
-  long long pieceTriangles = 0;  ///< triangles of printed pieces drawn (PartLook::PrintedParts)
+  long long pieceTriangles = 0;       ///< triangles of printed pieces drawn (PartLook::PrintedParts)
+  std::vector<PartProblem> problems;  ///< parts drawn as boxes because their pieces could not be made
 };
+
+/// The design meshes the 3D views draw printed parts from: one cache for the process, shared by every
+/// view, robot, part and switch, and safe to fill from any thread.
+exporter::DesignMeshCache& designCache();
 inline const osg::Vec4 kServoColour{0.20f, 0.22f, 0.30f, 1.0f};  ///< bought servos (PrintedParts)
 
 /// The core is drawn dark, every other part in `colour`.

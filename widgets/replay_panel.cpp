@@ -23,6 +23,7 @@
 #include <exception>
 
 #include "fitness_plot.hpp"
+#include "printed_parts_switch.hpp"
 #include "robot_view_3d.hpp"
 #include "video_encoder.hpp"
 
@@ -74,7 +75,7 @@ ReplayPanel::ReplayPanel(QWidget* parent) : QWidget(parent) {
   loopButton_ = new QToolButton(this);
   loopButton_->setDefaultAction(loopAction_);
   partsButton_ = new QToolButton(this);
-  partsButton_->setDefaultAction(partsAction_);
+  partsButton_->setDefaultAction(printedParts_->action());
   keysButton_ = new QToolButton(this);
   keysButton_->setText(tr("Keys"));
   keysButton_->setPopupMode(QToolButton::InstantPopup);
@@ -108,6 +109,7 @@ ReplayPanel::ReplayPanel(QWidget* parent) : QWidget(parent) {
   layout->setContentsMargins(0, 0, 0, 0);
   layout->addWidget(view_, 1);
   layout->addLayout(controls);
+  layout->addWidget(printedParts_->message());
   layout->addLayout(bottom);
 
   connect(playButton_, &QToolButton::toggled, this, [this](bool on) { on ? play() : pause(); });
@@ -150,11 +152,8 @@ void ReplayPanel::createActions() {
   followAction_->setCheckable(true);
   followAction_->setChecked(true);
   followAction_->setToolTip(tr("The camera moves with the robot (F)"));
-  partsAction_ = add(tr("Printed parts"), {Qt::Key_P},
-                     [this](bool on) { view_->setPartLook(on ? PartLook::PrintedParts : PartLook::Boxes); });
-  partsAction_->setCheckable(true);
-  partsAction_->setToolTip(tr(
-      "Draw the printed parts and servos as built (RoboGen's designs) instead of the simulated boxes (P)"));
+  printedParts_ = new PrintedPartsSwitch(view_, this);
+  keyActions_.push_back(printedParts_->action());
   add(tr("Frame the robot"), {Qt::Key_R}, [this] { frameRobot(); });
   add(tr("Whole arena"), {Qt::Key_A}, [this] { view_->homeCamera(); });
   add(tr("Zoom in"), {Qt::Key_Plus, Qt::Key_Equal},
@@ -566,12 +565,15 @@ void ReplayPanel::setFollow(bool on) {
 }
 
 void ReplayPanel::setPrintedParts(bool on) {
-  partsAction_->setChecked(on);
-  view_->setPartLook(on ? PartLook::PrintedParts : PartLook::Boxes);
+  printedParts_->setOn(on);
 }
 
 bool ReplayPanel::printedParts() const {
-  return view_->partLook() == PartLook::PrintedParts;
+  return printedParts_->isOn();
+}
+
+QString ReplayPanel::printedPartsMessage() const {
+  return printedParts_->message()->isVisibleTo(this) ? printedParts_->message()->text() : QString();
 }
 
 void ReplayPanel::setLoop(bool on) {

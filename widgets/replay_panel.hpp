@@ -31,6 +31,7 @@ class QToolButton;
 namespace recolab::widgets {
 
 class RobotView3D;
+class PrintedPartsSwitch;
 
 /// What recordVideo() writes.
 struct VideoOptions {
@@ -113,6 +114,9 @@ class ReplayPanel : public QWidget {
   /// Draws the printed parts and servos instead of the simulated boxes (the "Printed parts" key, P).
   void setPrintedParts(bool on);
   bool printedParts() const;
+  /// The message under the controls naming the parts drawn as boxes because a design file cannot be read
+  /// (empty when it is hidden).
+  QString printedPartsMessage() const;
   /// Asks for a file and records the replay as a video, with a cancellable progress dialog.
   void recordVideoInteractively();
 
@@ -173,7 +177,7 @@ class ReplayPanel : public QWidget {
   QAction* playAction_ = nullptr;
   QAction* followAction_ = nullptr;
   QAction* loopAction_ = nullptr;
-  QAction* partsAction_ = nullptr;  ///< printed parts instead of boxes in the 3D view
+  PrintedPartsSwitch* printedParts_ = nullptr;  ///< printed parts instead of boxes in the 3D view
   QList<QAction*> keyActions_;
   QTimer* timer_ = nullptr;
   QElapsedTimer clock_;

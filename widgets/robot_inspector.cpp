@@ -10,6 +10,7 @@
 #include <QLabel>
 #include <QSplitter>
 #include <QTabWidget>
+#include <QToolButton>
 #include <QTreeWidget>
 #include <QVBoxLayout>
 #include <algorithm>
@@ -17,8 +18,11 @@
 #include <map>
 #include <numbers>
 
+#include "printed_parts_switch.hpp"
 #include "recolab/body/geometry.hpp"
 #include "recolab/brain/brain.hpp"
+#include "replay_panel.hpp"
+#include "robot_view_3d.hpp"
 
 namespace recolab::widgets {
 
@@ -29,6 +33,7 @@ constexpr double kNeuronSpacing = 34.0;  ///< px between neurons of one column
 constexpr double kMaxPenWidth = 5.0;     ///< px for the largest |weight|
 constexpr double kMinPenWidth = 0.4;     ///< px so that tiny weights stay visible
 constexpr double kSelfLoopSize = 14.0;   ///< px
+constexpr double kFloorMargin = 0.3;     ///< m of floor around the robot in the 3D view
 
 enum Column { kPart, kType, kSlot, kOrientation, kParams, kColumns };
 
@@ -79,11 +84,32 @@ RobotInspector::RobotInspector(QWidget* parent) : QWidget(parent) {
   report_->setTextInteractionFlags(Qt::TextSelectableByMouse);
   report_->setAlignment(Qt::AlignTop | Qt::AlignLeft);
 
-  auto* tabs = new QTabWidget(this);
-  tabs->addTab(tree_, tr("Body"));
-  tabs->addTab(brainView_, tr("Brain"));
+  // The robot as it stands at t = 0, in the replay's 3D view with its Printed parts switch.
+  auto* page3d = new QWidget(this);
+  view_ = new RobotView3D(page3d);
+  printedParts_ = new PrintedPartsSwitch(view_, page3d);
+  auto* partsButton = new QToolButton(page3d);
+  partsButton->setDefaultAction(printedParts_->action());
+  auto* frameButton = new QToolButton(page3d);
+  frameButton->setText(tr("Frame the robot"));
+  frameButton->setToolTip(tr("Point the camera at the whole robot again"));
+  connect(frameButton, &QToolButton::clicked, this, [this] { view_->frameRobot(0); });
+  auto* controls = new QHBoxLayout;
+  controls->addWidget(partsButton);
+  controls->addWidget(frameButton);
+  controls->addStretch(1);
+  auto* layout3d = new QVBoxLayout(page3d);
+  layout3d->setContentsMargins(0, 0, 0, 0);
+  layout3d->addWidget(view_, 1);
+  layout3d->addLayout(controls);
+  layout3d->addWidget(printedParts_->message());
+
+  tabs_ = new QTabWidget(this);
+  tabs_->addTab(tree_, tr("Body"));
+  tabs_->addTab(brainView_, tr("Brain"));
+  tabs_->addTab(page3d, tr("3D"));
   auto* splitter = new QSplitter(Qt::Vertical, this);
-  splitter->addWidget(tabs);
+  splitter->addWidget(tabs_);
   splitter->addWidget(report_);
   splitter->setStretchFactor(0, 4);
   splitter->setStretchFactor(1, 1);
@@ -96,6 +122,7 @@ RobotInspector::RobotInspector(QWidget* parent) : QWidget(parent) {
 void RobotInspector::clear() {
   tree_->clear();
   brainScene_->clear();
+  view_->clearRobots();
   neuronItems_ = connectionItems_ = 0;
   robotId_ = 0;
   report_->setText(tr("No robot selected."));
@@ -106,7 +133,19 @@ void RobotInspector::setRobot(const robot::Robot& robot, const body::BodyConstra
   fillBody(robot.body);
   fillBrain(robot.brain);
   fillReport(robot, constraints);
+  fillView(robot);
   robotId_ = robot.provenance.id;
+}
+
+void RobotInspector::fillView(const robot::Robot& robot) {
+  // A floor (no walls) reaching kFloorMargin beyond the robot standing at the origin, as at t = 0.
+  const double reach = body::assemble(robot.body).footprintRadius();
+  arena::Arena floor;
+  floor.sizeX = floor.sizeY = 2.0 * (reach + kFloorMargin);
+  floor.wallHeight = 0.0;
+  view_->setArena(floor);
+  view_->addRobot(robot, ReplayPanel::robotColour(0));
+  view_->frameRobot(0);
 }
 
 QString RobotInspector::constraintReport() const {

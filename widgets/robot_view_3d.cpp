@@ -4,9 +4,11 @@
 #include <QElapsedTimer>
 #include <QMouseEvent>
 #include <QOpenGLFramebufferObject>
+#include <QThreadPool>
 #include <QWheelEvent>
 #include <algorithm>
 #include <cmath>
+#include <mutex>
 #include <osg/Geode>
 #include <osg/Geometry>
 #include <osg/Group>
@@ -15,6 +17,7 @@
 #include <osgViewer/Viewer>
 
 #include "osg_scene.hpp"
+#include "recolab/export/cad.hpp"
 
 namespace recolab::widgets {
 
@@ -22,6 +25,8 @@ struct RobotView3DRobot {
   robot::Robot robot;  // to draw it again in another PartLook
   osg::Vec4 colour;
   osgscene::RobotNode nodes;
+  /// The nodes of the other PartLook, kept for the next switch (none yet: no root).
+  osgscene::RobotNode other;
   osg::ref_ptr<osg::Geometry> trail;
   osg::ref_ptr<osg::Geode> trailGeode;
 };
@@ -38,6 +43,16 @@ constexpr double kWheelZoomPerNotch =
     0.85;  ///< distance factor of one wheel notch forward (120 eighths of °)
 constexpr double kMinDistance = 0.05, kMaxDistance = 40.0;  ///< m, camera distance limits of zooming
 constexpr int kRenderSamples = 4;                           ///< multisampling of renderImage()
+
+// RoboGen's design files are read into the shared cache once per process, on a worker, as soon as a view
+// shows a robot: the Printed parts switch then only places cached meshes on the GUI thread (a switch that
+// comes first waits only for the files it needs, which the worker is reading).
+void preloadDesignsOnce() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    QThreadPool::globalInstance()->start([] { exporter::preloadDesigns(osgscene::designCache()); });
+  });
+}
 
 osg::Vec4 toOsg(const QColor& c) {
   return {static_cast<float>(c.redF()), static_cast<float>(c.greenF()), static_cast<float>(c.blueF()), 1.0f};
@@ -71,6 +86,9 @@ RobotView3D::RobotView3D(QWidget* parent) : QOpenGLWidget(parent) {
 }
 
 RobotView3D::~RobotView3D() {
+  // A view never shown has no GL context and no GL objects: its OSG window is closed without making a
+  // context current (OSG would complain on stderr that it has none).
+  if (!context()) window_->close(false);
   // Release OSG's GL objects while the widget's context still exists.
   makeCurrent();
   robots_.clear();
@@ -91,6 +109,7 @@ int RobotView3D::addRobot(const robot::Robot& robot, const QColor& colour) {
   RobotView3DRobot r;
   r.robot = robot;
   r.colour = toOsg(colour);
+  preloadDesignsOnce();
   r.nodes = osgscene::makeRobot(robot, r.colour, arena_.start(), look_);
   r.trail = osgscene::makeTrail(toOsg(colour));
   r.trailGeode = new osg::Geode;
@@ -98,6 +117,7 @@ int RobotView3D::addRobot(const robot::Robot& robot, const QColor& colour) {
   robotGroup_->addChild(r.nodes.root);
   robotGroup_->addChild(r.trailGeode);
   robots_.push_back(std::move(r));
+  updateProblems();
   update();
   return static_cast<int>(robots_.size()) - 1;
 }
@@ -106,6 +126,7 @@ void RobotView3D::clearRobots() {
   robotGroup_->removeChildren(0, robotGroup_->getNumChildren());
   robots_.clear();
   hasFollowPoint_ = false;
+  updateProblems();
   update();
 }
 
@@ -113,13 +134,44 @@ void RobotView3D::setPartLook(PartLook look) {
   if (look == look_) return;
   look_ = look;
   for (auto& r : robots_) {
-    osgscene::RobotNode nodes = osgscene::makeRobot(r.robot, r.colour, arena_.start(), look_);
+    // Each robot keeps the nodes of both looks, so switching back is only a swap; printed parts drawn as
+    // boxes for a problem are made again (the design file may be readable now).
+    osgscene::RobotNode nodes = r.other.root && r.other.problems.empty()
+                                    ? std::move(r.other)
+                                    : osgscene::makeRobot(r.robot, r.colour, arena_.start(), look_);
     for (std::size_t i = 0; i < nodes.links.size() && i < r.nodes.links.size(); ++i)
       nodes.links[i]->setMatrix(r.nodes.links[i]->getMatrix());  // keep the pose shown
     robotGroup_->replaceChild(r.nodes.root, nodes.root);
+    r.other = std::move(r.nodes);
     r.nodes = std::move(nodes);
   }
+  updateProblems();
   update();
+}
+
+QStringList RobotView3D::partLookProblems() const {
+  return problems_;
+}
+
+void RobotView3D::updateProblems() {
+  // One line per reason (the same unreadable file usually stops several parts), parts in drawing order.
+  std::vector<std::pair<std::string, QStringList>> byReason;
+  for (const auto& r : robots_)
+    for (const auto& p : r.nodes.problems) {
+      auto it =
+          std::find_if(byReason.begin(), byReason.end(), [&](const auto& e) { return e.first == p.reason; });
+      if (it == byReason.end()) it = byReason.insert(byReason.end(), {p.reason, {}});
+      const QString part =
+          QStringLiteral("%1 (%2)").arg(QString::fromStdString(p.partId), QString::fromStdString(p.partType));
+      if (!it->second.contains(part)) it->second << part;
+    }
+  QStringList problems;
+  for (const auto& [reason, parts] : byReason)
+    problems << tr("Printed parts: %1 drawn as boxes: %2")
+                    .arg(parts.join(QStringLiteral(", ")), QString::fromStdString(reason));
+  if (problems == problems_) return;
+  problems_ = problems;
+  emit partLookProblemsChanged(problems_);
 }
 
 long long RobotView3D::pieceTriangles(int index) const {

@@ -11,6 +11,7 @@
 #include <QImage>
 #include <QOpenGLWidget>
 #include <QPointF>
+#include <QStringList>
 #include <osg/ref_ptr>
 #include <vector>
 
@@ -48,6 +49,9 @@ class RobotView3D : public QOpenGLWidget {
   /// each robot's pose; robots added later follow it too.
   void setPartLook(PartLook look);
   PartLook partLook() const { return look_; }
+  /// Parts drawn as boxes in PartLook::PrintedParts because their printed pieces cannot be made (a design
+  /// file that cannot be read), one line per reason naming the parts and the file; empty if none.
+  QStringList partLookProblems() const;
   /// Triangles of printed pieces drawn for robot `index` (0 when its parts are drawn as boxes, or for an
   /// unknown index).
   long long pieceTriangles(int index) const;
@@ -87,6 +91,10 @@ class RobotView3D : public QOpenGLWidget {
   /// Wall-clock seconds spent inside paintGL (OSG cull + draw submission) over all frames so far.
   double paintSeconds() const { return paintSeconds_; }
 
+ signals:
+  /// partLookProblems() changed (a switch, a robot added or removed).
+  void partLookProblemsChanged(const QStringList& problems);
+
  protected:
   void initializeGL() override;
   void resizeGL(int width, int height) override;
@@ -100,6 +108,7 @@ class RobotView3D : public QOpenGLWidget {
  private:
   int osgButton(Qt::MouseButton button, Qt::KeyboardModifiers modifiers) const;
   void setProjection(int width, int height);
+  void updateProblems();
 
   osg::ref_ptr<osgViewer::Viewer> viewer_;
   osg::ref_ptr<osgViewer::GraphicsWindowEmbedded> window_;
@@ -108,6 +117,7 @@ class RobotView3D : public QOpenGLWidget {
   osg::ref_ptr<osg::Group> robotGroup_;
   std::vector<RobotView3DRobot> robots_;
   PartLook look_ = PartLook::Boxes;
+  QStringList problems_;
   arena::Arena arena_;
   bool follow_ = true;
   bool hasFollowPoint_ = false;

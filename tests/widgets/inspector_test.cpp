@@ -1,18 +1,29 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Robot inspector: every body part appears in the tree with its type and orientation, every neuron and
 // connection in the brain graph, and the constraint report reflects body::checkBody against the limits.
+// Its 3D tab (needs an X display: run under xvfb-run) draws the robot at t = 0, and the Printed parts
+// switch (key P) draws its printed pieces and servos instead of the boxes.
 
+#include <QAction>
 #include <QGraphicsPathItem>
 #include <QGraphicsScene>
+#include <QLabel>
+#include <QTabWidget>
 #include <QTreeWidget>
 #include <QtTest>
 #include <set>
 
+#include "printed_parts_switch.hpp"
+#include "recolab/body/geometry.hpp"
 #include "recolab/common/rng.hpp"
+#include "recolab/export/cad.hpp"
 #include "robot_inspector.hpp"
+#include "robot_view_3d.hpp"
 
 using namespace recolab;
+using recolab::widgets::PartLook;
 using recolab::widgets::RobotInspector;
+using recolab::widgets::RobotView3D;
 
 namespace {
 
@@ -31,6 +42,36 @@ robot::Robot example(const char* name) {
   return robot::loadRobot(std::filesystem::path(RECOLAB_SOURCE_DIR) / "examples" / name);
 }
 
+// Pixel classes of the 3D view (as in view3d_test): the robot's orange and the printed look's servo slate.
+bool isOrange(const QColor& c) {
+  return c.red() > 60 && c.green() < 0.75 * c.red() && c.green() > 0.3 * c.red() && c.blue() < 0.35 * c.red();
+}
+bool isServoSlate(const QColor& c) {
+  return c.blue() > 30 && c.red() < 110 && c.blue() > 1.25 * c.red() && c.blue() > 1.15 * c.green();
+}
+template <class Pred>
+int count(const QImage& image, Pred pred) {
+  int n = 0;
+  for (int y = 0; y < image.height(); ++y)
+    for (int x = 0; x < image.width(); ++x) n += pred(image.pixelColor(x, y)) ? 1 : 0;
+  return n;
+}
+
+int linkCount(const robot::Robot& r) {
+  int links = 0;
+  for (const auto& p : body::assemble(r.body).parts) links += static_cast<int>(p.geometry.links.size());
+  return links;
+}
+
+long long printedTriangles(const robot::Robot& r) {
+  exporter::CadOptions cad;
+  cad.openScadBars = false;
+  long long n = 0;
+  for (const auto& piece : exporter::printedPieces(r.body, cad))
+    n += static_cast<long long>(piece.mesh.triangles.size());
+  return n;
+}
+
 }  // namespace
 
 class InspectorTest : public QObject {
@@ -39,6 +80,7 @@ class InspectorTest : public QObject {
   void listsEveryPartAndNeuron();
   void randomRobotsToo();
   void reportsConstraintViolations();
+  void showsTheRobotIn3DWithPrintedParts();
 };
 
 void InspectorTest::listsEveryPartAndNeuron() {
@@ -112,6 +154,57 @@ void InspectorTest::reportsConstraintViolations() {
   inspector.clear();
   QCOMPARE(inspector.bodyTree()->topLevelItemCount(), 0);
   QCOMPARE(inspector.neuronItemCount(), 0);
+}
+
+void InspectorTest::showsTheRobotIn3DWithPrintedParts() {
+  const robot::Robot spider = example("spider.json");
+  RobotInspector inspector;
+  inspector.resize(640, 720);
+  inspector.setRobot(spider, body::BodyConstraints{});
+  QTabWidget* tabs = inspector.tabs();
+  QCOMPARE(tabs->tabText(2), QStringLiteral("3D"));
+  tabs->setCurrentIndex(2);
+  inspector.show();
+  QVERIFY(QTest::qWaitForWindowExposed(&inspector));
+  inspector.activateWindow();  // shortcuts need the active window
+  QVERIFY(QTest::qWaitForWindowActive(&inspector));
+  RobotView3D* view = inspector.view();
+  QVERIFY(view->isVisible());
+  // The robot, every link of it, as simulated: boxes, servos in the part's colour.
+  QCOMPARE(view->robotCount(), 1);
+  QCOMPARE(view->linkCount(0), linkCount(spider));
+  QCOMPARE(view->partLook(), PartLook::Boxes);
+  const QImage boxes = view->grabFramebuffer();
+  const int boxPixels = count(boxes, isOrange);
+  QVERIFY2(boxPixels > 2000, qPrintable(QString::number(boxPixels)));  // framed: it fills the view
+  QCOMPARE(count(boxes, isServoSlate), 0);
+
+  // The key P switches the same view to the printed parts: every piece drawn once, the servos slate.
+  QAction* parts = inspector.printedParts()->action();
+  QCOMPARE(parts->shortcut(), QKeySequence(Qt::Key_P));
+  view->setFocus();
+  QTest::keyClick(view, Qt::Key_P);
+  QCOMPARE(view->partLook(), PartLook::PrintedParts);
+  QVERIFY(parts->isChecked());
+  QCOMPARE(view->pieceTriangles(0), printedTriangles(spider));
+  QCOMPARE(view->linkCount(0), linkCount(spider));
+  const QImage printed = view->grabFramebuffer();
+  QVERIFY2(count(printed, isOrange) > 2000, qPrintable(QString::number(count(printed, isOrange))));
+  QVERIFY2(count(printed, isServoSlate) > 200, qPrintable(QString::number(count(printed, isServoSlate))));
+  QVERIFY(printed != boxes);
+  QVERIFY(!inspector.printedParts()->message()->isVisible());  // every design file was read
+
+  // Another robot selected keeps the switch; P again goes back to boxes.
+  const robot::Robot snake = example("snake.json");
+  inspector.setRobot(snake, body::BodyConstraints{});
+  QCOMPARE(view->robotCount(), 1);
+  QCOMPARE(view->partLook(), PartLook::PrintedParts);
+  QCOMPARE(view->pieceTriangles(0), printedTriangles(snake));
+  QTest::keyClick(view, Qt::Key_P);
+  QCOMPARE(view->partLook(), PartLook::Boxes);
+  QCOMPARE(view->pieceTriangles(0), 0LL);
+  inspector.clear();
+  QCOMPARE(view->robotCount(), 0);
 }
 
 QTEST_MAIN(InspectorTest)

@@ -9,7 +9,9 @@
 
 #include <Eigen/Geometry>
 #include <QAction>
+#include <QDir>
 #include <QElapsedTimer>
+#include <QFile>
 #include <QLabel>
 #include <QMenu>
 #include <QProcess>
@@ -184,6 +186,8 @@ class View3DTest : public QObject {
   void keysAreListedAndWork();
   void comparisonShowsLegend();
   void printedPartsReplaceBoxesAndKeepThePose();
+  void printedPartsNameUnreadableDesigns();
+  void measuresPrintedPartsSwitch();
   void recordsVideoReadBackByFfprobe();
   void recordWithoutFfmpegNamesThePackage();
   void measuresFrameRate();
@@ -716,7 +720,7 @@ void View3DTest::printedPartsReplaceBoxesAndKeepThePose() {
   QCOMPARE(view.partLook(), PartLook::PrintedParts);
   // Every printed piece of every part is drawn once: as many triangles as the exporter's pieces have.
   exporter::CadOptions cad;
-  cad.openscad.clear();
+  cad.openScadBars = false;  // the view's bars are ReCoLab's generated bar
   long long expected = 0;
   for (const auto& piece : exporter::printedPieces(spider.body, cad))
     expected += static_cast<long long>(piece.mesh.triangles.size());
@@ -749,6 +753,112 @@ void View3DTest::printedPartsReplaceBoxesAndKeepThePose() {
   parts->trigger();
   QCOMPARE(view.partLook(), PartLook::Boxes);
   QCOMPARE(view.pieceTriangles(0), 0LL);
+}
+
+void View3DTest::printedPartsNameUnreadableDesigns() {
+  // RoboGen's active hinge frame replaced by a file Assimp cannot read (found first: $RECOLAB_DATA_DIR).
+  QTemporaryDir data;
+  QVERIFY(data.isValid());
+  const QString parts = data.filePath(QStringLiteral("resources/robogen-parts"));
+  QVERIFY(QDir().mkpath(parts));
+  {
+    QFile broken(parts + QStringLiteral("/ActiveHinge_Frame.stl"));
+    QVERIFY(broken.open(QIODevice::WriteOnly));
+    broken.write("not a mesh\n");
+  }
+  qputenv("RECOLAB_DATA_DIR", data.path().toLocal8Bit());
+  const arena::Arena a = smallArena();
+  const robot::Robot spider = example("spider.json");
+  ReplayPanel panel;
+  QVERIFY(showPanel(panel, a));
+  panel.showOutcome(spider, slidingOutcome(spider, a, 5, 0.01));
+  QCOMPARE(panel.printedPartsMessage(), QString());
+  panel.setPrintedParts(true);
+  qunsetenv("RECOLAB_DATA_DIR");
+  RobotView3D& view = *panel.view();
+  QStringList hinges;
+  for (const body::BodyNode* n : body::preorder(spider.body))
+    if (n->type == body::PartType::ActiveHinge) hinges << QString::fromStdString(n->id);
+  QVERIFY(hinges.size() > 1);
+  // One line for the one unreadable file, naming every part it stops, the file and why.
+  const QStringList problems = view.partLookProblems();
+  QCOMPARE(problems.size(), 1);
+  const QString message = panel.printedPartsMessage();
+  QCOMPARE(message, problems.front());
+  for (const QString& id : hinges)
+    QVERIFY2(message.contains(id + QStringLiteral(" (active_hinge)")), qPrintable(message));
+  QVERIFY2(message.contains(QStringLiteral("drawn as boxes")), qPrintable(message));
+  QVERIFY2(message.contains(parts + QStringLiteral("/ActiveHinge_Frame.stl: cannot read mesh")),
+           qPrintable(message));
+  // The other parts are still their printed pieces.
+  QVERIFY(view.pieceTriangles(0) > 1000);
+  // With the shipped file found again, the next switch draws every part printed and the message goes.
+  panel.setPrintedParts(false);
+  panel.setPrintedParts(true);
+  QCOMPARE(view.partLookProblems(), QStringList());
+  QCOMPARE(panel.printedPartsMessage(), QString());
+}
+
+void View3DTest::measuresPrintedPartsSwitch() {
+  // A 20-part robot at 800×600: how long the Printed parts switch keeps the GUI thread (setPartLook) and
+  // until the next frame is presented, for the first switch and for later ones. Printed, never asserted.
+  Rng rng(20);
+  robot::RandomRobotConfig config;
+  config.minParts = config.maxParts = 20;
+  const robot::Robot r = robot::randomRobot(rng, config);
+  RobotView3D view;
+  view.resize(800, 600);
+  view.setArena(smallArena());
+  view.addRobot(r, ReplayPanel::robotColour(0));
+  view.show();
+  QVERIFY(QTest::qWaitForWindowExposed(&view));
+  QCoreApplication::processEvents();
+  auto timeSwitch = [&view](PartLook look, double* callMs) {
+    QElapsedTimer clock;
+    clock.start();
+    const long long drawn = view.framesRendered();
+    view.setPartLook(look);
+    *callMs = static_cast<double>(clock.nsecsElapsed()) * 1e-6;
+    while (view.framesRendered() == drawn && clock.elapsed() < 10000) QCoreApplication::processEvents();
+    return static_cast<double>(clock.nsecsElapsed()) * 1e-6;
+  };
+  QStringList lines;
+  for (int k = 0; k < 3; ++k) {
+    double call = 0.0;
+    const double printed = timeSwitch(PartLook::PrintedParts, &call);
+    QVERIFY(view.pieceTriangles(0) > 0);
+    double boxesCall = 0.0;
+    const double boxes = timeSwitch(PartLook::Boxes, &boxesCall);
+    lines << QStringLiteral("switch %1: printed parts %2 ms (setPartLook %3 ms), boxes %4 ms (%5 ms)")
+                 .arg(k + 1)
+                 .arg(printed, 0, 'f', 1)
+                 .arg(call, 0, 'f', 1)
+                 .arg(boxes, 0, 'f', 1)
+                 .arg(boxesCall, 0, 'f', 1);
+  }
+  view.setPartLook(PartLook::PrintedParts);
+  // Of setPartLook's time, making the printed pieces (design meshes already read) takes this much, most
+  // of it meshing the parametric bars (ReCoLab's generated bar).
+  exporter::DesignMeshCache cache;
+  exporter::CadOptions cad;
+  cad.openScadBars = false;
+  cad.designCache = &cache;
+  exporter::printedPieces(r.body, cad);
+  double piecesMs = 0.0, barsMs = 0.0;
+  for (const body::BodyNode* n : body::preorder(r.body)) {
+    QElapsedTimer clock;
+    clock.start();
+    exporter::printedPieces(*n, cad);
+    const double ms = static_cast<double>(clock.nsecsElapsed()) * 1e-6;
+    piecesMs += ms;
+    if (n->type == body::PartType::ParametricJoint) barsMs += ms;
+  }
+  lines << QStringLiteral("printed pieces from cached design meshes: %1 ms, of which parametric bars %2 ms")
+               .arg(piecesMs, 0, 'f', 1)
+               .arg(barsMs, 0, 'f', 1);
+  qInfo("Printed parts switch: %d-part robot, %d links, %lld printed triangles, 800x600, %s:\n  %s",
+        body::stats(r.body).parts, view.linkCount(0), view.pieceTriangles(0),
+        qPrintable(QGuiApplication::platformName()), qPrintable(lines.join(QStringLiteral("\n  "))));
 }
 
 void View3DTest::screenshot() {

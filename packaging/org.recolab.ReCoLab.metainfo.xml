@@ -45,6 +45,13 @@
   </provides>
   <content_rating type="oars-1.1"/>
   <releases>
+    <release version="0.6.0" date="2026-12-24">
+      <description>
+        <p>Physics revision 8: the robot engine bounds friction as RoboGen's ODE does, so RoboGen's robots
+          rank and travel closer to RoboGen's; printed parts in the robot inspector; one registry for
+          fitness functions, rewards, executors, commands and benchmarks.</p>
+      </description>
+    </release>
     <release version="0.5.0" date="2026-12-24">
       <description>
         <p>An assembly sheet for building the robot, RoboGen's pin map, printed parts in the 3D replay, a

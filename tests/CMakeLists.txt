@@ -50,6 +50,16 @@ foreach(dir IN LISTS area_dirs)
   endforeach()
 endforeach()
 
+# Tests that check a loop allocates nothing count allocations with the replaced global operator new of
+# support/allocation_counter.cpp (compiled into each such binary, its only replacement of operator new).
+foreach(area brain learning)
+  foreach(area_suffix "" "_asan")
+    if(TARGET test_${area}${area_suffix})
+      target_sources(test_${area}${area_suffix} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support/allocation_counter.cpp)
+    endif()
+  endforeach()
+endforeach()
+
 # Extra per-area test dependencies (an area's tests may use another area, e.g. sim tests use random robots).
 if(TARGET test_evolution AND RECOLAB_WITH_MPI AND TARGET recolab_mpi)
   target_link_libraries(test_evolution PRIVATE recolab_mpi)
@@ -99,6 +109,7 @@ if(RECOLAB_BUILD_GUI)
   foreach(src IN LISTS widget_tests)
     get_filename_component(name ${src} NAME_WE)
     add_executable(${name} ${src})
+    target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})  # support/ (shared experiments)
     target_link_libraries(${name} PRIVATE recolab_widgets Qt6::Test)
     target_compile_definitions(${name} PRIVATE RECOLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     set_target_properties(${name} PROPERTIES AUTOMOC ON)

@@ -5,12 +5,7 @@
 # with recolab-cli's own view of the same database (stats, best, lineage) or SQLite's.
 set -euo pipefail
 
-CLI=${RECOLAB_CLI:?RECOLAB_CLI must point at recolab-cli}
-SRC=${RECOLAB_SOURCE_DIR:?RECOLAB_SOURCE_DIR must point at the source tree}
-WORK=$(mktemp -d "${TMPDIR:-/tmp}/recolab-analysis-XXXXXX")
-trap 'rm -rf "$WORK"' EXIT
-cd "$WORK"
-fail() { echo "FAIL: $*" >&2; exit 1; }
+. "$(dirname "$0")/../support/cli.sh" analysis  # CLI, SRC, WORK (the working directory), fail
 
 # The examples: every ```python block of the page, named by its first comment line ("# NAME.py ...").
 python3 - "$SRC/docs/analysis.md" <<'PY'

@@ -12,24 +12,7 @@
 #  - every robot, arena and experiment shipped in the repository still validates.
 set -euo pipefail
 
-CLI=${RECOLAB_CLI:?RECOLAB_CLI must point at recolab-cli}
-SRC=${RECOLAB_SOURCE_DIR:?RECOLAB_SOURCE_DIR must point at the source tree}
-WORK=$(mktemp -d "${TMPDIR:-/tmp}/recolab-inputs-XXXXXX")
-trap 'rm -rf "$WORK"' EXIT
-cd "$WORK"
-
-fail() { echo "FAIL: $*" >&2; exit 1; }
-expect_contains() { grep -qF -- "$2" <<<"$1" || fail "expected '$2' in: $1"; }
-# run_cli EXPECTED-STATUS ARGS...: runs recolab-cli, sets $out (stdout+stderr), checks the exit status.
-run_cli() {
-  local expected=$1
-  shift
-  set +e
-  out=$("$CLI" "$@" 2>&1)
-  local rc=$?
-  set -e
-  [[ $rc -eq $expected ]] || fail "recolab-cli $*: expected exit status $expected, got $rc: $out"
-}
+. "$(dirname "$0")/../support/cli.sh" inputs  # CLI, SRC, WORK (the working directory), fail, run_cli
 
 # --- unknown keys ---------------------------------------------------------------------------------------
 cat >typo.json <<'JSON'

@@ -5,12 +5,7 @@
 # change with the progress mode; plain lines when piped; a bad mode is a usage error.
 set -euo pipefail
 
-CLI=${RECOLAB_CLI:?RECOLAB_CLI must point at recolab-cli}
-SRC=${RECOLAB_SOURCE_DIR:?RECOLAB_SOURCE_DIR must point at the source tree}
-WORK=$(mktemp -d "${TMPDIR:-/tmp}/recolab-progress-XXXXXX")
-trap 'rm -rf "$WORK"' EXIT
-cd "$WORK"
-fail() { echo "FAIL: $*" >&2; exit 1; }
+. "$(dirname "$0")/../support/cli.sh" progress  # CLI, SRC, WORK (the working directory), fail
 exp=$SRC/tools/revision5/rev5-robot.json  # mu = lambda = 6, 3 generations
 
 # The stdout of evolve/resume less its timing ("in 3s") and the database's name, the last line's.

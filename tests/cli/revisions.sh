@@ -11,13 +11,8 @@
 # exactly the complete one, and say nothing about other physics.
 set -euo pipefail
 
-CLI=${RECOLAB_CLI:?RECOLAB_CLI must point at recolab-cli}
-SRC=${RECOLAB_SOURCE_DIR:?RECOLAB_SOURCE_DIR must point at the source tree}
+. "$(dirname "$0")/../support/cli.sh" revisions  # CLI, SRC, WORK (the working directory), fail
 command -v sqlite3 >/dev/null || { echo "FAIL: the sqlite3 command-line tool is needed" >&2; exit 1; }
-WORK=$(mktemp -d "${TMPDIR:-/tmp}/recolab-revisions-XXXXXX")
-trap 'rm -rf "$WORK"' EXIT
-cd "$WORK"
-fail() { echo "FAIL: $*" >&2; exit 1; }
 
 dump() {  # everything that must be identical (timing columns and the run's status left out)
   sqlite3 "$1" "SELECT id, generation, parents, operators, origin, genome, fitness, terms, reached_goal, reach_time,

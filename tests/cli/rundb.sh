@@ -12,33 +12,19 @@
 #    leaves it untouched), a compressed genome that does not decompress (the robot is named).
 set -euo pipefail
 
-CLI=${RECOLAB_CLI:?RECOLAB_CLI must point at recolab-cli}
-SRC=${RECOLAB_SOURCE_DIR:?RECOLAB_SOURCE_DIR must point at the source tree}
+. "$(dirname "$0")/../support/cli.sh" rundb  # CLI, SRC, WORK (the working directory), fail, run_cli
 command -v sqlite3 >/dev/null || { echo "FAIL: the sqlite3 command-line tool is needed" >&2; exit 1; }
-WORK=$(mktemp -d "${TMPDIR:-/tmp}/recolab-rundb-XXXXXX")
+# On exit also stop a writer still running and make read-only test directories removable.
 cleanup() {
   [[ -n "${pid:-}" ]] && kill -KILL "$pid" 2>/dev/null || true
   chmod -R u+w "$WORK" 2>/dev/null || true
   rm -rf "$WORK"
 }
 trap cleanup EXIT
-cd "$WORK"
 
-fail() { echo "FAIL: $*" >&2; exit 1; }
-expect_contains() { grep -qF -- "$2" <<<"$1" || fail "expected '$2' in: $1"; }
 expect_lacks() { ! grep -qF -- "$2" <<<"$1" || fail "did not expect '$2' in: $1"; }
 generation_of() {
   [[ -s "$1" ]] && sqlite3 -readonly "$1" "SELECT generation FROM run_state" 2>/dev/null || echo -1
-}
-# run_cli EXPECTED-STATUS ARGS...: runs recolab-cli, sets $out (stdout+stderr), checks the exit status.
-run_cli() {
-  local expected=$1
-  shift
-  set +e
-  out=$("$CLI" "$@" 2>&1)
-  local rc=$?
-  set -e
-  [[ $rc -eq $expected ]] || fail "recolab-cli $*: expected exit status $expected, got $rc: $out"
 }
 dump() {
   sqlite3 "$1" "SELECT id, generation, parents, hex(genome), genome_base, genome_depth, fitness, terms, valid

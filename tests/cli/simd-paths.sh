@@ -6,12 +6,7 @@
 # written identically by both paths. A chaotic robot turns any difference of one bit into visible digits.
 set -euo pipefail
 
-CLI=${RECOLAB_CLI:?RECOLAB_CLI must point at recolab-cli}
-SRC=${RECOLAB_SOURCE_DIR:?RECOLAB_SOURCE_DIR must point at the source tree}
-WORK=$(mktemp -d "${TMPDIR:-/tmp}/recolab-simd-XXXXXX")
-trap 'rm -rf "$WORK"' EXIT
-cd "$WORK"
-fail() { echo "FAIL: $*" >&2; exit 1; }
+. "$(dirname "$0")/../support/cli.sh" simd  # CLI, SRC, WORK (the working directory), fail
 
 grep -qw avx /proc/cpuinfo || echo "note: this CPU has no AVX, so both runs take the SSE2 path"
 data=$SRC/tests/data

@@ -7,15 +7,10 @@
 # generation budget extends the runs without changing what they had; `study report` reports the study.
 set -euo pipefail
 
-CLI=${RECOLAB_CLI:?RECOLAB_CLI must point at recolab-cli}
-SRC=${RECOLAB_SOURCE_DIR:?RECOLAB_SOURCE_DIR must point at the source tree}
+. "$(dirname "$0")/../support/cli.sh" study  # CLI, SRC, WORK (the working directory), fail
 PY=python3
 [[ -x /usr/bin/python3 ]] && PY=/usr/bin/python3
 command -v sqlite3 >/dev/null || { echo "FAIL: the sqlite3 command-line tool is needed" >&2; exit 1; }
-WORK=$(mktemp -d "${TMPDIR:-/tmp}/recolab-study-XXXXXX")
-trap 'rm -rf "$WORK"' EXIT
-cd "$WORK"
-fail() { echo "FAIL: $*" >&2; exit 1; }
 
 # Cell "near": basic goal fitness to a goal 0.45 m from the start, which RoboGen's walking starfish (seeded
 # into the first population) reaches in about 2 s. Cell "far": A* fitness to goal B. mu = lambda = 4.

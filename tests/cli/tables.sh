@@ -5,12 +5,7 @@
 # --json; bad input (missing file, not a run database, tables already there, -o a file) is refused clearly.
 set -euo pipefail
 
-CLI=${RECOLAB_CLI:?RECOLAB_CLI must point at recolab-cli}
-SRC=${RECOLAB_SOURCE_DIR:?RECOLAB_SOURCE_DIR must point at the source tree}
-WORK=$(mktemp -d "${TMPDIR:-/tmp}/recolab-tables-XXXXXX")
-trap 'rm -rf "$WORK"' EXIT
-cd "$WORK"
-fail() { echo "FAIL: $*" >&2; exit 1; }
+. "$(dirname "$0")/../support/cli.sh" tables  # CLI, SRC, WORK (the working directory), fail
 
 # mu = lambda = 6, 3 generations, with crossover (two-parent children); and a learning run (5 episodes).
 python3 - "$SRC/tools/revision5/rev5-robot.json" cross.json <<'PY'

@@ -22,6 +22,7 @@
 #include "recolab/evolution/run_store.hpp"
 #include "recolab/robot/robot.hpp"
 #include "recolab/sim/config.hpp"
+#include "support/experiments.hpp"
 #include "support/fixtures.hpp"
 
 namespace recolab {
@@ -283,8 +284,7 @@ TEST(Fuzz, CompressedRunDatabases) {
   evolution::Experiment e;
   e.ea.mu = 4;
   e.ea.lambda = 4;
-  e.arena = arena::loadArena(test::sourceDir() / "arenas" / "open.json");
-  e.arenaFile = "open";
+  test::useOpenArena(e);
   e.fitness.name = "distance";
   {
     auto store = evolution::RunStore::create(dir / "seed.db", e, true);

@@ -12,6 +12,7 @@
 
 #include "recolab/common/error.hpp"
 #include "recolab/common/json.hpp"
+#include "support/paths.hpp"  // scratchDir(), sourceDir()
 
 namespace recolab::test {
 
@@ -32,19 +33,6 @@ void expectError(F f, std::initializer_list<const char*> fragments) {
 inline constexpr double kExact = 1e-12;   ///< same arithmetic done twice
 inline constexpr double kTight = 1e-9;    ///< closed-form values
 inline constexpr double kPhysics = 1e-3;  ///< simulated vs analytic physics (relative)
-
-/// A fresh empty directory for one test, removed at the start of the next run.
-inline std::filesystem::path scratchDir(const std::string& name) {
-  auto dir = std::filesystem::temp_directory_path() / "recolab-tests" / name;
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
-}
-
-/// The source tree (for shipped arenas, presets, examples).
-inline std::filesystem::path sourceDir() {
-  return RECOLAB_SOURCE_DIR;
-}
 
 inline Json json(const char* text) {
   return Json::parse(text);

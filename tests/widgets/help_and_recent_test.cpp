@@ -17,6 +17,7 @@
 #include "recolab/common/paths.hpp"
 #include "recolab/sim/simulation.hpp"
 #include "start_screen.hpp"
+#include "support/gui.hpp"
 
 using recolab::widgets::MainWindow;
 
@@ -44,8 +45,7 @@ class HelpAndRecentTest : public QObject {
 
  private slots:
   void initTestCase() {
-    QCoreApplication::setOrganizationName(QStringLiteral("ReCoLab-test"));  // keep the user's recent files
-    QCoreApplication::setApplicationName(QStringLiteral("help_and_recent_test"));
+    recolab::test::useTestSettings(QStringLiteral("help_and_recent_test"));
     QSettings().clear();
   }
 

@@ -38,6 +38,8 @@
 #include "recolab/evolution/run_store.hpp"
 #include "run_panel.hpp"
 #include "stored_run_watcher.hpp"
+#include "support/experiments.hpp"
+#include "support/gui.hpp"
 
 using recolab::widgets::MainWindow;
 
@@ -54,18 +56,7 @@ constexpr int kMaxBlockedMs = 500;
 constexpr int kSettleMs = 200;  // for the window's first paint
 
 recolab::evolution::Experiment tinyExperiment(int generations) {
-  recolab::evolution::Experiment e;
-  e.name = "live";
-  e.seed = 5;
-  e.ea.mu = 2;
-  e.ea.lambda = 2;
-  e.ea.generations = generations;
-  e.body.minParts = 2;
-  e.body.maxParts = 4;
-  e.sim.seconds = 1.0;
-  e.fitness.name = "distance";
-  e.learning.enabled = false;
-  return e;
+  return recolab::test::tinyExperiment({.name = "live", .generations = generations});
 }
 
 /// For a recolab-cli child: generations long enough (about 0.4 s on one idle core) for the test to hold the
@@ -112,24 +103,6 @@ QString startHeldCliWriter(QProcess& writer, const QTemporaryDir& dir, const QSt
     return QStringLiteral("cannot stop the writer");
   return {};
 }
-
-// Measures the longest gap between consecutive runs of a fast timer on the GUI thread.
-class LatencyProbe {
- public:
-  LatencyProbe() {
-    timer_.setInterval(kProbeIntervalMs);
-    QObject::connect(&timer_, &QTimer::timeout, [this] { worst_ = std::max(worst_, clock_.restart()); });
-    clock_.start();
-    timer_.start();
-  }
-  qint64 worstGapMs() const { return worst_; }
-
- private:
-  static constexpr int kProbeIntervalMs = 5;
-  QTimer timer_;
-  QElapsedTimer clock_;
-  qint64 worst_ = 0;
-};
 
 QString status(const MainWindow& w) {
   return w.runPanel()->statusText();
@@ -280,7 +253,7 @@ class LiveStoredRunTest : public QObject {
     // Measured from when the window has been drawn (its first paint is not following the run).
     QVERIFY(QTest::qWaitForWindowExposed(&window));
     QTest::qWait(kSettleMs);
-    const LatencyProbe probe;
+    const recolab::test::LatencyProbe probe;
 
     // Each generation the writer commits reaches the views while it still writes.
     for (int g = 1; g <= kGenerations; ++g) {

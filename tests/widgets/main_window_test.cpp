@@ -39,6 +39,8 @@
 #include "robot_inspector.hpp"
 #include "robot_view_3d.hpp"
 #include "run_panel.hpp"
+#include "support/experiments.hpp"
+#include "support/gui.hpp"
 
 using recolab::widgets::MainWindow;
 
@@ -48,17 +50,7 @@ constexpr int kRunTimeoutMs = 120'000;
 constexpr int kMinColours = 16;  // a rendered window has many shades; a blank or failed grab has a few
 
 recolab::evolution::Experiment tinyExperiment(int generations) {
-  recolab::evolution::Experiment e;
-  e.name = "tiny";
-  e.seed = 11;
-  e.ea.mu = 3;
-  e.ea.lambda = 3;
-  e.ea.generations = generations;
-  e.body.minParts = 2;
-  e.body.maxParts = 4;
-  e.sim.seconds = 1.0;
-  e.fitness.name = "distance";
-  return e;
+  return recolab::test::tinyExperiment({.seed = 11, .mu = 3, .lambda = 3, .generations = generations});
 }
 
 /// Runs `experiment` to its end into `db` (on a RunController, as the GUI does).
@@ -138,10 +130,7 @@ class MainWindowTest : public QObject {
   Q_OBJECT
 
  private slots:
-  void initTestCase() {
-    QCoreApplication::setOrganizationName(QStringLiteral("ReCoLab-test"));  // keep the user's recent files
-    QCoreApplication::setApplicationName(QStringLiteral("main_window_test"));
-  }
+  void initTestCase() { recolab::test::useTestSettings(QStringLiteral("main_window_test")); }
 
   void runFillsTablesAndCloseStopsCleanly() {
     QTemporaryDir dir;

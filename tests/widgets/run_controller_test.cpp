@@ -14,47 +14,20 @@
 #include <set>
 
 #include "recolab/evolution/experiment.hpp"
+#include "support/experiments.hpp"
+#include "support/gui.hpp"
 
 using recolab::widgets::GenerationSnapshotPtr;
 using recolab::widgets::RunController;
 
 namespace {
 
-constexpr int kMaxBlockedMs = 100;   // the brief's responsiveness budget for the GUI thread
-constexpr int kProbeIntervalMs = 5;  // how often the probe timer wants to run
+constexpr int kMaxBlockedMs = 100;  // the brief's responsiveness budget for the GUI thread
 constexpr int kRunTimeoutMs = 120'000;
 
 recolab::evolution::Experiment tinyExperiment() {
-  recolab::evolution::Experiment e;
-  e.name = "tiny";
-  e.seed = 7;
-  e.ea.mu = 2;
-  e.ea.lambda = 2;
-  e.ea.generations = 3;
-  e.body.minParts = 2;
-  e.body.maxParts = 4;
-  e.sim.seconds = 1.0;
-  e.fitness.name = "distance";
-  e.learning.enabled = false;
-  return e;
+  return recolab::test::tinyExperiment({.seed = 7});  // μ = λ = 2, 3 generations, 1 s evaluations
 }
-
-// Measures the longest gap between consecutive runs of a fast timer on the GUI thread.
-class LatencyProbe {
- public:
-  LatencyProbe() {
-    timer_.setInterval(kProbeIntervalMs);
-    QObject::connect(&timer_, &QTimer::timeout, [this] { worst_ = std::max(worst_, clock_.restart()); });
-    clock_.start();
-    timer_.start();
-  }
-  qint64 worstGapMs() const { return worst_; }
-
- private:
-  QTimer timer_;
-  QElapsedTimer clock_;
-  qint64 worst_ = 0;
-};
 
 class RunControllerTest : public QObject {
   Q_OBJECT
@@ -68,7 +41,7 @@ class RunControllerTest : public QObject {
     QSignalSpy progress(&controller, &RunController::progress);
     QSignalSpy generations(&controller, &RunController::generationFinished);
     QSignalSpy finished(&controller, &RunController::finished);
-    LatencyProbe probe;
+    recolab::test::LatencyProbe probe;
 
     QString error;
     QVERIFY2(controller.start(tinyExperiment(), db, false, &error), qPrintable(error));

@@ -12,6 +12,7 @@
 
 #include "arena_editor.hpp"
 #include "main_window.hpp"
+#include "support/gui.hpp"
 
 using recolab::widgets::ArenaEditor;
 using recolab::widgets::MainWindow;
@@ -38,10 +39,7 @@ class StableLayoutTest : public QObject {
   Q_OBJECT
 
  private slots:
-  void initTestCase() {
-    QCoreApplication::setOrganizationName(QStringLiteral("ReCoLab-test"));
-    QCoreApplication::setApplicationName(QStringLiteral("stable_layout_test"));
-  }
+  void initTestCase() { recolab::test::useTestSettings(QStringLiteral("stable_layout_test")); }
 
   void undoLabelDoesNotMoveTheToolbar() {
     MainWindow window;

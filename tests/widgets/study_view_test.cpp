@@ -27,6 +27,7 @@
 #include "main_window.hpp"
 #include "recolab/common/json.hpp"
 #include "recolab/evolution/run_store.hpp"
+#include "support/experiments.hpp"
 
 using namespace recolab;
 using recolab::widgets::StudyView;
@@ -143,13 +144,10 @@ void commit(evolution::RunStore& store, int g, double best) {
   store.commitGeneration({}, stats(g, best, best / 2), state);
 }
 
+/// The header of a stored run of 5 generations with no goal (its robots and statistics are committed by
+/// hand).
 evolution::Experiment tinyExperiment() {
-  evolution::Experiment e;
-  e.name = "tiny";
-  e.ea.generations = 5;
-  e.fitness.name = "distance";
-  e.goal.clear();
-  return e;
+  return test::tinyExperiment({.generations = 5});
 }
 
 }  // namespace

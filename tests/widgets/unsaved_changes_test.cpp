@@ -22,6 +22,8 @@
 #include "parameter_editor.hpp"
 #include "run_controller.hpp"
 #include "run_panel.hpp"
+#include "support/experiments.hpp"
+#include "support/gui.hpp"
 
 using recolab::widgets::MainWindow;
 
@@ -31,17 +33,8 @@ constexpr int kRunTimeoutMs = 120'000;
 constexpr int kPollMs = 20;
 
 recolab::evolution::Experiment tinyExperiment(const std::string& name) {
-  recolab::evolution::Experiment e;
-  e.name = name;
-  e.seed = 5;
-  e.ea.mu = 2;
-  e.ea.lambda = 2;
-  e.ea.generations = 1;
-  e.body.minParts = 1;
-  e.body.maxParts = 2;
-  e.sim.seconds = 0.5;
-  e.fitness.name = "distance";
-  return e;
+  return recolab::test::tinyExperiment(
+      {.name = name, .generations = 1, .minParts = 1, .maxParts = 2, .seconds = 0.5});
 }
 
 /// Runs `act` on the next modal dialog of type T to appear (from inside its event loop).
@@ -109,10 +102,7 @@ class UnsavedChangesTest : public QObject {
   Q_OBJECT
 
  private slots:
-  void initTestCase() {
-    QCoreApplication::setOrganizationName(QStringLiteral("ReCoLab-test"));  // keep the user's recent files
-    QCoreApplication::setApplicationName(QStringLiteral("unsaved_changes_test"));
-  }
+  void initTestCase() { recolab::test::useTestSettings(QStringLiteral("unsaved_changes_test")); }
 
   void quittingWithUnsavedParameterEditsAsks() {
     MainWindow window;

@@ -1,63 +1,17 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The runnable network against hand-computed values, and a check that step() does not allocate (global
-// operator new is replaced in this test binary to count allocations).
+// operator new is replaced in this test binary to count allocations: support/allocation_counter.hpp).
 
 #include "recolab/brain/network.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstdlib>
-#include <new>
 #include <numbers>
 #include <vector>
 
+#include "support/allocation_counter.hpp"
 #include "support/fixtures.hpp"
-
-// The replaced operators pair malloc with free consistently; GCC cannot see that once they are inlined.
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-
-namespace {
-long long gAllocations = 0;
-}
-
-void* operator new(std::size_t n) {
-  ++gAllocations;
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) {
-  ++gAllocations;
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-// The nothrow forms too (std::stable_sort uses them): every unaligned form must pair malloc with free.
-void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
-  ++gAllocations;
-  return std::malloc(n == 0 ? 1 : n);
-}
-void* operator new[](std::size_t n, const std::nothrow_t&) noexcept {
-  ++gAllocations;
-  return std::malloc(n == 0 ? 1 : n);
-}
-void operator delete(void* p, const std::nothrow_t&) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, const std::nothrow_t&) noexcept {
-  std::free(p);
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::size_t) noexcept {
-  std::free(p);
-}
 
 namespace recolab::brain {
 namespace {
@@ -212,12 +166,12 @@ TEST(Network, StepDoesNotAllocate) {
     std::vector<double> in(static_cast<std::size_t>(net.inputCount()), 0.3),
         out(static_cast<std::size_t>(net.outputCount()));
     net.step(in, 0.0, out);  // warm-up
-    const long long before = gAllocations;
+    const long long before = test::allocationCount();
     for (int i = 0; i < 1000; ++i) net.step(in, i * 0.04, out);
-    EXPECT_EQ(gAllocations, before) << kindName(kind);
+    EXPECT_EQ(test::allocationCount(), before) << kindName(kind);
     // The counter works: a vector allocates.
     std::vector<double> probe(3);
-    EXPECT_GT(gAllocations, before);
+    EXPECT_GT(test::allocationCount(), before);
   }
 }
 

@@ -8,7 +8,9 @@
 #include <cmath>
 
 #include "recolab/evolution/evolver.hpp"
+#include "support/experiments.hpp"
 #include "support/fixtures.hpp"
+#include "support/scenes.hpp"
 
 namespace recolab::evolution {
 namespace {
@@ -19,19 +21,13 @@ Experiment quick() {
   e.ea.mu = 3;
   e.ea.lambda = 3;
   e.sim.seconds = 0.6;
-  e.arena = arena::loadArena(test::sourceDir() / "arenas" / "open.json");
-  e.arenaFile = "open";
+  test::useOpenArena(e);
   e.fitness.name = "distance";
   return e;
 }
 
 robot::Robot someRobot(std::uint64_t seed, brain::BrainKind kind = brain::BrainKind::Recurrent) {
-  Rng rng(seed);
-  robot::RandomRobotConfig rc;
-  rc.minParts = 4;
-  rc.maxParts = 6;
-  rc.brain = kind;
-  robot::Robot r = robot::randomRobot(rng, rc);
+  robot::Robot r = test::randomRobot(seed, 4, 6, kind);
   r.provenance.id = seed;
   return r;
 }

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <set>
 
+#include "support/experiments.hpp"
 #include "support/fixtures.hpp"
 
 namespace recolab::evolution {
@@ -33,21 +34,13 @@ EvaluationResult formula(const Experiment&, const robot::Robot& r, std::uint64_t
   return res;
 }
 
+// The shared tiny run, a little larger and with more body mutation (so selection and variation have bodies
+// to work on), in the open arena.
 Experiment tinyExperiment() {
-  Experiment e;
-  e.name = "tiny";
-  e.seed = 5;
-  e.ea.mu = 5;
-  e.ea.lambda = 6;
-  e.ea.generations = 4;
-  e.body.minParts = 2;
-  e.body.maxParts = 6;
+  Experiment e = test::tinyExperiment({.mu = 5, .lambda = 6, .generations = 4, .maxParts = 6});
   e.body.mutation.nodeInsertion = 0.3;
   e.body.mutation.subtreeRemoval = 0.3;
-  e.sim.seconds = 1.0;
-  e.arena = arena::loadArena(test::sourceDir() / "arenas" / "open.json");
-  e.arenaFile = "open";
-  e.fitness.name = "distance";
+  test::useOpenArena(e);
   return e;
 }
 

@@ -22,6 +22,7 @@
 
 #include "recolab/evolution/evolver.hpp"
 #include "recolab/sim/simulation.hpp"
+#include "support/experiments.hpp"
 #include "support/fixtures.hpp"
 
 namespace recolab::evolution {
@@ -31,8 +32,7 @@ Experiment smallExperiment() {
   Experiment e;
   e.ea.mu = 2;
   e.ea.lambda = 2;
-  e.arena = arena::loadArena(test::sourceDir() / "arenas" / "open.json");
-  e.arenaFile = "open";
+  test::useOpenArena(e);
   e.fitness.name = "distance";
   return e;
 }

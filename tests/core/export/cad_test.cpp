@@ -11,6 +11,7 @@
 #include "recolab/export/export.hpp"
 #include "recolab/robot/robot.hpp"
 #include "support/fixtures.hpp"
+#include "support/scenes.hpp"
 
 namespace recolab::exporter {
 namespace {
@@ -226,11 +227,7 @@ TEST(Assembly, FilesAreClosedAndCleanForAdmesh) {
 TEST(Assembly, RandomRobotsExportClosedSolids) {
   // Random orientations and tilts: the staircased lattice path for pieces and for the fused assembly.
   for (std::uint64_t seed : {3u, 4u}) {
-    Rng rng(seed);
-    robot::RandomRobotConfig cfg;
-    cfg.minParts = 5;
-    cfg.maxParts = 8;
-    const robot::Robot r = robot::randomRobot(rng, cfg);
+    const robot::Robot r = test::randomRobot(seed, 5, 8);
     const auto dir = test::scratchDir("export-cad-random" + std::to_string(seed));
     const CadFiles files = writeCad(dir, r.body, "r", printedPieces(r.body, boxes()), boxes());
     for (const auto& f : files.pieces) {

@@ -1,59 +1,25 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // learn(): configuration files, skipping, learning a simple task, write-back, determinism, divergence, and
-// that the steady-state control loop allocates nothing (a counting global operator new lives in this file).
+// that the steady-state control loop allocates nothing (counted by the replaced global operator new of
+// support/allocation_counter.hpp).
 
 #include "recolab/learning/learning.hpp"
 
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
-
 #include "recolab/common/error.hpp"
 #include "recolab/common/rng.hpp"
 #include "recolab/learning/olpomdp.hpp"
 #include "recolab/learning/reward.hpp"
+#include "support/allocation_counter.hpp"
 #include "support/fixtures.hpp"
 
-// ---- allocation counting: every operator new in this binary passes through here -------------------------
-// Not under AddressSanitizer, which owns operator new itself (a replacement here would pair its allocations
-// with our free()); the sanitizer build skips the allocation test.
+// The sanitizer build skips the allocation test (AddressSanitizer brings its own allocator); the plain
+// build counts.
 #if defined(__SANITIZE_ADDRESS__)
 #define RECOLAB_COUNT_ALLOCATIONS 0
 #else
 #define RECOLAB_COUNT_ALLOCATIONS 1
-#endif
-namespace {
-std::atomic<bool> gCounting{false};
-std::atomic<long> gAllocations{0};
-#if RECOLAB_COUNT_ALLOCATIONS
-void* countedAlloc(std::size_t n) {
-  if (gCounting.load(std::memory_order_relaxed)) gAllocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-#endif
-}  // namespace
-#if RECOLAB_COUNT_ALLOCATIONS
-void* operator new(std::size_t n) {
-  return countedAlloc(n);
-}
-void* operator new[](std::size_t n) {
-  return countedAlloc(n);
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::size_t) noexcept {
-  std::free(p);
-}
 #endif
 
 namespace recolab::learning {
@@ -434,26 +400,23 @@ TEST(LearningSession, SteadyStateControlLoopAllocatesNothing) {
       session.beginEpisode(0);
       for (int i = 0; i < 5; ++i) ASSERT_TRUE(session.step());  // warm-up (first contacts, caches)
 
-      gAllocations = 0;
-      gCounting = true;
+      const long long before = test::allocationCount();
       int steps = 5;
       while (session.step()) ++steps;
       for (int ep = 1; ep < 3; ++ep) {
         session.beginEpisode(ep);
         while (session.step()) ++steps;
       }
-      gCounting = false;
+      const long long allocations = test::allocationCount() - before;
       EXPECT_TRUE(session.valid()) << session.invalidReason();
       EXPECT_EQ(steps, session.stepsPerEpisode() * 3);
-      EXPECT_EQ(gAllocations.load(), 0)
-          << method << ", " << reward << ": allocations in " << steps << " control steps";
+      EXPECT_EQ(allocations, 0) << method << ", " << reward << ": allocations in " << steps
+                                << " control steps";
     }
   // The counter itself works (otherwise the check above could not fail).
-  gAllocations = 0;
-  gCounting = true;
+  const long long before = test::allocationCount();
   auto probe = std::make_unique<double>(1.0);
-  gCounting = false;
-  EXPECT_EQ(gAllocations.load(), 1);
+  EXPECT_EQ(test::allocationCount() - before, 1);
 }
 
 }  // namespace

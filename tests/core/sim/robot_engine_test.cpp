@@ -11,9 +11,9 @@
 #include <numbers>
 #include <vector>
 
-#include "recolab/common/rng.hpp"
 #include "recolab/robot/robot.hpp"
 #include "recolab/sim/simulation.hpp"
+#include "support/scenes.hpp"
 
 namespace recolab::sim::detail {
 namespace {
@@ -161,11 +161,7 @@ TEST(Engines, RandomRobotsTravelAlikeInBothEngines) {
   arena.wallHeight = 0;
   std::vector<double> robot, bullet;
   for (std::uint64_t seed = 1; seed <= 40; ++seed) {
-    Rng rng(seed);
-    robot::RandomRobotConfig cfg;
-    cfg.minParts = 4;
-    cfg.maxParts = 14;
-    const robot::Robot r = robot::randomRobot(rng, cfg);
+    const robot::Robot r = test::randomRobot(seed, 4, 14);
     for (const Engine engine : {Engine::Robot, Engine::Bullet}) {
       SimConfig config;
       config.engine = engine;

@@ -33,6 +33,11 @@ void expectError(F f, std::initializer_list<const char*> fragments) {
 inline constexpr double kExact = 1e-12;   ///< same arithmetic done twice
 inline constexpr double kTight = 1e-9;    ///< closed-form values
 inline constexpr double kPhysics = 1e-3;  ///< simulated vs analytic physics (relative)
+/// A value of order 1 that went through single precision (float ε ≈ 1.2e-7, a few roundings), e.g. the
+/// recorded link poses.
+inline constexpr double kFloatRounding = 1e-6;
+/// One millimetre, in metres: how exactly a simulated body settles where geometry says it rests.
+inline constexpr double kMillimetre = 1e-3;
 
 inline Json json(const char* text) {
   return Json::parse(text);

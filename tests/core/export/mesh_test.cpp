@@ -43,8 +43,8 @@ TEST(MeshSolid, SingleBoxIsTwelveTrianglesWithExactVolumeAndArea) {
   const Mesh m = meshSolid(s);
   EXPECT_EQ(m.triangles.size(), 12u);
   EXPECT_EQ(m.vertices.size(), 8u);
-  EXPECT_NEAR(signedVolume(m), 6000.0, 1e-9);
-  EXPECT_NEAR(area(m), 2 * (200 + 600 + 300), 1e-9);
+  EXPECT_NEAR(signedVolume(m), 6000.0, test::kTight);
+  EXPECT_NEAR(area(m), 2 * (200 + 600 + 300), test::kTight);
   const MeshCheck c = checkMesh(m);
   EXPECT_TRUE(c.closedManifold()) << c.describe();
   EXPECT_EQ(c.shells, 1);
@@ -59,7 +59,7 @@ TEST(MeshSolid, OverlappingUnionCountsSharedVolumeOnce) {
   s.add.push_back(box({0, 0, 0}, {10, 10, 10}));
   s.add.push_back(box({5, 0, 0}, {10, 10, 10}));  // overlaps by half
   const Mesh m = meshSolid(s);
-  EXPECT_NEAR(signedVolume(m), 1500.0, 1e-9);
+  EXPECT_NEAR(signedVolume(m), 1500.0, test::kTight);
   const MeshCheck c = checkMesh(m);
   EXPECT_TRUE(c.closedManifold()) << c.describe();
   EXPECT_EQ(c.euler, 2);
@@ -70,7 +70,7 @@ TEST(MeshSolid, BlindCutRemovesItsVolumeAndKeepsGenusZero) {
   s.add.push_back(box({0, 0, 0}, {20, 20, 20}));
   s.cut.push_back(box({0, 0, 9.75}, {10, 10, 0.5}));  // 0.5 mm deep recess in the top face
   const Mesh m = meshSolid(s);
-  EXPECT_NEAR(signedVolume(m), 8000.0 - 50.0, 1e-9);
+  EXPECT_NEAR(signedVolume(m), 8000.0 - 50.0, test::kTight);
   const MeshCheck c = checkMesh(m);
   EXPECT_TRUE(c.closedManifold()) << c.describe();
   EXPECT_EQ(c.shells, 1);
@@ -135,7 +135,7 @@ TEST(MeshSolid, TiltedOnlySolidIsMeshedExactlyInItsOwnFrame) {
   s.add.push_back(box({5, 5, 5}, {10, 4, 2}, r));
   const Mesh m = meshSolid(s);
   EXPECT_EQ(m.triangles.size(), 12u);
-  EXPECT_NEAR(signedVolume(m), 80.0, 1e-9);
+  EXPECT_NEAR(signedVolume(m), 80.0, test::kTight);
 }
 
 TEST(MeshSolid, EmptySolidIsAnError) {

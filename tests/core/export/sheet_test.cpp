@@ -341,8 +341,8 @@ TEST(Sheet, PrintEstimateOfACube) {
   EXPECT_NEAR(e.volumeMm3, 8000.0, 1e-6);
   EXPECT_NEAR(e.surfaceMm2, 2400.0, 1e-6);
   EXPECT_NEAR(e.plasticMm3, 3136.0, 1e-6);
-  EXPECT_NEAR(e.massG, 3.136 * 1.24, 1e-9);
-  EXPECT_NEAR(e.minutes, 3136.0 / 4.5 / 60.0, 1e-9);
+  EXPECT_NEAR(e.massG, 3.136 * 1.24, test::kTight);
+  EXPECT_NEAR(e.minutes, 3136.0 / 4.5 / 60.0, test::kTight);
   // A thin plate is all wall: never more plastic than the solid has.
   Solid plate;
   plate.add.push_back({Vector3d::Zero(), Eigen::Matrix3d::Identity(), Vector3d(10, 10, 0.25)});

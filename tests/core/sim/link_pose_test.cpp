@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "recolab/sim/simulation.hpp"
+#include "support/fixtures.hpp"
 
 namespace recolab::sim {
 namespace {
@@ -24,10 +25,10 @@ TEST(LinkPose, InterpolationEndsAtBothPoses) {
   const LinkPose at0 = interpolate(a, b, 0.0), at1 = interpolate(a, b, 1.0);
   EXPECT_FLOAT_EQ(at0.px, a.px);
   EXPECT_FLOAT_EQ(at0.py, a.py);
-  EXPECT_NEAR(yawOf(at0), 0.3, 1e-6);
+  EXPECT_NEAR(yawOf(at0), 0.3, test::kFloatRounding);
   EXPECT_FLOAT_EQ(at1.px, b.px);
   EXPECT_FLOAT_EQ(at1.pz, b.pz);
-  EXPECT_NEAR(yawOf(at1), 1.2, 1e-6);
+  EXPECT_NEAR(yawOf(at1), 1.2, test::kFloatRounding);
 }
 
 TEST(LinkPose, HalfwayIsTheMidpointAndHalfTheTurn) {
@@ -37,11 +38,12 @@ TEST(LinkPose, HalfwayIsTheMidpointAndHalfTheTurn) {
   EXPECT_FLOAT_EQ(mid.px, 0.5f);
   EXPECT_FLOAT_EQ(mid.py, 1.0f);
   EXPECT_FLOAT_EQ(mid.pz, 0.25f);
-  EXPECT_NEAR(yawOf(mid), std::numbers::pi / 4, 1e-6);
-  EXPECT_NEAR(mid.qw * mid.qw + mid.qx * mid.qx + mid.qy * mid.qy + mid.qz * mid.qz, 1.0, 1e-6);
+  EXPECT_NEAR(yawOf(mid), std::numbers::pi / 4, test::kFloatRounding);
+  EXPECT_NEAR(mid.qw * mid.qw + mid.qx * mid.qx + mid.qy * mid.qy + mid.qz * mid.qz, 1.0,
+              test::kFloatRounding);
   // A quarter of the way: 22.5°, i.e. uniform angular speed.
   EXPECT_NEAR(yawOf(interpolate(yawPose(0, 0, 0, 0.0), yawPose(0, 0, 0, std::numbers::pi / 2), 0.25)),
-              std::numbers::pi / 8, 1e-6);
+              std::numbers::pi / 8, test::kFloatRounding);
 }
 
 TEST(LinkPose, TakesTheShorterArcWhenTheQuaternionSignFlips) {

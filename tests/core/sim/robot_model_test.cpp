@@ -11,6 +11,7 @@
 #include "recolab/body/parts.hpp"
 #include "recolab/common/error.hpp"
 #include "sim_helpers.hpp"
+#include "support/fixtures.hpp"
 
 namespace recolab::sim::detail {
 namespace {
@@ -40,10 +41,10 @@ TEST(RobotModel, OneBodyPerHingeSideAndMassFromThePartsTable) {
   for (PartType t : {PartType::Core, PartType::ActiveHinge, PartType::FixedBrick, PartType::PassiveHinge,
                      PartType::IrSensor, PartType::LightSensor})
     expected += body::partSpec(t).mass;
-  EXPECT_NEAR(m.mass, expected, 1e-9);
+  EXPECT_NEAR(m.mass, expected, test::kTight);
   double sum = 0.0;
   for (const auto& mb : m.bodies) sum += mb.mass;
-  EXPECT_NEAR(sum, m.mass, 1e-12);
+  EXPECT_NEAR(sum, m.mass, test::kExact);
   // A lone core is centred on the floor: its lowest point is half its height below its centre.
   EXPECT_NEAR(buildRobotModel(body::Body{}).minZ, -body::dims::kBrickHeight / 2, 1e-12);
 }

@@ -59,7 +59,7 @@ TEST_P(Engines, DroppedBrickFallsWithGravityAndRestsOnTheFloor) {
   EXPECT_NEAR(sim.corePose().z, analytic, kG * cfg.timeStep * t);
   EXPECT_NEAR(sim.corePose().z, z0 - kG * cfg.timeStep * cfg.timeStep * n * (n + 1) / 2.0, 1e-4);
   for (int i = 0; i < 600; ++i) ASSERT_TRUE(sim.stepPhysics()) << sim.invalidReason();
-  EXPECT_NEAR(sim.corePose().z, dims::kBrickHeight / 2, 1e-3);
+  EXPECT_NEAR(sim.corePose().z, dims::kBrickHeight / 2, test::kMillimetre);
 }
 
 TEST_P(Engines, RobotIsPlacedRestingOnTheFloorAtTheStartPose) {

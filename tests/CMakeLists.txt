@@ -92,6 +92,11 @@ endforeach()
 # House style: clang-format applied to every C++ file (tests/lint/format.sh).
 add_test(NAME lint.format COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lint/format.sh)
 set_tests_properties(lint.format PROPERTIES LABELS "lint" ENVIRONMENT "RECOLAB_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+# Static analysis: clang-tidy with .clang-tidy over core/ (tests/lint/clang-tidy.sh), on the compile commands
+# of this build; it uses two processes.
+add_test(NAME lint.clang-tidy COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lint/clang-tidy.sh)
+set_tests_properties(lint.clang-tidy PROPERTIES LABELS "lint" TIMEOUT 600 PROCESSORS 2
+                     ENVIRONMENT "RECOLAB_SOURCE_DIR=${PROJECT_SOURCE_DIR};RECOLAB_BUILD_DIR=${PROJECT_BINARY_DIR};RECOLAB_TIDY_JOBS=2")
 # Licence: every source file starts with its SPDX-License-Identifier line (tools/spdx-headers.sh).
 add_test(NAME lint.spdx COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lint/spdx.sh)
 set_tests_properties(lint.spdx PROPERTIES LABELS "lint" ENVIRONMENT "RECOLAB_SOURCE_DIR=${PROJECT_SOURCE_DIR}")

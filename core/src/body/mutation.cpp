@@ -140,8 +140,9 @@ bool insertOnce(Body& b, Rng& rng, const BodyConstraints& limits, const PartWeig
   }
   if (slots.empty()) return false;
   auto [parent, slot] = pick(rng, slots);
+  // slot is init-captured: clang before 16 (clang-tidy) cannot capture a structured binding.
   auto it = std::find_if(parent->children.begin(), parent->children.end(),
-                         [&](const BodyNode& c) { return c.parentSlot == slot; });
+                         [slot = slot](const BodyNode& c) { return c.parentSlot == slot; });
   const bool taken = it != parent->children.end();
   auto type = randomType(rng, weights, stats(b), limits, taken);
   if (!type) return false;

@@ -355,6 +355,7 @@ CadFiles writeCad(const std::filesystem::path& dir, const body::Body& body, cons
   std::optional<Mesh> fused;
   if (const auto exe = findExecutable(options.openscad)) {
     std::vector<Mesh> meshes;
+    meshes.reserve(objects.size());
     for (const auto& o : objects) meshes.push_back(o.mesh);
     try {
       Mesh u = scadUnion(*exe, meshes);

@@ -48,6 +48,7 @@ ToolRun runTool(const std::filesystem::path& exe, const std::vector<std::string>
   std::vector<std::string> argv{exe.string()};
   argv.insert(argv.end(), args.begin(), args.end());
   std::vector<char*> cargv;
+  cargv.reserve(argv.size() + 1);
   for (auto& a : argv) cargv.push_back(a.data());
   cargv.push_back(nullptr);
   const pid_t pid = fork();

@@ -1249,7 +1249,7 @@ struct RobotEngine::Impl {
 
   // A contact point's normal row and its two friction rows (Bullet's setupContactConstraint and
   // setupFrictionConstraint, restitution zero).
-  void contactRows_(const Manifold& m, Point& pt) {
+  void addContactRows(const Manifold& m, Point& pt) {
     const int a = boxes[static_cast<std::size_t>(m.box)]->body;
     const int b = m.other >= 0 ? boxes[static_cast<std::size_t>(m.other)]->body : -1;
     const BodyLanes& la = bodyLanes[static_cast<std::size_t>(a)];
@@ -1418,10 +1418,10 @@ struct RobotEngine::Impl {
       }
     }
     for (Manifold* m : active) {
-      for (int i = 0; i < m->count; ++i) contactRows_(*m, m->points[i]);
+      for (int i = 0; i < m->count; ++i) addContactRows(*m, m->points[i]);
     }
     if (articulated && directStep) {
-      // Warm starting is the articulated solver's own (contactRows_ applied it to the free bodies).
+      // Warm starting is the articulated solver's own (addContactRows applied it to the free bodies).
       for (DeltaV& d : dv) d.lin = d.ang = zeroLane();
       solveArticulated(dv.data());
       for (std::size_t i = 0; i < contactRows.size(); ++i) contactPoints[i]->impulse = contactRows[i].applied;

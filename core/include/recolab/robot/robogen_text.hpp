@@ -14,6 +14,7 @@
 namespace recolab::robot {
 
 /// The converted robot, plus where each element came from.
+// NOLINTNEXTLINE(bugprone-exception-escape): its implicit move moves a Json and a map, neither throws.
 struct RobogenTextRobot {
   /// {"id": 1, "body": {"part": [..], "connection": [..]}, "brain": {"neuron": [..], "connection": [..]}},
   /// in the order RoboGen serialises it (parts depth-first by slot, neurons and connections sorted by id);

@@ -110,7 +110,7 @@ std::string notRobotEngineRobogen(const Experiment& e) {
   return why.empty() ? notRobogenBody(e) : why;
 }
 std::string notArticulatedRobogen(const Experiment& e) {
-  const std::string why = notRobotEngineRobogen(e);
+  std::string why = notRobotEngineRobogen(e);
   if (!why.empty()) return why;
   return e.sim.jointSolver == sim::JointSolver::Articulated ? ""
                                                             : "applies only to jointSolver 'articulated'";

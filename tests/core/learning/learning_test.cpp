@@ -176,9 +176,11 @@ const bool kHoldSideRegistered = registerReward(
 
 TEST(Learn, LearnsToHoldOneServoDirection) {
   ASSERT_TRUE(kHoldSideRegistered);
-  // 16 episodes: on physics revision 6 one of the five seeds (2) alternates between good and bad episodes for
-  // about ten episodes before it settles (rewards -21, -5, 7, -5, 21, -3, 25, -1, 19, 7 in the first ten).
-  constexpr int kEpisodes = 16;
+  // 32 episodes: one of the five seeds (2) takes long to settle. On physics revision 6 it alternated between
+  // good and bad episodes for about ten episodes (rewards -21, -5, 7, -5, 21, -3, 25, -1, 19, 7 in the first
+  // ten); on revision 8 it holds a reward of 3 from episode 9 to 21 before it settles at 23 from episode 24
+  // on (16 episodes, this test's budget until revision 7, ended in that plateau).
+  constexpr int kEpisodes = 32;
   constexpr int kSteps = 25;  // 1 s at 25 Hz: the reward per episode spans [-25, 25]
   for (std::uint64_t seed = 1; seed <= 5; ++seed) {
     const robot::Robot r = oneHingeRobot(seed);

@@ -115,6 +115,7 @@ int runEvolveBench(Args& args) {
   // Chapter 4: mu + 100 lambda evaluations of 100 s, plus one commit per generation.
   constexpr int kCh4Mu = 40, kCh4Lambda = 40, kCh4Generations = 100;
   constexpr double kCh4Seconds = 100.0;
+  constexpr double kCh4TargetMinutes = 3.0;  // a chapter 4 run on 2 cores (docs/performance.md)
   const double evalScale = kCh4Seconds / e.sim.seconds;
   const double ch4Evaluations = kCh4Mu + static_cast<double>(kCh4Lambda) * kCh4Generations;
   const double ch4Minutes = (ch4Evaluations * (many.wall / n) * evalScale +
@@ -140,7 +141,8 @@ int runEvolveBench(Args& args) {
               {"identical", identical},
               {"commitSeconds", commitSeconds},
               {"ch4EstimateMinutes", ch4Minutes},
-              {"ch4EstimateMinutesFromCpu", ch4CpuMinutes}};
+              {"ch4EstimateMinutesFromCpu", ch4CpuMinutes},
+              {"ch4TargetMinutes", kCh4TargetMinutes}};
     std::cout << j.dump(2) << "\n";
   } else {
     std::printf("bench evolve: %lld random robots of preset '%s', %.0f s evaluations (fitness %s)\n", count,
@@ -154,8 +156,8 @@ int runEvolveBench(Args& args) {
     std::printf("  committing a generation of %lld robots: %.1f ms\n", count, commitSeconds * 1e3);
     std::printf(
         "  estimated chapter 4 run (mu = lambda = 40, 100 generations, 100 s): %.1f minutes on %lld threads "
-        "(target <= 10)\n",
-        ch4Minutes, threads);
+        "(target <= %.0f on 2 cores): %s\n",
+        ch4Minutes, threads, kCh4TargetMinutes, ch4Minutes <= kCh4TargetMinutes ? "met" : "NOT met");
     std::printf("  the same from CPU time per evaluation on %lld idle cores: %.1f minutes\n", threads,
                 ch4CpuMinutes);
   }

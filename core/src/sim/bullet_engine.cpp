@@ -189,10 +189,7 @@ struct BulletEngine::Impl {
     shapes.push_back(std::move(plane));
     for (const RayBox& b : staticBoxes) {
       auto shape = std::make_unique<btBoxShape>(bt(b.halfExtents));
-      Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
-      pose.linear() = b.axes;
-      pose.translation() = b.center;
-      addStatic(shape.get(), bt(pose));
+      addStatic(shape.get(), bt(b));
       shapes.push_back(std::move(shape));
     }
   }

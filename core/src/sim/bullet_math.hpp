@@ -8,6 +8,8 @@
 
 #include <Eigen/Geometry>
 
+#include "raycast.hpp"
+
 namespace recolab::sim::detail {
 
 inline btVector3 bt(const Eigen::Vector3d& v) {
@@ -21,6 +23,14 @@ inline btTransform bt(const Eigen::Isometry3d& t) {
       static_cast<btScalar>(r(1, 0)), static_cast<btScalar>(r(1, 1)), static_cast<btScalar>(r(1, 2)),
       static_cast<btScalar>(r(2, 0)), static_cast<btScalar>(r(2, 1)), static_cast<btScalar>(r(2, 2)));
   return btTransform(m, bt(Eigen::Vector3d(t.translation())));
+}
+
+/// An arena box's pose (its centre and axes) as a Bullet transform.
+inline btTransform bt(const RayBox& box) {
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.linear() = box.axes;
+  pose.translation() = box.center;
+  return bt(pose);
 }
 
 }  // namespace recolab::sim::detail

@@ -19,8 +19,17 @@
 
 namespace recolab::sim::detail {
 
-/// What Simulation needs of a physics engine: a reset to the start, a step, a servo per joint, and the
-/// bodies' and hinges' state.
+/// What Simulation needs of a physics engine; both engines' headers declare these members, documented here:
+/// - `reset()`: back to the start, every body at its start pose and at rest, no contacts, no motors;
+/// - `step()`: one time step;
+/// - `setMotor(j, on, velocity, maxImpulse)`: the servo of joint `j`, a target velocity (rad/s) and the
+///   largest impulse per step (N·m·s); `on` false removes it;
+/// - `bodyCount()`, `pose(body)` (the body frame: centre of mass and principal axes, in the world),
+///   `linearVelocity(body)`, `angularVelocity(body)`;
+/// - `hingeAngle(j)`: joint `j`'s angle, rad, in Bullet's convention (B's y axis measured in A's x-y plane);
+/// - `hingePivots(j, onA, onB)`: the hinge's pivot as seen from each side, in the world (equal when the
+///   joint holds exactly);
+/// - `contactCount()`: contact points in use after the last step (for tests and profiles).
 template <class E>
 concept PhysicsEngine = requires(E& e, const E& c, int i, bool on, float f, btVector3& v) {
   e.reset();

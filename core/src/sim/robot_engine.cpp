@@ -461,10 +461,7 @@ struct RobotEngine::Impl {
     if (p.directJoints) direct.analyse(joints, static_cast<int>(model.bodies.size()));
     for (const auto& s : arena) {
       auto x = std::make_unique<ArenaBox>(bt(s.halfExtents));
-      Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
-      t.linear() = s.axes;
-      t.translation() = s.center;
-      x->pose = bt(t);
+      x->pose = bt(s);
       boxAabb(x->pose, x->half, x->aabbMin, x->aabbMax);
       contacts.arenaBoxes.push_back(std::move(x));
     }

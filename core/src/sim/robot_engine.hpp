@@ -98,24 +98,16 @@ class RobotEngine {
   RobotEngine(const RobotEngine&) = delete;
   RobotEngine& operator=(const RobotEngine&) = delete;
 
-  /// Back to the start: every body at its start pose and at rest, no contacts, no motors.
+  // The PhysicsEngine members, documented in engine.hpp.
   void reset();
-  /// One time step.
   void step();
-
-  /// The motor of joint `j`: target velocity (rad/s) and the largest impulse per step (N·m·s); `on`
-  /// false removes the motor row.
   void setMotor(int j, bool on, float velocity, float maxImpulse);
-
   int bodyCount() const;
-  const btTransform& pose(int body) const;  ///< body frame (centre of mass, principal axes) in the world
+  const btTransform& pose(int body) const;
   const btVector3& linearVelocity(int body) const;
   const btVector3& angularVelocity(int body) const;
-  /// Joint angle of hinge `j`, rad (Bullet's convention: B's y axis measured in A's x-y plane).
   float hingeAngle(int j) const;
-  /// The hinge's pivot as seen from each side, in the world (equal when the joint holds exactly).
   void hingePivots(int j, btVector3& onA, btVector3& onB) const;
-  /// Contact points in use after the last step (for tests and profiles).
   int contactCount() const;
 
  private:

@@ -295,8 +295,11 @@ std::vector<Parameter> buildTable() {
             "Robots with more parts score 0 without being simulated.", kAstar),
       entry("/fitness/finalDistance", "fitness", K::Choice, "A*: final distance d_f", "", none,
             "How f_d measures the distance left to the goal: straight, the straight line (the thesis's Eq. "
-            "4.5); route, the length of the A* route from the core's final cell around the obstacles.",
-            kAstarFamily, "", {fitness::kFinalDistanceStraight, fitness::kFinalDistanceRoute}),
+            "4.5); route, the length of the A* route from the core's final cell around the obstacles; "
+            "closest, the shortest such route length of the evaluation (sampled every second and at the "
+            "end).",
+            kAstarFamily, "",
+            {fitness::kFinalDistanceStraight, fitness::kFinalDistanceRoute, fitness::kFinalDistanceClosest}),
       entry("/fitness/stationarySpeed", "fitness", K::Real, "Stationary below", "m/s", closed(0, 1e3),
             "A control step slower than this counts as standing still (the f_t term).", kAstarFamily),
       entry("/fitness/trackingWeight", "fitness", K::Real, "Path-tracking weight", "", closed(0, 1e6),

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace recolab::fitness {
 
@@ -57,7 +58,8 @@ std::optional<Score> AStarFitness::precheck() const {
 }
 
 void AStarFitness::beginAt(double t, double x, double y) {
-  t0_ = lastT_ = lastReplan_ = t;
+  t0_ = lastT_ = lastReplan_ = lastSample_ = t;
+  closest_ = std::numeric_limits<double>::infinity();
   lastX_ = x;
   lastY_ = y;
   along_ = sumDistance_ = 0.0;
@@ -94,9 +96,15 @@ bool AStarFitness::observePose(double t, double x, double y) {
   ++steps_;
   if (moved < options_.stationarySpeed * dt) ++stationary_;  // line 19
 
+  bool replanned = false;
   if (options_.replanInterval > 0.0 && t - lastReplan_ >= options_.replanInterval - kTimeEps) {
     lastReplan_ = t;
-    replanFrom(x, y);
+    replanned = replanFrom(x, y);
+  }
+  if (options_.distance == FinalDistance::Closest && t - lastSample_ >= kClosestSampleInterval - kTimeEps) {
+    lastSample_ = t;
+    // A route just planned from here is the one finalDistanceFrom(x, y) would plan.
+    closest_ = std::min(closest_, replanned ? route_.length() : finalDistanceFrom(x, y));
   }
   return true;
 }
@@ -111,22 +119,28 @@ planning::PlanResult AStarFitness::planFrom(double x, double y) const {
   return planner_->plan(*from, plan_.cells.back());
 }
 
-void AStarFitness::replanFrom(double x, double y) {
-  if (!planner_ || !plan_.found) return;  // a precheck already decided the score
+bool AStarFitness::replanFrom(double x, double y) {
+  if (!planner_ || !plan_.found) return false;  // a precheck already decided the score
   const planning::PlanResult p = planFrom(x, y);
-  if (!p.found) return;  // keep following the old route
+  if (!p.found) return false;  // keep following the old route
   route_ = planning::Polyline(planning::routeOf(p, {x, y}, {context_.goal.x, context_.goal.y}));
   along_ = 0.0;
   ++replans_;
+  return true;
 }
 
 double AStarFitness::finalDistanceFrom(double x, double y) const {
   const planning::Point2 goal{context_.goal.x, context_.goal.y};
   const double straight = std::hypot(x - goal.x, y - goal.y);
-  if (!options_.routeDistance || !planner_ || !plan_.found) return straight;
+  if (options_.distance == FinalDistance::Straight || !planner_ || !plan_.found) return straight;
   const planning::PlanResult p = planFrom(x, y);
   if (!p.found) return straight;
   return planning::Polyline(planning::routeOf(p, {x, y}, goal)).length();
+}
+
+double AStarFitness::finalDistance() const {
+  const double last = finalDistanceFrom(lastX_, lastY_);
+  return options_.distance == FinalDistance::Closest ? std::min(closest_, last) : last;
 }
 
 double AStarFitness::meanTrackingCm() const {
@@ -147,7 +161,7 @@ Score AStarFitness::score() const {
   const double fgt = reached_ ? clampTerm((T - reachTime_) / (T / kTermMax)) : 0.0;
   const double a = context_.arena->sizeX;
   // Inside the goal radius counts as at the goal, as for the basic goal fitness.
-  const double df = reached_ ? 0.0 : finalDistanceFrom(lastX_, lastY_);
+  const double df = reached_ ? 0.0 : finalDistance();
   const double fd = clampTerm(kTermMax / 2.0 * (2.0 * a - df) / a);  // Eq. 4.5: 5(2a − d_f)/a
   const double ft = clampTerm((kTermBase - stationaryPercent()) / kPerPoint);
   Score s;

@@ -104,7 +104,9 @@ AStarOptions astarOptions(const FitnessConfig& c, bool replan) {
   o.stationarySpeed = c.stationarySpeed;
   o.trackingWeight = c.trackingWeight;
   o.replanInterval = replan ? c.replanInterval : 0.0;
-  o.routeDistance = c.finalDistance == kFinalDistanceRoute;
+  o.distance = c.finalDistance == kFinalDistanceRoute     ? FinalDistance::Route
+               : c.finalDistance == kFinalDistanceClosest ? FinalDistance::Closest
+                                                          : FinalDistance::Straight;
   return o;
 }
 
@@ -265,9 +267,11 @@ FitnessConfig fitnessConfigFromJson(const JsonCursor& c) {
   if (!(f.replanInterval > 0.0) || !std::isfinite(f.replanInterval))
     c["replanInterval"].fail("must be greater than 0 (seconds)");
   f.finalDistance = c.getString("finalDistance", f.finalDistance);
-  if (f.finalDistance != kFinalDistanceStraight && f.finalDistance != kFinalDistanceRoute)
+  if (f.finalDistance != kFinalDistanceStraight && f.finalDistance != kFinalDistanceRoute &&
+      f.finalDistance != kFinalDistanceClosest)
     c["finalDistance"].fail("unknown final distance '" + f.finalDistance +
-                            "' (known: " + kFinalDistanceStraight + ", " + kFinalDistanceRoute + ")");
+                            "' (known: " + kFinalDistanceStraight + ", " + kFinalDistanceRoute + ", " +
+                            kFinalDistanceClosest + ")");
 
   if (auto o = c.optional("objectives")) {
     o->requireArray();

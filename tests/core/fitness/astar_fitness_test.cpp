@@ -177,7 +177,7 @@ double distanceTermAfterStoppingAt(planning::Point2 stop, bool route, double* ro
   AStarOptions o = thesis();
   o.maxParts = 0;
   o.replanInterval = 1.0;
-  o.routeDistance = route;
+  o.distance = route ? FinalDistance::Route : FinalDistance::Straight;
   AStarFitness f(ctx, o);
   EXPECT_FALSE(f.precheck().has_value()) << f.precheckReason();
   const int steps = 250;
@@ -221,11 +221,53 @@ TEST(AStarFitness, RouteDistanceInTheOpenIsTheStraightLine) {
   // No obstacle between the end point and the goal, on the same grid row: the route is the straight line.
   const arena::Arena a = openArena();
   AStarOptions o = thesis();
-  o.routeDistance = true;
+  o.distance = FinalDistance::Route;
   AStarFitness f(context(a, kC + 1.05, kC), o);
   drive(f, 50, [](int k) { return planning::Point2{kC + 0.002 * k, kC}; });  // ends 0.1 m along
   EXPECT_NEAR(f.finalDistanceFrom(kC + 0.1, kC), 0.95, 1e-9);
   EXPECT_NEAR(f.score().term("f_d"), 5.0 * (8.0 - 0.95) / 4.0, 1e-9);
+}
+
+// Towards a goal 1.05 m ahead in the open at 4 mm a step for 8 s (to 0.25 m from it, never within its
+// 0.1 m radius), then back for 2 s (ending 0.45 m from it); f_d under the given distance rule.
+double distanceTermAfterTurningBack(FinalDistance rule, double replanInterval) {
+  const arena::Arena a = openArena();
+  AStarOptions o = thesis();
+  o.distance = rule;
+  o.replanInterval = replanInterval;
+  AStarFitness f(context(a, kC + 1.05, kC), o);
+  const int out = 200, back = 50;
+  EXPECT_EQ(drive(f, out + back,
+                  [](int k) {
+                    return planning::Point2{kC + kStep * (k <= out ? k : 2 * out - k), kC};
+                  }),
+            out + back);
+  EXPECT_FALSE(f.score().reachedGoal);
+  return f.score().term("f_d");
+}
+
+TEST(AStarFitness, ClosestDistanceScoresTheNearestApproach) {
+  // In the open the route is the straight line. Ending 0.45 m from the goal: f_d = 5(8 − 0.45)/4 = 9.4375
+  // for the straight line and for the route; the nearest sample, at t = 8 s, is 0.25 m from it:
+  // 5(8 − 0.25)/4 = 9.6875.
+  EXPECT_NEAR(distanceTermAfterTurningBack(FinalDistance::Straight, 0.0), 9.4375, 1e-9);
+  EXPECT_NEAR(distanceTermAfterTurningBack(FinalDistance::Route, 0.0), 9.4375, 1e-9);
+  EXPECT_NEAR(distanceTermAfterTurningBack(FinalDistance::Closest, 0.0), 9.6875, 1e-9);
+  // Replanning every second samples the replanned routes instead of planning again: the same distances.
+  EXPECT_DOUBLE_EQ(distanceTermAfterTurningBack(FinalDistance::Closest, 1.0),
+                   distanceTermAfterTurningBack(FinalDistance::Closest, 0.0));
+}
+
+TEST(AStarFitness, ClosestDistanceCountsTheFinalPosition) {
+  // 26 steps towards the goal: the one sample, at t = 1 s (step 25), is 0.95 m from it; the final
+  // position, after the last sample, 0.946 m.
+  const arena::Arena a = openArena();
+  AStarOptions o = thesis();
+  o.distance = FinalDistance::Closest;
+  AStarFitness f(context(a, kC + 1.05, kC), o);
+  drive(f, 26, [](int k) { return planning::Point2{kC + kStep * k, kC}; });
+  EXPECT_NEAR(f.finalDistance(), 1.05 - 26 * kStep, 1e-9);
+  EXPECT_NEAR(f.score().term("f_d"), 5.0 * (8.0 - (1.05 - 26 * kStep)) / 4.0, 1e-9);
 }
 
 TEST(AStarFitness, DistanceTermClampsAtZeroInALongNarrowArena) {

@@ -80,6 +80,8 @@ TEST(FitnessConfigJson, DefaultsPerFunction) {
   EXPECT_EQ(defaultFitnessConfig("astar-replan").name, "astar-replan");
   // The thesis's straight-line d_f unless a file asks for the route.
   EXPECT_EQ(parse(R"({"name": "astar-replan"})").finalDistance, kFinalDistanceStraight);
+  EXPECT_EQ(parse(R"({"name": "astar-replan", "finalDistance": "closest"})").finalDistance,
+            kFinalDistanceClosest);
 }
 
 TEST(FitnessConfigJson, FieldErrorsNameTheField) {
@@ -93,7 +95,7 @@ TEST(FitnessConfigJson, FieldErrorsNameTheField) {
   EXPECT_EQ(errorOf(R"({"replanInterval": 0})").substr(0, 24), "/fitness/replanInterval:");
   EXPECT_EQ(errorOf(R"({"stationarySpeed": -0.1})").substr(0, 25), "/fitness/stationarySpeed:");
   EXPECT_EQ(errorOf(R"({"finalDistance": "euclidean"})").substr(0, 23), "/fitness/finalDistance:");
-  EXPECT_NE(errorOf(R"({"finalDistance": "euclidean"})").find("straight, route"), std::string::npos);
+  EXPECT_NE(errorOf(R"({"finalDistance": "euclidean"})").find("straight, route, closest"), std::string::npos);
   {
     // A typo is an unknown key, reported (with the nearest known key) when a file is read as a document.
     const Json j = parseJson(R"({"trails": 2})", "exp.json");

@@ -13,8 +13,10 @@
 ///  - f_g  = 50 if the goal was reached, else 0.
 ///  - f_gt = (T − t)/(T/10) with t the time the goal was reached, else 0.
 ///  - f_d  = 5(2a − d_f)/a, a = arena width, d_f = final distance to the goal (0 when reached): the
-///           straight-line distance, or with AStarOptions::routeDistance the A* route's length from the
-///           final position (falling back to the straight line if no route is found from there).
+///           straight-line distance, or with AStarOptions::distance Route the A* route's length from the
+///           final position (falling back to the straight line if no route is found from there), or with
+///           Closest the shortest such route length of the evaluation: sampled every
+///           kClosestSampleInterval s of simulated time and at the end.
 ///  - f_t  = (100 − S)/10, S = PERCENTAGE of those control steps in which the robot moved slower than
 ///           stationarySpeed. So f_t = 10 for a robot that never stops and 0 for one that never moves.
 
@@ -41,13 +43,24 @@ inline constexpr double kGoalBonus = 50.0;  ///< f_g
 inline constexpr double kTermBase = 100.0;  ///< the "100 −" in f_a and f_t
 inline constexpr double kCentimetresPerMetre = 100.0;
 
+/// How d_f in f_d is measured (FitnessConfig::finalDistance).
+enum class FinalDistance {
+  Straight,  ///< "straight": the straight line from the final position (Eq. 4.5)
+  Route,     ///< "route": the A* route's length from the final position
+  Closest,   ///< "closest": the shortest A* route length from any sampled position, the final one included
+};
+
+/// Simulated seconds between the samples of FinalDistance::Closest (a replanning fitness replans on its own
+/// schedule; a sample that falls on a replan reuses that route).
+inline constexpr double kClosestSampleInterval = 1.0;
+
 struct AStarOptions {
   double cellSize = planning::kDefaultCellSize;  ///< m
   int maxParts = 15;                             ///< more parts → 0 (precheck); <= 0: no limit
   double stationarySpeed = 0.01;                 ///< m/s
   double trackingWeight = 1.0;                   ///< w in f_a
   double replanInterval = 0.0;  ///< s between replans from the robot's cell; <= 0: never replan
-  bool routeDistance = false;   ///< d_f along the A* route (FitnessConfig::finalDistance "route")
+  FinalDistance distance = FinalDistance::Straight;  ///< d_f (FitnessConfig::finalDistance)
 };
 
 class AStarFitness final : public FitnessFunction {
@@ -73,11 +86,15 @@ class AStarFitness final : public FitnessFunction {
   /// D and S as defined above (cm, %), over the steps observed so far.
   double meanTrackingCm() const;
   double stationaryPercent() const;
-  /// d_f as f_d uses it for a robot at (x, y) that has not reached the goal, m.
+  /// The distance left from (x, y) as f_d measures it, m: the straight line, or (Route, Closest) the A*
+  /// route's length.
   double finalDistanceFrom(double x, double y) const;
+  /// d_f of a robot that has not reached the goal, over the steps observed so far, m.
+  double finalDistance() const;
 
  private:
-  void replanFrom(double x, double y);
+  /// True when a new route was planned (route_ then starts at (x, y)).
+  bool replanFrom(double x, double y);
   /// A* from the open cell nearest (x, y) to the goal's cell (the planner's buffers are scratch space).
   planning::PlanResult planFrom(double x, double y) const;
 
@@ -90,7 +107,8 @@ class AStarFitness final : public FitnessFunction {
   std::string precheckReason_;
 
   // Per-evaluation state, reset by beginAt().
-  double t0_ = 0.0, lastT_ = 0.0, lastX_ = 0.0, lastY_ = 0.0, lastReplan_ = 0.0;
+  double t0_ = 0.0, lastT_ = 0.0, lastX_ = 0.0, lastY_ = 0.0, lastReplan_ = 0.0, lastSample_ = 0.0;
+  double closest_ = 0.0;      ///< FinalDistance::Closest: the shortest sampled distance so far, m
   double along_ = 0.0;        ///< m the imaginary robot has driven along route_
   double sumDistance_ = 0.0;  ///< Σd, m
   int steps_ = 0;             ///< tracked control steps

@@ -20,6 +20,7 @@ namespace recolab::fitness {
 /// The values of FitnessConfig::finalDistance.
 inline constexpr const char* kFinalDistanceStraight = "straight";
 inline constexpr const char* kFinalDistanceRoute = "route";
+inline constexpr const char* kFinalDistanceClosest = "closest";
 
 /// Fitness settings, part of the experiment file ("fitness": {...}).
 struct FitnessConfig {
@@ -33,7 +34,9 @@ struct FitnessConfig {
   /// astar, astar-replan: how d_f in f_d is measured. "straight": the straight-line distance from the
   /// core to the goal (Eq. 4.5 as the thesis has it). "route": the length of the A* route from the core's
   /// final cell to the goal, around the obstacles, so that ending at the near side of a wall scores less
-  /// than ending past its end.
+  /// than ending past its end. "closest": the shortest such route length over the evaluation (sampled
+  /// every second and at the end), so that a robot that came close and walked on is not scored by where
+  /// it ended.
   std::string finalDistance = kFinalDistanceStraight;
   /// goal: true, the evaluation ends on reaching the goal with fitness 10 (SPEC §5.2); false, it runs its
   /// whole time and scores 10·(1 − d_final/d_start) at the end, the goal counting as reached if the core

@@ -45,6 +45,12 @@
   </provides>
   <content_rating type="oars-1.1"/>
   <releases>
+    <release version="0.6.1" date="2026-12-24">
+      <description>
+        <p>The A* fitness's final distance as the closest approach along the route; chapter 3 and the
+          thesis-choices studies at physics revision 8; every speed target measured again.</p>
+      </description>
+    </release>
     <release version="0.6.0" date="2026-12-24">
       <description>
         <p>Physics revision 8: the robot engine bounds friction as RoboGen's ODE does, so RoboGen's robots

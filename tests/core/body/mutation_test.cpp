@@ -12,6 +12,7 @@
 
 #include "recolab/body/geometry.hpp"
 #include "support/fixtures.hpp"
+#include "support/sanitizer.hpp"
 
 namespace recolab::body {
 namespace {
@@ -20,11 +21,7 @@ namespace {
 int scaled(int n) {
   if (const char* s = std::getenv("RECOLAB_PROPERTY_SCALE"); s && *s)
     return std::max(1, static_cast<int>(n * std::atof(s)));
-#if defined(__SANITIZE_ADDRESS__)
-  return std::max(1, n / 20);
-#else
-  return n;
-#endif
+  return test::kUnderAsan ? std::max(1, n / 20) : n;
 }
 
 struct Walk {

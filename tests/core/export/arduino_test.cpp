@@ -15,14 +15,7 @@
 #include "recolab/brain/network.hpp"
 #include "recolab/export/export.hpp"
 #include "support/fixtures.hpp"
-
-#if defined(__SANITIZE_ADDRESS__)
-#define RECOLAB_TEST_UNDER_ASAN 1
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define RECOLAB_TEST_UNDER_ASAN 1
-#endif
-#endif
+#include "support/sanitizer.hpp"
 
 namespace recolab::exporter {
 namespace {
@@ -271,7 +264,7 @@ TEST(HostEquivalence, EightServosThreeSensors) {
 }
 
 TEST(LeonardoBuild, SketchesCompileAndFit) {
-#ifdef RECOLAB_TEST_UNDER_ASAN
+#if RECOLAB_TEST_UNDER_ASAN
   GTEST_SKIP()
       << "AVR compile skipped in the sanitizer build (same generated code as the normal build; slow)";
 #else

@@ -17,6 +17,7 @@
 #include <set>
 #include <sstream>
 #include <thread>
+#include <vector>
 
 #include "core/export/sim_poses.hpp"
 #include "core/export/stl_check.hpp"
@@ -27,6 +28,7 @@
 #include "recolab/robot/robot.hpp"
 #include "recolab/sim/simulation.hpp"
 #include "support/fixtures.hpp"
+#include "support/sanitizer.hpp"
 
 namespace recolab::exporter {
 namespace {
@@ -148,9 +150,13 @@ TEST_P(AssemblyPlacement, EveryPartsMeshSitsOnItsSimulatedPose) {
   EXPECT_GT(designs, 0);
 }
 
-INSTANTIATE_TEST_SUITE_P(RobogenExamples, AssemblyPlacement,
-                         ::testing::Values("walkingStarfish", "gait-param-legs", "gait-sensor-snake",
-                                           "gait-hexapod"));
+// Under ASan two of the four robots (the starfish's hinges and bricks, the snake's sensors); the plain build
+// runs all four, the bars and the hexapod included.
+INSTANTIATE_TEST_SUITE_P(
+    RobogenExamples, AssemblyPlacement,
+    ::testing::ValuesIn(test::kUnderAsan ? std::vector<const char*>{"walkingStarfish", "gait-sensor-snake"}
+                                         : std::vector<const char*>{"walkingStarfish", "gait-param-legs",
+                                                                    "gait-sensor-snake", "gait-hexapod"}));
 
 // Each design's connection plate: its outer face on the simulated slot face (x = 0 on the parent side, the
 // child slot on the other), the plate's 34 mm centred on the slot within RoboGen's own offsets.

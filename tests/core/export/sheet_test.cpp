@@ -12,6 +12,7 @@
 #include <Eigen/Geometry>
 #include <fstream>
 #include <map>
+#include <vector>
 // GCC 12 reports std::regex's own std::function members as maybe-uninitialized in the sanitizer build
 // (-O1 -fsanitize=address,undefined): a false positive inside libstdc++, not in this file.
 #pragma GCC diagnostic push
@@ -25,6 +26,7 @@
 #include "recolab/body/geometry.hpp"
 #include "recolab/export/export.hpp"
 #include "support/fixtures.hpp"
+#include "support/sanitizer.hpp"
 
 namespace recolab::exporter {
 namespace {
@@ -85,9 +87,13 @@ TEST_P(SheetSteps, EveryPartOnceParentsFirst) {
   EXPECT_EQ(counted, static_cast<int>(pieces.size()));
 }
 
-INSTANTIATE_TEST_SUITE_P(RobogenAndEvolved, SheetSteps,
-                         ::testing::Values("walkingStarfish", "gait-sensor-snake", "gait-hexapod",
-                                           "gait-param-legs", "evolved-s11-g30"));
+// Under ASan the robots with parametric bars (built by OpenSCAD, the slowest) run in the plain build only.
+INSTANTIATE_TEST_SUITE_P(
+    RobogenAndEvolved, SheetSteps,
+    ::testing::ValuesIn(test::kUnderAsan
+                            ? std::vector<const char*>{"walkingStarfish", "gait-sensor-snake", "gait-hexapod"}
+                            : std::vector<const char*>{"walkingStarfish", "gait-sensor-snake", "gait-hexapod",
+                                                       "gait-param-legs", "evolved-s11-g30"}));
 
 // Wiring rows of the sheet's HTML: part id -> pin.
 std::map<std::string, std::string> sheetPins(const std::string& html) {
@@ -113,9 +119,17 @@ std::map<std::string, std::string> headerPins(const std::string& header) {
 }
 
 TEST(Sheet, PinsAreTheSketchPins) {
-  for (const char* name : {"gait-sensor-snake", "walkingStarfish"}) {
+  // Under ASan one robot with RoboGen's pins (its servos and sensors); the plain build runs both robots with
+  // both pin maps (every sheet is drawn with its pictures, a minute under ASan).
+  const std::vector<const char*> robots =
+      test::kUnderAsan ? std::vector<const char*>{"gait-sensor-snake"}
+                       : std::vector<const char*>{"gait-sensor-snake", "walkingStarfish"};
+  const std::vector<PinMap> pinMaps =
+      test::kUnderAsan ? std::vector<PinMap>{PinMap{}}
+                       : std::vector<PinMap>{PinMap{}, PinMap{{12, 4, 7, 8, 9, 10, 11, 5}, {5, 3, 1, 0}}};
+  for (const char* name : robots) {
     const robot::Robot r = robot::loadRobot(test::robogenRobot(name));
-    for (const PinMap& pins : {PinMap{}, PinMap{{12, 4, 7, 8, 9, 10, 11, 5}, {5, 3, 1, 0}}}) {
+    for (const PinMap& pins : pinMaps) {
       ArduinoOptions o;
       o.pins = pins;
       const auto dir = test::scratchDir(std::string("sheet-pins-") + name);

@@ -13,14 +13,11 @@
 #include "recolab/learning/reward.hpp"
 #include "support/allocation_counter.hpp"
 #include "support/fixtures.hpp"
+#include "support/sanitizer.hpp"
 
 // The sanitizer build skips the allocation test (AddressSanitizer brings its own allocator); the plain
 // build counts.
-#if defined(__SANITIZE_ADDRESS__)
-#define RECOLAB_COUNT_ALLOCATIONS 0
-#else
-#define RECOLAB_COUNT_ALLOCATIONS 1
-#endif
+#define RECOLAB_COUNT_ALLOCATIONS (!RECOLAB_TEST_UNDER_ASAN)
 
 namespace recolab::learning {
 namespace {

@@ -13,12 +13,17 @@ else
   mapfile -t files < <(find app core widgets tests -name '*.cpp' -o -name '*.hpp')
 fi
 [[ ${#files[@]} -gt 100 ]] || { echo "FAIL: only ${#files[@]} C++ files found under $SRC" >&2; exit 1; }
-bad=()
-for f in "${files[@]}"; do
-  "$CLANG_FORMAT" --dry-run -Werror "$f" >/dev/null 2>&1 || bad+=("$f")
-done
+# Checked in batches (one clang-format process per file costs a start-up each: 33 s against 2 s for the
+# tree); a file it would change is reported as "FILE:LINE:COL: error: code should be clang-formatted".
+log=$(printf '%s\0' "${files[@]}" | xargs -0 -P "$(nproc)" -n 40 "$CLANG_FORMAT" --dry-run -Werror 2>&1 >/dev/null) || true
+mapfile -t bad < <(printf '%s\n' "$log" | sed -n 's/^\(.*\):[0-9]*:[0-9]*: error: .*/\1/p' | sort -u)
 if [[ ${#bad[@]} -gt 0 ]]; then
   printf 'not formatted: %s\n' "${bad[@]}" >&2
+  exit 1
+fi
+if [[ -n $log ]]; then
+  printf '%s\n' "$log" >&2
+  echo "FAIL: $CLANG_FORMAT reported a problem" >&2
   exit 1
 fi
 echo "ok: ${#files[@]} files formatted"

@@ -63,6 +63,10 @@ struct Command {
   std::string summary;  ///< one line for the overview
   std::string usage;    ///< full --help text
   std::function<int(Args&)> run;
+  /// Builds the --help text when it is first needed, instead of `usage`: for help that comes from tables
+  /// (fieldHelp) which are complete only once every static initialiser has run.
+  std::function<std::string()> makeUsage = {};
+  std::string help() const { return makeUsage ? makeUsage() : usage; }
 };
 
 /// Registers a command (called from a static initialiser in each cmd_*.cpp).

@@ -49,7 +49,7 @@ void writeBash(std::ostream& out) {
   for (const auto& c : commands().entries()) {
     const std::string& name = c.name;
     if (name == "bench") continue;
-    std::vector<std::string> words = optionsIn(c.usage);
+    std::vector<std::string> words = optionsIn(c.help());
     // Words a command takes in place of a file: `study report DIR`, `completion bash`.
     if (name == "study") words.insert(words.begin(), "report");
     if (name == "completion") words.insert(words.begin(), "bash");

@@ -9,10 +9,12 @@
 #include <iostream>
 
 #include "cli.hpp"
+#include "field_options.hpp"
 #include "progress.hpp"
 #include "recolab/arena/arena.hpp"
 #include "recolab/common/error.hpp"
 #include "recolab/common/paths.hpp"
+#include "recolab/evolution/parameters.hpp"
 #include "recolab/learning/learning.hpp"
 #include "recolab/learning/reward.hpp"
 #include "recolab/robot/robot.hpp"
@@ -26,28 +28,20 @@ constexpr int kSummaryWindow = 100;
 // Progress lines when piped: one per tenth of the episodes (one per episode when there are fewer).
 constexpr int kProgressLines = 10;
 
-std::string joinNames(const std::vector<std::string>& names) {
-  std::string s;
-  for (const auto& n : names) s += (s.empty() ? "" : "|") + n;
-  return s;
-}
-
 int runLearn(Args& args) {
-  const learning::LearningConfig defaults;
   const std::string arenaName = args.string("--arena", "open");
   const auto goalText = args.option("--goal");
-  learning::LearningConfig config = defaults;
+  // The learning fields: defaults, ranges and choices from the experiment's parameter table.
+  learning::LearningConfig config;
   config.enabled = true;
-  const long long episodes = args.integerIn("--episodes", 1, kMaxCliEpisodes).value_or(defaults.episodes);
-  config.episodeSeconds =
-      args.numberIn("--episode-seconds", defaults.episodeSeconds, 0, sim::kMaxSeconds, /*lowOpen=*/true);
-  config.alpha = args.number("--alpha", defaults.alpha);
-  config.beta = args.number("--beta", defaults.beta);
-  config.reward = args.string("--reward", defaults.reward);
-  config.method = args.string("--method", defaults.method);
-  config.explorationSigma = args.number("--sigma", defaults.explorationSigma);
-  const long long baselineSteps =
-      args.integerIn("--baseline-steps", 1, 1'000'000).value_or(defaults.baselineSteps);
+  config.episodes = static_cast<int>(fieldInteger(args, "--episodes", "/learning/episodes"));
+  config.episodeSeconds = fieldNumber(args, "--episode-seconds", "/learning/episodeSeconds");
+  config.alpha = fieldNumber(args, "--alpha", "/learning/alpha");
+  config.beta = fieldNumber(args, "--beta", "/learning/beta");
+  config.reward = fieldChoice(args, "--reward", "/learning/reward");
+  config.method = fieldChoice(args, "--method", "/learning/method");
+  config.explorationSigma = fieldNumber(args, "--sigma", "/learning/explorationSigma");
+  config.baselineSteps = static_cast<int>(fieldInteger(args, "--baseline-steps", "/learning/baselineSteps"));
   const long long seed = args.integer("--seed", 1);
   const auto output = args.option("--output", "-o");
   const bool json = args.flag("--json");
@@ -59,19 +53,7 @@ int runLearn(Args& args) {
   const auto pos = args.positionals();
   args.finish();
   if (pos.size() != 1) throw UsageError("expected one robot file");
-  config.episodes = static_cast<int>(episodes);
-  if (!(config.alpha >= 0)) throw UsageError("--alpha: must not be negative");
-  if (!(config.beta > 0 && config.beta <= 1)) throw UsageError("--beta: must be in (0, 1]");
   if (seed < 0) throw UsageError("--seed: must not be negative");
-  const auto methods = learning::learningMethodNames();
-  if (std::find(methods.begin(), methods.end(), config.method) == methods.end())
-    throw UsageError("--method: unknown method '" + config.method + "' (known: " + joinNames(methods) + ")");
-  if (!(config.explorationSigma > 0 && config.explorationSigma <= 1))
-    throw UsageError("--sigma: must be in (0, 1]");
-  config.baselineSteps = static_cast<int>(baselineSteps);
-  if (!learning::rewardRegistry().contains(config.reward))
-    throw UsageError("--reward: unknown reward '" + config.reward +
-                     "' (known: " + learning::rewardRegistry().known("|") + ")");
 
   const robot::Robot robot = robot::loadRobot(pos[0]);
   if (auto why = brain::checkBrainMatchesBody(robot.brain, robot.body)) throw Error(pos[0] + ": " + *why);
@@ -177,7 +159,7 @@ int runLearn(Args& args) {
       "%lld\n",
       robot.name.c_str(), arena.name.c_str(), goal.name.c_str(), goal.x, goal.y, result.rewardUsed.c_str(),
       config.alpha, config.beta, config.episodes, config.episodeSeconds, seed);
-  if (config.method != defaults.method)
+  if (config.method != learning::LearningConfig{}.method)
     std::printf("method %s, sigma %g, baseline %d steps\n", config.method.c_str(), config.explorationSigma,
                 config.baselineSteps);
   if (!result.rewardNote.empty()) std::printf("note: %s\n", result.rewardNote.c_str());
@@ -196,49 +178,68 @@ int runLearn(Args& args) {
   return 0;
 }
 
-const bool registered = registerCommand(
-    {"learn", "lifetime learning (ReCoAl, OLPOMDP) of a robot's brain in an arena",
-     "usage: recolab-cli learn ROBOT.json [--arena ARENA] [--goal G] [--episodes N] [--episode-seconds S]\n"
-     "                         [--alpha A] [--beta B] [--reward euclid|steer|sensor] [--seed S]\n"
-     "                         [--method thesis|stochastic] [--sigma SIGMA] [--baseline-steps TAU]\n"
-     "                         [-o LEARNED.json] [--csv REWARDS.csv] [--engine E] [--json]\n"
-     "                         [--progress auto|bar|lines|json|none]\n\n"
-     "Runs OLPOMDP (thesis Algorithm 4) on ROBOT.json: N episodes of S simulated seconds, each starting "
-     "from\n"
-     "the arena's start pose with the weights the previous episode ended with; every control step the\n"
-     "eligibility trace z <- beta z + grad(pi)/pi and the weights theta <- theta + alpha r z are updated.\n"
-     "Feed-forward brains use backpropagation (Eqs. 5.1-5.22); recurrent brains the thesis's simplified\n"
-     "per-neuron error. Gains, biases and oscillator parameters are not trained. A brain whose weights are\n"
-     "all zero is not trained (bootstrapping). With --method stochastic (feed-forward brains only) each\n"
-     "output is sampled a = y + SIGMA*N(0,1) (the servo gets a clamped to [0,1]), the score is\n"
-     "grad log pi(a) = (a - y)/SIGMA^2 dy/dtheta and theta <- theta + alpha (r - b) z, b a running mean of\n"
-     "the reward; the learned brain is the deterministic y. See docs/learning.md.\n\n"
-     "  --arena ARENA          shipped arena name or JSON file (default open)\n"
-     "  --goal G               goal name in the arena, or X,Y in metres (default: the arena's first goal)\n"
-     "  --episodes N           episodes (default 3000)\n"
-     "  --episode-seconds S    simulated seconds per episode (default 10)\n"
-     "  --alpha A              learning rate (default 0.01)\n"
-     "  --beta B               eligibility-trace discount in (0, 1] (default 0.95)\n"
-     "  --reward R             euclid (Eq. 5.23, -distance to goal), steer (Eq. 5.24), sensor (Eq. 5.25;\n"
-     "                         falls back to steer without IR sensors)   (default euclid)\n"
-     "  --method M             thesis (Algorithm 4, the default) or stochastic (Gaussian exploration,\n"
-     "                         likelihood-ratio score, reward baseline)\n"
-     "  --sigma SIGMA          stochastic: action noise sigma in (0, 1] of the output range (default 0.1)\n"
-     "  --baseline-steps TAU   stochastic: baseline b <- b + (r - b)/TAU, control steps (default 25)\n"
-     "  --seed S               seed of the per-episode noise streams (default 1)\n"
-     "  -o, --output FILE      write the robot with the learned brain (ReCoLab JSON)\n"
-     "  --json                 print a JSON summary instead of one line per episode: mean reward of the "
-     "first\n"
-     "                         and last 100 episodes, every episode's reward (episodeRewards), skipped,\n"
-     "                         valid, episodes per second\n"
-     "  --csv FILE             write every episode's reward to FILE (episode,reward, full precision)\n"
-     "  --engine E             physics engine: robot (ReCoLab's, default) or bullet (the reference)\n"
-     "  --progress MODE        on stderr: auto (default: a bar when stderr is a terminal, else a line per\n"
-     "                         tenth of the episodes), bar, lines, json (JSON Lines: start, one episode "
-     "event\n"
-     "                         per episode with its reward and the best so far, done; docs/analysis.md) or\n"
-     "                         none. stdout (the episode lines, --json) is the same whatever the mode\n",
-     runLearn});
+// The learning options' lines come from the experiment's parameter table (field_options.hpp).
+std::string learnUsage() {
+  constexpr int kColumn = 25;
+  const auto choices = [](const char* pointer) {
+    std::string out;
+    for (const auto& c : evolution::findParameter(pointer)->choices) out += (out.empty() ? "" : "|") + c;
+    return out;
+  };
+  return "usage: recolab-cli learn ROBOT.json [--arena ARENA] [--goal G] [--episodes N] [--episode-seconds "
+         "S]\n"
+         "                         [--alpha A] [--beta B] [--reward " +
+         choices("/learning/reward") + "] [--seed S]\n                         [--method " +
+         choices("/learning/method") +
+         "] [--sigma SIGMA] [--baseline-steps TAU]\n"
+         "                         [-o LEARNED.json] [--csv REWARDS.csv] [--engine E] [--json]\n"
+         "                         [--progress auto|bar|lines|json|none]\n\n"
+         "Runs OLPOMDP (thesis Algorithm 4) on ROBOT.json: N episodes of S simulated seconds, each starting "
+         "from\n"
+         "the arena's start pose with the weights the previous episode ended with; every control step the\n"
+         "eligibility trace z <- beta z + grad(pi)/pi and the weights theta <- theta + alpha r z are "
+         "updated.\n"
+         "Feed-forward brains use backpropagation (Eqs. 5.1-5.22); recurrent brains the thesis's simplified\n"
+         "per-neuron error. Gains, biases and oscillator parameters are not trained. A brain whose weights "
+         "are\n"
+         "all zero is not trained (bootstrapping). With --method stochastic (feed-forward brains only) each\n"
+         "output is sampled a = y + SIGMA*N(0,1) (the servo gets a clamped to [0,1]), the score is\n"
+         "grad log pi(a) = (a - y)/SIGMA^2 dy/dtheta and theta <- theta + alpha (r - b) z, b a running mean "
+         "of\n"
+         "the reward; the learned brain is the deterministic y. See docs/learning.md. The learning options'\n"
+         "meanings, ranges and defaults are the experiment file's \"learning\" fields "
+         "(docs/parameters.md).\n\n"
+         "  --arena ARENA          shipped arena name or JSON file (default open)\n"
+         "  --goal G               goal name in the arena, or X,Y in metres (default: the arena's first "
+         "goal)\n" +
+         fieldHelp("--episodes", "N", "/learning/episodes", kColumn) +
+         fieldHelp("--episode-seconds", "S", "/learning/episodeSeconds", kColumn) +
+         fieldHelp("--alpha", "A", "/learning/alpha", kColumn) +
+         fieldHelp("--beta", "B", "/learning/beta", kColumn) +
+         fieldHelp("--reward", "R", "/learning/reward", kColumn) +
+         fieldHelp("--method", "M", "/learning/method", kColumn) +
+         fieldHelp("--sigma", "SIGMA", "/learning/explorationSigma", kColumn, "stochastic: ") +
+         fieldHelp("--baseline-steps", "TAU", "/learning/baselineSteps", kColumn, "stochastic: ") +
+         "  --seed S               seed of the per-episode noise streams (default 1)\n"
+         "  -o, --output FILE      write the robot with the learned brain (ReCoLab JSON)\n"
+         "  --json                 print a JSON summary instead of one line per episode: mean reward of the "
+         "first\n"
+         "                         and last 100 episodes, every episode's reward (episodeRewards), skipped,\n"
+         "                         valid, episodes per second\n"
+         "  --csv FILE             write every episode's reward to FILE (episode,reward, full precision)\n"
+         "  --engine E             physics engine: robot (ReCoLab's, default) or bullet (the reference)\n"
+         "  --progress MODE        on stderr: auto (default: a bar when stderr is a terminal, else a line "
+         "per\n"
+         "                         tenth of the episodes), bar, lines, json (JSON Lines: start, one episode "
+         "event\n"
+         "                         per episode with its reward and the best so far, done; docs/analysis.md) "
+         "or\n"
+         "                         none. stdout (the episode lines, --json) is the same whatever the mode\n";
+}
+
+const bool registered =
+    registerCommand({"learn", "lifetime learning (ReCoAl, OLPOMDP) of a robot's brain in an arena", "",
+                     runLearn, learnUsage});
 
 }  // namespace
 }  // namespace recolab::cli

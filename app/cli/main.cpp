@@ -266,7 +266,7 @@ int main(int argc, char** argv) {
           return 0;
         }
       }
-      std::cout << cmd.usage;
+      std::cout << cmd.help();
       return 0;
     }
   }
@@ -284,7 +284,7 @@ int main(int argc, char** argv) {
     Args parsed(name, args);
     return cmd.run(parsed);
   } catch (const UsageError& e) {
-    std::cerr << "recolab-cli " << name << ": " << e.what() << "\n\n" << cmd.usage;
+    std::cerr << "recolab-cli " << name << ": " << e.what() << "\n\n" << cmd.help();
     return 2;
   } catch (const recolab::Error& e) {
     std::cerr << "recolab-cli " << name << ": error: " << e.what() << "\n";

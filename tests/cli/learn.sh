@@ -6,6 +6,7 @@
 set -euo pipefail
 
 CLI=${RECOLAB_CLI:?RECOLAB_CLI must point at recolab-cli}
+SRC=${RECOLAB_SOURCE_DIR:?RECOLAB_SOURCE_DIR must point at the source tree}
 command -v python3 >/dev/null || { echo "FAIL: python3 is needed to read JSON" >&2; exit 1; }
 WORK=$(mktemp -d "${TMPDIR:-/tmp}/recolab-learn-XXXXXX")
 trap 'rm -rf "$WORK"' EXIT
@@ -112,12 +113,27 @@ bad() {  # bad STATUS FRAGMENT ARGS...
 }
 bad 2 "--beta: must be in (0, 1]" ffn.json --beta 0
 bad 2 "--beta: must be in (0, 1]" ffn.json --beta 1.5
-bad 2 "--alpha: must not be negative" ffn.json --alpha -1
-bad 2 "--episodes: must be in [1, 100000000], got 0" ffn.json --episodes 0
-bad 2 "unknown reward 'speed'" ffn.json --reward speed
-bad 2 "--method: unknown method 'gradient'" ffn.json --method gradient
+bad 2 "--alpha: must be ≥ 0 (/learning/alpha), got -1" ffn.json --alpha -1
+bad 2 "--episodes: must be in [1, 100000000] (/learning/episodes), got 0" ffn.json --episodes 0
+bad 2 "--episode-seconds: must be in (0, 3600] (s; /learning/episodeSeconds), got 4000" ffn.json --episode-seconds 4000
+bad 2 "--reward: unknown value 'speed' (known: euclid, steer, sensor; /learning/reward)" ffn.json --reward speed
+bad 2 "--method: unknown value 'gradient' (known: thesis, stochastic; /learning/method)" ffn.json --method gradient
 bad 2 "--sigma: must be in (0, 1]" ffn.json --method stochastic --sigma 0
-bad 2 "--baseline-steps: must be in [1, 1000000], got 0" ffn.json --method stochastic --baseline-steps 0
+bad 2 "--baseline-steps: must be in [1, 1000000] (steps; /learning/baselineSteps), got 0" ffn.json --method stochastic --baseline-steps 0
+
+# The learning options' help, ranges and defaults are the experiment's fields (the parameter table), as
+# docs/parameters.md, generated from the same table, states them.
+help=$("$CLI" learn --help)
+for row in "alpha|--alpha A|≥ 0|0.01" "beta|--beta B|(0, 1]|0.95" "episodes|--episodes N|[1, 100000000]|3000" \
+           "episodeSeconds|--episode-seconds S|(0, 3600]|10.0" "baselineSteps|--baseline-steps TAU|[1, 1000000]|25"; do
+  IFS='|' read -r field option range default <<<"$row"
+  line=$(grep -F -A1 -- "  $option " <<<"$help" | tr -s ' \n' ' ')
+  expect_contains "$line" "$range"
+  expect_contains "$line" "default $default)."
+  doc=$(grep -F "| \`/learning/$field\` |" "$SRC/docs/parameters.md")
+  expect_contains "$doc" "$range"
+  expect_contains "$doc" "\`$default\`"
+done
 bad 2 "expected one robot file"
 bad 2 "--episodes" ffn.json --episodes many
 bad 1 "missing.json" missing.json

@@ -317,7 +317,8 @@ std::vector<Parameter> buildTable() {
             kLearning, "stochastic needs brain kind ffn", learning::learningMethodNames()),
       entry("/learning/episodes", "learning", K::Integer, "Episodes EP", "", closed(1, 1e8),
             "Learning episodes per robot.", kLearning),
-      entry("/learning/episodeSeconds", "learning", K::Real, "Episode length", "s", above(0),
+      entry("/learning/episodeSeconds", "learning", K::Real, "Episode length", "s",
+            ParameterRange{0, sim::kMaxSeconds, true},
             "Simulated time of one learning episode.", kLearning),
       entry("/learning/reward", "learning", K::Choice, "Reward", "", none,
             "euclid: nearing the goal (Eq. 5.23); steer: heading to it (Eq. 5.24); sensor: avoiding "

@@ -59,8 +59,9 @@ LearningConfig learningConfigFromJson(const JsonCursor& c) {
   r.episodes = static_cast<int>(c.getIntIn("episodes", d.episodes, 1, kMaxEpisodes));
   if (auto f = c.optional("episodeSeconds")) {
     r.episodeSeconds = f->getDouble();
-    if (!(r.episodeSeconds > 0.0) || !std::isfinite(r.episodeSeconds))
-      f->fail("must be a positive number of seconds, got " + f->value().dump());
+    // An hour at most, as a fitness evaluation (sim::kMaxSeconds).
+    if (!(r.episodeSeconds > 0.0 && r.episodeSeconds <= sim::kMaxSeconds))
+      f->fail("must be in (0, 3600] seconds, got " + f->value().dump());
   }
   r.alpha = c.getDoubleIn("alpha", d.alpha, 0.0, kInf);
   if (auto f = c.optional("beta")) {

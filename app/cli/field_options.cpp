@@ -1,0 +1,122 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "field_options.hpp"
+
+#include <algorithm>
+#include <sstream>
+#include <stdexcept>
+
+#include "recolab/evolution/parameters.hpp"
+
+namespace recolab::cli {
+
+namespace {
+
+constexpr std::size_t kHelpWidth = 108;  // characters a --help line may take
+
+const evolution::Parameter& field(const std::string& pointer) {
+  const evolution::Parameter* p = evolution::findParameter(pointer);
+  if (!p) throw std::logic_error("no parameter " + pointer + " in the experiment's table");
+  return *p;
+}
+
+bool isInteger(const evolution::Parameter& p) {
+  return p.kind == evolution::ParameterKind::Integer;
+}
+
+std::string join(const std::vector<std::string>& words, const std::string& sep) {
+  std::string out;
+  for (const auto& w : words) out += (out.empty() ? "" : sep) + w;
+  return out;
+}
+
+// "≥ 0" or "in (0, 1]", for "must be …".
+std::string rangeWords(const evolution::Parameter& p) {
+  const std::string text = p.range->text(isInteger(p));
+  return (text[0] == '[' || text[0] == '(') ? "in " + text : text;
+}
+
+// The default as the experiment file writes it: 0.01, 10.0, 3000, euclid (a word without its quotes).
+std::string defaultText(const evolution::Parameter& p) {
+  const Json d = p.defaultValue();
+  return d.is_string() ? d.get<std::string>() : d.dump();
+}
+
+void outOfRange(const std::string& flag, const evolution::Parameter& p, const std::string& got) {
+  throw UsageError(flag + ": must be " + rangeWords(p) + " (" + (p.unit.empty() ? "" : p.unit + "; ") +
+                   p.pointer + "), got " + got);
+}
+
+}  // namespace
+
+std::string fieldHelp(const std::string& flag, const std::string& metavar, const std::string& pointer,
+                      int column, const std::string& prefix) {
+  const evolution::Parameter& p = field(pointer);
+  // A range or a unit is one word for the wrapping ('\x01' stands for its spaces until the end).
+  const auto unbroken = [](std::string t) {
+    std::replace(t.begin(), t.end(), ' ', '\x01');
+    return t;
+  };
+  std::string facts;
+  if (!p.unit.empty()) facts += unbroken(p.unit) + "; ";
+  if (!p.choices.empty()) facts += join(p.choices, " | ") + "; ";
+  if (p.range) facts += unbroken(p.range->text(isInteger(p))) + "; ";
+  facts += "default " + defaultText(p);
+  // "Meaning (facts)." — after a prefix the meaning goes on in lower case ("stochastic: time constant …").
+  std::string meaning = p.meaning;
+  if (!meaning.empty() && meaning.back() == '.') meaning.pop_back();
+  if (!prefix.empty() && !meaning.empty() && meaning[0] >= 'A' && meaning[0] <= 'Z' &&
+      !(meaning.size() > 1 && meaning[1] >= 'A' && meaning[1] <= 'Z'))
+    meaning[0] = static_cast<char>(meaning[0] - 'A' + 'a');
+  const std::string text = prefix + meaning + " (" + facts + ").";
+  std::string head = "  " + flag + " " + metavar;
+  const auto indent = static_cast<std::size_t>(column);
+  head.resize(std::max(head.size() + 1, indent), ' ');
+  // Word-wrap the text at kHelpWidth, continuation lines indented to `column`.
+  std::string out = head, line;
+  std::istringstream words(text);
+  std::string word;
+  std::size_t width = head.size();
+  bool first = true;
+  while (words >> word) {
+    if (!first && width + 1 + word.size() > kHelpWidth) {
+      out += "\n" + std::string(indent, ' ');
+      width = indent;
+      first = true;
+    }
+    out += (first ? "" : " ") + word;
+    width += (first ? 0 : 1) + word.size();
+    first = false;
+  }
+  std::replace(out.begin(), out.end(), '\x01', ' ');
+  return out + "\n";
+}
+
+double fieldNumber(Args& args, const std::string& flag, const std::string& pointer) {
+  const evolution::Parameter& p = field(pointer);
+  const auto text = args.option(flag);
+  if (!text) return p.defaultValue().get<double>();
+  const double v = parseNumber(flag, *text);
+  if (p.range && !p.range->contains(v)) outOfRange(flag, p, *text);
+  return v;
+}
+
+long long fieldInteger(Args& args, const std::string& flag, const std::string& pointer) {
+  const evolution::Parameter& p = field(pointer);
+  const auto text = args.option(flag);
+  if (!text) return p.defaultValue().get<long long>();
+  const long long v = parseInteger(flag, *text);
+  if (p.range && !p.range->contains(static_cast<double>(v))) outOfRange(flag, p, *text);
+  return v;
+}
+
+std::string fieldChoice(Args& args, const std::string& flag, const std::string& pointer) {
+  const evolution::Parameter& p = field(pointer);
+  const auto text = args.option(flag);
+  if (!text) return p.defaultValue().get<std::string>();
+  if (std::find(p.choices.begin(), p.choices.end(), *text) == p.choices.end())
+    throw UsageError(flag + ": unknown value '" + *text + "' (known: " + join(p.choices, ", ") + "; " +
+                     p.pointer + ")");
+  return *text;
+}
+
+}  // namespace recolab::cli

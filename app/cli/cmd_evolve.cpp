@@ -10,6 +10,7 @@
 
 #include "cli.hpp"
 #include "evolve_run.hpp"
+#include "field_options.hpp"
 #include "recolab/common/paths.hpp"
 #include "recolab/evolution/evolver.hpp"
 
@@ -121,38 +122,49 @@ int runEvolution(evolution::RunStore& store, const std::string& executorName, in
 
 namespace {
 
-const char* kUsage =
-    "usage: recolab-cli evolve EXPERIMENT.json | --preset NAME [options] -o RUN.db\n"
-    "\n"
-    "Runs evolution (SPEC section 4) and writes every robot, generation and the RNG state to a run "
-    "database,\n"
-    "one transaction per generation. Ctrl-C (SIGINT) or SIGTERM stops cleanly at the last complete\n"
-    "generation; 'recolab-cli resume RUN.db' continues it with identical results.\n"
-    "\n"
-    "options (override the experiment):\n"
-    "  --preset NAME        start from a shipped preset (default, ch3, ch4, ch5) instead of a file\n"
-    "  --arena A            arena file or shipped name (open, thesis-obstacles, maze)\n"
-    "  --goal G             goal name in the arena (A, B, C) or X,Y in metres\n"
-    "  --fitness F          distance | goal | astar | astar-replan | nsga2\n"
-    "  --seed S             run seed (a run is repeatable from it)\n"
-    "  --generations N      generations after the initial population\n"
-    "  --learning           enable lifetime learning (ReCoAl)\n"
-    "  --no-learning        disable it (the 'standard EA' counterpart of a ReCoAl preset such as ch5)\n"
-    "  --episodes N         learning episodes per robot\n"
-    "  --threads N          evaluation threads (0 = all cores; default 0)\n"
-    "  --executor E         threads | mpi (default threads)\n"
-    "  --eval-timeout S     with mpi: a worker silent for S s is declared lost (default 60)\n"
-    "  -o, --output RUN.db  the run database to create\n"
-    "  --force              overwrite RUN.db if it exists\n"
-    "  --progress MODE      auto (default: a bar on a terminal, else one line per generation), bar, lines,\n"
-    "                       json (JSON Lines on stderr: start, one generation event per generation with\n"
-    "                       the stats --json fields, done; docs/analysis.md) or none\n"
-    "\n"
-    "The experiment is validated before any work starts (mu >= 1, probabilities in [0,1], the goal exists,\n"
-    "is not inside an obstacle and can be reached, ...); a bad one exits with status 1 naming the field.\n"
-    "On a terminal a progress bar shows best/mean fitness and the ETA; otherwise one line per generation\n"
-    "(--progress chooses).\n"
-    "Exit status: 0 finished, 1 bad input, 2 misuse, 130 stopped by a signal.\n";
+// The lines of the options that set experiment fields come from the parameter table (field_options.hpp).
+std::string evolveUsage() {
+  constexpr int kColumn = 23;
+  return std::string(
+             "usage: recolab-cli evolve EXPERIMENT.json | --preset NAME [options] -o RUN.db\n"
+             "\n"
+             "Runs evolution (SPEC section 4) and writes every robot, generation and the RNG state to a run "
+             "database,\n"
+             "one transaction per generation. Ctrl-C (SIGINT) or SIGTERM stops cleanly at the last complete\n"
+             "generation; 'recolab-cli resume RUN.db' continues it with identical results.\n"
+             "\n"
+             "options (override the experiment):\n"
+             "  --preset NAME        start from a shipped preset (default, ch3, ch4, ch5) instead of a file\n"
+             "  --arena A            arena file or shipped name (open, thesis-obstacles, maze)\n"
+             "  --goal G             goal name in the arena (A, B, C) or X,Y in metres\n") +
+         fieldHelp("--fitness", "F", "/fitness/name", kColumn, "", false) +
+         fieldHelp("--seed", "S", "/seed", kColumn, "", false) +
+         "  --generations N      generations after the initial population\n"
+         "  --learning           enable lifetime learning (ReCoAl)\n"
+         "  --no-learning        disable it (the 'standard EA' counterpart of a ReCoAl preset such as "
+         "ch5)\n" +
+         fieldHelp("--episodes", "N", "/learning/episodes", kColumn, "", false) +
+         std::string(
+             "  --threads N          evaluation threads (0 = all cores; default 0)\n"
+             "  --executor E         threads | mpi (default threads)\n"
+             "  --eval-timeout S     with mpi: a worker silent for S s is declared lost (default 60)\n"
+             "  -o, --output RUN.db  the run database to create\n"
+             "  --force              overwrite RUN.db if it exists\n"
+             "  --progress MODE      auto (default: a bar on a terminal, else one line per generation), bar, "
+             "lines,\n"
+             "                       json (JSON Lines on stderr: start, one generation event per generation "
+             "with\n"
+             "                       the stats --json fields, done; docs/analysis.md) or none\n"
+             "\n"
+             "The experiment is validated before any work starts (mu >= 1, probabilities in [0,1], the goal "
+             "exists,\n"
+             "is not inside an obstacle and can be reached, ...); a bad one exits with status 1 naming the "
+             "field.\n"
+             "On a terminal a progress bar shows best/mean fitness and the ETA; otherwise one line per "
+             "generation\n"
+             "(--progress chooses).\n"
+             "Exit status: 0 finished, 1 bad input, 2 misuse, 130 stopped by a signal.\n");
+}
 
 int runEvolve(Args& args) {
   const auto preset = args.option("--preset");
@@ -218,7 +230,8 @@ int runEvolve(Args& args) {
   return runEvolution(store, executor, static_cast<int>(threads), e.ea.generations, progress, "evolve");
 }
 
-const bool registered = registerCommand({"evolve", "run evolution into a run database", kUsage, runEvolve});
+const bool registered =
+    registerCommand({"evolve", "run evolution into a run database", "", runEvolve, evolveUsage});
 
 }  // namespace
 }  // namespace recolab::cli

@@ -49,7 +49,7 @@ void outOfRange(const std::string& flag, const evolution::Parameter& p, const st
 }  // namespace
 
 std::string fieldHelp(const std::string& flag, const std::string& metavar, const std::string& pointer,
-                      int column, const std::string& prefix) {
+                      int column, const std::string& prefix, bool withDefault) {
   const evolution::Parameter& p = field(pointer);
   // A range or a unit is one word for the wrapping ('\x01' stands for its spaces until the end).
   const auto unbroken = [](std::string t) {
@@ -60,14 +60,15 @@ std::string fieldHelp(const std::string& flag, const std::string& metavar, const
   if (!p.unit.empty()) facts += unbroken(p.unit) + "; ";
   if (!p.choices.empty()) facts += join(p.choices, " | ") + "; ";
   if (p.range) facts += unbroken(p.range->text(isInteger(p))) + "; ";
-  facts += "default " + defaultText(p);
+  if (withDefault) facts += "default " + defaultText(p);
+  while (!facts.empty() && (facts.back() == ' ' || facts.back() == ';')) facts.pop_back();
   // "Meaning (facts)." — after a prefix the meaning goes on in lower case ("stochastic: time constant …").
   std::string meaning = p.meaning;
   if (!meaning.empty() && meaning.back() == '.') meaning.pop_back();
   if (!prefix.empty() && !meaning.empty() && meaning[0] >= 'A' && meaning[0] <= 'Z' &&
       !(meaning.size() > 1 && meaning[1] >= 'A' && meaning[1] <= 'Z'))
     meaning[0] = static_cast<char>(meaning[0] - 'A' + 'a');
-  const std::string text = prefix + meaning + " (" + facts + ").";
+  const std::string text = prefix + meaning + (facts.empty() ? "" : " (" + facts + ")") + ".";
   std::string head = "  " + flag + " " + metavar;
   const auto indent = static_cast<std::size_t>(column);
   head.resize(std::max(head.size() + 1, indent), ' ');

@@ -13,9 +13,11 @@ namespace recolab::cli {
 
 /// The --help line of option `flag` (with `metavar`) for the field at JSON pointer `pointer`: the table's
 /// meaning, then its unit, range or choices and default, wrapped so that the text starts at `column`.
-/// `prefix` goes before the meaning ("stochastic: "). Throws std::logic_error for a pointer not in the table.
+/// `prefix` goes before the meaning ("stochastic: "). `withDefault` false leaves the default out (an option
+/// that overrides an experiment's value, whatever its default). Throws std::logic_error for a pointer not in
+/// the table.
 std::string fieldHelp(const std::string& flag, const std::string& metavar, const std::string& pointer,
-                      int column, const std::string& prefix = "");
+                      int column, const std::string& prefix = "", bool withDefault = true);
 
 /// The option's value, or the field's default when it is not given. A value that is not a number, or is
 /// outside the field's range, is a UsageError naming the option, the range and the field.

@@ -28,6 +28,8 @@ int runMpiBench(Args& args) {
   const bool json = args.flag("--json");
   finishBench(args);
 #ifndef RECOLAB_HAVE_MPI
+  (void)robots;
+  (void)seconds;
   (void)json;
   throw Error("this recolab-cli was built without MPI (libopenmpi-dev)");
 #else

@@ -3,8 +3,10 @@
 
 #include <chrono>
 #include <exception>
+#include <memory>
 
 #include "recolab/body/geometry.hpp"
+#include "recolab/sim/model.hpp"
 
 namespace recolab::evolution {
 
@@ -157,7 +159,9 @@ EvaluationResult evaluateRobot(const Experiment& e, const robot::Robot& robot, s
     } else {
       const arena::Goal goal = e.resolvedGoal();
       const fitness::FitnessContext ctx = contextFor(e, robot, goal);
-      sim::Simulation sim(robot, e.arena, e.sim, &e.arena.start());
+      // One model of the robot for everything below; each trial and learning episode resets the state.
+      const auto model = std::make_shared<const sim::Model>(robot, e.arena, e.sim, &e.arena.start());
+      sim::Simulation sim(model);
 
       // Lifetime learning (ReCoAl): fitness before, OLPOMDP, then the learned brain is what gets judged.
       brain::BrainGenome brain = robot.brain;
@@ -214,7 +218,8 @@ sim::EvaluationOutcome replayRobot(const Experiment& e, const robot::Robot& robo
                                    bool recordFrames) {
   const arena::Goal goal = e.resolvedGoal();
   const fitness::FitnessContext ctx = contextFor(e, robot, goal);
-  sim::Simulation sim(robot, e.arena, e.sim, &e.arena.start());
+  const auto model = std::make_shared<const sim::Model>(robot, e.arena, e.sim, &e.arena.start());
+  sim::Simulation sim(model);
   const TrialsOutcome trials = runTrials(e, robot, robot.brain, sim, ctx, runSeed);
   sim::EvaluateOptions options;
   options.seed =

@@ -1,10 +1,16 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
-/// @file The simulator (Bullet, hidden behind this interface). Model/state split: construction builds the
-/// world once (collision shapes, bodies, joints); reset() restores the start state cheaply, so lifetime
-/// learning can run thousands of episodes without rebuilding anything.
+/// @file The simulator (Bullet and ReCoLab's own engine, hidden behind this interface), split as MuJoCo's
+/// mjModel and mjData: a Model (model.hpp) is what does not change during an episode (the robot's bodies,
+/// hinges and sensor frames, the arena's boxes, the start frame, the SimConfig and the constants that follow
+/// from them), built once per robot and shared as std::shared_ptr<const Model>; a Simulation is one episode's
+/// state over a model (its own physics engine, servo targets, sensor readings, noise stream, step count and
+/// validity). reset() restores the start state cheaply, so lifetime learning runs thousands of episodes on
+/// one Simulation without rebuilding anything, and further Simulations of the same robot (on other threads,
+/// say) reuse its Model instead of building it again.
 ///
-/// Thread safety: one Simulation per thread; different Simulation objects never share state.
+/// Thread safety: one Simulation per thread; different Simulation objects never share mutable state, and any
+/// number of them, on any threads, may share one Model.
 
 #include <Eigen/Core>
 #include <cstdint>
@@ -17,6 +23,7 @@
 #include "recolab/body/geometry.hpp"
 #include "recolab/robot/robot.hpp"
 #include "recolab/sim/config.hpp"
+#include "recolab/sim/model.hpp"
 
 namespace recolab::sim {
 
@@ -76,7 +83,11 @@ double racingDistance(const std::vector<Eigen::Vector3d>& roots, const CorePose&
 
 class Simulation {
  public:
-  /// Builds the world. Throws Error if the robot cannot be built (e.g. empty, NaN parameters).
+  /// A new episode state over `model` (shared, not copied), at the start state of reset(1): builds this
+  /// Simulation's physics engine from the model. Throws Error if `model` is null.
+  explicit Simulation(std::shared_ptr<const Model> model);
+  /// Builds a Model of its own (see Model's constructor, which throws Error if the robot cannot be built,
+  /// e.g. empty, NaN parameters) and a Simulation over it: for one-shot simulations.
   Simulation(const robot::Robot& robot, const arena::Arena& arena, const SimConfig& config,
              const arena::Pose2* start = nullptr);
   ~Simulation();
@@ -86,6 +97,9 @@ class Simulation {
   /// Restores the start state; `seed` seeds the noise stream. No allocation of Bullet objects.
   void reset(std::uint64_t seed);
 
+  /// The model this state runs (the one given at construction, never a copy).
+  const Model& model() const;
+  /// The model's (Model::inputCount, motorCount, bodyCount, config).
   int inputCount() const;
   int motorCount() const;
   /// Rigid bodies after welding every rigidly connected link together (1 + number of hinges).

@@ -238,7 +238,7 @@ int main(int argc, char** argv) {
         return 0;
       }
     }
-    std::cout << cmd->usage;
+    std::cout << cmd->help();
     return 0;
   }
   if (name == "--help" || name == "-h" || name == "help") {

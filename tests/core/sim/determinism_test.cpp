@@ -20,21 +20,13 @@
 #include "recolab/arena/arena.hpp"
 #include "recolab/robot/robot.hpp"
 #include "recolab/sim/simulation.hpp"
+#include "support/fnv_hash.hpp"
 
 namespace recolab::sim {
 namespace {
 
-// FNV-1a, 64 bits.
-struct Hash {
-  std::uint64_t value = 14695981039346656037ull;
-  void add(const void* data, std::size_t size) {
-    const auto* p = static_cast<const unsigned char*>(data);
-    for (std::size_t i = 0; i < size; ++i) {
-      value ^= p[i];
-      value *= 1099511628211ull;
-    }
-  }
-};
+// FNV-1a over every link's pose (and, for the model test, every sensor value) after every control step.
+using Hash = test::Fnv1a;
 
 // Every link's pose (the floats themselves, bit for bit) after every control step.
 class PoseHasher : public StepObserver {

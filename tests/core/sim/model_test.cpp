@@ -18,6 +18,7 @@
 #include "recolab/common/error.hpp"
 #include "recolab/robot/robot.hpp"
 #include "recolab/sim/simulation.hpp"
+#include "support/fnv_hash.hpp"
 
 namespace recolab::sim {
 namespace {
@@ -26,17 +27,8 @@ constexpr double kSeconds = 3.0;
 constexpr std::uint64_t kSeed = 11;
 constexpr int kThreads = 4;
 
-// FNV-1a, 64 bits, over every link's pose and every sensor value after every control step.
-struct Hash {
-  std::uint64_t value = 14695981039346656037ull;
-  void add(const void* data, std::size_t size) {
-    const auto* p = static_cast<const unsigned char*>(data);
-    for (std::size_t i = 0; i < size; ++i) {
-      value ^= p[i];
-      value *= 1099511628211ull;
-    }
-  }
-};
+// FNV-1a over every link's pose (and, for the model test, every sensor value) after every control step.
+using Hash = test::Fnv1a;
 
 class StateHasher : public StepObserver {
  public:

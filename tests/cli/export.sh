@@ -72,11 +72,11 @@ if command -v admesh > /dev/null; then
   for f in "$work"/stl/*.stl; do
     report=$(admesh "$f")
     for field in "Degenerate facets" "Edges fixed" "Facets removed" "Facets added" "Facets reversed" "Backwards edges" "Normals fixed"; do
-      echo "$report" | grep -Eq "^$field +: +0\$" || fail "admesh $(basename "$f"): $field not 0
+      grep -Eq "^$field +: +0\$" <<<"$report" || fail "admesh $(basename "$f"): $field not 0
 $report"
     done
-    echo "$report" | grep -Eq "Number of parts +: +1 " || fail "admesh $(basename "$f"): not one part"
-    echo "$report" | grep -Eq "Volume +: +[0-9]*[1-9]" || fail "admesh $(basename "$f"): volume not positive"
+    grep -Eq "Number of parts +: +1 " <<<"$report" || fail "admesh $(basename "$f"): not one part"
+    grep -Eq "Volume +: +[0-9]*[1-9]" <<<"$report" || fail "admesh $(basename "$f"): volume not positive"
   done
 fi
 for f in walker.ino recolab_robot.h recolab_net.h Makefile; do

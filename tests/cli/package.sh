@@ -19,13 +19,13 @@ echo "built $(basename "$deb")"
 depends=$(dpkg-deb -f "$deb" Depends)
 echo "Depends: $depends"
 for lib in libbullet libqt6widgets6 libsqlite3 libtbb libassimp libopenscenegraph; do
-  echo "$depends" | grep -q "$lib" || { echo "FAIL: Depends lacks $lib"; exit 1; }
+  grep -q "$lib" <<<"$depends" || { echo "FAIL: Depends lacks $lib"; exit 1; }
 done
 
 # The maintainer is the project's contact, not a placeholder.
 recommends=$(dpkg-deb -f "$deb" Recommends)
 echo "Recommends: $recommends"
-echo "$recommends" | grep -qw ffmpeg || { echo "FAIL: Recommends lacks ffmpeg (video export)"; exit 1; }
+grep -qw ffmpeg <<<"$recommends" || { echo "FAIL: Recommends lacks ffmpeg (video export)"; exit 1; }
 
 maintainer=$(dpkg-deb -f "$deb" Maintainer)
 echo "Maintainer: $maintainer"
@@ -39,14 +39,14 @@ for f in ./usr/bin/recolab ./usr/bin/recolab-cli ./usr/share/recolab/arenas/open
          ./usr/share/icons/hicolor/scalable/apps/recolab.svg ./usr/share/man/man1/recolab-cli.1.gz \
          ./usr/share/man/man1/recolab.1.gz ./usr/share/mime/packages/recolab.xml \
          ./usr/share/doc/recolab/copyright ./usr/share/metainfo/org.recolab.ReCoLab.metainfo.xml; do
-  echo "$contents" | grep -q " $f\$" || { echo "FAIL: package lacks $f"; exit 1; }
+  grep -q " $f\$" <<<"$contents" || { echo "FAIL: package lacks $f"; exit 1; }
 done
-echo "$contents" | grep -q " ./usr/share/recolab/presets/" || { echo "FAIL: no presets"; exit 1; }
-echo "$contents" | grep -q " ./usr/share/recolab/examples/" || { echo "FAIL: no example robots"; exit 1; }
-echo "$contents" | grep -q " ./usr/share/recolab/studies/ch3-distance.json" || { echo "FAIL: no studies"; exit 1; }
-echo "$contents" | grep -q " ./usr/share/recolab/tools/study-report.py" || { echo "FAIL: no study report script"; exit 1; }
-echo "$contents" | grep -q " ./usr/share/bash-completion/completions/recolab-cli$" || { echo "FAIL: no bash completion"; exit 1; }
-echo "$contents" | grep -q " ./usr/share/recolab/docs/guide.md$" || { echo "FAIL: the guide is not installed (Help menu)"; exit 1; }
+grep -q " ./usr/share/recolab/presets/" <<<"$contents" || { echo "FAIL: no presets"; exit 1; }
+grep -q " ./usr/share/recolab/examples/" <<<"$contents" || { echo "FAIL: no example robots"; exit 1; }
+grep -q " ./usr/share/recolab/studies/ch3-distance.json" <<<"$contents" || { echo "FAIL: no studies"; exit 1; }
+grep -q " ./usr/share/recolab/tools/study-report.py" <<<"$contents" || { echo "FAIL: no study report script"; exit 1; }
+grep -q " ./usr/share/bash-completion/completions/recolab-cli$" <<<"$contents" || { echo "FAIL: no bash completion"; exit 1; }
+grep -q " ./usr/share/recolab/docs/guide.md$" <<<"$contents" || { echo "FAIL: the guide is not installed (Help menu)"; exit 1; }
 
 root="$work/root"
 dpkg -x "$deb" "$root"

@@ -15,10 +15,12 @@ option(RECOLAB_BUILD_TESTS "Build the test suite" ON)
 option(RECOLAB_SANITIZER_TESTS "Also build core + its tests with ASan+UBSan and run them in ctest" ON)
 option(RECOLAB_WITH_MPI "Build the OpenMPI evaluation executor" ON)
 option(RECOLAB_WITH_MUJOCO "Build recolab-bench-mujoco, the benchmark against MuJoCo (needs libmujoco-dev; never packaged)" OFF)
+option(RECOLAB_PCH "Precompile the common headers of each group of targets (cmake/RecolabPch.cmake)" ON)
 option(RECOLAB_WERROR "Treat warnings as errors on ReCoLab targets (ON in CI, tools/setup.sh test and the dev preset)" OFF)
 
 include(GNUInstallDirs)
 include(cmake/RecolabWarnings.cmake)
+include(cmake/RecolabPch.cmake)
 
 find_package(Bullet REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)

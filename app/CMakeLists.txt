@@ -7,6 +7,7 @@ if(TARGET recolab_mpi)
   target_link_libraries(recolab-cli PRIVATE recolab_mpi)
 endif()
 recolab_warnings(recolab-cli)
+recolab_pch(cli recolab-cli)
 install(TARGETS recolab-cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 if(RECOLAB_BUILD_GUI)

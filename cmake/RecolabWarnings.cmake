@@ -2,8 +2,11 @@
 # Warnings for ReCoLab's own targets only (never for third-party headers).
 function(recolab_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wno-unused-parameter
-    # GCC 12 reports false positives in libstdc++ string code at -O3 (GCC bug 105329).
-    -Wno-restrict)
+    # GCC 12 reports false positives in libstdc++ string code at -O3 (GCC bugs 105329 and 105651: a literal
+    # plus a std::string, inlined, "exceeds maximum object size"); which inlining trips them depends on the
+    # order the headers arrive in, so they come and go with the precompiled headers. Out-of-bounds accesses
+    # are what the ASan+UBSan test builds catch.
+    -Wno-restrict -Wno-stringop-overflow -Wno-array-bounds)
   if(RECOLAB_WERROR)
     target_compile_options(${target} PRIVATE -Werror)
   endif()

@@ -43,10 +43,12 @@ function(recolab_add_area area)
     set_target_properties(${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
     recolab_warnings(${name})
     if(suffix STREQUAL "_asan")
-      # -g1: line tables for ASan reports, a fraction of full debug information's compile time.
-      target_compile_options(${name} PUBLIC ${RECOLAB_SANITIZER_FLAGS} -O1 -g1)
+      # -g1: line tables for ASan reports, a fraction of full debug information's compile time. The
+      # optimisation level is the library's own: the tests built on it choose theirs (tests/CMakeLists.txt).
+      target_compile_options(${name} PUBLIC ${RECOLAB_SANITIZER_FLAGS} PRIVATE -O1 -g1)
       target_link_options(${name} PUBLIC ${RECOLAB_SANITIZER_FLAGS})
     endif()
+    recolab_pch(core${suffix} ${name})
   endforeach()
   set(RECOLAB_AREAS ${RECOLAB_AREAS} ${area} PARENT_SCOPE)
 endfunction()
@@ -56,13 +58,12 @@ recolab_add_area(common)
 foreach(suffix "" "_asan")
   if(TARGET recolab_common${suffix})
     target_link_libraries(recolab_common${suffix} PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads)
-    # PRIVATE: only paths.cpp reads them, so a version bump recompiles one file.
-    target_compile_definitions(recolab_common${suffix} PRIVATE
-      RECOLAB_VERSION="${PROJECT_VERSION}"
-      RECOLAB_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}"
-      RECOLAB_INSTALL_DATA_DIR="${CMAKE_INSTALL_PREFIX}/${RECOLAB_DATA_INSTALL_DIR}")
   endif()
 endforeach()
+# Only paths.cpp reads these, so a version bump recompiles one file. It is built without the precompiled
+# headers, which GCC uses only where the command line defines the same macros as where they were made.
+set_source_files_properties(src/common/paths.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON COMPILE_DEFINITIONS
+  "RECOLAB_VERSION=\"${PROJECT_VERSION}\";RECOLAB_SOURCE_DATA_DIR=\"${PROJECT_SOURCE_DIR}\";RECOLAB_INSTALL_DATA_DIR=\"${CMAKE_INSTALL_PREFIX}/${RECOLAB_DATA_INSTALL_DIR}\"")
 
 recolab_add_area(body     DEPS common)
 recolab_add_area(brain    DEPS common body)

@@ -35,11 +35,15 @@ foreach(dir IN LISTS area_dirs)
     target_compile_definitions(${exe} PRIVATE RECOLAB_TEST_DATA_DIR="${RECOLAB_TEST_DATA_DIR}"
                                               RECOLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     recolab_warnings(${exe})
-    # The test programs themselves need no optimisation (the code they test is built optimised); -O1
-    # halves their compile time.
-    if(NOT suffix STREQUAL "_asan")
+    # The test programs themselves need no optimisation (the code they test is built optimised): -O1
+    # halves their compile time, and under the sanitizers -O0 takes a third off -O1's (UBSan's checks cost
+    # most at -O1).
+    if(suffix STREQUAL "_asan")
+      target_compile_options(${exe} PRIVATE -O0 -g1)
+    else()
       target_compile_options(${exe} PRIVATE -O1)
     endif()
+    recolab_pch(tests${suffix} ${exe} HEADERS ${RECOLAB_PCH_CORE} <gtest/gtest.h>)
     if(suffix STREQUAL "_asan")
       set(prefix "asan.")
     else()
@@ -95,7 +99,9 @@ set_tests_properties(lint.format PROPERTIES LABELS "lint" ENVIRONMENT "RECOLAB_S
 # Static analysis: clang-tidy with .clang-tidy over core/ (tests/lint/clang-tidy.sh), on the compile commands
 # of this build; it uses two processes.
 add_test(NAME lint.clang-tidy COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lint/clang-tidy.sh)
-set_tests_properties(lint.clang-tidy PROPERTIES LABELS "lint" TIMEOUT 600 PROCESSORS 2
+# COST: ctest starts the costliest tests first (a clean tree has no timings of its own yet), so the long ones
+# do not run on alone at the end; the figures are seconds on an idle two-core machine.
+set_tests_properties(lint.clang-tidy PROPERTIES LABELS "lint" TIMEOUT 600 PROCESSORS 2 COST 280
                      ENVIRONMENT "RECOLAB_SOURCE_DIR=${PROJECT_SOURCE_DIR};RECOLAB_BUILD_DIR=${PROJECT_BINARY_DIR};RECOLAB_TIDY_JOBS=2")
 # Licence: every source file starts with its SPDX-License-Identifier line (tools/spdx-headers.sh).
 add_test(NAME lint.spdx COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lint/spdx.sh)
@@ -105,7 +111,15 @@ file(GLOB cli_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.sh)
 foreach(script IN LISTS cli_tests)
   get_filename_component(name ${script} NAME_WE)
   add_test(NAME cli.${name} COMMAND bash ${script})
-  set_tests_properties(cli.${name} PROPERTIES LABELS "cli" TIMEOUT 900
+  set(cost 10)
+  foreach(long mpi:50 study:50 evolve:45 reproduce:40 study-report:35 package:35 analysis:11 learn:10)
+    string(REPLACE ":" ";" long "${long}")
+    list(GET long 0 long_name)
+    if(long_name STREQUAL name)
+      list(GET long 1 cost)
+    endif()
+  endforeach()
+  set_tests_properties(cli.${name} PROPERTIES LABELS "cli" TIMEOUT 900 COST ${cost}
     ENVIRONMENT "RECOLAB_CLI=$<TARGET_FILE:recolab-cli>;RECOLAB_SOURCE_DIR=${PROJECT_SOURCE_DIR};RECOLAB_BUILD_DIR=${PROJECT_BINARY_DIR};RECOLAB_GUI=$<$<TARGET_EXISTS:recolab>:$<TARGET_FILE_DIR:recolab-cli>/recolab>")
 endforeach()
 
@@ -119,6 +133,8 @@ if(RECOLAB_BUILD_GUI)
     target_compile_definitions(${name} PRIVATE RECOLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     set_target_properties(${name} PROPERTIES AUTOMOC ON)
     recolab_warnings(${name})
+    target_compile_options(${name} PRIVATE -O1)  # as the core tests: the code under test is built optimised
+    recolab_pch(widget_tests ${name} HEADERS ${RECOLAB_PCH_CORE} ${RECOLAB_PCH_QT} <QtTest>)
     add_test(NAME widgets.${name} COMMAND ${name})
     # GUI tests assert responsiveness (event-loop latency): run them alone so other tests do not starve them.
     set_tests_properties(widgets.${name} PROPERTIES LABELS "gui" TIMEOUT 600 RUN_SERIAL TRUE

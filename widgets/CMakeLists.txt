@@ -8,3 +8,4 @@ target_include_directories(recolab_widgets SYSTEM PUBLIC ${OPENSCENEGRAPH_INCLUD
 target_link_libraries(recolab_widgets PUBLIC recolab::core Qt6::Widgets Qt6::OpenGLWidgets Qt6::OpenGL
                       Qt6::PrintSupport Qt6::Svg QCustomPlotQt6::QCustomPlotQt6 ${OPENSCENEGRAPH_LIBRARIES})
 recolab_warnings(recolab_widgets)
+recolab_pch(widgets recolab_widgets HEADERS ${RECOLAB_PCH_CORE} ${RECOLAB_PCH_QT})

@@ -110,12 +110,19 @@ timeout $LIMIT mpirun --oversubscribe --enable-recovery -np 3 "$CLI" evolve "$WO
 job=$!
 root=$(rank_pid 0 "$WORK/root-killed.db")
 [[ -n "$root" ]] || { kill $job 2>/dev/null; cat root-killed.log; fail "could not find rank 0"; }
+workers="$(rank_pid 1 "$WORK/root-killed.db") $(rank_pid 2 "$WORK/root-killed.db")"
+[[ $(wc -w <<<"$workers") == 2 ]] || { kill $job 2>/dev/null; cat root-killed.log; fail "could not find both workers"; }
 kill -9 "$root" || { wait $job; cat root-killed.log; fail "rank 0 ended before it could be killed"; }
 start=$(date +%s)
 wait $job || true
 took=$(( $(date +%s) - start ))
+# --enable-recovery keeps the job alive, so mpirun ends only once both workers have left by themselves. Each
+# says so on stderr, but mpirun may end before it has forwarded the last worker's line (seen once on a loaded
+# machine), so the processes are what is checked: both are gone, and at least one line says why.
 grep -q "rank 0 is gone; leaving" root-killed.log || { cat root-killed.log; fail "the workers did not notice rank 0 was gone"; }
-[[ $(grep -c "rank 0 is gone; leaving" root-killed.log) == 2 ]] || { cat root-killed.log; fail "both workers should leave"; }
+for pid in $workers; do
+  ! kill -0 "$pid" 2>/dev/null || { cat root-killed.log; fail "worker pid $pid is still running after rank 0 was killed"; }
+done
 (( took < 60 )) || fail "the workers took $took s to leave after rank 0 was killed"
 ! pgrep -f "recolab-cli evolve $WORK/exp.json" >/dev/null || fail "a worker is still running after rank 0 was killed"
 echo "ok: rank 0 killed: both workers left by themselves after $took s"

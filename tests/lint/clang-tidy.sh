@@ -26,12 +26,21 @@ fi
 [[ ${#files[@]} -gt 40 ]] || { echo "FAIL: only ${#files[@]} core sources found under $SRC" >&2; exit 1; }
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
+# The compile commands without the precompiled headers (cmake/RecolabPch.cmake): clang cannot read GCC's, and
+# without them every file must include what it uses, which this parse then checks.
+python3 - "$BUILD/compile_commands.json" "$out/compile_commands.json" <<'PY'
+import json, re, sys
+commands = json.load(open(sys.argv[1]))
+for c in commands:
+    c["command"] = re.sub(r" -include \S*cmake_pch\.hxx| -Winvalid-pch", "", c["command"])
+json.dump(commands, open(sys.argv[2], "w"))
+PY
 # One log per file; a file whose run reports anything (or fails) is listed with its log.
 # -Wno-unknown-warning-option: the compile commands are GCC's, and clang does not know all its warnings.
 printf '%s\n' "${files[@]}" | xargs -P "$JOBS" -I{} sh -c \
   '"$0" -p "$1" --quiet --warnings-as-errors="*" --extra-arg=-Wno-unknown-warning-option "$3" \
      >"$2/$(echo "$3" | tr / _).log" 2>&1 || echo "$3" >>"$2/failed"' \
-  "$CLANG_TIDY" "$BUILD" "$out" {}
+  "$CLANG_TIDY" "$out" "$out" {}
 if [[ -s $out/failed ]]; then
   while read -r f; do
     echo "== $f"

@@ -287,6 +287,8 @@ Robot robotFromRobogenJson(const JsonCursor& cursor) {
                            "' is not connected to the core (missing connection or cycle)");
   }
   robot.body.root = buildTree(parts, *root);
+  // RoboGen builds the parts in file order (body.hpp, Body::robogenPartOrder).
+  for (const ImportedPart& p : parts) robot.body.robogenPartOrder.push_back(p.node.id);
 
   // Brain.
   robot.brain.kind = brain::BrainKind::Recurrent;

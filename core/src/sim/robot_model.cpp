@@ -6,11 +6,19 @@
 #include "robot_model.hpp"
 
 #include <Eigen/Eigenvalues>
+#include <atomic>
 #include <climits>
 #include <cmath>
+#include <cstdlib>
+#include <iostream>
 #include <limits>
+#include <map>
+#include <optional>
+#include <set>
+#include <string_view>
 
 #include "recolab/body/geometry.hpp"
+#include "recolab/body/robogen_build.hpp"
 #include "recolab/common/error.hpp"
 
 namespace recolab::sim::detail {
@@ -95,9 +103,172 @@ void massProperties(const std::vector<RobotBox>& boxes, ModelBody& out) {
   for (const auto& b : boxes) out.boxes.push_back({inv * b.pose, b.halfExtents, b.part, b.cylinder});
 }
 
+// ---- PoseSource::RobogenFloat: ReCoLab's boxes and hinges at RoboGen's float poses ----
+//
+// Box <-> geom mapping. robogenBuildPoses lists each part's RoboGen geoms by RoboGen body id; ReCoLab's
+// partGeometry lists each link's boxes (geometry.cpp). geomOfBox(type)[link][box] is the RoboGen body id of
+// ReCoLab's box (the same solid, centre for centre; RoboGen's two small cylinders are boxes in ReCoLab):
+//   Core, CoreNoImu, FixedBrick  {{0}}                 the box
+//   ActiveHinge                  {{0, 2}, {3, 1}}      slot A, frame | servo, slot B
+//   PassiveHinge                 {{0, 2}, {3, 1}}      slot A, connection A | connection B, slot B
+//   ParametricJoint              {{0, 3, 4, 2, 1}}     slot A, fixed bar, cylinder, bar, slot B
+//   LightSensor                  {{0, 1, 2}}           base, platform, cylinder
+//   IrSensor                     {{0, 1}}              base, platform
+// A geom's axes need not be the box's (ODE's cylinders lie along their z, RoboGen's boxes may be turned by
+// quarter or half turns against ReCoLab's): the box's rotation is the geom's times the signed permutation
+// nearest to (geom rotation)^T (box rotation), and the box's extents must match the geom's sizes along it.
+// Every pairing is checked (centre within 1 mm, rotation within 1e-3 of a signed permutation, extents
+// within 1 um); a mismatch is a bug and falls back to the double build with a note.
+std::optional<std::vector<std::vector<int>>> geomOfBox(body::PartType t) {
+  using body::PartType;
+  switch (t) {
+    case PartType::Core:
+    case PartType::CoreNoImu:
+    case PartType::FixedBrick:
+      return std::vector<std::vector<int>>{{0}};
+    case PartType::ActiveHinge:
+    case PartType::PassiveHinge:
+      return std::vector<std::vector<int>>{{0, 2}, {3, 1}};
+    case PartType::ParametricJoint:
+      return std::vector<std::vector<int>>{{0, 3, 4, 2, 1}};
+    case PartType::LightSensor:
+      return std::vector<std::vector<int>>{{0, 1, 2}};
+    case PartType::IrSensor:
+      return std::vector<std::vector<int>>{{0, 1}};
+    default:
+      return std::nullopt;
+  }
+}
+
+// The float build's poses in ReCoLab's robot frame: RoboGen's world translated (in double) so that the core
+// box's centre is at the origin, as in body::assemble; RoboGen's core sits unrotated at (0, 0, z).
+struct FloatPoses {
+  std::vector<std::vector<std::vector<Isometry3d>>> box;  // [part][link][box], robot frame
+  std::vector<std::vector<Isometry3d>> link;              // [part][link]: the part frame moved with the link
+  std::vector<Vector3d> pivot, axis;                      // [part], hinges only: robot frame, ReCoLab's sense
+};
+
+Isometry3d isometry(const body::RobogenPose& p) {
+  Isometry3d t = Isometry3d::Identity();
+  t.linear() =
+      Eigen::Quaterniond(p.attitude[3], p.attitude[0], p.attitude[1], p.attitude[2]).toRotationMatrix();
+  t.translation() = Vector3d(p.position[0], p.position[1], p.position[2]);
+  return t;
+}
+
+// The part order RoboGen would use for `body`: the file's, while it lists exactly the body's parts, else
+// the pre-order (ReCoLab's RoboGen export).
+std::vector<std::string> robogenOrder(const body::Body& body) {
+  std::set<std::string> ids, listed(body.robogenPartOrder.begin(), body.robogenPartOrder.end());
+  for (const body::BodyNode* n : body::preorder(body)) ids.insert(n->id);
+  if (listed == ids && body.robogenPartOrder.size() == ids.size()) return body.robogenPartOrder;
+  return {};
+}
+
+FloatPoses floatPoses(const body::Body& body, const body::Assembly& assembly) {
+  const body::RobogenBuild build = body::robogenBuildPoses(body, robogenOrder(body));
+  std::map<std::string, std::vector<const body::RobogenGeom*>> geoms;
+  for (const auto& g : build.geoms) geoms[g.partId].push_back(&g);
+  std::map<std::string, const body::RobogenHinge*> hinges;
+  for (const auto& h : build.hinges) hinges[h.partId] = &h;
+  const auto& coreGeoms = geoms[body.root.id];
+  if (coreGeoms.empty()) throw Error("no geom for the core");
+  const Vector3d shift = -isometry(coreGeoms[0]->pose).translation();
+  auto robotFrame = [&](const body::RobogenPose& p) {
+    Isometry3d t = isometry(p);
+    t.translation() += shift;
+    return t;
+  };
+
+  FloatPoses out;
+  const std::size_t n = assembly.parts.size();
+  out.box.resize(n);
+  out.link.resize(n);
+  out.pivot.assign(n, Vector3d::Zero());
+  out.axis.assign(n, Vector3d::Zero());
+  for (const auto& part : assembly.parts) {
+    const std::string& id = part.node->id;
+    const auto map = geomOfBox(part.node->type);
+    if (!map) throw Error("part '" + id + "': no box-geom mapping");
+    const auto& g = part.geometry;
+    const auto& pg = geoms[id];
+    std::size_t boxes = 0;
+    for (const auto& l : g.links) boxes += l.boxes.size();
+    if (map->size() != g.links.size() || pg.size() != boxes)
+      throw Error("part '" + id + "': " + std::to_string(boxes) + " boxes but " + std::to_string(pg.size()) +
+                  " RoboGen geoms");
+    const auto self = static_cast<std::size_t>(part.index);
+    for (std::size_t l = 0; l < g.links.size(); ++l) {
+      const auto& ids = (*map)[l];
+      if (ids.size() != g.links[l].boxes.size()) throw Error("part '" + id + "': box count of a link");
+      std::vector<Isometry3d> poses;
+      for (std::size_t k = 0; k < ids.size(); ++k) {
+        const body::Box& b = g.links[l].boxes[k];
+        const body::RobogenGeom& geom = *pg[static_cast<std::size_t>(ids[k])];
+        Isometry3d old = Isometry3d::Identity();
+        old.linear() = part.pose.linear() * b.axes;
+        old.translation() = part.pose * b.center;
+        const Isometry3d gp = robotFrame(geom.pose);
+        // the signed permutation P nearest to R_geom^T R_box: the box's axis k is the geom's axis perm[k]
+        const Matrix3d c = gp.linear().transpose() * old.linear();
+        Matrix3d perm = Matrix3d::Zero();
+        const Vector3d size = geom.box ? Vector3d(geom.size[0], geom.size[1], geom.size[2])
+                                       : Vector3d(2 * geom.size[0], 2 * geom.size[0], geom.size[1]);
+        for (int col = 0; col < 3; ++col) {
+          int row = 0;
+          c.col(col).cwiseAbs().maxCoeff(&row);
+          perm(row, col) = c(row, col) > 0 ? 1.0 : -1.0;
+          if (std::abs(b.halfExtents[col] - size[row] / 2) > 1e-6)
+            throw Error("part '" + id + "' box " + std::to_string(k) + " of link " + std::to_string(l) +
+                        ": extents do not match RoboGen geom " + std::to_string(ids[k]));
+        }
+        if ((c - perm).norm() > 1e-3 || std::abs(perm.determinant() - 1.0) > 1e-9 ||
+            (gp.translation() - old.translation()).norm() > 1e-3)
+          throw Error("part '" + id + "' box " + std::to_string(k) + " of link " + std::to_string(l) +
+                      " is not where RoboGen geom " + std::to_string(ids[k]) + " is");
+        Isometry3d pose = Isometry3d::Identity();
+        pose.linear() = gp.linear() * perm;
+        pose.translation() = gp.translation();
+        if (k == 0) out.link[self].push_back(pose * old.inverse() * part.pose);
+        poses.push_back(pose);
+      }
+      out.box[self].push_back(std::move(poses));
+    }
+    if (g.hasJoint) {
+      const auto it = hinges.find(id);
+      if (it == hinges.end()) throw Error("part '" + id + "': no RoboGen hinge");
+      // ReCoLab's parent side is RoboGen's body 1 (the slot-A side): its anchor and axis, in ReCoLab's sense
+      const body::RobogenHinge& h = *it->second;
+      const Vector3d pivot = Vector3d(h.anchor1[0], h.anchor1[1], h.anchor1[2]) + shift;
+      Vector3d axis = Vector3d(h.axis1[0], h.axis1[1], h.axis1[2]).normalized();
+      const Vector3d oldAxis = part.pose.linear() * g.jointAxis;
+      if (axis.dot(oldAxis) < 0) axis = -axis;
+      if ((pivot - part.pose * g.jointPivot).norm() > 1e-3 || axis.cross(oldAxis.normalized()).norm() > 1e-3)
+        throw Error("part '" + id + "': the RoboGen hinge is not where ReCoLab's is");
+      out.pivot[self] = pivot;
+      out.axis[self] = axis;
+    }
+  }
+  return out;
+}
+
+// Said once per process: the bodies the float build leaves to the double build.
+void noteFallback(const std::string& why) {
+  static std::atomic<bool> said{false};
+  if (!said.exchange(true))
+    std::cerr << "recolab: RECOLAB_ROBOGEN_FLOAT_BUILD: " << why
+              << "; such robots are built at ReCoLab's double-precision poses (said once)\n";
+}
+
 }  // namespace
 
 RobotModel buildRobotModel(const body::Body& body) {
+  const char* env = std::getenv("RECOLAB_ROBOGEN_FLOAT_BUILD");
+  const bool floatBuild = env && std::string_view(env) == "1";
+  return buildRobotModel(body, floatBuild ? PoseSource::RobogenFloat : PoseSource::Assembly);
+}
+
+RobotModel buildRobotModel(const body::Body& body, PoseSource poses) {
   body::BodyConstraints structural;
   structural.maxSensors = structural.maxMotors = INT_MAX;
   structural.checkOverlap = false;
@@ -105,6 +276,15 @@ RobotModel buildRobotModel(const body::Body& body) {
 
   const body::Assembly assembly = body::assemble(body);
   RobotModel model;
+  std::optional<FloatPoses> fp;
+  if (poses == PoseSource::RobogenFloat) {
+    try {
+      fp = floatPoses(body, assembly);
+    } catch (const Error& e) {
+      noteFallback(std::string("not emulated: ") + e.what());
+    }
+  }
+  model.robogenFloat = fp.has_value();
   std::vector<std::vector<RobotBox>> bodyBoxes;
   std::vector<std::vector<int>> linkBody(assembly.parts.size());  // [part][link] -> body
   struct PendingJoint {
@@ -132,21 +312,29 @@ RobotModel buildRobotModel(const body::Body& body) {
             : linkBody[static_cast<std::size_t>(part.parentIndex)][static_cast<std::size_t>(part.parentLink)];
     auto& links = linkBody[static_cast<std::size_t>(self)];
     links.push_back(base);
+    const auto uself = static_cast<std::size_t>(self);
     if (g.hasJoint) {
       const int child = newBody(id);
       links.push_back(child);
-      const Vector3d pivot = part.pose * g.jointPivot;
-      const Vector3d axis = part.pose.linear() * g.jointAxis;
+      const Vector3d pivot = fp ? fp->pivot[uself] : part.pose * g.jointPivot;
+      const Vector3d axis = fp ? fp->axis[uself] : part.pose.linear() * g.jointAxis;
+      const Vector3d hint =
+          fp ? Vector3d(fp->link[uself][0].linear().col(0)) : Vector3d(part.pose.linear().col(0));
       if (!finite(pivot) || !finite(axis) || axis.norm() < 1e-9)
         throw Error("cannot simulate this robot: part '" + id + "' has a degenerate hinge");
-      joints.push_back({base, child, axisFrame(pivot, axis, part.pose.linear().col(0)),
-                        body::isMotor(part.node->type), body::isRotationMotor(part.node->type), id});
+      joints.push_back({base, child, axisFrame(pivot, axis, hint), body::isMotor(part.node->type),
+                        body::isRotationMotor(part.node->type), id});
     }
     for (std::size_t l = 0; l < g.links.size() && l < links.size(); ++l) {
-      for (const auto& b : g.links[l].boxes) {
+      for (std::size_t k = 0; k < g.links[l].boxes.size(); ++k) {
+        const auto& b = g.links[l].boxes[k];
         RobotBox rb;
-        rb.pose.linear() = part.pose.linear() * b.axes;
-        rb.pose.translation() = part.pose * b.center;
+        if (fp) {
+          rb.pose = fp->box[uself][l][k];
+        } else {
+          rb.pose.linear() = part.pose.linear() * b.axes;
+          rb.pose.translation() = part.pose * b.center;
+        }
         rb.halfExtents = b.halfExtents;
         rb.mass = b.mass;
         rb.part = self;
@@ -191,12 +379,15 @@ RobotModel buildRobotModel(const body::Body& body) {
     model.joints.push_back(mj);
   }
   for (const auto& part : assembly.parts) {
-    const auto& links = linkBody[static_cast<std::size_t>(part.index)];
+    const auto self = static_cast<std::size_t>(part.index);
+    const auto& links = linkBody[self];
+    // the part frame as each link carries it (the float build moves the links of a part apart slightly)
+    auto frame = [&](std::size_t l) { return fp ? fp->link[self][l] : part.pose; };
     for (std::size_t l = 0; l < part.geometry.links.size(); ++l) {
-      model.links.push_back(inBody(links[std::min(l, links.size() - 1)], part.pose));
+      model.links.push_back(inBody(links[std::min(l, links.size() - 1)], frame(l)));
     }
     if (body::isSensor(part.node->type)) {
-      model.sensors.push_back({part.node->type, inBody(links[0], part.pose * part.geometry.sensorFrame),
+      model.sensors.push_back({part.node->type, inBody(links[0], frame(0) * part.geometry.sensorFrame),
                                part.node->id, part.index});
     }
   }

@@ -145,6 +145,32 @@ auto collect(const Json& arr, F f) {
   return s;
 }
 
+// RoboGen builds the parts in file order (body::Body::robogenPartOrder): the import keeps it; it is not part
+// of the design (==) nor of ReCoLab's JSON.
+TEST(Robot, RobogenImportKeepsTheFilesPartOrder) {
+  // Bar before Hip2 in the file: not the pre-order (Core, Hip1, Leg1, Hip2, Bar, Eye)
+  std::string text = kRobogen;
+  const std::string bar =
+      R"(   {"id": "Bar", "type": "ParametricJoint", "root": false, "orientation": 0,
+    "evolvableParam": [{"paramValue": 0.04}, {"paramValue": 0.0}, {"paramValue": 0.0}]},
+)";
+  const auto at = text.find(bar);
+  ASSERT_NE(at, std::string::npos);
+  text.erase(at, bar.size());
+  text.insert(text.find(R"(   {"id": "Hip1")"), bar);
+  const Robot r = fromRobogen(text);
+  EXPECT_EQ(r.body.robogenPartOrder,
+            (std::vector<std::string>{"Core", "Bar", "Hip1", "Leg1", "Hip2", "Eye"}));
+  const Robot plain = fromRobogen(kRobogen);
+  EXPECT_EQ(plain.body.robogenPartOrder,
+            (std::vector<std::string>{"Core", "Hip1", "Leg1", "Hip2", "Bar", "Eye"}));
+  EXPECT_EQ(r.body, plain.body);  // the same design
+  const body::Body again = body::bodyFromJson(JsonCursor(body::toJson(r.body), "body"));
+  EXPECT_TRUE(again.robogenPartOrder.empty());
+  EXPECT_EQ(again, r.body);
+  EXPECT_TRUE(body::Body{}.robogenPartOrder.empty());
+}
+
 TEST(Robot, RobogenToRecolabToRobogenKeepsEverything) {
   const Json original = parseJson(kRobogen);
   const Json back = toRobogenJson(fromRobogen(kRobogen));

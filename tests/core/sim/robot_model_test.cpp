@@ -6,10 +6,13 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <filesystem>
 
 #include "recolab/body/geometry.hpp"
 #include "recolab/body/parts.hpp"
+#include "recolab/body/robogen_build.hpp"
 #include "recolab/common/error.hpp"
+#include "recolab/robot/robot.hpp"
 #include "sim_helpers.hpp"
 #include "support/fixtures.hpp"
 
@@ -82,6 +85,83 @@ TEST(RobotModel, HingeFramesCoincideAtAssembly) {
 TEST(RobotModel, UnbuildableBodiesThrow) {
   body::Body bad = bodyWith({part("X", PartType::FixedBrick, 7)});
   EXPECT_THROW(buildRobotModel(bad), Error);
+}
+
+// PoseSource::RobogenFloat: every box where RoboGen's float build has its geom (robot_model.cpp's mapping),
+// every hinge on RoboGen's anchor and axis, in a frame translated so that the core is at the origin.
+TEST(RobotModel, RobogenFloatBuildPutsEveryBoxAndHingeWhereRobogensBuildHasThem) {
+  const auto file =
+      std::filesystem::path(RECOLAB_TEST_DATA_DIR) / "data" / "robogen" / "gait-quad-hip0" / "robot.json";
+  const robot::Robot robot = robot::loadRobot(file);
+  ASSERT_FALSE(robot.body.robogenPartOrder.empty());
+  const RobotModel dbl = buildRobotModel(robot.body, PoseSource::Assembly);
+  const RobotModel flt = buildRobotModel(robot.body, PoseSource::RobogenFloat);
+  EXPECT_FALSE(dbl.robogenFloat);
+  ASSERT_TRUE(flt.robogenFloat);
+  ASSERT_EQ(flt.bodies.size(), dbl.bodies.size());
+  ASSERT_EQ(flt.joints.size(), dbl.joints.size());
+  EXPECT_EQ(flt.mass, dbl.mass);
+
+  const body::RobogenBuild build = body::robogenBuildPoses(robot.body, robot.body.robogenPartOrder);
+  const auto& core = build.geoms.front();  // the core part comes first in this file
+  ASSERT_EQ(core.partId, robot.body.root.id);
+  const Eigen::Vector3d origin(core.pose.position[0], core.pose.position[1], core.pose.position[2]);
+  // the robot frame: every box centre is some geom centre of the same part
+  const auto assembly = body::assemble(robot.body);
+  double worstToGeom = 0.0, worstToDouble = 0.0;
+  std::size_t boxes = 0;
+  for (std::size_t b = 0; b < flt.bodies.size(); ++b) {
+    ASSERT_EQ(flt.bodies[b].boxes.size(), dbl.bodies[b].boxes.size());
+    for (std::size_t k = 0; k < flt.bodies[b].boxes.size(); ++k, ++boxes) {
+      const ModelBox& fb = flt.bodies[b].boxes[k];
+      const Eigen::Vector3d c = flt.bodies[b].pose * fb.pose.translation();
+      const Eigen::Vector3d d = dbl.bodies[b].pose * dbl.bodies[b].boxes[k].pose.translation();
+      worstToDouble = std::max(worstToDouble, (c - d).norm());
+      const std::string& id = assembly.parts[static_cast<std::size_t>(fb.part)].node->id;
+      double best = 1.0;
+      for (const auto& g : build.geoms) {
+        if (g.partId != id) continue;
+        const Eigen::Vector3d gc(g.pose.position[0], g.pose.position[1], g.pose.position[2]);
+        best = std::min(best, (gc - origin - c).norm());
+      }
+      worstToGeom = std::max(worstToGeom, best);
+    }
+  }
+  EXPECT_EQ(boxes, build.geoms.size());
+  EXPECT_LT(worstToGeom, 1e-15);   // RoboGen's centres, up to the double shift and the body-frame round trip
+  EXPECT_GT(worstToDouble, 1e-6);  // ... which are not the double build's (the hip hinges' servo sides)
+  EXPECT_LT(worstToDouble, 3e-4);  // but within RoboGen's distortion (docs/fidelity.md)
+  // hinges: the frames still coincide at t = 0, on RoboGen's anchor
+  for (const ModelJoint& j : flt.joints) {
+    const Eigen::Isometry3d a = flt.bodies[static_cast<std::size_t>(j.bodyA)].pose * j.frameA;
+    const Eigen::Isometry3d c = flt.bodies[static_cast<std::size_t>(j.bodyB)].pose * j.frameB;
+    EXPECT_TRUE(a.isApprox(c, 1e-12)) << j.partId;
+    const auto h = std::find_if(build.hinges.begin(), build.hinges.end(),
+                                [&](const body::RobogenHinge& x) { return x.partId == j.partId; });
+    ASSERT_NE(h, build.hinges.end());
+    const Eigen::Vector3d anchor = Eigen::Vector3d(h->anchor1[0], h->anchor1[1], h->anchor1[2]) - origin;
+    EXPECT_LT((a.translation() - anchor).norm(), 1e-15) << j.partId;
+    const Eigen::Vector3d axis(h->axis1[0], h->axis1[1], h->axis1[2]);
+    EXPECT_LT(a.linear().col(2).cross(axis.normalized()).norm(), 1e-15) << j.partId;
+  }
+  // the core is the model's origin in both, and the lowest point within RoboGen's distortion
+  EXPECT_TRUE((flt.bodies[0].pose * flt.core.inBody).translation().isZero(1e-15));
+  EXPECT_NEAR(flt.minZ, dbl.minZ, 3e-4);
+
+  // a part order that no longer lists the body's parts (an edited body) falls back to the pre-order
+  robot::Robot edited = robot;
+  edited.body.robogenPartOrder.pop_back();
+  EXPECT_TRUE(buildRobotModel(edited.body, PoseSource::RobogenFloat).robogenFloat);
+}
+
+TEST(RobotModel, RobogenFloatBuildLeavesTheBodiesItDoesNotEmulateToTheDoubleBuild) {
+  const body::Body wheel = bodyWith({part("W", PartType::ActiveWheel, 0, 0, {}, {0.5})});
+  const RobotModel flt = buildRobotModel(wheel, PoseSource::RobogenFloat);
+  const RobotModel dbl = buildRobotModel(wheel, PoseSource::Assembly);
+  EXPECT_FALSE(flt.robogenFloat);
+  ASSERT_EQ(flt.bodies.size(), dbl.bodies.size());
+  for (std::size_t b = 0; b < flt.bodies.size(); ++b)
+    EXPECT_TRUE(flt.bodies[b].pose.isApprox(dbl.bodies[b].pose, 0.0));
 }
 
 }  // namespace

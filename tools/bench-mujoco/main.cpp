@@ -655,7 +655,8 @@ int run(const Options& o) {
 
   for (const std::string& name : o.cases) {
     const Case c = loadCase(name, o);
-    const sim::detail::RobotModel model = sim::detail::buildRobotModel(c.robot.body);
+    const sim::detail::RobotModel model =
+        sim::detail::buildRobotModel(c.robot.body, sim::detail::PoseSource::RobogenFloat);
     for (const auto& j : model.joints) {
       if (j.rotation)
         throw Error(c.name + ": part '" + j.partId +

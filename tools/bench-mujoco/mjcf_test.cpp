@@ -65,7 +65,8 @@ TEST(Mjcf, CoreWithOneServoMatchesThePartsTable) {
   using namespace body::dims;
   const body::Body b =
       bodyWith({part("H", PartType::ActiveHinge, 0, 0, {part("F", PartType::FixedBrick, 0)})});
-  const sim::detail::RobotModel model = sim::detail::buildRobotModel(b);
+  const sim::detail::RobotModel model =
+      sim::detail::buildRobotModel(b, sim::detail::PoseSource::RobogenFloat);
   const arena::Arena arena = emptyArena();
   const sim::SimConfig config;
   const Mjcf out = writeMjcf(model, startFrame(model, arena, config), arena, config, {});
@@ -94,7 +95,8 @@ TEST(Mjcf, CoreWithOneServoMatchesThePartsTable) {
 TEST(Mjcf, StarfishBodiesSitWhereTheSimulatorPutsThem) {
   const robot::Robot r =
       robot::loadRobot(std::string(RECOLAB_SOURCE_DIR) + "/tests/data/robogen/walkingStarfish/robot.json");
-  const sim::detail::RobotModel model = sim::detail::buildRobotModel(r.body);
+  const sim::detail::RobotModel model =
+      sim::detail::buildRobotModel(r.body, sim::detail::PoseSource::RobogenFloat);
   const arena::Arena arena = emptyArena();
   const sim::SimConfig config;
   const Isometry3d start = startFrame(model, arena, config);
@@ -128,7 +130,8 @@ TEST(Mjcf, StarfishBodiesSitWhereTheSimulatorPutsThem) {
 
 TEST(Mjcf, WithoutSelfCollisionRobotBoxesMeetOnlyTheArena) {
   const body::Body b = bodyWith({part("H", PartType::ActiveHinge, 0), part("G", PartType::ActiveHinge, 2)});
-  const sim::detail::RobotModel model = sim::detail::buildRobotModel(b);
+  const sim::detail::RobotModel model =
+      sim::detail::buildRobotModel(b, sim::detail::PoseSource::RobogenFloat);
   const arena::Arena arena = emptyArena();
   sim::SimConfig config;
   config.selfCollision = false;
@@ -140,7 +143,8 @@ TEST(Mjcf, WithoutSelfCollisionRobotBoxesMeetOnlyTheArena) {
 
 TEST(Mjcf, WrongNumberOfGainsIsAnError) {
   const body::Body b = bodyWith({part("H", PartType::ActiveHinge, 0)});
-  const sim::detail::RobotModel model = sim::detail::buildRobotModel(b);
+  const sim::detail::RobotModel model =
+      sim::detail::buildRobotModel(b, sim::detail::PoseSource::RobogenFloat);
   const arena::Arena arena = emptyArena();
   MjcfOptions options;
   options.kv = {1.0, 2.0};

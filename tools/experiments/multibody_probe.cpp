@@ -136,7 +136,8 @@ std::unique_ptr<MultiBodyWorld> buildMultiBody(const robot::Robot& r, const aren
                         btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::StaticFilter);
   w->shapes.push_back(std::move(floorShape));
 
-  const sim::detail::RobotModel model = sim::detail::buildRobotModel(r.body);
+  const sim::detail::RobotModel model =
+      sim::detail::buildRobotModel(r.body, sim::detail::PoseSource::RobogenFloat);
   const arena::Pose2 pose = arena.start();
   Isometry3d start = Isometry3d::Identity();
   start.translate(Vector3d(pose.x, pose.y, -model.minZ));
@@ -302,7 +303,7 @@ int main(int argc, char** argv) {
   std::printf("%-22s %7s %7s %14s %14s %8s %11s %11s %10s\n", "robot", "bodies", "motors", "rigid steps/s",
               "multibody st/s", "ratio", "rigid m", "multibody m", "build err");
   for (const auto& [label, r] : robots) {
-    const auto model = sim::detail::buildRobotModel(r.body);
+    const auto model = sim::detail::buildRobotModel(r.body, sim::detail::PoseSource::RobogenFloat);
     Timing best{}, bestMb{};
     double buildError = 0;
     for (int k = 0; k < reps; ++k) {

@@ -193,9 +193,21 @@ std::optional<BodyModel> bodyModelFromName(std::string_view name) {
   return std::nullopt;
 }
 
+namespace {
+// Whether `order` lists every part id of `body` exactly once.
+bool listsEveryPart(const Body& body, const std::vector<std::string>& order) {
+  std::vector<std::string> ids;
+  for (const BodyNode* n : preorder(body)) ids.push_back(n->id);
+  return order.size() == ids.size() && std::is_permutation(ids.begin(), ids.end(), order.begin());
+}
+}  // namespace
+
 Json toJson(const Body& body) {
   Json j = nodeToJson(body.root, true);
   if (body.model != BodyModel::Robogen) j["model"] = std::string(bodyModelName(body.model));
+  // Written only while it still lists the body's parts (an edited body no longer has RoboGen's order).
+  if (!body.robogenPartOrder.empty() && listsEveryPart(body, body.robogenPartOrder))
+    j["robogenPartOrder"] = body.robogenPartOrder;
   return j;
 }
 
@@ -208,6 +220,12 @@ Body bodyFromJson(const JsonCursor& cursor) {
     auto m = bodyModelFromName(name);
     if (!m) mc->fail("unknown body model '" + name + "' (expected robogen or recolab-r3)");
     b.model = *m;
+  }
+  if (auto oc = cursor.optional("robogenPartOrder")) {
+    oc->requireArray();
+    for (std::size_t i = 0; i < oc->size(); ++i) b.robogenPartOrder.push_back(oc->at(i).getString());
+    if (!listsEveryPart(b, b.robogenPartOrder))
+      oc->fail("must list every part id of the body exactly once (the order of the RoboGen file's parts)");
   }
   return b;
 }

@@ -922,4 +922,33 @@ RobogenBuild robogenBuildPoses(const Body& body, std::span<const std::string> pa
   return out;
 }
 
+bool robogenBuildEmulated(const Body& body) {
+  if (body.model != BodyModel::Robogen) return false;
+  for (const BodyNode* n : preorder(body)) {
+    switch (n->type) {
+      case PartType::Core:
+      case PartType::CoreNoImu:
+      case PartType::FixedBrick:
+      case PartType::ParametricJoint:
+      case PartType::ActiveHinge:
+      case PartType::PassiveHinge:
+      case PartType::LightSensor:
+      case PartType::IrSensor:
+        break;
+      default:
+        return false;
+    }
+  }
+  return true;
+}
+
+std::vector<std::string> robogenPartOrder(const Body& body) {
+  std::vector<std::string> order;
+  for (const BodyNode* n : preorder(body)) order.push_back(n->id);
+  if (body.robogenPartOrder.size() == order.size() &&
+      std::is_permutation(order.begin(), order.end(), body.robogenPartOrder.begin()))
+    return body.robogenPartOrder;
+  return order;
+}
+
 }  // namespace recolab::body

@@ -378,6 +378,11 @@ std::vector<Parameter> buildTable() {
             "(physics revision 8); coupled: μ times the final normal impulse (revisions 6 and 7).",
             kArticulatedRobogen, "",
             names({sim::FrictionBounds::Ode, sim::FrictionBounds::Coupled}, sim::frictionBoundsName)),
+      entry("/sim/partPlacement", "sim", K::Choice, "Part placement", "", none,
+            "robogen: the parts where RoboGen's single-precision build puts them, up to 0.25 mm off the "
+            "exact layout (physics revision 9); exact: the exact layout (revision 8 and earlier).",
+            kRobogenBody, "",
+            names({sim::PartPlacement::Robogen, sim::PartPlacement::Exact}, sim::partPlacementName)),
       entry("/sim/selfCollision", "sim", K::Bool, "Parts collide with each other", "", none,
             "On: a robot's parts collide with each other (RoboGen's rule); off: only with the floor and the "
             "arena."),

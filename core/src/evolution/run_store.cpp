@@ -41,6 +41,8 @@ constexpr int kLastBulletContactsRevision = 6;
 // Revision 7 and earlier bounded the robot engine's friction rows by their contacts' current normal
 // impulses (sim.frictionBounds "coupled").
 constexpr int kLastCoupledFrictionRevision = 7;
+// Revision 8 and earlier placed the parts exactly (SimConfig::partPlacement "exact").
+constexpr int kLastExactPlacementRevision = 8;
 
 // Whether a stored robot's JSON names its body model (robots stored from revision 4 on may).
 bool namesBodyModel(const Json& robotJson) {
@@ -884,6 +886,10 @@ Experiment RunStore::experiment() const {
       j.contains("sim") && j.at("sim").is_object() && j.at("sim").contains("frictionBounds");
   if (!namesFrictionBounds && physicsRevision() <= kLastCoupledFrictionRevision)
     e.sim.frictionBounds = sim::FrictionBounds::Coupled;
+  const bool namesPartPlacement =
+      j.contains("sim") && j.at("sim").is_object() && j.at("sim").contains("partPlacement");
+  if (!namesPartPlacement && physicsRevision() <= kLastExactPlacementRevision)
+    e.sim.partPlacement = sim::PartPlacement::Exact;
   // Experiments stored before the body model was a setting (revision 3 and earlier) built Recolab3 bodies.
   const bool namesModel = j.contains("body") && j.at("body").is_object() && j.at("body").contains("model");
   if (!namesModel && impl_->recolab3Bodies) e.body.model = body::BodyModel::Recolab3;
@@ -1156,6 +1162,8 @@ std::string RunStore::physicsNotice() const {
   if (stored == kLastBulletContactsRevision) return {};
   // Revision 7 is what the robot engine still computes with coupled friction bounds.
   if (stored == kLastCoupledFrictionRevision) return {};
+  // Revision 8 is what both engines still compute with exact part placement.
+  if (stored == kLastExactPlacementRevision) return {};
   return impl_->file.string() + ": computed with physics revision " + std::to_string(stored) +
          "; this build simulates revision " + std::to_string(sim::kPhysicsRevision) +
          ", so generations computed now (resuming) and replays of its robots will not match what the "

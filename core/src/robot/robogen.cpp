@@ -12,6 +12,7 @@
 #include <variant>
 
 #include "recolab/body/geometry.hpp"
+#include "recolab/body/robogen_build.hpp"
 #include "recolab/robot/robot.hpp"
 
 namespace recolab::robot {
@@ -122,8 +123,17 @@ Json toRobogenJson(const Robot& robot) {
         "robot '" + robot.name + "' is built with the " + std::string(body::bodyModelName(robot.body.model)) +
         " body model (physics revision 3 or earlier), which RoboGen does not build; only robogen-model "
         "bodies can be exported to RoboGen");
-  Json parts = Json::array(), bodyConnections = Json::array();
-  exportNode(robot.body.root, parts, bodyConnections);
+  Json preorderParts = Json::array(), bodyConnections = Json::array();
+  exportNode(robot.body.root, preorderParts, bodyConnections);
+  // The parts in the order RoboGen builds this body in (the file it came from, else the pre-order), so that
+  // RoboGen rounds the exported robot as ReCoLab simulates it (body::robogenPartOrder).
+  std::map<std::string, Json> byId;
+  for (auto& p : preorderParts) {
+    const std::string id = p.at("id").get<std::string>();
+    byId.emplace(id, std::move(p));
+  }
+  Json parts = Json::array();
+  for (const std::string& id : body::robogenPartOrder(robot.body)) parts.push_back(std::move(byId.at(id)));
   Json neurons = Json::array();
   for (const auto& n : robot.brain.neurons) {
     if (n.layer != brain::Layer::Input && n.type == brain::NeuronType::Linear)
@@ -287,8 +297,12 @@ Robot robotFromRobogenJson(const JsonCursor& cursor) {
                            "' is not connected to the core (missing connection or cycle)");
   }
   robot.body.root = buildTree(parts, *root);
-  // RoboGen builds the parts in file order (body.hpp, Body::robogenPartOrder).
+  // RoboGen builds the parts in file order (body.hpp, Body::robogenPartOrder); a file in pre-order needs
+  // no order of its own (it is what the body is built and exported in without one).
   for (const ImportedPart& p : parts) robot.body.robogenPartOrder.push_back(p.node.id);
+  std::vector<std::string> pre;
+  for (const BodyNode* n : body::preorder(robot.body)) pre.push_back(n->id);
+  if (pre == robot.body.robogenPartOrder) robot.body.robogenPartOrder.clear();
 
   // Brain.
   robot.brain.kind = brain::BrainKind::Recurrent;

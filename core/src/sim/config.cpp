@@ -104,6 +104,10 @@ std::string_view frictionBoundsName(FrictionBounds f) {
   return f == FrictionBounds::Coupled ? "coupled" : "ode";
 }
 
+std::string_view partPlacementName(PartPlacement p) {
+  return p == PartPlacement::Exact ? "exact" : "robogen";
+}
+
 Json toJson(const SimConfig& c) {
   return Json{{"engine", engineName(c.engine)},
               {"timeStep", c.timeStep},
@@ -116,6 +120,7 @@ Json toJson(const SimConfig& c) {
               {"contactPoints", contactPointsName(c.contactPoints)},
               {"bulletContacts", bulletContactsName(c.bulletContacts)},
               {"frictionBounds", frictionBoundsName(c.frictionBounds)},
+              {"partPlacement", partPlacementName(c.partPlacement)},
               {"acosTurnRate", c.acosTurnRate},
               {"selfCollision", c.selfCollision},
               {"holdSteps", c.holdSteps},
@@ -151,6 +156,8 @@ SimConfig simConfigFromJson(const JsonCursor& c) {
                             {BulletContacts::Robogen, BulletContacts::Bullet}, bulletContactsName);
   s.frictionBounds = choice(c, "frictionBounds", s.frictionBounds,
                             {FrictionBounds::Ode, FrictionBounds::Coupled}, frictionBoundsName);
+  s.partPlacement = choice(c, "partPlacement", s.partPlacement,
+                           {PartPlacement::Robogen, PartPlacement::Exact}, partPlacementName);
   if (auto f = c.optional("acosTurnRate")) s.acosTurnRate = f->getBool();
   if (auto f = c.optional("selfCollision")) s.selfCollision = f->getBool();
   s.holdSteps = static_cast<int>(c.getIntIn("holdSteps", s.holdSteps, 0, 1000));

@@ -94,7 +94,9 @@ Model::Model(const robot::Robot& robot, const arena::Arena& arena, const SimConf
   auto m = std::make_unique<Impl>();
   m->config = config;
   m->arena = arena;
-  m->robot = detail::buildRobotModel(robot.body);
+  m->robot = detail::buildRobotModel(robot.body, config.partPlacement == PartPlacement::Robogen
+                                                     ? detail::PoseSource::RobogenFloat
+                                                     : detail::PoseSource::Assembly);
   m->bodyModel = robot.body.model;
   const bool robogen = robot.body.model == body::BodyModel::Robogen;
   m->robogenSensors = robogen;

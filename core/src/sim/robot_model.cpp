@@ -9,13 +9,10 @@
 #include <atomic>
 #include <climits>
 #include <cmath>
-#include <cstdlib>
 #include <iostream>
 #include <limits>
 #include <map>
 #include <optional>
-#include <set>
-#include <string_view>
 
 #include "recolab/body/geometry.hpp"
 #include "recolab/body/robogen_build.hpp"
@@ -156,17 +153,8 @@ Isometry3d isometry(const body::RobogenPose& p) {
   return t;
 }
 
-// The part order RoboGen would use for `body`: the file's, while it lists exactly the body's parts, else
-// the pre-order (ReCoLab's RoboGen export).
-std::vector<std::string> robogenOrder(const body::Body& body) {
-  std::set<std::string> ids, listed(body.robogenPartOrder.begin(), body.robogenPartOrder.end());
-  for (const body::BodyNode* n : body::preorder(body)) ids.insert(n->id);
-  if (listed == ids && body.robogenPartOrder.size() == ids.size()) return body.robogenPartOrder;
-  return {};
-}
-
 FloatPoses floatPoses(const body::Body& body, const body::Assembly& assembly) {
-  const body::RobogenBuild build = body::robogenBuildPoses(body, robogenOrder(body));
+  const body::RobogenBuild build = body::robogenBuildPoses(body, body::robogenPartOrder(body));
   std::map<std::string, std::vector<const body::RobogenGeom*>> geoms;
   for (const auto& g : build.geoms) geoms[g.partId].push_back(&g);
   std::map<std::string, const body::RobogenHinge*> hinges;
@@ -252,21 +240,17 @@ FloatPoses floatPoses(const body::Body& body, const body::Assembly& assembly) {
   return out;
 }
 
-// Said once per process: the bodies the float build leaves to the double build.
-void noteFallback(const std::string& why) {
+// Said once per process: a body whose RoboGen build is emulated but whose boxes or hinges the emulation
+// does not find where the exact layout has them (a mismatch of the two part tables, which the tests rule out
+// for every recorded robot). Such a body is built with the exact layout rather than refused.
+void noteMismatch(const std::string& why) {
   static std::atomic<bool> said{false};
   if (!said.exchange(true))
-    std::cerr << "recolab: RECOLAB_ROBOGEN_FLOAT_BUILD: " << why
-              << "; such robots are built at ReCoLab's double-precision poses (said once)\n";
+    std::cerr << "recolab: part placement \"robogen\": " << why
+              << "; this robot is built with the exact layout instead (said once)\n";
 }
 
 }  // namespace
-
-RobotModel buildRobotModel(const body::Body& body) {
-  const char* env = std::getenv("RECOLAB_ROBOGEN_FLOAT_BUILD");
-  const bool floatBuild = env && std::string_view(env) == "1";
-  return buildRobotModel(body, floatBuild ? PoseSource::RobogenFloat : PoseSource::Assembly);
-}
 
 RobotModel buildRobotModel(const body::Body& body, PoseSource poses) {
   body::BodyConstraints structural;
@@ -277,11 +261,11 @@ RobotModel buildRobotModel(const body::Body& body, PoseSource poses) {
   const body::Assembly assembly = body::assemble(body);
   RobotModel model;
   std::optional<FloatPoses> fp;
-  if (poses == PoseSource::RobogenFloat) {
+  if (poses == PoseSource::RobogenFloat && body::robogenBuildEmulated(body)) {
     try {
       fp = floatPoses(body, assembly);
     } catch (const Error& e) {
-      noteFallback(std::string("not emulated: ") + e.what());
+      noteMismatch(e.what());
     }
   }
   model.robogenFloat = fp.has_value();

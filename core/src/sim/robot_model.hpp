@@ -67,23 +67,20 @@ struct RobotModel {
   bool robogenFloat = false;         ///< built at RoboGen's float poses (PoseSource::RobogenFloat applied)
 };
 
-/// Where buildRobotModel takes the parts' poses from.
+/// Where buildRobotModel takes the parts' poses from (SimConfig::partPlacement).
 enum class PoseSource {
-  /// body::assemble's double-precision build: every physics revision so far.
+  /// body::assemble's exact (double-precision) layout: physics revision 8 and earlier.
   Assembly,
   /// RoboGen's own single-precision build (body::robogenBuildPoses, in the order of
   /// Body::robogenPartOrder): every box and every hinge pivot and axis where RoboGen has them at t = 0, up
-  /// to 0.25 mm and ~1e-5 rad off the double build. Masses, sizes, the hinges' sense and everything else
-  /// stay the double build's. Bodies the emulation does not build (the rotational parts, the Recolab3 model)
-  /// get the Assembly poses, with a note on stderr once per process. Experimental (docs/fidelity.md).
+  /// to 0.25 mm and ~1e-5 rad off the exact layout. Masses, sizes, the hinges' sense and everything else
+  /// stay the exact layout's. Bodies whose RoboGen build is not emulated (body::robogenBuildEmulated: the
+  /// rotational parts, the Recolab3 model) get the Assembly poses. Physics revision 9.
   RobogenFloat,
 };
 
 /// Builds the model; throws recolab::Error if the body cannot be simulated (bad tree, non-finite parameter
 /// or geometry, a body without mass).
 RobotModel buildRobotModel(const body::Body& body, PoseSource poses);
-/// buildRobotModel(body, PoseSource::Assembly), or PoseSource::RobogenFloat while the environment variable
-/// RECOLAB_ROBOGEN_FLOAT_BUILD is 1 (an experiment, until a physics revision selects it).
-RobotModel buildRobotModel(const body::Body& body);
 
 }  // namespace recolab::sim::detail

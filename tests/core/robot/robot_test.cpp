@@ -9,6 +9,7 @@
 #include <set>
 #include <tuple>
 
+#include "recolab/body/robogen_build.hpp"
 #include "support/fixtures.hpp"
 
 namespace recolab::robot {
@@ -164,10 +165,35 @@ TEST(Robot, RobogenImportKeepsTheFilesPartOrder) {
   const Robot plain = fromRobogen(kRobogen);
   EXPECT_EQ(plain.body.robogenPartOrder,
             (std::vector<std::string>{"Core", "Hip1", "Leg1", "Hip2", "Bar", "Eye"}));
+  // A file whose parts are in pre-order needs no order of its own: it is what is built without one.
+  Robot preordered = plain;
+  preordered.body.robogenPartOrder.clear();
+  const Robot again2 = fromRobogen(robot::toRobogenJson(preordered).dump());
+  EXPECT_TRUE(again2.body.robogenPartOrder.empty());
+  EXPECT_EQ(body::robogenPartOrder(again2.body), body::robogenPartOrder(preordered.body));
   EXPECT_EQ(r.body, plain.body);  // the same design
-  const body::Body again = body::bodyFromJson(JsonCursor(body::toJson(r.body), "body"));
-  EXPECT_TRUE(again.robogenPartOrder.empty());
+  // ReCoLab's JSON keeps the order while it lists the body's parts, and refuses one that does not.
+  const Json j = body::toJson(r.body);
+  const body::Body again = body::bodyFromJson(JsonCursor(j, "body"));
+  EXPECT_EQ(again.robogenPartOrder, r.body.robogenPartOrder);
   EXPECT_EQ(again, r.body);
+  EXPECT_FALSE(body::toJson(body::Body{}).contains("robogenPartOrder"));
+  for (const Json& bad : {Json::array({"Core", "Bar", "Hip1", "Leg1", "Hip2"}),
+                          Json::array({"Core", "Bar", "Hip1", "Leg1", "Hip2", "Hip2"}),
+                          Json::array({"Core", "Bar", "Hip1", "Leg1", "Hip2", "Nose"}), Json("Core")}) {
+    Json edited = j;
+    edited["robogenPartOrder"] = bad;
+    try {
+      body::bodyFromJson(JsonCursor(edited, "robot.json"));
+      ADD_FAILURE() << "accepted robogenPartOrder " << bad.dump();
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("robogenPartOrder"), std::string::npos) << e.what();
+    }
+  }
+  // An edited body (a part removed) no longer has RoboGen's order: written and exported in the pre-order.
+  body::Body edited = r.body;
+  edited.root.children.pop_back();
+  EXPECT_FALSE(body::toJson(edited).contains("robogenPartOrder"));
   EXPECT_TRUE(body::Body{}.robogenPartOrder.empty());
 }
 

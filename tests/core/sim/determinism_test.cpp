@@ -60,8 +60,8 @@ constexpr Reference kRobots[] = {{"robogen", "walkingStarfish"},
 
 // `revision`: the physics of that revision, as a run stored with it resumes (RunStore::experiment): on the
 // bullet engine, revision 6 and earlier had Bullet's own contacts; on the robot engine, revision 7 and
-// earlier had coupled friction bounds. The robot engine computes revision 6 bit for bit in revision 7, the
-// bullet engine revision 7 in revision 8.
+// earlier had coupled friction bounds; on both, revision 8 and earlier placed the parts exactly. The robot
+// engine computes revision 6 bit for bit in revision 7, the bullet engine revision 7 in revision 8.
 std::uint64_t trajectoryHash(const Reference& r, Engine engine, int revision = kPhysicsRevision) {
   const robot::Robot robot = robot::loadRobot(data(r.set) / r.name / "robot.json");
   const arena::Arena arena = arena::loadArena(data(r.set) / "flat-arena.json");
@@ -70,6 +70,7 @@ std::uint64_t trajectoryHash(const Reference& r, Engine engine, int revision = k
   config.seconds = 8.0;
   if (revision <= 6) config.bulletContacts = BulletContacts::Bullet;
   if (revision <= 7) config.frictionBounds = FrictionBounds::Coupled;
+  if (revision <= 8) config.partPlacement = PartPlacement::Exact;
   Simulation simulation(robot, arena, config);
   PoseHasher hasher;
   runEpisode(simulation, robot.brain, EvaluateOptions{}, &hasher);
@@ -84,6 +85,16 @@ struct Golden {
 };
 // Recorded with the Debian 12 toolchain (GCC 12, Bullet 3.24) on x86-64.
 constexpr Golden kGolden[] = {
+    {9, Engine::Robot, "walkingStarfish", 0x5cd416fb08913a6dull},
+    {9, Engine::Robot, "gait-snake-o1", 0xcaf1c388ec64ea0eull},
+    {9, Engine::Robot, "evolved-s11-g20", 0xd1cebf4d5ccd9d96ull},
+    {9, Engine::Robot, "rand-015", 0x953a05b7f50b64b5ull},
+    {9, Engine::Robot, "parts-mixed", 0x49b4a2bda82444ebull},
+    {9, Engine::Bullet, "walkingStarfish", 0x81e80335b78cb0adull},
+    {9, Engine::Bullet, "gait-snake-o1", 0xab78b273b42de268ull},
+    {9, Engine::Bullet, "evolved-s11-g20", 0x3e2ce1aa2339525cull},
+    {9, Engine::Bullet, "rand-015", 0x2ccb14e088ff41f0ull},
+    {9, Engine::Bullet, "parts-mixed", 0xb2b64d62ed38893aull},
     {8, Engine::Robot, "walkingStarfish", 0x5a330130c56d0917ull},
     {8, Engine::Robot, "gait-snake-o1", 0x1a8c8afcbe4ee797ull},
     {8, Engine::Robot, "evolved-s11-g20", 0x2508b590e702fb45ull},
@@ -139,7 +150,7 @@ TEST(Determinism, TrajectoriesMatchThePhysicsRevisionsFingerprint) {
   }
 }
 
-// Runs stored with physics revisions 6 and 7 resume on their physics: the earlier revisions' fingerprints,
+// Runs stored with physics revisions 6 to 8 resume on their physics: the earlier revisions' fingerprints,
 // from the settings RunStore gives their experiments.
 TEST(Determinism, EarlierRevisionsAreStillComputedForTheirRuns) {
   for (const Golden& g : kGolden) {

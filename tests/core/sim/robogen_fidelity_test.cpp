@@ -28,6 +28,7 @@
 #include "recolab/arena/arena.hpp"
 #include "recolab/body/body.hpp"
 #include "recolab/body/geometry.hpp"
+#include "recolab/body/robogen_build.hpp"
 #include "recolab/robot/robot.hpp"
 #include "recolab/sim/simulation.hpp"
 
@@ -36,13 +37,15 @@ namespace {
 
 // ---- Thresholds -------------------------------------------------------------------------------------------
 
-// Today: part roots of all 78 robots within 0.3 mm, hinge axes within 0.1 degrees; starfish hinge angles
-// within 1 degree RMS on both engines; starfish displacement 2.07 (robot, ODE's friction bounds, physics
-// revision 8; 1.94 with revision 6's) / 1.98 (bullet, RoboGen's contacts, physics revision 7) vs RoboGen's
-// 2.12 m, racing fitness 1.96 / 1.84 vs 2.01 m.
-constexpr double kRootToleranceM = 0.001;    // part roots at t = 0
-constexpr double kAxisToleranceDeg = 1.0;    // hinge axes at t = 0
-constexpr double kHingeRmsDeg = 2.0;         // starfish hinge angles over 8 s
+// Today (physics revision 9, RoboGen's float build emulated: sim.partPlacement "robogen"): part roots of
+// all 78 robots where geom.txt has them to its print (1 um; the exact layout of revision 8 left them up to
+// 0.28 mm off), those of the robots with rotational parts (exact layout) within 0.3 mm; hinge axes within
+// 0.1 degrees (geom.txt's 6 decimals); starfish hinge angles within 1 degree RMS on both engines; starfish
+// displacement 2.11 (robot) / 1.96 (bullet) vs RoboGen's 2.12 m, racing fitness 1.99 / 1.83 vs 2.01 m.
+constexpr double kRootToleranceM = 0.001;         // part roots at t = 0: the target
+constexpr double kEmulatedRootToleranceM = 5e-6;  // part roots of a body whose float build is emulated
+constexpr double kAxisToleranceDeg = 1.0;         // hinge axes at t = 0
+constexpr double kHingeRmsDeg = 2.0;              // starfish hinge angles over 8 s
 constexpr double kRelativeTolerance = 0.25;  // starfish displacement and racing fitness; the set's "within"
 
 // The set of moving robots (index.csv moves = 1), on each engine with its default settings. The fidelity
@@ -52,23 +55,25 @@ constexpr double kRelativeTolerance = 0.25;  // starfish displacement and racing
 // 0.95). The chaotic 11 move differently in RoboGen itself under those perturbations (by 0.06-1.61 times),
 // so the +-25 % target is asserted over the robots RoboGen reproduces itself under both perturbations
 // ("robust", 21), with a regression floor at today's figure minus a margin until every one of them is met;
-// the Spearman target over the whole set and over the robust robots. Today (physics revision 8, ODE's
-// friction bounds, 20 iterations): Spearman 0.936 over all 32, 24 within; robust Spearman 0.964, 18 of the
-// 21 within; over 10-50 iterations Spearman 0.90-0.94 and 22-24 within (revision 6's coupled bounds:
-// 0.906, 26 of 32; 0.952, 19 of 21; over 10-50 iterations 0.82-0.91 and 17-26). (Revision 5: 0.913, 20 of
-// 32; 0.944, 15 of 21.) The `bullet` engine with RoboGen's contact model (sim.bulletContacts
-// "robogen", physics revision 7): Spearman 0.901, 15 within; robust 0.977, 13 within (Bullet's own contacts,
-// revision 6: 0.861, 18; 0.926, 16). Its hinges and contacts are swept by Gauss-Seidel, not solved on the
-// articulated robot, which leaves the robots' contacts less converged: its "within" floors are its own. Its
-// Spearman over all 32 is 0.001 above the target: over 15, 20, 25 and 30 iterations it is 0.86-0.90 (with
-// Bullet's own contacts 0.74-0.86), so a change of rounding in it may take it below (docs/fidelity.md).
+// the Spearman target over the whole set and over the robust robots. Today (physics revision 9, RoboGen's
+// float build, 20 iterations): Spearman 0.940 over all 32, 26 within; robust Spearman 0.987, 20 of the 21
+// within (rand-038 at 1.32 is the one left). Revision 8 (the exact layout): Spearman 0.936, 24 within;
+// robust 0.964, 18 within; over 10-50 iterations Spearman 0.90-0.94 and 22-24 within (revision 6's coupled
+// bounds: 0.906, 26 of 32; 0.952, 19 of 21; over 10-50 iterations 0.82-0.91 and 17-26). (Revision 5: 0.913,
+// 20 of 32; 0.944, 15 of 21.) The `bullet` engine with RoboGen's contact model (sim.bulletContacts "robogen",
+// physics revision 7; RoboGen's float build from revision 9): Spearman 0.903, 16 within; robust 0.970, 14
+// within (the exact layout: 0.901, 15; 0.977, 13; Bullet's own contacts, revision 6: 0.861, 18; 0.926, 16).
+// Its hinges and contacts are swept by Gauss-Seidel, not solved on the articulated robot, which leaves the
+// robots' contacts less converged: its "within" floors are its own. Its Spearman over all 32 is 0.003 above
+// the target: over 15, 20, 25 and 30 iterations it is 0.86-0.90 (with Bullet's own contacts 0.74-0.86), so a
+// change of rounding in it may take it below (docs/fidelity.md).
 constexpr double kTargetSpearman = 0.9;  // all moving robots, and the robust ones, on either engine
 struct WithinFloors {
   int all;     // of all moving robots
   int robust;  // of the robust ones; target: all
 };
-constexpr WithinFloors kRobotEngineFloors{24, 18};
-constexpr WithinFloors kBulletEngineFloors{13, 11};
+constexpr WithinFloors kRobotEngineFloors{25, 19};
+constexpr WithinFloors kBulletEngineFloors{14, 12};
 constexpr int kMaxInvalid = 0;  // target 0
 constexpr int kMinMoving = 30;  // robots with moves = 1 in index.csv (32 today)
 
@@ -287,7 +292,9 @@ RunResult run8s(const std::string& name, Engine engine, const std::string& set =
 // ---- 1. Geometry at t = 0 ---------------------------------------------------------------------------------
 
 // Every robot of `set` is built where RoboGen builds it; `minRobots` guards against a truncated index.
-void expectBuiltAsRobogen(const std::string& set, std::size_t minRobots) {
+// `emulated` counts those whose float build is emulated (held to kEmulatedRootToleranceM).
+void expectBuiltAsRobogen(const std::string& set, std::size_t minRobots, std::size_t& emulated) {
+  emulated = 0;
   const auto index = readIndex(set);
   ASSERT_GE(index.size(), minRobots);
   SimConfig still;
@@ -296,7 +303,8 @@ void expectBuiltAsRobogen(const std::string& set, std::size_t minRobots) {
   for (const auto& row : index) {
     SCOPED_TRACE(row.name);
     const robot::Robot robot = robot::loadRobot(dataDir(set) / row.name / "robot.json");
-    ASSERT_EQ(robot.body.model, body::BodyModel::Robogen);
+    EXPECT_EQ(robot.body.model, body::BodyModel::Robogen);
+    if (body::robogenBuildEmulated(robot.body)) ++emulated;
     const RobogenGeometry ref = readGeometry(row.name, set);
     const body::Assembly assembly = body::assemble(robot.body);
     // RoboGen's body verifier accepted every recorded robot (tools/robogen/verify_body.cpp); so must ours.
@@ -318,8 +326,10 @@ void expectBuiltAsRobogen(const std::string& set, std::size_t minRobots) {
       ASSERT_NE(it, ref.roots.end()) << "part " << id << " has no P line";
       const double d = (roots[i] - it->second).norm();
       worstRoot = std::max(worstRoot, d);
-      EXPECT_LT(d, kRootToleranceM) << "part " << id << ": root " << roots[i].transpose() << ", RoboGen "
-                                    << it->second.transpose();
+      const double tolerance =
+          body::robogenBuildEmulated(robot.body) ? kEmulatedRootToleranceM : kRootToleranceM;
+      EXPECT_LT(d, tolerance) << "part " << id << ": root " << roots[i].transpose() << ", RoboGen "
+                              << it->second.transpose();
       if (body::isMotor(part.node->type)) {
         ++hinges;
         const auto h =
@@ -345,11 +355,15 @@ void expectBuiltAsRobogen(const std::string& set, std::size_t minRobots) {
 }
 
 TEST(RobogenFidelity, EveryRecordedRobotIsBuiltWhereRobogenBuildsIt) {
-  expectBuiltAsRobogen(kMainSet, 30);
+  std::size_t emulated = 0;
+  expectBuiltAsRobogen(kMainSet, 30, emulated);
+  EXPECT_EQ(emulated, readIndex(kMainSet).size());  // every one
 }
 
 TEST(RobogenFidelity, WheelsWhegsRotatorsAndTheImulessCoreAreBuiltWhereRobogenBuildsThem) {
-  expectBuiltAsRobogen(kPartsSet, 7);
+  std::size_t emulated = 0;
+  expectBuiltAsRobogen(kPartsSet, 7, emulated);
+  EXPECT_GE(emulated, 1u);  // the IMU-less core's quadruped
 }
 
 // The robots RoboGen's verifier rejected (tests/data/robogen-rejected): ours must reject each of them too.

@@ -27,7 +27,7 @@ TEST(RobotModel, OneBodyPerHingeSideAndMassFromThePartsTable) {
       {part("H1", PartType::ActiveHinge, 0, 0, {part("F1", PartType::FixedBrick, 0)}),
        part("P", PartType::PassiveHinge, 1, 1, {part("IR", PartType::IrSensor, 0)}),
        part("Bar", PartType::ParametricJoint, 2, 0, {}, {0.3, 0.7}), part("L", PartType::LightSensor, 3)});
-  const RobotModel m = buildRobotModel(b);
+  const RobotModel m = buildRobotModel(b, PoseSource::Assembly);
   EXPECT_EQ(m.bodies.size(), 3u);  // core side, H1's far side, P's far side
   EXPECT_EQ(m.joints.size(), 2u);
   ASSERT_EQ(m.motorJoints.size(), 1u);
@@ -49,11 +49,11 @@ TEST(RobotModel, OneBodyPerHingeSideAndMassFromThePartsTable) {
   for (const auto& mb : m.bodies) sum += mb.mass;
   EXPECT_NEAR(sum, m.mass, test::kExact);
   // A lone core is centred on the floor: its lowest point is half its height below its centre.
-  EXPECT_NEAR(buildRobotModel(body::Body{}).minZ, -body::dims::kBrickHeight / 2, 1e-12);
+  EXPECT_NEAR(buildRobotModel(body::Body{}, PoseSource::Assembly).minZ, -body::dims::kBrickHeight / 2, 1e-12);
 }
 
 TEST(RobotModel, LoneCoreHasTheInertiaOfABox) {
-  const RobotModel m = buildRobotModel(body::Body{});
+  const RobotModel m = buildRobotModel(body::Body{}, PoseSource::Assembly);
   ASSERT_EQ(m.bodies.size(), 1u);
   const double a = body::dims::kBrickSize, h = body::dims::kBrickHeight, mass = body::dims::kCoreMass;
   // Principal moments of a solid box (any order): m/12 (a² + h²) twice, m/12 · 2a² once.
@@ -68,7 +68,7 @@ TEST(RobotModel, LoneCoreHasTheInertiaOfABox) {
 TEST(RobotModel, HingeFramesCoincideAtAssembly) {
   const body::Body b =
       bodyWith({part("H", PartType::ActiveHinge, 0, 2, {part("F", PartType::FixedBrick, 0)})});
-  const RobotModel m = buildRobotModel(b);
+  const RobotModel m = buildRobotModel(b, PoseSource::Assembly);
   ASSERT_EQ(m.joints.size(), 1u);
   const ModelJoint& j = m.joints[0];
   const Eigen::Isometry3d a = m.bodies[static_cast<std::size_t>(j.bodyA)].pose * j.frameA;
@@ -84,7 +84,7 @@ TEST(RobotModel, HingeFramesCoincideAtAssembly) {
 
 TEST(RobotModel, UnbuildableBodiesThrow) {
   body::Body bad = bodyWith({part("X", PartType::FixedBrick, 7)});
-  EXPECT_THROW(buildRobotModel(bad), Error);
+  EXPECT_THROW(buildRobotModel(bad, PoseSource::Assembly), Error);
 }
 
 // PoseSource::RobogenFloat: every box where RoboGen's float build has its geom (robot_model.cpp's mapping),

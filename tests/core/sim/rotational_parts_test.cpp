@@ -48,7 +48,7 @@ brain::BrainGenome constantOutputs(const body::Body& b, double biasLeft, double 
 
 TEST(RotationalParts, WheelIsASolidCylinderWithRobogensMassAndInertia) {
   const body::Body b = car(0.2);  // radius 0.03 + 0.2 * 0.05 = 0.04 m
-  const auto m = detail::buildRobotModel(b);
+  const auto m = detail::buildRobotModel(b, detail::PoseSource::Assembly);
   // Bodies: core side (core, bricks, servos, plates, axles) and one per wheel.
   ASSERT_EQ(m.bodies.size(), 5u);
   ASSERT_EQ(m.joints.size(), 4u);

@@ -39,10 +39,10 @@ struct Body {
   BodyModel model = BodyModel::Robogen;
   /// The part ids in the order of the RoboGen file the body was read from (its "body"/"part" list), empty
   /// for bodies not read from a RoboGen file. RoboGen creates part i of that list at (200 i, 200 i, 200) m
-  /// before connecting it, so its float roundings depend on the order (body::robogenBuildPoses); only the
-  /// experimental float build reads it (RECOLAB_ROBOGEN_FLOAT_BUILD, sim/robot_model.cpp), and only while
-  /// it still lists exactly the body's part ids (an edited or mutated body falls back to the pre-order
-  /// ReCoLab's RoboGen export writes). Provenance, not design: not in ReCoLab's JSON, not compared by ==.
+  /// before connecting it, so its float roundings depend on the order (body::robogenBuildPoses, used by
+  /// sim.partPlacement "robogen"). Used only while it lists exactly the body's part ids: an edited or
+  /// mutated body is built, exported to RoboGen and written in the pre-order (body::robogenPartOrder). In
+  /// ReCoLab's JSON as "robogenPartOrder" while valid. Provenance, not design: not compared by ==.
   std::vector<std::string> robogenPartOrder;
   /// Same design: the tree and the model (robogenPartOrder is not compared).
   bool operator==(const Body& o) const { return root == o.root && model == o.model; }

@@ -13,9 +13,9 @@
 /// function reproduces the distortion: floats where RoboGen has floats, doubles where ODE and osg::Quat
 /// have doubles, in RoboGen's order (docs/fidelity.md, "RoboGen's float build").
 ///
-/// Used to compare with RoboGen's recorded geometry (tests/data/robogen/<robot>/geom-precise.txt) and, as an
-/// experiment only, to build ReCoLab's model at RoboGen's poses (RECOLAB_ROBOGEN_FLOAT_BUILD,
-/// robot_model.cpp).
+/// Checked against RoboGen's recorded geometry (tests/data/robogen/<robot>/geom-precise.txt); from physics
+/// revision 9 both engines build a Robogen body's parts at these poses (sim.partPlacement "robogen",
+/// sim/robot_model.cpp).
 
 #include <array>
 #include <span>
@@ -66,5 +66,13 @@ struct RobogenBuild {
 /// the order ReCoLab's RoboGen export writes (preorder). Children are connected in the order of
 /// BodyNode::children, as RoboGen's breadth-first search takes the connections in file order.
 RobogenBuild robogenBuildPoses(const Body& body, std::span<const std::string> partOrder = {});
+
+/// Whether robogenBuildPoses builds `body`: a Robogen-model body of the part types it emulates (not the
+/// rotational parts).
+bool robogenBuildEmulated(const Body& body);
+
+/// The part order RoboGen builds `body` in: Body::robogenPartOrder while it lists exactly the body's part ids
+/// (the RoboGen file it was read from), else the pre-order, which ReCoLab's RoboGen export writes.
+std::vector<std::string> robogenPartOrder(const Body& body);
 
 }  // namespace recolab::body

@@ -65,6 +65,14 @@ enum class BulletContacts { Robogen, Bullet };
 /// The `bullet` engine, and the `robot` engine's other joint solvers, ignore it.
 enum class FrictionBounds { Ode, Coupled };
 
+/// Where a Robogen body's parts are at t = 0 (docs/fidelity.md, revision 9). `Robogen`: where RoboGen's own
+/// build puts them, which works in single precision at up to 200 n m and leaves parts up to 0.25 mm and
+/// 1e-5 rad off the exact layout (body::robogenBuildPoses, emulated to the last bit; the order of the parts
+/// in the RoboGen file read, else ReCoLab's export order). `Exact`: the exact layout, as runs stored with
+/// physics revision 8 or earlier were built. Bodies RoboGen's build is not emulated for (the rotational
+/// parts, Recolab3 bodies) always get the exact layout. Both engines use it.
+enum class PartPlacement { Robogen, Exact };
+
 struct SimConfig {
   Engine engine = Engine::Robot;
   double timeStep = 0.005;    ///< physics step, s
@@ -89,6 +97,8 @@ struct SimConfig {
   BulletContacts bulletContacts = BulletContacts::Robogen;
   /// See FrictionBounds; runs stored with physics revision 7 or earlier used Coupled.
   FrictionBounds frictionBounds = FrictionBounds::Ode;
+  /// See PartPlacement; runs stored with physics revision 8 or earlier used Exact.
+  PartPlacement partPlacement = PartPlacement::Robogen;
   /// Robogen bodies' gyroscope (RoboGen differentiates the core's attitude): false takes the turn's angle
   /// from atan2; true from acos of the turn quaternion's w in single precision, as runs stored with physics
   /// revision 4 or earlier did, which reads any turn below about 0.14 rad/s as 0 or 0.14 rad/s.
@@ -140,7 +150,10 @@ std::string_view jointSolverName(JointSolver s);
 std::string_view contactPointsName(ContactPoints c);
 /// "robogen" or "bullet", as in the JSON form.
 std::string_view bulletContactsName(BulletContacts c);
+/// "ode" or "coupled", as in the JSON form.
 std::string_view frictionBoundsName(FrictionBounds f);
+/// "robogen" or "exact", as in the JSON form.
+std::string_view partPlacementName(PartPlacement p);
 
 Json toJson(const SimConfig& c);
 /// Throws FieldError for impossible values (timeStep ≤ 0, actuationHz ≤ 0, seconds ≤ 0, ...).

@@ -43,8 +43,10 @@ namespace recolab::sim {
 /// the bullet engine has RoboGen's contact model for Robogen bodies (SimConfig::bulletContacts); revision 6
 /// is still what "bullet" contacts compute, and the robot engine computes revision 6 bit for bit; 8: the
 /// robot engine bounds friction as ODE does for RoboGen (SimConfig::frictionBounds "ode"); revision 7 is
-/// still what "coupled" bounds compute, and the bullet engine computes revision 7 bit for bit.
-inline constexpr int kPhysicsRevision = 8;
+/// still what "coupled" bounds compute, and the bullet engine computes revision 7 bit for bit; 9: both
+/// engines place a Robogen body's parts where RoboGen's single-precision build puts them
+/// (SimConfig::partPlacement "robogen"); revision 8 is still what "exact" placement computes.
+inline constexpr int kPhysicsRevision = 9;
 
 /// The core's pose in the world, m and rad.
 struct CorePose {

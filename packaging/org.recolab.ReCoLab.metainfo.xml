@@ -45,6 +45,13 @@
   </provides>
   <content_rating type="oars-1.1"/>
   <releases>
+    <release version="0.7.0" date="2026-12-24">
+      <description>
+        <p>Physics revision 9: a RoboGen robot's parts are placed where RoboGen's own single-precision build
+          puts them, so symmetric robots break their symmetry as in RoboGen and 20 of the 21 robots RoboGen
+          reproduces itself move within 25 % of RoboGen's distance; faster builds of the test suite.</p>
+      </description>
+    </release>
     <release version="0.6.1" date="2026-12-24">
       <description>
         <p>The A* fitness's final distance as the closest approach along the route; chapter 3 and the

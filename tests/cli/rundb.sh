@@ -34,12 +34,14 @@ dump() {
                 SELECT * FROM run_state;"
 }
 
+# Long enough (about 3 s on one idle core at physics revision 9; 10 s evaluations ran 1.3 s) that the run is
+# still writing while the copy and the second writers are tried.
 GENERATIONS=30
 cat > exp.json <<JSON
 {"name": "rundb-faults", "seed": 7,
  "ea": {"mu": 4, "lambda": 4, "generations": $GENERATIONS},
  "body": {"minParts": 3, "maxParts": 6},
- "sim": {"seconds": 10.0},
+ "sim": {"seconds": 20.0},
  "arena": "open", "fitness": {"name": "distance"}}
 JSON
 

@@ -251,6 +251,22 @@ TEST(RunStore, RecordsThePhysicsRevisionAndNamesAMismatch) {
   store.setMeta("experiment", rev6.dump());
   store.setMeta("physics_revision", "6");
   EXPECT_EQ(store.experiment().sim.bulletContacts, sim::BulletContacts::Robogen);
+  // Revision 8 and earlier placed the parts exactly: an experiment stored then names no placement and
+  // resumes with "exact", computing what it computed then, without a notice; revision 9 places them as
+  // RoboGen's float build does.
+  Json rev8 = toJson(smallExperiment());
+  rev8["sim"].erase("partPlacement");
+  store.setMeta("experiment", rev8.dump());
+  store.setMeta("physics_revision", "8");
+  EXPECT_EQ(store.experiment().sim.partPlacement, sim::PartPlacement::Exact);
+  EXPECT_EQ(store.physicsNotice(), "");
+  EXPECT_NE(store.physicsNote().find("revision 8"), std::string::npos) << store.physicsNote();
+  store.setMeta("physics_revision", "9");
+  EXPECT_EQ(store.experiment().sim.partPlacement, sim::PartPlacement::Robogen);
+  rev8["sim"]["partPlacement"] = "robogen";  // named: kept, whatever the revision
+  store.setMeta("experiment", rev8.dump());
+  store.setMeta("physics_revision", "8");
+  EXPECT_EQ(store.experiment().sim.partPlacement, sim::PartPlacement::Robogen);
   store.setMeta("experiment", old.dump());
   store.setMeta("physics_revision", std::to_string(sim::kPhysicsRevision));
   store.setMeta("physics_revision", "two");

@@ -45,6 +45,14 @@
   </provides>
   <content_rating type="oars-1.1"/>
   <releases>
+    <release version="0.8.0" date="2026-12-24">
+      <description>
+        <p>Physics revision 10: the Bullet reference engine solves every step exactly, as ODE solves
+          RoboGen's, so 25 of RoboGen's 32 moving robots (20 of the 21 RoboGen reproduces itself) move within
+          25 % of RoboGen's distance on it, and RoboGen's wheels, whegs and rotators follow RoboGen's motor
+          angles to a fraction of a degree.</p>
+      </description>
+    </release>
     <release version="0.7.0" date="2026-12-24">
       <description>
         <p>Physics revision 9: a RoboGen robot's parts are placed where RoboGen's own single-precision build

@@ -193,14 +193,11 @@ std::optional<BodyModel> bodyModelFromName(std::string_view name) {
   return std::nullopt;
 }
 
-namespace {
-// Whether `order` lists every part id of `body` exactly once.
 bool listsEveryPart(const Body& body, const std::vector<std::string>& order) {
   std::vector<std::string> ids;
   for (const BodyNode* n : preorder(body)) ids.push_back(n->id);
   return order.size() == ids.size() && std::is_permutation(ids.begin(), ids.end(), order.begin());
 }
-}  // namespace
 
 Json toJson(const Body& body) {
   Json j = nodeToJson(body.root, true);

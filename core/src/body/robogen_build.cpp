@@ -943,11 +943,9 @@ bool robogenBuildEmulated(const Body& body) {
 }
 
 std::vector<std::string> robogenPartOrder(const Body& body) {
+  if (listsEveryPart(body, body.robogenPartOrder)) return body.robogenPartOrder;
   std::vector<std::string> order;
   for (const BodyNode* n : preorder(body)) order.push_back(n->id);
-  if (body.robogenPartOrder.size() == order.size() &&
-      std::is_permutation(order.begin(), order.end(), body.robogenPartOrder.begin()))
-    return body.robogenPartOrder;
   return order;
 }
 

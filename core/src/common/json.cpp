@@ -303,10 +303,26 @@ std::string jsonFileKind(const Json& j) {
     return "experiment";
   if (auto b = j.find("body"); b != j.end() && b->is_object() && b->contains("type")) return "robot";
   if (hasAny(j, {"size", "wall", "floor", "obstacles", "goals", "start", "starts", "lights"})) return "arena";
-  if (hasAny(j, {"timeStep", "seconds", "actuationHz", "engine", "gravity", "solverIterations",
-                 "jointIterations", "jointSolver", "contactPoints", "bulletContacts", "acosTurnRate",
-                 "selfCollision", "holdSteps", "startHeight", "maxLinearVelocity", "maxAngularVelocity",
-                 "maxSeparation", "servo", "noise"}))
+  if (hasAny(j, {"timeStep",
+                 "seconds",
+                 "actuationHz",
+                 "engine",
+                 "gravity",
+                 "solverIterations",
+                 "jointIterations",
+                 "jointSolver",
+                 "contactPoints",
+                 "bulletContacts",
+                 "bulletSolver",
+                 "acosTurnRate",
+                 "selfCollision",
+                 "holdSteps",
+                 "startHeight",
+                 "maxLinearVelocity",
+                 "maxAngularVelocity",
+                 "maxSeparation",
+                 "servo",
+                 "noise"}))
     return "simulation settings";
   return "";
 }

@@ -373,6 +373,11 @@ std::vector<Parameter> buildTable() {
             "earlier).",
             kBulletRobogen, "",
             names({sim::BulletContacts::Robogen, sim::BulletContacts::Bullet}, sim::bulletContactsName)),
+      entry("/sim/bulletSolver", "sim", K::Choice, "Constraint solver (bullet)", "", none,
+            "dantzig: every step's rows solved exactly as one LCP, as ODE solves RoboGen's steps (physics "
+            "revision 10); sequential: Bullet's sequential impulses (revision 9 and earlier).",
+            kBulletRobogen, "",
+            names({sim::BulletSolver::Dantzig, sim::BulletSolver::Sequential}, sim::bulletSolverName)),
       entry("/sim/frictionBounds", "sim", K::Choice, "Friction bounds", "", none,
             "ode: μ times the normal impulse solved without friction, as ODE bounds friction for RoboGen "
             "(physics revision 8); coupled: μ times the final normal impulse (revisions 6 and 7).",

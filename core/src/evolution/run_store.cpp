@@ -43,6 +43,9 @@ constexpr int kLastBulletContactsRevision = 6;
 constexpr int kLastCoupledFrictionRevision = 7;
 // Revision 8 and earlier placed the parts exactly (SimConfig::partPlacement "exact").
 constexpr int kLastExactPlacementRevision = 8;
+// Revision 9 and earlier solved the bullet engine's steps by sequential impulses (sim.bulletSolver
+// "sequential").
+constexpr int kLastSequentialBulletRevision = 9;
 
 // Whether a stored robot's JSON names its body model (robots stored from revision 4 on may).
 bool namesBodyModel(const Json& robotJson) {
@@ -890,6 +893,10 @@ Experiment RunStore::experiment() const {
       j.contains("sim") && j.at("sim").is_object() && j.at("sim").contains("partPlacement");
   if (!namesPartPlacement && physicsRevision() <= kLastExactPlacementRevision)
     e.sim.partPlacement = sim::PartPlacement::Exact;
+  const bool namesBulletSolver =
+      j.contains("sim") && j.at("sim").is_object() && j.at("sim").contains("bulletSolver");
+  if (!namesBulletSolver && physicsRevision() <= kLastSequentialBulletRevision)
+    e.sim.bulletSolver = sim::BulletSolver::Sequential;
   // Experiments stored before the body model was a setting (revision 3 and earlier) built Recolab3 bodies.
   const bool namesModel = j.contains("body") && j.at("body").is_object() && j.at("body").contains("model");
   if (!namesModel && impl_->recolab3Bodies) e.body.model = body::BodyModel::Recolab3;
@@ -1164,6 +1171,8 @@ std::string RunStore::physicsNotice() const {
   if (stored == kLastCoupledFrictionRevision) return {};
   // Revision 8 is what both engines still compute with exact part placement.
   if (stored == kLastExactPlacementRevision) return {};
+  // Revision 9 is what both engines still compute with the bullet engine's sequential impulses.
+  if (stored == kLastSequentialBulletRevision) return {};
   return impl_->file.string() + ": computed with physics revision " + std::to_string(stored) +
          "; this build simulates revision " + std::to_string(sim::kPhysicsRevision) +
          ", so generations computed now (resuming) and replays of its robots will not match what the "

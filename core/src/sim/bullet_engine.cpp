@@ -108,6 +108,14 @@ void BulletWorld::solveConstraints(btContactSolverInfo& info) {
   }
 }
 
+template <class Solver>
+std::unique_ptr<Solver> makeSolver(const BulletParams& p) {
+  auto s = std::make_unique<Solver>();
+  s->setJointSweeps(p.jointSweeps);
+  if (p.robogenContacts) s->setFrictionSlip(p.slip);
+  return s;
+}
+
 }  // namespace
 
 struct BulletEngine::Impl {
@@ -118,7 +126,7 @@ struct BulletEngine::Impl {
   std::unique_ptr<btDefaultCollisionConfiguration> collisionConfig;
   std::unique_ptr<btCollisionDispatcher> dispatcher;
   std::unique_ptr<btSimpleBroadphase> broadphase;
-  std::unique_ptr<BulletSolver> solver;
+  std::unique_ptr<btSequentialImpulseConstraintSolver> solver;
   std::unique_ptr<BulletWorld> world;
   std::vector<std::unique_ptr<btCollisionShape>> shapes;
   std::vector<std::unique_ptr<btRigidBody>> statics;
@@ -139,8 +147,10 @@ struct BulletEngine::Impl {
     registerFloorContacts(*dispatcher);
     const int objects = static_cast<int>(model.bodies.size() + staticBoxes.size()) + 8;
     broadphase = std::make_unique<btSimpleBroadphase>(objects);
-    solver = std::make_unique<BulletSolver>();
-    solver->setJointSweeps(p.jointSweeps);
+    if (p.dantzig)
+      solver = makeSolver<BulletDantzigSolver>(p);
+    else
+      solver = makeSolver<BulletSequentialSolver>(p);
     world = std::make_unique<BulletWorld>(dispatcher.get(), broadphase.get(), solver.get(),
                                           collisionConfig.get());
     world->setGravity(btVector3(0, 0, -p.gravity));
@@ -154,7 +164,6 @@ struct BulletEngine::Impl {
       // hinged bodies colliding unless their boxes belong to one part.
       btContactSolverInfo& info = world->getSolverInfo();
       world->setRobogenContacts(p.softErp, p.softCfm);
-      solver->setFrictionSlip(p.slip);
       info.m_splitImpulse = 0;
       info.m_solverMode |= SOLVER_DISABLE_VELOCITY_DEPENDENT_FRICTION_DIRECTION;
       info.m_erp = p.jointErp;

@@ -48,6 +48,9 @@ struct BulletParams {
   float softCfm = robogen::kSoftCfm;  ///< ODE units
   float slip = robogen::kSlip;
   float jointErp = robogen::kJointErp;
+  /// Dantzig's exact LCP solve of every step (BulletDantzigSolver, SimConfig::bulletSolver "dantzig") instead
+  /// of `iterations` sequential-impulse iterations (which remain the fallback); with RoboGen's contacts.
+  bool dantzig = false;
   /// Robot bodies collide with each other (off: only with the floor and the arena's boxes).
   bool selfCollision = true;
 };

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "bullet_solver.hpp"
 
+#include <cstddef>
+
 #if defined(__SSE2__)
 #include <immintrin.h>
 #endif
@@ -8,6 +10,22 @@
 namespace recolab::sim::detail {
 
 namespace {
+
+// ODE's CFM on a friction row (RoboGen's force-dependent slip): (J M⁻¹ Jᵀ + slip/h) λ = the row's velocity
+// error, solved in Gauss-Seidel form as λ += (rhs − J·Δv − γλ)/(J M⁻¹ Jᵀ + γ), γ = slip/h. Bullet set the
+// row up with γ = 0. slip 0 leaves the rows as they are.
+void softenFriction(btAlignedObjectArray<btSolverConstraint>& rows, btScalar slip, btScalar timeStep) {
+  if (!(slip > 0)) return;
+  const btScalar gamma = slip / timeStep;
+  for (int j = 0; j < rows.size(); ++j) {
+    btSolverConstraint& row = rows[j];
+    if (!(row.m_jacDiagABInv > 0)) continue;
+    const btScalar soft = btScalar(1) / (btScalar(1) / row.m_jacDiagABInv + gamma);
+    row.m_rhs *= soft / row.m_jacDiagABInv;
+    row.m_jacDiagABInv = soft;
+    row.m_cfm = gamma * soft;
+  }
+}
 
 #if defined(__SSE2__)
 
@@ -116,42 +134,88 @@ btScalar solveRowPenetration(btSolverBody& a, btSolverBody& b, const btSolverCon
                          c.m_rhsPenetration, c.m_appliedPushImpulse);
 }
 
-btScalar BulletSolver::solveGroupCacheFriendlySetup(btCollisionObject** bodies, int numBodies,
+template <class Base>
+btScalar SweepingSolver<Base>::solveGroupCacheFriendlySetup(btCollisionObject** bodies, int numBodies,
+                                                            btPersistentManifold** manifolds,
+                                                            int numManifolds, btTypedConstraint** constraints,
+                                                            int numConstraints,
+                                                            const btContactSolverInfo& info,
+                                                            btIDebugDraw* debugDrawer) {
+  softened_ = false;
+  const btScalar r = Base::solveGroupCacheFriendlySetup(bodies, numBodies, manifolds, numManifolds,
+                                                        constraints, numConstraints, info, debugDrawer);
+  this->m_resolveSingleConstraintRowGeneric = &solveRowGeneric;
+  this->m_resolveSingleConstraintRowLowerLimit = &solveRowLowerLimit;
+  this->m_resolveSplitPenetrationImpulse = &solveRowPenetration;
+  softenFrictionRows(info.m_timeStep);
+  return r;
+}
+
+template <class Base>
+void SweepingSolver<Base>::softenFrictionRows(btScalar timeStep) {
+  if (softened_) return;
+  softened_ = true;
+  softenFriction(this->m_tmpSolverContactFrictionConstraintPool, frictionSlip_, timeStep);
+}
+
+void BulletDantzigSolver::createMLCPFast(const btContactSolverInfo& info) {
+  softenFrictionRows(info.m_timeStep);
+  btMLCPSolver::createMLCPFast(info);
+  // A row's CFM in the sequential-impulse form, λ += (rhs − m_cfm λ)·… − J·Δv·m_jacDiagABInv, is
+  // m_cfm / m_jacDiagABInv on the diagonal of A (b is already rhs / m_jacDiagABInv).
+  for (int i = 0; i < m_allConstraintPtrArray.size(); ++i) {
+    const btSolverConstraint& row = *m_allConstraintPtrArray[i];
+    if (row.m_cfm != 0 && row.m_jacDiagABInv > 0)
+      m_A.setElem(i, i, m_A(i, i) + row.m_cfm / row.m_jacDiagABInv);
+  }
+}
+
+bool BulletDantzigSolver::solveMLCP(const btContactSolverInfo& info) {
+  const int n = m_A.rows();
+  if (n == 0) return true;
+  // D A D y = D b, x = D y; a friction row's bound μ·x_n becomes (μ D_n / D_f)·y_n.
+  scale_.resize(n);
+  for (int i = 0; i < n; ++i) {
+    const btScalar d = m_A(i, i);
+    scale_[i] = d > 0 ? btScalar(1) / btSqrt(d) : btScalar(1);
+  }
+  btScalar* a = m_A.getBufferPointerWritable();
+  for (int i = 0; i < n; ++i) {
+    btScalar* row = a + static_cast<std::ptrdiff_t>(i) * n;
+    for (int j = 0; j < n; ++j) row[j] *= scale_[i] * scale_[j];
+    m_b[i] *= scale_[i];
+    const int f = m_limitDependencies[i];
+    const btScalar bound = f >= 0 ? scale_[f] / scale_[i] : btScalar(1) / scale_[i];
+    m_lo[i] *= bound;
+    m_hi[i] *= bound;
+    m_x[i] /= scale_[i];
+  }
+  // btDantzigSolver works on copies of A, the bounds and the dependencies, so the split-impulse LCP (Bullet's
+  // own contacts) reuses them as they are.
+  bool ok = m_solver->solveMLCP(m_A, m_b, m_x, m_lo, m_hi, m_limitDependencies, info.m_numIterations);
+  for (int i = 0; i < n; ++i) m_x[i] *= scale_[i];
+  if (ok && info.m_splitImpulse) {
+    for (int i = 0; i < n; ++i) {
+      m_bSplit[i] *= scale_[i];
+      m_xSplit[i] /= scale_[i];
+    }
+    ok = m_solver->solveMLCP(m_A, m_bSplit, m_xSplit, m_lo, m_hi, m_limitDependencies, info.m_numIterations);
+    for (int i = 0; i < n; ++i) m_xSplit[i] *= scale_[i];
+  }
+  return ok;
+}
+
+template <class Base>
+btScalar SweepingSolver<Base>::solveSingleIteration(int iteration, btCollisionObject** bodies, int numBodies,
                                                     btPersistentManifold** manifolds, int numManifolds,
                                                     btTypedConstraint** constraints, int numConstraints,
                                                     const btContactSolverInfo& info,
                                                     btIDebugDraw* debugDrawer) {
-  const btScalar r = btSequentialImpulseConstraintSolver::solveGroupCacheFriendlySetup(
-      bodies, numBodies, manifolds, numManifolds, constraints, numConstraints, info, debugDrawer);
-  m_resolveSingleConstraintRowGeneric = &solveRowGeneric;
-  m_resolveSingleConstraintRowLowerLimit = &solveRowLowerLimit;
-  m_resolveSplitPenetrationImpulse = &solveRowPenetration;
-  if (frictionSlip_ > 0) {
-    // ODE's CFM on a friction row: (J M⁻¹ Jᵀ + slip/h) λ = the row's velocity error, solved in Gauss-Seidel
-    // form as λ += (rhs − J·Δv − γλ)/(J M⁻¹ Jᵀ + γ), γ = slip/h. Bullet set the row up with γ = 0.
-    const btScalar gamma = frictionSlip_ / info.m_timeStep;
-    for (int j = 0; j < m_tmpSolverContactFrictionConstraintPool.size(); ++j) {
-      btSolverConstraint& row = m_tmpSolverContactFrictionConstraintPool[j];
-      if (!(row.m_jacDiagABInv > 0)) continue;
-      const btScalar soft = btScalar(1) / (btScalar(1) / row.m_jacDiagABInv + gamma);
-      row.m_rhs *= soft / row.m_jacDiagABInv;
-      row.m_jacDiagABInv = soft;
-      row.m_cfm = gamma * soft;
-    }
-  }
-  return r;
-}
-
-btScalar BulletSolver::solveSingleIteration(int iteration, btCollisionObject** bodies, int numBodies,
-                                            btPersistentManifold** manifolds, int numManifolds,
-                                            btTypedConstraint** constraints, int numConstraints,
-                                            const btContactSolverInfo& info, btIDebugDraw* debugDrawer) {
   if ((info.m_solverMode & (SOLVER_RANDMIZE_ORDER | SOLVER_INTERLEAVE_CONTACT_AND_FRICTION_CONSTRAINTS)) !=
           0 ||
-      m_tmpSolverContactRollingFrictionConstraintPool.size() > 0) {
-    return btSequentialImpulseConstraintSolver::solveSingleIteration(iteration, bodies, numBodies, manifolds,
-                                                                     numManifolds, constraints,
-                                                                     numConstraints, info, debugDrawer);
+      this->m_tmpSolverContactRollingFrictionConstraintPool.size() > 0) {
+    return Base::solveSingleIteration(iteration, bodies, numBodies, manifolds, numManifolds, constraints,
+                                      numConstraints, info, debugDrawer);
   }
   btScalar residual2 = 0;
   auto track = [&residual2](btScalar r) { residual2 = btMax(residual2, r * r); };
@@ -159,11 +223,12 @@ btScalar BulletSolver::solveSingleIteration(int iteration, btCollisionObject** b
   // The joint rows, jointSweeps_ times: a robot's hinges carry its weight and its servos' torques through a
   // chain of bodies, which one Gauss-Seidel pass per iteration leaves far from converged.
   for (int sweep = 0; sweep < jointSweeps_; ++sweep) {
-    for (int j = 0; j < m_tmpSolverNonContactConstraintPool.size(); ++j) {
-      const btSolverConstraint& row = m_tmpSolverNonContactConstraintPool[m_orderNonContactConstraintPool[j]];
+    for (int j = 0; j < this->m_tmpSolverNonContactConstraintPool.size(); ++j) {
+      const btSolverConstraint& row =
+          this->m_tmpSolverNonContactConstraintPool[this->m_orderNonContactConstraintPool[j]];
       if (iteration < row.m_overrideNumSolverIterations)
-        track(solveVelocityRow<true>(m_tmpSolverBodyPool[row.m_solverBodyIdA],
-                                     m_tmpSolverBodyPool[row.m_solverBodyIdB], row));
+        track(solveVelocityRow<true>(this->m_tmpSolverBodyPool[row.m_solverBodyIdA],
+                                     this->m_tmpSolverBodyPool[row.m_solverBodyIdB], row));
     }
   }
   if (iteration >= info.m_numIterations) return residual2;
@@ -172,39 +237,46 @@ btScalar BulletSolver::solveSingleIteration(int iteration, btCollisionObject** b
     btTypedConstraint* c = constraints[j];
     // Hinges keep btTypedConstraint's empty solveConstraintObsolete(); anything else gets its call.
     if (!c->isEnabled() || c->getConstraintType() == HINGE_CONSTRAINT_TYPE) continue;
-    btSolverBody& a = m_tmpSolverBodyPool[getOrInitSolverBody(c->getRigidBodyA(), info.m_timeStep)];
-    btSolverBody& b = m_tmpSolverBodyPool[getOrInitSolverBody(c->getRigidBodyB(), info.m_timeStep)];
+    btSolverBody& a =
+        this->m_tmpSolverBodyPool[this->getOrInitSolverBody(c->getRigidBodyA(), info.m_timeStep)];
+    btSolverBody& b =
+        this->m_tmpSolverBodyPool[this->getOrInitSolverBody(c->getRigidBodyB(), info.m_timeStep)];
     c->solveConstraintObsolete(a, b, info.m_timeStep);
   }
-  for (int j = 0; j < m_tmpSolverContactConstraintPool.size(); ++j) {
-    const btSolverConstraint& row = m_tmpSolverContactConstraintPool[m_orderTmpConstraintPool[j]];
-    track(solveVelocityRow<false>(m_tmpSolverBodyPool[row.m_solverBodyIdA],
-                                  m_tmpSolverBodyPool[row.m_solverBodyIdB], row));
+  for (int j = 0; j < this->m_tmpSolverContactConstraintPool.size(); ++j) {
+    const btSolverConstraint& row = this->m_tmpSolverContactConstraintPool[this->m_orderTmpConstraintPool[j]];
+    track(solveVelocityRow<false>(this->m_tmpSolverBodyPool[row.m_solverBodyIdA],
+                                  this->m_tmpSolverBodyPool[row.m_solverBodyIdB], row));
   }
-  for (int j = 0; j < m_tmpSolverContactFrictionConstraintPool.size(); ++j) {
-    btSolverConstraint& row = m_tmpSolverContactFrictionConstraintPool[m_orderFrictionConstraintPool[j]];
-    const btScalar normal = m_tmpSolverContactConstraintPool[row.m_frictionIndex].m_appliedImpulse;
+  for (int j = 0; j < this->m_tmpSolverContactFrictionConstraintPool.size(); ++j) {
+    btSolverConstraint& row =
+        this->m_tmpSolverContactFrictionConstraintPool[this->m_orderFrictionConstraintPool[j]];
+    const btScalar normal = this->m_tmpSolverContactConstraintPool[row.m_frictionIndex].m_appliedImpulse;
     if (!(normal > 0)) continue;
     // Coulomb: the friction impulse is bounded by μ times the contact's current normal impulse.
     row.m_lowerLimit = -(row.m_friction * normal);
     row.m_upperLimit = row.m_friction * normal;
-    track(solveVelocityRow<true>(m_tmpSolverBodyPool[row.m_solverBodyIdA],
-                                 m_tmpSolverBodyPool[row.m_solverBodyIdB], row));
+    track(solveVelocityRow<true>(this->m_tmpSolverBodyPool[row.m_solverBodyIdA],
+                                 this->m_tmpSolverBodyPool[row.m_solverBodyIdB], row));
   }
   return residual2;
 }
 
-void BulletSolver::solveGroupCacheFriendlySplitImpulseIterations(
+template <class Base>
+void SweepingSolver<Base>::solveGroupCacheFriendlySplitImpulseIterations(
     btCollisionObject** bodies, int numBodies, btPersistentManifold** manifolds, int numManifolds,
     btTypedConstraint** constraints, int numConstraints, const btContactSolverInfo& info,
     btIDebugDraw* debugDrawer) {
-  for (int j = 0; j < m_tmpSolverContactConstraintPool.size(); ++j) {
-    if (m_tmpSolverContactConstraintPool[j].m_rhsPenetration != 0) {
-      btSequentialImpulseConstraintSolver::solveGroupCacheFriendlySplitImpulseIterations(
-          bodies, numBodies, manifolds, numManifolds, constraints, numConstraints, info, debugDrawer);
+  for (int j = 0; j < this->m_tmpSolverContactConstraintPool.size(); ++j) {
+    if (this->m_tmpSolverContactConstraintPool[j].m_rhsPenetration != 0) {
+      Base::solveGroupCacheFriendlySplitImpulseIterations(bodies, numBodies, manifolds, numManifolds,
+                                                          constraints, numConstraints, info, debugDrawer);
       return;
     }
   }
 }
+
+template class SweepingSolver<btSequentialImpulseConstraintSolver>;
+template class SweepingSolver<btMLCPSolver>;
 
 }  // namespace recolab::sim::detail

@@ -100,6 +100,10 @@ std::string_view bulletContactsName(BulletContacts c) {
   return c == BulletContacts::Bullet ? "bullet" : "robogen";
 }
 
+std::string_view bulletSolverName(BulletSolver s) {
+  return s == BulletSolver::Sequential ? "sequential" : "dantzig";
+}
+
 std::string_view frictionBoundsName(FrictionBounds f) {
   return f == FrictionBounds::Coupled ? "coupled" : "ode";
 }
@@ -119,6 +123,7 @@ Json toJson(const SimConfig& c) {
               {"jointSolver", jointSolverName(c.jointSolver)},
               {"contactPoints", contactPointsName(c.contactPoints)},
               {"bulletContacts", bulletContactsName(c.bulletContacts)},
+              {"bulletSolver", bulletSolverName(c.bulletSolver)},
               {"frictionBounds", frictionBoundsName(c.frictionBounds)},
               {"partPlacement", partPlacementName(c.partPlacement)},
               {"acosTurnRate", c.acosTurnRate},
@@ -154,6 +159,8 @@ SimConfig simConfigFromJson(const JsonCursor& c) {
                            {ContactPoints::Fresh, ContactPoints::Persistent}, contactPointsName);
   s.bulletContacts = choice(c, "bulletContacts", s.bulletContacts,
                             {BulletContacts::Robogen, BulletContacts::Bullet}, bulletContactsName);
+  s.bulletSolver = choice(c, "bulletSolver", s.bulletSolver,
+                          {BulletSolver::Dantzig, BulletSolver::Sequential}, bulletSolverName);
   s.frictionBounds = choice(c, "frictionBounds", s.frictionBounds,
                             {FrictionBounds::Ode, FrictionBounds::Coupled}, frictionBoundsName);
   s.partPlacement = choice(c, "partPlacement", s.partPlacement,

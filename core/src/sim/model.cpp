@@ -79,6 +79,7 @@ detail::BulletParams bulletEngineParams(const SimConfig& config, const arena::Ar
   params.robotFriction = static_cast<float>(kRobotFriction);
   params.selfCollision = config.selfCollision;
   params.robogenContacts = robogen && config.bulletContacts == BulletContacts::Robogen;
+  params.dantzig = params.robogenContacts && config.bulletSolver == BulletSolver::Dantzig;
   return params;
 }
 

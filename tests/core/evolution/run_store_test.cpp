@@ -267,6 +267,23 @@ TEST(RunStore, RecordsThePhysicsRevisionAndNamesAMismatch) {
   store.setMeta("experiment", rev8.dump());
   store.setMeta("physics_revision", "8");
   EXPECT_EQ(store.experiment().sim.partPlacement, sim::PartPlacement::Robogen);
+  // Revision 9 and earlier solved the bullet engine's steps by sequential impulses: resumed so, without a
+  // notice; revision 10 solves them by Dantzig's pivoting; a named solver is kept.
+  Json rev9 = toJson(smallExperiment());
+  rev9["sim"]["engine"] = "bullet";
+  rev9["sim"].erase("bulletSolver");
+  store.setMeta("experiment", rev9.dump());
+  store.setMeta("physics_revision", "9");
+  EXPECT_EQ(store.experiment().sim.bulletSolver, sim::BulletSolver::Sequential);
+  EXPECT_EQ(store.experiment().sim.partPlacement, sim::PartPlacement::Robogen);
+  EXPECT_EQ(store.physicsNotice(), "");
+  EXPECT_NE(store.physicsNote().find("revision 9"), std::string::npos) << store.physicsNote();
+  store.setMeta("physics_revision", "10");
+  EXPECT_EQ(store.experiment().sim.bulletSolver, sim::BulletSolver::Dantzig);
+  rev9["sim"]["bulletSolver"] = "dantzig";
+  store.setMeta("experiment", rev9.dump());
+  store.setMeta("physics_revision", "9");
+  EXPECT_EQ(store.experiment().sim.bulletSolver, sim::BulletSolver::Dantzig);
   store.setMeta("experiment", old.dump());
   store.setMeta("physics_revision", std::to_string(sim::kPhysicsRevision));
   store.setMeta("physics_revision", "two");

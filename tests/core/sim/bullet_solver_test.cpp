@@ -1,13 +1,22 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// The SSE row updates of BulletSolver against Bullet's own scalar row functions (a second implementation of
-// the same projected Gauss-Seidel step) on random rows, and against one update computed by hand.
+// The SSE row updates of the Bullet engine's solvers against Bullet's own scalar row functions (a second
+// implementation of the same projected Gauss-Seidel step) on random rows, and against one update computed by
+// hand; and BulletDantzigSolver's exact solve of a robot's steps against the sequential impulses run to
+// convergence (a second method for the same LCP).
 
 #include "sim/bullet_solver.hpp"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <random>
+#include <vector>
+
+#include "recolab/arena/arena.hpp"
+#include "recolab/robot/robot.hpp"
+#include "recolab/sim/simulation.hpp"
 
 namespace recolab::sim::detail {
 namespace {
@@ -140,6 +149,58 @@ TEST(BulletSolver, OneContactRowByHand) {
   EXPECT_FLOAT_EQ(solveRowLowerLimit(a, floor, c), 0.0f);
   EXPECT_FLOAT_EQ(c.m_appliedImpulse, 0.0f);
   EXPECT_FLOAT_EQ(a.m_deltaLinearVelocity.z(), 2.0f);
+}
+
+// RoboGen's walking starfish standing on a frictionless floor (no drop), its eight servos driven to one side
+// for 0.1 s: every step's joint, servo and soft contact rows solved exactly by Dantzig's pivoting, and by
+// sequential impulses with 1000 iterations of 100 hinge passes each. Without friction both solve the same
+// LCP (with friction they bound it differently: ODE's rule, which the Dantzig solver follows, fixes each
+// friction bound from the normal impulses solved without friction), and Gauss-Seidel converges to its
+// unique solution: 20, 100, 300 and 1000 iterations end 108, 32, 3 and 0.3 um from Dantzig's.
+std::vector<sim::LinkPose> starfishAfterServoPush(sim::BulletSolver solver, int iterations, int hingePasses,
+                                                  int steps = 20) {
+  const std::filesystem::path data = std::filesystem::path(RECOLAB_TEST_DATA_DIR) / "data" / "robogen";
+  const robot::Robot robot = robot::loadRobot(data / "walkingStarfish" / "robot.json");
+  arena::Arena arena = arena::loadArena(data / "flat-arena.json");
+  arena.friction = 0;
+  sim::SimConfig config;
+  config.engine = sim::Engine::Bullet;
+  config.bulletSolver = solver;
+  config.solverIterations = iterations;
+  config.jointIterations = hingePasses;
+  config.startHeight = 0;
+  config.holdSteps = 0;
+  sim::Simulation simulation(robot, arena, config);
+  const std::vector<double> outputs(static_cast<std::size_t>(simulation.motorCount()), 0.8);
+  simulation.setMotorTargets(outputs);
+  for (int i = 0; i < steps; ++i) EXPECT_TRUE(simulation.stepPhysics());
+  std::vector<sim::LinkPose> poses;
+  simulation.linkPoses(poses);
+  return poses;
+}
+
+double largestDistance(const std::vector<sim::LinkPose>& a, const std::vector<sim::LinkPose>& b) {
+  double d = 0;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    d = std::max(d,
+                 std::hypot(double(a[i].px) - b[i].px, double(a[i].py) - b[i].py, double(a[i].pz) - b[i].pz));
+  return d;
+}
+
+TEST(BulletDantzigSolver, SolvesAFrictionlessStandingRobotsStepsAsConvergedSequentialImpulses) {
+  const auto start = starfishAfterServoPush(sim::BulletSolver::Dantzig, 20, 5, 0);
+  const auto dantzig = starfishAfterServoPush(sim::BulletSolver::Dantzig, 20, 5);
+  const auto converged = starfishAfterServoPush(sim::BulletSolver::Sequential, 1000, 100);
+  const auto sequential = starfishAfterServoPush(sim::BulletSolver::Sequential, 20, 5);
+  ASSERT_EQ(dantzig.size(), converged.size());
+  ASSERT_GT(dantzig.size(), 8u);
+  const double dantzigOff = largestDistance(dantzig, converged);
+  const double sequentialOff = largestDistance(sequential, converged);
+  std::cout << "largest part distance from converged sequential impulses: Dantzig " << dantzigOff * 1e6
+            << " um, 20 iterations " << sequentialOff * 1e6 << " um\n";
+  EXPECT_LT(dantzigOff, 2e-6);
+  EXPECT_GT(sequentialOff, 50e-6);                   // 20 iterations of 5 hinge passes are not converged
+  EXPECT_GT(largestDistance(dantzig, start), 1e-3);  // the servos moved the legs
 }
 
 }  // namespace

@@ -16,6 +16,26 @@ TEST(SimConfig, DefaultsAreRoboGensRates) {
   EXPECT_EQ(c.controlSteps(), 200);   // 8 s
 }
 
+// An enum field of SimConfig: the default's name in the JSON form, another value written by name and read
+// back, and an unknown name refused with an error naming the field and the choices.
+template <class E>
+void expectChoiceField(E SimConfig::*member, const char* key, const char* defaultName, E other,
+                       const char* otherName, const char* badJson, const char* choices) {
+  SCOPED_TRACE(key);
+  SimConfig c;
+  EXPECT_EQ(toJson(c).at(key), defaultName);
+  c.*member = other;
+  EXPECT_EQ(toJson(c).at(key), otherName);
+  EXPECT_EQ(simConfigFromJson(JsonCursor(toJson(c), "test")), c);
+  try {
+    simConfigFromJson(JsonCursor(test::json(badJson), "exp.json"));
+    FAIL() << "expected a FieldError";
+  } catch (const FieldError& e) {
+    EXPECT_EQ(e.path(), std::string("/") + key);
+    EXPECT_NE(std::string(e.what()).find(choices), std::string::npos) << e.what();
+  }
+}
+
 TEST(SimConfig, JsonRoundTrip) {
   SimConfig c;
   c.timeStep = 0.002;
@@ -35,19 +55,12 @@ TEST(SimConfig, JsonRoundTrip) {
   c.engine = Engine::Bullet;
   EXPECT_EQ(toJson(c).at("engine"), "bullet");
   EXPECT_EQ(simConfigFromJson(JsonCursor(toJson(c), "test")).engine, Engine::Bullet);
-  // The bullet engine's contact model: RoboGen's by default, Bullet's own when asked for, by name.
-  EXPECT_EQ(j.at("bulletContacts"), "robogen");
-  EXPECT_EQ(SimConfig{}.bulletContacts, BulletContacts::Robogen);
-  c.bulletContacts = BulletContacts::Bullet;
-  EXPECT_EQ(toJson(c).at("bulletContacts"), "bullet");
-  EXPECT_EQ(simConfigFromJson(JsonCursor(toJson(c), "test")), c);
-  try {
-    simConfigFromJson(JsonCursor(test::json(R"({"bulletContacts": "ode"})"), "exp.json"));
-    FAIL() << "expected a FieldError";
-  } catch (const FieldError& e) {
-    EXPECT_EQ(e.path(), "/bulletContacts");
-    EXPECT_NE(std::string(e.what()).find("\"robogen\" or \"bullet\""), std::string::npos) << e.what();
-  }
+  // The bullet engine's contact model: RoboGen's by default, Bullet's own when asked for, by name; its
+  // solver: Dantzig's exact LCP by default (physics revision 10), sequential impulses when asked for.
+  expectChoiceField(&SimConfig::bulletContacts, "bulletContacts", "robogen", BulletContacts::Bullet, "bullet",
+                    R"({"bulletContacts": "ode"})", "\"robogen\" or \"bullet\"");
+  expectChoiceField(&SimConfig::bulletSolver, "bulletSolver", "dantzig", BulletSolver::Sequential,
+                    "sequential", R"({"bulletSolver": "lemke"})", "\"dantzig\" or \"sequential\"");
 }
 
 TEST(SimConfig, BadFieldsNameTheField) {

@@ -60,8 +60,9 @@ constexpr Reference kRobots[] = {{"robogen", "walkingStarfish"},
 
 // `revision`: the physics of that revision, as a run stored with it resumes (RunStore::experiment): on the
 // bullet engine, revision 6 and earlier had Bullet's own contacts; on the robot engine, revision 7 and
-// earlier had coupled friction bounds; on both, revision 8 and earlier placed the parts exactly. The robot
-// engine computes revision 6 bit for bit in revision 7, the bullet engine revision 7 in revision 8.
+// earlier had coupled friction bounds; on both, revision 8 and earlier placed the parts exactly; on the
+// bullet engine, revision 9 and earlier solved by sequential impulses. The robot engine computes revision 6
+// bit for bit in revision 7 and revision 9 in revision 10, the bullet engine revision 7 in revision 8.
 std::uint64_t trajectoryHash(const Reference& r, Engine engine, int revision = kPhysicsRevision) {
   const robot::Robot robot = robot::loadRobot(data(r.set) / r.name / "robot.json");
   const arena::Arena arena = arena::loadArena(data(r.set) / "flat-arena.json");
@@ -71,6 +72,7 @@ std::uint64_t trajectoryHash(const Reference& r, Engine engine, int revision = k
   if (revision <= 6) config.bulletContacts = BulletContacts::Bullet;
   if (revision <= 7) config.frictionBounds = FrictionBounds::Coupled;
   if (revision <= 8) config.partPlacement = PartPlacement::Exact;
+  if (revision <= 9) config.bulletSolver = BulletSolver::Sequential;
   Simulation simulation(robot, arena, config);
   PoseHasher hasher;
   runEpisode(simulation, robot.brain, EvaluateOptions{}, &hasher);
@@ -85,6 +87,16 @@ struct Golden {
 };
 // Recorded with the Debian 12 toolchain (GCC 12, Bullet 3.24) on x86-64.
 constexpr Golden kGolden[] = {
+    {10, Engine::Robot, "walkingStarfish", 0x5cd416fb08913a6dull},
+    {10, Engine::Robot, "gait-snake-o1", 0xcaf1c388ec64ea0eull},
+    {10, Engine::Robot, "evolved-s11-g20", 0xd1cebf4d5ccd9d96ull},
+    {10, Engine::Robot, "rand-015", 0x953a05b7f50b64b5ull},
+    {10, Engine::Robot, "parts-mixed", 0x49b4a2bda82444ebull},
+    {10, Engine::Bullet, "walkingStarfish", 0x8fed0d4df5fed14bull},
+    {10, Engine::Bullet, "gait-snake-o1", 0xc0c76c3e5a03c06eull},
+    {10, Engine::Bullet, "evolved-s11-g20", 0x6ee402838a0a0352ull},
+    {10, Engine::Bullet, "rand-015", 0x0492219a591f569full},
+    {10, Engine::Bullet, "parts-mixed", 0x0959002b0e646896ull},
     {9, Engine::Robot, "walkingStarfish", 0x5cd416fb08913a6dull},
     {9, Engine::Robot, "gait-snake-o1", 0xcaf1c388ec64ea0eull},
     {9, Engine::Robot, "evolved-s11-g20", 0xd1cebf4d5ccd9d96ull},
@@ -150,7 +162,7 @@ TEST(Determinism, TrajectoriesMatchThePhysicsRevisionsFingerprint) {
   }
 }
 
-// Runs stored with physics revisions 6 to 8 resume on their physics: the earlier revisions' fingerprints,
+// Runs stored with physics revisions 6 to 9 resume on their physics: the earlier revisions' fingerprints,
 // from the settings RunStore gives their experiments.
 TEST(Determinism, EarlierRevisionsAreStillComputedForTheirRuns) {
   for (const Golden& g : kGolden) {

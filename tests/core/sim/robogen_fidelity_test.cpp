@@ -37,11 +37,12 @@ namespace {
 
 // ---- Thresholds -------------------------------------------------------------------------------------------
 
-// Today (physics revision 9, RoboGen's float build emulated: sim.partPlacement "robogen"): part roots of
+// Physics revision 9 on (RoboGen's float build emulated: sim.partPlacement "robogen"): part roots of
 // all 78 robots where geom.txt has them to its print (1 um; the exact layout of revision 8 left them up to
 // 0.28 mm off), those of the robots with rotational parts (exact layout) within 0.3 mm; hinge axes within
-// 0.1 degrees (geom.txt's 6 decimals); starfish hinge angles within 1 degree RMS on both engines; starfish
-// displacement 2.11 (robot) / 1.96 (bullet) vs RoboGen's 2.12 m, racing fitness 1.99 / 1.83 vs 2.01 m.
+// 0.1 degrees (geom.txt's 6 decimals); starfish hinge angles within 0.4 (robot) / 1.3 (bullet) degrees RMS;
+// starfish displacement 2.11 (robot) / 2.08 (bullet) vs RoboGen's 2.12 m, racing fitness 1.99 / 1.97 vs
+// 2.01 m (physics revision 10).
 constexpr double kRootToleranceM = 0.001;         // part roots at t = 0: the target
 constexpr double kEmulatedRootToleranceM = 5e-6;  // part roots of a body whose float build is emulated
 constexpr double kAxisToleranceDeg = 1.0;         // hinge axes at t = 0
@@ -55,25 +56,26 @@ constexpr double kRelativeTolerance = 0.25;  // starfish displacement and racing
 // 0.95). The chaotic 11 move differently in RoboGen itself under those perturbations (by 0.06-1.61 times),
 // so the +-25 % target is asserted over the robots RoboGen reproduces itself under both perturbations
 // ("robust", 21), with a regression floor at today's figure minus a margin until every one of them is met;
-// the Spearman target over the whole set and over the robust robots. Today (physics revision 9, RoboGen's
-// float build, 20 iterations): Spearman 0.940 over all 32, 26 within; robust Spearman 0.987, 20 of the 21
-// within (rand-038 at 1.32 is the one left). Revision 8 (the exact layout): Spearman 0.936, 24 within;
-// robust 0.964, 18 within; over 10-50 iterations Spearman 0.90-0.94 and 22-24 within (revision 6's coupled
-// bounds: 0.906, 26 of 32; 0.952, 19 of 21; over 10-50 iterations 0.82-0.91 and 17-26). (Revision 5: 0.913,
-// 20 of 32; 0.944, 15 of 21.) The `bullet` engine with RoboGen's contact model (sim.bulletContacts "robogen",
-// physics revision 7; RoboGen's float build from revision 9): Spearman 0.903, 16 within; robust 0.970, 14
-// within (the exact layout: 0.901, 15; 0.977, 13; Bullet's own contacts, revision 6: 0.861, 18; 0.926, 16).
-// Its hinges and contacts are swept by Gauss-Seidel, not solved on the articulated robot, which leaves the
-// robots' contacts less converged: its "within" floors are its own. Its Spearman over all 32 is 0.003 above
-// the target: over 15, 20, 25 and 30 iterations it is 0.86-0.90 (with Bullet's own contacts 0.74-0.86), so a
-// change of rounding in it may take it below (docs/fidelity.md).
+// the Spearman target over the whole set and over the robust robots. Robot engine today (physics revisions 9
+// and 10, RoboGen's float build, 20 iterations): Spearman 0.940 over all 32, 26 within; robust Spearman
+// 0.987, 20 of the 21 within (rand-038 at 1.32 is the one left). Revision 8 (the exact layout): Spearman
+// 0.936, 24 within; robust 0.964, 18 within; over 10-50 iterations Spearman 0.90-0.94 and 22-24 within
+// (revision 6's coupled bounds: 0.906, 26 of 32; 0.952, 19 of 21; over 10-50 iterations 0.82-0.91 and 17-26).
+// (Revision 5: 0.913, 20 of 32; 0.944, 15 of 21.) The `bullet` engine with RoboGen's contact model
+// (sim.bulletContacts "robogen", physics revision 7), RoboGen's float build (revision 9) and every step
+// solved exactly by Dantzig's pivoting (sim.bulletSolver "dantzig", revision 10): Spearman 0.941, 25 within;
+// robust 0.996, 20 within (revision 9's sequential impulses: 0.903, 16; 0.970, 14). Over all 32 the Spearman
+// figure is decided by the chaotic robots: moving the start by 1 um or 0.1 mm gives 0.87-0.95 (robot engine)
+// and 0.86-0.94 (bullet engine), as RoboGen's own perturbations give it 0.93 and 0.95; over the robust robots
+// 0.96-1.00 on both (docs/fidelity.md). A change of rounding may therefore take the whole set's figure below
+// 0.9.
 constexpr double kTargetSpearman = 0.9;  // all moving robots, and the robust ones, on either engine
 struct WithinFloors {
   int all;     // of all moving robots
   int robust;  // of the robust ones; target: all
 };
 constexpr WithinFloors kRobotEngineFloors{25, 19};
-constexpr WithinFloors kBulletEngineFloors{14, 12};
+constexpr WithinFloors kBulletEngineFloors{24, 19};
 constexpr int kMaxInvalid = 0;  // target 0
 constexpr int kMinMoving = 30;  // robots with moves = 1 in index.csv (32 today)
 
@@ -499,31 +501,44 @@ TEST_P(MovingRobots, DisplacementsOfTheMovingRobotsTrackRobogen) {
 
 // ---- 4. Motion of the rotational parts ------------------------------------------------------------------
 
-// Each recorded robot of the parts set over 8 s: displacement against RoboGen's and every motor's angle RMS
-// (differences wrapped to ±π, a wheel's angle going round): the car (wheels), RoboGen's example cart
-// (IMU-less core, wheels, IR sensors), the wheg car, the IMU-less quadruped and the rotators that turn a
-// loaded limb (parts-rotators, parts-mixed; physics revision 5 left their motors 11 and 105 degrees RMS
-// from RoboGen's at 20 iterations), see docs/fidelity.md.
-TEST(RobogenFidelity, WheelsWhegsAndTheImulessCoreMoveAsInRobogen) {
+// Each recorded robot of the parts set over 8 s, on each engine: displacement against RoboGen's and every
+// motor's angle RMS (differences wrapped to ±π, a wheel's angle going round): the car (wheels), RoboGen's
+// example cart (IMU-less core, wheels, IR sensors), the wheg car, the IMU-less quadruped and the rotators
+// that turn a loaded limb (parts-rotators, parts-mixed; physics revision 5 left their motors 11 and 105
+// degrees RMS from RoboGen's at 20 iterations), see docs/fidelity.md.
+class RotationalMotion : public ::testing::TestWithParam<Engine> {};
+INSTANTIATE_TEST_SUITE_P(RobogenFidelity, RotationalMotion, ::testing::Values(Engine::Robot, Engine::Bullet),
+                         [](const auto& info) { return std::string(engineName(info.param)); });
+
+TEST_P(RotationalMotion, WheelsWhegsAndTheImulessCoreMoveAsInRobogen) {
+  const Engine engine = GetParam();
   struct Expect {
     const char* name;
     double maxRmsDeg;   // every motor
     bool displacement;  // the 8 s displacement within ±25 % of RoboGen's
   };
-  // Physics revision 6 (articulated solver): car 0.01, cart 0.14, wheg car 6.9, quadruped 0.16, rotators 0.35
-  // degrees. The rotators drag their bricks with stick and slip: their motor angles are asserted, their
-  // displacement (0.84 of RoboGen's) printed. The rotator rolling a brick (parts-mixed) is printed only: its
-  // solver does not converge at 20 iterations (docs/fidelity.md).
-  const std::vector<Expect> asserted{{"parts-car", 1.0, true},
-                                     {"parts-cart", 1.0, true},
-                                     {"parts-whegs", 15.0, true},
-                                     {"parts-noimu-quad", 1.0, true},
-                                     {"parts-rotators", 2.0, false}};
+  // Robot engine, physics revision 6 on (articulated solver): car 0.01, cart 0.14, wheg car 6.9, quadruped
+  // 0.16, rotators 0.35 degrees. The rotators drag their bricks with stick and slip: their motor angles are
+  // asserted, their displacement (0.84 of RoboGen's) printed. The rotator rolling a brick (parts-mixed) is
+  // printed only: its solver does not converge at 20 iterations (docs/fidelity.md). Bullet engine, physics
+  // revision 10 (Dantzig's pivoting on every step): car 0.01, cart 0.14, wheg car 0.02, quadruped 0.13,
+  // rotators 0.08, the rotator rolling a brick 0.06 degrees (revision 9's sequential impulses: 11.5, 7.4,
+  // 103, 0.5, 21 and 77).
+  const std::vector<Expect> asserted =
+      engine == Engine::Robot
+          ? std::vector<Expect>{{"parts-car", 1.0, true},
+                                {"parts-cart", 1.0, true},
+                                {"parts-whegs", 15.0, true},
+                                {"parts-noimu-quad", 1.0, true},
+                                {"parts-rotators", 2.0, false}}
+          : std::vector<Expect>{{"parts-car", 1.0, true},      {"parts-cart", 1.0, true},
+                                {"parts-whegs", 1.0, true},    {"parts-noimu-quad", 1.0, true},
+                                {"parts-rotators", 1.0, true}, {"parts-mixed", 1.0, true}};
   for (const auto& row : readIndex(kPartsSet)) {
     SCOPED_TRACE(row.name);
     const RobogenGeometry ref = readGeometry(row.name, kPartsSet);
     const Trace trace = readTrace(row.name, kPartsSet);
-    const RunResult r = run8s(row.name, Engine::Robot, kPartsSet);
+    const RunResult r = run8s(row.name, engine, kPartsSet);
     ASSERT_TRUE(r.outcome.valid) << r.outcome.invalidReason;
     const auto& samples = r.outcome.recording.samples;
     ASSERT_EQ(trace.rows.size(), samples.size() + 1);
@@ -544,8 +559,9 @@ TEST(RobogenFidelity, WheelsWhegsAndTheImulessCoreMoveAsInRobogen) {
       worst = std::max(worst, degrees(std::sqrt(sum / static_cast<double>(trace.rows.size() - 1))));
     }
     const double ratio = r.displacement() / row.displacement;
-    std::cout << row.name << ": displacement " << r.displacement() << " m, RoboGen " << row.displacement
-              << " m (ratio " << ratio << "), worst motor RMS " << worst << " deg\n";
+    std::cout << engineName(engine) << " engine, " << row.name << ": displacement " << r.displacement()
+              << " m, RoboGen " << row.displacement << " m (ratio " << ratio << "), worst motor RMS " << worst
+              << " deg\n";
     for (const auto& e : asserted) {
       if (row.name != e.name) continue;
       if (e.displacement) {

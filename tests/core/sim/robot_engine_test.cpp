@@ -161,8 +161,11 @@ namespace {
 // the robot engine's random robots travel 1.23 times as far as the bullet engine's, correlation 0.92). From
 // revision 9 both engines place the parts where RoboGen's float build puts them (sim.partPlacement
 // "robogen"); these forty robots then travel 1.46 times as far on the robot engine (correlation 0.95), the
-// sum carried by one robot (seed 39: 0.30 m against 0.16 m; the others move 6 cm or less), so the test
-// keeps revision 8's exact placement with its coupled bounds, one model that both engines share.
+// sum carried by one robot (seed 39: 0.30 m against 0.16 m; the others move 6 cm or less), and the test kept
+// revision 8's exact placement with its coupled bounds. From revision 10 the bullet engine solves every step
+// exactly with ODE's friction bounds (SimConfig::bulletSolver "dantzig"), so both engines at their defaults
+// share one model again: correlation 0.9995, the robot engine's total distance 1.10 of the bullet engine's
+// (with the exact layout 0.999 and 0.86).
 TEST(Engines, RandomRobotsTravelAlikeInBothEngines) {
   arena::Arena arena;
   arena.wallHeight = 0;
@@ -172,8 +175,6 @@ TEST(Engines, RandomRobotsTravelAlikeInBothEngines) {
     for (const Engine engine : {Engine::Robot, Engine::Bullet}) {
       SimConfig config;
       config.engine = engine;
-      config.frictionBounds = FrictionBounds::Coupled;
-      config.partPlacement = PartPlacement::Exact;
       Simulation sim(r, arena, config);
       EvaluateOptions options;
       options.seconds = 10;
@@ -194,7 +195,7 @@ TEST(Engines, RandomRobotsTravelAlikeInBothEngines) {
   }
   const double correlation = (srb - sr * sb / n) / std::sqrt((srr - sr * sr / n) * (sbb - sb * sb / n));
   std::cout << "correlation " << correlation << ", distance ratio " << sr / sb << "\n";
-  EXPECT_GT(correlation, 0.85);
+  EXPECT_GT(correlation, 0.95);
   EXPECT_NEAR(sr / sb, 1.0, 0.2);
   EXPECT_GT(sb, 0.1);  // the robots do move (a test of nothing moving would agree trivially)
 }

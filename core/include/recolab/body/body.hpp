@@ -69,6 +69,9 @@ std::optional<std::string> checkBody(const Body& body, const BodyConstraints& co
 /// Pre-order (depth-first, children in slot order) list of nodes: the canonical part order.
 std::vector<const BodyNode*> preorder(const Body& body);
 
+/// Whether `order` lists every part id of `body` exactly once (a valid Body::robogenPartOrder).
+bool listsEveryPart(const Body& body, const std::vector<std::string>& order);
+
 /// What one brain input or output is attached to.
 struct IoChannel {
   std::string partId;

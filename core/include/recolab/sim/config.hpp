@@ -57,6 +57,15 @@ enum class ContactPoints { Fresh, Persistent };
 /// revision 6 or earlier used on the `bullet` engine. The `robot` engine and Recolab3 bodies ignore it.
 enum class BulletContacts { Robogen, Bullet };
 
+/// The `bullet` engine's constraint solver with RoboGen's contact model (docs/fidelity.md, revision 10).
+/// `Dantzig`: every step's joint, contact and friction rows solved exactly as one LCP by Dantzig's
+/// pivoting, each friction row bounded by μ times its contact's normal impulse, as ODE solves RoboGen's
+/// steps (Bullet's MLCP solver; the rare steps it cannot solve fall back to `Sequential`). `Sequential`:
+/// Bullet's sequential impulses, `solverIterations` Gauss-Seidel iterations with `jointIterations` hinge
+/// passes each, as runs stored with physics revision 9 or earlier used. Bullet's own contacts
+/// (BulletContacts::Bullet), Recolab3 bodies and the `robot` engine ignore it.
+enum class BulletSolver { Dantzig, Sequential };
+
 /// How the `robot` engine bounds a Robogen body's friction rows (docs/fidelity.md, revision 8). `Ode`: as
 /// ODE's Dantzig solver does for RoboGen, every friction row is bounded by μ times its contact's normal
 /// impulse as solved with every friction impulse zero (the servos and normals are solved first; then all
@@ -95,6 +104,8 @@ struct SimConfig {
   ContactPoints contactPoints = ContactPoints::Fresh;
   /// See BulletContacts; runs stored with physics revision 6 or earlier used Bullet.
   BulletContacts bulletContacts = BulletContacts::Robogen;
+  /// See BulletSolver; runs stored with physics revision 9 or earlier used Sequential.
+  BulletSolver bulletSolver = BulletSolver::Dantzig;
   /// See FrictionBounds; runs stored with physics revision 7 or earlier used Coupled.
   FrictionBounds frictionBounds = FrictionBounds::Ode;
   /// See PartPlacement; runs stored with physics revision 8 or earlier used Exact.
@@ -150,6 +161,7 @@ std::string_view jointSolverName(JointSolver s);
 std::string_view contactPointsName(ContactPoints c);
 /// "robogen" or "bullet", as in the JSON form.
 std::string_view bulletContactsName(BulletContacts c);
+std::string_view bulletSolverName(BulletSolver s);
 /// "ode" or "coupled", as in the JSON form.
 std::string_view frictionBoundsName(FrictionBounds f);
 /// "robogen" or "exact", as in the JSON form.

@@ -45,8 +45,10 @@ namespace recolab::sim {
 /// robot engine bounds friction as ODE does for RoboGen (SimConfig::frictionBounds "ode"); revision 7 is
 /// still what "coupled" bounds compute, and the bullet engine computes revision 7 bit for bit; 9: both
 /// engines place a Robogen body's parts where RoboGen's single-precision build puts them
-/// (SimConfig::partPlacement "robogen"); revision 8 is still what "exact" placement computes.
-inline constexpr int kPhysicsRevision = 9;
+/// (SimConfig::partPlacement "robogen"); revision 8 is still what "exact" placement computes; 10: the bullet
+/// engine solves each step's rows exactly, as ODE does for RoboGen (SimConfig::bulletSolver "dantzig");
+/// revision 9 is still what "sequential" computes, and the robot engine computes revision 9 bit for bit.
+inline constexpr int kPhysicsRevision = 10;
 
 /// The core's pose in the world, m and rad.
 struct CorePose {

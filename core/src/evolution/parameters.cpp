@@ -384,10 +384,12 @@ std::vector<Parameter> buildTable() {
             kArticulatedRobogen, "",
             names({sim::FrictionBounds::Ode, sim::FrictionBounds::Coupled}, sim::frictionBoundsName)),
       entry("/sim/partPlacement", "sim", K::Choice, "Part placement", "", none,
-            "robogen: the parts where RoboGen's single-precision build puts them, up to 0.25 mm off the "
-            "exact layout (physics revision 9); exact: the exact layout (revision 8 and earlier).",
+            "robogen: the parts where RoboGen's single-precision build puts them, up to 3 mm off the exact "
+            "layout (physics revision 10); exact: the exact layout (revision 8 and earlier); robogen-1mm: "
+            "RoboGen's where every part is within 1 mm of the exact layout, else exact (revision 9).",
             kRobogenBody, "",
-            names({sim::PartPlacement::Robogen, sim::PartPlacement::Exact}, sim::partPlacementName)),
+            names({sim::PartPlacement::Robogen, sim::PartPlacement::Exact, sim::PartPlacement::RobogenCapped},
+                  sim::partPlacementName)),
       entry("/sim/selfCollision", "sim", K::Bool, "Parts collide with each other", "", none,
             "On: a robot's parts collide with each other (RoboGen's rule); off: only with the floor and the "
             "arena."),

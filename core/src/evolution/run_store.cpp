@@ -46,6 +46,9 @@ constexpr int kLastExactPlacementRevision = 8;
 // Revision 9 and earlier solved the bullet engine's steps by sequential impulses (sim.bulletSolver
 // "sequential").
 constexpr int kLastSequentialBulletRevision = 9;
+// Revision 9's "robogen" placement fell back to the exact layout for a body with a part more than 1 mm
+// from it (sim.partPlacement "robogen-1mm").
+constexpr int kCappedPlacementRevision = 9;
 
 // Whether a stored robot's JSON names its body model (robots stored from revision 4 on may).
 bool namesBodyModel(const Json& robotJson) {
@@ -893,6 +896,9 @@ Experiment RunStore::experiment() const {
       j.contains("sim") && j.at("sim").is_object() && j.at("sim").contains("partPlacement");
   if (!namesPartPlacement && physicsRevision() <= kLastExactPlacementRevision)
     e.sim.partPlacement = sim::PartPlacement::Exact;
+  // Revision 9's "robogen" placement kept every part within 1 mm of the exact layout ("robogen-1mm").
+  if (physicsRevision() == kCappedPlacementRevision && e.sim.partPlacement == sim::PartPlacement::Robogen)
+    e.sim.partPlacement = sim::PartPlacement::RobogenCapped;
   const bool namesBulletSolver =
       j.contains("sim") && j.at("sim").is_object() && j.at("sim").contains("bulletSolver");
   if (!namesBulletSolver && physicsRevision() <= kLastSequentialBulletRevision)

@@ -109,7 +109,15 @@ std::string_view frictionBoundsName(FrictionBounds f) {
 }
 
 std::string_view partPlacementName(PartPlacement p) {
-  return p == PartPlacement::Exact ? "exact" : "robogen";
+  switch (p) {
+    case PartPlacement::Exact:
+      return "exact";
+    case PartPlacement::RobogenCapped:
+      return "robogen-1mm";
+    case PartPlacement::Robogen:
+      break;
+  }
+  return "robogen";
 }
 
 Json toJson(const SimConfig& c) {
@@ -163,8 +171,9 @@ SimConfig simConfigFromJson(const JsonCursor& c) {
                           {BulletSolver::Dantzig, BulletSolver::Sequential}, bulletSolverName);
   s.frictionBounds = choice(c, "frictionBounds", s.frictionBounds,
                             {FrictionBounds::Ode, FrictionBounds::Coupled}, frictionBoundsName);
-  s.partPlacement = choice(c, "partPlacement", s.partPlacement,
-                           {PartPlacement::Robogen, PartPlacement::Exact}, partPlacementName);
+  s.partPlacement =
+      choice(c, "partPlacement", s.partPlacement,
+             {PartPlacement::Robogen, PartPlacement::Exact, PartPlacement::RobogenCapped}, partPlacementName);
   if (auto f = c.optional("acosTurnRate")) s.acosTurnRate = f->getBool();
   if (auto f = c.optional("selfCollision")) s.selfCollision = f->getBool();
   s.holdSteps = static_cast<int>(c.getIntIn("holdSteps", s.holdSteps, 0, 1000));

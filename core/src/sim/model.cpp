@@ -97,6 +97,8 @@ Model::Model(const robot::Robot& robot, const arena::Arena& arena, const SimConf
   m->arena = arena;
   m->robot = detail::buildRobotModel(robot.body, config.partPlacement == PartPlacement::Robogen
                                                      ? detail::PoseSource::RobogenFloat
+                                                 : config.partPlacement == PartPlacement::RobogenCapped
+                                                     ? detail::PoseSource::RobogenFloatCapped
                                                      : detail::PoseSource::Assembly);
   m->bodyModel = robot.body.model;
   const bool robogen = robot.body.model == body::BodyModel::Robogen;

@@ -114,8 +114,8 @@ void massProperties(const std::vector<RobotBox>& boxes, ModelBody& out) {
 // A geom's axes need not be the box's (ODE's cylinders lie along their z, RoboGen's boxes may be turned by
 // quarter or half turns against ReCoLab's): the box's rotation is the geom's times the signed permutation
 // nearest to (geom rotation)^T (box rotation), and the box's extents must match the geom's sizes along it.
-// Every pairing is checked (centre within 1 mm, rotation within 1e-3 of a signed permutation, extents
-// within 1 um); a mismatch is a bug and falls back to the double build with a note.
+// Every pairing is checked (centre within pairingTolerance, rotation within 1e-3 of a signed permutation,
+// extents within 1 um); a mismatch is a bug and falls back to the double build with a note.
 std::optional<std::vector<std::vector<int>>> geomOfBox(body::PartType t) {
   using body::PartType;
   switch (t) {
@@ -145,6 +145,19 @@ struct FloatPoses {
   std::vector<Vector3d> pivot, axis;                      // [part], hinges only: robot frame, ReCoLab's sense
 };
 
+// How far RoboGen's float build may put a box centre or hinge pivot from the exact layout, m, for a body of
+// `parts` parts: 1 mm plus 8 float ulps at the largest coordinate it builds at (part i is created at
+// (200 i, 200 i, 200) m, where a float's ulp is 0.49 mm for 21 to 40 parts). Measured over 300 random
+// robots of 2 to 30 parts (recolab-cli random --seed 1..300 --parts 2:30, 2026-12-24): up to 3.2 mm (6.5
+// ulps), 13 of them over 1 mm, at the ends of long hinge chains; RoboGen's own geometry agrees bit for bit.
+// Boxes of one part that a wrong pairing could swap differ in extents or lie 1 cm or more apart.
+// (Physics revision 9 took 1 mm for every body, so 4 % of such robots fell back to the exact layout.)
+double pairingTolerance(std::size_t parts) {
+  const float far = 200.0f * static_cast<float>(std::max<std::size_t>(parts, 1));
+  const double ulp = static_cast<double>(std::nextafter(far, 2 * far) - far);
+  return 1e-3 + 8 * ulp;
+}
+
 Isometry3d isometry(const body::RobogenPose& p) {
   Isometry3d t = Isometry3d::Identity();
   t.linear() =
@@ -153,7 +166,7 @@ Isometry3d isometry(const body::RobogenPose& p) {
   return t;
 }
 
-FloatPoses floatPoses(const body::Body& body, const body::Assembly& assembly) {
+FloatPoses floatPoses(const body::Body& body, const body::Assembly& assembly, bool capped) {
   const body::RobogenBuild build = body::robogenBuildPoses(body, body::robogenPartOrder(body));
   std::map<std::string, std::vector<const body::RobogenGeom*>> geoms;
   for (const auto& g : build.geoms) geoms[g.partId].push_back(&g);
@@ -170,6 +183,7 @@ FloatPoses floatPoses(const body::Body& body, const body::Assembly& assembly) {
 
   FloatPoses out;
   const std::size_t n = assembly.parts.size();
+  const double tolerance = capped ? 1e-3 : pairingTolerance(n);
   out.box.resize(n);
   out.link.resize(n);
   out.pivot.assign(n, Vector3d::Zero());
@@ -211,7 +225,7 @@ FloatPoses floatPoses(const body::Body& body, const body::Assembly& assembly) {
                         ": extents do not match RoboGen geom " + std::to_string(ids[k]));
         }
         if ((c - perm).norm() > 1e-3 || std::abs(perm.determinant() - 1.0) > 1e-9 ||
-            (gp.translation() - old.translation()).norm() > 1e-3)
+            (gp.translation() - old.translation()).norm() > tolerance)
           throw Error("part '" + id + "' box " + std::to_string(k) + " of link " + std::to_string(l) +
                       " is not where RoboGen geom " + std::to_string(ids[k]) + " is");
         Isometry3d pose = Isometry3d::Identity();
@@ -231,7 +245,8 @@ FloatPoses floatPoses(const body::Body& body, const body::Assembly& assembly) {
       Vector3d axis = Vector3d(h.axis1[0], h.axis1[1], h.axis1[2]).normalized();
       const Vector3d oldAxis = part.pose.linear() * g.jointAxis;
       if (axis.dot(oldAxis) < 0) axis = -axis;
-      if ((pivot - part.pose * g.jointPivot).norm() > 1e-3 || axis.cross(oldAxis.normalized()).norm() > 1e-3)
+      if ((pivot - part.pose * g.jointPivot).norm() > tolerance ||
+          axis.cross(oldAxis.normalized()).norm() > 1e-3)
         throw Error("part '" + id + "': the RoboGen hinge is not where ReCoLab's is");
       out.pivot[self] = pivot;
       out.axis[self] = axis;
@@ -261,9 +276,9 @@ RobotModel buildRobotModel(const body::Body& body, PoseSource poses) {
   const body::Assembly assembly = body::assemble(body);
   RobotModel model;
   std::optional<FloatPoses> fp;
-  if (poses == PoseSource::RobogenFloat && body::robogenBuildEmulated(body)) {
+  if (poses != PoseSource::Assembly && body::robogenBuildEmulated(body)) {
     try {
-      fp = floatPoses(body, assembly);
+      fp = floatPoses(body, assembly, poses == PoseSource::RobogenFloatCapped);
     } catch (const Error& e) {
       noteMismatch(e.what());
     }

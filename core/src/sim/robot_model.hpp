@@ -73,10 +73,14 @@ enum class PoseSource {
   Assembly,
   /// RoboGen's own single-precision build (body::robogenBuildPoses, in the order of
   /// Body::robogenPartOrder): every box and every hinge pivot and axis where RoboGen has them at t = 0, up
-  /// to 0.25 mm and ~1e-5 rad off the exact layout. Masses, sizes, the hinges' sense and everything else
-  /// stay the exact layout's. Bodies whose RoboGen build is not emulated (body::robogenBuildEmulated: the
-  /// rotational parts, the Recolab3 model) get the Assembly poses. Physics revision 9.
+  /// to 3 mm (the ends of long hinge chains of large robots; 0.25 mm over RoboGen's recorded robots) and
+  /// ~1e-5 rad off the exact layout. Masses, sizes, the hinges' sense and everything else stay the exact
+  /// layout's. Bodies whose RoboGen build is not emulated (body::robogenBuildEmulated: the rotational parts,
+  /// the Recolab3 model) get the Assembly poses. Physics revision 10.
   RobogenFloat,
+  /// RobogenFloat where every box centre and hinge pivot is within 1 mm of the exact layout, else Assembly
+  /// (with a note): physics revision 9.
+  RobogenFloatCapped,
 };
 
 /// Builds the model; throws recolab::Error if the body cannot be simulated (bad tree, non-finite parameter

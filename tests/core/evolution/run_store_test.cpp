@@ -261,7 +261,10 @@ TEST(RunStore, RecordsThePhysicsRevisionAndNamesAMismatch) {
   EXPECT_EQ(store.experiment().sim.partPlacement, sim::PartPlacement::Exact);
   EXPECT_EQ(store.physicsNotice(), "");
   EXPECT_NE(store.physicsNote().find("revision 8"), std::string::npos) << store.physicsNote();
+  // Revision 9's placement ("robogen" then) fell back to the exact layout beyond 1 mm: "robogen-1mm".
   store.setMeta("physics_revision", "9");
+  EXPECT_EQ(store.experiment().sim.partPlacement, sim::PartPlacement::RobogenCapped);
+  store.setMeta("physics_revision", "10");
   EXPECT_EQ(store.experiment().sim.partPlacement, sim::PartPlacement::Robogen);
   rev8["sim"]["partPlacement"] = "robogen";  // named: kept, whatever the revision
   store.setMeta("experiment", rev8.dump());
@@ -275,7 +278,7 @@ TEST(RunStore, RecordsThePhysicsRevisionAndNamesAMismatch) {
   store.setMeta("experiment", rev9.dump());
   store.setMeta("physics_revision", "9");
   EXPECT_EQ(store.experiment().sim.bulletSolver, sim::BulletSolver::Sequential);
-  EXPECT_EQ(store.experiment().sim.partPlacement, sim::PartPlacement::Robogen);
+  EXPECT_EQ(store.experiment().sim.partPlacement, sim::PartPlacement::RobogenCapped);
   EXPECT_EQ(store.physicsNotice(), "");
   EXPECT_NE(store.physicsNote().find("revision 9"), std::string::npos) << store.physicsNote();
   store.setMeta("physics_revision", "10");

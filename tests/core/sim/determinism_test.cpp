@@ -72,6 +72,7 @@ std::uint64_t trajectoryHash(const Reference& r, Engine engine, int revision = k
   if (revision <= 6) config.bulletContacts = BulletContacts::Bullet;
   if (revision <= 7) config.frictionBounds = FrictionBounds::Coupled;
   if (revision <= 8) config.partPlacement = PartPlacement::Exact;
+  if (revision == 9) config.partPlacement = PartPlacement::RobogenCapped;
   if (revision <= 9) config.bulletSolver = BulletSolver::Sequential;
   Simulation simulation(robot, arena, config);
   PoseHasher hasher;

@@ -22,6 +22,7 @@
 
 #include "recolab/common/json.hpp"
 #include "recolab/robot/robot.hpp"
+#include "sim/robot_model.hpp"
 
 namespace recolab {
 namespace {
@@ -120,48 +121,64 @@ std::vector<std::string> partOrder(const std::filesystem::path& robotJson) {
   return ids;
 }
 
+// Every geom, ODE body and hinge of the recorded robot in `dir` against robogenBuildPoses, into the stats;
+// returns the robot's largest geom-centre deviation.
+struct Deviations {
+  Stats geomPos, bodyPos, geomAtt, anchor, violation;
+};
+void compareWithRecording(const std::filesystem::path& dir, Deviations& d, double& robotMax) {
+  const std::string name = dir.filename().string();
+  const robot::Robot robot = robot::loadRobot(dir / "robot.json");
+  const auto order = partOrder(dir / "robot.json");
+  const body::RobogenBuild build = body::robogenBuildPoses(robot.body, order);
+  const Recorded rec = readPrecise(dir / "geom-precise.txt");
+  ASSERT_EQ(build.geoms.size(), rec.geoms.size()) << name;
+  Stats robotPos;
+  // the first geom on each ODE body names it, as in the recording
+  std::map<int, std::string> bodyName;
+  for (const auto& g : build.geoms) {
+    const std::string key = g.partId + " " + std::to_string(g.index);
+    bodyName.emplace(g.odeBody, key);
+    const auto it = rec.geoms.find(key);
+    ASSERT_NE(it, rec.geoms.end()) << name << ": no recorded " << key;
+    const double dd = dist(g.pose.position, it->second.pos);
+    d.geomPos.v.push_back(dd);
+    robotPos.v.push_back(dd);
+    d.geomAtt.v.push_back(angleBetween(g.pose.attitude, it->second.att));
+    if (const char* v = std::getenv("RECOLAB_ROBOGEN_BUILD_DUMP"); v && name == v)
+      std::cout << key << ": centre off by " << dd << " m, attitude by "
+                << angleBetween(g.pose.attitude, it->second.att) << " rad\n";
+    d.bodyPos.v.push_back(
+        dist(build.odeBodies[static_cast<std::size_t>(g.odeBody)].position, it->second.bodyPos));
+  }
+  ASSERT_EQ(build.hinges.size(), rec.hinges.size()) << name;
+  for (const auto& h : build.hinges) {
+    const std::string n1 = bodyName.at(h.body1), n2 = bodyName.at(h.body2);
+    const auto it = std::find_if(rec.hinges.begin(), rec.hinges.end(),
+                                 [&](const RecordedHinge& r) { return r.body1 == n1 && r.body2 == n2; });
+    ASSERT_NE(it, rec.hinges.end()) << name << ": no recorded hinge between " << n1 << " and " << n2;
+    d.anchor.v.push_back(std::max(dist(h.anchor1, it->anchor1), dist(h.anchor2, it->anchor2)));
+    d.violation.v.push_back(dist(h.anchor1, h.anchor2));
+  }
+  robotMax = robotPos.max();
+}
+
 TEST(RobogenBuild, ReproducesRobogensFloatBuildOfEveryRecordedRobot) {
   const auto names = robots();
   ASSERT_EQ(names.size(), 78u) << "geom-precise.txt missing: run tools/robogen-record-geometry.sh";
-  Stats geomPos, bodyPos, geomAtt, anchor, violation, perRobotMax;
+  Deviations dev;
+  Stats& geomPos = dev.geomPos;
+  Stats& bodyPos = dev.bodyPos;
+  Stats& geomAtt = dev.geomAtt;
+  Stats& anchor = dev.anchor;
+  Stats& violation = dev.violation;
   std::ostringstream table;
   table << std::setprecision(3);
   for (const auto& name : names) {
-    const auto dir = dataDir() / name;
-    const robot::Robot robot = robot::loadRobot(dir / "robot.json");
-    const auto order = partOrder(dir / "robot.json");
-    const body::RobogenBuild build = body::robogenBuildPoses(robot.body, order);
-    const Recorded rec = readPrecise(dir / "geom-precise.txt");
-    ASSERT_EQ(build.geoms.size(), rec.geoms.size()) << name;
-    Stats robotPos;
-    // the first geom on each ODE body names it, as in the recording
-    std::map<int, std::string> bodyName;
-    for (const auto& g : build.geoms) {
-      const std::string key = g.partId + " " + std::to_string(g.index);
-      bodyName.emplace(g.odeBody, key);
-      const auto it = rec.geoms.find(key);
-      ASSERT_NE(it, rec.geoms.end()) << name << ": no recorded " << key;
-      const double d = dist(g.pose.position, it->second.pos);
-      geomPos.v.push_back(d);
-      robotPos.v.push_back(d);
-      geomAtt.v.push_back(angleBetween(g.pose.attitude, it->second.att));
-      if (const char* v = std::getenv("RECOLAB_ROBOGEN_BUILD_DUMP"); v && name == v)
-        std::cout << key << ": centre off by " << d << " m, attitude by "
-                  << angleBetween(g.pose.attitude, it->second.att) << " rad\n";
-      bodyPos.v.push_back(
-          dist(build.odeBodies[static_cast<std::size_t>(g.odeBody)].position, it->second.bodyPos));
-    }
-    ASSERT_EQ(build.hinges.size(), rec.hinges.size()) << name;
-    for (const auto& h : build.hinges) {
-      const std::string n1 = bodyName.at(h.body1), n2 = bodyName.at(h.body2);
-      const auto it = std::find_if(rec.hinges.begin(), rec.hinges.end(),
-                                   [&](const RecordedHinge& r) { return r.body1 == n1 && r.body2 == n2; });
-      ASSERT_NE(it, rec.hinges.end()) << name << ": no recorded hinge between " << n1 << " and " << n2;
-      anchor.v.push_back(std::max(dist(h.anchor1, it->anchor1), dist(h.anchor2, it->anchor2)));
-      violation.v.push_back(dist(h.anchor1, h.anchor2));
-    }
-    perRobotMax.v.push_back(robotPos.max());
-    table << std::left << std::setw(22) << name << " max " << robotPos.max() * 1e6 << " um\n";
+    double robotMax = 0;
+    compareWithRecording(dataDir() / name, dev, robotMax);
+    if (HasFatalFailure()) return;
+    table << std::left << std::setw(22) << name << " max " << robotMax * 1e6 << " um\n";
   }
   std::cout << table.str();
   std::cout << "geom centre: max " << geomPos.max() * 1e6 << " um, p99 " << geomPos.p99() * 1e6 << " um over "
@@ -181,6 +198,49 @@ TEST(RobogenBuild, ReproducesRobogensFloatBuildOfEveryRecordedRobot) {
   EXPECT_LT(geomAtt.max(), 1e-11);
   EXPECT_LT(anchor.max(), 1e-12);
   EXPECT_LT(violation.max(), 1e-15);
+}
+
+// Three random robots of 28 and 29 parts (recolab-cli random --seed 96|229|247 --parts 2:30, written with
+// convert --to robogen; tests/data/robogen-large), recorded from RoboGen. RoboGen's float build puts the
+// ends of their long hinge chains 1.3-3.2 mm from the exact layout (part i is built at (200 i, 200 i, 200)
+// m, where a float's ulp is 0.49 mm); the emulation is bit for bit RoboGen's there too, and from physics
+// revision 10 the simulated robot is built on it (sim.partPlacement "robogen"), where revision 9 fell back
+// to the exact layout beyond 1 mm ("robogen-1mm").
+TEST(RobogenBuild, LargeRobotsAreBuiltAsRobogenBuildsThemBeyondAMillimetre) {
+  const auto dir = std::filesystem::path(RECOLAB_TEST_DATA_DIR) / "data" / "robogen-large";
+  int robots = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    if (!std::filesystem::exists(e.path() / "geom-precise.txt")) continue;
+    ++robots;
+    SCOPED_TRACE(e.path().filename().string());
+    Deviations dev;
+    double robotMax = 0;
+    compareWithRecording(e.path(), dev, robotMax);
+    if (HasFatalFailure()) return;
+    EXPECT_LT(dev.geomPos.max(), 1e-12);
+    EXPECT_LT(dev.bodyPos.max(), 1e-12);
+    EXPECT_LT(dev.geomAtt.max(), 1e-11);
+    EXPECT_LT(dev.anchor.max(), 1e-12);
+    // Built on RoboGen's poses at revision 10, on the exact layout with revision 9's cap, and the two
+    // differ by more than the cap somewhere.
+    const robot::Robot robot = robot::loadRobot(e.path() / "robot.json");
+    const sim::detail::RobotModel full =
+        sim::detail::buildRobotModel(robot.body, sim::detail::PoseSource::RobogenFloat);
+    const sim::detail::RobotModel capped =
+        sim::detail::buildRobotModel(robot.body, sim::detail::PoseSource::RobogenFloatCapped);
+    const sim::detail::RobotModel exact =
+        sim::detail::buildRobotModel(robot.body, sim::detail::PoseSource::Assembly);
+    EXPECT_TRUE(full.robogenFloat);
+    EXPECT_FALSE(capped.robogenFloat);
+    ASSERT_EQ(full.bodies.size(), exact.bodies.size());
+    double farthest = 0;
+    for (std::size_t i = 0; i < full.bodies.size(); ++i)
+      farthest =
+          std::max(farthest, (full.bodies[i].pose.translation() - exact.bodies[i].pose.translation()).norm());
+    EXPECT_GT(farthest, 1e-3);
+    EXPECT_LT(farthest, 5e-3);
+  }
+  EXPECT_EQ(robots, 3);
 }
 
 }  // namespace

@@ -78,9 +78,12 @@ enum class FrictionBounds { Ode, Coupled };
 /// build puts them, which works in single precision at up to 200 n m and leaves parts up to 0.25 mm and
 /// 1e-5 rad off the exact layout (body::robogenBuildPoses, emulated to the last bit; the order of the parts
 /// in the RoboGen file read, else ReCoLab's export order). `Exact`: the exact layout, as runs stored with
-/// physics revision 8 or earlier were built. Bodies RoboGen's build is not emulated for (the rotational
-/// parts, Recolab3 bodies) always get the exact layout. Both engines use it.
-enum class PartPlacement { Robogen, Exact };
+/// physics revision 8 or earlier were built. `RobogenCapped`: RoboGen's build where every part is within
+/// 1 mm of the exact layout, else the exact layout, as revision 9 built them (RoboGen's build puts the ends
+/// of long hinge chains of robots with 28 or more parts up to 3 mm off; from revision 10 `Robogen` follows
+/// it there too). Bodies RoboGen's build is not emulated for (the rotational parts, Recolab3 bodies) always
+/// get the exact layout. Both engines use it.
+enum class PartPlacement { Robogen, Exact, RobogenCapped };
 
 struct SimConfig {
   Engine engine = Engine::Robot;
@@ -108,7 +111,7 @@ struct SimConfig {
   BulletSolver bulletSolver = BulletSolver::Dantzig;
   /// See FrictionBounds; runs stored with physics revision 7 or earlier used Coupled.
   FrictionBounds frictionBounds = FrictionBounds::Ode;
-  /// See PartPlacement; runs stored with physics revision 8 or earlier used Exact.
+  /// See PartPlacement; runs stored with physics revision 8 or earlier used Exact, revision 9 RobogenCapped.
   PartPlacement partPlacement = PartPlacement::Robogen;
   /// Robogen bodies' gyroscope (RoboGen differentiates the core's attitude): false takes the turn's angle
   /// from atan2; true from acos of the turn quaternion's w in single precision, as runs stored with physics

@@ -2,6 +2,7 @@
 #include "bullet_solver.hpp"
 
 #include <cstddef>
+#include <mutex>
 
 #if defined(__SSE2__)
 #include <immintrin.h>
@@ -170,6 +171,17 @@ void BulletDantzigSolver::createMLCPFast(const btContactSolverInfo& info) {
   }
 }
 
+// Bullet's Dantzig LCP (btDantzigLCP.cpp, 3.24) keeps its failure flag in a global (s_error) that it
+// clears and reads while it pivots, so two worlds solving at once on two threads would see each other's
+// failures and break off each other's solves: its solves are taken one at a time, which keeps every
+// trajectory the same on any number of threads.
+namespace {
+std::mutex& dantzigLock() {
+  static std::mutex lock;
+  return lock;
+}
+}  // namespace
+
 bool BulletDantzigSolver::solveMLCP(const btContactSolverInfo& info) {
   const int n = m_A.rows();
   if (n == 0) return true;
@@ -192,6 +204,7 @@ bool BulletDantzigSolver::solveMLCP(const btContactSolverInfo& info) {
   }
   // btDantzigSolver works on copies of A, the bounds and the dependencies, so the split-impulse LCP (Bullet's
   // own contacts) reuses them as they are.
+  std::lock_guard<std::mutex> lock(dantzigLock());
   bool ok = m_solver->solveMLCP(m_A, m_b, m_x, m_lo, m_hi, m_limitDependencies, info.m_numIterations);
   for (int i = 0; i < n; ++i) m_x[i] *= scale_[i];
   if (ok && info.m_splitImpulse) {

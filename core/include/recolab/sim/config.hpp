@@ -93,8 +93,9 @@ struct SimConfig {
   double gravity = 9.81;      ///< m/s²
   /// Solver iterations per step. With the articulated joint solver (physics revision 6), the most
   /// Gauss-Seidel sweeps a step makes where its pivoting does not settle: at 20, 8 s displacements of
-  /// RoboGen's moving robots correlate with RoboGen's at Spearman 0.936 (10: 0.913; docs/fidelity.md). Runs
-  /// stored with physics revision 3 or earlier used 10.
+  /// RoboGen's moving robots correlate with RoboGen's at Spearman 0.936 (10: 0.913; docs/fidelity.md). With
+  /// the bullet engine's Dantzig solver (BulletSolver::Dantzig), the iterations of the few steps it hands to
+  /// sequential impulses. Runs stored with physics revision 3 or earlier used 10.
   int solverIterations = 20;
   /// Passes over the hinge rows within each iteration when the hinges are swept (JointSolver::Sweeps, and
   /// always on the `bullet` engine). 5 converges the servos to RoboGen's exact solver

@@ -517,20 +517,16 @@ TEST_P(RotationalMotion, WheelsWhegsAndTheImulessCoreMoveAsInRobogen) {
     double maxRmsDeg;   // every motor
     bool displacement;  // the 8 s displacement within ±25 % of RoboGen's
   };
-  // Robot engine, physics revision 6 on (articulated solver): car 0.01, cart 0.14, wheg car 6.9, quadruped
-  // 0.16, rotators 0.35 degrees. The rotators drag their bricks with stick and slip: their motor angles are
-  // asserted, their displacement (0.84 of RoboGen's) printed. The rotator rolling a brick (parts-mixed) is
-  // printed only: its solver does not converge at 20 iterations (docs/fidelity.md). Bullet engine, physics
-  // revision 10 (Dantzig's pivoting on every step): car 0.01, cart 0.14, wheg car 0.02, quadruped 0.13,
-  // rotators 0.08, the rotator rolling a brick 0.06 degrees (revision 9's sequential impulses: 11.5, 7.4,
-  // 103, 0.5, 21 and 77).
+  // Physics revision 10 (measured 2026-12-24), worst motor RMS in degrees, robot / bullet engine: car 0.01 /
+  // 0.01, cart 0.14 / 0.14, wheg car 0.02 / 0.02, quadruped 0.14 / 0.13, rotators 0.04 / 0.08, the rotator
+  // rolling a brick 0.06 / 0.06. (Revision 6, robot engine: 0.01, 0.14, 6.9, 0.16, 0.35 and 37; revision 9,
+  // bullet engine: 11.5, 7.4, 103, 0.5, 21 and 77.) The rotators drag their bricks with stick and slip:
+  // their displacement (0.86 / 0.95 of RoboGen's) is printed, not asserted, on the robot engine.
   const std::vector<Expect> asserted =
       engine == Engine::Robot
-          ? std::vector<Expect>{{"parts-car", 1.0, true},
-                                {"parts-cart", 1.0, true},
-                                {"parts-whegs", 15.0, true},
-                                {"parts-noimu-quad", 1.0, true},
-                                {"parts-rotators", 2.0, false}}
+          ? std::vector<Expect>{{"parts-car", 1.0, true},       {"parts-cart", 1.0, true},
+                                {"parts-whegs", 1.0, true},     {"parts-noimu-quad", 1.0, true},
+                                {"parts-rotators", 1.0, false}, {"parts-mixed", 1.0, true}}
           : std::vector<Expect>{{"parts-car", 1.0, true},      {"parts-cart", 1.0, true},
                                 {"parts-whegs", 1.0, true},    {"parts-noimu-quad", 1.0, true},
                                 {"parts-rotators", 1.0, true}, {"parts-mixed", 1.0, true}};

@@ -21,35 +21,12 @@
 #include <unordered_map>
 
 #include "recolab/common/error.hpp"
+#include "recolab/sim/revisions.hpp"
 #include "recolab/sim/simulation.hpp"
 
 namespace recolab::evolution {
 
 namespace {
-// The last physics revision computed by Bullet's world alone, before ReCoLab's engine became the default;
-// SimConfig's "bullet" engine reproduces it exactly.
-constexpr int kLastBulletRevision = 2;
-// The last physics revision that built bodies with ReCoLab's own layouts (body::BodyModel::Recolab3);
-// revision 4 builds them as RoboGen does.
-constexpr int kLastRecolab3Revision = 3;
-// Revision 4 swept the hinge rows and kept contact points in persistent manifolds.
-constexpr int kLastSweptRevision = 4;
-// Revision 5 solved contacts and friction on the free bodies around a direct hinge solve.
-constexpr int kLastDirectRevision = 5;
-// Revision 6 and earlier gave the "bullet" engine Bullet's own contact model (sim.bulletContacts "bullet").
-constexpr int kLastBulletContactsRevision = 6;
-// Revision 7 and earlier bounded the robot engine's friction rows by their contacts' current normal
-// impulses (sim.frictionBounds "coupled").
-constexpr int kLastCoupledFrictionRevision = 7;
-// Revision 8 and earlier placed the parts exactly (SimConfig::partPlacement "exact").
-constexpr int kLastExactPlacementRevision = 8;
-// Revision 9 and earlier solved the bullet engine's steps by sequential impulses (sim.bulletSolver
-// "sequential").
-constexpr int kLastSequentialBulletRevision = 9;
-// Revision 9's "robogen" placement fell back to the exact layout for a body with a part more than 1 mm
-// from it (sim.partPlacement "robogen-1mm").
-constexpr int kCappedPlacementRevision = 9;
-
 // Whether a stored robot's JSON names its body model (robots stored from revision 4 on may).
 bool namesBodyModel(const Json& robotJson) {
   return robotJson.contains("body") && robotJson.at("body").is_object() &&
@@ -842,7 +819,7 @@ RunStore RunStore::open(const std::filesystem::path& file, bool readOnly) {
     store.impl_->exec("PRAGMA synchronous=NORMAL");
     store.impl_->inWal = true;
   }
-  store.impl_->recolab3Bodies = store.physicsRevision() <= kLastRecolab3Revision;
+  store.impl_->recolab3Bodies = store.physicsRevision() <= sim::kLastRecolab3Revision;
   return store;
 }
 
@@ -859,57 +836,16 @@ Experiment RunStore::experiment() const {
   if (!text) throw Error(impl_->file.string() + ": the run database holds no experiment");
   const Json j = parseJson(*text, impl_->file.string() + ": experiment");
   Experiment e = experimentFromJson(JsonCursor(j, impl_->file.string() + ": experiment"));
-  // Experiments stored before the engine was a setting (physics revision 2 and earlier) ran on Bullet's
-  // world; revision 2's physics is exactly today's "bullet" engine, so such a run resumes unchanged.
-  const bool namesEngine = j.contains("sim") && j.at("sim").is_object() && j.at("sim").contains("engine");
-  if (!namesEngine && physicsRevision() <= kLastBulletRevision) e.sim.engine = sim::Engine::Bullet;
-  // Revision 3 and earlier made one pass over the hinge rows per iteration.
-  const bool namesJointIterations =
-      j.contains("sim") && j.at("sim").is_object() && j.at("sim").contains("jointIterations");
-  if (!namesJointIterations && impl_->recolab3Bodies) e.sim.jointIterations = 1;
-  const bool namesHoldSteps =
-      j.contains("sim") && j.at("sim").is_object() && j.at("sim").contains("holdSteps");
-  if (!namesHoldSteps && impl_->recolab3Bodies) e.sim.holdSteps = 0;
-  // Revision 4 and earlier swept the hinge rows and kept contact points from step to step.
-  const bool namesJointSolver =
-      j.contains("sim") && j.at("sim").is_object() && j.at("sim").contains("jointSolver");
-  if (!namesJointSolver && physicsRevision() <= kLastSweptRevision)
-    e.sim.jointSolver = sim::JointSolver::Sweeps;
-  else if (!namesJointSolver && physicsRevision() <= kLastDirectRevision)
-    e.sim.jointSolver = sim::JointSolver::Direct;
-  const bool namesContactPoints =
-      j.contains("sim") && j.at("sim").is_object() && j.at("sim").contains("contactPoints");
-  if (!namesContactPoints && physicsRevision() <= kLastSweptRevision)
-    e.sim.contactPoints = sim::ContactPoints::Persistent;
-  const bool namesTurnRate =
-      j.contains("sim") && j.at("sim").is_object() && j.at("sim").contains("acosTurnRate");
-  if (!namesTurnRate && physicsRevision() <= kLastSweptRevision) e.sim.acosTurnRate = true;
-  const bool namesBulletContacts =
-      j.contains("sim") && j.at("sim").is_object() && j.at("sim").contains("bulletContacts");
-  if (!namesBulletContacts && physicsRevision() <= kLastBulletContactsRevision)
-    e.sim.bulletContacts = sim::BulletContacts::Bullet;
-  const bool namesFrictionBounds =
-      j.contains("sim") && j.at("sim").is_object() && j.at("sim").contains("frictionBounds");
-  if (!namesFrictionBounds && physicsRevision() <= kLastCoupledFrictionRevision)
-    e.sim.frictionBounds = sim::FrictionBounds::Coupled;
-  const bool namesPartPlacement =
-      j.contains("sim") && j.at("sim").is_object() && j.at("sim").contains("partPlacement");
-  if (!namesPartPlacement && physicsRevision() <= kLastExactPlacementRevision)
-    e.sim.partPlacement = sim::PartPlacement::Exact;
-  // Revision 9's "robogen" placement kept every part within 1 mm of the exact layout ("robogen-1mm").
-  if (physicsRevision() == kCappedPlacementRevision && e.sim.partPlacement == sim::PartPlacement::Robogen)
-    e.sim.partPlacement = sim::PartPlacement::RobogenCapped;
-  const bool namesBulletSolver =
-      j.contains("sim") && j.at("sim").is_object() && j.at("sim").contains("bulletSolver");
-  if (!namesBulletSolver && physicsRevision() <= kLastSequentialBulletRevision)
-    e.sim.bulletSolver = sim::BulletSolver::Sequential;
+  const bool recolab3 = impl_->recolab3Bodies;
+  const Json none = Json::object();
+  const auto member = [&](const char* key) -> const Json& {
+    return j.is_object() && j.contains(key) && j.at(key).is_object() ? j.at(key) : none;
+  };
+  sim::applyRevision(e.sim, member("sim"), physicsRevision(), recolab3);
   // Experiments stored before the body model was a setting (revision 3 and earlier) built Recolab3 bodies.
-  const bool namesModel = j.contains("body") && j.at("body").is_object() && j.at("body").contains("model");
-  if (!namesModel && impl_->recolab3Bodies) e.body.model = body::BodyModel::Recolab3;
+  if (!member("body").contains("model") && recolab3) e.body.model = body::BodyModel::Recolab3;
   // Experiments stored by ReCoLab 0.2.0 and earlier counted the core among the initial parts.
-  const bool namesCoreCounting =
-      j.contains("body") && j.at("body").is_object() && j.at("body").contains("initialPartsIncludeCore");
-  if (!namesCoreCounting) e.body.initialPartsIncludeCore = true;
+  if (!member("body").contains("initialPartsIncludeCore")) e.body.initialPartsIncludeCore = true;
   return e;
 }
 
@@ -1163,22 +1099,7 @@ int RunStore::physicsRevision() const {
 std::string RunStore::physicsNotice() const {
   const int stored = physicsRevision();
   if (stored == sim::kPhysicsRevision) return {};
-  // Revision 2 is what the "bullet" engine still computes, bit for bit.
-  if (stored == kLastBulletRevision && experiment().sim.engine == sim::Engine::Bullet) return {};
-  // Revision 3 is what both engines still compute for Recolab3 bodies with the stored solver settings.
-  if (stored == kLastRecolab3Revision) return {};
-  // Revision 4 is what the robot engine still computes with swept hinges and persistent contact points.
-  if (stored == kLastSweptRevision) return {};
-  // Revision 5 is what the robot engine still computes with the direct joint solver.
-  if (stored == kLastDirectRevision) return {};
-  // Revision 6 is what both engines still compute with the bullet engine's own contact model.
-  if (stored == kLastBulletContactsRevision) return {};
-  // Revision 7 is what the robot engine still computes with coupled friction bounds.
-  if (stored == kLastCoupledFrictionRevision) return {};
-  // Revision 8 is what both engines still compute with exact part placement.
-  if (stored == kLastExactPlacementRevision) return {};
-  // Revision 9 is what both engines still compute with the bullet engine's sequential impulses.
-  if (stored == kLastSequentialBulletRevision) return {};
+  if (sim::revisionStillComputed(stored, experiment().sim.engine)) return {};
   return impl_->file.string() + ": computed with physics revision " + std::to_string(stored) +
          "; this build simulates revision " + std::to_string(sim::kPhysicsRevision) +
          ", so generations computed now (resuming) and replays of its robots will not match what the "
@@ -1189,7 +1110,7 @@ std::string RunStore::physicsNote() const {
   const int stored = physicsRevision();
   if (stored == sim::kPhysicsRevision || !physicsNotice().empty()) return {};
   return impl_->file.string() + ": computed with physics revision " + std::to_string(stored) +
-         (stored == kLastRecolab3Revision ? " (robots built with ReCoLab's earlier part layouts)" : "") +
+         (stored == sim::kLastRecolab3Revision ? " (robots built with ReCoLab's earlier part layouts)" : "") +
          "; it resumes and replays on that revision's physics, exactly as computed (new runs use revision " +
          std::to_string(sim::kPhysicsRevision) + ")";
 }

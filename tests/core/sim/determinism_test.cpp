@@ -19,6 +19,7 @@
 
 #include "recolab/arena/arena.hpp"
 #include "recolab/robot/robot.hpp"
+#include "recolab/sim/revisions.hpp"
 #include "recolab/sim/simulation.hpp"
 #include "support/fnv_hash.hpp"
 
@@ -69,11 +70,8 @@ std::uint64_t trajectoryHash(const Reference& r, Engine engine, int revision = k
   SimConfig config;
   config.engine = engine;
   config.seconds = 8.0;
-  if (revision <= 6) config.bulletContacts = BulletContacts::Bullet;
-  if (revision <= 7) config.frictionBounds = FrictionBounds::Coupled;
-  if (revision <= 8) config.partPlacement = PartPlacement::Exact;
-  if (revision == 9) config.partPlacement = PartPlacement::RobogenCapped;
-  if (revision <= 9) config.bulletSolver = BulletSolver::Sequential;
+  // The settings of that revision, as a run stored with it is read (nothing named: every one defaulted).
+  applyRevision(config, Json::object(), revision, false);
   Simulation simulation(robot, arena, config);
   PoseHasher hasher;
   runEpisode(simulation, robot.brain, EvaluateOptions{}, &hasher);

@@ -49,6 +49,7 @@ struct RunStatus {
   enum Kind { Done, Partial, ToDo } kind = ToDo;
   int generation = -1;        ///< last complete generation
   long long evaluations = 0;  ///< evaluations already made
+  int revision = 0;           ///< the physics revision it was computed with, if not this build's (--list)
 };
 
 const char* kindName(RunStatus::Kind k) {
@@ -69,15 +70,20 @@ const char* kindName(RunStatus::Kind k) {
               ", and one study's runs must share one physics. Use a new -o DIR for this build");
 }
 
-RunStatus statusOf(const fs::path& dir, const StudyRun& run) {
+// `listing`: a run of another physics revision is reported (RunStatus::revision) instead of refused.
+RunStatus statusOf(const fs::path& dir, const StudyRun& run, bool listing) {
   const RunFiles files = filesOf(dir, run);
+  int otherRevision = 0;
   const int target = run.experiment.ea.generations;
   if (fs::exists(files.summary)) {
     const Json j = readJsonFile(files.summary);
     const JsonCursor c(j, files.summary.string());
     if (c["format"].getString() != kSummaryFormat) c["format"].fail("not a study run summary");
     const int revision = static_cast<int>(c["physicsRevision"].getInt());
-    if (revision != sim::kPhysicsRevision) refuseRevision(files.summary, run, revision);
+    if (revision != sim::kPhysicsRevision) {
+      if (!listing) refuseRevision(files.summary, run, revision);
+      otherRevision = revision;
+    }
     const evolution::Experiment stored = evolution::experimentFromJson(c["experiment"]);
     if (const auto d = evolution::firstExperimentDifference(run.experiment, stored); !d.empty())
       refuseChanged(files.summary, run, d);
@@ -85,6 +91,7 @@ RunStatus statusOf(const fs::path& dir, const StudyRun& run) {
     const JsonCursor gens = c["generations"];
     for (std::size_t i = 0; i < gens.size(); ++i) s.evaluations += gens.at(i)["evaluations"].getInt();
     s.generation = gens.size() ? static_cast<int>(gens.at(gens.size() - 1)["generation"].getInt()) : -1;
+    s.revision = otherRevision;
     if (s.generation >= target) {
       s.kind = RunStatus::Done;
       return s;
@@ -93,11 +100,15 @@ RunStatus statusOf(const fs::path& dir, const StudyRun& run) {
   }
   if (!fs::exists(files.database)) return RunStatus{};
   const evolution::RunStore store = evolution::RunStore::open(files.database, /*readOnly=*/true);
-  if (!store.physicsNotice().empty()) refuseRevision(files.database, run, store.physicsRevision());
+  if (store.physicsRevision() != sim::kPhysicsRevision) {
+    if (!listing) refuseRevision(files.database, run, store.physicsRevision());
+    otherRevision = store.physicsRevision();
+  }
   if (const auto d = evolution::firstExperimentDifference(run.experiment, store.experiment()); !d.empty())
     refuseChanged(files.database, run, d);
   RunStatus s;
   s.kind = RunStatus::Partial;
+  s.revision = otherRevision;
   s.generation = store.state().generation;
   for (const auto& g : store.stats()) s.evaluations += g.evaluations;
   return s;
@@ -434,7 +445,7 @@ int runStudy(Args& args) {
   long long planned = 0, made = 0;
   std::size_t done = 0;
   for (const auto& run : runs) {
-    statuses.push_back(statusOf(dir, run));
+    statuses.push_back(statusOf(dir, run, list));
     planned += evolution::plannedEvaluations(run.experiment);
     made += statuses.back().evaluations;
     if (statuses.back().kind == RunStatus::Done) ++done;
@@ -445,15 +456,26 @@ int runStudy(Args& args) {
     else
       std::printf("study %s: %zu run(s), %zu cell(s) x %zu seed(s)\n", study.name.c_str(), runs.size(),
                   evolution::studyCells(study).size(), study.seeds.size());
+    int otherRevisions = 0;
     for (std::size_t i = 0; i < runs.size(); ++i) {
       const auto& s = statuses[i];
       const long long want = evolution::plannedEvaluations(runs[i].experiment);
-      std::printf("  %-28s %-8s generation %d/%d, %lld/%lld evaluations\n", runs[i].id.c_str(),
+      std::printf("  %-28s %-8s generation %d/%d, %lld/%lld evaluations", runs[i].id.c_str(),
                   kindName(s.kind), s.generation, runs[i].experiment.ea.generations,
                   std::min(s.evaluations, want), want);
+      if (s.revision != 0) {
+        std::printf(", physics revision %d", s.revision);
+        ++otherRevisions;
+      }
+      std::printf("\n");
     }
     std::printf("%zu of %zu runs done; %lld of %lld evaluations left\n", done, runs.size(),
                 std::max(0LL, planned - made), planned);
+    if (otherRevisions > 0)
+      std::printf(
+          "%d run(s) were computed with another physics revision than this build's (%d): this build "
+          "does not continue this study (a study's runs share one physics); use a new -o DIR\n",
+          otherRevisions, sim::kPhysicsRevision);
     return 0;
   }
 

@@ -61,6 +61,22 @@ if "$CLI" study study.json -o onecell --cell far > err.txt 2>&1; then fail "--ce
 grep -q "has no cell 'far' (its cells: near-p4, far-p4)" err.txt || fail "--cell far: $(cat err.txt)"
 echo "ok: --cell runs one cell's runs, identical to the whole study's, and names the cells of a typo"
 
+# --- a study computed with another physics revision: listed with its revision, not continued -----------
+cp -r onecell otherrev
+"$PY" - otherrev/runs/far-p4-s1.json <<'PY'
+import json, sys
+s = json.load(open(sys.argv[1]))
+s["physicsRevision"] -= 1
+json.dump(s, open(sys.argv[1], "w"))
+PY
+"$CLI" study study.json -o otherrev --list > otherrev-list.txt || fail "--list of a study of another revision failed"
+grep -q "far-p4-s1  *done .*physics revision [0-9]" otherrev-list.txt || fail "--list: $(cat otherrev-list.txt)"
+grep -q "1 run(s) were computed with another physics revision" otherrev-list.txt || fail "--list: $(cat otherrev-list.txt)"
+if "$CLI" study study.json -o otherrev > err.txt 2>&1; then fail "a study of another revision was continued"; fi
+grep -q "run far-p4-s1 was computed with physics revision .*one study's runs must share one physics" err.txt \
+  || fail "continuing a study of another revision: $(cat err.txt)"
+echo "ok: a study of another physics revision is listed with it and refused for continuing"
+
 # --- the summaries against the databases, read by stats, best and SQLite --------------------------------
 for r in $runs; do
   "$CLI" stats "whole/databases/$r.db" --json > stats.json

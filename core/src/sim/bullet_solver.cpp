@@ -185,6 +185,8 @@ std::mutex& dantzigLock() {
 bool BulletDantzigSolver::solveMLCP(const btContactSolverInfo& info) {
   const int n = m_A.rows();
   if (n == 0) return true;
+  // The engine uses this solver with RoboGen's contacts only, which have no split impulse.
+  if (info.m_splitImpulse) return btMLCPSolver::solveMLCP(info);
   // D A D y = D b, x = D y; a friction row's bound μ·x_n becomes (μ D_n / D_f)·y_n.
   scale_.resize(n);
   for (int i = 0; i < n; ++i) {
@@ -202,19 +204,12 @@ bool BulletDantzigSolver::solveMLCP(const btContactSolverInfo& info) {
     m_hi[i] *= bound;
     m_x[i] /= scale_[i];
   }
-  // btDantzigSolver works on copies of A, the bounds and the dependencies, so the split-impulse LCP (Bullet's
-  // own contacts) reuses them as they are.
-  std::lock_guard<std::mutex> lock(dantzigLock());
-  bool ok = m_solver->solveMLCP(m_A, m_b, m_x, m_lo, m_hi, m_limitDependencies, info.m_numIterations);
-  for (int i = 0; i < n; ++i) m_x[i] *= scale_[i];
-  if (ok && info.m_splitImpulse) {
-    for (int i = 0; i < n; ++i) {
-      m_bSplit[i] *= scale_[i];
-      m_xSplit[i] /= scale_[i];
-    }
-    ok = m_solver->solveMLCP(m_A, m_bSplit, m_xSplit, m_lo, m_hi, m_limitDependencies, info.m_numIterations);
-    for (int i = 0; i < n; ++i) m_xSplit[i] *= scale_[i];
+  bool ok;
+  {
+    std::lock_guard<std::mutex> lock(dantzigLock());
+    ok = m_solver->solveMLCP(m_A, m_b, m_x, m_lo, m_hi, m_limitDependencies, info.m_numIterations);
   }
+  for (int i = 0; i < n; ++i) m_x[i] *= scale_[i];
   return ok;
 }
 

@@ -522,14 +522,10 @@ TEST_P(RotationalMotion, WheelsWhegsAndTheImulessCoreMoveAsInRobogen) {
   // rolling a brick 0.06 / 0.06. (Revision 6, robot engine: 0.01, 0.14, 6.9, 0.16, 0.35 and 37; revision 9,
   // bullet engine: 11.5, 7.4, 103, 0.5, 21 and 77.) The rotators drag their bricks with stick and slip:
   // their displacement (0.86 / 0.95 of RoboGen's) is printed, not asserted, on the robot engine.
-  const std::vector<Expect> asserted =
-      engine == Engine::Robot
-          ? std::vector<Expect>{{"parts-car", 1.0, true},       {"parts-cart", 1.0, true},
-                                {"parts-whegs", 1.0, true},     {"parts-noimu-quad", 1.0, true},
-                                {"parts-rotators", 1.0, false}, {"parts-mixed", 1.0, true}}
-          : std::vector<Expect>{{"parts-car", 1.0, true},      {"parts-cart", 1.0, true},
-                                {"parts-whegs", 1.0, true},    {"parts-noimu-quad", 1.0, true},
-                                {"parts-rotators", 1.0, true}, {"parts-mixed", 1.0, true}};
+  const bool robot = engine == Engine::Robot;
+  const std::vector<Expect> asserted{{"parts-car", 1.0, true},        {"parts-cart", 1.0, true},
+                                     {"parts-whegs", 1.0, true},      {"parts-noimu-quad", 1.0, true},
+                                     {"parts-rotators", 1.0, !robot}, {"parts-mixed", 1.0, true}};
   for (const auto& row : readIndex(kPartsSet)) {
     SCOPED_TRACE(row.name);
     const RobogenGeometry ref = readGeometry(row.name, kPartsSet);

@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "cli.hpp"
+#include "field_options.hpp"
 #include "recolab/arena/arena.hpp"
 #include "recolab/body/geometry.hpp"
 #include "recolab/common/error.hpp"
@@ -96,6 +97,7 @@ int runSimulate(Args& args) {
   const long long iterations = args.integer("--iterations", sim::SimConfig{}.solverIterations);
   const std::string solverName =
       args.string("--joint-solver", std::string(sim::jointSolverName(sim::SimConfig{}.jointSolver)));
+  const std::string irHits = fieldChoice(args, "--ir-hits", "/sim/irHits");
   const auto pos = args.positionals();
   args.finish();
   if (pos.size() != 1) throw UsageError("expected one robot file");
@@ -122,6 +124,8 @@ int runSimulate(Args& args) {
   config.engine = engine;
   config.solverIterations = static_cast<int>(iterations);
   config.jointSolver = *solver;
+  config.irHits =
+      irHits == sim::irHitsName(sim::IrHits::Robogen) ? sim::IrHits::Robogen : sim::IrHits::Nearest;
   if (auto why = sim::timeProblem(config)) throw UsageError("--" + why->first + ": " + why->second);
   if (geometry) {
     // The robot as placed, before any physics step.
@@ -188,7 +192,8 @@ int runSimulate(Args& args) {
 const bool registered = registerCommand(
     {"simulate", "simulate one robot in an arena and report where it went",
      "usage: recolab-cli simulate ROBOT.json [--arena ARENA] [--seconds S] [--seed N] [--trajectory "
-     "FILE.csv] [--geometry FILE] [--iterations N] [--joint-solver S] [--engine E] [--json]\n\n"
+     "FILE.csv] [--geometry FILE] [--iterations N] [--joint-solver S] [--ir-hits H] [--engine E] "
+     "[--json]\n\n"
      "Loads ROBOT.json (ReCoLab or RoboGen format), places it at the arena's start pose resting on the "
      "floor,\n"
      "runs its brain for S simulated seconds (default 8) and prints the final core position, the distance\n"
@@ -206,9 +211,9 @@ const bool registered = registerCommand(
      "axis)\n"
      "  --iterations N       solver iterations per physics step (default: the simulator's)\n"
      "  --joint-solver S     the robot engine's solver: articulated, direct (physics revision 5) or sweeps\n"
-     "                       (revision 4); default the simulator's\n"
-     "  --json               print one JSON object instead of text\n" +
-         std::string(kEngineHelp),
+     "                       (revision 4); default the simulator's\n" +
+         fieldHelp("--ir-hits", "H", "/sim/irHits", 23) +
+         "  --json               print one JSON object instead of text\n" + std::string(kEngineHelp),
      runSimulate});
 
 }  // namespace

@@ -3,7 +3,7 @@
 """Compares ReCoLab against RoboGen on recorded robots (tests/data/robogen/<name>/, written by
 tools/robogen-record.sh): geometry at t = 0, 8 s core displacement, racing fitness and per-joint RMS.
 
-usage: compare.py [--cli build/app/recolab-cli] [--engine robot|bullet] [--iterations N] [--data DIR] [--json OUT] [NAME ...]
+usage: compare.py [--cli build/app/recolab-cli] [--engine robot|bullet] [--iterations N] [--ir-hits H] [--data DIR] [--json OUT] [NAME ...]
 Prints one row per robot and the correlations over the robots that move at least 5 cm in RoboGen.
 """
 import argparse, csv, json, math, os, subprocess, sys, tempfile
@@ -47,13 +47,14 @@ def pearson(a, b):
     sb = math.sqrt(sum((y - mb) ** 2 for y in b))
     return sum((x - ma) * (y - mb) for x, y in zip(a, b)) / (sa * sb) if sa > 0 and sb > 0 else float('nan')
 
-def compare(cli, engine, data, name, tmp, iterations=None, solver=None):
+def compare(cli, engine, data, name, tmp, iterations=None, solver=None, ir_hits=None):
     d = os.path.join(data, name)
     geom, traj = os.path.join(tmp, name + '.geom'), os.path.join(tmp, name + '.csv')
     out = subprocess.run([cli, 'simulate', os.path.join(d, 'robot.json'), '--arena', os.path.join(data, 'flat-arena.json'),
                           '--engine', engine, '--geometry', geom, '--trajectory', traj, '--json']
                          + (['--iterations', str(iterations)] if iterations else [])
-                         + (['--joint-solver', solver] if solver else []),
+                         + (['--joint-solver', solver] if solver else [])
+                         + (['--ir-hits', ir_hits] if ir_hits else []),
                          capture_output=True, text=True)
     if out.returncode != 0:
         return {'name': name, 'error': out.stderr.strip().splitlines()[-1] if out.stderr.strip() else 'failed'}
@@ -90,6 +91,7 @@ def main():
     here = os.path.dirname(os.path.abspath(__file__))
     ap.add_argument('--iterations', type=int, default=None, help='solver iterations per step (default: the simulator\'s)')
     ap.add_argument('--joint-solver', default=None, help='the robot engine\'s solver (default: the simulator\'s)')
+    ap.add_argument('--ir-hits', default=None, help='what an IR sensor reads of several hits: nearest or robogen (default: the simulator\'s)')
     ap.add_argument('--cli', default=os.path.join(here, '..', '..', 'build', 'app', 'recolab-cli'))
     ap.add_argument('--engine', default='robot')
     ap.add_argument('--data', default=os.path.join(here, '..', '..', 'tests', 'data', 'robogen'))
@@ -103,7 +105,7 @@ def main():
                                                       'race RG', 'race RL', 'RMSmax'))
         print('%-22s %7s %7s %8s %8s %6s %8s %8s %7s' % ('', 'mm', 'deg', 'm', 'm', '', 'm', 'm', 'deg'))
         for name in names:
-            r = compare(a.cli, a.engine, a.data, name, tmp, a.iterations, a.joint_solver)
+            r = compare(a.cli, a.engine, a.data, name, tmp, a.iterations, a.joint_solver, a.ir_hits)
             rows.append(r)
             if 'error' in r:
                 print('%-22s error: %s' % (name, r['error']))

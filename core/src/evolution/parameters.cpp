@@ -390,6 +390,11 @@ std::vector<Parameter> buildTable() {
             kRobogenBody, "",
             names({sim::PartPlacement::Robogen, sim::PartPlacement::Exact, sim::PartPlacement::RobogenCapped},
                   sim::partPlacementName)),
+      entry("/sim/irHits", "sim", K::Choice, "IR sensor hits", "", none,
+            "nearest: an IR sensor reads the nearest thing its ray meets (every physics revision so far); "
+            "robogen: what RoboGen's sensor keeps, the floor if the ray reaches it, else an arena box, else "
+            "the nearest of the robot's boxes (ODE reports the ray's contacts in that order).",
+            kAlways, "", names({sim::IrHits::Nearest, sim::IrHits::Robogen}, sim::irHitsName)),
       entry("/sim/selfCollision", "sim", K::Bool, "Parts collide with each other", "", none,
             "On: a robot's parts collide with each other (RoboGen's rule); off: only with the floor and the "
             "arena."),

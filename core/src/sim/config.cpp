@@ -120,6 +120,10 @@ std::string_view partPlacementName(PartPlacement p) {
   return "robogen";
 }
 
+std::string_view irHitsName(IrHits h) {
+  return h == IrHits::Robogen ? "robogen" : "nearest";
+}
+
 Json toJson(const SimConfig& c) {
   return Json{{"engine", engineName(c.engine)},
               {"timeStep", c.timeStep},
@@ -134,6 +138,7 @@ Json toJson(const SimConfig& c) {
               {"bulletSolver", bulletSolverName(c.bulletSolver)},
               {"frictionBounds", frictionBoundsName(c.frictionBounds)},
               {"partPlacement", partPlacementName(c.partPlacement)},
+              {"irHits", irHitsName(c.irHits)},
               {"acosTurnRate", c.acosTurnRate},
               {"selfCollision", c.selfCollision},
               {"holdSteps", c.holdSteps},
@@ -174,6 +179,7 @@ SimConfig simConfigFromJson(const JsonCursor& c) {
   s.partPlacement =
       choice(c, "partPlacement", s.partPlacement,
              {PartPlacement::Robogen, PartPlacement::Exact, PartPlacement::RobogenCapped}, partPlacementName);
+  s.irHits = choice(c, "irHits", s.irHits, {IrHits::Nearest, IrHits::Robogen}, irHitsName);
   if (auto f = c.optional("acosTurnRate")) s.acosTurnRate = f->getBool();
   if (auto f = c.optional("selfCollision")) s.selfCollision = f->getBool();
   s.holdSteps = static_cast<int>(c.getIntIn("holdSteps", s.holdSteps, 0, 1000));

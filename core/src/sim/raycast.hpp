@@ -41,6 +41,29 @@ inline double rayBox(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, 
   return tmin;
 }
 
+/// ODE's ray-box test (dCollideRayBox), as RoboGen's IR sensor sees a box: the distance to where the ray
+/// enters `box` within `maxDist`, or where it leaves it if it starts inside, else kNoHit.
+inline double rayBoxOde(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double maxDist,
+                        const RayBox& box) {
+  const Eigen::Vector3d o = box.axes.transpose() * (origin - box.center);
+  const Eigen::Vector3d d = box.axes.transpose() * dir;
+  double enter = -std::numeric_limits<double>::infinity(), leave = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < 3; ++i) {
+    const double h = box.halfExtents[i];
+    if (d[i] == 0.0) {
+      if (std::abs(o[i]) > h) return kNoHit;  // parallel to this slab and outside it
+      continue;
+    }
+    double t1 = (-h - o[i]) / d[i], t2 = (h - o[i]) / d[i];
+    if (t1 > t2) std::swap(t1, t2);
+    enter = std::max(enter, t1);
+    leave = std::min(leave, t2);
+  }
+  if (enter > leave) return kNoHit;
+  const double t = enter >= 0.0 ? enter : leave;
+  return t < 0.0 || t > maxDist ? kNoHit : t;
+}
+
 /// Distance to the floor plane z = 0 (seen from above) within `maxDist`, or kNoHit.
 inline double rayFloor(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double maxDist) {
   if (!(dir.z() < 0.0)) return kNoHit;

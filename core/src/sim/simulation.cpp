@@ -118,18 +118,41 @@ struct Simulation::Impl {
 
   // IR: distance to the arena (floor, walls, obstacles) along the sensor's +x; for Robogen bodies the
   // robot's other parts too (RoboGen's ray collides with every geom but the sensor's own), else the robot is
-  // transparent. Needs bodyPoses up to date.
+  // transparent. Of several hits, the nearest, or RoboGen's choice (SimConfig::irHits). Needs bodyPoses up
+  // to date.
   double readIr(const Isometry3d& frame, int sensorPart) const {
     const Vector3d o = frame.translation();
     const Vector3d d = frame.linear().col(0);
+    const double hit =
+        m.config.irHits == IrHits::Robogen ? robogenIrHit(o, d, sensorPart) : nearestIrHit(o, d, sensorPart);
+    return hit <= kIrRange ? 1.0 - hit / kIrRange : 0.0;
+  }
+
+  double nearestIrHit(const Vector3d& o, const Vector3d& d, int sensorPart) const {
     double best = detail::rayFloor(o, d, kIrRange);
     for (const auto& b : m.staticBoxes) best = std::min(best, detail::rayBox(o, d, kIrRange, b));
     if (m.robogenSensors) best = std::min(best, robotHit(o, d, kIrRange, sensorPart));
-    return best <= kIrRange ? 1.0 - best / kIrRange : 0.0;
+    return best;
+  }
+
+  // RoboGen's sensor keeps the last contact ODE reports for its ray. ODE's space lists the geoms that moved
+  // in the last step first, so after the robot's come the arena's, which never move, and the floor, created
+  // before the obstacles, is reported last of all: the floor when the ray reaches it, else the first arena
+  // box it meets in the arena's order, else one of the robot's boxes (RoboGen's is that of the body ODE
+  // stepped first; the nearest here). Boxes are met as ODE's dCollideRayBox meets them.
+  double robogenIrHit(const Vector3d& o, const Vector3d& d, int sensorPart) const {
+    const double floor = detail::rayFloor(o, d, kIrRange);
+    if (floor <= kIrRange) return floor;
+    for (const auto& b : m.staticBoxes) {
+      const double hit = detail::rayBoxOde(o, d, kIrRange, b);
+      if (hit <= kIrRange) return hit;
+    }
+    return m.robogenSensors ? robotHit<detail::rayBoxOde>(o, d, kIrRange, sensorPart) : detail::kNoHit;
   }
 
   // Distance along the ray from `o` (unit `d`) to the nearest box of the robot not of part `skipPart`, within
-  // `range` (> range: none). Needs bodyPoses up to date.
+  // `range` (> range: none), each box met as `meet` meets it. Needs bodyPoses up to date.
+  template <double (*meet)(const Vector3d&, const Vector3d&, double, const detail::RayBox&) = detail::rayBox>
   double robotHit(const Vector3d& o, const Vector3d& d, double range, int skipPart) const {
     double best = std::numeric_limits<double>::infinity();
     for (std::size_t i = 0; i < bodyPoses.size(); ++i) {
@@ -137,7 +160,7 @@ struct Simulation::Impl {
       for (const auto& mb : m.robot.bodies[i].boxes) {
         if (mb.part == skipPart) continue;
         const detail::RayBox box{t * mb.pose.translation(), t.linear() * mb.pose.linear(), mb.halfExtents};
-        best = std::min(best, detail::rayBox(o, d, range, box));
+        best = std::min(best, meet(o, d, range, box));
       }
     }
     return best;

@@ -564,5 +564,46 @@ TEST_P(RotationalMotion, WheelsWhegsAndTheImulessCoreMoveAsInRobogen) {
   }
 }
 
+// ---- 5. What an IR sensor reads of several hits ---------------------------------------------------------
+
+// RoboGen's IR sensor keeps the last contact ODE reports for its ray, and ODE reports the floor after the
+// robot's own boxes (SimConfig::irHits). At the second control step of evolved-s11-g20 the ray of its IR
+// sensor myid1011 (RoboGen's input 8) passes through two of the robot's boxes 7.5 cm away and reaches the
+// floor at 19.7 cm: RoboGen reads the floor (trace.csv, 0.228 = 1 - 0.197 / 0.255). IrHits::Robogen reads
+// it too; IrHits::Nearest reads the box (0.71).
+class IrHitsMotion : public ::testing::TestWithParam<Engine> {};
+INSTANTIATE_TEST_SUITE_P(RobogenFidelity, IrHitsMotion, ::testing::Values(Engine::Robot, Engine::Bullet),
+                         [](const auto& info) { return std::string(engineName(info.param)); });
+
+TEST_P(IrHitsMotion, AnIrRayThroughTheRobotsOwnPartsReadsTheFloorAsInRobogen) {
+  const std::string name = "evolved-s11-g20";
+  const Trace trace = readTrace(name);
+  const int column = trace.column("in8");
+  ASSERT_GE(column, 0);
+  ASSERT_GE(trace.rows.size(), 2u);
+  const double robogen = trace.rows[1][static_cast<std::size_t>(column)];
+  const robot::Robot robot = robot::loadRobot(dataDir() / name / "robot.json");
+  const auto inputs = body::ioLayout(robot.body).inputs;
+  const auto sensor =
+      std::find_if(inputs.begin(), inputs.end(), [](const auto& c) { return c.partId == "myid1011"; });
+  ASSERT_NE(sensor, inputs.end());
+  const auto index = static_cast<std::size_t>(sensor - inputs.begin());
+  auto read = [&](IrHits hits) {
+    SimConfig config;
+    config.engine = GetParam();
+    config.seconds = 0.2;
+    config.irHits = hits;
+    Simulation simulation(robot, flatArena(), config);
+    EvaluateOptions options;
+    options.recordSamples = true;
+    const EvaluationOutcome o = runEpisode(simulation, robot.brain, options);
+    EXPECT_GE(o.recording.samples.size(), 2u);
+    return o.recording.samples.size() < 2 ? std::nan("") : o.recording.samples[1].inputs.at(index);
+  };
+  EXPECT_NEAR(robogen, 0.228, 1e-3);
+  EXPECT_NEAR(read(IrHits::Robogen), robogen, 0.01);  // the floor at 19.7 cm (robot 0.2292, bullet 0.2345)
+  EXPECT_GT(read(IrHits::Nearest), 0.6);              // the robot's box at 7.5 cm
+}
+
 }  // namespace
 }  // namespace recolab::sim

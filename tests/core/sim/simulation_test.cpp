@@ -166,6 +166,25 @@ TEST_P(Engines, InfraredReadsOneMinusDistanceOverRange) {
   EXPECT_EQ(irReading(placed(config()), 0.30), 0.0);
 }
 
+// RoboGen's IR sensor keeps the last contact ODE reports, and ODE reports the arena's boxes in the order
+// the arena lists them, last the first (SimConfig::irHits): with two obstacles on the ray, the far one
+// listed first, RoboGen's rule reads the far one and the nearest rule the near one.
+TEST_P(Engines, InfraredReadsTheFirstListedArenaBoxWithRobogensRule) {
+  constexpr double kRange = 0.255;
+  const body::Body b = bodyWith({part("IR", PartType::IrSensor, 0)});
+  arena::Arena a = emptyArena();
+  const double thick = 0.02;
+  a.obstacles.push_back({kSensorX + 0.15 + thick / 2, 0.0, thick, 1.0, 0.2, 0.0});
+  a.obstacles.push_back({kSensorX + 0.05 + thick / 2, 0.0, thick, 1.0, 0.2, 0.0});
+  for (const IrHits hits : {IrHits::Nearest, IrHits::Robogen}) {
+    SimConfig c = placed(config());
+    c.irHits = hits;
+    Simulation sim(robotOf(b), a, c);
+    const double d = hits == IrHits::Robogen ? 0.15 : 0.05;
+    EXPECT_NEAR(sim.sensors()[6], 1 - d / kRange, 2e-3) << irHitsName(hits);
+  }
+}
+
 // Core with a light sensor along +x; one light straight ahead at distance d (same height), optionally with
 // an obstacle half way.
 double lightReading(const SimConfig& config, double d, bool blocked) {

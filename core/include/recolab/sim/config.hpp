@@ -85,6 +85,16 @@ enum class FrictionBounds { Ode, Coupled };
 /// get the exact layout. Both engines use it.
 enum class PartPlacement { Robogen, Exact, RobogenCapped };
 
+/// What an IR sensor reads when its ray meets several things within its 0.255 m range (docs/fidelity.md,
+/// "What still differs"). `Nearest`: the nearest of them (the floor, the arena's boxes and, for Robogen
+/// bodies, the robot's other parts), every revision so far. `Robogen`: what RoboGen's sensor keeps. It takes
+/// the last contact ODE reports for the ray (model/sensors/IrSensor.cpp), and ODE's hash space reports the
+/// geoms that did not move last, so the floor wins if the ray reaches it, else an arena box (the walls, then
+/// the obstacles in the arena's order: the first listed wins), else the nearest of the robot's boxes; a ray
+/// that starts inside a box meets it where it leaves (ODE's dCollideRayBox). Among the robot's own boxes
+/// RoboGen keeps the one whose ODE body was stepped first, which is not emulated. Both engines use it.
+enum class IrHits { Nearest, Robogen };
+
 struct SimConfig {
   Engine engine = Engine::Robot;
   double timeStep = 0.005;    ///< physics step, s
@@ -114,6 +124,8 @@ struct SimConfig {
   FrictionBounds frictionBounds = FrictionBounds::Ode;
   /// See PartPlacement; runs stored with physics revision 8 or earlier used Exact, revision 9 RobogenCapped.
   PartPlacement partPlacement = PartPlacement::Robogen;
+  /// See IrHits; every physics revision so far reads Nearest.
+  IrHits irHits = IrHits::Nearest;
   /// Robogen bodies' gyroscope (RoboGen differentiates the core's attitude): false takes the turn's angle
   /// from atan2; true from acos of the turn quaternion's w in single precision, as runs stored with physics
   /// revision 4 or earlier did, which reads any turn below about 0.14 rad/s as 0 or 0.14 rad/s.
@@ -170,6 +182,8 @@ std::string_view bulletSolverName(BulletSolver s);
 std::string_view frictionBoundsName(FrictionBounds f);
 /// "robogen" or "exact", as in the JSON form.
 std::string_view partPlacementName(PartPlacement p);
+/// "nearest" or "robogen", as in the JSON form.
+std::string_view irHitsName(IrHits h);
 
 Json toJson(const SimConfig& c);
 /// Throws FieldError for impossible values (timeStep ≤ 0, actuationHz ≤ 0, seconds ≤ 0, ...).

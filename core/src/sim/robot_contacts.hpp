@@ -4,8 +4,8 @@
 // manifold per pair: box corners under the floor, ODE's box-box test (Bullet's btBoxBoxDetector) between
 // boxes, GJK/EPA where a cylinder is in the pair; found anew every step as ODE finds them for RoboGen
 // (EngineParams::freshContacts), or kept in Bullet-style persistent manifolds (physics revision 4).
-// Bounding spheres, then boxes' AABBs, cull the pairs before the exact tests. robot_engine.cpp turns the
-// active manifolds' points into contact and friction rows. Internal to the simulator.
+// Bounding spheres, then boxes' AABBs, cull the pairs before the exact tests. robot_engine_step.cpp turns
+// the active manifolds' points into contact and friction rows. Internal to the simulator.
 
 #pragma once
 

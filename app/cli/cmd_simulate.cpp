@@ -189,32 +189,41 @@ int runSimulate(Args& args) {
   return 0;
 }
 
-const bool registered = registerCommand(
-    {"simulate", "simulate one robot in an arena and report where it went",
-     "usage: recolab-cli simulate ROBOT.json [--arena ARENA] [--seconds S] [--seed N] [--trajectory "
-     "FILE.csv] [--geometry FILE] [--iterations N] [--joint-solver S] [--ir-hits H] [--engine E] "
-     "[--json]\n\n"
-     "Loads ROBOT.json (ReCoLab or RoboGen format), places it at the arena's start pose resting on the "
-     "floor,\n"
-     "runs its brain for S simulated seconds (default 8) and prints the final core position, the distance\n"
-     "from the start (the chapter 3 fitness), RoboGen's racing fitness (the smallest distance of any part's\n"
-     "root from the start) and whether the simulation stayed valid.\n\n"
-     "  --arena ARENA        a shipped arena name (open, thesis-obstacles, maze) or a JSON file; default "
-     "open\n"
-     "  --seconds S          evaluation length in simulated seconds, up to 3600 (default 8)\n"
-     "  --seed N             seed of the sensor/motor noise stream (default 1)\n"
-     "  --trajectory FILE    write one CSV row per control step: t,x,y,z,yaw,a0..,in0..,out0.. (a: motor\n"
-     "                       hinge angles, rad)\n"
-     "  --geometry FILE      write the robot at t = 0 as RoboGen's fidelity trace does: P lines (every "
-     "part's\n"
-     "                       root position and attitude x y z w), J lines (every motor's hinge anchor and "
-     "axis)\n"
-     "  --iterations N       solver iterations per physics step (default: the simulator's)\n"
-     "  --joint-solver S     the robot engine's solver: articulated, direct (physics revision 5) or sweeps\n"
-     "                       (revision 4); default the simulator's\n" +
+// The --ir-hits line comes from the parameter table (field_options.hpp), complete only once every static
+// initialiser has run: the help is built when first asked for.
+std::string simulateUsage() {
+  return "usage: recolab-cli simulate ROBOT.json [--arena ARENA] [--seconds S] [--seed N] [--trajectory "
+         "FILE.csv] [--geometry FILE] [--iterations N] [--joint-solver S] [--ir-hits H] [--engine E] "
+         "[--json]\n\n"
+         "Loads ROBOT.json (ReCoLab or RoboGen format), places it at the arena's start pose resting on the "
+         "floor,\n"
+         "runs its brain for S simulated seconds (default 8) and prints the final core position, the "
+         "distance\n"
+         "from the start (the chapter 3 fitness), RoboGen's racing fitness (the smallest distance of any "
+         "part's\n"
+         "root from the start) and whether the simulation stayed valid.\n\n"
+         "  --arena ARENA        a shipped arena name (open, thesis-obstacles, maze) or a JSON file; default "
+         "open\n"
+         "  --seconds S          evaluation length in simulated seconds, up to 3600 (default 8)\n"
+         "  --seed N             seed of the sensor/motor noise stream (default 1)\n"
+         "  --trajectory FILE    write one CSV row per control step: t,x,y,z,yaw,a0..,in0..,out0.. (a: "
+         "motor\n"
+         "                       hinge angles, rad)\n"
+         "  --geometry FILE      write the robot at t = 0 as RoboGen's fidelity trace does: P lines (every "
+         "part's\n"
+         "                       root position and attitude x y z w), J lines (every motor's hinge anchor "
+         "and "
+         "axis)\n"
+         "  --iterations N       solver iterations per physics step (default: the simulator's)\n"
+         "  --joint-solver S     the robot engine's solver: articulated, direct (physics revision 5) or "
+         "sweeps\n"
+         "                       (revision 4); default the simulator's\n" +
          fieldHelp("--ir-hits", "H", "/sim/irHits", 23) +
-         "  --json               print one JSON object instead of text\n" + std::string(kEngineHelp),
-     runSimulate});
+         "  --json               print one JSON object instead of text\n" + std::string(kEngineHelp);
+}
+
+const bool registered = registerCommand(
+    {"simulate", "simulate one robot in an arena and report where it went", "", runSimulate, simulateUsage});
 
 }  // namespace
 }  // namespace recolab::cli

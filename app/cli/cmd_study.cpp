@@ -13,6 +13,7 @@
 #include <ctime>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -23,6 +24,7 @@
 #include "recolab/evolution/evaluate.hpp"
 #include "recolab/evolution/evolver.hpp"
 #include "recolab/evolution/study.hpp"
+#include "recolab/sim/revisions.hpp"
 #include "recolab/sim/simulation.hpp"
 
 namespace recolab::cli {
@@ -52,6 +54,15 @@ struct RunStatus {
   int revision = 0;           ///< the physics revision it was computed with, if not this build's (--list)
 };
 
+/// The physics revision a study is computed with: that of the runs it already has, which must share one,
+/// or this build's for a new study. An earlier revision this build still computes exactly is continued
+/// with (its new runs are made with that revision's settings); `problem` says why a study cannot be
+/// continued (runs of two revisions, or one this build no longer computes).
+struct StudyRevision {
+  int revision = sim::kPhysicsRevision;
+  std::string problem;
+};
+
 const char* kindName(RunStatus::Kind k) {
   return k == RunStatus::Done ? "done" : k == RunStatus::Partial ? "partial" : "to do";
 }
@@ -63,15 +74,82 @@ const char* kindName(RunStatus::Kind k) {
               run.id + ".*, databases/" + run.id + ".db) to run it again");
 }
 
-[[noreturn]] void refuseRevision(const fs::path& file, const StudyRun& run, int revision) {
-  throw Error(file.string() + ": run " + run.id + " was computed with physics revision " +
-              std::to_string(revision) + "; this build computes revision " +
-              std::to_string(sim::kPhysicsRevision) +
-              ", and one study's runs must share one physics. Use a new -o DIR for this build");
+// The physics revision a run's summary, or else its database, records; nullopt for a run not started.
+std::optional<int> storedRevision(const fs::path& dir, const StudyRun& run) {
+  const RunFiles files = filesOf(dir, run);
+  if (fs::exists(files.summary)) {
+    const Json j = readJsonFile(files.summary);
+    const JsonCursor c(j, files.summary.string());
+    if (c["format"].getString() != kSummaryFormat) c["format"].fail("not a study run summary");
+    return static_cast<int>(c["physicsRevision"].getInt());
+  }
+  if (fs::exists(files.database))
+    return evolution::RunStore::open(files.database, /*readOnly=*/true).physicsRevision();
+  return std::nullopt;
 }
 
-// `listing`: a run of another physics revision is reported (RunStatus::revision) instead of refused.
-RunStatus statusOf(const fs::path& dir, const StudyRun& run, bool listing) {
+StudyRevision studyRevision(const fs::path& dir, const std::vector<StudyRun>& runs) {
+  StudyRevision out;
+  const StudyRun* first = nullptr;
+  int firstRevision = 0;
+  for (const auto& run : runs) {
+    const auto revision = storedRevision(dir, run);
+    if (!revision) continue;
+    if (!first) {
+      first = &run;
+      firstRevision = *revision;
+    } else if (*revision != firstRevision) {
+      out.problem = "run " + run.id + " was computed with physics revision " + std::to_string(*revision) +
+                    " and run " + first->id + " with revision " + std::to_string(firstRevision) +
+                    ", and one study's runs must share one physics. Use a new -o DIR for this build";
+      return out;
+    }
+  }
+  if (!first || firstRevision == sim::kPhysicsRevision) return out;
+  out.revision = firstRevision;
+  for (const auto& run : runs) {
+    if (firstRevision > sim::kLastRecolab3Revision && firstRevision < sim::kPhysicsRevision &&
+        sim::revisionStillComputed(firstRevision, run.experiment.sim.engine))
+      continue;
+    out.problem = "run " + first->id + " was computed with physics revision " +
+                  std::to_string(firstRevision) + ", which this build (revision " +
+                  std::to_string(sim::kPhysicsRevision) + ") does not compute" +
+                  (run.id != first->id ? " for run " + run.id : std::string()) +
+                  ", and one study's runs must share one physics. Use a new -o DIR for this build";
+    return out;
+  }
+  return out;
+}
+
+// A stored experiment as a run of `revision` computes it (the settings it does not name are that
+// revision's), so that it compares with the study's run made with that revision's settings.
+evolution::Experiment storedExperiment(const JsonCursor& c, int revision) {
+  evolution::Experiment e = evolution::experimentFromJson(c);
+  const Json none = Json::object();
+  const Json& j = c.value();
+  sim::applyRevision(e.sim,
+                     j.is_object() && j.contains("sim") && j.at("sim").is_object() ? j.at("sim") : none,
+                     revision, false);
+  return e;
+}
+
+// The run's experiment as a run of `revision` computes it (the study's settings kept, the others that
+// revision's).
+evolution::Experiment runExperiment(const StudyRun& run, int revision) {
+  evolution::Experiment e = run.experiment;
+  sim::applyRevision(e.sim, run.sim, revision, false);
+  return e;
+}
+
+[[noreturn]] void refuseRevision(const fs::path& file, const StudyRun& run, int revision, int studyRevision) {
+  throw Error(file.string() + ": run " + run.id + " was computed with physics revision " +
+              std::to_string(revision) + "; this study is computed with revision " +
+              std::to_string(studyRevision) + ", and one study's runs must share one physics");
+}
+
+// `revision`: the study's (studyRevision); a run of another one is refused, or with `listing` reported
+// (RunStatus::revision, as are runs of a revision not this build's).
+RunStatus statusOf(const fs::path& dir, const StudyRun& run, int studyRev, bool listing) {
   const RunFiles files = filesOf(dir, run);
   int otherRevision = 0;
   const int target = run.experiment.ea.generations;
@@ -80,12 +158,10 @@ RunStatus statusOf(const fs::path& dir, const StudyRun& run, bool listing) {
     const JsonCursor c(j, files.summary.string());
     if (c["format"].getString() != kSummaryFormat) c["format"].fail("not a study run summary");
     const int revision = static_cast<int>(c["physicsRevision"].getInt());
-    if (revision != sim::kPhysicsRevision) {
-      if (!listing) refuseRevision(files.summary, run, revision);
-      otherRevision = revision;
-    }
-    const evolution::Experiment stored = evolution::experimentFromJson(c["experiment"]);
-    if (const auto d = evolution::firstExperimentDifference(run.experiment, stored); !d.empty())
+    if (revision != studyRev && !listing) refuseRevision(files.summary, run, revision, studyRev);
+    if (revision != sim::kPhysicsRevision) otherRevision = revision;
+    const evolution::Experiment stored = storedExperiment(c["experiment"], revision);
+    if (const auto d = evolution::firstExperimentDifference(runExperiment(run, revision), stored); !d.empty())
       refuseChanged(files.summary, run, d);
     RunStatus s;
     const JsonCursor gens = c["generations"];
@@ -100,11 +176,12 @@ RunStatus statusOf(const fs::path& dir, const StudyRun& run, bool listing) {
   }
   if (!fs::exists(files.database)) return RunStatus{};
   const evolution::RunStore store = evolution::RunStore::open(files.database, /*readOnly=*/true);
-  if (store.physicsRevision() != sim::kPhysicsRevision) {
-    if (!listing) refuseRevision(files.database, run, store.physicsRevision());
-    otherRevision = store.physicsRevision();
-  }
-  if (const auto d = evolution::firstExperimentDifference(run.experiment, store.experiment()); !d.empty())
+  if (store.physicsRevision() != studyRev && !listing)
+    refuseRevision(files.database, run, store.physicsRevision(), studyRev);
+  if (store.physicsRevision() != sim::kPhysicsRevision) otherRevision = store.physicsRevision();
+  if (const auto d = evolution::firstExperimentDifference(runExperiment(run, store.physicsRevision()),
+                                                          store.experiment());
+      !d.empty())
     refuseChanged(files.database, run, d);
   RunStatus s;
   s.kind = RunStatus::Partial;
@@ -311,13 +388,14 @@ class Progress {
 
 /// Runs (or continues, or summarises) one run. Returns false when stopped by a signal.
 bool runOne(const fs::path& dir, const evolution::Study& study, const StudyRun& run, const RunStatus& status,
-            evolution::Executor& executor, int threads, evolution::RunControl& control, Progress& progress) {
+            int revision, evolution::Executor& executor, int threads, evolution::RunControl& control,
+            Progress& progress) {
   const RunFiles files = filesOf(dir, run);
   const int target = run.experiment.ea.generations;
   evolution::RunStore store =
       status.kind == RunStatus::Partial
           ? evolution::RunStore::open(files.database)
-          : evolution::RunStore::create(files.database, run.experiment, /*overwrite=*/true);
+          : evolution::RunStore::create(files.database, run.experiment, /*overwrite=*/true, revision);
   if (store.state().generation < target) {
     evolution::RunCallbacks callbacks;
     callbacks.onGeneration = [&](const evolution::GenerationStats& s,
@@ -351,7 +429,9 @@ const char* kUsage =
     "study: finished runs are kept, an unfinished one resumes from its last complete generation with\n"
     "identical results, and a run whose database is missing (another machine) starts again. A study file\n"
     "that now gives a run another experiment is refused, naming the run and the field; raising\n"
-    "budget.generations extends the finished runs. Format: docs/studies.md.\n"
+    "budget.generations extends the finished runs. A study keeps the physics revision it was begun with:\n"
+    "one of an earlier revision this build still computes goes on with that revision's physics, its new runs\n"
+    "too. Format: docs/studies.md.\n"
     "\n"
     "  -o, --output DIR   the study directory (created if needed)\n"
     "  --threads N        evaluation threads per generation (0 = all cores; default 0)\n"
@@ -428,6 +508,11 @@ int runStudy(Args& args) {
   const evolution::Study study = evolution::loadStudy(studyFile);
   auto runs = evolution::expandStudy(study, studyFile.string());
   const fs::path dir = *output;
+  // The physics the study's runs share (over all its cells, also with --cell): a study begun with an
+  // earlier revision that this build still computes goes on with it, its new runs made with its settings.
+  const StudyRevision revision = studyRevision(dir, runs);
+  if (!revision.problem.empty() && !list) throw Error(dir.string() + ": " + revision.problem);
+
   if (cell) {
     // Only that cell's runs (the others are left as they are, to be run later).
     const auto cells = evolution::studyCells(study);
@@ -445,7 +530,7 @@ int runStudy(Args& args) {
   long long planned = 0, made = 0;
   std::size_t done = 0;
   for (const auto& run : runs) {
-    statuses.push_back(statusOf(dir, run, list));
+    statuses.push_back(statusOf(dir, run, revision.revision, list));
     planned += evolution::plannedEvaluations(run.experiment);
     made += statuses.back().evaluations;
     if (statuses.back().kind == RunStatus::Done) ++done;
@@ -471,19 +556,26 @@ int runStudy(Args& args) {
     }
     std::printf("%zu of %zu runs done; %lld of %lld evaluations left\n", done, runs.size(),
                 std::max(0LL, planned - made), planned);
-    if (otherRevisions > 0)
+    if (!revision.problem.empty())
+      std::printf("%d run(s) were computed with another physics revision than this build's (%d): %s\n",
+                  otherRevisions, sim::kPhysicsRevision, revision.problem.c_str());
+    else if (revision.revision != sim::kPhysicsRevision)
       std::printf(
-          "%d run(s) were computed with another physics revision than this build's (%d): this build "
-          "does not continue this study (a study's runs share one physics); use a new -o DIR\n",
-          otherRevisions, sim::kPhysicsRevision);
+          "the study is computed with physics revision %d: this build (revision %d) continues it "
+          "with that revision's physics, its new runs too\n",
+          revision.revision, sim::kPhysicsRevision);
     return 0;
   }
 
+  for (auto& run : runs) run.experiment = runExperiment(run, revision.revision);
   fs::create_directories(dir / "runs");
   fs::create_directories(dir / "databases");
   writeJsonFile(dir / "study.json", readJsonFile(studyFile));
-  std::cout << "study " << study.name << ": " << runs.size() << " run(s), " << done << " done\n"
-            << std::flush;
+  std::cout << "study " << study.name << ": " << runs.size() << " run(s), " << done << " done";
+  if (revision.revision != sim::kPhysicsRevision)
+    std::cout << "; physics revision " << revision.revision << " (the study's; this build's is "
+              << sim::kPhysicsRevision << ")";
+  std::cout << "\n" << std::flush;
   Progress progress(progressMode, study, runs.size(), done, planned, made);
   progress.start();
   if (done == runs.size()) {
@@ -504,7 +596,8 @@ int runStudy(Args& args) {
   });
   for (const std::size_t i : order) {
     if (statuses[i].kind == RunStatus::Done) continue;
-    if (!runOne(dir, study, runs[i], statuses[i], *executor, static_cast<int>(threads), control, progress)) {
+    if (!runOne(dir, study, runs[i], statuses[i], revision.revision, *executor, static_cast<int>(threads),
+                control, progress)) {
       progress.end(false);
       std::cerr << "study stopped during run " << runs[i].id
                 << " (its unfinished generation is discarded); continue with:\n  recolab-cli study "

@@ -4,7 +4,9 @@
 # databases as `stats`, `best` and SQLite read them; a study stopped by SIGINT and continued gives the same
 # summaries as one never stopped; a study continued from its summaries alone ("another machine") keeps them
 # and recomputes a lost run identically; a changed study is refused naming the run and the field; a raised
-# generation budget extends the runs without changing what they had; `study report` reports the study.
+# generation budget extends the runs without changing what they had; a study begun with an earlier physics
+# revision is continued with that revision (its new runs too), one of two revisions or of one no longer
+# computed is refused; `study report` reports the study.
 set -euo pipefail
 
 . "$(dirname "$0")/../support/cli.sh" study  # CLI, SRC, WORK (the working directory), fail
@@ -61,21 +63,66 @@ if "$CLI" study study.json -o onecell --cell far > err.txt 2>&1; then fail "--ce
 grep -q "has no cell 'far' (its cells: near-p4, far-p4)" err.txt || fail "--cell far: $(cat err.txt)"
 echo "ok: --cell runs one cell's runs, identical to the whole study's, and names the cells of a typo"
 
-# --- a study computed with another physics revision: listed with its revision, not continued -----------
-cp -r onecell otherrev
-"$PY" - otherrev/runs/far-p4-s1.json <<'PY'
+# A build of another physics revision's summaries of runs: their revision moved by DELTA, their sim settings
+# but those the study names left out (that build knew none of today's), their databases gone.
+forge() {  # DIR DELTA RUN...
+  local dir=$1 delta=$2
+  shift 2
+  for r in "$@"; do
+    "$PY" - "$dir/runs/$r.json" "$delta" <<'PY'
 import json, sys
 s = json.load(open(sys.argv[1]))
-s["physicsRevision"] -= 1
+s["physicsRevision"] += int(sys.argv[2])
+s["experiment"]["sim"] = {"seconds": s["experiment"]["sim"]["seconds"]}
 json.dump(s, open(sys.argv[1], "w"))
 PY
+    rm -f "$dir/databases/$r.db"
+  done
+}
+
+# --- a study computed with another physics revision: listed with its revision, not continued -----------
+cp -r onecell otherrev
+forge otherrev -1 far-p4-s1
 "$CLI" study study.json -o otherrev --list > otherrev-list.txt || fail "--list of a study of another revision failed"
 grep -q "far-p4-s1  *done .*physics revision [0-9]" otherrev-list.txt || fail "--list: $(cat otherrev-list.txt)"
 grep -q "1 run(s) were computed with another physics revision" otherrev-list.txt || fail "--list: $(cat otherrev-list.txt)"
-if "$CLI" study study.json -o otherrev > err.txt 2>&1; then fail "a study of another revision was continued"; fi
-grep -q "run far-p4-s1 was computed with physics revision .*one study's runs must share one physics" err.txt \
-  || fail "continuing a study of another revision: $(cat err.txt)"
-echo "ok: a study of another physics revision is listed with it and refused for continuing"
+if "$CLI" study study.json -o otherrev > err.txt 2>&1; then fail "a study of two revisions was continued"; fi
+grep -q "computed with physics revision [0-9]* and run far-p4-s1 with revision [0-9]*, and one study's runs must share one physics" err.txt \
+  || fail "continuing a study of two revisions: $(cat err.txt)"
+echo "ok: a study whose runs have two physics revisions is listed with them and refused for continuing"
+
+# --- a study begun with an earlier physics revision: continued with that revision's physics --------------
+# Its finished runs as a build of the revision before this one made them, the other cell not started.
+cp -r onecell pinned
+forge pinned -1 far-p4-s1 far-p4-s2 far-p4-s3
+rev=$("$PY" -c 'import json,sys; print(json.load(open(sys.argv[1]))["physicsRevision"])' pinned/runs/far-p4-s1.json)
+"$CLI" study study.json -o pinned --list > pinned-list.txt
+grep -q "the study is computed with physics revision $rev: this build (revision $((rev + 1))) continues it" pinned-list.txt \
+  || fail "--list of a study of an earlier revision: $(cat pinned-list.txt)"
+"$CLI" study study.json -o pinned --threads 2 > pinned.log || fail "a study of revision $rev was not continued"
+grep -q "physics revision $rev (the study's; this build's is $((rev + 1)))" pinned.log || fail "continuing: $(cat pinned.log)"
+[[ $(sqlite3 -readonly pinned/databases/near-p4-s1.db "SELECT value FROM meta WHERE key = 'physics_revision'") == "$rev" ]] \
+  || fail "a new run of the revision-$rev study was not made with revision $rev"
+# The new run's summary names that revision and its settings (some differ from this build's defaults), and
+# an evolution of exactly that experiment file gives the same run.
+"$PY" - pinned/runs/near-p4-s1.json "$rev" whole/runs/near-p4-s1.json > pinned-experiment.json <<'PY' || fail "the revision-$rev run's summary"
+import json, sys
+s, now = json.load(open(sys.argv[1])), json.load(open(sys.argv[3]))
+assert s["physicsRevision"] == int(sys.argv[2]), s["physicsRevision"]
+assert s["experiment"]["sim"] != now["experiment"]["sim"], "no setting of the earlier revision applied"
+json.dump(s["experiment"], sys.stdout)
+PY
+"$CLI" evolve pinned-experiment.json -o pinned-direct.db --threads 2 > /dev/null || fail "evolving the revision-$rev experiment"
+"$CLI" best pinned/databases/near-p4-s1.db --json > a.json
+"$CLI" best pinned-direct.db --json > b.json
+cmp -s a.json b.json || fail "the study's revision-$rev run differs from an evolution of its experiment: $(diff a.json b.json | head -5)"
+# A study of a revision this build no longer computes is refused, naming it.
+cp -r onecell ancient
+forge ancient -$((rev)) far-p4-s1 far-p4-s2 far-p4-s3
+if "$CLI" study study.json -o ancient > err.txt 2>&1; then fail "a study of physics revision 1 was continued"; fi
+grep -q "computed with physics revision 1, which this build (revision $((rev + 1))) does not compute" err.txt \
+  || fail "continuing a study of revision 1: $(cat err.txt)"
+echo "ok: a study begun with physics revision $rev is continued with it; one of revision 1 is refused"
 
 # --- the summaries against the databases, read by stats, best and SQLite --------------------------------
 for r in $runs; do

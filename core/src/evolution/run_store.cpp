@@ -222,6 +222,18 @@ RunStore& RunStore::operator=(RunStore&&) noexcept = default;
 RunStore::~RunStore() = default;
 
 RunStore RunStore::create(const std::filesystem::path& file, const Experiment& experiment, bool overwrite) {
+  return create(file, experiment, overwrite, sim::kPhysicsRevision);
+}
+
+RunStore RunStore::create(const std::filesystem::path& file, const Experiment& experiment, bool overwrite,
+                          int physicsRevision) {
+  if (physicsRevision != sim::kPhysicsRevision &&
+      (physicsRevision <= sim::kLastRecolab3Revision || physicsRevision > sim::kPhysicsRevision ||
+       !sim::revisionStillComputed(physicsRevision, experiment.sim.engine)))
+    throw Error(
+        file.string() + ": cannot make a run of physics revision " + std::to_string(physicsRevision) +
+        ": this build computes revision " + std::to_string(sim::kPhysicsRevision) +
+        (physicsRevision < sim::kPhysicsRevision ? " and does not compute that one exactly any more" : ""));
   std::error_code ec;
   if (file.has_parent_path()) std::filesystem::create_directories(file.parent_path(), ec);
   auto impl = std::make_unique<Impl>();
@@ -248,7 +260,7 @@ RunStore RunStore::create(const std::filesystem::path& file, const Experiment& e
   store.setMeta("format", kFormat);
   store.setMeta("schema_version", std::to_string(kSchemaVersion));
   store.setMeta("experiment", toJson(experiment).dump());
-  store.setMeta("physics_revision", std::to_string(sim::kPhysicsRevision));
+  store.setMeta("physics_revision", std::to_string(physicsRevision));
   store.setMeta("status", "created");
   {
     Statement s(store.impl_->db,

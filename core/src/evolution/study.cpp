@@ -312,6 +312,7 @@ std::vector<StudyRun> expandStudy(const Study& s, const std::string& source) {
       run.experiment = e;
       run.experiment.seed = seed;
       run.experiment.name = s.name + " " + run.id;
+      if (cellJson.contains("sim") && cellJson["sim"].is_object()) run.sim = cellJson["sim"];
       runs.push_back(std::move(run));
     }
   }

@@ -21,6 +21,7 @@
 #include <thread>
 
 #include "recolab/evolution/evolver.hpp"
+#include "recolab/sim/revisions.hpp"
 #include "recolab/sim/simulation.hpp"
 #include "support/experiments.hpp"
 #include "support/fixtures.hpp"
@@ -207,6 +208,30 @@ TEST(RunStore, MetaAndReadOnly) {
   auto ro = RunStore::open(file, true);
   EXPECT_EQ(ro.meta("status"), "finished");
   EXPECT_THROW(ro.setMeta("status", "x"), Error);
+}
+
+// A study begun with an earlier revision makes its new runs with it: a store made so records that revision,
+// and resumes without a notice; a revision this build does not compute exactly is refused, naming it.
+TEST(RunStore, IsMadeWithAnEarlierRevisionThisBuildStillComputes) {
+  const auto dir = test::scratchDir("store-earlier-revision");
+  const int earlier = sim::kPhysicsRevision - 1;
+  {
+    auto store = RunStore::create(dir / "earlier.db", smallExperiment(), false, earlier);
+    EXPECT_EQ(store.physicsRevision(), earlier);
+    EXPECT_EQ(store.physicsNotice(), "");
+    EXPECT_NE(store.physicsNote().find("revision " + std::to_string(earlier)), std::string::npos);
+  }
+  EXPECT_EQ(RunStore::open(dir / "earlier.db", true).physicsRevision(), earlier);
+  for (const int revision : {1, sim::kLastRecolab3Revision, sim::kPhysicsRevision + 1}) {
+    try {
+      RunStore::create(dir / "refused.db", smallExperiment(), true, revision);
+      ADD_FAILURE() << "revision " << revision << " was accepted";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("physics revision " + std::to_string(revision)), std::string::npos)
+          << e.what();
+    }
+    EXPECT_FALSE(std::filesystem::exists(dir / "refused.db")) << revision;
+  }
 }
 
 TEST(RunStore, RecordsThePhysicsRevisionAndNamesAMismatch) {

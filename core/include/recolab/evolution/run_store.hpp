@@ -55,6 +55,12 @@ class RunStore {
   /// while another process writes `file` (the message names its PID and command).
   static RunStore create(const std::filesystem::path& file, const Experiment& experiment,
                          bool overwrite = false);
+  /// The same for a run computed with physics revision `physicsRevision`: this build's, or an earlier one it
+  /// still computes (sim::revisionStillComputed, after ReCoLab's earlier part layouts), whose settings
+  /// `experiment` must already carry (sim::applyRevision): a study started with an earlier revision
+  /// continues with it. Any other revision is an Error naming it.
+  static RunStore create(const std::filesystem::path& file, const Experiment& experiment, bool overwrite,
+                         int physicsRevision);
   /// Opens an existing run database: read-write (one writer at a time, as for create; a file that fails
   /// SQLite's integrity check is refused untouched), or read-only for viewers (no write access to the file
   /// or its directory needed). A file that is not a run database, or a damaged one, is an Error saying so.

@@ -63,6 +63,10 @@ struct StudyRun {
   std::uint64_t seed = 0;
   std::string id;         ///< CELL-sSEED
   Experiment experiment;  ///< validated (validateExperiment)
+  /// The "sim" object of the run's experiment as the study gives it (the base file, budget and levels;
+  /// fields it does not name are absent): what sim::applyRevision keeps when the study continues at an
+  /// earlier physics revision.
+  Json sim = Json::object();
 };
 
 Json toJson(const Study& s);

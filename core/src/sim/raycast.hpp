@@ -19,39 +19,18 @@ struct RayBox {
   Eigen::Vector3d halfExtents = Eigen::Vector3d::Zero();
 };
 
-/// Distance from `origin` along the unit direction `dir` to the first point of `box` within `maxDist`
-/// (0 if the origin is inside), or kNoHit.
-inline double rayBox(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double maxDist,
-                     const RayBox& box) {
+/// Where the line `origin` + t `dir` is inside `box`: t in [enter, leave], or false if it misses it. An axis
+/// along which `dir` is 0, or shorter than `parallel`, counts as parallel to the box's faces there.
+inline bool rayBoxSpan(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, const RayBox& box,
+                       double parallel, double& enter, double& leave) {
   const Eigen::Vector3d o = box.axes.transpose() * (origin - box.center);
   const Eigen::Vector3d d = box.axes.transpose() * dir;
-  double tmin = 0.0, tmax = maxDist;
+  enter = -std::numeric_limits<double>::infinity();
+  leave = std::numeric_limits<double>::infinity();
   for (int i = 0; i < 3; ++i) {
     const double h = box.halfExtents[i];
-    if (std::abs(d[i]) < 1e-12) {
-      if (std::abs(o[i]) > h) return kNoHit;  // parallel to this slab and outside it
-      continue;
-    }
-    double t1 = (-h - o[i]) / d[i], t2 = (h - o[i]) / d[i];
-    if (t1 > t2) std::swap(t1, t2);
-    tmin = std::max(tmin, t1);
-    tmax = std::min(tmax, t2);
-    if (tmin > tmax) return kNoHit;
-  }
-  return tmin;
-}
-
-/// ODE's ray-box test (dCollideRayBox), as RoboGen's IR sensor sees a box: the distance to where the ray
-/// enters `box` within `maxDist`, or where it leaves it if it starts inside, else kNoHit.
-inline double rayBoxOde(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double maxDist,
-                        const RayBox& box) {
-  const Eigen::Vector3d o = box.axes.transpose() * (origin - box.center);
-  const Eigen::Vector3d d = box.axes.transpose() * dir;
-  double enter = -std::numeric_limits<double>::infinity(), leave = std::numeric_limits<double>::infinity();
-  for (int i = 0; i < 3; ++i) {
-    const double h = box.halfExtents[i];
-    if (d[i] == 0.0) {
-      if (std::abs(o[i]) > h) return kNoHit;  // parallel to this slab and outside it
+    if (d[i] == 0.0 || std::abs(d[i]) < parallel) {
+      if (std::abs(o[i]) > h) return false;  // parallel to this slab and outside it
       continue;
     }
     double t1 = (-h - o[i]) / d[i], t2 = (h - o[i]) / d[i];
@@ -59,7 +38,25 @@ inline double rayBoxOde(const Eigen::Vector3d& origin, const Eigen::Vector3d& di
     enter = std::max(enter, t1);
     leave = std::min(leave, t2);
   }
-  if (enter > leave) return kNoHit;
+  return enter <= leave;
+}
+
+/// Distance from `origin` along the unit direction `dir` to the first point of `box` within `maxDist`
+/// (0 if the origin is inside), or kNoHit.
+inline double rayBox(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double maxDist,
+                     const RayBox& box) {
+  double enter, leave;
+  if (!rayBoxSpan(origin, dir, box, 1e-12, enter, leave)) return kNoHit;
+  const double from = std::max(0.0, enter), to = std::min(maxDist, leave);
+  return from <= to ? from : kNoHit;
+}
+
+/// ODE's ray-box test (dCollideRayBox), as RoboGen's IR sensor sees a box: the distance to where the ray
+/// enters `box` within `maxDist`, or where it leaves it if it starts inside, else kNoHit.
+inline double rayBoxOde(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double maxDist,
+                        const RayBox& box) {
+  double enter, leave;
+  if (!rayBoxSpan(origin, dir, box, 0.0, enter, leave)) return kNoHit;
   const double t = enter >= 0.0 ? enter : leave;
   return t < 0.0 || t > maxDist ? kNoHit : t;
 }

@@ -174,4 +174,36 @@ set -e
 [ "$rc" -eq 2 ] || fail "bad --servo-trim: exit $rc, expected 2"
 grep -q -- "--servo-trim.*'x'" "$work/err" || fail "bad --servo-trim: $(cat "$work/err")"
 
+# RoboGen's wheels and whegs (tests/data/robogen-parts/): the turning pieces are RoboGen's models scaled to
+# the evolved radius, the parent-side plates ReCoLab's generated pieces; every piece admesh-clean.
+for robot in parts-car parts-whegs; do
+  "$RECOLAB_CLI" export "$RECOLAB_SOURCE_DIR/tests/data/robogen-parts/$robot/robot.json" --stl "$work/$robot" \
+    --bom "$work/$robot.csv" > /dev/null 2> "$work/err" || fail "export $robot failed: $(cat "$work/err")"
+  for f in "$work/$robot"/robot-*-{active_wheel,active_wheg,passive_wheel}-*.stl; do
+    [ -e "$f" ] || continue
+    if command -v admesh > /dev/null; then
+      report=$(admesh "$f")
+      for field in "Degenerate facets" "Edges fixed" "Facets removed" "Facets added" "Facets reversed" "Backwards edges" "Normals fixed"; do
+        grep -Eq "^$field +: +0\$" <<<"$report" || fail "admesh $robot/$(basename "$f"): $field not 0"
+      done
+      grep -Eq "Number of parts +: +1 " <<<"$report" || fail "admesh $robot/$(basename "$f"): not one part"
+    fi
+  done
+done
+for f in robot-WheelL-active_wheel-child.stl robot-WheelL-active_wheel-parent.stl \
+         robot-CasterL-passive_wheel-child.stl robot-CasterL-passive_wheel-parent.stl; do
+  [ -s "$work/parts-car/$f" ] || fail "parts-car: missing $f: $(ls "$work/parts-car")"
+done
+for f in robot-WheelL-active_wheg-child.stl robot-WheelR-active_wheg-parent.stl; do
+  [ -s "$work/parts-whegs/$f" ] || fail "parts-whegs: missing $f: $(ls "$work/parts-whegs")"
+done
+grep -q "^print,robot-WheelL-active_wheel-child.stl,.*RoboGen design ActiveRotation_Wheel.stl" "$work/parts-car.csv" \
+  || fail "BOM: active wheel design"
+grep -q "^print,robot-CasterL-passive_wheel-child.stl,.*RoboGen design PassiveRotation_Wheel.stl" "$work/parts-car.csv" \
+  || fail "BOM: passive wheel design"
+grep -q "^print,robot-WheelL-active_wheg-child.stl,.*RoboGen design ActiveRotation_Wheg.stl" "$work/parts-whegs.csv" \
+  || fail "BOM: wheg design"
+grep -q "^print,robot-WheelL-active_wheel-parent.stl,.*ReCoLab generated box piece" "$work/parts-car.csv" \
+  || fail "BOM: the wheel's plate"
+
 echo "export CLI OK"

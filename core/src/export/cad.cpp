@@ -7,6 +7,7 @@
 #include <cmath>
 #include <numbers>
 #include <optional>
+#include <vector>
 
 #include "recolab/common/error.hpp"
 #include "recolab/common/paths.hpp"
@@ -88,8 +89,11 @@ double minX(const SolidBox& b) {
 
 // The servo is a bought component: it is simulated but not printed.
 bool isServo(const body::Box& b) {
-  return (2.0 * b.halfExtents - Vector3d(kServoLength, kServoWidth, kServoHeight)).cwiseAbs().maxCoeff() <
-         kSameSize;
+  using body::dims::kRotServoHeight, body::dims::kRotServoLength, body::dims::kRotServoWidth;
+  const Vector3d size = 2.0 * b.halfExtents;
+  return (size - Vector3d(kServoLength, kServoWidth, kServoHeight)).cwiseAbs().maxCoeff() < kSameSize ||
+         (size - Vector3d(kRotServoLength, kRotServoWidth, kRotServoHeight)).cwiseAbs().maxCoeff() <
+             kSameSize;
 }
 
 std::shared_ptr<const Mesh> DesignMeshCache::mesh(const std::filesystem::path& file) {
@@ -154,7 +158,7 @@ namespace {
 // and centred on the z axis), recording where it came from.
 void toPrintFrame(PrintedPiece& p, const Eigen::Matrix3d& printFromPart, const Isometry3d& partFromMesh) {
   Isometry3d print = Isometry3d::Identity();
-  print.linear() = printFromPart * partFromMesh.linear().transpose();  // rotation: mesh to print frame
+  print.linear() = printFromPart * partFromMesh.linear();  // rotation: mesh to part to print frame
   Mesh m = p.mesh;
   m.transform(print);
   const Bounds b = bounds(m);
@@ -180,6 +184,8 @@ Eigen::Matrix3d generatedPrintRotation(body::PartType type, int link) {
 }
 
 std::vector<PrintedPiece> generatedPieces(const body::BodyNode& node, const CadOptions& options);
+std::vector<PrintedPiece> boxPieces(const body::BodyNode& node, const CadOptions& options,
+                                    const std::vector<bool>& links);
 
 std::vector<PrintedPiece> designPieces(const body::BodyNode& node, const CadOptions& options) {
   std::vector<PrintedPiece> out;
@@ -191,6 +197,7 @@ std::vector<PrintedPiece> designPieces(const body::BodyNode& node, const CadOpti
     p.source = source;
     p.design = d.file;
     p.link = d.link;
+    for (Vector3d& v : mesh.vertices) v = v.cwiseProduct(d.scale);  // (1, 1, 1) but for wheels and whegs
     p.mesh = std::move(mesh);
     // printFromFile = printFromPart * partFromFile.linear()
     toPrintFrame(p, d.printFromFile * d.partFromFile.linear().transpose(), d.partFromFile);
@@ -214,20 +221,35 @@ std::vector<PrintedPiece> designPieces(const body::BodyNode& node, const CadOpti
       add(sp.design, std::move(sp.mesh), PieceSource::OpenScad);
     return out;
   }
-  for (const DesignPiece& d : robogenDesigns(node.type)) {
+  const body::PartGeometry g = body::partGeometry(node.type, node.params);
+  std::vector<bool> uncovered(g.links.size(), true);
+  for (const DesignPiece& d : robogenDesigns(node.type, node.params)) {
     const std::filesystem::path file = dataFile(std::string(kRobogenPartsDir) + "/" + d.file);
     add(d, options.designCache ? Mesh(*options.designCache->mesh(file)) : readMesh(file),
         PieceSource::RobogenDesign);
+    uncovered.at(static_cast<std::size_t>(d.link)) = false;
+  }
+  // A link without a design (a rotational part's parent-side plate): ReCoLab's piece of its boxes.
+  if (std::find(uncovered.begin(), uncovered.end(), true) != uncovered.end()) {
+    for (auto& p : boxPieces(node, options, uncovered)) out.push_back(std::move(p));
   }
   return out;
 }
 
 std::vector<PrintedPiece> generatedPieces(const body::BodyNode& node, const CadOptions& options) {
+  if (!body::partSpec(node.type).printable) return {};
+  return boxPieces(node, options,
+                   std::vector<bool>(body::partGeometry(node.type, node.params).links.size(), true));
+}
+
+// ReCoLab's pieces of the simulated boxes (servos left out) of the links marked in `links`.
+std::vector<PrintedPiece> boxPieces(const body::BodyNode& node, const CadOptions& options,
+                                    const std::vector<bool>& links) {
   std::vector<PrintedPiece> out;
-  if (!body::partSpec(node.type).printable) return out;
   const body::PartGeometry g = body::partGeometry(node.type, node.params);
   const Isometry3d identity = Isometry3d::Identity();
   for (std::size_t li = 0; li < g.links.size(); ++li) {
+    if (!links.at(li)) continue;
     Solid solid;
     for (const auto& b : g.links[li].boxes) {
       if (!isServo(b)) solid.add.push_back(solidBox(identity, b));
@@ -358,12 +380,13 @@ std::vector<NamedMesh> placedPieceMeshes(const body::Body& body, const std::vect
       placed.transform(pose * p.partFromPrint);
       m.append(placed);
     }
-    if (m.triangles.empty()) {
-      m = meshSolid(simulatedSolid(part.geometry), options.meshing);
+    const bool printed = !m.triangles.empty();
+    if (!printed) {
+      m = meshSolid(simulatedSolid(part.geometry), options.meshing);  // its servo included
       m.transform(pose);
     }
     out.push_back({part.node->id, std::move(m)});
-    if (part.node->type != body::PartType::ActiveHinge) continue;
+    if (!printed || !body::isMotor(part.node->type)) continue;
     for (const auto& link : part.geometry.links) {
       for (const auto& b : link.boxes) {
         if (!isServo(b)) continue;

@@ -6,6 +6,17 @@
 // attitude; src/render/Mesh.cpp first centres every model on its bounding box. The bodies are the boxes of
 // src/model/components/*Model.cpp: the core's box (centre), the hinges' slot plates (centres at x = 0.75 mm
 // and at the tail plate). Bounding-box centres below are the visualiser models' (mm).
+//
+// The rotational parts (ALLOW_ROTATIONAL_COMPONENTS) have no print file; their visualiser models are used
+// (models/*.stl). A wheel's or wheg's body is a cylinder, which src/model/Model.cpp:201-209 (addCylinder,
+// direction 1) turns 90 degrees about y: the body's z is the part's x. Their render models
+// (src/render/components/*RenderModel.cpp) rescale the centred model by (s, s, 1), s = radius / a base
+// radius. Only the wheels and the wheg are here, as their turning links' pieces. Not usable as printed
+// files: ActiveRotation_Motor_Holder.stl (a holder and a servo block, two overlapping shells, 14 normals
+// admesh fixes) and PassiveRotation_Frame.stl (two shells for admesh), so the parent-side plate stays
+// ReCoLab's generated piece (cad.cpp); ActiveRotation_Connection.stl (the rotator's turning plate) has a
+// zero-area triangle closing a T-junction (file triangle 3486), which the exporter's closed-manifold check
+// rejects, so the rotator stays unprinted (its simulated boxes in the assembly).
 
 #include "recolab/export/designs.hpp"
 
@@ -14,6 +25,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "recolab/body/geometry.hpp"
 #include "recolab/body/parts.hpp"
 #include "recolab/common/error.hpp"
 #include "recolab/common/paths.hpp"
@@ -40,6 +52,7 @@ const Matrix3d kRx180 = rows(1, 0, 0, 0, -1, 0, 0, 0, -1);
 const Matrix3d kRx270 = rows(1, 0, 0, 0, 0, 1, 0, -1, 0);
 const Matrix3d kRy90 = rows(0, 0, 1, 0, 1, 0, -1, 0, 0);
 const Matrix3d kRy180 = rows(-1, 0, 0, 0, 1, 0, 0, 0, -1);
+const Matrix3d kRz270 = rows(0, 1, 0, -1, 0, 0, 0, 0, 1);  // −90° about z
 
 // Print orientations, part frame to print frame: the parent-side connection face (−x) on the bed, the
 // child-side one (+x, the second piece of a hinge) on the bed, or the part's bottom (−z, core and bricks).
@@ -58,6 +71,17 @@ Isometry3d visualiser(const Vector3d& body, const Vector3d& offset, const Matrix
   return t;
 }
 
+// The same on a cylinder body (its z along the part's x, Model.cpp:201-203) with RoboGen's rescale of the
+// centred model (Mesh.cpp rescaleMesh): p_part = body + Ry90 (offset + R S (p_model − centre)), S =
+// diag(scale); the piece's mesh is scaled by S first (DesignPiece::scale), so the translation takes S centre.
+Isometry3d onCylinder(const Vector3d& body, const Vector3d& offset, const Matrix3d& r, const Vector3d& centre,
+                      const Vector3d& scale) {
+  Isometry3d t = Isometry3d::Identity();
+  t.linear() = kRy90 * r;
+  t.translation() = body + kRy90 * (offset - r * scale.cwiseProduct(centre));
+  return t;
+}
+
 // Moves `t` along x so that `facePoint` (file coordinates, on the connection plate's outer face) lands at
 // x = `faceX` of the part frame.
 Isometry3d onFace(Isometry3d t, const Vector3d& facePoint, double faceX) {
@@ -66,11 +90,12 @@ Isometry3d onFace(Isometry3d t, const Vector3d& facePoint, double faceX) {
 }
 
 DesignPiece piece(std::string file, std::string name, int link, const Isometry3d& partFromFile,
-                  const Matrix3d& printFromPart) {
+                  const Matrix3d& printFromPart, const Vector3d& scale = Vector3d::Ones()) {
   DesignPiece d;
   d.file = std::move(file);
   d.piece = std::move(name);
   d.link = link;
+  d.scale = scale;
   d.partFromFile = partFromFile;
   d.printFromFile = printFromPart * partFromFile.linear();
   return d;
@@ -94,9 +119,13 @@ std::string number(double v) {
 
 }  // namespace
 
-std::vector<DesignPiece> robogenDesigns(body::PartType type) {
+std::vector<DesignPiece> robogenDesigns(body::PartType type, std::span<const double> params) {
   using body::PartType;
-  const double brickCentre = 1000.0 * body::dims::kBrickSlotDepth;  // 19 mm
+  namespace dims = body::dims;
+  const double brickCentre = 1000.0 * dims::kBrickSlotDepth;  // 19 mm
+  // Rotational parts (geometry.cpp): the servo's far end, where the turning piece is screwed on.
+  const double servoEnd = kT + 1000.0 * dims::kRotServoLength;  // 38.3 mm
+  const double radius = 1000.0 * body::wheelRadius(params);     // mm
   switch (type) {
     case PartType::Core:
     case PartType::CoreNoImu:
@@ -153,6 +182,47 @@ std::vector<DesignPiece> robogenDesigns(body::PartType type) {
           onFace(visualiser({kT / 2, 0, 0}, {2.75, 0, 0}, kRy90, {0, 0, 3.5}), {0, 0, 0}, 0.0);
       return {piece("IrSensor_FDM_PartA.stl", "partA", 0, t, kParentFaceDown),
               piece("IrSensor_FDM_PartB.stl", "partB", 0, t, kParentFaceDown)};
+    }
+    case PartType::ActiveWheel: {
+      // ActiveRotation_Wheel.stl (RobogenUtils.cpp:686-688) on the wheel's cylinder, centre x = servoEnd −
+      // WHEEL_ATTACHMENT_THICKNESS − WHEEL_THICKNESS / 2 = 30.8 (ActiveWheelModel.cpp:83-84); offset (0, 0,
+      // WHEEL_ATTACHMENT_THICKNESS / 2) = (0, 0, 3) (RobogenUtils.cpp:790-793); attitude Quat(−90°, z) *
+      // Quat(180°, x) (RobogenUtils.cpp:905-908), i.e. Rx(180) Rz(−90); rescaled by (r / 40, r / 40, 1)
+      // before it is placed (ActiveWheelRenderModel.cpp:74-80, then 104-107). Centre (0, 0, −1.5): the 3 mm
+      // wheel (file z 0..3) on the simulated wheel, its 6 mm hub (z −6..0) reaching the servo's end. Printed
+      // with the wheel's outer face (the part's −x) on the bed.
+      const double s = radius / 40.0;
+      const Vector3d scale{s, s, 1};
+      const double centre = servoEnd - 1000.0 * (dims::kWheelAttachmentThickness + dims::kWheelThickness / 2);
+      const Isometry3d t = onCylinder({centre, 0, 0}, {0, 0, 3}, kRx180 * kRz270, {0, 0, -1.5}, scale);
+      return {piece("ActiveRotation_Wheel.stl", "child", 1, t, kParentFaceDown, scale)};
+    }
+    case PartType::ActiveWheg: {
+      // ActiveRotation_Wheg.stl (RobogenUtils.cpp:694-696) on the hub's cylinder, centre x = servoEnd −
+      // WHEG_ATTACHMENT_THICKNESS − WHEG_THICKNESS / 2 = 30.3 (ActiveWhegModel.cpp:91-92); offset (11.5, 0,
+      // WHEG_ATTACHMENT_THICKNESS / 2) = (11.5, 0, 3) (RobogenUtils.cpp:804-807: the three spokes' bounding
+      // box is off the hub); attitude Quat(−90°, z) (RobogenUtils.cpp:915-917). The rescale by (r / 38,
+      // r / 38, 1) wraps the placed model (ActiveWhegRenderModel.cpp:97-100, then 104-110), so it scales the
+      // offset too; it commutes with the turn about z. Centre (0, 11.7856, 4.5): the spokes (file z 0..4)
+      // on the simulated hub and spokes, the hub (z 4..9) towards the servo. Printed spokes down (−x).
+      const double s = radius / 38.0;
+      const Vector3d scale{s, s, 1};
+      const double centre = servoEnd - 1000.0 * (dims::kWheelAttachmentThickness + dims::kWhegThickness / 2);
+      const Isometry3d t = onCylinder({centre, 0, 0}, scale.cwiseProduct(Vector3d(11.5, 0, 3)), kRz270,
+                                      {0, 11.785635, 4.5}, scale);
+      return {piece("ActiveRotation_Wheg.stl", "child", 1, t, kParentFaceDown, scale)};
+    }
+    case PartType::PassiveWheel: {
+      // PassiveRotation_Wheel.stl (RobogenUtils.cpp:702-704) on the wheel's cylinder, SLOT_THICKNESS / 2 +
+      // WHEEL_AXEL_OFFSET from the plate's centre (PassiveWheelModel.cpp:75), i.e. x = 1.5 + 4.625 = 6.125;
+      // no offset or attitude (the render model sets none, PassiveWheelRenderModel.cpp:101-110); rescaled by
+      // (r / 40, r / 40, 1) (PassiveWheelRenderModel.cpp:74-80). Centre (0, 0, 1.5): exactly the simulated
+      // 3 mm wheel. Its hole (9 mm radius) is wider than the simulated 5 mm axle: it turns loose on it.
+      const double s = radius / 40.0;
+      const Vector3d scale{s, s, 1};
+      const double centre = kT + 1000.0 * dims::kWheelAxleOffset;
+      const Isometry3d t = onCylinder({centre, 0, 0}, Vector3d::Zero(), kIdentity, {0, 0, 1.5}, scale);
+      return {piece("PassiveRotation_Wheel.stl", "child", 1, t, kParentFaceDown, scale)};
     }
     default:
       return {};

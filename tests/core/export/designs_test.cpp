@@ -84,11 +84,19 @@ Bounds boundsOf(const std::vector<Vector3d>& v) {
 
 class AssemblyPlacement : public ::testing::TestWithParam<const char*> {};
 
+// RoboGen's example robots (tests/data/robogen/) and, for names "parts-*", the robots of its rotational
+// parts (tests/data/robogen-parts/: rotators, wheels, whegs).
+std::filesystem::path exampleRobot(const std::string& name) {
+  if (name.starts_with("parts-"))
+    return std::filesystem::path(RECOLAB_TEST_DATA_DIR) / "data" / "robogen-parts" / name / "robot.json";
+  return test::robogenRobot(name);
+}
+
 // For every part: the OBJ object, mapped back through the simulator's pose of the part (relative to the
 // core, at t = 0), has the bounds of the part's pieces placed by their own partFromPrint: the assembly puts
 // each design where the simulated part is.
 TEST_P(AssemblyPlacement, EveryPartsMeshSitsOnItsSimulatedPose) {
-  const robot::Robot r = robot::loadRobot(test::robogenRobot(GetParam()));
+  const robot::Robot r = robot::loadRobot(exampleRobot(GetParam()));
   const auto pieces = printedPieces(r.body);
   const auto dir = test::scratchDir(std::string("export-designs-") + GetParam());
   const CadFiles files = writeCad(dir, r.body, "r", pieces);
@@ -101,7 +109,11 @@ TEST_P(AssemblyPlacement, EveryPartsMeshSitsOnItsSimulatedPose) {
     EXPECT_NEAR(t.min[0] + t.max[0], 0.0, 1e-3) << f;
     EXPECT_NEAR(t.min[1] + t.max[1], 0.0, 1e-3) << f;
   }
-  test::expectAdmeshClean(files.assemblyStl);
+  // RoboGen's passive wheel has a 9 mm hole where the simulated axle is 5 mm: it turns loose on the axle,
+  // a shell of its own in OpenSCAD's union of the printed pieces.
+  int looseWheels = 0;
+  for (const body::BodyNode* n : body::preorder(r.body)) looseWheels += n->type == PartType::PassiveWheel;
+  test::expectAdmeshClean(files.assemblyStl, files.assemblyFromPieces ? 1 + looseWheels : 1);
   const auto objects = readObj(files.assemblyObj);
 
   const std::vector<Isometry3d> simPoses = test::simulatedPartPoses(r);
@@ -157,21 +169,47 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::ValuesIn(test::kUnderAsan ? std::vector<const char*>{"walkingStarfish", "gait-sensor-snake"}
                                          : std::vector<const char*>{"walkingStarfish", "gait-param-legs",
                                                                     "gait-sensor-snake", "gait-hexapod"}));
+// The rotational parts: an active wheel and a rotator (no design: its simulated boxes) (parts-mixed), active
+// and passive wheels (parts-car), whegs and passive wheels (parts-whegs); under ASan the mixed robot only.
+INSTANTIATE_TEST_SUITE_P(RobogenRotationalParts, AssemblyPlacement,
+                         ::testing::ValuesIn(test::kUnderAsan
+                                                 ? std::vector<const char*>{"parts-mixed"}
+                                                 : std::vector<const char*>{"parts-mixed", "parts-car",
+                                                                            "parts-whegs"}));
 
 // Each design's connection plate: its outer face on the simulated slot face (x = 0 on the parent side, the
 // child slot on the other), the plate's 34 mm centred on the slot within RoboGen's own offsets.
+// Wheels and wheg: RoboGen's turning piece on link 1, a generated parent-side plate on link 0 (RoboGen's
+// holder and frame models are not admesh-clean). Every piece is printed as its print orientation says: the
+// parent-side face (−x) down for link 0, the child-side face (+x) down for link 1, the outer face (−x) down
+// for a wheel or wheg.
 TEST(Designs, ConnectionPlatesLieOnTheSlotFaces) {
   for (PartType type :
-       {PartType::ActiveHinge, PartType::PassiveHinge, PartType::LightSensor, PartType::IrSensor}) {
+       {PartType::ActiveHinge, PartType::PassiveHinge, PartType::LightSensor, PartType::IrSensor,
+        PartType::PassiveWheel, PartType::ActiveWheel, PartType::ActiveWheg}) {
     body::BodyNode n;
     n.id = "P";
     n.type = type;
     const auto pieces = printedPieces(n);
     const body::PartGeometry g = body::partGeometry(type, {});
     ASSERT_FALSE(pieces.empty());
+    if (body::isWheel(type)) {
+      ASSERT_EQ(pieces.size(), 2u) << body::partSpec(type).name;
+      EXPECT_EQ(pieces[0].link, 1);
+      EXPECT_EQ(pieces[0].piece, "child");
+      EXPECT_EQ(pieces[1].link, 0);
+      EXPECT_EQ(pieces[1].piece, "parent");
+    }
     for (const auto& p : pieces) {
-      EXPECT_EQ(p.source, PieceSource::RobogenDesign);
+      const bool wheel = body::isWheel(type) && p.link == 1;
+      EXPECT_EQ(p.source,
+                body::isWheel(type) && p.link == 0 ? PieceSource::Generated : PieceSource::RobogenDesign)
+          << p.design;
+      const Vector3d up = p.partFromPrint.linear().col(2);  // the print frame's +z (away from the bed)
+      EXPECT_LT((up - Vector3d(p.link == 0 || wheel ? 1 : -1, 0, 0)).norm(), 1e-9)
+          << p.design << " " << p.piece;
       if (p.piece == "partB") continue;  // the IR sensor's cover has no plate
+      if (wheel) continue;               // no slot: WheelsAndWhegSitOnTheirSimulatedCylinders
       Mesh m = p.mesh;
       m.transform(p.partFromPrint);
       const Bounds b = bounds(m);
@@ -182,6 +220,54 @@ TEST(Designs, ConnectionPlatesLieOnTheSlotFaces) {
       }
       EXPECT_NEAR(b.min.z(), -17.0, 0.5) << p.design;
       EXPECT_NEAR(b.max.z(), 17.0, 0.5) << p.design;
+    }
+  }
+}
+
+// The wheels' and the wheg's designs, scaled by the evolved radius as RoboGen's render models scale them: the
+// wheel's disc on the simulated 3 mm disc and of its radius, the active ones' hubs reaching the servo's end
+// (the wheg's 0.5 mm short: RoboGen's placement), the wheg's spokes as long as the simulated ones.
+TEST(Designs, WheelsAndWhegSitOnTheirSimulatedCylinders) {
+  const double servoEnd = 1000.0 * (body::dims::kSlotThickness + body::dims::kRotServoLength);  // 38.3
+  for (PartType type : {PartType::PassiveWheel, PartType::ActiveWheel, PartType::ActiveWheg}) {
+    for (const double param : {0.0, 0.5, 1.0}) {
+      body::BodyNode n;
+      n.id = "W";
+      n.type = type;
+      n.params = {param};
+      const auto pieces = printedPieces(n);
+      ASSERT_EQ(pieces.size(), 2u);
+      const PrintedPiece& p = pieces[0];
+      ASSERT_EQ(p.link, 1);
+      Mesh m = p.mesh;
+      m.transform(p.partFromPrint);
+      const Bounds b = bounds(m);
+      const double r = 1000.0 * body::wheelRadius(n.params);
+      const body::PartGeometry g = body::partGeometry(type, n.params);
+      const body::Box& disc = g.links.at(1).boxes.at(0);  // the wheel, or the wheg's hub
+      const double centre = 1000.0 * disc.center.x();
+      const std::string what = std::string(body::partSpec(type).name) + " r " + std::to_string(r);
+      if (type == PartType::ActiveWheg) {
+        // Spokes 4 mm thick on the simulated 4 mm (RoboGen's model: 0.5 mm further out); one spoke down (−z)
+        // to hub + r = 1.3 r, the mesh's 1.308 r.
+        EXPECT_NEAR(b.min.x(), centre - 2.0 + 0.5, 1e-3) << what;
+        EXPECT_NEAR(b.max.x(), servoEnd - 0.5, 1e-3) << what;
+        EXPECT_NEAR(b.min.z(), -1.3 * r, 0.01 * r) << what;
+        EXPECT_NEAR(b.max.y(), -b.min.y(), 1e-3) << what;
+      } else {
+        EXPECT_NEAR(b.min.x(), centre - 1.5, 1e-3) << what;
+        EXPECT_NEAR(b.max.x(), type == PartType::ActiveWheel ? servoEnd : centre + 1.5, 1e-3) << what;
+        for (int k : {1, 2}) {
+          EXPECT_NEAR(b.max[k], r, 0.01) << what;
+          EXPECT_NEAR(b.min[k], -r, 0.01) << what;
+        }
+      }
+      // Printed with its outer face (the part's −x) on the bed.
+      EXPECT_NEAR((p.partFromPrint * Vector3d(0, 0, 0)).x(), b.min.x(), 1e-6) << what;
+      const auto dir = test::scratchDir("export-designs-wheels");
+      writeStl(dir / p.fileName("t"), p.mesh, "t");
+      test::expectClosedSolid(dir / p.fileName("t"), false);
+      test::expectAdmeshClean(dir / p.fileName("t"));
     }
   }
 }

@@ -164,8 +164,9 @@ inline std::pair<int, std::string> runCommand(const std::string& command) {
   return {status, out};
 }
 
-/// Runs admesh (when installed) and expects a clean report: nothing to fix, one part, positive volume.
-inline void expectAdmeshClean(const std::filesystem::path& file) {
+/// Runs admesh (when installed) and expects a clean report: nothing to fix, `parts` parts (one unless the
+/// caller knows of loose pieces), positive volume.
+inline void expectAdmeshClean(const std::filesystem::path& file, int parts = 1) {
   if (!haveProgram("admesh")) return;
   SCOPED_TRACE("admesh " + file.string());
   const auto [status, out] = runCommand("admesh '" + file.string() + "'");
@@ -185,7 +186,7 @@ inline void expectAdmeshClean(const std::filesystem::path& file) {
                            "Facets reversed", "Backwards edges", "Normals fixed"}) {
     EXPECT_EQ(number(zero), 0.0) << zero << "\n" << out;
   }
-  EXPECT_EQ(number("Number of parts"), 1.0) << out;
+  EXPECT_EQ(number("Number of parts"), static_cast<double>(parts)) << out;
   EXPECT_GT(number("Volume"), 0.0) << out;
 }
 

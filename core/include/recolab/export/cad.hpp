@@ -90,8 +90,8 @@ const char* pieceSourceName(PieceSource source);
 struct PrintedPiece {
   std::string partId;
   body::PartType type = body::PartType::FixedBrick;
-  /// "" for one-piece parts; "parent" / "child" for the two pieces of a hinge or of RoboGen's parametric
-  /// bar; "partA" / "partB" for RoboGen's IR sensor
+  /// "" for one-piece parts; "parent" / "child" for the two pieces of a hinge, of RoboGen's parametric
+  /// bar or of a wheel or wheg (its plate, its turning piece); "partA" / "partB" for RoboGen's IR sensor
   std::string piece;
   Mesh mesh;
   double volume = 0.0;  ///< mm³
@@ -106,7 +106,9 @@ struct PrintedPiece {
 };
 
 /// The printed pieces of one part: RoboGen's designs where it has one (options.robogenDesigns), else the
-/// generated pieces (none for parts the catalogue marks as not printable).
+/// generated pieces (none for parts the catalogue marks as not printable). A wheel or wheg has RoboGen's
+/// design for its turning piece (`-child`) and a generated `-parent` piece (its slot plate, with the
+/// passive wheel's axle; the servo is bought).
 std::vector<PrintedPiece> printedPieces(const body::BodyNode& node, const CadOptions& options = {});
 /// The printed pieces of every part, in pre-order.
 std::vector<PrintedPiece> printedPieces(const body::Body& body, const CadOptions& options = {});
@@ -122,9 +124,9 @@ Mesh assembledMesh(const body::Body& body, const CadOptions& options = {});
 std::vector<NamedMesh> placedPartMeshes(const body::Body& body, const CadOptions& options = {});
 
 /// The robot as printed and bought: each part's printed pieces placed on its part frame as assemble() (and
-/// the simulator at t = 0) has it, one object per part named by its id; a part without printed pieces
-/// (rotators, wheels) is its simulated solid; each active hinge's servo (bought) is an object of its own,
-/// `<id>-servo`, the simulated servo box. Robot frame, mm.
+/// the simulator at t = 0) has it, one object per part named by its id; a part without printed pieces is
+/// its simulated solid (servo included; rotators); each printed motor's servo (bought: active hinges, active
+/// wheels and whegs) is an object of its own, `<id>-servo`, the simulated servo box. Robot frame, mm.
 std::vector<NamedMesh> placedPieceMeshes(const body::Body& body, const std::vector<PrintedPiece>& pieces,
                                          const CadOptions& options = {});
 

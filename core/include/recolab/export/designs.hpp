@@ -13,6 +13,7 @@
 #include <Eigen/Geometry>
 #include <filesystem>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -28,15 +29,23 @@ inline constexpr const char* kRobogenPartsDir = "resources/robogen-parts";
 /// One printed piece of a RoboGen design.
 struct DesignPiece {
   std::string file;   ///< file name under kRobogenPartsDir
-  std::string piece;  ///< "" (one-piece part), "parent"/"child" (hinges), "partA"/"partB" (IR sensor)
+  std::string piece;  ///< "" (one-piece part), "parent"/"child" (hinges, rotational parts), "partA"/"partB"
   int link = 0;       ///< the part's link it belongs to (0: parent side)
-  Eigen::Isometry3d partFromFile = Eigen::Isometry3d::Identity();  ///< file (mm) to part frame (mm)
+  /// Scale of the file's mesh (its own axes, about its origin), applied before partFromFile: RoboGen's wheels
+  /// and wheg are drawn at the evolved radius; (1, 1, 1) for every other design.
+  Eigen::Vector3d scale = Eigen::Vector3d::Ones();
+  Eigen::Isometry3d partFromFile = Eigen::Isometry3d::Identity();  ///< scaled file (mm) to part frame (mm)
   Eigen::Matrix3d printFromFile = Eigen::Matrix3d::Identity();     ///< print orientation (rotation only)
 };
 
 /// RoboGen's print designs for a part type (empty: RoboGen has no print file for it; the parametric joint's
-/// halves come from OpenSCAD templates, see scadBarPieces).
-std::vector<DesignPiece> robogenDesigns(body::PartType type);
+/// halves come from OpenSCAD templates, see scadBarPieces). `params` are the part's evolvable parameters: the
+/// wheels' and the wheg's radius scales their design (body::wheelRadius; empty: its default). A wheel's or
+/// the wheg's design covers its turning link (1) only; its parent-side slot plate (link 0) has no
+/// admesh-clean RoboGen file (ActiveRotation_Motor_Holder.stl and PassiveRotation_Frame.stl are two shells
+/// each), so the CAD export makes that piece itself (cad.cpp). The rotator has none (its
+/// ActiveRotation_Connection.stl has a zero-area triangle, so it is not a closed manifold).
+std::vector<DesignPiece> robogenDesigns(body::PartType type, std::span<const double> params = {});
 
 /// A parametric bar's two halves made by OpenSCAD from RoboGen's templates with the evolved length (m) and
 /// tilt (deg): "parent" (ParametricPartBTemplate, partB(alpha = tilt)), "child" (ParametricPartATemplate,

@@ -11,6 +11,7 @@
 #include <QUndoStack>
 #include <QWidget>
 #include <filesystem>
+#include <numbers>
 #include <vector>
 
 #include "arena_scene.hpp"
@@ -98,6 +99,9 @@ class ArenaEditor : public QWidget {
   class Command;
   friend class Command;
   enum class Drag { None, Move, Resize, Create };
+  // Shared by arena_editor.cpp and arena_editor_panels.cpp.
+  static constexpr double kMinObstacleSize = 0.02;  // m, when snapping is off
+  static constexpr double kDegPerRad = 180.0 / std::numbers::pi;
 
   void buildToolbar();
   QWidget* buildSidePanel();                            // the side panel (in a scroll area)

@@ -1,9 +1,11 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
-// The parameters' own checks, shared by experiment.cpp (first problem thrown while decoding) and
-// parameters.cpp (every problem listed).
+// The parameters' own checks (parameter_checks.cpp), shared by experiment.cpp (first problem thrown while
+// decoding) and experimentProblems (every problem listed), and the integer fields' upper bound, shared by the
+// table (parameters.cpp) and the checks.
 
 #include <filesystem>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -11,6 +13,9 @@
 #include "recolab/evolution/experiment.hpp"
 
 namespace recolab::evolution::detail {
+
+/// An integer field's largest value: its range's upper bound when it has no other.
+inline constexpr double kIntMax = std::numeric_limits<int>::max();
 
 /// Values outside the parameter table's ranges and the checks between fields, in the table's order, at
 /// most one per field. Not the goal or the seed robots (experimentProblems adds those).

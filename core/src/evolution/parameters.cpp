@@ -1,11 +1,12 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// The experiment's parameter table, the checks it drives, the cost of a run and the parameters reference.
+// The experiment's parameter table (what each field means, its range and when it applies), the lookups over
+// it, the cost of a run and the parameters reference. The checks the table drives are in
+// parameter_checks.cpp.
 
 #include "recolab/evolution/parameters.hpp"
 
 #include <algorithm>
 #include <chrono>
-#include <cmath>
 #include <limits>
 #include <sstream>
 
@@ -20,14 +21,9 @@ namespace recolab::evolution {
 
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kIntMax = std::numeric_limits<int>::max();
+using detail::kIntMax;
 
-std::string num(double v) {
-  std::ostringstream ss;
-  ss << v;
-  return ss.str();
-}
+constexpr double kInf = std::numeric_limits<double>::infinity();
 
 ParameterRange closed(double lo, double hi) {
   return {lo, hi, false, false};
@@ -433,100 +429,7 @@ const Json& defaultExperimentJson() {
   return j;
 }
 
-bool isNumeric(const Parameter& p) {
-  return p.kind == ParameterKind::Integer || p.kind == ParameterKind::Real;
-}
-
-// The range problem of a numeric value, or "".
-std::string rangeProblem(const Parameter& p, double v) {
-  if (!p.range || p.range->contains(v)) return "";
-  const ParameterRange& r = *p.range;
-  const bool integer = p.kind == ParameterKind::Integer;
-  const std::string got = ", got " + (integer ? std::to_string(static_cast<long long>(v)) : num(v));
-  const bool aboveMin = r.minOpen ? v > r.min : v >= r.min;
-  if (integer && r.max >= kIntMax && aboveMin)  // beyond what an int holds
-    return "is out of range: " + num(v) + " (at most " + std::to_string(static_cast<long long>(r.max)) + ")";
-  if (std::isinf(r.max) || (integer && r.max >= kIntMax))
-    return (r.minOpen ? "must be greater than " : "must be at least ") +
-           (integer ? std::to_string(static_cast<long long>(r.min)) : num(r.min)) + got;
-  const bool probability =
-      r.min == 0.0 && r.max == 1.0 && !r.minOpen && !r.maxOpen && p.unit == "probability";
-  return std::string(probability ? "a probability " : "") + "must be in " + r.text(integer) + got;
-}
-
-void add(std::vector<FieldError>& out, const std::string& source, const std::string& path,
-         const std::string& reason) {
-  for (const FieldError& f : out)
-    if (f.path() == path) return;  // one problem per field: the first found
-  out.emplace_back(source, path, reason);
-}
-
-// The range checks of the table on an experiment's JSON form. Learning settings are not checked while
-// learning is off (they are ignored then).
-void rangeProblems(const Experiment& e, const Json& j, const std::string& source,
-                   std::vector<FieldError>& out) {
-  for (const Parameter& p : experimentParameters()) {
-    if (!isNumeric(p) || !p.range) continue;
-    if (p.group == "learning" && !e.learning.enabled) continue;
-    const auto ptr = Json::json_pointer(p.pointer);
-    if (!j.contains(ptr) || !j.at(ptr).is_number()) continue;
-    const std::string why = rangeProblem(p, j.at(ptr).get<double>());
-    if (!why.empty()) add(out, source, p.pointer, why);
-  }
-}
-
-// The checks between fields (and of names a registry knows).
-void crossFieldProblems(const Experiment& e, const std::string& source, std::vector<FieldError>& out) {
-  if (!e.ea.plus && e.ea.lambda < e.ea.mu)
-    add(out, source, "/ea/lambda",
-        "(mu,lambda) selection needs lambda >= mu, got lambda " + std::to_string(e.ea.lambda) + " < mu " +
-            std::to_string(e.ea.mu));
-  if (e.body.initialPartsIncludeCore && e.body.minParts < 1)
-    add(out, source, "/body/minParts",
-        "must be at least 1 when the count includes the core, got " + std::to_string(e.body.minParts));
-  if (e.body.maxParts < e.body.minParts)
-    add(out, source, "/body/maxParts",
-        "must not be below minParts (" + std::to_string(e.body.minParts) + "), got " +
-            std::to_string(e.body.maxParts));
-  const int smallestBody = e.body.minParts + (e.body.initialPartsIncludeCore ? 0 : 1);
-  if (e.body.constraints.maxParts > 0 && smallestBody > e.body.constraints.maxParts)
-    add(out, source, "/body/minParts",
-        std::string(e.body.initialPartsIncludeCore ? "" : "with the core, ") +
-            "exceeds the part limit /body/constraints/maxParts (" +
-            std::to_string(e.body.constraints.maxParts) + ")");
-  if (auto why = sim::timeProblem(e.sim)) add(out, source, "/sim/" + why->first, why->second);
-  if (e.fitness.cellSize > 0.0) {
-    // The goal's reachability (and A* fitness) plans on a grid of these cells over the arena.
-    const double cells =
-        std::ceil(e.arena.sizeX / e.fitness.cellSize) * std::ceil(e.arena.sizeY / e.fitness.cellSize);
-    constexpr double kMaxGridCells = 1e7;
-    if (!(cells <= kMaxGridCells))
-      add(out, source, "/fitness/cellSize",
-          "cells of " + num(e.fitness.cellSize) + " m over the " + num(e.arena.sizeX) + " x " +
-              num(e.arena.sizeY) + " m arena would make " + num(cells) + " grid cells (at most " +
-              num(kMaxGridCells) + ")");
-  }
-  if (!fitness::fitnessRegistry().contains(e.fitness.name))
-    add(out, source, "/fitness/name", fitness::fitnessRegistry().unknown(e.fitness.name));
-  if (e.learning.enabled && !learning::rewardRegistry().contains(e.learning.reward))
-    add(out, source, "/learning/reward", learning::rewardRegistry().unknown(e.learning.reward));
-}
-
 }  // namespace
-
-bool ParameterRange::contains(double v) const {
-  if (std::isnan(v)) return false;
-  const bool lo = minOpen ? v > min : v >= min;
-  const bool hi = maxOpen ? v < max : v <= max;
-  return lo && hi;
-}
-
-std::string ParameterRange::text(bool integer) const {
-  // Whole numbers as such (1000000, not 1e+06).
-  auto bound = [&](double b) { return integer ? std::to_string(static_cast<long long>(b)) : num(b); };
-  if (std::isinf(max) || (integer && max >= kIntMax)) return (minOpen ? "> " : "≥ ") + bound(min);
-  return (minOpen ? "(" : "[") + bound(min) + ", " + bound(max) + (maxOpen ? ")" : "]");
-}
 
 const std::vector<ParameterGroup>& parameterGroups() {
   static const std::vector<ParameterGroup> groups = {
@@ -551,59 +454,6 @@ Json Parameter::defaultValue() const {
   const auto ptr = Json::json_pointer(pointer);
   const Json& d = defaultExperimentJson();
   return d.contains(ptr) ? d.at(ptr) : Json();
-}
-
-namespace detail {
-// experiment.cpp's first-problem checks.
-std::vector<FieldError> parameterProblems(const Experiment& e, const std::string& source) {
-  std::vector<FieldError> out;
-  rangeProblems(e, toJson(e), source, out);
-  crossFieldProblems(e, source, out);
-  return out;
-}
-}  // namespace detail
-
-std::vector<FieldError> experimentProblems(const Json& j, const std::string& source,
-                                           const std::filesystem::path& baseDir,
-                                           std::optional<Experiment>* decoded) {
-  std::vector<FieldError> out;
-  // What the table can check in the JSON itself, all at once; the bad values give way to the defaults so
-  // that the rest can be decoded and checked too.
-  Json fixed = j;
-  const auto enabled = Json::json_pointer("/learning/enabled");
-  const bool learningOn = j.contains(enabled) && j.at(enabled).is_boolean() && j.at(enabled).get<bool>();
-  for (const Parameter& p : experimentParameters()) {
-    const auto ptr = Json::json_pointer(p.pointer);
-    if (!j.contains(ptr)) continue;
-    const Json& v = j.at(ptr);
-    std::string why;
-    if (isNumeric(p)) {
-      if (!v.is_number())
-        why = "expected a number, got " + v.dump();
-      else if (!(p.group == "learning" && !learningOn))
-        why = rangeProblem(p, v.get<double>());
-    } else if (p.kind == ParameterKind::Choice && !p.choices.empty()) {
-      const std::string word = v.is_string() ? v.get<std::string>() : v.dump();
-      if (std::find(p.choices.begin(), p.choices.end(), word) == p.choices.end()) {
-        std::string known;
-        for (const auto& c : p.choices) known += (known.empty() ? "" : ", ") + c;
-        why = "unknown value \"" + word + "\" (known: " + known + ")";
-      }
-    }
-    if (why.empty()) continue;
-    add(out, source, p.pointer, why);
-    fixed[ptr] = p.defaultValue();
-  }
-  try {
-    Experiment e = detail::decodeExperiment(JsonCursor(fixed, source), baseDir);
-    for (FieldError& f : experimentProblems(e)) add(out, source, f.path(), f.reason());
-    if (decoded) *decoded = std::move(e);
-  } catch (const FieldError& f) {
-    add(out, source, f.path(), f.reason());
-  } catch (const Error& f) {
-    add(out, source, "", f.what());
-  }
-  return out;
 }
 
 RunCost runCost(const Experiment& e) {

@@ -45,6 +45,13 @@
   </provides>
   <content_rating type="oars-1.1"/>
   <releases>
+    <release version="0.8.1" date="2026-12-24">
+      <description>
+        <p>A study keeps the physics revision it was begun with, so a later ReCoLab continues it on the
+          same physics; RoboGen's rule for what an IR sensor reads of several hits (an option); RoboGen's
+          wheel and wheg designs for printing; the largest sources split by concept.</p>
+      </description>
+    </release>
     <release version="0.8.0" date="2026-12-24">
       <description>
         <p>Physics revision 10: the Bullet reference engine solves every step exactly, as ODE solves

@@ -121,18 +121,6 @@ StudyRevision studyRevision(const fs::path& dir, const std::vector<StudyRun>& ru
   return out;
 }
 
-// A stored experiment as a run of `revision` computes it (the settings it does not name are that
-// revision's), so that it compares with the study's run made with that revision's settings.
-evolution::Experiment storedExperiment(const JsonCursor& c, int revision) {
-  evolution::Experiment e = evolution::experimentFromJson(c);
-  const Json none = Json::object();
-  const Json& j = c.value();
-  sim::applyRevision(e.sim,
-                     j.is_object() && j.contains("sim") && j.at("sim").is_object() ? j.at("sim") : none,
-                     revision, false);
-  return e;
-}
-
 // The run's experiment as a run of `revision` computes it (the study's settings kept, the others that
 // revision's).
 evolution::Experiment runExperiment(const StudyRun& run, int revision) {
@@ -160,7 +148,9 @@ RunStatus statusOf(const fs::path& dir, const StudyRun& run, int studyRev, bool 
     const int revision = static_cast<int>(c["physicsRevision"].getInt());
     if (revision != studyRev && !listing) refuseRevision(files.summary, run, revision, studyRev);
     if (revision != sim::kPhysicsRevision) otherRevision = revision;
-    const evolution::Experiment stored = storedExperiment(c["experiment"], revision);
+    // Read as the run database reads its experiment, so that it compares with the study's run of that
+    // revision.
+    const evolution::Experiment stored = evolution::storedExperimentFromJson(c["experiment"], revision);
     if (const auto d = evolution::firstExperimentDifference(runExperiment(run, revision), stored); !d.empty())
       refuseChanged(files.summary, run, d);
     RunStatus s;

@@ -11,6 +11,7 @@
 #include "recolab/common/paths.hpp"
 #include "recolab/evolution/parameters.hpp"
 #include "recolab/robot/robot.hpp"
+#include "recolab/sim/revisions.hpp"
 
 namespace recolab::evolution {
 
@@ -312,6 +313,19 @@ std::vector<std::string> presetNames() {
     }
   }
   return {names.begin(), names.end()};
+}
+
+Experiment storedExperimentFromJson(const JsonCursor& c, int physicsRevision, bool recolab3Bodies) {
+  Experiment e = experimentFromJson(c);
+  const Json& j = c.value();
+  const Json none = Json::object();
+  const auto member = [&](const char* key) -> const Json& {
+    return j.is_object() && j.contains(key) && j.at(key).is_object() ? j.at(key) : none;
+  };
+  sim::applyRevision(e.sim, member("sim"), physicsRevision, recolab3Bodies);
+  if (!member("body").contains("model") && recolab3Bodies) e.body.model = body::BodyModel::Recolab3;
+  if (!member("body").contains("initialPartsIncludeCore")) e.body.initialPartsIncludeCore = true;
+  return e;
 }
 
 }  // namespace recolab::evolution

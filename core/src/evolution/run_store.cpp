@@ -369,18 +369,8 @@ Experiment RunStore::experiment() const {
   const auto text = meta("experiment");
   if (!text) throw Error(impl_->file.string() + ": the run database holds no experiment");
   const Json j = parseJson(*text, impl_->file.string() + ": experiment");
-  Experiment e = experimentFromJson(JsonCursor(j, impl_->file.string() + ": experiment"));
-  const bool recolab3 = impl_->recolab3Bodies;
-  const Json none = Json::object();
-  const auto member = [&](const char* key) -> const Json& {
-    return j.is_object() && j.contains(key) && j.at(key).is_object() ? j.at(key) : none;
-  };
-  sim::applyRevision(e.sim, member("sim"), physicsRevision(), recolab3);
-  // Experiments stored before the body model was a setting (revision 3 and earlier) built Recolab3 bodies.
-  if (!member("body").contains("model") && recolab3) e.body.model = body::BodyModel::Recolab3;
-  // Experiments stored by ReCoLab 0.2.0 and earlier counted the core among the initial parts.
-  if (!member("body").contains("initialPartsIncludeCore")) e.body.initialPartsIncludeCore = true;
-  return e;
+  return storedExperimentFromJson(JsonCursor(j, impl_->file.string() + ": experiment"), physicsRevision(),
+                                  impl_->recolab3Bodies);
 }
 
 void RunStore::setMeta(const std::string& key, const std::string& value) {

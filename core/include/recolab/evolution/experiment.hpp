@@ -74,6 +74,12 @@ Json toJson(const Experiment& e);
 /// Decodes and validates (μ ≥ 1, λ ≥ 1, probabilities in [0,1], minParts ≤ maxParts, ...): FieldError names
 /// the field. `baseDir` resolves relative arena/robot paths.
 Experiment experimentFromJson(const JsonCursor& c, const std::filesystem::path& baseDir = {});
+/// An experiment as a run stored with physics revision `physicsRevision` computed it (a run database's, a
+/// study run summary's): every setting its JSON does not name gets that revision's value
+/// (sim::applyRevision); `recolab3Bodies` for runs of revision 3 or earlier, which built Recolab3 bodies
+/// unless the body names its model; experiments stored by ReCoLab 0.2.0 and earlier, which name no
+/// `initialPartsIncludeCore`, counted the core among the initial parts.
+Experiment storedExperimentFromJson(const JsonCursor& c, int physicsRevision, bool recolab3Bodies = false);
 Experiment loadExperiment(const std::filesystem::path& file);
 void saveExperiment(const std::filesystem::path& file, const Experiment& e);
 

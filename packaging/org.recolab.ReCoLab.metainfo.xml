@@ -75,7 +75,7 @@
     </release>
     <release version="0.6.0" date="2026-12-24">
       <description>
-        <p>Physics revision 8: the robot engine bounds friction as RoboGen's ODE does, so RoboGen's robots
+        <p>Physics revision 8: the recolab engine bounds friction as RoboGen's ODE does, so RoboGen's robots
           rank and travel closer to RoboGen's; printed parts in the robot inspector; one registry for
           fitness functions, rewards, executors, commands and benchmarks.</p>
       </description>
@@ -89,7 +89,7 @@
     </release>
     <release version="0.4.0" date="2026-12-23">
       <description>
-        <p>Physics revision 7: the bullet engine has RoboGen's contact model; the robot engine's solver is
+        <p>Physics revision 7: the bullet engine has RoboGen's contact model; the recolab engine's solver is
           about 1.4 times as fast with bit-identical results; the workbench follows a run that another
           process is still writing.</p>
       </description>

@@ -16,7 +16,7 @@
 #   bash tools/robogen-compare.sh --engine bullet          # the Bullet reference engine
 #   bash tools/robogen-compare.sh walkingStarfish rand-006 # just these robots
 #   bash tools/robogen-compare.sh --json out.json          # also write the per-robot results as JSON
-#   options: [--cli PATH] [--engine robot|bullet] [--data DIR] [--json OUT] [NAME ...]
+#   options: [--cli PATH] [--engine recolab|bullet] [--data DIR] [--json OUT] [NAME ...]
 set -eu
 here=$(cd "$(dirname "$0")" && pwd)
 exec python3 "$here/robogen/compare.py" "$@"

@@ -79,11 +79,12 @@ double parseNumber(const std::string& option, const std::string& text);
 long long parseInteger(const std::string& option, const std::string& text);
 /// Parses "a,b" as two finite numbers; UsageError on failure.
 std::pair<double, double> parsePair(const std::string& option, const std::string& text);
-/// Reads "--engine robot|bullet" (default robot): the physics engine (sim::Engine).
+/// Reads "--engine recolab|bullet" (default recolab; "robot", the name before 0.9.0, is read too): the
+/// physics engine (sim::Engine).
 sim::Engine engineOption(Args& args);
 /// The --engine line of a command's --help.
 inline constexpr const char* kEngineHelp =
-    "  --engine E           physics engine: robot (ReCoLab's, default) or bullet (the reference)\n";
+    "  --engine E           physics engine: recolab (ReCoLab's own, default) or bullet (the reference)\n";
 /// Parses "MIN:MAX" (or "N", meaning N:N) integers in [0, 1000000].
 std::pair<int, int> parseRange(const std::string& option, const std::string& text);
 

@@ -258,7 +258,7 @@ const char* kScalingUsage =
     "  simulated seconds (default 10) on the open arena, with the robot's parts colliding with each other\n"
     "  (RoboGen's rule, the default) and without (sim.selfCollision false). One thread, CPU time.\n"
     "  tools/plot-scaling.py draws the JSON form as docs/images/scaling.svg.\n"
-    "  --engine E       physics engine: robot (ReCoLab's, default) or bullet (the reference)\n"
+    "  --engine E       physics engine: recolab (ReCoLab's own, default) or bullet (the reference)\n"
     "  --json           print one JSON object instead of the table\n";
 
 const bool scalingRegistered = registerBenchmark(
@@ -299,7 +299,7 @@ const char* kSimUsage =
     "included.\n"
     "  Times are the thread's CPU time, so a loaded machine does not distort them.\n"
     "  --iterations N   solver iterations per step (default: the simulator's, 20)\n"
-    "  --engine E       physics engine: robot (ReCoLab's, default) or bullet (the reference)\n"
+    "  --engine E       physics engine: recolab (ReCoLab's own, default) or bullet (the reference)\n"
     "  --json           print one JSON object instead of the table\n";
 
 const bool simRegistered =

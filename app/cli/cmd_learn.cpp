@@ -227,7 +227,7 @@ std::string learnUsage() {
          "                         and last 100 episodes, every episode's reward (episodeRewards), skipped,\n"
          "                         valid, episodes per second\n"
          "  --csv FILE             write every episode's reward to FILE (episode,reward, full precision)\n"
-         "  --engine E             physics engine: robot (ReCoLab's, default) or bullet (the reference)\n"
+         "  --engine E             physics engine: recolab (ReCoLab's own, default) or bullet (the reference)\n"
          "  --progress MODE        on stderr: auto (default: a bar when stderr is a terminal, else a line "
          "per\n"
          "                         tenth of the episodes), bar, lines, json (JSON Lines: start, one episode "

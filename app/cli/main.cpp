@@ -178,10 +178,9 @@ std::pair<double, double> parsePair(const std::string& option, const std::string
 }
 
 sim::Engine engineOption(Args& args) {
-  const std::string name = args.string("--engine", "robot");
-  if (name == "robot") return sim::Engine::Robot;
-  if (name == "bullet") return sim::Engine::Bullet;
-  throw UsageError("--engine: must be robot or bullet, got '" + name + "'");
+  const std::string name = args.string("--engine", std::string(sim::engineName(sim::SimConfig{}.engine)));
+  if (auto e = sim::engineFromName(name)) return *e;
+  throw UsageError("--engine: must be recolab or bullet, got '" + name + "'");
 }
 
 std::pair<int, int> parseRange(const std::string& option, const std::string& text) {

@@ -5,7 +5,7 @@
 # 2807619, before hinges were solved directly and contact points found anew each step) and revision 5
 # (ReCoLab 0.2.0 at commit 3dde0e4, before contacts were solved on the articulated robot) and revision 6 on the
 # bullet engine (ReCoLab 0.3.0 at commit a16f353, before the bullet engine had RoboGen's contacts). tests/data/runs/
-# holds, for each of a few tiny experiments (robot engine, bullet engine, lifetime learning), a complete run
+# holds, for each of a few tiny experiments (recolab engine, bullet engine, lifetime learning), a complete run
 # (<name>-full.db) and the same run stopped after its first generation (<name>-partial.db), both written by
 # that revision's build (tools/record-revision-runs.sh). Resuming the partial run with this build must give
 # exactly the complete one, and say nothing about other physics.

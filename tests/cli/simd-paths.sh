@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: GPL-3.0-or-later
-# The robot engine's vectorised solver gives the same bits on AVX as on SSE2 (RECOLAB_SIMD=sse2 forces the
+# The recolab engine's vectorised solver gives the same bits on AVX as on SSE2 (RECOLAB_SIMD=sse2 forces the
 # SSE2 path on a CPU that has AVX): the trajectories of RoboGen's starfish, a robot RoboGen evolved, a
 # chaotic random robot and the rotator rolling a brick, 8 s each, and a 100 s chapter 4 evaluation, are
 # written identically by both paths. A chaotic robot turns any difference of one bit into visible digits.

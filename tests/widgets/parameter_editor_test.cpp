@@ -37,7 +37,7 @@ class ParameterEditorTest : public QObject {
   void physicsEngineIsAChoice() {
     ParameterEditor editor;
     QVERIFY(editor.fieldPointers().contains(QStringLiteral("/sim/engine")));
-    QCOMPARE(editor.experiment()->sim.engine, recolab::sim::Engine::Robot);  // the default
+    QCOMPARE(editor.experiment()->sim.engine, recolab::sim::Engine::Recolab);  // the default
     QVERIFY(editor.setField(QStringLiteral("/sim/engine"), QStringLiteral("bullet")));
     QVERIFY(editor.isValid());
     QCOMPARE(editor.experiment()->sim.engine, recolab::sim::Engine::Bullet);

@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
-# recolab-bench-mujoco: ReCoLab's robot engine against MuJoCo (README.md). Built only with
+# recolab-bench-mujoco: ReCoLab's own engine (recolab) against MuJoCo (README.md). Built only with
 # -DRECOLAB_WITH_MUJOCO=ON where MuJoCo is installed (Debian: libmujoco-dev); not installed or packaged.
 # The MJCF generator (mjcf.cpp) needs no MuJoCo: its test is part of the normal suite.
 if(RECOLAB_BUILD_TESTS)

@@ -12,7 +12,7 @@
 //   and velocity are ReCoLab's (Bullet's hinge-angle convention);
 // - a servo is a velocity actuator on its joint, force limited to the servo torque; its gain kv is per joint
 //   (MjcfOptions::kv, chosen by the caller);
-// - boxes are box geoms. Robot boxes collide as ReCoLab's robot engine lets them for Robogen bodies
+// - boxes are box geoms. Robot boxes collide as ReCoLab's own engine (recolab) lets them for Robogen bodies
 //   (RoboGen's rule): with the floor and the arena's boxes, and with boxes of any other part on another
 //   body. MuJoCo's own filter (contype/conaffinity, never within a body, never a parent with its child) does
 //   that for every pair of bodies not hinged together; a hinge's two bodies get explicit <pair>s for their

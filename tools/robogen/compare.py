@@ -3,7 +3,7 @@
 """Compares ReCoLab against RoboGen on recorded robots (tests/data/robogen/<name>/, written by
 tools/robogen-record.sh): geometry at t = 0, 8 s core displacement, racing fitness and per-joint RMS.
 
-usage: compare.py [--cli build/app/recolab-cli] [--engine robot|bullet] [--iterations N] [--ir-hits H] [--data DIR] [--json OUT] [NAME ...]
+usage: compare.py [--cli build/app/recolab-cli] [--engine recolab|bullet] [--iterations N] [--ir-hits H] [--data DIR] [--json OUT] [NAME ...]
 Prints one row per robot and the correlations over the robots that move at least 5 cm in RoboGen.
 """
 import argparse, csv, json, math, os, subprocess, sys, tempfile
@@ -90,10 +90,10 @@ def main():
     ap = argparse.ArgumentParser()
     here = os.path.dirname(os.path.abspath(__file__))
     ap.add_argument('--iterations', type=int, default=None, help='solver iterations per step (default: the simulator\'s)')
-    ap.add_argument('--joint-solver', default=None, help='the robot engine\'s solver (default: the simulator\'s)')
+    ap.add_argument('--joint-solver', default=None, help='the recolab engine\'s solver (default: the simulator\'s)')
     ap.add_argument('--ir-hits', default=None, help='what an IR sensor reads of several hits: nearest or robogen (default: the simulator\'s)')
     ap.add_argument('--cli', default=os.path.join(here, '..', '..', 'build', 'app', 'recolab-cli'))
-    ap.add_argument('--engine', default='robot')
+    ap.add_argument('--engine', default='recolab')
     ap.add_argument('--data', default=os.path.join(here, '..', '..', 'tests', 'data', 'robogen'))
     ap.add_argument('--json')
     ap.add_argument('names', nargs='*')

@@ -64,8 +64,8 @@ std::string notFitness(const Experiment& e, std::initializer_list<const char*> n
   for (const char* n : names) list += (list.empty() ? "'" : " or '") + std::string(n) + "'";
   return "applies only to the fitness " + list + " (here '" + scoredFitness(e) + "')";
 }
-std::string notRobotEngine(const Experiment& e) {
-  return e.sim.engine == sim::Engine::Robot ? "" : "applies only to the robot engine (/sim/engine)";
+std::string notRecolabEngine(const Experiment& e) {
+  return e.sim.engine == sim::Engine::Recolab ? "" : "applies only to the recolab engine (/sim/engine)";
 }
 std::string notRobogenBody(const Experiment& e) {
   return e.body.model == body::BodyModel::Robogen ? "" : "applies only to RoboGen bodies (/body/model)";
@@ -101,12 +101,12 @@ std::string notSwept(const Experiment& e) {
              ? ""
              : "applies only to swept hinges (jointSolver 'sweeps', or the bullet engine)";
 }
-std::string notRobotEngineRobogen(const Experiment& e) {
-  const std::string why = notRobotEngine(e);
+std::string notRecolabEngineRobogen(const Experiment& e) {
+  const std::string why = notRecolabEngine(e);
   return why.empty() ? notRobogenBody(e) : why;
 }
 std::string notArticulatedRobogen(const Experiment& e) {
-  std::string why = notRobotEngineRobogen(e);
+  std::string why = notRecolabEngineRobogen(e);
   if (!why.empty()) return why;
   return e.sim.jointSolver == sim::JointSolver::Articulated ? ""
                                                             : "applies only to jointSolver 'articulated'";
@@ -126,10 +126,10 @@ const Applies kWithGoal{"with a goal (every fitness but distance, or a goal give
 const Applies kAstar{"with fitness astar (or nsga2 over it)", notAstar};
 const Applies kAstarFamily{"with fitness astar or astar-replan (or nsga2 over them)", notAstarFamily};
 const Applies kReplan{"with fitness astar-replan (or nsga2 over it)", notReplan};
-const Applies kRobotEngine{"on the robot engine", notRobotEngine};
+const Applies kRecolabEngine{"on the recolab engine", notRecolabEngine};
 const Applies kSwept{"with jointSolver sweeps, or on the bullet engine", notSwept};
-const Applies kRobotEngineRobogen{"on the robot engine, with RoboGen bodies", notRobotEngineRobogen};
-const Applies kArticulatedRobogen{"on the robot engine's articulated solver, with RoboGen bodies",
+const Applies kRecolabEngineRobogen{"on the recolab engine, with RoboGen bodies", notRecolabEngineRobogen};
+const Applies kArticulatedRobogen{"on the recolab engine's articulated solver, with RoboGen bodies",
                                   notArticulatedRobogen};
 const Applies kBulletRobogen{"on the bullet engine, with RoboGen bodies", notBulletRobogen};
 const Applies kRobogenBody{"with RoboGen bodies", notRobogenBody};
@@ -335,9 +335,9 @@ std::vector<Parameter> buildTable() {
 
       // Simulation.
       entry("/sim/engine", "sim", K::Choice, "Physics engine", "", none,
-            "robot: ReCoLab's engine for one robot (about twice as fast); bullet: the same model in Bullet, "
-            "the reference.",
-            kAlways, "", names({sim::Engine::Robot, sim::Engine::Bullet}, sim::engineName)),
+            "recolab: ReCoLab's own engine for one robot (about five times as fast on RoboGen's starfish; "
+            "named robot before 0.9.0, still read); bullet: the same model in Bullet, the reference.",
+            kAlways, "", names({sim::Engine::Recolab, sim::Engine::Bullet}, sim::engineName)),
       entry("/sim/seconds", "sim", K::Real, "Evaluation length", "s",
             ParameterRange{0, sim::kMaxSeconds, true}, "Simulated time of one fitness evaluation.", kAlways,
             "at least one control period"),
@@ -353,7 +353,7 @@ std::vector<Parameter> buildTable() {
           "/sim/jointSolver", "sim", K::Choice, "Hinge solver", "", none,
           "articulated: the hinges exactly, as ODE's exact step (physics revision 6); direct: revision 5's; "
           "sweeps: Gauss-Seidel passes (revision 4).",
-          kRobotEngine, "",
+          kRecolabEngine, "",
           names({sim::JointSolver::Articulated, sim::JointSolver::Direct, sim::JointSolver::Sweeps},
                 sim::jointSolverName)),
       entry("/sim/jointIterations", "sim", K::Integer, "Hinge passes per iteration", "", closed(1, 100),
@@ -362,7 +362,7 @@ std::vector<Parameter> buildTable() {
       entry("/sim/contactPoints", "sim", K::Choice, "Contact points", "", none,
             "fresh: found anew every step, as ODE gives them to RoboGen; persistent: kept between steps "
             "(physics revision 4).",
-            kRobotEngineRobogen, "",
+            kRecolabEngineRobogen, "",
             names({sim::ContactPoints::Fresh, sim::ContactPoints::Persistent}, sim::contactPointsName)),
       entry("/sim/bulletContacts", "sim", K::Choice, "Contact model (bullet)", "", none,
             "robogen: RoboGen's soft contacts and friction; bullet: Bullet's own (physics revision 6 and "

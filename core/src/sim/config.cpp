@@ -77,7 +77,14 @@ int SimConfig::controlSteps() const {
 }
 
 std::string_view engineName(Engine e) {
-  return e == Engine::Bullet ? "bullet" : "robot";
+  return e == Engine::Bullet ? "bullet" : "recolab";
+}
+
+std::optional<Engine> engineFromName(std::string_view word) {
+  for (Engine e : {Engine::Recolab, Engine::Bullet})
+    if (word == engineName(e)) return e;
+  if (word == kFormerRecolabEngineName) return Engine::Recolab;
+  return std::nullopt;
 }
 
 std::string_view jointSolverName(JointSolver s) {
@@ -157,7 +164,10 @@ Json toJson(const SimConfig& c) {
 SimConfig simConfigFromJson(const JsonCursor& c) {
   c.requireObject();
   SimConfig s;
-  s.engine = choice(c, "engine", s.engine, {Engine::Robot, Engine::Bullet}, engineName);
+  if (auto f = c.optional("engine"); f && f->getString() == kFormerRecolabEngineName)
+    s.engine = Engine::Recolab;  // the engine's name before ReCoLab 0.9.0
+  else
+    s.engine = choice(c, "engine", s.engine, {Engine::Recolab, Engine::Bullet}, engineName);
   s.timeStep = c.getDouble("timeStep", s.timeStep);
   s.actuationHz = c.getDouble("actuationHz", s.actuationHz);
   s.seconds = c.getDouble("seconds", s.seconds);

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// The robot engine's SIMD lanes and constraint rows: a 3-vector in an SSE register (w lane zero), a row as
+// The recolab engine's SIMD lanes and constraint rows: a 3-vector in an SSE register (w lane zero), a row as
 // the iterations use it (Jacobians divided by the effective mass, M⁻¹Jᵀ per side, bounds and impulse), a
 // body's velocity changes, and one projected Gauss-Seidel update of a row. Internal to core/src/sim.
 

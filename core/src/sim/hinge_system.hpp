@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// The robot engine's hinge system (EngineParams::directJoints): its rows' couplings, their sparse block
+// The recolab engine's hinge system (EngineParams::directJoints): its rows' couplings, their sparse block
 // factorisation once per step, and the exact solve of the hinges for given velocity changes. Internal to
 // core/src/sim.
 

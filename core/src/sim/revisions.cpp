@@ -17,7 +17,7 @@ constexpr int kLastSweptRevision = 4;
 constexpr int kLastDirectRevision = 5;
 // Revision 6 and earlier gave the "bullet" engine Bullet's own contact model (sim.bulletContacts "bullet").
 constexpr int kLastBulletContactsRevision = 6;
-// Revision 7 and earlier bounded the robot engine's friction rows by their contacts' current normal
+// Revision 7 and earlier bounded the recolab engine's friction rows by their contacts' current normal
 // impulses (sim.frictionBounds "coupled").
 constexpr int kLastCoupledFrictionRevision = 7;
 // Revision 8 and earlier placed the parts exactly (SimConfig::partPlacement "exact").
@@ -67,9 +67,9 @@ bool revisionStillComputed(int revision, Engine engine) {
   if (revision == kPhysicsRevision) return true;
   // Revision 2 is what the "bullet" engine still computes, bit for bit.
   if (revision == kLastBulletRevision) return engine == Engine::Bullet;
-  // Revision 3: both engines for Recolab3 bodies with the stored solver settings; 4: the robot engine with
+  // Revision 3: both engines for Recolab3 bodies with the stored solver settings; 4: the recolab engine with
   // swept hinges and persistent contact points; 5: with the direct joint solver; 6: both engines with the
-  // bullet engine's own contact model; 7: the robot engine with coupled friction bounds; 8: both engines
+  // bullet engine's own contact model; 7: the recolab engine with coupled friction bounds; 8: both engines
   // with exact part placement; 9: both with the bullet engine's sequential impulses and revision 9's
   // placement.
   return revision >= kLastRecolab3Revision && revision < kPhysicsRevision;

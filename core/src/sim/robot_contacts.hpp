@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// The robot engine's contacts: every candidate pair of the robot's boxes with the floor, the arena's boxes
+// The recolab engine's contacts: every candidate pair of the robot's boxes with the floor, the arena's boxes
 // and each other, fixed when the robot is built (no broadphase), and each step's contact points in one
 // manifold per pair: box corners under the floor, ODE's box-box test (Bullet's btBoxBoxDetector) between
 // boxes, GJK/EPA where a cylinder is in the pair; found anew every step as ODE finds them for RoboGen

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// The robot engine's articulated rows (EngineParams::articulatedRows): the motor, contact and friction rows
+// The recolab engine's articulated rows (EngineParams::articulatedRows): the motor, contact and friction rows
 // with the hinges eliminated, and their LCP on the Schur complement, solved by projected Gauss-Seidel and
 // block principal pivoting. Internal to core/src/sim.
 

@@ -318,7 +318,7 @@ Simulation::Simulation(std::shared_ptr<const Model> model) {
   s.targets.assign(m.robot.motorJoints.size(), 0.0);
   s.sensors.assign(m.inputCount(), 0.0);
   s.bodyPoses.assign(m.robot.bodies.size(), Isometry3d::Identity());
-  if (m.config.engine == Engine::Robot) {
+  if (m.config.engine == Engine::Recolab) {
     s.engine = detail::Engine(
         std::make_unique<detail::RobotEngine>(m.robot, m.staticBoxes, bt(m.startFrame), m.robotEngine));
   } else {

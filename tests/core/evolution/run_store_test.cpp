@@ -258,7 +258,7 @@ TEST(RunStore, RecordsThePhysicsRevisionAndNamesAMismatch) {
   EXPECT_NE(store.physicsNotice().find("revision 1"), std::string::npos);
   // A run of this revision whose experiment names no engine (a hand-written file) has the default.
   store.setMeta("physics_revision", std::to_string(sim::kPhysicsRevision));
-  EXPECT_EQ(store.experiment().sim.engine, sim::Engine::Robot);
+  EXPECT_EQ(store.experiment().sim.engine, sim::Engine::Recolab);
   // Revision 6 and earlier gave the bullet engine Bullet's own contact model: an experiment stored then
   // without the field resumes with it, and computes what it computed then; one naming it keeps its choice.
   Json rev6 = toJson(smallExperiment());

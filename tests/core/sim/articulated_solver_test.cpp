@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// The robot engine's articulated solver (JointSolver::Articulated) against a second method: the direct
+// The recolab engine's articulated solver (JointSolver::Articulated) against a second method: the direct
 // solver run to convergence (1000 iterations a step) on RoboGen's own robots. The articulated solver reaches
 // that solution at the default 20 iterations where the direct solver does not (rotators turning loaded
 // limbs), keeps every hinge together, and agrees with it where both converge (the walking starfish).

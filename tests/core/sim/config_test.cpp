@@ -50,8 +50,20 @@ TEST(SimConfig, JsonRoundTrip) {
   EXPECT_EQ(simConfigFromJson(JsonCursor(j, "test")), c);
   EXPECT_EQ(c.stepsPerControl(), 10);
   // The engine: ReCoLab's by default, Bullet's when asked for, by name.
-  EXPECT_EQ(j.at("engine"), "robot");
-  EXPECT_EQ(SimConfig{}.engine, Engine::Robot);
+  EXPECT_EQ(j.at("engine"), "recolab");
+  EXPECT_EQ(SimConfig{}.engine, Engine::Recolab);
+  // Its name before ReCoLab 0.9.0 is still read, in JSON and on the command line, and written as today's.
+  Json former = j;
+  former["engine"] = "robot";
+  const SimConfig read = simConfigFromJson(JsonCursor(former, "test"));
+  EXPECT_EQ(read.engine, Engine::Recolab);
+  EXPECT_EQ(toJson(read).at("engine"), "recolab");
+  EXPECT_EQ(engineFromName("robot"), Engine::Recolab);
+  EXPECT_EQ(engineFromName("recolab"), Engine::Recolab);
+  EXPECT_EQ(engineFromName("bullet"), Engine::Bullet);
+  EXPECT_EQ(engineFromName("Robot"), std::nullopt);
+  former["engine"] = "robots";
+  EXPECT_THROW(simConfigFromJson(JsonCursor(former, "test")), FieldError);
   c.engine = Engine::Bullet;
   EXPECT_EQ(toJson(c).at("engine"), "bullet");
   EXPECT_EQ(simConfigFromJson(JsonCursor(toJson(c), "test")).engine, Engine::Bullet);

@@ -60,9 +60,9 @@ constexpr Reference kRobots[] = {{"robogen", "walkingStarfish"},
                                  {"robogen-parts", "parts-mixed"}};
 
 // `revision`: the physics of that revision, as a run stored with it resumes (RunStore::experiment): on the
-// bullet engine, revision 6 and earlier had Bullet's own contacts; on the robot engine, revision 7 and
+// bullet engine, revision 6 and earlier had Bullet's own contacts; on the recolab engine, revision 7 and
 // earlier had coupled friction bounds; on both, revision 8 and earlier placed the parts exactly; on the
-// bullet engine, revision 9 and earlier solved by sequential impulses. The robot engine computes revision 6
+// bullet engine, revision 9 and earlier solved by sequential impulses. The recolab engine computes revision 6
 // bit for bit in revision 7 and revision 9 in revision 10, the bullet engine revision 7 in revision 8.
 std::uint64_t trajectoryHash(const Reference& r, Engine engine, int revision = kPhysicsRevision) {
   const robot::Robot robot = robot::loadRobot(data(r.set) / r.name / "robot.json");
@@ -86,51 +86,51 @@ struct Golden {
 };
 // Recorded with the Debian 12 toolchain (GCC 12, Bullet 3.24) on x86-64.
 constexpr Golden kGolden[] = {
-    {10, Engine::Robot, "walkingStarfish", 0x5cd416fb08913a6dull},
-    {10, Engine::Robot, "gait-snake-o1", 0xcaf1c388ec64ea0eull},
-    {10, Engine::Robot, "evolved-s11-g20", 0xd1cebf4d5ccd9d96ull},
-    {10, Engine::Robot, "rand-015", 0x953a05b7f50b64b5ull},
-    {10, Engine::Robot, "parts-mixed", 0x49b4a2bda82444ebull},
+    {10, Engine::Recolab, "walkingStarfish", 0x5cd416fb08913a6dull},
+    {10, Engine::Recolab, "gait-snake-o1", 0xcaf1c388ec64ea0eull},
+    {10, Engine::Recolab, "evolved-s11-g20", 0xd1cebf4d5ccd9d96ull},
+    {10, Engine::Recolab, "rand-015", 0x953a05b7f50b64b5ull},
+    {10, Engine::Recolab, "parts-mixed", 0x49b4a2bda82444ebull},
     {10, Engine::Bullet, "walkingStarfish", 0x8fed0d4df5fed14bull},
     {10, Engine::Bullet, "gait-snake-o1", 0xc0c76c3e5a03c06eull},
     {10, Engine::Bullet, "evolved-s11-g20", 0x6ee402838a0a0352ull},
     {10, Engine::Bullet, "rand-015", 0x0492219a591f569full},
     {10, Engine::Bullet, "parts-mixed", 0x0959002b0e646896ull},
-    {9, Engine::Robot, "walkingStarfish", 0x5cd416fb08913a6dull},
-    {9, Engine::Robot, "gait-snake-o1", 0xcaf1c388ec64ea0eull},
-    {9, Engine::Robot, "evolved-s11-g20", 0xd1cebf4d5ccd9d96ull},
-    {9, Engine::Robot, "rand-015", 0x953a05b7f50b64b5ull},
-    {9, Engine::Robot, "parts-mixed", 0x49b4a2bda82444ebull},
+    {9, Engine::Recolab, "walkingStarfish", 0x5cd416fb08913a6dull},
+    {9, Engine::Recolab, "gait-snake-o1", 0xcaf1c388ec64ea0eull},
+    {9, Engine::Recolab, "evolved-s11-g20", 0xd1cebf4d5ccd9d96ull},
+    {9, Engine::Recolab, "rand-015", 0x953a05b7f50b64b5ull},
+    {9, Engine::Recolab, "parts-mixed", 0x49b4a2bda82444ebull},
     {9, Engine::Bullet, "walkingStarfish", 0x81e80335b78cb0adull},
     {9, Engine::Bullet, "gait-snake-o1", 0xab78b273b42de268ull},
     {9, Engine::Bullet, "evolved-s11-g20", 0x3e2ce1aa2339525cull},
     {9, Engine::Bullet, "rand-015", 0x2ccb14e088ff41f0ull},
     {9, Engine::Bullet, "parts-mixed", 0xb2b64d62ed38893aull},
-    {8, Engine::Robot, "walkingStarfish", 0x5a330130c56d0917ull},
-    {8, Engine::Robot, "gait-snake-o1", 0x1a8c8afcbe4ee797ull},
-    {8, Engine::Robot, "evolved-s11-g20", 0x2508b590e702fb45ull},
-    {8, Engine::Robot, "rand-015", 0xf088c2ad150b7b7eull},
-    {8, Engine::Robot, "parts-mixed", 0x49b4a2bda82444ebull},
+    {8, Engine::Recolab, "walkingStarfish", 0x5a330130c56d0917ull},
+    {8, Engine::Recolab, "gait-snake-o1", 0x1a8c8afcbe4ee797ull},
+    {8, Engine::Recolab, "evolved-s11-g20", 0x2508b590e702fb45ull},
+    {8, Engine::Recolab, "rand-015", 0xf088c2ad150b7b7eull},
+    {8, Engine::Recolab, "parts-mixed", 0x49b4a2bda82444ebull},
     {8, Engine::Bullet, "walkingStarfish", 0x3b777833e28b280cull},
     {8, Engine::Bullet, "gait-snake-o1", 0x5620ef8908be73c7ull},
     {8, Engine::Bullet, "evolved-s11-g20", 0x391f8c54ecd5646cull},
     {8, Engine::Bullet, "rand-015", 0xeba2dbe2d1285b39ull},
     {8, Engine::Bullet, "parts-mixed", 0xb2b64d62ed38893aull},
-    {7, Engine::Robot, "walkingStarfish", 0x05b1ed75326e5917ull},
-    {7, Engine::Robot, "gait-snake-o1", 0xb948248a694dfe67ull},
-    {7, Engine::Robot, "evolved-s11-g20", 0xe4962cf8dbcebcceull},
-    {7, Engine::Robot, "rand-015", 0xab36b94f5bed43b2ull},
-    {7, Engine::Robot, "parts-mixed", 0x20f1f7db7ff65d21ull},
+    {7, Engine::Recolab, "walkingStarfish", 0x05b1ed75326e5917ull},
+    {7, Engine::Recolab, "gait-snake-o1", 0xb948248a694dfe67ull},
+    {7, Engine::Recolab, "evolved-s11-g20", 0xe4962cf8dbcebcceull},
+    {7, Engine::Recolab, "rand-015", 0xab36b94f5bed43b2ull},
+    {7, Engine::Recolab, "parts-mixed", 0x20f1f7db7ff65d21ull},
     {7, Engine::Bullet, "walkingStarfish", 0x3b777833e28b280cull},
     {7, Engine::Bullet, "gait-snake-o1", 0x5620ef8908be73c7ull},
     {7, Engine::Bullet, "evolved-s11-g20", 0x391f8c54ecd5646cull},
     {7, Engine::Bullet, "rand-015", 0xeba2dbe2d1285b39ull},
     {7, Engine::Bullet, "parts-mixed", 0xb2b64d62ed38893aull},
-    {6, Engine::Robot, "walkingStarfish", 0x05b1ed75326e5917ull},
-    {6, Engine::Robot, "gait-snake-o1", 0xb948248a694dfe67ull},
-    {6, Engine::Robot, "evolved-s11-g20", 0xe4962cf8dbcebcceull},
-    {6, Engine::Robot, "rand-015", 0xab36b94f5bed43b2ull},
-    {6, Engine::Robot, "parts-mixed", 0x20f1f7db7ff65d21ull},
+    {6, Engine::Recolab, "walkingStarfish", 0x05b1ed75326e5917ull},
+    {6, Engine::Recolab, "gait-snake-o1", 0xb948248a694dfe67ull},
+    {6, Engine::Recolab, "evolved-s11-g20", 0xe4962cf8dbcebcceull},
+    {6, Engine::Recolab, "rand-015", 0xab36b94f5bed43b2ull},
+    {6, Engine::Recolab, "parts-mixed", 0x20f1f7db7ff65d21ull},
     {6, Engine::Bullet, "walkingStarfish", 0x595fcb96b66b1bdcull},
     {6, Engine::Bullet, "gait-snake-o1", 0x170a12110e97975cull},
     {6, Engine::Bullet, "evolved-s11-g20", 0x3111e14a6043cdd2ull},
@@ -139,7 +139,7 @@ constexpr Golden kGolden[] = {
 };
 
 TEST(Determinism, TrajectoriesMatchThePhysicsRevisionsFingerprint) {
-  for (const Engine engine : {Engine::Robot, Engine::Bullet}) {
+  for (const Engine engine : {Engine::Recolab, Engine::Bullet}) {
     for (const Reference& r : kRobots) {
       SCOPED_TRACE(std::string(engineName(engine)) + " " + r.name);
       const Golden* golden = nullptr;
@@ -151,7 +151,7 @@ TEST(Determinism, TrajectoriesMatchThePhysicsRevisionsFingerprint) {
       std::snprintf(text, sizeof text, "0x%016llxull", static_cast<unsigned long long>(hash));
       if (golden == nullptr) {
         ADD_FAILURE() << "no fingerprint for physics revision " << kPhysicsRevision << ": add {"
-                      << kPhysicsRevision << ", Engine::" << (engine == Engine::Robot ? "Robot" : "Bullet")
+                      << kPhysicsRevision << ", Engine::" << (engine == Engine::Recolab ? "Recolab" : "Bullet")
                       << ", \"" << r.name << "\", " << text << "}";
         continue;
       }
@@ -171,13 +171,13 @@ TEST(Determinism, EarlierRevisionsAreStillComputedForTheirRuns) {
       if (std::strcmp(x.name, g.name) == 0) r = &x;
     ASSERT_NE(r, nullptr) << g.name;
     EXPECT_EQ(trajectoryHash(*r, g.engine, g.revision), g.hash)
-        << "revision " << g.revision << " " << (g.engine == Engine::Robot ? "robot " : "bullet ") << g.name;
+        << "revision " << g.revision << " " << (g.engine == Engine::Recolab ? "recolab " : "bullet ") << g.name;
   }
 }
 
 TEST(Determinism, TrajectoriesAreTheSameOnManyThreadsAtOnce) {
   std::vector<std::pair<Reference, Engine>> cases;
-  for (const Engine engine : {Engine::Robot, Engine::Bullet})
+  for (const Engine engine : {Engine::Recolab, Engine::Bullet})
     for (const Reference& r : kRobots) cases.emplace_back(r, engine);
   std::vector<std::uint64_t> alone(cases.size()), together(cases.size());
   for (std::size_t i = 0; i < cases.size(); ++i) alone[i] = trajectoryHash(cases[i].first, cases[i].second);

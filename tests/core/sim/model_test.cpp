@@ -84,7 +84,7 @@ std::uint64_t run(Simulation& sim, const brain::BrainGenome& brain, std::uint64_
 }
 
 class ModelEngines : public ::testing::TestWithParam<Engine> {};
-INSTANTIATE_TEST_SUITE_P(Model, ModelEngines, ::testing::Values(Engine::Robot, Engine::Bullet),
+INSTANTIATE_TEST_SUITE_P(Model, ModelEngines, ::testing::Values(Engine::Recolab, Engine::Bullet),
                          [](const auto& info) { return std::string(engineName(info.param)); });
 
 TEST_P(ModelEngines, SimulationsOfOneModelRunAsTheConvenienceConstructorsDo) {
@@ -154,7 +154,7 @@ TEST_P(ModelEngines, OneModelRunsOnFourThreadsAtOnce) {
 }
 
 TEST(Model, IsSharedNotCopied) {
-  const Scene s = scene(Engine::Robot);
+  const Scene s = scene(Engine::Recolab);
   auto model = std::make_shared<const Model>(s.robot, s.arena, s.config);
   const Model* address = model.get();
   Simulation a(model), b(model);
@@ -171,7 +171,7 @@ TEST(Model, IsSharedNotCopied) {
 }
 
 TEST(Model, AnswersWhatTheSimulationDid) {
-  const Scene s = scene(Engine::Robot);
+  const Scene s = scene(Engine::Recolab);
   const arena::Pose2 start{0.1, -0.2, 0.5};
   const auto model = std::make_shared<const Model>(s.robot, s.arena, s.config, &start);
   const Simulation sim(model);
@@ -195,7 +195,7 @@ TEST(Model, AnswersWhatTheSimulationDid) {
 }
 
 TEST(Model, RefusesWhatCannotBeSimulated) {
-  const Scene s = scene(Engine::Robot);
+  const Scene s = scene(Engine::Recolab);
   EXPECT_THROW(Simulation(std::shared_ptr<const Model>{}), Error);
   SimConfig bad = s.config;
   bad.timeStep = 0;

@@ -386,7 +386,7 @@ TEST(RobogenFidelity, RobotsRobogenRejectsAsSelfIntersectingAreRejected) {
 
 class StarfishMotion : public ::testing::TestWithParam<Engine> {};
 
-INSTANTIATE_TEST_SUITE_P(RobogenFidelity, StarfishMotion, ::testing::Values(Engine::Robot, Engine::Bullet),
+INSTANTIATE_TEST_SUITE_P(RobogenFidelity, StarfishMotion, ::testing::Values(Engine::Recolab, Engine::Bullet),
                          [](const ::testing::TestParamInfo<Engine>& info) {
                            return std::string(engineName(info.param));
                          });
@@ -438,14 +438,14 @@ TEST_P(StarfishMotion, HingeAnglesAndDisplacementFollowRobogen) {
 
 class MovingRobots : public ::testing::TestWithParam<Engine> {};
 
-INSTANTIATE_TEST_SUITE_P(RobogenFidelity, MovingRobots, ::testing::Values(Engine::Robot, Engine::Bullet),
+INSTANTIATE_TEST_SUITE_P(RobogenFidelity, MovingRobots, ::testing::Values(Engine::Recolab, Engine::Bullet),
                          [](const ::testing::TestParamInfo<Engine>& info) {
                            return std::string(engineName(info.param));
                          });
 
 TEST_P(MovingRobots, DisplacementsOfTheMovingRobotsTrackRobogen) {
   const Engine engine = GetParam();
-  const WithinFloors floors = engine == Engine::Robot ? kRobotEngineFloors : kBulletEngineFloors;
+  const WithinFloors floors = engine == Engine::Recolab ? kRobotEngineFloors : kBulletEngineFloors;
   std::vector<double> ours, theirs, oursRobust, theirsRobust;
   int within = 0, invalid = 0, robustWithin = 0;
   const std::set<std::string> robust = readRobust();
@@ -507,7 +507,7 @@ TEST_P(MovingRobots, DisplacementsOfTheMovingRobotsTrackRobogen) {
 // that turn a loaded limb (parts-rotators, parts-mixed; physics revision 5 left their motors 11 and 105
 // degrees RMS from RoboGen's at 20 iterations), see docs/fidelity.md.
 class RotationalMotion : public ::testing::TestWithParam<Engine> {};
-INSTANTIATE_TEST_SUITE_P(RobogenFidelity, RotationalMotion, ::testing::Values(Engine::Robot, Engine::Bullet),
+INSTANTIATE_TEST_SUITE_P(RobogenFidelity, RotationalMotion, ::testing::Values(Engine::Recolab, Engine::Bullet),
                          [](const auto& info) { return std::string(engineName(info.param)); });
 
 TEST_P(RotationalMotion, WheelsWhegsAndTheImulessCoreMoveAsInRobogen) {
@@ -522,7 +522,7 @@ TEST_P(RotationalMotion, WheelsWhegsAndTheImulessCoreMoveAsInRobogen) {
   // rolling a brick 0.06 / 0.06. (Revision 6, robot engine: 0.01, 0.14, 6.9, 0.16, 0.35 and 37; revision 9,
   // bullet engine: 11.5, 7.4, 103, 0.5, 21 and 77.) The rotators drag their bricks with stick and slip:
   // their displacement (0.86 / 0.95 of RoboGen's) is printed, not asserted, on the robot engine.
-  const bool robot = engine == Engine::Robot;
+  const bool robot = engine == Engine::Recolab;
   const std::vector<Expect> asserted{{"parts-car", 1.0, true},        {"parts-cart", 1.0, true},
                                      {"parts-whegs", 1.0, true},      {"parts-noimu-quad", 1.0, true},
                                      {"parts-rotators", 1.0, !robot}, {"parts-mixed", 1.0, true}};
@@ -572,7 +572,7 @@ TEST_P(RotationalMotion, WheelsWhegsAndTheImulessCoreMoveAsInRobogen) {
 // floor at 19.7 cm: RoboGen reads the floor (trace.csv, 0.228 = 1 - 0.197 / 0.255). IrHits::Robogen reads
 // it too; IrHits::Nearest reads the box (0.71).
 class IrHitsMotion : public ::testing::TestWithParam<Engine> {};
-INSTANTIATE_TEST_SUITE_P(RobogenFidelity, IrHitsMotion, ::testing::Values(Engine::Robot, Engine::Bullet),
+INSTANTIATE_TEST_SUITE_P(RobogenFidelity, IrHitsMotion, ::testing::Values(Engine::Recolab, Engine::Bullet),
                          [](const auto& info) { return std::string(engineName(info.param)); });
 
 TEST_P(IrHitsMotion, AnIrRayThroughTheRobotsOwnPartsReadsTheFloorAsInRobogen) {

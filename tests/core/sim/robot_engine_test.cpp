@@ -150,21 +150,21 @@ namespace {
 // The two engines simulate the same model: over many random robots the distances they travel agree closely.
 // Gaits are chaotic, so a single robot may travel twice as far in one engine as in the other (as it may after
 // any change of rounding in either); forty robots make the population's statistics stable. With Bullet's own
-// contacts on the bullet engine (physics revision 6) the correlation is 0.94 and the robot engine's total
+// contacts on the bullet engine (physics revision 6) the correlation is 0.94 and the recolab engine's total
 // distance 0.96 of the bullet engine's; with RoboGen's contacts on both (revision 7) 0.93 and 1.13. Both
 // engines then share the contact model, but the bullet engine sweeps the hinges and contacts by Gauss-Seidel
 // instead of solving them on the articulated robot, and its robots travel a little less far: over RoboGen's
-// 32 moving robots the robot engine's total distance is 1.10 of the bullet engine's, RoboGen's 1.16
-// (docs/fidelity.md). The bounds below hold either way. From revision 8 the robot engine bounds friction as
+// 32 moving robots the recolab engine's total distance is 1.10 of the bullet engine's, RoboGen's 1.16
+// (docs/fidelity.md). The bounds below hold either way. From revision 8 the recolab engine bounds friction as
 // ODE does for RoboGen (SimConfig::frictionBounds "ode") and the bullet engine still as revision 7 did, so
-// the two share one model with the robot engine's "coupled" bounds, which this test compares (with "ode"
-// the robot engine's random robots travel 1.23 times as far as the bullet engine's, correlation 0.92). From
+// the two share one model with the recolab engine's "coupled" bounds, which this test compares (with "ode"
+// the recolab engine's random robots travel 1.23 times as far as the bullet engine's, correlation 0.92). From
 // revision 9 both engines place the parts where RoboGen's float build puts them (sim.partPlacement
-// "robogen"); these forty robots then travel 1.46 times as far on the robot engine (correlation 0.95), the
+// "robogen"); these forty robots then travel 1.46 times as far on the recolab engine (correlation 0.95), the
 // sum carried by one robot (seed 39: 0.30 m against 0.16 m; the others move 6 cm or less), and the test kept
 // revision 8's exact placement with its coupled bounds. From revision 10 the bullet engine solves every step
 // exactly with ODE's friction bounds (SimConfig::bulletSolver "dantzig"), so both engines at their defaults
-// share one model again: correlation 0.9995, the robot engine's total distance 1.10 of the bullet engine's
+// share one model again: correlation 0.9995, the recolab engine's total distance 1.10 of the bullet engine's
 // (with the exact layout 0.999 and 0.86).
 TEST(Engines, RandomRobotsTravelAlikeInBothEngines) {
   arena::Arena arena;
@@ -172,7 +172,7 @@ TEST(Engines, RandomRobotsTravelAlikeInBothEngines) {
   std::vector<double> robot, bullet;
   for (std::uint64_t seed = 1; seed <= 40; ++seed) {
     const robot::Robot r = test::randomRobot(seed, 4, 14);
-    for (const Engine engine : {Engine::Robot, Engine::Bullet}) {
+    for (const Engine engine : {Engine::Recolab, Engine::Bullet}) {
       SimConfig config;
       config.engine = engine;
       Simulation sim(r, arena, config);
@@ -180,7 +180,7 @@ TEST(Engines, RandomRobotsTravelAlikeInBothEngines) {
       options.seconds = 10;
       const EvaluationOutcome o = runEpisode(sim, r.brain, options);
       ASSERT_TRUE(o.valid) << "seed " << seed << ": " << o.invalidReason;
-      (engine == Engine::Robot ? robot : bullet)
+      (engine == Engine::Recolab ? robot : bullet)
           .push_back(std::hypot(o.end.x - o.start.x, o.end.y - o.start.y));
     }
   }

@@ -37,7 +37,7 @@ class Engines : public ::testing::TestWithParam<Engine> {
   }
 };
 
-INSTANTIATE_TEST_SUITE_P(Simulation, Engines, ::testing::Values(Engine::Robot, Engine::Bullet),
+INSTANTIATE_TEST_SUITE_P(Simulation, Engines, ::testing::Values(Engine::Recolab, Engine::Bullet),
                          [](const ::testing::TestParamInfo<Engine>& info) {
                            return std::string(engineName(info.param));
                          });

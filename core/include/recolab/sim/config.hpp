@@ -4,6 +4,7 @@
 
 #include <optional>
 #include <string>
+#include <string_view>
 #include <utility>
 
 #include "recolab/common/json.hpp"
@@ -28,11 +29,11 @@ struct NoiseConfig {
 };
 
 /// The rigid-body engine behind a simulation. Both simulate the same physics model (docs/performance-sim.md):
-/// `Robot` is ReCoLab's engine written for one robot in a box arena (the default, about twice as fast);
+/// `Recolab` ("recolab"; "robot" before ReCoLab 0.9.0) is ReCoLab's own engine written for one robot in a box arena (the default, about twice as fast);
 /// `Bullet` runs the same robot in Bullet's btDiscreteDynamicsWorld, the reference it is tested against.
-enum class Engine { Robot, Bullet };
+enum class Engine { Recolab, Bullet };
 
-/// How the `robot` engine solves the hinges (docs/fidelity.md). `Articulated`: the hinges' pivot and axis
+/// How the `recolab` engine solves the hinges (docs/fidelity.md). `Articulated`: the hinges' pivot and axis
 /// rows exactly (a sparse factorisation of their coupled system once per step), and the servo, contact and
 /// friction rows by Gauss-Seidel on their coupling through the articulated robot, so that every update
 /// holds the hinges exactly, as ODE's exact solver does for RoboGen. `Direct`: the hinges exactly in each
@@ -41,7 +42,7 @@ enum class Engine { Robot, Bullet };
 /// revision 4). The `bullet` engine sweeps.
 enum class JointSolver { Direct, Sweeps, Articulated };
 
-/// How the `robot` engine finds a Robogen body's contact points. `Fresh`: anew every step, penetrating
+/// How the `recolab` engine finds a Robogen body's contact points. `Fresh`: anew every step, penetrating
 /// points only, as ODE's collision tests give them to RoboGen. `Persistent`: kept from step to step in
 /// Bullet-style manifolds within a breaking threshold (physics revision 4). The `bullet` engine finds them
 /// anew with RoboGen's contacts (BulletContacts::Robogen) and keeps Bullet's manifolds otherwise; Recolab3
@@ -51,10 +52,10 @@ enum class ContactPoints { Fresh, Persistent };
 /// The `bullet` engine's contact model for Robogen bodies (docs/fidelity.md). `Robogen`: RoboGen's soft
 /// contacts (ODE's soft ERP 0.96 and CFM 0.01 on every contact point, force-dependent slip 0.01 as CFM on
 /// the friction rows, no split impulse), its friction pyramid on the contact's fixed tangent basis, its
-/// joint error reduction 0.1, and its self-collision rule (hinged bodies collide too), as the `robot` engine
+/// joint error reduction 0.1, and its self-collision rule (hinged bodies collide too), as the `recolab` engine
 /// has them. `Bullet`: Bullet's own (rigid contacts with split impulse, friction along the sliding
 /// direction, Bullet's joint error reduction 0.2, hinged bodies never collide), as runs stored with physics
-/// revision 6 or earlier used on the `bullet` engine. The `robot` engine and Recolab3 bodies ignore it.
+/// revision 6 or earlier used on the `bullet` engine. The `recolab` engine and Recolab3 bodies ignore it.
 enum class BulletContacts { Robogen, Bullet };
 
 /// The `bullet` engine's constraint solver with RoboGen's contact model (docs/fidelity.md, revision 10).
@@ -63,15 +64,15 @@ enum class BulletContacts { Robogen, Bullet };
 /// steps (Bullet's MLCP solver; the rare steps it cannot solve fall back to `Sequential`). `Sequential`:
 /// Bullet's sequential impulses, `solverIterations` Gauss-Seidel iterations with `jointIterations` hinge
 /// passes each, as runs stored with physics revision 9 or earlier used. Bullet's own contacts
-/// (BulletContacts::Bullet), Recolab3 bodies and the `robot` engine ignore it.
+/// (BulletContacts::Bullet), Recolab3 bodies and the `recolab` engine ignore it.
 enum class BulletSolver { Dantzig, Sequential };
 
-/// How the `robot` engine bounds a Robogen body's friction rows (docs/fidelity.md, revision 8). `Ode`: as
+/// How the `recolab` engine bounds a Robogen body's friction rows (docs/fidelity.md, revision 8). `Ode`: as
 /// ODE's Dantzig solver does for RoboGen, every friction row is bounded by μ times its contact's normal
 /// impulse as solved with every friction impulse zero (the servos and normals are solved first; then all
 /// rows, with those bounds fixed). `Coupled`: the bounds follow the contact's current normal impulse, the
 /// Coulomb cone of the final solution (physics revisions 6 and 7, which runs stored with them resume with).
-/// The `bullet` engine, and the `robot` engine's other joint solvers, ignore it.
+/// The `bullet` engine, and the `recolab` engine's other joint solvers, ignore it.
 enum class FrictionBounds { Ode, Coupled };
 
 /// Where a Robogen body's parts are at t = 0 (docs/fidelity.md, revision 9). `Robogen`: where RoboGen's own
@@ -96,7 +97,7 @@ enum class PartPlacement { Robogen, Exact, RobogenCapped };
 enum class IrHits { Nearest, Robogen };
 
 struct SimConfig {
-  Engine engine = Engine::Robot;
+  Engine engine = Engine::Recolab;
   double timeStep = 0.005;    ///< physics step, s
   double actuationHz = 25.0;  ///< brain and servo-target update rate, Hz (every 8 steps by default)
   double seconds = 8.0;       ///< evaluation length, s
@@ -169,8 +170,14 @@ inline constexpr double kMaxSeconds = 3600.0;
 /// would run no step): {field name, reason}. nullopt when the times make a meaningful evaluation.
 std::optional<std::pair<std::string, std::string>> timeProblem(const SimConfig& c);
 
-/// "robot" or "bullet", as in the JSON form.
+/// "recolab" or "bullet", as in the JSON form.
 std::string_view engineName(Engine e);
+/// The name the `recolab` engine had before ReCoLab 0.9.0. Experiments, run databases, study files and
+/// scripts written with it are still read: it names Engine::Recolab wherever an engine is named.
+inline constexpr std::string_view kFormerRecolabEngineName = "robot";
+/// The engine a JSON or command-line word names (engineName(), or kFormerRecolabEngineName); nullopt for any
+/// other word.
+std::optional<Engine> engineFromName(std::string_view word);
 /// "direct" or "sweeps", as in the JSON form.
 std::string_view jointSolverName(JointSolver s);
 /// "fresh" or "persistent", as in the JSON form.

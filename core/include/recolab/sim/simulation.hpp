@@ -35,19 +35,19 @@ namespace recolab::sim {
 /// 4: robots built as RoboGen builds them (body::BodyModel::Robogen), hinge rows converged
 /// (SimConfig::jointIterations), RoboGen's 2 mm start drop (docs/fidelity.md). Revision 3 is still what
 /// a Recolab3 body with one hinge pass and no drop computes, so revision-3 runs resume unchanged; 5: the
-/// robot engine solves the hinges directly (SimConfig::jointSolver) and finds contact points anew every
+/// recolab engine solves the hinges directly (SimConfig::jointSolver) and finds contact points anew every
 /// step as ODE does (SimConfig::contactPoints), and the gyroscope's turn angle comes from atan2
 /// (SimConfig::acosTurnRate); revision 4 is still what swept hinges, persistent points and the acos turn
-/// angle compute; 6: the robot engine solves the servo, contact and friction rows on the articulated robot
+/// angle compute; 6: the recolab engine solves the servo, contact and friction rows on the articulated robot
 /// (SimConfig::jointSolver "articulated"); revision 5 is still what the "direct" joint solver computes; 7:
 /// the bullet engine has RoboGen's contact model for Robogen bodies (SimConfig::bulletContacts); revision 6
-/// is still what "bullet" contacts compute, and the robot engine computes revision 6 bit for bit; 8: the
-/// robot engine bounds friction as ODE does for RoboGen (SimConfig::frictionBounds "ode"); revision 7 is
+/// is still what "bullet" contacts compute, and the recolab engine computes revision 6 bit for bit; 8: the
+/// recolab engine bounds friction as ODE does for RoboGen (SimConfig::frictionBounds "ode"); revision 7 is
 /// still what "coupled" bounds compute, and the bullet engine computes revision 7 bit for bit; 9: both
 /// engines place a Robogen body's parts where RoboGen's single-precision build puts them
 /// (SimConfig::partPlacement "robogen"); revision 8 is still what "exact" placement computes; 10: the bullet
 /// engine solves each step's rows exactly, as ODE does for RoboGen (SimConfig::bulletSolver "dantzig");
-/// revision 9 is still what "sequential" computes, and the robot engine computes revision 9 bit for bit.
+/// revision 9 is still what "sequential" computes, and the recolab engine computes revision 9 bit for bit.
 inline constexpr int kPhysicsRevision = 10;
 
 /// The core's pose in the world, m and rad.

@@ -34,7 +34,7 @@ foreach(_dir IN LISTS _mujoco_includes)
 endforeach()
 set_target_properties(mujoco::mujoco PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_mujoco_kept}")
 
-add_executable(recolab-bench-mujoco main.cpp mjcf.cpp)
+add_executable(recolab-bench-mujoco main.cpp mjcf.cpp mujoco_robot.cpp)
 target_link_libraries(recolab-bench-mujoco PRIVATE recolab_sim mujoco::mujoco)
 # The simulator's physics model and ray casts (core/src/sim) and the benchmarks' reference robots (app/cli).
 target_include_directories(recolab-bench-mujoco PRIVATE ${PROJECT_SOURCE_DIR}/core/src ${PROJECT_SOURCE_DIR}/app/cli)

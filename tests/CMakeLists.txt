@@ -140,6 +140,10 @@ if(RECOLAB_BUILD_GUI)
     set_tests_properties(widgets.${name} PROPERTIES LABELS "gui" TIMEOUT 600 RUN_SERIAL TRUE
                          ENVIRONMENT "RECOLAB_CLI=$<TARGET_FILE:recolab-cli>")
   endforeach()
+  # The 3D view's test is one program in two files: its tests of the view and the replay (view3d_test.cpp)
+  # and of the printed-parts look and the videos.
+  target_sources(view3d_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/widgets/view3d_test.hpp
+                                     ${CMAKE_CURRENT_SOURCE_DIR}/widgets/view3d_test_printed_video.cpp)
 endif()
 
 # Fuzz tests (tests/fuzz): seeded mutations of every kind of input file, a few thousand per loader; each

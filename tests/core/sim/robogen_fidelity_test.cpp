@@ -1,52 +1,43 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// Golden fidelity tests: ReCoLab against reference data recorded from RoboGen itself (tests/data/robogen,
-// see its README.md; recorded by tools/robogen-record.sh, compared interactively by
-// tools/robogen-compare.sh).
-// 1. Geometry: every recorded robot is built where RoboGen builds it (part roots, hinge axes at t = 0), and
-//    the self-intersection check agrees with RoboGen's on the recorded and on the rejected robots.
+// Golden fidelity tests of the motion: ReCoLab against reference data recorded from RoboGen itself
+// (tests/data/robogen, see its README.md; recorded by tools/robogen-record.sh, compared interactively by
+// tools/robogen-compare.sh). The geometry at t = 0 is tested in robogen_fidelity_geometry_test.cpp.
 // 2. Motion: the walking starfish's hinge angles and displacement follow RoboGen's, on both engines.
 // 3. The set: how well ReCoLab's 8 s displacements of every moving robot track RoboGen's (regression floor).
 // 4. The part types beyond hinges, bricks, bars and sensors (tests/data/robogen-parts: wheels, whegs,
-//    rotators, the IMU-less core): geometry as in 1., the motors' angles and the displacement over 8 s.
+//    rotators, the IMU-less core): the motors' angles and the displacement over 8 s.
+// 5. What an IR sensor reads when its ray passes through the robot's own parts.
 
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
-#include <fstream>
 #include <iomanip>
 #include <iostream>
-#include <map>
 #include <numbers>
 #include <set>
 #include <sstream>
 #include <string>
 #include <vector>
 
-#include "recolab/arena/arena.hpp"
 #include "recolab/body/body.hpp"
 #include "recolab/body/geometry.hpp"
-#include "recolab/body/robogen_build.hpp"
 #include "recolab/robot/robot.hpp"
 #include "recolab/sim/simulation.hpp"
+#include "support/robogen_reference.hpp"
 
 namespace recolab::sim {
 namespace {
 
+using namespace recolab::test;
+
 // ---- Thresholds -------------------------------------------------------------------------------------------
 
-// Physics revision 9 on (RoboGen's float build emulated: sim.partPlacement "robogen"): part roots of
-// all 78 robots where geom.txt has them to its print (1 um; the exact layout of revision 8 left them up to
-// 0.28 mm off), those of the robots with rotational parts (exact layout) within 0.3 mm; hinge axes within
-// 0.1 degrees (geom.txt's 6 decimals); starfish hinge angles within 0.4 (robot) / 1.3 (bullet) degrees RMS;
-// starfish displacement 2.11 (robot) / 2.08 (bullet) vs RoboGen's 2.12 m, racing fitness 1.99 / 1.97 vs
-// 2.01 m (physics revision 10).
-constexpr double kRootToleranceM = 0.001;         // part roots at t = 0: the target
-constexpr double kEmulatedRootToleranceM = 5e-6;  // part roots of a body whose float build is emulated
-constexpr double kAxisToleranceDeg = 1.0;         // hinge axes at t = 0
-constexpr double kHingeRmsDeg = 2.0;              // starfish hinge angles over 8 s
+// Physics revision 9 on (RoboGen's float build emulated: sim.partPlacement "robogen"): starfish hinge
+// angles within 0.4 (robot) / 1.3 (bullet) degrees RMS; starfish displacement 2.11 (robot) / 2.08 (bullet)
+// vs RoboGen's 2.12 m, racing fitness 1.99 / 1.97 vs 2.01 m (physics revision 10).
+constexpr double kHingeRmsDeg = 2.0;         // starfish hinge angles over 8 s
 constexpr double kRelativeTolerance = 0.25;  // starfish displacement and racing fitness; the set's "within"
 
 // The set of moving robots (index.csv moves = 1), on each engine with its default settings. The fidelity
@@ -79,149 +70,7 @@ constexpr WithinFloors kBulletEngineFloors{24, 19};
 constexpr int kMaxInvalid = 0;  // target 0
 constexpr int kMinMoving = 30;  // robots with moves = 1 in index.csv (32 today)
 
-// ---- Reference data ---------------------------------------------------------------------------------------
-
-// The recorded sets: "robogen" (hinges, bricks, bars, sensors) and "robogen-parts" (rotational parts).
-constexpr const char* kMainSet = "robogen";
-constexpr const char* kPartsSet = "robogen-parts";
-
-std::filesystem::path dataDir(const std::string& set = kMainSet) {
-  return std::filesystem::path(RECOLAB_TEST_DATA_DIR) / "data" / set;
-}
-
-std::vector<std::string> lines(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  if (!in) ADD_FAILURE() << "cannot read " << file;
-  std::vector<std::string> out;
-  for (std::string line; std::getline(in, line);)
-    if (!line.empty()) out.push_back(line);
-  return out;
-}
-
-std::vector<std::string> split(const std::string& s, char sep) {
-  std::vector<std::string> out;
-  std::stringstream in(s);
-  for (std::string f; std::getline(in, f, sep);) out.push_back(f);
-  return out;
-}
-
-struct IndexRow {
-  std::string name;
-  int parts = 0, motors = 0, sensors = 0;
-  double fitness = 0.0, displacement = 0.0;
-  bool moves = false;
-};
-
-// sensitivity.csv: the robots whose displacement RoboGen reproduces itself within +-25 % when its start is
-// turned by 0.01 degrees or moved by 0.1 mm (README.md there).
-std::set<std::string> readRobust() {
-  std::set<std::string> out;
-  const auto rows = lines(dataDir() / "sensitivity.csv");
-  for (std::size_t i = 1; i < rows.size(); ++i) {
-    const auto f = split(rows[i], ',');
-    if (f.size() != 4) {
-      ADD_FAILURE() << "sensitivity.csv: bad row " << rows[i];
-      continue;
-    }
-    const double base = std::stod(f[1]);
-    auto close = [&](const std::string& v) { return std::abs(std::stod(v) / base - 1.0) <= 0.25; };
-    if (close(f[2]) && close(f[3])) out.insert(f[0]);
-  }
-  return out;
-}
-
-std::vector<IndexRow> readIndex(const std::string& set = kMainSet) {
-  std::vector<IndexRow> out;
-  const auto rows = lines(dataDir(set) / "index.csv");
-  for (std::size_t i = 1; i < rows.size(); ++i) {  // row 0: header
-    const auto f = split(rows[i], ',');
-    if (f.size() != 7) {
-      ADD_FAILURE() << "index.csv: bad row " << rows[i];
-      continue;
-    }
-    out.push_back({f[0], std::stoi(f[1]), std::stoi(f[2]), std::stoi(f[3]), std::stod(f[4]), std::stod(f[5]),
-                   f[6] == "1"});
-  }
-  return out;
-}
-
-// geom.txt: P lines (part roots) and J lines (motor hinges).
-struct RobogenGeometry {
-  std::map<std::string, Eigen::Vector3d> roots;
-  struct Hinge {
-    int motor;
-    std::string part;
-    Eigen::Vector3d anchor, axis;
-  };
-  std::vector<Hinge> hinges;  // in motor order
-};
-
-RobogenGeometry readGeometry(const std::string& robot, const std::string& set = kMainSet) {
-  RobogenGeometry g;
-  for (const auto& line : lines(dataDir(set) / robot / "geom.txt")) {
-    std::istringstream in(line);
-    std::string tag;
-    in >> tag;
-    if (tag == "P") {
-      std::string part;
-      Eigen::Vector3d p;
-      in >> part >> p.x() >> p.y() >> p.z();
-      g.roots[part] = p;
-    } else if (tag == "J") {
-      RobogenGeometry::Hinge h;
-      in >> h.motor >> h.part >> h.anchor.x() >> h.anchor.y() >> h.anchor.z() >> h.axis.x() >> h.axis.y() >>
-          h.axis.z();
-      g.hinges.push_back(h);
-    }
-  }
-  std::sort(g.hinges.begin(), g.hinges.end(), [](const auto& a, const auto& b) { return a.motor < b.motor; });
-  return g;
-}
-
-// trace.csv as numbers, with the header's column names.
-struct Trace {
-  std::vector<std::string> columns;
-  std::vector<std::vector<double>> rows;
-  int column(const std::string& name) const {
-    const auto it = std::find(columns.begin(), columns.end(), name);
-    return it == columns.end() ? -1 : static_cast<int>(it - columns.begin());
-  }
-};
-
-Trace readTrace(const std::string& robot, const std::string& set = kMainSet) {
-  Trace t;
-  const auto text = lines(dataDir(set) / robot / "trace.csv");
-  if (text.empty()) return t;
-  t.columns = split(text[0], ',');
-  for (std::size_t i = 1; i < text.size(); ++i) {
-    std::vector<double> row;
-    for (const auto& f : split(text[i], ',')) row.push_back(std::stod(f));
-    t.rows.push_back(std::move(row));
-  }
-  return t;
-}
-
-double readFitness(const std::string& robot) {
-  const auto text = lines(dataDir() / robot / "fitness.txt");
-  return text.empty() ? std::nan("") : std::stod(text[0]);
-}
-
-const arena::Arena& flatArena() {
-  static const arena::Arena arena = arena::loadArena(dataDir() / "flat-arena.json");
-  return arena;
-}
-
 // ---- Helpers ----------------------------------------------------------------------------------------------
-
-double degrees(double rad) {
-  return rad * 180.0 / std::numbers::pi;
-}
-
-// Angle between two lines (axes compared up to sign), degrees.
-double lineAngleDeg(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
-  const double c = std::min(1.0, std::abs(a.normalized().dot(b.normalized())));
-  return degrees(std::acos(c));
-}
 
 // Ranks with ties sharing their mean rank (1-based).
 std::vector<double> ranks(const std::vector<double>& v) {
@@ -289,97 +138,6 @@ RunResult run8s(const std::string& name, Engine engine, const std::string& set =
   r.finalRoots = partRoots(body::assemble(robot.body), links);
   for (const auto& c : body::ioLayout(robot.body).outputs) r.motorParts.push_back(c.partId);
   return r;
-}
-
-// ---- 1. Geometry at t = 0 ---------------------------------------------------------------------------------
-
-// Every robot of `set` is built where RoboGen builds it; `minRobots` guards against a truncated index.
-// `emulated` counts those whose float build is emulated (held to kEmulatedRootToleranceM).
-void expectBuiltAsRobogen(const std::string& set, std::size_t minRobots, std::size_t& emulated) {
-  emulated = 0;
-  const auto index = readIndex(set);
-  ASSERT_GE(index.size(), minRobots);
-  SimConfig still;
-  still.holdSteps = 0;  // the robot as placed, before any physics step (as geom.txt)
-  double worstRoot = 0.0, worstAxis = 0.0;
-  for (const auto& row : index) {
-    SCOPED_TRACE(row.name);
-    const robot::Robot robot = robot::loadRobot(dataDir(set) / row.name / "robot.json");
-    EXPECT_EQ(robot.body.model, body::BodyModel::Robogen);
-    if (body::robogenBuildEmulated(robot.body)) ++emulated;
-    const RobogenGeometry ref = readGeometry(row.name, set);
-    const body::Assembly assembly = body::assemble(robot.body);
-    // RoboGen's body verifier accepted every recorded robot (tools/robogen/verify_body.cpp); so must ours.
-    const auto overlap = body::findOverlap(assembly);
-    EXPECT_FALSE(overlap.has_value()) << *overlap;
-    ASSERT_EQ(assembly.parts.size(), ref.roots.size());
-    ASSERT_EQ(static_cast<int>(assembly.parts.size()), row.parts);
-    Simulation simulation(robot, flatArena(), still);
-    std::vector<LinkPose> links;
-    simulation.linkPoses(links);
-    const auto roots = partRoots(assembly, links);
-
-    std::size_t link = 0;
-    int hinges = 0;
-    for (std::size_t i = 0; i < assembly.parts.size(); ++i) {
-      const auto& part = assembly.parts[i];
-      const std::string& id = part.node->id;
-      const auto it = ref.roots.find(id);
-      ASSERT_NE(it, ref.roots.end()) << "part " << id << " has no P line";
-      const double d = (roots[i] - it->second).norm();
-      worstRoot = std::max(worstRoot, d);
-      const double tolerance =
-          body::robogenBuildEmulated(robot.body) ? kEmulatedRootToleranceM : kRootToleranceM;
-      EXPECT_LT(d, tolerance) << "part " << id << ": root " << roots[i].transpose() << ", RoboGen "
-                              << it->second.transpose();
-      if (body::isMotor(part.node->type)) {
-        ++hinges;
-        const auto h =
-            std::find_if(ref.hinges.begin(), ref.hinges.end(), [&](const auto& x) { return x.part == id; });
-        ASSERT_NE(h, ref.hinges.end()) << "motor " << id << " has no J line";
-        const LinkPose& l = links.at(link);
-        const Eigen::Quaterniond q(l.qw, l.qx, l.qy, l.qz);
-        const Eigen::Vector3d axis = q * part.geometry.jointAxis;
-        const double a = lineAngleDeg(axis, h->axis);
-        worstAxis = std::max(worstAxis, a);
-        EXPECT_LT(a, kAxisToleranceDeg)
-            << "motor " << id << ": axis " << axis.transpose() << ", RoboGen " << h->axis.transpose();
-      }
-      link += part.geometry.links.size();
-    }
-    EXPECT_EQ(hinges, static_cast<int>(ref.hinges.size()));
-    EXPECT_EQ(hinges, row.motors);
-  }
-  std::cout << "geometry of " << index.size() << " robots (" << set << "): worst root " << worstRoot * 1000
-            << " mm, worst axis " << worstAxis << " deg\n";
-  ::testing::Test::RecordProperty("worst_root_mm", std::to_string(worstRoot * 1000));
-  ::testing::Test::RecordProperty("worst_axis_deg", std::to_string(worstAxis));
-}
-
-TEST(RobogenFidelity, EveryRecordedRobotIsBuiltWhereRobogenBuildsIt) {
-  std::size_t emulated = 0;
-  expectBuiltAsRobogen(kMainSet, 30, emulated);
-  EXPECT_EQ(emulated, readIndex(kMainSet).size());  // every one
-}
-
-TEST(RobogenFidelity, WheelsWhegsRotatorsAndTheImulessCoreAreBuiltWhereRobogenBuildsThem) {
-  std::size_t emulated = 0;
-  expectBuiltAsRobogen(kPartsSet, 7, emulated);
-  EXPECT_GE(emulated, 1u);  // the IMU-less core's quadruped
-}
-
-// The robots RoboGen's verifier rejected (tests/data/robogen-rejected): ours must reject each of them too.
-TEST(RobogenFidelity, RobotsRobogenRejectsAsSelfIntersectingAreRejected) {
-  const auto dir = std::filesystem::path(RECOLAB_TEST_DATA_DIR) / "data" / "robogen-rejected";
-  int count = 0;
-  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
-    if (entry.path().extension() != ".json") continue;
-    SCOPED_TRACE(entry.path().filename().string());
-    ++count;
-    const robot::Robot robot = robot::loadRobot(entry.path());
-    EXPECT_TRUE(body::findOverlap(body::assemble(robot.body)).has_value());
-  }
-  EXPECT_EQ(count, 18);
 }
 
 // ---- 2. Motion of the walking starfish --------------------------------------------------------------------

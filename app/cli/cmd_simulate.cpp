@@ -124,8 +124,10 @@ int runSimulate(Args& args) {
   config.engine = engine;
   config.solverIterations = static_cast<int>(iterations);
   config.jointSolver = *solver;
-  config.irHits =
-      irHits == sim::irHitsName(sim::IrHits::Robogen) ? sim::IrHits::Robogen : sim::IrHits::Nearest;
+  // The word (one of the parameter table's choices) read as the experiment file's sim.irHits is, by the
+  // JSON form's own reading: the one mapping of the words to sim::IrHits.
+  const Json irHitsField{{"irHits", irHits}};
+  config.irHits = sim::simConfigFromJson(JsonCursor(irHitsField, "--ir-hits")).irHits;
   if (auto why = sim::timeProblem(config)) throw UsageError("--" + why->first + ": " + why->second);
   if (geometry) {
     // The robot as placed, before any physics step.

@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <sstream>
 
 #include "cli.hpp"
@@ -230,9 +231,12 @@ int runStudy(Args& args) {
   const evolution::Study study = evolution::loadStudy(studyFile);
   auto runs = evolution::expandStudy(study, studyFile.string());
   const fs::path dir = *output;
+  // What each run has stored, read once: for the study's revision here and for each run's state below.
+  std::map<std::string, StoredRun> stored;
+  for (const auto& run : runs) stored.emplace(run.id, readStored(dir, run));
   // The physics the study's runs share (over all its cells, also with --cell): a study begun with an
   // earlier revision that this build still computes goes on with it, its new runs made with its settings.
-  const StudyRevision revision = studyRevision(dir, runs);
+  const StudyRevision revision = studyRevision(runs, stored);
   if (!revision.problem.empty() && !list) throw Error(dir.string() + ": " + revision.problem);
 
   if (cell) {
@@ -252,11 +256,12 @@ int runStudy(Args& args) {
   long long planned = 0, made = 0;
   std::size_t done = 0;
   for (const auto& run : runs) {
-    statuses.push_back(statusOf(dir, run, revision.revision, list));
+    statuses.push_back(statusOf(dir, run, stored.at(run.id), revision.revision, list));
     planned += evolution::plannedEvaluations(run.experiment);
     made += statuses.back().evaluations;
     if (statuses.back().kind == RunStatus::Done) ++done;
   }
+  stored.clear();  // read: not kept while the runs run
   if (list) {
     if (cell)
       std::printf("study %s, cell %s: %zu run(s)\n", study.name.c_str(), cell->c_str(), runs.size());

@@ -33,20 +33,6 @@ constexpr int kSummaryVersion = 1;
               run.id + ".*, databases/" + run.id + ".db) to run it again");
 }
 
-// The physics revision a run's summary, or else its database, records; nullopt for a run not started.
-std::optional<int> storedRevision(const fs::path& dir, const StudyRun& run) {
-  const RunFiles files = filesOf(dir, run);
-  if (fs::exists(files.summary)) {
-    const Json j = readJsonFile(files.summary);
-    const JsonCursor c(j, files.summary.string());
-    if (c["format"].getString() != kSummaryFormat) c["format"].fail("not a study run summary");
-    return static_cast<int>(c["physicsRevision"].getInt());
-  }
-  if (fs::exists(files.database))
-    return evolution::RunStore::open(files.database, /*readOnly=*/true).physicsRevision();
-  return std::nullopt;
-}
-
 [[noreturn]] void refuseRevision(const fs::path& file, const StudyRun& run, int revision, int studyRevision) {
   throw Error(file.string() + ": run " + run.id + " was computed with physics revision " +
               std::to_string(revision) + "; this study is computed with revision " +
@@ -120,12 +106,27 @@ const char* kindName(RunStatus::Kind k) {
   return k == RunStatus::Done ? "done" : k == RunStatus::Partial ? "partial" : "to do";
 }
 
-StudyRevision studyRevision(const fs::path& dir, const std::vector<StudyRun>& runs) {
+StoredRun readStored(const fs::path& dir, const StudyRun& run) {
+  const RunFiles files = filesOf(dir, run);
+  StoredRun out;
+  if (fs::exists(files.summary)) {
+    out.summary = readJsonFile(files.summary);
+    const JsonCursor c(*out.summary, files.summary.string());
+    if (c["format"].getString() != kSummaryFormat) c["format"].fail("not a study run summary");
+    out.revision = static_cast<int>(c["physicsRevision"].getInt());
+  } else if (fs::exists(files.database)) {
+    out.revision = evolution::RunStore::open(files.database, /*readOnly=*/true).physicsRevision();
+  }
+  return out;
+}
+
+StudyRevision studyRevision(const std::vector<StudyRun>& runs,
+                            const std::map<std::string, StoredRun>& stored) {
   StudyRevision out;
   const StudyRun* first = nullptr;
   int firstRevision = 0;
   for (const auto& run : runs) {
-    const auto revision = storedRevision(dir, run);
+    const auto& revision = stored.at(run.id).revision;
     if (!revision) continue;
     if (!first) {
       first = &run;
@@ -159,15 +160,14 @@ evolution::Experiment runExperiment(const StudyRun& run, int revision) {
   return e;
 }
 
-RunStatus statusOf(const fs::path& dir, const StudyRun& run, int studyRev, bool listing) {
+RunStatus statusOf(const fs::path& dir, const StudyRun& run, const StoredRun& stored, int studyRev,
+                   bool listing) {
   const RunFiles files = filesOf(dir, run);
   int otherRevision = 0;
   const int target = run.experiment.ea.generations;
-  if (fs::exists(files.summary)) {
-    const Json j = readJsonFile(files.summary);
-    const JsonCursor c(j, files.summary.string());
-    if (c["format"].getString() != kSummaryFormat) c["format"].fail("not a study run summary");
-    const int revision = static_cast<int>(c["physicsRevision"].getInt());
+  if (stored.summary) {
+    const JsonCursor c(*stored.summary, files.summary.string());
+    const int revision = *stored.revision;
     if (revision != studyRev && !listing) refuseRevision(files.summary, run, revision, studyRev);
     if (revision != sim::kPhysicsRevision) otherRevision = revision;
     // Read as the run database reads its experiment, so that it compares with the study's run of that

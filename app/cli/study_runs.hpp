@@ -5,6 +5,8 @@
 // physics revision the study's runs share, and the summary written when a run finishes (docs/studies.md).
 
 #include <filesystem>
+#include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -44,20 +46,30 @@ struct StudyRevision {
 /// "done", "partial" or "to do" (--list).
 const char* kindName(RunStatus::Kind k);
 
-/// The study's revision (see StudyRevision) from what its runs in `dir` record: a run's summary, or else
-/// its database.
-StudyRevision studyRevision(const std::filesystem::path& dir, const std::vector<evolution::StudyRun>& runs);
+/// What a run has stored, read once when a study starts: its summary, if it has one (checked to be one), and
+/// the physics revision that, or else its database, records (none for a run not started).
+struct StoredRun {
+  std::optional<Json> summary;
+  std::optional<int> revision;
+};
+
+/// Reads what `run` has stored in `dir`.
+StoredRun readStored(const std::filesystem::path& dir, const evolution::StudyRun& run);
+
+/// The study's revision (see StudyRevision) from what its runs have stored (`stored`, by run id).
+StudyRevision studyRevision(const std::vector<evolution::StudyRun>& runs,
+                            const std::map<std::string, StoredRun>& stored);
 
 /// The run's experiment as a run of `revision` computes it (the study's settings kept, the others that
 /// revision's).
 evolution::Experiment runExperiment(const evolution::StudyRun& run, int revision);
 
-/// Where `run` stands in `dir`, from its summary or else its database; one made with another experiment
-/// than the study now gives it is refused, naming the first difference. `studyRev`: the study's
-/// (studyRevision); a run of another one is refused, or with `listing` reported (RunStatus::revision, as
-/// are runs of a revision not this build's).
-RunStatus statusOf(const std::filesystem::path& dir, const evolution::StudyRun& run, int studyRev,
-                   bool listing);
+/// Where `run` stands in `dir`, from its summary (`stored`, as readStored read it) or else its database; one
+/// made with another experiment than the study now gives it is refused, naming the first difference.
+/// `studyRev`: the study's (studyRevision); a run of another one is refused, or with `listing` reported
+/// (RunStatus::revision, as are runs of a revision not this build's).
+RunStatus statusOf(const std::filesystem::path& dir, const evolution::StudyRun& run, const StoredRun& stored,
+                   int studyRev, bool listing);
 
 /// The run's summary and best robot, from its complete database; returns the summary written.
 Json summarise(const std::filesystem::path& dir, const evolution::Study& study,

@@ -175,11 +175,12 @@ set -e
 grep -q -- "--servo-trim.*'x'" "$work/err" || fail "bad --servo-trim: $(cat "$work/err")"
 
 # RoboGen's wheels and whegs (tests/data/robogen-parts/): the turning pieces are RoboGen's models scaled to
-# the evolved radius, the parent-side plates ReCoLab's generated pieces; every piece admesh-clean.
-for robot in parts-car parts-whegs; do
+# the evolved radius, the parent-side plates ReCoLab's generated pieces; the rotators (parts-rotators) two
+# generated pieces each; every piece admesh-clean.
+for robot in parts-car parts-whegs parts-rotators; do
   "$RECOLAB_CLI" export "$RECOLAB_SOURCE_DIR/tests/data/robogen-parts/$robot/robot.json" --stl "$work/$robot" \
     --bom "$work/$robot.csv" > /dev/null 2> "$work/err" || fail "export $robot failed: $(cat "$work/err")"
-  for f in "$work/$robot"/robot-*-{active_wheel,active_wheg,passive_wheel}-*.stl; do
+  for f in "$work/$robot"/robot-*-{active_wheel,active_wheg,passive_wheel,rotator}-*.stl; do
     [ -e "$f" ] || continue
     if command -v admesh > /dev/null; then
       report=$(admesh "$f")
@@ -205,5 +206,10 @@ grep -q "^print,robot-WheelL-active_wheg-child.stl,.*RoboGen design ActiveRotati
   || fail "BOM: wheg design"
 grep -q "^print,robot-WheelL-active_wheel-parent.stl,.*ReCoLab generated box piece" "$work/parts-car.csv" \
   || fail "BOM: the wheel's plate"
+for f in robot-Rot0-rotator-parent.stl robot-Rot0-rotator-child.stl robot-Rot1-rotator-parent.stl \
+         robot-Rot1-rotator-child.stl; do
+  [ -s "$work/parts-rotators/$f" ] || fail "parts-rotators: missing $f: $(ls "$work/parts-rotators")"
+  grep -q "^print,$f,.*ReCoLab generated box piece" "$work/parts-rotators.csv" || fail "BOM: $f"
+done
 
 echo "export CLI OK"

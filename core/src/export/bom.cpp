@@ -83,7 +83,9 @@ BillOfMaterials billOfMaterials(const robot::Robot& robot, const std::string& ro
   }
   if (bom.servos > 0) {
     bom.lines.push_back({"servo", "hobby servo 27.5 x 36.5 x 16.25 mm (>= 0.177 N m, 50 rpm)", bom.servos,
-                         0.0, 0.0, "one per active hinge; mass counted in active_hinge"});
+                         0.0, 0.0,
+                         "one per motor (active hinges; continuous-rotation for rotators, active wheels and "
+                         "whegs); mass counted in its part"});
   }
   for (PartType t : {PartType::LightSensor, PartType::IrSensor}) {
     const auto it = perType.find(t);

@@ -186,6 +186,7 @@ Eigen::Matrix3d generatedPrintRotation(body::PartType type, int link) {
 std::vector<PrintedPiece> generatedPieces(const body::BodyNode& node, const CadOptions& options);
 std::vector<PrintedPiece> boxPieces(const body::BodyNode& node, const CadOptions& options,
                                     const std::vector<bool>& links);
+std::vector<PrintedPiece> rotatorPieces(const body::BodyNode& node, const CadOptions& options);
 
 std::vector<PrintedPiece> designPieces(const body::BodyNode& node, const CadOptions& options) {
   std::vector<PrintedPiece> out;
@@ -242,6 +243,20 @@ std::vector<PrintedPiece> generatedPieces(const body::BodyNode& node, const CadO
                    std::vector<bool>(body::partGeometry(node.type, node.params).links.size(), true));
 }
 
+// A generated piece of link `link` meshed from `solid` (part frame, mm), in its print orientation.
+PrintedPiece solidPiece(const body::BodyNode& node, int link, bool twoPieces, const Solid& solid,
+                        const CadOptions& options) {
+  PrintedPiece p;
+  p.partId = node.id;
+  p.type = node.type;
+  if (twoPieces) p.piece = link == 0 ? "parent" : "child";
+  p.link = link;
+  p.mesh = meshSolid(solid, options.meshing);
+  toPrintFrame(p, generatedPrintRotation(node.type, p.link), Isometry3d::Identity());
+  p.volume = signedVolume(p.mesh);
+  return p;
+}
+
 // ReCoLab's pieces of the simulated boxes (servos left out) of the links marked in `links`.
 std::vector<PrintedPiece> boxPieces(const body::BodyNode& node, const CadOptions& options,
                                     const std::vector<bool>& links) {
@@ -275,15 +290,78 @@ std::vector<PrintedPiece> boxPieces(const body::BodyNode& node, const CadOptions
         solid.cut.push_back(clip);
       }
     }
-    PrintedPiece p;
-    p.partId = node.id;
-    p.type = node.type;
-    if (g.links.size() == 2) p.piece = li == 0 ? "parent" : "child";
-    p.link = static_cast<int>(li);
-    p.mesh = meshSolid(solid, options.meshing);
-    toPrintFrame(p, generatedPrintRotation(node.type, p.link), Isometry3d::Identity());
-    p.volume = signedVolume(p.mesh);
-    out.push_back(std::move(p));
+    out.push_back(solidPiece(node, static_cast<int>(li), g.links.size() == 2, solid, options));
+  }
+  return out;
+}
+
+// An axis-aligned box of the part frame between two corners (mm).
+SolidBox between(const Vector3d& lo, const Vector3d& hi) {
+  SolidBox s;
+  s.center = (lo + hi) / 2;
+  s.halfExtents = (hi - lo) / 2;
+  return s;
+}
+
+// The rotator's two pieces. RoboGen has no printable file for it (designs.cpp), so both are ReCoLab's,
+// built on the simulated boxes (geometry.cpp: plate x 0..1.5, servo 1.5..38.3, turning plate 29.3..38.3)
+// for a continuous-rotation servo of the active hinge's size (ReCoLab drives a rotator as one, docs/export.md
+// Arduino). "parent": the slot plate and a sleeve that holds the servo standing on the plate, its output
+// shaft along +x: a pocket of the hinge's servo box across its shaft (kServoLength x kServoHeight, 27.5 x
+// 16.25 mm, and 0.2 mm play) in 2 mm walls, up to x = 28.5 (the height of RoboGen's holder,
+// models/ActiveRotation_Motor_Holder.stl: its plate and holder span 28.5 mm), 0.8 mm short of the turning
+// plate; a cable slot at its foot. "child": the simulated turning plate (9 x 34 x 34 mm, its outer face on
+// the servo's far end: RotateJointModel.cpp:43-44, 71-72), with a pocket for the servo's horn and the
+// shaft's boss on its servo side (the horn is screwed into the plate through its own holes, pilot holes
+// below the pocket), a hole through the middle to reach the screw that holds the horn on the shaft, and the
+// child's key recess on its outer face (the child's slot, x = 38.3).
+std::vector<PrintedPiece> rotatorPieces(const body::BodyNode& node, const CadOptions& options) {
+  constexpr double kWall = 2.0;         // sleeve walls, mm
+  constexpr double kFit = 0.2;          // clearance round the servo, each side, mm
+  constexpr double kSleeveTop = 28.5;   // RoboGen's holder height (plate included), mm
+  constexpr double kHornSpan = 24.0;    // a servo's cross horn, arm tip to arm tip, mm
+  constexpr double kHornArm = 6.0;      // its arms' width, mm
+  constexpr double kHornDepth = 2.0;    // pocket depth for the arms, mm
+  constexpr double kBoss = 8.0;         // the horn's hub on the shaft, square, mm
+  constexpr double kBossDepth = 4.2;    // pocket depth for the hub (the shaft's boss above the case), mm
+  constexpr double kScrewHole = 3.0;    // through the plate's middle: the horn screw's access, mm
+  constexpr double kPilot = 1.5;        // the horn's screws into the plate, mm
+  constexpr double kPilotDepth = 3.0;   // below the arms' pocket, mm
+  constexpr double kPilotAt = 8.0;      // from the axis, on one arm, mm
+  constexpr double kCableSlot = 8.0;    // wide (y), mm
+  constexpr double kCableHeight = 5.0;  // above the plate (x), mm
+  const double t = kMillimetresPerMetre * body::dims::kSlotThickness;  // 1.5
+  const double w = kMillimetresPerMetre * body::dims::kSlotWidth / 2;  // 17
+  const double py = kMillimetresPerMetre * kServoLength / 2 + kFit;    // pocket half sizes: 13.95
+  const double pz = kMillimetresPerMetre * kServoHeight / 2 + kFit;    // 8.325
+  const body::PartGeometry g = body::partGeometry(node.type, node.params);
+  std::vector<PrintedPiece> out;
+  {
+    Solid s;
+    s.add.push_back(between({0, -w, -w}, {t, w, w}));
+    s.add.push_back(between({t, -py - kWall, -pz - kWall}, {kSleeveTop, py + kWall, pz + kWall}));
+    s.cut.push_back(between({t, -py, -pz}, {kSleeveTop + 1.0, py, pz}));
+    s.cut.push_back(
+        between({t, -kCableSlot / 2, -pz - kWall - 1.0}, {t + kCableHeight, kCableSlot / 2, -pz}));
+    if (options.recesses) s.cut.push_back(recess(parentFace(node.type)));
+    out.push_back(solidPiece(node, 0, true, s, options));
+  }
+  {
+    const body::Box& plate = g.links.at(1).boxes.at(0);
+    const Vector3d c = kMillimetresPerMetre * plate.center;
+    const Vector3d e = kMillimetresPerMetre * plate.halfExtents;
+    const double lo = c.x() - e.x(), hi = c.x() + e.x();  // 29.3, 38.3
+    Solid s;
+    s.add.push_back(between(c - e, c + e));
+    const double a = kHornSpan / 2, b = kHornArm / 2, h = kBoss / 2, q = kScrewHole / 2, p = kPilot / 2;
+    s.cut.push_back(between({lo - 1.0, -a, -b}, {lo + kHornDepth, a, b}));
+    s.cut.push_back(between({lo - 1.0, -b, -a}, {lo + kHornDepth, b, a}));
+    s.cut.push_back(between({lo - 1.0, -h, -h}, {lo + kBossDepth, h, h}));
+    s.cut.push_back(between({lo - 1.0, -q, -q}, {hi + 1.0, q, q}));
+    for (const double y : {-kPilotAt, kPilotAt})
+      s.cut.push_back(between({lo, y - p, -p}, {lo + kHornDepth + kPilotDepth, y + p, p}));
+    if (options.recesses) s.cut.push_back(recess(childFace(node.type, g.childSlots.at(0))));
+    out.push_back(solidPiece(node, 1, true, s, options));
   }
   return out;
 }
@@ -303,6 +381,7 @@ const char* pieceSourceName(PieceSource source) {
 }
 
 std::vector<PrintedPiece> printedPieces(const body::BodyNode& node, const CadOptions& options) {
+  if (options.robogenDesigns && node.type == body::PartType::Rotator) return rotatorPieces(node, options);
   if (options.robogenDesigns &&
       (node.type == body::PartType::ParametricJoint || !robogenDesigns(node.type).empty()))
     return designPieces(node, options);

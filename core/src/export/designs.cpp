@@ -16,7 +16,7 @@
 // admesh fixes) and PassiveRotation_Frame.stl (two shells for admesh), so the parent-side plate stays
 // ReCoLab's generated piece (cad.cpp); ActiveRotation_Connection.stl (the rotator's turning plate) has a
 // zero-area triangle closing a T-junction (file triangle 3486), which the exporter's closed-manifold check
-// rejects, so the rotator stays unprinted (its simulated boxes in the assembly).
+// rejects, so the rotator has no design here: both its pieces are generated (cad.cpp rotatorPieces).
 
 #include "recolab/export/designs.hpp"
 

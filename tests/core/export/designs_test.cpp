@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // RoboGen's print designs in the CAD export: each written piece is admesh-clean and lies on the printer's
 // bed; the assembled OBJ places every part's real mesh where the simulator has the part at t = 0 (within
-// 1 mm, RoboGen's example robots); each design's connection plate lies on the simulated slot face; the
+// 1 mm, RoboGen's example robots and its rotational parts); each design's connection plate lies on the
+// simulated slot face; the rotator's generated pieces lie on its simulated plates around the servo; the
 // parametric bar's OpenSCAD halves reach the evolved end slot; without OpenSCAD the bar falls back to the
 // generated piece with a warning naming the package, and without a warning or OpenSCAD when the options
 // ask for ReCoLab's bar; design meshes read through a DesignMeshCache are read once per file, from any
@@ -12,6 +13,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <cmath>
 #include <fstream>
 #include <map>
 #include <set>
@@ -169,13 +171,14 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::ValuesIn(test::kUnderAsan ? std::vector<const char*>{"walkingStarfish", "gait-sensor-snake"}
                                          : std::vector<const char*>{"walkingStarfish", "gait-param-legs",
                                                                     "gait-sensor-snake", "gait-hexapod"}));
-// The rotational parts: an active wheel and a rotator (no design: its simulated boxes) (parts-mixed), active
-// and passive wheels (parts-car), whegs and passive wheels (parts-whegs); under ASan the mixed robot only.
+// The rotational parts: an active wheel and a rotator (parts-mixed), two rotators each turning a hinge with a
+// brick (parts-rotators: a child on the turning plate), active and passive wheels (parts-car), whegs and
+// passive wheels (parts-whegs); under ASan the mixed robot only.
 INSTANTIATE_TEST_SUITE_P(RobogenRotationalParts, AssemblyPlacement,
                          ::testing::ValuesIn(test::kUnderAsan
                                                  ? std::vector<const char*>{"parts-mixed"}
-                                                 : std::vector<const char*>{"parts-mixed", "parts-car",
-                                                                            "parts-whegs"}));
+                                                 : std::vector<const char*>{"parts-mixed", "parts-rotators",
+                                                                            "parts-car", "parts-whegs"}));
 
 // Each design's connection plate: its outer face on the simulated slot face (x = 0 on the parent side, the
 // child slot on the other), the plate's 34 mm centred on the slot within RoboGen's own offsets.
@@ -270,6 +273,74 @@ TEST(Designs, WheelsAndWhegSitOnTheirSimulatedCylinders) {
       test::expectAdmeshClean(dir / p.fileName("t"));
     }
   }
+}
+
+// The rotator's generated pieces on its simulated boxes: the parent piece from the parent face (x = 0) over
+// the simulated slot plate, its sleeve leaving room for the active hinge's servo box across (27.5 x 16.25 mm,
+// no vertex inside it) up to 28.5 mm; the turning plate exactly the simulated one (29.3..38.3 mm, 34 x 34),
+// its outer face on the child slot; each admesh-clean, parent face down and child face down; the volumes
+// those of the boxes minus the pockets, holes and recesses (exact: every box is on the meshing grid).
+TEST(Designs, RotatorPiecesSitOnItsSimulatedBoxes) {
+  body::BodyNode n;
+  n.id = "R";
+  n.type = PartType::Rotator;
+  const auto pieces = printedPieces(n);
+  ASSERT_EQ(pieces.size(), 2u);
+  const body::PartGeometry g = body::partGeometry(n.type, {});
+  const auto dir = test::scratchDir("export-designs-rotator");
+  for (const auto& p : pieces) {
+    EXPECT_EQ(p.source, PieceSource::Generated);
+    EXPECT_EQ(p.link, p.piece == "parent" ? 0 : 1) << p.piece;
+    const Vector3d up = p.partFromPrint.linear().col(2);
+    EXPECT_LT((up - Vector3d(p.link == 0 ? 1 : -1, 0, 0)).norm(), 1e-9) << p.piece;
+    writeStl(dir / p.fileName("t"), p.mesh, "t");
+    test::expectClosedSolid(dir / p.fileName("t"), false);
+    test::expectAdmeshClean(dir / p.fileName("t"));
+    const auto t = test::topology(test::readBinaryStl(dir / p.fileName("t")));
+    EXPECT_NEAR(t.min[2], 0.0, 1e-4) << p.piece;
+    EXPECT_NEAR(t.min[0] + t.max[0], 0.0, 1e-3) << p.piece;
+    EXPECT_NEAR(t.min[1] + t.max[1], 0.0, 1e-3) << p.piece;
+  }
+  auto placed = [](const PrintedPiece& p) {
+    Mesh m = p.mesh;
+    m.transform(p.partFromPrint);
+    return m;
+  };
+  const Mesh parent = placed(pieces[0]), child = placed(pieces[1]);
+  const Bounds a = bounds(parent), b = bounds(child);
+  constexpr double kExact = 1e-6;
+  EXPECT_NEAR(a.min.x(), 0.0, kExact);
+  EXPECT_NEAR(a.max.x(), 28.5, kExact);
+  for (int k : {1, 2}) {
+    EXPECT_NEAR(a.min[k], -17.0, kExact);
+    EXPECT_NEAR(a.max[k], 17.0, kExact);
+    EXPECT_NEAR(b.min[k], -17.0, kExact);
+    EXPECT_NEAR(b.max[k], 17.0, kExact);
+  }
+  const body::Box& turning = g.links.at(1).boxes.at(0);
+  EXPECT_NEAR(b.min.x(), 1000.0 * (turning.center.x() - turning.halfExtents.x()), kExact);  // 29.3
+  EXPECT_NEAR(b.max.x(), 1000.0 * g.childSlots.at(0).translation().x(), kExact);            // 38.3
+  EXPECT_GT(b.min.x() - a.max.x(), 0.5);  // the turning plate clears the sleeve
+  // The hinge's servo box, standing on the plate with its shaft along +x, is free of the parent piece.
+  const Vector3d servo = 1000.0 * Vector3d(body::dims::kServoLength, body::dims::kServoHeight, 0) / 2;
+  int inside = 0;
+  for (const Vector3d& v : parent.vertices) {
+    inside += v.x() > 1.5 + kExact && v.x() < 28.5 - kExact && std::abs(v.y()) < servo.x() - kExact &&
+              std::abs(v.z()) < servo.y() - kExact;
+  }
+  EXPECT_EQ(inside, 0);
+  // Volumes, mm³: plate 1.5 x 34 x 34 minus the 10 x 10 x 0.5 key recess; sleeve 27 mm of a 31.9 x 20.65
+  // ring round a 27.9 x 16.65 pocket, minus the 8 x 2 x 5 cable slot. Turning plate 9 x 34 x 34 minus the
+  // horn's arms (two 24 x 6 x 2 bars, 6 x 6 x 2 shared), the hub's 8 x 8 x 4.2 less its 60 mm² under the
+  // arms (2 mm), the 3 x 3 screw hole past the hub (4.8 mm), two pilot holes past the arms (1.5 x 1.5 x 3)
+  // and the child's key recess (10 x 10 x 0.5 less the hole's 3 x 3 x 0.5).
+  const double plate = 1.5 * 34 * 34 - 50.0;
+  const double sleeve = 27.0 * (31.9 * 20.65 - 27.9 * 16.65) - 80.0;
+  EXPECT_NEAR(pieces[0].volume, plate + sleeve, 1e-3);
+  const double arms = 2 * 24 * 6 * 2 - 6 * 6 * 2;
+  const double hub = 8 * 8 * 4.2 - 60 * 2;
+  const double turningPlate = 9.0 * 34 * 34 - arms - hub - 3 * 3 * 4.8 - 2 * 1.5 * 1.5 * 3 - (50.0 - 4.5);
+  EXPECT_NEAR(pieces[1].volume, turningPlate, 1e-3);
 }
 
 TEST(Designs, ParametricBarIsRobogensTwoHalvesFromOpenScad) {

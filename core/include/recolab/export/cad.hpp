@@ -10,7 +10,10 @@
 ///   behind the connection face (into the parent) is cut at that face within the slot footprint;
 /// - active hinge: two pieces, `-parent` (slot plate + servo frame) and `-child` (the slot plate screwed to
 ///   the servo horn); the servo itself is bought, not printed;
-/// - passive hinge: two pieces, `-parent` and `-child` (slot plate + leaf each).
+/// - passive hinge: two pieces, `-parent` and `-child` (slot plate + leaf each);
+/// - rotator (with robogenDesigns; RoboGen has no printable file for it): `-parent` (slot plate + a sleeve
+///   holding a continuous-rotation servo of the active hinge's size, shaft along +x) and `-child` (the
+///   turning plate, with a pocket for the servo horn, screwed onto it; the child's slot on its face).
 /// Parts the catalogue marks as not printable (core, sensors) get no STL but are in the assembly.
 /// Every connection face carries a shallow square key recess (kRecessEdge × kRecessEdge × kRecessDepth) to
 /// locate the mating part; recesses are blind, so each piece stays one genus-0 shell.
@@ -108,7 +111,7 @@ struct PrintedPiece {
 /// The printed pieces of one part: RoboGen's designs where it has one (options.robogenDesigns), else the
 /// generated pieces (none for parts the catalogue marks as not printable). A wheel or wheg has RoboGen's
 /// design for its turning piece (`-child`) and a generated `-parent` piece (its slot plate, with the
-/// passive wheel's axle; the servo is bought).
+/// passive wheel's axle; the servo is bought); a rotator two generated pieces (with robogenDesigns only).
 std::vector<PrintedPiece> printedPieces(const body::BodyNode& node, const CadOptions& options = {});
 /// The printed pieces of every part, in pre-order.
 std::vector<PrintedPiece> printedPieces(const body::Body& body, const CadOptions& options = {});
@@ -125,7 +128,7 @@ std::vector<NamedMesh> placedPartMeshes(const body::Body& body, const CadOptions
 
 /// The robot as printed and bought: each part's printed pieces placed on its part frame as assemble() (and
 /// the simulator at t = 0) has it, one object per part named by its id; a part without printed pieces is
-/// its simulated solid (servo included; rotators); each printed motor's servo (bought: active hinges, active
+/// its simulated solid (servo included); each printed motor's servo (bought: active hinges, rotators, active
 /// wheels and whegs) is an object of its own, `<id>-servo`, the simulated servo box. Robot frame, mm.
 std::vector<NamedMesh> placedPieceMeshes(const body::Body& body, const std::vector<PrintedPiece>& pieces,
                                          const CadOptions& options = {});

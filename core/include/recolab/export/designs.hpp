@@ -44,7 +44,8 @@ struct DesignPiece {
 /// the wheg's design covers its turning link (1) only; its parent-side slot plate (link 0) has no
 /// admesh-clean RoboGen file (ActiveRotation_Motor_Holder.stl and PassiveRotation_Frame.stl are two shells
 /// each), so the CAD export makes that piece itself (cad.cpp). The rotator has none (its
-/// ActiveRotation_Connection.stl has a zero-area triangle, so it is not a closed manifold).
+/// ActiveRotation_Connection.stl has a zero-area triangle, so it is not a closed manifold): the CAD export
+/// makes both its pieces.
 std::vector<DesignPiece> robogenDesigns(body::PartType type, std::span<const double> params = {});
 
 /// A parametric bar's two halves made by OpenSCAD from RoboGen's templates with the evolved length (m) and

@@ -341,6 +341,21 @@ TEST(Designs, RotatorPiecesSitOnItsSimulatedBoxes) {
   const double hub = 8 * 8 * 4.2 - 60 * 2;
   const double turningPlate = 9.0 * 34 * 34 - arms - hub - 3 * 3 * 4.8 - 2 * 1.5 * 1.5 * 3 - (50.0 - 4.5);
   EXPECT_NEAR(pieces[1].volume, turningPlate, 1e-3);
+  // The fused assembly's shell count: the sleeve stops short of the turning plate, but the servo stands on
+  // the slot plate and reaches into the turning plate, so OpenSCAD's union of the two pieces and the
+  // simulated servo is one shell.
+  if (!haveOpenScad()) return;
+  std::vector<Mesh> meshes{parent, child};
+  for (const auto& box : g.links.at(0).boxes) {
+    if (!isServo(box)) continue;
+    Solid servoSolid;
+    servoSolid.add.push_back({1000.0 * box.center, box.axes, 1000.0 * box.halfExtents});
+    meshes.push_back(meshSolid(servoSolid));
+  }
+  ASSERT_EQ(meshes.size(), 3u);
+  writeStl(dir / "fused.stl", scadUnion(*findExecutable("openscad"), meshes), "fused");
+  test::expectClosedSolid(dir / "fused.stl", false);
+  test::expectAdmeshClean(dir / "fused.stl", 1);
 }
 
 TEST(Designs, ParametricBarIsRobogensTwoHalvesFromOpenScad) {

@@ -217,7 +217,7 @@ std::string simulateUsage() {
          "and "
          "axis)\n"
          "  --iterations N       solver iterations per physics step (default: the simulator's)\n"
-         "  --joint-solver S     the robot engine's solver: articulated, direct (physics revision 5) or "
+         "  --joint-solver S     the recolab engine's solver: articulated, direct (physics revision 5) or "
          "sweeps\n"
          "                       (revision 4); default the simulator's\n" +
          fieldHelp("--ir-hits", "H", "/sim/irHits", 23) +

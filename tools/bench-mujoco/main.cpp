@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// recolab-bench-mujoco: ReCoLab's robot engine against MuJoCo on the same robot, controller and arena.
-// Builds the MJCF of the robot from ReCoLab's own physics model (mjcf.hpp), drives both engines with the
-// robot's brain at the same actuation rate (MuJoCo's sensors emulated from its body state as ReCoLab
+// recolab-bench-mujoco: ReCoLab's own engine (recolab) against MuJoCo on the same robot, controller and
+// arena. Builds the MJCF of the robot from ReCoLab's own physics model (mjcf.hpp), drives both engines with
+// the robot's brain at the same actuation rate (MuJoCo's sensors emulated from its body state as ReCoLab
 // computes them, mujoco_robot.hpp), checks that the two trajectories agree over the first second, and times
 // both for the same simulated time, alternating the engines in one process. See README.md.
 
@@ -261,7 +261,7 @@ Case loadCase(const std::string& name, const Options& o) {
 }
 
 int run(const Options& o) {
-  const sim::SimConfig config;  // ReCoLab's defaults: the robot engine, 5 ms, 25 Hz, RoboGen's servo
+  const sim::SimConfig config;  // ReCoLab's defaults: the recolab engine, 5 ms, 25 Hz, RoboGen's servo
   const std::string machine = firstLine("/proc/cpuinfo", "model name");
   const std::string loadBefore = loadAverage();
   Json report;
@@ -416,7 +416,7 @@ int run(const Options& o) {
           ag.angleMaxDeg, ag.recolabTravel * 1e3, ag.mujocoTravel * 1e3, positionTolerance * 1e3,
           kCompareAngleTolerance, close ? "close" : "FAR OFF");
       std::printf(
-          "  %g s x %d, alternating: ReCoLab (robot engine) %.0f steps/s, MuJoCo (Newton) %.0f steps/s, "
+          "  %g s x %d, alternating: ReCoLab (recolab engine) %.0f steps/s, MuJoCo (Newton) %.0f steps/s, "
           "ratio %.2f (median of the %d paired ratios %.2f)\n",
           o.seconds, o.repeats, rMed, mMed, rMed / mMed, o.repeats, pairRatio);
       std::printf(

@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// The recolab engine's dense double-precision kernels, vectorised without changing a bit: substitution through
-// the hinge factor for four right-hand sides at a time, and Gaussian elimination with partial pivoting. Each
-// runs on AVX where the CPU has it and on SSE2 otherwise, every lane taking exactly the scalar operations in
-// the scalar order, so both give the same results (tests/cli/simd-paths.sh). Internal to core/src/sim.
+// The recolab engine's dense double-precision kernels, vectorised without changing a bit: substitution
+// through the hinge factor for four right-hand sides at a time, and Gaussian elimination with partial
+// pivoting. Each runs on AVX where the CPU has it and on SSE2 otherwise, every lane taking exactly the scalar
+// operations in the scalar order, so both give the same results (tests/cli/simd-paths.sh). Internal to
+// core/src/sim.
 
 #pragma once
 

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// The recolab engine's bodies (one per group of welded links), their collision boxes, the arena's boxes and the
-// hinges, as a step sees them (robot_engine.cpp builds them from the RobotModel, robot_contacts.cpp finds
+// The recolab engine's bodies (one per group of welded links), their collision boxes, the arena's boxes and
+// the hinges, as a step sees them (robot_engine.cpp builds them from the RobotModel, robot_contacts.cpp finds
 // their contacts). Internal to the simulator: Bullet's LinearMath and shape types are used for the
 // geometry; none leaves core/src/sim.
 

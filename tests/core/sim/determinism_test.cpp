@@ -151,8 +151,9 @@ TEST(Determinism, TrajectoriesMatchThePhysicsRevisionsFingerprint) {
       std::snprintf(text, sizeof text, "0x%016llxull", static_cast<unsigned long long>(hash));
       if (golden == nullptr) {
         ADD_FAILURE() << "no fingerprint for physics revision " << kPhysicsRevision << ": add {"
-                      << kPhysicsRevision << ", Engine::" << (engine == Engine::Recolab ? "Recolab" : "Bullet")
-                      << ", \"" << r.name << "\", " << text << "}";
+                      << kPhysicsRevision
+                      << ", Engine::" << (engine == Engine::Recolab ? "Recolab" : "Bullet") << ", \""
+                      << r.name << "\", " << text << "}";
         continue;
       }
       EXPECT_EQ(hash, golden->hash) << "trajectory hash " << text
@@ -171,7 +172,8 @@ TEST(Determinism, EarlierRevisionsAreStillComputedForTheirRuns) {
       if (std::strcmp(x.name, g.name) == 0) r = &x;
     ASSERT_NE(r, nullptr) << g.name;
     EXPECT_EQ(trajectoryHash(*r, g.engine, g.revision), g.hash)
-        << "revision " << g.revision << " " << (g.engine == Engine::Recolab ? "recolab " : "bullet ") << g.name;
+        << "revision " << g.revision << " " << (g.engine == Engine::Recolab ? "recolab " : "bullet ")
+        << g.name;
   }
 }
 

@@ -47,19 +47,19 @@ constexpr double kRelativeTolerance = 0.25;  // starfish displacement and racing
 // 0.95). The chaotic 11 move differently in RoboGen itself under those perturbations (by 0.06-1.61 times),
 // so the +-25 % target is asserted over the robots RoboGen reproduces itself under both perturbations
 // ("robust", 21), with a regression floor at today's figure minus a margin until every one of them is met;
-// the Spearman target over the whole set and over the robust robots. Robot engine today (physics revisions 9
-// and 10, RoboGen's float build, 20 iterations): Spearman 0.940 over all 32, 26 within; robust Spearman
-// 0.987, 20 of the 21 within (rand-038 at 1.32 is the one left). Revision 8 (the exact layout): Spearman
-// 0.936, 24 within; robust 0.964, 18 within; over 10-50 iterations Spearman 0.90-0.94 and 22-24 within
-// (revision 6's coupled bounds: 0.906, 26 of 32; 0.952, 19 of 21; over 10-50 iterations 0.82-0.91 and 17-26).
-// (Revision 5: 0.913, 20 of 32; 0.944, 15 of 21.) The `bullet` engine with RoboGen's contact model
+// the Spearman target over the whole set and over the robust robots. The recolab engine today (physics
+// revisions 9 and 10, RoboGen's float build, 20 iterations): Spearman 0.940 over all 32, 26 within; robust
+// Spearman 0.987, 20 of the 21 within (rand-038 at 1.32 is the one left). Revision 8 (the exact layout):
+// Spearman 0.936, 24 within; robust 0.964, 18 within; over 10-50 iterations Spearman 0.90-0.94 and 22-24
+// within (revision 6's coupled bounds: 0.906, 26 of 32; 0.952, 19 of 21; over 10-50 iterations 0.82-0.91 and
+// 17-26). (Revision 5: 0.913, 20 of 32; 0.944, 15 of 21.) The `bullet` engine with RoboGen's contact model
 // (sim.bulletContacts "robogen", physics revision 7), RoboGen's float build (revision 9) and every step
 // solved exactly by Dantzig's pivoting (sim.bulletSolver "dantzig", revision 10): Spearman 0.941, 25 within;
 // robust 0.996, 20 within (revision 9's sequential impulses: 0.903, 16; 0.970, 14). Over all 32 the Spearman
-// figure is decided by the chaotic robots: moving the start by 1 um or 0.1 mm gives 0.87-0.95 (robot engine)
-// and 0.86-0.94 (bullet engine), as RoboGen's own perturbations give it 0.93 and 0.95; over the robust robots
-// 0.96-1.00 on both (docs/fidelity.md). A change of rounding may therefore take the whole set's figure below
-// 0.9.
+// figure is decided by the chaotic robots: moving the start by 1 um or 0.1 mm gives 0.87-0.95 (recolab
+// engine) and 0.86-0.94 (bullet engine), as RoboGen's own perturbations give it 0.93 and 0.95; over the
+// robust robots 0.96-1.00 on both (docs/fidelity.md). A change of rounding may therefore take the whole set's
+// figure below 0.9.
 constexpr double kTargetSpearman = 0.9;  // all moving robots, and the robust ones, on either engine
 struct WithinFloors {
   int all;     // of all moving robots
@@ -265,7 +265,8 @@ TEST_P(MovingRobots, DisplacementsOfTheMovingRobotsTrackRobogen) {
 // that turn a loaded limb (parts-rotators, parts-mixed; physics revision 5 left their motors 11 and 105
 // degrees RMS from RoboGen's at 20 iterations), see docs/fidelity.md.
 class RotationalMotion : public ::testing::TestWithParam<Engine> {};
-INSTANTIATE_TEST_SUITE_P(RobogenFidelity, RotationalMotion, ::testing::Values(Engine::Recolab, Engine::Bullet),
+INSTANTIATE_TEST_SUITE_P(RobogenFidelity, RotationalMotion,
+                         ::testing::Values(Engine::Recolab, Engine::Bullet),
                          [](const auto& info) { return std::string(engineName(info.param)); });
 
 TEST_P(RotationalMotion, WheelsWhegsAndTheImulessCoreMoveAsInRobogen) {
@@ -277,9 +278,9 @@ TEST_P(RotationalMotion, WheelsWhegsAndTheImulessCoreMoveAsInRobogen) {
   };
   // Physics revision 10 (measured 2026-12-24), worst motor RMS in degrees, robot / bullet engine: car 0.01 /
   // 0.01, cart 0.14 / 0.14, wheg car 0.02 / 0.02, quadruped 0.14 / 0.13, rotators 0.04 / 0.08, the rotator
-  // rolling a brick 0.06 / 0.06. (Revision 6, robot engine: 0.01, 0.14, 6.9, 0.16, 0.35 and 37; revision 9,
+  // rolling a brick 0.06 / 0.06. (Revision 6, recolab engine: 0.01, 0.14, 6.9, 0.16, 0.35 and 37; revision 9,
   // bullet engine: 11.5, 7.4, 103, 0.5, 21 and 77.) The rotators drag their bricks with stick and slip:
-  // their displacement (0.86 / 0.95 of RoboGen's) is printed, not asserted, on the robot engine.
+  // their displacement (0.86 / 0.95 of RoboGen's) is printed, not asserted, on the recolab engine.
   const bool robot = engine == Engine::Recolab;
   const std::vector<Expect> asserted{{"parts-car", 1.0, true},        {"parts-cart", 1.0, true},
                                      {"parts-whegs", 1.0, true},      {"parts-noimu-quad", 1.0, true},

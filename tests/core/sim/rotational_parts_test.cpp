@@ -108,7 +108,8 @@ TEST(RotationalParts, CylinderLyingOnTheFloorTouchesAtTheBottomOfBothRims) {
 // The car's driven wheels sit on opposite faces, their axles pointing opposite ways: opposite commands drive
 // it straight at ω r, where a brain output y asks for ω = (2y - 1) 2π rad/s (RoboGen's RotationMotor).
 class CarOnBothEngines : public ::testing::TestWithParam<Engine> {};
-INSTANTIATE_TEST_SUITE_P(RotationalParts, CarOnBothEngines, ::testing::Values(Engine::Recolab, Engine::Bullet),
+INSTANTIATE_TEST_SUITE_P(RotationalParts, CarOnBothEngines,
+                         ::testing::Values(Engine::Recolab, Engine::Bullet),
                          [](const auto& info) { return std::string(engineName(info.param)); });
 
 TEST_P(CarOnBothEngines, RollsAtTheCommandedWheelSpeedTimesTheRadius) {

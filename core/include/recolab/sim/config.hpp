@@ -29,8 +29,9 @@ struct NoiseConfig {
 };
 
 /// The rigid-body engine behind a simulation. Both simulate the same physics model (docs/performance-sim.md):
-/// `Recolab` ("recolab"; "robot" before ReCoLab 0.9.0) is ReCoLab's own engine written for one robot in a box arena (the default, about twice as fast);
-/// `Bullet` runs the same robot in Bullet's btDiscreteDynamicsWorld, the reference it is tested against.
+/// `Recolab` ("recolab"; "robot" before ReCoLab 0.9.0) is ReCoLab's own engine written for one robot in a box
+/// arena (the default, about twice as fast); `Bullet` runs the same robot in Bullet's
+/// btDiscreteDynamicsWorld, the reference it is tested against.
 enum class Engine { Recolab, Bullet };
 
 /// How the `recolab` engine solves the hinges (docs/fidelity.md). `Articulated`: the hinges' pivot and axis
@@ -52,8 +53,8 @@ enum class ContactPoints { Fresh, Persistent };
 /// The `bullet` engine's contact model for Robogen bodies (docs/fidelity.md). `Robogen`: RoboGen's soft
 /// contacts (ODE's soft ERP 0.96 and CFM 0.01 on every contact point, force-dependent slip 0.01 as CFM on
 /// the friction rows, no split impulse), its friction pyramid on the contact's fixed tangent basis, its
-/// joint error reduction 0.1, and its self-collision rule (hinged bodies collide too), as the `recolab` engine
-/// has them. `Bullet`: Bullet's own (rigid contacts with split impulse, friction along the sliding
+/// joint error reduction 0.1, and its self-collision rule (hinged bodies collide too), as the `recolab`
+/// engine has them. `Bullet`: Bullet's own (rigid contacts with split impulse, friction along the sliding
 /// direction, Bullet's joint error reduction 0.2, hinged bodies never collide), as runs stored with physics
 /// revision 6 or earlier used on the `bullet` engine. The `recolab` engine and Recolab3 bodies ignore it.
 enum class BulletContacts { Robogen, Bullet };

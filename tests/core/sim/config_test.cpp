@@ -91,7 +91,7 @@ TEST(SimConfig, BadFieldsNameTheField) {
     FAIL() << "expected a FieldError";
   } catch (const FieldError& e) {
     EXPECT_EQ(e.path(), "/engine");
-    EXPECT_NE(std::string(e.what()).find("\"robot\" or \"bullet\""), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("\"recolab\" or \"bullet\""), std::string::npos) << e.what();
   }
 }
 

@@ -81,12 +81,21 @@ BillOfMaterials billOfMaterials(const robot::Robot& robot, const std::string& ro
         {"part", std::string(spec.name), e.first, e.second * kGramsPerKg, 0.0,
          std::string(spec.robogenType) + (spec.printable ? ", printed" : ", bought/assembled")});
   }
-  if (bom.servos > 0) {
-    bom.lines.push_back({"servo", "hobby servo 27.5 x 36.5 x 16.25 mm (>= 0.177 N m, 50 rpm)", bom.servos,
-                         0.0, 0.0,
-                         "one per motor (active hinges; continuous-rotation for rotators, active wheels and "
-                         "whegs); mass counted in its part"});
+  // An active hinge holds an angle (a position servo); a rotator, an active wheel or a wheg turns at a
+  // commanded speed (the simulator drives them by velocity), which takes a continuous-rotation servo of the
+  // same size: two items to buy, each counted.
+  int positionServos = 0, rotationServos = 0;
+  for (const auto& p : assembly.parts) {
+    positionServos += p.node->type == PartType::ActiveHinge;
+    rotationServos += body::isRotationMotor(p.node->type);
   }
+  if (positionServos > 0)
+    bom.lines.push_back({"servo", "hobby servo 27.5 x 36.5 x 16.25 mm (>= 0.177 N m, 50 rpm)", positionServos,
+                         0.0, 0.0, "one per active hinge; mass counted in its part"});
+  if (rotationServos > 0)
+    bom.lines.push_back(
+        {"servo", "continuous-rotation hobby servo 27.5 x 36.5 x 16.25 mm (>= 0.177 N m, 50 rpm)",
+         rotationServos, 0.0, 0.0, "one per rotator, active wheel and wheg; mass counted in its part"});
   for (PartType t : {PartType::LightSensor, PartType::IrSensor}) {
     const auto it = perType.find(t);
     if (it == perType.end()) continue;

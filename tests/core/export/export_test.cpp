@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 
@@ -96,6 +97,34 @@ TEST(BillOfMaterials, CountsMassesAndPrintVolume) {
   const double barV = 2 * 1734 + 1200 + 1000 + 200 * 20 - 2 * 50;
   EXPECT_NEAR(bom.printVolumeCm3, (hinge + brick + barV) / 1000.0, 1e-6);
   EXPECT_NEAR(bom.filamentG, bom.printVolumeCm3 * kPlaDensity, 1e-9);
+}
+
+// Position servos and continuous-rotation servos are two items to buy: a hand-built body of two active
+// hinges, a rotator, an active wheel and a wheg (each a velocity-driven motor).
+TEST(BillOfMaterials, CountsPositionAndContinuousRotationServosApart) {
+  robot::Robot r = smallRobot();
+  BodyNode rotator = node("R", PartType::Rotator, 3);
+  rotator.children.push_back(node("H2", PartType::ActiveHinge, 0));
+  r.body.root.children.push_back(rotator);
+  r.body.root.children[1].children.push_back(node("W", PartType::ActiveWheel, 1));
+  r.body.root.children[1].children.push_back(node("G", PartType::ActiveWheg, 2));
+  const BillOfMaterials bom = billOfMaterials(r, "motors", printedPieces(r.body, CadOptions{}));
+  EXPECT_EQ(bom.servos, 5);
+  int position = -1, rotation = -1;
+  for (const auto& l : bom.lines) {
+    if (l.category != "servo") continue;
+    if (l.item.starts_with("continuous-rotation"))
+      rotation = l.quantity;
+    else
+      position = l.quantity;
+  }
+  EXPECT_EQ(position, 2);  // H, H2
+  EXPECT_EQ(rotation, 3);  // R, W, G
+  // A robot without rotational motors has one servo line.
+  const BillOfMaterials small = billOfMaterials(smallRobot(), "small", {});
+  EXPECT_EQ(std::count_if(small.lines.begin(), small.lines.end(),
+                          [](const BomLine& l) { return l.category == "servo"; }),
+            1);
 }
 
 TEST(ExportRobot, NothingRequestedIsAnError) {

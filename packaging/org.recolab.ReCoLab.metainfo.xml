@@ -45,6 +45,13 @@
   </provides>
   <content_rating type="oars-1.1"/>
   <releases>
+    <release version="0.9.0" date="2026-12-24">
+      <description>
+        <p>ReCoLab's own physics engine is called recolab (files that say robot are still read); every
+          RoboGen part is printable, the rotator included; the bill of materials lists position and
+          continuous-rotation servos apart.</p>
+      </description>
+    </release>
     <release version="0.8.1" date="2026-12-24">
       <description>
         <p>A study keeps the physics revision it was begun with, so a later ReCoLab continues it on the

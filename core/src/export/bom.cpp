@@ -64,6 +64,10 @@ BillOfMaterials billOfMaterials(const robot::Robot& robot, const std::string& ro
   bom.robotName = robotName;
   const body::Assembly assembly = body::assemble(robot.body);
   std::map<PartType, std::pair<int, double>> perType;  // count, mass kg
+  // An active hinge holds an angle (a position servo); a rotator, an active wheel or a wheg turns at a
+  // commanded speed (the simulator drives them by velocity), which takes a continuous-rotation servo of the
+  // same size: two items to buy, each counted.
+  int positionServos = 0, rotationServos = 0;
   for (const auto& p : assembly.parts) {
     double m = 0.0;
     for (const auto& l : p.geometry.links) m += l.mass();
@@ -73,6 +77,8 @@ BillOfMaterials billOfMaterials(const robot::Robot& robot, const std::string& ro
     bom.totalMassG += m * kGramsPerKg;
     ++bom.parts;
     if (body::isMotor(p.node->type)) ++bom.servos;
+    positionServos += p.node->type == PartType::ActiveHinge;
+    rotationServos += body::isRotationMotor(p.node->type);
     if (body::isSensor(p.node->type)) ++bom.sensors;
   }
   for (const auto& [type, e] : perType) {
@@ -80,14 +86,6 @@ BillOfMaterials billOfMaterials(const robot::Robot& robot, const std::string& ro
     bom.lines.push_back(
         {"part", std::string(spec.name), e.first, e.second * kGramsPerKg, 0.0,
          std::string(spec.robogenType) + (spec.printable ? ", printed" : ", bought/assembled")});
-  }
-  // An active hinge holds an angle (a position servo); a rotator, an active wheel or a wheg turns at a
-  // commanded speed (the simulator drives them by velocity), which takes a continuous-rotation servo of the
-  // same size: two items to buy, each counted.
-  int positionServos = 0, rotationServos = 0;
-  for (const auto& p : assembly.parts) {
-    positionServos += p.node->type == PartType::ActiveHinge;
-    rotationServos += body::isRotationMotor(p.node->type);
   }
   if (positionServos > 0)
     bom.lines.push_back({"servo", "hobby servo 27.5 x 36.5 x 16.25 mm (>= 0.177 N m, 50 rpm)", positionServos,

@@ -101,7 +101,7 @@ set_tests_properties(lint.format PROPERTIES LABELS "lint" ENVIRONMENT "RECOLAB_S
 add_test(NAME lint.clang-tidy COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lint/clang-tidy.sh)
 # COST: ctest starts the costliest tests first (a clean tree has no timings of its own yet), so the long ones
 # do not run on alone at the end; the figures are seconds on an idle two-core machine.
-set_tests_properties(lint.clang-tidy PROPERTIES LABELS "lint" TIMEOUT 600 PROCESSORS 2 COST 280
+set_tests_properties(lint.clang-tidy PROPERTIES LABELS "lint" TIMEOUT 600 PROCESSORS 2 COST 80
                      ENVIRONMENT "RECOLAB_SOURCE_DIR=${PROJECT_SOURCE_DIR};RECOLAB_BUILD_DIR=${PROJECT_BINARY_DIR};RECOLAB_TIDY_JOBS=2")
 # Licence: every source file starts with its SPDX-License-Identifier line (tools/spdx-headers.sh).
 add_test(NAME lint.spdx COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lint/spdx.sh)

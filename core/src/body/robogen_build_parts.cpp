@@ -16,7 +16,8 @@ namespace {
 
 // RoboGen's constants (float, as declared in the part models); CoreComponentModel's width and slot
 // thickness are in robogen_build_detail.hpp.
-const float kCoreMass = static_cast<float>(mm(10.2 + 34.3)), kBrickMass = static_cast<float>(mm(10.2));
+const float kRobogenCoreMass = static_cast<float>(mm(10.2 + 34.3)),
+            kRobogenBrickMass = static_cast<float>(mm(10.2));
 const float kCoreHeight = static_cast<float>(mm(35.5));
 // ActiveHingeModel
 const float kAhMassServo = static_cast<float>(mm(13)), kAhMassSlot = static_cast<float>(mm(2)),
@@ -61,7 +62,8 @@ Part Builder::makePart(const BodyNode& n) {
     case PartType::FixedBrick: {
       p.kind = Kind::CoreComponent;
       p.isCore = n.type != PartType::FixedBrick;
-      const int b = box(p.isCore ? kCoreMass : kBrickMass, {0, 0, 0}, kCoreWidth, kCoreWidth, kCoreHeight);
+      const int b = box(p.isCore ? kRobogenCoreMass : kRobogenBrickMass, {0, 0, 0}, kCoreWidth, kCoreWidth,
+                        kCoreHeight);
       p.nodes = {b};
       p.root = p.tail = b;
       break;

@@ -13,6 +13,8 @@
 #include <unordered_map>
 #include <vector>
 
+#include "recolab/common/text.hpp"
+
 namespace recolab {
 
 namespace {
@@ -422,19 +424,12 @@ std::string JsonCursor::getString(std::string_view key, const std::string& fallb
   return c ? c->getString() : fallback;
 }
 
-namespace {
-std::string num(double v) {
-  std::ostringstream ss;
-  ss << v;
-  return ss.str();
-}
-}  // namespace
-
 double JsonCursor::getDoubleIn(std::string_view key, double fallback, double lo, double hi) const {
   auto c = optional(key);
   if (!c) return fallback;
   const double v = c->getDouble();
-  if (v < lo || v > hi) c->fail("must be in [" + num(lo) + ", " + num(hi) + "], got " + num(v));
+  if (v < lo || v > hi)
+    c->fail("must be in [" + formatNumber(lo) + ", " + formatNumber(hi) + "], got " + formatNumber(v));
   return v;
 }
 

@@ -9,6 +9,7 @@
 #include "evolution/parameter_checks.hpp"
 #include "evolution/reachability.hpp"
 #include "recolab/common/paths.hpp"
+#include "recolab/common/text.hpp"
 #include "recolab/evolution/parameters.hpp"
 #include "recolab/robot/robot.hpp"
 #include "recolab/sim/revisions.hpp"
@@ -19,14 +20,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr const char* kFormat = "recolab-experiment";
-constexpr int kVersion = 1;
-
-std::string num(double v) {
-  std::ostringstream ss;
-  ss << v;
-  return ss.str();
-}
+constexpr const char* kExperimentFormat = "recolab-experiment";
+constexpr int kExperimentVersion = 1;
 
 // The parameters' own checks (ranges from the parameter table, checks between fields), first problem thrown,
 // so experiments built in code (GUI, CLI overrides) get the same messages as files. `source` names the file.
@@ -73,8 +68,8 @@ Json toJson(const Experiment& e) {
   Json seeds = Json::array();
   for (const auto& s : e.seedRobots) seeds.push_back(s);
   return {
-      {"format", kFormat},
-      {"version", kVersion},
+      {"format", kExperimentFormat},
+      {"version", kExperimentVersion},
       {"name", e.name},
       {"seed", e.seed},
       {"ea",
@@ -104,11 +99,12 @@ Json toJson(const Experiment& e) {
 
 Experiment detail::decodeExperiment(const JsonCursor& c, const fs::path& baseDir) {
   c.requireObject();
-  if (c.has("format") && c["format"].getString() != kFormat)
-    c["format"].fail("expected \"" + std::string(kFormat) + "\", got \"" + c["format"].getString() + "\"");
-  if (c.has("version") && c["version"].getInt() != kVersion)
+  if (c.has("format") && c["format"].getString() != kExperimentFormat)
+    c["format"].fail("expected \"" + std::string(kExperimentFormat) + "\", got \"" + c["format"].getString() +
+                     "\"");
+  if (c.has("version") && c["version"].getInt() != kExperimentVersion)
     c["version"].fail("unsupported version " + std::to_string(c["version"].getInt()) + " (this build reads " +
-                      std::to_string(kVersion) + ")");
+                      std::to_string(kExperimentVersion) + ")");
   Experiment e;
   (void)c.has("description");  // free text, ignored
   e.name = c.getString("name", e.name);
@@ -261,7 +257,8 @@ std::vector<FieldError> experimentProblems(const Experiment& e) {
     } catch (const Error& ex) {
       return add("/goal", ex.what());
     }
-    const std::string where = "goal '" + e.goal + "' at (" + num(g.x) + ", " + num(g.y) + ")";
+    const std::string where =
+        "goal '" + e.goal + "' at (" + formatNumber(g.x) + ", " + formatNumber(g.y) + ")";
     if (std::abs(g.x) > e.arena.sizeX / 2.0 || std::abs(g.y) > e.arena.sizeY / 2.0)
       return add("/goal", where + " lies outside the arena '" + e.arena.name + "'");
     for (std::size_t i = 0; i < e.arena.obstacles.size(); ++i) {

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "recolab/common/text.hpp"
 #include "recolab/evolution/parameters.hpp"
 #include "recolab/fitness/fitness.hpp"
 #include "recolab/learning/reward.hpp"
@@ -18,12 +19,6 @@ namespace {
 
 using detail::kIntMax;
 
-std::string num(double v) {
-  std::ostringstream ss;
-  ss << v;
-  return ss.str();
-}
-
 bool isNumeric(const Parameter& p) {
   return p.kind == ParameterKind::Integer || p.kind == ParameterKind::Real;
 }
@@ -33,13 +28,14 @@ std::string rangeProblem(const Parameter& p, double v) {
   if (!p.range || p.range->contains(v)) return "";
   const ParameterRange& r = *p.range;
   const bool integer = p.kind == ParameterKind::Integer;
-  const std::string got = ", got " + (integer ? std::to_string(static_cast<long long>(v)) : num(v));
+  const std::string got = ", got " + (integer ? std::to_string(static_cast<long long>(v)) : formatNumber(v));
   const bool aboveMin = r.minOpen ? v > r.min : v >= r.min;
   if (integer && r.max >= kIntMax && aboveMin)  // beyond what an int holds
-    return "is out of range: " + num(v) + " (at most " + std::to_string(static_cast<long long>(r.max)) + ")";
+    return "is out of range: " + formatNumber(v) + " (at most " +
+           std::to_string(static_cast<long long>(r.max)) + ")";
   if (std::isinf(r.max) || (integer && r.max >= kIntMax))
     return (r.minOpen ? "must be greater than " : "must be at least ") +
-           (integer ? std::to_string(static_cast<long long>(r.min)) : num(r.min)) + got;
+           (integer ? std::to_string(static_cast<long long>(r.min)) : formatNumber(r.min)) + got;
   const bool probability =
       r.min == 0.0 && r.max == 1.0 && !r.minOpen && !r.maxOpen && p.unit == "probability";
   return std::string(probability ? "a probability " : "") + "must be in " + r.text(integer) + got;
@@ -93,9 +89,9 @@ void crossFieldProblems(const Experiment& e, const std::string& source, std::vec
     constexpr double kMaxGridCells = 1e7;
     if (!(cells <= kMaxGridCells))
       add(out, source, "/fitness/cellSize",
-          "cells of " + num(e.fitness.cellSize) + " m over the " + num(e.arena.sizeX) + " x " +
-              num(e.arena.sizeY) + " m arena would make " + num(cells) + " grid cells (at most " +
-              num(kMaxGridCells) + ")");
+          "cells of " + formatNumber(e.fitness.cellSize) + " m over the " + formatNumber(e.arena.sizeX) +
+              " x " + formatNumber(e.arena.sizeY) + " m arena would make " + formatNumber(cells) +
+              " grid cells (at most " + formatNumber(kMaxGridCells) + ")");
   }
   if (!fitness::fitnessRegistry().contains(e.fitness.name))
     add(out, source, "/fitness/name", fitness::fitnessRegistry().unknown(e.fitness.name));
@@ -114,7 +110,9 @@ bool ParameterRange::contains(double v) const {
 
 std::string ParameterRange::text(bool integer) const {
   // Whole numbers as such (1000000, not 1e+06).
-  auto bound = [&](double b) { return integer ? std::to_string(static_cast<long long>(b)) : num(b); };
+  auto bound = [&](double b) {
+    return integer ? std::to_string(static_cast<long long>(b)) : formatNumber(b);
+  };
   if (std::isinf(max) || (integer && max >= kIntMax)) return (minOpen ? "> " : "≥ ") + bound(min);
   return (minOpen ? "(" : "[") + bound(min) + ", " + bound(max) + (maxOpen ? ")" : "]");
 }

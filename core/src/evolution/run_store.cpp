@@ -257,7 +257,7 @@ RunStore RunStore::create(const std::filesystem::path& file, const Experiment& e
   impl->exec("BEGIN");
   impl->exec(kSchema);
   RunStore store(std::move(impl));
-  store.setMeta("format", kFormat);
+  store.setMeta("format", kRunFormat);
   store.setMeta("schema_version", std::to_string(kSchemaVersion));
   store.setMeta("experiment", toJson(experiment).dump());
   store.setMeta("physics_revision", std::to_string(physicsRevision));
@@ -328,7 +328,7 @@ RunStore RunStore::open(const std::filesystem::path& file, bool readOnly) {
   } catch (const StoreError& e) {
     unreadable(file, e);
   }
-  if (format != kFormat) throw Error(file.string() + ": not a ReCoLab run database");
+  if (format != kRunFormat) throw Error(file.string() + ": not a ReCoLab run database");
   const auto version = store.meta("schema_version");
   if (version == std::to_string(kSchemaVersion))
     store.impl_->schemaVersion = kSchemaVersion;

@@ -32,7 +32,7 @@
 
 namespace recolab::evolution::detail {
 
-inline constexpr const char* kFormat = "recolab-run";
+inline constexpr const char* kRunFormat = "recolab-run";
 // Schema version 2 stores each genome compressed (zlib), against its first parent's genome where it can;
 // version 1 (every run written before 23 December 2026) stores it as JSON text. This build writes version 2
 // and reads both; a resumed version-1 run stays version 1 (text genomes), so the build that wrote it can

@@ -12,8 +12,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr const char* kFormat = "recolab-study";
-constexpr int kVersion = 1;
+constexpr const char* kStudyFormat = "recolab-study";
+constexpr int kStudyVersion = 1;
 
 bool validLabel(const std::string& s) {
   return !s.empty() && std::all_of(s.begin(), s.end(), [](char ch) {
@@ -139,7 +139,7 @@ const std::vector<std::string>& publishedMetricNames() {
 }
 
 Json toJson(const Study& s) {
-  Json j{{"format", kFormat}, {"version", kVersion}, {"name", s.name}};
+  Json j{{"format", kStudyFormat}, {"version", kStudyVersion}, {"name", s.name}};
   if (!s.description.empty()) j["description"] = s.description;
   j["base"] = s.basePreset.empty() ? Json{{"experiment", s.baseExperiment.generic_string()}}
                                    : Json{{"preset", s.basePreset}};
@@ -176,11 +176,12 @@ Json toJson(const Study& s) {
 
 Study studyFromJson(const JsonCursor& c, const fs::path& baseDir) {
   c.requireObject();
-  if (c["format"].getString() != kFormat)
-    c["format"].fail("expected \"" + std::string(kFormat) + "\", got \"" + c["format"].getString() + "\"");
-  if (c.has("version") && c["version"].getInt() != kVersion)
+  if (c["format"].getString() != kStudyFormat)
+    c["format"].fail("expected \"" + std::string(kStudyFormat) + "\", got \"" + c["format"].getString() +
+                     "\"");
+  if (c.has("version") && c["version"].getInt() != kStudyVersion)
     c["version"].fail("unsupported version " + std::to_string(c["version"].getInt()) + " (this build reads " +
-                      std::to_string(kVersion) + ")");
+                      std::to_string(kStudyVersion) + ")");
   Study s;
   s.baseDir = baseDir;
   s.name = c.getString("name", s.name);

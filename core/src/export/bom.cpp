@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "recolab/body/geometry.hpp"
+#include "recolab/common/text.hpp"
 #include "recolab/export/enclosure.hpp"
 
 namespace recolab::exporter {
@@ -16,12 +17,6 @@ namespace recolab::exporter {
 namespace {
 
 using body::PartType;
-
-std::string fixed(double v, int digits) {
-  std::ostringstream s;
-  s << std::fixed << std::setprecision(digits) << v;
-  return s.str();
-}
 
 // RFC 4180 quoting where needed.
 std::string csvField(const std::string& s) {
@@ -51,9 +46,9 @@ PrintEstimate estimatePrint(const Mesh& mesh, const PrintAssumptions& a) {
 }
 
 std::string describe(const PrintAssumptions& a) {
-  return "PLA at " + fixed(a.density, 2) + " g/cm³; walls and top/bottom skins " + fixed(a.wallMm, 1) +
-         " mm thick over the whole surface, " + fixed(100.0 * a.infill, 0) + "% infill inside; " +
-         fixed(a.flowMm3PerS, 1) +
+  return "PLA at " + formatFixed(a.density, 2) + " g/cm³; walls and top/bottom skins " +
+         formatFixed(a.wallMm, 1) + " mm thick over the whole surface, " + formatFixed(100.0 * a.infill, 0) +
+         "% infill inside; " + formatFixed(a.flowMm3PerS, 1) +
          " mm³/s of plastic (50 mm/s, 0.45 mm lines, 0.2 mm layers); travel, heating and supports not "
          "counted";
 }
@@ -126,13 +121,13 @@ std::string bomCsv(const BillOfMaterials& bom) {
   std::ostringstream s;
   s << "category,item,quantity,mass_g,volume_cm3,notes\n";
   for (const auto& l : bom.lines) {
-    s << csvField(l.category) << ',' << csvField(l.item) << ',' << l.quantity << ',' << fixed(l.massG, 3)
-      << ',' << fixed(l.volumeCm3, 3) << ',' << csvField(l.notes) << '\n';
+    s << csvField(l.category) << ',' << csvField(l.item) << ',' << l.quantity << ','
+      << formatFixed(l.massG, 3) << ',' << formatFixed(l.volumeCm3, 3) << ',' << csvField(l.notes) << '\n';
   }
-  s << "total,parts," << bom.parts << ',' << fixed(bom.totalMassG, 3)
+  s << "total,parts," << bom.parts << ',' << formatFixed(bom.totalMassG, 3)
     << ",0.000,mass of all parts as simulated\n";
-  s << "total,printed pieces," << bom.printedPieces << ',' << fixed(bom.filamentG, 3) << ','
-    << fixed(bom.printVolumeCm3, 3) << ",PLA at " << kPlaDensity << " g/cm3; solid infill\n";
+  s << "total,printed pieces," << bom.printedPieces << ',' << formatFixed(bom.filamentG, 3) << ','
+    << formatFixed(bom.printVolumeCm3, 3) << ",PLA at " << kPlaDensity << " g/cm3; solid infill\n";
   return s.str();
 }
 
@@ -140,9 +135,9 @@ std::string bomMarkdown(const BillOfMaterials& bom) {
   std::ostringstream s;
   s << "# Bill of materials: " << mdCell(bom.robotName) << "\n\n"
     << "- parts: " << bom.parts << " (servos: " << bom.servos << ", sensors: " << bom.sensors << ")\n"
-    << "- total mass: " << fixed(bom.totalMassG, 1) << " g (parts table, as simulated)\n"
-    << "- printed pieces: " << bom.printedPieces << ", print volume " << fixed(bom.printVolumeCm3, 2)
-    << " cm³ (≈ " << fixed(bom.filamentG, 1) << " g of PLA at solid infill)\n";
+    << "- total mass: " << formatFixed(bom.totalMassG, 1) << " g (parts table, as simulated)\n"
+    << "- printed pieces: " << bom.printedPieces << ", print volume " << formatFixed(bom.printVolumeCm3, 2)
+    << " cm³ (≈ " << formatFixed(bom.filamentG, 1) << " g of PLA at solid infill)\n";
   const std::pair<const char*, const char*> sections[] = {{"part", "Parts"},
                                                           {"servo", "Servos"},
                                                           {"sensor", "Sensors"},
@@ -156,8 +151,8 @@ std::string bomMarkdown(const BillOfMaterials& bom) {
       << "\n\n| item | quantity | mass (g) | volume (cm³) | notes |\n|---|---:|---:|---:|---|\n";
     for (const auto& l : bom.lines) {
       if (l.category != category) continue;
-      s << "| " << mdCell(l.item) << " | " << l.quantity << " | " << fixed(l.massG, 2) << " | "
-        << fixed(l.volumeCm3, 2) << " | " << mdCell(l.notes) << " |\n";
+      s << "| " << mdCell(l.item) << " | " << l.quantity << " | " << formatFixed(l.massG, 2) << " | "
+        << formatFixed(l.volumeCm3, 2) << " | " << mdCell(l.notes) << " |\n";
     }
   }
   return s.str();

@@ -12,6 +12,7 @@
 #include "recolab/body/geometry.hpp"
 #include "recolab/common/error.hpp"
 #include "recolab/common/json.hpp"
+#include "recolab/common/text.hpp"
 #include "recolab/export/picture.hpp"
 
 namespace recolab::exporter {
@@ -30,12 +31,6 @@ const Vector3d kPlacedRgb{0.72, 0.72, 0.72};
 const Vector3d kServoRgb{0.35, 0.35, 0.38};
 const Vector3d kNewRgb{1.0, 0.55, 0.1};
 const Vector3d kNewServoRgb{0.7, 0.35, 0.05};
-
-std::string fixed(double v, int digits) {
-  std::ostringstream s;
-  s << std::fixed << std::setprecision(digits) << v;
-  return s.str();
-}
 
 std::string html(const std::string& s) {
   return escapeMarkup(s);
@@ -88,7 +83,7 @@ AssemblySheet assemblySheet(const robot::Robot& robot, const std::string& name,
   std::map<std::string, std::size_t> groupOf;
   for (const auto& p : pieces) {
     const PrintEstimate e = estimatePrint(p.mesh);
-    const std::string key = pieceLabel(p) + "|" + fixed(e.volumeMm3, 1);
+    const std::string key = pieceLabel(p) + "|" + formatFixed(e.volumeMm3, 1);
     auto [it, fresh] = groupOf.try_emplace(key, sheet.prints.size());
     if (fresh) sheet.prints.push_back({pieceLabel(p), {}, e});
     sheet.prints[it->second].files.push_back(p.fileName(name));
@@ -278,7 +273,7 @@ SheetFiles writeSheet(const std::filesystem::path& dir, const robot::Robot& robo
     << html(sheet.name) << "</title>\n<style>" << kCss
     << "</style>\n</head>\n<body>\n<h1>Assembly sheet: " << html(sheet.name) << "</h1>\n<p>"
     << sheet.bom.parts << " parts (" << sheet.bom.servos << " servos, " << sheet.bom.sensors << " sensors), "
-    << fixed(sheet.bom.totalMassG, 1)
+    << formatFixed(sheet.bom.totalMassG, 1)
     << " g as simulated. Written by ReCoLab's <code>recolab-cli export --sheet</code>; the printed files are "
        "the "
        "ones <code>--stl</code> writes, the pins those of the sketch <code>--arduino</code> writes.</p>\n"
@@ -304,14 +299,15 @@ SheetFiles writeSheet(const std::filesystem::path& dir, const robot::Robot& robo
     std::string list;
     for (const auto& f : g.files) list += (list.empty() ? "" : "<br>") + html(f);
     h << "<tr><td>" << html(g.what) << "</td><td class=\"n\">" << g.count() << "</td><td>" << list
-      << "</td><td class=\"n\">" << fixed(g.each.volumeMm3 / kCubicMmPerCm3, 2) << "</td><td class=\"n\">"
-      << fixed(g.each.massG, 1) << "</td><td class=\"n\">" << hm(g.each.minutes) << "</td></tr>\n";
+      << "</td><td class=\"n\">" << formatFixed(g.each.volumeMm3 / kCubicMmPerCm3, 2)
+      << "</td><td class=\"n\">" << formatFixed(g.each.massG, 1) << "</td><td class=\"n\">"
+      << hm(g.each.minutes) << "</td></tr>\n";
     totalMass += g.count() * g.each.massG;
     totalMinutes += g.count() * g.each.minutes;
     totalPieces += g.count();
   }
   h << "<tr><th>total</th><th class=\"n\">" << totalPieces << "</th><th></th><th class=\"n\">"
-    << fixed(sheet.bom.printVolumeCm3, 2) << "</th><th class=\"n\">" << fixed(totalMass, 1)
+    << formatFixed(sheet.bom.printVolumeCm3, 2) << "</th><th class=\"n\">" << formatFixed(totalMass, 1)
     << "</th><th class=\"n\">" << hm(totalMinutes)
     << "</th></tr>\n</table>\n<p class=\"note\">Estimates: " << html(describe(kPrintAssumptions))
     << ". Each file is in millimetres, in its print orientation (flat face on the bed).</p>\n";
@@ -330,9 +326,9 @@ SheetFiles writeSheet(const std::filesystem::path& dir, const robot::Robot& robo
     << "</p>\n<table>\n"
     << "<tr><th>component</th><th>size (mm)</th><th>fits in the core</th><th>size from</th></tr>\n";
   for (const auto& [c, ok] : sheet.electronics.components) {
-    h << "<tr><td>" << html(c.name) << "</td><td>" << fixed(c.sizeMm.x(), 1) << " × "
-      << fixed(c.sizeMm.y(), 1) << " × " << fixed(c.sizeMm.z(), 1) << "</td><td>" << (ok ? "yes" : "no")
-      << "</td><td>" << html(c.source) << "</td></tr>\n";
+    h << "<tr><td>" << html(c.name) << "</td><td>" << formatFixed(c.sizeMm.x(), 1) << " × "
+      << formatFixed(c.sizeMm.y(), 1) << " × " << formatFixed(c.sizeMm.z(), 1) << "</td><td>"
+      << (ok ? "yes" : "no") << "</td><td>" << html(c.source) << "</td></tr>\n";
   }
   h << "</table>\n";
 
@@ -363,8 +359,8 @@ SheetFiles writeSheet(const std::filesystem::path& dir, const robot::Robot& robo
     }
     if (st.neutralPulseUs) {
       h << "<li>Before mounting the horn: set the servo to its <b>neutral position</b>, a pulse of <b>"
-        << fixed(*st.neutralPulseUs, 0) << " µs</b> (network output " << fixed(*st.neutralOutput, 3)
-        << ", angle " << fixed(*st.neutralAngleDeg, 1)
+        << formatFixed(*st.neutralPulseUs, 0) << " µs</b> (network output "
+        << formatFixed(*st.neutralOutput, 3) << ", angle " << formatFixed(*st.neutralAngleDeg, 1)
         << "°: the joint's zero in the simulator, the hinge straight); <code>make NEUTRAL=1 upload</code> in "
            "the "
            "sketch directory flashes a sketch that holds every servo there.</li>\n";
@@ -388,8 +384,8 @@ SheetFiles writeSheet(const std::filesystem::path& dir, const robot::Robot& robo
 
   h << section("firmware", "Firmware")
     << "<p>Sketch for the Arduino Leonardo: " << html(sheet.firmware.describe()) << ". Control rate "
-    << fixed(sheet.arduino.actuationHz, 2) << " Hz, servo range ±" << fixed(sheet.arduino.servoRangeDeg, 1)
-    << "°.</p>\n</body>\n</html>\n";
+    << formatFixed(sheet.arduino.actuationHz, 2) << " Hz, servo range ±"
+    << formatFixed(sheet.arduino.servoRangeDeg, 1) << "°.</p>\n</body>\n</html>\n";
   files.index = dir / "index.html";
   writeTextFile(files.index, h.str());
   return files;

@@ -9,8 +9,6 @@ namespace recolab::sim::detail {
 
 namespace {
 
-constexpr btScalar kQuickTestMargin = 1e-5f;  // m
-
 class FloorCompoundAlgorithm final : public btCollisionAlgorithm {
  public:
   FloorCompoundAlgorithm(const btCollisionAlgorithmConstructionInfo& ci,

@@ -20,6 +20,10 @@
 
 namespace recolab::sim::detail {
 
+// A box or cylinder whose lowest point is more than this above the floor has no contact with it (m): the
+// quick test of the floor algorithm (floor_contact.cpp) and of the robot's own contacts (robot_contacts.cpp).
+constexpr float kQuickTestMargin = 1e-5f;
+
 // A cylinder's contact points with a floor (normal `up`, unit; height `level` along it), as ODE's
 // cylinder-plane test gives them: for each end disc that reaches below the floor its deepest rim point;
 // for a cylinder standing on an end (axis within 2.6 degrees of the normal) four rim points of the lower

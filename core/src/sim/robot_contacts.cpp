@@ -14,9 +14,6 @@ namespace recolab::sim::detail {
 
 namespace {
 
-// Bullet's quick test for "clearly above the floor" uses the same margin (floor_contact.cpp).
-constexpr float kQuickTestMargin = 1e-5f;
-
 // Which of four points a fifth replaces: keep the deepest, and of the rest replace the one whose
 // removal leaves the largest area (Bullet's sortCachedPoints with its three-point area measure).
 inline int replacement(const Manifold& m, const Point& p) {

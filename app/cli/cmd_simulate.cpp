@@ -110,11 +110,10 @@ int runSimulate(Args& args) {
   if (seed < 0) throw UsageError("--seed: must not be negative");
   if (iterations < 1 || iterations > kMaxCliIterations)
     throw UsageError("--iterations: must be in [1, " + std::to_string(kMaxCliIterations) + "]");
-  std::optional<sim::JointSolver> solver;
-  for (auto s : {sim::JointSolver::Articulated, sim::JointSolver::Direct, sim::JointSolver::Sweeps})
-    if (solverName == sim::jointSolverName(s)) solver = s;
+  const std::optional<sim::JointSolver> solver = sim::jointSolverFromName(solverName);
   if (!solver)
-    throw UsageError("--joint-solver: must be articulated, direct or sweeps, got '" + solverName + "'");
+    throw UsageError("--joint-solver: must be " + wordList(sim::kJointSolverWords) + ", got '" + solverName +
+                     "'");
 
   const robot::Robot robot = robot::loadRobot(pos[0]);
   const auto arenaFile = resolveData(arenaName, "arenas", ".json");

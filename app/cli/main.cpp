@@ -180,7 +180,7 @@ std::pair<double, double> parsePair(const std::string& option, const std::string
 sim::Engine engineOption(Args& args) {
   const std::string name = args.string("--engine", std::string(sim::engineName(sim::SimConfig{}.engine)));
   if (auto e = sim::engineFromName(name)) return *e;
-  throw UsageError("--engine: must be recolab or bullet, got '" + name + "'");
+  throw UsageError("--engine: must be " + wordList(sim::kEngineWords) + ", got '" + name + "'");
 }
 
 std::pair<int, int> parseRange(const std::string& option, const std::string& text) {

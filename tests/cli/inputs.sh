@@ -102,7 +102,7 @@ expect_contains "$out" "--generations: must be in [0, 1000000], got -3"
 run_cli 2 evolve --preset default --episodes 0 -o neg.db
 expect_contains "$out" "--episodes: must be in [1, 100000000], got 0"
 run_cli 2 simulate "$SRC/examples/snake.json" --joint-solver exact
-expect_contains "$out" "--joint-solver: must be articulated, direct or sweeps, got 'exact'"
+expect_contains "$out" "--joint-solver: must be \"articulated\", \"direct\" or \"sweeps\", got 'exact'"
 
 # Every numeric option of every command refuses an out-of-range or non-finite value, naming the option,
 # before any work starts (exit 2). Each case: OPTION VALUE COMMAND... (the option is appended).

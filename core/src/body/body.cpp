@@ -183,16 +183,6 @@ IoLayout ioLayout(const Body& body) {
   return io;
 }
 
-std::string_view bodyModelName(BodyModel m) {
-  return m == BodyModel::Recolab3 ? "recolab-r3" : "robogen";
-}
-
-std::optional<BodyModel> bodyModelFromName(std::string_view name) {
-  if (name == "robogen") return BodyModel::Robogen;
-  if (name == "recolab-r3") return BodyModel::Recolab3;
-  return std::nullopt;
-}
-
 bool listsEveryPart(const Body& body, const std::vector<std::string>& order) {
   std::vector<std::string> ids;
   for (const BodyNode* n : preorder(body)) ids.push_back(n->id);
@@ -215,7 +205,7 @@ Body bodyFromJson(const JsonCursor& cursor) {
   if (auto mc = cursor.optional("model")) {
     const std::string name = mc->getString();
     auto m = bodyModelFromName(name);
-    if (!m) mc->fail("unknown body model '" + name + "' (expected robogen or recolab-r3)");
+    if (!m) mc->fail("unknown body model '" + name + "' (expected " + wordList(kBodyModelWords) + ")");
     b.model = *m;
   }
   if (auto oc = cursor.optional("robogenPartOrder")) {

@@ -155,14 +155,6 @@ Parameter entry(const char* pointer, const char* group, ParameterKind kind, cons
   return p;
 }
 
-// The JSON words of an enum's values, from the settings' own name functions.
-template <typename E>
-std::vector<std::string> names(std::initializer_list<E> values, std::string_view (*name)(E)) {
-  std::vector<std::string> out;
-  for (E v : values) out.emplace_back(name(v));
-  return out;
-}
-
 std::vector<Parameter> buildTable() {
   using K = ParameterKind;
   const auto none = std::nullopt;
@@ -212,7 +204,7 @@ std::vector<Parameter> buildTable() {
       // Body.
       entry("/body/model", "body", K::Choice, "Body model", "", none,
             "How bodies are built: RoboGen's build (robogen) or ReCoLab's earlier one (recolab-r3).", kAlways,
-            "", names({body::BodyModel::Robogen, body::BodyModel::Recolab3}, body::bodyModelName)),
+            "", currentWords(body::kBodyModelWords)),
       entry("/body/minParts", "body", K::Integer, "Initial parts, min", "parts", closed(0, kIntMax),
             "The fewest parts a random initial body gets (RoboGen's numInitialParts).", kAlways,
             "at least 1 when the count includes the core; with the core, at most the part limit"),
@@ -337,7 +329,7 @@ std::vector<Parameter> buildTable() {
       entry("/sim/engine", "sim", K::Choice, "Physics engine", "", none,
             "recolab: ReCoLab's own engine for one robot (about five times as fast on RoboGen's starfish; "
             "named robot before 0.9.0, still read); bullet: the same model in Bullet, the reference.",
-            kAlways, "", names({sim::Engine::Recolab, sim::Engine::Bullet}, sim::engineName)),
+            kAlways, "", currentWords(sim::kEngineWords)),
       entry("/sim/seconds", "sim", K::Real, "Evaluation length", "s",
             ParameterRange{0, sim::kMaxSeconds, true}, "Simulated time of one fitness evaluation.", kAlways,
             "at least one control period"),
@@ -353,44 +345,36 @@ std::vector<Parameter> buildTable() {
           "/sim/jointSolver", "sim", K::Choice, "Hinge solver", "", none,
           "articulated: the hinges exactly, as ODE's exact step (physics revision 6); direct: revision 5's; "
           "sweeps: Gauss-Seidel passes (revision 4).",
-          kRecolabEngine, "",
-          names({sim::JointSolver::Articulated, sim::JointSolver::Direct, sim::JointSolver::Sweeps},
-                sim::jointSolverName)),
+          kRecolabEngine, "", currentWords(sim::kJointSolverWords)),
       entry("/sim/jointIterations", "sim", K::Integer, "Hinge passes per iteration", "", closed(1, 100),
             "Gauss-Seidel passes over the hinge rows in each solver iteration when the hinges are swept.",
             kSwept),
       entry("/sim/contactPoints", "sim", K::Choice, "Contact points", "", none,
             "fresh: found anew every step, as ODE gives them to RoboGen; persistent: kept between steps "
             "(physics revision 4).",
-            kRecolabEngineRobogen, "",
-            names({sim::ContactPoints::Fresh, sim::ContactPoints::Persistent}, sim::contactPointsName)),
+            kRecolabEngineRobogen, "", currentWords(sim::kContactPointsWords)),
       entry("/sim/bulletContacts", "sim", K::Choice, "Contact model (bullet)", "", none,
             "robogen: RoboGen's soft contacts and friction; bullet: Bullet's own (physics revision 6 and "
             "earlier).",
-            kBulletRobogen, "",
-            names({sim::BulletContacts::Robogen, sim::BulletContacts::Bullet}, sim::bulletContactsName)),
+            kBulletRobogen, "", currentWords(sim::kBulletContactsWords)),
       entry("/sim/bulletSolver", "sim", K::Choice, "Constraint solver (bullet)", "", none,
             "dantzig: every step's rows solved exactly as one LCP, as ODE solves RoboGen's steps (physics "
             "revision 10); sequential: Bullet's sequential impulses (revision 9 and earlier).",
-            kBulletRobogen, "",
-            names({sim::BulletSolver::Dantzig, sim::BulletSolver::Sequential}, sim::bulletSolverName)),
+            kBulletRobogen, "", currentWords(sim::kBulletSolverWords)),
       entry("/sim/frictionBounds", "sim", K::Choice, "Friction bounds", "", none,
             "ode: μ times the normal impulse solved without friction, as ODE bounds friction for RoboGen "
             "(physics revision 8); coupled: μ times the final normal impulse (revisions 6 and 7).",
-            kArticulatedRobogen, "",
-            names({sim::FrictionBounds::Ode, sim::FrictionBounds::Coupled}, sim::frictionBoundsName)),
+            kArticulatedRobogen, "", currentWords(sim::kFrictionBoundsWords)),
       entry("/sim/partPlacement", "sim", K::Choice, "Part placement", "", none,
             "robogen: the parts where RoboGen's single-precision build puts them, up to 3 mm off the exact "
             "layout (physics revision 10); exact: the exact layout (revision 8 and earlier); robogen-1mm: "
             "RoboGen's where every part is within 1 mm of the exact layout, else exact (revision 9).",
-            kRobogenBody, "",
-            names({sim::PartPlacement::Robogen, sim::PartPlacement::Exact, sim::PartPlacement::RobogenCapped},
-                  sim::partPlacementName)),
+            kRobogenBody, "", currentWords(sim::kPartPlacementWords)),
       entry("/sim/irHits", "sim", K::Choice, "IR sensor hits", "", none,
             "nearest: an IR sensor reads the nearest thing its ray meets (every physics revision so far); "
             "robogen: what RoboGen's sensor keeps, the floor if the ray reaches it, else an arena box, else "
             "the nearest of the robot's boxes (ODE reports the ray's contacts in that order).",
-            kAlways, "", names({sim::IrHits::Nearest, sim::IrHits::Robogen}, sim::irHitsName)),
+            kAlways, "", currentWords(sim::kIrHitsWords)),
       entry("/sim/selfCollision", "sim", K::Bool, "Parts collide with each other", "", none,
             "On: a robot's parts collide with each other (RoboGen's rule); off: only with the floor and the "
             "arena."),

@@ -8,6 +8,8 @@
 #include <limits>
 #include <sstream>
 
+#include "recolab/common/text.hpp"
+
 namespace recolab::sim {
 
 namespace {
@@ -21,48 +23,34 @@ double positive(const JsonCursor& c, std::string_view key, double fallback) {
   if (!(v > 0.0) || !std::isfinite(v)) f->fail("must be a positive number, got " + f->value().dump());
   return v;
 }
-// A field naming one of `values` (`name` gives each its JSON word).
-template <typename E>
-E choice(const JsonCursor& c, std::string_view key, E fallback, std::initializer_list<E> values,
-         std::string_view (*name)(E)) {
+// A field naming one of the values of `table` (a former word too); the error lists the current words.
+template <typename E, std::size_t N>
+E choice(const JsonCursor& c, std::string_view key, E fallback, const EnumWord<E> (&table)[N]) {
   auto f = c.optional(key);
   if (!f) return fallback;
   const std::string word = f->getString();
-  std::string known;
-  std::size_t i = 0;
-  for (E v : values) {
-    if (word == name(v)) return v;
-    known += (i == 0 ? "" : i + 1 == values.size() ? " or " : ", ") + ("\"" + std::string(name(v)) + "\"");
-    ++i;
-  }
-  f->fail("must be " + known + ", got \"" + word + "\"");
+  if (auto v = fromWord(table, word)) return *v;
+  f->fail("must be " + wordList(table) + ", got \"" + word + "\"");
   return fallback;
-}
-}  // namespace
-
-namespace {
-std::string num(double v) {
-  std::ostringstream ss;
-  ss << v;
-  return ss.str();
 }
 }  // namespace
 
 std::optional<std::pair<std::string, std::string>> timeProblem(const SimConfig& c) {
   if (!(c.timeStep >= kMinTimeStep && c.timeStep <= kMaxTimeStep))
-    return std::pair{std::string("timeStep"), "must be in [" + num(kMinTimeStep) + ", " + num(kMaxTimeStep) +
-                                                  "] s, got " + num(c.timeStep)};
+    return std::pair{std::string("timeStep"), "must be in [" + formatNumber(kMinTimeStep) + ", " +
+                                                  formatNumber(kMaxTimeStep) + "] s, got " +
+                                                  formatNumber(c.timeStep)};
   if (!(c.actuationHz >= kMinActuationHz && c.actuationHz <= kMaxActuationHz))
-    return std::pair{std::string("actuationHz"), "must be in [" + num(kMinActuationHz) + ", " +
-                                                     num(kMaxActuationHz) + "] Hz, got " +
-                                                     num(c.actuationHz)};
+    return std::pair{std::string("actuationHz"), "must be in [" + formatNumber(kMinActuationHz) + ", " +
+                                                     formatNumber(kMaxActuationHz) + "] Hz, got " +
+                                                     formatNumber(c.actuationHz)};
   if (!(c.seconds > 0.0 && c.seconds <= kMaxSeconds))
     return std::pair{std::string("seconds"),
-                     "must be in (0, " + num(kMaxSeconds) + "] s, got " + num(c.seconds)};
+                     "must be in (0, " + formatNumber(kMaxSeconds) + "] s, got " + formatNumber(c.seconds)};
   if (c.controlSteps() < 1)
-    return std::pair{std::string("seconds"), num(c.seconds) + " s is shorter than one control period (" +
-                                                 num(c.controlPeriod()) +
-                                                 " s): the evaluation would run no step"};
+    return std::pair{std::string("seconds"),
+                     formatNumber(c.seconds) + " s is shorter than one control period (" +
+                         formatNumber(c.controlPeriod()) + " s): the evaluation would run no step"};
   return std::nullopt;
 }
 
@@ -74,61 +62,6 @@ int SimConfig::stepsPerControl() const {
 int SimConfig::controlSteps() const {
   const double period = controlPeriod();
   return std::max(0, static_cast<int>(std::round(seconds / period)));
-}
-
-std::string_view engineName(Engine e) {
-  return e == Engine::Bullet ? "bullet" : "recolab";
-}
-
-std::optional<Engine> engineFromName(std::string_view word) {
-  for (Engine e : {Engine::Recolab, Engine::Bullet})
-    if (word == engineName(e)) return e;
-  if (word == kFormerRecolabEngineName) return Engine::Recolab;
-  return std::nullopt;
-}
-
-std::string_view jointSolverName(JointSolver s) {
-  switch (s) {
-    case JointSolver::Sweeps:
-      return "sweeps";
-    case JointSolver::Articulated:
-      return "articulated";
-    case JointSolver::Direct:
-      break;
-  }
-  return "direct";
-}
-
-std::string_view contactPointsName(ContactPoints c) {
-  return c == ContactPoints::Persistent ? "persistent" : "fresh";
-}
-
-std::string_view bulletContactsName(BulletContacts c) {
-  return c == BulletContacts::Bullet ? "bullet" : "robogen";
-}
-
-std::string_view bulletSolverName(BulletSolver s) {
-  return s == BulletSolver::Sequential ? "sequential" : "dantzig";
-}
-
-std::string_view frictionBoundsName(FrictionBounds f) {
-  return f == FrictionBounds::Coupled ? "coupled" : "ode";
-}
-
-std::string_view partPlacementName(PartPlacement p) {
-  switch (p) {
-    case PartPlacement::Exact:
-      return "exact";
-    case PartPlacement::RobogenCapped:
-      return "robogen-1mm";
-    case PartPlacement::Robogen:
-      break;
-  }
-  return "robogen";
-}
-
-std::string_view irHitsName(IrHits h) {
-  return h == IrHits::Robogen ? "robogen" : "nearest";
 }
 
 Json toJson(const SimConfig& c) {
@@ -164,10 +97,7 @@ Json toJson(const SimConfig& c) {
 SimConfig simConfigFromJson(const JsonCursor& c) {
   c.requireObject();
   SimConfig s;
-  if (auto f = c.optional("engine"); f && f->getString() == kFormerRecolabEngineName)
-    s.engine = Engine::Recolab;  // the engine's name before ReCoLab 0.9.0
-  else
-    s.engine = choice(c, "engine", s.engine, {Engine::Recolab, Engine::Bullet}, engineName);
+  s.engine = choice(c, "engine", s.engine, kEngineWords);
   s.timeStep = c.getDouble("timeStep", s.timeStep);
   s.actuationHz = c.getDouble("actuationHz", s.actuationHz);
   s.seconds = c.getDouble("seconds", s.seconds);
@@ -175,21 +105,13 @@ SimConfig simConfigFromJson(const JsonCursor& c) {
   s.gravity = c.getDoubleIn("gravity", s.gravity, 0.0, 1e3);
   s.solverIterations = static_cast<int>(c.getIntIn("solverIterations", s.solverIterations, 1, 1000));
   s.jointIterations = static_cast<int>(c.getIntIn("jointIterations", s.jointIterations, 1, 100));
-  s.jointSolver =
-      choice(c, "jointSolver", s.jointSolver,
-             {JointSolver::Articulated, JointSolver::Direct, JointSolver::Sweeps}, jointSolverName);
-  s.contactPoints = choice(c, "contactPoints", s.contactPoints,
-                           {ContactPoints::Fresh, ContactPoints::Persistent}, contactPointsName);
-  s.bulletContacts = choice(c, "bulletContacts", s.bulletContacts,
-                            {BulletContacts::Robogen, BulletContacts::Bullet}, bulletContactsName);
-  s.bulletSolver = choice(c, "bulletSolver", s.bulletSolver,
-                          {BulletSolver::Dantzig, BulletSolver::Sequential}, bulletSolverName);
-  s.frictionBounds = choice(c, "frictionBounds", s.frictionBounds,
-                            {FrictionBounds::Ode, FrictionBounds::Coupled}, frictionBoundsName);
-  s.partPlacement =
-      choice(c, "partPlacement", s.partPlacement,
-             {PartPlacement::Robogen, PartPlacement::Exact, PartPlacement::RobogenCapped}, partPlacementName);
-  s.irHits = choice(c, "irHits", s.irHits, {IrHits::Nearest, IrHits::Robogen}, irHitsName);
+  s.jointSolver = choice(c, "jointSolver", s.jointSolver, kJointSolverWords);
+  s.contactPoints = choice(c, "contactPoints", s.contactPoints, kContactPointsWords);
+  s.bulletContacts = choice(c, "bulletContacts", s.bulletContacts, kBulletContactsWords);
+  s.bulletSolver = choice(c, "bulletSolver", s.bulletSolver, kBulletSolverWords);
+  s.frictionBounds = choice(c, "frictionBounds", s.frictionBounds, kFrictionBoundsWords);
+  s.partPlacement = choice(c, "partPlacement", s.partPlacement, kPartPlacementWords);
+  s.irHits = choice(c, "irHits", s.irHits, kIrHitsWords);
   if (auto f = c.optional("acosTurnRate")) s.acosTurnRate = f->getBool();
   if (auto f = c.optional("selfCollision")) s.selfCollision = f->getBool();
   s.holdSteps = static_cast<int>(c.getIntIn("holdSteps", s.holdSteps, 0, 1000));

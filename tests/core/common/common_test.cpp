@@ -8,6 +8,7 @@
 
 #include "recolab/common/json.hpp"
 #include "recolab/common/rng.hpp"
+#include "recolab/common/words.hpp"
 #include "support/fixtures.hpp"
 
 namespace recolab {
@@ -176,6 +177,28 @@ TEST(JsonFileKind, RecognisesEveryKindByItsShape) {
   EXPECT_THROW(requireFileKind(parseJson(R"({"ea": {}})"), "e.json", "arena"), Error);
   EXPECT_NO_THROW(requireFileKind(parseJson(R"({"body": {"part": []}})"), "r.json", "robot"));
   EXPECT_NO_THROW(requireFileKind(parseJson(R"({"name": "x"})"), "a.json", "arena"));
+}
+
+// The word table of an enumeration (common/words.hpp): the current word is written, current and former words
+// are read, only current ones are offered and listed; a word matches exactly.
+enum class Shade { Light, Dark, Grey };
+constexpr EnumWord<Shade> kShadeWords[] = {
+    {Shade::Light, "light"}, {Shade::Dark, "dark"}, {Shade::Dark, "black", true}, {Shade::Grey, "grey"}};
+
+TEST(EnumWords, WriteCurrentReadFormerListCurrent) {
+  static_assert(wordOf(kShadeWords, Shade::Dark) == "dark");
+  static_assert(fromWord(kShadeWords, "black") == Shade::Dark);
+  EXPECT_EQ(wordOf(kShadeWords, Shade::Grey), "grey");
+  EXPECT_EQ(fromWord(kShadeWords, "light"), Shade::Light);
+  EXPECT_EQ(fromWord(kShadeWords, "Light"), std::nullopt);
+  EXPECT_EQ(fromWord(kShadeWords, "ligh"), std::nullopt);
+  EXPECT_EQ(fromWord(kShadeWords, ""), std::nullopt);
+  EXPECT_EQ(currentWords(kShadeWords), (std::vector<std::string>{"light", "dark", "grey"}));
+  EXPECT_EQ(wordList(kShadeWords), R"("light", "dark" or "grey")");
+  constexpr EnumWord<Shade> kTwo[] = {{Shade::Light, "light"}, {Shade::Dark, "dark"}};
+  EXPECT_EQ(wordList(kTwo), R"("light" or "dark")");
+  constexpr EnumWord<Shade> kOne[] = {{Shade::Grey, "grey"}};
+  EXPECT_EQ(wordList(kOne), R"("grey")");
 }
 
 }  // namespace

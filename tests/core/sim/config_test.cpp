@@ -75,6 +75,53 @@ TEST(SimConfig, JsonRoundTrip) {
                     "sequential", R"({"bulletSolver": "lemke"})", "\"dantzig\" or \"sequential\"");
 }
 
+// Every word table of the settings names each value of its enumeration by exactly one current word, and
+// every word, former ones too, reads back as its value; a field written with each value reads back equal.
+template <class E, std::size_t N>
+void expectCompleteTable(const EnumWord<E> (&table)[N], std::initializer_list<E> values, E SimConfig::*member,
+                         const char* key) {
+  SCOPED_TRACE(key);
+  std::size_t current = 0;
+  for (const EnumWord<E>& w : table) {
+    EXPECT_EQ(fromWord(table, w.word), w.value) << w.word;
+    if (!w.former) ++current;
+  }
+  EXPECT_EQ(current, values.size());
+  for (E v : values) {
+    EXPECT_FALSE(wordOf(table, v).empty());
+    SimConfig c;
+    c.*member = v;
+    const Json j = toJson(c);
+    EXPECT_EQ(j.at(key), std::string(wordOf(table, v)));
+    EXPECT_EQ(simConfigFromJson(JsonCursor(j, "test")), c);
+  }
+}
+
+TEST(SimConfig, EveryChoiceHasOneWordPerValue) {
+  expectCompleteTable(kEngineWords, {Engine::Recolab, Engine::Bullet}, &SimConfig::engine, "engine");
+  expectCompleteTable(kJointSolverWords, {JointSolver::Direct, JointSolver::Sweeps, JointSolver::Articulated},
+                      &SimConfig::jointSolver, "jointSolver");
+  expectCompleteTable(kContactPointsWords, {ContactPoints::Fresh, ContactPoints::Persistent},
+                      &SimConfig::contactPoints, "contactPoints");
+  expectCompleteTable(kBulletContactsWords, {BulletContacts::Robogen, BulletContacts::Bullet},
+                      &SimConfig::bulletContacts, "bulletContacts");
+  expectCompleteTable(kBulletSolverWords, {BulletSolver::Dantzig, BulletSolver::Sequential},
+                      &SimConfig::bulletSolver, "bulletSolver");
+  expectCompleteTable(kFrictionBoundsWords, {FrictionBounds::Ode, FrictionBounds::Coupled},
+                      &SimConfig::frictionBounds, "frictionBounds");
+  expectCompleteTable(kPartPlacementWords,
+                      {PartPlacement::Robogen, PartPlacement::Exact, PartPlacement::RobogenCapped},
+                      &SimConfig::partPlacement, "partPlacement");
+  expectCompleteTable(kIrHitsWords, {IrHits::Nearest, IrHits::Robogen}, &SimConfig::irHits, "irHits");
+  // The words as the files of every release so far have them.
+  EXPECT_EQ(jointSolverFromName("articulated"), JointSolver::Articulated);
+  EXPECT_EQ(partPlacementFromName("robogen-1mm"), PartPlacement::RobogenCapped);
+  EXPECT_EQ(irHitsFromName("robogen"), IrHits::Robogen);
+  EXPECT_EQ(frictionBoundsFromName("Ode"), std::nullopt);
+  expectChoiceField(&SimConfig::jointSolver, "jointSolver", "articulated", JointSolver::Sweeps, "sweeps",
+                    R"({"jointSolver": "exact"})", R"("articulated", "direct" or "sweeps")");
+}
+
 TEST(SimConfig, BadFieldsNameTheField) {
   const Json j = test::json(R"({"servo": {"maxTorque": -1}})");
   try {

@@ -8,6 +8,7 @@
 
 #include "recolab/body/parts.hpp"
 #include "recolab/common/json.hpp"
+#include "recolab/common/words.hpp"
 
 namespace recolab::body {
 
@@ -29,9 +30,16 @@ struct BodyNode {
 /// part layouts, orientations about the outward slot axis), kept so runs stored with those revisions resume
 /// exactly as they were computed.
 enum class BodyModel : unsigned char { Robogen, Recolab3 };
+/// The body models' words in the JSON form (common/words.hpp).
+inline constexpr EnumWord<BodyModel> kBodyModelWords[] = {{BodyModel::Robogen, "robogen"},
+                                                          {BodyModel::Recolab3, "recolab-r3"}};
 /// "robogen" or "recolab-r3", as in the JSON form.
-std::string_view bodyModelName(BodyModel m);
-std::optional<BodyModel> bodyModelFromName(std::string_view name);
+inline std::string_view bodyModelName(BodyModel m) {
+  return wordOf(kBodyModelWords, m);
+}
+inline std::optional<BodyModel> bodyModelFromName(std::string_view name) {
+  return fromWord(kBodyModelWords, name);
+}
 
 /// The whole body. A default-constructed Body is a lone core, built as RoboGen builds it.
 struct Body {

@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "recolab/common/json.hpp"
+#include "recolab/common/words.hpp"
 
 namespace recolab::sim {
 
@@ -171,27 +172,86 @@ inline constexpr double kMaxSeconds = 3600.0;
 /// would run no step): {field name, reason}. nullopt when the times make a meaningful evaluation.
 std::optional<std::pair<std::string, std::string>> timeProblem(const SimConfig& c);
 
-/// "recolab" or "bullet", as in the JSON form.
-std::string_view engineName(Engine e);
 /// The name the `recolab` engine had before ReCoLab 0.9.0. Experiments, run databases, study files and
 /// scripts written with it are still read: it names Engine::Recolab wherever an engine is named.
 inline constexpr std::string_view kFormerRecolabEngineName = "robot";
-/// The engine a JSON or command-line word names (engineName(), or kFormerRecolabEngineName); nullopt for any
-/// other word.
-std::optional<Engine> engineFromName(std::string_view word);
-/// "direct" or "sweeps", as in the JSON form.
-std::string_view jointSolverName(JointSolver s);
-/// "fresh" or "persistent", as in the JSON form.
-std::string_view contactPointsName(ContactPoints c);
-/// "robogen" or "bullet", as in the JSON form.
-std::string_view bulletContactsName(BulletContacts c);
-std::string_view bulletSolverName(BulletSolver s);
-/// "ode" or "coupled", as in the JSON form.
-std::string_view frictionBoundsName(FrictionBounds f);
-/// "robogen" or "exact", as in the JSON form.
-std::string_view partPlacementName(PartPlacement p);
-/// "nearest" or "robogen", as in the JSON form.
-std::string_view irHitsName(IrHits h);
+
+/// The words of the enumerations above, in the JSON form and on the command line (common/words.hpp): the
+/// one table each of them is written, read, offered and listed in error messages from, in the order a
+/// choice offers them.
+inline constexpr EnumWord<Engine> kEngineWords[] = {{Engine::Recolab, "recolab"},
+                                                    {Engine::Bullet, "bullet"},
+                                                    {Engine::Recolab, kFormerRecolabEngineName, true}};
+inline constexpr EnumWord<JointSolver> kJointSolverWords[] = {{JointSolver::Articulated, "articulated"},
+                                                              {JointSolver::Direct, "direct"},
+                                                              {JointSolver::Sweeps, "sweeps"}};
+inline constexpr EnumWord<ContactPoints> kContactPointsWords[] = {{ContactPoints::Fresh, "fresh"},
+                                                                  {ContactPoints::Persistent, "persistent"}};
+inline constexpr EnumWord<BulletContacts> kBulletContactsWords[] = {{BulletContacts::Robogen, "robogen"},
+                                                                    {BulletContacts::Bullet, "bullet"}};
+inline constexpr EnumWord<BulletSolver> kBulletSolverWords[] = {{BulletSolver::Dantzig, "dantzig"},
+                                                                {BulletSolver::Sequential, "sequential"}};
+inline constexpr EnumWord<FrictionBounds> kFrictionBoundsWords[] = {{FrictionBounds::Ode, "ode"},
+                                                                    {FrictionBounds::Coupled, "coupled"}};
+inline constexpr EnumWord<PartPlacement> kPartPlacementWords[] = {
+    {PartPlacement::Robogen, "robogen"},
+    {PartPlacement::Exact, "exact"},
+    {PartPlacement::RobogenCapped, "robogen-1mm"}};
+inline constexpr EnumWord<IrHits> kIrHitsWords[] = {{IrHits::Nearest, "nearest"},
+                                                    {IrHits::Robogen, "robogen"}};
+
+/// Each value's word ("recolab", "articulated", ...), as written.
+inline std::string_view engineName(Engine e) {
+  return wordOf(kEngineWords, e);
+}
+inline std::string_view jointSolverName(JointSolver s) {
+  return wordOf(kJointSolverWords, s);
+}
+inline std::string_view contactPointsName(ContactPoints c) {
+  return wordOf(kContactPointsWords, c);
+}
+inline std::string_view bulletContactsName(BulletContacts c) {
+  return wordOf(kBulletContactsWords, c);
+}
+inline std::string_view bulletSolverName(BulletSolver s) {
+  return wordOf(kBulletSolverWords, s);
+}
+inline std::string_view frictionBoundsName(FrictionBounds f) {
+  return wordOf(kFrictionBoundsWords, f);
+}
+inline std::string_view partPlacementName(PartPlacement p) {
+  return wordOf(kPartPlacementWords, p);
+}
+inline std::string_view irHitsName(IrHits h) {
+  return wordOf(kIrHitsWords, h);
+}
+
+/// The value a JSON or command-line word names (a former word too: "robot" names Engine::Recolab); nullopt
+/// for any other word.
+inline std::optional<Engine> engineFromName(std::string_view w) {
+  return fromWord(kEngineWords, w);
+}
+inline std::optional<JointSolver> jointSolverFromName(std::string_view w) {
+  return fromWord(kJointSolverWords, w);
+}
+inline std::optional<ContactPoints> contactPointsFromName(std::string_view w) {
+  return fromWord(kContactPointsWords, w);
+}
+inline std::optional<BulletContacts> bulletContactsFromName(std::string_view w) {
+  return fromWord(kBulletContactsWords, w);
+}
+inline std::optional<BulletSolver> bulletSolverFromName(std::string_view w) {
+  return fromWord(kBulletSolverWords, w);
+}
+inline std::optional<FrictionBounds> frictionBoundsFromName(std::string_view w) {
+  return fromWord(kFrictionBoundsWords, w);
+}
+inline std::optional<PartPlacement> partPlacementFromName(std::string_view w) {
+  return fromWord(kPartPlacementWords, w);
+}
+inline std::optional<IrHits> irHitsFromName(std::string_view w) {
+  return fromWord(kIrHitsWords, w);
+}
 
 Json toJson(const SimConfig& c);
 /// Throws FieldError for impossible values (timeStep ≤ 0, actuationHz ≤ 0, seconds ≤ 0, ...).

@@ -24,7 +24,7 @@ QString askSaveFileName(QWidget* parent, const QString& title, const QString& st
 
 QString durationText(double seconds) {
   if (seconds < 0) return QObject::tr("estimating…");
-  const auto s = static_cast<long long>(seconds + 0.5);
+  const long long s = std::llround(seconds);
   constexpr long long kMinute = 60, kHour = 3600, kDay = 86400;
   if (s < kMinute) return QObject::tr("%1 s").arg(s);
   if (s < kHour) return QObject::tr("%1 min %2 s").arg(s / kMinute).arg(s % kMinute);

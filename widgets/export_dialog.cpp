@@ -18,18 +18,10 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "file_paths.hpp"
 #include "recolab/export/export.hpp"
 
 namespace recolab::widgets {
-
-namespace {
-std::filesystem::path toPath(const QString& s) {
-  return std::filesystem::path(s.toStdU16String());
-}
-QString fromPath(const std::filesystem::path& p) {
-  return QString::fromStdU16String(p.u16string());
-}
-}  // namespace
 
 ExportDialog::ExportDialog(const robot::Robot& robot, QWidget* parent) : QDialog(parent), robot_(robot) {
   setWindowTitle(tr("Export %1").arg(QString::fromStdString(robot.name)));

@@ -118,6 +118,7 @@ namespace {
 std::vector<QSize> exportSizes(const std::vector<QCustomPlot*>& plots) {
   constexpr QSize kFallback{800, 300};  // px, a plot never laid out (hidden widget)
   std::vector<QSize> sizes;
+  sizes.reserve(plots.size());
   for (QCustomPlot* p : plots) sizes.push_back(p->width() > 10 && p->height() > 10 ? p->size() : kFallback);
   return sizes;
 }

@@ -83,13 +83,12 @@ void PathPlanner::launch(Job job) {
         std::vector<GoalPath> paths = planGoalPaths(job.arena, job.robotRadius, job.cellSize);
         const double ms = static_cast<double>(timer.nsecsElapsed()) / 1e6;
         QMetaObject::invokeMethod(
-            this, [this, paths = std::move(paths), ms]() mutable { finished(std::move(paths), ms); },
-            Qt::QueuedConnection);
+            this, [this, paths = std::move(paths), ms] { finished(paths, ms); }, Qt::QueuedConnection);
       },
       Qt::QueuedConnection);
 }
 
-void PathPlanner::finished(std::vector<GoalPath> paths, double milliseconds) {
+void PathPlanner::finished(const std::vector<GoalPath>& paths, double milliseconds) {
   running_ = false;
   if (pending_) {
     Job next = std::move(*pending_);

@@ -38,7 +38,7 @@ class PathPlanner : public QObject {
     double robotRadius = 0, cellSize = 0;
   };
   void launch(Job job);
-  void finished(std::vector<GoalPath> paths, double milliseconds);
+  void finished(const std::vector<GoalPath>& paths, double milliseconds);
 
   QThread thread_;
   QObject* worker_ = nullptr;  // lives in thread_, deleted when it finishes

@@ -35,7 +35,7 @@ constexpr double kMinPenWidth = 0.4;     ///< px so that tiny weights stay visib
 constexpr double kSelfLoopSize = 14.0;   ///< px
 constexpr double kFloorMargin = 0.3;     ///< m of floor around the robot in the 3D view
 
-enum Column { kPart, kType, kSlot, kOrientation, kParams, kColumns };
+enum PartColumn { kPart, kType, kSlot, kOrientation, kParams, kPartColumns };
 
 QString neuronTypeName(brain::NeuronType t) {
   switch (t) {
@@ -72,7 +72,7 @@ QTreeWidgetItem* bodyItem(const body::BodyNode& node) {
 
 RobotInspector::RobotInspector(QWidget* parent) : QWidget(parent) {
   tree_ = new QTreeWidget(this);
-  tree_->setColumnCount(kColumns);
+  tree_->setColumnCount(kPartColumns);
   tree_->setHeaderLabels({tr("part"), tr("type"), tr("slot"), tr("orientation"), tr("parameters")});
   tree_->header()->setSectionResizeMode(QHeaderView::ResizeToContents);
   brainScene_ = new QGraphicsScene(this);

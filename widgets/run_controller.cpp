@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <filesystem>
 
+#include "file_paths.hpp"
 #include "recolab/evolution/executor.hpp"
 
 namespace recolab::widgets {
@@ -20,10 +21,6 @@ constexpr const char* kStatusRunning = "running";
 constexpr const char* kStatusFinished = "finished";
 constexpr const char* kStatusStopped = "stopped";
 constexpr const char* kStatusFailed = "failed";
-
-std::filesystem::path toPath(const QString& file) {
-  return std::filesystem::path(file.toStdString());
-}
 
 }  // namespace
 

@@ -43,14 +43,16 @@ StoredRunUpdate pollStoredRun(const QString& file, int& generation, std::uint64_
     std::vector<evolution::StoredRobot> newRobots;
     for (std::uint64_t id = nextRobotId; id < state.nextRobotId; ++id)
       if (auto r = store.robot(id)) newRobots.push_back(std::move(*r));
+    std::shared_ptr<GenerationSnapshot> first;  // gets every robot new since the last poll
     for (const auto& s : stats) {
       if (s.generation <= generation || s.generation > state.generation) continue;
       auto snapshot = std::make_shared<GenerationSnapshot>();
       snapshot->stats = s;
       snapshot->population = store.population(s.generation);
-      if (u.generations.empty()) snapshot->newRobots = std::move(newRobots);  // all known from the first
+      if (!first) first = snapshot;
       u.generations.push_back(std::move(snapshot));
     }
+    if (first) first->newRobots = std::move(newRobots);
     generation = state.generation;
     nextRobotId = state.nextRobotId;
   } catch (const std::exception& e) {

@@ -32,8 +32,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr int kRefreshMs = 2000;  ///< re-read interval while the view is visible
-constexpr int kBandAlpha = 50;    ///< opacity of a cell's ±1 sd band (0..255)
+constexpr int kRefreshMs = 2000;    ///< re-read interval while the view is visible
+constexpr int kCellBandAlpha = 50;  ///< opacity of a cell's ±1 sd band (0..255)
 constexpr int kMaxErrorsShown = 8;
 constexpr int kPlotHeight = 450, kTableHeight = 200;  ///< initial split (pixels, scaled to the view)
 
@@ -443,7 +443,7 @@ void StudyView::fillPlot() {
     if (curve.generation.empty()) continue;
     const QColor colour = plotutil::paletteColor(static_cast<int>(i));
     QColor fill = colour;
-    fill.setAlpha(kBandAlpha);
+    fill.setAlpha(kCellBandAlpha);
     // The band first, so that the line is drawn over it.
     const auto [high, low] = plotutil::addBand(*plot_, fill, QString());
     QCPGraph* line = plot_->addGraph();

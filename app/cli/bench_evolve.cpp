@@ -164,7 +164,7 @@ int runEvolveBench(Args& args) {
   return identical ? 0 : 1;
 }
 
-const bool registered =
+const bool kRegistered =
     registerBenchmark({"evolve", "evaluations/s and speed-up of the thread executor; chapter 4 run estimate",
                        kUsage, runEvolveBench});
 

@@ -261,7 +261,7 @@ const char* kScalingUsage =
     "  --engine E       physics engine: recolab (ReCoLab's own, default) or bullet (the reference)\n"
     "  --json           print one JSON object instead of the table\n";
 
-const bool scalingRegistered = registerBenchmark(
+const bool kScalingRegistered = registerBenchmark(
     {"scaling", "simulator steps/s against the number of parts, with and without self-collision",
      kScalingUsage, runScalingBench});
 
@@ -302,10 +302,10 @@ const char* kSimUsage =
     "  --engine E       physics engine: recolab (ReCoLab's own, default) or bullet (the reference)\n"
     "  --json           print one JSON object instead of the table\n";
 
-const bool simRegistered =
+const bool kSimRegistered =
     registerBenchmark({"sim", "simulator steps/s, real-time factor, reset cost", kSimUsage, runSimBench});
 
-const bool registered = registerCommand(
+const bool kRegistered = registerCommand(
     {"bench", "performance benchmarks (bench list shows the targets)",
      std::string("usage: recolab-cli bench TARGET [options]\n"
                  "       recolab-cli bench list\n\n"

@@ -81,7 +81,7 @@ int runBest(Args& args) {
   return 0;
 }
 
-const bool registered = registerCommand({"best", "print or save the best robot of a run", kUsage, runBest});
+const bool kRegistered = registerCommand({"best", "print or save the best robot of a run", kUsage, runBest});
 
 }  // namespace
 }  // namespace recolab::cli

@@ -58,6 +58,7 @@ void writeBash(std::ostream& out) {
   // bench TARGET: the targets, then each target's own options.
   const std::vector<Benchmark> all = benchmarks().entries();
   std::vector<std::string> targets;
+  targets.reserve(all.size());
   for (const auto& b : all) targets.push_back(b.name);
   out << "    bench)\n"
       << "      if (( COMP_CWORD == 2 )); then words='" << joined(targets) << "'; else\n"
@@ -93,7 +94,7 @@ int runCompletion(Args& args) {
   return 0;
 }
 
-const bool registered =
+const bool kRegistered =
     registerCommand({"completion", "print a bash completion script for recolab-cli", kUsage, runCompletion});
 
 }  // namespace

@@ -141,7 +141,7 @@ int runExport(Args& args) {
   return 0;
 }
 
-const bool registered = registerCommand(
+const bool kRegistered = registerCommand(
     {"export",
      "write STL/OBJ files, an Arduino sketch, a bill of materials and an assembly sheet for a robot", kUsage,
      runExport});

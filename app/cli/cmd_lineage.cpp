@@ -96,7 +96,7 @@ int runLineage(Args& args) {
   return 0;
 }
 
-const bool registered =
+const bool kRegistered =
     registerCommand({"lineage", "ancestors of a robot with their fitness", kUsage, runLineage});
 
 }  // namespace

@@ -113,7 +113,8 @@ int runPlan(Args& args) {
   return p.found ? 0 : 1;
 }
 
-const bool registered = registerCommand({"plan", "plan the A* route to a goal in an arena", kUsage, runPlan});
+const bool kRegistered =
+    registerCommand({"plan", "plan the A* route to a goal in an arena", kUsage, runPlan});
 
 // ---- bench plan ------------------------------------------------------------------------------------------
 
@@ -162,10 +163,10 @@ int runPlanBench(Args& args) {
   return 0;
 }
 
-const bool benchRegistered = registerBenchmark({"plan", "occupancy-grid building and A* searches (planning)",
-                                                "usage: recolab-cli bench plan [--arena thesis-obstacles] "
-                                                "[--goal C] [--radius 0.1] [--repeat 200] [--json]\n",
-                                                runPlanBench});
+const bool kBenchRegistered = registerBenchmark({"plan", "occupancy-grid building and A* searches (planning)",
+                                                 "usage: recolab-cli bench plan [--arena thesis-obstacles] "
+                                                 "[--goal C] [--radius 0.1] [--repeat 200] [--json]\n",
+                                                 runPlanBench});
 
 }  // namespace
 }  // namespace recolab::cli

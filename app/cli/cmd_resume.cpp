@@ -55,7 +55,7 @@ int runResume(Args& args) {
   return runEvolution(store, executor, static_cast<int>(threads), until, progress, "resume");
 }
 
-const bool registered =
+const bool kRegistered =
     registerCommand({"resume", "continue a run database after a stop or crash", kUsage, runResume});
 
 }  // namespace

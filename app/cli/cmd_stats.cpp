@@ -62,7 +62,7 @@ int runStats(Args& args) {
   return 0;
 }
 
-const bool registered = registerCommand({"stats", "per-generation statistics of a run", kUsage, runStats});
+const bool kRegistered = registerCommand({"stats", "per-generation statistics of a run", kUsage, runStats});
 
 }  // namespace
 }  // namespace recolab::cli

@@ -194,6 +194,7 @@ int runReport(const std::vector<std::string>& pos) {
     argv.push_back(self.string());
   }
   std::vector<char*> cargv;
+  cargv.reserve(argv.size() + 1);
   for (auto& a : argv) cargv.push_back(a.data());
   cargv.push_back(nullptr);
   std::cout.flush();
@@ -339,7 +340,7 @@ int runStudy(Args& args) {
   return 0;
 }
 
-const bool registered = registerCommand(
+const bool kRegistered = registerCommand(
     {"study", "run a study (cells x seeds) resumably; report it with figures", kUsage, runStudy});
 
 }  // namespace

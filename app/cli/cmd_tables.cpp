@@ -187,7 +187,7 @@ int runTables(Args& args) {
   return 0;
 }
 
-const bool registered = registerCommand(
+const bool kRegistered = registerCommand(
     {"tables", "a whole run as CSV tables (generations, robots, lineage, learning)", kUsage, runTables});
 
 }  // namespace

@@ -65,7 +65,7 @@ void ProgressReporter::clear() {
 
 std::string formatDuration(double seconds) {
   if (!(seconds >= 0)) return "?";
-  const long s = static_cast<long>(seconds + 0.5);
+  const long s = std::lround(seconds);
   char buf[32];
   if (s >= 3600)
     std::snprintf(buf, sizeof buf, "%ldh%02ldm", s / 3600, (s / 60) % 60);

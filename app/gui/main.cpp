@@ -318,7 +318,8 @@ int main(int argc, char** argv) {
     if (recording) {
       QTimer::singleShot(0, [&] {
         QString error;
-        const QString out = parser.value(record);
+        const QString out =
+            parser.value(options.record);  // not the binding: lambdas capture none before C++20
         int last = -1;
         const bool ok = window.replayPanel()->recordVideo(out, *video, &error, [&last](int done, int total) {
           const int percent = 100 * done / total;

@@ -1,10 +1,12 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: GPL-3.0-or-later
-# Static analysis: clang-tidy with the repository's .clang-tidy over the sources of core/ (and the core
-# headers they include), using the build's compile_commands.json. Any warning fails the test.
-# Not core/src/export/ (the CAD, Arduino and assembly-sheet writers): 11 of the 71 files, code that runs
+# Static analysis: clang-tidy with the repository's .clang-tidy over the sources of core/, widgets/ and app/
+# (and the project headers they include), using the build's compile_commands.json. Any warning fails the
+# test.
+# Not core/src/export/ (the CAD, Arduino and assembly-sheet writers): 12 of core's 72 files, code that runs
 # outside evolution and whose outputs the export tests check end to end (admesh, OpenSCAD, xmllint,
-# avr-gcc). Check everything with RECOLAB_TIDY_ALL=1.
+# avr-gcc); nor app/cli/, whose 26 files must be checked one by one (below), 4 CPU-minutes more. Check
+# everything with RECOLAB_TIDY_ALL=1 (both were clean with ReCoLab 0.9.1).
 #
 # The files of an area that are compiled with the same flags are checked as one translation unit that
 # includes them in turn (as CMake's unity builds do), so the standard library, Eigen and nlohmann-json that
@@ -12,8 +14,10 @@
 # walk the whole syntax tree, headers included, and that walk was nine tenths of its time (a file took 7 to
 # 12 s of CPU whatever its own length; the 60 files 6.7 minutes, the 11 areas about 40 s). Every source
 # must therefore also compile after the others of its area: no two files of an area define the same name in
-# their anonymous namespaces. The one check that cannot apply to such a unit, bugprone-suspicious-include
-# (it flags the unit's own includes of .cpp files), is left out.
+# their anonymous namespaces. The command-line program's files (app/cli) are checked one by one: each
+# registers its command at static initialisation under the same names (kUsage, kRegistered). The one check
+# that cannot apply to a unit, bugprone-suspicious-include (it flags the unit's includes of .cpp files), is
+# left out.
 # Runs the units in parallel on RECOLAB_TIDY_JOBS processes (default: all cores).
 set -euo pipefail
 SRC=${RECOLAB_SOURCE_DIR:?RECOLAB_SOURCE_DIR must point at the source tree}
@@ -24,14 +28,14 @@ command -v "$CLANG_TIDY" >/dev/null || { echo "FAIL: $CLANG_TIDY is needed (pack
 [[ -f $BUILD/compile_commands.json ]] || { echo "FAIL: no $BUILD/compile_commands.json" >&2; exit 1; }
 cd "$SRC"
 if git rev-parse --is-inside-work-tree >/dev/null 2>&1; then
-  mapfile -t files < <(git ls-files 'core/*.cpp')
+  mapfile -t files < <(git ls-files 'core/*.cpp' 'widgets/*.cpp' 'app/*.cpp')
 else
-  mapfile -t files < <(find core -name '*.cpp' | sort)
+  mapfile -t files < <(find core widgets app -name '*.cpp' | sort)
 fi
 if [[ -z ${RECOLAB_TIDY_ALL:-} ]]; then
-  mapfile -t files < <(printf '%s\n' "${files[@]}" | grep -v '^core/src/export/')
+  mapfile -t files < <(printf '%s\n' "${files[@]}" | grep -v -e '^core/src/export/' -e '^app/cli/')
 fi
-[[ ${#files[@]} -gt 40 ]] || { echo "FAIL: only ${#files[@]} core sources found under $SRC" >&2; exit 1; }
+[[ ${#files[@]} -gt 80 ]] || { echo "FAIL: only ${#files[@]} sources found under $SRC" >&2; exit 1; }
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 # The units and their compile commands. Without the precompiled headers (cmake/RecolabPch.cmake): clang
@@ -61,10 +65,11 @@ for f, c in commands.items():
         if args[i] != "-Winvalid-pch":
             flags.append(args[i])
         i += 1
-    units[(area, c["directory"], tuple(flags))].append(f)
+    alone = f if area == "app-cli" else ""  # registers itself under names every command file uses
+    units[(area, alone, c["directory"], tuple(flags))].append(f)
 # At most 20 files a unit, so the large directories are spread over the processes.
 database_out, names = [], []
-for (area, directory, flags), sources in sorted(units.items()):
+for (area, _, directory, flags), sources in sorted(units.items()):
     sources = sorted(sources)
     parts = -(-len(sources) // 20)
     for k in range(parts):

@@ -239,7 +239,7 @@ std::vector<FieldError> experimentProblems(const Experiment& e) {
       if (f.path() == path) return;
     out.emplace_back(source, path, reason);
   };
-  if (e.learning.enabled && e.learning.method == "stochastic" &&
+  if (e.learning.enabled && learning::isStochastic(e.learning.method) &&
       e.brain.kind != brain::BrainKind::FeedForward)
     add("/learning/method", "'stochastic' needs the feed-forward brain (brain.kind 'ffn'), not '" +
                                 std::string(brain::kindName(e.brain.kind)) + "'");

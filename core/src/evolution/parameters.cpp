@@ -43,7 +43,7 @@ std::string noLearning(const Experiment& e) {
 }
 std::string notStochastic(const Experiment& e) {
   if (!e.learning.enabled) return noLearning(e);
-  return e.learning.method == "stochastic" ? "" : "applies only to the learning method 'stochastic'";
+  return learning::isStochastic(e.learning.method) ? "" : "applies only to the learning method 'stochastic'";
 }
 std::string bodiesFixed(const Experiment& e) {
   return e.ea.evolveBody ? "" : "bodies are not evolved (/ea/evolveBody is off)";

@@ -48,10 +48,6 @@ Json toJson(const LearningConfig& c) {
               {"baselineSteps", c.baselineSteps}};
 }
 
-std::vector<std::string> learningMethodNames() {
-  return {"thesis", "stochastic"};
-}
-
 LearningConfig learningConfigFromJson(const JsonCursor& c) {
   c.requireObject();
   LearningConfig d, r;
@@ -77,9 +73,8 @@ LearningConfig learningConfigFromJson(const JsonCursor& c) {
       static_cast<int>(c.getIntIn("recordMotorSteps", d.recordMotorSteps, 0, kMaxRecordSteps));
   if (auto f = c.optional("method")) {
     r.method = f->getString();
-    const auto names = learningMethodNames();
-    if (std::find(names.begin(), names.end(), r.method) == names.end())
-      f->fail("unknown method '" + r.method + "' (known: thesis, stochastic)");
+    if (!learningMethodFromName(r.method))
+      f->fail("unknown method '" + r.method + "' (known: " + wordList(kLearningMethodWords) + ")");
   }
   if (auto f = c.optional("explorationSigma")) {
     r.explorationSigma = f->getDouble();

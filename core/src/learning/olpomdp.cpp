@@ -16,9 +16,8 @@ namespace recolab::learning {
 // OlpomdpLearner
 
 LearningMethod learningMethod(const std::string& name) {
-  if (name == "thesis") return LearningMethod::Thesis;
-  if (name == "stochastic") return LearningMethod::Stochastic;
-  throw Error("unknown learning method '" + name + "' (known: thesis, stochastic)");
+  if (auto m = learningMethodFromName(name)) return *m;
+  throw Error("unknown learning method '" + name + "' (known: " + wordList(kLearningMethodWords) + ")");
 }
 
 OlpomdpLearner::OlpomdpLearner(const brain::BrainGenome& brain, double alpha, double beta)
@@ -208,7 +207,7 @@ LearningResult learnImpl(sim::Simulation& sim, const brain::BrainGenome& brain, 
     result.skipReason = "all connection weights are zero (bootstrapping, thesis §5.1)";
     return result;
   }
-  if (config.method == "stochastic" && brain.kind != brain::BrainKind::FeedForward) {
+  if (isStochastic(config.method) && brain.kind != brain::BrainKind::FeedForward) {
     result.skipped = true;
     result.skipReason = "learning method 'stochastic' needs a feed-forward brain (ffn)";
     return result;

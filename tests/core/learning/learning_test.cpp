@@ -91,7 +91,19 @@ TEST(LearningConfig, RejectsImpossibleValuesNamingTheField) {
   expectFieldError(R"({"reward": "speed"})", "/learning/reward", "unknown reward 'speed' (known: ");
   expectFieldError(R"({"recordMotorSteps": -1})", "/learning/recordMotorSteps", "must be in");
   expectFieldError(R"({"episodes": "many"})", "/learning/episodes", "");
-  expectFieldError(R"({"method": "gradient"})", "/learning/method", "unknown method 'gradient'");
+  expectFieldError(R"({"method": "gradient"})", "/learning/method",
+                   R"(unknown method 'gradient' (known: "thesis" or "stochastic"))");
+  expectFieldError(R"({"method": "Stochastic"})", "/learning/method", "unknown method 'Stochastic'");
+  // The method words: one table, read, offered and asked about by name.
+  EXPECT_EQ(learningMethodNames(), (std::vector<std::string>{"thesis", "stochastic"}));
+  EXPECT_EQ(learningMethodFromName("stochastic"), LearningMethod::Stochastic);
+  EXPECT_EQ(learningMethodFromName("thesis"), LearningMethod::Thesis);
+  EXPECT_EQ(learningMethodFromName("olpomdp"), std::nullopt);
+  EXPECT_TRUE(isStochastic("stochastic"));
+  EXPECT_FALSE(isStochastic("thesis"));
+  EXPECT_FALSE(isStochastic("stochastic "));
+  EXPECT_EQ(learningConfigFromJson(JsonCursor(Json::parse(R"({"method": "stochastic"})"), "t")).method,
+            "stochastic");
   expectFieldError(R"({"explorationSigma": 0})", "/learning/explorationSigma", "(0, 1]");
   expectFieldError(R"({"explorationSigma": 1.5})", "/learning/explorationSigma", "(0, 1]");
   expectFieldError(R"({"baselineSteps": 0})", "/learning/baselineSteps", "must be in");

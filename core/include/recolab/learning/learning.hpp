@@ -11,12 +11,15 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "recolab/arena/arena.hpp"
 #include "recolab/brain/brain.hpp"
 #include "recolab/common/json.hpp"
+#include "recolab/common/words.hpp"
 #include "recolab/robot/robot.hpp"
 #include "recolab/sim/simulation.hpp"
 
@@ -42,8 +45,27 @@ struct LearningConfig {
   int baselineSteps = 25;         ///< "stochastic": τ of the baseline b ← b + (r − b)/τ, control steps
   bool operator==(const LearningConfig&) const = default;
 };
+/// The update rule (LearningConfig::method).
+enum class LearningMethod {
+  Thesis,      ///< "thesis": deterministic policy, score ∇E (Eq. 5.22 targets), θ ← θ + α r z
+  Stochastic,  ///< "stochastic": Gaussian policy, score ∇log π(a|s), θ ← θ + α (r − b) z
+};
+/// The methods' words (common/words.hpp), "thesis" first (the default).
+inline constexpr EnumWord<LearningMethod> kLearningMethodWords[] = {
+    {LearningMethod::Thesis, "thesis"}, {LearningMethod::Stochastic, "stochastic"}};
 /// The method names, "thesis" first (the default).
-std::vector<std::string> learningMethodNames();
+inline std::vector<std::string> learningMethodNames() {
+  return currentWords(kLearningMethodWords);
+}
+/// The method a LearningConfig::method word names; nullopt for another word.
+inline std::optional<LearningMethod> learningMethodFromName(std::string_view name) {
+  return fromWord(kLearningMethodWords, name);
+}
+/// Whether `method` names the stochastic method: the one whose σ (explorationSigma) and τ (baselineSteps)
+/// apply, and whose score is a gradient only for a feed-forward brain.
+inline bool isStochastic(std::string_view method) {
+  return learningMethodFromName(method) == LearningMethod::Stochastic;
+}
 Json toJson(const LearningConfig& c);
 /// Every field optional (defaults above). Throws FieldError for episodes < 1, episodeSeconds ≤ 0,
 /// alpha < 0, beta outside (0, 1], recordMotorSteps < 0, an unknown reward or method name,

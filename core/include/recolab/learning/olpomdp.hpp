@@ -21,11 +21,6 @@
 
 namespace recolab::learning {
 
-/// The update rule (LearningConfig::method).
-enum class LearningMethod {
-  Thesis,      ///< "thesis": deterministic policy, score ∇E (Eq. 5.22 targets), θ ← θ + α r z
-  Stochastic,  ///< "stochastic": Gaussian policy, score ∇log π(a|s), θ ← θ + α (r − b) z
-};
 /// "thesis" / "stochastic"; throws Error for another name.
 LearningMethod learningMethod(const std::string& name);
 

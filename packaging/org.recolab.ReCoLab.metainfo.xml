@@ -45,6 +45,12 @@
   </provides>
   <content_rating type="oars-1.1"/>
   <releases>
+    <release version="0.9.1" date="2026-12-24">
+      <description>
+        <p>Errors list a setting's choices as files write them; the static analysis covers the workbench's
+          code too and runs in a quarter of the time. The physics is unchanged.</p>
+      </description>
+    </release>
     <release version="0.9.0" date="2026-12-24">
       <description>
         <p>ReCoLab's own physics engine is called recolab (files that say robot are still read); every

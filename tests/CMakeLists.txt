@@ -96,8 +96,8 @@ endforeach()
 # House style: clang-format applied to every C++ file (tests/lint/format.sh).
 add_test(NAME lint.format COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lint/format.sh)
 set_tests_properties(lint.format PROPERTIES LABELS "lint" ENVIRONMENT "RECOLAB_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
-# Static analysis: clang-tidy with .clang-tidy over core/ (tests/lint/clang-tidy.sh), on the compile commands
-# of this build; it uses two processes.
+# Static analysis: clang-tidy with .clang-tidy over core/, widgets/ and app/gui (tests/lint/clang-tidy.sh), on
+# the compile commands of this build; it uses two processes.
 add_test(NAME lint.clang-tidy COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lint/clang-tidy.sh)
 # COST: ctest starts the costliest tests first (a clean tree has no timings of its own yet), so the long ones
 # do not run on alone at the end; the figures are seconds on an idle two-core machine.

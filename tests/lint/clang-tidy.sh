@@ -12,7 +12,7 @@
 # includes them in turn (as CMake's unity builds do), so the standard library, Eigen and nlohmann-json that
 # every file includes are parsed and matched once per area instead of once per file: clang-tidy 14's checks
 # walk the whole syntax tree, headers included, and that walk was nine tenths of its time (a file took 7 to
-# 12 s of CPU whatever its own length; the 60 files 6.7 minutes, the 11 areas about 40 s). Every source
+# 12 s of CPU whatever its own length: core's 60 files took 6.7 CPU-minutes, as 12 units 2.1). Every source
 # must therefore also compile after the others of its area: no two files of an area define the same name in
 # their anonymous namespaces. The command-line program's files (app/cli) are checked one by one: each
 # registers its command at static initialisation under the same names (kUsage, kRegistered). The one check

@@ -286,8 +286,7 @@ std::vector<Parameter> buildTable() {
             "4.5); route, the length of the A* route from the core's final cell around the obstacles; "
             "closest, the shortest such route length of the evaluation (sampled every second and at the "
             "end).",
-            kAstarFamily, "",
-            {fitness::kFinalDistanceStraight, fitness::kFinalDistanceRoute, fitness::kFinalDistanceClosest}),
+            kAstarFamily, "", currentWords(fitness::kFinalDistanceWords)),
       entry("/fitness/stationarySpeed", "fitness", K::Real, "Stationary below", "m/s", closed(0, 1e3),
             "A control step slower than this counts as standing still (the f_t term).", kAstarFamily),
       entry("/fitness/trackingWeight", "fitness", K::Real, "Path-tracking weight", "", closed(0, 1e6),

@@ -104,9 +104,7 @@ AStarOptions astarOptions(const FitnessConfig& c, bool replan) {
   o.stationarySpeed = c.stationarySpeed;
   o.trackingWeight = c.trackingWeight;
   o.replanInterval = replan ? c.replanInterval : 0.0;
-  o.distance = c.finalDistance == kFinalDistanceRoute     ? FinalDistance::Route
-               : c.finalDistance == kFinalDistanceClosest ? FinalDistance::Closest
-                                                          : FinalDistance::Straight;
+  o.distance = fromWord(kFinalDistanceWords, c.finalDistance).value_or(FinalDistance::Straight);
   return o;
 }
 
@@ -267,11 +265,9 @@ FitnessConfig fitnessConfigFromJson(const JsonCursor& c) {
   if (!(f.replanInterval > 0.0) || !std::isfinite(f.replanInterval))
     c["replanInterval"].fail("must be greater than 0 (seconds)");
   f.finalDistance = c.getString("finalDistance", f.finalDistance);
-  if (f.finalDistance != kFinalDistanceStraight && f.finalDistance != kFinalDistanceRoute &&
-      f.finalDistance != kFinalDistanceClosest)
+  if (!fromWord(kFinalDistanceWords, f.finalDistance))
     c["finalDistance"].fail("unknown final distance '" + f.finalDistance +
-                            "' (known: " + kFinalDistanceStraight + ", " + kFinalDistanceRoute + ", " +
-                            kFinalDistanceClosest + ")");
+                            "' (known: " + wordList(kFinalDistanceWords) + ")");
 
   if (auto o = c.optional("objectives")) {
     o->requireArray();

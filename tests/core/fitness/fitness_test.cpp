@@ -95,7 +95,15 @@ TEST(FitnessConfigJson, FieldErrorsNameTheField) {
   EXPECT_EQ(errorOf(R"({"replanInterval": 0})").substr(0, 24), "/fitness/replanInterval:");
   EXPECT_EQ(errorOf(R"({"stationarySpeed": -0.1})").substr(0, 25), "/fitness/stationarySpeed:");
   EXPECT_EQ(errorOf(R"({"finalDistance": "euclidean"})").substr(0, 23), "/fitness/finalDistance:");
-  EXPECT_NE(errorOf(R"({"finalDistance": "euclidean"})").find("straight, route, closest"), std::string::npos);
+  EXPECT_NE(errorOf(R"({"finalDistance": "euclidean"})").find(R"((known: "straight", "route" or "closest"))"),
+            std::string::npos);
+  // Every word reads back as itself and names its own way of measuring.
+  for (const auto& w : kFinalDistanceWords) {
+    const std::string file = R"({"name": "astar", "finalDistance": ")" + std::string(w.word) + "\"}";
+    EXPECT_EQ(parse(file.c_str()).finalDistance, w.word);
+    EXPECT_EQ(fromWord(kFinalDistanceWords, w.word), w.value);
+  }
+  EXPECT_EQ(currentWords(kFinalDistanceWords), (std::vector<std::string>{"straight", "route", "closest"}));
   {
     // A typo is an unknown key, reported (with the nearest known key) when a file is read as a document.
     const Json j = parseJson(R"({"trails": 2})", "exp.json");

@@ -43,13 +43,6 @@ inline constexpr double kGoalBonus = 50.0;  ///< f_g
 inline constexpr double kTermBase = 100.0;  ///< the "100 −" in f_a and f_t
 inline constexpr double kCentimetresPerMetre = 100.0;
 
-/// How d_f in f_d is measured (FitnessConfig::finalDistance).
-enum class FinalDistance {
-  Straight,  ///< "straight": the straight line from the final position (Eq. 4.5)
-  Route,     ///< "route": the A* route's length from the final position
-  Closest,   ///< "closest": the shortest A* route length from any sampled position, the final one included
-};
-
 /// Simulated seconds between the samples of FinalDistance::Closest (a replanning fitness replans on its own
 /// schedule; a sample that falls on a replan reuses that route).
 inline constexpr double kClosestSampleInterval = 1.0;

@@ -13,6 +13,7 @@
 #include "recolab/arena/arena.hpp"
 #include "recolab/body/body.hpp"
 #include "recolab/common/registry.hpp"
+#include "recolab/common/words.hpp"
 #include "recolab/sim/simulation.hpp"
 
 namespace recolab::fitness {
@@ -21,6 +22,18 @@ namespace recolab::fitness {
 inline constexpr const char* kFinalDistanceStraight = "straight";
 inline constexpr const char* kFinalDistanceRoute = "route";
 inline constexpr const char* kFinalDistanceClosest = "closest";
+
+/// How d_f in f_d is measured (FitnessConfig::finalDistance).
+enum class FinalDistance {
+  Straight,  ///< "straight": the straight line from the final position (Eq. 4.5)
+  Route,     ///< "route": the A* route's length from the final position
+  Closest,   ///< "closest": the shortest A* route length from any sampled position, the final one included
+};
+/// Its words (common/words.hpp), in the order the parameter editor offers them.
+inline constexpr EnumWord<FinalDistance> kFinalDistanceWords[] = {
+    {FinalDistance::Straight, kFinalDistanceStraight},
+    {FinalDistance::Route, kFinalDistanceRoute},
+    {FinalDistance::Closest, kFinalDistanceClosest}};
 
 /// Fitness settings, part of the experiment file ("fitness": {...}).
 struct FitnessConfig {

@@ -46,6 +46,7 @@ function(recolab_add_area area)
       # -g1: line tables for ASan reports, a fraction of full debug information's compile time. The
       # optimisation level is the library's own: the tests built on it choose theirs (tests/CMakeLists.txt).
       target_compile_options(${name} PUBLIC ${RECOLAB_SANITIZER_FLAGS} PRIVATE -O1 -g1)
+      recolab_unity(${name})
       target_link_options(${name} PUBLIC ${RECOLAB_SANITIZER_FLAGS})
     endif()
     recolab_pch(core${suffix} ${name})

@@ -40,6 +40,7 @@ foreach(dir IN LISTS area_dirs)
     # most at -O1).
     if(suffix STREQUAL "_asan")
       target_compile_options(${exe} PRIVATE -O0 -g1)
+      recolab_unity(${exe})
     else()
       target_compile_options(${exe} PRIVATE -O1)
     endif()

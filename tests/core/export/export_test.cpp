@@ -19,7 +19,8 @@ namespace {
 using body::BodyNode;
 using body::PartType;
 
-BodyNode node(std::string id, PartType type, int slot) {
+// A part hanging from its parent's `slot`; a parametric bar gets 20 mm and no tilt.
+BodyNode partNode(std::string id, PartType type, int slot) {
   BodyNode n;
   n.id = std::move(id);
   n.type = type;
@@ -32,11 +33,11 @@ BodyNode node(std::string id, PartType type, int slot) {
 robot::Robot smallRobot() {
   robot::Robot r;
   r.name = "small bot";
-  BodyNode hinge = node("H", PartType::ActiveHinge, 0);
-  BodyNode brick = node("B", PartType::FixedBrick, 1);
-  brick.children.push_back(node("L", PartType::LightSensor, 0));
-  BodyNode bar = node("J", PartType::ParametricJoint, 2);
-  bar.children.push_back(node("I", PartType::IrSensor, 0));
+  BodyNode hinge = partNode("H", PartType::ActiveHinge, 0);
+  BodyNode brick = partNode("B", PartType::FixedBrick, 1);
+  brick.children.push_back(partNode("L", PartType::LightSensor, 0));
+  BodyNode bar = partNode("J", PartType::ParametricJoint, 2);
+  bar.children.push_back(partNode("I", PartType::IrSensor, 0));
   r.body.root.children = {hinge, brick, bar};
   Rng rng(5);
   r.brain = brain::randomBrain(brain::BrainKind::Recurrent, r.body, rng, brain::BrainMutationConfig{});
@@ -103,11 +104,11 @@ TEST(BillOfMaterials, CountsMassesAndPrintVolume) {
 // hinges, a rotator, an active wheel and a wheg (each a velocity-driven motor).
 TEST(BillOfMaterials, CountsPositionAndContinuousRotationServosApart) {
   robot::Robot r = smallRobot();
-  BodyNode rotator = node("R", PartType::Rotator, 3);
-  rotator.children.push_back(node("H2", PartType::ActiveHinge, 0));
+  BodyNode rotator = partNode("R", PartType::Rotator, 3);
+  rotator.children.push_back(partNode("H2", PartType::ActiveHinge, 0));
   r.body.root.children.push_back(rotator);
-  r.body.root.children[1].children.push_back(node("W", PartType::ActiveWheel, 1));
-  r.body.root.children[1].children.push_back(node("G", PartType::ActiveWheg, 2));
+  r.body.root.children[1].children.push_back(partNode("W", PartType::ActiveWheel, 1));
+  r.body.root.children[1].children.push_back(partNode("G", PartType::ActiveWheg, 2));
   const BillOfMaterials bom = billOfMaterials(r, "motors", printedPieces(r.body, CadOptions{}));
   EXPECT_EQ(bom.servos, 5);
   int position = -1, rotation = -1;
@@ -174,10 +175,10 @@ TEST(ExportRobot, WritesEveryRequestedOutput) {
 TEST(ExportRobot, TooManySensorsFailsNamingThePart) {
   robot::Robot r = smallRobot();
   // Three more sensors on the last free core slot chain: 5 in total, one more than RoboGen's 4 analog pins.
-  BodyNode brick = node("B2", PartType::FixedBrick, 3);
-  brick.children.push_back(node("L2", PartType::LightSensor, 0));
-  brick.children.push_back(node("L3", PartType::LightSensor, 1));
-  brick.children.push_back(node("L4", PartType::LightSensor, 2));
+  BodyNode brick = partNode("B2", PartType::FixedBrick, 3);
+  brick.children.push_back(partNode("L2", PartType::LightSensor, 0));
+  brick.children.push_back(partNode("L3", PartType::LightSensor, 1));
+  brick.children.push_back(partNode("L4", PartType::LightSensor, 2));
   r.body.root.children.push_back(brick);
   Rng rng(6);
   r.brain = brain::randomBrain(brain::BrainKind::Recurrent, r.body, rng, brain::BrainMutationConfig{});

@@ -16,7 +16,7 @@
 namespace recolab::planning {
 namespace {
 
-constexpr double kCell = 0.05;
+constexpr double kGridCell = 0.05;
 
 arena::Arena emptyArena(double sx, double sy) {
   arena::Arena a;
@@ -26,7 +26,7 @@ arena::Arena emptyArena(double sx, double sy) {
 }
 
 TEST(Grid, ArenaCoversItsRectangle) {
-  const OccupancyGrid g = OccupancyGrid::fromArena(emptyArena(4.0, 3.0), kCell);
+  const OccupancyGrid g = OccupancyGrid::fromArena(emptyArena(4.0, 3.0), kGridCell);
   EXPECT_EQ(g.cols(), 80);
   EXPECT_EQ(g.rows(), 60);
   EXPECT_EQ(g.closedCount(), 0);
@@ -37,7 +37,7 @@ TEST(Grid, ArenaCoversItsRectangle) {
 
 TEST(Grid, CellsStickingIntoTheWallAreClosed) {
   // 1.02 m is 20.4 cells: a 21st column is needed, and it reaches into the wall.
-  const OccupancyGrid g = OccupancyGrid::fromArena(emptyArena(1.02, 1.0), kCell);
+  const OccupancyGrid g = OccupancyGrid::fromArena(emptyArena(1.02, 1.0), kGridCell);
   EXPECT_EQ(g.cols(), 21);
   EXPECT_EQ(g.rows(), 20);
   EXPECT_EQ(g.closedCount(), 20);
@@ -51,7 +51,7 @@ TEST(Grid, AxisAlignedBoxClosesOverlappedCellsButNotTouchedOnes) {
   arena::Arena a = emptyArena(1.0, 1.0);
   // x in [0, 0.1], y in [0, 0.05]: exactly two cells; the neighbours only touch its edges.
   a.obstacles.push_back({0.05, 0.025, 0.1, 0.05, 0.2, 0.0});
-  const OccupancyGrid g = OccupancyGrid::fromArena(a, kCell);
+  const OccupancyGrid g = OccupancyGrid::fromArena(a, kGridCell);
   EXPECT_EQ(g.closedCount(), 2);
   EXPECT_TRUE(g.closed(g.cellAt(0.01, 0.01)));
   EXPECT_TRUE(g.closed(g.cellAt(0.09, 0.04)));
@@ -66,13 +66,13 @@ TEST(Grid, RotatedBoxAt45DegreesIsADiamond) {
   // multiples of 0.05, never equal to 0.1414, so there is no borderline case.
   arena::Arena a = emptyArena(1.0, 1.0);
   a.obstacles.push_back({0.0, 0.0, 0.2, 0.2, 0.2, std::numbers::pi / 4});
-  const OccupancyGrid g = OccupancyGrid::fromArena(a, kCell);
+  const OccupancyGrid g = OccupancyGrid::fromArena(a, kGridCell);
   const double half = 0.1 * std::numbers::sqrt2;
   int expected = 0;
   for (int r = 0; r < g.rows(); ++r) {
     for (int c = 0; c < g.cols(); ++c) {
-      const double x0 = -0.5 + c * kCell, y0 = -0.5 + r * kCell;
-      const double nx = std::clamp(0.0, x0, x0 + kCell), ny = std::clamp(0.0, y0, y0 + kCell);
+      const double x0 = -0.5 + c * kGridCell, y0 = -0.5 + r * kGridCell;
+      const double nx = std::clamp(0.0, x0, x0 + kGridCell), ny = std::clamp(0.0, y0, y0 + kGridCell);
       const bool inside = std::abs(nx) + std::abs(ny) < half;
       expected += inside;
       EXPECT_EQ(g.closed({c, r}), inside) << "cell " << c << "," << r;
@@ -89,11 +89,11 @@ TEST(Grid, RotatedBoxAt45DegreesIsADiamond) {
   EXPECT_FALSE(g.closed(g.cellAt(0.17, 0.02)));  // (0.15, 0): 0.15
   // The unrotated square of the same size closes only a 4 x 4 block.
   a.obstacles[0].yaw = 0.0;
-  EXPECT_EQ(OccupancyGrid::fromArena(a, kCell).closedCount(), 16);
+  EXPECT_EQ(OccupancyGrid::fromArena(a, kGridCell).closedCount(), 16);
 }
 
 TEST(Grid, InflationAroundOneCellByHand) {
-  OccupancyGrid g(11, 11, kCell);
+  OccupancyGrid g(11, 11, kGridCell);
   g.setClosed({5, 5});
   // r = 0.06: neighbour gaps are 0.025 per axis (0.035 diagonally) < r; two cells away 0.075 > r.
   const OccupancyGrid a = g.inflated(0.06, false);
@@ -112,7 +112,7 @@ TEST(Grid, InflationAroundOneCellByHand) {
 
 TEST(Grid, InflationTreatsTheArenaEdgeAsAWall) {
   // 10 x 10 open cells, r = 0.06: only the outer ring's centres (0.025 from the edge) are within r.
-  const OccupancyGrid g = OccupancyGrid::fromArena(emptyArena(0.5, 0.5), kCell, 0.06);
+  const OccupancyGrid g = OccupancyGrid::fromArena(emptyArena(0.5, 0.5), kGridCell, 0.06);
   EXPECT_EQ(g.closedCount(), 100 - 64);
   EXPECT_TRUE(g.closed({0, 4}));
   EXPECT_FALSE(g.closed({1, 4}));
@@ -132,17 +132,17 @@ TEST(Grid, GapNarrowerThanTheRobotCloses) {
   // 0.15 m < 2r: no cell centre in the gap is r away from both walls.
   const arena::Arena narrow = gapArena(0.15);
   EXPECT_TRUE(planOnArena(narrow, {0, -0.5}, {0, 0.5}).found);  // a point robot fits
-  const PlanResult blocked = planOnArena(narrow, {0, -0.5}, {0, 0.5}, {kCell, radius});
+  const PlanResult blocked = planOnArena(narrow, {0, -0.5}, {0, 0.5}, {kGridCell, radius});
   EXPECT_FALSE(blocked.found);
   EXPECT_NE(blocked.reason.find("cannot be reached"), std::string::npos) << blocked.reason;
   // 0.3 m = 2r + 2 cells: the middle cells keep their clearance, and the path goes straight through.
-  const PlanResult through = planOnArena(gapArena(0.3), {0, -0.5}, {0, 0.5}, {kCell, radius});
+  const PlanResult through = planOnArena(gapArena(0.3), {0, -0.5}, {0, 0.5}, {kGridCell, radius});
   ASSERT_TRUE(through.found) << through.reason;
-  EXPECT_NEAR(through.length, 1.0, kCell + test::kTight);
+  EXPECT_NEAR(through.length, 1.0, kGridCell + test::kTight);
 }
 
 TEST(Grid, NearestOpenCell) {
-  OccupancyGrid g(7, 7, kCell);
+  OccupancyGrid g(7, 7, kGridCell);
   for (int r = 2; r <= 4; ++r)
     for (int c = 2; c <= 4; ++c) g.setClosed({c, r});
   EXPECT_EQ(g.nearestOpen({0, 0}, 3), (Cell{0, 0}));
@@ -152,15 +152,15 @@ TEST(Grid, NearestOpenCell) {
 }
 
 TEST(Grid, BadSizesAreErrors) {
-  EXPECT_THROW(OccupancyGrid(0, 3, kCell), Error);
+  EXPECT_THROW(OccupancyGrid(0, 3, kGridCell), Error);
   EXPECT_THROW(OccupancyGrid(3, 3, 0.0), Error);
   EXPECT_THROW(OccupancyGrid::fromArena(emptyArena(4, 4), -0.05), Error);
-  EXPECT_THROW(OccupancyGrid::fromArena(emptyArena(4, 4), kCell, -1.0), Error);
+  EXPECT_THROW(OccupancyGrid::fromArena(emptyArena(4, 4), kGridCell, -1.0), Error);
   EXPECT_THROW(OccupancyGrid::fromArena(emptyArena(4, 4), 1e-5), Error);
 }
 
 TEST(Grid, AsciiShowsClosedOpenAndMarks) {
-  OccupancyGrid g(3, 2, kCell);
+  OccupancyGrid g(3, 2, kGridCell);
   g.setClosed({0, 1});
   EXPECT_EQ(g.toAscii({{2, 0}}), "#..\n..*\n");
 }

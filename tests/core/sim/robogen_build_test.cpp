@@ -23,13 +23,12 @@
 #include "recolab/common/json.hpp"
 #include "recolab/robot/robot.hpp"
 #include "sim/robot_model.hpp"
+#include "support/robogen_reference.hpp"
 
 namespace recolab {
 namespace {
 
-std::filesystem::path dataDir() {
-  return std::filesystem::path(RECOLAB_TEST_DATA_DIR) / "data" / "robogen";
-}
+using test::dataDir;  // the recorded RoboGen robots (support/robogen_reference.hpp)
 
 struct RecordedGeom {
   std::array<double, 3> pos, bodyPos;

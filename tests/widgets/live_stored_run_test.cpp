@@ -321,6 +321,39 @@ class LiveStoredRunTest : public QObject {
     QCOMPARE(window.runPanel()->continueButton()->text(), QStringLiteral("Continue stored run"));
   }
 
+  // A poll hands every robot stored since the last one to the first new generation it reports, and none
+  // to the later ones, whatever the number of generations it catches up on.
+  void aPollGivesTheNewRobotsToItsFirstGeneration() {
+    QTemporaryDir dir;
+    const QString db = dir.filePath(QStringLiteral("poll.db"));
+    constexpr int kGenerations = 3;
+    std::size_t stored = 0;
+    {
+      recolab::evolution::RunStore store =
+          recolab::evolution::RunStore::create(db.toStdString(), tinyExperiment(kGenerations));
+      const auto executor = recolab::evolution::makeThreadExecutor(1);
+      recolab::evolution::Evolver evolver(store, *executor);
+      evolver.run(kGenerations, nullptr, {});
+      for (std::uint64_t id = 0; id < store.state().nextRobotId; ++id) stored += store.robot(id) ? 1 : 0;
+    }
+    QVERIFY(stored > 0);
+    int generation = 0;
+    std::uint64_t nextRobotId = 0;
+    const recolab::widgets::StoredRunUpdate u = recolab::widgets::pollStoredRun(db, generation, nextRobotId);
+    QVERIFY2(u.error.isEmpty(), qPrintable(u.error));
+    QVERIFY(!u.reload);
+    QCOMPARE(u.generations.size(), std::size_t{kGenerations});
+    QCOMPARE(u.generations.front()->stats.generation, 1);
+    QCOMPARE(u.generations.front()->newRobots.size(), stored);
+    for (std::size_t g = 1; g < u.generations.size(); ++g) QVERIFY(u.generations[g]->newRobots.empty());
+    QCOMPARE(generation, kGenerations);
+    // Nothing new: the next poll reports no generation.
+    const recolab::widgets::StoredRunUpdate again =
+        recolab::widgets::pollStoredRun(db, generation, nextRobotId);
+    QVERIFY(again.generations.empty());
+    QVERIFY(!again.reload);
+  }
+
   void aStaleLockFileNamesNoWriter() {
     // A lock file left by a writer that died (kill -9 leaves it, unlocked) names nobody, and asking leaves
     // it.

@@ -54,20 +54,20 @@ struct IndexRow {
   bool moves = false;
 };
 
-// sensitivity.csv: the robots whose displacement RoboGen reproduces itself within +-25 % when its start is
-// turned by 0.01 degrees or moved by 0.1 mm (README.md there).
+// sensitivity.csv: the robots whose displacement RoboGen reproduces itself within +-25 % under every one of
+// the file's perturbations of its start (turns by 0.001-0.1 degrees, shifts by 1 um-0.1 mm; README.md there).
 inline std::set<std::string> readRobust() {
   std::set<std::string> out;
   const auto rows = lines(dataDir() / "sensitivity.csv");
   for (std::size_t i = 1; i < rows.size(); ++i) {
     const auto f = split(rows[i], ',');
-    if (f.size() != 4) {
+    if (f.size() < 4) {
       ADD_FAILURE() << "sensitivity.csv: bad row " << rows[i];
       continue;
     }
     const double base = std::stod(f[1]);
     auto close = [&](const std::string& v) { return std::abs(std::stod(v) / base - 1.0) <= 0.25; };
-    if (close(f[2]) && close(f[3])) out.insert(f[0]);
+    if (std::all_of(f.begin() + 2, f.end(), close)) out.insert(f[0]);
   }
   return out;
 }

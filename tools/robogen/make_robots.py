@@ -328,6 +328,42 @@ def gait_sensor_snake(period=1.0):
     return b, out, [hn], weights
 
 
+def gait_tripod(period=1.0, hip_o=1):
+    """Three hinge + brick legs on core faces 0, 1 and 2, a third of a period apart."""
+    b = Builder()
+    out = {}
+    for face, ph in ((0, 0.0), (1, 1.0 / 3.0), (2, 2.0 / 3.0)):
+        h = b.add("Core", face, AHINGE, hip_o)
+        out[h] = osc(period, ph, 1.0)
+        b.add(h, 1, BRICK, 0)
+    return b, out
+
+
+def gait_quad_long(period=1.0):
+    """Four legs of a hip hinge and two bricks each: longer levers than gait_quad's."""
+    b = Builder()
+    out = {}
+    for face, ph in ((0, 0.0), (1, 0.5), (2, 0.25), (3, 0.75)):
+        h = b.add("Core", face, AHINGE, 1)
+        out[h] = osc(period, ph, 1.0)
+        b.add(b.add(h, 1, BRICK, 0), 1, BRICK, 0)
+    return b, out
+
+
+def gait_starfish_knee(period=1.0):
+    """Four legs of hinge, brick, hinge, brick, every hinge bending in the vertical plane (orientation 1),
+    each knee a quarter period behind its hip."""
+    b = Builder()
+    out = {}
+    for face, ph in ((0, 0.0), (1, 0.5), (2, 0.25), (3, 0.75)):
+        h = b.add("Core", face, AHINGE, 1)
+        out[h] = osc(period, ph, 1.0)
+        k = b.add(b.add(h, 1, BRICK, 0), 1, AHINGE, 1)
+        out[k] = osc(period, ph + 0.25, 1.0)
+        b.add(k, 1, BRICK, 0)
+    return b, out
+
+
 def hand_gaits():
     g = {}
     g["gait-quad-hip1"] = gait_quad(1, False)
@@ -349,6 +385,25 @@ def hand_gaits():
     g["gait-param-legs"] = gait_param_legs()
     g["gait-param-legs-up"] = gait_param_legs(period=0.7, tilt=60.0)
     g["gait-param-snake"] = gait_param_snake()
+    # A second set (recorded 2026-12-25): variants of the gaits above and three new bodies, added so that
+    # more than 20 of the moving robots are ones RoboGen reproduces under perturbation of its start.
+    g["gait-quad-hip0-knee"] = gait_quad(0, True)
+    g["gait-quad-hip1-slow"] = gait_quad(1, False, period=1.5)
+    g["gait-quad-knee-slow"] = gait_quad(1, True, period=1.4)
+    g["gait-biped-10-fast"] = gait_biped(1, 0, period=0.7)
+    g["gait-biped-10-slow"] = gait_biped(1, 0, period=1.5)
+    g["gait-biped-00"] = gait_biped(0, 0)
+    g["gait-snake-o1-6"] = gait_snake(1, 6, lag=0.15)
+    g["gait-snake-o0-3"] = gait_snake(0, 3, period=0.8)
+    g["gait-snake-o3-slow"] = gait_snake(3, 3, period=1.4, lag=0.3)
+    g["gait-snake2-o1-fast"] = gait_snake(1, 3, period=0.6, both_ends=True)
+    g["gait-param-legs-flat"] = gait_param_legs(tilt=-20.0)
+    g["gait-param-legs-slow"] = gait_param_legs(period=1.5, tilt=30.0)
+    g["gait-param-legs-fast"] = gait_param_legs(period=0.6, tilt=-60.0)
+    g["gait-tripod"] = gait_tripod()
+    g["gait-tripod-o0"] = gait_tripod(period=0.8, hip_o=0)
+    g["gait-quad-long"] = gait_quad_long()
+    g["gait-starfish-knee"] = gait_starfish_knee()
     robots = {k: b.robot(out) for k, (b, out) in g.items()}
     for name, fn in (("gait-sigmoid-starfish", gait_sigmoid_starfish), ("gait-sensor-snake", gait_sensor_snake)):
         b, out, hidden, weights = fn()

@@ -1,17 +1,17 @@
 #!/usr/bin/env python3
 # SPDX-License-Identifier: GPL-3.0-or-later
 """RoboGen against itself: how far a robot's 8 s core displacement moves when RoboGen's own start is perturbed
-by an amount that is physically nothing (a turn of the start azimuth by AZIMUTH degrees, default 0.01°, or a
-shift of the start by SHIFT m). This is the sensitivity of each robot's motion to rounding, the floor under any
-comparison of a second simulator with RoboGen: a robot that RoboGen itself does not reproduce within ±25 % under
-such a perturbation cannot be expected to within ±25 % in another engine.
+by an amount that is physically nothing (a turn of the start azimuth by a thousandth to a tenth of a degree, a
+shift of the start by 1 um to 0.1 mm). This is the sensitivity of each robot's motion to rounding, the floor under
+any comparison of a second simulator with RoboGen: a robot that RoboGen itself does not reproduce within +-25 %
+under such a perturbation cannot be expected to within +-25 % in another engine.
 
 Needs the patched RoboGen build (/work/shared/robogen/build-robogen.sh) and the recorded reference set
 (tests/data/robogen/). Not run by CI. Prints a table and the same statistics tools/robogen/compare.py prints.
 
 usage: sensitivity.py [--robogen DIR] [--conf conf8.txt] [--azimuth DEG] [--shift M] [--json OUT] [NAME ...]
-       sensitivity.py --csv tests/data/robogen/sensitivity.csv   # the recorded file: both perturbations
-                                                                # (azimuth 0.01 deg; shift 0.1 mm), per robot
+       sensitivity.py --csv tests/data/robogen/sensitivity.csv   # the recorded file: every perturbation of
+                                                                # PERTURBATIONS, per moving robot
 """
 import argparse, csv, json, math, os, subprocess, sys, tempfile
 
@@ -45,6 +45,24 @@ def run(viewer, conf, robot, work, x, y, azimuth):
     return displacement(trace)
 
 
+# The perturbations of the recorded file, in its column order: (column, x shift m, y shift m, azimuth deg).
+# RoboGen's start file takes an azimuth in [0, 360): 359.99 is a turn by -0.01 degrees.
+PERTURBATIONS = [
+    ('azimuth_0.01deg', 0.0, 0.0, 0.01),
+    ('shift_0.1mm', 0.0001, 0.0, 0.0),
+    ('azimuth_0.001deg', 0.0, 0.0, 0.001),
+    ('azimuth_-0.001deg', 0.0, 0.0, 359.999),
+    ('azimuth_-0.01deg', 0.0, 0.0, 359.99),
+    ('azimuth_0.1deg', 0.0, 0.0, 0.1),
+    ('shift_x_1um', 0.000001, 0.0, 0.0),
+    ('shift_y_1um', 0.0, 0.000001, 0.0),
+    ('shift_x_-0.1mm', -0.0001, 0.0, 0.0),
+    ('shift_y_0.1mm', 0.0, 0.0001, 0.0),
+    ('shift_y_-0.1mm', 0.0, -0.0001, 0.0),
+    ('shift_xy_10um', 0.00001, 0.00001, 0.0),
+]
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument('--robogen', default=os.path.expanduser(os.environ.get('ROBOGEN_DIR', '~/.cache/robogen')))
@@ -64,16 +82,17 @@ def main():
     base = {r['name']: float(r['displacement']) for r in index}
     if a.csv:
         with tempfile.TemporaryDirectory() as tmp, open(a.csv, 'w') as f:
-            f.write('name,displacement,azimuth_0.01deg,shift_0.1mm\n')
+            f.write('name,displacement,' + ','.join(p[0] for p in PERTURBATIONS) + '\n')
             for n in names:
                 robot = os.path.join(a.data, n, 'robot.json')
-                turned = run(viewer, a.conf, robot, tmp, 0.0, 0.0, 0.01)
-                shifted = run(viewer, a.conf, robot, tmp, 0.0001, 0.0, 0.0)
-                if turned is None or shifted is None:
+                ds = [run(viewer, a.conf, robot, tmp, x, y, az) for _, x, y, az in PERTURBATIONS]
+                if any(d is None for d in ds):
                     print('%-24s failed' % n)
                     continue
-                f.write('%s,%.6f,%.6f,%.6f\n' % (n, base[n], turned, shifted))
-                print('%-24s %8.3f %8.3f %8.3f' % (n, base[n], turned, shifted), flush=True)
+                f.write('%s,%.6f,' % (n, base[n]) + ','.join('%.6f' % d for d in ds) + '\n')
+                ratios = [d / base[n] for d in ds]
+                print('%-24s %8.3f  ratios %.2f-%.2f%s' % (n, base[n], min(ratios), max(ratios),
+                      '' if all(0.75 <= r <= 1.25 for r in ratios) else '  (chaotic)'), flush=True)
         return
     out = []
     with tempfile.TemporaryDirectory() as tmp:

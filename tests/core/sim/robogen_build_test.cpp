@@ -2,7 +2,7 @@
 // body::robogenBuildPoses (RoboGen's float build, emulated) against RoboGen's own t = 0 geometry at full
 // precision: tests/data/robogen/<robot>/geom-precise.txt, recorded by tools/robogen-record-geometry.sh with
 // tools/robogen/geom-precise.patch. Every geom's centre and attitude, every ODE body's centre and every hinge
-// anchor (as stored relative to each of its bodies) of the 78 recorded robots.
+// anchor (as stored relative to each of its bodies) of the 95 recorded robots.
 
 #include "recolab/body/robogen_build.hpp"
 
@@ -164,7 +164,7 @@ void compareWithRecording(const std::filesystem::path& dir, Deviations& d, doubl
 
 TEST(RobogenBuild, ReproducesRobogensFloatBuildOfEveryRecordedRobot) {
   const auto names = robots();
-  ASSERT_EQ(names.size(), 78u) << "geom-precise.txt missing: run tools/robogen-record-geometry.sh";
+  ASSERT_EQ(names.size(), 95u) << "geom-precise.txt missing: run tools/robogen-record-geometry.sh";
   Deviations dev;
   Stats& geomPos = dev.geomPos;
   Stats& bodyPos = dev.bodyPos;
@@ -186,7 +186,7 @@ TEST(RobogenBuild, ReproducesRobogensFloatBuildOfEveryRecordedRobot) {
             << "geom attitude: max " << geomAtt.max() << " rad, p99 " << geomAtt.p99() << " rad\n"
             << "hinge anchors: max " << anchor.max() * 1e6 << " um over " << anchor.v.size()
             << " hinges; own anchor1-anchor2 gap max " << violation.max() * 1e6 << " um\n";
-  // Measured (GCC 12, -O3, 78 robots, 2150 geoms, 322 hinges): every geom centre, every ODE body centre and
+  // Measured (GCC 12, -O3, 95 robots, 2619 geoms, 402 hinges): every geom centre, every ODE body centre and
   // every hinge anchor bit-identical to RoboGen's (max deviation 0); attitudes within 1.5e-13 rad (p99
   // 1.6e-15: ODE's matrix-quaternion round trips); every hinge starts unviolated (anchor1-anchor2 gap
   // <= 2.8e-17 m), as in RoboGen. The tolerances leave room for a libm that rounds cos/sin/sqrt differently,

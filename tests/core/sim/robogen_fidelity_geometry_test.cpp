@@ -30,7 +30,7 @@ using namespace recolab::test;
 // ---- Thresholds -------------------------------------------------------------------------------------------
 
 // Physics revision 9 on (RoboGen's float build emulated: sim.partPlacement "robogen"): part roots of
-// all 78 robots where geom.txt has them to its print (1 um; the exact layout of revision 8 left them up to
+// all 95 robots where geom.txt has them to its print (1 um; the exact layout of revision 8 left them up to
 // 0.28 mm off), those of the robots with rotational parts (exact layout) within 0.3 mm; hinge axes within
 // 0.1 degrees (geom.txt's 6 decimals).
 constexpr double kRootToleranceM = 0.001;         // part roots at t = 0: the target

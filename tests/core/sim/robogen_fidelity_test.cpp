@@ -40,35 +40,28 @@ using namespace recolab::test;
 constexpr double kHingeRmsDeg = 2.0;         // starfish hinge angles over 8 s
 constexpr double kRelativeTolerance = 0.25;  // starfish displacement and racing fitness; the set's "within"
 
-// The set of moving robots (index.csv moves = 1), on each engine with its default settings. The fidelity
-// target is every robot's 8 s displacement within +-25 % of RoboGen's and a Spearman rank correlation >= 0.9,
-// every robot staying valid. RoboGen does not meet the first against itself: turning its start by 0.01
-// degrees or moving it by 0.1 mm leaves 24 and 26 of the 32 within +-25 % (sensitivity.csv; Spearman 0.93,
-// 0.95). The chaotic 11 move differently in RoboGen itself under those perturbations (by 0.06-1.61 times),
-// so the +-25 % target is asserted over the robots RoboGen reproduces itself under both perturbations
-// ("robust", 21), with a regression floor at today's figure minus a margin until every one of them is met;
-// the Spearman target over the whole set and over the robust robots. The recolab engine today (physics
-// revisions 9 and 10, RoboGen's float build, 20 iterations): Spearman 0.940 over all 32, 26 within; robust
-// Spearman 0.987, 20 of the 21 within (rand-038 at 1.32 is the one left). Revision 8 (the exact layout):
-// Spearman 0.936, 24 within; robust 0.964, 18 within; over 10-50 iterations Spearman 0.90-0.94 and 22-24
-// within (revision 6's coupled bounds: 0.906, 26 of 32; 0.952, 19 of 21; over 10-50 iterations 0.82-0.91 and
-// 17-26). (Revision 5: 0.913, 20 of 32; 0.944, 15 of 21.) The `bullet` engine with RoboGen's contact model
-// (sim.bulletContacts "robogen", physics revision 7), RoboGen's float build (revision 9) and every step
-// solved exactly by Dantzig's pivoting (sim.bulletSolver "dantzig", revision 10): Spearman 0.941, 25 within;
-// robust 0.996, 20 within (revision 9's sequential impulses: 0.903, 16; 0.970, 14). Over all 32 the Spearman
-// figure is decided by the chaotic robots: moving the start by 1 um or 0.1 mm gives 0.87-0.95 (recolab
-// engine) and 0.86-0.94 (bullet engine), as RoboGen's own perturbations give it 0.93 and 0.95; over the
-// robust robots 0.96-1.00 on both (docs/fidelity.md). A change of rounding may therefore take the whole set's
-// figure below 0.9.
-constexpr double kTargetSpearman = 0.9;  // all moving robots, and the robust ones, on either engine
-struct WithinFloors {
-  int all;     // of all moving robots
-  int robust;  // of the robust ones; target: all
-};
-constexpr WithinFloors kRobotEngineFloors{25, 19};
-constexpr WithinFloors kBulletEngineFloors{24, 19};
-constexpr int kMaxInvalid = 0;  // target 0
-constexpr int kMinMoving = 30;  // robots with moves = 1 in index.csv (32 today)
+// The set of moving robots (index.csv moves = 1: 47 of the 95 recorded), on each engine with its default
+// settings. The fidelity target is every robot's 8 s displacement within +-25 % of RoboGen's and a Spearman
+// rank correlation >= 0.9, every robot staying valid. RoboGen does not meet the first against itself: each of
+// the twelve perturbations of its start in sensitivity.csv (turns by 0.001-0.1 degrees, shifts by 1 um-0.1
+// mm: physically nothing) leaves only 35-42 of the 47 within +-25 % (Spearman 0.92-0.98). 15 robots move by
+// 0.06-1.81 times their recorded distance in RoboGen itself under one of them ("chaotic"; two perturbations,
+// as recorded until 2026-12-25, found 11 of them), so the +-25 % target is asserted, in full, over the 32
+// robots RoboGen reproduces itself under all twelve ("robust"); over the whole set with a regression floor
+// under today's figure, and the Spearman target over both. Measured 2026-12-25 (physics revision 10): the
+// recolab engine Spearman 0.973 over all 47, 41 within; robust Spearman 0.997, 32 of 32 within. The
+// bullet engine (RoboGen's contact model, revision 7; every step solved by Dantzig's pivoting, revision 10):
+// 0.955, 40 within; robust 0.998, 32 of 32. Over the first 32 moving robots alone (recorded until
+// 2026-12-24): recolab 0.940 and 26 within, bullet 0.941 and 25 (revision 8, the exact layout: 0.936 and 24;
+// revision 6's coupled bounds: 0.906 and 26; revision 5: 0.913 and 20). The whole set's figures are decided
+// by the chaotic robots: moving the start by 1 um or 0.1 mm moved the first 32's Spearman between 0.86 and
+// 0.95 on both engines (docs/fidelity.md), so a change of rounding may move them.
+constexpr double kTargetSpearman = 0.9;       // all moving robots, and the robust ones, on either engine
+constexpr int kRobotEngineWithinFloor = 38;   // of all 47 moving robots (41 today)
+constexpr int kBulletEngineWithinFloor = 37;  // (40 today)
+constexpr int kMaxInvalid = 0;                // target 0
+constexpr int kMinMoving = 45;                // robots with moves = 1 in index.csv (47 today)
+constexpr std::size_t kMinRobust = 20;        // the set: at least 20 moving robots (32 today)
 
 // ---- Helpers ----------------------------------------------------------------------------------------------
 
@@ -203,7 +196,7 @@ INSTANTIATE_TEST_SUITE_P(RobogenFidelity, MovingRobots, ::testing::Values(Engine
 
 TEST_P(MovingRobots, DisplacementsOfTheMovingRobotsTrackRobogen) {
   const Engine engine = GetParam();
-  const WithinFloors floors = engine == Engine::Recolab ? kRobotEngineFloors : kBulletEngineFloors;
+  const int floor = engine == Engine::Recolab ? kRobotEngineWithinFloor : kBulletEngineWithinFloor;
   std::vector<double> ours, theirs, oursRobust, theirsRobust;
   int within = 0, invalid = 0, robustWithin = 0;
   const std::set<std::string> robust = readRobust();
@@ -239,9 +232,9 @@ TEST_P(MovingRobots, DisplacementsOfTheMovingRobotsTrackRobogen) {
   const double rhoRobust = spearman(oursRobust, theirsRobust);
   table << engineName(engine) << " engine: Spearman " << rho << " over all, " << rhoRobust
         << " over the robust robots (target " << kTargetSpearman << " for both); " << within << " of "
-        << ours.size() << " within +-" << kRelativeTolerance * 100 << " % (floor " << floors.all << "); "
-        << robustWithin << " of the " << robust.size()
-        << " robots RoboGen reproduces itself (target all, floor " << floors.robust << ")\n";
+        << ours.size() << " within +-" << kRelativeTolerance * 100 << " % (floor " << floor << "); "
+        << robustWithin << " of the " << oursRobust.size()
+        << " robots RoboGen reproduces itself (target all)\n";
   std::cout << table.str();
   RecordProperty("spearman", std::to_string(rho));
   RecordProperty("spearman_robust", std::to_string(rhoRobust));
@@ -249,11 +242,11 @@ TEST_P(MovingRobots, DisplacementsOfTheMovingRobotsTrackRobogen) {
   RecordProperty("moving", std::to_string(ours.size()));
   RecordProperty("invalid", std::to_string(invalid));
   RecordProperty("robust_within", std::to_string(robustWithin));
-  ASSERT_GE(oursRobust.size(), 20u);  // the set: at least 20 moving robots
+  ASSERT_GE(oursRobust.size(), kMinRobust);
   EXPECT_GE(rho, kTargetSpearman);
   EXPECT_GE(rhoRobust, kTargetSpearman);
-  EXPECT_GE(within, floors.all);
-  EXPECT_GE(robustWithin, floors.robust);
+  EXPECT_GE(within, floor);
+  EXPECT_EQ(static_cast<std::size_t>(robustWithin), oursRobust.size());
   EXPECT_LE(invalid, kMaxInvalid);
 }
 

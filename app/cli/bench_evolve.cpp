@@ -46,7 +46,7 @@ Measurement measure(const evolution::Experiment& e, const std::vector<robot::Rob
   return m;
 }
 
-const char* kUsage =
+const char* kBenchEvolveUsage =
     "recolab-cli bench evolve [--preset NAME] [--robots N] [--seconds S] [--threads N] [--json]\n"
     "  Evaluates N random initial robots of the preset (default ch4: A* fitness to goal B in the thesis "
     "arena)\n"
@@ -164,9 +164,9 @@ int runEvolveBench(Args& args) {
   return identical ? 0 : 1;
 }
 
-const bool kRegistered =
+const bool kBenchEvolveRegistered =
     registerBenchmark({"evolve", "evaluations/s and speed-up of the thread executor; chapter 4 run estimate",
-                       kUsage, runEvolveBench});
+                       kBenchEvolveUsage, runEvolveBench});
 
 }  // namespace
 }  // namespace recolab::cli

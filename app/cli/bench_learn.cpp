@@ -152,7 +152,7 @@ int runLearnBench(Args& args) {
   return 0;
 }
 
-const bool kRegistered = registerBenchmark(
+const bool kBenchLearnRegistered = registerBenchmark(
     {"learn", "lifetime learning episodes/s, learner cost, 3000 x 10 s projection",
      "usage: recolab-cli bench learn [--episodes N] [--episode-seconds S] [--parts P] [--reward R]\n"
      "                              [--iterations N] [--engine E] [--json]\n"

@@ -76,7 +76,7 @@ int runMpiBench(Args& args) {
 #endif
 }
 
-const bool kRegistered = registerBenchmark(
+const bool kBenchMpiRegistered = registerBenchmark(
     {"mpi", "MPI executor throughput and per-message cost (run under mpirun)",
      "usage: mpirun -np N recolab-cli bench mpi [--robots N] [--seconds S] [--json]\n\n"
      "Evaluates N random robots (default 24) of the default preset for S simulated seconds (default 4) with "

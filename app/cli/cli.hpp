@@ -4,8 +4,11 @@
 // parser that reports misuse clearly ("recolab-cli simulate: --seconds: expected a number, got 'abc'").
 // Add a command in its own app/cli/cmd_<name>.cpp:
 //
-//   const bool registered = registerCommand({"name", "one line for the overview", kUsage, runName});
+//   const bool kNameRegistered = registerCommand({"name", "one line for the overview", kNameUsage, runName});
 //
+// named after the command (kBestUsage, kBestRegistered in cmd_best.cpp): the static analysis checks the
+// directory's files as one translation unit (tests/lint/clang-tidy.sh), so no two of them may give a
+// name in their anonymous namespaces twice.
 // Commands register themselves from a static initialiser: their objects are linked straight into
 // recolab-cli, so none is dropped, and the table is built on first use and kept in name order.
 

@@ -21,7 +21,7 @@ namespace recolab::cli {
 
 namespace {
 
-Registry<Benchmark>& registry() {
+Registry<Benchmark>& benchmarkRegistry() {
   static Registry<Benchmark> r("benchmark", {}, RegistryOrder::ByName);
   return r;
 }
@@ -268,7 +268,7 @@ const bool kScalingRegistered = registerBenchmark(
 // ---- the dispatcher --------------------------------------------------------------------------------------
 
 int runList() {
-  for (const auto& b : registry().entries()) std::cout << b.name << "\t" << b.summary << "\n";
+  for (const auto& b : benchmarkRegistry().entries()) std::cout << b.name << "\t" << b.summary << "\n";
   return 0;
 }
 
@@ -281,9 +281,9 @@ int runBench(Args& args) {
     finishBench(args);
     return runList();
   }
-  const auto benchmark = registry().find(target);
+  const auto benchmark = benchmarkRegistry().find(target);
   if (!benchmark)
-    throw UsageError("unknown benchmark '" + target + "' (known: " + registry().known() +
+    throw UsageError("unknown benchmark '" + target + "' (known: " + benchmarkRegistry().known() +
                      "; the target comes first)");
   return benchmark->run(args);
 }
@@ -305,7 +305,7 @@ const char* kSimUsage =
 const bool kSimRegistered =
     registerBenchmark({"sim", "simulator steps/s, real-time factor, reset cost", kSimUsage, runSimBench});
 
-const bool kRegistered = registerCommand(
+const bool kBenchRegistered = registerCommand(
     {"bench", "performance benchmarks (bench list shows the targets)",
      std::string("usage: recolab-cli bench TARGET [options]\n"
                  "       recolab-cli bench list\n\n"
@@ -318,11 +318,11 @@ const bool kRegistered = registerCommand(
 }  // namespace
 
 bool registerBenchmark(Benchmark benchmark) {
-  return registry().add(std::move(benchmark));
+  return benchmarkRegistry().add(std::move(benchmark));
 }
 
 const Registry<Benchmark>& benchmarks() {
-  return registry();
+  return benchmarkRegistry();
 }
 
 void finishBench(Args& args) {

@@ -10,7 +10,7 @@
 namespace recolab::cli {
 namespace {
 
-const char* kUsage =
+const char* kBestUsage =
     "usage: recolab-cli best RUN.db [--generation G] [-o ROBOT.json] [--robogen] [--json]\n"
     "\n"
     "Prints the best robot of the last complete generation (or of generation G): id, birth generation,\n"
@@ -81,7 +81,8 @@ int runBest(Args& args) {
   return 0;
 }
 
-const bool kRegistered = registerCommand({"best", "print or save the best robot of a run", kUsage, runBest});
+const bool kBestRegistered =
+    registerCommand({"best", "print or save the best robot of a run", kBestUsage, runBest});
 
 }  // namespace
 }  // namespace recolab::cli

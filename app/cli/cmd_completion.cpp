@@ -78,7 +78,7 @@ void writeBash(std::ostream& out) {
       << "complete -o filenames -F _recolab_cli recolab-cli\n";
 }
 
-const char* kUsage =
+const char* kCompletionUsage =
     "usage: recolab-cli completion bash\n"
     "\n"
     "Prints a bash completion script for recolab-cli: its commands, the benchmarks, and each command's\n"
@@ -94,8 +94,8 @@ int runCompletion(Args& args) {
   return 0;
 }
 
-const bool kRegistered =
-    registerCommand({"completion", "print a bash completion script for recolab-cli", kUsage, runCompletion});
+const bool kCompletionRegistered = registerCommand(
+    {"completion", "print a bash completion script for recolab-cli", kCompletionUsage, runCompletion});
 
 }  // namespace
 }  // namespace recolab::cli

@@ -27,7 +27,7 @@ int runConvert(Args& args) {
   return 0;
 }
 
-const bool kRegistered = registerCommand(
+const bool kConvertRegistered = registerCommand(
     {"convert", "convert a robot between ReCoLab and RoboGen JSON",
      "usage: recolab-cli convert IN.json -o OUT.json [--to recolab|robogen]\n\n"
      "Reads a robot in either format (detected from its content) and writes it in the requested one\n"

@@ -230,7 +230,7 @@ int runEvolve(Args& args) {
   return runEvolution(store, executor, static_cast<int>(threads), e.ea.generations, progress, "evolve");
 }
 
-const bool kRegistered =
+const bool kEvolveRegistered =
     registerCommand({"evolve", "run evolution into a run database", "", runEvolve, evolveUsage});
 
 }  // namespace

@@ -13,7 +13,7 @@
 namespace recolab::cli {
 namespace {
 
-const char* const kUsage =
+const char* const kExportUsage =
     R"(usage: recolab-cli export ROBOT.json [--stl DIR] [--arduino DIR] [--bom FILE] [--sheet DIR] [--name NAME]
                           [--sim SIMCONFIG.json] [--actuation-hz HZ] [--servo-range DEG]
                           [--servo-pins LIST] [--sensor-pins LIST] [--servo-trim LIST]
@@ -141,9 +141,9 @@ int runExport(Args& args) {
   return 0;
 }
 
-const bool kRegistered = registerCommand(
+const bool kExportRegistered = registerCommand(
     {"export",
-     "write STL/OBJ files, an Arduino sketch, a bill of materials and an assembly sheet for a robot", kUsage,
-     runExport});
+     "write STL/OBJ files, an Arduino sketch, a bill of materials and an assembly sheet for a robot",
+     kExportUsage, runExport});
 }  // namespace
 }  // namespace recolab::cli

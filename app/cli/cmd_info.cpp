@@ -17,9 +17,10 @@ int runInfo(Args& args) {
   return 0;
 }
 
-const bool kRegistered = registerCommand({"info", "print the version and data directories",
-                                          "usage: recolab-cli info\n\nPrints the version and where shipped "
-                                          "arenas, presets and examples are looked up.\n",
-                                          runInfo});
+const bool kInfoRegistered =
+    registerCommand({"info", "print the version and data directories",
+                     "usage: recolab-cli info\n\nPrints the version and where shipped "
+                     "arenas, presets and examples are looked up.\n",
+                     runInfo});
 }  // namespace
 }  // namespace recolab::cli

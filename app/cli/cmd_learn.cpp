@@ -238,7 +238,7 @@ std::string learnUsage() {
          "                         none. stdout (the episode lines, --json) is the same whatever the mode\n";
 }
 
-const bool kRegistered =
+const bool kLearnRegistered =
     registerCommand({"learn", "lifetime learning (ReCoAl, OLPOMDP) of a robot's brain in an arena", "",
                      runLearn, learnUsage});
 

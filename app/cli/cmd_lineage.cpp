@@ -12,7 +12,7 @@
 namespace recolab::cli {
 namespace {
 
-const char* kUsage =
+const char* kLineageUsage =
     "usage: recolab-cli lineage RUN.db ROBOT_ID [--json | --dot]\n"
     "\n"
     "Lists ROBOT_ID and all its ancestors (breadth-first, each once) with birth generation, parents,\n"
@@ -96,8 +96,8 @@ int runLineage(Args& args) {
   return 0;
 }
 
-const bool kRegistered =
-    registerCommand({"lineage", "ancestors of a robot with their fitness", kUsage, runLineage});
+const bool kLineageRegistered =
+    registerCommand({"lineage", "ancestors of a robot with their fitness", kLineageUsage, runLineage});
 
 }  // namespace
 }  // namespace recolab::cli

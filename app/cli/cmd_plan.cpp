@@ -18,7 +18,7 @@
 namespace recolab::cli {
 namespace {
 
-constexpr const char* kUsage =
+constexpr const char* kPlanUsage =
     "usage: recolab-cli plan --goal X,Y|NAME [--arena ARENA] [--start X,Y] [--cell M] [--radius M]\n"
     "                        [--json] [--map]\n"
     "\n"
@@ -113,8 +113,8 @@ int runPlan(Args& args) {
   return p.found ? 0 : 1;
 }
 
-const bool kRegistered =
-    registerCommand({"plan", "plan the A* route to a goal in an arena", kUsage, runPlan});
+const bool kPlanRegistered =
+    registerCommand({"plan", "plan the A* route to a goal in an arena", kPlanUsage, runPlan});
 
 // ---- bench plan ------------------------------------------------------------------------------------------
 
@@ -163,10 +163,11 @@ int runPlanBench(Args& args) {
   return 0;
 }
 
-const bool kBenchRegistered = registerBenchmark({"plan", "occupancy-grid building and A* searches (planning)",
-                                                 "usage: recolab-cli bench plan [--arena thesis-obstacles] "
-                                                 "[--goal C] [--radius 0.1] [--repeat 200] [--json]\n",
-                                                 runPlanBench});
+const bool kPlanBenchRegistered =
+    registerBenchmark({"plan", "occupancy-grid building and A* searches (planning)",
+                       "usage: recolab-cli bench plan [--arena thesis-obstacles] "
+                       "[--goal C] [--radius 0.1] [--repeat 200] [--json]\n",
+                       runPlanBench});
 
 }  // namespace
 }  // namespace recolab::cli

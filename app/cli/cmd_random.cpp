@@ -47,7 +47,7 @@ int runRandom(Args& args) {
   return 0;
 }
 
-const bool kRegistered = registerCommand(
+const bool kRandomRegistered = registerCommand(
     {"random", "write a random valid robot",
      "usage: recolab-cli random --seed S [--parts MIN:MAX] [--brain recurrent|ffn] [--max-parts N]\n"
      "                          [--format recolab|robogen] -o robot.json\n\n"

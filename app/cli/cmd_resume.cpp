@@ -10,7 +10,7 @@
 namespace recolab::cli {
 namespace {
 
-const char* kUsage =
+const char* kResumeUsage =
     "usage: recolab-cli resume RUN.db [--generations N] [--threads N] [--executor threads|mpi]\n"
     "                          [--progress auto|bar|lines|json|none]\n"
     "\n"
@@ -55,8 +55,8 @@ int runResume(Args& args) {
   return runEvolution(store, executor, static_cast<int>(threads), until, progress, "resume");
 }
 
-const bool kRegistered =
-    registerCommand({"resume", "continue a run database after a stop or crash", kUsage, runResume});
+const bool kResumeRegistered =
+    registerCommand({"resume", "continue a run database after a stop or crash", kResumeUsage, runResume});
 
 }  // namespace
 }  // namespace recolab::cli

@@ -223,7 +223,7 @@ std::string simulateUsage() {
          "  --json               print one JSON object instead of text\n" + std::string(kEngineHelp);
 }
 
-const bool kRegistered = registerCommand(
+const bool kSimulateRegistered = registerCommand(
     {"simulate", "simulate one robot in an arena and report where it went", "", runSimulate, simulateUsage});
 
 }  // namespace

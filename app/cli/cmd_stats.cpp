@@ -12,7 +12,7 @@
 namespace recolab::cli {
 namespace {
 
-const char* kUsage =
+const char* kStatsUsage =
     "usage: recolab-cli stats RUN.db [--csv | --json]\n"
     "\n"
     "Per-generation statistics: best, mean, standard deviation and worst fitness of the population,\n"
@@ -62,7 +62,8 @@ int runStats(Args& args) {
   return 0;
 }
 
-const bool kRegistered = registerCommand({"stats", "per-generation statistics of a run", kUsage, runStats});
+const bool kStatsRegistered =
+    registerCommand({"stats", "per-generation statistics of a run", kStatsUsage, runStats});
 
 }  // namespace
 }  // namespace recolab::cli

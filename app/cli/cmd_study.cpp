@@ -139,7 +139,7 @@ bool runOne(const fs::path& dir, const evolution::Study& study, const StudyRun& 
   return true;
 }
 
-const char* kUsage =
+const char* kStudyUsage =
     "usage: recolab-cli study STUDY.json -o DIR [--threads N] [--executor threads|mpi] [--list] [--cell "
     "CELL]\n"
     "                         [--progress auto|bar|lines|json|none]\n"
@@ -340,8 +340,8 @@ int runStudy(Args& args) {
   return 0;
 }
 
-const bool kRegistered = registerCommand(
-    {"study", "run a study (cells x seeds) resumably; report it with figures", kUsage, runStudy});
+const bool kStudyRegistered = registerCommand(
+    {"study", "run a study (cells x seeds) resumably; report it with figures", kStudyUsage, runStudy});
 
 }  // namespace
 }  // namespace recolab::cli

@@ -16,7 +16,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const char* kUsage =
+const char* kTablesUsage =
     "usage: recolab-cli tables RUN.db -o DIR [--force]\n"
     "\n"
     "Writes the whole run as CSV tables into DIR (created if needed), each with a header row: RFC 4180\n"
@@ -187,8 +187,9 @@ int runTables(Args& args) {
   return 0;
 }
 
-const bool kRegistered = registerCommand(
-    {"tables", "a whole run as CSV tables (generations, robots, lineage, learning)", kUsage, runTables});
+const bool kTablesRegistered =
+    registerCommand({"tables", "a whole run as CSV tables (generations, robots, lineage, learning)",
+                     kTablesUsage, runTables});
 
 }  // namespace
 }  // namespace recolab::cli

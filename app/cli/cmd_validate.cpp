@@ -132,7 +132,7 @@ int runValidate(Args& args) {
   return bad == 0 ? 0 : 1;
 }
 
-const bool kRegistered = registerCommand(
+const bool kValidateRegistered = registerCommand(
     {"validate", "check robot, arena, experiment and run-database files",
      "usage: recolab-cli validate [--max-parts N] [-q] [--json] [--lenient] FILE...\n\n"
      "Recognises what each file is and checks it as that: robots (ReCoLab JSON, RoboGen JSON or text) for\n"

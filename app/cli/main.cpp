@@ -20,7 +20,7 @@ namespace recolab::cli {
 
 namespace {
 
-Registry<Command>& registry() {
+Registry<Command>& commandRegistry() {
   static Registry<Command> r("command", {}, RegistryOrder::ByName);
   return r;
 }
@@ -34,7 +34,7 @@ void printOverview(std::ostream& out) {
          "ReCoLab "
       << version() << ": co-evolution of modular robot bodies and brains.\n\ncommands:\n";
   // Names and summaries in two columns at least two spaces apart (packaging/manpage.py reads them so).
-  const std::vector<Command> all = registry().entries();
+  const std::vector<Command> all = commandRegistry().entries();
   std::size_t width = 0;
   for (const auto& c : all) width = std::max(width, c.name.size());
   for (const auto& c : all)
@@ -48,11 +48,11 @@ void printOverview(std::ostream& out) {
 }  // namespace
 
 bool registerCommand(Command command) {
-  return registry().add(std::move(command));
+  return commandRegistry().add(std::move(command));
 }
 
 const Registry<Command>& commands() {
-  return registry();
+  return commandRegistry();
 }
 
 Args::Args(std::string command, std::vector<std::string> argv)

@@ -5,8 +5,7 @@
 # test.
 # Not core/src/export/ (the CAD, Arduino and assembly-sheet writers): 12 of core's 72 files, code that runs
 # outside evolution and whose outputs the export tests check end to end (admesh, OpenSCAD, xmllint,
-# avr-gcc); nor app/cli/, whose 26 files must be checked one by one (below), 4 CPU-minutes more. Check
-# everything with RECOLAB_TIDY_ALL=1 (both were clean with ReCoLab 0.9.1).
+# avr-gcc). Check them too with RECOLAB_TIDY_ALL=1 (clean with ReCoLab 0.9.1).
 #
 # The files of an area that are compiled with the same flags are checked as one translation unit that
 # includes them in turn (as CMake's unity builds do), so the standard library, Eigen and nlohmann-json that
@@ -14,8 +13,8 @@
 # walk the whole syntax tree, headers included, and that walk was nine tenths of its time (a file took 7 to
 # 12 s of CPU whatever its own length: core's 60 files took 6.7 CPU-minutes, as 12 units 2.1). Every source
 # must therefore also compile after the others of its area: no two files of an area define the same name in
-# their anonymous namespaces. The command-line program's files (app/cli) are checked one by one: each
-# registers its command at static initialisation under the same names (kUsage, kRegistered). The one check
+# their anonymous namespaces (the command-line program's files name their registrations after their
+# command: kBestUsage, kBestRegistered). The one check
 # that cannot apply to a unit, bugprone-suspicious-include (it flags the unit's includes of .cpp files), is
 # left out.
 # Runs the units in parallel on RECOLAB_TIDY_JOBS processes (default: all cores).
@@ -33,7 +32,7 @@ else
   mapfile -t files < <(find core widgets app -name '*.cpp' | sort)
 fi
 if [[ -z ${RECOLAB_TIDY_ALL:-} ]]; then
-  mapfile -t files < <(printf '%s\n' "${files[@]}" | grep -v -e '^core/src/export/' -e '^app/cli/')
+  mapfile -t files < <(printf '%s\n' "${files[@]}" | grep -v -e '^core/src/export/')
 fi
 [[ ${#files[@]} -gt 80 ]] || { echo "FAIL: only ${#files[@]} sources found under $SRC" >&2; exit 1; }
 out=$(mktemp -d)
@@ -65,11 +64,10 @@ for f, c in commands.items():
         if args[i] != "-Winvalid-pch":
             flags.append(args[i])
         i += 1
-    alone = f if area == "app-cli" else ""  # registers itself under names every command file uses
-    units[(area, alone, c["directory"], tuple(flags))].append(f)
+    units[(area, c["directory"], tuple(flags))].append(f)
 # At most 20 files a unit, so the large directories are spread over the processes.
 database_out, names = [], []
-for (area, _, directory, flags), sources in sorted(units.items()):
+for (area, directory, flags), sources in sorted(units.items()):
     sources = sorted(sources)
     parts = -(-len(sources) // 20)
     for k in range(parts):

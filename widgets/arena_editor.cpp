@@ -19,6 +19,7 @@
 #include <numbers>
 
 #include "dialogs.hpp"
+#include "file_paths.hpp"
 #include "path_planner.hpp"
 
 namespace recolab::widgets {
@@ -257,7 +258,7 @@ bool ArenaEditor::saveFile(const std::filesystem::path& file) {
 bool ArenaEditor::saveAs() {
   const QString f =
       askSaveFileName(this, tr("Save arena"), {}, tr("Arena (*.json)"), QStringLiteral(".json"));
-  return !f.isEmpty() && saveFile(f.toStdString());
+  return !f.isEmpty() && saveFile(toPath(f));
 }
 
 bool ArenaEditor::confirmReplace() {

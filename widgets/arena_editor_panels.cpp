@@ -13,6 +13,7 @@
 #include <QToolBar>
 
 #include "arena_editor.hpp"
+#include "file_paths.hpp"
 
 namespace recolab::widgets {
 
@@ -41,7 +42,7 @@ void ArenaEditor::buildToolbar() {
   bar->addAction(tr("Open…"), this, [this] {
     if (!confirmReplace()) return;
     const QString f = QFileDialog::getOpenFileName(this, tr("Open arena"), {}, tr("Arena (*.json)"));
-    if (!f.isEmpty()) loadFile(f.toStdString());
+    if (!f.isEmpty()) loadFile(toPath(f));
   });
   bar->addAction(tr("Save…"), this, [this] { saveAs(); });
   bar->addSeparator();

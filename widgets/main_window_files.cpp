@@ -15,6 +15,7 @@
 
 #include "arena_editor.hpp"
 #include "dialogs.hpp"
+#include "file_paths.hpp"
 #include "main_window.hpp"
 #include "parameter_editor.hpp"
 #include "run_controller.hpp"
@@ -125,7 +126,7 @@ bool MainWindow::saveExperimentAs() {
   const QString f = askSaveFileName(this, tr("Save experiment"), experimentFile_, tr("Experiment (*.json)"),
                                     QStringLiteral(".json"));
   if (f.isEmpty()) return false;
-  if (!parameters_->saveTo(f.toStdString())) {
+  if (!parameters_->saveTo(toPath(f))) {
     reportError(tr("Not saved"), tr("%1 could not be written:\n%2").arg(f, parameters_->generalError()));
     return false;
   }
@@ -189,7 +190,7 @@ bool MainWindow::openFile(const QString& file) {
   if (kind == JsonKind::Arena) {
     // An arena alone: the default experiment in that arena, shown in the arena editor.
     try {
-      const arena::Arena a = arena::loadArena(file.toStdString());
+      const arena::Arena a = arena::loadArena(toPath(file));
       evolution::Experiment e;
       if (parameters_->loadPreset(QStringLiteral("default"))) e = *parameters_->experiment();
       e.arena = a;
@@ -209,7 +210,7 @@ bool MainWindow::openFile(const QString& file) {
     }
   }
   try {
-    const evolution::Experiment e = evolution::loadExperiment(file.toStdString());
+    const evolution::Experiment e = evolution::loadExperiment(toPath(file));
     setExperiment(e, QFileInfo(file).absolutePath(), QFileInfo(file).fileName());
     experimentFile_ = QFileInfo(file).absoluteFilePath();
     StartScreen::addRecentFile(file);

@@ -6,12 +6,14 @@
 #include <QThreadPool>
 #include <filesystem>
 
+#include "file_paths.hpp"
+
 namespace recolab::widgets {
 
 StoredRunUpdate pollStoredRun(const QString& file, int& generation, std::uint64_t& nextRobotId) {
   StoredRunUpdate u;
   u.file = file;
-  const std::filesystem::path path(file.toStdString());
+  const std::filesystem::path path = toPath(file);
   // The lock first: if nobody holds it now, what is read next is the run's final state.
   if (const auto writer = evolution::RunStore::writerOf(path)) {
     u.writing = true;

@@ -22,6 +22,7 @@
 #include <mutex>
 #include <set>
 
+#include "file_paths.hpp"
 #include "fitness_plot.hpp"
 #include "recolab/evolution/study.hpp"
 #include "study_scan.hpp"
@@ -210,7 +211,7 @@ StudyView::~StudyView() {
 }
 
 bool StudyView::openStudy(const QString& dir) {
-  const fs::path directory = dir.toStdString();
+  const fs::path directory = toPath(dir);
   const fs::path file = directory / "study.json";
   std::error_code ec;
   evolution::Study study;
@@ -272,7 +273,7 @@ void StudyView::openDatabases(const QStringList& files) {
     for (int i = 2; !names.insert(name).second; ++i) name = stem + " (" + std::to_string(i) + ")";
     RunFiles run;
     run.label = name;
-    run.database = f.toStdString();
+    run.database = toPath(f);
     layout->cells.push_back({name, {}, {run}});
   }
   layout->title = tr("%1 run databases compared").arg(files.size());

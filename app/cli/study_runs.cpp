@@ -115,7 +115,9 @@ StoredRun readStored(const fs::path& dir, const StudyRun& run) {
     if (c["format"].getString() != kSummaryFormat) c["format"].fail("not a study run summary");
     out.revision = static_cast<int>(c["physicsRevision"].getInt());
   } else if (fs::exists(files.database)) {
-    out.revision = evolution::RunStore::open(files.database, /*readOnly=*/true).physicsRevision();
+    out.database = std::make_shared<const evolution::RunStore>(
+        evolution::RunStore::open(files.database, /*readOnly=*/true));
+    out.revision = out.database->physicsRevision();
   }
   return out;
 }
@@ -186,8 +188,10 @@ RunStatus statusOf(const fs::path& dir, const StudyRun& run, const StoredRun& st
     }
     if (!fs::exists(files.database)) return RunStatus{};  // extended budget, database elsewhere: start again
   }
-  if (!fs::exists(files.database)) return RunStatus{};
-  const evolution::RunStore store = evolution::RunStore::open(files.database, /*readOnly=*/true);
+  if (!stored.database && !fs::exists(files.database)) return RunStatus{};
+  std::optional<evolution::RunStore> opened;  // a run with a summary whose budget the study extends
+  if (!stored.database) opened.emplace(evolution::RunStore::open(files.database, /*readOnly=*/true));
+  const evolution::RunStore& store = stored.database ? *stored.database : *opened;
   if (store.physicsRevision() != studyRev && !listing)
     refuseRevision(files.database, run, store.physicsRevision(), studyRev);
   if (store.physicsRevision() != sim::kPhysicsRevision) otherRevision = store.physicsRevision();

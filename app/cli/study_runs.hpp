@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -47,10 +48,12 @@ struct StudyRevision {
 const char* kindName(RunStatus::Kind k);
 
 /// What a run has stored, read once when a study starts: its summary, if it has one (checked to be one), and
-/// the physics revision that, or else its database, records (none for a run not started).
+/// the physics revision that, or else its database, records (none for a run not started). Without a summary
+/// the database stays open, read-only, for the run's state (statusOf): it is opened once.
 struct StoredRun {
   std::optional<Json> summary;
   std::optional<int> revision;
+  std::shared_ptr<const evolution::RunStore> database;
 };
 
 /// Reads what `run` has stored in `dir`.

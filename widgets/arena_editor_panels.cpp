@@ -11,6 +11,8 @@
 #include <QScrollArea>
 #include <QStackedWidget>
 #include <QToolBar>
+#include <cmath>
+#include <string_view>
 
 #include "arena_editor.hpp"
 #include "file_paths.hpp"
@@ -20,17 +22,37 @@ namespace recolab::widgets {
 namespace {
 
 constexpr double kRotateStepDeg = 15.0;  // toolbar rotate buttons
-constexpr double kMaxArenaSize = 50.0;   // m, spin box limit
 constexpr int kSidePanelWidth = 300;     // px, fixed: long path reports wrap instead of widening it
+constexpr int kDecimals = 3;             // of every field: millimetres
 
 QDoubleSpinBox* metreBox(double lo, double hi, double step, const QString& suffix = QStringLiteral(" m")) {
   auto* box = new QDoubleSpinBox;
   box->setRange(lo, hi);
-  box->setDecimals(3);
+  box->setDecimals(kDecimals);
   box->setSingleStep(step);
   box->setSuffix(suffix);
   box->setKeyboardTracking(false);
   return box;
+}
+
+// The largest arena's half side: the reach of a position field, and of a number the file leaves unbounded.
+double maxReach() {
+  return arena::arenaNumber("/size").max / 2;
+}
+
+// A field for the arena file's number at `pointer`, over the values the file may give it (arenaNumbers()):
+// an arena the editor opens shows, and keeps, what its file says.
+QDoubleSpinBox* numberBox(std::string_view pointer, double step) {
+  const arena::ArenaNumber& f = arena::arenaNumber(pointer);
+  const double lo =
+      std::isfinite(f.min) ? f.min + (f.minOpen ? std::pow(10.0, -kDecimals) : 0.0) : -maxReach();
+  const double hi = std::isfinite(f.max) ? f.max : maxReach();
+  return metreBox(lo, hi, step, f.unit.empty() ? QString() : QStringLiteral(" ") + QString::fromUtf8(f.unit));
+}
+
+// A position field (m): anywhere in the largest arena.
+QDoubleSpinBox* positionBox() {
+  return metreBox(-maxReach(), maxReach(), 0.05);
 }
 
 }  // namespace
@@ -99,8 +121,8 @@ QWidget* ArenaEditor::buildSidePanel() {
   sideScroll->setFixedWidth(kSidePanelWidth);
   sideScroll->setWidget(side);
   auto* form = new QFormLayout(side);
-  sizeX_ = metreBox(0.1, kMaxArenaSize, 0.1);
-  sizeY_ = metreBox(0.1, kMaxArenaSize, 0.1);
+  sizeX_ = numberBox("/size", 0.1);
+  sizeY_ = numberBox("/size", 0.1);
   snapBox_ = metreBox(0.0, 1.0, 0.01);
   snapBox_->setSpecialValueText(tr("off"));
   auto* radius = metreBox(0.0, 1.0, 0.01);
@@ -126,10 +148,10 @@ QWidget* ArenaEditor::buildSidePanel() {
                     "Drag a selected box's corner to resize it.")));
   auto* obstaclePage = new QWidget;
   auto* of = new QFormLayout(obstaclePage);
-  obX_ = metreBox(-kMaxArenaSize, kMaxArenaSize, 0.05);
-  obY_ = metreBox(-kMaxArenaSize, kMaxArenaSize, 0.05);
-  obSizeX_ = metreBox(kMinObstacleSize, kMaxArenaSize, 0.05);
-  obSizeY_ = metreBox(kMinObstacleSize, kMaxArenaSize, 0.05);
+  obX_ = positionBox();
+  obY_ = positionBox();
+  obSizeX_ = numberBox("/obstacles/*/size", 0.05);
+  obSizeY_ = numberBox("/obstacles/*/size", 0.05);
   obYaw_ = metreBox(-360.0, 360.0, kRotateStepDeg, QStringLiteral(" °"));
   of->addRow(tr("Centre x"), obX_);
   of->addRow(tr("Centre y"), obY_);
@@ -153,9 +175,9 @@ QWidget* ArenaEditor::buildSidePanel() {
   auto* goalPage = new QWidget;
   auto* gf = new QFormLayout(goalPage);
   goalName_ = new QLineEdit;
-  goalRadius_ = metreBox(0.01, 1.0, 0.01);
-  goalX_ = metreBox(-kMaxArenaSize, kMaxArenaSize, 0.05);
-  goalY_ = metreBox(-kMaxArenaSize, kMaxArenaSize, 0.05);
+  goalRadius_ = numberBox("/goals/*/radius", 0.01);
+  goalX_ = positionBox();
+  goalY_ = positionBox();
   gf->addRow(tr("Name"), goalName_);
   gf->addRow(tr("x"), goalX_);
   gf->addRow(tr("y"), goalY_);
@@ -164,8 +186,8 @@ QWidget* ArenaEditor::buildSidePanel() {
   itemPanel_->addWidget(goalPage);
   auto* startPage = new QWidget;
   auto* sf = new QFormLayout(startPage);
-  startX_ = metreBox(-kMaxArenaSize, kMaxArenaSize, 0.05);
-  startY_ = metreBox(-kMaxArenaSize, kMaxArenaSize, 0.05);
+  startX_ = positionBox();
+  startY_ = positionBox();
   startYaw_ = metreBox(-360.0, 360.0, kRotateStepDeg, QStringLiteral(" °"));
   sf->addRow(tr("Start x"), startX_);
   sf->addRow(tr("Start y"), startY_);
@@ -173,10 +195,10 @@ QWidget* ArenaEditor::buildSidePanel() {
   itemPanel_->addWidget(startPage);
   auto* lightPage = new QWidget;
   auto* lf = new QFormLayout(lightPage);
-  lightX_ = metreBox(-kMaxArenaSize, kMaxArenaSize, 0.05);
-  lightY_ = metreBox(-kMaxArenaSize, kMaxArenaSize, 0.05);
-  lightZ_ = metreBox(0.0, kMaxArenaSize, 0.05);
-  lightIntensity_ = metreBox(0.0, 1000.0, 0.1, QString());
+  lightX_ = positionBox();
+  lightY_ = positionBox();
+  lightZ_ = numberBox("/lights/*/z", 0.05);
+  lightIntensity_ = numberBox("/lights/*/intensity", 0.1);
   lf->addRow(new QLabel(tr("Light source (drag to move).")));
   lf->addRow(tr("x"), lightX_);
   lf->addRow(tr("y"), lightY_);

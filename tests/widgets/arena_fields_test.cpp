@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Arena fields: a goal's, the start's and a light's position (and a light's height and intensity) are typed
-// in the arena editor's fields, each one undoable edit of the arena; the view shows the scene position
-// under the mouse in metres and zooms with the wheel.
+// in the arena editor's fields, each one undoable edit of the arena, over the ranges the arena file has; the
+// view shows the scene position under the mouse in metres and zooms with the wheel.
 
 #include <QDoubleSpinBox>
 #include <QGraphicsView>
@@ -88,6 +88,32 @@ class ArenaFieldsTest : public QObject {
     QCOMPARE(light.y, -1.0);
     QCOMPARE(light.z, 0.8);
     QCOMPARE(light.intensity, 2.5);
+  }
+
+  // The fields take the ranges the arena file has (recolab::arena::arenaNumbers()): an arena larger and a
+  // light brighter than a hand-picked limit keep what their file says when another field is edited.
+  void editingAFieldKeepsTheOthersAsTheFileHasThem() {
+    ArenaEditor editor;
+    editor.resize(900, 600);
+    editor.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&editor));
+    recolab::arena::Arena a = testArena();
+    a.sizeX = a.sizeY = 120.0;
+    a.lights[0].intensity = 5000.0;
+    a.lights[0].z = 60.0;
+    a.goals[0].radius = 2.5;
+    editor.setArena(a);
+    editor.select({ArenaSelection::Kind::Light, 0});
+    type(editor, "lightX", QStringLiteral("40"));
+    const recolab::arena::Light& light = editor.arena().lights[0];
+    QCOMPARE(light.x, 40.0);
+    QCOMPARE(light.intensity, 5000.0);
+    QCOMPARE(light.z, 60.0);
+    editor.select({ArenaSelection::Kind::Goal, 0});
+    type(editor, "goalX", QStringLiteral("-30"));
+    QCOMPARE(editor.arena().goals[0].x, -30.0);
+    QCOMPARE(editor.arena().goals[0].radius, 2.5);
+    QCOMPARE(editor.arena().sizeX, 120.0);
   }
 
   void cursorLabelShowsTheScenePositionUnderTheMouse() {

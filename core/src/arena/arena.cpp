@@ -4,6 +4,9 @@
 #include <cmath>
 #include <numbers>
 #include <sstream>
+#include <stdexcept>
+
+#include "recolab/common/text.hpp"
 
 namespace recolab::arena {
 
@@ -12,6 +15,7 @@ namespace {
 constexpr double kDegToRad = std::numbers::pi / 180.0;
 constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 constexpr double kMaxArenaSize = 1000.0;  // m: RoboGen's arenas measure a few metres
+constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // Top-level fields this format knows; anything else is kept in Arena::extra.
 constexpr const char* kKnownFields[] = {"name",  "size",      "wall",   "floor",  "start",  "starts",
@@ -23,10 +27,25 @@ bool known(const std::string& key) {
   return false;
 }
 
-double positive(const JsonCursor& c) {
+// The value at `c`, checked against `field`'s range (the messages JsonCursor::getDoubleIn gives).
+double number(const JsonCursor& c, const ArenaNumber& field) {
   const double v = c.getDouble();
-  if (!(v > 0.0)) c.fail("must be greater than 0, got " + c.value().dump());
-  return v;
+  if (field.contains(v)) return v;
+  const std::string unit = field.unit.empty() ? "" : " " + std::string(field.unit);
+  if (field.minOpen && !(v > field.min))
+    c.fail("must be greater than " + formatNumber(field.min) + ", got " + c.value().dump());
+  if (field.minOpen || !std::isfinite(field.min))
+    c.fail("must be at most " + formatNumber(field.max) + unit + ", got " + formatNumber(v));
+  c.fail("must be in [" + formatNumber(field.min) + ", " + formatNumber(field.max) + "], got " +
+         formatNumber(v));
+}
+
+// The optional key of object `c`, checked against `field` (the pointer's last part is the key).
+double number(const JsonCursor& c, std::string_view field, double fallback) {
+  const ArenaNumber& f = arenaNumber(field);
+  const auto key = f.pointer.substr(f.pointer.rfind('/') + 1);
+  const auto v = c.optional(key);
+  return v ? number(*v, f) : fallback;
 }
 
 Pose2 poseFromJson(const JsonCursor& c) {
@@ -50,6 +69,43 @@ std::string point(double x, double y) {
 
 }  // namespace
 
+const std::vector<ArenaNumber>& arenaNumbers() {
+  static const Arena a;
+  static const Goal g;
+  static const Light l;
+  static const std::vector<ArenaNumber> table{
+      {"/size", "m", 0.0, kMaxArenaSize, true, a.sizeX, "width (x) and depth (y), each"},
+      {"/wall/height", "m", 0.0, 10.0, false, a.wallHeight, "height of the walls; 0: no walls"},
+      {"/wall/thickness", "m", 1e-4, 10.0, false, a.wallThickness, "thickness of the walls"},
+      {"/floor/friction", "", 0.0, 100.0, false, a.friction, "friction coefficient of the floor"},
+      {"/goals/*/radius", "m", 0.0, kInf, true, g.radius, "a goal is reached when the core is this close"},
+      {"/obstacles/*/size", "m", 0.0, kInf, true, std::nullopt, "an obstacle's full extents x, y, z, each"},
+      {"/lights/*/z", "m", -kInf, kInf, false, l.z, "height of a light"},
+      {"/lights/*/intensity", "", 0.0, 1e6, false, l.intensity, "intensity of a light"},
+  };
+  return table;
+}
+
+const ArenaNumber& arenaNumber(std::string_view pointer) {
+  for (const auto& f : arenaNumbers())
+    if (f.pointer == pointer) return f;
+  throw std::out_of_range("no arena number " + std::string(pointer));
+}
+
+std::string ArenaNumber::rangeText() const {
+  // Whole numbers in full (1000000, not 1e+06), as the documentation writes them.
+  auto text = [](double v) {
+    return v == std::floor(v) && std::abs(v) < 1e15 ? std::to_string(static_cast<long long>(v))
+                                                    : formatNumber(v);
+  };
+  const bool low = std::isfinite(min), high = std::isfinite(max);
+  if (low && high && !minOpen) return text(min) + "–" + text(max);
+  if (low && high) return "> " + text(min) + ", at most " + text(max);
+  if (low) return (minOpen ? "> " : "≥ ") + text(min);
+  if (high) return "at most " + text(max);
+  return "";
+}
+
 const Goal* Arena::findGoal(const std::string& goalName) const {
   for (const auto& g : goals)
     if (g.name == goalName) return &g;
@@ -64,20 +120,17 @@ Arena arenaFromJson(const JsonCursor& c) {
   if (auto size = c.optional("size")) {
     size->requireArray();
     if (size->size() != 2) size->fail("expected [width, depth] in metres");
-    a.sizeX = positive(size->at(0));
-    a.sizeY = positive(size->at(1));
-    if (a.sizeX > kMaxArenaSize || a.sizeY > kMaxArenaSize)
-      size->fail("an arena is at most " + std::to_string(static_cast<int>(kMaxArenaSize)) +
-                 " m on a side, got " + point(a.sizeX, a.sizeY));
+    a.sizeX = number(size->at(0), arenaNumber("/size"));
+    a.sizeY = number(size->at(1), arenaNumber("/size"));
   }
   if (auto wall = c.optional("wall")) {
     wall->requireObject();
-    a.wallHeight = wall->getDoubleIn("height", a.wallHeight, 0.0, 10.0);
-    a.wallThickness = wall->getDoubleIn("thickness", a.wallThickness, 1e-4, 10.0);
+    a.wallHeight = number(*wall, "/wall/height", a.wallHeight);
+    a.wallThickness = number(*wall, "/wall/thickness", a.wallThickness);
   }
   if (auto floor = c.optional("floor")) {
     floor->requireObject();
-    a.friction = floor->getDoubleIn("friction", a.friction, 0.0, 100.0);
+    a.friction = number(*floor, "/floor/friction", a.friction);
   }
   if (auto starts = c.optional("starts")) {
     starts->requireArray();
@@ -101,7 +154,7 @@ Arena arenaFromJson(const JsonCursor& c) {
       goal.name = g.getString("name", std::string(1, static_cast<char>('A' + static_cast<int>(i % 26))));
       goal.x = g["x"].getDouble();
       goal.y = g["y"].getDouble();
-      if (auto r = g.optional("radius")) goal.radius = positive(*r);
+      goal.radius = number(g, "/goals/*/radius", goal.radius);
       if (!insideArena(a, goal.x, goal.y)) g.fail("goal '" + goal.name + "' lies outside the arena");
       if (a.findGoal(goal.name)) g["name"].fail("duplicate goal name '" + goal.name + "'");
       a.goals.push_back(goal);
@@ -118,9 +171,9 @@ Arena arenaFromJson(const JsonCursor& c) {
       auto size = o["size"];
       size.requireArray();
       if (size.size() != 3) size.fail("expected [x, y, z] full extents in metres");
-      ob.sizeX = positive(size.at(0));
-      ob.sizeY = positive(size.at(1));
-      ob.sizeZ = positive(size.at(2));
+      ob.sizeX = number(size.at(0), arenaNumber("/obstacles/*/size"));
+      ob.sizeY = number(size.at(1), arenaNumber("/obstacles/*/size"));
+      ob.sizeZ = number(size.at(2), arenaNumber("/obstacles/*/size"));
       ob.yaw = o.getDouble("yaw", 0.0) * kDegToRad;
       a.obstacles.push_back(ob);
     }
@@ -133,8 +186,8 @@ Arena arenaFromJson(const JsonCursor& c) {
       Light light;
       light.x = l["x"].getDouble();
       light.y = l["y"].getDouble();
-      light.z = l.getDouble("z", light.z);
-      light.intensity = l.getDoubleIn("intensity", light.intensity, 0.0, 1e6);
+      light.z = number(l, "/lights/*/z", light.z);
+      light.intensity = number(l, "/lights/*/intensity", light.intensity);
       a.lights.push_back(light);
     }
   }

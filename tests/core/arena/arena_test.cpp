@@ -1,13 +1,20 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// Arena files: the SPEC §7 schema, round-trips, field errors, goal parsing, obstacle containment.
+// Arena files: the SPEC §7 schema, round-trips, field errors, goal parsing, obstacle containment, and the
+// table of the file's numbers (ranges, defaults) against the reader and docs/formats.md.
 
 #include "recolab/arena/arena.hpp"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <numbers>
+#include <optional>
+#include <string>
+#include <vector>
 
+#include "recolab/common/text.hpp"
 #include "support/fixtures.hpp"
 
 namespace recolab::arena {
@@ -128,6 +135,122 @@ TEST(Arena, ShippedArenasLoad) {
   for (double s = 0.0; s <= 1.0; s += 0.01)
     for (const auto& o : t.obstacles) blocked = blocked || insideObstacle(o, s * c->x, s * c->y);
   EXPECT_TRUE(blocked);
+}
+
+// ---- The table of the arena's numbers ------------------------------------------------------------------
+
+// An arena file with `v` at `pointer` (every list entry the table's "*" stands for has the fields it needs),
+// and how to read the number back.
+struct NumberCase {
+  std::string json;
+  double (*read)(const Arena&);
+};
+
+NumberCase numberCase(std::string_view pointer, double v) {
+  const std::string x = formatNumber(v);
+  if (pointer == "/size")
+    return {R"({"size": [)" + x + ", " + x + "]}", [](const Arena& a) { return a.sizeY; }};
+  if (pointer == "/wall/height")
+    return {R"({"wall": {"height": )" + x + "}}", [](const Arena& a) { return a.wallHeight; }};
+  if (pointer == "/wall/thickness")
+    return {R"({"wall": {"thickness": )" + x + "}}", [](const Arena& a) { return a.wallThickness; }};
+  if (pointer == "/floor/friction")
+    return {R"({"floor": {"friction": )" + x + "}}", [](const Arena& a) { return a.friction; }};
+  if (pointer == "/goals/*/radius")
+    return {R"({"goals": [{"x": 0, "y": 0, "radius": )" + x + "}]}",
+            [](const Arena& a) { return a.goals.at(0).radius; }};
+  if (pointer == "/obstacles/*/size")
+    return {R"({"obstacles": [{"x": 1, "y": 1, "size": [0.1, 0.1, )" + x + "]}]}",
+            [](const Arena& a) { return a.obstacles.at(0).sizeZ; }};
+  if (pointer == "/lights/*/z")
+    return {R"({"lights": [{"x": 0, "y": 0, "z": )" + x + "}]}",
+            [](const Arena& a) { return a.lights.at(0).z; }};
+  if (pointer == "/lights/*/intensity")
+    return {R"({"lights": [{"x": 0, "y": 0, "intensity": )" + x + "}]}",
+            [](const Arena& a) { return a.lights.at(0).intensity; }};
+  ADD_FAILURE() << "no test case for " << pointer;
+  return {"{}", [](const Arena&) { return 0.0; }};
+}
+
+// The same file without the number (nullopt when the table says it is required).
+std::optional<NumberCase> withoutNumber(std::string_view pointer) {
+  if (pointer == "/goals/*/radius")
+    return NumberCase{R"({"goals": [{"x": 0, "y": 0}]})",
+                      [](const Arena& a) { return a.goals.at(0).radius; }};
+  if (pointer == "/lights/*/z")
+    return NumberCase{R"({"lights": [{"x": 0, "y": 0}]})", [](const Arena& a) { return a.lights.at(0).z; }};
+  if (pointer == "/lights/*/intensity")
+    return NumberCase{R"({"lights": [{"x": 0, "y": 0}]})",
+                      [](const Arena& a) { return a.lights.at(0).intensity; }};
+  if (pointer == "/obstacles/*/size") return std::nullopt;
+  return NumberCase{"{}", numberCase(pointer, 0).read};
+}
+
+TEST(ArenaNumbers, TheReaderKeepsEveryRangeAndDefaultOfTheTable) {
+  ASSERT_FALSE(arenaNumbers().empty());
+  for (const ArenaNumber& f : arenaNumbers()) {
+    SCOPED_TRACE(std::string(f.pointer));
+    // A value inside is read as written.
+    const double inside = std::isfinite(f.max) && std::isfinite(f.min) ? (f.min + f.max) / 2
+                          : std::isfinite(f.min)                       ? f.min + 0.5
+                                                                       : 0.25;
+    const NumberCase in = numberCase(f.pointer, inside);
+    EXPECT_DOUBLE_EQ(in.read(parse(in.json.c_str())), inside);
+    // The bounds: the lower one refused if open, accepted if closed; the upper one accepted, above it
+    // refused.
+    if (std::isfinite(f.min)) {
+      const NumberCase at = numberCase(f.pointer, f.min);
+      if (f.minOpen) {
+        EXPECT_NE(errorOf(at.json.c_str()).find("must be greater than"), std::string::npos);
+      } else {
+        EXPECT_DOUBLE_EQ(at.read(parse(at.json.c_str())), f.min);
+      }
+      const NumberCase below = numberCase(f.pointer, f.min - 1);
+      EXPECT_NE(errorOf(below.json.c_str()), "");
+    }
+    if (std::isfinite(f.max)) {
+      const NumberCase at = numberCase(f.pointer, f.max);
+      EXPECT_DOUBLE_EQ(at.read(parse(at.json.c_str())), f.max);
+      const std::string above = errorOf(numberCase(f.pointer, f.max * 2 + 1).json.c_str());
+      EXPECT_NE(above, "");
+    }
+    // Left out, the number is the table's default; a required one is refused.
+    const auto without = withoutNumber(f.pointer);
+    ASSERT_EQ(without.has_value(), f.defaultValue.has_value());
+    if (without) {
+      EXPECT_DOUBLE_EQ(without->read(parse(without->json.c_str())), *f.defaultValue);
+    } else {
+      EXPECT_NE(errorOf(R"({"obstacles": [{"x": 1, "y": 1}]})"), "");
+    }
+  }
+}
+
+TEST(ArenaNumbers, FormatsMdStatesEveryRangeAndDefaultOfTheTable) {
+  std::ifstream in(test::sourceDir() / "docs" / "formats.md");
+  ASSERT_TRUE(in) << "docs/formats.md";
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  for (const ArenaNumber& f : arenaNumbers()) {
+    // "/goals/*/radius" is written `goals[].radius`, "/wall/height" `wall.height`.
+    std::string name(f.pointer.substr(1));
+    for (std::size_t at; (at = name.find("/*/")) != std::string::npos;) name.replace(at, 3, "[].");
+    std::replace(name.begin(), name.end(), '/', '.');
+    SCOPED_TRACE(name);
+    const std::string head = "| `" + name + "` |";
+    const auto row =
+        std::find_if(lines.begin(), lines.end(), [&](const std::string& l) { return l.starts_with(head); });
+    ASSERT_NE(row, lines.end()) << "no row " << head << " in the arena table of docs/formats.md";
+    const std::string last = row->substr(row->rfind('|', row->size() - 2));
+    EXPECT_NE(row->find(std::string(f.meaning)), std::string::npos) << *row;
+    if (!f.rangeText().empty()) {
+      EXPECT_NE(row->find(", " + f.rangeText()), std::string::npos) << *row;
+    }
+    if (!f.unit.empty()) {
+      EXPECT_NE(row->find(", " + std::string(f.unit)), std::string::npos) << *row;
+    }
+    EXPECT_NE(last.find(f.defaultValue ? formatNumber(*f.defaultValue) : "required"), std::string::npos)
+        << *row;
+  }
 }
 
 }  // namespace

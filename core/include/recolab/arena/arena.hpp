@@ -4,8 +4,10 @@
 /// metres and radians in memory. The arena is centred at (0,0); walls stand just outside `size`.
 
 #include <filesystem>
+#include <limits>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "recolab/common/json.hpp"
@@ -54,6 +56,28 @@ struct Arena {
   const Pose2& start() const { return starts.front(); }
   const Goal* findGoal(const std::string& name) const;
 };
+
+/// A number of the arena file, described once: where it stands, its unit, the values the file may give it
+/// and its default. The reader checks the range (errors name the field), the arena editor's fields take
+/// it, and docs/formats.md's arena table is checked against it (tests/core/arena/arena_test.cpp).
+struct ArenaNumber {
+  std::string_view pointer;  ///< "/wall/height"; "/goals/*/radius": that of every entry of the list
+  std::string_view unit;     ///< "m", or empty
+  double min = -std::numeric_limits<double>::infinity();
+  double max = std::numeric_limits<double>::infinity();
+  bool minOpen = false;                ///< min itself is refused (a size is greater than 0)
+  std::optional<double> defaultValue;  ///< a default-constructed Arena's (Goal's, Light's); none: required
+  std::string_view meaning;            ///< a few words
+  bool contains(double v) const { return (minOpen ? v > min : v >= min) && v <= max; }
+  /// "0–10", "> 0, at most 1000", "> 0", "≥ 0" or "" (any number).
+  std::string rangeText() const;
+};
+
+/// Every number of the arena file that has a range or a default of its own (positions and yaws have
+/// neither: a start or goal lies inside the arena).
+const std::vector<ArenaNumber>& arenaNumbers();
+/// The table's entry for `pointer` (std::out_of_range if there is none).
+const ArenaNumber& arenaNumber(std::string_view pointer);
 
 /// Decodes/encodes the SPEC §7 schema; errors name the field. Validates sizes (> 0), radius (> 0),
 /// and that goals and starts lie inside the arena.

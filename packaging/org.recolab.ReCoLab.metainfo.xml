@@ -45,6 +45,13 @@
   </provides>
   <content_rating type="oars-1.1"/>
   <releases>
+    <release version="0.9.2" date="2026-12-25">
+      <description>
+        <p>Every robot RoboGen reproduces itself is within 25 % of RoboGen's distance on both engines, over a
+          reference set of 95 robots; the arena editor keeps an arena's numbers as its file has them. The
+          physics is unchanged.</p>
+      </description>
+    </release>
     <release version="0.9.1" date="2026-12-24">
       <description>
         <p>Errors list a setting's choices as files write them; the static analysis covers the workbench's

@@ -402,8 +402,10 @@ void StudyView::fillTable() {
       put(1 + static_cast<int>(f),
           f < cell.levels.size() ? QString::fromStdString(cell.levels[f]) : QString(), Qt::AlignLeft);
     put(column(Runs), QStringLiteral("%1/%2").arg(s.finished).arg(s.total));
-    put(column(Success),
-        s.hasGoal ? QStringLiteral("%1/%2").arg(s.successes).arg(s.finished) : QStringLiteral("—"));
+    // Of the finished runs: none finished yet, nothing to count (a run in progress may still arrive).
+    put(column(Success), s.hasGoal && s.finished > 0
+                             ? QStringLiteral("%1/%2").arg(s.successes).arg(s.finished)
+                             : QStringLiteral("—"));
     QString first = QStringLiteral("—");
     if (s.hasGoal && s.finished > 0)
       first = s.medianFirstGoal ? QString::number(*s.medianFirstGoal, 'g', 6) : tr("never");

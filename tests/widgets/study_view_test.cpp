@@ -289,6 +289,27 @@ class StudyViewTest : public QObject {
     comparePoints(points(view.curveGraph(QStringLiteral("b"))), {{0, 3.5}, {1, 5.5}, {2, 7.0}});
   }
 
+  // A cell whose only run is still running has no success rate yet: "—", as for its first goal.
+  void aCellWithNoFinishedRunCountsNoSuccessYet() {
+    QTemporaryDir dir;
+    QDir(dir.path()).mkpath(QStringLiteral("runs"));
+    QDir(dir.path()).mkpath(QStringLiteral("databases"));
+    writeStudy(dir.path());
+    writeSummary(dir.path(), "a", 1, {{0.5, 0.1}, {1.0, 0.4}}, 1.0, 1);
+    evolution::Experiment e = tinyExperiment();
+    e.goal = "A";  // the default arena's goal
+    auto store = evolution::RunStore::create(
+        QDir(dir.path()).filePath(QStringLiteral("databases/b-s1.db")).toStdString(), e);
+    commit(store, 0, 3.0);
+    StudyView view;
+    waitForScan(view, [&] { QVERIFY(view.openStudy(dir.path())); });
+    QVERIFY2(view.errors().isEmpty(), qPrintable(view.errors().join('\n')));
+    QCOMPARE(text(view, kRowA, StudyView::Success), QStringLiteral("1/1"));
+    QVERIFY(text(view, kRowB, StudyView::InProgress).startsWith(QStringLiteral("s1 at generation 0 of ")));
+    QCOMPARE(text(view, kRowB, StudyView::Success), QStringLiteral("—"));
+    QCOMPARE(text(view, kRowB, StudyView::FirstGoal), QStringLiteral("—"));
+  }
+
   void runDatabasesCompareAsCellsAndKeepTheirLastGoodData() {
     QTemporaryDir dir;
     const QString first = dir.filePath(QStringLiteral("first.db"));

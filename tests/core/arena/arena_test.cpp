@@ -146,28 +146,29 @@ struct NumberCase {
   double (*read)(const Arena&);
 };
 
+// Per number of the table: the file around it and how to read it back.
+struct NumberFile {
+  std::string_view pointer, before, after;
+  double (*read)(const Arena&);
+};
+constexpr NumberFile kNumberFiles[] = {
+    {"/size", R"({"size": [1, )", "]}", [](const Arena& a) { return a.sizeY; }},
+    {"/wall/height", R"({"wall": {"height": )", "}}", [](const Arena& a) { return a.wallHeight; }},
+    {"/wall/thickness", R"({"wall": {"thickness": )", "}}", [](const Arena& a) { return a.wallThickness; }},
+    {"/floor/friction", R"({"floor": {"friction": )", "}}", [](const Arena& a) { return a.friction; }},
+    {"/goals/*/radius", R"({"goals": [{"x": 0, "y": 0, "radius": )", "}]}",
+     [](const Arena& a) { return a.goals.at(0).radius; }},
+    {"/obstacles/*/size", R"({"obstacles": [{"x": 1, "y": 1, "size": [0.1, 0.1, )", "]}]}",
+     [](const Arena& a) { return a.obstacles.at(0).sizeZ; }},
+    {"/lights/*/z", R"({"lights": [{"x": 0, "y": 0, "z": )", "}]}",
+     [](const Arena& a) { return a.lights.at(0).z; }},
+    {"/lights/*/intensity", R"({"lights": [{"x": 0, "y": 0, "intensity": )", "}]}",
+     [](const Arena& a) { return a.lights.at(0).intensity; }},
+};
+
 NumberCase numberCase(std::string_view pointer, double v) {
-  const std::string x = formatNumber(v);
-  if (pointer == "/size")
-    return {R"({"size": [)" + x + ", " + x + "]}", [](const Arena& a) { return a.sizeY; }};
-  if (pointer == "/wall/height")
-    return {R"({"wall": {"height": )" + x + "}}", [](const Arena& a) { return a.wallHeight; }};
-  if (pointer == "/wall/thickness")
-    return {R"({"wall": {"thickness": )" + x + "}}", [](const Arena& a) { return a.wallThickness; }};
-  if (pointer == "/floor/friction")
-    return {R"({"floor": {"friction": )" + x + "}}", [](const Arena& a) { return a.friction; }};
-  if (pointer == "/goals/*/radius")
-    return {R"({"goals": [{"x": 0, "y": 0, "radius": )" + x + "}]}",
-            [](const Arena& a) { return a.goals.at(0).radius; }};
-  if (pointer == "/obstacles/*/size")
-    return {R"({"obstacles": [{"x": 1, "y": 1, "size": [0.1, 0.1, )" + x + "]}]}",
-            [](const Arena& a) { return a.obstacles.at(0).sizeZ; }};
-  if (pointer == "/lights/*/z")
-    return {R"({"lights": [{"x": 0, "y": 0, "z": )" + x + "}]}",
-            [](const Arena& a) { return a.lights.at(0).z; }};
-  if (pointer == "/lights/*/intensity")
-    return {R"({"lights": [{"x": 0, "y": 0, "intensity": )" + x + "}]}",
-            [](const Arena& a) { return a.lights.at(0).intensity; }};
+  for (const NumberFile& f : kNumberFiles)
+    if (f.pointer == pointer) return {std::string(f.before) + formatNumber(v) + std::string(f.after), f.read};
   ADD_FAILURE() << "no test case for " << pointer;
   return {"{}", [](const Arena&) { return 0.0; }};
 }

@@ -59,6 +59,8 @@ int runLearnBench(Args& args) {
   config.episodes = static_cast<int>(episodes);
   config.episodeSeconds = episodeSeconds;
   config.reward = rewardName;
+  if (auto why = learning::episodeLengthProblem(config, sim.config()))
+    throw UsageError("--episode-seconds: " + *why);
 
   // 1. The whole learning loop: physics, sensors, network, score, trace and update, reward.
   const std::uint64_t before = sim.physicsSteps();

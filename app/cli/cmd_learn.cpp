@@ -54,6 +54,8 @@ int runLearn(Args& args) {
   args.finish();
   if (pos.size() != 1) throw UsageError("expected one robot file");
   if (seed < 0) throw UsageError("--seed: must not be negative");
+  if (auto why = learning::episodeLengthProblem(config, simConfig))
+    throw UsageError("--episode-seconds: " + *why);
 
   const robot::Robot robot = robot::loadRobot(pos[0]);
   if (auto why = brain::checkBrainMatchesBody(robot.brain, robot.body)) throw Error(pos[0] + ": " + *why);

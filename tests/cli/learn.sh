@@ -116,6 +116,14 @@ bad 2 "--beta: must be in (0, 1]" ffn.json --beta 1.5
 bad 2 "--alpha: must be ≥ 0 (/learning/alpha), got -1" ffn.json --alpha -1
 bad 2 "--episodes: must be in [1, 100000000] (/learning/episodes), got 0" ffn.json --episodes 0
 bad 2 "--episode-seconds: must be in (0, 3600] (s; /learning/episodeSeconds), got 4000" ffn.json --episode-seconds 4000
+# An episode that rounds to no control step (0.04 s) would learn from nothing: refused, as bench learn does.
+bad 2 "--episode-seconds: 0.01 s is shorter than one control period (0.04 s): an episode would run no step" ffn.json --episode-seconds 0.01
+set +e
+out=$("$CLI" bench learn --episodes 1 --episode-seconds 0.01 2>&1)
+rc=$?
+set -e
+[[ $rc -eq 2 ]] || fail "bench learn --episode-seconds 0.01: expected exit status 2, got $rc: $out"
+expect_contains "$out" "--episode-seconds: 0.01 s is shorter than one control period"
 bad 2 "--reward: unknown value 'speed' (known: euclid, steer, sensor; /learning/reward)" ffn.json --reward speed
 bad 2 "--method: unknown value 'gradient' (known: thesis, stochastic; /learning/method)" ffn.json --method gradient
 bad 2 "--sigma: must be in (0, 1]" ffn.json --method stochastic --sigma 0

@@ -82,6 +82,10 @@ void crossFieldProblems(const Experiment& e, const std::string& source, std::vec
             "exceeds the part limit /body/constraints/maxParts (" +
             std::to_string(e.body.constraints.maxParts) + ")");
   if (auto why = sim::timeProblem(e.sim)) add(out, source, "/sim/" + why->first, why->second);
+  if (e.learning.enabled) {
+    if (auto why = learning::episodeLengthProblem(e.learning, e.sim))
+      add(out, source, "/learning/episodeSeconds", *why);
+  }
   if (e.fitness.cellSize > 0.0) {
     // The goal's reachability (and A* fitness) plans on a grid of these cells over the arena.
     const double cells =

@@ -305,7 +305,8 @@ std::vector<Parameter> buildTable() {
       entry("/learning/episodes", "learning", K::Integer, "Episodes EP", "", closed(1, 1e8),
             "Learning episodes per robot.", kLearning),
       entry("/learning/episodeSeconds", "learning", K::Real, "Episode length", "s",
-            ParameterRange{0, sim::kMaxSeconds, true}, "Simulated time of one learning episode.", kLearning),
+            ParameterRange{0, sim::kMaxSeconds, true}, "Simulated time of one learning episode.", kLearning,
+            "at least one control period"),
       entry("/learning/reward", "learning", K::Choice, "Reward", "", none,
             "euclid: nearing the goal (Eq. 5.23); steer: heading to it (Eq. 5.24); sensor: avoiding "
             "obstacles seen by the IR sensors (Eq. 5.25).",

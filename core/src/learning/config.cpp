@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 
+#include "recolab/common/text.hpp"
 #include "recolab/learning/learning.hpp"
 #include "recolab/learning/reward.hpp"
 
@@ -123,6 +124,13 @@ LearningResult learningResultFromJson(const JsonCursor& c) {
   r.rewardNote = c.getString("rewardNote", "");
   r.trainedWeights = static_cast<int>(c.getIntIn("trainedWeights", 0, 0, 1'000'000'000));
   return r;
+}
+
+std::optional<std::string> episodeLengthProblem(const LearningConfig& c, const sim::SimConfig& sim) {
+  const double period = sim.controlPeriod();
+  if (std::round(c.episodeSeconds / period) >= 1) return std::nullopt;
+  return formatNumber(c.episodeSeconds) + " s is shorter than one control period (" + formatNumber(period) +
+         " s): an episode would run no step";
 }
 
 }  // namespace recolab::learning

@@ -172,6 +172,25 @@ TEST(ExperimentErrors, StochasticLearningNeedsTheFeedForwardBrain) {
   EXPECT_NO_THROW(validateExperiment(e));
 }
 
+// An episode shorter than one control period would run no step: refused when learning is on (at the
+// episode's field), whatever it is when learning is off.
+TEST(ExperimentErrors, LearningEpisodesRunAtLeastOneControlStep) {
+  Experiment e = loadPreset("ch5");
+  e.learning.episodeSeconds = e.sim.controlPeriod();  // exactly one control step
+  EXPECT_NO_THROW(validateExperiment(e));
+  e.learning.episodeSeconds = 0.4 * e.sim.controlPeriod();  // rounds to none
+  try {
+    validateExperiment(e);
+    ADD_FAILURE() << "an episode of no control step was accepted";
+  } catch (const FieldError& err) {
+    EXPECT_EQ(err.path(), "/learning/episodeSeconds");
+    EXPECT_NE(std::string(err.what()).find("shorter than one control period (0.04 s)"), std::string::npos)
+        << err.what();
+  }
+  e.learning.enabled = false;
+  EXPECT_NO_THROW(validateExperiment(e));
+}
+
 TEST(ExperimentErrors, MalformedFilesNameTheLocation) {
   expectError([] { parse("{\"ea\": {\"mu\": 3,", "broken.json"); }, {"broken.json:1:"});
   expectError([] { parse(R"({"ea": {"mu": "many"}})"); }, {"exp.json", "/ea/mu"});

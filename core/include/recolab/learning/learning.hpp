@@ -71,6 +71,10 @@ Json toJson(const LearningConfig& c);
 /// alpha < 0, beta outside (0, 1], recordMotorSteps < 0, an unknown reward or method name,
 /// explorationSigma outside (0, 1] or baselineSteps < 1.
 LearningConfig learningConfigFromJson(const JsonCursor& c);
+/// Why an episode of `c` would run no control step at `sim`'s control period (it rounds to none, as an
+/// evaluation of sim.seconds does in sim::timeProblem); nullopt when it runs at least one. Checked for
+/// experiments with learning on (/learning/episodeSeconds), `recolab-cli learn` and `bench learn`.
+std::optional<std::string> episodeLengthProblem(const LearningConfig& c, const sim::SimConfig& sim);
 
 /// What learning did for one robot.
 struct LearningResult {

@@ -2,7 +2,8 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 # Compares ReCoLab against the RoboGen reference data in tests/data/robogen/ (see its README.md): per robot the
 # geometry at t = 0 (part roots, hinge axes), the 8 s core displacement and racing fitness, the per-joint RMS
-# of the hinge angles; then the correlations over the robots that move. A thin wrapper around
+# of the hinge angles; then the correlations over the robots that move, and over the ones RoboGen reproduces
+# itself from every perturbed start of sensitivity.csv (the target: each within +-25 %). A thin wrapper around
 # tools/robogen/compare.py, which does the work; every argument is passed on to it.
 #
 # Needs: a built recolab-cli (cmake --build build --target recolab-cli; default build/app/recolab-cli, else

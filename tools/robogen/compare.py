@@ -86,6 +86,18 @@ def compare(cli, engine, data, name, tmp, iterations=None, solver=None, ir_hits=
             'racing_rg': fit_rg, 'racing_rl': res['racing'], 'rms_max': max(rms.values()) if rms else 0.0,
             'rms': rms, 'valid': res['valid']}
 
+def robust_names(data):
+    """The robots RoboGen reproduces within +-25 % from every perturbed start of DATA/sensitivity.csv (README.md
+    there), or None without that file."""
+    path = os.path.join(data, 'sensitivity.csv')
+    if not os.path.exists(path):
+        return None
+    with open(path) as f:
+        rows = list(csv.DictReader(f))
+    return {r['name'] for r in rows
+            if all(abs(float(v) / float(r['displacement']) - 1) <= 0.25 for k, v in r.items()
+                   if k not in ('name', 'displacement'))}
+
 def main():
     ap = argparse.ArgumentParser()
     here = os.path.dirname(os.path.abspath(__file__))
@@ -130,6 +142,15 @@ def main():
                                                                         [r['racing_rl'] for r in moving]))
         print('geometry: max root difference %.3f mm, max hinge axis difference %.3f deg (all robots)' % (
             max(r['root_mm'] for r in ok), max(r['axis_deg'] for r in ok)))
+        robust = robust_names(a.data)
+        rm = [r for r in moving if r['name'] in robust] if robust is not None else []
+        if len(rm) >= 3:
+            outside = ['%s %.2f' % (r['name'], r['disp_rl'] / r['disp_rg']) for r in rm
+                       if abs(r['disp_rl'] / r['disp_rg'] - 1) > 0.25]
+            print('robust (RoboGen within +-25 %% of itself from every start of sensitivity.csv): %d of %d within '
+                  '+-25 %%, Spearman %.3f%s' % (len(rm) - len(outside), len(rm),
+                                               spearman([r['disp_rg'] for r in rm], [r['disp_rl'] for r in rm]),
+                                               '; outside: ' + ', '.join(outside) if outside else ''))
     if a.json:
         json.dump(rows, open(a.json, 'w'), indent=1)
 

@@ -47,12 +47,12 @@ TEST(Arena, ReadsTheSpecExample) {
   EXPECT_DOUBLE_EQ(a.sizeY, 3.0);
   EXPECT_DOUBLE_EQ(a.friction, 0.8);
   EXPECT_DOUBLE_EQ(a.start().x, 0.5);
-  EXPECT_NEAR(a.start().yaw, std::numbers::pi / 2, 1e-12);
+  EXPECT_NEAR(a.start().yaw, std::numbers::pi / 2, test::kExact);
   ASSERT_EQ(a.goals.size(), 1u);
   EXPECT_DOUBLE_EQ(a.goals[0].radius, 0.2);
   ASSERT_EQ(a.obstacles.size(), 1u);
   EXPECT_DOUBLE_EQ(a.obstacles[0].sizeX, 1.2);
-  EXPECT_NEAR(a.obstacles[0].yaw, std::numbers::pi / 6, 1e-12);
+  EXPECT_NEAR(a.obstacles[0].yaw, std::numbers::pi / 6, test::kExact);
   ASSERT_EQ(a.lights.size(), 1u);
   EXPECT_DOUBLE_EQ(a.lights[0].intensity, 2.0);
 }

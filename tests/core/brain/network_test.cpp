@@ -82,7 +82,7 @@ TEST(Network, TwoNeuronRecurrentStepsByHand) {
   const double a1 = sig(0.5, 1.0, 0.1), b1 = sig(-0.7, 1.5, -0.2);
   EXPECT_NEAR(out[0], a1, kTight);
   EXPECT_NEAR(out[1], b1, kTight);
-  EXPECT_NEAR(a1, 0.598687660112452, 1e-12);
+  EXPECT_NEAR(a1, 0.598687660112452, test::kExact);
   net.step({&in2, 1}, 0.0, out);
   // Step 2 uses step 1's states and the new input (synchronous update).
   const double xa = 0.5 * in2 - 1.0 * a1 + 2.0 * b1, xb = -0.7 * in2 + 1.2 * a1 + 0.3 * b1;

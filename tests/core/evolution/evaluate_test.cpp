@@ -176,7 +176,7 @@ TEST(ReplayRobot, ReproducesTheEvaluatedPath) {
   EXPECT_EQ(out.recording.frames.size(), out.recording.samples.size());
   // Distance fitness = distance of the replayed end from the start.
   const double d = std::hypot(out.end.x - out.start.x, out.end.y - out.start.y);
-  EXPECT_NEAR(d, evaluateRobot(e, r, 9).score.fitness, 1e-9);
+  EXPECT_NEAR(d, evaluateRobot(e, r, 9).score.fitness, test::kTight);
 }
 
 }  // namespace

@@ -89,7 +89,7 @@ TEST(BillOfMaterials, CountsMassesAndPrintVolume) {
   // 1 g slot plates and 1.37 g per cm of the 0.6 cm fixed bar, the cylinder (weighed as one 0.5 cm radius)
   // and the 2 cm bar lengthened by the 0.5 cm radius; light 2, IR 2.
   const double bar = 2.0 + 1.37 * (0.6 + 0.5 + 2.0 + 0.5);
-  EXPECT_NEAR(bom.totalMassG, 44.5 + 10.2 + 18.0 + bar + 2.0 + 2.0, 1e-9);
+  EXPECT_NEAR(bom.totalMassG, 44.5 + 10.2 + 18.0 + bar + 2.0 + 2.0, test::kTight);
   // Hand-computed piece volumes (mm³): recess 50, slot plate 1734.
   const double hinge = (1734 + 20.5 * 36 * 13 - 50) + (1734 - 50);
   const double brick = 41 * 41 * 35.5 - 4 * 50;
@@ -97,7 +97,7 @@ TEST(BillOfMaterials, CountsMassesAndPrintVolume) {
   // 20 x 10 in section beyond the cylinder box (cad_test.cpp, ParametricJointPieces).
   const double barV = 2 * 1734 + 1200 + 1000 + 200 * 20 - 2 * 50;
   EXPECT_NEAR(bom.printVolumeCm3, (hinge + brick + barV) / 1000.0, 1e-6);
-  EXPECT_NEAR(bom.filamentG, bom.printVolumeCm3 * kPlaDensity, 1e-9);
+  EXPECT_NEAR(bom.filamentG, bom.printVolumeCm3 * kPlaDensity, test::kTight);
 }
 
 // Position servos and continuous-rotation servos are two items to buy: a hand-built body of two active

@@ -50,8 +50,8 @@ TEST(MeshSolid, SingleBoxIsTwelveTrianglesWithExactVolumeAndArea) {
   EXPECT_EQ(c.shells, 1);
   EXPECT_EQ(c.euler, 2);
   const Bounds b = bounds(m);
-  EXPECT_NEAR(b.min.x(), -4, 1e-12);
-  EXPECT_NEAR(b.max.z(), 18, 1e-12);
+  EXPECT_NEAR(b.min.x(), -4, test::kExact);
+  EXPECT_NEAR(b.max.z(), 18, test::kExact);
 }
 
 TEST(MeshSolid, OverlappingUnionCountsSharedVolumeOnce) {

@@ -332,8 +332,8 @@ TEST(Sheet, ServoNeutralIsTheSimulatorsJointZero) {
       ASSERT_TRUE(st.neutralPulseUs) << st.partId;
       ASSERT_TRUE(trimOf.count(st.partId)) << st.partId;
       EXPECT_NEAR(*st.neutralPulseUs, pulse + trimOf.at(st.partId), 1e-5) << st.partId;
-      EXPECT_NEAR(*st.neutralOutput, y0, 1e-12);
-      EXPECT_NEAR(*st.neutralAngleDeg, 0.0, 1e-12);
+      EXPECT_NEAR(*st.neutralOutput, y0, test::kExact);
+      EXPECT_NEAR(*st.neutralAngleDeg, 0.0, test::kExact);
     }
     EXPECT_EQ(hinges, body::stats(r.body).motors);
     if (!trims.empty()) {

@@ -127,15 +127,15 @@ TEST(AStarFitness, PerpendicularRobotTracksBadlyByHand) {
     o.trackingWeight = w;
     AStarFitness f(ctx, o);
     drive(f, 250, [](int k) { return planning::Point2{kC, kC + kStep * k}; });
-    EXPECT_NEAR(f.meanTrackingCm(), meanCm, 1e-9);
+    EXPECT_NEAR(f.meanTrackingCm(), meanCm, test::kTight);
     return f.score();
   };
   const Score s1 = run(1.0);
-  EXPECT_NEAR(s1.term("f_a"), (100.0 - meanCm) / 10.0, 1e-9);
-  EXPECT_NEAR(run(0.5).term("f_a"), (100.0 - 0.5 * meanCm) / 10.0, 1e-9);
+  EXPECT_NEAR(s1.term("f_a"), (100.0 - meanCm) / 10.0, test::kTight);
+  EXPECT_NEAR(run(0.5).term("f_a"), (100.0 - 0.5 * meanCm) / 10.0, test::kTight);
   EXPECT_DOUBLE_EQ(run(2.0).term("f_a"), 0.0);  // 100 − 142 < 0: clamped
   // Final position (0.025, 1.025) vs goal (1.075, 0.025): d_f = hypot(1.05, 1.0); f_t = 10 (always moving).
-  EXPECT_NEAR(s1.term("f_d"), 5.0 * (8.0 - std::hypot(1.05, 1.0)) / 4.0, 1e-9);
+  EXPECT_NEAR(s1.term("f_d"), 5.0 * (8.0 - std::hypot(1.05, 1.0)) / 4.0, test::kTight);
   EXPECT_DOUBLE_EQ(s1.term("f_t"), 10.0);
 }
 
@@ -195,7 +195,7 @@ TEST(AStarFitness, RouteDistanceScoresTheWayAroundTheWall) {
   // 1.1236 m from C: 5(8 − 1.1236)/4 = 8.595. The straight line rewards walking into the wall. (The gap at
   // the wall's right end, 15 cm to the narrow wall beside it, is closed for a 10 cm footprint.)
   double routeMiddle = 0.0, routeEnd = 0.0;
-  EXPECT_NEAR(distanceTermAfterStoppingAt({0.0, -0.6}, false), 9.0, 1e-9);
+  EXPECT_NEAR(distanceTermAfterStoppingAt({0.0, -0.6}, false), 9.0, test::kTight);
   EXPECT_NEAR(distanceTermAfterStoppingAt({-0.95, -0.8}, false), 5.0 * (8.0 - std::hypot(0.95, 0.6)) / 4.0,
               1e-9);
   const double middle = distanceTermAfterStoppingAt({0.0, -0.6}, true, &routeMiddle);
@@ -208,7 +208,7 @@ TEST(AStarFitness, RouteDistanceScoresTheWayAroundTheWall) {
   const double lower = std::hypot(0.85, 0.1) + 0.2 + std::hypot(0.85, 0.5);
   EXPECT_GT(routeMiddle, lower);
   EXPECT_LT(routeMiddle, (lower + 0.2) * 1.0824 + 0.1);
-  EXPECT_NEAR(middle, 5.0 * (8.0 - routeMiddle) / 4.0, 1e-9);
+  EXPECT_NEAR(middle, 5.0 * (8.0 - routeMiddle) / 4.0, test::kTight);
   // Past the wall's end the route only bends round the inflated corner (−0.9, −0.95): 0.158 + 1.006 m.
   const double aroundCorner = std::hypot(0.05, 0.15) + std::hypot(0.9, 0.45);
   EXPECT_GE(routeEnd, std::hypot(0.95, 0.6) - 1e-9);
@@ -224,8 +224,8 @@ TEST(AStarFitness, RouteDistanceInTheOpenIsTheStraightLine) {
   o.distance = FinalDistance::Route;
   AStarFitness f(context(a, kC + 1.05, kC), o);
   drive(f, 50, [](int k) { return planning::Point2{kC + 0.002 * k, kC}; });  // ends 0.1 m along
-  EXPECT_NEAR(f.finalDistanceFrom(kC + 0.1, kC), 0.95, 1e-9);
-  EXPECT_NEAR(f.score().term("f_d"), 5.0 * (8.0 - 0.95) / 4.0, 1e-9);
+  EXPECT_NEAR(f.finalDistanceFrom(kC + 0.1, kC), 0.95, test::kTight);
+  EXPECT_NEAR(f.score().term("f_d"), 5.0 * (8.0 - 0.95) / 4.0, test::kTight);
 }
 
 // Towards a goal 1.05 m ahead in the open at 4 mm a step for 8 s (to 0.25 m from it, never within its
@@ -250,9 +250,9 @@ TEST(AStarFitness, ClosestDistanceScoresTheNearestApproach) {
   // In the open the route is the straight line. Ending 0.45 m from the goal: f_d = 5(8 − 0.45)/4 = 9.4375
   // for the straight line and for the route; the nearest sample, at t = 8 s, is 0.25 m from it:
   // 5(8 − 0.25)/4 = 9.6875.
-  EXPECT_NEAR(distanceTermAfterTurningBack(FinalDistance::Straight, 0.0), 9.4375, 1e-9);
-  EXPECT_NEAR(distanceTermAfterTurningBack(FinalDistance::Route, 0.0), 9.4375, 1e-9);
-  EXPECT_NEAR(distanceTermAfterTurningBack(FinalDistance::Closest, 0.0), 9.6875, 1e-9);
+  EXPECT_NEAR(distanceTermAfterTurningBack(FinalDistance::Straight, 0.0), 9.4375, test::kTight);
+  EXPECT_NEAR(distanceTermAfterTurningBack(FinalDistance::Route, 0.0), 9.4375, test::kTight);
+  EXPECT_NEAR(distanceTermAfterTurningBack(FinalDistance::Closest, 0.0), 9.6875, test::kTight);
   // Replanning every second samples the replanned routes instead of planning again: the same distances.
   EXPECT_DOUBLE_EQ(distanceTermAfterTurningBack(FinalDistance::Closest, 1.0),
                    distanceTermAfterTurningBack(FinalDistance::Closest, 0.0));
@@ -266,8 +266,8 @@ TEST(AStarFitness, ClosestDistanceCountsTheFinalPosition) {
   o.distance = FinalDistance::Closest;
   AStarFitness f(context(a, kC + 1.05, kC), o);
   drive(f, 26, [](int k) { return planning::Point2{kC + kStep * k, kC}; });
-  EXPECT_NEAR(f.finalDistance(), 1.05 - 26 * kStep, 1e-9);
-  EXPECT_NEAR(f.score().term("f_d"), 5.0 * (8.0 - (1.05 - 26 * kStep)) / 4.0, 1e-9);
+  EXPECT_NEAR(f.finalDistance(), 1.05 - 26 * kStep, test::kTight);
+  EXPECT_NEAR(f.score().term("f_d"), 5.0 * (8.0 - (1.05 - 26 * kStep)) / 4.0, test::kTight);
 }
 
 TEST(AStarFitness, DistanceTermClampsAtZeroInALongNarrowArena) {

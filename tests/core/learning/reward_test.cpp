@@ -56,7 +56,7 @@ TEST(Reward, IrSensorDirectionsFollowTheCoreFaces) {
     EXPECT_NEAR(std::abs(wrapAngle(dirs[static_cast<std::size_t>(i)].azimuth - expected[i] * kDeg)), 0.0,
                 1e-9)
         << i;
-    EXPECT_NEAR(dirs[static_cast<std::size_t>(i)].elevation, 0.0, 1e-9);
+    EXPECT_NEAR(dirs[static_cast<std::size_t>(i)].elevation, 0.0, test::kTight);
   }
   // Down a chain: core +y face → active hinge → sensor still looks along +y; orientation (a roll about the
   // look axis) does not change where it looks.
@@ -68,8 +68,8 @@ TEST(Reward, IrSensorDirectionsFollowTheCoreFaces) {
   chain.root.children.push_back(hinge);
   const auto c = irSensorDirections(chain);
   ASSERT_EQ(c.size(), 1u);
-  EXPECT_NEAR(c[0].azimuth, 90 * kDeg, 1e-9);
-  EXPECT_NEAR(c[0].elevation, 0.0, 1e-9);
+  EXPECT_NEAR(c[0].azimuth, 90 * kDeg, test::kTight);
+  EXPECT_NEAR(c[0].elevation, 0.0, test::kTight);
   EXPECT_TRUE(irSensorDirections(body::Body{}).empty());
 }
 

@@ -11,6 +11,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "support/fixtures.hpp"
+
 namespace recolab::sim::detail {
 namespace {
 
@@ -31,8 +33,8 @@ TEST(RayCast, BothBoxTestsMeetABoxAheadWhereTheRayEntersIt) {
   EXPECT_DOUBLE_EQ(rayBoxOde(kOrigin, kAlongX, 2.0, b), 0.9);
   // Turned by 45 degrees about z: the near edge is sqrt(2) * 0.1 before the centre.
   const RayBox turned = box({1.0, 0.0, 0.0}, {0.1, 0.1, 0.1}, std::numbers::pi / 4);
-  EXPECT_NEAR(rayBox(kOrigin, kAlongX, 2.0, turned), 1.0 - std::sqrt(2.0) * 0.1, 1e-12);
-  EXPECT_NEAR(rayBoxOde(kOrigin, kAlongX, 2.0, turned), 1.0 - std::sqrt(2.0) * 0.1, 1e-12);
+  EXPECT_NEAR(rayBox(kOrigin, kAlongX, 2.0, turned), 1.0 - std::sqrt(2.0) * 0.1, test::kExact);
+  EXPECT_NEAR(rayBoxOde(kOrigin, kAlongX, 2.0, turned), 1.0 - std::sqrt(2.0) * 0.1, test::kExact);
 }
 
 TEST(RayCast, ARayStartingInsideABoxMeetsItAtOnceOrWhereItLeavesAsOdeDoes) {

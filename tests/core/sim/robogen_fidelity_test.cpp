@@ -25,6 +25,7 @@
 #include "recolab/body/geometry.hpp"
 #include "recolab/robot/robot.hpp"
 #include "recolab/sim/simulation.hpp"
+#include "support/fixtures.hpp"
 #include "support/robogen_reference.hpp"
 
 namespace recolab::sim {
@@ -100,10 +101,10 @@ double spearman(const std::vector<double>& a, const std::vector<double>& b) {
 }
 
 TEST(RobogenSpearman, MatchesHandComputedValues) {
-  EXPECT_NEAR(spearman({1, 2, 3, 4}, {10, 20, 30, 40}), 1.0, 1e-12);
-  EXPECT_NEAR(spearman({1, 2, 3, 4}, {4, 3, 2, 1}), -1.0, 1e-12);
+  EXPECT_NEAR(spearman({1, 2, 3, 4}, {10, 20, 30, 40}), 1.0, test::kExact);
+  EXPECT_NEAR(spearman({1, 2, 3, 4}, {4, 3, 2, 1}), -1.0, test::kExact);
   // d = (0, 0, 1, -1, 0): 1 - 6 * 2 / (5 * 24) = 0.9.
-  EXPECT_NEAR(spearman({1, 2, 3, 4, 5}, {1, 2, 4, 3, 5}), 0.9, 1e-12);
+  EXPECT_NEAR(spearman({1, 2, 3, 4, 5}, {1, 2, 4, 3, 5}), 0.9, test::kExact);
 }
 
 // An 8 s run of a recorded robot in the flat arena with the default configuration.

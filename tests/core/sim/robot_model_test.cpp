@@ -49,7 +49,8 @@ TEST(RobotModel, OneBodyPerHingeSideAndMassFromThePartsTable) {
   for (const auto& mb : m.bodies) sum += mb.mass;
   EXPECT_NEAR(sum, m.mass, test::kExact);
   // A lone core is centred on the floor: its lowest point is half its height below its centre.
-  EXPECT_NEAR(buildRobotModel(body::Body{}, PoseSource::Assembly).minZ, -body::dims::kBrickHeight / 2, 1e-12);
+  EXPECT_NEAR(buildRobotModel(body::Body{}, PoseSource::Assembly).minZ, -body::dims::kBrickHeight / 2,
+              test::kExact);
 }
 
 TEST(RobotModel, LoneCoreHasTheInertiaOfABox) {
@@ -59,9 +60,9 @@ TEST(RobotModel, LoneCoreHasTheInertiaOfABox) {
   // Principal moments of a solid box (any order): m/12 (a² + h²) twice, m/12 · 2a² once.
   Eigen::Vector3d got = m.bodies[0].inertia;
   std::sort(got.data(), got.data() + 3);
-  EXPECT_NEAR(got[0], mass / 12 * (a * a + h * h), 1e-12);
-  EXPECT_NEAR(got[1], mass / 12 * (a * a + h * h), 1e-12);
-  EXPECT_NEAR(got[2], mass / 12 * (2 * a * a), 1e-12);
+  EXPECT_NEAR(got[0], mass / 12 * (a * a + h * h), test::kExact);
+  EXPECT_NEAR(got[1], mass / 12 * (a * a + h * h), test::kExact);
+  EXPECT_NEAR(got[2], mass / 12 * (2 * a * a), test::kExact);
   EXPECT_TRUE(m.bodies[0].pose.translation().isZero(1e-12));
 }
 
@@ -78,8 +79,8 @@ TEST(RobotModel, HingeFramesCoincideAtAssembly) {
   // the slot plate plus 14 mm into the frame. Orientation 2 keeps the axis horizontal (±y).
   const double pivotX =
       body::dims::kBrickSlotDepth + body::dims::kSlotThickness + body::dims::kFrameRotationOffset;
-  EXPECT_NEAR(a.translation().x(), pivotX, 1e-12);
-  EXPECT_NEAR(std::abs(a.linear().col(2).y()), 1.0, 1e-12);
+  EXPECT_NEAR(a.translation().x(), pivotX, test::kExact);
+  EXPECT_NEAR(std::abs(a.linear().col(2).y()), 1.0, test::kExact);
 }
 
 TEST(RobotModel, UnbuildableBodiesThrow) {

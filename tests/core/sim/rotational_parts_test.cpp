@@ -16,6 +16,7 @@
 #include "sim/floor_contact.hpp"
 #include "sim/robot_model.hpp"
 #include "sim_helpers.hpp"
+#include "support/fixtures.hpp"
 
 namespace recolab::sim {
 namespace {
@@ -66,17 +67,17 @@ TEST(RotationalParts, WheelIsASolidCylinderWithRobogensMassAndInertia) {
                  across = dims::kActiveWheelMass * (r * r / 4 + h * h / 12);
     std::vector<double> moments{wheel.inertia.x(), wheel.inertia.y(), wheel.inertia.z()};
     std::sort(moments.begin(), moments.end());
-    EXPECT_NEAR(moments[0], across, 1e-12);
-    EXPECT_NEAR(moments[1], across, 1e-12);
-    EXPECT_NEAR(moments[2], axial, 1e-12);
+    EXPECT_NEAR(moments[0], across, test::kExact);
+    EXPECT_NEAR(moments[1], across, test::kExact);
+    EXPECT_NEAR(moments[2], axial, test::kExact);
   }
   // The whole robot weighs what the parts table says.
   const double expected = dims::kCoreMass + 2 * dims::kBrickMass +
                           2 * body::partSpec(PartType::ActiveWheel).mass +
                           2 * body::partSpec(PartType::PassiveWheel).mass;
-  EXPECT_NEAR(m.mass, expected, 1e-12);
+  EXPECT_NEAR(m.mass, expected, test::kExact);
   // Resting on its wheels: the lowest point is a wheel's rim, r below the axle (at the core's centre height).
-  EXPECT_NEAR(m.minZ, -r, 1e-9);
+  EXPECT_NEAR(m.minZ, -r, test::kTight);
 }
 
 TEST(RotationalParts, CylinderLyingOnTheFloorTouchesAtTheBottomOfBothRims) {
@@ -176,7 +177,7 @@ TEST(RotationalParts, ImportChecksTheWheelRadiusAndRefusesChildrenOfAPassiveWhee
       head + R"(0.05}]}], "connection": [{"src": "Core", "dest": "W", "srcSlot": 1, "destSlot": 0}]}})");
   EXPECT_EQ(ok.body.root.type, PartType::CoreNoImu);
   const Json back = robot::toRobogenJson(ok);
-  EXPECT_NEAR(back["body"]["part"][1]["evolvableParam"][0]["paramValue"].get<double>(), 0.05, 1e-12);
+  EXPECT_NEAR(back["body"]["part"][1]["evolvableParam"][0]["paramValue"].get<double>(), 0.05, test::kExact);
   EXPECT_EQ(back["body"]["part"][0]["type"], "CoreComponentNoIMU");
   // Out of RoboGen's range: the field is named.
   try {

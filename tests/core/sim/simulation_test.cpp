@@ -207,8 +207,9 @@ TEST_P(Engines, LightFallsWithDistanceAndIsZeroBehindAnObstacle) {
   EXPECT_NEAR(far, kAmbientLight + angular0 * 0.15634027 / 1.0, 1e-3);
   EXPECT_GT(near, far);
   // Closer than 0.395 m the distance factor saturates: 0.04 + 0.992 > 1 is clamped.
-  EXPECT_NEAR(lightReading(config(), 0.2, false), 1.0, 1e-9);
-  EXPECT_NEAR(lightReading(config(), 0.5, true), kAmbientLight, 1e-9);  // blocked: only the ambient light
+  EXPECT_NEAR(lightReading(config(), 0.2, false), 1.0, test::kTight);
+  EXPECT_NEAR(lightReading(config(), 0.5, true), kAmbientLight,
+              test::kTight);  // blocked: only the ambient light
 }
 
 TEST_P(Engines, LightOffAxisIsAttenuatedAndZeroBeyondTheCutoff) {
@@ -223,7 +224,8 @@ TEST_P(Engines, LightOffAxisIsAttenuatedAndZeroBeyondTheCutoff) {
     return sim.sensors()[6];
   };
   EXPECT_NEAR(reading(20.0), kAmbientLight + 1.0 / (1.0 + std::exp(0.26530016 * 20.0 - 4.80599073)), 2e-3);
-  EXPECT_NEAR(reading(60.0), kAmbientLight, 1e-9);  // beyond the 42 degree cutoff: only the ambient light
+  EXPECT_NEAR(reading(60.0), kAmbientLight,
+              test::kTight);  // beyond the 42 degree cutoff: only the ambient light
 }
 
 TEST_P(Engines, ImuAtRestReadsGravityUpAndNoRotation) {
@@ -261,7 +263,7 @@ TEST_P(Engines, OscillatingRobotMovesAndMotionlessOneDoesNot) {
     Simulation sim(r, emptyArena(), config());
     const EvaluationOutcome o = runEpisode(sim, r.brain, EvaluateOptions{});
     ASSERT_TRUE(o.valid) << o.invalidReason;
-    EXPECT_NEAR(o.seconds, 8.0, 1e-9);
+    EXPECT_NEAR(o.seconds, 8.0, test::kTight);
     EXPECT_GT(travelled(o), 0.05);
   }
   {

@@ -127,10 +127,11 @@ LearningResult learningResultFromJson(const JsonCursor& c) {
 }
 
 std::optional<std::string> episodeLengthProblem(const LearningConfig& c, const sim::SimConfig& sim) {
-  const double period = sim.controlPeriod();
-  if (std::round(c.episodeSeconds / period) >= 1) return std::nullopt;
-  return formatNumber(c.episodeSeconds) + " s is shorter than one control period (" + formatNumber(period) +
-         " s): an episode would run no step";
+  sim::SimConfig episode = sim;  // an episode counts its control steps as an evaluation of its length does
+  episode.seconds = c.episodeSeconds;
+  if (episode.controlSteps() >= 1) return std::nullopt;
+  return formatNumber(c.episodeSeconds) + " s is shorter than one control period (" +
+         formatNumber(sim.controlPeriod()) + " s): an episode would run no step";
 }
 
 }  // namespace recolab::learning

@@ -45,6 +45,12 @@
   </provides>
   <content_rating type="oars-1.1"/>
   <releases>
+    <release version="0.9.3" date="2026-12-25">
+      <description>
+        <p>Every range check names the range and the value given in the same words, from one table per
+          configuration; the physics is unchanged.</p>
+      </description>
+    </release>
     <release version="0.9.2" date="2026-12-25">
       <description>
         <p>Every robot RoboGen reproduces itself is within 25 % of RoboGen's distance on both engines, over a

@@ -37,16 +37,17 @@ QDoubleSpinBox* metreBox(double lo, double hi, double step, const QString& suffi
 
 // The largest arena's half side: the reach of a position field, and of a number the file leaves unbounded.
 double maxReach() {
-  return arena::arenaNumber("/size").max / 2;
+  return arena::arenaNumber("/size").range.max / 2;
 }
 
 // A field for the arena file's number at `pointer`, over the values the file may give it (arenaNumbers()):
 // an arena the editor opens shows, and keeps, what its file says.
 QDoubleSpinBox* numberBox(std::string_view pointer, double step) {
   const arena::ArenaNumber& f = arena::arenaNumber(pointer);
+  const ValueRange& r = f.range;
   const double lo =
-      std::isfinite(f.min) ? f.min + (f.minOpen ? std::pow(10.0, -kDecimals) : 0.0) : -maxReach();
-  const double hi = std::isfinite(f.max) ? f.max : maxReach();
+      std::isfinite(r.min) ? r.min + (r.minOpen ? std::pow(10.0, -kDecimals) : 0.0) : -maxReach();
+  const double hi = std::isfinite(r.max) ? r.max : maxReach();
   return metreBox(lo, hi, step, f.unit.empty() ? QString() : QStringLiteral(" ") + QString::fromUtf8(f.unit));
 }
 

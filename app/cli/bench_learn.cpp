@@ -33,17 +33,15 @@ constexpr int kLearnerSteps = 200000;
 
 int runLearnBench(Args& args) {
   const bool json = args.flag("--json");
-  const long long episodes = args.integer("--episodes", 100);
+  const long long episodes = args.integerIn("--episodes", 1, 1'000'000).value_or(100);
   const double episodeSeconds =
       args.numberIn("--episode-seconds", kTargetEpisodeSeconds, 0, sim::kMaxSeconds, /*lowOpen=*/true);
-  const long long parts = args.integer("--parts", 10);
+  const long long parts = args.integerIn("--parts", 1, 30).value_or(10);
   const std::string rewardName = args.string("--reward", "euclid");
-  const long long iterations = args.integer("--iterations", sim::SimConfig{}.solverIterations);
+  const long long iterations =
+      args.integerIn("--iterations", 1, 1000).value_or(sim::SimConfig{}.solverIterations);
   const sim::Engine engine = engineOption(args);
   finishBench(args);
-  if (episodes < 1 || episodes > 1'000'000) throw UsageError("--episodes: must be in 1..1000000");
-  if (parts < 1 || parts > 30) throw UsageError("--parts: must be in 1..30");
-  if (iterations < 1 || iterations > 1000) throw UsageError("--iterations: must be in 1..1000");
 
   const robot::Robot robot = learningReferenceRobot(static_cast<int>(parts));
   const body::BodyStats stats = body::stats(robot.body);

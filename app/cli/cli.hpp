@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "recolab/common/range.hpp"
 #include "recolab/common/registry.hpp"
 #include "recolab/sim/config.hpp"
 

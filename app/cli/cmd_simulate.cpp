@@ -101,15 +101,14 @@ int runSimulate(Args& args) {
   const auto pos = args.positionals();
   args.finish();
   if (pos.size() != 1) throw UsageError("expected one robot file");
-  if (!(seconds > 0 && seconds <= sim::kMaxSeconds)) {
-    std::ostringstream got;
-    got << seconds;
-    throw UsageError("--seconds: must be in (0, " + std::to_string(static_cast<int>(sim::kMaxSeconds)) +
-                     "] simulated seconds, got " + got.str());
-  }
+  if (const std::string why =
+          ValueRange{0.0, sim::kMaxSeconds, true}.problem(seconds, false, "simulated seconds");
+      !why.empty())
+    throw UsageError("--seconds: " + why);
   if (seed < 0) throw UsageError("--seed: must not be negative");
   if (iterations < 1 || iterations > kMaxCliIterations)
-    throw UsageError("--iterations: must be in [1, " + std::to_string(kMaxCliIterations) + "]");
+    throw UsageError("--iterations: " + ValueRange{1.0, static_cast<double>(kMaxCliIterations)}.problem(
+                                            static_cast<double>(iterations), true));
   const std::optional<sim::JointSolver> solver = sim::jointSolverFromName(solverName);
   if (!solver)
     throw UsageError("--joint-solver: must be " + wordList(sim::kJointSolverWords) + ", got '" + solverName +

@@ -90,7 +90,8 @@ int runValidate(Args& args) {
   const std::vector<std::string> files = args.positionals();
   args.finish();
   if (files.empty()) throw UsageError("no files given");
-  if (maxParts < 0 || maxParts > 1'000'000) throw UsageError("--max-parts: must be in [0, 1000000]");
+  if (maxParts < 0 || maxParts > 1'000'000)
+    throw UsageError("--max-parts: " + ValueRange{0.0, 1e6}.problem(static_cast<double>(maxParts), true));
   body::BodyConstraints limits;
   limits.maxParts = static_cast<int>(maxParts);
   int bad = 0;

@@ -107,12 +107,8 @@ double Args::numberIn(const std::string& name, double fallback, double lo, doubl
   const auto text = option(name);
   if (!text) return fallback;
   const double v = parseNumber(name, *text);
-  const bool aboveLow = lowOpen ? v > lo : v >= lo;
-  if (!aboveLow || !(v <= hi)) {
-    std::ostringstream range;
-    range << name << ": must be in " << (lowOpen ? "(" : "[") << lo << ", " << hi << "], got " << v;
-    throw UsageError(range.str());
-  }
+  if (const std::string why = ValueRange{lo, hi, lowOpen}.problem(v); !why.empty())
+    throw UsageError(name + ": " + why);
   return v;
 }
 
@@ -137,8 +133,9 @@ std::optional<long long> Args::integerIn(const std::string& name, long long lo, 
   if (!text) return std::nullopt;
   const long long v = parseInteger(name, *text);
   if (v < lo || v > hi)
-    throw UsageError(name + ": must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
-                     std::to_string(v));
+    throw UsageError(
+        name + ": " +
+        ValueRange{static_cast<double>(lo), static_cast<double>(hi)}.problem(static_cast<double>(v), true));
   return v;
 }
 

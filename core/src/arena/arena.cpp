@@ -27,17 +27,11 @@ bool known(const std::string& key) {
   return false;
 }
 
-// The value at `c`, checked against `field`'s range (the messages JsonCursor::getDoubleIn gives).
+// The value at `c`, checked against `field`'s range.
 double number(const JsonCursor& c, const ArenaNumber& field) {
   const double v = c.getDouble();
-  if (field.contains(v)) return v;
-  const std::string unit = field.unit.empty() ? "" : " " + std::string(field.unit);
-  if (field.minOpen && !(v > field.min))
-    c.fail("must be greater than " + formatNumber(field.min) + ", got " + c.value().dump());
-  if (field.minOpen || !std::isfinite(field.min))
-    c.fail("must be at most " + formatNumber(field.max) + unit + ", got " + formatNumber(v));
-  c.fail("must be in [" + formatNumber(field.min) + ", " + formatNumber(field.max) + "], got " +
-         formatNumber(v));
+  if (const std::string why = field.range.problem(v, false, field.unit); !why.empty()) c.fail(why);
+  return v;
 }
 
 // The optional key of object `c`, checked against `field` (the pointer's last part is the key).
@@ -74,14 +68,14 @@ const std::vector<ArenaNumber>& arenaNumbers() {
   static const Goal g;
   static const Light l;
   static const std::vector<ArenaNumber> table{
-      {"/size", "m", 0.0, kMaxArenaSize, true, a.sizeX, "width (x) and depth (y), each"},
-      {"/wall/height", "m", 0.0, 10.0, false, a.wallHeight, "height of the walls; 0: no walls"},
-      {"/wall/thickness", "m", 1e-4, 10.0, false, a.wallThickness, "thickness of the walls"},
-      {"/floor/friction", "", 0.0, 100.0, false, a.friction, "friction coefficient of the floor"},
-      {"/goals/*/radius", "m", 0.0, kInf, true, g.radius, "a goal is reached when the core is this close"},
-      {"/obstacles/*/size", "m", 0.0, kInf, true, std::nullopt, "an obstacle's full extents x, y, z, each"},
-      {"/lights/*/z", "m", -kInf, kInf, false, l.z, "height of a light"},
-      {"/lights/*/intensity", "", 0.0, 1e6, false, l.intensity, "intensity of a light"},
+      {"/size", "m", {0.0, kMaxArenaSize, true}, a.sizeX, "width (x) and depth (y), each"},
+      {"/wall/height", "m", {0.0, 10.0}, a.wallHeight, "height of the walls; 0: no walls"},
+      {"/wall/thickness", "m", {1e-4, 10.0}, a.wallThickness, "thickness of the walls"},
+      {"/floor/friction", "", {0.0, 100.0}, a.friction, "friction coefficient of the floor"},
+      {"/goals/*/radius", "m", {0.0, kInf, true}, g.radius, "a goal is reached when the core is this close"},
+      {"/obstacles/*/size", "m", {0.0, kInf, true}, std::nullopt, "an obstacle's full extents x, y, z, each"},
+      {"/lights/*/z", "m", {}, l.z, "height of a light"},
+      {"/lights/*/intensity", "", {0.0, 1e6}, l.intensity, "intensity of a light"},
   };
   return table;
 }
@@ -90,20 +84,6 @@ const ArenaNumber& arenaNumber(std::string_view pointer) {
   for (const auto& f : arenaNumbers())
     if (f.pointer == pointer) return f;
   throw std::out_of_range("no arena number " + std::string(pointer));
-}
-
-std::string ArenaNumber::rangeText() const {
-  // Whole numbers in full (1000000, not 1e+06), as the documentation writes them.
-  auto text = [](double v) {
-    return v == std::floor(v) && std::abs(v) < 1e15 ? std::to_string(static_cast<long long>(v))
-                                                    : formatNumber(v);
-  };
-  const bool low = std::isfinite(min), high = std::isfinite(max);
-  if (low && high && !minOpen) return text(min) + "–" + text(max);
-  if (low && high) return "> " + text(min) + ", at most " + text(max);
-  if (low) return (minOpen ? "> " : "≥ ") + text(min);
-  if (high) return "at most " + text(max);
-  return "";
 }
 
 const Goal* Arena::findGoal(const std::string& goalName) const {

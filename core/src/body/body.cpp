@@ -8,6 +8,7 @@
 #include <set>
 
 #include "recolab/body/geometry.hpp"
+#include "recolab/common/range.hpp"
 
 namespace recolab::body {
 
@@ -108,7 +109,7 @@ BodyNode nodeFromJson(const JsonCursor& c, bool isRoot, std::set<std::string>& i
     for (std::size_t i = 0; i < pc->size(); ++i) {
       const JsonCursor pi = pc->at(i);
       const double v = pi.getDouble();
-      if (v < 0.0 || v > 1.0) pi.fail("parameter must be in [0, 1], got " + std::to_string(v));
+      if (const std::string why = ValueRange{0.0, 1.0}.problem(v); !why.empty()) pi.fail("parameter " + why);
       n.params.push_back(v);
     }
   } else {

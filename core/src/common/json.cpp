@@ -13,6 +13,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "recolab/common/range.hpp"
 #include "recolab/common/text.hpp"
 
 namespace recolab {
@@ -428,8 +429,7 @@ double JsonCursor::getDoubleIn(std::string_view key, double fallback, double lo,
   auto c = optional(key);
   if (!c) return fallback;
   const double v = c->getDouble();
-  if (v < lo || v > hi)
-    c->fail("must be in [" + formatNumber(lo) + ", " + formatNumber(hi) + "], got " + formatNumber(v));
+  if (const std::string why = ValueRange{lo, hi}.problem(v); !why.empty()) c->fail(why);
   return v;
 }
 
@@ -448,7 +448,8 @@ long long JsonCursor::getIntIn(std::string_view key, long long fallback, long lo
   if (!c) return fallback;
   const long long v = c->getInt();
   if (v < lo || v > hi)
-    c->fail("must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + std::to_string(v));
+    c->fail(
+        ValueRange{static_cast<double>(lo), static_cast<double>(hi)}.problem(static_cast<double>(v), true));
   return v;
 }
 

@@ -26,19 +26,15 @@ bool isNumeric(const Parameter& p) {
 // The range problem of a numeric value, or "".
 std::string rangeProblem(const Parameter& p, double v) {
   if (!p.range || p.range->contains(v)) return "";
-  const ParameterRange& r = *p.range;
+  const ValueRange& r = *p.range;
   const bool integer = p.kind == ParameterKind::Integer;
-  const std::string got = ", got " + (integer ? std::to_string(static_cast<long long>(v)) : formatNumber(v));
   const bool aboveMin = r.minOpen ? v > r.min : v >= r.min;
-  if (integer && r.max >= kIntMax && aboveMin)  // beyond what an int holds
+  if (integer && !r.bounded(true) && aboveMin)  // beyond what an int holds
     return "is out of range: " + formatNumber(v) + " (at most " +
-           std::to_string(static_cast<long long>(r.max)) + ")";
-  if (std::isinf(r.max) || (integer && r.max >= kIntMax))
-    return (r.minOpen ? "must be greater than " : "must be at least ") +
-           (integer ? std::to_string(static_cast<long long>(r.min)) : formatNumber(r.min)) + got;
+           std::to_string(static_cast<long long>(kIntMax)) + ")";
   const bool probability =
       r.min == 0.0 && r.max == 1.0 && !r.minOpen && !r.maxOpen && p.unit == "probability";
-  return std::string(probability ? "a probability " : "") + "must be in " + r.text(integer) + got;
+  return std::string(probability ? "a probability " : "") + r.problem(v, integer);
 }
 
 void add(std::vector<FieldError>& out, const std::string& source, const std::string& path,
@@ -104,22 +100,6 @@ void crossFieldProblems(const Experiment& e, const std::string& source, std::vec
 }
 
 }  // namespace
-
-bool ParameterRange::contains(double v) const {
-  if (std::isnan(v)) return false;
-  const bool lo = minOpen ? v > min : v >= min;
-  const bool hi = maxOpen ? v < max : v <= max;
-  return lo && hi;
-}
-
-std::string ParameterRange::text(bool integer) const {
-  // Whole numbers as such (1000000, not 1e+06).
-  auto bound = [&](double b) {
-    return integer ? std::to_string(static_cast<long long>(b)) : formatNumber(b);
-  };
-  if (std::isinf(max) || (integer && max >= kIntMax)) return (minOpen ? "> " : "≥ ") + bound(min);
-  return (minOpen ? "(" : "[") + bound(min) + ", " + bound(max) + (maxOpen ? ")" : "]");
-}
 
 namespace detail {
 // experiment.cpp's first-problem checks.

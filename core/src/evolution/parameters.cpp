@@ -25,16 +25,16 @@ using detail::kIntMax;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-ParameterRange closed(double lo, double hi) {
+ValueRange closed(double lo, double hi) {
   return {lo, hi, false, false};
 }
-ParameterRange atLeast(double lo) {
+ValueRange atLeast(double lo) {
   return {lo, kInf, false, false};
 }
-ParameterRange above(double lo, double hi = kInf) {
+ValueRange above(double lo, double hi = kInf) {
   return {lo, hi, true, false};
 }
-const ParameterRange kProbability = closed(0.0, 1.0);
+const ValueRange kProbability = closed(0.0, 1.0);
 
 // --- When a field applies -------------------------------------------------------------------------------
 
@@ -137,7 +137,7 @@ const Applies kRobogenBody{"with RoboGen bodies", notRobogenBody};
 // --- The table ------------------------------------------------------------------------------------------
 
 Parameter entry(const char* pointer, const char* group, ParameterKind kind, const char* label,
-                const char* unit, std::optional<ParameterRange> range, const std::string& meaning,
+                const char* unit, std::optional<ValueRange> range, const std::string& meaning,
                 const Applies& applies = kAlways, const char* rule = "",
                 std::vector<std::string> choices = {}) {
   Parameter p;
@@ -305,7 +305,7 @@ std::vector<Parameter> buildTable() {
       entry("/learning/episodes", "learning", K::Integer, "Episodes EP", "", closed(1, 1e8),
             "Learning episodes per robot.", kLearning),
       entry("/learning/episodeSeconds", "learning", K::Real, "Episode length", "s",
-            ParameterRange{0, sim::kMaxSeconds, true}, "Simulated time of one learning episode.", kLearning,
+            ValueRange{0, sim::kMaxSeconds, true}, "Simulated time of one learning episode.", kLearning,
             "at least one control period"),
       entry("/learning/reward", "learning", K::Choice, "Reward", "", none,
             "euclid: nearing the goal (Eq. 5.23); steer: heading to it (Eq. 5.24); sensor: avoiding "
@@ -330,9 +330,8 @@ std::vector<Parameter> buildTable() {
             "recolab: ReCoLab's own engine for one robot (about five times as fast on RoboGen's starfish; "
             "named robot before 0.9.0, still read); bullet: the same model in Bullet, the reference.",
             kAlways, "", currentWords(sim::kEngineWords)),
-      entry("/sim/seconds", "sim", K::Real, "Evaluation length", "s",
-            ParameterRange{0, sim::kMaxSeconds, true}, "Simulated time of one fitness evaluation.", kAlways,
-            "at least one control period"),
+      entry("/sim/seconds", "sim", K::Real, "Evaluation length", "s", ValueRange{0, sim::kMaxSeconds, true},
+            "Simulated time of one fitness evaluation.", kAlways, "at least one control period"),
       entry("/sim/timeStep", "sim", K::Real, "Physics step", "s",
             closed(sim::kMinTimeStep, sim::kMaxTimeStep), "Simulated time of one physics step."),
       entry("/sim/actuationHz", "sim", K::Real, "Actuation rate", "Hz",

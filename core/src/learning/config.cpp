@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 
+#include "recolab/common/range.hpp"
 #include "recolab/common/text.hpp"
 #include "recolab/learning/learning.hpp"
 #include "recolab/learning/reward.hpp"
@@ -57,13 +58,14 @@ LearningConfig learningConfigFromJson(const JsonCursor& c) {
   if (auto f = c.optional("episodeSeconds")) {
     r.episodeSeconds = f->getDouble();
     // An hour at most, as a fitness evaluation (sim::kMaxSeconds).
-    if (!(r.episodeSeconds > 0.0 && r.episodeSeconds <= sim::kMaxSeconds))
-      f->fail("must be in (0, 3600] seconds, got " + f->value().dump());
+    if (const std::string why = ValueRange{0.0, sim::kMaxSeconds, true}.problem(r.episodeSeconds, false, "s");
+        !why.empty())
+      f->fail(why);
   }
   r.alpha = c.getDoubleIn("alpha", d.alpha, 0.0, kInf);
   if (auto f = c.optional("beta")) {
     r.beta = f->getDouble();
-    if (!(r.beta > 0.0 && r.beta <= 1.0)) f->fail("must be in (0, 1], got " + f->value().dump());
+    if (const std::string why = ValueRange{0.0, 1.0, true}.problem(r.beta); !why.empty()) f->fail(why);
   }
   if (auto f = c.optional("reward")) {
     r.reward = f->getString();
@@ -79,8 +81,8 @@ LearningConfig learningConfigFromJson(const JsonCursor& c) {
   }
   if (auto f = c.optional("explorationSigma")) {
     r.explorationSigma = f->getDouble();
-    if (!(r.explorationSigma > 0.0 && r.explorationSigma <= 1.0))
-      f->fail("must be in (0, 1], got " + f->value().dump());
+    if (const std::string why = ValueRange{0.0, 1.0, true}.problem(r.explorationSigma); !why.empty())
+      f->fail(why);
   }
   r.baselineSteps = static_cast<int>(c.getIntIn("baselineSteps", d.baselineSteps, 1, kMaxRecordSteps));
   return r;

@@ -13,6 +13,7 @@
 
 #include "recolab/body/geometry.hpp"
 #include "recolab/body/robogen_build.hpp"
+#include "recolab/common/range.hpp"
 #include "recolab/robot/robot.hpp"
 
 namespace recolab::robot {
@@ -192,7 +193,7 @@ Robot robotFromRobogenJson(const JsonCursor& cursor) {
     {
       const JsonCursor oc = pc["orientation"];
       const long long o = oc.getInt();
-      if (o < 0 || o > 3) oc.fail("orientation must be in [0, 3], got " + std::to_string(o));
+      if (o < 0 || o > 3) oc.fail("orientation " + ValueRange{0, 3}.problem(static_cast<double>(o), true));
       n.orientation = static_cast<int>(o);
     }
     const bool isRoot = pc["root"].getBool();
@@ -219,9 +220,9 @@ Robot robotFromRobogenJson(const JsonCursor& cursor) {
         constexpr double kSlack = 1e-6;
         const JsonCursor rc = ev->at(0)["paramValue"];
         const double radius = rc.getDouble();
-        if (!(radius >= body::dims::kWheelMinRadius - kSlack &&
-              radius <= body::dims::kWheelMaxRadius + kSlack))
-          rc.fail(typeName + " radius must be in [0.03, 0.08] m, got " + std::to_string(radius));
+        const ValueRange radii{body::dims::kWheelMinRadius, body::dims::kWheelMaxRadius};
+        if (!(radius >= radii.min - kSlack && radius <= radii.max + kSlack))
+          rc.fail(typeName + " radius " + radii.problem(radius, false, "m"));
         n.params = {std::clamp(body::wheelNormalised(radius), 0.0, 1.0)};
       }
       if (n.type == PartType::ParametricJoint) {
@@ -230,10 +231,12 @@ Robot robotFromRobogenJson(const JsonCursor& cursor) {
         const JsonCursor lc = ev->at(0)["paramValue"], tc = ev->at(1)["paramValue"],
                          rc = ev->at(2)["paramValue"];
         const double length = lc.getDouble(), tilt = tc.getDouble(), rotation = rc.getDouble();
-        if (!(length >= body::dims::kBarMinLength - kSlack && length <= body::dims::kBarMaxLength + kSlack))
-          lc.fail("bar length must be in [0.02, 0.1] m, got " + std::to_string(length));
-        if (!(tilt >= body::dims::kBarMinTiltDeg - kSlack && tilt <= body::dims::kBarMaxTiltDeg + kSlack))
-          tc.fail("bar tilt must be in [-90, 90] degrees, got " + std::to_string(tilt));
+        const ValueRange lengths{body::dims::kBarMinLength, body::dims::kBarMaxLength};
+        const ValueRange tilts{body::dims::kBarMinTiltDeg, body::dims::kBarMaxTiltDeg};
+        if (!(length >= lengths.min - kSlack && length <= lengths.max + kSlack))
+          lc.fail("bar length " + lengths.problem(length, false, "m"));
+        if (!(tilt >= tilts.min - kSlack && tilt <= tilts.max + kSlack))
+          tc.fail("bar tilt " + tilts.problem(tilt, false, "degrees"));
         if (!(std::abs(rotation) <= kSlack))
           rc.fail("bar rotation must be 0 degrees (RoboGen's planar build), got " + std::to_string(rotation));
         const auto norm = body::barNormalised(length, tilt);

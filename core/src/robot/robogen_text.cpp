@@ -17,13 +17,11 @@
 #include <utility>
 #include <vector>
 
+#include "recolab/common/range.hpp"
+
 namespace recolab::robot {
 
 namespace {
-
-struct Range {
-  double lo, hi;
-};
 
 // One RoboGen part type as its text reader sees it, for RoboGen's default (planar) build: rotational
 // components and infrared sensors on; cardans and touch sensors off.
@@ -35,10 +33,10 @@ struct TextPartType {
   int motors;        // output neurons it implies
   bool core;         // a core's child slots are its faces 0..; other parts' child slot i is face i+1
   int paramCount;    // parameters on its line, in RoboGen units
-  std::array<Range, 3> ranges;
+  std::array<ValueRange, 3> ranges;  // of its parameters, in RoboGen units
 };
 
-constexpr Range kWheelRadius{0.03, 0.08};  // metres
+constexpr ValueRange kWheelRadius{0.03, 0.08};  // metres
 constexpr std::array<TextPartType, 12> kTypes{{
     {'I', "ActiveHinge", 1, 0, 1, false, 0, {}},
     {'J', "ActiveWheel", 0, 0, 1, false, 1, {kWheelRadius}},
@@ -48,7 +46,14 @@ constexpr std::array<TextPartType, 12> kTypes{{
     {'F', "FixedBrick", 3, 0, 0, false, 0, {}},
     {'L', "LightSensor", 0, 1, 0, false, 0, {}},
     // Bar length (m), tilt (degrees), rotation (degrees; a zero-width range in planar builds).
-    {'B', "ParametricJoint", 1, 0, 0, false, 3, {Range{0.02, 0.1}, Range{-90.0, 90.0}, Range{0.0, 0.0}}},
+    {'B',
+     "ParametricJoint",
+     1,
+     0,
+     0,
+     false,
+     3,
+     {ValueRange{0.02, 0.1}, ValueRange{-90.0, 90.0}, ValueRange{0.0, 0.0}}},
     {'H', "PassiveHinge", 1, 0, 0, false, 0, {}},
     {'W', "PassiveWheel", 1, 0, 0, false, 1, {kWheelRadius}},
     {'R', "Rotator", 1, 0, 1, false, 0, {}},
@@ -157,11 +162,6 @@ std::optional<int> toIndex(const std::string& s) {
   return v;
 }
 
-std::string fmt(double v) {
-  Json j = v;
-  return j.dump();
-}
-
 struct Part {
   std::string id;
   const TextPartType* type = nullptr;
@@ -248,10 +248,8 @@ class Reader {
       for (std::size_t k = 0; k < given; ++k) {
         const auto v = toNumber(t[4 + k]);
         if (!v) fail(n, "parameter " + std::to_string(k + 1) + " must be a number, got '" + t[4 + k] + "'");
-        const Range r = p.type->ranges[k];
-        if (*v < r.lo || *v > r.hi)
-          fail(n, std::string(p.type->name) + " parameter " + std::to_string(k + 1) + " must be in [" +
-                      fmt(r.lo) + ", " + fmt(r.hi) + "], got " + t[4 + k]);
+        if (const std::string why = p.type->ranges[k].problem(*v); !why.empty())
+          fail(n, std::string(p.type->name) + " parameter " + std::to_string(k + 1) + " " + why);
         p.raw.push_back(*v);
       }
       p.children.resize(static_cast<std::size_t>(p.type->arity));
@@ -438,10 +436,10 @@ class Reader {
   // RoboGen stores a parameter normalised to [0, 1] and writes it back in its units; a zero-width range
   // (the planar joint's rotation) always comes back as its lower end.
   double paramValue(const Part& p, std::size_t k) const {
-    const Range r = p.type->ranges[k];
-    if (std::fabs(r.hi - r.lo) < kZeroWidth) return r.lo;
-    const double normalised = (p.raw[k] - r.lo) / (r.hi - r.lo);
-    return normalised * (r.hi - r.lo) + r.lo;
+    const ValueRange& r = p.type->ranges[k];
+    if (std::fabs(r.max - r.min) < kZeroWidth) return r.min;
+    const double normalised = (p.raw[k] - r.min) / (r.max - r.min);
+    return normalised * (r.max - r.min) + r.min;
   }
 
   void emitPart(std::size_t i, bool root, Json& parts, Json& connections, RobogenTextRobot& out) const {

@@ -76,7 +76,7 @@ TEST(Arena, DefaultsAreTheThesisArena) {
 }
 
 TEST(Arena, ErrorsNameTheField) {
-  EXPECT_EQ(errorOf(R"({"size": [4, -1]})"), "test.json: /size/1: must be greater than 0, got -1");
+  EXPECT_EQ(errorOf(R"({"size": [4, -1]})"), "test.json: /size/1: must be in (0, 1000] m, got -1");
   EXPECT_EQ(errorOf(R"({"obstacles": [{"x": 0, "y": 0}]})"), "test.json: /obstacles/0: missing field 'size'");
   EXPECT_EQ(errorOf(R"({"goals": [{"name": "A", "x": "far", "y": 0}]})"),
             "test.json: /goals/0/x: expected a number, got string");
@@ -192,27 +192,32 @@ TEST(ArenaNumbers, TheReaderKeepsEveryRangeAndDefaultOfTheTable) {
   for (const ArenaNumber& f : arenaNumbers()) {
     SCOPED_TRACE(std::string(f.pointer));
     // A value inside is read as written.
-    const double inside = std::isfinite(f.max) && std::isfinite(f.min) ? (f.min + f.max) / 2
-                          : std::isfinite(f.min)                       ? f.min + 0.5
+    const ValueRange& r = f.range;
+    const double inside = std::isfinite(r.max) && std::isfinite(r.min) ? (r.min + r.max) / 2
+                          : std::isfinite(r.min)                       ? r.min + 0.5
                                                                        : 0.25;
     const NumberCase in = numberCase(f.pointer, inside);
     EXPECT_DOUBLE_EQ(in.read(parse(in.json.c_str())), inside);
     // The bounds: the lower one refused if open, accepted if closed; the upper one accepted, above it
     // refused.
-    if (std::isfinite(f.min)) {
-      const NumberCase at = numberCase(f.pointer, f.min);
-      if (f.minOpen) {
-        EXPECT_NE(errorOf(at.json.c_str()).find("must be greater than"), std::string::npos);
+    if (std::isfinite(r.min)) {
+      const NumberCase at = numberCase(f.pointer, r.min);
+      if (r.minOpen) {
+        // "must be greater than 0 m", or the interval it must be in.
+        const std::string why = errorOf(at.json.c_str());
+        EXPECT_TRUE(why.find("must be greater than") != std::string::npos ||
+                    why.find("must be in " + r.text()) != std::string::npos)
+            << why;
       } else {
-        EXPECT_DOUBLE_EQ(at.read(parse(at.json.c_str())), f.min);
+        EXPECT_DOUBLE_EQ(at.read(parse(at.json.c_str())), r.min);
       }
-      const NumberCase below = numberCase(f.pointer, f.min - 1);
+      const NumberCase below = numberCase(f.pointer, r.min - 1);
       EXPECT_NE(errorOf(below.json.c_str()), "");
     }
-    if (std::isfinite(f.max)) {
-      const NumberCase at = numberCase(f.pointer, f.max);
-      EXPECT_DOUBLE_EQ(at.read(parse(at.json.c_str())), f.max);
-      const std::string above = errorOf(numberCase(f.pointer, f.max * 2 + 1).json.c_str());
+    if (std::isfinite(r.max)) {
+      const NumberCase at = numberCase(f.pointer, r.max);
+      EXPECT_DOUBLE_EQ(at.read(parse(at.json.c_str())), r.max);
+      const std::string above = errorOf(numberCase(f.pointer, r.max * 2 + 1).json.c_str());
       EXPECT_NE(above, "");
     }
     // Left out, the number is the table's default; a required one is refused.
@@ -243,8 +248,8 @@ TEST(ArenaNumbers, FormatsMdStatesEveryRangeAndDefaultOfTheTable) {
     ASSERT_NE(row, lines.end()) << "no row " << head << " in the arena table of docs/formats.md";
     const std::string last = row->substr(row->rfind('|', row->size() - 2));
     EXPECT_NE(row->find(std::string(f.meaning)), std::string::npos) << *row;
-    if (!f.rangeText().empty()) {
-      EXPECT_NE(row->find(", " + f.rangeText()), std::string::npos) << *row;
+    if (!f.range.text().empty()) {
+      EXPECT_NE(row->find(", " + f.range.text()), std::string::npos) << *row;
     }
     if (!f.unit.empty()) {
       EXPECT_NE(row->find(", " + std::string(f.unit)), std::string::npos) << *row;

@@ -114,7 +114,7 @@ TEST(Body, MalformedJsonNamesTheField) {
   EXPECT_EQ(
       parseError(
           R"({"id":"Core","type":"core","children":[{"id":"J","type":"parametric_joint","params":[0.5,2]}]})"),
-      "robot.json: /body/children/0/params/1: parameter must be in [0, 1], got 2.000000");
+      "robot.json: /body/children/0/params/1: parameter must be in [0, 1], got 2");
   EXPECT_EQ(parseError(R"({"id":"B","type":"fixed_brick"})"),
             "robot.json: /body/type: the root part must be a core, got 'fixed_brick'");
   EXPECT_EQ(parseError(R"({"type":"core"})"), "robot.json: /body: missing field 'id'");

@@ -2,12 +2,12 @@
 // ValueRange, the range every field table states: which values it admits, how it is written, and the
 // reason it gives for a value outside (hand-written expectations).
 
+#include "recolab/common/range.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
-
-#include "recolab/common/range.hpp"
 
 namespace recolab {
 namespace {

@@ -289,7 +289,7 @@ TEST(ExperimentErrors, PlanningGridAndArenaSizeAreBounded) {
   expectError([] { parse(R"({"fitness": {"name": "distance", "cellSize": 1e-5}})"); },
               {"/fitness/cellSize", "1.6e+11 grid cells"});
   EXPECT_NO_THROW(parse(R"({"fitness": {"name": "distance", "cellSize": 0.002}})"));  // 4e6 cells
-  expectError([] { parse(R"({"arena": {"size": [1e300, 4]}})"); }, {"/arena/size", "at most 1000 m"});
+  expectError([] { parse(R"({"arena": {"size": [1e300, 4]}})"); }, {"/arena/size", "must be in (0, 1000] m"});
 }
 
 TEST(ExperimentErrors, AFileOfAnotherKindIsNamed) {

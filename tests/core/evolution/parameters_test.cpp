@@ -129,7 +129,7 @@ TEST(ParameterTable, RangesAreTheOnesTheLoaderAndValidationEnforce) {
       EXPECT_FALSE(hasProblemAt(problems, p.pointer)) << p.pointer << " = " << v << ":\n"
                                                       << describe(problems);
     };
-    const ParameterRange r = *p.range;
+    const ValueRange r = *p.range;
     const double maxInt = std::numeric_limits<int>::max();
     auto step = [&](double b) { return integer ? 1.0 : std::max(std::abs(b) * 1e-6, 1e-12); };
     if (r.minOpen) {

@@ -85,7 +85,7 @@ TEST(LearningConfig, RejectsImpossibleValuesNamingTheField) {
   expectFieldError(R"({"episodes": 0})", "/learning/episodes", "must be in");
   expectFieldError(R"({"beta": 0})", "/learning/beta", "(0, 1]");
   expectFieldError(R"({"beta": 1.5})", "/learning/beta", "(0, 1]");
-  expectFieldError(R"({"alpha": -0.1})", "/learning/alpha", "must be in");
+  expectFieldError(R"({"alpha": -0.1})", "/learning/alpha", "must be at least 0, got -0.1");
   expectFieldError(R"({"episodeSeconds": 0})", "/learning/episodeSeconds", "(0, 3600]");
   expectFieldError(R"({"episodeSeconds": 4000})", "/learning/episodeSeconds", "(0, 3600]");
   expectFieldError(R"({"reward": "speed"})", "/learning/reward", "unknown reward 'speed' (known: ");

@@ -316,11 +316,11 @@ TEST(Robot, MalformedRobogenFiles) {
   // 90 degrees is out of RoboGen's range; the rotation must be 0 (planar); all three are needed.
   EXPECT_EQ(
       robogenError(edited(R"({"paramValue": 0.04})", R"({"paramValue": 0.25})")),
-      "rg.json: /body/part/4/evolvableParam/0/paramValue: bar length must be in [0.02, 0.1] m, got 0.250000");
-  EXPECT_EQ(robogenError(edited(R"({"paramValue": 0.04}, {"paramValue": 0.0})",
-                                R"({"paramValue": 0.04}, {"paramValue": 95.0})")),
-            "rg.json: /body/part/4/evolvableParam/1/paramValue: bar tilt must be in [-90, 90] degrees, got "
-            "95.000000");
+      "rg.json: /body/part/4/evolvableParam/0/paramValue: bar length must be in [0.02, 0.1] m, got 0.25");
+  EXPECT_EQ(
+      robogenError(edited(R"({"paramValue": 0.04}, {"paramValue": 0.0})",
+                          R"({"paramValue": 0.04}, {"paramValue": 95.0})")),
+      "rg.json: /body/part/4/evolvableParam/1/paramValue: bar tilt must be in [-90, 90] degrees, got 95");
   EXPECT_EQ(
       robogenError(edited(R"({"paramValue": 0.0}, {"paramValue": 0.0}]})",
                           R"({"paramValue": 0.0}, {"paramValue": 30.0}]})")),

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "recolab/common/json.hpp"
+#include "recolab/common/range.hpp"
 
 namespace recolab::arena {
 
@@ -61,16 +62,11 @@ struct Arena {
 /// and its default. The reader checks the range (errors name the field), the arena editor's fields take
 /// it, and docs/formats.md's arena table is checked against it (tests/core/arena/arena_test.cpp).
 struct ArenaNumber {
-  std::string_view pointer;  ///< "/wall/height"; "/goals/*/radius": that of every entry of the list
-  std::string_view unit;     ///< "m", or empty
-  double min = -std::numeric_limits<double>::infinity();
-  double max = std::numeric_limits<double>::infinity();
-  bool minOpen = false;                ///< min itself is refused (a size is greater than 0)
+  std::string_view pointer;            ///< "/wall/height"; "/goals/*/radius": that of every entry of the list
+  std::string_view unit;               ///< "m", or empty
+  ValueRange range;                    ///< the values the file may give it (a size is greater than 0)
   std::optional<double> defaultValue;  ///< a default-constructed Arena's (Goal's, Light's); none: required
   std::string_view meaning;            ///< a few words
-  bool contains(double v) const { return (minOpen ? v > min : v >= min) && v <= max; }
-  /// "0–10", "> 0, at most 1000", "> 0", "≥ 0" or "" (any number).
-  std::string rangeText() const;
 };
 
 /// Every number of the arena file that has a range or a default of its own (positions and yaws have

@@ -13,6 +13,7 @@
 
 #include "recolab/common/error.hpp"
 #include "recolab/common/json.hpp"
+#include "recolab/common/range.hpp"
 #include "recolab/evolution/experiment.hpp"
 
 namespace recolab::evolution {
@@ -28,15 +29,6 @@ enum class ParameterKind {
   Object    ///< a whole sub-document edited elsewhere (the arena)
 };
 
-/// A numeric range; an open end excludes its bound. An infinite bound is no bound.
-struct ParameterRange {
-  double min = 0.0, max = 0.0;
-  bool minOpen = false, maxOpen = false;
-  bool contains(double v) const;
-  /// "[0, 1]", "(0, 3600]", "≥ 1", "> 0".
-  std::string text(bool integer) const;
-};
-
 /// The groups, in the order the experiment reads: the experiment itself (name, seed, arena, goal), then
 /// evolution, body, brain, fitness, learning and simulation.
 struct ParameterGroup {
@@ -49,9 +41,9 @@ struct Parameter {
   std::string pointer;  ///< JSON pointer into the experiment file ("/ea/mu")
   std::string group;    ///< ParameterGroup::key
   ParameterKind kind = ParameterKind::Real;
-  std::string label;  ///< "Population μ"
-  std::string unit;   ///< "s", "m/s", "robots"; empty when none
-  std::optional<ParameterRange> range;
+  std::string label;                 ///< "Population μ"
+  std::string unit;                  ///< "s", "m/s", "robots"; empty when none
+  std::optional<ValueRange> range;   ///< of a number; text(integer) as the form and docs write it
   std::vector<std::string> choices;  ///< Choice: the accepted words, in the order offered
   std::string meaning;               ///< one or two sentences
   std::string rule;                  ///< a check involving other fields ("at least minParts"); empty if none

@@ -2,10 +2,12 @@
 // recolab-cli export: CAD files, Arduino sketch and bill of materials for building a robot.
 
 #include <iostream>
+#include <limits>
 #include <sstream>
 
 #include "cli.hpp"
 #include "recolab/common/json.hpp"
+#include "recolab/common/range.hpp"
 #include "recolab/export/export.hpp"
 #include "recolab/robot/robot.hpp"
 #include "recolab/sim/config.hpp"
@@ -120,8 +122,11 @@ int runExport(Args& args) {
   if (!options.stlDir && !options.arduinoDir && !options.bomFile && !options.sheetDir) {
     throw UsageError("nothing to export: give at least one of --stl, --arduino, --bom and --sheet");
   }
-  if (!(options.arduino.actuationHz > 0.0)) throw UsageError("--actuation-hz: must be positive");
-  if (!(options.cad.meshing.pitch > 0.0)) throw UsageError("--pitch: must be positive");
+  const ValueRange positive{0.0, std::numeric_limits<double>::infinity(), true};
+  if (const std::string why = positive.problem(options.arduino.actuationHz, false, "Hz"); !why.empty())
+    throw UsageError("--actuation-hz: " + why);
+  if (const std::string why = positive.problem(options.cad.meshing.pitch, false, "mm"); !why.empty())
+    throw UsageError("--pitch: " + why);
 
   const robot::Robot robot = robot::loadRobot(pos[0]);
   const exporter::ExportResult result = exporter::exportRobot(robot, options);

@@ -53,7 +53,7 @@ int runLearn(Args& args) {
   const auto pos = args.positionals();
   args.finish();
   if (pos.size() != 1) throw UsageError("expected one robot file");
-  if (seed < 0) throw UsageError("--seed: must not be negative");
+  if (seed < 0) throw UsageError("--seed: must not be negative, got " + std::to_string(seed));
   if (auto why = learning::episodeLengthProblem(config, simConfig))
     throw UsageError("--episode-seconds: " + *why);
 

@@ -19,7 +19,7 @@ int runRandom(Args& args) {
   const bool quiet = args.flag("--quiet", "-q");
   args.finish();
   if (!out) throw UsageError("-o FILE is required");
-  if (seed < 0) throw UsageError("--seed: must not be negative");
+  if (seed < 0) throw UsageError("--seed: must not be negative, got " + std::to_string(seed));
   if (parts.first < 1) throw UsageError("--parts: MIN must be at least 1 (the core)");
   auto kind = brain::brainKindFromName(brainName);
   if (!kind) throw UsageError("--brain: expected recurrent or ffn, got '" + brainName + "'");

@@ -105,7 +105,7 @@ int runSimulate(Args& args) {
           ValueRange{0.0, sim::kMaxSeconds, true}.problem(seconds, false, "simulated seconds");
       !why.empty())
     throw UsageError("--seconds: " + why);
-  if (seed < 0) throw UsageError("--seed: must not be negative");
+  if (seed < 0) throw UsageError("--seed: must not be negative, got " + std::to_string(seed));
   if (iterations < 1 || iterations > kMaxCliIterations)
     throw UsageError("--iterations: " + ValueRange{1.0, static_cast<double>(kMaxCliIterations)}.problem(
                                             static_cast<double>(iterations), true));

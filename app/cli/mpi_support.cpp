@@ -3,10 +3,12 @@
 
 #include <algorithm>
 #include <iostream>
+#include <limits>
 
 #include "cli.hpp"
 
 #ifdef RECOLAB_HAVE_MPI
+#include "recolab/common/range.hpp"
 #include "recolab/mpi/mpi_executor.hpp"
 #endif
 
@@ -41,7 +43,10 @@ std::optional<double> takeTimeout(std::vector<std::string>& args) {
       continue;
     }
     value = parseNumber("--eval-timeout", text);
-    if (!(*value > 0)) throw UsageError("--eval-timeout: must be positive");
+    if (!(*value > 0))
+      throw UsageError(
+          "--eval-timeout: " +
+          ValueRange{0.0, std::numeric_limits<double>::infinity(), true}.problem(*value, false, "s"));
     args.erase(args.begin() + static_cast<std::ptrdiff_t>(i),
                args.begin() + static_cast<std::ptrdiff_t>(i + n));
   }

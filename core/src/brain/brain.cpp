@@ -5,8 +5,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <set>
+
+#include "recolab/common/range.hpp"
 
 namespace recolab::brain {
 
@@ -287,9 +290,11 @@ std::optional<std::string> checkBrain(const BrainGenome& brain) {
         !std::isfinite(n.phaseOffset))
       return "neuron '" + n.id + "' has a non-finite parameter";
     if (n.type == NeuronType::Oscillator && !(n.period > 0.0))
-      return "oscillator '" + n.id + "': period must be positive";
-    if (n.type == NeuronType::Oscillator && (n.gain < kMinAmplitude || n.gain > kMaxAmplitude))
-      return "oscillator '" + n.id + "': gain (amplitude) must be in [0, 1]";
+      return "oscillator '" + n.id + "': period " +
+             ValueRange{0.0, std::numeric_limits<double>::infinity(), true}.problem(n.period, false, "s");
+    if (const ValueRange amplitudes{kMinAmplitude, kMaxAmplitude};
+        n.type == NeuronType::Oscillator && !amplitudes.contains(n.gain))
+      return "oscillator '" + n.id + "': gain (amplitude) " + amplitudes.problem(n.gain);
     if (brain.kind == BrainKind::FeedForward && n.layer == Layer::Output && n.type != NeuronType::Sigmoid)
       return "feed-forward output '" + n.id + "' must be a sigmoid";
   }

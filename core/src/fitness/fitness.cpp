@@ -9,6 +9,7 @@
 #include <set>
 
 #include "recolab/common/registry.hpp"
+#include "recolab/common/text.hpp"
 #include "recolab/fitness/astar_fitness.hpp"
 
 namespace recolab::fitness {
@@ -256,14 +257,15 @@ FitnessConfig fitnessConfigFromJson(const JsonCursor& c) {
   f.trials = static_cast<int>(c.getIntIn("trials", f.trials, 1, 1'000'000));
   f.cellSize = c.getDouble("cellSize", f.cellSize);
   if (!(f.cellSize > 0.0) || !std::isfinite(f.cellSize))
-    c["cellSize"].fail("must be greater than 0 (metres)");
+    c["cellSize"].fail("must be a finite number greater than 0 (metres), got " + formatNumber(f.cellSize));
   f.maxParts = static_cast<int>(c.getIntIn("maxParts", f.maxParts, 1, 1'000'000));
   f.stationarySpeed = c.getDoubleIn("stationarySpeed", f.stationarySpeed, 0.0, 1e3);
   f.trackingWeight = c.getDoubleIn("trackingWeight", f.trackingWeight, 0.0, 1e6);
   f.stopAtGoal = c.getBool("stopAtGoal", f.stopAtGoal);
   f.replanInterval = c.getDouble("replanInterval", f.replanInterval);
   if (!(f.replanInterval > 0.0) || !std::isfinite(f.replanInterval))
-    c["replanInterval"].fail("must be greater than 0 (seconds)");
+    c["replanInterval"].fail("must be a finite number greater than 0 (seconds), got " +
+                             formatNumber(f.replanInterval));
   f.finalDistance = c.getString("finalDistance", f.finalDistance);
   if (!fromWord(kFinalDistanceWords, f.finalDistance))
     c["finalDistance"].fail("unknown final distance '" + f.finalDistance +

@@ -238,7 +238,7 @@ TEST(Brain, ChecksCatchMismatchesAndZeroWeights) {
   BrainGenome badOsc = b;
   badOsc.neurons[8].type = NeuronType::Oscillator;
   badOsc.neurons[8].period = 0.0;
-  EXPECT_EQ(checkBrain(badOsc), "oscillator 'H1-0': period must be positive");
+  EXPECT_EQ(checkBrain(badOsc), "oscillator 'H1-0': period must be greater than 0 s, got 0");
 }
 
 TEST(Brain, SameSeedSameBrain) {

@@ -406,9 +406,9 @@ TEST(RobogenText, ErrorsNameFileLineAndReason) {
   // The JSON importer's complaints come back with the line: ReCoLab's oscillators need a positive period
   // and a gain in [0, 1]; a hidden oscillator keeps RoboGen's default period 0.
   EXPECT_EQ(textError(body + "\n\n\nHip 0 Oscillator 2 0 3\n"),
-            "bad.txt:6: oscillator 'Hip-0': gain (amplitude) must be in [0, 1]");
+            "bad.txt:6: oscillator 'Hip-0': gain (amplitude) must be in [0, 1], got 3");
   EXPECT_EQ(textError(body + "\nCore oscillator\n"),
-            "bad.txt:4: oscillator 'Core-6': period must be positive");
+            "bad.txt:4: oscillator 'Core-6': period must be greater than 0 s, got 0");
   EXPECT_EQ(textError(body + "\n\n\nHip 0 ctrnn_sigmoid 0.1 0.5\n"),
             "bad.txt:6: CTRNN neurons are not supported (only simple, sigmoid, oscillator)");
   EXPECT_EQ(textError("0 CoreComponent Core 0\n\t0 ActiveWheg W 0 0.5\n"),

@@ -426,10 +426,22 @@ std::string JsonCursor::getString(std::string_view key, const std::string& fallb
 }
 
 double JsonCursor::getDoubleIn(std::string_view key, double fallback, double lo, double hi) const {
+  return getDoubleIn(key, fallback, ValueRange{lo, hi});
+}
+
+double JsonCursor::getDoubleIn(std::string_view key, double fallback, const ValueRange& range) const {
   auto c = optional(key);
   if (!c) return fallback;
   const double v = c->getDouble();
-  if (const std::string why = ValueRange{lo, hi}.problem(v); !why.empty()) c->fail(why);
+  if (const std::string why = range.problem(v); !why.empty()) c->fail(why);
+  return v;
+}
+
+long long JsonCursor::getIntIn(std::string_view key, long long fallback, const ValueRange& range) const {
+  auto c = optional(key);
+  if (!c) return fallback;
+  const long long v = c->getInt();
+  if (const std::string why = range.problem(static_cast<double>(v), true); !why.empty()) c->fail(why);
   return v;
 }
 

@@ -13,14 +13,13 @@
 namespace recolab::sim {
 
 namespace {
-constexpr double kInf = std::numeric_limits<double>::infinity();
-
-// A strictly positive, finite field (a time step or a limit of 0 would make the simulation meaningless).
-double positive(const JsonCursor& c, std::string_view key, double fallback) {
+// A finite field in `range` (a limit of 0 or of infinity would make the divergence check meaningless).
+double finiteIn(const JsonCursor& c, std::string_view key, double fallback, const ValueRange& range) {
   auto f = c.optional(key);
   if (!f) return fallback;
   const double v = f->getDouble();
-  if (!(v > 0.0) || !std::isfinite(v)) f->fail("must be a positive number, got " + f->value().dump());
+  if (const std::string why = range.problem(v); !why.empty()) f->fail(why);
+  if (!std::isfinite(v)) f->fail("must be a finite number, got " + f->value().dump());
   return v;
 }
 // A field naming one of the values of `table` (a former word too); the error lists the current words.
@@ -36,17 +35,12 @@ E choice(const JsonCursor& c, std::string_view key, E fallback, const EnumWord<E
 }  // namespace
 
 std::optional<std::pair<std::string, std::string>> timeProblem(const SimConfig& c) {
-  if (!(c.timeStep >= kMinTimeStep && c.timeStep <= kMaxTimeStep))
-    return std::pair{std::string("timeStep"), "must be in [" + formatNumber(kMinTimeStep) + ", " +
-                                                  formatNumber(kMaxTimeStep) + "] s, got " +
-                                                  formatNumber(c.timeStep)};
-  if (!(c.actuationHz >= kMinActuationHz && c.actuationHz <= kMaxActuationHz))
-    return std::pair{std::string("actuationHz"), "must be in [" + formatNumber(kMinActuationHz) + ", " +
-                                                     formatNumber(kMaxActuationHz) + "] Hz, got " +
-                                                     formatNumber(c.actuationHz)};
-  if (!(c.seconds > 0.0 && c.seconds <= kMaxSeconds))
-    return std::pair{std::string("seconds"),
-                     "must be in (0, " + formatNumber(kMaxSeconds) + "] s, got " + formatNumber(c.seconds)};
+  if (std::string why = ranges::kTimeStep.problem(c.timeStep, false, "s"); !why.empty())
+    return std::pair{std::string("timeStep"), std::move(why)};
+  if (std::string why = ranges::kActuationHz.problem(c.actuationHz, false, "Hz"); !why.empty())
+    return std::pair{std::string("actuationHz"), std::move(why)};
+  if (std::string why = ranges::kSeconds.problem(c.seconds, false, "s"); !why.empty())
+    return std::pair{std::string("seconds"), std::move(why)};
   if (c.controlSteps() < 1)
     return std::pair{std::string("seconds"),
                      formatNumber(c.seconds) + " s is shorter than one control period (" +
@@ -102,9 +96,11 @@ SimConfig simConfigFromJson(const JsonCursor& c) {
   s.actuationHz = c.getDouble("actuationHz", s.actuationHz);
   s.seconds = c.getDouble("seconds", s.seconds);
   if (auto why = timeProblem(s)) throw FieldError(c.source(), c.path() + "/" + why->first, why->second);
-  s.gravity = c.getDoubleIn("gravity", s.gravity, 0.0, 1e3);
-  s.solverIterations = static_cast<int>(c.getIntIn("solverIterations", s.solverIterations, 1, 1000));
-  s.jointIterations = static_cast<int>(c.getIntIn("jointIterations", s.jointIterations, 1, 100));
+  s.gravity = c.getDoubleIn("gravity", s.gravity, ranges::kGravity);
+  s.solverIterations =
+      static_cast<int>(c.getIntIn("solverIterations", s.solverIterations, ranges::kSolverIterations));
+  s.jointIterations =
+      static_cast<int>(c.getIntIn("jointIterations", s.jointIterations, ranges::kJointIterations));
   s.jointSolver = choice(c, "jointSolver", s.jointSolver, kJointSolverWords);
   s.contactPoints = choice(c, "contactPoints", s.contactPoints, kContactPointsWords);
   s.bulletContacts = choice(c, "bulletContacts", s.bulletContacts, kBulletContactsWords);
@@ -114,22 +110,24 @@ SimConfig simConfigFromJson(const JsonCursor& c) {
   s.irHits = choice(c, "irHits", s.irHits, kIrHitsWords);
   if (auto f = c.optional("acosTurnRate")) s.acosTurnRate = f->getBool();
   if (auto f = c.optional("selfCollision")) s.selfCollision = f->getBool();
-  s.holdSteps = static_cast<int>(c.getIntIn("holdSteps", s.holdSteps, 0, 1000));
-  s.startHeight = c.getDoubleIn("startHeight", s.startHeight, 0.0, 1e3);
-  s.maxLinearVelocity = positive(c, "maxLinearVelocity", s.maxLinearVelocity);
-  s.maxAngularVelocity = positive(c, "maxAngularVelocity", s.maxAngularVelocity);
-  s.maxSeparation = positive(c, "maxSeparation", s.maxSeparation);
+  s.holdSteps = static_cast<int>(c.getIntIn("holdSteps", s.holdSteps, ranges::kHoldSteps));
+  s.startHeight = c.getDoubleIn("startHeight", s.startHeight, ranges::kStartHeight);
+  s.maxLinearVelocity = finiteIn(c, "maxLinearVelocity", s.maxLinearVelocity, ranges::kDivergenceLimit);
+  s.maxAngularVelocity = finiteIn(c, "maxAngularVelocity", s.maxAngularVelocity, ranges::kDivergenceLimit);
+  s.maxSeparation = finiteIn(c, "maxSeparation", s.maxSeparation, ranges::kDivergenceLimit);
   if (auto servo = c.optional("servo")) {
     servo->requireObject();
-    s.servo.maxVelocity = servo->getDoubleIn("maxVelocity", s.servo.maxVelocity, 0.0, kInf);
-    s.servo.maxTorque = servo->getDoubleIn("maxTorque", s.servo.maxTorque, 0.0, kInf);
-    s.servo.proportionalGain = servo->getDoubleIn("proportionalGain", s.servo.proportionalGain, 0.0, kInf);
-    s.servo.rangeDeg = servo->getDoubleIn("rangeDeg", s.servo.rangeDeg, 0.0, 180.0);
+    s.servo.maxVelocity = servo->getDoubleIn("maxVelocity", s.servo.maxVelocity, ranges::kServoLimit);
+    s.servo.maxTorque = servo->getDoubleIn("maxTorque", s.servo.maxTorque, ranges::kServoLimit);
+    s.servo.proportionalGain =
+        servo->getDoubleIn("proportionalGain", s.servo.proportionalGain, ranges::kServoLimit);
+    s.servo.rangeDeg = servo->getDoubleIn("rangeDeg", s.servo.rangeDeg, ranges::kServoRangeDeg);
   }
   if (auto noise = c.optional("noise")) {
     noise->requireObject();
-    s.noise.sensorSigma = noise->getDoubleIn("sensorSigma", s.noise.sensorSigma, 0.0, kInf);
-    s.noise.motorFraction = noise->getDoubleIn("motorFraction", s.noise.motorFraction, 0.0, 1.0);
+    s.noise.sensorSigma = noise->getDoubleIn("sensorSigma", s.noise.sensorSigma, ranges::kSensorSigma);
+    s.noise.motorFraction =
+        noise->getDoubleIn("motorFraction", s.noise.motorFraction, ranges::kMotorFraction);
   }
   return s;
 }

@@ -12,6 +12,7 @@
 #include <string_view>
 
 #include "recolab/common/error.hpp"
+#include "recolab/common/range.hpp"
 
 namespace recolab {
 
@@ -102,6 +103,9 @@ class JsonCursor {
 
   /// Numeric range checks that fail with "must be in [lo, hi], got v".
   double getDoubleIn(std::string_view key, double fallback, double lo, double hi) const;
+  /// The optional number `key` (else `fallback`), refused with the range's reason when outside `range`.
+  double getDoubleIn(std::string_view key, double fallback, const ValueRange& range) const;
+  long long getIntIn(std::string_view key, long long fallback, const ValueRange& range) const;
   long long getIntIn(std::string_view key, long long fallback, long long lo, long long hi) const;
   /// An optional integer field stored in an `int`: a value outside int's range is an error naming the field
   /// (cast, it would wrap: 4294967297 would become 1).

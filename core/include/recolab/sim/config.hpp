@@ -2,12 +2,14 @@
 #pragma once
 /// @file Simulation settings (SPEC §3, §9). Defaults are RoboGen's.
 
+#include <limits>
 #include <optional>
 #include <string>
 #include <string_view>
 #include <utility>
 
 #include "recolab/common/json.hpp"
+#include "recolab/common/range.hpp"
 #include "recolab/common/words.hpp"
 
 namespace recolab::sim {
@@ -167,6 +169,26 @@ struct SimConfig {
 inline constexpr double kMinTimeStep = 1e-5, kMaxTimeStep = 0.1;
 inline constexpr double kMinActuationHz = 0.1, kMaxActuationHz = 1000.0;
 inline constexpr double kMaxSeconds = 3600.0;
+
+/// The range of every number of the "sim" object, stated once: simConfigFromJson() checks them and the
+/// experiment's parameter table (evolution/parameters.hpp), whence the workbench's hints and
+/// docs/parameters.md, states them.
+namespace ranges {
+inline constexpr double kUnbounded = std::numeric_limits<double>::infinity();
+inline constexpr ValueRange kSeconds{0.0, kMaxSeconds, true};
+inline constexpr ValueRange kTimeStep{kMinTimeStep, kMaxTimeStep};
+inline constexpr ValueRange kActuationHz{kMinActuationHz, kMaxActuationHz};
+inline constexpr ValueRange kGravity{0.0, 1e3};
+inline constexpr ValueRange kSolverIterations{1.0, 1000.0};
+inline constexpr ValueRange kJointIterations{1.0, 100.0};
+inline constexpr ValueRange kStartHeight{0.0, 1e3};
+inline constexpr ValueRange kHoldSteps{0.0, 1000.0};
+inline constexpr ValueRange kServoLimit{0.0, kUnbounded};  ///< servo speed, torque and gain
+inline constexpr ValueRange kServoRangeDeg{0.0, 180.0};
+inline constexpr ValueRange kSensorSigma{0.0, kUnbounded};
+inline constexpr ValueRange kMotorFraction{0.0, 1.0};
+inline constexpr ValueRange kDivergenceLimit{0.0, kUnbounded, true};  ///< speed, turn rate, separation
+}  // namespace ranges
 
 /// The first time field of `c` outside its range, or an evaluation shorter than one control period (it
 /// would run no step): {field name, reason}. nullopt when the times make a meaningful evaluation.

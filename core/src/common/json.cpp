@@ -456,13 +456,7 @@ int JsonCursor::getIntField(std::string_view key, int fallback) const {
 }
 
 long long JsonCursor::getIntIn(std::string_view key, long long fallback, long long lo, long long hi) const {
-  auto c = optional(key);
-  if (!c) return fallback;
-  const long long v = c->getInt();
-  if (v < lo || v > hi)
-    c->fail(
-        ValueRange{static_cast<double>(lo), static_cast<double>(hi)}.problem(static_cast<double>(v), true));
-  return v;
+  return getIntIn(key, fallback, ValueRange{static_cast<double>(lo), static_cast<double>(hi)});
 }
 
 }  // namespace recolab

@@ -42,7 +42,9 @@ std::string ValueRange::text(bool integer) const {
 std::string ValueRange::problem(double v, bool integer, std::string_view unit) const {
   if (contains(v)) return "";
   const std::string in = unit.empty() ? "" : " " + std::string(unit);
-  const std::string got = ", got " + (integer ? std::to_string(static_cast<long long>(v)) : formatNumber(v));
+  // A whole number in full, unless it is beyond what a long long holds (a cast would be undefined).
+  const bool whole = integer && std::abs(v) < 9e18;
+  const std::string got = ", got " + (whole ? std::to_string(static_cast<long long>(v)) : formatNumber(v));
   const bool low = std::isfinite(min), high = bounded(integer);
   if (low && high) return "must be in " + text(integer) + in + got;
   if (low) return (minOpen ? "must be greater than " : "must be at least ") + bound(min, integer) + in + got;

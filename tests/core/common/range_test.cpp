@@ -53,6 +53,8 @@ TEST(ValueRange, ProblemSaysWhatIsAdmittedAndWhatWasGiven) {
   EXPECT_EQ((ValueRange{-kInf, 5.0}).problem(6.5, false, "s"), "must be at most 5 s, got 6.5");
   EXPECT_EQ((ValueRange{-kInf, 5.0, false, true}).problem(5.0), "must be less than 5, got 5");
   EXPECT_EQ(ValueRange{}.problem(std::nan("")), "must be a number, got nan");
+  // A whole number beyond a long long is quoted as a number, not cast.
+  EXPECT_EQ((ValueRange{0.0, 3.0}).problem(9.3e18, true), "must be in [0, 3], got 9.3e+18");
 }
 
 }  // namespace

@@ -45,6 +45,13 @@
   </provides>
   <content_rating type="oars-1.1"/>
   <releases>
+    <release version="0.10.0" date="2026-12-25">
+      <description>
+        <p>Physics revision 11: the recolab engine solves the same contact and servo problem in about an eighth
+          fewer operations a step; its robots move as RoboGen's as before, and runs stored with earlier
+          revisions resume on their own physics.</p>
+      </description>
+    </release>
     <release version="0.9.3" date="2026-12-25">
       <description>
         <p>Every range check names the range and the value given in the same words, from one table per

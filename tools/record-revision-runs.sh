@@ -8,6 +8,8 @@
 #   revision 4: ReCoLab 0.1 at commit 2807619 (the last with swept hinges and persistent contact points)
 #   revision 5: ReCoLab 0.2.0 at commit 3dde0e4 (the last with contacts solved on the free bodies)
 #   revision 6: ReCoLab 0.3.0 at commit a16f353 (the last with Bullet's own contacts on the bullet engine)
+#   revision 10: ReCoLab 0.9.2 (0.9.3 at commit ed5ba42 computes the same; the last with the articulated rows
+#                coupled from their responses)
 #
 # Not run by CI (CI only reads the stored files). Needs a build of that commit's recolab-cli, e.g.:
 #   git worktree add /tmp/recolab-2807619 2807619

@@ -3,8 +3,9 @@
 # Runs stored with earlier physics revisions resume on their own physics with identical results: revision 3
 # (ReCoLab 0.1 at commit 7c93dbb, before robots were built as RoboGen builds them), revision 4 (at commit
 # 2807619, before hinges were solved directly and contact points found anew each step) and revision 5
-# (ReCoLab 0.2.0 at commit 3dde0e4, before contacts were solved on the articulated robot) and revision 6 on the
-# bullet engine (ReCoLab 0.3.0 at commit a16f353, before the bullet engine had RoboGen's contacts). tests/data/runs/
+# (ReCoLab 0.2.0 at commit 3dde0e4, before contacts were solved on the articulated robot), revision 6 on the
+# bullet engine (ReCoLab 0.3.0 at commit a16f353, before the bullet engine had RoboGen's contacts) and revision 10
+# (ReCoLab 0.9.2, before the articulated rows were coupled through the hinge factor). tests/data/runs/
 # holds, for each of a few tiny experiments (recolab engine, bullet engine, lifetime learning), a complete run
 # (<name>-full.db) and the same run stopped after its first generation (<name>-partial.db), both written by
 # that revision's build (tools/record-revision-runs.sh). Resuming the partial run with this build must give
@@ -24,7 +25,7 @@ dump() {  # everything that must be identical (timing columns and the run's stat
 }
 
 for name in revision3-robot revision3-bullet revision3-learning revision4-robot revision4-learning revision5-robot \
-  revision5-learning revision6-bullet; do
+  revision5-learning revision6-bullet revision10-robot revision10-learning; do
   rev=${name#revision}
   rev=${rev%%-*}
   full="$SRC/tests/data/runs/$name-full.db"

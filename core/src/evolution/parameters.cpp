@@ -365,6 +365,12 @@ std::vector<Parameter> buildTable() {
             "ode: μ times the normal impulse solved without friction, as ODE bounds friction for RoboGen "
             "(physics revision 8); coupled: μ times the final normal impulse (revisions 6 and 7).",
             kArticulatedRobogen, "", currentWords(sim::kFrictionBoundsWords)),
+      entry("/sim/rowCouplings", "sim", K::Choice, "Row couplings", "", none,
+            "schur: the servo, contact and friction rows' couplings through the hinges from the hinge "
+            "factor's forward solve, symmetric systems solved as such (physics revision 11); responses: "
+            "from every row's response on every body (revisions 6 to 10). The same solution, rounded "
+            "differently.",
+            kArticulatedRobogen, "", currentWords(sim::kRowCouplingsWords)),
       entry("/sim/partPlacement", "sim", K::Choice, "Part placement", "", none,
             "robogen: the parts where RoboGen's single-precision build puts them, up to 3 mm off the exact "
             "layout (physics revision 10); exact: the exact layout (revision 8 and earlier); robogen-1mm: "

@@ -71,6 +71,7 @@ Json toJson(const SimConfig& c) {
               {"bulletContacts", bulletContactsName(c.bulletContacts)},
               {"bulletSolver", bulletSolverName(c.bulletSolver)},
               {"frictionBounds", frictionBoundsName(c.frictionBounds)},
+              {"rowCouplings", rowCouplingsName(c.rowCouplings)},
               {"partPlacement", partPlacementName(c.partPlacement)},
               {"irHits", irHitsName(c.irHits)},
               {"acosTurnRate", c.acosTurnRate},
@@ -106,6 +107,7 @@ SimConfig simConfigFromJson(const JsonCursor& c) {
   s.bulletContacts = choice(c, "bulletContacts", s.bulletContacts, kBulletContactsWords);
   s.bulletSolver = choice(c, "bulletSolver", s.bulletSolver, kBulletSolverWords);
   s.frictionBounds = choice(c, "frictionBounds", s.frictionBounds, kFrictionBoundsWords);
+  s.rowCouplings = choice(c, "rowCouplings", s.rowCouplings, kRowCouplingsWords);
   s.partPlacement = choice(c, "partPlacement", s.partPlacement, kPartPlacementWords);
   s.irHits = choice(c, "irHits", s.irHits, kIrHitsWords);
   if (auto f = c.optional("acosTurnRate")) s.acosTurnRate = f->getBool();

@@ -34,6 +34,20 @@ struct HingeFactor {
 /// x, then Lᵀ x = y, as RobotEngine's scalar substitution does for one.
 void substituteQuads(Quad* x, int count, const HingeFactor& f);
 
+/// L y = x for `count` groups of four right-hand sides (the first half of substituteQuads: y = L⁻¹ x). A
+/// hinge whose entries are zero in all four is passed over (its y is zero until an earlier hinge's update
+/// reaches it).
+void forwardQuads(Quad* x, int count, const HingeFactor& f);
+
+/// out[i · stride + j] = Σ_e y_i(e) y_j(e) for the rows i ≥ j of `count` groups of four (row 4 g + t in lane
+/// t of group g, `entries` Quads a group): the Gram matrix of the rows' forward solutions, lower triangle.
+void gramQuads(const Quad* y, int count, int entries, double* out, int stride);
+
+/// Solves a x = b in place for a symmetric positive definite a (n × n, row-major, destroyed; x: b on entry)
+/// by Gaussian elimination without pivoting on its upper triangle (a = Uᵀ D⁻¹ U, half the operations of
+/// gaussSolve); false if a pivot is not above 1e-12 (the matrix is not positive definite to rounding).
+bool symmetricSolve(double* a, double* x, std::size_t n);
+
 /// Solves a x = b in place (a: n × n, row-major, destroyed; x: b on entry) by Gaussian elimination with
 /// partial pivoting; false if a pivot is negligible.
 bool gaussSolve(double* a, double* x, std::size_t n);

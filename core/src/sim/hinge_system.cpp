@@ -14,25 +14,13 @@ bool HingeSystem::factorise(const Row* rows, int fixed) {
     const Row* rp = rows + d.first[static_cast<std::size_t>(p)];
     for (int i = 0; i < kRows; ++i)
       if (!(rp[i].jacDiagInv > 0)) return false;
-    // coupling() for every pair of the two hinges' rows, which share the same bodies: which sides meet is
-    // decided once per block. Of a diagonal block only the lower triangle is used.
+    // coupling() for every pair of the two hinges' rows, which share the same bodies (couplings(): which
+    // sides meet is decided once). Of a diagonal block only the lower triangle is used.
     auto fill = [&](int q, double* out, bool lowerOnly) {
       const Row* rq = rows + d.first[static_cast<std::size_t>(q)];
-      const Row& i0 = rq[0];
-      const Row& k0 = rp[0];
-      const bool aa = i0.a != fixed && i0.a == k0.a, ab = i0.a != fixed && i0.a == k0.b;
-      const bool ba = i0.b != fixed && i0.b == k0.a, bb = i0.b != fixed && i0.b == k0.b;
-      for (int i = 0; i < kRows; ++i) {
-        const Row& ri = rq[i];
-        for (int k = 0; k < (lowerOnly ? i + 1 : kRows); ++k) {
-          const Row& rk = rp[k];
-          Lane sum = zeroLane();
-          if (aa) sum = add(sum, add(mul(ri.jLinA, rk.mLinA), mul(ri.jAngA, rk.mAngA)));
-          if (ab) sum = add(sum, add(mul(ri.jLinA, rk.mLinB), mul(ri.jAngA, rk.mAngB)));
-          if (ba) sum = add(sum, add(mul(ri.jLinB, rk.mLinA), mul(ri.jAngB, rk.mAngA)));
-          if (bb) sum = add(sum, add(mul(ri.jLinB, rk.mLinB), mul(ri.jAngB, rk.mAngB)));
-          out[i * kRows + k] = static_cast<double>(hsum(sum)) / static_cast<double>(ri.jacDiagInv);
-        }
+      for (int k = 0; k < kRows; ++k) {
+        const int from = lowerOnly ? k : 0;
+        couplings(rq + from, rp[k], fixed, out + from * kRows + k, kRows, kRows - from);
       }
     };
     fill(p, d.block(p, p), true);

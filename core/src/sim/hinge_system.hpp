@@ -123,6 +123,24 @@ struct HingeSystem {
     if (i.b != fixed && i.b == k.b) sum = add(sum, add(mul(i.jLinB, k.mLinB), mul(i.jAngB, k.mAngB)));
     return static_cast<double>(hsum(sum)) / static_cast<double>(i.jacDiagInv);
   }
+  /// coupling(rp[k], r, fixed) for `count` rows rp[0..count) of one hinge (which share their bodies: which
+  /// sides meet is decided once), into out[k · step]; the same bits as that many calls of coupling().
+  static void couplings(const lanes::Row* rp, const lanes::Row& r, int fixed, double* out, int step,
+                        int count = kRows) {
+    using namespace lanes;
+    const Row& i0 = rp[0];
+    const bool aa = i0.a != fixed && i0.a == r.a, ab = i0.a != fixed && i0.a == r.b;
+    const bool ba = i0.b != fixed && i0.b == r.a, bb = i0.b != fixed && i0.b == r.b;
+    for (int k = 0; k < count; ++k) {
+      const Row& i = rp[k];
+      Lane sum = zeroLane();
+      if (aa) sum = add(sum, add(mul(i.jLinA, r.mLinA), mul(i.jAngA, r.mAngA)));
+      if (ab) sum = add(sum, add(mul(i.jLinA, r.mLinB), mul(i.jAngA, r.mAngB)));
+      if (ba) sum = add(sum, add(mul(i.jLinB, r.mLinA), mul(i.jAngB, r.mAngA)));
+      if (bb) sum = add(sum, add(mul(i.jLinB, r.mLinB), mul(i.jAngB, r.mAngB)));
+      out[k * step] = static_cast<double>(hsum(sum)) / static_cast<double>(i.jacDiagInv);
+    }
+  }
   /// Builds and factorises A for this step's rows (`first` set; `rows`: the engine's hinge rows). False if
   /// a hinge's rows are degenerate (the step then falls back to Gauss-Seidel passes).
   bool factorise(const lanes::Row* rows, int fixed);

@@ -63,6 +63,7 @@ detail::EngineParams robotEngineParams(const SimConfig& config, const arena::Are
     params.freshContacts = config.contactPoints == ContactPoints::Fresh;
     params.erp = detail::robogen::kJointErp;
     params.odeFriction = config.frictionBounds == FrictionBounds::Ode;
+    params.schurRows = config.rowCouplings == RowCouplings::Schur;
   }
   params.floorFriction = static_cast<float>(kRobotFriction * arena.friction);
   params.robotFriction = static_cast<float>(kRobotFriction * kRobotFriction);

@@ -28,6 +28,8 @@ constexpr int kLastSequentialBulletRevision = 9;
 // Revision 9's "robogen" placement fell back to the exact layout for a body with a part more than 1 mm
 // from it (sim.partPlacement "robogen-1mm").
 constexpr int kCappedPlacementRevision = 9;
+// Revision 10 and earlier coupled the articulated rows from their responses (sim.rowCouplings "responses").
+constexpr int kLastResponsesRevision = 10;
 
 bool names(const Json& object, std::string_view key) {
   return object.is_object() && object.contains(key);
@@ -61,6 +63,8 @@ void applyRevision(SimConfig& s, const Json& storedSim, int revision, bool recol
     s.partPlacement = PartPlacement::RobogenCapped;
   if (!names(storedSim, "bulletSolver") && revision <= kLastSequentialBulletRevision)
     s.bulletSolver = BulletSolver::Sequential;
+  if (!names(storedSim, "rowCouplings") && revision <= kLastResponsesRevision)
+    s.rowCouplings = RowCouplings::Responses;
 }
 
 bool revisionStillComputed(int revision, Engine engine) {
@@ -71,7 +75,8 @@ bool revisionStillComputed(int revision, Engine engine) {
   // swept hinges and persistent contact points; 5: with the direct joint solver; 6: both engines with the
   // bullet engine's own contact model; 7: the recolab engine with coupled friction bounds; 8: both engines
   // with exact part placement; 9: both with the bullet engine's sequential impulses and revision 9's
-  // placement.
+  // placement; 10: the recolab engine with the rows coupled from their responses (the bullet engine's
+  // revision 10 is revision 11's).
   return revision >= kLastRecolab3Revision && revision < kPhysicsRevision;
 }
 

@@ -87,6 +87,7 @@ RobotEngine::Impl::Impl(const RobotModel& model, const std::vector<RayBox>& aren
   motorHinge.reserve(joints.size());
   motors.reserve(joints.size());
   motorResponse.resize(joints.size() * (bodies.size() + 1));
+  art.symmetricSolves = p.schurRows;
   if (p.articulatedRows) growArticulated(joints.size() + 3 * 4 * kMaxPoints);
   contactRows.reserve(kMaxPoints * manifolds);
   contactPoints.reserve(kMaxPoints * manifolds);

@@ -86,6 +86,12 @@ struct EngineParams {
   /// bounds fixed), as ODE's Dantzig solver bounds them for RoboGen. Off: the bounds follow the contact's
   /// current normal impulse (physics revisions 6 and 7).
   bool odeFriction = false;
+  /// With articulatedRows: the rows' couplings as the Schur complement S = D − YᵀY, Y = L⁻¹B the forward
+  /// solve of their couplings B to the hinges through the hinge factor L (D: their couplings on the free
+  /// bodies), and the pivoting's free-row systems solved as symmetric ones where they are (physics
+  /// revision 11, SimConfig::rowCouplings "schur"). Off: every row's response on every body, S from those,
+  /// and Gaussian elimination with partial pivoting (revisions 6-10).
+  bool schurRows = false;
 };
 
 class RobotEngine {

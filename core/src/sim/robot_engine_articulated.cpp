@@ -157,6 +157,67 @@ void RobotEngine::Impl::articulatedResponses(int m, int firstContact, DeltaV* v)
                        [&at, i](int p, int k) { return at(i, p, k); });
 }
 
+// The rows' couplings S = D − YᵀY into art.s and their velocities y₀ after the hinges alone are solved into
+// art.y (physics revision 11). B(i): the couplings J_h M⁻¹J_iᵀ of row i to the hinges on its bodies; Y = L⁻¹B
+// their forward solve through the hinge factor A = L Lᵀ, so that YᵀY = Bᵀ A⁻¹ B; D(i, j) = J_i M⁻¹J_jᵀ,
+// non-zero only for rows sharing a free body. That is the S of J_i · w_j from every row's response, with
+// half the substitution and no responses. The hinges alone for `v` would add the impulses A⁻¹r (r: the
+// hinge rows' residuals) and change row i's velocity by B(i)ᵀA⁻¹r = Y(i) · z, z = L⁻¹r: z is solved as one
+// more row (row m) beside the others, and `v` is left as it is (finishArticulated's hinge solve then takes
+// the hinges' whole impulses at once).
+void RobotEngine::Impl::schurCouplings(int m, const DeltaV* v) {
+  RowLcp& ar = art;
+  HingeSystem& d = direct;
+  const int n = d.n, fixed = fixedBody();
+  const auto ms = static_cast<std::size_t>(ar.stride);
+  const std::size_t block = static_cast<std::size_t>(kPivotRows * n);
+  double* x = d.xs.data()->lane;  // entry e of row i at x[4 (block (i / 4) + e) + i % 4]
+  const auto at = [&](int i, int p, int k) -> double& {
+    return x[4 * (block * static_cast<std::size_t>(i / 4) + static_cast<std::size_t>(p * kPivotRows + k)) +
+             static_cast<std::size_t>(i % 4)];
+  };
+  const int fours = (m + 4) / 4;  // rows and z
+  std::fill(x, x + 4 * static_cast<std::size_t>(fours) * block, 0.0);
+  for (int i = 0; i < m; ++i) {
+    const Row& r = *ar.rows[static_cast<std::size_t>(i)];
+    for (const int body : {r.a, r.b}) {
+      if (body == fixed) continue;
+      for (int p : d.bodyHinges[static_cast<std::size_t>(body)]) {
+        const Row* rp = jointRows.data() + d.first[static_cast<std::size_t>(p)];
+        // A hinge between the row's two bodies (a servo's own) is on both lists: once is enough.
+        if (body == r.b && r.a != fixed && (rp[0].a == r.a || rp[0].b == r.a)) continue;
+        HingeSystem::couplings(rp, r, fixed, &at(i, p, 0), 4);
+      }
+    }
+  }
+  d.residuals(jointRows.data(), v, &at(m, 0, 0), 4);
+  // GCC's vector types may alias their elements.
+  const HingeFactor factor{n, &d.below, d.blocks.data(), d.blockOf.data()};
+  forwardQuads(reinterpret_cast<Quad*>(d.xs.data()), fours, factor);
+  const std::size_t gs = ms + 4;
+  gramQuads(reinterpret_cast<const Quad*>(d.xs.data()), fours, static_cast<int>(block), ar.gram.data(),
+            static_cast<int>(gs));
+  const double* gz = ar.gram.data() + static_cast<std::size_t>(m) * gs;  // Y(i) · z
+  for (int i = 0; i < m; ++i) {
+    const Row& ri = *ar.rows[static_cast<std::size_t>(i)];
+    // Rows are stored divided by their free effective mass K = 1/jacDiagInv: J·x = K (jStored·x).
+    const double k = ri.jacDiagInv > 0 ? 1.0 / static_cast<double>(ri.jacDiagInv) : 0.0;
+    ar.y[static_cast<std::size_t>(i)] = static_cast<float>(
+        k * static_cast<double>(dot4(ri.jLinA, ri.jAngA, ri.jLinB, ri.jAngB, v[ri.a], v[ri.b])) + gz[i]);
+    float* si = ar.s.data() + static_cast<std::size_t>(i) * ms;
+    const double* gi = ar.gram.data() + static_cast<std::size_t>(i) * gs;
+    for (int j = 0; j <= i; ++j) {
+      const Row& rj = *ar.rows[static_cast<std::size_t>(j)];
+      const bool shared = (ri.a != fixed && (ri.a == rj.a || ri.a == rj.b)) ||
+                          (ri.b != fixed && (ri.b == rj.a || ri.b == rj.b));
+      const double dij = shared ? HingeSystem::coupling(ri, rj, fixed) : 0.0;
+      const auto sij = static_cast<float>(dij - gi[j]);
+      si[j] = sij;
+      ar.s[static_cast<std::size_t>(j) * ms + static_cast<std::size_t>(i)] = sij;
+    }
+  }
+}
+
 // One step's motor, contact and friction rows on the articulated robot (the hinges' rows and factorisation
 // ready, `v` all zero): solves the hinges alone, then the rows on S, then applies the rows' impulses and
 // solves the hinges again for them.
@@ -173,18 +234,22 @@ void RobotEngine::Impl::solveArticulated(DeltaV* v) {
   growArticulated(static_cast<std::size_t>(m));
   const int ms = ar.stride;
 
-  articulatedResponses(m, firstContact, v);  // and the hinges alone: y₀
+  if (params.schurRows)
+    schurCouplings(m, v);  // and y₀
+  else
+    articulatedResponses(m, firstContact, v);  // and the hinges alone
   for (int i = 0; i < m; ++i) {
     const Row& r = *ar.rows[static_cast<std::size_t>(i)];
     // Rows are stored divided by their free effective mass K = 1/jacDiagInv: J·x = K (jStored·x).
     const float k = r.jacDiagInv > 0 ? 1.0f / r.jacDiagInv : 0.0f;
-    ar.y[static_cast<std::size_t>(i)] = k * dot4(r.jLinA, r.jAngA, r.jLinB, r.jAngB, v[r.a], v[r.b]);
+    if (!params.schurRows)
+      ar.y[static_cast<std::size_t>(i)] = k * dot4(r.jLinA, r.jAngA, r.jLinB, r.jAngB, v[r.a], v[r.b]);
     ar.target[static_cast<std::size_t>(i)] = k * r.rhs;
     ar.cfm[static_cast<std::size_t>(i)] = r.softGamma * k;
     ar.normal[static_cast<std::size_t>(i)] = i >= firstFriction ? firstContact + r.contact : -1;
     ar.lambda[static_cast<std::size_t>(i)] = i >= firstContact && i < firstFriction ? r.applied : 0.0f;
   }
-  for (int i = 0; i < m; ++i) {
+  for (int i = 0; i < m && !params.schurRows; ++i) {
     const Row& r = *ar.rows[static_cast<std::size_t>(i)];
     const float k = r.jacDiagInv > 0 ? 1.0f / r.jacDiagInv : 0.0f;
     float* si = ar.s.data() + static_cast<std::size_t>(i) * static_cast<std::size_t>(ms);

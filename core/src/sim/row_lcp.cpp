@@ -30,6 +30,8 @@ bool RowLcp::grow(std::size_t m, std::size_t bodies) {
   ar.state.resize(n);
   ar.column.resize(n);
   ar.dense.resize(n * n);
+  ar.gram.resize((n + 4) * (n + 4));  // and a row for one more right-hand side
+  ar.savedSystem.resize(2 * n);
   ar.rhs.resize(n);
   ar.y0.resize(n);
   ar.frictionBound.resize(n);
@@ -97,17 +99,30 @@ bool RowLcp::solveFree(int m, int firstFriction) {
     x[r] = static_cast<double>(ar.target[i]) - static_cast<double>(ar.y[i]) -
            static_cast<double>(ar.cfm[i]) * static_cast<double>(ar.lambda[i]);
   }
+  bool symmetric = true;
   for (int h = firstFriction; h < m && !ar.fixedFriction; ++h) {
     const char st = ar.state[static_cast<std::size_t>(h)];
     if (st != kAtLower && st != kAtUpper) continue;
     const int c = column[static_cast<std::size_t>(ar.normal[static_cast<std::size_t>(h)])];
     if (c < 0) continue;
+    symmetric = false;
     const double follow =
         (st == kAtUpper ? 1.0 : -1.0) * static_cast<double>(ar.rows[static_cast<std::size_t>(h)]->friction);
     for (std::size_t r = 0; r < n; ++r)
       a[r * n + static_cast<std::size_t>(c)] +=
           follow *
           static_cast<double>(ar.s[static_cast<std::size_t>(f[r]) * ms + static_cast<std::size_t>(h)]);
+  }
+  if (!(symmetric && ar.symmetricSolves)) return gaussSolve(a, x, n);
+  // symmetricSolve() reads and updates the upper triangle only: the strict lower one, the diagonal and the
+  // right-hand side kept set the system up again for Gaussian elimination should it not be positive definite.
+  double* saved = ar.savedSystem.data();
+  for (std::size_t r = 0; r < n; ++r) saved[r] = x[r], saved[n + r] = a[r * n + r];
+  if (symmetricSolve(a, x, n)) return true;
+  for (std::size_t r = 0; r < n; ++r) {
+    x[r] = saved[r];
+    a[r * n + r] = saved[n + r];
+    for (std::size_t c = r + 1; c < n; ++c) a[r * n + c] = a[c * n + r];
   }
   return gaussSolve(a, x, n);
 }

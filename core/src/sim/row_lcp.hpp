@@ -47,6 +47,11 @@ struct RowLcp {
   /// ODE's friction bounds: each friction row's bounds are ±frictionBound (μ times its contact's normal
   /// impulse with every friction row at zero) instead of following the contact's current impulse.
   bool fixedFriction = false;
+  /// Free rows' systems that are symmetric (none of the held friction rows follows a free normal) are solved
+  /// by symmetricSolve(), others by Gaussian elimination with partial pivoting (EngineParams::schurRows).
+  bool symmetricSolves = false;
+  std::vector<double> gram;         // (stride + 4)², row-major: YᵀY and Yᵀz (EngineParams::schurRows)
+  std::vector<double> savedSystem;  // symmetric solves: the right-hand side and the diagonal
   int stride = 0;
 
   /// Room for m rows and their responses over `bodies` bodies (the fixed one included), grown in steps of 16

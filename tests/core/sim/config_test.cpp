@@ -109,6 +109,8 @@ TEST(SimConfig, EveryChoiceHasOneWordPerValue) {
                       &SimConfig::bulletSolver, "bulletSolver");
   expectCompleteTable(kFrictionBoundsWords, {FrictionBounds::Ode, FrictionBounds::Coupled},
                       &SimConfig::frictionBounds, "frictionBounds");
+  expectCompleteTable(kRowCouplingsWords, {RowCouplings::Schur, RowCouplings::Responses},
+                      &SimConfig::rowCouplings, "rowCouplings");
   expectCompleteTable(kPartPlacementWords,
                       {PartPlacement::Robogen, PartPlacement::Exact, PartPlacement::RobogenCapped},
                       &SimConfig::partPlacement, "partPlacement");
@@ -118,6 +120,7 @@ TEST(SimConfig, EveryChoiceHasOneWordPerValue) {
   EXPECT_EQ(partPlacementFromName("robogen-1mm"), PartPlacement::RobogenCapped);
   EXPECT_EQ(irHitsFromName("robogen"), IrHits::Robogen);
   EXPECT_EQ(frictionBoundsFromName("Ode"), std::nullopt);
+  EXPECT_EQ(rowCouplingsFromName("responses"), RowCouplings::Responses);
   expectChoiceField(&SimConfig::jointSolver, "jointSolver", "articulated", JointSolver::Sweeps, "sweeps",
                     R"({"jointSolver": "exact"})", R"("articulated", "direct" or "sweeps")");
 }

@@ -62,8 +62,10 @@ constexpr Reference kRobots[] = {{"robogen", "walkingStarfish"},
 // `revision`: the physics of that revision, as a run stored with it resumes (RunStore::experiment): on the
 // bullet engine, revision 6 and earlier had Bullet's own contacts; on the recolab engine, revision 7 and
 // earlier had coupled friction bounds; on both, revision 8 and earlier placed the parts exactly; on the
-// bullet engine, revision 9 and earlier solved by sequential impulses. The recolab engine computes revision 6
-// bit for bit in revision 7 and revision 9 in revision 10, the bullet engine revision 7 in revision 8.
+// bullet engine, revision 9 and earlier solved by sequential impulses; on the recolab engine, revision 10 and
+// earlier coupled the articulated rows from their responses. The recolab engine computes revision 6 bit for
+// bit in revision 7 and revision 9 in revision 10, the bullet engine revision 7 in revision 8 and revision 10
+// in revision 11.
 std::uint64_t trajectoryHash(const Reference& r, Engine engine, int revision = kPhysicsRevision) {
   const robot::Robot robot = robot::loadRobot(data(r.set) / r.name / "robot.json");
   const arena::Arena arena = arena::loadArena(data(r.set) / "flat-arena.json");
@@ -86,6 +88,16 @@ struct Golden {
 };
 // Recorded with the Debian 12 toolchain (GCC 12, Bullet 3.24) on x86-64.
 constexpr Golden kGolden[] = {
+    {11, Engine::Recolab, "walkingStarfish", 0xb035c6376953d17full},
+    {11, Engine::Recolab, "gait-snake-o1", 0x5f7b20b0aac7d18bull},
+    {11, Engine::Recolab, "evolved-s11-g20", 0x4d6563168fd9b12eull},
+    {11, Engine::Recolab, "rand-015", 0x669dac242b2d7700ull},
+    {11, Engine::Recolab, "parts-mixed", 0x61fdea84c07895ffull},
+    {11, Engine::Bullet, "walkingStarfish", 0x8fed0d4df5fed14bull},
+    {11, Engine::Bullet, "gait-snake-o1", 0xc0c76c3e5a03c06eull},
+    {11, Engine::Bullet, "evolved-s11-g20", 0x6ee402838a0a0352ull},
+    {11, Engine::Bullet, "rand-015", 0x0492219a591f569full},
+    {11, Engine::Bullet, "parts-mixed", 0x0959002b0e646896ull},
     {10, Engine::Recolab, "walkingStarfish", 0x5cd416fb08913a6dull},
     {10, Engine::Recolab, "gait-snake-o1", 0xcaf1c388ec64ea0eull},
     {10, Engine::Recolab, "evolved-s11-g20", 0xd1cebf4d5ccd9d96ull},
@@ -162,7 +174,7 @@ TEST(Determinism, TrajectoriesMatchThePhysicsRevisionsFingerprint) {
   }
 }
 
-// Runs stored with physics revisions 6 to 9 resume on their physics: the earlier revisions' fingerprints,
+// Runs stored with physics revisions 6 to 10 resume on their physics: the earlier revisions' fingerprints,
 // from the settings RunStore gives their experiments.
 TEST(Determinism, EarlierRevisionsAreStillComputedForTheirRuns) {
   for (const Golden& g : kGolden) {

@@ -79,6 +79,16 @@ enum class BulletSolver { Dantzig, Sequential };
 /// The `bullet` engine, and the `recolab` engine's other joint solvers, ignore it.
 enum class FrictionBounds { Ode, Coupled };
 
+/// How the `recolab` engine's articulated solver works out the couplings of a Robogen body's servo, contact
+/// and friction rows through the hinges, and solves their LCP (docs/fidelity.md, revision 11). `Schur`: the
+/// Schur complement S = D − YᵀY from the forward solve Y = L⁻¹B of the rows' couplings B to the hinges
+/// through the hinges' factor L, and the free rows' symmetric systems by elimination on one triangle.
+/// `Responses`: every row's velocity response on every body, S from those, and every free-row system by
+/// Gaussian elimination with partial pivoting (physics revisions 6 to 10). The same LCP, rounded
+/// differently; `Schur` takes about a tenth less time a step. The `bullet` engine, and the `recolab`
+/// engine's other joint solvers, ignore it.
+enum class RowCouplings { Schur, Responses };
+
 /// Where a Robogen body's parts are at t = 0 (docs/fidelity.md, revision 9). `Robogen`: where RoboGen's own
 /// build puts them, which works in single precision at up to 200 n m and leaves parts up to 0.25 mm and
 /// 1e-5 rad off the exact layout (body::robogenBuildPoses, emulated to the last bit; the order of the parts
@@ -127,6 +137,8 @@ struct SimConfig {
   BulletSolver bulletSolver = BulletSolver::Dantzig;
   /// See FrictionBounds; runs stored with physics revision 7 or earlier used Coupled.
   FrictionBounds frictionBounds = FrictionBounds::Ode;
+  /// See RowCouplings; runs stored with physics revision 10 or earlier used Responses.
+  RowCouplings rowCouplings = RowCouplings::Schur;
   /// See PartPlacement; runs stored with physics revision 8 or earlier used Exact, revision 9 RobogenCapped.
   PartPlacement partPlacement = PartPlacement::Robogen;
   /// See IrHits; every physics revision so far reads Nearest.
@@ -215,6 +227,8 @@ inline constexpr EnumWord<BulletSolver> kBulletSolverWords[] = {{BulletSolver::D
                                                                 {BulletSolver::Sequential, "sequential"}};
 inline constexpr EnumWord<FrictionBounds> kFrictionBoundsWords[] = {{FrictionBounds::Ode, "ode"},
                                                                     {FrictionBounds::Coupled, "coupled"}};
+inline constexpr EnumWord<RowCouplings> kRowCouplingsWords[] = {{RowCouplings::Schur, "schur"},
+                                                                {RowCouplings::Responses, "responses"}};
 inline constexpr EnumWord<PartPlacement> kPartPlacementWords[] = {
     {PartPlacement::Robogen, "robogen"},
     {PartPlacement::Exact, "exact"},
@@ -240,6 +254,9 @@ inline std::string_view bulletSolverName(BulletSolver s) {
 }
 inline std::string_view frictionBoundsName(FrictionBounds f) {
   return wordOf(kFrictionBoundsWords, f);
+}
+inline std::string_view rowCouplingsName(RowCouplings r) {
+  return wordOf(kRowCouplingsWords, r);
 }
 inline std::string_view partPlacementName(PartPlacement p) {
   return wordOf(kPartPlacementWords, p);
@@ -267,6 +284,9 @@ inline std::optional<BulletSolver> bulletSolverFromName(std::string_view w) {
 }
 inline std::optional<FrictionBounds> frictionBoundsFromName(std::string_view w) {
   return fromWord(kFrictionBoundsWords, w);
+}
+inline std::optional<RowCouplings> rowCouplingsFromName(std::string_view w) {
+  return fromWord(kRowCouplingsWords, w);
 }
 inline std::optional<PartPlacement> partPlacementFromName(std::string_view w) {
   return fromWord(kPartPlacementWords, w);

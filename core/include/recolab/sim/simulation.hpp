@@ -47,8 +47,11 @@ namespace recolab::sim {
 /// engines place a Robogen body's parts where RoboGen's single-precision build puts them
 /// (SimConfig::partPlacement "robogen"); revision 8 is still what "exact" placement computes; 10: the bullet
 /// engine solves each step's rows exactly, as ODE does for RoboGen (SimConfig::bulletSolver "dantzig");
-/// revision 9 is still what "sequential" computes, and the recolab engine computes revision 9 bit for bit.
-inline constexpr int kPhysicsRevision = 10;
+/// revision 9 is still what "sequential" computes, and the recolab engine computes revision 9 bit for bit;
+/// 11: the recolab engine couples the articulated rows through the hinge factor's forward solve and solves
+/// their symmetric systems as such (SimConfig::rowCouplings "schur"); revision 10 is still what "responses"
+/// computes, and the bullet engine computes revision 10 bit for bit.
+inline constexpr int kPhysicsRevision = 11;
 
 /// The core's pose in the world, m and rad.
 struct CorePose {

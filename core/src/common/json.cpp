@@ -429,11 +429,12 @@ double JsonCursor::getDoubleIn(std::string_view key, double fallback, double lo,
   return getDoubleIn(key, fallback, ValueRange{lo, hi});
 }
 
-double JsonCursor::getDoubleIn(std::string_view key, double fallback, const ValueRange& range) const {
+double JsonCursor::getDoubleIn(std::string_view key, double fallback, const ValueRange& range,
+                               std::string_view unit) const {
   auto c = optional(key);
   if (!c) return fallback;
   const double v = c->getDouble();
-  if (const std::string why = range.problem(v); !why.empty()) c->fail(why);
+  if (const std::string why = range.problem(v, false, unit); !why.empty()) c->fail(why);
   return v;
 }
 

@@ -31,9 +31,6 @@ ValueRange closed(double lo, double hi) {
 ValueRange atLeast(double lo) {
   return {lo, kInf, false, false};
 }
-ValueRange above(double lo, double hi = kInf) {
-  return {lo, hi, true, false};
-}
 const ValueRange kProbability = closed(0.0, 1.0);
 
 // --- When a field applies -------------------------------------------------------------------------------
@@ -265,7 +262,7 @@ std::vector<Parameter> buildTable() {
       // Fitness.
       entry("/fitness/name", "fitness", K::Choice, "Fitness function", "", none, fitnessMeaning, kAlways, "",
             fitnesses),
-      entry("/fitness/trials", "fitness", K::Integer, "Trials TR", "", closed(1, 1e6),
+      entry("/fitness/trials", "fitness", K::Integer, "Trials TR", "", fitness::ranges::kTrials,
             "Evaluations per robot with different noise seeds; the best one counts."),
       entry("/fitness/base", "fitness", K::Choice, "NSGA-II base fitness", "", none,
             "The fitness whose terms NSGA-II selects on and which the plots report.", kNsga2, "", bases),
@@ -276,10 +273,10 @@ std::vector<Parameter> buildTable() {
             "On: an evaluation ends with fitness 10 when the goal is reached; off: it runs its whole time "
             "and scores how much nearer the core ended.",
             kGoalFitness),
-      entry("/fitness/cellSize", "fitness", K::Real, "A* cell", "m", above(0),
+      entry("/fitness/cellSize", "fitness", K::Real, "A* cell", "m", fitness::ranges::kCellSize,
             "Cell size of the grid A* plans on, for the A* fitnesses and the goal's reachability check.",
             kWithGoal, "at most 10 million cells over the arena"),
-      entry("/fitness/maxParts", "fitness", K::Integer, "A*: part limit", "parts", closed(1, 1e6),
+      entry("/fitness/maxParts", "fitness", K::Integer, "A*: part limit", "parts", fitness::ranges::kMaxParts,
             "Robots with more parts score 0 without being simulated.", kAstar),
       entry("/fitness/finalDistance", "fitness", K::Choice, "A*: final distance d_f", "", none,
             "How f_d measures the distance left to the goal: straight, the straight line (the thesis's Eq. "
@@ -287,12 +284,14 @@ std::vector<Parameter> buildTable() {
             "closest, the shortest such route length of the evaluation (sampled every second and at the "
             "end).",
             kAstarFamily, "", currentWords(fitness::kFinalDistanceWords)),
-      entry("/fitness/stationarySpeed", "fitness", K::Real, "Stationary below", "m/s", closed(0, 1e3),
+      entry("/fitness/stationarySpeed", "fitness", K::Real, "Stationary below", "m/s",
+            fitness::ranges::kStationarySpeed,
             "A control step slower than this counts as standing still (the f_t term).", kAstarFamily),
-      entry("/fitness/trackingWeight", "fitness", K::Real, "Path-tracking weight", "", closed(0, 1e6),
+      entry("/fitness/trackingWeight", "fitness", K::Real, "Path-tracking weight", "",
+            fitness::ranges::kTrackingWeight,
             "Weight of the path-tracking term f_a (astar-replan's default is 2).", kAstarFamily),
-      entry("/fitness/replanInterval", "fitness", K::Real, "Replan interval", "s", above(0),
-            "Time between A* replans from where the robot is.", kReplan),
+      entry("/fitness/replanInterval", "fitness", K::Real, "Replan interval", "s",
+            fitness::ranges::kReplanInterval, "Time between A* replans from where the robot is.", kReplan),
 
       // Learning.
       entry("/learning/enabled", "learning", K::Bool, "Lifetime learning (ReCoAl)", "", none,
@@ -302,28 +301,30 @@ std::vector<Parameter> buildTable() {
             "thesis: the thesis's Algorithm 4; stochastic: OLPOMDP with a Gaussian policy (feed-forward "
             "brains only).",
             kLearning, "stochastic needs brain kind ffn", learning::learningMethodNames()),
-      entry("/learning/episodes", "learning", K::Integer, "Episodes EP", "", closed(1, 1e8),
+      entry("/learning/episodes", "learning", K::Integer, "Episodes EP", "", learning::ranges::kEpisodes,
             "Learning episodes per robot.", kLearning),
       entry("/learning/episodeSeconds", "learning", K::Real, "Episode length", "s",
-            ValueRange{0, sim::kMaxSeconds, true}, "Simulated time of one learning episode.", kLearning,
+            learning::ranges::kEpisodeSeconds, "Simulated time of one learning episode.", kLearning,
             "at least one control period"),
       entry("/learning/reward", "learning", K::Choice, "Reward", "", none,
             "euclid: nearing the goal (Eq. 5.23); steer: heading to it (Eq. 5.24); sensor: avoiding "
             "obstacles seen by the IR sensors (Eq. 5.25).",
             kLearning, "", learning::rewardNames()),
-      entry("/learning/alpha", "learning", K::Real, "Learning rate α", "", atLeast(0),
+      entry("/learning/alpha", "learning", K::Real, "Learning rate α", "", learning::ranges::kAlpha,
             "Step size of the policy-gradient update.", kLearning),
-      entry("/learning/beta", "learning", K::Real, "Trace discount β", "", above(0, 1),
+      entry("/learning/beta", "learning", K::Real, "Trace discount β", "", learning::ranges::kBeta,
             "Discount of the eligibility trace.", kLearning),
       entry("/learning/writeBack", "learning", K::Bool, "Lamarckian write-back", "", none,
             "On: the learned brain is inherited (Lamarckian); off: the evolved one (Baldwinian).", kLearning),
       entry("/learning/recordMotorSteps", "learning", K::Integer, "Motor steps recorded", "steps",
-            closed(0, 1e6), "Control steps of motor signals kept from the first and last episode.",
-            kLearning),
-      entry("/learning/explorationSigma", "learning", K::Real, "Exploration σ", "output range", above(0, 1),
+            learning::ranges::kRecordMotorSteps,
+            "Control steps of motor signals kept from the first and last episode.", kLearning),
+      entry("/learning/explorationSigma", "learning", K::Real, "Exploration σ", "output range",
+            learning::ranges::kExplorationSigma,
             "σ of the Gaussian action noise, in the motor output's [0, 1] range.", kStochastic),
-      entry("/learning/baselineSteps", "learning", K::Integer, "Reward baseline τ", "steps", closed(1, 1e6),
-            "Time constant of the running-mean reward baseline.", kStochastic),
+      entry("/learning/baselineSteps", "learning", K::Integer, "Reward baseline τ", "steps",
+            learning::ranges::kBaselineSteps, "Time constant of the running-mean reward baseline.",
+            kStochastic),
 
       // Simulation.
       entry("/sim/engine", "sim", K::Choice, "Physics engine", "", none,

@@ -254,18 +254,13 @@ FitnessConfig fitnessConfigFromJson(const JsonCursor& c) {
   const bool multi = isMultiObjective(f);
   if (multi) f.trackingWeight = base->trackingWeight;
 
-  f.trials = static_cast<int>(c.getIntIn("trials", f.trials, 1, 1'000'000));
-  f.cellSize = c.getDouble("cellSize", f.cellSize);
-  if (!(f.cellSize > 0.0) || !std::isfinite(f.cellSize))
-    c["cellSize"].fail("must be a finite number greater than 0 (metres), got " + formatNumber(f.cellSize));
-  f.maxParts = static_cast<int>(c.getIntIn("maxParts", f.maxParts, 1, 1'000'000));
-  f.stationarySpeed = c.getDoubleIn("stationarySpeed", f.stationarySpeed, 0.0, 1e3);
-  f.trackingWeight = c.getDoubleIn("trackingWeight", f.trackingWeight, 0.0, 1e6);
+  f.trials = static_cast<int>(c.getIntIn("trials", f.trials, ranges::kTrials));
+  f.cellSize = c.getDoubleIn("cellSize", f.cellSize, ranges::kCellSize, "m");
+  f.maxParts = static_cast<int>(c.getIntIn("maxParts", f.maxParts, ranges::kMaxParts));
+  f.stationarySpeed = c.getDoubleIn("stationarySpeed", f.stationarySpeed, ranges::kStationarySpeed, "m/s");
+  f.trackingWeight = c.getDoubleIn("trackingWeight", f.trackingWeight, ranges::kTrackingWeight);
   f.stopAtGoal = c.getBool("stopAtGoal", f.stopAtGoal);
-  f.replanInterval = c.getDouble("replanInterval", f.replanInterval);
-  if (!(f.replanInterval > 0.0) || !std::isfinite(f.replanInterval))
-    c["replanInterval"].fail("must be a finite number greater than 0 (seconds), got " +
-                             formatNumber(f.replanInterval));
+  f.replanInterval = c.getDoubleIn("replanInterval", f.replanInterval, ranges::kReplanInterval, "s");
   f.finalDistance = c.getString("finalDistance", f.finalDistance);
   if (!fromWord(kFinalDistanceWords, f.finalDistance))
     c["finalDistance"].fail("unknown final distance '" + f.finalDistance +

@@ -14,10 +14,6 @@ namespace recolab::learning {
 
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr long long kMaxEpisodes = 100'000'000;
-constexpr long long kMaxRecordSteps = 1'000'000;
-
 Json floats(const std::vector<float>& v) {
   Json a = Json::array();
   for (float x : v) a.push_back(x);
@@ -54,37 +50,24 @@ LearningConfig learningConfigFromJson(const JsonCursor& c) {
   c.requireObject();
   LearningConfig d, r;
   r.enabled = c.getBool("enabled", d.enabled);
-  r.episodes = static_cast<int>(c.getIntIn("episodes", d.episodes, 1, kMaxEpisodes));
-  if (auto f = c.optional("episodeSeconds")) {
-    r.episodeSeconds = f->getDouble();
-    // An hour at most, as a fitness evaluation (sim::kMaxSeconds).
-    if (const std::string why = ValueRange{0.0, sim::kMaxSeconds, true}.problem(r.episodeSeconds, false, "s");
-        !why.empty())
-      f->fail(why);
-  }
-  r.alpha = c.getDoubleIn("alpha", d.alpha, 0.0, kInf);
-  if (auto f = c.optional("beta")) {
-    r.beta = f->getDouble();
-    if (const std::string why = ValueRange{0.0, 1.0, true}.problem(r.beta); !why.empty()) f->fail(why);
-  }
+  r.episodes = static_cast<int>(c.getIntIn("episodes", d.episodes, ranges::kEpisodes));
+  r.episodeSeconds = c.getDoubleIn("episodeSeconds", d.episodeSeconds, ranges::kEpisodeSeconds, "s");
+  r.alpha = c.getDoubleIn("alpha", d.alpha, ranges::kAlpha);
+  r.beta = c.getDoubleIn("beta", d.beta, ranges::kBeta);
   if (auto f = c.optional("reward")) {
     r.reward = f->getString();
     if (!rewardRegistry().contains(r.reward)) f->fail(rewardRegistry().unknown(r.reward));
   }
   r.writeBack = c.getBool("writeBack", d.writeBack);
   r.recordMotorSteps =
-      static_cast<int>(c.getIntIn("recordMotorSteps", d.recordMotorSteps, 0, kMaxRecordSteps));
+      static_cast<int>(c.getIntIn("recordMotorSteps", d.recordMotorSteps, ranges::kRecordMotorSteps));
   if (auto f = c.optional("method")) {
     r.method = f->getString();
     if (!learningMethodFromName(r.method))
       f->fail("unknown method '" + r.method + "' (known: " + wordList(kLearningMethodWords) + ")");
   }
-  if (auto f = c.optional("explorationSigma")) {
-    r.explorationSigma = f->getDouble();
-    if (const std::string why = ValueRange{0.0, 1.0, true}.problem(r.explorationSigma); !why.empty())
-      f->fail(why);
-  }
-  r.baselineSteps = static_cast<int>(c.getIntIn("baselineSteps", d.baselineSteps, 1, kMaxRecordSteps));
+  r.explorationSigma = c.getDoubleIn("explorationSigma", d.explorationSigma, ranges::kExplorationSigma);
+  r.baselineSteps = static_cast<int>(c.getIntIn("baselineSteps", d.baselineSteps, ranges::kBaselineSteps));
   return r;
 }
 

@@ -94,6 +94,12 @@ TEST(FitnessConfigJson, FieldErrorsNameTheField) {
   EXPECT_EQ(errorOf(R"({"trackingWeight": -1})").substr(0, 24), "/fitness/trackingWeight:");
   EXPECT_EQ(errorOf(R"({"replanInterval": 0})").substr(0, 24), "/fitness/replanInterval:");
   EXPECT_EQ(errorOf(R"({"stationarySpeed": -0.1})").substr(0, 25), "/fitness/stationarySpeed:");
+  // The reasons state the range (fitness::ranges, which the parameter table states too) and its unit.
+  EXPECT_EQ(errorOf(R"({"cellSize": -0.05})"), "/fitness/cellSize: must be greater than 0 m, got -0.05");
+  EXPECT_EQ(errorOf(R"({"replanInterval": 0})"), "/fitness/replanInterval: must be greater than 0 s, got 0");
+  EXPECT_EQ(errorOf(R"({"stationarySpeed": 2000})"),
+            "/fitness/stationarySpeed: must be in [0, 1000] m/s, got 2000");
+  EXPECT_EQ(errorOf(R"({"trials": 0})"), "/fitness/trials: must be in [1, 1000000], got 0");
   EXPECT_EQ(errorOf(R"({"finalDistance": "euclidean"})").substr(0, 23), "/fitness/finalDistance:");
   EXPECT_NE(errorOf(R"({"finalDistance": "euclidean"})").find(R"((known: "straight", "route" or "closest"))"),
             std::string::npos);

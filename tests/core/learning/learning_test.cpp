@@ -89,7 +89,8 @@ TEST(LearningConfig, RejectsImpossibleValuesNamingTheField) {
   expectFieldError(R"({"beta": 1.5})", "/learning/beta", "(0, 1]");
   expectFieldError(R"({"alpha": -0.1})", "/learning/alpha", "must be at least 0, got -0.1");
   expectFieldError(R"({"episodeSeconds": 0})", "/learning/episodeSeconds", "(0, 3600]");
-  expectFieldError(R"({"episodeSeconds": 4000})", "/learning/episodeSeconds", "(0, 3600]");
+  expectFieldError(R"({"episodeSeconds": 4000})", "/learning/episodeSeconds",
+                   "must be in (0, 3600] s, got 4000");
   expectFieldError(R"({"reward": "speed"})", "/learning/reward", "unknown reward 'speed' (known: ");
   expectFieldError(R"({"recordMotorSteps": -1})", "/learning/recordMotorSteps", "must be in");
   expectFieldError(R"({"episodes": "many"})", "/learning/episodes", "");

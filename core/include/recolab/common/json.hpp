@@ -103,8 +103,10 @@ class JsonCursor {
 
   /// Numeric range checks that fail with "must be in [lo, hi], got v".
   double getDoubleIn(std::string_view key, double fallback, double lo, double hi) const;
-  /// The optional number `key` (else `fallback`), refused with the range's reason when outside `range`.
-  double getDoubleIn(std::string_view key, double fallback, const ValueRange& range) const;
+  /// The optional number `key` (else `fallback`), refused with the range's reason when outside `range` (with
+  /// `unit` after the range: "must be in (0, 3600] s, got 4000").
+  double getDoubleIn(std::string_view key, double fallback, const ValueRange& range,
+                     std::string_view unit = {}) const;
   long long getIntIn(std::string_view key, long long fallback, const ValueRange& range) const;
   long long getIntIn(std::string_view key, long long fallback, long long lo, long long hi) const;
   /// An optional integer field stored in an `int`: a value outside int's range is an error naming the field

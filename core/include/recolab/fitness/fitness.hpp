@@ -12,6 +12,7 @@
 
 #include "recolab/arena/arena.hpp"
 #include "recolab/body/body.hpp"
+#include "recolab/common/range.hpp"
 #include "recolab/common/registry.hpp"
 #include "recolab/common/words.hpp"
 #include "recolab/sim/simulation.hpp"
@@ -61,6 +62,19 @@ struct FitnessConfig {
   std::string base = "astar";
   bool operator==(const FitnessConfig&) const = default;
 };
+/// The range of every number of the "fitness" object, stated once: fitnessConfigFromJson() checks them and
+/// the experiment's parameter table (evolution/parameters.hpp), whence the workbench's hints and
+/// docs/parameters.md, states them. A cell size or replan interval is a finite number above 0.
+namespace ranges {
+using sim::ranges::kUnbounded;
+inline constexpr ValueRange kTrials{1.0, 1e6};
+inline constexpr ValueRange kCellSize{0.0, kUnbounded, true, true};  ///< m
+inline constexpr ValueRange kMaxParts{1.0, 1e6};
+inline constexpr ValueRange kStationarySpeed{0.0, 1e3};  ///< m/s
+inline constexpr ValueRange kTrackingWeight{0.0, 1e6};
+inline constexpr ValueRange kReplanInterval{0.0, kUnbounded, true, true};  ///< s
+}  // namespace ranges
+
 Json toJson(const FitnessConfig& c);
 /// Throws FieldError on unknown names, trials < 1, cellSize <= 0, unknown objectives, unknown fields.
 /// Absent fields take the defaults of defaultFitnessConfig(name) (so astar-replan gets trackingWeight 2).

@@ -19,6 +19,7 @@
 #include "recolab/arena/arena.hpp"
 #include "recolab/brain/brain.hpp"
 #include "recolab/common/json.hpp"
+#include "recolab/common/range.hpp"
 #include "recolab/common/words.hpp"
 #include "recolab/robot/robot.hpp"
 #include "recolab/sim/simulation.hpp"
@@ -45,6 +46,19 @@ struct LearningConfig {
   int baselineSteps = 25;         ///< "stochastic": τ of the baseline b ← b + (r − b)/τ, control steps
   bool operator==(const LearningConfig&) const = default;
 };
+/// The range of every number of the "learning" object, stated once: learningConfigFromJson() checks them and
+/// the experiment's parameter table (evolution/parameters.hpp), whence the workbench's hints and
+/// docs/parameters.md, states them.
+namespace ranges {
+inline constexpr ValueRange kEpisodes{1.0, 1e8};
+inline constexpr ValueRange kEpisodeSeconds{0.0, sim::kMaxSeconds, true};  ///< an hour at most, as a trial
+inline constexpr ValueRange kAlpha{0.0, sim::ranges::kUnbounded};
+inline constexpr ValueRange kBeta{0.0, 1.0, true};
+inline constexpr ValueRange kRecordMotorSteps{0.0, 1e6};
+inline constexpr ValueRange kExplorationSigma{0.0, 1.0, true};
+inline constexpr ValueRange kBaselineSteps{1.0, 1e6};
+}  // namespace ranges
+
 /// The update rule (LearningConfig::method).
 enum class LearningMethod {
   Thesis,      ///< "thesis": deterministic policy, score ∇E (Eq. 5.22 targets), θ ← θ + α r z

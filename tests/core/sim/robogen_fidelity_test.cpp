@@ -36,8 +36,9 @@ using namespace recolab::test;
 // ---- Thresholds -------------------------------------------------------------------------------------------
 
 // Physics revision 9 on (RoboGen's float build emulated: sim.partPlacement "robogen"): starfish hinge
-// angles within 0.4 (robot) / 1.3 (bullet) degrees RMS; starfish displacement 2.11 (robot) / 2.08 (bullet)
-// vs RoboGen's 2.12 m, racing fitness 1.99 / 1.97 vs 2.01 m (physics revision 10).
+// angles within 0.59 (recolab) / 1.3 (bullet) degrees RMS; starfish displacement 2.116 (recolab) / 2.08
+// (bullet) vs RoboGen's 2.120 m, racing fitness 2.003 / 1.97 vs 2.007 m (physics revision 11; revision 10's
+// recolab engine 0.38 degrees, 2.11 m, 1.99 m).
 constexpr double kHingeRmsDeg = 2.0;         // starfish hinge angles over 8 s
 constexpr double kRelativeTolerance = 0.25;  // starfish displacement and racing fitness; the set's "within"
 
@@ -49,16 +50,17 @@ constexpr double kRelativeTolerance = 0.25;  // starfish displacement and racing
 // 0.06-1.81 times their recorded distance in RoboGen itself under one of them ("chaotic"; two perturbations,
 // as recorded until 2026-12-25, found 11 of them), so the +-25 % target is asserted, in full, over the 32
 // robots RoboGen reproduces itself under all twelve ("robust"); over the whole set with a regression floor
-// under today's figure, and the Spearman target over both. Measured 2026-12-25 (physics revision 10): the
-// recolab engine Spearman 0.973 over all 47, 41 within; robust Spearman 0.997, 32 of 32 within. The
-// bullet engine (RoboGen's contact model, revision 7; every step solved by Dantzig's pivoting, revision 10):
-// 0.955, 40 within; robust 0.998, 32 of 32. Over the first 32 moving robots alone (recorded until
-// 2026-12-24): recolab 0.940 and 26 within, bullet 0.941 and 25 (revision 8, the exact layout: 0.936 and 24;
-// revision 6's coupled bounds: 0.906 and 26; revision 5: 0.913 and 20). The whole set's figures are decided
-// by the chaotic robots: moving the start by 1 um or 0.1 mm moved the first 32's Spearman between 0.86 and
-// 0.95 on both engines (docs/fidelity.md), so a change of rounding may move them.
+// under today's figure, and the Spearman target over both. Measured 2026-12-25 (physics revision 11): the
+// recolab engine Spearman 0.973 over all 47, 42 within; robust Spearman 0.998, 32 of 32 within (revision
+// 10: 0.973, 41; 0.997, 32). The bullet engine (RoboGen's contact model, revision 7; every step solved by
+// Dantzig's pivoting, revision 10): 0.955, 40 within; robust 0.998, 32 of 32. Over the first 32 moving robots
+// alone (recorded until 2026-12-24; revision 10): recolab 0.940 and 26 within, bullet 0.941 and 25 (revision
+// 8, the exact layout: 0.936 and 24; revision 6's coupled bounds: 0.906 and 26; revision 5: 0.913 and 20).
+// The whole set's figures are decided by the chaotic robots: moving the start by 1 um or 0.1 mm moved the
+// first 32's Spearman between 0.86 and 0.95 on both engines (docs/fidelity.md), so a change of rounding may
+// move them.
 constexpr double kTargetSpearman = 0.9;       // all moving robots, and the robust ones, on either engine
-constexpr int kRobotEngineWithinFloor = 38;   // of all 47 moving robots (41 today)
+constexpr int kRobotEngineWithinFloor = 38;   // of all 47 moving robots (42 today)
 constexpr int kBulletEngineWithinFloor = 37;  // (40 today)
 constexpr int kMaxInvalid = 0;                // target 0
 constexpr int kMinMoving = 45;                // robots with moves = 1 in index.csv (47 today)

@@ -15,6 +15,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "recolab/common/range.hpp"
@@ -27,6 +28,14 @@ namespace recolab::cli {
 class UsageError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
+  /// With the usage to print after the message instead of the command's (a benchmark's own options).
+  UsageError(const std::string& what, std::string usage)
+      : std::runtime_error(what), usage_(std::move(usage)) {}
+  /// The usage to print, or empty for the command's.
+  const std::string& usage() const { return usage_; }
+
+ private:
+  std::string usage_;
 };
 
 /// Parsed arguments of one subcommand. Declare what you accept, then read values.

@@ -285,7 +285,12 @@ int runBench(Args& args) {
   if (!benchmark)
     throw UsageError("unknown benchmark '" + target + "' (known: " + benchmarkRegistry().known() +
                      "; the target comes first)");
-  return benchmark->run(args);
+  try {
+    return benchmark->run(args);
+  } catch (const UsageError& e) {
+    // The target's own options, not every target's.
+    throw UsageError(e.what(), e.usage().empty() ? benchmark->usage : e.usage());
+  }
 }
 
 const char* kSimUsage =

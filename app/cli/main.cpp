@@ -280,7 +280,8 @@ int main(int argc, char** argv) {
     Args parsed(name, args);
     return cmd.run(parsed);
   } catch (const UsageError& e) {
-    std::cerr << "recolab-cli " << name << ": " << e.what() << "\n\n" << cmd.help();
+    std::cerr << "recolab-cli " << name << ": " << e.what() << "\n\n"
+              << (e.usage().empty() ? cmd.help() : e.usage());
     return 2;
   } catch (const recolab::Error& e) {
     std::cerr << "recolab-cli " << name << ": error: " << e.what() << "\n";

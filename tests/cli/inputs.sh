@@ -141,6 +141,14 @@ done
 run_cli 1 plan --goal nan,0
 expect_contains "$out" "goal 'nan,0': not a goal of arena 'open' (it has A) and not X,Y"
 echo "ok: ${#range_cases[@]} out-of-range numeric options refused"
+# A benchmark's refused option is followed by that benchmark's options, not by every target's.
+run_cli 2 bench evolve --threads 1
+expect_contains "$out" "--threads: must be in [2, 4096], got 1"
+expect_contains "$out" "recolab-cli bench evolve [--preset NAME]"
+[[ $out != *"bench TARGET"* && $out != *"bench sim [--json]"* ]] || fail "bench evolve's misuse printed other targets' usage: $out"
+run_cli 2 bench nosuch
+expect_contains "$out" "usage: recolab-cli bench TARGET"
+echo "ok: a benchmark's misuse shows its own options"
 
 # --- parser limits --------------------------------------------------------------------------------------
 printf '{"ea": {"mu": 3},\n "sim": {"seconds": 1e309}}\n' >big.json

@@ -160,7 +160,6 @@ bool symmetricSolve(double* __restrict a, double* __restrict x, std::size_t n) {
       const double q = ac[r] / p;
       if (q == 0) continue;
       double* __restrict ar = a + r * n;
-      // Pairs of SSE2 doubles (every x86-64 has them; the same bits as one at a time).
       std::size_t k = r;
       if ((n - k) % 2 != 0) ar[k] -= q * ac[k], ++k;
       const __m128d qq = _mm_set1_pd(q);

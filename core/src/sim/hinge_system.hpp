@@ -115,13 +115,9 @@ struct HingeSystem {
   /// J_i · M⁻¹J_kᵀ over the bodies rows i and k share (rows are stored divided by their effective mass;
   /// `i`'s Jacobian is restored by dividing by its jacDiagInv). `fixed`: the index of the fixed body.
   static double coupling(const lanes::Row& i, const lanes::Row& k, int fixed) {
-    using namespace lanes;
-    Lane sum = zeroLane();
-    if (i.a != fixed && i.a == k.a) sum = add(sum, add(mul(i.jLinA, k.mLinA), mul(i.jAngA, k.mAngA)));
-    if (i.a != fixed && i.a == k.b) sum = add(sum, add(mul(i.jLinA, k.mLinB), mul(i.jAngA, k.mAngB)));
-    if (i.b != fixed && i.b == k.a) sum = add(sum, add(mul(i.jLinB, k.mLinA), mul(i.jAngB, k.mAngA)));
-    if (i.b != fixed && i.b == k.b) sum = add(sum, add(mul(i.jLinB, k.mLinB), mul(i.jAngB, k.mAngB)));
-    return static_cast<double>(hsum(sum)) / static_cast<double>(i.jacDiagInv);
+    double out = 0;
+    couplings(&i, k, fixed, &out, 1, 1);
+    return out;
   }
   /// coupling(rp[k], r, fixed) for `count` rows rp[0..count) of one hinge (which share their bodies: which
   /// sides meet is decided once), into out[k · step]; the same bits as that many calls of coupling().

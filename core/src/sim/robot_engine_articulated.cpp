@@ -157,6 +157,51 @@ void RobotEngine::Impl::articulatedResponses(int m, int firstContact, DeltaV* v)
                        [&at, i](int p, int k) { return at(i, p, k); });
 }
 
+// The rows' velocities y₀ (the hinges alone applied to `v`) and couplings S(i, j) = J_i · w_j from their
+// responses w_j (physics revisions 6 to 10).
+void RobotEngine::Impl::responseCouplings(int m, const DeltaV* v) {
+  RowLcp& ar = art;
+  const std::size_t stride = bodies.size() + 1;
+  const int ms = ar.stride;
+  for (int i = 0; i < m; ++i) {
+    const Row& r = *ar.rows[static_cast<std::size_t>(i)];
+    // Rows are stored divided by their free effective mass K = 1/jacDiagInv: J·x = K (jStored·x).
+    const float k = r.jacDiagInv > 0 ? 1.0f / r.jacDiagInv : 0.0f;
+    ar.y[static_cast<std::size_t>(i)] = k * dot4(r.jLinA, r.jAngA, r.jLinB, r.jAngB, v[r.a], v[r.b]);
+  }
+  for (int i = 0; i < m; ++i) {
+    const Row& r = *ar.rows[static_cast<std::size_t>(i)];
+    const float k = r.jacDiagInv > 0 ? 1.0f / r.jacDiagInv : 0.0f;
+    float* si = ar.s.data() + static_cast<std::size_t>(i) * static_cast<std::size_t>(ms);
+    // Four columns at a time: their dot products summed lane by lane after a transpose, in hsum()'s order
+    // ((x0 + x2) + (x1 + x3)), so each is bit for bit dot4()'s.
+    int j = 0;
+    for (; j + 4 <= i + 1; j += 4) {
+      __m128 d[4];
+      for (int u = 0; u < 4; ++u) {
+        const DeltaV* w = ar.response.data() + static_cast<std::size_t>(j + u) * stride;
+        d[u] = _mm_add_ps(_mm_add_ps(_mm_mul_ps(r.jLinA, w[r.a].lin), _mm_mul_ps(r.jAngA, w[r.a].ang)),
+                          _mm_add_ps(_mm_mul_ps(r.jLinB, w[r.b].lin), _mm_mul_ps(r.jAngB, w[r.b].ang)));
+      }
+      _MM_TRANSPOSE4_PS(d[0], d[1], d[2], d[3]);
+      alignas(16) float out[4];
+      _mm_store_ps(out,
+                   _mm_mul_ps(_mm_set1_ps(k), _mm_add_ps(_mm_add_ps(d[0], d[2]), _mm_add_ps(d[1], d[3]))));
+      for (int u = 0; u < 4; ++u) {
+        si[j + u] = out[u];
+        ar.s[static_cast<std::size_t>(j + u) * static_cast<std::size_t>(ms) + static_cast<std::size_t>(i)] =
+            out[u];
+      }
+    }
+    for (; j <= i; ++j) {
+      const DeltaV* w = ar.response.data() + static_cast<std::size_t>(j) * stride;
+      const float sij = k * dot4(r.jLinA, r.jAngA, r.jLinB, r.jAngB, w[r.a], w[r.b]);
+      si[j] = sij;
+      ar.s[static_cast<std::size_t>(j) * static_cast<std::size_t>(ms) + static_cast<std::size_t>(i)] = sij;
+    }
+  }
+}
+
 // The rows' couplings S = D − YᵀY into art.s and their velocities y₀ after the hinges alone are solved into
 // art.y (physics revision 11). B(i): the couplings J_h M⁻¹J_iᵀ of row i to the hinges on its bodies; Y = L⁻¹B
 // their forward solve through the hinge factor A = L Lᵀ, so that YᵀY = Bᵀ A⁻¹ B; D(i, j) = J_i M⁻¹J_jᵀ,
@@ -223,7 +268,6 @@ void RobotEngine::Impl::schurCouplings(int m, const DeltaV* v) {
 // solves the hinges again for them.
 void RobotEngine::Impl::solveArticulated(DeltaV* v) {
   RowLcp& ar = art;
-  const std::size_t stride = bodies.size() + 1;
   ar.rows.clear();
   for (int r : motorRows) ar.rows.push_back(&jointRows[static_cast<std::size_t>(r)]);
   const int firstContact = static_cast<int>(ar.rows.size());
@@ -234,51 +278,20 @@ void RobotEngine::Impl::solveArticulated(DeltaV* v) {
   growArticulated(static_cast<std::size_t>(m));
   const int ms = ar.stride;
 
-  if (params.schurRows)
+  if (params.schurRows) {
     schurCouplings(m, v);  // and y₀
-  else
+  } else {
     articulatedResponses(m, firstContact, v);  // and the hinges alone
+    responseCouplings(m, v);
+  }
   for (int i = 0; i < m; ++i) {
     const Row& r = *ar.rows[static_cast<std::size_t>(i)];
     // Rows are stored divided by their free effective mass K = 1/jacDiagInv: J·x = K (jStored·x).
     const float k = r.jacDiagInv > 0 ? 1.0f / r.jacDiagInv : 0.0f;
-    if (!params.schurRows)
-      ar.y[static_cast<std::size_t>(i)] = k * dot4(r.jLinA, r.jAngA, r.jLinB, r.jAngB, v[r.a], v[r.b]);
     ar.target[static_cast<std::size_t>(i)] = k * r.rhs;
     ar.cfm[static_cast<std::size_t>(i)] = r.softGamma * k;
     ar.normal[static_cast<std::size_t>(i)] = i >= firstFriction ? firstContact + r.contact : -1;
     ar.lambda[static_cast<std::size_t>(i)] = i >= firstContact && i < firstFriction ? r.applied : 0.0f;
-  }
-  for (int i = 0; i < m && !params.schurRows; ++i) {
-    const Row& r = *ar.rows[static_cast<std::size_t>(i)];
-    const float k = r.jacDiagInv > 0 ? 1.0f / r.jacDiagInv : 0.0f;
-    float* si = ar.s.data() + static_cast<std::size_t>(i) * static_cast<std::size_t>(ms);
-    // Four columns at a time: their dot products summed lane by lane after a transpose, in hsum()'s order
-    // ((x0 + x2) + (x1 + x3)), so each is bit for bit dot4()'s.
-    int j = 0;
-    for (; j + 4 <= i + 1; j += 4) {
-      __m128 d[4];
-      for (int u = 0; u < 4; ++u) {
-        const DeltaV* w = ar.response.data() + static_cast<std::size_t>(j + u) * stride;
-        d[u] = _mm_add_ps(_mm_add_ps(_mm_mul_ps(r.jLinA, w[r.a].lin), _mm_mul_ps(r.jAngA, w[r.a].ang)),
-                          _mm_add_ps(_mm_mul_ps(r.jLinB, w[r.b].lin), _mm_mul_ps(r.jAngB, w[r.b].ang)));
-      }
-      _MM_TRANSPOSE4_PS(d[0], d[1], d[2], d[3]);
-      alignas(16) float out[4];
-      _mm_store_ps(out,
-                   _mm_mul_ps(_mm_set1_ps(k), _mm_add_ps(_mm_add_ps(d[0], d[2]), _mm_add_ps(d[1], d[3]))));
-      for (int u = 0; u < 4; ++u) {
-        si[j + u] = out[u];
-        ar.s[static_cast<std::size_t>(j + u) * static_cast<std::size_t>(ms) + static_cast<std::size_t>(i)] =
-            out[u];
-      }
-    }
-    for (; j <= i; ++j) {
-      const DeltaV* w = ar.response.data() + static_cast<std::size_t>(j) * stride;
-      const float sij = k * dot4(r.jLinA, r.jAngA, r.jLinB, r.jAngB, w[r.a], w[r.b]);
-      si[j] = sij;
-      ar.s[static_cast<std::size_t>(j) * static_cast<std::size_t>(ms) + static_cast<std::size_t>(i)] = sij;
-    }
   }
   // Warm start: the contacts' impulses of the last step.
   for (int j = firstContact; j < firstFriction; ++j) {

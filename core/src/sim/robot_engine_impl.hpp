@@ -137,6 +137,7 @@ struct RobotEngine::Impl {
   template <typename Solution>
   inline void responseFromHinges(const Row& mr, DeltaV* w, const Solution& x);
   inline void articulatedResponses(int m, int firstContact, DeltaV* v);
+  inline void responseCouplings(int m, const DeltaV* v);
   inline void schurCouplings(int m, const DeltaV* v);
   inline void solveRows(int m, int firstFriction);
   inline void finishArticulated(DeltaV* v, int m);

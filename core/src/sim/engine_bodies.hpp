@@ -54,9 +54,8 @@ struct Box {
   }
   btTransform world = btTransform::getIdentity();
   btVector3 aabbMin{0, 0, 0}, aabbMax{0, 0, 0};
-  std::uint64_t worldStep = ~0ull, aabbStep = ~0ull, centreStep = ~0ull;  // the step each was computed for
-  btVector3 centre{0, 0, 0};                                              // world
-  btScalar radius = 0;                                                    // of its bounding sphere
+  std::uint64_t worldStep = ~0ull, aabbStep = ~0ull;  // the step each was computed for
+  btScalar radius = 0;                                // of its bounding sphere
 };
 struct ArenaBox {
   explicit ArenaBox(const btVector3& h) : half(h), shape(h) {}

@@ -227,6 +227,30 @@ inline bool overlap(const btVector3& a0, const btVector3& a1, const btVector3& b
 
 }  // namespace
 
+bool boxFacesSeparate(const btTransform& ta, const btVector3& ha, const btTransform& tb,
+                      const btVector3& hb) {
+  constexpr btScalar kFaceSlack = 1e-5f;
+  const btVector3 p = tb.getOrigin() - ta.getOrigin();
+  const btVector3 size = ta.getOrigin().absolute() + tb.getOrigin().absolute() + ha + hb;
+  const btScalar slack = kFaceSlack * (1 + size.x() + size.y() + size.z());
+  const btMatrix3x3& ra = ta.getBasis();
+  const btMatrix3x3& rb = tb.getBasis();
+  // q[i][j] = |column i of A's basis · column j of B's|
+  btScalar q[3][3];
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      q[i][j] = btFabs(ra[0][i] * rb[0][j] + ra[1][i] * rb[1][j] + ra[2][i] * rb[2][j]);
+  for (int i = 0; i < 3; ++i) {
+    const btScalar d = btFabs(p.x() * ra[0][i] + p.y() * ra[1][i] + p.z() * ra[2][i]);
+    if (d - (ha[i] + hb[0] * q[i][0] + hb[1] * q[i][1] + hb[2] * q[i][2]) > slack) return true;
+  }
+  for (int j = 0; j < 3; ++j) {
+    const btScalar d = btFabs(p.x() * rb[0][j] + p.y() * rb[1][j] + p.z() * rb[2][j]);
+    if (d - (hb[j] + ha[0] * q[0][j] + ha[1] * q[1][j] + ha[2] * q[2][j]) > slack) return true;
+  }
+  return false;
+}
+
 // The floor: a box's corners below z = 0 (see floor_contact.cpp for the same test in Bullet's world).
 inline const btTransform& Contacts::boxWorld(Box& box) {
   if (box.worldStep != steps) {
@@ -234,14 +258,6 @@ inline const btTransform& Contacts::boxWorld(Box& box) {
     box.worldStep = steps;
   }
   return box.world;
-}
-
-inline const btVector3& Contacts::boxCentre(Box& box) {
-  if (box.centreStep != steps) {
-    box.centre = bodies[static_cast<std::size_t>(box.body)].pose(box.local.getOrigin());
-    box.centreStep = steps;
-  }
-  return box.centre;
 }
 
 inline void Contacts::boxAabb(Box& box) {
@@ -314,8 +330,17 @@ inline void Contacts::boxAabb(Box& box) {
 // btBoxBoxDetector is a port), its GJK/EPA test when a cylinder is in the pair (one point a step, found
 // anew).
 inline void Contacts::pairContacts(Manifold& m, const Box& a, const btTransform& worldB,
-                                   const btBoxShape& boxB, const btConvexShape& shapeB, bool cylinderB,
-                                   const btTransform& ta, const btTransform& tb) {
+                                   const btVector3& halfB, const btBoxShape& boxB,
+                                   const btConvexShape& shapeB, bool cylinderB, const btTransform& ta,
+                                   const btTransform& tb) {
+  if (!a.cylinder && !cylinderB && boxFacesSeparate(a.world, a.half, worldB, halfB)) {
+    // No new point, as the box-box test would find.
+    if (params.freshContacts)
+      m.clear();
+    else
+      refresh(m, ta, tb);
+    return;
+  }
   btDiscreteCollisionDetectorInterface::ClosestPointInput input;
   input.m_transformA = a.world;
   input.m_transformB = worldB;
@@ -400,9 +425,30 @@ void Contacts::build(const std::vector<Joint>& joints) {
           pairManifolds[k].rowEnd = static_cast<int>(pairManifolds.size());
       }
       g.count = static_cast<int>(pairManifolds.size()) - g.first;
+      g.firstRow = static_cast<int>(rows.size());
+      for (int i = g.first; i < g.first + g.count;) {
+        Row r;
+        r.box = pairManifolds[static_cast<std::size_t>(i)].box;
+        r.first = i;
+        r.end = pairManifolds[static_cast<std::size_t>(i)].rowEnd;
+        const btScalar reach = boxes[static_cast<std::size_t>(r.box)]->radius + bb.radius;
+        r.reach2 = reach * reach;
+        rows.push_back(r);
+        i = r.end;
+      }
+      g.rowCount = static_cast<int>(rows.size()) - g.firstRow;
       groups.push_back(g);
     }
   }
+  pairOther.clear();
+  pairReach2.clear();
+  for (const Manifold& m : pairManifolds) {
+    pairOther.push_back(m.other);
+    const btScalar ra = boxes[static_cast<std::size_t>(m.box)]->radius;
+    const btScalar r = m.other >= 0 ? ra + boxes[static_cast<std::size_t>(m.other)]->radius : ra;
+    pairReach2.push_back(r * r);
+  }
+  centres.assign(boxes.size(), btVector3(0, 0, 0));
 }
 
 void Contacts::collide() {
@@ -420,9 +466,16 @@ void Contacts::collide() {
       if (m.count) active.push_back(&m);
     }
   }
+  if (groups.empty()) return;
+  for (std::size_t i = 0; i < boxes.size(); ++i) {
+    const Box& box = *boxes[i];
+    centres[i] = bodies[static_cast<std::size_t>(box.body)].pose(box.local.getOrigin());
+  }
   for (PairGroup& g : groups) {
     const Body& ba = bodies[static_cast<std::size_t>(g.bodyA)];
-    // Bounding spheres first; then the boxes' AABBs.
+    // Bounding spheres first; then the boxes' AABBs. A group that had no points last step has none to
+    // clear when its pairs are culled.
+    const bool had = g.touching;
     bool near;
     if (g.bodyB >= 0) {
       const Body& bb = bodies[static_cast<std::size_t>(g.bodyB)];
@@ -437,48 +490,59 @@ void Contacts::collide() {
       near = (closest - c).length2() <= ba.radius * ba.radius;
     }
     if (!near) {
-      if (g.touching) {
+      if (had) {
         for (int i = g.first; i < g.first + g.count; ++i) pairManifolds[static_cast<std::size_t>(i)].clear();
         g.touching = false;
       }
       continue;
     }
     bool touching = false;
-    for (int i = g.first; i < g.first + g.count; ++i) {
-      Manifold& m = pairManifolds[static_cast<std::size_t>(i)];
-      Box& a = *boxes[static_cast<std::size_t>(m.box)];
-      // Bounding spheres, then bounding boxes, then the exact test.
-      const btVector3& ca = boxCentre(a);
-      if (m.other >= 0) {
+    if (g.bodyB >= 0) {
+      const Body& bb = bodies[static_cast<std::size_t>(g.bodyB)];
+      const btVector3& cb = bb.pose.getOrigin();
+      for (int r = g.firstRow; r < g.firstRow + g.rowCount; ++r) {
+        const Row& row = rows[static_cast<std::size_t>(r)];
+        const btVector3& ca = centres[static_cast<std::size_t>(row.box)];
         // A box of A that does not reach B's bounding sphere skips its whole row of B's boxes.
-        const Body& bb = bodies[static_cast<std::size_t>(g.bodyB)];
-        const btScalar reach = a.radius + bb.radius;
-        if ((ca - bb.pose.getOrigin()).length2() > reach * reach) {
-          const int rowEnd = m.rowEnd;
-          for (; i < rowEnd; ++i) pairManifolds[static_cast<std::size_t>(i)].clear();
-          --i;
+        if ((ca - cb).length2() > row.reach2) {
+          if (had)
+            for (int i = row.first; i < row.end; ++i) pairManifolds[static_cast<std::size_t>(i)].clear();
           continue;
         }
-        Box& b = *boxes[static_cast<std::size_t>(m.other)];
-        const btScalar r = a.radius + b.radius;
-        if ((ca - boxCentre(b)).length2() > r * r) {
-          m.clear();
-          continue;
+        for (int i = row.first; i < row.end; ++i) {
+          // Bounding spheres, then bounding boxes, then the exact test.
+          const int other = pairOther[static_cast<std::size_t>(i)];
+          if ((ca - centres[static_cast<std::size_t>(other)]).length2() >
+              pairReach2[static_cast<std::size_t>(i)]) {
+            if (had) pairManifolds[static_cast<std::size_t>(i)].clear();
+            continue;
+          }
+          Manifold& m = pairManifolds[static_cast<std::size_t>(i)];
+          Box& a = *boxes[static_cast<std::size_t>(row.box)];
+          Box& b = *boxes[static_cast<std::size_t>(other)];
+          boxAabb(a);
+          boxAabb(b);
+          if (!overlap(a.aabbMin, a.aabbMax, b.aabbMin, b.aabbMax)) {
+            m.clear();
+            continue;
+          }
+          pairContacts(m, a, b.world, b.half, b.shape, b.convex(), b.cylinder, ba.pose, bb.pose);
+          if (m.count) {
+            active.push_back(&m);
+            touching = true;
+          }
         }
-        boxAabb(a);
-        boxAabb(b);
-        if (!overlap(a.aabbMin, a.aabbMax, b.aabbMin, b.aabbMax)) {
-          m.clear();
-          continue;
-        }
-        pairContacts(m, a, b.world, b.shape, b.convex(), b.cylinder, ba.pose,
-                     bodies[static_cast<std::size_t>(g.bodyB)].pose);
-      } else {
-        const ArenaBox& sb = *arenaBoxes[static_cast<std::size_t>(m.arenaBox)];
+      }
+    } else {
+      const ArenaBox& sb = *arenaBoxes[static_cast<std::size_t>(g.arenaBox)];
+      for (int i = g.first; i < g.first + g.count; ++i) {
+        Manifold& m = pairManifolds[static_cast<std::size_t>(i)];
+        Box& a = *boxes[static_cast<std::size_t>(m.box)];
+        const btVector3& ca = centres[static_cast<std::size_t>(m.box)];
         btVector3 closest = ca;
         closest.setMax(sb.aabbMin);
         closest.setMin(sb.aabbMax);
-        if ((closest - ca).length2() > a.radius * a.radius) {
+        if ((closest - ca).length2() > pairReach2[static_cast<std::size_t>(i)]) {
           m.clear();
           continue;
         }
@@ -487,11 +551,11 @@ void Contacts::collide() {
           m.clear();
           continue;
         }
-        pairContacts(m, a, sb.pose, sb.shape, sb.shape, false, ba.pose, btTransform::getIdentity());
-      }
-      if (m.count) {
-        active.push_back(&m);
-        touching = true;
+        pairContacts(m, a, sb.pose, sb.half, sb.shape, sb.shape, false, ba.pose, btTransform::getIdentity());
+        if (m.count) {
+          active.push_back(&m);
+          touching = true;
+        }
       }
     }
     g.touching = touching;

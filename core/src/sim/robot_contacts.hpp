@@ -4,8 +4,9 @@
 // manifold per pair: box corners under the floor, ODE's box-box test (Bullet's btBoxBoxDetector) between
 // boxes, GJK/EPA where a cylinder is in the pair; found anew every step as ODE finds them for RoboGen
 // (EngineParams::freshContacts), or kept in Bullet-style persistent manifolds (physics revision 4).
-// Bounding spheres, then boxes' AABBs, cull the pairs before the exact tests. robot_engine_step.cpp turns
-// the active manifolds' points into contact and friction rows. Internal to the simulator.
+// Bounding spheres, then boxes' AABBs, then the boxes' face axes cull the pairs before the exact tests.
+// robot_engine_step.cpp turns the active manifolds' points into contact and friction rows. Internal to the
+// simulator.
 
 #pragma once
 
@@ -48,6 +49,14 @@ struct Manifold {
   }
 };
 
+// Whether one of the six face axes of two boxes (world poses, half extents) separates them by more than
+// the rounding of ODE's box-box test could take back. That test (btBoxBoxDetector's dBoxBox2) returns no
+// point when any of the fifteen axes separates the boxes, so a pair found apart here gets no point from it:
+// the test is skipped, with the same result. The slack is `kFaceSlack` times one metre plus the boxes'
+// coordinates and half extents: about eighty times single precision's rounding of the test's few
+// operations on numbers that large.
+bool boxFacesSeparate(const btTransform& ta, const btVector3& ha, const btTransform& tb, const btVector3& hb);
+
 struct Contacts {
   /// `bodies` and `params` are the engine's, referred to for the contacts' life.
   Contacts(const std::vector<Body>& bodies, const EngineParams& params) : bodies(bodies), params(params) {}
@@ -71,24 +80,36 @@ struct Contacts {
   struct PairGroup {
     int bodyA = 0, bodyB = -1, arenaBox = -1;
     int first = 0, count = 0;
-    bool touching = false;  // some manifold of the group has points
+    int firstRow = 0, rowCount = 0;  // two robot bodies: its rows in `rows`
+    bool touching = false;           // some manifold of the group has points
   };
   std::vector<PairGroup> groups;
   std::uint64_t steps = 0;
   std::vector<Manifold*> active;  // manifolds with points, this step
 
  private:
-  // A box's world pose, centre and AABB, each worked out once per step when first needed.
+  // What the culling of robot box pairs reads, apart from the large manifolds so that a step reads a few
+  // contiguous cache lines: the group's boxes of A, each a row of pair manifolds against B's boxes, with
+  // the squared reach of its bounding sphere to B's; each pair manifold's box of B and the squared sum of
+  // the two boxes' radii; every box's bounding-sphere centre in the world, worked out once a step.
+  struct Row {
+    int box = 0, first = 0, end = 0;  // robot box of A, its pair manifolds [first, end)
+    btScalar reach2 = 0;              // (its radius + B's body radius)²
+  };
+  std::vector<Row> rows;
+  std::vector<int> pairOther;        // parallel to pairManifolds: the robot box of B, or -1
+  std::vector<btScalar> pairReach2;  // parallel to pairManifolds: (radius A + radius B)², or radius A²
+  std::vector<btVector3> centres;    // parallel to boxes, this step
+  // A box's world pose and AABB, each worked out once per step when first needed.
   const btTransform& boxWorld(Box& box);
-  const btVector3& boxCentre(Box& box);
   void boxAabb(Box& box);
   // The points of floor manifold `m` (its box against the floor).
   void floorContacts(Manifold& m);
   // The points of pair manifold `m`: robot box `a` against a box or cylinder of B (ta, tb: the two bodies'
   // poses; the identity for an arena box).
-  void pairContacts(Manifold& m, const Box& a, const btTransform& worldB, const btBoxShape& boxB,
-                    const btConvexShape& shapeB, bool cylinderB, const btTransform& ta,
-                    const btTransform& tb);
+  void pairContacts(Manifold& m, const Box& a, const btTransform& worldB, const btVector3& halfB,
+                    const btBoxShape& boxB, const btConvexShape& shapeB, bool cylinderB,
+                    const btTransform& ta, const btTransform& tb);
 };
 
 }  // namespace recolab::sim::detail

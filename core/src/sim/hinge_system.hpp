@@ -127,15 +127,29 @@ struct HingeSystem {
     const Row& i0 = rp[0];
     const bool aa = i0.a != fixed && i0.a == r.a, ab = i0.a != fixed && i0.a == r.b;
     const bool ba = i0.b != fixed && i0.b == r.a, bb = i0.b != fixed && i0.b == r.b;
-    for (int k = 0; k < count; ++k) {
-      const Row& i = rp[k];
+    auto dot = [&](const Row& i) __attribute__((always_inline)) {
       Lane sum = zeroLane();
       if (aa) sum = add(sum, add(mul(i.jLinA, r.mLinA), mul(i.jAngA, r.mAngA)));
       if (ab) sum = add(sum, add(mul(i.jLinA, r.mLinB), mul(i.jAngA, r.mAngB)));
       if (ba) sum = add(sum, add(mul(i.jLinB, r.mLinA), mul(i.jAngB, r.mAngA)));
       if (bb) sum = add(sum, add(mul(i.jLinB, r.mLinB), mul(i.jAngB, r.mAngB)));
-      out[k * step] = static_cast<double>(hsum(sum)) / static_cast<double>(i.jacDiagInv);
+      return sum;
+    };
+    int k = 0;
+    // Two rows at a time: both horizontal sums (hsum()'s additions, in its order) and both divisions in
+    // SSE2 lanes.
+    for (; k + 1 < count; k += 2) {
+      const Lane s0 = dot(rp[k]), s1 = dot(rp[k + 1]);
+      const __m128 lo = _mm_unpacklo_ps(s0, s1), hi = _mm_unpackhi_ps(s0, s1);
+      const __m128 pair = _mm_add_ps(lo, hi);
+      const __m128 sums = _mm_add_ps(pair, _mm_movehl_ps(pair, pair));  // hsum(s0), hsum(s1)
+      const __m128d q = _mm_div_pd(_mm_cvtps_pd(sums), _mm_set_pd(static_cast<double>(rp[k + 1].jacDiagInv),
+                                                                  static_cast<double>(rp[k].jacDiagInv)));
+      _mm_storel_pd(out + k * step, q);
+      _mm_storeh_pd(out + (k + 1) * step, q);
     }
+    for (; k < count; ++k)
+      out[k * step] = static_cast<double>(hsum(dot(rp[k]))) / static_cast<double>(rp[k].jacDiagInv);
   }
   /// Builds and factorises A for this step's rows (`first` set; `rows`: the engine's hinge rows). False if
   /// a hinge's rows are degenerate (the step then falls back to Gauss-Seidel passes).

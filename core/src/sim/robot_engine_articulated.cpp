@@ -243,6 +243,14 @@ void RobotEngine::Impl::schurCouplings(int m, const DeltaV* v) {
   gramQuads(reinterpret_cast<const Quad*>(d.xs.data()), fours, static_cast<int>(block), ar.gram.data(),
             static_cast<int>(gs));
   const double* gz = ar.gram.data() + static_cast<std::size_t>(m) * gs;  // Y(i) · z
+  // D(i, j) is non-zero where rows i and j share a free body. Each row's free bodies as bits (body b at
+  // b % 64): rows whose bits do not meet share none; the others are checked body by body.
+  std::uint64_t* bits = ar.bodyBits.data();
+  for (int i = 0; i < m; ++i) {
+    const Row& r = *ar.rows[static_cast<std::size_t>(i)];
+    bits[i] = (r.a == fixed ? 0 : std::uint64_t{1} << (r.a % 64)) |
+              (r.b == fixed ? 0 : std::uint64_t{1} << (r.b % 64));
+  }
   for (int i = 0; i < m; ++i) {
     const Row& ri = *ar.rows[static_cast<std::size_t>(i)];
     // Rows are stored divided by their free effective mass K = 1/jacDiagInv: J·x = K (jStored·x).
@@ -252,10 +260,13 @@ void RobotEngine::Impl::schurCouplings(int m, const DeltaV* v) {
     float* si = ar.s.data() + static_cast<std::size_t>(i) * ms;
     const double* gi = ar.gram.data() + static_cast<std::size_t>(i) * gs;
     for (int j = 0; j <= i; ++j) {
-      const Row& rj = *ar.rows[static_cast<std::size_t>(j)];
-      const bool shared = (ri.a != fixed && (ri.a == rj.a || ri.a == rj.b)) ||
-                          (ri.b != fixed && (ri.b == rj.a || ri.b == rj.b));
-      const double dij = shared ? HingeSystem::coupling(ri, rj, fixed) : 0.0;
+      double dij = 0.0;
+      if (bits[i] & bits[j]) {
+        const Row& rj = *ar.rows[static_cast<std::size_t>(j)];
+        const bool shared = (ri.a != fixed && (ri.a == rj.a || ri.a == rj.b)) ||
+                            (ri.b != fixed && (ri.b == rj.a || ri.b == rj.b));
+        if (shared) dij = HingeSystem::coupling(ri, rj, fixed);
+      }
       const auto sij = static_cast<float>(dij - gi[j]);
       si[j] = sij;
       ar.s[static_cast<std::size_t>(j) * ms + static_cast<std::size_t>(i)] = sij;

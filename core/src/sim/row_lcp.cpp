@@ -18,6 +18,7 @@ bool RowLcp::grow(std::size_t m, std::size_t bodies) {
   const auto n = static_cast<std::size_t>(stride);
   ar.rows.reserve(n);
   ar.normal.resize(n);
+  ar.bodyBits.resize(n);
   ar.response.resize(n * bodies);
   ar.s.resize(n * n);
   ar.y.resize(n);

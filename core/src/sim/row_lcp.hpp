@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 #include "engine_lanes.hpp"
@@ -32,10 +33,11 @@ struct RowLcp {
   using Row = lanes::Row;
   using DeltaV = lanes::DeltaV;
   enum : char { kIsFree, kAtLower, kAtUpper, kIsFixed };  // a row's set in block principal pivoting
-  std::vector<Row*> rows;        // motors, contact normals, friction, in solving order
-  std::vector<int> normal;       // friction rows: index in `rows` of their contact's normal row; else −1
-  std::vector<DeltaV> response;  // rows × (bodies + fixed)
-  std::vector<float> s;          // rows × rows, S(i, j) at [i * stride + j]
+  std::vector<Row*> rows;   // motors, contact normals, friction, in solving order
+  std::vector<int> normal;  // friction rows: index in `rows` of their contact's normal row; else −1
+  std::vector<std::uint64_t> bodyBits;  // the rows' free bodies as bits, body b at bit b % 64 (schurRows)
+  std::vector<DeltaV> response;         // rows × (bodies + fixed)
+  std::vector<float> s;                 // rows × rows, S(i, j) at [i * stride + j]
   std::vector<float> y, target, cfm, lambda;
   std::vector<float> savedLambda, savedY;  // before pivoting
   std::vector<int> free;                   // pivoting: the free rows

@@ -39,7 +39,7 @@ int runLearnBench(Args& args) {
   const long long parts = args.integerIn("--parts", 1, 30).value_or(10);
   const std::string rewardName = args.string("--reward", "euclid");
   const long long iterations =
-      args.integerIn("--iterations", 1, 1000).value_or(sim::SimConfig{}.solverIterations);
+      args.integerIn("--iterations", 1, kMaxCliIterations).value_or(sim::SimConfig{}.solverIterations);
   const sim::Engine engine = engineOption(args);
   finishBench(args);
 

@@ -94,7 +94,8 @@ int runSimulate(Args& args) {
   const auto geometry = args.option("--geometry");
   const bool json = args.flag("--json");
   const sim::Engine engine = engineOption(args);
-  const long long iterations = args.integer("--iterations", sim::SimConfig{}.solverIterations);
+  const long long iterations =
+      args.integerIn("--iterations", 1, kMaxCliIterations).value_or(sim::SimConfig{}.solverIterations);
   const std::string solverName =
       args.string("--joint-solver", std::string(sim::jointSolverName(sim::SimConfig{}.jointSolver)));
   const std::string irHits = fieldChoice(args, "--ir-hits", "/sim/irHits");
@@ -106,9 +107,6 @@ int runSimulate(Args& args) {
       !why.empty())
     throw UsageError("--seconds: " + why);
   if (seed < 0) throw UsageError("--seed: must not be negative, got " + std::to_string(seed));
-  if (iterations < 1 || iterations > kMaxCliIterations)
-    throw UsageError("--iterations: " + ValueRange{1.0, static_cast<double>(kMaxCliIterations)}.problem(
-                                            static_cast<double>(iterations), true));
   const std::optional<sim::JointSolver> solver = sim::jointSolverFromName(solverName);
   if (!solver)
     throw UsageError("--joint-solver: must be " + wordList(sim::kJointSolverWords) + ", got '" + solverName +

@@ -84,14 +84,12 @@ std::string check(const std::string& file, const body::BodyConstraints& limits, 
 }
 
 int runValidate(Args& args) {
-  const long long maxParts = args.integer("--max-parts", 0);
+  const long long maxParts = args.integerIn("--max-parts", 0, 1'000'000).value_or(0);
   const bool quiet = args.flag("--quiet", "-q");
   const bool json = args.flag("--json");
   const std::vector<std::string> files = args.positionals();
   args.finish();
   if (files.empty()) throw UsageError("no files given");
-  if (maxParts < 0 || maxParts > 1'000'000)
-    throw UsageError("--max-parts: " + ValueRange{0.0, 1e6}.problem(static_cast<double>(maxParts), true));
   body::BodyConstraints limits;
   limits.maxParts = static_cast<int>(maxParts);
   int bad = 0;

@@ -32,9 +32,9 @@ inline btVector3 vec(Lane l) {
 // (M⁻¹Jᵀ; zero on a fixed side, which points at a body whose velocity changes stay zero), the right-hand
 // side, the bounds and the accumulated impulse. No row has constraint-force mixing (Bullet's default 0).
 struct alignas(16) Row {
-  // Not zeroed: setRow() writes all eight lanes of every row it makes (a tenth of a hinge's rows' cost was
-  // clearing them first).
-  Row() {}  // NOLINT(modernize-use-equals-default): `= default` would have emplace_back() zero the lanes
+  // The lanes are not zeroed (`= default` would have emplace_back() clear them): setRow() writes all eight of
+  // every row it makes, and clearing them first was a tenth of a hinge's rows' instructions.
+  Row() {}
   Lane jLinA, jAngA, jLinB, jAngB;
   Lane mLinA, mAngA, mLinB, mAngB;
   float rhs = 0, jacDiagInv = 0, lower = 0, upper = 0, applied = 0;

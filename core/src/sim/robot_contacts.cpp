@@ -471,6 +471,11 @@ void Contacts::collide() {
     const Box& box = *boxes[i];
     centres[i] = bodies[static_cast<std::size_t>(box.body)].pose(box.local.getOrigin());
   }
+  // The culling's arrays, read through pointers the manifolds' stores cannot be taken to change.
+  const btVector3* const centre = centres.data();
+  const int* const others = pairOther.data();
+  const btScalar* const reach2 = pairReach2.data();
+  Manifold* const manifolds = pairManifolds.data();
   for (PairGroup& g : groups) {
     const Body& ba = bodies[static_cast<std::size_t>(g.bodyA)];
     // Bounding spheres first; then the boxes' AABBs. A group that had no points last step has none to
@@ -491,7 +496,7 @@ void Contacts::collide() {
     }
     if (!near) {
       if (had) {
-        for (int i = g.first; i < g.first + g.count; ++i) pairManifolds[static_cast<std::size_t>(i)].clear();
+        for (int i = g.first; i < g.first + g.count; ++i) manifolds[i].clear();
         g.touching = false;
       }
       continue;
@@ -502,22 +507,21 @@ void Contacts::collide() {
       const btVector3& cb = bb.pose.getOrigin();
       for (int r = g.firstRow; r < g.firstRow + g.rowCount; ++r) {
         const Row& row = rows[static_cast<std::size_t>(r)];
-        const btVector3& ca = centres[static_cast<std::size_t>(row.box)];
+        const btVector3& ca = centre[row.box];
         // A box of A that does not reach B's bounding sphere skips its whole row of B's boxes.
         if ((ca - cb).length2() > row.reach2) {
           if (had)
-            for (int i = row.first; i < row.end; ++i) pairManifolds[static_cast<std::size_t>(i)].clear();
+            for (int i = row.first; i < row.end; ++i) manifolds[i].clear();
           continue;
         }
         for (int i = row.first; i < row.end; ++i) {
           // Bounding spheres, then bounding boxes, then the exact test.
-          const int other = pairOther[static_cast<std::size_t>(i)];
-          if ((ca - centres[static_cast<std::size_t>(other)]).length2() >
-              pairReach2[static_cast<std::size_t>(i)]) {
-            if (had) pairManifolds[static_cast<std::size_t>(i)].clear();
+          const int other = others[i];
+          if ((ca - centre[other]).length2() > reach2[i]) {
+            if (had) manifolds[i].clear();
             continue;
           }
-          Manifold& m = pairManifolds[static_cast<std::size_t>(i)];
+          Manifold& m = manifolds[i];
           Box& a = *boxes[static_cast<std::size_t>(row.box)];
           Box& b = *boxes[static_cast<std::size_t>(other)];
           boxAabb(a);
@@ -536,13 +540,13 @@ void Contacts::collide() {
     } else {
       const ArenaBox& sb = *arenaBoxes[static_cast<std::size_t>(g.arenaBox)];
       for (int i = g.first; i < g.first + g.count; ++i) {
-        Manifold& m = pairManifolds[static_cast<std::size_t>(i)];
+        Manifold& m = manifolds[i];
         Box& a = *boxes[static_cast<std::size_t>(m.box)];
-        const btVector3& ca = centres[static_cast<std::size_t>(m.box)];
+        const btVector3& ca = centre[m.box];
         btVector3 closest = ca;
         closest.setMax(sb.aabbMin);
         closest.setMin(sb.aabbMax);
-        if ((closest - ca).length2() > pairReach2[static_cast<std::size_t>(i)]) {
+        if ((closest - ca).length2() > reach2[i]) {
           m.clear();
           continue;
         }

@@ -273,9 +273,15 @@ int runStudy(Args& args) {
     for (std::size_t i = 0; i < runs.size(); ++i) {
       const auto& s = statuses[i];
       const long long want = evolution::plannedEvaluations(runs[i].experiment);
-      std::printf("  %-28s %-8s generation %d/%d, %lld/%lld evaluations", runs[i].id.c_str(),
-                  kindName(s.kind), s.generation, runs[i].experiment.ea.generations,
-                  std::min(s.evaluations, want), want);
+      // A run with no complete generation yet (not even generation 0, the first population) has none
+      // to show.
+      if (s.generation >= 0)
+        std::printf("  %-28s %-8s generation %d/%d, %lld/%lld evaluations", runs[i].id.c_str(),
+                    kindName(s.kind), s.generation, runs[i].experiment.ea.generations,
+                    std::min(s.evaluations, want), want);
+      else
+        std::printf("  %-28s %-8s no generation yet of %d, %lld/%lld evaluations", runs[i].id.c_str(),
+                    kindName(s.kind), runs[i].experiment.ea.generations, std::min(s.evaluations, want), want);
       if (s.revision != 0) {
         std::printf(", physics revision %d", s.revision);
         ++otherRevisions;

@@ -40,6 +40,7 @@ runs="near-p4-s1 near-p4-s2 near-p4-s3 far-p4-s1 far-p4-s2 far-p4-s3"
 # --- an uninterrupted study --------------------------------------------------------------------------
 "$CLI" study study.json -o whole --list > list.txt
 grep -q "0 of 6 runs done; 72 of 72 evaluations left" list.txt || fail "--list before: $(cat list.txt)"
+grep -q "to do  *no generation yet of [0-9]*, 0/12 evaluations" list.txt || fail "--list of a run not begun: $(cat list.txt)"
 "$CLI" study study.json -o whole --threads 2 > whole.log
 for r in $runs; do
   [[ -s whole/runs/$r.json && -s whole/runs/$r.robot.json && -s whole/databases/$r.db ]] || fail "run $r: files missing"

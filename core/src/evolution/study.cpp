@@ -5,6 +5,8 @@
 #include <set>
 
 #include "recolab/common/paths.hpp"
+#include "recolab/learning/learning.hpp"
+#include "recolab/sim/config.hpp"
 
 namespace recolab::evolution {
 
@@ -200,10 +202,19 @@ Study studyFromJson(const JsonCursor& c, const fs::path& baseDir) {
 
   if (auto b = c.optional("budget")) {
     b->requireObject();
-    if (b->has("generations")) s.budget.generations = b->getIntField("generations", 0);
-    if (b->has("evaluationSeconds")) s.budget.evaluationSeconds = (*b)["evaluationSeconds"].getDouble();
-    if (b->has("episodes")) s.budget.episodes = b->getIntField("episodes", 0);
-    if (b->has("episodeSeconds")) s.budget.episodeSeconds = (*b)["episodeSeconds"].getDouble();
+    // Each checked against the range of the experiment field it sets, so that a bad value is reported
+    // where it was written.
+    if (b->has("generations")) {
+      s.budget.generations = b->getIntField("generations", 0);
+      if (*s.budget.generations < 0)
+        (*b)["generations"].fail("must not be negative, got " + std::to_string(*s.budget.generations));
+    }
+    if (b->has("evaluationSeconds"))
+      s.budget.evaluationSeconds = b->getDoubleIn("evaluationSeconds", 0, sim::ranges::kSeconds, "s");
+    if (b->has("episodes"))
+      s.budget.episodes = static_cast<int>(b->getIntIn("episodes", 0, learning::ranges::kEpisodes));
+    if (b->has("episodeSeconds"))
+      s.budget.episodeSeconds = b->getDoubleIn("episodeSeconds", 0, learning::ranges::kEpisodeSeconds, "s");
   }
 
   const JsonCursor seeds = c["seeds"];

@@ -136,6 +136,16 @@ TEST(Study, MalformedStudiesNameTheField) {
   expectError([&] { parse(with(R"("seeds": [1], "published": {"cells": {"base": {"success": 90}}})")); },
               {"/published/cells/base/success", "fraction"});
   expectError([&] { parse(with(R"("seeds": [1], "budgett": {})")); }, {"/budgett", "unknown key"});
+  // A budget value is checked against the range of the experiment field it sets, and reported where it was
+  // written (not as the /sim/seconds it would become).
+  expectError([&] { parse(with(R"("seeds": [1], "budget": {"evaluationSeconds": -1})")); },
+              {"/budget/evaluationSeconds", "must be in (0, 3600] s, got -1"});
+  expectError([&] { parse(with(R"("seeds": [1], "budget": {"episodeSeconds": 4000})")); },
+              {"/budget/episodeSeconds", "must be in (0, 3600] s, got 4000"});
+  expectError([&] { parse(with(R"("seeds": [1], "budget": {"episodes": 0})")); },
+              {"/budget/episodes", "must be in [1, 100000000], got 0"});
+  expectError([&] { parse(with(R"("seeds": [1], "budget": {"generations": -2})")); },
+              {"/budget/generations", "must not be negative, got -2"});
   expectError([&] { parse(R"({"format": "recolab-experiment", "name": "t"})"); },
               {"/format", "recolab-study"});
 }

@@ -45,6 +45,13 @@
   </provides>
   <content_rating type="oars-1.1"/>
   <releases>
+    <release version="0.10.1" date="2026-12-25">
+      <description>
+        <p>The same physics (revision 11, bit for bit) in about 8 % fewer operations a step: faster collision
+          between a robot's own parts and a cheaper articulated solve. Study files check their budget against
+          the experiment's ranges.</p>
+      </description>
+    </release>
     <release version="0.10.0" date="2026-12-25">
       <description>
         <p>Physics revision 11: the recolab engine solves the same contact and servo problem in about an eighth

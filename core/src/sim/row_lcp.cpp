@@ -32,7 +32,6 @@ bool RowLcp::grow(std::size_t m, std::size_t bodies) {
   ar.column.resize(n);
   ar.dense.resize(n * n);
   ar.gram.resize((n + 4) * (n + 4));  // and a row for one more right-hand side
-  ar.savedSystem.resize(2 * n);
   ar.rhs.resize(n);
   ar.y0.resize(n);
   ar.frictionBound.resize(n);
@@ -80,8 +79,9 @@ float RowLcp::sweep(int m, int firstFriction) {
 
 // Δλ_F for the rows in `free` with the others held, into `rhs`: (S_FF + CFM_F) Δλ_F = the free rows'
 // residuals, where a friction row held at a bound of a free contact follows it (Δλ_f = ±μ Δλ_n: ODE's
-// friction index), which makes the matrix unsymmetric. Gaussian elimination with partial pivoting, in
-// double precision. False if the matrix is singular.
+// friction index), which makes the matrix unsymmetric. In double precision: a symmetric system by
+// elimination on its upper triangle (symmetricSolve, with `symmetricSolves`), any other, or one that is not
+// positive definite, by Gaussian elimination with partial pivoting. False if the matrix is singular.
 bool RowLcp::solveFree(int m, int firstFriction) {
   RowLcp& ar = *this;
   const auto ms = static_cast<std::size_t>(ar.stride);
@@ -92,38 +92,45 @@ bool RowLcp::solveFree(int m, int firstFriction) {
   std::vector<int>& column = ar.column;  // row index → its column among the free rows, or −1
   std::fill(column.begin(), column.begin() + m, -1);
   for (std::size_t c = 0; c < n; ++c) column[static_cast<std::size_t>(f[c])] = static_cast<int>(c);
-  for (std::size_t r = 0; r < n; ++r) {
-    const auto i = static_cast<std::size_t>(f[r]);
-    const float* si = ar.s.data() + i * ms;
-    for (std::size_t c = 0; c < n; ++c) a[r * n + c] = static_cast<double>(si[f[c]]);
-    a[r * n + r] += static_cast<double>(ar.cfm[i]);
-    x[r] = static_cast<double>(ar.target[i]) - static_cast<double>(ar.y[i]) -
-           static_cast<double>(ar.cfm[i]) * static_cast<double>(ar.lambda[i]);
-  }
+  // A friction row held at a bound of a free contact makes the system unsymmetric.
   bool symmetric = true;
+  for (int h = firstFriction; h < m && !ar.fixedFriction && symmetric; ++h) {
+    const char st = ar.state[static_cast<std::size_t>(h)];
+    if ((st == kAtLower || st == kAtUpper) &&
+        column[static_cast<std::size_t>(ar.normal[static_cast<std::size_t>(h)])] >= 0)
+      symmetric = false;
+  }
+  // S_FF + CFM_F from S, all of it or (`upper`) its upper triangle and diagonal, and the right-hand side.
+  const auto system = [&](bool upper) {
+    for (std::size_t r = 0; r < n; ++r) {
+      const auto i = static_cast<std::size_t>(f[r]);
+      const float* si = ar.s.data() + i * ms;
+      for (std::size_t c = upper ? r : 0; c < n; ++c) a[r * n + c] = static_cast<double>(si[f[c]]);
+      a[r * n + r] += static_cast<double>(ar.cfm[i]);
+      x[r] = static_cast<double>(ar.target[i]) - static_cast<double>(ar.y[i]) -
+             static_cast<double>(ar.cfm[i]) * static_cast<double>(ar.lambda[i]);
+    }
+  };
+  if (symmetric && ar.symmetricSolves) {
+    // symmetricSolve() reads and updates the upper triangle only; should the system not be positive
+    // definite, it is set up again, whole, for Gaussian elimination.
+    system(true);
+    if (symmetricSolve(a, x, n)) return true;
+    system(false);
+    return gaussSolve(a, x, n);
+  }
+  system(false);
   for (int h = firstFriction; h < m && !ar.fixedFriction; ++h) {
     const char st = ar.state[static_cast<std::size_t>(h)];
     if (st != kAtLower && st != kAtUpper) continue;
     const int c = column[static_cast<std::size_t>(ar.normal[static_cast<std::size_t>(h)])];
     if (c < 0) continue;
-    symmetric = false;
     const double follow =
         (st == kAtUpper ? 1.0 : -1.0) * static_cast<double>(ar.rows[static_cast<std::size_t>(h)]->friction);
     for (std::size_t r = 0; r < n; ++r)
       a[r * n + static_cast<std::size_t>(c)] +=
           follow *
           static_cast<double>(ar.s[static_cast<std::size_t>(f[r]) * ms + static_cast<std::size_t>(h)]);
-  }
-  if (!(symmetric && ar.symmetricSolves)) return gaussSolve(a, x, n);
-  // symmetricSolve() reads and updates the upper triangle only: the strict lower one, the diagonal and the
-  // right-hand side kept set the system up again for Gaussian elimination should it not be positive definite.
-  double* saved = ar.savedSystem.data();
-  for (std::size_t r = 0; r < n; ++r) saved[r] = x[r], saved[n + r] = a[r * n + r];
-  if (symmetricSolve(a, x, n)) return true;
-  for (std::size_t r = 0; r < n; ++r) {
-    x[r] = saved[r];
-    a[r * n + r] = saved[n + r];
-    for (std::size_t c = r + 1; c < n; ++c) a[r * n + c] = a[c * n + r];
   }
   return gaussSolve(a, x, n);
 }

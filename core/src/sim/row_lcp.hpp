@@ -52,8 +52,7 @@ struct RowLcp {
   /// Free rows' systems that are symmetric (none of the held friction rows follows a free normal) are solved
   /// by symmetricSolve(), others by Gaussian elimination with partial pivoting (EngineParams::schurRows).
   bool symmetricSolves = false;
-  std::vector<double> gram;         // (stride + 4)², row-major: YᵀY and Yᵀz (EngineParams::schurRows)
-  std::vector<double> savedSystem;  // symmetric solves: the right-hand side and the diagonal
+  std::vector<double> gram;  // (stride + 4)², row-major: YᵀY and Yᵀz (EngineParams::schurRows)
   int stride = 0;
 
   /// Room for m rows and their responses over `bodies` bodies (the fixed one included), grown in steps of 16

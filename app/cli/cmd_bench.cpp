@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // recolab-cli bench: a dispatcher over registered benchmarks, and `bench sim`, the simulator's throughput.
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <ctime>
@@ -197,6 +198,7 @@ constexpr int kScalingMinParts = 2, kScalingMaxParts = 30, kScalingStride = 2;
 int runScalingBench(Args& args) {
   const bool json = args.flag("--json");
   const double seconds = args.numberIn("--seconds", 10.0, 0, sim::kMaxSeconds, /*lowOpen=*/true);
+  const long long repeats = args.integerIn("--repeats", 1, 100).value_or(3);
   const sim::Engine engine = engineOption(args);
   finishBench(args);
   const arena::Arena arena = arena::loadArena(resolveData("open", "arenas", ".json"));
@@ -214,12 +216,18 @@ int runScalingBench(Args& args) {
       sim::SimConfig config;
       config.engine = engine;
       config.selfCollision = self;
-      sim::Simulation s(r, arena, config);
-      row.bodies = s.bodyCount();
-      row.motors = s.motorCount();
-      const Timed t = timedEpisode(s, r.brain, seconds);
-      (self ? row.withSelf : row.withoutSelf) = t.stepsPerSecond;
-      row.valid = row.valid && t.outcome.valid;
+      // The fastest of `repeats` identical evaluations: on a shared machine the others' load only ever
+      // slows a run down.
+      double best = 0;
+      for (long long k = 0; k < repeats; ++k) {
+        sim::Simulation s(r, arena, config);
+        row.bodies = s.bodyCount();
+        row.motors = s.motorCount();
+        const Timed t = timedEpisode(s, r.brain, seconds);
+        best = std::max(best, t.stepsPerSecond);
+        row.valid = row.valid && t.outcome.valid;
+      }
+      (self ? row.withSelf : row.withoutSelf) = best;
     }
     rows.push_back(row);
   }
@@ -234,6 +242,7 @@ int runScalingBench(Args& args) {
                      {"valid", r.valid}});
     std::cout << Json{{"benchmark", "scaling"},
                       {"seconds", seconds},
+                      {"repeats", repeats},
                       {"engine", sim::engineName(engine)},
                       {"physicsRevision", sim::kPhysicsRevision},
                       {"results", out}}
@@ -241,8 +250,10 @@ int runScalingBench(Args& args) {
               << "\n";
     return 0;
   }
-  std::printf("bench scaling: %.0f simulated s per robot, engine %s, open arena, one thread, CPU time\n\n",
-              seconds, std::string(sim::engineName(engine)).c_str());
+  std::printf(
+      "bench scaling: %.0f simulated s per robot, fastest of %lld, engine %s, open arena, one thread, CPU "
+      "time\n\n",
+      seconds, repeats, std::string(sim::engineName(engine)).c_str());
   std::printf("%5s %6s %6s %14s %14s %14s\n", "parts", "bodies", "motors", "steps/s", "no self-coll.",
               "us/step/part");
   for (const auto& r : rows)
@@ -252,12 +263,14 @@ int runScalingBench(Args& args) {
 }
 
 const char* kScalingUsage =
-    "usage: recolab-cli bench scaling [--json] [--seconds S] [--engine E]\n"
+    "usage: recolab-cli bench scaling [--json] [--seconds S] [--repeats N] [--engine E]\n"
     "  Physics steps per second against the robot's size: one generated robot (fixed seeds, random brain,\n"
-    "  at least a quarter of its parts hinges) of every even part count from 2 to 30, one evaluation of S\n"
+    "  at least a quarter of its parts hinges) of every even part count from 2 to 30, evaluated for S\n"
     "  simulated seconds (default 10) on the open arena, with the robot's parts colliding with each other\n"
-    "  (RoboGen's rule, the default) and without (sim.selfCollision false). One thread, CPU time.\n"
-    "  tools/plot-scaling.py draws the JSON form as docs/images/scaling.svg.\n"
+    "  (RoboGen's rule, the default) and without (sim.selfCollision false). One thread, CPU time; each\n"
+    "  figure is the fastest of N identical evaluations (default 3, 1 to 100), which other programs'\n"
+    "  load on a shared machine disturbs least. tools/plot-scaling.py draws the JSON form as\n"
+    "  docs/scaling.svg.\n"
     "  --engine E       physics engine: recolab (ReCoLab's own, default) or bullet (the reference)\n"
     "  --json           print one JSON object instead of the table\n";
 

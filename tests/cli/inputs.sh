@@ -123,7 +123,7 @@ range_cases=(
   "--max-parts -1|validate $snake" "--max-parts 99999999|validate $snake" "--generation -1|best missing.db"
   "--servo-range 400|export $snake --bom b.txt" "--actuation-hz 0|export $snake --bom b.txt"
   "--pitch -1|export $snake --bom b.txt"
-  "--seconds 0|bench sim" "--iterations 0|bench sim" "--seconds inf|bench scaling"
+  "--seconds 0|bench sim" "--iterations 0|bench sim" "--seconds inf|bench scaling" "--repeats 0|bench scaling"
   "--episodes 0|bench learn" "--episode-seconds -1|bench learn" "--parts 99|bench learn"
   "--iterations 0|bench learn" "--iterations 100001|bench learn" "--robots 0|bench evolve"
   "--threads 1|bench evolve"

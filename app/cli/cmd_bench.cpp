@@ -208,28 +208,30 @@ int runScalingBench(Args& args) {
     bool valid = true;
   };
   std::vector<Row> rows;
+  std::vector<robot::Robot> robots;
   for (int parts = kScalingMinParts; parts <= kScalingMaxParts; parts += kScalingStride) {
-    const robot::Robot r = referenceRobot(parts);
-    Row row;
-    row.parts = body::stats(r.body).parts;
-    for (const bool self : {true, false}) {
-      sim::SimConfig config;
-      config.engine = engine;
-      config.selfCollision = self;
-      // The fastest of `repeats` identical evaluations: on a shared machine the others' load only ever
-      // slows a run down.
-      double best = 0;
-      for (long long k = 0; k < repeats; ++k) {
-        sim::Simulation s(r, arena, config);
+    robots.push_back(referenceRobot(parts));
+    rows.emplace_back().parts = body::stats(robots.back().body).parts;
+  }
+  // Each figure is the fastest of `repeats` evaluations, one in each of `repeats` sweeps over every robot:
+  // on a shared machine another program's load only ever slows a run down, and it comes in bursts of
+  // seconds, which then spoil one sweep rather than every repeat of one robot.
+  for (long long k = 0; k < repeats; ++k) {
+    for (std::size_t i = 0; i < robots.size(); ++i) {
+      Row& row = rows[i];
+      for (const bool self : {true, false}) {
+        sim::SimConfig config;
+        config.engine = engine;
+        config.selfCollision = self;
+        sim::Simulation s(robots[i], arena, config);
         row.bodies = s.bodyCount();
         row.motors = s.motorCount();
-        const Timed t = timedEpisode(s, r.brain, seconds);
+        const Timed t = timedEpisode(s, robots[i].brain, seconds);
+        double& best = self ? row.withSelf : row.withoutSelf;
         best = std::max(best, t.stepsPerSecond);
         row.valid = row.valid && t.outcome.valid;
       }
-      (self ? row.withSelf : row.withoutSelf) = best;
     }
-    rows.push_back(row);
   }
   if (json) {
     Json out = Json::array();
@@ -268,8 +270,8 @@ const char* kScalingUsage =
     "  at least a quarter of its parts hinges) of every even part count from 2 to 30, evaluated for S\n"
     "  simulated seconds (default 10) on the open arena, with the robot's parts colliding with each other\n"
     "  (RoboGen's rule, the default) and without (sim.selfCollision false). One thread, CPU time; each\n"
-    "  figure is the fastest of N identical evaluations (default 3, 1 to 100), which other programs'\n"
-    "  load on a shared machine disturbs least. tools/plot-scaling.py draws the JSON form as\n"
+    "  figure is the fastest of N sweeps over all the robots (default 3, 1 to 100), which other\n"
+    "  programs' load on a shared machine disturbs least. tools/plot-scaling.py draws the JSON form as\n"
     "  docs/scaling.svg.\n"
     "  --engine E       physics engine: recolab (ReCoLab's own, default) or bullet (the reference)\n"
     "  --json           print one JSON object instead of the table\n";

@@ -11,9 +11,11 @@
 // options, then call finishBench(args), which consumes the target and rejects anything left over.
 
 #include <functional>
+#include <initializer_list>
 #include <string>
 
 #include "cli.hpp"
+#include "field_options.hpp"
 
 namespace recolab::cli {
 
@@ -28,6 +30,14 @@ struct Benchmark {
 bool registerBenchmark(Benchmark benchmark);
 /// Every benchmark, in name order.
 const Registry<Benchmark>& benchmarks();
+
+/// A benchmark's usage: `head` (the usage line and what it measures), each numeric option's --help line from
+/// its NumberOption (meaning, unit, range, default: the one home of each, which also reads it), then `tail`
+/// (the options that are not numbers, as "  --json           ...\n" lines).
+std::string benchUsage(const std::string& head, std::initializer_list<const NumberOption*> options,
+                       const std::string& tail);
+/// --iterations N: the physics solver's iterations per step (bench sim, bench learn).
+const NumberOption& solverIterationsOption();
 
 /// Consumes the target positional and finishes argument parsing (UsageError on leftovers).
 void finishBench(Args& args);

@@ -46,24 +46,43 @@ Measurement measure(const evolution::Experiment& e, const std::vector<robot::Rob
   return m;
 }
 
-const char* kBenchEvolveUsage =
-    "recolab-cli bench evolve [--preset NAME] [--robots N] [--seconds S] [--threads N] [--json]\n"
-    "  Evaluates N random initial robots of the preset (default ch4: A* fitness to goal B in the thesis "
-    "arena)\n"
-    "  on 1 thread and on --threads threads (default 2), reports evaluations/s, CPU seconds per evaluation, "
-    "the\n"
-    "  speed-up, the cost of committing a generation to the run database, and estimates a chapter 4 run\n"
-    "  (mu = lambda = 40, 100 generations) from the measured wall time per evaluation. --seconds overrides "
-    "the\n"
-    "  evaluation length (default: the preset's, 100 s for ch4). Results on 1 and N threads must be "
-    "identical.\n";
+const NumberOption kEvolveRobots{.flag = "--robots",
+                                 .metavar = "N",
+                                 .meaning = "Random initial robots of the preset evaluated",
+                                 .unit = "robots",
+                                 .range = ValueRange{1, 100'000},
+                                 .fallback = 16,
+                                 .integer = true};
+const NumberOption kEvolveSeconds{.flag = "--seconds",
+                                  .metavar = "S",
+                                  .meaning = "Evaluation length, instead of the preset's",
+                                  .unit = "s",
+                                  .range = sim::ranges::kSeconds,
+                                  .fallback = -1,
+                                  .defaultText = "the preset's, 100 s for ch4"};
+// At least 2: the run is compared with 1 thread.
+const NumberOption kEvolveThreads{.flag = "--threads",
+                                  .metavar = "N",
+                                  .meaning = "Threads of the second measurement (the first is on 1 thread)",
+                                  .range = ValueRange{2, static_cast<double>(kMaxCliThreads)},
+                                  .fallback = 2,
+                                  .integer = true};
+
+const std::string kBenchEvolveUsage = benchUsage(
+    "usage: recolab-cli bench evolve [--preset NAME] [--robots N] [--seconds S] [--threads N] [--json]\n"
+    "  Evaluates N random initial robots of the preset on 1 thread and on N threads, reports\n"
+    "  evaluations/s, CPU seconds per evaluation, the speed-up, the cost of committing a generation to the\n"
+    "  run database, and estimates a chapter 4 run (mu = lambda = 40, 100 generations) from the measured\n"
+    "  wall time per evaluation. Results on 1 and N threads must be identical.\n"
+    "  --preset NAME    a shipped preset (default ch4: A* fitness to goal B in the thesis arena)\n",
+    {&kEvolveRobots, &kEvolveSeconds, &kEvolveThreads},
+    "  --json           print one JSON object instead of the report\n");
 
 int runEvolveBench(Args& args) {
   const std::string preset = args.string("--preset", "ch4");
-  const long long count = args.integerIn("--robots", 1, 100'000).value_or(16);
-  const double seconds = args.numberIn("--seconds", -1.0, 0, sim::kMaxSeconds, /*lowOpen=*/true);
-  // At least 2: the run is compared with 1 thread.
-  const long long threads = args.integerIn("--threads", 2, kMaxCliThreads).value_or(2);
+  const long long count = kEvolveRobots.readInteger(args);
+  const double seconds = kEvolveSeconds.read(args);
+  const long long threads = kEvolveThreads.readInteger(args);
   const bool json = args.flag("--json");
   finishBench(args);
 

@@ -31,15 +31,32 @@ constexpr double kTargetEpisodes = 3000, kTargetEpisodeSeconds = 10, kTargetWall
 // Control steps timed for the learner alone (no physics).
 constexpr int kLearnerSteps = 200000;
 
+const NumberOption kLearnEpisodes{.flag = "--episodes",
+                                  .metavar = "N",
+                                  .meaning = "Learning episodes timed",
+                                  .range = ValueRange{1, 1'000'000},
+                                  .fallback = 100,
+                                  .integer = true};
+const NumberOption kLearnEpisodeSeconds{.flag = "--episode-seconds",
+                                        .metavar = "S",
+                                        .meaning = "Simulated time of one episode",
+                                        .unit = "s",
+                                        .range = sim::ranges::kSeconds,
+                                        .fallback = kTargetEpisodeSeconds};
+const NumberOption kLearnParts{.flag = "--parts",
+                               .metavar = "P",
+                               .meaning = "Parts of the generated reference robot",
+                               .range = ValueRange{1, 30},
+                               .fallback = 10,
+                               .integer = true};
+
 int runLearnBench(Args& args) {
   const bool json = args.flag("--json");
-  const long long episodes = args.integerIn("--episodes", 1, 1'000'000).value_or(100);
-  const double episodeSeconds =
-      args.numberIn("--episode-seconds", kTargetEpisodeSeconds, 0, sim::kMaxSeconds, /*lowOpen=*/true);
-  const long long parts = args.integerIn("--parts", 1, 30).value_or(10);
+  const long long episodes = kLearnEpisodes.readInteger(args);
+  const double episodeSeconds = kLearnEpisodeSeconds.read(args);
+  const long long parts = kLearnParts.readInteger(args);
   const std::string rewardName = args.string("--reward", "euclid");
-  const long long iterations =
-      args.integerIn("--iterations", 1, kMaxCliIterations).value_or(sim::SimConfig{}.solverIterations);
+  const long long iterations = solverIterationsOption().readInteger(args);
   const sim::Engine engine = engineOption(args);
   finishBench(args);
 
@@ -154,18 +171,20 @@ int runLearnBench(Args& args) {
 
 const bool kBenchLearnRegistered = registerBenchmark(
     {"learn", "lifetime learning episodes/s, learner cost, 3000 x 10 s projection",
-     "usage: recolab-cli bench learn [--episodes N] [--episode-seconds S] [--parts P] [--reward R]\n"
-     "                              [--iterations N] [--engine E] [--json]\n"
-     "  OLPOMDP learning of a generated reference robot (P parts, default 10, feed-forward brain; fixed "
-     "seed)\n"
-     "  on the 'open' arena: N episodes (default 100) of S simulated seconds (default 10) on one thread.\n"
-     "  Reports episodes/s and physics steps/s including the learner, the same simulated time without\n"
-     "  learning, the learner's own cost per control step, and the projected time for the target budget of\n"
-     "  3000 episodes x 10 s (target: 20 s, about 300,000 physics steps/s). Rates use the thread's CPU "
-     "time,\n"
-     "  so a busy machine does not distort them (wall time is printed too). --iterations sets the physics\n"
-     "  solver's iterations per step (default: the simulator's, 20), to show the speed/accuracy trade;\n"
-     "  --engine bullet runs the same benchmark on the Bullet reference engine.\n",
+     benchUsage(
+         "usage: recolab-cli bench learn [--episodes N] [--episode-seconds S] [--parts P] [--reward R]\n"
+         "                              [--iterations N] [--engine E] [--json]\n"
+         "  OLPOMDP learning of a generated reference robot (P parts, feed-forward brain; fixed seed) on "
+         "the\n"
+         "  'open' arena: N episodes of S simulated seconds on one thread. Reports episodes/s and physics\n"
+         "  steps/s including the learner, the same simulated time without learning, the learner's own cost\n"
+         "  per control step, and the projected time for the target budget of 3000 episodes x 10 s (target:\n"
+         "  20 s, about 300,000 physics steps/s). Rates use the thread's CPU time, so a busy machine does\n"
+         "  not distort them (wall time is printed too). --iterations shows the speed/accuracy trade.\n",
+         {&kLearnEpisodes, &kLearnEpisodeSeconds, &kLearnParts, &solverIterationsOption()},
+         "  --reward R       the reward learned (default euclid)\n"
+         "  --engine E       physics engine: recolab (ReCoLab's own, default) or bullet (the reference)\n"
+         "  --json           print one JSON object instead of the report\n"),
      runLearnBench});
 
 }  // namespace

@@ -17,14 +17,25 @@
 namespace recolab::cli {
 namespace {
 
-constexpr int kDefaultRobots = 24;       // robots in the measured batch
-constexpr double kDefaultSeconds = 4.0;  // simulated seconds per evaluation
-constexpr int kPingRounds = 2000;        // round trips averaged for the message cost
+const NumberOption kMpiRobots{.flag = "--robots",
+                              .metavar = "N",
+                              .meaning = "Random robots of the default preset in the measured batch",
+                              .unit = "robots",
+                              .range = ValueRange{1, 1'000'000},
+                              .fallback = 24,
+                              .integer = true};
+const NumberOption kMpiSeconds{.flag = "--seconds",
+                               .metavar = "S",
+                               .meaning = "Simulated time of each evaluation",
+                               .unit = "s",
+                               .range = sim::ranges::kSeconds,
+                               .fallback = 4};
+constexpr int kPingRounds = 2000;  // round trips averaged for the message cost
 constexpr std::uint64_t kBenchSeed = 7;
 
 int runMpiBench(Args& args) {
-  const int robots = static_cast<int>(args.integerIn("--robots", 1, 1'000'000).value_or(kDefaultRobots));
-  const double seconds = args.numberIn("--seconds", kDefaultSeconds, 0, sim::kMaxSeconds, /*lowOpen=*/true);
+  const int robots = static_cast<int>(kMpiRobots.readInteger(args));
+  const double seconds = kMpiSeconds.read(args);
   const bool json = args.flag("--json");
   finishBench(args);
 #ifndef RECOLAB_HAVE_MPI
@@ -78,12 +89,13 @@ int runMpiBench(Args& args) {
 
 const bool kBenchMpiRegistered = registerBenchmark(
     {"mpi", "MPI executor throughput and per-message cost (run under mpirun)",
-     "usage: mpirun -np N recolab-cli bench mpi [--robots N] [--seconds S] [--json]\n\n"
-     "Evaluates N random robots (default 24) of the default preset for S simulated seconds (default 4) with "
-     "the\n"
-     "MPI executor and reports evaluations per second, the mean cost of one evaluation and the round-trip "
-     "time\n"
-     "of an empty message to a worker (and their ratio). With -np 1 rank 0 evaluates alone.\n",
+     benchUsage("usage: mpirun -np N recolab-cli bench mpi [--robots N] [--seconds S] [--json]\n"
+                "  Evaluates N random robots of the default preset for S simulated seconds with the MPI\n"
+                "  executor and reports evaluations per second, the mean cost of one evaluation and the\n"
+                "  round-trip time of an empty message to a worker (and their ratio). With -np 1 rank 0\n"
+                "  evaluates alone.\n",
+                {&kMpiRobots, &kMpiSeconds},
+                "  --json           print one JSON object instead of the report\n"),
      runMpiBench});
 
 }  // namespace

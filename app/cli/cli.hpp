@@ -105,9 +105,8 @@ std::pair<int, int> parseRange(const std::string& option, const std::string& tex
 inline constexpr long long kMaxCliGenerations = 1'000'000;
 inline constexpr long long kMaxCliEpisodes = 100'000'000;
 
-/// The largest --threads and --iterations (solver iterations) the commands accept.
+/// The largest --threads the commands accept.
 inline constexpr long long kMaxCliThreads = 4096;
-inline constexpr long long kMaxCliIterations = 100'000;
 
 /// True if stdout (stderr) is a terminal (progress bars) — false in tests and pipes.
 bool stdoutIsTerminal();

@@ -135,11 +135,17 @@ Result measure(const Case& c, const std::string& arenaName, const arena::Arena& 
   return r;
 }
 
+const NumberOption kSimSeconds{.flag = "--seconds",
+                               .metavar = "S",
+                               .meaning = "Simulated time of each case's evaluation",
+                               .unit = "s",
+                               .range = sim::ranges::kSeconds,
+                               .fallback = 20.0};
+
 int runSimBench(Args& args) {
   const bool json = args.flag("--json");
-  const double seconds = args.numberIn("--seconds", 20.0, 0, sim::kMaxSeconds, /*lowOpen=*/true);
-  const long long iterations =
-      args.integerIn("--iterations", 1, kMaxCliIterations).value_or(sim::SimConfig{}.solverIterations);
+  const double seconds = kSimSeconds.read(args);
+  const long long iterations = solverIterationsOption().readInteger(args);
   const sim::Engine engine = engineOption(args);
   finishBench(args);
 
@@ -195,10 +201,24 @@ int runSimBench(Args& args) {
 // Part counts of the scaling robots: 2 to 30.
 constexpr int kScalingMinParts = 2, kScalingMaxParts = 30, kScalingStride = 2;
 
+const NumberOption kScalingSeconds{.flag = "--seconds",
+                                   .metavar = "S",
+                                   .meaning = "Simulated time of each robot's evaluation",
+                                   .unit = "s",
+                                   .range = sim::ranges::kSeconds,
+                                   .fallback = 10.0};
+const NumberOption kScalingRepeats{
+    .flag = "--repeats",
+    .metavar = "N",
+    .meaning = "Sweeps over all the robots; each figure is the fastest of its N evaluations",
+    .range = ValueRange{1, 100},
+    .fallback = 3,
+    .integer = true};
+
 int runScalingBench(Args& args) {
   const bool json = args.flag("--json");
-  const double seconds = args.numberIn("--seconds", 10.0, 0, sim::kMaxSeconds, /*lowOpen=*/true);
-  const long long repeats = args.integerIn("--repeats", 1, 100).value_or(3);
+  const double seconds = kScalingSeconds.read(args);
+  const long long repeats = kScalingRepeats.readInteger(args);
   const sim::Engine engine = engineOption(args);
   finishBench(args);
   const arena::Arena arena = arena::loadArena(resolveData("open", "arenas", ".json"));
@@ -264,21 +284,24 @@ int runScalingBench(Args& args) {
   return 0;
 }
 
-const char* kScalingUsage =
-    "usage: recolab-cli bench scaling [--json] [--seconds S] [--repeats N] [--engine E]\n"
-    "  Physics steps per second against the robot's size: one generated robot (fixed seeds, random brain,\n"
-    "  at least a quarter of its parts hinges) of every even part count from 2 to 30, evaluated for S\n"
-    "  simulated seconds (default 10) on the open arena, with the robot's parts colliding with each other\n"
-    "  (RoboGen's rule, the default) and without (sim.selfCollision false). One thread, CPU time; each\n"
-    "  figure is the fastest of N sweeps over all the robots (default 3, 1 to 100), which other\n"
-    "  programs' load on a shared machine disturbs least. tools/plot-scaling.py draws the JSON form as\n"
-    "  docs/scaling.svg.\n"
+// The options that are not numbers, shared by the simulator's benchmarks.
+const char* kEngineAndJson =
     "  --engine E       physics engine: recolab (ReCoLab's own, default) or bullet (the reference)\n"
     "  --json           print one JSON object instead of the table\n";
 
 const bool kScalingRegistered = registerBenchmark(
     {"scaling", "simulator steps/s against the number of parts, with and without self-collision",
-     kScalingUsage, runScalingBench});
+     benchUsage(
+         "usage: recolab-cli bench scaling [--json] [--seconds S] [--repeats N] [--engine E]\n"
+         "  Physics steps per second against the robot's size: one generated robot (fixed seeds, random\n"
+         "  brain, at least a quarter of its parts hinges) of every even part count from 2 to 30,\n"
+         "  evaluated for S simulated seconds on the open arena, with the robot's parts colliding with\n"
+         "  each other (RoboGen's rule, the default) and without (sim.selfCollision false). One thread,\n"
+         "  CPU time; each figure is the fastest of N sweeps over all the robots, which other programs'\n"
+         "  load on a shared machine disturbs least. tools/plot-scaling.py draws the JSON form as\n"
+         "  docs/scaling.svg.\n",
+         {&kScalingSeconds, &kScalingRepeats}, kEngineAndJson),
+     runScalingBench});
 
 // ---- the dispatcher --------------------------------------------------------------------------------------
 
@@ -308,34 +331,52 @@ int runBench(Args& args) {
   }
 }
 
-const char* kSimUsage =
+const std::string kSimUsage = benchUsage(
     "usage: recolab-cli bench sim [--json] [--seconds S] [--iterations N] [--engine E]\n"
-    "  Physics steps per second and real-time factor of the simulator on one thread, for generated "
-    "reference\n"
-    "  robots of 1, 5, 10 and 15 parts (fixed seeds, random brains; plus examples/walker17.json if "
-    "shipped),\n"
-    "  on the 'open' and 'thesis-obstacles' arenas, with the cost of an episode reset and of building the\n"
-    "  world. Each case runs one evaluation of S simulated seconds (default 20), brain and sensors "
-    "included.\n"
-    "  Times are the thread's CPU time, so a loaded machine does not distort them.\n"
-    "  --iterations N   solver iterations per step (default: the simulator's, 20)\n"
-    "  --engine E       physics engine: recolab (ReCoLab's own, default) or bullet (the reference)\n"
-    "  --json           print one JSON object instead of the table\n";
+    "  Physics steps per second and real-time factor of the simulator on one thread, for generated\n"
+    "  reference robots of 1, 5, 10 and 15 parts (fixed seeds, random brains; plus examples/walker17.json\n"
+    "  if shipped), on the 'open' and 'thesis-obstacles' arenas, with the cost of an episode reset and of\n"
+    "  building the world. Each case runs one evaluation of S simulated seconds, brain and sensors\n"
+    "  included. Times are the thread's CPU time, so a loaded machine does not distort them.\n",
+    {&kSimSeconds, &solverIterationsOption()}, kEngineAndJson);
 
 const bool kSimRegistered =
     registerBenchmark({"sim", "simulator steps/s, real-time factor, reset cost", kSimUsage, runSimBench});
 
 const bool kBenchRegistered = registerCommand(
     {"bench", "performance benchmarks (bench list shows the targets)",
-     std::string("usage: recolab-cli bench TARGET [options]\n"
-                 "       recolab-cli bench list\n\n"
-                 "Runs one benchmark; the TARGET word comes first. Release builds only give meaningful "
-                 "numbers.\n\n") +
+     "usage: recolab-cli bench TARGET [options]\n"
+     "       recolab-cli bench list\n\n"
+     "Runs one benchmark; the TARGET word comes first. Release builds only give meaningful "
+     "numbers.\n\n" +
          kSimUsage +
          "\nOther areas add targets (e.g. 'evolve', 'learn'); 'bench list' shows what this build has.\n",
      runBench});
 
 }  // namespace
+
+// The column where an option's text starts: "  --iterations N   " (the longest flag and metavar).
+constexpr int kBenchOptionColumn = 19;
+
+std::string benchUsage(const std::string& head, std::initializer_list<const NumberOption*> options,
+                       const std::string& tail) {
+  std::string usage = head;
+  for (const NumberOption* o : options) usage += o->help(kBenchOptionColumn);
+  return usage + tail;
+}
+
+const NumberOption& solverIterationsOption() {
+  // The range and default of the experiment's /sim/solverIterations, from their homes (sim::ranges and
+  // SimConfig): the parameter table itself is complete only after every static initialiser.
+  static const NumberOption option{
+      .flag = "--iterations",
+      .metavar = "N",
+      .meaning = "Most constraint-solver sweeps per physics step, as /sim/solverIterations",
+      .range = sim::ranges::kSolverIterations,
+      .fallback = static_cast<double>(sim::SimConfig{}.solverIterations),
+      .integer = true};
+  return option;
+}
 
 bool registerBenchmark(Benchmark benchmark) {
   return benchmarkRegistry().add(std::move(benchmark));

@@ -118,13 +118,24 @@ const bool kPlanRegistered =
 
 // ---- bench plan ------------------------------------------------------------------------------------------
 
-constexpr int kDefaultRepeats = 200;
+const NumberOption kPlanRadius{.flag = "--radius",
+                               .metavar = "R",
+                               .meaning = "Robot radius the obstacles are grown by",
+                               .unit = "m",
+                               .range = ValueRange{0, 1000},
+                               .fallback = 0.1};
+const NumberOption kPlanRepeats{.flag = "--repeat",
+                                .metavar = "N",
+                                .meaning = "Grid builds and A* searches timed",
+                                .range = ValueRange{1, 1'000'000},
+                                .fallback = 200,
+                                .integer = true};
 
 int runPlanBench(Args& args) {
   const std::string arenaName = args.string("--arena", "thesis-obstacles");
   const std::string goalText = args.string("--goal", "C");
-  const double radius = args.numberIn("--radius", 0.1, 0, 1000);
-  const long long repeats = args.integerIn("--repeat", 1, 1'000'000).value_or(kDefaultRepeats);
+  const double radius = kPlanRadius.read(args);
+  const long long repeats = kPlanRepeats.readInteger(args);
   const bool json = args.flag("--json");
   finishBench(args);
   const arena::Arena arena = arena::loadArena(resolveData(arenaName, "arenas", ".json"));
@@ -163,11 +174,17 @@ int runPlanBench(Args& args) {
   return 0;
 }
 
-const bool kPlanBenchRegistered =
-    registerBenchmark({"plan", "occupancy-grid building and A* searches (planning)",
-                       "usage: recolab-cli bench plan [--arena thesis-obstacles] "
-                       "[--goal C] [--radius 0.1] [--repeat 200] [--json]\n",
-                       runPlanBench});
+const bool kPlanBenchRegistered = registerBenchmark(
+    {"plan", "occupancy-grid building and A* searches (planning)",
+     benchUsage("usage: recolab-cli bench plan [--arena ARENA] [--goal G] [--radius R] "
+                "[--repeat N] [--json]\n"
+                "  Times building the arena's occupancy grid and an A* search from the start\n"
+                "  to the goal, each the mean of N repeats.\n"
+                "  --arena ARENA    a shipped arena or a file (default thesis-obstacles)\n"
+                "  --goal G         a goal of the arena or X,Y (default C)\n",
+                {&kPlanRadius, &kPlanRepeats},
+                "  --json           print one JSON object instead of the report\n"),
+     runPlanBench});
 
 }  // namespace
 }  // namespace recolab::cli

@@ -94,8 +94,7 @@ int runSimulate(Args& args) {
   const auto geometry = args.option("--geometry");
   const bool json = args.flag("--json");
   const sim::Engine engine = engineOption(args);
-  const long long iterations =
-      args.integerIn("--iterations", 1, kMaxCliIterations).value_or(sim::SimConfig{}.solverIterations);
+  const long long iterations = fieldInteger(args, "--iterations", "/sim/solverIterations");
   const std::string solverName =
       args.string("--joint-solver", std::string(sim::jointSolverName(sim::SimConfig{}.jointSolver)));
   const std::string irHits = fieldChoice(args, "--ir-hits", "/sim/irHits");
@@ -211,8 +210,8 @@ std::string simulateUsage() {
          "part's\n"
          "                       root position and attitude x y z w), J lines (every motor's hinge anchor "
          "and "
-         "axis)\n"
-         "  --iterations N       solver iterations per physics step (default: the simulator's)\n"
+         "axis)\n" +
+         fieldHelp("--iterations", "N", "/sim/solverIterations", 23) +
          "  --joint-solver S     the recolab engine's solver: articulated, direct (physics revision 5) or "
          "sweeps\n"
          "                       (revision 4); default the simulator's\n" +

@@ -14,6 +14,7 @@
 #include <iostream>
 #include <map>
 #include <sstream>
+#include <string>
 
 #include "cli.hpp"
 #include "evolve_run.hpp"
@@ -21,6 +22,7 @@
 #include "recolab/common/paths.hpp"
 #include "recolab/evolution/evaluate.hpp"
 #include "recolab/evolution/evolver.hpp"
+#include "recolab/evolution/parameters.hpp"
 #include "recolab/evolution/study.hpp"
 #include "recolab/sim/revisions.hpp"
 #include "study_runs.hpp"
@@ -155,6 +157,10 @@ const char* kStudyUsage =
     "one of an earlier revision this build still computes goes on with that revision's physics, its new "
     "runs\n"
     "too. Format: docs/studies.md.\n"
+    "\n";
+
+// After the budget's keys (studyUsage()).
+const char* kStudyOptions =
     "\n"
     "  -o, --output DIR   the study directory (created if needed)\n"
     "  --threads N        evaluation threads per generation (0 = all cores; default 0)\n"
@@ -346,8 +352,23 @@ int runStudy(Args& args) {
   return 0;
 }
 
+// The usage with the budget's keys, from the study's budget table and the parameter table (complete only
+// once every static initialiser has run: built when first asked for).
+std::string studyUsage() {
+  std::string budget = "A study file's \"budget\" sets these experiment fields for every run:\n";
+  for (const evolution::StudyBudgetField& f : evolution::studyBudgetFields()) {
+    const evolution::Parameter* p = evolution::findParameter(f.pointer);
+    std::string line = "  " + std::string(f.key);
+    line.resize(21, ' ');
+    line += std::string(f.pointer) + ", " + p->range->text(p->kind == evolution::ParameterKind::Integer);
+    if (!p->unit.empty()) line += " " + p->unit;
+    budget += line + "\n";
+  }
+  return kStudyUsage + budget + kStudyOptions;
+}
+
 const bool kStudyRegistered = registerCommand(
-    {"study", "run a study (cells x seeds) resumably; report it with figures", kStudyUsage, runStudy});
+    {"study", "run a study (cells x seeds) resumably; report it with figures", "", runStudy, studyUsage});
 
 }  // namespace
 }  // namespace recolab::cli

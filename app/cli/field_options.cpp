@@ -46,24 +46,25 @@ void outOfRange(const std::string& flag, const evolution::Parameter& p, const st
                    p.pointer + "), got " + got);
 }
 
-}  // namespace
+// A range or a unit is one word for the wrapping ('\x01' stands for its spaces until the end).
+std::string unbroken(std::string t) {
+  std::replace(t.begin(), t.end(), ' ', '\x01');
+  return t;
+}
 
-std::string fieldHelp(const std::string& flag, const std::string& metavar, const std::string& pointer,
-                      int column, const std::string& prefix, bool withDefault) {
-  const evolution::Parameter& p = field(pointer);
-  // A range or a unit is one word for the wrapping ('\x01' stands for its spaces until the end).
-  const auto unbroken = [](std::string t) {
-    std::replace(t.begin(), t.end(), ' ', '\x01');
-    return t;
-  };
-  std::string facts;
-  if (!p.unit.empty()) facts += unbroken(p.unit) + "; ";
-  if (!p.choices.empty()) facts += join(p.choices, " | ") + "; ";
-  if (p.range) facts += unbroken(p.range->text(isInteger(p))) + "; ";
-  if (withDefault) facts += "default " + defaultText(p);
+// A default as --help writes it: 20, 0.5.
+std::string numberText(double v, bool integer) {
+  if (integer) return std::to_string(static_cast<long long>(v));
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+// "  FLAG METAVAR   Meaning (facts)." wrapped at kHelpWidth, continuation lines indented to `column`. After
+// a prefix the meaning goes on in lower case ("stochastic: time constant …").
+std::string helpLine(const std::string& flag, const std::string& metavar, std::string meaning,
+                     std::string facts, int column, const std::string& prefix) {
   while (!facts.empty() && (facts.back() == ' ' || facts.back() == ';')) facts.pop_back();
-  // "Meaning (facts)." — after a prefix the meaning goes on in lower case ("stochastic: time constant …").
-  std::string meaning = p.meaning;
   if (!meaning.empty() && meaning.back() == '.') meaning.pop_back();
   if (!prefix.empty() && !meaning.empty() && meaning[0] >= 'A' && meaning[0] <= 'Z' &&
       !(meaning.size() > 1 && meaning[1] >= 'A' && meaning[1] <= 'Z'))
@@ -72,8 +73,7 @@ std::string fieldHelp(const std::string& flag, const std::string& metavar, const
   std::string head = "  " + flag + " " + metavar;
   const auto indent = static_cast<std::size_t>(column);
   head.resize(std::max(head.size() + 1, indent), ' ');
-  // Word-wrap the text at kHelpWidth, continuation lines indented to `column`.
-  std::string out = head, line;
+  std::string out = head;
   std::istringstream words(text);
   std::string word;
   std::size_t width = head.size();
@@ -90,6 +90,40 @@ std::string fieldHelp(const std::string& flag, const std::string& metavar, const
   }
   std::replace(out.begin(), out.end(), '\x01', ' ');
   return out + "\n";
+}
+
+}  // namespace
+
+std::string fieldHelp(const std::string& flag, const std::string& metavar, const std::string& pointer,
+                      int column, const std::string& prefix, bool withDefault) {
+  const evolution::Parameter& p = field(pointer);
+  std::string facts;
+  if (!p.unit.empty()) facts += unbroken(p.unit) + "; ";
+  if (!p.choices.empty()) facts += join(p.choices, " | ") + "; ";
+  if (p.range) facts += unbroken(p.range->text(isInteger(p))) + "; ";
+  if (withDefault) facts += "default " + defaultText(p);
+  return helpLine(flag, metavar, p.meaning, facts, column, prefix);
+}
+
+std::string NumberOption::help(int column) const {
+  std::string facts;
+  if (!unit.empty()) facts += unbroken(unit) + "; ";
+  facts += unbroken(range.text(integer)) + "; ";
+  facts += "default " + (defaultText.empty() ? numberText(fallback, integer) : defaultText);
+  return helpLine(flag, metavar, meaning, facts, column, "");
+}
+
+double NumberOption::read(Args& args) const {
+  const auto text = args.option(flag);
+  if (!text) return fallback;
+  const double v = integer ? static_cast<double>(parseInteger(flag, *text)) : parseNumber(flag, *text);
+  if (const std::string why = range.problem(v, integer, unit); !why.empty())
+    throw UsageError(flag + ": " + why);
+  return v;
+}
+
+long long NumberOption::readInteger(Args& args) const {
+  return static_cast<long long>(read(args));
 }
 
 double fieldNumber(Args& args, const std::string& flag, const std::string& pointer) {

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "cli.hpp"
+#include "recolab/common/range.hpp"
 
 namespace recolab::cli {
 
@@ -26,5 +27,26 @@ double fieldNumber(Args& args, const std::string& flag, const std::string& point
 long long fieldInteger(Args& args, const std::string& flag, const std::string& pointer);
 /// The same for a field of choices: a word that is not one of them is a UsageError listing them.
 std::string fieldChoice(Args& args, const std::string& flag, const std::string& pointer);
+
+/// A numeric option that is not an experiment field (a benchmark's case count, its repeats), with its one
+/// home: meaning, unit, range and default, from which its --help line and the check of a given value come,
+/// as fieldHelp and fieldNumber do for an experiment field.
+struct NumberOption {
+  std::string flag = {};     ///< "--seconds"
+  std::string metavar = {};  ///< "S"
+  std::string meaning = {};  ///< "Simulated time of each evaluation." (one sentence)
+  std::string unit = {};     ///< "s", or empty
+  ValueRange range = {};
+  double fallback = 0;  ///< the value when the option is not given
+  bool integer = false;
+  std::string defaultText = {};  ///< how --help states the default, when not as the number ("the preset's")
+
+  /// The --help line, wrapped as fieldHelp's, the text starting at `column`.
+  std::string help(int column) const;
+  /// The value given, or `fallback`: a value that is not a number (an integer, if `integer`) or is outside
+  /// the range is a UsageError naming the option and the range.
+  double read(Args& args) const;
+  long long readInteger(Args& args) const;
+};
 
 }  // namespace recolab::cli

@@ -75,6 +75,26 @@ set -e
 # bench: help, list, and a short sim run in JSON with sane numbers.
 "$RECOLAB_CLI" bench --help | grep -q "usage: recolab-cli bench" || fail "bench --help"
 "$RECOLAB_CLI" bench list | grep -q "^sim" || fail "bench list lacks sim"
+# Each benchmark's numeric options are stated from the one home that also reads them: the help line's range
+# and default are the ones a value is checked against.
+"$RECOLAB_CLI" help bench sim | grep -qF -- "--seconds S      Simulated time of each case's evaluation (s; (0, 3600]; default 20)." ||
+  fail "bench sim --help: the --seconds line"
+"$RECOLAB_CLI" help bench learn | grep -qF -- "--parts P        Parts of the generated reference robot ([1, 30]; default 10)." ||
+  fail "bench learn --help: the --parts line"
+"$RECOLAB_CLI" help bench plan | grep -qF -- "--repeat N       Grid builds and A* searches timed ([1, 1000000]; default 200)." ||
+  fail "bench plan --help: the --repeat line"
+for c in "learn --parts 31|--parts: must be in [1, 30], got 31" "learn --parts 30.5|--parts: expected an integer, got '30.5'" \
+         "plan --repeat 0|--repeat: must be in [1, 1000000], got 0" "sim --iterations 1001|--iterations: must be in [1, 1000], got 1001" \
+         "plan --radius -1|--radius: must be in [0, 1000] m, got -1"; do
+  set +e
+  # shellcheck disable=SC2086
+  msg=$("$RECOLAB_CLI" bench ${c%%|*} 2>&1); rc=$?
+  set -e
+  [ "$rc" -eq 2 ] && grep -qF -- "${c#*|}" <<<"$msg" || fail "bench ${c%%|*}: exit $rc: $msg"
+done
+# simulate --iterations takes the experiment field's range, as an experiment file does.
+"$RECOLAB_CLI" simulate --help | grep -qF -- "--iterations N       Most constraint-solver sweeps per physics step ([1, 1000]; default 20)." ||
+  fail "simulate --help: the --iterations line"
 "$RECOLAB_CLI" bench sim --json --seconds 0.5 > "$work/bench.json"
 python3 - "$work/bench.json" <<'PY'
 import json, sys

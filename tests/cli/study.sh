@@ -248,3 +248,14 @@ grep -Eq "^\| near \| p4 \| 3 \| 3/3 " again/report.md || fail "report: the near
 grep -Eq "^\| far \| p4 \| 3 \| 0/3 " again/report.md || fail "report: the far cell's success row"
 grep -q "made up for the test" again/report.md || fail "report: published source"
 echo "ok: study report writes report.md and figures; the success rows match the summaries"
+
+# --- the help names the budget's keys, from the same table that reads them ----------------------------------
+"$CLI" study --help > help.txt
+grep -Eq '^  generations +/ea/generations, ≥ 0$' help.txt || fail "study --help: the generations budget key"
+grep -Eq '^  evaluationSeconds +/sim/seconds, \(0, 3600\] s$' help.txt || fail "study --help: evaluationSeconds"
+grep -Eq '^  episodes +/learning/episodes, \[1, 100000000\]$' help.txt || fail "study --help: episodes"
+grep -Eq '^  episodeSeconds +/learning/episodeSeconds, \(0, 3600\] s$' help.txt || fail "study --help: episodeSeconds"
+sed -E 's/"generations": ([0-9]+),/"generatoins": \1,/' study.json > budget-typo.json
+if "$CLI" study budget-typo.json -o budget-typo > budget-typo.log 2>&1; then fail "a misspelt budget key was accepted"; fi
+grep -q "/budget/generatoins" budget-typo.log && grep -q "unknown key" budget-typo.log || fail "budget typo: $(cat budget-typo.log)"
+echo "ok: study --help lists the budget's keys and ranges; a misspelt budget key is refused naming it"

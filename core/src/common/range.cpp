@@ -47,6 +47,8 @@ std::string ValueRange::problem(double v, bool integer, std::string_view unit) c
   const std::string got = ", got " + (whole ? std::to_string(static_cast<long long>(v)) : formatNumber(v));
   const bool low = std::isfinite(min), high = bounded(integer);
   if (low && high) return "must be in " + text(integer) + in + got;
+  // A whole-number field's own type is its top (an int: 2147483647), which the range does not write.
+  if (std::isfinite(max) && v > max) return "must be at most " + bound(max, integer) + in + got;
   if (low) return (minOpen ? "must be greater than " : "must be at least ") + bound(min, integer) + in + got;
   if (high) return (maxOpen ? "must be less than " : "must be at most ") + bound(max, integer) + in + got;
   return "must be a number" + got;  // NaN

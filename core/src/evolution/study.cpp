@@ -3,9 +3,11 @@
 
 #include <algorithm>
 #include <set>
+#include <sstream>
+#include <stdexcept>
 
 #include "recolab/common/paths.hpp"
-#include "recolab/learning/learning.hpp"
+#include "recolab/evolution/parameters.hpp"
 #include "recolab/sim/config.hpp"
 
 namespace recolab::evolution {
@@ -126,7 +128,43 @@ void setField(Json& j, const std::string& pointer, const Json& value, const std:
   }
 }
 
+// The parameter table's entry of the field a budget key sets (every entry of the budget table names one).
+const Parameter& budgetParameter(const StudyBudgetField& f) {
+  const Parameter* p = findParameter(f.pointer);
+  if (!p || !p->range)
+    throw std::logic_error("study budget field '" + std::string(f.key) + "': no number " +
+                           std::string(f.pointer) + " in the parameter table");
+  return *p;
+}
+
 }  // namespace
+
+const std::vector<StudyBudgetField>& studyBudgetFields() {
+  static const std::vector<StudyBudgetField> fields{
+      {"generations", "/ea/generations"},
+      {"evaluationSeconds", "/sim/seconds"},
+      {"episodes", "/learning/episodes"},
+      {"episodeSeconds", "/learning/episodeSeconds"},
+  };
+  return fields;
+}
+
+const Json* StudyBudget::find(std::string_view key) const {
+  for (const auto& [k, v] : values)
+    if (k == key) return &v;
+  return nullptr;
+}
+
+std::string studyBudgetReference() {
+  std::ostringstream md;
+  md << "| budget key | sets | unit | range | meaning |\n|---|---|---|---|---|\n";
+  for (const StudyBudgetField& f : studyBudgetFields()) {
+    const Parameter& p = budgetParameter(f);
+    md << "| `" << f.key << "` | `" << f.pointer << "` | " << p.unit << " | "
+       << p.range->text(p.kind == ParameterKind::Integer) << " | " << p.meaning << " |\n";
+  }
+  return md.str();
+}
 
 bool Study::operator==(const Study& o) const {
   return name == o.name && description == o.description && basePreset == o.basePreset &&
@@ -145,12 +183,11 @@ Json toJson(const Study& s) {
   if (!s.description.empty()) j["description"] = s.description;
   j["base"] = s.basePreset.empty() ? Json{{"experiment", s.baseExperiment.generic_string()}}
                                    : Json{{"preset", s.basePreset}};
-  Json budget = Json::object();
-  if (s.budget.generations) budget["generations"] = *s.budget.generations;
-  if (s.budget.evaluationSeconds) budget["evaluationSeconds"] = *s.budget.evaluationSeconds;
-  if (s.budget.episodes) budget["episodes"] = *s.budget.episodes;
-  if (s.budget.episodeSeconds) budget["episodeSeconds"] = *s.budget.episodeSeconds;
-  if (!budget.empty()) j["budget"] = budget;
+  if (!s.budget.values.empty()) {
+    Json budget = Json::object();
+    for (const auto& [key, value] : s.budget.values) budget[key] = value;
+    j["budget"] = budget;
+  }
   j["seeds"] = s.seeds;
   Json factors = Json::array();
   for (const auto& f : s.factors) {
@@ -202,19 +239,15 @@ Study studyFromJson(const JsonCursor& c, const fs::path& baseDir) {
 
   if (auto b = c.optional("budget")) {
     b->requireObject();
-    // Each checked against the range of the experiment field it sets, so that a bad value is reported
-    // where it was written.
-    if (b->has("generations")) {
-      s.budget.generations = b->getIntField("generations", 0);
-      if (*s.budget.generations < 0)
-        (*b)["generations"].fail("must not be negative, got " + std::to_string(*s.budget.generations));
+    // Each checked against the range of the experiment field it sets, and reported where it was written.
+    for (const StudyBudgetField& f : studyBudgetFields()) {
+      if (!b->has(f.key)) continue;
+      const Parameter& p = budgetParameter(f);
+      s.budget.values.emplace_back(std::string(f.key),
+                                   p.kind == ParameterKind::Integer
+                                       ? Json(b->getIntIn(f.key, 0, *p.range))
+                                       : Json(b->getDoubleIn(f.key, 0, *p.range, p.unit)));
     }
-    if (b->has("evaluationSeconds"))
-      s.budget.evaluationSeconds = b->getDoubleIn("evaluationSeconds", 0, sim::ranges::kSeconds, "s");
-    if (b->has("episodes"))
-      s.budget.episodes = static_cast<int>(b->getIntIn("episodes", 0, learning::ranges::kEpisodes));
-    if (b->has("episodeSeconds"))
-      s.budget.episodeSeconds = b->getDoubleIn("episodeSeconds", 0, learning::ranges::kEpisodeSeconds, "s");
   }
 
   const JsonCursor seeds = c["seeds"];
@@ -274,13 +307,9 @@ std::vector<StudyRun> expandStudy(const Study& s, const std::string& source) {
   Json base = readJsonFile(baseFile);
   requireFileKind(base, baseFile.string(), "experiment");
   if (!base.is_object()) throw Error(baseFile.string() + " is not an experiment file");
-  const auto& b = s.budget;
-  if (b.generations) setField(base, "/ea/generations", *b.generations, source, "/budget/generations");
-  if (b.evaluationSeconds)
-    setField(base, "/sim/seconds", *b.evaluationSeconds, source, "/budget/evaluationSeconds");
-  if (b.episodes) setField(base, "/learning/episodes", *b.episodes, source, "/budget/episodes");
-  if (b.episodeSeconds)
-    setField(base, "/learning/episodeSeconds", *b.episodeSeconds, source, "/budget/episodeSeconds");
+  for (const StudyBudgetField& f : studyBudgetFields())
+    if (const Json* v = s.budget.find(f.key))
+      setField(base, std::string(f.pointer), *v, source, "/budget/" + std::string(f.key));
 
   // The cells: one level index per factor, the first factor varying slowest.
   std::vector<std::vector<std::size_t>> combos{{}};

@@ -55,6 +55,11 @@ TEST(ValueRange, ProblemSaysWhatIsAdmittedAndWhatWasGiven) {
   EXPECT_EQ(ValueRange{}.problem(std::nan("")), "must be a number, got nan");
   // A whole number beyond a long long is quoted as a number, not cast.
   EXPECT_EQ((ValueRange{0.0, 3.0}).problem(9.3e18, true), "must be in [0, 3], got 9.3e+18");
+  // A whole-number field bounded only by its type: the range writes no top, the reason still names it.
+  const ValueRange anyInt{0.0, 2147483647.0};
+  EXPECT_EQ(anyInt.text(true), "≥ 0");
+  EXPECT_EQ(anyInt.problem(4294967297.0, true), "must be at most 2147483647, got 4294967297");
+  EXPECT_EQ(anyInt.problem(-2.0, true), "must be at least 0, got -2");
 }
 
 }  // namespace

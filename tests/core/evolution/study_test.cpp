@@ -60,6 +60,36 @@ TEST(Study, BaseThenBudgetThenLevelsThenSeed) {
   }
 }
 
+TEST(Study, EveryBudgetFieldSetsItsExperimentField) {
+  const Study s = parse(R"({"format": "recolab-study", "name": "b", "base": {"preset": "ch5"}, "seeds": [1],
+    "budget": {"episodeSeconds": 2.5, "episodes": 12, "evaluationSeconds": 4.5, "generations": 3}})");
+  // Kept in the table's order, whatever the file's.
+  ASSERT_EQ(s.budget.values.size(), studyBudgetFields().size());
+  for (std::size_t i = 0; i < s.budget.values.size(); ++i)
+    EXPECT_EQ(s.budget.values[i].first, studyBudgetFields()[i].key);
+  const auto runs = expandStudy(s, "study.json");
+  ASSERT_EQ(runs.size(), 1u);
+  const Experiment& e = runs[0].experiment;
+  EXPECT_EQ(e.ea.generations, 3);
+  EXPECT_DOUBLE_EQ(e.sim.seconds, 4.5);
+  EXPECT_EQ(e.learning.episodes, 12);
+  EXPECT_DOUBLE_EQ(e.learning.episodeSeconds, 2.5);
+  // Each key's value lands at the pointer the table gives it.
+  const Json written = toJson(e);
+  for (const StudyBudgetField& f : studyBudgetFields())
+    EXPECT_EQ(written[Json::json_pointer(std::string(f.pointer))], *s.budget.find(f.key)) << f.key;
+}
+
+TEST(Study, TheDocsBudgetTableIsWhatTheFieldTableGenerates) {
+  const std::string doc = readTextFile(test::sourceDir() / "docs" / "studies.md");
+  const std::string table = studyBudgetReference();
+  EXPECT_NE(doc.find(table), std::string::npos)
+      << "docs/studies.md does not hold the budget table studyBudgetReference() generates:\n"
+      << table;
+  for (const StudyBudgetField& f : studyBudgetFields())
+    EXPECT_NE(table.find("`" + std::string(f.pointer) + "`"), std::string::npos) << f.key;
+}
+
 TEST(Study, JsonRoundTrip) {
   const Study s = parse(kTableXv);
   const Json j = toJson(s);
@@ -145,7 +175,12 @@ TEST(Study, MalformedStudiesNameTheField) {
   expectError([&] { parse(with(R"("seeds": [1], "budget": {"episodes": 0})")); },
               {"/budget/episodes", "must be in [1, 100000000], got 0"});
   expectError([&] { parse(with(R"("seeds": [1], "budget": {"generations": -2})")); },
-              {"/budget/generations", "must not be negative, got -2"});
+              {"/budget/generations", "must be at least 0, got -2"});
+  // /ea/generations is an int: a larger number is refused, not wrapped (4294967297 would become 1).
+  expectError([&] { parse(with(R"("seeds": [1], "budget": {"generations": 4294967297})")); },
+              {"/budget/generations", "must be at most 2147483647, got 4294967297"});
+  expectError([&] { parse(with(R"("seeds": [1], "budget": {"generation": 5})")); },
+              {"/budget/generation", "unknown key"});
   expectError([&] { parse(R"({"format": "recolab-experiment", "name": "t"})"); },
               {"/format", "recolab-study"});
 }

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -31,14 +32,28 @@ struct StudyFactor {
   bool operator==(const StudyFactor&) const = default;
 };
 
-/// Study-wide overrides of the base experiment (applied before the factors).
+/// One field a study's "budget" may set: its key there and the experiment field it sets. The field's entry
+/// in the parameter table (parameters.hpp) gives its kind, range, unit and meaning, so a budget value is
+/// read, checked and documented as that field is.
+struct StudyBudgetField {
+  std::string_view key;      ///< "generations"
+  std::string_view pointer;  ///< "/ea/generations"
+};
+/// The budget's fields, the one home of which keys a budget has and what each sets.
+const std::vector<StudyBudgetField>& studyBudgetFields();
+
+/// Study-wide overrides of the base experiment (applied before the factors): the budget fields given, as
+/// (key, value) in studyBudgetFields() order, each value checked against its experiment field's range.
 struct StudyBudget {
-  std::optional<int> generations;           ///< /ea/generations
-  std::optional<double> evaluationSeconds;  ///< /sim/seconds
-  std::optional<int> episodes;              ///< /learning/episodes
-  std::optional<double> episodeSeconds;     ///< /learning/episodeSeconds
+  std::vector<std::pair<std::string, Json>> values;
+  /// The value of budget field `key`, or nullptr when the study does not set it.
+  const Json* find(std::string_view key) const;
   bool operator==(const StudyBudget&) const = default;
 };
+
+/// The budget's fields as a Markdown table (key, the field it sets, unit, range, meaning), generated from
+/// studyBudgetFields() and the parameter table; docs/studies.md holds it and a test checks that it matches.
+std::string studyBudgetReference();
 
 struct Study {
   std::string name = "study";

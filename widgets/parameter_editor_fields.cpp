@@ -58,7 +58,7 @@ std::vector<std::string> choicesFor(const evolution::Parameter& p, const Json& b
 
 QString rangeHint(const evolution::Parameter& p) {
   QStringList parts;
-  if (p.range) parts << QString::fromStdString(p.range->text(p.kind == evolution::ParameterKind::Integer));
+  if (p.range) parts << QString::fromStdString(p.rangeText());
   if (!p.rule.empty()) parts << QString::fromStdString(p.rule);
   return parts.join(QStringLiteral("; "));
 }

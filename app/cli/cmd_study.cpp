@@ -357,11 +357,11 @@ int runStudy(Args& args) {
 std::string studyUsage() {
   std::string budget = "A study file's \"budget\" sets these experiment fields for every run:\n";
   for (const evolution::StudyBudgetField& f : evolution::studyBudgetFields()) {
-    const evolution::Parameter* p = evolution::findParameter(f.pointer);
+    const evolution::Parameter& p = f.parameter();
     std::string line = "  " + std::string(f.key);
     line.resize(21, ' ');
-    line += std::string(f.pointer) + ", " + p->range->text(p->kind == evolution::ParameterKind::Integer);
-    if (!p->unit.empty()) line += " " + p->unit;
+    line += std::string(f.pointer) + ", " + p.rangeText();
+    if (!p.unit.empty()) line += " " + p.unit;
     budget += line + "\n";
   }
   return kStudyUsage + budget + kStudyOptions;

@@ -19,10 +19,6 @@ const evolution::Parameter& field(const std::string& pointer) {
   return *p;
 }
 
-bool isInteger(const evolution::Parameter& p) {
-  return p.kind == evolution::ParameterKind::Integer;
-}
-
 std::string join(const std::vector<std::string>& words, const std::string& sep) {
   std::string out;
   for (const auto& w : words) out += (out.empty() ? "" : sep) + w;
@@ -31,7 +27,7 @@ std::string join(const std::vector<std::string>& words, const std::string& sep) 
 
 // "≥ 0" or "in (0, 1]", for "must be …".
 std::string rangeWords(const evolution::Parameter& p) {
-  const std::string text = p.range->text(isInteger(p));
+  const std::string text = p.rangeText();
   return (text[0] == '[' || text[0] == '(') ? "in " + text : text;
 }
 
@@ -100,7 +96,7 @@ std::string fieldHelp(const std::string& flag, const std::string& metavar, const
   std::string facts;
   if (!p.unit.empty()) facts += unbroken(p.unit) + "; ";
   if (!p.choices.empty()) facts += join(p.choices, " | ") + "; ";
-  if (p.range) facts += unbroken(p.range->text(isInteger(p))) + "; ";
+  if (p.range) facts += unbroken(p.rangeText()) + "; ";
   if (withDefault) facts += "default " + defaultText(p);
   return helpLine(flag, metavar, p.meaning, facts, column, prefix);
 }

@@ -448,6 +448,10 @@ Json Parameter::defaultValue() const {
   return d.contains(ptr) ? d.at(ptr) : Json();
 }
 
+std::string Parameter::rangeText() const {
+  return range ? range->text(kind == ParameterKind::Integer) : std::string();
+}
+
 RunCost runCost(const Experiment& e) {
   RunCost c;
   c.robots = static_cast<long long>(e.ea.mu) + static_cast<long long>(e.ea.lambda) * e.ea.generations;
@@ -499,8 +503,7 @@ std::string parametersReference() {
     md << "| Field | Meaning | Unit | Range | Default | Applies |\n|---|---|---|---|---|---|\n";
     for (const Parameter& p : experimentParameters()) {
       if (p.group != g.key) continue;
-      std::string range;
-      if (p.range) range = p.range->text(p.kind == ParameterKind::Integer);
+      std::string range = p.rangeText();
       if (!p.choices.empty()) {
         for (const auto& c : p.choices) range += (range.empty() ? "" : ", ") + ("`" + c + "`");
       }

@@ -128,16 +128,15 @@ void setField(Json& j, const std::string& pointer, const Json& value, const std:
   }
 }
 
-// The parameter table's entry of the field a budget key sets (every entry of the budget table names one).
-const Parameter& budgetParameter(const StudyBudgetField& f) {
-  const Parameter* p = findParameter(f.pointer);
+}  // namespace
+
+const Parameter& StudyBudgetField::parameter() const {
+  const Parameter* p = findParameter(pointer);
   if (!p || !p->range)
-    throw std::logic_error("study budget field '" + std::string(f.key) + "': no number " +
-                           std::string(f.pointer) + " in the parameter table");
+    throw std::logic_error("study budget field '" + std::string(key) + "': no number " +
+                           std::string(pointer) + " in the parameter table");
   return *p;
 }
-
-}  // namespace
 
 const std::vector<StudyBudgetField>& studyBudgetFields() {
   static const std::vector<StudyBudgetField> fields{
@@ -159,9 +158,9 @@ std::string studyBudgetReference() {
   std::ostringstream md;
   md << "| budget key | sets | unit | range | meaning |\n|---|---|---|---|---|\n";
   for (const StudyBudgetField& f : studyBudgetFields()) {
-    const Parameter& p = budgetParameter(f);
-    md << "| `" << f.key << "` | `" << f.pointer << "` | " << p.unit << " | "
-       << p.range->text(p.kind == ParameterKind::Integer) << " | " << p.meaning << " |\n";
+    const Parameter& p = f.parameter();
+    md << "| `" << f.key << "` | `" << f.pointer << "` | " << p.unit << " | " << p.rangeText() << " | "
+       << p.meaning << " |\n";
   }
   return md.str();
 }
@@ -242,7 +241,7 @@ Study studyFromJson(const JsonCursor& c, const fs::path& baseDir) {
     // Each checked against the range of the experiment field it sets, and reported where it was written.
     for (const StudyBudgetField& f : studyBudgetFields()) {
       if (!b->has(f.key)) continue;
-      const Parameter& p = budgetParameter(f);
+      const Parameter& p = f.parameter();
       s.budget.values.emplace_back(std::string(f.key),
                                    p.kind == ParameterKind::Integer
                                        ? Json(b->getIntIn(f.key, 0, *p.range))

@@ -53,6 +53,8 @@ struct Parameter {
 
   /// The default: a default-constructed Experiment's value at `pointer`.
   Json defaultValue() const;
+  /// The range as the form, the help and the docs write it ("[1, 1000]", "≥ 0"); empty without a range.
+  std::string rangeText() const;
   /// Empty when the field applies to `e`, else why not.
   std::string whyInapplicable(const Experiment& e) const { return inapplicable ? inapplicable(e) : ""; }
 };

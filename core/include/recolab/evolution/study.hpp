@@ -17,6 +17,8 @@
 
 namespace recolab::evolution {
 
+struct Parameter;  // parameters.hpp
+
 /// One level of a factor: its label (part of cell and file names) and the experiment fields it sets, as
 /// (JSON pointer, value) pairs in the order given.
 struct StudyLevel {
@@ -38,6 +40,9 @@ struct StudyFactor {
 struct StudyBudgetField {
   std::string_view key;      ///< "generations"
   std::string_view pointer;  ///< "/ea/generations"
+  /// The parameter table's entry of the field it sets (a number with a range; std::logic_error if the
+  /// table has none, which the study tests catch).
+  const Parameter& parameter() const;
 };
 /// The budget's fields, the one home of which keys a budget has and what each sets.
 const std::vector<StudyBudgetField>& studyBudgetFields();

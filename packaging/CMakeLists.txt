@@ -10,8 +10,11 @@ install(DIRECTORY ${PROJECT_SOURCE_DIR}/resources/robogen-parts DESTINATION ${RE
 # the committed study reports.
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/docs DESTINATION ${RECOLAB_DATA_INSTALL_DIR}
         FILES_MATCHING PATTERN "*.md" PATTERN "*.png" PATTERN "*.svg")
-# `recolab-cli study report` runs this script (dataFile("tools/study-report.py")).
+# `recolab-cli study report` runs this script (dataFile("tools/study-report.py")), which imports the modules in
+# study_report/ beside it.
 install(PROGRAMS ${PROJECT_SOURCE_DIR}/tools/study-report.py DESTINATION ${RECOLAB_DATA_INSTALL_DIR}/tools)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/tools/study_report DESTINATION ${RECOLAB_DATA_INSTALL_DIR}/tools
+        FILES_MATCHING PATTERN "*.py")
 install(FILES ${CMAKE_CURRENT_SOURCE_DIR}/recolab.desktop DESTINATION ${CMAKE_INSTALL_DATADIR}/applications)
 install(FILES ${PROJECT_SOURCE_DIR}/resources/recolab.svg
         DESTINATION ${CMAKE_INSTALL_DATADIR}/icons/hicolor/scalable/apps)

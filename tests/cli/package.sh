@@ -45,6 +45,10 @@ grep -q " ./usr/share/recolab/presets/" <<<"$contents" || { echo "FAIL: no prese
 grep -q " ./usr/share/recolab/examples/" <<<"$contents" || { echo "FAIL: no example robots"; exit 1; }
 grep -q " ./usr/share/recolab/studies/ch3-distance.json" <<<"$contents" || { echo "FAIL: no studies"; exit 1; }
 grep -q " ./usr/share/recolab/tools/study-report.py" <<<"$contents" || { echo "FAIL: no study report script"; exit 1; }
+for module in __init__ summaries stats text figures; do
+  grep -q " ./usr/share/recolab/tools/study_report/$module.py$" <<<"$contents" ||
+    { echo "FAIL: the study report script's module $module.py is not packaged"; exit 1; }
+done
 grep -q " ./usr/share/bash-completion/completions/recolab-cli$" <<<"$contents" || { echo "FAIL: no bash completion"; exit 1; }
 grep -q " ./usr/share/recolab/docs/guide.md$" <<<"$contents" || { echo "FAIL: the guide is not installed (Help menu)"; exit 1; }
 
@@ -54,6 +58,18 @@ export RECOLAB_NO_SOURCE_DATA=1
 cd "$work"  # no source tree around
 
 "$root/usr/bin/recolab-cli" --version | grep -q "recolab-cli " || { echo "FAIL: --version"; exit 1; }
+
+# `study report` runs the installed report script and its modules (a committed study's summaries; the robots
+# are not pictured, as no recolab-cli is on PATH here).
+mkdir "$work/study"
+cp -r "$RECOLAB_SOURCE_DIR/docs/results/goal-c-closest/study.json" "$RECOLAB_SOURCE_DIR/docs/results/goal-c-closest/runs" \
+  "$work/study/"
+[[ -x /usr/bin/python3 ]] && export RECOLAB_PYTHON=/usr/bin/python3
+"$root/usr/bin/recolab-cli" study report "$work/study" > "$work/report.log" 2>&1 ||
+  { echo "FAIL: the installed study report"; cat "$work/report.log"; exit 1; }
+grep -q "^## Results" "$work/study/report.md" || { echo "FAIL: the installed study report wrote no results"; exit 1; }
+[ -s "$work/study/figures/success.svg" ] || { echo "FAIL: the installed study report drew no success figure"; exit 1; }
+echo "the installed study report works"
 
 # --version and --help of both programs without a display (no X, no Wayland, no runtime dir): the answer on
 # stdout, nothing on stderr.

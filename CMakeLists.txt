@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 cmake_minimum_required(VERSION 3.25)
-project(ReCoLab VERSION 0.10.1 DESCRIPTION "Co-evolution of modular robot bodies and brains" LANGUAGES C CXX)
+project(ReCoLab VERSION 0.10.2 DESCRIPTION "Co-evolution of modular robot bodies and brains" LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

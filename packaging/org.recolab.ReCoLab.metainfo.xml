@@ -45,6 +45,12 @@
   </provides>
   <content_rating type="oars-1.1"/>
   <releases>
+    <release version="0.10.2" date="2026-12-25">
+      <description>
+        <p>The same physics (revision 11). Several study processes can share one study directory, each
+          leaving a run that another is writing to it.</p>
+      </description>
+    </release>
     <release version="0.10.1" date="2026-12-25">
       <description>
         <p>The same physics (revision 11, bit for bit) in about 8 % fewer operations a step: faster collision

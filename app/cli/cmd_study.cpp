@@ -87,6 +87,21 @@ class Progress {
     out_.line(line.str());
   }
 
+  /// A run this process leaves: another process writes it (`writer` says which), or has finished it since
+  /// this one started (`writer` empty). Its `remaining` evaluations leave the ETA.
+  void elsewhere(const StudyRun& run, long long remaining, const std::string& writer) {
+    planned_ -= remaining;
+    if (writer.empty()) ++done_;
+    out_.event({{"event", writer.empty() ? "finishedElsewhere" : "leftToWriter"},
+                {"run", run.id},
+                {"runsDone", done_},
+                {"of", runs_},
+                {"writer", writer.empty() ? Json() : Json(writer)}});
+    out_.line(writer.empty() ? "run " + run.id + " (" + std::to_string(done_) + "/" + std::to_string(runs_) +
+                                   "): finished by another process meanwhile"
+                             : "run " + run.id + ": left to the process writing it (" + writer + ")");
+  }
+
   void end(bool finished) {
     out_.clear();
     out_.event({{"event", "done"},
@@ -334,10 +349,34 @@ int runStudy(Args& args) {
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
     return std::pair(a % seeds, a / seeds) < std::pair(b % seeds, b / seeds);
   });
+  // Several processes may share one study directory (two machines on one file system, or a second process
+  // for another core): each run is written by one at a time (RunStore's writer lock), so a run another
+  // process is writing is left to it, and each run's state is read again just before it is taken.
+  std::vector<std::string> leftToOthers;
   for (const std::size_t i : order) {
     if (statuses[i].kind == RunStatus::Done) continue;
-    if (!runOne(dir, study, runs[i], statuses[i], revision.revision, *executor, static_cast<int>(threads),
-                control, progress)) {
+    const long long want = evolution::plannedEvaluations(runs[i].experiment);
+    const long long remaining = std::max(0LL, want - std::min(statuses[i].evaluations, want));
+    if (const auto writer = evolution::RunStore::writerOf(filesOf(dir, runs[i]).database)) {
+      progress.elsewhere(runs[i], remaining, writer->empty() ? "a process yet to record its PID" : *writer);
+      leftToOthers.push_back(runs[i].id);
+      continue;
+    }
+    statuses[i] = statusOf(dir, runs[i], readStored(dir, runs[i]), revision.revision, false);
+    if (statuses[i].kind == RunStatus::Done) {
+      progress.elsewhere(runs[i], remaining, "");
+      continue;
+    }
+    bool ran = false;
+    try {
+      ran = runOne(dir, study, runs[i], statuses[i], revision.revision, *executor, static_cast<int>(threads),
+                   control, progress);
+    } catch (const evolution::RunBeingWritten& e) {  // taken by another process since it was looked at
+      progress.elsewhere(runs[i], remaining, e.what());
+      leftToOthers.push_back(runs[i].id);
+      continue;
+    }
+    if (!ran) {
       progress.end(false);
       std::cerr << "study stopped during run " << runs[i].id
                 << " (its unfinished generation is discarded); continue with:\n  recolab-cli study "
@@ -347,6 +386,15 @@ int runStudy(Args& args) {
     }
   }
   progress.end(true);
+  if (!leftToOthers.empty()) {
+    std::string which;
+    for (const auto& id : leftToOthers) which += (which.empty() ? "" : ", ") + id;
+    std::cout << "study " << study.name << (cell ? ", cell " + *cell : std::string()) << ": "
+              << runs.size() - leftToOthers.size() << " of " << runs.size() << " runs done; "
+              << leftToOthers.size() << " left to the processes writing them (" << which
+              << "); run the same command when they end to check the study is complete\n";
+    return 0;
+  }
   std::cout << "study " << study.name << (cell ? ", cell " + *cell : std::string()) << ": all " << runs.size()
             << " runs done; report with:\n  recolab-cli study report " << dir.string() << "\n";
   return 0;

@@ -64,6 +64,36 @@ if "$CLI" study study.json -o onecell --cell far > err.txt 2>&1; then fail "--ce
 grep -q "has no cell 'far' (its cells: near-p4, far-p4)" err.txt || fail "--cell far: $(cat err.txt)"
 echo "ok: --cell runs one cell's runs, identical to the whole study's, and names the cells of a typo"
 
+# --- a run another process is writing is left to it ------------------------------------------------------
+# Another process (here a stand-in that holds the run's writer lock, as RunStore does, with a description)
+# writes near-p4-s2: the study runs the other five and says which it left; run again once that process has
+# gone, it does the sixth, identical to the whole study's.
+mkdir -p shared/databases
+echo "PID 4242: recolab-cli study study.json -o shared" > shared/databases/near-p4-s2.db.lock
+"$PY" -c 'import fcntl, sys, time
+f = open(sys.argv[1], "a"); fcntl.flock(f, fcntl.LOCK_EX); open(sys.argv[2], "w").close(); time.sleep(600)' \
+  shared/databases/near-p4-s2.db.lock locked &
+holder=$!
+for _ in $(seq 100); do [[ -e locked ]] && break; sleep 0.1; done
+[[ -e locked ]] || fail "the stand-in writer did not take the lock"
+"$CLI" study study.json -o shared --threads 2 --progress lines > shared.log
+grep -q "^run near-p4-s2: left to the process writing it (PID 4242: recolab-cli study study.json -o shared)" \
+  shared.log || fail "the run being written elsewhere was not left to it: $(cat shared.log)"
+grep -q "5 of 6 runs done; 1 left to the processes writing them (near-p4-s2); run the same command" shared.log ||
+  fail "no closing line naming the run left: $(cat shared.log)"
+[[ ! -e shared/runs/near-p4-s2.json ]] || fail "the run being written elsewhere got a summary"
+[[ $(tr -d '\n' < shared/databases/near-p4-s2.db.lock) == "PID 4242: recolab-cli study study.json -o shared" ]] ||
+  fail "the other writer's lock file was touched"
+"$CLI" study study.json -o shared --list | grep -q "5 of 6 runs done" || fail "--list with a run left"
+kill "$holder"
+wait "$holder" 2>/dev/null || true
+"$CLI" study study.json -o shared --threads 2 > shared2.log
+grep -q "all 6 runs done" shared2.log || fail "continued after the other writer: $(cat shared2.log)"
+"$CLI" best shared/databases/near-p4-s2.db --json > a.json
+"$CLI" best whole/databases/near-p4-s2.db --json > b.json
+cmp -s a.json b.json || fail "the run left to another writer, made later, differs from the whole study's"
+echo "ok: a run another process writes is left to it, named, and made identically once it is free"
+
 # A build of another physics revision's summaries of runs: their revision moved by DELTA, their sim settings
 # but those the study names left out (that build knew none of today's), their databases gone.
 forge() {  # DIR DELTA RUN...

@@ -56,9 +56,10 @@ class WriterLock {
         ::close(fd);
         if (err != EWOULDBLOCK)
           throw Error(db.string() + ": cannot lock " + path + ": " + std::strerror(err));
-        throw Error(db.string() + ": another process is writing this run database (" +
-                    (holder.empty() ? std::string("its PID is not recorded yet") : holder) +
-                    "); only one process may write a run at a time, and this one leaves it untouched");
+        throw RunBeingWritten(
+            db.string() + ": another process is writing this run database (" +
+            (holder.empty() ? std::string("its PID is not recorded yet") : holder) +
+            "); only one process may write a run at a time, and this one leaves it untouched");
       }
       struct stat locked {};
       struct stat named {};

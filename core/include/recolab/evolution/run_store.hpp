@@ -49,10 +49,17 @@ struct RunState {
   std::uint64_t nextRobotId = 1;
 };
 
+/// The Error of create() and a read-write open() while another process writes the run database (its
+/// message names the file and that process): callers that share work between processes leave that run.
+class RunBeingWritten : public Error {
+ public:
+  using Error::Error;
+};
+
 class RunStore {
  public:
   /// Creates a new run database (fails if `file` exists and `overwrite` is false). Fails, deleting nothing,
-  /// while another process writes `file` (the message names its PID and command).
+  /// with RunBeingWritten while another process writes `file` (the message names its PID and command).
   static RunStore create(const std::filesystem::path& file, const Experiment& experiment,
                          bool overwrite = false);
   /// The same for a run computed with physics revision `physicsRevision`: this build's, or an earlier one it

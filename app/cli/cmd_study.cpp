@@ -181,7 +181,8 @@ const char* kStudyOptions =
     "  --threads N        evaluation threads per generation (0 = all cores; default 0)\n"
     "  --executor E       threads | mpi (default threads)\n"
     "  --eval-timeout S   with mpi: a worker silent for S s is declared lost (default 60)\n"
-    "  --list             print each run's state and the evaluations left, and run nothing\n"
+    "  --list             print each run's state (and the process writing it, if another is) and the\n"
+    "                     evaluations left, and run nothing\n"
     "  --cell CELL        only that cell's runs (a cell is its levels' labels joined by '-', as in the run\n"
     "                     names); the others are left to a later call\n"
     "  --progress MODE    auto (default: a status line on a terminal, else a line per finished run), bar,\n"
@@ -307,6 +308,10 @@ int runStudy(Args& args) {
         std::printf(", physics revision %d", s.revision);
         ++otherRevisions;
       }
+      if (s.kind != RunStatus::Done)
+        if (const auto writer = evolution::RunStore::writerOf(filesOf(dir, runs[i]).database))
+          std::printf(", being written by %s",
+                      writer->empty() ? "a process yet to record its PID" : writer->c_str());
       std::printf("\n");
     }
     std::printf("%zu of %zu runs done; %lld of %lld evaluations left\n", done, runs.size(),

@@ -84,7 +84,10 @@ grep -q "5 of 6 runs done; 1 left to the processes writing them (near-p4-s2); ru
 [[ ! -e shared/runs/near-p4-s2.json ]] || fail "the run being written elsewhere got a summary"
 [[ $(tr -d '\n' < shared/databases/near-p4-s2.db.lock) == "PID 4242: recolab-cli study study.json -o shared" ]] ||
   fail "the other writer's lock file was touched"
-"$CLI" study study.json -o shared --list | grep -q "5 of 6 runs done" || fail "--list with a run left"
+"$CLI" study study.json -o shared --list > shared-list.txt
+grep -q "5 of 6 runs done" shared-list.txt || fail "--list with a run left: $(cat shared-list.txt)"
+grep -q "near-p4-s2 .*, being written by PID 4242: recolab-cli study study.json -o shared$" shared-list.txt ||
+  fail "--list does not say who writes near-p4-s2: $(cat shared-list.txt)"
 kill "$holder"
 wait "$holder" 2>/dev/null || true
 "$CLI" study study.json -o shared --threads 2 > shared2.log

@@ -365,8 +365,11 @@ long long plannedEvaluations(const Experiment& e) {
 
 std::string firstExperimentDifference(const Experiment& a, const Experiment& b) {
   Json ja = toJson(a), jb = toJson(b);
-  ja["ea"].erase("generations");
-  jb["ea"].erase("generations");
+  for (Json* j : {&ja, &jb}) {
+    (*j)["ea"].erase("generations");
+    // The arena's description is its documentation: mending its words changes no run.
+    if (j->contains("arena") && (*j)["arena"].is_object()) (*j)["arena"].erase("description");
+  }
   const Json patch = Json::diff(ja, jb);
   if (patch.empty()) return "";
   return patch.front().value("path", std::string("/"));

@@ -193,11 +193,19 @@ TEST(Study, PlannedEvaluationsAreTheInitialPopulationAndLambdaPerGeneration) {
   EXPECT_EQ(plannedEvaluations(e), 40 + 30 * 100);
 }
 
-TEST(Study, ExperimentDifferenceIgnoresOnlyTheGenerationBudget) {
+TEST(Study, ExperimentDifferenceIgnoresOnlyTheGenerationBudgetAndTheArenasDescription) {
   const Experiment a = loadPreset("ch4");
   Experiment b = a;
   b.ea.generations = 500;
+  b.arena.extra["description"] = "the same arena, its description reworded";  // kept in extra, written as is
   EXPECT_EQ(firstExperimentDifference(a, b), "");
+  b.arena.name = "renamed";
+  EXPECT_EQ(firstExperimentDifference(a, b), "/arena/name");
+  b.arena.name = a.arena.name;
+  ASSERT_FALSE(b.arena.goals.empty());
+  b.arena.goals[0].radius += 0.01;
+  EXPECT_EQ(firstExperimentDifference(a, b), "/arena/goals/0/radius");
+  b = a;
   b.ea.mu = 41;
   EXPECT_EQ(firstExperimentDifference(a, b), "/ea/mu");
 }

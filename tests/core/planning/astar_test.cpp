@@ -243,6 +243,45 @@ TEST(PlanOnArena, ThesisGoalCNeedsADetourAroundTheWideWall) {
   EXPECT_TRUE(planOnArena(a, {0, 0}, {b.x, b.y}, {kCell, 0.1}).found);
 }
 
+// The largest distance of a route's points from the straight line through the start (the origin) and `goal`.
+double largestDeviation(const PlanResult& p, Point2 goal) {
+  const double n = std::hypot(goal.x, goal.y);
+  double worst = 0;
+  for (const Point2& q : p.points) worst = std::max(worst, std::abs(q.x * goal.y - q.y * goal.x) / n);
+  return worst;
+}
+
+// Section 4.3 of the thesis: "B could be reached without a major change in trajectory". In
+// thesis-obstacles the wall's end (0.8, -0.8) and the bar at x = 1 stand on the straight line to B, so the
+// route goes round them; thesis-obstacles-straight-b moves them off it, and keeps C behind a wall.
+TEST(PlanOnArena, TheStraightBLayoutKeepsTheRouteToBStraightAndCBehindTheWall) {
+  const arena::Arena a = arena::loadArena(test::sourceDir() / "arenas/thesis-obstacles-straight-b.json");
+  const arena::Arena old = arena::loadArena(test::sourceDir() / "arenas/thesis-obstacles.json");
+  const arena::Goal b = *a.findGoal("B");
+  const arena::Goal c = *a.findGoal("C");
+  const double straightB = std::hypot(b.x, b.y);
+  for (const double r : {0.0, 0.15, 0.25, 0.35}) {
+    SCOPED_TRACE(r);
+    const PlanResult toB = planOnArena(a, {0, 0}, {b.x, b.y}, {kCell, r});
+    ASSERT_TRUE(toB.found) << toB.reason;
+    // As the arena's description states: at most 5 % longer than the line, and within 0.15 m of it (the
+    // cells' centres stray up to half a cell's diagonal from it even in the open).
+    EXPECT_LE(toB.length, 1.05 * straightB);
+    EXPECT_LE(largestDeviation(toB, {b.x, b.y}), 0.15);
+    const PlanResult oldB = planOnArena(old, {0, 0}, {b.x, b.y}, {kCell, r});
+    ASSERT_TRUE(oldB.found) << oldB.reason;
+    EXPECT_GT(oldB.length, 1.15 * straightB);  // the detour thesis-obstacles asks for
+    EXPECT_GT(largestDeviation(oldB, {b.x, b.y}), 0.4);
+    // C: the wall spans x in [-0.9, 0.4] at y = -0.8; round its east end is at least
+    // |start - (0.4 + r, -0.8)| + |(0.4 + r, -0.8) - C| (the west end is farther).
+    const PlanResult toC = planOnArena(a, {0, 0}, {c.x, c.y}, {kCell, r});
+    ASSERT_TRUE(toC.found) << toC.reason;
+    const double around = std::hypot(0.4 + r, 0.8) + std::hypot(0.4 + r, 0.6);
+    EXPECT_GT(toC.length, around - 2 * kCell);
+    EXPECT_GT(toC.length, 1.2 * std::hypot(c.x, c.y));
+  }
+}
+
 TEST(PlanOnArena, MazeIsSolvable) {
   const arena::Arena a = arena::loadArena(test::sourceDir() / "arenas/maze.json");
   const PlanResult p = planOnArena(a, {a.start().x, a.start().y}, {1.6, 1.6}, {kCell, 0.1});

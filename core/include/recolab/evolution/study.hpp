@@ -106,7 +106,7 @@ std::vector<StudyRun> expandStudy(const Study& s, const std::string& source);
 long long plannedEvaluations(const Experiment& e);
 
 /// The first field (JSON pointer) where two experiments differ, ignoring /ea/generations (a study's budget
-/// may grow), or "" when they are the same run.
+/// may grow) and the arena's description (its words may be mended), or "" when they are the same run.
 std::string firstExperimentDifference(const Experiment& a, const Experiment& b);
 
 }  // namespace recolab::evolution

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <numbers>
 #include <optional>
@@ -119,22 +120,29 @@ TEST(Arena, InsideRotatedObstacle) {
 }
 
 TEST(Arena, ShippedArenasLoad) {
-  for (const char* name : {"open", "thesis-obstacles", "maze"}) {
-    const Arena a = loadArena(test::sourceDir() / "arenas" / (std::string(name) + ".json"));
-    EXPECT_EQ(a.name, name);
+  // Every shipped arena loads, named as its file.
+  int shipped = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(test::sourceDir() / "arenas")) {
+    if (entry.path().extension() != ".json") continue;
+    EXPECT_EQ(loadArena(entry.path()).name, entry.path().stem().string());
+    ++shipped;
   }
-  const Arena t = loadArena(test::sourceDir() / "arenas" / "thesis-obstacles.json");
-  for (const char* g : {"A", "B", "C"}) {
-    const Goal* goal = t.findGoal(g);
-    ASSERT_NE(goal, nullptr) << g;
-    for (const auto& o : t.obstacles) EXPECT_FALSE(insideObstacle(o, goal->x, goal->y, goal->radius)) << g;
+  EXPECT_GE(shipped, 5);
+  for (const char* file : {"thesis-obstacles.json", "thesis-obstacles-straight-b.json"}) {
+    SCOPED_TRACE(file);
+    const Arena t = loadArena(test::sourceDir() / "arenas" / file);
+    for (const char* g : {"A", "B", "C"}) {
+      const Goal* goal = t.findGoal(g);
+      ASSERT_NE(goal, nullptr) << g;
+      for (const auto& o : t.obstacles) EXPECT_FALSE(insideObstacle(o, goal->x, goal->y, goal->radius)) << g;
+    }
+    // Goal C is directly behind an obstacle on the straight line from the start.
+    const Goal* c = t.findGoal("C");
+    bool blocked = false;
+    for (double s = 0.0; s <= 1.0; s += 0.01)
+      for (const auto& o : t.obstacles) blocked = blocked || insideObstacle(o, s * c->x, s * c->y);
+    EXPECT_TRUE(blocked);
   }
-  // Goal C is directly behind an obstacle on the straight line from the start.
-  const Goal* c = t.findGoal("C");
-  bool blocked = false;
-  for (double s = 0.0; s <= 1.0; s += 0.01)
-    for (const auto& o : t.obstacles) blocked = blocked || insideObstacle(o, s * c->x, s * c->y);
-  EXPECT_TRUE(blocked);
 }
 
 // ---- The table of the arena's numbers ------------------------------------------------------------------

@@ -33,6 +33,11 @@ namespace {
 namespace fs = std::filesystem;
 using evolution::StudyRun;
 
+/// Who writes a run, as RunStore::writerOf tells it ("PID 1234: recolab-cli study ...").
+std::string writerText(const std::string& writer) {
+  return writer.empty() ? "a process yet to record its PID" : writer;
+}
+
 /// The study's progress: a status line (bar mode), per-run lines, or JSON events.
 class Progress {
  public:
@@ -310,8 +315,7 @@ int runStudy(Args& args) {
       }
       if (s.kind != RunStatus::Done)
         if (const auto writer = evolution::RunStore::writerOf(filesOf(dir, runs[i]).database))
-          std::printf(", being written by %s",
-                      writer->empty() ? "a process yet to record its PID" : writer->c_str());
+          std::printf(", being written by %s", writerText(*writer).c_str());
       std::printf("\n");
     }
     std::printf("%zu of %zu runs done; %lld of %lld evaluations left\n", done, runs.size(),
@@ -363,7 +367,7 @@ int runStudy(Args& args) {
     const long long want = evolution::plannedEvaluations(runs[i].experiment);
     const long long remaining = std::max(0LL, want - std::min(statuses[i].evaluations, want));
     if (const auto writer = evolution::RunStore::writerOf(filesOf(dir, runs[i]).database)) {
-      progress.elsewhere(runs[i], remaining, writer->empty() ? "a process yet to record its PID" : *writer);
+      progress.elsewhere(runs[i], remaining, writerText(*writer));
       leftToOthers.push_back(runs[i].id);
       continue;
     }

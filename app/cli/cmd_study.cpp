@@ -92,19 +92,26 @@ class Progress {
     out_.line(line.str());
   }
 
-  /// A run this process leaves: another process writes it (`writer` says which), or has finished it since
-  /// this one started (`writer` empty). Its `remaining` evaluations leave the ETA.
-  void elsewhere(const StudyRun& run, long long remaining, const std::string& writer) {
+  /// A run this process leaves to another that is writing it (`writer` says which); its `remaining`
+  /// evaluations leave the ETA.
+  void leftToWriter(const StudyRun& run, long long remaining, const std::string& writer) {
     planned_ -= remaining;
-    if (writer.empty()) ++done_;
-    out_.event({{"event", writer.empty() ? "finishedElsewhere" : "leftToWriter"},
+    out_.event(
+        {{"event", "leftToWriter"}, {"run", run.id}, {"runsDone", done_}, {"of", runs_}, {"writer", writer}});
+    out_.line("run " + run.id + ": left to the process writing it (" + writer + ")");
+  }
+
+  /// A run another process finished since this one started; its `remaining` evaluations leave the ETA.
+  void finishedElsewhere(const StudyRun& run, long long remaining) {
+    planned_ -= remaining;
+    ++done_;
+    out_.event({{"event", "finishedElsewhere"},
                 {"run", run.id},
                 {"runsDone", done_},
                 {"of", runs_},
-                {"writer", writer.empty() ? Json() : Json(writer)}});
-    out_.line(writer.empty() ? "run " + run.id + " (" + std::to_string(done_) + "/" + std::to_string(runs_) +
-                                   "): finished by another process meanwhile"
-                             : "run " + run.id + ": left to the process writing it (" + writer + ")");
+                {"writer", Json()}});
+    out_.line("run " + run.id + " (" + std::to_string(done_) + "/" + std::to_string(runs_) +
+              "): finished by another process meanwhile");
   }
 
   void end(bool finished) {
@@ -367,13 +374,13 @@ int runStudy(Args& args) {
     const long long want = evolution::plannedEvaluations(runs[i].experiment);
     const long long remaining = std::max(0LL, want - std::min(statuses[i].evaluations, want));
     if (const auto writer = evolution::RunStore::writerOf(filesOf(dir, runs[i]).database)) {
-      progress.elsewhere(runs[i], remaining, writerText(*writer));
+      progress.leftToWriter(runs[i], remaining, writerText(*writer));
       leftToOthers.push_back(runs[i].id);
       continue;
     }
     statuses[i] = statusOf(dir, runs[i], readStored(dir, runs[i]), revision.revision, false);
     if (statuses[i].kind == RunStatus::Done) {
-      progress.elsewhere(runs[i], remaining, "");
+      progress.finishedElsewhere(runs[i], remaining);
       continue;
     }
     bool ran = false;
@@ -381,7 +388,7 @@ int runStudy(Args& args) {
       ran = runOne(dir, study, runs[i], statuses[i], revision.revision, *executor, static_cast<int>(threads),
                    control, progress);
     } catch (const evolution::RunBeingWritten& e) {  // taken by another process since it was looked at
-      progress.elsewhere(runs[i], remaining, e.what());
+      progress.leftToWriter(runs[i], remaining, e.what());
       leftToOthers.push_back(runs[i].id);
       continue;
     }
